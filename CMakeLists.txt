@@ -1,0 +1,68 @@
+cmake_minimum_required(VERSION 3.25)
+project(Ossa VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(OSSA_WERROR "Treat warnings as errors" OFF)
+option(OSSA_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OSSA_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(OSSA_BUILD_APP "Build the ossa program (needs GLFW and Dear ImGui)" ON)
+option(OSSA_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(OSSA_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+
+include(GNUInstallDirs)
+include(cmake/OssaWarnings.cmake)
+include(cmake/OssaShaders.cmake)
+
+if(OSSA_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(Vulkan REQUIRED)
+find_package(glm REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(PkgConfig REQUIRED)
+# OpenImageIO through pkg-config: Debian 12's CMake config needs openimageio-tools and python3-imath.
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+find_package(fmt REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
+find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
+
+add_subdirectory(engine)
+add_subdirectory(importers/collada)
+add_subdirectory(tools)
+
+if(OSSA_BUILD_APP)
+  find_package(glfw3 REQUIRED)
+  find_package(CLI11 REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  add_subdirectory(app)
+endif()
+
+if(OSSA_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(OSSA_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()
+
+if(OSSA_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
+
+include(cmake/OssaInstall.cmake)

@@ -1,0 +1,1 @@
+# install: see issue 5

@@ -1,0 +1,22 @@
+# Ossa::engine — the engine library. Public headers under include/ossa/<module>/,
+# sources under src/<module>/. Only src/gpu/ includes Vulkan (checked by the
+# Arch.OnlyGpuIncludesVulkan test); public headers are Vulkan-free (pimpl).
+file(GLOB_RECURSE OSSA_ENGINE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(ossa_engine STATIC ${OSSA_ENGINE_SOURCES})
+add_library(Ossa::engine ALIAS ossa_engine)
+set_target_properties(ossa_engine PROPERTIES EXPORT_NAME engine OUTPUT_NAME ossa_engine)
+target_include_directories(ossa_engine PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_compile_definitions(ossa_engine PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
+target_link_libraries(ossa_engine
+  PUBLIC glm::glm
+  PRIVATE Vulkan::Vulkan PkgConfig::OIIO spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS} Threads::Threads)
+target_include_directories(ossa_engine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+ossa_warnings(ossa_engine)
+
+# GLSL in shaders/ -> SPIR-V words embedded as ossa_spv_<file>_<stage>[] (see engine/src/gpu/shaders.hpp).
+file(GLOB OSSA_SHADER_SOURCES CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/shaders
+  ${PROJECT_SOURCE_DIR}/shaders/*.vert ${PROJECT_SOURCE_DIR}/shaders/*.frag ${PROJECT_SOURCE_DIR}/shaders/*.comp)
+file(GLOB OSSA_SHADER_INCLUDES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl)
+ossa_embed_shaders(ossa_engine SOURCE_DIR ${PROJECT_SOURCE_DIR}/shaders SOURCES ${OSSA_SHADER_SOURCES} DEPENDS ${OSSA_SHADER_INCLUDES})

@@ -1,0 +1,71 @@
+#pragma once
+// The importer plugin interface and the registry that picks a plugin for a
+// file. The engine never includes an importer's header: the app or a test
+// registers the plugins it wants, or loads them as modules at run time.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ossa/assets/model_asset.hpp"
+#include "ossa/core/result.hpp"
+
+namespace ossa {
+
+/// Options every importer honours.
+struct ImportOptions {
+  bool load_images = true;           ///< decode textures (false: only resolve paths)
+  bool allow_outside_paths = false;  ///< allow image paths that are absolute or leave the model's folder
+  float bake_rate = 60.0f;           ///< samples per second when baking Bezier/Hermite curves to linear keys
+  std::uint64_t max_image_pixels = 16384ull * 16384ull;  ///< larger images are refused before allocation
+};
+
+/// One file format. Implementations are stateless: import() keeps all parse
+/// state local, so one instance may serve several threads.
+class Importer {
+ public:
+  virtual ~Importer() = default;
+  /// Short lowercase name, e.g. "collada".
+  virtual std::string_view name() const = 0;
+  /// Lowercase extensions with the dot, e.g. {".dae"}.
+  virtual std::vector<std::string> extensions() const = 0;
+  /// A cheap look at the first bytes of a file: true if this looks like the format.
+  virtual bool sniff(std::string_view head) const = 0;
+  /// Reads the file. On failure the Error names the file, line and element.
+  virtual Result<ModelAsset> import(const std::filesystem::path& path, const ImportOptions& options) const = 0;
+};
+
+/// The C entry point a plugin module exports (extern "C", see docs/plugins.md).
+/// Returns a heap-allocated importer whose ownership passes to the caller, or
+/// nullptr. `abi` is kImporterAbi of the host; a plugin built for another ABI returns nullptr.
+inline constexpr int kImporterAbi = 1;
+using CreateImporterFn = Importer* (*)(int abi);
+inline constexpr const char* kCreateImporterSymbol = "ossa_create_importer";
+
+/// Picks an importer by content sniff, then by extension.
+class ImporterRegistry {
+ public:
+  ImporterRegistry();
+  ~ImporterRegistry();
+  ImporterRegistry(ImporterRegistry&&) noexcept;
+  ImporterRegistry& operator=(ImporterRegistry&&) noexcept;
+
+  /// Adds a plugin; later ones are tried after earlier ones.
+  void add(std::unique_ptr<Importer> importer);
+  /// Opens a shared library exporting kCreateImporterSymbol and adds its plugin.
+  /// The library stays loaded as long as the registry lives.
+  Status loadModule(const std::filesystem::path& path);
+  /// The registered plugins, in order.
+  std::vector<const Importer*> importers() const;
+  /// The plugin for this file (sniffing its first 4 KiB), or a not_found / io error.
+  Result<const Importer*> find(const std::filesystem::path& path) const;
+  /// find() then import(). Checks that the path is a readable regular file first.
+  Result<ModelAsset> import(const std::filesystem::path& path, const ImportOptions& options = {}) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ossa

@@ -1,0 +1,20 @@
+#pragma once
+// Typed handles to GPU objects, usable by engine code that never sees Vulkan.
+// A handle is an index into a table owned by gpu::Gpu; 0 is "none".
+#include <cstdint>
+
+namespace ossa {
+
+struct MeshHandle {
+  std::uint32_t id = 0;
+  explicit operator bool() const { return id != 0; }
+  friend bool operator==(MeshHandle, MeshHandle) = default;
+};
+
+struct TextureHandle {
+  std::uint32_t id = 0;
+  explicit operator bool() const { return id != 0; }
+  friend bool operator==(TextureHandle, TextureHandle) = default;
+};
+
+}  // namespace ossa

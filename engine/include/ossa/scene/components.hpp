@@ -1,0 +1,67 @@
+#pragma once
+// The engine's components: plain structs, no base class, no behaviour.
+// Systems (free functions in anim/ and render/) read and write them.
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "ossa/assets/model_asset.hpp"
+#include "ossa/core/math.hpp"
+#include "ossa/ecs/entity.hpp"
+#include "ossa/render/handles.hpp"
+
+namespace ossa {
+
+class AnimationClip;  // anim/clip.hpp: a ClipData bound to one skeleton
+
+/// Placement of an entity. `world` is written by updateTransforms() from the
+/// local TRS and the parent's world matrix (parent may be null).
+struct Transform {
+  vec3 translation{0.0f};
+  quat rotation{1.0f, 0.0f, 0.0f, 0.0f};
+  vec3 scale{1.0f};
+  Entity parent{};       ///< null = root
+  mat4 world{1.0f};      ///< computed; do not write
+};
+
+/// A posed skeleton: the shared immutable hierarchy plus this entity's pose.
+struct Skeleton {
+  std::shared_ptr<const SkeletonData> asset;  ///< shared by every character of a model
+  std::vector<Trs> local;    ///< current local pose (written by the animation system)
+  std::vector<mat4> model;   ///< current model-space matrices (written by the animation system)
+};
+
+/// One drawable mesh bound to a skeleton entity (often the same entity).
+struct SkinnedMesh {
+  MeshHandle mesh{};                          ///< GPU vertex/index buffers
+  TextureHandle texture{};                    ///< none = base colour only
+  vec4 base_color{1.0f};                      ///< material colour
+  std::shared_ptr<const MeshData> data;       ///< the CPU mesh (skin, bind pose) for palettes and CPU skinning
+  Entity skeleton{};                          ///< entity holding the Skeleton this mesh follows
+  std::vector<mat4> palette;                  ///< model * inverse_bind * bind_shape per skin joint (computed)
+};
+
+/// Plays clips on the Skeleton of the same entity.
+struct AnimationPlayer {
+  std::shared_ptr<const AnimationClip> clip;      ///< current clip (null = rest pose)
+  float time = 0.0f;                              ///< document time in seconds within the clip
+  float speed = 1.0f;                             ///< multiplier on dt; may be negative
+  bool loop = true;                               ///< wrap over [start, end] (else clamp)
+  bool playing = true;                            ///< paused players keep their time
+  std::shared_ptr<const AnimationClip> previous;  ///< clip being faded out (null = none)
+  float previous_time = 0.0f;                     ///< its time, advancing like `time`
+  float fade_duration = 0.0f;                     ///< seconds for the crossfade
+  float fade_elapsed = 0.0f;                      ///< seconds since the crossfade began
+};
+
+/// A perspective camera looking from `eye` at `target`.
+struct Camera {
+  vec3 eye{0.0f, 1.0f, 3.0f};
+  vec3 target{0.0f, 1.0f, 0.0f};
+  vec3 up{0.0f, 1.0f, 0.0f};
+  float fov_y = 0.8f;     ///< radians
+  float near_z = 0.01f;
+  float far_z = 100.0f;
+};
+
+}  // namespace ossa

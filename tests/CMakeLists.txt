@@ -1,0 +1,40 @@
+# One GoogleTest executable per folder (tests mirror the source tree).
+# Files are globbed, so adding a test file needs no edit here.
+include(GoogleTest)
+
+set(OSSA_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus" CACHE PATH "The COLLADA conformance corpus")
+
+function(ossa_test_suite name)
+  file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
+  if(NOT srcs)
+    return()
+  endif()
+  add_executable(test_${name} ${srcs} ${CMAKE_CURRENT_SOURCE_DIR}/support/test_main.cpp)
+  target_link_libraries(test_${name} PRIVATE Ossa::engine ${ARGN} GTest::gtest GTest::gmock)
+  target_include_directories(test_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(test_${name} PRIVATE
+    OSSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    OSSA_CORPUS_DIR="${OSSA_CORPUS_DIR}"
+    OSSA_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  ossa_warnings(test_${name})
+  gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
+    PROPERTIES ENVIRONMENT "OSSA_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/out")
+endfunction()
+
+ossa_test_suite(core)
+ossa_test_suite(ecs)
+ossa_test_suite(anim)
+ossa_test_suite(assets)
+ossa_test_suite(collada Ossa::collada)
+ossa_test_suite(render Ossa::collada)
+if(OSSA_BUILD_APP)
+  ossa_test_suite(cli Ossa::collada)
+  if(TARGET test_cli)
+    add_dependencies(test_cli ossa)
+    target_compile_definitions(test_cli PRIVATE OSSA_EXE="$<TARGET_FILE:ossa>")
+  endif()
+endif()
+
+# Architecture: only engine/src/gpu includes Vulkan; importers never do.
+add_test(NAME Arch.OnlyGpuIncludesVulkan
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_vulkan_includes.cmake)

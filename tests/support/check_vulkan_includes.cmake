@@ -1,0 +1,18 @@
+# Fails if any source outside engine/src/gpu includes a Vulkan header.
+file(GLOB_RECURSE files ${ROOT}/engine/*.hpp ${ROOT}/engine/*.cpp ${ROOT}/importers/*.hpp ${ROOT}/importers/*.cpp
+     ${ROOT}/app/*.cpp ${ROOT}/app/*.hpp)
+set(bad)
+foreach(f ${files})
+  string(FIND "${f}" "/engine/src/gpu/" in_gpu)
+  if(in_gpu GREATER -1)
+    continue()
+  endif()
+  file(STRINGS ${f} lines REGEX "#include[ \t]*[<\"](vulkan/|imgui_impl_vulkan)")
+  if(lines)
+    list(APPEND bad ${f})
+  endif()
+endforeach()
+if(bad)
+  message(FATAL_ERROR "Vulkan headers included outside engine/src/gpu: ${bad}")
+endif()
+message(STATUS "only engine/src/gpu includes Vulkan")
