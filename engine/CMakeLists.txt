@@ -11,7 +11,7 @@ target_include_directories(ossa_engine PUBLIC
 target_compile_definitions(ossa_engine PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
 target_link_libraries(ossa_engine
   PUBLIC glm::glm
-  PRIVATE Vulkan::Vulkan PkgConfig::OIIO spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS} Threads::Threads)
+  PRIVATE Vulkan::Vulkan glfw PkgConfig::IMGUI PkgConfig::OIIO spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS} Threads::Threads)
 target_include_directories(ossa_engine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 ossa_warnings(ossa_engine)
 

@@ -1,0 +1,78 @@
+#pragma once
+// AnimationClip: a ClipData bound to one SkeletonData, stored for fast sampling.
+//
+// Binding matches each JointTrack to a skeleton node by JointTrack::name
+// (SkeletonData::find); only a track with an empty name falls back to its node
+// index. So a clip imported from another file (Blender writes one action per
+// file) plays on any skeleton whose joints have the same names. Tracks naming
+// no node are dropped; joints no track animates keep their rest pose. A clip
+// that matches no joint at all is an Errc::not_found error.
+//
+// Layout: per animated joint, three channels (translation, rotation, scale),
+// each a range into one contiguous times array and one contiguous values array
+// per channel kind (structure of arrays), so sampling a joint touches a few
+// adjacent cache lines. Immutable after bind(); shared between players as
+// std::shared_ptr<const AnimationClip>.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ossa/assets/model_asset.hpp"
+#include "ossa/core/math.hpp"
+#include "ossa/core/result.hpp"
+
+namespace ossa {
+
+namespace anim { struct SamplingJob; }
+
+class AnimationClip {
+ public:
+  /// Binds `clip` to `skeleton`. Errors: Errc::not_found when no track names a
+  /// node of the skeleton; Errc::invalid_data when a matched track is
+  /// malformed (times/values sizes differ, times not strictly increasing or
+  /// not finite). Nothing is kept on failure.
+  static Result<AnimationClip> bind(const ClipData& clip, const SkeletonData& skeleton);
+
+  const std::string& name() const { return name_; }
+  float start() const { return start_; }       ///< seconds, document time
+  float end() const { return end_; }           ///< seconds, document time
+  float duration() const { return end_ - start_; }
+  /// Number of nodes of the skeleton the clip was bound to.
+  std::size_t jointCount() const { return animated_.size(); }
+  /// Per skeleton node: 1 when some channel animates it, else 0.
+  std::span<const std::uint8_t> animated() const { return animated_; }
+  /// Number of skeleton nodes the clip animates.
+  std::size_t animatedCount() const { return joints_.size(); }
+
+ private:
+  friend struct anim::SamplingJob;
+  /// Keys [first, first + count) of one channel; count 0 = the rest value.
+  struct Channel {
+    std::uint32_t first = 0;
+    std::uint32_t count = 0;
+    Interpolation interpolation = Interpolation::linear;
+  };
+  /// One animated skeleton node.
+  struct Joint {
+    std::int32_t node = 0;
+    Channel translation, rotation, scale;
+  };
+
+  std::string name_;
+  float start_ = 0.0f, end_ = 0.0f;
+  std::vector<Joint> joints_;                       ///< sorted by node
+  std::vector<std::uint8_t> animated_;              ///< per skeleton node
+  std::vector<float> t_times_, r_times_, s_times_;  ///< key times per channel kind
+  std::vector<vec3> t_values_;                      ///< translations
+  std::vector<quat> r_values_;                      ///< unit rotations
+  std::vector<vec3> s_values_;                      ///< scales
+};
+
+/// Binds every clip of a library to `skeleton`; fails on the first clip that
+/// fails (the message names it), returning nothing.
+Result<std::vector<std::shared_ptr<const AnimationClip>>> bindClips(const std::vector<ClipData>& clips,
+                                                                   const SkeletonData& skeleton);
+
+}  // namespace ossa

@@ -1,0 +1,28 @@
+#pragma once
+// SamplingJob: a clip's local pose at one time.
+//
+// Per channel: before the first key holds the first, after the last holds the
+// last; between keys, linear interpolation lerps translation and scale and
+// slerps rotation on the shortest arc (normalized); step holds the earlier
+// key. Joints (or channels) the clip does not animate get `rest`'s value.
+// Keys are found by binary search, so no per-player cursor is needed.
+#include <span>
+
+#include "ossa/anim/clip.hpp"
+#include "ossa/core/math.hpp"
+
+namespace ossa::anim {
+
+struct SamplingJob {
+  const AnimationClip* clip = nullptr;  ///< bound to the skeleton of `rest`; required
+  float time = 0.0f;                    ///< clip (document) time in seconds
+  std::span<const Trs> rest;            ///< rest pose, size clip->jointCount()
+  std::span<Trs> output;                ///< written pose, same size (may not alias rest)
+
+  /// True when the inputs are consistent (run() does nothing otherwise).
+  bool validate() const;
+  /// Writes `output`; returns validate(). Never allocates.
+  bool run() const;
+};
+
+}  // namespace ossa::anim

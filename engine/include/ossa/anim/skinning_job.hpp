@@ -1,0 +1,29 @@
+#pragma once
+// SkinningJob: CPU linear-blend skinning, the reference for shaders/skinned.vert
+// (same math, same order of operations):
+//   p' = sum_k w_k * (P[j_k] * vec4(p, 1))                     (xyz)
+//   n' = normalize(sum_k w_k * (P[j_k] * vec4(n, 0)))          (xyz)
+// over all kMaxInfluences slots (a zero weight contributes zero). Normals use
+// the palette matrix itself, exact for rotations and uniform scale.
+#include <span>
+
+#include "ossa/core/math.hpp"
+
+namespace ossa::anim {
+
+struct SkinningJob {
+  std::span<const mat4> palette;        ///< PaletteJob output
+  std::span<const vec3> positions;      ///< bind-pose positions (MeshData::positions)
+  std::span<const vec3> normals;        ///< empty, or same size as positions
+  std::span<const u16vec4> joints;      ///< indices into palette, same size as positions
+  std::span<const vec4> weights;        ///< same size as positions
+  std::span<vec3> out_positions;        ///< same size as positions
+  std::span<vec3> out_normals;          ///< same size as normals (empty when normals is)
+
+  /// Sizes agree and every joint index is inside the palette.
+  bool validate() const;
+  /// Writes the outputs; returns validate(). Never allocates.
+  bool run() const;
+};
+
+}  // namespace ossa::anim

@@ -1,0 +1,146 @@
+#pragma once
+// ossa::gpu::Gpu — the device and everything drawn with it. The only public
+// face of the Vulkan layer: no Vulkan type appears here (pimpl), engine code
+// passes typed handles and plain frame descriptions.
+//
+// Ownership: Gpu owns every mesh, texture, target and pipeline it creates;
+// handles stay valid until the Gpu is destroyed. Not thread-safe: call from
+// one thread. After a failed call the Gpu is still usable unless the error is
+// Errc::device_lost.
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "ossa/assets/model_asset.hpp"
+#include "ossa/core/math.hpp"
+#include "ossa/core/result.hpp"
+#include "ossa/render/handles.hpp"
+
+struct GLFWwindow;
+
+namespace ossa::gpu {
+
+/// How to create the Gpu. Defaults suit headless rendering and tests.
+struct GpuOptions {
+  bool validation = true;           ///< enable VK_LAYER_KHRONOS_validation when installed
+  bool require_validation = false;  ///< fail if the layer is missing (tests set it)
+  std::string device;               ///< substring of the device name; empty: $OSSA_DEVICE, else discrete > integrated > cpu
+  GLFWwindow* window = nullptr;     ///< when set: surface + swapchain support for this window
+  bool vsync = true;                ///< window present mode FIFO (else MAILBOX/IMMEDIATE when available)
+  std::string app_name = "ossa";    ///< for the instance and debug names
+  /// Test hook: the Nth device allocation made after creation fails with
+  /// out-of-device-memory (0 = never). Exercises the error paths.
+  std::uint32_t fail_allocation_after = 0;
+};
+
+/// What the validation layer said since creation (or the last reset).
+struct ValidationStats {
+  std::uint32_t errors = 0;
+  std::uint32_t warnings = 0;
+  std::vector<std::string> messages;  ///< the first 32 messages of warning severity or above
+};
+
+/// One draw: a mesh with its palette slice, possibly instanced.
+struct DrawItem {
+  MeshHandle mesh{};
+  TextureHandle texture{};          ///< none: base colour only
+  vec4 base_color{1.0f};
+  std::uint32_t palette_offset = 0; ///< first mat4 of instance 0 in FrameDesc::palettes
+  std::uint32_t joint_count = 1;    ///< palette stride per instance
+  std::uint32_t instance_count = 1;
+  bool skinned = true;              ///< false: the static pipeline (palette[offset] is the model matrix)
+};
+
+/// A coloured world-space line segment (skeleton overlay), drawn without depth test.
+struct LineVertex {
+  vec3 position;
+  vec4 color;
+};
+
+/// Everything one frame draws. Spans are read during the call only.
+struct FrameDesc {
+  mat4 view{1.0f};
+  mat4 proj{1.0f};                           ///< Vulkan clip space (y down, z in [0,1])
+  vec3 light_dir{-0.4f, -0.8f, -0.45f};      ///< direction the light travels
+  float ambient = 0.25f;
+  vec4 clear_color{0.08f, 0.09f, 0.11f, 1.0f};
+  bool cull_back_faces = true;
+  std::span<const mat4> palettes;            ///< every palette of the frame (world space)
+  std::span<const DrawItem> draws;
+  std::span<const LineVertex> lines;         ///< pairs of vertices
+};
+
+/// A CPU copy of a rendered image: RGBA8, row 0 at the top.
+struct ImageRgba8 {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> pixels;
+  std::uint8_t* at(int x, int y) { return &pixels[(static_cast<std::size_t>(y) * width + x) * 4]; }
+  const std::uint8_t* at(int x, int y) const { return &pixels[(static_cast<std::size_t>(y) * width + x) * 4]; }
+};
+
+/// Counters for the allocation test and the benchmarks.
+struct GpuCounters {
+  std::uint64_t device_allocations = 0;   ///< vkAllocateMemory calls so far
+  std::uint64_t buffer_creations = 0;     ///< vkCreateBuffer calls so far
+  std::uint64_t palette_bytes_uploaded = 0;
+  std::uint32_t palette_capacity = 0;     ///< mat4s per frame-in-flight buffer
+};
+
+class Gpu {
+ public:
+  /// Creates instance, device and pipelines. Errors: no Vulkan device
+  /// (Errc::not_found), no device matching `device`, missing required layer.
+  static Result<std::unique_ptr<Gpu>> create(const GpuOptions& options = {});
+  ~Gpu();
+  Gpu(const Gpu&) = delete;
+  Gpu& operator=(const Gpu&) = delete;
+
+  /// True when a Vulkan loader and at least one physical device exist (for tests to skip).
+  static bool available();
+
+  std::string deviceName() const;
+  bool validationEnabled() const;
+  ValidationStats validationStats() const;
+  void resetValidationStats();
+  GpuCounters counters() const;
+
+  /// Uploads a mesh in the Vertex format (gpu_types.hpp). A mesh without
+  /// joints/weights gets joint 0 weight 1. Colours: `colors` (may be empty: white).
+  Result<MeshHandle> createMesh(const MeshData& mesh, std::span<const vec4> colors = {});
+  /// Vertex and index counts of a mesh.
+  std::uint32_t meshVertexCount(MeshHandle mesh) const;
+  /// Uploads RGBA8 pixels as a sampled texture (linear filtering, repeat).
+  Result<TextureHandle> createTexture(const ImageData& image);
+
+  /// Renders one frame offscreen at width x height (the target is created on
+  /// first use and recreated when the size changes) and, if `out` is given,
+  /// reads the colour image back.
+  Status renderOffscreen(const FrameDesc& frame, int width, int height, ImageRgba8* out);
+
+  /// Runs skinned.vert (the real SPIR-V, WRITE_BACK on) over every vertex of
+  /// `mesh` with `palette`, returning the skinned positions in vertex order.
+  Result<std::vector<vec3>> skinOnGpu(MeshHandle mesh, std::span<const mat4> palette);
+
+  // --- Window (only with GpuOptions::window) ---
+  /// Renders and presents one frame; recreates the swapchain when the window
+  /// was resized; returns ok and draws nothing while minimized. `overlay` draws
+  /// Dear ImGui data if given (ImGui::Render() already called).
+  Status renderToWindow(const FrameDesc& frame, bool draw_imgui);
+  /// Reads back the last presented window frame (for screenshots).
+  Result<ImageRgba8> lastWindowFrame();
+  /// Initializes the Dear ImGui Vulkan backend for the window (ImGui context must exist).
+  Status initImGui();
+  void shutdownImGui();
+  /// Waits until the device is idle.
+  void waitIdle();
+
+  struct Impl;  ///< opaque; defined in engine/src/gpu
+
+ private:
+  Gpu();
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ossa::gpu

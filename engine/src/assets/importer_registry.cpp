@@ -1,0 +1,141 @@
+#include "ossa/assets/importer.hpp"
+
+#include <dlfcn.h>
+
+#include <algorithm>
+#include <cctype>
+#include <fstream>
+#include <system_error>
+
+namespace ossa {
+namespace {
+
+/// Closes a dlopen() handle.
+struct ModuleHandle {
+  void* handle = nullptr;
+  explicit ModuleHandle(void* h) : handle(h) {}
+  ModuleHandle(const ModuleHandle&) = delete;
+  ModuleHandle& operator=(const ModuleHandle&) = delete;
+  ~ModuleHandle() {
+    if (handle != nullptr) dlclose(handle);
+  }
+};
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+Error fileError(Errc code, std::string message, const std::filesystem::path& path) {
+  Error e = makeError(code, std::move(message));
+  e.file = path.string();
+  return e;
+}
+
+/// Checks that `path` is a readable, non-empty regular file and returns its first `max` bytes.
+Result<std::string> readHead(const std::filesystem::path& path, std::size_t max) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) return fileError(Errc::io, "no such file", path);
+  if (std::filesystem::is_directory(st)) return fileError(Errc::io, "is a directory", path);
+  if (!std::filesystem::is_regular_file(st)) return fileError(Errc::io, "not a regular file", path);
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return fileError(Errc::io, "cannot open file for reading", path);
+  std::string head(max, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(max));
+  if (in.bad()) return fileError(Errc::io, "read failed", path);
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  if (head.empty()) return fileError(Errc::parse, "empty file", path);
+  return head;
+}
+
+}  // namespace
+
+struct ImporterRegistry::Impl {
+  // Declared first so that it is destroyed last: importers from a module must
+  // be destroyed before the module is unloaded.
+  std::vector<std::unique_ptr<ModuleHandle>> modules;
+  std::vector<std::unique_ptr<Importer>> importers;
+
+  ~Impl() { importers.clear(); }
+};
+
+ImporterRegistry::ImporterRegistry() : impl_(std::make_unique<Impl>()) {}
+ImporterRegistry::~ImporterRegistry() = default;
+ImporterRegistry::ImporterRegistry(ImporterRegistry&&) noexcept = default;
+ImporterRegistry& ImporterRegistry::operator=(ImporterRegistry&&) noexcept = default;
+
+void ImporterRegistry::add(std::unique_ptr<Importer> importer) {
+  OSSA_ASSERT(impl_ != nullptr, "ImporterRegistry used after move");
+  OSSA_ASSERT(importer != nullptr, "ImporterRegistry::add(nullptr)");
+  impl_->importers.push_back(std::move(importer));
+}
+
+Status ImporterRegistry::loadModule(const std::filesystem::path& path) {
+  OSSA_ASSERT(impl_ != nullptr, "ImporterRegistry used after move");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return fileError(Errc::io, "plugin module not found or not a regular file", path);
+  void* raw = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (raw == nullptr) {
+    const char* why = dlerror();
+    return fileError(Errc::io, std::string("cannot load plugin module: ") + (why != nullptr ? why : "unknown error"), path);
+  }
+  auto module = std::make_unique<ModuleHandle>(raw);
+  dlerror();
+  void* sym = dlsym(raw, kCreateImporterSymbol);
+  if (sym == nullptr) {
+    return fileError(Errc::not_found, std::string("plugin module does not export ") + kCreateImporterSymbol, path);
+  }
+  auto create = reinterpret_cast<CreateImporterFn>(sym);
+  std::unique_ptr<Importer> importer(create(kImporterAbi));
+  if (importer == nullptr) {
+    return fileError(Errc::unsupported,
+                     std::string(kCreateImporterSymbol) + " returned no importer (plugin built for another ABI than " +
+                         std::to_string(kImporterAbi) + "?)",
+                     path);
+  }
+  impl_->modules.push_back(std::move(module));
+  impl_->importers.push_back(std::move(importer));
+  return {};
+}
+
+std::vector<const Importer*> ImporterRegistry::importers() const {
+  OSSA_ASSERT(impl_ != nullptr, "ImporterRegistry used after move");
+  std::vector<const Importer*> out;
+  out.reserve(impl_->importers.size());
+  for (const auto& i : impl_->importers) out.push_back(i.get());
+  return out;
+}
+
+Result<const Importer*> ImporterRegistry::find(const std::filesystem::path& path) const {
+  OSSA_ASSERT(impl_ != nullptr, "ImporterRegistry used after move");
+  auto head = readHead(path, 4096);
+  if (!head) return head.error();
+  for (const auto& i : impl_->importers)
+    if (i->sniff(*head)) return static_cast<const Importer*>(i.get());
+  const std::string ext = lower(path.extension().string());
+  if (!ext.empty()) {
+    for (const auto& i : impl_->importers)
+      for (const auto& e : i->extensions())
+        if (lower(e) == ext) return static_cast<const Importer*>(i.get());
+  }
+  return fileError(Errc::unsupported,
+                   "no importer for " + path.filename().string() + " (" + std::to_string(impl_->importers.size()) +
+                       " registered; none recognised its content or the extension '" + ext + "')",
+                   path);
+}
+
+Result<ModelAsset> ImporterRegistry::import(const std::filesystem::path& path, const ImportOptions& options) const {
+  auto importer = find(path);
+  if (!importer) return importer.error();
+  auto asset = (*importer)->import(path, options);
+  if (!asset) {
+    if (asset.error().file.empty()) asset.error().file = path.string();
+    return asset.error();
+  }
+  if (asset->format.empty()) asset->format = std::string((*importer)->name());
+  if (asset->path.empty()) asset->path = path;
+  return asset;
+}
+
+}  // namespace ossa

@@ -1,0 +1,169 @@
+#include "ossa/assets/model_asset.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace ossa {
+namespace {
+
+bool finite(float v) { return std::isfinite(v); }
+bool finite(const vec2& v) { return finite(v.x) && finite(v.y); }
+bool finite(const vec3& v) { return finite(v.x) && finite(v.y) && finite(v.z); }
+bool finite(const vec4& v) { return finite(v.x) && finite(v.y) && finite(v.z) && finite(v.w); }
+bool finite(const quat& q) { return finite(q.x) && finite(q.y) && finite(q.z) && finite(q.w); }
+bool finite(const mat4& m) { return finite(m[0]) && finite(m[1]) && finite(m[2]) && finite(m[3]); }
+bool finite(const Trs& t) { return finite(t.translation) && finite(t.rotation) && finite(t.scale); }
+
+Error bad(std::string message) { return makeError(Errc::invalid_data, std::move(message)); }
+
+std::string meshLabel(std::size_t i, const MeshData& m) {
+  return "mesh " + std::to_string(i) + " '" + m.name + "'";
+}
+
+template <class T>
+Status checkSize(const std::vector<T>& v, std::size_t n, bool may_be_empty, const std::string& what, const std::string& label) {
+  if (v.size() == n || (may_be_empty && v.empty())) return {};
+  return bad(label + ": " + what + " has " + std::to_string(v.size()) + " entries, expected " + std::to_string(n));
+}
+
+template <class T>
+Status checkFinite(const std::vector<T>& v, const std::string& what, const std::string& label) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!finite(v[i])) return bad(label + ": " + what + "[" + std::to_string(i) + "] is not a finite number");
+  return {};
+}
+
+Status validateMesh(std::size_t mi, const MeshData& m, const ModelAsset& a) {
+  const std::string label = meshLabel(mi, m);
+  const std::size_t n = m.positions.size();
+  OSSA_TRY(checkSize(m.normals, n, false, "normals", label));
+  OSSA_TRY(checkSize(m.uvs, n, true, "uvs", label));
+  OSSA_TRY(checkSize(m.joints, n, false, "joints", label));
+  OSSA_TRY(checkSize(m.weights, n, false, "weights", label));
+  OSSA_TRY(checkSize(m.source_index, n, true, "source_index", label));
+  OSSA_TRY(checkFinite(m.positions, "positions", label));
+  OSSA_TRY(checkFinite(m.normals, "normals", label));
+  OSSA_TRY(checkFinite(m.uvs, "uvs", label));
+  OSSA_TRY(checkFinite(m.weights, "weights", label));
+  for (std::size_t i = 0; i < m.source_index.size(); ++i)
+    if (m.source_index[i] >= m.source_positions)
+      return bad(label + ": source_index[" + std::to_string(i) + "] = " + std::to_string(m.source_index[i]) +
+                 " is not below source_positions " + std::to_string(m.source_positions));
+  if (m.indices.size() % 3 != 0)
+    return bad(label + ": " + std::to_string(m.indices.size()) + " indices is not a multiple of 3");
+  for (std::size_t i = 0; i < m.indices.size(); ++i)
+    if (m.indices[i] >= n)
+      return bad(label + ": index[" + std::to_string(i) + "] = " + std::to_string(m.indices[i]) +
+                 " is out of range (" + std::to_string(n) + " vertices)");
+  if (m.material < -1 || m.material >= static_cast<std::int32_t>(a.materials.size()))
+    return bad(label + ": material " + std::to_string(m.material) + " is out of range (" +
+               std::to_string(a.materials.size()) + " materials)");
+  if (m.max_influences < 0 || m.max_influences > kMaxInfluences)
+    return bad(label + ": max_influences " + std::to_string(m.max_influences) + " is outside 0.." +
+               std::to_string(kMaxInfluences));
+
+  const SkinData& s = m.skin;
+  if (s.inverse_bind.size() != s.joints.size())
+    return bad(label + ": skin has " + std::to_string(s.joints.size()) + " joints but " +
+               std::to_string(s.inverse_bind.size()) + " inverse bind matrices");
+  if (n > 0 && s.joints.empty()) return bad(label + ": skin has no joints");
+  for (std::size_t j = 0; j < s.joints.size(); ++j)
+    if (s.joints[j] < 0 || s.joints[j] >= static_cast<std::int32_t>(a.skeleton.size()))
+      return bad(label + ": skin joint " + std::to_string(j) + " names node " + std::to_string(s.joints[j]) +
+                 ", outside the skeleton (" + std::to_string(a.skeleton.size()) + " nodes)");
+  OSSA_TRY(checkFinite(s.inverse_bind, "inverse_bind", label));
+  if (!finite(s.bind_shape)) return bad(label + ": bind_shape matrix is not finite");
+  for (std::size_t v = 0; v < m.joints.size(); ++v) {
+    for (int k = 0; k < kMaxInfluences; ++k) {
+      if (m.joints[v][k] >= s.joints.size())
+        return bad(label + ": vertex " + std::to_string(v) + " joint slot " + std::to_string(k) + " = " +
+                   std::to_string(m.joints[v][k]) + " is out of range (" + std::to_string(s.joints.size()) +
+                   " skin joints)");
+      if (m.weights[v][k] < 0.0f)
+        return bad(label + ": vertex " + std::to_string(v) + " has a negative weight in slot " + std::to_string(k));
+    }
+  }
+  return {};
+}
+
+Status validateSkeleton(const SkeletonData& s) {
+  const std::size_t n = s.names.size();
+  const std::string label = "skeleton";
+  OSSA_TRY(checkSize(s.parents, n, false, "parents", label));
+  OSSA_TRY(checkSize(s.rest, n, false, "rest", label));
+  OSSA_TRY(checkSize(s.rest_matrix, n, false, "rest_matrix", label));
+  if (s.is_joint.size() != n)
+    return bad("skeleton: is_joint has " + std::to_string(s.is_joint.size()) + " entries, expected " + std::to_string(n));
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::int32_t p = s.parents[i];
+    if (p < -1 || p >= static_cast<std::int32_t>(i))
+      return bad("skeleton: joint " + std::to_string(i) + " '" + s.names[i] + "' has parent " + std::to_string(p) +
+                 ", which does not come before it");
+    if (!finite(s.rest[i])) return bad("skeleton: joint " + std::to_string(i) + " '" + s.names[i] + "' rest transform is not finite");
+    if (!finite(s.rest_matrix[i]))
+      return bad("skeleton: joint " + std::to_string(i) + " '" + s.names[i] + "' rest matrix is not finite");
+  }
+  return {};
+}
+
+template <class T>
+Status validateTrack(const Track<T>& t, const std::string& label) {
+  if (t.values.size() != t.times.size())
+    return bad(label + " has " + std::to_string(t.times.size()) + " times but " + std::to_string(t.values.size()) + " values");
+  for (std::size_t k = 0; k < t.times.size(); ++k) {
+    if (!finite(t.times[k])) return bad(label + " time " + std::to_string(k) + " is not finite");
+    if (!finite(t.values[k])) return bad(label + " value " + std::to_string(k) + " is not finite");
+    if (k > 0 && !(t.times[k] > t.times[k - 1]))
+      return bad(label + " times are not strictly increasing at key " + std::to_string(k) + " (" +
+                 std::to_string(t.times[k - 1]) + " then " + std::to_string(t.times[k]) + ")");
+  }
+  return {};
+}
+
+Status validateClip(std::size_t ci, const ClipData& c, const SkeletonData& s) {
+  const std::string label = "clip " + std::to_string(ci) + " '" + c.name + "'";
+  if (!finite(c.start) || !finite(c.end)) return bad(label + ": start/end is not finite");
+  if (c.start > c.end)
+    return bad(label + ": start " + std::to_string(c.start) + " is after end " + std::to_string(c.end));
+  for (std::size_t ti = 0; ti < c.tracks.size(); ++ti) {
+    const JointTrack& t = c.tracks[ti];
+    const std::string tl = label + " track " + std::to_string(ti) + " ('" + t.name + "')";
+    if (t.node < 0 || t.node >= static_cast<std::int32_t>(s.size()))
+      return bad(tl + ": node " + std::to_string(t.node) + " is out of range (" + std::to_string(s.size()) + " nodes)");
+    OSSA_TRY(validateTrack(t.translation, tl + " translation"));
+    OSSA_TRY(validateTrack(t.rotation, tl + " rotation"));
+    OSSA_TRY(validateTrack(t.scale, tl + " scale"));
+  }
+  return {};
+}
+
+}  // namespace
+
+std::int32_t SkeletonData::find(std::string_view name) const {
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == name) return static_cast<std::int32_t>(i);
+  return -1;
+}
+
+Status ModelAsset::validate() const {
+  OSSA_TRY(validateSkeleton(skeleton));
+  for (std::size_t i = 0; i < meshes.size(); ++i) OSSA_TRY(validateMesh(i, meshes[i], *this));
+  for (std::size_t i = 0; i < materials.size(); ++i) {
+    const MaterialData& m = materials[i];
+    if (m.image < -1 || m.image >= static_cast<std::int32_t>(images.size()))
+      return bad("material " + std::to_string(i) + " '" + m.name + "': image " + std::to_string(m.image) +
+                 " is out of range (" + std::to_string(images.size()) + " images)");
+    if (!finite(m.base_color)) return bad("material " + std::to_string(i) + " '" + m.name + "': base_color is not finite");
+  }
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    const ImageData& im = images[i];
+    if (im.found && (im.width <= 0 || im.height <= 0 ||
+                     im.rgba.size() != static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 4))
+      return bad("image " + std::to_string(i) + " '" + im.name + "': " + std::to_string(im.rgba.size()) +
+                 " bytes do not match " + std::to_string(im.width) + "x" + std::to_string(im.height) + " RGBA8");
+  }
+  for (std::size_t i = 0; i < clips.size(); ++i) OSSA_TRY(validateClip(i, clips[i], skeleton));
+  return {};
+}
+
+}  // namespace ossa

@@ -1,0 +1,406 @@
+// Animations: samplers and channels (nested <animation> elements), targets of
+// whole transforms, matrix elements "(i)(j)" and members ".X/.Y/.Z/.ANGLE";
+// LINEAR/STEP/BEZIER/HERMITE curves. Every animated node's transform stack is
+// evaluated at the union of its key times (plus dense samples inside curved
+// segments), converted to engine space and decomposed into T/R/S tracks.
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <unordered_set>
+
+#include <glm/gtc/matrix_access.hpp>
+
+#include "collada_internal.hpp"
+
+namespace ossa::collada {
+namespace {
+
+enum class Interp : std::uint8_t { linear, step, bezier, hermite };
+
+struct Curve {
+  std::vector<float> times;
+  const Source* output = nullptr;
+  const Source* in_tan = nullptr;
+  const Source* out_tan = nullptr;
+  bool tan2d = false;
+  std::vector<Interp> interp;  ///< per key
+  std::size_t dim = 1;
+};
+
+struct Channel {
+  pugi::xml_node xml;
+  std::vector<std::int32_t> nodes;  ///< scene nodes (an id instanced several times animates each)
+  std::size_t op = 0;               ///< index into the node's ops
+  std::size_t first = 0;            ///< first op value written
+  Curve curve;
+  std::vector<pugi::xml_node> animations;  ///< enclosing <animation> elements
+};
+
+float tangentX(const Curve& c, const Source* s, std::size_t key, std::size_t comp, bool in) {
+  if (c.tan2d) return s->at(key, comp * 2);
+  float t0 = c.times[key];
+  float seg = in ? (key > 0 ? t0 - c.times[key - 1] : 0.0f) : (key + 1 < c.times.size() ? c.times[key + 1] - t0 : 0.0f);
+  return in ? t0 - seg / 3.0f : t0 + seg / 3.0f;
+}
+float tangentY(const Curve& c, const Source* s, std::size_t key, std::size_t comp) {
+  return c.tan2d ? s->at(key, comp * 2 + 1) : s->at(key, comp);
+}
+
+float bezier(float p0, float c0, float c1, float p1, float s) {
+  float u = 1.0f - s;
+  return u * u * u * p0 + 3.0f * u * u * s * c0 + 3.0f * u * s * s * c1 + s * s * s * p1;
+}
+
+/// Evaluates component `k` of the curve at time t.
+float evaluate(const Curve& c, float t, std::size_t k) {
+  const std::size_t n = c.times.size();
+  if (t <= c.times.front()) return c.output->at(0, k);
+  if (t >= c.times.back()) return c.output->at(n - 1, k);
+  std::size_t i = static_cast<std::size_t>(std::upper_bound(c.times.begin(), c.times.end(), t) - c.times.begin()) - 1;
+  float t0 = c.times[i], t1 = c.times[i + 1];
+  float v0 = c.output->at(i, k), v1 = c.output->at(i + 1, k);
+  float span = t1 - t0;
+  if (!(span > 0.0f)) return v1;
+  float s = (t - t0) / span;
+  switch (c.interp[i]) {
+    case Interp::step: return v0;
+    case Interp::linear: return v0 + (v1 - v0) * s;
+    case Interp::hermite: {
+      float m0 = tangentY(c, c.out_tan, i, k), m1 = tangentY(c, c.in_tan, i + 1, k);
+      float s2 = s * s, s3 = s2 * s;
+      return (2 * s3 - 3 * s2 + 1) * v0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * v1 + (s3 - s2) * m1;
+    }
+    case Interp::bezier: {
+      float cx0 = std::clamp(tangentX(c, c.out_tan, i, k, false), t0, t1);
+      float cx1 = std::clamp(tangentX(c, c.in_tan, i + 1, k, true), t0, t1);
+      float cy0 = tangentY(c, c.out_tan, i, k), cy1 = tangentY(c, c.in_tan, i + 1, k);
+      // x(s) is monotonic with the control times clamped into [t0, t1]: bisect for s.
+      float lo = 0.0f, hi = 1.0f, u = s;
+      for (int it = 0; it < 40; ++it) {
+        u = 0.5f * (lo + hi);
+        if (bezier(t0, cx0, cx1, t1, u) < t) lo = u;
+        else hi = u;
+      }
+      return bezier(v0, cy0, cy1, v1, u);
+    }
+  }
+  return v0;
+}
+
+int memberIndex(OpKind kind, std::string_view m) {
+  if (m == "X") return 0;
+  if (m == "Y") return 1;
+  if (m == "Z") return 2;
+  if (m == "ANGLE") return kind == OpKind::rotate ? 3 : -1;
+  if (kind == OpKind::rotate && m == "W") return 3;
+  return -1;
+}
+
+}  // namespace
+
+Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton, ModelAsset& asset) {
+  // Collect channels with their enclosing animations (explicit stack).
+  std::vector<Channel> channels;
+  struct Item {
+    pugi::xml_node anim;
+    std::size_t depth;
+  };
+  std::vector<pugi::xml_node> chain;  // the enclosing animations of the current item
+  std::vector<Item> stack;
+  for (pugi::xml_node lib : doc.root.children("library_animations"))
+    for (pugi::xml_node a : lib.children("animation")) stack.push_back({a, 0});
+  std::reverse(stack.begin(), stack.end());
+  std::unordered_set<std::string> warnedTargets;
+  auto skipTarget = [&](const std::string& target, const std::string& why) {
+    if (warnedTargets.insert(target).second) doc.warn("animation target '" + target + "' " + why + "; the channel is skipped");
+  };
+  while (!stack.empty()) {
+    Item item = stack.back();
+    stack.pop_back();
+    chain.resize(item.depth);
+    chain.push_back(item.anim);
+    std::size_t before = stack.size();
+    for (pugi::xml_node sub : item.anim.children("animation")) stack.push_back({sub, item.depth + 1});
+    std::reverse(stack.begin() + static_cast<std::ptrdiff_t>(before), stack.end());
+
+    for (pugi::xml_node ch : item.anim.children("channel")) {
+      std::string target = ch.attribute("target").value();
+      std::size_t slash = target.find('/');
+      if (slash == std::string::npos || slash == 0) {
+        skipTarget(target, "does not name a node transform");
+        continue;
+      }
+      std::string_view id(target.data(), slash);
+      std::string_view rest(target.data() + slash + 1, target.size() - slash - 1);
+      std::size_t sel = rest.find_first_of(".(");
+      std::string_view sid = rest.substr(0, sel);
+      std::string_view selector = sel == std::string_view::npos ? std::string_view() : rest.substr(sel);
+      auto range = scene.by_id.equal_range(id);
+      Channel c;
+      c.xml = ch;
+      for (auto it = range.first; it != range.second; ++it) c.nodes.push_back(it->second);
+      if (c.nodes.empty()) {
+        skipTarget(target, "names no node of the scene");
+        continue;
+      }
+      std::sort(c.nodes.begin(), c.nodes.end());
+      const SceneNode& sn = scene.nodes[static_cast<std::size_t>(c.nodes.front())];
+      std::size_t op = sn.ops.size();
+      for (std::size_t i = 0; i < sn.ops.size(); ++i)
+        if (sn.ops[i].sid == sid) {
+          op = i;
+          break;
+        }
+      if (op == sn.ops.size()) {
+        skipTarget(target, "names no transform of node '" + std::string(id) + "'");
+        continue;
+      }
+      c.op = op;
+      const TransformOp& top = sn.ops[op];
+      std::size_t dim = static_cast<std::size_t>(top.size);
+      c.first = 0;
+      if (!selector.empty()) {
+        if (selector.front() == '.') {
+          int m = memberIndex(top.kind, selector.substr(1));
+          if (m < 0) {
+            skipTarget(target, "has a member selector that is not supported");
+            continue;
+          }
+          c.first = static_cast<std::size_t>(m);
+        } else {
+          // "(i)" or "(i)(j)": for a matrix, (i)(j) is column i, row j (as 3ds Max writes it).
+          std::vector<int> idx;
+          std::size_t p = 0;
+          bool bad = false;
+          while (p < selector.size() && selector[p] == '(') {
+            std::size_t q = selector.find(')', p);
+            if (q == std::string_view::npos) { bad = true; break; }
+            int v = -1;
+            std::string num(selector.substr(p + 1, q - p - 1));
+            char* endp = nullptr;
+            long lv = std::strtol(num.c_str(), &endp, 10);
+            if (endp == num.c_str() || *endp || lv < 0 || lv > 15) { bad = true; break; }
+            v = static_cast<int>(lv);
+            idx.push_back(v);
+            p = q + 1;
+          }
+          if (bad || idx.empty() || idx.size() > 2 || p != selector.size()) {
+            skipTarget(target, "has a malformed element selector");
+            continue;
+          }
+          std::size_t flat = idx.size() == 2 ? static_cast<std::size_t>(idx[1] * 4 + idx[0]) : static_cast<std::size_t>(idx[0]);
+          if (idx.size() == 2 && (top.kind != OpKind::matrix || idx[0] > 3 || idx[1] > 3)) { skipTarget(target, "selects outside its transform"); continue; }
+          if (flat >= dim) {
+            skipTarget(target, "selects outside its transform");
+            continue;
+          }
+          c.first = flat;
+        }
+        dim = 1;
+      }
+      c.curve.dim = dim;
+
+      // Sampler.
+      auto samplerRef = doc.ref(ch, "source");
+      if (!samplerRef) return samplerRef.error();
+      pugi::xml_node sampler = *samplerRef;
+      if (std::strcmp(sampler.name(), "sampler") != 0)
+        return doc.error(ch, Errc::invalid_data, std::string("channel source is a <") + sampler.name() + ">, not a <sampler>");
+      const Source* input = nullptr;
+      const Source* interp = nullptr;
+      for (pugi::xml_node in : sampler.children("input")) {
+        std::string_view sem = in.attribute("semantic").value();
+        const std::string src = in.attribute("source").value();
+        if (sem == "INPUT") {
+          auto s = getSource(doc, in, src, 1);
+          if (!s) return s.error();
+          input = *s;
+        } else if (sem == "OUTPUT") {
+          auto s = getSource(doc, in, src, 1);
+          if (!s) return s.error();
+          c.curve.output = *s;
+        } else if (sem == "INTERPOLATION") {
+          auto s = getSource(doc, in, src, 1);
+          if (!s) return s.error();
+          interp = *s;
+        } else if (sem == "IN_TANGENT") {
+          auto s = getSource(doc, in, src, 1);
+          if (!s) return s.error();
+          c.curve.in_tan = *s;
+        } else if (sem == "OUT_TANGENT") {
+          auto s = getSource(doc, in, src, 1);
+          if (!s) return s.error();
+          c.curve.out_tan = *s;
+        }
+      }
+      if (!input || !c.curve.output) return doc.error(sampler, Errc::invalid_data, "the <sampler> needs an INPUT and an OUTPUT");
+      if (input->is_names || c.curve.output->is_names)
+        return doc.error(sampler, Errc::invalid_data, "the sampler's INPUT and OUTPUT must be float arrays");
+      if (c.curve.output->count != input->count)
+        return doc.error(sampler, Errc::invalid_data,
+                         "the sampler has " + std::to_string(input->count) + " INPUT times but " +
+                             std::to_string(c.curve.output->count) + " OUTPUT values");
+      if (c.curve.output->stride < dim)
+        return doc.error(c.curve.output->node, Errc::invalid_data,
+                         "OUTPUT has stride " + std::to_string(c.curve.output->stride) + " but target '" + target + "' needs " +
+                             std::to_string(dim) + " values per key");
+      if (input->count == 0) continue;
+      c.curve.times.resize(input->count);
+      for (std::size_t i = 0; i < input->count; ++i) {
+        c.curve.times[i] = input->at(i, 0);
+        if (i > 0 && c.curve.times[i] < c.curve.times[i - 1])
+          return doc.error(input->node, Errc::invalid_data, "INPUT times decrease at key " + std::to_string(i));
+      }
+      c.curve.interp.assign(input->count, Interp::linear);
+      bool curved = false;
+      if (interp) {
+        if (!interp->is_names || interp->count != input->count)
+          return doc.error(interp->node, Errc::invalid_data, "INTERPOLATION must name one interpolation per key");
+        for (std::size_t i = 0; i < interp->count; ++i) {
+          std::string_view v = interp->name(i);
+          if (v == "STEP") c.curve.interp[i] = Interp::step;
+          else if (v == "BEZIER") { c.curve.interp[i] = Interp::bezier; curved = true; }
+          else if (v == "HERMITE") { c.curve.interp[i] = Interp::hermite; curved = true; }
+          else if (v != "LINEAR") doc.warn("interpolation '" + std::string(v) + "' is not supported; LINEAR is used");
+        }
+      }
+      if (curved) {
+        const Source* tans[2] = {c.curve.in_tan, c.curve.out_tan};
+        bool ok = tans[0] && tans[1];
+        for (const Source* t : tans) {
+          if (!t) continue;
+          if (t->is_names || t->count != input->count) ok = false;
+          else if (t->stride >= 2 * dim && !(dim == 1 && t->stride == 1)) c.curve.tan2d = true;
+          else if (t->stride < dim) ok = false;
+        }
+        if (ok && c.curve.tan2d)
+          for (const Source* t : tans)
+            if (t->stride < 2 * dim) ok = false;
+        if (!ok) {
+          doc.warn("target '" + target + "': BEZIER/HERMITE keys without usable IN_TANGENT/OUT_TANGENT are read as LINEAR");
+          for (Interp& i : c.curve.interp)
+            if (i == Interp::bezier || i == Interp::hermite) i = Interp::linear;
+        }
+      }
+      c.animations = chain;
+      channels.push_back(std::move(c));
+    }
+  }
+  if (channels.empty()) return {};
+
+  // Clips: each a set of animations; else one clip over everything.
+  struct ClipDef {
+    std::string name;
+    float start = 0.0f;
+    float end = -1.0f;
+    bool has_end = false;
+    std::unordered_set<const void*> animations;
+    bool all = false;
+  };
+  std::vector<ClipDef> defs;
+  for (pugi::xml_node lib : doc.root.children("library_animation_clips")) {
+    for (pugi::xml_node clip : lib.children("animation_clip")) {
+      ClipDef d;
+      d.name = clip.attribute("name").value();
+      if (d.name.empty()) d.name = clip.attribute("id").value();
+      d.start = clip.attribute("start").as_float(0.0f);
+      if (clip.attribute("end")) {
+        d.end = clip.attribute("end").as_float(0.0f);
+        d.has_end = true;
+      }
+      if (!std::isfinite(d.start) || (d.has_end && !std::isfinite(d.end)))
+        return doc.error(clip, Errc::invalid_data, "animation_clip start/end is not a finite number");
+      for (pugi::xml_node ia : clip.children("instance_animation")) {
+        auto a = doc.ref(ia, "url");
+        if (!a) return a.error();
+        d.animations.insert(a->internal_object());
+      }
+      defs.push_back(std::move(d));
+    }
+  }
+  if (defs.empty()) {
+    ClipDef d;
+    d.name = doc.file.stem().string();
+    d.all = true;
+    defs.push_back(std::move(d));
+  }
+
+  const float rate = doc.options->bake_rate > 0.0f && std::isfinite(doc.options->bake_rate) ? doc.options->bake_rate : 60.0f;
+  for (const ClipDef& d : defs) {
+    ClipData clip;
+    clip.name = d.name;
+    std::vector<const Channel*> mine;
+    for (const Channel& c : channels) {
+      bool in = d.all;
+      for (pugi::xml_node a : c.animations)
+        if (!in && d.animations.count(a.internal_object())) in = true;
+      if (in) mine.push_back(&c);
+    }
+    float tmin = 1e30f, tmax = -1e30f;
+    for (const Channel* c : mine) {
+      tmin = std::min(tmin, c->curve.times.front());
+      tmax = std::max(tmax, c->curve.times.back());
+    }
+    if (mine.empty()) tmin = tmax = 0.0f;
+    clip.start = d.all ? tmin : d.start;
+    clip.end = d.all ? tmax : (d.has_end ? d.end : std::max(tmax, d.start));
+    if (clip.end < clip.start) clip.end = clip.start;
+
+    // Group by node.
+    std::vector<std::int32_t> nodes;
+    for (const Channel* c : mine) nodes.insert(nodes.end(), c->nodes.begin(), c->nodes.end());
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    for (std::int32_t node : nodes) {
+      std::vector<const Channel*> nc;
+      for (const Channel* c : mine)
+        if (std::binary_search(c->nodes.begin(), c->nodes.end(), node)) nc.push_back(c);
+      std::vector<float> times;
+      bool allStep = true;
+      for (const Channel* c : nc) {
+        const Curve& cv = c->curve;
+        times.insert(times.end(), cv.times.begin(), cv.times.end());
+        for (std::size_t i = 0; i + 1 < cv.times.size(); ++i) {
+          if (cv.interp[i] != Interp::step) allStep = false;
+          if (cv.interp[i] == Interp::bezier || cv.interp[i] == Interp::hermite) {
+            float span = cv.times[i + 1] - cv.times[i];
+            std::size_t steps = static_cast<std::size_t>(std::ceil(span * rate));
+            steps = std::min<std::size_t>(steps, 100000);
+            for (std::size_t k = 1; k < steps; ++k) times.push_back(cv.times[i] + span * static_cast<float>(k) / static_cast<float>(steps));
+          }
+        }
+        if (cv.times.size() == 1) allStep = false;
+      }
+      std::sort(times.begin(), times.end());
+      times.erase(std::unique(times.begin(), times.end(), [](float a, float b) { return std::abs(a - b) <= 1e-6f; }), times.end());
+
+      JointTrack jt;
+      jt.node = node;
+      jt.name = skeleton.names[static_cast<std::size_t>(node)];
+      const Interpolation ip = allStep ? Interpolation::step : Interpolation::linear;
+      jt.translation.interpolation = jt.rotation.interpolation = jt.scale.interpolation = ip;
+      std::vector<TransformOp> ops = scene.nodes[static_cast<std::size_t>(node)].ops;
+      for (float t : times) {
+        for (const Channel* c : nc) {
+          TransformOp& op = ops[c->op];
+          for (std::size_t k = 0; k < c->curve.dim; ++k) op.v[c->first + k] = evaluate(c->curve, t, k);
+        }
+        mat4 m = composeOps(ops);
+        m = glm::row(m, 3, vec4(0, 0, 0, 1));
+        Trs trs = decompose(doc.matrix(m));
+        if (!jt.rotation.values.empty() && glm::dot(jt.rotation.values.back(), trs.rotation) < 0.0f) trs.rotation = -trs.rotation;
+        jt.translation.times.push_back(t);
+        jt.translation.values.push_back(trs.translation);
+        jt.rotation.times.push_back(t);
+        jt.rotation.values.push_back(trs.rotation);
+        jt.scale.times.push_back(t);
+        jt.scale.values.push_back(trs.scale);
+      }
+      clip.tracks.push_back(std::move(jt));
+    }
+    asset.clips.push_back(std::move(clip));
+  }
+  return {};
+}
+
+}  // namespace ossa::collada

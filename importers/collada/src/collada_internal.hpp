@@ -1,0 +1,186 @@
+#pragma once
+// Internal pieces of the COLLADA importer, shared by its modules. Nothing here
+// is public: the plugin's only public surface is collada_importer.hpp.
+//
+// Every function takes the per-import Doc explicitly; the importer keeps no
+// state between imports.
+#include <pugixml.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "ossa/assets/importer.hpp"
+#include "ossa/assets/model_asset.hpp"
+#include "ossa/core/math.hpp"
+#include "ossa/core/result.hpp"
+
+namespace ossa::collada {
+
+/// A <source>: a float_array or a Name_array/IDREF_array read through its accessor.
+struct Source {
+  pugi::xml_node node;                 ///< the <source> element
+  std::vector<float> floats;           ///< float_array values (whole array)
+  std::vector<std::string_view> names; ///< Name_array / IDREF_array values
+  std::size_t count = 0;               ///< accessor count (elements)
+  std::size_t stride = 1;              ///< accessor stride
+  std::size_t offset = 0;              ///< accessor offset
+  bool is_names = false;
+
+  float at(std::size_t i, std::size_t k) const { return floats[offset + i * stride + k]; }
+  std::string_view name(std::size_t i) const { return names[offset + i * stride]; }
+};
+
+/// One import's state: the owned, in-place parsed buffer, id index, conversion.
+struct Doc {
+  std::filesystem::path file;
+  std::vector<char> buffer;            ///< the file's bytes, parsed in place by pugixml
+  std::vector<std::size_t> newlines;   ///< offsets of '\n' in the original buffer
+  pugi::xml_document xml;
+  pugi::xml_node root;                 ///< <COLLADA>
+  const ImportOptions* options = nullptr;
+  std::vector<std::string> warnings;
+  std::unordered_map<std::string_view, pugi::xml_node> ids;  ///< every element with an id
+  std::unordered_map<const void*, std::unique_ptr<Source>> sources;  ///< cache by <source> node
+
+  // Coordinate conversion: engine = A * file, A = unit * C (C a rotation).
+  mat3 C{1.0f};
+  float unit = 1.0f;
+  mat4 A{1.0f};
+  mat4 A_inv{1.0f};
+
+  /// 1-based line of a byte offset into the buffer.
+  int lineOfOffset(std::ptrdiff_t offset) const;
+  /// 1-based line of an element (0 when unknown).
+  int line(pugi::xml_node node) const;
+  /// 1-based line of a pointer into the buffer (e.g. inside an element's text).
+  int lineOfPointer(const char* p) const;
+  /// An error at `node` with file, line and element path.
+  Error error(pugi::xml_node node, Errc code, std::string message) const;
+  /// Same, but with the line of `p` (a pointer into the text of `node`).
+  Error errorAt(pugi::xml_node node, const char* p, Errc code, std::string message) const;
+  void warn(std::string message);
+  /// Element with this id ("#x" or "x"), or an empty node.
+  pugi::xml_node byId(std::string_view ref) const;
+  /// Element referenced by `attr` of `node` ("#id"), or a not_found/invalid_data error.
+  Result<pugi::xml_node> ref(pugi::xml_node node, const char* attr) const;
+
+  vec3 position(const vec3& p) const { return vec3(A * vec4(p, 1.0f)); }
+  vec3 direction(const vec3& n) const { return C * n; }
+  mat4 matrix(const mat4& m) const { return A * m * A_inv; }
+};
+
+/// "library_controllers/controller[@id='x']/skin/vertex_weights" for an element.
+std::string elementPath(pugi::xml_node node);
+
+/// Reads and parses the file into `doc` (file, options must be set).
+Status loadDocument(Doc& doc);
+
+// ---- numbers -------------------------------------------------------------
+/// Parses the whitespace-separated floats of node's text. `expected` (or -1)
+/// is the count the file declares; a different number of values is an error.
+Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<float>& out);
+/// Same for integers (may be negative).
+Status parseInts(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::int64_t>& out);
+/// Names (Name_array / IDREF_array), views into the buffer.
+Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::string_view>& out);
+/// A non-negative integer attribute; `fallback` when absent. Absurd values are errors.
+Result<std::int64_t> countAttr(Doc& doc, pugi::xml_node node, const char* attr, std::int64_t fallback, std::int64_t max);
+/// A 4x4 matrix from 16 row-major numbers (COLLADA order) into glm's column-major.
+mat4 rowMajor(const float* v);
+/// Parses a float attribute-like string allowing a decimal comma ("0,01").
+bool parseLooseFloat(std::string_view s, float& out);
+
+/// The <source> at "#id" (with accessor), cached; needs `min_stride` components.
+Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride);
+
+/// Child named `name` of `node` or an error at `node`.
+Result<pugi::xml_node> requireChild(const Doc& doc, pugi::xml_node node, const char* name);
+
+// ---- geometry --------------------------------------------------------------
+/// What an instance says about materials: symbol -> material element, TEXCOORD set.
+struct MaterialBinding {
+  struct Entry {
+    std::string symbol;
+    pugi::xml_node material;
+    int texcoord_set = -1;  ///< -1: the first TEXCOORD
+  };
+  std::vector<Entry> entries;
+  const Entry* find(std::string_view symbol) const;
+};
+MaterialBinding readBinding(Doc& doc, pugi::xml_node instance);
+
+/// One material group of a geometry.
+struct GeometryPart {
+  MeshData mesh;        ///< positions/normals in engine space, joints/weights unset
+  std::string symbol;   ///< the primitive's material symbol
+};
+/// Builds the meshes of a <geometry>.
+Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometry, const MaterialBinding& binding);
+
+/// Ear clipping of one planar polygon (given by 3D points) into triangles of
+/// local corner indices; appends to `out`. Handles concave polygons.
+void triangulatePolygon(const std::vector<vec3>& points, std::vector<std::uint32_t>& out);
+
+// ---- skin ------------------------------------------------------------------
+struct Influence {
+  std::int32_t joint;  ///< index into SkinInfo::joint_names, -1 = the bind shape
+  float weight;
+};
+struct SkinInfo {
+  pugi::xml_node controller;
+  pugi::xml_node skin;
+  pugi::xml_node geometry;
+  mat4 bind_shape{1.0f};                  ///< file space
+  std::vector<std::string_view> joint_names;
+  bool idrefs = false;                    ///< IDREF_array (ids) rather than Name_array
+  std::vector<mat4> inverse_bind;         ///< file space
+  std::vector<std::uint32_t> first;       ///< per position: start in `influences`, size positions+1
+  std::vector<Influence> influences;
+  bool morph = false;
+};
+/// Reads a <controller> (skin, possibly over a morph).
+Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller);
+
+// ---- scene -----------------------------------------------------------------
+enum class OpKind : std::uint8_t { matrix, translate, rotate, scale, lookat, skew };
+struct TransformOp {
+  OpKind kind;
+  std::string_view sid;
+  float v[16];
+  int size;
+};
+mat4 composeOps(const std::vector<TransformOp>& ops);
+
+struct SceneNode {
+  pugi::xml_node xml;
+  std::int32_t parent = -1;
+  std::string_view id, sid, name;
+  std::vector<TransformOp> ops;
+  mat4 local{1.0f};   ///< file space
+  mat4 world{1.0f};   ///< file space
+};
+struct SceneInstance {
+  pugi::xml_node xml;     ///< instance_geometry / instance_controller
+  std::int32_t node;
+};
+struct Scene {
+  std::vector<SceneNode> nodes;  ///< parent before child
+  std::vector<SceneInstance> instances;
+  std::unordered_multimap<std::string_view, std::int32_t> by_id;
+};
+Result<Scene> buildScene(Doc& doc);
+
+// ---- animation -------------------------------------------------------------
+Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton, ModelAsset& asset);
+
+// ---- materials -------------------------------------------------------------
+/// Reads every <material> (and the images they use) into the asset; returns
+/// material element -> index.
+std::unordered_map<const void*, std::int32_t> readMaterials(Doc& doc, ModelAsset& asset);
+
+}  // namespace ossa::collada

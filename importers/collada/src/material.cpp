@@ -1,0 +1,223 @@
+// Materials: <material> -> <instance_effect> -> profile_COMMON diffuse colour or
+// texture (1.4 sampler2D/surface/init_from, 1.5 instance_image, or a direct
+// image id), and the images they use, resolved safely relative to the file.
+#include <algorithm>
+#include <cctype>
+#include <cstring>
+#include <system_error>
+
+#include "collada_internal.hpp"
+#include "ossa/assets/image_io.hpp"
+
+namespace ossa::collada {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string text(pugi::xml_node n) {
+  std::string s = n.child_value();
+  std::size_t b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return {};
+  std::size_t e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::string percentDecode(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
+      out += static_cast<char>(hex(s[i + 1]) * 16 + hex(s[i + 2]));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+/// `rel` below `dir`, matching each component case-insensitively when the exact one is missing.
+fs::path caseInsensitive(const fs::path& dir, const fs::path& rel) {
+  fs::path cur = dir;
+  std::error_code ec;
+  for (const fs::path& part : rel) {
+    fs::path exact = cur / part;
+    if (fs::exists(exact, ec)) {
+      cur = exact;
+      continue;
+    }
+    bool found = false;
+    for (fs::directory_iterator it(cur, ec), end; !ec && it != end; it.increment(ec)) {
+      if (iequals(it->path().filename().string(), part.string())) {
+        cur = it->path();
+        found = true;
+        break;
+      }
+    }
+    if (!found) return dir / rel;
+  }
+  return cur;
+}
+
+struct Resolved {
+  fs::path path;
+  bool refused = false;
+  std::string why;
+};
+
+Resolved resolveUri(const Doc& doc, std::string uri) {
+  Resolved r;
+  if (uri.rfind("file://", 0) == 0) {
+    uri = uri.substr(7);
+    if (uri.rfind("localhost/", 0) == 0) uri = uri.substr(9);
+  }
+  uri = percentDecode(uri);
+  std::replace(uri.begin(), uri.end(), '\\', '/');
+  if (uri.size() >= 3 && uri[0] == '/' && std::isalpha(static_cast<unsigned char>(uri[1])) && uri[2] == ':') uri = uri.substr(1);
+  const bool drive = uri.size() >= 2 && std::isalpha(static_cast<unsigned char>(uri[0])) && uri[1] == ':';
+  const fs::path dir = doc.file.parent_path().empty() ? fs::path(".") : doc.file.parent_path();
+  fs::path rel = fs::path(uri).lexically_normal();
+  const bool absolute = drive || (!uri.empty() && uri[0] == '/');
+  const bool climbs = !absolute && !rel.empty() && *rel.begin() == "..";
+  if (absolute || climbs) {
+    if (doc.options->allow_outside_paths && !drive) {
+      r.path = absolute ? rel : (dir / rel).lexically_normal();
+      return r;
+    }
+    // Refused; the file of the same name beside the model is still safe to try.
+    r.refused = true;
+    r.why = absolute ? "is absolute" : "leaves the model's folder";
+    fs::path name = fs::path(uri).filename();
+    r.path = name.empty() ? fs::path() : caseInsensitive(dir, name);
+    return r;
+  }
+  r.path = caseInsensitive(dir, rel);
+  return r;
+}
+
+std::int32_t imageFor(Doc& doc, pugi::xml_node image, ModelAsset& asset, std::unordered_map<const void*, std::int32_t>& cache) {
+  auto it = cache.find(image.internal_object());
+  if (it != cache.end()) return it->second;
+  ImageData img;
+  img.name = image.attribute("id").value();
+  pugi::xml_node init = image.child("init_from");
+  img.uri = init.child("ref") ? text(init.child("ref")) : text(init);
+  if (img.uri.empty()) {
+    doc.warn("image '" + img.name + "' has no file name (<init_from>); the material keeps its colour");
+  } else {
+    Resolved r = resolveUri(doc, img.uri);
+    img.resolved = r.path;
+    std::error_code ec;
+    const bool exists = !r.path.empty() && fs::is_regular_file(r.path, ec);
+    if (r.refused)
+      doc.warn("image '" + img.name + "': the path '" + img.uri + "' " + r.why +
+               " and is refused (pass allow_outside_paths to allow it)" +
+               (exists ? "; the file of that name beside the model is used" : ""));
+    if (!exists) {
+      if (!r.refused) doc.warn("image '" + img.name + "': file '" + img.uri + "' not found; the material keeps its colour");
+    } else if (doc.options->load_images) {
+      auto loaded = loadImage(r.path, doc.options->max_image_pixels);
+      if (!loaded) {
+        doc.warn("image '" + img.name + "': " + loaded.error().str() + "; the material keeps its colour");
+      } else {
+        ImageData& d = *loaded;
+        img.width = d.width;
+        img.height = d.height;
+        img.rgba = std::move(d.rgba);
+        img.found = true;
+      }
+    }
+  }
+  auto index = static_cast<std::int32_t>(asset.images.size());
+  asset.images.push_back(std::move(img));
+  cache.emplace(image.internal_object(), index);
+  return index;
+}
+
+pugi::xml_node findNewparam(pugi::xml_node effect, pugi::xml_node profile, std::string_view sid) {
+  for (pugi::xml_node scope : {profile, effect})
+    for (pugi::xml_node np : scope.children("newparam"))
+      if (sid == np.attribute("sid").value()) return np;
+  return {};
+}
+
+/// The image element a <texture texture="..."> names, or an empty node.
+pugi::xml_node textureImage(Doc& doc, pugi::xml_node effect, pugi::xml_node profile, std::string_view texture) {
+  pugi::xml_node np = findNewparam(effect, profile, texture);
+  if (np) {
+    pugi::xml_node sampler = np.child("sampler2D");
+    if (!sampler) return {};
+    if (pugi::xml_node ii = sampler.child("instance_image")) return doc.byId(ii.attribute("url").value());
+    std::string surfaceSid = text(sampler.child("source"));
+    pugi::xml_node snp = findNewparam(effect, profile, surfaceSid);
+    if (pugi::xml_node surface = snp.child("surface")) {
+      pugi::xml_node init = surface.child("init_from");
+      std::string id = init.child("ref") ? text(init.child("ref")) : text(init);
+      return doc.byId(id);
+    }
+    return {};
+  }
+  pugi::xml_node direct = doc.byId(texture);  // some exporters name the image directly
+  return direct && std::strcmp(direct.name(), "image") == 0 ? direct : pugi::xml_node();
+}
+
+}  // namespace
+
+std::unordered_map<const void*, std::int32_t> readMaterials(Doc& doc, ModelAsset& asset) {
+  std::unordered_map<const void*, std::int32_t> index;
+  std::unordered_map<const void*, std::int32_t> images;
+  for (pugi::xml_node lib : doc.root.children("library_materials")) {
+    for (pugi::xml_node mat : lib.children("material")) {
+      MaterialData md;
+      md.name = mat.attribute("name").value();
+      if (md.name.empty()) md.name = mat.attribute("id").value();
+      pugi::xml_node effect = doc.byId(mat.child("instance_effect").attribute("url").value());
+      if (!effect) {
+        doc.warn("material '" + md.name + "' has no effect in the file; it is white");
+      } else {
+        pugi::xml_node profile = effect.child("profile_COMMON");
+        pugi::xml_node tech = profile.child("technique");
+        pugi::xml_node shading;
+        for (const char* s : {"phong", "lambert", "blinn", "constant"})
+          if ((shading = tech.child(s))) break;
+        pugi::xml_node diffuse = shading.child("diffuse");
+        if (pugi::xml_node color = diffuse.child("color")) {
+          std::vector<float> v;
+          if (parseFloats(doc, color, -1, v).ok() && v.size() >= 3)
+            md.base_color = vec4(v[0], v[1], v[2], v.size() >= 4 ? v[3] : 1.0f);
+          else
+            doc.warn("material '" + md.name + "': its diffuse colour is not 3 or 4 numbers; white is used");
+        }
+        if (pugi::xml_node tex = diffuse.child("texture")) {
+          std::string_view t = tex.attribute("texture").value();
+          pugi::xml_node image = textureImage(doc, effect, profile, t);
+          if (!image) {
+            doc.warn("material '" + md.name + "': texture '" + std::string(t) + "' names no image; the material keeps its colour");
+          } else {
+            md.image = imageFor(doc, image, asset, images);
+            const ImageData& img = asset.images[static_cast<std::size_t>(md.image)];
+            md.texture = img.uri.empty() ? img.name : img.uri;
+            if (!img.found && doc.options->load_images) md.image = -1;
+          }
+        }
+      }
+      index.emplace(mat.internal_object(), static_cast<std::int32_t>(asset.materials.size()));
+      asset.materials.push_back(std::move(md));
+    }
+  }
+  return index;
+}
+
+}  // namespace ossa::collada

@@ -1,0 +1,143 @@
+// Skin controllers: bind-shape matrix, joint names (Name_array / IDREF_array),
+// inverse bind matrices and the per-position influences of <vertex_weights>.
+#include <cstring>
+
+#include "collada_internal.hpp"
+
+namespace ossa::collada {
+
+Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
+  SkinInfo info;
+  info.controller = controller;
+  pugi::xml_node skin = controller.child("skin");
+  if (!skin) {
+    if (controller.child("morph"))
+      return doc.error(controller, Errc::unsupported, "a <morph> controller without a <skin> is not supported");
+    return doc.error(controller, Errc::invalid_data, "the <controller> has no <skin>");
+  }
+  info.skin = skin;
+  auto src = doc.ref(skin, "source");
+  if (!src) return src.error();
+  pugi::xml_node geometry = *src;
+  // A skin over a morph: use the morph's base geometry.
+  for (int hops = 0; std::strcmp(geometry.name(), "controller") == 0 && hops < 8; ++hops) {
+    pugi::xml_node morph = geometry.child("morph");
+    if (!morph) return doc.error(skin, Errc::unsupported, "the skin's source is a controller that is not a <morph>");
+    auto base = doc.ref(morph, "source");
+    if (!base) return base.error();
+    info.morph = true;
+    geometry = *base;
+  }
+  if (std::strcmp(geometry.name(), "geometry") != 0)
+    return doc.error(skin, Errc::invalid_data, std::string("the skin's source is a <") + geometry.name() + ">, not a <geometry>");
+  info.geometry = geometry;
+  if (info.morph)
+    doc.warn("controller '" + std::string(controller.attribute("id").value()) +
+             "': morph targets are not applied; the morph's base geometry is skinned");
+
+  if (pugi::xml_node bsm = skin.child("bind_shape_matrix")) {
+    std::vector<float> v;
+    OSSA_TRY(parseFloats(doc, bsm, 16, v));
+    info.bind_shape = rowMajor(v.data());
+  }
+
+  // <joints>
+  auto joints = requireChild(doc, skin, "joints");
+  if (!joints) return joints.error();
+  const Source* jointSrc = nullptr;
+  const Source* ibmSrc = nullptr;
+  for (pugi::xml_node in : joints->children("input")) {
+    std::string_view sem = in.attribute("semantic").value();
+    if (sem == "JOINT") {
+      auto s = getSource(doc, in, in.attribute("source").value(), 1);
+      if (!s) return s.error();
+      jointSrc = *s;
+    } else if (sem == "INV_BIND_MATRIX") {
+      auto s = getSource(doc, in, in.attribute("source").value(), 16);
+      if (!s) return s.error();
+      ibmSrc = *s;
+    }
+  }
+  if (!jointSrc) return doc.error(*joints, Errc::invalid_data, "<joints> has no JOINT input");
+  if (!jointSrc->is_names) return doc.error(jointSrc->node, Errc::invalid_data, "the JOINT source is not a Name_array or IDREF_array");
+  info.idrefs = jointSrc->node.child("IDREF_array") != pugi::xml_node();
+  for (std::size_t i = 0; i < jointSrc->count; ++i) info.joint_names.push_back(jointSrc->name(i));
+  info.inverse_bind.assign(info.joint_names.size(), mat4(1.0f));
+  if (ibmSrc) {
+    if (ibmSrc->count != info.joint_names.size())
+      return doc.error(ibmSrc->node, Errc::invalid_data,
+                       "INV_BIND_MATRIX has " + std::to_string(ibmSrc->count) + " matrices for " +
+                           std::to_string(info.joint_names.size()) + " joints");
+    for (std::size_t i = 0; i < ibmSrc->count; ++i) info.inverse_bind[i] = rowMajor(&ibmSrc->floats[ibmSrc->offset + i * ibmSrc->stride]);
+  } else {
+    doc.warn("controller '" + std::string(controller.attribute("id").value()) + "' has no INV_BIND_MATRIX; identity is used");
+  }
+
+  // <vertex_weights>
+  auto vw = requireChild(doc, skin, "vertex_weights");
+  if (!vw) return vw.error();
+  const std::int64_t maxCount = static_cast<std::int64_t>(doc.buffer.size());
+  auto count = countAttr(doc, *vw, "count", -1, maxCount);
+  if (!count) return count.error();
+  std::size_t stride = 0, jointOff = SIZE_MAX, weightOff = SIZE_MAX;
+  const Source* weightSrc = nullptr;
+  for (pugi::xml_node in : vw->children("input")) {
+    auto off = countAttr(doc, in, "offset", 0, 1 << 20);
+    if (!off) return off.error();
+    stride = std::max<std::size_t>(stride, static_cast<std::size_t>(*off) + 1);
+    std::string_view sem = in.attribute("semantic").value();
+    if (sem == "JOINT") {
+      auto s = getSource(doc, in, in.attribute("source").value(), 1);
+      if (!s) return s.error();
+      if (*s != jointSrc)
+        doc.warn("controller '" + std::string(controller.attribute("id").value()) +
+                 "': <vertex_weights> names a different JOINT source than <joints>; indices are read as <joints> indices");
+      jointOff = static_cast<std::size_t>(*off);
+    } else if (sem == "WEIGHT") {
+      auto s = getSource(doc, in, in.attribute("source").value(), 1);
+      if (!s) return s.error();
+      if (s.value()->is_names) return doc.error(in, Errc::invalid_data, "the WEIGHT source is not a float_array");
+      weightSrc = *s;
+      weightOff = static_cast<std::size_t>(*off);
+    }
+  }
+  if (jointOff == SIZE_MAX || !weightSrc)
+    return doc.error(*vw, Errc::invalid_data, "<vertex_weights> needs a JOINT and a WEIGHT input");
+  std::vector<std::int64_t> vcount, v;
+  pugi::xml_node vcNode = vw->child("vcount"), vNode = vw->child("v");
+  if (*count > 0 && (!vcNode || !vNode)) return doc.error(*vw, Errc::invalid_data, "<vertex_weights> needs <vcount> and <v>");
+  if (vcNode) OSSA_TRY(parseInts(doc, vcNode, *count, vcount));
+  if (vNode) OSSA_TRY(parseInts(doc, vNode, -1, v));
+  std::uint64_t sum = 0;
+  for (std::int64_t c : vcount) {
+    if (c < 0) return doc.error(vcNode, Errc::invalid_data, "negative influence count " + std::to_string(c) + " in <vcount>");
+    sum += static_cast<std::uint64_t>(c);
+    if (sum > v.size()) break;
+  }
+  if (sum * stride != v.size())
+    return doc.error(vNode ? vNode : *vw, Errc::invalid_data,
+                     "<vcount> sums to " + std::to_string(sum) + " influences (" + std::to_string(sum * stride) +
+                         " indices) but <v> holds " + std::to_string(v.size()) + " indices");
+  info.first.reserve(vcount.size() + 1);
+  info.influences.reserve(static_cast<std::size_t>(sum));
+  std::size_t at = 0;
+  for (std::int64_t c : vcount) {
+    info.first.push_back(static_cast<std::uint32_t>(info.influences.size()));
+    for (std::int64_t k = 0; k < c; ++k, at += stride) {
+      std::int64_t j = v[at + jointOff], w = v[at + weightOff];
+      if (j < -1 || j >= static_cast<std::int64_t>(info.joint_names.size()))
+        return doc.error(vNode, Errc::invalid_data,
+                         "joint index " + std::to_string(j) + " in <v> is out of range (the skin has " +
+                             std::to_string(info.joint_names.size()) + " joints)");
+      if (w < 0 || static_cast<std::uint64_t>(w) >= weightSrc->count)
+        return doc.error(vNode, Errc::invalid_data,
+                         "weight index " + std::to_string(w) + " in <v> is out of range (the WEIGHT source has " +
+                             std::to_string(weightSrc->count) + " values)");
+      info.influences.push_back({static_cast<std::int32_t>(j), weightSrc->at(static_cast<std::size_t>(w), 0)});
+    }
+  }
+  info.first.push_back(static_cast<std::uint32_t>(info.influences.size()));
+  return info;
+}
+
+}  // namespace ossa::collada

@@ -1,0 +1,392 @@
+// The document: reading the file into an owned buffer, pugixml in place, line
+// numbers from offsets, element paths, id index, and number parsing with
+// std::from_chars straight from the buffer (no allocation per number).
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <system_error>
+
+#include "collada_internal.hpp"
+
+namespace ossa::collada {
+namespace {
+
+bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+
+std::string quoted(const char* p, const char* end) {
+  const char* q = p;
+  while (q < end && !isSpace(*q) && q - p < 24) ++q;
+  return "'" + std::string(p, q) + "'";
+}
+
+/// Rejects DOCTYPE declarations that declare entities: pugixml never expands
+/// them, so a document relying on them would silently read wrong text.
+const char* findEntityDecl(const std::vector<char>& buf) {
+  std::string_view s(buf.data(), buf.size());
+  std::size_t doctype = s.find("<!DOCTYPE");
+  if (doctype == std::string_view::npos) return nullptr;
+  std::size_t root = s.find("<COLLADA");
+  std::size_t ent = s.find("<!ENTITY", doctype);
+  if (ent != std::string_view::npos && (root == std::string_view::npos || ent < root)) return buf.data() + ent;
+  return nullptr;
+}
+
+}  // namespace
+
+int Doc::lineOfOffset(std::ptrdiff_t offset) const {
+  if (offset < 0) return 0;
+  auto it = std::lower_bound(newlines.begin(), newlines.end(), static_cast<std::size_t>(offset));
+  return static_cast<int>(it - newlines.begin()) + 1;
+}
+
+int Doc::line(pugi::xml_node node) const {
+  if (!node) return 0;
+  return lineOfOffset(node.offset_debug());
+}
+
+int Doc::lineOfPointer(const char* p) const {
+  if (buffer.empty() || p < buffer.data() || p >= buffer.data() + buffer.size()) return 0;
+  return lineOfOffset(p - buffer.data());
+}
+
+std::string elementPath(pugi::xml_node node) {
+  std::vector<std::string> parts;
+  for (pugi::xml_node n = node; n && n.type() == pugi::node_element; n = n.parent()) {
+    if (std::strcmp(n.name(), "COLLADA") == 0 && n.parent().type() == pugi::node_document) break;
+    std::string part = n.name();
+    if (const char* id = n.attribute("id").value(); *id) {
+      part += "[@id='";
+      part += id;
+      part += "']";
+    } else if (const char* sid = n.attribute("sid").value(); *sid) {
+      part += "[@sid='";
+      part += sid;
+      part += "']";
+    }
+    parts.push_back(std::move(part));
+  }
+  std::string path;
+  for (auto it = parts.rbegin(); it != parts.rend(); ++it) {
+    if (!path.empty()) path += '/';
+    path += *it;
+  }
+  return path;
+}
+
+Error Doc::error(pugi::xml_node node, Errc code, std::string message) const {
+  Error e = makeError(code, std::move(message));
+  e.file = file.string();
+  e.line = line(node);
+  e.element = elementPath(node);
+  return e;
+}
+
+Error Doc::errorAt(pugi::xml_node node, const char* p, Errc code, std::string message) const {
+  Error e = error(node, code, std::move(message));
+  if (int l = lineOfPointer(p); l > 0) e.line = l;
+  return e;
+}
+
+void Doc::warn(std::string message) {
+  if (std::find(warnings.begin(), warnings.end(), message) == warnings.end()) warnings.push_back(std::move(message));
+}
+
+pugi::xml_node Doc::byId(std::string_view ref) const {
+  if (!ref.empty() && ref.front() == '#') ref.remove_prefix(1);
+  auto it = ids.find(ref);
+  return it == ids.end() ? pugi::xml_node() : it->second;
+}
+
+Result<pugi::xml_node> Doc::ref(pugi::xml_node node, const char* attr) const {
+  pugi::xml_attribute a = node.attribute(attr);
+  if (!a || !*a.value()) return error(node, Errc::invalid_data, std::string("missing attribute '") + attr + "'");
+  std::string_view v = a.value();
+  if (v.front() != '#')
+    return error(node, Errc::unsupported,
+                 std::string("reference '") + a.value() + "' is not a local '#id' reference (external documents are not supported)");
+  pugi::xml_node target = byId(v);
+  if (!target) return error(node, Errc::not_found, std::string("reference '") + a.value() + "' names no element in the file");
+  return target;
+}
+
+Result<pugi::xml_node> requireChild(const Doc& doc, pugi::xml_node node, const char* name) {
+  pugi::xml_node c = node.child(name);
+  if (!c) return doc.error(node, Errc::invalid_data, std::string("missing <") + name + "> element");
+  return c;
+}
+
+Status loadDocument(Doc& doc) {
+  std::error_code ec;
+  auto status = std::filesystem::status(doc.file, ec);
+  auto ioError = [&](std::string msg) {
+    Error e = makeError(Errc::io, std::move(msg));
+    e.file = doc.file.string();
+    return e;
+  };
+  if (ec || !std::filesystem::exists(status)) return ioError("file does not exist");
+  if (std::filesystem::is_directory(status)) return ioError("is a directory, not a COLLADA file");
+  if (!std::filesystem::is_regular_file(status)) return ioError("is not a regular file");
+  std::ifstream in(doc.file, std::ios::binary);
+  if (!in) return ioError("cannot be opened for reading");
+  in.seekg(0, std::ios::end);
+  std::streamoff size = in.tellg();
+  in.seekg(0, std::ios::beg);
+  if (size < 0) return ioError("cannot be read");
+  if (size == 0) return ioError("is empty");
+  doc.buffer.resize(static_cast<std::size_t>(size));
+  if (!in.read(doc.buffer.data(), size)) return ioError("cannot be read");
+
+  for (std::size_t i = 0; i < doc.buffer.size(); ++i)
+    if (doc.buffer[i] == '\n') doc.newlines.push_back(i);
+
+  if (const char* ent = findEntityDecl(doc.buffer)) {
+    Error e = makeError(Errc::unsupported, "DOCTYPE with ENTITY declarations is not supported (entities are never expanded)");
+    e.file = doc.file.string();
+    e.line = doc.lineOfPointer(ent);
+    return e;
+  }
+
+  // parse_default without parse_eol would keep \r; we keep eol normalisation
+  // (it only moves characters inside a text, so offsets of elements stay valid).
+  const unsigned flags = pugi::parse_default & ~pugi::parse_doctype;
+  pugi::xml_parse_result r = doc.xml.load_buffer_inplace(doc.buffer.data(), doc.buffer.size(), flags, pugi::encoding_utf8);
+  if (!r) {
+    Error e = makeError(Errc::parse, std::string("malformed XML: ") + r.description());
+    e.file = doc.file.string();
+    e.line = doc.lineOfOffset(r.offset);
+    return e;
+  }
+  doc.root = doc.xml.child("COLLADA");
+  if (!doc.root) {
+    Error e = makeError(Errc::parse, "not a COLLADA document: the root element is not <COLLADA>");
+    e.file = doc.file.string();
+    e.line = doc.line(doc.xml.document_element());
+    return e;
+  }
+
+  // Index every id (iterative walk: deep documents must not overflow the stack).
+  pugi::xml_node n = doc.root;
+  while (n) {
+    if (n.type() == pugi::node_element) {
+      if (const char* id = n.attribute("id").value(); *id) doc.ids.emplace(std::string_view(id), n);
+    }
+    if (pugi::xml_node c = n.first_child(); c && n.type() == pugi::node_element) {
+      n = c;
+      continue;
+    }
+    while (n && n != doc.root && !n.next_sibling()) n = n.parent();
+    if (!n || n == doc.root) break;
+    n = n.next_sibling();
+  }
+  return {};
+}
+
+// ---- numbers -------------------------------------------------------------
+
+namespace {
+template <class T, class Parse>
+Status parseList(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<T>& out, const char* what, Parse parse) {
+  out.clear();
+  pugi::xml_node text = node.first_child();
+  const char* p = (text && (text.type() == pugi::node_pcdata || text.type() == pugi::node_cdata)) ? text.value() : "";
+  const char* end = p + std::strlen(p);
+  // Each value needs at least one character and a separator: never reserve more
+  // than the text can describe.
+  std::size_t capacity = static_cast<std::size_t>(end - p) / 2 + 1;
+  if (expected >= 0) {
+    if (static_cast<std::uint64_t>(expected) > capacity)
+      return doc.error(node, Errc::invalid_data,
+                       "count=" + std::to_string(expected) + " but the element's text holds at most " +
+                           std::to_string(capacity) + " " + what + " values");
+    out.reserve(static_cast<std::size_t>(expected));
+  }
+  while (true) {
+    while (p < end && isSpace(*p)) ++p;
+    if (p >= end) break;
+    T value{};
+    const char* next = parse(p, end, value);
+    if (!next) return doc.errorAt(node, p, Errc::parse, std::string("not a valid ") + what + " number: " + quoted(p, end));
+    if constexpr (std::is_floating_point_v<T>) {
+      if (!std::isfinite(value))
+        return doc.errorAt(node, p, Errc::invalid_data, std::string("NaN or infinite number ") + quoted(p, end));
+    }
+    out.push_back(value);
+    p = next;
+  }
+  if (expected >= 0 && static_cast<std::int64_t>(out.size()) != expected)
+    return doc.error(node, Errc::invalid_data,
+                     "count=" + std::to_string(expected) + " but the element holds " + std::to_string(out.size()) + " values");
+  return {};
+}
+
+const char* parseFloat(const char* p, const char* end, float& v) {
+  const char* s = p;
+  if (*s == '+') ++s;
+  auto [ptr, ec] = std::from_chars(s, end, v);
+  if (ec == std::errc::result_out_of_range) {
+    // Denormals/underflow are fine as 0; overflow is reported as infinite.
+    double d = 0;
+    auto [p2, ec2] = std::from_chars(s, end, d);
+    if (ec2 != std::errc() && ec2 != std::errc::result_out_of_range) return nullptr;
+    v = static_cast<float>(d);
+    ptr = p2;
+  } else if (ec != std::errc()) {
+    return nullptr;
+  }
+  if (ptr < end && !isSpace(*ptr)) return nullptr;
+  return ptr;
+}
+
+const char* parseInt(const char* p, const char* end, std::int64_t& v) {
+  const char* s = p;
+  if (*s == '+') ++s;
+  auto [ptr, ec] = std::from_chars(s, end, v);
+  if (ec != std::errc()) return nullptr;
+  if (ptr < end && !isSpace(*ptr)) return nullptr;
+  return ptr;
+}
+}  // namespace
+
+Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<float>& out) {
+  return parseList(doc, node, expected, out, "floating-point", parseFloat);
+}
+
+Status parseInts(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::int64_t>& out) {
+  return parseList(doc, node, expected, out, "integer", parseInt);
+}
+
+Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::string_view>& out) {
+  out.clear();
+  pugi::xml_node text = node.first_child();
+  const char* p = (text && (text.type() == pugi::node_pcdata || text.type() == pugi::node_cdata)) ? text.value() : "";
+  const char* end = p + std::strlen(p);
+  std::size_t capacity = static_cast<std::size_t>(end - p) / 2 + 1;
+  if (expected >= 0 && static_cast<std::uint64_t>(expected) > capacity)
+    return doc.error(node, Errc::invalid_data,
+                     "count=" + std::to_string(expected) + " but the element's text holds at most " + std::to_string(capacity) + " names");
+  while (true) {
+    while (p < end && isSpace(*p)) ++p;
+    if (p >= end) break;
+    const char* q = p;
+    while (q < end && !isSpace(*q)) ++q;
+    out.emplace_back(p, static_cast<std::size_t>(q - p));
+    p = q;
+  }
+  if (expected >= 0 && static_cast<std::int64_t>(out.size()) != expected)
+    return doc.error(node, Errc::invalid_data,
+                     "count=" + std::to_string(expected) + " but the element holds " + std::to_string(out.size()) + " names");
+  return {};
+}
+
+Result<std::int64_t> countAttr(Doc& doc, pugi::xml_node node, const char* attr, std::int64_t fallback, std::int64_t max) {
+  pugi::xml_attribute a = node.attribute(attr);
+  if (!a) return fallback;
+  const char* s = a.value();
+  const char* end = s + std::strlen(s);
+  std::int64_t v = 0;
+  auto [ptr, ec] = std::from_chars(s, end, v);
+  if (ec != std::errc() || ptr != end)
+    return doc.error(node, Errc::parse, std::string("attribute ") + attr + "='" + a.value() + "' is not an integer");
+  if (v < 0) return doc.error(node, Errc::invalid_data, std::string("attribute ") + attr + "=" + a.value() + " is negative");
+  if (v > max)
+    return doc.error(node, Errc::invalid_data,
+                     std::string("attribute ") + attr + "=" + a.value() + " is larger than the file can describe");
+  return v;
+}
+
+mat4 rowMajor(const float* v) {
+  mat4 m;
+  for (int r = 0; r < 4; ++r)
+    for (int c = 0; c < 4; ++c) m[c][r] = v[r * 4 + c];
+  return m;
+}
+
+bool parseLooseFloat(std::string_view s, float& out) {
+  std::string t(s);
+  std::replace(t.begin(), t.end(), ',', '.');
+  std::size_t b = t.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return false;
+  std::size_t e = t.find_last_not_of(" \t\r\n");
+  t = t.substr(b, e - b + 1);
+  const char* p = t.c_str();
+  if (*p == '+') ++p;
+  auto [ptr, ec] = std::from_chars(p, t.c_str() + t.size(), out);
+  return ec == std::errc() && ptr == t.c_str() + t.size() && std::isfinite(out);
+}
+
+Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride) {
+  if (url.empty() || url.front() != '#')
+    return doc.error(referrer, Errc::invalid_data, "source reference '" + std::string(url) + "' is not a '#id' reference");
+  pugi::xml_node node = doc.byId(url);
+  if (!node) return doc.error(referrer, Errc::not_found, "source '" + std::string(url) + "' names no element in the file");
+  if (std::strcmp(node.name(), "source") != 0)
+    return doc.error(referrer, Errc::invalid_data, "'" + std::string(url) + "' is a <" + node.name() + ">, not a <source>");
+  auto it = doc.sources.find(node.internal_object());
+  if (it == doc.sources.end()) {
+    auto src = std::make_unique<Source>();
+    src->node = node;
+    const std::int64_t maxCount = static_cast<std::int64_t>(doc.buffer.size());
+    pugi::xml_node array;
+    for (pugi::xml_node c : node.children()) {
+      std::string_view n = c.name();
+      if (n == "float_array" || n == "Name_array" || n == "IDREF_array" || n == "int_array" || n == "bool_array" ||
+          n == "SIDREF_array" || n == "token_array") {
+        array = c;
+        break;
+      }
+    }
+    if (!array) return doc.error(node, Errc::invalid_data, "the <source> has no data array");
+    auto cnt = countAttr(doc, array, "count", -1, maxCount);
+    if (!cnt) return cnt.error();
+    std::string_view an = array.name();
+    std::size_t length = 0;
+    if (an == "float_array" || an == "int_array") {
+      OSSA_TRY(parseFloats(doc, array, *cnt, src->floats));
+      length = src->floats.size();
+    } else if (an == "bool_array") {
+      return doc.error(array, Errc::unsupported, "bool_array sources are not supported here");
+    } else {
+      src->is_names = true;
+      OSSA_TRY(parseNames(doc, array, *cnt, src->names));
+      length = src->names.size();
+    }
+    pugi::xml_node accessor = node.child("technique_common").child("accessor");
+    if (!accessor) {
+      src->count = length;
+      src->stride = 1;
+    } else {
+      auto count = countAttr(doc, accessor, "count", -1, maxCount);
+      if (!count) return count.error();
+      if (*count < 0) return doc.error(accessor, Errc::invalid_data, "the <accessor> has no count");
+      auto stride = countAttr(doc, accessor, "stride", 1, maxCount);
+      if (!stride) return stride.error();
+      auto offset = countAttr(doc, accessor, "offset", 0, maxCount);
+      if (!offset) return offset.error();
+      if (*stride == 0) return doc.error(accessor, Errc::invalid_data, "accessor stride=0");
+      std::size_t params = 0;
+      for (pugi::xml_node p : accessor.children("param")) { (void)p; ++params; }
+      if (params > static_cast<std::size_t>(*stride))
+        return doc.error(accessor, Errc::invalid_data,
+                         "accessor has " + std::to_string(params) + " params but stride=" + std::to_string(*stride));
+      src->count = static_cast<std::size_t>(*count);
+      src->stride = static_cast<std::size_t>(*stride);
+      src->offset = static_cast<std::size_t>(*offset);
+      std::uint64_t need = src->count == 0 ? 0 : src->offset + (src->count - 1) * src->stride + std::max<std::size_t>(params, 1);
+      if (need > length)
+        return doc.error(accessor, Errc::invalid_data,
+                         "accessor (count=" + std::to_string(src->count) + ", stride=" + std::to_string(src->stride) +
+                             ", offset=" + std::to_string(src->offset) + ") reads past the end of its array of " +
+                             std::to_string(length) + " values");
+    }
+    it = doc.sources.emplace(node.internal_object(), std::move(src)).first;
+  }
+  const Source* s = it->second.get();
+  if (s->stride < min_stride)
+    return doc.error(s->node, Errc::invalid_data,
+                     "source stride " + std::to_string(s->stride) + " is too small: " + std::to_string(min_stride) + " values per element are needed");
+  return s;
+}
+
+}  // namespace ossa::collada

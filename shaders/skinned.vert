@@ -1,0 +1,38 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Skinned mesh vertex shader: blends up to 4 joint matrices for the position
+// (w = 1) and the normal (w = 0, renormalized). With the WRITE_BACK
+// specialization constant it also stores the skinned position into the output
+// buffer (used by `ossa pose --gpu`, drawn as points with rasterization off).
+#include "common.glsl"
+#include "skinning.glsl"
+
+layout(constant_id = 0) const bool WRITE_BACK = false;
+layout(std430, set = 0, binding = 1) writeonly buffer SkinnedOut { vec4 positions[]; } skinned_out;
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
+layout(location = 3) in vec4 in_color;
+layout(location = 4) in uvec4 in_joints;
+layout(location = 5) in vec4 in_weights;
+
+layout(location = 0) out vec3 out_normal;
+layout(location = 1) out vec2 out_uv;
+layout(location = 2) out vec4 out_color;
+
+void main() {
+  uint base = pc.palette_offset + uint(gl_InstanceIndex) * pc.joint_count;
+  mat4 skin = skinMatrix(base, in_joints, in_weights);
+  vec4 world = skin * vec4(in_position, 1.0);
+  vec3 n = (skin * vec4(in_normal, 0.0)).xyz;
+  float len = length(n);
+  out_normal = len > 0.0 ? n / len : vec3(0.0, 1.0, 0.0);
+  out_uv = in_uv;
+  out_color = in_color;
+  if (WRITE_BACK) {
+    skinned_out.positions[pc.output_offset + uint(gl_VertexIndex)] = vec4(world.xyz, 1.0);
+    gl_PointSize = 1.0;
+  }
+  gl_Position = pc.view_proj * world;
+}

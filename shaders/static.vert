@@ -1,0 +1,24 @@
+#version 450
+#extension GL_GOOGLE_include_directive : require
+// Static mesh vertex shader: one model matrix per instance (palette[offset + instance]),
+// no skinning. The baseline the skinned path is measured against.
+#include "common.glsl"
+layout(std430, set = 0, binding = 0) readonly buffer JointPalette { mat4 joints[]; } palette;
+
+layout(location = 0) in vec3 in_position;
+layout(location = 1) in vec3 in_normal;
+layout(location = 2) in vec2 in_uv;
+layout(location = 3) in vec4 in_color;
+
+layout(location = 0) out vec3 out_normal;
+layout(location = 1) out vec2 out_uv;
+layout(location = 2) out vec4 out_color;
+
+void main() {
+  mat4 model = palette.joints[pc.palette_offset + uint(gl_InstanceIndex) * pc.joint_count];
+  vec4 world = model * vec4(in_position, 1.0);
+  out_normal = normalize(mat3(model) * in_normal);
+  out_uv = in_uv;
+  out_color = in_color;
+  gl_Position = pc.view_proj * world;
+}

@@ -1,0 +1,161 @@
+// The animation systems end to end on a World.
+#include "ossa/anim/systems.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+#include "anim/bar.hpp"
+#include "ossa/anim/sampling_job.hpp"
+#include "ossa/anim/skinning_job.hpp"
+
+// Counts heap allocations while g_counting is set (to prove frames are allocation-free).
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+#if !defined(__SANITIZE_ADDRESS__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+void* operator new(std::size_t n) {
+  if (g_counting) ++g_allocations;
+  if (void* p = std::malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#pragma GCC diagnostic pop
+#endif
+
+namespace ossa {
+namespace {
+
+struct Scene {
+  World world;
+  std::shared_ptr<const SkeletonData> skeleton = std::make_shared<const SkeletonData>(test::barSkeleton());
+  std::shared_ptr<const MeshData> mesh = std::make_shared<const MeshData>(test::barMesh());
+  std::shared_ptr<const AnimationClip> bend = clip(test::bendClip());
+
+  std::shared_ptr<const AnimationClip> clip(const ClipData& c) const {
+    return std::make_shared<const AnimationClip>(AnimationClip::bind(c, *skeleton).value());
+  }
+  Entity spawn(std::shared_ptr<const AnimationClip> c) {
+    Entity e = world.create();
+    world.add<Transform>(e);
+    world.add<Skeleton>(e, makeSkeleton(skeleton));
+    AnimationPlayer& p = world.add<AnimationPlayer>(e);
+    play(p, std::move(c), 0.0f);
+    SkinnedMesh& m = world.add<SkinnedMesh>(e);
+    m.data = mesh;
+    m.skeleton = e;
+    return e;
+  }
+  void frame(float dt) {
+    updateTransforms(world);
+    advancePlayers(world, dt);
+    animateSkeletons(world);
+    updatePalettes(world);
+  }
+  vec3 tip(Entity e) {  // skinned position of vertex 5 (0.25, 2, 0)
+    const SkinnedMesh& m = world.get<SkinnedMesh>(e);
+    std::vector<vec3> p(mesh->vertexCount());
+    EXPECT_TRUE((anim::SkinningJob{m.palette, mesh->positions, {}, mesh->joints, mesh->weights, p, {}}.run()));
+    return p[5];
+  }
+};
+
+vec3 tipAt(float degrees) {  // (0.25, 1) rotated about (0, 1)
+  const float r = glm::radians(degrees);
+  return {0.25f * std::cos(r) - std::sin(r), 1 + 0.25f * std::sin(r) + std::cos(r), 0};
+}
+
+TEST(Systems, EndToEndPlaybackLoops) {
+  Scene s;
+  Entity e = s.spawn(s.bend);
+  s.frame(0.5f);
+  EXPECT_FLOAT_EQ(s.world.get<AnimationPlayer>(e).time, 0.5f);
+  EXPECT_LT(glm::distance(s.tip(e), tipAt(45)), 1e-5f);
+  s.frame(0.75f);  // 1.25 wraps to 0.25
+  EXPECT_NEAR(s.world.get<AnimationPlayer>(e).time, 0.25f, 1e-6f);
+  EXPECT_LT(glm::distance(s.tip(e), tipAt(22.5f)), 1e-5f);
+  s.world.get<AnimationPlayer>(e).playing = false;
+  s.frame(0.3f);
+  EXPECT_NEAR(s.world.get<AnimationPlayer>(e).time, 0.25f, 1e-6f);
+}
+
+TEST(Systems, NullClipIsTheRestPose) {
+  Scene s;
+  Entity e = s.spawn(nullptr);
+  s.frame(0.1f);
+  const Skeleton& k = s.world.get<Skeleton>(e);
+  EXPECT_EQ(k.model[0], s.skeleton->rest_matrix[0]);
+  EXPECT_EQ(k.model[1], s.skeleton->rest_matrix[0] * s.skeleton->rest_matrix[1]);
+  EXPECT_EQ(s.tip(e), vec3(0.25f, 2, 0));
+}
+
+TEST(Systems, CrossfadeEndpointsAreThePureClips) {
+  Scene s;
+  auto a = s.clip(test::bendClip(30, 30, "a"));
+  auto b = s.clip(test::bendClip(90, 90, "b"));
+  Entity e = s.spawn(a);
+  s.frame(0.0f);
+  const Trs pure_a = s.world.get<Skeleton>(e).local[1];
+  play(s.world.get<AnimationPlayer>(e), b, 1.0f);
+  s.frame(0.0f);  // weight 0: exactly clip a
+  EXPECT_EQ(s.world.get<Skeleton>(e).local[1].rotation, pure_a.rotation);
+  s.frame(0.5f);  // halfway: 60 degrees
+  EXPECT_NEAR(test::angleBetween(s.world.get<Skeleton>(e).local[1].rotation, test::axisAngle(60, {0, 0, 1})), 0, 1e-3f);
+  EXPECT_TRUE(s.world.get<AnimationPlayer>(e).previous);
+  s.frame(0.5f);  // fade done: previous dropped, exactly clip b
+  EXPECT_FALSE(s.world.get<AnimationPlayer>(e).previous);
+  std::vector<Trs> pure_b(2);
+  ASSERT_TRUE((anim::SamplingJob{b.get(), 0.0f, s.skeleton->rest, pure_b}.run()));
+  EXPECT_EQ(s.world.get<Skeleton>(e).local[1].rotation, pure_b[1].rotation);
+}
+
+TEST(Systems, PlayStartsAtTheEndWhenReversed) {
+  Scene s;
+  AnimationPlayer p;
+  p.speed = -1.0f;
+  play(p, s.bend, 0.0f);
+  EXPECT_EQ(p.time, 1.0f);
+  EXPECT_FALSE(p.previous);
+  play(p, s.bend, 0.0f);
+  EXPECT_FALSE(p.previous);
+}
+
+TEST(Systems, UpdateTransformsFollowsParentsInAnyOrder) {
+  World w;
+  Entity child = w.create();
+  Entity parent = w.create();
+  w.add<Transform>(child, vec3(1, 0, 0)).parent = parent;
+  Transform& pt = w.add<Transform>(parent, vec3(0, 0, 2));
+  pt.rotation = test::axisAngle(90, {0, 1, 0});
+  updateTransforms(w);
+  const vec3 p = vec3(w.get<Transform>(child).world * vec4(0, 0, 0, 1));
+  EXPECT_LT(glm::distance(p, vec3(0, 0, 1)), 1e-6f);  // +X turned to -Z, then +2 Z
+  w.destroy(parent);
+  updateTransforms(w);  // a dead parent counts as none
+  EXPECT_EQ(vec3(w.get<Transform>(child).world[3]), vec3(1, 0, 0));
+}
+
+#if !defined(__SANITIZE_ADDRESS__)
+TEST(Systems, FramesAfterTheFirstDoNotAllocate) {
+  Scene s;
+  auto other = s.clip(test::bendClip(-40, 10, "other"));
+  std::vector<Entity> es;
+  for (int i = 0; i < 8; ++i) es.push_back(s.spawn(s.bend));
+  s.frame(0.016f);
+  play(s.world.get<AnimationPlayer>(es[0]), other, 0.1f);  // a crossfade in flight
+  g_allocations = 0;
+  g_counting = true;
+  for (int f = 0; f < 20; ++f) s.frame(0.016f);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+#endif
+
+}  // namespace
+}  // namespace ossa
