@@ -1,6 +1,6 @@
 // ossa_make_sample: writes the sample character of docs/sample.md.
 //
-// A 1.8 m humanoid (15 joints), one smooth skinned mesh made of tapered
+// A 1.8 m humanoid (14 joints), one smooth skinned mesh made of tapered
 // capsules, a 256x256 texture and three looping clips (idle, walk, wave),
 // as COLLADA 1.4.1 in the layout Blender's exporter uses: once with
 // <triangles> and once with <polylist> (quads and pole triangles). Output is
@@ -10,7 +10,7 @@
 //
 // Writes DIR/STEM.dae, DIR/STEM_polylist.dae and DIR/STEM.png (STEM defaults
 // to "character"). --density scales the tessellation: positions grow with N^2
-// (N=1: ~3k positions, N=6: ~120k for the import benchmark).
+// (N=1: ~2.8k positions; N=7: ~145k, ~35 MB as triangles, for the import benchmark).
 #include <CLI/CLI.hpp>
 #include <pugixml.hpp>
 
@@ -48,22 +48,21 @@ struct Joint {
 };
 
 // Parent before child. "_L" is the character's left, on +X.
-const std::array<Joint, 15> kJoints = {{
-    {"root", -1, {0.0f, 1.00f, 0.0f}},  // hips
-    {"spine", 0, {0.0f, 1.12f, 0.0f}},
-    {"chest", 1, {0.0f, 1.30f, 0.0f}},
-    {"neck", 2, {0.0f, 1.50f, 0.0f}},
-    {"head", 3, {0.0f, 1.60f, 0.0f}},
-    {"upperarm_L", 2, {0.20f, 1.46f, 0.0f}},
-    {"lowerarm_L", 5, {0.22f, 1.16f, 0.0f}},
-    {"upperarm_R", 2, {-0.20f, 1.46f, 0.0f}},
-    {"lowerarm_R", 7, {-0.22f, 1.16f, 0.0f}},
+const std::array<Joint, 14> kJoints = {{
+    {"root", -1, {0.0f, 1.00f, 0.0f}},  // hips (body bone 1)
+    {"chest", 0, {0.0f, 1.14f, 0.0f}},  // body bone 2
+    {"neck", 1, {0.0f, 1.50f, 0.0f}},
+    {"head", 2, {0.0f, 1.60f, 0.0f}},
+    {"upperarm_L", 1, {0.20f, 1.46f, 0.0f}},
+    {"lowerarm_L", 4, {0.22f, 1.16f, 0.0f}},
+    {"upperarm_R", 1, {-0.20f, 1.46f, 0.0f}},
+    {"lowerarm_R", 6, {-0.22f, 1.16f, 0.0f}},
     {"thigh_L", 0, {0.10f, 0.95f, 0.0f}},
-    {"shin_L", 9, {0.10f, 0.52f, 0.0f}},
-    {"foot_L", 10, {0.10f, 0.08f, 0.0f}},
+    {"shin_L", 8, {0.10f, 0.52f, 0.0f}},
+    {"foot_L", 9, {0.10f, 0.08f, 0.0f}},
     {"thigh_R", 0, {-0.10f, 0.95f, 0.0f}},
-    {"shin_R", 12, {-0.10f, 0.52f, 0.0f}},
-    {"foot_R", 13, {-0.10f, 0.08f, 0.0f}},
+    {"shin_R", 11, {-0.10f, 0.52f, 0.0f}},
+    {"foot_R", 12, {-0.10f, 0.08f, 0.0f}},
 }};
 constexpr int kJointCount = static_cast<int>(kJoints.size());
 
@@ -86,7 +85,7 @@ struct Region {
 };
 constexpr Region kFace{0, 0, 128, 64};       // head: skin, hair, eyes, mouth
 constexpr Region kSkin{128, 0, 128, 64};     // neck, forearms and hands
-constexpr Region kShirt{0, 64, 256, 64};     // spine, chest, upper arms
+constexpr Region kShirt{0, 64, 256, 64};     // chest, upper arms
 constexpr Region kTrousers{0, 128, 256, 64}; // pelvis, thighs, shins
 constexpr Region kShoes{0, 192, 256, 64};    // feet
 
@@ -154,8 +153,7 @@ struct Part {
 
 const Part kParts[] = {
     {"root", {-0.09f, 0.96f, 0.0f}, {0.09f, 0.96f, 0.0f}, 0.125f, 0.125f, 1.0f, 0.85f, kTrousers},
-    {"spine", {0.0f, 1.10f, 0.0f}, {0.0f, 1.30f, 0.0f}, 0.125f, 0.14f, 1.2f, 0.8f, kShirt},
-    {"chest", {0.0f, 1.30f, 0.0f}, {0.0f, 1.44f, 0.0f}, 0.14f, 0.13f, 1.3f, 0.8f, kShirt},
+    {"chest", {0.0f, 1.12f, 0.0f}, {0.0f, 1.42f, 0.0f}, 0.125f, 0.14f, 1.25f, 0.8f, kShirt},
     {"neck", {0.0f, 1.48f, 0.0f}, {0.0f, 1.60f, 0.0f}, 0.05f, 0.045f, 1.0f, 1.0f, kSkin},
     {"head", {0.0f, 1.67f, 0.01f}, {0.0f, 1.70f, 0.01f}, 0.10f, 0.10f, 0.9f, 1.0f, kFace},
     {"upperarm_L", {0.20f, 1.46f, 0.0f}, {0.22f, 1.16f, 0.0f}, 0.055f, 0.045f, 1.0f, 1.0f, kShirt},
@@ -357,7 +355,7 @@ Pose idle(float tau) {
   Pose p;
   p.offset[0] = vec3(0.012f * std::sin(w), -0.004f * (1.0f - std::cos(2.0f * w)), 0.0f);
   p.rotate("root", kY, 0.03f * std::sin(w));
-  p.rotate("spine", kZ, -0.015f * std::sin(w));
+  p.rotate("chest", kZ, -0.015f * std::sin(w));
   p.rotate("chest", kX, -0.03f * (0.5f - 0.5f * std::cos(w)));  // breathing
   p.rotate("head", kY, 0.08f * std::sin(w));
   p.rotate("head", kX, 0.03f * std::sin(2.0f * w));
@@ -376,7 +374,7 @@ Pose walk(float tau) {
   Pose p;
   p.offset[0] = vec3(0.0f, 0.02f * std::cos(2.0f * ph) - 0.02f, 0.0f);
   p.rotate("root", kY, 0.08f * std::sin(ph));
-  p.rotate("spine", kY, -0.06f * std::sin(ph));
+  p.rotate("chest", kY, -0.06f * std::sin(ph));
   p.rotate("chest", kX, 0.04f);
   p.rotate("head", kY, -0.02f * std::sin(ph));
   const float knee_l = 0.5f + 0.5f * std::cos(ph), knee_r = 0.5f - 0.5f * std::cos(ph);
@@ -698,8 +696,8 @@ std::string makeDocument(const Mesh& mesh, const std::string& stem, bool polylis
     std::string out;
     void write(const void* data, std::size_t size) override { out.append(static_cast<const char*>(data), size); }
   } writer;
-  doc.save(writer, "  ", pugi::format_indent | pugi::format_no_declaration, pugi::encoding_utf8);
-  return "<?xml version=\"1.0\" encoding=\"utf-8\"?>\n" + writer.out;
+  doc.save(writer, "  ", pugi::format_indent, pugi::encoding_utf8);
+  return std::move(writer.out);
 }
 
 }  // namespace

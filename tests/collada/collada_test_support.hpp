@@ -57,3 +57,61 @@ inline bool hasWarning(const ModelAsset& a, const std::string& needle) {
 }
 
 }  // namespace ossa::test
+
+namespace ossa::test {
+
+/// Model-space matrices of every node: rest pose, or the clip's first keys where
+/// it has tracks (sampling at `time` with linear interpolation).
+inline std::vector<mat4> modelMatrices(const ModelAsset& a, const ClipData* clip = nullptr, float time = 0.0f) {
+  const SkeletonData& s = a.skeleton;
+  std::vector<mat4> local(s.rest_matrix.begin(), s.rest_matrix.end());
+  if (clip) {
+    auto sample3 = [&](const Track<vec3>& t, vec3 def) {
+      if (t.empty()) return def;
+      if (time <= t.times.front()) return t.values.front();
+      if (time >= t.times.back()) return t.values.back();
+      std::size_t i = 0;
+      while (t.times[i + 1] < time) ++i;
+      float u = (time - t.times[i]) / (t.times[i + 1] - t.times[i]);
+      return glm::mix(t.values[i], t.values[i + 1], u);
+    };
+    for (const JointTrack& jt : clip->tracks) {
+      Trs trs = s.rest[static_cast<std::size_t>(jt.node)];
+      trs.translation = sample3(jt.translation, trs.translation);
+      trs.scale = sample3(jt.scale, trs.scale);
+      if (!jt.rotation.empty()) {
+        const auto& r = jt.rotation;
+        if (time <= r.times.front()) trs.rotation = r.values.front();
+        else if (time >= r.times.back()) trs.rotation = r.values.back();
+        else {
+          std::size_t i = 0;
+          while (r.times[i + 1] < time) ++i;
+          float u = (time - r.times[i]) / (r.times[i + 1] - r.times[i]);
+          trs.rotation = glm::slerp(r.values[i], r.values[i + 1], u);
+        }
+      }
+      local[static_cast<std::size_t>(jt.node)] = toMatrix(trs);
+    }
+  }
+  std::vector<mat4> model(s.size());
+  for (std::size_t i = 0; i < s.size(); ++i)
+    model[i] = s.parents[i] >= 0 ? model[static_cast<std::size_t>(s.parents[i])] * local[i] : local[i];
+  return model;
+}
+
+/// Linear-blend skinned positions of one mesh for the given model matrices.
+inline std::vector<vec3> skinPositions(const MeshData& m, const std::vector<mat4>& model) {
+  std::vector<mat4> palette(m.skin.joints.size());
+  for (std::size_t j = 0; j < palette.size(); ++j)
+    palette[j] = model[static_cast<std::size_t>(m.skin.joints[j])] * m.skin.inverse_bind[j] * m.skin.bind_shape;
+  std::vector<vec3> out(m.positions.size());
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    vec4 p(m.positions[v], 1.0f), acc(0.0f);
+    for (int k = 0; k < 4; ++k)
+      if (m.weights[v][k] > 0.0f) acc += m.weights[v][k] * (palette[m.joints[v][k]] * p);
+    out[v] = vec3(acc);
+  }
+  return out;
+}
+
+}  // namespace ossa::test

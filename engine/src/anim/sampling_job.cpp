@@ -12,7 +12,17 @@ namespace {
 inline bool locate(const float* times, std::uint32_t n, float t, Interpolation interp, std::uint32_t& k, float& alpha) {
   if (n == 1 || t <= times[0]) { k = 0; return false; }
   if (t >= times[n - 1]) { k = n - 1; return false; }
-  k = static_cast<std::uint32_t>(std::upper_bound(times, times + n, t) - times) - 1;
+  // Keys are mostly evenly spaced: guess the interval from t, step to it when
+  // the guess is near, else binary search (any spacing stays O(log n)).
+  const float span = times[n - 1] - times[0];
+  std::uint32_t g = static_cast<std::uint32_t>((t - times[0]) / span * static_cast<float>(n - 1));
+  if (g > n - 2) g = n - 2;
+  for (int step = 0; step < 2 && times[g] > t; ++step) --g;      // g >= 0: times[0] < t
+  for (int step = 0; step < 2 && times[g + 1] <= t; ++step) ++g;  // g + 1 <= n - 1: t < times[n-1]
+  if (times[g] <= t && t < times[g + 1])
+    k = g;
+  else
+    k = static_cast<std::uint32_t>(std::upper_bound(times, times + n, t) - times) - 1;
   if (interp == Interpolation::step) return false;
   alpha = (t - times[k]) / (times[k + 1] - times[k]);
   return true;

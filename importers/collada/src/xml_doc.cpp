@@ -202,11 +202,12 @@ Status parseList(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vect
                            std::to_string(capacity) + " " + what + " values");
     out.reserve(static_cast<std::size_t>(expected));
   }
+  bool comma = false;
   while (true) {
     while (p < end && isSpace(*p)) ++p;
     if (p >= end) break;
     T value{};
-    const char* next = parse(p, end, value);
+    const char* next = parse(p, end, value, comma);
     if (!next) return doc.errorAt(node, p, Errc::parse, std::string("not a valid ") + what + " number: " + quoted(p, end));
     if constexpr (std::is_floating_point_v<T>) {
       if (!std::isfinite(value))
@@ -215,18 +216,17 @@ Status parseList(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vect
     out.push_back(value);
     p = next;
   }
+  if (comma) doc.warn("numbers written with a decimal comma (e.g. '1,5') are read as decimal numbers");
   if (expected >= 0 && static_cast<std::int64_t>(out.size()) != expected)
     return doc.error(node, Errc::invalid_data,
                      "count=" + std::to_string(expected) + " but the element holds " + std::to_string(out.size()) + " values");
   return {};
 }
 
-const char* parseFloat(const char* p, const char* end, float& v) {
-  const char* s = p;
-  if (*s == '+') ++s;
+const char* parseFloatPlain(const char* s, const char* end, float& v) {
   auto [ptr, ec] = std::from_chars(s, end, v);
   if (ec == std::errc::result_out_of_range) {
-    // Denormals/underflow are fine as 0; overflow is reported as infinite.
+    // Underflow reads as the nearest float; overflow is reported as infinite.
     double d = 0;
     auto [p2, ec2] = std::from_chars(s, end, d);
     if (ec2 != std::errc() && ec2 != std::errc::result_out_of_range) return nullptr;
@@ -235,11 +235,32 @@ const char* parseFloat(const char* p, const char* end, float& v) {
   } else if (ec != std::errc()) {
     return nullptr;
   }
+  return ptr;
+}
+
+/// One float; `comma` is set when the number used a decimal comma ("1,5", as some
+/// FBX-based exporters in comma locales write), which is read as a decimal point.
+const char* parseFloat(const char* p, const char* end, float& v, bool& comma) {
+  const char* s = p;
+  if (*s == '+') ++s;
+  const char* ptr = parseFloatPlain(s, end, v);
+  if (!ptr) return nullptr;
+  if (ptr < end && *ptr == ',') {
+    char tmp[64];
+    std::size_t n = 0;
+    const char* q = s;
+    while (q < end && !isSpace(*q) && n < sizeof(tmp)) tmp[n++] = (*q == ',') ? '.' : *q, ++q;
+    if (n == sizeof(tmp) || std::count(tmp, tmp + n, '.') != 1) return nullptr;
+    const char* r = parseFloatPlain(tmp, tmp + n, v);
+    if (r != tmp + n) return nullptr;
+    comma = true;
+    return q;
+  }
   if (ptr < end && !isSpace(*ptr)) return nullptr;
   return ptr;
 }
 
-const char* parseInt(const char* p, const char* end, std::int64_t& v) {
+const char* parseInt(const char* p, const char* end, std::int64_t& v, bool&) {
   const char* s = p;
   if (*s == '+') ++s;
   auto [ptr, ec] = std::from_chars(s, end, v);

@@ -1,0 +1,86 @@
+#pragma once
+// Shared pieces of the `ossa` subcommands.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ossa/assets/importer.hpp"
+#include "ossa/core/result.hpp"
+#include "ossa/render/model_resources.hpp"
+
+namespace ossa::app {
+
+/// A user-facing failure: printed as one "ossa: error: ..." line, exit status 1.
+struct UserError {
+  std::string message;
+};
+
+/// Options shared by the commands that load a model.
+struct ModelOptions {
+  std::string path;
+  std::vector<std::string> clip_files;  ///< --clips FILE...: clips bound by joint name
+  bool allow_outside_paths = false;
+};
+
+/// The registry with the built-in plugins (COLLADA).
+ImporterRegistry makeRegistry();
+/// Imports `path` or returns the error as a UserError message.
+Result<ModelAsset> importModel(const std::string& path, const ImportOptions& options = {});
+/// Prints the importer's warnings to stderr as "ossa: warning: ..." lines.
+void printWarnings(const ModelAsset& asset);
+/// "WxH" -> width, height (1..16384).
+Result<std::pair<int, int>> parseSize(const std::string& s);
+
+int runInspect(const std::string& path, bool json);
+struct PoseArgs {
+  std::string model;
+  double time = 0.0;
+  std::string clip;
+  bool gpu = false;
+  std::string out;
+  std::vector<std::string> clip_files;
+};
+int runPose(const PoseArgs& args);
+struct RenderArgs {
+  std::string model;
+  std::string out;
+  int frames = 30;
+  double fps = 30.0;
+  std::string size = "640x480";
+  std::string clip;
+  double time = -1.0;  ///< >= 0: one frame at this time
+  int instances = 1;
+  std::string camera;  ///< "yaw,pitch,distance" (degrees, degrees, metres); empty: framed
+  std::vector<std::string> clip_files;
+  bool validate = false;
+  bool skeleton = false;
+};
+int runRender(const RenderArgs& args);
+struct ViewArgs {
+  std::vector<std::string> models;
+  std::string clip;
+  std::vector<std::string> clip_files;
+  std::string present_mode = "fifo";
+  int instances = 1;
+  std::string script;
+  double exit_after = 0.0;
+  std::string screenshot_dir = ".";
+  bool validate = false;
+  std::string size = "1280x720";
+};
+int runView(const ViewArgs& args);
+
+/// Writes "ossa: error: <message>" to stderr and returns 1.
+int fail(const std::string& message);
+/// An Error as the CLI prints it: "FILE:LINE: ELEMENT: message".
+std::string describe(const Error& e);
+
+/// Loads a model (and extra clip files) for rendering/posing. `gpu` may be null (CPU only).
+Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& path,
+                                                             const std::vector<std::string>& clip_files,
+                                                             gpu::Gpu* gpu, std::vector<std::string>* warnings);
+/// Picks a clip by name ("" = the first clip, none = null); error if the name is unknown.
+Result<std::shared_ptr<const AnimationClip>> pickClip(const ModelResources& model, const std::string& name);
+
+}  // namespace ossa::app

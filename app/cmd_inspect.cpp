@@ -1,0 +1,111 @@
+// ossa inspect MODEL [--json]: what the importer read.
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "app.hpp"
+
+namespace ossa::app {
+
+namespace {
+
+nlohmann::json toJson(const ModelAsset& a) {
+  using nlohmann::json;
+  json j;
+  j["format"] = a.format;
+  j["path"] = a.path.string();
+  j["up_axis"] = a.up_axis;
+  j["unit_meter"] = a.unit_meter;
+  j["meshes"] = json::array();
+  for (const MeshData& m : a.meshes) {
+    json mj;
+    mj["name"] = m.name;
+    mj["vertices"] = m.vertexCount();
+    mj["triangles"] = m.triangleCount();
+    mj["source_positions"] = m.source_positions;
+    mj["material"] = m.material >= 0 && static_cast<std::size_t>(m.material) < a.materials.size()
+                         ? json(a.materials[static_cast<std::size_t>(m.material)].name)
+                         : json(nullptr);
+    mj["skinned"] = m.skinned();
+    mj["max_influences"] = m.max_influences;
+    mj["joints"] = m.skin.joints.size();
+    j["meshes"].push_back(mj);
+  }
+  json sk;
+  std::size_t joints = 0;
+  json names = json::array(), parents = json::array();
+  for (std::size_t i = 0; i < a.skeleton.size(); ++i) {
+    if (a.skeleton.is_joint[i]) ++joints;
+    names.push_back(a.skeleton.names[i]);
+    parents.push_back(a.skeleton.parents[i]);
+  }
+  sk["joints"] = joints;
+  sk["nodes"] = a.skeleton.size();
+  sk["names"] = names;
+  sk["parents"] = parents;
+  j["skeleton"] = sk;
+  j["clips"] = json::array();
+  for (const ClipData& c : a.clips)
+    j["clips"].push_back({{"name", c.name}, {"start", c.start}, {"end", c.end}, {"channels", c.tracks.size()}});
+  j["materials"] = json::array();
+  for (const MaterialData& m : a.materials) {
+    json mj;
+    mj["name"] = m.name;
+    mj["base_color"] = {m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a};
+    mj["texture"] = m.texture.empty() ? json(nullptr) : json(m.texture);
+    j["materials"].push_back(mj);
+  }
+  j["images"] = json::array();
+  for (const ImageData& im : a.images)
+    j["images"].push_back({{"name", im.name}, {"uri", im.uri}, {"found", im.found}, {"width", im.width},
+                           {"height", im.height}});
+  j["warnings"] = a.warnings;
+  return j;
+}
+
+void printHuman(const ModelAsset& a) {
+  std::printf("%s (%s, %s, unit %g m)\n", a.path.string().c_str(), a.format.c_str(), a.up_axis.c_str(),
+              double(a.unit_meter));
+  std::printf("meshes: %zu\n", a.meshes.size());
+  for (const MeshData& m : a.meshes)
+    std::printf("  %-32s %7zu vertices %7zu triangles  %s, max %d influences, %zu joints\n", m.name.c_str(),
+                m.vertexCount(), m.triangleCount(), m.skinned() ? "skinned" : "static", m.max_influences,
+                m.skin.joints.size());
+  std::size_t joints = 0;
+  for (std::size_t i = 0; i < a.skeleton.size(); ++i) joints += a.skeleton.is_joint[i] ? 1 : 0;
+  std::printf("skeleton: %zu joints, %zu nodes\n", joints, a.skeleton.size());
+  for (std::size_t i = 0; i < a.skeleton.size(); ++i) {
+    int depth = 0;
+    for (int p = a.skeleton.parents[i]; p >= 0; p = a.skeleton.parents[static_cast<std::size_t>(p)]) ++depth;
+    std::printf("  %*s%s%s\n", depth * 2, "", a.skeleton.names[i].c_str(), a.skeleton.is_joint[i] ? "" : " (node)");
+  }
+  std::printf("clips: %zu\n", a.clips.size());
+  for (const ClipData& c : a.clips)
+    std::printf("  %-24s %8.3f .. %8.3f s  %zu channels\n", c.name.c_str(), double(c.start), double(c.end),
+                c.tracks.size());
+  std::printf("materials: %zu\n", a.materials.size());
+  for (const MaterialData& m : a.materials)
+    std::printf("  %-24s colour (%.2f %.2f %.2f %.2f)%s%s\n", m.name.c_str(), double(m.base_color.r),
+                double(m.base_color.g), double(m.base_color.b), double(m.base_color.a),
+                m.texture.empty() ? "" : "  texture ", m.texture.c_str());
+  std::printf("images: %zu\n", a.images.size());
+  for (const ImageData& im : a.images)
+    std::printf("  %-24s %s  %s\n", im.name.c_str(), im.uri.c_str(), im.found ? "found" : "NOT FOUND");
+  std::printf("warnings: %zu\n", a.warnings.size());
+  for (const std::string& w : a.warnings) std::printf("  %s\n", w.c_str());
+}
+
+}  // namespace
+
+int runInspect(const std::string& path, bool json) {
+  ImportOptions opts;
+  auto asset = importModel(path, opts);
+  if (!asset) return fail(describe(asset.error()));
+  if (json) {
+    std::printf("%s\n", toJson(*asset).dump(2).c_str());
+  } else {
+    printHuman(*asset);
+  }
+  return 0;
+}
+
+}  // namespace ossa::app

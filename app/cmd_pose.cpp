@@ -1,0 +1,89 @@
+// ossa pose MODEL --time T [--clip NAME] [--gpu] [--out FILE]
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "app.hpp"
+#include "ossa/anim/skinning_job.hpp"
+#include "ossa/anim/systems.hpp"
+#include "ossa/assets/image_io.hpp"
+#include "ossa/ecs/world.hpp"
+
+namespace ossa::app {
+
+int runPose(const PoseArgs& args) {
+  if (!std::isfinite(args.time)) return fail("--time must be a finite number of seconds");
+  std::unique_ptr<gpu::Gpu> gpu;
+  if (args.gpu) {
+    gpu::GpuOptions o;
+    o.validation = false;
+    auto g = gpu::Gpu::create(o);
+    if (!g) return fail(describe(g.error()));
+    gpu = std::move(*g);
+  }
+  auto model = loadResources(args.model, args.clip_files, gpu.get(), nullptr);
+  if (!model) return fail(describe(model.error()));
+  auto clip = pickClip(**model, args.clip);
+  if (!clip) return fail(args.model + ": " + clip.error().message);
+
+  World world;
+  Entity root = spawnCharacter(world, *model, Trs{}, *clip);
+  AnimationPlayer& player = world.get<AnimationPlayer>(root);
+  player.time = static_cast<float>(args.time);
+  player.playing = false;
+  updateScene(world, 0.0f);
+
+  const Skeleton rest_skeleton = makeSkeleton((*model)->skeleton);
+  using nlohmann::json;
+  json j;
+  j["model"] = args.model;
+  j["clip"] = *clip ? json((*clip)->name()) : json(nullptr);
+  j["time"] = args.time;
+  j["skinning"] = args.gpu ? "gpu" : "cpu";
+  j["space"] = "engine";
+  j["meshes"] = json::array();
+  for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
+    const MeshData& m = *mesh.data;
+    std::vector<vec3> positions(m.positions.size()), normals(m.normals.size());
+    if (args.gpu) {
+      auto r = gpu->skinOnGpu(mesh.mesh, mesh.palette);
+      if (!r) return fail(describe(r.error()));
+      positions = std::move(*r);
+    } else {
+      anim::SkinningJob job;
+      job.palette = mesh.palette;
+      job.positions = m.positions;
+      job.normals = m.normals;
+      job.joints = m.joints;
+      job.weights = m.weights;
+      job.out_positions = positions;
+      job.out_normals = normals;
+      if (!job.run()) return fail(args.model + ": mesh '" + m.name + "' has inconsistent skinning data");
+    }
+    json mj;
+    mj["name"] = m.name;
+    json pos = json::array(), rest = json::array();
+    for (const vec3& p : positions) pos.push_back({p.x, p.y, p.z});
+    // Bind pose: a skin's bind-shape positions; a static mesh sits at its node's rest transform.
+    const mat4 rest_m = m.skin.rigid && !m.skin.joints.empty()
+                            ? rest_skeleton.model[static_cast<std::size_t>(m.skin.joints[0])]
+                            : m.skin.bind_shape;
+    for (const vec3& p : m.positions) {
+      const vec3 r = vec3(rest_m * vec4(p, 1.0f));
+      rest.push_back({r.x, r.y, r.z});
+    }
+    mj["positions"] = std::move(pos);
+    mj["rest"] = std::move(rest);
+    mj["source_index"] = m.source_index;
+    j["meshes"].push_back(std::move(mj));
+  }
+  const std::string text = j.dump() + "\n";
+  if (args.out.empty() || args.out == "-") {
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    return 0;
+  }
+  if (auto st = writeFileAtomic(args.out, text); !st) return fail(describe(st.error()));
+  return 0;
+}
+
+}  // namespace ossa::app

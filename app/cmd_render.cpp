@@ -1,0 +1,102 @@
+// ossa render MODEL --out DIR: headless PNG frames.
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "app.hpp"
+#include "ossa/anim/systems.hpp"
+#include "ossa/assets/image_io.hpp"
+#include "ossa/render/scene_renderer.hpp"
+#include "scene_setup.hpp"
+
+namespace ossa::app {
+
+namespace {
+
+class Progress {
+ public:
+  explicit Progress(int total) : total_(total), tty_(isatty(fileno(stderr)) != 0) {}
+  void step(int done) {
+    if (tty_) {
+      const int width = 30, filled = done * width / total_;
+      std::fprintf(stderr, "\rossa: rendering [%.*s%*s] %d/%d", filled, "##############################",
+                   width - filled, "", done, total_);
+      if (done == total_) std::fprintf(stderr, "\n");
+    } else {
+      const int pct = done * 100 / total_;
+      if (pct / 10 > last_ / 10 || done == total_) std::fprintf(stderr, "ossa: rendered %d/%d frames (%d%%)\n", done, total_, pct);
+      last_ = pct;
+    }
+  }
+
+ private:
+  int total_;
+  bool tty_;
+  int last_ = 0;
+};
+
+}  // namespace
+
+int runRender(const RenderArgs& args) {
+  auto size = parseSize(args.size);
+  if (!size) return fail(size.error().message);
+  const auto [w, h] = *size;
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path out(args.out);
+  if (fs::exists(out, ec) && !fs::is_directory(out, ec))
+    return fail(args.out + ": exists and is not a folder");
+
+  gpu::GpuOptions go;
+  go.validation = args.validate;
+  go.require_validation = args.validate;
+  auto g = gpu::Gpu::create(go);
+  if (!g) return fail(describe(g.error()));
+  gpu::Gpu& gpu = **g;
+  auto model = loadResources(args.model, args.clip_files, &gpu, nullptr);
+  if (!model) return fail(describe(model.error()));
+  auto clip = pickClip(**model, args.clip);
+  if (!clip) return fail(args.model + ": " + clip.error().message);
+
+  World world;
+  SpawnedGrid grid = spawnGrid(world, {*model}, {*clip}, args.instances);
+  auto orbit = parseCamera(args.camera, grid.bounds);
+  if (!orbit) return fail(orbit.error().message);
+  const Camera cam = orbit->camera();
+  const bool single = args.time >= 0.0;
+  const int frames = single ? 1 : args.frames;
+  if (single)
+    for (Entity e : grid.roots) {
+      auto& p = world.get<AnimationPlayer>(e);
+      p.time = static_cast<float>(args.time);
+    }
+  fs::create_directories(out, ec);
+  if (ec) return fail(args.out + ": cannot create folder: " + ec.message());
+
+  SceneRenderer renderer;
+  RenderSettings settings;
+  settings.draw_skeleton = args.skeleton;
+  gpu::ImageRgba8 img;
+  Progress progress(frames);
+  const float dt = static_cast<float>(1.0 / args.fps);
+  for (int f = 0; f < frames; ++f) {
+    updateScene(world, f == 0 ? 0.0f : dt);
+    if (auto st = renderer.renderOffscreen(gpu, world, cam, w, h, &img, settings); !st)
+      return fail(describe(st.error()));
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.png", f);
+    if (auto st = writePng(out / name, img.width, img.height, img.pixels); !st) return fail(describe(st.error()));
+    progress.step(f + 1);
+  }
+  if (args.validate) {
+    auto s = gpu.validationStats();
+    if (s.errors + s.warnings > 0)
+      return fail("the Vulkan validation layer reported " + std::to_string(s.errors) + " errors and " +
+                  std::to_string(s.warnings) + " warnings");
+  }
+  return 0;
+}
+
+}  // namespace ossa::app

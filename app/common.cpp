@@ -1,0 +1,81 @@
+#include <charconv>
+#include <cstdio>
+
+#include "app.hpp"
+#include "ossa/collada/collada_importer.hpp"
+
+namespace ossa::app {
+
+int fail(const std::string& message) {
+  std::fprintf(stderr, "ossa: error: %s\n", message.c_str());
+  return 1;
+}
+
+std::string describe(const Error& e) { return e.str(); }
+
+ImporterRegistry makeRegistry() {
+  ImporterRegistry r;
+  r.add(makeColladaImporter());
+  return r;
+}
+
+Result<ModelAsset> importModel(const std::string& path, const ImportOptions& options) {
+  return makeRegistry().import(path, options);
+}
+
+void printWarnings(const ModelAsset& asset) {
+  for (const std::string& w : asset.warnings) std::fprintf(stderr, "ossa: warning: %s\n", w.c_str());
+}
+
+Result<std::pair<int, int>> parseSize(const std::string& s) {
+  const auto x = s.find('x');
+  int w = 0, h = 0;
+  if (x != std::string::npos) {
+    auto r1 = std::from_chars(s.data(), s.data() + x, w);
+    auto r2 = std::from_chars(s.data() + x + 1, s.data() + s.size(), h);
+    if (r1.ec == std::errc() && r2.ec == std::errc() && r1.ptr == s.data() + x && r2.ptr == s.data() + s.size() &&
+        w >= 1 && h >= 1 && w <= 16384 && h <= 16384)
+      return std::pair{w, h};
+  }
+  return makeError(Errc::invalid_argument, "--size must be WIDTHxHEIGHT with 1..16384 each, got '" + s + "'");
+}
+
+Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& path,
+                                                             const std::vector<std::string>& clip_files,
+                                                             gpu::Gpu* gpu, std::vector<std::string>* warnings) {
+  auto asset = importModel(path);
+  if (!asset) return asset.error();
+  if (warnings) warnings->insert(warnings->end(), asset->warnings.begin(), asset->warnings.end());
+  printWarnings(*asset);
+  auto res = gpu ? createModelResources(*gpu, std::move(*asset)) : createModelResourcesCpu(std::move(*asset));
+  if (!res) {
+    Error e = res.error();
+    if (e.file.empty()) e.file = path;
+    return e;
+  }
+  std::shared_ptr<const ModelResources> model = *res;
+  for (const std::string& f : clip_files) {
+    auto extra = importModel(f);
+    if (!extra) return extra.error();
+    if (warnings) warnings->insert(warnings->end(), extra->warnings.begin(), extra->warnings.end());
+    printWarnings(*extra);
+    auto merged = withClips(*model, extra->clips);
+    if (!merged) {
+      Error e = merged.error();
+      e.file = f;
+      return e;
+    }
+    model = *merged;
+  }
+  return model;
+}
+
+Result<std::shared_ptr<const AnimationClip>> pickClip(const ModelResources& model, const std::string& name) {
+  if (name.empty()) return model.clips.empty() ? nullptr : model.clips.front();
+  if (auto c = model.findClip(name)) return c;
+  std::string names;
+  for (const auto& c : model.clips) names += (names.empty() ? "" : ", ") + c->name();
+  return makeError(Errc::not_found, "no clip named '" + name + "' (clips: " + (names.empty() ? "none" : names) + ")");
+}
+
+}  // namespace ossa::app

@@ -1,0 +1,89 @@
+// ossa — view, render, inspect and pose skinned COLLADA characters.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "app.hpp"
+#include "ossa/core/log.hpp"
+
+int main(int argc, char** argv) {
+  using namespace ossa::app;
+  CLI::App app{"Ossa: a Vulkan renderer for skinned, animated COLLADA characters.", "ossa"};
+  app.set_version_flag("--version", std::string("ossa ") + OSSA_VERSION);
+  app.require_subcommand(1);
+  bool verbose = false;
+  app.add_flag("-v,--verbose", verbose, "Log what the engine does (to stderr)");
+
+  ViewArgs view;
+  auto* v = app.add_subcommand("view", "Open a window with an orbit camera and playback controls (H for keys)");
+  v->add_option("models", view.models, "COLLADA files (several are laid out on a grid)")->required()->check(CLI::ExistingPath);
+  v->add_option("--clip", view.clip, "Clip to play first (default: the first clip)");
+  v->add_option("--clips", view.clip_files, "More files whose clips bind to the model by joint name")->check(CLI::ExistingFile);
+  v->add_option("--present-mode", view.present_mode, "fifo (vsync, default), mailbox or immediate")
+      ->check(CLI::IsMember({"fifo", "mailbox", "immediate"}));
+  v->add_option("--instances", view.instances, "Characters per model, on a grid")->check(CLI::Range(1, 4096));
+  v->add_option("--size", view.size, "Window size WxH");
+  v->add_option("--script", view.script, "Timed input events: lines 'SECONDS key NAME' or 'SECONDS screenshot'")
+      ->check(CLI::ExistingFile);
+  v->add_option("--exit-after", view.exit_after, "Close the window after this many seconds")->check(CLI::Range(0.0, 1e6));
+  v->add_option("--screenshot-dir", view.screenshot_dir, "Folder for F12 screenshots");
+  v->add_flag("--validate", view.validate, "Enable the Vulkan validation layer");
+
+  RenderArgs render;
+  auto* r = app.add_subcommand("render", "Render PNG frames headless (offscreen on any Vulkan device)");
+  r->add_option("model", render.model, "COLLADA file")->required()->check(CLI::ExistingPath);
+  r->add_option("--out", render.out, "Output folder (created if missing)")->required();
+  r->add_option("--frames", render.frames, "Number of frames")->check(CLI::Range(1, 1000000));
+  r->add_option("--fps", render.fps, "Frames per second of animation time")->check(CLI::Range(0.001, 10000.0));
+  r->add_option("--size", render.size, "Image size WxH");
+  r->add_option("--clip", render.clip, "Clip to play (default: the first)");
+  r->add_option("--clips", render.clip_files, "More files whose clips bind by joint name")->check(CLI::ExistingFile);
+  r->add_option("--time", render.time, "Render one frame at this clip time (seconds)")->check(CLI::Range(0.0, 1e9));
+  r->add_option("--instances", render.instances, "Characters on a grid, each at its own time")->check(CLI::Range(1, 4096));
+  r->add_option("--camera", render.camera, "yaw,pitch,distance in degrees, degrees, metres (default: framed)");
+  r->add_flag("--skeleton", render.skeleton, "Draw the skeleton over the mesh");
+  r->add_flag("--validate", render.validate, "Enable the Vulkan validation layer");
+
+  std::string inspect_path;
+  bool inspect_json = false;
+  auto* i = app.add_subcommand("inspect", "Print what the importer read: counts, joints, clips, materials, warnings");
+  i->add_option("model", inspect_path, "COLLADA file")->required();
+  i->add_flag("--json", inspect_json, "JSON output (schema in docs/cli.md)");
+
+  PoseArgs pose;
+  auto* p = app.add_subcommand("pose", "Write skinned vertex positions at a time as JSON (CPU or GPU skinning)");
+  p->add_option("model", pose.model, "COLLADA file")->required();
+  p->add_option("--time", pose.time, "Document time in seconds")->required();
+  p->add_option("--clip", pose.clip, "Clip (default: the first)");
+  p->add_option("--clips", pose.clip_files, "More files whose clips bind by joint name")->check(CLI::ExistingFile);
+  p->add_flag("--gpu", pose.gpu, "Skin with the real skinned.vert on the GPU and read back");
+  p->add_option("--out", pose.out, "Output file (default: stdout)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::string msg = e.what();
+    if (msg.empty()) msg = e.get_name();
+    fail(msg + " (see ossa --help)");
+    return 1;
+  }
+  if (verbose) ossa::log::setLevel(ossa::log::Level::debug);
+  try {
+    if (*v) return runView(view);
+    if (*r) return runRender(render);
+    if (*i) return runInspect(inspect_path, inspect_json);
+    if (*p) return runPose(pose);
+  } catch (const std::bad_alloc&) {
+    return fail("out of memory");
+  } catch (const std::exception& e) {
+    return fail(std::string("internal error: ") + e.what());
+  }
+  return fail("no command given (see ossa --help)");
+}

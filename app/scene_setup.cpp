@@ -1,0 +1,57 @@
+#include "scene_setup.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace ossa::app {
+
+SpawnedGrid spawnGrid(World& world, const std::vector<std::shared_ptr<const ModelResources>>& models,
+                      const std::vector<std::shared_ptr<const AnimationClip>>& clips, int count) {
+  SpawnedGrid g;
+  float spacing = 0.0f;
+  for (const auto& m : models) {
+    const vec3 e = m->bind_bounds.empty() ? vec3(1.0f) : m->bind_bounds.extent();
+    spacing = std::max(spacing, std::max(e.x, e.z) * 1.3f + 0.1f * std::max(e.y, 0.1f));
+  }
+  const int total = count * static_cast<int>(models.size());
+  const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(total))));
+  int k = 0;
+  for (std::size_t mi = 0; mi < models.size(); ++mi) {
+    for (int i = 0; i < count; ++i, ++k) {
+      const int row = k / side, col = k % side;
+      Trs t;
+      t.translation = vec3((float(col) - float(side - 1) * 0.5f) * spacing, 0.0f,
+                           (float(row) - float(side - 1) * 0.5f) * spacing);
+      const auto& clip = clips[mi];
+      Entity e = spawnCharacter(world, models[mi], t, clip);
+      if (clip && clip->duration() > 0.0f) {
+        AnimationPlayer& p = world.get<AnimationPlayer>(e);
+        p.time = clip->start() + std::fmod(float(i) * 0.37f, clip->duration());
+      }
+      g.roots.push_back(e);
+      if (!models[mi]->bind_bounds.empty()) {
+        g.bounds.add(models[mi]->bind_bounds.min + t.translation);
+        g.bounds.add(models[mi]->bind_bounds.max + t.translation);
+      }
+    }
+  }
+  return g;
+}
+
+Result<Orbit> parseCamera(const std::string& text, const Aabb& bounds) {
+  Orbit o = Orbit::framing(bounds);
+  if (text.empty()) return o;
+  std::stringstream ss(text);
+  float yaw = 0, pitch = 0, dist = 0;
+  char c1 = 0, c2 = 0;
+  if (!(ss >> yaw >> c1 >> pitch >> c2 >> dist) || c1 != ',' || c2 != ',' || !ss.eof() || !std::isfinite(yaw) ||
+      !std::isfinite(pitch) || !std::isfinite(dist) || dist <= 0.0f)
+    return makeError(Errc::invalid_argument,
+                     "--camera must be 'yaw,pitch,distance' (degrees, degrees, metres > 0), got '" + text + "'");
+  o.yaw = glm::radians(yaw);
+  o.pitch = glm::radians(pitch);
+  o.distance = dist;
+  return o;
+}
+
+}  // namespace ossa::app

@@ -1,0 +1,56 @@
+#pragma once
+// ModelResources: one imported model made ready to spawn and draw — its
+// meshes and textures on the GPU, its skeleton and clips bound for playback.
+// Immutable and shared by every character spawned from it.
+#include <memory>
+#include <string_view>
+#include <vector>
+
+#include "ossa/anim/clip.hpp"
+#include "ossa/assets/model_asset.hpp"
+#include "ossa/ecs/world.hpp"
+#include "ossa/gpu/gpu.hpp"
+
+namespace ossa {
+
+struct ModelResources {
+  struct Part {
+    std::shared_ptr<const MeshData> mesh;  ///< CPU mesh: bind pose, skin
+    MeshHandle gpu_mesh{};
+    TextureHandle texture{};               ///< none when the material has no (found) image
+    vec4 base_color{1.0f};
+  };
+  std::shared_ptr<const SkeletonData> skeleton;
+  std::vector<Part> parts;
+  std::vector<std::shared_ptr<const AnimationClip>> clips;
+  Aabb bind_bounds;  ///< bind-pose bounds of every part, model space
+
+  /// The clip named `name`, or nullptr.
+  std::shared_ptr<const AnimationClip> findClip(std::string_view name) const;
+  /// Index of the clip named `name`, or -1.
+  int clipIndex(std::string_view name) const;
+};
+
+/// Uploads the meshes and textures of `asset` and binds its clips to its
+/// skeleton. Takes ownership of the mesh data (moved into shared pointers).
+Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu, ModelAsset asset);
+
+/// Same without a GPU (handles stay empty): for CPU-only tools such as `ossa pose`.
+Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset asset);
+
+/// Binds clips read from another file to `model`'s skeleton by joint name and
+/// returns a new ModelResources with them appended (a clip matching no joint is an error).
+Result<std::shared_ptr<const ModelResources>> withClips(const ModelResources& model, const std::vector<ClipData>& clips);
+
+/// Creates a character: a root entity with Transform (at `placement`),
+/// Skeleton and AnimationPlayer (playing `clip`, may be null), plus one
+/// entity per part with a SkinnedMesh bound to the root and a Transform
+/// parented to it. Returns the root.
+Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>& model, const Trs& placement,
+                      std::shared_ptr<const AnimationClip> clip);
+
+/// One frame of the animation pipeline: advancePlayers(dt), animateSkeletons,
+/// updateTransforms, updatePalettes.
+void updateScene(World& world, float dt);
+
+}  // namespace ossa

@@ -1,0 +1,124 @@
+#include "ossa/render/model_resources.hpp"
+
+#include "ossa/anim/systems.hpp"
+
+namespace ossa {
+
+std::shared_ptr<const AnimationClip> ModelResources::findClip(std::string_view name) const {
+  int i = clipIndex(name);
+  return i < 0 ? nullptr : clips[static_cast<std::size_t>(i)];
+}
+
+int ModelResources::clipIndex(std::string_view name) const {
+  for (std::size_t i = 0; i < clips.size(); ++i)
+    if (clips[i]->name() == name) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+
+Result<std::shared_ptr<ModelResources>> buildCpu(ModelAsset& asset) {
+  auto res = std::make_shared<ModelResources>();
+  res->skeleton = std::make_shared<const SkeletonData>(std::move(asset.skeleton));
+  for (MeshData& m : asset.meshes) {
+    ModelResources::Part part;
+    if (m.material >= 0 && static_cast<std::size_t>(m.material) < asset.materials.size())
+      part.base_color = asset.materials[static_cast<std::size_t>(m.material)].base_color;
+    for (const vec3& p : m.positions) res->bind_bounds.add(vec3(m.skin.bind_shape * vec4(p, 1.0f)));
+    part.mesh = std::make_shared<const MeshData>(std::move(m));
+    res->parts.push_back(std::move(part));
+  }
+  for (const ClipData& c : asset.clips) {
+    auto bound = AnimationClip::bind(c, *res->skeleton);
+    if (!bound) {
+      Error e = bound.error();
+      e.message = "clip '" + c.name + "': " + e.message;
+      return e;
+    }
+    res->clips.push_back(std::make_shared<const AnimationClip>(std::move(*bound)));
+  }
+  return res;
+}
+
+}  // namespace
+
+Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset asset) {
+  auto r = buildCpu(asset);
+  if (!r) return r.error();
+  return std::shared_ptr<const ModelResources>(std::move(*r));
+}
+
+Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu, ModelAsset asset) {
+  std::vector<MaterialData> materials = asset.materials;
+  std::vector<ImageData> images = std::move(asset.images);
+  auto r = buildCpu(asset);
+  if (!r) return r.error();
+  ModelResources& res = **r;
+  std::vector<TextureHandle> textures(images.size());
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    if (!images[i].found) continue;
+    auto t = gpu.createTexture(images[i]);
+    if (!t) return t.error();
+    textures[i] = *t;
+  }
+  for (ModelResources::Part& part : res.parts) {
+    auto h = gpu.createMesh(*part.mesh);
+    if (!h) return h.error();
+    part.gpu_mesh = *h;
+    const int mat = part.mesh->material;
+    if (mat >= 0 && static_cast<std::size_t>(mat) < materials.size()) {
+      const int img = materials[static_cast<std::size_t>(mat)].image;
+      if (img >= 0 && static_cast<std::size_t>(img) < textures.size()) part.texture = textures[static_cast<std::size_t>(img)];
+    }
+  }
+  return std::shared_ptr<const ModelResources>(std::move(*r));
+}
+
+Result<std::shared_ptr<const ModelResources>> withClips(const ModelResources& model, const std::vector<ClipData>& clips) {
+  auto res = std::make_shared<ModelResources>(model);
+  for (const ClipData& c : clips) {
+    auto bound = AnimationClip::bind(c, *model.skeleton);
+    if (!bound) {
+      Error e = bound.error();
+      e.message = "clip '" + c.name + "': " + e.message;
+      return e;
+    }
+    res->clips.push_back(std::make_shared<const AnimationClip>(std::move(*bound)));
+  }
+  return std::shared_ptr<const ModelResources>(std::move(res));
+}
+
+Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>& model, const Trs& placement,
+                      std::shared_ptr<const AnimationClip> clip) {
+  Entity root = world.create();
+  Transform& t = world.add<Transform>(root);
+  t.translation = placement.translation;
+  t.rotation = placement.rotation;
+  t.scale = placement.scale;
+  world.add<Skeleton>(root, makeSkeleton(model->skeleton));
+  AnimationPlayer& player = world.add<AnimationPlayer>(root);
+  if (clip) {
+    player.time = clip->start();
+    player.clip = std::move(clip);
+  }
+  for (const ModelResources::Part& part : model->parts) {
+    Entity e = world.create();
+    SkinnedMesh& sm = world.add<SkinnedMesh>(e);
+    sm.mesh = part.gpu_mesh;
+    sm.texture = part.texture;
+    sm.base_color = part.base_color;
+    sm.data = part.mesh;
+    sm.skeleton = root;
+    sm.palette.assign(part.mesh->skin.joints.size(), mat4(1.0f));
+  }
+  return root;
+}
+
+void updateScene(World& world, float dt) {
+  advancePlayers(world, dt);
+  animateSkeletons(world);
+  updateTransforms(world);
+  updatePalettes(world);
+}
+
+}  // namespace ossa

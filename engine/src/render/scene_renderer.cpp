@@ -1,0 +1,79 @@
+#include "ossa/render/scene_renderer.hpp"
+
+#include <algorithm>
+
+#include "ossa/render/camera.hpp"
+
+namespace ossa {
+
+const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, float aspect,
+                                           const RenderSettings& settings) {
+  items_.clear();
+  palettes_.clear();
+  draws_.clear();
+  lines_.clear();
+  for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
+    if (!mesh.mesh || mesh.palette.empty()) continue;
+    items_.push_back({mesh.mesh.id, mesh.texture.id, e});
+  }
+  // Runs of the same mesh and texture become one instanced draw.
+  std::sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) {
+    return a.mesh != b.mesh ? a.mesh < b.mesh : (a.texture != b.texture ? a.texture < b.texture : a.entity.index < b.entity.index);
+  });
+  for (const Item& it : items_) {
+    const SkinnedMesh& mesh = world.get<SkinnedMesh>(it.entity);
+    const Transform* t = world.try_get<Transform>(mesh.skeleton);
+    const mat4 w = t ? t->world : mat4(1.0f);
+    const auto offset = static_cast<std::uint32_t>(palettes_.size());
+    std::uint32_t joints = 1;
+    if (settings.skinning) {
+      joints = static_cast<std::uint32_t>(mesh.palette.size());
+      for (const mat4& p : mesh.palette) palettes_.push_back(w * p);
+    } else {
+      palettes_.push_back(w * mesh.data->skin.bind_shape);
+    }
+    gpu::DrawItem* last = draws_.empty() ? nullptr : &draws_.back();
+    const bool same = settings.instancing && last && last->mesh.id == it.mesh && last->texture.id == it.texture &&
+                      last->joint_count == joints && last->base_color == mesh.base_color &&
+                      last->palette_offset + last->joint_count * last->instance_count == offset;
+    if (same) {
+      ++last->instance_count;
+    } else {
+      draws_.push_back({mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning});
+    }
+  }
+  if (settings.draw_skeleton) {
+    for (auto [e, skel] : world.view<const Skeleton>()) {
+      const Transform* t = world.try_get<Transform>(e);
+      const mat4 w = t ? t->world : mat4(1.0f);
+      const SkeletonData& s = *skel.asset;
+      for (std::size_t i = 0; i < s.size(); ++i) {
+        const int p = s.parents[i];
+        if (p < 0 || !s.is_joint[i] || !s.is_joint[static_cast<std::size_t>(p)]) continue;
+        const vec3 a = vec3(w * skel.model[static_cast<std::size_t>(p)][3]);
+        const vec3 b = vec3(w * skel.model[i][3]);
+        lines_.push_back({a, vec4(1.0f, 0.85f, 0.1f, 1.0f)});
+        lines_.push_back({b, vec4(1.0f, 0.3f, 0.1f, 1.0f)});
+      }
+    }
+  }
+  frame_.view = viewMatrix(camera);
+  frame_.proj = projectionMatrix(camera, aspect);
+  frame_.light_dir = settings.light_dir;
+  frame_.ambient = settings.ambient;
+  frame_.clear_color = settings.clear_color;
+  // COLLADA exporters disagree on winding often enough that characters are drawn two-sided.
+  frame_.cull_back_faces = false;
+  frame_.palettes = palettes_;
+  frame_.draws = draws_;
+  frame_.lines = lines_;
+  return frame_;
+}
+
+Status SceneRenderer::renderOffscreen(gpu::Gpu& gpu, World& world, const Camera& camera, int width, int height,
+                                      gpu::ImageRgba8* out, const RenderSettings& settings) {
+  const gpu::FrameDesc& f = build(world, camera, float(width) / float(std::max(height, 1)), settings);
+  return gpu.renderOffscreen(f, width, height, out);
+}
+
+}  // namespace ossa
