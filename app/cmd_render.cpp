@@ -62,9 +62,6 @@ int runRender(const RenderArgs& args) {
 
   World world;
   SpawnedGrid grid = spawnGrid(world, {*model}, {*clip}, args.instances);
-  auto orbit = parseCamera(args.camera, grid.bounds);
-  if (!orbit) return fail(orbit.error().message);
-  const Camera cam = orbit->camera();
   const bool single = args.time >= 0.0;
   const int frames = single ? 1 : args.frames;
   if (single)
@@ -72,6 +69,13 @@ int runRender(const RenderArgs& args) {
       auto& p = world.get<AnimationPlayer>(e);
       p.time = static_cast<float>(args.time);
     }
+  // Frame the characters as posed at the first frame (bind-pose bounds can be far from it).
+  updateScene(world, 0.0f);
+  Aabb bounds = posedBounds(world);
+  if (bounds.empty()) bounds = grid.bounds;
+  auto orbit = parseCamera(args.camera, bounds);
+  if (!orbit) return fail(orbit.error().message);
+  const Camera cam = orbit->camera();
   fs::create_directories(out, ec);
   if (ec) return fail(args.out + ": cannot create folder: " + ec.message());
 

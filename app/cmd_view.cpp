@@ -1,5 +1,344 @@
-// ossa view: placeholder until the viewer lands.
+// ossa view MODEL...: a GLFW window with an orbit camera, playback controls
+// and a Dear ImGui HUD. The loop owns the window; everything the keys, the
+// mouse, the HUD and --script do goes through view_state.hpp.
+#define GLFW_INCLUDE_NONE
+#include <GLFW/glfw3.h>
+#include <backends/imgui_impl_glfw.h>
+#include <imgui.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+
 #include "app.hpp"
+#include "ossa/assets/image_io.hpp"
+#include "ossa/core/log.hpp"
+#include "scene_setup.hpp"
+#include "view_hud.hpp"
+#include "view_script.hpp"
+#include "view_state.hpp"
+
 namespace ossa::app {
-int runView(const ViewArgs&) { return fail("view: not built yet"); }
+
+namespace {
+
+/// What the window callbacks and the per-frame polling share.
+struct Input {
+  ViewState* state = nullptr;
+  bool orbit_drag = false;  ///< left button went down outside the HUD
+  bool pan_drag = false;    ///< middle button went down outside the HUD
+  double cursor_x = 0.0, cursor_y = 0.0;
+  struct Hold {
+    int key;
+    double until;
+  };
+  std::vector<Hold> holds;  ///< keys held by the script
+
+  bool held(GLFWwindow* w, int key, double now) const {
+    if (glfwGetKey(w, key) == GLFW_PRESS) return true;
+    return std::any_of(holds.begin(), holds.end(), [&](const Hold& h) { return h.key == key && now < h.until; });
+  }
+};
+
+Input& inputOf(GLFWwindow* w) { return *static_cast<Input*>(glfwGetWindowUserPointer(w)); }
+
+// Callbacks: Dear ImGui sees every event first; the viewer acts only on what ImGui does not want.
+void keyCallback(GLFWwindow* w, int key, int scancode, int action, int mods) {
+  ImGui_ImplGlfw_KeyCallback(w, key, scancode, action, mods);
+  if (ImGui::GetIO().WantCaptureKeyboard || key == GLFW_KEY_UNKNOWN) return;
+  if (action == GLFW_PRESS) onKeyPress(*inputOf(w).state, key, false);
+  else if (action == GLFW_REPEAT) onKeyPress(*inputOf(w).state, key, true);
+}
+
+void charCallback(GLFWwindow* w, unsigned c) {
+  ImGui_ImplGlfw_CharCallback(w, c);
+  if (!ImGui::GetIO().WantCaptureKeyboard) onChar(*inputOf(w).state, c);
+}
+
+void mouseButtonCallback(GLFWwindow* w, int button, int action, int mods) {
+  ImGui_ImplGlfw_MouseButtonCallback(w, button, action, mods);
+  Input& in = inputOf(w);
+  const bool press = action == GLFW_PRESS && !ImGui::GetIO().WantCaptureMouse;
+  if (press) glfwGetCursorPos(w, &in.cursor_x, &in.cursor_y);
+  if (button == GLFW_MOUSE_BUTTON_LEFT) in.orbit_drag = press;
+  if (button == GLFW_MOUSE_BUTTON_MIDDLE) in.pan_drag = press;
+}
+
+void scrollCallback(GLFWwindow* w, double dx, double dy) {
+  ImGui_ImplGlfw_ScrollCallback(w, dx, dy);
+  if (ImGui::GetIO().WantCaptureMouse) return;
+  Orbit& o = inputOf(w).state->orbit;
+  o.distance = std::clamp(o.distance * std::pow(0.85f, float(dy)), 0.01f, 1.0e4f);
+}
+
+void focusCallback(GLFWwindow* w, int focused) { ImGui_ImplGlfw_WindowFocusCallback(w, focused); }
+void cursorEnterCallback(GLFWwindow* w, int entered) { ImGui_ImplGlfw_CursorEnterCallback(w, entered); }
+
+/// Held keys and mouse drags, scaled by the frame time.
+void pollCamera(GLFWwindow* w, Input& in, double now, float dt, int fb_height) {
+  ViewState& s = *in.state;
+  Orbit& o = s.orbit;
+  const ImGuiIO& io = ImGui::GetIO();
+  if (!io.WantCaptureKeyboard) {
+    const float turn = 1.5f * dt;  // radians per second
+    if (in.held(w, GLFW_KEY_UP, now)) o.pitch += turn;
+    if (in.held(w, GLFW_KEY_DOWN, now)) o.pitch -= turn;
+    if (s.playing) {  // while paused Left/Right step frames
+      if (in.held(w, GLFW_KEY_LEFT, now)) o.yaw -= turn;
+      if (in.held(w, GLFW_KEY_RIGHT, now)) o.yaw += turn;
+    }
+    const float zoom = std::exp(1.2f * dt);
+    if (in.held(w, GLFW_KEY_Z, now) || in.held(w, GLFW_KEY_W, now)) o.distance /= zoom;
+    if (in.held(w, GLFW_KEY_S, now)) o.distance *= zoom;
+    const float lift = o.distance * 0.6f * dt;
+    if (in.held(w, GLFW_KEY_LEFT_SHIFT, now)) o.pivot.y += lift;
+    if (in.held(w, GLFW_KEY_RIGHT_CONTROL, now)) o.pivot.y -= lift;
+  }
+  double x = 0.0, y = 0.0;
+  glfwGetCursorPos(w, &x, &y);
+  const float dx = float(x - in.cursor_x), dy = float(y - in.cursor_y);
+  in.cursor_x = x;
+  in.cursor_y = y;
+  if (in.orbit_drag && glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_LEFT) == GLFW_PRESS) {
+    o.yaw -= dx * 0.008f;
+    o.pitch += dy * 0.008f;
+  } else {
+    in.orbit_drag = false;
+  }
+  if (in.pan_drag && glfwGetMouseButton(w, GLFW_MOUSE_BUTTON_MIDDLE) == GLFW_PRESS) {
+    const Camera cam = o.camera();
+    const vec3 forward = glm::normalize(cam.target - cam.eye);
+    const vec3 right = glm::normalize(glm::cross(forward, vec3(0.0f, 1.0f, 0.0f)));
+    const vec3 up = glm::cross(right, forward);
+    const float per_pixel = 2.0f * o.distance * std::tan(cam.fov_y * 0.5f) / float(std::max(fb_height, 1));
+    o.pivot += (-right * dx + up * dy) * per_pixel;
+  } else {
+    in.pan_drag = false;
+  }
+  o.pitch = std::clamp(o.pitch, -1.45f, 1.45f);
+  o.distance = std::clamp(o.distance, 0.01f, 1.0e4f);
+}
+
+void fireScript(GLFWwindow* w, Input& in, const ScriptEvent& e, double now) {
+  ViewState& s = *in.state;
+  switch (e.kind) {
+    case ScriptEvent::Kind::key:
+      onKeyPress(s, e.key, false);
+      break;
+    case ScriptEvent::Kind::hold:
+      onKeyPress(s, e.key, false);
+      in.holds.push_back({e.key, now + e.duration});
+      break;
+    case ScriptEvent::Kind::character:
+      onChar(s, e.character);
+      break;
+    case ScriptEvent::Kind::screenshot:
+      s.screenshot_pending = true;
+      break;
+    case ScriptEvent::Kind::resize:
+      glfwSetWindowSize(w, e.width, e.height);
+      break;
+    case ScriptEvent::Kind::minimize:
+      glfwIconifyWindow(w);
+      break;
+    case ScriptEvent::Kind::restore:
+      glfwRestoreWindow(w);
+      break;
+  }
+}
+
+/// Writes the last presented frame as ossa_screenshot_NNNN.png (the first free number).
+/// Returns false (and leaves the request pending) when no frame is available yet.
+Result<bool> takeScreenshot(gpu::Gpu& gpu, const std::filesystem::path& dir) {
+  auto img = gpu.lastWindowFrame();
+  if (!img) return img.error().code == Errc::not_found ? Result<bool>(false) : Result<bool>(img.error());
+  if (img->width == 0 || img->height == 0) return false;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) return makeError(Errc::io, dir.string() + ": cannot create folder: " + ec.message());
+  std::filesystem::path path;
+  for (int n = 0;; ++n) {
+    char name[40];
+    std::snprintf(name, sizeof name, "ossa_screenshot_%04d.png", n);
+    path = dir / name;
+    if (!std::filesystem::exists(path, ec)) break;
+  }
+  OSSA_TRY(writePng(path, img->width, img->height, img->pixels));
+  std::printf("ossa: screenshot %s\n", path.string().c_str());
+  std::fflush(stdout);
+  return true;
+}
+
+/// GLFW for the whole run: terminated last.
+struct GlfwSession {
+  bool ok = false;
+  GlfwSession() { ok = glfwInit() == GLFW_TRUE; }
+  ~GlfwSession() {
+    if (ok) glfwTerminate();
+  }
+};
+
+struct WindowDeleter {
+  void operator()(GLFWwindow* w) const { glfwDestroyWindow(w); }
+};
+
+/// Dear ImGui's context and backends; shut down (after the device is idle) before the Gpu goes.
+struct ImGuiSession {
+  gpu::Gpu* gpu = nullptr;
+  bool glfw_backend = false;
+  ~ImGuiSession() {
+    if (gpu) {
+      gpu->waitIdle();
+      gpu->shutdownImGui();
+    }
+    if (glfw_backend) ImGui_ImplGlfw_Shutdown();
+    if (ImGui::GetCurrentContext()) ImGui::DestroyContext();
+  }
+};
+
+std::string glfwReason() {
+  const char* desc = nullptr;
+  glfwGetError(&desc);
+  return desc ? std::string(": ") + desc : std::string();
+}
+
+}  // namespace
+
+int runView(const ViewArgs& args) {
+  auto size = parseSize(args.size);
+  if (!size) return fail(size.error().message);
+  std::vector<ScriptEvent> script;
+  if (!args.script.empty()) {
+    auto sc = readScript(args.script);
+    if (!sc) return fail(sc.error().message);
+    script = std::move(*sc);
+  }
+
+  GlfwSession glfw;
+  if (!glfw.ok) return fail("cannot open a window (no display?)");
+  if (glfwVulkanSupported() != GLFW_TRUE) return fail("GLFW finds no Vulkan loader for windows");
+  glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
+  glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
+  const std::string title = "ossa - " + std::filesystem::path(args.models.front()).filename().string();
+  std::unique_ptr<GLFWwindow, WindowDeleter> window(
+      glfwCreateWindow(size->first, size->second, title.c_str(), nullptr, nullptr));
+  if (!window) return fail("cannot create a window" + glfwReason());
+  GLFWwindow* win = window.get();
+
+  gpu::GpuOptions go;
+  go.window = win;
+  go.vsync = args.present_mode == "fifo";
+  go.validation = args.validate;
+  go.require_validation = args.validate;
+  auto created = gpu::Gpu::create(go);
+  if (!created) return fail(describe(created.error()));
+  std::unique_ptr<gpu::Gpu> gpu_owner = std::move(*created);
+  gpu::Gpu& gpu = *gpu_owner;
+  log::debug("view: device " + gpu.deviceName());
+
+  // Declared after the Gpu: the scene goes first, then ImGui, then the device.
+  ViewState s;
+  ImGuiSession imgui;
+  s.screenshot_dir = args.screenshot_dir;
+  std::vector<std::shared_ptr<const AnimationClip>> first_clips;
+  for (const std::string& path : args.models) {
+    auto model = loadResources(path, args.clip_files, &gpu, &s.warnings);
+    if (!model) return fail(describe(model.error()));
+    auto clip = pickClip(**model, s.models.empty() ? args.clip : std::string());
+    if (!clip && !s.models.empty()) clip = pickClip(**model, "");
+    if (!clip) return fail(path + ": " + clip.error().message);
+    s.models.push_back(*model);
+    s.model_names.push_back(std::filesystem::path(path).filename().string());
+    first_clips.push_back(*clip);
+  }
+  // Other models play the clip of the same name as the first when they have one.
+  for (std::size_t i = 1; i < s.models.size(); ++i)
+    if (first_clips[0])
+      if (auto same = s.models[i]->findClip(first_clips[0]->name())) first_clips[i] = same;
+  if (first_clips[0]) s.clip = s.models[0]->clipIndex(first_clips[0]->name());
+
+  SpawnedGrid grid = spawnGrid(s.world, s.models, first_clips, args.instances);
+  for (std::size_t i = 0; i < grid.roots.size(); ++i) {
+    ViewCharacter c;
+    c.root = grid.roots[i];
+    c.model = i / std::size_t(args.instances);
+    const auto& p = s.world.get<AnimationPlayer>(c.root);
+    c.time_offset = p.clip ? p.time - p.clip->start() : 0.0f;
+    s.characters.push_back(c);
+  }
+  s.bounds = grid.bounds;
+  s.home = s.orbit = Orbit::framing(grid.bounds);
+
+  IMGUI_CHECKVERSION();
+  ImGui::CreateContext();
+  ImGuiIO& io = ImGui::GetIO();
+  io.IniFilename = nullptr;  // no imgui.ini in the user's folder
+  ImGui::StyleColorsDark();
+  if (!ImGui_ImplGlfw_InitForVulkan(win, false)) return fail("cannot initialize the Dear ImGui GLFW backend");
+  imgui.glfw_backend = true;
+  if (auto st = gpu.initImGui(); !st) return fail(describe(st.error()));
+  imgui.gpu = &gpu;
+
+  Input input;
+  input.state = &s;
+  glfwSetWindowUserPointer(win, &input);
+  glfwSetKeyCallback(win, keyCallback);
+  glfwSetCharCallback(win, charCallback);
+  glfwSetMouseButtonCallback(win, mouseButtonCallback);
+  glfwSetScrollCallback(win, scrollCallback);
+  glfwSetWindowFocusCallback(win, focusCallback);
+  glfwSetCursorEnterCallback(win, cursorEnterCallback);
+  glfwGetCursorPos(win, &input.cursor_x, &input.cursor_y);
+
+  SceneRenderer renderer;
+  std::size_t next_event = 0;
+  const double t0 = glfwGetTime();
+  double last = 0.0;
+  bool first_frame = true;
+  while (!glfwWindowShouldClose(win) && !s.quit) {
+    glfwPollEvents();
+    const double now = glfwGetTime() - t0;
+    while (next_event < script.size() && script[next_event].at <= now) fireScript(win, input, script[next_event++], now);
+    std::erase_if(input.holds, [&](const Input::Hold& h) { return h.until <= now; });
+    if (args.exit_after > 0.0 && now >= args.exit_after) break;
+    const float dt = static_cast<float>(std::min(now - last, 0.25));
+    last = now;
+
+    int fw = 0, fh = 0;
+    glfwGetFramebufferSize(win, &fw, &fh);
+    if (fw <= 0 || fh <= 0) {  // minimized: nothing to draw, wait for events without spinning
+      glfwWaitEventsTimeout(0.05);
+      continue;
+    }
+    s.frame_ms = s.frame_ms == 0.0f ? dt * 1000.0f : s.frame_ms * 0.9f + dt * 100.0f;
+
+    gpu.imguiNewFrame();
+    ImGui_ImplGlfw_NewFrame();
+    ImGui::NewFrame();
+    pollCamera(win, input, now, dt, fh);
+    drawHud(s);
+    ImGui::Render();
+
+    updateScene(s.world, first_frame ? 0.0f : dt);
+    first_frame = false;
+    const gpu::FrameDesc& frame = renderer.build(s.world, s.orbit.camera(), float(fw) / float(fh), s.settings);
+    if (auto st = gpu.renderToWindow(frame, true); !st) return fail(describe(st.error()));
+    if (s.screenshot_pending) {
+      auto taken = takeScreenshot(gpu, s.screenshot_dir);
+      if (!taken) return fail(describe(taken.error()));
+      s.screenshot_pending = !*taken;
+    }
+  }
+  if (args.validate) {
+    gpu.waitIdle();
+    auto v = gpu.validationStats();
+    if (v.errors + v.warnings > 0)
+      return fail("the Vulkan validation layer reported " + std::to_string(v.errors) + " errors and " +
+                  std::to_string(v.warnings) + " warnings");
+  }
+  return 0;
+}
+
 }  // namespace ossa::app

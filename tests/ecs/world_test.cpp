@@ -197,6 +197,16 @@ TEST(ViewRules, OtherTypesAreFree) {
   EXPECT_EQ(w.count<Name>(), 10u);
 }
 
+TEST(ViewRules, NestedViewsReadFreely) {
+  World w;
+  for (int i = 0; i < 4; ++i) w.add<Pos>(w.create(), float(i));
+  float pairs = 0;
+  for (auto [a, pa] : w.view<const Pos>())
+    for (auto [b, pb] : w.view<const Pos>())
+      if (a != b) pairs += pa.x * pb.x;
+  EXPECT_EQ(pairs, 2 * (0 * 1 + 0 * 2 + 0 * 3 + 1 * 2 + 1 * 3 + 2 * 3));
+}
+
 using ViewRulesDeathTest = ::testing::Test;
 
 TEST_F(ViewRulesDeathTest, AddingAnIteratedTypeAborts) {

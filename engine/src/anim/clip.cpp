@@ -36,7 +36,6 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
   // Match tracks to nodes; per node and channel the first non-empty track wins.
   struct Source { const Track<vec3>* t = nullptr; const Track<quat>* r = nullptr; const Track<vec3>* s = nullptr; };
   std::vector<Source> sources(skeleton.size());
-  std::vector<std::uint8_t> matched(skeleton.size(), 0);
   bool any = false;
   for (const JointTrack& track : clip.tracks) {
     std::int32_t node = -1;
@@ -50,7 +49,6 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
     OSSA_TRY(checkTrack(track.rotation, label, "rotation"));
     OSSA_TRY(checkTrack(track.scale, label, "scale"));
     any = true;
-    matched[node] = 1;
     Source& s = sources[node];
     if (!s.t && !track.translation.empty()) s.t = &track.translation;
     if (!s.r && !track.rotation.empty()) s.r = &track.rotation;
@@ -80,7 +78,6 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
     out.joints_.push_back(j);
     out.animated_[n] = 1;
   }
-  (void)matched;
   return out;
 }
 

@@ -270,6 +270,10 @@ Status Gpu::initImGui() {
   return {};
 }
 
+void Gpu::imguiNewFrame() {
+  if (impl_->imgui) ImGui_ImplVulkan_NewFrame();
+}
+
 void Gpu::shutdownImGui() {
   Impl& m = *impl_;
   if (!m.imgui) return;

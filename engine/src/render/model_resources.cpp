@@ -1,5 +1,6 @@
 #include "ossa/render/model_resources.hpp"
 
+#include "ossa/anim/skinning_job.hpp"
 #include "ossa/anim/systems.hpp"
 
 namespace ossa {
@@ -112,6 +113,27 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
     sm.palette.assign(part.mesh->skin.joints.size(), mat4(1.0f));
   }
   return root;
+}
+
+Aabb posedBounds(World& world) {
+  Aabb b;
+  std::vector<vec3> pos;
+  for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
+    if (!mesh.data || mesh.palette.empty()) continue;
+    const MeshData& m = *mesh.data;
+    pos.resize(m.positions.size());
+    anim::SkinningJob job;
+    job.palette = mesh.palette;
+    job.positions = m.positions;
+    job.joints = m.joints;
+    job.weights = m.weights;
+    job.out_positions = pos;
+    if (!job.run()) continue;
+    const Transform* t = world.try_get<Transform>(mesh.skeleton);
+    const mat4 w = t ? t->world : mat4(1.0f);
+    for (const vec3& p : pos) b.add(vec3(w * vec4(p, 1.0f)));
+  }
+  return b;
 }
 
 void updateScene(World& world, float dt) {

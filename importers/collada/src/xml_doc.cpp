@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <system_error>
@@ -195,13 +196,7 @@ Status parseList(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vect
   // Each value needs at least one character and a separator: never reserve more
   // than the text can describe.
   std::size_t capacity = static_cast<std::size_t>(end - p) / 2 + 1;
-  if (expected >= 0) {
-    if (static_cast<std::uint64_t>(expected) > capacity)
-      return doc.error(node, Errc::invalid_data,
-                       "count=" + std::to_string(expected) + " but the element's text holds at most " +
-                           std::to_string(capacity) + " " + what + " values");
-    out.reserve(static_cast<std::size_t>(expected));
-  }
+  if (expected >= 0) out.reserve(std::min(static_cast<std::size_t>(expected), capacity));
   bool comma = false;
   while (true) {
     while (p < end && isSpace(*p)) ++p;
@@ -226,12 +221,15 @@ Status parseList(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vect
 const char* parseFloatPlain(const char* s, const char* end, float& v) {
   auto [ptr, ec] = std::from_chars(s, end, v);
   if (ec == std::errc::result_out_of_range) {
-    // Underflow reads as the nearest float; overflow is reported as infinite.
-    double d = 0;
-    auto [p2, ec2] = std::from_chars(s, end, d);
-    if (ec2 != std::errc() && ec2 != std::errc::result_out_of_range) return nullptr;
-    v = static_cast<float>(d);
-    ptr = p2;
+    // Underflow reads as 0, overflow as infinite (then reported): strtod tells
+    // which, on a bounded copy of the token (a rare path).
+    char tmp[128];
+    std::size_t n = 0;
+    while (s + n < end && !isSpace(s[n]) && n + 1 < sizeof(tmp)) tmp[n] = s[n], ++n;
+    tmp[n] = '\0';
+    char* stop = nullptr;
+    double d = std::strtod(tmp, &stop);
+    v = std::abs(d) > 3.4e38 ? (d > 0 ? HUGE_VALF : -HUGE_VALF) : static_cast<float>(d);
   } else if (ec != std::errc()) {
     return nullptr;
   }

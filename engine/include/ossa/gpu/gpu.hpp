@@ -133,6 +133,8 @@ class Gpu {
   /// Initializes the Dear ImGui Vulkan backend for the window (ImGui context must exist).
   Status initImGui();
   void shutdownImGui();
+  /// Starts a Dear ImGui frame in the Vulkan backend (ImGui_ImplVulkan_NewFrame); no-op before initImGui().
+  void imguiNewFrame();
   /// Waits until the device is idle.
   void waitIdle();
 

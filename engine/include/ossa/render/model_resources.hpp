@@ -49,6 +49,10 @@ Result<std::shared_ptr<const ModelResources>> withClips(const ModelResources& mo
 Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>& model, const Trs& placement,
                       std::shared_ptr<const AnimationClip> clip);
 
+/// World-space bounds of every SkinnedMesh as currently posed (CPU skinning of
+/// the current palettes; call after updateScene). Used to frame the camera.
+Aabb posedBounds(World& world);
+
 /// One frame of the animation pipeline: advancePlayers(dt), animateSkeletons,
 /// updateTransforms, updatePalettes.
 void updateScene(World& world, float dt);

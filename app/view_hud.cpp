@@ -1,0 +1,98 @@
+#include "view_hud.hpp"
+
+#include <imgui.h>
+
+#include <cfloat>
+#include <cstdio>
+
+namespace ossa::app {
+
+namespace {
+
+void drawHelp(ViewState& s) {
+  const ImGuiViewport* vp = ImGui::GetMainViewport();
+  ImGui::SetNextWindowPos(ImVec2(vp->Pos.x + vp->Size.x * 0.5f, vp->Pos.y + vp->Size.y * 0.5f), ImGuiCond_Appearing,
+                          ImVec2(0.5f, 0.5f));
+  if (!ImGui::Begin("Keys", &s.show_help, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoCollapse)) {
+    ImGui::End();
+    return;
+  }
+  if (ImGui::BeginTable("bindings", 2, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
+    for (const KeyBinding& b : keyBindings()) {
+      ImGui::TableNextRow();
+      ImGui::TableSetColumnIndex(0);
+      ImGui::TextUnformatted(b.keys);
+      ImGui::TableSetColumnIndex(1);
+      ImGui::TextUnformatted(b.action);
+    }
+    ImGui::EndTable();
+  }
+  ImGui::TextDisabled("Keys are named by their US position (W is Z on AZERTY).");
+  ImGui::End();
+}
+
+}  // namespace
+
+void drawHud(ViewState& s) {
+  ImGui::SetNextWindowPos(ImVec2(kHudX, kHudY), ImGuiCond_Always);
+  ImGui::SetNextWindowSizeConstraints(ImVec2(kHudWidth, 0.0f), ImVec2(kHudWidth, FLT_MAX));
+  if (ImGui::Begin("Ossa", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove)) {
+    // Model summary.
+    std::size_t vertices = 0, joints = 0;
+    for (const ViewCharacter& c : s.characters) {
+      const ModelResources& m = *s.models[c.model];
+      for (const auto& part : m.parts) vertices += part.mesh ? part.mesh->positions.size() : 0;
+      joints += m.skeleton ? m.skeleton->size() : 0;
+    }
+    const std::string& name = s.model_names.empty() ? std::string() : s.model_names.front();
+    ImGui::Text("%s%s", name.c_str(), s.model_names.size() > 1 ? " (+ more)" : "");
+    ImGui::Text("%zu character%s, %zu joints, %zu vertices", s.characters.size(),
+                s.characters.size() == 1 ? "" : "s", joints, vertices);
+    ImGui::Text("frame %.2f ms (%.0f fps)", s.frame_ms, s.frame_ms > 0.0f ? 1000.0f / s.frame_ms : 0.0f);
+    ImGui::Separator();
+
+    // Playback.
+    if (ImGui::Button(s.playing ? "Pause" : "Play", ImVec2(60.0f, 0.0f))) setPlaying(s, !s.playing);
+    ImGui::SameLine();
+    bool loop = s.loop;
+    if (ImGui::Checkbox("loop", &loop)) setLoop(s, loop);
+    ImGui::SameLine();
+    bool skeleton = s.settings.draw_skeleton;
+    if (ImGui::Checkbox("skeleton", &skeleton)) s.settings.draw_skeleton = skeleton;
+    float speed = s.speed;
+    ImGui::SetNextItemWidth(-40.0f);
+    if (ImGui::SliderFloat("speed", &speed, -2.0f, 4.0f, "%.2fx")) setSpeed(s, speed);
+
+    if (auto clip = currentClip(s)) {
+      float t = currentTime(s);
+      ImGui::SetNextItemWidth(-40.0f);
+      if (ImGui::SliderFloat("time", &t, clip->start(), clip->end(), "%.3f s")) setTime(s, t);
+      ImGui::Text("clip '%s'  %.3f / %.3f s", clip->name().c_str(), currentTime(s), clip->end());
+      ImGui::Separator();
+      ImGui::TextUnformatted("Clips");
+      const auto& clips = s.models[0]->clips;
+      for (std::size_t i = 0; i < clips.size(); ++i) {
+        char label[160];
+        std::snprintf(label, sizeof label, "%zu  %s  (%.2f s)", i + 1, clips[i]->name().c_str(), clips[i]->duration());
+        if (ImGui::Selectable(label, int(i) == s.clip) && int(i) != s.clip) selectClip(s, int(i));
+      }
+    } else {
+      ImGui::TextDisabled("no clips: rest pose");
+    }
+
+    if (!s.warnings.empty()) {
+      ImGui::Separator();
+      if (ImGui::CollapsingHeader(("Import warnings (" + std::to_string(s.warnings.size()) + ")").c_str())) {
+        ImGui::PushTextWrapPos(0.0f);
+        for (const std::string& w : s.warnings) ImGui::BulletText("%s", w.c_str());
+        ImGui::PopTextWrapPos();
+      }
+    }
+    ImGui::Separator();
+    ImGui::TextDisabled("H or ? for the keys");
+  }
+  ImGui::End();
+  if (s.show_help) drawHelp(s);
+}
+
+}  // namespace ossa::app

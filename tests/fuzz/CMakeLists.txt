@@ -1,0 +1,14 @@
+# libFuzzer targets (OSSA_FUZZ=ON, clang only). scripts/fuzz.sh configures a
+# separate build-fuzz/ with clang++ and
+#   CMAKE_CXX_FLAGS=-fsanitize=fuzzer-no-link,address,undefined
+# so every library the target links is instrumented for coverage; only the
+# fuzz executable itself links the libFuzzer driver (-fsanitize=fuzzer).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(STATUS "OSSA_FUZZ: ${CMAKE_CXX_COMPILER_ID} is not Clang; fuzz targets skipped (use scripts/fuzz.sh)")
+  return()
+endif()
+
+add_executable(fuzz_collada ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_collada.cpp)
+target_link_libraries(fuzz_collada PRIVATE Ossa::collada Ossa::engine)
+target_compile_options(fuzz_collada PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(fuzz_collada PRIVATE -fsanitize=fuzzer,address,undefined)
