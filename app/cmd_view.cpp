@@ -246,8 +246,8 @@ int runView(const ViewArgs& args) {
   for (const std::string& path : args.models) {
     auto model = loadResources(path, args.clip_files, &gpu, &s.warnings);
     if (!model) return fail(describe(model.error()));
+    // --clip names the first model's clip; the others start with their first.
     auto clip = pickClip(**model, s.models.empty() ? args.clip : std::string());
-    if (!clip && !s.models.empty()) clip = pickClip(**model, "");
     if (!clip) return fail(path + ": " + clip.error().message);
     s.models.push_back(*model);
     s.model_names.push_back(std::filesystem::path(path).filename().string());

@@ -50,7 +50,8 @@ variant("vertex_weights_count_huge.dae", '<vertex_weights count="4">', '<vertex_
 variant("vertex_weights_count_wrong.dae", '<vertex_weights count="4">', '<vertex_weights count="3">')
 variant("ibm_count_short.dae", 'source="#skin-ibm-array" count="2"', 'source="#skin-ibm-array" count="3"')
 variant("bind_shape_short.dae", "<bind_shape_matrix>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1<", "<bind_shape_matrix>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0<")
-variant("anim_key_count_mismatch.dae", 'count="2">0 90<', 'count="3">0 90 180<')
+variant("anim_key_count_mismatch.dae", 'count="2">0 90</float_array>\n<technique_common><accessor source="#anim-out-array" count="2"',
+        'count="1">0</float_array>\n<technique_common><accessor source="#anim-out-array" count="1"')
 
 # --- indices -----------------------------------------------------------------
 variant("p_index_out_of_range.dae", "<p>0 0 1 1 2 2 3 3</p>", "<p>0 0 1 1 2 2 7 3</p>")
@@ -125,3 +126,10 @@ def chunk(kind, data):
 png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 60000, 60000, 8, 6, 0, 0, 0))
 png += chunk(b"IDAT", zlib.compress(b"\x00" * 64)) + chunk(b"IEND", b"")
 raw("huge.png", png)
+
+# A 1x1 texture so that the variants above carry no "image not found" warning.
+png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", 1, 1, 8, 6, 0, 0, 0))
+png += chunk(b"IDAT", zlib.compress(b"\x00\xff\x80\x40\xff")) + chunk(b"IEND", b"")
+raw("tex.png", png)
+# The unbroken document (positive control; also the base of the generated cases).
+raw("valid.dae", OK.encode())

@@ -1,0 +1,178 @@
+// The `ossa` program as a user runs it: help, errors, inspect, render, pose.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "ossa/assets/image_io.hpp"
+#include "ossa/gpu/gpu.hpp"
+#include "support/process.hpp"
+
+namespace ossa {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run;
+
+const std::string kExe = OSSA_EXE;
+const std::string kSample = std::string(OSSA_SOURCE_DIR) + "/assets/character.dae";
+
+fs::path scratch(const std::string& name) {
+  const char* env = std::getenv("OSSA_TEST_OUT");
+  fs::path p = fs::path(env ? env : "test_out") / "cli" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+void expectOneErrorLine(const test::ProcessResult& r, const std::string& contains) {
+  EXPECT_TRUE(r.exited) << "killed by signal " << r.status;
+  EXPECT_EQ(r.status, 1);
+  auto lines = r.errLines();
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_EQ(lines[0].rfind("ossa: error: ", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find(contains), std::string::npos) << lines[0];
+}
+
+TEST(Cli, HelpListsEveryCommand) {
+  auto r = run({kExe, "--help"});
+  EXPECT_EQ(r.status, 0);
+  for (const char* sub : {"view", "render", "inspect", "pose"}) EXPECT_NE(r.out.find(sub), std::string::npos) << sub;
+  auto rr = run({kExe, "render", "--help"});
+  EXPECT_EQ(rr.status, 0);
+  for (const char* opt : {"--out", "--frames", "--fps", "--size", "--clip", "--time", "--instances", "--camera"})
+    EXPECT_NE(rr.out.find(opt), std::string::npos) << opt;
+  auto rp = run({kExe, "pose", "--help"});
+  EXPECT_NE(rp.out.find("--gpu"), std::string::npos);
+}
+
+TEST(Cli, VersionPrintsTheVersion) {
+  auto r = run({kExe, "--version"});
+  EXPECT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("ossa 0."), std::string::npos) << r.out;
+}
+
+TEST(Cli, MissingFileIsOneErrorLine) {
+  expectOneErrorLine(run({kExe, "inspect", "/nonexistent/model.dae"}), "/nonexistent/model.dae");
+  expectOneErrorLine(run({kExe, "render", "/nonexistent/model.dae", "--out", "/tmp/x"}), "/nonexistent/model.dae");
+}
+
+TEST(Cli, BadFlagIsOneErrorLine) {
+  expectOneErrorLine(run({kExe, "inspect", kSample, "--bogus"}), "--bogus");
+  expectOneErrorLine(run({kExe, "render", kSample, "--out", "/tmp/x", "--frames", "-3"}), "--frames");
+  expectOneErrorLine(run({kExe, "render", kSample, "--out", "/tmp/x", "--size", "12by3"}), "--size");
+  expectOneErrorLine(run({kExe}), "subcommand");
+}
+
+TEST(Cli, BrokenModelNamesFileAndLine) {
+  auto dir = scratch("broken");
+  const auto f = dir / "broken.dae";
+  std::ofstream(f) << "<?xml version=\"1.0\"?>\n<COLLADA version=\"1.4.1\">\n  <asset>\n  </assetx>\n</COLLADA>\n";
+  auto r = run({kExe, "inspect", f.string()});
+  expectOneErrorLine(r, f.string() + ":4");
+}
+
+TEST(Cli, UnknownClipIsAnError) {
+  auto dir = scratch("unknown_clip");
+  expectOneErrorLine(run({kExe, "render", kSample, "--out", dir.string(), "--clip", "dance"}), "dance");
+  EXPECT_TRUE(fs::is_empty(dir)) << "a failed render left files behind";
+}
+
+TEST(Cli, InspectJsonFollowsTheSchema) {
+  auto r = run({kExe, "inspect", kSample, "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["format"], "collada");
+  EXPECT_EQ(j["up_axis"], "Y_UP");
+  EXPECT_DOUBLE_EQ(j["unit_meter"].get<double>(), 1.0);
+  ASSERT_EQ(j["meshes"].size(), 1u);
+  const auto& m = j["meshes"][0];
+  for (const char* k : {"name", "vertices", "triangles", "source_positions", "material", "skinned", "max_influences"})
+    EXPECT_TRUE(m.contains(k)) << k;
+  EXPECT_GT(m["vertices"].get<int>(), 1000);
+  EXPECT_EQ(m["triangles"].get<int>(), 5568);
+  EXPECT_EQ(m["source_positions"].get<int>(), 2812);
+  EXPECT_TRUE(m["skinned"].get<bool>());
+  EXPECT_EQ(m["max_influences"].get<int>(), 4);
+  EXPECT_EQ(j["skeleton"]["joints"].get<int>(), 14);
+  EXPECT_EQ(j["skeleton"]["names"].size(), j["skeleton"]["parents"].size());
+  std::vector<std::string> clips;
+  for (const auto& c : j["clips"]) clips.push_back(c["name"]);
+  EXPECT_EQ(clips, (std::vector<std::string>{"idle", "walk", "wave"}));
+  ASSERT_EQ(j["images"].size(), 1u);
+  EXPECT_TRUE(j["images"][0]["found"].get<bool>());
+  EXPECT_TRUE(j["materials"][0]["base_color"].is_array());
+  EXPECT_TRUE(j["warnings"].is_array());
+}
+
+TEST(Cli, RenderWritesNonBlankFramesThatMove) {
+  if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
+  auto dir = scratch("render");
+  auto r = run({kExe, "render", kSample, "--out", dir.string(), "--frames", "4", "--fps", "6", "--size", "160x200",
+                "--clip", "walk", "--validate"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::vector<ImageData> frames;
+  for (int i = 0; i < 4; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%04d.png", i);
+    auto img = loadImage(dir / name);
+    ASSERT_TRUE(img) << img.error().str();
+    EXPECT_EQ(img->width, 160);
+    EXPECT_EQ(img->height, 200);
+    frames.push_back(std::move(*img));
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 4) << "stray files in the output";
+  const std::uint8_t* bg = frames[0].rgba.data();  // corner pixel: the clear colour
+  for (std::size_t f = 0; f < frames.size(); ++f) {
+    std::size_t fg = 0, moved = 0;
+    for (std::size_t i = 0; i < frames[f].rgba.size(); i += 4) {
+      fg += std::abs(int(frames[f].rgba[i]) - int(bg[0])) + std::abs(int(frames[f].rgba[i + 2]) - int(bg[2])) > 20;
+      if (f > 0) moved += frames[f].rgba[i] != frames[f - 1].rgba[i];
+    }
+    EXPECT_GT(fg, 1000u) << "frame " << f << " is (nearly) blank";
+    if (f > 0) {
+      EXPECT_GT(moved, 100u) << "frame " << f << " equals the one before";
+    }
+  }
+}
+
+TEST(Cli, PoseOnCpuAndGpuAgree) {
+  if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
+  auto dir = scratch("pose");
+  for (const char* t : {"0.25", "0.8"}) {
+    auto cpu = run({kExe, "pose", kSample, "--time", t, "--clip", "walk", "--out", (dir / "cpu.json").string()});
+    auto gpu = run({kExe, "pose", kSample, "--time", t, "--clip", "walk", "--gpu", "--out", (dir / "gpu.json").string()});
+    ASSERT_EQ(cpu.status, 0) << cpu.err;
+    ASSERT_EQ(gpu.status, 0) << gpu.err;
+    auto a = nlohmann::json::parse(test::slurp(dir / "cpu.json"));
+    auto b = nlohmann::json::parse(test::slurp(dir / "gpu.json"));
+    EXPECT_EQ(a["skinning"], "cpu");
+    EXPECT_EQ(b["skinning"], "gpu");
+    EXPECT_EQ(a["space"], "engine");
+    EXPECT_EQ(a["clip"], "walk");
+    ASSERT_EQ(a["meshes"].size(), 1u);
+    const auto& pa = a["meshes"][0]["positions"];
+    const auto& pb = b["meshes"][0]["positions"];
+    const auto& rest = a["meshes"][0]["rest"];
+    ASSERT_EQ(pa.size(), pb.size());
+    ASSERT_EQ(pa.size(), a["meshes"][0]["source_index"].size());
+    double worst = 0, moved = 0;
+    for (std::size_t i = 0; i < pa.size(); ++i)
+      for (int k = 0; k < 3; ++k) {
+        worst = std::max(worst, std::abs(pa[i][k].get<double>() - pb[i][k].get<double>()));
+        moved = std::max(moved, std::abs(pa[i][k].get<double>() - rest[i][k].get<double>()));
+      }
+    EXPECT_LE(worst, 1e-5 * 1.8) << "CPU and GPU disagree at t=" << t;
+    EXPECT_GT(moved, 0.01) << "the pose equals the rest pose";
+  }
+}
+
+TEST(Cli, PoseRefusesADirectoryAsOutput) {
+  auto dir = scratch("pose_dir");
+  expectOneErrorLine(run({kExe, "pose", kSample, "--time", "0", "--out", dir.string()}), dir.string());
+  EXPECT_TRUE(fs::is_empty(dir));
+}
+
+}  // namespace
+}  // namespace ossa

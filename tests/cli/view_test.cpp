@@ -1,0 +1,220 @@
+// `ossa view` under a real X server (Xvfb when DISPLAY is unset) with scripted
+// input: screenshots taken by the program show the character, the HUD and a
+// clip change; resizing and minimizing do not break it; errors are one line.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "ossa/assets/image_io.hpp"
+#include "ossa/gpu/gpu.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct RunResult {
+  int status = -1;
+  std::string out, err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+fs::path outDir(const std::string& name) {
+  const char* env = std::getenv("OSSA_TEST_OUT");
+  fs::path dir = fs::path(env ? env : fs::temp_directory_path().string()) / "view" / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+/// Runs `ossa ARGS` through /bin/sh; `prefix` goes before the executable (env, xvfb-run).
+RunResult runOssa(const std::string& args, const fs::path& dir, const std::string& prefix = "") {
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = prefix + " " + quote(OSSA_EXE) + " " + args + " >" + quote(out.string()) + " 2>" +
+                          quote(err.string()) + " </dev/null";
+  const int raw = std::system(cmd.c_str());
+  RunResult r;
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + (WIFSIGNALED(raw) ? WTERMSIG(raw) : 0);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+int lineCount(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+bool haveXvfbRun() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
+
+/// "" when DISPLAY is set, an xvfb-run prefix when it is not; nullopt-like "!" when neither.
+std::string displayPrefix() {
+  const char* d = std::getenv("DISPLAY");
+  if (d && *d) return "";
+  if (haveXvfbRun()) return "xvfb-run -a -s '-screen 0 1280x1024x24'";
+  return "!";
+}
+
+std::string model() { return std::string(OSSA_SOURCE_DIR) + "/assets/character.dae"; }
+
+// Colours the viewer draws with (RenderSettings::clear_color, ImGui's dark WindowBg with alpha 0.94).
+constexpr float kClear[3] = {0.08f, 0.09f, 0.11f};
+constexpr float kWindowBg = 0.06f, kWindowAlpha = 0.94f;
+// The HUD's rectangle (app/view_hud.hpp: kHudX, kHudY, kHudWidth).
+constexpr int kHudX = 8, kHudY = 8, kHudW = 280;
+
+int channelDiff(const std::uint8_t* p, const float rgb[3]) {
+  int d = 0;
+  for (int c = 0; c < 3; ++c) d = std::max(d, std::abs(int(p[c]) - int(rgb[c] * 255.0f + 0.5f)));
+  return d;
+}
+
+struct Shot {
+  ossa::ImageData img;
+  const std::uint8_t* at(int x, int y) const { return &img.rgba[(std::size_t(y) * img.width + x) * 4]; }
+};
+
+Shot load(const fs::path& p) {
+  auto r = ossa::loadImage(p);
+  EXPECT_TRUE(r) << p << ": " << (r ? "" : r.error().str());
+  return Shot{r ? std::move(*r) : ossa::ImageData{}};
+}
+
+/// Pixels right of the HUD that are far from the clear colour: the character.
+int characterPixels(const Shot& s) {
+  int n = 0;
+  for (int y = 0; y < s.img.height; ++y)
+    for (int x = kHudX + kHudW + 4; x < s.img.width; ++x) n += channelDiff(s.at(x, y), kClear) > 40;
+  return n;
+}
+
+/// Pixels of the HUD's left padding column that have ImGui's window background over the clear colour.
+int hudBackgroundPixels(const Shot& s) {
+  float bg[3];
+  for (int c = 0; c < 3; ++c) bg[c] = kWindowBg * kWindowAlpha + kClear[c] * (1.0f - kWindowAlpha);
+  int n = 0;
+  const int x = kHudX + 4;  // inside the 8-pixel window padding: nothing but background there
+  for (int y = kHudY + 24; y < std::min(s.img.height, kHudY + 200); ++y)
+    n += channelDiff(s.at(x, y), bg) <= 3 && channelDiff(s.at(x, y), kClear) > 3;
+  return n;
+}
+
+/// Pixels of ImGui's blue widgets (frames, buttons, title bar) inside the HUD rectangle.
+int hudWidgetPixels(const Shot& s) {
+  int n = 0;
+  for (int y = kHudY; y < std::min(s.img.height, kHudY + 300); ++y)
+    for (int x = kHudX; x < kHudX + kHudW; ++x) {
+      const std::uint8_t* p = s.at(x, y);
+      n += int(p[2]) - int(p[0]) > 35;
+    }
+  return n;
+}
+
+int differingPixels(const Shot& a, const Shot& b) {
+  if (a.img.width != b.img.width || a.img.height != b.img.height) return a.img.width * a.img.height;
+  int n = 0;
+  for (int y = 0; y < a.img.height; ++y)
+    for (int x = 0; x < a.img.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        if (std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) > 10) {
+          ++n;
+          break;
+        }
+  return n;
+}
+
+}  // namespace
+
+TEST(ViewCli, MissingModelIsOneErrorLine) {
+  const fs::path dir = outDir("missing");
+  RunResult r = runOssa("view " + quote((dir / "no_such.dae").string()), dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err.rfind("ossa: error: ", 0), 0u) << r.err;
+  EXPECT_EQ(lineCount(r.err), 1) << r.err;
+}
+
+TEST(ViewCli, BadScriptIsOneErrorLineNamingTheLine) {
+  const fs::path dir = outDir("bad_script");
+  std::ofstream(dir / "script.txt") << "0.5 key N\n1.0 key NO_SUCH_KEY\n";
+  RunResult r = runOssa("view " + quote(model()) + " --script " + quote((dir / "script.txt").string()), dir);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err.rfind("ossa: error: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("script.txt:2:"), std::string::npos) << r.err;
+  EXPECT_EQ(lineCount(r.err), 1) << r.err;
+}
+
+TEST(ViewCli, NoDisplayIsOneErrorLine) {
+  const fs::path dir = outDir("no_display");
+  RunResult r = runOssa("view " + quote(model()) + " --exit-after 1", dir, "env -u DISPLAY -u WAYLAND_DISPLAY");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.err, "ossa: error: cannot open a window (no display?)\n");
+}
+
+TEST(ViewWindow, ScriptedSessionShowsCharacterHudAndClipChange) {
+  const std::string prefix = displayPrefix();
+  if (prefix == "!") GTEST_SKIP() << "no DISPLAY and no xvfb-run";
+  if (!ossa::gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
+  const fs::path dir = outDir("session");
+  const fs::path shots = dir / "shots";
+  std::ofstream(dir / "script.txt") << "# scripted session of view_test.cpp\n"
+                                       "1.0 screenshot\n"
+                                       "1.4 key N\n"
+                                       "2.4 screenshot\n"
+                                       "2.6 key K\n"
+                                       "2.8 resize 500 380\n"
+                                       "3.1 resize 720 540\n"
+                                       "3.4 resize 640 480\n"
+                                       "3.7 minimize\n"
+                                       "4.0 restore\n"
+                                       "4.3 key SPACE\n"
+                                       "4.4 key RIGHT\n"
+                                       "4.5 char ?\n"
+                                       "5.0 screenshot\n";
+  RunResult r = runOssa("view " + quote(model()) + " --size 640x480 --script " + quote((dir / "script.txt").string()) +
+                            " --exit-after 6 --screenshot-dir " + quote(shots.string()),
+                        dir, prefix);
+  ASSERT_EQ(r.status, 0) << "stderr:\n" << r.err << "stdout:\n" << r.out;
+  EXPECT_EQ(r.err.find("ossa: error"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("ossa: clip '"), std::string::npos) << r.out;  // N changed the clip
+  const fs::path a = shots / "ossa_screenshot_0000.png", b = shots / "ossa_screenshot_0001.png",
+                 c = shots / "ossa_screenshot_0002.png";
+  ASSERT_TRUE(fs::exists(a)) << r.out;
+  ASSERT_TRUE(fs::exists(b)) << r.out;
+  ASSERT_TRUE(fs::exists(c)) << r.out;
+  EXPECT_NE(r.out.find(a.string()), std::string::npos) << r.out;  // the path is printed
+
+  const Shot sa = load(a), sb = load(b), sc = load(c);
+  ASSERT_EQ(sa.img.width, 640);
+  ASSERT_EQ(sa.img.height, 480);
+  EXPECT_EQ(sc.img.width, 640) << "the window came back to 640x480 after the resizes";
+  EXPECT_EQ(sc.img.height, 480);
+  for (const Shot* s : {&sa, &sb, &sc}) {
+    std::printf("view_test: %dx%d character=%d hud_background=%d hud_widgets=%d\n", s->img.width, s->img.height,
+                characterPixels(*s), hudBackgroundPixels(*s), hudWidgetPixels(*s));
+    EXPECT_GT(characterPixels(*s), 2000) << "the character is drawn";
+    EXPECT_GT(hudBackgroundPixels(*s), 60) << "the HUD window's background is at its corner";
+    EXPECT_GT(hudWidgetPixels(*s), 800) << "the HUD's widgets are drawn";
+  }
+  std::printf("view_test: differing pixels %d\n", differingPixels(sa, sb));
+  EXPECT_GT(differingPixels(sa, sb), 500) << "the clip change shows (pose and HUD text)";
+}
