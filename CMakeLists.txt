@@ -44,6 +44,7 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 add_subdirectory(engine)
 add_subdirectory(importers/collada)
 add_subdirectory(tools)
+add_subdirectory(examples)
 
 if(OSSA_BUILD_APP)
   find_package(CLI11 REQUIRED)

@@ -297,6 +297,7 @@ int runView(const ViewArgs& args) {
   const double t0 = glfwGetTime();
   double last = 0.0;
   bool first_frame = true;
+  bool minimized = false;
   while (!glfwWindowShouldClose(win) && !s.quit) {
     glfwPollEvents();
     const double now = glfwGetTime() - t0;
@@ -309,9 +310,13 @@ int runView(const ViewArgs& args) {
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(win, &fw, &fh);
     if (fw <= 0 || fh <= 0) {  // minimized: nothing to draw, wait for events without spinning
+      if (!minimized) log::debug("view: minimized, not drawing");
+      minimized = true;
       glfwWaitEventsTimeout(0.05);
       continue;
     }
+    if (minimized) log::debug("view: restored to " + std::to_string(fw) + "x" + std::to_string(fh));
+    minimized = false;
     s.frame_ms = s.frame_ms == 0.0f ? dt * 1000.0f : s.frame_ms * 0.9f + dt * 100.0f;
 
     gpu.imguiNewFrame();

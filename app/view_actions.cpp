@@ -1,4 +1,5 @@
 // The viewer's actions and its key bindings (see view_state.hpp).
+#define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
 
 #include <algorithm>

@@ -45,9 +45,12 @@ void drawHud(ViewState& s) {
       joints += m.skeleton ? m.skeleton->size() : 0;
     }
     const std::string& name = s.model_names.empty() ? std::string() : s.model_names.front();
-    ImGui::Text("%s%s", name.c_str(), s.model_names.size() > 1 ? " (+ more)" : "");
-    ImGui::Text("%zu character%s, %zu joints, %zu vertices", s.characters.size(),
-                s.characters.size() == 1 ? "" : "s", joints, vertices);
+    if (s.model_names.size() > 1)
+      ImGui::Text("%s (+%zu more)", name.c_str(), s.model_names.size() - 1);
+    else
+      ImGui::TextUnformatted(name.c_str());
+    ImGui::Text("%zu character%s: %zu joints, %zu vertices", s.characters.size(), s.characters.size() == 1 ? "" : "s",
+                joints, vertices);
     ImGui::Text("frame %.2f ms (%.0f fps)", s.frame_ms, s.frame_ms > 0.0f ? 1000.0f / s.frame_ms : 0.0f);
     ImGui::Separator();
 

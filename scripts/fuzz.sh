@@ -61,6 +61,9 @@ set +e
   -print_final_stats=1 -artifact_prefix="$CRASHES/" ${OSSA_FUZZ_ARGS:-} 2>&1 | tee "$BUILD/last-run.log" >&2
 rc=${PIPESTATUS[0]}
 set -e
+# One line per run (date, seconds asked, executions, exit status) for docs/reliability.md.
+execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$BUILD/last-run.log" | tail -1)
+printf '%s\t%s\t%s\t%s\n' "$(date -u +%FT%TZ)" "$SECONDS_TO_RUN" "${execs:-?}" "$rc" >> "$BUILD/runs.tsv"
 if [ "$rc" -ne 0 ]; then
   echo "ossa fuzz: the fuzzer found a problem (exit $rc); see $CRASHES/ and $BUILD/last-run.log" >&2
   exit "$rc"

@@ -38,3 +38,20 @@ endif()
 # Architecture: only engine/src/gpu includes Vulkan; importers never do.
 add_test(NAME Arch.OnlyGpuIncludesVulkan
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_vulkan_includes.cmake)
+
+# The README's C++ example runs and writes a non-blank frame.
+if(TARGET ossa_example_crowd)
+  add_test(NAME Api.ReadmeExample
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:ossa_example_crowd> -DMODEL=${PROJECT_SOURCE_DIR}/assets/character.dae
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out/readme_example.png -P ${CMAKE_CURRENT_SOURCE_DIR}/support/run_example.cmake)
+  add_test(NAME Docs.ReadmeShowsTheExample
+    COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/crowd.cpp
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_readme_example.cmake)
+endif()
+
+# find_package(Ossa) works from an installed tree.
+add_test(NAME Package.InstallAndConsume
+  COMMAND ${CMAKE_COMMAND} -DBUILD=${PROJECT_BINARY_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/package
+          -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer -DMODEL=${PROJECT_SOURCE_DIR}/assets/character.dae
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_consume.cmake)
+set_tests_properties(Package.InstallAndConsume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -81,7 +81,7 @@ std::string model() { return std::string(OSSA_SOURCE_DIR) + "/assets/character.d
 constexpr float kClear[3] = {0.08f, 0.09f, 0.11f};
 constexpr float kWindowBg = 0.06f, kWindowAlpha = 0.94f;
 // The HUD's rectangle (app/view_hud.hpp: kHudX, kHudY, kHudWidth).
-constexpr int kHudX = 8, kHudY = 8, kHudW = 280;
+constexpr int kHudX = 8, kHudY = 8, kHudW = 300;
 
 int channelDiff(const std::uint8_t* p, const float rgb[3]) {
   int d = 0;
@@ -179,7 +179,7 @@ TEST(ViewWindow, ScriptedSessionShowsCharacterHudAndClipChange) {
   std::ofstream(dir / "script.txt") << "# scripted session of view_test.cpp\n"
                                        "1.0 screenshot\n"
                                        "1.4 key N\n"
-                                       "2.4 screenshot\n"
+                                       "2.4 key F12\n"
                                        "2.6 key K\n"
                                        "2.8 resize 500 380\n"
                                        "3.1 resize 720 540\n"

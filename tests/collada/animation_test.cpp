@@ -176,6 +176,29 @@ TEST(ColladaAnimation, BezierIsEvaluatedAndBaked) {
   EXPECT_NEAR(t.translation.values[2].x, 10.0f * (3 * 0.04f - 2 * 0.008f), 1e-3f);  // not the linear 2.0
 }
 
+TEST(ColladaAnimation, BezierWithOneDimensionalTangents) {
+  // 1D tangents (ColladaMaya 2.x) are slopes per segment: flat tangents (0) at
+  // both keys give the same ease-in-out as flat 2D handles.
+  Sampler s;
+  s.target = "n/t.X";
+  s.times = "0 1";
+  s.values = "0 10";
+  s.interp = "BEZIER BEZIER";
+  s.tan_stride = 1;
+  s.in_tan = "0 0";
+  s.out_tan = "0 0";
+  ImportOptions o;
+  o.bake_rate = 4.0f;
+  auto r = importText(animDoc("<translate sid=\"t\">0 0 0</translate>", animation(s)), o);
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  const JointTrack& t = onlyTrack(*r);
+  ASSERT_EQ(t.translation.times.size(), 5u);
+  for (std::size_t i = 0; i < t.translation.times.size(); ++i) {
+    float u = t.translation.times[i];
+    EXPECT_NEAR(t.translation.values[i].x, 10.0f * (3 * u * u - 2 * u * u * u), 1e-3f) << "t=" << u;
+  }
+}
+
 TEST(ColladaAnimation, BezierWithUnevenHandlesSolvesForTime) {
   // Handles pulled in time: x(s) is not s, the importer must solve x(s) = t.
   Sampler s;

@@ -278,3 +278,75 @@ TEST(ColladaErrors, BinaryGarbage) {
 
 }  // namespace
 }  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+TEST(ColladaErrors, AccessorWithFewParamsStillNeedsThreeValues) {
+  // One <param> and stride 3 but the array ends early: POSITION reads 3 values per element.
+  std::string text = replaced(kBase, "count=\"12\">0 0 0 1 0 0 1 1 0 0 1 0<", "count=\"10\">0 0 0 1 0 0 1 1 0 0<");
+  text = replaced(text, "<param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/><param name=\"Z\" type=\"float\"/>",
+                  "<param name=\"X\" type=\"float\"/>");
+  expectError(text, {Errc::invalid_data, lineOf(text, "<source id=\"quad-pos\">"), "reads past the end of its array of 10 values", "source[@id='quad-pos']"});
+}
+
+TEST(ColladaErrors, AnimationOutputTooNarrow) {
+  std::string text = replaced(kBase, "target=\"j1/rz.ANGLE\"", "target=\"j1/rz\"");
+  expectError(text, {Errc::invalid_data, lineOf(text, "<source id=\"anim-out\">"), "OUTPUT has stride 1 but target 'j1/rz' needs 4", ""});
+}
+
+}  // namespace
+}  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+// Deterministic mutations of the base document (truncations, digit and
+// punctuation swaps): every one either imports or fails with an Error that has a
+// message; none crashes (run this under OSSA_SANITIZE to catch memory errors).
+TEST(ColladaErrors, MutationsNeverCrash) {
+  std::uint32_t seed = 12345;
+  auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
+  const char swaps[] = {'-', '9', '0', '<', '>', '"', '#', ' ', 'e', '.', 'x', '/'};
+  int failures = 0, successes = 0;
+  const auto path = writeFixture(kBase);
+  for (int i = 0; i < 3000; ++i) {
+    std::string text = kBase;
+    if (i % 5 == 0) {
+      text.resize(next() % text.size());
+    } else {
+      for (int k = 0, n = 1 + static_cast<int>(next() % 4); k < n; ++k) text[next() % text.size()] = swaps[next() % sizeof(swaps)];
+    }
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+    auto r = importFile(path);
+    if (r.ok()) {
+      ++successes;
+    } else {
+      ++failures;
+      EXPECT_FALSE(r.error().message.empty());
+    }
+  }
+  EXPECT_GT(failures, 0);
+  EXPECT_GT(successes, 0);
+}
+
+}  // namespace
+}  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+TEST(ColladaErrors, BezierBakingIsBounded) {
+  // A Bezier segment of 10^9 seconds would bake to 6 * 10^10 keys at 60 Hz.
+  std::string text = replaced(kBase, ">0 1</float_array>", ">0 1000000000</float_array>");
+  text = replaced(text, "<sampler id=\"anim-s\"><input semantic=\"INPUT\" source=\"#anim-in\"/><input semantic=\"OUTPUT\" source=\"#anim-out\"/></sampler>",
+                  "<source id=\"anim-ip\"><Name_array id=\"anim-ip-a\" count=\"2\">BEZIER BEZIER</Name_array></source>\n"
+                  "<source id=\"anim-t\"><float_array id=\"anim-t-a\" count=\"2\">0 0</float_array></source>\n"
+                  "<sampler id=\"anim-s\"><input semantic=\"INPUT\" source=\"#anim-in\"/><input semantic=\"OUTPUT\" source=\"#anim-out\"/>"
+                  "<input semantic=\"INTERPOLATION\" source=\"#anim-ip\"/><input semantic=\"IN_TANGENT\" source=\"#anim-t\"/>"
+                  "<input semantic=\"OUT_TANGENT\" source=\"#anim-t\"/></sampler>");
+  expectError(text, {Errc::invalid_data, lineOf(text, "<channel source"), "would bake to more than 1000000 keys", "channel"});
+}
+
+}  // namespace
+}  // namespace ossa::test

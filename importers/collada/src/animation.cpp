@@ -17,6 +17,9 @@ namespace {
 
 enum class Interp : std::uint8_t { linear, step, bezier, hermite };
 
+/// More keys than this for one node (about 4.6 hours at 60 Hz) is a hostile file.
+constexpr std::size_t kMaxKeysPerNode = 1'000'000;
+
 struct Curve {
   std::vector<float> times;
   const Source* output = nullptr;
@@ -42,8 +45,18 @@ float tangentX(const Curve& c, const Source* s, std::size_t key, std::size_t com
   float seg = in ? (key > 0 ? t0 - c.times[key - 1] : 0.0f) : (key + 1 < c.times.size() ? c.times[key + 1] - t0 : 0.0f);
   return in ? t0 - seg / 3.0f : t0 + seg / 3.0f;
 }
+/// The tangent's value component as given (2D: the control point's value; 1D: a Hermite-style tangent).
 float tangentY(const Curve& c, const Source* s, std::size_t key, std::size_t comp) {
   return c.tan2d ? s->at(key, comp * 2 + 1) : s->at(key, comp);
+}
+/// The Bezier control value of a key's tangent. 2D tangents are control points;
+/// 1D tangents (older exporters, e.g. ColladaMaya 2.x) are slopes per segment,
+/// whose control value is the key's value -/+ a third of the tangent.
+float controlY(const Curve& c, const Source* s, std::size_t key, std::size_t comp, bool in) {
+  float t = tangentY(c, s, key, comp);
+  if (c.tan2d) return t;
+  float v = c.output->at(key, comp);
+  return in ? v - t / 3.0f : v + t / 3.0f;
 }
 
 float bezier(float p0, float c0, float c1, float p1, float s) {
@@ -73,7 +86,7 @@ float evaluate(const Curve& c, float t, std::size_t k) {
     case Interp::bezier: {
       float cx0 = std::clamp(tangentX(c, c.out_tan, i, k, false), t0, t1);
       float cx1 = std::clamp(tangentX(c, c.in_tan, i + 1, k, true), t0, t1);
-      float cy0 = tangentY(c, c.out_tan, i, k), cy1 = tangentY(c, c.in_tan, i + 1, k);
+      float cy0 = controlY(c, c.out_tan, i, k, false), cy1 = controlY(c, c.in_tan, i + 1, k, true);
       // x(s) is monotonic with the control times clamped into [t0, t1]: bisect for s.
       float lo = 0.0f, hi = 1.0f, u = s;
       for (int it = 0; it < 40; ++it) {
@@ -244,6 +257,7 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
         return doc.error(c.curve.output->node, Errc::invalid_data,
                          "OUTPUT has stride " + std::to_string(c.curve.output->stride) + " but target '" + target + "' needs " +
                              std::to_string(dim) + " values per key");
+      OSSA_TRY(requireWidth(doc, c.curve.output, dim));
       if (input->count == 0) continue;
       c.curve.times.resize(input->count);
       for (std::size_t i = 0; i < input->count; ++i) {
@@ -273,9 +287,9 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
           else if (t->stride >= 2 * dim && !(dim == 1 && t->stride == 1)) c.curve.tan2d = true;
           else if (t->stride < dim) ok = false;
         }
-        if (ok && c.curve.tan2d)
+        if (ok)
           for (const Source* t : tans)
-            if (t->stride < 2 * dim) ok = false;
+            if (!t->fits(c.curve.tan2d ? 2 * dim : dim)) ok = false;
         if (!ok) {
           doc.warn("target '" + target + "': BEZIER/HERMITE keys without usable IN_TANGENT/OUT_TANGENT are read as LINEAR");
           for (Interp& i : c.curve.interp)
@@ -365,12 +379,17 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
           if (cv.interp[i] == Interp::bezier || cv.interp[i] == Interp::hermite) {
             float span = cv.times[i + 1] - cv.times[i];
             std::size_t steps = static_cast<std::size_t>(std::ceil(span * rate));
-            steps = std::min<std::size_t>(steps, 100000);
-            for (std::size_t k = 1; k < steps; ++k) times.push_back(cv.times[i] + span * static_cast<float>(k) / static_cast<float>(steps));
+            steps = std::min<std::size_t>(steps, kMaxKeysPerNode + 1);
+            for (std::size_t k = 1; k < steps && times.size() <= kMaxKeysPerNode; ++k)
+              times.push_back(cv.times[i] + span * static_cast<float>(k) / static_cast<float>(steps));
           }
         }
         if (cv.times.size() == 1) allStep = false;
       }
+      if (times.size() > kMaxKeysPerNode)
+        return doc.error(nc.front()->xml, Errc::invalid_data,
+                         "the animation of node '" + skeleton.names[static_cast<std::size_t>(node)] + "' would bake to more than " +
+                             std::to_string(kMaxKeysPerNode) + " keys (lower ImportOptions::bake_rate)");
       std::sort(times.begin(), times.end());
       times.erase(std::unique(times.begin(), times.end(), [](float a, float b) { return std::abs(a - b) <= 1e-6f; }), times.end());
 

@@ -29,7 +29,14 @@ struct Source {
   std::size_t count = 0;               ///< accessor count (elements)
   std::size_t stride = 1;              ///< accessor stride
   std::size_t offset = 0;              ///< accessor offset
+  std::size_t length = 0;               ///< values in the whole array
+  std::size_t params = 0;               ///< <param> children of the accessor
   bool is_names = false;
+
+  /// True when every element has `width` readable values.
+  bool fits(std::size_t width) const {
+    return count == 0 || (width <= stride && offset + (count - 1) * stride + width <= length);
+  }
 
   float at(std::size_t i, std::size_t k) const { return floats[offset + i * stride + k]; }
   std::string_view name(std::size_t i) const { return names[offset + i * stride]; }
@@ -97,6 +104,9 @@ bool parseLooseFloat(std::string_view s, float& out);
 
 /// The <source> at "#id" (with accessor), cached; needs `min_stride` components.
 Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride);
+
+/// An error unless every element of `src` has `width` values inside its array.
+Status requireWidth(const Doc& doc, const Source* src, std::size_t width);
 
 /// Child named `name` of `node` or an error at `node`.
 Result<pugi::xml_node> requireChild(const Doc& doc, pugi::xml_node node, const char* name);

@@ -371,6 +371,7 @@ Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_v
       OSSA_TRY(parseNames(doc, array, *cnt, src->names));
       length = src->names.size();
     }
+    src->length = length;
     pugi::xml_node accessor = node.child("technique_common").child("accessor");
     if (!accessor) {
       src->count = length;
@@ -392,6 +393,7 @@ Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_v
       src->count = static_cast<std::size_t>(*count);
       src->stride = static_cast<std::size_t>(*stride);
       src->offset = static_cast<std::size_t>(*offset);
+      src->params = params;
       std::uint64_t need = src->count == 0 ? 0 : src->offset + (src->count - 1) * src->stride + std::max<std::size_t>(params, 1);
       if (need > length)
         return doc.error(accessor, Errc::invalid_data,
@@ -402,10 +404,19 @@ Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_v
     it = doc.sources.emplace(node.internal_object(), std::move(src)).first;
   }
   const Source* s = it->second.get();
-  if (s->stride < min_stride)
-    return doc.error(s->node, Errc::invalid_data,
-                     "source stride " + std::to_string(s->stride) + " is too small: " + std::to_string(min_stride) + " values per element are needed");
+  OSSA_TRY(requireWidth(doc, s, min_stride));
   return s;
+}
+
+Status requireWidth(const Doc& doc, const Source* s, std::size_t width) {
+  if (s->stride < width)
+    return doc.error(s->node, Errc::invalid_data,
+                     "source stride " + std::to_string(s->stride) + " is too small: " + std::to_string(width) + " values per element are needed");
+  if (!s->fits(width))
+    return doc.error(s->node, Errc::invalid_data,
+                     "accessor (count=" + std::to_string(s->count) + ", stride=" + std::to_string(s->stride) + ", offset=" +
+                         std::to_string(s->offset) + ") reads past the end of its array of " + std::to_string(s->length) + " values");
+  return {};
 }
 
 }  // namespace ossa::collada

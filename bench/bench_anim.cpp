@@ -1,0 +1,270 @@
+// Animation runtime throughput, the ozz-animation comparison workload of issue 6:
+// 1000 characters, a skeleton of J joints, a 2 s clip with 61 rotation keys per
+// joint (random unit axis, angle up to 0.5 rad, fixed seed), constant
+// translation and scale (one key each); every character at its own time.
+//
+//   BM_SampleCompose/J/C     per frame: SamplingJob + LocalToModelJob per character (one thread)
+//   BM_SampleCompose_MT/J/C  the same frame split over 2 threads; each iteration also runs the
+//                            single-thread frame, so `speedup` compares the two side by side
+//   BM_Crossfade/J/C         two clips sampled, BlendJob, LocalToModelJob
+//   BM_Palette/J/C           PaletteJob (model x inverse bind x bind shape)
+//
+// Counter ns_per_joint: CPU time (real time for _MT) per joint per frame.
+#include <benchmark/benchmark.h>
+
+#include <atomic>
+#include <barrier>
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <memory>
+#include <random>
+#include <thread>
+#include <vector>
+
+#include "ossa/anim/blend_job.hpp"
+#include "ossa/anim/clip.hpp"
+#include "ossa/anim/local_to_model_job.hpp"
+#include "ossa/anim/palette_job.hpp"
+#include "ossa/anim/sampling_job.hpp"
+
+namespace {
+
+using namespace ossa;
+
+constexpr float kClipSeconds = 2.0f;
+constexpr int kRotationKeys = 61;
+constexpr float kFrameDt = 1.0f / 60.0f;
+
+SkeletonData makeSkeleton(int joints) {
+  SkeletonData s;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> off(-0.2f, 0.2f);
+  for (int i = 0; i < joints; ++i) {
+    s.names.push_back("joint" + std::to_string(i));
+    // A bushy tree like a humanoid with fingers: spine chain, then branches.
+    s.parents.push_back(i == 0 ? -1 : (i < 4 ? i - 1 : (i % 3 == 0 ? i / 3 : i - 1)));
+    Trs t;
+    t.translation = vec3(off(rng), 0.1f + std::abs(off(rng)), off(rng));
+    s.rest.push_back(t);
+    s.rest_matrix.push_back(toMatrix(t));
+    s.is_joint.push_back(true);
+  }
+  return s;
+}
+
+quat randomRotation(std::mt19937& rng) {
+  std::normal_distribution<float> n(0.0f, 1.0f);
+  std::uniform_real_distribution<float> a(0.0f, 0.5f);
+  vec3 axis(n(rng), n(rng), n(rng));
+  axis = glm::normalize(axis);
+  return glm::angleAxis(a(rng), axis);
+}
+
+ClipData makeClip(const SkeletonData& s, unsigned seed) {
+  ClipData c;
+  c.name = "bench" + std::to_string(seed);
+  c.start = 0.0f;
+  c.end = kClipSeconds;
+  std::mt19937 rng(seed);
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    JointTrack t;
+    t.name = s.names[j];
+    t.translation.times = {0.0f};
+    t.translation.values = {s.rest[j].translation};
+    t.scale.times = {0.0f};
+    t.scale.values = {vec3(1.0f)};
+    quat prev(1, 0, 0, 0);
+    for (int k = 0; k < kRotationKeys; ++k) {
+      t.rotation.times.push_back(kClipSeconds * float(k) / float(kRotationKeys - 1));
+      quat q = randomRotation(rng);
+      if (glm::dot(q, prev) < 0.0f) q = -q;  // consecutive keys on the same hemisphere
+      t.rotation.values.push_back(q);
+      prev = q;
+    }
+    c.tracks.push_back(std::move(t));
+  }
+  return c;
+}
+
+/// The characters of one benchmark: per character a local pose and model matrices.
+struct Crowd {
+  SkeletonData skeleton;
+  AnimationClip clip_a, clip_b;
+  SkinData skin;
+  std::vector<Trs> local, blend;  // characters x joints
+  std::vector<mat4> model, palette;
+  std::vector<float> time;        // per character
+  int joints = 0, characters = 0;
+
+  Crowd(int j, int c)
+      : skeleton(makeSkeleton(j)),
+        clip_a(*AnimationClip::bind(makeClip(skeleton, 11), skeleton)),
+        clip_b(*AnimationClip::bind(makeClip(skeleton, 23), skeleton)),
+        joints(j), characters(c) {
+    const std::size_t n = std::size_t(j) * std::size_t(c);
+    local.resize(n);
+    blend.resize(n);
+    model.resize(n);
+    palette.resize(n);
+    time.resize(std::size_t(c));
+    for (int i = 0; i < c; ++i) time[std::size_t(i)] = std::fmod(float(i) * 0.7371f, kClipSeconds);
+    std::mt19937 rng(3);
+    for (int i = 0; i < j; ++i) {
+      skin.joints.push_back(i);
+      Trs t;
+      t.translation = -vec3(0.1f * float(i % 5), 0.05f * float(i), 0.0f);
+      t.rotation = randomRotation(rng);
+      skin.inverse_bind.push_back(toMatrix(t));
+    }
+  }
+
+  std::span<Trs> localOf(int c) { return {local.data() + std::size_t(c) * std::size_t(joints), std::size_t(joints)}; }
+  std::span<Trs> blendOf(int c) { return {blend.data() + std::size_t(c) * std::size_t(joints), std::size_t(joints)}; }
+  std::span<mat4> modelOf(int c) { return {model.data() + std::size_t(c) * std::size_t(joints), std::size_t(joints)}; }
+  std::span<mat4> paletteOf(int c) {
+    return {palette.data() + std::size_t(c) * std::size_t(joints), std::size_t(joints)};
+  }
+
+  void advance() {
+    for (float& t : time) {
+      t += kFrameDt;
+      if (t >= kClipSeconds) t -= kClipSeconds;
+    }
+  }
+
+  /// Sample + local->model for characters [first, last).
+  void sampleCompose(int first, int last) {
+    for (int c = first; c < last; ++c) {
+      anim::SamplingJob{&clip_a, time[std::size_t(c)], skeleton.rest, localOf(c)}.run();
+      anim::LocalToModelJob ltm;
+      ltm.parents = skeleton.parents;
+      ltm.local = localOf(c);
+      ltm.rest_matrix = skeleton.rest_matrix;
+      ltm.animated = clip_a.animated();
+      ltm.output = modelOf(c);
+      ltm.run();
+    }
+  }
+};
+
+/// ns per joint from a rate counter: value N * 1e-9, rate + invert = seconds / (N * 1e-9).
+benchmark::Counter nsPerJoint(const benchmark::State& state, int joints, int characters) {
+  return benchmark::Counter(double(state.iterations()) * joints * characters * 1e-9,
+                            benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+
+void BM_SampleCompose(benchmark::State& state) {
+  const int joints = int(state.range(0)), characters = int(state.range(1));
+  Crowd crowd(joints, characters);
+  for (auto _ : state) {
+    crowd.advance();
+    crowd.sampleCompose(0, characters);
+    benchmark::DoNotOptimize(crowd.model.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_joint"] = nsPerJoint(state, joints, characters);
+}
+BENCHMARK(BM_SampleCompose)->Args({16, 1000})->Args({64, 1000})->Args({128, 1000})->Unit(benchmark::kMicrosecond);
+
+/// One helper thread that runs a task when the main thread arrives at the barrier.
+class Helper {
+ public:
+  explicit Helper(std::function<void()> task)
+      : task_(std::move(task)), start_(2), done_(2), thread_([this] { loop(); }) {}
+  ~Helper() {
+    stop_.store(true);
+    start_.arrive_and_wait();
+    thread_.join();
+  }
+  /// Starts the helper's task, runs `mine` here, waits for both.
+  template <class F>
+  void run(F&& mine) {
+    start_.arrive_and_wait();
+    mine();
+    done_.arrive_and_wait();
+  }
+
+ private:
+  void loop() {
+    for (;;) {
+      start_.arrive_and_wait();
+      if (stop_.load()) return;
+      task_();
+      done_.arrive_and_wait();
+    }
+  }
+  std::function<void()> task_;
+  std::barrier<> start_, done_;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;
+};
+
+void BM_SampleCompose_MT(benchmark::State& state) {
+  const int joints = int(state.range(0)), characters = int(state.range(1));
+  Crowd crowd(joints, characters);
+  const int half = characters / 2;
+  Helper helper([&] { crowd.sampleCompose(half, characters); });
+  using clock = std::chrono::steady_clock;
+  double st_ns = 0, mt_ns = 0;
+  for (auto _ : state) {
+    crowd.advance();
+    const auto t0 = clock::now();
+    crowd.sampleCompose(0, characters);  // single-thread frame, same data, same time
+    const auto t1 = clock::now();
+    helper.run([&] { crowd.sampleCompose(0, half); });
+    const auto t2 = clock::now();
+    benchmark::DoNotOptimize(crowd.model.data());
+    benchmark::ClobberMemory();
+    st_ns += std::chrono::duration<double, std::nano>(t1 - t0).count();
+    mt_ns += std::chrono::duration<double, std::nano>(t2 - t1).count();
+  }
+  const double per = double(state.iterations()) * joints * characters;
+  state.counters["ns_per_joint_1t"] = st_ns / per;
+  state.counters["ns_per_joint_2t"] = mt_ns / per;
+  state.counters["speedup"] = mt_ns > 0 ? st_ns / mt_ns : 0.0;
+}
+BENCHMARK(BM_SampleCompose_MT)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+void BM_Crossfade(benchmark::State& state) {
+  const int joints = int(state.range(0)), characters = int(state.range(1));
+  Crowd crowd(joints, characters);
+  std::vector<float> time_b(crowd.time.size());
+  for (std::size_t i = 0; i < time_b.size(); ++i) time_b[i] = std::fmod(crowd.time[i] + 0.31f, kClipSeconds);
+  for (auto _ : state) {
+    crowd.advance();
+    for (int c = 0; c < characters; ++c) {
+      const float w = float(c % 100) / 100.0f;  // fades in progress at every stage
+      anim::SamplingJob{&crowd.clip_a, crowd.time[std::size_t(c)], crowd.skeleton.rest, crowd.localOf(c)}.run();
+      anim::SamplingJob{&crowd.clip_b, time_b[std::size_t(c)], crowd.skeleton.rest, crowd.blendOf(c)}.run();
+      anim::BlendJob{crowd.localOf(c), crowd.blendOf(c), w, crowd.localOf(c)}.run();
+      anim::LocalToModelJob ltm;
+      ltm.parents = crowd.skeleton.parents;
+      ltm.local = crowd.localOf(c);
+      ltm.rest_matrix = crowd.skeleton.rest_matrix;
+      ltm.output = crowd.modelOf(c);
+      ltm.run();
+    }
+    benchmark::DoNotOptimize(crowd.model.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_joint"] = nsPerJoint(state, joints, characters);
+}
+BENCHMARK(BM_Crossfade)->Args({64, 1000})->Unit(benchmark::kMicrosecond);
+
+void BM_Palette(benchmark::State& state) {
+  const int joints = int(state.range(0)), characters = int(state.range(1));
+  Crowd crowd(joints, characters);
+  crowd.sampleCompose(0, characters);
+  for (auto _ : state) {
+    for (int c = 0; c < characters; ++c) anim::PaletteJob{crowd.modelOf(c), &crowd.skin, crowd.paletteOf(c)}.run();
+    benchmark::DoNotOptimize(crowd.palette.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["ns_per_joint"] = nsPerJoint(state, joints, characters);
+}
+BENCHMARK(BM_Palette)->Args({64, 1000})->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,204 @@
+// Import throughput and peak memory: Ossa's COLLADA importer (the full import
+// `ossa inspect` does: deduplicated, indexed, skinned, GPU-ready meshes,
+// skeleton, clips, decoded textures) side by side with Assimp reading the same
+// file with no post-processing (BM_Import_Assimp_Raw, which does less work) and
+// with Triangulate | JoinIdenticalVertices | LimitBoneWeights (_Post).
+//
+// MB/s: SetBytesProcessed(file size). Peak memory: counter peak_rss_mb, the
+// ru_maxrss of a fresh child process (this program re-executed with
+// --rss-child) that imports the file once; peak_rss_delta_mb subtracts that
+// child's ru_maxrss before the import (libraries, loader), so it is the import's own peak.
+//
+// The _Post variant on the large files takes about a minute per import: it
+// runs (Iterations(1)) only with OSSA_BENCH_SLOW=1, otherwise on astroBoy only.
+#include <benchmark/benchmark.h>
+
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "ossa/assets/importer.hpp"
+#include "ossa/collada/collada_importer.hpp"
+
+#ifdef OSSA_HAVE_ASSIMP
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#endif
+
+namespace fs = std::filesystem;
+
+namespace {
+
+enum class Kind { ossa, assimp_raw, assimp_post };
+
+const char* kindName(Kind k) {
+  switch (k) {
+    case Kind::ossa: return "ossa";
+    case Kind::assimp_raw: return "assimp_raw";
+    case Kind::assimp_post: return "assimp_post";
+  }
+  return "?";
+}
+
+#ifdef OSSA_HAVE_ASSIMP
+constexpr unsigned kPostFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_LimitBoneWeights;
+#endif
+
+/// One import; returns false on failure (message on stderr). Keeps the result
+/// alive until it returns, so the peak includes the imported data.
+bool importOnce(Kind kind, const fs::path& file) {
+  if (kind == Kind::ossa) {
+    ossa::ImporterRegistry registry;
+    registry.add(ossa::makeColladaImporter());
+    auto asset = registry.import(file);
+    if (!asset) {
+      std::fprintf(stderr, "ossa import failed: %s\n", asset.error().str().c_str());
+      return false;
+    }
+    benchmark::DoNotOptimize(asset->meshes.data());
+    return true;
+  }
+#ifdef OSSA_HAVE_ASSIMP
+  Assimp::Importer importer;
+  const aiScene* scene = importer.ReadFile(file.string(), kind == Kind::assimp_post ? kPostFlags : 0u);
+  if (!scene) {
+    std::fprintf(stderr, "assimp import failed: %s\n", importer.GetErrorString());
+    return false;
+  }
+  benchmark::DoNotOptimize(scene->mMeshes);
+  return true;
+#else
+  return false;
+#endif
+}
+
+long maxRssKb() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return u.ru_maxrss;  // kilobytes on Linux
+}
+
+/// Child mode: import once, print "before after" ru_maxrss in kB.
+int rssChild(const char* kind, const char* file) {
+  Kind k = Kind::ossa;
+  if (std::strcmp(kind, "assimp_raw") == 0) k = Kind::assimp_raw;
+  if (std::strcmp(kind, "assimp_post") == 0) k = Kind::assimp_post;
+  const long before = maxRssKb();
+  if (!importOnce(k, file)) return 1;
+  std::printf("%ld %ld\n", before, maxRssKb());
+  return 0;
+}
+
+struct Rss {
+  double peak_mb = 0, delta_mb = 0;
+  bool ok = false;
+};
+
+/// Peak RSS of one import in a fresh process (fork + exec of this program).
+Rss measureRss(Kind kind, const fs::path& file) {
+  static std::map<std::string, Rss> cache;  // one child per (importer, file) per run
+  const std::string key = std::string(kindName(kind)) + "|" + file.string();
+  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  Rss r;
+  int fds[2];
+  if (pipe(fds) != 0) return r;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    dup2(fds[1], STDOUT_FILENO);
+    close(fds[0]);
+    close(fds[1]);
+    const std::string f = file.string();
+    execl("/proc/self/exe", "bench_import", "--rss-child", kindName(kind), f.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(fds[1]);
+  std::string text;
+  char buf[256];
+  ssize_t n;
+  while ((n = read(fds[0], buf, sizeof buf)) > 0) text.append(buf, static_cast<std::size_t>(n));
+  close(fds[0]);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  long before = 0, after = 0;
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && std::sscanf(text.c_str(), "%ld %ld", &before, &after) == 2) {
+    r.peak_mb = double(after) / 1024.0;
+    r.delta_mb = double(after - before) / 1024.0;
+    r.ok = true;
+  }
+  cache[key] = r;
+  return r;
+}
+
+void BM_Import(benchmark::State& state, Kind kind, fs::path file) {
+  std::error_code ec;
+  const auto bytes = fs::file_size(file, ec);
+  if (ec) {
+    state.SkipWithError(("missing file " + file.string()).c_str());
+    return;
+  }
+  for (auto _ : state) {
+    if (!importOnce(kind, file)) {
+      state.SkipWithError("import failed");
+      return;
+    }
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(bytes) * state.iterations());
+  const Rss rss = measureRss(kind, file);
+  state.counters["peak_rss_mb"] = rss.peak_mb;
+  state.counters["peak_rss_delta_mb"] = rss.delta_mb;
+  state.counters["file_mb"] = double(bytes) / (1024.0 * 1024.0);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc == 4 && std::strcmp(argv[1], "--rss-child") == 0) return rssChild(argv[2], argv[3]);
+
+  const fs::path data = OSSA_BENCH_DATA_DIR;
+  const fs::path corpus = OSSA_CORPUS_DIR;
+  struct File {
+    std::string label;
+    fs::path path;
+    bool large;
+  };
+  const std::vector<File> files = {
+      {"large.dae", data / "large.dae", true},
+      {"large_polylist.dae", data / "large_polylist.dae", true},
+      {"astroBoy_walk.dae", corpus / "SaschaWillems_Vulkan/data/models/astroboy/astroBoy_walk.dae", false},
+      {"model.dae", corpus / "TheThinMatrix_OpenGL-Animation/Resources/res/model.dae", false},
+  };
+  const char* slow_env = std::getenv("OSSA_BENCH_SLOW");
+  const bool slow = slow_env && std::strcmp(slow_env, "1") == 0;
+
+  for (const File& f : files) {
+    benchmark::RegisterBenchmark(("BM_Import_Ossa/" + f.label).c_str(), BM_Import, Kind::ossa, f.path)
+        ->Unit(benchmark::kMillisecond);
+#ifdef OSSA_HAVE_ASSIMP
+    benchmark::RegisterBenchmark(("BM_Import_Assimp_Raw/" + f.label).c_str(), BM_Import, Kind::assimp_raw, f.path)
+        ->Unit(benchmark::kMillisecond);
+    if (!f.large) {
+      if (f.label == "astroBoy_walk.dae" || slow)
+        benchmark::RegisterBenchmark(("BM_Import_Assimp_Post/" + f.label).c_str(), BM_Import, Kind::assimp_post, f.path)
+            ->Unit(benchmark::kMillisecond);
+    } else if (slow) {
+      benchmark::RegisterBenchmark(("BM_Import_Assimp_Post/" + f.label).c_str(), BM_Import, Kind::assimp_post, f.path)
+          ->Unit(benchmark::kMillisecond)
+          ->Iterations(1);
+    }
+#endif
+  }
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

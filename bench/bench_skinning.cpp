@@ -1,0 +1,204 @@
+// Skinning and frames (issue 6 §3).
+//
+//   BM_CpuSkinning/V         SkinningJob over V vertices, 4 influences each, positions + normals,
+//                            one core; items_per_second = vertices/s
+//   BM_Frame/C/S             C characters of the ~10k-vertex sample (density 2), each at its own
+//                            time, 1280x720 offscreen on the Vulkan device (lavapipe here).
+//                            S = 1: animated + GPU-skinned frame (updateScene + build + render);
+//                            S = 0: the same meshes drawn static (RenderSettings::skinning =
+//                            false, no animation), the baseline. Real time, GPU work included
+//                            (Gpu::waitIdle after each frame).
+// Counters of BM_Frame: anim_ms (updateScene), build_ms (SceneRenderer::build: world x palette
+// into the frame array), upload_ms (memcpy of the frame's palettes, the bytes uploadFrameData
+// copies into the mapped storage buffer), palette_share = (build + upload) / frame.
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "ossa/anim/skinning_job.hpp"
+#include "ossa/assets/importer.hpp"
+#include "ossa/collada/collada_importer.hpp"
+#include "ossa/ecs/world.hpp"
+#include "ossa/gpu/gpu.hpp"
+#include "ossa/render/camera.hpp"
+#include "ossa/render/model_resources.hpp"
+#include "ossa/render/scene_renderer.hpp"
+
+namespace {
+
+using namespace ossa;
+namespace fs = std::filesystem;
+
+constexpr int kWidth = 1280, kHeight = 720;
+
+void BM_CpuSkinning(benchmark::State& state) {
+  const std::size_t n = std::size_t(state.range(0));
+  constexpr int kJoints = 64;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), w01(0.05f, 1.0f);
+  std::uniform_int_distribution<int> ji(0, kJoints - 1);
+  std::vector<mat4> palette(kJoints);
+  for (mat4& m : palette) {
+    const quat q = glm::normalize(quat(u(rng), u(rng), u(rng), u(rng)));
+    m = toMatrix(Trs{vec3(u(rng), u(rng), u(rng)), q, vec3(1.0f)});
+  }
+  std::vector<vec3> pos(n), nrm(n), out_p(n), out_n(n);
+  std::vector<u16vec4> joints(n);
+  std::vector<vec4> weights(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pos[i] = vec3(u(rng), u(rng), u(rng));
+    nrm[i] = glm::normalize(vec3(u(rng), u(rng), u(rng)) + vec3(0, 0, 0.01f));
+    joints[i] = u16vec4(ji(rng), ji(rng), ji(rng), ji(rng));
+    vec4 w(w01(rng), w01(rng), w01(rng), w01(rng));
+    weights[i] = w / (w.x + w.y + w.z + w.w);
+  }
+  anim::SkinningJob job;
+  job.palette = palette;
+  job.positions = pos;
+  job.normals = nrm;
+  job.joints = joints;
+  job.weights = weights;
+  job.out_positions = out_p;
+  job.out_normals = out_n;
+  for (auto _ : state) {
+    if (!job.run()) {
+      state.SkipWithError("SkinningJob rejected the mesh");
+      return;
+    }
+    benchmark::DoNotOptimize(out_p.data());
+    benchmark::DoNotOptimize(out_n.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(std::int64_t(n) * state.iterations());
+  state.counters["Mvertices_per_s"] =
+      benchmark::Counter(double(n) * double(state.iterations()) * 1e-6, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CpuSkinning)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
+/// One Gpu and one imported model for the whole run.
+struct Device {
+  std::unique_ptr<gpu::Gpu> gpu;
+  std::shared_ptr<const ModelResources> model;
+  std::string error;
+  std::uint32_t vertices = 0;
+};
+
+Device& device() {
+  static Device d = [] {
+    Device r;
+    if (!gpu::Gpu::available()) {
+      r.error = "no Vulkan device";
+      return r;
+    }
+    gpu::GpuOptions o;
+    o.validation = false;  // measure the driver, not the layer
+    auto g = gpu::Gpu::create(o);
+    if (!g) {
+      r.error = g.error().str();
+      return r;
+    }
+    r.gpu = std::move(*g);
+    ImporterRegistry reg;
+    reg.add(makeColladaImporter());
+    auto asset = reg.import(fs::path(OSSA_BENCH_DATA_DIR) / "char10k.dae");
+    if (!asset) {
+      r.error = asset.error().str();
+      return r;
+    }
+    for (const MeshData& m : asset->meshes) r.vertices += std::uint32_t(m.vertexCount());
+    auto model = createModelResources(*r.gpu, std::move(*asset));
+    if (!model) {
+      r.error = model.error().str();
+      return r;
+    }
+    r.model = *model;
+    return r;
+  }();
+  return d;
+}
+
+void BM_Frame(benchmark::State& state) {
+  Device& dev = device();
+  if (!dev.gpu || !dev.model) {
+    state.SkipWithError(dev.error.c_str());
+    return;
+  }
+  const int characters = int(state.range(0));
+  const bool skinned = state.range(1) != 0;
+  World world;
+  auto clip = dev.model->findClip("walk");
+  if (!clip && !dev.model->clips.empty()) clip = dev.model->clips.front();
+  const int side = int(std::ceil(std::sqrt(double(characters))));
+  for (int i = 0; i < characters; ++i) {
+    Trs place;
+    place.translation = vec3(float(i % side) * 0.9f, 0.0f, -float(i / side) * 0.9f);
+    Entity root = spawnCharacter(world, dev.model, place, clip);
+    auto& p = world.get<AnimationPlayer>(root);
+    if (p.clip) p.time = p.clip->start() + std::fmod(float(i) * 0.377f, p.clip->duration());
+  }
+  updateScene(world, 0.0f);
+  Aabb bounds = posedBounds(world);
+  const Camera camera = Orbit::framing(bounds, 0.8f, 0.5f, 0.3f).camera();
+  RenderSettings settings;
+  settings.skinning = skinned;
+  SceneRenderer renderer;
+  std::vector<mat4> upload_scratch;
+  // Warm-up: targets, palette buffers and pipelines are created on first use.
+  for (int i = 0; i < 3; ++i) {
+    if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, nullptr, settings).ok()) {
+      state.SkipWithError("renderOffscreen failed");
+      return;
+    }
+  }
+  dev.gpu->waitIdle();
+  using clock = std::chrono::steady_clock;
+  double anim_ns = 0, build_ns = 0, upload_ns = 0, frame_ns = 0;
+  const float aspect = float(kWidth) / float(kHeight);
+  for (auto _ : state) {
+    const auto t0 = clock::now();
+    if (skinned) updateScene(world, 1.0f / 60.0f);
+    const auto t1 = clock::now();
+    const gpu::FrameDesc& frame = renderer.build(world, camera, aspect, settings);
+    const auto t2 = clock::now();
+    // The host write of the palettes (what uploadFrameData memcpy's into the mapped buffer).
+    upload_scratch.resize(frame.palettes.size());
+    std::memcpy(upload_scratch.data(), frame.palettes.data(), frame.palettes.size_bytes());
+    benchmark::ClobberMemory();
+    const auto t3 = clock::now();
+    if (!dev.gpu->renderOffscreen(frame, kWidth, kHeight, nullptr).ok()) {
+      state.SkipWithError("renderOffscreen failed");
+      return;
+    }
+    dev.gpu->waitIdle();
+    const auto t4 = clock::now();
+    auto ns = [](auto a, auto b) { return std::chrono::duration<double, std::nano>(b - a).count(); };
+    anim_ns += ns(t0, t1);
+    build_ns += ns(t1, t2);
+    upload_ns += ns(t2, t3);
+    // The frame as it would run: the copy above is a measurement only, not part of it.
+    frame_ns += ns(t0, t4) - ns(t2, t3);
+  }
+  const double it = double(state.iterations());
+  state.counters["anim_ms"] = anim_ns / it * 1e-6;
+  state.counters["build_ms"] = build_ns / it * 1e-6;
+  state.counters["upload_ms"] = upload_ns / it * 1e-6;
+  state.counters["frame_ms"] = frame_ns / it * 1e-6;
+  state.counters["palette_share"] = frame_ns > 0 ? (build_ns + upload_ns) / frame_ns : 0.0;
+  state.counters["vertices"] = double(dev.vertices) * characters;
+  state.counters["palette_kb"] = double(renderer.paletteCount() * sizeof(mat4)) / 1024.0;
+}
+BENCHMARK(BM_Frame)
+    ->ArgsProduct({{1, 16, 64}, {0, 1}})
+    ->ArgNames({"chars", "skinned"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();

@@ -1,0 +1,28 @@
+# Installs the build into a temporary prefix, configures and builds the
+# consumer project against it, and runs it on the sample character.
+set(prefix ${WORK}/prefix)
+file(REMOVE_RECURSE ${WORK})
+execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix} RESULT_VARIABLE r OUTPUT_QUIET)
+if(r)
+  message(FATAL_ERROR "cmake --install failed: ${r}")
+endif()
+foreach(f bin/ossa include/ossa/gpu/gpu.hpp include/ossa/collada/collada_importer.hpp share/ossa/shaders/skinned.vert
+          lib/cmake/Ossa/OssaConfig.cmake)
+  if(NOT EXISTS ${prefix}/${f})
+    message(FATAL_ERROR "not installed: ${f}")
+  endif()
+endforeach()
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC} -B ${WORK}/build -G Ninja -DCMAKE_PREFIX_PATH=${prefix}
+  RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(r)
+  message(FATAL_ERROR "configuring the consumer failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK}/build RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(r)
+  message(FATAL_ERROR "building the consumer failed:\n${out}\n${err}")
+endif()
+execute_process(COMMAND ${WORK}/build/consumer ${MODEL} RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(r)
+  message(FATAL_ERROR "the consumer failed (${r}):\n${out}\n${err}")
+endif()
+message(STATUS "${out}")
