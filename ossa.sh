@@ -23,6 +23,16 @@ case "$cmd" in
     runner=()
     if [ -z "${DISPLAY:-}" ] && command -v xvfb-run >/dev/null; then runner=(xvfb-run -a -s "-screen 0 1280x1024x24"); fi
     "${runner[@]}" ctest --test-dir "$build" --output-on-failure -j2 "$@"
+    # CI (or OSSA_FULL_TESTS=1): the same suite again under ASan+UBSan with leak
+    # detection, then 120 s of fuzzing (docs/reliability.md).
+    if [ "${CI:-}" = "true" ] || [ "${OSSA_FULL_TESTS:-0}" = "1" ]; then
+      asan=$(OSSA_SANITIZE=ON scripts/setup.sh)
+      export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0"
+      export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
+      export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/tests/sanitizers/ubsan.supp"
+      "${runner[@]}" ctest --test-dir "$asan" --output-on-failure -j2 --timeout 900 ${OSSA_ASAN_CTEST_ARGS:-} "$@"
+      scripts/fuzz.sh "${OSSA_CI_FUZZ_SECONDS:-120}"
+    fi
     ;;
   *)
     echo "usage: ./ossa.sh run|test [args...]" >&2

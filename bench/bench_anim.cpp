@@ -5,13 +5,17 @@
 //
 //   BM_SampleCompose/J/C     per frame: SamplingJob + LocalToModelJob per character (one thread)
 //   BM_SampleCompose_MT/J/C  the same frame split over 2 threads; each iteration also runs the
-//                            single-thread frame, so `speedup` compares the two side by side
+//                            single-thread frame, so `speedup` (wall clock) and `speedup_cpu`
+//                            (thread CPU time: one thread / the slower half) compare them side by side
 //   BM_Crossfade/J/C         two clips sampled, BlendJob, LocalToModelJob
 //   BM_Palette/J/C           PaletteJob (model x inverse bind x bind shape)
 //
 // Counter ns_per_joint: CPU time (real time for _MT) per joint per frame.
 #include <benchmark/benchmark.h>
 
+#include <time.h>
+
+#include <algorithm>
 #include <atomic>
 #include <barrier>
 #include <chrono>
@@ -167,6 +171,13 @@ void BM_SampleCompose(benchmark::State& state) {
 }
 BENCHMARK(BM_SampleCompose)->Args({16, 1000})->Args({64, 1000})->Args({128, 1000})->Unit(benchmark::kMicrosecond);
 
+/// CPU time of the calling thread in nanoseconds.
+double threadCpuNs() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
+}
+
 /// One helper thread that runs a task when the main thread arrives at the barrier.
 class Helper {
  public:
@@ -204,25 +215,43 @@ void BM_SampleCompose_MT(benchmark::State& state) {
   const int joints = int(state.range(0)), characters = int(state.range(1));
   Crowd crowd(joints, characters);
   const int half = characters / 2;
-  Helper helper([&] { crowd.sampleCompose(half, characters); });
+  double helper_cpu = 0;  // the helper's CPU time for its half, written before it arrives at done_
+  Helper helper([&] {
+    const double c0 = threadCpuNs();
+    crowd.sampleCompose(half, characters);
+    helper_cpu = threadCpuNs() - c0;
+  });
   using clock = std::chrono::steady_clock;
-  double st_ns = 0, mt_ns = 0;
+  double st_ns = 0, mt_ns = 0, st_cpu = 0, mt_cpu = 0;
   for (auto _ : state) {
     crowd.advance();
     const auto t0 = clock::now();
+    const double c0 = threadCpuNs();
     crowd.sampleCompose(0, characters);  // single-thread frame, same data, same time
+    const double c1 = threadCpuNs();
     const auto t1 = clock::now();
-    helper.run([&] { crowd.sampleCompose(0, half); });
+    double main_cpu = 0;
+    helper.run([&] {
+      const double m0 = threadCpuNs();
+      crowd.sampleCompose(0, half);
+      main_cpu = threadCpuNs() - m0;
+    });
     const auto t2 = clock::now();
     benchmark::DoNotOptimize(crowd.model.data());
     benchmark::ClobberMemory();
     st_ns += std::chrono::duration<double, std::nano>(t1 - t0).count();
     mt_ns += std::chrono::duration<double, std::nano>(t2 - t1).count();
+    st_cpu += c1 - c0;
+    mt_cpu += std::max(main_cpu, helper_cpu);  // the frame's critical path on two free cores
   }
   const double per = double(state.iterations()) * joints * characters;
   state.counters["ns_per_joint_1t"] = st_ns / per;
   state.counters["ns_per_joint_2t"] = mt_ns / per;
+  // Wall-clock speed-up: what this machine gave (needs two idle cores to mean anything).
   state.counters["speedup"] = mt_ns > 0 ? st_ns / mt_ns : 0.0;
+  // CPU-time speed-up: one thread's CPU time over the slower half's, i.e. the speed-up
+  // on two otherwise idle cores, independent of how busy the machine is.
+  state.counters["speedup_cpu"] = mt_cpu > 0 ? st_cpu / mt_cpu : 0.0;
 }
 BENCHMARK(BM_SampleCompose_MT)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseRealTime();
 

@@ -5,9 +5,9 @@
 // with Triangulate | JoinIdenticalVertices | LimitBoneWeights (_Post).
 //
 // MB/s: SetBytesProcessed(file size). Peak memory: counter peak_rss_mb, the
-// ru_maxrss of a fresh child process (this program re-executed with
-// --rss-child) that imports the file once; peak_rss_delta_mb subtracts that
-// child's ru_maxrss before the import (libraries, loader), so it is the import's own peak.
+// peak resident set (VmHWM) of a fresh child process (this program re-executed
+// with --rss-child) that imports the file once; peak_rss_delta_mb subtracts
+// that child's peak before the import (libraries, loader), so it is the import's own peak.
 //
 // The _Post variant on the large files takes about a minute per import: it
 // runs (Iterations(1)) only with OSSA_BENCH_SLOW=1, otherwise on astroBoy only.
@@ -81,7 +81,18 @@ bool importOnce(Kind kind, const fs::path& file) {
 #endif
 }
 
+/// Peak resident set of this process image in kB: VmHWM of /proc/self/status,
+/// which starts afresh at execve (getrusage's ru_maxrss would carry the parent's
+/// peak across fork + exec); ru_maxrss where /proc is missing.
 long maxRssKb() {
+  if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
+    char line[256];
+    long kb = -1;
+    while (std::fgets(line, sizeof line, f))
+      if (std::sscanf(line, "VmHWM: %ld kB", &kb) == 1) break;
+    std::fclose(f);
+    if (kb >= 0) return kb;
+  }
   rusage u{};
   getrusage(RUSAGE_SELF, &u);
   return u.ru_maxrss;  // kilobytes on Linux

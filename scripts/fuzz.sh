@@ -30,7 +30,7 @@ if [ -z "$CXX_BIN" ]; then
 fi
 # Sanitize everything (coverage for libFuzzer, ASan/UBSan for bugs), but only
 # the fuzz executable links the libFuzzer main (tests/fuzz/CMakeLists.txt).
-FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g"
+FLAGS="-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer -g -Wno-unknown-warning-option"
 GEN=()
 command -v ninja >/dev/null && GEN=(-G Ninja)
 if [ ! -f "$BUILD/CMakeCache.txt" ]; then

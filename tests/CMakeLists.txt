@@ -55,3 +55,12 @@ add_test(NAME Package.InstallAndConsume
           -DSRC=${CMAKE_CURRENT_SOURCE_DIR}/package/consumer -DMODEL=${PROJECT_SOURCE_DIR}/assets/character.dae
           -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_consume.cmake)
 set_tests_properties(Package.InstallAndConsume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+
+# ImporterRegistry::loadModule with the real COLLADA plugin module.
+if(TARGET test_assets AND TARGET ossa_collada_plugin)
+  add_dependencies(test_assets ossa_collada_plugin)
+  target_compile_definitions(test_assets PRIVATE OSSA_COLLADA_PLUGIN="$<TARGET_FILE:ossa_collada_plugin>")
+endif()
+if(TARGET test_collada AND TARGET ossa_collada_plugin)
+  add_dependencies(test_collada ossa_collada_plugin)
+endif()

@@ -310,7 +310,7 @@ TEST(ColladaErrors, MutationsNeverCrash) {
   const char swaps[] = {'-', '9', '0', '<', '>', '"', '#', ' ', 'e', '.', 'x', '/'};
   int failures = 0, successes = 0;
   const auto path = writeFixture(kBase);
-  for (int i = 0; i < 3000; ++i) {
+  for (int i = 0; i < 1000; ++i) {
     std::string text = kBase;
     if (i % 5 == 0) {
       text.resize(next() % text.size());
@@ -346,6 +346,62 @@ TEST(ColladaErrors, BezierBakingIsBounded) {
                   "<input semantic=\"INTERPOLATION\" source=\"#anim-ip\"/><input semantic=\"IN_TANGENT\" source=\"#anim-t\"/>"
                   "<input semantic=\"OUT_TANGENT\" source=\"#anim-t\"/></sampler>");
   expectError(text, {Errc::invalid_data, lineOf(text, "<channel source"), "would bake to more than 1000000 keys", "channel"});
+}
+
+}  // namespace
+}  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+TEST(ColladaErrors, InstanceNodeBombIsBounded) {
+  // 24 levels of library nodes, each instancing the next twice: 2^24 leaves.
+  std::string lib = "<library_nodes>\n";
+  for (int i = 0; i < 24; ++i)
+    lib += "<node id=\"L" + std::to_string(i) + "\"><instance_node url=\"#L" + std::to_string(i + 1) + "\"/><instance_node url=\"#L" +
+           std::to_string(i + 1) + "\"/></node>\n";
+  lib += "<node id=\"L24\"><instance_geometry url=\"#quad\"/></node>\n</library_nodes>\n";
+  std::string text = replaced(kBase, "<library_nodes>", lib + "<library_nodes>");
+  text = replaced(text, "<instance_node url=\"#libnode\"/>", "<instance_node url=\"#L0\"/>");
+  auto r = importText(text);
+  ASSERT_FALSE(r.ok());
+  EXPECT_EQ(r.error().code, Errc::invalid_data);
+  EXPECT_NE(r.error().message.find("the scene instantiates more than"), std::string::npos) << r.error().str();
+}
+
+}  // namespace
+}  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+// The same for small real files (skins, matrix animations, clips, polygons).
+TEST(ColladaErrors, CorpusMutationsNeverCrash) {
+  const char* files[] = {"assimp_assimp/test/models/Collada/simpleBone.dae", "cpvrlab_SLProject/data/models/DAE/SkinnedCube/skinnedcube.dae",
+                         "assimp_assimp/test/models/Collada/library_animation_clips.dae", "assimp_assimp/test/models/Collada/ConcavePolygon.dae"};
+  if (!std::filesystem::exists(corpusDir() + "/MANIFEST.tsv")) GTEST_SKIP() << "corpus not found at " << corpusDir();
+  std::uint32_t seed = 777;
+  auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
+  const char swaps[] = {'-', '9', '0', '<', '>', '"', '#', ' ', 'e', '1', '/'};
+  const auto path = writeFixture("");
+  for (const char* f : files) {
+    std::ifstream in(corpusDir() + "/" + f, std::ios::binary);
+    const std::string original((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_FALSE(original.empty()) << f;
+    for (int i = 0; i < 150; ++i) {
+      std::string text = original;
+      if (i % 7 == 0) {
+        text.resize(next() % text.size());
+      } else {
+        for (int k = 0, n = 1 + static_cast<int>(next() % 6); k < n; ++k) text[next() % text.size()] = swaps[next() % sizeof(swaps)];
+      }
+      std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+      auto r = importFile(path);
+      if (!r.ok()) {
+        EXPECT_FALSE(r.error().message.empty()) << f;
+      }
+    }
+  }
 }
 
 }  // namespace

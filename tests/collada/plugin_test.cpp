@@ -41,3 +41,24 @@ TEST(ColladaPlugin, ImportIsRepeatableAndStateless) {
 
 }  // namespace
 }  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+// The loadable module (target ossa_collada_plugin; test_collada does not depend
+// on it, so this skips unless it was built).
+TEST(ColladaPlugin, LoadsAsModule) {
+  const std::filesystem::path module = std::filesystem::path(OSSA_BINARY_DIR) / "importers/collada/ossa_collada_plugin.so";
+  if (!std::filesystem::exists(module)) GTEST_SKIP() << module << " not built (cmake --build ... --target ossa_collada_plugin)";
+  ImporterRegistry reg;
+  Status s = reg.loadModule(module);
+  ASSERT_TRUE(s.ok()) << s.error().str();
+  ASSERT_EQ(reg.importers().size(), 1u);
+  EXPECT_EQ(reg.importers()[0]->name(), "collada");
+  auto r = reg.import(writeFixture(kBase));
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  EXPECT_EQ(r->meshes.size(), 2u);
+}
+
+}  // namespace
+}  // namespace ossa::test

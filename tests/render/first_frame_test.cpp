@@ -80,7 +80,7 @@ TEST(Render, FirstFrameLitCubeQuadDepthAndCulling) {
   gpu::ImageRgba8 img;
   ASSERT_TRUE(gpu->renderOffscreen(f, 256, 256, &img).ok());
   ASSERT_EQ(img.width, 256);
-  auto path = test::dump(img, "first_frame");
+  auto path = test::dump(img, "first_frame.actual");
   SCOPED_TRACE("frame written to " + path.string());
 
   const mat4 vp = f.proj * f.view;

@@ -22,12 +22,33 @@ Status checkTrack(const Track<T>& track, const std::string& joint, const char* w
 
 template <class T>
 void append(const Track<T>& track, std::vector<float>& times, std::vector<T>& values,
-            std::uint32_t& first, std::uint32_t& count, Interpolation& interpolation) {
+            std::uint32_t& first, std::uint32_t& count, float& inv_step, Interpolation& interpolation) {
   first = static_cast<std::uint32_t>(times.size());
   count = static_cast<std::uint32_t>(track.times.size());
   interpolation = track.interpolation;
+  inv_step = count > 1 ? static_cast<float>(double(count - 1) / (double(track.times.back()) - track.times.front())) : 0.0f;
   times.insert(times.end(), track.times.begin(), track.times.end());
   values.insert(values.end(), track.values.begin(), track.values.end());
+}
+
+// The plane of slerp(a, b, u) on the shortest arc: c, the unit quaternion
+// orthogonal to a towards b (or -b), and the angle theta, so that
+// slerp(a, b, u) = a cos(u theta) + c sin(u theta). In double: c is a small
+// difference when the keys are close.
+void slerpPlane(const quat& a, const quat& b, quat& c, float& theta) {
+  const glm::dquat da(a), db0(b);
+  double x = glm::dot(da, db0);
+  const glm::dquat db = x < 0.0 ? -db0 : db0;
+  x = std::min(std::fabs(x), 1.0);
+  const glm::dquat d = db - da * x;
+  const double len = std::sqrt(glm::dot(d, d));
+  if (len < 1e-12) {  // equal keys: a constant interval
+    c = quat(0.0f, 0.0f, 0.0f, 0.0f);
+    theta = 0.0f;
+    return;
+  }
+  c = quat(d * (1.0 / len));
+  theta = static_cast<float>(std::atan2(len, x));
 }
 
 }  // namespace
@@ -68,13 +89,17 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
     if (!s.t && !s.r && !s.s) continue;  // matched with empty tracks only: rest
     Joint j;
     j.node = static_cast<std::int32_t>(n);
-    if (s.t) append(*s.t, out.t_times_, out.t_values_, j.translation.first, j.translation.count, j.translation.interpolation);
+    if (s.t) append(*s.t, out.t_times_, out.t_values_, j.translation.first, j.translation.count, j.translation.inv_step, j.translation.interpolation);
     if (s.r) {
-      append(*s.r, out.r_times_, out.r_values_, j.rotation.first, j.rotation.count, j.rotation.interpolation);
+      append(*s.r, out.r_times_, out.r_values_, j.rotation.first, j.rotation.count, j.rotation.inv_step, j.rotation.interpolation);
       for (std::uint32_t k = j.rotation.first; k < j.rotation.first + j.rotation.count; ++k)
         out.r_values_[k] = glm::normalize(out.r_values_[k]);
+      out.r_ortho_.resize(out.r_values_.size(), quat(0.0f, 0.0f, 0.0f, 0.0f));
+      out.r_angle_.resize(out.r_values_.size(), 0.0f);
+      for (std::uint32_t k = j.rotation.first; k + 1 < j.rotation.first + j.rotation.count; ++k)
+        slerpPlane(out.r_values_[k], out.r_values_[k + 1], out.r_ortho_[k], out.r_angle_[k]);
     }
-    if (s.s) append(*s.s, out.s_times_, out.s_values_, j.scale.first, j.scale.count, j.scale.interpolation);
+    if (s.s) append(*s.s, out.s_times_, out.s_values_, j.scale.first, j.scale.count, j.scale.inv_step, j.scale.interpolation);
     out.joints_.push_back(j);
     out.animated_[n] = 1;
   }

@@ -31,23 +31,12 @@ quat slerp(quat a, quat b, float t) {
   const float xm1 = x - 1.0f;
   const float d = 1.0f - t;
   const float t2 = t * t, d2 = d * d;
-  // Term i is about (0.5 |x - 1|)^i: close quaternions (the usual case for
-  // neighbouring keys) need fewer terms for float precision. The truncated
-  // forms drop only terms below 1e-8.
-  const int terms = xm1 > -0.004f ? 3 : (xm1 > -0.06f ? 5 : 8);
-  float bt[8], bd[8];
-  for (int i = 0; i < terms; ++i) {  // independent: no dependency chain
-    bt[i] = (u[i] * t2 - v[i]) * xm1;
-    bd[i] = (u[i] * d2 - v[i]) * xm1;
-  }
-  if (terms < 8) {  // the mu correction belongs to the 8-term form only
-    bt[terms - 1] = (1.0f / ((terms) * (2 * terms + 1)) * t2 - float(terms) / (2 * terms + 1)) * xm1;
-    bd[terms - 1] = (1.0f / ((terms) * (2 * terms + 1)) * d2 - float(terms) / (2 * terms + 1)) * xm1;
-  }
+  // Always the full 8-term form: a data-dependent number of terms costs more
+  // in mispredicted branches (random key pairs) than the terms it saves.
   float ct = 1.0f, cd = 1.0f;
-  for (int i = terms - 1; i >= 0; --i) {  // Horner: one multiply-add per step
-    ct = 1.0f + bt[i] * ct;
-    cd = 1.0f + bd[i] * cd;
+  for (int i = 7; i >= 0; --i) {  // Horner: one multiply-add per step, unrolled
+    ct = 1.0f + (u[i] * t2 - v[i]) * xm1 * ct;
+    cd = 1.0f + (u[i] * d2 - v[i]) * xm1 * cd;
   }
   ct *= t;
   cd *= d;

@@ -1,36 +1,65 @@
 #include "ossa/anim/skinning_job.hpp"
 
+#include <algorithm>
+#include <cmath>
+
 #include "ossa/assets/model_asset.hpp"
 
 namespace ossa::anim {
+namespace {
+
+// One vertex at a time, the shader's order of operations (skinning.glsl):
+// blend the four palette matrices column by column, then one matrix x vector
+// for the position (w = 1) and one for the normal (w = 0). Only the xyz rows
+// matter, but a column is one 4-wide register, so all four are blended.
+template <bool kNormals>
+void skin(const SkinningJob& job) {
+  const mat4* palette = job.palette.data();
+  const std::size_t n = job.positions.size();
+  for (std::size_t v = 0; v < n; ++v) {
+    const u16vec4 j = job.joints[v];
+    const vec4 w = job.weights[v];
+    const mat4& a = palette[j.x];
+    const mat4& b = palette[j.y];
+    const mat4& c = palette[j.z];
+    const mat4& d = palette[j.w];
+    const vec4 c0 = a[0] * w.x + b[0] * w.y + c[0] * w.z + d[0] * w.w;
+    const vec4 c1 = a[1] * w.x + b[1] * w.y + c[1] * w.z + d[1] * w.w;
+    const vec4 c2 = a[2] * w.x + b[2] * w.y + c[2] * w.z + d[2] * w.w;
+    const vec4 c3 = a[3] * w.x + b[3] * w.y + c[3] * w.z + d[3] * w.w;
+    const vec3 p = job.positions[v];
+    const vec4 sp = c0 * p.x + c1 * p.y + c2 * p.z + c3;
+    job.out_positions[v] = vec3(sp);
+    if constexpr (kNormals) {
+      const vec3 nv = job.normals[v];
+      const vec4 sn = c0 * nv.x + c1 * nv.y + c2 * nv.z;
+      const vec3 n3(sn);
+      const float len = std::sqrt(glm::dot(n3, n3));
+      job.out_normals[v] = len > 0.0f ? n3 / len : vec3(0.0f, 1.0f, 0.0f);
+    }
+  }
+}
+
+}  // namespace
 
 bool SkinningJob::validate() const {
   const std::size_t n = positions.size();
   if (joints.size() != n || weights.size() != n || out_positions.size() != n) return false;
   if (!normals.empty() && normals.size() != n) return false;
   if (out_normals.size() != normals.size()) return false;
-  for (const u16vec4& j : joints)
-    for (int k = 0; k < kMaxInfluences; ++k)
-      if (j[k] >= palette.size()) return false;
-  return true;
+  if (n == 0) return true;
+  // The largest joint index of the mesh (a branch-free, vectorizable loop).
+  std::uint16_t top = 0;
+  for (const u16vec4& j : joints) top = std::max(top, std::max(std::max(j.x, j.y), std::max(j.z, j.w)));
+  return top < palette.size();
 }
 
 bool SkinningJob::run() const {
   if (!validate()) return false;
-  for (std::size_t v = 0; v < positions.size(); ++v) {
-    const u16vec4 j = joints[v];
-    const vec4 w = weights[v];
-    const vec4 p(positions[v], 1.0f);
-    vec4 sp(0.0f);
-    for (int k = 0; k < kMaxInfluences; ++k) sp += w[k] * (palette[j[k]] * p);
-    out_positions[v] = vec3(sp);
-    if (!normals.empty()) {
-      const vec4 n(normals[v], 0.0f);
-      vec4 sn(0.0f);
-      for (int k = 0; k < kMaxInfluences; ++k) sn += w[k] * (palette[j[k]] * n);
-      out_normals[v] = glm::normalize(vec3(sn));
-    }
-  }
+  if (normals.empty())
+    skin<false>(*this);
+  else
+    skin<true>(*this);
   return true;
 }
 

@@ -60,6 +60,7 @@ void Gpu::resetValidationStats() {
   impl_->stats = {};
 }
 GpuCounters Gpu::counters() const { return impl_->counters; }
+void Gpu::injectAllocationFailure(std::int64_t n) { impl_->allocations_before_failure = n < 0 ? -1 : n; }
 void Gpu::waitIdle() { vkDeviceWaitIdle(impl_->dev.device); }
 
 Result<MeshHandle> Gpu::createMesh(const MeshData& mesh, std::span<const vec4> colors) {

@@ -106,6 +106,7 @@ struct Gpu::Impl {
   mutable std::mutex stats_mutex;
   ValidationStats stats;
   GpuCounters counters;
+  std::int64_t allocations_before_failure = -1;  ///< injectAllocationFailure(); -1 = off
 
   Owned<VkCommandPool> cmd_pool;
   Owned<VkDescriptorPool> desc_pool;

@@ -15,9 +15,10 @@ Status Gpu::Impl::allocate(VkMemoryRequirements req, VkMemoryPropertyFlags flags
                            const std::string& debug_name) {
   auto type = memoryType(req.memoryTypeBits, flags);
   if (!type) return type.error();
+  if (allocations_before_failure == 0)
+    return vkError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "vkAllocateMemory for " + debug_name + " (injected failure)");
+  if (allocations_before_failure > 0) --allocations_before_failure;
   ++counters.device_allocations;
-  if (options.fail_allocation_after != 0 && counters.device_allocations >= options.fail_allocation_after)
-    return vkError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "vkAllocateMemory for " + debug_name + " (injected)");
   VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
   ai.allocationSize = req.size;
   ai.memoryTypeIndex = *type;

@@ -3,14 +3,14 @@
 // LINEAR/STEP/BEZIER/HERMITE curves. Every animated node's transform stack is
 // evaluated at the union of its key times (plus dense samples inside curved
 // segments), converted to engine space and decomposed into T/R/S tracks.
+#include "collada_internal.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <unordered_set>
 
 #include <glm/gtc/matrix_access.hpp>
-
-#include "collada_internal.hpp"
 
 namespace ossa::collada {
 namespace {

@@ -158,6 +158,16 @@ Result<ModelAsset> importDocument(Doc& doc) {
   std::vector<bool> named(n, false);
 
   JointResolver resolver(scene);
+  // Instancing can multiply geometry: bound the output by what a sane model holds.
+  constexpr std::size_t kMaxTotalVertices = 64'000'000;
+  std::size_t totalVertices = 0;
+  auto account = [&](const std::vector<GeometryPart>& parts, pugi::xml_node where) -> Status {
+    for (const GeometryPart& p : parts) totalVertices += p.mesh.positions.size() + p.mesh.indices.size() / 3;
+    if (totalVertices > kMaxTotalVertices)
+      return doc.error(where, Errc::invalid_data,
+                       "the scene instantiates more than " + std::to_string(kMaxTotalVertices) + " vertices and triangles in all");
+    return {};
+  };
   for (const SceneInstance& inst : scene.instances) {
     std::string_view kind = inst.xml.name();
     if (kind == "geometry" || kind == "instance_geometry") {
@@ -173,6 +183,7 @@ Result<ModelAsset> importDocument(Doc& doc) {
       }
       auto parts = buildGeometry(doc, geometry, binding);
       if (!parts) return parts.error();
+      OSSA_TRY(account(*parts, inst.xml));
       for (GeometryPart& part : *parts) {
         part.mesh.material = materialIndex(binding, part.symbol, materials);
         makeRigid(part.mesh, inst.node);
@@ -218,6 +229,7 @@ Result<ModelAsset> importDocument(Doc& doc) {
     MaterialBinding binding = readBinding(doc, inst.xml);
     auto parts = buildGeometry(doc, skin.geometry, binding);
     if (!parts) return parts.error();
+    OSSA_TRY(account(*parts, inst.xml));
     const std::string ctrlId = c->attribute("id").value();
     std::size_t positions = 0;
     if (!parts->empty()) positions = parts->front().mesh.source_positions;

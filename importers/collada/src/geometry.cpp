@@ -2,12 +2,12 @@
 // trifans) into indexed triangle meshes, one per material group, deduplicated
 // by the (position, normal, texcoord) index tuple; concave-safe triangulation;
 // angle-weighted smooth normals when the file has none.
+#include "collada_internal.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <unordered_map>
-
-#include "collada_internal.hpp"
 
 namespace ossa::collada {
 
@@ -37,6 +37,8 @@ MaterialBinding readBinding(Doc& doc, pugi::xml_node instance) {
 }
 
 void triangulatePolygon(const std::vector<vec3>& pts, std::vector<std::uint32_t>& out) {
+  // Above this many vertices a polygon is fanned instead (see docs/collada.md).
+  constexpr std::size_t kMaxEarClipVertices = 1000;
   const std::size_t n = pts.size();
   if (n < 3) return;
   if (n == 3) {
@@ -53,6 +55,10 @@ void triangulatePolygon(const std::vector<vec3>& pts, std::vector<std::uint32_t>
   }
   double len = glm::length(nrm);
   if (!(len > 0.0)) {  // degenerate: a fan is as good as anything
+    for (std::uint32_t i = 1; i + 1 < n; ++i) out.insert(out.end(), {0u, i, i + 1});
+    return;
+  }
+  if (n > kMaxEarClipVertices) {  // ear clipping is quadratic or worse: bound the work on hostile input
     for (std::uint32_t i = 1; i + 1 < n; ++i) out.insert(out.end(), {0u, i, i + 1});
     return;
   }
@@ -303,6 +309,7 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
         m.indices.insert(m.indices.end(), corners.begin(), corners.end());
         return {};
       }
+      if (n > 1000) doc.warn("geometry '" + geomName + "': polygons of more than 1000 vertices are triangulated as fans");
       polyPts.resize(n);
       for (std::size_t i = 0; i < n; ++i) polyPts[i] = m.positions[corners[i]];
       polyTris.clear();

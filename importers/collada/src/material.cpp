@@ -1,12 +1,13 @@
 // Materials: <material> -> <instance_effect> -> profile_COMMON diffuse colour or
 // texture (1.4 sampler2D/surface/init_from, 1.5 instance_image, or a direct
 // image id), and the images they use, resolved safely relative to the file.
+#include "collada_internal.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cstring>
 #include <system_error>
 
-#include "collada_internal.hpp"
 #include "ossa/assets/image_io.hpp"
 
 namespace ossa::collada {

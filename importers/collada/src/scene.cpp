@@ -1,15 +1,16 @@
 // The scene graph: the instanced <visual_scene>, <node> transforms composed in
 // document order, library_nodes reached through <instance_node> (cycles are an
 // error). Traversal uses an explicit stack: depth never touches the C++ stack.
+#include "collada_internal.hpp"
+
 #include <cmath>
 #include <cstring>
-
-#include "collada_internal.hpp"
 
 namespace ossa::collada {
 namespace {
 
-constexpr std::size_t kMaxNodes = 2'000'000;
+constexpr std::size_t kMaxNodes = 1'000'000;
+constexpr std::size_t kMaxInstances = 100'000;
 
 mat4 skewMatrix(float angleDeg, vec3 a, vec3 b) {
   // RenderMan/COLLADA skew: shifts along `b` proportionally to the distance along `a`.
@@ -148,7 +149,11 @@ Result<Scene> buildScene(Doc& doc) {
     scene.nodes.push_back(std::move(sn));
     for (pugi::xml_node c : item.xml.children()) {
       std::string_view n = c.name();
-      if (n == "instance_geometry" || n == "instance_controller") scene.instances.push_back({c, index});
+      if (n == "instance_geometry" || n == "instance_controller") {
+        if (scene.instances.size() >= kMaxInstances)
+          return doc.error(c, Errc::invalid_data, "the scene instantiates more than " + std::to_string(kMaxInstances) + " meshes");
+        scene.instances.push_back({c, index});
+      }
     }
     OSSA_TRY(pushChildren(item.xml, index));
   }

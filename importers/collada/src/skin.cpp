@@ -1,8 +1,8 @@
 // Skin controllers: bind-shape matrix, joint names (Name_array / IDREF_array),
 // inverse bind matrices and the per-position influences of <vertex_weights>.
-#include <cstring>
-
 #include "collada_internal.hpp"
+
+#include <cstring>
 
 namespace ossa::collada {
 

@@ -1,6 +1,8 @@
 // The document: reading the file into an owned buffer, pugixml in place, line
 // numbers from offsets, element paths, id index, and number parsing with
 // std::from_chars straight from the buffer (no allocation per number).
+#include "collada_internal.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -8,8 +10,6 @@
 #include <cstring>
 #include <fstream>
 #include <system_error>
-
-#include "collada_internal.hpp"
 
 namespace ossa::collada {
 namespace {

@@ -11,8 +11,12 @@
 // Layout: per animated joint, three channels (translation, rotation, scale),
 // each a range into one contiguous times array and one contiguous values array
 // per channel kind (structure of arrays), so sampling a joint touches a few
-// adjacent cache lines. Immutable after bind(); shared between players as
-// std::shared_ptr<const AnimationClip>.
+// adjacent cache lines. For each rotation key interval bind() also stores the
+// slerp's plane: the unit quaternion c orthogonal to the first key a in the
+// plane of (a, b) and the angle theta between them (computed in double), so
+// that slerp(a, b, u) = a cos(u theta) + c sin(u theta) costs two short
+// polynomials at sampling time. Immutable after bind(); shared between players
+// as std::shared_ptr<const AnimationClip>.
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -52,6 +56,7 @@ class AnimationClip {
   struct Channel {
     std::uint32_t first = 0;
     std::uint32_t count = 0;
+    float inv_step = 0.0f;  ///< (count - 1) / (last time - first time): guesses the key interval
     Interpolation interpolation = Interpolation::linear;
   };
   /// One animated skeleton node.
@@ -67,6 +72,8 @@ class AnimationClip {
   std::vector<float> t_times_, r_times_, s_times_;  ///< key times per channel kind
   std::vector<vec3> t_values_;                      ///< translations
   std::vector<quat> r_values_;                      ///< unit rotations
+  std::vector<quat> r_ortho_;                       ///< per key k: c of the interval (k, k+1); last key unused
+  std::vector<float> r_angle_;                      ///< per key k: theta of the interval (k, k+1), in [0, pi/2]
   std::vector<vec3> s_values_;                      ///< scales
 };
 

@@ -1,10 +1,13 @@
 #pragma once
 // SkinningJob: CPU linear-blend skinning, the reference for shaders/skinned.vert
-// (same math, same order of operations):
-//   p' = sum_k w_k * (P[j_k] * vec4(p, 1))                     (xyz)
-//   n' = normalize(sum_k w_k * (P[j_k] * vec4(n, 0)))          (xyz)
-// over all kMaxInfluences slots (a zero weight contributes zero). Normals use
-// the palette matrix itself, exact for rotations and uniform scale.
+// (same math, same order of operations as shaders/skinning.glsl):
+//   M  = w_0 P[j_0] + w_1 P[j_1] + w_2 P[j_2] + w_3 P[j_3]
+//   p' = (M * vec4(p, 1)).xyz
+//   n' = normalize((M * vec4(n, 0)).xyz)        ((0, 1, 0) when that is zero)
+// over all kMaxInfluences slots (a zero weight contributes zero). Weights are
+// used as given (importers make them sum to 1; the shader renormalizes, which
+// then changes nothing). Normals use the palette matrix itself, exact for
+// rotations and uniform scale.
 #include <span>
 
 #include "ossa/core/math.hpp"

@@ -30,9 +30,6 @@ struct GpuOptions {
   GLFWwindow* window = nullptr;     ///< when set: surface + swapchain support for this window
   bool vsync = true;                ///< window present mode FIFO (else MAILBOX/IMMEDIATE when available)
   std::string app_name = "ossa";    ///< for the instance and debug names
-  /// Test hook: the Nth device allocation made after creation fails with
-  /// out-of-device-memory (0 = never). Exercises the error paths.
-  std::uint32_t fail_allocation_after = 0;
 };
 
 /// What the validation layer said since creation (or the last reset).
@@ -135,6 +132,11 @@ class Gpu {
   void shutdownImGui();
   /// Starts a Dear ImGui frame in the Vulkan backend (ImGui_ImplVulkan_NewFrame); no-op before initImGui().
   void imguiNewFrame();
+  /// Test hook for the error paths: after `n` more successful device memory
+  /// allocations, every further one fails with VK_ERROR_OUT_OF_DEVICE_MEMORY
+  /// (as a real exhausted device would). A negative n turns the injection off.
+  void injectAllocationFailure(std::int64_t n);
+
   /// Waits until the device is idle.
   void waitIdle();
 
