@@ -92,7 +92,7 @@ for j in (16, 64, 128):
     b = anim.get(f"BM_SampleCompose/{j}/1000")
     if b: print(f"sample+compose {j:3d} joints: {b['ns_per_joint']*1:.1f} ns/joint")
 b = anim.get("BM_SampleCompose_MT/64/1000/real_time")
-if b: print(f"2 threads speed-up (64 joints): {b['speedup']:.2f}x")
+if b: print(f"2 threads speed-up (64 joints): wall {b['speedup']:.2f}x, CPU-time critical path {b['speedup_cpu']:.2f}x")
 for n in ("BM_Crossfade/64/1000", "BM_Palette/64/1000"):
     if n in anim: print(f"{n}: {anim[n]['ns_per_joint']:.1f} ns/joint")
 for n, b in skin.items():

@@ -1,0 +1,80 @@
+// ModelResources: building a model for playback, clips from other files bound
+// by joint name, spawning characters that share one asset.
+#include <gtest/gtest.h>
+
+#include "ossa/anim/systems.hpp"
+#include "support/model_fixture.hpp"
+
+namespace ossa {
+namespace {
+
+TEST(ModelResources, ClipsFromAnotherFileBindByJointName) {
+  auto a = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(a) << a.error().str();
+  auto lib = test::importFile(std::string(OSSA_SOURCE_DIR) + "/assets/character_polylist.dae");
+  ASSERT_TRUE(lib) << lib.error().str();
+  auto model = createModelResourcesCpu(std::move(*a));
+  ASSERT_TRUE(model);
+  // Rename the library's clips so they are told apart from the model's own.
+  std::vector<ClipData> clips = lib->clips;
+  for (ClipData& c : clips) c.name = "lib_" + c.name;
+  auto merged = withClips(**model, clips);
+  ASSERT_TRUE(merged) << merged.error().str();
+  EXPECT_EQ((*merged)->clips.size(), 6u);
+  ASSERT_TRUE((*merged)->findClip("lib_wave"));
+  EXPECT_EQ((*merged)->clipIndex("lib_wave"), 5);
+  EXPECT_EQ((*model)->clips.size(), 3u) << "withClips must not change the original";
+
+  // The library's wave poses the model exactly like the model's own wave.
+  World w1, w2;
+  Entity e1 = spawnCharacter(w1, *merged, Trs{}, (*merged)->findClip("wave"));
+  Entity e2 = spawnCharacter(w2, *merged, Trs{}, (*merged)->findClip("lib_wave"));
+  w1.get<AnimationPlayer>(e1).time = 4.7f;
+  w2.get<AnimationPlayer>(e2).time = 4.7f;
+  updateScene(w1, 0.0f);
+  updateScene(w2, 0.0f);
+  const auto& m1 = w1.get<Skeleton>(e1).model;
+  const auto& m2 = w2.get<Skeleton>(e2).model;
+  ASSERT_EQ(m1.size(), m2.size());
+  for (std::size_t i = 0; i < m1.size(); ++i)
+    for (int c = 0; c < 4; ++c) EXPECT_LT(glm::length(m1[i][c] - m2[i][c]), 1e-5f) << "joint " << i;
+}
+
+TEST(ModelResources, ClipMatchingNoJointIsAnError) {
+  auto a = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(a);
+  auto model = createModelResourcesCpu(std::move(*a));
+  ASSERT_TRUE(model);
+  ClipData c;
+  c.name = "alien";
+  c.end = 1.0f;
+  JointTrack t;
+  t.name = "tentacle_3";
+  t.rotation.times = {0.0f, 1.0f};
+  t.rotation.values = {quat(1, 0, 0, 0), quat(1, 0, 0, 0)};
+  c.tracks.push_back(t);
+  auto merged = withClips(**model, {c});
+  ASSERT_FALSE(merged);
+  EXPECT_EQ(merged.error().code, Errc::not_found);
+  EXPECT_NE(merged.error().message.find("alien"), std::string::npos) << merged.error().message;
+}
+
+TEST(ModelResources, CharactersShareTheAssetButNotThePose) {
+  auto a = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(a);
+  auto model = createModelResourcesCpu(std::move(*a));
+  ASSERT_TRUE(model);
+  World world;
+  Entity x = spawnCharacter(world, *model, Trs{}, (*model)->findClip("walk"));
+  Entity y = spawnCharacter(world, *model, Trs{}, (*model)->findClip("walk"));
+  world.get<AnimationPlayer>(y).time += 0.5f;
+  updateScene(world, 0.0f);
+  EXPECT_EQ(world.get<Skeleton>(x).asset, world.get<Skeleton>(y).asset);
+  EXPECT_NE(world.get<Skeleton>(x).model[10], world.get<Skeleton>(y).model[10]);
+  Aabb b = posedBounds(world);
+  EXPECT_FALSE(b.empty());
+  EXPECT_NEAR(b.extent().y, 1.8f, 0.25f);
+}
+
+}  // namespace
+}  // namespace ossa
