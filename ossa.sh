@@ -27,10 +27,18 @@ case "$cmd" in
     # detection, then 120 s of fuzzing (docs/reliability.md).
     if [ "${CI:-}" = "true" ] || [ "${OSSA_FULL_TESTS:-0}" = "1" ]; then
       asan=$(OSSA_SANITIZE=ON scripts/setup.sh)
-      export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:detect_stack_use_after_return=0"
+      export ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=0:verify_asan_link_order=0"
+      # The Vulkan loader dlclose()s lavapipe at vkDestroyInstance, so its
+      # process-lifetime allocations show up as leaks from "<unknown module>"
+      # that no suppression can name. Preloading the driver keeps it mapped,
+      # and lsan.supp can then suppress it by name (verify_asan_link_order=0:
+      # libasan need not come first).
+      lvp=/usr/lib/x86_64-linux-gnu/libvulkan_lvp.so
+      if [ -f "$lvp" ]; then export LD_PRELOAD="$lvp${LD_PRELOAD:+:$LD_PRELOAD}"; fi
       export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
       export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/tests/sanitizers/ubsan.supp"
       "${runner[@]}" ctest --test-dir "$asan" --output-on-failure -j2 --timeout 900 ${OSSA_ASAN_CTEST_ARGS:-} "$@"
+      unset LD_PRELOAD ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
       scripts/fuzz.sh "${OSSA_CI_FUZZ_SECONDS:-120}"
     fi
     ;;

@@ -74,11 +74,14 @@ fs::path outDir() {
   return p;
 }
 
-std::string readFile(const fs::path& p) {
+std::string readFile(const fs::path& p, std::size_t limit = std::size_t(1) << 30) {
   std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  std::error_code ec;
+  const auto size = fs::file_size(p, ec);
+  std::string s(ec ? 0 : std::min<std::size_t>(static_cast<std::size_t>(size), limit), '\0');
+  in.read(s.data(), static_cast<std::streamsize>(s.size()));
+  s.resize(static_cast<std::size_t>(in.gcount()));
+  return s;
 }
 
 void writeFile(const fs::path& p, const std::string& text) {
@@ -97,7 +100,8 @@ struct RunResult {
   int status = -1;         ///< WEXITSTATUS
   int signal = 0;          ///< WTERMSIG when killed by a signal
   bool timed_out = false;
-  long max_rss_kb = 0;     ///< the child's own peak resident set (wait4 rusage)
+  long max_rss_kb = 0;     ///< the child's peak resident set (wait4 rusage; Linux counts the
+                           ///< test process's own RSS at fork in it, which is kept small)
   double seconds = 0;
   std::string out, err;
 
@@ -160,8 +164,9 @@ RunResult runOssa(const std::vector<std::string>& args, double timeout_s = 120.0
   r.status = r.exited ? WEXITSTATUS(wstatus) : -1;
   r.signal = WIFSIGNALED(wstatus) ? WTERMSIG(wstatus) : 0;
   r.max_rss_kb = usage.ru_maxrss;
-  r.out = readFile(out_path);
-  r.err = readFile(err_path);
+  // At most 16 MiB of each stream is kept (a runaway output must not exhaust the test).
+  r.out = readFile(out_path, std::size_t(16) << 20);
+  r.err = readFile(err_path, std::size_t(16) << 20);
   fs::remove(out_path);
   fs::remove(err_path);
   return r;
@@ -427,7 +432,8 @@ TEST(Hostile, AbsurdCountDoesNotAllocate) {
   EXPECT_LT(r.max_rss_kb, kRssBoundKb) << r.describe();
 }
 
-/// 100 000 nested <node>s: no stack overflow; a clear error or a load.
+/// 100 000 nested <node>s: no stack overflow; a clear error or a load. (--json:
+/// the human listing indents each node by its depth, O(depth²) output.)
 TEST(Hostile, HundredThousandNestedNodes) {
   const int depth = 100000;
   std::string text = "<?xml version=\"1.0\"?>\n<COLLADA xmlns=\"http://www.collada.org/2005/11/COLLADASchema\" version=\"1.4.1\">\n"
@@ -437,7 +443,7 @@ TEST(Hostile, HundredThousandNestedNodes) {
   text += "\n</visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#s\"/></scene></COLLADA>\n";
   const fs::path f = outDir() / "deep.dae";
   writeFile(f, text);
-  const RunResult r = runOssa({"inspect", f.string()}, 300.0);
+  const RunResult r = runOssa({"inspect", "--json", f.string()}, 300.0);
   ASSERT_FALSE(r.timed_out) << r.describe();
   ASSERT_TRUE(r.exited) << "no stack overflow\n" << r.describe();
   if (r.status != 0) expectCleanError(r, f.string(), 0, "");
