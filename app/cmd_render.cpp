@@ -94,13 +94,7 @@ int runRender(const RenderArgs& args) {
     if (auto st = writePng(out / name, img.width, img.height, img.pixels); !st) return fail(describe(st.error()));
     progress.step(f + 1);
   }
-  if (args.validate) {
-    auto s = gpu.validationStats();
-    if (s.errors + s.warnings > 0)
-      return fail("the Vulkan validation layer reported " + std::to_string(s.errors) + " errors and " +
-                  std::to_string(s.warnings) + " warnings");
-  }
-  return 0;
+  return args.validate ? failOnValidationMessages(gpu) : 0;
 }
 
 }  // namespace ossa::app

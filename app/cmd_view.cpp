@@ -336,14 +336,7 @@ int runView(const ViewArgs& args) {
       s.screenshot_pending = !*taken;
     }
   }
-  if (args.validate) {
-    gpu.waitIdle();
-    auto v = gpu.validationStats();
-    if (v.errors + v.warnings > 0)
-      return fail("the Vulkan validation layer reported " + std::to_string(v.errors) + " errors and " +
-                  std::to_string(v.warnings) + " warnings");
-  }
-  return 0;
+  return args.validate ? failOnValidationMessages(gpu) : 0;
 }
 
 }  // namespace ossa::app

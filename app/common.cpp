@@ -13,6 +13,14 @@ int fail(const std::string& message) {
 
 std::string describe(const Error& e) { return e.str(); }
 
+int failOnValidationMessages(gpu::Gpu& gpu) {
+  gpu.waitIdle();
+  const gpu::ValidationStats v = gpu.validationStats();
+  if (v.errors + v.warnings == 0) return 0;
+  return fail("the Vulkan validation layer reported " + std::to_string(v.errors) + " errors and " +
+              std::to_string(v.warnings) + " warnings");
+}
+
 ImporterRegistry makeRegistry() {
   ImporterRegistry r;
   r.add(makeColladaImporter());

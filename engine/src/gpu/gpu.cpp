@@ -184,6 +184,25 @@ Status Gpu::Impl::uploadFrameData(FrameSlot& slot, const FrameDesc& frame) {
   return {};
 }
 
+Status Gpu::Impl::beginScenePass(VkCommandBuffer cmd, VkRenderPass pass, VkFramebuffer framebuffer, VkExtent2D extent,
+                                 vec4 clear) {
+  OSSA_VK(vkResetCommandBuffer(cmd, 0), "vkResetCommandBuffer");
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  OSSA_VK(vkBeginCommandBuffer(cmd, &bi), "vkBeginCommandBuffer");
+  VkClearValue clears[2];
+  clears[0].color = {{clear.r, clear.g, clear.b, clear.a}};
+  clears[1].depthStencil = {1.0f, 0};
+  VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
+  rp.renderPass = pass;
+  rp.framebuffer = framebuffer;
+  rp.renderArea = {{0, 0}, extent};
+  rp.clearValueCount = 2;
+  rp.pClearValues = clears;
+  vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
+  return {};
+}
+
 Status Gpu::Impl::recordScene(VkCommandBuffer cmd, FrameSlot& slot, const PipelineSet& pipes, const FrameDesc& frame,
                               VkExtent2D extent) {
   VkViewport vp{0.0f, 0.0f, float(extent.width), float(extent.height), 0.0f, 1.0f};
@@ -240,20 +259,8 @@ Status Gpu::renderOffscreen(const FrameDesc& frame, int width, int height, Image
   OSSA_TRY(m.uploadFrameData(slot, frame));
 
   VkCommandBuffer cmd = slot.cmd;
-  OSSA_VK(vkResetCommandBuffer(cmd, 0), "vkResetCommandBuffer");
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  OSSA_VK(vkBeginCommandBuffer(cmd, &bi), "vkBeginCommandBuffer");
-  VkClearValue clears[2];
-  clears[0].color = {{frame.clear_color.r, frame.clear_color.g, frame.clear_color.b, frame.clear_color.a}};
-  clears[1].depthStencil = {1.0f, 0};
-  VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-  rp.renderPass = m.offscreen_pass.get();
-  rp.framebuffer = m.offscreen.framebuffer.get();
-  rp.renderArea = {{0, 0}, {std::uint32_t(width), std::uint32_t(height)}};
-  rp.clearValueCount = 2;
-  rp.pClearValues = clears;
-  vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
+  OSSA_TRY(m.beginScenePass(cmd, m.offscreen_pass.get(), m.offscreen.framebuffer.get(),
+                            {std::uint32_t(width), std::uint32_t(height)}, frame.clear_color));
   OSSA_TRY(m.recordScene(cmd, slot, m.offscreen_pipes, frame, {std::uint32_t(width), std::uint32_t(height)}));
   vkCmdEndRenderPass(cmd);
   if (out) {

@@ -170,6 +170,9 @@ struct Gpu::Impl {
 
   // frame.cpp
   Status ensureOffscreen(int w, int h);
+  /// Resets and begins `cmd`, then begins `pass` clearing to `clear` and depth 1.
+  Status beginScenePass(VkCommandBuffer cmd, VkRenderPass pass, VkFramebuffer framebuffer, VkExtent2D extent,
+                        vec4 clear);
   Status recordScene(VkCommandBuffer cmd, FrameSlot& slot, const PipelineSet& pipes, const FrameDesc& frame,
                      VkExtent2D extent);
   Status uploadFrameData(FrameSlot& slot, const FrameDesc& frame);

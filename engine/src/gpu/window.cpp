@@ -145,20 +145,8 @@ Status Gpu::renderToWindow(const FrameDesc& frame, bool draw_imgui) {
   OSSA_TRY(m.uploadFrameData(slot, frame));
 
   VkCommandBuffer cmd = slot.cmd;
-  OSSA_VK(vkResetCommandBuffer(cmd, 0), "vkResetCommandBuffer");
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  OSSA_VK(vkBeginCommandBuffer(cmd, &bi), "vkBeginCommandBuffer");
-  VkClearValue clears[2];
-  clears[0].color = {{frame.clear_color.r, frame.clear_color.g, frame.clear_color.b, frame.clear_color.a}};
-  clears[1].depthStencil = {1.0f, 0};
-  VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-  rp.renderPass = m.window_pass.get();
-  rp.framebuffer = m.swap.framebuffers[image].get();
-  rp.renderArea = {{0, 0}, m.swap.extent};
-  rp.clearValueCount = 2;
-  rp.pClearValues = clears;
-  vkCmdBeginRenderPass(cmd, &rp, VK_SUBPASS_CONTENTS_INLINE);
+  OSSA_TRY(m.beginScenePass(cmd, m.window_pass.get(), m.swap.framebuffers[image].get(), m.swap.extent,
+                            frame.clear_color));
   OSSA_TRY(m.recordScene(cmd, slot, m.window_pipes, frame, m.swap.extent));
   if (draw_imgui && m.imgui)
     if (ImDrawData* dd = ImGui::GetDrawData()) ImGui_ImplVulkan_RenderDrawData(dd, cmd);
