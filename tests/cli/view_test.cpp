@@ -218,3 +218,34 @@ TEST(ViewWindow, ScriptedSessionShowsCharacterHudAndClipChange) {
   std::printf("view_test: differing pixels %d\n", differingPixels(sa, sb));
   EXPECT_GT(differingPixels(sa, sb), 500) << "the clip change shows (pose and HUD text)";
 }
+
+// Issue 7's viewer soak: 50 window resizes and a minimize/restore, then the
+// viewer still draws the character at the final size.
+TEST(ViewWindow, SurvivesFiftyResizesAndAMinimize) {
+  const std::string prefix = displayPrefix();
+  if (prefix == "!") GTEST_SKIP() << "no DISPLAY and no xvfb-run";
+  if (!ossa::gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
+  const fs::path dir = outDir("resize_soak");
+  const fs::path shots = dir / "shots";
+  fs::create_directories(shots);
+  std::ofstream script(dir / "script.txt");
+  double t = 0.5;
+  for (int i = 0; i < 50; ++i, t += 0.08) {
+    const int w = 320 + (i * 37) % 400, h = 240 + (i * 53) % 300;
+    script << t << " resize " << w << " " << h << "\n";
+  }
+  script << t << " minimize\n" << t + 0.3 << " restore\n" << t + 0.6 << " resize 640 480\n"
+         << t + 1.2 << " screenshot\n";
+  script.close();
+  RunResult r = runOssa("view " + quote(model()) + " --size 640x480 --script " + quote((dir / "script.txt").string()) +
+                            " --exit-after " + std::to_string(t + 2.0) + " --screenshot-dir " + quote(shots.string()),
+                        dir, prefix);
+  ASSERT_EQ(r.status, 0) << "stderr:\n" << r.err << "stdout:\n" << r.out;
+  EXPECT_EQ(r.err.find("ossa: error"), std::string::npos) << r.err;
+  const fs::path a = shots / "ossa_screenshot_0000.png";
+  ASSERT_TRUE(fs::exists(a)) << r.out;
+  const Shot s = load(a);
+  EXPECT_EQ(s.img.width, 640);
+  EXPECT_EQ(s.img.height, 480);
+  EXPECT_GT(characterPixels(s), 500) << "the character is still drawn after the resizes";
+}
