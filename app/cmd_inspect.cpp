@@ -1,5 +1,7 @@
 // ossa inspect MODEL [--json]: what the importer read.
+#include <algorithm>
 #include <cstdio>
+#include <vector>
 #include <nlohmann/json.hpp>
 
 #include "app.hpp"
@@ -73,10 +75,14 @@ void printHuman(const ModelAsset& a) {
   std::size_t joints = 0;
   for (std::size_t i = 0; i < a.skeleton.size(); ++i) joints += a.skeleton.is_joint[i] ? 1 : 0;
   std::printf("skeleton: %zu joints, %zu nodes\n", joints, a.skeleton.size());
+  // Parents come before children, so depths accumulate in one pass; the indent is capped
+  // so that absurdly deep hierarchies print in linear space.
+  std::vector<int> depth(a.skeleton.size(), 0);
   for (std::size_t i = 0; i < a.skeleton.size(); ++i) {
-    int depth = 0;
-    for (int p = a.skeleton.parents[i]; p >= 0; p = a.skeleton.parents[static_cast<std::size_t>(p)]) ++depth;
-    std::printf("  %*s%s%s\n", depth * 2, "", a.skeleton.names[i].c_str(), a.skeleton.is_joint[i] ? "" : " (node)");
+    const int p = a.skeleton.parents[i];
+    depth[i] = p >= 0 ? depth[static_cast<std::size_t>(p)] + 1 : 0;
+    const int indent = std::min(depth[i], 32) * 2;
+    std::printf("  %*s%s%s\n", indent, "", a.skeleton.names[i].c_str(), a.skeleton.is_joint[i] ? "" : " (node)");
   }
   std::printf("clips: %zu\n", a.clips.size());
   for (const ClipData& c : a.clips)
