@@ -73,6 +73,8 @@ int runView(const ViewArgs& args);
 
 /// Writes "ossa: error: <message>" to stderr and returns 1.
 int fail(const std::string& message);
+/// Applies $OSSA_INJECT_FAILURE (a testing hook, docs/reliability.md) to `gpu`.
+Status applyFailureInjection(gpu::Gpu& gpu);
 /// After a --validate run: 0 when the validation layer stayed silent, else one error line and 1.
 int failOnValidationMessages(gpu::Gpu& gpu);
 /// An Error as the CLI prints it: "FILE:LINE: ELEMENT: message".

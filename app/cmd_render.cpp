@@ -55,6 +55,7 @@ int runRender(const RenderArgs& args) {
   auto g = gpu::Gpu::create(go);
   if (!g) return fail(describe(g.error()));
   gpu::Gpu& gpu = **g;
+  if (auto st = applyFailureInjection(gpu); !st) return fail(st.error().message);
   auto model = loadResources(args.model, args.clip_files, &gpu, nullptr);
   if (!model) return fail(describe(model.error()));
   auto clip = pickClip(**model, args.clip);

@@ -237,6 +237,7 @@ int runView(const ViewArgs& args) {
   std::unique_ptr<gpu::Gpu> gpu_owner = std::move(*created);
   gpu::Gpu& gpu = *gpu_owner;
   log::debug("view: device " + gpu.deviceName());
+  if (auto st = applyFailureInjection(gpu); !st) return fail(st.error().message);
 
   // Declared after the Gpu: the scene goes first, then ImGui, then the device.
   ViewState s;

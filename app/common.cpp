@@ -1,5 +1,6 @@
 #include <charconv>
 #include <cstdio>
+#include <cstdlib>
 
 #include "app.hpp"
 #include "ossa/collada/collada_importer.hpp"
@@ -12,6 +13,12 @@ int fail(const std::string& message) {
 }
 
 std::string describe(const Error& e) { return e.str(); }
+
+Status applyFailureInjection(gpu::Gpu& gpu) {
+  const char* spec = std::getenv("OSSA_INJECT_FAILURE");
+  if (!spec || !*spec) return {};
+  return gpu.injectFailure(spec);
+}
 
 int failOnValidationMessages(gpu::Gpu& gpu) {
   gpu.waitIdle();

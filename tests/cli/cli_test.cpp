@@ -1,6 +1,7 @@
 // The `ossa` program as a user runs it: help, errors, inspect, render, pose.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -172,6 +173,52 @@ TEST(Cli, PoseRefusesADirectoryAsOutput) {
   auto dir = scratch("pose_dir");
   expectOneErrorLine(run({kExe, "pose", kSample, "--time", "0", "--out", dir.string()}), dir.string());
   EXPECT_TRUE(fs::is_empty(dir));
+}
+
+}  // namespace
+}  // namespace ossa
+
+namespace ossa {
+namespace {
+
+// Issue 7: a lost device or a failed swapchain recreation is a clear error and a clean exit.
+TEST(GpuFailureCli, DeviceLostDuringRenderIsOneErrorLine) {
+  if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
+  auto dir = scratch("device_lost");
+  auto r = run({"/usr/bin/env", "OSSA_INJECT_FAILURE=device_lost:2", kExe, "render", kSample, "--out", dir.string(),
+                "--frames", "5", "--size", "64x64"});
+  EXPECT_TRUE(r.exited) << "killed by signal " << r.status;
+  EXPECT_EQ(r.status, 1);
+  // Progress lines come first (stderr is not a terminal); the last line is the one error.
+  auto lines = r.errLines();
+  ASSERT_FALSE(lines.empty());
+  EXPECT_EQ(lines.back().rfind("ossa: error: ", 0), 0u) << r.err;
+  EXPECT_NE(lines.back().find("VK_ERROR_DEVICE_LOST"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count_if(lines.begin(), lines.end(), [](const std::string& l) { return l.rfind("ossa: error", 0) == 0; }), 1);
+  // Frames 0 and 1 were submitted and written whole; nothing partial follows them.
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(dir)) files.push_back(e.path().filename().string());
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(files, (std::vector<std::string>{"frame_0000.png", "frame_0001.png"}));
+}
+
+TEST(GpuFailureCli, BadInjectionSpecIsOneErrorLine) {
+  if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
+  auto dir = scratch("bad_injection");
+  expectOneErrorLine(run({"/usr/bin/env", "OSSA_INJECT_FAILURE=meteor:1", kExe, "render", kSample, "--out",
+                          dir.string(), "--frames", "1"}),
+                     "failure injection");
+}
+
+TEST(GpuFailureCli, FailedSwapchainRecreationIsOneErrorLine) {
+  if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
+  const char* display = std::getenv("DISPLAY");
+  if (!display || !*display) GTEST_SKIP() << "needs a display (the test command runs under xvfb-run)";
+  auto dir = scratch("swapchain");
+  std::ofstream(dir / "script.txt") << "0.5 resize 500 400\n";
+  auto r = run({"/usr/bin/env", "OSSA_INJECT_FAILURE=swapchain:0", kExe, "view", kSample, "--size", "320x240",
+                "--script", (dir / "script.txt").string(), "--exit-after", "4"});
+  expectOneErrorLine(r, "VK_ERROR_SURFACE_LOST_KHR");
 }
 
 }  // namespace

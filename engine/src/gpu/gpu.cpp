@@ -1,7 +1,9 @@
 // Gpu: creation, meshes and textures, offscreen frames, GPU skinning read-back.
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
+#include <string_view>
 
 #include "gpu/gpu_impl.hpp"
 #include "ossa/core/log.hpp"
@@ -61,6 +63,27 @@ void Gpu::resetValidationStats() {
 }
 GpuCounters Gpu::counters() const { return impl_->counters; }
 void Gpu::injectAllocationFailure(std::int64_t n) { impl_->allocations_before_failure = n < 0 ? -1 : n; }
+void Gpu::injectDeviceLost(std::int64_t n) { impl_->submits_before_device_lost = n < 0 ? -1 : n; }
+void Gpu::injectSwapchainFailure(std::int64_t n) { impl_->swapchains_before_failure = n < 0 ? -1 : n; }
+
+Status Gpu::injectFailure(std::string_view spec) {
+  const auto colon = spec.find(':');
+  long long n = -1;
+  if (colon != std::string_view::npos) {
+    const std::string num(spec.substr(colon + 1));
+    char* end = nullptr;
+    n = std::strtoll(num.c_str(), &end, 10);
+    if (num.empty() || *end != '\0' || n < 0) n = -1;
+  }
+  const std::string_view what = spec.substr(0, colon);
+  if (n < 0 || (what != "allocation" && what != "device_lost" && what != "swapchain"))
+    return makeError(Errc::invalid_argument, "failure injection must be allocation:N, device_lost:N or swapchain:N, got '" +
+                                                 std::string(spec) + "'");
+  if (what == "allocation") injectAllocationFailure(n);
+  if (what == "device_lost") injectDeviceLost(n);
+  if (what == "swapchain") injectSwapchainFailure(n);
+  return {};
+}
 void Gpu::waitIdle() { vkDeviceWaitIdle(impl_->dev.device); }
 
 Result<MeshHandle> Gpu::createMesh(const MeshData& mesh, std::span<const vec4> colors) {
@@ -281,6 +304,8 @@ Status Gpu::renderOffscreen(const FrameDesc& frame, int width, int height, Image
   VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
   si.commandBufferCount = 1;
   si.pCommandBuffers = &cmd;
+  if (Impl::injected(m.submits_before_device_lost))
+    return vkError(VK_ERROR_DEVICE_LOST, "vkQueueSubmit (injected failure)");
   OSSA_VK(vkQueueSubmit(m.queue, 1, &si, f), "vkQueueSubmit");
   slot.submitted = true;
   if (out) {

@@ -107,6 +107,14 @@ struct Gpu::Impl {
   ValidationStats stats;
   GpuCounters counters;
   std::int64_t allocations_before_failure = -1;  ///< injectAllocationFailure(); -1 = off
+  std::int64_t submits_before_device_lost = -1;  ///< injectDeviceLost(); -1 = off
+  std::int64_t swapchains_before_failure = -1;   ///< injectSwapchainFailure(); -1 = off
+  /// Counts down an injection: true when this call must fail.
+  static bool injected(std::int64_t& remaining) {
+    if (remaining == 0) return true;
+    if (remaining > 0) --remaining;
+    return false;
+  }
 
   Owned<VkCommandPool> cmd_pool;
   Owned<VkDescriptorPool> desc_pool;

@@ -71,6 +71,8 @@ Status Gpu::Impl::createSwapchain() {
   ci.clipped = VK_TRUE;
   ci.oldSwapchain = swap.swapchain.get();
   VkSwapchainKHR sc;
+  if (injected(swapchains_before_failure))
+    return vkError(VK_ERROR_SURFACE_LOST_KHR, "vkCreateSwapchainKHR (injected failure)");
   OSSA_VK(vkCreateSwapchainKHR(d, &ci, nullptr, &sc), "vkCreateSwapchainKHR");
   Swapchain s;
   s.swapchain = Owned<VkSwapchainKHR>(d, sc);
@@ -187,6 +189,8 @@ Status Gpu::renderToWindow(const FrameDesc& frame, bool draw_imgui) {
   si.pCommandBuffers = &cmd;
   si.signalSemaphoreCount = 1;
   si.pSignalSemaphores = &done;
+  if (Impl::injected(m.submits_before_device_lost))
+    return vkError(VK_ERROR_DEVICE_LOST, "vkQueueSubmit (injected failure)");
   OSSA_VK(vkQueueSubmit(m.queue, 1, &si, f), "vkQueueSubmit");
   slot.submitted = true;
   m.swap.has_frame = true;

@@ -136,6 +136,15 @@ class Gpu {
   /// allocations, every further one fails with VK_ERROR_OUT_OF_DEVICE_MEMORY
   /// (as a real exhausted device would). A negative n turns the injection off.
   void injectAllocationFailure(std::int64_t n);
+  /// Test hook: after `n` more successful frame submissions, submitting fails
+  /// as if the device were lost (Errc::device_lost, VK_ERROR_DEVICE_LOST).
+  void injectDeviceLost(std::int64_t n);
+  /// Test hook: after `n` more successful swapchain creations, creating the
+  /// swapchain fails (VK_ERROR_SURFACE_LOST_KHR), as on a lost window surface.
+  void injectSwapchainFailure(std::int64_t n);
+  /// Applies a failure injection written as "allocation:N", "device_lost:N" or
+  /// "swapchain:N" (the `ossa` program reads it from $OSSA_INJECT_FAILURE).
+  Status injectFailure(std::string_view spec);
 
   /// Waits until the device is idle.
   void waitIdle();
