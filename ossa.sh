@@ -37,10 +37,11 @@ case "$cmd" in
       if [ -f "$lvp" ]; then export LD_PRELOAD="$lvp${LD_PRELOAD:+:$LD_PRELOAD}"; fi
       export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
       export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/tests/sanitizers/ubsan.supp"
-      # Left out under ASan (they run in the normal pass above): the 5000-frame soak and
-      # the install/consume package test (slow, no sanitizer value), and the truncated-PNG
-      # test, where OpenImageIO 2.4's PNG reader leaks its error string when libpng
-      # longjmps (third-party; LSan's fast unwinder cannot name it for a suppression).
+      # Left out under ASan (they run in the normal pass above): the 5000-frame soak
+      # (minutes under ASan), the install/consume package test (it builds an
+      # uninstrumented consumer against the instrumented libraries), and the
+      # truncated-PNG test, where OpenImageIO 2.4's PNG reader leaks its error string
+      # when libpng longjmps (third-party; LSan's fast unwinder cannot name it).
       asan_args=${OSSA_ASAN_CTEST_ARGS:--E "Soak\.|Package\.|ImageIo\.TruncatedPng"}
       eval "asan_args_arr=($asan_args)"
       "${runner[@]}" ctest --test-dir "$asan" --output-on-failure -j2 --timeout 900 "${asan_args_arr[@]}" "$@"
