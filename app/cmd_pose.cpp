@@ -50,12 +50,8 @@ int runPose(const PoseArgs& args) {
       if (!r) return fail(describe(r.error()));
       positions = std::move(*r);
     } else {
-      anim::SkinningJob job;
+      anim::SkinningJob job = anim::SkinningJob::forMesh(m);
       job.palette = mesh.palette;
-      job.positions = m.positions;
-      job.normals = m.normals;
-      job.joints = m.joints;
-      job.weights = m.weights;
       job.out_positions = positions;
       job.out_normals = normals;
       if (!job.run()) return fail(args.model + ": mesh '" + m.name + "' has inconsistent skinning data");

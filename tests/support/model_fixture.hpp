@@ -24,12 +24,8 @@ inline Result<ModelAsset> importFile(const std::filesystem::path& p) {
 /// CPU reference skinning of one mesh with a palette: positions (and normals when asked).
 inline std::vector<vec3> cpuSkin(const MeshData& m, std::span<const mat4> palette, std::vector<vec3>* normals = nullptr) {
   std::vector<vec3> pos(m.positions.size()), nrm(m.normals.size());
-  anim::SkinningJob job;
+  anim::SkinningJob job = anim::SkinningJob::forMesh(m);
   job.palette = palette;
-  job.positions = m.positions;
-  job.normals = m.normals;
-  job.joints = m.joints;
-  job.weights = m.weights;
   job.out_positions = pos;
   job.out_normals = nrm;
   EXPECT_TRUE(job.run()) << "SkinningJob rejected mesh " << m.name;

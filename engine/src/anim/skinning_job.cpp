@@ -63,4 +63,13 @@ bool SkinningJob::run() const {
   return true;
 }
 
+SkinningJob SkinningJob::forMesh(const MeshData& mesh) {
+  SkinningJob job;
+  job.positions = mesh.positions;
+  job.normals = mesh.normals;
+  job.joints = mesh.joints;
+  job.weights = mesh.weights;
+  return job;
+}
+
 }  // namespace ossa::anim

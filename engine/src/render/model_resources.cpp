@@ -122,11 +122,9 @@ Aabb posedBounds(World& world) {
     if (!mesh.data || mesh.palette.empty()) continue;
     const MeshData& m = *mesh.data;
     pos.resize(m.positions.size());
-    anim::SkinningJob job;
+    anim::SkinningJob job = anim::SkinningJob::forMesh(m);
+    job.normals = {};  // positions only
     job.palette = mesh.palette;
-    job.positions = m.positions;
-    job.joints = m.joints;
-    job.weights = m.weights;
     job.out_positions = pos;
     if (!job.run()) continue;
     const Transform* t = world.try_get<Transform>(mesh.skeleton);

@@ -10,6 +10,7 @@
 // rotations and uniform scale.
 #include <span>
 
+#include "ossa/assets/model_asset.hpp"
 #include "ossa/core/math.hpp"
 
 namespace ossa::anim {
@@ -27,6 +28,9 @@ struct SkinningJob {
   bool validate() const;
   /// Writes the outputs; returns validate(). Never allocates.
   bool run() const;
+
+  /// A job over one mesh's bind pose and skin streams; the caller sets the palette and outputs.
+  static SkinningJob forMesh(const MeshData& mesh);
 };
 
 }  // namespace ossa::anim
