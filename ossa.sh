@@ -39,11 +39,12 @@ case "$cmd" in
       export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/tests/sanitizers/ubsan.supp"
       # Left out under ASan (they run in the normal pass above): the 5000-frame soak
       # (minutes under ASan), the install/consume package test (it builds an
-      # uninstrumented consumer against the instrumented libraries), and the
-      # truncated-PNG test, where OpenImageIO 2.4's PNG reader leaks its error string
-      # when libpng longjmps (third-party; LSan's fast unwinder cannot name it).
-      asan_args=${OSSA_ASAN_CTEST_ARGS:--E "Soak\.|Package\.|ImageIo\.TruncatedPng"}
-      eval "asan_args_arr=($asan_args)"
+      # uninstrumented consumer against the instrumented libraries).
+      if [ -n "${OSSA_ASAN_CTEST_ARGS+set}" ]; then
+        read -r -a asan_args_arr <<<"$OSSA_ASAN_CTEST_ARGS"
+      else
+        asan_args_arr=(-E 'Soak\.|Package\.')
+      fi
       "${runner[@]}" ctest --test-dir "$asan" --output-on-failure -j2 --timeout 900 "${asan_args_arr[@]}" "$@"
       unset LD_PRELOAD ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
       scripts/fuzz.sh "${OSSA_CI_FUZZ_SECONDS:-120}"

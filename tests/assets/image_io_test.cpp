@@ -7,6 +7,13 @@
 
 #include "assets/temp_dir.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+#define OSSA_TEST_HAS_LSAN 1
+#include <sanitizer/lsan_interface.h>
+#else
+#define OSSA_TEST_HAS_LSAN 0
+#endif
+
 namespace ossa {
 namespace {
 
@@ -185,8 +192,17 @@ TEST(ImageIo, TruncatedPngIsAnErrorNotACrash) {
   ASSERT_TRUE(writePng(path, 64, 64, pattern(64, 64)).ok());
   std::string bytes = readAll(path);
   const auto cut = dir.write("cut.png", bytes.substr(0, bytes.size() / 2));
-  auto img = loadImage(cut);
-  EXPECT_FALSE(img.ok());
+  {
+#if OSSA_TEST_HAS_LSAN
+    // OpenImageIO 2.4's PNG reader leaks its 31-byte error string when libpng
+    // longjmps out of a truncated file: a third-party leak, not ours. Ignore
+    // exactly the allocations of this one call; everything else in this test
+    // binary stays under leak detection.
+    __lsan::ScopedDisabler third_party_leak;
+#endif
+    auto img = loadImage(cut);
+    EXPECT_FALSE(img.ok());
+  }
 }
 
 TEST(WriteFileAtomic, WritesAndReplaces) {
