@@ -6,6 +6,7 @@
 #include <iterator>
 
 #include "assets/temp_dir.hpp"
+#include "support/privileges.hpp"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define OSSA_TEST_HAS_LSAN 1
@@ -245,14 +246,18 @@ TEST(WriteFileAtomic, MissingParentFolderIsAnError) {
 }
 
 TEST(WriteFileAtomic, UnwritableFolderLeavesNothing) {
-  if (geteuid() == 0) GTEST_SKIP() << "root writes everywhere";
   test::TempDir dir;
   std::filesystem::create_directory(dir / "ro");
   std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec);
-  auto st = writeFileAtomic(dir / "ro" / "out.txt", "x");
-  EXPECT_FALSE(st.ok());
-  auto png = writePng(dir / "ro" / "out.png", 1, 1, std::vector<std::uint8_t>{1, 2, 3, 4});
-  EXPECT_FALSE(png.ok());
+  {
+    test::WithoutFileOverride as_a_user;  // root too: no permission override
+    ASSERT_TRUE(as_a_user.ok()) << as_a_user.error();
+    auto st = writeFileAtomic(dir / "ro" / "out.txt", "x");
+    EXPECT_FALSE(st.ok());
+    EXPECT_EQ(st.error().code, Errc::io);
+    auto png = writePng(dir / "ro" / "out.png", 1, 1, std::vector<std::uint8_t>{1, 2, 3, 4});
+    EXPECT_FALSE(png.ok());
+  }
   std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_all);
   EXPECT_TRUE(std::filesystem::is_empty(dir / "ro"));
 }

@@ -8,6 +8,7 @@
 #include <algorithm>
 
 #include "assets/temp_dir.hpp"
+#include "support/privileges.hpp"
 
 namespace ossa {
 namespace {
@@ -136,11 +137,12 @@ TEST(ImporterRegistry, MissingFileIsAnIoError) {
 }
 
 TEST(ImporterRegistry, UnreadableFileIsAnIoError) {
-  if (geteuid() == 0) GTEST_SKIP() << "root reads everything";
   test::TempDir dir;
   auto r = makeRegistry();
   auto p = dir.write("secret.dae", "BETA");
   ::chmod(p.c_str(), 0);
+  test::WithoutFileOverride as_a_user;  // root too: no permission override
+  ASSERT_TRUE(as_a_user.ok()) << as_a_user.error();
   auto res = r.import(p);
   ASSERT_FALSE(res.ok());
   EXPECT_EQ(res.error().code, Errc::io);

@@ -28,6 +28,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "support/privileges.hpp"
 
 namespace ossa::test {
 namespace {
@@ -117,7 +118,7 @@ struct RunResult {
 };
 
 /// Runs `ossa ARGS...` with stdout/stderr into files, killing it after `timeout_s`.
-RunResult runOssa(const std::vector<std::string>& args, double timeout_s = 120.0) {
+RunResult runOssa(const std::vector<std::string>& args, double timeout_s = 120.0, bool unprivileged = false) {
   const fs::path dir = outBase();
   static int serial = 0;
   const std::string stem = "run-" + std::to_string(getpid()) + "-" + std::to_string(serial++);
@@ -138,6 +139,7 @@ RunResult runOssa(const std::vector<std::string>& args, double timeout_s = 120.0
     dup2(in, 0);
     dup2(o, 1);
     dup2(e, 2);
+    if (unprivileged && !test::execWithoutRootPrivileges()) _exit(124);
     execv(argv[0], argv.data());
     _exit(126);
   }
@@ -399,11 +401,11 @@ TEST(Hostile, MissingFile) {
 }
 
 TEST(Hostile, UnreadablePermissions) {
-  if (geteuid() == 0) GTEST_SKIP() << "running as root: file permissions do not stop root from reading, so this case cannot be made";
   const fs::path f = outDir() / "unreadable.dae";
   writeFile(f, validText());
   fs::permissions(f, fs::perms::none);
-  const RunResult r = runOssa({"inspect", f.string()});
+  // As root too: the child runs ossa without root's capabilities.
+  const RunResult r = runOssa({"inspect", f.string()}, 120.0, /*unprivileged=*/true);
   fs::permissions(f, fs::perms::owner_all);
   expectCleanError(r, f.string(), 0, "cannot be opened");
 }

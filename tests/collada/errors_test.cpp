@@ -4,6 +4,7 @@
 
 #include "collada/collada_fixtures.hpp"
 #include "collada/collada_test_support.hpp"
+#include "support/privileges.hpp"
 
 namespace ossa::test {
 namespace {
@@ -80,12 +81,11 @@ TEST(ColladaErrors, MissingFile) {
 TEST(ColladaErrors, UnreadableFile) {
   auto path = writeFixture(kBase);
   std::filesystem::permissions(path, std::filesystem::perms::none);
-  std::ifstream probe(path);
-  if (probe.good()) {
-    std::filesystem::permissions(path, std::filesystem::perms::owner_all);
-    GTEST_SKIP() << "running with privileges that read any file (root); cannot test an unreadable file";
-  }
-  auto r = importFile(path);
+  auto r = [&] {
+    test::WithoutFileOverride as_a_user;  // root too: no permission override
+    EXPECT_TRUE(as_a_user.ok()) << as_a_user.error();
+    return importFile(path);
+  }();
   std::filesystem::permissions(path, std::filesystem::perms::owner_all);
   ASSERT_FALSE(r.ok());
   EXPECT_EQ(r.error().code, Errc::io);

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <system_error>
 
@@ -40,7 +42,7 @@ Result<std::string> readHead(const std::filesystem::path& path, std::size_t max)
   if (std::filesystem::is_directory(st)) return fileError(Errc::io, "is a directory", path);
   if (!std::filesystem::is_regular_file(st)) return fileError(Errc::io, "not a regular file", path);
   std::ifstream in(path, std::ios::binary);
-  if (!in) return fileError(Errc::io, "cannot open file for reading", path);
+  if (!in) return fileError(Errc::io, std::string("cannot be opened for reading: ") + std::strerror(errno), path);
   std::string head(max, '\0');
   in.read(head.data(), static_cast<std::streamsize>(max));
   if (in.bad()) return fileError(Errc::io, "read failed", path);

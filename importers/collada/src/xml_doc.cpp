@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -130,7 +131,7 @@ Status loadDocument(Doc& doc) {
   if (std::filesystem::is_directory(status)) return ioError("is a directory, not a COLLADA file");
   if (!std::filesystem::is_regular_file(status)) return ioError("is not a regular file");
   std::ifstream in(doc.file, std::ios::binary);
-  if (!in) return ioError("cannot be opened for reading");
+  if (!in) return ioError(std::string("cannot be opened for reading: ") + std::strerror(errno));
   in.seekg(0, std::ios::end);
   std::streamoff size = in.tellg();
   in.seekg(0, std::ios::beg);
