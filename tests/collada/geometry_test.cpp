@@ -1,5 +1,10 @@
 // Geometry: primitives, inputs, triangulation, dedupe, normals, uv sets, axes.
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
 #include <fstream>
+#include <random>
 #include <sstream>
 
 #include "collada/collada_fixtures.hpp"
@@ -265,6 +270,45 @@ TEST(ColladaGeometry, TrianglesAndPolylistAreIdentical) {
     EXPECT_EQ(x.joints, y.joints);
     EXPECT_EQ(x.weights, y.weights);
     EXPECT_EQ(x.triangleCount(), 1420u);
+  }
+}
+
+/// Numbers are read exactly as std::from_chars reads them (correctly rounded
+/// floats), whatever form an exporter writes: %g, %.9g, %e, %f, signs, long
+/// mantissas, large exponents, values on a float rounding midpoint.
+TEST(ColladaGeometry, FloatsAreCorrectlyRounded) {
+  std::vector<std::string> texts = {"0", "-0", "1", "-1.5", "0.1", "3.4028234e38", "1.17549435e-38", "1e-45", "123456789012345678901234",
+                                    "0.30000001192092896", "16777217", "16777219", "1.00000005960464477539062", "2.866397500038147", "60.02480506896973", "17.10482692718506", "169.9067611694336", "-358.1523895263672", ".5", "5.", "+2.5",
+                                    "1E3", "2.5e+2", "7e-3", "33554434", "9007199254740993", "4.2e22", "4.2e23", "1e-22", "1e-23"};
+  std::mt19937 rng(12345);
+  std::uniform_real_distribution<float> mag(-30.0f, 30.0f);
+  char buf[64];
+  for (int i = 0; i < 3000; ++i) {
+    const float x = std::ldexp(std::uniform_real_distribution<float>(-1.0f, 1.0f)(rng), static_cast<int>(mag(rng)));
+    const char* fmt[] = {"%g", "%.9g", "%.6e", "%f", "%.17g", "%.3f"};
+    std::snprintf(buf, sizeof buf, fmt[i % 6], static_cast<double>(x));
+    texts.push_back(buf);
+  }
+  while (texts.size() % 9 != 0) texts.push_back("0");
+  const int n = static_cast<int>(texts.size() / 3);
+  std::string values, indices;
+  for (const std::string& t : texts) values += t + " ";
+  for (int i = 0; i < n; ++i) indices += std::to_string(i) + " ";
+  auto r = importText(geometryDoc(source("pos", values, n, 3) + kVertices + "<triangles count=\"" + std::to_string(n / 3) +
+                                  "\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>" + indices + "</p></triangles>"));
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  ASSERT_EQ(r->meshes.size(), 1u);
+  const MeshData& m = r->meshes[0];
+  ASSERT_EQ(m.positions.size(), static_cast<std::size_t>(n));
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    const std::string& t = texts[i];
+    const char* b = t.c_str() + (t[0] == '+' ? 1 : 0);
+    float want = 0.0f;
+    auto [ptr, ec] = std::from_chars(b, t.c_str() + t.size(), want);
+    if (ec == std::errc::result_out_of_range) want = 0.0f;  // underflow reads as 0 (1e-45 is the only such value here)
+    const float got = m.positions[i / 3][static_cast<int>(i % 3)];
+    EXPECT_EQ(std::memcmp(&got, &want, sizeof got) == 0 || (got == 0.0f && want == 0.0f), true)
+        << "'" << t << "' read as " << got << ", std::from_chars gives " << want;
   }
 }
 

@@ -64,40 +64,50 @@ float bezier(float p0, float c0, float c1, float p1, float s) {
   return u * u * u * p0 + 3.0f * u * u * s * c0 + 3.0f * u * s * s * c1 + s * s * s * p1;
 }
 
-/// Evaluates component `k` of the curve at time t.
-float evaluate(const Curve& c, float t, std::size_t k) {
-  const std::size_t n = c.times.size();
-  if (t <= c.times.front()) return c.output->at(0, k);
-  if (t >= c.times.back()) return c.output->at(n - 1, k);
+/// Evaluates components [0, dim) of the curve at time t into out[0..dim):
+/// the key interval is found once for all of them.
+void evaluate(const Curve& c, float t, float* out) {
+  const std::size_t n = c.times.size(), dim = c.dim;
+  if (t <= c.times.front() || t >= c.times.back()) {
+    const std::size_t key = t <= c.times.front() ? 0 : n - 1;
+    for (std::size_t k = 0; k < dim; ++k) out[k] = c.output->at(key, k);
+    return;
+  }
   std::size_t i = static_cast<std::size_t>(std::upper_bound(c.times.begin(), c.times.end(), t) - c.times.begin()) - 1;
   float t0 = c.times[i], t1 = c.times[i + 1];
-  float v0 = c.output->at(i, k), v1 = c.output->at(i + 1, k);
   float span = t1 - t0;
-  if (!(span > 0.0f)) return v1;
+  if (!(span > 0.0f)) {
+    for (std::size_t k = 0; k < dim; ++k) out[k] = c.output->at(i + 1, k);
+    return;
+  }
   float s = (t - t0) / span;
-  switch (c.interp[i]) {
-    case Interp::step: return v0;
-    case Interp::linear: return v0 + (v1 - v0) * s;
-    case Interp::hermite: {
-      float m0 = tangentY(c, c.out_tan, i, k), m1 = tangentY(c, c.in_tan, i + 1, k);
-      float s2 = s * s, s3 = s2 * s;
-      return (2 * s3 - 3 * s2 + 1) * v0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * v1 + (s3 - s2) * m1;
-    }
-    case Interp::bezier: {
-      float cx0 = std::clamp(tangentX(c, c.out_tan, i, k, false), t0, t1);
-      float cx1 = std::clamp(tangentX(c, c.in_tan, i + 1, k, true), t0, t1);
-      float cy0 = controlY(c, c.out_tan, i, k, false), cy1 = controlY(c, c.in_tan, i + 1, k, true);
-      // x(s) is monotonic with the control times clamped into [t0, t1]: bisect for s.
-      float lo = 0.0f, hi = 1.0f, u = s;
-      for (int it = 0; it < 40; ++it) {
-        u = 0.5f * (lo + hi);
-        if (bezier(t0, cx0, cx1, t1, u) < t) lo = u;
-        else hi = u;
+  for (std::size_t k = 0; k < dim; ++k) {
+    float v0 = c.output->at(i, k), v1 = c.output->at(i + 1, k);
+    switch (c.interp[i]) {
+      case Interp::step: out[k] = v0; break;
+      case Interp::linear: out[k] = v0 + (v1 - v0) * s; break;
+      case Interp::hermite: {
+        float m0 = tangentY(c, c.out_tan, i, k), m1 = tangentY(c, c.in_tan, i + 1, k);
+        float s2 = s * s, s3 = s2 * s;
+        out[k] = (2 * s3 - 3 * s2 + 1) * v0 + (s3 - 2 * s2 + s) * m0 + (-2 * s3 + 3 * s2) * v1 + (s3 - s2) * m1;
+        break;
       }
-      return bezier(v0, cy0, cy1, v1, u);
+      case Interp::bezier: {
+        float cx0 = std::clamp(tangentX(c, c.out_tan, i, k, false), t0, t1);
+        float cx1 = std::clamp(tangentX(c, c.in_tan, i + 1, k, true), t0, t1);
+        float cy0 = controlY(c, c.out_tan, i, k, false), cy1 = controlY(c, c.in_tan, i + 1, k, true);
+        // x(s) is monotonic with the control times clamped into [t0, t1]: bisect for s.
+        float lo = 0.0f, hi = 1.0f, u = s;
+        for (int it = 0; it < 40; ++it) {
+          u = 0.5f * (lo + hi);
+          if (bezier(t0, cx0, cx1, t1, u) < t) lo = u;
+          else hi = u;
+        }
+        out[k] = bezier(v0, cy0, cy1, v1, u);
+        break;
+      }
     }
   }
-  return v0;
 }
 
 int memberIndex(OpKind kind, std::string_view m) {
@@ -223,7 +233,7 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
       const Source* interp = nullptr;
       for (pugi::xml_node in : sampler.children("input")) {
         std::string_view sem = in.attribute("semantic").value();
-        const std::string src = in.attribute("source").value();
+        const std::string_view src = in.attribute("source").value();
         if (sem == "INPUT") {
           auto s = getSource(doc, in, src, 1);
           if (!s) return s.error();
@@ -399,11 +409,12 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
       const Interpolation ip = allStep ? Interpolation::step : Interpolation::linear;
       jt.translation.interpolation = jt.rotation.interpolation = jt.scale.interpolation = ip;
       std::vector<TransformOp> ops = scene.nodes[static_cast<std::size_t>(node)].ops;
+      for (auto* track : {&jt.translation.times, &jt.rotation.times, &jt.scale.times}) track->reserve(times.size());
+      jt.translation.values.reserve(times.size());
+      jt.rotation.values.reserve(times.size());
+      jt.scale.values.reserve(times.size());
       for (float t : times) {
-        for (const Channel* c : nc) {
-          TransformOp& op = ops[c->op];
-          for (std::size_t k = 0; k < c->curve.dim; ++k) op.v[c->first + k] = evaluate(c->curve, t, k);
-        }
+        for (const Channel* c : nc) evaluate(c->curve, t, &ops[c->op].v[c->first]);
         mat4 m = composeOps(ops);
         m = glm::row(m, 3, vec4(0, 0, 0, 1));
         Trs trs = decompose(doc.matrix(m));

@@ -245,12 +245,12 @@ Result<ModelAsset> importDocument(Doc& doc) {
       int count = 0;
     };
     std::vector<Packed> packed(positions);
-    std::vector<Influence> tmp;
+    std::vector<Influence> tmp, merged;  // reused for every position
     for (std::size_t p = 0; p < positions; ++p) {
       tmp.assign(skin.influences.begin() + skin.first[p], skin.influences.begin() + skin.first[p + 1]);
       // Merge repeated joints, drop non-positive weights and bind-shape (-1) entries.
       std::sort(tmp.begin(), tmp.end(), [](const Influence& a, const Influence& b) { return a.joint < b.joint; });
-      std::vector<Influence> merged;
+      merged.clear();
       for (const Influence& in : tmp) {
         if (in.joint < 0 || !(in.weight > 0.0f)) continue;
         if (!merged.empty() && merged.back().joint == in.joint) merged.back().weight += in.weight;

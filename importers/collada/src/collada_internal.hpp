@@ -42,16 +42,38 @@ struct Source {
   std::string_view name(std::size_t i) const { return names[offset + i * stride]; }
 };
 
+/// A file's bytes, owned; allocated without zero-filling (the read fills it).
+class FileBuffer {
+public:
+  void allocate(std::size_t size) {
+    bytes_.reset(new char[size]);
+    size_ = size;
+  }
+  char* data() { return bytes_.get(); }
+  const char* data() const { return bytes_.get(); }
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+
+private:
+  std::unique_ptr<char[]> bytes_;
+  std::size_t size_ = 0;
+};
+
 /// One import's state: the owned, in-place parsed buffer, id index, conversion.
 struct Doc {
   std::filesystem::path file;
-  std::vector<char> buffer;            ///< the file's bytes, parsed in place by pugixml
-  std::vector<std::size_t> newlines;   ///< offsets of '\n' in the original buffer
+  FileBuffer buffer;                   ///< the file's bytes, parsed in place by pugixml
+  /// Offsets of '\n' in the file, for line numbers in messages. Indexed on
+  /// the first use (an error), from the file: pugixml rewrites the buffer in place.
+  mutable std::vector<std::size_t> newlines;
+  mutable bool newlines_indexed = false;
   pugi::xml_document xml;
   pugi::xml_node root;                 ///< <COLLADA>
   const ImportOptions* options = nullptr;
   std::vector<std::string> warnings;
-  std::unordered_map<std::string_view, pugi::xml_node> ids;  ///< every element with an id
+  /// Every element with an id, sorted by id (document order among equal ids;
+  /// the first one wins): built once, then only searched.
+  std::vector<std::pair<std::string_view, pugi::xml_node>> ids;
   std::unordered_map<const void*, std::unique_ptr<Source>> sources;  ///< cache by <source> node
 
   // Coordinate conversion: engine = A * file, A = unit * C (C a rotation).
@@ -60,6 +82,8 @@ struct Doc {
   mat4 A{1.0f};
   mat4 A_inv{1.0f};
 
+  /// Fills `newlines` (once).
+  void indexNewlines() const;
   /// 1-based line of a byte offset into the buffer.
   int lineOfOffset(std::ptrdiff_t offset) const;
   /// 1-based line of an element (0 when unknown).
@@ -93,6 +117,29 @@ Status loadDocument(Doc& doc);
 Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<float>& out);
 /// Same for integers (may be negative).
 Status parseInts(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::int64_t>& out);
+/// Streams the whitespace-separated integers of an element's text (a <p> of
+/// millions of indices) without materialising them: malformed numbers are
+/// errors with the line of the number.
+class IntReader {
+public:
+  IntReader(const Doc& doc, pugi::xml_node node);
+  /// Reads up to `n` integers into `out`; `got` < n only at the end of the text.
+  Status read(std::int64_t* out, std::size_t n, std::size_t& got);
+  /// Integers read so far.
+  std::size_t consumed() const { return consumed_; }
+  /// At most this many integers are left (each takes a digit and a separator).
+  std::size_t maxRemaining() const { return static_cast<std::size_t>(end_ - p_) / 2 + 1; }
+  /// Integers read so far plus those left (reads the rest; for error messages).
+  Result<std::size_t> total();
+
+private:
+  const Doc* doc_;
+  pugi::xml_node node_;
+  const char* p_;
+  const char* end_;
+  std::size_t consumed_ = 0;
+};
+
 /// Names (Name_array / IDREF_array), views into the buffer.
 Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::string_view>& out);
 /// A non-negative integer attribute; `fallback` when absent. Absurd values are errors.

@@ -7,7 +7,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <unordered_map>
 
 namespace ossa::collada {
 
@@ -111,24 +110,40 @@ struct Input {
   int set = -1;
 };
 
-struct Key {
-  std::uint32_t p, n, t;
-  bool operator==(const Key&) const = default;
-};
-struct KeyHash {
-  std::size_t operator()(const Key& k) const {
-    std::uint64_t h = k.p * 0x9E3779B97F4A7C15ull;
-    h ^= (k.n + 0x632BE59BD9B4E019ull + (h << 6) + (h >> 2));
-    h ^= (k.t * 0xC2B2AE3D27D4EB4Full + (h << 6) + (h >> 2));
-    return static_cast<std::size_t>(h);
-  }
-};
-
 struct PartBuilder {
   GeometryPart part;
-  std::unordered_map<Key, std::uint32_t, KeyHash> dedupe;
   bool has_normals = true;
   bool has_uvs = false;
+};
+
+/// Deduplication of output vertices by their (position, normal, texcoord)
+/// index tuple, for all parts of one geometry: a chain per POSITION index
+/// (most positions have one or two tuples, e.g. at UV seams), so a lookup is an
+/// array access and a short walk, with no hashing and no allocation per vertex.
+class VertexDedupe {
+public:
+  explicit VertexDedupe(std::size_t positions) : head_(positions, kNone) {}
+  void reserve(std::size_t vertices) { nodes_.reserve(nodes_.size() + vertices); }
+
+  /// The part-local vertex for the tuple, or kNone (then call `add`).
+  std::uint32_t find(std::uint32_t part, std::uint32_t p, std::uint32_t n, std::uint32_t t) const {
+    for (std::uint32_t i = head_[p]; i != kNone; i = nodes_[i].next) {
+      const Node& e = nodes_[i];
+      if (e.n == n && e.t == t && e.part == part) return e.vertex;
+    }
+    return kNone;
+  }
+  void add(std::uint32_t part, std::uint32_t p, std::uint32_t n, std::uint32_t t, std::uint32_t vertex) {
+    nodes_.push_back({n, t, part, vertex, head_[p]});
+    head_[p] = static_cast<std::uint32_t>(nodes_.size() - 1);
+  }
+
+private:
+  struct Node {
+    std::uint32_t n, t, part, vertex, next;
+  };
+  std::vector<std::uint32_t> head_;
+  std::vector<Node> nodes_;
 };
 
 void generateNormals(MeshData& m) {
@@ -193,6 +208,7 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
   const std::int64_t maxCount = static_cast<std::int64_t>(doc.buffer.size());
 
   std::vector<PartBuilder> parts;
+  VertexDedupe dedupe(positions->count);
   auto partFor = [&](std::string_view symbol) -> PartBuilder& {
     for (PartBuilder& pb : parts)
       if (pb.part.symbol == symbol) return pb;
@@ -263,40 +279,59 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
     if (!nrm.source) pb.has_normals = false;
     if (tex.source) pb.has_uvs = true;
 
+    const std::uint32_t partIndex = static_cast<std::uint32_t>(&pb - parts.data());
+    // Unique vertices are at most the corners, and about the largest source
+    // (positions, or texcoords split at UV seams): reserve that once.
+    const std::size_t sourceMax = std::max({positions->count, nrm.source ? nrm.source->count : 0, tex.source ? tex.source->count : 0});
+    auto reserveVertices = [&](std::size_t cornerCount) {
+      const std::size_t more = std::min(cornerCount, sourceMax);
+      if (m.positions.capacity() - m.positions.size() >= more) return;
+      const std::size_t want = m.positions.size() + more;
+      m.positions.reserve(want);
+      m.normals.reserve(want);
+      m.source_index.reserve(want);
+      if (tex.source) m.uvs.reserve(want);
+      dedupe.reserve(more);
+    };
+
+    auto rangeError = [&](pugi::xml_node pnode, const Input& in, std::int64_t v) {
+      return doc.error(pnode, Errc::invalid_data,
+                       "index " + std::to_string(v) + " of the " + std::string(in.semantic) + " input is out of range (the source has " +
+                           std::to_string(in.source->count) + " elements)");
+    };
     // Checks and emits one corner; returns the vertex index.
     auto corner = [&](pugi::xml_node pnode, const std::int64_t* c, std::uint32_t& outIndex) -> Status {
-      auto get = [&](const Input& in, std::uint32_t& out) -> Status {
-        if (!in.source) {
-          out = kNone;
-          return {};
-        }
-        std::int64_t v = c[in.offset];
-        if (v < 0 || static_cast<std::uint64_t>(v) >= in.source->count)
-          return doc.error(pnode, Errc::invalid_data,
-                           "index " + std::to_string(v) + " of the " + std::string(in.semantic) + " input is out of range (the source has " +
-                               std::to_string(in.source->count) + " elements)");
-        out = static_cast<std::uint32_t>(v);
-        return {};
-      };
-      Key k;
-      OSSA_TRY(get(pos, k.p));
-      OSSA_TRY(get(nrm, k.n));
-      OSSA_TRY(get(tex, k.t));
-      auto [it, inserted] = pb.dedupe.try_emplace(k, static_cast<std::uint32_t>(m.positions.size()));
-      if (inserted) {
-        m.positions.push_back(doc.position(vec3(pos.source->at(k.p, 0), pos.source->at(k.p, 1), pos.source->at(k.p, 2))));
-        m.source_index.push_back(k.p);
+      const std::int64_t vp = c[pos.offset];
+      if (vp < 0 || static_cast<std::uint64_t>(vp) >= pos.source->count) return rangeError(pnode, pos, vp);
+      std::uint32_t kn = kNone, kt = kNone;
+      if (nrm.source) {
+        const std::int64_t v = c[nrm.offset];
+        if (v < 0 || static_cast<std::uint64_t>(v) >= nrm.source->count) return rangeError(pnode, nrm, v);
+        kn = static_cast<std::uint32_t>(v);
+      }
+      if (tex.source) {
+        const std::int64_t v = c[tex.offset];
+        if (v < 0 || static_cast<std::uint64_t>(v) >= tex.source->count) return rangeError(pnode, tex, v);
+        kt = static_cast<std::uint32_t>(v);
+      }
+      const auto kp = static_cast<std::uint32_t>(vp);
+      std::uint32_t vertex = dedupe.find(partIndex, kp, kn, kt);
+      if (vertex == kNone) {
+        vertex = static_cast<std::uint32_t>(m.positions.size());
+        dedupe.add(partIndex, kp, kn, kt, vertex);
+        m.positions.push_back(doc.position(vec3(pos.source->at(kp, 0), pos.source->at(kp, 1), pos.source->at(kp, 2))));
+        m.source_index.push_back(kp);
         if (nrm.source) {
-          vec3 n = doc.direction(vec3(nrm.source->at(k.n, 0), nrm.source->at(k.n, 1), nrm.source->at(k.n, 2)));
+          vec3 n = doc.direction(vec3(nrm.source->at(kn, 0), nrm.source->at(kn, 1), nrm.source->at(kn, 2)));
           float l = glm::length(n);
           m.normals.push_back(l > 0.0f ? n / l : vec3(0.0f, 1.0f, 0.0f));
         } else {
           m.normals.push_back(vec3(0.0f));
         }
-        if (tex.source) m.uvs.push_back(vec2(tex.source->at(k.t, 0), 1.0f - tex.source->at(k.t, 1)));
+        if (tex.source) m.uvs.push_back(vec2(tex.source->at(kt, 0), 1.0f - tex.source->at(kt, 1)));
         else m.uvs.push_back(vec2(0.0f));
       }
-      outIndex = it->second;
+      outIndex = vertex;
       return {};
     };
 
@@ -318,12 +353,16 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
       return {};
     };
 
+    // "<p> holds N indices, not a multiple of the K inputs per vertex".
+    auto notMultiple = [&](pugi::xml_node pnode, std::size_t total) {
+      return doc.error(pnode, Errc::invalid_data,
+                       "<p> holds " + std::to_string(total) + " indices, not a multiple of the " + std::to_string(stride) +
+                           " inputs per vertex");
+    };
+    // A whole <p> into idx (polygons, strips: one <p> per polygon or strip).
     auto readP = [&](pugi::xml_node pnode) -> Status {
       OSSA_TRY(parseInts(doc, pnode, -1, idx));
-      if (stride == 0 || idx.size() % stride != 0)
-        return doc.error(pnode, Errc::invalid_data,
-                         "<p> holds " + std::to_string(idx.size()) + " indices, not a multiple of the " + std::to_string(stride) +
-                             " inputs per vertex");
+      if (stride == 0 || idx.size() % stride != 0) return notMultiple(pnode, idx.size());
       return {};
     };
 
@@ -333,13 +372,31 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
         if (*count > 0) return doc.error(prim, Errc::invalid_data, "<triangles count=" + std::to_string(*count) + "> has no <p>");
         continue;
       }
-      OSSA_TRY(readP(pnode));
-      if (*count >= 0 && idx.size() != static_cast<std::size_t>(*count) * 3 * stride)
+      // The indices stream from the text straight into the vertex table, one
+      // triangle at a time; the totals are checked at the end.
+      IntReader reader(doc, pnode);
+      if (stride == 0) {
+        auto total = reader.total();
+        if (!total) return total.error();
+        return notMultiple(pnode, *total);
+      }
+      const std::size_t group = 3 * stride;
+      const std::size_t maxTriangles = reader.maxRemaining() / group;
+      const std::size_t expectTriangles = *count >= 0 ? std::min(static_cast<std::size_t>(*count), maxTriangles) : maxTriangles;
+      m.indices.reserve(m.indices.size() + 3 * expectTriangles);
+      reserveVertices(3 * expectTriangles);
+      idx.resize(group);
+      std::size_t got = group;
+      while (got == group) {
+        OSSA_TRY(reader.read(idx.data(), group, got));
+        if (got == group) OSSA_TRY(polygon(pnode, idx.data(), 3));
+      }
+      const std::size_t total = reader.consumed();
+      if (total % stride != 0) return notMultiple(pnode, total);
+      if (*count >= 0 && total != static_cast<std::size_t>(*count) * group)
         return doc.error(pnode, Errc::invalid_data,
-                         "<p> holds " + std::to_string(idx.size()) + " indices but count=" + std::to_string(*count) + " triangles with " +
-                             std::to_string(stride) + " inputs need " + std::to_string(static_cast<std::size_t>(*count) * 3 * stride));
-      m.indices.reserve(m.indices.size() + idx.size() / stride);
-      for (std::size_t i = 0; i + 3 * stride <= idx.size(); i += 3 * stride) OSSA_TRY(polygon(pnode, idx.data() + i, 3));
+                         "<p> holds " + std::to_string(total) + " indices but count=" + std::to_string(*count) + " triangles with " +
+                             std::to_string(stride) + " inputs need " + std::to_string(static_cast<std::size_t>(*count) * group));
     } else if (isPolylist) {
       pugi::xml_node vc = prim.child("vcount");
       pugi::xml_node pnode = prim.child("p");
@@ -349,22 +406,44 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
         continue;
       }
       OSSA_TRY(parseInts(doc, vc, *count, vcount));
-      OSSA_TRY(readP(pnode));
-      std::uint64_t sum = 0;
+      IntReader reader(doc, pnode);
+      if (stride == 0) {
+        auto total = reader.total();
+        if (!total) return total.error();
+        return notMultiple(pnode, *total);
+      }
+      const std::size_t maxCorners = reader.maxRemaining() / stride;
+      std::uint64_t sum = 0, triangles = 0;
       for (std::int64_t v : vcount) {
         if (v < 0) return doc.error(vc, Errc::invalid_data, "negative vertex count " + std::to_string(v) + " in <vcount>");
         sum += static_cast<std::uint64_t>(v);
-        if (sum > idx.size()) break;
+        triangles += v >= 3 ? static_cast<std::uint64_t>(v - 2) : 0;
+        if (sum > maxCorners) break;
       }
-      if (sum * stride != idx.size())
+      // "<vcount> sums to S vertices (S*K indices) but <p> holds N indices".
+      auto sumMismatch = [&]() -> Error {
+        auto total = reader.total();
+        if (!total) return total.error();
+        if (*total % stride != 0) return notMultiple(pnode, *total);
         return doc.error(pnode, Errc::invalid_data,
                          "<vcount> sums to " + std::to_string(sum) + " vertices (" + std::to_string(sum * stride) +
-                             " indices) but <p> holds " + std::to_string(idx.size()) + " indices");
-      std::size_t at = 0;
+                             " indices) but <p> holds " + std::to_string(*total) + " indices");
+      };
+      if (sum > maxCorners) return sumMismatch();
+      m.indices.reserve(m.indices.size() + 3 * triangles);
+      reserveVertices(sum);
       for (std::int64_t v : vcount) {
-        OSSA_TRY(polygon(pnode, idx.data() + at, static_cast<std::size_t>(v)));
-        at += static_cast<std::size_t>(v) * stride;
+        const std::size_t want = static_cast<std::size_t>(v) * stride;
+        if (idx.size() < want) idx.resize(want);
+        std::size_t got = 0;
+        OSSA_TRY(reader.read(idx.data(), want, got));
+        if (got != want) return sumMismatch();
+        OSSA_TRY(polygon(pnode, idx.data(), static_cast<std::size_t>(v)));
       }
+      std::size_t extra = 0;
+      std::int64_t probe = 0;
+      OSSA_TRY(reader.read(&probe, 1, extra));
+      if (extra != 0) return sumMismatch();
     } else if (isPolygons) {
       std::size_t holes = 0;
       for (pugi::xml_node c : prim.children()) {

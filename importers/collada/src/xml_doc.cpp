@@ -20,25 +20,49 @@ bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 std::string quoted(const char* p, const char* end) {
   const char* q = p;
   while (q < end && !isSpace(*q) && q - p < 24) ++q;
-  return "'" + std::string(p, q) + "'";
+  std::string r(1, '\'');  // built by appending: GCC 12's -Wrestrict misfires on "'" + std::string + "'"
+  r.append(p, static_cast<std::size_t>(q - p));
+  r += '\'';
+  return r;
 }
 
 /// Rejects DOCTYPE declarations that declare entities: pugixml never expands
 /// them, so a document relying on them would silently read wrong text.
-const char* findEntityDecl(const std::vector<char>& buf) {
+const char* findEntityDecl(const FileBuffer& buf) {
+  // A DOCTYPE belongs to the prolog, before the root element (near the start
+  // of the file): only that part is searched.
   std::string_view s(buf.data(), buf.size());
-  std::size_t doctype = s.find("<!DOCTYPE");
+  const std::size_t root = s.find("<COLLADA");
+  std::string_view prolog = s.substr(0, root);
+  std::size_t doctype = prolog.find("<!DOCTYPE");
   if (doctype == std::string_view::npos) return nullptr;
-  std::size_t root = s.find("<COLLADA");
-  std::size_t ent = s.find("<!ENTITY", doctype);
-  if (ent != std::string_view::npos && (root == std::string_view::npos || ent < root)) return buf.data() + ent;
+  std::size_t ent = prolog.find("<!ENTITY", doctype);
+  if (ent != std::string_view::npos) return buf.data() + ent;
   return nullptr;
 }
 
 }  // namespace
 
+void Doc::indexNewlines() const {
+  if (newlines_indexed) return;
+  newlines_indexed = true;
+  std::ifstream in(file, std::ios::binary);
+  std::vector<char> chunk(std::size_t(1) << 16);
+  std::size_t base = 0;
+  while (in) {
+    in.read(chunk.data(), static_cast<std::streamsize>(chunk.size()));
+    const auto n = static_cast<std::size_t>(in.gcount());
+    if (n == 0) break;
+    const char* const begin = chunk.data();
+    for (const char* q = begin; (q = static_cast<const char*>(std::memchr(q, '\n', n - static_cast<std::size_t>(q - begin)))); ++q)
+      newlines.push_back(base + static_cast<std::size_t>(q - begin));
+    base += n;
+  }
+}
+
 int Doc::lineOfOffset(std::ptrdiff_t offset) const {
   if (offset < 0) return 0;
+  indexNewlines();
   auto it = std::lower_bound(newlines.begin(), newlines.end(), static_cast<std::size_t>(offset));
   return static_cast<int>(it - newlines.begin()) + 1;
 }
@@ -97,8 +121,8 @@ void Doc::warn(std::string message) {
 
 pugi::xml_node Doc::byId(std::string_view ref) const {
   if (!ref.empty() && ref.front() == '#') ref.remove_prefix(1);
-  auto it = ids.find(ref);
-  return it == ids.end() ? pugi::xml_node() : it->second;
+  auto it = std::lower_bound(ids.begin(), ids.end(), ref, [](const auto& e, std::string_view id) { return e.first < id; });
+  return it != ids.end() && it->first == ref ? it->second : pugi::xml_node();
 }
 
 Result<pugi::xml_node> Doc::ref(pugi::xml_node node, const char* attr) const {
@@ -137,11 +161,9 @@ Status loadDocument(Doc& doc) {
   in.seekg(0, std::ios::beg);
   if (size < 0) return ioError("cannot be read");
   if (size == 0) return ioError("is empty");
-  doc.buffer.resize(static_cast<std::size_t>(size));
+  doc.buffer.allocate(static_cast<std::size_t>(size));
   if (!in.read(doc.buffer.data(), size)) return ioError("cannot be read");
 
-  for (std::size_t i = 0; i < doc.buffer.size(); ++i)
-    if (doc.buffer[i] == '\n') doc.newlines.push_back(i);
 
   if (const char* ent = findEntityDecl(doc.buffer)) {
     Error e = makeError(Errc::unsupported, "DOCTYPE with ENTITY declarations is not supported (entities are never expanded)");
@@ -172,7 +194,7 @@ Status loadDocument(Doc& doc) {
   pugi::xml_node n = doc.root;
   while (n) {
     if (n.type() == pugi::node_element) {
-      if (const char* id = n.attribute("id").value(); *id) doc.ids.emplace(std::string_view(id), n);
+      if (const char* id = n.attribute("id").value(); *id) doc.ids.emplace_back(std::string_view(id), n);
     }
     if (pugi::xml_node c = n.first_child(); c && n.type() == pugi::node_element) {
       n = c;
@@ -182,6 +204,7 @@ Status loadDocument(Doc& doc) {
     if (!n || n == doc.root) break;
     n = n.next_sibling();
   }
+  std::stable_sort(doc.ids.begin(), doc.ids.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
   return {};
 }
 
@@ -219,7 +242,62 @@ Status parseList(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vect
   return {};
 }
 
+bool isDigitChar(char c) { return static_cast<unsigned>(c - '0') < 10u; }
+
+/// The common case of a float, "[-]digits[.digits][e[+-]digits]" with at most
+/// 19 significant digits and a mantissa below 2^53 scaled by at most 10^22:
+/// then m * 10^e (or m / 10^-e) in double is the correctly rounded double
+/// (Clinger's fast path), and rounding that double to float is correct unless
+/// it falls exactly on a midpoint between two floats (then: nullptr, and the
+/// caller uses std::from_chars). nullptr too for anything else.
+const char* parseFloatFast(const char* s, const char* end, float& v) {
+  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
+  const char* p = s;
+  const bool negative = p < end && *p == '-';
+  if (negative) ++p;
+  std::uint64_t mantissa = 0;
+  int digits = 0, exponent = 0;
+  const char* intStart = p;
+  while (p < end && isDigitChar(*p)) {
+    if (++digits > 19) return nullptr;
+    mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
+  }
+  bool any = p != intStart;
+  if (p < end && *p == '.') {
+    ++p;
+    const char* fracStart = p;
+    while (p < end && isDigitChar(*p)) {
+      if (++digits > 19) return nullptr;
+      mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
+    }
+    exponent -= static_cast<int>(p - fracStart);
+    any = any || p != fracStart;
+  }
+  if (!any) return nullptr;
+  if (p < end && (*p == 'e' || *p == 'E')) {
+    ++p;
+    bool expNegative = false;
+    if (p < end && (*p == '+' || *p == '-')) expNegative = *p++ == '-';
+    const char* expStart = p;
+    int e = 0;
+    while (p < end && isDigitChar(*p) && e < 10000) e = e * 10 + (*p++ - '0');
+    if (p == expStart || (p < end && isDigitChar(*p))) return nullptr;
+    exponent += expNegative ? -e : e;
+  }
+  if (mantissa > (std::uint64_t(1) << 53) || exponent < -22 || exponent > 22) return nullptr;
+  double d = static_cast<double>(mantissa);
+  d = exponent < 0 ? d / kPow10[-exponent] : d * kPow10[exponent];
+  // A float midpoint has a 25-bit significand: the low 28 bits of the double's are 1 followed by zeros.
+  std::uint64_t bits;
+  std::memcpy(&bits, &d, sizeof bits);
+  if (d != 0.0 && (bits & 0x1fffffffu) == 0x10000000u) return nullptr;
+  v = static_cast<float>(negative ? -d : d);
+  return p;
+}
+
 const char* parseFloatPlain(const char* s, const char* end, float& v) {
+  if (const char* fast = parseFloatFast(s, end, v); fast && (fast == end || isSpace(*fast))) return fast;
   auto [ptr, ec] = std::from_chars(s, end, v);
   if (ec == std::errc::result_out_of_range) {
     // Underflow reads as 0, overflow as infinite (then reported): strtod tells
@@ -259,22 +337,83 @@ const char* parseFloat(const char* p, const char* end, float& v, bool& comma) {
   return ptr;
 }
 
-const char* parseInt(const char* p, const char* end, std::int64_t& v, bool&) {
+bool isDigit(char c) { return static_cast<unsigned>(c - '0') < 10u; }
+
+/// One integer (optional sign) followed by whitespace or the end. Up to 18
+/// digits are accumulated directly (they cannot overflow); longer numbers go
+/// through std::from_chars, which reports out-of-range values.
+const char* parseInt(const char* p, const char* end, std::int64_t& v) {
   const char* s = p;
-  if (*s == '+') ++s;
-  auto [ptr, ec] = std::from_chars(s, end, v);
-  if (ec != std::errc()) return nullptr;
-  if (ptr < end && !isSpace(*ptr)) return nullptr;
-  return ptr;
+  bool negative = false;
+  if (*s == '+' || *s == '-') negative = *s++ == '-';
+  const char* digits = s;
+  std::uint64_t x = 0;
+  while (s < end && isDigit(*s) && s - digits < 18) x = x * 10 + static_cast<unsigned>(*s++ - '0');
+  if (s == digits) return nullptr;
+  if (s < end && isDigit(*s)) {  // 19 digits or more: the careful path
+    auto [ptr, ec] = std::from_chars(negative ? digits - 1 : digits, end, v);
+    if (ec != std::errc()) return nullptr;
+    s = ptr;
+  } else {
+    v = negative ? -static_cast<std::int64_t>(x) : static_cast<std::int64_t>(x);
+  }
+  if (s < end && !isSpace(*s)) return nullptr;
+  return s;
+}
+
+const char* textOf(pugi::xml_node node) {
+  pugi::xml_node text = node.first_child();
+  return (text && (text.type() == pugi::node_pcdata || text.type() == pugi::node_cdata)) ? text.value() : "";
 }
 }  // namespace
+
+IntReader::IntReader(const Doc& doc, pugi::xml_node node) : doc_(&doc), node_(node), p_(textOf(node)) {
+  end_ = p_ + std::strlen(p_);
+}
+
+Status IntReader::read(std::int64_t* out, std::size_t n, std::size_t& got) {
+  got = 0;
+  const char* p = p_;
+  while (got < n) {
+    while (p < end_ && isSpace(*p)) ++p;
+    if (p >= end_) break;
+    const char* next = parseInt(p, end_, out[got]);
+    if (!next) {
+      p_ = p;
+      return doc_->errorAt(node_, p, Errc::parse, "not a valid integer number: " + quoted(p, end_));
+    }
+    p = next;
+    ++got;
+  }
+  p_ = p;
+  consumed_ += got;
+  return {};
+}
+
+Result<std::size_t> IntReader::total() {
+  std::int64_t chunk[256];
+  for (std::size_t got = 1; got > 0;) OSSA_TRY(read(chunk, 256, got));
+  return consumed_;
+}
 
 Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<float>& out) {
   return parseList(doc, node, expected, out, "floating-point", parseFloat);
 }
 
 Status parseInts(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::int64_t>& out) {
-  return parseList(doc, node, expected, out, "integer", parseInt);
+  IntReader reader(doc, node);
+  out.clear();
+  if (expected >= 0) out.reserve(std::min(static_cast<std::size_t>(expected), reader.maxRemaining()));
+  for (std::size_t got = 1; got > 0;) {
+    const std::size_t at = out.size();
+    out.resize(at + std::min<std::size_t>(4096, reader.maxRemaining()));
+    OSSA_TRY(reader.read(out.data() + at, out.size() - at, got));
+    out.resize(at + got);
+  }
+  if (expected >= 0 && static_cast<std::int64_t>(out.size()) != expected)
+    return doc.error(node, Errc::invalid_data,
+                     "count=" + std::to_string(expected) + " but the element holds " + std::to_string(out.size()) + " values");
+  return {};
 }
 
 Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::string_view>& out) {
