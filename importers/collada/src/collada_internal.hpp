@@ -71,9 +71,12 @@ struct Doc {
   pugi::xml_node root;                 ///< <COLLADA>
   const ImportOptions* options = nullptr;
   std::vector<std::string> warnings;
-  /// Every element with an id, sorted by id (document order among equal ids;
-  /// the first one wins): built once, then only searched.
+  /// Every element with an id (the first one wins), in document order, and an
+  /// open-addressing index into it (power-of-two size, kept at most half full).
   std::vector<std::pair<std::string_view, pugi::xml_node>> ids;
+  std::vector<std::uint32_t> id_slots;
+  /// Builds id_slots from ids.
+  void indexIds();
   std::unordered_map<const void*, std::unique_ptr<Source>> sources;  ///< cache by <source> node
 
   // Coordinate conversion: engine = A * file, A = unit * C (C a rotation).

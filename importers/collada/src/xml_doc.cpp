@@ -17,6 +17,9 @@ namespace {
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
 
+/// An element's text: its first PCDATA/CDATA (embedded in the element by parse_embed_pcdata).
+const char* textOf(pugi::xml_node node) { return node.child_value(); }
+
 std::string quoted(const char* p, const char* end) {
   const char* q = p;
   while (q < end && !isSpace(*q) && q - p < 24) ++q;
@@ -119,10 +122,31 @@ void Doc::warn(std::string message) {
   if (std::find(warnings.begin(), warnings.end(), message) == warnings.end()) warnings.push_back(std::move(message));
 }
 
+void Doc::indexIds() {
+  std::size_t size = 16;
+  while (size < 2 * ids.size()) size *= 2;
+  id_slots.assign(size, UINT32_MAX);
+  const std::size_t mask = size - 1;
+  for (std::size_t e = 0; e < ids.size(); ++e) {
+    for (std::size_t i = std::hash<std::string_view>{}(ids[e].first) & mask;; i = (i + 1) & mask) {
+      if (id_slots[i] == UINT32_MAX) {
+        id_slots[i] = static_cast<std::uint32_t>(e);
+        break;
+      }
+      if (ids[id_slots[i]].first == ids[e].first) break;  // a duplicate id: the first one stays
+    }
+  }
+}
+
 pugi::xml_node Doc::byId(std::string_view ref) const {
   if (!ref.empty() && ref.front() == '#') ref.remove_prefix(1);
-  auto it = std::lower_bound(ids.begin(), ids.end(), ref, [](const auto& e, std::string_view id) { return e.first < id; });
-  return it != ids.end() && it->first == ref ? it->second : pugi::xml_node();
+  if (id_slots.empty()) return {};
+  const std::size_t mask = id_slots.size() - 1;
+  for (std::size_t i = std::hash<std::string_view>{}(ref) & mask;; i = (i + 1) & mask) {
+    const std::uint32_t e = id_slots[i];
+    if (e == UINT32_MAX) return {};
+    if (ids[e].first == ref) return ids[e].second;
+  }
 }
 
 Result<pugi::xml_node> Doc::ref(pugi::xml_node node, const char* attr) const {
@@ -174,7 +198,9 @@ Status loadDocument(Doc& doc) {
 
   // parse_default without parse_eol would keep \r; we keep eol normalisation
   // (it only moves characters inside a text, so offsets of elements stay valid).
-  const unsigned flags = pugi::parse_default & ~pugi::parse_doctype;
+  // parse_embed_pcdata stores an element's leading text in the element itself
+  // (one node fewer per array); text is read with child_value().
+  const unsigned flags = (pugi::parse_default & ~pugi::parse_doctype) | pugi::parse_embed_pcdata;
   pugi::xml_parse_result r = doc.xml.load_buffer_inplace(doc.buffer.data(), doc.buffer.size(), flags, pugi::encoding_utf8);
   if (!r) {
     Error e = makeError(Errc::parse, std::string("malformed XML: ") + r.description());
@@ -204,7 +230,7 @@ Status loadDocument(Doc& doc) {
     if (!n || n == doc.root) break;
     n = n.next_sibling();
   }
-  std::stable_sort(doc.ids.begin(), doc.ids.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  doc.indexIds();
   return {};
 }
 
@@ -214,8 +240,7 @@ namespace {
 template <class T, class Parse>
 Status parseList(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<T>& out, const char* what, Parse parse) {
   out.clear();
-  pugi::xml_node text = node.first_child();
-  const char* p = (text && (text.type() == pugi::node_pcdata || text.type() == pugi::node_cdata)) ? text.value() : "";
+  const char* p = textOf(node);
   const char* end = p + std::strlen(p);
   // Each value needs at least one character and a separator: never reserve more
   // than the text can describe.
@@ -361,10 +386,6 @@ const char* parseInt(const char* p, const char* end, std::int64_t& v) {
   return s;
 }
 
-const char* textOf(pugi::xml_node node) {
-  pugi::xml_node text = node.first_child();
-  return (text && (text.type() == pugi::node_pcdata || text.type() == pugi::node_cdata)) ? text.value() : "";
-}
 }  // namespace
 
 IntReader::IntReader(const Doc& doc, pugi::xml_node node) : doc_(&doc), node_(node), p_(textOf(node)) {
@@ -418,8 +439,7 @@ Status parseInts(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vect
 
 Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::string_view>& out) {
   out.clear();
-  pugi::xml_node text = node.first_child();
-  const char* p = (text && (text.type() == pugi::node_pcdata || text.type() == pugi::node_cdata)) ? text.value() : "";
+  const char* p = textOf(node);
   const char* end = p + std::strlen(p);
   std::size_t capacity = static_cast<std::size_t>(end - p) / 2 + 1;
   if (expected >= 0 && static_cast<std::uint64_t>(expected) > capacity)
