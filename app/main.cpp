@@ -6,9 +6,11 @@
 
 #include "app.hpp"
 #include "ossa/core/log.hpp"
+#include "ossa/core/memory.hpp"
 
 int main(int argc, char** argv) {
   using namespace ossa::app;
+  ossa::keepFrameMemoryInHeap();  // lavapipe's per-frame scratch buffers (docs/performance.md)
   CLI::App app{"Ossa: a Vulkan renderer for skinned, animated COLLADA characters.", "ossa"};
   app.set_version_flag("--version", std::string("ossa ") + OSSA_VERSION);
   app.require_subcommand(1);

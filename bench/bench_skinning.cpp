@@ -21,6 +21,7 @@
 #include <random>
 #include <vector>
 
+#include "ossa/core/memory.hpp"
 #include "ossa/anim/skinning_job.hpp"
 #include "ossa/assets/importer.hpp"
 #include "ossa/collada/collada_importer.hpp"
@@ -201,4 +202,11 @@ BENCHMARK(BM_Frame)
 
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  ossa::keepFrameMemoryInHeap();  // as the ossa program does (docs/performance.md)
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

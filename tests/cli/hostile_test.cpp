@@ -209,6 +209,9 @@ struct Case {
   const char* marker;   ///< the error's line is the first line holding this text ("" = no line)
 };
 
+/// How gtest (and so ctest's test list) shows a case: its file, not its bytes.
+void PrintTo(const Case& c, std::ostream* os) { *os << c.file; }
+
 // clang-format off
 const Case kCases[] = {
   // not COLLADA / not XML
