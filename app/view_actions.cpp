@@ -204,9 +204,9 @@ int keyFromName(const std::string& name) {
     for (int c = 'A'; c <= 'Z'; ++c) m[std::string(1, char(c))] = GLFW_KEY_A + (c - 'A');
     for (int c = '0'; c <= '9'; ++c) {
       m[std::string(1, char(c))] = GLFW_KEY_0 + (c - '0');
-      m["KP_" + std::string(1, char(c))] = GLFW_KEY_KP_0 + (c - '0');
+      m[std::string("KP_").append(1, char(c))] = GLFW_KEY_KP_0 + (c - '0');
     }
-    for (int f = 1; f <= 25; ++f) m["F" + std::to_string(f)] = GLFW_KEY_F1 + (f - 1);
+    for (int f = 1; f <= 25; ++f) m[std::string(1, 'F').append(std::to_string(f))] = GLFW_KEY_F1 + (f - 1);
     return m;
   }();
   std::string upper = name;

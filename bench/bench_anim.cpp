@@ -4,9 +4,10 @@
 // translation and scale (one key each); every character at its own time.
 //
 //   BM_SampleCompose/J/C     per frame: SamplingJob + LocalToModelJob per character (one thread)
-//   BM_SampleCompose_MT/J/C  the same frame split over 2 threads; each iteration also runs the
-//                            single-thread frame, so `speedup` (wall clock) and `speedup_cpu`
-//                            (thread CPU time: one thread / the slower half) compare them side by side
+//   BM_SampleCompose_MT/J/C  the same frame split over 2 threads (each keeps its half of the
+//                            characters); a block of single-thread frames on the same data
+//                            first, so `speedup` (wall clock) and `speedup_cpu` (thread CPU
+//                            time: one thread / the slower half) compare them in one run
 //   BM_Crossfade/J/C         two clips sampled, BlendJob, LocalToModelJob
 //   BM_Palette/J/C           PaletteJob (model x inverse bind x bind shape)
 //
@@ -17,9 +18,9 @@
 
 #include <algorithm>
 #include <atomic>
-#include <barrier>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <random>
@@ -178,35 +179,52 @@ double threadCpuNs() {
   return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
 }
 
-/// One helper thread that runs a task when the main thread arrives at the barrier.
+/// Waits until `flag` differs from `old`: spins briefly (a frame's hand-over is
+/// microseconds), then sleeps on the futex (C++20 atomic wait).
+void awaitChange(const std::atomic<std::uint32_t>& flag, std::uint32_t old) {
+  for (int i = 0; i < 20000; ++i) {
+    if (flag.load(std::memory_order_acquire) != old) return;
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  }
+  while (flag.load(std::memory_order_acquire) == old) flag.wait(old, std::memory_order_acquire);
+}
+
+/// One persistent helper thread that runs a task once per frame, as a frame
+/// loop's worker would.
 class Helper {
  public:
-  explicit Helper(std::function<void()> task)
-      : task_(std::move(task)), start_(2), done_(2), thread_([this] { loop(); }) {}
+  explicit Helper(std::function<void()> task) : task_(std::move(task)), thread_([this] { loop(); }) {}
   ~Helper() {
     stop_.store(true);
-    start_.arrive_and_wait();
+    go_.fetch_add(1, std::memory_order_release);
+    go_.notify_one();
     thread_.join();
   }
   /// Starts the helper's task, runs `mine` here, waits for both.
   template <class F>
   void run(F&& mine) {
-    start_.arrive_and_wait();
+    const std::uint32_t frame = go_.fetch_add(1, std::memory_order_release) + 1;
+    go_.notify_one();
     mine();
-    done_.arrive_and_wait();
+    while (done_.load(std::memory_order_acquire) != frame) awaitChange(done_, done_.load(std::memory_order_acquire));
   }
 
  private:
   void loop() {
+    std::uint32_t seen = 0;
     for (;;) {
-      start_.arrive_and_wait();
+      awaitChange(go_, seen);
+      seen = go_.load(std::memory_order_acquire);
       if (stop_.load()) return;
       task_();
-      done_.arrive_and_wait();
+      done_.store(seen, std::memory_order_release);
+      done_.notify_one();
     }
   }
   std::function<void()> task_;
-  std::barrier<> start_, done_;
+  std::atomic<std::uint32_t> go_{0}, done_{0};
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
@@ -215,20 +233,36 @@ void BM_SampleCompose_MT(benchmark::State& state) {
   const int joints = int(state.range(0)), characters = int(state.range(1));
   Crowd crowd(joints, characters);
   const int half = characters / 2;
+  using clock = std::chrono::steady_clock;
+  // The single-thread baseline, on the same data in the same run: a block of
+  // frames before the two-thread loop. (Alternating one-thread and two-thread
+  // frames would make the helper fetch its half from the other core's cache
+  // every frame, which a real frame loop, where each thread keeps its
+  // characters, never does.)
+  constexpr int kBaselineFrames = 400;
+  for (int f = 0; f < kBaselineFrames / 4; ++f) crowd.sampleCompose(0, characters);  // warm-up
+  double st_ns = 0, st_cpu = 0;
+  for (int f = 0; f < kBaselineFrames; ++f) {
+    crowd.advance();
+    const auto t0 = clock::now();
+    const double c0 = threadCpuNs();
+    crowd.sampleCompose(0, characters);
+    st_cpu += threadCpuNs() - c0;
+    st_ns += std::chrono::duration<double, std::nano>(clock::now() - t0).count();
+    benchmark::DoNotOptimize(crowd.model.data());
+  }
+  st_ns /= kBaselineFrames;
+  st_cpu /= kBaselineFrames;
+
   double helper_cpu = 0;  // the helper's CPU time for its half, written before it arrives at done_
   Helper helper([&] {
     const double c0 = threadCpuNs();
     crowd.sampleCompose(half, characters);
     helper_cpu = threadCpuNs() - c0;
   });
-  using clock = std::chrono::steady_clock;
-  double st_ns = 0, mt_ns = 0, st_cpu = 0, mt_cpu = 0;
+  double mt_ns = 0, mt_cpu = 0;
   for (auto _ : state) {
     crowd.advance();
-    const auto t0 = clock::now();
-    const double c0 = threadCpuNs();
-    crowd.sampleCompose(0, characters);  // single-thread frame, same data, same time
-    const double c1 = threadCpuNs();
     const auto t1 = clock::now();
     double main_cpu = 0;
     helper.run([&] {
@@ -236,15 +270,15 @@ void BM_SampleCompose_MT(benchmark::State& state) {
       crowd.sampleCompose(0, half);
       main_cpu = threadCpuNs() - m0;
     });
-    const auto t2 = clock::now();
+    mt_ns += std::chrono::duration<double, std::nano>(clock::now() - t1).count();
+    mt_cpu += std::max(main_cpu, helper_cpu);  // the frame's critical path on two free cores
     benchmark::DoNotOptimize(crowd.model.data());
     benchmark::ClobberMemory();
-    st_ns += std::chrono::duration<double, std::nano>(t1 - t0).count();
-    mt_ns += std::chrono::duration<double, std::nano>(t2 - t1).count();
-    st_cpu += c1 - c0;
-    mt_cpu += std::max(main_cpu, helper_cpu);  // the frame's critical path on two free cores
   }
-  const double per = double(state.iterations()) * joints * characters;
+  const double frames = double(state.iterations());
+  mt_ns /= frames;
+  mt_cpu /= frames;
+  const double per = double(joints) * characters;
   state.counters["ns_per_joint_1t"] = st_ns / per;
   state.counters["ns_per_joint_2t"] = mt_ns / per;
   // Wall-clock speed-up: what this machine gave (needs two idle cores to mean anything).

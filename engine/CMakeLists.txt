@@ -14,6 +14,11 @@ target_link_libraries(ossa_engine
   PRIVATE Vulkan::Vulkan glfw PkgConfig::IMGUI PkgConfig::OIIO spdlog::spdlog fmt::fmt ${CMAKE_DL_LIBS} Threads::Threads)
 target_include_directories(ossa_engine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 ossa_warnings(ossa_engine)
+if(OSSA_SANITIZE)
+  # An instrumented static library needs the sanitizer runtimes in whatever links
+  # it, also a program built against the installed package.
+  target_link_options(ossa_engine INTERFACE -fsanitize=address,undefined)
+endif()
 
 # GLSL in shaders/ -> SPIR-V words embedded as ossa_spv_<file>_<stage>[] (see engine/src/gpu/shaders.hpp).
 file(GLOB OSSA_SHADER_SOURCES CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR}/shaders
