@@ -310,7 +310,9 @@ int runView(const ViewArgs& args) {
 
     int fw = 0, fh = 0;
     glfwGetFramebufferSize(win, &fw, &fh);
-    if (fw <= 0 || fh <= 0) {  // minimized: nothing to draw, wait for events without spinning
+    // Minimized: nothing to draw; wait for events without spinning. (On X11 an
+    // iconified window keeps its size; elsewhere its framebuffer is 0x0.)
+    if (fw <= 0 || fh <= 0 || glfwGetWindowAttrib(win, GLFW_ICONIFIED)) {
       if (!minimized) log::debug("view: minimized, not drawing");
       minimized = true;
       glfwWaitEventsTimeout(0.05);

@@ -249,3 +249,39 @@ TEST(ViewWindow, SurvivesFiftyResizesAndAMinimize) {
   EXPECT_EQ(s.img.height, 480);
   EXPECT_GT(characterPixels(s), 500) << "the character is still drawn after the resizes";
 }
+
+// The minimized path for real: Xvfb alone has no window manager, so
+// glfwIconifyWindow would do nothing. This test starts its own Xvfb with
+// openbox (installed by scripts/setup.sh), minimizes the viewer, checks that it
+// stops drawing, restores it and checks that it draws the character again.
+TEST(ViewWindow, MinimizedWindowStopsDrawingAndRestores) {
+  ASSERT_TRUE(haveXvfbRun()) << "xvfb-run is missing (scripts/setup.sh installs it)";
+  ASSERT_EQ(std::system("command -v openbox >/dev/null 2>&1"), 0) << "openbox is missing (scripts/setup.sh installs it)";
+  if (!ossa::gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
+  const fs::path dir = outDir("minimize");
+  const fs::path shots = dir / "shots";
+  fs::create_directories(shots);
+  std::ofstream(dir / "script.txt") << "1.0 minimize\n"
+                                       "2.0 restore\n"
+                                       "3.0 screenshot\n";
+  // The window manager must be up before the viewer maps its window.
+  const std::string prefix =
+      "xvfb-run -a -s '-screen 0 1280x1024x24' sh -c 'openbox >/dev/null 2>&1 & "
+      "for i in $(seq 50); do xprop -root _NET_SUPPORTING_WM_CHECK 2>/dev/null | grep -q window && break; sleep 0.1; done; exec \"$0\" \"$@\"'";
+  RunResult r = runOssa("-v view " + quote(model()) + " --size 640x480 --script " + quote((dir / "script.txt").string()) +
+                            " --exit-after 4 --screenshot-dir " + quote(shots.string()),
+                        dir, prefix);
+  ASSERT_EQ(r.status, 0) << "stderr:\n" << r.err << "stdout:\n" << r.out;
+  EXPECT_EQ(r.err.find("ossa: error"), std::string::npos) << r.err;
+  const std::size_t minimized = r.err.find("view: minimized, not drawing");
+  const std::size_t restored = r.err.find("view: restored to 640x480");
+  ASSERT_NE(minimized, std::string::npos) << "the window was never seen minimized\n" << r.err;
+  ASSERT_NE(restored, std::string::npos) << "the window was never seen restored\n" << r.err;
+  EXPECT_LT(minimized, restored);
+  const fs::path a = shots / "ossa_screenshot_0000.png";
+  ASSERT_TRUE(fs::exists(a)) << r.err;
+  const Shot s = load(a);
+  EXPECT_EQ(s.img.width, 640);
+  EXPECT_EQ(s.img.height, 480);
+  EXPECT_GT(characterPixels(s), 500) << "the character is drawn again after the restore";
+}
