@@ -37,14 +37,9 @@ case "$cmd" in
       if [ -f "$lvp" ]; then export LD_PRELOAD="$lvp${LD_PRELOAD:+:$LD_PRELOAD}"; fi
       export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp:print_suppressions=0"
       export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/tests/sanitizers/ubsan.supp"
-      # Left out under ASan (it runs in the normal pass above): the 5000-frame soak
-      # (many minutes under ASan, whose allocator replaces the heap settings the
-      # soak measures; LSan checks the same frames in the render tests).
-      if [ -n "${OSSA_ASAN_CTEST_ARGS+set}" ]; then
-        read -r -a asan_args_arr <<<"$OSSA_ASAN_CTEST_ARGS"
-      else
-        asan_args_arr=(-E 'Soak\.')
-      fi
+      # OSSA_ASAN_CTEST_ARGS: extra ctest arguments for this pass (e.g. -R Soak).
+      asan_args_arr=()
+      if [ -n "${OSSA_ASAN_CTEST_ARGS:-}" ]; then read -r -a asan_args_arr <<<"$OSSA_ASAN_CTEST_ARGS"; fi
       "${runner[@]}" ctest --test-dir "$asan" --output-on-failure -j2 --timeout 900 "${asan_args_arr[@]}" "$@"
       unset LD_PRELOAD ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
       scripts/fuzz.sh "${OSSA_CI_FUZZ_SECONDS:-120}"

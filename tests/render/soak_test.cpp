@@ -1,6 +1,7 @@
 // Soak: 5000 headless frames of 16 characters. Resident memory must not grow
 // by more than 1 MiB after warm-up, the validation layer stays silent and
-// frame times stay stable.
+// frame times stay stable. Under ASan (CI's second pass) the same frames run
+// with LeakSanitizer and ASan as the memory checks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -47,6 +48,7 @@ TEST(Soak, FiveThousandFramesOfSixteenCharacters) {
   gpu::ImageRgba8 img;
   const int kFrames = std::getenv("OSSA_SOAK_FRAMES") ? std::atoi(std::getenv("OSSA_SOAK_FRAMES")) : 5000;
   constexpr int kWarmup = 300;
+  ASSERT_GE(kFrames, kWarmup + 400) << "OSSA_SOAK_FRAMES: at least " << kWarmup + 400 << " frames";
   // Resident memory sampled every 50 frames; lavapipe and malloc make single
   // readings jumpy, so the peak of the first and of the last quarter after
   // warm-up are compared.
@@ -71,9 +73,17 @@ TEST(Soak, FiveThousandFramesOfSixteenCharacters) {
   const long growth = *std::max_element(rss.end() - static_cast<long>(q), rss.end()) -
                       *std::max_element(rss.begin(), rss.begin() + static_cast<long>(q));
   RecordProperty("rss_growth_bytes", std::to_string(growth));
+#if defined(__SANITIZE_ADDRESS__)
+  // Under ASan the freed-memory quarantine grows the resident set by design
+  // (~2 MiB here); there LeakSanitizer checks these 5000 frames for leaks at exit
+  // instead, and the normal build asserts the 1 MiB bound.
+  std::printf("soak: under ASan, resident growth %ld bytes is not asserted (LeakSanitizer runs at exit)\n", growth);
+#else
   EXPECT_LE(growth, 1L << 20) << "resident memory grew by " << growth << " bytes after warm-up";
-  const std::vector<double> early(times.begin() + kWarmup, times.begin() + kWarmup + 500);
-  const std::vector<double> late(times.end() - 500, times.end());
+#endif
+  const long window = std::min<long>(500, (kFrames - kWarmup) / 2);
+  const std::vector<double> early(times.begin() + kWarmup, times.begin() + kWarmup + window);
+  const std::vector<double> late(times.end() - window, times.end());
   const double me = median(early), ml = median(late);
   std::printf("soak: rss growth %ld bytes, median frame %.3f ms early, %.3f ms late\n", growth, me * 1e3, ml * 1e3);
   EXPECT_LT(ml, me * 2.0) << "frame time drifted from " << me << " s to " << ml << " s";
