@@ -60,11 +60,10 @@ float angleAboutZ(const quat& q) { return glm::degrees(2.0f * std::atan2(q.z, q.
 
 TEST(ColladaAnimation, WholeMatrixChannelIsDecomposed) {
   // Key 0: identity; key 1: translate (1,2,3) * rotateZ 90 * scale 2.
-  Sampler s;
-  s.target = "n/m";
-  s.times = "0 1";
-  s.stride = 16;
-  s.values = "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1  0 -2 0 1 2 0 0 2 0 0 2 3 0 0 0 1";
+  Sampler s{.target = "n/m",
+              .times = "0 1",
+              .values = "1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1  0 -2 0 1 2 0 0 2 0 0 2 3 0 0 0 1",
+              .stride = 16};
   auto r = importText(animDoc("<matrix sid=\"m\">1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</matrix>", animation(s)));
   ASSERT_TRUE(r.ok()) << r.error().str();
   const JointTrack& t = onlyTrack(*r);
@@ -80,17 +79,8 @@ TEST(ColladaAnimation, WholeMatrixChannelIsDecomposed) {
 
 TEST(ColladaAnimation, ElementWiseMatrixChannelsMergeOnUnionOfTimes) {
   // transform(3)(0) is column 3, row 0: the x translation (as 3ds Max writes it).
-  Sampler x;
-  x.id = "x";
-  x.target = "n/transform(3)(0)";
-  x.times = "0 1";
-  x.values = "0 4";
-  Sampler y;
-  y.id = "y";
-  y.target = "n/transform(3)(1)";
-  y.times = "0.5 2";
-  y.keys = 2;
-  y.values = "1 3";
+  Sampler x{.id = "x", .target = "n/transform(3)(0)", .times = "0 1", .values = "0 4"};
+  Sampler y{.id = "y", .target = "n/transform(3)(1)", .times = "0.5 2", .values = "1 3", .keys = 2};
   auto r = importText(animDoc("<matrix sid=\"transform\">1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</matrix>", animation(x) + animation(y)));
   ASSERT_TRUE(r.ok()) << r.error().str();
   const JointTrack& t = onlyTrack(*r);
@@ -101,11 +91,7 @@ TEST(ColladaAnimation, ElementWiseMatrixChannelsMergeOnUnionOfTimes) {
 }
 
 TEST(ColladaAnimation, RotateAngleMemberChannel) {
-  Sampler s;
-  s.target = "n/rotateZ.ANGLE";
-  s.times = "0 1 2";
-  s.keys = 3;
-  s.values = "0 90 180";
+  Sampler s{.target = "n/rotateZ.ANGLE", .times = "0 1 2", .values = "0 90 180", .keys = 3};
   auto r = importText(animDoc("<translate sid=\"translate\">1 0 0</translate><rotate sid=\"rotateZ\">0 0 1 0</rotate><rotate sid=\"rotateY\">0 1 0 0</rotate>",
                               animation(s)));
   ASSERT_TRUE(r.ok()) << r.error().str();
@@ -119,17 +105,8 @@ TEST(ColladaAnimation, RotateAngleMemberChannel) {
 }
 
 TEST(ColladaAnimation, TranslateMemberAndWholeTranslate) {
-  Sampler a;
-  a.id = "a";
-  a.target = "n/translate.Y";
-  a.times = "0 1";
-  a.values = "0 5";
-  Sampler b;
-  b.id = "b";
-  b.target = "n/scale";
-  b.times = "0 1";
-  b.stride = 3;
-  b.values = "1 1 1 2 3 4";
+  Sampler a{.id = "a", .target = "n/translate.Y", .times = "0 1", .values = "0 5"};
+  Sampler b{.id = "b", .target = "n/scale", .times = "0 1", .values = "1 1 1 2 3 4", .stride = 3};
   auto r = importText(animDoc("<translate sid=\"translate\">7 0 0</translate><scale sid=\"scale\">1 1 1</scale>", animation(a) + animation(b)));
   ASSERT_TRUE(r.ok()) << r.error().str();
   const JointTrack& t = onlyTrack(*r);
@@ -138,11 +115,7 @@ TEST(ColladaAnimation, TranslateMemberAndWholeTranslate) {
 }
 
 TEST(ColladaAnimation, StepInterpolation) {
-  Sampler s;
-  s.target = "n/t.X";
-  s.times = "0 1";
-  s.values = "0 1";
-  s.interp = "STEP STEP";
+  Sampler s{.target = "n/t.X", .times = "0 1", .values = "0 1", .interp = "STEP STEP"};
   auto r = importText(animDoc("<translate sid=\"t\">0 0 0</translate>", animation(s)));
   ASSERT_TRUE(r.ok()) << r.error().str();
   const JointTrack& t = onlyTrack(*r);
@@ -152,13 +125,12 @@ TEST(ColladaAnimation, StepInterpolation) {
 
 TEST(ColladaAnimation, BezierIsEvaluatedAndBaked) {
   // An ease-in-out from 0 to 10 over 1 s; 2D tangents (time, value) with flat handles at 1/3 and 2/3.
-  Sampler s;
-  s.target = "n/t.X";
-  s.times = "0 1";
-  s.values = "0 10";
-  s.interp = "BEZIER BEZIER";
-  s.in_tan = "-0.333333 0 0.666667 10";
-  s.out_tan = "0.333333 0 1.333333 10";
+  Sampler s{.target = "n/t.X",
+              .times = "0 1",
+              .values = "0 10",
+              .interp = "BEZIER BEZIER",
+              .in_tan = "-0.333333 0 0.666667 10",
+              .out_tan = "0.333333 0 1.333333 10"};
   ImportOptions o;
   o.bake_rate = 10.0f;
   auto r = importText(animDoc("<translate sid=\"t\">0 0 0</translate>", animation(s)), o);
@@ -179,14 +151,13 @@ TEST(ColladaAnimation, BezierIsEvaluatedAndBaked) {
 TEST(ColladaAnimation, BezierWithOneDimensionalTangents) {
   // 1D tangents (ColladaMaya 2.x) are slopes per segment: flat tangents (0) at
   // both keys give the same ease-in-out as flat 2D handles.
-  Sampler s;
-  s.target = "n/t.X";
-  s.times = "0 1";
-  s.values = "0 10";
-  s.interp = "BEZIER BEZIER";
-  s.tan_stride = 1;
-  s.in_tan = "0 0";
-  s.out_tan = "0 0";
+  Sampler s{.target = "n/t.X",
+              .times = "0 1",
+              .values = "0 10",
+              .interp = "BEZIER BEZIER",
+              .in_tan = "0 0",
+              .out_tan = "0 0",
+              .tan_stride = 1};
   ImportOptions o;
   o.bake_rate = 4.0f;
   auto r = importText(animDoc("<translate sid=\"t\">0 0 0</translate>", animation(s)), o);
@@ -201,12 +172,7 @@ TEST(ColladaAnimation, BezierWithOneDimensionalTangents) {
 
 TEST(ColladaAnimation, BezierWithUnevenHandlesSolvesForTime) {
   // Handles pulled in time: x(s) is not s, the importer must solve x(s) = t.
-  Sampler s;
-  s.target = "n/t.X";
-  s.times = "0 1";
-  s.values = "0 1";
-  s.interp = "BEZIER BEZIER";
-  s.in_tan = "0 0 1 1";
+  Sampler s{.target = "n/t.X", .times = "0 1", .values = "0 1", .interp = "BEZIER BEZIER", .in_tan = "0 0 1 1"};
   s.out_tan = "0.9 0 2 1";  // out handle of key 0 at (0.9, 0); in handle of key 1 at (1, 1)
   ImportOptions o;
   o.bake_rate = 4.0f;
@@ -229,13 +195,7 @@ TEST(ColladaAnimation, BezierWithUnevenHandlesSolvesForTime) {
 }
 
 TEST(ColladaAnimation, HermiteIsEvaluated) {
-  Sampler s;
-  s.target = "n/t.X";
-  s.times = "0 1";
-  s.values = "0 0";
-  s.interp = "HERMITE HERMITE";
-  s.tan_stride = 1;
-  s.in_tan = "0 0";
+  Sampler s{.target = "n/t.X", .times = "0 1", .values = "0 0", .interp = "HERMITE HERMITE", .in_tan = "0 0", .tan_stride = 1};
   s.out_tan = "4 0";  // leaves 0 with slope 4, arrives at 0 flat
   ImportOptions o;
   o.bake_rate = 2.0f;
@@ -247,10 +207,7 @@ TEST(ColladaAnimation, HermiteIsEvaluated) {
 }
 
 TEST(ColladaAnimation, UnresolvedTargetIsSkippedWithWarning) {
-  Sampler s;
-  s.target = "ghost/t.X";
-  s.times = "0 1";
-  s.values = "0 1";
+  Sampler s{.target = "ghost/t.X", .times = "0 1", .values = "0 1"};
   auto r = importText(animDoc("<translate sid=\"t\">0 0 0</translate>", animation(s)));
   ASSERT_TRUE(r.ok()) << r.error().str();
   EXPECT_TRUE(r->clips.empty());
@@ -258,16 +215,8 @@ TEST(ColladaAnimation, UnresolvedTargetIsSkippedWithWarning) {
 }
 
 TEST(ColladaAnimation, NestedAnimationsAndClips) {
-  Sampler a;
-  a.id = "a";
-  a.target = "n/t.X";
-  a.times = "0 1";
-  a.values = "0 1";
-  Sampler b;
-  b.id = "b";
-  b.target = "n/t.Y";
-  b.times = "2 3";
-  b.values = "0 1";
+  Sampler a{.id = "a", .target = "n/t.X", .times = "0 1", .values = "0 1"};
+  Sampler b{.id = "b", .target = "n/t.Y", .times = "2 3", .values = "0 1"};
   std::string anims = "<animation id=\"group\">" + animation(a) + "</animation>" + animation(b);
   std::string clips = "<library_animation_clips><animation_clip id=\"c1\" name=\"first\" start=\"0\" end=\"1\"><instance_animation url=\"#group\"/></animation_clip>"
                       "<animation_clip id=\"c2\" start=\"2\" end=\"3\"><instance_animation url=\"#b\"/></animation_clip></library_animation_clips>";
@@ -285,10 +234,7 @@ TEST(ColladaAnimation, NestedAnimationsAndClips) {
 }
 
 TEST(ColladaAnimation, WithoutClipsOneClipNamedAfterFile) {
-  Sampler s;
-  s.target = "n/t.X";
-  s.times = "0.5 2.5";
-  s.values = "0 1";
+  Sampler s{.target = "n/t.X", .times = "0.5 2.5", .values = "0 1"};
   auto path = writeFixture(animDoc("<translate sid=\"t\">0 0 0</translate>", animation(s)), "walker.dae");
   auto r = importFile(path);
   ASSERT_TRUE(r.ok()) << r.error().str();
@@ -313,11 +259,7 @@ TEST(ColladaAnimation, NonJointNodeCarryingStaticMeshIsAnimated) {
 }
 
 TEST(ColladaAnimation, ZUpKeysAreConverted) {
-  Sampler s;
-  s.target = "n/t";
-  s.times = "0 1";
-  s.stride = 3;
-  s.values = "0 0 0 1 2 3";
+  Sampler s{.target = "n/t", .times = "0 1", .values = "0 0 0 1 2 3", .stride = 3};
   auto r = importText(animDoc("<translate sid=\"t\">0 0 0</translate>", animation(s), "", "<unit meter=\"0.5\"/><up_axis>Z_UP</up_axis>"));
   ASSERT_TRUE(r.ok()) << r.error().str();
   EXPECT_NEAR(glm::distance(onlyTrack(*r).translation.values[1], vec3(0.5f, 1.5f, -1.0f)), 0.0f, 1e-6f);
