@@ -61,6 +61,7 @@ struct Violation {
   std::function<void(ModelAsset&)> breakIt;
   const char* expect;  ///< a piece of the message
 };
+void PrintTo(const Violation& v, std::ostream* os) { *os << v.what; }
 
 class ModelAssetValidate : public ::testing::TestWithParam<Violation> {};
 

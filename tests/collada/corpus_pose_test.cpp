@@ -10,6 +10,7 @@ struct PoseCase {
   bool rest_is_bind;       ///< the scene's rest pose is the bind pose
   bool first_key_is_bind;  ///< the clips start in the bind pose
 };
+void PrintTo(const PoseCase& c, std::ostream* os) { *os << c.file; }
 
 class ColladaBindPose : public ::testing::TestWithParam<PoseCase> {};
 
