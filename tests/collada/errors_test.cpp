@@ -304,20 +304,33 @@ namespace {
 // Deterministic mutations of the base document (truncations, digit and
 // punctuation swaps): every one either imports or fails with an Error that has a
 // message; none crashes (run this under OSSA_SANITIZE to catch memory errors).
+/// Deterministic mutations: every `truncate_every`-th one cuts the text short,
+/// the others overwrite 1 to `max_swaps` characters with ones from `swaps`.
+struct Mutator {
+  std::uint32_t seed;
+  std::string_view swaps;
+  int truncate_every;
+  int max_swaps;
+
+  std::uint32_t next() { return seed = seed * 1664525u + 1013904223u; }
+  std::string operator()(const std::string& original, int i) {
+    std::string text = original;
+    if (i % truncate_every == 0) {
+      text.resize(next() % text.size());
+    } else {
+      for (int k = 0, n = 1 + static_cast<int>(next() % static_cast<std::uint32_t>(max_swaps)); k < n; ++k)
+        text[next() % text.size()] = swaps[next() % swaps.size()];
+    }
+    return text;
+  }
+};
+
 TEST(ColladaErrors, MutationsNeverCrash) {
-  std::uint32_t seed = 12345;
-  auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
-  const char swaps[] = {'-', '9', '0', '<', '>', '"', '#', ' ', 'e', '.', 'x', '/'};
+  Mutator mutate{12345, "-90<>\"# e.x/", 5, 4};
   int failures = 0, successes = 0;
   const auto path = writeFixture(kBase);
   for (int i = 0; i < 1000; ++i) {
-    std::string text = kBase;
-    if (i % 5 == 0) {
-      text.resize(next() % text.size());
-    } else {
-      for (int k = 0, n = 1 + static_cast<int>(next() % 4); k < n; ++k) text[next() % text.size()] = swaps[next() % sizeof(swaps)];
-    }
-    std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+    std::ofstream(path, std::ios::binary | std::ios::trunc) << mutate(kBase, i);
     auto r = importFile(path);
     if (r.ok()) {
       ++successes;
@@ -380,22 +393,14 @@ TEST(ColladaErrors, CorpusMutationsNeverCrash) {
   const char* files[] = {"assimp_assimp/test/models/Collada/simpleBone.dae", "cpvrlab_SLProject/data/models/DAE/SkinnedCube/skinnedcube.dae",
                          "assimp_assimp/test/models/Collada/library_animation_clips.dae", "assimp_assimp/test/models/Collada/ConcavePolygon.dae"};
   if (!std::filesystem::exists(corpusDir() + "/MANIFEST.tsv")) GTEST_SKIP() << "corpus not found at " << corpusDir();
-  std::uint32_t seed = 777;
-  auto next = [&] { return seed = seed * 1664525u + 1013904223u; };
-  const char swaps[] = {'-', '9', '0', '<', '>', '"', '#', ' ', 'e', '1', '/'};
+  Mutator mutate{777, "-90<>\"# e1/", 7, 6};
   const auto path = writeFixture("");
   for (const char* f : files) {
     std::ifstream in(corpusDir() + "/" + f, std::ios::binary);
     const std::string original((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     ASSERT_FALSE(original.empty()) << f;
     for (int i = 0; i < 150; ++i) {
-      std::string text = original;
-      if (i % 7 == 0) {
-        text.resize(next() % text.size());
-      } else {
-        for (int k = 0, n = 1 + static_cast<int>(next() % 6); k < n; ++k) text[next() % text.size()] = swaps[next() % sizeof(swaps)];
-      }
-      std::ofstream(path, std::ios::binary | std::ios::trunc) << text;
+      std::ofstream(path, std::ios::binary | std::ios::trunc) << mutate(original, i);
       auto r = importFile(path);
       if (!r.ok()) {
         EXPECT_FALSE(r.error().message.empty()) << f;

@@ -8,6 +8,13 @@
 namespace ossa {
 namespace {
 
+/// The sample character as a CPU-only model (no GPU needed).
+Result<std::shared_ptr<const ModelResources>> sampleModel() {
+  auto a = test::importFile(test::sampleCharacter());
+  if (!a) return a.error();
+  return createModelResourcesCpu(std::move(*a));
+}
+
 TEST(ModelResources, ClipsFromAnotherFileBindByJointName) {
   auto a = test::importFile(test::sampleCharacter());
   ASSERT_TRUE(a) << a.error().str();
@@ -41,10 +48,8 @@ TEST(ModelResources, ClipsFromAnotherFileBindByJointName) {
 }
 
 TEST(ModelResources, ClipMatchingNoJointIsAnError) {
-  auto a = test::importFile(test::sampleCharacter());
-  ASSERT_TRUE(a);
-  auto model = createModelResourcesCpu(std::move(*a));
-  ASSERT_TRUE(model);
+  auto model = sampleModel();
+  ASSERT_TRUE(model) << model.error().str();
   ClipData c;
   c.name = "alien";
   c.end = 1.0f;
@@ -60,10 +65,8 @@ TEST(ModelResources, ClipMatchingNoJointIsAnError) {
 }
 
 TEST(ModelResources, CharactersShareTheAssetButNotThePose) {
-  auto a = test::importFile(test::sampleCharacter());
-  ASSERT_TRUE(a);
-  auto model = createModelResourcesCpu(std::move(*a));
-  ASSERT_TRUE(model);
+  auto model = sampleModel();
+  ASSERT_TRUE(model) << model.error().str();
   World world;
   Entity x = spawnCharacter(world, *model, Trs{}, (*model)->findClip("walk"));
   Entity y = spawnCharacter(world, *model, Trs{}, (*model)->findClip("walk"));

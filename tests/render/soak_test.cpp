@@ -77,7 +77,6 @@ TEST(Soak, FiveThousandFramesOfSixteenCharacters) {
   // Under ASan the freed-memory quarantine grows the resident set by design
   // (~2 MiB here); there LeakSanitizer checks these 5000 frames for leaks at exit
   // instead, and the normal build asserts the 1 MiB bound.
-  std::printf("soak: under ASan, resident growth %ld bytes is not asserted (LeakSanitizer runs at exit)\n", growth);
 #else
   EXPECT_LE(growth, 1L << 20) << "resident memory grew by " << growth << " bytes after warm-up";
 #endif

@@ -359,6 +359,12 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
                        "<p> holds " + std::to_string(total) + " indices, not a multiple of the " + std::to_string(stride) +
                            " inputs per vertex");
     };
+    // A primitive without inputs: the same message, with the <p>'s size.
+    auto noInputs = [&](pugi::xml_node pnode, IntReader& reader) -> Error {
+      auto total = reader.total();
+      if (!total) return total.error();
+      return notMultiple(pnode, *total);
+    };
     // A whole <p> into idx (polygons, strips: one <p> per polygon or strip).
     auto readP = [&](pugi::xml_node pnode) -> Status {
       OSSA_TRY(parseInts(doc, pnode, -1, idx));
@@ -375,11 +381,7 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
       // The indices stream from the text straight into the vertex table, one
       // triangle at a time; the totals are checked at the end.
       IntReader reader(doc, pnode);
-      if (stride == 0) {
-        auto total = reader.total();
-        if (!total) return total.error();
-        return notMultiple(pnode, *total);
-      }
+      if (stride == 0) return noInputs(pnode, reader);
       const std::size_t group = 3 * stride;
       const std::size_t maxTriangles = reader.maxRemaining() / group;
       const std::size_t expectTriangles = *count >= 0 ? std::min(static_cast<std::size_t>(*count), maxTriangles) : maxTriangles;
@@ -407,11 +409,7 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
       }
       OSSA_TRY(parseInts(doc, vc, *count, vcount));
       IntReader reader(doc, pnode);
-      if (stride == 0) {
-        auto total = reader.total();
-        if (!total) return total.error();
-        return notMultiple(pnode, *total);
-      }
+      if (stride == 0) return noInputs(pnode, reader);
       const std::size_t maxCorners = reader.maxRemaining() / stride;
       std::uint64_t sum = 0, triangles = 0;
       for (std::int64_t v : vcount) {

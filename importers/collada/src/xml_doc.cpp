@@ -16,6 +16,7 @@ namespace ossa::collada {
 namespace {
 
 bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+bool isDigit(char c) { return static_cast<unsigned>(c - '0') < 10u; }
 
 /// An element's text: its first PCDATA/CDATA (embedded in the element by parse_embed_pcdata).
 const char* textOf(pugi::xml_node node) { return node.child_value(); }
@@ -267,8 +268,6 @@ Status parseList(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vect
   return {};
 }
 
-bool isDigitChar(char c) { return static_cast<unsigned>(c - '0') < 10u; }
-
 /// The common case of a float, "[-]digits[.digits][e[+-]digits]" with at most
 /// 19 significant digits and a mantissa below 2^53 scaled by at most 10^22:
 /// then m * 10^e (or m / 10^-e) in double is the correctly rounded double
@@ -284,7 +283,7 @@ const char* parseFloatFast(const char* s, const char* end, float& v) {
   std::uint64_t mantissa = 0;
   int digits = 0, exponent = 0;
   const char* intStart = p;
-  while (p < end && isDigitChar(*p)) {
+  while (p < end && isDigit(*p)) {
     if (++digits > 19) return nullptr;
     mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
   }
@@ -292,7 +291,7 @@ const char* parseFloatFast(const char* s, const char* end, float& v) {
   if (p < end && *p == '.') {
     ++p;
     const char* fracStart = p;
-    while (p < end && isDigitChar(*p)) {
+    while (p < end && isDigit(*p)) {
       if (++digits > 19) return nullptr;
       mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
     }
@@ -306,8 +305,8 @@ const char* parseFloatFast(const char* s, const char* end, float& v) {
     if (p < end && (*p == '+' || *p == '-')) expNegative = *p++ == '-';
     const char* expStart = p;
     int e = 0;
-    while (p < end && isDigitChar(*p) && e < 10000) e = e * 10 + (*p++ - '0');
-    if (p == expStart || (p < end && isDigitChar(*p))) return nullptr;
+    while (p < end && isDigit(*p) && e < 10000) e = e * 10 + (*p++ - '0');
+    if (p == expStart || (p < end && isDigit(*p))) return nullptr;
     exponent += expNegative ? -e : e;
   }
   if (mantissa > (std::uint64_t(1) << 53) || exponent < -22 || exponent > 22) return nullptr;
@@ -361,8 +360,6 @@ const char* parseFloat(const char* p, const char* end, float& v, bool& comma) {
   if (ptr < end && !isSpace(*ptr)) return nullptr;
   return ptr;
 }
-
-bool isDigit(char c) { return static_cast<unsigned>(c - '0') < 10u; }
 
 /// One integer (optional sign) followed by whitespace or the end. Up to 18
 /// digits are accumulated directly (they cannot overflow); longer numbers go
