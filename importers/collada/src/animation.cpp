@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
+#include <span>
 #include <unordered_set>
 
 #include <glm/gtc/matrix_access.hpp>
@@ -21,13 +23,19 @@ enum class Interp : std::uint8_t { linear, step, bezier, hermite };
 constexpr std::size_t kMaxKeysPerNode = 1'000'000;
 
 struct Curve {
-  std::vector<float> times;
+  /// Key times: a view of the INPUT array, or of own_times when the accessor
+  /// is strided (a moved Curve keeps its vector's buffer, so the view stays valid).
+  std::span<const float> times;
+  std::vector<float> own_times;
   const Source* output = nullptr;
   const Source* in_tan = nullptr;
   const Source* out_tan = nullptr;
   bool tan2d = false;
-  std::vector<Interp> interp;  ///< per key
+  /// Per key; empty when every key uses `uniform` (the common case, no allocation).
+  std::vector<Interp> interp;
+  Interp uniform = Interp::linear;
   std::size_t dim = 1;
+  Interp at(std::size_t key) const { return interp.empty() ? uniform : interp[key]; }
 };
 
 struct Channel {
@@ -36,7 +44,7 @@ struct Channel {
   std::size_t op = 0;               ///< index into the node's ops
   std::size_t first = 0;            ///< first op value written
   Curve curve;
-  std::vector<pugi::xml_node> animations;  ///< enclosing <animation> elements
+  pugi::xml_node animation;  ///< the innermost enclosing <animation> (its parents enclose it too)
 };
 
 float tangentX(const Curve& c, const Source* s, std::size_t key, std::size_t comp, bool in) {
@@ -65,15 +73,21 @@ float bezier(float p0, float c0, float c1, float p1, float s) {
 }
 
 /// Evaluates components [0, dim) of the curve at time t into out[0..dim):
-/// the key interval is found once for all of them.
-void evaluate(const Curve& c, float t, float* out) {
+/// the key interval is found once for all of them. `cursor` is the interval
+/// found last time: baking walks forward in time, so it usually moves by a step.
+void evaluate(const Curve& c, float t, float* out, std::size_t& cursor) {
   const std::size_t n = c.times.size(), dim = c.dim;
   if (t <= c.times.front() || t >= c.times.back()) {
     const std::size_t key = t <= c.times.front() ? 0 : n - 1;
     for (std::size_t k = 0; k < dim; ++k) out[k] = c.output->at(key, k);
     return;
   }
-  std::size_t i = static_cast<std::size_t>(std::upper_bound(c.times.begin(), c.times.end(), t) - c.times.begin()) - 1;
+  // The last key at or before t (t is inside the curve here, before its last key).
+  std::size_t i = cursor;
+  if (i + 1 >= n || c.times[i] > t) i = static_cast<std::size_t>(std::upper_bound(c.times.begin(), c.times.end(), t) - c.times.begin()) - 1;
+  while (c.times[i + 1] <= t) ++i;
+  cursor = i;
+  const Interp interp = c.at(i);
   float t0 = c.times[i], t1 = c.times[i + 1];
   float span = t1 - t0;
   if (!(span > 0.0f)) {
@@ -83,7 +97,7 @@ void evaluate(const Curve& c, float t, float* out) {
   float s = (t - t0) / span;
   for (std::size_t k = 0; k < dim; ++k) {
     float v0 = c.output->at(i, k), v1 = c.output->at(i + 1, k);
-    switch (c.interp[i]) {
+    switch (interp) {
       case Interp::step: out[k] = v0; break;
       case Interp::linear: out[k] = v0 + (v1 - v0) * s; break;
       case Interp::hermite: {
@@ -128,26 +142,24 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
     pugi::xml_node anim;
     std::size_t depth;
   };
-  std::vector<pugi::xml_node> chain;  // the enclosing animations of the current item
   std::vector<Item> stack;
-  for (pugi::xml_node lib : doc.root.children("library_animations"))
-    for (pugi::xml_node a : lib.children("animation")) stack.push_back({a, 0});
+  for (pugi::xml_node lib : childrenNamed(doc.root, "library_animations"))
+    for (pugi::xml_node a : childrenNamed(lib, "animation")) stack.push_back({a, 0});
   std::reverse(stack.begin(), stack.end());
   std::unordered_set<std::string> warnedTargets;
-  auto skipTarget = [&](const std::string& target, const std::string& why) {
-    if (warnedTargets.insert(target).second) doc.warn("animation target '" + target + "' " + why + "; the channel is skipped");
+  auto skipTarget = [&](std::string_view target, const std::string& why) {
+    if (warnedTargets.insert(std::string(target)).second)
+      doc.warn("animation target '" + std::string(target) + "' " + why + "; the channel is skipped");
   };
   while (!stack.empty()) {
     Item item = stack.back();
     stack.pop_back();
-    chain.resize(item.depth);
-    chain.push_back(item.anim);
     std::size_t before = stack.size();
-    for (pugi::xml_node sub : item.anim.children("animation")) stack.push_back({sub, item.depth + 1});
+    for (pugi::xml_node sub : childrenNamed(item.anim, "animation")) stack.push_back({sub, item.depth + 1});
     std::reverse(stack.begin() + static_cast<std::ptrdiff_t>(before), stack.end());
 
-    for (pugi::xml_node ch : item.anim.children("channel")) {
-      std::string target = ch.attribute("target").value();
+    for (pugi::xml_node ch : childrenNamed(item.anim, "channel")) {
+      const std::string_view target = attr(ch, "target").value();
       std::size_t slash = target.find('/');
       if (slash == std::string::npos || slash == 0) {
         skipTarget(target, "does not name a node transform");
@@ -231,9 +243,9 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
         return doc.error(ch, Errc::invalid_data, std::string("channel source is a <") + sampler.name() + ">, not a <sampler>");
       const Source* input = nullptr;
       const Source* interp = nullptr;
-      for (pugi::xml_node in : sampler.children("input")) {
-        std::string_view sem = in.attribute("semantic").value();
-        const std::string_view src = in.attribute("source").value();
+      for (pugi::xml_node in : childrenNamed(sampler, "input")) {
+        std::string_view sem = attr(in, "semantic").value();
+        const std::string_view src = attr(in, "source").value();
         if (sem == "INPUT") {
           auto s = getSource(doc, in, src, 1);
           if (!s) return s.error();
@@ -265,27 +277,34 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
                              std::to_string(c.curve.output->count) + " OUTPUT values");
       if (c.curve.output->stride < dim)
         return doc.error(c.curve.output->node, Errc::invalid_data,
-                         "OUTPUT has stride " + std::to_string(c.curve.output->stride) + " but target '" + target + "' needs " +
+                         "OUTPUT has stride " + std::to_string(c.curve.output->stride) + " but target '" + std::string(target) + "' needs " +
                              std::to_string(dim) + " values per key");
       OSSA_TRY(requireWidth(doc, c.curve.output, dim));
       if (input->count == 0) continue;
-      c.curve.times.resize(input->count);
-      for (std::size_t i = 0; i < input->count; ++i) {
-        c.curve.times[i] = input->at(i, 0);
-        if (i > 0 && c.curve.times[i] < c.curve.times[i - 1])
-          return doc.error(input->node, Errc::invalid_data, "INPUT times decrease at key " + std::to_string(i));
+      if (input->stride == 1) {
+        c.curve.times = std::span<const float>(input->floats.data() + input->offset, input->count);
+      } else {
+        c.curve.own_times.resize(input->count);
+        for (std::size_t i = 0; i < input->count; ++i) c.curve.own_times[i] = input->at(i, 0);
+        c.curve.times = c.curve.own_times;
       }
-      c.curve.interp.assign(input->count, Interp::linear);
+      for (std::size_t i = 1; i < c.curve.times.size(); ++i)
+        if (c.curve.times[i] < c.curve.times[i - 1])
+          return doc.error(input->node, Errc::invalid_data, "INPUT times decrease at key " + std::to_string(i));
       bool curved = false;
       if (interp) {
         if (!interp->is_names || interp->count != input->count)
           return doc.error(interp->node, Errc::invalid_data, "INTERPOLATION must name one interpolation per key");
         for (std::size_t i = 0; i < interp->count; ++i) {
           std::string_view v = interp->name(i);
-          if (v == "STEP") c.curve.interp[i] = Interp::step;
-          else if (v == "BEZIER") { c.curve.interp[i] = Interp::bezier; curved = true; }
-          else if (v == "HERMITE") { c.curve.interp[i] = Interp::hermite; curved = true; }
+          Interp k = Interp::linear;
+          if (v == "STEP") k = Interp::step;
+          else if (v == "BEZIER") { k = Interp::bezier; curved = true; }
+          else if (v == "HERMITE") { k = Interp::hermite; curved = true; }
           else if (v != "LINEAR") doc.warn("interpolation '" + std::string(v) + "' is not supported; LINEAR is used");
+          if (i == 0) c.curve.uniform = k;
+          if (k != c.curve.uniform && c.curve.interp.empty()) c.curve.interp.assign(interp->count, c.curve.uniform);
+          if (!c.curve.interp.empty()) c.curve.interp[i] = k;
         }
       }
       if (curved) {
@@ -301,12 +320,15 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
           for (const Source* t : tans)
             if (!t->fits(c.curve.tan2d ? 2 * dim : dim)) ok = false;
         if (!ok) {
-          doc.warn("target '" + target + "': BEZIER/HERMITE keys without usable IN_TANGENT/OUT_TANGENT are read as LINEAR");
-          for (Interp& i : c.curve.interp)
+          doc.warn("target '" + std::string(target) + "': BEZIER/HERMITE keys without usable IN_TANGENT/OUT_TANGENT are read as LINEAR");
+          auto linearise = [](Interp& i) {
             if (i == Interp::bezier || i == Interp::hermite) i = Interp::linear;
+          };
+          linearise(c.curve.uniform);
+          for (Interp& i : c.curve.interp) linearise(i);
         }
       }
-      c.animations = chain;
+      c.animation = item.anim;
       channels.push_back(std::move(c));
     }
   }
@@ -322,19 +344,19 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
     bool all = false;
   };
   std::vector<ClipDef> defs;
-  for (pugi::xml_node lib : doc.root.children("library_animation_clips")) {
-    for (pugi::xml_node clip : lib.children("animation_clip")) {
+  for (pugi::xml_node lib : childrenNamed(doc.root, "library_animation_clips")) {
+    for (pugi::xml_node clip : childrenNamed(lib, "animation_clip")) {
       ClipDef d;
-      d.name = clip.attribute("name").value();
-      if (d.name.empty()) d.name = clip.attribute("id").value();
-      d.start = clip.attribute("start").as_float(0.0f);
-      if (clip.attribute("end")) {
-        d.end = clip.attribute("end").as_float(0.0f);
+      d.name = attr(clip, "name").value();
+      if (d.name.empty()) d.name = attr(clip, "id").value();
+      d.start = attr(clip, "start").as_float(0.0f);
+      if (attr(clip, "end")) {
+        d.end = attr(clip, "end").as_float(0.0f);
         d.has_end = true;
       }
       if (!std::isfinite(d.start) || (d.has_end && !std::isfinite(d.end)))
         return doc.error(clip, Errc::invalid_data, "animation_clip start/end is not a finite number");
-      for (pugi::xml_node ia : clip.children("instance_animation")) {
+      for (pugi::xml_node ia : childrenNamed(clip, "instance_animation")) {
         auto a = doc.ref(ia, "url");
         if (!a) return a.error();
         d.animations.insert(a->internal_object());
@@ -356,8 +378,8 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
     std::vector<const Channel*> mine;
     for (const Channel& c : channels) {
       bool in = d.all;
-      for (pugi::xml_node a : c.animations)
-        if (!in && d.animations.count(a.internal_object())) in = true;
+      for (pugi::xml_node a = c.animation; !in && a && nameIs(a.name(), "animation"); a = a.parent())
+        if (d.animations.count(a.internal_object())) in = true;
       if (in) mine.push_back(&c);
     }
     float tmin = 1e30f, tmax = -1e30f;
@@ -375,32 +397,46 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
     for (const Channel* c : mine) nodes.insert(nodes.end(), c->nodes.begin(), c->nodes.end());
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    std::vector<std::size_t> cursors;
     for (std::int32_t node : nodes) {
       std::vector<const Channel*> nc;
       for (const Channel* c : mine)
         if (std::binary_search(c->nodes.begin(), c->nodes.end(), node)) nc.push_back(c);
-      std::vector<float> times;
+      // The union of the channels' key times (each sorted): channels keyed at
+      // the same times (the usual case) add nothing; others are merged in.
+      std::vector<float> times, merged, dense;
       bool allStep = true;
+      auto mergeTimes = [&](std::span<const float> add) {
+        if (add.size() == times.size() && std::equal(add.begin(), add.end(), times.begin())) return;
+        merged.clear();
+        std::merge(times.begin(), times.end(), add.begin(), add.end(), std::back_inserter(merged));
+        times.swap(merged);
+      };
       for (const Channel* c : nc) {
         const Curve& cv = c->curve;
-        times.insert(times.end(), cv.times.begin(), cv.times.end());
+        mergeTimes(cv.times);
         for (std::size_t i = 0; i + 1 < cv.times.size(); ++i) {
-          if (cv.interp[i] != Interp::step) allStep = false;
-          if (cv.interp[i] == Interp::bezier || cv.interp[i] == Interp::hermite) {
+          const Interp ki = cv.at(i);
+          if (ki != Interp::step) allStep = false;
+          if (ki == Interp::bezier || ki == Interp::hermite) {  // dense samples inside curved segments
             float span = cv.times[i + 1] - cv.times[i];
             std::size_t steps = static_cast<std::size_t>(std::ceil(span * rate));
             steps = std::min<std::size_t>(steps, kMaxKeysPerNode + 1);
-            for (std::size_t k = 1; k < steps && times.size() <= kMaxKeysPerNode; ++k)
-              times.push_back(cv.times[i] + span * static_cast<float>(k) / static_cast<float>(steps));
+            for (std::size_t k = 1; k < steps && times.size() + dense.size() <= kMaxKeysPerNode; ++k)
+              dense.push_back(cv.times[i] + span * static_cast<float>(k) / static_cast<float>(steps));
           }
         }
         if (cv.times.size() == 1) allStep = false;
+        if (times.size() + dense.size() > kMaxKeysPerNode) break;
       }
-      if (times.size() > kMaxKeysPerNode)
+      if (times.size() + dense.size() > kMaxKeysPerNode)
         return doc.error(nc.front()->xml, Errc::invalid_data,
                          "the animation of node '" + skeleton.names[static_cast<std::size_t>(node)] + "' would bake to more than " +
                              std::to_string(kMaxKeysPerNode) + " keys (lower ImportOptions::bake_rate)");
-      std::sort(times.begin(), times.end());
+      if (!dense.empty()) {
+        times.insert(times.end(), dense.begin(), dense.end());
+        std::sort(times.begin(), times.end());
+      }
       times.erase(std::unique(times.begin(), times.end(), [](float a, float b) { return std::abs(a - b) <= 1e-6f; }), times.end());
 
       JointTrack jt;
@@ -413,8 +449,9 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
       jt.translation.values.reserve(times.size());
       jt.rotation.values.reserve(times.size());
       jt.scale.values.reserve(times.size());
+      cursors.assign(nc.size(), 0);
       for (float t : times) {
-        for (const Channel* c : nc) evaluate(c->curve, t, &ops[c->op].v[c->first]);
+        for (std::size_t k = 0; k < nc.size(); ++k) evaluate(nc[k]->curve, t, &ops[nc[k]->op].v[nc[k]->first], cursors[k]);
         mat4 m = composeOps(ops);
         m = glm::row(m, 3, vec4(0, 0, 0, 1));
         Trs trs = decompose(doc.matrix(m));

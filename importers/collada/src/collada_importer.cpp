@@ -130,8 +130,8 @@ Result<ModelAsset> importDocument(Doc& doc) {
   // No visual scene: every geometry hangs from one synthetic root node.
   const bool synthetic = scene.nodes.empty();
   if (synthetic) {
-    for (pugi::xml_node lib : doc.root.children("library_geometries"))
-      for (pugi::xml_node g : lib.children("geometry")) scene.instances.push_back({g, 0});
+    for (pugi::xml_node lib : childrenNamed(doc.root, "library_geometries"))
+      for (pugi::xml_node g : childrenNamed(lib, "geometry")) scene.instances.push_back({g, 0});
     if (!scene.instances.empty()) {
       scene.nodes.push_back(SceneNode{});
       doc.warn("the document has no visual scene; its geometries are placed at the origin");
@@ -201,7 +201,7 @@ Result<ModelAsset> importDocument(Doc& doc) {
     if (!skinR) return skinR.error();
     SkinInfo& skin = *skinR;
     std::vector<std::int32_t> roots;
-    for (pugi::xml_node s : inst.xml.children("skeleton")) {
+    for (pugi::xml_node s : childrenNamed(inst.xml, "skeleton")) {
       std::string r = s.child_value();
       r.erase(0, r.find_first_not_of(" \t\r\n"));
       r.erase(r.find_last_not_of(" \t\r\n") + 1);

@@ -7,6 +7,8 @@
 #include <pugixml.hpp>
 
 #include <cstdint>
+#include <cstring>
+#include <deque>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -20,6 +22,60 @@
 #include "ossa/core/result.hpp"
 
 namespace ossa::collada {
+
+/// True when the NUL-terminated `s` equals `lit` (inline: with a literal the
+/// compiler unrolls it, where pugixml's lookups call strcmp per candidate).
+inline bool nameIs(const char* s, std::string_view lit) {
+  for (std::size_t i = 0; i < lit.size(); ++i)
+    if (s[i] != lit[i]) return false;  // also stops at the end of a shorter s
+  return s[lit.size()] == '\0';
+}
+/// The attribute `name` of `node`, or an empty attribute.
+inline pugi::xml_attribute attr(pugi::xml_node node, std::string_view name) {
+  for (pugi::xml_attribute a = node.first_attribute(); a; a = a.next_attribute())
+    if (nameIs(a.name(), name)) return a;
+  return {};
+}
+/// The value of attribute `name` of `node` ("" when absent).
+inline const char* attrValue(pugi::xml_node node, std::string_view name) { return attr(node, name).value(); }
+/// The first child element named `name`, or an empty node.
+inline pugi::xml_node childNamed(pugi::xml_node node, std::string_view name) {
+  for (pugi::xml_node c = node.first_child(); c; c = c.next_sibling())
+    if (nameIs(c.name(), name)) return c;
+  return {};
+}
+/// The next sibling named `name`, or an empty node.
+inline pugi::xml_node nextNamed(pugi::xml_node node, std::string_view name) {
+  for (pugi::xml_node c = node.next_sibling(); c; c = c.next_sibling())
+    if (nameIs(c.name(), name)) return c;
+  return {};
+}
+/// Children named `name`: for (pugi::xml_node c : childrenNamed(node, "input")).
+class ChildrenNamed {
+public:
+  class iterator {
+  public:
+    iterator(pugi::xml_node n, std::string_view name) : n_(n), name_(name) {}
+    pugi::xml_node operator*() const { return n_; }
+    iterator& operator++() {
+      n_ = nextNamed(n_, name_);
+      return *this;
+    }
+    bool operator!=(const iterator& o) const { return n_ != o.n_; }
+
+  private:
+    pugi::xml_node n_;
+    std::string_view name_;
+  };
+  ChildrenNamed(pugi::xml_node parent, std::string_view name) : first_(childNamed(parent, name)), name_(name) {}
+  iterator begin() const { return {first_, name_}; }
+  iterator end() const { return {pugi::xml_node(), name_}; }
+
+private:
+  pugi::xml_node first_;
+  std::string_view name_;
+};
+inline ChildrenNamed childrenNamed(pugi::xml_node parent, std::string_view name) { return {parent, name}; }
 
 /// A <source>: a float_array or a Name_array/IDREF_array read through its accessor.
 struct Source {
@@ -42,11 +98,15 @@ struct Source {
   std::string_view name(std::size_t i) const { return names[offset + i * stride]; }
 };
 
-/// A file's bytes, owned; allocated without zero-filling (the read fills it).
+/// A file's bytes, owned; allocated without zero-filling (the read fills it),
+/// followed by kPadding zero bytes, so that number parsing may read whole
+/// 8-byte words up to the end of the file.
 class FileBuffer {
 public:
+  static constexpr std::size_t kPadding = 8;
   void allocate(std::size_t size) {
-    bytes_.reset(new char[size]);
+    bytes_.reset(new char[size + kPadding]);
+    std::memset(bytes_.get() + size, 0, kPadding);
     size_ = size;
   }
   char* data() { return bytes_.get(); }
@@ -77,7 +137,10 @@ struct Doc {
   std::vector<std::uint32_t> id_slots;
   /// Builds id_slots from ids.
   void indexIds();
-  std::unordered_map<const void*, std::unique_ptr<Source>> sources;  ///< cache by <source> node
+  /// Sources read so far: source_of_id[i] is the Source of element ids[i]
+  /// (sized on first use); the Sources live in source_store (stable addresses).
+  std::vector<const Source*> source_of_id;
+  std::deque<Source> source_store;
 
   // Coordinate conversion: engine = A * file, A = unit * C (C a rotation).
   mat3 C{1.0f};
@@ -98,8 +161,14 @@ struct Doc {
   /// Same, but with the line of `p` (a pointer into the text of `node`).
   Error errorAt(pugi::xml_node node, const char* p, Errc code, std::string message) const;
   void warn(std::string message);
+  /// How far bytes may be read from `p` (a pointer into an element's text that
+  /// ends at `end`): past the text to the buffer's padding, when p is in the buffer.
+  const char* readableEnd(const char* p, const char* end) const;
   /// Element with this id ("#x" or "x"), or an empty node.
   pugi::xml_node byId(std::string_view ref) const;
+  /// Index into `ids` of the element with this id ("#x" or "x"), or kNoId.
+  std::uint32_t idIndex(std::string_view ref) const;
+  static constexpr std::uint32_t kNoId = UINT32_MAX;
   /// Element referenced by `attr` of `node` ("#id"), or a not_found/invalid_data error.
   Result<pugi::xml_node> ref(pugi::xml_node node, const char* attr) const;
 
@@ -140,6 +209,7 @@ private:
   pugi::xml_node node_;
   const char* p_;
   const char* end_;
+  const char* limit_;  ///< readable end (Doc::readableEnd)
   std::size_t consumed_ = 0;
 };
 

@@ -20,13 +20,13 @@ MaterialBinding readBinding(Doc& doc, pugi::xml_node instance) {
   MaterialBinding b;
   for (pugi::xml_node im : instance.child("bind_material").child("technique_common").children("instance_material")) {
     MaterialBinding::Entry e;
-    e.symbol = im.attribute("symbol").value();
-    e.material = doc.byId(im.attribute("target").value());
-    if (!e.material) doc.warn("instance_material '" + e.symbol + "' targets '" + im.attribute("target").value() +
+    e.symbol = attr(im, "symbol").value();
+    e.material = doc.byId(attr(im, "target").value());
+    if (!e.material) doc.warn("instance_material '" + e.symbol + "' targets '" + attr(im, "target").value() +
                               "', which is not in the file; the default material is used");
-    for (pugi::xml_node bvi : im.children("bind_vertex_input")) {
-      if (std::strcmp(bvi.attribute("input_semantic").value(), "TEXCOORD") == 0) {
-        e.texcoord_set = bvi.attribute("input_set").as_int(-1);
+    for (pugi::xml_node bvi : childrenNamed(im, "bind_vertex_input")) {
+      if (std::strcmp(attr(bvi, "input_semantic").value(), "TEXCOORD") == 0) {
+        e.texcoord_set = attr(bvi, "input_set").as_int(-1);
         break;
       }
     }
@@ -181,26 +181,26 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
   pugi::xml_node mesh = geometry.child("mesh");
   if (!mesh) {
     std::string kind = geometry.first_child() ? geometry.first_child().name() : "nothing";
-    doc.warn("geometry '" + std::string(geometry.attribute("id").value()) + "' holds <" + kind +
+    doc.warn("geometry '" + std::string(attr(geometry, "id").value()) + "' holds <" + kind +
              ">, which is not supported (only <mesh>); it is skipped");
     return result;
   }
-  std::string geomName = geometry.attribute("name").value();
-  if (geomName.empty()) geomName = geometry.attribute("id").value();
+  std::string geomName = attr(geometry, "name").value();
+  if (geomName.empty()) geomName = attr(geometry, "id").value();
 
   // <vertices>: its inputs are used wherever a primitive says VERTEX.
   pugi::xml_node vertices = mesh.child("vertices");
   if (!vertices) return doc.error(mesh, Errc::invalid_data, "the <mesh> has no <vertices>");
   std::vector<Input> vertexInputs;
   const Source* positions = nullptr;
-  for (pugi::xml_node in : vertices.children("input")) {
+  for (pugi::xml_node in : childrenNamed(vertices, "input")) {
     Input vi;
-    vi.semantic = in.attribute("semantic").value();
+    vi.semantic = attr(in, "semantic").value();
     if (vi.semantic != "POSITION" && vi.semantic != "NORMAL" && vi.semantic != "TEXCOORD") continue;
-    auto s = getSource(doc, in, in.attribute("source").value(), vi.semantic == "TEXCOORD" ? 2 : 3);
+    auto s = getSource(doc, in, attr(in, "source").value(), vi.semantic == "TEXCOORD" ? 2 : 3);
     if (!s) return s.error();
     vi.source = *s;
-    vi.set = in.attribute("set").as_int(-1);
+    vi.set = attr(in, "set").as_int(-1);
     if (vi.semantic == "POSITION") positions = vi.source;
     vertexInputs.push_back(vi);
   }
@@ -234,21 +234,21 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
     if (!count) return count.error();
 
     // Inputs.
-    const char* symbol = prim.attribute("material").value();
+    const char* symbol = attr(prim, "material").value();
     const MaterialBinding::Entry* bound = binding.find(symbol);
     int wantSet = bound ? bound->texcoord_set : -1;
     Input pos, nrm, tex;
     std::size_t stride = 0;
     std::vector<Input> texInputs;
-    for (pugi::xml_node in : prim.children("input")) {
+    for (pugi::xml_node in : childrenNamed(prim, "input")) {
       auto off = countAttr(doc, in, "offset", 0, 1 << 20);
       if (!off) return off.error();
       stride = std::max<std::size_t>(stride, static_cast<std::size_t>(*off) + 1);
-      std::string_view sem = in.attribute("semantic").value();
+      std::string_view sem = attr(in, "semantic").value();
       if (sem == "VERTEX") {
-        if (doc.byId(in.attribute("source").value()) != vertices)
+        if (doc.byId(attr(in, "source").value()) != vertices)
           return doc.error(in, Errc::not_found,
-                           std::string("VERTEX input source '") + in.attribute("source").value() + "' is not this mesh's <vertices>");
+                           std::string("VERTEX input source '") + attr(in, "source").value() + "' is not this mesh's <vertices>");
         for (const Input& vi : vertexInputs) {
           Input x = vi;
           x.offset = static_cast<std::size_t>(*off);
@@ -257,9 +257,9 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
           else if (vi.semantic == "TEXCOORD") texInputs.push_back(x);
         }
       } else if (sem == "NORMAL" || sem == "TEXCOORD") {
-        auto s = getSource(doc, in, in.attribute("source").value(), sem == "TEXCOORD" ? 2 : 3);
+        auto s = getSource(doc, in, attr(in, "source").value(), sem == "TEXCOORD" ? 2 : 3);
         if (!s) return s.error();
-        Input x{sem, *s, static_cast<std::size_t>(*off), in.attribute("set").as_int(-1)};
+        Input x{sem, *s, static_cast<std::size_t>(*off), attr(in, "set").as_int(-1)};
         if (sem == "NORMAL") {
           if (!nrm.source) nrm = x;
         } else {
@@ -450,7 +450,7 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
         if (cn == "p") pnode = c;
         else if (cn == "ph") {
           pnode = c.child("p");
-          for (pugi::xml_node h : c.children("h")) { (void)h; ++holes; }
+          for (pugi::xml_node h : childrenNamed(c, "h")) { (void)h; ++holes; }
           if (!pnode) return doc.error(c, Errc::invalid_data, "<ph> has no <p>");
         } else continue;
         OSSA_TRY(readP(pnode));
@@ -460,7 +460,7 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
         doc.warn("geometry '" + geomName + "': " + std::to_string(holes) +
                  " polygon holes (<ph>/<h>) are not cut; the outer rings are used");
     } else {  // tristrips / trifans
-      for (pugi::xml_node pnode : prim.children("p")) {
+      for (pugi::xml_node pnode : childrenNamed(prim, "p")) {
         OSSA_TRY(readP(pnode));
         std::size_t n = idx.size() / stride;
         if (n < 3) continue;

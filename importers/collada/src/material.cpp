@@ -112,7 +112,7 @@ std::int32_t imageFor(Doc& doc, pugi::xml_node image, ModelAsset& asset, std::un
   auto it = cache.find(image.internal_object());
   if (it != cache.end()) return it->second;
   ImageData img;
-  img.name = image.attribute("id").value();
+  img.name = attr(image, "id").value();
   pugi::xml_node init = image.child("init_from");
   img.uri = init.child("ref") ? text(init.child("ref")) : text(init);
   if (img.uri.empty()) {
@@ -149,8 +149,8 @@ std::int32_t imageFor(Doc& doc, pugi::xml_node image, ModelAsset& asset, std::un
 
 pugi::xml_node findNewparam(pugi::xml_node effect, pugi::xml_node profile, std::string_view sid) {
   for (pugi::xml_node scope : {profile, effect})
-    for (pugi::xml_node np : scope.children("newparam"))
-      if (sid == np.attribute("sid").value()) return np;
+    for (pugi::xml_node np : childrenNamed(scope, "newparam"))
+      if (sid == attr(np, "sid").value()) return np;
   return {};
 }
 
@@ -160,7 +160,7 @@ pugi::xml_node textureImage(Doc& doc, pugi::xml_node effect, pugi::xml_node prof
   if (np) {
     pugi::xml_node sampler = np.child("sampler2D");
     if (!sampler) return {};
-    if (pugi::xml_node ii = sampler.child("instance_image")) return doc.byId(ii.attribute("url").value());
+    if (pugi::xml_node ii = sampler.child("instance_image")) return doc.byId(attr(ii, "url").value());
     std::string surfaceSid = text(sampler.child("source"));
     pugi::xml_node snp = findNewparam(effect, profile, surfaceSid);
     if (pugi::xml_node surface = snp.child("surface")) {
@@ -179,11 +179,11 @@ pugi::xml_node textureImage(Doc& doc, pugi::xml_node effect, pugi::xml_node prof
 std::unordered_map<const void*, std::int32_t> readMaterials(Doc& doc, ModelAsset& asset) {
   std::unordered_map<const void*, std::int32_t> index;
   std::unordered_map<const void*, std::int32_t> images;
-  for (pugi::xml_node lib : doc.root.children("library_materials")) {
-    for (pugi::xml_node mat : lib.children("material")) {
+  for (pugi::xml_node lib : childrenNamed(doc.root, "library_materials")) {
+    for (pugi::xml_node mat : childrenNamed(lib, "material")) {
       MaterialData md;
-      md.name = mat.attribute("name").value();
-      if (md.name.empty()) md.name = mat.attribute("id").value();
+      md.name = attr(mat, "name").value();
+      if (md.name.empty()) md.name = attr(mat, "id").value();
       pugi::xml_node effect = doc.byId(mat.child("instance_effect").attribute("url").value());
       if (!effect) {
         doc.warn("material '" + md.name + "' has no effect in the file; it is white");
@@ -202,7 +202,7 @@ std::unordered_map<const void*, std::int32_t> readMaterials(Doc& doc, ModelAsset
             doc.warn("material '" + md.name + "': its diffuse colour is not 3 or 4 numbers; white is used");
         }
         if (pugi::xml_node tex = diffuse.child("texture")) {
-          std::string_view t = tex.attribute("texture").value();
+          std::string_view t = attr(tex, "texture").value();
           pugi::xml_node image = textureImage(doc, effect, profile, t);
           if (!image) {
             doc.warn("material '" + md.name + "': texture '" + std::string(t) + "' names no image; the material keeps its colour");

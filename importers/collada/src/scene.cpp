@@ -81,7 +81,7 @@ Status readOps(Doc& doc, pugi::xml_node node, std::vector<TransformOp>& ops) {
     OSSA_TRY(parseFloats(doc, c, size, vals));
     TransformOp op{};
     op.kind = kind;
-    op.sid = c.attribute("sid").value();
+    op.sid = attr(c, "sid").value();
     op.size = size;
     std::copy(vals.begin(), vals.end(), op.v);
     ops.push_back(op);
@@ -122,7 +122,7 @@ Result<Scene> buildScene(Doc& doc) {
         for (std::int32_t p = parentIndex; p >= 0; p = scene.nodes[static_cast<std::size_t>(p)].parent)
           if (scene.nodes[static_cast<std::size_t>(p)].xml == *target)
             return doc.error(c, Errc::invalid_data,
-                             std::string("instance_node '") + c.attribute("url").value() + "' instantiates one of its own ancestors (a cycle)");
+                             std::string("instance_node '") + attr(c, "url").value() + "' instantiates one of its own ancestors (a cycle)");
         kids.push_back(*target);
       }
     }

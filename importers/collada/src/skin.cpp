@@ -32,7 +32,7 @@ Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
     return doc.error(skin, Errc::invalid_data, std::string("the skin's source is a <") + geometry.name() + ">, not a <geometry>");
   info.geometry = geometry;
   if (info.morph)
-    doc.warn("controller '" + std::string(controller.attribute("id").value()) +
+    doc.warn("controller '" + std::string(attr(controller, "id").value()) +
              "': morph targets are not applied; the morph's base geometry is skinned");
 
   if (pugi::xml_node bsm = skin.child("bind_shape_matrix")) {
@@ -47,13 +47,13 @@ Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
   const Source* jointSrc = nullptr;
   const Source* ibmSrc = nullptr;
   for (pugi::xml_node in : joints->children("input")) {
-    std::string_view sem = in.attribute("semantic").value();
+    std::string_view sem = attr(in, "semantic").value();
     if (sem == "JOINT") {
-      auto s = getSource(doc, in, in.attribute("source").value(), 1);
+      auto s = getSource(doc, in, attr(in, "source").value(), 1);
       if (!s) return s.error();
       jointSrc = *s;
     } else if (sem == "INV_BIND_MATRIX") {
-      auto s = getSource(doc, in, in.attribute("source").value(), 16);
+      auto s = getSource(doc, in, attr(in, "source").value(), 16);
       if (!s) return s.error();
       ibmSrc = *s;
     }
@@ -70,7 +70,7 @@ Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
                            std::to_string(info.joint_names.size()) + " joints");
     for (std::size_t i = 0; i < ibmSrc->count; ++i) info.inverse_bind[i] = rowMajor(&ibmSrc->floats[ibmSrc->offset + i * ibmSrc->stride]);
   } else {
-    doc.warn("controller '" + std::string(controller.attribute("id").value()) + "' has no INV_BIND_MATRIX; identity is used");
+    doc.warn("controller '" + std::string(attr(controller, "id").value()) + "' has no INV_BIND_MATRIX; identity is used");
   }
 
   // <vertex_weights>
@@ -85,16 +85,16 @@ Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
     auto off = countAttr(doc, in, "offset", 0, 1 << 20);
     if (!off) return off.error();
     stride = std::max<std::size_t>(stride, static_cast<std::size_t>(*off) + 1);
-    std::string_view sem = in.attribute("semantic").value();
+    std::string_view sem = attr(in, "semantic").value();
     if (sem == "JOINT") {
-      auto s = getSource(doc, in, in.attribute("source").value(), 1);
+      auto s = getSource(doc, in, attr(in, "source").value(), 1);
       if (!s) return s.error();
       if (*s != jointSrc)
-        doc.warn("controller '" + std::string(controller.attribute("id").value()) +
+        doc.warn("controller '" + std::string(attr(controller, "id").value()) +
                  "': <vertex_weights> names a different JOINT source than <joints>; indices are read as <joints> indices");
       jointOff = static_cast<std::size_t>(*off);
     } else if (sem == "WEIGHT") {
-      auto s = getSource(doc, in, in.attribute("source").value(), 1);
+      auto s = getSource(doc, in, attr(in, "source").value(), 1);
       if (!s) return s.error();
       if (s.value()->is_names) return doc.error(in, Errc::invalid_data, "the WEIGHT source is not a float_array");
       weightSrc = *s;

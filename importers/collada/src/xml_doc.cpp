@@ -45,6 +45,12 @@ const char* findEntityDecl(const FileBuffer& buf) {
   return nullptr;
 }
 
+/// "float_array", "Name_array", ...: an element name ending in "_array".
+bool isArrayName(const char* name) {
+  const std::size_t n = std::strlen(name);
+  return n > 6 && std::memcmp(name + n - 6, "_array", 6) == 0;
+}
+
 }  // namespace
 
 void Doc::indexNewlines() const {
@@ -86,11 +92,11 @@ std::string elementPath(pugi::xml_node node) {
   for (pugi::xml_node n = node; n && n.type() == pugi::node_element; n = n.parent()) {
     if (std::strcmp(n.name(), "COLLADA") == 0 && n.parent().type() == pugi::node_document) break;
     std::string part = n.name();
-    if (const char* id = n.attribute("id").value(); *id) {
+    if (const char* id = attr(n, "id").value(); *id) {
       part += "[@id='";
       part += id;
       part += "']";
-    } else if (const char* sid = n.attribute("sid").value(); *sid) {
+    } else if (const char* sid = attr(n, "sid").value(); *sid) {
       part += "[@sid='";
       part += sid;
       part += "']";
@@ -123,14 +129,34 @@ void Doc::warn(std::string message) {
   if (std::find(warnings.begin(), warnings.end(), message) == warnings.end()) warnings.push_back(std::move(message));
 }
 
+namespace {
+/// A fast hash of an id (8 bytes at a time, inline): ids are long ("#boyShape-skin-map-channel1").
+inline std::uint64_t hashId(std::string_view s) {
+  constexpr std::uint64_t kMul = 0x9E3779B97F4A7C15ull;
+  std::uint64_t h = s.size() * kMul;
+  const char* p = s.data();
+  std::size_t n = s.size();
+  for (; n >= 8; n -= 8, p += 8) {
+    std::uint64_t w;
+    std::memcpy(&w, p, sizeof w);
+    h = (h ^ w) * kMul;
+    h ^= h >> 29;
+  }
+  std::uint64_t w = 0;
+  for (std::size_t i = 0; i < n; ++i) w |= static_cast<std::uint64_t>(static_cast<unsigned char>(p[i])) << (8 * i);
+  h = (h ^ w) * kMul;
+  return h ^ (h >> 32);
+}
+}  // namespace
+
 void Doc::indexIds() {
   std::size_t size = 16;
   while (size < 2 * ids.size()) size *= 2;
-  id_slots.assign(size, UINT32_MAX);
+  id_slots.assign(size, kNoId);
   const std::size_t mask = size - 1;
   for (std::size_t e = 0; e < ids.size(); ++e) {
-    for (std::size_t i = std::hash<std::string_view>{}(ids[e].first) & mask;; i = (i + 1) & mask) {
-      if (id_slots[i] == UINT32_MAX) {
+    for (std::size_t i = hashId(ids[e].first) & mask;; i = (i + 1) & mask) {
+      if (id_slots[i] == kNoId) {
         id_slots[i] = static_cast<std::uint32_t>(e);
         break;
       }
@@ -139,19 +165,23 @@ void Doc::indexIds() {
   }
 }
 
-pugi::xml_node Doc::byId(std::string_view ref) const {
+std::uint32_t Doc::idIndex(std::string_view ref) const {
   if (!ref.empty() && ref.front() == '#') ref.remove_prefix(1);
-  if (id_slots.empty()) return {};
+  if (id_slots.empty()) return kNoId;
   const std::size_t mask = id_slots.size() - 1;
-  for (std::size_t i = std::hash<std::string_view>{}(ref) & mask;; i = (i + 1) & mask) {
+  for (std::size_t i = hashId(ref) & mask;; i = (i + 1) & mask) {
     const std::uint32_t e = id_slots[i];
-    if (e == UINT32_MAX) return {};
-    if (ids[e].first == ref) return ids[e].second;
+    if (e == kNoId || ids[e].first == ref) return e;
   }
 }
 
+pugi::xml_node Doc::byId(std::string_view ref) const {
+  const std::uint32_t e = idIndex(ref);
+  return e == kNoId ? pugi::xml_node() : ids[e].second;
+}
+
 Result<pugi::xml_node> Doc::ref(pugi::xml_node node, const char* attr) const {
-  pugi::xml_attribute a = node.attribute(attr);
+  pugi::xml_attribute a = collada::attr(node, attr);
   if (!a || !*a.value()) return error(node, Errc::invalid_data, std::string("missing attribute '") + attr + "'");
   std::string_view v = a.value();
   if (v.front() != '#')
@@ -221,7 +251,9 @@ Status loadDocument(Doc& doc) {
   pugi::xml_node n = doc.root;
   while (n) {
     if (n.type() == pugi::node_element) {
-      if (const char* id = n.attribute("id").value(); *id) doc.ids.emplace_back(std::string_view(id), n);
+      // Data arrays (float_array, Name_array, ...) are never looked up by id
+      // (a <source> reads its own array): they stay out of the index.
+      if (const char* id = attr(n, "id").value(); *id && !isArrayName(n.name())) doc.ids.emplace_back(std::string_view(id), n);
     }
     if (pugi::xml_node c = n.first_child(); c && n.type() == pugi::node_element) {
       n = c;
@@ -238,34 +270,38 @@ Status loadDocument(Doc& doc) {
 // ---- numbers -------------------------------------------------------------
 
 namespace {
-template <class T, class Parse>
-Status parseList(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<T>& out, const char* what, Parse parse) {
-  out.clear();
-  const char* p = textOf(node);
-  const char* end = p + std::strlen(p);
-  // Each value needs at least one character and a separator: never reserve more
-  // than the text can describe.
-  std::size_t capacity = static_cast<std::size_t>(end - p) / 2 + 1;
-  if (expected >= 0) out.reserve(std::min(static_cast<std::size_t>(expected), capacity));
-  bool comma = false;
-  while (true) {
-    while (p < end && isSpace(*p)) ++p;
-    if (p >= end) break;
-    T value{};
-    const char* next = parse(p, end, value, comma);
-    if (!next) return doc.errorAt(node, p, Errc::parse, std::string("not a valid ") + what + " number: " + quoted(p, end));
-    if constexpr (std::is_floating_point_v<T>) {
-      if (!std::isfinite(value))
-        return doc.errorAt(node, p, Errc::invalid_data, std::string("NaN or infinite number ") + quoted(p, end));
-    }
-    out.push_back(value);
-    p = next;
+
+constexpr std::uint64_t kPow10Int[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
+
+/// The run of decimal digits at p, eight bytes at a time (SWAR): appends the
+/// digits to `mantissa` (mantissa * 10^n + digits) and counts them in `digits`.
+/// Reads whole 8-byte words only while p + 8 <= limit (the readable end, which
+/// may lie past the text: the text ends at a non-digit); returns the end of the
+/// run. Only the first 20 digits are accumulated exactly (then the caller gives up).
+inline const char* digitRun(const char* p, const char* end, const char* limit, std::uint64_t& mantissa, int& digits) {
+  while (limit - p >= 8) {
+    std::uint64_t x;
+    std::memcpy(&x, p, sizeof x);
+    // A byte is a digit when its high nibble is 3 and adding 6 keeps it 3. Carries
+    // and borrows only travel towards later bytes, past the first non-digit.
+    const std::uint64_t other = ((x & 0xF0F0F0F0F0F0F0F0u) ^ 0x3030303030303030u) |
+                                (((x + 0x0606060606060606u) & 0xF0F0F0F0F0F0F0F0u) ^ 0x3030303030303030u);
+    const int n = other ? __builtin_ctzll(other) / 8 : 8;
+    if (n == 0) return p;
+    // The n digits as the low end of an 8-digit number: zeros shifted in before them.
+    std::uint64_t d = (x - 0x3030303030303030u) << (8 * (8 - n));
+    d = d * 10 + (d >> 8);  // byte pairs hold two-digit values
+    d = (((d & 0x000000FF000000FFu) * (100 + (1000000ull << 32))) + (((d >> 16) & 0x000000FF000000FFu) * (1 + (10000ull << 32)))) >> 32;
+    mantissa = mantissa * kPow10Int[n] + d;
+    digits += n;
+    p += n;
+    if (n < 8 || digits > 19) return p;
   }
-  if (comma) doc.warn("numbers written with a decimal comma (e.g. '1,5') are read as decimal numbers");
-  if (expected >= 0 && static_cast<std::int64_t>(out.size()) != expected)
-    return doc.error(node, Errc::invalid_data,
-                     "count=" + std::to_string(expected) + " but the element holds " + std::to_string(out.size()) + " values");
-  return {};
+  while (p < end && isDigit(*p) && digits <= 19) {
+    mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
+    ++digits;
+  }
+  return p;
 }
 
 /// The common case of a float, "[-]digits[.digits][e[+-]digits]" with at most
@@ -273,8 +309,9 @@ Status parseList(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vect
 /// then m * 10^e (or m / 10^-e) in double is the correctly rounded double
 /// (Clinger's fast path), and rounding that double to float is correct unless
 /// it falls exactly on a midpoint between two floats (then: nullptr, and the
-/// caller uses std::from_chars). nullptr too for anything else.
-const char* parseFloatFast(const char* s, const char* end, float& v) {
+/// caller uses std::from_chars). nullptr too for anything else. The result is
+/// always finite (below 2^53 * 10^22).
+inline const char* parseFloatFast(const char* s, const char* end, const char* limit, float& v) {
   static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
                                       1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
   const char* p = s;
@@ -283,22 +320,16 @@ const char* parseFloatFast(const char* s, const char* end, float& v) {
   std::uint64_t mantissa = 0;
   int digits = 0, exponent = 0;
   const char* intStart = p;
-  while (p < end && isDigit(*p)) {
-    if (++digits > 19) return nullptr;
-    mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
-  }
+  p = digitRun(p, end, limit, mantissa, digits);
   bool any = p != intStart;
   if (p < end && *p == '.') {
     ++p;
     const char* fracStart = p;
-    while (p < end && isDigit(*p)) {
-      if (++digits > 19) return nullptr;
-      mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
-    }
+    p = digitRun(p, end, limit, mantissa, digits);
     exponent -= static_cast<int>(p - fracStart);
     any = any || p != fracStart;
   }
-  if (!any) return nullptr;
+  if (!any || digits > 19) return nullptr;
   if (p < end && (*p == 'e' || *p == 'E')) {
     ++p;
     bool expNegative = false;
@@ -320,8 +351,9 @@ const char* parseFloatFast(const char* s, const char* end, float& v) {
   return p;
 }
 
-const char* parseFloatPlain(const char* s, const char* end, float& v) {
-  if (const char* fast = parseFloatFast(s, end, v); fast && (fast == end || isSpace(*fast))) return fast;
+/// Any float std::from_chars reads (the general path).
+const char* parseFloatPlain(const char* s, const char* end, const char* limit, float& v) {
+  if (const char* fast = parseFloatFast(s, end, limit, v); fast && (fast == end || isSpace(*fast))) return fast;
   auto [ptr, ec] = std::from_chars(s, end, v);
   if (ec == std::errc::result_out_of_range) {
     // Underflow reads as 0, overflow as infinite (then reported): strtod tells
@@ -341,10 +373,10 @@ const char* parseFloatPlain(const char* s, const char* end, float& v) {
 
 /// One float; `comma` is set when the number used a decimal comma ("1,5", as some
 /// FBX-based exporters in comma locales write), which is read as a decimal point.
-const char* parseFloat(const char* p, const char* end, float& v, bool& comma) {
+const char* parseFloat(const char* p, const char* end, const char* limit, float& v, bool& comma) {
   const char* s = p;
   if (*s == '+') ++s;
-  const char* ptr = parseFloatPlain(s, end, v);
+  const char* ptr = parseFloatPlain(s, end, limit, v);
   if (!ptr) return nullptr;
   if (ptr < end && *ptr == ',') {
     char tmp[64];
@@ -352,7 +384,7 @@ const char* parseFloat(const char* p, const char* end, float& v, bool& comma) {
     const char* q = s;
     while (q < end && !isSpace(*q) && n < sizeof(tmp)) tmp[n++] = (*q == ',') ? '.' : *q, ++q;
     if (n == sizeof(tmp) || std::count(tmp, tmp + n, '.') != 1) return nullptr;
-    const char* r = parseFloatPlain(tmp, tmp + n, v);
+    const char* r = parseFloatPlain(tmp, tmp + n, tmp + n, v);
     if (r != tmp + n) return nullptr;
     comma = true;
     return q;
@@ -364,16 +396,17 @@ const char* parseFloat(const char* p, const char* end, float& v, bool& comma) {
 /// One integer (optional sign) followed by whitespace or the end. Up to 18
 /// digits are accumulated directly (they cannot overflow); longer numbers go
 /// through std::from_chars, which reports out-of-range values.
-const char* parseInt(const char* p, const char* end, std::int64_t& v) {
+inline const char* parseInt(const char* p, const char* end, const char* limit, std::int64_t& v) {
   const char* s = p;
   bool negative = false;
   if (*s == '+' || *s == '-') negative = *s++ == '-';
-  const char* digits = s;
+  const char* digitsStart = s;
   std::uint64_t x = 0;
-  while (s < end && isDigit(*s) && s - digits < 18) x = x * 10 + static_cast<unsigned>(*s++ - '0');
-  if (s == digits) return nullptr;
-  if (s < end && isDigit(*s)) {  // 19 digits or more: the careful path
-    auto [ptr, ec] = std::from_chars(negative ? digits - 1 : digits, end, v);
+  int digits = 0;
+  s = digitRun(s, end, limit, x, digits);
+  if (s == digitsStart) return nullptr;
+  if (digits > 18) {  // 19 digits or more: the careful path
+    auto [ptr, ec] = std::from_chars(negative ? digitsStart - 1 : digitsStart, end, v);
     if (ec != std::errc()) return nullptr;
     s = ptr;
   } else {
@@ -385,8 +418,15 @@ const char* parseInt(const char* p, const char* end, std::int64_t& v) {
 
 }  // namespace
 
+const char* Doc::readableEnd(const char* p, const char* end) const {
+  const char* data = buffer.data();
+  if (data && p >= data && p <= data + buffer.size()) return data + buffer.size() + FileBuffer::kPadding;
+  return end;
+}
+
 IntReader::IntReader(const Doc& doc, pugi::xml_node node) : doc_(&doc), node_(node), p_(textOf(node)) {
   end_ = p_ + std::strlen(p_);
+  limit_ = doc.readableEnd(p_, end_);
 }
 
 Status IntReader::read(std::int64_t* out, std::size_t n, std::size_t& got) {
@@ -395,7 +435,7 @@ Status IntReader::read(std::int64_t* out, std::size_t n, std::size_t& got) {
   while (got < n) {
     while (p < end_ && isSpace(*p)) ++p;
     if (p >= end_) break;
-    const char* next = parseInt(p, end_, out[got]);
+    const char* next = parseInt(p, end_, limit_, out[got]);
     if (!next) {
       p_ = p;
       return doc_->errorAt(node_, p, Errc::parse, "not a valid integer number: " + quoted(p, end_));
@@ -415,7 +455,40 @@ Result<std::size_t> IntReader::total() {
 }
 
 Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<float>& out) {
-  return parseList(doc, node, expected, out, "floating-point", parseFloat);
+  out.clear();
+  const char* p = textOf(node);
+  const char* const end = p + std::strlen(p);
+  const char* const limit = doc.readableEnd(p, end);
+  // Each value needs at least one character and a separator: never reserve more
+  // than the text can describe. Values are written into the reserved room; the
+  // vector grows only when the text holds more than that.
+  const std::size_t capacity = static_cast<std::size_t>(end - p) / 2 + 1;
+  out.resize(expected >= 0 ? std::min(static_cast<std::size_t>(expected), capacity) : std::min<std::size_t>(capacity, 1024));
+  float* dst = out.data();
+  std::size_t n = 0;
+  bool comma = false;
+  while (true) {
+    while (p < end && isSpace(*p)) ++p;
+    if (p >= end) break;
+    if (n == out.size()) {
+      out.resize(std::max(n + 1, std::min(capacity, 2 * n + 16)));
+      dst = out.data();
+    }
+    const char* next = parseFloatFast(p, end, limit, dst[n]);
+    if (!next || (next < end && !isSpace(*next))) {  // anything but the plain form: the general path
+      next = parseFloat(p, end, limit, dst[n], comma);
+      if (!next) return doc.errorAt(node, p, Errc::parse, "not a valid floating-point number: " + quoted(p, end));
+      if (!std::isfinite(dst[n])) return doc.errorAt(node, p, Errc::invalid_data, "NaN or infinite number " + quoted(p, end));
+    }
+    ++n;
+    p = next;
+  }
+  out.resize(n);
+  if (comma) doc.warn("numbers written with a decimal comma (e.g. '1,5') are read as decimal numbers");
+  if (expected >= 0 && static_cast<std::int64_t>(n) != expected)
+    return doc.error(node, Errc::invalid_data,
+                     "count=" + std::to_string(expected) + " but the element holds " + std::to_string(n) + " values");
+  return {};
 }
 
 Status parseInts(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::int64_t>& out) {
@@ -457,7 +530,7 @@ Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vec
 }
 
 Result<std::int64_t> countAttr(Doc& doc, pugi::xml_node node, const char* attr, std::int64_t fallback, std::int64_t max) {
-  pugi::xml_attribute a = node.attribute(attr);
+  pugi::xml_attribute a = collada::attr(node, attr);
   if (!a) return fallback;
   const char* s = a.value();
   const char* end = s + std::strlen(s);
@@ -492,75 +565,88 @@ bool parseLooseFloat(std::string_view s, float& out) {
   return ec == std::errc() && ptr == t.c_str() + t.size() && std::isfinite(out);
 }
 
+namespace {
+/// Reads a <source> element: its data array and accessor.
+Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
+  src.node = node;
+  const std::int64_t maxCount = static_cast<std::int64_t>(doc.buffer.size());
+  pugi::xml_node array;
+  for (pugi::xml_node c = node.first_child(); c; c = c.next_sibling()) {
+    const char* n = c.name();
+    if (nameIs(n, "float_array") || nameIs(n, "Name_array") || nameIs(n, "IDREF_array") || nameIs(n, "int_array") ||
+        nameIs(n, "bool_array") || nameIs(n, "SIDREF_array") || nameIs(n, "token_array")) {
+      array = c;
+      break;
+    }
+  }
+  if (!array) return doc.error(node, Errc::invalid_data, "the <source> has no data array");
+  auto cnt = countAttr(doc, array, "count", -1, maxCount);
+  if (!cnt) return cnt.error();
+  const char* an = array.name();
+  std::size_t length = 0;
+  if (nameIs(an, "float_array") || nameIs(an, "int_array")) {
+    OSSA_TRY(parseFloats(doc, array, *cnt, src.floats));
+    length = src.floats.size();
+  } else if (nameIs(an, "bool_array")) {
+    return doc.error(array, Errc::unsupported, "bool_array sources are not supported here");
+  } else {
+    src.is_names = true;
+    OSSA_TRY(parseNames(doc, array, *cnt, src.names));
+    length = src.names.size();
+  }
+  src.length = length;
+  pugi::xml_node accessor = childNamed(childNamed(node, "technique_common"), "accessor");
+  if (!accessor) {
+    src.count = length;
+    src.stride = 1;
+    return {};
+  }
+  auto count = countAttr(doc, accessor, "count", -1, maxCount);
+  if (!count) return count.error();
+  if (*count < 0) return doc.error(accessor, Errc::invalid_data, "the <accessor> has no count");
+  auto stride = countAttr(doc, accessor, "stride", 1, maxCount);
+  if (!stride) return stride.error();
+  auto offset = countAttr(doc, accessor, "offset", 0, maxCount);
+  if (!offset) return offset.error();
+  if (*stride == 0) return doc.error(accessor, Errc::invalid_data, "accessor stride=0");
+  std::size_t params = 0;
+  for (pugi::xml_node p : childrenNamed(accessor, "param")) {
+    (void)p;
+    ++params;
+  }
+  if (params > static_cast<std::size_t>(*stride))
+    return doc.error(accessor, Errc::invalid_data,
+                     "accessor has " + std::to_string(params) + " params but stride=" + std::to_string(*stride));
+  src.count = static_cast<std::size_t>(*count);
+  src.stride = static_cast<std::size_t>(*stride);
+  src.offset = static_cast<std::size_t>(*offset);
+  src.params = params;
+  std::uint64_t need = src.count == 0 ? 0 : src.offset + (src.count - 1) * src.stride + std::max<std::size_t>(params, 1);
+  if (need > length)
+    return doc.error(accessor, Errc::invalid_data,
+                     "accessor (count=" + std::to_string(src.count) + ", stride=" + std::to_string(src.stride) +
+                         ", offset=" + std::to_string(src.offset) + ") reads past the end of its array of " +
+                         std::to_string(length) + " values");
+  return {};
+}
+}  // namespace
+
 Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride) {
   if (url.empty() || url.front() != '#')
     return doc.error(referrer, Errc::invalid_data, "source reference '" + std::string(url) + "' is not a '#id' reference");
-  pugi::xml_node node = doc.byId(url);
-  if (!node) return doc.error(referrer, Errc::not_found, "source '" + std::string(url) + "' names no element in the file");
-  if (std::strcmp(node.name(), "source") != 0)
+  const std::uint32_t e = doc.idIndex(url);
+  if (e == Doc::kNoId) return doc.error(referrer, Errc::not_found, "source '" + std::string(url) + "' names no element in the file");
+  pugi::xml_node node = doc.ids[e].second;
+  if (!nameIs(node.name(), "source"))
     return doc.error(referrer, Errc::invalid_data, "'" + std::string(url) + "' is a <" + node.name() + ">, not a <source>");
-  auto it = doc.sources.find(node.internal_object());
-  if (it == doc.sources.end()) {
-    auto src = std::make_unique<Source>();
-    src->node = node;
-    const std::int64_t maxCount = static_cast<std::int64_t>(doc.buffer.size());
-    pugi::xml_node array;
-    for (pugi::xml_node c : node.children()) {
-      std::string_view n = c.name();
-      if (n == "float_array" || n == "Name_array" || n == "IDREF_array" || n == "int_array" || n == "bool_array" ||
-          n == "SIDREF_array" || n == "token_array") {
-        array = c;
-        break;
-      }
-    }
-    if (!array) return doc.error(node, Errc::invalid_data, "the <source> has no data array");
-    auto cnt = countAttr(doc, array, "count", -1, maxCount);
-    if (!cnt) return cnt.error();
-    std::string_view an = array.name();
-    std::size_t length = 0;
-    if (an == "float_array" || an == "int_array") {
-      OSSA_TRY(parseFloats(doc, array, *cnt, src->floats));
-      length = src->floats.size();
-    } else if (an == "bool_array") {
-      return doc.error(array, Errc::unsupported, "bool_array sources are not supported here");
-    } else {
-      src->is_names = true;
-      OSSA_TRY(parseNames(doc, array, *cnt, src->names));
-      length = src->names.size();
-    }
-    src->length = length;
-    pugi::xml_node accessor = node.child("technique_common").child("accessor");
-    if (!accessor) {
-      src->count = length;
-      src->stride = 1;
-    } else {
-      auto count = countAttr(doc, accessor, "count", -1, maxCount);
-      if (!count) return count.error();
-      if (*count < 0) return doc.error(accessor, Errc::invalid_data, "the <accessor> has no count");
-      auto stride = countAttr(doc, accessor, "stride", 1, maxCount);
-      if (!stride) return stride.error();
-      auto offset = countAttr(doc, accessor, "offset", 0, maxCount);
-      if (!offset) return offset.error();
-      if (*stride == 0) return doc.error(accessor, Errc::invalid_data, "accessor stride=0");
-      std::size_t params = 0;
-      for (pugi::xml_node p : accessor.children("param")) { (void)p; ++params; }
-      if (params > static_cast<std::size_t>(*stride))
-        return doc.error(accessor, Errc::invalid_data,
-                         "accessor has " + std::to_string(params) + " params but stride=" + std::to_string(*stride));
-      src->count = static_cast<std::size_t>(*count);
-      src->stride = static_cast<std::size_t>(*stride);
-      src->offset = static_cast<std::size_t>(*offset);
-      src->params = params;
-      std::uint64_t need = src->count == 0 ? 0 : src->offset + (src->count - 1) * src->stride + std::max<std::size_t>(params, 1);
-      if (need > length)
-        return doc.error(accessor, Errc::invalid_data,
-                         "accessor (count=" + std::to_string(src->count) + ", stride=" + std::to_string(src->stride) +
-                             ", offset=" + std::to_string(src->offset) + ") reads past the end of its array of " +
-                             std::to_string(length) + " values");
-    }
-    it = doc.sources.emplace(node.internal_object(), std::move(src)).first;
+  if (doc.source_of_id.empty()) doc.source_of_id.assign(doc.ids.size(), nullptr);
+  const Source*& slot = doc.source_of_id[e];
+  if (!slot) {
+    Source& src = doc.source_store.emplace_back();
+    OSSA_TRY(readSource(doc, node, src));
+    slot = &src;
   }
-  const Source* s = it->second.get();
+  const Source* s = slot;
   OSSA_TRY(requireWidth(doc, s, min_stride));
   return s;
 }

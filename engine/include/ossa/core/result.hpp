@@ -3,6 +3,7 @@
 // Library code never throws across the public API and never calls exit()/abort()
 // on bad input; it returns an Error describing what went wrong and where.
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <utility>
 #include <variant>
@@ -73,20 +74,30 @@ class [[nodiscard]] Result {
   std::variant<T, Error> v_;
 };
 
-/// Result of an operation that yields nothing but may fail.
+/// Result of an operation that yields nothing but may fail. The Error lives on
+/// the heap, so a successful Status is one pointer (returned in a register:
+/// cheap in hot loops that check a Status per element).
 template <>
 class [[nodiscard]] Result<void> {
  public:
   Result() = default;
-  Result(Error error) : error_(std::move(error)), failed_(true) {}  // NOLINT
-  bool ok() const { return !failed_; }
+  Result(Error error) : error_(std::make_unique<Error>(std::move(error))) {}  // NOLINT
+  Result(const Result& other) : error_(other.error_ ? std::make_unique<Error>(*other.error_) : nullptr) {}
+  Result(Result&&) noexcept = default;
+  Result& operator=(const Result& other) {
+    if (this != &other) error_ = other.error_ ? std::make_unique<Error>(*other.error_) : nullptr;
+    return *this;
+  }
+  Result& operator=(Result&&) noexcept = default;
+  ~Result() = default;
+
+  bool ok() const { return !error_; }
   explicit operator bool() const { return ok(); }
-  const Error& error() const { OSSA_ASSERT(failed_, "Result::error() on success"); return error_; }
-  Error& error() { OSSA_ASSERT(failed_, "Result::error() on success"); return error_; }
+  const Error& error() const { OSSA_ASSERT(error_, "Result::error() on success"); return *error_; }
+  Error& error() { OSSA_ASSERT(error_, "Result::error() on success"); return *error_; }
 
  private:
-  Error error_;
-  bool failed_ = false;
+  std::unique_ptr<Error> error_;
 };
 
 using Status = Result<void>;
