@@ -5,9 +5,11 @@
 // with Triangulate | JoinIdenticalVertices | LimitBoneWeights (_Post).
 //
 // MB/s: SetBytesProcessed(file size). Peak memory: counter peak_rss_mb, the
-// peak resident set (VmHWM) of a fresh child process (this program re-executed
-// with --rss-child) that imports the file once; peak_rss_delta_mb subtracts
-// that child's peak before the import (libraries, loader), so it is the import's own peak.
+// peak resident set (VmHWM) of a fresh child process that imports the file
+// once: bench_import_child_ossa or bench_import_child_assimp (import_child.cpp),
+// each linked with only its own importer's libraries; peak_rss_delta_mb
+// subtracts that child's peak before the import (libraries, loader), so it is
+// the import's own peak.
 //
 // The _Post variant on the large files takes about a minute per import: it
 // runs (Iterations(1)) only with OSSA_BENCH_SLOW=1, otherwise on astroBoy only.
@@ -81,45 +83,19 @@ bool importOnce(Kind kind, const fs::path& file) {
 #endif
 }
 
-/// Peak resident set of this process image in kB: VmHWM of /proc/self/status,
-/// which starts afresh at execve (getrusage's ru_maxrss would carry the parent's
-/// peak across fork + exec); ru_maxrss where /proc is missing.
-long maxRssKb() {
-  if (std::FILE* f = std::fopen("/proc/self/status", "r")) {
-    char line[256];
-    long kb = -1;
-    while (std::fgets(line, sizeof line, f))
-      if (std::sscanf(line, "VmHWM: %ld kB", &kb) == 1) break;
-    std::fclose(f);
-    if (kb >= 0) return kb;
-  }
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return u.ru_maxrss;  // kilobytes on Linux
-}
-
-/// Child mode: import once, print "before after" ru_maxrss in kB.
-int rssChild(const char* kind, const char* file) {
-  Kind k = Kind::ossa;
-  if (std::strcmp(kind, "assimp_raw") == 0) k = Kind::assimp_raw;
-  if (std::strcmp(kind, "assimp_post") == 0) k = Kind::assimp_post;
-  const long before = maxRssKb();
-  if (!importOnce(k, file)) return 1;
-  std::printf("%ld %ld\n", before, maxRssKb());
-  return 0;
-}
-
 struct Rss {
   double peak_mb = 0, delta_mb = 0;
   bool ok = false;
 };
 
-/// Peak RSS of one import in a fresh process (fork + exec of this program).
+/// Peak RSS of one import in a fresh process (fork + exec of the importer's child program).
 Rss measureRss(Kind kind, const fs::path& file) {
   static std::map<std::string, Rss> cache;  // one child per (importer, file) per run
   const std::string key = std::string(kindName(kind)) + "|" + file.string();
   if (auto it = cache.find(key); it != cache.end()) return it->second;
   Rss r;
+  const std::string child = kind == Kind::ossa ? OSSA_BENCH_CHILD_DIR "/bench_import_child_ossa" : OSSA_BENCH_CHILD_DIR "/bench_import_child_assimp";
+  const char* arg = kind == Kind::ossa ? "ossa" : kind == Kind::assimp_raw ? "raw" : "post";
   int fds[2];
   if (pipe(fds) != 0) return r;
   const pid_t pid = fork();
@@ -128,7 +104,7 @@ Rss measureRss(Kind kind, const fs::path& file) {
     close(fds[0]);
     close(fds[1]);
     const std::string f = file.string();
-    execl("/proc/self/exe", "bench_import", "--rss-child", kindName(kind), f.c_str(), static_cast<char*>(nullptr));
+    execl(child.c_str(), child.c_str(), arg, f.c_str(), static_cast<char*>(nullptr));
     _exit(127);
   }
   close(fds[1]);
@@ -172,8 +148,6 @@ void BM_Import(benchmark::State& state, Kind kind, fs::path file) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc == 4 && std::strcmp(argv[1], "--rss-child") == 0) return rssChild(argv[2], argv[3]);
-
   const fs::path data = OSSA_BENCH_DATA_DIR;
   const fs::path corpus = OSSA_CORPUS_DIR;
   struct File {

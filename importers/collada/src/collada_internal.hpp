@@ -137,6 +137,16 @@ struct Doc {
   std::vector<std::uint32_t> id_slots;
   /// Builds id_slots from ids.
   void indexIds();
+  /// The last few short float arrays parsed, by their text: exporters repeat
+  /// the same array over and over (3ds Max and Maya write every animation
+  /// channel's key times again), and comparing text is far cheaper than parsing it.
+  struct ParsedFloats {
+    std::string_view text;
+    std::vector<float> values;
+  };
+  static constexpr std::size_t kFloatCacheBytes = 4096;  ///< longer texts are not kept
+  std::vector<ParsedFloats> float_cache;                 ///< at most 8, round robin
+  std::size_t float_cache_next = 0;
   /// Sources read so far: source_of_id[i] is the Source of element ids[i]
   /// (sized on first use); the Sources live in source_store (stable addresses).
   std::vector<const Source*> source_of_id;

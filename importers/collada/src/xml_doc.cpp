@@ -15,7 +15,12 @@
 namespace ossa::collada {
 namespace {
 
-bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r'; }
+/// ' ', '\t', '\n' or '\r' (one compare and one bit test).
+inline bool isSpace(char c) {
+  constexpr std::uint64_t kSpaces = (1ull << ' ') | (1ull << '\t') | (1ull << '\n') | (1ull << '\r');
+  const auto u = static_cast<unsigned char>(c);
+  return u <= ' ' && ((kSpaces >> u) & 1u);
+}
 bool isDigit(char c) { return static_cast<unsigned>(c - '0') < 10u; }
 
 /// An element's text: its first PCDATA/CDATA (embedded in the element by parse_embed_pcdata).
@@ -304,6 +309,54 @@ inline const char* digitRun(const char* p, const char* end, const char* limit, s
   return p;
 }
 
+/// The leading decimal digits (at most 8) of the 8 bytes at p: how many, and
+/// their value. p..p+8 must be readable.
+struct Digits8 {
+  int count;
+  std::uint32_t value;
+};
+inline Digits8 digits8(const char* p) {
+  std::uint64_t x;
+  std::memcpy(&x, p, sizeof x);
+  const std::uint64_t other = ((x & 0xF0F0F0F0F0F0F0F0u) ^ 0x3030303030303030u) |
+                              (((x + 0x0606060606060606u) & 0xF0F0F0F0F0F0F0F0u) ^ 0x3030303030303030u);
+  const int n = other ? __builtin_ctzll(other) / 8 : 8;
+  if (n == 0) return {0, 0};
+  std::uint64_t d = (x - 0x3030303030303030u) << (8 * (8 - n));
+  d = d * 10 + (d >> 8);
+  d = (((d & 0x000000FF000000FFu) * (100 + (1000000ull << 32))) + (((d >> 16) & 0x000000FF000000FFu) * (1 + (10000ull << 32)))) >> 32;
+  return {n, static_cast<std::uint32_t>(d)};
+}
+
+/// The most common float of all, "[-]d{0,7}[.d{0,7}]" followed by whitespace
+/// or the end of the text, in two word reads: the value is exact in double
+/// (below 10^14, divided by at most 10^7), so its rounding to float is correct
+/// unless it falls on a float midpoint. nullptr for anything else (then the
+/// general parser runs). p..p+17 must be readable.
+inline const char* parseFloatShort(const char* p, const char* end, float& v) {
+  static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
+  const bool negative = *p == '-';
+  p += negative;
+  const Digits8 whole = digits8(p);
+  if (whole.count == 8) return nullptr;
+  p += whole.count;
+  Digits8 frac{0, 0};
+  if (*p == '.') {
+    frac = digits8(p + 1);
+    if (frac.count == 8) return nullptr;
+    p += 1 + frac.count;
+  }
+  if (whole.count + frac.count == 0) return nullptr;
+  if (p < end && !isSpace(*p)) return nullptr;  // an exponent, a comma, junk: the general parser decides
+  if (p > end) return nullptr;
+  const double d = (static_cast<double>(whole.value) * kPow10[frac.count] + frac.value) / kPow10[frac.count];
+  std::uint64_t bits;
+  std::memcpy(&bits, &d, sizeof bits);
+  if (d != 0.0 && (bits & 0x1fffffffu) == 0x10000000u) return nullptr;
+  v = static_cast<float>(negative ? -d : d);
+  return p;
+}
+
 /// The common case of a float, "[-]digits[.digits][e[+-]digits]" with at most
 /// 19 significant digits and a mantissa below 2^53 scaled by at most 10^22:
 /// then m * 10^e (or m / 10^-e) in double is the correctly rounded double
@@ -435,6 +488,15 @@ Status IntReader::read(std::int64_t* out, std::size_t n, std::size_t& got) {
   while (got < n) {
     while (p < end_ && isSpace(*p)) ++p;
     if (p >= end_) break;
+    if (limit_ - p >= 8) {  // the usual index: up to 7 digits and a separator, in one word read
+      const Digits8 d = digits8(p);
+      const char* q = p + d.count;
+      if (d.count > 0 && d.count < 8 && (q >= end_ || isSpace(*q))) {
+        out[got++] = d.value;
+        p = q;
+        continue;
+      }
+    }
     const char* next = parseInt(p, end_, limit_, out[got]);
     if (!next) {
       p_ = p;
@@ -463,6 +525,15 @@ Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::ve
   // than the text can describe. Values are written into the reserved room; the
   // vector grows only when the text holds more than that.
   const std::size_t capacity = static_cast<std::size_t>(end - p) / 2 + 1;
+  const std::string_view text(p, static_cast<std::size_t>(end - p));
+  const bool cacheable = text.size() <= Doc::kFloatCacheBytes;
+  if (cacheable)
+    for (const Doc::ParsedFloats& c : doc.float_cache)
+      if (c.text.size() == text.size() && (expected < 0 || c.values.size() == static_cast<std::size_t>(expected)) &&
+          std::memcmp(c.text.data(), text.data(), text.size()) == 0) {
+        out = c.values;
+        return {};
+      }
   out.resize(expected >= 0 ? std::min(static_cast<std::size_t>(expected), capacity) : std::min<std::size_t>(capacity, 1024));
   float* dst = out.data();
   std::size_t n = 0;
@@ -474,7 +545,8 @@ Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::ve
       out.resize(std::max(n + 1, std::min(capacity, 2 * n + 16)));
       dst = out.data();
     }
-    const char* next = parseFloatFast(p, end, limit, dst[n]);
+    const char* next = limit - p >= 17 ? parseFloatShort(p, end, dst[n]) : nullptr;
+    if (!next) next = parseFloatFast(p, end, limit, dst[n]);
     if (!next || (next < end && !isSpace(*next))) {  // anything but the plain form: the general path
       next = parseFloat(p, end, limit, dst[n], comma);
       if (!next) return doc.errorAt(node, p, Errc::parse, "not a valid floating-point number: " + quoted(p, end));
@@ -488,6 +560,12 @@ Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::ve
   if (expected >= 0 && static_cast<std::int64_t>(n) != expected)
     return doc.error(node, Errc::invalid_data,
                      "count=" + std::to_string(expected) + " but the element holds " + std::to_string(n) + " values");
+  if (cacheable && n > 0) {
+    constexpr std::size_t kEntries = 8;
+    if (doc.float_cache.size() < kEntries) doc.float_cache.push_back({text, out});
+    else doc.float_cache[doc.float_cache_next] = {text, out};
+    doc.float_cache_next = (doc.float_cache_next + 1) % kEntries;
+  }
   return {};
 }
 
