@@ -276,10 +276,31 @@ TEST(ColladaGeometry, TrianglesAndPolylistAreIdentical) {
 /// Numbers are read exactly as std::from_chars reads them (correctly rounded
 /// floats), whatever form an exporter writes: %g, %.9g, %e, %f, signs, long
 /// mantissas, large exponents, values on a float rounding midpoint.
+// Identical array texts are parsed once (the importer keeps the last few), but
+// each array's own count attribute is still checked, and the values are equal.
+TEST(ColladaGeometry, RepeatedArrayTextsReadTheSameAndCheckTheirOwnCount) {
+  const std::string same = "0 0 1 0 0 1 0 0 1 0 0 1";
+  auto good = importText(geometryDoc(source("pos", same, 4, 3) + source("nrm", same, 4, 3) + kVertices +
+                                     "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/>"
+                                     "<input semantic=\"NORMAL\" source=\"#nrm\" offset=\"0\"/><p>0 1 2</p></triangles>"));
+  ASSERT_TRUE(good.ok()) << good.error().str();
+  for (const vec3& n : good->meshes[0].normals) EXPECT_EQ(n, vec3(0, 0, 1));
+  std::string nrm = source("nrm", same, 4, 3);
+  nrm.replace(nrm.find("count=\"12\""), 10, "count=\"13\"");
+  auto bad = importText(geometryDoc(source("pos", same, 4, 3) + nrm + kVertices +
+                                    "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/>"
+                                    "<input semantic=\"NORMAL\" source=\"#nrm\" offset=\"0\"/><p>0 1 2</p></triangles>"));
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.error().message.find("count=13 but the element holds 12 values"), std::string::npos) << bad.error().str();
+}
+
 TEST(ColladaGeometry, FloatsAreCorrectlyRounded) {
   std::vector<std::string> texts = {"0", "-0", "1", "-1.5", "0.1", "3.4028234e38", "1.17549435e-38", "1e-45", "123456789012345678901234",
                                     "0.30000001192092896", "16777217", "16777219", "1.00000005960464477539062", "2.866397500038147", "60.02480506896973", "17.10482692718506", "169.9067611694336", "-358.1523895263672", ".5", "5.", "+2.5",
-                                    "1E3", "2.5e+2", "7e-3", "33554434", "9007199254740993", "4.2e22", "4.2e23", "1e-22", "1e-23"};
+                                    "1E3", "2.5e+2", "7e-3", "33554434", "9007199254740993", "4.2e22", "4.2e23", "1e-22", "1e-23",
+                                    // the edges of the one-read path (up to 7 + 7 digits) and of its midpoint check
+                                    "8388608.5", "8388609.5", "1234567.1234567", "-1234567.7654321", "12345678.5", "1234567.12345678",
+                                    "0.0000001", "-0.", "-.25", "1234567", "12345678", "9999999.9999999"};
   std::mt19937 rng(12345);
   std::uniform_real_distribution<float> mag(-30.0f, 30.0f);
   char buf[64];
