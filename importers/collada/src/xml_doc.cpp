@@ -278,37 +278,6 @@ namespace {
 
 constexpr std::uint64_t kPow10Int[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
 
-/// The run of decimal digits at p, eight bytes at a time (SWAR): appends the
-/// digits to `mantissa` (mantissa * 10^n + digits) and counts them in `digits`.
-/// Reads whole 8-byte words only while p + 8 <= limit (the readable end, which
-/// may lie past the text: the text ends at a non-digit); returns the end of the
-/// run. Only the first 20 digits are accumulated exactly (then the caller gives up).
-inline const char* digitRun(const char* p, const char* end, const char* limit, std::uint64_t& mantissa, int& digits) {
-  while (limit - p >= 8) {
-    std::uint64_t x;
-    std::memcpy(&x, p, sizeof x);
-    // A byte is a digit when its high nibble is 3 and adding 6 keeps it 3. Carries
-    // and borrows only travel towards later bytes, past the first non-digit.
-    const std::uint64_t other = ((x & 0xF0F0F0F0F0F0F0F0u) ^ 0x3030303030303030u) |
-                                (((x + 0x0606060606060606u) & 0xF0F0F0F0F0F0F0F0u) ^ 0x3030303030303030u);
-    const int n = other ? __builtin_ctzll(other) / 8 : 8;
-    if (n == 0) return p;
-    // The n digits as the low end of an 8-digit number: zeros shifted in before them.
-    std::uint64_t d = (x - 0x3030303030303030u) << (8 * (8 - n));
-    d = d * 10 + (d >> 8);  // byte pairs hold two-digit values
-    d = (((d & 0x000000FF000000FFu) * (100 + (1000000ull << 32))) + (((d >> 16) & 0x000000FF000000FFu) * (1 + (10000ull << 32)))) >> 32;
-    mantissa = mantissa * kPow10Int[n] + d;
-    digits += n;
-    p += n;
-    if (n < 8 || digits > 19) return p;
-  }
-  while (p < end && isDigit(*p) && digits <= 19) {
-    mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
-    ++digits;
-  }
-  return p;
-}
-
 /// The leading decimal digits (at most 8) of the 8 bytes at p: how many, and
 /// their value. p..p+8 must be readable.
 struct Digits8 {
@@ -318,14 +287,38 @@ struct Digits8 {
 inline Digits8 digits8(const char* p) {
   std::uint64_t x;
   std::memcpy(&x, p, sizeof x);
+  // A byte is a digit when its high nibble is 3 and adding 6 keeps it 3. Carries
+  // and borrows only travel towards later bytes, past the first non-digit.
   const std::uint64_t other = ((x & 0xF0F0F0F0F0F0F0F0u) ^ 0x3030303030303030u) |
                               (((x + 0x0606060606060606u) & 0xF0F0F0F0F0F0F0F0u) ^ 0x3030303030303030u);
   const int n = other ? __builtin_ctzll(other) / 8 : 8;
   if (n == 0) return {0, 0};
+  // The n digits as the low end of an 8-digit number: zeros shifted in before them.
   std::uint64_t d = (x - 0x3030303030303030u) << (8 * (8 - n));
-  d = d * 10 + (d >> 8);
+  d = d * 10 + (d >> 8);  // byte pairs hold two-digit values
   d = (((d & 0x000000FF000000FFu) * (100 + (1000000ull << 32))) + (((d >> 16) & 0x000000FF000000FFu) * (1 + (10000ull << 32)))) >> 32;
   return {n, static_cast<std::uint32_t>(d)};
+}
+
+/// The run of decimal digits at p, eight bytes at a time (SWAR): appends the
+/// digits to `mantissa` (mantissa * 10^n + digits) and counts them in `digits`.
+/// Reads whole 8-byte words only while p + 8 <= limit (the readable end, which
+/// may lie past the text: the text ends at a non-digit); returns the end of the
+/// run. Only the first 20 digits are accumulated exactly (then the caller gives up).
+inline const char* digitRun(const char* p, const char* end, const char* limit, std::uint64_t& mantissa, int& digits) {
+  while (limit - p >= 8) {
+    const Digits8 run = digits8(p);
+    if (run.count == 0) return p;
+    mantissa = mantissa * kPow10Int[run.count] + run.value;
+    digits += run.count;
+    p += run.count;
+    if (run.count < 8 || digits > 19) return p;
+  }
+  while (p < end && isDigit(*p) && digits <= 19) {
+    mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
+    ++digits;
+  }
+  return p;
 }
 
 /// The most common float of all, "[-]d{0,7}[.d{0,7}]" followed by whitespace
