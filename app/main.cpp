@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "app.hpp"
+#include "ossa/assets/image_io.hpp"
 #include "ossa/core/log.hpp"
 #include "ossa/core/memory.hpp"
 
@@ -12,7 +13,11 @@ int main(int argc, char** argv) {
   using namespace ossa::app;
   ossa::keepFrameMemoryInHeap();  // lavapipe's per-frame scratch buffers (docs/performance.md)
   CLI::App app{"Ossa: a Vulkan renderer for skinned, animated COLLADA characters.", "ossa"};
-  app.set_version_flag("--version", std::string("ossa ") + OSSA_VERSION);
+  // The version line, then which image codec module this program loads (and from where).
+  app.set_version_flag("--version", [] {
+    auto codec = ossa::imageCodecInfo();
+    return std::string("ossa ") + OSSA_VERSION + "\nimage codec: " + (codec ? *codec : codec.error().message);
+  });
   app.require_subcommand(1);
   bool verbose = false;
   app.add_flag("-v,--verbose", verbose, "Log what the engine does (to stderr)");

@@ -7,6 +7,7 @@ install(TARGETS ossa_engine ossa_collada EXPORT OssaTargets
 if(TARGET ossa_collada_plugin)
   install(TARGETS ossa_collada_plugin LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/ossa/plugins)
 endif()
+install(TARGETS ossa_image_oiio LIBRARY DESTINATION ${OSSA_IMAGE_MODULE_DIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/engine/include/ossa DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/importers/collada/include/ossa DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/shaders/ DESTINATION ${CMAKE_INSTALL_DATADIR}/ossa/shaders)

@@ -56,6 +56,15 @@ add_test(NAME Package.InstallAndConsume
           -P ${CMAKE_CURRENT_SOURCE_DIR}/package/install_and_consume.cmake)
 set_tests_properties(Package.InstallAndConsume PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 
+# The image codec module is mapped only on first use (ImageCodec.* in test_assets).
+if(TARGET test_assets)
+  add_executable(ossa_image_codec_probe ${CMAKE_CURRENT_SOURCE_DIR}/support/image_codec_probe.cpp)
+  target_link_libraries(ossa_image_codec_probe PRIVATE Ossa::engine)
+  ossa_warnings(ossa_image_codec_probe)
+  add_dependencies(test_assets ossa_image_codec_probe)
+  target_compile_definitions(test_assets PRIVATE OSSA_IMAGE_PROBE="$<TARGET_FILE:ossa_image_codec_probe>")
+endif()
+
 # ImporterRegistry::loadModule with the real COLLADA plugin module.
 if(TARGET test_assets AND TARGET ossa_collada_plugin)
   add_dependencies(test_assets ossa_collada_plugin)

@@ -7,13 +7,7 @@
 
 #include "assets/temp_dir.hpp"
 #include "support/privileges.hpp"
-
-#if defined(__SANITIZE_ADDRESS__)
-#define OSSA_TEST_HAS_LSAN 1
-#include <sanitizer/lsan_interface.h>
-#else
-#define OSSA_TEST_HAS_LSAN 0
-#endif
+#include "support/process.hpp"
 
 namespace ossa {
 namespace {
@@ -193,17 +187,10 @@ TEST(ImageIo, TruncatedPngIsAnErrorNotACrash) {
   ASSERT_TRUE(writePng(path, 64, 64, pattern(64, 64)).ok());
   std::string bytes = readAll(path);
   const auto cut = dir.write("cut.png", bytes.substr(0, bytes.size() / 2));
-  {
-#if OSSA_TEST_HAS_LSAN
-    // OpenImageIO 2.4's PNG reader leaks its 31-byte error string when libpng
-    // longjmps out of a truncated file: a third-party leak, not ours. Ignore
-    // exactly the allocations of this one call; everything else in this test
-    // binary stays under leak detection.
-    __lsan::ScopedDisabler third_party_leak;
-#endif
-    auto img = loadImage(cut);
-    EXPECT_FALSE(img.ok());
-  }
+  auto img = loadImage(cut);
+  ASSERT_FALSE(img.ok());
+  EXPECT_EQ(img.error().code, Errc::parse);
+  EXPECT_NE(img.error().message.find("cannot decode image"), std::string::npos) << img.error().message;
 }
 
 TEST(WriteFileAtomic, WritesAndReplaces) {
@@ -260,6 +247,67 @@ TEST(WriteFileAtomic, UnwritableFolderLeavesNothing) {
   }
   std::filesystem::permissions(dir / "ro", std::filesystem::perms::owner_all);
   EXPECT_TRUE(std::filesystem::is_empty(dir / "ro"));
+}
+
+/// Sets an environment variable for one scope (unsets it after).
+struct ScopedEnv {
+  const char* name;
+  ScopedEnv(const char* n, const std::string& value) : name(n) { setenv(n, value.c_str(), 1); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+  ~ScopedEnv() { unsetenv(name); }
+};
+
+TEST(ImageCodec, SearchPathPutsAnExplicitModuleAloneAndEndsInTheBuildTree) {
+  {
+    ScopedEnv env("OSSA_IMAGE_MODULE", "/opt/x/ossa_image_oiio.so");
+    const auto paths = imageCodecSearchPath();
+    ASSERT_EQ(paths.size(), 1u);
+    EXPECT_EQ(paths[0], std::filesystem::path("/opt/x/ossa_image_oiio.so"));
+  }
+  const auto paths = imageCodecSearchPath();
+  ASSERT_GE(paths.size(), 3u);
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe");
+  EXPECT_EQ(paths[0], exe.parent_path() / "ossa_image_oiio.so");
+  EXPECT_EQ(paths[1].filename(), "ossa_image_oiio.so");
+  EXPECT_EQ(paths[1].parent_path().filename(), "ossa");  // <bindir>/../lib/ossa
+  // This test program runs from the build tree: the last entry is the module built beside it.
+  EXPECT_EQ(paths.back(), std::filesystem::path(OSSA_BINARY_DIR) / "engine" / "ossa_image_oiio.so");
+  EXPECT_TRUE(std::filesystem::is_regular_file(paths.back()));
+}
+
+TEST(ImageCodec, OpenImageIoIsMappedOnlyForAFormatBesidesPng) {
+  test::TempDir dir;
+  const auto r = test::run({OSSA_IMAGE_PROBE, dir.path().string()});
+  ASSERT_TRUE(r.exited && r.status == 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("before=0 png=0 tga=1 codec=OpenImageIO "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ossa_image_oiio.so"), std::string::npos) << r.out;
+}
+
+TEST(ImageCodec, AMissingModuleIsAClearErrorForTheFormatsThatNeedIt) {
+  test::TempDir dir;
+  const auto module = dir / "nowhere" / "ossa_image_oiio.so";
+  ScopedEnv env("OSSA_IMAGE_MODULE", module.string());
+  const auto r = test::run({OSSA_IMAGE_PROBE, dir.path().string()});
+  ASSERT_TRUE(r.exited) << r.err;
+  EXPECT_EQ(r.status, 1);
+  // PNG needs no module: it was written and read back; the TGA names the module and where it looked.
+  EXPECT_TRUE(std::filesystem::exists(dir / "a.png"));
+  EXPECT_NE(r.err.find((dir / "a.tga").string() + ": cannot decode image: the image codec module ossa_image_oiio.so "
+                                                  "could not be loaded (set OSSA_IMAGE_MODULE to its path)"),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find(module.string() + ": not found"), std::string::npos) << r.err;
+}
+
+TEST(ImageCodec, ALibraryThatIsNotACodecIsRefused) {
+  test::TempDir dir;
+  // A real module without the codec's entry point: the COLLADA importer plugin.
+  ScopedEnv env("OSSA_IMAGE_MODULE", OSSA_COLLADA_PLUGIN);
+  const auto r = test::run({OSSA_IMAGE_PROBE, dir.path().string()});
+  ASSERT_TRUE(r.exited) << r.err;
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.err.find(std::string(OSSA_COLLADA_PLUGIN) + ": not an Ossa image codec of ABI 1"), std::string::npos) << r.err;
 }
 
 }  // namespace

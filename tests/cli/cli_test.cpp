@@ -52,6 +52,9 @@ TEST(Cli, VersionPrintsTheVersion) {
   auto r = run({kExe, "--version"});
   EXPECT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("ossa 0."), std::string::npos) << r.out;
+  // ...and the image codec module it found in the build tree.
+  EXPECT_NE(r.out.find("image codec: OpenImageIO "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ossa_image_oiio.so)"), std::string::npos) << r.out;
 }
 
 TEST(Cli, MissingFileIsOneErrorLine) {

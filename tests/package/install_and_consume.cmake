@@ -6,12 +6,18 @@ execute_process(COMMAND ${CMAKE_COMMAND} --install ${BUILD} --prefix ${prefix} R
 if(r)
   message(FATAL_ERROR "cmake --install failed: ${r}")
 endif()
-foreach(f bin/ossa include/ossa/gpu/gpu.hpp include/ossa/collada/collada_importer.hpp share/ossa/shaders/skinned.vert
+foreach(f bin/ossa lib/ossa/ossa_image_oiio.so include/ossa/gpu/gpu.hpp include/ossa/collada/collada_importer.hpp share/ossa/shaders/skinned.vert
           lib/cmake/Ossa/OssaConfig.cmake)
   if(NOT EXISTS ${prefix}/${f})
     message(FATAL_ERROR "not installed: ${f}")
   endif()
 endforeach()
+# The installed program finds the installed image codec module (<bindir>/../lib/ossa),
+# ahead of the build tree's.
+execute_process(COMMAND ${prefix}/bin/ossa --version RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(r OR NOT out MATCHES "image codec: OpenImageIO [^\n]*[(]${prefix}/lib/ossa/ossa_image_oiio[.]so[)]")
+  message(FATAL_ERROR "the installed ossa does not load the installed image codec (${r}):\n${out}\n${err}")
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SRC} -B ${WORK}/build -G Ninja -DCMAKE_PREFIX_PATH=${prefix}
   RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(r)
@@ -21,7 +27,9 @@ execute_process(COMMAND ${CMAKE_COMMAND} --build ${WORK}/build RESULT_VARIABLE r
 if(r)
   message(FATAL_ERROR "building the consumer failed:\n${out}\n${err}")
 endif()
-execute_process(COMMAND ${WORK}/build/consumer ${MODEL} RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
+# The consumer lives outside the prefix: point it at the installed codec module.
+execute_process(COMMAND ${CMAKE_COMMAND} -E env OSSA_IMAGE_MODULE=${prefix}/lib/ossa/ossa_image_oiio.so
+                        ${WORK}/build/consumer ${MODEL} ${WORK}/consumer.png RESULT_VARIABLE r OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(r)
   message(FATAL_ERROR "the consumer failed (${r}):\n${out}\n${err}")
 endif()

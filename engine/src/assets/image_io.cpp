@@ -1,13 +1,18 @@
 #include "ossa/assets/image_io.hpp"
 
+#include <dlfcn.h>
 #include <unistd.h>
 
-#include <OpenImageIO/imageio.h>
-
+#include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
+#include <mutex>
 #include <random>
 #include <system_error>
+
+#include "assets/image_codec.hpp"
+#include "assets/png_codec.hpp"
 
 namespace ossa {
 namespace {
@@ -57,12 +62,85 @@ Status commit(const std::filesystem::path& tmp, const std::filesystem::path& pat
   return {};
 }
 
-std::string oiioError(const std::string& fallback) {
-  std::string e = OIIO::geterror();
-  return e.empty() ? fallback : e;
+/// The codec module, loaded once per process (a failure is remembered too).
+struct LoadedCodec {
+  const detail::ImageCodec* codec = nullptr;
+  std::filesystem::path path;
+  std::string error;  ///< why no module could be loaded
+};
+
+/// Tries each candidate in order; the first that loads and has our ABI wins.
+LoadedCodec loadCodec() {
+  LoadedCodec out;
+  std::string tried;
+  for (const auto& candidate : imageCodecSearchPath()) {
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(candidate, ec)) {
+      tried += "\n  " + candidate.string() + ": not found";
+      continue;
+    }
+    // Never closed: the codec's pointers must outlive every caller.
+    void* handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle == nullptr) {
+      const char* why = dlerror();
+      tried += "\n  " + candidate.string() + ": " + (why != nullptr ? why : "dlopen failed");
+      continue;
+    }
+    using Entry = const detail::ImageCodec* (*)();
+    auto entry = reinterpret_cast<Entry>(dlsym(handle, kOssaImageCodecSymbol));
+    const detail::ImageCodec* codec = entry != nullptr ? entry() : nullptr;
+    if (codec == nullptr || codec->abi != detail::kImageCodecAbi || codec->decode == nullptr) {
+      tried += "\n  " + candidate.string() + ": not an Ossa image codec of ABI " + std::to_string(detail::kImageCodecAbi);
+      dlclose(handle);
+      continue;
+    }
+    out.codec = codec;
+    out.path = candidate;
+    return out;
+  }
+  out.error = "the image codec module " OSSA_IMAGE_MODULE_NAME " could not be loaded (set OSSA_IMAGE_MODULE to its path); tried:" + tried;
+  return out;
+}
+
+const LoadedCodec& codecModule() {
+  static const LoadedCodec loaded = loadCodec();
+  return loaded;
+}
+
+Error codecError(const detail::CodecFailure& f, const std::filesystem::path& path) {
+  return fileError(f.code, f.message, path);
 }
 
 }  // namespace
+
+std::vector<std::filesystem::path> imageCodecSearchPath() {
+  std::vector<std::filesystem::path> paths;
+  if (const char* env = std::getenv("OSSA_IMAGE_MODULE"); env != nullptr && *env != '\0') {
+    paths.emplace_back(env);
+    return paths;  // an explicit choice: nothing else is tried
+  }
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && exe.has_parent_path()) {
+    paths.push_back(exe.parent_path() / OSSA_IMAGE_MODULE_NAME);
+    paths.push_back((exe.parent_path() / OSSA_IMAGE_MODULE_FROM_BINDIR / OSSA_IMAGE_MODULE_NAME).lexically_normal());
+  }
+  paths.emplace_back(OSSA_IMAGE_MODULE_INSTALLED);
+#ifdef OSSA_IMAGE_MODULE_BUILT
+  paths.emplace_back(OSSA_IMAGE_MODULE_BUILT);
+#endif
+  // One entry per file, first occurrence kept.
+  std::vector<std::filesystem::path> unique;
+  for (auto& p : paths)
+    if (std::find(unique.begin(), unique.end(), p) == unique.end()) unique.push_back(std::move(p));
+  return unique;
+}
+
+Result<std::string> imageCodecInfo() {
+  const LoadedCodec& m = codecModule();
+  if (m.codec == nullptr) return makeError(Errc::not_found, m.error);
+  return std::string(m.codec->name) + " (" + m.path.string() + ")";
+}
 
 Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max_pixels) {
   try {
@@ -73,31 +151,25 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
     if (!std::filesystem::is_regular_file(st)) return fileError(Errc::io, "not a regular file", path);
     if (std::filesystem::file_size(path, ec) == 0 && !ec) return fileError(Errc::parse, "empty file", path);
 
-    // Keep alpha as the file stores it (PNG: unassociated); OIIO premultiplies by default.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path.string(), &config);
-    if (!in) return fileError(Errc::parse, "cannot decode image: " + oiioError("unknown format"), path);
-    const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-      return fileError(Errc::invalid_data,
-                       "image has invalid size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
-                           " with " + std::to_string(spec.nchannels) + " channels",
-                       path);
-    const std::uint64_t pixels = static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height);
-    if (pixels > max_pixels)
-      return fileError(Errc::invalid_data,
-                       "image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " (" +
-                           std::to_string(pixels) + " pixels), over the limit of " + std::to_string(max_pixels),
-                       path);
-    const int w = spec.width, h = spec.height, nc = spec.nchannels;
-    std::vector<std::uint8_t> src(static_cast<std::size_t>(pixels) * static_cast<std::size_t>(nc));
-    if (!in->read_image(0, 0, 0, nc, OIIO::TypeDesc::UINT8, src.data())) {
-      std::string why = in->geterror();
-      if (why.empty()) why = oiioError("read failed");
-      return fileError(Errc::parse, "cannot decode image: " + why, path);
+    char head[8] = {};
+    {
+      std::ifstream in(path, std::ios::binary);
+      in.read(head, sizeof head);
     }
-    in->close();
+    detail::DecodedImage src;
+    detail::CodecFailure failure;
+    if (detail::hasPngSignature(std::string_view(head, sizeof head))) {
+      if (!detail::decodePng(path.c_str(), max_pixels, src, failure)) return codecError(failure, path);
+    } else {
+      const LoadedCodec& m = codecModule();
+      if (m.codec == nullptr) return fileError(Errc::not_found, "cannot decode image: " + m.error, path);
+      if (!m.codec->decode(path.c_str(), max_pixels, src, failure)) return codecError(failure, path);
+    }
+    const int w = src.width, h = src.height, nc = src.channels;
+    const std::uint64_t pixels = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
+    if (w <= 0 || h <= 0 || nc <= 0 || pixels > max_pixels ||
+        src.pixels.size() != static_cast<std::size_t>(pixels) * static_cast<std::size_t>(nc))
+      return fileError(Errc::invalid_data, "the image codec returned an inconsistent image", path);
 
     ImageData img;
     img.resolved = path;
@@ -105,9 +177,14 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
     img.name = path.stem().string();
     img.width = w;
     img.height = h;
+    if (nc == 4) {
+      img.rgba = std::move(src.pixels);
+      img.found = true;
+      return img;
+    }
     img.rgba.resize(static_cast<std::size_t>(pixels) * 4);
     for (std::size_t p = 0; p < pixels; ++p) {
-      const std::uint8_t* s = &src[p * static_cast<std::size_t>(nc)];
+      const std::uint8_t* s = &src.pixels[p * static_cast<std::size_t>(nc)];
       std::uint8_t* d = &img.rgba[p * 4];
       if (nc == 1) {
         d[0] = d[1] = d[2] = s[0];
@@ -142,30 +219,10 @@ Status writePng(const std::filesystem::path& path, int width, int height, std::s
                      path);
   OSSA_TRY(checkTarget(path));
   const std::filesystem::path tmp = tempPath(path);
-  try {
-    // The temporary name does not end in .png, so name the format explicitly.
-    auto out = OIIO::ImageOutput::create("png");
-    if (!out) return fileError(Errc::io, "no PNG writer: " + oiioError("OpenImageIO has no png plugin"), path);
-    OIIO::ImageSpec spec(width, height, 4, OIIO::TypeDesc::UINT8);
-    spec.attribute("oiio:UnassociatedAlpha", 1);  // the pixels are straight alpha: write them unchanged
-    if (!out->open(tmp.string(), spec)) {
-      std::string why = out->geterror();
-      removeQuietly(tmp);
-      return fileError(Errc::io, "cannot write image: " + why, path);
-    }
-    const bool wrote = out->write_image(OIIO::TypeDesc::UINT8, rgba.data());
-    std::string why = wrote ? std::string() : out->geterror();
-    const bool closed = out->close();
-    if (!wrote || !closed) {
-      if (why.empty()) why = out->geterror();
-      out.reset();
-      removeQuietly(tmp);
-      return fileError(Errc::io, "cannot write image: " + why, path);
-    }
-    out.reset();
-  } catch (const std::exception& e) {
+  detail::CodecFailure failure;
+  if (!detail::encodePng(tmp.c_str(), width, height, rgba.data(), failure)) {
     removeQuietly(tmp);
-    return fileError(Errc::io, std::string("cannot write image: ") + e.what(), path);
+    return codecError(failure, path);
   }
   return commit(tmp, path);
 }

@@ -1,15 +1,25 @@
 #pragma once
-// Image files through OpenImageIO: decoding textures, writing frames.
+// Image files: decoding textures, writing frames.
+//
+// PNG goes through libpng, linked into the engine. Every other format goes
+// through OpenImageIO, which lives in a module, ossa_image_oiio.so, that the
+// engine loads the first time it decodes such a file, so that a program which
+// only reads and writes PNG does not map OpenImageIO's ~250 libraries (about
+// 120 MB resident). The module is looked for, in this order: $OSSA_IMAGE_MODULE (alone, when set); beside the
+// running program; <program>/../lib/ossa/ (an installed tree); the install
+// prefix's lib/ossa/; the build tree the engine was built in.
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string>
+#include <vector>
 
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/result.hpp"
 
 namespace ossa {
 
-/// Decodes any format OpenImageIO reads into RGBA8 (grey/RGB expanded, alpha = 255).
+/// Decodes PNG, or any format OpenImageIO reads, into RGBA8 (grey/RGB expanded, alpha = 255).
 /// Reads the header first and refuses images over `max_pixels` before allocating.
 Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max_pixels = 16384ull * 16384ull);
 
@@ -17,6 +27,14 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
 /// file beside `path`, then renamed. On failure nothing is left at `path` and
 /// no temporary file remains. Refuses to replace something that is not a regular file.
 Status writePng(const std::filesystem::path& path, int width, int height, std::span<const std::uint8_t> rgba);
+
+/// Where the image codec module is looked for, in order (see the top of this file).
+std::vector<std::filesystem::path> imageCodecSearchPath();
+
+/// Loads the image codec module if not yet loaded and describes it
+/// ("OpenImageIO 2.4.7 (/usr/lib/ossa/ossa_image_oiio.so)"), or says why it
+/// cannot be loaded (Errc::not_found, with every path tried).
+Result<std::string> imageCodecInfo();
 
 /// Writes `bytes` to `path` atomically, with the same rules as writePng.
 Status writeFileAtomic(const std::filesystem::path& path, std::string_view bytes);

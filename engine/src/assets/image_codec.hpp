@@ -1,0 +1,48 @@
+#pragma once
+// The interface between the engine and its image codec module
+// (engine/modules/image_oiio, built as ossa_image_oiio.so).
+//
+// OpenImageIO pulls in some 250 shared libraries (OpenCV, GDAL, FFmpeg, ...),
+// ~120 MB resident before it decodes a pixel. The engine therefore does not
+// link it: PNG, which every frame and most textures are, goes through libpng
+// (png_codec.hpp), and image_io.cpp loads this module with dlopen() the first
+// time a program decodes any other format (TGA, JPEG, DDS, TIFF, EXR, ...).
+// Both sides are built by the same project with the same compiler, so the
+// table may use C++ types; `abi` guards against a stale module.
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ossa/core/result.hpp"
+
+namespace ossa::detail {
+
+inline constexpr std::uint32_t kImageCodecAbi = 1;
+
+/// Pixels as the file stores them, 8 bits per channel, `channels` per pixel.
+struct DecodedImage {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<std::uint8_t> pixels;
+};
+
+/// Failure of a codec call: the code and a message without the file name.
+struct CodecFailure {
+  Errc code = Errc::io;
+  std::string message;
+};
+
+struct ImageCodec {
+  std::uint32_t abi;     ///< kImageCodecAbi of the module's build
+  const char* name;      ///< "OpenImageIO 2.4.7", for messages
+  /// Decodes `path`; reads the header first and refuses images of more than
+  /// `max_pixels` before allocating. false with `failure` set on error.
+  bool (*decode)(const char* path, std::uint64_t max_pixels, DecodedImage& out, CodecFailure& failure);
+};
+
+}  // namespace ossa::detail
+
+/// The module's one exported symbol.
+extern "C" const ossa::detail::ImageCodec* ossa_image_codec();
+inline constexpr const char* kOssaImageCodecSymbol = "ossa_image_codec";

@@ -1,0 +1,23 @@
+#pragma once
+// PNG through libpng's simplified API, built into the engine: the format of
+// every frame Ossa writes and of most textures. Other formats go to the
+// OpenImageIO module (image_codec.hpp).
+#include <cstdint>
+#include <string_view>
+
+#include "assets/image_codec.hpp"
+
+namespace ossa::detail {
+
+/// True when `head` (the file's first bytes) starts with PNG's 8-byte signature.
+bool hasPngSignature(std::string_view head);
+
+/// Decodes `path` into RGBA8, straight alpha (grey, palette and 16-bit expanded
+/// or reduced); reads the header first and refuses more than `max_pixels`
+/// before allocating. out.channels is 4.
+bool decodePng(const char* path, std::uint64_t max_pixels, DecodedImage& out, CodecFailure& failure);
+
+/// Writes `width`x`height` RGBA8 (straight alpha, row 0 on top) as PNG to `path`.
+bool encodePng(const char* path, int width, int height, const std::uint8_t* rgba, CodecFailure& failure);
+
+}  // namespace ossa::detail
