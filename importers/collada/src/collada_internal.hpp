@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <span>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
@@ -80,8 +81,8 @@ inline ChildrenNamed childrenNamed(pugi::xml_node parent, std::string_view name)
 /// A <source>: a float_array or a Name_array/IDREF_array read through its accessor.
 struct Source {
   pugi::xml_node node;                 ///< the <source> element
-  std::vector<float> floats;           ///< float_array values (whole array)
-  std::vector<std::string_view> names; ///< Name_array / IDREF_array values
+  std::span<const float> floats;            ///< float_array values (whole array; in Doc::float_store)
+  std::span<const std::string_view> names;  ///< Name_array / IDREF_array values (in Doc::name_store)
   std::size_t count = 0;               ///< accessor count (elements)
   std::size_t stride = 1;              ///< accessor stride
   std::size_t offset = 0;              ///< accessor offset
@@ -137,16 +138,23 @@ struct Doc {
   std::vector<std::uint32_t> id_slots;
   /// Builds id_slots from ids.
   void indexIds();
-  /// The last few short float arrays parsed, by their text: exporters repeat
+  /// The values of the data arrays Sources view (stable addresses).
+  std::deque<std::vector<float>> float_store;
+  std::deque<std::vector<std::string_view>> name_store;
+  /// The last few short data arrays parsed, by their text: exporters repeat
   /// the same array over and over (3ds Max and Maya write every animation
-  /// channel's key times again), and comparing text is far cheaper than parsing it.
-  struct ParsedFloats {
+  /// channel's key times and interpolations again), and comparing text is far
+  /// cheaper than parsing it. A repeat views the first one's values.
+  struct ParsedArray {
     std::string_view text;
-    std::vector<float> values;
+    bool is_names = false;
+    std::span<const float> floats;
+    std::span<const std::string_view> names;
   };
-  static constexpr std::size_t kFloatCacheBytes = 4096;  ///< longer texts are not kept
-  std::vector<ParsedFloats> float_cache;                 ///< at most 8, round robin
-  std::size_t float_cache_next = 0;
+  static constexpr std::size_t kArrayCacheBytes = 4096;  ///< longer texts are not kept
+  static constexpr std::size_t kArrayCacheEntries = 8;
+  std::vector<ParsedArray> array_cache;                  ///< round robin
+  std::size_t array_cache_next = 0;
   /// Sources read so far: source_of_id[i] is the Source of element ids[i]
   /// (sized on first use); the Sources live in source_store (stable addresses).
   std::vector<const Source*> source_of_id;
@@ -226,7 +234,10 @@ private:
 /// Names (Name_array / IDREF_array), views into the buffer.
 Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::string_view>& out);
 /// A non-negative integer attribute; `fallback` when absent. Absurd values are errors.
-Result<std::int64_t> countAttr(Doc& doc, pugi::xml_node node, const char* attr, std::int64_t fallback, std::int64_t max);
+Result<std::int64_t> countAttr(Doc& doc, pugi::xml_node node, std::string_view attr, std::int64_t fallback, std::int64_t max);
+/// Same for an attribute already found (`a` may be empty: `fallback`); `name` is for messages.
+Result<std::int64_t> countValue(Doc& doc, pugi::xml_node node, pugi::xml_attribute a, std::string_view name, std::int64_t fallback,
+                                std::int64_t max);
 /// A 4x4 matrix from 16 row-major numbers (COLLADA order) into glm's column-major.
 mat4 rowMajor(const float* v);
 /// Parses a float attribute-like string allowing a decimal comma ("0,01").

@@ -518,15 +518,6 @@ Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::ve
   // than the text can describe. Values are written into the reserved room; the
   // vector grows only when the text holds more than that.
   const std::size_t capacity = static_cast<std::size_t>(end - p) / 2 + 1;
-  const std::string_view text(p, static_cast<std::size_t>(end - p));
-  const bool cacheable = text.size() <= Doc::kFloatCacheBytes;
-  if (cacheable)
-    for (const Doc::ParsedFloats& c : doc.float_cache)
-      if (c.text.size() == text.size() && (expected < 0 || c.values.size() == static_cast<std::size_t>(expected)) &&
-          std::memcmp(c.text.data(), text.data(), text.size()) == 0) {
-        out = c.values;
-        return {};
-      }
   out.resize(expected >= 0 ? std::min(static_cast<std::size_t>(expected), capacity) : std::min<std::size_t>(capacity, 1024));
   float* dst = out.data();
   std::size_t n = 0;
@@ -553,12 +544,6 @@ Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::ve
   if (expected >= 0 && static_cast<std::int64_t>(n) != expected)
     return doc.error(node, Errc::invalid_data,
                      "count=" + std::to_string(expected) + " but the element holds " + std::to_string(n) + " values");
-  if (cacheable && n > 0) {
-    constexpr std::size_t kEntries = 8;
-    if (doc.float_cache.size() < kEntries) doc.float_cache.push_back({text, out});
-    else doc.float_cache[doc.float_cache_next] = {text, out};
-    doc.float_cache_next = (doc.float_cache_next + 1) % kEntries;
-  }
   return {};
 }
 
@@ -586,6 +571,7 @@ Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vec
   if (expected >= 0 && static_cast<std::uint64_t>(expected) > capacity)
     return doc.error(node, Errc::invalid_data,
                      "count=" + std::to_string(expected) + " but the element's text holds at most " + std::to_string(capacity) + " names");
+  if (expected >= 0) out.reserve(static_cast<std::size_t>(expected));
   while (true) {
     while (p < end && isSpace(*p)) ++p;
     if (p >= end) break;
@@ -600,19 +586,28 @@ Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vec
   return {};
 }
 
-Result<std::int64_t> countAttr(Doc& doc, pugi::xml_node node, const char* attr, std::int64_t fallback, std::int64_t max) {
-  pugi::xml_attribute a = collada::attr(node, attr);
+Result<std::int64_t> countAttr(Doc& doc, pugi::xml_node node, std::string_view attr, std::int64_t fallback, std::int64_t max) {
+  return countValue(doc, node, collada::attr(node, attr), attr, fallback, max);
+}
+
+Result<std::int64_t> countValue(Doc& doc, pugi::xml_node node, pugi::xml_attribute a, std::string_view name, std::int64_t fallback,
+                                std::int64_t max) {
   if (!a) return fallback;
   const char* s = a.value();
-  const char* end = s + std::strlen(s);
+  // The usual count: up to 18 digits and the end of the value.
   std::int64_t v = 0;
-  auto [ptr, ec] = std::from_chars(s, end, v);
-  if (ec != std::errc() || ptr != end)
-    return doc.error(node, Errc::parse, std::string("attribute ") + attr + "='" + a.value() + "' is not an integer");
-  if (v < 0) return doc.error(node, Errc::invalid_data, std::string("attribute ") + attr + "=" + a.value() + " is negative");
+  const char* q = s;
+  while (static_cast<unsigned>(*q - '0') < 10u && q - s < 18) v = v * 10 + (*q++ - '0');
+  if (q == s || *q != '\0') {
+    const char* end = s + std::strlen(s);
+    auto [ptr, ec] = std::from_chars(s, end, v);
+    if (ec != std::errc() || ptr != end)
+      return doc.error(node, Errc::parse, "attribute " + std::string(name) + "='" + a.value() + "' is not an integer");
+  }
+  if (v < 0) return doc.error(node, Errc::invalid_data, "attribute " + std::string(name) + "=" + a.value() + " is negative");
   if (v > max)
     return doc.error(node, Errc::invalid_data,
-                     std::string("attribute ") + attr + "=" + a.value() + " is larger than the file can describe");
+                     "attribute " + std::string(name) + "=" + a.value() + " is larger than the file can describe");
   return v;
 }
 
@@ -654,16 +649,44 @@ Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
   auto cnt = countAttr(doc, array, "count", -1, maxCount);
   if (!cnt) return cnt.error();
   const char* an = array.name();
+  const bool names = !(nameIs(an, "float_array") || nameIs(an, "int_array"));
+  if (nameIs(an, "bool_array")) return doc.error(array, Errc::unsupported, "bool_array sources are not supported here");
+  src.is_names = names;
+  // A repeat of a recent short array views its values (its own count is still checked).
+  const char* t = textOf(array);
+  const std::string_view text(t, std::strlen(t));
   std::size_t length = 0;
-  if (nameIs(an, "float_array") || nameIs(an, "int_array")) {
-    OSSA_TRY(parseFloats(doc, array, *cnt, src.floats));
-    length = src.floats.size();
-  } else if (nameIs(an, "bool_array")) {
-    return doc.error(array, Errc::unsupported, "bool_array sources are not supported here");
-  } else {
-    src.is_names = true;
-    OSSA_TRY(parseNames(doc, array, *cnt, src.names));
-    length = src.names.size();
+  bool cached = false;
+  if (text.size() <= Doc::kArrayCacheBytes)
+    for (const Doc::ParsedArray& c : doc.array_cache) {
+      const std::size_t values = c.is_names ? c.names.size() : c.floats.size();
+      if (c.is_names == names && c.text.size() == text.size() && (*cnt < 0 || values == static_cast<std::size_t>(*cnt)) &&
+          std::memcmp(c.text.data(), text.data(), text.size()) == 0) {
+        src.floats = c.floats;
+        src.names = c.names;
+        length = values;
+        cached = true;
+        break;
+      }
+    }
+  if (!cached) {
+    if (names) {
+      std::vector<std::string_view>& v = doc.name_store.emplace_back();
+      OSSA_TRY(parseNames(doc, array, *cnt, v));
+      src.names = v;
+      length = v.size();
+    } else {
+      std::vector<float>& v = doc.float_store.emplace_back();
+      OSSA_TRY(parseFloats(doc, array, *cnt, v));
+      src.floats = v;
+      length = v.size();
+    }
+    if (text.size() <= Doc::kArrayCacheBytes && length > 0) {
+      Doc::ParsedArray entry{text, names, src.floats, src.names};
+      if (doc.array_cache.size() < Doc::kArrayCacheEntries) doc.array_cache.push_back(entry);
+      else doc.array_cache[doc.array_cache_next] = entry;
+      doc.array_cache_next = (doc.array_cache_next + 1) % Doc::kArrayCacheEntries;
+    }
   }
   src.length = length;
   pugi::xml_node accessor = childNamed(childNamed(node, "technique_common"), "accessor");
@@ -672,12 +695,19 @@ Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
     src.stride = 1;
     return {};
   }
-  auto count = countAttr(doc, accessor, "count", -1, maxCount);
+  pugi::xml_attribute count_a, stride_a, offset_a;
+  for (pugi::xml_attribute a = accessor.first_attribute(); a; a = a.next_attribute()) {
+    const char* n = a.name();
+    if (nameIs(n, "count")) count_a = a;
+    else if (nameIs(n, "stride")) stride_a = a;
+    else if (nameIs(n, "offset")) offset_a = a;
+  }
+  auto count = countValue(doc, accessor, count_a, "count", -1, maxCount);
   if (!count) return count.error();
   if (*count < 0) return doc.error(accessor, Errc::invalid_data, "the <accessor> has no count");
-  auto stride = countAttr(doc, accessor, "stride", 1, maxCount);
+  auto stride = countValue(doc, accessor, stride_a, "stride", 1, maxCount);
   if (!stride) return stride.error();
-  auto offset = countAttr(doc, accessor, "offset", 0, maxCount);
+  auto offset = countValue(doc, accessor, offset_a, "offset", 0, maxCount);
   if (!offset) return offset.error();
   if (*stride == 0) return doc.error(accessor, Errc::invalid_data, "accessor stride=0");
   std::size_t params = 0;
