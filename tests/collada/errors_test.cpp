@@ -96,6 +96,16 @@ TEST(ColladaErrors, NotCollada) {
   expectError("<?xml version=\"1.0\"?>\n<svg>\n</svg>\n", {Errc::parse, 2, "not a COLLADA document", ""});
 }
 
+TEST(ColladaErrors, EmptyRootFollowedByCommentsImportsEmpty) {
+  // The id walk must stop at the root, not wander into what follows it.
+  auto r = importText("<?xml version=\"1.0\"?>\n<COLLADA version=\"1.4.1\"/>\n<!-- a --><?pi x?><!-- b -->\n");
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  EXPECT_TRUE(r->meshes.empty());
+  auto nested = importText("<?xml version=\"1.0\"?>\n<COLLADA version=\"1.4.1\"><asset/><library_geometries/></COLLADA><!-- c -->\n");
+  ASSERT_TRUE(nested.ok()) << nested.error().str();
+  EXPECT_TRUE(nested->meshes.empty());
+}
+
 TEST(ColladaErrors, DoctypeWithEntities) {
   std::string text = "<?xml version=\"1.0\"?>\n<!DOCTYPE COLLADA [\n<!ENTITY boom \"x\">\n]>\n" + kBase.substr(kBase.find("<COLLADA"));
   expectError(text, {Errc::unsupported, 3, "ENTITY", ""});

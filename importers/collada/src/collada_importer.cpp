@@ -22,6 +22,23 @@ std::unique_ptr<Importer> makeColladaImporter() { return std::make_unique<Collad
 namespace collada {
 namespace {
 
+/// A vertex's few influences, sorted stably in place: insertion sort, which
+/// neither allocates nor calls out (std::stable_sort takes a temporary buffer
+/// from the heap on every call); std::stable_sort above 16 (a hostile file).
+template <class T, class Less>
+void smallStableSort(std::vector<T>& v, Less less) {
+  if (v.size() > 16) {
+    std::stable_sort(v.begin(), v.end(), less);
+    return;
+  }
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    T x = v[i];
+    std::size_t j = i;
+    for (; j > 0 && less(x, v[j - 1]); --j) v[j] = v[j - 1];
+    v[j] = x;
+  }
+}
+
 mat4 affine(mat4 m) { return glm::row(m, 3, vec4(0, 0, 0, 1)); }
 
 void readAsset(Doc& doc, ModelAsset& asset) {
@@ -249,14 +266,14 @@ Result<ModelAsset> importDocument(Doc& doc) {
     for (std::size_t p = 0; p < positions; ++p) {
       tmp.assign(skin.influences.begin() + skin.first[p], skin.influences.begin() + skin.first[p + 1]);
       // Merge repeated joints, drop non-positive weights and bind-shape (-1) entries.
-      std::sort(tmp.begin(), tmp.end(), [](const Influence& a, const Influence& b) { return a.joint < b.joint; });
+      smallStableSort(tmp, [](const Influence& a, const Influence& b) { return a.joint < b.joint; });
       merged.clear();
       for (const Influence& in : tmp) {
         if (in.joint < 0 || !(in.weight > 0.0f)) continue;
         if (!merged.empty() && merged.back().joint == in.joint) merged.back().weight += in.weight;
         else merged.push_back(in);
       }
-      std::stable_sort(merged.begin(), merged.end(), [](const Influence& a, const Influence& b) { return a.weight > b.weight; });
+      smallStableSort(merged, [](const Influence& a, const Influence& b) { return a.weight > b.weight; });
       if (merged.size() > static_cast<std::size_t>(kMaxInfluences)) {
         ++over4;
         merged.resize(kMaxInfluences);

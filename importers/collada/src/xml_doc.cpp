@@ -252,21 +252,24 @@ Status loadDocument(Doc& doc) {
     return e;
   }
 
-  // Index every id (iterative walk: deep documents must not overflow the stack).
+  // Index every id (iterative walk: deep documents must not overflow the stack;
+  // every pugixml accessor is a call, so each node costs as few as possible).
   pugi::xml_node n = doc.root;
-  while (n) {
+  while (true) {
     if (n.type() == pugi::node_element) {
       // Data arrays (float_array, Name_array, ...) are never looked up by id
       // (a <source> reads its own array): they stay out of the index.
       if (const char* id = attr(n, "id").value(); *id && !isArrayName(n.name())) doc.ids.emplace_back(std::string_view(id), n);
+      if (pugi::xml_node c = n.first_child()) {
+        n = c;
+        continue;
+      }
     }
-    if (pugi::xml_node c = n.first_child(); c && n.type() == pugi::node_element) {
-      n = c;
-      continue;
-    }
-    while (n && n != doc.root && !n.next_sibling()) n = n.parent();
-    if (!n || n == doc.root) break;
-    n = n.next_sibling();
+    // Up to the nearest ancestor with a next sibling, never past the root.
+    pugi::xml_node next;
+    while (n != doc.root && !(next = n.next_sibling())) n = n.parent();
+    if (!next) break;
+    n = next;
   }
   doc.indexIds();
   return {};
@@ -479,7 +482,7 @@ Status IntReader::read(std::int64_t* out, std::size_t n, std::size_t& got) {
   got = 0;
   const char* p = p_;
   while (got < n) {
-    while (p < end_ && isSpace(*p)) ++p;
+    while (isSpace(*p)) ++p;  // stops at the text's terminating '\0' at end_
     if (p >= end_) break;
     if (limit_ - p >= 8) {  // the usual index: up to 7 digits and a separator, in one word read
       const Digits8 d = digits8(p);
@@ -523,18 +526,21 @@ Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::ve
   std::size_t n = 0;
   bool comma = false;
   while (true) {
-    while (p < end && isSpace(*p)) ++p;
+    while (isSpace(*p)) ++p;  // stops at the text's terminating '\0' at `end`
     if (p >= end) break;
     if (n == out.size()) {
       out.resize(std::max(n + 1, std::min(capacity, 2 * n + 16)));
       dst = out.data();
     }
+    // parseFloatShort checks the separator itself; parseFloatFast leaves it to us.
     const char* next = limit - p >= 17 ? parseFloatShort(p, end, dst[n]) : nullptr;
-    if (!next) next = parseFloatFast(p, end, limit, dst[n]);
-    if (!next || (next < end && !isSpace(*next))) {  // anything but the plain form: the general path
-      next = parseFloat(p, end, limit, dst[n], comma);
-      if (!next) return doc.errorAt(node, p, Errc::parse, "not a valid floating-point number: " + quoted(p, end));
-      if (!std::isfinite(dst[n])) return doc.errorAt(node, p, Errc::invalid_data, "NaN or infinite number " + quoted(p, end));
+    if (!next) {
+      next = parseFloatFast(p, end, limit, dst[n]);
+      if (!next || (next < end && !isSpace(*next))) {  // anything but the plain form: the general path
+        next = parseFloat(p, end, limit, dst[n], comma);
+        if (!next) return doc.errorAt(node, p, Errc::parse, "not a valid floating-point number: " + quoted(p, end));
+        if (!std::isfinite(dst[n])) return doc.errorAt(node, p, Errc::invalid_data, "NaN or infinite number " + quoted(p, end));
+      }
     }
     ++n;
     p = next;
