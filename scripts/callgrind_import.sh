@@ -4,9 +4,9 @@
 # Runs `ossa inspect MODEL --json` under callgrind, counting only inside
 # ColladaImporter::import, and prints the top functions. Build with symbols for
 # line-level annotation: cmake -B build-perf -DCMAKE_BUILD_TYPE=Release -DCMAKE_CXX_FLAGS=-g
-# valgrind cannot decode `rdtscp`, which libhwy (loaded through OpenImageIO)
-# executes in its static initialisers: a tiny preloaded library answers its two
-# timer queries with constants instead.
+# valgrind cannot decode `rdtscp`, which libhwy (loaded through OpenImageIO, only
+# when a model has a texture that is not PNG) executes in its static initialisers:
+# a tiny preloaded library answers its two timer queries with constants instead.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 MODEL=${1:-../shared/corpus/SaschaWillems_Vulkan/data/models/astroboy/astroBoy_walk.dae}

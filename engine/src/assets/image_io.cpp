@@ -76,21 +76,21 @@ LoadedCodec loadCodec() {
   for (const auto& candidate : imageCodecSearchPath()) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(candidate, ec)) {
-      tried += "\n  " + candidate.string() + ": not found";
+      tried += (tried.empty() ? " " : "; ") + candidate.string() + ": not found";
       continue;
     }
     // Never closed: the codec's pointers must outlive every caller.
     void* handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle == nullptr) {
       const char* why = dlerror();
-      tried += "\n  " + candidate.string() + ": " + (why != nullptr ? why : "dlopen failed");
+      tried += (tried.empty() ? " " : "; ") + candidate.string() + ": " + (why != nullptr ? why : "dlopen failed");
       continue;
     }
     using Entry = const detail::ImageCodec* (*)();
     auto entry = reinterpret_cast<Entry>(dlsym(handle, kOssaImageCodecSymbol));
     const detail::ImageCodec* codec = entry != nullptr ? entry() : nullptr;
     if (codec == nullptr || codec->abi != detail::kImageCodecAbi || codec->decode == nullptr) {
-      tried += "\n  " + candidate.string() + ": not an Ossa image codec of ABI " + std::to_string(detail::kImageCodecAbi);
+      tried += (tried.empty() ? " " : "; ") + candidate.string() + ": not an Ossa image codec of ABI " + std::to_string(detail::kImageCodecAbi);
       dlclose(handle);
       continue;
     }
@@ -98,7 +98,7 @@ LoadedCodec loadCodec() {
     out.path = candidate;
     return out;
   }
-  out.error = "the image codec module " OSSA_IMAGE_MODULE_NAME " could not be loaded (set OSSA_IMAGE_MODULE to its path); tried:" + tried;
+  out.error = "the image codec module " OSSA_IMAGE_MODULE_NAME " could not be loaded (set OSSA_IMAGE_MODULE to its path); tried" + tried;
   return out;
 }
 
