@@ -27,14 +27,11 @@
 #include <string>
 #include <vector>
 
-#include "ossa/assets/importer.hpp"
-#include "ossa/collada/collada_importer.hpp"
-
+#define OSSA_IMPORT_ONCE_OSSA 1
 #ifdef OSSA_HAVE_ASSIMP
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
+#define OSSA_IMPORT_ONCE_ASSIMP 1
 #endif
+#include "import_once.hpp"
 
 namespace fs = std::filesystem;
 
@@ -51,33 +48,20 @@ const char* kindName(Kind k) {
   return "?";
 }
 
-#ifdef OSSA_HAVE_ASSIMP
-constexpr unsigned kPostFlags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_LimitBoneWeights;
-#endif
-
 /// One import; returns false on failure (message on stderr). Keeps the result
-/// alive until it returns, so the peak includes the imported data.
+/// alive until it returns.
 bool importOnce(Kind kind, const fs::path& file) {
   if (kind == Kind::ossa) {
-    ossa::ImporterRegistry registry;
-    registry.add(ossa::makeColladaImporter());
-    auto asset = registry.import(file);
-    if (!asset) {
-      std::fprintf(stderr, "ossa import failed: %s\n", asset.error().str().c_str());
-      return false;
-    }
-    benchmark::DoNotOptimize(asset->meshes.data());
-    return true;
+    std::optional<ossa::ModelAsset> asset;
+    const bool ok = ossa::bench::importWithOssa(file, asset);
+    benchmark::DoNotOptimize(asset);
+    return ok;
   }
 #ifdef OSSA_HAVE_ASSIMP
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(file.string(), kind == Kind::assimp_post ? kPostFlags : 0u);
-  if (!scene) {
-    std::fprintf(stderr, "assimp import failed: %s\n", importer.GetErrorString());
-    return false;
-  }
-  benchmark::DoNotOptimize(scene->mMeshes);
-  return true;
+  const bool ok = ossa::bench::importWithAssimp(file, kind == Kind::assimp_post, importer);
+  benchmark::DoNotOptimize(importer);
+  return ok;
 #else
   return false;
 #endif

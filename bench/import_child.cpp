@@ -10,13 +10,11 @@
 #include <cstring>
 
 #if defined(OSSA_CHILD_OSSA)
-#include "ossa/assets/importer.hpp"
-#include "ossa/collada/collada_importer.hpp"
+#define OSSA_IMPORT_ONCE_OSSA 1
 #elif defined(OSSA_CHILD_ASSIMP)
-#include <assimp/Importer.hpp>
-#include <assimp/postprocess.h>
-#include <assimp/scene.h>
+#define OSSA_IMPORT_ONCE_ASSIMP 1
 #endif
+#include "import_once.hpp"
 
 namespace {
 
@@ -38,25 +36,13 @@ long maxRssKb() {
 }
 
 /// One import, keeping the result alive until it returns (the peak includes it).
-bool importOnce([[maybe_unused]] const char* kind, const char* file) {
+bool importOnce([[maybe_unused]] const char* kind, [[maybe_unused]] const char* file) {
 #if defined(OSSA_CHILD_OSSA)
-  ossa::ImporterRegistry registry;
-  registry.add(ossa::makeColladaImporter());
-  auto asset = registry.import(file);
-  if (!asset) {
-    std::fprintf(stderr, "ossa import failed: %s\n", asset.error().str().c_str());
-    return false;
-  }
-  return !asset->meshes.empty();
+  std::optional<ossa::ModelAsset> asset;
+  return ossa::bench::importWithOssa(file, asset);
 #elif defined(OSSA_CHILD_ASSIMP)
-  const unsigned post = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices | aiProcess_LimitBoneWeights;
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(file, std::strcmp(kind, "post") == 0 ? post : 0u);
-  if (!scene) {
-    std::fprintf(stderr, "assimp import failed: %s\n", importer.GetErrorString());
-    return false;
-  }
-  return scene->mNumMeshes > 0;
+  return ossa::bench::importWithAssimp(file, std::strcmp(kind, "post") == 0, importer);
 #else
   return false;
 #endif
