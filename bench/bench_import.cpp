@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
       {"model.dae", corpus / "TheThinMatrix_OpenGL-Animation/Resources/res/model.dae", false},
   };
   const char* slow_env = std::getenv("OSSA_BENCH_SLOW");
-  const bool slow = slow_env && std::strcmp(slow_env, "1") == 0;
+  [[maybe_unused]] const bool slow = slow_env && std::strcmp(slow_env, "1") == 0;  // Assimp only
 
   for (const File& f : files) {
     benchmark::RegisterBenchmark(("BM_Import_Ossa/" + f.label).c_str(), BM_Import, Kind::ossa, f.path)
