@@ -13,12 +13,7 @@ namespace {
 using ossa::Errc;
 using ossa::detail::CodecFailure;
 using ossa::detail::DecodedImage;
-
-bool fail(CodecFailure& f, Errc code, std::string message) {
-  f.code = code;
-  f.message = std::move(message);
-  return false;
-}
+using ossa::detail::fail;
 
 std::string oiioError(const std::string& fallback) {
   std::string e = OIIO::geterror();
@@ -33,15 +28,8 @@ bool decode(const char* path, std::uint64_t max_pixels, DecodedImage& out, Codec
     auto in = OIIO::ImageInput::open(path, &config);
     if (!in) return fail(f, Errc::parse, "cannot decode image: " + oiioError("unknown format"));
     const OIIO::ImageSpec& spec = in->spec();
-    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0)
-      return fail(f, Errc::invalid_data,
-                  "image has invalid size " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " with " +
-                      std::to_string(spec.nchannels) + " channels");
+    if (!ossa::detail::checkImageSize(spec.width, spec.height, spec.nchannels, max_pixels, f)) return false;
     const std::uint64_t pixels = static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height);
-    if (pixels > max_pixels)
-      return fail(f, Errc::invalid_data,
-                  "image is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + " (" +
-                      std::to_string(pixels) + " pixels), over the limit of " + std::to_string(max_pixels));
     out.width = spec.width;
     out.height = spec.height;
     out.channels = spec.nchannels;

@@ -33,6 +33,28 @@ struct CodecFailure {
   std::string message;
 };
 
+/// Sets `f` and returns false: `return fail(f, Errc::parse, "...")`.
+inline bool fail(CodecFailure& f, Errc code, std::string message) {
+  f.code = code;
+  f.message = std::move(message);
+  return false;
+}
+
+/// The checks both codecs make on a header before allocating its pixels: a
+/// positive size and channel count, and at most `max_pixels` pixels.
+inline bool checkImageSize(std::int64_t width, std::int64_t height, int channels, std::uint64_t max_pixels, CodecFailure& f) {
+  if (width <= 0 || height <= 0 || channels <= 0)
+    return fail(f, Errc::invalid_data,
+                "image has invalid size " + std::to_string(width) + "x" + std::to_string(height) + " with " +
+                    std::to_string(channels) + " channels");
+  const std::uint64_t pixels = static_cast<std::uint64_t>(width) * static_cast<std::uint64_t>(height);
+  if (pixels > max_pixels)
+    return fail(f, Errc::invalid_data,
+                "image is " + std::to_string(width) + "x" + std::to_string(height) + " (" + std::to_string(pixels) +
+                    " pixels), over the limit of " + std::to_string(max_pixels));
+  return true;
+}
+
 struct ImageCodec {
   std::uint32_t abi;     ///< kImageCodecAbi of the module's build
   const char* name;      ///< "OpenImageIO 2.4.7", for messages

@@ -7,7 +7,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
-#include <mutex>
 #include <random>
 #include <system_error>
 
@@ -72,25 +71,28 @@ struct LoadedCodec {
 /// Tries each candidate in order; the first that loads and has our ABI wins.
 LoadedCodec loadCodec() {
   LoadedCodec out;
-  std::string tried;
+  std::string tried;  // " path: why; path: why"
+  auto refuse = [&tried](const std::filesystem::path& candidate, const std::string& why) {
+    tried += (tried.empty() ? " " : "; ") + candidate.string() + ": " + why;
+  };
   for (const auto& candidate : imageCodecSearchPath()) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(candidate, ec)) {
-      tried += (tried.empty() ? " " : "; ") + candidate.string() + ": not found";
+      refuse(candidate, "not found");
       continue;
     }
     // Never closed: the codec's pointers must outlive every caller.
     void* handle = dlopen(candidate.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle == nullptr) {
       const char* why = dlerror();
-      tried += (tried.empty() ? " " : "; ") + candidate.string() + ": " + (why != nullptr ? why : "dlopen failed");
+      refuse(candidate, why != nullptr ? why : "dlopen failed");
       continue;
     }
     using Entry = const detail::ImageCodec* (*)();
     auto entry = reinterpret_cast<Entry>(dlsym(handle, kOssaImageCodecSymbol));
     const detail::ImageCodec* codec = entry != nullptr ? entry() : nullptr;
     if (codec == nullptr || codec->abi != detail::kImageCodecAbi || codec->decode == nullptr) {
-      tried += (tried.empty() ? " " : "; ") + candidate.string() + ": not an Ossa image codec of ABI " + std::to_string(detail::kImageCodecAbi);
+      refuse(candidate, "not an Ossa image codec of ABI " + std::to_string(detail::kImageCodecAbi));
       dlclose(handle);
       continue;
     }
@@ -126,9 +128,7 @@ std::vector<std::filesystem::path> imageCodecSearchPath() {
     paths.push_back((exe.parent_path() / OSSA_IMAGE_MODULE_FROM_BINDIR / OSSA_IMAGE_MODULE_NAME).lexically_normal());
   }
   paths.emplace_back(OSSA_IMAGE_MODULE_INSTALLED);
-#ifdef OSSA_IMAGE_MODULE_BUILT
   paths.emplace_back(OSSA_IMAGE_MODULE_BUILT);
-#endif
   // One entry per file, first occurrence kept.
   std::vector<std::filesystem::path> unique;
   for (auto& p : paths)
@@ -178,25 +178,24 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
     img.width = w;
     img.height = h;
     if (nc == 4) {
-      img.rgba = std::move(src.pixels);
-      img.found = true;
-      return img;
-    }
-    img.rgba.resize(static_cast<std::size_t>(pixels) * 4);
-    for (std::size_t p = 0; p < pixels; ++p) {
-      const std::uint8_t* s = &src.pixels[p * static_cast<std::size_t>(nc)];
-      std::uint8_t* d = &img.rgba[p * 4];
-      if (nc == 1) {
-        d[0] = d[1] = d[2] = s[0];
-        d[3] = 255;
-      } else if (nc == 2) {  // grey + alpha
-        d[0] = d[1] = d[2] = s[0];
-        d[3] = s[1];
-      } else {
-        d[0] = s[0];
-        d[1] = s[1];
-        d[2] = s[2];
-        d[3] = nc >= 4 ? s[3] : 255;
+      img.rgba = std::move(src.pixels);  // PNG always, other files often
+    } else {
+      img.rgba.resize(static_cast<std::size_t>(pixels) * 4);
+      for (std::size_t p = 0; p < pixels; ++p) {
+        const std::uint8_t* s = &src.pixels[p * static_cast<std::size_t>(nc)];
+        std::uint8_t* d = &img.rgba[p * 4];
+        if (nc == 1) {
+          d[0] = d[1] = d[2] = s[0];
+          d[3] = 255;
+        } else if (nc == 2) {  // grey + alpha
+          d[0] = d[1] = d[2] = s[0];
+          d[3] = s[1];
+        } else {
+          d[0] = s[0];
+          d[1] = s[1];
+          d[2] = s[2];
+          d[3] = nc >= 4 ? s[3] : 255;
+        }
       }
     }
     img.found = true;

@@ -10,12 +10,6 @@
 namespace ossa::detail {
 namespace {
 
-bool fail(CodecFailure& f, Errc code, std::string message) {
-  f.code = code;
-  f.message = std::move(message);
-  return false;
-}
-
 std::string why(const png_image& image, const char* fallback) {
   return image.message[0] != '\0' ? std::string(image.message) : std::string(fallback);
 }
@@ -40,14 +34,8 @@ bool decodePng(const char* path, std::uint64_t max_pixels, DecodedImage& out, Co
   ImageGuard guard{image};
   if (png_image_begin_read_from_file(&image, path) == 0)
     return fail(f, Errc::parse, "cannot decode image: " + why(image, "not a PNG file"));
+  if (!checkImageSize(image.width, image.height, 4, max_pixels, f)) return false;
   const std::uint64_t pixels = static_cast<std::uint64_t>(image.width) * image.height;
-  if (image.width == 0 || image.height == 0)
-    return fail(f, Errc::invalid_data,
-                "image has invalid size " + std::to_string(image.width) + "x" + std::to_string(image.height));
-  if (pixels > max_pixels)
-    return fail(f, Errc::invalid_data,
-                "image is " + std::to_string(image.width) + "x" + std::to_string(image.height) + " (" +
-                    std::to_string(pixels) + " pixels), over the limit of " + std::to_string(max_pixels));
   if (image.width > static_cast<std::uint32_t>(std::numeric_limits<png_int_32>::max() / 4))
     return fail(f, Errc::invalid_data, "image is " + std::to_string(image.width) + " pixels wide, too wide to decode");
   image.format = PNG_FORMAT_RGBA;

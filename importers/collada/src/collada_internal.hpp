@@ -150,11 +150,17 @@ struct Doc {
     bool is_names = false;
     std::span<const float> floats;
     std::span<const std::string_view> names;
+    std::size_t size() const { return is_names ? names.size() : floats.size(); }
   };
   static constexpr std::size_t kArrayCacheBytes = 4096;  ///< longer texts are not kept
   static constexpr std::size_t kArrayCacheEntries = 8;
   std::vector<ParsedArray> array_cache;                  ///< round robin
   std::size_t array_cache_next = 0;
+  /// A recent array of this kind with this text and `count` values (any when
+  /// count < 0), or nullptr.
+  const ParsedArray* findArray(std::string_view text, bool is_names, std::int64_t count) const;
+  /// Remembers a parsed array (short, non-empty ones only).
+  void rememberArray(const ParsedArray& array);
   /// Sources read so far: source_of_id[i] is the Source of element ids[i]
   /// (sized on first use); the Sources live in source_store (stable addresses).
   std::vector<const Source*> source_of_id;

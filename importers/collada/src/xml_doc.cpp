@@ -154,6 +154,22 @@ inline std::uint64_t hashId(std::string_view s) {
 }
 }  // namespace
 
+const Doc::ParsedArray* Doc::findArray(std::string_view text, bool is_names, std::int64_t count) const {
+  if (text.size() > kArrayCacheBytes) return nullptr;
+  for (const ParsedArray& c : array_cache)
+    if (c.is_names == is_names && c.text.size() == text.size() && (count < 0 || c.size() == static_cast<std::size_t>(count)) &&
+        std::memcmp(c.text.data(), text.data(), text.size()) == 0)
+      return &c;
+  return nullptr;
+}
+
+void Doc::rememberArray(const ParsedArray& array) {
+  if (array.text.size() > kArrayCacheBytes || array.size() == 0) return;
+  if (array_cache.size() < kArrayCacheEntries) array_cache.push_back(array);
+  else array_cache[array_cache_next] = array;
+  array_cache_next = (array_cache_next + 1) % kArrayCacheEntries;
+}
+
 void Doc::indexIds() {
   std::size_t size = 16;
   while (size < 2 * ids.size()) size *= 2;
@@ -661,39 +677,21 @@ Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
   // A repeat of a recent short array views its values (its own count is still checked).
   const char* t = textOf(array);
   const std::string_view text(t, std::strlen(t));
-  std::size_t length = 0;
-  bool cached = false;
-  if (text.size() <= Doc::kArrayCacheBytes)
-    for (const Doc::ParsedArray& c : doc.array_cache) {
-      const std::size_t values = c.is_names ? c.names.size() : c.floats.size();
-      if (c.is_names == names && c.text.size() == text.size() && (*cnt < 0 || values == static_cast<std::size_t>(*cnt)) &&
-          std::memcmp(c.text.data(), text.data(), text.size()) == 0) {
-        src.floats = c.floats;
-        src.names = c.names;
-        length = values;
-        cached = true;
-        break;
-      }
-    }
-  if (!cached) {
-    if (names) {
-      std::vector<std::string_view>& v = doc.name_store.emplace_back();
-      OSSA_TRY(parseNames(doc, array, *cnt, v));
-      src.names = v;
-      length = v.size();
-    } else {
-      std::vector<float>& v = doc.float_store.emplace_back();
-      OSSA_TRY(parseFloats(doc, array, *cnt, v));
-      src.floats = v;
-      length = v.size();
-    }
-    if (text.size() <= Doc::kArrayCacheBytes && length > 0) {
-      Doc::ParsedArray entry{text, names, src.floats, src.names};
-      if (doc.array_cache.size() < Doc::kArrayCacheEntries) doc.array_cache.push_back(entry);
-      else doc.array_cache[doc.array_cache_next] = entry;
-      doc.array_cache_next = (doc.array_cache_next + 1) % Doc::kArrayCacheEntries;
-    }
+  if (const Doc::ParsedArray* c = doc.findArray(text, names, *cnt)) {
+    src.floats = c->floats;
+    src.names = c->names;
+  } else if (names) {
+    std::vector<std::string_view>& v = doc.name_store.emplace_back();
+    OSSA_TRY(parseNames(doc, array, *cnt, v));
+    src.names = v;
+    doc.rememberArray({text, true, {}, src.names});
+  } else {
+    std::vector<float>& v = doc.float_store.emplace_back();
+    OSSA_TRY(parseFloats(doc, array, *cnt, v));
+    src.floats = v;
+    doc.rememberArray({text, false, src.floats, {}});
   }
+  const std::size_t length = names ? src.names.size() : src.floats.size();
   src.length = length;
   pugi::xml_node accessor = childNamed(childNamed(node, "technique_common"), "accessor");
   if (!accessor) {
