@@ -46,11 +46,16 @@ fs::path outDir(const std::string& name) {
   return dir;
 }
 
-/// Runs `ossa ARGS` through /bin/sh; `prefix` goes before the executable (env, xvfb-run).
+/// Exit status of a viewer run that `timeout` stopped (coreutils' convention).
+constexpr int kTimedOut = 124;
+
+/// Runs `ossa ARGS` through /bin/sh; `prefix` goes before the executable (env,
+/// xvfb-run). Every run is bounded (kTimedOut after 90 s): a window system that
+/// never answers must fail the test, not hang the suite.
 RunResult runOssa(const std::string& args, const fs::path& dir, const std::string& prefix = "") {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = prefix + " " + quote(OSSA_EXE) + " " + args + " >" + quote(out.string()) + " 2>" +
-                          quote(err.string()) + " </dev/null";
+  const std::string cmd = prefix + " timeout -k 5 90 " + quote(OSSA_EXE) + " " + args + " >" + quote(out.string()) +
+                          " 2>" + quote(err.string()) + " </dev/null";
   const int raw = std::system(cmd.c_str());
   RunResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + (WIFSIGNALED(raw) ? WTERMSIG(raw) : 0);
@@ -268,9 +273,20 @@ TEST(ViewWindow, MinimizedWindowStopsDrawingAndRestores) {
   const std::string prefix =
       "xvfb-run -a -s '-screen 0 1280x1024x24' sh -c 'openbox >/dev/null 2>&1 & "
       "for i in $(seq 50); do xprop -root _NET_SUPPORTING_WM_CHECK 2>/dev/null | grep -q window && break; sleep 0.1; done; exec \"$0\" \"$@\"'";
-  RunResult r = runOssa("-v view " + quote(model()) + " --size 640x480 --script " + quote((dir / "script.txt").string()) +
-                            " --exit-after 4 --screenshot-dir " + quote(shots.string()),
-                        dir, prefix);
+  // GLFW 3.3 on X11 can spin forever in glfwCreateWindow waiting for a
+  // VisibilityNotify that a window manager which has just started never sends
+  // (glfw/glfw#1855; seen once here in ~20 runs, with the viewer's stack in
+  // waitForVisibilityNotify). That is the window system, not the viewer: such a
+  // run times out, and the test tries again with a fresh Xvfb and openbox.
+  RunResult r;
+  for (int attempt = 1; attempt <= 3; ++attempt) {
+    r = runOssa("-v view " + quote(model()) + " --size 640x480 --script " + quote((dir / "script.txt").string()) +
+                    " --exit-after 4 --screenshot-dir " + quote(shots.string()),
+                dir, prefix);
+    if (r.status != kTimedOut) break;
+    std::fprintf(stderr, "ViewWindow.MinimizedWindowStopsDrawingAndRestores: attempt %d timed out, stderr:\n%s\n", attempt,
+                 r.err.c_str());
+  }
   ASSERT_EQ(r.status, 0) << "stderr:\n" << r.err << "stdout:\n" << r.out;
   EXPECT_EQ(r.err.find("ossa: error"), std::string::npos) << r.err;
   const std::size_t minimized = r.err.find("view: minimized, not drawing");
