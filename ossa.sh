@@ -7,7 +7,19 @@ set -euo pipefail
 cd "$(dirname "$0")"
 cmd=${1:-run}
 shift || true
+# How long each part took, printed at the end of `test` (docs/reliability.md, "CI time").
+times=()
+phase_start=$SECONDS
+phase_done() {
+  times+=("$(printf '%-14s %5d s' "$1" $((SECONDS - phase_start)))")
+  phase_start=$SECONDS
+}
+print_times() {
+  echo "ossa.sh: time per part (total $SECONDS s):" >&2
+  printf '  %s\n' "${times[@]}" >&2
+}
 build=$(scripts/setup.sh)
+phase_done "setup+build"
 case "$cmd" in
   run)
     if [ -n "${DISPLAY:-}${WAYLAND_DISPLAY:-}" ]; then
@@ -19,14 +31,15 @@ case "$cmd" in
     fi
     ;;
   test)
-    # Window tests need a display: run the suite under Xvfb when there is none.
-    runner=()
-    if [ -z "${DISPLAY:-}" ] && command -v xvfb-run >/dev/null; then runner=(xvfb-run -a -s "-screen 0 1280x1024x24"); fi
-    "${runner[@]}" ctest --test-dir "$build" --output-on-failure -j2 "$@"
+    # Window tests start their own X server (and window manager) when they need
+    # one (tests/support/x-session.sh), so the suite needs no display.
+    ctest --test-dir "$build" --output-on-failure -j2 "$@"
+    phase_done "tests"
     # CI (or OSSA_FULL_TESTS=1): the same suite again under ASan+UBSan with leak
     # detection, then 120 s of fuzzing (docs/reliability.md).
     if [ "${CI:-}" = "true" ] || [ "${OSSA_FULL_TESTS:-0}" = "1" ]; then
       asan=$(OSSA_SANITIZE=ON scripts/setup.sh)
+      phase_done "asan build"
       export ASAN_OPTIONS="detect_leaks=1:detect_stack_use_after_return=0:verify_asan_link_order=0"
       # The Vulkan loader dlclose()s lavapipe at vkDestroyInstance, so its
       # process-lifetime allocations show up as leaks from "<unknown module>"
@@ -40,10 +53,13 @@ case "$cmd" in
       # OSSA_ASAN_CTEST_ARGS: extra ctest arguments for this pass (e.g. -R Soak).
       asan_args_arr=()
       if [ -n "${OSSA_ASAN_CTEST_ARGS:-}" ]; then read -r -a asan_args_arr <<<"$OSSA_ASAN_CTEST_ARGS"; fi
-      "${runner[@]}" ctest --test-dir "$asan" --output-on-failure -j2 --timeout 900 "${asan_args_arr[@]}" "$@"
+      ctest --test-dir "$asan" --output-on-failure -j2 --timeout 900 "${asan_args_arr[@]}" "$@"
+      phase_done "asan tests"
       unset LD_PRELOAD ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
       scripts/fuzz.sh "${OSSA_CI_FUZZ_SECONDS:-120}"
+      phase_done "fuzz"
     fi
+    print_times
     ;;
   *)
     echo "usage: ./ossa.sh run|test [args...]" >&2

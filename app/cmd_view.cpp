@@ -19,6 +19,7 @@
 #include "view_hud.hpp"
 #include "view_script.hpp"
 #include "view_state.hpp"
+#include "window_deadline.hpp"
 
 namespace ossa::app {
 
@@ -141,10 +142,10 @@ void fireScript(GLFWwindow* w, Input& in, const ScriptEvent& e, double now) {
       glfwSetWindowSize(w, e.width, e.height);
       break;
     case ScriptEvent::Kind::minimize:
-      glfwIconifyWindow(w);
+      callWithDeadline("minimizing the window", kWindowSystemDeadlineSeconds, [w] { glfwIconifyWindow(w); });
       break;
     case ScriptEvent::Kind::restore:
-      glfwRestoreWindow(w);
+      callWithDeadline("restoring the window", kWindowSystemDeadlineSeconds, [w] { glfwRestoreWindow(w); });
       break;
   }
 }
@@ -222,8 +223,10 @@ int runView(const ViewArgs& args) {
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
   glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
   const std::string title = "ossa - " + std::filesystem::path(args.models.front()).filename().string();
-  std::unique_ptr<GLFWwindow, WindowDeleter> window(
-      glfwCreateWindow(size->first, size->second, title.c_str(), nullptr, nullptr));
+  std::unique_ptr<GLFWwindow, WindowDeleter> window;
+  callWithDeadline("creating and showing the window", kWindowSystemDeadlineSeconds, [&] {
+    window.reset(glfwCreateWindow(size->first, size->second, title.c_str(), nullptr, nullptr));
+  });
   if (!window) return fail("cannot create a window" + glfwReason());
   GLFWwindow* win = window.get();
 

@@ -10,14 +10,22 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 SECONDS_TO_RUN=${1:-60}
+build_start=$SECONDS
 BUILD=${OSSA_FUZZ_BUILD_DIR:-build-fuzz}
 # Debian 12's default clang++ is 14, whose libstdc++ 12 headers lack
 # std::source_location (it needs __builtin_source_location, clang >= 15), so
 # the engine does not compile with it: use clang++-16 (installed when missing).
+# Prints the first usable compiler, or nothing; always returns 0 (under set -e a
+# failing last test would end the script before the install branch below).
 pick_cxx() {
+  local c
   for c in "${OSSA_FUZZ_CXX:-}" clang++-16 clang++-19 clang++-18 clang++-17 clang++-15; do
-    [ -n "$c" ] && command -v "$c" >/dev/null && { command -v "$c"; return; }
+    if [ -n "$c" ] && command -v "$c" >/dev/null; then
+      command -v "$c"
+      return 0
+    fi
   done
+  return 0
 }
 CXX_BIN=$(pick_cxx)
 if [ -z "$CXX_BIN" ]; then
@@ -27,6 +35,10 @@ if [ -z "$CXX_BIN" ]; then
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends clang-16 libclang-rt-16-dev >&2
   CXX_BIN=$(pick_cxx)
+  if [ -z "$CXX_BIN" ]; then
+    echo "ossa fuzz: error: clang++-16 is still missing after installing clang-16" >&2
+    exit 1
+  fi
 fi
 # Sanitize everything (coverage for libFuzzer, ASan/UBSan for bugs), but only
 # the fuzz executable links the libFuzzer main (tests/fuzz/CMakeLists.txt).
@@ -39,6 +51,7 @@ if [ ! -f "$BUILD/CMakeCache.txt" ]; then
     -DOSSA_FUZZ=ON -DOSSA_BUILD_APP=OFF -DOSSA_BUILD_TESTS=OFF -DOSSA_BUILD_BENCH=OFF >&2
 fi
 cmake --build "$BUILD" --target fuzz_collada -j"${OSSA_FUZZ_JOBS:-2}" >&2
+echo "ossa fuzz: toolchain and build took $((SECONDS - build_start)) s" >&2
 
 SEEDS="$BUILD/seeds"
 CORPUS="$BUILD/corpus"

@@ -31,7 +31,16 @@ if(OSSA_BUILD_APP)
   ossa_test_suite(cli Ossa::collada)
   if(TARGET test_cli)
     add_dependencies(test_cli ossa)
-    target_compile_definitions(test_cli PRIVATE OSSA_EXE="$<TARGET_FILE:ossa>")
+    # Window tests: each runs on its own X server (support/x-session.sh); one
+    # runs under a window manager that never maps a window (support/stuck_wm.cpp).
+    find_package(X11 REQUIRED)
+    add_executable(ossa_test_stuck_wm ${CMAKE_CURRENT_SOURCE_DIR}/support/stuck_wm.cpp)
+    target_link_libraries(ossa_test_stuck_wm PRIVATE X11::X11)
+    ossa_warnings(ossa_test_stuck_wm)
+    add_dependencies(test_cli ossa_test_stuck_wm)
+    target_compile_definitions(test_cli PRIVATE OSSA_EXE="$<TARGET_FILE:ossa>"
+      OSSA_X_SESSION="${CMAKE_CURRENT_SOURCE_DIR}/support/x-session.sh"
+      OSSA_STUCK_WM="$<TARGET_FILE:ossa_test_stuck_wm>")
   endif()
 endif()
 

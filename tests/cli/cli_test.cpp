@@ -215,12 +215,11 @@ TEST(GpuFailureCli, BadInjectionSpecIsOneErrorLine) {
 
 TEST(GpuFailureCli, FailedSwapchainRecreationIsOneErrorLine) {
   if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
-  const char* display = std::getenv("DISPLAY");
-  if (!display || !*display) GTEST_SKIP() << "needs a display (the test command runs under xvfb-run)";
   auto dir = scratch("swapchain");
   std::ofstream(dir / "script.txt") << "0.5 resize 500 400\n";
-  auto r = run({"/usr/bin/env", "OSSA_INJECT_FAILURE=swapchain:0", kExe, "view", kSample, "--size", "320x240",
-                "--script", (dir / "script.txt").string(), "--exit-after", "4"});
+  // On its own X server, ready before the viewer starts (support/x-session.sh).
+  auto r = run({OSSA_X_SESSION, "--", "/usr/bin/env", "OSSA_INJECT_FAILURE=swapchain:0", kExe, "view", kSample, "--size",
+                "320x240", "--script", (dir / "script.txt").string(), "--exit-after", "4"});
   expectOneErrorLine(r, "VK_ERROR_SURFACE_LOST_KHR");
 }
 

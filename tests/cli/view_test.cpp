@@ -1,4 +1,4 @@
-// `ossa view` under a real X server (Xvfb when DISPLAY is unset) with scripted
+// `ossa view` under a real X server (its own Xvfb, tests/support/x-session.sh) with scripted
 // input: screenshots taken by the program show the character, the HUD and a
 // clip change; resizing and minimizing do not break it; errors are one line.
 #include <gtest/gtest.h>
@@ -48,19 +48,43 @@ fs::path outDir(const std::string& name) {
 
 /// Exit status of a viewer run that `timeout` stopped (coreutils' convention).
 constexpr int kTimedOut = 124;
+/// Exit status of tests/support/x-session.sh when the X server or the window
+/// manager was not ready within its bound.
+constexpr int kXNotReady = 125;
 
-/// Runs `ossa ARGS` through /bin/sh; `prefix` goes before the executable (env,
-/// xvfb-run). Every run is bounded (kTimedOut after 90 s): a window system that
-/// never answers must fail the test, not hang the suite.
-RunResult runOssa(const std::string& args, const fs::path& dir, const std::string& prefix = "") {
+/// Where a viewer run gets its window system.
+enum class Screen {
+  none,      ///< no DISPLAY at all
+  x,         ///< its own Xvfb, ready before the viewer starts
+  x_wm,      ///< its own Xvfb and openbox, both ready (openbox has mapped a probe window)
+  stuck_wm,  ///< its own Xvfb and a window manager that never maps a window
+};
+
+std::string screenPrefix(Screen s) {
+  const std::string session = quote(OSSA_X_SESSION);
+  switch (s) {
+    case Screen::none: return "env -u DISPLAY -u WAYLAND_DISPLAY";
+    case Screen::x: return session + " --";
+    case Screen::x_wm: return session + " --wm --";
+    case Screen::stuck_wm: return session + " -- " + quote(OSSA_STUCK_WM);
+  }
+  return "";
+}
+
+/// Runs `ossa ARGS` through /bin/sh on the window system `screen`. The whole run,
+/// X server and window manager included, is bounded (kTimedOut after 120 s): a
+/// window system that never answers fails the test instead of hanging the suite.
+RunResult runOssa(const std::string& args, const fs::path& dir, Screen screen) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = prefix + " timeout -k 5 90 " + quote(OSSA_EXE) + " " + args + " >" + quote(out.string()) +
-                          " 2>" + quote(err.string()) + " </dev/null";
+  const std::string cmd = "timeout -k 5 120 " + screenPrefix(screen) + " " + quote(OSSA_EXE) + " " + args + " >" +
+                          quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
   const int raw = std::system(cmd.c_str());
   RunResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + (WIFSIGNALED(raw) ? WTERMSIG(raw) : 0);
   r.out = slurp(out);
   r.err = slurp(err);
+  EXPECT_NE(r.status, kTimedOut) << "the run did not finish in 120 s\n" << r.err;
+  EXPECT_NE(r.status, kXNotReady) << "the X server or window manager was not ready\n" << r.err;
   return r;
 }
 
@@ -70,14 +94,12 @@ int lineCount(const std::string& s) {
   return n;
 }
 
-bool haveXvfbRun() { return std::system("command -v xvfb-run >/dev/null 2>&1") == 0; }
-
-/// "" when DISPLAY is set, an xvfb-run prefix when it is not; nullopt-like "!" when neither.
-std::string displayPrefix() {
-  const char* d = std::getenv("DISPLAY");
-  if (d && *d) return "";
-  if (haveXvfbRun()) return "xvfb-run -a -s '-screen 0 1280x1024x24'";
-  return "!";
+/// Asserts what tests/support/x-session.sh needs (scripts/setup.sh installs it all).
+void requireXTools(bool wm) {
+  ASSERT_EQ(std::system("command -v Xvfb >/dev/null 2>&1"), 0) << "Xvfb is missing (scripts/setup.sh installs xvfb)";
+  if (!wm) return;
+  ASSERT_EQ(std::system("command -v openbox xprop xev >/dev/null 2>&1"), 0)
+      << "openbox or x11-utils is missing (scripts/setup.sh installs them)";
 }
 
 std::string model() { return std::string(OSSA_SOURCE_DIR) + "/assets/character.dae"; }
@@ -152,7 +174,8 @@ int differingPixels(const Shot& a, const Shot& b) {
 
 TEST(ViewCli, MissingModelIsOneErrorLine) {
   const fs::path dir = outDir("missing");
-  RunResult r = runOssa("view " + quote((dir / "no_such.dae").string()), dir);
+  requireXTools(false);
+  RunResult r = runOssa("view " + quote((dir / "no_such.dae").string()), dir, Screen::x);
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err.rfind("ossa: error: ", 0), 0u) << r.err;
   EXPECT_EQ(lineCount(r.err), 1) << r.err;
@@ -161,7 +184,7 @@ TEST(ViewCli, MissingModelIsOneErrorLine) {
 TEST(ViewCli, BadScriptIsOneErrorLineNamingTheLine) {
   const fs::path dir = outDir("bad_script");
   std::ofstream(dir / "script.txt") << "0.5 key N\n1.0 key NO_SUCH_KEY\n";
-  RunResult r = runOssa("view " + quote(model()) + " --script " + quote((dir / "script.txt").string()), dir);
+  RunResult r = runOssa("view " + quote(model()) + " --script " + quote((dir / "script.txt").string()), dir, Screen::none);
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err.rfind("ossa: error: ", 0), 0u) << r.err;
   EXPECT_NE(r.err.find("script.txt:2:"), std::string::npos) << r.err;
@@ -170,14 +193,13 @@ TEST(ViewCli, BadScriptIsOneErrorLineNamingTheLine) {
 
 TEST(ViewCli, NoDisplayIsOneErrorLine) {
   const fs::path dir = outDir("no_display");
-  RunResult r = runOssa("view " + quote(model()) + " --exit-after 1", dir, "env -u DISPLAY -u WAYLAND_DISPLAY");
+  RunResult r = runOssa("view " + quote(model()) + " --exit-after 1", dir, Screen::none);
   EXPECT_EQ(r.status, 1);
   EXPECT_EQ(r.err, "ossa: error: cannot open a window (no display?)\n");
 }
 
 TEST(ViewWindow, ScriptedSessionShowsCharacterHudAndClipChange) {
-  const std::string prefix = displayPrefix();
-  if (prefix == "!") GTEST_SKIP() << "no DISPLAY and no xvfb-run";
+  requireXTools(false);
   if (!ossa::gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
   const fs::path dir = outDir("session");
   const fs::path shots = dir / "shots";
@@ -197,7 +219,7 @@ TEST(ViewWindow, ScriptedSessionShowsCharacterHudAndClipChange) {
                                        "5.0 screenshot\n";
   RunResult r = runOssa("view " + quote(model()) + " --size 640x480 --script " + quote((dir / "script.txt").string()) +
                             " --exit-after 6 --screenshot-dir " + quote(shots.string()),
-                        dir, prefix);
+                        dir, Screen::x);
   ASSERT_EQ(r.status, 0) << "stderr:\n" << r.err << "stdout:\n" << r.out;
   EXPECT_EQ(r.err.find("ossa: error"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("ossa: clip '"), std::string::npos) << r.out;  // N changed the clip
@@ -227,8 +249,7 @@ TEST(ViewWindow, ScriptedSessionShowsCharacterHudAndClipChange) {
 // Issue 7's viewer soak: 50 window resizes and a minimize/restore, then the
 // viewer still draws the character at the final size.
 TEST(ViewWindow, SurvivesFiftyResizesAndAMinimize) {
-  const std::string prefix = displayPrefix();
-  if (prefix == "!") GTEST_SKIP() << "no DISPLAY and no xvfb-run";
+  requireXTools(false);
   if (!ossa::gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
   const fs::path dir = outDir("resize_soak");
   const fs::path shots = dir / "shots";
@@ -244,7 +265,7 @@ TEST(ViewWindow, SurvivesFiftyResizesAndAMinimize) {
   script.close();
   RunResult r = runOssa("view " + quote(model()) + " --size 640x480 --script " + quote((dir / "script.txt").string()) +
                             " --exit-after " + std::to_string(t + 2.0) + " --screenshot-dir " + quote(shots.string()),
-                        dir, prefix);
+                        dir, Screen::x);
   ASSERT_EQ(r.status, 0) << "stderr:\n" << r.err << "stdout:\n" << r.out;
   EXPECT_EQ(r.err.find("ossa: error"), std::string::npos) << r.err;
   const fs::path a = shots / "ossa_screenshot_0000.png";
@@ -256,12 +277,12 @@ TEST(ViewWindow, SurvivesFiftyResizesAndAMinimize) {
 }
 
 // The minimized path for real: Xvfb alone has no window manager, so
-// glfwIconifyWindow would do nothing. This test starts its own Xvfb with
-// openbox (installed by scripts/setup.sh), minimizes the viewer, checks that it
-// stops drawing, restores it and checks that it draws the character again.
+// glfwIconifyWindow would do nothing. This test runs on its own Xvfb with
+// openbox, ready before the viewer starts (x-session.sh --wm: openbox has
+// mapped a probe window), minimizes the viewer, checks that it stops drawing,
+// restores it and checks that it draws the character again.
 TEST(ViewWindow, MinimizedWindowStopsDrawingAndRestores) {
-  ASSERT_TRUE(haveXvfbRun()) << "xvfb-run is missing (scripts/setup.sh installs it)";
-  ASSERT_EQ(std::system("command -v openbox >/dev/null 2>&1"), 0) << "openbox is missing (scripts/setup.sh installs it)";
+  requireXTools(true);
   if (!ossa::gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
   const fs::path dir = outDir("minimize");
   const fs::path shots = dir / "shots";
@@ -269,24 +290,9 @@ TEST(ViewWindow, MinimizedWindowStopsDrawingAndRestores) {
   std::ofstream(dir / "script.txt") << "1.0 minimize\n"
                                        "2.0 restore\n"
                                        "3.0 screenshot\n";
-  // The window manager must be up before the viewer maps its window.
-  const std::string prefix =
-      "xvfb-run -a -s '-screen 0 1280x1024x24' sh -c 'openbox >/dev/null 2>&1 & "
-      "for i in $(seq 50); do xprop -root _NET_SUPPORTING_WM_CHECK 2>/dev/null | grep -q window && break; sleep 0.1; done; exec \"$0\" \"$@\"'";
-  // GLFW 3.3 on X11 can spin forever in glfwCreateWindow waiting for a
-  // VisibilityNotify that a window manager which has just started never sends
-  // (glfw/glfw#1855; seen once here in ~20 runs, with the viewer's stack in
-  // waitForVisibilityNotify). That is the window system, not the viewer: such a
-  // run times out, and the test tries again with a fresh Xvfb and openbox.
-  RunResult r;
-  for (int attempt = 1; attempt <= 3; ++attempt) {
-    r = runOssa("-v view " + quote(model()) + " --size 640x480 --script " + quote((dir / "script.txt").string()) +
-                    " --exit-after 4 --screenshot-dir " + quote(shots.string()),
-                dir, prefix);
-    if (r.status != kTimedOut) break;
-    std::fprintf(stderr, "ViewWindow.MinimizedWindowStopsDrawingAndRestores: attempt %d timed out, stderr:\n%s\n", attempt,
-                 r.err.c_str());
-  }
+  RunResult r = runOssa("-v view " + quote(model()) + " --size 640x480 --script " + quote((dir / "script.txt").string()) +
+                            " --exit-after 4 --screenshot-dir " + quote(shots.string()),
+                        dir, Screen::x_wm);
   ASSERT_EQ(r.status, 0) << "stderr:\n" << r.err << "stdout:\n" << r.out;
   EXPECT_EQ(r.err.find("ossa: error"), std::string::npos) << r.err;
   const std::size_t minimized = r.err.find("view: minimized, not drawing");
@@ -300,4 +306,18 @@ TEST(ViewWindow, MinimizedWindowStopsDrawingAndRestores) {
   EXPECT_EQ(s.img.width, 640);
   EXPECT_EQ(s.img.height, 480);
   EXPECT_GT(characterPixels(s), 500) << "the character is drawn again after the restore";
+}
+
+// A window manager that takes the viewer's map request and never maps the
+// window (one still starting up, or a stuck one). GLFW 3.3 would wait for the
+// window's VisibilityNotify forever; the viewer gives up after its window-system
+// deadline with one error line and exit status 1 (app/window_deadline.hpp).
+TEST(ViewWindow, WindowManagerThatNeverMapsIsOneErrorLineNotAHang) {
+  requireXTools(false);
+  const fs::path dir = outDir("stuck_wm");
+  RunResult r = runOssa("view " + quote(model()) + " --exit-after 60", dir, Screen::stuck_wm);
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_EQ(r.err,
+            "ossa: error: the window system did not answer within 20 s: creating and showing the window (is a window "
+            "manager running and mapping windows?)\n");
 }

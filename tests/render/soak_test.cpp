@@ -1,12 +1,13 @@
 // Soak: 5000 headless frames of 16 characters. Resident memory must not grow
 // by more than 1 MiB after warm-up, the validation layer stays silent and
-// frame times stay stable. Under ASan (CI's second pass) the same frames run
+// frame times stay stable (CPU time of the whole process per frame, so that
+// other processes on a busy machine do not count). Under ASan (CI's second pass) the same frames run
 // with LeakSanitizer and ASan as the memory checks.
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <chrono>
 #include <fstream>
+#include <time.h>
 #include <unistd.h>
 
 #include "ossa/anim/systems.hpp"
@@ -23,6 +24,14 @@ long residentBytes() {
   long pages = 0, resident = 0;
   f >> pages >> resident;
   return resident * sysconf(_SC_PAGESIZE);
+}
+
+/// CPU seconds of every thread of this process (lavapipe's rasterizer threads
+/// included); unlike wall time it does not grow when other programs load the machine.
+double processCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + double(ts.tv_nsec) * 1e-9;
 }
 
 double median(std::vector<double> v) {
@@ -56,7 +65,7 @@ TEST(Soak, FiveThousandFramesOfSixteenCharacters) {
   std::vector<double> times;
   times.reserve(kFrames);
   for (int f = 0; f < kFrames; ++f) {
-    const auto t0 = std::chrono::steady_clock::now();
+    const double t0 = processCpuSeconds();
     updateScene(world, 1.0f / 60.0f);
     if (f % 500 == 250) {
       // Switch clips now and then: crossfades must not leak either.
@@ -64,7 +73,7 @@ TEST(Soak, FiveThousandFramesOfSixteenCharacters) {
     }
     // Read back every 100th frame (the readback path is part of the soak).
     ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, cam, 96, 96, f % 100 == 0 ? &img : nullptr).ok()) << f;
-    times.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    times.push_back(processCpuSeconds() - t0);
     if (f >= kWarmup && f % 50 == 0) rss.push_back(residentBytes());
   }
   gpu->waitIdle();
@@ -84,7 +93,7 @@ TEST(Soak, FiveThousandFramesOfSixteenCharacters) {
   const std::vector<double> early(times.begin() + kWarmup, times.begin() + kWarmup + window);
   const std::vector<double> late(times.end() - window, times.end());
   const double me = median(early), ml = median(late);
-  std::printf("soak: rss growth %ld bytes, median frame %.3f ms early, %.3f ms late\n", growth, me * 1e3, ml * 1e3);
+  std::printf("soak: rss growth %ld bytes, median frame %.3f ms CPU early, %.3f ms CPU late\n", growth, me * 1e3, ml * 1e3);
   EXPECT_LT(ml, me * 2.0) << "frame time drifted from " << me << " s to " << ml << " s";
   test::expectNoValidationMessages(*gpu);
 }
