@@ -1,7 +1,12 @@
 # cmake --install: the libraries, public headers, GLSL sources, the ossa
-# program and a CMake package: find_package(Ossa) gives Ossa::engine and Ossa::collada.
+# program and a CMake package: find_package(Ossa) gives Ossa::engine (every
+# module), each module as Ossa::<module> (Ossa::core, Ossa::assets, ...) and Ossa::collada.
 include(CMakePackageConfigHelpers)
-install(TARGETS ossa_engine ossa_collada EXPORT OssaTargets
+set(ossa_module_targets)
+foreach(m ${OSSA_ENGINE_MODULES})
+  list(APPEND ossa_module_targets ossa_${m})
+endforeach()
+install(TARGETS ${ossa_module_targets} ossa_engine ossa_collada EXPORT OssaTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 if(TARGET ossa_collada_plugin)

@@ -4,8 +4,8 @@
 # unloaded time (docs/reliability.md, "Window tests under load").
 #   scripts/window-tests-under-load.sh [RUNS] [BUILD_DIR]
 # Exit status 1 when any run fails or is slower than 3x its unloaded time.
-# Needs a built tree (scripts/setup.sh) and xvfb-run (the script starts the
-# display itself when DISPLAY is unset, as ./ossa.sh test does).
+# Needs a built tree (scripts/setup.sh); each window test starts its own X
+# server (tests/support/x-session.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 RUNS=${1:-20}
@@ -13,9 +13,6 @@ BUILD=${2:-build}
 # Every test that opens a window or starts its own X server and window manager.
 FILTER=${OSSA_WINDOW_TESTS:-'^(ViewWindow|ViewCli)\.|^GpuFailureCli\.FailedSwapchainRecreation'}
 [ -f "$BUILD/CTestTestfile.cmake" ] || { echo "window-tests-under-load: no build in $BUILD (run scripts/setup.sh)" >&2; exit 1; }
-if [ -z "${DISPLAY:-}" ]; then
-  exec xvfb-run -a -s "-screen 0 1280x1024x24" "$0" "$RUNS" "$BUILD"
-fi
 work=$(mktemp -d)
 hogs=()
 cleanup() {

@@ -47,6 +47,12 @@ endif()
 # Architecture: only engine/src/gpu includes Vulkan; importers never do.
 add_test(NAME Arch.OnlyGpuIncludesVulkan
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_vulkan_includes.cmake)
+# Every module includes only the modules it links (the table of engine/CMakeLists.txt).
+get_property(ossa_layers GLOBAL PROPERTY OSSA_ENGINE_LAYERS)
+string(REPLACE ";" "\\;" ossa_layers_arg "${ossa_layers}")
+add_test(NAME Arch.ModuleIncludes
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} "-DLAYERS=${ossa_layers_arg}"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_layering.cmake)
 
 # The README's C++ example runs and writes a non-blank frame.
 if(TARGET ossa_example_crowd)

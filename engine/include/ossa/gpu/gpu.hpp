@@ -16,7 +16,7 @@
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
-#include "ossa/render/handles.hpp"
+#include "ossa/core/handles.hpp"
 
 struct GLFWwindow;
 

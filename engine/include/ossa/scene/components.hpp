@@ -8,7 +8,7 @@
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/ecs/entity.hpp"
-#include "ossa/render/handles.hpp"
+#include "ossa/core/handles.hpp"
 
 namespace ossa {
 
