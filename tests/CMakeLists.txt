@@ -49,7 +49,7 @@ add_test(NAME Arch.OnlyGpuIncludesVulkan
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_vulkan_includes.cmake)
 # Every module includes only the modules it links (the table of engine/CMakeLists.txt).
 get_property(ossa_layers GLOBAL PROPERTY OSSA_ENGINE_LAYERS)
-string(REPLACE ";" "\\;" ossa_layers_arg "${ossa_layers}")
+string(REPLACE ";" "|" ossa_layers_arg "${ossa_layers}")
 add_test(NAME Arch.ModuleIncludes
   COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} "-DLAYERS=${ossa_layers_arg}"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_layering.cmake)

@@ -1,9 +1,9 @@
 cmake_minimum_required(VERSION 3.25)
 # Arch.ModuleIncludes: every engine module includes only its own headers and
 # those of the modules it links (engine/CMakeLists.txt passes the table as
-# LAYERS="core:;ecs:core;..."), and every importer only ossa/assets, ossa/core
+# LAYERS="core:|ecs:core|..."), and every importer only ossa/assets, ossa/core
 # and its own headers. Fails with each offending file, line and include.
-string(REPLACE ";" "|" layers_rx "${LAYERS}")
+string(REPLACE "|" ";" LAYERS "${LAYERS}")
 set(bad)
 function(check_dir dir allowed)
   file(GLOB_RECURSE files ${dir}/*.hpp ${dir}/*.cpp)
