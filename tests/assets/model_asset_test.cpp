@@ -73,6 +73,39 @@ TEST(ModelAssetValidateOk, AcceptsAValidAsset) {
 
 TEST(ModelAssetValidateOk, AcceptsAnEmptyAsset) { EXPECT_TRUE(ModelAsset{}.validate().ok()); }
 
+TEST(ModelAssetValidateOk, AcceptsMaterialBounds) {
+  auto a = validAsset();
+  MaterialData& m = a.materials[0];
+  m.model = ShadingModel::blinn;
+  m.specular = vec3(0.0f, 1.0f, kMaxColorComponent);
+  m.emission = vec3(kMaxColorComponent, 0.0f, 2.5f);  // HDR emission is allowed
+  m.shininess = kMaxShininess;
+  m.opacity = 0.0f;
+  m.alpha_mode = AlphaMode::blend;
+  m.alpha_cutoff = 1.0f;
+  auto st = a.validate();
+  EXPECT_TRUE(st.ok()) << st.error().str();
+  m.shininess = 0.0f;
+  m.opacity = 1.0f;
+  m.alpha_cutoff = 0.0f;
+  st = a.validate();
+  EXPECT_TRUE(st.ok()) << st.error().str();
+}
+
+TEST(MaterialData, DefaultsAreAnOpaqueWhiteLambert) {
+  const MaterialData m;
+  EXPECT_EQ(m.model, ShadingModel::lambert);
+  EXPECT_EQ(m.specular, vec3(0.0f));
+  EXPECT_EQ(m.emission, vec3(0.0f));
+  EXPECT_EQ(m.opacity, 1.0f);
+  EXPECT_EQ(m.alpha_mode, AlphaMode::opaque);
+  EXPECT_EQ(m.alpha_cutoff, 0.5f);
+  EXPECT_STREQ(shadingModelName(ShadingModel::phong), "phong");
+  EXPECT_STREQ(shadingModelName(ShadingModel::constant), "constant");
+  EXPECT_STREQ(alphaModeName(AlphaMode::mask), "mask");
+  EXPECT_STREQ(alphaModeName(AlphaMode::blend), "blend");
+}
+
 TEST(ModelAssetValidateOk, AcceptsEmptyOptionalStreams) {
   auto a = validAsset();
   a.meshes[0].uvs.clear();
@@ -117,6 +150,20 @@ const Violation kViolations[] = {
   {"max influences", [](ModelAsset& a) { a.meshes[0].max_influences = 5; }, "max_influences"},
   {"image range", [](ModelAsset& a) { a.materials[0].image = 1; }, "material 0 'skin': image 1"},
   {"base colour", [](ModelAsset& a) { a.materials[0].base_color.r = kNaN; }, "base_color"},
+  {"specular NaN", [](ModelAsset& a) { a.materials[0].specular.g = kNaN; }, "material 0 'skin': specular is not finite"},
+  {"specular negative", [](ModelAsset& a) { a.materials[0].specular.b = -0.5f; }, "specular component 2 = -0.5 is outside"},
+  {"emission Inf", [](ModelAsset& a) { a.materials[0].emission.r = kInf; }, "emission is not finite"},
+  {"emission huge", [](ModelAsset& a) { a.materials[0].emission.g = 1e30f; }, "emission component 1"},
+  {"shininess NaN", [](ModelAsset& a) { a.materials[0].shininess = kNaN; }, "shininess is not finite"},
+  {"shininess negative", [](ModelAsset& a) { a.materials[0].shininess = -1.0f; }, "shininess -1 is outside 0..4096"},
+  {"shininess huge", [](ModelAsset& a) { a.materials[0].shininess = 5000.0f; }, "shininess 5000 is outside"},
+  {"opacity above 1", [](ModelAsset& a) { a.materials[0].opacity = 1.5f; }, "opacity 1.5 is outside 0..1"},
+  {"opacity negative", [](ModelAsset& a) { a.materials[0].opacity = -0.1f; }, "opacity -0.1"},
+  {"opacity NaN", [](ModelAsset& a) { a.materials[0].opacity = kNaN; }, "opacity is not finite"},
+  {"alpha cutoff", [](ModelAsset& a) { a.materials[0].alpha_cutoff = 2.0f; }, "alpha_cutoff 2 is outside 0..1"},
+  {"alpha cutoff NaN", [](ModelAsset& a) { a.materials[0].alpha_cutoff = kNaN; }, "alpha_cutoff is not finite"},
+  {"shading model", [](ModelAsset& a) { a.materials[0].model = static_cast<ShadingModel>(9); }, "shading model 9"},
+  {"alpha mode", [](ModelAsset& a) { a.materials[0].alpha_mode = static_cast<AlphaMode>(7); }, "alpha mode 7"},
   {"image bytes", [](ModelAsset& a) { a.images[0].found = true; a.images[0].width = 2; a.images[0].height = 2; }, "image 0 'tex'"},
   {"parent order", [](ModelAsset& a) { a.skeleton.parents[1] = 1; }, "joint 1 'arm' has parent 1"},
   {"parent forward", [](ModelAsset& a) { a.skeleton.parents[0] = 1; }, "joint 0 'root' has parent 1"},

@@ -1,6 +1,7 @@
 #include "ossa/assets/model_asset.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace ossa {
@@ -137,7 +138,65 @@ Status validateClip(std::size_t ci, const ClipData& c, const SkeletonData& s) {
   return {};
 }
 
+std::string num(float v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", static_cast<double>(v));
+  return buf;
+}
+
+Status checkColor(const vec3& c, const char* what, const std::string& label) {
+  if (!finite(c)) return bad(label + ": " + what + " is not finite");
+  for (int k = 0; k < 3; ++k)
+    if (c[k] < 0.0f || c[k] > kMaxColorComponent)
+      return bad(label + ": " + what + " component " + std::to_string(k) + " = " + num(c[k]) + " is outside 0.." +
+                 num(kMaxColorComponent));
+  return {};
+}
+
+Status checkRange(float v, float lo, float hi, const char* what, const std::string& label) {
+  if (!finite(v)) return bad(label + ": " + what + " is not finite");
+  if (v < lo || v > hi)
+    return bad(label + ": " + what + " " + num(v) + " is outside " + num(lo) + ".." + num(hi));
+  return {};
+}
+
+Status validateMaterial(std::size_t i, const MaterialData& m, std::size_t images) {
+  const std::string label = "material " + std::to_string(i) + " '" + m.name + "'";
+  if (m.image < -1 || m.image >= static_cast<std::int32_t>(images))
+    return bad(label + ": image " + std::to_string(m.image) + " is out of range (" + std::to_string(images) + " images)");
+  if (!finite(m.base_color)) return bad(label + ": base_color is not finite");
+  if (static_cast<unsigned>(m.model) > static_cast<unsigned>(ShadingModel::blinn))
+    return bad(label + ": shading model " + std::to_string(static_cast<unsigned>(m.model)) + " is not a ShadingModel");
+  if (static_cast<unsigned>(m.alpha_mode) > static_cast<unsigned>(AlphaMode::blend))
+    return bad(label + ": alpha mode " + std::to_string(static_cast<unsigned>(m.alpha_mode)) + " is not an AlphaMode");
+  OSSA_TRY(checkColor(m.specular, "specular", label));
+  OSSA_TRY(checkColor(m.emission, "emission", label));
+  OSSA_TRY(checkRange(m.shininess, 0.0f, kMaxShininess, "shininess", label));
+  OSSA_TRY(checkRange(m.opacity, 0.0f, 1.0f, "opacity", label));
+  OSSA_TRY(checkRange(m.alpha_cutoff, 0.0f, 1.0f, "alpha_cutoff", label));
+  return {};
+}
+
 }  // namespace
+
+const char* shadingModelName(ShadingModel model) {
+  switch (model) {
+    case ShadingModel::constant: return "constant";
+    case ShadingModel::lambert: return "lambert";
+    case ShadingModel::phong: return "phong";
+    case ShadingModel::blinn: return "blinn";
+  }
+  return "unknown";
+}
+
+const char* alphaModeName(AlphaMode mode) {
+  switch (mode) {
+    case AlphaMode::opaque: return "opaque";
+    case AlphaMode::mask: return "mask";
+    case AlphaMode::blend: return "blend";
+  }
+  return "unknown";
+}
 
 std::int32_t SkeletonData::find(std::string_view name) const {
   for (std::size_t i = 0; i < names.size(); ++i)
@@ -148,13 +207,7 @@ std::int32_t SkeletonData::find(std::string_view name) const {
 Status ModelAsset::validate() const {
   OSSA_TRY(validateSkeleton(skeleton));
   for (std::size_t i = 0; i < meshes.size(); ++i) OSSA_TRY(validateMesh(i, meshes[i], *this));
-  for (std::size_t i = 0; i < materials.size(); ++i) {
-    const MaterialData& m = materials[i];
-    if (m.image < -1 || m.image >= static_cast<std::int32_t>(images.size()))
-      return bad("material " + std::to_string(i) + " '" + m.name + "': image " + std::to_string(m.image) +
-                 " is out of range (" + std::to_string(images.size()) + " images)");
-    if (!finite(m.base_color)) return bad("material " + std::to_string(i) + " '" + m.name + "': base_color is not finite");
-  }
+  for (std::size_t i = 0; i < materials.size(); ++i) OSSA_TRY(validateMaterial(i, materials[i], images.size()));
   for (std::size_t i = 0; i < images.size(); ++i) {
     const ImageData& im = images[i];
     if (im.found && (im.width <= 0 || im.height <= 0 ||

@@ -104,13 +104,54 @@ struct ImageData {
   std::vector<std::uint8_t> rgba;   ///< width * height * 4 bytes, row 0 at the top
 };
 
-/// A surface: base colour times an optional texture.
+/// How a surface is lit: COLLADA's profile_COMMON techniques.
+///   constant: unlit, colour = base_color x texture (COLLADA <constant> has no
+///             diffuse: the importer fills base_color/image from its <emission>).
+///   lambert:  emission + diffuse x N.L.
+///   phong, blinn: lambert + specular x (N.H)^shininess (both drawn as
+///             Blinn-Phong; `shininess` is already converted, see below).
+enum class ShadingModel : std::uint8_t { constant, lambert, phong, blinn };
+
+/// How a surface's alpha (texture alpha x opacity) is used.
+///   opaque: alpha is ignored, the surface is drawn fully covering.
+///   mask:   alpha-tested (cutout): texels with alpha < alpha_cutoff are
+///           discarded, the rest drawn opaque; no sorting needed.
+///   blend:  alpha-blended over what is behind, drawn back to front after the opaque pass.
+enum class AlphaMode : std::uint8_t { opaque, mask, blend };
+
+/// Largest shininess an importer produces and validate() accepts.
+inline constexpr float kMaxShininess = 4096.0f;
+/// Largest colour component of specular/emission (half-float max) validate() accepts.
+inline constexpr float kMaxColorComponent = 65504.0f;
+
+/// A surface: base colour times an optional texture, lit by `model`.
+/// Fragment colour (what a renderer draws):
+///   albedo = base_color.rgb x texture.rgb
+///   colour = emission + (model == constant ? albedo : lit(albedo, specular, shininess))
+///   alpha  = texture.a x opacity, used as `alpha_mode` says.
 struct MaterialData {
   std::string name;
-  vec4 base_color{1.0f};        ///< linear RGBA
+  vec4 base_color{1.0f};        ///< linear RGBA diffuse (constant: emission) colour; its alpha is
+                                ///< the file's and is not coverage (COLLADA's is `opacity`)
   std::int32_t image = -1;      ///< index into ModelAsset::images, -1 = none
   std::string texture;          ///< the texture's image name or file, for inspect
+  ShadingModel model = ShadingModel::lambert;  ///< the technique; default lambert (also when the file has none)
+  vec3 specular{0.0f};          ///< linear RGB specular colour, each in [0, kMaxColorComponent];
+                                ///< default black (no highlight; constant and lambert keep it black)
+  float shininess = 32.0f;      ///< Blinn-Phong exponent (N.H)^shininess, in [0, kMaxShininess];
+                                ///< COLLADA <blinn> as written, <phong> (R.V)^s as 4s (a similar
+                                ///< highlight size with the half vector); default 32 (unused while specular is black)
+  vec3 emission{0.0f};          ///< linear RGB emitted colour, added unlit, each in [0, kMaxColorComponent];
+                                ///< default black (and black for constant, whose emission is base_color)
+  float opacity = 1.0f;         ///< coverage in [0, 1] from <transparent> x <transparency> per the
+                                ///< opaque mode (1 = opaque); multiplies texture alpha; default 1
+  AlphaMode alpha_mode = AlphaMode::opaque;  ///< default opaque; see docs/collada.md for the rules
+  float alpha_cutoff = 0.5f;    ///< mask: alpha below this is discarded; in [0, 1], default 0.5
 };
+
+/// Lower-case name of a shading model / alpha mode ("blinn", "mask"), for inspect and messages.
+const char* shadingModelName(ShadingModel model);
+const char* alphaModeName(AlphaMode mode);
 
 /// Everything an importer read from one file.
 struct ModelAsset {
