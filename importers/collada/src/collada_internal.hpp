@@ -335,7 +335,15 @@ Result<Scene> buildScene(Doc& doc);
 // ---- animation -------------------------------------------------------------
 Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton, ModelAsset& asset);
 
-// ---- materials -------------------------------------------------------------
+// ---- materials and images ----------------------------------------------------
+/// The text of an element without leading and trailing white space.
+std::string trimmedText(pugi::xml_node node);
+/// <image> element -> index into ModelAsset::images, for the images read so far.
+using ImageIndex = std::unordered_map<const void*, std::int32_t>;
+/// The index of `image` in asset.images, reading (and, with load_images,
+/// decoding) it on first use. Missing or refused files are warnings: the
+/// ImageData is kept with found = false.
+std::int32_t imageFor(Doc& doc, pugi::xml_node image, ModelAsset& asset, ImageIndex& cache);
 /// Reads every <material> (and the images they use) into the asset; returns
 /// material element -> index.
 std::unordered_map<const void*, std::int32_t> readMaterials(Doc& doc, ModelAsset& asset);

@@ -1,150 +1,52 @@
-// Materials: <material> -> <instance_effect> -> profile_COMMON diffuse colour or
-// texture (1.4 sampler2D/surface/init_from, 1.5 instance_image, or a direct
-// image id), and the images they use, resolved safely relative to the file.
+// Materials: <material> -> <instance_effect> -> the profile_COMMON technique
+// (constant, lambert, phong, blinn): diffuse colour or texture (1.4 sampler2D/
+// surface/init_from, 1.5 instance_image, or a direct image id), specular,
+// shininess, emission, <transparent>/<transparency>, and from those and the
+// texture's alpha channel the alpha mode. The rules are in docs/collada.md
+// ("Materials"); hostile values are warnings with a fallback, never errors.
 #include "collada_internal.hpp"
 
 #include <algorithm>
-#include <cctype>
+#include <cstdio>
 #include <cstring>
-#include <system_error>
-
-#include "ossa/assets/image_io.hpp"
 
 namespace ossa::collada {
 namespace {
 
-namespace fs = std::filesystem;
-
-std::string text(pugi::xml_node n) {
-  std::string s = n.child_value();
-  std::size_t b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return {};
-  std::size_t e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
-
-std::string percentDecode(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  auto hex = [](char c) -> int {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-  };
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
-      out += static_cast<char>(hex(s[i + 1]) * 16 + hex(s[i + 2]));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
-
-bool iequals(std::string_view a, std::string_view b) {
-  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
-           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-         });
-}
-
-/// `rel` below `dir`, matching each component case-insensitively when the exact one is missing.
-fs::path caseInsensitive(const fs::path& dir, const fs::path& rel) {
-  fs::path cur = dir;
-  std::error_code ec;
-  for (const fs::path& part : rel) {
-    fs::path exact = cur / part;
-    if (fs::exists(exact, ec)) {
-      cur = exact;
-      continue;
-    }
-    bool found = false;
-    for (fs::directory_iterator it(cur, ec), end; !ec && it != end; it.increment(ec)) {
-      if (iequals(it->path().filename().string(), part.string())) {
-        cur = it->path();
-        found = true;
-        break;
-      }
-    }
-    if (!found) return dir / rel;
-  }
-  return cur;
-}
-
-struct Resolved {
-  fs::path path;
-  bool refused = false;
-  std::string why;
+/// An effect being read: where its <newparam>s are, and the label for messages.
+struct EffectScope {
+  pugi::xml_node effect;
+  pugi::xml_node profile;  ///< <profile_COMMON>
+  std::string label;       ///< "material 'x'"
 };
 
-Resolved resolveUri(const Doc& doc, std::string uri) {
-  Resolved r;
-  if (uri.rfind("file://", 0) == 0) {
-    uri = uri.substr(7);
-    if (uri.rfind("localhost/", 0) == 0) uri = uri.substr(9);
-  }
-  uri = percentDecode(uri);
-  std::replace(uri.begin(), uri.end(), '\\', '/');
-  if (uri.size() >= 3 && uri[0] == '/' && std::isalpha(static_cast<unsigned char>(uri[1])) && uri[2] == ':') uri = uri.substr(1);
-  const bool drive = uri.size() >= 2 && std::isalpha(static_cast<unsigned char>(uri[0])) && uri[1] == ':';
-  const fs::path dir = doc.file.parent_path().empty() ? fs::path(".") : doc.file.parent_path();
-  fs::path rel = fs::path(uri).lexically_normal();
-  const bool absolute = drive || (!uri.empty() && uri[0] == '/');
-  const bool climbs = !absolute && !rel.empty() && *rel.begin() == "..";
-  if (absolute || climbs) {
-    if (doc.options->allow_outside_paths && !drive) {
-      r.path = absolute ? rel : (dir / rel).lexically_normal();
-      return r;
-    }
-    // Refused; the file of the same name beside the model is still safe to try.
-    r.refused = true;
-    r.why = absolute ? "is absolute" : "leaves the model's folder";
-    fs::path name = fs::path(uri).filename();
-    r.path = name.empty() ? fs::path() : caseInsensitive(dir, name);
-    return r;
-  }
-  r.path = caseInsensitive(dir, rel);
-  return r;
+/// What <transparent>/<transparency> say about a material.
+struct Coverage {
+  bool declared = false;  ///< the technique has <transparent> or <transparency>
+  float opacity = 1.0f;   ///< by the COLLADA formulas, in [0, 1]
+};
+
+/// COLLADA's <transparent opaque="..."> modes (A_ZERO and RGB_ONE are 1.5's).
+enum class OpaqueMode : std::uint8_t { a_one, rgb_zero, a_zero, rgb_one };
+
+/// What a texture's alpha channel holds.
+enum class TextureAlpha : std::uint8_t { unknown, opaque, binary, smooth };
+
+constexpr float kOpaque = 1.0f - 0.5f / 255.0f;  ///< opacity at least this is opaque
+constexpr float kInvisible = 0.5f / 255.0f;      ///< opacity at most this is invisible
+constexpr std::uint8_t kAlphaClear = 12;         ///< texels with alpha <= this (~0.05) are clear
+constexpr std::uint8_t kAlphaSolid = 243;        ///< texels with alpha >= this (~0.95) are solid
+constexpr std::size_t kSoftEdgePercent = 10;     ///< binary: at most this % of the non-solid texels are partial
+
+std::string num(float v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", static_cast<double>(v));
+  return buf;
 }
 
-std::int32_t imageFor(Doc& doc, pugi::xml_node image, ModelAsset& asset, std::unordered_map<const void*, std::int32_t>& cache) {
-  auto it = cache.find(image.internal_object());
-  if (it != cache.end()) return it->second;
-  ImageData img;
-  img.name = attr(image, "id").value();
-  pugi::xml_node init = image.child("init_from");
-  img.uri = init.child("ref") ? text(init.child("ref")) : text(init);
-  if (img.uri.empty()) {
-    doc.warn("image '" + img.name + "' has no file name (<init_from>); the material keeps its colour");
-  } else {
-    Resolved r = resolveUri(doc, img.uri);
-    img.resolved = r.path;
-    std::error_code ec;
-    const bool exists = !r.path.empty() && fs::is_regular_file(r.path, ec);
-    if (r.refused)
-      doc.warn("image '" + img.name + "': the path '" + img.uri + "' " + r.why +
-               " and is refused (pass allow_outside_paths to allow it)" +
-               (exists ? "; the file of that name beside the model is used" : ""));
-    if (!exists) {
-      if (!r.refused) doc.warn("image '" + img.name + "': file '" + img.uri + "' not found; the material keeps its colour");
-    } else if (doc.options->load_images) {
-      auto loaded = loadImage(r.path, doc.options->max_image_pixels);
-      if (!loaded) {
-        doc.warn("image '" + img.name + "': " + loaded.error().str() + "; the material keeps its colour");
-      } else {
-        ImageData& d = *loaded;
-        img.width = d.width;
-        img.height = d.height;
-        img.rgba = std::move(d.rgba);
-        img.found = true;
-      }
-    }
-  }
-  auto index = static_cast<std::int32_t>(asset.images.size());
-  asset.images.push_back(std::move(img));
-  cache.emplace(image.internal_object(), index);
-  return index;
+/// A warning at `node`: "FILE:LINE: ELEMENT: material 'x': message".
+void warnAt(Doc& doc, pugi::xml_node node, const EffectScope& s, const std::string& message) {
+  doc.warn(doc.error(node, Errc::invalid_data, s.label + ": " + message).str());
 }
 
 pugi::xml_node findNewparam(pugi::xml_node effect, pugi::xml_node profile, std::string_view sid) {
@@ -161,11 +63,11 @@ pugi::xml_node textureImage(Doc& doc, pugi::xml_node effect, pugi::xml_node prof
     pugi::xml_node sampler = np.child("sampler2D");
     if (!sampler) return {};
     if (pugi::xml_node ii = sampler.child("instance_image")) return doc.byId(attr(ii, "url").value());
-    std::string surfaceSid = text(sampler.child("source"));
+    std::string surfaceSid = trimmedText(sampler.child("source"));
     pugi::xml_node snp = findNewparam(effect, profile, surfaceSid);
     if (pugi::xml_node surface = snp.child("surface")) {
       pugi::xml_node init = surface.child("init_from");
-      std::string id = init.child("ref") ? text(init.child("ref")) : text(init);
+      std::string id = init.child("ref") ? trimmedText(init.child("ref")) : trimmedText(init);
       return doc.byId(id);
     }
     return {};
@@ -174,50 +76,294 @@ pugi::xml_node textureImage(Doc& doc, pugi::xml_node effect, pugi::xml_node prof
   return direct && std::strcmp(direct.name(), "image") == 0 ? direct : pugi::xml_node();
 }
 
+// ---- values ------------------------------------------------------------------
+
+/// The element holding a value's numbers: `holder`'s <color>/<float> (`direct`),
+/// or the value of the <newparam> its <param ref="..."> names. Empty when absent.
+pugi::xml_node valueElement(Doc& doc, const EffectScope& s, pugi::xml_node holder, const char* direct) {
+  if (pugi::xml_node d = childNamed(holder, direct)) return d;
+  pugi::xml_node param = childNamed(holder, "param");
+  if (!param) return {};
+  pugi::xml_node np = findNewparam(s.effect, s.profile, attrValue(param, "ref"));
+  for (pugi::xml_node v = np.first_child(); v; v = v.next_sibling())
+    if (nameIs(v.name(), "float") || nameIs(v.name(), "float3") || nameIs(v.name(), "float4")) return v;
+  warnAt(doc, param, s, std::string("<param ref=\"") + attrValue(param, "ref") + "\"> names no <newparam> with a value");
+  return {};
+}
+
+/// The min..max numbers of `holder`'s value into `out`; false when absent or
+/// unreadable (a warning then says that `fallback` is used).
+bool readNumbers(Doc& doc, const EffectScope& s, pugi::xml_node holder, const char* direct, std::size_t min,
+                 std::size_t max, std::vector<float>& out, const std::string& fallback) {
+  pugi::xml_node value = valueElement(doc, s, holder, direct);
+  if (!value) return false;
+  const std::string what = std::string("<") + holder.name() + ">";
+  if (Status st = parseFloats(doc, value, -1, out); !st.ok()) {
+    Error e = st.error();
+    e.message = s.label + ": " + what + ": " + e.message + "; " + fallback + " is used";
+    doc.warn(e.str());
+    return false;
+  }
+  if (out.size() < min || out.size() > max) {
+    warnAt(doc, value, s, what + " holds " + std::to_string(out.size()) + " numbers, not " + std::to_string(min) +
+                              (min == max ? "" : " or " + std::to_string(max)) + "; " + fallback + " is used");
+    return false;
+  }
+  return true;
+}
+
+/// `holder`'s RGBA colour (3 numbers: alpha 1), or `fallback` (named `name` in warnings).
+vec4 readColor(Doc& doc, const EffectScope& s, pugi::xml_node holder, vec4 fallback, const std::string& name) {
+  std::vector<float> v;
+  if (!holder || !readNumbers(doc, s, holder, "color", 3, 4, v, name)) return fallback;
+  return vec4(v[0], v[1], v[2], v.size() == 4 ? v[3] : 1.0f);
+}
+
+/// `holder`'s number, or `fallback`.
+float readFloat(Doc& doc, const EffectScope& s, pugi::xml_node holder, float fallback) {
+  std::vector<float> v;
+  if (!holder || !readNumbers(doc, s, holder, "float", 1, 1, v, num(fallback))) return fallback;
+  return v[0];
+}
+
+/// `v` clamped into [lo, hi], with a warning at `at` when that changes it.
+float clampValue(Doc& doc, const EffectScope& s, pugi::xml_node at, float v, float lo, float hi) {
+  const float c = std::clamp(v, lo, hi);
+  if (c != v)
+    warnAt(doc, at, s, std::string("<") + at.name() + "> " + num(v) + " is outside " + num(lo) + ".." + num(hi) +
+                           "; " + num(c) + " is used");
+  return c;
+}
+
+/// Each of `v`'s first `n` components clamped into [lo, hi], with one warning when that changes it.
+vec4 clampColor(Doc& doc, const EffectScope& s, pugi::xml_node at, vec4 v, int n, float lo, float hi) {
+  vec4 c = v;
+  for (int k = 0; k < n; ++k) c[k] = std::clamp(v[k], lo, hi);
+  if (c != v)
+    warnAt(doc, at, s, std::string("<") + at.name() + "> has components outside " + num(lo) + ".." + num(hi) +
+                           "; they are clamped");
+  return c;
+}
+
+/// A colour that has no texture form in MaterialData: a <texture> there is a warning.
+vec3 readPlainColor(Doc& doc, const EffectScope& s, pugi::xml_node holder) {
+  if (pugi::xml_node tex = childNamed(holder, "texture"))
+    warnAt(doc, tex, s, std::string("a texture in <") + holder.name() + "> is not supported; black is used");
+  const vec4 c = readColor(doc, s, holder, vec4(0.0f, 0.0f, 0.0f, 1.0f), "black");
+  return vec3(clampColor(doc, s, holder, c, 3, 0.0f, kMaxColorComponent));
+}
+
+/// <shininess> as a Blinn-Phong exponent (a <phong> exponent times 4).
+float readShininess(Doc& doc, const EffectScope& s, pugi::xml_node holder, ShadingModel model) {
+  const float fallback = MaterialData{}.shininess;  // a Blinn-Phong exponent already
+  std::vector<float> n;
+  if (!holder || !readNumbers(doc, s, holder, "float", 1, 1, n, num(fallback))) return fallback;
+  const float v = n[0];
+  if (v < 0.0f) {
+    warnAt(doc, holder, s, "<shininess> " + num(v) + " is negative; " + num(fallback) + " is used");
+    return fallback;
+  }
+  const float exponent = model == ShadingModel::phong ? 4.0f * v : v;
+  if (exponent > kMaxShininess) {
+    warnAt(doc, holder, s, "<shininess> " + num(v) + " is above the largest exponent; " + num(kMaxShininess) + " is used");
+    return kMaxShininess;
+  }
+  return exponent;
+}
+
+// ---- surface -----------------------------------------------------------------
+
+/// The technique element (<phong>, <lambert>, <blinn> or <constant>) and its model.
+pugi::xml_node shadingElement(pugi::xml_node technique, ShadingModel& model) {
+  struct Kind {
+    const char* name;
+    ShadingModel model;
+  };
+  for (Kind k : {Kind{"phong", ShadingModel::phong}, Kind{"lambert", ShadingModel::lambert},
+                 Kind{"blinn", ShadingModel::blinn}, Kind{"constant", ShadingModel::constant}}) {
+    if (pugi::xml_node n = childNamed(technique, k.name)) {
+      model = k.model;
+      return n;
+    }
+  }
+  return {};
+}
+
+/// base_color and image from `holder` (<diffuse>, or <emission> for constant);
+/// returns the texture's <image> element (empty when none).
+pugi::xml_node readBaseColor(Doc& doc, const EffectScope& s, pugi::xml_node holder, ModelAsset& asset,
+                             ImageIndex& images, MaterialData& md) {
+  md.base_color = readColor(doc, s, holder, vec4(1.0f), "white");
+  pugi::xml_node tex = childNamed(holder, "texture");
+  if (!tex) return {};
+  const std::string t = attrValue(tex, "texture");
+  pugi::xml_node image = textureImage(doc, s.effect, s.profile, t);
+  if (!image) {
+    doc.warn(s.label + ": texture '" + t + "' names no image; the material keeps its colour");
+    return {};
+  }
+  md.image = imageFor(doc, image, asset, images);
+  const ImageData& img = asset.images[static_cast<std::size_t>(md.image)];
+  md.texture = img.uri.empty() ? img.name : img.uri;
+  if (!img.found && doc.options->load_images) md.image = -1;
+  return image;
+}
+
+/// Specular, shininess and emission of a lit model (constant's emission is its base colour).
+void readLighting(Doc& doc, const EffectScope& s, pugi::xml_node shading, MaterialData& md) {
+  if (md.model == ShadingModel::constant) return;
+  md.emission = readPlainColor(doc, s, childNamed(shading, "emission"));
+  if (md.model == ShadingModel::lambert) return;
+  md.specular = readPlainColor(doc, s, childNamed(shading, "specular"));
+  md.shininess = readShininess(doc, s, childNamed(shading, "shininess"), md.model);
+}
+
+// ---- transparency ------------------------------------------------------------
+
+OpaqueMode opaqueMode(Doc& doc, const EffectScope& s, pugi::xml_node transparent) {
+  const std::string_view v = attrValue(transparent, "opaque");
+  if (v.empty() || v == "A_ONE") return OpaqueMode::a_one;
+  if (v == "RGB_ZERO") return OpaqueMode::rgb_zero;
+  if (v == "A_ZERO") return OpaqueMode::a_zero;
+  if (v == "RGB_ONE") return OpaqueMode::rgb_one;
+  warnAt(doc, transparent, s, "opaque=\"" + std::string(v) + "\" is not A_ONE, RGB_ZERO, A_ZERO or RGB_ONE; A_ONE is used");
+  return OpaqueMode::a_one;
+}
+
+/// The <transparent> value that is fully opaque in `mode` (at transparency 1).
+vec4 opaqueValue(OpaqueMode mode) {
+  return mode == OpaqueMode::a_one || mode == OpaqueMode::rgb_one ? vec4(1.0f) : vec4(0.0f);
+}
+
+/// COLLADA 1.4.1/1.5 (profile_COMMON, "transparent"): the weight of the
+/// surface's colour over the framebuffer's. RGB modes use the luminance.
+float opacityOf(OpaqueMode mode, vec4 t, float transparency) {
+  const float luminance = 0.212671f * t.r + 0.715160f * t.g + 0.072169f * t.b;
+  switch (mode) {
+    case OpaqueMode::a_one: return t.a * transparency;
+    case OpaqueMode::rgb_zero: return 1.0f - luminance * transparency;
+    case OpaqueMode::a_zero: return 1.0f - t.a * transparency;
+    case OpaqueMode::rgb_one: return luminance * transparency;
+  }
+  return 1.0f;
+}
+
+/// The <transparent> value: its colour, clamped to [0, 1]. A texture is the
+/// diffuse texture's alpha with A_ONE (its per-texel part is texture alpha, so
+/// the value here is white); any other texture is read as opaque (warning).
+vec4 transparentValue(Doc& doc, const EffectScope& s, pugi::xml_node tr, OpaqueMode mode, pugi::xml_node base_image) {
+  if (!tr) return vec4(1.0f);  // <transparency> alone: A_ONE over white, opacity = transparency
+  if (pugi::xml_node tex = childNamed(tr, "texture")) {
+    pugi::xml_node image = textureImage(doc, s.effect, s.profile, attrValue(tex, "texture"));
+    if (image && image == base_image && mode == OpaqueMode::a_one) return vec4(1.0f);
+    warnAt(doc, tex, s, "a <transparent> texture other than the diffuse texture with opaque=\"A_ONE\" is not supported; "
+                        "it is read as opaque");
+    return opaqueValue(mode);
+  }
+  const vec4 c = readColor(doc, s, tr, opaqueValue(mode), "an opaque value");
+  return clampColor(doc, s, tr, c, 4, 0.0f, 1.0f);
+}
+
+Coverage readCoverage(Doc& doc, const EffectScope& s, pugi::xml_node shading, pugi::xml_node base_image) {
+  pugi::xml_node tr = childNamed(shading, "transparent");
+  pugi::xml_node ty = childNamed(shading, "transparency");
+  Coverage c;
+  if (!tr && !ty) return c;
+  c.declared = true;
+  const float transparency = ty ? clampValue(doc, s, ty, readFloat(doc, s, ty, 1.0f), 0.0f, 1.0f) : 1.0f;
+  const OpaqueMode mode = tr ? opaqueMode(doc, s, tr) : OpaqueMode::a_one;
+  c.opacity = std::clamp(opacityOf(mode, transparentValue(doc, s, tr, mode, base_image), transparency), 0.0f, 1.0f);
+  return c;
+}
+
+/// ColladaMaya and the FBX COLLADA exporter write transparency as 1 - opacity
+/// (<transparency>0</transparency> on opaque surfaces). When no material that
+/// declares transparency comes out opaque by the formulas and one comes out
+/// invisible, the file is read that way: each such opacity becomes 1 - opacity.
+void applyInvertedConvention(Doc& doc, std::vector<Coverage>& coverage) {
+  bool invisible = false;
+  for (const Coverage& c : coverage) {
+    if (c.declared && c.opacity >= kOpaque) return;
+    invisible = invisible || (c.declared && c.opacity <= kInvisible);
+  }
+  if (!invisible) return;
+  for (Coverage& c : coverage)
+    if (c.declared) c.opacity = 1.0f - c.opacity;
+  doc.warn("<transparent>/<transparency> make no material opaque and some invisible: the file is read with the "
+           "inverted convention of ColladaMaya and FBX exporters (opacity = 1 - the COLLADA formula)");
+}
+
+// ---- alpha mode --------------------------------------------------------------
+
+TextureAlpha classifyAlpha(const ImageData& img) {
+  if (!img.found) return TextureAlpha::unknown;
+  std::size_t clear = 0, partial = 0;
+  for (std::size_t i = 3; i < img.rgba.size(); i += 4) {
+    const std::uint8_t a = img.rgba[i];
+    if (a <= kAlphaClear)
+      ++clear;
+    else if (a < kAlphaSolid)
+      ++partial;
+  }
+  if (clear + partial == 0) return TextureAlpha::opaque;
+  return partial * 100 <= (clear + partial) * kSoftEdgePercent ? TextureAlpha::binary : TextureAlpha::smooth;
+}
+
+AlphaMode alphaModeOf(float opacity, TextureAlpha texture) {
+  if (opacity < kOpaque || texture == TextureAlpha::smooth) return AlphaMode::blend;
+  return texture == TextureAlpha::binary ? AlphaMode::mask : AlphaMode::opaque;
+}
+
+/// Opacity and alpha mode of every material, once all are read (the convention is the document's).
+void decideAlpha(Doc& doc, std::vector<Coverage>& coverage, ModelAsset& asset) {
+  applyInvertedConvention(doc, coverage);
+  std::unordered_map<std::int32_t, TextureAlpha> seen;
+  for (std::size_t i = 0; i < asset.materials.size(); ++i) {
+    MaterialData& md = asset.materials[i];
+    TextureAlpha texture = TextureAlpha::unknown;
+    if (md.image >= 0) {
+      auto [it, fresh] = seen.try_emplace(md.image, TextureAlpha::unknown);
+      if (fresh) it->second = classifyAlpha(asset.images[static_cast<std::size_t>(md.image)]);
+      texture = it->second;
+    }
+    md.opacity = coverage[i].opacity;
+    md.alpha_mode = alphaModeOf(md.opacity, texture);
+  }
+}
+
+// ---- materials ---------------------------------------------------------------
+
+/// One material's effect into `md`; returns what it says about transparency.
+Coverage readEffect(Doc& doc, pugi::xml_node effect, ModelAsset& asset, ImageIndex& images, MaterialData& md) {
+  EffectScope s{effect, childNamed(effect, "profile_COMMON"), "material '" + md.name + "'"};
+  pugi::xml_node shading = shadingElement(childNamed(s.profile, "technique"), md.model);
+  if (!shading) return {};
+  const bool unlit = md.model == ShadingModel::constant;
+  pugi::xml_node image = readBaseColor(doc, s, childNamed(shading, unlit ? "emission" : "diffuse"), asset, images, md);
+  readLighting(doc, s, shading, md);
+  return readCoverage(doc, s, shading, image);
+}
+
 }  // namespace
 
 std::unordered_map<const void*, std::int32_t> readMaterials(Doc& doc, ModelAsset& asset) {
   std::unordered_map<const void*, std::int32_t> index;
-  std::unordered_map<const void*, std::int32_t> images;
+  ImageIndex images;
+  std::vector<Coverage> coverage;
   for (pugi::xml_node lib : childrenNamed(doc.root, "library_materials")) {
     for (pugi::xml_node mat : childrenNamed(lib, "material")) {
       MaterialData md;
-      md.name = attr(mat, "name").value();
-      if (md.name.empty()) md.name = attr(mat, "id").value();
-      pugi::xml_node effect = doc.byId(mat.child("instance_effect").attribute("url").value());
-      if (!effect) {
+      md.name = attrValue(mat, "name");
+      if (md.name.empty()) md.name = attrValue(mat, "id");
+      pugi::xml_node effect = doc.byId(attrValue(childNamed(mat, "instance_effect"), "url"));
+      if (!effect)
         doc.warn("material '" + md.name + "' has no effect in the file; it is white");
-      } else {
-        pugi::xml_node profile = effect.child("profile_COMMON");
-        pugi::xml_node tech = profile.child("technique");
-        pugi::xml_node shading;
-        for (const char* s : {"phong", "lambert", "blinn", "constant"})
-          if ((shading = tech.child(s))) break;
-        pugi::xml_node diffuse = shading.child("diffuse");
-        if (pugi::xml_node color = diffuse.child("color")) {
-          std::vector<float> v;
-          if (parseFloats(doc, color, -1, v).ok() && v.size() >= 3)
-            md.base_color = vec4(v[0], v[1], v[2], v.size() >= 4 ? v[3] : 1.0f);
-          else
-            doc.warn("material '" + md.name + "': its diffuse colour is not 3 or 4 numbers; white is used");
-        }
-        if (pugi::xml_node tex = diffuse.child("texture")) {
-          std::string_view t = attr(tex, "texture").value();
-          pugi::xml_node image = textureImage(doc, effect, profile, t);
-          if (!image) {
-            doc.warn("material '" + md.name + "': texture '" + std::string(t) + "' names no image; the material keeps its colour");
-          } else {
-            md.image = imageFor(doc, image, asset, images);
-            const ImageData& img = asset.images[static_cast<std::size_t>(md.image)];
-            md.texture = img.uri.empty() ? img.name : img.uri;
-            if (!img.found && doc.options->load_images) md.image = -1;
-          }
-        }
-      }
+      coverage.push_back(effect ? readEffect(doc, effect, asset, images, md) : Coverage{});
       index.emplace(mat.internal_object(), static_cast<std::int32_t>(asset.materials.size()));
       asset.materials.push_back(std::move(md));
     }
   }
+  decideAlpha(doc, coverage, asset);
   return index;
 }
 

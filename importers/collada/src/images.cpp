@@ -1,0 +1,150 @@
+// Images: <image> elements, their URIs resolved safely relative to the file
+// (file://, percent-decoding, backslashes, case-insensitive fallback), decoded.
+#include "collada_internal.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <system_error>
+
+#include "ossa/assets/image_io.hpp"
+
+namespace ossa::collada {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string percentDecode(std::string_view s) {
+  std::string out;
+  out.reserve(s.size());
+  auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+    return -1;
+  };
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
+      out += static_cast<char>(hex(s[i + 1]) * 16 + hex(s[i + 2]));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+bool iequals(std::string_view a, std::string_view b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+/// `rel` below `dir`, matching each component case-insensitively when the exact one is missing.
+fs::path caseInsensitive(const fs::path& dir, const fs::path& rel) {
+  fs::path cur = dir;
+  std::error_code ec;
+  for (const fs::path& part : rel) {
+    fs::path exact = cur / part;
+    if (fs::exists(exact, ec)) {
+      cur = exact;
+      continue;
+    }
+    bool found = false;
+    for (fs::directory_iterator it(cur, ec), end; !ec && it != end; it.increment(ec)) {
+      if (iequals(it->path().filename().string(), part.string())) {
+        cur = it->path();
+        found = true;
+        break;
+      }
+    }
+    if (!found) return dir / rel;
+  }
+  return cur;
+}
+
+struct Resolved {
+  fs::path path;
+  bool refused = false;
+  std::string why;
+};
+
+Resolved resolveUri(const Doc& doc, std::string uri) {
+  Resolved r;
+  if (uri.rfind("file://", 0) == 0) {
+    uri = uri.substr(7);
+    if (uri.rfind("localhost/", 0) == 0) uri = uri.substr(9);
+  }
+  uri = percentDecode(uri);
+  std::replace(uri.begin(), uri.end(), '\\', '/');
+  if (uri.size() >= 3 && uri[0] == '/' && std::isalpha(static_cast<unsigned char>(uri[1])) && uri[2] == ':') uri = uri.substr(1);
+  const bool drive = uri.size() >= 2 && std::isalpha(static_cast<unsigned char>(uri[0])) && uri[1] == ':';
+  const fs::path dir = doc.file.parent_path().empty() ? fs::path(".") : doc.file.parent_path();
+  fs::path rel = fs::path(uri).lexically_normal();
+  const bool absolute = drive || (!uri.empty() && uri[0] == '/');
+  const bool climbs = !absolute && !rel.empty() && *rel.begin() == "..";
+  if (absolute || climbs) {
+    if (doc.options->allow_outside_paths && !drive) {
+      r.path = absolute ? rel : (dir / rel).lexically_normal();
+      return r;
+    }
+    // Refused; the file of the same name beside the model is still safe to try.
+    r.refused = true;
+    r.why = absolute ? "is absolute" : "leaves the model's folder";
+    fs::path name = fs::path(uri).filename();
+    r.path = name.empty() ? fs::path() : caseInsensitive(dir, name);
+    return r;
+  }
+  r.path = caseInsensitive(dir, rel);
+  return r;
+}
+
+}  // namespace
+
+std::string trimmedText(pugi::xml_node n) {
+  std::string s = n.child_value();
+  std::size_t b = s.find_first_not_of(" \t\r\n");
+  if (b == std::string::npos) return {};
+  std::size_t e = s.find_last_not_of(" \t\r\n");
+  return s.substr(b, e - b + 1);
+}
+
+std::int32_t imageFor(Doc& doc, pugi::xml_node image, ModelAsset& asset, ImageIndex& cache) {
+  auto it = cache.find(image.internal_object());
+  if (it != cache.end()) return it->second;
+  ImageData img;
+  img.name = attr(image, "id").value();
+  pugi::xml_node init = image.child("init_from");
+  img.uri = init.child("ref") ? trimmedText(init.child("ref")) : trimmedText(init);
+  if (img.uri.empty()) {
+    doc.warn("image '" + img.name + "' has no file name (<init_from>); the material keeps its colour");
+  } else {
+    Resolved r = resolveUri(doc, img.uri);
+    img.resolved = r.path;
+    std::error_code ec;
+    const bool exists = !r.path.empty() && fs::is_regular_file(r.path, ec);
+    if (r.refused)
+      doc.warn("image '" + img.name + "': the path '" + img.uri + "' " + r.why +
+               " and is refused (pass allow_outside_paths to allow it)" +
+               (exists ? "; the file of that name beside the model is used" : ""));
+    if (!exists) {
+      if (!r.refused) doc.warn("image '" + img.name + "': file '" + img.uri + "' not found; the material keeps its colour");
+    } else if (doc.options->load_images) {
+      auto loaded = loadImage(r.path, doc.options->max_image_pixels);
+      if (!loaded) {
+        doc.warn("image '" + img.name + "': " + loaded.error().str() + "; the material keeps its colour");
+      } else {
+        ImageData& d = *loaded;
+        img.width = d.width;
+        img.height = d.height;
+        img.rgba = std::move(d.rgba);
+        img.found = true;
+      }
+    }
+  }
+  auto index = static_cast<std::int32_t>(asset.images.size());
+  asset.images.push_back(std::move(img));
+  cache.emplace(image.internal_object(), index);
+  return index;
+}
+
+}  // namespace ossa::collada
