@@ -54,6 +54,13 @@ nlohmann::json toJson(const ModelAsset& a) {
     mj["name"] = m.name;
     mj["base_color"] = {m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a};
     mj["texture"] = m.texture.empty() ? json(nullptr) : json(m.texture);
+    mj["model"] = shadingModelName(m.model);
+    mj["specular"] = {m.specular.r, m.specular.g, m.specular.b};
+    mj["shininess"] = m.shininess;
+    mj["emission"] = {m.emission.r, m.emission.g, m.emission.b};
+    mj["opacity"] = m.opacity;
+    mj["alpha_mode"] = alphaModeName(m.alpha_mode);
+    mj["alpha_cutoff"] = m.alpha_cutoff;
     j["materials"].push_back(mj);
   }
   j["images"] = json::array();
@@ -62,6 +69,21 @@ nlohmann::json toJson(const ModelAsset& a) {
                            {"height", im.height}});
   j["warnings"] = a.warnings;
   return j;
+}
+
+/// Two lines: model, colour and texture; then lighting and alpha.
+void printMaterial(const MaterialData& m) {
+  std::printf("  %-24s %-8s colour (%.2f %.2f %.2f %.2f)%s%s\n", m.name.c_str(), shadingModelName(m.model),
+              double(m.base_color.r), double(m.base_color.g), double(m.base_color.b), double(m.base_color.a),
+              m.texture.empty() ? "" : "  texture ", m.texture.c_str());
+  std::printf("  %-24s ", "");
+  if (m.model == ShadingModel::phong || m.model == ShadingModel::blinn)
+    std::printf("specular (%.2f %.2f %.2f) shininess %g  ", double(m.specular.r), double(m.specular.g),
+                double(m.specular.b), double(m.shininess));
+  std::printf("emission (%.2f %.2f %.2f)  opacity %.2f  %s", double(m.emission.r), double(m.emission.g),
+              double(m.emission.b), double(m.opacity), alphaModeName(m.alpha_mode));
+  if (m.alpha_mode == AlphaMode::mask) std::printf(" (cutoff %.2f)", double(m.alpha_cutoff));
+  std::printf("\n");
 }
 
 void printHuman(const ModelAsset& a) {
@@ -89,10 +111,7 @@ void printHuman(const ModelAsset& a) {
     std::printf("  %-24s %8.3f .. %8.3f s  %zu channels\n", c.name.c_str(), double(c.start), double(c.end),
                 c.tracks.size());
   std::printf("materials: %zu\n", a.materials.size());
-  for (const MaterialData& m : a.materials)
-    std::printf("  %-24s colour (%.2f %.2f %.2f %.2f)%s%s\n", m.name.c_str(), double(m.base_color.r),
-                double(m.base_color.g), double(m.base_color.b), double(m.base_color.a),
-                m.texture.empty() ? "" : "  texture ", m.texture.c_str());
+  for (const MaterialData& m : a.materials) printMaterial(m);
   std::printf("images: %zu\n", a.images.size());
   for (const ImageData& im : a.images)
     std::printf("  %-24s %s  %s\n", im.name.c_str(), im.uri.c_str(), im.found ? "found" : "NOT FOUND");

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 #include <nlohmann/json.hpp>
 
 #include "ossa/assets/image_io.hpp"
@@ -107,7 +109,68 @@ TEST(Cli, InspectJsonFollowsTheSchema) {
   ASSERT_EQ(j["images"].size(), 1u);
   EXPECT_TRUE(j["images"][0]["found"].get<bool>());
   EXPECT_TRUE(j["materials"][0]["base_color"].is_array());
+  // The sample is a textured lambert whose texture has no transparent texels.
+  const auto& mat = j["materials"][0];
+  EXPECT_EQ(mat["model"], "lambert");
+  EXPECT_EQ(mat["alpha_mode"], "opaque");
+  EXPECT_DOUBLE_EQ(mat["opacity"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(mat["alpha_cutoff"].get<double>(), 0.5);
+  EXPECT_EQ(mat["specular"], nlohmann::json({0.0, 0.0, 0.0}));
+  EXPECT_EQ(mat["emission"], nlohmann::json({0.0, 0.0, 0.0}));
+  EXPECT_TRUE(mat["shininess"].is_number());
   EXPECT_TRUE(j["warnings"].is_array());
+}
+
+/// The sample with its effect replaced by a blended phong and a second, constant material.
+fs::path materialFixture() {
+  auto dir = scratch("materials");
+  std::ifstream in(kSample);
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = "<lambert>";
+  const std::size_t b = text.find(from), e = text.find("</lambert>");
+  EXPECT_TRUE(b != std::string::npos && e != std::string::npos);
+  text.replace(b, e + 10 - b,
+               "<phong><emission><color>0.1 0.2 0.3 1</color></emission><diffuse><color>0.5 0.5 0.5 1</color></diffuse>"
+               "<specular><color>0.9 0.8 0.7 1</color></specular><shininess><float>10</float></shininess>"
+               "<transparent opaque=\"RGB_ZERO\"><color>0.5 0.5 0.5 1</color></transparent>"
+               "<transparency><float>1</float></transparency></phong>");
+  const std::size_t lib = text.find("</library_effects>");
+  text.insert(lib, "<effect id=\"glow\"><profile_COMMON><technique sid=\"t\"><constant><emission><color>1 0.5 0 1</color>"
+                   "</emission></constant></technique></profile_COMMON></effect>");
+  const std::size_t mats = text.find("</library_materials>");
+  text.insert(mats, "<material id=\"glow-material\" name=\"glow\"><instance_effect url=\"#glow\"/></material>");
+  const fs::path f = dir / "materials.dae";
+  std::ofstream(f) << text;
+  return f;
+}
+
+TEST(Cli, InspectJsonShowsEachMaterialsModelAndParameters) {
+  const fs::path f = materialFixture();
+  auto r = run({kExe, "inspect", f.string(), "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["materials"].size(), 2u) << r.out;
+  const auto& phong = j["materials"][0];
+  EXPECT_EQ(phong["name"], "character");
+  EXPECT_EQ(phong["model"], "phong");
+  EXPECT_NEAR(phong["specular"][0].get<double>(), 0.9, 1e-6);
+  EXPECT_NEAR(phong["specular"][2].get<double>(), 0.7, 1e-6);
+  EXPECT_DOUBLE_EQ(phong["shininess"].get<double>(), 40.0);  // phong 10 as Blinn-Phong
+  EXPECT_NEAR(phong["emission"][1].get<double>(), 0.2, 1e-6);
+  EXPECT_NEAR(phong["opacity"].get<double>(), 0.5, 1e-6);  // RGB_ZERO grey: 1 - 0.5
+  EXPECT_EQ(phong["alpha_mode"], "blend");
+  const auto& glow = j["materials"][1];
+  EXPECT_EQ(glow["model"], "constant");
+  EXPECT_EQ(glow["alpha_mode"], "opaque");
+  EXPECT_NEAR(glow["base_color"][1].get<double>(), 0.5, 1e-6);
+  EXPECT_EQ(glow["texture"], nullptr);
+
+  auto h = run({kExe, "inspect", f.string()});
+  ASSERT_EQ(h.status, 0) << h.err;
+  EXPECT_NE(h.out.find("phong"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("specular (0.90 0.80 0.70) shininess 40"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("opacity 0.50  blend"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("constant"), std::string::npos) << h.out;
 }
 
 TEST(Cli, RenderWritesNonBlankFramesThatMove) {

@@ -280,6 +280,11 @@ const Case kCases[] = {
   {"image_percent_escape.dae",      0, "leaves the model's folder and is refused", ""},
   {"image_backslash_escape.dae",    0, "leaves the model's folder and is refused", ""},
   {"image_huge_png.dae",            0, "60000x60000", ""},
+  {"material_nan_shininess.dae",    0, "material 'mat': <shininess>: NaN or infinite number 'nan'; 32 is used", ""},
+  {"material_huge_shininess.dae",   0, "<shininess> 1e+38 is above the largest exponent; 4096 is used", ""},
+  {"material_negative_emission.dae",0, "<emission> has components outside 0..65504; they are clamped", ""},
+  {"material_transparency_inf.dae", 0, "<transparency>: NaN or infinite number 'inf'; 1 is used", ""},
+  {"material_opaque_unknown.dae",   0, "opaque=\"EVERYTHING\" is not A_ONE, RGB_ZERO, A_ZERO or RGB_ONE", ""},
   {"valid.dae",                     0, "", ""},
 };
 // clang-format on

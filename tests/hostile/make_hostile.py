@@ -117,6 +117,22 @@ variant("image_percent_escape.dae", "TEXTURE_URI", "%2E%2E/%2E%2E/etc/passwd", b
 variant("image_backslash_escape.dae", "TEXTURE_URI", "..\\..\\etc\\passwd", base=BASE)
 variant("image_huge_png.dae", "TEXTURE_URI", "huge.png", base=BASE)
 
+# --- material values (import succeeds; a warning names the value and its line) -
+LAMBERT = '<lambert><diffuse><texture texture="samp" texcoord="uv0"/></diffuse></lambert>'
+variant("material_nan_shininess.dae", LAMBERT,
+        '<phong><diffuse><texture texture="samp" texcoord="uv0"/></diffuse>\n'
+        '<shininess><float>nan</float></shininess></phong>')
+variant("material_huge_shininess.dae", LAMBERT,
+        '<blinn><diffuse><texture texture="samp" texcoord="uv0"/></diffuse>\n'
+        '<specular><color>1 1 1 1</color></specular><shininess><float>1e38</float></shininess></blinn>')
+variant("material_negative_emission.dae", LAMBERT,
+        '<lambert><emission><color>-1e30 0 0 1</color></emission>\n<diffuse><color>1 1 1 1</color></diffuse></lambert>')
+variant("material_transparency_inf.dae", LAMBERT,
+        '<lambert><diffuse><color>1 1 1 1</color></diffuse>\n<transparency><float>inf</float></transparency></lambert>')
+variant("material_opaque_unknown.dae", LAMBERT,
+        '<lambert><diffuse><color>1 1 1 1</color></diffuse>\n'
+        '<transparent opaque="EVERYTHING"><color>1 1 1 1</color></transparent></lambert>')
+
 
 def chunk(kind, data):
     return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)

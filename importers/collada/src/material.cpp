@@ -289,8 +289,8 @@ void applyInvertedConvention(Doc& doc, std::vector<Coverage>& coverage) {
   if (!invisible) return;
   for (Coverage& c : coverage)
     if (c.declared) c.opacity = 1.0f - c.opacity;
-  doc.warn("<transparent>/<transparency> make no material opaque and some invisible: the file is read with the "
-           "inverted convention of ColladaMaya and FBX exporters (opacity = 1 - the COLLADA formula)");
+  doc.warn("by the COLLADA formulas, <transparent>/<transparency> leave no material opaque and make some invisible: "
+           "the file is read with the inverted convention of ColladaMaya and the FBX exporter (opacity = 1 - the formula's)");
 }
 
 // ---- alpha mode --------------------------------------------------------------
