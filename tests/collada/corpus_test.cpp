@@ -257,5 +257,48 @@ TEST(ColladaCorpus, DuckAndTristrips) {
   EXPECT_EQ(count(*cube).triangles, 12u);
 }
 
+// Materials of real exporters (values read from the files): the spec formulas,
+// and the inverted transparency convention of ColladaMaya and the FBX exporter.
+TEST(ColladaCorpus, MaterialsAsTheFilesSay) {
+  OSSA_NEED_CORPUS();
+  auto seymour = corpus("rdiankov_collada-dom/dom/test/1.4/data/Seymour.dae");  // ColladaMaya: transparency 0, black
+  ASSERT_TRUE(seymour.ok()) << seymour.error().str();
+  ASSERT_EQ(seymour->materials.size(), 4u);
+  for (const MaterialData& m : seymour->materials) {
+    EXPECT_EQ(m.model, ShadingModel::phong) << m.name;
+    EXPECT_EQ(m.opacity, 1.0f) << m.name;
+    EXPECT_EQ(m.alpha_mode, AlphaMode::opaque) << m.name;
+  }
+  EXPECT_EQ(seymour->materials[0].name, "face");
+  EXPECT_NEAR(seymour->materials[0].shininess, 4.0f * 5.24f, 1e-4f);  // phong 5.24 as Blinn-Phong
+  EXPECT_NEAR(seymour->materials[0].specular.g, 0.203184f, 1e-6f);
+  EXPECT_TRUE(hasWarning(*seymour, "inverted convention"));
+
+  auto teapots = corpus("assimp_assimp/test/models/Collada/teapots.DAE");  // FBX exporter: 0, 0.2, 0 on white
+  ASSERT_TRUE(teapots.ok()) << teapots.error().str();
+  ASSERT_EQ(teapots->materials.size(), 3u);
+  EXPECT_EQ(teapots->materials[0].alpha_mode, AlphaMode::opaque);
+  EXPECT_NEAR(teapots->materials[1].opacity, 0.8f, 1e-6f);
+  EXPECT_EQ(teapots->materials[1].alpha_mode, AlphaMode::blend);
+  EXPECT_EQ(teapots->materials[2].alpha_mode, AlphaMode::opaque);
+  EXPECT_NEAR(teapots->materials[2].specular.r, 0.9f, 1e-6f);
+
+  auto astro = corpus("SaschaWillems_Vulkan/data/models/astroboy/astroBoy_walk.dae");  // ColladaMax: A_ONE white, 1
+  ASSERT_TRUE(astro.ok()) << astro.error().str();
+  for (const MaterialData& m : astro->materials) EXPECT_EQ(m.alpha_mode, AlphaMode::opaque) << m.name;
+  EXPECT_FALSE(hasWarning(*astro, "inverted convention"));
+
+  auto kinect = corpus("turtlebot_turtlebot/turtlebot_description/meshes/sensors/kinect.dae");
+  ASSERT_TRUE(kinect.ok()) << kinect.error().str();
+  EXPECT_EQ(kinect->materials[0].model, ShadingModel::blinn);
+  EXPECT_NEAR(kinect->materials[0].shininess, 10.0f, 1e-5f);  // blinn 9.999999 as written
+  EXPECT_EQ(kinect->materials[0].alpha_mode, AlphaMode::opaque);
+
+  auto cts = corpus("KhronosGroup_COLLADA-CTS/StandardDataSets/collada/library_controllers/controller/skin/skin_4_influence/"
+                    "skin_4_influence.dae");  // RGB_ZERO black: opaque by the spec
+  ASSERT_TRUE(cts.ok()) << cts.error().str();
+  for (const MaterialData& m : cts->materials) EXPECT_EQ(m.alpha_mode, AlphaMode::opaque) << m.name;
+}
+
 }  // namespace
 }  // namespace ossa::test
