@@ -10,6 +10,22 @@ namespace ossa::app {
 
 namespace {
 
+nlohmann::json materialJson(const MaterialData& m) {
+  using nlohmann::json;
+  json mj;
+  mj["name"] = m.name;
+  mj["base_color"] = {m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a};
+  mj["texture"] = m.texture.empty() ? json(nullptr) : json(m.texture);
+  mj["model"] = shadingModelName(m.model);
+  mj["specular"] = {m.specular.r, m.specular.g, m.specular.b};
+  mj["shininess"] = m.shininess;
+  mj["emission"] = {m.emission.r, m.emission.g, m.emission.b};
+  mj["opacity"] = m.opacity;
+  mj["alpha_mode"] = alphaModeName(m.alpha_mode);
+  mj["alpha_cutoff"] = m.alpha_cutoff;
+  return mj;
+}
+
 nlohmann::json toJson(const ModelAsset& a) {
   using nlohmann::json;
   json j;
@@ -49,20 +65,7 @@ nlohmann::json toJson(const ModelAsset& a) {
   for (const ClipData& c : a.clips)
     j["clips"].push_back({{"name", c.name}, {"start", c.start}, {"end", c.end}, {"channels", c.tracks.size()}});
   j["materials"] = json::array();
-  for (const MaterialData& m : a.materials) {
-    json mj;
-    mj["name"] = m.name;
-    mj["base_color"] = {m.base_color.r, m.base_color.g, m.base_color.b, m.base_color.a};
-    mj["texture"] = m.texture.empty() ? json(nullptr) : json(m.texture);
-    mj["model"] = shadingModelName(m.model);
-    mj["specular"] = {m.specular.r, m.specular.g, m.specular.b};
-    mj["shininess"] = m.shininess;
-    mj["emission"] = {m.emission.r, m.emission.g, m.emission.b};
-    mj["opacity"] = m.opacity;
-    mj["alpha_mode"] = alphaModeName(m.alpha_mode);
-    mj["alpha_cutoff"] = m.alpha_cutoff;
-    j["materials"].push_back(mj);
-  }
+  for (const MaterialData& m : a.materials) j["materials"].push_back(materialJson(m));
   j["images"] = json::array();
   for (const ImageData& im : a.images)
     j["images"].push_back({{"name", im.name}, {"uri", im.uri}, {"found", im.found}, {"width", im.width},
