@@ -9,6 +9,7 @@ if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
 endif()
 
 add_executable(fuzz_collada ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_collada.cpp)
-target_link_libraries(fuzz_collada PRIVATE Ossa::collada Ossa::engine)
+# The importer and what it links (assets, core): the fuzz build compiles no GPU code.
+target_link_libraries(fuzz_collada PRIVATE Ossa::collada)
 target_compile_options(fuzz_collada PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
 target_link_options(fuzz_collada PRIVATE -fsanitize=fuzzer,address,undefined)
