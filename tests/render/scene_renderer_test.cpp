@@ -1,0 +1,180 @@
+// SceneRenderer::build without a GPU: the order of the draws, the merging of
+// characters that share a mesh into instanced draws, the palette array the
+// draws index into, the static (unskinned) path and the skeleton lines.
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "ossa/render/camera.hpp"
+#include "ossa/render/scene_renderer.hpp"
+
+namespace ossa {
+namespace {
+
+/// A world built by hand: skeleton roots with a world transform, meshes that
+/// follow them, palettes filled with recognisable matrices.
+struct Scene {
+  World world;
+  std::shared_ptr<MeshData> data = std::make_shared<MeshData>();
+
+  Entity root(vec3 at) {
+    Entity e = world.create();
+    Transform& t = world.add<Transform>(e);
+    t.world = glm::translate(mat4(1.0f), at);
+    return e;
+  }
+  /// A mesh with `joints` palette matrices, each a scale by (k + 1) so every entry is distinct.
+  Entity mesh(Entity skeleton, std::uint32_t mesh_id, std::uint32_t texture_id, std::size_t joints,
+              vec4 color = vec4(1.0f)) {
+    Entity e = world.create();
+    SkinnedMesh& m = world.add<SkinnedMesh>(e);
+    m.mesh = MeshHandle{mesh_id};
+    m.texture = TextureHandle{texture_id};
+    m.base_color = color;
+    m.data = data;
+    m.skeleton = skeleton;
+    for (std::size_t k = 0; k < joints; ++k) m.palette.push_back(glm::scale(mat4(1.0f), vec3(float(k + 1))));
+    return e;
+  }
+};
+
+TEST(SceneRenderer, DrawsAreSortedByMeshThenTextureAndRunsBecomeInstancedDraws) {
+  Scene s;
+  // Spawned out of order: mesh 2 first, then mesh 1, then more mesh 2.
+  for (int i = 0; i < 2; ++i) s.mesh(s.root(vec3(float(i), 0, 0)), 2, 0, 3);
+  for (int i = 0; i < 2; ++i) s.mesh(s.root(vec3(0, float(i), 0)), 1, 0, 2);
+  s.mesh(s.root(vec3(0, 0, 5)), 2, 0, 3);
+  SceneRenderer r;
+  const gpu::FrameDesc& f = r.build(s.world, Camera{}, 1.0f);
+  ASSERT_EQ(f.draws.size(), 2u);
+  EXPECT_EQ(f.draws[0].mesh.id, 1u);
+  EXPECT_EQ(f.draws[0].instance_count, 2u);
+  EXPECT_EQ(f.draws[0].joint_count, 2u);
+  EXPECT_EQ(f.draws[0].palette_offset, 0u);
+  EXPECT_EQ(f.draws[1].mesh.id, 2u);
+  EXPECT_EQ(f.draws[1].instance_count, 3u);
+  EXPECT_EQ(f.draws[1].joint_count, 3u);
+  EXPECT_EQ(f.draws[1].palette_offset, 4u);  // right after mesh 1's 2 x 2 matrices
+  EXPECT_EQ(f.palettes.size(), 2u * 2u + 3u * 3u);
+  EXPECT_EQ(r.drawCount(), 2u);
+  EXPECT_EQ(r.paletteCount(), f.palettes.size());
+  for (const gpu::DrawItem& d : f.draws) EXPECT_TRUE(d.skinned);
+}
+
+TEST(SceneRenderer, PaletteEntriesAreTheSkeletonWorldTimesTheMeshPalette) {
+  Scene s;
+  const vec3 at(1.5f, -2.0f, 0.25f);
+  s.mesh(s.root(at), 1, 0, 4);
+  SceneRenderer r;
+  const gpu::FrameDesc& f = r.build(s.world, Camera{}, 1.0f);
+  ASSERT_EQ(f.palettes.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    const mat4 expected = glm::translate(mat4(1.0f), at) * glm::scale(mat4(1.0f), vec3(float(k + 1)));
+    EXPECT_EQ(f.palettes[k], expected) << "joint " << k;
+  }
+}
+
+TEST(SceneRenderer, ADifferentTextureOrColourStartsANewDraw) {
+  Scene s;
+  s.mesh(s.root(vec3(0)), 1, 3, 1);
+  s.mesh(s.root(vec3(1)), 1, 2, 1);
+  s.mesh(s.root(vec3(2)), 1, 2, 1, vec4(1, 0, 0, 1));
+  s.mesh(s.root(vec3(3)), 1, 2, 1, vec4(1, 0, 0, 1));
+  SceneRenderer r;
+  const gpu::FrameDesc& f = r.build(s.world, Camera{}, 1.0f);
+  // Sorted by texture within the mesh: texture 2 (white, red, red), then texture 3.
+  ASSERT_EQ(f.draws.size(), 3u);
+  EXPECT_EQ(f.draws[0].texture.id, 2u);
+  EXPECT_EQ(f.draws[0].instance_count, 1u);
+  EXPECT_EQ(f.draws[1].texture.id, 2u);
+  EXPECT_EQ(f.draws[1].base_color, vec4(1, 0, 0, 1));
+  EXPECT_EQ(f.draws[1].instance_count, 2u);
+  EXPECT_EQ(f.draws[2].texture.id, 3u);
+  EXPECT_EQ(f.draws[2].instance_count, 1u);
+}
+
+TEST(SceneRenderer, InstancingOffGivesOneDrawPerMesh) {
+  Scene s;
+  for (int i = 0; i < 5; ++i) s.mesh(s.root(vec3(float(i))), 1, 0, 2);
+  RenderSettings settings;
+  settings.instancing = false;
+  SceneRenderer r;
+  const gpu::FrameDesc& f = r.build(s.world, Camera{}, 1.0f, settings);
+  ASSERT_EQ(f.draws.size(), 5u);
+  for (std::size_t i = 0; i < f.draws.size(); ++i) {
+    EXPECT_EQ(f.draws[i].instance_count, 1u);
+    EXPECT_EQ(f.draws[i].palette_offset, 2u * i);
+  }
+}
+
+TEST(SceneRenderer, SkinningOffDrawsTheBindPoseWithOneModelMatrix) {
+  Scene s;
+  s.data->skin.bind_shape = glm::scale(mat4(1.0f), vec3(2.0f));
+  const vec3 at(0, 3, 0);
+  s.mesh(s.root(at), 1, 0, 7);
+  s.mesh(s.root(at), 1, 0, 7);
+  RenderSettings settings;
+  settings.skinning = false;
+  SceneRenderer r;
+  const gpu::FrameDesc& f = r.build(s.world, Camera{}, 1.0f, settings);
+  ASSERT_EQ(f.draws.size(), 1u);
+  EXPECT_FALSE(f.draws[0].skinned);
+  EXPECT_EQ(f.draws[0].joint_count, 1u);
+  EXPECT_EQ(f.draws[0].instance_count, 2u);
+  ASSERT_EQ(f.palettes.size(), 2u);
+  EXPECT_EQ(f.palettes[0], glm::translate(mat4(1.0f), at) * glm::scale(mat4(1.0f), vec3(2.0f)));
+}
+
+TEST(SceneRenderer, MeshesWithoutAGpuMeshOrAPaletteAreSkipped) {
+  Scene s;
+  s.mesh(s.root(vec3(0)), 0, 0, 2);  // no GPU mesh (a CPU-only model)
+  s.mesh(s.root(vec3(0)), 1, 0, 0);  // palette not computed yet
+  s.mesh(s.root(vec3(0)), 4, 0, 1);
+  SceneRenderer r;
+  const gpu::FrameDesc& f = r.build(s.world, Camera{}, 1.0f);
+  ASSERT_EQ(f.draws.size(), 1u);
+  EXPECT_EQ(f.draws[0].mesh.id, 4u);
+  EXPECT_EQ(f.palettes.size(), 1u);
+}
+
+TEST(SceneRenderer, BuildReusesItsBuffersAndDescribesTheCamera) {
+  Scene s;
+  s.mesh(s.root(vec3(0)), 1, 0, 2);
+  s.mesh(s.root(vec3(1)), 2, 0, 2);
+  SceneRenderer r;
+  Camera cam;
+  cam.eye = vec3(0, 2, 6);
+  r.build(s.world, cam, 2.0f);
+  const gpu::FrameDesc& f = r.build(s.world, cam, 2.0f);  // a second build starts from empty
+  EXPECT_EQ(f.draws.size(), 2u);
+  EXPECT_EQ(f.palettes.size(), 4u);
+  EXPECT_EQ(f.view, viewMatrix(cam));
+  EXPECT_EQ(f.proj, projectionMatrix(cam, 2.0f));
+  EXPECT_FALSE(f.cull_back_faces) << "characters are drawn two-sided";
+  EXPECT_TRUE(f.lines.empty());
+}
+
+TEST(SceneRenderer, SkeletonLinesJoinEachJointToItsParentJoint) {
+  Scene s;
+  auto skel = std::make_shared<SkeletonData>();
+  skel->names = {"root", "node", "hip", "knee"};
+  skel->parents = {-1, 0, 0, 2};
+  skel->is_joint = {true, false, true, true};
+  Entity root = s.root(vec3(0));
+  Skeleton& k = s.world.add<Skeleton>(root);
+  k.asset = skel;
+  for (int i = 0; i < 4; ++i) k.model.push_back(glm::translate(mat4(1.0f), vec3(0, float(i), 0)));
+  RenderSettings settings;
+  settings.draw_skeleton = true;
+  SceneRenderer r;
+  const gpu::FrameDesc& f = r.build(s.world, Camera{}, 1.0f, settings);
+  // root-hip and hip-knee; "node" is not a joint.
+  ASSERT_EQ(f.lines.size(), 4u);
+  EXPECT_EQ(f.lines[0].position, vec3(0, 0, 0));
+  EXPECT_EQ(f.lines[1].position, vec3(0, 2, 0));
+  EXPECT_EQ(f.lines[2].position, vec3(0, 2, 0));
+  EXPECT_EQ(f.lines[3].position, vec3(0, 3, 0));
+}
+
+}  // namespace
+}  // namespace ossa
