@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 
 #include "app.hpp"
@@ -12,6 +13,8 @@
 int main(int argc, char** argv) {
   using namespace ossa::app;
   ossa::keepFrameMemoryInHeap();  // lavapipe's per-frame scratch buffers (docs/performance.md)
+  // The program, not the library, reads the environment: where the image codec module is.
+  if (const char* module = std::getenv("OSSA_IMAGE_MODULE"); module && *module) ossa::setImageCodecModule(module);  // lavapipe's per-frame scratch buffers (docs/performance.md)
   CLI::App app{"Ossa: a Vulkan renderer for skinned, animated COLLADA characters.", "ossa"};
   // The version line, then which image codec module this program loads (and from where).
   app.set_version_flag("--version", [] {

@@ -260,10 +260,16 @@ struct ScopedEnv {
 
 TEST(ImageCodec, SearchPathPutsAnExplicitModuleAloneAndEndsInTheBuildTree) {
   {
-    ScopedEnv env("OSSA_IMAGE_MODULE", "/opt/x/ossa_image_oiio.so");
+    setImageCodecModule("/opt/x/ossa_image_oiio.so");
     const auto paths = imageCodecSearchPath();
+    setImageCodecModule({});
     ASSERT_EQ(paths.size(), 1u);
     EXPECT_EQ(paths[0], std::filesystem::path("/opt/x/ossa_image_oiio.so"));
+  }
+  {
+    // The library itself reads no environment variable (the program passes the choice in).
+    ScopedEnv env("OSSA_IMAGE_MODULE", "/opt/x/ossa_image_oiio.so");
+    EXPECT_NE(imageCodecSearchPath().size(), 1u);
   }
   const auto paths = imageCodecSearchPath();
   ASSERT_GE(paths.size(), 3u);

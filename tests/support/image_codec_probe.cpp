@@ -5,6 +5,7 @@
 // Prints "before=<0|1> png=<0|1> tga=<0|1> codec=<description>" and exits 0,
 // or prints the error and exits 1.
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -41,6 +42,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   const std::filesystem::path dir = argv[1];
+  // Like the ossa program: the environment chooses the module, the library is told.
+  if (const char* module = std::getenv("OSSA_IMAGE_MODULE"); module && *module) ossa::setImageCodecModule(module);
   const bool before = oiioMapped();
   // 2x2 RGBA, row 0 on top: red, green / blue, half-transparent white.
   const std::vector<std::uint8_t> px = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 128};

@@ -115,10 +115,20 @@ Error codecError(const detail::CodecFailure& f, const std::filesystem::path& pat
 
 }  // namespace
 
+namespace {
+/// The module chosen by the program (setImageCodecModule); empty: search.
+std::filesystem::path& chosenModule() {
+  static std::filesystem::path chosen;
+  return chosen;
+}
+}  // namespace
+
+void setImageCodecModule(std::filesystem::path module) { chosenModule() = std::move(module); }
+
 std::vector<std::filesystem::path> imageCodecSearchPath() {
   std::vector<std::filesystem::path> paths;
-  if (const char* env = std::getenv("OSSA_IMAGE_MODULE"); env != nullptr && *env != '\0') {
-    paths.emplace_back(env);
+  if (!chosenModule().empty()) {
+    paths.push_back(chosenModule());
     return paths;  // an explicit choice: nothing else is tried
   }
   std::error_code ec;

@@ -1,5 +1,6 @@
 // Imports a model through the installed package and prints what it read.
 #include <cstdio>
+#include <cstdlib>
 
 #include <vector>
 
@@ -10,6 +11,8 @@
 
 int main(int argc, char** argv) {
   if (argc != 3) return 2;  // MODEL OUT.png
+  // The program passes the codec module's place in (the library reads no environment).
+  if (const char* module = std::getenv("OSSA_IMAGE_MODULE"); module && *module) ossa::setImageCodecModule(module);
   ossa::ImporterRegistry registry;
   registry.add(ossa::makeColladaImporter());
   auto asset = registry.import(argv[1]);

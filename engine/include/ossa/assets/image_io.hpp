@@ -5,8 +5,9 @@
 // through OpenImageIO, which lives in a module, ossa_image_oiio.so, that the
 // engine loads the first time it decodes such a file, so that a program which
 // only reads and writes PNG does not map OpenImageIO's ~250 libraries (about
-// 120 MB resident). The module is looked for, in this order: $OSSA_IMAGE_MODULE (alone, when set); beside the
-// running program; <program>/../lib/ossa/ (an installed tree); the install
+// 120 MB resident). The module is looked for, in this order: the path given to
+// setImageCodecModule() (alone, when set; the `ossa` program passes $OSSA_IMAGE_MODULE,
+// the library reads no environment variable); beside the running program; <program>/../lib/ossa/ (an installed tree); the install
 // prefix's lib/ossa/; the build tree the engine was built in.
 #include <cstdint>
 #include <filesystem>
@@ -27,6 +28,12 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
 /// file beside `path`, then renamed. On failure nothing is left at `path` and
 /// no temporary file remains. Refuses to replace something that is not a regular file.
 Status writePng(const std::filesystem::path& path, int width, int height, std::span<const std::uint8_t> rgba);
+
+/// Chooses the image codec module explicitly (empty: the default search, see the
+/// top of this file). Takes effect only before the first decode that needs the
+/// module (it is loaded once per process); the program decides, e.g. from its
+/// environment, and passes it in.
+void setImageCodecModule(std::filesystem::path module);
 
 /// Where the image codec module is looked for, in order (see the top of this file).
 std::vector<std::filesystem::path> imageCodecSearchPath();
