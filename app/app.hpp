@@ -75,6 +75,9 @@ int runView(const ViewArgs& args);
 int fail(const std::string& message);
 /// Applies $OSSA_INJECT_FAILURE (a testing hook, docs/reliability.md) to `gpu`.
 Status applyFailureInjection(gpu::Gpu& gpu);
+/// GpuOptions with the program's device choice: $OSSA_DEVICE (a substring of the
+/// device name) when set. The engine reads no environment variable; the program passes it in.
+gpu::GpuOptions gpuOptionsFromEnvironment();
 /// After a --validate run: 0 when the validation layer stayed silent, else one error line and 1.
 int failOnValidationMessages(gpu::Gpu& gpu);
 /// An Error as the CLI prints it: "FILE:LINE: ELEMENT: message".

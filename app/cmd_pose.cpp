@@ -15,7 +15,7 @@ int runPose(const PoseArgs& args) {
   if (!std::isfinite(args.time)) return fail("--time must be a finite number of seconds");
   std::unique_ptr<gpu::Gpu> gpu;
   if (args.gpu) {
-    gpu::GpuOptions o;
+    gpu::GpuOptions o = gpuOptionsFromEnvironment();
     o.validation = false;
     auto g = gpu::Gpu::create(o);
     if (!g) return fail(describe(g.error()));

@@ -49,7 +49,7 @@ int runRender(const RenderArgs& args) {
   if (fs::exists(out, ec) && !fs::is_directory(out, ec))
     return fail(args.out + ": exists and is not a folder");
 
-  gpu::GpuOptions go;
+  gpu::GpuOptions go = gpuOptionsFromEnvironment();
   go.validation = args.validate;
   go.require_validation = args.validate;
   auto g = gpu::Gpu::create(go);

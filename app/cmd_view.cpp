@@ -227,7 +227,7 @@ int runView(const ViewArgs& args) {
   if (!window) return fail("cannot create a window" + glfwReason());
   GLFWwindow* win = window.get();
 
-  gpu::GpuOptions go;
+  gpu::GpuOptions go = gpuOptionsFromEnvironment();
   go.window = win;
   go.vsync = args.present_mode == "fifo";
   go.validation = args.validate;

@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "app.hpp"
+#include "ossa/gpu/gpu_testing.hpp"
 #include "ossa/collada/collada_importer.hpp"
 
 namespace ossa::app {
@@ -17,7 +18,13 @@ std::string describe(const Error& e) { return e.str(); }
 Status applyFailureInjection(gpu::Gpu& gpu) {
   const char* spec = std::getenv("OSSA_INJECT_FAILURE");
   if (!spec || !*spec) return {};
-  return gpu.injectFailure(spec);
+  return gpu::testing::injectFailure(gpu, spec);
+}
+
+gpu::GpuOptions gpuOptionsFromEnvironment() {
+  gpu::GpuOptions o;
+  if (const char* device = std::getenv("OSSA_DEVICE"); device && *device) o.device = device;
+  return o;
 }
 
 int failOnValidationMessages(gpu::Gpu& gpu) {

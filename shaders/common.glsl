@@ -1,10 +1,23 @@
-// Shared declarations; the C++ twin is engine/include/ossa/gpu/gpu_types.hpp.
-layout(push_constant) uniform DrawConstants {
+// Shared declarations; the C++ twins are in engine/include/ossa/gpu/gpu_types.hpp.
+// Per frame (set 0, binding 2): camera, light, shadow matrix.
+layout(std140, set = 0, binding = 2) uniform FrameUniforms {
   mat4 view_proj;
-  vec4 base_color;
+  mat4 shadow_view_proj;
   vec4 light_dir_ambient;  // xyz: direction the light travels, w: ambient
+  vec4 shadow_params;      // x: shadow map bound, y: depth bias, z: texel size
+} frame;
+
+// Per draw (set 0, binding 3): one entry per draw of the frame.
+struct DrawData {
+  vec4 base_color;
   uint palette_offset;
   uint joint_count;
   uint output_offset;
   uint textured;
-} pc;
+};
+layout(std430, set = 0, binding = 3) readonly buffer DrawTable { DrawData draws[]; } draw_table;
+
+// Push constants: the draw's index only.
+layout(push_constant) uniform DrawConstants { uint draw_index; } pc;
+
+DrawData thisDraw() { return draw_table.draws[pc.draw_index]; }

@@ -7,5 +7,5 @@ layout(location = 1) in vec4 in_color;
 layout(location = 0) out vec4 out_color;
 void main() {
   out_color = in_color;
-  gl_Position = pc.view_proj * vec4(in_position, 1.0);
+  gl_Position = frame.view_proj * vec4(in_position, 1.0);
 }

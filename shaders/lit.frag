@@ -14,9 +14,10 @@ layout(location = 0) out vec4 out_color;
 void main() {
   vec3 n = normalize(in_normal);
   if (!gl_FrontFacing) n = -n;
-  vec4 albedo = pc.base_color * in_color;
-  if (pc.textured != 0u) albedo *= texture(albedo_tex, in_uv);
-  float ambient = pc.light_dir_ambient.w;
-  float diffuse = max(dot(n, -normalize(pc.light_dir_ambient.xyz)), 0.0);
+  DrawData d = thisDraw();
+  vec4 albedo = d.base_color * in_color;
+  if (d.textured != 0u) albedo *= texture(albedo_tex, in_uv);
+  float ambient = frame.light_dir_ambient.w;
+  float diffuse = max(dot(n, -normalize(frame.light_dir_ambient.xyz)), 0.0);
   out_color = vec4(albedo.rgb * (ambient + (1.0 - ambient) * diffuse), albedo.a);
 }

@@ -22,7 +22,8 @@ layout(location = 1) out vec2 out_uv;
 layout(location = 2) out vec4 out_color;
 
 void main() {
-  uint base = pc.palette_offset + uint(gl_InstanceIndex) * pc.joint_count;
+  DrawData d = thisDraw();
+  uint base = d.palette_offset + uint(gl_InstanceIndex) * d.joint_count;
   mat4 skin = skinMatrix(base, in_joints, in_weights);
   vec4 world = skin * vec4(in_position, 1.0);
   vec3 n = (skin * vec4(in_normal, 0.0)).xyz;
@@ -31,8 +32,8 @@ void main() {
   out_uv = in_uv;
   out_color = in_color;
   if (WRITE_BACK) {
-    skinned_out.positions[pc.output_offset + uint(gl_VertexIndex)] = vec4(world.xyz, 1.0);
+    skinned_out.positions[d.output_offset + uint(gl_VertexIndex)] = vec4(world.xyz, 1.0);
     gl_PointSize = 1.0;
   }
-  gl_Position = pc.view_proj * world;
+  gl_Position = frame.view_proj * world;
 }

@@ -15,10 +15,11 @@ layout(location = 1) out vec2 out_uv;
 layout(location = 2) out vec4 out_color;
 
 void main() {
-  mat4 model = palette.joints[pc.palette_offset + uint(gl_InstanceIndex) * pc.joint_count];
+  DrawData d = thisDraw();
+  mat4 model = palette.joints[d.palette_offset + uint(gl_InstanceIndex) * d.joint_count];
   vec4 world = model * vec4(in_position, 1.0);
   out_normal = normalize(mat3(model) * in_normal);
   out_uv = in_uv;
   out_color = in_color;
-  gl_Position = pc.view_proj * world;
+  gl_Position = frame.view_proj * world;
 }

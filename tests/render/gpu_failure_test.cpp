@@ -2,6 +2,7 @@
 // joint-palette buffer, while creating a mesh or an offscreen target.
 #include <gtest/gtest.h>
 
+#include "ossa/gpu/gpu_testing.hpp"
 #include "support/gpu_fixture.hpp"
 
 namespace ossa {
@@ -27,7 +28,7 @@ TEST(GpuFailure, PaletteGrowthOutOfMemoryIsAnErrorAndTheGpuStaysUsable) {
   f.palettes = palettes;
   ASSERT_TRUE(gpu->renderOffscreen(f, 32, 32, nullptr).ok());  // warm: target exists
 
-  gpu->injectAllocationFailure(0);
+  gpu::testing::injectAllocationFailure(*gpu, 0);
   std::vector<mat4> bigger(400000, mat4(1.0f));
   f.palettes = bigger;
   auto st = gpu->renderOffscreen(f, 32, 32, nullptr);
@@ -37,7 +38,7 @@ TEST(GpuFailure, PaletteGrowthOutOfMemoryIsAnErrorAndTheGpuStaysUsable) {
   EXPECT_NE(st.error().message.find("VK_ERROR_OUT_OF_DEVICE_MEMORY"), std::string::npos);
 
   // The old buffer is intact: a frame that fits still renders, and pixels come back.
-  gpu->injectAllocationFailure(-1);
+  gpu::testing::injectAllocationFailure(*gpu, -1);
   f.palettes = palettes;
   gpu::ImageRgba8 img;
   EXPECT_TRUE(gpu->renderOffscreen(f, 32, 32, &img).ok());
@@ -49,19 +50,19 @@ TEST(GpuFailure, MeshAndTargetAllocationFailuresAreErrors) {
   OSSA_REQUIRE_GPU(gpu);
   // A mesh needs four allocations: vertex buffer, its staging, index buffer, its staging.
   for (std::int64_t n : {0, 1, 2, 3}) {
-    gpu->injectAllocationFailure(n);
+    gpu::testing::injectAllocationFailure(*gpu, n);
     auto mesh = gpu->createMesh(triangle());
     ASSERT_FALSE(mesh) << "n=" << n;
     EXPECT_EQ(mesh.error().code, Errc::out_of_memory);
   }
-  gpu->injectAllocationFailure(4);
+  gpu::testing::injectAllocationFailure(*gpu, 4);
   EXPECT_TRUE(gpu->createMesh(triangle()));
-  gpu->injectAllocationFailure(0);
+  gpu::testing::injectAllocationFailure(*gpu, 0);
   gpu::FrameDesc f;
   auto st = gpu->renderOffscreen(f, 640, 480, nullptr);
   ASSERT_FALSE(st.ok());
   EXPECT_EQ(st.error().code, Errc::out_of_memory);
-  gpu->injectAllocationFailure(-1);
+  gpu::testing::injectAllocationFailure(*gpu, -1);
   EXPECT_TRUE(gpu->renderOffscreen(f, 640, 480, nullptr).ok());
   test::expectNoValidationMessages(*gpu);
 }

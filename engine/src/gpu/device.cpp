@@ -1,10 +1,10 @@
-// Instance, validation messenger, physical-device selection, logical device.
+// Device: instance, validation messenger, physical-device choice, queue, memory allocation.
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
 #include <cstring>
+#include <utility>
 
-#include "gpu/gpu_impl.hpp"
+#include "gpu/device.hpp"
 #include "ossa/core/log.hpp"
 
 #define GLFW_INCLUDE_NONE
@@ -44,22 +44,13 @@ DeviceOwner::~DeviceOwner() {
 
 namespace {
 
-VKAPI_ATTR VkBool32 VKAPI_CALL onValidationMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
+VKAPI_ATTR VkBool32 VKAPI_CALL onLayerMessage(VkDebugUtilsMessageSeverityFlagBitsEXT severity,
                                                    VkDebugUtilsMessageTypeFlagsEXT,
                                                    const VkDebugUtilsMessengerCallbackDataEXT* data,
                                                    void* user) {
-  auto* impl = static_cast<Gpu::Impl*>(user);
   if (severity < VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT) return VK_FALSE;
-  std::string msg = data && data->pMessage ? data->pMessage : "(no message)";
-  {
-    std::lock_guard lock(impl->stats_mutex);
-    if (severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT)
-      ++impl->stats.errors;
-    else
-      ++impl->stats.warnings;
-    if (impl->stats.messages.size() < 32) impl->stats.messages.push_back(msg);
-  }
-  log::warn("vulkan validation: " + msg);
+  static_cast<Device*>(user)->onValidationMessage(severity >= VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT,
+                                                  data && data->pMessage ? data->pMessage : "(no message)");
   return VK_FALSE;
 }
 
@@ -96,16 +87,53 @@ int deviceRank(VkPhysicalDeviceType t) {
 
 }  // namespace
 
-Status Gpu::Impl::createInstance() {
+Device::~Device() {
+  if (dev_.device != VK_NULL_HANDLE) vkDeviceWaitIdle(dev_.device);
+}
+
+Status Device::create(const GpuOptions& options) {
+  OSSA_TRY(createInstance(options));
+  OSSA_TRY(pickPhysical(options));
+  return createLogical();
+}
+
+void Device::onValidationMessage(bool error, const char* message) {
+  std::string msg = message;
+  {
+    std::lock_guard lock(stats_mutex_);
+    if (error)
+      ++stats_.errors;
+    else
+      ++stats_.warnings;
+    if (stats_.messages.size() < 32) stats_.messages.push_back(msg);
+  }
+  log::warn("vulkan validation: " + msg);
+}
+
+ValidationStats Device::stats() const {
+  std::lock_guard lock(stats_mutex_);
+  return stats_;
+}
+
+void Device::resetStats() {
+  std::lock_guard lock(stats_mutex_);
+  stats_ = {};
+}
+
+void Device::waitIdle() const {
+  if (dev_.device != VK_NULL_HANDLE) vkDeviceWaitIdle(dev_.device);
+}
+
+Status Device::createInstance(const GpuOptions& options) {
   const char* layer = "VK_LAYER_KHRONOS_validation";
-  validation = options.validation && hasLayer(layer);
-  if (options.require_validation && !validation)
+  validation_ = options.validation && hasLayer(layer);
+  if (options.require_validation && !validation_)
     return makeError(Errc::not_found, "the Vulkan validation layer VK_LAYER_KHRONOS_validation is not installed "
                                       "(Debian: vulkan-validationlayers)");
-  debug_utils = hasInstanceExtension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  debug_utils_ = hasInstanceExtension(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
 
   std::vector<const char*> exts;
-  if (debug_utils) exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
+  if (debug_utils_) exts.push_back(VK_EXT_DEBUG_UTILS_EXTENSION_NAME);
   if (options.window) {
     std::uint32_t n = 0;
     const char** glfw_exts = glfwGetRequiredInstanceExtensions(&n);
@@ -122,47 +150,44 @@ Status Gpu::Impl::createInstance() {
   dbg.messageSeverity = VK_DEBUG_UTILS_MESSAGE_SEVERITY_WARNING_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_SEVERITY_ERROR_BIT_EXT;
   dbg.messageType = VK_DEBUG_UTILS_MESSAGE_TYPE_GENERAL_BIT_EXT | VK_DEBUG_UTILS_MESSAGE_TYPE_VALIDATION_BIT_EXT |
                     VK_DEBUG_UTILS_MESSAGE_TYPE_PERFORMANCE_BIT_EXT;
-  dbg.pfnUserCallback = onValidationMessage;
+  dbg.pfnUserCallback = onLayerMessage;
   dbg.pUserData = this;
 
   VkInstanceCreateInfo ci{VK_STRUCTURE_TYPE_INSTANCE_CREATE_INFO};
   ci.pApplicationInfo = &app;
   ci.enabledExtensionCount = static_cast<std::uint32_t>(exts.size());
   ci.ppEnabledExtensionNames = exts.data();
-  if (validation) {
+  if (validation_) {
     ci.enabledLayerCount = 1;
     ci.ppEnabledLayerNames = &layer;
-    if (debug_utils) ci.pNext = &dbg;
+    if (debug_utils_) ci.pNext = &dbg;
   }
-  VkResult r = vkCreateInstance(&ci, nullptr, &inst.instance);
+  VkResult r = vkCreateInstance(&ci, nullptr, &inst_.instance);
   if (r == VK_ERROR_INCOMPATIBLE_DRIVER || r == VK_ERROR_INITIALIZATION_FAILED)
     return makeError(Errc::not_found, "no Vulkan driver found (" + vkResultName(r) +
                                           "); install mesa-vulkan-drivers for the lavapipe CPU device");
   OSSA_VK(r, "vkCreateInstance");
-  if (validation && debug_utils) {
+  if (validation_ && debug_utils_) {
     auto create = reinterpret_cast<PFN_vkCreateDebugUtilsMessengerEXT>(
-        vkGetInstanceProcAddr(inst.instance, "vkCreateDebugUtilsMessengerEXT"));
-    if (create) OSSA_VK(create(inst.instance, &dbg, nullptr, &inst.messenger), "vkCreateDebugUtilsMessengerEXT");
+        vkGetInstanceProcAddr(inst_.instance, "vkCreateDebugUtilsMessengerEXT"));
+    if (create) OSSA_VK(create(inst_.instance, &dbg, nullptr, &inst_.messenger), "vkCreateDebugUtilsMessengerEXT");
   }
-  if (debug_utils)
-    set_name = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
-        vkGetInstanceProcAddr(inst.instance, "vkSetDebugUtilsObjectNameEXT"));
-  if (options.window) OSSA_VK(glfwCreateWindowSurface(inst.instance, options.window, nullptr, &inst.surface),
+  if (debug_utils_)
+    set_name_ = reinterpret_cast<PFN_vkSetDebugUtilsObjectNameEXT>(
+        vkGetInstanceProcAddr(inst_.instance, "vkSetDebugUtilsObjectNameEXT"));
+  if (options.window) OSSA_VK(glfwCreateWindowSurface(inst_.instance, options.window, nullptr, &inst_.surface),
                               "glfwCreateWindowSurface");
   return {};
 }
 
-Status Gpu::Impl::pickDevice() {
+Status Device::pickPhysical(const GpuOptions& options) {
   std::uint32_t n = 0;
-  vkEnumeratePhysicalDevices(inst.instance, &n, nullptr);
+  vkEnumeratePhysicalDevices(inst_.instance, &n, nullptr);
   if (n == 0) return makeError(Errc::not_found, "no Vulkan device (install mesa-vulkan-drivers for lavapipe)");
   std::vector<VkPhysicalDevice> devices(n);
-  vkEnumeratePhysicalDevices(inst.instance, &n, devices.data());
+  vkEnumeratePhysicalDevices(inst_.instance, &n, devices.data());
 
-  std::string filter = options.device;
-  if (filter.empty()) {
-    if (const char* env = std::getenv("OSSA_DEVICE")) filter = env;
-  }
+  const std::string& filter = options.device;  // the program passes $OSSA_DEVICE in, if it wants
   int best_rank = -1;
   std::string names;
   for (VkPhysicalDevice d : devices) {
@@ -178,9 +203,9 @@ Status Gpu::Impl::pickDevice() {
     int family = -1;
     for (std::uint32_t i = 0; i < qn && family < 0; ++i) {
       if (!(qs[i].queueFlags & VK_QUEUE_GRAPHICS_BIT)) continue;
-      if (inst.surface) {
+      if (inst_.surface) {
         VkBool32 present = VK_FALSE;
-        vkGetPhysicalDeviceSurfaceSupportKHR(d, i, inst.surface, &present);
+        vkGetPhysicalDeviceSurfaceSupportKHR(d, i, inst_.surface, &present);
         if (!present) continue;
       }
       family = static_cast<int>(i);
@@ -189,37 +214,37 @@ Status Gpu::Impl::pickDevice() {
     int rank = deviceRank(p.deviceType);
     if (rank > best_rank) {
       best_rank = rank;
-      physical = d;
-      props = p;
-      queue_family = static_cast<std::uint32_t>(family);
+      physical_ = d;
+      props_ = p;
+      queue_family_ = static_cast<std::uint32_t>(family);
     }
   }
-  if (physical == VK_NULL_HANDLE) {
+  if (physical_ == VK_NULL_HANDLE) {
     if (!filter.empty())
       return makeError(Errc::not_found, "no Vulkan device matches '" + filter + "' (devices: " + names + ")");
     return makeError(Errc::not_found, "no Vulkan device with a graphics queue (devices: " + names + ")");
   }
-  vkGetPhysicalDeviceMemoryProperties(physical, &mem_props);
-  log::info(std::string("vulkan device: ") + props.deviceName);
+  vkGetPhysicalDeviceMemoryProperties(physical_, &mem_props_);
+  log::info(std::string("vulkan device: ") + props_.deviceName);
   return {};
 }
 
-Status Gpu::Impl::createDevice() {
+Status Device::createLogical() {
   float priority = 1.0f;
   VkDeviceQueueCreateInfo q{VK_STRUCTURE_TYPE_DEVICE_QUEUE_CREATE_INFO};
-  q.queueFamilyIndex = queue_family;
+  q.queueFamilyIndex = queue_family_;
   q.queueCount = 1;
   q.pQueuePriorities = &priority;
 
   VkPhysicalDeviceFeatures supported{};
-  vkGetPhysicalDeviceFeatures(physical, &supported);
+  vkGetPhysicalDeviceFeatures(physical_, &supported);
   VkPhysicalDeviceFeatures features{};
-  vertex_stores = supported.vertexPipelineStoresAndAtomics == VK_TRUE;
+  vertex_stores_ = supported.vertexPipelineStoresAndAtomics == VK_TRUE;
   features.vertexPipelineStoresAndAtomics = supported.vertexPipelineStoresAndAtomics;
   features.largePoints = VK_FALSE;
 
   std::vector<const char*> exts;
-  if (inst.surface) exts.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
+  if (inst_.surface) exts.push_back(VK_KHR_SWAPCHAIN_EXTENSION_NAME);
 
   VkDeviceCreateInfo ci{VK_STRUCTURE_TYPE_DEVICE_CREATE_INFO};
   ci.queueCreateInfoCount = 1;
@@ -227,28 +252,104 @@ Status Gpu::Impl::createDevice() {
   ci.pEnabledFeatures = &features;
   ci.enabledExtensionCount = static_cast<std::uint32_t>(exts.size());
   ci.ppEnabledExtensionNames = exts.data();
-  OSSA_VK(vkCreateDevice(physical, &ci, nullptr, &dev.device), "vkCreateDevice");
-  vkGetDeviceQueue(dev.device, queue_family, 0, &queue);
-  name(VK_OBJECT_TYPE_DEVICE, dev.device, "ossa.device");
-  name(VK_OBJECT_TYPE_QUEUE, queue, "ossa.queue");
+  OSSA_VK(vkCreateDevice(physical_, &ci, nullptr, &dev_.device), "vkCreateDevice");
+  vkGetDeviceQueue(dev_.device, queue_family_, 0, &queue_);
+  name(VK_OBJECT_TYPE_DEVICE, dev_.device, "ossa.device");
+  name(VK_OBJECT_TYPE_QUEUE, queue_, "ossa.queue");
 
   VkCommandPoolCreateInfo pci{VK_STRUCTURE_TYPE_COMMAND_POOL_CREATE_INFO};
   pci.flags = VK_COMMAND_POOL_CREATE_RESET_COMMAND_BUFFER_BIT;
-  pci.queueFamilyIndex = queue_family;
+  pci.queueFamilyIndex = queue_family_;
   VkCommandPool pool;
-  OSSA_VK(vkCreateCommandPool(dev.device, &pci, nullptr, &pool), "vkCreateCommandPool");
-  cmd_pool = Owned<VkCommandPool>(dev.device, pool);
+  OSSA_VK(vkCreateCommandPool(dev_.device, &pci, nullptr, &pool), "vkCreateCommandPool");
+  cmd_pool_ = Owned<VkCommandPool>(dev_.device, pool);
   name(VK_OBJECT_TYPE_COMMAND_POOL, pool, "ossa.command_pool");
   return {};
 }
 
-void Gpu::Impl::name(VkObjectType type, std::uint64_t handle, const std::string& n) {
-  if (!set_name || dev.device == VK_NULL_HANDLE || handle == 0) return;
+void Device::name(VkObjectType type, std::uint64_t handle, const std::string& n) const {
+  if (!set_name_ || dev_.device == VK_NULL_HANDLE || handle == 0) return;
   VkDebugUtilsObjectNameInfoEXT info{VK_STRUCTURE_TYPE_DEBUG_UTILS_OBJECT_NAME_INFO_EXT};
   info.objectType = type;
   info.objectHandle = handle;
   info.pObjectName = n.c_str();
-  set_name(dev.device, &info);
+  set_name_(dev_.device, &info);
+}
+
+Memory::Memory(VkDevice device, VkDeviceMemory memory, VkDeviceSize size, std::uint64_t* in_use)
+    : memory_(device, memory), size_(size), in_use_(in_use) {
+  *in_use_ += size_;
+}
+
+Memory::Memory(Memory&& o) noexcept
+    : memory_(std::move(o.memory_)), size_(std::exchange(o.size_, 0)), in_use_(std::exchange(o.in_use_, nullptr)) {}
+
+Memory& Memory::operator=(Memory&& o) noexcept {
+  if (this != &o) {
+    reset();
+    memory_ = std::move(o.memory_);
+    size_ = std::exchange(o.size_, 0);
+    in_use_ = std::exchange(o.in_use_, nullptr);
+  }
+  return *this;
+}
+
+void Memory::reset() {
+  if (memory_ && in_use_) *in_use_ -= size_;
+  memory_.reset();
+  size_ = 0;
+}
+
+Result<std::uint32_t> Device::memoryType(std::uint32_t bits, VkMemoryPropertyFlags flags) const {
+  for (std::uint32_t i = 0; i < mem_props_.memoryTypeCount; ++i)
+    if ((bits & (1u << i)) && (mem_props_.memoryTypes[i].propertyFlags & flags) == flags) return i;
+  return makeError(Errc::vulkan, "no Vulkan memory type with the required properties");
+}
+
+Result<Memory> Device::allocate(VkMemoryRequirements req, VkMemoryPropertyFlags flags, const std::string& debug_name) {
+  auto type = memoryType(req.memoryTypeBits, flags);
+  if (!type) return type.error();
+  if (FaultInjection::fire(faults.allocations))
+    return vkError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "vkAllocateMemory for " + debug_name + " (injected failure)");
+  ++counters.device_allocations;
+  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
+  ai.allocationSize = req.size;
+  ai.memoryTypeIndex = *type;
+  VkDeviceMemory mem;
+  OSSA_VK(vkAllocateMemory(dev_.device, &ai, nullptr, &mem), "vkAllocateMemory for " + debug_name);
+  name(VK_OBJECT_TYPE_DEVICE_MEMORY, mem, debug_name + ".memory");
+  return Memory(dev_.device, mem, req.size, &counters.device_memory_bytes);
+}
+
+Result<VkCommandBuffer> Device::beginOneShot() {
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = cmd_pool_.get();
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  VkCommandBuffer cmd;
+  OSSA_VK(vkAllocateCommandBuffers(dev_.device, &ai, &cmd), "vkAllocateCommandBuffers");
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  VkResult r = vkBeginCommandBuffer(cmd, &bi);
+  if (r != VK_SUCCESS) {
+    vkFreeCommandBuffers(dev_.device, cmd_pool_.get(), 1, &cmd);
+    return vkError(r, "vkBeginCommandBuffer");
+  }
+  return cmd;
+}
+
+Status Device::endOneShot(VkCommandBuffer cmd) {
+  VkResult r = vkEndCommandBuffer(cmd);
+  if (r == VK_SUCCESS) {
+    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
+    si.commandBufferCount = 1;
+    si.pCommandBuffers = &cmd;
+    r = vkQueueSubmit(queue_, 1, &si, VK_NULL_HANDLE);
+    if (r == VK_SUCCESS) r = vkQueueWaitIdle(queue_);
+  }
+  vkFreeCommandBuffers(dev_.device, cmd_pool_.get(), 1, &cmd);
+  if (r != VK_SUCCESS) return vkError(r, "one-shot submit");
+  return {};
 }
 
 }  // namespace ossa::gpu

@@ -55,16 +55,20 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
   auto r = buildCpu(asset);
   if (!r) return r.error();
   ModelResources& res = **r;
+  // Owns what is created from here on: a failure half-way releases it.
+  res.gpu_resources = std::make_shared<gpu::GpuResources>(gpu);
   std::vector<TextureHandle> textures(images.size());
   for (std::size_t i = 0; i < images.size(); ++i) {
     if (!images[i].found) continue;
     auto t = gpu.createTexture(images[i]);
     if (!t) return t.error();
+    res.gpu_resources->own(*t);
     textures[i] = *t;
   }
   for (ModelResources::Part& part : res.parts) {
     auto h = gpu.createMesh(*part.mesh);
     if (!h) return h.error();
+    res.gpu_resources->own(*h);
     part.gpu_mesh = *h;
     const int mat = part.mesh->material;
     if (mat >= 0 && static_cast<std::size_t>(mat) < materials.size()) {

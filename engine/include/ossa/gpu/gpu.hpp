@@ -4,8 +4,11 @@
 // passes typed handles and plain frame descriptions.
 //
 // Ownership: Gpu owns every mesh, texture, target and pipeline it creates;
-// handles stay valid until the Gpu is destroyed. Not thread-safe: call from
-// one thread. After a failed call the Gpu is still usable unless the error is
+// a mesh or texture handle stays valid until destroyMesh/destroyTexture (or a
+// GpuResources holding it goes) or the Gpu is destroyed. Not thread-safe: call
+// from one thread. Inside (engine/src/gpu, docs/architecture.md): a Device,
+// resource tables, a pipeline cache, an offscreen and a window target, and one
+// frame recorder that records the same pass list into either target. After a failed call the Gpu is still usable unless the error is
 // Errc::device_lost.
 #include <cstdint>
 #include <memory>
@@ -26,7 +29,7 @@ namespace ossa::gpu {
 struct GpuOptions {
   bool validation = true;           ///< enable VK_LAYER_KHRONOS_validation when installed
   bool require_validation = false;  ///< fail if the layer is missing (tests set it)
-  std::string device;               ///< substring of the device name; empty: $OSSA_DEVICE, else discrete > integrated > cpu
+  std::string device;               ///< substring of the device name; empty: discrete > integrated > virtual > cpu (the ossa program passes $OSSA_DEVICE)
   GLFWwindow* window = nullptr;     ///< when set: surface + swapchain support for this window
   bool vsync = true;                ///< window present mode FIFO (else MAILBOX/IMMEDIATE when available)
   std::string app_name = "ossa";    ///< for the instance and debug names
@@ -83,6 +86,9 @@ struct GpuCounters {
   std::uint64_t buffer_creations = 0;     ///< vkCreateBuffer calls so far
   std::uint64_t palette_bytes_uploaded = 0;
   std::uint32_t palette_capacity = 0;     ///< mat4s per frame-in-flight buffer
+  std::uint64_t device_memory_bytes = 0;  ///< device memory allocated now (bytes, every allocation of this Gpu)
+  std::uint32_t meshes = 0;               ///< meshes alive now
+  std::uint32_t textures = 0;             ///< textures alive now (the built-in white one not counted)
 };
 
 class Gpu {
@@ -110,6 +116,12 @@ class Gpu {
   std::uint32_t meshVertexCount(MeshHandle mesh) const;
   /// Uploads RGBA8 pixels as a sampled texture (linear filtering, repeat).
   Result<TextureHandle> createTexture(const ImageData& image);
+  /// Releases a mesh or texture and its device memory (waits until no frame in
+  /// flight uses it). The handle, and every copy of it, becomes invalid: a
+  /// frame that draws it fails with Errc::invalid_argument. Unknown or already
+  /// released handles are ignored.
+  void destroyMesh(MeshHandle mesh);
+  void destroyTexture(TextureHandle texture);
 
   /// Renders one frame offscreen at width x height (the target is created on
   /// first use and recreated when the size changes) and, if `out` is given,
@@ -132,28 +144,41 @@ class Gpu {
   void shutdownImGui();
   /// Starts a Dear ImGui frame in the Vulkan backend (ImGui_ImplVulkan_NewFrame); no-op before initImGui().
   void imguiNewFrame();
-  /// Test hook for the error paths: after `n` more successful device memory
-  /// allocations, every further one fails with VK_ERROR_OUT_OF_DEVICE_MEMORY
-  /// (as a real exhausted device would). A negative n turns the injection off.
-  void injectAllocationFailure(std::int64_t n);
-  /// Test hook: after `n` more successful frame submissions, submitting fails
-  /// as if the device were lost (Errc::device_lost, VK_ERROR_DEVICE_LOST).
-  void injectDeviceLost(std::int64_t n);
-  /// Test hook: after `n` more successful swapchain creations, creating the
-  /// swapchain fails (VK_ERROR_SURFACE_LOST_KHR), as on a lost window surface.
-  void injectSwapchainFailure(std::int64_t n);
-  /// Applies a failure injection written as "allocation:N", "device_lost:N" or
-  /// "swapchain:N" (the `ossa` program reads it from $OSSA_INJECT_FAILURE).
-  Status injectFailure(std::string_view spec);
-
   /// Waits until the device is idle.
   void waitIdle();
 
   struct Impl;  ///< opaque; defined in engine/src/gpu
 
  private:
+  friend class GpuResources;
+  friend struct GpuAccess;  ///< the test hooks (gpu_testing.hpp)
   Gpu();
   std::unique_ptr<Impl> impl_;
+};
+
+/// RAII owner of meshes and textures of one Gpu (a model's resources):
+/// releases them when it goes. If the Gpu went first, there is nothing left
+/// to release and it does nothing. Move-only.
+class GpuResources {
+ public:
+  GpuResources() = default;
+  explicit GpuResources(Gpu& gpu);
+  GpuResources(GpuResources&& o) noexcept = default;
+  GpuResources& operator=(GpuResources&& o) noexcept;
+  GpuResources(const GpuResources&) = delete;
+  GpuResources& operator=(const GpuResources&) = delete;
+  ~GpuResources() { release(); }
+
+  /// Takes ownership of a handle created on this Gpu.
+  void own(MeshHandle mesh) { meshes_.push_back(mesh); }
+  void own(TextureHandle texture) { textures_.push_back(texture); }
+  /// Releases every owned handle now (waits for the frames in flight once).
+  void release();
+
+ private:
+  std::weak_ptr<Gpu*> gpu_;  ///< expires with the Gpu
+  std::vector<MeshHandle> meshes_;
+  std::vector<TextureHandle> textures_;
 };
 
 }  // namespace ossa::gpu

@@ -28,18 +28,35 @@ static_assert(offsetof(Vertex, color) == 32);
 static_assert(offsetof(Vertex, joints) == 36);
 static_assert(offsetof(Vertex, weights) == 44);
 
-/// Push constants of the mesh pipelines (std430-like packing, 128 bytes max).
-struct DrawConstants {
-  mat4 view_proj;               ///< offset 0
-  vec4 base_color;              ///< offset 64
-  vec4 light_dir_ambient;       ///< offset 80: xyz = direction the light travels (world), w = ambient
-  std::uint32_t palette_offset; ///< offset 96: first mat4 of this draw's palette in the joint buffer
-  std::uint32_t joint_count;    ///< offset 100: palette stride per instance
-  std::uint32_t output_offset;  ///< offset 104: write-back: first vec4 in the output buffer
-  std::uint32_t textured;       ///< offset 108: 1 = sample the texture
+/// Per-frame data (set 0, binding 2, a uniform buffer per frame in flight, std140):
+/// what every draw of the frame shares. Written once per frame by the recorder.
+struct FrameUniforms {
+  mat4 view_proj;               ///< offset 0: camera, Vulkan clip space
+  mat4 shadow_view_proj;        ///< offset 64: key light's clip space (the shadow pass); identity when off
+  vec4 light_dir_ambient;       ///< offset 128: xyz = direction the light travels (world), w = ambient
+  vec4 shadow_params;           ///< offset 144: x = 1 when a shadow map is bound, y = depth bias, z = texel size
 };
-static_assert(sizeof(DrawConstants) == 112);
-static_assert(offsetof(DrawConstants, palette_offset) == 96);
+static_assert(sizeof(FrameUniforms) == 160);
+static_assert(offsetof(FrameUniforms, light_dir_ambient) == 128);
+
+/// Per-draw data (set 0, binding 3, a storage buffer per frame in flight, std430):
+/// one entry per DrawItem, indexed by DrawConstants::draw_index.
+struct DrawData {
+  vec4 base_color;              ///< offset 0: material colour
+  std::uint32_t palette_offset; ///< offset 16: first mat4 of this draw's palette in the joint buffer
+  std::uint32_t joint_count;    ///< offset 20: palette stride per instance
+  std::uint32_t output_offset;  ///< offset 24: write-back: first vec4 in the output buffer
+  std::uint32_t textured;       ///< offset 28: 1 = sample the texture
+};
+static_assert(sizeof(DrawData) == 32);
+static_assert(offsetof(DrawData, palette_offset) == 16);
+
+/// Push constants of every pipeline: only the index of the draw's DrawData.
+/// 4 of the 128 guaranteed bytes; everything else lives in the frame's buffers.
+struct DrawConstants {
+  std::uint32_t draw_index;     ///< offset 0: into the frame's DrawData array
+};
+static_assert(sizeof(DrawConstants) == 4);
 
 /// The joint palette storage buffer is a std430 array of column-major mat4:
 /// 64 bytes each, no padding, matching glm::mat4.

@@ -1,7 +1,9 @@
 #pragma once
 // ModelResources: one imported model made ready to spawn and draw — its
 // meshes and textures on the GPU, its skeleton and clips bound for playback.
-// Immutable and shared by every character spawned from it.
+// Immutable and shared by every character spawned from it. Its GPU meshes and
+// textures are released when the last ModelResources sharing them goes (RAII,
+// gpu::GpuResources); characters still drawing them must be gone by then.
 #include <memory>
 #include <string_view>
 #include <vector>
@@ -24,6 +26,9 @@ struct ModelResources {
   std::vector<Part> parts;
   std::vector<std::shared_ptr<const AnimationClip>> clips;
   Aabb bind_bounds;  ///< bind-pose bounds of every part, model space
+  /// Owns the parts' GPU meshes and textures (null for a CPU-only model); shared
+  /// with the copies withClips() makes, released with the last of them.
+  std::shared_ptr<gpu::GpuResources> gpu_resources;
 
   /// The clip named `name`, or nullptr.
   std::shared_ptr<const AnimationClip> findClip(std::string_view name) const;

@@ -1,0 +1,24 @@
+#pragma once
+// Test hooks for the GPU layer's error paths: make device operations fail on
+// purpose, as an exhausted or lost device would. Not part of the Gpu API a
+// renderer uses; tests and the `ossa` program's $OSSA_INJECT_FAILURE use them.
+#include <cstdint>
+#include <string_view>
+
+#include "ossa/gpu/gpu.hpp"
+
+namespace ossa::gpu::testing {
+
+/// After `n` more successful device memory allocations, every further one
+/// fails with VK_ERROR_OUT_OF_DEVICE_MEMORY. A negative n turns it off.
+void injectAllocationFailure(Gpu& gpu, std::int64_t n);
+/// After `n` more successful frame submissions, submitting fails as if the
+/// device were lost (Errc::device_lost, VK_ERROR_DEVICE_LOST).
+void injectDeviceLost(Gpu& gpu, std::int64_t n);
+/// After `n` more successful swapchain creations, creating the swapchain fails
+/// (VK_ERROR_SURFACE_LOST_KHR), as on a lost window surface.
+void injectSwapchainFailure(Gpu& gpu, std::int64_t n);
+/// Applies an injection written as "allocation:N", "device_lost:N" or "swapchain:N".
+Status injectFailure(Gpu& gpu, std::string_view spec);
+
+}  // namespace ossa::gpu::testing

@@ -1,0 +1,38 @@
+#pragma once
+// Buffers and images with their memory, created from a Device; staging uploads.
+// Each owns its Vulkan objects (RAII): dropping one frees its memory.
+#include <cstdint>
+#include <string>
+
+#include "gpu/device.hpp"
+
+namespace ossa::gpu {
+
+struct Buffer {
+  Owned<VkBuffer> buffer;
+  Memory memory;
+  VkDeviceSize size = 0;
+  void* mapped = nullptr;  ///< persistent mapping for host-visible buffers
+};
+
+struct Image {
+  Owned<VkImage> image;
+  Memory memory;
+  Owned<VkImageView> view;
+  VkFormat format = VK_FORMAT_UNDEFINED;
+  std::uint32_t width = 0, height = 0;
+};
+
+/// A buffer of `size` bytes; host-visible ones are coherent and persistently mapped,
+/// the others device-local (and transfer destinations).
+Result<Buffer> createBuffer(Device& dev, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible,
+                            const std::string& debug_name);
+/// A 2D device-local image with one mip level and a view of `aspect`.
+Result<Image> createImage(Device& dev, std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
+                          VkImageAspectFlags aspect, const std::string& debug_name);
+/// Copies `size` bytes into a device-local buffer through a staging buffer (waits for the queue).
+Status uploadToBuffer(Device& dev, Buffer& dst, const void* data, VkDeviceSize size);
+/// Copies RGBA8 pixels into `dst` and leaves it in SHADER_READ_ONLY_OPTIMAL (waits for the queue).
+Status uploadToImage(Device& dev, Image& dst, const void* rgba, VkDeviceSize size);
+
+}  // namespace ossa::gpu

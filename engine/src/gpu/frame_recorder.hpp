@@ -1,0 +1,41 @@
+#pragma once
+// FrameRecorder: the one place a frame is recorded and submitted. For any
+// target and any pass list: wait for the frame slot, acquire the target's
+// image, upload the frame's data, begin the command buffer, record the passes
+// that own their attachments, then the target's render pass with every other
+// pass in order, let the target finish, submit, present.
+#include "gpu/pass.hpp"
+#include "gpu/render_target.hpp"
+
+namespace ossa::gpu {
+
+/// One frame to record.
+struct FrameInput {
+  const FrameDesc* frame = nullptr;
+  bool overlay = false;      ///< draw the ImGui overlay where the target allows it
+  FrameExtras extras;        ///< write-back size
+};
+
+class FrameRecorder {
+ public:
+  FrameRecorder(Device& dev, FrameSlots& slots, PipelineCache& pipes, const MeshTable& meshes,
+                const TextureTable& textures)
+      : dev_(dev), slots_(slots), pipes_(pipes), meshes_(meshes), textures_(textures) {}
+
+  /// Records `passes` into `target` and submits. `submitted` (optional) receives
+  /// the slot that was submitted, or nullptr when nothing was drawn.
+  Status render(RenderTarget& target, PassList passes, const FrameInput& in, FrameSlot** submitted = nullptr);
+
+ private:
+  Status record(FrameSlot& slot, const TargetFrame& tf, PassList passes, const FrameInput& in);
+  void recordPasses(const PassContext& ctx, const TargetFrame& tf, PassList passes);
+  Status submit(FrameSlot& slot, const TargetFrame& tf);
+
+  Device& dev_;
+  FrameSlots& slots_;
+  PipelineCache& pipes_;
+  const MeshTable& meshes_;
+  const TextureTable& textures_;
+};
+
+}  // namespace ossa::gpu

@@ -1,0 +1,147 @@
+// Frame slots: per-frame-in-flight command buffers, sync objects and data buffers.
+#include "gpu/frame_slots.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "ossa/gpu/gpu_types.hpp"
+
+namespace ossa::gpu {
+
+Status FrameSlots::create(Device& dev, PipelineCache& pipes) {
+  dev_ = &dev;
+  pipes_ = &pipes;
+  for (std::uint32_t i = 0; i < kFramesInFlight; ++i) OSSA_TRY(createSlot(slots_[i], i));
+  return {};
+}
+
+Status FrameSlots::createSlot(FrameSlot& s, std::uint32_t i) {
+  VkDevice d = dev_->get();
+  const std::string tag = "ossa.frame" + std::to_string(i);
+  s.index = i;
+  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
+  ai.commandPool = dev_->commandPool();
+  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
+  ai.commandBufferCount = 1;
+  OSSA_VK(vkAllocateCommandBuffers(d, &ai, &s.cmd), "vkAllocateCommandBuffers");
+  dev_->name(VK_OBJECT_TYPE_COMMAND_BUFFER, s.cmd, tag + ".cmd");
+  VkFenceCreateInfo fi{VK_STRUCTURE_TYPE_FENCE_CREATE_INFO};
+  fi.flags = VK_FENCE_CREATE_SIGNALED_BIT;
+  VkFence f;
+  OSSA_VK(vkCreateFence(d, &fi, nullptr, &f), "vkCreateFence");
+  s.fence = Owned<VkFence>(d, f);
+  dev_->name(VK_OBJECT_TYPE_FENCE, f, tag + ".fence");
+  VkSemaphoreCreateInfo si{VK_STRUCTURE_TYPE_SEMAPHORE_CREATE_INFO};
+  VkSemaphore a, r;
+  OSSA_VK(vkCreateSemaphore(d, &si, nullptr, &a), "vkCreateSemaphore");
+  s.image_acquired = Owned<VkSemaphore>(d, a);
+  OSSA_VK(vkCreateSemaphore(d, &si, nullptr, &r), "vkCreateSemaphore");
+  s.render_done = Owned<VkSemaphore>(d, r);
+  dev_->name(VK_OBJECT_TYPE_SEMAPHORE, a, tag + ".acquired");
+  dev_->name(VK_OBJECT_TYPE_SEMAPHORE, r, tag + ".render_done");
+  auto set = pipes_->allocateSet(pipes_->frameSetLayout(), tag + ".set0");
+  if (!set) return set.error();
+  s.set0 = *set;
+  auto u = createBuffer(*dev_, sizeof(FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, tag + ".uniforms");
+  if (!u) return u.error();
+  s.uniforms = std::move(*u);
+  bool grown = false;
+  OSSA_TRY(grow(s.palette, 256, sizeof(mat4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "ossa.joint_palette", grown));
+  OSSA_TRY(grow(s.output, 1, sizeof(vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "ossa.writeback", grown));
+  OSSA_TRY(grow(s.draws, 64, sizeof(DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "ossa.draws", grown));
+  OSSA_TRY(grow(s.lines, 256, sizeof(LineVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "ossa.lines", grown));
+  dev_->counters.palette_capacity = s.palette.capacity;
+  writeSet(s);
+  return {};
+}
+
+Status FrameSlots::wait(FrameSlot& slot) {
+  if (!slot.submitted) return {};
+  VkFence f = slot.fence.get();
+  OSSA_VK(vkWaitForFences(dev_->get(), 1, &f, VK_TRUE, UINT64_MAX), "vkWaitForFences");
+  slot.submitted = false;
+  return {};
+}
+
+Status FrameSlots::grow(GrowableBuffer& b, std::uint32_t count, std::size_t element, VkBufferUsageFlags usage,
+                        const char* debug_name, bool& grown) {
+  if (count <= b.capacity && b.buffer.buffer) return {};
+  std::uint32_t cap = b.capacity ? b.capacity : std::max<std::uint32_t>(count, 1);
+  while (cap < count) cap *= 2;
+  auto buf = createBuffer(*dev_, VkDeviceSize(cap) * element, usage, true, debug_name);
+  if (!buf) return buf.error();  // the old buffer stays valid
+  b.buffer = std::move(*buf);
+  b.capacity = cap;
+  grown = true;
+  return {};
+}
+
+void FrameSlots::writeSet(const FrameSlot& s) {
+  const VkDescriptorBufferInfo infos[4] = {{s.palette.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
+                                           {s.output.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
+                                           {s.uniforms.buffer.get(), 0, VK_WHOLE_SIZE},
+                                           {s.draws.buffer.buffer.get(), 0, VK_WHOLE_SIZE}};
+  VkWriteDescriptorSet w[4]{};
+  for (std::uint32_t i = 0; i < 4; ++i) {
+    w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    w[i].dstSet = s.set0;
+    w[i].dstBinding = i;
+    w[i].descriptorCount = 1;
+    w[i].descriptorType = i == 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
+    w[i].pBufferInfo = &infos[i];
+  }
+  vkUpdateDescriptorSets(dev_->get(), 4, w, 0, nullptr);
+}
+
+Status FrameSlots::check(const FrameDesc& frame, const MeshTable& meshes, const TextureTable& textures) {
+  const auto count = static_cast<std::uint64_t>(frame.palettes.size());
+  for (const DrawItem& d : frame.draws) {
+    const std::uint64_t need = std::uint64_t(d.palette_offset) + std::uint64_t(d.joint_count) * d.instance_count;
+    if (need > count) return makeError(Errc::invalid_argument, "draw reads palette entries past FrameDesc::palettes");
+    if (!meshes.find(d.mesh)) return makeError(Errc::invalid_argument, "draw with an invalid or destroyed mesh");
+    if (!textures.find(d.texture)) return makeError(Errc::invalid_argument, "draw with an invalid or destroyed texture");
+  }
+  return {};
+}
+
+Status FrameSlots::growAll(FrameSlot& slot, std::uint32_t palettes, std::uint32_t draws, std::uint32_t outputs,
+                           std::uint32_t lines, bool& grown) {
+  OSSA_TRY(grow(slot.palette, std::max<std::uint32_t>(palettes, 1), sizeof(mat4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                "ossa.joint_palette", grown));
+  dev_->counters.palette_capacity = slot.palette.capacity;
+  OSSA_TRY(grow(slot.draws, std::max<std::uint32_t>(draws, 1), sizeof(DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                "ossa.draws", grown));
+  OSSA_TRY(grow(slot.output, std::max<std::uint32_t>(outputs, 1), sizeof(vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                "ossa.writeback", grown));
+  return grow(slot.lines, lines, sizeof(LineVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "ossa.lines", grown);
+}
+
+Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameExtras& extras, const MeshTable& meshes,
+                          const TextureTable& textures) {
+  OSSA_TRY(check(frame, meshes, textures));
+  const auto palettes = static_cast<std::uint32_t>(frame.palettes.size());
+  const auto draws = static_cast<std::uint32_t>(frame.draws.size());
+  bool grown = false;
+  const Status st = growAll(slot, palettes, draws, extras.output_vertices, static_cast<std::uint32_t>(frame.lines.size()),
+                            grown);
+  if (grown) writeSet(slot);  // also after a failure: a buffer that did grow replaced the old one
+  if (!st) return st.error();
+
+  if (palettes) std::memcpy(slot.palette.buffer.mapped, frame.palettes.data(), frame.palettes.size_bytes());
+  dev_->counters.palette_bytes_uploaded += frame.palettes.size_bytes();
+  auto* table = static_cast<DrawData*>(slot.draws.buffer.mapped);
+  for (std::uint32_t i = 0; i < draws; ++i) {
+    const DrawItem& d = frame.draws[i];
+    table[i] = {d.base_color, d.palette_offset, d.joint_count, 0u, d.texture ? 1u : 0u};
+  }
+  FrameUniforms u{};
+  u.view_proj = frame.proj * frame.view;
+  u.shadow_view_proj = mat4(1.0f);
+  u.light_dir_ambient = vec4(frame.light_dir, frame.ambient);
+  std::memcpy(slot.uniforms.mapped, &u, sizeof(u));
+  if (!frame.lines.empty()) std::memcpy(slot.lines.buffer.mapped, frame.lines.data(), frame.lines.size_bytes());
+  return {};
+}
+
+}  // namespace ossa::gpu

@@ -1,0 +1,38 @@
+#pragma once
+// OffscreenTarget: an RGBA8 colour image and a depth image of one size, the
+// render pass that leaves the colour ready to copy, and a host-visible buffer
+// the colour is copied into when the frame is to be read back.
+#include "gpu/render_target.hpp"
+
+namespace ossa::gpu {
+
+class OffscreenTarget final : public RenderTarget {
+ public:
+  /// The render pass and its pipelines (the images come with the first resize()).
+  Status create(Device& dev, PipelineCache& pipes);
+  /// (Re)creates the images at w x h when the size changed (waits for the device then).
+  Status resize(int w, int h);
+  /// Whether the next frames copy their colour into the read-back buffer.
+  void setReadBack(bool on) { read_back_ = on; }
+  /// Copies the last read-back frame into `out` (after its slot's fence).
+  void readBack(ImageRgba8& out) const;
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  Result<bool> acquire(FrameSlot& slot, TargetFrame& out) override;
+  void finish(VkCommandBuffer cmd, const TargetFrame& frame) override;
+  Status present(const TargetFrame&) override { return {}; }
+
+ private:
+  Device* dev_ = nullptr;
+  const PipelineSet* pipelines_ = nullptr;
+  Owned<VkRenderPass> pass_;
+  Image color_;
+  Image depth_;
+  Owned<VkFramebuffer> framebuffer_;
+  Buffer readback_;
+  int width_ = 0, height_ = 0;
+  bool read_back_ = false;
+};
+
+}  // namespace ossa::gpu

@@ -1,0 +1,51 @@
+// The frame's ordered pass list. Adding a pass: write passes/<name>_pass.cpp
+// (a Pass subclass and its make function), declare the make function here and
+// put it in kFramePasses where it belongs in the order. docs/rendering.md.
+#include "gpu/pass.hpp"
+
+namespace ossa::gpu {
+
+std::unique_ptr<Pass> makeScenePass();      // passes/scene_pass.cpp
+std::unique_ptr<Pass> makeSkeletonPass();   // passes/skeleton_pass.cpp
+std::unique_ptr<Pass> makeImGuiPass();      // passes/imgui_pass.cpp
+std::unique_ptr<Pass> makeWriteBackPass();  // passes/write_back_pass.cpp
+
+namespace {
+
+using MakePass = std::unique_ptr<Pass> (*)();
+
+/// Recorded front to back (passes that own their attachments before the target's render pass).
+constexpr MakePass kFramePasses[] = {
+    makeScenePass,     // the meshes
+    makeSkeletonPass,  // the skeleton lines, over the meshes
+    makeImGuiPass,     // the overlay, last
+};
+
+}  // namespace
+
+std::vector<std::unique_ptr<Pass>> makeFramePasses() {
+  std::vector<std::unique_ptr<Pass>> passes;
+  for (MakePass make : kFramePasses) passes.push_back(make());
+  return passes;
+}
+
+std::vector<std::unique_ptr<Pass>> makeWriteBackPasses() {
+  std::vector<std::unique_ptr<Pass>> passes;
+  passes.push_back(makeWriteBackPass());
+  return passes;
+}
+
+Status checkPassOrder(PassList passes) {
+  std::uint32_t written_by_any = 0;
+  for (const auto& p : passes) written_by_any |= p->info().writes;
+  std::uint32_t written = 0;
+  for (const auto& p : passes) {
+    const PassInfo i = p->info();
+    const std::uint32_t missing = i.reads & written_by_any & ~written;
+    if (missing) return makeError(Errc::invalid_argument, std::string("pass '") + i.name + "' reads an input that a later pass writes");
+    written |= i.writes;
+  }
+  return {};
+}
+
+}  // namespace ossa::gpu

@@ -1,0 +1,28 @@
+// SkeletonPass: the skeleton overlay (FrameDesc::lines), over the meshes, without depth test.
+#include "gpu/pass.hpp"
+
+namespace ossa::gpu {
+namespace {
+
+class SkeletonPass final : public Pass {
+ public:
+  PassInfo info() const override { return {"skeleton", PassAttachments::target, kInputLines, 0}; }
+
+  void record(const PassContext& ctx) const override {
+    if (ctx.frame->lines.empty()) return;
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(PipelineKind::lines));
+    const DrawConstants pc{0};
+    vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                       sizeof(pc), &pc);
+    const VkDeviceSize zero = 0;
+    const VkBuffer lb = ctx.slot->lines.buffer.buffer.get();
+    vkCmdBindVertexBuffers(ctx.cmd, 0, 1, &lb, &zero);
+    vkCmdDraw(ctx.cmd, static_cast<std::uint32_t>(ctx.frame->lines.size()), 1, 0, 0);
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Pass> makeSkeletonPass() { return std::make_unique<SkeletonPass>(); }
+
+}  // namespace ossa::gpu

@@ -1,0 +1,331 @@
+// PipelineCache: layouts, shader modules, descriptor pool, sampler, and the
+// pipelines of each render pass.
+#include "gpu/pipeline_cache.hpp"
+
+#include <algorithm>
+#include <array>
+#include <span>
+#include <string>
+
+#include "gpu/shaders.hpp"
+#include "ossa/gpu/gpu_types.hpp"
+
+namespace ossa::gpu {
+namespace {
+
+Result<Owned<VkShaderModule>> makeModule(VkDevice d, const std::uint32_t* code, std::size_t size) {
+  VkShaderModuleCreateInfo ci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+  ci.codeSize = size;
+  ci.pCode = code;
+  VkShaderModule m;
+  OSSA_VK(vkCreateShaderModule(d, &ci, nullptr, &m), "vkCreateShaderModule");
+  return Owned<VkShaderModule>(d, m);
+}
+
+Result<Owned<VkDescriptorSetLayout>> makeSetLayout(const Device& dev, std::span<const VkDescriptorSetLayoutBinding> b,
+                                                   const char* debug_name) {
+  VkDescriptorSetLayoutCreateInfo ci{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_LAYOUT_CREATE_INFO};
+  ci.bindingCount = static_cast<std::uint32_t>(b.size());
+  ci.pBindings = b.data();
+  VkDescriptorSetLayout l;
+  OSSA_VK(vkCreateDescriptorSetLayout(dev.get(), &ci, nullptr, &l), "vkCreateDescriptorSetLayout");
+  dev.name(VK_OBJECT_TYPE_DESCRIPTOR_SET_LAYOUT, l, debug_name);
+  return Owned<VkDescriptorSetLayout>(dev.get(), l);
+}
+
+struct PipelineDesc {
+  VkShaderModule vs, fs;
+  VkPipelineLayout layout;
+  VkRenderPass pass;
+  VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  VkCullModeFlags cull = VK_CULL_MODE_BACK_BIT;
+  bool depth_test = true;
+  bool line_vertices = false;
+  bool rasterizer_discard = false;
+  bool write_back = false;
+  bool skin_inputs = true;  ///< joints/weights attributes (static.vert has none)
+};
+
+Result<Owned<VkPipeline>> buildPipeline(VkDevice d, const PipelineDesc& p) {
+  VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
+  VkBool32 write_back = p.write_back ? VK_TRUE : VK_FALSE;
+  VkSpecializationInfo spec{1, &entry, sizeof(VkBool32), &write_back};
+  VkPipelineShaderStageCreateInfo stages[2]{};
+  stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
+  stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
+  stages[0].module = p.vs;
+  stages[0].pName = "main";
+  if (p.write_back) stages[0].pSpecializationInfo = &spec;
+  stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
+  stages[1].module = p.fs;
+  stages[1].pName = "main";
+
+  std::array<VkVertexInputAttributeDescription, 6> attrs{};
+  VkVertexInputBindingDescription binding{};
+  std::uint32_t attr_count = 0;
+  if (p.line_vertices) {
+    binding = {0, sizeof(LineVertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    attrs[0] = {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(LineVertex, position)};
+    attrs[1] = {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(LineVertex, color)};
+    attr_count = 2;
+  } else {
+    binding = {0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+    attrs[0] = {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)};
+    attrs[1] = {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)};
+    attrs[2] = {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)};
+    attrs[3] = {3, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(Vertex, color)};
+    attrs[4] = {4, 0, VK_FORMAT_R16G16B16A16_UINT, offsetof(Vertex, joints)};
+    attrs[5] = {5, 0, VK_FORMAT_R16G16B16A16_UNORM, offsetof(Vertex, weights)};
+    attr_count = p.skin_inputs ? 6 : 4;
+  }
+  VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+  vi.vertexBindingDescriptionCount = 1;
+  vi.pVertexBindingDescriptions = &binding;
+  vi.vertexAttributeDescriptionCount = attr_count;
+  vi.pVertexAttributeDescriptions = attrs.data();
+  VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  ia.topology = p.topology;
+  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  vp.viewportCount = 1;
+  vp.scissorCount = 1;
+  VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  rs.polygonMode = VK_POLYGON_MODE_FILL;
+  rs.cullMode = p.cull;
+  // Engine convention: counter-clockwise front faces in a right-handed world.
+  // projectionMatrix() flips y, and Vulkan's framebuffer y points down: the two
+  // flips cancel, so the screen-space winding of a front face stays counter-clockwise.
+  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+  rs.lineWidth = 1.0f;
+  rs.rasterizerDiscardEnable = p.rasterizer_discard ? VK_TRUE : VK_FALSE;
+  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+  VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  ds.depthTestEnable = p.depth_test ? VK_TRUE : VK_FALSE;
+  ds.depthWriteEnable = p.depth_test ? VK_TRUE : VK_FALSE;
+  ds.depthCompareOp = VK_COMPARE_OP_LESS;
+  VkPipelineColorBlendAttachmentState blend{};
+  blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                         VK_COLOR_COMPONENT_A_BIT;
+  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  cb.attachmentCount = 1;
+  cb.pAttachments = &blend;
+  VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+  dy.dynamicStateCount = 2;
+  dy.pDynamicStates = dyn;
+
+  VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
+  ci.stageCount = p.rasterizer_discard ? 1 : 2;
+  ci.pStages = stages;
+  ci.pVertexInputState = &vi;
+  ci.pInputAssemblyState = &ia;
+  ci.pViewportState = p.rasterizer_discard ? nullptr : &vp;
+  ci.pRasterizationState = &rs;
+  ci.pMultisampleState = p.rasterizer_discard ? nullptr : &ms;
+  ci.pDepthStencilState = p.rasterizer_discard ? nullptr : &ds;
+  ci.pColorBlendState = p.rasterizer_discard ? nullptr : &cb;
+  ci.pDynamicState = p.rasterizer_discard ? nullptr : &dy;
+  ci.layout = p.layout;
+  ci.renderPass = p.pass;
+  ci.subpass = 0;
+  VkPipeline pipe;
+  OSSA_VK(vkCreateGraphicsPipelines(d, VK_NULL_HANDLE, 1, &ci, nullptr, &pipe), "vkCreateGraphicsPipelines");
+  return Owned<VkPipeline>(d, pipe);
+}
+
+}  // namespace
+
+Status PipelineCache::create(Device& dev) {
+  dev_ = &dev;
+  OSSA_TRY(createSetLayouts());
+  VkDevice d = dev.get();
+  VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(DrawConstants)};
+  VkDescriptorSetLayout sets[2] = {set0_layout_.get(), set1_layout_.get()};
+  VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  ci.setLayoutCount = 2;
+  ci.pSetLayouts = sets;
+  ci.pushConstantRangeCount = 1;
+  ci.pPushConstantRanges = &range;
+  VkPipelineLayout l;
+  OSSA_VK(vkCreatePipelineLayout(d, &ci, nullptr, &l), "vkCreatePipelineLayout");
+  layout_ = Owned<VkPipelineLayout>(d, l);
+  dev.name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, l, "ossa.pipeline_layout");
+
+  VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64},
+                                   {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 32},
+                                   {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1024}};
+  VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
+  pi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
+  pi.maxSets = 1024 + 32;
+  pi.poolSizeCount = 3;
+  pi.pPoolSizes = sizes;
+  VkDescriptorPool p;
+  OSSA_VK(vkCreateDescriptorPool(d, &pi, nullptr, &p), "vkCreateDescriptorPool");
+  pool_ = Owned<VkDescriptorPool>(d, p);
+  dev.name(VK_OBJECT_TYPE_DESCRIPTOR_POOL, p, "ossa.descriptor_pool");
+
+  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
+  si.maxLod = 0.0f;
+  VkSampler s;
+  OSSA_VK(vkCreateSampler(d, &si, nullptr, &s), "vkCreateSampler");
+  sampler_ = Owned<VkSampler>(d, s);
+  dev.name(VK_OBJECT_TYPE_SAMPLER, s, "ossa.sampler");
+  return createShaderModules();
+}
+
+Status PipelineCache::createSetLayouts() {
+  constexpr VkShaderStageFlags vs = VK_SHADER_STAGE_VERTEX_BIT;
+  constexpr VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
+  // Set 0, per frame: joint palette, write-back output, FrameUniforms, DrawData table.
+  const VkDescriptorSetLayoutBinding frame[4] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
+                                                 {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
+                                                 {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
+                                                 {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both, nullptr}};
+  auto l0 = makeSetLayout(*dev_, frame, "ossa.set0_layout(frame)");
+  if (!l0) return l0.error();
+  set0_layout_ = std::move(*l0);
+  const VkDescriptorSetLayoutBinding texture[1] = {
+      {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+  auto l1 = makeSetLayout(*dev_, texture, "ossa.set1_layout(texture)");
+  if (!l1) return l1.error();
+  set1_layout_ = std::move(*l1);
+  return {};
+}
+
+Status PipelineCache::createShaderModules() {
+  struct Src { Owned<VkShaderModule>* dst; const std::uint32_t* code; std::size_t size; const char* n; };
+  Src srcs[] = {{&skinned_vs_, ossa_spv_skinned_vert, ossa_spv_skinned_vert_size, "skinned.vert"},
+                {&static_vs_, ossa_spv_static_vert, ossa_spv_static_vert_size, "static.vert"},
+                {&lit_fs_, ossa_spv_lit_frag, ossa_spv_lit_frag_size, "lit.frag"},
+                {&line_vs_, ossa_spv_line_vert, ossa_spv_line_vert_size, "line.vert"},
+                {&line_fs_, ossa_spv_line_frag, ossa_spv_line_frag_size, "line.frag"}};
+  for (auto& s : srcs) {
+    auto m = makeModule(dev_->get(), s.code, s.size);
+    if (!m) return m.error();
+    *s.dst = std::move(*m);
+    dev_->name(VK_OBJECT_TYPE_SHADER_MODULE, s.dst->get(), s.n);
+  }
+  return {};
+}
+
+Result<VkDescriptorSet> PipelineCache::allocateSet(VkDescriptorSetLayout layout, const std::string& debug_name) {
+  VkDescriptorSetAllocateInfo ai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
+  ai.descriptorPool = pool_.get();
+  ai.descriptorSetCount = 1;
+  ai.pSetLayouts = &layout;
+  VkDescriptorSet set;
+  OSSA_VK(vkAllocateDescriptorSets(dev_->get(), &ai, &set), "vkAllocateDescriptorSets (" + debug_name + ")");
+  dev_->name(VK_OBJECT_TYPE_DESCRIPTOR_SET, set, debug_name);
+  return set;
+}
+
+Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass pass) const {
+  const bool culled = kind == PipelineKind::skinned || kind == PipelineKind::statics;
+  PipelineDesc p{skinned_vs_.get(), lit_fs_.get(), layout_.get(), pass, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
+                 culled ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT) : VkCullModeFlags(VK_CULL_MODE_NONE)};
+  switch (kind) {
+    case PipelineKind::statics:
+    case PipelineKind::statics_two_sided:
+      p.vs = static_vs_.get();
+      p.skin_inputs = false;
+      break;
+    case PipelineKind::lines:
+      p.vs = line_vs_.get();
+      p.fs = line_fs_.get();
+      p.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+      p.depth_test = false;
+      p.line_vertices = true;
+      break;
+    case PipelineKind::write_back:
+      if (!dev_->vertexStores()) return Owned<VkPipeline>();  // unsupported: left empty
+      p.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+      p.rasterizer_discard = true;
+      p.write_back = true;
+      break;
+    default:
+      break;
+  }
+  return buildPipeline(dev_->get(), p);
+}
+
+Result<const PipelineSet*> PipelineCache::forPass(VkRenderPass pass, const char* tag) {
+  for (const auto& s : sets_)
+    if (s->pass == pass) return s.get();
+  static constexpr const char* kNames[] = {".skinned", ".skinned_two_sided", ".static", ".static_two_sided",
+                                           ".lines", ".skinned_writeback"};
+  auto set = std::make_unique<PipelineSet>();
+  set->pass = pass;
+  for (std::size_t k = 0; k < set->pipelines.size(); ++k) {
+    auto p = build(static_cast<PipelineKind>(k), pass);
+    if (!p) return p.error();
+    set->pipelines[k] = std::move(*p);
+    if (set->pipelines[k]) dev_->name(VK_OBJECT_TYPE_PIPELINE, set->pipelines[k].get(), std::string(tag) + kNames[k]);
+  }
+  sets_.push_back(std::move(set));
+  return sets_.back().get();
+}
+
+void PipelineCache::release(VkRenderPass pass) {
+  std::erase_if(sets_, [pass](const auto& s) { return s->pass == pass; });
+}
+
+Result<Owned<VkRenderPass>> createColorDepthPass(const Device& dev, VkFormat color, VkImageLayout final_layout,
+                                                 const char* debug_name) {
+  VkAttachmentDescription att[2]{};
+  att[0].format = color;
+  att[0].samples = VK_SAMPLE_COUNT_1_BIT;
+  att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  att[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  att[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  att[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  att[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  att[0].finalLayout = final_layout;
+  att[1].format = VK_FORMAT_D32_SFLOAT;
+  att[1].samples = VK_SAMPLE_COUNT_1_BIT;
+  att[1].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  att[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  att[1].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  att[1].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  att[1].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  att[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+  VkAttachmentReference color_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
+  VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription sub{};
+  sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  sub.colorAttachmentCount = 1;
+  sub.pColorAttachments = &color_ref;
+  sub.pDepthStencilAttachment = &depth_ref;
+  VkSubpassDependency deps[2]{};
+  deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
+  deps[0].dstSubpass = 0;
+  deps[0].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                         VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_TRANSFER_BIT;
+  deps[0].dstStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT | VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT |
+                         VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  deps[0].srcAccessMask = VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT |
+                          VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  deps[0].dstAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT |
+                          VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT;
+  deps[1].srcSubpass = 0;
+  deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+  deps[1].srcStageMask = VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT;
+  deps[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT;
+  deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
+  deps[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
+  VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+  ci.attachmentCount = 2;
+  ci.pAttachments = att;
+  ci.subpassCount = 1;
+  ci.pSubpasses = &sub;
+  ci.dependencyCount = 2;
+  ci.pDependencies = deps;
+  VkRenderPass rp;
+  OSSA_VK(vkCreateRenderPass(dev.get(), &ci, nullptr, &rp), "vkCreateRenderPass");
+  dev.name(VK_OBJECT_TYPE_RENDER_PASS, rp, debug_name);
+  return Owned<VkRenderPass>(dev.get(), rp);
+}
+
+}  // namespace ossa::gpu

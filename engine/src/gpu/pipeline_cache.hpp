@@ -1,0 +1,68 @@
+#pragma once
+// PipelineCache: the descriptor-set layouts, the one pipeline layout every
+// pipeline shares, the shader modules, the sampler and descriptor pool, and
+// the graphics pipelines — built once per render pass they draw into and
+// looked up by kind while recording (no allocation after the first frame).
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "gpu/device.hpp"
+
+namespace ossa::gpu {
+
+/// Which pipeline a pass draws with.
+enum class PipelineKind : std::uint8_t {
+  skinned,          ///< skinned.vert + lit.frag, back faces culled
+  skinned_two_sided,
+  statics,          ///< static.vert + lit.frag, back faces culled
+  statics_two_sided,
+  lines,            ///< line.vert + line.frag, no depth test
+  write_back,       ///< skinned.vert with WRITE_BACK, points, rasterizer discard (needs vertexStores)
+  count
+};
+
+/// Every pipeline for one render pass (colour + depth).
+struct PipelineSet {
+  VkRenderPass pass = VK_NULL_HANDLE;
+  std::array<Owned<VkPipeline>, static_cast<std::size_t>(PipelineKind::count)> pipelines;
+  VkPipeline get(PipelineKind k) const { return pipelines[static_cast<std::size_t>(k)].get(); }
+};
+
+class PipelineCache {
+ public:
+  /// Layouts, shader modules, sampler and descriptor pool.
+  Status create(Device& dev);
+  /// The pipelines for `pass`, built on the first call for it.
+  Result<const PipelineSet*> forPass(VkRenderPass pass, const char* tag);
+  /// Drops the pipelines built for `pass` (before the pass is destroyed).
+  void release(VkRenderPass pass);
+
+  VkDescriptorSetLayout frameSetLayout() const { return set0_layout_.get(); }    ///< set 0: palette, output, frame, draws
+  VkDescriptorSetLayout textureSetLayout() const { return set1_layout_.get(); }  ///< set 1: albedo texture
+  VkPipelineLayout layout() const { return layout_.get(); }
+  VkDescriptorPool pool() const { return pool_.get(); }
+  VkSampler sampler() const { return sampler_.get(); }
+  /// A descriptor set from the pool (freed with vkFreeDescriptorSets or the pool).
+  Result<VkDescriptorSet> allocateSet(VkDescriptorSetLayout layout, const std::string& debug_name);
+
+ private:
+  Status createSetLayouts();
+  Status createShaderModules();
+  Result<Owned<VkPipeline>> build(PipelineKind kind, VkRenderPass pass) const;
+
+  Device* dev_ = nullptr;
+  Owned<VkDescriptorSetLayout> set0_layout_, set1_layout_;
+  Owned<VkPipelineLayout> layout_;
+  Owned<VkDescriptorPool> pool_;
+  Owned<VkSampler> sampler_;
+  Owned<VkShaderModule> skinned_vs_, static_vs_, lit_fs_, line_vs_, line_fs_;
+  std::vector<std::unique_ptr<PipelineSet>> sets_;
+};
+
+/// A render pass with one colour attachment of `color` (cleared, stored, left in
+/// `final_layout`) and a D32 depth attachment (cleared, not stored).
+Result<Owned<VkRenderPass>> createColorDepthPass(const Device& dev, VkFormat color, VkImageLayout final_layout,
+                                                 const char* debug_name);
+
+}  // namespace ossa::gpu

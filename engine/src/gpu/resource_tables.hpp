@@ -1,0 +1,124 @@
+#pragma once
+// Resource tables: the meshes and textures a Gpu holds, addressed by typed
+// handles (ossa/render/handles.hpp). A handle's id packs a slot index (low 24
+// bits, plus one) and the slot's generation (high 8 bits), so a handle to a
+// destroyed resource is refused instead of reaching whatever reuses its slot.
+// destroy() frees the GPU memory at once: the caller first makes sure no
+// frame in flight uses it (Gpu waits for the device).
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "gpu/buffers.hpp"
+#include "gpu/pipeline_cache.hpp"
+
+namespace ossa::gpu {
+
+struct GpuMesh {
+  Buffer vertices;
+  Buffer indices;
+  std::uint32_t vertex_count = 0;
+  std::uint32_t index_count = 0;
+};
+
+struct GpuTexture {
+  Image image;
+  VkDescriptorSet set = VK_NULL_HANDLE;  ///< set 1; returned to the pool when the texture goes
+  VkDevice device = VK_NULL_HANDLE;
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  GpuTexture() = default;
+  GpuTexture(const GpuTexture&) = delete;
+  GpuTexture& operator=(const GpuTexture&) = delete;
+  ~GpuTexture();
+};
+
+/// Slots of T with generations and a free list. Lookups never allocate.
+template <class T>
+class Table {
+ public:
+  /// Stores `item`, returns its handle id (never 0).
+  std::uint32_t add(std::unique_ptr<T> item) {
+    std::uint32_t index;
+    if (!free_.empty()) {
+      index = free_.back();
+      free_.pop_back();
+    } else {
+      index = static_cast<std::uint32_t>(slots_.size());
+      slots_.emplace_back();
+    }
+    slots_[index].item = std::move(item);
+    ++live_;
+    return (std::uint32_t(slots_[index].generation) << 24) | (index + 1);
+  }
+  /// The item of `id`, or nullptr when `id` is 0, out of range or destroyed.
+  T* find(std::uint32_t id) const {
+    const std::uint32_t index = (id & 0xFFFFFFu) - 1;
+    if (id == 0 || index >= slots_.size()) return nullptr;
+    const Slot& s = slots_[index];
+    return s.generation == (id >> 24) ? s.item.get() : nullptr;
+  }
+  /// Destroys the item of `id`; false when there is none.
+  bool destroy(std::uint32_t id) {
+    if (!find(id)) return false;
+    Slot& s = slots_[(id & 0xFFFFFFu) - 1];
+    s.item.reset();
+    s.generation = static_cast<std::uint8_t>(s.generation + 1);
+    free_.push_back((id & 0xFFFFFFu) - 1);
+    --live_;
+    return true;
+  }
+  std::uint32_t live() const { return live_; }
+  void clear() {
+    slots_.clear();
+    free_.clear();
+    live_ = 0;
+  }
+
+ private:
+  struct Slot {
+    std::unique_ptr<T> item;
+    std::uint8_t generation = 0;
+  };
+  std::vector<Slot> slots_;
+  std::vector<std::uint32_t> free_;
+  std::uint32_t live_ = 0;
+};
+
+/// Meshes: vertex and index buffers in the Vertex format (gpu_types.hpp).
+class MeshTable {
+ public:
+  Result<MeshHandle> create(Device& dev, const MeshData& mesh, std::span<const vec4> colors);
+  const GpuMesh* find(MeshHandle h) const { return table_.find(h.id); }
+  bool destroy(MeshHandle h) { return table_.destroy(h.id); }
+  std::uint32_t live() const { return table_.live(); }
+  void clear() { table_.clear(); }
+
+ private:
+  Table<GpuMesh> table_;
+};
+
+/// Textures: RGBA8 sampled images, each with its set-1 descriptor set.
+/// The white 1x1 texture (drawn when a draw has none) is created with the table.
+class TextureTable {
+ public:
+  Status create(Device& dev, PipelineCache& pipes);
+  Result<TextureHandle> add(const std::uint8_t* rgba, std::uint32_t w, std::uint32_t h, const std::string& debug_name);
+  /// The texture of `h`, the white one for a null handle, nullptr for a stale or unknown one.
+  const GpuTexture* find(TextureHandle h) const { return h ? table_.find(h.id) : white_.get(); }
+  bool destroy(TextureHandle h) { return table_.destroy(h.id); }
+  std::uint32_t live() const { return table_.live(); }
+  void clear() {
+    table_.clear();
+    white_.reset();
+  }
+
+ private:
+  Result<std::unique_ptr<GpuTexture>> make(const std::uint8_t* rgba, std::uint32_t w, std::uint32_t h,
+                                           const std::string& debug_name);
+  Device* dev_ = nullptr;
+  PipelineCache* pipes_ = nullptr;
+  std::unique_ptr<GpuTexture> white_;
+  Table<GpuTexture> table_;
+};
+
+}  // namespace ossa::gpu
