@@ -46,6 +46,77 @@ struct PipelineDesc {
   bool skin_inputs = true;  ///< joints/weights attributes (static.vert has none)
 };
 
+/// Vertex attributes: the Vertex format (without joints/weights for static.vert) or LineVertex.
+struct VertexInput {
+  VkVertexInputBindingDescription binding{};
+  std::array<VkVertexInputAttributeDescription, 6> attrs{};
+  VkPipelineVertexInputStateCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
+
+  explicit VertexInput(const PipelineDesc& p) {
+    std::uint32_t count = 0;
+    if (p.line_vertices) {
+      binding = {0, sizeof(LineVertex), VK_VERTEX_INPUT_RATE_VERTEX};
+      attrs[0] = {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(LineVertex, position)};
+      attrs[1] = {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(LineVertex, color)};
+      count = 2;
+    } else {
+      binding = {0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
+      attrs[0] = {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)};
+      attrs[1] = {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)};
+      attrs[2] = {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)};
+      attrs[3] = {3, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(Vertex, color)};
+      attrs[4] = {4, 0, VK_FORMAT_R16G16B16A16_UINT, offsetof(Vertex, joints)};
+      attrs[5] = {5, 0, VK_FORMAT_R16G16B16A16_UNORM, offsetof(Vertex, weights)};
+      count = p.skin_inputs ? 6 : 4;
+    }
+    info.vertexBindingDescriptionCount = 1;
+    info.pVertexBindingDescriptions = &binding;
+    info.vertexAttributeDescriptionCount = count;
+    info.pVertexAttributeDescriptions = attrs.data();
+  }
+  VertexInput(const VertexInput&) = delete;  // info points into this object
+  VertexInput& operator=(const VertexInput&) = delete;
+};
+
+/// Rasterization, depth, blending and dynamic state of a pipeline.
+struct FixedState {
+  VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
+  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
+  VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
+  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
+  VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
+  VkPipelineColorBlendAttachmentState blend{};
+  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
+  VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
+  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
+
+  explicit FixedState(const PipelineDesc& p) {
+    ia.topology = p.topology;
+    vp.viewportCount = 1;
+    vp.scissorCount = 1;
+    rs.polygonMode = VK_POLYGON_MODE_FILL;
+    rs.cullMode = p.cull;
+    // Engine convention: counter-clockwise front faces in a right-handed world.
+    // projectionMatrix() flips y, and Vulkan's framebuffer y points down: the two
+    // flips cancel, so the screen-space winding of a front face stays counter-clockwise.
+    rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
+    rs.lineWidth = 1.0f;
+    rs.rasterizerDiscardEnable = p.rasterizer_discard ? VK_TRUE : VK_FALSE;
+    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    ds.depthTestEnable = p.depth_test ? VK_TRUE : VK_FALSE;
+    ds.depthWriteEnable = p.depth_test ? VK_TRUE : VK_FALSE;
+    ds.depthCompareOp = VK_COMPARE_OP_LESS;
+    blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
+                           VK_COLOR_COMPONENT_A_BIT;
+    cb.attachmentCount = 1;
+    cb.pAttachments = &blend;
+    dy.dynamicStateCount = 2;
+    dy.pDynamicStates = dyn;
+  }
+  FixedState(const FixedState&) = delete;  // the infos point into this object
+  FixedState& operator=(const FixedState&) = delete;
+};
+
 Result<Owned<VkPipeline>> buildPipeline(VkDevice d, const PipelineDesc& p) {
   VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
   VkBool32 write_back = p.write_back ? VK_TRUE : VK_FALSE;
@@ -59,72 +130,20 @@ Result<Owned<VkPipeline>> buildPipeline(VkDevice d, const PipelineDesc& p) {
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = p.fs;
   stages[1].pName = "main";
-
-  std::array<VkVertexInputAttributeDescription, 6> attrs{};
-  VkVertexInputBindingDescription binding{};
-  std::uint32_t attr_count = 0;
-  if (p.line_vertices) {
-    binding = {0, sizeof(LineVertex), VK_VERTEX_INPUT_RATE_VERTEX};
-    attrs[0] = {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(LineVertex, position)};
-    attrs[1] = {1, 0, VK_FORMAT_R32G32B32A32_SFLOAT, offsetof(LineVertex, color)};
-    attr_count = 2;
-  } else {
-    binding = {0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-    attrs[0] = {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)};
-    attrs[1] = {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)};
-    attrs[2] = {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)};
-    attrs[3] = {3, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(Vertex, color)};
-    attrs[4] = {4, 0, VK_FORMAT_R16G16B16A16_UINT, offsetof(Vertex, joints)};
-    attrs[5] = {5, 0, VK_FORMAT_R16G16B16A16_UNORM, offsetof(Vertex, weights)};
-    attr_count = p.skin_inputs ? 6 : 4;
-  }
-  VkPipelineVertexInputStateCreateInfo vi{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
-  vi.vertexBindingDescriptionCount = 1;
-  vi.pVertexBindingDescriptions = &binding;
-  vi.vertexAttributeDescriptionCount = attr_count;
-  vi.pVertexAttributeDescriptions = attrs.data();
-  VkPipelineInputAssemblyStateCreateInfo ia{VK_STRUCTURE_TYPE_PIPELINE_INPUT_ASSEMBLY_STATE_CREATE_INFO};
-  ia.topology = p.topology;
-  VkPipelineViewportStateCreateInfo vp{VK_STRUCTURE_TYPE_PIPELINE_VIEWPORT_STATE_CREATE_INFO};
-  vp.viewportCount = 1;
-  vp.scissorCount = 1;
-  VkPipelineRasterizationStateCreateInfo rs{VK_STRUCTURE_TYPE_PIPELINE_RASTERIZATION_STATE_CREATE_INFO};
-  rs.polygonMode = VK_POLYGON_MODE_FILL;
-  rs.cullMode = p.cull;
-  // Engine convention: counter-clockwise front faces in a right-handed world.
-  // projectionMatrix() flips y, and Vulkan's framebuffer y points down: the two
-  // flips cancel, so the screen-space winding of a front face stays counter-clockwise.
-  rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
-  rs.lineWidth = 1.0f;
-  rs.rasterizerDiscardEnable = p.rasterizer_discard ? VK_TRUE : VK_FALSE;
-  VkPipelineMultisampleStateCreateInfo ms{VK_STRUCTURE_TYPE_PIPELINE_MULTISAMPLE_STATE_CREATE_INFO};
-  ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
-  VkPipelineDepthStencilStateCreateInfo ds{VK_STRUCTURE_TYPE_PIPELINE_DEPTH_STENCIL_STATE_CREATE_INFO};
-  ds.depthTestEnable = p.depth_test ? VK_TRUE : VK_FALSE;
-  ds.depthWriteEnable = p.depth_test ? VK_TRUE : VK_FALSE;
-  ds.depthCompareOp = VK_COMPARE_OP_LESS;
-  VkPipelineColorBlendAttachmentState blend{};
-  blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
-                         VK_COLOR_COMPONENT_A_BIT;
-  VkPipelineColorBlendStateCreateInfo cb{VK_STRUCTURE_TYPE_PIPELINE_COLOR_BLEND_STATE_CREATE_INFO};
-  cb.attachmentCount = 1;
-  cb.pAttachments = &blend;
-  VkDynamicState dyn[2] = {VK_DYNAMIC_STATE_VIEWPORT, VK_DYNAMIC_STATE_SCISSOR};
-  VkPipelineDynamicStateCreateInfo dy{VK_STRUCTURE_TYPE_PIPELINE_DYNAMIC_STATE_CREATE_INFO};
-  dy.dynamicStateCount = 2;
-  dy.pDynamicStates = dyn;
-
+  const VertexInput vi(p);
+  const FixedState fs(p);
+  const bool raster = !p.rasterizer_discard;
   VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  ci.stageCount = p.rasterizer_discard ? 1 : 2;
+  ci.stageCount = raster ? 2 : 1;
   ci.pStages = stages;
-  ci.pVertexInputState = &vi;
-  ci.pInputAssemblyState = &ia;
-  ci.pViewportState = p.rasterizer_discard ? nullptr : &vp;
-  ci.pRasterizationState = &rs;
-  ci.pMultisampleState = p.rasterizer_discard ? nullptr : &ms;
-  ci.pDepthStencilState = p.rasterizer_discard ? nullptr : &ds;
-  ci.pColorBlendState = p.rasterizer_discard ? nullptr : &cb;
-  ci.pDynamicState = p.rasterizer_discard ? nullptr : &dy;
+  ci.pVertexInputState = &vi.info;
+  ci.pInputAssemblyState = &fs.ia;
+  ci.pViewportState = raster ? &fs.vp : nullptr;
+  ci.pRasterizationState = &fs.rs;
+  ci.pMultisampleState = raster ? &fs.ms : nullptr;
+  ci.pDepthStencilState = raster ? &fs.ds : nullptr;
+  ci.pColorBlendState = raster ? &fs.cb : nullptr;
+  ci.pDynamicState = raster ? &fs.dy : nullptr;
   ci.layout = p.layout;
   ci.renderPass = p.pass;
   ci.subpass = 0;
