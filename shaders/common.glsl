@@ -4,7 +4,9 @@ layout(std140, set = 0, binding = 2) uniform FrameUniforms {
   mat4 view_proj;
   mat4 shadow_view_proj;
   vec4 light_dir_ambient;  // xyz: direction the light travels, w: ambient
-  vec4 shadow_params;      // x: shadow map bound, y: depth bias, z: texel size
+  vec4 shadow_params;      // x: 1 = shadows on, y: depth bias, z: texel size of the shadow map
+  vec4 ground;             // xyz: centre of the ground square, w: half its side (0: no ground)
+  vec4 ground_color;
 } frame;
 
 // Per draw (set 0, binding 3): one entry per draw of the frame.

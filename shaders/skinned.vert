@@ -20,6 +20,9 @@ layout(location = 5) in vec4 in_weights;
 layout(location = 0) out vec3 out_normal;
 layout(location = 1) out vec2 out_uv;
 layout(location = 2) out vec4 out_color;
+layout(location = 3) out vec3 out_world;
+// SHADOW: the depth-only shadow pass, seen from the key light.
+layout(constant_id = 1) const bool SHADOW = false;
 
 void main() {
   DrawData d = thisDraw();
@@ -35,5 +38,6 @@ void main() {
     skinned_out.positions[d.output_offset + uint(gl_VertexIndex)] = vec4(world.xyz, 1.0);
     gl_PointSize = 1.0;
   }
-  gl_Position = frame.view_proj * world;
+  out_world = world.xyz;
+  gl_Position = (SHADOW ? frame.shadow_view_proj : frame.view_proj) * world;
 }

@@ -13,6 +13,9 @@ layout(location = 3) in vec4 in_color;
 layout(location = 0) out vec3 out_normal;
 layout(location = 1) out vec2 out_uv;
 layout(location = 2) out vec4 out_color;
+layout(location = 3) out vec3 out_world;
+// SHADOW: the depth-only shadow pass, seen from the key light.
+layout(constant_id = 1) const bool SHADOW = false;
 
 void main() {
   DrawData d = thisDraw();
@@ -21,5 +24,6 @@ void main() {
   out_normal = normalize(mat3(model) * in_normal);
   out_uv = in_uv;
   out_color = in_color;
-  gl_Position = frame.view_proj * world;
+  out_world = world.xyz;
+  gl_Position = (SHADOW ? frame.shadow_view_proj : frame.view_proj) * world;
 }

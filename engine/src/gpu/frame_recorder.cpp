@@ -35,6 +35,7 @@ Status FrameRecorder::record(FrameSlot& slot, const TargetFrame& tf, PassList pa
   ctx.cache = &pipes_;
   ctx.meshes = &meshes_;
   ctx.textures = &textures_;
+  ctx.shadow = &shadow_;
   ctx.extent = tf.extent;
   ctx.overlay = in.overlay && tf.overlay;
   recordPasses(ctx, tf, passes);

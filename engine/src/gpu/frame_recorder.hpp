@@ -19,8 +19,8 @@ struct FrameInput {
 class FrameRecorder {
  public:
   FrameRecorder(Device& dev, FrameSlots& slots, PipelineCache& pipes, const MeshTable& meshes,
-                const TextureTable& textures)
-      : dev_(dev), slots_(slots), pipes_(pipes), meshes_(meshes), textures_(textures) {}
+                const TextureTable& textures, const ShadowMap& shadow)
+      : dev_(dev), slots_(slots), pipes_(pipes), meshes_(meshes), textures_(textures), shadow_(shadow) {}
 
   /// Records `passes` into `target` and submits. `submitted` (optional) receives
   /// the slot that was submitted, or nullptr when nothing was drawn.
@@ -36,6 +36,7 @@ class FrameRecorder {
   PipelineCache& pipes_;
   const MeshTable& meshes_;
   const TextureTable& textures_;
+  const ShadowMap& shadow_;
 };
 
 }  // namespace ossa::gpu

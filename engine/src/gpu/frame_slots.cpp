@@ -9,9 +9,10 @@
 
 namespace ossa::gpu {
 
-Status FrameSlots::create(Device& dev, PipelineCache& pipes) {
+Status FrameSlots::create(Device& dev, PipelineCache& pipes, const ShadowMap& shadow) {
   dev_ = &dev;
   pipes_ = &pipes;
+  shadow_ = &shadow;
   for (std::uint32_t i = 0; i < kFramesInFlight; ++i) OSSA_TRY(createSlot(slots_[i], i));
   return {};
 }
@@ -82,7 +83,8 @@ void FrameSlots::writeSet(const FrameSlot& s) {
                                            {s.output.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
                                            {s.uniforms.buffer.get(), 0, VK_WHOLE_SIZE},
                                            {s.draws.buffer.buffer.get(), 0, VK_WHOLE_SIZE}};
-  VkWriteDescriptorSet w[4]{};
+  const VkDescriptorImageInfo shadow{shadow_->sampler(), shadow_->view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
+  VkWriteDescriptorSet w[5]{};
   for (std::uint32_t i = 0; i < 4; ++i) {
     w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     w[i].dstSet = s.set0;
@@ -91,7 +93,13 @@ void FrameSlots::writeSet(const FrameSlot& s) {
     w[i].descriptorType = i == 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
     w[i].pBufferInfo = &infos[i];
   }
-  vkUpdateDescriptorSets(dev_->get(), 4, w, 0, nullptr);
+  w[4].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+  w[4].dstSet = s.set0;
+  w[4].dstBinding = 4;
+  w[4].descriptorCount = 1;
+  w[4].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
+  w[4].pImageInfo = &shadow;
+  vkUpdateDescriptorSets(dev_->get(), 5, w, 0, nullptr);
 }
 
 Status FrameSlots::check(const FrameDesc& frame, const MeshTable& meshes, const TextureTable& textures) {
@@ -137,8 +145,11 @@ Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameEx
   }
   FrameUniforms u{};
   u.view_proj = frame.proj * frame.view;
-  u.shadow_view_proj = mat4(1.0f);
+  u.shadow_view_proj = frame.shadow_view_proj;
   u.light_dir_ambient = vec4(frame.light_dir, frame.ambient);
+  u.shadow_params = vec4(frame.shadows ? 1.0f : 0.0f, 0.0015f, 1.0f / float(kShadowMapSize), 0.0f);
+  u.ground = frame.ground;
+  u.ground_color = frame.ground_color;
   std::memcpy(slot.uniforms.mapped, &u, sizeof(u));
   if (!frame.lines.empty()) std::memcpy(slot.lines.buffer.mapped, frame.lines.data(), frame.lines.size_bytes());
   return {};

@@ -11,6 +11,7 @@
 #include "gpu/buffers.hpp"
 #include "gpu/pipeline_cache.hpp"
 #include "gpu/resource_tables.hpp"
+#include "gpu/shadow_map.hpp"
 
 namespace ossa::gpu {
 
@@ -44,7 +45,8 @@ struct FrameExtras {
 
 class FrameSlots {
  public:
-  Status create(Device& dev, PipelineCache& pipes);
+  /// Slots whose set 0 binds `shadow` at binding 4.
+  Status create(Device& dev, PipelineCache& pipes, const ShadowMap& shadow);
   /// The slot the next frame records into.
   FrameSlot& current() { return slots_[next_]; }
   void advance() { next_ = (next_ + 1) % kFramesInFlight; }
@@ -65,6 +67,7 @@ class FrameSlots {
 
   Device* dev_ = nullptr;
   PipelineCache* pipes_ = nullptr;
+  const ShadowMap* shadow_ = nullptr;
   std::array<FrameSlot, kFramesInFlight> slots_;
   int next_ = 0;
 };

@@ -20,7 +20,8 @@ Status Gpu::Impl::create(const GpuOptions& options) {
   OSSA_TRY(device.create(options));
   OSSA_TRY(pipelines.create(device));
   OSSA_TRY(textures.create(device, pipelines));
-  OSSA_TRY(frames.create(device, pipelines));
+  OSSA_TRY(shadow.create(device, pipelines));
+  OSSA_TRY(frames.create(device, pipelines, shadow));
   OSSA_TRY(offscreen.create(device, pipelines));
   if (options.window) OSSA_TRY(window.emplace().create(device, pipelines, options.window, options.vsync));
   frame_passes = makeFramePasses();

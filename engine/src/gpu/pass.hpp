@@ -28,6 +28,7 @@ enum PassInput : std::uint32_t {
   kInputLines = 1u << 2,      ///< FrameDesc::lines in the slot's line vertex buffer
   kInputOverlay = 1u << 3,    ///< the Dear ImGui draw data of the frame
   kInputWriteBack = 1u << 4,  ///< the write-back output buffer (skinOnGpu)
+  kInputShadowMap = 1u << 5,  ///< the key light's shadow map (set 0, binding 4)
 };
 
 /// What a pass declares about itself.
@@ -47,6 +48,7 @@ struct PassContext {
   const PipelineCache* cache = nullptr;  ///< the shared pipeline layout
   const MeshTable* meshes = nullptr;
   const TextureTable* textures = nullptr;
+  const ShadowMap* shadow = nullptr;     ///< the key light's shadow map (its pass, framebuffer, pipelines)
   VkExtent2D extent{0, 0};
   bool overlay = false;                  ///< the ImGui overlay is to be drawn into this target
 };

@@ -5,6 +5,8 @@
 
 namespace ossa::gpu {
 
+std::unique_ptr<Pass> makeShadowPass();     // passes/shadow_pass.cpp
+std::unique_ptr<Pass> makeGroundPass();     // passes/ground_pass.cpp
 std::unique_ptr<Pass> makeScenePass();      // passes/scene_pass.cpp
 std::unique_ptr<Pass> makeSkeletonPass();   // passes/skeleton_pass.cpp
 std::unique_ptr<Pass> makeImGuiPass();      // passes/imgui_pass.cpp
@@ -16,6 +18,8 @@ using MakePass = std::unique_ptr<Pass> (*)();
 
 /// Recorded front to back (passes that own their attachments before the target's render pass).
 constexpr MakePass kFramePasses[] = {
+    makeShadowPass,    // the key light's depth (own attachment; FrameDesc::shadows)
+    makeGroundPass,    // the ground square (FrameDesc::ground)
     makeScenePass,     // the meshes
     makeSkeletonPass,  // the skeleton lines, over the meshes
     makeImGuiPass,     // the overlay, last

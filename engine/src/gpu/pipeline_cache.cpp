@@ -44,6 +44,9 @@ struct PipelineDesc {
   bool rasterizer_discard = false;
   bool write_back = false;
   bool skin_inputs = true;  ///< joints/weights attributes (static.vert has none)
+  bool no_vertices = false; ///< no vertex buffer (ground.vert makes its own)
+  bool depth_only = false;  ///< no fragment stage and no colour attachment; SHADOW on, depth bias
+  bool receive_shadows = false;  ///< lit.frag's RECEIVE_SHADOWS
 };
 
 /// Vertex attributes: the Vertex format (without joints/weights for static.vert) or LineVertex.
@@ -69,7 +72,8 @@ struct VertexInput {
       attrs[5] = {5, 0, VK_FORMAT_R16G16B16A16_UNORM, offsetof(Vertex, weights)};
       count = p.skin_inputs ? 6 : 4;
     }
-    info.vertexBindingDescriptionCount = 1;
+    if (p.no_vertices) count = 0;
+    info.vertexBindingDescriptionCount = p.no_vertices ? 0 : 1;
     info.pVertexBindingDescriptions = &binding;
     info.vertexAttributeDescriptionCount = count;
     info.pVertexAttributeDescriptions = attrs.data();
@@ -106,9 +110,14 @@ struct FixedState {
     ds.depthTestEnable = p.depth_test ? VK_TRUE : VK_FALSE;
     ds.depthWriteEnable = p.depth_test ? VK_TRUE : VK_FALSE;
     ds.depthCompareOp = VK_COMPARE_OP_LESS;
+    if (p.depth_only) {  // against acne on the receivers: constant + slope bias
+      rs.depthBiasEnable = VK_TRUE;
+      rs.depthBiasConstantFactor = 1.25f;
+      rs.depthBiasSlopeFactor = 1.75f;
+    }
     blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
                            VK_COLOR_COMPONENT_A_BIT;
-    cb.attachmentCount = 1;
+    cb.attachmentCount = p.depth_only ? 0 : 1;
     cb.pAttachments = &blend;
     dy.dynamicStateCount = 2;
     dy.pDynamicStates = dyn;
@@ -118,23 +127,27 @@ struct FixedState {
 };
 
 Result<Owned<VkPipeline>> buildPipeline(VkDevice d, const PipelineDesc& p) {
-  VkSpecializationMapEntry entry{0, 0, sizeof(VkBool32)};
-  VkBool32 write_back = p.write_back ? VK_TRUE : VK_FALSE;
-  VkSpecializationInfo spec{1, &entry, sizeof(VkBool32), &write_back};
+  const VkSpecializationMapEntry entries[3] = {
+      {0, 0, sizeof(VkBool32)}, {1, sizeof(VkBool32), sizeof(VkBool32)}, {2, 2 * sizeof(VkBool32), sizeof(VkBool32)}};
+  // WRITE_BACK, SHADOW, RECEIVE_SHADOWS
+  const VkBool32 constants[3] = {p.write_back ? VK_TRUE : VK_FALSE, p.depth_only ? VK_TRUE : VK_FALSE,
+                                 p.receive_shadows ? VK_TRUE : VK_FALSE};
+  const VkSpecializationInfo spec{3, entries, sizeof(constants), constants};
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
   stages[0].module = p.vs;
   stages[0].pName = "main";
-  if (p.write_back) stages[0].pSpecializationInfo = &spec;
+  stages[0].pSpecializationInfo = &spec;  // ids a shader does not declare are ignored
   stages[1].stage = VK_SHADER_STAGE_FRAGMENT_BIT;
   stages[1].module = p.fs;
   stages[1].pName = "main";
+  stages[1].pSpecializationInfo = &spec;
   const VertexInput vi(p);
   const FixedState fs(p);
   const bool raster = !p.rasterizer_discard;
   VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  ci.stageCount = raster ? 2 : 1;
+  ci.stageCount = raster && !p.depth_only ? 2 : 1;
   ci.pStages = stages;
   ci.pVertexInputState = &vi.info;
   ci.pInputAssemblyState = &fs.ia;
@@ -172,7 +185,7 @@ Status PipelineCache::create(Device& dev) {
 
   VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64},
                                    {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 32},
-                                   {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1024}};
+                                   {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1024 + 32}};
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
   pi.maxSets = 1024 + 32;
@@ -198,11 +211,13 @@ Status PipelineCache::create(Device& dev) {
 Status PipelineCache::createSetLayouts() {
   constexpr VkShaderStageFlags vs = VK_SHADER_STAGE_VERTEX_BIT;
   constexpr VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-  // Set 0, per frame: joint palette, write-back output, FrameUniforms, DrawData table.
-  const VkDescriptorSetLayoutBinding frame[4] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
-                                                 {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
-                                                 {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
-                                                 {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both, nullptr}};
+  // Set 0, per frame: joint palette, write-back output, FrameUniforms, DrawData table, shadow map.
+  const VkDescriptorSetLayoutBinding frame[5] = {
+      {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
+      {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
+      {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
+      {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both, nullptr},
+      {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
   auto l0 = makeSetLayout(*dev_, frame, "ossa.set0_layout(frame)");
   if (!l0) return l0.error();
   set0_layout_ = std::move(*l0);
@@ -220,7 +235,9 @@ Status PipelineCache::createShaderModules() {
                 {&static_vs_, ossa_spv_static_vert, ossa_spv_static_vert_size, "static.vert"},
                 {&lit_fs_, ossa_spv_lit_frag, ossa_spv_lit_frag_size, "lit.frag"},
                 {&line_vs_, ossa_spv_line_vert, ossa_spv_line_vert_size, "line.vert"},
-                {&line_fs_, ossa_spv_line_frag, ossa_spv_line_frag_size, "line.frag"}};
+                {&line_fs_, ossa_spv_line_frag, ossa_spv_line_frag_size, "line.frag"},
+                {&ground_vs_, ossa_spv_ground_vert, ossa_spv_ground_vert_size, "ground.vert"},
+                {&ground_fs_, ossa_spv_ground_frag, ossa_spv_ground_frag_size, "ground.frag"}};
   for (auto& s : srcs) {
     auto m = makeModule(dev_->get(), s.code, s.size);
     if (!m) return m.error();
@@ -242,9 +259,13 @@ Result<VkDescriptorSet> PipelineCache::allocateSet(VkDescriptorSetLayout layout,
 }
 
 Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass pass) const {
+  const bool receive = kind >= PipelineKind::skinned_shadowed;
+  if (receive)
+    kind = static_cast<PipelineKind>(static_cast<int>(kind) - static_cast<int>(PipelineKind::skinned_shadowed));
   const bool culled = kind == PipelineKind::skinned || kind == PipelineKind::statics;
   PipelineDesc p{skinned_vs_.get(), lit_fs_.get(), layout_.get(), pass, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
                  culled ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT) : VkCullModeFlags(VK_CULL_MODE_NONE)};
+  p.receive_shadows = receive;
   switch (kind) {
     case PipelineKind::statics:
     case PipelineKind::statics_two_sided:
@@ -258,6 +279,19 @@ Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass p
       p.depth_test = false;
       p.line_vertices = true;
       break;
+    case PipelineKind::ground:
+      p.vs = ground_vs_.get();
+      p.fs = ground_fs_.get();
+      p.no_vertices = true;
+      break;
+    case PipelineKind::shadow_static:
+      p.vs = static_vs_.get();
+      p.skin_inputs = false;
+      p.depth_only = true;
+      break;
+    case PipelineKind::shadow_skinned:
+      p.depth_only = true;
+      break;
     case PipelineKind::write_back:
       if (!dev_->vertexStores()) return Owned<VkPipeline>();  // unsupported: left empty
       p.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
@@ -270,15 +304,21 @@ Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass p
   return buildPipeline(dev_->get(), p);
 }
 
-Result<const PipelineSet*> PipelineCache::forPass(VkRenderPass pass, const char* tag) {
+Result<const PipelineSet*> PipelineCache::forPass(VkRenderPass pass, const char* tag, bool depth_only) {
   for (const auto& s : sets_)
     if (s->pass == pass) return s.get();
   static constexpr const char* kNames[] = {".skinned", ".skinned_two_sided", ".static", ".static_two_sided",
-                                           ".lines", ".skinned_writeback"};
+                                           ".lines", ".skinned_writeback", ".ground", ".shadow_skinned",
+                                           ".shadow_static", ".skinned_shadowed", ".skinned_two_sided_shadowed",
+                                           ".static_shadowed", ".static_two_sided_shadowed"};
+  static_assert(std::size(kNames) == static_cast<std::size_t>(PipelineKind::count));
   auto set = std::make_unique<PipelineSet>();
   set->pass = pass;
   for (std::size_t k = 0; k < set->pipelines.size(); ++k) {
-    auto p = build(static_cast<PipelineKind>(k), pass);
+    const auto kind = static_cast<PipelineKind>(k);
+    const bool shadow_kind = kind == PipelineKind::shadow_skinned || kind == PipelineKind::shadow_static;
+    if (shadow_kind != depth_only) continue;  // left empty: not for this kind of pass
+    auto p = build(kind, pass);
     if (!p) return p.error();
     set->pipelines[k] = std::move(*p);
     if (set->pipelines[k]) dev_->name(VK_OBJECT_TYPE_PIPELINE, set->pipelines[k].get(), std::string(tag) + kNames[k]);

@@ -19,8 +19,21 @@ enum class PipelineKind : std::uint8_t {
   statics_two_sided,
   lines,            ///< line.vert + line.frag, no depth test
   write_back,       ///< skinned.vert with WRITE_BACK, points, rasterizer discard (needs vertexStores)
+  ground,           ///< ground.vert + ground.frag: the ground square, no vertex buffer
+  shadow_skinned,   ///< depth-only passes: skinned.vert with SHADOW, no fragment stage, depth bias
+  shadow_static,    ///< depth-only passes: static.vert with SHADOW
+  skinned_shadowed,  ///< the four mesh kinds above with RECEIVE_SHADOWS (frames with FrameDesc::shadows)
+  skinned_two_sided_shadowed,
+  statics_shadowed,
+  statics_two_sided_shadowed,
   count
 };
+
+/// The mesh pipeline for a draw: skinned or static, culled or two-sided, receiving shadows or not.
+inline PipelineKind meshPipeline(bool skinned, bool cull, bool shadows) {
+  const int k = (skinned ? 0 : 2) + (cull ? 0 : 1);
+  return static_cast<PipelineKind>(k + (shadows ? static_cast<int>(PipelineKind::skinned_shadowed) : 0));
+}
 
 /// Every pipeline for one render pass (colour + depth).
 struct PipelineSet {
@@ -33,12 +46,13 @@ class PipelineCache {
  public:
   /// Layouts, shader modules, sampler and descriptor pool.
   Status create(Device& dev);
-  /// The pipelines for `pass`, built on the first call for it.
-  Result<const PipelineSet*> forPass(VkRenderPass pass, const char* tag);
+  /// The pipelines for `pass`, built on the first call for it: the colour kinds
+  /// for a colour + depth pass, the shadow kinds for a depth-only one.
+  Result<const PipelineSet*> forPass(VkRenderPass pass, const char* tag, bool depth_only = false);
   /// Drops the pipelines built for `pass` (before the pass is destroyed).
   void release(VkRenderPass pass);
 
-  VkDescriptorSetLayout frameSetLayout() const { return set0_layout_.get(); }    ///< set 0: palette, output, frame, draws
+  VkDescriptorSetLayout frameSetLayout() const { return set0_layout_.get(); }    ///< set 0: palette, output, frame, draws, shadow map
   VkDescriptorSetLayout textureSetLayout() const { return set1_layout_.get(); }  ///< set 1: albedo texture
   VkPipelineLayout layout() const { return layout_.get(); }
   VkDescriptorPool pool() const { return pool_.get(); }
@@ -56,7 +70,7 @@ class PipelineCache {
   Owned<VkPipelineLayout> layout_;
   Owned<VkDescriptorPool> pool_;
   Owned<VkSampler> sampler_;
-  Owned<VkShaderModule> skinned_vs_, static_vs_, lit_fs_, line_vs_, line_fs_;
+  Owned<VkShaderModule> skinned_vs_, static_vs_, lit_fs_, line_vs_, line_fs_, ground_vs_, ground_fs_;
   std::vector<std::unique_ptr<PipelineSet>> sets_;
 };
 

@@ -11,4 +11,6 @@ OSSA_DECLARE_SPV(ossa_spv_static_vert)
 OSSA_DECLARE_SPV(ossa_spv_lit_frag)
 OSSA_DECLARE_SPV(ossa_spv_line_vert)
 OSSA_DECLARE_SPV(ossa_spv_line_frag)
+OSSA_DECLARE_SPV(ossa_spv_ground_vert)
+OSSA_DECLARE_SPV(ossa_spv_ground_frag)
 #undef OSSA_DECLARE_SPV

@@ -67,7 +67,32 @@ const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, f
   frame_.palettes = palettes_;
   frame_.draws = draws_;
   frame_.lines = lines_;
+  frame_.shadows = settings.shadows;
+  frame_.ground = vec4(0.0f);
+  frame_.shadow_view_proj = mat4(1.0f);
+  if (settings.shadows) shadowSetup(world, settings.light_dir, frame_);
   return frame_;
+}
+
+void SceneRenderer::shadowSetup(World& world, vec3 light_dir, gpu::FrameDesc& frame) {
+  Aabb joints;
+  for (auto [e, skel] : world.view<const Skeleton>()) {
+    const Transform* t = world.try_get<Transform>(e);
+    const mat4 w = t ? t->world : mat4(1.0f);
+    for (const mat4& m : skel.model) joints.add(vec3(w * m[3]));
+  }
+  if (joints.empty()) joints.add(vec3(0.0f));
+  const vec3 lo = joints.min - vec3(0.3f), hi = joints.max + vec3(0.3f);  // the skin around the joints
+  const vec3 centre = 0.5f * (lo + hi);
+  const float half_side = std::max(1.5f, 1.5f * std::max(hi.x - lo.x, hi.z - lo.z));
+  frame.ground = vec4(centre.x, joints.min.y - 0.05f, centre.z, half_side);  // the soles below the lowest joint
+  // A sphere around the characters and the ground; the light looks at its centre from outside it.
+  const float radius = glm::length(vec3(half_side, 0.5f * (hi.y - lo.y), half_side));
+  const vec3 dir = glm::normalize(light_dir);
+  const vec3 up = std::abs(dir.y) > 0.99f ? vec3(0, 0, 1) : vec3(0, 1, 0);
+  const mat4 view = glm::lookAt(centre - dir * (2.0f * radius), centre, up);
+  const mat4 proj = glm::ortho(-radius, radius, -radius, radius, 0.5f * radius, 3.5f * radius);
+  frame.shadow_view_proj = proj * view;
 }
 
 Status SceneRenderer::renderOffscreen(gpu::Gpu& gpu, World& world, const Camera& camera, int width, int height,

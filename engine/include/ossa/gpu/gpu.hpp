@@ -70,6 +70,10 @@ struct FrameDesc {
   std::span<const mat4> palettes;            ///< every palette of the frame (world space)
   std::span<const DrawItem> draws;
   std::span<const LineVertex> lines;         ///< pairs of vertices
+  bool shadows = false;                      ///< the key light casts shadows (shadow pass, PCF) on meshes and ground
+  mat4 shadow_view_proj{1.0f};               ///< the key light's clip space (Vulkan), covering casters and receivers
+  vec4 ground{0.0f};                         ///< ground square: xyz = centre (world), w = half its side; w = 0: no ground
+  vec4 ground_color{0.55f, 0.56f, 0.58f, 1.0f};
 };
 
 /// A CPU copy of a rendered image: RGBA8, row 0 at the top.

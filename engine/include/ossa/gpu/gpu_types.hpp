@@ -34,9 +34,11 @@ struct FrameUniforms {
   mat4 view_proj;               ///< offset 0: camera, Vulkan clip space
   mat4 shadow_view_proj;        ///< offset 64: key light's clip space (the shadow pass); identity when off
   vec4 light_dir_ambient;       ///< offset 128: xyz = direction the light travels (world), w = ambient
-  vec4 shadow_params;           ///< offset 144: x = 1 when a shadow map is bound, y = depth bias, z = texel size
+  vec4 shadow_params;           ///< offset 144: x = 1 when shadows are on, y = depth bias, z = shadow-map texel size
+  vec4 ground;                  ///< offset 160: xyz = centre of the ground square, w = half its side (0: none)
+  vec4 ground_color;            ///< offset 176
 };
-static_assert(sizeof(FrameUniforms) == 160);
+static_assert(sizeof(FrameUniforms) == 192);
 static_assert(offsetof(FrameUniforms, light_dir_ambient) == 128);
 
 /// Per-draw data (set 0, binding 3, a storage buffer per frame in flight, std430):

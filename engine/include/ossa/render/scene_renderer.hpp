@@ -20,6 +20,7 @@ struct RenderSettings {
   bool draw_skeleton = false;  ///< lines between joints, over the mesh
   bool instancing = true;      ///< one instanced draw per mesh shared by several characters
   bool skinning = true;        ///< false: draw bind pose with the static pipeline (benchmark baseline)
+  bool shadows = false;        ///< the key light casts shadows (shadow map, 3x3 PCF) on the characters and a ground plane
 };
 
 class SceneRenderer {
@@ -34,6 +35,12 @@ class SceneRenderer {
 
   std::size_t drawCount() const { return draws_.size(); }
   std::size_t paletteCount() const { return palettes_.size(); }
+
+  /// The key light's clip space and the ground square for `world` (what
+  /// build() puts in FrameDesc when RenderSettings::shadows is on): an
+  /// orthographic view along `light_dir` around every skeleton's joints and a
+  /// ground square under their lowest joint.
+  static void shadowSetup(World& world, vec3 light_dir, gpu::FrameDesc& frame);
 
  private:
   struct Item {

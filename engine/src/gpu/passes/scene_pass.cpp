@@ -7,13 +7,13 @@ namespace {
 class ScenePass final : public Pass {
  public:
   PassInfo info() const override {
-    return {"scene", PassAttachments::target, kInputDraws | kInputPalettes, 0};
+    return {"scene", PassAttachments::target, kInputDraws | kInputPalettes | kInputShadowMap, 0};
   }
 
   void record(const PassContext& ctx) const override {
-    const bool cull = ctx.frame->cull_back_faces;
-    const PipelineKind skinned = cull ? PipelineKind::skinned : PipelineKind::skinned_two_sided;
-    const PipelineKind statics = cull ? PipelineKind::statics : PipelineKind::statics_two_sided;
+    const bool cull = ctx.frame->cull_back_faces, shadows = ctx.frame->shadows;
+    const PipelineKind skinned = meshPipeline(true, cull, shadows);
+    const PipelineKind statics = meshPipeline(false, cull, shadows);
     const VkPipelineLayout layout = ctx.cache->layout();
     VkPipeline bound = VK_NULL_HANDLE;
     for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {

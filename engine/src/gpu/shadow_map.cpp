@@ -1,0 +1,96 @@
+// ShadowMap: depth image, depth-only render pass, framebuffer, compare sampler.
+#include "gpu/shadow_map.hpp"
+
+namespace ossa::gpu {
+
+Status ShadowMap::create(Device& dev, PipelineCache& pipes) {
+  auto img = createImage(dev, kShadowMapSize, kShadowMapSize, VK_FORMAT_D32_SFLOAT,
+                         VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT | VK_IMAGE_USAGE_SAMPLED_BIT,
+                         VK_IMAGE_ASPECT_DEPTH_BIT, "ossa.shadow_map");
+  if (!img) return img.error();
+  image_ = std::move(*img);
+  OSSA_TRY(createPass(dev));
+  VkImageView view = image_.view.get();
+  VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
+  fi.renderPass = pass_.get();
+  fi.attachmentCount = 1;
+  fi.pAttachments = &view;
+  fi.width = fi.height = kShadowMapSize;
+  fi.layers = 1;
+  VkFramebuffer fb;
+  OSSA_VK(vkCreateFramebuffer(dev.get(), &fi, nullptr, &fb), "vkCreateFramebuffer (shadow map)");
+  framebuffer_ = Owned<VkFramebuffer>(dev.get(), fb);
+  dev.name(VK_OBJECT_TYPE_FRAMEBUFFER, fb, "ossa.shadow_map.framebuffer");
+  VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
+  si.magFilter = si.minFilter = VK_FILTER_LINEAR;
+  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_CLAMP_TO_EDGE;
+  si.compareEnable = VK_TRUE;
+  si.compareOp = VK_COMPARE_OP_LESS_OR_EQUAL;
+  si.maxLod = 0.0f;
+  VkSampler s;
+  OSSA_VK(vkCreateSampler(dev.get(), &si, nullptr, &s), "vkCreateSampler (shadow map)");
+  sampler_ = Owned<VkSampler>(dev.get(), s);
+  dev.name(VK_OBJECT_TYPE_SAMPLER, s, "ossa.shadow_map.sampler");
+  auto set = pipes.forPass(pass_.get(), "ossa.shadow", true);
+  if (!set) return set.error();
+  pipelines_ = *set;
+  return toReadOnly(dev);
+}
+
+Status ShadowMap::createPass(Device& dev) {
+  VkAttachmentDescription att{};
+  att.format = VK_FORMAT_D32_SFLOAT;
+  att.samples = VK_SAMPLE_COUNT_1_BIT;
+  att.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
+  att.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  att.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  att.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
+  att.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  att.finalLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+  VkSubpassDescription sub{};
+  sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
+  sub.pDepthStencilAttachment = &ref;
+  VkSubpassDependency deps[2]{};
+  deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;  // the previous frame's sampling, then this frame's depth writes
+  deps[0].srcStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+  deps[0].dstStageMask = VK_PIPELINE_STAGE_EARLY_FRAGMENT_TESTS_BIT | VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  deps[0].srcAccessMask = VK_ACCESS_SHADER_READ_BIT;
+  deps[0].dstAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_READ_BIT | VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  deps[1].srcSubpass = 0;  // the depth writes, then the lit passes' sampling
+  deps[1].dstSubpass = VK_SUBPASS_EXTERNAL;
+  deps[1].srcStageMask = VK_PIPELINE_STAGE_LATE_FRAGMENT_TESTS_BIT;
+  deps[1].dstStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
+  deps[1].srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
+  deps[1].dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+  VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
+  ci.attachmentCount = 1;
+  ci.pAttachments = &att;
+  ci.subpassCount = 1;
+  ci.pSubpasses = &sub;
+  ci.dependencyCount = 2;
+  ci.pDependencies = deps;
+  VkRenderPass rp;
+  OSSA_VK(vkCreateRenderPass(dev.get(), &ci, nullptr, &rp), "vkCreateRenderPass (shadow map)");
+  pass_ = Owned<VkRenderPass>(dev.get(), rp);
+  dev.name(VK_OBJECT_TYPE_RENDER_PASS, rp, "ossa.shadow_pass");
+  return {};
+}
+
+Status ShadowMap::toReadOnly(Device& dev) {
+  auto cmd = dev.beginOneShot();
+  if (!cmd) return cmd.error();
+  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image_.image.get();
+  b.subresourceRange = {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1};
+  b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+  vkCmdPipelineBarrier(*cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr,
+                       0, nullptr, 1, &b);
+  return dev.endOneShot(*cmd);
+}
+
+}  // namespace ossa::gpu

@@ -1,0 +1,33 @@
+#pragma once
+// ShadowMap: the key light's depth image (kShadowMapSize square, D32), the
+// depth-only render pass that leaves it ready to sample, its framebuffer, the
+// depth-compare sampler the lit shaders read it through (set 0, binding 4)
+// and the shadow pipelines. Written by ShadowPass, read by ScenePass and
+// GroundPass. It exists from Gpu::create on, so set 0 is always complete.
+#include "gpu/buffers.hpp"
+#include "gpu/pipeline_cache.hpp"
+
+namespace ossa::gpu {
+
+inline constexpr std::uint32_t kShadowMapSize = 1024;
+
+class ShadowMap {
+ public:
+  Status create(Device& dev, PipelineCache& pipes);
+  VkRenderPass pass() const { return pass_.get(); }
+  VkFramebuffer framebuffer() const { return framebuffer_.get(); }
+  VkImageView view() const { return image_.view.get(); }
+  VkSampler sampler() const { return sampler_.get(); }
+  const PipelineSet& pipelines() const { return *pipelines_; }
+
+ private:
+  Status createPass(Device& dev);
+  Status toReadOnly(Device& dev);
+  Image image_;
+  Owned<VkRenderPass> pass_;
+  Owned<VkFramebuffer> framebuffer_;
+  Owned<VkSampler> sampler_;
+  const PipelineSet* pipelines_ = nullptr;
+};
+
+}  // namespace ossa::gpu
