@@ -1,6 +1,8 @@
 #pragma once
 // Typed handles to GPU objects, usable by engine code that never sees Vulkan.
-// A handle is an index into a table owned by gpu::Gpu; 0 is "none".
+// A handle names a slot in a table owned by gpu::Gpu (low 24 bits: slot + 1,
+// high 8 bits: the slot's generation, so a released handle is refused rather
+// than reaching what reuses its slot); 0 is "none".
 #include <cstdint>
 
 namespace ossa {
