@@ -66,7 +66,13 @@ TEST(ResourceLifetime, TwoHundredLoadReleaseCyclesReturnMemoryToItsLevel) {
   // The heap keeps what a cycle freed for the next one (keepFrameMemoryInHeap), so
   // resident memory stays flat rather than dropping; a leak of one model per cycle
   // (~several MiB of meshes, textures and asset data) would add hundreds of MiB.
+#if !defined(__SANITIZE_ADDRESS__)
   EXPECT_LE(rss_last, rss_first + (8u << 20)) << "resident memory grew over 199 cycles";
+#else
+  // ASan keeps freed memory in its quarantine (256 MiB by default), so resident
+  // memory says nothing there; LeakSanitizer checks for leaks in that build instead.
+  (void)rss_last;
+#endif
   test::expectNoValidationMessages(*gpu);
 }
 
