@@ -20,9 +20,13 @@ layout(location = 5) in vec4 in_weights;
 layout(location = 0) out vec3 out_normal;
 layout(location = 1) out vec2 out_uv;
 layout(location = 2) out vec4 out_color;
+layout(location = 3) out vec3 out_world;
+// SHADOW: the depth-only shadow pass, seen from the key light.
+layout(constant_id = 1) const bool SHADOW = false;
 
 void main() {
-  uint base = pc.palette_offset + uint(gl_InstanceIndex) * pc.joint_count;
+  DrawData d = thisDraw();
+  uint base = d.palette_offset + uint(gl_InstanceIndex) * d.joint_count;
   mat4 skin = skinMatrix(base, in_joints, in_weights);
   vec4 world = skin * vec4(in_position, 1.0);
   vec3 n = (skin * vec4(in_normal, 0.0)).xyz;
@@ -31,8 +35,9 @@ void main() {
   out_uv = in_uv;
   out_color = in_color;
   if (WRITE_BACK) {
-    skinned_out.positions[pc.output_offset + uint(gl_VertexIndex)] = vec4(world.xyz, 1.0);
+    skinned_out.positions[d.output_offset + uint(gl_VertexIndex)] = vec4(world.xyz, 1.0);
     gl_PointSize = 1.0;
   }
-  gl_Position = pc.view_proj * world;
+  out_world = world.xyz;
+  gl_Position = (SHADOW ? frame.shadow_view_proj : frame.view_proj) * world;
 }

@@ -1,0 +1,112 @@
+// Buffers and images with their memory; staging uploads.
+#include "gpu/buffers.hpp"
+
+#include <cstring>
+
+namespace ossa::gpu {
+
+Result<Buffer> createBuffer(Device& dev, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible,
+                            const std::string& debug_name) {
+  Buffer b;
+  b.size = size;
+  VkBufferCreateInfo ci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
+  ci.size = size;
+  ci.usage = usage | (host_visible ? 0 : VK_BUFFER_USAGE_TRANSFER_DST_BIT);
+  ci.sharingMode = VK_SHARING_MODE_EXCLUSIVE;
+  VkBuffer buf;
+  OSSA_VK(vkCreateBuffer(dev.get(), &ci, nullptr, &buf), "vkCreateBuffer for " + debug_name);
+  ++dev.counters.buffer_creations;
+  b.buffer = Owned<VkBuffer>(dev.get(), buf);
+  dev.name(VK_OBJECT_TYPE_BUFFER, buf, debug_name);
+  VkMemoryRequirements req;
+  vkGetBufferMemoryRequirements(dev.get(), buf, &req);
+  VkMemoryPropertyFlags flags = host_visible
+                                    ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
+                                    : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
+  auto mem = dev.allocate(req, flags, debug_name);
+  if (!mem) return mem.error();
+  b.memory = std::move(*mem);
+  OSSA_VK(vkBindBufferMemory(dev.get(), buf, b.memory.get(), 0), "vkBindBufferMemory");
+  if (host_visible) OSSA_VK(vkMapMemory(dev.get(), b.memory.get(), 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
+  return b;
+}
+
+Result<Image> createImage(Device& dev, std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
+                          VkImageAspectFlags aspect, const std::string& debug_name) {
+  Image img;
+  img.format = format;
+  img.width = w;
+  img.height = h;
+  VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
+  ci.imageType = VK_IMAGE_TYPE_2D;
+  ci.format = format;
+  ci.extent = {w, h, 1};
+  ci.mipLevels = 1;
+  ci.arrayLayers = 1;
+  ci.samples = VK_SAMPLE_COUNT_1_BIT;
+  ci.tiling = VK_IMAGE_TILING_OPTIMAL;
+  ci.usage = usage;
+  ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  VkImage image;
+  OSSA_VK(vkCreateImage(dev.get(), &ci, nullptr, &image), "vkCreateImage for " + debug_name);
+  img.image = Owned<VkImage>(dev.get(), image);
+  dev.name(VK_OBJECT_TYPE_IMAGE, image, debug_name);
+  VkMemoryRequirements req;
+  vkGetImageMemoryRequirements(dev.get(), image, &req);
+  auto mem = dev.allocate(req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, debug_name);
+  if (!mem) return mem.error();
+  img.memory = std::move(*mem);
+  OSSA_VK(vkBindImageMemory(dev.get(), image, img.memory.get(), 0), "vkBindImageMemory");
+  VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
+  vi.image = image;
+  vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
+  vi.format = format;
+  vi.subresourceRange = {aspect, 0, 1, 0, 1};
+  VkImageView view;
+  OSSA_VK(vkCreateImageView(dev.get(), &vi, nullptr, &view), "vkCreateImageView for " + debug_name);
+  img.view = Owned<VkImageView>(dev.get(), view);
+  dev.name(VK_OBJECT_TYPE_IMAGE_VIEW, view, debug_name + ".view");
+  return img;
+}
+
+Status uploadToBuffer(Device& dev, Buffer& dst, const void* data, VkDeviceSize size) {
+  auto staging = createBuffer(dev, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "ossa.staging");
+  if (!staging) return staging.error();
+  std::memcpy(staging->mapped, data, size);
+  auto cmd = dev.beginOneShot();
+  if (!cmd) return cmd.error();
+  VkBufferCopy copy{0, 0, size};
+  vkCmdCopyBuffer(*cmd, staging->buffer.get(), dst.buffer.get(), 1, &copy);
+  return dev.endOneShot(*cmd);
+}
+
+Status uploadToImage(Device& dev, Image& dst, const void* rgba, VkDeviceSize size) {
+  auto staging = createBuffer(dev, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "ossa.staging");
+  if (!staging) return staging.error();
+  std::memcpy(staging->mapped, rgba, size);
+  auto cmd = dev.beginOneShot();
+  if (!cmd) return cmd.error();
+  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = dst.image.get();
+  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
+  b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
+  b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+  b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+  vkCmdPipelineBarrier(*cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
+                       nullptr, 1, &b);
+  VkBufferImageCopy region{};
+  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
+  region.imageExtent = {dst.width, dst.height, 1};
+  vkCmdCopyBufferToImage(*cmd, staging->buffer.get(), dst.image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
+                         &region);
+  b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+  b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
+  b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
+  vkCmdPipelineBarrier(*cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0,
+                       nullptr, 1, &b);
+  return dev.endOneShot(*cmd);
+}
+
+}  // namespace ossa::gpu
