@@ -11,6 +11,21 @@
 //   BM_Crossfade/J/C         two clips sampled, BlendJob, LocalToModelJob
 //   BM_Palette/J/C           PaletteJob (model x inverse bind x bind shape)
 //
+// Issue 17, real clips: the same crowd with translation, rotation and scale all
+// keyed at 30 keys/s on every joint (61 keys over 2 s; the same generator,
+// translations within 0.02 of the rest, scales within 0.05 of 1).
+//
+//   BM_SampleCompose_Keyed/J/C            sample + local->model, the clip as bind() stores it by default
+//   BM_SampleCompose_Keyed_Quantized/J/C  the same clip bound with BindOptions::quantize
+//   BM_Crossfade_Keyed/J/C, BM_Crossfade_Keyed_Quantized/J/C   two keyed clips, blend, local->model
+//
+// Each keyed benchmark runs, every iteration, one frame with today's jobs and
+// one with the frozen baseline (bench/baseline_anim.hpp: the jobs before issue
+// 17) on the same crowd, timing each with the thread's CPU clock: counters
+// ns_per_joint (today's), ns_per_joint_baseline and speedup (baseline / today's,
+// the figure of docs/performance.md), and bytes_per_key (key data / keys of the
+// source clip) for both. The reported Time is today's frame (manual time).
+//
 // Counter ns_per_joint: CPU time (real time for _MT) per joint per frame.
 #include <benchmark/benchmark.h>
 
@@ -32,6 +47,7 @@
 #include "ossa/anim/local_to_model_job.hpp"
 #include "ossa/anim/palette_job.hpp"
 #include "ossa/anim/sampling_job.hpp"
+#include "baseline_anim.hpp"
 
 namespace {
 
@@ -92,20 +108,71 @@ ClipData makeClip(const SkeletonData& s, unsigned seed) {
   return c;
 }
 
+constexpr float kKeysPerSecond = 30.0f;
+
+/// The keyed clip of issue 17: T, R and S keyed on every joint at 30 keys/s.
+ClipData makeKeyedClip(const SkeletonData& s, unsigned seed) {
+  ClipData c;
+  c.name = "keyed" + std::to_string(seed);
+  c.start = 0.0f;
+  c.end = kClipSeconds;
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> offset(-0.02f, 0.02f), scale(0.95f, 1.05f);
+  const int keys = int(kClipSeconds * kKeysPerSecond) + 1;
+  for (std::size_t j = 0; j < s.size(); ++j) {
+    JointTrack t;
+    t.name = s.names[j];
+    quat prev(1, 0, 0, 0);
+    for (int k = 0; k < keys; ++k) {
+      const float time = kClipSeconds * float(k) / float(keys - 1);
+      t.translation.times.push_back(time);
+      t.translation.values.push_back(s.rest[j].translation + vec3(offset(rng), offset(rng), offset(rng)));
+      t.rotation.times.push_back(time);
+      quat q = randomRotation(rng);
+      if (glm::dot(q, prev) < 0.0f) q = -q;
+      t.rotation.values.push_back(q);
+      prev = q;
+      t.scale.times.push_back(time);
+      t.scale.values.push_back(vec3(scale(rng), scale(rng), scale(rng)));
+    }
+    c.tracks.push_back(std::move(t));
+  }
+  return c;
+}
+
+enum class Workload { rotation_only, keyed, keyed_quantized };
+
+ClipData makeWorkloadClip(Workload w, const SkeletonData& s, unsigned seed) {
+  return w == Workload::rotation_only ? makeClip(s, seed) : makeKeyedClip(s, seed);
+}
+
+AnimationClip bindWorkload(Workload w, const ClipData& c, const SkeletonData& s) {
+  BindOptions o;
+  o.quantize = w == Workload::keyed_quantized;
+  return *AnimationClip::bind(c, s, o);
+}
+
 /// The characters of one benchmark: per character a local pose and model matrices.
 struct Crowd {
   SkeletonData skeleton;
+  ClipData data_a, data_b;
   AnimationClip clip_a, clip_b;
+  baseline::Clip base_a, base_b;
   SkinData skin;
   std::vector<Trs> local, blend;  // characters x joints
   std::vector<mat4> model, palette;
   std::vector<float> time;        // per character
+  std::vector<float> time_b;      // per character, clip b of the keyed crossfades
   int joints = 0, characters = 0;
 
-  Crowd(int j, int c)
+  Crowd(int j, int c, Workload w = Workload::rotation_only)
       : skeleton(makeSkeleton(j)),
-        clip_a(*AnimationClip::bind(makeClip(skeleton, 11), skeleton)),
-        clip_b(*AnimationClip::bind(makeClip(skeleton, 23), skeleton)),
+        data_a(makeWorkloadClip(w, skeleton, 11)),
+        data_b(makeWorkloadClip(w, skeleton, 23)),
+        clip_a(bindWorkload(w, data_a, skeleton)),
+        clip_b(bindWorkload(w, data_b, skeleton)),
+        base_a(baseline::bind(data_a, skeleton)),
+        base_b(baseline::bind(data_b, skeleton)),
         joints(j), characters(c) {
     const std::size_t n = std::size_t(j) * std::size_t(c);
     local.resize(n);
@@ -114,6 +181,7 @@ struct Crowd {
     palette.resize(n);
     time.resize(std::size_t(c));
     for (int i = 0; i < c; ++i) time[std::size_t(i)] = std::fmod(float(i) * 0.7371f, kClipSeconds);
+    time_b = timesB();
     std::mt19937 rng(3);
     for (int i = 0; i < j; ++i) {
       skin.joints.push_back(i);
@@ -132,10 +200,11 @@ struct Crowd {
   }
 
   void advance() {
-    for (float& t : time) {
-      t += kFrameDt;
-      if (t >= kClipSeconds) t -= kClipSeconds;
-    }
+    for (std::vector<float>* v : {&time, &time_b})
+      for (float& t : *v) {
+        t += kFrameDt;
+        if (t >= kClipSeconds) t -= kClipSeconds;
+      }
   }
 
   /// Sample + local->model for characters [first, last).
@@ -150,6 +219,49 @@ struct Crowd {
       ltm.output = modelOf(c);
       ltm.run();
     }
+  }
+
+  /// The same with the frozen baseline jobs.
+  void sampleComposeBaseline(int first, int last) {
+    for (int c = first; c < last; ++c) {
+      baseline::sample(base_a, time[std::size_t(c)], skeleton.rest, localOf(c));
+      baseline::localToModel(skeleton.parents, localOf(c), skeleton.rest_matrix, base_a.animated, mat4(1.0f),
+                             modelOf(c));
+    }
+  }
+
+  /// Crossfade of clip a at time[] and clip b at time_b[], today's jobs.
+  void crossfade(const std::vector<float>& time_b) {
+    for (int c = 0; c < characters; ++c) {
+      const float w = float(c % 100) / 100.0f;  // fades in progress at every stage
+      anim::SamplingJob{&clip_a, time[std::size_t(c)], skeleton.rest, localOf(c)}.run();
+      anim::SamplingJob{&clip_b, time_b[std::size_t(c)], skeleton.rest, blendOf(c)}.run();
+      anim::BlendJob{localOf(c), blendOf(c), w, localOf(c)}.run();
+      anim::LocalToModelJob ltm;
+      ltm.parents = skeleton.parents;
+      ltm.local = localOf(c);
+      ltm.rest_matrix = skeleton.rest_matrix;
+      ltm.output = modelOf(c);
+      ltm.run();
+    }
+  }
+
+  /// The same with the frozen baseline jobs.
+  void crossfadeBaseline(const std::vector<float>& time_b) {
+    for (int c = 0; c < characters; ++c) {
+      const float w = float(c % 100) / 100.0f;
+      baseline::sample(base_a, time[std::size_t(c)], skeleton.rest, localOf(c));
+      baseline::sample(base_b, time_b[std::size_t(c)], skeleton.rest, blendOf(c));
+      baseline::blend(localOf(c), blendOf(c), w, localOf(c));
+      baseline::localToModel(skeleton.parents, localOf(c), skeleton.rest_matrix, {}, mat4(1.0f), modelOf(c));
+    }
+  }
+
+  /// Clip b's per-character times: clip a's shifted by 0.31 s.
+  std::vector<float> timesB() const {
+    std::vector<float> t(time.size());
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = std::fmod(time[i] + 0.31f, kClipSeconds);
+    return t;
   }
 };
 
@@ -292,22 +404,10 @@ BENCHMARK(BM_SampleCompose_MT)->Args({64, 1000})->Unit(benchmark::kMicrosecond)-
 void BM_Crossfade(benchmark::State& state) {
   const int joints = int(state.range(0)), characters = int(state.range(1));
   Crowd crowd(joints, characters);
-  std::vector<float> time_b(crowd.time.size());
-  for (std::size_t i = 0; i < time_b.size(); ++i) time_b[i] = std::fmod(crowd.time[i] + 0.31f, kClipSeconds);
+  const std::vector<float> time_b = crowd.timesB();  // clip b stays at fixed times, as in issue 6's runs
   for (auto _ : state) {
     crowd.advance();
-    for (int c = 0; c < characters; ++c) {
-      const float w = float(c % 100) / 100.0f;  // fades in progress at every stage
-      anim::SamplingJob{&crowd.clip_a, crowd.time[std::size_t(c)], crowd.skeleton.rest, crowd.localOf(c)}.run();
-      anim::SamplingJob{&crowd.clip_b, time_b[std::size_t(c)], crowd.skeleton.rest, crowd.blendOf(c)}.run();
-      anim::BlendJob{crowd.localOf(c), crowd.blendOf(c), w, crowd.localOf(c)}.run();
-      anim::LocalToModelJob ltm;
-      ltm.parents = crowd.skeleton.parents;
-      ltm.local = crowd.localOf(c);
-      ltm.rest_matrix = crowd.skeleton.rest_matrix;
-      ltm.output = crowd.modelOf(c);
-      ltm.run();
-    }
+    crowd.crossfade(time_b);
     benchmark::DoNotOptimize(crowd.model.data());
     benchmark::ClobberMemory();
   }
@@ -327,6 +427,59 @@ void BM_Palette(benchmark::State& state) {
   state.counters["ns_per_joint"] = nsPerJoint(state, joints, characters);
 }
 BENCHMARK(BM_Palette)->Args({64, 1000})->Unit(benchmark::kMicrosecond);
+
+/// One keyed benchmark: per iteration a frame of today's jobs (`mine`) and one
+/// of the baseline (`base`), each timed on the thread's CPU clock.
+template <class Mine, class Base>
+void keyedVersusBaseline(benchmark::State& state, Crowd& crowd, Mine&& mine, Base&& base) {
+  const int joints = crowd.joints, characters = crowd.characters;
+  for (int f = 0; f < 5; ++f) {  // warm-up of both
+    mine();
+    base();
+  }
+  double mine_ns = 0, base_ns = 0;
+  for (auto _ : state) {
+    crowd.advance();
+    const double c0 = threadCpuNs();
+    mine();
+    benchmark::DoNotOptimize(crowd.model.data());
+    benchmark::ClobberMemory();
+    const double c1 = threadCpuNs();
+    base();
+    benchmark::DoNotOptimize(crowd.model.data());
+    benchmark::ClobberMemory();
+    const double c2 = threadCpuNs();
+    mine_ns += c1 - c0;
+    base_ns += c2 - c1;
+    state.SetIterationTime((c1 - c0) * 1e-9);
+  }
+  const double per = double(state.iterations()) * joints * characters;
+  state.counters["ns_per_joint"] = mine_ns / per;
+  state.counters["ns_per_joint_baseline"] = base_ns / per;
+  state.counters["speedup"] = mine_ns > 0 ? base_ns / mine_ns : 0.0;
+  state.counters["bytes_per_key"] = double(crowd.clip_a.keyBytes()) / double(crowd.clip_a.keyCount());
+  state.counters["bytes_per_key_baseline"] = double(crowd.base_a.keyBytes()) / double(crowd.base_a.keyCount());
+}
+
+void sampleComposeKeyed(benchmark::State& state, Workload w) {
+  Crowd crowd(int(state.range(0)), int(state.range(1)), w);
+  keyedVersusBaseline(state, crowd, [&] { crowd.sampleCompose(0, crowd.characters); },
+                      [&] { crowd.sampleComposeBaseline(0, crowd.characters); });
+}
+void BM_SampleCompose_Keyed(benchmark::State& state) { sampleComposeKeyed(state, Workload::keyed); }
+void BM_SampleCompose_Keyed_Quantized(benchmark::State& state) { sampleComposeKeyed(state, Workload::keyed_quantized); }
+BENCHMARK(BM_SampleCompose_Keyed)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
+BENCHMARK(BM_SampleCompose_Keyed_Quantized)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
+
+void crossfadeKeyed(benchmark::State& state, Workload w) {
+  Crowd crowd(int(state.range(0)), int(state.range(1)), w);
+  keyedVersusBaseline(state, crowd, [&] { crowd.crossfade(crowd.time_b); },
+                      [&] { crowd.crossfadeBaseline(crowd.time_b); });
+}
+void BM_Crossfade_Keyed(benchmark::State& state) { crossfadeKeyed(state, Workload::keyed); }
+void BM_Crossfade_Keyed_Quantized(benchmark::State& state) { crossfadeKeyed(state, Workload::keyed_quantized); }
+BENCHMARK(BM_Crossfade_Keyed)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
+BENCHMARK(BM_Crossfade_Keyed_Quantized)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 }  // namespace
 

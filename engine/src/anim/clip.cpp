@@ -51,9 +51,112 @@ void slerpPlane(const quat& a, const quat& b, quat& c, float& theta) {
   theta = static_cast<float>(std::atan2(len, x));
 }
 
+// True when a channel fits the grid `times`: held at one key, or keyed
+// linearly at exactly those times.
+bool onGrid(const std::vector<float>& all, std::uint32_t first, std::uint32_t count, Interpolation interp,
+            const std::vector<float>& times) {
+  if (count == 1) return true;
+  if (count != times.size() || interp != Interpolation::linear) return false;
+  return std::equal(times.begin(), times.end(), all.begin() + first);
+}
+
+// Value of component c (T xyz, R xyzw, S xyz) of one joint at grid key k; a
+// channel held at one key repeats it.
+template <class T>
+const T& keyValue(const std::vector<T>& values, std::uint32_t first, std::uint32_t count, std::size_t k) {
+  return values[first + (count == 1 ? 0 : k)];
+}
+
+// 16-bit codes of one component over its keys: offset = min, step = range / 65535.
+void quantizeLane(const float* v, std::size_t stride, std::size_t n, std::uint16_t* q, float& offset, float& step) {
+  float lo = v[0], hi = v[0];
+  for (std::size_t k = 1; k < n; ++k) {
+    lo = std::min(lo, v[k * stride]);
+    hi = std::max(hi, v[k * stride]);
+  }
+  offset = lo;
+  step = (hi - lo) / 65535.0f;
+  for (std::size_t k = 0; k < n; ++k) {
+    const float u = step > 0.0f ? (v[k * stride] - lo) / step : 0.0f;
+    q[k * stride] = static_cast<std::uint16_t>(std::clamp(std::lround(u), 0L, 65535L));
+  }
+}
+
 }  // namespace
 
-Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonData& skeleton) {
+std::size_t AnimationClip::keyBytes() const {
+  const std::size_t floats = t_times_.size() + r_times_.size() + s_times_.size() + r_angle_.size() +
+                             grid_.times.size() + grid_.values.size() + grid_.offset.size() + grid_.step.size();
+  return sizeof(float) * floats + sizeof(vec3) * (t_values_.size() + s_values_.size()) +
+         sizeof(quat) * (r_values_.size() + r_ortho_.size()) + sizeof(std::uint16_t) * grid_.qvalues.size();
+}
+
+bool AnimationClip::buildGrid(bool quantize) {
+  // The grid's times: those of the first channel with more than one key.
+  const std::vector<float>* kinds[3] = {&t_times_, &r_times_, &s_times_};
+  std::vector<float> times;
+  for (const Joint& j : joints_) {
+    const Channel* ch[3] = {&j.translation, &j.rotation, &j.scale};
+    for (int c = 0; c < 3 && times.empty(); ++c)
+      if (ch[c]->count > 1) times.assign(kinds[c]->begin() + ch[c]->first, kinds[c]->begin() + ch[c]->first + ch[c]->count);
+  }
+  if (times.empty()) return false;  // every channel constant: the channels are as fast
+  for (const Joint& j : joints_) {
+    if (!onGrid(t_times_, j.translation.first, j.translation.count, j.translation.interpolation, times) ||
+        !onGrid(r_times_, j.rotation.first, j.rotation.count, j.rotation.interpolation, times) ||
+        !onGrid(s_times_, j.scale.first, j.scale.count, j.scale.interpolation, times))
+      return false;  // also a channel with no key: it samples the rest pose
+  }
+  Grid& g = grid_;
+  constexpr std::size_t L = Grid::kLanes, B = Grid::kBlock;
+  const std::size_t n = times.size();
+  g.groups = (joints_.size() + L - 1) / L;
+  g.nodes.assign(g.groups * L, -1);
+  g.values.assign(n * g.groups * B, 0.0f);
+  for (std::size_t i = 0; i < joints_.size(); ++i) {
+    const Joint& j = joints_[i];
+    g.nodes[i] = j.node;
+    const std::size_t group = i / L, lane = i % L;
+    quat prev(1.0f, 0.0f, 0.0f, 0.0f);
+    for (std::size_t k = 0; k < n; ++k) {
+      float* v = g.values.data() + (k * g.groups + group) * B + lane;
+      const vec3& t = keyValue(t_values_, j.translation.first, j.translation.count, k);
+      quat r = keyValue(r_values_, j.rotation.first, j.rotation.count, k);
+      const vec3& s = keyValue(s_values_, j.scale.first, j.scale.count, k);
+      if (k > 0 && glm::dot(r, prev) < 0.0f) r = -r;  // one hemisphere: every interval is the shortest arc
+      prev = r;
+      const float c[Grid::kComponents] = {t.x, t.y, t.z, r.x, r.y, r.z, r.w, s.x, s.y, s.z};
+      for (std::size_t e = 0; e < Grid::kComponents; ++e) v[e * L] = c[e];
+    }
+  }
+  for (std::size_t i = joints_.size(); i < g.groups * L; ++i)  // padding lanes: identity
+    for (std::size_t k = 0; k < n; ++k) {
+      float* v = g.values.data() + (k * g.groups + i / L) * B + i % L;
+      v[6 * L] = 1.0f;
+      v[7 * L] = v[8 * L] = v[9 * L] = 1.0f;
+    }
+  if (quantize) {
+    g.qvalues.assign(g.values.size(), 0);
+    g.offset.assign(g.groups * B, 0.0f);
+    g.step.assign(g.groups * B, 0.0f);
+    const std::size_t stride = g.groups * B;  // from one key to the next
+    for (std::size_t e = 0; e < stride; ++e)
+      quantizeLane(g.values.data() + e, stride, n, g.qvalues.data() + e, g.offset[e], g.step[e]);
+    std::vector<float>().swap(g.values);
+  }
+  g.inv_step = static_cast<float>(double(n - 1) / (double(times.back()) - times.front()));
+  g.times = std::move(times);
+  // The channels are not sampled any more: keep only the joint table.
+  for (auto* v : {&t_times_, &r_times_, &s_times_, &r_angle_}) std::vector<float>().swap(*v);
+  std::vector<vec3>().swap(t_values_);
+  std::vector<vec3>().swap(s_values_);
+  std::vector<quat>().swap(r_values_);
+  std::vector<quat>().swap(r_ortho_);
+  return true;
+}
+
+Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonData& skeleton,
+                                          const BindOptions& options) {
   // Match tracks to nodes; per node and channel the first non-empty track wins.
   struct Source { const Track<vec3>* t = nullptr; const Track<quat>* r = nullptr; const Track<vec3>* s = nullptr; };
   std::vector<Source> sources(skeleton.size());
@@ -100,9 +203,11 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
         slerpPlane(out.r_values_[k], out.r_values_[k + 1], out.r_ortho_[k], out.r_angle_[k]);
     }
     if (s.s) append(*s.s, out.s_times_, out.s_values_, j.scale.first, j.scale.count, j.scale.inv_step, j.scale.interpolation);
+    out.key_count_ += j.translation.count + j.rotation.count + j.scale.count;
     out.joints_.push_back(j);
     out.animated_[n] = 1;
   }
+  out.buildGrid(options.quantize);
   return out;
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "ossa/anim/interpolate.hpp"
+#include "simd4.hpp"
 
 namespace ossa::anim {
 namespace {
@@ -63,6 +64,115 @@ inline quat sampleQuat(const float* times, const quat* values, const quat* ortho
   return quat(a.w * c + o.w * s, a.x * c + o.x * s, a.y * c + o.y * s, a.z * c + o.z * s);
 }
 
+// --- The key grid (AnimationClip::Grid): one interval for all joints, four joints per F4.
+
+using simd::F4;
+constexpr std::size_t kLanes = 4, kComponents = 10, kBlock = kLanes * kComponents;
+
+// Component e of one group at the interval's two keys, from a float grid.
+struct FloatKeys {
+  const float* a;  // the group's block at key k0
+  const float* b;  // at key k1
+  F4 at0(std::size_t e) const { return simd::load(a + e * kLanes); }
+  F4 at1(std::size_t e) const { return simd::load(b + e * kLanes); }
+};
+
+// The same from a quantized grid: offset + step * code.
+struct QuantKeys {
+  const std::uint16_t* a;
+  const std::uint16_t* b;
+  const float* offset;  // the group's [component][lane] ranges
+  const float* step;
+  F4 decode(const std::uint16_t* q, std::size_t e) const {
+    return simd::load(offset + e * kLanes) + simd::load(step + e * kLanes) * simd::loadU16(q + e * kLanes);
+  }
+  F4 at0(std::size_t e) const { return decode(a, e); }
+  F4 at1(std::size_t e) const { return decode(b, e); }
+};
+
+// Slerps the rotation lanes (components 3..6) into out[3..6]: Eberly's
+// polynomial for all four lanes; a lane whose keys are over 120 degrees apart
+// (dot < 0.5, rare) is redone by the scalar slerp(), which also takes the
+// shortest arc.
+template <class Keys>
+void slerpLanes(const Keys& keys, F4 alpha, float (&out)[kComponents][kLanes]) {
+  F4 a[4], b[4];
+  for (std::size_t i = 0; i < 4; ++i) {
+    a[i] = keys.at0(3 + i);
+    b[i] = keys.at1(3 + i);
+  }
+  const F4 x = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+  F4 cd, ct;
+  simd::slerpWeights(x, alpha, cd, ct);
+  F4 r[4];
+  for (std::size_t i = 0; i < 4; ++i) r[i] = a[i] * cd + b[i] * ct;
+  const F4 len = simd::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+  for (std::size_t i = 0; i < 4; ++i) simd::store(out[3 + i], r[i] / len);
+  const int far = simd::lessMask(x, simd::splat(0.5f));
+  if (far == 0) return;
+  float qa[4][kLanes], qb[4][kLanes], t[kLanes];
+  for (std::size_t i = 0; i < 4; ++i) {
+    simd::store(qa[i], a[i]);
+    simd::store(qb[i], b[i]);
+  }
+  simd::store(t, alpha);
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    if (!(far & (1 << l))) continue;
+    const quat q = slerp(quat(qa[3][l], qa[0][l], qa[1][l], qa[2][l]), quat(qb[3][l], qb[0][l], qb[1][l], qb[2][l]), t[l]);
+    out[3][l] = q.x;
+    out[4][l] = q.y;
+    out[5][l] = q.z;
+    out[6][l] = q.w;
+  }
+}
+
+// One group of four joints at the interval: lerp T and S, slerp R, then
+// write each real lane's Trs to output[node].
+template <class Keys>
+void sampleGroup(const Keys& keys, F4 alpha, const std::int32_t* nodes, std::span<Trs> output) {
+  alignas(16) float out[kComponents][kLanes];
+  for (std::size_t e : {0, 1, 2, 7, 8, 9}) {
+    const F4 a = keys.at0(e);
+    simd::store(out[e], a + (keys.at1(e) - a) * alpha);
+  }
+  slerpLanes(keys, alpha, out);
+  for (std::size_t l = 0; l < kLanes && nodes[l] >= 0; ++l) {
+    Trs& o = output[static_cast<std::size_t>(nodes[l])];
+    o.translation = vec3(out[0][l], out[1][l], out[2][l]);
+    o.rotation = quat(out[6][l], out[3][l], out[4][l], out[5][l]);
+    o.scale = vec3(out[7][l], out[8][l], out[9][l]);
+  }
+}
+
+// The whole grid at time t. Before the first key and after the last the
+// interval is the end key twice (alpha 0), which lerps and slerps to that key.
+template <class Grid>
+void sampleGrid(const Grid& g, float t, std::span<Trs> output) {
+  const std::uint32_t n = static_cast<std::uint32_t>(g.times.size());
+  std::uint32_t k = 0;
+  float alpha = 0.0f;
+  std::size_t k0, k1;
+  if (locate(g.times.data(), n, g.inv_step, t, Interpolation::linear, k, alpha)) {
+    k0 = k;
+    k1 = k + 1;
+  } else {
+    k0 = k1 = k;
+    alpha = 0.0f;
+  }
+  const F4 w = simd::splat(alpha);
+  const std::size_t row = g.groups * kBlock;  // values per key
+  for (std::size_t gi = 0; gi < g.groups; ++gi) {
+    const std::size_t at = gi * kBlock;
+    const std::int32_t* nodes = g.nodes.data() + gi * kLanes;
+    if (g.qvalues.empty())
+      sampleGroup(FloatKeys{g.values.data() + k0 * row + at, g.values.data() + k1 * row + at}, w, nodes, output);
+    else
+      sampleGroup(QuantKeys{g.qvalues.data() + k0 * row + at, g.qvalues.data() + k1 * row + at, g.offset.data() + at,
+                            g.step.data() + at},
+                  w, nodes, output);
+  }
+}
+
 }  // namespace
 
 bool SamplingJob::validate() const {
@@ -73,6 +183,10 @@ bool SamplingJob::run() const {
   if (!validate()) return false;
   const AnimationClip& c = *clip;
   if (c.joints_.size() != output.size()) std::copy(rest.begin(), rest.end(), output.begin());
+  if (c.keyGrid()) {
+    sampleGrid(c.grid_, time, output);
+    return true;
+  }
   const float* tt = c.t_times_.data();
   const float* rt = c.r_times_.data();
   const float* st = c.s_times_.data();

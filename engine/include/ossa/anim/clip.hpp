@@ -17,6 +17,19 @@
 // that slerp(a, b, u) = a cos(u theta) + c sin(u theta) costs two short
 // polynomials at sampling time. Immutable after bind(); shared between players
 // as std::shared_ptr<const AnimationClip>.
+//
+// Keyed clips (the usual import: Blender's sampled COLLADA, Mixamo, 3ds Max)
+// get a second layout, the key grid, when every animated joint keys its
+// translation, rotation and scale at the same times, linearly, or holds a
+// channel at one key (a channel with no key, or a step channel, keeps the
+// layout above). The grid stores the shared times once and, per key, the ten
+// components (T xyz, R xyzw, S xyz) of four joints at a time in lanes
+// (key-major, structure of arrays of 4), so sampling locates the key interval
+// once per clip and interpolates four joints per SIMD operation. Rotations
+// are stored on one hemisphere from key to key (q and -q are the same
+// rotation), so every interval is already the shortest arc. Values are floats,
+// or 16-bit integers over each component's range when BindOptions::quantize
+// is set (see keyBytes() and docs/animation.md for the error bound).
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -31,13 +44,24 @@ namespace ossa {
 
 namespace anim { struct SamplingJob; }
 
+/// How AnimationClip::bind stores a clip.
+struct BindOptions {
+  /// Key-grid clips only: store each key component as a 16-bit integer over
+  /// that component's range in the track (value = offset + step * q), 20
+  /// bytes per joint and key instead of 40. Error per component <= step / 2
+  /// (plus float rounding): the range / 131070. Rotation error <= 1e-4 rad
+  /// for any unit keys; docs/animation.md gives the bound and its test.
+  bool quantize = false;
+};
+
 class AnimationClip {
  public:
   /// Binds `clip` to `skeleton`. Errors: Errc::not_found when no track names a
   /// node of the skeleton; Errc::invalid_data when a matched track is
   /// malformed (times/values sizes differ, times not strictly increasing or
   /// not finite). Nothing is kept on failure.
-  static Result<AnimationClip> bind(const ClipData& clip, const SkeletonData& skeleton);
+  static Result<AnimationClip> bind(const ClipData& clip, const SkeletonData& skeleton,
+                                    const BindOptions& options = {});
 
   const std::string& name() const { return name_; }
   float start() const { return start_; }       ///< seconds, document time
@@ -49,9 +73,32 @@ class AnimationClip {
   std::span<const std::uint8_t> animated() const { return animated_; }
   /// Number of skeleton nodes the clip animates.
   std::size_t animatedCount() const { return joints_.size(); }
+  /// True when the clip is stored as a key grid (see the top of this file).
+  bool keyGrid() const { return !grid_.times.empty(); }
+  /// True when the key grid holds 16-bit values (BindOptions::quantize).
+  bool quantized() const { return !grid_.qvalues.empty(); }
+  /// Number of keys over all channels as the source clip gave them (a channel
+  /// held at one key counts one), the denominator of bytes per key.
+  std::size_t keyCount() const { return key_count_; }
+  /// Bytes of key data the clip holds: times, values, slerp planes,
+  /// quantisation ranges and lane padding (not the joint table).
+  std::size_t keyBytes() const;
 
  private:
   friend struct anim::SamplingJob;
+  /// The key grid: times shared by every channel, values [key][group][component][lane].
+  struct Grid {
+    static constexpr std::size_t kLanes = 4, kComponents = 10;  ///< T xyz, R xyzw, S xyz
+    static constexpr std::size_t kBlock = kLanes * kComponents;  ///< values per group and key
+    std::vector<float> times;              ///< >= 2 keys; empty = no grid
+    float inv_step = 0.0f;                 ///< as Channel::inv_step
+    std::size_t groups = 0;                ///< ceil(animated joints / 4)
+    std::vector<std::int32_t> nodes;       ///< per lane (groups * 4): skeleton node, -1 = padding
+    std::vector<float> values;             ///< float grid
+    std::vector<std::uint16_t> qvalues;    ///< quantized grid (then values is empty)
+    std::vector<float> offset, step;       ///< quantized: per [group][component][lane]
+  };
+  bool buildGrid(bool quantize);
   /// Keys [first, first + count) of one channel; count 0 = the rest value.
   struct Channel {
     std::uint32_t first = 0;
@@ -75,6 +122,8 @@ class AnimationClip {
   std::vector<quat> r_ortho_;                       ///< per key k: c of the interval (k, k+1); last key unused
   std::vector<float> r_angle_;                      ///< per key k: theta of the interval (k, k+1), in [0, pi/2]
   std::vector<vec3> s_values_;                      ///< scales
+  Grid grid_;                                       ///< keyed clips: replaces the channels above
+  std::size_t key_count_ = 0;
 };
 
 /// Binds every clip of a library to `skeleton`; fails on the first clip that

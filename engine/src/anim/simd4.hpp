@@ -1,0 +1,89 @@
+#pragma once
+// F4: four floats, one SSE2 register on x86-64 (its baseline: no -march
+// needed), a plain array elsewhere. Only the operations the animation jobs use.
+#include <cmath>
+#include <cstdint>
+
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
+#define OSSA_F4_SSE2 1
+#endif
+
+namespace ossa::anim::simd {
+
+#if OSSA_F4_SSE2
+
+struct F4 {
+  __m128 v;
+};
+inline F4 splat(float x) { return {_mm_set1_ps(x)}; }
+inline F4 load(const float* p) { return {_mm_loadu_ps(p)}; }
+inline void store(float* p, F4 a) { _mm_storeu_ps(p, a.v); }
+/// Four uint16 (8 bytes, any alignment) as floats.
+inline F4 loadU16(const std::uint16_t* p) {
+  const __m128i w = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+  return {_mm_cvtepi32_ps(_mm_unpacklo_epi16(w, _mm_setzero_si128()))};
+}
+inline F4 operator+(F4 a, F4 b) { return {_mm_add_ps(a.v, b.v)}; }
+inline F4 operator-(F4 a, F4 b) { return {_mm_sub_ps(a.v, b.v)}; }
+inline F4 operator*(F4 a, F4 b) { return {_mm_mul_ps(a.v, b.v)}; }
+inline F4 operator/(F4 a, F4 b) { return {_mm_div_ps(a.v, b.v)}; }
+inline F4 sqrt(F4 a) { return {_mm_sqrt_ps(a.v)}; }
+/// Bit i set when lane i of a < b.
+inline int lessMask(F4 a, F4 b) { return _mm_movemask_ps(_mm_cmplt_ps(a.v, b.v)); }
+
+#else
+
+struct F4 {
+  float v[4];
+};
+inline F4 splat(float x) { return {{x, x, x, x}}; }
+inline F4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+inline void store(float* p, F4 a) { for (int i = 0; i < 4; ++i) p[i] = a.v[i]; }
+inline F4 loadU16(const std::uint16_t* p) { return {{float(p[0]), float(p[1]), float(p[2]), float(p[3])}}; }
+#define OSSA_F4_OP(op)                                  \
+  inline F4 operator op(F4 a, F4 b) {                   \
+    F4 r;                                               \
+    for (int i = 0; i < 4; ++i) r.v[i] = a.v[i] op b.v[i]; \
+    return r;                                           \
+  }
+OSSA_F4_OP(+)
+OSSA_F4_OP(-)
+OSSA_F4_OP(*)
+OSSA_F4_OP(/)
+#undef OSSA_F4_OP
+inline F4 sqrt(F4 a) { return {{std::sqrt(a.v[0]), std::sqrt(a.v[1]), std::sqrt(a.v[2]), std::sqrt(a.v[3])}}; }
+inline int lessMask(F4 a, F4 b) {
+  int m = 0;
+  for (int i = 0; i < 4; ++i) m |= (a.v[i] < b.v[i] ? 1 : 0) << i;
+  return m;
+}
+
+#endif
+
+/// Eberly's polynomial slerp coefficients ("A Fast and Accurate Algorithm for
+/// Computing SLERP", 2011), the same 8-term form as anim::slerp(): for
+/// x = dot(a, b) >= 0.5 (within 120 degrees) the weights of a (cd) and b (ct)
+/// at t. The caller normalizes a * cd + b * ct.
+inline void slerpWeights(F4 x, F4 t, F4& cd, F4& ct) {
+  constexpr float kOnePlusMu = 1.90110745351730037f;
+  constexpr float u[8] = {1.0f / (1 * 3), 1.0f / (2 * 5), 1.0f / (3 * 7), 1.0f / (4 * 9),
+                          1.0f / (5 * 11), 1.0f / (6 * 13), 1.0f / (7 * 15), kOnePlusMu / (8 * 17)};
+  constexpr float v[8] = {1.0f / 3, 2.0f / 5, 3.0f / 7, 4.0f / 9,
+                          5.0f / 11, 6.0f / 13, 7.0f / 15, kOnePlusMu * 8 / 17};
+  const F4 one = splat(1.0f);
+  const F4 xm1 = x - one;
+  const F4 d = one - t;
+  const F4 t2 = t * t, d2 = d * d;
+  ct = one;
+  cd = one;
+  for (int i = 7; i >= 0; --i) {
+    const F4 ui = splat(u[i]), vi = splat(v[i]);
+    ct = one + (ui * t2 - vi) * xm1 * ct;
+    cd = one + (ui * d2 - vi) * xm1 * cd;
+  }
+  ct = ct * t;
+  cd = cd * d;
+}
+
+}  // namespace ossa::anim::simd
