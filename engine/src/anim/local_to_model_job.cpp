@@ -1,29 +1,74 @@
 #include "ossa/anim/local_to_model_job.hpp"
 
+#include <cstddef>
+
+#include "simd4.hpp"
+
 namespace ossa::anim {
 namespace {
 
-// out = parent * toMatrix(trs), using that T*R*S has columns (R*S)_j with w = 0
-// and (t, 1): each output column is a sum of three (four) parent columns. Same
-// products and the same order of additions as glm's mat4 * mat4 without the
-// terms that multiply a zero, so the result is the same.
-inline void composeTrs(const mat4& parent, const Trs& l, mat4& out) {
-  const quat& q = l.rotation;
-  const float qxx = q.x * q.x, qyy = q.y * q.y, qzz = q.z * q.z;
-  const float qxz = q.x * q.z, qxy = q.x * q.y, qyz = q.y * q.z;
-  const float qwx = q.w * q.x, qwy = q.w * q.y, qwz = q.w * q.z;
-  // glm::mat4_cast(q) columns, scaled like toMatrix().
-  const float r00 = (1.0f - 2.0f * (qyy + qzz)) * l.scale.x, r01 = (2.0f * (qxy + qwz)) * l.scale.x,
-              r02 = (2.0f * (qxz - qwy)) * l.scale.x;
-  const float r10 = (2.0f * (qxy - qwz)) * l.scale.y, r11 = (1.0f - 2.0f * (qxx + qzz)) * l.scale.y,
-              r12 = (2.0f * (qyz + qwx)) * l.scale.y;
-  const float r20 = (2.0f * (qxz + qwy)) * l.scale.z, r21 = (2.0f * (qyz - qwx)) * l.scale.z,
-              r22 = (1.0f - 2.0f * (qxx + qyy)) * l.scale.z;
-  const vec4 p0 = parent[0], p1 = parent[1], p2 = parent[2], p3 = parent[3];
-  out[0] = p0 * r00 + p1 * r01 + p2 * r02;
-  out[1] = p0 * r10 + p1 * r11 + p2 * r12;
-  out[2] = p0 * r20 + p1 * r21 + p2 * r22;
-  out[3] = p0 * l.translation.x + p1 * l.translation.y + p2 * l.translation.z + p3;
+using simd::F4;
+using simd::splat;
+
+// Trs as 10 consecutive floats: T xyz, R xyzw (glm's quat storage), S xyz.
+static_assert(sizeof(Trs) == 10 * sizeof(float) && offsetof(Trs, rotation) == 3 * sizeof(float) &&
+              offsetof(Trs, scale) == 7 * sizeof(float) && offsetof(quat, x) == 0 && offsetof(quat, w) == 12);
+
+inline float constant(float x, float) { return x; }
+inline F4 constant(float x, F4) { return splat(x); }
+
+// R * S of toMatrix(): glm::mat4_cast(q) columns scaled by s, entries r[3 * column + row].
+// T is float or F4 (four joints, lane by lane the same operations, so the same floats).
+template <class T>
+void rotationScale(T qx, T qy, T qz, T qw, T sx, T sy, T sz, T (&r)[9]) {
+  const T one = constant(1.0f, qx), two = constant(2.0f, qx);
+  const T qxx = qx * qx, qyy = qy * qy, qzz = qz * qz;
+  const T qxz = qx * qz, qxy = qx * qy, qyz = qy * qz;
+  const T qwx = qw * qx, qwy = qw * qy, qwz = qw * qz;
+  r[0] = (one - two * (qyy + qzz)) * sx;
+  r[1] = (two * (qxy + qwz)) * sx;
+  r[2] = (two * (qxz - qwy)) * sx;
+  r[3] = (two * (qxy - qwz)) * sy;
+  r[4] = (one - two * (qxx + qzz)) * sy;
+  r[5] = (two * (qyz + qwx)) * sy;
+  r[6] = (two * (qxz + qwy)) * sz;
+  r[7] = (two * (qyz - qwx)) * sz;
+  r[8] = (one - two * (qxx + qyy)) * sz;
+}
+
+// R * S of up to four joints at once: rs[entry][joint].
+void rotationScale4(const Trs* local, std::size_t count, float (&rs)[9][4]) {
+  Trs pad[4];  // identity beyond count
+  if (count < 4) {
+    for (std::size_t j = 0; j < count; ++j) pad[j] = local[j];
+    local = pad;
+  }
+  const float* f = reinterpret_cast<const float*>(local);
+  // Joint-major floats 0-3 (t, q.x), 4-7 (q.yzw, s.x) and 6-9 (q.w, s) -> lanes by transposes.
+  F4 a0 = simd::load(f), a1 = simd::load(f + 10), a2 = simd::load(f + 20), a3 = simd::load(f + 30);
+  F4 b0 = simd::load(f + 4), b1 = simd::load(f + 14), b2 = simd::load(f + 24), b3 = simd::load(f + 34);
+  F4 c0 = simd::load(f + 6), c1 = simd::load(f + 16), c2 = simd::load(f + 26), c3 = simd::load(f + 36);
+  simd::transpose(a0, a1, a2, a3);  // a3 = q.x
+  simd::transpose(b0, b1, b2, b3);  // q.y, q.z, q.w, s.x
+  simd::transpose(c0, c1, c2, c3);  // c2 = s.y, c3 = s.z
+  F4 r[9];
+  rotationScale(a3, b0, b1, b2, b3, c2, c3, r);
+  for (int e = 0; e < 9; ++e) simd::store(rs[e], r[e]);
+}
+
+// out = parent * toMatrix(trs) given R*S (lane `l` of rs), using that T*R*S
+// has columns (R*S)_j with w = 0 and (t, 1): each output column is a sum of
+// three (four) parent columns. Same products and the same order of additions
+// as glm's mat4 * mat4 without the terms that multiply a zero, so the result
+// is the same (four rows per operation: glm's vec4 is scalar code).
+inline void composeColumns(const mat4& parent, const float (&rs)[9][4], std::size_t l, const vec3& t, mat4& out) {
+  const float* pp = &parent[0][0];
+  const F4 p0 = simd::load(pp), p1 = simd::load(pp + 4), p2 = simd::load(pp + 8), p3 = simd::load(pp + 12);
+  float* o = &out[0][0];
+  simd::store(o, p0 * splat(rs[0][l]) + p1 * splat(rs[1][l]) + p2 * splat(rs[2][l]));
+  simd::store(o + 4, p0 * splat(rs[3][l]) + p1 * splat(rs[4][l]) + p2 * splat(rs[5][l]));
+  simd::store(o + 8, p0 * splat(rs[6][l]) + p1 * splat(rs[7][l]) + p2 * splat(rs[8][l]));
+  simd::store(o + 12, p0 * splat(t.x) + p1 * splat(t.y) + p2 * splat(t.z) + p3);
 }
 
 }  // namespace
@@ -40,13 +85,20 @@ bool LocalToModelJob::validate() const {
 bool LocalToModelJob::run() const {
   if (!validate()) return false;
   const bool all = animated.empty();
-  for (std::size_t i = 0; i < output.size(); ++i) {
-    const std::int32_t p = parents[i];
-    const mat4& parent = p < 0 ? root : output[static_cast<std::size_t>(p)];
-    if (all || animated[i])
-      composeTrs(parent, local[i], output[i]);
-    else
-      output[i] = parent * rest_matrix[i];
+  const std::size_t n = output.size();
+  for (std::size_t first = 0; first < n; first += 4) {
+    const std::size_t count = n - first < 4 ? n - first : 4;
+    alignas(16) float rs[9][4];
+    rotationScale4(local.data() + first, count, rs);  // four joints' R*S in one pass
+    for (std::size_t l = 0; l < count; ++l) {
+      const std::size_t i = first + l;
+      const std::int32_t p = parents[i];
+      const mat4& parent = p < 0 ? root : output[static_cast<std::size_t>(p)];
+      if (all || animated[i])
+        composeColumns(parent, rs, l, local[i].translation, output[i]);
+      else
+        output[i] = parent * rest_matrix[i];
+    }
   }
   return true;
 }

@@ -1,6 +1,7 @@
 #include "ossa/anim/sampling_job.hpp"
 
 #include <algorithm>
+#include <cstddef>
 
 #include "ossa/anim/interpolate.hpp"
 #include "simd4.hpp"
@@ -90,12 +91,16 @@ struct QuantKeys {
   F4 at1(std::size_t e) const { return decode(b, e); }
 };
 
+// Trs as 10 consecutive floats: T xyz, R xyzw (glm's quat storage), S xyz.
+static_assert(sizeof(Trs) == 10 * sizeof(float) && offsetof(Trs, rotation) == 3 * sizeof(float) &&
+              offsetof(Trs, scale) == 7 * sizeof(float) && offsetof(quat, x) == 0 && offsetof(quat, w) == 12);
+
 // Slerps the rotation lanes (components 3..6) into out[3..6]: Eberly's
 // polynomial for all four lanes; a lane whose keys are over 120 degrees apart
 // (dot < 0.5, rare) is redone by the scalar slerp(), which also takes the
 // shortest arc.
 template <class Keys>
-void slerpLanes(const Keys& keys, F4 alpha, float (&out)[kComponents][kLanes]) {
+void slerpLanes(const Keys& keys, F4 alpha, F4 (&out)[kComponents]) {
   F4 a[4], b[4];
   for (std::size_t i = 0; i < 4; ++i) {
     a[i] = keys.at0(3 + i);
@@ -107,40 +112,48 @@ void slerpLanes(const Keys& keys, F4 alpha, float (&out)[kComponents][kLanes]) {
   F4 r[4];
   for (std::size_t i = 0; i < 4; ++i) r[i] = a[i] * cd + b[i] * ct;
   const F4 len = simd::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
-  for (std::size_t i = 0; i < 4; ++i) simd::store(out[3 + i], r[i] / len);
+  for (std::size_t i = 0; i < 4; ++i) out[3 + i] = r[i] / len;
   const int far = simd::lessMask(x, simd::splat(0.5f));
   if (far == 0) return;
-  float qa[4][kLanes], qb[4][kLanes], t[kLanes];
+  float qa[4][kLanes], qb[4][kLanes], qo[4][kLanes], t[kLanes];
   for (std::size_t i = 0; i < 4; ++i) {
     simd::store(qa[i], a[i]);
     simd::store(qb[i], b[i]);
+    simd::store(qo[i], out[3 + i]);
   }
   simd::store(t, alpha);
   for (std::size_t l = 0; l < kLanes; ++l) {
     if (!(far & (1 << l))) continue;
     const quat q = slerp(quat(qa[3][l], qa[0][l], qa[1][l], qa[2][l]), quat(qb[3][l], qb[0][l], qb[1][l], qb[2][l]), t[l]);
-    out[3][l] = q.x;
-    out[4][l] = q.y;
-    out[5][l] = q.z;
-    out[6][l] = q.w;
+    qo[0][l] = q.x;
+    qo[1][l] = q.y;
+    qo[2][l] = q.z;
+    qo[3][l] = q.w;
   }
+  for (std::size_t i = 0; i < 4; ++i) out[3 + i] = simd::load(qo[i]);
 }
 
 // One group of four joints at the interval: lerp T and S, slerp R, then
 // write each real lane's Trs to output[node].
 template <class Keys>
 void sampleGroup(const Keys& keys, F4 alpha, const std::int32_t* nodes, std::span<Trs> output) {
-  alignas(16) float out[kComponents][kLanes];
+  F4 out[kComponents];
   for (std::size_t e : {0, 1, 2, 7, 8, 9}) {
     const F4 a = keys.at0(e);
-    simd::store(out[e], a + (keys.at1(e) - a) * alpha);
+    out[e] = a + (keys.at1(e) - a) * alpha;
   }
   slerpLanes(keys, alpha, out);
+  // Components -> joints: three transposes give each joint's floats 0-3, 4-7 and 8-9.
+  F4 spare0 = out[9], spare1 = out[9];
+  simd::transpose(out[0], out[1], out[2], out[3]);
+  simd::transpose(out[4], out[5], out[6], out[7]);
+  simd::transpose(out[8], out[9], spare0, spare1);
+  const F4 third[kLanes] = {out[8], out[9], spare0, spare1};
   for (std::size_t l = 0; l < kLanes && nodes[l] >= 0; ++l) {
-    Trs& o = output[static_cast<std::size_t>(nodes[l])];
-    o.translation = vec3(out[0][l], out[1][l], out[2][l]);
-    o.rotation = quat(out[6][l], out[3][l], out[4][l], out[5][l]);
-    o.scale = vec3(out[7][l], out[8][l], out[9][l]);
+    float* o = reinterpret_cast<float*>(&output[static_cast<std::size_t>(nodes[l])]);
+    simd::store(o, out[l]);
+    simd::store(o + 4, out[4 + l]);
+    simd::storeLow2(o + 8, third[l]);
   }
 }
 

@@ -31,6 +31,10 @@ inline F4 operator/(F4 a, F4 b) { return {_mm_div_ps(a.v, b.v)}; }
 inline F4 sqrt(F4 a) { return {_mm_sqrt_ps(a.v)}; }
 /// Bit i set when lane i of a < b.
 inline int lessMask(F4 a, F4 b) { return _mm_movemask_ps(_mm_cmplt_ps(a.v, b.v)); }
+/// Lanes 0 and 1 to p[0], p[1].
+inline void storeLow2(float* p, F4 a) { _mm_storel_pi(reinterpret_cast<__m64*>(p), a.v); }
+/// Rows a, b, c, d become the columns (a 4x4 transpose).
+inline void transpose(F4& a, F4& b, F4& c, F4& d) { _MM_TRANSPOSE4_PS(a.v, b.v, c.v, d.v); }
 
 #else
 
@@ -57,6 +61,16 @@ inline int lessMask(F4 a, F4 b) {
   int m = 0;
   for (int i = 0; i < 4; ++i) m |= (a.v[i] < b.v[i] ? 1 : 0) << i;
   return m;
+}
+inline void storeLow2(float* p, F4 a) { p[0] = a.v[0]; p[1] = a.v[1]; }
+inline void transpose(F4& a, F4& b, F4& c, F4& d) {
+  F4* r[4] = {&a, &b, &c, &d};
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      const float t = r[i]->v[j];
+      r[i]->v[j] = r[j]->v[i];
+      r[j]->v[i] = t;
+    }
 }
 
 #endif
