@@ -73,3 +73,10 @@ endif()
 if(TARGET test_collada AND TARGET ossa_collada_plugin)
   add_dependencies(test_collada ossa_collada_plugin)
 endif()
+
+# tests/anim/keyed_sampling_test.cpp checks today's jobs against the frozen
+# pre-issue-17 copy that bench_anim also times (bench/baseline_anim.cpp).
+if(TARGET test_anim)
+  target_sources(test_anim PRIVATE ${PROJECT_SOURCE_DIR}/bench/baseline_anim.cpp)
+  target_include_directories(test_anim PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+endif()
