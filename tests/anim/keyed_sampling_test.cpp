@@ -292,7 +292,7 @@ TEST(KeyedBlend, SameAsTheBaseline) {
       for (std::size_t i = 0; i < std::size_t(n); ++i) {
         EXPECT_EQ(mine[i].translation, theirs[i].translation);
         EXPECT_EQ(mine[i].scale, theirs[i].scale);
-        EXPECT_LT(angleRad(mine[i].rotation, theirs[i].rotation), 1e-6) << "w " << w << " joint " << i;
+        EXPECT_EQ(mine[i].rotation, theirs[i].rotation) << "w " << w << " joint " << i;
       }
     }
   }

@@ -1,7 +1,5 @@
 #include "ossa/anim/local_to_model_job.hpp"
 
-#include <cstddef>
-
 #include "simd4.hpp"
 
 namespace ossa::anim {
@@ -9,10 +7,6 @@ namespace {
 
 using simd::F4;
 using simd::splat;
-
-// Trs as 10 consecutive floats: T xyz, R xyzw (glm's quat storage), S xyz.
-static_assert(sizeof(Trs) == 10 * sizeof(float) && offsetof(Trs, rotation) == 3 * sizeof(float) &&
-              offsetof(Trs, scale) == 7 * sizeof(float) && offsetof(quat, x) == 0 && offsetof(quat, w) == 12);
 
 inline float constant(float x, float) { return x; }
 inline F4 constant(float x, F4) { return splat(x); }
@@ -43,16 +37,10 @@ void rotationScale4(const Trs* local, std::size_t count, float (&rs)[9][4]) {
     for (std::size_t j = 0; j < count; ++j) pad[j] = local[j];
     local = pad;
   }
-  const float* f = reinterpret_cast<const float*>(local);
-  // Joint-major floats 0-3 (t, q.x), 4-7 (q.yzw, s.x) and 6-9 (q.w, s) -> lanes by transposes.
-  F4 a0 = simd::load(f), a1 = simd::load(f + 10), a2 = simd::load(f + 20), a3 = simd::load(f + 30);
-  F4 b0 = simd::load(f + 4), b1 = simd::load(f + 14), b2 = simd::load(f + 24), b3 = simd::load(f + 34);
-  F4 c0 = simd::load(f + 6), c1 = simd::load(f + 16), c2 = simd::load(f + 26), c3 = simd::load(f + 36);
-  simd::transpose(a0, a1, a2, a3);  // a3 = q.x
-  simd::transpose(b0, b1, b2, b3);  // q.y, q.z, q.w, s.x
-  simd::transpose(c0, c1, c2, c3);  // c2 = s.y, c3 = s.z
+  F4 c[10];
+  simd::loadTrs4(local, c);
   F4 r[9];
-  rotationScale(a3, b0, b1, b2, b3, c2, c3, r);
+  rotationScale(c[3], c[4], c[5], c[6], c[7], c[8], c[9], r);
   for (int e = 0; e < 9; ++e) simd::store(rs[e], r[e]);
 }
 

@@ -1,7 +1,6 @@
 #include "ossa/anim/sampling_job.hpp"
 
 #include <algorithm>
-#include <cstddef>
 
 #include "ossa/anim/interpolate.hpp"
 #include "simd4.hpp"
@@ -76,6 +75,10 @@ struct FloatKeys {
   const float* b;  // at key k1
   F4 at0(std::size_t e) const { return simd::load(a + e * kLanes); }
   F4 at1(std::size_t e) const { return simd::load(b + e * kLanes); }
+  F4 lerp(std::size_t e, F4 alpha) const {
+    const F4 x = at0(e);
+    return x + (at1(e) - x) * alpha;
+  }
 };
 
 // The same from a quantized grid: offset + step * code.
@@ -89,11 +92,12 @@ struct QuantKeys {
   }
   F4 at0(std::size_t e) const { return decode(a, e); }
   F4 at1(std::size_t e) const { return decode(b, e); }
+  /// Interpolates the codes, then decodes once.
+  F4 lerp(std::size_t e, F4 alpha) const {
+    const F4 x = simd::loadU16(a + e * kLanes), y = simd::loadU16(b + e * kLanes);
+    return simd::load(offset + e * kLanes) + simd::load(step + e * kLanes) * (x + (y - x) * alpha);
+  }
 };
-
-// Trs as 10 consecutive floats: T xyz, R xyzw (glm's quat storage), S xyz.
-static_assert(sizeof(Trs) == 10 * sizeof(float) && offsetof(Trs, rotation) == 3 * sizeof(float) &&
-              offsetof(Trs, scale) == 7 * sizeof(float) && offsetof(quat, x) == 0 && offsetof(quat, w) == 12);
 
 // Slerps the rotation lanes (components 3..6) into out[3..6]: Eberly's
 // polynomial for all four lanes; a lane whose keys are over 120 degrees apart
@@ -138,23 +142,11 @@ void slerpLanes(const Keys& keys, F4 alpha, F4 (&out)[kComponents]) {
 template <class Keys>
 void sampleGroup(const Keys& keys, F4 alpha, const std::int32_t* nodes, std::span<Trs> output) {
   F4 out[kComponents];
-  for (std::size_t e : {0, 1, 2, 7, 8, 9}) {
-    const F4 a = keys.at0(e);
-    out[e] = a + (keys.at1(e) - a) * alpha;
-  }
+  for (std::size_t e : {0, 1, 2, 7, 8, 9}) out[e] = keys.lerp(e, alpha);
   slerpLanes(keys, alpha, out);
-  // Components -> joints: three transposes give each joint's floats 0-3, 4-7 and 8-9.
-  F4 spare0 = out[9], spare1 = out[9];
-  simd::transpose(out[0], out[1], out[2], out[3]);
-  simd::transpose(out[4], out[5], out[6], out[7]);
-  simd::transpose(out[8], out[9], spare0, spare1);
-  const F4 third[kLanes] = {out[8], out[9], spare0, spare1};
-  for (std::size_t l = 0; l < kLanes && nodes[l] >= 0; ++l) {
-    float* o = reinterpret_cast<float*>(&output[static_cast<std::size_t>(nodes[l])]);
-    simd::store(o, out[l]);
-    simd::store(o + 4, out[4 + l]);
-    simd::storeLow2(o + 8, third[l]);
-  }
+  Trs* dst[kLanes];
+  for (std::size_t l = 0; l < kLanes; ++l) dst[l] = nodes[l] >= 0 ? &output[static_cast<std::size_t>(nodes[l])] : nullptr;
+  simd::storeTrs4(out, dst);
 }
 
 // The whole grid at time t. Before the first key and after the last the

@@ -2,7 +2,10 @@
 // F4: four floats, one SSE2 register on x86-64 (its baseline: no -march
 // needed), a plain array elsewhere. Only the operations the animation jobs use.
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
+
+#include "ossa/core/math.hpp"
 
 #if defined(__SSE2__) || defined(_M_X64)
 #include <emmintrin.h>
@@ -31,6 +34,9 @@ inline F4 operator/(F4 a, F4 b) { return {_mm_div_ps(a.v, b.v)}; }
 inline F4 sqrt(F4 a) { return {_mm_sqrt_ps(a.v)}; }
 /// Bit i set when lane i of a < b.
 inline int lessMask(F4 a, F4 b) { return _mm_movemask_ps(_mm_cmplt_ps(a.v, b.v)); }
+inline F4 min(F4 a, F4 b) { return {_mm_min_ps(a.v, b.v)}; }
+/// v with its sign flipped in the lanes where s has its sign bit set.
+inline F4 flipSign(F4 v, F4 s) { return {_mm_xor_ps(v.v, _mm_and_ps(s.v, _mm_set1_ps(-0.0f)))}; }
 /// Lanes 0 and 1 to p[0], p[1].
 inline void storeLow2(float* p, F4 a) { _mm_storel_pi(reinterpret_cast<__m64*>(p), a.v); }
 /// Rows a, b, c, d become the columns (a 4x4 transpose).
@@ -62,6 +68,15 @@ inline int lessMask(F4 a, F4 b) {
   for (int i = 0; i < 4; ++i) m |= (a.v[i] < b.v[i] ? 1 : 0) << i;
   return m;
 }
+inline F4 min(F4 a, F4 b) {
+  F4 r;
+  for (int i = 0; i < 4; ++i) r.v[i] = b.v[i] < a.v[i] ? b.v[i] : a.v[i];
+  return r;
+}
+inline F4 flipSign(F4 v, F4 s) {
+  for (int i = 0; i < 4; ++i) v.v[i] = std::signbit(s.v[i]) ? -v.v[i] : v.v[i];
+  return v;
+}
 inline void storeLow2(float* p, F4 a) { p[0] = a.v[0]; p[1] = a.v[1]; }
 inline void transpose(F4& a, F4& b, F4& c, F4& d) {
   F4* r[4] = {&a, &b, &c, &d};
@@ -74,6 +89,44 @@ inline void transpose(F4& a, F4& b, F4& c, F4& d) {
 }
 
 #endif
+
+// --- Trs <-> lanes. A Trs is 10 consecutive floats: T xyz, R xyzw (glm's quat storage), S xyz.
+static_assert(sizeof(Trs) == 10 * sizeof(float) && offsetof(Trs, rotation) == 3 * sizeof(float) &&
+              offsetof(Trs, scale) == 7 * sizeof(float) && offsetof(quat, x) == 0 && offsetof(quat, w) == 12);
+
+/// Components (T xyz, R xyzw, S xyz) of four consecutive Trs, one F4 each
+/// with lane j = src[j]: three loads per joint and three transposes.
+inline void loadTrs4(const Trs* src, F4 (&c)[10]) {
+  const float* f = reinterpret_cast<const float*>(src);
+  F4 a[4], b[4], d[4];
+  for (int j = 0; j < 4; ++j) {
+    a[j] = load(f + 10 * j);      // t.xyz, q.x
+    b[j] = load(f + 10 * j + 4);  // q.yzw, s.x
+    d[j] = load(f + 10 * j + 6);  // q.w, s.xyz
+  }
+  transpose(a[0], a[1], a[2], a[3]);
+  transpose(b[0], b[1], b[2], b[3]);
+  transpose(d[0], d[1], d[2], d[3]);
+  c[0] = a[0], c[1] = a[1], c[2] = a[2], c[3] = a[3];
+  c[4] = b[0], c[5] = b[1], c[6] = b[2], c[7] = b[3];
+  c[8] = d[2], c[9] = d[3];
+}
+
+/// The inverse: lane j of the components to *dst[j] (skipped when null).
+inline void storeTrs4(F4 (&c)[10], Trs* const (&dst)[4]) {
+  F4 spare0 = c[9], spare1 = c[9];
+  transpose(c[0], c[1], c[2], c[3]);
+  transpose(c[4], c[5], c[6], c[7]);
+  transpose(c[8], c[9], spare0, spare1);
+  const F4 third[4] = {c[8], c[9], spare0, spare1};
+  for (int j = 0; j < 4; ++j) {
+    if (!dst[j]) continue;
+    float* o = reinterpret_cast<float*>(dst[j]);
+    store(o, c[j]);
+    store(o + 4, c[4 + j]);
+    storeLow2(o + 8, third[j]);
+  }
+}
 
 /// Eberly's polynomial slerp coefficients ("A Fast and Accurate Algorithm for
 /// Computing SLERP", 2011), the same 8-term form as anim::slerp(): for

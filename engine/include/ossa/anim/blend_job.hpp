@@ -3,7 +3,8 @@
 //
 // output[i] = mix(a[i], b[i], weight): translation and scale lerp, rotation
 // slerps on the shortest arc. weight 0 gives exactly a, 1 gives exactly b.
-// output may alias a or b.
+// output may alias a or b. Four joints per SSE2 operation, the same
+// operations as slerp() and lerp() lane by lane, so the same floats.
 #include <span>
 
 #include "ossa/core/math.hpp"
