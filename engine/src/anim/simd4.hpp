@@ -1,13 +1,14 @@
 #pragma once
 // F4: four floats, one SSE2 register on x86-64 (its baseline: no -march
-// needed), a plain array elsewhere. Only the operations the animation jobs use.
+// needed), a plain array elsewhere (or with -DOSSA_F4_SCALAR, which the
+// scalar build of the tests uses). Only the operations the animation jobs use.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 
 #include "ossa/core/math.hpp"
 
-#if defined(__SSE2__) || defined(_M_X64)
+#if !defined(OSSA_F4_SCALAR) && (defined(__SSE2__) || defined(_M_X64))
 #include <emmintrin.h>
 #define OSSA_F4_SSE2 1
 #endif

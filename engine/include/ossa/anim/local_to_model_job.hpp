@@ -6,6 +6,9 @@
 // where local_i = toMatrix(local[i]) when animated[i] != 0 (or `animated` is
 // empty), else rest_matrix[i] exactly: a joint the clip does not move keeps
 // the file's matrix, shear included, which a TRS cannot hold.
+// R*S is computed for four joints per SSE2 pass and each column four rows
+// at a time, in the same operations as the scalar code before it: the same
+// floats (tests/anim/keyed_sampling_test.cpp checks it bitwise).
 #include <cstdint>
 #include <span>
 

@@ -5,7 +5,12 @@
 // last; between keys, linear interpolation lerps translation and scale and
 // slerps rotation on the shortest arc (normalized); step holds the earlier
 // key. Joints (or channels) the clip does not animate get `rest`'s value.
-// Keys are found by binary search, so no per-player cursor is needed.
+// Keys are found from the time (a guess from the key spacing, checked, else
+// binary search), so no per-player cursor is needed and any seek is as fast as
+// forward play. A key-grid clip (clip.hpp) locates its interval once for all
+// joints and interpolates four joints per SIMD operation; its slerp is
+// Eberly's polynomial form (the one slerp() uses), within 1e-6 rad of the
+// channel path's, which uses the interval's precomputed slerp plane.
 #include <span>
 
 #include "ossa/anim/clip.hpp"
