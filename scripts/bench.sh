@@ -95,6 +95,10 @@ b = anim.get("BM_SampleCompose_MT/64/1000/real_time")
 if b: print(f"2 threads speed-up (64 joints): wall {b['speedup']:.2f}x, CPU-time critical path {b['speedup_cpu']:.2f}x")
 for n in ("BM_Crossfade/64/1000", "BM_Palette/64/1000"):
     if n in anim: print(f"{n}: {anim[n]['ns_per_joint']:.1f} ns/joint")
+for n in ("BM_SampleCompose_Keyed", "BM_SampleCompose_Keyed_Quantized", "BM_Crossfade_Keyed", "BM_Crossfade_Keyed_Quantized"):
+    b = anim.get(f"{n}/64/1000/manual_time")  # T, R, S keyed; today's jobs and the baseline in the same iterations
+    if b: print(f"{n}/64/1000: {b['ns_per_joint']:.1f} vs baseline {b['ns_per_joint_baseline']:.1f} ns/joint "
+                f"= {b['speedup']:.2f}x; {b['bytes_per_key']:.2f} vs {b['bytes_per_key_baseline']:.2f} bytes/key")
 for n, b in skin.items():
     if n.startswith("BM_CpuSkinning"): print(f"{n}: {b['items_per_second']/1e6:.1f} M vertices/s")
 frames = {}
