@@ -155,6 +155,36 @@ TEST(Systems, FramesAfterTheFirstDoNotAllocate) {
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
 }
+
+// The same with key-grid clips (T, R and S keyed on both bones), float and
+// 16-bit, crossfading from one to the other.
+TEST(Systems, KeyGridFramesDoNotAllocate) {
+  Scene s;
+  ClipData c;
+  c.name = "keyed";
+  c.end = 1;
+  for (const char* bone : {"bone0", "bone1"}) {
+    JointTrack j = test::rotationTrack(bone, test::rotations({0, 0.5f, 1}, {0, 30, 60}, {0, 0, 1}));
+    j.translation.times = j.scale.times = j.rotation.times;
+    j.translation.values = {{0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}};
+    j.scale.values = {vec3(1), vec3(1.1f), vec3(0.9f)};
+    c.tracks.push_back(j);
+  }
+  auto grid = s.clip(c);
+  BindOptions q;
+  q.quantize = true;
+  auto quantized = std::make_shared<const AnimationClip>(AnimationClip::bind(c, *s.skeleton, q).value());
+  ASSERT_TRUE(grid->keyGrid() && quantized->quantized());
+  std::vector<Entity> es;
+  for (int i = 0; i < 4; ++i) es.push_back(s.spawn(i % 2 ? grid : quantized));
+  s.frame(0.016f);
+  play(s.world.get<AnimationPlayer>(es[0]), grid, 0.1f);
+  g_allocations = 0;
+  g_counting = true;
+  for (int f = 0; f < 20; ++f) s.frame(0.016f);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
 #endif
 
 }  // namespace
