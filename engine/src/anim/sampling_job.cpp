@@ -104,7 +104,8 @@ struct QuantKeys {
 // (dot < 0.5, rare) is redone by the scalar slerp(), which also takes the
 // shortest arc.
 template <class Keys>
-void slerpLanes(const Keys& keys, F4 alpha, F4 (&out)[kComponents]) {
+void slerpLanes(const Keys& keys, const simd::SlerpPoly& poly, F4 (&out)[kComponents]) {
+  const F4 alpha = poly.t;
   F4 a[4], b[4];
   for (std::size_t i = 0; i < 4; ++i) {
     a[i] = keys.at0(3 + i);
@@ -112,7 +113,7 @@ void slerpLanes(const Keys& keys, F4 alpha, F4 (&out)[kComponents]) {
   }
   const F4 x = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
   F4 cd, ct;
-  simd::slerpWeights(x, alpha, cd, ct);
+  simd::slerpWeights(x, poly, cd, ct);
   F4 r[4];
   for (std::size_t i = 0; i < 4; ++i) r[i] = a[i] * cd + b[i] * ct;
   const F4 len = simd::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
@@ -140,10 +141,10 @@ void slerpLanes(const Keys& keys, F4 alpha, F4 (&out)[kComponents]) {
 // One group of four joints at the interval: lerp T and S, slerp R, then
 // write each real lane's Trs to output[node].
 template <class Keys>
-void sampleGroup(const Keys& keys, F4 alpha, const std::int32_t* nodes, std::span<Trs> output) {
+void sampleGroup(const Keys& keys, const simd::SlerpPoly& poly, const std::int32_t* nodes, std::span<Trs> output) {
   F4 out[kComponents];
-  for (std::size_t e : {0, 1, 2, 7, 8, 9}) out[e] = keys.lerp(e, alpha);
-  slerpLanes(keys, alpha, out);
+  for (std::size_t e : {0, 1, 2, 7, 8, 9}) out[e] = keys.lerp(e, poly.t);
+  slerpLanes(keys, poly, out);
   Trs* dst[kLanes];
   for (std::size_t l = 0; l < kLanes; ++l) dst[l] = nodes[l] >= 0 ? &output[static_cast<std::size_t>(nodes[l])] : nullptr;
   simd::storeTrs4(out, dst);
@@ -164,7 +165,7 @@ void sampleGrid(const Grid& g, float t, std::span<Trs> output) {
     k0 = k1 = k;
     alpha = 0.0f;
   }
-  const F4 w = simd::splat(alpha);
+  const simd::SlerpPoly w(alpha);  // every joint interpolates at alpha
   const std::size_t row = g.groups * kBlock;  // values per key
   for (std::size_t gi = 0; gi < g.groups; ++gi) {
     const std::size_t at = gi * kBlock;

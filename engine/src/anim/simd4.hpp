@@ -129,29 +129,43 @@ inline void storeTrs4(F4 (&c)[10], Trs* const (&dst)[4]) {
   }
 }
 
-/// Eberly's polynomial slerp coefficients ("A Fast and Accurate Algorithm for
-/// Computing SLERP", 2011), the same 8-term form as anim::slerp(): for
-/// x = dot(a, b) >= 0.5 (within 120 degrees) the weights of a (cd) and b (ct)
-/// at t. The caller normalizes a * cd + b * ct.
-inline void slerpWeights(F4 x, F4 t, F4& cd, F4& ct) {
-  constexpr float kOnePlusMu = 1.90110745351730037f;
-  constexpr float u[8] = {1.0f / (1 * 3), 1.0f / (2 * 5), 1.0f / (3 * 7), 1.0f / (4 * 9),
-                          1.0f / (5 * 11), 1.0f / (6 * 13), 1.0f / (7 * 15), kOnePlusMu / (8 * 17)};
-  constexpr float v[8] = {1.0f / 3, 2.0f / 5, 3.0f / 7, 4.0f / 9,
-                          5.0f / 11, 6.0f / 13, 7.0f / 15, kOnePlusMu * 8 / 17};
+/// Eberly's polynomial slerp ("A Fast and Accurate Algorithm for Computing
+/// SLERP", 2011), the same 8-term form and operations as anim::slerp(), split
+/// in two: SlerpPoly holds what depends on t only (one per sampling or blend
+/// call: every joint shares t), slerpWeights() the per-lane rest.
+struct SlerpPoly {
+  F4 t, d;          ///< t and 1 - t
+  F4 pt[8], pd[8];  ///< u[i] t^2 - v[i] and u[i] (1 - t)^2 - v[i]
+  explicit SlerpPoly(float tt) {
+    constexpr float kOnePlusMu = 1.90110745351730037f;
+    constexpr float u[8] = {1.0f / (1 * 3), 1.0f / (2 * 5), 1.0f / (3 * 7), 1.0f / (4 * 9),
+                            1.0f / (5 * 11), 1.0f / (6 * 13), 1.0f / (7 * 15), kOnePlusMu / (8 * 17)};
+    constexpr float v[8] = {1.0f / 3, 2.0f / 5, 3.0f / 7, 4.0f / 9,
+                            5.0f / 11, 6.0f / 13, 7.0f / 15, kOnePlusMu * 8 / 17};
+    const float dd = 1.0f - tt;
+    const float t2 = tt * tt, d2 = dd * dd;
+    t = splat(tt);
+    d = splat(dd);
+    for (int i = 0; i < 8; ++i) {
+      pt[i] = splat(u[i] * t2 - v[i]);
+      pd[i] = splat(u[i] * d2 - v[i]);
+    }
+  }
+};
+
+/// For x = dot(a, b) >= 0.5 (within 120 degrees): the weights of a (cd) and
+/// b (ct). The caller normalizes a * cd + b * ct.
+inline void slerpWeights(F4 x, const SlerpPoly& p, F4& cd, F4& ct) {
   const F4 one = splat(1.0f);
   const F4 xm1 = x - one;
-  const F4 d = one - t;
-  const F4 t2 = t * t, d2 = d * d;
   ct = one;
   cd = one;
-  for (int i = 7; i >= 0; --i) {
-    const F4 ui = splat(u[i]), vi = splat(v[i]);
-    ct = one + (ui * t2 - vi) * xm1 * ct;
-    cd = one + (ui * d2 - vi) * xm1 * cd;
+  for (int i = 7; i >= 0; --i) {  // Horner, as slerp(): 1 + (u t^2 - v) (x - 1) c
+    ct = one + p.pt[i] * xm1 * ct;
+    cd = one + p.pd[i] * xm1 * cd;
   }
-  ct = ct * t;
-  cd = cd * d;
+  ct = ct * p.t;
+  cd = cd * p.d;
 }
 
 }  // namespace ossa::anim::simd
