@@ -91,8 +91,8 @@ std::size_t AnimationClip::keyBytes() const {
          sizeof(quat) * (r_values_.size() + r_ortho_.size()) + sizeof(std::uint16_t) * grid_.qvalues.size();
 }
 
-bool AnimationClip::buildGrid(bool quantize) {
-  // The grid's times: those of the first channel with more than one key.
+std::vector<float> AnimationClip::gridTimes() const {
+  // The candidate: the times of the first channel with more than one key.
   const std::vector<float>* kinds[3] = {&t_times_, &r_times_, &s_times_};
   std::vector<float> times;
   for (const Joint& j : joints_) {
@@ -100,52 +100,57 @@ bool AnimationClip::buildGrid(bool quantize) {
     for (int c = 0; c < 3 && times.empty(); ++c)
       if (ch[c]->count > 1) times.assign(kinds[c]->begin() + ch[c]->first, kinds[c]->begin() + ch[c]->first + ch[c]->count);
   }
-  if (times.empty()) return false;  // every channel constant: the channels are as fast
   for (const Joint& j : joints_) {
     if (!onGrid(t_times_, j.translation.first, j.translation.count, j.translation.interpolation, times) ||
         !onGrid(r_times_, j.rotation.first, j.rotation.count, j.rotation.interpolation, times) ||
         !onGrid(s_times_, j.scale.first, j.scale.count, j.scale.interpolation, times))
-      return false;  // also a channel with no key: it samples the rest pose
+      return {};  // also a channel with no key: it samples the rest pose
   }
+  return times;  // empty when every channel is constant: the channels are as fast then
+}
+
+void AnimationClip::fillGrid(std::size_t n) {
   Grid& g = grid_;
   constexpr std::size_t L = Grid::kLanes, B = Grid::kBlock;
-  const std::size_t n = times.size();
   g.groups = (joints_.size() + L - 1) / L;
   g.nodes.assign(g.groups * L, -1);
   g.values.assign(n * g.groups * B, 0.0f);
-  for (std::size_t i = 0; i < joints_.size(); ++i) {
-    const Joint& j = joints_[i];
-    g.nodes[i] = j.node;
-    const std::size_t group = i / L, lane = i % L;
+  for (std::size_t i = 0; i < g.groups * L; ++i) {
+    const Joint* j = i < joints_.size() ? &joints_[i] : nullptr;  // else a padding lane: identity
+    if (j) g.nodes[i] = j->node;
     quat prev(1.0f, 0.0f, 0.0f, 0.0f);
     for (std::size_t k = 0; k < n; ++k) {
-      float* v = g.values.data() + (k * g.groups + group) * B + lane;
-      const vec3& t = keyValue(t_values_, j.translation.first, j.translation.count, k);
-      quat r = keyValue(r_values_, j.rotation.first, j.rotation.count, k);
-      const vec3& s = keyValue(s_values_, j.scale.first, j.scale.count, k);
+      float* v = g.values.data() + (k * g.groups + i / L) * B + i % L;
+      const vec3 t = j ? keyValue(t_values_, j->translation.first, j->translation.count, k) : vec3(0.0f);
+      quat r = j ? keyValue(r_values_, j->rotation.first, j->rotation.count, k) : prev;
+      const vec3 s = j ? keyValue(s_values_, j->scale.first, j->scale.count, k) : vec3(1.0f);
       if (k > 0 && glm::dot(r, prev) < 0.0f) r = -r;  // one hemisphere: every interval is the shortest arc
       prev = r;
       const float c[Grid::kComponents] = {t.x, t.y, t.z, r.x, r.y, r.z, r.w, s.x, s.y, s.z};
       for (std::size_t e = 0; e < Grid::kComponents; ++e) v[e * L] = c[e];
     }
   }
-  for (std::size_t i = joints_.size(); i < g.groups * L; ++i)  // padding lanes: identity
-    for (std::size_t k = 0; k < n; ++k) {
-      float* v = g.values.data() + (k * g.groups + i / L) * B + i % L;
-      v[6 * L] = 1.0f;
-      v[7 * L] = v[8 * L] = v[9 * L] = 1.0f;
-    }
-  if (quantize) {
-    g.qvalues.assign(g.values.size(), 0);
-    g.offset.assign(g.groups * B, 0.0f);
-    g.step.assign(g.groups * B, 0.0f);
-    const std::size_t stride = g.groups * B;  // from one key to the next
-    for (std::size_t e = 0; e < stride; ++e)
-      quantizeLane(g.values.data() + e, stride, n, g.qvalues.data() + e, g.offset[e], g.step[e]);
-    std::vector<float>().swap(g.values);
-  }
-  g.inv_step = static_cast<float>(double(n - 1) / (double(times.back()) - times.front()));
-  g.times = std::move(times);
+}
+
+void AnimationClip::quantizeGrid() {
+  Grid& g = grid_;
+  const std::size_t stride = g.groups * Grid::kBlock;  // values per key
+  const std::size_t n = g.values.size() / stride;
+  g.qvalues.assign(g.values.size(), 0);
+  g.offset.assign(stride, 0.0f);
+  g.step.assign(stride, 0.0f);
+  for (std::size_t e = 0; e < stride; ++e)
+    quantizeLane(g.values.data() + e, stride, n, g.qvalues.data() + e, g.offset[e], g.step[e]);
+  std::vector<float>().swap(g.values);
+}
+
+bool AnimationClip::buildGrid(bool quantize) {
+  std::vector<float> times = gridTimes();
+  if (times.empty()) return false;
+  fillGrid(times.size());
+  if (quantize) quantizeGrid();
+  grid_.inv_step = static_cast<float>(double(times.size() - 1) / (double(times.back()) - times.front()));
+  grid_.times = std::move(times);
   // The channels are not sampled any more: keep only the joint table.
   for (auto* v : {&t_times_, &r_times_, &s_times_, &r_angle_}) std::vector<float>().swap(*v);
   std::vector<vec3>().swap(t_values_);

@@ -98,7 +98,11 @@ class AnimationClip {
     std::vector<std::uint16_t> qvalues;    ///< quantized grid (then values is empty)
     std::vector<float> offset, step;       ///< quantized: per [group][component][lane]
   };
+  /// Stores the clip as a key grid when it is one (then drops the channels); false otherwise.
   bool buildGrid(bool quantize);
+  std::vector<float> gridTimes() const;  ///< the shared key times, empty when the clip is no grid
+  void fillGrid(std::size_t keys);       ///< grid_.values (float) from the channels
+  void quantizeGrid();                   ///< grid_.values -> 16-bit codes and ranges
   /// Keys [first, first + count) of one channel; count 0 = the rest value.
   struct Channel {
     std::uint32_t first = 0;
