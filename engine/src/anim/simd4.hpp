@@ -1,0 +1,171 @@
+#pragma once
+// F4: four floats, one SSE2 register on x86-64 (its baseline: no -march
+// needed), a plain array elsewhere (or with -DOSSA_F4_SCALAR, which the
+// scalar build of the tests uses). Only the operations the animation jobs use.
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "ossa/core/math.hpp"
+
+#if !defined(OSSA_F4_SCALAR) && (defined(__SSE2__) || defined(_M_X64))
+#include <emmintrin.h>
+#define OSSA_F4_SSE2 1
+#endif
+
+namespace ossa::anim::simd {
+
+#if OSSA_F4_SSE2
+
+struct F4 {
+  __m128 v;
+};
+inline F4 splat(float x) { return {_mm_set1_ps(x)}; }
+inline F4 load(const float* p) { return {_mm_loadu_ps(p)}; }
+inline void store(float* p, F4 a) { _mm_storeu_ps(p, a.v); }
+/// Four uint16 (8 bytes, any alignment) as floats.
+inline F4 loadU16(const std::uint16_t* p) {
+  const __m128i w = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(p));
+  return {_mm_cvtepi32_ps(_mm_unpacklo_epi16(w, _mm_setzero_si128()))};
+}
+inline F4 operator+(F4 a, F4 b) { return {_mm_add_ps(a.v, b.v)}; }
+inline F4 operator-(F4 a, F4 b) { return {_mm_sub_ps(a.v, b.v)}; }
+inline F4 operator*(F4 a, F4 b) { return {_mm_mul_ps(a.v, b.v)}; }
+inline F4 operator/(F4 a, F4 b) { return {_mm_div_ps(a.v, b.v)}; }
+inline F4 sqrt(F4 a) { return {_mm_sqrt_ps(a.v)}; }
+/// Bit i set when lane i of a < b.
+inline int lessMask(F4 a, F4 b) { return _mm_movemask_ps(_mm_cmplt_ps(a.v, b.v)); }
+inline F4 min(F4 a, F4 b) { return {_mm_min_ps(a.v, b.v)}; }
+/// v with its sign flipped in the lanes where s has its sign bit set.
+inline F4 flipSign(F4 v, F4 s) { return {_mm_xor_ps(v.v, _mm_and_ps(s.v, _mm_set1_ps(-0.0f)))}; }
+/// Lanes 0 and 1 to p[0], p[1].
+inline void storeLow2(float* p, F4 a) { _mm_storel_pi(reinterpret_cast<__m64*>(p), a.v); }
+/// Rows a, b, c, d become the columns (a 4x4 transpose).
+inline void transpose(F4& a, F4& b, F4& c, F4& d) { _MM_TRANSPOSE4_PS(a.v, b.v, c.v, d.v); }
+
+#else
+
+struct F4 {
+  float v[4];
+};
+inline F4 splat(float x) { return {{x, x, x, x}}; }
+inline F4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+inline void store(float* p, F4 a) { for (int i = 0; i < 4; ++i) p[i] = a.v[i]; }
+inline F4 loadU16(const std::uint16_t* p) { return {{float(p[0]), float(p[1]), float(p[2]), float(p[3])}}; }
+#define OSSA_F4_OP(op)                                  \
+  inline F4 operator op(F4 a, F4 b) {                   \
+    F4 r;                                               \
+    for (int i = 0; i < 4; ++i) r.v[i] = a.v[i] op b.v[i]; \
+    return r;                                           \
+  }
+OSSA_F4_OP(+)
+OSSA_F4_OP(-)
+OSSA_F4_OP(*)
+OSSA_F4_OP(/)
+#undef OSSA_F4_OP
+inline F4 sqrt(F4 a) { return {{std::sqrt(a.v[0]), std::sqrt(a.v[1]), std::sqrt(a.v[2]), std::sqrt(a.v[3])}}; }
+inline int lessMask(F4 a, F4 b) {
+  int m = 0;
+  for (int i = 0; i < 4; ++i) m |= (a.v[i] < b.v[i] ? 1 : 0) << i;
+  return m;
+}
+inline F4 min(F4 a, F4 b) {
+  F4 r;
+  for (int i = 0; i < 4; ++i) r.v[i] = b.v[i] < a.v[i] ? b.v[i] : a.v[i];
+  return r;
+}
+inline F4 flipSign(F4 v, F4 s) {
+  for (int i = 0; i < 4; ++i) v.v[i] = std::signbit(s.v[i]) ? -v.v[i] : v.v[i];
+  return v;
+}
+inline void storeLow2(float* p, F4 a) { p[0] = a.v[0]; p[1] = a.v[1]; }
+inline void transpose(F4& a, F4& b, F4& c, F4& d) {
+  F4* r[4] = {&a, &b, &c, &d};
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) {
+      const float t = r[i]->v[j];
+      r[i]->v[j] = r[j]->v[i];
+      r[j]->v[i] = t;
+    }
+}
+
+#endif
+
+// --- Trs <-> lanes. A Trs is 10 consecutive floats: T xyz, R xyzw (glm's quat storage), S xyz.
+static_assert(sizeof(Trs) == 10 * sizeof(float) && offsetof(Trs, rotation) == 3 * sizeof(float) &&
+              offsetof(Trs, scale) == 7 * sizeof(float) && offsetof(quat, x) == 0 && offsetof(quat, w) == 12);
+
+/// Components (T xyz, R xyzw, S xyz) of four consecutive Trs, one F4 each
+/// with lane j = src[j]: three loads per joint and three transposes.
+inline void loadTrs4(const Trs* src, F4 (&c)[10]) {
+  const float* f = reinterpret_cast<const float*>(src);
+  F4 a[4], b[4], d[4];
+  for (int j = 0; j < 4; ++j) {
+    a[j] = load(f + 10 * j);      // t.xyz, q.x
+    b[j] = load(f + 10 * j + 4);  // q.yzw, s.x
+    d[j] = load(f + 10 * j + 6);  // q.w, s.xyz
+  }
+  transpose(a[0], a[1], a[2], a[3]);
+  transpose(b[0], b[1], b[2], b[3]);
+  transpose(d[0], d[1], d[2], d[3]);
+  c[0] = a[0], c[1] = a[1], c[2] = a[2], c[3] = a[3];
+  c[4] = b[0], c[5] = b[1], c[6] = b[2], c[7] = b[3];
+  c[8] = d[2], c[9] = d[3];
+}
+
+/// The inverse: lane j of the components to *dst[j] (skipped when null).
+inline void storeTrs4(F4 (&c)[10], Trs* const (&dst)[4]) {
+  F4 spare0 = c[9], spare1 = c[9];
+  transpose(c[0], c[1], c[2], c[3]);
+  transpose(c[4], c[5], c[6], c[7]);
+  transpose(c[8], c[9], spare0, spare1);
+  const F4 third[4] = {c[8], c[9], spare0, spare1};
+  for (int j = 0; j < 4; ++j) {
+    if (!dst[j]) continue;
+    float* o = reinterpret_cast<float*>(dst[j]);
+    store(o, c[j]);
+    store(o + 4, c[4 + j]);
+    storeLow2(o + 8, third[j]);
+  }
+}
+
+/// Eberly's polynomial slerp ("A Fast and Accurate Algorithm for Computing
+/// SLERP", 2011), the same 8-term form and operations as anim::slerp(), split
+/// in two: SlerpPoly holds what depends on t only (one per sampling or blend
+/// call: every joint shares t), slerpWeights() the per-lane rest.
+struct SlerpPoly {
+  F4 t, d;          ///< t and 1 - t
+  F4 pt[8], pd[8];  ///< u[i] t^2 - v[i] and u[i] (1 - t)^2 - v[i]
+  explicit SlerpPoly(float tt) {
+    constexpr float kOnePlusMu = 1.90110745351730037f;
+    constexpr float u[8] = {1.0f / (1 * 3), 1.0f / (2 * 5), 1.0f / (3 * 7), 1.0f / (4 * 9),
+                            1.0f / (5 * 11), 1.0f / (6 * 13), 1.0f / (7 * 15), kOnePlusMu / (8 * 17)};
+    constexpr float v[8] = {1.0f / 3, 2.0f / 5, 3.0f / 7, 4.0f / 9,
+                            5.0f / 11, 6.0f / 13, 7.0f / 15, kOnePlusMu * 8 / 17};
+    const float dd = 1.0f - tt;
+    const float t2 = tt * tt, d2 = dd * dd;
+    t = splat(tt);
+    d = splat(dd);
+    for (int i = 0; i < 8; ++i) {
+      pt[i] = splat(u[i] * t2 - v[i]);
+      pd[i] = splat(u[i] * d2 - v[i]);
+    }
+  }
+};
+
+/// For x = dot(a, b) >= 0.5 (within 120 degrees): the weights of a (cd) and
+/// b (ct). The caller normalizes a * cd + b * ct.
+inline void slerpWeights(F4 x, const SlerpPoly& p, F4& cd, F4& ct) {
+  const F4 one = splat(1.0f);
+  const F4 xm1 = x - one;
+  ct = one;
+  cd = one;
+  for (int i = 7; i >= 0; --i) {  // Horner, as slerp(): 1 + (u t^2 - v) (x - 1) c
+    ct = one + p.pt[i] * xm1 * ct;
+    cd = one + p.pd[i] * xm1 * cd;
+  }
+  ct = ct * p.t;
+  cd = cd * p.d;
+}
+
+}  // namespace ossa::anim::simd
