@@ -1,5 +1,6 @@
 #pragma once
 // Shared pieces of the `ossa` subcommands.
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -23,6 +24,14 @@ struct ModelOptions {
   bool allow_outside_paths = false;
 };
 
+/// --max-texture-size and --max-texture-memory, on every command that imports.
+struct TextureArgs {
+  int max_size = 4096;                 ///< pixels, longest side; 0: no limit
+  std::uint64_t max_memory_mib = 1024;  ///< decoded textures per import; 0: no limit
+  /// The ImportOptions these flags select (the rest at their defaults).
+  ImportOptions importOptions() const;
+};
+
 /// The registry with the built-in plugins (COLLADA).
 ImporterRegistry makeRegistry();
 /// Imports `path` or returns the error as a UserError message.
@@ -32,7 +41,7 @@ void printWarnings(const ModelAsset& asset);
 /// "WxH" -> width, height (1..16384).
 Result<std::pair<int, int>> parseSize(const std::string& s);
 
-int runInspect(const std::string& path, bool json);
+int runInspect(const std::string& path, bool json, const ImportOptions& options);
 struct PoseArgs {
   std::string model;
   double time = 0.0;
@@ -40,6 +49,7 @@ struct PoseArgs {
   bool gpu = false;
   std::string out;
   std::vector<std::string> clip_files;
+  TextureArgs textures;
 };
 int runPose(const PoseArgs& args);
 struct RenderArgs {
@@ -55,6 +65,7 @@ struct RenderArgs {
   std::vector<std::string> clip_files;
   bool validate = false;
   bool skeleton = false;
+  TextureArgs textures;
 };
 int runRender(const RenderArgs& args);
 struct ViewArgs {
@@ -68,6 +79,7 @@ struct ViewArgs {
   std::string screenshot_dir = ".";
   bool validate = false;
   std::string size = "1280x720";
+  TextureArgs textures;
 };
 int runView(const ViewArgs& args);
 
@@ -83,7 +95,8 @@ std::string describe(const Error& e);
 /// Loads a model (and extra clip files) for rendering/posing. `gpu` may be null (CPU only).
 Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& path,
                                                              const std::vector<std::string>& clip_files,
-                                                             gpu::Gpu* gpu, std::vector<std::string>* warnings);
+                                                             gpu::Gpu* gpu, std::vector<std::string>* warnings,
+                                                             const ImportOptions& options = {});
 /// Picks a clip by name ("" = the first clip, none = null); error if the name is unknown.
 Result<std::shared_ptr<const AnimationClip>> pickClip(const ModelResources& model, const std::string& name);
 

@@ -69,7 +69,8 @@ nlohmann::json toJson(const ModelAsset& a) {
   j["images"] = json::array();
   for (const ImageData& im : a.images)
     j["images"].push_back({{"name", im.name}, {"uri", im.uri}, {"found", im.found}, {"width", im.width},
-                           {"height", im.height}});
+                           {"height", im.height}, {"source_width", im.source_width}, {"source_height", im.source_height},
+                           {"file_bytes", im.file_bytes}, {"decoded_bytes", im.rgba.size()}});
   j["warnings"] = a.warnings;
   return j;
 }
@@ -117,16 +118,16 @@ void printHuman(const ModelAsset& a) {
   for (const MaterialData& m : a.materials) printMaterial(m);
   std::printf("images: %zu\n", a.images.size());
   for (const ImageData& im : a.images)
-    std::printf("  %-24s %s  %s\n", im.name.c_str(), im.uri.c_str(), im.found ? "found" : "NOT FOUND");
+    std::printf("  %-24s %s  %s, %llu bytes in the file, %zu decoded\n", im.name.c_str(), im.uri.c_str(),
+                im.found ? "found" : "NOT FOUND", static_cast<unsigned long long>(im.file_bytes), im.rgba.size());
   std::printf("warnings: %zu\n", a.warnings.size());
   for (const std::string& w : a.warnings) std::printf("  %s\n", w.c_str());
 }
 
 }  // namespace
 
-int runInspect(const std::string& path, bool json) {
-  ImportOptions opts;
-  auto asset = importModel(path, opts);
+int runInspect(const std::string& path, bool json, const ImportOptions& options) {
+  auto asset = importModel(path, options);
   if (!asset) return fail(describe(asset.error()));
   if (json) {
     std::printf("%s\n", toJson(*asset).dump(2).c_str());

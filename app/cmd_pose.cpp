@@ -21,7 +21,7 @@ int runPose(const PoseArgs& args) {
     if (!g) return fail(describe(g.error()));
     gpu = std::move(*g);
   }
-  auto model = loadResources(args.model, args.clip_files, gpu.get(), nullptr);
+  auto model = loadResources(args.model, args.clip_files, gpu.get(), nullptr, args.textures.importOptions());
   if (!model) return fail(describe(model.error()));
   auto clip = pickClip(**model, args.clip);
   if (!clip) return fail(args.model + ": " + clip.error().message);

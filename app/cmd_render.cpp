@@ -56,7 +56,7 @@ int runRender(const RenderArgs& args) {
   if (!g) return fail(describe(g.error()));
   gpu::Gpu& gpu = **g;
   if (auto st = applyFailureInjection(gpu); !st) return fail(st.error().message);
-  auto model = loadResources(args.model, args.clip_files, &gpu, nullptr);
+  auto model = loadResources(args.model, args.clip_files, &gpu, nullptr, args.textures.importOptions());
   if (!model) return fail(describe(model.error()));
   auto clip = pickClip(**model, args.clip);
   if (!clip) return fail(args.model + ": " + clip.error().message);

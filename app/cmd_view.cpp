@@ -248,7 +248,7 @@ int runView(const ViewArgs& args) {
   s.screenshot_dir = args.screenshot_dir;
   std::vector<std::shared_ptr<const AnimationClip>> first_clips;
   for (const std::string& path : args.models) {
-    auto model = loadResources(path, args.clip_files, &gpu, &s.warnings);
+    auto model = loadResources(path, args.clip_files, &gpu, &s.warnings, args.textures.importOptions());
     if (!model) return fail(describe(model.error()));
     // --clip names the first model's clip; the others start with their first.
     auto clip = pickClip(**model, s.models.empty() ? args.clip : std::string());

@@ -28,6 +28,13 @@ int failOnValidationMessages(gpu::Gpu& gpu) {
               std::to_string(v.warnings) + " warnings");
 }
 
+ImportOptions TextureArgs::importOptions() const {
+  ImportOptions o;
+  o.max_texture_size = max_size;
+  o.max_texture_memory = max_memory_mib << 20;
+  return o;
+}
+
 ImporterRegistry makeRegistry() {
   ImporterRegistry r;
   r.add(makeColladaImporter());
@@ -57,8 +64,9 @@ Result<std::pair<int, int>> parseSize(const std::string& s) {
 
 Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& path,
                                                              const std::vector<std::string>& clip_files,
-                                                             gpu::Gpu* gpu, std::vector<std::string>* warnings) {
-  auto asset = importModel(path);
+                                                             gpu::Gpu* gpu, std::vector<std::string>* warnings,
+                                                             const ImportOptions& options) {
+  auto asset = importModel(path, options);
   if (!asset) return asset.error();
   if (warnings) warnings->insert(warnings->end(), asset->warnings.begin(), asset->warnings.end());
   printWarnings(*asset);
@@ -70,7 +78,7 @@ Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& p
   }
   std::shared_ptr<const ModelResources> model = *res;
   for (const std::string& f : clip_files) {
-    auto extra = importModel(f);
+    auto extra = importModel(f, options);
     if (!extra) return extra.error();
     if (warnings) warnings->insert(warnings->end(), extra->warnings.begin(), extra->warnings.end());
     printWarnings(*extra);

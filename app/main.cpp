@@ -9,6 +9,18 @@
 #include "ossa/core/log.hpp"
 #include "ossa/core/memory.hpp"
 
+namespace {
+
+/// The texture limits every importing command takes (docs/reliability.md, "Trusted inputs").
+void addTextureOptions(CLI::App* cmd, ossa::app::TextureArgs& t) {
+  cmd->add_option("--max-texture-size", t.max_size, "Downscale textures with a longer side while decoding (pixels, default 4096, 0: no limit)")
+      ->check(CLI::Range(0, 16384));
+  cmd->add_option("--max-texture-memory", t.max_memory_mib, "Decoded texture budget per model in MiB (default 1024, 0: no limit); textures past it are dropped")
+      ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 24));
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace ossa::app;
   ossa::keepFrameMemoryInHeap();  // lavapipe's per-frame scratch buffers (docs/performance.md)
@@ -36,6 +48,7 @@ int main(int argc, char** argv) {
   v->add_option("--exit-after", view.exit_after, "Close the window after this many seconds")->check(CLI::Range(0.0, 1e6));
   v->add_option("--screenshot-dir", view.screenshot_dir, "Folder for F12 screenshots");
   v->add_flag("--validate", view.validate, "Enable the Vulkan validation layer");
+  addTextureOptions(v, view.textures);
 
   RenderArgs render;
   auto* r = app.add_subcommand("render", "Render PNG frames headless (offscreen on any Vulkan device)");
@@ -51,12 +64,15 @@ int main(int argc, char** argv) {
   r->add_option("--camera", render.camera, "yaw,pitch,distance in degrees, degrees, metres (default: framed)");
   r->add_flag("--skeleton", render.skeleton, "Draw the skeleton over the mesh");
   r->add_flag("--validate", render.validate, "Enable the Vulkan validation layer");
+  addTextureOptions(r, render.textures);
 
   std::string inspect_path;
   bool inspect_json = false;
   auto* i = app.add_subcommand("inspect", "Print what the importer read: counts, joints, clips, materials, warnings");
   i->add_option("model", inspect_path, "COLLADA file")->required();
   i->add_flag("--json", inspect_json, "JSON output (schema in docs/cli.md)");
+  TextureArgs inspect_textures;
+  addTextureOptions(i, inspect_textures);
 
   PoseArgs pose;
   auto* p = app.add_subcommand("pose", "Write skinned vertex positions at a time as JSON (CPU or GPU skinning)");
@@ -66,6 +82,7 @@ int main(int argc, char** argv) {
   p->add_option("--clips", pose.clip_files, "More files whose clips bind by joint name")->check(CLI::ExistingFile);
   p->add_flag("--gpu", pose.gpu, "Skin with the real skinned.vert on the GPU and read back");
   p->add_option("--out", pose.out, "Output file (default: stdout)");
+  addTextureOptions(p, pose.textures);
 
   try {
     app.parse(argc, argv);
@@ -85,7 +102,7 @@ int main(int argc, char** argv) {
   try {
     if (*v) return runView(view);
     if (*r) return runRender(render);
-    if (*i) return runInspect(inspect_path, inspect_json);
+    if (*i) return runInspect(inspect_path, inspect_json, inspect_textures.importOptions());
     if (*p) return runPose(pose);
   } catch (const std::bad_alloc&) {
     return fail("out of memory");

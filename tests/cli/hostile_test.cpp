@@ -19,6 +19,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
@@ -28,6 +29,7 @@
 #include <string>
 #include <thread>
 #include <vector>
+#include "support/flat_png.hpp"
 #include "support/privileges.hpp"
 
 namespace ossa::test {
@@ -198,6 +200,92 @@ void expectWarning(const RunResult& r, const std::string& warning) {
   EXPECT_EQ(r.status, 0) << r.describe();
   EXPECT_EQ(r.err.find("ossa: error"), std::string::npos) << r.describe();
   EXPECT_NE((r.out + r.err).find(warning), std::string::npos) << "expected warning '" << warning << "'\n" << r.describe();
+}
+
+// ---- image bombs (issue 16: textures from untrusted uploads) ----------------
+
+// Peak RSS allowed for `ossa inspect` of a model whose texture declares
+// 16384x16384 pixels (1 GiB as RGBA8): the program's ~130 MiB plus the 4096x4096
+// output (64 MiB) and a row.
+constexpr long kBombRssBoundKb = kRssBoundKb + 100L * 1024;
+
+/// `dir`/`name`, a flat PNG of `side`x`side`, unless an earlier run left it there.
+fs::path bombPng(const fs::path& dir, const std::string& name, int side, test::PngKind kind) {
+  const fs::path p = dir / name;
+  if (fs::exists(p)) return p;
+  const fs::path tmp = dir / (name + ".tmp");
+  EXPECT_TRUE(test::writeFlatPng(tmp, {side, side, kind, false, 200, 100, 50, 255}));
+  fs::rename(tmp, p);
+  return p;
+}
+
+/// image_file_uri.dae with `count` textured materials, texture i being bomb<i>.png.
+std::string bombModel(int count) {
+  std::string text = readFile(kHostile / "image_file_uri.dae");
+  std::string images, effects, materials;
+  const std::string fx = text.substr(text.find("<effect id=\"fx\">"), text.find("</effect>") + 9 - text.find("<effect id=\"fx\">"));
+  for (int i = 0; i < count; ++i) {
+    const std::string n = std::to_string(i), tex = i == 0 ? "tex" : "tex" + n;
+    images += "<image id=\"" + tex + "\" name=\"" + tex + "\"><init_from>bomb" + n + ".png</init_from></image>\n";
+    if (i == 0) continue;
+    std::string e = fx;
+    e.replace(e.find("id=\"fx\""), 7, "id=\"fx" + n + "\"");
+    e.replace(e.find("<init_from>tex<"), 15, "<init_from>" + tex + "<");
+    effects += e + "\n";
+    materials += "<material id=\"mat" + n + "\" name=\"mat" + n + "\"><instance_effect url=\"#fx" + n + "\"/></material>\n";
+  }
+  const std::string old_image = "<image id=\"tex\" name=\"tex\"><init_from>file:///etc/passwd</init_from></image>\n";
+  text.replace(text.find(old_image), old_image.size(), images);
+  text.replace(text.find("</library_effects>"), 0, effects);
+  text.replace(text.find("</library_materials>"), 0, materials);
+  return text;
+}
+
+TEST(ImageBomb, InspectDownscalesWhileDecoding) {
+  const fs::path dir = outBase() / "image-bomb-16384";
+  fs::create_directories(dir);
+  const fs::path png = bombPng(dir, "bomb0.png", 16384, test::PngKind::rgb8);
+  ASSERT_LT(fs::file_size(png), 2u << 20) << "the bomb is meant to be a small file";
+  writeFile(dir / "model.dae", bombModel(1));
+  RunResult r = runOssa({"inspect", "--json", (dir / "model.dae").string()});
+  expectWarning(r, "is 16384x16384, downscaled to 4096x4096");
+  EXPECT_LT(r.max_rss_kb, kBombRssBoundKb) << r.describe();
+  std::printf("[ image bomb ] inspect of a 16384x16384 PNG: %ld MiB peak, %.1f s\n", r.max_rss_kb / 1024, r.seconds);
+  const auto at = r.out.find("\"decoded_bytes\": ");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  EXPECT_EQ(std::stoull(r.out.substr(at + 17)), 4096ull * 4096 * 4);
+  EXPECT_NE(r.out.find("\"file_bytes\": " + std::to_string(fs::file_size(png))), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"source_width\": 16384"), std::string::npos) << r.out;
+}
+
+TEST(ImageBomb, MaxTextureSizeFlag) {
+  const fs::path dir = outBase() / "image-bomb-16384";
+  fs::create_directories(dir);
+  bombPng(dir, "bomb0.png", 16384, test::PngKind::rgb8);
+  writeFile(dir / "model.dae", bombModel(1));
+  RunResult r = runOssa({"inspect", "--max-texture-size", "256", (dir / "model.dae").string()});
+  expectWarning(r, "downscaled to 256x256");
+}
+
+TEST(ImageBomb, TenBombsStayUnderTheBudget) {
+  const fs::path dir = outBase() / "image-bomb-ten";
+  fs::create_directories(dir);
+  for (int i = 0; i < 10; ++i) bombPng(dir, "bomb" + std::to_string(i) + ".png", 8192, test::PngKind::palette);
+  writeFile(dir / "model.dae", bombModel(10));
+  RunResult r = runOssa({"inspect", "--json", "--max-texture-memory", "128", (dir / "model.dae").string()});
+  expectWarning(r, "would pass the budget of 128 MiB");
+  std::printf("[ image bomb ] inspect of ten 8192x8192 PNGs, budget 128 MiB: %ld MiB peak, %.1f s\n", r.max_rss_kb / 1024,
+              r.seconds);
+  EXPECT_LT(r.max_rss_kb, kBombRssBoundKb + 128L * 1024) << r.describe();
+  std::uint64_t decoded = 0;
+  int found = 0;
+  for (auto at = r.out.find("\"decoded_bytes\": "); at != std::string::npos; at = r.out.find("\"decoded_bytes\": ", at + 1)) {
+    const std::uint64_t bytes = std::stoull(r.out.substr(at + 17));
+    decoded += bytes;
+    found += bytes > 0 ? 1 : 0;
+  }
+  EXPECT_LE(decoded, 128ull << 20);
+  EXPECT_EQ(found, 2) << r.out;
 }
 
 // ---- the table of files in tests/hostile/ ------------------------------------

@@ -148,6 +148,65 @@ TEST(ColladaMaterial, ClimbingPathRefusedUnlessAllowed) {
   EXPECT_TRUE(allowed->images[0].found);
 }
 
+TEST(ColladaMaterial, SymlinkedTextureOutsideRefusedUnlessAllowed) {
+  auto path = writeFixture(materialDoc(kTexture, image("tex.png"), k14Params));
+  const fs::path outside = path.parent_path().parent_path() / (path.parent_path().filename().string() + "_secret.png");
+  writeImage(outside);
+  fs::create_symlink(outside, path.parent_path() / "tex.png");
+  auto refused = importFile(path);
+  ASSERT_TRUE(refused.ok()) << refused.error().str();
+  EXPECT_FALSE(refused->images[0].found);
+  EXPECT_TRUE(hasWarning(*refused, "through a symbolic link and is refused (pass allow_outside_paths"))
+      << ::testing::PrintToString(refused->warnings);
+  ImportOptions allow;
+  allow.allow_outside_paths = true;
+  auto allowed = importFile(path, allow);
+  ASSERT_TRUE(allowed.ok()) << allowed.error().str();
+  EXPECT_TRUE(allowed->images[0].found) << ::testing::PrintToString(allowed->warnings);
+}
+
+TEST(ColladaMaterial, SymlinkedDirectoryOnThePathRefused) {
+  auto path = writeFixture(materialDoc(kTexture, image("textures/tex.png"), k14Params));
+  const fs::path outside = path.parent_path().parent_path() / (path.parent_path().filename().string() + "_elsewhere");
+  writeImage(outside / "tex.png");
+  fs::create_directory_symlink(outside, path.parent_path() / "textures");
+  auto refused = importFile(path);
+  ASSERT_TRUE(refused.ok()) << refused.error().str();
+  EXPECT_FALSE(refused->images[0].found);
+  EXPECT_TRUE(hasWarning(*refused, "through a symbolic link and is refused")) << ::testing::PrintToString(refused->warnings);
+}
+
+TEST(ColladaMaterial, SymlinkInsideTheFolderAllowed) {
+  auto path = writeFixture(materialDoc(kTexture, image("alias.png"), k14Params));
+  writeImage(path.parent_path() / "sub" / "tex.png");
+  fs::create_symlink("sub/tex.png", path.parent_path() / "alias.png");
+  auto r = importFile(path);
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  EXPECT_TRUE(r->images[0].found) << ::testing::PrintToString(r->warnings);
+}
+
+TEST(ColladaMaterial, HardLinkIsInside) {
+  auto path = writeFixture(materialDoc(kTexture, image("tex.png"), k14Params));
+  const fs::path outside = path.parent_path().parent_path() / (path.parent_path().filename().string() + "_linked.png");
+  writeImage(outside);
+  fs::create_hard_link(outside, path.parent_path() / "tex.png");
+  auto r = importFile(path);
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  EXPECT_TRUE(r->images[0].found) << ::testing::PrintToString(r->warnings);
+}
+
+TEST(ColladaMaterial, ByNameFallbackFollowsTheSymlinkRule) {
+  fs::path absolute = scratchDir() / "outside_abs_link" / "abs.png";
+  writeImage(absolute);
+  auto path = writeFixture(materialDoc(kTexture, image("file://" + absolute.string()), k14Params));
+  fs::create_symlink(absolute, path.parent_path() / "abs.png");
+  auto r = importFile(path);
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  EXPECT_FALSE(r->images[0].found);
+  EXPECT_TRUE(hasWarning(*r, "is absolute and is refused")) << ::testing::PrintToString(r->warnings);
+  EXPECT_FALSE(hasWarning(*r, "beside the model is used")) << ::testing::PrintToString(r->warnings);
+}
+
 TEST(ColladaMaterial, LoadImagesOffOnlyResolves) {
   auto path = writeFixture(materialDoc(kTexture, image("tex.png"), k14Params));
   writeImage(path.parent_path() / "tex.png");

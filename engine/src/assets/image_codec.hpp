@@ -25,6 +25,8 @@ struct DecodedImage {
   int height = 0;
   int channels = 0;
   std::vector<std::uint8_t> pixels;
+  int source_width = 0;   ///< as the file declares it; 0: the same as width
+  int source_height = 0;  ///< as the file declares it; 0: the same as height
 };
 
 /// Failure of a codec call: the code and a message without the file name.

@@ -11,6 +11,7 @@
 #include <system_error>
 
 #include "assets/image_codec.hpp"
+#include "assets/image_downscale.hpp"
 #include "assets/png_codec.hpp"
 
 namespace ossa {
@@ -142,7 +143,19 @@ Result<std::string> imageCodecInfo() {
   return std::string(m.codec->name) + " (" + m.path.string() + ")";
 }
 
-Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max_pixels) {
+/// Box-filters RGBA8 `img` down so that no side exceeds `max_size` (for codecs
+/// that cannot shrink while they decode).
+void shrinkToFit(ImageData& img, int max_size) {
+  const detail::Extent to = detail::fitWithin(img.width, img.height, max_size);
+  if (to.width == img.width && to.height == img.height) return;
+  detail::BoxDownscaler box(img.width, img.height, to.width, to.height);
+  for (int y = 0; y < img.height; ++y) box.addRow(&img.rgba[static_cast<std::size_t>(y) * img.width * 4]);
+  img.rgba = std::move(box.pixels());
+  img.width = to.width;
+  img.height = to.height;
+}
+
+Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max_pixels, int max_size) {
   try {
     std::error_code ec;
     const auto st = std::filesystem::status(path, ec);
@@ -159,7 +172,7 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
     detail::DecodedImage src;
     detail::CodecFailure failure;
     if (detail::hasPngSignature(std::string_view(head, sizeof head))) {
-      if (!detail::decodePng(path.c_str(), max_pixels, src, failure)) return codecError(failure, path);
+      if (!detail::decodePng(path.c_str(), max_pixels, max_size, src, failure)) return codecError(failure, path);
     } else {
       const LoadedCodec& m = codecModule();
       if (m.codec == nullptr) return fileError(Errc::not_found, "cannot decode image: " + m.error, path);
@@ -177,6 +190,10 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
     img.name = path.stem().string();
     img.width = w;
     img.height = h;
+    img.source_width = src.source_width > 0 ? src.source_width : w;
+    img.source_height = src.source_height > 0 ? src.source_height : h;
+    const std::uintmax_t file_bytes = std::filesystem::file_size(path, ec);
+    img.file_bytes = ec ? 0 : file_bytes;
     if (nc == 4) {
       img.rgba = std::move(src.pixels);  // PNG always, other files often
     } else {
@@ -198,6 +215,7 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
         }
       }
     }
+    shrinkToFit(img, max_size);  // PNG is already within max_size; other codecs decode at full size
     img.found = true;
     return img;
   } catch (const std::bad_alloc&) {

@@ -14,8 +14,11 @@ bool hasPngSignature(std::string_view head);
 
 /// Decodes `path` into RGBA8, straight alpha (grey, palette and 16-bit expanded
 /// or reduced); reads the header first and refuses more than `max_pixels`
-/// before allocating. out.channels is 4.
-bool decodePng(const char* path, std::uint64_t max_pixels, DecodedImage& out, CodecFailure& failure);
+/// before allocating. out.channels is 4. An image with a side over `max_size`
+/// (> 0) is box-filtered down while it is decoded, row by row, so that only the
+/// output and a row are held; an interlaced one is sampled from its last Adam7
+/// pass (every odd row). out.source_width/height say what the file declares.
+bool decodePng(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& failure);
 
 /// Writes `width`x`height` RGBA8 (straight alpha, row 0 on top) as PNG to `path`.
 bool encodePng(const char* path, int width, int height, const std::uint8_t* rgba, CodecFailure& failure);

@@ -68,7 +68,28 @@ struct Resolved {
   std::string why;
 };
 
-Resolved resolveUri(const Doc& doc, std::string uri) {
+/// True when `path`'s real location (symbolic links resolved) is inside `dir`'s
+/// real location. A hard link is a name inside the folder, so it is inside.
+bool realPathInside(const fs::path& dir, const fs::path& path) {
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(dir, ec);
+  if (ec) return false;
+  const fs::path real = fs::weakly_canonical(path, ec);
+  if (ec) return false;
+  const fs::path rel = real.lexically_relative(root);
+  return !rel.empty() && *rel.begin() != ".." && !rel.is_absolute();
+}
+
+/// Refuses `r.path` when a symbolic link on it leads out of the model's folder.
+void refuseSymlinkEscape(const fs::path& dir, Resolved& r) {
+  std::error_code ec;
+  if (r.path.empty() || !fs::exists(r.path, ec) || realPathInside(dir, r.path)) return;
+  if (!r.refused) r.why = "leads out of the model's folder through a symbolic link";
+  r.refused = true;
+  r.path.clear();
+}
+
+Resolved resolveLexically(const Doc& doc, std::string uri) {
   Resolved r;
   if (uri.rfind("file://", 0) == 0) {
     uri = uri.substr(7);
@@ -96,6 +117,55 @@ Resolved resolveUri(const Doc& doc, std::string uri) {
   }
   r.path = caseInsensitive(dir, rel);
   return r;
+}
+
+/// resolveLexically, then the real path checked unless outside paths are allowed.
+Resolved resolveUri(const Doc& doc, const std::string& uri) {
+  Resolved r = resolveLexically(doc, uri);
+  if (doc.options->allow_outside_paths) return r;
+  refuseSymlinkEscape(doc.file.parent_path().empty() ? fs::path(".") : doc.file.parent_path(), r);
+  return r;
+}
+
+std::string mib(std::uint64_t bytes) { return std::to_string((bytes + (1u << 19)) >> 20) + " MiB"; }
+
+/// Decoded RGBA8 bytes of the images imported so far.
+std::uint64_t decodedBytes(const ModelAsset& asset) {
+  std::uint64_t total = 0;
+  for (const ImageData& im : asset.images) total += im.rgba.size();
+  return total;
+}
+
+/// Decodes `path` into `img` (found) or warns why the material keeps its colour:
+/// undecodable, or past the import's budget of decoded texture memory.
+void decodeInto(Doc& doc, const fs::path& path, const ModelAsset& asset, ImageData& img) {
+  const ImportOptions& o = *doc.options;
+  std::error_code ec;
+  const std::uintmax_t file_bytes = fs::file_size(path, ec);
+  img.file_bytes = ec ? 0 : file_bytes;
+  auto loaded = loadImage(path, o.max_image_pixels, o.max_texture_size);
+  if (!loaded) {
+    doc.warn("image '" + img.name + "': " + loaded.error().str() + "; the material keeps its colour");
+    return;
+  }
+  ImageData& d = *loaded;
+  const std::uint64_t used = decodedBytes(asset);
+  if (o.max_texture_memory > 0 && used + d.rgba.size() > o.max_texture_memory) {
+    doc.warn("image '" + img.name + "' (" + std::to_string(d.width) + "x" + std::to_string(d.height) + ", " + mib(d.rgba.size()) +
+             " decoded) is dropped: the textures of this file would pass the budget of " + mib(o.max_texture_memory) +
+             " (max_texture_memory); the material keeps its colour");
+    return;
+  }
+  if (d.width != d.source_width || d.height != d.source_height)
+    doc.warn("image '" + img.name + "' is " + std::to_string(d.source_width) + "x" + std::to_string(d.source_height) +
+             ", downscaled to " + std::to_string(d.width) + "x" + std::to_string(d.height) + " (max_texture_size " +
+             std::to_string(o.max_texture_size) + ")");
+  img.width = d.width;
+  img.height = d.height;
+  img.source_width = d.source_width;
+  img.source_height = d.source_height;
+  img.rgba = std::move(d.rgba);
+  img.found = true;
 }
 
 }  // namespace
@@ -129,16 +199,7 @@ std::int32_t imageFor(Doc& doc, pugi::xml_node image, ModelAsset& asset, ImageIn
     if (!exists) {
       if (!r.refused) doc.warn("image '" + img.name + "': file '" + img.uri + "' not found; the material keeps its colour");
     } else if (doc.options->load_images) {
-      auto loaded = loadImage(r.path, doc.options->max_image_pixels);
-      if (!loaded) {
-        doc.warn("image '" + img.name + "': " + loaded.error().str() + "; the material keeps its colour");
-      } else {
-        ImageData& d = *loaded;
-        img.width = d.width;
-        img.height = d.height;
-        img.rgba = std::move(d.rgba);
-        img.found = true;
-      }
+      decodeInto(doc, r.path, asset, img);
     }
   }
   auto index = static_cast<std::int32_t>(asset.images.size());

@@ -19,6 +19,8 @@ struct ImportOptions {
   bool allow_outside_paths = false;  ///< allow image paths that are absolute or leave the model's folder
   float bake_rate = 60.0f;           ///< samples per second when baking Bezier/Hermite curves to linear keys
   std::uint64_t max_image_pixels = 16384ull * 16384ull;  ///< larger images are refused before allocation
+  int max_texture_size = 4096;  ///< a texture with a longer side is downscaled while decoded (0: no limit)
+  std::uint64_t max_texture_memory = 1ull << 30;  ///< decoded RGBA8 bytes per import; images past it are dropped (0: no limit)
 };
 
 /// One file format. Implementations are stateless: import() keeps all parse

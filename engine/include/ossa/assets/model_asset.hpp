@@ -101,6 +101,8 @@ struct ImageData {
   std::filesystem::path resolved;   ///< the file that was (or would be) read
   bool found = false;               ///< decoded successfully
   int width = 0, height = 0;        ///< pixels; 0 when not found
+  int source_width = 0, source_height = 0;  ///< as the file declares it (larger when downscaled); 0 when not decoded
+  std::uint64_t file_bytes = 0;     ///< size of the file read; 0 when not decoded
   std::vector<std::uint8_t> rgba;   ///< width * height * 4 bytes, row 0 at the top
 };
 
