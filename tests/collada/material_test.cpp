@@ -148,11 +148,21 @@ TEST(ColladaMaterial, ClimbingPathRefusedUnlessAllowed) {
   EXPECT_TRUE(allowed->images[0].found);
 }
 
+/// `link` made fresh (fixture folders outlive a run): a symbolic link to `target`,
+/// a directory link, or a hard link.
+enum class Link { symbolic, directory, hard };
+void makeLink(Link kind, const fs::path& target, const fs::path& link) {
+  fs::remove(link);
+  if (kind == Link::symbolic) fs::create_symlink(target, link);
+  if (kind == Link::directory) fs::create_directory_symlink(target, link);
+  if (kind == Link::hard) fs::create_hard_link(target, link);
+}
+
 TEST(ColladaMaterial, SymlinkedTextureOutsideRefusedUnlessAllowed) {
   auto path = writeFixture(materialDoc(kTexture, image("tex.png"), k14Params));
   const fs::path outside = path.parent_path().parent_path() / (path.parent_path().filename().string() + "_secret.png");
   writeImage(outside);
-  fs::create_symlink(outside, path.parent_path() / "tex.png");
+  makeLink(Link::symbolic, outside, path.parent_path() / "tex.png");
   auto refused = importFile(path);
   ASSERT_TRUE(refused.ok()) << refused.error().str();
   EXPECT_FALSE(refused->images[0].found);
@@ -169,7 +179,7 @@ TEST(ColladaMaterial, SymlinkedDirectoryOnThePathRefused) {
   auto path = writeFixture(materialDoc(kTexture, image("textures/tex.png"), k14Params));
   const fs::path outside = path.parent_path().parent_path() / (path.parent_path().filename().string() + "_elsewhere");
   writeImage(outside / "tex.png");
-  fs::create_directory_symlink(outside, path.parent_path() / "textures");
+  makeLink(Link::directory, outside, path.parent_path() / "textures");
   auto refused = importFile(path);
   ASSERT_TRUE(refused.ok()) << refused.error().str();
   EXPECT_FALSE(refused->images[0].found);
@@ -179,7 +189,7 @@ TEST(ColladaMaterial, SymlinkedDirectoryOnThePathRefused) {
 TEST(ColladaMaterial, SymlinkInsideTheFolderAllowed) {
   auto path = writeFixture(materialDoc(kTexture, image("alias.png"), k14Params));
   writeImage(path.parent_path() / "sub" / "tex.png");
-  fs::create_symlink("sub/tex.png", path.parent_path() / "alias.png");
+  makeLink(Link::symbolic, "sub/tex.png", path.parent_path() / "alias.png");
   auto r = importFile(path);
   ASSERT_TRUE(r.ok()) << r.error().str();
   EXPECT_TRUE(r->images[0].found) << ::testing::PrintToString(r->warnings);
@@ -189,7 +199,7 @@ TEST(ColladaMaterial, HardLinkIsInside) {
   auto path = writeFixture(materialDoc(kTexture, image("tex.png"), k14Params));
   const fs::path outside = path.parent_path().parent_path() / (path.parent_path().filename().string() + "_linked.png");
   writeImage(outside);
-  fs::create_hard_link(outside, path.parent_path() / "tex.png");
+  makeLink(Link::hard, outside, path.parent_path() / "tex.png");
   auto r = importFile(path);
   ASSERT_TRUE(r.ok()) << r.error().str();
   EXPECT_TRUE(r->images[0].found) << ::testing::PrintToString(r->warnings);
@@ -199,7 +209,7 @@ TEST(ColladaMaterial, ByNameFallbackFollowsTheSymlinkRule) {
   fs::path absolute = scratchDir() / "outside_abs_link" / "abs.png";
   writeImage(absolute);
   auto path = writeFixture(materialDoc(kTexture, image("file://" + absolute.string()), k14Params));
-  fs::create_symlink(absolute, path.parent_path() / "abs.png");
+  makeLink(Link::symbolic, absolute, path.parent_path() / "abs.png");
   auto r = importFile(path);
   ASSERT_TRUE(r.ok()) << r.error().str();
   EXPECT_FALSE(r->images[0].found);

@@ -136,26 +136,29 @@ std::uint64_t decodedBytes(const ModelAsset& asset) {
   return total;
 }
 
+void warnOverBudget(Doc& doc, const ImageData& img, const std::string& what) {
+  doc.warn("image '" + img.name + "'" + what + " is dropped: the textures of this file would pass the budget of " +
+           mib(doc.options->max_texture_memory) + " (max_texture_memory); the material keeps its colour");
+}
+
 /// Decodes `path` into `img` (found) or warns why the material keeps its colour:
-/// undecodable, or past the import's budget of decoded texture memory.
+/// undecodable, or past the import's budget of decoded texture memory (checked
+/// before decoding when the budget is already spent, else once the size is known).
 void decodeInto(Doc& doc, const fs::path& path, const ModelAsset& asset, ImageData& img) {
   const ImportOptions& o = *doc.options;
   std::error_code ec;
   const std::uintmax_t file_bytes = fs::file_size(path, ec);
   img.file_bytes = ec ? 0 : file_bytes;
+  const std::uint64_t used = decodedBytes(asset);
+  if (o.max_texture_memory > 0 && used >= o.max_texture_memory) return warnOverBudget(doc, img, "");
   auto loaded = loadImage(path, o.max_image_pixels, o.max_texture_size);
   if (!loaded) {
     doc.warn("image '" + img.name + "': " + loaded.error().str() + "; the material keeps its colour");
     return;
   }
   ImageData& d = *loaded;
-  const std::uint64_t used = decodedBytes(asset);
-  if (o.max_texture_memory > 0 && used + d.rgba.size() > o.max_texture_memory) {
-    doc.warn("image '" + img.name + "' (" + std::to_string(d.width) + "x" + std::to_string(d.height) + ", " + mib(d.rgba.size()) +
-             " decoded) is dropped: the textures of this file would pass the budget of " + mib(o.max_texture_memory) +
-             " (max_texture_memory); the material keeps its colour");
-    return;
-  }
+  if (o.max_texture_memory > 0 && used + d.rgba.size() > o.max_texture_memory)
+    return warnOverBudget(doc, img, " (" + std::to_string(d.width) + "x" + std::to_string(d.height) + ", " + mib(d.rgba.size()) + " decoded)");
   if (d.width != d.source_width || d.height != d.source_height)
     doc.warn("image '" + img.name + "' is " + std::to_string(d.source_width) + "x" + std::to_string(d.source_height) +
              ", downscaled to " + std::to_string(d.width) + "x" + std::to_string(d.height) + " (max_texture_size " +
