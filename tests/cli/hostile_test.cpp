@@ -213,7 +213,7 @@ constexpr long kBombRssBoundKb = kRssBoundKb + 100L * 1024;
 fs::path bombPng(const fs::path& dir, const std::string& name, int side, test::PngKind kind) {
   const fs::path p = dir / name;
   if (fs::exists(p)) return p;
-  const fs::path tmp = dir / (name + ".tmp");
+  const fs::path tmp = dir / (name + ".tmp-" + std::to_string(getpid()));  // ctest runs tests in parallel
   EXPECT_TRUE(test::writeFlatPng(tmp, {side, side, kind, false, 200, 100, 50, 255}));
   fs::rename(tmp, p);
   return p;
@@ -246,8 +246,8 @@ TEST(ImageBomb, InspectDownscalesWhileDecoding) {
   fs::create_directories(dir);
   const fs::path png = bombPng(dir, "bomb0.png", 16384, test::PngKind::rgb8);
   ASSERT_LT(fs::file_size(png), 2u << 20) << "the bomb is meant to be a small file";
-  writeFile(dir / "model.dae", bombModel(1));
-  RunResult r = runOssa({"inspect", "--json", (dir / "model.dae").string()});
+  writeFile(dir / "inspect.dae", bombModel(1));
+  RunResult r = runOssa({"inspect", "--json", (dir / "inspect.dae").string()});
   expectWarning(r, "is 16384x16384, downscaled to 4096x4096");
   EXPECT_LT(r.max_rss_kb, kBombRssBoundKb) << r.describe();
   std::printf("[ image bomb ] inspect of a 16384x16384 PNG: %ld MiB peak, %.1f s\n", r.max_rss_kb / 1024, r.seconds);
@@ -262,8 +262,8 @@ TEST(ImageBomb, MaxTextureSizeFlag) {
   const fs::path dir = outBase() / "image-bomb-16384";
   fs::create_directories(dir);
   bombPng(dir, "bomb0.png", 16384, test::PngKind::rgb8);
-  writeFile(dir / "model.dae", bombModel(1));
-  RunResult r = runOssa({"inspect", "--max-texture-size", "256", (dir / "model.dae").string()});
+  writeFile(dir / "flag.dae", bombModel(1));
+  RunResult r = runOssa({"inspect", "--max-texture-size", "256", (dir / "flag.dae").string()});
   expectWarning(r, "downscaled to 256x256");
 }
 
