@@ -258,6 +258,21 @@ TEST(ImageBomb, InspectDownscalesWhileDecoding) {
   EXPECT_NE(r.out.find("\"source_width\": 16384"), std::string::npos) << r.out;
 }
 
+// `ossa render` of the same bomb peaked at 3.1 GiB before textures were bounded;
+// now the 64 MiB texture is uploaded once (plus mips and the driver's copy).
+TEST(ImageBomb, RenderStaysBounded) {
+  const fs::path dir = outBase() / "image-bomb-16384";
+  fs::create_directories(dir);
+  bombPng(dir, "bomb0.png", 16384, test::PngKind::rgb8);
+  writeFile(dir / "render.dae", bombModel(1));
+  const fs::path out = outDir() / "frames";
+  RunResult r = runOssa({"render", (dir / "render.dae").string(), "--out", out.string(), "--frames", "1", "--size", "64x64"});
+  expectWarning(r, "downscaled to 4096x4096");
+  std::printf("[ image bomb ] render of a 16384x16384 PNG: %ld MiB peak, %.1f s\n", r.max_rss_kb / 1024, r.seconds);
+  EXPECT_LT(r.max_rss_kb, kBombRssBoundKb + 300L * 1024) << r.describe();
+  EXPECT_TRUE(fs::exists(out / "frame_0000.png"));
+}
+
 TEST(ImageBomb, MaxTextureSizeFlag) {
   const fs::path dir = outBase() / "image-bomb-16384";
   fs::create_directories(dir);
