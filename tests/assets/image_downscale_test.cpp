@@ -96,6 +96,28 @@ TEST(ImageDownscale, SmallImageUntouched) {
   EXPECT_GT(img->file_bytes, 0u);
 }
 
+// Formats other than PNG decode at full size in the OpenImageIO module and are
+// shrunk after (docs/reliability.md, "Trusted inputs").
+TEST(ImageDownscale, OtherFormatsShrunkAfterDecode) {
+  TempDir dir;
+  const int w = 300, h = 200;
+  std::string tga(18, '\0');
+  tga[2] = 2;  // uncompressed true colour
+  tga[12] = static_cast<char>(w & 0xff);
+  tga[13] = static_cast<char>(w >> 8);
+  tga[14] = static_cast<char>(h & 0xff);
+  tga[15] = static_cast<char>(h >> 8);
+  tga[16] = 24;
+  for (int i = 0; i < w * h; ++i) tga += std::string{char(50), char(100), char(200)};  // BGR
+  const auto path = dir.write("flat.tga", tga);
+  auto img = loadImage(path, 16384ull * 16384ull, 64);
+  ASSERT_TRUE(img.ok()) << img.error().str();
+  EXPECT_EQ(img->width, 64);
+  EXPECT_EQ(img->height, 42);
+  EXPECT_EQ(img->source_width, w);
+  EXPECT_EQ(offColour(*img, 200, 100, 50, 255), 0u);
+}
+
 TEST(ImageDownscale, TruncatedBombIsAnError) {
   TempDir dir;
   const auto path = dir / "bomb.png";
