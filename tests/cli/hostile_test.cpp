@@ -210,11 +210,11 @@ void expectWarning(const RunResult& r, const std::string& warning) {
 constexpr long kBombRssBoundKb = kRssBoundKb + 100L * 1024;
 
 /// `dir`/`name`, a flat PNG of `side`x`side`, unless an earlier run left it there.
-fs::path bombPng(const fs::path& dir, const std::string& name, int side, test::PngKind kind) {
+fs::path bombPng(const fs::path& dir, const std::string& name, int side, test::PngKind kind, bool interlaced = false) {
   const fs::path p = dir / name;
   if (fs::exists(p)) return p;
   const fs::path tmp = dir / (name + ".tmp-" + std::to_string(getpid()));  // ctest runs tests in parallel
-  EXPECT_TRUE(test::writeFlatPng(tmp, {side, side, kind, false, 200, 100, 50, 255}));
+  EXPECT_TRUE(test::writeFlatPng(tmp, {side, side, kind, interlaced, 200, 100, 50, 255}));
   fs::rename(tmp, p);
   return p;
 }
@@ -256,6 +256,20 @@ TEST(ImageBomb, InspectDownscalesWhileDecoding) {
   EXPECT_EQ(std::stoull(r.out.substr(at + 17)), 4096ull * 4096 * 4);
   EXPECT_NE(r.out.find("\"file_bytes\": " + std::to_string(fs::file_size(png))), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("\"source_width\": 16384"), std::string::npos) << r.out;
+}
+
+// Adam7 cannot be reassembled row by row: the filter samples pass 7, and the
+// other passes are read into the same one-row buffer.
+TEST(ImageBomb, InterlacedInspectStaysSmall) {
+  const fs::path dir = outBase() / "image-bomb-16384-adam7";
+  fs::create_directories(dir);
+  bombPng(dir, "bomb0.png", 16384, test::PngKind::palette, true);
+  writeFile(dir / "inspect.dae", bombModel(1));
+  RunResult r = runOssa({"inspect", (dir / "inspect.dae").string()});
+  expectWarning(r, "is 16384x16384, downscaled to 4096x4096");
+  std::printf("[ image bomb ] inspect of an interlaced 16384x16384 PNG: %ld MiB peak, %.1f s\n", r.max_rss_kb / 1024,
+              r.seconds);
+  EXPECT_LT(r.max_rss_kb, kBombRssBoundKb) << r.describe();
 }
 
 // `ossa render` of the same bomb peaked at 3.1 GiB before textures were bounded;
