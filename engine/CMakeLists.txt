@@ -61,7 +61,8 @@ target_link_libraries(ossa_engine INTERFACE ossa_render)
 
 # ossa_image_oiio — the image codec module on OpenImageIO, loaded with dlopen()
 # on first use (src/assets/image_codec.hpp says why). Building the engine builds it.
-add_library(ossa_image_oiio MODULE ${CMAKE_CURRENT_SOURCE_DIR}/modules/image_oiio/oiio_codec.cpp)
+add_library(ossa_image_oiio MODULE ${CMAKE_CURRENT_SOURCE_DIR}/modules/image_oiio/oiio_codec.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/assets/image_downscale.cpp)
 set_target_properties(ossa_image_oiio PROPERTIES PREFIX "" OUTPUT_NAME ossa_image_oiio CXX_VISIBILITY_PRESET hidden)
 target_include_directories(ossa_image_oiio PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(ossa_image_oiio PRIVATE PkgConfig::OIIO)

@@ -96,9 +96,9 @@ TEST(ImageDownscale, SmallImageUntouched) {
   EXPECT_GT(img->file_bytes, 0u);
 }
 
-// Formats other than PNG decode at full size in the OpenImageIO module and are
-// shrunk after (docs/reliability.md, "Trusted inputs").
-TEST(ImageDownscale, OtherFormatsShrunkAfterDecode) {
+// Formats other than PNG go through the OpenImageIO module, which box-filters
+// scanline files row by row (docs/reliability.md, "Trusted inputs").
+TEST(ImageDownscale, OtherFormatsShrunkByTheModule) {
   TempDir dir;
   const int w = 300, h = 200;
   std::string tga(18, '\0');

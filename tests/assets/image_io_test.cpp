@@ -307,7 +307,7 @@ TEST(ImageCodec, ALibraryThatIsNotACodecIsRefused) {
   const auto r = test::run({OSSA_IMAGE_PROBE, dir.path().string()});
   ASSERT_TRUE(r.exited) << r.err;
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find(std::string(OSSA_COLLADA_PLUGIN) + ": not an Ossa image codec of ABI 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(std::string(OSSA_COLLADA_PLUGIN) + ": not an Ossa image codec of ABI 2"), std::string::npos) << r.err;
 }
 
 }  // namespace

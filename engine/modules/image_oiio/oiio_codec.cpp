@@ -3,10 +3,13 @@
 #include <OpenImageIO/imageio.h>
 #include <OpenImageIO/oiioversion.h>
 
+#include <algorithm>
 #include <new>
 #include <string>
+#include <vector>
 
 #include "assets/image_codec.hpp"
+#include "assets/image_downscale.hpp"
 
 namespace {
 
@@ -20,7 +23,43 @@ std::string oiioError(const std::string& fallback) {
   return e.empty() ? fallback : e;
 }
 
-bool decode(const char* path, std::uint64_t max_pixels, DecodedImage& out, CodecFailure& f) {
+/// One row of `channels` per pixel into RGBA8 (grey expanded, alpha 255 when absent).
+void toRgba(const std::uint8_t* src, int width, int channels, std::uint8_t* dst) {
+  for (int x = 0; x < width; ++x, src += channels, dst += 4) {
+    const bool grey = channels <= 2;
+    dst[0] = src[0];
+    dst[1] = grey ? src[0] : src[1];
+    dst[2] = grey ? src[0] : src[2];
+    dst[3] = channels == 2 ? src[1] : channels >= 4 ? src[3] : 255;
+  }
+}
+
+std::string readError(OIIO::ImageInput& in) {
+  std::string why = in.geterror();
+  return "cannot decode image: " + (why.empty() ? oiioError("read failed") : why);
+}
+
+/// Reads a scanline file row by row into a box filter no larger than `max_size`:
+/// only the output and a row are held here (some readers buffer the file themselves).
+bool decodeDownscaled(OIIO::ImageInput& in, int max_size, DecodedImage& out, CodecFailure& f) {
+  const OIIO::ImageSpec& spec = in.spec();
+  const ossa::detail::Extent to = ossa::detail::fitWithin(spec.width, spec.height, max_size);
+  ossa::detail::BoxDownscaler box(spec.width, spec.height, to.width, to.height);
+  std::vector<std::uint8_t> row(static_cast<std::size_t>(spec.width) * static_cast<std::size_t>(spec.nchannels));
+  std::vector<std::uint8_t> rgba(static_cast<std::size_t>(spec.width) * 4);
+  for (int y = 0; y < spec.height; ++y) {
+    if (!in.read_scanline(spec.y + y, spec.z, OIIO::TypeDesc::UINT8, row.data())) return fail(f, Errc::parse, readError(in));
+    toRgba(row.data(), spec.width, spec.nchannels, rgba.data());
+    box.addRow(rgba.data());
+  }
+  out.width = to.width;
+  out.height = to.height;
+  out.channels = 4;
+  out.pixels = std::move(box.pixels());
+  return true;
+}
+
+bool decode(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& f) {
   try {
     // Keep alpha as the file stores it (PNG: unassociated); OIIO premultiplies by default.
     OIIO::ImageSpec config;
@@ -29,15 +68,18 @@ bool decode(const char* path, std::uint64_t max_pixels, DecodedImage& out, Codec
     if (!in) return fail(f, Errc::parse, "cannot decode image: " + oiioError("unknown format"));
     const OIIO::ImageSpec& spec = in->spec();
     if (!ossa::detail::checkImageSize(spec.width, spec.height, spec.nchannels, max_pixels, f)) return false;
+    out.source_width = spec.width;
+    out.source_height = spec.height;
+    // Tiled files (and deep ones) are read whole; image_io.cpp shrinks them after.
+    if (max_size > 0 && std::max(spec.width, spec.height) > max_size && spec.tile_width == 0 && !spec.deep)
+      return decodeDownscaled(*in, max_size, out, f);
     const std::uint64_t pixels = static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height);
     out.width = spec.width;
     out.height = spec.height;
     out.channels = spec.nchannels;
     out.pixels.resize(static_cast<std::size_t>(pixels) * static_cast<std::size_t>(spec.nchannels));
     if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, out.pixels.data())) {
-      std::string why = in->geterror();
-      if (why.empty()) why = oiioError("read failed");
-      return fail(f, Errc::parse, "cannot decode image: " + why);
+      return fail(f, Errc::parse, readError(*in));
     }
     in->close();
     return true;

@@ -17,7 +17,7 @@
 
 namespace ossa::detail {
 
-inline constexpr std::uint32_t kImageCodecAbi = 1;
+inline constexpr std::uint32_t kImageCodecAbi = 2;  ///< 2: decode takes max_size
 
 /// Pixels as the file stores them, 8 bits per channel, `channels` per pixel.
 struct DecodedImage {
@@ -61,8 +61,10 @@ struct ImageCodec {
   std::uint32_t abi;     ///< kImageCodecAbi of the module's build
   const char* name;      ///< "OpenImageIO 2.4.7", for messages
   /// Decodes `path`; reads the header first and refuses images of more than
-  /// `max_pixels` before allocating. false with `failure` set on error.
-  bool (*decode)(const char* path, std::uint64_t max_pixels, DecodedImage& out, CodecFailure& failure);
+  /// `max_pixels` before allocating. An image with a side over `max_size` (> 0)
+  /// may come back shrunk to fit (scanline files are box-filtered row by row;
+  /// the caller shrinks what is still too large). false with `failure` set on error.
+  bool (*decode)(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& failure);
 };
 
 }  // namespace ossa::detail

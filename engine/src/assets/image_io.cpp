@@ -176,7 +176,7 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
     } else {
       const LoadedCodec& m = codecModule();
       if (m.codec == nullptr) return fileError(Errc::not_found, "cannot decode image: " + m.error, path);
-      if (!m.codec->decode(path.c_str(), max_pixels, src, failure)) return codecError(failure, path);
+      if (!m.codec->decode(path.c_str(), max_pixels, max_size, src, failure)) return codecError(failure, path);
     }
     const int w = src.width, h = src.height, nc = src.channels;
     const std::uint64_t pixels = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
@@ -215,7 +215,7 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
         }
       }
     }
-    shrinkToFit(img, max_size);  // PNG is already within max_size; other codecs decode at full size
+    shrinkToFit(img, max_size);  // what a codec could not shrink while decoding (tiled files)
     img.found = true;
     return img;
   } catch (const std::bad_alloc&) {

@@ -22,9 +22,10 @@ namespace ossa {
 /// Decodes PNG, or any format OpenImageIO reads, into RGBA8 (grey/RGB expanded, alpha = 255).
 /// Reads the header first and refuses images over `max_pixels` before allocating.
 /// An image with a side over `max_size` (> 0; 0: no limit) is box-filtered down
-/// to fit (aspect kept). PNG shrinks while it is decoded, row by row, so only
-/// the output and one row are held; other formats are decoded at full size by
-/// OpenImageIO and then shrunk. source_width/height keep the declared size.
+/// to fit (aspect kept). PNG, and scanline files OpenImageIO reads, shrink
+/// while they are decoded, row by row, so only the output and one row are held;
+/// tiled files are decoded at full size and then shrunk. source_width/height
+/// keep the declared size.
 Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max_pixels = 16384ull * 16384ull,
                             int max_size = 0);
 
