@@ -118,6 +118,24 @@ TEST(ImageDownscale, OtherFormatsShrunkByTheModule) {
   EXPECT_EQ(offColour(*img, 200, 100, 50, 255), 0u);
 }
 
+TEST(ImageDownscale, GreyTgaShrunkByTheModule) {
+  TempDir dir;
+  const int w = 90, h = 300;
+  std::string tga(18, '\0');
+  tga[2] = 3;  // uncompressed grey
+  tga[12] = static_cast<char>(w);
+  tga[14] = static_cast<char>(h & 0xff);
+  tga[15] = static_cast<char>(h >> 8);
+  tga[16] = 8;
+  tga += std::string(static_cast<std::size_t>(w) * h, char(77));
+  const auto path = dir.write("grey.tga", tga);
+  auto img = loadImage(path, 16384ull * 16384ull, 100);
+  ASSERT_TRUE(img.ok()) << img.error().str();
+  EXPECT_EQ(img->width, 30);
+  EXPECT_EQ(img->height, 100);
+  EXPECT_EQ(offColour(*img, 77, 77, 77, 255), 0u);
+}
+
 TEST(ImageDownscale, TruncatedBombIsAnError) {
   TempDir dir;
   const auto path = dir / "bomb.png";
