@@ -62,7 +62,9 @@ TEST_P(FlatDownscale, KeepsTheColour) {
   auto full = loadImage(path, 16384ull * 16384ull, 0);
   ASSERT_TRUE(full.ok()) << full.error().str();
   EXPECT_EQ(full->width, k.png.width);
-  if (k.png.kind != PngKind::rgba16) EXPECT_EQ(offColour(*full, k.r, k.g, k.b, k.a), 0u);
+  if (k.png.kind != PngKind::rgba16) {
+    EXPECT_EQ(offColour(*full, k.r, k.g, k.b, k.a), 0u);
+  }
 }
 
 const Kind kKinds[] = {
