@@ -207,52 +207,42 @@ std::string glfwReason() {
 
 }  // namespace
 
-int runView(const ViewArgs& args) {
-  auto size = parseSize(args.size);
-  if (!size) return fail(size.error().message);
-  std::vector<ScriptEvent> script;
-  if (!args.script.empty()) {
-    auto sc = readScript(args.script);
-    if (!sc) return fail(sc.error().message);
-    script = std::move(*sc);
-  }
+namespace {
 
-  GlfwSession glfw;
-  if (!glfw.ok) return fail("cannot open a window (no display?)");
-  if (glfwVulkanSupported() != GLFW_TRUE) return fail("GLFW finds no Vulkan loader for windows");
+using WindowPtr = std::unique_ptr<GLFWwindow, WindowDeleter>;
+
+/// The viewer's window, created under the window-system deadline. The returned
+/// error's message is the whole error line.
+Status openWindow(const ViewArgs& args, std::pair<int, int> size, WindowPtr& window) {
+  if (glfwVulkanSupported() != GLFW_TRUE) return makeError(Errc::unsupported, "GLFW finds no Vulkan loader for windows");
   glfwWindowHint(GLFW_CLIENT_API, GLFW_NO_API);
   glfwWindowHint(GLFW_RESIZABLE, GLFW_TRUE);
   const std::string title = "ossa - " + std::filesystem::path(args.models.front()).filename().string();
-  std::unique_ptr<GLFWwindow, WindowDeleter> window;
   callWithDeadline("creating and showing the window", kWindowSystemDeadlineSeconds, [&] {
-    window.reset(glfwCreateWindow(size->first, size->second, title.c_str(), nullptr, nullptr));
+    window.reset(glfwCreateWindow(size.first, size.second, title.c_str(), nullptr, nullptr));
   });
-  if (!window) return fail("cannot create a window" + glfwReason());
-  GLFWwindow* win = window.get();
+  if (!window) return makeError(Errc::unsupported, "cannot create a window" + glfwReason());
+  return {};
+}
 
+Result<std::unique_ptr<gpu::Gpu>> createWindowGpu(const ViewArgs& args, GLFWwindow* win) {
   gpu::GpuOptions go = gpuOptionsFromEnvironment();
   go.window = win;
   go.vsync = args.present_mode == "fifo";
   go.validation = args.validate;
   go.require_validation = args.validate;
-  auto created = gpu::Gpu::create(go);
-  if (!created) return fail(describe(created.error()));
-  std::unique_ptr<gpu::Gpu> gpu_owner = std::move(*created);
-  gpu::Gpu& gpu = *gpu_owner;
-  log::debug("view: device " + gpu.deviceName());
-  if (auto st = applyFailureInjection(gpu); !st) return fail(st.error().message);
+  return gpu::Gpu::create(go);
+}
 
-  // Declared after the Gpu: the scene goes first, then ImGui, then the device.
-  ViewState s;
-  ImGuiSession imgui;
-  s.screenshot_dir = args.screenshot_dir;
+/// Imports every model, picks each one's first clip and spawns the grid.
+Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s) {
   std::vector<std::shared_ptr<const AnimationClip>> first_clips;
   for (const std::string& path : args.models) {
     auto model = loadResources(path, args.clip_files, &gpu, &s.warnings, args.textures.importOptions());
-    if (!model) return fail(describe(model.error()));
+    if (!model) return model.error();
     // --clip names the first model's clip; the others start with their first.
     auto clip = pickClip(**model, s.models.empty() ? args.clip : std::string());
-    if (!clip) return fail(path + ": " + clip.error().message);
+    if (!clip) return makeError(clip.error().code, path + ": " + clip.error().message);
     s.models.push_back(*model);
     s.model_names.push_back(std::filesystem::path(path).filename().string());
     first_clips.push_back(*clip);
@@ -274,19 +264,22 @@ int runView(const ViewArgs& args) {
   }
   s.bounds = grid.bounds;
   s.home = s.orbit = Orbit::framing(grid.bounds);
+  return {};
+}
 
+/// Dear ImGui (context, GLFW and Vulkan backends) and the input callbacks.
+Status initHudAndInput(GLFWwindow* win, gpu::Gpu& gpu, ImGuiSession& imgui, Input& input) {
   IMGUI_CHECKVERSION();
   ImGui::CreateContext();
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // no imgui.ini in the user's folder
   ImGui::StyleColorsDark();
-  if (!ImGui_ImplGlfw_InitForVulkan(win, false)) return fail("cannot initialize the Dear ImGui GLFW backend");
+  if (!ImGui_ImplGlfw_InitForVulkan(win, false))
+    return makeError(Errc::unsupported, "cannot initialize the Dear ImGui GLFW backend");
   imgui.glfw_backend = true;
-  if (auto st = gpu.initImGui(); !st) return fail(describe(st.error()));
+  if (auto st = gpu.initImGui(); !st) return st.error();
   imgui.gpu = &gpu;
 
-  Input input;
-  input.state = &s;
   glfwSetWindowUserPointer(win, &input);
   glfwSetKeyCallback(win, keyCallback);
   glfwSetCharCallback(win, charCallback);
@@ -295,7 +288,26 @@ int runView(const ViewArgs& args) {
   glfwSetWindowFocusCallback(win, focusCallback);
   glfwSetCursorEnterCallback(win, cursorEnterCallback);
   glfwGetCursorPos(win, &input.cursor_x, &input.cursor_y);
+  return {};
+}
 
+/// True while the window is minimized (nothing to draw); logs the transitions.
+bool skipWhileMinimized(GLFWwindow* win, bool& minimized, int& fw, int& fh) {
+  glfwGetFramebufferSize(win, &fw, &fh);
+  // On X11 an iconified window keeps its size; elsewhere its framebuffer is 0x0.
+  if (fw <= 0 || fh <= 0 || glfwGetWindowAttrib(win, GLFW_ICONIFIED)) {
+    if (!minimized) log::debug("view: minimized, not drawing");
+    minimized = true;
+    return true;
+  }
+  if (minimized) log::debug("view: restored to " + std::to_string(fw) + "x" + std::to_string(fh));
+  minimized = false;
+  return false;
+}
+
+/// The frame loop: script events, HUD, animation, drawing, screenshots.
+int runFrames(const ViewArgs& args, const std::vector<ScriptEvent>& script, GLFWwindow* win, gpu::Gpu& gpu,
+              ViewState& s, Input& input) {
   SceneRenderer renderer;
   std::size_t next_event = 0;
   const double t0 = glfwGetTime();
@@ -312,17 +324,10 @@ int runView(const ViewArgs& args) {
     last = now;
 
     int fw = 0, fh = 0;
-    glfwGetFramebufferSize(win, &fw, &fh);
-    // Minimized: nothing to draw; wait for events without spinning. (On X11 an
-    // iconified window keeps its size; elsewhere its framebuffer is 0x0.)
-    if (fw <= 0 || fh <= 0 || glfwGetWindowAttrib(win, GLFW_ICONIFIED)) {
-      if (!minimized) log::debug("view: minimized, not drawing");
-      minimized = true;
-      glfwWaitEventsTimeout(0.05);
+    if (skipWhileMinimized(win, minimized, fw, fh)) {
+      glfwWaitEventsTimeout(0.05);  // wait for events without spinning
       continue;
     }
-    if (minimized) log::debug("view: restored to " + std::to_string(fw) + "x" + std::to_string(fh));
-    minimized = false;
     s.frame_ms = s.frame_ms == 0.0f ? dt * 1000.0f : s.frame_ms * 0.9f + dt * 100.0f;
 
     gpu.imguiNewFrame();
@@ -343,6 +348,42 @@ int runView(const ViewArgs& args) {
     }
   }
   return args.validate ? failOnValidationMessages(gpu) : 0;
+}
+
+}  // namespace
+
+int runView(const ViewArgs& args) {
+  auto size = parseSize(args.size);
+  if (!size) return fail(size.error().message);
+  std::vector<ScriptEvent> script;
+  if (!args.script.empty()) {
+    auto sc = readScript(args.script);
+    if (!sc) return fail(sc.error().message);
+    script = std::move(*sc);
+  }
+
+  GlfwSession glfw;
+  if (!glfw.ok) return fail("cannot open a window (no display?)");
+  WindowPtr window;
+  if (auto st = openWindow(args, *size, window); !st) return fail(st.error().message);
+  GLFWwindow* win = window.get();
+
+  auto created = createWindowGpu(args, win);
+  if (!created) return fail(describe(created.error()));
+  std::unique_ptr<gpu::Gpu> gpu_owner = std::move(*created);
+  gpu::Gpu& gpu = *gpu_owner;
+  log::debug("view: device " + gpu.deviceName());
+  if (auto st = applyFailureInjection(gpu); !st) return fail(st.error().message);
+
+  // Declared after the Gpu: the scene goes first, then ImGui, then the device.
+  ViewState s;
+  ImGuiSession imgui;
+  s.screenshot_dir = args.screenshot_dir;
+  if (auto st = loadScene(args, gpu, s); !st) return fail(describe(st.error()));
+  Input input;
+  input.state = &s;
+  if (auto st = initHudAndInput(win, gpu, imgui, input); !st) return fail(describe(st.error()));
+  return runFrames(args, script, win, gpu, s, input);
 }
 
 }  // namespace ossa::app
