@@ -61,6 +61,11 @@ class Pass {
   virtual void record(const PassContext& ctx) const = 0;
 };
 
+/// Records draw `index` of the frame with the bound pipeline: its index as the push
+/// constant (the shaders read the rest from the draw table), its mesh's vertex and
+/// index buffers, and one instanced indexed draw. Shared by every pass that draws meshes.
+void recordDraw(const PassContext& ctx, std::uint32_t index);
+
 /// An ordered list of passes, recorded front to back.
 using PassList = std::span<const std::unique_ptr<Pass>>;
 

@@ -12,6 +12,19 @@ std::unique_ptr<Pass> makeSkeletonPass();   // passes/skeleton_pass.cpp
 std::unique_ptr<Pass> makeImGuiPass();      // passes/imgui_pass.cpp
 std::unique_ptr<Pass> makeWriteBackPass();  // passes/write_back_pass.cpp
 
+void recordDraw(const PassContext& ctx, std::uint32_t index) {
+  const DrawItem& d = ctx.frame->draws[index];
+  const DrawConstants pc{index};
+  vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
+                     sizeof(pc), &pc);
+  const GpuMesh& mesh = *ctx.meshes->find(d.mesh);  // checked by FrameSlots::upload
+  const VkDeviceSize zero = 0;
+  const VkBuffer vb = mesh.vertices.buffer.get();
+  vkCmdBindVertexBuffers(ctx.cmd, 0, 1, &vb, &zero);
+  vkCmdBindIndexBuffer(ctx.cmd, mesh.indices.buffer.get(), 0, VK_INDEX_TYPE_UINT32);
+  vkCmdDrawIndexed(ctx.cmd, mesh.index_count, d.instance_count, 0, 0, 0);
+}
+
 namespace {
 
 using MakePass = std::unique_ptr<Pass> (*)();

@@ -25,15 +25,7 @@ class ScenePass final : public Pass {
       }
       const GpuTexture& tex = *ctx.textures->find(d.texture);  // checked by FrameSlots::upload
       vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &tex.set, 0, nullptr);
-      const DrawConstants pc{static_cast<std::uint32_t>(i)};
-      vkCmdPushConstants(ctx.cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(pc),
-                         &pc);
-      const GpuMesh& mesh = *ctx.meshes->find(d.mesh);
-      const VkDeviceSize zero = 0;
-      const VkBuffer vb = mesh.vertices.buffer.get();
-      vkCmdBindVertexBuffers(ctx.cmd, 0, 1, &vb, &zero);
-      vkCmdBindIndexBuffer(ctx.cmd, mesh.indices.buffer.get(), 0, VK_INDEX_TYPE_UINT32);
-      vkCmdDrawIndexed(ctx.cmd, mesh.index_count, d.instance_count, 0, 0, 0);
+      recordDraw(ctx, static_cast<std::uint32_t>(i));
     }
   }
 };
