@@ -38,9 +38,14 @@ for _ in $(seq "$(nproc)"); do
   hogs+=($!)
 done
 echo "window-tests-under-load: $RUNS passes with ${#hogs[@]} CPU-bound processes beside them" >&2
+: >"$work/loaded.tsv"
 for i in $(seq "$RUNS"); do
+  before=$(wc -l <"$work/loaded.tsv")
   run_pass "$work/loaded_$i.log" "$work/loaded.tsv"
-  if grep -qv "Passed$" <(cut -f3 "$work/loaded.tsv"); then cp "$work/loaded_$i.log" "$BUILD/window-tests-failure-$i.log"; fi
+  # Keep the log of a pass that had a failure.
+  if tail -n +"$((before + 1))" "$work/loaded.tsv" | cut -f3 | grep -qvx Passed; then
+    cp "$work/loaded_$i.log" "$BUILD/window-tests-failure-$i.log"
+  fi
   echo "  pass $i/$RUNS done" >&2
 done
 kill "${hogs[@]}" 2>/dev/null || true
