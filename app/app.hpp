@@ -9,6 +9,7 @@
 #include "ossa/assets/importer.hpp"
 #include "ossa/core/result.hpp"
 #include "ossa/render/model_resources.hpp"
+#include "ossa/render/scene_renderer.hpp"
 
 namespace ossa::app {
 
@@ -30,6 +31,15 @@ struct TextureArgs {
   std::uint64_t max_memory_mib = 1024;  ///< decoded textures per import; 0: no limit
   /// The ImportOptions these flags select (the rest at their defaults).
   ImportOptions importOptions() const;
+};
+
+/// --msaa, --shadows, --ground on `view` and `render` (docs/cli.md).
+struct LookArgs {
+  int msaa = 4;                 ///< samples per pixel, clamped to what the device supports
+  std::string shadows = "on";   ///< on | off
+  std::string ground = "on";    ///< on | off
+  /// `settings` with shadows and ground as the flags say.
+  void apply(RenderSettings& settings) const;
 };
 
 /// The registry with the built-in plugins (COLLADA).
@@ -66,6 +76,7 @@ struct RenderArgs {
   bool validate = false;
   bool skeleton = false;
   TextureArgs textures;
+  LookArgs look;
 };
 int runRender(const RenderArgs& args);
 struct ViewArgs {
@@ -80,6 +91,7 @@ struct ViewArgs {
   bool validate = false;
   std::string size = "1280x720";
   TextureArgs textures;
+  LookArgs look;
 };
 int runView(const ViewArgs& args);
 

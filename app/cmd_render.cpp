@@ -52,6 +52,7 @@ int runRender(const RenderArgs& args) {
   gpu::GpuOptions go = gpuOptionsFromEnvironment();
   go.validation = args.validate;
   go.require_validation = args.validate;
+  go.msaa = args.look.msaa;
   auto g = gpu::Gpu::create(go);
   if (!g) return fail(describe(g.error()));
   gpu::Gpu& gpu = **g;
@@ -83,6 +84,7 @@ int runRender(const RenderArgs& args) {
   SceneRenderer renderer;
   RenderSettings settings;
   settings.draw_skeleton = args.skeleton;
+  args.look.apply(settings);
   gpu::ImageRgba8 img;
   Progress progress(frames);
   const float dt = static_cast<float>(1.0 / args.fps);

@@ -231,6 +231,7 @@ Result<std::unique_ptr<gpu::Gpu>> createWindowGpu(const ViewArgs& args, GLFWwind
   go.vsync = args.present_mode == "fifo";
   go.validation = args.validate;
   go.require_validation = args.validate;
+  go.msaa = args.look.msaa;
   return gpu::Gpu::create(go);
 }
 
@@ -379,6 +380,7 @@ int runView(const ViewArgs& args) {
   ViewState s;
   ImGuiSession imgui;
   s.screenshot_dir = args.screenshot_dir;
+  args.look.apply(s.settings);
   if (auto st = loadScene(args, gpu, s); !st) return fail(describe(st.error()));
   Input input;
   input.state = &s;

@@ -35,6 +35,11 @@ int failOnValidationMessages(gpu::Gpu& gpu) {
               std::to_string(v.warnings) + " warnings");
 }
 
+void LookArgs::apply(RenderSettings& settings) const {
+  settings.shadows = shadows == "on";
+  settings.ground = ground == "on";
+}
+
 ImportOptions TextureArgs::importOptions() const {
   ImportOptions o;
   o.max_texture_size = max_size;

@@ -20,6 +20,16 @@ void addTextureOptions(CLI::App* cmd, ossa::app::TextureArgs& t) {
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 24));
 }
 
+/// --msaa, --shadows and --ground (view and render).
+void addLookOptions(CLI::App* cmd, ossa::app::LookArgs& l) {
+  cmd->add_option("--msaa", l.msaa, "Samples per pixel: 1, 2, 4 (default) or 8, clamped to what the device supports")
+      ->check(CLI::IsMember({1, 2, 4, 8}));
+  cmd->add_option("--shadows", l.shadows, "The key light's shadows: on (default) or off")
+      ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--ground", l.ground, "A ground plane under the characters: on (default) or off")
+      ->check(CLI::IsMember({"on", "off"}));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,6 +62,7 @@ int main(int argc, char** argv) {
   v->add_option("--screenshot-dir", view.screenshot_dir, "Folder for F12 screenshots");
   v->add_flag("--validate", view.validate, "Enable the Vulkan validation layer");
   addTextureOptions(v, view.textures);
+  addLookOptions(v, view.look);
 
   RenderArgs render;
   auto* r = app.add_subcommand("render", "Render PNG frames headless (offscreen on any Vulkan device)");
@@ -68,6 +79,7 @@ int main(int argc, char** argv) {
   r->add_flag("--skeleton", render.skeleton, "Draw the skeleton over the mesh");
   r->add_flag("--validate", render.validate, "Enable the Vulkan validation layer");
   addTextureOptions(r, render.textures);
+  addLookOptions(r, render.look);
 
   std::string inspect_path;
   bool inspect_json = false;

@@ -165,6 +165,12 @@ void onKeyPress(ViewState& s, int key, bool repeat) {
     case GLFW_KEY_K:
       s.settings.draw_skeleton = !s.settings.draw_skeleton;
       break;
+    case GLFW_KEY_L:
+      s.settings.shadows = !s.settings.shadows;
+      break;
+    case GLFW_KEY_G:
+      s.settings.ground = !s.settings.ground;
+      break;
     case GLFW_KEY_H:
       s.show_help = !s.show_help;
       break;
@@ -228,6 +234,8 @@ const std::vector<KeyBinding>& keyBindings() {
       {"R", "reset camera and time"},
       {"F", "frame the model"},
       {"K", "show the skeleton"},
+      {"L", "shadows on / off"},
+      {"G", "ground on / off"},
       {"F12", "screenshot (PNG in --screenshot-dir)"},
       {"H or ?", "this help"},
       {"Esc or Q", "quit"},

@@ -7,6 +7,7 @@ layout(std140, set = 0, binding = 2) uniform FrameUniforms {
   vec4 shadow_params;      // x: 1 = shadows on, y: depth bias, z: texel size of the shadow map
   vec4 ground;             // xyz: centre of the ground square, w: half its side (0: no ground)
   vec4 ground_color;
+  vec4 eye;                // xyz: camera position (world)
 } frame;
 
 // Per draw (set 0, binding 3): one entry per draw of the frame.
@@ -16,6 +17,11 @@ struct DrawData {
   uint joint_count;
   uint output_offset;
   uint textured;
+  vec4 specular_shininess; // rgb: linear specular colour, w: Blinn-Phong exponent
+  vec4 emission_cutoff;    // rgb: linear emission, w: alpha cutoff (mask)
+  uint alpha_mode;         // 0 opaque, 1 mask (cutout), 2 blend
+  uint unlit;              // 1: constant model
+  uint pad0, pad1;
 };
 layout(std430, set = 0, binding = 3) readonly buffer DrawTable { DrawData draws[]; } draw_table;
 

@@ -1,7 +1,12 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// Base colour x texture x vertex colour, lit by one directional light plus ambient:
-//   c = albedo * (ambient + (1 - ambient) * max(dot(n, -L), 0))
+// The draw's material, lit by one directional light plus ambient, in linear space
+// (sRGB textures are decoded by the sampler; the sRGB target encodes the output):
+//   albedo = base_color x texture x vertex colour
+//   c = emission + albedo x (ambient + (1 - ambient) x max(n.l, 0) x shadow)
+//              + specular x max(n.h, 0)^shininess x shadow      (Blinn-Phong, h = normalize(l + v))
+// constant (unlit): c = emission + albedo. Alpha: mask discards albedo.a < cutoff;
+// blend writes albedo.a (the blend pass blends it); opaque writes 1.
 // Two-sided: back faces (when culling is off) use the flipped normal.
 #include "common.glsl"
 #include "shadow.glsl"
@@ -13,8 +18,20 @@ layout(location = 2) in vec4 in_color;
 layout(location = 3) in vec3 in_world;
 layout(location = 0) out vec4 out_color;
 // RECEIVE_SHADOWS: sample the key light's shadow map (the pipelines of shadowed
-// frames); off, the shadow code is compiled out and the frame is as before.
+// frames); off, the shadow code is compiled out.
 layout(constant_id = 2) const bool RECEIVE_SHADOWS = false;
+
+vec3 lit(DrawData d, vec3 albedo, vec3 n) {
+  vec3 l = -normalize(frame.light_dir_ambient.xyz);
+  float ambient = frame.light_dir_ambient.w;
+  float shadow = RECEIVE_SHADOWS ? shadowFactor(in_world) : 1.0;
+  float ndl = max(dot(n, l), 0.0);
+  vec3 v = normalize(frame.eye.xyz - in_world);
+  vec3 h = normalize(l + v);
+  float ndh = max(dot(n, h), 0.0);
+  float spec = ndl > 0.0 && ndh > 0.0 ? pow(ndh, max(d.specular_shininess.w, 1.0)) : 0.0;
+  return albedo * (ambient + (1.0 - ambient) * ndl * shadow) + d.specular_shininess.rgb * (spec * shadow);
+}
 
 void main() {
   vec3 n = normalize(in_normal);
@@ -22,7 +39,7 @@ void main() {
   DrawData d = thisDraw();
   vec4 albedo = d.base_color * in_color;
   if (d.textured != 0u) albedo *= texture(albedo_tex, in_uv);
-  float ambient = frame.light_dir_ambient.w;
-  float diffuse = max(dot(n, -normalize(frame.light_dir_ambient.xyz)), 0.0) * (RECEIVE_SHADOWS ? shadowFactor(in_world) : 1.0);
-  out_color = vec4(albedo.rgb * (ambient + (1.0 - ambient) * diffuse), albedo.a);
+  if (d.alpha_mode == 1u && albedo.a < d.emission_cutoff.w) discard;
+  vec3 c = d.unlit != 0u ? albedo.rgb : lit(d, albedo.rgb, n);
+  out_color = vec4(c + d.emission_cutoff.rgb, d.alpha_mode == 2u ? albedo.a : 1.0);
 }

@@ -79,7 +79,7 @@ TEST(RenderCharacter, TwoTimesDifferInTheLimbsAndSameTimeIsIdentical) {
   test::dump(a, "walk_t0");
   test::dump(b, "walk_t05");
   EXPECT_EQ(a.pixels, a2.pixels) << "the same time must render the same frame";
-  const vec4 clear = RenderSettings{}.clear_color;
+  const vec4 clear = test::displayed(RenderSettings{}.clear_color);
   auto ma = mask(a, clear), mb = mask(b, clear);
   EXPECT_GT(count(ma), std::size_t(kW * kH / 50)) << "the character covers too little of the frame";
   // Differences concentrate in the lower half (legs swing) more than around the head.
@@ -127,6 +127,7 @@ std::vector<std::uint8_t> cpuSilhouette(World& world, const mat4& vp) {
 
 TEST(RenderCharacter, GpuSilhouetteMatchesCpuSkinnedTriangles) {
   OSSA_REQUIRE_GPU(gpu);
+  gpu->setMsaa(1);  // coverage at pixel centres, as the CPU rasterizer below
   Scene s;
   loadSample(*gpu, s, "wave");
   if (HasFatalFailure()) return;
@@ -134,7 +135,7 @@ TEST(RenderCharacter, GpuSilhouetteMatchesCpuSkinnedTriangles) {
     auto img = frameAt(*gpu, s, t);
     test::dump(img, "wave_t" + std::to_string(int(t * 10)));
     const mat4 vp = projectionMatrix(s.camera, float(kW) / kH) * viewMatrix(s.camera);
-    auto gpu_mask = mask(img, RenderSettings{}.clear_color);
+    auto gpu_mask = mask(img, test::displayed(RenderSettings{}.clear_color));
     auto cpu_mask = cpuSilhouette(s.world, vp);
     std::size_t inter = 0, uni = 0;
     for (std::size_t i = 0; i < gpu_mask.size(); ++i) {
@@ -210,12 +211,12 @@ TEST(RenderCharacter, RotatedLimbIsShadedWithSkinnedNormals) {
   EXPECT_NEAR(normals[24].z, 1.0f, 1e-5f);
   const vec2 px = projectToPixel(vp, cap, 256, 256);
   const auto* p = img.at(int(px.x), int(px.y));
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k] / 255.0f, want[k], 3.0f / 255.0f) << "channel " << k;
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k] / 255.0f, test::toSrgb(want[k]), 3.0f / 255.0f) << "channel " << k;
   // The front face of box 1 (normal +Z, unrotated) as a second reference.
   const vec2 px1 = projectToPixel(vp, {-0.5f, 0.0f, 0.2f}, 256, 256);
   const vec3 want1 = shade({0, 0, 1});
   const auto* p1 = img.at(int(px1.x), int(px1.y));
-  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p1[k] / 255.0f, want1[k], 3.0f / 255.0f) << "channel " << k;
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(p1[k] / 255.0f, test::toSrgb(want1[k]), 3.0f / 255.0f) << "channel " << k;
   test::expectNoValidationMessages(*gpu);
 }
 

@@ -46,7 +46,9 @@ vec3 lit(vec4 albedo, vec3 n, const gpu::FrameDesc& f) {
   return vec3(albedo) * (f.ambient + (1.0f - f.ambient) * d);
 }
 
-void expectPixel(const gpu::ImageRgba8& img, vec2 px, vec3 want, const char* what) {
+// `want` is linear; the target stores its sRGB encoding.
+void expectPixel(const gpu::ImageRgba8& img, vec2 px, vec3 linear, const char* what) {
+  const vec3 want = test::displayed(linear);
   const auto* p = img.at(int(px.x), int(px.y));
   for (int k = 0; k < 3; ++k)
     EXPECT_NEAR(p[k] / 255.0f, want[k], 3.0f / 255.0f) << what << " channel " << k << " at " << px.x << "," << px.y;
@@ -54,6 +56,7 @@ void expectPixel(const gpu::ImageRgba8& img, vec2 px, vec3 want, const char* wha
 
 TEST(Render, FirstFrameLitCubeQuadDepthAndCulling) {
   OSSA_REQUIRE_GPU(gpu);
+  gpu->setMsaa(1);  // pixel-exact edges (MSAA has its own test)
   auto cube_h = gpu->createMesh(cube(0.5f));
   auto quad_h = gpu->createMesh(quad(0.05f, 0.45f, 0.0f, 0.4f, 0.7f, false));
   auto away_h = gpu->createMesh(quad(-1.6f, -1.0f, -0.3f, 0.3f, 0.0f, true));
@@ -120,7 +123,7 @@ TEST(Render, ReadbackOfTwoSizesAndRepeatedFramesIsStable) {
   EXPECT_EQ(a.height, 64);
   EXPECT_EQ(b.pixels, c.pixels);
   // Centre pixel is the lit cube, not the clear colour.
-  EXPECT_NE(b.at(32, 32)[0], static_cast<std::uint8_t>(std::lround(f.clear_color.r * 255)));
+  EXPECT_NE(b.at(32, 32)[0], static_cast<std::uint8_t>(std::lround(test::toSrgb(f.clear_color.r) * 255)));
   test::expectNoValidationMessages(*gpu);
 }
 

@@ -178,3 +178,44 @@ TEST(SceneRenderer, SkeletonLinesJoinEachJointToItsParentJoint) {
 
 }  // namespace
 }  // namespace ossa
+
+namespace ossa {
+namespace {
+
+// Blended meshes come after every opaque one, one draw each (never instanced),
+// farthest character root from the camera first: the blend pass draws them in this order.
+TEST(SceneRenderer, BlendedDrawsComeLastBackToFront) {
+  Scene s;
+  Camera cam;
+  cam.eye = {0, 0, 10};
+  cam.target = {0, 0, 0};
+  const float zs[4] = {2.0f, -6.0f, 5.0f, -1.0f};  // distances 8, 16, 5, 11 from the eye
+  for (float z : zs) {
+    Entity e = s.mesh(s.root(vec3(0, 0, z)), 3, 0, 1, vec4(1, 1, 1, 0.5f));
+    s.world.get<SkinnedMesh>(e).shading.alpha_mode = AlphaMode::blend;
+  }
+  for (int i = 0; i < 2; ++i) s.mesh(s.root(vec3(float(i), 0, 0)), 3, 0, 1);  // opaque, same mesh: instanced
+  Entity cut = s.mesh(s.root(vec3(0, 0, 9)), 4, 0, 1);
+  s.world.get<SkinnedMesh>(cut).shading.alpha_mode = AlphaMode::mask;  // cutout: drawn with the opaque ones
+  SceneRenderer r;
+  const gpu::FrameDesc& f = r.build(s.world, cam, 1.0f);
+  ASSERT_EQ(f.draws.size(), 2u + 4u);
+  EXPECT_EQ(f.draws[0].shading.alpha_mode, AlphaMode::opaque);
+  EXPECT_EQ(f.draws[0].instance_count, 2u);
+  EXPECT_EQ(f.draws[1].shading.alpha_mode, AlphaMode::mask);
+  const float want_z[4] = {-6.0f, -1.0f, 2.0f, 5.0f};  // back to front
+  for (std::size_t i = 0; i < 4; ++i) {
+    const gpu::DrawItem& d = f.draws[2 + i];
+    EXPECT_EQ(d.shading.alpha_mode, AlphaMode::blend);
+    EXPECT_EQ(d.instance_count, 1u);
+    EXPECT_FLOAT_EQ(f.palettes[d.palette_offset][3].z, want_z[i]) << "blended draw " << i;
+  }
+  // Seen from the other side the order flips.
+  cam.eye = {0, 0, -10};
+  const gpu::FrameDesc& g = r.build(s.world, cam, 1.0f);
+  EXPECT_FLOAT_EQ(g.palettes[g.draws[2].palette_offset][3].z, 5.0f);
+  EXPECT_FLOAT_EQ(g.palettes[g.draws[5].palette_offset][3].z, -6.0f);
+}
+
+}  // namespace
+}  // namespace ossa

@@ -24,6 +24,7 @@ TEST(RenderShadow, TheCharacterShadowsTheGround) {
   orbit.distance *= 1.2f;  // room for the ground around the feet
   RenderSettings settings;
   settings.shadows = true;
+  settings.ground = true;
   SceneRenderer renderer;
   constexpr int kW = 256, kH = 256;
   gpu::FrameDesc frame = renderer.build(world, orbit.camera(), 1.0f, settings);

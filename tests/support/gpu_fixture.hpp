@@ -3,6 +3,7 @@
 // skip only when no Vulkan device exists at all, and image dumps.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
@@ -47,6 +48,17 @@ inline std::unique_ptr<gpu::Gpu> makeGpu() {
     if (!::ossa::gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine"; \
     return;                                                                \
   }
+
+/// The sRGB encoding of a linear colour component: what an sRGB target stores for it.
+inline float toSrgb(float c) {
+  c = c < 0.0f ? 0.0f : (c > 1.0f ? 1.0f : c);
+  return c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1.0f / 2.4f) - 0.055f;
+}
+/// The linear value of an sRGB-encoded component.
+inline float fromSrgb(float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); }
+/// A linear colour as the (sRGB) targets display it; alpha unchanged.
+inline vec4 displayed(vec4 linear) { return {toSrgb(linear.r), toSrgb(linear.g), toSrgb(linear.b), linear.a}; }
+inline vec3 displayed(vec3 linear) { return {toSrgb(linear.r), toSrgb(linear.g), toSrgb(linear.b)}; }
 
 inline void expectNoValidationMessages(const gpu::Gpu& g) {
   auto s = g.validationStats();

@@ -1,6 +1,7 @@
 // Buffers and images with their memory; staging uploads.
 #include "gpu/buffers.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace ossa::gpu {
@@ -32,18 +33,20 @@ Result<Buffer> createBuffer(Device& dev, VkDeviceSize size, VkBufferUsageFlags u
 }
 
 Result<Image> createImage(Device& dev, std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
-                          VkImageAspectFlags aspect, const std::string& debug_name) {
+                          VkImageAspectFlags aspect, const std::string& debug_name, std::uint32_t mip_levels,
+                          VkSampleCountFlagBits samples) {
   Image img;
   img.format = format;
   img.width = w;
   img.height = h;
+  img.mip_levels = mip_levels;
   VkImageCreateInfo ci{VK_STRUCTURE_TYPE_IMAGE_CREATE_INFO};
   ci.imageType = VK_IMAGE_TYPE_2D;
   ci.format = format;
   ci.extent = {w, h, 1};
-  ci.mipLevels = 1;
+  ci.mipLevels = mip_levels;
   ci.arrayLayers = 1;
-  ci.samples = VK_SAMPLE_COUNT_1_BIT;
+  ci.samples = samples;
   ci.tiling = VK_IMAGE_TILING_OPTIMAL;
   ci.usage = usage;
   ci.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
@@ -61,7 +64,7 @@ Result<Image> createImage(Device& dev, std::uint32_t w, std::uint32_t h, VkForma
   vi.image = image;
   vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
   vi.format = format;
-  vi.subresourceRange = {aspect, 0, 1, 0, 1};
+  vi.subresourceRange = {aspect, 0, mip_levels, 0, 1};
   VkImageView view;
   OSSA_VK(vkCreateImageView(dev.get(), &vi, nullptr, &view), "vkCreateImageView for " + debug_name);
   img.view = Owned<VkImageView>(dev.get(), view);
@@ -80,32 +83,82 @@ Status uploadToBuffer(Device& dev, Buffer& dst, const void* data, VkDeviceSize s
   return dev.endOneShot(*cmd);
 }
 
+namespace {
+
+/// A layout transition of `levels` mip levels from `base` of a colour image.
+void transition(VkCommandBuffer cmd, VkImage image, std::uint32_t base, std::uint32_t levels, VkImageLayout from,
+                VkImageLayout to, VkAccessFlags src_access, VkAccessFlags dst_access, VkPipelineStageFlags src_stage,
+                VkPipelineStageFlags dst_stage) {
+  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, base, levels, 0, 1};
+  b.oldLayout = from;
+  b.newLayout = to;
+  b.srcAccessMask = src_access;
+  b.dstAccessMask = dst_access;
+  vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 0, nullptr, 1, &b);
+}
+
+/// Level i from level i - 1 by a linear halving blit, for every level; leaves them all in TRANSFER_SRC.
+void blitMipChain(VkCommandBuffer cmd, const Image& img) {
+  auto w = std::int32_t(img.width), h = std::int32_t(img.height);
+  for (std::uint32_t i = 1; i < img.mip_levels; ++i) {
+    transition(cmd, img.image.get(), i - 1, 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+               VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+               VK_PIPELINE_STAGE_TRANSFER_BIT);
+    const std::int32_t nw = std::max(w / 2, 1), nh = std::max(h / 2, 1);
+    VkImageBlit blit{};
+    blit.srcSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, i - 1, 0, 1};
+    blit.srcOffsets[1] = {w, h, 1};
+    blit.dstSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, i, 0, 1};
+    blit.dstOffsets[1] = {nw, nh, 1};
+    vkCmdBlitImage(cmd, img.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, img.image.get(),
+                   VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &blit, VK_FILTER_LINEAR);
+    w = nw;
+    h = nh;
+  }
+  const std::uint32_t last = img.mip_levels - 1;
+  transition(cmd, img.image.get(), last, 1, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+             VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+             VK_PIPELINE_STAGE_TRANSFER_BIT);
+}
+
+}  // namespace
+
+std::uint32_t mipLevelsFor(const Device& dev, VkFormat format, std::uint32_t w, std::uint32_t h) {
+  VkFormatProperties fp;
+  vkGetPhysicalDeviceFormatProperties(dev.physical(), format, &fp);
+  constexpr VkFormatFeatureFlags need = VK_FORMAT_FEATURE_BLIT_SRC_BIT | VK_FORMAT_FEATURE_BLIT_DST_BIT |
+                                        VK_FORMAT_FEATURE_SAMPLED_IMAGE_FILTER_LINEAR_BIT;
+  if ((fp.optimalTilingFeatures & need) != need) return 1;  // no blits: level 0 only
+  std::uint32_t levels = 1;
+  for (std::uint32_t s = std::max(w, h); s > 1; s /= 2) ++levels;
+  return levels;
+}
+
 Status uploadToImage(Device& dev, Image& dst, const void* rgba, VkDeviceSize size) {
   auto staging = createBuffer(dev, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "ossa.staging");
   if (!staging) return staging.error();
   std::memcpy(staging->mapped, rgba, size);
   auto cmd = dev.beginOneShot();
   if (!cmd) return cmd.error();
-  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.image = dst.image.get();
-  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 1, 0, 1};
-  b.oldLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  b.newLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-  b.dstAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-  vkCmdPipelineBarrier(*cmd, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, 0, 0, nullptr, 0,
-                       nullptr, 1, &b);
+  VkImage image = dst.image.get();
+  transition(*cmd, image, 0, dst.mip_levels, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+             VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
   VkBufferImageCopy region{};
   region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
   region.imageExtent = {dst.width, dst.height, 1};
-  vkCmdCopyBufferToImage(*cmd, staging->buffer.get(), dst.image.get(), VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1,
-                         &region);
-  b.oldLayout = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
-  b.newLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
-  b.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT;
-  b.dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-  vkCmdPipelineBarrier(*cmd, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT, 0, 0, nullptr, 0,
-                       nullptr, 1, &b);
+  vkCmdCopyBufferToImage(*cmd, staging->buffer.get(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  VkImageLayout from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
+  VkAccessFlags access = VK_ACCESS_TRANSFER_WRITE_BIT;
+  if (dst.mip_levels > 1) {
+    blitMipChain(*cmd, dst);
+    from = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
+    access = VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
+  }
+  transition(*cmd, image, 0, dst.mip_levels, from, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, access,
+             VK_ACCESS_SHADER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
   return dev.endOneShot(*cmd);
 }
 

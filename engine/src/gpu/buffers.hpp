@@ -21,18 +21,25 @@ struct Image {
   Owned<VkImageView> view;
   VkFormat format = VK_FORMAT_UNDEFINED;
   std::uint32_t width = 0, height = 0;
+  std::uint32_t mip_levels = 1;
 };
 
 /// A buffer of `size` bytes; host-visible ones are coherent and persistently mapped,
 /// the others device-local (and transfer destinations).
 Result<Buffer> createBuffer(Device& dev, VkDeviceSize size, VkBufferUsageFlags usage, bool host_visible,
                             const std::string& debug_name);
-/// A 2D device-local image with one mip level and a view of `aspect`.
+/// A 2D device-local image with `mip_levels` levels, `samples` per pixel and a view of `aspect` over every level.
 Result<Image> createImage(Device& dev, std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
-                          VkImageAspectFlags aspect, const std::string& debug_name);
+                          VkImageAspectFlags aspect, const std::string& debug_name, std::uint32_t mip_levels = 1,
+                          VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
 /// Copies `size` bytes into a device-local buffer through a staging buffer (waits for the queue).
 Status uploadToBuffer(Device& dev, Buffer& dst, const void* data, VkDeviceSize size);
-/// Copies RGBA8 pixels into `dst` and leaves it in SHADER_READ_ONLY_OPTIMAL (waits for the queue).
+/// Copies RGBA8 pixels into level 0 of `dst`, fills its other levels by halving blits
+/// (the format must support linear blits when it has more than one; see mipLevelsFor),
+/// and leaves it in SHADER_READ_ONLY_OPTIMAL (waits for the queue).
 Status uploadToImage(Device& dev, Image& dst, const void* rgba, VkDeviceSize size);
+/// Levels of a full mip chain of a w x h image of `format` (1 + floor(log2(max(w, h)))),
+/// or 1 when the device cannot blit the format with linear filtering.
+std::uint32_t mipLevelsFor(const Device& dev, VkFormat format, std::uint32_t w, std::uint32_t h);
 
 }  // namespace ossa::gpu

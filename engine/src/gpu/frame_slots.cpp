@@ -141,7 +141,10 @@ Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameEx
   auto* table = static_cast<DrawData*>(slot.draws.buffer.mapped);
   for (std::uint32_t i = 0; i < draws; ++i) {
     const DrawItem& d = frame.draws[i];
-    table[i] = {d.base_color, d.palette_offset, d.joint_count, 0u, d.texture ? 1u : 0u};
+    const Shading& m = d.shading;
+    table[i] = {d.base_color, d.palette_offset, d.joint_count, 0u, d.texture ? 1u : 0u,
+                vec4(m.specular, m.shininess), vec4(m.emission, m.alpha_cutoff),
+                static_cast<std::uint32_t>(m.alpha_mode), m.unlit ? 1u : 0u, 0u, 0u};
   }
   FrameUniforms u{};
   u.view_proj = frame.proj * frame.view;
@@ -150,6 +153,7 @@ Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameEx
   u.shadow_params = vec4(frame.shadows ? 1.0f : 0.0f, 0.0015f, 1.0f / float(kShadowMapSize), 0.0f);
   u.ground = frame.ground;
   u.ground_color = frame.ground_color;
+  u.eye = glm::inverse(frame.view)[3];
   std::memcpy(slot.uniforms.mapped, &u, sizeof(u));
   if (!frame.lines.empty()) std::memcpy(slot.lines.buffer.mapped, frame.lines.data(), frame.lines.size_bytes());
   return {};

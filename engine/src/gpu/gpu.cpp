@@ -22,8 +22,9 @@ Status Gpu::Impl::create(const GpuOptions& options) {
   OSSA_TRY(textures.create(device, pipelines));
   OSSA_TRY(shadow.create(device, pipelines));
   OSSA_TRY(frames.create(device, pipelines, shadow));
-  OSSA_TRY(offscreen.create(device, pipelines));
-  if (options.window) OSSA_TRY(window.emplace().create(device, pipelines, options.window, options.vsync));
+  const VkSampleCountFlagBits samples = supportedSamples(device, options.msaa);
+  OSSA_TRY(offscreen.create(device, pipelines, samples));
+  if (options.window) OSSA_TRY(window.emplace().create(device, pipelines, options.window, options.vsync, samples));
   frame_passes = makeFramePasses();
   write_back_passes = makeWriteBackPasses();
   OSSA_TRY(checkPassOrder(frame_passes));
@@ -55,6 +56,14 @@ bool Gpu::validationEnabled() const { return impl_->device.validation(); }
 ValidationStats Gpu::validationStats() const { return impl_->device.stats(); }
 void Gpu::resetValidationStats() { impl_->device.resetStats(); }
 void Gpu::waitIdle() { impl_->device.waitIdle(); }
+
+int Gpu::setMsaa(int samples) {
+  const VkSampleCountFlagBits s = supportedSamples(impl_->device, samples);
+  if (!impl_->offscreen.setSamples(s)) return msaa();  // failed: the old target stays
+  return static_cast<int>(s);
+}
+int Gpu::msaa() const { return static_cast<int>(impl_->offscreen.samples()); }
+int Gpu::maxMsaa() const { return static_cast<int>(supportedSamples(impl_->device, 8)); }
 
 GpuCounters Gpu::counters() const {
   GpuCounters c = impl_->device.counters;

@@ -12,6 +12,11 @@ void injectAllocationFailure(Gpu& gpu, std::int64_t n) { GpuAccess::of(gpu).devi
 void injectDeviceLost(Gpu& gpu, std::int64_t n) { GpuAccess::of(gpu).device.faults.submits = n < 0 ? -1 : n; }
 void injectSwapchainFailure(Gpu& gpu, std::int64_t n) { GpuAccess::of(gpu).device.faults.swapchains = n < 0 ? -1 : n; }
 
+std::uint32_t textureMipLevels(Gpu& gpu, TextureHandle texture) {
+  const GpuTexture* t = texture ? GpuAccess::of(gpu).textures.find(texture) : nullptr;
+  return t ? t->image.mip_levels : 0;
+}
+
 Status injectFailure(Gpu& gpu, std::string_view spec) {
   const auto colon = spec.find(':');
   long long n = -1;

@@ -37,7 +37,7 @@ Status ImGuiBackend::init(Device& dev, WindowTarget& window) {
   info.DescriptorPool = pool;
   info.MinImageCount = 2;
   info.ImageCount = std::max<std::uint32_t>(window.imageCount(), 2);
-  info.MSAASamples = VK_SAMPLE_COUNT_1_BIT;
+  info.MSAASamples = window.samples();  // the window pass's
   info.CheckVkResultFn = checkImGuiVk;
   if (!ImGui_ImplVulkan_Init(&info, window.renderPass())) return makeError(Errc::vulkan, "ImGui_ImplVulkan_Init failed");
   active_ = true;

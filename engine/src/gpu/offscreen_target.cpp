@@ -5,15 +5,28 @@
 
 namespace ossa::gpu {
 
-Status OffscreenTarget::create(Device& dev, PipelineCache& pipes) {
+Status OffscreenTarget::create(Device& dev, PipelineCache& pipes, VkSampleCountFlagBits samples) {
   dev_ = &dev;
-  auto pass = createColorDepthPass(dev, VK_FORMAT_R8G8B8A8_UNORM, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL,
+  pipes_ = &pipes;
+  return setSamples(samples);
+}
+
+Status OffscreenTarget::setSamples(VkSampleCountFlagBits samples) {
+  if (pass_ && samples == samples_) return {};
+  dev_->waitIdle();
+  auto pass = createColorDepthPass(*dev_, kColorFormat, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, samples,
                                    "ossa.offscreen_pass");
   if (!pass) return pass.error();
+  auto set = pipes_->forPass(pass->get(), "ossa.offscreen", false, samples);
+  if (!set) {
+    pipes_->release(pass->get());
+    return set.error();
+  }
+  if (pass_) pipes_->release(pass_.get());
   pass_ = std::move(*pass);
-  auto set = pipes.forPass(pass_.get(), "ossa.offscreen");
-  if (!set) return set.error();
   pipelines_ = *set;
+  samples_ = samples;
+  framebuffer_.reset();  // the images follow at the next resize()
   return {};
 }
 
@@ -21,17 +34,27 @@ Status OffscreenTarget::resize(int w, int h) {
   if (width_ == w && height_ == h && framebuffer_) return {};
   dev_->waitIdle();
   const auto uw = std::uint32_t(w), uh = std::uint32_t(h);
-  auto color = createImage(*dev_, uw, uh, VK_FORMAT_R8G8B8A8_UNORM,
+  const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
+  auto color = createImage(*dev_, uw, uh, kColorFormat,
                            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                            VK_IMAGE_ASPECT_COLOR_BIT, "ossa.offscreen.color");
   if (!color) return color.error();
+  Image msaa_color;
+  if (msaa) {
+    auto mc = createImage(*dev_, uw, uh, kColorFormat,
+                          VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
+                          VK_IMAGE_ASPECT_COLOR_BIT, "ossa.offscreen.color_msaa", 1, samples_);
+    if (!mc) return mc.error();
+    msaa_color = std::move(*mc);
+  }
   auto depth = createImage(*dev_, uw, uh, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
-                           VK_IMAGE_ASPECT_DEPTH_BIT, "ossa.offscreen.depth");
+                           VK_IMAGE_ASPECT_DEPTH_BIT, "ossa.offscreen.depth", 1, samples_);
   if (!depth) return depth.error();
-  VkImageView views[2] = {color->view.get(), depth->view.get()};
+  // Attachment order of createColorDepthPass: (msaa colour, depth, resolve) or (colour, depth).
+  VkImageView views[3] = {msaa ? msaa_color.view.get() : color->view.get(), depth->view.get(), color->view.get()};
   VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
   fi.renderPass = pass_.get();
-  fi.attachmentCount = 2;
+  fi.attachmentCount = msaa ? 3 : 2;
   fi.pAttachments = views;
   fi.width = uw;
   fi.height = uh;
@@ -46,6 +69,7 @@ Status OffscreenTarget::resize(int w, int h) {
   // Only now, with everything made, the old target goes.
   framebuffer_ = std::move(framebuffer);
   color_ = std::move(*color);
+  msaa_color_ = std::move(msaa_color);
   depth_ = std::move(*depth);
   readback_ = std::move(*rb);
   width_ = w;

@@ -8,6 +8,7 @@ namespace ossa::gpu {
 std::unique_ptr<Pass> makeShadowPass();     // passes/shadow_pass.cpp
 std::unique_ptr<Pass> makeGroundPass();     // passes/ground_pass.cpp
 std::unique_ptr<Pass> makeScenePass();      // passes/scene_pass.cpp
+std::unique_ptr<Pass> makeBlendPass();      // passes/blend_pass.cpp
 std::unique_ptr<Pass> makeSkeletonPass();   // passes/skeleton_pass.cpp
 std::unique_ptr<Pass> makeImGuiPass();      // passes/imgui_pass.cpp
 std::unique_ptr<Pass> makeWriteBackPass();  // passes/write_back_pass.cpp
@@ -33,7 +34,8 @@ using MakePass = std::unique_ptr<Pass> (*)();
 constexpr MakePass kFramePasses[] = {
     makeShadowPass,    // the key light's depth (own attachment; FrameDesc::shadows)
     makeGroundPass,    // the ground square (FrameDesc::ground)
-    makeScenePass,     // the meshes
+    makeScenePass,     // the opaque and cutout meshes
+    makeBlendPass,     // the blended meshes, back to front, over them
     makeSkeletonPass,  // the skeleton lines, over the meshes
     makeImGuiPass,     // the overlay, last
 };

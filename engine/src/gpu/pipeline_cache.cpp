@@ -47,6 +47,8 @@ struct PipelineDesc {
   bool no_vertices = false; ///< no vertex buffer (ground.vert makes its own)
   bool depth_only = false;  ///< no fragment stage and no colour attachment; SHADOW on, depth bias
   bool receive_shadows = false;  ///< lit.frag's RECEIVE_SHADOWS
+  bool blend = false;       ///< alpha blending, depth write off (the blend pass)
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;  ///< the render pass's
 };
 
 /// Vertex attributes: the Vertex format (without joints/weights for static.vert) or LineVertex.
@@ -106,14 +108,23 @@ struct FixedState {
     rs.frontFace = VK_FRONT_FACE_COUNTER_CLOCKWISE;
     rs.lineWidth = 1.0f;
     rs.rasterizerDiscardEnable = p.rasterizer_discard ? VK_TRUE : VK_FALSE;
-    ms.rasterizationSamples = VK_SAMPLE_COUNT_1_BIT;
+    ms.rasterizationSamples = p.samples;
     ds.depthTestEnable = p.depth_test ? VK_TRUE : VK_FALSE;
-    ds.depthWriteEnable = p.depth_test ? VK_TRUE : VK_FALSE;
+    ds.depthWriteEnable = p.depth_test && !p.blend ? VK_TRUE : VK_FALSE;
     ds.depthCompareOp = VK_COMPARE_OP_LESS;
     if (p.depth_only) {  // against acne on the receivers: constant + slope bias
       rs.depthBiasEnable = VK_TRUE;
       rs.depthBiasConstantFactor = 1.25f;
       rs.depthBiasSlopeFactor = 1.75f;
+    }
+    if (p.blend) {  // straight alpha: c = a x src + (1 - a) x dst, in linear (the sRGB target decodes dst)
+      blend.blendEnable = VK_TRUE;
+      blend.srcColorBlendFactor = VK_BLEND_FACTOR_SRC_ALPHA;
+      blend.dstColorBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+      blend.colorBlendOp = VK_BLEND_OP_ADD;
+      blend.srcAlphaBlendFactor = VK_BLEND_FACTOR_ONE;
+      blend.dstAlphaBlendFactor = VK_BLEND_FACTOR_ONE_MINUS_SRC_ALPHA;
+      blend.alphaBlendOp = VK_BLEND_OP_ADD;
     }
     blend.colorWriteMask = VK_COLOR_COMPONENT_R_BIT | VK_COLOR_COMPONENT_G_BIT | VK_COLOR_COMPONENT_B_BIT |
                            VK_COLOR_COMPONENT_A_BIT;
@@ -198,9 +209,9 @@ Status PipelineCache::create(Device& dev) {
 
   VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   si.magFilter = si.minFilter = VK_FILTER_LINEAR;
-  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
+  si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_LINEAR;  // trilinear over the textures' mip chains
   si.addressModeU = si.addressModeV = si.addressModeW = VK_SAMPLER_ADDRESS_MODE_REPEAT;
-  si.maxLod = 0.0f;
+  si.maxLod = VK_LOD_CLAMP_NONE;
   VkSampler s;
   OSSA_VK(vkCreateSampler(d, &si, nullptr, &s), "vkCreateSampler");
   sampler_ = Owned<VkSampler>(d, s);
@@ -258,14 +269,24 @@ Result<VkDescriptorSet> PipelineCache::allocateSet(VkDescriptorSetLayout layout,
   return set;
 }
 
-Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass pass) const {
-  const bool receive = kind >= PipelineKind::skinned_shadowed;
-  if (receive)
+Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass pass,
+                                               VkSampleCountFlagBits samples) const {
+  const bool blend = kind >= PipelineKind::blend_skinned;
+  bool receive = false;
+  if (blend) {  // two-sided mesh kinds with blending
+    const int b = static_cast<int>(kind) - static_cast<int>(PipelineKind::blend_skinned);
+    receive = b >= 2;
+    kind = b % 2 == 0 ? PipelineKind::skinned_two_sided : PipelineKind::statics_two_sided;
+  } else if (kind >= PipelineKind::skinned_shadowed) {
+    receive = true;
     kind = static_cast<PipelineKind>(static_cast<int>(kind) - static_cast<int>(PipelineKind::skinned_shadowed));
+  }
   const bool culled = kind == PipelineKind::skinned || kind == PipelineKind::statics;
   PipelineDesc p{skinned_vs_.get(), lit_fs_.get(), layout_.get(), pass, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
                  culled ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT) : VkCullModeFlags(VK_CULL_MODE_NONE)};
   p.receive_shadows = receive;
+  p.blend = blend;
+  p.samples = samples;
   switch (kind) {
     case PipelineKind::statics:
     case PipelineKind::statics_two_sided:
@@ -304,21 +325,25 @@ Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass p
   return buildPipeline(dev_->get(), p);
 }
 
-Result<const PipelineSet*> PipelineCache::forPass(VkRenderPass pass, const char* tag, bool depth_only) {
+Result<const PipelineSet*> PipelineCache::forPass(VkRenderPass pass, const char* tag, bool depth_only,
+                                                  VkSampleCountFlagBits samples) {
   for (const auto& s : sets_)
-    if (s->pass == pass) return s.get();
+    if (s->pass == pass && s->samples == samples) return s.get();
   static constexpr const char* kNames[] = {".skinned", ".skinned_two_sided", ".static", ".static_two_sided",
                                            ".lines", ".skinned_writeback", ".ground", ".shadow_skinned",
                                            ".shadow_static", ".skinned_shadowed", ".skinned_two_sided_shadowed",
-                                           ".static_shadowed", ".static_two_sided_shadowed"};
+                                           ".static_shadowed", ".static_two_sided_shadowed",
+                                           ".blend_skinned", ".blend_static", ".blend_skinned_shadowed",
+                                           ".blend_static_shadowed"};
   static_assert(std::size(kNames) == static_cast<std::size_t>(PipelineKind::count));
   auto set = std::make_unique<PipelineSet>();
   set->pass = pass;
+  set->samples = samples;
   for (std::size_t k = 0; k < set->pipelines.size(); ++k) {
     const auto kind = static_cast<PipelineKind>(k);
     const bool shadow_kind = kind == PipelineKind::shadow_skinned || kind == PipelineKind::shadow_static;
     if (shadow_kind != depth_only) continue;  // left empty: not for this kind of pass
-    auto p = build(kind, pass);
+    auto p = build(kind, pass, depth_only ? VK_SAMPLE_COUNT_1_BIT : samples);
     if (!p) return p.error();
     set->pipelines[k] = std::move(*p);
     if (set->pipelines[k]) dev_->name(VK_OBJECT_TYPE_PIPELINE, set->pipelines[k].get(), std::string(tag) + kNames[k]);
@@ -332,30 +357,38 @@ void PipelineCache::release(VkRenderPass pass) {
 }
 
 Result<Owned<VkRenderPass>> createColorDepthPass(const Device& dev, VkFormat color, VkImageLayout final_layout,
-                                                 const char* debug_name) {
-  VkAttachmentDescription att[2]{};
+                                                 VkSampleCountFlagBits samples, const char* debug_name) {
+  const bool msaa = samples != VK_SAMPLE_COUNT_1_BIT;
+  VkAttachmentDescription att[3]{};
   att[0].format = color;
-  att[0].samples = VK_SAMPLE_COUNT_1_BIT;
+  att[0].samples = samples;
   att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  att[0].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  att[0].storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
   att[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
   att[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
   att[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  att[0].finalLayout = final_layout;
+  att[0].finalLayout = msaa ? VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL : final_layout;
   att[1].format = VK_FORMAT_D32_SFLOAT;
-  att[1].samples = VK_SAMPLE_COUNT_1_BIT;
+  att[1].samples = samples;
   att[1].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
   att[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
   att[1].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
   att[1].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
   att[1].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
   att[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
+  att[2] = att[0];  // the resolve target: what is read back or presented
+  att[2].samples = VK_SAMPLE_COUNT_1_BIT;
+  att[2].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
+  att[2].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
+  att[2].finalLayout = final_layout;
   VkAttachmentReference color_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
   VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
+  VkAttachmentReference resolve_ref{2, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
   VkSubpassDescription sub{};
   sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
   sub.colorAttachmentCount = 1;
   sub.pColorAttachments = &color_ref;
+  sub.pResolveAttachments = msaa ? &resolve_ref : nullptr;
   sub.pDepthStencilAttachment = &depth_ref;
   VkSubpassDependency deps[2]{};
   deps[0].srcSubpass = VK_SUBPASS_EXTERNAL;
@@ -375,7 +408,7 @@ Result<Owned<VkRenderPass>> createColorDepthPass(const Device& dev, VkFormat col
   deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
   deps[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
   VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
-  ci.attachmentCount = 2;
+  ci.attachmentCount = msaa ? 3 : 2;
   ci.pAttachments = att;
   ci.subpassCount = 1;
   ci.pSubpasses = &sub;

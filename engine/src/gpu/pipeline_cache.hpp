@@ -26,6 +26,10 @@ enum class PipelineKind : std::uint8_t {
   skinned_two_sided_shadowed,
   statics_shadowed,
   statics_two_sided_shadowed,
+  blend_skinned,    ///< the blend pass: two-sided, depth test on, depth write off, alpha blending
+  blend_static,
+  blend_skinned_shadowed,  ///< the two above with RECEIVE_SHADOWS
+  blend_static_shadowed,
   count
 };
 
@@ -35,9 +39,15 @@ inline PipelineKind meshPipeline(bool skinned, bool cull, bool shadows) {
   return static_cast<PipelineKind>(k + (shadows ? static_cast<int>(PipelineKind::skinned_shadowed) : 0));
 }
 
-/// Every pipeline for one render pass (colour + depth).
+/// The blend pass's pipeline for a draw: skinned or static, receiving shadows or not.
+inline PipelineKind blendPipeline(bool skinned, bool shadows) {
+  return static_cast<PipelineKind>(static_cast<int>(PipelineKind::blend_skinned) + (skinned ? 0 : 1) + (shadows ? 2 : 0));
+}
+
+/// Every pipeline for one render pass (colour + depth) at its sample count.
 struct PipelineSet {
   VkRenderPass pass = VK_NULL_HANDLE;
+  VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
   std::array<Owned<VkPipeline>, static_cast<std::size_t>(PipelineKind::count)> pipelines;
   VkPipeline get(PipelineKind k) const { return pipelines[static_cast<std::size_t>(k)].get(); }
 };
@@ -46,9 +56,10 @@ class PipelineCache {
  public:
   /// Layouts, shader modules, sampler and descriptor pool.
   Status create(Device& dev);
-  /// The pipelines for `pass`, built on the first call for it: the colour kinds
-  /// for a colour + depth pass, the shadow kinds for a depth-only one.
-  Result<const PipelineSet*> forPass(VkRenderPass pass, const char* tag, bool depth_only = false);
+  /// The pipelines for `pass` drawing `samples` per pixel (the key), built on the first call
+  /// for it: the colour kinds for a colour + depth pass, the shadow kinds for a depth-only one.
+  Result<const PipelineSet*> forPass(VkRenderPass pass, const char* tag, bool depth_only = false,
+                                     VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
   /// Drops the pipelines built for `pass` (before the pass is destroyed).
   void release(VkRenderPass pass);
 
@@ -63,7 +74,7 @@ class PipelineCache {
  private:
   Status createSetLayouts();
   Status createShaderModules();
-  Result<Owned<VkPipeline>> build(PipelineKind kind, VkRenderPass pass) const;
+  Result<Owned<VkPipeline>> build(PipelineKind kind, VkRenderPass pass, VkSampleCountFlagBits samples) const;
 
   Device* dev_ = nullptr;
   Owned<VkDescriptorSetLayout> set0_layout_, set1_layout_;
@@ -75,8 +86,10 @@ class PipelineCache {
 };
 
 /// A render pass with one colour attachment of `color` (cleared, stored, left in
-/// `final_layout`) and a D32 depth attachment (cleared, not stored).
+/// `final_layout`) and a D32 depth attachment (cleared, not stored). With `samples` > 1
+/// the colour and depth attachments (0, 1) are multisampled, not stored, and the
+/// subpass resolves colour into attachment 2 (single-sampled, stored, `final_layout`).
 Result<Owned<VkRenderPass>> createColorDepthPass(const Device& dev, VkFormat color, VkImageLayout final_layout,
-                                                 const char* debug_name);
+                                                 VkSampleCountFlagBits samples, const char* debug_name);
 
 }  // namespace ossa::gpu

@@ -21,6 +21,16 @@ struct TargetFrame {
   bool overlay = false;                    ///< this target can draw the ImGui overlay
 };
 
+/// The highest sample count of `dev`'s colour + depth framebuffers that is not above
+/// `requested` (at least 1, at most 8): what `--msaa N` and GpuOptions::msaa get.
+inline VkSampleCountFlagBits supportedSamples(const Device& dev, int requested) {
+  const VkSampleCountFlags ok = dev.properties().limits.framebufferColorSampleCounts &
+                                dev.properties().limits.framebufferDepthSampleCounts;
+  for (int s = 8; s > 1; s /= 2)
+    if (s <= requested && (ok & VkSampleCountFlags(s))) return static_cast<VkSampleCountFlagBits>(s);
+  return VK_SAMPLE_COUNT_1_BIT;
+}
+
 class RenderTarget {
  public:
   virtual ~RenderTarget() = default;

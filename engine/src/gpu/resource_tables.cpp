@@ -86,9 +86,11 @@ Result<TextureHandle> TextureTable::add(const std::uint8_t* rgba, std::uint32_t 
 Result<std::unique_ptr<GpuTexture>> TextureTable::make(const std::uint8_t* rgba, std::uint32_t w, std::uint32_t h,
                                                        const std::string& debug_name) {
   auto tex = std::make_unique<GpuTexture>();
-  auto img = createImage(*dev_, w, h, VK_FORMAT_R8G8B8A8_UNORM,
-                         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT, VK_IMAGE_ASPECT_COLOR_BIT,
-                         debug_name);
+  // Texels are sRGB-encoded colour: the sampler decodes them to linear (docs/rendering.md).
+  constexpr VkFormat kFormat = VK_FORMAT_R8G8B8A8_SRGB;
+  auto img = createImage(*dev_, w, h, kFormat,
+                         VK_IMAGE_USAGE_SAMPLED_BIT | VK_IMAGE_USAGE_TRANSFER_DST_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
+                         VK_IMAGE_ASPECT_COLOR_BIT, debug_name, mipLevelsFor(*dev_, kFormat, w, h));
   if (!img) return img.error();
   tex->image = std::move(*img);
   OSSA_TRY(uploadToImage(*dev_, tex->image, rgba, VkDeviceSize(w) * h * 4));

@@ -12,8 +12,10 @@
 
 namespace ossa::gpu {
 
-Status WindowTarget::create(Device& dev, PipelineCache& pipes, GLFWwindow* window, bool vsync) {
+Status WindowTarget::create(Device& dev, PipelineCache& pipes, GLFWwindow* window, bool vsync,
+                            VkSampleCountFlagBits samples) {
   dev_ = &dev;
+  samples_ = samples;
   pipes_ = &pipes;
   window_ = window;
   vsync_ = vsync;
@@ -37,11 +39,12 @@ Result<VkSurfaceFormatKHR> WindowTarget::chooseFormat() const {
   std::vector<VkSurfaceFormatKHR> formats(n);
   vkGetPhysicalDeviceSurfaceFormatsKHR(dev_->physical(), dev_->surface(), &n, formats.data());
   if (formats.empty()) return makeError(Errc::vulkan, "the window surface offers no formats");
+  // An sRGB format: the shaders write linear colour and the attachment encodes it, as offscreen.
   VkSurfaceFormatKHR fmt = formats[0];
   for (const auto& f : formats)
-    if ((f.format == VK_FORMAT_B8G8R8A8_UNORM || f.format == VK_FORMAT_R8G8B8A8_UNORM) &&
+    if ((f.format == VK_FORMAT_B8G8R8A8_SRGB || f.format == VK_FORMAT_R8G8B8A8_SRGB) &&
         f.colorSpace == VK_COLOR_SPACE_SRGB_NONLINEAR_KHR)
-      fmt = f;
+      return f;
   return fmt;
 }
 
@@ -58,9 +61,9 @@ VkPresentModeKHR WindowTarget::chooseMode() const {
 
 Status WindowTarget::ensurePass(VkFormat format) {
   if (pass_ && format == format_) return {};
-  auto pass = createColorDepthPass(*dev_, format, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, "ossa.window_pass");
+  auto pass = createColorDepthPass(*dev_, format, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, samples_, "ossa.window_pass");
   if (!pass) return pass.error();
-  auto set = pipes_->forPass(pass->get(), "ossa.window");
+  auto set = pipes_->forPass(pass->get(), "ossa.window", false, samples_);
   if (!set) {
     pipes_->release(pass->get());
     return set.error();
@@ -125,9 +128,18 @@ Status WindowTarget::createViews(VkFormat format, VkExtent2D extent) {
   images_.resize(n);
   vkGetSwapchainImagesKHR(d, swapchain_.get(), &n, images_.data());
   auto depth = createImage(*dev_, extent.width, extent.height, VK_FORMAT_D32_SFLOAT,
-                           VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT, "ossa.window.depth");
+                           VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT, "ossa.window.depth", 1,
+                           samples_);
   if (!depth) return depth.error();
   depth_ = std::move(*depth);
+  const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
+  if (msaa) {
+    auto mc = createImage(*dev_, extent.width, extent.height, format,
+                          VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
+                          VK_IMAGE_ASPECT_COLOR_BIT, "ossa.window.color_msaa", 1, samples_);
+    if (!mc) return mc.error();
+    msaa_color_ = std::move(*mc);
+  }
   for (std::uint32_t i = 0; i < n; ++i) {
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = images_[i];
@@ -138,10 +150,11 @@ Status WindowTarget::createViews(VkFormat format, VkExtent2D extent) {
     OSSA_VK(vkCreateImageView(d, &vi, nullptr, &v), "vkCreateImageView (swapchain)");
     views_.emplace_back(d, v);
     dev_->name(VK_OBJECT_TYPE_IMAGE, images_[i], "ossa.swapchain.image" + std::to_string(i));
-    VkImageView atts[2] = {v, depth_.view.get()};
+    // Attachment order of createColorDepthPass: (msaa colour, depth, resolve) or (colour, depth).
+    VkImageView atts[3] = {msaa ? msaa_color_.view.get() : v, depth_.view.get(), v};
     VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
     fi.renderPass = pass_.get();
-    fi.attachmentCount = 2;
+    fi.attachmentCount = msaa ? 3 : 2;
     fi.pAttachments = atts;
     fi.width = extent.width;
     fi.height = extent.height;

@@ -13,7 +13,8 @@ namespace ossa::gpu {
 
 class WindowTarget final : public RenderTarget {
  public:
-  Status create(Device& dev, PipelineCache& pipes, GLFWwindow* window, bool vsync);
+  Status create(Device& dev, PipelineCache& pipes, GLFWwindow* window, bool vsync, VkSampleCountFlagBits samples);
+  VkSampleCountFlagBits samples() const { return samples_; }
   VkRenderPass renderPass() const { return pass_.get(); }
   std::uint32_t imageCount() const { return static_cast<std::uint32_t>(images_.size()); }
   /// The last presented frame, RGBA8 (waits for the device).
@@ -38,6 +39,7 @@ class WindowTarget final : public RenderTarget {
   PipelineCache* pipes_ = nullptr;
   GLFWwindow* window_ = nullptr;
   bool vsync_ = true;
+  VkSampleCountFlagBits samples_ = VK_SAMPLE_COUNT_1_BIT;
   Owned<VkRenderPass> pass_;
   const PipelineSet* pipelines_ = nullptr;
   Owned<VkSwapchainKHR> swapchain_;
@@ -47,6 +49,7 @@ class WindowTarget final : public RenderTarget {
   std::vector<Owned<VkImageView>> views_;
   std::vector<Owned<VkFramebuffer>> framebuffers_;
   Image depth_;
+  Image msaa_color_;  ///< multisampled colour, resolved into the swapchain image (samples_ > 1)
   Buffer readback_;
   bool has_frame_ = false;
   std::uint32_t min_images_ = 2;

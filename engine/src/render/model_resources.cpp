@@ -23,8 +23,11 @@ Result<std::shared_ptr<ModelResources>> buildCpu(ModelAsset& asset) {
   res->skeleton = std::make_shared<const SkeletonData>(std::move(asset.skeleton));
   for (MeshData& m : asset.meshes) {
     ModelResources::Part part;
-    if (m.material >= 0 && static_cast<std::size_t>(m.material) < asset.materials.size())
-      part.base_color = asset.materials[static_cast<std::size_t>(m.material)].base_color;
+    if (m.material >= 0 && static_cast<std::size_t>(m.material) < asset.materials.size()) {
+      const MaterialData& mat = asset.materials[static_cast<std::size_t>(m.material)];
+      part.base_color = vec4(vec3(mat.base_color), mat.opacity);
+      part.shading = shadingOf(mat);
+    }
     for (const vec3& p : m.positions) res->bind_bounds.add(vec3(m.skin.bind_shape * vec4(p, 1.0f)));
     part.mesh = std::make_shared<const MeshData>(std::move(m));
     res->parts.push_back(std::move(part));
@@ -112,6 +115,7 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
     sm.mesh = part.gpu_mesh;
     sm.texture = part.texture;
     sm.base_color = part.base_color;
+    sm.shading = part.shading;
     sm.data = part.mesh;
     sm.skeleton = root;
     sm.palette.assign(part.mesh->skin.joints.size(), mat4(1.0f));

@@ -151,6 +151,31 @@ struct MaterialData {
   float alpha_cutoff = 0.5f;    ///< mask: alpha below this is discarded; in [0, 1], default 0.5
 };
 
+/// A material's shading as a draw carries it to the GPU (gpu::DrawItem, SkinnedMesh):
+/// MaterialData less its names, image and base colour (those travel on their own).
+/// Plain values, copied per draw without allocating.
+struct Shading {
+  vec3 specular{0.0f};      ///< linear RGB Blinn-Phong specular colour (black: no highlight)
+  float shininess = 32.0f;  ///< Blinn-Phong exponent
+  vec3 emission{0.0f};      ///< linear RGB, added unlit
+  float alpha_cutoff = 0.5f;  ///< mask: alpha below it is discarded
+  AlphaMode alpha_mode = AlphaMode::opaque;
+  bool unlit = false;       ///< ShadingModel::constant: the albedo is drawn without lighting
+  bool operator==(const Shading&) const = default;
+};
+
+/// The Shading of `m` (its model, specular, shininess, emission, alpha mode and cutoff).
+inline Shading shadingOf(const MaterialData& m) {
+  Shading s;
+  s.specular = m.model == ShadingModel::phong || m.model == ShadingModel::blinn ? m.specular : vec3(0.0f);
+  s.shininess = m.shininess;
+  s.emission = m.emission;
+  s.alpha_cutoff = m.alpha_cutoff;
+  s.alpha_mode = m.alpha_mode;
+  s.unlit = m.model == ShadingModel::constant;
+  return s;
+}
+
 /// Lower-case name of a shading model / alpha mode ("blinn", "mask"), for inspect and messages.
 const char* shadingModelName(ShadingModel model);
 const char* alphaModeName(AlphaMode mode);

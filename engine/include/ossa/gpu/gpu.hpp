@@ -33,6 +33,7 @@ struct GpuOptions {
   GLFWwindow* window = nullptr;     ///< when set: surface + swapchain support for this window
   bool vsync = true;                ///< window present mode FIFO (else MAILBOX/IMMEDIATE when available)
   std::string app_name = "ossa";    ///< for the instance and debug names
+  int msaa = 4;                     ///< samples per pixel (1, 2, 4, 8), clamped to what the device supports
 };
 
 /// What the validation layer said since creation (or the last reset).
@@ -51,6 +52,7 @@ struct DrawItem {
   std::uint32_t joint_count = 1;    ///< palette stride per instance
   std::uint32_t instance_count = 1;
   bool skinned = true;              ///< false: the static pipeline (palette[offset] is the model matrix)
+  Shading shading{};                ///< specular, emission, alpha mode (blend: drawn by the blend pass, in order)
 };
 
 /// A coloured world-space line segment (skeleton overlay), drawn without depth test.
@@ -65,7 +67,7 @@ struct FrameDesc {
   mat4 proj{1.0f};                           ///< Vulkan clip space (y down, z in [0,1])
   vec3 light_dir{-0.4f, -0.8f, -0.45f};      ///< direction the light travels
   float ambient = 0.25f;
-  vec4 clear_color{0.08f, 0.09f, 0.11f, 1.0f};
+  vec4 clear_color{0.0070f, 0.0080f, 0.0116f, 1.0f};  ///< linear (every colour here is; the target is sRGB)
   bool cull_back_faces = true;
   std::span<const mat4> palettes;            ///< every palette of the frame (world space)
   std::span<const DrawItem> draws;
@@ -73,7 +75,7 @@ struct FrameDesc {
   bool shadows = false;                      ///< the key light casts shadows (shadow pass, PCF) on meshes and ground
   mat4 shadow_view_proj{1.0f};               ///< the key light's clip space (Vulkan), covering casters and receivers
   vec4 ground{0.0f};                         ///< ground square: xyz = centre (world), w = half its side; w = 0: no ground
-  vec4 ground_color{0.55f, 0.56f, 0.58f, 1.0f};
+  vec4 ground_color{0.26f, 0.27f, 0.29f, 1.0f};  ///< linear
 };
 
 /// A CPU copy of a rendered image: RGBA8, row 0 at the top.
@@ -118,7 +120,8 @@ class Gpu {
   Result<MeshHandle> createMesh(const MeshData& mesh, std::span<const vec4> colors = {});
   /// Vertex and index counts of a mesh.
   std::uint32_t meshVertexCount(MeshHandle mesh) const;
-  /// Uploads RGBA8 pixels as a sampled texture (linear filtering, repeat).
+  /// Uploads RGBA8 pixels, sRGB-encoded, as a sampled texture (VK_FORMAT_R8G8B8A8_SRGB, a full
+  /// mip chain made with blits where the format allows it, trilinear filtering, repeat).
   Result<TextureHandle> createTexture(const ImageData& image);
   /// Releases a mesh or texture and its device memory (waits until no frame in
   /// flight uses it). The handle, and every copy of it, becomes invalid: a
@@ -126,6 +129,15 @@ class Gpu {
   /// released handles are ignored.
   void destroyMesh(MeshHandle mesh);
   void destroyTexture(TextureHandle texture);
+
+  /// Samples per pixel of the offscreen frames from now on: `samples` (1, 2, 4, 8) clamped
+  /// to what the device supports (the highest supported count not above it); returns the count
+  /// used. The window keeps GpuOptions::msaa. Read-back always gets the resolved image.
+  int setMsaa(int samples);
+  /// Samples per pixel of the offscreen frames.
+  int msaa() const;
+  /// The highest sample count the device supports for colour + depth targets (at most 8).
+  int maxMsaa() const;
 
   /// Renders one frame offscreen at width x height (the target is created on
   /// first use and recreated when the size changes) and, if `out` is given,

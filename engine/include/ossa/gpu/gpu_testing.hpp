@@ -18,6 +18,8 @@ void injectDeviceLost(Gpu& gpu, std::int64_t n);
 /// After `n` more successful swapchain creations, creating the swapchain fails
 /// (VK_ERROR_SURFACE_LOST_KHR), as on a lost window surface.
 void injectSwapchainFailure(Gpu& gpu, std::int64_t n);
+/// Mip levels of a texture's image (0 for an unknown handle): the chain made at upload.
+std::uint32_t textureMipLevels(Gpu& gpu, TextureHandle texture);
 /// Applies an injection written as "allocation:N", "device_lost:N" or "swapchain:N".
 Status injectFailure(Gpu& gpu, std::string_view spec);
 

@@ -37,8 +37,10 @@ struct FrameUniforms {
   vec4 shadow_params;           ///< offset 144: x = 1 when shadows are on, y = depth bias, z = shadow-map texel size
   vec4 ground;                  ///< offset 160: xyz = centre of the ground square, w = half its side (0: none)
   vec4 ground_color;            ///< offset 176
+  vec4 eye;                     ///< offset 192: xyz = camera position (world), for the specular half vector
 };
-static_assert(sizeof(FrameUniforms) == 192);
+static_assert(sizeof(FrameUniforms) == 208);
+static_assert(offsetof(FrameUniforms, eye) == 192);
 static_assert(offsetof(FrameUniforms, light_dir_ambient) == 128);
 
 /// Per-draw data (set 0, binding 3, a storage buffer per frame in flight, std430):
@@ -49,8 +51,15 @@ struct DrawData {
   std::uint32_t joint_count;    ///< offset 20: palette stride per instance
   std::uint32_t output_offset;  ///< offset 24: write-back: first vec4 in the output buffer
   std::uint32_t textured;       ///< offset 28: 1 = sample the texture
+  vec4 specular_shininess;      ///< offset 32: rgb = linear specular colour, w = Blinn-Phong exponent
+  vec4 emission_cutoff;         ///< offset 48: rgb = linear emission, w = alpha cutoff (mask)
+  std::uint32_t alpha_mode;     ///< offset 64: 0 opaque, 1 mask (cutout), 2 blend (AlphaMode)
+  std::uint32_t unlit;          ///< offset 68: 1 = constant model, no lighting
+  std::uint32_t pad0, pad1;     ///< offset 72: std430 rounds the struct to 16 bytes
 };
-static_assert(sizeof(DrawData) == 32);
+static_assert(sizeof(DrawData) == 80);
+static_assert(offsetof(DrawData, specular_shininess) == 32);
+static_assert(offsetof(DrawData, alpha_mode) == 64);
 static_assert(offsetof(DrawData, palette_offset) == 16);
 
 /// Push constants of every pipeline: only the index of the draw's DrawData.

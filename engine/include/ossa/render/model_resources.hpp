@@ -20,7 +20,8 @@ struct ModelResources {
     std::shared_ptr<const MeshData> mesh;  ///< CPU mesh: bind pose, skin
     MeshHandle gpu_mesh{};
     TextureHandle texture{};               ///< none when the material has no (found) image
-    vec4 base_color{1.0f};
+    vec4 base_color{1.0f};                 ///< linear rgb of the material; alpha = its opacity (coverage)
+    Shading shading{};                     ///< specular, shininess, emission, alpha mode of the material
   };
   std::shared_ptr<const SkeletonData> skeleton;
   std::vector<Part> parts;

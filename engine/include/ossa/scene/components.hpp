@@ -35,7 +35,8 @@ struct Skeleton {
 struct SkinnedMesh {
   MeshHandle mesh{};                          ///< GPU vertex/index buffers
   TextureHandle texture{};                    ///< none = base colour only
-  vec4 base_color{1.0f};                      ///< material colour
+  vec4 base_color{1.0f};                      ///< material colour (linear rgb; alpha = coverage, the material's opacity)
+  Shading shading{};                          ///< the rest of the material: specular, emission, alpha mode
   std::shared_ptr<const MeshData> data;       ///< the CPU mesh (skin, bind pose) for palettes and CPU skinning
   Entity skeleton{};                          ///< entity holding the Skeleton this mesh follows
   std::vector<mat4> palette;                  ///< model * inverse_bind * bind_shape per skin joint (computed)

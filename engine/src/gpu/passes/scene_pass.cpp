@@ -1,4 +1,4 @@
-// ScenePass: every DrawItem of the frame, lit and textured, into the target.
+// ScenePass: every opaque or cutout DrawItem of the frame, lit and textured, into the target.
 #include "gpu/pass.hpp"
 
 namespace ossa::gpu {
@@ -18,6 +18,7 @@ class ScenePass final : public Pass {
     VkPipeline bound = VK_NULL_HANDLE;
     for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
       const DrawItem& d = ctx.frame->draws[i];
+      if (d.shading.alpha_mode == AlphaMode::blend) continue;  // the blend pass's, after every opaque draw
       const VkPipeline p = ctx.pipelines->get(d.skinned ? skinned : statics);
       if (p != bound) {
         vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
