@@ -8,6 +8,8 @@
 //                            S = 0: the same meshes drawn static (RenderSettings::skinning =
 //                            false, no animation), the baseline. Real time, GPU work included
 //                            (Gpu::waitIdle after each frame).
+//   BM_Look/C/L              the skinned frame with shadows + ground + 4x MSAA (L = 1) against
+//                            all three off (L = 0), C = 1, 16, 64 characters, 1280x720.
 // Counters of BM_Frame: anim_ms (updateScene), build_ms (SceneRenderer::build: world x palette
 // into the frame array), upload_ms (memcpy of the frame's palettes, the bytes uploadFrameData
 // copies into the mapped storage buffer), palette_share = (build + upload) / frame.
@@ -124,15 +126,8 @@ Device& device() {
   return d;
 }
 
-void BM_Frame(benchmark::State& state) {
-  Device& dev = device();
-  if (!dev.gpu || !dev.model) {
-    state.SkipWithError(dev.error.c_str());
-    return;
-  }
-  const int characters = int(state.range(0));
-  const bool skinned = state.range(1) != 0;
-  World world;
+/// `characters` of the sample on a grid, each at its own time; returns a camera framing them.
+Camera spawnCrowd(Device& dev, World& world, int characters) {
   auto clip = dev.model->findClip("walk");
   if (!clip && !dev.model->clips.empty()) clip = dev.model->clips.front();
   const int side = int(std::ceil(std::sqrt(double(characters))));
@@ -145,7 +140,20 @@ void BM_Frame(benchmark::State& state) {
   }
   updateScene(world, 0.0f);
   Aabb bounds = posedBounds(world);
-  const Camera camera = Orbit::framing(bounds, 0.8f, 0.5f, 0.3f).camera();
+  return Orbit::framing(bounds, 0.8f, 0.5f, 0.3f).camera();
+}
+
+void BM_Frame(benchmark::State& state) {
+  Device& dev = device();
+  if (!dev.gpu || !dev.model) {
+    state.SkipWithError(dev.error.c_str());
+    return;
+  }
+  const int characters = int(state.range(0));
+  const bool skinned = state.range(1) != 0;
+  dev.gpu->setMsaa(1);  // the skinning comparison, without the look (BM_Look has that)
+  World world;
+  const Camera camera = spawnCrowd(dev, world, characters);
   RenderSettings settings;
   settings.skinning = skinned;
   SceneRenderer renderer;
@@ -197,6 +205,49 @@ void BM_Frame(benchmark::State& state) {
 BENCHMARK(BM_Frame)
     ->ArgsProduct({{1, 16, 64}, {0, 1}})
     ->ArgNames({"chars", "skinned"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// BM_Look/C/L: the animated, skinned frame of C characters with the default look
+// (L = 1: shadows + ground + 4x MSAA, as `ossa view` and `ossa render` draw) against
+// the same frame with all three off (L = 0: the baseline), 1280x720, GPU work included.
+// At 16 characters also the parts: L = 2 shadows + ground at 1x, L = 3 4x MSAA alone.
+void BM_Look(benchmark::State& state) {
+  Device& dev = device();
+  if (!dev.gpu || !dev.model) {
+    state.SkipWithError(dev.error.c_str());
+    return;
+  }
+  const int characters = int(state.range(0));
+  const int look = int(state.range(1));  // 1: all three; 2: shadows + ground only; 3: 4x MSAA only
+  const int samples = dev.gpu->setMsaa(look == 1 || look == 3 ? 4 : 1);
+  World world;
+  const Camera camera = spawnCrowd(dev, world, characters);
+  RenderSettings settings;
+  settings.shadows = settings.ground = look == 1 || look == 2;
+  SceneRenderer renderer;
+  for (int i = 0; i < 3; ++i) {  // warm-up: targets, buffers, pipelines
+    if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, nullptr, settings).ok()) {
+      state.SkipWithError("renderOffscreen failed");
+      return;
+    }
+  }
+  dev.gpu->waitIdle();
+  for (auto _ : state) {
+    updateScene(world, 1.0f / 60.0f);
+    if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, nullptr, settings).ok()) {
+      state.SkipWithError("renderOffscreen failed");
+      return;
+    }
+    dev.gpu->waitIdle();
+  }
+  state.counters["msaa"] = samples;
+}
+BENCHMARK(BM_Look)
+    ->ArgsProduct({{1, 16, 64}, {0, 1}})
+    ->Args({16, 2})
+    ->Args({16, 3})
+    ->ArgNames({"chars", "look"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
