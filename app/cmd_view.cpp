@@ -268,6 +268,17 @@ Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s) {
   return {};
 }
 
+/// ImGui's style colours are sRGB values; the swapchain is sRGB and blends in linear,
+/// so they go in linear to look as designed (docs/rendering.md, "Colour").
+void linearizeStyleColors() {
+  auto lin = [](float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); };
+  for (ImVec4& c : ImGui::GetStyle().Colors) {
+    c.x = lin(c.x);
+    c.y = lin(c.y);
+    c.z = lin(c.z);
+  }
+}
+
 /// Dear ImGui (context, GLFW and Vulkan backends) and the input callbacks.
 Status initHudAndInput(GLFWwindow* win, gpu::Gpu& gpu, ImGuiSession& imgui, Input& input) {
   IMGUI_CHECKVERSION();
@@ -275,6 +286,7 @@ Status initHudAndInput(GLFWwindow* win, gpu::Gpu& gpu, ImGuiSession& imgui, Inpu
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // no imgui.ini in the user's folder
   ImGui::StyleColorsDark();
+  linearizeStyleColors();
   if (!ImGui_ImplGlfw_InitForVulkan(win, false))
     return makeError(Errc::unsupported, "cannot initialize the Dear ImGui GLFW backend");
   imgui.glfw_backend = true;

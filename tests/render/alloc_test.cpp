@@ -126,12 +126,14 @@ TEST(RenderAlloc, NoHeapOrVulkanAllocationsPerFrameAfterWarmUp) {
   updateScene(world, 0.0f);
   const Camera camera = Orbit::framing(posedBounds(world)).camera();
   SceneRenderer renderer;
+  RenderSettings look;  // what `ossa view` draws: shadows and ground (and the Gpu's default 4x MSAA)
+  look.shadows = look.ground = true;
   gpu::ImageRgba8 image;
   constexpr int kW = 320, kH = 180;
   // Warm-up: every frame-in-flight slot, both read-back modes, the PoseScratch of each entity.
   for (int i = 0; i < 4; ++i) {
     updateScene(world, 1.0f / 60.0f);
-    ASSERT_TRUE(renderer.renderOffscreen(gpu, world, camera, kW, kH, i % 2 ? nullptr : &image).ok());
+    ASSERT_TRUE(renderer.renderOffscreen(gpu, world, camera, kW, kH, i % 2 ? nullptr : &image, look).ok());
   }
   const gpu::GpuCounters before = gpu.counters();
   std::uint64_t mine = 0, total = 0;
@@ -139,7 +141,7 @@ TEST(RenderAlloc, NoHeapOrVulkanAllocationsPerFrameAfterWarmUp) {
     AllocationScope scope;
     for (int i = 0; i < 50; ++i) {
       updateScene(world, 1.0f / 60.0f);
-      const Status s = renderer.renderOffscreen(gpu, world, camera, kW, kH, i % 2 ? nullptr : &image);
+      const Status s = renderer.renderOffscreen(gpu, world, camera, kW, kH, i % 2 ? nullptr : &image, look);
       if (!s.ok()) break;
     }
     mine = scope.mine();
