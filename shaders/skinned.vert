@@ -1,7 +1,8 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
 // Skinned mesh vertex shader: blends up to 4 joint matrices for the position
-// (w = 1) and the normal (w = 0, renormalized). With the WRITE_BACK
+// (w = 1) and the normal (w = 0, renormalized), or with SKINNING 1 and 2 up to
+// 4 dual quaternions (skinning.glsl). With the WRITE_BACK
 // specialization constant it also stores the skinned position into the output
 // buffer (used by `ossa pose --gpu`, drawn as points with rasterization off).
 #include "common.glsl"
@@ -27,9 +28,18 @@ layout(constant_id = 1) const bool SHADOW = false;
 void main() {
   DrawData d = thisDraw();
   uint base = d.palette_offset + uint(gl_InstanceIndex) * d.joint_count;
-  mat4 skin = skinMatrix(base, in_joints, in_weights);
-  vec4 world = skin * vec4(in_position, 1.0);
-  vec3 n = (skin * vec4(in_normal, 0.0)).xyz;
+  vec4 world;
+  vec3 n;
+  if (SKINNING == 0) {
+    mat4 skin = skinMatrix(base, in_joints, in_weights);
+    world = skin * vec4(in_position, 1.0);
+    n = (skin * vec4(in_normal, 0.0)).xyz;
+  } else {  // dual quaternions (issue 14)
+    vec3 p = in_position;
+    n = in_normal;
+    skinDualQuat(base, in_joints, in_weights, p, n);
+    world = vec4(p, 1.0);
+  }
   float len = length(n);
   out_normal = len > 0.0 ? n / len : vec3(0.0, 1.0, 0.0);
   out_uv = in_uv;

@@ -4,6 +4,7 @@
 
 #include "ossa/anim/blend_job.hpp"
 #include "ossa/anim/local_to_model_job.hpp"
+#include "ossa/anim/dual_quat_palette_job.hpp"
 #include "ossa/anim/palette_job.hpp"
 #include "ossa/anim/playback.hpp"
 #include "ossa/anim/sampling_job.hpp"
@@ -126,6 +127,12 @@ void updatePalettes(World& world) {
     if (mesh.palette.size() != skin.joints.size()) mesh.palette.resize(skin.joints.size());
     const bool ok = anim::PaletteJob{skel->model, &skin, mesh.palette}.run();
     OSSA_ASSERT(ok, "updatePalettes: the mesh's skin names joints outside its skeleton");
+    if (mesh.skinning != SkinningMethod::dual_quaternion) continue;
+    if (mesh.dq_palette.size() != skin.joints.size()) {
+      mesh.dq_palette.resize(skin.joints.size());
+      mesh.dq_scale.resize(skin.joints.size());
+    }
+    anim::DualQuatPaletteJob{skel->model, &skin, mesh.palette, mesh.dq_palette, mesh.dq_scale, &mesh.dq_scaled}.run();
   }
 }
 

@@ -109,7 +109,7 @@ Status Gpu::renderOffscreen(const FrameDesc& frame, int width, int height, Image
   return {};
 }
 
-Result<std::vector<vec3>> Gpu::skinOnGpu(MeshHandle mesh, std::span<const mat4> palette) {
+Result<std::vector<vec3>> Gpu::skinOnGpu(MeshHandle mesh, std::span<const mat4> palette, PaletteLayout layout) {
   Impl& m = *impl_;
   if (!m.device.vertexStores())
     return makeError(Errc::unsupported, "device lacks vertexPipelineStoresAndAtomics; GPU read-back unavailable");
@@ -121,6 +121,7 @@ Result<std::vector<vec3>> Gpu::skinOnGpu(MeshHandle mesh, std::span<const mat4> 
   DrawItem draw;
   draw.mesh = mesh;
   draw.joint_count = static_cast<std::uint32_t>(palette.size());
+  draw.palette_layout = layout;
   FrameDesc frame;
   frame.view = frame.proj = mat4(1.0f);
   frame.palettes = palette;

@@ -47,6 +47,7 @@ struct PipelineDesc {
   bool no_vertices = false; ///< no vertex buffer (ground.vert makes its own)
   bool depth_only = false;  ///< no fragment stage and no colour attachment; SHADOW on, depth bias
   bool receive_shadows = false;  ///< lit.frag's RECEIVE_SHADOWS
+  std::int32_t skinning = 0;     ///< skinned.vert's SKINNING: 0 linear, 1 dual quaternions, 2 with scale (PaletteLayout)
 };
 
 /// Vertex attributes: the Vertex format (without joints/weights for static.vert) or LineVertex.
@@ -127,12 +128,14 @@ struct FixedState {
 };
 
 Result<Owned<VkPipeline>> buildPipeline(VkDevice d, const PipelineDesc& p) {
-  const VkSpecializationMapEntry entries[3] = {
-      {0, 0, sizeof(VkBool32)}, {1, sizeof(VkBool32), sizeof(VkBool32)}, {2, 2 * sizeof(VkBool32), sizeof(VkBool32)}};
-  // WRITE_BACK, SHADOW, RECEIVE_SHADOWS
-  const VkBool32 constants[3] = {p.write_back ? VK_TRUE : VK_FALSE, p.depth_only ? VK_TRUE : VK_FALSE,
-                                 p.receive_shadows ? VK_TRUE : VK_FALSE};
-  const VkSpecializationInfo spec{3, entries, sizeof(constants), constants};
+  const VkSpecializationMapEntry entries[4] = {{0, 0, sizeof(VkBool32)},
+                                               {1, sizeof(VkBool32), sizeof(VkBool32)},
+                                               {2, 2 * sizeof(VkBool32), sizeof(VkBool32)},
+                                               {3, 3 * sizeof(VkBool32), sizeof(std::int32_t)}};
+  // WRITE_BACK, SHADOW, RECEIVE_SHADOWS, SKINNING (an int, 4 bytes like the bools)
+  const std::uint32_t constants[4] = {p.write_back ? VK_TRUE : VK_FALSE, p.depth_only ? VK_TRUE : VK_FALSE,
+                                      p.receive_shadows ? VK_TRUE : VK_FALSE, static_cast<std::uint32_t>(p.skinning)};
+  const VkSpecializationInfo spec{4, entries, sizeof(constants), constants};
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -258,7 +261,7 @@ Result<VkDescriptorSet> PipelineCache::allocateSet(VkDescriptorSetLayout layout,
   return set;
 }
 
-Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass pass) const {
+Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass pass, std::int32_t skinning) const {
   const bool receive = kind >= PipelineKind::skinned_shadowed;
   if (receive)
     kind = static_cast<PipelineKind>(static_cast<int>(kind) - static_cast<int>(PipelineKind::skinned_shadowed));
@@ -266,6 +269,7 @@ Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass p
   PipelineDesc p{skinned_vs_.get(), lit_fs_.get(), layout_.get(), pass, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
                  culled ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT) : VkCullModeFlags(VK_CULL_MODE_NONE)};
   p.receive_shadows = receive;
+  p.skinning = skinning;
   switch (kind) {
     case PipelineKind::statics:
     case PipelineKind::statics_two_sided:
@@ -318,10 +322,15 @@ Result<const PipelineSet*> PipelineCache::forPass(VkRenderPass pass, const char*
     const auto kind = static_cast<PipelineKind>(k);
     const bool shadow_kind = kind == PipelineKind::shadow_skinned || kind == PipelineKind::shadow_static;
     if (shadow_kind != depth_only) continue;  // left empty: not for this kind of pass
-    auto p = build(kind, pass);
-    if (!p) return p.error();
-    set->pipelines[k] = std::move(*p);
-    if (set->pipelines[k]) dev_->name(VK_OBJECT_TYPE_PIPELINE, set->pipelines[k].get(), std::string(tag) + kNames[k]);
+    for (std::int32_t skinning = 0; skinning < 3; ++skinning) {
+      if (skinning > 0 && !usesSkinnedVert(kind)) break;
+      auto p = build(kind, pass, skinning);
+      if (!p) return p.error();
+      Owned<VkPipeline>& dst = skinning == 0 ? set->pipelines[k] : set->dual_quaternion[skinning - 1][k];
+      dst = std::move(*p);
+      static constexpr const char* kSkinning[] = {"", ".dq", ".dq_scaled"};
+      if (dst) dev_->name(VK_OBJECT_TYPE_PIPELINE, dst.get(), std::string(tag) + kNames[k] + kSkinning[skinning]);
+    }
   }
   sets_.push_back(std::move(set));
   return sets_.back().get();

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "gpu/device.hpp"
+#include "ossa/gpu/gpu.hpp"
 
 namespace ossa::gpu {
 
@@ -35,11 +36,25 @@ inline PipelineKind meshPipeline(bool skinned, bool cull, bool shadows) {
   return static_cast<PipelineKind>(k + (shadows ? static_cast<int>(PipelineKind::skinned_shadowed) : 0));
 }
 
+/// The kinds that run skinned.vert (and so have dual-quaternion variants).
+inline bool usesSkinnedVert(PipelineKind k) {
+  return k == PipelineKind::skinned || k == PipelineKind::skinned_two_sided || k == PipelineKind::write_back ||
+         k == PipelineKind::shadow_skinned || k == PipelineKind::skinned_shadowed ||
+         k == PipelineKind::skinned_two_sided_shadowed;
+}
+
 /// Every pipeline for one render pass (colour + depth).
 struct PipelineSet {
+  using Kinds = std::array<Owned<VkPipeline>, static_cast<std::size_t>(PipelineKind::count)>;
   VkRenderPass pass = VK_NULL_HANDLE;
-  std::array<Owned<VkPipeline>, static_cast<std::size_t>(PipelineKind::count)> pipelines;
-  VkPipeline get(PipelineKind k) const { return pipelines[static_cast<std::size_t>(k)].get(); }
+  Kinds pipelines;  ///< SKINNING = 0 (linear blend)
+  /// SKINNING = 1 and 2 (PaletteLayout::dual_quaternions, _scaled), only for usesSkinnedVert() kinds.
+  std::array<Kinds, 2> dual_quaternion;
+  VkPipeline get(PipelineKind k, PaletteLayout layout = PaletteLayout::matrices) const {
+    const auto i = static_cast<std::size_t>(k);
+    if (layout == PaletteLayout::matrices || !usesSkinnedVert(k)) return pipelines[i].get();
+    return dual_quaternion[layout == PaletteLayout::dual_quaternions ? 0 : 1][i].get();
+  }
 };
 
 class PipelineCache {
@@ -63,7 +78,7 @@ class PipelineCache {
  private:
   Status createSetLayouts();
   Status createShaderModules();
-  Result<Owned<VkPipeline>> build(PipelineKind kind, VkRenderPass pass) const;
+  Result<Owned<VkPipeline>> build(PipelineKind kind, VkRenderPass pass, std::int32_t skinning) const;
 
   Device* dev_ = nullptr;
   Owned<VkDescriptorSetLayout> set0_layout_, set1_layout_;

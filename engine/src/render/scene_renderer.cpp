@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "ossa/render/camera.hpp"
+#include "ossa/render/skin_palette.hpp"
 
 namespace ossa {
 
@@ -26,20 +27,23 @@ const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, f
     const mat4 w = t ? t->world : mat4(1.0f);
     const auto offset = static_cast<std::uint32_t>(palettes_.size());
     std::uint32_t joints = 1;
+    gpu::PaletteLayout layout = gpu::PaletteLayout::matrices;
     if (settings.skinning) {
-      joints = static_cast<std::uint32_t>(mesh.palette.size());
-      for (const mat4& p : mesh.palette) palettes_.push_back(w * p);
+      layout = appendGpuPalette(mesh, w, palettes_);
+      joints = static_cast<std::uint32_t>(palettes_.size()) - offset;
     } else {
       palettes_.push_back(w * mesh.data->skin.bind_shape);
     }
     gpu::DrawItem* last = draws_.empty() ? nullptr : &draws_.back();
     const bool same = settings.instancing && last && last->mesh.id == it.mesh && last->texture.id == it.texture &&
                       last->joint_count == joints && last->base_color == mesh.base_color &&
+                      last->palette_layout == layout &&
                       last->palette_offset + last->joint_count * last->instance_count == offset;
     if (same) {
       ++last->instance_count;
     } else {
       draws_.push_back({mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning});
+      draws_.back().palette_layout = layout;
     }
   }
   if (settings.draw_skeleton) {

@@ -41,7 +41,9 @@ void advancePlayers(World& world, float dt);
 void animateSkeletons(World& world);
 
 /// For each SkinnedMesh: palette from the Skeleton of mesh.skeleton (skipped
-/// when that entity has no Skeleton or the mesh has no data).
+/// when that entity has no Skeleton or the mesh has no data); with
+/// SkinningMethod::dual_quaternion also dq_palette, dq_scale and dq_scaled
+/// (DualQuatPaletteJob).
 void updatePalettes(World& world);
 
 /// Starts `clip` from its start (its end when speed < 0) and sets playing. With

@@ -42,6 +42,14 @@ struct ValidationStats {
   std::vector<std::string> messages;  ///< the first 32 messages of warning severity or above
 };
 
+/// How a skinned draw's palette entries are laid out, and so which skinned.vert
+/// variant (specialization constant SKINNING) reads them. docs/rendering.md.
+enum class PaletteLayout : std::uint8_t {
+  matrices,                 ///< linear blend skinning: one mat4 per joint
+  dual_quaternions,         ///< two joints per mat4: columns real, dual of joint 2k, then of joint 2k + 1
+  dual_quaternions_scaled,  ///< two mat4 per joint: the scale/shear matrix, then (real, dual, unused, unused)
+};
+
 /// One draw: a mesh with its palette slice, possibly instanced.
 struct DrawItem {
   MeshHandle mesh{};
@@ -51,6 +59,7 @@ struct DrawItem {
   std::uint32_t joint_count = 1;    ///< palette stride per instance
   std::uint32_t instance_count = 1;
   bool skinned = true;              ///< false: the static pipeline (palette[offset] is the model matrix)
+  PaletteLayout palette_layout = PaletteLayout::matrices;  ///< skinned: how the palette slice is laid out
 };
 
 /// A coloured world-space line segment (skeleton overlay), drawn without depth test.
@@ -133,8 +142,10 @@ class Gpu {
   Status renderOffscreen(const FrameDesc& frame, int width, int height, ImageRgba8* out);
 
   /// Runs skinned.vert (the real SPIR-V, WRITE_BACK on) over every vertex of
-  /// `mesh` with `palette`, returning the skinned positions in vertex order.
-  Result<std::vector<vec3>> skinOnGpu(MeshHandle mesh, std::span<const mat4> palette);
+  /// `mesh` with `palette` (laid out as `layout` says, one instance), returning
+  /// the skinned positions in vertex order.
+  Result<std::vector<vec3>> skinOnGpu(MeshHandle mesh, std::span<const mat4> palette,
+                                      PaletteLayout layout = PaletteLayout::matrices);
 
   // --- Window (only with GpuOptions::window) ---
   /// Renders and presents one frame; recreates the swapchain when the window

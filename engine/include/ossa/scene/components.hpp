@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ossa/assets/model_asset.hpp"
+#include "ossa/core/dual_quat.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/ecs/entity.hpp"
 #include "ossa/core/handles.hpp"
@@ -31,6 +32,12 @@ struct Skeleton {
   std::vector<mat4> model;   ///< current model-space matrices (written by the animation system)
 };
 
+/// How a SkinnedMesh blends its joints (docs/animation.md says when to pick which).
+enum class SkinningMethod : std::uint8_t {
+  linear,           ///< linear blend of the palette matrices (the default)
+  dual_quaternion,  ///< dual quaternions, Blender's "Preserve Volume" (no candy wrapper)
+};
+
 /// One drawable mesh bound to a skeleton entity (often the same entity).
 struct SkinnedMesh {
   MeshHandle mesh{};                          ///< GPU vertex/index buffers
@@ -39,6 +46,10 @@ struct SkinnedMesh {
   std::shared_ptr<const MeshData> data;       ///< the CPU mesh (skin, bind pose) for palettes and CPU skinning
   Entity skeleton{};                          ///< entity holding the Skeleton this mesh follows
   std::vector<mat4> palette;                  ///< model * inverse_bind * bind_shape per skin joint (computed)
+  SkinningMethod skinning = SkinningMethod::linear;  ///< linear, or dual quaternions from dq_palette
+  std::vector<DualQuat> dq_palette;           ///< dual_quaternion: rigid part per skin joint (computed)
+  std::vector<mat4> dq_scale;                 ///< dual_quaternion: scale/shear part per skin joint (computed)
+  bool dq_scaled = false;                     ///< dual_quaternion: some dq_scale is not identity (computed)
 };
 
 /// Plays clips on the Skeleton of the same entity.

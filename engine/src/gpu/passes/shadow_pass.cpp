@@ -21,7 +21,8 @@ class ShadowPass final : public Pass {
     for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
       const DrawItem& d = ctx.frame->draws[i];
       vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                        pipes.get(d.skinned ? PipelineKind::shadow_skinned : PipelineKind::shadow_static));
+                        d.skinned ? pipes.get(PipelineKind::shadow_skinned, d.palette_layout)
+                                  : pipes.get(PipelineKind::shadow_static));
       recordDraw(ctx, static_cast<std::uint32_t>(i));
     }
     vkCmdEndRenderPass(ctx.cmd);

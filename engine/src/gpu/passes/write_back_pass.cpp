@@ -15,7 +15,8 @@ class WriteBackPass final : public Pass {
   void record(const PassContext& ctx) const override {
     if (ctx.frame->draws.empty()) return;
     const VkPipelineLayout layout = ctx.cache->layout();
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(PipelineKind::write_back));
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
+                      ctx.pipelines->get(PipelineKind::write_back, ctx.frame->draws[0].palette_layout));
     const VkDescriptorSet white = ctx.textures->find(TextureHandle{})->set;
     vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &white, 0, nullptr);
     const DrawConstants pc{0};

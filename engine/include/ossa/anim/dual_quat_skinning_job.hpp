@@ -1,0 +1,38 @@
+#pragma once
+// DualQuatSkinningJob: CPU dual-quaternion skinning, the reference for
+// skinned.vert's DUAL_QUATERNION variants (same math, same order as
+// shaders/skinning.glsl). Per vertex, weights w renormalized to sum 1
+// ((1, 0, 0, 0) when they sum to 0), q_k = palette[j_k]:
+//   s_k = sign(dot(q_k.real, q_0.real))           antipodality: the hemisphere of influence 0
+//   b   = sum_k s_k w_k q_k,  b /= |b.real|        (identity when |b.real| = 0)
+//   S   = sum_k w_k scale[j_k]                     only with a scale palette (else identity)
+//   p'  = b (S p)                                  rotate, then translate
+//   n'  = normalize(rot(b.real) (S3x3 n))          ((0, 1, 0) when that is zero)
+#include <span>
+
+#include "ossa/assets/model_asset.hpp"
+#include "ossa/core/dual_quat.hpp"
+#include "ossa/core/math.hpp"
+
+namespace ossa::anim {
+
+struct DualQuatSkinningJob {
+  std::span<const DualQuat> palette;  ///< DualQuatPaletteJob output
+  std::span<const mat4> scale;        ///< empty (rigid palette), or DualQuatPaletteJob's scale, same size as palette
+  std::span<const vec3> positions;    ///< bind-pose positions (MeshData::positions)
+  std::span<const vec3> normals;      ///< empty, or same size as positions
+  std::span<const u16vec4> joints;    ///< indices into palette, same size as positions
+  std::span<const vec4> weights;      ///< same size as positions
+  std::span<vec3> out_positions;      ///< same size as positions
+  std::span<vec3> out_normals;        ///< same size as normals (empty when normals is)
+
+  /// Sizes agree and every joint index is inside the palette.
+  bool validate() const;
+  /// Writes the outputs; returns validate(). Never allocates.
+  bool run() const;
+
+  /// A job over one mesh's bind pose and skin streams; the caller sets the palette and outputs.
+  static DualQuatSkinningJob forMesh(const MeshData& mesh);
+};
+
+}  // namespace ossa::anim

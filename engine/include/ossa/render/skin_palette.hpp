@@ -1,0 +1,31 @@
+#pragma once
+// The GPU palette of one skinned mesh: its joints in world space, laid out for
+// the skinned.vert variant of its SkinningMethod (gpu::PaletteLayout).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "ossa/gpu/gpu.hpp"
+#include "ossa/scene/components.hpp"
+
+namespace ossa {
+
+/// Appends `mesh`'s palette with the entity placement `world` applied and
+/// returns its layout; the mesh's per-instance stride is what was appended.
+/// - linear: world * palette[i], one mat4 per joint.
+/// - dual_quaternion, `world` rigid and no scale part: dq(world) * dq_palette[i],
+///   two joints per mat4 (an odd count ends with an identity joint).
+/// - dual_quaternion otherwise: per joint the scale matrix then (real, dual,
+///   0, 0). A non-rigid `world` W = rot(W) * S_w (splitRotation; rot = identity
+///   when W has none) goes in as rigid' = rot(W) * R_i and
+///   scale' = R_i^-1 * S_w * R_i * scale_i, so that rigid' * scale' = W * R_i * scale_i.
+/// A dual_quaternion mesh whose dq_palette is not computed yet is appended linearly.
+/// Allocates only when `out` grows.
+gpu::PaletteLayout appendGpuPalette(const SkinnedMesh& mesh, const mat4& world, std::vector<mat4>& out);
+
+/// The CLI spelling of a method: "linear" or "dual-quaternion".
+const char* skinningMethodName(SkinningMethod m);
+/// Parses the CLI spelling; false for anything else.
+bool parseSkinningMethod(const std::string& text, SkinningMethod& out);
+
+}  // namespace ossa
