@@ -47,6 +47,7 @@ struct PoseArgs {
   double time = 0.0;
   std::string clip;
   bool gpu = false;
+  std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion
   std::string out;
   std::vector<std::string> clip_files;
   TextureArgs textures;
@@ -65,6 +66,7 @@ struct RenderArgs {
   std::vector<std::string> clip_files;
   bool validate = false;
   bool skeleton = false;
+  std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion
   TextureArgs textures;
 };
 int runRender(const RenderArgs& args);
@@ -79,6 +81,7 @@ struct ViewArgs {
   std::string screenshot_dir = ".";
   bool validate = false;
   std::string size = "1280x720";
+  std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion (D toggles)
   TextureArgs textures;
 };
 int runView(const ViewArgs& args);

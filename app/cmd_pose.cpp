@@ -4,12 +4,46 @@
 #include <nlohmann/json.hpp>
 
 #include "app.hpp"
+#include "ossa/anim/dual_quat_skinning_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/assets/image_io.hpp"
 #include "ossa/ecs/world.hpp"
+#include "ossa/render/skin_palette.hpp"
 
 namespace ossa::app {
+namespace {
+
+/// The mesh's skinned positions under its method: the real shader (gpu), or the CPU reference job.
+Result<std::vector<vec3>> skinMesh(const SkinnedMesh& mesh, gpu::Gpu* gpu) {
+  const MeshData& m = *mesh.data;
+  std::vector<vec3> positions(m.positions.size()), normals(m.normals.size());
+  const bool dq = mesh.skinning == SkinningMethod::dual_quaternion;
+  if (gpu) {
+    std::vector<mat4> palette;
+    const gpu::PaletteLayout layout = appendGpuPalette(mesh, mat4(1.0f), palette);
+    return gpu->skinOnGpu(mesh.mesh, palette, layout);
+  }
+  bool ok = false;
+  if (dq) {
+    anim::DualQuatSkinningJob job = anim::DualQuatSkinningJob::forMesh(m);
+    job.palette = mesh.dq_palette;
+    if (mesh.dq_scaled) job.scale = mesh.dq_scale;
+    job.out_positions = positions;
+    job.out_normals = normals;
+    ok = job.run();
+  } else {
+    anim::SkinningJob job = anim::SkinningJob::forMesh(m);
+    job.palette = mesh.palette;
+    job.out_positions = positions;
+    job.out_normals = normals;
+    ok = job.run();
+  }
+  if (!ok) return makeError(Errc::invalid_data, "mesh '" + m.name + "' has inconsistent skinning data");
+  return positions;
+}
+
+}  // namespace
 
 int runPose(const PoseArgs& args) {
   if (!std::isfinite(args.time)) return fail("--time must be a finite number of seconds");
@@ -31,6 +65,9 @@ int runPose(const PoseArgs& args) {
   AnimationPlayer& player = world.get<AnimationPlayer>(root);
   player.time = static_cast<float>(args.time);
   player.playing = false;
+  SkinningMethod method = SkinningMethod::linear;
+  parseSkinningMethod(args.skinning, method);  // CLI11 checked the spelling
+  setSkinningMethod(world, method);
   updateScene(world, 0.0f);
 
   const Skeleton rest_skeleton = makeSkeleton((*model)->skeleton);
@@ -40,22 +77,15 @@ int runPose(const PoseArgs& args) {
   j["clip"] = *clip ? json((*clip)->name()) : json(nullptr);
   j["time"] = args.time;
   j["skinning"] = args.gpu ? "gpu" : "cpu";
+  j["method"] = skinningMethodName(method);
   j["space"] = "engine";
   j["meshes"] = json::array();
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
     const MeshData& m = *mesh.data;
-    std::vector<vec3> positions(m.positions.size()), normals(m.normals.size());
-    if (args.gpu) {
-      auto r = gpu->skinOnGpu(mesh.mesh, mesh.palette);
-      if (!r) return fail(describe(r.error()));
-      positions = std::move(*r);
-    } else {
-      anim::SkinningJob job = anim::SkinningJob::forMesh(m);
-      job.palette = mesh.palette;
-      job.out_positions = positions;
-      job.out_normals = normals;
-      if (!job.run()) return fail(args.model + ": mesh '" + m.name + "' has inconsistent skinning data");
-    }
+    auto skinned = skinMesh(mesh, gpu.get());
+    if (!skinned) return fail(skinned.error().code == Errc::invalid_data ? args.model + ": " + skinned.error().message
+                                                                          : describe(skinned.error()));
+    const std::vector<vec3>& positions = *skinned;
     json mj;
     mj["name"] = m.name;
     json pos = json::array(), rest = json::array();

@@ -9,6 +9,7 @@
 #include "ossa/anim/systems.hpp"
 #include "ossa/assets/image_io.hpp"
 #include "ossa/render/scene_renderer.hpp"
+#include "ossa/render/skin_palette.hpp"
 #include "scene_setup.hpp"
 
 namespace ossa::app {
@@ -63,6 +64,9 @@ int runRender(const RenderArgs& args) {
 
   World world;
   SpawnedGrid grid = spawnGrid(world, {*model}, {*clip}, args.instances);
+  SkinningMethod method = SkinningMethod::linear;
+  parseSkinningMethod(args.skinning, method);  // CLI11 checked the spelling
+  setSkinningMethod(world, method);
   const bool single = args.time >= 0.0;
   const int frames = single ? 1 : args.frames;
   if (single)

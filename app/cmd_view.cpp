@@ -15,6 +15,7 @@
 #include "app.hpp"
 #include "ossa/assets/image_io.hpp"
 #include "ossa/core/log.hpp"
+#include "ossa/render/skin_palette.hpp"
 #include "scene_setup.hpp"
 #include "view_hud.hpp"
 #include "view_script.hpp"
@@ -264,6 +265,8 @@ Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s) {
   }
   s.bounds = grid.bounds;
   s.home = s.orbit = Orbit::framing(grid.bounds);
+  parseSkinningMethod(args.skinning, s.skinning);  // CLI11 checked the spelling
+  setSkinningMethod(s.world, s.skinning);
   return {};
 }
 

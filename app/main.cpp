@@ -12,6 +12,12 @@
 
 namespace {
 
+/// --skinning (docs/animation.md, "Dual-quaternion skinning").
+void addSkinningOption(CLI::App* cmd, std::string& skinning) {
+  cmd->add_option("--skinning", skinning, "linear (default) or dual-quaternion (volume-preserving, as Blender's Preserve Volume)")
+      ->check(CLI::IsMember({"linear", "dual-quaternion"}));
+}
+
 /// The texture limits every importing command takes (docs/reliability.md, "Trusted inputs").
 void addTextureOptions(CLI::App* cmd, ossa::app::TextureArgs& t) {
   cmd->add_option("--max-texture-size", t.max_size, "Downscale textures with a longer side while decoding (pixels, default 4096, 0: no limit)")
@@ -51,6 +57,7 @@ int main(int argc, char** argv) {
   v->add_option("--exit-after", view.exit_after, "Close the window after this many seconds")->check(CLI::Range(0.0, 1e6));
   v->add_option("--screenshot-dir", view.screenshot_dir, "Folder for F12 screenshots");
   v->add_flag("--validate", view.validate, "Enable the Vulkan validation layer");
+  addSkinningOption(v, view.skinning);
   addTextureOptions(v, view.textures);
 
   RenderArgs render;
@@ -67,6 +74,7 @@ int main(int argc, char** argv) {
   r->add_option("--camera", render.camera, "yaw,pitch,distance in degrees, degrees, metres (default: framed)");
   r->add_flag("--skeleton", render.skeleton, "Draw the skeleton over the mesh");
   r->add_flag("--validate", render.validate, "Enable the Vulkan validation layer");
+  addSkinningOption(r, render.skinning);
   addTextureOptions(r, render.textures);
 
   std::string inspect_path;
@@ -85,6 +93,7 @@ int main(int argc, char** argv) {
   p->add_option("--clips", pose.clip_files, "More files whose clips bind by joint name")->check(CLI::ExistingFile);
   p->add_flag("--gpu", pose.gpu, "Skin with the real skinned.vert on the GPU and read back");
   p->add_option("--out", pose.out, "Output file (default: stdout)");
+  addSkinningOption(p, pose.skinning);
   addTextureOptions(p, pose.textures);
 
   try {

@@ -11,6 +11,7 @@
 
 #include "ossa/anim/playback.hpp"
 #include "ossa/anim/systems.hpp"
+#include "ossa/render/skin_palette.hpp"
 #include "view_state.hpp"
 
 namespace ossa::app {
@@ -130,6 +131,11 @@ float nextSpeed(float speed, int dir) {
   return sign * kLadder.front();
 }
 
+void setSkinning(ViewState& s, SkinningMethod m) {
+  s.skinning = m;
+  setSkinningMethod(s.world, m);
+}
+
 void onKeyPress(ViewState& s, int key, bool repeat) {
   // Stepping follows the auto-repeat (hold to scrub); every other key acts once per press.
   if (key == GLFW_KEY_LEFT || key == GLFW_KEY_RIGHT) {
@@ -164,6 +170,9 @@ void onKeyPress(ViewState& s, int key, bool repeat) {
       break;
     case GLFW_KEY_K:
       s.settings.draw_skeleton = !s.settings.draw_skeleton;
+      break;
+    case GLFW_KEY_D:
+      setSkinning(s, s.skinning == SkinningMethod::linear ? SkinningMethod::dual_quaternion : SkinningMethod::linear);
       break;
     case GLFW_KEY_H:
       s.show_help = !s.show_help;
@@ -228,6 +237,7 @@ const std::vector<KeyBinding>& keyBindings() {
       {"R", "reset camera and time"},
       {"F", "frame the model"},
       {"K", "show the skeleton"},
+      {"D", "linear / dual-quaternion skinning"},
       {"F12", "screenshot (PNG in --screenshot-dir)"},
       {"H or ?", "this help"},
       {"Esc or Q", "quit"},

@@ -5,6 +5,8 @@
 #include <cfloat>
 #include <cstdio>
 
+#include "ossa/render/skin_palette.hpp"
+
 namespace ossa::app {
 
 namespace {
@@ -62,6 +64,11 @@ void drawHud(ViewState& s) {
     ImGui::SameLine();
     bool skeleton = s.settings.draw_skeleton;
     if (ImGui::Checkbox("skeleton", &skeleton)) s.settings.draw_skeleton = skeleton;
+    bool dq = s.skinning == SkinningMethod::dual_quaternion;
+    if (ImGui::Checkbox("dual quaternions (D)", &dq))
+      setSkinning(s, dq ? SkinningMethod::dual_quaternion : SkinningMethod::linear);
+    ImGui::SameLine();
+    ImGui::TextDisabled("skinning: %s", skinningMethodName(s.skinning));
     float speed = s.speed;
     ImGui::SetNextItemWidth(-40.0f);
     if (ImGui::SliderFloat("speed", &speed, -2.0f, 4.0f, "%.2fx")) setSpeed(s, speed);

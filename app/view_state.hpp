@@ -31,6 +31,7 @@ struct ViewState {
   Orbit orbit;                  ///< the camera
   Orbit home;                   ///< the framing on start (R returns here)
   RenderSettings settings;
+  SkinningMethod skinning = SkinningMethod::linear;  ///< every mesh's method (--skinning, D toggles)
   int clip = 0;                 ///< index into models[0]->clips (-1: the model has none)
   float speed = 1.0f;           ///< every player's speed
   bool playing = true;
@@ -59,6 +60,8 @@ void selectClip(ViewState& s, int index);
 void setPlaying(ViewState& s, bool playing);
 void setSpeed(ViewState& s, float speed);
 void setLoop(ViewState& s, bool loop);
+/// Every mesh skins with `m` from the next frame on (D, the HUD).
+void setSkinning(ViewState& s, SkinningMethod m);
 /// Sets every player's time (clamped to its clip) and drops crossfades.
 void setTime(ViewState& s, float time);
 /// Moves every player by `frames` * kStepSeconds of clip time.

@@ -52,6 +52,13 @@ gpu::PaletteLayout appendGpuPalette(const SkinnedMesh& mesh, const mat4& world, 
   return gpu::PaletteLayout::dual_quaternions_scaled;
 }
 
+void setSkinningMethod(World& world, SkinningMethod m) {
+  for (auto [e, mesh] : world.view<SkinnedMesh>()) {
+    (void)e;
+    mesh.skinning = m;
+  }
+}
+
 const char* skinningMethodName(SkinningMethod m) {
   return m == SkinningMethod::dual_quaternion ? "dual-quaternion" : "linear";
 }

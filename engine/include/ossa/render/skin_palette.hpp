@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ossa/ecs/world.hpp"
 #include "ossa/gpu/gpu.hpp"
 #include "ossa/scene/components.hpp"
 
@@ -22,6 +23,10 @@ namespace ossa {
 /// A dual_quaternion mesh whose dq_palette is not computed yet is appended linearly.
 /// Allocates only when `out` grows.
 gpu::PaletteLayout appendGpuPalette(const SkinnedMesh& mesh, const mat4& world, std::vector<mat4>& out);
+
+/// Sets `m` on every SkinnedMesh of `world` (the next updatePalettes() fills
+/// the dual-quaternion palettes; linear meshes keep theirs).
+void setSkinningMethod(World& world, SkinningMethod m);
 
 /// The CLI spelling of a method: "linear" or "dual-quaternion".
 const char* skinningMethodName(SkinningMethod m);
