@@ -123,6 +123,16 @@ TEST(RenderAlloc, NoHeapOrVulkanAllocationsPerFrameAfterWarmUp) {
     p.time = p.clip->start() + std::fmod(0.37f * float(i), p.clip->duration());
     if (i % 4 == 0) play(p, walk, 100.0f);  // a crossfade stays in flight the whole test
   }
+  // Every third mesh skins with dual quaternions (issue 14), one of them on a scaled placement.
+  int nth = 0;
+  Entity scaled{};
+  for (auto [e, mesh] : world.view<SkinnedMesh>()) {
+    (void)e;
+    if (nth++ % 3 != 0) continue;
+    mesh.skinning = SkinningMethod::dual_quaternion;
+    scaled = mesh.skeleton;
+  }
+  world.get<Transform>(scaled).scale = vec3(1.2f);
   updateScene(world, 0.0f);
   const Camera camera = Orbit::framing(posedBounds(world)).camera();
   SceneRenderer renderer;

@@ -1,5 +1,8 @@
 #include "ossa/render/skin_palette.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <string>
 
 namespace ossa {
@@ -14,22 +17,35 @@ void appendPairs(const SkinnedMesh& mesh, const DualQuat& world, std::vector<mat
   }
 }
 
-void appendScaled(const SkinnedMesh& mesh, const mat4& world, bool world_rigid, std::vector<mat4>& out) {
+/// s when the 3x3 part of `k` is s * identity (within 1e-5 of s), else NaN.
+float uniformScale(const mat4& k) {
+  const float s = (k[0].x + k[1].y + k[2].z) / 3.0f;
+  const mat3 d = mat3(k) - mat3(s);
+  float off = 0.0f;
+  for (int c = 0; c < 3; ++c) off = std::max(off, std::max(std::abs(d[c].x), std::max(std::abs(d[c].y), std::abs(d[c].z))));
+  return off <= 1e-5f * std::max(std::abs(s), 1e-6f) ? s : std::numeric_limits<float>::quiet_NaN();
+}
+
+void appendScaled(const SkinnedMesh& mesh, const mat4& world, std::vector<mat4>& out) {
   mat4 rot(1.0f);
-  if (!world_rigid && !splitRotation(world, rot)) rot = mat4(1.0f);
-  if (world_rigid) rot = world;
+  if (!splitRotation(world, rot)) rot = glm::translate(mat4(1.0f), vec3(world[3]));
   const DualQuat wq = dualQuatFromRigid(rot);
-  const mat4 rest = glm::inverse(rot) * world;  // identity for a rigid world
+  mat4 rest = glm::inverse(rot) * world;  // [K | 0]: identity for a rigid world
+  rest[3] = vec4(0.0f, 0.0f, 0.0f, 1.0f);
+  const float s = uniformScale(rest);
+  const bool uniform = std::isfinite(s);
   for (std::size_t i = 0; i < mesh.dq_palette.size(); ++i) {
-    const DualQuat& q = mesh.dq_palette[i];
-    const mat4 scale = mesh.dq_scaled ? mesh.dq_scale[i] : mat4(1.0f);
-    if (world_rigid) {
-      out.push_back(scale);
-    } else {
+    DualQuat q = mesh.dq_palette[i];
+    mat4 scale = mesh.dq_scaled ? mesh.dq_scale[i] : mat4(1.0f);
+    if (uniform) {  // rot * s * (R S p) = rot * [R, s t] * (s S) p: exact after blending too
+      q.dual *= s;
+      for (int c = 0; c < 4; ++c) scale[c] = vec4(s * vec3(scale[c]), scale[c].w);
+    } else {  // exact per joint; blended, the conjugated scale parts are an approximation
       const mat4 r = rigidFromDualQuat(q);
-      out.push_back(glm::inverse(r) * rest * r * scale);
+      scale = glm::inverse(r) * rest * r * scale;
     }
     const DualQuat p = wq * q;
+    out.push_back(scale);
     out.push_back(mat4(p.real, p.dual, vec4(0.0f), vec4(0.0f)));
   }
 }
@@ -48,7 +64,7 @@ gpu::PaletteLayout appendGpuPalette(const SkinnedMesh& mesh, const mat4& world, 
     appendPairs(mesh, dualQuatFromRigid(world), out);
     return gpu::PaletteLayout::dual_quaternions;
   }
-  appendScaled(mesh, world, world_rigid, out);
+  appendScaled(mesh, world, out);
   return gpu::PaletteLayout::dual_quaternions_scaled;
 }
 

@@ -17,9 +17,10 @@ namespace ossa {
 /// - dual_quaternion, `world` rigid and no scale part: dq(world) * dq_palette[i],
 ///   two joints per mat4 (an odd count ends with an identity joint).
 /// - dual_quaternion otherwise: per joint the scale matrix then (real, dual,
-///   0, 0). A non-rigid `world` W = rot(W) * S_w (splitRotation; rot = identity
-///   when W has none) goes in as rigid' = rot(W) * R_i and
-///   scale' = R_i^-1 * S_w * R_i * scale_i, so that rigid' * scale' = W * R_i * scale_i.
+///   0, 0). With W = rot(W) * K (splitRotation; K = [K3 | 0]): a uniform
+///   K3 = s I scales each dual part and scale matrix by s (exact, blending
+///   included); a non-uniform K3 gives rigid' = rot(W) * R_i and scale' =
+///   R_i^-1 * K * R_i * scale_i (exact per joint, blended an approximation).
 /// A dual_quaternion mesh whose dq_palette is not computed yet is appended linearly.
 /// Allocates only when `out` grows.
 gpu::PaletteLayout appendGpuPalette(const SkinnedMesh& mesh, const mat4& world, std::vector<mat4>& out);
