@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -233,6 +234,44 @@ TEST(Cli, PoseOnCpuAndGpuAgree) {
     EXPECT_LE(worst, 1e-5 * 1.8) << "CPU and GPU disagree at t=" << t;
     EXPECT_GT(moved, 0.01) << "the pose equals the rest pose";
   }
+}
+
+TEST(Cli, PoseDualQuaternionKeepsTheTwistedArmsJointOnCpuAndGpu) {
+  // tests/data/twisted_arm.dae at t = 1: the forearm twisted 180 degrees. Ring 16
+  // of 33 (24 vertices) sits at the joint, weighted 50/50 between the two joints.
+  const std::string arm = std::string(OSSA_SOURCE_DIR) + "/tests/data/twisted_arm.dae";
+  auto dir = scratch("pose_dq");
+  auto pose = [&](const std::string& name, std::vector<std::string> extra) {
+    std::vector<std::string> args{kExe, "pose", arm, "--time", "1", "--out", (dir / name).string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto r = run(args);
+    EXPECT_EQ(r.status, 0) << r.err;
+    return nlohmann::json::parse(test::slurp(dir / name));
+  };
+  // The radius of the ring at the joint, smallest over its vertices.
+  auto jointRadius = [](const nlohmann::json& j) {
+    double r = 1e9;
+    const auto& p = j["meshes"][0]["positions"];
+    for (int i = 16 * 24; i < 17 * 24; ++i) r = std::min(r, std::hypot(p[i][0].get<double>(), p[i][2].get<double>()));
+    return r;
+  };
+  const auto linear = pose("linear.json", {});
+  const auto dq = pose("dq.json", {"--skinning", "dual-quaternion"});
+  EXPECT_EQ(linear["method"], "linear");
+  EXPECT_EQ(dq["method"], "dual-quaternion");
+  EXPECT_LT(jointRadius(linear), 1e-3) << "linear blending collapses the joint (the candy wrapper)";
+  EXPECT_GT(jointRadius(dq), 0.085) << "dual quaternions keep the 0.09 x 0.16 ellipse";
+  if (gpu::Gpu::available()) {
+    const auto gpu = pose("dq_gpu.json", {"--skinning", "dual-quaternion", "--gpu"});
+    const auto& a = dq["meshes"][0]["positions"];
+    const auto& b = gpu["meshes"][0]["positions"];
+    ASSERT_EQ(a.size(), b.size());
+    double worst = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(a[i][k].get<double>() - b[i][k].get<double>()));
+    EXPECT_LE(worst, 1e-5 * 2.0) << "CPU and GPU dual quaternions disagree";
+  }
+  expectOneErrorLine(run({kExe, "pose", arm, "--time", "1", "--skinning", "dual_quaternion"}), "--skinning");
 }
 
 TEST(Cli, PoseRefusesADirectoryAsOutput) {
