@@ -8,9 +8,14 @@
 //                            S = 0: the same meshes drawn static (RenderSettings::skinning =
 //                            false, no animation), the baseline. Real time, GPU work included
 //                            (Gpu::waitIdle after each frame).
+//   BM_Frame/C/1/dq:1        the skinned frame with SkinningMethod::dual_quaternion (issue 14):
+//                            palette + dual-quaternion palette jobs, half the palette bytes,
+//                            skinned.vert's SKINNING = 1 variant; compare with BM_Frame/C/1/dq:0
+//   BM_CpuDualQuatSkinning/V DualQuatSkinningJob, as BM_CpuSkinning
 // Counters of BM_Frame: anim_ms (updateScene), build_ms (SceneRenderer::build: world x palette
 // into the frame array), upload_ms (memcpy of the frame's palettes, the bytes uploadFrameData
-// copies into the mapped storage buffer), palette_share = (build + upload) / frame.
+// copies into the mapped storage buffer), palette_share = (build + upload) / frame,
+// palette_bytes (the frame's palette upload).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -22,6 +27,7 @@
 #include <vector>
 
 #include "ossa/core/memory.hpp"
+#include "ossa/anim/dual_quat_skinning_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
 #include "ossa/assets/importer.hpp"
 #include "ossa/collada/collada_importer.hpp"
@@ -30,6 +36,7 @@
 #include "ossa/render/camera.hpp"
 #include "ossa/render/model_resources.hpp"
 #include "ossa/render/scene_renderer.hpp"
+#include "ossa/render/skin_palette.hpp"
 
 namespace {
 
@@ -82,6 +89,50 @@ void BM_CpuSkinning(benchmark::State& state) {
 }
 BENCHMARK(BM_CpuSkinning)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
+void BM_CpuDualQuatSkinning(benchmark::State& state) {
+  const std::size_t n = std::size_t(state.range(0));
+  constexpr int kJoints = 64;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), w01(0.05f, 1.0f);
+  std::uniform_int_distribution<int> ji(0, kJoints - 1);
+  std::vector<DualQuat> palette(kJoints);
+  for (DualQuat& q : palette) {
+    const quat r = glm::normalize(quat(u(rng), u(rng), u(rng), u(rng)));
+    q = dualQuatFromRigid(toMatrix(Trs{vec3(u(rng), u(rng), u(rng)), r, vec3(1.0f)}));
+  }
+  std::vector<vec3> pos(n), nrm(n), out_p(n), out_n(n);
+  std::vector<u16vec4> joints(n);
+  std::vector<vec4> weights(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    pos[i] = vec3(u(rng), u(rng), u(rng));
+    nrm[i] = glm::normalize(vec3(u(rng), u(rng), u(rng)) + vec3(0, 0, 0.01f));
+    joints[i] = u16vec4(ji(rng), ji(rng), ji(rng), ji(rng));
+    vec4 w(w01(rng), w01(rng), w01(rng), w01(rng));
+    weights[i] = w / (w.x + w.y + w.z + w.w);
+  }
+  anim::DualQuatSkinningJob job;
+  job.palette = palette;
+  job.positions = pos;
+  job.normals = nrm;
+  job.joints = joints;
+  job.weights = weights;
+  job.out_positions = out_p;
+  job.out_normals = out_n;
+  for (auto _ : state) {
+    if (!job.run()) {
+      state.SkipWithError("DualQuatSkinningJob rejected the mesh");
+      return;
+    }
+    benchmark::DoNotOptimize(out_p.data());
+    benchmark::DoNotOptimize(out_n.data());
+    benchmark::ClobberMemory();
+  }
+  state.SetItemsProcessed(std::int64_t(n) * state.iterations());
+  state.counters["Mvertices_per_s"] =
+      benchmark::Counter(double(n) * double(state.iterations()) * 1e-6, benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CpuDualQuatSkinning)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
+
 /// One Gpu and one imported model for the whole run.
 struct Device {
   std::unique_ptr<gpu::Gpu> gpu;
@@ -132,6 +183,7 @@ void BM_Frame(benchmark::State& state) {
   }
   const int characters = int(state.range(0));
   const bool skinned = state.range(1) != 0;
+  const bool dq = state.range(2) != 0;
   World world;
   auto clip = dev.model->findClip("walk");
   if (!clip && !dev.model->clips.empty()) clip = dev.model->clips.front();
@@ -143,6 +195,7 @@ void BM_Frame(benchmark::State& state) {
     auto& p = world.get<AnimationPlayer>(root);
     if (p.clip) p.time = p.clip->start() + std::fmod(float(i) * 0.377f, p.clip->duration());
   }
+  if (dq) setSkinningMethod(world, SkinningMethod::dual_quaternion);
   updateScene(world, 0.0f);
   Aabb bounds = posedBounds(world);
   const Camera camera = Orbit::framing(bounds, 0.8f, 0.5f, 0.3f).camera();
@@ -193,10 +246,13 @@ void BM_Frame(benchmark::State& state) {
   state.counters["palette_share"] = frame_ns > 0 ? (build_ns + upload_ns) / frame_ns : 0.0;
   state.counters["vertices"] = double(dev.vertices) * characters;
   state.counters["palette_kb"] = double(renderer.paletteCount() * sizeof(mat4)) / 1024.0;
+  state.counters["palette_bytes"] = double(renderer.paletteCount() * sizeof(mat4));
 }
 BENCHMARK(BM_Frame)
-    ->ArgsProduct({{1, 16, 64}, {0, 1}})
-    ->ArgNames({"chars", "skinned"})
+    ->ArgsProduct({{1, 16, 64}, {0, 1}, {0}})
+    ->Args({16, 1, 1})
+    ->Args({64, 1, 1})
+    ->ArgNames({"chars", "skinned", "dq"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
