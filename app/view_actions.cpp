@@ -134,6 +134,8 @@ float nextSpeed(float speed, int dir) {
 void setSkinning(ViewState& s, SkinningMethod m) {
   s.skinning = m;
   setSkinningMethod(s.world, m);
+  std::printf("ossa: skinning %s\n", skinningMethodName(m));
+  std::fflush(stdout);
 }
 
 void onKeyPress(ViewState& s, int key, bool repeat) {

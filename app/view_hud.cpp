@@ -5,7 +5,6 @@
 #include <cfloat>
 #include <cstdio>
 
-#include "ossa/render/skin_palette.hpp"
 
 namespace ossa::app {
 
@@ -65,10 +64,8 @@ void drawHud(ViewState& s) {
     bool skeleton = s.settings.draw_skeleton;
     if (ImGui::Checkbox("skeleton", &skeleton)) s.settings.draw_skeleton = skeleton;
     bool dq = s.skinning == SkinningMethod::dual_quaternion;
-    if (ImGui::Checkbox("dual quaternions (D)", &dq))
+    if (ImGui::Checkbox("dual-quaternion skinning (D)", &dq))  // unchecked: linear
       setSkinning(s, dq ? SkinningMethod::dual_quaternion : SkinningMethod::linear);
-    ImGui::SameLine();
-    ImGui::TextDisabled("skinning: %s", skinningMethodName(s.skinning));
     float speed = s.speed;
     ImGui::SetNextItemWidth(-40.0f);
     if (ImGui::SliderFloat("speed", &speed, -2.0f, 4.0f, "%.2fx")) setSpeed(s, speed);

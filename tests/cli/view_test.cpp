@@ -246,6 +246,32 @@ TEST(ViewWindow, ScriptedSessionShowsCharacterHudAndClipChange) {
   EXPECT_GT(differingPixels(sa, sb), 500) << "the clip change shows (pose and HUD text)";
 }
 
+// Issue 14: D switches the skinning method live (stdout says so) and the
+// picture changes: the twisted arm, paused at 180 degrees of twist, loses its
+// candy wrapper.
+TEST(ViewWindow, DKeySwitchesToDualQuaternionSkinning) {
+  requireXTools(false);
+  if (!ossa::gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
+  const fs::path dir = outDir("skinning");
+  const fs::path shots = dir / "shots";
+  const std::string arm = std::string(OSSA_SOURCE_DIR) + "/tests/data/twisted_arm.dae";
+  std::ofstream(dir / "script.txt") << "1.3 key SPACE\n"  // paused in the clip's 180-degree hold (1..2 s)
+                                       "1.8 screenshot\n"
+                                       "2.2 key D\n"
+                                       "2.8 screenshot\n";
+  RunResult r = runOssa("view " + quote(arm) + " --size 480x480 --skinning linear --script " +
+                            quote((dir / "script.txt").string()) + " --exit-after 3.5 --screenshot-dir " +
+                            quote(shots.string()),
+                        dir, Screen::x);
+  ASSERT_EQ(r.status, 0) << "stderr:\n" << r.err << "stdout:\n" << r.out;
+  EXPECT_NE(r.out.find("ossa: skinning dual-quaternion"), std::string::npos) << r.out;
+  const fs::path a = shots / "ossa_screenshot_0000.png", b = shots / "ossa_screenshot_0001.png";
+  ASSERT_TRUE(fs::exists(a) && fs::exists(b)) << r.out;
+  const Shot sa = load(a), sb = load(b);
+  std::printf("view_test: skinning switch changed %d pixels\n", differingPixels(sa, sb));
+  EXPECT_GT(differingPixels(sa, sb), 300) << "the joint's shape and the HUD's method changed";
+}
+
 // Issue 7's viewer soak: 50 window resizes and a minimize/restore, then the
 // viewer still draws the character at the final size.
 TEST(ViewWindow, SurvivesFiftyResizesAndAMinimize) {
