@@ -10,6 +10,7 @@
 #include "ossa/anim/dual_quat_skinning_job.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/ecs/world.hpp"
+#include "ossa/render/camera.hpp"
 #include "ossa/render/scene_renderer.hpp"
 #include "ossa/render/skin_palette.hpp"
 #include "support/gpu_fixture.hpp"
@@ -152,7 +153,18 @@ TEST(DualQuatGpu, PaletteUploadIsHalfTheBytes) {
   ASSERT_FALSE(f.draws.empty());
   EXPECT_EQ(f.draws[0].palette_layout, gpu::PaletteLayout::dual_quaternions);
   EXPECT_EQ(f.draws.size(), 1u) << "instancing still merges the characters";
-  EXPECT_TRUE(gpu->renderOffscreen(f, 64, 64, nullptr).ok());
+  gpu::ImageRgba8 plain;
+  EXPECT_TRUE(gpu->renderOffscreen(f, 64, 64, &plain).ok());
+  // With shadows: the shadow pass's dual-quaternion variant as well.
+  RenderSettings shadowed;
+  shadowed.shadows = true;
+  gpu::ImageRgba8 image;
+  const Camera look = Orbit::framing(posedBounds(world)).camera();
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, look, 96, 96, &image, shadowed).ok());
+  int lit = 0;
+  for (int y = 0; y < image.height; ++y)
+    for (int x = 0; x < image.width; ++x) lit += image.at(x, y)[0] > 40 ? 1 : 0;
+  EXPECT_GT(lit, 200) << "the characters are drawn";
   test::expectNoValidationMessages(*gpu);
 }
 
