@@ -57,6 +57,7 @@ struct PoseArgs {
   double time = 0.0;
   std::string clip;
   bool gpu = false;
+  std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion
   std::string out;
   std::vector<std::string> clip_files;
   TextureArgs textures;
@@ -75,6 +76,7 @@ struct RenderArgs {
   std::vector<std::string> clip_files;
   bool validate = false;
   bool skeleton = false;
+  std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion
   TextureArgs textures;
   LookArgs look;
 };
@@ -90,6 +92,7 @@ struct ViewArgs {
   std::string screenshot_dir = ".";
   bool validate = false;
   std::string size = "1280x720";
+  std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion (D toggles)
   TextureArgs textures;
   LookArgs look;
 };

@@ -11,6 +11,7 @@
 
 #include "ossa/anim/playback.hpp"
 #include "ossa/anim/systems.hpp"
+#include "ossa/render/skin_palette.hpp"
 #include "view_state.hpp"
 
 namespace ossa::app {
@@ -130,6 +131,13 @@ float nextSpeed(float speed, int dir) {
   return sign * kLadder.front();
 }
 
+void setSkinning(ViewState& s, SkinningMethod m) {
+  s.skinning = m;
+  setSkinningMethod(s.world, m);
+  std::printf("ossa: skinning %s\n", skinningMethodName(m));
+  std::fflush(stdout);
+}
+
 void onKeyPress(ViewState& s, int key, bool repeat) {
   // Stepping follows the auto-repeat (hold to scrub); every other key acts once per press.
   if (key == GLFW_KEY_LEFT || key == GLFW_KEY_RIGHT) {
@@ -170,6 +178,9 @@ void onKeyPress(ViewState& s, int key, bool repeat) {
       break;
     case GLFW_KEY_G:
       s.settings.ground = !s.settings.ground;
+      break;
+    case GLFW_KEY_D:
+      setSkinning(s, s.skinning == SkinningMethod::linear ? SkinningMethod::dual_quaternion : SkinningMethod::linear);
       break;
     case GLFW_KEY_H:
       s.show_help = !s.show_help;
@@ -236,6 +247,7 @@ const std::vector<KeyBinding>& keyBindings() {
       {"K", "show the skeleton"},
       {"L", "shadows on / off"},
       {"G", "ground on / off"},
+      {"D", "linear / dual-quaternion skinning"},
       {"F12", "screenshot (PNG in --screenshot-dir)"},
       {"H or ?", "this help"},
       {"Esc or Q", "quit"},

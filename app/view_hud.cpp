@@ -5,6 +5,7 @@
 #include <cfloat>
 #include <cstdio>
 
+
 namespace ossa::app {
 
 namespace {
@@ -62,6 +63,9 @@ void drawHud(ViewState& s) {
     ImGui::SameLine();
     bool skeleton = s.settings.draw_skeleton;
     if (ImGui::Checkbox("skeleton", &skeleton)) s.settings.draw_skeleton = skeleton;
+    bool dq = s.skinning == SkinningMethod::dual_quaternion;
+    if (ImGui::Checkbox("dual-quaternion skinning (D)", &dq))  // unchecked: linear
+      setSkinning(s, dq ? SkinningMethod::dual_quaternion : SkinningMethod::linear);
     float speed = s.speed;
     ImGui::SetNextItemWidth(-40.0f);
     if (ImGui::SliderFloat("speed", &speed, -2.0f, 4.0f, "%.2fx")) setSpeed(s, speed);

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "ossa/render/camera.hpp"
+#include "ossa/render/skin_palette.hpp"
 
 namespace ossa {
 
@@ -36,9 +37,10 @@ void SceneRenderer::emitDraws(World& world, const RenderSettings& settings) {
     const mat4 w = t ? t->world : mat4(1.0f);
     const auto offset = static_cast<std::uint32_t>(palettes_.size());
     std::uint32_t joints = 1;
+    gpu::PaletteLayout layout = gpu::PaletteLayout::matrices;
     if (settings.skinning) {
-      joints = static_cast<std::uint32_t>(mesh.palette.size());
-      for (const mat4& p : mesh.palette) palettes_.push_back(w * p);
+      layout = appendGpuPalette(mesh, w, palettes_);
+      joints = static_cast<std::uint32_t>(palettes_.size()) - offset;
     } else {
       palettes_.push_back(w * mesh.data->skin.bind_shape);
     }
@@ -47,11 +49,13 @@ void SceneRenderer::emitDraws(World& world, const RenderSettings& settings) {
     const bool same = settings.instancing && !it.blend && last && last->mesh.id == it.mesh &&
                       last->texture.id == it.texture && last->joint_count == joints &&
                       last->base_color == mesh.base_color && last->shading == mesh.shading &&
+                      last->palette_layout == layout &&
                       last->palette_offset + last->joint_count * last->instance_count == offset;
     if (same) {
       ++last->instance_count;
     } else {
       draws_.push_back({mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning, mesh.shading});
+      draws_.back().palette_layout = layout;
     }
   }
 }
