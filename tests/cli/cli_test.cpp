@@ -173,6 +173,35 @@ TEST(Cli, InspectJsonShowsEachMaterialsModelAndParameters) {
   EXPECT_NE(h.out.find("constant"), std::string::npos) << h.out;
 }
 
+// The look flags: the defaults draw the ground (and its shadow), --ground off
+// --shadows off --msaa 1 does not; bad values are one error line and exit 1.
+TEST(Cli, RenderLookFlags) {
+  for (const char* bad : {"--msaa=3", "--shadows=maybe", "--ground=yes"}) {
+    auto dir = scratch("look_bad");
+    auto r = run({kExe, "render", kSample, "--out", dir.string(), bad});
+    EXPECT_EQ(r.status, 1) << bad;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << bad << ": " << r.err;
+    EXPECT_NE(r.err.find("ossa: error: --"), std::string::npos) << r.err;
+  }
+  if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
+  auto on = scratch("look_on"), off = scratch("look_off");
+  auto a = run({kExe, "render", kSample, "--out", on.string(), "--time", "0.3", "--size", "96x96", "--validate"});
+  ASSERT_EQ(a.status, 0) << a.err;
+  auto b = run({kExe, "render", kSample, "--out", off.string(), "--time", "0.3", "--size", "96x96", "--ground", "off",
+                "--shadows", "off", "--msaa", "1", "--validate"});
+  ASSERT_EQ(b.status, 0) << b.err;
+  auto with = loadImage(on / "frame_0000.png"), without = loadImage(off / "frame_0000.png");
+  ASSERT_TRUE(with && without);
+  // The bottom row: the ground by default, the clear colour without it.
+  auto grey = [](const ImageData& img) {
+    int n = 0;
+    for (int x = 0; x < img.width; ++x) n += img.rgba[(std::size_t(img.height - 1) * img.width + x) * 4 + 1] > 60;
+    return n;
+  };
+  EXPECT_GT(grey(*with), 48) << "no ground under the character by default";
+  EXPECT_EQ(grey(*without), 0) << "--ground off still drew a ground";
+}
+
 TEST(Cli, RenderWritesNonBlankFramesThatMove) {
   if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
   auto dir = scratch("render");
