@@ -24,10 +24,13 @@ struct ModelOptions {
   bool allow_outside_paths = false;
 };
 
-/// --max-texture-size and --max-texture-memory, on every command that imports.
+/// --max-texture-size, --max-texture-memory and --limits, on every command that imports.
 struct TextureArgs {
   int max_size = 4096;                 ///< pixels, longest side; 0: no limit
   std::uint64_t max_memory_mib = 1024;  ///< decoded textures per import; 0: no limit
+  std::string limits_file;             ///< --limits FILE (read by applyLimitsFile, app/limits.hpp)
+  ImportLimits limits;                 ///< from --limits, else the defaults
+  double render_seconds = 0.0;         ///< render's --timeout (or render_seconds of --limits); 0: none
   /// The ImportOptions these flags select (the rest at their defaults).
   ImportOptions importOptions() const;
 };
@@ -65,6 +68,7 @@ struct RenderArgs {
   std::vector<std::string> clip_files;
   bool validate = false;
   bool skeleton = false;
+  std::string thumbnail;  ///< --thumbnail FILE.png: one framed frame, a JSON line on stdout (app/thumbnail.cpp)
   TextureArgs textures;
 };
 int runRender(const RenderArgs& args);

@@ -9,7 +9,9 @@
 #include "ossa/anim/systems.hpp"
 #include "ossa/assets/image_io.hpp"
 #include "ossa/render/scene_renderer.hpp"
+#include "deadline_backstop.hpp"
 #include "scene_setup.hpp"
+#include "thumbnail.hpp"
 
 namespace ossa::app {
 
@@ -40,6 +42,10 @@ class Progress {
 }  // namespace
 
 int runRender(const RenderArgs& args) {
+  if (!args.thumbnail.empty()) return runThumbnail(args);
+  if (args.out.empty()) return fail("render needs --out DIR (frames) or --thumbnail FILE.png (see ossa --help)");
+  const Deadline deadline = Deadline::after(args.textures.render_seconds);
+  DeadlineBackstop backstop(args.textures.render_seconds, renderTimeoutMessage(args));
   auto size = parseSize(args.size);
   if (!size) return fail(size.error().message);
   const auto [w, h] = *size;
@@ -87,12 +93,15 @@ int runRender(const RenderArgs& args) {
   Progress progress(frames);
   const float dt = static_cast<float>(1.0 / args.fps);
   for (int f = 0; f < frames; ++f) {
+    if (deadline.expired()) return fail(renderTimeoutMessage(args));
     updateScene(world, f == 0 ? 0.0f : dt);
     if (auto st = renderer.renderOffscreen(gpu, world, cam, w, h, &img, settings); !st)
       return fail(describe(st.error()));
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d.png", f);
+    backstop.writing(out / name);
     if (auto st = writePng(out / name, img.width, img.height, img.pixels); !st) return fail(describe(st.error()));
+    backstop.writing({});
     progress.step(f + 1);
   }
   return args.validate ? failOnValidationMessages(gpu) : 0;

@@ -39,6 +39,7 @@ ImportOptions TextureArgs::importOptions() const {
   ImportOptions o;
   o.max_texture_size = max_size;
   o.max_texture_memory = max_memory_mib << 20;
+  o.limits = limits;
   return o;
 }
 

@@ -6,6 +6,7 @@
 #include <exception>
 
 #include "app.hpp"
+#include "limits.hpp"
 #include "ossa/assets/image_io.hpp"
 #include "ossa/core/log.hpp"
 #include "ossa/core/memory.hpp"
@@ -18,6 +19,18 @@ void addTextureOptions(CLI::App* cmd, ossa::app::TextureArgs& t) {
       ->check(CLI::Range(0, 16384));
   cmd->add_option("--max-texture-memory", t.max_memory_mib, "Decoded texture budget per model in MiB (default 1024, 0: no limit); textures past it are dropped")
       ->check(CLI::Range(std::uint64_t{0}, std::uint64_t{1} << 24));
+  cmd->add_option("--limits", t.limits_file, "JSON file of limits: file size, counts, seconds (docs/cli.md, \"Limits\")")
+      ->check(CLI::ExistingFile);
+}
+
+bool given(const CLI::App* cmd, const char* name) {
+  const CLI::Option* o = cmd->get_option_no_throw(name);
+  return o != nullptr && o->count() > 0;
+}
+
+/// Reads the --limits file of the command that runs (flags on the command line win).
+ossa::Status applyLimits(const CLI::App* cmd, ossa::app::TextureArgs& t) {
+  return ossa::app::applyLimitsFile(t, {given(cmd, "--max-texture-size"), given(cmd, "--max-texture-memory"), given(cmd, "--timeout")});
 }
 
 }  // namespace
@@ -56,7 +69,12 @@ int main(int argc, char** argv) {
   RenderArgs render;
   auto* r = app.add_subcommand("render", "Render PNG frames headless (offscreen on any Vulkan device)");
   r->add_option("model", render.model, "COLLADA file")->required()->check(CLI::ExistingPath);
-  r->add_option("--out", render.out, "Output folder (created if missing)")->required();
+  auto* out_opt = r->add_option("--out", render.out, "Output folder (created if missing)");
+  r->add_option("--thumbnail", render.thumbnail,
+                "Write one framed frame of the first clip, mid-clip, to this PNG and print a JSON line (default --size 256x256)")
+      ->excludes(out_opt);
+  r->add_option("--timeout", render.textures.render_seconds, "Give up after this many seconds (exit 1, no partial file; 0: none)")
+      ->check(CLI::Range(0.0, 1e9));
   r->add_option("--frames", render.frames, "Number of frames")->check(CLI::Range(1, 1000000));
   r->add_option("--fps", render.fps, "Frames per second of animation time")->check(CLI::Range(0.001, 10000.0));
   r->add_option("--size", render.size, "Image size WxH");
@@ -102,6 +120,14 @@ int main(int argc, char** argv) {
     return 1;
   }
   if (verbose) ossa::log::setLevel(ossa::log::Level::debug);
+  const struct {
+    CLI::App* cmd;
+    TextureArgs* args;
+  } importing[] = {{v, &view.textures}, {r, &render.textures}, {i, &inspect_textures}, {p, &pose.textures}};
+  for (const auto& c : importing)
+    if (*c.cmd)
+      if (auto st = applyLimits(c.cmd, *c.args); !st) return fail(st.error().message);
+  if (*r && !render.thumbnail.empty() && !given(r, "--size")) render.size = "256x256";
   try {
     if (*v) return runView(view);
     if (*r) return runRender(render);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cstdio>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
@@ -51,7 +52,24 @@ Result<std::string> readHead(const std::filesystem::path& path, std::size_t max)
   return head;
 }
 
+/// Refuses a file over `max` bytes (0: no limit) before anything reads it.
+Status checkFileSize(const std::filesystem::path& path, std::uint64_t max) {
+  if (max == 0) return {};
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  if (ec || size <= max) return {};  // a missing or special file is find()'s error
+  return fileError(Errc::limit,
+                   "the file has " + std::to_string(size) + " bytes, over the limit max_file_bytes = " + std::to_string(max),
+                   path);
+}
+
 }  // namespace
+
+Error importTimeError(const std::filesystem::path& path, double seconds) {
+  char value[32];
+  std::snprintf(value, sizeof value, "%g", seconds);
+  return fileError(Errc::limit, std::string("the import took longer than the limit import_seconds = ") + value + " s", path);
+}
 
 struct ImporterRegistry::Impl {
   // Declared first so that it is destroyed last: importers from a module must
@@ -128,6 +146,8 @@ Result<const Importer*> ImporterRegistry::find(const std::filesystem::path& path
 }
 
 Result<ModelAsset> ImporterRegistry::import(const std::filesystem::path& path, const ImportOptions& options) const {
+  const Deadline deadline = Deadline::after(options.limits.import_seconds);
+  OSSA_TRY(checkFileSize(path, options.limits.max_file_bytes));
   auto importer = find(path);
   if (!importer) return importer.error();
   auto asset = (*importer)->import(path, options);
@@ -135,6 +155,11 @@ Result<ModelAsset> ImporterRegistry::import(const std::filesystem::path& path, c
     if (asset.error().file.empty()) asset.error().file = path.string();
     return asset.error();
   }
+  if (Status st = checkImportLimits(*asset, options.limits); !st) {
+    st.error().file = path.string();
+    return st.error();
+  }
+  if (deadline.expired()) return importTimeError(path, options.limits.import_seconds);
   if (asset->format.empty()) asset->format = std::string((*importer)->name());
   if (asset->path.empty()) asset->path = path;
   return asset;

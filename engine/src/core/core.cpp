@@ -22,6 +22,7 @@ const char* errcName(Errc code) {
     case Errc::vulkan: return "vulkan";
     case Errc::out_of_memory: return "out_of_memory";
     case Errc::device_lost: return "device_lost";
+    case Errc::limit: return "limit";
   }
   return "unknown";
 }

@@ -39,6 +39,11 @@ void smallStableSort(std::vector<T>& v, Less less) {
   }
 }
 
+Error withFile(const Doc& doc, Error e) {
+  e.file = doc.file.string();
+  return e;
+}
+
 mat4 affine(mat4 m) { return glm::row(m, 3, vec4(0, 0, 0, 1)); }
 
 void readAsset(Doc& doc, ModelAsset& asset) {
@@ -141,6 +146,7 @@ Result<ModelAsset> importDocument(Doc& doc) {
   readAsset(doc, asset);
   auto materials = readMaterials(doc, asset);
 
+  if (doc.deadline.expired()) return importTimeError(doc.file, doc.options->limits.import_seconds);
   auto sceneR = buildScene(doc);
   if (!sceneR) return sceneR.error();
   Scene& scene = *sceneR;
@@ -175,14 +181,25 @@ Result<ModelAsset> importDocument(Doc& doc) {
   std::vector<bool> named(n, false);
 
   JointResolver resolver(scene);
-  // Instancing can multiply geometry: bound the output by what a sane model holds.
+  // Instancing can multiply geometry: bound the output by what a sane model holds,
+  // and by the caller's limits, as soon as each instance is built.
   constexpr std::size_t kMaxTotalVertices = 64'000'000;
-  std::size_t totalVertices = 0;
+  const ImportLimits& limits = doc.options->limits;
+  std::size_t totalVertices = 0, vertices = 0, triangles = 0;
   auto account = [&](const std::vector<GeometryPart>& parts, pugi::xml_node where) -> Status {
-    for (const GeometryPart& p : parts) totalVertices += p.mesh.positions.size() + p.mesh.indices.size() / 3;
+    for (const GeometryPart& p : parts) {
+      vertices += p.mesh.positions.size();
+      triangles += p.mesh.indices.size() / 3;
+    }
+    totalVertices = vertices + triangles;
     if (totalVertices > kMaxTotalVertices)
       return doc.error(where, Errc::invalid_data,
                        "the scene instantiates more than " + std::to_string(kMaxTotalVertices) + " vertices and triangles in all");
+    if (limits.max_vertices > 0 && vertices > limits.max_vertices)
+      return withFile(doc, limitError("vertices (so far)", vertices, "max_vertices", limits.max_vertices));
+    if (limits.max_triangles > 0 && triangles > limits.max_triangles)
+      return withFile(doc, limitError("triangles (so far)", triangles, "max_triangles", limits.max_triangles));
+    if (doc.deadline.expired()) return importTimeError(doc.file, limits.import_seconds);
     return {};
   };
   for (const SceneInstance& inst : scene.instances) {
@@ -332,7 +349,9 @@ Result<ModelAsset> importDocument(Doc& doc) {
     }
   }
 
+  if (doc.deadline.expired()) return importTimeError(doc.file, limits.import_seconds);
   OSSA_TRY(readAnimations(doc, scene, sk, asset));
+  if (doc.deadline.expired()) return importTimeError(doc.file, limits.import_seconds);
   asset.warnings = std::move(doc.warnings);
   if (Status v = asset.validate(); !v) {
     Error e = v.error();
@@ -350,6 +369,7 @@ Result<ModelAsset> ColladaImporter::import(const std::filesystem::path& path, co
   collada::Doc doc;
   doc.file = path;
   doc.options = &options;
+  doc.deadline = Deadline::after(options.limits.import_seconds);
   OSSA_TRY(collada::loadDocument(doc));
   return collada::importDocument(doc);
 }

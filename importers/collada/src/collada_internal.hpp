@@ -131,6 +131,7 @@ struct Doc {
   pugi::xml_document xml;
   pugi::xml_node root;                 ///< <COLLADA>
   const ImportOptions* options = nullptr;
+  Deadline deadline;                   ///< options->limits.import_seconds from the start of the import
   std::vector<std::string> warnings;
   /// Every element with an id (the first one wins), in document order, and an
   /// open-addressing index into it (power-of-two size, kept at most half full).

@@ -2,6 +2,8 @@
 // The importer plugin interface and the registry that picks a plugin for a
 // file. The engine never includes an importer's header: the app or a test
 // registers the plugins it wants, or loads them as modules at run time.
+#include <chrono>
+#include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -13,6 +15,45 @@
 
 namespace ossa {
 
+/// What one import may cost: limits a service that imports untrusted files sets
+/// (`ossa --limits FILE`, docs/cli.md "Limits"). 0 means no limit. The defaults
+/// are far above any real character and only stop absurd files.
+struct ImportLimits {
+  std::uint64_t max_file_bytes = 1ull << 30;  ///< size of the model file, checked before it is read
+  std::uint64_t max_vertices = 32'000'000;    ///< vertices of all meshes
+  std::uint64_t max_triangles = 32'000'000;   ///< triangles of all meshes
+  std::uint64_t max_joints = 65'535;          ///< skeleton nodes that a skin names as a joint
+  std::uint64_t max_clips = 10'000;           ///< animation clips
+  std::uint64_t max_keys = 64'000'000;        ///< keyframes of all tracks (each time of a T, R or S track)
+  double import_seconds = 0.0;                ///< wall-clock time of one import (0: no limit)
+};
+
+/// Checks an imported asset against the count limits; the first one exceeded
+/// is an Errc::limit error "the model has N vertices, over the limit max_vertices = M".
+/// The registry calls it after every import, whatever the plugin checked itself.
+Status checkImportLimits(const ModelAsset& asset, const ImportLimits& limits);
+/// The error for a count over a limit, as checkImportLimits words it.
+Error limitError(std::string_view what, std::uint64_t count, std::string_view limit, std::uint64_t value);
+
+/// A cooperative deadline: importers and loops ask expired() at safe points and
+/// return an error; nothing is interrupted. Default-constructed: never expires.
+class Deadline {
+ public:
+  using Clock = std::chrono::steady_clock;
+  Deadline() = default;
+  /// Expires `seconds` from now (<= 0: never).
+  static Deadline after(double seconds);
+  bool expired() const { return limited_ && Clock::now() >= at_; }
+  bool limited() const { return limited_; }
+
+ private:
+  Clock::time_point at_{};
+  bool limited_ = false;
+};
+
+/// The error of an import past ImportLimits::import_seconds (for importers that check a Deadline).
+Error importTimeError(const std::filesystem::path& path, double seconds);
+
 /// Options every importer honours.
 struct ImportOptions {
   bool load_images = true;           ///< decode textures (false: only resolve paths)
@@ -21,6 +62,7 @@ struct ImportOptions {
   std::uint64_t max_image_pixels = 16384ull * 16384ull;  ///< larger images are refused before allocation
   int max_texture_size = 4096;  ///< a texture with a longer side is downscaled while decoded (0: no limit)
   std::uint64_t max_texture_memory = 1ull << 30;  ///< decoded RGBA8 bytes per import; images past it are dropped (0: no limit)
+  ImportLimits limits;  ///< counts, file size and time (see ImportLimits)
 };
 
 /// One file format. Implementations are stateless: import() keeps all parse
@@ -41,7 +83,7 @@ class Importer {
 /// The C entry point a plugin module exports (extern "C", see docs/plugins.md).
 /// Returns a heap-allocated importer whose ownership passes to the caller, or
 /// nullptr. `abi` is kImporterAbi of the host; a plugin built for another ABI returns nullptr.
-inline constexpr int kImporterAbi = 1;
+inline constexpr int kImporterAbi = 2;  ///< 2: ImportOptions::limits
 using CreateImporterFn = Importer* (*)(int abi);
 inline constexpr const char* kCreateImporterSymbol = "ossa_create_importer";
 
@@ -62,7 +104,9 @@ class ImporterRegistry {
   std::vector<const Importer*> importers() const;
   /// The plugin for this file (sniffing its first 4 KiB), or a not_found / io error.
   Result<const Importer*> find(const std::filesystem::path& path) const;
-  /// find() then import(). Checks that the path is a readable regular file first.
+  /// find() then import(). Checks that the path is a readable regular file no
+  /// larger than options.limits.max_file_bytes first, and the result against
+  /// the count and time limits (checkImportLimits).
   Result<ModelAsset> import(const std::filesystem::path& path, const ImportOptions& options = {}) const;
 
  private:

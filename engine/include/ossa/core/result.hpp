@@ -23,6 +23,7 @@ enum class Errc : std::uint8_t {
   vulkan,            ///< a Vulkan call failed; Error::vk_result holds the VkResult
   out_of_memory,     ///< host or device allocation failed
   device_lost,       ///< VK_ERROR_DEVICE_LOST
+  limit,             ///< over a limit the caller set (ImportLimits, a deadline)
 };
 
 const char* errcName(Errc code);
