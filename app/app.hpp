@@ -83,6 +83,7 @@ struct ViewArgs {
   std::string screenshot_dir = ".";
   bool validate = false;
   std::string size = "1280x720";
+  bool watch = false;  ///< --watch: re-import a shown file when it changes on disk
   TextureArgs textures;
 };
 int runView(const ViewArgs& args);

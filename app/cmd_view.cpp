@@ -17,6 +17,7 @@
 #include "ossa/core/log.hpp"
 #include "scene_setup.hpp"
 #include "view_hud.hpp"
+#include "view_reload.hpp"
 #include "view_script.hpp"
 #include "view_state.hpp"
 #include "window_deadline.hpp"
@@ -24,6 +25,9 @@
 namespace ossa::app {
 
 namespace {
+
+/// How often --watch looks at the shown files' modification times.
+constexpr double kWatchSeconds = 0.25;
 
 /// What the window callbacks and the per-frame polling share.
 struct Input {
@@ -36,6 +40,7 @@ struct Input {
     double until;
   };
   std::vector<Hold> holds;  ///< keys held by the script
+  std::vector<std::string> dropped;  ///< files dropped on the window (or by the script), loaded by the frame loop
 
   bool held(GLFWwindow* w, int key, double now) const {
     if (glfwGetKey(w, key) == GLFW_PRESS) return true;
@@ -74,6 +79,9 @@ void scrollCallback(GLFWwindow* w, double dx, double dy) {
   o.distance = std::clamp(o.distance * std::pow(0.85f, float(dy)), 0.01f, 1.0e4f);
 }
 
+void dropCallback(GLFWwindow* w, int count, const char** paths) {
+  for (int i = 0; i < count; ++i) inputOf(w).dropped.emplace_back(paths[i]);
+}
 void focusCallback(GLFWwindow* w, int focused) { ImGui_ImplGlfw_WindowFocusCallback(w, focused); }
 void cursorEnterCallback(GLFWwindow* w, int entered) { ImGui_ImplGlfw_CursorEnterCallback(w, entered); }
 
@@ -146,6 +154,9 @@ void fireScript(GLFWwindow* w, Input& in, const ScriptEvent& e, double now) {
       break;
     case ScriptEvent::Kind::restore:
       callWithDeadline("restoring the window", kWindowSystemDeadlineSeconds, [w] { glfwRestoreWindow(w); });
+      break;
+    case ScriptEvent::Kind::drop:
+      in.dropped.insert(in.dropped.end(), e.files.begin(), e.files.end());
       break;
   }
 }
@@ -234,37 +245,15 @@ Result<std::unique_ptr<gpu::Gpu>> createWindowGpu(const ViewArgs& args, GLFWwind
   return gpu::Gpu::create(go);
 }
 
-/// Imports every model, picks each one's first clip and spawns the grid.
-Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s) {
-  std::vector<std::shared_ptr<const AnimationClip>> first_clips;
-  for (const std::string& path : args.models) {
-    auto model = loadResources(path, args.clip_files, &gpu, &s.warnings, args.textures.importOptions());
-    if (!model) return model.error();
-    // --clip names the first model's clip; the others start with their first.
-    auto clip = pickClip(**model, s.models.empty() ? args.clip : std::string());
-    if (!clip) return makeError(clip.error().code, path + ": " + clip.error().message);
-    s.models.push_back(*model);
-    s.model_names.push_back(std::filesystem::path(path).filename().string());
-    first_clips.push_back(*clip);
-  }
-  // Other models play the clip of the same name as the first when they have one.
-  for (std::size_t i = 1; i < s.models.size(); ++i)
-    if (first_clips[0])
-      if (auto same = s.models[i]->findClip(first_clips[0]->name())) first_clips[i] = same;
-  if (first_clips[0]) s.clip = s.models[0]->clipIndex(first_clips[0]->name());
-
-  SpawnedGrid grid = spawnGrid(s.world, s.models, first_clips, args.instances);
-  for (std::size_t i = 0; i < grid.roots.size(); ++i) {
-    ViewCharacter c;
-    c.root = grid.roots[i];
-    c.model = i / std::size_t(args.instances);
-    const auto& p = s.world.get<AnimationPlayer>(c.root);
-    c.time_offset = p.clip ? p.time - p.clip->start() : 0.0f;
-    s.characters.push_back(c);
-  }
-  s.bounds = grid.bounds;
-  s.home = s.orbit = Orbit::framing(grid.bounds);
-  return {};
+/// Imports every model, picks each one's first clip and spawns the grid (view_reload.cpp).
+Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s, ViewSource& src) {
+  src.models = args.models;
+  src.clip_files = args.clip_files;
+  src.clip = args.clip;
+  src.instances = args.instances;
+  src.options = args.textures.importOptions();
+  src.gpu = &gpu;
+  return loadView(src, s, false);
 }
 
 /// Dear ImGui (context, GLFW and Vulkan backends) and the input callbacks.
@@ -287,6 +276,7 @@ Status initHudAndInput(GLFWwindow* win, gpu::Gpu& gpu, ImGuiSession& imgui, Inpu
   glfwSetScrollCallback(win, scrollCallback);
   glfwSetWindowFocusCallback(win, focusCallback);
   glfwSetCursorEnterCallback(win, cursorEnterCallback);
+  glfwSetDropCallback(win, dropCallback);
   glfwGetCursorPos(win, &input.cursor_x, &input.cursor_y);
   return {};
 }
@@ -307,19 +297,28 @@ bool skipWhileMinimized(GLFWwindow* win, bool& minimized, int& fw, int& fh) {
 
 /// The frame loop: script events, HUD, animation, drawing, screenshots.
 int runFrames(const ViewArgs& args, const std::vector<ScriptEvent>& script, GLFWwindow* win, gpu::Gpu& gpu,
-              ViewState& s, Input& input) {
+              ViewState& s, Input& input, ViewSource& src) {
   SceneRenderer renderer;
   std::size_t next_event = 0;
   const double t0 = glfwGetTime();
   double last = 0.0;
   bool first_frame = true;
   bool minimized = false;
+  double next_watch = 0.0;
   while (!glfwWindowShouldClose(win) && !s.quit) {
     glfwPollEvents();
     const double now = glfwGetTime() - t0;
     while (next_event < script.size() && script[next_event].at <= now) fireScript(win, input, script[next_event++], now);
     std::erase_if(input.holds, [&](const Input::Hold& h) { return h.until <= now; });
     if (args.exit_after > 0.0 && now >= args.exit_after) break;
+    if (!input.dropped.empty()) {
+      dropFiles(src, s, input.dropped);
+      input.dropped.clear();
+    }
+    if (args.watch && now >= next_watch) {
+      next_watch = now + kWatchSeconds;
+      reloadIfChanged(src, s);
+    }
     const float dt = static_cast<float>(std::min(now - last, 0.25));
     last = now;
 
@@ -379,11 +378,12 @@ int runView(const ViewArgs& args) {
   ViewState s;
   ImGuiSession imgui;
   s.screenshot_dir = args.screenshot_dir;
-  if (auto st = loadScene(args, gpu, s); !st) return fail(describe(st.error()));
+  ViewSource src;
+  if (auto st = loadScene(args, gpu, s, src); !st) return fail(describe(st.error()));
   Input input;
   input.state = &s;
   if (auto st = initHudAndInput(win, gpu, imgui, input); !st) return fail(describe(st.error()));
-  return runFrames(args, script, win, gpu, s, input);
+  return runFrames(args, script, win, gpu, s, input, src);
 }
 
 }  // namespace ossa::app

@@ -59,11 +59,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fifo", "mailbox", "immediate"}));
   v->add_option("--instances", view.instances, "Characters per model, on a grid")->check(CLI::Range(1, 4096));
   v->add_option("--size", view.size, "Window size WxH");
-  v->add_option("--script", view.script, "Timed input events: lines 'SECONDS key NAME' or 'SECONDS screenshot'")
+  v->add_option("--script", view.script, "Timed input events: lines 'SECONDS key NAME', 'SECONDS screenshot', 'SECONDS drop FILE...' (docs/viewer.md)")
       ->check(CLI::ExistingFile);
   v->add_option("--exit-after", view.exit_after, "Close the window after this many seconds")->check(CLI::Range(0.0, 1e6));
   v->add_option("--screenshot-dir", view.screenshot_dir, "Folder for F12 screenshots");
   v->add_flag("--validate", view.validate, "Enable the Vulkan validation layer");
+  v->add_flag("--watch", view.watch, "Re-import a shown file when it changes on disk (camera and clip time kept)");
   addTextureOptions(v, view.textures);
 
   RenderArgs render;

@@ -1,5 +1,7 @@
 #include "view_hud.hpp"
 
+#include "view_reload.hpp"
+
 #include <imgui.h>
 
 #include <cfloat>
@@ -29,6 +31,29 @@ void drawHelp(ViewState& s) {
   }
   ImGui::TextDisabled("Keys are named by their US position (W is Z on AZERTY).");
   ImGui::End();
+}
+
+/// The last failed re-import, the materials and the import warnings (each once, with its count).
+void drawImportLists(const ViewState& s) {
+  if (!s.reload_error.empty()) {
+    ImGui::Separator();
+    ImGui::PushTextWrapPos(0.0f);
+    ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.35f, 1.0f), "%s (the last good scene stays)", s.reload_error.c_str());
+    ImGui::PopTextWrapPos();
+  }
+  if (!s.materials.empty()) {
+    ImGui::Separator();
+    if (ImGui::CollapsingHeader(("Materials (" + std::to_string(s.materials.size()) + ")").c_str()))
+      for (const std::string& m : s.materials) ImGui::BulletText("%s", m.c_str());
+  }
+  if (s.warnings.empty()) return;
+  ImGui::Separator();
+  const auto groups = groupWarnings(s.warnings);
+  if (ImGui::CollapsingHeader(("Import warnings (" + std::to_string(s.warnings.size()) + ")").c_str())) {
+    ImGui::PushTextWrapPos(0.0f);
+    for (const auto& [w, n] : groups) ImGui::BulletText("%dx  %s", n, w.c_str());
+    ImGui::PopTextWrapPos();
+  }
 }
 
 }  // namespace
@@ -83,14 +108,7 @@ void drawHud(ViewState& s) {
       ImGui::TextDisabled("no clips: rest pose");
     }
 
-    if (!s.warnings.empty()) {
-      ImGui::Separator();
-      if (ImGui::CollapsingHeader(("Import warnings (" + std::to_string(s.warnings.size()) + ")").c_str())) {
-        ImGui::PushTextWrapPos(0.0f);
-        for (const std::string& w : s.warnings) ImGui::BulletText("%s", w.c_str());
-        ImGui::PopTextWrapPos();
-      }
-    }
+    drawImportLists(s);
     ImGui::Separator();
     ImGui::TextDisabled("H or ? for the keys");
   }

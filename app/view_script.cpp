@@ -58,8 +58,12 @@ Result<std::vector<ScriptEvent>> readScript(const std::string& path) {
       e.kind = ScriptEvent::Kind::minimize;
     } else if (verb == "restore") {
       e.kind = ScriptEvent::Kind::restore;
+    } else if (verb == "drop") {
+      e.kind = ScriptEvent::Kind::drop;
+      for (std::string f; ss >> f;) e.files.push_back(f);
+      if (e.files.empty()) return bad("drop needs one or more files");
     } else {
-      return bad("unknown event '" + verb + "' (key, hold, char, screenshot, resize, minimize, restore)");
+      return bad("unknown event '" + verb + "' (key, hold, char, screenshot, resize, minimize, restore, drop)");
     }
     std::string extra;
     if (ss >> extra) return bad("unexpected '" + extra + "'");

@@ -7,6 +7,7 @@
 //   SECONDS screenshot       same as F12
 //   SECONDS resize W H       window size in screen coordinates
 //   SECONDS minimize | restore
+//   SECONDS drop FILE...     files dropped on the window (no spaces in the names)
 // Blank lines and lines starting with # are ignored.
 #include <string>
 #include <vector>
@@ -16,13 +17,14 @@
 namespace ossa::app {
 
 struct ScriptEvent {
-  enum class Kind { key, hold, character, screenshot, resize, minimize, restore };
+  enum class Kind { key, hold, character, screenshot, resize, minimize, restore, drop };
   double at = 0.0;        ///< seconds since the viewer started
   Kind kind = Kind::key;
   int key = -1;           ///< GLFW key code (key, hold)
   unsigned character = 0; ///< codepoint (character)
   double duration = 0.0;  ///< seconds (hold)
   int width = 0, height = 0;  ///< resize
+  std::vector<std::string> files;  ///< drop
   int line = 0;           ///< in the script file, for messages
 };
 

@@ -40,6 +40,8 @@ struct ViewState {
   bool quit = false;
   std::filesystem::path screenshot_dir = ".";
   std::vector<std::string> warnings;  ///< from the import, shown in the HUD
+  std::vector<std::string> materials;  ///< "model: material (texture)", for the HUD
+  std::string reload_error;            ///< the last failed re-import or drop, shown in the HUD (empty: none)
   float frame_ms = 0.0f;              ///< smoothed wall time per frame
 };
 

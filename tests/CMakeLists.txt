@@ -38,6 +38,11 @@ if(OSSA_BUILD_APP)
     target_link_libraries(ossa_test_stuck_wm PRIVATE X11::X11)
     ossa_warnings(ossa_test_stuck_wm)
     add_dependencies(test_cli ossa_test_stuck_wm)
+    # The viewer's drop/--watch logic runs in the test itself (view_reload_test.cpp), CPU only.
+    target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app/view_reload.cpp ${PROJECT_SOURCE_DIR}/app/view_actions.cpp
+                   ${PROJECT_SOURCE_DIR}/app/common.cpp ${PROJECT_SOURCE_DIR}/app/scene_setup.cpp)
+    target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
+    target_link_libraries(test_cli PRIVATE glfw)
     target_compile_definitions(test_cli PRIVATE OSSA_EXE="$<TARGET_FILE:ossa>"
       OSSA_X_SESSION="${CMAKE_CURRENT_SOURCE_DIR}/support/x-session.sh"
       OSSA_STUCK_WM="$<TARGET_FILE:ossa_test_stuck_wm>")

@@ -1,0 +1,153 @@
+// The viewer's drop and --watch logic (app/view_reload.cpp) driven without a
+// window: CPU-only models (gpu == nullptr), the same functions the frame loop calls.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "assets/temp_dir.hpp"
+#include "view_reload.hpp"
+
+namespace ossa::app {
+namespace {
+
+namespace fs = std::filesystem;
+const fs::path kAssets = fs::path(OSSA_SOURCE_DIR) / "assets";
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+/// Writes `text` to `p` with a modification time later than the one it had.
+void rewrite(const fs::path& p, const std::string& text) {
+  std::error_code ec;
+  const auto before = fs::last_write_time(p, ec);
+  std::ofstream(p, std::ios::binary | std::ios::trunc) << text;
+  if (!ec) fs::last_write_time(p, before + std::chrono::seconds(2));
+}
+
+/// The sample with its geometry, skin and mesh instance cut out: clips only.
+std::string clipsOnly() {
+  std::string t = slurp(kAssets / "character.dae");
+  for (const char* tag : {"library_geometries", "library_controllers", "instance_controller"}) {
+    const auto a = t.find(std::string("<") + tag), b = t.find(std::string("</") + tag + ">");
+    if (a != std::string::npos && b != std::string::npos) t.erase(a, b + std::string(tag).size() + 3 - a);
+  }
+  return t;
+}
+
+struct Fixture {
+  test::TempDir dir;
+  fs::path model;
+  ViewSource src;
+  ViewState s;
+  Fixture() {
+    model = dir / "character.dae";
+    fs::copy_file(kAssets / "character.dae", model);
+    fs::copy_file(kAssets / "character.png", dir / "character.png");
+    src.models = {model.string()};
+    EXPECT_TRUE(loadView(src, s, false).ok());
+  }
+};
+
+TEST(ViewReload, FirstLoadShowsTheModelItsMaterialsAndStamps) {
+  Fixture f;
+  ASSERT_EQ(f.s.models.size(), 1u);
+  EXPECT_EQ(f.s.model_names, std::vector<std::string>{"character.dae"});
+  ASSERT_EQ(f.s.materials.size(), 1u);
+  EXPECT_NE(f.s.materials[0].find("character.png"), std::string::npos) << f.s.materials[0];
+  EXPECT_EQ(f.s.characters.size(), 1u);
+  ASSERT_NE(currentClip(f.s), nullptr);
+  EXPECT_EQ(currentClip(f.s)->name(), "idle");
+  EXPECT_FALSE(shownFilesChanged(f.src));
+  EXPECT_FALSE(reloadIfChanged(f.src, f.s));
+}
+
+TEST(ViewReload, ChangedFileIsReimportedKeepingCameraClipAndTime) {
+  Fixture f;
+  f.s.orbit.yaw = 1.23f;
+  f.s.orbit.distance = 7.5f;
+  selectClip(f.s, 2);  // wave, 4 .. 6 s
+  setPlaying(f.s, false);
+  setTime(f.s, 5.25f);
+  const auto before = f.s.models[0];
+  rewrite(f.model, slurp(f.model));
+  EXPECT_TRUE(shownFilesChanged(f.src));
+  ASSERT_TRUE(reloadIfChanged(f.src, f.s));
+  EXPECT_NE(f.s.models[0], before) << "a new import";
+  EXPECT_FLOAT_EQ(f.s.orbit.yaw, 1.23f);
+  EXPECT_FLOAT_EQ(f.s.orbit.distance, 7.5f);
+  ASSERT_NE(currentClip(f.s), nullptr);
+  EXPECT_EQ(currentClip(f.s)->name(), "wave");
+  EXPECT_FLOAT_EQ(currentTime(f.s), 5.25f);
+  EXPECT_FALSE(f.s.playing);
+  EXPECT_TRUE(f.s.reload_error.empty());
+  EXPECT_FALSE(reloadIfChanged(f.src, f.s)) << "once per change";
+}
+
+TEST(ViewReload, BrokenReimportKeepsTheLastGoodModelAndSaysWhy) {
+  Fixture f;
+  const auto good = f.s.models[0];
+  const std::string text = slurp(f.model);
+  rewrite(f.model, text.substr(0, text.size() / 2));
+  EXPECT_FALSE(reloadIfChanged(f.src, f.s));
+  EXPECT_EQ(f.s.models[0], good);
+  EXPECT_EQ(f.s.characters.size(), 1u);
+  EXPECT_NE(f.s.reload_error.find("character.dae"), std::string::npos) << f.s.reload_error;
+  EXPECT_FALSE(reloadIfChanged(f.src, f.s)) << "not retried until the file changes again";
+  rewrite(f.model, text);
+  EXPECT_TRUE(reloadIfChanged(f.src, f.s));
+  EXPECT_TRUE(f.s.reload_error.empty());
+}
+
+TEST(ViewReload, DroppedModelsReplaceTheScene) {
+  Fixture f;
+  f.s.orbit.yaw = 2.0f;
+  const fs::path other = f.dir / "poly.dae";
+  fs::copy_file(kAssets / "character_polylist.dae", other);
+  ASSERT_TRUE(dropFiles(f.src, f.s, {other.string(), f.model.string()}));
+  EXPECT_EQ(f.s.model_names, (std::vector<std::string>{"poly.dae", "character.dae"}));
+  EXPECT_EQ(f.s.characters.size(), 2u);
+  EXPECT_FLOAT_EQ(f.s.orbit.yaw, f.s.home.yaw) << "a new scene is framed anew";
+  EXPECT_EQ(f.src.models.size(), 2u);
+  // Both are watched now.
+  rewrite(other, slurp(other));
+  EXPECT_TRUE(reloadIfChanged(f.src, f.s));
+}
+
+TEST(ViewReload, DroppedClipFileAddsClipsToMatchingCharacters) {
+  Fixture f;
+  const fs::path clips = f.dir / "more_clips.dae";
+  std::ofstream(clips) << clipsOnly();
+  f.s.orbit.yaw = 0.4f;
+  ASSERT_TRUE(dropFiles(f.src, f.s, {clips.string()}));
+  EXPECT_EQ(f.s.model_names, std::vector<std::string>{"character.dae"}) << "the model stays";
+  EXPECT_EQ(f.s.models[0]->clips.size(), 6u) << "3 of its own and 3 from the clip file";
+  EXPECT_FLOAT_EQ(f.s.orbit.yaw, 0.4f) << "the view is kept";
+  EXPECT_EQ(f.src.clip_files, std::vector<std::string>{clips.string()});
+}
+
+TEST(ViewReload, FailedDropKeepsTheScene) {
+  Fixture f;
+  const auto good = f.s.models[0];
+  const fs::path broken = f.dir / "broken.dae";
+  std::ofstream(broken) << "<COLLADA><library_geometries>";
+  EXPECT_FALSE(dropFiles(f.src, f.s, {broken.string()}));
+  EXPECT_EQ(f.s.models[0], good);
+  EXPECT_NE(f.s.reload_error.find("broken.dae"), std::string::npos) << f.s.reload_error;
+  EXPECT_EQ(f.src.models, std::vector<std::string>{f.model.string()});
+}
+
+TEST(ViewReload, WarningsAreGroupedWithTheirCounts) {
+  const auto g = groupWarnings({"a", "b", "a", "c", "a", "b"});
+  ASSERT_EQ(g.size(), 3u);
+  EXPECT_EQ(g[0], (std::pair<std::string, int>{"a", 3}));
+  EXPECT_EQ(g[1], (std::pair<std::string, int>{"b", 2}));
+  EXPECT_EQ(g[2], (std::pair<std::string, int>{"c", 1}));
+}
+
+}  // namespace
+}  // namespace ossa::app
