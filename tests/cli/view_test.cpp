@@ -11,7 +11,9 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
+#include <chrono>
 
 #include "ossa/assets/image_io.hpp"
 #include "ossa/gpu/gpu.hpp"
@@ -320,4 +322,66 @@ TEST(ViewWindow, WindowManagerThatNeverMapsIsOneErrorLineNotAHang) {
   EXPECT_EQ(r.err,
             "ossa: error: the window system did not answer within 20 s: creating and showing the window (is a window "
             "manager running and mapping windows?)\n");
+}
+
+namespace {
+
+/// Waits up to 30 s for `p` to exist.
+bool waitFor(const fs::path& p) {
+  for (int i = 0; i < 300 && !fs::exists(p); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  return fs::exists(p);
+}
+
+/// Replaces `p` by `text` at once (a rename), with a newer modification time.
+void replaceFile(const fs::path& p, const std::string& text) {
+  const fs::path tmp = p.string() + ".new";
+  std::ofstream(tmp, std::ios::binary) << text;
+  std::error_code ec;
+  fs::last_write_time(tmp, fs::last_write_time(p, ec) + std::chrono::seconds(2), ec);
+  fs::rename(tmp, p);
+}
+
+}  // namespace
+
+// --watch and a dropped file (issue 16): a rewrite of the shown file is
+// re-imported with the camera and the (paused) clip time kept, so the picture
+// does not move; a broken rewrite keeps the last good model on screen and says
+// why; a dropped model replaces the scene.
+TEST(ViewWindow, WatchReloadsKeepsTheViewAndSurvivesABrokenRewrite) {
+  requireXTools(false);
+  if (!ossa::gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
+  const fs::path dir = outDir("watch");
+  const fs::path shots = dir / "shots", shown = dir / "model.dae";
+  const std::string src = std::string(OSSA_SOURCE_DIR) + "/assets/";
+  fs::copy_file(src + "character.dae", shown);
+  fs::copy_file(src + "character.png", dir / "character.png");
+  std::ofstream(dir / "script.txt") << "0.2 key SPACE\n"
+                                       "1.0 screenshot\n"
+                                       "2.5 screenshot\n"
+                                       "4.0 screenshot\n"
+                                       "4.3 drop " << src << "character_polylist.dae\n";
+  const std::string text = slurp(shown);
+  std::thread writer([&] {
+    if (!waitFor(shots / "ossa_screenshot_0000.png")) return;
+    replaceFile(shown, text);  // the same model, newer: re-imported
+    if (!waitFor(shots / "ossa_screenshot_0001.png")) return;
+    replaceFile(shown, text.substr(0, text.size() / 2));  // broken
+  });
+  RunResult r = runOssa("view " + quote(shown.string()) + " --watch --size 640x480 --script " +
+                            quote((dir / "script.txt").string()) + " --exit-after 5.5 --screenshot-dir " + quote(shots.string()),
+                        dir, Screen::x);
+  writer.join();
+  ASSERT_EQ(r.status, 0) << "stderr:\n" << r.err << "stdout:\n" << r.out;
+  EXPECT_EQ(r.err.find("ossa: error"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("ossa: reloaded " + shown.string()), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("ossa: warning: re-import: " + shown.string()), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("the last good scene stays"), std::string::npos) << r.err;
+  EXPECT_NE(r.out.find("ossa: dropped 1 model file(s)"), std::string::npos) << r.out;
+  const Shot a = load(shots / "ossa_screenshot_0000.png"), b = load(shots / "ossa_screenshot_0001.png"),
+             c = load(shots / "ossa_screenshot_0002.png");
+  std::printf("view_test: watch: differing pixels before/after the reload %d, characters %d %d %d\n", differingPixels(a, b),
+              characterPixels(a), characterPixels(b), characterPixels(c));
+  EXPECT_GT(characterPixels(b), 2000) << "the reloaded model is drawn";
+  EXPECT_LT(differingPixels(a, b), 400) << "camera and clip time kept (only the HUD's frame time changes)";
+  EXPECT_GT(characterPixels(c), 2000) << "the last good model stays after the broken rewrite";
 }
