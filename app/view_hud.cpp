@@ -41,17 +41,19 @@ void drawImportLists(const ViewState& s) {
     ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.35f, 1.0f), "%s (the last good scene stays)", s.reload_error.c_str());
     ImGui::PopTextWrapPos();
   }
+  char label[64];  // no allocation per frame
   if (!s.materials.empty()) {
     ImGui::Separator();
-    if (ImGui::CollapsingHeader(("Materials (" + std::to_string(s.materials.size()) + ")").c_str()))
+    std::snprintf(label, sizeof label, "Materials (%zu)###materials", s.materials.size());
+    if (ImGui::CollapsingHeader(label))
       for (const std::string& m : s.materials) ImGui::BulletText("%s", m.c_str());
   }
   if (s.warnings.empty()) return;
   ImGui::Separator();
-  const auto groups = groupWarnings(s.warnings);
-  if (ImGui::CollapsingHeader(("Import warnings (" + std::to_string(s.warnings.size()) + ")").c_str())) {
+  std::snprintf(label, sizeof label, "Import warnings (%zu)###warnings", s.warnings.size());
+  if (ImGui::CollapsingHeader(label)) {
     ImGui::PushTextWrapPos(0.0f);
-    for (const auto& [w, n] : groups) ImGui::BulletText("%dx  %s", n, w.c_str());
+    for (const auto& [w, n] : s.warning_groups) ImGui::BulletText("%dx  %s", n, w.c_str());
     ImGui::PopTextWrapPos();
   }
 }

@@ -94,6 +94,7 @@ void replaceScene(ViewSource& src, ViewState& s, Loaded&& in, bool keep_view, fl
   s.model_names = std::move(in.names);
   s.warnings = std::move(in.warnings);
   s.materials = std::move(in.materials);
+  s.warning_groups = groupWarnings(s.warnings);
   SpawnedGrid grid = spawnGrid(s.world, s.models, in.first_clips, src.instances);
   for (std::size_t i = 0; i < grid.roots.size(); ++i) {
     ViewCharacter c;

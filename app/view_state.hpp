@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ossa/ecs/world.hpp"
@@ -41,6 +42,7 @@ struct ViewState {
   std::filesystem::path screenshot_dir = ".";
   std::vector<std::string> warnings;  ///< from the import, shown in the HUD
   std::vector<std::string> materials;  ///< "model: material (texture)", for the HUD
+  std::vector<std::pair<std::string, int>> warning_groups;  ///< `warnings`, each once with its count
   std::string reload_error;            ///< the last failed re-import or drop, shown in the HUD (empty: none)
   float frame_ms = 0.0f;              ///< smoothed wall time per frame
 };
