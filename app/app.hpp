@@ -9,6 +9,7 @@
 #include "ossa/assets/importer.hpp"
 #include "ossa/core/result.hpp"
 #include "ossa/render/model_resources.hpp"
+#include "ossa/render/scene_renderer.hpp"
 
 namespace ossa::app {
 
@@ -33,6 +34,15 @@ struct TextureArgs {
   double render_seconds = 0.0;         ///< render's --timeout (or render_seconds of --limits); 0: none
   /// The ImportOptions these flags select (the rest at their defaults).
   ImportOptions importOptions() const;
+};
+
+/// --msaa, --shadows, --ground on `view` and `render` (docs/cli.md).
+struct LookArgs {
+  int msaa = 4;                 ///< samples per pixel, clamped to what the device supports
+  std::string shadows = "on";   ///< on | off
+  std::string ground = "on";    ///< on | off
+  /// `settings` with shadows and ground as the flags say.
+  void apply(RenderSettings& settings) const;
 };
 
 /// The registry with the built-in plugins (COLLADA).
@@ -70,6 +80,7 @@ struct RenderArgs {
   bool skeleton = false;
   std::string thumbnail;  ///< --thumbnail FILE.png: one framed frame, a JSON line on stdout (app/thumbnail.cpp)
   TextureArgs textures;
+  LookArgs look;
 };
 int runRender(const RenderArgs& args);
 struct ViewArgs {
@@ -85,6 +96,7 @@ struct ViewArgs {
   std::string size = "1280x720";
   bool watch = false;  ///< --watch: re-import a shown file when it changes on disk
   TextureArgs textures;
+  LookArgs look;
 };
 int runView(const ViewArgs& args);
 

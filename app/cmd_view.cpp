@@ -242,6 +242,7 @@ Result<std::unique_ptr<gpu::Gpu>> createWindowGpu(const ViewArgs& args, GLFWwind
   go.vsync = args.present_mode == "fifo";
   go.validation = args.validate;
   go.require_validation = args.validate;
+  go.msaa = args.look.msaa;
   return gpu::Gpu::create(go);
 }
 
@@ -256,6 +257,17 @@ Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s, ViewSource& 
   return loadView(src, s, false);
 }
 
+/// ImGui's style colours are sRGB values; the swapchain is sRGB and blends in linear,
+/// so they go in linear to look as designed (docs/rendering.md, "Colour").
+void linearizeStyleColors() {
+  auto lin = [](float c) { return c <= 0.04045f ? c / 12.92f : std::pow((c + 0.055f) / 1.055f, 2.4f); };
+  for (ImVec4& c : ImGui::GetStyle().Colors) {
+    c.x = lin(c.x);
+    c.y = lin(c.y);
+    c.z = lin(c.z);
+  }
+}
+
 /// Dear ImGui (context, GLFW and Vulkan backends) and the input callbacks.
 Status initHudAndInput(GLFWwindow* win, gpu::Gpu& gpu, ImGuiSession& imgui, Input& input) {
   IMGUI_CHECKVERSION();
@@ -263,6 +275,7 @@ Status initHudAndInput(GLFWwindow* win, gpu::Gpu& gpu, ImGuiSession& imgui, Inpu
   ImGuiIO& io = ImGui::GetIO();
   io.IniFilename = nullptr;  // no imgui.ini in the user's folder
   ImGui::StyleColorsDark();
+  linearizeStyleColors();
   if (!ImGui_ImplGlfw_InitForVulkan(win, false))
     return makeError(Errc::unsupported, "cannot initialize the Dear ImGui GLFW backend");
   imgui.glfw_backend = true;
@@ -378,6 +391,7 @@ int runView(const ViewArgs& args) {
   ViewState s;
   ImGuiSession imgui;
   s.screenshot_dir = args.screenshot_dir;
+  args.look.apply(s.settings);
   ViewSource src;
   if (auto st = loadScene(args, gpu, s, src); !st) return fail(describe(st.error()));
   Input input;

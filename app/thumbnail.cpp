@@ -176,6 +176,7 @@ int runThumbnail(const RenderArgs& args) {
   gpu::GpuOptions go = gpuOptionsFromEnvironment();
   go.validation = args.validate;
   go.require_validation = args.validate;
+  go.msaa = args.look.msaa;
   auto g = gpu::Gpu::create(go);
   if (!g) return fail(describe(g.error()));
   gpu::Gpu& gpu = **g;
@@ -193,6 +194,7 @@ int runThumbnail(const RenderArgs& args) {
   SceneRenderer renderer;
   RenderSettings settings;
   settings.draw_skeleton = args.skeleton;
+  args.look.apply(settings);
   gpu::ImageRgba8 img;
   if (auto st = renderer.renderOffscreen(gpu, world, *cam, w, h, &img, settings); !st) return fail(describe(st.error()));
   if (deadline.expired()) return fail(renderTimeoutMessage(args));

@@ -43,8 +43,10 @@ std::vector<std::string> corpusFiles() {
   return files;
 }
 
-ProcessResult thumbnail(const std::string& model, const fs::path& out) {
-  return run({kExe, "render", model, "--thumbnail", out.string(), "--size", std::to_string(kSize) + "x" + std::to_string(kSize)});
+ProcessResult thumbnail(const std::string& model, const fs::path& out, const std::vector<std::string>& extra = {}) {
+  std::vector<std::string> args{kExe, "render", model, "--thumbnail", out.string(), "--size", std::to_string(kSize) + "x" + std::to_string(kSize)};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return run(args);
 }
 
 TEST(Thumbnail, EveryCorpusFileGivesAThumbnailOrOneErrorLine) {
@@ -100,7 +102,8 @@ TEST_P(Framed, NotBlankAndFillsTheImage) {
   if (!fs::exists(kCorpus + "/MANIFEST.tsv")) GTEST_SKIP() << "corpus not found at " << kCorpus;
   const std::string model = kCorpus + "/" + GetParam();
   const fs::path out = freshDir(fs::path(model).stem().string()) / "t.png";
-  auto r = thumbnail(model, out);
+  // Without the ground square (on by default): what is drawn is then the model alone.
+  auto r = thumbnail(model, out, {"--ground", "off"});
   ASSERT_TRUE(r.exited && r.status == 0) << r.err;
   auto j = nlohmann::json::parse(r.out);
   auto img = loadImage(out);
