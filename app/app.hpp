@@ -25,10 +25,13 @@ struct ModelOptions {
   bool allow_outside_paths = false;
 };
 
-/// --max-texture-size and --max-texture-memory, on every command that imports.
+/// --max-texture-size, --max-texture-memory and --limits, on every command that imports.
 struct TextureArgs {
   int max_size = 4096;                 ///< pixels, longest side; 0: no limit
   std::uint64_t max_memory_mib = 1024;  ///< decoded textures per import; 0: no limit
+  std::string limits_file;             ///< --limits FILE (read by applyLimitsFile, app/limits.hpp)
+  ImportLimits limits;                 ///< from --limits, else the defaults
+  double render_seconds = 0.0;         ///< render's --timeout (or render_seconds of --limits); 0: none
   /// The ImportOptions these flags select (the rest at their defaults).
   ImportOptions importOptions() const;
 };
@@ -77,6 +80,7 @@ struct RenderArgs {
   bool validate = false;
   bool skeleton = false;
   std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion
+  std::string thumbnail;  ///< --thumbnail FILE.png: one framed frame, a JSON line on stdout (app/thumbnail.cpp)
   TextureArgs textures;
   LookArgs look;
 };
@@ -93,6 +97,7 @@ struct ViewArgs {
   bool validate = false;
   std::string size = "1280x720";
   std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion (D toggles)
+  bool watch = false;  ///< --watch: re-import a shown file when it changes on disk
   TextureArgs textures;
   LookArgs look;
 };
