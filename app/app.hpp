@@ -50,6 +50,7 @@ struct PoseArgs {
   std::string out;
   std::vector<std::string> clip_files;
   TextureArgs textures;
+  std::vector<std::string> morphs;  ///< --morph NAME=WEIGHT
 };
 int runPose(const PoseArgs& args);
 struct RenderArgs {
@@ -66,6 +67,7 @@ struct RenderArgs {
   bool validate = false;
   bool skeleton = false;
   TextureArgs textures;
+  std::vector<std::string> morphs;  ///< --morph NAME=WEIGHT
 };
 int runRender(const RenderArgs& args);
 struct ViewArgs {
@@ -100,6 +102,17 @@ Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& p
                                                              const std::vector<std::string>& clip_files,
                                                              gpu::Gpu* gpu, std::vector<std::string>* warnings,
                                                              const ImportOptions& options = {});
+/// One --morph NAME=WEIGHT: a morph channel of the model and its weight.
+struct MorphOverride {
+  std::size_t channel = 0;
+  float weight = 0.0f;
+};
+/// Parses --morph values against the model's channels; an unknown name or a
+/// value that is not a finite number is an error naming the flag.
+Result<std::vector<MorphOverride>> parseMorphOverrides(const ModelResources& model, const std::vector<std::string>& specs);
+/// Sets the overrides on every MorphWeights of the world.
+void applyMorphOverrides(World& world, const std::vector<MorphOverride>& overrides);
+
 /// Picks a clip by name ("" = the first clip, none = null); error if the name is unknown.
 Result<std::shared_ptr<const AnimationClip>> pickClip(const ModelResources& model, const std::string& name);
 

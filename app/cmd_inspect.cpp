@@ -46,6 +46,9 @@ nlohmann::json toJson(const ModelAsset& a) {
     mj["skinned"] = m.skinned();
     mj["max_influences"] = m.max_influences;
     mj["joints"] = m.skin.joints.size();
+    mj["morph_targets"] = json::array();
+    for (const MorphTarget& t : m.morph_targets)
+      mj["morph_targets"].push_back({{"name", t.name}, {"channel", t.channel}, {"vertices", t.vertices.size()}});
     j["meshes"].push_back(mj);
   }
   json sk;
@@ -61,9 +64,15 @@ nlohmann::json toJson(const ModelAsset& a) {
   sk["names"] = names;
   sk["parents"] = parents;
   j["skeleton"] = sk;
+  j["morph_channels"] = json::array();
+  for (const MorphChannel& c : a.morph_channels) j["morph_channels"].push_back({{"name", c.name}, {"default_weight", c.default_weight}});
   j["clips"] = json::array();
-  for (const ClipData& c : a.clips)
-    j["clips"].push_back({{"name", c.name}, {"start", c.start}, {"end", c.end}, {"channels", c.tracks.size()}});
+  for (const ClipData& c : a.clips) {
+    json wt = json::array();
+    for (const WeightTrack& w : c.weight_tracks) wt.push_back({{"name", w.name}, {"channel", w.channel}, {"keys", w.weights.times.size()}});
+    j["clips"].push_back({{"name", c.name}, {"start", c.start}, {"end", c.end}, {"channels", c.tracks.size()},
+                          {"weight_tracks", std::move(wt)}});
+  }
   j["materials"] = json::array();
   for (const MaterialData& m : a.materials) j["materials"].push_back(materialJson(m));
   j["images"] = json::array();
@@ -98,6 +107,13 @@ void printHuman(const ModelAsset& a) {
     std::printf("  %-32s %7zu vertices %7zu triangles  %s, max %d influences, %zu joints\n", m.name.c_str(),
                 m.vertexCount(), m.triangleCount(), m.skinned() ? "skinned" : "static", m.max_influences,
                 m.skin.joints.size());
+  for (const MeshData& m : a.meshes) {
+    if (m.morph_targets.empty()) continue;
+    std::printf("morph targets of %s: %zu\n", m.name.c_str(), m.morph_targets.size());
+    for (const MorphTarget& t : m.morph_targets)
+      std::printf("  %-32s %7zu vertices touched, default weight %g\n", t.name.c_str(), t.vertices.size(),
+                  double(a.morph_channels[static_cast<std::size_t>(t.channel)].default_weight));
+  }
   std::size_t joints = 0;
   for (std::size_t i = 0; i < a.skeleton.size(); ++i) joints += a.skeleton.is_joint[i] ? 1 : 0;
   std::printf("skeleton: %zu joints, %zu nodes\n", joints, a.skeleton.size());
@@ -111,9 +127,12 @@ void printHuman(const ModelAsset& a) {
     std::printf("  %*s%s%s\n", indent, "", a.skeleton.names[i].c_str(), a.skeleton.is_joint[i] ? "" : " (node)");
   }
   std::printf("clips: %zu\n", a.clips.size());
-  for (const ClipData& c : a.clips)
-    std::printf("  %-24s %8.3f .. %8.3f s  %zu channels\n", c.name.c_str(), double(c.start), double(c.end),
-                c.tracks.size());
+  for (const ClipData& c : a.clips) {
+    std::printf("  %-24s %8.3f .. %8.3f s  %zu channels, %zu weight tracks\n", c.name.c_str(), double(c.start),
+                double(c.end), c.tracks.size(), c.weight_tracks.size());
+    for (const WeightTrack& w : c.weight_tracks)
+      std::printf("    weight %-24s %zu keys\n", w.name.c_str(), w.weights.times.size());
+  }
   std::printf("materials: %zu\n", a.materials.size());
   for (const MaterialData& m : a.materials) printMaterial(m);
   std::printf("images: %zu\n", a.images.size());

@@ -4,12 +4,37 @@
 #include <nlohmann/json.hpp>
 
 #include "app.hpp"
+#include "ossa/anim/morph_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/assets/image_io.hpp"
 #include "ossa/ecs/world.hpp"
 
 namespace ossa::app {
+namespace {
+
+/// Morphed (when the mesh has targets and the character weights) then skinned positions on the CPU.
+bool poseOnCpu(const MeshData& m, const SkinnedMesh& mesh, const MorphWeights* mw, std::vector<vec3>& positions) {
+  std::vector<vec3> normals(m.normals.size()), morphed_p, morphed_n;
+  anim::SkinningJob job = anim::SkinningJob::forMesh(m);
+  if (mw && !m.morph_targets.empty()) {
+    morphed_p.resize(m.positions.size());
+    morphed_n.resize(m.normals.size());
+    anim::MorphJob mj = anim::MorphJob::forMesh(m);
+    mj.weights = mw->weights;
+    mj.out_positions = morphed_p;
+    mj.out_normals = morphed_n;
+    if (!mj.run()) return false;
+    job.positions = morphed_p;
+    job.normals = morphed_n;
+  }
+  job.palette = mesh.palette;
+  job.out_positions = positions;
+  job.out_normals = normals;
+  return job.run();
+}
+
+}  // namespace
 
 int runPose(const PoseArgs& args) {
   if (!std::isfinite(args.time)) return fail("--time must be a finite number of seconds");
@@ -26,8 +51,12 @@ int runPose(const PoseArgs& args) {
   auto clip = pickClip(**model, args.clip);
   if (!clip) return fail(args.model + ": " + clip.error().message);
 
+  auto morphs = parseMorphOverrides(**model, args.morphs);
+  if (!morphs) return fail(morphs.error().message);
+
   World world;
   Entity root = spawnCharacter(world, *model, Trs{}, *clip);
+  applyMorphOverrides(world, *morphs);
   AnimationPlayer& player = world.get<AnimationPlayer>(root);
   player.time = static_cast<float>(args.time);
   player.playing = false;
@@ -42,25 +71,22 @@ int runPose(const PoseArgs& args) {
   j["skinning"] = args.gpu ? "gpu" : "cpu";
   j["space"] = "engine";
   j["meshes"] = json::array();
+  const MorphWeights* mw = world.try_get<MorphWeights>(root);
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
     const MeshData& m = *mesh.data;
-    std::vector<vec3> positions(m.positions.size()), normals(m.normals.size());
+    std::vector<vec3> positions(m.positions.size());
     if (args.gpu) {
       auto r = gpu->skinOnGpu(mesh.mesh, mesh.palette);
       if (!r) return fail(describe(r.error()));
       positions = std::move(*r);
-    } else {
-      anim::SkinningJob job = anim::SkinningJob::forMesh(m);
-      job.palette = mesh.palette;
-      job.out_positions = positions;
-      job.out_normals = normals;
-      if (!job.run()) return fail(args.model + ": mesh '" + m.name + "' has inconsistent skinning data");
+    } else if (!poseOnCpu(m, mesh, mw, positions)) {
+      return fail(args.model + ": mesh '" + m.name + "' has inconsistent skinning or morph data");
     }
     json mj;
     mj["name"] = m.name;
     json pos = json::array(), rest = json::array();
     for (const vec3& p : positions) pos.push_back({p.x, p.y, p.z});
-    // Bind pose: a skin's bind-shape positions; a static mesh sits at its node's rest transform.
+    // Bind pose (the base mesh, before morphs): a skin's bind-shape positions; a static mesh sits at its node's rest transform.
     const mat4 rest_m = m.skin.rigid && !m.skin.joints.empty()
                             ? rest_skeleton.model[static_cast<std::size_t>(m.skin.joints[0])]
                             : m.skin.bind_shape;

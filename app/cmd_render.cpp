@@ -61,8 +61,12 @@ int runRender(const RenderArgs& args) {
   auto clip = pickClip(**model, args.clip);
   if (!clip) return fail(args.model + ": " + clip.error().message);
 
+  auto morphs = parseMorphOverrides(**model, args.morphs);
+  if (!morphs) return fail(morphs.error().message);
+
   World world;
   SpawnedGrid grid = spawnGrid(world, {*model}, {*clip}, args.instances);
+  applyMorphOverrides(world, *morphs);
   const bool single = args.time >= 0.0;
   const int frames = single ? 1 : args.frames;
   if (single)

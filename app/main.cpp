@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
   r->add_option("--camera", render.camera, "yaw,pitch,distance in degrees, degrees, metres (default: framed)");
   r->add_flag("--skeleton", render.skeleton, "Draw the skeleton over the mesh");
   r->add_flag("--validate", render.validate, "Enable the Vulkan validation layer");
+  r->add_option("--morph", render.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
   addTextureOptions(r, render.textures);
 
   std::string inspect_path;
@@ -85,6 +86,7 @@ int main(int argc, char** argv) {
   p->add_option("--clips", pose.clip_files, "More files whose clips bind by joint name")->check(CLI::ExistingFile);
   p->add_flag("--gpu", pose.gpu, "Skin with the real skinned.vert on the GPU and read back");
   p->add_option("--out", pose.out, "Output file (default: stdout)");
+  p->add_option("--morph", pose.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
   addTextureOptions(p, pose.textures);
 
   try {

@@ -157,7 +157,8 @@ TEST(ColladaSkin, MorphSourceUsesBaseGeometry) {
   auto r = importText(text);
   ASSERT_TRUE(r.ok()) << r.error().str();
   EXPECT_EQ(skinnedMesh(*r).triangleCount(), 2u);
-  EXPECT_TRUE(hasWarning(*r, "morph targets are not applied")) << ::testing::PrintToString(r->warnings);
+  EXPECT_TRUE(skinnedMesh(*r).morph_targets.empty());  // <targets/>: the base alone
+  EXPECT_FALSE(hasWarning(*r, "morph")) << ::testing::PrintToString(r->warnings);
 }
 
 TEST(ColladaSkin, ArmatureAboveSkeletonIsApplied) {

@@ -91,6 +91,25 @@ std::size_t AnimationClip::keyBytes() const {
          sizeof(quat) * (r_values_.size() + r_ortho_.size()) + sizeof(std::uint16_t) * grid_.qvalues.size();
 }
 
+void AnimationClip::sampleWeights(float time, std::span<float> weights) const {
+  for (const WeightTrack& w : weight_tracks_) {
+    if (static_cast<std::size_t>(w.channel) >= weights.size()) continue;
+    const std::vector<float>& t = w.weights.times;
+    const std::vector<float>& v = w.weights.values;
+    float value;
+    if (time <= t.front()) {
+      value = v.front();
+    } else if (time >= t.back()) {
+      value = v.back();
+    } else {
+      const std::size_t i = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), time) - t.begin()) - 1;
+      const float u = (time - t[i]) / (t[i + 1] - t[i]);
+      value = w.weights.interpolation == Interpolation::step ? v[i] : v[i] + (v[i + 1] - v[i]) * u;
+    }
+    weights[static_cast<std::size_t>(w.channel)] = value;
+  }
+}
+
 std::vector<float> AnimationClip::gridTimes() const {
   // The candidate: the times of the first channel with more than one key.
   const std::vector<float>* kinds[3] = {&t_times_, &r_times_, &s_times_};
@@ -183,6 +202,10 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
     if (!s.r && !track.rotation.empty()) s.r = &track.rotation;
     if (!s.s && !track.scale.empty()) s.s = &track.scale;
   }
+  for (const WeightTrack& w : clip.weight_tracks) {
+    OSSA_TRY(checkTrack(w.weights, "morph weight '" + w.name + "'", "weights"));
+    any = true;
+  }
   if (!any)
     return makeError(Errc::not_found, "clip '" + clip.name + "' animates no joint of the skeleton (" +
                                           std::to_string(clip.tracks.size()) + " tracks, none matches a node name)");
@@ -212,6 +235,8 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
     out.joints_.push_back(j);
     out.animated_[n] = 1;
   }
+  for (const WeightTrack& w : clip.weight_tracks)
+    if (w.channel >= 0 && !w.weights.empty()) out.weight_tracks_.push_back(w);
   out.buildGrid(options.quantize);
   return out;
 }

@@ -116,6 +116,38 @@ void animateSkeletons(World& world) {
   }
 }
 
+MorphWeights makeMorphWeights(const std::vector<MorphChannel>& channels) {
+  MorphWeights m;
+  for (const MorphChannel& c : channels) m.defaults.push_back(c.default_weight);
+  m.weights = m.defaults;
+  m.overrides = m.defaults;
+  m.previous = m.defaults;
+  m.overridden.assign(channels.size(), 0);
+  return m;
+}
+
+void animateMorphs(World& world) {
+  for (auto [e, player, mw] : world.view<const AnimationPlayer, MorphWeights>()) {
+    (void)e;
+    const std::size_t n = mw.defaults.size();
+    if (mw.weights.size() != n || mw.previous.size() != n || mw.overrides.size() != n || mw.overridden.size() != n)
+      continue;  // not made by makeMorphWeights
+    std::copy(mw.defaults.begin(), mw.defaults.end(), mw.weights.begin());
+    if (player.clip) player.clip->sampleWeights(player.time, mw.weights);
+    const AnimationClip* prev = player.previous.get();
+    const float w = (prev && player.fade_duration > 0.0f)
+                        ? std::clamp(player.fade_elapsed / player.fade_duration, 0.0f, 1.0f)
+                        : 1.0f;
+    if (prev && w < 1.0f) {
+      std::copy(mw.defaults.begin(), mw.defaults.end(), mw.previous.begin());
+      prev->sampleWeights(player.previous_time, mw.previous);
+      for (std::size_t i = 0; i < n; ++i) mw.weights[i] = mw.previous[i] + (mw.weights[i] - mw.previous[i]) * w;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      if (mw.overridden[i]) mw.weights[i] = mw.overrides[i];
+  }
+}
+
 void updatePalettes(World& world) {
   for (auto [e, mesh] : world.view<SkinnedMesh>()) {
     (void)e;

@@ -34,6 +34,8 @@ Status checkFinite(const std::vector<T>& v, const std::string& what, const std::
   return {};
 }
 
+Status validateMorphs(const std::string& label, const MeshData& m, const ModelAsset& a);
+
 Status validateMesh(std::size_t mi, const MeshData& m, const ModelAsset& a) {
   const std::string label = meshLabel(mi, m);
   const std::size_t n = m.positions.size();
@@ -63,6 +65,7 @@ Status validateMesh(std::size_t mi, const MeshData& m, const ModelAsset& a) {
     return bad(label + ": max_influences " + std::to_string(m.max_influences) + " is outside 0.." +
                std::to_string(kMaxInfluences));
 
+  OSSA_TRY(validateMorphs(label, m, a));
   const SkinData& s = m.skin;
   if (s.inverse_bind.size() != s.joints.size())
     return bad(label + ": skin has " + std::to_string(s.joints.size()) + " joints but " +
@@ -82,6 +85,28 @@ Status validateMesh(std::size_t mi, const MeshData& m, const ModelAsset& a) {
                    " skin joints)");
       if (m.weights[v][k] < 0.0f)
         return bad(label + ": vertex " + std::to_string(v) + " has a negative weight in slot " + std::to_string(k));
+    }
+  }
+  return {};
+}
+
+Status validateMorphs(const std::string& label, const MeshData& m, const ModelAsset& a) {
+  for (std::size_t t = 0; t < m.morph_targets.size(); ++t) {
+    const MorphTarget& mt = m.morph_targets[t];
+    const std::string tl = label + ": morph target " + std::to_string(t) + " '" + mt.name + "'";
+    if (mt.channel < 0 || mt.channel >= static_cast<std::int32_t>(a.morph_channels.size()))
+      return bad(tl + ": channel " + std::to_string(mt.channel) + " is out of range (" +
+                 std::to_string(a.morph_channels.size()) + " morph channels)");
+    OSSA_TRY(checkSize(mt.delta_positions, mt.vertices.size(), false, "delta_positions", tl));
+    OSSA_TRY(checkSize(mt.delta_normals, mt.vertices.size(), false, "delta_normals", tl));
+    OSSA_TRY(checkFinite(mt.delta_positions, "delta_positions", tl));
+    OSSA_TRY(checkFinite(mt.delta_normals, "delta_normals", tl));
+    for (std::size_t i = 0; i < mt.vertices.size(); ++i) {
+      if (mt.vertices[i] >= m.positions.size())
+        return bad(tl + ": vertex " + std::to_string(mt.vertices[i]) + " is out of range (" +
+                   std::to_string(m.positions.size()) + " vertices)");
+      if (i > 0 && mt.vertices[i] <= mt.vertices[i - 1])
+        return bad(tl + ": vertices are not strictly increasing at entry " + std::to_string(i));
     }
   }
   return {};
@@ -121,7 +146,7 @@ Status validateTrack(const Track<T>& t, const std::string& label) {
   return {};
 }
 
-Status validateClip(std::size_t ci, const ClipData& c, const SkeletonData& s) {
+Status validateClip(std::size_t ci, const ClipData& c, const SkeletonData& s, std::size_t morph_channels) {
   const std::string label = "clip " + std::to_string(ci) + " '" + c.name + "'";
   if (!finite(c.start) || !finite(c.end)) return bad(label + ": start/end is not finite");
   if (c.start > c.end)
@@ -134,6 +159,14 @@ Status validateClip(std::size_t ci, const ClipData& c, const SkeletonData& s) {
     OSSA_TRY(validateTrack(t.translation, tl + " translation"));
     OSSA_TRY(validateTrack(t.rotation, tl + " rotation"));
     OSSA_TRY(validateTrack(t.scale, tl + " scale"));
+  }
+  for (std::size_t wi = 0; wi < c.weight_tracks.size(); ++wi) {
+    const WeightTrack& w = c.weight_tracks[wi];
+    const std::string wl = label + " weight track " + std::to_string(wi) + " ('" + w.name + "')";
+    if (w.channel < 0 || static_cast<std::size_t>(w.channel) >= morph_channels)
+      return bad(wl + ": channel " + std::to_string(w.channel) + " is out of range (" + std::to_string(morph_channels) +
+                 " morph channels)");
+    OSSA_TRY(validateTrack(w.weights, wl));
   }
   return {};
 }
@@ -215,7 +248,10 @@ Status ModelAsset::validate() const {
       return bad("image " + std::to_string(i) + " '" + im.name + "': " + std::to_string(im.rgba.size()) +
                  " bytes do not match " + std::to_string(im.width) + "x" + std::to_string(im.height) + " RGBA8");
   }
-  for (std::size_t i = 0; i < clips.size(); ++i) OSSA_TRY(validateClip(i, clips[i], skeleton));
+  for (std::size_t i = 0; i < morph_channels.size(); ++i)
+    if (!finite(morph_channels[i].default_weight))
+      return bad("morph channel " + std::to_string(i) + " '" + morph_channels[i].name + "': default weight is not finite");
+  for (std::size_t i = 0; i < clips.size(); ++i) OSSA_TRY(validateClip(i, clips[i], skeleton, morph_channels.size()));
   return {};
 }
 

@@ -1,5 +1,6 @@
 #include "ossa/render/model_resources.hpp"
 
+#include "ossa/anim/morph_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
 #include "ossa/anim/systems.hpp"
 
@@ -16,11 +17,18 @@ int ModelResources::clipIndex(std::string_view name) const {
   return -1;
 }
 
+int ModelResources::morphIndex(std::string_view name) const {
+  for (std::size_t i = 0; i < morph_channels.size(); ++i)
+    if (morph_channels[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
 namespace {
 
 Result<std::shared_ptr<ModelResources>> buildCpu(ModelAsset& asset) {
   auto res = std::make_shared<ModelResources>();
   res->skeleton = std::make_shared<const SkeletonData>(std::move(asset.skeleton));
+  res->morph_channels = asset.morph_channels;
   for (MeshData& m : asset.meshes) {
     ModelResources::Part part;
     if (m.material >= 0 && static_cast<std::size_t>(m.material) < asset.materials.size())
@@ -101,6 +109,7 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
   t.rotation = placement.rotation;
   t.scale = placement.scale;
   world.add<Skeleton>(root, makeSkeleton(model->skeleton));
+  if (!model->morph_channels.empty()) world.add<MorphWeights>(root, makeMorphWeights(model->morph_channels));
   AnimationPlayer& player = world.add<AnimationPlayer>(root);
   if (clip) {
     player.time = clip->start();
@@ -121,12 +130,21 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
 
 Aabb posedBounds(World& world) {
   Aabb b;
-  std::vector<vec3> pos;
+  std::vector<vec3> pos, morphed;
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
     if (!mesh.data || mesh.palette.empty()) continue;
     const MeshData& m = *mesh.data;
     pos.resize(m.positions.size());
     anim::SkinningJob job = anim::SkinningJob::forMesh(m);
+    const MorphWeights* mw = world.alive(mesh.skeleton) ? world.try_get<MorphWeights>(mesh.skeleton) : nullptr;
+    if (mw && !m.morph_targets.empty()) {
+      morphed.resize(m.positions.size());
+      anim::MorphJob mj = anim::MorphJob::forMesh(m);
+      mj.normals = {};
+      mj.weights = mw->weights;
+      mj.out_positions = morphed;
+      if (mj.run()) job.positions = morphed;
+    }
     job.normals = {};  // positions only
     job.palette = mesh.palette;
     job.out_positions = pos;
@@ -141,6 +159,7 @@ Aabb posedBounds(World& world) {
 void updateScene(World& world, float dt) {
   advancePlayers(world, dt);
   animateSkeletons(world);
+  animateMorphs(world);
   updateTransforms(world);
   updatePalettes(world);
 }

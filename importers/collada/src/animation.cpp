@@ -45,6 +45,7 @@ struct Channel {
   std::size_t first = 0;            ///< first op value written
   Curve curve;
   pugi::xml_node animation;  ///< the innermost enclosing <animation> (its parents enclose it too)
+  std::int32_t morph_channel = -1;  ///< >= 0: the channel animates this morph weight (no nodes)
 };
 
 float tangentX(const Curve& c, const Source* s, std::size_t key, std::size_t comp, bool in) {
@@ -133,6 +134,139 @@ int memberIndex(OpKind kind, std::string_view m) {
   return -1;
 }
 
+/// Reads the <sampler> of channel `ch` into `curve` (`dim` values per key);
+/// `empty` when it has no keys (the channel is skipped).
+Status readCurve(Doc& doc, pugi::xml_node ch, std::string_view target, std::size_t dim, Curve& curve, bool& empty) {
+  auto samplerRef = doc.ref(ch, "source");
+  if (!samplerRef) return samplerRef.error();
+  pugi::xml_node sampler = *samplerRef;
+  if (std::strcmp(sampler.name(), "sampler") != 0)
+    return doc.error(ch, Errc::invalid_data, std::string("channel source is a <") + sampler.name() + ">, not a <sampler>");
+  const Source* input = nullptr;
+  const Source* interp = nullptr;
+  for (pugi::xml_node in : childrenNamed(sampler, "input")) {
+    std::string_view sem = attr(in, "semantic").value();
+    const std::string_view src = attr(in, "source").value();
+    if (sem == "INPUT") {
+      auto s = getSource(doc, in, src, 1);
+      if (!s) return s.error();
+      input = *s;
+    } else if (sem == "OUTPUT") {
+      auto s = getSource(doc, in, src, 1);
+      if (!s) return s.error();
+      curve.output = *s;
+    } else if (sem == "INTERPOLATION") {
+      auto s = getSource(doc, in, src, 1);
+      if (!s) return s.error();
+      interp = *s;
+    } else if (sem == "IN_TANGENT") {
+      auto s = getSource(doc, in, src, 1);
+      if (!s) return s.error();
+      curve.in_tan = *s;
+    } else if (sem == "OUT_TANGENT") {
+      auto s = getSource(doc, in, src, 1);
+      if (!s) return s.error();
+      curve.out_tan = *s;
+    }
+  }
+  if (!input || !curve.output) return doc.error(sampler, Errc::invalid_data, "the <sampler> needs an INPUT and an OUTPUT");
+  if (input->is_names || curve.output->is_names)
+    return doc.error(sampler, Errc::invalid_data, "the sampler's INPUT and OUTPUT must be float arrays");
+  if (curve.output->count != input->count)
+    return doc.error(sampler, Errc::invalid_data,
+                     "the sampler has " + std::to_string(input->count) + " INPUT times but " +
+                         std::to_string(curve.output->count) + " OUTPUT values");
+  if (curve.output->stride < dim)
+    return doc.error(curve.output->node, Errc::invalid_data,
+                     "OUTPUT has stride " + std::to_string(curve.output->stride) + " but target '" + std::string(target) + "' needs " +
+                         std::to_string(dim) + " values per key");
+  OSSA_TRY(requireWidth(doc, curve.output, dim));
+  if (input->count == 0) {
+    empty = true;
+    return {};
+  }
+  if (input->stride == 1) {
+    curve.times = std::span<const float>(input->floats.data() + input->offset, input->count);
+  } else {
+    curve.own_times.resize(input->count);
+    for (std::size_t i = 0; i < input->count; ++i) curve.own_times[i] = input->at(i, 0);
+    curve.times = curve.own_times;
+  }
+  for (std::size_t i = 1; i < curve.times.size(); ++i)
+    if (curve.times[i] < curve.times[i - 1])
+      return doc.error(input->node, Errc::invalid_data, "INPUT times decrease at key " + std::to_string(i));
+  bool curved = false;
+  if (interp) {
+    if (!interp->is_names || interp->count != input->count)
+      return doc.error(interp->node, Errc::invalid_data, "INTERPOLATION must name one interpolation per key");
+    for (std::size_t i = 0; i < interp->count; ++i) {
+      std::string_view v = interp->name(i);
+      Interp k = Interp::linear;
+      if (v == "STEP") k = Interp::step;
+      else if (v == "BEZIER") { k = Interp::bezier; curved = true; }
+      else if (v == "HERMITE") { k = Interp::hermite; curved = true; }
+      else if (v != "LINEAR") doc.warn("interpolation '" + std::string(v) + "' is not supported; LINEAR is used");
+      if (i == 0) curve.uniform = k;
+      if (k != curve.uniform && curve.interp.empty()) curve.interp.assign(interp->count, curve.uniform);
+      if (!curve.interp.empty()) curve.interp[i] = k;
+    }
+  }
+  if (curved) {
+    const Source* tans[2] = {curve.in_tan, curve.out_tan};
+    bool ok = tans[0] && tans[1];
+    for (const Source* t : tans) {
+      if (!t) continue;
+      if (t->is_names || t->count != input->count) ok = false;
+      else if (t->stride >= 2 * dim && !(dim == 1 && t->stride == 1)) curve.tan2d = true;
+      else if (t->stride < dim) ok = false;
+    }
+    if (ok)
+      for (const Source* t : tans)
+        if (!t->fits(curve.tan2d ? 2 * dim : dim)) ok = false;
+    if (!ok) {
+      doc.warn("target '" + std::string(target) + "': BEZIER/HERMITE keys without usable IN_TANGENT/OUT_TANGENT are read as LINEAR");
+      auto linearise = [](Interp& i) {
+        if (i == Interp::bezier || i == Interp::hermite) i = Interp::linear;
+      };
+      linearise(curve.uniform);
+      for (Interp& i : curve.interp) linearise(i);
+    }
+  }
+  return {};
+}
+
+/// A weight track from a channel that targets a morph weight: its keys, plus
+/// dense samples inside curved segments (as node channels get).
+WeightTrack bakeWeights(const Channel& c, const std::vector<MorphChannel>& morphs, float rate) {
+  WeightTrack w;
+  w.channel = c.morph_channel;
+  w.name = morphs[static_cast<std::size_t>(c.morph_channel)].name;
+  const Curve& cv = c.curve;
+  bool allStep = cv.times.size() > 1;
+  std::vector<float> times;
+  for (std::size_t i = 0; i < cv.times.size(); ++i) {
+    times.push_back(cv.times[i]);
+    if (i + 1 == cv.times.size()) break;
+    const Interp ki = cv.at(i);
+    if (ki != Interp::step) allStep = false;
+    if (ki != Interp::bezier && ki != Interp::hermite) continue;
+    const float span = cv.times[i + 1] - cv.times[i];
+    const auto steps = std::min<std::size_t>(static_cast<std::size_t>(std::ceil(span * rate)), kMaxKeysPerNode);
+    for (std::size_t k = 1; k < steps && times.size() < kMaxKeysPerNode; ++k)
+      times.push_back(cv.times[i] + span * static_cast<float>(k) / static_cast<float>(steps));
+  }
+  times.erase(std::unique(times.begin(), times.end(), [](float a, float b) { return std::abs(a - b) <= 1e-6f; }), times.end());
+  w.weights.interpolation = allStep ? Interpolation::step : Interpolation::linear;
+  std::size_t cursor = 0;
+  for (float t : times) {
+    float v = 0.0f;
+    evaluate(cv, t, &v, cursor);
+    w.weights.times.push_back(t);
+    w.weights.values.push_back(v);
+  }
+  return w;
+}
+
 }  // namespace
 
 Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton, ModelAsset& asset) {
@@ -160,6 +294,18 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
 
     for (pugi::xml_node ch : childrenNamed(item.anim, "channel")) {
       const std::string_view target = attr(ch, "target").value();
+      if (const std::int32_t weight = morphWeightChannel(doc, target); weight >= 0) {
+        Channel c;
+        c.xml = ch;
+        c.morph_channel = weight;
+        c.curve.dim = 1;
+        bool empty = false;
+        OSSA_TRY(readCurve(doc, ch, target, 1, c.curve, empty));
+        if (empty) continue;
+        c.animation = item.anim;
+        channels.push_back(std::move(c));
+        continue;
+      }
       std::size_t slash = target.find('/');
       if (slash == std::string::npos || slash == 0) {
         skipTarget(target, "does not name a node transform");
@@ -235,99 +381,9 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
       }
       c.curve.dim = dim;
 
-      // Sampler.
-      auto samplerRef = doc.ref(ch, "source");
-      if (!samplerRef) return samplerRef.error();
-      pugi::xml_node sampler = *samplerRef;
-      if (std::strcmp(sampler.name(), "sampler") != 0)
-        return doc.error(ch, Errc::invalid_data, std::string("channel source is a <") + sampler.name() + ">, not a <sampler>");
-      const Source* input = nullptr;
-      const Source* interp = nullptr;
-      for (pugi::xml_node in : childrenNamed(sampler, "input")) {
-        std::string_view sem = attr(in, "semantic").value();
-        const std::string_view src = attr(in, "source").value();
-        if (sem == "INPUT") {
-          auto s = getSource(doc, in, src, 1);
-          if (!s) return s.error();
-          input = *s;
-        } else if (sem == "OUTPUT") {
-          auto s = getSource(doc, in, src, 1);
-          if (!s) return s.error();
-          c.curve.output = *s;
-        } else if (sem == "INTERPOLATION") {
-          auto s = getSource(doc, in, src, 1);
-          if (!s) return s.error();
-          interp = *s;
-        } else if (sem == "IN_TANGENT") {
-          auto s = getSource(doc, in, src, 1);
-          if (!s) return s.error();
-          c.curve.in_tan = *s;
-        } else if (sem == "OUT_TANGENT") {
-          auto s = getSource(doc, in, src, 1);
-          if (!s) return s.error();
-          c.curve.out_tan = *s;
-        }
-      }
-      if (!input || !c.curve.output) return doc.error(sampler, Errc::invalid_data, "the <sampler> needs an INPUT and an OUTPUT");
-      if (input->is_names || c.curve.output->is_names)
-        return doc.error(sampler, Errc::invalid_data, "the sampler's INPUT and OUTPUT must be float arrays");
-      if (c.curve.output->count != input->count)
-        return doc.error(sampler, Errc::invalid_data,
-                         "the sampler has " + std::to_string(input->count) + " INPUT times but " +
-                             std::to_string(c.curve.output->count) + " OUTPUT values");
-      if (c.curve.output->stride < dim)
-        return doc.error(c.curve.output->node, Errc::invalid_data,
-                         "OUTPUT has stride " + std::to_string(c.curve.output->stride) + " but target '" + std::string(target) + "' needs " +
-                             std::to_string(dim) + " values per key");
-      OSSA_TRY(requireWidth(doc, c.curve.output, dim));
-      if (input->count == 0) continue;
-      if (input->stride == 1) {
-        c.curve.times = std::span<const float>(input->floats.data() + input->offset, input->count);
-      } else {
-        c.curve.own_times.resize(input->count);
-        for (std::size_t i = 0; i < input->count; ++i) c.curve.own_times[i] = input->at(i, 0);
-        c.curve.times = c.curve.own_times;
-      }
-      for (std::size_t i = 1; i < c.curve.times.size(); ++i)
-        if (c.curve.times[i] < c.curve.times[i - 1])
-          return doc.error(input->node, Errc::invalid_data, "INPUT times decrease at key " + std::to_string(i));
-      bool curved = false;
-      if (interp) {
-        if (!interp->is_names || interp->count != input->count)
-          return doc.error(interp->node, Errc::invalid_data, "INTERPOLATION must name one interpolation per key");
-        for (std::size_t i = 0; i < interp->count; ++i) {
-          std::string_view v = interp->name(i);
-          Interp k = Interp::linear;
-          if (v == "STEP") k = Interp::step;
-          else if (v == "BEZIER") { k = Interp::bezier; curved = true; }
-          else if (v == "HERMITE") { k = Interp::hermite; curved = true; }
-          else if (v != "LINEAR") doc.warn("interpolation '" + std::string(v) + "' is not supported; LINEAR is used");
-          if (i == 0) c.curve.uniform = k;
-          if (k != c.curve.uniform && c.curve.interp.empty()) c.curve.interp.assign(interp->count, c.curve.uniform);
-          if (!c.curve.interp.empty()) c.curve.interp[i] = k;
-        }
-      }
-      if (curved) {
-        const Source* tans[2] = {c.curve.in_tan, c.curve.out_tan};
-        bool ok = tans[0] && tans[1];
-        for (const Source* t : tans) {
-          if (!t) continue;
-          if (t->is_names || t->count != input->count) ok = false;
-          else if (t->stride >= 2 * dim && !(dim == 1 && t->stride == 1)) c.curve.tan2d = true;
-          else if (t->stride < dim) ok = false;
-        }
-        if (ok)
-          for (const Source* t : tans)
-            if (!t->fits(c.curve.tan2d ? 2 * dim : dim)) ok = false;
-        if (!ok) {
-          doc.warn("target '" + std::string(target) + "': BEZIER/HERMITE keys without usable IN_TANGENT/OUT_TANGENT are read as LINEAR");
-          auto linearise = [](Interp& i) {
-            if (i == Interp::bezier || i == Interp::hermite) i = Interp::linear;
-          };
-          linearise(c.curve.uniform);
-          for (Interp& i : c.curve.interp) linearise(i);
-        }
-      }
+      bool empty = false;
+      OSSA_TRY(readCurve(doc, ch, target, dim, c.curve, empty));
+      if (empty) continue;
       c.animation = item.anim;
       channels.push_back(std::move(c));
     }
@@ -464,6 +520,12 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
         jt.scale.values.push_back(trs.scale);
       }
       clip.tracks.push_back(std::move(jt));
+    }
+    for (const Channel* c : mine) {
+      if (c->morph_channel < 0) continue;
+      bool seen = false;  // the first channel of a weight wins
+      for (const WeightTrack& w : clip.weight_tracks) seen = seen || w.channel == c->morph_channel;
+      if (!seen) clip.weight_tracks.push_back(bakeWeights(*c, asset.morph_channels, rate));
     }
     asset.clips.push_back(std::move(clip));
   }

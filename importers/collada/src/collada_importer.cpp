@@ -217,6 +217,19 @@ Result<ModelAsset> importDocument(Doc& doc) {
     auto skinR = readController(doc, *c);
     if (!skinR) return skinR.error();
     SkinInfo& skin = *skinR;
+    if (!skin.skin) {  // a <morph> on its own: a rigid mesh with blend shapes
+      MaterialBinding binding = readBinding(doc, inst.xml);
+      auto parts = buildGeometry(doc, skin.geometry, binding);
+      if (!parts) return parts.error();
+      OSSA_TRY(account(*parts, inst.xml));
+      OSSA_TRY(applyMorph(doc, skin.morph, binding, *parts, asset));
+      for (GeometryPart& part : *parts) {
+        part.mesh.material = materialIndex(binding, part.symbol, materials);
+        makeRigid(part.mesh, inst.node);
+        asset.meshes.push_back(std::move(part.mesh));
+      }
+      continue;
+    }
     std::vector<std::int32_t> roots;
     for (pugi::xml_node s : childrenNamed(inst.xml, "skeleton")) {
       std::string r = s.child_value();
@@ -247,6 +260,7 @@ Result<ModelAsset> importDocument(Doc& doc) {
     auto parts = buildGeometry(doc, skin.geometry, binding);
     if (!parts) return parts.error();
     OSSA_TRY(account(*parts, inst.xml));
+    if (skin.morph) OSSA_TRY(applyMorph(doc, skin.morph, binding, *parts, asset));
     const std::string ctrlId = c->attribute("id").value();
     std::size_t positions = 0;
     if (!parts->empty()) positions = parts->front().mesh.source_positions;

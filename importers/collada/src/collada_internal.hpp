@@ -120,6 +120,18 @@ private:
   std::size_t size_ = 0;
 };
 
+/// The morph weights read so far (morph.cpp): each instanced <morph>
+/// controller's channels, and the ids animations may target them by.
+struct MorphRegistry {
+  struct Ids {
+    std::string_view id;        ///< the controller, its MORPH_WEIGHT <source> or its float_array
+    std::int32_t first = 0;     ///< first ModelAsset::morph_channels entry
+    std::int32_t count = 0;     ///< targets of the morph
+  };
+  std::vector<Ids> ids;
+  std::unordered_map<const void*, std::int32_t> first_channel;  ///< <controller> -> first channel
+};
+
 /// One import's state: the owned, in-place parsed buffer, id index, conversion.
 struct Doc {
   std::filesystem::path file;
@@ -165,6 +177,7 @@ struct Doc {
   /// (sized on first use); the Sources live in source_store (stable addresses).
   std::vector<const Source*> source_of_id;
   std::deque<Source> source_store;
+  MorphRegistry morphs;                ///< morph weights of the instanced controllers (morph.cpp)
 
   // Coordinate conversion: engine = A * file, A = unit * C (C a rotation).
   mat3 C{1.0f};
@@ -279,6 +292,10 @@ struct GeometryPart {
 /// Builds the meshes of a <geometry>.
 Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometry, const MaterialBinding& binding);
 
+/// Angle-weighted smooth normals across vertices sharing a POSITION index
+/// (what a geometry without normals gets); replaces m.normals.
+void smoothNormals(MeshData& m);
+
 /// Ear clipping of one planar polygon (given by 3D points) into triangles of
 /// local corner indices; appends to `out`. Handles concave polygons.
 void triangulatePolygon(const std::vector<vec3>& points, std::vector<std::uint32_t>& out);
@@ -298,10 +315,23 @@ struct SkinInfo {
   std::vector<mat4> inverse_bind;         ///< file space
   std::vector<std::uint32_t> first;       ///< per position: start in `influences`, size positions+1
   std::vector<Influence> influences;
-  bool morph = false;
+  pugi::xml_node morph;                   ///< the <controller> holding the <morph> under the skin (or alone), if any
 };
-/// Reads a <controller> (skin, possibly over a morph).
+/// Reads a <controller> (skin, possibly over a morph). A <morph> on its own
+/// gives a SkinInfo with no `skin` (a rigid mesh with blend shapes).
 Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller);
+
+// ---- morph -----------------------------------------------------------------
+/// The base <geometry> under a chain of <morph> controllers starting at `controller`.
+Result<pugi::xml_node> morphBase(Doc& doc, pugi::xml_node controller);
+/// Adds the targets of the morph chain at `controller` to `parts` (the base
+/// geometry's meshes) as sparse deltas, registering its weights in
+/// asset.morph_channels (once per controller).
+Status applyMorph(Doc& doc, pugi::xml_node controller, const MaterialBinding& binding, std::vector<GeometryPart>& parts,
+                  ModelAsset& asset);
+/// The morph channel an animation target names ("Body-weights(0)",
+/// "Body-morph/MORPH_WEIGHT(1)"), or -1 when it names none.
+std::int32_t morphWeightChannel(const Doc& doc, std::string_view target);
 
 // ---- scene -----------------------------------------------------------------
 enum class OpKind : std::uint8_t { matrix, translate, rotate, scale, lookat, skew };

@@ -176,6 +176,8 @@ void generateNormals(MeshData& m) {
 
 }  // namespace
 
+void smoothNormals(MeshData& m) { generateNormals(m); }
+
 Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometry, const MaterialBinding& binding) {
   std::vector<GeometryPart> result;
   pugi::xml_node mesh = geometry.child("mesh");

@@ -11,29 +11,27 @@ Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
   info.controller = controller;
   pugi::xml_node skin = controller.child("skin");
   if (!skin) {
-    if (controller.child("morph"))
-      return doc.error(controller, Errc::unsupported, "a <morph> controller without a <skin> is not supported");
-    return doc.error(controller, Errc::invalid_data, "the <controller> has no <skin>");
+    if (!controller.child("morph")) return doc.error(controller, Errc::invalid_data, "the <controller> has no <skin>");
+    auto base = morphBase(doc, controller);  // a morph on its own: a rigid mesh with blend shapes
+    if (!base) return base.error();
+    info.morph = controller;
+    info.geometry = *base;
+    return info;
   }
   info.skin = skin;
   auto src = doc.ref(skin, "source");
   if (!src) return src.error();
   pugi::xml_node geometry = *src;
-  // A skin over a morph: use the morph's base geometry.
-  for (int hops = 0; std::strcmp(geometry.name(), "controller") == 0 && hops < 8; ++hops) {
-    pugi::xml_node morph = geometry.child("morph");
-    if (!morph) return doc.error(skin, Errc::unsupported, "the skin's source is a controller that is not a <morph>");
-    auto base = doc.ref(morph, "source");
+  if (std::strcmp(geometry.name(), "controller") == 0) {  // a skin over a morph
+    if (!geometry.child("morph")) return doc.error(skin, Errc::unsupported, "the skin's source is a controller that is not a <morph>");
+    info.morph = geometry;
+    auto base = morphBase(doc, geometry);
     if (!base) return base.error();
-    info.morph = true;
     geometry = *base;
   }
   if (std::strcmp(geometry.name(), "geometry") != 0)
     return doc.error(skin, Errc::invalid_data, std::string("the skin's source is a <") + geometry.name() + ">, not a <geometry>");
   info.geometry = geometry;
-  if (info.morph)
-    doc.warn("controller '" + std::string(attr(controller, "id").value()) +
-             "': morph targets are not applied; the morph's base geometry is skinned");
 
   if (pugi::xml_node bsm = skin.child("bind_shape_matrix")) {
     std::vector<float> v;

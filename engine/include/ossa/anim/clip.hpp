@@ -16,7 +16,9 @@
 // plane of (a, b) and the angle theta between them (computed in double), so
 // that slerp(a, b, u) = a cos(u theta) + c sin(u theta) costs two short
 // polynomials at sampling time. Immutable after bind(); shared between players
-// as std::shared_ptr<const AnimationClip>.
+// as std::shared_ptr<const AnimationClip>. Morph weight tracks are kept as
+// imported (bound by channel index) and sampled by sampleWeights(); a clip
+// that animates only weights binds too.
 //
 // Keyed clips (the usual import: Blender's sampled COLLADA, Mixamo, 3ds Max)
 // get a second layout, the key grid, when every animated joint keys its
@@ -83,6 +85,12 @@ class AnimationClip {
   /// Bytes of key data the clip holds: times, values, slerp planes,
   /// quantisation ranges and lane padding (not the joint table).
   std::size_t keyBytes() const;
+  /// The clip's morph weight tracks (channels index ModelAsset::morph_channels).
+  std::span<const WeightTrack> weightTracks() const { return weight_tracks_; }
+  /// Writes each weight track's value at `time` (clamped to its keys, linear
+  /// or step between them) into weights[channel]; tracks whose channel is
+  /// outside `weights` are skipped, other entries are left as they are. Never allocates.
+  void sampleWeights(float time, std::span<float> weights) const;
 
  private:
   friend struct anim::SamplingJob;
@@ -127,6 +135,7 @@ class AnimationClip {
   std::vector<float> r_angle_;                      ///< per key k: theta of the interval (k, k+1), in [0, pi/2]
   std::vector<vec3> s_values_;                      ///< scales
   Grid grid_;                                       ///< keyed clips: replaces the channels above
+  std::vector<WeightTrack> weight_tracks_;          ///< animated morph weights, as imported
   std::size_t key_count_ = 0;
 };
 

@@ -40,6 +40,15 @@ void advancePlayers(World& world, float dt);
 /// Skeleton::model (model space of the skeleton; root = identity).
 void animateSkeletons(World& world);
 
+/// For each entity with AnimationPlayer and MorphWeights: weights = defaults,
+/// then the clip's weight tracks at player.time, crossfaded from `previous`
+/// with the same weight as animateSkeletons (a channel one clip does not
+/// animate reads its default there), then the overrides. Never allocates.
+void animateMorphs(World& world);
+
+/// MorphWeights for a model's channels (all at their defaults, none overridden).
+MorphWeights makeMorphWeights(const std::vector<MorphChannel>& channels);
+
 /// For each SkinnedMesh: palette from the Skeleton of mesh.skeleton (skipped
 /// when that entity has no Skeleton or the mesh has no data).
 void updatePalettes(World& world);

@@ -30,6 +30,26 @@ struct SkinData {
   bool rigid = false;                ///< true for a static mesh bound to its node only
 };
 
+/// One morph target (blend shape) of a mesh, as sparse deltas from the base:
+/// morphed = base + sum_i w_i * (target_i - base) over the mesh's targets, for
+/// positions and normals (normals renormalised after skinning). Both COLLADA
+/// methods (NORMALIZED, RELATIVE) are stored this way. Only the vertices the
+/// target moves are listed, in increasing engine vertex order.
+struct MorphTarget {
+  std::string name;                     ///< the target geometry's name (else id)
+  std::int32_t channel = -1;            ///< index into ModelAsset::morph_channels: the weight that drives it
+  std::vector<std::uint32_t> vertices;  ///< engine vertex indices (after dedupe), strictly increasing
+  std::vector<vec3> delta_positions;    ///< per listed vertex: target - base, mesh space (before bind_shape)
+  std::vector<vec3> delta_normals;      ///< per listed vertex: target normal - base normal
+};
+
+/// A morph weight: one value per character, shared by every mesh whose target
+/// names it (one COLLADA <morph> target, possibly split over material groups).
+struct MorphChannel {
+  std::string name;            ///< the target's name (what `--morph NAME=W` and the HUD use)
+  float default_weight = 0.0f; ///< MORPH_WEIGHT as the file gives it (any finite value; outside [0, 1] extrapolates)
+};
+
 /// One indexed triangle mesh (one geometry x material group).
 struct MeshData {
   std::string name;                      ///< geometry name/id, with the material group when split
@@ -44,6 +64,7 @@ struct MeshData {
   std::uint32_t source_positions = 0;    ///< how many positions the file's POSITION source has
   int max_influences = 0;                ///< the largest number of non-zero weights of a vertex (after the 4-limit)
   SkinData skin;                         ///< always present; rigid for static meshes
+  std::vector<MorphTarget> morph_targets;  ///< blend shapes applied before skinning (empty: none)
 
   std::size_t vertexCount() const { return positions.size(); }
   std::size_t triangleCount() const { return indices.size() / 3; }
@@ -85,12 +106,21 @@ struct JointTrack {
   Track<vec3> scale;
 };
 
+/// The animated value of one morph weight. Sampled like a joint channel
+/// (clamped at the ends, linear or step between keys).
+struct WeightTrack {
+  std::int32_t channel = -1;  ///< index into ModelAsset::morph_channels
+  std::string name;           ///< the channel's name
+  Track<float> weights;
+};
+
 /// A named animation over [start, end] seconds of document time.
 struct ClipData {
   std::string name;
   float start = 0.0f;
   float end = 0.0f;
   std::vector<JointTrack> tracks;
+  std::vector<WeightTrack> weight_tracks;  ///< animated morph weights (may be the only tracks)
   float duration() const { return end - start; }
 };
 
@@ -166,6 +196,7 @@ struct ModelAsset {
   std::vector<ClipData> clips;
   std::vector<MaterialData> materials;
   std::vector<ImageData> images;
+  std::vector<MorphChannel> morph_channels;  ///< every morph weight of the model (MorphTarget::channel)
   std::vector<std::string> warnings;  ///< human-readable, one line each
 
   /// Checks the invariants above (sizes, index ranges, parent order, finite

@@ -25,6 +25,7 @@ struct ModelResources {
   std::shared_ptr<const SkeletonData> skeleton;
   std::vector<Part> parts;
   std::vector<std::shared_ptr<const AnimationClip>> clips;
+  std::vector<MorphChannel> morph_channels;  ///< the model's morph weights (MorphTarget::channel)
   Aabb bind_bounds;  ///< bind-pose bounds of every part, model space
   /// Owns the parts' GPU meshes and textures (null for a CPU-only model); shared
   /// with the copies withClips() makes, released with the last of them.
@@ -34,6 +35,8 @@ struct ModelResources {
   std::shared_ptr<const AnimationClip> findClip(std::string_view name) const;
   /// Index of the clip named `name`, or -1.
   int clipIndex(std::string_view name) const;
+  /// Index of the morph channel named `name`, or -1.
+  int morphIndex(std::string_view name) const;
 };
 
 /// Uploads the meshes and textures of `asset` and binds its clips to its
@@ -48,7 +51,8 @@ Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset
 Result<std::shared_ptr<const ModelResources>> withClips(const ModelResources& model, const std::vector<ClipData>& clips);
 
 /// Creates a character: a root entity with Transform (at `placement`),
-/// Skeleton and AnimationPlayer (playing `clip`, may be null), plus one
+/// Skeleton and AnimationPlayer (playing `clip`, may be null), MorphWeights
+/// when the model has morph channels, plus one
 /// entity per part with a SkinnedMesh bound to the root and a Transform
 /// parented to it. Returns the root.
 Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>& model, const Trs& placement,
@@ -59,7 +63,7 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
 Aabb posedBounds(World& world);
 
 /// One frame of the animation pipeline: advancePlayers(dt), animateSkeletons,
-/// updateTransforms, updatePalettes.
+/// animateMorphs, updateTransforms, updatePalettes.
 void updateScene(World& world, float dt);
 
 }  // namespace ossa

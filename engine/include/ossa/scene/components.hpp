@@ -54,6 +54,28 @@ struct AnimationPlayer {
   float fade_elapsed = 0.0f;                      ///< seconds since the crossfade began
 };
 
+/// Morph weights of one character (on the entity with its AnimationPlayer):
+/// one per ModelAsset::morph_channels. animateMorphs() writes `weights` each
+/// frame: the defaults, then the clip's weight tracks (crossfaded like the
+/// joints), then every overridden channel's value.
+struct MorphWeights {
+  std::vector<float> defaults;             ///< the file's MORPH_WEIGHT values
+  std::vector<float> weights;              ///< current weights (computed; read by the renderer and pose)
+  std::vector<float> overrides;            ///< per channel: the value used when `overridden`
+  std::vector<std::uint8_t> overridden;    ///< per channel: 1 = the clip does not drive it, `overrides` does
+  std::vector<float> previous;             ///< scratch: the fading-out clip's weights
+  /// Drives channel `i` from code (a face, a slider, `--morph`); no effect when out of range.
+  void set(std::size_t i, float value) {
+    if (i >= overrides.size()) return;
+    overrides[i] = value;
+    overridden[i] = 1;
+  }
+  /// Gives channel `i` back to the clip.
+  void clear(std::size_t i) {
+    if (i < overridden.size()) overridden[i] = 0;
+  }
+};
+
 /// A perspective camera looking from `eye` at `target`.
 struct Camera {
   vec3 eye{0.0f, 1.0f, 3.0f};
