@@ -1,5 +1,6 @@
 // Ground truth: a 2-joint bar bent 90 degrees, skinned on the CPU, against positions computed by hand.
 #include "ossa/anim/local_to_model_job.hpp"
+#include "ossa/anim/morph_job.hpp"
 #include "ossa/anim/palette_job.hpp"
 #include "ossa/anim/sampling_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
@@ -68,6 +69,50 @@ TEST(Skinning, ValidateRejectsOutOfRangeJoints) {
   std::vector<mat4> palette(2);
   std::vector<vec3> p(mesh.vertexCount()), n(mesh.vertexCount());
   EXPECT_FALSE((anim::SkinningJob{palette, mesh.positions, mesh.normals, mesh.joints, mesh.weights, p, n}.validate()));
+}
+
+}  // namespace
+}  // namespace ossa
+
+// MorphJob: base + sum w * delta over the listed vertices, zero weights skipped.
+namespace ossa {
+namespace {
+
+TEST(MorphJob, AddsWeightedSparseDeltas) {
+  MeshData m = test::barMesh();
+  m.morph_targets.push_back({"a", 0, {1, 5}, {{0, 1, 0}, {1, 0, 0}}, {{0, 0, 1}, {0, 0, 0}}});
+  m.morph_targets.push_back({"b", 1, {5}, {{0, 0, 2}}, {{0, 1, 0}}});
+  std::vector<vec3> p(m.vertexCount()), n(m.vertexCount());
+  anim::MorphJob job = anim::MorphJob::forMesh(m);
+  const float w[2] = {0.5f, -1.0f};
+  job.weights = w;
+  job.out_positions = p;
+  job.out_normals = n;
+  ASSERT_TRUE(job.run());
+  EXPECT_EQ(p[0], m.positions[0]);
+  EXPECT_EQ(p[1], m.positions[1] + vec3(0, 0.5f, 0));
+  EXPECT_EQ(p[5], m.positions[5] + vec3(0.5f, 0, -2));
+  EXPECT_EQ(n[1], m.normals[1] + vec3(0, 0, 0.5f));
+  EXPECT_EQ(n[5], m.normals[5] + vec3(0, -1, 0));
+}
+
+TEST(MorphJob, RefusesMismatchedInputs) {
+  MeshData m = test::barMesh();
+  m.morph_targets.push_back({"a", 3, {1}, {{0, 1, 0}}, {{0, 0, 0}}});
+  std::vector<vec3> p(m.vertexCount()), n(m.vertexCount());
+  anim::MorphJob job = anim::MorphJob::forMesh(m);
+  const float w[2] = {1.0f, 1.0f};
+  job.weights = w;  // channel 3 is outside
+  job.out_positions = p;
+  job.out_normals = n;
+  EXPECT_FALSE(job.run());
+  m.morph_targets[0].channel = 0;
+  m.morph_targets[0].vertices = {6};  // past the mesh
+  job = anim::MorphJob::forMesh(m);
+  job.weights = w;
+  job.out_positions = p;
+  job.out_normals = n;
+  EXPECT_FALSE(job.run());
 }
 
 }  // namespace

@@ -185,7 +185,94 @@ TEST(Systems, KeyGridFramesDoNotAllocate) {
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
 }
+
+// Morph weights sampled, crossfaded and overridden, without allocating.
+TEST(Systems, MorphFramesDoNotAllocate) {
+  Scene s;
+  std::vector<MorphChannel> channels(8, MorphChannel{"t", 0.0f});
+  ClipData c = test::bendClip(0, 90, "faces");
+  for (std::int32_t i = 0; i < 4; ++i) c.weight_tracks.push_back({i, "t", {{0.0f, 1.0f}, {0.0f, 1.0f}, Interpolation::linear}});
+  auto faces = s.clip(c);
+  std::vector<Entity> es;
+  for (int i = 0; i < 4; ++i) {
+    es.push_back(s.spawn(faces));
+    s.world.add<MorphWeights>(es.back(), makeMorphWeights(channels));
+  }
+  s.frame(0.016f);
+  animateMorphs(s.world);
+  play(s.world.get<AnimationPlayer>(es[0]), s.bend, 0.1f);
+  s.world.get<MorphWeights>(es[1]).set(2, 0.7f);
+  g_allocations = 0;
+  g_counting = true;
+  for (int f = 0; f < 20; ++f) {
+    s.frame(0.016f);
+    animateMorphs(s.world);
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_FLOAT_EQ(s.world.get<MorphWeights>(es[1]).weights[2], 0.7f);
+}
 #endif
+
+MorphWeights twoChannels() { return makeMorphWeights({{"smile", 0.25f}, {"blink", 0.0f}}); }
+
+ClipData smileClip() {
+  ClipData c = test::bendClip(0, 0, "smile");
+  c.weight_tracks.push_back({0, "smile", {{0.0f, 1.0f}, {0.0f, 1.0f}, Interpolation::linear}});
+  return c;
+}
+
+TEST(Systems, MorphWeightsFollowTheClipAndTheDefaults) {
+  Scene s;
+  Entity e = s.spawn(s.clip(smileClip()));
+  s.world.add<MorphWeights>(e, twoChannels());
+  s.frame(0.5f);
+  animateMorphs(s.world);
+  const MorphWeights& w = s.world.get<MorphWeights>(e);
+  EXPECT_FLOAT_EQ(w.weights[0], 0.5f);
+  EXPECT_FLOAT_EQ(w.weights[1], 0.0f);  // no track: the default
+  play(s.world.get<AnimationPlayer>(e), nullptr, 0.0f);
+  s.frame(0.1f);
+  animateMorphs(s.world);
+  EXPECT_FLOAT_EQ(w.weights[0], 0.25f);  // no clip: the default
+}
+
+TEST(Systems, MorphWeightsCrossfadeToAClipWithoutWeightTracks) {
+  Scene s;
+  Entity e = s.spawn(s.clip(smileClip()));
+  s.world.add<MorphWeights>(e, twoChannels());
+  s.frame(1.0f - 1e-4f);  // smile ~1 at the end of the clip
+  animateMorphs(s.world);
+  const MorphWeights& w = s.world.get<MorphWeights>(e);
+  EXPECT_NEAR(w.weights[0], 1.0f, 1e-3f);
+  AnimationPlayer& p = s.world.get<AnimationPlayer>(e);
+  p.loop = false;
+  play(p, s.bend, 1.0f);  // bend has no weight tracks: smile fades to its default 0.25
+  s.frame(0.5f);
+  animateMorphs(s.world);
+  EXPECT_NEAR(w.weights[0], 0.5f * 1.0f + 0.5f * 0.25f, 1e-3f);
+  s.frame(0.25f);
+  animateMorphs(s.world);
+  EXPECT_NEAR(w.weights[0], 0.25f * 1.0f + 0.75f * 0.25f, 1e-3f);
+  s.frame(0.5f);  // fade over
+  animateMorphs(s.world);
+  EXPECT_FLOAT_EQ(w.weights[0], 0.25f);
+}
+
+TEST(Systems, MorphOverridesWinOverTheClip) {
+  Scene s;
+  Entity e = s.spawn(s.clip(smileClip()));
+  s.world.add<MorphWeights>(e, twoChannels());
+  MorphWeights& w = s.world.get<MorphWeights>(e);
+  w.set(0, 1.5f);
+  w.set(7, 1.0f);  // out of range: ignored
+  s.frame(0.5f);
+  animateMorphs(s.world);
+  EXPECT_FLOAT_EQ(w.weights[0], 1.5f);
+  w.clear(0);
+  animateMorphs(s.world);
+  EXPECT_FLOAT_EQ(w.weights[0], 0.5f);
+}
 
 }  // namespace
 }  // namespace ossa
