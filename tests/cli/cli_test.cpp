@@ -235,6 +235,49 @@ TEST(Cli, PoseOnCpuAndGpuAgree) {
   }
 }
 
+const std::string kMorphed = std::string(OSSA_SOURCE_DIR) + "/tests/fuzz/seeds/morph_nested.dae";
+
+// Morphs: pose applies them (defaults, then --morph), `rest` stays the base mesh.
+TEST(Cli, PoseAppliesMorphsAndKeepsTheBaseAsRest) {
+  auto dir = scratch("pose_morph");
+  auto r = run({kExe, "pose", kMorphed, "--time", "0", "--morph", "up=2", "--morph", "far=0", "--out", (dir / "p.json").string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(test::slurp(dir / "p.json"));
+  const auto& m = j["meshes"][0];
+  for (std::size_t v = 0; v < m["positions"].size(); ++v) {
+    const int s = m["source_index"][v];
+    const double y = m["positions"][v][1], x = m["positions"][v][0];
+    if (s == 2) EXPECT_NEAR(y, 3.0, 1e-6);            // up = 2: +2 in y
+    if (s == 3) EXPECT_NEAR(x, -0.25, 1e-6);          // side at its default 0.25
+    if (s == 2) EXPECT_NEAR(double(m["rest"][v][1]), 1.0, 1e-6);  // the base
+  }
+}
+
+TEST(Cli, BadMorphFlagsAreOneErrorLine) {
+  expectOneErrorLine(run({kExe, "pose", kMorphed, "--time", "0", "--morph", "nose=1"}), "no morph target named 'nose'");
+  expectOneErrorLine(run({kExe, "pose", kMorphed, "--time", "0", "--morph", "up=nan"}), "is not a finite number");
+  expectOneErrorLine(run({kExe, "pose", kMorphed, "--time", "0", "--morph", "up"}), "expected NAME=WEIGHT");
+}
+
+TEST(Cli, InspectListsMorphTargetsAndWeightTracks) {
+  const std::string f = std::string(OSSA_SOURCE_DIR) + "/tests/fuzz/seeds/morph_skin_animated.dae";
+  auto r = run({kExe, "inspect", f, "--json"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  const auto& t = j["meshes"][0]["morph_targets"];
+  ASSERT_EQ(t.size(), 2u);
+  EXPECT_EQ(t[0]["name"], "up");
+  EXPECT_EQ(t[0]["vertices"], 1);
+  ASSERT_EQ(j["morph_channels"].size(), 2u);
+  EXPECT_EQ(j["morph_channels"][1]["default_weight"], 0.25);
+  ASSERT_EQ(j["clips"][0]["weight_tracks"].size(), 2u);
+  EXPECT_EQ(j["clips"][0]["weight_tracks"][1]["name"], "side");
+  auto h = run({kExe, "inspect", f});
+  ASSERT_EQ(h.status, 0) << h.err;
+  EXPECT_NE(h.out.find("morph targets of base: 2"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("weight side"), std::string::npos) << h.out;
+}
+
 TEST(Cli, PoseRefusesADirectoryAsOutput) {
   auto dir = scratch("pose_dir");
   expectOneErrorLine(run({kExe, "pose", kSample, "--time", "0", "--out", dir.string()}), dir.string());
