@@ -76,7 +76,7 @@ int runPose(const PoseArgs& args) {
     const MeshData& m = *mesh.data;
     std::vector<vec3> positions(m.positions.size());
     if (args.gpu) {
-      auto r = gpu->skinOnGpu(mesh.mesh, mesh.palette);
+      auto r = gpu->skinOnGpu(mesh.mesh, mesh.palette, mw ? std::span<const float>(mw->weights) : std::span<const float>());
       if (!r) return fail(describe(r.error()));
       positions = std::move(*r);
     } else if (!poseOnCpu(m, mesh, mw, positions)) {

@@ -6,6 +6,7 @@
 // buffer (used by `ossa pose --gpu`, drawn as points with rasterization off).
 #include "common.glsl"
 #include "skinning.glsl"
+#include "morph.glsl"
 
 layout(constant_id = 0) const bool WRITE_BACK = false;
 layout(std430, set = 0, binding = 1) writeonly buffer SkinnedOut { vec4 positions[]; } skinned_out;
@@ -28,8 +29,10 @@ void main() {
   DrawData d = thisDraw();
   uint base = d.palette_offset + uint(gl_InstanceIndex) * d.joint_count;
   mat4 skin = skinMatrix(base, in_joints, in_weights);
-  vec4 world = skin * vec4(in_position, 1.0);
-  vec3 n = (skin * vec4(in_normal, 0.0)).xyz;
+  vec3 position = in_position, normal = in_normal;
+  applyMorphs(pc.draw_index, uint(gl_InstanceIndex), uint(gl_VertexIndex), position, normal);  // before skinning
+  vec4 world = skin * vec4(position, 1.0);
+  vec3 n = (skin * vec4(normal, 0.0)).xyz;
   float len = length(n);
   out_normal = len > 0.0 ? n / len : vec3(0.0, 1.0, 0.0);
   out_uv = in_uv;

@@ -52,6 +52,7 @@ Status FrameSlots::createSlot(FrameSlot& s, std::uint32_t i) {
   OSSA_TRY(grow(s.output, 1, sizeof(vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "ossa.writeback", grown));
   OSSA_TRY(grow(s.draws, 64, sizeof(DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "ossa.draws", grown));
   OSSA_TRY(grow(s.lines, 256, sizeof(LineVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "ossa.lines", grown));
+  OSSA_TRY(grow(s.morph, 256, sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "ossa.morph_weights", grown));
   dev_->counters.palette_capacity = s.palette.capacity;
   writeSet(s);
   return {};
@@ -83,8 +84,9 @@ void FrameSlots::writeSet(const FrameSlot& s) {
                                            {s.output.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
                                            {s.uniforms.buffer.get(), 0, VK_WHOLE_SIZE},
                                            {s.draws.buffer.buffer.get(), 0, VK_WHOLE_SIZE}};
+  const VkDescriptorBufferInfo morph{s.morph.buffer.buffer.get(), 0, VK_WHOLE_SIZE};
   const VkDescriptorImageInfo shadow{shadow_->sampler(), shadow_->view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkWriteDescriptorSet w[5]{};
+  VkWriteDescriptorSet w[6]{};
   for (std::uint32_t i = 0; i < 4; ++i) {
     w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     w[i].dstSet = s.set0;
@@ -99,7 +101,10 @@ void FrameSlots::writeSet(const FrameSlot& s) {
   w[4].descriptorCount = 1;
   w[4].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   w[4].pImageInfo = &shadow;
-  vkUpdateDescriptorSets(dev_->get(), 5, w, 0, nullptr);
+  w[5] = w[0];
+  w[5].dstBinding = 5;
+  w[5].pBufferInfo = &morph;
+  vkUpdateDescriptorSets(dev_->get(), 6, w, 0, nullptr);
 }
 
 Status FrameSlots::check(const FrameDesc& frame, const MeshTable& meshes, const TextureTable& textures) {
@@ -107,14 +112,19 @@ Status FrameSlots::check(const FrameDesc& frame, const MeshTable& meshes, const 
   for (const DrawItem& d : frame.draws) {
     const std::uint64_t need = std::uint64_t(d.palette_offset) + std::uint64_t(d.joint_count) * d.instance_count;
     if (need > count) return makeError(Errc::invalid_argument, "draw reads palette entries past FrameDesc::palettes");
-    if (!meshes.find(d.mesh)) return makeError(Errc::invalid_argument, "draw with an invalid or destroyed mesh");
+    const GpuMesh* mesh = meshes.find(d.mesh);
+    if (!mesh) return makeError(Errc::invalid_argument, "draw with an invalid or destroyed mesh");
+    if (d.morph_stride > 0 && (d.morph_stride < mesh->morph_channels ||
+                               std::uint64_t(d.morph_offset) + std::uint64_t(d.morph_stride) * d.instance_count >
+                                   frame.morph_weights.size()))
+      return makeError(Errc::invalid_argument, "draw reads morph weights past FrameDesc::morph_weights or its mesh's channels");
     if (!textures.find(d.texture)) return makeError(Errc::invalid_argument, "draw with an invalid or destroyed texture");
   }
   return {};
 }
 
 Status FrameSlots::growAll(FrameSlot& slot, std::uint32_t palettes, std::uint32_t draws, std::uint32_t outputs,
-                           std::uint32_t lines, bool& grown) {
+                           std::uint32_t lines, std::uint32_t morph_words, bool& grown) {
   OSSA_TRY(grow(slot.palette, std::max<std::uint32_t>(palettes, 1), sizeof(mat4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                 "ossa.joint_palette", grown));
   dev_->counters.palette_capacity = slot.palette.capacity;
@@ -122,7 +132,20 @@ Status FrameSlots::growAll(FrameSlot& slot, std::uint32_t palettes, std::uint32_
                 "ossa.draws", grown));
   OSSA_TRY(grow(slot.output, std::max<std::uint32_t>(outputs, 1), sizeof(vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
                 "ossa.writeback", grown));
+  OSSA_TRY(grow(slot.morph, std::max<std::uint32_t>(morph_words, 1), sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
+                "ossa.morph_weights", grown));
   return grow(slot.lines, lines, sizeof(LineVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "ossa.lines", grown);
+}
+
+void FrameSlots::writeMorphs(FrameSlot& slot, const FrameDesc& frame) {
+  // Per draw: (offset of its weights in this buffer, weights per instance); then every weight.
+  auto* words = static_cast<std::uint32_t*>(slot.morph.buffer.mapped);
+  const auto header = static_cast<std::uint32_t>(2 * frame.draws.size());
+  for (std::size_t i = 0; i < frame.draws.size(); ++i) {
+    words[2 * i] = header + frame.draws[i].morph_offset;
+    words[2 * i + 1] = frame.draws[i].morph_stride;
+  }
+  if (!frame.morph_weights.empty()) std::memcpy(words + header, frame.morph_weights.data(), frame.morph_weights.size_bytes());
 }
 
 Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameExtras& extras, const MeshTable& meshes,
@@ -131,8 +154,9 @@ Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameEx
   const auto palettes = static_cast<std::uint32_t>(frame.palettes.size());
   const auto draws = static_cast<std::uint32_t>(frame.draws.size());
   bool grown = false;
+  const auto morph_words = static_cast<std::uint32_t>(2 * frame.draws.size() + frame.morph_weights.size());
   const Status st = growAll(slot, palettes, draws, extras.output_vertices, static_cast<std::uint32_t>(frame.lines.size()),
-                            grown);
+                            morph_words, grown);
   if (grown) writeSet(slot);  // also after a failure: a buffer that did grow replaced the old one
   if (!st) return st.error();
 
@@ -143,6 +167,7 @@ Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameEx
     const DrawItem& d = frame.draws[i];
     table[i] = {d.base_color, d.palette_offset, d.joint_count, 0u, d.texture ? 1u : 0u};
   }
+  writeMorphs(slot, frame);
   FrameUniforms u{};
   u.view_proj = frame.proj * frame.view;
   u.shadow_view_proj = frame.shadow_view_proj;

@@ -33,6 +33,7 @@ struct FrameSlot {
   Buffer uniforms;                    ///< binding 2: FrameUniforms
   GrowableBuffer draws;               ///< binding 3: std430 DrawData[]
   GrowableBuffer lines;               ///< vertex buffer of LineVertex
+  GrowableBuffer morph;               ///< binding 5: std430 uint[]: per draw (weights offset, stride), then the weights
   VkDescriptorSet set0 = VK_NULL_HANDLE;
   bool submitted = false;             ///< the fence will signal
   std::uint32_t index = 0;
@@ -61,7 +62,8 @@ class FrameSlots {
   Status grow(GrowableBuffer& b, std::uint32_t count, std::size_t element, VkBufferUsageFlags usage,
               const char* debug_name, bool& grown);
   Status growAll(FrameSlot& slot, std::uint32_t palettes, std::uint32_t draws, std::uint32_t outputs,
-                 std::uint32_t lines, bool& grown);
+                 std::uint32_t lines, std::uint32_t morph_words, bool& grown);
+  static void writeMorphs(FrameSlot& slot, const FrameDesc& frame);
   void writeSet(const FrameSlot& s);
   static Status check(const FrameDesc& frame, const MeshTable& meshes, const TextureTable& textures);
 

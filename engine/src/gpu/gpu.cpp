@@ -20,6 +20,7 @@ Status Gpu::Impl::create(const GpuOptions& options) {
   OSSA_TRY(device.create(options));
   OSSA_TRY(pipelines.create(device));
   OSSA_TRY(textures.create(device, pipelines));
+  OSSA_TRY(meshes.init(device, pipelines));
   OSSA_TRY(shadow.create(device, pipelines));
   OSSA_TRY(frames.create(device, pipelines, shadow));
   OSSA_TRY(offscreen.create(device, pipelines));
@@ -109,7 +110,8 @@ Status Gpu::renderOffscreen(const FrameDesc& frame, int width, int height, Image
   return {};
 }
 
-Result<std::vector<vec3>> Gpu::skinOnGpu(MeshHandle mesh, std::span<const mat4> palette) {
+Result<std::vector<vec3>> Gpu::skinOnGpu(MeshHandle mesh, std::span<const mat4> palette,
+                                         std::span<const float> morph_weights) {
   Impl& m = *impl_;
   if (!m.device.vertexStores())
     return makeError(Errc::unsupported, "device lacks vertexPipelineStoresAndAtomics; GPU read-back unavailable");
@@ -121,7 +123,9 @@ Result<std::vector<vec3>> Gpu::skinOnGpu(MeshHandle mesh, std::span<const mat4> 
   DrawItem draw;
   draw.mesh = mesh;
   draw.joint_count = static_cast<std::uint32_t>(palette.size());
+  if (gm->morph_channels > 0 && !morph_weights.empty()) draw.morph_stride = static_cast<std::uint32_t>(morph_weights.size());
   FrameDesc frame;
+  if (draw.morph_stride > 0) frame.morph_weights = morph_weights;
   frame.view = frame.proj = mat4(1.0f);
   frame.palettes = palette;
   frame.draws = std::span<const DrawItem>(&draw, 1);

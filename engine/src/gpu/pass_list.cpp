@@ -18,6 +18,7 @@ void recordDraw(const PassContext& ctx, std::uint32_t index) {
   vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                      sizeof(pc), &pc);
   const GpuMesh& mesh = *ctx.meshes->find(d.mesh);  // checked by FrameSlots::upload
+  vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.cache->layout(), 2, 1, &mesh.morph_set, 0, nullptr);
   const VkDeviceSize zero = 0;
   const VkBuffer vb = mesh.vertices.buffer.get();
   vkCmdBindVertexBuffers(ctx.cmd, 0, 1, &vb, &zero);

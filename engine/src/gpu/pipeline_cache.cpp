@@ -172,9 +172,9 @@ Status PipelineCache::create(Device& dev) {
   OSSA_TRY(createSetLayouts());
   VkDevice d = dev.get();
   VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(DrawConstants)};
-  VkDescriptorSetLayout sets[2] = {set0_layout_.get(), set1_layout_.get()};
+  VkDescriptorSetLayout sets[3] = {set0_layout_.get(), set1_layout_.get(), set2_layout_.get()};
   VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  ci.setLayoutCount = 2;
+  ci.setLayoutCount = 3;
   ci.pSetLayouts = sets;
   ci.pushConstantRangeCount = 1;
   ci.pPushConstantRanges = &range;
@@ -183,12 +183,12 @@ Status PipelineCache::create(Device& dev) {
   layout_ = Owned<VkPipelineLayout>(d, l);
   dev.name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, l, "ossa.pipeline_layout");
 
-  VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64},
+  VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64 + 1024},  // + a set per morphed mesh
                                    {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 32},
                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1024 + 32}};
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
-  pi.maxSets = 1024 + 32;
+  pi.maxSets = 2048 + 32;
   pi.poolSizeCount = 3;
   pi.pPoolSizes = sizes;
   VkDescriptorPool p;
@@ -211,13 +211,14 @@ Status PipelineCache::create(Device& dev) {
 Status PipelineCache::createSetLayouts() {
   constexpr VkShaderStageFlags vs = VK_SHADER_STAGE_VERTEX_BIT;
   constexpr VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-  // Set 0, per frame: joint palette, write-back output, FrameUniforms, DrawData table, shadow map.
-  const VkDescriptorSetLayoutBinding frame[5] = {
+  // Set 0, per frame: joint palette, write-back output, FrameUniforms, DrawData table, shadow map, morph weights.
+  const VkDescriptorSetLayoutBinding frame[6] = {
       {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
       {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
       {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
       {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both, nullptr},
-      {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+      {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr}};
   auto l0 = makeSetLayout(*dev_, frame, "ossa.set0_layout(frame)");
   if (!l0) return l0.error();
   set0_layout_ = std::move(*l0);
@@ -226,6 +227,10 @@ Status PipelineCache::createSetLayouts() {
   auto l1 = makeSetLayout(*dev_, texture, "ossa.set1_layout(texture)");
   if (!l1) return l1.error();
   set1_layout_ = std::move(*l1);
+  const VkDescriptorSetLayoutBinding morph[1] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr}};
+  auto l2 = makeSetLayout(*dev_, morph, "ossa.set2_layout(morph)");
+  if (!l2) return l2.error();
+  set2_layout_ = std::move(*l2);
   return {};
 }
 

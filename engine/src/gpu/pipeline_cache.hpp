@@ -54,6 +54,7 @@ class PipelineCache {
 
   VkDescriptorSetLayout frameSetLayout() const { return set0_layout_.get(); }    ///< set 0: palette, output, frame, draws, shadow map
   VkDescriptorSetLayout textureSetLayout() const { return set1_layout_.get(); }  ///< set 1: albedo texture
+  VkDescriptorSetLayout morphSetLayout() const { return set2_layout_.get(); }    ///< set 2: a mesh's morph deltas
   VkPipelineLayout layout() const { return layout_.get(); }
   VkDescriptorPool pool() const { return pool_.get(); }
   VkSampler sampler() const { return sampler_.get(); }
@@ -66,7 +67,7 @@ class PipelineCache {
   Result<Owned<VkPipeline>> build(PipelineKind kind, VkRenderPass pass) const;
 
   Device* dev_ = nullptr;
-  Owned<VkDescriptorSetLayout> set0_layout_, set1_layout_;
+  Owned<VkDescriptorSetLayout> set0_layout_, set1_layout_, set2_layout_;
   Owned<VkPipelineLayout> layout_;
   Owned<VkDescriptorPool> pool_;
   Owned<VkSampler> sampler_;

@@ -62,6 +62,7 @@ Result<MeshHandle> MeshTable::create(Device& dev, const MeshData& mesh, std::spa
   OSSA_TRY(uploadToBuffer(dev, g->indices, mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t)));
   g->vertex_count = static_cast<std::uint32_t>(verts.size());
   g->index_count = static_cast<std::uint32_t>(mesh.indices.size());
+  OSSA_TRY(addMorphs(dev, mesh, *g, n));
   return MeshHandle{table_.add(std::move(g))};
 }
 

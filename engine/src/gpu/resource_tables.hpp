@@ -19,7 +19,21 @@ struct GpuMesh {
   Buffer indices;
   std::uint32_t vertex_count = 0;
   std::uint32_t index_count = 0;
+  Buffer morphs;                               ///< set 2: the mesh's morph deltas (morph_buffer.cpp); none without targets
+  VkDescriptorSet morph_set = VK_NULL_HANDLE;  ///< set 2: its own with targets, else the table's empty one
+  std::uint32_t morph_channels = 0;            ///< 1 + the largest channel its targets name (0: no targets)
+  VkDevice device = VK_NULL_HANDLE;            ///< with `pool`: frees an own morph_set
+  VkDescriptorPool pool = VK_NULL_HANDLE;
+  GpuMesh() = default;
+  GpuMesh(const GpuMesh&) = delete;
+  GpuMesh& operator=(const GpuMesh&) = delete;
+  ~GpuMesh();
 };
+
+/// The set-2 words of a mesh's morph targets (std430 uvec4[]): per vertex
+/// pair one uvec4 (first entry, count) x 2, then per vertex its entries in
+/// target order, two uvec4 each: (delta position bits, channel), (delta normal bits, 0).
+std::vector<std::uint32_t> packMorphs(const MeshData& mesh);
 
 struct GpuTexture {
   Image image;
@@ -87,13 +101,21 @@ class Table {
 /// Meshes: vertex and index buffers in the Vertex format (gpu_types.hpp).
 class MeshTable {
  public:
+  /// Creates the shared empty set 2 (drawn by meshes without morph targets).
+  Status init(Device& dev, PipelineCache& pipes);
   Result<MeshHandle> create(Device& dev, const MeshData& mesh, std::span<const vec4> colors);
   const GpuMesh* find(MeshHandle h) const { return table_.find(h.id); }
   bool destroy(MeshHandle h) { return table_.destroy(h.id); }
   std::uint32_t live() const { return table_.live(); }
-  void clear() { table_.clear(); }
+  void clear() {
+    table_.clear();
+    empty_.reset();
+  }
 
  private:
+  Status addMorphs(Device& dev, const MeshData& mesh, GpuMesh& g, const std::string& name);
+  PipelineCache* pipes_ = nullptr;
+  std::unique_ptr<GpuMesh> empty_;  ///< owns the empty morph buffer and set
   Table<GpuMesh> table_;
 };
 

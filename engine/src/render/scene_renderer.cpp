@@ -6,10 +6,19 @@
 
 namespace ossa {
 
+std::uint32_t SceneRenderer::appendMorphs(World& world, const SkinnedMesh& mesh, bool skinning) {
+  if (!skinning || mesh.data->morph_targets.empty() || !world.alive(mesh.skeleton)) return 0;
+  const MorphWeights* mw = world.try_get<MorphWeights>(mesh.skeleton);
+  if (!mw || mw->weights.empty()) return 0;
+  morph_weights_.insert(morph_weights_.end(), mw->weights.begin(), mw->weights.end());
+  return static_cast<std::uint32_t>(mw->weights.size());
+}
+
 const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, float aspect,
                                            const RenderSettings& settings) {
   items_.clear();
   palettes_.clear();
+  morph_weights_.clear();
   draws_.clear();
   lines_.clear();
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
@@ -32,14 +41,20 @@ const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, f
     } else {
       palettes_.push_back(w * mesh.data->skin.bind_shape);
     }
+    const auto morph_offset = static_cast<std::uint32_t>(morph_weights_.size());
+    const std::uint32_t morph_stride = appendMorphs(world, mesh, settings.skinning);
     gpu::DrawItem* last = draws_.empty() ? nullptr : &draws_.back();
     const bool same = settings.instancing && last && last->mesh.id == it.mesh && last->texture.id == it.texture &&
                       last->joint_count == joints && last->base_color == mesh.base_color &&
-                      last->palette_offset + last->joint_count * last->instance_count == offset;
+                      last->palette_offset + last->joint_count * last->instance_count == offset &&
+                      last->morph_stride == morph_stride &&
+                      (morph_stride == 0 || last->morph_offset + morph_stride * last->instance_count == morph_offset);
     if (same) {
       ++last->instance_count;
     } else {
       draws_.push_back({mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning});
+      draws_.back().morph_offset = morph_offset;
+      draws_.back().morph_stride = morph_stride;
     }
   }
   if (settings.draw_skeleton) {
@@ -65,6 +80,7 @@ const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, f
   // COLLADA exporters disagree on winding often enough that characters are drawn two-sided.
   frame_.cull_back_faces = false;
   frame_.palettes = palettes_;
+  frame_.morph_weights = morph_weights_;
   frame_.draws = draws_;
   frame_.lines = lines_;
   frame_.shadows = settings.shadows;

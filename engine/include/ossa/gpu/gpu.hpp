@@ -51,6 +51,8 @@ struct DrawItem {
   std::uint32_t joint_count = 1;    ///< palette stride per instance
   std::uint32_t instance_count = 1;
   bool skinned = true;              ///< false: the static pipeline (palette[offset] is the model matrix)
+  std::uint32_t morph_offset = 0;   ///< first weight of instance 0 in FrameDesc::morph_weights
+  std::uint32_t morph_stride = 0;   ///< morph weights per instance (the model's channels); 0 = not morphed
 };
 
 /// A coloured world-space line segment (skeleton overlay), drawn without depth test.
@@ -70,6 +72,7 @@ struct FrameDesc {
   std::span<const mat4> palettes;            ///< every palette of the frame (world space)
   std::span<const DrawItem> draws;
   std::span<const LineVertex> lines;         ///< pairs of vertices
+  std::span<const float> morph_weights;      ///< every morphed instance's weights (DrawItem::morph_offset)
   bool shadows = false;                      ///< the key light casts shadows (shadow pass, PCF) on meshes and ground
   mat4 shadow_view_proj{1.0f};               ///< the key light's clip space (Vulkan), covering casters and receivers
   vec4 ground{0.0f};                         ///< ground square: xyz = centre (world), w = half its side; w = 0: no ground
@@ -134,7 +137,9 @@ class Gpu {
 
   /// Runs skinned.vert (the real SPIR-V, WRITE_BACK on) over every vertex of
   /// `mesh` with `palette`, returning the skinned positions in vertex order.
-  Result<std::vector<vec3>> skinOnGpu(MeshHandle mesh, std::span<const mat4> palette);
+  /// `morph_weights` (one per morph channel, may be empty) morph the mesh first.
+  Result<std::vector<vec3>> skinOnGpu(MeshHandle mesh, std::span<const mat4> palette,
+                                      std::span<const float> morph_weights = {});
 
   // --- Window (only with GpuOptions::window) ---
   /// Renders and presents one frame; recreates the swapchain when the window

@@ -49,9 +49,12 @@ class SceneRenderer {
   };
   std::vector<Item> items_;
   std::vector<mat4> palettes_;
+  std::vector<float> morph_weights_;  ///< per morphed instance: its MorphWeights::weights
   std::vector<gpu::DrawItem> draws_;
   std::vector<gpu::LineVertex> lines_;
   gpu::FrameDesc frame_;
+  /// Appends the weights of `mesh`'s character when it is morphed; returns the stride (0: not morphed).
+  std::uint32_t appendMorphs(World& world, const SkinnedMesh& mesh, bool skinning);
 };
 
 }  // namespace ossa

@@ -21,6 +21,7 @@ class WriteBackPass final : public Pass {
     const DrawConstants pc{0};
     vkCmdPushConstants(ctx.cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(pc), &pc);
     const GpuMesh& mesh = *ctx.meshes->find(ctx.frame->draws[0].mesh);
+    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 2, 1, &mesh.morph_set, 0, nullptr);
     const VkDeviceSize zero = 0;
     const VkBuffer vb = mesh.vertices.buffer.get();
     vkCmdBindVertexBuffers(ctx.cmd, 0, 1, &vb, &zero);
