@@ -31,6 +31,33 @@ void drawHelp(ViewState& s) {
   ImGui::End();
 }
 
+/// One slider per morph target of the first model, showing the first
+/// character's weight (clip-driven until dragged); dragging overrides it on
+/// every character of that model while the joints keep playing. "clip" gives
+/// the weight back to the clip.
+void drawMorphs(ViewState& s) {
+  if (s.models.empty() || s.models[0]->morph_channels.empty() || s.characters.empty()) return;
+  MorphWeights* first = s.world.try_get<MorphWeights>(s.characters.front().root);
+  if (!first) return;
+  ImGui::Separator();
+  if (!ImGui::CollapsingHeader("Morph targets", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  const auto& channels = s.models[0]->morph_channels;
+  for (std::size_t i = 0; i < channels.size() && i < first->weights.size(); ++i) {
+    ImGui::PushID(static_cast<int>(i));
+    float w = first->weights[i];
+    ImGui::SetNextItemWidth(-90.0f);
+    const bool dragged = ImGui::SliderFloat(channels[i].name.c_str(), &w, -1.0f, 2.0f, "%.2f");
+    ImGui::SameLine();
+    const bool release = first->overridden[i] && ImGui::SmallButton("clip");
+    for (const ViewCharacter& c : s.characters) {
+      MorphWeights* mw = c.model == 0 ? s.world.try_get<MorphWeights>(c.root) : nullptr;
+      if (mw && dragged) mw->set(i, w);
+      if (mw && release) mw->clear(i);
+    }
+    ImGui::PopID();
+  }
+}
+
 }  // namespace
 
 void drawHud(ViewState& s) {
@@ -82,6 +109,8 @@ void drawHud(ViewState& s) {
     } else {
       ImGui::TextDisabled("no clips: rest pose");
     }
+
+    drawMorphs(s);
 
     if (!s.warnings.empty()) {
       ImGui::Separator();

@@ -166,8 +166,8 @@ TEST(RenderMorph, MorphChangesTheRenderedFrame) {
   world.get<MorphWeights>(root).set(0, 1.0f);  // position 2 up by 1
   updateScene(world, 0.0f);
   ASSERT_TRUE(r.renderOffscreen(*gpu, world, cam, 128, 128, &b));
-  test::dump(a, "morph_off.png");
-  test::dump(b, "morph_on.png");
+  test::dump(a, "morph_off");
+  test::dump(b, "morph_on");
   std::size_t lit_a = 0, lit_b = 0;
   for (std::size_t i = 0; i < a.pixels.size(); i += 4) {
     const bool bg_a = a.pixels[i] < 40 && a.pixels[i + 1] < 40, bg_b = b.pixels[i] < 40 && b.pixels[i + 1] < 40;
