@@ -8,6 +8,10 @@
 //                            S = 0: the same meshes drawn static (RenderSettings::skinning =
 //                            false, no animation), the baseline. Real time, GPU work included
 //                            (Gpu::waitIdle after each frame).
+//   BM_MorphFrame/C/M        the skinned frame of BM_Frame at C characters; M = 1: the sample with
+//                            8 morph targets, each touching 10 % of its vertices (spread over the
+//                            mesh), 4 of them at non-zero weights; M = 0: the same frame without
+//                            morphs, the baseline (target: M = 1 within 1.1x of M = 0).
 // Counters of BM_Frame: anim_ms (updateScene), build_ms (SceneRenderer::build: world x palette
 // into the frame array), upload_ms (memcpy of the frame's palettes, the bytes uploadFrameData
 // copies into the mapped storage buffer), palette_share = (build + upload) / frame.
@@ -86,9 +90,33 @@ BENCHMARK(BM_CpuSkinning)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond
 struct Device {
   std::unique_ptr<gpu::Gpu> gpu;
   std::shared_ptr<const ModelResources> model;
+  std::shared_ptr<const ModelResources> morphed;  ///< the same with 8 sparse morph targets
   std::string error;
   std::uint32_t vertices = 0;
 };
+
+/// `asset` with `count` targets, each moving every (1 / share)-th vertex of every mesh.
+ModelAsset withTargets(const ModelAsset& asset, int count, float share) {
+  ModelAsset a = asset;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> d(-0.01f, 0.01f);
+  const auto step = static_cast<std::uint32_t>(1.0f / share);
+  for (int t = 0; t < count; ++t) {
+    a.morph_channels.push_back({"t" + std::to_string(t), 0.0f});
+    for (MeshData& m : a.meshes) {
+      MorphTarget mt;
+      mt.name = a.morph_channels.back().name;
+      mt.channel = t;
+      for (std::uint32_t v = std::uint32_t(t) % step; v < m.positions.size(); v += step) {
+        mt.vertices.push_back(v);
+        mt.delta_positions.push_back({d(rng), d(rng), d(rng)});
+        mt.delta_normals.push_back({d(rng), d(rng), d(rng)});
+      }
+      m.morph_targets.push_back(std::move(mt));
+    }
+  }
+  return a;
+}
 
 Device& device() {
   static Device d = [] {
@@ -113,6 +141,12 @@ Device& device() {
       return r;
     }
     for (const MeshData& m : asset->meshes) r.vertices += std::uint32_t(m.vertexCount());
+    auto morphed = createModelResources(*r.gpu, withTargets(*asset, 8, 0.1f));
+    if (!morphed) {
+      r.error = morphed.error().str();
+      return r;
+    }
+    r.morphed = *morphed;
     auto model = createModelResources(*r.gpu, std::move(*asset));
     if (!model) {
       r.error = model.error().str();
@@ -197,6 +231,51 @@ void BM_Frame(benchmark::State& state) {
 BENCHMARK(BM_Frame)
     ->ArgsProduct({{1, 16, 64}, {0, 1}})
     ->ArgNames({"chars", "skinned"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+/// One skinned frame (updateScene + build + render + wait), with or without morphs.
+void BM_MorphFrame(benchmark::State& state) {
+  Device& dev = device();
+  if (!dev.gpu || !dev.model || !dev.morphed) {
+    state.SkipWithError(dev.error.c_str());
+    return;
+  }
+  const int characters = int(state.range(0));
+  const auto& model = state.range(1) != 0 ? dev.morphed : dev.model;
+  World world;
+  auto clip = model->findClip("walk");
+  if (!clip && !model->clips.empty()) clip = model->clips.front();
+  const int side = int(std::ceil(std::sqrt(double(characters))));
+  for (int i = 0; i < characters; ++i) {
+    Trs place;
+    place.translation = vec3(float(i % side) * 0.9f, 0.0f, -float(i / side) * 0.9f);
+    Entity root = spawnCharacter(world, model, place, clip);
+    if (auto* mw = world.try_get<MorphWeights>(root))
+      for (std::size_t t = 0; t < 4; ++t) mw->set(t * 2, 0.25f + 0.1f * float(t));  // 4 of the 8 active
+  }
+  updateScene(world, 0.0f);
+  const Camera camera = Orbit::framing(posedBounds(world), 0.8f, 0.5f, 0.3f).camera();
+  SceneRenderer renderer;
+  for (int i = 0; i < 3; ++i)
+    if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, nullptr).ok()) {
+      state.SkipWithError("renderOffscreen failed");
+      return;
+    }
+  dev.gpu->waitIdle();
+  for (auto _ : state) {
+    updateScene(world, 1.0f / 60.0f);
+    if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, nullptr).ok()) {
+      state.SkipWithError("renderOffscreen failed");
+      return;
+    }
+    dev.gpu->waitIdle();
+  }
+  state.counters["vertices"] = double(dev.vertices) * characters;
+}
+BENCHMARK(BM_MorphFrame)
+    ->ArgsProduct({{64}, {0, 1}})
+    ->ArgNames({"chars", "morphs"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
