@@ -5,6 +5,7 @@
 
 #include "app.hpp"
 #include "ossa/anim/dual_quat_skinning_job.hpp"
+#include "ossa/anim/morph_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/assets/image_io.hpp"
@@ -14,19 +15,34 @@
 namespace ossa::app {
 namespace {
 
-/// The mesh's skinned positions under its method: the real shader (gpu), or the CPU reference job.
-Result<std::vector<vec3>> skinMesh(const SkinnedMesh& mesh, gpu::Gpu* gpu) {
+/// Morphs the mesh on the CPU when it has targets and the character weights them; false on bad data.
+bool morphOnCpu(const MeshData& m, const MorphWeights* mw, std::vector<vec3>& positions, std::vector<vec3>& normals) {
+  positions.resize(m.positions.size());
+  normals.resize(m.normals.size());
+  anim::MorphJob mj = anim::MorphJob::forMesh(m);
+  mj.weights = mw->weights;
+  mj.out_positions = positions;
+  mj.out_normals = normals;
+  return mj.run();
+}
+
+/// The mesh's morphed, then skinned positions under its method: the real shader (gpu), or the CPU reference jobs.
+Result<std::vector<vec3>> skinMesh(const SkinnedMesh& mesh, const MorphWeights* mw, gpu::Gpu* gpu) {
   const MeshData& m = *mesh.data;
-  std::vector<vec3> positions(m.positions.size()), normals(m.normals.size());
-  const bool dq = mesh.skinning == SkinningMethod::dual_quaternion;
   if (gpu) {
     std::vector<mat4> palette;
     const gpu::PaletteLayout layout = appendGpuPalette(mesh, mat4(1.0f), palette);
-    return gpu->skinOnGpu(mesh.mesh, palette, layout);
+    return gpu->skinOnGpu(mesh.mesh, palette, layout, mw ? std::span<const float>(mw->weights) : std::span<const float>());
   }
+  const auto bad = [&] { return makeError(Errc::invalid_data, "mesh '" + m.name + "' has inconsistent skinning or morph data"); };
+  std::vector<vec3> morphed_p, morphed_n;
+  const bool morphed = mw && !m.morph_targets.empty();
+  if (morphed && !morphOnCpu(m, mw, morphed_p, morphed_n)) return bad();
+  std::vector<vec3> positions(m.positions.size()), normals(m.normals.size());
   bool ok = false;
-  if (dq) {
+  if (mesh.skinning == SkinningMethod::dual_quaternion) {
     anim::DualQuatSkinningJob job = anim::DualQuatSkinningJob::forMesh(m);
+    if (morphed) job.positions = morphed_p, job.normals = morphed_n;
     job.palette = mesh.dq_palette;
     if (mesh.dq_scaled) job.scale = mesh.dq_scale;
     job.out_positions = positions;
@@ -34,13 +50,15 @@ Result<std::vector<vec3>> skinMesh(const SkinnedMesh& mesh, gpu::Gpu* gpu) {
     ok = job.run();
   } else {
     anim::SkinningJob job = anim::SkinningJob::forMesh(m);
+    if (morphed) job.positions = morphed_p, job.normals = morphed_n;
     job.palette = mesh.palette;
     job.out_positions = positions;
     job.out_normals = normals;
     ok = job.run();
   }
-  if (!ok) return makeError(Errc::invalid_data, "mesh '" + m.name + "' has inconsistent skinning data");
+  if (!ok) return bad();
   return positions;
+}
 }
 
 }  // namespace
@@ -60,8 +78,12 @@ int runPose(const PoseArgs& args) {
   auto clip = pickClip(**model, args.clip);
   if (!clip) return fail(args.model + ": " + clip.error().message);
 
+  auto morphs = parseMorphOverrides(**model, args.morphs);
+  if (!morphs) return fail(morphs.error().message);
+
   World world;
   Entity root = spawnCharacter(world, *model, Trs{}, *clip);
+  applyMorphOverrides(world, *morphs);
   AnimationPlayer& player = world.get<AnimationPlayer>(root);
   player.time = static_cast<float>(args.time);
   player.playing = false;
@@ -80,9 +102,10 @@ int runPose(const PoseArgs& args) {
   j["method"] = skinningMethodName(method);
   j["space"] = "engine";
   j["meshes"] = json::array();
+  const MorphWeights* mw = world.try_get<MorphWeights>(root);
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
     const MeshData& m = *mesh.data;
-    auto skinned = skinMesh(mesh, gpu.get());
+    auto skinned = skinMesh(mesh, mw, gpu.get());
     if (!skinned) return fail(skinned.error().code == Errc::invalid_data ? args.model + ": " + skinned.error().message
                                                                           : describe(skinned.error()));
     const std::vector<vec3>& positions = *skinned;
@@ -90,7 +113,7 @@ int runPose(const PoseArgs& args) {
     mj["name"] = m.name;
     json pos = json::array(), rest = json::array();
     for (const vec3& p : positions) pos.push_back({p.x, p.y, p.z});
-    // Bind pose: a skin's bind-shape positions; a static mesh sits at its node's rest transform.
+    // Bind pose (the base mesh, before morphs): a skin's bind-shape positions; a static mesh sits at its node's rest transform.
     const mat4 rest_m = m.skin.rigid && !m.skin.joints.empty()
                             ? rest_skeleton.model[static_cast<std::size_t>(m.skin.joints[0])]
                             : m.skin.bind_shape;

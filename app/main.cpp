@@ -105,6 +105,7 @@ int main(int argc, char** argv) {
   r->add_flag("--skeleton", render.skeleton, "Draw the skeleton over the mesh");
   r->add_flag("--validate", render.validate, "Enable the Vulkan validation layer");
   addSkinningOption(r, render.skinning);
+  r->add_option("--morph", render.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
   addTextureOptions(r, render.textures);
   addLookOptions(r, render.look);
 
@@ -125,6 +126,7 @@ int main(int argc, char** argv) {
   p->add_flag("--gpu", pose.gpu, "Skin with the real skinned.vert on the GPU and read back");
   p->add_option("--out", pose.out, "Output file (default: stdout)");
   addSkinningOption(p, pose.skinning);
+  p->add_option("--morph", pose.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
   addTextureOptions(p, pose.textures);
 
   try {

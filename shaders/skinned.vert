@@ -7,6 +7,7 @@
 // buffer (used by `ossa pose --gpu`, drawn as points with rasterization off).
 #include "common.glsl"
 #include "skinning.glsl"
+#include "morph.glsl"
 
 layout(constant_id = 0) const bool WRITE_BACK = false;
 layout(std430, set = 0, binding = 1) writeonly buffer SkinnedOut { vec4 positions[]; } skinned_out;
@@ -28,17 +29,16 @@ layout(constant_id = 1) const bool SHADOW = false;
 void main() {
   DrawData d = thisDraw();
   uint base = d.palette_offset + uint(gl_InstanceIndex) * d.joint_count;
+  vec3 position = in_position, n = in_normal;
+  applyMorphs(pc.draw_index, uint(gl_InstanceIndex), uint(gl_VertexIndex), position, n);  // before skinning
   vec4 world;
-  vec3 n;
   if (SKINNING == 0) {
     mat4 skin = skinMatrix(base, in_joints, in_weights);
-    world = skin * vec4(in_position, 1.0);
-    n = (skin * vec4(in_normal, 0.0)).xyz;
+    world = skin * vec4(position, 1.0);
+    n = (skin * vec4(n, 0.0)).xyz;
   } else {  // dual quaternions (issue 14)
-    vec3 p = in_position;
-    n = in_normal;
-    skinDualQuat(base, in_joints, in_weights, p, n);
-    world = vec4(p, 1.0);
+    skinDualQuat(base, in_joints, in_weights, position, n);
+    world = vec4(position, 1.0);
   }
   float len = length(n);
   out_normal = len > 0.0 ? n / len : vec3(0.0, 1.0, 0.0);

@@ -62,6 +62,8 @@ struct DrawItem {
   bool skinned = true;              ///< false: the static pipeline (palette[offset] is the model matrix)
   Shading shading{};                ///< specular, emission, alpha mode (blend: drawn by the blend pass, in order)
   PaletteLayout palette_layout = PaletteLayout::matrices;  ///< skinned: how the palette slice is laid out
+  std::uint32_t morph_offset = 0;   ///< first weight of instance 0 in FrameDesc::morph_weights
+  std::uint32_t morph_stride = 0;   ///< morph weights per instance (the model's channels); 0 = not morphed
 };
 
 /// A coloured world-space line segment (skeleton overlay), drawn without depth test.
@@ -81,6 +83,7 @@ struct FrameDesc {
   std::span<const mat4> palettes;            ///< every palette of the frame (world space)
   std::span<const DrawItem> draws;
   std::span<const LineVertex> lines;         ///< pairs of vertices
+  std::span<const float> morph_weights;      ///< every morphed instance's weights (DrawItem::morph_offset)
   bool shadows = false;                      ///< the key light casts shadows (shadow pass, PCF) on meshes and ground
   mat4 shadow_view_proj{1.0f};               ///< the key light's clip space (Vulkan), covering casters and receivers
   vec4 ground{0.0f};                         ///< ground square: xyz = centre (world), w = half its side; w = 0: no ground
@@ -155,9 +158,11 @@ class Gpu {
 
   /// Runs skinned.vert (the real SPIR-V, WRITE_BACK on) over every vertex of
   /// `mesh` with `palette` (laid out as `layout` says, one instance), returning
-  /// the skinned positions in vertex order.
+  /// the skinned positions in vertex order. `morph_weights` (one per morph
+  /// channel, may be empty) morph the mesh first.
   Result<std::vector<vec3>> skinOnGpu(MeshHandle mesh, std::span<const mat4> palette,
-                                      PaletteLayout layout = PaletteLayout::matrices);
+                                      PaletteLayout layout = PaletteLayout::matrices,
+                                      std::span<const float> morph_weights = {});
 
   // --- Window (only with GpuOptions::window) ---
   /// Renders and presents one frame; recreates the swapchain when the window
