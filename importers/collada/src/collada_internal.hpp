@@ -101,23 +101,29 @@ struct Source {
 
 /// A file's bytes, owned; allocated without zero-filling (the read fills it),
 /// followed by kPadding zero bytes, so that number parsing may read whole
-/// 8-byte words up to the end of the file.
+/// 8-byte words up to the end of the file. Large buffers are mapped in
+/// transparent huge pages where the kernel offers them (one page fault per
+/// 2 MiB instead of per 4 KiB: page faults were a third of a large import).
 class FileBuffer {
 public:
   static constexpr std::size_t kPadding = 8;
-  void allocate(std::size_t size) {
-    bytes_.reset(new char[size + kPadding]);
-    std::memset(bytes_.get() + size, 0, kPadding);
-    size_ = size;
-  }
-  char* data() { return bytes_.get(); }
-  const char* data() const { return bytes_.get(); }
+  FileBuffer() = default;
+  FileBuffer(const FileBuffer&) = delete;
+  FileBuffer& operator=(const FileBuffer&) = delete;
+  ~FileBuffer() { release(); }
+  void allocate(std::size_t size);
+  char* data() { return bytes_; }
+  const char* data() const { return bytes_; }
   std::size_t size() const { return size_; }
   bool empty() const { return size_ == 0; }
+  /// True when p lies in the bytes or their padding.
+  bool holds(const char* p) const { return bytes_ && p >= bytes_ && p <= bytes_ + size_ + kPadding; }
 
 private:
-  std::unique_ptr<char[]> bytes_;
+  void release();
+  char* bytes_ = nullptr;
   std::size_t size_ = 0;
+  std::size_t mapped_ = 0;  ///< bytes mapped with mmap (0: new[])
 };
 
 /// One import's state: the owned, in-place parsed buffer, id index, conversion.
