@@ -26,6 +26,8 @@ ossa_test_suite(ecs)
 ossa_test_suite(anim)
 ossa_test_suite(assets PNG::PNG)
 ossa_test_suite(collada Ossa::collada)
+# parse_numbers_test.cpp tests the importer's number parsers directly (no XML in them).
+target_include_directories(test_collada PRIVATE ${PROJECT_SOURCE_DIR}/importers/collada/src)
 ossa_test_suite(render Ossa::collada)
 if(OSSA_BUILD_APP)
   ossa_test_suite(cli Ossa::collada PNG::PNG)

@@ -10,7 +10,7 @@ target_include_directories(ossa_collada PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(ossa_collada PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(ossa_collada PUBLIC Ossa::assets Ossa::core PRIVATE pugixml::static)
+target_link_libraries(ossa_collada PUBLIC Ossa::assets Ossa::core PRIVATE pugixml::static Threads::Threads)
 ossa_warnings(ossa_collada)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/plugin_entry.cpp)

@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 #include <span>
+#include <thread>
 #include <string_view>
 #include <unordered_map>
 #include <vector>
@@ -21,6 +22,7 @@
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
+#include "parse_numbers.hpp"
 
 namespace ossa::collada {
 
@@ -126,6 +128,26 @@ private:
   std::size_t mapped_ = 0;  ///< bytes mapped with mmap (0: new[])
 };
 
+/// Parsed floats: room allocated once and never zero-filled (the parse writes
+/// every value it keeps), so pages past the values are never touched.
+class FloatArray {
+public:
+  void allocate(std::size_t capacity) {
+    values_.reset(new float[capacity]);
+    size_ = 0;
+  }
+  float* data() { return values_.get(); }
+  const float* data() const { return values_.get(); }
+  std::size_t size() const { return size_; }
+  /// At most the capacity given to allocate().
+  void resize(std::size_t n) { size_ = n; }
+  operator std::span<const float>() const { return {values_.get(), size_}; }
+
+private:
+  std::unique_ptr<float[]> values_;
+  std::size_t size_ = 0;
+};
+
 /// One import's state: the owned, in-place parsed buffer, id index, conversion.
 struct Doc {
   std::filesystem::path file;
@@ -137,6 +159,8 @@ struct Doc {
   pugi::xml_document xml;
   pugi::xml_node root;                 ///< <COLLADA>
   const ImportOptions* options = nullptr;
+  /// Threads for one large number text (ImportOptions::parse_threads, resolved).
+  unsigned threads = 1;
   std::vector<std::string> warnings;
   /// Every element with an id (the first one wins), in document order, and an
   /// open-addressing index into it (power-of-two size, kept at most half full).
@@ -145,7 +169,7 @@ struct Doc {
   /// Builds id_slots from ids.
   void indexIds();
   /// The values of the data arrays Sources view (stable addresses).
-  std::deque<std::vector<float>> float_store;
+  std::deque<FloatArray> float_store;
   std::deque<std::vector<std::string_view>> name_store;
   /// The last few short data arrays parsed, by their text: exporters repeat
   /// the same array over and over (3ds Max and Maya write every animation
@@ -217,14 +241,20 @@ Status loadDocument(Doc& doc);
 /// Parses the whitespace-separated floats of node's text. `expected` (or -1)
 /// is the count the file declares; a different number of values is an error.
 Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<float>& out);
+/// Same into a FloatArray (a data array's values; large texts on Doc::threads threads).
+Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, FloatArray& out);
 /// Same for integers (may be negative).
 Status parseInts(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::int64_t>& out);
 /// Streams the whitespace-separated integers of an element's text (a <p> of
 /// millions of indices) without materialising them: malformed numbers are
-/// errors with the line of the number.
+/// errors with the line of the number. A large text's second half is parsed
+/// ahead on a helper thread (Doc::threads > 1) while the first streams.
 class IntReader {
 public:
   IntReader(const Doc& doc, pugi::xml_node node);
+  ~IntReader();
+  IntReader(const IntReader&) = delete;
+  IntReader& operator=(const IntReader&) = delete;
   /// Reads up to `n` integers into `out`; `got` < n only at the end of the text.
   Status read(std::int64_t* out, std::size_t n, std::size_t& got);
   /// Integers read so far.
@@ -241,6 +271,14 @@ private:
   const char* end_;
   const char* limit_;  ///< readable end (Doc::readableEnd)
   std::size_t consumed_ = 0;
+  // Parse-ahead of [mid_, end_) (nullptr mid_: none).
+  void startAhead();
+  Status readAhead(std::int64_t* out, std::size_t n, std::size_t& got);
+  const char* mid_ = nullptr;
+  FileBuffer ahead_;
+  numbers::Scan ahead_scan_;
+  std::size_t ahead_used_ = 0;
+  std::thread ahead_thread_;
 };
 
 /// Names (Name_array / IDREF_array), views into the buffer.

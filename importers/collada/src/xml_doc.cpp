@@ -2,6 +2,7 @@
 // numbers from offsets, element paths, id index, and number parsing with
 // std::from_chars straight from the buffer (no allocation per number).
 #include "collada_internal.hpp"
+#include "parse_numbers.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -11,17 +12,12 @@
 #include <cstring>
 #include <fstream>
 #include <system_error>
+#include <thread>
 
 namespace ossa::collada {
 namespace {
 
-/// ' ', '\t', '\n' or '\r' (one compare and one bit test).
-inline bool isSpace(char c) {
-  constexpr std::uint64_t kSpaces = (1ull << ' ') | (1ull << '\t') | (1ull << '\n') | (1ull << '\r');
-  const auto u = static_cast<unsigned char>(c);
-  return u <= ' ' && ((kSpaces >> u) & 1u);
-}
-bool isDigit(char c) { return static_cast<unsigned>(c - '0') < 10u; }
+using numbers::isSpace;
 
 /// An element's text: its first PCDATA/CDATA (embedded in the element by parse_embed_pcdata).
 const char* textOf(pugi::xml_node node) { return node.child_value(); }
@@ -220,6 +216,8 @@ Result<pugi::xml_node> requireChild(const Doc& doc, pugi::xml_node node, const c
 }
 
 Status loadDocument(Doc& doc) {
+  const int threads = doc.options ? doc.options->parse_threads : 0;
+  doc.threads = threads > 0 ? static_cast<unsigned>(std::min(threads, 8)) : std::clamp(std::thread::hardware_concurrency(), 1u, 2u);
   std::error_code ec;
   auto status = std::filesystem::status(doc.file, ec);
   auto ioError = [&](std::string msg) {
@@ -293,196 +291,6 @@ Status loadDocument(Doc& doc) {
 
 // ---- numbers -------------------------------------------------------------
 
-namespace {
-
-constexpr std::uint64_t kPow10Int[] = {1, 10, 100, 1000, 10000, 100000, 1000000, 10000000, 100000000};
-
-/// The leading decimal digits (at most 8) of the 8 bytes at p: how many, and
-/// their value. p..p+8 must be readable.
-struct Digits8 {
-  int count;
-  std::uint32_t value;
-};
-inline Digits8 digits8(const char* p) {
-  std::uint64_t x;
-  std::memcpy(&x, p, sizeof x);
-  // A byte is a digit when its high nibble is 3 and adding 6 keeps it 3. Carries
-  // and borrows only travel towards later bytes, past the first non-digit.
-  const std::uint64_t other = ((x & 0xF0F0F0F0F0F0F0F0u) ^ 0x3030303030303030u) |
-                              (((x + 0x0606060606060606u) & 0xF0F0F0F0F0F0F0F0u) ^ 0x3030303030303030u);
-  const int n = other ? __builtin_ctzll(other) / 8 : 8;
-  if (n == 0) return {0, 0};
-  // The n digits as the low end of an 8-digit number: zeros shifted in before them.
-  std::uint64_t d = (x - 0x3030303030303030u) << (8 * (8 - n));
-  d = d * 10 + (d >> 8);  // byte pairs hold two-digit values
-  d = (((d & 0x000000FF000000FFu) * (100 + (1000000ull << 32))) + (((d >> 16) & 0x000000FF000000FFu) * (1 + (10000ull << 32)))) >> 32;
-  return {n, static_cast<std::uint32_t>(d)};
-}
-
-/// The run of decimal digits at p, eight bytes at a time (SWAR): appends the
-/// digits to `mantissa` (mantissa * 10^n + digits) and counts them in `digits`.
-/// Reads whole 8-byte words only while p + 8 <= limit (the readable end, which
-/// may lie past the text: the text ends at a non-digit); returns the end of the
-/// run. Only the first 20 digits are accumulated exactly (then the caller gives up).
-inline const char* digitRun(const char* p, const char* end, const char* limit, std::uint64_t& mantissa, int& digits) {
-  while (limit - p >= 8) {
-    const Digits8 run = digits8(p);
-    if (run.count == 0) return p;
-    mantissa = mantissa * kPow10Int[run.count] + run.value;
-    digits += run.count;
-    p += run.count;
-    if (run.count < 8 || digits > 19) return p;
-  }
-  while (p < end && isDigit(*p) && digits <= 19) {
-    mantissa = mantissa * 10 + static_cast<unsigned>(*p++ - '0');
-    ++digits;
-  }
-  return p;
-}
-
-/// The most common float of all, "[-]d{0,7}[.d{0,7}]" followed by whitespace
-/// or the end of the text, in two word reads: the value is exact in double
-/// (below 10^14, divided by at most 10^7), so its rounding to float is correct
-/// unless it falls on a float midpoint. nullptr for anything else (then the
-/// general parser runs). p..p+17 must be readable.
-inline const char* parseFloatShort(const char* p, const char* end, float& v) {
-  static constexpr double kPow10[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7};
-  const bool negative = *p == '-';
-  p += negative;
-  const Digits8 whole = digits8(p);
-  if (whole.count == 8) return nullptr;
-  p += whole.count;
-  Digits8 frac{0, 0};
-  if (*p == '.') {
-    frac = digits8(p + 1);
-    if (frac.count == 8) return nullptr;
-    p += 1 + frac.count;
-  }
-  if (whole.count + frac.count == 0) return nullptr;
-  if (p < end && !isSpace(*p)) return nullptr;  // an exponent, a comma, junk: the general parser decides
-  if (p > end) return nullptr;
-  const double d = (static_cast<double>(whole.value) * kPow10[frac.count] + frac.value) / kPow10[frac.count];
-  std::uint64_t bits;
-  std::memcpy(&bits, &d, sizeof bits);
-  if (d != 0.0 && (bits & 0x1fffffffu) == 0x10000000u) return nullptr;
-  v = static_cast<float>(negative ? -d : d);
-  return p;
-}
-
-/// The common case of a float, "[-]digits[.digits][e[+-]digits]" with at most
-/// 19 significant digits and a mantissa below 2^53 scaled by at most 10^22:
-/// then m * 10^e (or m / 10^-e) in double is the correctly rounded double
-/// (Clinger's fast path), and rounding that double to float is correct unless
-/// it falls exactly on a midpoint between two floats (then: nullptr, and the
-/// caller uses std::from_chars). nullptr too for anything else. The result is
-/// always finite (below 2^53 * 10^22).
-inline const char* parseFloatFast(const char* s, const char* end, const char* limit, float& v) {
-  static constexpr double kPow10[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
-                                      1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};
-  const char* p = s;
-  const bool negative = p < end && *p == '-';
-  if (negative) ++p;
-  std::uint64_t mantissa = 0;
-  int digits = 0, exponent = 0;
-  const char* intStart = p;
-  p = digitRun(p, end, limit, mantissa, digits);
-  bool any = p != intStart;
-  if (p < end && *p == '.') {
-    ++p;
-    const char* fracStart = p;
-    p = digitRun(p, end, limit, mantissa, digits);
-    exponent -= static_cast<int>(p - fracStart);
-    any = any || p != fracStart;
-  }
-  if (!any || digits > 19) return nullptr;
-  if (p < end && (*p == 'e' || *p == 'E')) {
-    ++p;
-    bool expNegative = false;
-    if (p < end && (*p == '+' || *p == '-')) expNegative = *p++ == '-';
-    const char* expStart = p;
-    int e = 0;
-    while (p < end && isDigit(*p) && e < 10000) e = e * 10 + (*p++ - '0');
-    if (p == expStart || (p < end && isDigit(*p))) return nullptr;
-    exponent += expNegative ? -e : e;
-  }
-  if (mantissa > (std::uint64_t(1) << 53) || exponent < -22 || exponent > 22) return nullptr;
-  double d = static_cast<double>(mantissa);
-  d = exponent < 0 ? d / kPow10[-exponent] : d * kPow10[exponent];
-  // A float midpoint has a 25-bit significand: the low 28 bits of the double's are 1 followed by zeros.
-  std::uint64_t bits;
-  std::memcpy(&bits, &d, sizeof bits);
-  if (d != 0.0 && (bits & 0x1fffffffu) == 0x10000000u) return nullptr;
-  v = static_cast<float>(negative ? -d : d);
-  return p;
-}
-
-/// Any float std::from_chars reads (the general path).
-const char* parseFloatPlain(const char* s, const char* end, const char* limit, float& v) {
-  if (const char* fast = parseFloatFast(s, end, limit, v); fast && (fast == end || isSpace(*fast))) return fast;
-  auto [ptr, ec] = std::from_chars(s, end, v);
-  if (ec == std::errc::result_out_of_range) {
-    // Underflow reads as 0, overflow as infinite (then reported): strtod tells
-    // which, on a bounded copy of the token (a rare path).
-    char tmp[128];
-    std::size_t n = 0;
-    while (s + n < end && !isSpace(s[n]) && n + 1 < sizeof(tmp)) tmp[n] = s[n], ++n;
-    tmp[n] = '\0';
-    char* stop = nullptr;
-    double d = std::strtod(tmp, &stop);
-    v = std::abs(d) > 3.4e38 ? (d > 0 ? HUGE_VALF : -HUGE_VALF) : static_cast<float>(d);
-  } else if (ec != std::errc()) {
-    return nullptr;
-  }
-  return ptr;
-}
-
-/// One float; `comma` is set when the number used a decimal comma ("1,5", as some
-/// FBX-based exporters in comma locales write), which is read as a decimal point.
-const char* parseFloat(const char* p, const char* end, const char* limit, float& v, bool& comma) {
-  const char* s = p;
-  if (*s == '+') ++s;
-  const char* ptr = parseFloatPlain(s, end, limit, v);
-  if (!ptr) return nullptr;
-  if (ptr < end && *ptr == ',') {
-    char tmp[64];
-    std::size_t n = 0;
-    const char* q = s;
-    while (q < end && !isSpace(*q) && n < sizeof(tmp)) tmp[n++] = (*q == ',') ? '.' : *q, ++q;
-    if (n == sizeof(tmp) || std::count(tmp, tmp + n, '.') != 1) return nullptr;
-    const char* r = parseFloatPlain(tmp, tmp + n, tmp + n, v);
-    if (r != tmp + n) return nullptr;
-    comma = true;
-    return q;
-  }
-  if (ptr < end && !isSpace(*ptr)) return nullptr;
-  return ptr;
-}
-
-/// One integer (optional sign) followed by whitespace or the end. Up to 18
-/// digits are accumulated directly (they cannot overflow); longer numbers go
-/// through std::from_chars, which reports out-of-range values.
-inline const char* parseInt(const char* p, const char* end, const char* limit, std::int64_t& v) {
-  const char* s = p;
-  bool negative = false;
-  if (*s == '+' || *s == '-') negative = *s++ == '-';
-  const char* digitsStart = s;
-  std::uint64_t x = 0;
-  int digits = 0;
-  s = digitRun(s, end, limit, x, digits);
-  if (s == digitsStart) return nullptr;
-  if (digits > 18) {  // 19 digits or more: the careful path
-    auto [ptr, ec] = std::from_chars(negative ? digitsStart - 1 : digitsStart, end, v);
-    if (ec != std::errc()) return nullptr;
-    s = ptr;
-  } else {
-    v = negative ? -static_cast<std::int64_t>(x) : static_cast<std::int64_t>(x);
-  }
-  if (s < end && !isSpace(*s)) return nullptr;
-  return s;
-}
-
-}  // namespace
-
 const char* Doc::readableEnd(const char* p, const char* end) const {
   const char* data = buffer.data();
   if (data && p >= data && p <= data + buffer.size()) return data + buffer.size() + FileBuffer::kPadding;
@@ -492,32 +300,59 @@ const char* Doc::readableEnd(const char* p, const char* end) const {
 IntReader::IntReader(const Doc& doc, pugi::xml_node node) : doc_(&doc), node_(node), p_(textOf(node)) {
   end_ = p_ + std::strlen(p_);
   limit_ = doc.readableEnd(p_, end_);
+  if (doc.threads > 1 && static_cast<std::size_t>(end_ - p_) >= numbers::kParallelBytes) startAhead();
+}
+
+IntReader::~IntReader() {
+  if (ahead_thread_.joinable()) ahead_thread_.join();
+}
+
+void IntReader::startAhead() {
+  // The second half of the text is parsed on a helper thread while read()
+  // streams the first; read() serves it from `ahead_` once it gets there.
+  const char* bounds[3];
+  numbers::splitAtSpaces(p_, end_, 2, bounds);
+  mid_ = bounds[1];
+  ahead_.allocate(numbers::maxValues(mid_, end_) * sizeof(std::int64_t));
+  try {
+    ahead_thread_ = std::thread([this] {
+      ahead_scan_ = numbers::scanInts(mid_, end_, limit_, reinterpret_cast<std::int64_t*>(ahead_.data()), numbers::maxValues(mid_, end_));
+    });
+  } catch (const std::system_error&) {  // no thread to be had: the whole text streams here
+    mid_ = nullptr;
+  }
+}
+
+Status IntReader::readAhead(std::int64_t* out, std::size_t n, std::size_t& got) {
+  if (ahead_thread_.joinable()) ahead_thread_.join();
+  const std::size_t left = ahead_scan_.count - ahead_used_;
+  const std::size_t take = std::min(n - got, left);
+  std::memcpy(out + got, reinterpret_cast<const std::int64_t*>(ahead_.data()) + ahead_used_, take * sizeof(std::int64_t));
+  ahead_used_ += take;
+  got += take;
+  if (got < n && ahead_scan_.bad) {
+    p_ = ahead_scan_.bad;
+    return doc_->errorAt(node_, p_, Errc::parse, "not a valid integer number: " + quoted(p_, end_));
+  }
+  if (ahead_used_ == ahead_scan_.count) p_ = ahead_scan_.bad ? ahead_scan_.bad : end_;
+  return {};
 }
 
 Status IntReader::read(std::int64_t* out, std::size_t n, std::size_t& got) {
   got = 0;
-  const char* p = p_;
-  while (got < n) {
-    while (isSpace(*p)) ++p;  // stops at the text's terminating '\0' at end_
-    if (p >= end_) break;
-    if (limit_ - p >= 8) {  // the usual index: up to 7 digits and a separator, in one word read
-      const Digits8 d = digits8(p);
-      const char* q = p + d.count;
-      if (d.count > 0 && d.count < 8 && (q >= end_ || isSpace(*q))) {
-        out[got++] = d.value;
-        p = q;
-        continue;
-      }
-    }
-    const char* next = parseInt(p, end_, limit_, out[got]);
-    if (!next) {
-      p_ = p;
-      return doc_->errorAt(node_, p, Errc::parse, "not a valid integer number: " + quoted(p, end_));
-    }
-    p = next;
-    ++got;
+  if (mid_ && p_ >= mid_) {
+    OSSA_TRY(readAhead(out, n, got));
+    consumed_ += got;
+    return {};
   }
-  p_ = p;
+  const numbers::Scan s = numbers::scanInts(p_, mid_ ? mid_ : end_, limit_, out, n);
+  got = s.count;
+  p_ = s.stop;
+  if (s.bad) return doc_->errorAt(node_, p_, Errc::parse, "not a valid integer number: " + quoted(p_, end_));
+  if (mid_ && got < n && p_ >= mid_) {
+    p_ = mid_;
+    OSSA_TRY(readAhead(out, n, got));
+  }
   consumed_ += got;
   return {};
 }
@@ -528,60 +363,64 @@ Result<std::size_t> IntReader::total() {
   return consumed_;
 }
 
-Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<float>& out) {
-  out.clear();
+namespace {
+/// "count=N but the element holds M values".
+Error countMismatch(const Doc& doc, pugi::xml_node node, std::int64_t expected, std::size_t n) {
+  return doc.error(node, Errc::invalid_data, "count=" + std::to_string(expected) + " but the element holds " + std::to_string(n) + " values");
+}
+}  // namespace
+
+Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, FloatArray& out) {
   const char* p = textOf(node);
   const char* const end = p + std::strlen(p);
-  const char* const limit = doc.readableEnd(p, end);
-  // Each value needs at least one character and a separator: never reserve more
-  // than the text can describe. Values are written into the reserved room; the
-  // vector grows only when the text holds more than that.
-  const std::size_t capacity = static_cast<std::size_t>(end - p) / 2 + 1;
-  out.resize(expected >= 0 ? std::min(static_cast<std::size_t>(expected), capacity) : std::min<std::size_t>(capacity, 1024));
-  float* dst = out.data();
-  std::size_t n = 0;
-  bool comma = false;
-  while (true) {
-    while (isSpace(*p)) ++p;  // stops at the text's terminating '\0' at `end`
-    if (p >= end) break;
-    if (n == out.size()) {
-      out.resize(std::max(n + 1, std::min(capacity, 2 * n + 16)));
-      dst = out.data();
-    }
-    // parseFloatShort checks the separator itself; parseFloatFast leaves it to us.
-    const char* next = limit - p >= 17 ? parseFloatShort(p, end, dst[n]) : nullptr;
-    if (!next) {
-      next = parseFloatFast(p, end, limit, dst[n]);
-      if (!next || (next < end && !isSpace(*next))) {  // anything but the plain form: the general path
-        next = parseFloat(p, end, limit, dst[n], comma);
-        if (!next) return doc.errorAt(node, p, Errc::parse, "not a valid floating-point number: " + quoted(p, end));
-        if (!std::isfinite(dst[n])) return doc.errorAt(node, p, Errc::invalid_data, "NaN or infinite number " + quoted(p, end));
-      }
-    }
-    ++n;
-    p = next;
-  }
-  out.resize(n);
-  if (comma) doc.warn("numbers written with a decimal comma (e.g. '1,5') are read as decimal numbers");
-  if (expected >= 0 && static_cast<std::int64_t>(n) != expected)
-    return doc.error(node, Errc::invalid_data,
-                     "count=" + std::to_string(expected) + " but the element holds " + std::to_string(n) + " values");
+  // Room for as many values as the text can describe (a character and a
+  // separator each): reserved, never zero-filled; untouched pages cost nothing.
+  out.allocate(numbers::maxValues(p, end));
+  const numbers::Scan s = numbers::parseFloatsParallel(p, end, doc.readableEnd(p, end), out.data(), doc.threads);
+  out.resize(s.count);
+  if (s.bad && s.nonfinite) return doc.errorAt(node, s.bad, Errc::invalid_data, "NaN or infinite number " + quoted(s.bad, end));
+  if (s.bad) return doc.errorAt(node, s.bad, Errc::parse, "not a valid floating-point number: " + quoted(s.bad, end));
+  if (s.comma) doc.warn("numbers written with a decimal comma (e.g. '1,5') are read as decimal numbers");
+  if (expected >= 0 && static_cast<std::int64_t>(s.count) != expected) return countMismatch(doc, node, expected, s.count);
+  return {};
+}
+
+Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<float>& out) {
+  FloatArray values;
+  OSSA_TRY(parseFloats(doc, node, expected, values));
+  out.assign(values.data(), values.data() + values.size());
   return {};
 }
 
 Status parseInts(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::int64_t>& out) {
-  IntReader reader(doc, node);
+  const char* p = textOf(node);
+  const char* const end = p + std::strlen(p);
   out.clear();
-  if (expected >= 0) out.reserve(std::min(static_cast<std::size_t>(expected), reader.maxRemaining()));
-  for (std::size_t got = 1; got > 0;) {
-    const std::size_t at = out.size();
-    out.resize(at + std::min<std::size_t>(4096, reader.maxRemaining()));
-    OSSA_TRY(reader.read(out.data() + at, out.size() - at, got));
-    out.resize(at + got);
+  std::size_t n = 0;
+  numbers::Scan s;
+  if (doc.threads > 1 && static_cast<std::size_t>(end - p) >= numbers::kParallelBytes) {
+    FileBuffer scratch;  // parsed into unfilled room, then copied once
+    scratch.allocate(numbers::maxValues(p, end) * sizeof(std::int64_t));
+    auto* values = reinterpret_cast<std::int64_t*>(scratch.data());
+    s = numbers::parseIntsParallel(p, end, doc.readableEnd(p, end), values, doc.threads);
+    n = s.count;
+    out.assign(values, values + n);
+  } else {
+    // Reserved to the most the text can hold (untouched capacity costs no
+    // memory), so the vector never grows by copying; chunks keep the
+    // zero-filling of resize() to what is written.
+    out.reserve(numbers::maxValues(p, end));
+    constexpr std::size_t kChunk = 4096;
+    do {
+      out.resize(n + kChunk);
+      s = numbers::scanInts(p, end, doc.readableEnd(p, end), out.data() + n, kChunk);
+      n += s.count;
+      p = s.stop;
+    } while (!s.bad && s.count == kChunk);
   }
-  if (expected >= 0 && static_cast<std::int64_t>(out.size()) != expected)
-    return doc.error(node, Errc::invalid_data,
-                     "count=" + std::to_string(expected) + " but the element holds " + std::to_string(out.size()) + " values");
+  out.resize(n);
+  if (s.bad) return doc.errorAt(node, s.bad, Errc::parse, "not a valid integer number: " + quoted(s.bad, end));
+  if (expected >= 0 && static_cast<std::int64_t>(n) != expected) return countMismatch(doc, node, expected, n);
   return {};
 }
 
@@ -686,7 +525,7 @@ Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
     src.names = v;
     doc.rememberArray({text, true, {}, src.names});
   } else {
-    std::vector<float>& v = doc.float_store.emplace_back();
+    FloatArray& v = doc.float_store.emplace_back();
     OSSA_TRY(parseFloats(doc, array, *cnt, v));
     src.floats = v;
     doc.rememberArray({text, false, src.floats, {}});

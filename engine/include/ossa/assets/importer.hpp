@@ -21,6 +21,9 @@ struct ImportOptions {
   std::uint64_t max_image_pixels = 16384ull * 16384ull;  ///< larger images are refused before allocation
   int max_texture_size = 4096;  ///< a texture with a longer side is downscaled while decoded (0: no limit)
   std::uint64_t max_texture_memory = 1ull << 30;  ///< decoded RGBA8 bytes per import; images past it are dropped (0: no limit)
+  /// Threads that parse one large number text (a 256 KiB+ array or index list) in
+  /// pieces: 0 = two when the machine has two cores or more, 1 = the calling thread only.
+  int parse_threads = 0;
 };
 
 /// One file format. Implementations are stateless: import() keeps all parse
