@@ -6,6 +6,9 @@ the process and its threads, from wait4), wall time and peak RSS (ru_maxrss).
 Prints medians, the ratios and MB/s of text, and writes JSON.
 
   scripts/bench_inspect.py BUILD_DIR OUT.json FILE [FILE...]   (OSSA_BENCH_RUNS, default 7)
+
+OSSA_BENCH_BASELINE=PATH/ossa also runs another build's `ossa inspect --json` in
+the same rotation (e.g. the commit before a change) and prints today/baseline.
 """
 import json, os, statistics, subprocess, sys, time
 
@@ -26,13 +29,17 @@ def main():
     runs = int(os.environ.get("OSSA_BENCH_RUNS", "7"))
     ossa = [os.path.join(build, "app", "ossa"), "inspect", None, "--json"]
     assimp = [os.path.join(build, "bench", "bench_import_child_assimp"), "raw", None]
+    base = os.environ.get("OSSA_BENCH_BASELINE")
     result = {}
     for f in files:
         mb = os.path.getsize(f) / 2**20
-        rows = {"ossa": [], "assimp": []}
+        cmds = {"ossa": ossa, "assimp": assimp}
+        if base:
+            cmds["baseline"] = [base] + ossa[1:]
+        rows = {k: [] for k in cmds}
         for _ in range(runs):
-            rows["ossa"].append(run([a if a is not None else f for a in ossa]))
-            rows["assimp"].append(run([a if a is not None else f for a in assimp]))
+            for k, c in cmds.items():
+                rows[k].append(run([a if a is not None else f for a in c]))
         med = {k: {m: statistics.median(r[m] for r in v) for m in v[0]} for k, v in rows.items()}
         o, a = med["ossa"], med["assimp"]
         ratios = {"cpu": o["cpu_s"] / a["cpu_s"], "wall": o["wall_s"] / a["wall_s"], "rss": o["rss_mb"] / a["rss_mb"]}
@@ -44,6 +51,11 @@ def main():
               f"assimp raw cpu {a['cpu_s']*1000:.0f} ms, wall {a['wall_s']*1000:.0f} ms, rss {a['rss_mb']:.0f} MB | "
               f"ratios cpu {ratios['cpu']:.3f}, wall {ratios['wall']:.3f}, rss {ratios['rss']:.3f} | "
               f"ossa {mb / o['cpu_s']:.0f} MB/s per CPU second, {mb / o['wall_s']:.0f} MB/s wall")
+        if base:
+            b = med["baseline"]
+            result[f]["vs_baseline"] = {"cpu": o["cpu_s"] / b["cpu_s"], "wall": o["wall_s"] / b["wall_s"], "rss": o["rss_mb"] / b["rss_mb"]}
+            print(f"    baseline {base}: cpu {b['cpu_s']*1000:.0f} ms, wall {b['wall_s']*1000:.0f} ms, rss {b['rss_mb']:.0f} MB | "
+                  f"today/baseline cpu {o['cpu_s']/b['cpu_s']:.3f}, wall {o['wall_s']/b['wall_s']:.3f}, rss {o['rss_mb']/b['rss_mb']:.3f}")
     json.dump(result, open(out, "w"), indent=1)
 
 main()
