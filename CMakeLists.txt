@@ -38,6 +38,8 @@ find_package(spdlog REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(Threads REQUIRED)
 find_package(glfw3 REQUIRED)
+# Levels of detail at upload (Debian libmeshoptimizer-dev 0.18 ships a CMake config).
+find_package(meshoptimizer REQUIRED)
 # Dear ImGui (Debian libimgui-dev: static library with the GLFW and Vulkan backends)
 pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
 find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)

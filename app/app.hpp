@@ -65,6 +65,7 @@ struct RenderArgs {
   std::vector<std::string> clip_files;
   bool validate = false;
   bool skeleton = false;
+  std::string lod = "on";  ///< --lod on|off: culling stays on either way
   TextureArgs textures;
 };
 int runRender(const RenderArgs& args);
@@ -79,6 +80,7 @@ struct ViewArgs {
   std::string screenshot_dir = ".";
   bool validate = false;
   std::string size = "1280x720";
+  std::string lod = "on";  ///< --lod on|off
   TextureArgs textures;
 };
 int runView(const ViewArgs& args);

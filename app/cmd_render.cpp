@@ -83,6 +83,7 @@ int runRender(const RenderArgs& args) {
   SceneRenderer renderer;
   RenderSettings settings;
   settings.draw_skeleton = args.skeleton;
+  settings.lod = args.lod == "on";
   gpu::ImageRgba8 img;
   Progress progress(frames);
   const float dt = static_cast<float>(1.0 / args.fps);

@@ -339,7 +339,9 @@ int runFrames(const ViewArgs& args, const std::vector<ScriptEvent>& script, GLFW
 
     updateScene(s.world, first_frame ? 0.0f : dt);
     first_frame = false;
+    s.settings.viewport_height = fh;
     const gpu::FrameDesc& frame = renderer.build(s.world, s.orbit.camera(), float(fw) / float(fh), s.settings);
+    s.crowd = renderer.crowdStats();  // shown by the next frame's HUD
     if (auto st = gpu.renderToWindow(frame, true); !st) return fail(describe(st.error()));
     if (s.screenshot_pending) {
       auto taken = takeScreenshot(gpu, s.screenshot_dir);
@@ -379,6 +381,7 @@ int runView(const ViewArgs& args) {
   ViewState s;
   ImGuiSession imgui;
   s.screenshot_dir = args.screenshot_dir;
+  s.settings.lod = args.lod == "on";
   if (auto st = loadScene(args, gpu, s); !st) return fail(describe(st.error()));
   Input input;
   input.state = &s;

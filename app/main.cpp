@@ -51,6 +51,8 @@ int main(int argc, char** argv) {
   v->add_option("--exit-after", view.exit_after, "Close the window after this many seconds")->check(CLI::Range(0.0, 1e6));
   v->add_option("--screenshot-dir", view.screenshot_dir, "Folder for F12 screenshots");
   v->add_flag("--validate", view.validate, "Enable the Vulkan validation layer");
+  v->add_option("--lod", view.lod, "Levels of detail by size on screen: on (default) or off (full detail)")
+      ->check(CLI::IsMember({"on", "off"}));
   addTextureOptions(v, view.textures);
 
   RenderArgs render;
@@ -67,6 +69,8 @@ int main(int argc, char** argv) {
   r->add_option("--camera", render.camera, "yaw,pitch,distance in degrees, degrees, metres (default: framed)");
   r->add_flag("--skeleton", render.skeleton, "Draw the skeleton over the mesh");
   r->add_flag("--validate", render.validate, "Enable the Vulkan validation layer");
+  r->add_option("--lod", render.lod, "Levels of detail by size on screen: on (default) or off (full detail)")
+      ->check(CLI::IsMember({"on", "off"}));
   addTextureOptions(r, render.textures);
 
   std::string inspect_path;

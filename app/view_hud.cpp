@@ -31,6 +31,20 @@ void drawHelp(ViewState& s) {
   ImGui::End();
 }
 
+/// Culling and levels of detail of the last frame: characters drawn per level.
+void drawCrowd(ViewState& s) {
+  const CrowdStats& c = s.crowd;
+  bool lod = s.settings.lod;
+  if (ImGui::Checkbox("LOD", &lod)) s.settings.lod = lod;
+  ImGui::SameLine();
+  ImGui::Text("culled %u, shadow only %u", c.culled, c.shadow_only);
+  char line[128];
+  int n = std::snprintf(line, sizeof line, "per level:");
+  for (std::size_t k = 0; k < c.per_level.size() && n > 0 && n < int(sizeof line); ++k)
+    n += std::snprintf(line + n, sizeof line - std::size_t(n), " L%zu %u", k, c.per_level[k]);
+  ImGui::TextUnformatted(line);
+}
+
 }  // namespace
 
 void drawHud(ViewState& s) {
@@ -52,6 +66,7 @@ void drawHud(ViewState& s) {
     ImGui::Text("%zu character%s: %zu joints, %zu vertices", s.characters.size(), s.characters.size() == 1 ? "" : "s",
                 joints, vertices);
     ImGui::Text("frame %.2f ms (%.0f fps)", s.frame_ms, s.frame_ms > 0.0f ? 1000.0f / s.frame_ms : 0.0f);
+    drawCrowd(s);
     ImGui::Separator();
 
     // Playback.

@@ -31,6 +31,7 @@ struct ViewState {
   Orbit orbit;                  ///< the camera
   Orbit home;                   ///< the framing on start (R returns here)
   RenderSettings settings;
+  CrowdStats crowd;             ///< the last frame's culling and levels of detail (HUD)
   int clip = 0;                 ///< index into models[0]->clips (-1: the model has none)
   float speed = 1.0f;           ///< every player's speed
   bool playing = true;

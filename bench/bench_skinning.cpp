@@ -8,6 +8,12 @@
 //                            S = 0: the same meshes drawn static (RenderSettings::skinning =
 //                            false, no animation), the baseline. Real time, GPU work included
 //                            (Gpu::waitIdle after each frame).
+//   BM_Crowd                 issue 17 §3: 1000 sample characters (assets/character.dae) on a
+//                            32x32 grid, the whole grid in view, 1280x720. Every iteration
+//                            renders the same animated frame twice, with culling + LOD on and
+//                            with both off; counters on_ms, off_ms, ratio = on / off (target
+//                            <= 1/3), near_mae = mean absolute error (RGB, 0..1) of the nearest
+//                            row's pixels between the two (target <= 0.02), per-level counts.
 // Counters of BM_Frame: anim_ms (updateScene), build_ms (SceneRenderer::build: world x palette
 // into the frame array), upload_ms (memcpy of the frame's palettes, the bytes uploadFrameData
 // copies into the mapped storage buffer), palette_share = (build + upload) / frame.
@@ -27,7 +33,9 @@
 #include "ossa/collada/collada_importer.hpp"
 #include "ossa/ecs/world.hpp"
 #include "ossa/gpu/gpu.hpp"
+#include "ossa/assets/image_io.hpp"
 #include "ossa/render/camera.hpp"
+#include "ossa/render/culling.hpp"
 #include "ossa/render/model_resources.hpp"
 #include "ossa/render/scene_renderer.hpp"
 
@@ -199,6 +207,111 @@ BENCHMARK(BM_Frame)
     ->ArgNames({"chars", "skinned"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// The nearest row of a crowd on screen: the pixel box around the characters of row `row`.
+struct PixelBox {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+};
+
+double meanAbsoluteError(const gpu::ImageRgba8& a, const gpu::ImageRgba8& b, const PixelBox& box) {
+  double sum = 0.0;
+  std::size_t n = 0;
+  for (int y = std::max(box.y0, 0); y <= std::min(box.y1, a.height - 1); ++y)
+    for (int x = std::max(box.x0, 0); x <= std::min(box.x1, a.width - 1); ++x, ++n)
+      for (int c = 0; c < 3; ++c) sum += std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) / 255.0;
+  return n ? sum / (3.0 * double(n)) : 0.0;
+}
+
+void BM_Crowd(benchmark::State& state) {
+  Device& dev = device();
+  if (!dev.gpu) {
+    state.SkipWithError(dev.error.c_str());
+    return;
+  }
+  static std::shared_ptr<const ModelResources> sample;
+  if (!sample) {
+    ImporterRegistry reg;
+    reg.add(makeColladaImporter());
+    auto asset = reg.import(fs::path(OSSA_SOURCE_DIR) / "assets/character.dae");
+    if (!asset) return state.SkipWithError(asset.error().str().c_str());
+    auto model = createModelResources(*dev.gpu, std::move(*asset));
+    if (!model) return state.SkipWithError(model.error().str().c_str());
+    sample = *model;
+  }
+  constexpr int kSide = 32, kCount = 1000;
+  constexpr float kCloser = 0.62f;  // Orbit::framing fits the bounding sphere; this fits the grid's width
+  const float spacing = std::max(sample->bind_bounds.extent().x, sample->bind_bounds.extent().z) * 1.3f;
+  World world;
+  auto clip = sample->clips.empty() ? nullptr : sample->clips.front();
+  std::vector<Entity> front_row;
+  for (int i = 0; i < kCount; ++i) {
+    Trs place;
+    const int row = i / kSide, col = i % kSide;
+    place.translation = vec3((float(col) - 15.5f) * spacing, 0.0f, (15.5f - float(row)) * spacing);
+    Entity root = spawnCharacter(world, sample, place, clip);
+    if (row == 0) front_row.push_back(root);
+    auto& p = world.get<AnimationPlayer>(root);
+    if (p.clip) p.time = p.clip->start() + std::fmod(float(i) * 0.377f, p.clip->duration());
+  }
+  updateScene(world, 0.0f);
+  // Looking down -Z (yaw 0): row 0, at the largest z, is the nearest.
+  Orbit orbit = Orbit::framing(posedBounds(world), 0.8f, 0.0f, 0.35f);
+  orbit.distance *= kCloser;
+  const Camera camera = orbit.camera();
+  RenderSettings on, off;
+  on.lod_pixel_error = float(state.range(0)) / 100.0f;
+  off.culling = off.lod = false;
+  SceneRenderer renderer;
+  gpu::ImageRgba8 img_on, img_off;
+  for (int i = 0; i < 2; ++i) {  // warm-up, then the images compared
+    if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, &img_off, off).ok() ||
+        !renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, &img_on, on).ok())
+      return state.SkipWithError("renderOffscreen failed");
+  }
+  const CrowdStats stats = renderer.crowdStats();
+  const mat4 vp = projectionMatrix(camera, float(kWidth) / float(kHeight)) * viewMatrix(camera);
+  PixelBox box;
+  for (Entity e : front_row) {
+    const Sphere s = characterBounds(world.get<Skeleton>(e), world.get<Transform>(e).world,
+                                     world.get<CharacterLod>(e).skin_margin);
+    for (int k = 0; k < 8; ++k) {
+      const vec3 c = s.center + s.radius * vec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1);
+      const vec2 px = projectToPixel(vp, c, kWidth, kHeight);
+      box = {std::min(box.x0, int(px.x)), std::min(box.y0, int(px.y)), std::max(box.x1, int(px.x)), std::max(box.y1, int(px.y))};
+    }
+  }
+  const double mae = meanAbsoluteError(img_on, img_off, box);
+  using clock = std::chrono::steady_clock;
+  double on_ns = 0, off_ns = 0;
+  auto frame = [&](const RenderSettings& settings, double& ns) {
+    const auto t0 = clock::now();
+    updateScene(world, 1.0f / 60.0f);
+    const gpu::FrameDesc& f = renderer.build(world, camera, float(kWidth) / float(kHeight), settings);
+    const bool ok = dev.gpu->renderOffscreen(f, kWidth, kHeight, nullptr).ok();
+    dev.gpu->waitIdle();
+    ns += std::chrono::duration<double, std::nano>(clock::now() - t0).count();
+    return ok;
+  };
+  on.viewport_height = off.viewport_height = kHeight;
+  for (auto _ : state) {
+    if (!frame(off, off_ns) || !frame(on, on_ns)) return state.SkipWithError("renderOffscreen failed");
+  }
+  const double it = double(state.iterations());
+  state.counters["on_ms"] = on_ns / it * 1e-6;
+  state.counters["off_ms"] = off_ns / it * 1e-6;
+  state.counters["ratio"] = off_ns > 0 ? on_ns / off_ns : 0.0;
+  state.counters["near_mae"] = mae;
+  state.counters["near_px"] = double(box.x1 - box.x0 + 1) * double(box.y1 - box.y0 + 1);
+  state.counters["culled"] = stats.culled;
+  for (int k = 0; k < kMaxLodLevels; ++k)
+    if (stats.per_level[std::size_t(k)]) state.counters["L" + std::to_string(k)] = stats.per_level[std::size_t(k)];
+  static bool written = false;
+  if (!written) {  // the two frames, for a look (bench-results/ when run by scripts/bench.sh)
+    written = writePng("crowd_lod_on.png", img_on.width, img_on.height, img_on.pixels).ok() &&
+              writePng("crowd_lod_off.png", img_off.width, img_off.height, img_off.pixels).ok();
+  }
+}
+BENCHMARK(BM_Crowd)->ArgName("px_x100")->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 

@@ -9,7 +9,7 @@
 #   scene   -> ecs, assets, core              ossa_scene    (components; header-only)
 #   anim    -> scene, ecs, assets, core       ossa_anim
 #   gpu     -> assets, core  (Vulkan inside)  ossa_gpu      (the only module that includes Vulkan)
-#   render  -> every module above             ossa_render
+#   render  -> every module above             ossa_render   (meshoptimizer inside)
 #
 # Ossa::engine is all of them.
 set(OSSA_ENGINE_MODULES core ecs assets scene anim gpu render CACHE INTERNAL "engine modules, bottom up")
@@ -52,7 +52,7 @@ ossa_engine_module(assets DEPS core PRIVATE PNG::PNG ${CMAKE_DL_LIBS})
 ossa_engine_module(scene DEPS ecs assets core)
 ossa_engine_module(anim DEPS scene ecs assets core)
 ossa_engine_module(gpu DEPS assets core PRIVATE Vulkan::Vulkan glfw PkgConfig::IMGUI)
-ossa_engine_module(render DEPS anim gpu scene ecs assets core)
+ossa_engine_module(render DEPS anim gpu scene ecs assets core PRIVATE meshoptimizer::meshoptimizer)
 
 add_library(ossa_engine INTERFACE)
 add_library(Ossa::engine ALIAS ossa_engine)

@@ -12,6 +12,7 @@ PACKAGES=(
   libglm-dev libglfw3-dev libpugixml-dev libpng-dev libopenimageio-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libimgui-dev
+  libmeshoptimizer-dev
   xvfb xauth openbox x11-utils libx11-dev
 )
 missing=()

@@ -63,8 +63,13 @@ GpuCounters Gpu::counters() const {
   return c;
 }
 
-Result<MeshHandle> Gpu::createMesh(const MeshData& mesh, std::span<const vec4> colors) {
-  return impl_->meshes.create(impl_->device, mesh, colors);
+Result<MeshHandle> Gpu::createMesh(const MeshData& mesh, std::span<const vec4> colors, const MeshLevels* levels) {
+  return impl_->meshes.create(impl_->device, mesh, colors, levels);
+}
+
+std::uint32_t Gpu::meshLevelCount(MeshHandle mesh) const {
+  const GpuMesh* m = impl_->meshes.find(mesh);
+  return m ? static_cast<std::uint32_t>(m->levels.size()) : 0;
 }
 
 std::uint32_t Gpu::meshVertexCount(MeshHandle mesh) const {
@@ -134,7 +139,9 @@ Result<std::vector<vec3>> Gpu::skinOnGpu(MeshHandle mesh, std::span<const mat4> 
   OSSA_TRY(m.frames.wait(*slot));
   std::vector<vec3> result(gm->vertex_count);
   const auto* src = static_cast<const vec4*>(slot->output.buffer.mapped);
-  for (std::uint32_t i = 0; i < gm->vertex_count; ++i) result[i] = vec3(src[i]);
+  // The GPU buffer may hold the vertices in another order (MeshLevels::vertex_order): back to the mesh's.
+  for (std::uint32_t i = 0; i < gm->vertex_count; ++i)
+    result[gm->vertex_order.empty() ? i : gm->vertex_order[i]] = vec3(src[i]);
   return result;
 }
 

@@ -22,7 +22,8 @@ void recordDraw(const PassContext& ctx, std::uint32_t index) {
   const VkBuffer vb = mesh.vertices.buffer.get();
   vkCmdBindVertexBuffers(ctx.cmd, 0, 1, &vb, &zero);
   vkCmdBindIndexBuffer(ctx.cmd, mesh.indices.buffer.get(), 0, VK_INDEX_TYPE_UINT32);
-  vkCmdDrawIndexed(ctx.cmd, mesh.index_count, d.instance_count, 0, 0, 0);
+  const IndexRange& level = mesh.level(d.lod);  // the level of detail the renderer chose
+  vkCmdDrawIndexed(ctx.cmd, level.count, d.instance_count, level.first, 0, 0);
 }
 
 namespace {

@@ -41,30 +41,65 @@ GpuTexture::~GpuTexture() {
   if (set != VK_NULL_HANDLE) vkFreeDescriptorSets(device, pool, 1, &set);
 }
 
-Result<MeshHandle> MeshTable::create(Device& dev, const MeshData& mesh, std::span<const vec4> colors) {
+namespace {
+
+/// Checks `levels` against a mesh of `vertices` vertices: a vertex order that is a
+/// permutation, ranges inside the indices, indices below `vertices`.
+Status checkLevels(const MeshLevels& levels, std::size_t vertices, const std::string& name) {
+  const std::string where = "mesh '" + name + "': ";
+  if (levels.levels.empty()) return makeError(Errc::invalid_argument, where + "no levels of detail");
+  for (const IndexRange& r : levels.levels)
+    if (std::uint64_t(r.first) + r.count > levels.indices.size() || r.count % 3 != 0)
+      return makeError(Errc::invalid_argument, where + "a level of detail reaches past its indices");
+  for (std::uint32_t idx : levels.indices)
+    if (idx >= vertices) return makeError(Errc::invalid_argument, where + "a level of detail has an index past its vertices");
+  if (levels.vertex_order.empty()) return {};
+  if (levels.vertex_order.size() != vertices)
+    return makeError(Errc::invalid_argument, where + "the vertex order does not have one entry per vertex");
+  std::vector<bool> seen(vertices, false);
+  for (std::uint32_t v : levels.vertex_order) {
+    if (v >= vertices || seen[v]) return makeError(Errc::invalid_argument, where + "the vertex order is not a permutation");
+    seen[v] = true;
+  }
+  return {};
+}
+
+}  // namespace
+
+Result<MeshHandle> MeshTable::create(Device& dev, const MeshData& mesh, std::span<const vec4> colors,
+                                     const MeshLevels* levels) {
   if (mesh.positions.empty() || mesh.indices.empty())
     return makeError(Errc::invalid_argument, "mesh '" + mesh.name + "' has no vertices or no triangles");
   std::vector<Vertex> verts = toVertices(mesh, colors);
   for (std::uint32_t idx : mesh.indices)
     if (idx >= verts.size())
       return makeError(Errc::invalid_argument, "mesh '" + mesh.name + "' has an index past its vertices");
+  if (levels) OSSA_TRY(checkLevels(*levels, verts.size(), mesh.name));
   auto g = std::make_unique<GpuMesh>();
+  if (levels && !levels->vertex_order.empty()) {
+    std::vector<Vertex> ordered(verts.size());
+    for (std::size_t i = 0; i < verts.size(); ++i) ordered[i] = verts[levels->vertex_order[i]];
+    verts = std::move(ordered);
+    g->vertex_order = levels->vertex_order;
+  }
+  const std::vector<std::uint32_t>& indices = levels ? levels->indices : mesh.indices;
+  if (levels) g->levels = levels->levels;
+  else g->levels = {IndexRange{0, static_cast<std::uint32_t>(mesh.indices.size())}};
   const std::string n = "ossa.mesh." + mesh.name;
   auto vb = createBuffer(dev, verts.size() * sizeof(Vertex),
                          VK_BUFFER_USAGE_VERTEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false, n + ".vertices");
   if (!vb) return vb.error();
   g->vertices = std::move(*vb);
   OSSA_TRY(uploadToBuffer(dev, g->vertices, verts.data(), verts.size() * sizeof(Vertex)));
-  auto ib = createBuffer(dev, mesh.indices.size() * sizeof(std::uint32_t),
+  auto ib = createBuffer(dev, indices.size() * sizeof(std::uint32_t),
                          VK_BUFFER_USAGE_INDEX_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false, n + ".indices");
   if (!ib) return ib.error();
   g->indices = std::move(*ib);
-  OSSA_TRY(uploadToBuffer(dev, g->indices, mesh.indices.data(), mesh.indices.size() * sizeof(std::uint32_t)));
+  OSSA_TRY(uploadToBuffer(dev, g->indices, indices.data(), indices.size() * sizeof(std::uint32_t)));
   g->vertex_count = static_cast<std::uint32_t>(verts.size());
-  g->index_count = static_cast<std::uint32_t>(mesh.indices.size());
+  g->index_count = g->levels[0].count;
   return MeshHandle{table_.add(std::move(g))};
 }
-
 
 Status TextureTable::create(Device& dev, PipelineCache& pipes) {
   dev_ = &dev;

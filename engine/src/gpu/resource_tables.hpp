@@ -5,6 +5,7 @@
 // destroyed resource is refused instead of reaching whatever reuses its slot.
 // destroy() frees the GPU memory at once: the caller first makes sure no
 // frame in flight uses it (Gpu waits for the device).
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -19,6 +20,10 @@ struct GpuMesh {
   Buffer indices;
   std::uint32_t vertex_count = 0;
   std::uint32_t index_count = 0;
+  std::vector<IndexRange> levels;           ///< levels of detail in `indices`, level 0 first (never empty)
+  std::vector<std::uint32_t> vertex_order;  ///< GPU vertex i is MeshData vertex vertex_order[i]; empty: the same
+  /// The index range of level `lod`, the last level past the end.
+  const IndexRange& level(std::uint32_t lod) const { return levels[std::min<std::size_t>(lod, levels.size() - 1)]; }
 };
 
 struct GpuTexture {
@@ -87,7 +92,7 @@ class Table {
 /// Meshes: vertex and index buffers in the Vertex format (gpu_types.hpp).
 class MeshTable {
  public:
-  Result<MeshHandle> create(Device& dev, const MeshData& mesh, std::span<const vec4> colors);
+  Result<MeshHandle> create(Device& dev, const MeshData& mesh, std::span<const vec4> colors, const MeshLevels* levels);
   const GpuMesh* find(MeshHandle h) const { return table_.find(h.id); }
   bool destroy(MeshHandle h) { return table_.destroy(h.id); }
   std::uint32_t live() const { return table_.live(); }

@@ -1,7 +1,10 @@
 #include "ossa/render/model_resources.hpp"
 
+#include <algorithm>
+
 #include "ossa/anim/skinning_job.hpp"
 #include "ossa/anim/systems.hpp"
+#include "ossa/render/mesh_lod.hpp"
 
 namespace ossa {
 
@@ -26,6 +29,7 @@ Result<std::shared_ptr<ModelResources>> buildCpu(ModelAsset& asset) {
     if (m.material >= 0 && static_cast<std::size_t>(m.material) < asset.materials.size())
       part.base_color = asset.materials[static_cast<std::size_t>(m.material)].base_color;
     for (const vec3& p : m.positions) res->bind_bounds.add(vec3(m.skin.bind_shape * vec4(p, 1.0f)));
+    res->lod.skin_margin = std::max(res->lod.skin_margin, skinMargin(m));
     part.mesh = std::make_shared<const MeshData>(std::move(m));
     res->parts.push_back(std::move(part));
   }
@@ -66,7 +70,12 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
     textures[i] = *t;
   }
   for (ModelResources::Part& part : res.parts) {
-    auto h = gpu.createMesh(*part.mesh);
+    const MeshLod lod = buildMeshLod(*part.mesh);
+    part.lod_levels = lod.levels;
+    res.lod.levels = static_cast<std::uint8_t>(std::max<int>(res.lod.levels, lod.levels));
+    for (int k = 0; k < lod.levels; ++k)
+      res.lod.error[std::size_t(k)] = std::max(res.lod.error[std::size_t(k)], lod.error[std::size_t(k)]);
+    auto h = gpu.createMesh(*part.mesh, {}, &lod.gpu);
     if (!h) return h.error();
     res.gpu_resources->own(*h);
     part.gpu_mesh = *h;
@@ -76,6 +85,8 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
       if (img >= 0 && static_cast<std::size_t>(img) < textures.size()) part.texture = textures[static_cast<std::size_t>(img)];
     }
   }
+  // A part without level k draws its last, coarser-or-equal one: keep the errors non-decreasing.
+  for (std::size_t k = 1; k < res.lod.error.size(); ++k) res.lod.error[k] = std::max(res.lod.error[k], res.lod.error[k - 1]);
   return std::shared_ptr<const ModelResources>(std::move(*r));
 }
 
@@ -101,6 +112,7 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
   t.rotation = placement.rotation;
   t.scale = placement.scale;
   world.add<Skeleton>(root, makeSkeleton(model->skeleton));
+  world.add<CharacterLod>(root, model->lod);
   AnimationPlayer& player = world.add<AnimationPlayer>(root);
   if (clip) {
     player.time = clip->start();

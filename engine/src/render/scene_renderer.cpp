@@ -3,8 +3,49 @@
 #include <algorithm>
 
 #include "ossa/render/camera.hpp"
+#include "ossa/render/mesh_lod.hpp"
 
 namespace ossa {
+
+namespace {
+
+/// Nodes of every skeleton in world space; `keep(entity)` picks the skeletons.
+template <class Keep>
+Aabb jointBox(World& world, Keep keep) {
+  Aabb joints;
+  for (auto [e, skel] : world.view<const Skeleton>()) {
+    if (!keep(e)) continue;
+    const Transform* t = world.try_get<Transform>(e);
+    const mat4 w = t ? t->world : mat4(1.0f);
+    for (const mat4& m : skel.model) joints.add(vec3(w * m[3]));
+  }
+  return joints;
+}
+
+/// The ground square under `all` and the key light's orthographic view around `receivers`.
+void fitShadow(Aabb all, Aabb receivers, vec3 light_dir, gpu::FrameDesc& frame) {
+  if (all.empty()) all.add(vec3(0.0f));
+  if (receivers.empty()) receivers = all;
+  auto square = [](const Aabb& b, vec3& lo, vec3& hi) {
+    lo = b.min - vec3(0.3f), hi = b.max + vec3(0.3f);  // the skin around the joints
+    return std::max(1.5f, 1.5f * std::max(hi.x - lo.x, hi.z - lo.z));
+  };
+  vec3 lo, hi;
+  const float ground_half = square(all, lo, hi);
+  const vec3 ground_centre = 0.5f * (lo + hi);
+  frame.ground = vec4(ground_centre.x, all.min.y - 0.05f, ground_centre.z, ground_half);  // below the lowest joint
+  // A sphere around the receivers and the ground under them; the light looks at its centre from outside it.
+  const float half_side = square(receivers, lo, hi);
+  const vec3 centre = 0.5f * (lo + hi);
+  const float radius = glm::length(vec3(half_side, 0.5f * (hi.y - lo.y), half_side));
+  const vec3 dir = glm::normalize(light_dir);
+  const vec3 up = std::abs(dir.y) > 0.99f ? vec3(0, 0, 1) : vec3(0, 1, 0);
+  const mat4 view = glm::lookAt(centre - dir * (2.0f * radius), centre, up);
+  const mat4 proj = glm::ortho(-radius, radius, -radius, radius, 0.5f * radius, 3.5f * radius);
+  frame.shadow_view_proj = proj * view;
+}
+
+}  // namespace
 
 const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, float aspect,
                                            const RenderSettings& settings) {
@@ -12,14 +53,93 @@ const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, f
   palettes_.clear();
   draws_.clear();
   lines_.clear();
+  frame_.view = viewMatrix(camera);
+  frame_.proj = projectionMatrix(camera, aspect);
+  viewCharacters(world, frame_.view, frame_.proj, settings);
+  frame_.shadows = settings.shadows;
+  frame_.ground = vec4(0.0f);
+  frame_.shadow_view_proj = mat4(1.0f);
+  if (settings.shadows) shadowCull(world, settings);
+  collectItems(world);
+  emitDraws(world, settings);
+  if (settings.draw_skeleton) emitSkeletonLines(world);
+  frame_.light_dir = settings.light_dir;
+  frame_.ambient = settings.ambient;
+  frame_.clear_color = settings.clear_color;
+  // COLLADA exporters disagree on winding often enough that characters are drawn two-sided.
+  frame_.cull_back_faces = false;
+  frame_.palettes = palettes_;
+  frame_.draws = draws_;
+  frame_.lines = lines_;
+  return frame_;
+}
+
+void SceneRenderer::viewCharacters(World& world, const mat4& view, const mat4& proj, const RenderSettings& settings) {
+  std::fill(characters_.begin(), characters_.end(), CharacterView{});
+  stats_ = {};
+  const Frustum frustum = Frustum::fromViewProj(proj * view);
+  // Pixels per metre at view depth 1: half the image height over tan(fov / 2).
+  const float focal_px = 0.5f * float(std::max(settings.viewport_height, 1)) * std::abs(proj[1][1]);
+  for (auto [e, skel, lod] : world.view<const Skeleton, CharacterLod>()) {
+    if (e.index >= characters_.size()) characters_.resize(e.index + 1);
+    CharacterView& c = characters_[e.index];
+    const Transform* t = world.try_get<Transform>(e);
+    const mat4 w = t ? t->world : mat4(1.0f);
+    c.bounded = true;
+    c.bounds = characterBounds(skel, w, lod.skin_margin);
+    ++stats_.characters;
+    if (settings.culling && !frustum.intersects(c.bounds)) c.visibility = gpu::kVisibleShadow;  // the shadow pass decides later
+    const float depth = -(view * vec4(c.bounds.center, 1.0f)).z;
+    if (settings.lod && depth > c.bounds.radius) {
+      std::array<float, kMaxLodLevels> px{};
+      const float per_unit = maxScale(w) * focal_px / depth;  // pixels per model unit at the character
+      for (int k = 0; k < lod.levels; ++k) px[std::size_t(k)] = lod.error[std::size_t(k)] * per_unit;
+      c.lod = static_cast<std::uint8_t>(chooseLodLevel(std::span<const float>(px.data(), lod.levels), lod.level,
+                                                       settings.lod_pixel_error, settings.lod_hysteresis));
+    }
+    if (c.visibility & gpu::kVisibleCamera) lod.level = c.lod;  // hysteresis follows what the camera saw
+    if (!settings.shadows) c.visibility &= gpu::kVisibleCamera;
+    if (!c.visibility) ++stats_.culled;
+    else if (c.visibility & gpu::kVisibleCamera) ++stats_.per_level[c.lod];
+  }
+}
+
+void SceneRenderer::shadowCull(World& world, const RenderSettings& settings) {
+  auto seen = [&](Entity e) {
+    return e.index >= characters_.size() || !characters_[e.index].bounded ||
+           (characters_[e.index].visibility & gpu::kVisibleCamera);
+  };
+  fitShadow(jointBox(world, [](Entity) { return true; }), jointBox(world, seen), settings.light_dir, frame_);
+  if (!settings.culling) return;
+  const Frustum light = Frustum::fromViewProj(frame_.shadow_view_proj);
+  for (CharacterView& c : characters_) {
+    if (!c.bounded || light.intersects(c.bounds)) continue;
+    if (c.visibility == gpu::kVisibleShadow) ++stats_.culled;
+    c.visibility &= gpu::kVisibleCamera;
+  }
+  for (const CharacterView& c : characters_)
+    if (c.bounded && c.visibility == gpu::kVisibleShadow) ++stats_.shadow_only;
+}
+
+void SceneRenderer::collectItems(World& world) {
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
     if (!mesh.mesh || mesh.palette.empty()) continue;
-    items_.push_back({mesh.mesh.id, mesh.texture.id, e});
+    const std::uint32_t root = mesh.skeleton.index;
+    const CharacterView c = root < characters_.size() ? characters_[root] : CharacterView{};
+    if (!c.visibility) continue;  // culled
+    items_.push_back({mesh.mesh.id, mesh.texture.id, e, c.lod, c.visibility});
   }
-  // Runs of the same mesh and texture become one instanced draw.
+  // Runs of the same mesh, texture, level and passes become one instanced draw.
   std::sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) {
-    return a.mesh != b.mesh ? a.mesh < b.mesh : (a.texture != b.texture ? a.texture < b.texture : a.entity.index < b.entity.index);
+    if (a.mesh != b.mesh) return a.mesh < b.mesh;
+    if (a.texture != b.texture) return a.texture < b.texture;
+    if (a.lod != b.lod) return a.lod < b.lod;
+    if (a.visibility != b.visibility) return a.visibility < b.visibility;
+    return a.entity.index < b.entity.index;
   });
+}
+
+void SceneRenderer::emitDraws(World& world, const RenderSettings& settings) {
   for (const Item& it : items_) {
     const SkinnedMesh& mesh = world.get<SkinnedMesh>(it.entity);
     const Transform* t = world.try_get<Transform>(mesh.skeleton);
@@ -34,70 +154,44 @@ const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, f
     }
     gpu::DrawItem* last = draws_.empty() ? nullptr : &draws_.back();
     const bool same = settings.instancing && last && last->mesh.id == it.mesh && last->texture.id == it.texture &&
-                      last->joint_count == joints && last->base_color == mesh.base_color &&
+                      last->joint_count == joints && last->base_color == mesh.base_color && last->lod == it.lod &&
+                      last->visibility == it.visibility &&
                       last->palette_offset + last->joint_count * last->instance_count == offset;
     if (same) {
       ++last->instance_count;
     } else {
-      draws_.push_back({mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning});
+      draws_.push_back({mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning, it.lod,
+                        it.visibility});
     }
   }
-  if (settings.draw_skeleton) {
-    for (auto [e, skel] : world.view<const Skeleton>()) {
-      const Transform* t = world.try_get<Transform>(e);
-      const mat4 w = t ? t->world : mat4(1.0f);
-      const SkeletonData& s = *skel.asset;
-      for (std::size_t i = 0; i < s.size(); ++i) {
-        const int p = s.parents[i];
-        if (p < 0 || !s.is_joint[i] || !s.is_joint[static_cast<std::size_t>(p)]) continue;
-        const vec3 a = vec3(w * skel.model[static_cast<std::size_t>(p)][3]);
-        const vec3 b = vec3(w * skel.model[i][3]);
-        lines_.push_back({a, vec4(1.0f, 0.85f, 0.1f, 1.0f)});
-        lines_.push_back({b, vec4(1.0f, 0.3f, 0.1f, 1.0f)});
-      }
-    }
-  }
-  frame_.view = viewMatrix(camera);
-  frame_.proj = projectionMatrix(camera, aspect);
-  frame_.light_dir = settings.light_dir;
-  frame_.ambient = settings.ambient;
-  frame_.clear_color = settings.clear_color;
-  // COLLADA exporters disagree on winding often enough that characters are drawn two-sided.
-  frame_.cull_back_faces = false;
-  frame_.palettes = palettes_;
-  frame_.draws = draws_;
-  frame_.lines = lines_;
-  frame_.shadows = settings.shadows;
-  frame_.ground = vec4(0.0f);
-  frame_.shadow_view_proj = mat4(1.0f);
-  if (settings.shadows) shadowSetup(world, settings.light_dir, frame_);
-  return frame_;
 }
 
-void SceneRenderer::shadowSetup(World& world, vec3 light_dir, gpu::FrameDesc& frame) {
-  Aabb joints;
+void SceneRenderer::emitSkeletonLines(World& world) {
   for (auto [e, skel] : world.view<const Skeleton>()) {
     const Transform* t = world.try_get<Transform>(e);
     const mat4 w = t ? t->world : mat4(1.0f);
-    for (const mat4& m : skel.model) joints.add(vec3(w * m[3]));
+    const SkeletonData& s = *skel.asset;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      const int p = s.parents[i];
+      if (p < 0 || !s.is_joint[i] || !s.is_joint[static_cast<std::size_t>(p)]) continue;
+      const vec3 a = vec3(w * skel.model[static_cast<std::size_t>(p)][3]);
+      const vec3 b = vec3(w * skel.model[i][3]);
+      lines_.push_back({a, vec4(1.0f, 0.85f, 0.1f, 1.0f)});
+      lines_.push_back({b, vec4(1.0f, 0.3f, 0.1f, 1.0f)});
+    }
   }
-  if (joints.empty()) joints.add(vec3(0.0f));
-  const vec3 lo = joints.min - vec3(0.3f), hi = joints.max + vec3(0.3f);  // the skin around the joints
-  const vec3 centre = 0.5f * (lo + hi);
-  const float half_side = std::max(1.5f, 1.5f * std::max(hi.x - lo.x, hi.z - lo.z));
-  frame.ground = vec4(centre.x, joints.min.y - 0.05f, centre.z, half_side);  // the soles below the lowest joint
-  // A sphere around the characters and the ground; the light looks at its centre from outside it.
-  const float radius = glm::length(vec3(half_side, 0.5f * (hi.y - lo.y), half_side));
-  const vec3 dir = glm::normalize(light_dir);
-  const vec3 up = std::abs(dir.y) > 0.99f ? vec3(0, 0, 1) : vec3(0, 1, 0);
-  const mat4 view = glm::lookAt(centre - dir * (2.0f * radius), centre, up);
-  const mat4 proj = glm::ortho(-radius, radius, -radius, radius, 0.5f * radius, 3.5f * radius);
-  frame.shadow_view_proj = proj * view;
+}
+
+void SceneRenderer::shadowSetup(World& world, vec3 light_dir, gpu::FrameDesc& frame) {
+  const Aabb all = jointBox(world, [](Entity) { return true; });
+  fitShadow(all, all, light_dir, frame);
 }
 
 Status SceneRenderer::renderOffscreen(gpu::Gpu& gpu, World& world, const Camera& camera, int width, int height,
                                       gpu::ImageRgba8* out, const RenderSettings& settings) {
-  const gpu::FrameDesc& f = build(world, camera, float(width) / float(std::max(height, 1)), settings);
+  RenderSettings sized = settings;
+  sized.viewport_height = height;
+  const gpu::FrameDesc& f = build(world, camera, float(width) / float(std::max(height, 1)), sized);
   return gpu.renderOffscreen(f, width, height, out);
 }
 

@@ -42,6 +42,24 @@ struct ValidationStats {
   std::vector<std::string> messages;  ///< the first 32 messages of warning severity or above
 };
 
+/// DrawItem::visibility bits: which passes draw the item.
+inline constexpr std::uint8_t kVisibleCamera = 1;  ///< the scene pass (the camera sees it)
+inline constexpr std::uint8_t kVisibleShadow = 2;  ///< the shadow pass (it casts into the key light's map)
+inline constexpr std::uint8_t kVisibleAll = kVisibleCamera | kVisibleShadow;
+
+/// A range of a mesh's index buffer: one level of detail.
+struct IndexRange {
+  std::uint32_t first = 0;  ///< first index
+  std::uint32_t count = 0;  ///< indices (3 per triangle)
+};
+
+/// A mesh's levels of detail and vertex order on the GPU (ossa/render/mesh_lod.hpp makes them).
+struct MeshLevels {
+  std::vector<std::uint32_t> indices;       ///< every level's triangle list, one after the other, in the GPU vertex numbering
+  std::vector<IndexRange> levels;           ///< into `indices`; level 0 (full detail) first, then coarser
+  std::vector<std::uint32_t> vertex_order;  ///< GPU vertex i is MeshData vertex vertex_order[i] (a permutation); empty: the same
+};
+
 /// One draw: a mesh with its palette slice, possibly instanced.
 struct DrawItem {
   MeshHandle mesh{};
@@ -51,6 +69,8 @@ struct DrawItem {
   std::uint32_t joint_count = 1;    ///< palette stride per instance
   std::uint32_t instance_count = 1;
   bool skinned = true;              ///< false: the static pipeline (palette[offset] is the model matrix)
+  std::uint8_t lod = 0;             ///< level of detail (MeshLevels); past the mesh's last level: its last
+  std::uint8_t visibility = kVisibleAll;  ///< the passes that draw it (kVisibleCamera, kVisibleShadow)
 };
 
 /// A coloured world-space line segment (skeleton overlay), drawn without depth test.
@@ -115,7 +135,12 @@ class Gpu {
 
   /// Uploads a mesh in the Vertex format (gpu_types.hpp). A mesh without
   /// joints/weights gets joint 0 weight 1. Colours: `colors` (may be empty: white).
-  Result<MeshHandle> createMesh(const MeshData& mesh, std::span<const vec4> colors = {});
+  /// `levels` (may be null: one level, the mesh's indices in its vertex order) gives the
+  /// levels of detail and the vertex order; it is checked (a permutation, indices in range).
+  Result<MeshHandle> createMesh(const MeshData& mesh, std::span<const vec4> colors = {},
+                                const MeshLevels* levels = nullptr);
+  /// Levels of detail of a mesh (0 for an invalid handle).
+  std::uint32_t meshLevelCount(MeshHandle mesh) const;
   /// Vertex and index counts of a mesh.
   std::uint32_t meshVertexCount(MeshHandle mesh) const;
   /// Uploads RGBA8 pixels as a sampled texture (linear filtering, repeat).

@@ -12,6 +12,7 @@
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/ecs/world.hpp"
 #include "ossa/gpu/gpu.hpp"
+#include "ossa/scene/components.hpp"
 
 namespace ossa {
 
@@ -21,11 +22,15 @@ struct ModelResources {
     MeshHandle gpu_mesh{};
     TextureHandle texture{};               ///< none when the material has no (found) image
     vec4 base_color{1.0f};
+    int lod_levels = 1;                    ///< levels of detail of gpu_mesh (mesh_lod.hpp)
   };
   std::shared_ptr<const SkeletonData> skeleton;
   std::vector<Part> parts;
   std::vector<std::shared_ptr<const AnimationClip>> clips;
   Aabb bind_bounds;  ///< bind-pose bounds of every part, model space
+  /// What culling and LOD need of every character of this model: the skin margin (max over
+  /// parts), the error of each level (max over the parts that have it) and the level count.
+  CharacterLod lod;
   /// Owns the parts' GPU meshes and textures (null for a CPU-only model); shared
   /// with the copies withClips() makes, released with the last of them.
   std::shared_ptr<gpu::GpuResources> gpu_resources;
@@ -38,6 +43,7 @@ struct ModelResources {
 
 /// Uploads the meshes and textures of `asset` and binds its clips to its
 /// skeleton. Takes ownership of the mesh data (moved into shared pointers).
+/// Each mesh goes up with its levels of detail (buildMeshLod, mesh_lod.hpp).
 Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu, ModelAsset asset);
 
 /// Same without a GPU (handles stay empty): for CPU-only tools such as `ossa pose`.
@@ -48,7 +54,7 @@ Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset
 Result<std::shared_ptr<const ModelResources>> withClips(const ModelResources& model, const std::vector<ClipData>& clips);
 
 /// Creates a character: a root entity with Transform (at `placement`),
-/// Skeleton and AnimationPlayer (playing `clip`, may be null), plus one
+/// Skeleton, CharacterLod and AnimationPlayer (playing `clip`, may be null), plus one
 /// entity per part with a SkinnedMesh bound to the root and a Transform
 /// parented to it. Returns the root.
 Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>& model, const Trs& placement,

@@ -3,12 +3,16 @@
 // walks the SkinnedMesh view, writes every palette of the frame (entity world
 // x skeleton palette) into one array that the GPU layer copies into the
 // frame's storage buffer, and emits one draw per run of characters sharing a
-// mesh (instanced). Buffers are reused: no heap allocation per frame after warm-up.
+// mesh (instanced). Characters outside the view are culled and the rest drawn at
+// the level of detail their size on screen allows (docs/rendering.md).
+// Buffers are reused: no heap allocation per frame after warm-up.
+#include <array>
 #include <span>
 #include <vector>
 
 #include "ossa/ecs/world.hpp"
 #include "ossa/gpu/gpu.hpp"
+#include "ossa/render/culling.hpp"
 #include "ossa/scene/components.hpp"
 
 namespace ossa {
@@ -21,6 +25,19 @@ struct RenderSettings {
   bool instancing = true;      ///< one instanced draw per mesh shared by several characters
   bool skinning = true;        ///< false: draw bind pose with the static pipeline (benchmark baseline)
   bool shadows = false;        ///< the key light casts shadows (shadow map, 3x3 PCF) on the characters and a ground plane
+  bool culling = true;         ///< skip characters outside the camera's frustum (and, for the shadow pass, the light's)
+  bool lod = true;             ///< draw each character at the level of detail its size on screen allows
+  float lod_pixel_error = 1.0f;  ///< the simplification error a level may show, in pixels
+  float lod_hysteresis = 0.25f;  ///< relative band around a level's switch size (no flicker at the boundary)
+  int viewport_height = 720;     ///< pixels of the image the frame is for (renderOffscreen sets it); LOD sizes in pixels of it
+};
+
+/// What build() did with the characters (Skeleton entities with a CharacterLod) of its last frame.
+struct CrowdStats {
+  std::uint32_t characters = 0;   ///< characters in the world
+  std::uint32_t culled = 0;       ///< drawn by no pass
+  std::uint32_t shadow_only = 0;  ///< outside the camera's view, drawn into the shadow map only
+  std::array<std::uint32_t, kMaxLodLevels> per_level{};  ///< characters the camera sees, per level of detail
 };
 
 class SceneRenderer {
@@ -35,6 +52,7 @@ class SceneRenderer {
 
   std::size_t drawCount() const { return draws_.size(); }
   std::size_t paletteCount() const { return palettes_.size(); }
+  const CrowdStats& crowdStats() const { return stats_; }
 
   /// The key light's clip space and the ground square for `world` (what
   /// build() puts in FrameDesc when RenderSettings::shadows is on): an
@@ -46,7 +64,23 @@ class SceneRenderer {
   struct Item {
     std::uint32_t mesh, texture;
     Entity entity;
+    std::uint8_t lod, visibility;
   };
+  /// Per Skeleton entity (by index) this frame: the passes that draw it and its level.
+  struct CharacterView {
+    std::uint8_t visibility = gpu::kVisibleAll;
+    std::uint8_t lod = 0;
+    Sphere bounds{};
+    bool bounded = false;  ///< has a CharacterLod: culled and LOD-chosen
+  };
+  void viewCharacters(World& world, const mat4& view, const mat4& proj, const RenderSettings& settings);
+  void shadowCull(World& world, const RenderSettings& settings);
+  void collectItems(World& world);
+  void emitDraws(World& world, const RenderSettings& settings);
+  void emitSkeletonLines(World& world);
+
+  std::vector<CharacterView> characters_;
+  CrowdStats stats_;
   std::vector<Item> items_;
   std::vector<mat4> palettes_;
   std::vector<gpu::DrawItem> draws_;

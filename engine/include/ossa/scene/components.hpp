@@ -1,6 +1,7 @@
 #pragma once
 // The engine's components: plain structs, no base class, no behaviour.
 // Systems (free functions in anim/ and render/) read and write them.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -39,6 +40,19 @@ struct SkinnedMesh {
   std::shared_ptr<const MeshData> data;       ///< the CPU mesh (skin, bind pose) for palettes and CPU skinning
   Entity skeleton{};                          ///< entity holding the Skeleton this mesh follows
   std::vector<mat4> palette;                  ///< model * inverse_bind * bind_shape per skin joint (computed)
+};
+
+/// Most levels of detail a mesh has (level 0 = full detail).
+inline constexpr int kMaxLodLevels = 6;
+
+/// Culling bounds and level of detail of a character, on its Skeleton entity.
+/// spawnCharacter fills the model's figures; SceneRenderer::build writes `level`.
+/// A Skeleton entity without one is never culled and drawn at full detail.
+struct CharacterLod {
+  float skin_margin = 0.0f;                        ///< model units: how far the skin reaches past its joints (mesh_lod.hpp)
+  std::array<float, kMaxLodLevels> error{};        ///< model units, per level: the largest simplification error of the model's meshes
+  std::uint8_t levels = 1;                         ///< levels the model's meshes have (1: full detail only)
+  std::uint8_t level = 0;                          ///< the level drawn last frame (for hysteresis)
 };
 
 /// Plays clips on the Skeleton of the same entity.

@@ -18,6 +18,7 @@ class ScenePass final : public Pass {
     VkPipeline bound = VK_NULL_HANDLE;
     for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
       const DrawItem& d = ctx.frame->draws[i];
+      if (!(d.visibility & kVisibleCamera)) continue;
       const VkPipeline p = ctx.pipelines->get(d.skinned ? skinned : statics);
       if (p != bound) {
         vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);

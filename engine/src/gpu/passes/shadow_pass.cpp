@@ -20,6 +20,7 @@ class ShadowPass final : public Pass {
     vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &ctx.slot->set0, 0, nullptr);
     for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
       const DrawItem& d = ctx.frame->draws[i];
+      if (!(d.visibility & kVisibleShadow)) continue;
       vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
                         pipes.get(d.skinned ? PipelineKind::shadow_skinned : PipelineKind::shadow_static));
       recordDraw(ctx, static_cast<std::uint32_t>(i));

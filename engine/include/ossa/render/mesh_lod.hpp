@@ -1,0 +1,72 @@
+#pragma once
+// Levels of detail of a mesh, made once at upload with meshoptimizer
+// (docs/rendering.md, "Level of detail"):
+//  - level 0 is the mesh's own triangles; each further level asks
+//    meshopt_simplify for about half the triangles of the one before, from the
+//    full mesh, until a level stops shrinking or kMaxLodLevels is reached;
+//  - skin boundaries: each triangle belongs to the dominant joint (the joint
+//    its corners weigh most) most of its corners share, and a vertex on the
+//    boundary between two joints' regions is given one copy per region, at the
+//    same position, for the simplifier. meshopt's seam handling (which pairs
+//    vertices at equal positions) then keeps those boundaries as seams: it may
+//    shorten them but never collapses an edge across one. UV and normal seams,
+//    already split vertices in the mesh, are kept the same way. (0.18 has no
+//    per-vertex lock; meshopt_SimplifyLockBorder per region froze the whole
+//    boundary and stopped the sample at a third of its triangles.)
+//  - far levels: on the sample the UV seams stop meshopt at about a sixth of
+//    the triangles. Once a level with seams kept stops shrinking, the chain goes
+//    on with vertices at equal positions welded (meshopt_generateShadowIndexBuffer):
+//    one of them stands for all, so its UV is used on both sides of the seam.
+//    Skin boundaries are still kept. These levels are meant for characters a few
+//    tens of pixels tall (LodOptions::weld_far_levels = false turns them off);
+//  - every level is vertex-cache optimised, then one vertex order for all
+//    levels is made vertex-fetch optimal for the coarsest level first (the
+//    vertices it uses come first, then what the next finer level adds, ...).
+//    The GPU buffer uses that order; Gpu::skinOnGpu maps it back, so `pose`
+//    and every CPU-vs-GPU comparison still see the MeshData's numbering.
+// CPU only: no GPU here, testable on its own.
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "ossa/assets/model_asset.hpp"
+#include "ossa/gpu/gpu.hpp"
+#include "ossa/scene/components.hpp"
+
+namespace ossa {
+
+struct LodOptions {
+  int max_levels = kMaxLodLevels;  ///< 1..kMaxLodLevels; 1: the full mesh only
+  float ratio = 0.5f;              ///< triangles of level k+1 / level k asked of the simplifier
+  float min_shrink = 0.85f;        ///< a level keeping more than this share of the previous one's triangles ends the chain
+  bool weld_far_levels = true;     ///< once the seams stop the chain, go on with vertices at equal positions welded
+};
+
+/// A mesh's levels for the GPU and what each level costs in accuracy.
+struct MeshLod {
+  gpu::MeshLevels gpu;                        ///< index ranges per level and the GPU vertex order
+  std::array<float, kMaxLodLevels> error{};   ///< per level, model units: meshopt's error bound (level 0: 0), non-decreasing
+  int levels = 1;
+  int first_welded = kMaxLodLevels;           ///< the first level made with UV seams welded (kMaxLodLevels: none)
+  /// How far the skin reaches from the joints that move it, model units (bind pose): the
+  /// largest distance of a vertex from any joint it has weight on. A posed vertex is a blend
+  /// of rigid motions of itself about those joints, so it lies within this distance of the
+  /// box around the posed joints: the culling margin.
+  float skin_margin = 0.0f;
+};
+
+/// Builds the levels of `mesh` (positions after the skin's bind-shape matrix).
+/// A mesh without triangles gets one empty level.
+MeshLod buildMeshLod(const MeshData& mesh, const LodOptions& options = {});
+
+/// The skin margin alone (see MeshLod::skin_margin).
+float skinMargin(const MeshData& mesh);
+
+/// The level to draw: the coarsest whose error, in pixels, stays within `max_pixels`,
+/// with hysteresis around the level drawn last (`current`): a coarser level is taken only
+/// once its error is below max_pixels x (1 - hysteresis), and the current one is kept while
+/// its error stays below max_pixels x (1 + hysteresis). `error_px[k]` must not decrease with k.
+int chooseLodLevel(std::span<const float> error_px, int current, float max_pixels, float hysteresis);
+
+}  // namespace ossa
