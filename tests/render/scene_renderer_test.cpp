@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "ossa/render/camera.hpp"
+#include "ossa/render/culling.hpp"
 #include "ossa/render/scene_renderer.hpp"
 
 namespace ossa {
@@ -174,6 +175,149 @@ TEST(SceneRenderer, SkeletonLinesJoinEachJointToItsParentJoint) {
   EXPECT_EQ(f.lines[1].position, vec3(0, 2, 0));
   EXPECT_EQ(f.lines[2].position, vec3(0, 2, 0));
   EXPECT_EQ(f.lines[3].position, vec3(0, 3, 0));
+}
+
+}  // namespace
+}  // namespace ossa
+
+namespace ossa {
+namespace {
+
+/// A character root with a one-node skeleton at `at` and culling/LOD figures.
+Entity lodRoot(World& world, vec3 at, std::array<float, kMaxLodLevels> errors, std::uint8_t levels) {
+  Entity e = world.create();
+  Transform& t = world.add<Transform>(e);
+  t.world = glm::translate(mat4(1.0f), at);
+  Skeleton& s = world.add<Skeleton>(e);
+  s.model = {mat4(1.0f), glm::translate(mat4(1.0f), vec3(0, 1.8f, 0))};  // feet and head
+  CharacterLod& lod = world.add<CharacterLod>(e);
+  lod.skin_margin = 0.3f;
+  lod.error = errors;
+  lod.levels = levels;
+  return e;
+}
+
+Entity lodMesh(World& world, Entity root, std::uint32_t mesh_id) {
+  Entity e = world.create();
+  SkinnedMesh& m = world.add<SkinnedMesh>(e);
+  m.mesh = MeshHandle{mesh_id};
+  m.data = std::make_shared<MeshData>();
+  m.skeleton = root;
+  m.palette.assign(2, mat4(1.0f));
+  return e;
+}
+
+Camera lookingDownMinusZ() {
+  Camera c;
+  c.eye = vec3(0, 1, 5);
+  c.target = vec3(0, 1, 0);
+  c.far_z = 500.0f;
+  return c;
+}
+
+TEST(SceneRendererCulling, CharactersOutsideTheViewDropOutOfTheInstancedDraw) {
+  World w;
+  for (float x : {-1.0f, 0.0f, 1.0f}) lodMesh(w, lodRoot(w, vec3(x, 0, 0), {}, 1), 7);
+  lodMesh(w, lodRoot(w, vec3(0, 0, 20), {}, 1), 7);    // behind the camera
+  lodMesh(w, lodRoot(w, vec3(80, 0, 0), {}, 1), 7);    // far to the right
+  SceneRenderer r;
+  const gpu::FrameDesc& f = r.build(w, lookingDownMinusZ(), 16.0f / 9.0f);
+  ASSERT_EQ(f.draws.size(), 1u);
+  EXPECT_EQ(f.draws[0].instance_count, 3u);
+  EXPECT_EQ(f.palettes.size(), 3u * 2u) << "culled characters write no palette";
+  EXPECT_EQ(r.crowdStats().characters, 5u);
+  EXPECT_EQ(r.crowdStats().culled, 2u);
+  EXPECT_EQ(r.crowdStats().per_level[0], 3u);
+  RenderSettings all;
+  all.culling = false;
+  EXPECT_EQ(r.build(w, lookingDownMinusZ(), 16.0f / 9.0f, all).draws[0].instance_count, 5u);
+}
+
+TEST(SceneRendererCulling, TheMarginKeepsACharacterWhoseSkinReachesIntoTheView) {
+  World w;
+  // Joints just outside the left edge of the view (half-width at z = 0 is 5 x tan(0.4) x 16/9 ~ 3.8).
+  Entity root = lodRoot(w, vec3(-4.1f, 0, 0), {}, 1);
+  lodMesh(w, root, 7);
+  SceneRenderer r;
+  EXPECT_EQ(r.build(w, lookingDownMinusZ(), 16.0f / 9.0f).draws.size(), 1u);
+  w.get<CharacterLod>(root).skin_margin = 0.0f;
+  w.get<Transform>(root).world = glm::translate(mat4(1.0f), vec3(-6.0f, 0, 0));
+  EXPECT_EQ(r.build(w, lookingDownMinusZ(), 16.0f / 9.0f).draws.size(), 0u);
+}
+
+TEST(SceneRendererCulling, FarCharactersGetCoarserLevelsAndSeparateDraws) {
+  World w;
+  const std::array<float, kMaxLodLevels> errors{0.0f, 0.01f, 0.1f};
+  lodMesh(w, lodRoot(w, vec3(0, 0, 0), errors, 3), 7);      // 5 m away
+  lodMesh(w, lodRoot(w, vec3(0, 0, -200), errors, 3), 7);   // 205 m away
+  lodMesh(w, lodRoot(w, vec3(1, 0, -200), errors, 3), 7);
+  SceneRenderer r;
+  RenderSettings s;
+  s.viewport_height = 720;
+  const gpu::FrameDesc& f = r.build(w, lookingDownMinusZ(), 16.0f / 9.0f, s);
+  // 720 / 2 / tan(0.4) = 853 px per metre at 1 m: 0.01 m is 1.7 px at 5 m, 0.1 m is 0.42 px at 205 m.
+  ASSERT_EQ(f.draws.size(), 2u);
+  EXPECT_EQ(f.draws[0].lod, 0u);
+  EXPECT_EQ(f.draws[0].instance_count, 1u);
+  EXPECT_EQ(f.draws[1].lod, 2u);
+  EXPECT_EQ(f.draws[1].instance_count, 2u);
+  EXPECT_EQ(r.crowdStats().per_level[0], 1u);
+  EXPECT_EQ(r.crowdStats().per_level[2], 2u);
+  s.lod = false;
+  const gpu::FrameDesc& full = r.build(w, lookingDownMinusZ(), 16.0f / 9.0f, s);
+  ASSERT_EQ(full.draws.size(), 1u);
+  EXPECT_EQ(full.draws[0].lod, 0u);
+}
+
+TEST(SceneRendererCulling, TheLevelHoldsInsideTheHysteresisBand) {
+  World w;
+  const std::array<float, kMaxLodLevels> errors{0.0f, 0.01f};
+  Entity root = lodRoot(w, vec3(0), errors, 2);
+  lodMesh(w, root, 7);
+  SceneRenderer r;
+  RenderSettings s;  // 1 px, hysteresis 0.25
+  // Level 1 is 1 px at distance d = 8.53 / px: coarser below 0.75 px, finer above 1.25 px.
+  auto at = [&](float px) {
+    const float depth = 853.3f * 0.01f / px;
+    w.get<Transform>(root).world = glm::translate(mat4(1.0f), vec3(0, 0, 5.0f - depth + 0.0f));
+    const gpu::FrameDesc& f = r.build(w, lookingDownMinusZ(), 16.0f / 9.0f, s);
+    return f.draws.empty() ? -1 : int(f.draws[0].lod);
+  };
+  EXPECT_EQ(at(2.0f), 0);
+  EXPECT_EQ(at(0.9f), 0) << "not yet coarser: within the band";
+  EXPECT_EQ(at(0.6f), 1);
+  EXPECT_EQ(at(1.1f), 1) << "kept: within the band";
+  EXPECT_EQ(at(1.4f), 0);
+}
+
+TEST(SceneRendererCulling, WithShadowsACharacterOutsideTheViewStillCastsIntoTheMap) {
+  World w;
+  for (float x : {-3.0f, 0.0f, 3.0f}) lodMesh(w, lodRoot(w, vec3(x, 0, 0), {}, 1), 7);  // the receivers
+  lodMesh(w, lodRoot(w, vec3(0, 0, 9), {}, 1), 7);     // behind the camera, inside the light's box
+  lodMesh(w, lodRoot(w, vec3(300, 0, 0), {}, 1), 7);   // far away: neither
+  SceneRenderer r;
+  RenderSettings s;
+  s.shadows = true;
+  s.light_dir = vec3(0, -1, -0.2f);
+  const gpu::FrameDesc& f = r.build(w, lookingDownMinusZ(), 16.0f / 9.0f, s);
+  ASSERT_EQ(f.draws.size(), 2u);
+  EXPECT_EQ(f.draws[0].visibility, gpu::kVisibleShadow);
+  EXPECT_EQ(f.draws[1].visibility, gpu::kVisibleAll);
+  EXPECT_EQ(f.draws[1].instance_count, 3u);
+  EXPECT_EQ(r.crowdStats().shadow_only, 1u);
+  EXPECT_EQ(r.crowdStats().culled, 1u);
+}
+
+TEST(Culling, SpheresAgainstAVulkanClipSpace) {
+  const Camera c = lookingDownMinusZ();
+  const Frustum f = Frustum::fromViewProj(projectionMatrix(c, 1.0f) * viewMatrix(c));
+  EXPECT_TRUE(f.intersects({vec3(0, 1, 0), 0.1f}));
+  EXPECT_FALSE(f.intersects({vec3(0, 1, 6), 0.5f}));     // behind the eye
+  EXPECT_TRUE(f.intersects({vec3(0, 1, 5.2f), 0.5f}));   // around the eye
+  EXPECT_FALSE(f.intersects({vec3(0, 1, -600), 1.0f}));  // past the far plane
+  EXPECT_FALSE(f.intersects({vec3(0, 10, 0), 1.0f}));    // above (tan(0.4) x 5 = 2.1)
+  EXPECT_TRUE(f.intersects({vec3(0, 3.5f, 0), 1.5f}));   // reaching in from above
+  EXPECT_FLOAT_EQ(maxScale(glm::scale(mat4(1.0f), vec3(1, 3, 2))), 3.0f);
 }
 
 }  // namespace

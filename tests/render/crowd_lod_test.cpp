@@ -1,0 +1,115 @@
+// Culling and levels of detail on real frames (lavapipe): a crowd of the sample
+// on a grid, the whole grid in view, rendered with LOD on and off. The nearest
+// row must look the same within 2 % mean absolute error (issue 17 §3; the
+// 1000-character figure is BM_Crowd in bench_skinning), coarser levels must
+// really be drawn, and GPU skinning still reads back in the mesh's vertex order.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "ossa/render/camera.hpp"
+#include "ossa/render/culling.hpp"
+#include "ossa/render/scene_renderer.hpp"
+#include "support/gpu_fixture.hpp"
+#include "support/model_fixture.hpp"
+
+namespace ossa {
+namespace {
+
+struct Box {
+  int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
+};
+
+double meanAbsoluteError(const gpu::ImageRgba8& a, const gpu::ImageRgba8& b, const Box& box, double* covered) {
+  double sum = 0.0;
+  std::size_t n = 0, fg = 0;
+  for (int y = std::max(box.y0, 0); y <= std::min(box.y1, a.height - 1); ++y)
+    for (int x = std::max(box.x0, 0); x <= std::min(box.x1, a.width - 1); ++x, ++n) {
+      for (int c = 0; c < 3; ++c) sum += std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) / 255.0;
+      fg += b.at(x, y)[0] > 60 ? 1 : 0;  // the clear colour is (20, 23, 28)
+    }
+  *covered = n ? double(fg) / double(n) : 0.0;
+  return n ? sum / (3.0 * double(n)) : 0.0;
+}
+
+TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
+  OSSA_REQUIRE_GPU(gpu);
+  auto asset = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(asset.ok());
+  auto model = createModelResources(*gpu, std::move(*asset));
+  ASSERT_TRUE(model.ok()) << model.error().str();
+  constexpr int kSide = 16, kWidth = 640, kHeight = 360;
+  const float spacing = std::max((*model)->bind_bounds.extent().x, (*model)->bind_bounds.extent().z) * 1.3f;
+  World world;
+  std::vector<Entity> front;
+  for (int i = 0; i < kSide * kSide; ++i) {
+    Trs place;
+    place.translation = vec3((float(i % kSide) - 7.5f) * spacing, 0.0f, (7.5f - float(i / kSide)) * spacing);
+    Entity root = spawnCharacter(world, *model, place, (*model)->clips.front());
+    world.get<AnimationPlayer>(root).time = std::fmod(float(i) * 0.377f, (*model)->clips.front()->duration());
+    if (i < kSide) front.push_back(root);
+  }
+  updateScene(world, 0.0f);
+  Orbit orbit = Orbit::framing(posedBounds(world), 0.8f, 0.0f, 0.35f);
+  orbit.distance *= 0.62f;  // the grid's width fills the image
+  const Camera camera = orbit.camera();
+  SceneRenderer renderer;
+  RenderSettings on, off;
+  off.lod = off.culling = false;
+  gpu::ImageRgba8 img_on, img_off;
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, kWidth, kHeight, &img_off, off).ok());
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, kWidth, kHeight, &img_on, on).ok());
+  const CrowdStats stats = renderer.crowdStats();
+  test::dump(img_on, "crowd_lod_on");
+  test::dump(img_off, "crowd_lod_off");
+
+  EXPECT_EQ(stats.characters, std::uint32_t(kSide * kSide));
+  EXPECT_EQ(stats.culled, 0u) << "the whole grid is in view";
+  std::uint32_t coarse = 0;
+  for (std::size_t k = 2; k < stats.per_level.size(); ++k) coarse += stats.per_level[k];
+  EXPECT_GT(coarse, std::uint32_t(kSide * kSide / 2)) << "most characters should be drawn at level 2 or coarser";
+  EXPECT_NE(img_on.pixels, img_off.pixels) << "the coarser levels change some pixels";
+
+  const mat4 vp = projectionMatrix(camera, float(kWidth) / float(kHeight)) * viewMatrix(camera);
+  Box box;
+  for (Entity e : front) {
+    const Sphere s = characterBounds(world.get<Skeleton>(e), world.get<Transform>(e).world,
+                                     world.get<CharacterLod>(e).skin_margin);
+    for (int k = 0; k < 8; ++k) {
+      const vec2 px = projectToPixel(vp, s.center + s.radius * vec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1),
+                                     kWidth, kHeight);
+      box = {std::min(box.x0, int(px.x)), std::min(box.y0, int(px.y)), std::max(box.x1, int(px.x)), std::max(box.y1, int(px.y))};
+    }
+  }
+  double covered = 0.0;
+  const double mae = meanAbsoluteError(img_on, img_off, box, &covered);
+  EXPECT_GT(covered, 0.2) << "the nearest row should cover its box (not a blank frame)";
+  EXPECT_LE(mae, 0.02) << "nearest row, box " << box.x0 << "," << box.y0 << " - " << box.x1 << "," << box.y1;
+  RecordProperty("near_row_mae", std::to_string(mae));
+  test::expectNoValidationMessages(*gpu);
+}
+
+TEST(CrowdLod, GpuSkinningReadsBackInTheMeshVertexOrder) {
+  OSSA_REQUIRE_GPU(gpu);
+  auto asset = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(asset.ok());
+  auto model = createModelResources(*gpu, std::move(*asset));
+  ASSERT_TRUE(model.ok());
+  const ModelResources::Part& part = (*model)->parts.at(0);
+  ASSERT_GE(part.lod_levels, 3);
+  EXPECT_EQ(gpu->meshLevelCount(part.gpu_mesh), std::uint32_t(part.lod_levels));
+  // A palette that moves every joint differently (up to 23 m), so a permuted read-back would show;
+  // unorm16 weights allow ~1e-5 of that.
+  std::vector<mat4> palette(part.mesh->skin.joints.size());
+  for (std::size_t j = 0; j < palette.size(); ++j)
+    palette[j] = glm::translate(mat4(1.0f), vec3(float(j), 0.5f * float(j), -float(j)));
+  auto skinned = gpu->skinOnGpu(part.gpu_mesh, palette);
+  if (!skinned && skinned.error().code == Errc::unsupported) GTEST_SKIP() << skinned.error().message;
+  ASSERT_TRUE(skinned.ok()) << skinned.error().str();
+  const std::vector<vec3> cpu = test::cpuSkin(*part.mesh, palette);
+  ASSERT_EQ(skinned->size(), cpu.size());
+  for (std::size_t i = 0; i < cpu.size(); ++i) ASSERT_LT(glm::length((*skinned)[i] - cpu[i]), 5e-4f) << "vertex " << i;
+}
+
+}  // namespace
+}  // namespace ossa
