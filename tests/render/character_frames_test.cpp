@@ -46,7 +46,9 @@ gpu::ImageRgba8 frameAt(gpu::Gpu& gpu, Scene& s, float t) {
   updateScene(s.world, 0.0f);
   SceneRenderer r;
   gpu::ImageRgba8 img;
-  EXPECT_TRUE(r.renderOffscreen(gpu, s.world, s.camera, kW, kH, &img).ok());
+  RenderSettings full;
+  full.lod = false;  // the CPU silhouette below rasterises every triangle of the mesh
+  EXPECT_TRUE(r.renderOffscreen(gpu, s.world, s.camera, kW, kH, &img, full).ok());
   return img;
 }
 
