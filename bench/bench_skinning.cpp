@@ -311,7 +311,7 @@ void BM_Crowd(benchmark::State& state) {
               writePng("crowd_lod_off.png", img_off.width, img_off.height, img_off.pixels).ok();
   }
 }
-BENCHMARK(BM_Crowd)->ArgName("px_x100")->Arg(100)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_Crowd)->ArgName("px_x100")->Arg(100)->Arg(120)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 

@@ -275,7 +275,9 @@ TEST(SceneRendererCulling, TheLevelHoldsInsideTheHysteresisBand) {
   Entity root = lodRoot(w, vec3(0), errors, 2);
   lodMesh(w, root, 7);
   SceneRenderer r;
-  RenderSettings s;  // 1 px, hysteresis 0.25
+  RenderSettings s;
+  s.lod_pixel_error = 1.0f;
+  s.lod_hysteresis = 0.25f;
   // Level 1 is 1 px at distance d = 8.53 / px: coarser below 0.75 px, finer above 1.25 px.
   auto at = [&](float px) {
     const float depth = 853.3f * 0.01f / px;

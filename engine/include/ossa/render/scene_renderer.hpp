@@ -27,7 +27,7 @@ struct RenderSettings {
   bool shadows = false;        ///< the key light casts shadows (shadow map, 3x3 PCF) on the characters and a ground plane
   bool culling = true;         ///< skip characters outside the camera's frustum (and, for the shadow pass, the light's)
   bool lod = true;             ///< draw each character at the level of detail its size on screen allows
-  float lod_pixel_error = 1.0f;  ///< the simplification error a level may show, in pixels
+  float lod_pixel_error = 1.2f;  ///< the simplification error a level may show, in pixels (BM_Crowd: 1.5 breaks its 2 % check)
   float lod_hysteresis = 0.25f;  ///< relative band around a level's switch size (no flicker at the boundary)
   int viewport_height = 720;     ///< pixels of the image the frame is for (renderOffscreen sets it); LOD sizes in pixels of it
 };
