@@ -59,8 +59,10 @@ const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, f
   frame_.shadows = settings.shadows;
   frame_.ground = vec4(0.0f);
   frame_.shadow_view_proj = mat4(1.0f);
-  if (settings.shadows) shadowCull(world, settings);
-  collectItems(world);
+  if (settings.shadows || settings.ground) shadowCull(world, settings);
+  if (!settings.ground) frame_.ground = vec4(0.0f);
+  frame_.ground_color = settings.ground_color;
+  collectItems(world, vec3(glm::inverse(frame_.view)[3]));
   emitDraws(world, settings);
   if (settings.draw_skeleton) emitSkeletonLines(world);
   frame_.light_dir = settings.light_dir;
@@ -110,7 +112,7 @@ void SceneRenderer::shadowCull(World& world, const RenderSettings& settings) {
            (characters_[e.index].visibility & gpu::kVisibleCamera);
   };
   fitShadow(jointBox(world, [](Entity) { return true; }), jointBox(world, seen), settings.light_dir, frame_);
-  if (!settings.culling) return;
+  if (!settings.culling || !settings.shadows) return;
   const Frustum light = Frustum::fromViewProj(frame_.shadow_view_proj);
   for (CharacterView& c : characters_) {
     if (!c.bounded || light.intersects(c.bounds)) continue;
@@ -121,16 +123,25 @@ void SceneRenderer::shadowCull(World& world, const RenderSettings& settings) {
     if (c.bounded && c.visibility == gpu::kVisibleShadow) ++stats_.shadow_only;
 }
 
-void SceneRenderer::collectItems(World& world) {
+void SceneRenderer::collectItems(World& world, vec3 eye) {
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
     if (!mesh.mesh || mesh.palette.empty()) continue;
     const std::uint32_t root = mesh.skeleton.index;
     const CharacterView c = root < characters_.size() ? characters_[root] : CharacterView{};
     if (!c.visibility) continue;  // culled
-    items_.push_back({mesh.mesh.id, mesh.texture.id, e, c.lod, c.visibility});
+    const bool blend = mesh.shading.alpha_mode == AlphaMode::blend;
+    float depth = 0.0f;
+    if (blend) {  // back to front by the distance of the character's root from the eye
+      const Transform* t = world.try_get<Transform>(mesh.skeleton);
+      depth = glm::length(vec3(t ? t->world[3] : vec4(0, 0, 0, 1)) - eye);
+    }
+    items_.push_back({mesh.mesh.id, mesh.texture.id, e, blend, depth, c.lod, c.visibility});
   }
-  // Runs of the same mesh, texture, level and passes become one instanced draw.
+  // Opaque first, runs of the same mesh, texture, level and passes together (one instanced
+  // draw); then the blended ones, farthest first (the blend pass draws them in this order).
   std::sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) {
+    if (a.blend != b.blend) return !a.blend;
+    if (a.blend && a.depth != b.depth) return a.depth > b.depth;
     if (a.mesh != b.mesh) return a.mesh < b.mesh;
     if (a.texture != b.texture) return a.texture < b.texture;
     if (a.lod != b.lod) return a.lod < b.lod;
@@ -153,15 +164,19 @@ void SceneRenderer::emitDraws(World& world, const RenderSettings& settings) {
       palettes_.push_back(w * mesh.data->skin.bind_shape);
     }
     gpu::DrawItem* last = draws_.empty() ? nullptr : &draws_.back();
-    const bool same = settings.instancing && last && last->mesh.id == it.mesh && last->texture.id == it.texture &&
-                      last->joint_count == joints && last->base_color == mesh.base_color && last->lod == it.lod &&
+    // Blended draws stay one per character: each has its own place in the back-to-front order.
+    const bool same = settings.instancing && !it.blend && last && last->mesh.id == it.mesh &&
+                      last->texture.id == it.texture && last->joint_count == joints &&
+                      last->base_color == mesh.base_color && last->shading == mesh.shading && last->lod == it.lod &&
                       last->visibility == it.visibility &&
                       last->palette_offset + last->joint_count * last->instance_count == offset;
     if (same) {
       ++last->instance_count;
     } else {
-      draws_.push_back({mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning, it.lod,
-                        it.visibility});
+      gpu::DrawItem d{mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning, mesh.shading};
+      d.lod = it.lod;
+      d.visibility = it.visibility;
+      draws_.push_back(d);
     }
   }
 }
