@@ -82,6 +82,7 @@ struct RenderArgs {
   bool skeleton = false;
   std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion
   std::string thumbnail;  ///< --thumbnail FILE.png: one framed frame, a JSON line on stdout (app/thumbnail.cpp)
+  std::string lod = "on";  ///< --lod on|off: culling stays on either way
   TextureArgs textures;
   LookArgs look;
   std::vector<std::string> morphs;  ///< --morph NAME=WEIGHT
@@ -100,6 +101,7 @@ struct ViewArgs {
   std::string size = "1280x720";
   std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion (D toggles)
   bool watch = false;  ///< --watch: re-import a shown file when it changes on disk
+  std::string lod = "on";  ///< --lod on|off
   TextureArgs textures;
   LookArgs look;
 };

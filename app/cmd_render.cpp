@@ -99,6 +99,7 @@ int runRender(const RenderArgs& args) {
   RenderSettings settings;
   settings.draw_skeleton = args.skeleton;
   args.look.apply(settings);
+  settings.lod = args.lod == "on";
   gpu::ImageRgba8 img;
   Progress progress(frames);
   const float dt = static_cast<float>(1.0 / args.fps);

@@ -82,6 +82,8 @@ int main(int argc, char** argv) {
   v->add_flag("--validate", view.validate, "Enable the Vulkan validation layer");
   addSkinningOption(v, view.skinning);
   v->add_flag("--watch", view.watch, "Re-import a shown file when it changes on disk (camera and clip time kept)");
+  v->add_option("--lod", view.lod, "Levels of detail by size on screen: on (default) or off (full detail)")
+      ->check(CLI::IsMember({"on", "off"}));
   addTextureOptions(v, view.textures);
   addLookOptions(v, view.look);
 
@@ -106,6 +108,8 @@ int main(int argc, char** argv) {
   r->add_flag("--validate", render.validate, "Enable the Vulkan validation layer");
   addSkinningOption(r, render.skinning);
   r->add_option("--morph", render.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
+  r->add_option("--lod", render.lod, "Levels of detail by size on screen: on (default) or off (full detail)")
+      ->check(CLI::IsMember({"on", "off"}));
   addTextureOptions(r, render.textures);
   addLookOptions(r, render.look);
 

@@ -12,11 +12,15 @@ GpuMesh::~GpuMesh() {
   if (morph_set != VK_NULL_HANDLE && pool != VK_NULL_HANDLE) vkFreeDescriptorSets(device, pool, 1, &morph_set);
 }
 
-std::vector<std::uint32_t> packMorphs(const MeshData& mesh) {
+std::vector<std::uint32_t> packMorphs(const MeshData& mesh, std::span<const std::uint32_t> vertex_order) {
   const std::size_t n = mesh.positions.size();
+  // The table is indexed by GPU vertex (gl_VertexIndex): MeshData vertex v is GPU vertex gpu[v].
+  std::vector<std::uint32_t> gpu(vertex_order.empty() ? 0 : n);
+  for (std::size_t i = 0; i < gpu.size(); ++i) gpu[vertex_order[i]] = static_cast<std::uint32_t>(i);
+  const auto at = [&](std::uint32_t v) { return gpu.empty() ? v : gpu[v]; };
   std::vector<std::uint32_t> count(n, 0);
   for (const MorphTarget& t : mesh.morph_targets)
-    for (std::uint32_t v : t.vertices) ++count[v];
+    for (std::uint32_t v : t.vertices) ++count[at(v)];
   const std::size_t table = (n + 1) / 2;  // uvec4s: two vertices each
   std::vector<std::uint32_t> first(n);
   std::size_t entries = table;
@@ -32,8 +36,9 @@ std::vector<std::uint32_t> packMorphs(const MeshData& mesh) {
   std::vector<std::uint32_t> next = first;  // targets in order: each vertex's entries in target order
   for (const MorphTarget& t : mesh.morph_targets) {
     for (std::size_t i = 0; i < t.vertices.size(); ++i) {
-      std::uint32_t* e = &words[4 * next[t.vertices[i]]];
-      next[t.vertices[i]] += 2;
+      const std::uint32_t v = at(t.vertices[i]);
+      std::uint32_t* e = &words[4 * next[v]];
+      next[v] += 2;
       const vec3 dp = t.delta_positions[i], dn = t.delta_normals[i];
       const std::uint32_t w[8] = {std::bit_cast<std::uint32_t>(dp.x), std::bit_cast<std::uint32_t>(dp.y),
                                   std::bit_cast<std::uint32_t>(dp.z), static_cast<std::uint32_t>(t.channel),
@@ -90,7 +95,7 @@ Status MeshTable::addMorphs(Device& dev, const MeshData& mesh, GpuMesh& g, const
       return makeError(Errc::invalid_argument, "mesh '" + mesh.name + "' has an inconsistent morph target '" + t.name + "'");
     g.morph_channels = std::max(g.morph_channels, static_cast<std::uint32_t>(t.channel) + 1);
   }
-  const std::vector<std::uint32_t> words = packMorphs(mesh);
+  const std::vector<std::uint32_t> words = packMorphs(mesh, g.vertex_order);
   auto b = createBuffer(dev, words.size() * sizeof(std::uint32_t),
                         VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false, name + ".morphs");
   if (!b) return b.error();

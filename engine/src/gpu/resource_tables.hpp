@@ -5,6 +5,7 @@
 // destroyed resource is refused instead of reaching whatever reuses its slot.
 // destroy() frees the GPU memory at once: the caller first makes sure no
 // frame in flight uses it (Gpu waits for the device).
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -28,12 +29,17 @@ struct GpuMesh {
   GpuMesh(const GpuMesh&) = delete;
   GpuMesh& operator=(const GpuMesh&) = delete;
   ~GpuMesh();
+  std::vector<IndexRange> levels;           ///< levels of detail in `indices`, level 0 first (never empty)
+  std::vector<std::uint32_t> vertex_order;  ///< GPU vertex i is MeshData vertex vertex_order[i]; empty: the same
+  /// The index range of level `lod`, the last level past the end.
+  const IndexRange& level(std::uint32_t lod) const { return levels[std::min<std::size_t>(lod, levels.size() - 1)]; }
 };
 
 /// The set-2 words of a mesh's morph targets (std430 uvec4[]): per vertex
 /// pair one uvec4 (first entry, count) x 2, then per vertex its entries in
 /// target order, two uvec4 each: (delta position bits, channel), (delta normal bits, 0).
-std::vector<std::uint32_t> packMorphs(const MeshData& mesh);
+/// Indexed by GPU vertex: GPU vertex i is MeshData vertex vertex_order[i] (empty: the same numbering).
+std::vector<std::uint32_t> packMorphs(const MeshData& mesh, std::span<const std::uint32_t> vertex_order = {});
 
 struct GpuTexture {
   Image image;
@@ -103,7 +109,7 @@ class MeshTable {
  public:
   /// Creates the shared empty set 2 (drawn by meshes without morph targets).
   Status init(Device& dev, PipelineCache& pipes);
-  Result<MeshHandle> create(Device& dev, const MeshData& mesh, std::span<const vec4> colors);
+  Result<MeshHandle> create(Device& dev, const MeshData& mesh, std::span<const vec4> colors, const MeshLevels* levels);
   const GpuMesh* find(MeshHandle h) const { return table_.find(h.id); }
   bool destroy(MeshHandle h) { return table_.destroy(h.id); }
   std::uint32_t live() const { return table_.live(); }

@@ -3,9 +3,50 @@
 #include <algorithm>
 
 #include "ossa/render/camera.hpp"
+#include "ossa/render/mesh_lod.hpp"
 #include "ossa/render/skin_palette.hpp"
 
 namespace ossa {
+
+namespace {
+
+/// Nodes of every skeleton in world space; `keep(entity)` picks the skeletons.
+template <class Keep>
+Aabb jointBox(World& world, Keep keep) {
+  Aabb joints;
+  for (auto [e, skel] : world.view<const Skeleton>()) {
+    if (!keep(e)) continue;
+    const Transform* t = world.try_get<Transform>(e);
+    const mat4 w = t ? t->world : mat4(1.0f);
+    for (const mat4& m : skel.model) joints.add(vec3(w * m[3]));
+  }
+  return joints;
+}
+
+/// The ground square under `all` and the key light's orthographic view around `receivers`.
+void fitShadow(Aabb all, Aabb receivers, vec3 light_dir, gpu::FrameDesc& frame) {
+  if (all.empty()) all.add(vec3(0.0f));
+  if (receivers.empty()) receivers = all;
+  auto square = [](const Aabb& b, vec3& lo, vec3& hi) {
+    lo = b.min - vec3(0.3f), hi = b.max + vec3(0.3f);  // the skin around the joints
+    return std::max(1.5f, 1.5f * std::max(hi.x - lo.x, hi.z - lo.z));
+  };
+  vec3 lo, hi;
+  const float ground_half = square(all, lo, hi);
+  const vec3 ground_centre = 0.5f * (lo + hi);
+  frame.ground = vec4(ground_centre.x, all.min.y - 0.05f, ground_centre.z, ground_half);  // below the lowest joint
+  // A sphere around the receivers and the ground under them; the light looks at its centre from outside it.
+  const float half_side = square(receivers, lo, hi);
+  const vec3 centre = 0.5f * (lo + hi);
+  const float radius = glm::length(vec3(half_side, 0.5f * (hi.y - lo.y), half_side));
+  const vec3 dir = glm::normalize(light_dir);
+  const vec3 up = std::abs(dir.y) > 0.99f ? vec3(0, 0, 1) : vec3(0, 1, 0);
+  const mat4 view = glm::lookAt(centre - dir * (2.0f * radius), centre, up);
+  const mat4 proj = glm::ortho(-radius, radius, -radius, radius, 0.5f * radius, 3.5f * radius);
+  frame.shadow_view_proj = proj * view;
+}
+
+}  // namespace
 
 std::uint32_t SceneRenderer::appendMorphs(World& world, const SkinnedMesh& mesh, bool skinning) {
   if (!skinning || mesh.data->morph_targets.empty() || !world.alive(mesh.skeleton)) return 0;
@@ -15,31 +56,112 @@ std::uint32_t SceneRenderer::appendMorphs(World& world, const SkinnedMesh& mesh,
   return static_cast<std::uint32_t>(mw->weights.size());
 }
 
-void SceneRenderer::collect(World& world, vec3 eye) {
+const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, float aspect,
+                                           const RenderSettings& settings) {
   items_.clear();
+  palettes_.clear();
+  morph_weights_.clear();
+  draws_.clear();
+  lines_.clear();
+  frame_.view = viewMatrix(camera);
+  frame_.proj = projectionMatrix(camera, aspect);
+  viewCharacters(world, frame_.view, frame_.proj, settings);
+  frame_.shadows = settings.shadows;
+  frame_.ground = vec4(0.0f);
+  frame_.shadow_view_proj = mat4(1.0f);
+  if (settings.shadows || settings.ground) shadowCull(world, settings);
+  if (!settings.ground) frame_.ground = vec4(0.0f);
+  frame_.ground_color = settings.ground_color;
+  collectItems(world, vec3(glm::inverse(frame_.view)[3]));
+  emitDraws(world, settings);
+  if (settings.draw_skeleton) emitSkeletonLines(world);
+  frame_.light_dir = settings.light_dir;
+  frame_.ambient = settings.ambient;
+  frame_.clear_color = settings.clear_color;
+  // COLLADA exporters disagree on winding often enough that characters are drawn two-sided.
+  frame_.cull_back_faces = false;
+  frame_.palettes = palettes_;
+  frame_.morph_weights = morph_weights_;
+  frame_.draws = draws_;
+  frame_.lines = lines_;
+  return frame_;
+}
+
+void SceneRenderer::viewCharacters(World& world, const mat4& view, const mat4& proj, const RenderSettings& settings) {
+  std::fill(characters_.begin(), characters_.end(), CharacterView{});
+  stats_ = {};
+  const Frustum frustum = Frustum::fromViewProj(proj * view);
+  // Pixels per metre at view depth 1: half the image height over tan(fov / 2).
+  const float focal_px = 0.5f * float(std::max(settings.viewport_height, 1)) * std::abs(proj[1][1]);
+  for (auto [e, skel, lod] : world.view<const Skeleton, CharacterLod>()) {
+    if (e.index >= characters_.size()) characters_.resize(e.index + 1);
+    CharacterView& c = characters_[e.index];
+    const Transform* t = world.try_get<Transform>(e);
+    const mat4 w = t ? t->world : mat4(1.0f);
+    c.bounded = true;
+    c.bounds = characterBounds(skel, w, lod.skin_margin);
+    ++stats_.characters;
+    if (settings.culling && !frustum.intersects(c.bounds)) c.visibility = gpu::kVisibleShadow;  // the shadow pass decides later
+    const float depth = -(view * vec4(c.bounds.center, 1.0f)).z;
+    if (settings.lod && depth > c.bounds.radius) {
+      std::array<float, kMaxLodLevels> px{};
+      const float per_unit = maxScale(w) * focal_px / depth;  // pixels per model unit at the character
+      for (int k = 0; k < lod.levels; ++k) px[std::size_t(k)] = lod.error[std::size_t(k)] * per_unit;
+      c.lod = static_cast<std::uint8_t>(chooseLodLevel(std::span<const float>(px.data(), lod.levels), lod.level,
+                                                       settings.lod_pixel_error, settings.lod_hysteresis));
+    }
+    if (c.visibility & gpu::kVisibleCamera) lod.level = c.lod;  // hysteresis follows what the camera saw
+    if (!settings.shadows) c.visibility &= gpu::kVisibleCamera;
+    if (!c.visibility) ++stats_.culled;
+    else if (c.visibility & gpu::kVisibleCamera) ++stats_.per_level[c.lod];
+  }
+}
+
+void SceneRenderer::shadowCull(World& world, const RenderSettings& settings) {
+  auto seen = [&](Entity e) {
+    return e.index >= characters_.size() || !characters_[e.index].bounded ||
+           (characters_[e.index].visibility & gpu::kVisibleCamera);
+  };
+  fitShadow(jointBox(world, [](Entity) { return true; }), jointBox(world, seen), settings.light_dir, frame_);
+  if (!settings.culling || !settings.shadows) return;
+  const Frustum light = Frustum::fromViewProj(frame_.shadow_view_proj);
+  for (CharacterView& c : characters_) {
+    if (!c.bounded || light.intersects(c.bounds)) continue;
+    if (c.visibility == gpu::kVisibleShadow) ++stats_.culled;
+    c.visibility &= gpu::kVisibleCamera;
+  }
+  for (const CharacterView& c : characters_)
+    if (c.bounded && c.visibility == gpu::kVisibleShadow) ++stats_.shadow_only;
+}
+
+void SceneRenderer::collectItems(World& world, vec3 eye) {
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
     if (!mesh.mesh || mesh.palette.empty()) continue;
+    const std::uint32_t root = mesh.skeleton.index;
+    const CharacterView c = root < characters_.size() ? characters_[root] : CharacterView{};
+    if (!c.visibility) continue;  // culled
     const bool blend = mesh.shading.alpha_mode == AlphaMode::blend;
     float depth = 0.0f;
     if (blend) {  // back to front by the distance of the character's root from the eye
       const Transform* t = world.try_get<Transform>(mesh.skeleton);
       depth = glm::length(vec3(t ? t->world[3] : vec4(0, 0, 0, 1)) - eye);
     }
-    items_.push_back({mesh.mesh.id, mesh.texture.id, e, blend, depth});
+    items_.push_back({mesh.mesh.id, mesh.texture.id, e, blend, depth, c.lod, c.visibility});
   }
-  // Opaque first, runs of the same mesh and texture together (one instanced draw);
-  // then the blended ones, farthest first (the blend pass draws them in this order).
+  // Opaque first, runs of the same mesh, texture, level and passes together (one instanced
+  // draw); then the blended ones, farthest first (the blend pass draws them in this order).
   std::sort(items_.begin(), items_.end(), [](const Item& a, const Item& b) {
     if (a.blend != b.blend) return !a.blend;
     if (a.blend && a.depth != b.depth) return a.depth > b.depth;
-    return a.mesh != b.mesh ? a.mesh < b.mesh : (a.texture != b.texture ? a.texture < b.texture : a.entity.index < b.entity.index);
+    if (a.mesh != b.mesh) return a.mesh < b.mesh;
+    if (a.texture != b.texture) return a.texture < b.texture;
+    if (a.lod != b.lod) return a.lod < b.lod;
+    if (a.visibility != b.visibility) return a.visibility < b.visibility;
+    return a.entity.index < b.entity.index;
   });
 }
 
 void SceneRenderer::emitDraws(World& world, const RenderSettings& settings) {
-  draws_.clear();
-  palettes_.clear();
-  morph_weights_.clear();
   for (const Item& it : items_) {
     const SkinnedMesh& mesh = world.get<SkinnedMesh>(it.entity);
     const Transform* t = world.try_get<Transform>(mesh.skeleton);
@@ -59,24 +181,26 @@ void SceneRenderer::emitDraws(World& world, const RenderSettings& settings) {
     // Blended draws stay one per character: each has its own place in the back-to-front order.
     const bool same = settings.instancing && !it.blend && last && last->mesh.id == it.mesh &&
                       last->texture.id == it.texture && last->joint_count == joints &&
-                      last->base_color == mesh.base_color && last->shading == mesh.shading &&
-                      last->palette_layout == layout &&
+                      last->base_color == mesh.base_color && last->shading == mesh.shading && last->lod == it.lod &&
+                      last->visibility == it.visibility && last->palette_layout == layout &&
                       last->palette_offset + last->joint_count * last->instance_count == offset &&
                       last->morph_stride == morph_stride &&
                       (morph_stride == 0 || last->morph_offset + morph_stride * last->instance_count == morph_offset);
     if (same) {
       ++last->instance_count;
     } else {
-      draws_.push_back({mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning, mesh.shading});
-      draws_.back().palette_layout = layout;
-      draws_.back().morph_offset = morph_offset;
-      draws_.back().morph_stride = morph_stride;
+      gpu::DrawItem d{mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning, mesh.shading};
+      d.lod = it.lod;
+      d.visibility = it.visibility;
+      d.palette_layout = layout;
+      d.morph_offset = morph_offset;
+      d.morph_stride = morph_stride;
+      draws_.push_back(d);
     }
   }
 }
 
-void SceneRenderer::emitSkeletons(World& world) {
-  lines_.clear();
+void SceneRenderer::emitSkeletonLines(World& world) {
   for (auto [e, skel] : world.view<const Skeleton>()) {
     const Transform* t = world.try_get<Transform>(e);
     const mat4 w = t ? t->world : mat4(1.0f);
@@ -92,56 +216,16 @@ void SceneRenderer::emitSkeletons(World& world) {
   }
 }
 
-const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, float aspect,
-                                           const RenderSettings& settings) {
-  frame_.view = viewMatrix(camera);
-  frame_.proj = projectionMatrix(camera, aspect);
-  collect(world, vec3(glm::inverse(frame_.view)[3]));
-  emitDraws(world, settings);
-  lines_.clear();
-  if (settings.draw_skeleton) emitSkeletons(world);
-  frame_.light_dir = settings.light_dir;
-  frame_.ambient = settings.ambient;
-  frame_.clear_color = settings.clear_color;
-  // COLLADA exporters disagree on winding often enough that characters are drawn two-sided.
-  frame_.cull_back_faces = false;
-  frame_.palettes = palettes_;
-  frame_.morph_weights = morph_weights_;
-  frame_.draws = draws_;
-  frame_.lines = lines_;
-  frame_.shadows = settings.shadows;
-  frame_.ground = vec4(0.0f);
-  frame_.shadow_view_proj = mat4(1.0f);
-  if (settings.shadows || settings.ground) shadowSetup(world, settings.light_dir, frame_);
-  if (!settings.ground) frame_.ground = vec4(0.0f);
-  frame_.ground_color = settings.ground_color;
-  return frame_;
-}
-
 void SceneRenderer::shadowSetup(World& world, vec3 light_dir, gpu::FrameDesc& frame) {
-  Aabb joints;
-  for (auto [e, skel] : world.view<const Skeleton>()) {
-    const Transform* t = world.try_get<Transform>(e);
-    const mat4 w = t ? t->world : mat4(1.0f);
-    for (const mat4& m : skel.model) joints.add(vec3(w * m[3]));
-  }
-  if (joints.empty()) joints.add(vec3(0.0f));
-  const vec3 lo = joints.min - vec3(0.3f), hi = joints.max + vec3(0.3f);  // the skin around the joints
-  const vec3 centre = 0.5f * (lo + hi);
-  const float half_side = std::max(1.5f, 1.5f * std::max(hi.x - lo.x, hi.z - lo.z));
-  frame.ground = vec4(centre.x, joints.min.y - 0.05f, centre.z, half_side);  // the soles below the lowest joint
-  // A sphere around the characters and the ground; the light looks at its centre from outside it.
-  const float radius = glm::length(vec3(half_side, 0.5f * (hi.y - lo.y), half_side));
-  const vec3 dir = glm::normalize(light_dir);
-  const vec3 up = std::abs(dir.y) > 0.99f ? vec3(0, 0, 1) : vec3(0, 1, 0);
-  const mat4 view = glm::lookAt(centre - dir * (2.0f * radius), centre, up);
-  const mat4 proj = glm::ortho(-radius, radius, -radius, radius, 0.5f * radius, 3.5f * radius);
-  frame.shadow_view_proj = proj * view;
+  const Aabb all = jointBox(world, [](Entity) { return true; });
+  fitShadow(all, all, light_dir, frame);
 }
 
 Status SceneRenderer::renderOffscreen(gpu::Gpu& gpu, World& world, const Camera& camera, int width, int height,
                                       gpu::ImageRgba8* out, const RenderSettings& settings) {
-  const gpu::FrameDesc& f = build(world, camera, float(width) / float(std::max(height, 1)), settings);
+  RenderSettings sized = settings;
+  sized.viewport_height = height;
+  const gpu::FrameDesc& f = build(world, camera, float(width) / float(std::max(height, 1)), sized);
   return gpu.renderOffscreen(f, width, height, out);
 }
 

@@ -51,6 +51,24 @@ enum class PaletteLayout : std::uint8_t {
   dual_quaternions_scaled,  ///< two mat4 per joint: the scale/shear matrix, then (real, dual, unused, unused)
 };
 
+/// DrawItem::visibility bits: which passes draw the item.
+inline constexpr std::uint8_t kVisibleCamera = 1;  ///< the scene pass (the camera sees it)
+inline constexpr std::uint8_t kVisibleShadow = 2;  ///< the shadow pass (it casts into the key light's map)
+inline constexpr std::uint8_t kVisibleAll = kVisibleCamera | kVisibleShadow;
+
+/// A range of a mesh's index buffer: one level of detail.
+struct IndexRange {
+  std::uint32_t first = 0;  ///< first index
+  std::uint32_t count = 0;  ///< indices (3 per triangle)
+};
+
+/// A mesh's levels of detail and vertex order on the GPU (ossa/render/mesh_lod.hpp makes them).
+struct MeshLevels {
+  std::vector<std::uint32_t> indices;       ///< every level's triangle list, one after the other, in the GPU vertex numbering
+  std::vector<IndexRange> levels;           ///< into `indices`; level 0 (full detail) first, then coarser
+  std::vector<std::uint32_t> vertex_order;  ///< GPU vertex i is MeshData vertex vertex_order[i] (a permutation); empty: the same
+};
+
 /// One draw: a mesh with its palette slice, possibly instanced.
 struct DrawItem {
   MeshHandle mesh{};
@@ -64,6 +82,8 @@ struct DrawItem {
   PaletteLayout palette_layout = PaletteLayout::matrices;  ///< skinned: how the palette slice is laid out
   std::uint32_t morph_offset = 0;   ///< first weight of instance 0 in FrameDesc::morph_weights
   std::uint32_t morph_stride = 0;   ///< morph weights per instance (the model's channels); 0 = not morphed
+  std::uint8_t lod = 0;             ///< level of detail (MeshLevels); past the mesh's last level: its last
+  std::uint8_t visibility = kVisibleAll;  ///< the passes that draw it (kVisibleCamera, kVisibleShadow)
 };
 
 /// A coloured world-space line segment (skeleton overlay), drawn without depth test.
@@ -129,7 +149,12 @@ class Gpu {
 
   /// Uploads a mesh in the Vertex format (gpu_types.hpp). A mesh without
   /// joints/weights gets joint 0 weight 1. Colours: `colors` (may be empty: white).
-  Result<MeshHandle> createMesh(const MeshData& mesh, std::span<const vec4> colors = {});
+  /// `levels` (may be null: one level, the mesh's indices in its vertex order) gives the
+  /// levels of detail and the vertex order; it is checked (a permutation, indices in range).
+  Result<MeshHandle> createMesh(const MeshData& mesh, std::span<const vec4> colors = {},
+                                const MeshLevels* levels = nullptr);
+  /// Levels of detail of a mesh (0 for an invalid handle).
+  std::uint32_t meshLevelCount(MeshHandle mesh) const;
   /// Vertex and index counts of a mesh.
   std::uint32_t meshVertexCount(MeshHandle mesh) const;
   /// Uploads RGBA8 pixels, sRGB-encoded, as a sampled texture (VK_FORMAT_R8G8B8A8_SRGB, a full

@@ -18,7 +18,7 @@ class BlendPass final : public Pass {
     VkPipeline bound = VK_NULL_HANDLE;
     for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
       const DrawItem& d = ctx.frame->draws[i];
-      if (d.shading.alpha_mode != AlphaMode::blend) continue;
+      if (d.shading.alpha_mode != AlphaMode::blend || !(d.visibility & kVisibleCamera)) continue;
       const VkPipeline p = ctx.pipelines->get(blendPipeline(d.skinned, shadows), d.palette_layout);
       if (p != bound) {
         vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);

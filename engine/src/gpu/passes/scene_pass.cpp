@@ -19,6 +19,7 @@ class ScenePass final : public Pass {
     for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
       const DrawItem& d = ctx.frame->draws[i];
       if (d.shading.alpha_mode == AlphaMode::blend) continue;  // the blend pass's, after every opaque draw
+      if (!(d.visibility & kVisibleCamera)) continue;
       const VkPipeline p = d.skinned ? ctx.pipelines->get(skinned, d.palette_layout) : ctx.pipelines->get(statics);
       if (p != bound) {
         vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
