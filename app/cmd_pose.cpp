@@ -59,7 +59,6 @@ Result<std::vector<vec3>> skinMesh(const SkinnedMesh& mesh, const MorphWeights* 
   if (!ok) return bad();
   return positions;
 }
-}
 
 }  // namespace
 

@@ -315,9 +315,9 @@ TEST(Cli, PoseAppliesMorphsAndKeepsTheBaseAsRest) {
   for (std::size_t v = 0; v < m["positions"].size(); ++v) {
     const int s = m["source_index"][v];
     const double y = m["positions"][v][1], x = m["positions"][v][0];
-    if (s == 2) EXPECT_NEAR(y, 3.0, 1e-6);            // up = 2: +2 in y
-    if (s == 3) EXPECT_NEAR(x, -0.25, 1e-6);          // side at its default 0.25
-    if (s == 2) EXPECT_NEAR(double(m["rest"][v][1]), 1.0, 1e-6);  // the base
+    if (s == 2) { EXPECT_NEAR(y, 3.0, 1e-6); }            // up = 2: +2 in y
+    if (s == 3) { EXPECT_NEAR(x, -0.25, 1e-6); }          // side at its default 0.25
+    if (s == 2) { EXPECT_NEAR(double(m["rest"][v][1]), 1.0, 1e-6); }  // the base
   }
 }
 

@@ -119,8 +119,9 @@ TEST(MeshLod, NoTriangleJoinsTwoSkinPartitionsNorTwoUvChartsBeforeTheWeldedLevel
     const std::vector<std::uint32_t> idx = levelIndices(lod, k);
     for (std::size_t t = 0; t < idx.size(); t += 3) {
       const std::uint32_t a = idx[t], b = idx[t + 1], c = idx[t + 2];
-      if (k < lod.first_welded)
+      if (k < lod.first_welded) {
         ASSERT_TRUE(chart[a] == chart[b] && chart[b] == chart[c]) << "level " << k << " triangle " << t / 3;
+      }
       const bool in_one = std::any_of(partition.begin(), partition.end(), [&](const auto& p) {
         return p.second.count(weld[a]) && p.second.count(weld[b]) && p.second.count(weld[c]);
       });

@@ -216,6 +216,7 @@ TEST(SceneRenderer, BlendedDrawsComeLastBackToFront) {
   const gpu::FrameDesc& g = r.build(s.world, cam, 1.0f);
   EXPECT_FLOAT_EQ(g.palettes[g.draws[2].palette_offset][3].z, 5.0f);
   EXPECT_FLOAT_EQ(g.palettes[g.draws[5].palette_offset][3].z, -6.0f);
+}
 
 /// A character root with a one-node skeleton at `at` and culling/LOD figures.
 Entity lodRoot(World& world, vec3 at, std::array<float, kMaxLodLevels> errors, std::uint8_t levels) {
