@@ -140,10 +140,12 @@ TEST(DualQuatGpu, PaletteUploadIsHalfTheBytes) {
   updateScene(world, 0.0f);
   SceneRenderer renderer;
   const Camera camera;
-  const std::size_t linear = renderer.build(world, camera, 1.0f).palettes.size();
+  RenderSettings all;
+  all.culling = false;  // every character's palette, in view or not
+  const std::size_t linear = renderer.build(world, camera, 1.0f, all).palettes.size();
   setSkinningMethod(world, SkinningMethod::dual_quaternion);
   updateScene(world, 0.0f);
-  const gpu::FrameDesc& f = renderer.build(world, camera, 1.0f);
+  const gpu::FrameDesc& f = renderer.build(world, camera, 1.0f, all);
   std::size_t joints = 0;
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) joints += mesh.palette.size(), (void)e;
   EXPECT_EQ(linear, joints);
