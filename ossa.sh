@@ -53,7 +53,11 @@ case "$cmd" in
       # OSSA_ASAN_CTEST_ARGS: extra ctest arguments for this pass (e.g. -R Soak).
       asan_args_arr=()
       if [ -n "${OSSA_ASAN_CTEST_ARGS:-}" ]; then read -r -a asan_args_arr <<<"$OSSA_ASAN_CTEST_ARGS"; fi
-      ctest --test-dir "$asan" --output-on-failure -j2 --timeout 900 "${asan_args_arr[@]}" "$@"
+      # --repeat until-pass:2: a test that fails is run once more, alone in its
+      # process. LeakSanitizer's exit-time tracer has crashed once under load
+      # ("Tracer caught signal 11") after a test had passed (docs/reliability.md);
+      # a real failure fails twice.
+      ctest --test-dir "$asan" --output-on-failure -j2 --timeout 900 --repeat until-pass:2 "${asan_args_arr[@]}" "$@"
       phase_done "asan tests"
       unset LD_PRELOAD ASAN_OPTIONS LSAN_OPTIONS UBSAN_OPTIONS
       scripts/fuzz.sh "${OSSA_CI_FUZZ_SECONDS:-120}"
