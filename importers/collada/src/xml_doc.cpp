@@ -215,9 +215,21 @@ Result<pugi::xml_node> requireChild(const Doc& doc, pugi::xml_node node, const c
   return c;
 }
 
+namespace {
+// ASan builds default to one parse thread: LeakSanitizer's exit-time tracer
+// crashed after imports that used two (docs/reliability.md section 8). An
+// explicit ImportOptions::parse_threads still gets its threads, so the
+// two-thread tests run under ASan too.
+#if defined(__SANITIZE_ADDRESS__)
+const unsigned kDefaultParseThreads = 1;
+#else
+const unsigned kDefaultParseThreads = std::clamp(std::thread::hardware_concurrency(), 1u, 2u);
+#endif
+}  // namespace
+
 Status loadDocument(Doc& doc) {
   const int threads = doc.options ? doc.options->parse_threads : 0;
-  doc.threads = threads > 0 ? static_cast<unsigned>(std::min(threads, 8)) : std::clamp(std::thread::hardware_concurrency(), 1u, 2u);
+  doc.threads = threads > 0 ? static_cast<unsigned>(std::min(threads, 8)) : kDefaultParseThreads;
   std::error_code ec;
   auto status = std::filesystem::status(doc.file, ec);
   auto ioError = [&](std::string msg) {
