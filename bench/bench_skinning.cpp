@@ -15,7 +15,8 @@
 //                            <= 1/3), near_mae = mean absolute error (RGB, 0..1) of the nearest
 //                            row's pixels between the two (target <= 0.02), per-level counts.
 //   BM_Look/C/L              the skinned frame with shadows + ground + 4x MSAA (L = 1) against
-//                            all three off (L = 0), C = 1, 16, 64 characters, 1280x720.
+//                            all three off (L = 0), C = 1, 16, 64 characters, 1280x720; at 16 also
+//                            the parts: L = 2 shadows + ground, 3 MSAA, 4 shadows, 5 ground.
 //   BM_Frame/C/1/dq:1        the skinned frame with SkinningMethod::dual_quaternion (issue 14):
 //                            palette + dual-quaternion palette jobs, half the palette bytes,
 //                            skinned.vert's SKINNING = 1 variant; compare with BM_Frame/C/1/dq:0
@@ -422,12 +423,14 @@ void BM_Look(benchmark::State& state) {
     return;
   }
   const int characters = int(state.range(0));
-  const int look = int(state.range(1));  // 1: all three; 2: shadows + ground only; 3: 4x MSAA only
+  // 1: all three; 2: shadows + ground only; 3: 4x MSAA only; 4: shadows only; 5: ground only
+  const int look = int(state.range(1));
   const int samples = dev.gpu->setMsaa(look == 1 || look == 3 ? 4 : 1);
   World world;
   const Camera camera = spawnCrowd(dev, world, characters);
   RenderSettings settings;
-  settings.shadows = settings.ground = look == 1 || look == 2;
+  settings.shadows = look == 1 || look == 2 || look == 4;
+  settings.ground = look == 1 || look == 2 || look == 5;
   SceneRenderer renderer;
   for (int i = 0; i < 3; ++i) {  // warm-up: targets, buffers, pipelines
     if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, nullptr, settings).ok()) {
@@ -450,6 +453,8 @@ BENCHMARK(BM_Look)
     ->ArgsProduct({{1, 16, 64}, {0, 1}})
     ->Args({16, 2})
     ->Args({16, 3})
+    ->Args({16, 4})
+    ->Args({16, 5})
     ->ArgNames({"chars", "look"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();

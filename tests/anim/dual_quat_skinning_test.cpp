@@ -54,7 +54,7 @@ struct Mesh {
 
 std::vector<vec3> skinLinear(const Mesh& m, const Palettes& p, std::vector<vec3>* normals = nullptr) {
   std::vector<vec3> out(m.pos.size()), out_n(m.nrm.size());
-  anim::SkinningJob job{p.linear, m.pos, m.nrm, m.joints, m.weights, out, out_n};
+  anim::SkinningJob job{{m.pos, m.nrm, m.joints, m.weights, out, out_n}, p.linear};
   EXPECT_TRUE(job.run());
   if (normals) *normals = out_n;
   return out;

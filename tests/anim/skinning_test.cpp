@@ -21,7 +21,7 @@ Skinned skin(const MeshData& mesh, const std::vector<mat4>& model) {
   std::vector<mat4> palette(mesh.skin.joints.size());
   EXPECT_TRUE((anim::PaletteJob{model, &mesh.skin, palette}.run()));
   Skinned s{std::vector<vec3>(mesh.vertexCount()), std::vector<vec3>(mesh.vertexCount())};
-  EXPECT_TRUE((anim::SkinningJob{palette, mesh.positions, mesh.normals, mesh.joints, mesh.weights, s.p, s.n}.run()));
+  EXPECT_TRUE((anim::SkinningJob{{mesh.positions, mesh.normals, mesh.joints, mesh.weights, s.p, s.n}, palette}.run()));
   return s;
 }
 
@@ -68,7 +68,7 @@ TEST(Skinning, ValidateRejectsOutOfRangeJoints) {
   mesh.joints[0] = u16vec4(7, 0, 0, 0);
   std::vector<mat4> palette(2);
   std::vector<vec3> p(mesh.vertexCount()), n(mesh.vertexCount());
-  EXPECT_FALSE((anim::SkinningJob{palette, mesh.positions, mesh.normals, mesh.joints, mesh.weights, p, n}.validate()));
+  EXPECT_FALSE((anim::SkinningJob{{mesh.positions, mesh.normals, mesh.joints, mesh.weights, p, n}, palette}.validate()));
 }
 
 }  // namespace

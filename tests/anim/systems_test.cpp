@@ -61,7 +61,7 @@ struct Scene {
   vec3 tip(Entity e) {  // skinned position of vertex 5 (0.25, 2, 0)
     const SkinnedMesh& m = world.get<SkinnedMesh>(e);
     std::vector<vec3> p(mesh->vertexCount());
-    EXPECT_TRUE((anim::SkinningJob{m.palette, mesh->positions, {}, mesh->joints, mesh->weights, p, {}}.run()));
+    EXPECT_TRUE((anim::SkinningJob{{mesh->positions, {}, mesh->joints, mesh->weights, p, {}}, m.palette}.run()));
     return p[5];
   }
 };

@@ -56,15 +56,8 @@ void skin(const DualQuatSkinningJob& job) {
 }  // namespace
 
 bool DualQuatSkinningJob::validate() const {
-  const std::size_t n = positions.size();
-  if (joints.size() != n || weights.size() != n || out_positions.size() != n) return false;
-  if (!normals.empty() && normals.size() != n) return false;
-  if (out_normals.size() != normals.size()) return false;
   if (!scale.empty() && scale.size() != palette.size()) return false;
-  if (n == 0) return true;
-  std::uint16_t top = 0;
-  for (const u16vec4& j : joints) top = std::max(top, std::max(std::max(j.x, j.y), std::max(j.z, j.w)));
-  return top < palette.size();
+  return SkinningSpans::validate(palette.size());
 }
 
 bool DualQuatSkinningJob::run() const {
@@ -79,10 +72,7 @@ bool DualQuatSkinningJob::run() const {
 
 DualQuatSkinningJob DualQuatSkinningJob::forMesh(const MeshData& mesh) {
   DualQuatSkinningJob job;
-  job.positions = mesh.positions;
-  job.normals = mesh.normals;
-  job.joints = mesh.joints;
-  job.weights = mesh.weights;
+  static_cast<SkinningSpans&>(job) = SkinningSpans::forMesh(mesh);
   return job;
 }
 

@@ -42,17 +42,7 @@ void skin(const SkinningJob& job) {
 
 }  // namespace
 
-bool SkinningJob::validate() const {
-  const std::size_t n = positions.size();
-  if (joints.size() != n || weights.size() != n || out_positions.size() != n) return false;
-  if (!normals.empty() && normals.size() != n) return false;
-  if (out_normals.size() != normals.size()) return false;
-  if (n == 0) return true;
-  // The largest joint index of the mesh (a branch-free, vectorizable loop).
-  std::uint16_t top = 0;
-  for (const u16vec4& j : joints) top = std::max(top, std::max(std::max(j.x, j.y), std::max(j.z, j.w)));
-  return top < palette.size();
-}
+bool SkinningJob::validate() const { return SkinningSpans::validate(palette.size()); }
 
 bool SkinningJob::run() const {
   if (!validate()) return false;
@@ -65,10 +55,7 @@ bool SkinningJob::run() const {
 
 SkinningJob SkinningJob::forMesh(const MeshData& mesh) {
   SkinningJob job;
-  job.positions = mesh.positions;
-  job.normals = mesh.normals;
-  job.joints = mesh.joints;
-  job.weights = mesh.weights;
+  static_cast<SkinningSpans&>(job) = SkinningSpans::forMesh(mesh);
   return job;
 }
 

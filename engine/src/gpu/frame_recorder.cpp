@@ -13,6 +13,8 @@ Status FrameRecorder::render(RenderTarget& target, PassList passes, const FrameI
   if (!*acquired) return {};  // nothing to draw now
   slots_.advance();
   OSSA_TRY(slots_.upload(slot, *in.frame, in.extras, meshes_, textures_));
+  OSSA_TRY(pipes_.prepare(*tf.pipelines, *in.frame));  // dual-quaternion variants on first use
+  if (in.frame->shadows) OSSA_TRY(pipes_.prepare(shadow_.pipelines(), *in.frame));
   OSSA_TRY(record(slot, tf, passes, in));
   target.finish(slot.cmd, tf);
   OSSA_VK(vkEndCommandBuffer(slot.cmd), "vkEndCommandBuffer");

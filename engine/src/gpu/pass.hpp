@@ -66,6 +66,14 @@ class Pass {
 /// index buffers, and one instanced indexed draw. Shared by every pass that draws meshes.
 void recordDraw(const PassContext& ctx, std::uint32_t index);
 
+/// The pipeline a pass draws `d` with, or VK_NULL_HANDLE to leave the draw out.
+using PickPipeline = VkPipeline (*)(const PassContext& ctx, const DrawItem& d);
+
+/// Records every draw of the frame that `pick` gives a pipeline, in FrameDesc::draws order:
+/// binds the pipeline when it changes, the draw's texture set (set 1), then recordDraw.
+/// Shared by the scene, blend and shadow passes.
+void recordMeshDraws(const PassContext& ctx, PickPipeline pick);
+
 /// An ordered list of passes, recorded front to back.
 using PassList = std::span<const std::unique_ptr<Pass>>;
 

@@ -28,6 +28,23 @@ void recordDraw(const PassContext& ctx, std::uint32_t index) {
   vkCmdDrawIndexed(ctx.cmd, level.count, d.instance_count, level.first, 0, 0);
 }
 
+void recordMeshDraws(const PassContext& ctx, PickPipeline pick) {
+  const VkPipelineLayout layout = ctx.cache->layout();
+  VkPipeline bound = VK_NULL_HANDLE;
+  for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
+    const DrawItem& d = ctx.frame->draws[i];
+    const VkPipeline p = pick(ctx, d);
+    if (p == VK_NULL_HANDLE) continue;
+    if (p != bound) {
+      vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
+      bound = p;
+    }
+    const GpuTexture& tex = *ctx.textures->find(d.texture);  // checked by FrameSlots::upload
+    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &tex.set, 0, nullptr);
+    recordDraw(ctx, static_cast<std::uint32_t>(i));
+  }
+}
+
 namespace {
 
 using MakePass = std::unique_ptr<Pass> (*)();

@@ -45,7 +45,7 @@ struct PipelineDesc {
   bool write_back = false;
   bool skin_inputs = true;  ///< joints/weights attributes (static.vert has none)
   bool no_vertices = false; ///< no vertex buffer (ground.vert makes its own)
-  bool depth_only = false;  ///< no fragment stage and no colour attachment; SHADOW on, depth bias
+  bool depth_only = false;  ///< no colour attachment; SHADOW on, depth bias (fs: none, or shadow_cutout.frag)
   bool receive_shadows = false;  ///< lit.frag's RECEIVE_SHADOWS
   bool blend = false;       ///< alpha blending, depth write off (the blend pass)
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;  ///< the render pass's
@@ -161,7 +161,7 @@ Result<Owned<VkPipeline>> buildPipeline(VkDevice d, const PipelineDesc& p) {
   const FixedState fs(p);
   const bool raster = !p.rasterizer_discard;
   VkGraphicsPipelineCreateInfo ci{VK_STRUCTURE_TYPE_GRAPHICS_PIPELINE_CREATE_INFO};
-  ci.stageCount = raster && !p.depth_only ? 2 : 1;
+  ci.stageCount = raster && p.fs != VK_NULL_HANDLE ? 2 : 1;
   ci.pStages = stages;
   ci.pVertexInputState = &vi.info;
   ci.pInputAssemblyState = &fs.ia;
@@ -256,7 +256,9 @@ Status PipelineCache::createShaderModules() {
                 {&line_vs_, ossa_spv_line_vert, ossa_spv_line_vert_size, "line.vert"},
                 {&line_fs_, ossa_spv_line_frag, ossa_spv_line_frag_size, "line.frag"},
                 {&ground_vs_, ossa_spv_ground_vert, ossa_spv_ground_vert_size, "ground.vert"},
-                {&ground_fs_, ossa_spv_ground_frag, ossa_spv_ground_frag_size, "ground.frag"}};
+                {&ground_fs_, ossa_spv_ground_frag, ossa_spv_ground_frag_size, "ground.frag"},
+                {&shadow_cutout_fs_, ossa_spv_shadow_cutout_frag, ossa_spv_shadow_cutout_frag_size,
+                 "shadow_cutout.frag"}};
   for (auto& s : srcs) {
     auto m = makeModule(dev_->get(), s.code, s.size);
     if (!m) return m.error();
@@ -277,93 +279,120 @@ Result<VkDescriptorSet> PipelineCache::allocateSet(VkDescriptorSetLayout layout,
   return set;
 }
 
+namespace {
+
+/// A kind taken apart: the mesh kind under a shadowed or blended one, and what it adds.
+struct KindParts {
+  PipelineKind base;
+  bool receive_shadows = false;
+  bool blend = false;
+};
+
+KindParts splitKind(PipelineKind kind) {
+  const auto k = static_cast<int>(kind);
+  if (kind >= PipelineKind::blend_skinned) {  // two-sided mesh kinds with blending
+    const int b = k - static_cast<int>(PipelineKind::blend_skinned);
+    return {b % 2 == 0 ? PipelineKind::skinned_two_sided : PipelineKind::statics_two_sided, b >= 2, true};
+  }
+  if (kind >= PipelineKind::skinned_shadowed)
+    return {static_cast<PipelineKind>(k - static_cast<int>(PipelineKind::skinned_shadowed)), true, false};
+  return {kind};
+}
+
+constexpr const char* kNames[] = {".skinned", ".skinned_two_sided", ".static", ".static_two_sided", ".lines",
+                                  ".skinned_writeback", ".ground", ".shadow_skinned", ".shadow_static",
+                                  ".shadow_skinned_cutout", ".shadow_static_cutout", ".skinned_shadowed",
+                                  ".skinned_two_sided_shadowed", ".static_shadowed", ".static_two_sided_shadowed",
+                                  ".blend_skinned", ".blend_static", ".blend_skinned_shadowed",
+                                  ".blend_static_shadowed"};
+static_assert(std::size(kNames) == static_cast<std::size_t>(PipelineKind::count));
+constexpr const char* kSkinning[] = {"", ".dq", ".dq_scaled"};
+
+}  // namespace
+
 Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass pass,
                                                VkSampleCountFlagBits samples, std::int32_t skinning) const {
-  const bool blend = kind >= PipelineKind::blend_skinned;
-  bool receive = false;
-  if (blend) {  // two-sided mesh kinds with blending
-    const int b = static_cast<int>(kind) - static_cast<int>(PipelineKind::blend_skinned);
-    receive = b >= 2;
-    kind = b % 2 == 0 ? PipelineKind::skinned_two_sided : PipelineKind::statics_two_sided;
-  } else if (kind >= PipelineKind::skinned_shadowed) {
-    receive = true;
-    kind = static_cast<PipelineKind>(static_cast<int>(kind) - static_cast<int>(PipelineKind::skinned_shadowed));
-  }
-  const bool culled = kind == PipelineKind::skinned || kind == PipelineKind::statics;
+  const KindParts parts = splitKind(kind);
+  const bool culled = parts.base == PipelineKind::skinned || parts.base == PipelineKind::statics;
   PipelineDesc p{skinned_vs_.get(), lit_fs_.get(), layout_.get(), pass, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
                  culled ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT) : VkCullModeFlags(VK_CULL_MODE_NONE)};
-  p.receive_shadows = receive;
-  p.blend = blend;
+  p.receive_shadows = parts.receive_shadows;
+  p.blend = parts.blend;
   p.samples = samples;
   p.skinning = skinning;
-  switch (kind) {
-    case PipelineKind::statics:
-    case PipelineKind::statics_two_sided:
-      p.vs = static_vs_.get();
-      p.skin_inputs = false;
-      break;
-    case PipelineKind::lines:
-      p.vs = line_vs_.get();
-      p.fs = line_fs_.get();
-      p.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
-      p.depth_test = false;
-      p.line_vertices = true;
-      break;
-    case PipelineKind::ground:
-      p.vs = ground_vs_.get();
-      p.fs = ground_fs_.get();
-      p.no_vertices = true;
-      break;
-    case PipelineKind::shadow_static:
-      p.vs = static_vs_.get();
-      p.skin_inputs = false;
-      p.depth_only = true;
-      break;
-    case PipelineKind::shadow_skinned:
-      p.depth_only = true;
-      break;
-    case PipelineKind::write_back:
-      if (!dev_->vertexStores()) return Owned<VkPipeline>();  // unsupported: left empty
-      p.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
-      p.rasterizer_discard = true;
-      p.write_back = true;
-      break;
-    default:
-      break;
+  const bool static_vs = parts.base == PipelineKind::statics || parts.base == PipelineKind::statics_two_sided ||
+                         parts.base == PipelineKind::shadow_static || parts.base == PipelineKind::shadow_static_cutout;
+  if (static_vs) {
+    p.vs = static_vs_.get();
+    p.skin_inputs = false;
+  }
+  if (isShadowKind(parts.base)) {  // depth only; the cutout kinds alpha-test in shadow_cutout.frag
+    p.depth_only = true;
+    const bool cutout = parts.base == PipelineKind::shadow_skinned_cutout || parts.base == PipelineKind::shadow_static_cutout;
+    p.fs = cutout ? shadow_cutout_fs_.get() : VK_NULL_HANDLE;
+  } else if (parts.base == PipelineKind::lines) {
+    p.vs = line_vs_.get();
+    p.fs = line_fs_.get();
+    p.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+    p.depth_test = false;
+    p.line_vertices = true;
+  } else if (parts.base == PipelineKind::ground) {
+    p.vs = ground_vs_.get();
+    p.fs = ground_fs_.get();
+    p.no_vertices = true;
+  } else if (parts.base == PipelineKind::write_back) {
+    if (!dev_->vertexStores()) return Owned<VkPipeline>();  // unsupported: left empty
+    p.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+    p.rasterizer_discard = true;
+    p.write_back = true;
   }
   return buildPipeline(dev_->get(), p);
+}
+
+Status PipelineCache::buildKinds(PipelineSet& set, std::int32_t skinning) const {
+  PipelineSet::Kinds& dst = skinning == 0 ? set.pipelines : set.dual_quaternion[std::size_t(skinning - 1)];
+  PipelineSet::Kinds built;
+  for (std::size_t k = 0; k < dst.size(); ++k) {
+    const auto kind = static_cast<PipelineKind>(k);
+    if (isShadowKind(kind) != set.depth_only) continue;  // left empty: not for this kind of pass
+    if (skinning > 0 && !usesSkinnedVert(kind)) continue;
+    auto p = build(kind, set.pass, set.depth_only ? VK_SAMPLE_COUNT_1_BIT : set.samples, skinning);
+    if (!p) return p.error();  // nothing of this variant is kept
+    built[k] = std::move(*p);
+    if (built[k]) dev_->name(VK_OBJECT_TYPE_PIPELINE, built[k].get(), std::string(set.tag) + kNames[k] + kSkinning[skinning]);
+  }
+  dst = std::move(built);
+  return {};
 }
 
 Result<const PipelineSet*> PipelineCache::forPass(VkRenderPass pass, const char* tag, bool depth_only,
                                                   VkSampleCountFlagBits samples) {
   for (const auto& s : sets_)
     if (s->pass == pass && s->samples == samples) return s.get();
-  static constexpr const char* kNames[] = {".skinned", ".skinned_two_sided", ".static", ".static_two_sided",
-                                           ".lines", ".skinned_writeback", ".ground", ".shadow_skinned",
-                                           ".shadow_static", ".skinned_shadowed", ".skinned_two_sided_shadowed",
-                                           ".static_shadowed", ".static_two_sided_shadowed",
-                                           ".blend_skinned", ".blend_static", ".blend_skinned_shadowed",
-                                           ".blend_static_shadowed"};
-  static_assert(std::size(kNames) == static_cast<std::size_t>(PipelineKind::count));
   auto set = std::make_unique<PipelineSet>();
   set->pass = pass;
   set->samples = samples;
-  for (std::size_t k = 0; k < set->pipelines.size(); ++k) {
-    const auto kind = static_cast<PipelineKind>(k);
-    const bool shadow_kind = kind == PipelineKind::shadow_skinned || kind == PipelineKind::shadow_static;
-    if (shadow_kind != depth_only) continue;  // left empty: not for this kind of pass
-    for (std::int32_t skinning = 0; skinning < 3; ++skinning) {
-      if (skinning > 0 && !usesSkinnedVert(kind)) break;
-      auto p = build(kind, pass, depth_only ? VK_SAMPLE_COUNT_1_BIT : samples, skinning);
-      if (!p) return p.error();
-      Owned<VkPipeline>& dst = skinning == 0 ? set->pipelines[k] : set->dual_quaternion[skinning - 1][k];
-      dst = std::move(*p);
-      static constexpr const char* kSkinning[] = {"", ".dq", ".dq_scaled"};
-      if (dst) dev_->name(VK_OBJECT_TYPE_PIPELINE, dst.get(), std::string(tag) + kNames[k] + kSkinning[skinning]);
-    }
-  }
+  set->depth_only = depth_only;
+  set->tag = tag;
+  OSSA_TRY(buildKinds(*set, 0));  // the dual-quaternion variants wait for a frame that draws with them (prepare)
   sets_.push_back(std::move(set));
   return sets_.back().get();
+}
+
+Status PipelineCache::prepare(const PipelineSet& set, const FrameDesc& frame) {
+  std::array<bool, 2> needed{};
+  for (const DrawItem& d : frame.draws)
+    if (d.skinned && d.palette_layout != PaletteLayout::matrices)
+      needed[d.palette_layout == PaletteLayout::dual_quaternions ? 0 : 1] = true;
+  for (std::size_t v = 0; v < needed.size(); ++v) {
+    if (!needed[v] || set.dual_quaternion_built[v]) continue;
+    for (const auto& s : sets_) {
+      if (s.get() != &set) continue;
+      OSSA_TRY(buildKinds(*s, static_cast<std::int32_t>(v + 1)));
+      s->dual_quaternion_built[v] = true;
+    }
+  }
+  return {};
 }
 
 void PipelineCache::release(VkRenderPass pass) {

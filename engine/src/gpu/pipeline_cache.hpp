@@ -23,6 +23,8 @@ enum class PipelineKind : std::uint8_t {
   ground,           ///< ground.vert + ground.frag: the ground square, no vertex buffer
   shadow_skinned,   ///< depth-only passes: skinned.vert with SHADOW, no fragment stage, depth bias
   shadow_static,    ///< depth-only passes: static.vert with SHADOW
+  shadow_skinned_cutout,  ///< the two above with shadow_cutout.frag: mask and blended materials drop their
+  shadow_static_cutout,   ///< transparent texels from the shadow map
   skinned_shadowed,  ///< the four mesh kinds above with RECEIVE_SHADOWS (frames with FrameDesc::shadows)
   skinned_two_sided_shadowed,
   statics_shadowed,
@@ -45,22 +47,39 @@ inline PipelineKind blendPipeline(bool skinned, bool shadows) {
   return static_cast<PipelineKind>(static_cast<int>(PipelineKind::blend_skinned) + (skinned ? 0 : 1) + (shadows ? 2 : 0));
 }
 
+/// The shadow pass's pipeline for a draw: skinned or static, alpha-tested (mask and blended materials) or not.
+inline PipelineKind shadowPipeline(bool skinned, bool cutout) {
+  if (cutout) return skinned ? PipelineKind::shadow_skinned_cutout : PipelineKind::shadow_static_cutout;
+  return skinned ? PipelineKind::shadow_skinned : PipelineKind::shadow_static;
+}
+
+/// The kinds drawn into the depth-only shadow pass.
+inline bool isShadowKind(PipelineKind k) {
+  return k == PipelineKind::shadow_skinned || k == PipelineKind::shadow_static ||
+         k == PipelineKind::shadow_skinned_cutout || k == PipelineKind::shadow_static_cutout;
+}
+
 /// The kinds that run skinned.vert (and so have dual-quaternion variants).
 inline bool usesSkinnedVert(PipelineKind k) {
   return k == PipelineKind::skinned || k == PipelineKind::skinned_two_sided || k == PipelineKind::write_back ||
-         k == PipelineKind::shadow_skinned || k == PipelineKind::skinned_shadowed ||
+         k == PipelineKind::shadow_skinned || k == PipelineKind::shadow_skinned_cutout ||
+         k == PipelineKind::skinned_shadowed ||
          k == PipelineKind::skinned_two_sided_shadowed || k == PipelineKind::blend_skinned ||
          k == PipelineKind::blend_skinned_shadowed;
 }
 
-/// Every pipeline for one render pass (colour + depth) at its sample count.
+/// Every pipeline for one render pass (colour + depth, or the depth-only shadow pass) at its sample count.
 struct PipelineSet {
   using Kinds = std::array<Owned<VkPipeline>, static_cast<std::size_t>(PipelineKind::count)>;
   VkRenderPass pass = VK_NULL_HANDLE;
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;
-  Kinds pipelines;  ///< SKINNING = 0 (linear blend)
-  /// SKINNING = 1 and 2 (PaletteLayout::dual_quaternions, _scaled), only for usesSkinnedVert() kinds.
+  bool depth_only = false;  ///< the shadow kinds only
+  const char* tag = "";     ///< debug-name prefix
+  Kinds pipelines;  ///< SKINNING = 0 (linear blend), built with the set
+  /// SKINNING = 1 and 2 (PaletteLayout::dual_quaternions, _scaled), only for usesSkinnedVert() kinds;
+  /// built by PipelineCache::prepare for the first frame that draws with that layout.
   std::array<Kinds, 2> dual_quaternion;
+  std::array<bool, 2> dual_quaternion_built{};
   VkPipeline get(PipelineKind k, PaletteLayout layout = PaletteLayout::matrices) const {
     const auto i = static_cast<std::size_t>(k);
     if (layout == PaletteLayout::matrices || !usesSkinnedVert(k)) return pipelines[i].get();
@@ -76,6 +95,9 @@ class PipelineCache {
   /// for it: the colour kinds for a colour + depth pass, the shadow kinds for a depth-only one.
   Result<const PipelineSet*> forPass(VkRenderPass pass, const char* tag, bool depth_only = false,
                                      VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
+  /// Builds the dual-quaternion variants of `set` that `frame`'s draws need and that are not built yet
+  /// (each layout's once; later frames cost one pass over the draws). On failure the set is unchanged.
+  Status prepare(const PipelineSet& set, const FrameDesc& frame);
   /// Drops the pipelines built for `pass` (before the pass is destroyed).
   void release(VkRenderPass pass);
 
@@ -93,13 +115,15 @@ class PipelineCache {
   Status createShaderModules();
   Result<Owned<VkPipeline>> build(PipelineKind kind, VkRenderPass pass, VkSampleCountFlagBits samples,
                                   std::int32_t skinning) const;
+  /// Builds every kind of `set` (its pass's kinds) with skinned.vert's SKINNING = `skinning`.
+  Status buildKinds(PipelineSet& set, std::int32_t skinning) const;
 
   Device* dev_ = nullptr;
   Owned<VkDescriptorSetLayout> set0_layout_, set1_layout_, set2_layout_;
   Owned<VkPipelineLayout> layout_;
   Owned<VkDescriptorPool> pool_;
   Owned<VkSampler> sampler_;
-  Owned<VkShaderModule> skinned_vs_, static_vs_, lit_fs_, line_vs_, line_fs_, ground_vs_, ground_fs_;
+  Owned<VkShaderModule> skinned_vs_, static_vs_, lit_fs_, line_vs_, line_fs_, ground_vs_, ground_fs_, shadow_cutout_fs_;
   std::vector<std::unique_ptr<PipelineSet>> sets_;
 };
 

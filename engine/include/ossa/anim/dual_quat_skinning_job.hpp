@@ -10,23 +10,19 @@
 //   n'  = normalize(rot(b.real) (S3x3 n))          ((0, 1, 0) when that is zero)
 #include <span>
 
+#include "ossa/anim/skinning_spans.hpp"
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/dual_quat.hpp"
 #include "ossa/core/math.hpp"
 
 namespace ossa::anim {
 
-struct DualQuatSkinningJob {
+/// The vertex streams come from SkinningSpans (aggregate order: the spans, then palette, scale).
+struct DualQuatSkinningJob : SkinningSpans {
   std::span<const DualQuat> palette;  ///< DualQuatPaletteJob output
   std::span<const mat4> scale;        ///< empty (rigid palette), or DualQuatPaletteJob's scale, same size as palette
-  std::span<const vec3> positions;    ///< bind-pose positions (MeshData::positions)
-  std::span<const vec3> normals;      ///< empty, or same size as positions
-  std::span<const u16vec4> joints;    ///< indices into palette, same size as positions
-  std::span<const vec4> weights;      ///< same size as positions
-  std::span<vec3> out_positions;      ///< same size as positions
-  std::span<vec3> out_normals;        ///< same size as normals (empty when normals is)
 
-  /// Sizes agree and every joint index is inside the palette.
+  /// Sizes agree (scale too) and every joint index is inside the palette.
   bool validate() const;
   /// Writes the outputs; returns validate(). Never allocates.
   bool run() const;

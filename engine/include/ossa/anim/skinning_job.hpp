@@ -10,19 +10,15 @@
 // rotations and uniform scale.
 #include <span>
 
+#include "ossa/anim/skinning_spans.hpp"
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/math.hpp"
 
 namespace ossa::anim {
 
-struct SkinningJob {
+/// The vertex streams come from SkinningSpans (aggregate order: the spans, then the palette).
+struct SkinningJob : SkinningSpans {
   std::span<const mat4> palette;        ///< PaletteJob output
-  std::span<const vec3> positions;      ///< bind-pose positions (MeshData::positions)
-  std::span<const vec3> normals;        ///< empty, or same size as positions
-  std::span<const u16vec4> joints;      ///< indices into palette, same size as positions
-  std::span<const vec4> weights;        ///< same size as positions
-  std::span<vec3> out_positions;        ///< same size as positions
-  std::span<vec3> out_normals;          ///< same size as normals (empty when normals is)
 
   /// Sizes agree and every joint index is inside the palette.
   bool validate() const;

@@ -12,22 +12,12 @@ class BlendPass final : public Pass {
     return {"blend", PassAttachments::target, kInputDraws | kInputPalettes | kInputShadowMap, 0};
   }
 
-  void record(const PassContext& ctx) const override {
-    const bool shadows = ctx.frame->shadows;
-    const VkPipelineLayout layout = ctx.cache->layout();
-    VkPipeline bound = VK_NULL_HANDLE;
-    for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
-      const DrawItem& d = ctx.frame->draws[i];
-      if (d.shading.alpha_mode != AlphaMode::blend || !(d.visibility & kVisibleCamera)) continue;
-      const VkPipeline p = ctx.pipelines->get(blendPipeline(d.skinned, shadows), d.palette_layout);
-      if (p != bound) {
-        vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
-        bound = p;
-      }
-      const GpuTexture& tex = *ctx.textures->find(d.texture);  // checked by FrameSlots::upload
-      vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &tex.set, 0, nullptr);
-      recordDraw(ctx, static_cast<std::uint32_t>(i));
-    }
+  void record(const PassContext& ctx) const override { recordMeshDraws(ctx, pick); }
+
+ private:
+  static VkPipeline pick(const PassContext& ctx, const DrawItem& d) {
+    if (d.shading.alpha_mode != AlphaMode::blend || !(d.visibility & kVisibleCamera)) return VK_NULL_HANDLE;
+    return ctx.pipelines->get(blendPipeline(d.skinned, ctx.frame->shadows), d.palette_layout);
   }
 };
 

@@ -10,25 +10,14 @@ class ScenePass final : public Pass {
     return {"scene", PassAttachments::target, kInputDraws | kInputPalettes | kInputShadowMap, 0};
   }
 
-  void record(const PassContext& ctx) const override {
-    const bool cull = ctx.frame->cull_back_faces, shadows = ctx.frame->shadows;
-    const PipelineKind skinned = meshPipeline(true, cull, shadows);
-    const PipelineKind statics = meshPipeline(false, cull, shadows);
-    const VkPipelineLayout layout = ctx.cache->layout();
-    VkPipeline bound = VK_NULL_HANDLE;
-    for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
-      const DrawItem& d = ctx.frame->draws[i];
-      if (d.shading.alpha_mode == AlphaMode::blend) continue;  // the blend pass's, after every opaque draw
-      if (!(d.visibility & kVisibleCamera)) continue;
-      const VkPipeline p = d.skinned ? ctx.pipelines->get(skinned, d.palette_layout) : ctx.pipelines->get(statics);
-      if (p != bound) {
-        vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
-        bound = p;
-      }
-      const GpuTexture& tex = *ctx.textures->find(d.texture);  // checked by FrameSlots::upload
-      vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &tex.set, 0, nullptr);
-      recordDraw(ctx, static_cast<std::uint32_t>(i));
-    }
+  void record(const PassContext& ctx) const override { recordMeshDraws(ctx, pick); }
+
+ private:
+  static VkPipeline pick(const PassContext& ctx, const DrawItem& d) {
+    if (d.shading.alpha_mode == AlphaMode::blend) return VK_NULL_HANDLE;  // the blend pass's, after every opaque draw
+    if (!(d.visibility & kVisibleCamera)) return VK_NULL_HANDLE;
+    const PipelineKind kind = meshPipeline(d.skinned, ctx.frame->cull_back_faces, ctx.frame->shadows);
+    return d.skinned ? ctx.pipelines->get(kind, d.palette_layout) : ctx.pipelines->get(kind);
   }
 };
 

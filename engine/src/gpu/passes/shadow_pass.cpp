@@ -1,6 +1,8 @@
 // ShadowPass: every DrawItem's depth as the key light sees it, into the shadow
 // map (its own attachment, before the target's render pass). Only when
 // FrameDesc::shadows is on; ScenePass and GroundPass then sample it with PCF.
+// Opaque draws are depth only; mask and blended draws alpha-test their texels
+// (shadow_cutout.frag), so a cutout's transparent texels cast no shadow.
 #include "gpu/pass.hpp"
 
 namespace ossa::gpu {
@@ -15,21 +17,19 @@ class ShadowPass final : public Pass {
   void record(const PassContext& ctx) const override {
     if (!ctx.frame->shadows) return;
     begin(ctx);
-    const VkPipelineLayout layout = ctx.cache->layout();
-    const PipelineSet& pipes = ctx.shadow->pipelines();
-    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 0, 1, &ctx.slot->set0, 0, nullptr);
-    for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
-      const DrawItem& d = ctx.frame->draws[i];
-      if (!(d.visibility & kVisibleShadow)) continue;
-      vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                        d.skinned ? pipes.get(PipelineKind::shadow_skinned, d.palette_layout)
-                                  : pipes.get(PipelineKind::shadow_static));
-      recordDraw(ctx, static_cast<std::uint32_t>(i));
-    }
+    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.cache->layout(), 0, 1, &ctx.slot->set0, 0,
+                            nullptr);
+    recordMeshDraws(ctx, pick);
     vkCmdEndRenderPass(ctx.cmd);
   }
 
  private:
+  static VkPipeline pick(const PassContext& ctx, const DrawItem& d) {
+    if (!(d.visibility & kVisibleShadow)) return VK_NULL_HANDLE;
+    const bool cutout = d.shading.alpha_mode != AlphaMode::opaque;
+    return ctx.shadow->pipelines().get(shadowPipeline(d.skinned, cutout), d.palette_layout);
+  }
+
   static void begin(const PassContext& ctx) {
     VkClearValue clear;
     clear.depthStencil = {1.0f, 0};
