@@ -186,6 +186,60 @@ TEST(RenderMaterial, CutoutDropsItsTransparentTexels) {
   test::expectNoValidationMessages(*gpu);
 }
 
+/// A horizontal quad at height y0 over [x0,x1] x [z0,z1], facing +Y, u along x (u = 0 at x0).
+MeshData floorQuad(float x0, float x1, float z0, float z1, float y0) {
+  MeshData m;
+  m.name = "floor_quad";
+  m.positions = {{x0, y0, z1}, {x1, y0, z1}, {x1, y0, z0}, {x0, y0, z0}};
+  m.normals.assign(4, vec3(0, 1, 0));
+  m.uvs = {{0, 1}, {1, 1}, {1, 0}, {0, 0}};
+  m.indices = {0, 1, 2, 0, 2, 3};
+  return m;
+}
+
+// The cutout's shadow: a quad whose left half is transparent texels hangs over the
+// ground; the light falls steeply toward -z, so its shadow lies beside it on the
+// ground. As a mask (and as blended) only the opaque half casts; as opaque, both.
+TEST(RenderMaterial, CutoutCastsNoShadowFromItsTransparentTexels) {
+  OSSA_REQUIRE_GPU(gpu);
+  auto mesh = gpu->createMesh(floorQuad(-1.0f, 1.0f, -0.25f, 0.25f, 0.5f));
+  auto tex = gpu->createTexture(image(4, 1, {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255, 255, 255, 255, 255}));
+  ASSERT_TRUE(mesh && tex);
+  Frame fr({0.0f, 4.0f, 1.5f});
+  fr.f.light_dir = glm::normalize(vec3(0.0f, -1.0f, -2.0f));  // the shadow lands 1 m toward -z
+  fr.f.ground = vec4(0.0f, 0.0f, 0.0f, 3.0f);
+  fr.f.shadows = true;
+  const float r = 3.0f;  // the light's orthographic view around the origin (as SceneRenderer fits it)
+  const vec3 dir = fr.f.light_dir;
+  fr.f.shadow_view_proj = glm::ortho(-r, r, -r, r, 0.5f * r, 3.5f * r) *
+                          glm::lookAt(-dir * (2.0f * r), vec3(0.0f), vec3(0, 1, 0));
+  gpu::DrawItem d = draw(*mesh, vec4(1), AlphaMode::mask, false);
+  d.texture = *tex;
+  fr.f.draws = std::span<const gpu::DrawItem>(&d, 1);
+  gpu::ImageRgba8 cut, blended, opaque, unshadowed;
+  ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &cut).ok());
+  d.shading.alpha_mode = AlphaMode::blend;
+  ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &blended).ok());
+  d.shading.alpha_mode = AlphaMode::opaque;
+  ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &opaque).ok());
+  fr.f.shadows = false;
+  ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &unshadowed).ok());
+  test::dump(cut, "material_cutout_shadow");
+  test::dump(opaque, "material_cutout_shadow_opaque");
+  // Ground points under the light's path through each half of the quad.
+  const vec2 clear = fr.pixel({-0.5f, 0.0f, -1.0f}), solid = fr.pixel({0.5f, 0.0f, -1.0f});
+  const int lit_clear = luma(unshadowed, int(clear.x), int(clear.y));
+  const int lit_solid = luma(unshadowed, int(solid.x), int(solid.y));
+  ASSERT_GT(lit_clear, 60) << "the ground is not lit where the test looks";
+  // In shadow the ground keeps its ambient share (0.25 of the light): about 2/3 of lit here.
+  for (const gpu::ImageRgba8* img : {&cut, &blended}) {
+    EXPECT_NEAR(luma(*img, int(clear.x), int(clear.y)), lit_clear, 3) << "the transparent texels cast a shadow";
+    EXPECT_LT(luma(*img, int(solid.x), int(solid.y)), lit_solid * 4 / 5) << "the opaque texels cast none";
+  }
+  EXPECT_LT(luma(opaque, int(clear.x), int(clear.y)), lit_clear * 4 / 5) << "an opaque quad casts all of its shadow";
+  test::expectNoValidationMessages(*gpu);
+}
+
 // Texels are sRGB, output is sRGB: an unlit white quad with a texel shows the texel's bytes.
 TEST(RenderMaterial, SrgbTextureThroughUnlitMaterialKeepsItsBytes) {
   OSSA_REQUIRE_GPU(gpu);
