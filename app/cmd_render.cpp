@@ -64,19 +64,12 @@ int runRender(const RenderArgs& args) {
   if (!g) return fail(describe(g.error()));
   gpu::Gpu& gpu = **g;
   if (auto st = applyFailureInjection(gpu); !st) return fail(st.error().message);
-  auto model = loadResources(args.model, args.clip_files, &gpu, nullptr, args.textures.importOptions());
-  if (!model) return fail(describe(model.error()));
-  auto clip = pickClip(**model, args.clip);
-  if (!clip) return fail(args.model + ": " + clip.error().message);
-
-  auto morphs = parseMorphOverrides(**model, args.morphs);
-  if (!morphs) return fail(morphs.error().message);
-
   World world;
-  SpawnedGrid grid = spawnGrid(world, {*model}, {*clip}, args.instances);
-  SkinningMethod method = SkinningMethod::linear;
-  parseSkinningMethod(args.skinning, method);  // CLI11 checked the spelling
-  setSkinningMethod(world, method);
+  auto scene = loadRenderScene(world, gpu, args, args.instances);
+  if (!scene) return fail(scene.error().message);
+  const SpawnedGrid& grid = scene->grid;
+  auto morphs = parseMorphOverrides(*scene->model, args.morphs);
+  if (!morphs) return fail(morphs.error().message);
   applyMorphOverrides(world, *morphs);
   const bool single = args.time >= 0.0;
   const int frames = single ? 1 : args.frames;

@@ -3,7 +3,23 @@
 #include <cmath>
 #include <sstream>
 
+#include "app.hpp"
+#include "ossa/render/skin_palette.hpp"
+
 namespace ossa::app {
+
+Result<RenderScene> loadRenderScene(World& world, gpu::Gpu& gpu, const RenderArgs& args, int count,
+                                    std::vector<std::string>* warnings) {
+  auto model = loadResources(args.model, args.clip_files, &gpu, warnings, args.textures.importOptions());
+  if (!model) return makeError(model.error().code, describe(model.error()));
+  auto clip = pickClip(**model, args.clip);
+  if (!clip) return makeError(Errc::not_found, args.model + ": " + clip.error().message);
+  RenderScene scene{*model, *clip, spawnGrid(world, {*model}, {*clip}, count)};
+  SkinningMethod method = SkinningMethod::linear;
+  parseSkinningMethod(args.skinning, method);  // CLI11 checked the spelling
+  setSkinningMethod(world, method);
+  return scene;
+}
 
 SpawnedGrid spawnGrid(World& world, const std::vector<std::shared_ptr<const ModelResources>>& models,
                       const std::vector<std::shared_ptr<const AnimationClip>>& clips, int count) {

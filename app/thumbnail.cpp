@@ -117,16 +117,16 @@ vec4 projectedBounds(const Aabb& bounds, const Camera& cam, int w, int h) {
 }
 
 /// Spawns the model, poses it at the representative time and returns the framed camera.
-Result<Camera> poseAndFrame(World& world, const std::shared_ptr<const ModelResources>& model,
-                            const RenderArgs& args, int w, int h, Shot& shot) {
-  auto clip = pickClip(*model, args.clip);
-  if (!clip) return makeError(Errc::not_found, args.model + ": " + clip.error().message);
-  SpawnedGrid grid = spawnGrid(world, {model}, {*clip}, 1);
+Result<Camera> poseAndFrame(World& world, const RenderScene& scene, const RenderArgs& args, int w, int h,
+                            Shot& shot) {
+  const auto& model = scene.model;
+  const auto& clip = scene.clip;
+  const SpawnedGrid& grid = scene.grid;
   // Mid-clip: the first and last keys are often a rest pose or the loop seam;
   // the middle of the clip shows the motion.
-  if (*clip) {
-    shot.clip = (*clip)->name();
-    shot.time = args.time >= 0.0 ? args.time : (*clip)->start() + (*clip)->duration() * 0.5;
+  if (clip) {
+    shot.clip = clip->name();
+    shot.time = args.time >= 0.0 ? args.time : clip->start() + clip->duration() * 0.5;
   }
   for (Entity e : grid.roots) world.get<AnimationPlayer>(e).time = static_cast<float>(shot.time);
   updateScene(world, 0.0f);
@@ -183,12 +183,12 @@ int runThumbnail(const RenderArgs& args) {
   if (auto st = applyFailureInjection(gpu); !st) return fail(st.error().message);
   std::vector<std::string> warnings;
   const auto t1 = Clock::now();
-  auto model = loadResources(args.model, args.clip_files, &gpu, &warnings, args.textures.importOptions());
-  if (!model) return fail(describe(model.error()));
-  const auto t2 = Clock::now();
   World world;
+  auto scene = loadRenderScene(world, gpu, args, 1, &warnings);
+  if (!scene) return fail(scene.error().message);
+  const auto t2 = Clock::now();
   Shot shot;
-  auto cam = poseAndFrame(world, *model, args, w, h, shot);
+  auto cam = poseAndFrame(world, *scene, args, w, h, shot);
   if (!cam) return fail(cam.error().message);
   if (deadline.expired()) return fail(renderTimeoutMessage(args));
   SceneRenderer renderer;
