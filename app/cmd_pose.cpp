@@ -26,6 +26,15 @@ bool morphOnCpu(const MeshData& m, const MorphWeights* mw, std::vector<vec3>& po
   return mj.run();
 }
 
+/// The CPU reference skinning of `spans` under the mesh's method; false on bad data.
+bool skinOnCpu(const SkinnedMesh& mesh, const anim::SkinningSpans& spans) {
+  if (mesh.skinning == SkinningMethod::dual_quaternion) {
+    const std::span<const mat4> scale = mesh.dq_scaled ? std::span<const mat4>(mesh.dq_scale) : std::span<const mat4>();
+    return anim::DualQuatSkinningJob{spans, mesh.dq_palette, scale}.run();
+  }
+  return anim::SkinningJob{spans, mesh.palette}.run();
+}
+
 /// The mesh's morphed, then skinned positions under its method: the real shader (gpu), or the CPU reference jobs.
 Result<std::vector<vec3>> skinMesh(const SkinnedMesh& mesh, const MorphWeights* mw, gpu::Gpu* gpu) {
   const MeshData& m = *mesh.data;
@@ -39,24 +48,11 @@ Result<std::vector<vec3>> skinMesh(const SkinnedMesh& mesh, const MorphWeights* 
   const bool morphed = mw && !m.morph_targets.empty();
   if (morphed && !morphOnCpu(m, mw, morphed_p, morphed_n)) return bad();
   std::vector<vec3> positions(m.positions.size()), normals(m.normals.size());
-  bool ok = false;
-  if (mesh.skinning == SkinningMethod::dual_quaternion) {
-    anim::DualQuatSkinningJob job = anim::DualQuatSkinningJob::forMesh(m);
-    if (morphed) job.positions = morphed_p, job.normals = morphed_n;
-    job.palette = mesh.dq_palette;
-    if (mesh.dq_scaled) job.scale = mesh.dq_scale;
-    job.out_positions = positions;
-    job.out_normals = normals;
-    ok = job.run();
-  } else {
-    anim::SkinningJob job = anim::SkinningJob::forMesh(m);
-    if (morphed) job.positions = morphed_p, job.normals = morphed_n;
-    job.palette = mesh.palette;
-    job.out_positions = positions;
-    job.out_normals = normals;
-    ok = job.run();
-  }
-  if (!ok) return bad();
+  anim::SkinningSpans spans = anim::SkinningSpans::forMesh(m);
+  if (morphed) spans.positions = morphed_p, spans.normals = morphed_n;
+  spans.out_positions = positions;
+  spans.out_normals = normals;
+  if (!skinOnCpu(mesh, spans)) return bad();
   return positions;
 }
 

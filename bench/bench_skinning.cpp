@@ -17,6 +17,8 @@
 //   BM_Look/C/L              the skinned frame with shadows + ground + 4x MSAA (L = 1) against
 //                            all three off (L = 0), C = 1, 16, 64 characters, 1280x720; at 16 also
 //                            the parts: L = 2 shadows + ground, 3 MSAA, 4 shadows, 5 ground.
+//   BM_FirstFrame/dq:D       Gpu::create + model upload + the first default-look frame, linear (D = 0)
+//                            or dual-quaternion (D = 1): the pipelines are built on first use.
 //   BM_Frame/C/1/dq:1        the skinned frame with SkinningMethod::dual_quaternion (issue 14):
 //                            palette + dual-quaternion palette jobs, half the palette bytes,
 //                            skinned.vert's SKINNING = 1 variant; compare with BM_Frame/C/1/dq:0
@@ -503,6 +505,58 @@ BENCHMARK(BM_MorphFrame)
     ->ArgNames({"chars", "morphs"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// Gpu::create, the sample's resources and the first frame of one character with the default look
+/// (shadows, ground, 4x MSAA), linear (dq = 0) or dual-quaternion (dq = 1) skinning: what
+/// building the pipelines on first use saves (docs/performance.md). Counter create_ms: Gpu::create alone.
+void BM_FirstFrame(benchmark::State& state) {
+  Device& dev = device();  // the import, shared; each iteration builds its own Gpu
+  if (!dev.gpu || !dev.model) {
+    state.SkipWithError(dev.error.c_str());
+    return;
+  }
+  const bool dq = state.range(0) != 0;
+  ImporterRegistry reg;
+  reg.add(makeColladaImporter());
+  auto asset = reg.import(fs::path(OSSA_BENCH_DATA_DIR) / "char10k.dae");
+  if (!asset) {
+    state.SkipWithError(asset.error().str().c_str());
+    return;
+  }
+  using clock = std::chrono::steady_clock;
+  double create_ns = 0;
+  for (auto _ : state) {
+    gpu::GpuOptions o;
+    o.validation = false;
+    const auto t0 = clock::now();
+    auto g = gpu::Gpu::create(o);
+    create_ns += std::chrono::duration<double, std::nano>(clock::now() - t0).count();
+    if (!g) {
+      state.SkipWithError(g.error().str().c_str());
+      return;
+    }
+    auto model = createModelResources(**g, *asset);
+    if (!model) {
+      state.SkipWithError(model.error().str().c_str());
+      return;
+    }
+    World world;
+    spawnCharacter(world, *model, Trs{}, (*model)->findClip("walk"));
+    if (dq) setSkinningMethod(world, SkinningMethod::dual_quaternion);
+    updateScene(world, 0.0f);
+    const Camera camera = Orbit::framing(posedBounds(world), 0.8f, 0.5f, 0.3f).camera();
+    RenderSettings settings;
+    settings.shadows = settings.ground = true;
+    SceneRenderer renderer;
+    if (!renderer.renderOffscreen(**g, world, camera, kWidth, kHeight, nullptr, settings).ok()) {
+      state.SkipWithError("renderOffscreen failed");
+      return;
+    }
+    (*g)->waitIdle();
+  }
+  state.counters["create_ms"] = create_ns / double(state.iterations()) * 1e-6;
+}
+BENCHMARK(BM_FirstFrame)->Arg(0)->Arg(1)->ArgName("dq")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 

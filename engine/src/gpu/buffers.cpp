@@ -83,21 +83,25 @@ Status uploadToBuffer(Device& dev, Buffer& dst, const void* data, VkDeviceSize s
   return dev.endOneShot(*cmd);
 }
 
+void imageBarrier(VkCommandBuffer cmd, VkImage image, const VkImageSubresourceRange& range, const LayoutChange& c) {
+  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
+  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
+  b.image = image;
+  b.subresourceRange = range;
+  b.oldLayout = c.from;
+  b.newLayout = c.to;
+  b.srcAccessMask = c.src_access;
+  b.dstAccessMask = c.dst_access;
+  vkCmdPipelineBarrier(cmd, c.src_stage, c.dst_stage, 0, 0, nullptr, 0, nullptr, 1, &b);
+}
+
 namespace {
 
 /// A layout transition of `levels` mip levels from `base` of a colour image.
 void transition(VkCommandBuffer cmd, VkImage image, std::uint32_t base, std::uint32_t levels, VkImageLayout from,
                 VkImageLayout to, VkAccessFlags src_access, VkAccessFlags dst_access, VkPipelineStageFlags src_stage,
                 VkPipelineStageFlags dst_stage) {
-  VkImageMemoryBarrier b{VK_STRUCTURE_TYPE_IMAGE_MEMORY_BARRIER};
-  b.srcQueueFamilyIndex = b.dstQueueFamilyIndex = VK_QUEUE_FAMILY_IGNORED;
-  b.image = image;
-  b.subresourceRange = {VK_IMAGE_ASPECT_COLOR_BIT, base, levels, 0, 1};
-  b.oldLayout = from;
-  b.newLayout = to;
-  b.srcAccessMask = src_access;
-  b.dstAccessMask = dst_access;
-  vkCmdPipelineBarrier(cmd, src_stage, dst_stage, 0, 0, nullptr, 0, nullptr, 1, &b);
+  imageBarrier(cmd, image, colorLevels(base, levels), {from, to, src_access, dst_access, src_stage, dst_stage});
 }
 
 /// Level i from level i - 1 by a linear halving blit, for every level; leaves them all in TRANSFER_SRC.

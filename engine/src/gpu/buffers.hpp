@@ -40,6 +40,21 @@ Status uploadToBuffer(Device& dev, Buffer& dst, const void* data, VkDeviceSize s
 Status uploadToImage(Device& dev, Image& dst, const void* rgba, VkDeviceSize size);
 /// Levels of a full mip chain of a w x h image of `format` (1 + floor(log2(max(w, h)))),
 /// or 1 when the device cannot blit the format with linear filtering.
+/// One image layout transition: a vkCmdPipelineBarrier with one VkImageMemoryBarrier over `range`,
+/// from `from` to `to`, the access and stage masks on either side, no queue-family transfer.
+struct LayoutChange {
+  VkImageLayout from = VK_IMAGE_LAYOUT_UNDEFINED;
+  VkImageLayout to = VK_IMAGE_LAYOUT_UNDEFINED;
+  VkAccessFlags src_access = 0, dst_access = 0;
+  VkPipelineStageFlags src_stage = VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT;
+  VkPipelineStageFlags dst_stage = VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT;
+};
+void imageBarrier(VkCommandBuffer cmd, VkImage image, const VkImageSubresourceRange& range, const LayoutChange& c);
+/// The colour aspect's mip levels [base, base + levels) of layer 0.
+inline VkImageSubresourceRange colorLevels(std::uint32_t base = 0, std::uint32_t levels = 1) {
+  return {VK_IMAGE_ASPECT_COLOR_BIT, base, levels, 0, 1};
+}
+
 std::uint32_t mipLevelsFor(const Device& dev, VkFormat format, std::uint32_t w, std::uint32_t h);
 
 }  // namespace ossa::gpu
