@@ -52,8 +52,8 @@ using MakePass = std::unique_ptr<Pass> (*)();
 /// Recorded front to back (passes that own their attachments before the target's render pass).
 constexpr MakePass kFramePasses[] = {
     makeShadowPass,    // the key light's depth (own attachment; FrameDesc::shadows)
-    makeGroundPass,    // the ground square (FrameDesc::ground)
     makeScenePass,     // the opaque and cutout meshes
+    makeGroundPass,    // the ground square (FrameDesc::ground), after them: the depth test drops what they hide
     makeBlendPass,     // the blended meshes, back to front, over them
     makeSkeletonPass,  // the skeleton lines, over the meshes
     makeImGuiPass,     // the overlay, last
