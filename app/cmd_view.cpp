@@ -244,6 +244,7 @@ Result<std::unique_ptr<gpu::Gpu>> createWindowGpu(const ViewArgs& args, GLFWwind
   go.validation = args.validate;
   go.require_validation = args.validate;
   go.msaa = args.look.msaa;
+  go.eager_pipelines = true;  // D switches the skinning method without a stalled frame
   return gpu::Gpu::create(go);
 }
 

@@ -18,7 +18,7 @@ Gpu::Impl::~Impl() {
 
 Status Gpu::Impl::create(const GpuOptions& options) {
   OSSA_TRY(device.create(options));
-  OSSA_TRY(pipelines.create(device));
+  OSSA_TRY(pipelines.create(device, options.eager_pipelines));
   OSSA_TRY(textures.create(device, pipelines));
   OSSA_TRY(meshes.init(device, pipelines));
   OSSA_TRY(shadow.create(device, pipelines));

@@ -181,8 +181,9 @@ Result<Owned<VkPipeline>> buildPipeline(VkDevice d, const PipelineDesc& p) {
 
 }  // namespace
 
-Status PipelineCache::create(Device& dev) {
+Status PipelineCache::create(Device& dev, bool eager) {
   dev_ = &dev;
+  eager_ = eager;
   OSSA_TRY(createSetLayouts());
   VkDevice d = dev.get();
   VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(DrawConstants)};
@@ -375,6 +376,10 @@ Result<const PipelineSet*> PipelineCache::forPass(VkRenderPass pass, const char*
   set->depth_only = depth_only;
   set->tag = tag;
   OSSA_TRY(buildKinds(*set, 0));  // the dual-quaternion variants wait for a frame that draws with them (prepare)
+  for (std::int32_t v = 0; eager_ && v < 2; ++v) {
+    OSSA_TRY(buildKinds(*set, v + 1));
+    set->dual_quaternion_built[static_cast<std::size_t>(v)] = true;
+  }
   sets_.push_back(std::move(set));
   return sets_.back().get();
 }

@@ -90,7 +90,8 @@ struct PipelineSet {
 class PipelineCache {
  public:
   /// Layouts, shader modules, sampler and descriptor pool.
-  Status create(Device& dev);
+  /// `eager`: forPass also builds the dual-quaternion variants (else prepare does, on first use).
+  Status create(Device& dev, bool eager = false);
   /// The pipelines for `pass` drawing `samples` per pixel (the key), built on the first call
   /// for it: the colour kinds for a colour + depth pass, the shadow kinds for a depth-only one.
   Result<const PipelineSet*> forPass(VkRenderPass pass, const char* tag, bool depth_only = false,
@@ -119,6 +120,7 @@ class PipelineCache {
   Status buildKinds(PipelineSet& set, std::int32_t skinning) const;
 
   Device* dev_ = nullptr;
+  bool eager_ = false;  ///< forPass builds the dual-quaternion variants too
   Owned<VkDescriptorSetLayout> set0_layout_, set1_layout_, set2_layout_;
   Owned<VkPipelineLayout> layout_;
   Owned<VkDescriptorPool> pool_;
