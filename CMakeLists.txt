@@ -46,6 +46,7 @@ find_program(GLSLANG_VALIDATOR glslangValidator REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(importers/collada)
+add_subdirectory(importers/gltf)
 add_subdirectory(tools)
 add_subdirectory(examples)
 

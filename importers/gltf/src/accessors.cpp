@@ -1,0 +1,194 @@
+// bufferViews and accessors: every offset, stride and count is checked against
+// the bufferView and buffer before a byte is read; sparse substitution; the
+// spec's normalized-integer mapping (also what KHR_mesh_quantization uses).
+#include <algorithm>
+#include <cstring>
+
+#include "gltf_internal.hpp"
+
+namespace ossa::gltf {
+namespace {
+
+constexpr int kByte = 5120, kUByte = 5121, kShort = 5122, kUShort = 5123, kUInt = 5125, kFloat = 5126;
+
+int componentSize(int type) {
+  switch (type) {
+    case kByte: case kUByte: return 1;
+    case kShort: case kUShort: return 2;
+    case kUInt: case kFloat: return 4;
+    default: return 0;
+  }
+}
+
+/// Components of a type, and rows of a matrix column (0 for non-matrix types).
+int componentsOf(std::string_view type, int& rows) {
+  rows = 0;
+  if (type == "SCALAR") return 1;
+  if (type == "VEC2") return 2;
+  if (type == "VEC3") return 3;
+  if (type == "VEC4") return 4;
+  if (type == "MAT2") return rows = 2, 4;
+  if (type == "MAT3") return rows = 3, 9;
+  if (type == "MAT4") return rows = 4, 16;
+  return 0;
+}
+
+/// Where the bytes of an accessor (or a sparse part) lie, all checked.
+struct View {
+  const std::uint8_t* data = nullptr;  ///< first element; null: zeros
+  std::size_t stride = 0;              ///< bytes between elements
+};
+
+struct Layout {
+  int ctype = 0, csize = 0, components = 0, rows = 0;
+  std::size_t element_bytes = 0;  ///< bytes one element occupies (matrix columns padded to 4)
+  std::size_t count = 0;
+  bool normalized = false;
+};
+
+std::size_t byteOfComponent(const Layout& l, int c) {
+  if (l.rows == 0) return static_cast<std::size_t>(c * l.csize);
+  const std::size_t col_stride = (static_cast<std::size_t>(l.rows * l.csize) + 3) & ~std::size_t{3};
+  return (c / l.rows) * col_stride + static_cast<std::size_t>((c % l.rows) * l.csize);
+}
+
+/// Resolves bufferView `view_index` + `offset` for `count` elements of `l`, checking bounds.
+View locate(const Doc& doc, std::size_t view_index, std::uint64_t offset, const Layout& l, std::size_t acc_index,
+            const Ptr& at, bool allow_stride) {
+  const json& views = topArray(doc, "bufferViews");
+  const Ptr vp = Ptr{} / "bufferViews" / view_index;
+  const json& v = views[view_index];
+  const std::size_t buffer = static_cast<std::size_t>(indexOf(doc, v, vp, "buffer", doc.buffers.size(), "buffer"));
+  const std::uint64_t vo = uintOf(doc, v, vp, "byteOffset", 0), vl = uintOf(doc, v, vp, "byteLength", 0);
+  if (!member(doc, v, vp, "byteLength")) fail(doc, vp / "byteLength", "is missing");
+  if (vo > doc.buffers[buffer].byte_length || vl > doc.buffers[buffer].byte_length - vo)
+    fail(doc, vp, "bufferView " + std::to_string(view_index) + " reads past the end of buffer " + std::to_string(buffer));
+  std::uint64_t stride = uintOf(doc, v, vp, "byteStride", 0);
+  if (stride != 0 && (stride < 4 || stride > 252 || stride % 4 != 0))
+    fail(doc, vp / "byteStride", "byteStride " + std::to_string(stride) + " is not a multiple of 4 in 4..252");
+  if (stride != 0 && !allow_stride) fail(doc, vp / "byteStride", "a sparse or index bufferView cannot have a byteStride");
+  if (stride == 0) stride = l.element_bytes;
+  if (stride < l.element_bytes)
+    fail(doc, vp / "byteStride", "byteStride " + std::to_string(stride) + " is smaller than an element of accessor " +
+                                     std::to_string(acc_index) + " (" + std::to_string(l.element_bytes) + " bytes)");
+  const std::uint64_t need = offset + (l.count == 0 ? 0 : (l.count - 1) * stride + l.element_bytes);
+  if (offset > vl || need > vl || (l.count > 0 && (l.count - 1) > (UINT64_MAX - offset) / stride))
+    fail(doc, at, "accessor " + std::to_string(acc_index) + " reads past the end of bufferView " + std::to_string(view_index));
+  return {doc.buffers[buffer].bytes.data() + vo + offset, static_cast<std::size_t>(stride)};
+}
+
+double readComponent(const std::uint8_t* p, int ctype, bool normalized) {
+  switch (ctype) {
+    case kByte: { std::int8_t v; std::memcpy(&v, p, 1); return normalized ? std::max(v / 127.0, -1.0) : v; }
+    case kUByte: return normalized ? *p / 255.0 : *p;
+    case kShort: { std::int16_t v; std::memcpy(&v, p, 2); return normalized ? std::max(v / 32767.0, -1.0) : v; }
+    case kUShort: { std::uint16_t v; std::memcpy(&v, p, 2); return normalized ? v / 65535.0 : v; }
+    case kUInt: { std::uint32_t v; std::memcpy(&v, p, 4); return normalized ? v / 4294967295.0 : v; }
+    default: { float v; std::memcpy(&v, p, 4); return v; }
+  }
+}
+
+Layout layoutOf(const Doc& doc, const json& a, const Ptr& ap, std::initializer_list<std::string_view> types) {
+  Layout l;
+  l.ctype = static_cast<int>(uintOf(doc, a, ap, "componentType", 0));
+  l.csize = componentSize(l.ctype);
+  if (l.csize == 0) fail(doc, ap / "componentType", "componentType " + std::to_string(l.ctype) + " is not a glTF type");
+  const std::string type = stringOf(doc, a, ap, "type");
+  l.components = componentsOf(type, l.rows);
+  if (l.components == 0) fail(doc, ap / "type", "type '" + type + "' is not a glTF accessor type");
+  if (types.size() && std::find(types.begin(), types.end(), type) == types.end())
+    fail(doc, ap / "type", "type " + type + " is not what this accessor is used for");
+  l.element_bytes = byteOfComponent(l, l.components - 1) + static_cast<std::size_t>(l.csize);
+  if (l.rows) l.element_bytes = (l.element_bytes + 3) & ~std::size_t{3};
+  if (!member(doc, a, ap, "count")) fail(doc, ap / "count", "is missing");
+  l.count = uintOf(doc, a, ap, "count", 0);
+  if (l.count == 0) fail(doc, ap / "count", "count is 0");
+  l.normalized = boolOf(doc, a, ap, "normalized", false);
+  if (l.normalized && (l.ctype == kFloat || l.ctype == kUInt))
+    fail(doc, ap / "normalized", "normalized is only allowed for 8- and 16-bit components");
+  return l;
+}
+
+/// Calls out(i, c, value) for every component, dense data first, then the sparse substitutions.
+template <class Out>
+void walk(const Doc& doc, std::size_t index, const Ptr& at, const Layout& l, Out&& out) {
+  const json& a = topArray(doc, "accessors")[index];
+  const Ptr ap = Ptr{} / "accessors" / index;
+  const std::int64_t view = indexOf(doc, a, ap, "bufferView", topArray(doc, "bufferViews").size(), "bufferView", false);
+  constexpr std::size_t kMaxZeroCount = 1u << 26;  // an accessor without data cannot ask for more than this
+  if (view < 0 && l.count > kMaxZeroCount) fail(doc, ap / "count", "count " + std::to_string(l.count) + " is too large");
+  if (view >= 0) {
+    const View v = locate(doc, static_cast<std::size_t>(view), uintOf(doc, a, ap, "byteOffset", 0), l, index, at, true);
+    for (std::size_t i = 0; i < l.count; ++i)
+      for (int c = 0; c < l.components; ++c)
+        out(i, c, readComponent(v.data + i * v.stride + byteOfComponent(l, c), l.ctype, l.normalized));
+  }
+  const json* sparse = member(doc, a, ap, "sparse");
+  if (!sparse) return;
+  const Ptr sp = ap / "sparse";
+  const std::uint64_t n = uintOf(doc, *sparse, sp, "count", 0);
+  if (n == 0 || n > l.count) fail(doc, sp / "count", "sparse count " + std::to_string(n) + " is not in 1.." + std::to_string(l.count));
+  const json* idx = member(doc, *sparse, sp, "indices");
+  const json* val = member(doc, *sparse, sp, "values");
+  if (!idx || !val) fail(doc, sp, "sparse needs indices and values");
+  const std::size_t nviews = topArray(doc, "bufferViews").size();
+  Layout il{static_cast<int>(uintOf(doc, *idx, sp / "indices", "componentType", 0)), 0, 1, 0, 0, n, false};
+  if (il.ctype != kUByte && il.ctype != kUShort && il.ctype != kUInt)
+    fail(doc, sp / "indices" / "componentType", "sparse indices must be unsigned integers");
+  il.csize = componentSize(il.ctype);
+  il.element_bytes = static_cast<std::size_t>(il.csize);
+  Layout vl = l;
+  vl.count = n;
+  const View iv = locate(doc, static_cast<std::size_t>(indexOf(doc, *idx, sp / "indices", "bufferView", nviews, "bufferView")),
+                         uintOf(doc, *idx, sp / "indices", "byteOffset", 0), il, index, sp / "indices", false);
+  const View vv = locate(doc, static_cast<std::size_t>(indexOf(doc, *val, sp / "values", "bufferView", nviews, "bufferView")),
+                         uintOf(doc, *val, sp / "values", "byteOffset", 0), vl, index, sp / "values", false);
+  for (std::size_t k = 0; k < n; ++k) {
+    const auto i = static_cast<std::uint64_t>(readComponent(iv.data + k * iv.stride, il.ctype, false));
+    if (i >= l.count) fail(doc, sp / "indices", "sparse index " + std::to_string(i) + " is out of range (count " + std::to_string(l.count) + ")");
+    for (int c = 0; c < l.components; ++c) out(i, c, readComponent(vv.data + k * vv.stride + byteOfComponent(l, c), l.ctype, l.normalized));
+  }
+}
+
+const json& accessorAt(const Doc& doc, std::size_t index, const Ptr& at) {
+  const json& acc = topArray(doc, "accessors");
+  if (index >= acc.size()) fail(doc, at, "accessor " + std::to_string(index) + " does not exist (" + std::to_string(acc.size()) + " accessors)");
+  return acc[index];
+}
+
+}  // namespace
+
+std::size_t accessorCount(const Doc& doc, std::size_t index, const Ptr& at) {
+  const json& a = accessorAt(doc, index, at);
+  return static_cast<std::size_t>(uintOf(doc, a, Ptr{} / "accessors" / index, "count", 0));
+}
+
+FloatData readFloats(const Doc& doc, std::size_t index, const Ptr& at, std::initializer_list<std::string_view> types,
+                     bool allow_int) {
+  const Layout l = layoutOf(doc, accessorAt(doc, index, at), Ptr{} / "accessors" / index, types);
+  if (!allow_int && l.ctype != kFloat) fail(doc, at, "accessor " + std::to_string(index) + " must hold floats");
+  FloatData d;
+  d.count = l.count;
+  d.components = l.components;
+  d.values.assign(l.count * static_cast<std::size_t>(l.components), 0.0f);
+  walk(doc, index, at, l, [&](std::size_t i, int c, double v) { d.values[i * static_cast<std::size_t>(l.components) + static_cast<std::size_t>(c)] = static_cast<float>(v); });
+  for (std::size_t k = 0; k < d.values.size(); ++k)
+    if (!std::isfinite(d.values[k]))
+      fail(doc, at, "accessor " + std::to_string(index) + " element " + std::to_string(k / static_cast<std::size_t>(l.components)) + " is not a finite number");
+  return d;
+}
+
+UintData readUints(const Doc& doc, std::size_t index, const Ptr& at, std::initializer_list<std::string_view> types) {
+  const Layout l = layoutOf(doc, accessorAt(doc, index, at), Ptr{} / "accessors" / index, types);
+  if (l.ctype != kUByte && l.ctype != kUShort && l.ctype != kUInt)
+    fail(doc, at, "accessor " + std::to_string(index) + " must hold unsigned integers");
+  if (l.normalized) fail(doc, at, "accessor " + std::to_string(index) + " must not be normalized");
+  UintData d;
+  d.count = l.count;
+  d.components = l.components;
+  d.values.assign(l.count * static_cast<std::size_t>(l.components), 0u);
+  walk(doc, index, at, l, [&](std::size_t i, int c, double v) { d.values[i * static_cast<std::size_t>(l.components) + static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(v); });
+  return d;
+}
+
+}  // namespace ossa::gltf

@@ -1,0 +1,201 @@
+// animations[] into clips: translation, rotation, scale and weights channels;
+// LINEAR (rotation: slerp, kept on one hemisphere), STEP, and CUBICSPLINE
+// baked to dense linear keys at ImportOptions::bake_rate with the
+// specification's Hermite formula (values at the key times exact).
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <unordered_set>
+
+#include "gltf_internal.hpp"
+
+namespace ossa::gltf {
+namespace {
+
+/// Keys of one sampler: `k` floats per key, linear or step after baking.
+struct Curve {
+  std::vector<float> times;
+  std::vector<float> values;
+  int k = 0;
+  Interpolation interpolation = Interpolation::linear;
+};
+
+/// The spec's cubic Hermite spline between keys i and i+1 at s in [0, 1], per component.
+void hermite(const std::vector<float>& out, int k, std::size_t i, float s, float td, std::vector<float>& dst) {
+  const float s2 = s * s, s3 = s2 * s;
+  const auto K = static_cast<std::size_t>(k);
+  const float* v0 = &out[(i * 3 + 1) * K];
+  const float* b0 = &out[(i * 3 + 2) * K];
+  const float* a1 = &out[((i + 1) * 3) * K];
+  const float* v1 = &out[((i + 1) * 3 + 1) * K];
+  for (std::size_t c = 0; c < K; ++c)
+    dst.push_back((2 * s3 - 3 * s2 + 1) * v0[c] + td * (s3 - 2 * s2 + s) * b0[c] + (-2 * s3 + 3 * s2) * v1[c] +
+                  td * (s3 - s2) * a1[c]);
+}
+
+Curve bakeCubic(const Doc& doc, const std::vector<float>& times, const std::vector<float>& out, int k) {
+  Curve c;
+  c.k = k;
+  const auto K = static_cast<std::size_t>(k);
+  const double rate = std::max(1.0f, doc.options->bake_rate);
+  for (std::size_t i = 0; i + 1 < times.size(); ++i) {
+    const float t0 = times[i], td = times[i + 1] - t0;
+    const auto steps = static_cast<std::size_t>(std::clamp(std::ceil(td * rate), 1.0, 1e6));
+    c.times.push_back(t0);
+    c.values.insert(c.values.end(), out.begin() + static_cast<std::ptrdiff_t>((i * 3 + 1) * K),
+                    out.begin() + static_cast<std::ptrdiff_t>((i * 3 + 2) * K));
+    for (std::size_t j = 1; j < steps; ++j) {
+      const float s = static_cast<float>(j) / static_cast<float>(steps), t = t0 + s * td;
+      if (t <= c.times.back() || t >= times[i + 1]) continue;
+      c.times.push_back(t);
+      hermite(out, k, i, s, td, c.values);
+    }
+  }
+  const std::size_t last = times.size() - 1;
+  c.times.push_back(times[last]);
+  c.values.insert(c.values.end(), out.begin() + static_cast<std::ptrdiff_t>((last * 3 + 1) * K),
+                  out.begin() + static_cast<std::ptrdiff_t>((last * 3 + 2) * K));
+  return c;
+}
+
+Curve readSampler(Doc& doc, const json& sampler, const Ptr& at, int k) {
+  const std::size_t naccessors = topArray(doc, "accessors").size();
+  const auto in = static_cast<std::size_t>(indexOf(doc, sampler, at, "input", naccessors, "accessor"));
+  const auto outi = static_cast<std::size_t>(indexOf(doc, sampler, at, "output", naccessors, "accessor"));
+  const std::string interp = stringOf(doc, sampler, at, "interpolation", "LINEAR");
+  if (interp != "LINEAR" && interp != "STEP" && interp != "CUBICSPLINE")
+    fail(doc, at / "interpolation", "interpolation '" + interp + "' is not LINEAR, STEP or CUBICSPLINE");
+  const FloatData t = readFloats(doc, in, at / "input", {"SCALAR"}, false);
+  for (std::size_t i = 1; i < t.count; ++i)
+    if (!(t.values[i] > t.values[i - 1]))
+      fail(doc, at / "input", "key times are not strictly increasing at key " + std::to_string(i));
+  const FloatData o = readFloats(doc, outi, at / "output", {"SCALAR", "VEC3", "VEC4"});
+  const std::size_t per_key = static_cast<std::size_t>(k) * (interp == "CUBICSPLINE" ? 3 : 1);
+  if (o.values.size() != t.count * per_key)
+    fail(doc, at / "output", "has " + std::to_string(o.values.size()) + " values for " + std::to_string(t.count) + " keys (" +
+                                 std::to_string(per_key) + " each expected)");
+  checkLimit(doc, "keys", doc.keys += t.count, "max_keys", doc.options->limits.max_keys);
+  if (interp == "CUBICSPLINE") return bakeCubic(doc, t.values, o.values, k);
+  Curve c{t.values, o.values, k, interp == "STEP" ? Interpolation::step : Interpolation::linear};
+  return c;
+}
+
+template <class T>
+Track<T> toTrack(const Curve& c) {
+  Track<T> tr;
+  tr.times = c.times;
+  tr.interpolation = c.interpolation;
+  tr.values.resize(c.times.size());
+  for (std::size_t i = 0; i < c.times.size(); ++i)
+    for (int j = 0; j < c.k; ++j) tr.values[i][j] = c.values[i * static_cast<std::size_t>(c.k) + static_cast<std::size_t>(j)];
+  return tr;
+}
+
+Track<quat> rotationTrack(const Doc& doc, const Curve& c, const Ptr& at) {
+  Track<quat> tr;
+  tr.times = c.times;
+  tr.interpolation = c.interpolation;
+  for (std::size_t i = 0; i < c.times.size(); ++i) {
+    const float* v = &c.values[i * 4];
+    quat q(v[3], v[0], v[1], v[2]);
+    if (glm::length(q) < 1e-6f) fail(doc, at, "rotation key " + std::to_string(i) + " is a zero quaternion");
+    q = glm::normalize(q);
+    if (!tr.values.empty() && glm::dot(tr.values.back(), q) < 0.0f) q = -q;
+    tr.values.push_back(q);
+  }
+  return tr;
+}
+
+void addWeights(Doc& doc, ClipData& clip, const Curve& c, std::size_t node, const Ptr& at) {
+  const std::vector<std::int32_t>& ch = doc.node_morph_channels[node];
+  if (ch.empty()) {
+    doc.warn(at.s + ": weights of node " + std::to_string(node) + ", which shows no morph targets, are ignored");
+    return;
+  }
+  for (std::size_t t = 0; t < ch.size(); ++t) {
+    WeightTrack w;
+    w.channel = ch[t];
+    w.name = doc.asset->morph_channels[static_cast<std::size_t>(ch[t])].name;
+    w.weights.times = c.times;
+    w.weights.interpolation = c.interpolation;
+    for (std::size_t i = 0; i < c.times.size(); ++i) w.weights.values.push_back(c.values[i * static_cast<std::size_t>(c.k) + t]);
+    clip.weight_tracks.push_back(std::move(w));
+  }
+}
+
+void readChannel(Doc& doc, const json& anim, const Ptr& ap, std::size_t ci, ClipData& clip, std::map<std::size_t, std::size_t>& tracks) {
+  const json& channel = (*member(doc, anim, ap, "channels"))[ci];
+  const Ptr cp = ap / "channels" / ci;
+  const json* samplers = member(doc, anim, ap, "samplers");
+  if (!samplers || !samplers->is_array()) fail(doc, ap / "samplers", "is missing or not an array");
+  const auto si = static_cast<std::size_t>(indexOf(doc, channel, cp, "sampler", samplers->size(), "sampler"));
+  const json* target = member(doc, channel, cp, "target");
+  if (!target) fail(doc, cp / "target", "is missing");
+  const std::int64_t node = indexOf(doc, *target, cp / "target", "node", topArray(doc, "nodes").size(), "node", false);
+  const std::string path = stringOf(doc, *target, cp / "target", "path");
+  if (node < 0) return;  // the spec allows a channel without a node (an extension targets something else)
+  const auto n = static_cast<std::size_t>(node);
+  const Ptr sp = ap / "samplers" / si;
+  if (path == "weights") {
+    const std::size_t k = doc.node_morph_channels[n].size();
+    if (k == 0) return addWeights(doc, clip, {}, n, cp);
+    return addWeights(doc, clip, readSampler(doc, (*samplers)[si], sp, static_cast<int>(k)), n, cp);
+  }
+  if (path != "translation" && path != "rotation" && path != "scale") {
+    doc.warn(cp.s + ": target path '" + path + "' is not supported; the channel is ignored");
+    return;
+  }
+  auto [it, fresh] = tracks.emplace(n, clip.tracks.size());
+  if (fresh) {
+    JointTrack jt;
+    jt.node = doc.node_to_skeleton[n];
+    jt.name = doc.asset->skeleton.names[static_cast<std::size_t>(jt.node)];
+    clip.tracks.push_back(std::move(jt));
+  }
+  JointTrack& jt = clip.tracks[it->second];
+  const Curve c = readSampler(doc, (*samplers)[si], sp, path == "rotation" ? 4 : 3);
+  if (path == "translation") jt.translation = toTrack<vec3>(c);
+  else if (path == "scale") jt.scale = toTrack<vec3>(c);
+  else jt.rotation = rotationTrack(doc, c, sp / "output");
+}
+
+template <class T>
+void span(const Track<T>& t, float& lo, float& hi) {
+  if (t.empty()) return;
+  lo = std::min(lo, t.times.front());
+  hi = std::max(hi, t.times.back());
+}
+
+void clipSpan(ClipData& clip) {
+  float lo = INFINITY, hi = -INFINITY;
+  for (const JointTrack& t : clip.tracks) span(t.translation, lo, hi), span(t.rotation, lo, hi), span(t.scale, lo, hi);
+  for (const WeightTrack& w : clip.weight_tracks) span(w.weights, lo, hi);
+  clip.start = std::isfinite(lo) ? lo : 0.0f;
+  clip.end = std::isfinite(hi) ? hi : 0.0f;
+}
+
+}  // namespace
+
+void readAnimations(Doc& doc) {
+  const json& anims = topArray(doc, "animations");
+  checkLimit(doc, "clips", anims.size(), "max_clips", doc.options->limits.max_clips);
+  std::unordered_set<std::string> names;
+  for (std::size_t a = 0; a < anims.size(); ++a) {
+    const Ptr ap = Ptr{} / "animations" / a;
+    ClipData clip;
+    clip.name = stringOf(doc, anims[a], ap, "name");
+    if (clip.name.empty()) clip.name = "animation" + std::to_string(a);
+    if (!names.insert(clip.name).second) names.insert(clip.name += "_" + std::to_string(a));
+    const json* channels = member(doc, anims[a], ap, "channels");
+    if (!channels || !channels->is_array()) fail(doc, ap / "channels", "is missing or not an array");
+    std::map<std::size_t, std::size_t> tracks;
+    for (std::size_t c = 0; c < channels->size(); ++c) {
+      readChannel(doc, anims[a], ap, c, clip, tracks);
+      checkDeadline(doc);
+    }
+    clipSpan(clip);
+    doc.asset->clips.push_back(std::move(clip));
+  }
+}
+
+}  // namespace ossa::gltf

@@ -1,0 +1,284 @@
+// The file: .glb container chunks, the JSON text (nesting checked before
+// parsing), asset.version, extensions, and buffers (data URIs, files beside
+// the model, the GLB BIN chunk).
+#include <algorithm>
+#include <array>
+#include <cctype>
+#include <cstring>
+#include <fstream>
+#include <system_error>
+
+#include "gltf_internal.hpp"
+
+namespace ossa::gltf {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
+constexpr std::uint32_t kChunkJson = 0x4E4F534A;
+constexpr std::uint32_t kChunkBin = 0x004E4942;
+constexpr int kMaxNesting = 64;  // deeper JSON is refused before the parser sees it
+
+std::string readFile(const Doc& doc) {
+  std::ifstream in(doc.file, std::ios::binary);
+  if (!in) fail(doc, {}, "cannot open the file", Errc::io);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) fail(doc, {}, "cannot read the file", Errc::io);
+  return bytes;
+}
+
+std::uint32_t u32At(std::string_view s, std::size_t at) {
+  std::uint32_t v = 0;
+  std::memcpy(&v, s.data() + at, 4);
+  return v;
+}
+
+/// Splits a .glb into its JSON text and BIN chunk, checking every length.
+std::string_view splitGlb(Doc& doc, std::string_view file) {
+  if (file.size() < 20) fail(doc, {}, "the .glb header is truncated (" + std::to_string(file.size()) + " bytes)", Errc::parse);
+  if (u32At(file, 4) != 2) fail(doc, {}, "glb container version " + std::to_string(u32At(file, 4)) + " is not 2", Errc::unsupported);
+  const std::uint64_t length = u32At(file, 8);
+  if (length > file.size())
+    fail(doc, {}, "the .glb length field (" + std::to_string(length) + ") is past the end of the file (" +
+                      std::to_string(file.size()) + " bytes)", Errc::parse);
+  std::string_view json_text;
+  std::size_t at = 12;
+  for (int chunk = 0; at + 8 <= length; ++chunk) {
+    const std::uint64_t size = u32At(file, at), type = u32At(file, at + 4);
+    if (at + 8 + size > length)
+      fail(doc, {}, "glb chunk " + std::to_string(chunk) + " (" + std::to_string(size) + " bytes) runs past the end of the file",
+           Errc::parse);
+    const std::string_view body = file.substr(at + 8, size);
+    if (chunk == 0 && type != kChunkJson) fail(doc, {}, "the first glb chunk is not JSON", Errc::parse);
+    if (chunk == 0) json_text = body;
+    if (chunk == 1 && type == kChunkBin) {
+      doc.glb_bin.assign(body.begin(), body.end());
+      doc.has_glb_bin = true;
+    }
+    at += 8 + ((size + 3) & ~std::uint64_t{3});
+  }
+  if (json_text.data() == nullptr) fail(doc, {}, "the .glb has no JSON chunk", Errc::parse);
+  return json_text;
+}
+
+/// Refuses JSON nested deeper than kMaxNesting (a nesting bomb) without recursion.
+void checkNesting(const Doc& doc, std::string_view text) {
+  int depth = 0;
+  bool in_string = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') ++i;
+      else if (c == '"') in_string = false;
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxNesting)
+        fail(doc, {}, "JSON is nested deeper than " + std::to_string(kMaxNesting) + " levels (at byte " + std::to_string(i) + ")",
+             Errc::parse);
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+}
+
+void parseJson(Doc& doc, std::string_view text) {
+  checkNesting(doc, text);
+  try {
+    doc.root = json::parse(text.begin(), text.end());
+  } catch (const json::parse_error& e) {
+    Error err = makeError(Errc::parse, std::string("invalid JSON: ") + e.what());
+    err.file = doc.file.string();
+    const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
+    err.line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
+    throw Fail{std::move(err)};
+  }
+  if (!doc.root.is_object()) fail(doc, {}, "the document is not a JSON object", Errc::parse);
+}
+
+constexpr std::array<std::string_view, 1> kSupportedRequired = {"KHR_mesh_quantization"};
+
+void checkExtensions(Doc& doc) {
+  const json* req = member(doc, doc.root, {}, "extensionsRequired");
+  if (req && !req->is_array()) fail(doc, Ptr{} / "extensionsRequired", "is not an array");
+  for (std::size_t i = 0; req && i < req->size(); ++i) {
+    const json& e = (*req)[i];
+    if (!e.is_string()) fail(doc, Ptr{} / "extensionsRequired" / i, "is not a string");
+    const std::string name = e.get<std::string>();
+    if (std::find(kSupportedRequired.begin(), kSupportedRequired.end(), name) == kSupportedRequired.end())
+      fail(doc, Ptr{} / "extensionsRequired" / i, "required extension " + name + " is not supported", Errc::unsupported);
+  }
+  const json* used = member(doc, doc.root, {}, "extensionsUsed");
+  for (std::size_t i = 0; used && used->is_array() && i < used->size(); ++i) {
+    if (!(*used)[i].is_string()) continue;
+    const std::string name = (*used)[i].get<std::string>();
+    if (name == "KHR_texture_transform" || name.starts_with("KHR_materials_"))
+      doc.warn("extension " + name + " is not supported; it is ignored");
+  }
+}
+
+void checkVersion(Doc& doc) {
+  const json* asset = member(doc, doc.root, {}, "asset");
+  if (!asset) fail(doc, Ptr{} / "asset", "is missing (not a glTF 2.0 file)");
+  const std::string version = stringOf(doc, *asset, Ptr{} / "asset", "version");
+  if (version.empty()) fail(doc, Ptr{} / "asset" / "version", "is missing");
+  const std::string min = stringOf(doc, *asset, Ptr{} / "asset", "minVersion", "2.0");
+  if (!version.starts_with("2.") || !min.starts_with("2."))
+    fail(doc, Ptr{} / "asset" / "version", "glTF version " + version + " is not supported (2.x is)", Errc::unsupported);
+  doc.asset->up_axis = "Y_UP";
+  doc.asset->unit_meter = 1.0f;
+}
+
+}  // namespace
+
+void readDocument(Doc& doc) {
+  const std::string bytes = readFile(doc);
+  std::string_view text = bytes;
+  if (bytes.size() >= 4 && u32At(bytes, 0) == kGlbMagic) text = splitGlb(doc, bytes);
+  parseJson(doc, text);
+  checkVersion(doc);
+  checkExtensions(doc);
+}
+
+std::vector<std::uint8_t> decodeBase64(const Doc& doc, const Ptr& at, std::string_view text) {
+  std::vector<std::uint8_t> out;
+  out.reserve(text.size() / 4 * 3);
+  std::uint32_t acc = 0;
+  int bits = 0;
+  for (char c : text) {
+    int v;
+    if (c >= 'A' && c <= 'Z') v = c - 'A';
+    else if (c >= 'a' && c <= 'z') v = c - 'a' + 26;
+    else if (c >= '0' && c <= '9') v = c - '0' + 52;
+    else if (c == '+' || c == '-') v = 62;
+    else if (c == '/' || c == '_') v = 63;
+    else if (c == '=') break;
+    else fail(doc, at, "the data URI has a character that is not base64", Errc::parse);
+    acc = (acc << 6) | static_cast<std::uint32_t>(v);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out.push_back(static_cast<std::uint8_t>(acc >> bits));
+    }
+  }
+  return out;
+}
+
+bool splitDataUri(std::string_view uri, std::string& mime, std::string_view& payload, bool& base64) {
+  if (!uri.starts_with("data:")) return false;
+  const std::size_t comma = uri.find(',');
+  const std::string_view head = uri.substr(5, comma == std::string_view::npos ? uri.size() - 5 : comma - 5);
+  base64 = head.ends_with(";base64");
+  mime = std::string(head.substr(0, head.find(';')));
+  payload = comma == std::string_view::npos ? std::string_view() : uri.substr(comma + 1);
+  return true;
+}
+
+namespace {
+
+std::string percentDecode(std::string_view s) {
+  std::string out;
+  auto hex = [](char c) -> int {
+    if (c >= '0' && c <= '9') return c - '0';
+    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
+  };
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
+      out += static_cast<char>(hex(s[i + 1]) * 16 + hex(s[i + 2]));
+      i += 2;
+    } else {
+      out += s[i];
+    }
+  }
+  return out;
+}
+
+bool realPathInside(const fs::path& dir, const fs::path& path) {
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(dir, ec);
+  if (ec) return false;
+  const fs::path real = fs::weakly_canonical(path, ec);
+  if (ec) return false;
+  const fs::path rel = real.lexically_relative(root);
+  return !rel.empty() && *rel.begin() != ".." && !rel.is_absolute();
+}
+
+}  // namespace
+
+ResolvedUri resolveUri(const Doc& doc, const std::string& uri) {
+  ResolvedUri r;
+  std::string u = percentDecode(uri);
+  if (u.starts_with("file://")) u = u.substr(7);
+  std::replace(u.begin(), u.end(), '\\', '/');
+  const bool scheme = u.find("://") != std::string::npos;
+  const bool absolute = scheme || (!u.empty() && u[0] == '/') ||
+                        (u.size() >= 2 && std::isalpha(static_cast<unsigned char>(u[0])) && u[1] == ':');
+  const fs::path rel = fs::path(u).lexically_normal();
+  const bool climbs = !absolute && !rel.empty() && *rel.begin() == "..";
+  r.path = absolute ? rel : (doc.dir() / rel).lexically_normal();
+  if (doc.options->allow_outside_paths && !scheme) return r;
+  if (absolute || climbs) {
+    r.refused = true;
+    r.why = absolute ? "is absolute" : "leaves the model's folder";
+  } else {
+    std::error_code ec;
+    if (fs::exists(r.path, ec) && !realPathInside(doc.dir(), r.path)) {
+      r.refused = true;
+      r.why = "leads out of the model's folder through a symbolic link";
+    }
+  }
+  return r;
+}
+
+namespace {
+
+std::vector<std::uint8_t> readUriBytes(const Doc& doc, const Ptr& at, const std::string& uri) {
+  std::string mime;
+  std::string_view payload;
+  bool base64 = false;
+  if (splitDataUri(uri, mime, payload, base64)) {
+    if (!base64) fail(doc, at, "a data URI that is not base64 is not supported", Errc::unsupported);
+    return decodeBase64(doc, at, payload);
+  }
+  const ResolvedUri r = resolveUri(doc, uri);
+  if (r.refused) fail(doc, at, "buffer URI '" + uri + "' " + r.why + " (allow_outside_paths is off)", Errc::invalid_data);
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(r.path, ec);
+  if (ec) fail(doc, at, "cannot read buffer file '" + r.path.string() + "'", Errc::io);
+  checkLimit(doc, "buffer file bytes", size, "max_file_bytes", doc.options->limits.max_file_bytes);
+  std::ifstream in(r.path, std::ios::binary);
+  std::vector<std::uint8_t> bytes(size);
+  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
+    fail(doc, at, "cannot read buffer file '" + r.path.string() + "'", Errc::io);
+  return bytes;
+}
+
+}  // namespace
+
+void loadBuffers(Doc& doc) {
+  const json& buffers = topArray(doc, "buffers");
+  for (std::size_t i = 0; i < buffers.size(); ++i) {
+    const Ptr at = Ptr{} / "buffers" / i;
+    Buffer b;
+    b.byte_length = uintOf(doc, buffers[i], at, "byteLength", 0);
+    if (!member(doc, buffers[i], at, "byteLength")) fail(doc, at / "byteLength", "is missing");
+    const json* uri = member(doc, buffers[i], at, "uri");
+    if (uri) {
+      if (!uri->is_string()) fail(doc, at / "uri", "is not a string");
+      b.bytes = readUriBytes(doc, at / "uri", uri->get<std::string>());
+    } else if (i == 0 && doc.has_glb_bin) {
+      b.bytes = std::move(doc.glb_bin);
+    } else {
+      fail(doc, at, "has no uri and there is no .glb BIN chunk for it");
+    }
+    if (b.bytes.size() < b.byte_length)
+      fail(doc, at / "byteLength", "byteLength " + std::to_string(b.byte_length) + " is past the end of the data (" +
+                                       std::to_string(b.bytes.size()) + " bytes)");
+    doc.buffers.push_back(std::move(b));
+    checkDeadline(doc);
+  }
+}
+
+}  // namespace ossa::gltf

@@ -1,0 +1,162 @@
+#pragma once
+// Internal pieces of the glTF importer, shared by its modules. Nothing here is
+// public: the plugin's only public surface is gltf_importer.hpp.
+//
+// Every function takes the per-import Doc explicitly; the importer keeps no
+// state between imports. Helpers report bad input by throwing Fail (an Error
+// with a JSON pointer); import() catches it at its boundary, so nothing ever
+// leaves the plugin as an exception.
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "ossa/assets/importer.hpp"
+#include "ossa/assets/model_asset.hpp"
+#include "ossa/core/math.hpp"
+#include "ossa/core/result.hpp"
+
+namespace ossa::gltf {
+
+using json = nlohmann::json;
+
+/// An import error on its way to import()'s boundary.
+struct Fail {
+  Error error;
+};
+
+/// A JSON pointer, built as the walker descends: Ptr("/meshes") / 0 / "primitives".
+struct Ptr {
+  std::string s;
+  Ptr operator/(std::string_view key) const { return {s + "/" + std::string(key)}; }
+  Ptr operator/(std::size_t index) const { return {s + "/" + std::to_string(index)}; }
+  const char* c_str() const { return s.empty() ? "/" : s.c_str(); }
+};
+
+/// One decoded buffer (its bytes, at least byteLength of them).
+struct Buffer {
+  std::vector<std::uint8_t> bytes;
+  std::uint64_t byte_length = 0;
+};
+
+/// Per-import state.
+struct Doc {
+  std::filesystem::path file;
+  const ImportOptions* options = nullptr;
+  Deadline deadline;
+  json root;
+  std::vector<std::uint8_t> glb_bin;  ///< the .glb BIN chunk (empty for .gltf)
+  bool has_glb_bin = false;
+  std::vector<Buffer> buffers;
+  ModelAsset* asset = nullptr;
+  std::vector<std::int32_t> node_to_skeleton;  ///< glTF node -> SkeletonData index
+  std::vector<std::vector<std::int32_t>> node_morph_channels;  ///< glTF node -> its morph channels
+  std::uint64_t vertices = 0, triangles = 0, keys = 0;  ///< running totals, for the limits
+
+  void warn(std::string message) { asset->warnings.push_back(std::move(message)); }
+  std::filesystem::path dir() const { return file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path(); }
+};
+
+/// Throws Fail at `where` with `message`.
+[[noreturn]] void fail(const Doc& doc, const Ptr& where, std::string message, Errc code = Errc::invalid_data);
+/// Throws the import-time error when the deadline has passed.
+void checkDeadline(const Doc& doc);
+/// Throws the limit error when `count` passes `limit` (0: no limit).
+void checkLimit(const Doc& doc, std::string_view what, std::uint64_t count, std::string_view name, std::uint64_t limit);
+
+// ---- JSON access (json_access.cpp): typed reads that fail with the pointer ----
+/// The top-level array `key` ("meshes"), or an empty array when absent.
+const json& topArray(const Doc& doc, const char* key);
+/// obj[key] when present, else nullptr; fails when obj is not an object.
+const json* member(const Doc& doc, const json& obj, const Ptr& at, const char* key);
+/// An index member in [0, count): fails when missing (required), not an integer or out of range.
+std::int64_t indexOf(const Doc& doc, const json& obj, const Ptr& at, const char* key, std::size_t count,
+                     std::string_view what, bool required = true);
+/// A non-negative integer member, or `def` when absent.
+std::uint64_t uintOf(const Doc& doc, const json& obj, const Ptr& at, const char* key, std::uint64_t def);
+/// A finite number member, or `def` when absent.
+double numberOf(const Doc& doc, const json& obj, const Ptr& at, const char* key, double def);
+/// A string member, or `def` when absent.
+std::string stringOf(const Doc& doc, const json& obj, const Ptr& at, const char* key, std::string def = {});
+/// A boolean member, or `def` when absent.
+bool boolOf(const Doc& doc, const json& obj, const Ptr& at, const char* key, bool def);
+/// A fixed-size array of finite numbers, or `def` when absent.
+std::vector<double> numbersOf(const Doc& doc, const json& obj, const Ptr& at, const char* key,
+                              std::vector<double> def, std::size_t size);
+
+// ---- document.cpp: the file, .glb chunks, JSON, version, extensions, buffers ----
+/// Reads the file into doc.root (and doc.glb_bin), checks asset.version and the extensions.
+void readDocument(Doc& doc);
+/// Loads every buffers[] entry (data URI, file beside the model, or the GLB chunk).
+void loadBuffers(Doc& doc);
+/// Decodes base64 (the payload of a data URI); fails on a bad character.
+std::vector<std::uint8_t> decodeBase64(const Doc& doc, const Ptr& at, std::string_view text);
+/// A URI resolved against the model's folder; `refused` (with `why`) when it is
+/// absolute or leaves the folder and options.allow_outside_paths is off.
+struct ResolvedUri {
+  std::filesystem::path path;
+  bool refused = false;
+  std::string why;
+};
+ResolvedUri resolveUri(const Doc& doc, const std::string& uri);
+/// True when `uri` is a data: URI; then `mime` and `payload` are set (base64 only).
+bool splitDataUri(std::string_view uri, std::string& mime, std::string_view& payload, bool& base64);
+
+// ---- accessors.cpp: bufferViews and accessors, bounds checked before reads ----
+/// An accessor read as floats (normalized integers mapped per the spec), `components` per element.
+struct FloatData {
+  std::vector<float> values;
+  std::size_t count = 0;
+  int components = 0;
+};
+/// Reads accessor `index`, referenced from `at`. `types` lists the accepted
+/// types ("VEC3"); `allow_int` permits non-float component types.
+FloatData readFloats(const Doc& doc, std::size_t index, const Ptr& at, std::initializer_list<std::string_view> types,
+                     bool allow_int = true);
+/// Reads an unsigned-integer accessor (indices, joints), `components` per element.
+struct UintData {
+  std::vector<std::uint32_t> values;
+  std::size_t count = 0;
+  int components = 0;
+};
+UintData readUints(const Doc& doc, std::size_t index, const Ptr& at, std::initializer_list<std::string_view> types);
+/// The `count` of accessor `index` (validated).
+std::size_t accessorCount(const Doc& doc, std::size_t index, const Ptr& at);
+
+// ---- scene.cpp / skins.cpp ----
+/// Fills asset.skeleton with every node, parent before child; fails on cycles
+/// and on a node with two parents.
+void readNodes(Doc& doc);
+/// The nodes of the scene that is shown (scene, else scenes[0], else every root), with a mesh.
+std::vector<std::size_t> sceneMeshNodes(const Doc& doc);
+/// Builds the SkinData of skin `index` (joints, inverse binds) and marks its joints.
+SkinData readSkin(Doc& doc, std::size_t index, const Ptr& at);
+
+// ---- meshes.cpp / morph.cpp ----
+/// One MeshData per primitive of every mesh instance of the scene.
+void readMeshes(Doc& doc);
+/// Reads the morph targets of a primitive into `mesh` (channels already made).
+void readMorphTargets(const Doc& doc, const json& prim, const Ptr& at, const std::vector<std::int32_t>& channels,
+                      MeshData& mesh);
+
+// ---- animation.cpp ----
+/// One ClipData per animations[] entry.
+void readAnimations(Doc& doc);
+
+// ---- materials.cpp / images.cpp ----
+/// Fills asset.images (decoded through Ossa's codecs) and asset.materials.
+void readMaterials(Doc& doc);
+void readImages(Doc& doc);
+
+// ---- mesh_build.cpp: the one place that uses the shared mesh-building layer ----
+/// Packs per-vertex (joint, weight) lists into the 4-slot format; warns once per mesh.
+void packInfluences(Doc& doc, MeshData& mesh, const std::vector<std::vector<std::pair<std::uint32_t, float>>>& influences);
+/// Binds a static mesh rigidly to skeleton node `node`.
+void bindRigid(MeshData& mesh, std::int32_t node);
+/// Area-weighted smooth normals for a mesh without them.
+void smoothNormals(MeshData& mesh);
+
+}  // namespace ossa::gltf
