@@ -5,6 +5,7 @@
 #include "app.hpp"
 #include "ossa/gpu/gpu_testing.hpp"
 #include "ossa/collada/collada_importer.hpp"
+#include "ossa/gltf/gltf_importer.hpp"
 
 namespace ossa::app {
 
@@ -51,6 +52,7 @@ ImportOptions TextureArgs::importOptions() const {
 ImporterRegistry makeRegistry() {
   ImporterRegistry r;
   r.add(makeColladaImporter());
+  r.add(makeGltfImporter());
   return r;
 }
 

@@ -1,4 +1,4 @@
-// ossa — view, render, inspect and pose skinned COLLADA characters.
+// ossa — view, render, inspect and pose skinned COLLADA and glTF characters.
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
@@ -56,7 +56,7 @@ int main(int argc, char** argv) {
   ossa::keepFrameMemoryInHeap();  // lavapipe's per-frame scratch buffers (docs/performance.md)
   // The program, not the library, reads the environment: where the image codec module is.
   if (const char* module = std::getenv("OSSA_IMAGE_MODULE"); module && *module) ossa::setImageCodecModule(module);  // lavapipe's per-frame scratch buffers (docs/performance.md)
-  CLI::App app{"Ossa: a Vulkan renderer for skinned, animated COLLADA characters.", "ossa"};
+  CLI::App app{"Ossa: a Vulkan renderer for skinned, animated COLLADA and glTF characters.", "ossa"};
   // The version line, then which image codec module this program loads (and from where).
   app.set_version_flag("--version", [] {
     auto codec = ossa::imageCodecInfo();
@@ -68,7 +68,7 @@ int main(int argc, char** argv) {
 
   ViewArgs view;
   auto* v = app.add_subcommand("view", "Open a window with an orbit camera and playback controls (H for keys)");
-  v->add_option("models", view.models, "COLLADA files (several are laid out on a grid)")->required()->check(CLI::ExistingPath);
+  v->add_option("models", view.models, "COLLADA or glTF files (several are laid out on a grid)")->required()->check(CLI::ExistingPath);
   v->add_option("--clip", view.clip, "Clip to play first (default: the first clip)");
   v->add_option("--clips", view.clip_files, "More files whose clips bind to the model by joint name")->check(CLI::ExistingFile);
   v->add_option("--present-mode", view.present_mode, "fifo (vsync, default), mailbox or immediate")
@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
 
   RenderArgs render;
   auto* r = app.add_subcommand("render", "Render PNG frames headless (offscreen on any Vulkan device)");
-  r->add_option("model", render.model, "COLLADA file")->required()->check(CLI::ExistingPath);
+  r->add_option("model", render.model, "COLLADA (.dae) or glTF (.gltf, .glb) file")->required()->check(CLI::ExistingPath);
   auto* out_opt = r->add_option("--out", render.out, "Output folder (created if missing)");
   r->add_option("--thumbnail", render.thumbnail,
                 "Write one framed frame of the first clip, mid-clip, to this PNG and print a JSON line (default --size 256x256)")
@@ -116,14 +116,14 @@ int main(int argc, char** argv) {
   std::string inspect_path;
   bool inspect_json = false;
   auto* i = app.add_subcommand("inspect", "Print what the importer read: counts, joints, clips, materials, warnings");
-  i->add_option("model", inspect_path, "COLLADA file")->required();
+  i->add_option("model", inspect_path, "COLLADA (.dae) or glTF (.gltf, .glb) file")->required();
   i->add_flag("--json", inspect_json, "JSON output (schema in docs/cli.md)");
   TextureArgs inspect_textures;
   addTextureOptions(i, inspect_textures);
 
   PoseArgs pose;
   auto* p = app.add_subcommand("pose", "Write skinned vertex positions at a time as JSON (CPU or GPU skinning)");
-  p->add_option("model", pose.model, "COLLADA file")->required();
+  p->add_option("model", pose.model, "COLLADA (.dae) or glTF (.gltf, .glb) file")->required();
   p->add_option("--time", pose.time, "Document time in seconds")->required();
   p->add_option("--clip", pose.clip, "Clip (default: the first)");
   p->add_option("--clips", pose.clip_files, "More files whose clips bind by joint name")->check(CLI::ExistingFile);

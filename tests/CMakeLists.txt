@@ -28,9 +28,10 @@ ossa_test_suite(assets PNG::PNG)
 ossa_test_suite(collada Ossa::collada)
 # parse_numbers_test.cpp tests the importer's number parsers directly (no XML in them).
 target_include_directories(test_collada PRIVATE ${PROJECT_SOURCE_DIR}/importers/collada/src)
+ossa_test_suite(gltf Ossa::gltf nlohmann_json::nlohmann_json)
 ossa_test_suite(render Ossa::collada)
 if(OSSA_BUILD_APP)
-  ossa_test_suite(cli Ossa::collada PNG::PNG)
+  ossa_test_suite(cli Ossa::collada Ossa::gltf PNG::PNG)
   if(TARGET test_cli)
     add_dependencies(test_cli ossa)
     # Window tests: each runs on its own X server (support/x-session.sh); one
@@ -101,4 +102,10 @@ endif()
 if(TARGET test_anim)
   target_sources(test_anim PRIVATE ${PROJECT_SOURCE_DIR}/bench/baseline_anim.cpp)
   target_include_directories(test_anim PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+endif()
+
+# The glTF plugin as a loadable module (tests/gltf/corpus_smoke_test.cpp).
+if(TARGET test_gltf AND TARGET ossa_gltf_plugin)
+  add_dependencies(test_gltf ossa_gltf_plugin)
+  target_compile_definitions(test_gltf PRIVATE OSSA_GLTF_PLUGIN="$<TARGET_FILE:ossa_gltf_plugin>")
 endif()

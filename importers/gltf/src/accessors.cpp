@@ -71,8 +71,9 @@ View locate(const Doc& doc, std::size_t view_index, std::uint64_t offset, const 
   if (stride < l.element_bytes)
     fail(doc, vp / "byteStride", "byteStride " + std::to_string(stride) + " is smaller than an element of accessor " +
                                      std::to_string(acc_index) + " (" + std::to_string(l.element_bytes) + " bytes)");
-  const std::uint64_t need = offset + (l.count == 0 ? 0 : (l.count - 1) * stride + l.element_bytes);
-  if (offset > vl || need > vl || (l.count > 0 && (l.count - 1) > (UINT64_MAX - offset) / stride))
+  const bool overflows = l.count > 0 && (l.count - 1) > (UINT64_MAX - offset - l.element_bytes) / stride;
+  const std::uint64_t need = overflows ? UINT64_MAX : offset + (l.count == 0 ? 0 : (l.count - 1) * stride + l.element_bytes);
+  if (offset > vl || need > vl)
     fail(doc, at, "accessor " + std::to_string(acc_index) + " reads past the end of bufferView " + std::to_string(view_index));
   return {doc.buffers[buffer].bytes.data() + vo + offset, static_cast<std::size_t>(stride)};
 }
@@ -109,27 +110,20 @@ Layout layoutOf(const Doc& doc, const json& a, const Ptr& ap, std::initializer_l
   return l;
 }
 
-/// Calls out(i, c, value) for every component, dense data first, then the sparse substitutions.
-template <class Out>
-void walk(const Doc& doc, std::size_t index, const Ptr& at, const Layout& l, Out&& out) {
-  const json& a = topArray(doc, "accessors")[index];
-  const Ptr ap = Ptr{} / "accessors" / index;
-  const std::int64_t view = indexOf(doc, a, ap, "bufferView", topArray(doc, "bufferViews").size(), "bufferView", false);
-  constexpr std::size_t kMaxZeroCount = 1u << 26;  // an accessor without data cannot ask for more than this
-  if (view < 0 && l.count > kMaxZeroCount) fail(doc, ap / "count", "count " + std::to_string(l.count) + " is too large");
-  if (view >= 0) {
-    const View v = locate(doc, static_cast<std::size_t>(view), uintOf(doc, a, ap, "byteOffset", 0), l, index, at, true);
-    for (std::size_t i = 0; i < l.count; ++i)
-      for (int c = 0; c < l.components; ++c)
-        out(i, c, readComponent(v.data + i * v.stride + byteOfComponent(l, c), l.ctype, l.normalized));
-  }
-  const json* sparse = member(doc, a, ap, "sparse");
-  if (!sparse) return;
-  const Ptr sp = ap / "sparse";
-  const std::uint64_t n = uintOf(doc, *sparse, sp, "count", 0);
+/// Where an accessor's dense and sparse bytes lie, every bound checked before anything is allocated.
+struct Plan {
+  View dense;                     ///< data null: zeros
+  View sparse_indices, sparse_values;
+  Layout sparse_index_layout;
+  std::size_t sparse_count = 0;
+  Ptr sparse_at;
+};
+
+Plan planSparse(const Doc& doc, const json& sparse, const Ptr& sp, const Layout& l, std::size_t index, Plan plan) {
+  const std::uint64_t n = uintOf(doc, sparse, sp, "count", 0);
   if (n == 0 || n > l.count) fail(doc, sp / "count", "sparse count " + std::to_string(n) + " is not in 1.." + std::to_string(l.count));
-  const json* idx = member(doc, *sparse, sp, "indices");
-  const json* val = member(doc, *sparse, sp, "values");
+  const json* idx = member(doc, sparse, sp, "indices");
+  const json* val = member(doc, sparse, sp, "values");
   if (!idx || !val) fail(doc, sp, "sparse needs indices and values");
   const std::size_t nviews = topArray(doc, "bufferViews").size();
   Layout il{static_cast<int>(uintOf(doc, *idx, sp / "indices", "componentType", 0)), 0, 1, 0, 0, n, false};
@@ -139,14 +133,40 @@ void walk(const Doc& doc, std::size_t index, const Ptr& at, const Layout& l, Out
   il.element_bytes = static_cast<std::size_t>(il.csize);
   Layout vl = l;
   vl.count = n;
-  const View iv = locate(doc, static_cast<std::size_t>(indexOf(doc, *idx, sp / "indices", "bufferView", nviews, "bufferView")),
-                         uintOf(doc, *idx, sp / "indices", "byteOffset", 0), il, index, sp / "indices", false);
-  const View vv = locate(doc, static_cast<std::size_t>(indexOf(doc, *val, sp / "values", "bufferView", nviews, "bufferView")),
-                         uintOf(doc, *val, sp / "values", "byteOffset", 0), vl, index, sp / "values", false);
-  for (std::size_t k = 0; k < n; ++k) {
-    const auto i = static_cast<std::uint64_t>(readComponent(iv.data + k * iv.stride, il.ctype, false));
-    if (i >= l.count) fail(doc, sp / "indices", "sparse index " + std::to_string(i) + " is out of range (count " + std::to_string(l.count) + ")");
-    for (int c = 0; c < l.components; ++c) out(i, c, readComponent(vv.data + k * vv.stride + byteOfComponent(l, c), l.ctype, l.normalized));
+  plan.sparse_indices = locate(doc, static_cast<std::size_t>(indexOf(doc, *idx, sp / "indices", "bufferView", nviews, "bufferView")),
+                               uintOf(doc, *idx, sp / "indices", "byteOffset", 0), il, index, sp / "indices", false);
+  plan.sparse_values = locate(doc, static_cast<std::size_t>(indexOf(doc, *val, sp / "values", "bufferView", nviews, "bufferView")),
+                              uintOf(doc, *val, sp / "values", "byteOffset", 0), vl, index, sp / "values", false);
+  plan.sparse_index_layout = il;
+  plan.sparse_count = n;
+  plan.sparse_at = sp;
+  return plan;
+}
+
+Plan planAccessor(const Doc& doc, std::size_t index, const Ptr& at, const Layout& l) {
+  const json& a = topArray(doc, "accessors")[index];
+  const Ptr ap = Ptr{} / "accessors" / index;
+  const std::int64_t view = indexOf(doc, a, ap, "bufferView", topArray(doc, "bufferViews").size(), "bufferView", false);
+  constexpr std::size_t kMaxZeroCount = 1u << 26;  // an accessor without data cannot ask for more than this
+  if (view < 0 && l.count > kMaxZeroCount) fail(doc, ap / "count", "count " + std::to_string(l.count) + " is too large");
+  Plan plan;
+  if (view >= 0) plan.dense = locate(doc, static_cast<std::size_t>(view), uintOf(doc, a, ap, "byteOffset", 0), l, index, at, true);
+  const json* sparse = member(doc, a, ap, "sparse");
+  return sparse ? planSparse(doc, *sparse, ap / "sparse", l, index, plan) : plan;
+}
+
+/// Calls out(i, c, value) for every component, dense data first, then the sparse substitutions.
+template <class Out>
+void walk(const Doc& doc, const Plan& p, const Layout& l, Out&& out) {
+  if (p.dense.data)
+    for (std::size_t i = 0; i < l.count; ++i)
+      for (int c = 0; c < l.components; ++c)
+        out(i, c, readComponent(p.dense.data + i * p.dense.stride + byteOfComponent(l, c), l.ctype, l.normalized));
+  for (std::size_t k = 0; k < p.sparse_count; ++k) {
+    const auto i = static_cast<std::uint64_t>(readComponent(p.sparse_indices.data + k * p.sparse_indices.stride, p.sparse_index_layout.ctype, false));
+    if (i >= l.count) fail(doc, p.sparse_at / "indices", "sparse index " + std::to_string(i) + " is out of range (count " + std::to_string(l.count) + ")");
+    for (int c = 0; c < l.components; ++c)
+      out(i, c, readComponent(p.sparse_values.data + k * p.sparse_values.stride + byteOfComponent(l, c), l.ctype, l.normalized));
   }
 }
 
@@ -167,11 +187,12 @@ FloatData readFloats(const Doc& doc, std::size_t index, const Ptr& at, std::init
                      bool allow_int) {
   const Layout l = layoutOf(doc, accessorAt(doc, index, at), Ptr{} / "accessors" / index, types);
   if (!allow_int && l.ctype != kFloat) fail(doc, at, "accessor " + std::to_string(index) + " must hold floats");
+  const Plan plan = planAccessor(doc, index, at, l);
   FloatData d;
   d.count = l.count;
   d.components = l.components;
   d.values.assign(l.count * static_cast<std::size_t>(l.components), 0.0f);
-  walk(doc, index, at, l, [&](std::size_t i, int c, double v) { d.values[i * static_cast<std::size_t>(l.components) + static_cast<std::size_t>(c)] = static_cast<float>(v); });
+  walk(doc, plan, l, [&](std::size_t i, int c, double v) { d.values[i * static_cast<std::size_t>(l.components) + static_cast<std::size_t>(c)] = static_cast<float>(v); });
   for (std::size_t k = 0; k < d.values.size(); ++k)
     if (!std::isfinite(d.values[k]))
       fail(doc, at, "accessor " + std::to_string(index) + " element " + std::to_string(k / static_cast<std::size_t>(l.components)) + " is not a finite number");
@@ -183,11 +204,12 @@ UintData readUints(const Doc& doc, std::size_t index, const Ptr& at, std::initia
   if (l.ctype != kUByte && l.ctype != kUShort && l.ctype != kUInt)
     fail(doc, at, "accessor " + std::to_string(index) + " must hold unsigned integers");
   if (l.normalized) fail(doc, at, "accessor " + std::to_string(index) + " must not be normalized");
+  const Plan plan = planAccessor(doc, index, at, l);
   UintData d;
   d.count = l.count;
   d.components = l.components;
   d.values.assign(l.count * static_cast<std::size_t>(l.components), 0u);
-  walk(doc, index, at, l, [&](std::size_t i, int c, double v) { d.values[i * static_cast<std::size_t>(l.components) + static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(v); });
+  walk(doc, plan, l, [&](std::size_t i, int c, double v) { d.values[i * static_cast<std::size_t>(l.components) + static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(v); });
   return d;
 }
 

@@ -130,6 +130,17 @@ void checkVersion(Doc& doc) {
   doc.asset->unit_meter = 1.0f;
 }
 
+/// The top-level members' types, and the names of scenes (checked before any file is read).
+void checkTopLevel(Doc& doc) {
+  for (const char* key : {"accessors", "animations", "buffers", "bufferViews", "images", "materials", "meshes", "nodes",
+                          "samplers", "scenes", "skins", "textures", "cameras"})
+    topArray(doc, key);
+  if (const json* s = member(doc, doc.root, {}, "scene"); s && !s->is_number_unsigned())
+    fail(doc, Ptr{} / "scene", "is not the index of a scene");
+  const json& scenes = topArray(doc, "scenes");
+  for (std::size_t i = 0; i < scenes.size(); ++i) stringOf(doc, scenes[i], Ptr{} / "scenes" / i, "name");
+}
+
 }  // namespace
 
 void readDocument(Doc& doc) {
@@ -139,6 +150,7 @@ void readDocument(Doc& doc) {
   parseJson(doc, text);
   checkVersion(doc);
   checkExtensions(doc);
+  checkTopLevel(doc);
 }
 
 std::vector<std::uint8_t> decodeBase64(const Doc& doc, const Ptr& at, std::string_view text) {

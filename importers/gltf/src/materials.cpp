@@ -17,8 +17,13 @@ std::int32_t textureImage(Doc& doc, const json& obj, const Ptr& at, const char* 
   const json& textures = topArray(doc, "textures");
   const auto t = static_cast<std::size_t>(indexOf(doc, *info, ip, "index", textures.size(), "texture"));
   if (uintOf(doc, *info, ip, "texCoord", 0) != 0) doc.warn(ip.s + ": texCoord other than 0 is not supported; TEXCOORD_0 is used");
-  if (const json* ext = member(doc, *info, ip, "extensions"); ext && ext->is_object() && ext->contains("KHR_texture_transform"))
-    doc.warn(ip.s + ": KHR_texture_transform is not supported; the texture is drawn untransformed");
+  if (const json* ext = member(doc, *info, ip, "extensions")) {
+    const json* tt = member(doc, *ext, ip / "extensions", "KHR_texture_transform");
+    if (tt && !tt->is_object()) fail(doc, ip / "extensions" / "KHR_texture_transform", "is not an object");
+    if (tt) doc.warn(ip.s + ": KHR_texture_transform is not supported; the texture is drawn untransformed");
+  }
+  numberOf(doc, *info, ip, "scale", 1.0);
+  numberOf(doc, *info, ip, "strength", 1.0);
   const Ptr tp = Ptr{} / "textures" / t;
   const std::int64_t src = indexOf(doc, textures[t], tp, "source", topArray(doc, "images").size(), "image", false);
   if (src < 0) doc.warn(tp.s + ": a texture without a source (or only an extension's) is not drawn");
@@ -87,7 +92,10 @@ MaterialData readMaterial(Doc& doc, const json& mat, const Ptr& at) {
     doc.warn(at.s + ": emissiveTexture is not drawn; emissiveFactor is used alone");
   }
   for (const char* unused : {"normalTexture", "occlusionTexture"})
-    if (mat.contains(unused)) doc.warn(at.s + ": " + unused + " is not drawn");
+    if (mat.contains(unused)) {
+      textureImage(doc, mat, at, unused);
+      doc.warn(at.s + ": " + unused + " is not drawn");
+    }
   readAlpha(doc, mat, at, m);
   if (boolOf(doc, mat, at, "doubleSided", false)) doc.warn(at.s + ": doubleSided is not supported; back faces are culled like every other surface");
   warnExtensions(doc, mat, at, m);

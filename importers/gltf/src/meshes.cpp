@@ -90,8 +90,9 @@ Influences readInfluences(const Doc& doc, const json& attrs, const Ptr& at, std:
 void readAttributes(Doc& doc, const json& attrs, const Ptr& at, MeshData& m) {
   const auto pa = attribute(doc, attrs, at, "POSITION");
   if (!pa) fail(doc, at / "POSITION", "is missing");
+  checkLimit(doc, "vertices", doc.vertices + accessorCount(doc, *pa, at / "POSITION"), "max_vertices", doc.options->limits.max_vertices);
   const FloatData p = readFloats(doc, *pa, at / "POSITION", {"VEC3"});
-  checkLimit(doc, "vertices", doc.vertices += p.count, "max_vertices", doc.options->limits.max_vertices);
+  doc.vertices += p.count;
   m.positions = toVectors<vec3>(p, doc, at / "POSITION", p.count);
   if (const auto na = attribute(doc, attrs, at, "NORMAL")) {
     m.normals = toVectors<vec3>(readFloats(doc, *na, at / "NORMAL", {"VEC3"}), doc, at / "NORMAL", p.count);

@@ -1,0 +1,95 @@
+// glTF materials and images.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "gltf_builder.hpp"
+#include "ossa/assets/image_io.hpp"
+
+namespace ossa::test {
+namespace {
+
+GltfBuilder withMaterial(const json& material) {
+  GltfBuilder b;
+  b.doc["materials"] = json::array({material});
+  b.singleMesh({{"attributes", {{"POSITION", b.quad()}}}, {"material", 0}});
+  return b;
+}
+
+TEST(GltfMaterial, AlphaModesEmissionAndMetallicRoughness) {
+  auto r = importGltf(withMaterial({{"name", "m"}, {"alphaMode", "MASK"}, {"alphaCutoff", 0.3}, {"emissiveFactor", {1, 0.5, 0}},
+                                    {"pbrMetallicRoughness", {{"baseColorFactor", {0.8, 0.2, 0.2, 0.6}}, {"metallicFactor", 0}, {"roughnessFactor", 0.5}}}})
+                          .writeEmbedded());
+  ASSERT_TRUE(r) << errorOf(r);
+  const MaterialData& m = r->materials[0];
+  EXPECT_EQ(m.alpha_mode, AlphaMode::mask);
+  EXPECT_FLOAT_EQ(m.alpha_cutoff, 0.3f);
+  EXPECT_EQ(m.emission, vec3(1, 0.5f, 0));
+  EXPECT_NEAR(m.base_color.r, 0.8f, 1e-6f);  // dielectric: the base colour is the diffuse
+  EXPECT_FLOAT_EQ(m.opacity, 0.6f);
+  EXPECT_EQ(m.model, ShadingModel::blinn);
+  EXPECT_NEAR(m.specular.r, 0.02f, 1e-6f);   // F0 0.04 x (1 - roughness)
+  EXPECT_NEAR(m.shininess, 2.0f / 0.0625f - 2.0f, 1e-3f);
+  auto blend = importGltf(withMaterial({{"alphaMode", "BLEND"}}).writeEmbedded());
+  ASSERT_TRUE(blend) << errorOf(blend);
+  EXPECT_EQ(blend->materials[0].alpha_mode, AlphaMode::blend);
+  auto bad = importGltf(withMaterial({{"alphaMode", "CLIP"}}).writeEmbedded());
+  EXPECT_NE(errorOf(bad).find("/materials/0/alphaMode: alphaMode 'CLIP' is not OPAQUE, MASK or BLEND"), std::string::npos) << errorOf(bad);
+}
+
+TEST(GltfMaterial, ExtensionsWarnedRequiredOnesRefused) {
+  GltfBuilder b = withMaterial({{"extensions", {{"KHR_materials_clearcoat", json::object()}}}});
+  b.doc["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_texture_transform"};
+  auto r = importGltf(b.writeEmbedded());
+  ASSERT_TRUE(r) << errorOf(r);
+  EXPECT_TRUE(hasWarning(*r, "KHR_materials_clearcoat is not supported"));
+  EXPECT_TRUE(hasWarning(*r, "extension KHR_texture_transform is not supported"));
+  b.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
+  auto e = importGltf(b.writeEmbedded());
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().code, Errc::unsupported);
+  EXPECT_NE(errorOf(e).find("/extensionsRequired/0: required extension KHR_draco_mesh_compression is not supported"), std::string::npos);
+}
+
+std::vector<std::uint8_t> pngBytes(const std::filesystem::path& p) {
+  std::vector<std::uint8_t> rgba{255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 128};
+  EXPECT_TRUE(writePng(p, 2, 2, rgba));
+  std::ifstream in(p, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+TEST(GltfMaterial, TexturesFromFileDataUriAndBufferView) {
+  GltfBuilder b = withMaterial({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}});
+  const auto dir = gltfScratch();
+  const std::vector<std::uint8_t> png = pngBytes(dir / "tex.png");
+  const int view = b.view(png.data(), png.size());
+  b.doc["textures"] = json::array({{{"source", 0}}});
+  b.doc["images"] = json::array({{{"uri", "tex.png"}}, {{"uri", "data:image/png;base64," + base64(png)}},
+                                 {{"bufferView", view}, {"mimeType", "image/png"}}});
+  json d = b.doc;
+  d["buffers"] = json::array({{{"byteLength", b.bin.size()}, {"uri", "data:application/octet-stream;base64," + base64(b.bin)}}});
+  std::ofstream(dir / "m.gltf") << d.dump();
+  auto r = importGltf(dir / "m.gltf");
+  ASSERT_TRUE(r) << errorOf(r);
+  ASSERT_EQ(r->images.size(), 3u);
+  for (const ImageData& im : r->images) {
+    EXPECT_TRUE(im.found) << im.name;
+    ASSERT_EQ(im.rgba.size(), 16u);
+    EXPECT_EQ(im.rgba[0], 255);
+    EXPECT_EQ(im.rgba[15], 128);
+  }
+  EXPECT_EQ(r->materials[0].image, 0);
+}
+
+TEST(GltfMaterial, ImageOutsideTheFolderIsRefusedWithAWarning) {
+  GltfBuilder b = withMaterial({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}});
+  b.doc["textures"] = json::array({{{"source", 0}}});
+  b.doc["images"] = json::array({{{"uri", "../secret.png"}}});
+  auto r = importGltf(b.writeEmbedded());
+  ASSERT_TRUE(r) << errorOf(r);
+  EXPECT_FALSE(r->images[0].found);
+  EXPECT_TRUE(hasWarning(*r, "leaves the model's folder"));
+}
+
+}  // namespace
+}  // namespace ossa::test
