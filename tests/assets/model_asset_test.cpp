@@ -127,6 +127,8 @@ TEST_P(ModelAssetValidate, RejectsViolation) {
 const Violation kViolations[] = {
   {"normals size", [](ModelAsset& a) { a.meshes[0].normals.pop_back(); }, "mesh 0 'body': normals"},
   {"uvs size", [](ModelAsset& a) { a.meshes[0].uvs.pop_back(); }, "uvs"},
+  {"colors size", [](ModelAsset& a) { a.meshes[0].colors.assign(3, vec4(1.0f)); }, "colors"},
+  {"colors finite", [](ModelAsset& a) { a.meshes[0].colors.assign(4, vec4(1.0f)); a.meshes[0].colors[1].g = kInf; }, "colors[1]"},
   {"joints size", [](ModelAsset& a) { a.meshes[0].joints.pop_back(); }, "joints has"},
   {"weights size", [](ModelAsset& a) { a.meshes[0].weights.push_back(vec4(1, 0, 0, 0)); }, "weights has"},
   {"source_index size", [](ModelAsset& a) { a.meshes[0].source_index.pop_back(); }, "source_index"},

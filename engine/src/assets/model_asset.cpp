@@ -41,12 +41,14 @@ Status validateMesh(std::size_t mi, const MeshData& m, const ModelAsset& a) {
   const std::size_t n = m.positions.size();
   OSSA_TRY(checkSize(m.normals, n, false, "normals", label));
   OSSA_TRY(checkSize(m.uvs, n, true, "uvs", label));
+  OSSA_TRY(checkSize(m.colors, n, true, "colors", label));
   OSSA_TRY(checkSize(m.joints, n, false, "joints", label));
   OSSA_TRY(checkSize(m.weights, n, false, "weights", label));
   OSSA_TRY(checkSize(m.source_index, n, true, "source_index", label));
   OSSA_TRY(checkFinite(m.positions, "positions", label));
   OSSA_TRY(checkFinite(m.normals, "normals", label));
   OSSA_TRY(checkFinite(m.uvs, "uvs", label));
+  OSSA_TRY(checkFinite(m.colors, "colors", label));
   OSSA_TRY(checkFinite(m.weights, "weights", label));
   for (std::size_t i = 0; i < m.source_index.size(); ++i)
     if (m.source_index[i] >= m.source_positions)
