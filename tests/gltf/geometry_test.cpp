@@ -10,7 +10,7 @@ TEST(GltfGeometry, IndexTypesAndNonIndexed) {
   for (int ctype : {5121, 5123, 5125, 0}) {
     GltfBuilder b;
     const int pos = b.quad();
-    json prim = {{"attributes", {{"POSITION", pos}}}};
+    json prim = {{"attributes", {{"POSITION", pos}, {"NORMAL", b.floats({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3")}}}};
     if (ctype == 5121) prim["indices"] = b.accessor(std::vector<std::uint8_t>{0, 1, 2, 0, 2, 3}, ctype, "SCALAR", 6);
     if (ctype == 5123) prim["indices"] = b.accessor(std::vector<std::uint16_t>{0, 1, 2, 0, 2, 3}, ctype, "SCALAR", 6);
     if (ctype == 5125) prim["indices"] = b.accessor(std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3}, ctype, "SCALAR", 6);
@@ -21,9 +21,22 @@ TEST(GltfGeometry, IndexTypesAndNonIndexed) {
     EXPECT_EQ(r->meshes[0].vertexCount(), 4u);
     EXPECT_EQ(r->meshes[0].triangleCount(), ctype == 0 ? 1u : 2u) << ctype;  // 4 non-indexed vertices: one triangle
     EXPECT_EQ(r->meshes[0].indices[5 % r->meshes[0].indices.size()], ctype == 0 ? 2u : 3u);
-    // No NORMAL: smooth normals, +Z for this quad.
-    EXPECT_NEAR(r->meshes[0].normals[0].z, 1.0f, 1e-6f);
   }
+}
+
+TEST(GltfGeometry, NoNormalsGivesFlatNormals) {
+  GltfBuilder b;
+  // Two triangles folded 90 degrees along the x axis, sharing vertices 0 and 1.
+  b.singleMesh({{"attributes", {{"POSITION", b.floats({0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}, "VEC3")}}},
+                {"indices", b.accessor(std::vector<std::uint8_t>{0, 1, 2, 1, 0, 3}, 5121, "SCALAR", 6)}});
+  auto r = importGltf(b.writeEmbedded());
+  ASSERT_TRUE(r) << errorOf(r);
+  const MeshData& m = r->meshes[0];
+  ASSERT_EQ(m.vertexCount(), 6u);  // each corner its own vertex, as the spec asks
+  EXPECT_EQ(m.source_index, (std::vector<std::uint32_t>{0, 1, 2, 1, 0, 3}));
+  EXPECT_EQ(m.source_positions, 4u);
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(m.normals[static_cast<std::size_t>(k)].z, 1.0f, 1e-6f);
+  for (int k = 3; k < 6; ++k) EXPECT_NEAR(m.normals[static_cast<std::size_t>(k)].y, 1.0f, 1e-6f);  // (p0 - p1) x (p3 - p1)
 }
 
 TEST(GltfGeometry, StripsAndFansAreTriangulatedLinesSkipped) {
@@ -36,8 +49,9 @@ TEST(GltfGeometry, StripsAndFansAreTriangulatedLinesSkipped) {
   auto r = importGltf(b.writeEmbedded());
   ASSERT_TRUE(r) << errorOf(r);
   ASSERT_EQ(r->meshes.size(), 2u);
-  EXPECT_EQ(r->meshes[0].indices, (std::vector<std::uint32_t>{0, 1, 2, 2, 1, 3, 2, 3, 4}));
-  EXPECT_EQ(r->meshes[1].indices, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3, 0, 3, 4}));
+  // No normals: flat, each corner its own vertex; source_index gives the file's vertex per corner.
+  EXPECT_EQ(r->meshes[0].source_index, (std::vector<std::uint32_t>{0, 1, 2, 2, 1, 3, 2, 3, 4}));
+  EXPECT_EQ(r->meshes[1].source_index, (std::vector<std::uint32_t>{0, 1, 2, 0, 2, 3, 0, 3, 4}));
   EXPECT_TRUE(hasWarning(*r, "/meshes/0/primitives/2: a primitive of points or lines (mode 1) is skipped"));
   // Strip triangles keep one winding: every normal faces +Z.
   for (const vec3& n : r->meshes[0].normals) EXPECT_GT(n.z, 0.99f);
@@ -118,7 +132,8 @@ TEST(GltfGeometry, ExternalBinAndGlbGiveTheSameMesh) {
   GltfBuilder b;
   const int pos = b.quad();
   const int uv = b.floats({0, 0, 1, 0, 1, 1, 0, 1}, "VEC2");
-  b.singleMesh({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}}},
+  const int nrm = b.floats({0, 0, 1, 0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3");
+  b.singleMesh({{"attributes", {{"POSITION", pos}, {"TEXCOORD_0", uv}, {"NORMAL", nrm}}},
                 {"indices", b.accessor(std::vector<std::uint16_t>{0, 1, 2, 0, 2, 3}, 5123, "SCALAR", 6)}});
   auto a = importGltf(b.writeExternal());
   auto g = importGltf(b.writeGlb());

@@ -16,6 +16,7 @@
 
 #include "ossa/assets/importer.hpp"
 #include "ossa/assets/model_asset.hpp"
+#include "ossa/assets/skin_influences.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
 
@@ -153,10 +154,10 @@ void readImages(Doc& doc);
 
 // ---- mesh_build.cpp: the one place that uses the shared mesh-building layer ----
 /// Packs per-vertex (joint, weight) lists into the 4-slot format; warns once per mesh.
-void packInfluences(Doc& doc, MeshData& mesh, const std::vector<std::vector<std::pair<std::uint32_t, float>>>& influences);
-/// Binds a static mesh rigidly to skeleton node `node`.
-void bindRigid(MeshData& mesh, std::int32_t node);
-/// Area-weighted smooth normals for a mesh without them.
-void smoothNormals(MeshData& mesh);
+/// (vertex v takes the file vertex mesh.source_index[v] of `raw`).
+void packInfluences(Doc& doc, MeshData& mesh, const RawInfluences& raw);
+/// Flat normals for a primitive without them, as the glTF specification asks:
+/// every triangle corner becomes its own vertex (source_index keeps the file vertex).
+void flatNormals(MeshData& mesh);
 
 }  // namespace ossa::gltf

@@ -9,8 +9,6 @@
 namespace ossa::gltf {
 namespace {
 
-using Influences = std::vector<std::vector<std::pair<std::uint32_t, float>>>;
-
 std::optional<std::size_t> attribute(const Doc& doc, const json& attrs, const Ptr& at, const char* key) {
   const std::int64_t i = indexOf(doc, attrs, at, key, topArray(doc, "accessors").size(), "accessor", false);
   if (i < 0) return std::nullopt;
@@ -60,31 +58,35 @@ std::vector<V> toVectors(const FloatData& d, const Doc& doc, const Ptr& at, std:
   return out;
 }
 
-/// Every JOINTS_n/WEIGHTS_n set of a primitive, merged per vertex.
-Influences readInfluences(const Doc& doc, const json& attrs, const Ptr& at, std::size_t count, std::size_t skin_joints) {
-  Influences inf(count);
+/// Every JOINTS_n/WEIGHTS_n set of a primitive, per file vertex.
+RawInfluences readInfluences(const Doc& doc, const json& attrs, const Ptr& at, std::size_t count, std::size_t skin_joints) {
+  std::vector<UintData> joints;
+  std::vector<FloatData> weights;
   for (int set = 0;; ++set) {
     const std::string jn = "JOINTS_" + std::to_string(set), wn = "WEIGHTS_" + std::to_string(set);
     const auto ja = attribute(doc, attrs, at, jn.c_str());
     const auto wa = attribute(doc, attrs, at, wn.c_str());
     if (!ja && !wa) break;
     if (!ja || !wa) fail(doc, at / (ja ? wn : jn), "is missing (" + (ja ? jn : wn) + " is present)");
-    const UintData j = readUints(doc, *ja, at / jn, {"VEC4"});
-    const FloatData w = readFloats(doc, *wa, at / wn, {"VEC4"});
-    if (j.count != count || w.count != count) fail(doc, at / jn, "joint/weight counts differ from POSITION's " + std::to_string(count));
-    for (std::size_t v = 0; v < count; ++v)
-      for (std::size_t k = 0; k < 4; ++k) {
-        const float wt = w.values[v * 4 + k];
-        if (wt < 0.0f) fail(doc, at / wn, "vertex " + std::to_string(v) + " has a negative weight");
-        if (wt == 0.0f) continue;
-        const std::uint32_t joint = j.values[v * 4 + k];
-        if (joint >= skin_joints)
-          fail(doc, at / jn, "vertex " + std::to_string(v) + " names joint " + std::to_string(joint) + " of a skin with " +
-                                 std::to_string(skin_joints) + " joints");
-        inf[v].emplace_back(joint, wt);
-      }
+    joints.push_back(readUints(doc, *ja, at / jn, {"VEC4"}));
+    weights.push_back(readFloats(doc, *wa, at / wn, {"VEC4"}));
+    if (joints.back().count != count || weights.back().count != count)
+      fail(doc, at / jn, "joint/weight counts differ from POSITION's " + std::to_string(count));
+    for (std::size_t k = 0; k < joints.back().values.size(); ++k)
+      if (weights.back().values[k] != 0.0f && joints.back().values[k] >= skin_joints)
+        fail(doc, at / jn, "vertex " + std::to_string(k / 4) + " names joint " + std::to_string(joints.back().values[k]) +
+                               " of a skin with " + std::to_string(skin_joints) + " joints");
   }
-  return inf;
+  RawInfluences raw;
+  std::vector<RawInfluence> pairs;
+  for (std::size_t v = 0; v < count; ++v) {
+    pairs.clear();
+    for (std::size_t s = 0; s < joints.size(); ++s)
+      for (std::size_t k = 0; k < 4; ++k)
+        pairs.push_back({static_cast<std::int32_t>(joints[s].values[v * 4 + k]), weights[s].values[v * 4 + k]});
+    raw.addVertex(pairs);
+  }
+  return raw;
 }
 
 void readAttributes(Doc& doc, const json& attrs, const Ptr& at, MeshData& m) {
@@ -103,6 +105,9 @@ void readAttributes(Doc& doc, const json& attrs, const Ptr& at, MeshData& m) {
   if (const auto ca = attribute(doc, attrs, at, "COLOR_0")) {
     const FloatData c = readFloats(doc, *ca, at / "COLOR_0", {"VEC3", "VEC4"});
     if (c.count != p.count) fail(doc, at / "COLOR_0", "has " + std::to_string(c.count) + " elements, POSITION has " + std::to_string(p.count));
+    m.colors.resize(p.count, vec4(1.0f));
+    for (std::size_t i = 0; i < p.count; ++i)
+      for (int k = 0; k < c.components; ++k) m.colors[i][k] = c.values[i * static_cast<std::size_t>(c.components) + static_cast<std::size_t>(k)];
   }
   m.source_positions = static_cast<std::uint32_t>(p.count);
   m.source_index.resize(p.count);
@@ -123,14 +128,14 @@ bool readPrimitive(Doc& doc, const json& prim, const Ptr& at, const SkinData* sk
   readAttributes(doc, *attrs, at / "attributes", m);
   m.indices = readIndices(doc, prim, at, m.positions.size(), mode);
   checkLimit(doc, "triangles", doc.triangles += m.indices.size() / 3, "max_triangles", doc.options->limits.max_triangles);
-  if (m.normals.empty()) smoothNormals(m);
+  if (m.normals.empty()) flatNormals(m);
   if (!channels.empty()) readMorphTargets(doc, prim, at, channels, m);
   const std::size_t skin_joints = skin ? skin->joints.size() : 0;
   if (skin && attrs->contains("JOINTS_0")) {
     m.skin = *skin;
-    packInfluences(doc, m, readInfluences(doc, *attrs, at / "attributes", m.positions.size(), skin_joints));
+    packInfluences(doc, m, readInfluences(doc, *attrs, at / "attributes", m.source_positions, skin_joints));
   } else {
-    bindRigid(m, node);
+    bindRigid(m, node);  // the shared layer (skin_influences.hpp)
   }
   return true;
 }

@@ -25,7 +25,7 @@ void readMorphTargets(const Doc& doc, const json& prim, const Ptr& at, const std
   if (!targets->is_array() || targets->size() != channels.size())
     fail(doc, at / "targets", "has " + std::to_string(targets->is_array() ? targets->size() : 0) +
                                   " targets; the mesh's first primitive has " + std::to_string(channels.size()));
-  const std::size_t n = mesh.positions.size();
+  const std::size_t n = mesh.source_positions;  // deltas are per file vertex; engine vertex v is file vertex source_index[v]
   for (std::size_t t = 0; t < channels.size(); ++t) {
     const Ptr tp = at / "targets" / t;
     const std::vector<vec3> dp = deltas(doc, (*targets)[t], tp, "POSITION", n);
@@ -33,8 +33,9 @@ void readMorphTargets(const Doc& doc, const json& prim, const Ptr& at, const std
     MorphTarget mt;
     mt.name = doc.asset->morph_channels[static_cast<std::size_t>(channels[t])].name;
     mt.channel = channels[t];
-    for (std::size_t v = 0; v < n; ++v) {
-      const vec3 p = dp.empty() ? vec3(0.0f) : dp[v], q = dn.empty() ? vec3(0.0f) : dn[v];
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) {
+      const std::uint32_t f = mesh.source_index[v];
+      const vec3 p = dp.empty() ? vec3(0.0f) : dp[f], q = dn.empty() ? vec3(0.0f) : dn[f];
       if (p == vec3(0.0f) && q == vec3(0.0f)) continue;
       mt.vertices.push_back(static_cast<std::uint32_t>(v));
       mt.delta_positions.push_back(p);
