@@ -57,6 +57,23 @@ TEST(GltfGeometry, StripsAndFansAreTriangulatedLinesSkipped) {
   for (const vec3& n : r->meshes[0].normals) EXPECT_GT(n.z, 0.99f);
 }
 
+TEST(GltfGeometry, VertexColoursRgbAndNormalizedRgba) {
+  GltfBuilder b;
+  const int pos = b.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3");
+  const int rgb = b.floats({1, 0, 0, 0, 1, 0, 0, 0, 1}, "VEC3");
+  b.singleMesh({{"attributes", {{"POSITION", pos}, {"COLOR_0", rgb}}}});
+  auto r = importGltf(b.writeEmbedded());
+  ASSERT_TRUE(r) << errorOf(r);
+  ASSERT_EQ(r->meshes[0].colors.size(), r->meshes[0].vertexCount());
+  EXPECT_EQ(r->meshes[0].colors[r->meshes[0].source_index[1] == 1 ? 1 : 0], vec4(0, 1, 0, 1));  // alpha 1 for RGB
+  const int rgba = b.accessor(std::vector<std::uint16_t>{65535, 0, 0, 32768, 0, 65535, 0, 0, 0, 0, 65535, 65535}, 5123, "VEC4", 3, true);
+  b.doc["meshes"][0]["primitives"][0]["attributes"]["COLOR_0"] = rgba;
+  auto n = importGltf(b.writeEmbedded());
+  ASSERT_TRUE(n) << errorOf(n);
+  EXPECT_NEAR(n->meshes[0].colors[0].a, 32768.0f / 65535.0f, 1e-6f);
+  EXPECT_EQ(n->meshes[0].colors[2], vec4(0, 0, 1, 1));
+}
+
 TEST(GltfGeometry, SparseAccessorSubstitutes) {
   GltfBuilder b;
   const int pos = b.quad();

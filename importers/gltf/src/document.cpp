@@ -97,7 +97,7 @@ void parseJson(Doc& doc, std::string_view text) {
   if (!doc.root.is_object()) fail(doc, {}, "the document is not a JSON object", Errc::parse);
 }
 
-constexpr std::array<std::string_view, 1> kSupportedRequired = {"KHR_mesh_quantization"};
+constexpr std::array<std::string_view, 2> kSupportedRequired = {"KHR_mesh_quantization", "KHR_materials_unlit"};
 
 void checkExtensions(Doc& doc) {
   const json* req = member(doc, doc.root, {}, "extensionsRequired");
