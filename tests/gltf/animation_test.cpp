@@ -74,6 +74,16 @@ TEST(GltfAnimation, CubicSplineIsBakedToTheSpecFormula) {
   EXPECT_GT(std::abs(t.values[2].x - 0.5f), 0.05f);
 }
 
+TEST(GltfAnimation, CubicSplineOverAHugeSpanIsRefusedBeforeBaking) {
+  std::vector<float> out(18, 0.0f);
+  ImportOptions o;
+  o.limits.max_keys = 100000;
+  auto r = importGltf(animated("translation", "CUBICSPLINE", {0.0f, 1e9f}, out, "VEC3").writeEmbedded(), o);
+  ASSERT_FALSE(r);
+  EXPECT_EQ(r.error().code, Errc::limit);
+  EXPECT_NE(errorOf(r).find("baked keys"), std::string::npos) << errorOf(r);
+}
+
 TEST(GltfAnimation, MorphTargetsWithDefaultAndAnimatedWeights) {
   GltfBuilder b;
   const int pos = b.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3");

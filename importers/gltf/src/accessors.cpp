@@ -157,8 +157,8 @@ Plan planAccessor(const Doc& doc, std::size_t index, const Ptr& at, const Layout
 
 /// Calls out(i, c, value) for every component, dense data first, then the sparse substitutions.
 template <class Out>
-void walk(const Doc& doc, const Plan& p, const Layout& l, Out&& out) {
-  if (p.dense.data)
+void walk(const Doc& doc, const Plan& p, const Layout& l, Out&& out, bool dense = true) {
+  if (dense && p.dense.data)
     for (std::size_t i = 0; i < l.count; ++i)
       for (int c = 0; c < l.components; ++c)
         out(i, c, readComponent(p.dense.data + i * p.dense.stride + byteOfComponent(l, c), l.ctype, l.normalized));
@@ -192,7 +192,11 @@ FloatData readFloats(const Doc& doc, std::size_t index, const Ptr& at, std::init
   d.count = l.count;
   d.components = l.components;
   d.values.assign(l.count * static_cast<std::size_t>(l.components), 0.0f);
-  walk(doc, plan, l, [&](std::size_t i, int c, double v) { d.values[i * static_cast<std::size_t>(l.components) + static_cast<std::size_t>(c)] = static_cast<float>(v); });
+  const auto nc = static_cast<std::size_t>(l.components);
+  const bool plain = plan.dense.data && l.ctype == kFloat && l.rows == 0;  // the common case: copy the floats
+  if (plain)
+    for (std::size_t i = 0; i < l.count; ++i) std::memcpy(&d.values[i * nc], plan.dense.data + i * plan.dense.stride, nc * 4);
+  walk(doc, plan, l, [&](std::size_t i, int c, double v) { d.values[i * nc + static_cast<std::size_t>(c)] = static_cast<float>(v); }, !plain);
   for (std::size_t k = 0; k < d.values.size(); ++k)
     if (!std::isfinite(d.values[k]))
       fail(doc, at, "accessor " + std::to_string(index) + " element " + std::to_string(k / static_cast<std::size_t>(l.components)) + " is not a finite number");

@@ -33,11 +33,14 @@ void hermite(const std::vector<float>& out, int k, std::size_t i, float s, float
                   td * (s3 - s2) * a1[c]);
 }
 
-Curve bakeCubic(const Doc& doc, const std::vector<float>& times, const std::vector<float>& out, int k) {
+Curve bakeCubic(Doc& doc, const std::vector<float>& times, const std::vector<float>& out, int k) {
   Curve c;
   c.k = k;
   const auto K = static_cast<std::size_t>(k);
   const double rate = std::max(1.0f, doc.options->bake_rate);
+  double samples = 1.0;  // the baked keys, counted against max_keys before any is made
+  for (std::size_t i = 0; i + 1 < times.size(); ++i) samples += std::clamp(std::ceil((times[i + 1] - times[i]) * rate), 1.0, 1e6);
+  checkLimit(doc, "baked keys", static_cast<std::uint64_t>(std::min(samples, 1e18)), "max_keys", doc.options->limits.max_keys);
   for (std::size_t i = 0; i + 1 < times.size(); ++i) {
     const float t0 = times[i], td = times[i + 1] - t0;
     const auto steps = static_cast<std::size_t>(std::clamp(std::ceil(td * rate), 1.0, 1e6));
