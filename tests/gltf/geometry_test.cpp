@@ -169,6 +169,8 @@ TEST(GltfGeometry, SniffsByContentAndExtension) {
   EXPECT_TRUE(imp->sniff("glTF\x02\0\0\0"));
   EXPECT_TRUE(imp->sniff("  {\n \"asset\": {\"version\": \"2.0\"}}"));
   EXPECT_FALSE(imp->sniff("{\"foo\": 1}"));
+  EXPECT_TRUE(imp->sniff("{\"accessors\": [{\"count\": 3}], \"bufferViews\": [{}]"));  // "asset" past the sniffed head
+  EXPECT_FALSE(imp->sniff("{\"nodes\": 1}"));
   EXPECT_FALSE(imp->sniff("<?xml version=\"1.0\"?><COLLADA>"));
   const auto ext = imp->extensions();
   EXPECT_NE(std::find(ext.begin(), ext.end(), ".glb"), ext.end());

@@ -75,7 +75,7 @@ View locate(const Doc& doc, std::size_t view_index, std::uint64_t offset, const 
   const std::uint64_t need = overflows ? UINT64_MAX : offset + (l.count == 0 ? 0 : (l.count - 1) * stride + l.element_bytes);
   if (offset > vl || need > vl)
     fail(doc, at, "accessor " + std::to_string(acc_index) + " reads past the end of bufferView " + std::to_string(view_index));
-  return {doc.buffers[buffer].bytes.data() + vo + offset, static_cast<std::size_t>(stride)};
+  return {doc.buffers[buffer].data + vo + offset, static_cast<std::size_t>(stride)};
 }
 
 double readComponent(const std::uint8_t* p, int ctype, bool normalized) {

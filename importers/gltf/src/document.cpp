@@ -23,8 +23,11 @@ constexpr int kMaxNesting = 64;  // deeper JSON is refused before the parser see
 std::string readFile(const Doc& doc) {
   std::ifstream in(doc.file, std::ios::binary);
   if (!in) fail(doc, {}, "cannot open the file", Errc::io);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) fail(doc, {}, "cannot read the file", Errc::io);
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(doc.file, ec);
+  if (ec) fail(doc, {}, "cannot read the file", Errc::io);
+  std::string bytes(size, '\0');
+  if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) fail(doc, {}, "cannot read the file", Errc::io);
   return bytes;
 }
 
@@ -53,7 +56,7 @@ std::string_view splitGlb(Doc& doc, std::string_view file) {
     if (chunk == 0 && type != kChunkJson) fail(doc, {}, "the first glb chunk is not JSON", Errc::parse);
     if (chunk == 0) json_text = body;
     if (chunk == 1 && type == kChunkBin) {
-      doc.glb_bin.assign(body.begin(), body.end());
+      doc.glb_bin = body;
       doc.has_glb_bin = true;
     }
     at += 8 + ((size + 3) & ~std::uint64_t{3});
@@ -144,7 +147,8 @@ void checkTopLevel(Doc& doc) {
 }  // namespace
 
 void readDocument(Doc& doc) {
-  const std::string bytes = readFile(doc);
+  doc.file_bytes = readFile(doc);
+  const std::string_view bytes = doc.file_bytes;
   std::string_view text = bytes;
   if (bytes.size() >= 4 && u32At(bytes, 0) == kGlbMagic) text = splitGlb(doc, bytes);
   parseJson(doc, text);
@@ -279,15 +283,18 @@ void loadBuffers(Doc& doc) {
     const json* uri = member(doc, buffers[i], at, "uri");
     if (uri) {
       if (!uri->is_string()) fail(doc, at / "uri", "is not a string");
-      b.bytes = readUriBytes(doc, at / "uri", uri->get<std::string>());
+      b.storage = readUriBytes(doc, at / "uri", uri->get<std::string>());
+      b.data = b.storage.data();
+      b.size = b.storage.size();
     } else if (i == 0 && doc.has_glb_bin) {
-      b.bytes = std::move(doc.glb_bin);
+      b.data = reinterpret_cast<const std::uint8_t*>(doc.glb_bin.data());
+      b.size = doc.glb_bin.size();
     } else {
       fail(doc, at, "has no uri and there is no .glb BIN chunk for it");
     }
-    if (b.bytes.size() < b.byte_length)
+    if (b.size < b.byte_length)
       fail(doc, at / "byteLength", "byteLength " + std::to_string(b.byte_length) + " is past the end of the data (" +
-                                       std::to_string(b.bytes.size()) + " bytes)");
+                                       std::to_string(b.size) + " bytes)");
     doc.buffers.push_back(std::move(b));
     checkDeadline(doc);
   }

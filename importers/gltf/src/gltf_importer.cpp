@@ -22,7 +22,12 @@ bool GltfImporter::sniff(std::string_view head) const {
   if (head.starts_with("\xEF\xBB\xBF")) i = 3;
   while (i < head.size() && (head[i] == ' ' || head[i] == '\t' || head[i] == '\n' || head[i] == '\r')) ++i;
   if (i >= head.size() || head[i] != '{') return false;
-  return head.find("\"asset\"") != std::string_view::npos;
+  if (head.find("\"asset\"") != std::string_view::npos) return true;
+  // "asset" may come after a long first array (keys sorted: "accessors" first): two other glTF keys do.
+  int keys = 0;
+  for (std::string_view k : {"\"accessors\"", "\"bufferViews\"", "\"buffers\"", "\"meshes\"", "\"nodes\"", "\"scenes\""})
+    keys += head.find(k) != std::string_view::npos ? 1 : 0;
+  return keys >= 2;
 }
 
 void importPhases(gltf::Doc& doc) {

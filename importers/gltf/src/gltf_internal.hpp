@@ -37,9 +37,12 @@ struct Ptr {
   const char* c_str() const { return s.empty() ? "/" : s.c_str(); }
 };
 
-/// One decoded buffer (its bytes, at least byteLength of them).
+/// One buffer: at least byteLength bytes, held in `storage` (a file, a data URI)
+/// or in Doc::file_bytes (the .glb BIN chunk, not copied).
 struct Buffer {
-  std::vector<std::uint8_t> bytes;
+  std::vector<std::uint8_t> storage;
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
   std::uint64_t byte_length = 0;
 };
 
@@ -49,7 +52,8 @@ struct Doc {
   const ImportOptions* options = nullptr;
   Deadline deadline;
   json root;
-  std::vector<std::uint8_t> glb_bin;  ///< the .glb BIN chunk (empty for .gltf)
+  std::string file_bytes;              ///< the whole file
+  std::string_view glb_bin;            ///< the .glb BIN chunk, inside file_bytes
   bool has_glb_bin = false;
   std::vector<Buffer> buffers;
   ModelAsset* asset = nullptr;

@@ -43,7 +43,7 @@ std::vector<std::uint8_t> viewBytes(const Doc& doc, const json& image, const Ptr
   const std::uint64_t off = uintOf(doc, views[vi], vp, "byteOffset", 0), len = uintOf(doc, views[vi], vp, "byteLength", 0);
   if (off > doc.buffers[b].byte_length || len > doc.buffers[b].byte_length - off)
     fail(doc, at / "bufferView", "bufferView " + std::to_string(vi) + " reads past the end of buffer " + std::to_string(b));
-  const auto* p = doc.buffers[b].bytes.data() + off;
+  const auto* p = doc.buffers[b].data + off;
   return {p, p + len};
 }
 
