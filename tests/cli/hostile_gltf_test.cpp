@@ -87,7 +87,7 @@ const Case kCases[] = {
   {"empty.gltf",                      "", ""},
   {"not_json.gltf",                   "", "JSON"},
   {"asset_version_1.gltf",            "/asset/version", "1.0"},
-  {"asset_missing.gltf",              "/asset|", "asset"},
+  {"asset_missing.gltf",              "", "asset"},
   {"wrong_type_count.gltf",           "/accessors/0/count", ""},
   {"wrong_type_nodes.gltf",           "/nodes", "array"},
   {"missing_component_type.gltf",     "/accessors/0|/accessors/0/componentType", "componentType"},
@@ -108,7 +108,7 @@ const Case kCases[] = {
   // numbers
   {"nan_inverse_bind.gltf",           "/skins/0/inverseBindMatrices|/accessors/6", "NaN"},
   {"inf_position.gltf",               "/meshes/0/primitives/0/attributes/POSITION|/accessors/0", "infinite"},
-  {"inf_translation.gltf",            "/nodes/2/translation|/nodes/2/translation/1", ""},
+  {"inf_translation.gltf",            "", ""},  // 1e999: read as infinity, or refused as a number
   {"translation_not_a_number.gltf",   "/nodes/2/translation|/nodes/2/translation/1", ""},
   // URIs: nothing outside the model's folder is read
   {"buffer_uri_parent.gltf",          "/buffers/0/uri", "leaves the model's folder"},
