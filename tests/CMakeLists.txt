@@ -3,6 +3,7 @@
 include(GoogleTest)
 
 set(OSSA_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus" CACHE PATH "The COLLADA conformance corpus")
+set(OSSA_GLTF_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus-gltf" CACHE PATH "The glTF 2.0 test corpus")
 
 function(ossa_test_suite name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -15,6 +16,7 @@ function(ossa_test_suite name)
   target_compile_definitions(test_${name} PRIVATE
     OSSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     OSSA_CORPUS_DIR="${OSSA_CORPUS_DIR}"
+    OSSA_GLTF_CORPUS_DIR="${OSSA_GLTF_CORPUS_DIR}"
     OSSA_BINARY_DIR="${PROJECT_BINARY_DIR}")
   ossa_warnings(test_${name})
   gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60

@@ -13,3 +13,11 @@ add_executable(fuzz_collada ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_collada.cpp)
 target_link_libraries(fuzz_collada PRIVATE Ossa::collada)
 target_compile_options(fuzz_collada PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
 target_link_options(fuzz_collada PRIVATE -fsanitize=fuzzer,address,undefined)
+
+# The glTF importer (importers/gltf), when it is part of the build.
+if(TARGET Ossa::gltf)
+  add_executable(fuzz_gltf ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_gltf.cpp)
+  target_link_libraries(fuzz_gltf PRIVATE Ossa::gltf)
+  target_compile_options(fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+  target_link_options(fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
+endif()
