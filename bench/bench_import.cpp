@@ -1,4 +1,4 @@
-// Import throughput and peak memory: Ossa's COLLADA importer (the full import
+// Import throughput and peak memory: Ossa's COLLADA and glTF importers (the full import
 // `ossa inspect` does: deduplicated, indexed, skinned, GPU-ready meshes,
 // skeleton, clips, decoded textures) side by side with Assimp reading the same
 // file with no post-processing (BM_Import_Assimp_Raw, which does less work) and
@@ -10,6 +10,10 @@
 // each linked with only its own importer's libraries; peak_rss_delta_mb
 // subtracts that child's peak before the import (libraries, loader), so it is
 // the import's own peak.
+//
+// glTF (issue 15): the Khronos Fox (.glb) and large.gltf, large.dae written as
+// glTF by ossa_to_gltf (same density), against Assimp's glTF2 importer raw;
+// the Ossa side runs when the build has the glTF importer (OSSA_HAVE_GLTF).
 //
 // The _Post variant on the large files takes about a minute per import: it
 // runs (Iterations(1)) only with OSSA_BENCH_SLOW=1, otherwise on astroBoy only.
@@ -134,28 +138,38 @@ void BM_Import(benchmark::State& state, Kind kind, fs::path file) {
 int main(int argc, char** argv) {
   const fs::path data = OSSA_BENCH_DATA_DIR;
   const fs::path corpus = OSSA_CORPUS_DIR;
+  const fs::path gltf_corpus = OSSA_GLTF_CORPUS_DIR;
   struct File {
     std::string label;
     fs::path path;
     bool large;
+    bool gltf = false;
   };
   const std::vector<File> files = {
       {"large.dae", data / "large.dae", true},
       {"large_polylist.dae", data / "large_polylist.dae", true},
       {"astroBoy_walk.dae", corpus / "SaschaWillems_Vulkan/data/models/astroboy/astroBoy_walk.dae", false},
       {"model.dae", corpus / "TheThinMatrix_OpenGL-Animation/Resources/res/model.dae", false},
+      {"large.gltf", data / "large.gltf", true, true},
+      {"Fox.glb", gltf_corpus / "fox/Fox.glb", false, true},
   };
+#if defined(OSSA_HAVE_GLTF)
+  constexpr bool have_gltf = true;
+#else
+  constexpr bool have_gltf = false;
+#endif
   const char* slow_env = std::getenv("OSSA_BENCH_SLOW");
   [[maybe_unused]] const bool slow = slow_env && std::strcmp(slow_env, "1") == 0;  // Assimp only
 
   for (const File& f : files) {
-    benchmark::RegisterBenchmark(("BM_Import_Ossa/" + f.label).c_str(), BM_Import, Kind::ossa, f.path)
-        ->Unit(benchmark::kMillisecond);
+    if (!f.gltf || have_gltf)
+      benchmark::RegisterBenchmark(("BM_Import_Ossa/" + f.label).c_str(), BM_Import, Kind::ossa, f.path)
+          ->Unit(benchmark::kMillisecond);
 #ifdef OSSA_HAVE_ASSIMP
     benchmark::RegisterBenchmark(("BM_Import_Assimp_Raw/" + f.label).c_str(), BM_Import, Kind::assimp_raw, f.path)
         ->Unit(benchmark::kMillisecond);
     if (!f.large) {
-      if (f.label == "astroBoy_walk.dae" || slow)
+      if (f.label == "astroBoy_walk.dae" || f.label == "Fox.glb" || slow)
         benchmark::RegisterBenchmark(("BM_Import_Assimp_Post/" + f.label).c_str(), BM_Import, Kind::assimp_post, f.path)
             ->Unit(benchmark::kMillisecond);
     } else if (slow) {

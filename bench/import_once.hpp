@@ -12,6 +12,9 @@
 #if defined(OSSA_IMPORT_ONCE_OSSA)
 #include "ossa/assets/importer.hpp"
 #include "ossa/collada/collada_importer.hpp"
+#if defined(OSSA_HAVE_GLTF)
+#include "ossa/gltf/gltf_importer.hpp"
+#endif
 #endif
 #if defined(OSSA_IMPORT_ONCE_ASSIMP)
 #include <assimp/Importer.hpp>
@@ -22,10 +25,14 @@
 namespace ossa::bench {
 
 #if defined(OSSA_IMPORT_ONCE_OSSA)
-/// Ossa's full import (what `ossa inspect` does) into `out`; false if it fails or has no mesh.
+/// Ossa's full import (what `ossa inspect` does: COLLADA or glTF, whichever the
+/// file is) into `out`; false if it fails or has no mesh.
 inline bool importWithOssa(const std::filesystem::path& file, std::optional<ModelAsset>& out) {
   ImporterRegistry registry;
   registry.add(makeColladaImporter());
+#if defined(OSSA_HAVE_GLTF)
+  registry.add(makeGltfImporter());
+#endif
   auto asset = registry.import(file);
   if (!asset) {
     std::fprintf(stderr, "ossa import failed: %s\n", asset.error().str().c_str());
