@@ -51,6 +51,7 @@ class Writer {
   int skin(const MeshData& m);
   void writeMeshes();
   void writeClip(const ClipData& c);
+  void writeWeights(const ClipData& c, json& anim);
   void writeMaterials(const fs::path& out);
 
   const ModelAsset& a_;
@@ -58,6 +59,7 @@ class Writer {
   std::string bin_;
   std::vector<std::string> warnings_;
   std::vector<Group> groups_;
+  std::vector<std::size_t> group_node_;  ///< per group: the glTF node its mesh is on
 };
 
 int Writer::view(const void* data, std::size_t bytes, int target) {
@@ -198,6 +200,7 @@ void Writer::writeMeshes() {
       doc_["scenes"][0]["nodes"].push_back(node);
     }
     doc_["nodes"][node]["mesh"] = doc_["meshes"].size() - 1;
+    group_node_.push_back(node);
     if (g.skinned) doc_["nodes"][node]["skin"] = skin(first);
   }
 }
@@ -229,8 +232,54 @@ void Writer::writeClip(const ClipData& c) {
     for (const quat& q : t.rotation.values) r.values.emplace_back(q.x, q.y, q.z, q.w);
     channel(t.node, "rotation", r, "VEC4");
   }
-  if (!c.weight_tracks.empty()) warnings_.push_back("clip '" + c.name + "': animated morph weights are not written");
+  writeWeights(c, anim);
   if (!anim["channels"].empty()) doc_["animations"].push_back(anim);
+}
+
+/// A weight track's value at `t`: clamped at the ends, linear or step between keys.
+float sampleWeight(const Track<float>& track, float t) {
+  const auto& ts = track.times;
+  if (t <= ts.front()) return track.values.front();
+  if (t >= ts.back()) return track.values.back();
+  const std::size_t i = static_cast<std::size_t>(std::upper_bound(ts.begin(), ts.end(), t) - ts.begin()) - 1;
+  if (track.interpolation == Interpolation::step) return track.values[i];
+  const float u = (t - ts[i]) / (ts[i + 1] - ts[i]);
+  return track.values[i] + u * (track.values[i + 1] - track.values[i]);
+}
+
+// glTF animates all of a mesh's weights in one channel: the keys are the union
+// of the times of the tracks that drive its targets, each track sampled there.
+void Writer::writeWeights(const ClipData& c, json& anim) {
+  for (std::size_t g = 0; g < groups_.size(); ++g) {
+    const MeshData& m = a_.meshes[groups_[g].meshes[0]];
+    std::vector<const Track<float>*> driven;
+    std::vector<float> times;
+    bool step = true;
+    for (const MorphTarget& t : m.morph_targets) {
+      const auto it = std::find_if(c.weight_tracks.begin(), c.weight_tracks.end(),
+                                   [&](const WeightTrack& w) { return w.channel == t.channel && !w.weights.empty(); });
+      driven.push_back(it == c.weight_tracks.end() ? nullptr : &it->weights);
+      if (!driven.back()) continue;
+      times.insert(times.end(), it->weights.times.begin(), it->weights.times.end());
+      step = step && it->weights.interpolation == Interpolation::step;
+    }
+    if (times.empty()) continue;
+    std::sort(times.begin(), times.end());
+    times.erase(std::unique(times.begin(), times.end()), times.end());
+    std::vector<float> values;
+    for (float t : times)
+      for (std::size_t k = 0; k < driven.size(); ++k) {
+        const MorphTarget& target = m.morph_targets[k];
+        const bool has = target.channel >= 0 && static_cast<std::size_t>(target.channel) < a_.morph_channels.size();
+        values.push_back(driven[k] ? sampleWeight(*driven[k], t)
+                                   : has ? a_.morph_channels[static_cast<std::size_t>(target.channel)].default_weight : 0.0f);
+      }
+    const int in = accessor(view(times.data(), times.size() * 4, 0), kFloat, times.size(), "SCALAR", json::array({times.front()}),
+                            json::array({times.back()}));
+    const int out = accessor(view(values.data(), values.size() * 4, 0), kFloat, values.size(), "SCALAR");
+    anim["samplers"].push_back({{"input", in}, {"output", out}, {"interpolation", step ? "STEP" : "LINEAR"}});
+    anim["channels"].push_back({{"sampler", anim["samplers"].size() - 1}, {"target", {{"node", group_node_[g]}, {"path", "weights"}}}});
+  }
 }
 
 /// glTF's roughness for a Blinn-Phong exponent: s = 2 / r^4 - 2 (the usual mapping), 1 without a highlight.

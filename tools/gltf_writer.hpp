@@ -12,7 +12,8 @@
 //     a bind_shape that is not the identity is baked into positions and normals;
 //   - POSITION (with min/max), NORMAL, TEXCOORD_0, JOINTS_0 (u16), WEIGHTS_0, and
 //     u16 or u32 indices; morph targets as dense POSITION/NORMAL deltas with the
-//     channels' default weights;
+//     channels' default weights, animated weights as one `weights` channel per
+//     mesh (keys at the union of its tracks' times);
 //   - every clip as an animation of the same name, T/R/S channels, LINEAR or STEP,
 //     key times as the clip has them (document time);
 //   - materials as pbrMetallicRoughness (base colour x opacity, the texture,

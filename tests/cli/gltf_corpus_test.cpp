@@ -147,8 +147,12 @@ void expectImport(const ProcessResult& r, const Entry& e) {
   } else {
     EXPECT_GT(triangles, 0);
   }
-  if (e.joints >= 0) EXPECT_EQ(joints, e.joints) << "joints of the first skinned mesh";
-  if (e.clips >= 0) EXPECT_EQ(j["clips"].size(), static_cast<std::size_t>(e.clips));
+  if (e.joints >= 0) {
+    EXPECT_EQ(joints, e.joints) << "joints of the first skinned mesh";
+  }
+  if (e.clips >= 0) {
+    EXPECT_EQ(j["clips"].size(), static_cast<std::size_t>(e.clips));
+  }
   if (*e.message) {
     bool warned = false;
     for (const auto& w : j["warnings"]) warned = warned || w.get<std::string>().find(e.message) != std::string::npos;
