@@ -36,7 +36,8 @@ case "$cmd" in
     ctest --test-dir "$build" --output-on-failure -j2 "$@"
     phase_done "tests"
     # CI (or OSSA_FULL_TESTS=1): the same suite again under ASan+UBSan with leak
-    # detection, then 120 s of fuzzing (docs/reliability.md).
+    # detection, then 120 s of fuzzing, split between the COLLADA and glTF
+    # importers (docs/reliability.md).
     if [ "${CI:-}" = "true" ] || [ "${OSSA_FULL_TESTS:-0}" = "1" ]; then
       asan=$(OSSA_SANITIZE=ON scripts/setup.sh)
       phase_done "asan build"

@@ -123,6 +123,7 @@ void expectFailure(const ProcessResult& r, const fs::path& path, const Entry& e)
   ASSERT_EQ(r.errLines().size(), 1u) << "exactly one stderr line\n" << describe(r);
   const std::string line = r.errLines()[0];
   EXPECT_TRUE(line.starts_with("ossa: error: " + path.string() + ": ")) << describe(r);
+  EXPECT_EQ(line.find("no importer for"), std::string::npos) << "the glTF importer must take the file\n" << describe(r);
   EXPECT_TRUE(namesPointer(line, e.pointers)) << "expected the JSON pointer " << e.pointers << "\n" << describe(r);
   EXPECT_NE(line.find(e.message), std::string::npos) << "expected '" << e.message << "'\n" << describe(r);
   EXPECT_TRUE(r.out.empty()) << "no partial output\n" << describe(r);

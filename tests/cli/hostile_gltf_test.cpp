@@ -54,6 +54,7 @@ void expectCleanError(const ProcessResult& r, const fs::path& file, const std::s
   const std::string line = r.errLines()[0];
   EXPECT_TRUE(line.starts_with("ossa: error: " + file.string() + ": ")) << describe(r);
   EXPECT_TRUE(r.out.empty()) << "no partial output\n" << describe(r);
+  EXPECT_EQ(line.find("no importer for"), std::string::npos) << "the glTF importer must take the file\n" << describe(r);
   if (!pointers.empty()) {
     bool named = false;
     std::stringstream alternatives(pointers);
