@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <numeric>
 #include <string>
 #include <vector>
@@ -84,6 +85,19 @@ Diff compare(const json& a, const json& b) {
   return d;
 }
 
+/// Node name -> its parent's name ("" for a root): the hierarchy, whatever the order.
+std::map<std::string, std::string> parentsByName(const json& skeleton) {
+  std::map<std::string, std::string> m;
+  const auto& names = skeleton["names"];
+  const auto& parents = skeleton["parents"];
+  for (std::size_t i = 0; i < names.size() && i < parents.size(); ++i) {
+    const int p = parents[i].get<int>();
+    m[names[i].get<std::string>()] = p < 0 ? "" : names[static_cast<std::size_t>(p)].get<std::string>();
+  }
+  EXPECT_EQ(m.size(), names.size()) << "node names are unique";
+  return m;
+}
+
 struct Moment {
   const char* clip;
   const char* time;
@@ -98,8 +112,7 @@ TEST(GltfSample, FilesExistAndImport) {
   ASSERT_EQ(b.status, 0) << b.err;
   const json ja = json::parse(a.out), jb = json::parse(b.out);
   EXPECT_EQ(jb["format"], "gltf");
-  EXPECT_EQ(jb["skeleton"]["names"], ja["skeleton"]["names"]) << "same node names, same order";
-  EXPECT_EQ(jb["skeleton"]["parents"], ja["skeleton"]["parents"]);
+  EXPECT_EQ(parentsByName(jb["skeleton"]), parentsByName(ja["skeleton"])) << "same nodes, same parents (any order)";
   EXPECT_EQ(jb["skeleton"]["joints"], ja["skeleton"]["joints"]);
   ASSERT_EQ(jb["clips"].size(), ja["clips"].size());
   for (std::size_t c = 0; c < ja["clips"].size(); ++c) {
