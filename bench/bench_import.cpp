@@ -14,6 +14,9 @@
 // glTF (issue 15): the Khronos Fox (.glb) and large.gltf, large.dae written as
 // glTF by ossa_to_gltf (same density), against Assimp's glTF2 importer raw;
 // the Ossa side runs when the build has the glTF importer (OSSA_HAVE_GLTF).
+// BM_Import_Ossa_NoImages is the same import with load_images = false (the
+// texture resolved, not decoded), which is what Assimp's raw import does with
+// an image; a .gltf's MB/s counts its .bin too.
 //
 // The _Post variant on the large files takes about a minute per import: it
 // runs (Iterations(1)) only with OSSA_BENCH_SLOW=1, otherwise on astroBoy only.
@@ -41,11 +44,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-enum class Kind { ossa, assimp_raw, assimp_post };
+enum class Kind { ossa, ossa_no_images, assimp_raw, assimp_post };
 
 const char* kindName(Kind k) {
   switch (k) {
     case Kind::ossa: return "ossa";
+    case Kind::ossa_no_images: return "ossa_no_images";
     case Kind::assimp_raw: return "assimp_raw";
     case Kind::assimp_post: return "assimp_post";
   }
@@ -55,9 +59,9 @@ const char* kindName(Kind k) {
 /// One import; returns false on failure (message on stderr). Keeps the result
 /// alive until it returns.
 bool importOnce(Kind kind, const fs::path& file) {
-  if (kind == Kind::ossa) {
+  if (kind == Kind::ossa || kind == Kind::ossa_no_images) {
     std::optional<ossa::ModelAsset> asset;
-    const bool ok = ossa::bench::importWithOssa(file, asset);
+    const bool ok = ossa::bench::importWithOssa(file, asset, kind == Kind::ossa);
     benchmark::DoNotOptimize(asset);
     return ok;
   }
@@ -115,7 +119,13 @@ Rss measureRss(Kind kind, const fs::path& file) {
 
 void BM_Import(benchmark::State& state, Kind kind, fs::path file) {
   std::error_code ec;
-  const auto bytes = fs::file_size(file, ec);
+  auto bytes = fs::file_size(file, ec);
+  // A .gltf's buffer is read too: count the FILE.bin beside it (ossa_to_gltf's layout).
+  if (!ec && file.extension() == ".gltf") {
+    std::error_code bin_ec;
+    const auto bin = fs::file_size(fs::path(file).replace_extension(".bin"), bin_ec);
+    if (!bin_ec) bytes += bin;
+  }
   if (ec) {
     state.SkipWithError(("missing file " + file.string()).c_str());
     return;
@@ -127,7 +137,7 @@ void BM_Import(benchmark::State& state, Kind kind, fs::path file) {
     }
   }
   state.SetBytesProcessed(static_cast<std::int64_t>(bytes) * state.iterations());
-  const Rss rss = measureRss(kind, file);
+  const Rss rss = kind == Kind::ossa_no_images ? Rss{} : measureRss(kind, file);
   state.counters["peak_rss_mb"] = rss.peak_mb;
   state.counters["peak_rss_delta_mb"] = rss.delta_mb;
   state.counters["file_mb"] = double(bytes) / (1024.0 * 1024.0);
@@ -164,6 +174,10 @@ int main(int argc, char** argv) {
   for (const File& f : files) {
     if (!f.gltf || have_gltf)
       benchmark::RegisterBenchmark(("BM_Import_Ossa/" + f.label).c_str(), BM_Import, Kind::ossa, f.path)
+          ->Unit(benchmark::kMillisecond);
+    // Assimp's raw import decodes no texture: the glTF files are timed without decoding too.
+    if (f.gltf && have_gltf)
+      benchmark::RegisterBenchmark(("BM_Import_Ossa_NoImages/" + f.label).c_str(), BM_Import, Kind::ossa_no_images, f.path)
           ->Unit(benchmark::kMillisecond);
 #ifdef OSSA_HAVE_ASSIMP
     benchmark::RegisterBenchmark(("BM_Import_Assimp_Raw/" + f.label).c_str(), BM_Import, Kind::assimp_raw, f.path)

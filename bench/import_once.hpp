@@ -27,13 +27,16 @@ namespace ossa::bench {
 #if defined(OSSA_IMPORT_ONCE_OSSA)
 /// Ossa's full import (what `ossa inspect` does: COLLADA or glTF, whichever the
 /// file is) into `out`; false if it fails or has no mesh.
-inline bool importWithOssa(const std::filesystem::path& file, std::optional<ModelAsset>& out) {
+/// `load_images` false: textures are resolved but not decoded (BM_Import_Ossa_NoImages).
+inline bool importWithOssa(const std::filesystem::path& file, std::optional<ModelAsset>& out, bool load_images = true) {
   ImporterRegistry registry;
   registry.add(makeColladaImporter());
 #if defined(OSSA_HAVE_GLTF)
   registry.add(makeGltfImporter());
 #endif
-  auto asset = registry.import(file);
+  ImportOptions options;
+  options.load_images = load_images;
+  auto asset = registry.import(file, options);
   if (!asset) {
     std::fprintf(stderr, "ossa import failed: %s\n", asset.error().str().c_str());
     return false;
