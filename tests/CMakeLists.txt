@@ -48,6 +48,9 @@ if(OSSA_BUILD_APP)
                    ${PROJECT_SOURCE_DIR}/app/common.cpp ${PROJECT_SOURCE_DIR}/app/scene_setup.cpp)
     target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
     target_link_libraries(test_cli PRIVATE glfw)
+    # The glTF writer's round trip (tests/cli/gltf_sample_test.cpp).
+    add_dependencies(test_cli ossa_to_gltf)
+    target_compile_definitions(test_cli PRIVATE OSSA_TO_GLTF="$<TARGET_FILE:ossa_to_gltf>")
     target_compile_definitions(test_cli PRIVATE OSSA_EXE="$<TARGET_FILE:ossa>"
       OSSA_X_SESSION="${CMAKE_CURRENT_SOURCE_DIR}/support/x-session.sh"
       OSSA_STUCK_WM="$<TARGET_FILE:ossa_test_stuck_wm>")

@@ -79,16 +79,35 @@ int Writer::accessor(int view, int component, std::size_t count, const char* typ
   return static_cast<int>(doc_["accessors"].size()) - 1;
 }
 
+/// True when `m` is not T * R * S of its decomposition (shear, to 1e-6).
+bool hasShear(const mat4& m, const Trs& trs) {
+  const mat4 back = toMatrix(trs);
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r)
+      if (std::abs(m[c][r] - back[c][r]) > 1e-6f) return true;
+  return false;
+}
+
 void Writer::writeNodes() {
   const SkeletonData& s = a_.skeleton;
   doc_["scenes"] = json::array({json{{"nodes", json::array()}}});
   doc_["scene"] = 0;
+  std::vector<bool> animated(s.size(), false);
+  for (const ClipData& c : a_.clips)
+    for (const JointTrack& t : c.tracks)
+      if (t.node >= 0 && static_cast<std::size_t>(t.node) < s.size()) animated[static_cast<std::size_t>(t.node)] = true;
   for (std::size_t i = 0; i < s.size(); ++i) {
     json n{{"name", s.names[i]}};
     const Trs& t = s.rest[i];
-    if (t.translation != vec3(0.0f)) n["translation"] = vecJson(t.translation);
-    if (t.rotation != quat(1.0f, 0.0f, 0.0f, 0.0f)) n["rotation"] = {t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w};
-    if (t.scale != vec3(1.0f)) n["scale"] = vecJson(t.scale);
+    if (!animated[i] && i < s.rest_matrix.size() && hasShear(s.rest_matrix[i], t)) {
+      // A matrix keeps the shear TRS cannot hold (only a node no clip animates may have one).
+      const float* m = &s.rest_matrix[i][0][0];
+      n["matrix"] = std::vector<float>(m, m + 16);
+    } else {
+      if (t.translation != vec3(0.0f)) n["translation"] = vecJson(t.translation);
+      if (t.rotation != quat(1.0f, 0.0f, 0.0f, 0.0f)) n["rotation"] = {t.rotation.x, t.rotation.y, t.rotation.z, t.rotation.w};
+      if (t.scale != vec3(1.0f)) n["scale"] = vecJson(t.scale);
+    }
     doc_["nodes"].push_back(n);
     if (s.parents[i] < 0) doc_["scenes"][0]["nodes"].push_back(i);
     else doc_["nodes"][static_cast<std::size_t>(s.parents[i])]["children"].push_back(i);

@@ -5,7 +5,8 @@
 // the fuzz seeds are made this way. Tool code: not part of the engine.
 //
 // What is written (docs/sample.md, "glTF"):
-//   - every skeleton node, same names, parents and rest TRS, in the same order;
+//   - every skeleton node, same names, parents and rest TRS, in the same order
+//     (a `matrix` for a node no clip animates whose rest matrix has shear);
 //   - rigid meshes on their node (several on one node become primitives of one mesh);
 //   - skinned meshes with a skin (joints, inverseBindMatrices) on the non-joint
 //     node named like the mesh (COLLADA's instance_controller node), else on a new root;

@@ -66,21 +66,38 @@ struct Diff {
   double moved = 0;  ///< largest coordinate difference between a pose and its rest
 };
 
+/// Two meshes' poses: positions and rests compared in rest-position order.
+Diff diffMesh(const json& ma, const json& mb) {
+  Diff d;
+  const auto ra = points(ma["rest"]), rb = points(mb["rest"]);
+  const auto pa = points(ma["positions"]), pb = points(mb["positions"]);
+  if (pa.size() != pb.size() || ra.size() != pa.size() || rb.size() != pb.size()) return {1e30, 0};
+  const auto oa = byRest(ra), ob = byRest(rb);
+  for (std::size_t i = 0; i < pa.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      d.worst = std::max(d.worst, std::abs(ra[oa[i]][k] - rb[ob[i]][k]));
+      d.worst = std::max(d.worst, std::abs(pa[oa[i]][k] - pb[ob[i]][k]));
+      d.moved = std::max(d.moved, std::abs(pa[oa[i]][k] - ra[oa[i]][k]));
+    }
+  return d;
+}
+
+/// The poses of two files, mesh for mesh. The importers may list meshes in
+/// another order (glTF: the order of the nodes that carry them), so each mesh
+/// of `a` is compared with the closest mesh of `b` of its size (names differ too:
+/// several COLLADA meshes on one node become primitives of one glTF mesh).
 Diff compare(const json& a, const json& b) {
   Diff d;
   EXPECT_EQ(a["meshes"].size(), b["meshes"].size());
-  for (std::size_t m = 0; m < std::min(a["meshes"].size(), b["meshes"].size()); ++m) {
-    const auto ra = points(a["meshes"][m]["rest"]), rb = points(b["meshes"][m]["rest"]);
-    const auto pa = points(a["meshes"][m]["positions"]), pb = points(b["meshes"][m]["positions"]);
-    EXPECT_EQ(pa.size(), pb.size()) << "mesh " << m << ": vertex counts";
-    if (pa.size() != pb.size() || ra.size() != pa.size() || rb.size() != pb.size()) continue;
-    const auto oa = byRest(ra), ob = byRest(rb);
-    for (std::size_t i = 0; i < pa.size(); ++i)
-      for (int k = 0; k < 3; ++k) {
-        d.worst = std::max(d.worst, std::abs(ra[oa[i]][k] - rb[ob[i]][k]));
-        d.worst = std::max(d.worst, std::abs(pa[oa[i]][k] - pb[ob[i]][k]));
-        d.moved = std::max(d.moved, std::abs(pa[oa[i]][k] - ra[oa[i]][k]));
-      }
+  for (const auto& ma : a["meshes"]) {
+    Diff best{1e30, 0};
+    for (const auto& mb : b["meshes"]) {
+      const Diff m = diffMesh(ma, mb);
+      if (m.worst < best.worst) best = m;
+    }
+    EXPECT_LT(best.worst, 1e30) << "no mesh like '" << ma["name"] << "' of " << ma["positions"].size() << " vertices in the other file";
+    d.worst = std::max(d.worst, best.worst);
+    d.moved = std::max(d.moved, best.moved);
   }
   return d;
 }
@@ -161,6 +178,39 @@ TEST(GltfSample, PosesAgreeWithColladaOnTheGpu) {
     const Diff d = compare(a, b);
     EXPECT_LE(d.worst, 1e-6) << "metres";
     EXPECT_GT(d.moved, 0.01) << "the pose equals the rest pose";
+  }
+}
+
+}  // namespace
+}  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+// ossa_to_gltf round trip: COLLADA files with morphs (animated weights), several
+// clips, several meshes and a twisted arm, written as .glb, pose like the
+// original at the start, middle and end of their first clip (CPU). This checks
+// the glTF writer (tools/gltf_writer.cpp) as much as the importer.
+TEST(GltfWriter, ConvertedFilesPoseLikeTheirCollada) {
+  const fs::path src = OSSA_SOURCE_DIR;
+  const fs::path dir = scratch("roundtrip");
+  for (const fs::path& dae : {src / "tests/fuzz/seeds/morph_skin_animated.dae", src / "tests/fuzz/seeds/anim_idref_clips.dae",
+                              src / "tests/fuzz/seeds/primitives.dae", src / "tests/data/twisted_arm.dae", src / "tests/hostile/valid.dae"}) {
+    SCOPED_TRACE(dae.string());
+    const fs::path glb = dir / (dae.stem().string() + ".glb");
+    const ProcessResult conv = run({OSSA_TO_GLTF, dae.string(), glb.string()});
+    ASSERT_EQ(conv.status, 0) << conv.err;
+    EXPECT_EQ(conv.err.find("warning"), std::string::npos) << conv.err;
+    for (const char* time : {"0", "0.5", "0.9"}) {
+      SCOPED_TRACE(std::string("t = ") + time);
+      const ProcessResult a = run({OSSA_EXE, "pose", dae.string(), "--time", time});
+      const ProcessResult b = run({OSSA_EXE, "pose", glb.string(), "--time", time});
+      ASSERT_EQ(a.status, 0) << a.err;
+      ASSERT_EQ(b.status, 0) << b.err;
+      const json ja = json::parse(a.out), jb = json::parse(b.out);
+      EXPECT_EQ(ja["clip"], jb["clip"]);
+      EXPECT_LE(compare(ja, jb).worst, 1e-5) << "metres";
+    }
   }
 }
 
