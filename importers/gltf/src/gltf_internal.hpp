@@ -16,6 +16,7 @@
 
 #include "ossa/assets/importer.hpp"
 #include "ossa/assets/model_asset.hpp"
+#include "ossa/assets/skin_influences.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
 
@@ -36,9 +37,12 @@ struct Ptr {
   const char* c_str() const { return s.empty() ? "/" : s.c_str(); }
 };
 
-/// One decoded buffer (its bytes, at least byteLength of them).
+/// One buffer: at least byteLength bytes, held in `storage` (a file, a data URI)
+/// or in Doc::file_bytes (the .glb BIN chunk, not copied).
 struct Buffer {
-  std::vector<std::uint8_t> bytes;
+  std::vector<std::uint8_t> storage;
+  const std::uint8_t* data = nullptr;
+  std::size_t size = 0;
   std::uint64_t byte_length = 0;
 };
 
@@ -48,7 +52,8 @@ struct Doc {
   const ImportOptions* options = nullptr;
   Deadline deadline;
   json root;
-  std::vector<std::uint8_t> glb_bin;  ///< the .glb BIN chunk (empty for .gltf)
+  std::string file_bytes;              ///< the whole file
+  std::string_view glb_bin;            ///< the .glb BIN chunk, inside file_bytes
   bool has_glb_bin = false;
   std::vector<Buffer> buffers;
   ModelAsset* asset = nullptr;
@@ -153,10 +158,10 @@ void readImages(Doc& doc);
 
 // ---- mesh_build.cpp: the one place that uses the shared mesh-building layer ----
 /// Packs per-vertex (joint, weight) lists into the 4-slot format; warns once per mesh.
-void packInfluences(Doc& doc, MeshData& mesh, const std::vector<std::vector<std::pair<std::uint32_t, float>>>& influences);
-/// Binds a static mesh rigidly to skeleton node `node`.
-void bindRigid(MeshData& mesh, std::int32_t node);
-/// Area-weighted smooth normals for a mesh without them.
-void smoothNormals(MeshData& mesh);
+/// (vertex v takes the file vertex mesh.source_index[v] of `raw`).
+void packInfluences(Doc& doc, MeshData& mesh, const RawInfluences& raw);
+/// Flat normals for a primitive without them, as the glTF specification asks:
+/// every triangle corner becomes its own vertex (source_index keeps the file vertex).
+void flatNormals(MeshData& mesh);
 
 }  // namespace ossa::gltf
