@@ -3,6 +3,7 @@
 include(GoogleTest)
 
 set(OSSA_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus" CACHE PATH "The COLLADA conformance corpus")
+set(OSSA_GLTF_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus-gltf" CACHE PATH "The glTF 2.0 test corpus")
 
 function(ossa_test_suite name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -15,6 +16,7 @@ function(ossa_test_suite name)
   target_compile_definitions(test_${name} PRIVATE
     OSSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     OSSA_CORPUS_DIR="${OSSA_CORPUS_DIR}"
+    OSSA_GLTF_CORPUS_DIR="${OSSA_GLTF_CORPUS_DIR}"
     OSSA_BINARY_DIR="${PROJECT_BINARY_DIR}")
   ossa_warnings(test_${name})
   gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
@@ -46,6 +48,9 @@ if(OSSA_BUILD_APP)
                    ${PROJECT_SOURCE_DIR}/app/common.cpp ${PROJECT_SOURCE_DIR}/app/scene_setup.cpp)
     target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
     target_link_libraries(test_cli PRIVATE glfw)
+    # The glTF writer's round trip (tests/cli/gltf_sample_test.cpp).
+    add_dependencies(test_cli ossa_to_gltf)
+    target_compile_definitions(test_cli PRIVATE OSSA_TO_GLTF="$<TARGET_FILE:ossa_to_gltf>")
     target_compile_definitions(test_cli PRIVATE OSSA_EXE="$<TARGET_FILE:ossa>"
       OSSA_X_SESSION="${CMAKE_CURRENT_SOURCE_DIR}/support/x-session.sh"
       OSSA_STUCK_WM="$<TARGET_FILE:ossa_test_stuck_wm>")
