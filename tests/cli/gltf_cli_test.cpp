@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -81,6 +82,44 @@ TEST(GltfCli, GltfClipPlaysOnAColladaCharacterByJointName) {
   // The left arm moves (its vertices, a few hundred), the rest of the body does not.
   EXPECT_GT(moved, 100u);
   EXPECT_LT(moved, pa.size() / 2);
+}
+
+/// Vertices that moved more than 1 mm between two poses of the same mesh.
+std::size_t movedVertices(const json& pa, const json& pb) {
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < pa.size() && i < pb.size(); ++i)
+    if (std::hypot(pa[i][0].get<double>() - pb[i][0].get<double>(), pa[i][1].get<double>() - pb[i][1].get<double>(),
+                   pa[i][2].get<double>() - pb[i][2].get<double>()) > 1e-3)
+      ++moved;
+  return moved;
+}
+
+TEST(GltfCli, ColladaClipPlaysOnAGltfCharacterByJointName) {
+  // assets/character.dae with its clips renamed, so the clip played can only be the COLLADA one.
+  std::ifstream in(std::string(OSSA_SOURCE_DIR) + "/assets/character.dae");
+  std::string dae((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const std::string clip : {"idle", "walk", "wave"}) {
+    const std::string from = "<animation_clip id=\"" + clip + "\" name=\"" + clip + "\"";
+    const auto at = dae.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    dae.replace(at, from.size(), "<animation_clip id=\"dae" + clip + "\" name=\"dae" + clip + "\"");
+  }
+  const auto clips = outDir() / "clips_only.dae";
+  std::ofstream(clips) << dae;
+  const std::string gltf = std::string(OSSA_SOURCE_DIR) + "/assets/character.gltf";
+  const auto pose = [&](const std::string& clip, const char* time) {
+    auto r = run({kExe, "pose", gltf, "--clips", clips.string(), "--clip", clip, "--time", time});
+    EXPECT_EQ(r.status, 0) << r.err;
+    return r.status == 0 ? json::parse(r.out)["meshes"][0]["positions"] : json::array();
+  };
+  const json start = pose("daewave", "4"), mid = pose("daewave", "5");
+  ASSERT_FALSE(start.empty());
+  ASSERT_EQ(start.size(), mid.size());
+  // The wave moves an arm (a few hundred vertices), not the whole body.
+  EXPECT_GT(movedVertices(start, mid), 100u);
+  EXPECT_LT(movedVertices(start, mid), start.size() / 2);
+  // Bound by joint name, the COLLADA clip poses the glTF character as the glTF's own copy of it does.
+  EXPECT_EQ(movedVertices(mid, pose("wave", "5")), 0u);
 }
 
 TEST(GltfCli, FoxRendersAThumbnail) {

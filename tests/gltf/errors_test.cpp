@@ -99,8 +99,8 @@ TEST(GltfErrors, BufferUriLeavingTheFolderIsRefused) {
 TEST(GltfErrors, HugeCountsAndLimits) {
   GltfBuilder b;
   b.singleMesh({{"attributes", {{"POSITION", b.quad()}}}, {"indices", b.accessor(std::vector<std::uint16_t>{0, 1, 2}, 5123, "SCALAR", 3)}});
-  b.doc["accessors"][0]["count"] = 4000000000ull;  // refused by the vertex limit before anything is read
-  EXPECT_NE(errorFor(b).find("the model has 4000000000 vertices, over the limit max_vertices"), std::string::npos) << errorFor(b);
+  b.doc["accessors"][0]["count"] = 4000000000ull;  // bounds before the vertex limit, and before anything is read
+  EXPECT_NE(errorFor(b).find("/meshes/0/primitives/0/attributes/POSITION: accessor 0 reads past the end of bufferView 0"), std::string::npos) << errorFor(b);
   b.doc["accessors"][0]["count"] = 4;
   b.doc["accessors"][1]["count"] = 4000000000ull;  // checked against its bufferView before it is allocated
   EXPECT_NE(errorFor(b).find("/meshes/0/primitives/0/indices: accessor 1 reads past the end of bufferView 1"), std::string::npos) << errorFor(b);

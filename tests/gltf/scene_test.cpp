@@ -31,6 +31,17 @@ TEST(GltfScene, ChildBeforeParentInTheFileIsReordered) {
   EXPECT_EQ(r->skeleton.parents[1], 0);
 }
 
+TEST(GltfScene, NodesAreListedDepthFirst) {
+  // root(a(a1, a2), b(b1)) with the nodes shuffled in the file: each subtree comes whole, as `inspect` draws it.
+  GltfBuilder b;
+  b.doc["nodes"] = json::array({{{"name", "b1"}}, {{"name", "root"}, {"children", {3, 2}}}, {{"name", "b"}, {"children", {0}}},
+                                {{"name", "a"}, {"children", {5, 4}}}, {{"name", "a2"}}, {{"name", "a1"}}, {{"name", "lone"}}});
+  auto r = importGltf(b.writeEmbedded());
+  ASSERT_TRUE(r) << errorOf(r);
+  EXPECT_EQ(r->skeleton.names, (std::vector<std::string>{"root", "a", "a1", "a2", "b", "b1", "lone"}));
+  EXPECT_EQ(r->skeleton.parents, (std::vector<std::int32_t>{-1, 0, 1, 1, 0, 4, -1}));
+}
+
 TEST(GltfScene, DefaultSceneElseTheFirst) {
   GltfBuilder b;
   const int pos = b.quad();

@@ -2,6 +2,8 @@
 // the bufferView and buffer before a byte is read; sparse substitution; the
 // spec's normalized-integer mapping (also what KHR_mesh_quantization uses).
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 
 #include "gltf_internal.hpp"
@@ -176,12 +178,53 @@ const json& accessorAt(const Doc& doc, std::size_t index, const Ptr& at) {
   return acc[index];
 }
 
+template <class T>
+void widen(const View& v, const Layout& l, std::vector<std::uint32_t>& out) {
+  const auto nc = static_cast<std::size_t>(l.components);
+  for (std::size_t i = 0; i < l.count; ++i)
+    for (std::size_t c = 0; c < nc; ++c) {
+      T x;
+      std::memcpy(&x, v.data + i * v.stride + c * sizeof(T), sizeof(T));
+      out[i * nc + c] = x;
+    }
+}
+
 }  // namespace
 
 std::size_t accessorCount(const Doc& doc, std::size_t index, const Ptr& at) {
-  const json& a = accessorAt(doc, index, at);
-  return static_cast<std::size_t>(uintOf(doc, a, Ptr{} / "accessors" / index, "count", 0));
+  const Layout l = layoutOf(doc, accessorAt(doc, index, at), Ptr{} / "accessors" / index, {});
+  planAccessor(doc, index, at, l);  // bounds first: a count past its bufferView is that error, not a limit
+  return l.count;
 }
+
+namespace {
+
+/// True when an accessor is float data with no sparse part: its elements can be copied as they are.
+bool plainFloats(const Plan& p, const Layout& l) { return p.dense.data && p.sparse_count == 0 && l.ctype == kFloat && l.rows == 0; }
+
+/// Copies `count` elements of `T` (trivially copyable) from a view: one range when tightly packed, else one memcpy each.
+template <class T>
+void copyElements(const View& v, std::size_t count, std::vector<T>& out) {
+  if (v.stride == sizeof(T) && reinterpret_cast<std::uintptr_t>(v.data) % alignof(T) == 0) {
+    const T* first = reinterpret_cast<const T*>(v.data);
+    out.assign(first, first + count);
+    return;
+  }
+  out.reserve(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    T e;
+    std::memcpy(&e, v.data + i * v.stride, sizeof(T));
+    out.push_back(e);
+  }
+}
+
+void checkFinite(const Doc& doc, const float* values, std::size_t n, std::size_t components, std::size_t index, const Ptr& at) {
+  for (std::size_t k = 0; k < n; ++k)
+    if (!std::isfinite(values[k]))
+      fail(doc, at, "accessor " + std::to_string(index) + " element " + std::to_string(k / components) + " is not a finite number");
+}
+
+}  // namespace
 
 FloatData readFloats(const Doc& doc, std::size_t index, const Ptr& at, std::initializer_list<std::string_view> types,
                      bool allow_int) {
@@ -191,17 +234,35 @@ FloatData readFloats(const Doc& doc, std::size_t index, const Ptr& at, std::init
   FloatData d;
   d.count = l.count;
   d.components = l.components;
-  d.values.assign(l.count * static_cast<std::size_t>(l.components), 0.0f);
   const auto nc = static_cast<std::size_t>(l.components);
-  const bool plain = plan.dense.data && l.ctype == kFloat && l.rows == 0;  // the common case: copy the floats
-  if (plain)
-    for (std::size_t i = 0; i < l.count; ++i) std::memcpy(&d.values[i * nc], plan.dense.data + i * plan.dense.stride, nc * 4);
-  walk(doc, plan, l, [&](std::size_t i, int c, double v) { d.values[i * nc + static_cast<std::size_t>(c)] = static_cast<float>(v); }, !plain);
-  for (std::size_t k = 0; k < d.values.size(); ++k)
-    if (!std::isfinite(d.values[k]))
-      fail(doc, at, "accessor " + std::to_string(index) + " element " + std::to_string(k / static_cast<std::size_t>(l.components)) + " is not a finite number");
+  if (plainFloats(plan, l) && plan.dense.stride == nc * 4) {  // the common case: the floats as they are
+    copyElements(View{plan.dense.data, 4}, l.count * nc, d.values);  // tightly packed: one float after another
+  } else {
+    d.values.assign(l.count * nc, 0.0f);
+    walk(doc, plan, l, [&](std::size_t i, int c, double v) { d.values[i * nc + static_cast<std::size_t>(c)] = static_cast<float>(v); });
+  }
+  checkFinite(doc, d.values.data(), d.values.size(), nc, index, at);
   return d;
 }
+
+template <class V>
+std::vector<V> readVectors(const Doc& doc, std::size_t index, const Ptr& at, std::string_view type) {
+  const Layout l = layoutOf(doc, accessorAt(doc, index, at), Ptr{} / "accessors" / index, {type});
+  const Plan plan = planAccessor(doc, index, at, l);
+  std::vector<V> out;
+  constexpr auto n = static_cast<std::size_t>(V::length());
+  static_assert(sizeof(V) == n * sizeof(float));
+  if (plainFloats(plan, l)) {
+    copyElements(plan.dense, l.count, out);
+  } else {
+    out.resize(l.count);
+    walk(doc, plan, l, [&](std::size_t i, int c, double v) { out[i][c] = static_cast<float>(v); });
+  }
+  checkFinite(doc, &out[0][0], out.size() * n, n, index, at);
+  return out;
+}
+template std::vector<vec2> readVectors<vec2>(const Doc&, std::size_t, const Ptr&, std::string_view);
+template std::vector<vec3> readVectors<vec3>(const Doc&, std::size_t, const Ptr&, std::string_view);
 
 UintData readUints(const Doc& doc, std::size_t index, const Ptr& at, std::initializer_list<std::string_view> types) {
   const Layout l = layoutOf(doc, accessorAt(doc, index, at), Ptr{} / "accessors" / index, types);
@@ -213,6 +274,14 @@ UintData readUints(const Doc& doc, std::size_t index, const Ptr& at, std::initia
   d.count = l.count;
   d.components = l.components;
   d.values.assign(l.count * static_cast<std::size_t>(l.components), 0u);
+  if (plan.dense.data && plan.sparse_count == 0) {  // the common case: widened without a per-component switch
+    switch (l.ctype) {
+      case kUByte: widen<std::uint8_t>(plan.dense, l, d.values); break;
+      case kUShort: widen<std::uint16_t>(plan.dense, l, d.values); break;
+      default: widen<std::uint32_t>(plan.dense, l, d.values); break;
+    }
+    return d;
+  }
   walk(doc, plan, l, [&](std::size_t i, int c, double v) { d.values[i * static_cast<std::size_t>(l.components) + static_cast<std::size_t>(c)] = static_cast<std::uint32_t>(v); });
   return d;
 }

@@ -121,6 +121,10 @@ struct FloatData {
 /// types ("VEC3"); `allow_int` permits non-float component types.
 FloatData readFloats(const Doc& doc, std::size_t index, const Ptr& at, std::initializer_list<std::string_view> types,
                      bool allow_int = true);
+/// Reads a VEC2 or VEC3 accessor (`type`) straight into vectors: a float accessor
+/// without a sparse part is copied as it is (vec2 and vec3 are instantiated).
+template <class V>
+std::vector<V> readVectors(const Doc& doc, std::size_t index, const Ptr& at, std::string_view type);
 /// Reads an unsigned-integer accessor (indices, joints), `components` per element.
 struct UintData {
   std::vector<std::uint32_t> values;
@@ -128,7 +132,7 @@ struct UintData {
   int components = 0;
 };
 UintData readUints(const Doc& doc, std::size_t index, const Ptr& at, std::initializer_list<std::string_view> types);
-/// The `count` of accessor `index` (validated).
+/// The `count` of accessor `index`, its layout and bounds checked against its bufferView first.
 std::size_t accessorCount(const Doc& doc, std::size_t index, const Ptr& at);
 
 // ---- scene.cpp / skins.cpp ----

@@ -49,12 +49,10 @@ std::vector<std::uint32_t> readIndices(Doc& doc, const json& prim, const Ptr& at
 }
 
 template <class V>
-std::vector<V> toVectors(const FloatData& d, const Doc& doc, const Ptr& at, std::size_t count) {
-  if (d.count != count)
-    fail(doc, at, "has " + std::to_string(d.count) + " elements, POSITION has " + std::to_string(count));
-  std::vector<V> out(count);
-  for (std::size_t i = 0; i < count; ++i)
-    for (int c = 0; c < V::length(); ++c) out[i][c] = d.values[i * static_cast<std::size_t>(d.components) + static_cast<std::size_t>(c)];
+std::vector<V> readAttribute(const Doc& doc, std::size_t index, const Ptr& at, std::string_view type, std::size_t count) {
+  std::vector<V> out = readVectors<V>(doc, index, at, type);
+  if (out.size() != count)
+    fail(doc, at, "has " + std::to_string(out.size()) + " elements, POSITION has " + std::to_string(count));
   return out;
 }
 
@@ -93,25 +91,24 @@ void readAttributes(Doc& doc, const json& attrs, const Ptr& at, MeshData& m) {
   const auto pa = attribute(doc, attrs, at, "POSITION");
   if (!pa) fail(doc, at / "POSITION", "is missing");
   checkLimit(doc, "vertices", doc.vertices + accessorCount(doc, *pa, at / "POSITION"), "max_vertices", doc.options->limits.max_vertices);
-  const FloatData p = readFloats(doc, *pa, at / "POSITION", {"VEC3"});
-  doc.vertices += p.count;
-  m.positions = toVectors<vec3>(p, doc, at / "POSITION", p.count);
+  m.positions = readVectors<vec3>(doc, *pa, at / "POSITION", "VEC3");
+  const std::size_t count = m.positions.size();
+  doc.vertices += count;
   if (const auto na = attribute(doc, attrs, at, "NORMAL")) {
-    m.normals = toVectors<vec3>(readFloats(doc, *na, at / "NORMAL", {"VEC3"}), doc, at / "NORMAL", p.count);
+    m.normals = readAttribute<vec3>(doc, *na, at / "NORMAL", "VEC3", count);
     for (vec3& n : m.normals) n = glm::length(n) > 1e-20f ? glm::normalize(n) : vec3(0, 1, 0);
   }
-  if (const auto ta = attribute(doc, attrs, at, "TEXCOORD_0"))
-    m.uvs = toVectors<vec2>(readFloats(doc, *ta, at / "TEXCOORD_0", {"VEC2"}), doc, at / "TEXCOORD_0", p.count);
+  if (const auto ta = attribute(doc, attrs, at, "TEXCOORD_0")) m.uvs = readAttribute<vec2>(doc, *ta, at / "TEXCOORD_0", "VEC2", count);
   if (const auto ca = attribute(doc, attrs, at, "COLOR_0")) {
     const FloatData c = readFloats(doc, *ca, at / "COLOR_0", {"VEC3", "VEC4"});
-    if (c.count != p.count) fail(doc, at / "COLOR_0", "has " + std::to_string(c.count) + " elements, POSITION has " + std::to_string(p.count));
-    m.colors.resize(p.count, vec4(1.0f));
-    for (std::size_t i = 0; i < p.count; ++i)
+    if (c.count != count) fail(doc, at / "COLOR_0", "has " + std::to_string(c.count) + " elements, POSITION has " + std::to_string(count));
+    m.colors.resize(count, vec4(1.0f));
+    for (std::size_t i = 0; i < count; ++i)
       for (int k = 0; k < c.components; ++k) m.colors[i][k] = c.values[i * static_cast<std::size_t>(c.components) + static_cast<std::size_t>(k)];
   }
-  m.source_positions = static_cast<std::uint32_t>(p.count);
-  m.source_index.resize(p.count);
-  for (std::size_t i = 0; i < p.count; ++i) m.source_index[i] = static_cast<std::uint32_t>(i);
+  m.source_positions = static_cast<std::uint32_t>(count);
+  m.source_index.resize(count);
+  for (std::size_t i = 0; i < count; ++i) m.source_index[i] = static_cast<std::uint32_t>(i);
 }
 
 /// One primitive; false when it is skipped (points, lines).

@@ -69,16 +69,20 @@ Trs restOf(const Doc& doc, const json& node, const Ptr& at, mat4& matrix) {
   return t;
 }
 
-/// Node order: roots in file order, then breadth-first, so parents come first.
+/// Node order: depth-first, parent before child, roots in file order, children in `children` order (as the
+/// COLLADA importer lists nodes, so `ossa inspect` draws the tree). Iterative: no recursion.
 std::vector<std::size_t> parentFirstOrder(const json& nodes, const std::vector<std::int64_t>& parent) {
-  std::vector<std::vector<std::size_t>> kids(nodes.size());
-  std::vector<std::size_t> order;
-  for (std::size_t i = 0; i < nodes.size(); ++i) {
-    if (parent[i] < 0) order.push_back(i);
-    else kids[static_cast<std::size_t>(parent[i])].push_back(i);
+  std::vector<std::size_t> stack, order;  // parentsOf checked every children array
+  order.reserve(nodes.size());
+  for (std::size_t i = nodes.size(); i-- > 0;)
+    if (parent[i] < 0) stack.push_back(i);
+  while (!stack.empty()) {
+    const std::size_t n = stack.back();
+    stack.pop_back();
+    order.push_back(n);
+    if (const auto c = nodes[n].find("children"); c != nodes[n].end())
+      for (auto it = c->rbegin(); it != c->rend(); ++it) stack.push_back(it->get<std::size_t>());
   }
-  for (std::size_t k = 0; k < order.size(); ++k)
-    for (std::size_t c : kids[order[k]]) order.push_back(c);
   return order;
 }
 
