@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstring>
 #include <fstream>
+#include <memory>
 #include <system_error>
 
 #include "gltf_internal.hpp"
@@ -250,23 +251,29 @@ ResolvedUri resolveUri(const Doc& doc, const std::string& uri) {
 
 namespace {
 
-std::vector<std::uint8_t> readUriBytes(const Doc& doc, const Ptr& at, const std::string& uri) {
+/// A buffer's bytes: a decoded data URI or a file read as it is; `size` is set.
+std::unique_ptr<std::uint8_t[]> readUriBytes(const Doc& doc, const Ptr& at, const std::string& uri, std::size_t& size) {
   std::string mime;
   std::string_view payload;
   bool base64 = false;
   if (splitDataUri(uri, mime, payload, base64)) {
     if (!base64) fail(doc, at, "a data URI that is not base64 is not supported", Errc::unsupported);
-    return decodeBase64(doc, at, payload);
+    const std::vector<std::uint8_t> bytes = decodeBase64(doc, at, payload);
+    size = bytes.size();
+    auto out = std::make_unique_for_overwrite<std::uint8_t[]>(size);
+    std::copy(bytes.begin(), bytes.end(), out.get());
+    return out;
   }
   const ResolvedUri r = resolveUri(doc, uri);
   if (r.refused) fail(doc, at, "buffer URI '" + uri + "' " + r.why + " (allow_outside_paths is off)", Errc::invalid_data);
   std::error_code ec;
-  const std::uintmax_t size = fs::file_size(r.path, ec);
+  const std::uintmax_t file_size = fs::file_size(r.path, ec);
   if (ec) fail(doc, at, "cannot read buffer file '" + r.path.string() + "'", Errc::io);
-  checkLimit(doc, "buffer file bytes", size, "max_file_bytes", doc.options->limits.max_file_bytes);
+  checkLimit(doc, "buffer file bytes", file_size, "max_file_bytes", doc.options->limits.max_file_bytes);
   std::ifstream in(r.path, std::ios::binary);
-  std::vector<std::uint8_t> bytes(size);
-  if (!in.read(reinterpret_cast<char*>(bytes.data()), static_cast<std::streamsize>(size)))
+  size = static_cast<std::size_t>(file_size);
+  auto bytes = std::make_unique_for_overwrite<std::uint8_t[]>(size);
+  if (!in.read(reinterpret_cast<char*>(bytes.get()), static_cast<std::streamsize>(size)))
     fail(doc, at, "cannot read buffer file '" + r.path.string() + "'", Errc::io);
   return bytes;
 }
@@ -283,9 +290,8 @@ void loadBuffers(Doc& doc) {
     const json* uri = member(doc, buffers[i], at, "uri");
     if (uri) {
       if (!uri->is_string()) fail(doc, at / "uri", "is not a string");
-      b.storage = readUriBytes(doc, at / "uri", uri->get<std::string>());
-      b.data = b.storage.data();
-      b.size = b.storage.size();
+      b.storage = readUriBytes(doc, at / "uri", uri->get<std::string>(), b.size);
+      b.data = b.storage.get();
     } else if (i == 0 && doc.has_glb_bin) {
       b.data = reinterpret_cast<const std::uint8_t*>(doc.glb_bin.data());
       b.size = doc.glb_bin.size();

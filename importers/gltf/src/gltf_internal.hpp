@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -40,7 +41,7 @@ struct Ptr {
 /// One buffer: at least byteLength bytes, held in `storage` (a file, a data URI)
 /// or in Doc::file_bytes (the .glb BIN chunk, not copied).
 struct Buffer {
-  std::vector<std::uint8_t> storage;
+  std::unique_ptr<std::uint8_t[]> storage;  ///< new[]: a buffer file is read into it without being zero-filled first
   const std::uint8_t* data = nullptr;
   std::size_t size = 0;
   std::uint64_t byte_length = 0;

@@ -75,15 +75,15 @@ RawInfluences readInfluences(const Doc& doc, const json& attrs, const Ptr& at, s
         fail(doc, at / jn, "vertex " + std::to_string(k / 4) + " names joint " + std::to_string(joints.back().values[k]) +
                                " of a skin with " + std::to_string(skin_joints) + " joints");
   }
-  RawInfluences raw;
-  std::vector<RawInfluence> pairs;
-  for (std::size_t v = 0; v < count; ++v) {
-    pairs.clear();
+  RawInfluences raw;  // filled in place: every vertex has 4 pairs per set
+  const std::size_t per_vertex = 4 * joints.size();
+  raw.first.resize(count + 1);
+  raw.influences.resize(count * per_vertex);
+  for (std::size_t v = 0; v <= count; ++v) raw.first[v] = static_cast<std::uint32_t>(v * per_vertex);
+  RawInfluence* out = raw.influences.data();
+  for (std::size_t v = 0; v < count; ++v)
     for (std::size_t s = 0; s < joints.size(); ++s)
-      for (std::size_t k = 0; k < 4; ++k)
-        pairs.push_back({static_cast<std::int32_t>(joints[s].values[v * 4 + k]), weights[s].values[v * 4 + k]});
-    raw.addVertex(pairs);
-  }
+      for (std::size_t k = 0; k < 4; ++k) *out++ = {static_cast<std::int32_t>(joints[s].values[v * 4 + k]), weights[s].values[v * 4 + k]};
   return raw;
 }
 
