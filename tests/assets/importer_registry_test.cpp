@@ -29,10 +29,12 @@ class FakeImporter final : public Importer {
     ModelAsset a;
     MeshData m;
     m.name = name_ + ":" + path.filename().string();
+    if (inconsistent_) m.indices = {0, 1, 2};  // triangles over vertices the mesh does not have
     a.meshes.push_back(m);
     return a;
   }
   bool fail_ = false;
+  bool inconsistent_ = false;  ///< return an asset that does not validate
 
  private:
   std::string name_, magic_;
@@ -172,6 +174,21 @@ TEST(ImporterRegistry, ImporterErrorsCarryTheFile) {
   ASSERT_FALSE(res.ok());
   EXPECT_EQ(res.error().code, Errc::parse);
   EXPECT_EQ(res.error().file, p.string());
+}
+
+TEST(ImporterRegistry, ValidatesEveryPluginsAsset) {
+  test::TempDir dir;
+  ImporterRegistry r;
+  auto fake = std::make_unique<FakeImporter>("sloppy", "SLOP", std::vector<std::string>{});
+  fake->inconsistent_ = true;
+  r.add(std::move(fake));
+  auto p = dir.write("x.slop", "SLOP");
+  auto res = r.import(p);
+  ASSERT_FALSE(res.ok()) << "an asset that fails validate() never leaves the registry";
+  EXPECT_EQ(res.error().code, Errc::invalid_data);
+  EXPECT_EQ(res.error().file, p.string());
+  EXPECT_NE(res.error().message.find("the sloppy importer returned inconsistent data"), std::string::npos) << res.error().message;
+  EXPECT_NE(res.error().message.find("index[0] = 0 is out of range"), std::string::npos) << res.error().message;
 }
 
 TEST(ImporterRegistry, OwnsAndDestroysImporters) {

@@ -142,13 +142,35 @@ TEST(ColladaGeometry, ConcaveCombTriangulation) {
   EXPECT_NEAR(area, 5.0f * 1.0f + 3.0f * 2.0f, 1e-4f);
 }
 
-TEST(ColladaGeometry, PolygonsWithHolesUseOuterRingAndWarn) {
+TEST(ColladaGeometry, PolygonHolesAreCut) {
+  // A 4 x 4 square with a 2 x 2 square hole (<ph>), next to a plain triangle (<p>).
+  auto r = importText(geometryDoc(source("pos", "0 0 0 4 0 0 4 4 0 0 4 0 1 1 0 3 1 0 3 3 0 1 3 0 5 0 0 6 0 0 5 1 0", 11, 3) +
+                                  kVertices +
+                                  "<polygons count=\"2\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>8 9 10</p>"
+                                  "<ph><p>0 1 2 3</p><h>4 5 6 7</h></ph></polygons>"));
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  const MeshData& m = r->meshes[0];
+  EXPECT_EQ(m.triangleCount(), 1u + 8u);
+  EXPECT_TRUE(r->warnings.empty()) << ::testing::PrintToString(r->warnings);
+  float area = 0.0f;
+  for (std::size_t t = 0; t < m.indices.size(); t += 3) {
+    const vec3 a = m.positions[m.indices[t]], b = m.positions[m.indices[t + 1]], c = m.positions[m.indices[t + 2]];
+    const vec3 g = (a + b + c) / 3.0f;
+    EXPECT_FALSE(g.x > 1 && g.x < 3 && g.y > 1 && g.y < 3) << "a triangle covers the hole";
+    EXPECT_GT(glm::cross(b - a, c - a).z, 0.0f);
+    area += triangleArea(a, b, c);
+  }
+  EXPECT_NEAR(area, 0.5f + 16.0f - 4.0f, 1e-4f);
+}
+
+TEST(ColladaGeometry, PolygonHoleThatCannotBeCutUsesTheOuterRingAndWarns) {
+  // The "hole" (0 1 2) lies outside its ring (0 2 3): no bridge reaches it.
   auto r = importText(geometryDoc(kQuadPositions + kVertices +
                                   "<polygons count=\"2\"><input semantic=\"VERTEX\" source=\"#v\" offset=\"0\"/><p>0 1 2</p>"
                                   "<ph><p>0 2 3</p><h>0 1 2</h></ph></polygons>"));
   ASSERT_TRUE(r.ok()) << r.error().str();
   EXPECT_EQ(r->meshes[0].triangleCount(), 2u);
-  EXPECT_TRUE(hasWarning(*r, "1 polygon holes")) << ::testing::PrintToString(r->warnings);
+  EXPECT_TRUE(hasWarning(*r, "1 of 1 polygon holes")) << ::testing::PrintToString(r->warnings);
 }
 
 TEST(ColladaGeometry, Tristrips) {

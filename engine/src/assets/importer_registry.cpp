@@ -162,6 +162,14 @@ Result<ModelAsset> ImporterRegistry::import(const std::filesystem::path& path, c
   if (deadline.expired()) return importTimeError(path, options.limits.import_seconds);
   if (asset->format.empty()) asset->format = std::string((*importer)->name());
   if (asset->path.empty()) asset->path = path;
+  // Whichever plugin made it (a module built elsewhere, a new format), nothing
+  // inconsistent reaches the engine.
+  if (Status v = asset->validate(); !v) {
+    Error e = v.error();
+    e.file = path.string();
+    e.message = "the " + std::string((*importer)->name()) + " importer returned inconsistent data: " + e.message;
+    return e;
+  }
   return asset;
 }
 

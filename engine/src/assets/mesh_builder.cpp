@@ -16,12 +16,24 @@ std::uint32_t MeshBuilder::part(std::string_view key) {
   return static_cast<std::uint32_t>(parts_.size() - 1);
 }
 
-void MeshBuilder::reserve(std::uint32_t part, std::size_t corners) {
+void MeshBuilder::useAttributes(const FloatView& normals, const FloatView& uvs, const FloatView& colors) {
+  auto same = [](const FloatView& a, const FloatView& b) {
+    return a.data == b.data && a.count == b.count && a.stride == b.stride && a.width == b.width;
+  };
+  if (same(normals, src_.normals) && same(uvs, src_.uvs) && same(colors, src_.colors)) return;
+  src_.normals = normals;
+  src_.uvs = uvs;
+  src_.colors = colors;
+  ++set_;
+}
+
+void MeshBuilder::reserve(std::uint32_t part, std::size_t corners, std::size_t triangles) {
   // Unique vertices are at most the corners, and about the largest source
   // (positions, or texcoords split at UV seams): reserve that once.
   const std::size_t sourceMax = std::max({src_.positions.count, src_.normals.count, src_.uvs.count, src_.colors.count});
   const std::size_t more = std::min(corners, sourceMax);
   MeshData& m = parts_[part].built.mesh;
+  if (triangles > 0) m.indices.reserve(m.indices.size() + 3 * triangles);
   if (m.positions.capacity() - m.positions.size() >= more) return;
   const std::size_t want = m.positions.size() + more;
   m.positions.reserve(want);
@@ -56,7 +68,7 @@ std::uint32_t MeshBuilder::emit(std::uint32_t part, const Corner& c) {
   Part& pt = parts_[part];
   MeshData& m = pt.built.mesh;
   const auto vertex = static_cast<std::uint32_t>(m.positions.size());
-  nodes_.push_back({c.normal, c.uv, c.color, c.influence, part, vertex, head_[c.position]});
+  nodes_.push_back({c.normal, c.uv, c.color, c.influence, part, set_, vertex, head_[c.position]});
   head_[c.position] = static_cast<std::uint32_t>(nodes_.size() - 1);
 
   const FloatView& p = src_.positions;
@@ -77,18 +89,21 @@ std::uint32_t MeshBuilder::emit(std::uint32_t part, const Corner& c) {
     pt.has_normals = false;
     m.normals.push_back(vec3(0.0f));
   }
+  // uvs and colours are kept only once some corner of the part has one (earlier vertices back-filled).
   if (c.uv != kNoIndex) {
+    if (!pt.has_uvs) m.uvs.resize(vertex, vec2(0.0f));
     pt.has_uvs = true;
     const float u = src_.uvs.at(c.uv, 0), v = src_.uvs.at(c.uv, 1);
     m.uvs.push_back(vec2(u, src_.flip_v ? 1.0f - v : v));
-  } else if (src_.uvs.count > 0) {
+  } else if (pt.has_uvs) {
     m.uvs.push_back(vec2(0.0f));
   }
   if (c.color != kNoIndex) {
+    if (!pt.has_colors) m.colors.resize(vertex, vec4(1.0f));
     pt.has_colors = true;
     const FloatView& cv = src_.colors;
     m.colors.push_back(vec4(cv.at(c.color, 0), cv.at(c.color, 1), cv.at(c.color, 2), cv.width >= 4 ? cv.at(c.color, 3) : 1.0f));
-  } else if (src_.colors.count > 0) {
+  } else if (pt.has_colors) {
     m.colors.push_back(vec4(1.0f));
   }
   return vertex;

@@ -267,138 +267,143 @@ WeightTrack bakeWeights(const Channel& c, const std::vector<MorphChannel>& morph
   return w;
 }
 
-}  // namespace
-
-Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton, ModelAsset& asset) {
-  // Collect channels with their enclosing animations (explicit stack).
-  std::vector<Channel> channels;
-  struct Item {
-    pugi::xml_node anim;
-    std::size_t depth;
-  };
-  std::vector<Item> stack;
-  for (pugi::xml_node lib : childrenNamed(doc.root, "library_animations"))
-    for (pugi::xml_node a : childrenNamed(lib, "animation")) stack.push_back({a, 0});
-  std::reverse(stack.begin(), stack.end());
-  std::unordered_set<std::string> warnedTargets;
-  auto skipTarget = [&](std::string_view target, const std::string& why) {
-    if (warnedTargets.insert(std::string(target)).second)
+/// Warns once per target that its channel is skipped.
+struct SkippedTargets {
+  Doc& doc;
+  std::unordered_set<std::string> warned;
+  void operator()(std::string_view target, const std::string& why) {
+    if (warned.insert(std::string(target)).second)
       doc.warn("animation target '" + std::string(target) + "' " + why + "; the channel is skipped");
-  };
+  }
+};
+
+/// "(i)" or "(i)(j)" into indices 0..15; false when malformed.
+bool parseElementSelector(std::string_view selector, std::vector<int>& idx) {
+  std::size_t p = 0;
+  while (p < selector.size() && selector[p] == '(') {
+    std::size_t q = selector.find(')', p);
+    if (q == std::string_view::npos) return false;
+    std::string num(selector.substr(p + 1, q - p - 1));
+    char* endp = nullptr;
+    long lv = std::strtol(num.c_str(), &endp, 10);
+    if (endp == num.c_str() || *endp || lv < 0 || lv > 15) return false;
+    idx.push_back(static_cast<int>(lv));
+    p = q + 1;
+  }
+  return !idx.empty() && idx.size() <= 2 && p == selector.size();
+}
+
+/// The values of transform `top` a selector (".X", "(i)", "(i)(j)") animates:
+/// the first into `first`, their count into `dim`. Returns why it cannot, or "".
+std::string selectValues(const TransformOp& top, std::string_view selector, std::size_t& first, std::size_t& dim) {
+  first = 0;
+  dim = static_cast<std::size_t>(top.size);
+  if (selector.empty()) return {};
+  if (selector.front() == '.') {
+    int m = memberIndex(top.kind, selector.substr(1));
+    if (m < 0) return "has a member selector that is not supported";
+    first = static_cast<std::size_t>(m);
+    dim = 1;
+    return {};
+  }
+  // "(i)" or "(i)(j)": for a matrix, (i)(j) is column i, row j (as 3ds Max writes it).
+  std::vector<int> idx;
+  if (!parseElementSelector(selector, idx)) return "has a malformed element selector";
+  std::size_t flat = idx.size() == 2 ? static_cast<std::size_t>(idx[1] * 4 + idx[0]) : static_cast<std::size_t>(idx[0]);
+  if (idx.size() == 2 && (top.kind != OpKind::matrix || idx[0] > 3 || idx[1] > 3)) return "selects outside its transform";
+  if (flat >= dim) return "selects outside its transform";
+  first = flat;
+  dim = 1;
+  return {};
+}
+
+/// One <channel> that targets a node transform ("node/sid.X"), into `c`;
+/// false (with a warning) when it names nothing Ossa animates.
+bool resolveNodeTarget(const Scene& scene, std::string_view target, SkippedTargets& skip, Channel& c) {
+  std::size_t slash = target.find('/');
+  if (slash == std::string::npos || slash == 0) {
+    skip(target, "does not name a node transform");
+    return false;
+  }
+  std::string_view id(target.data(), slash);
+  std::string_view rest(target.data() + slash + 1, target.size() - slash - 1);
+  std::size_t sel = rest.find_first_of(".(");
+  std::string_view sid = rest.substr(0, sel);
+  std::string_view selector = sel == std::string_view::npos ? std::string_view() : rest.substr(sel);
+  auto range = scene.by_id.equal_range(id);
+  for (auto it = range.first; it != range.second; ++it) c.nodes.push_back(it->second);
+  if (c.nodes.empty()) {
+    skip(target, "names no node of the scene");
+    return false;
+  }
+  std::sort(c.nodes.begin(), c.nodes.end());
+  const SceneNode& sn = scene.nodes[static_cast<std::size_t>(c.nodes.front())];
+  std::size_t op = sn.ops.size();
+  for (std::size_t i = 0; i < sn.ops.size() && op == sn.ops.size(); ++i)
+    if (sn.ops[i].sid == sid) op = i;
+  if (op == sn.ops.size()) {
+    skip(target, "names no transform of node '" + std::string(id) + "'");
+    return false;
+  }
+  c.op = op;
+  std::size_t dim = 0;
+  if (std::string why = selectValues(sn.ops[op], selector, c.first, dim); !why.empty()) {
+    skip(target, why);
+    return false;
+  }
+  c.curve.dim = dim;
+  return true;
+}
+
+/// Reads one <channel> of animation `anim` into `channels` (unless skipped or empty).
+Status readChannel(Doc& doc, const Scene& scene, pugi::xml_node ch, pugi::xml_node anim, SkippedTargets& skip,
+                   std::vector<Channel>& channels) {
+  const std::string_view target = attr(ch, "target").value();
+  Channel c;
+  c.xml = ch;
+  c.animation = anim;
+  if (const std::int32_t weight = morphWeightChannel(doc, target); weight >= 0) {
+    c.morph_channel = weight;
+    c.curve.dim = 1;
+  } else if (!resolveNodeTarget(scene, target, skip, c)) {
+    return {};
+  }
+  bool empty = false;
+  OSSA_TRY(readCurve(doc, ch, target, c.curve.dim, c.curve, empty));
+  if (!empty) channels.push_back(std::move(c));
+  return {};
+}
+
+/// Every channel of every (nested) <animation>, in document order (explicit stack).
+Status collectChannels(Doc& doc, const Scene& scene, std::vector<Channel>& channels) {
+  std::vector<pugi::xml_node> stack;
+  for (pugi::xml_node lib : childrenNamed(doc.root, "library_animations"))
+    for (pugi::xml_node a : childrenNamed(lib, "animation")) stack.push_back(a);
+  std::reverse(stack.begin(), stack.end());
+  SkippedTargets skip{doc, {}};
   while (!stack.empty()) {
-    Item item = stack.back();
+    pugi::xml_node anim = stack.back();
     stack.pop_back();
     std::size_t before = stack.size();
-    for (pugi::xml_node sub : childrenNamed(item.anim, "animation")) stack.push_back({sub, item.depth + 1});
+    for (pugi::xml_node sub : childrenNamed(anim, "animation")) stack.push_back(sub);
     std::reverse(stack.begin() + static_cast<std::ptrdiff_t>(before), stack.end());
-
-    for (pugi::xml_node ch : childrenNamed(item.anim, "channel")) {
-      const std::string_view target = attr(ch, "target").value();
-      if (const std::int32_t weight = morphWeightChannel(doc, target); weight >= 0) {
-        Channel c;
-        c.xml = ch;
-        c.morph_channel = weight;
-        c.curve.dim = 1;
-        bool empty = false;
-        OSSA_TRY(readCurve(doc, ch, target, 1, c.curve, empty));
-        if (empty) continue;
-        c.animation = item.anim;
-        channels.push_back(std::move(c));
-        continue;
-      }
-      std::size_t slash = target.find('/');
-      if (slash == std::string::npos || slash == 0) {
-        skipTarget(target, "does not name a node transform");
-        continue;
-      }
-      std::string_view id(target.data(), slash);
-      std::string_view rest(target.data() + slash + 1, target.size() - slash - 1);
-      std::size_t sel = rest.find_first_of(".(");
-      std::string_view sid = rest.substr(0, sel);
-      std::string_view selector = sel == std::string_view::npos ? std::string_view() : rest.substr(sel);
-      auto range = scene.by_id.equal_range(id);
-      Channel c;
-      c.xml = ch;
-      for (auto it = range.first; it != range.second; ++it) c.nodes.push_back(it->second);
-      if (c.nodes.empty()) {
-        skipTarget(target, "names no node of the scene");
-        continue;
-      }
-      std::sort(c.nodes.begin(), c.nodes.end());
-      const SceneNode& sn = scene.nodes[static_cast<std::size_t>(c.nodes.front())];
-      std::size_t op = sn.ops.size();
-      for (std::size_t i = 0; i < sn.ops.size(); ++i)
-        if (sn.ops[i].sid == sid) {
-          op = i;
-          break;
-        }
-      if (op == sn.ops.size()) {
-        skipTarget(target, "names no transform of node '" + std::string(id) + "'");
-        continue;
-      }
-      c.op = op;
-      const TransformOp& top = sn.ops[op];
-      std::size_t dim = static_cast<std::size_t>(top.size);
-      c.first = 0;
-      if (!selector.empty()) {
-        if (selector.front() == '.') {
-          int m = memberIndex(top.kind, selector.substr(1));
-          if (m < 0) {
-            skipTarget(target, "has a member selector that is not supported");
-            continue;
-          }
-          c.first = static_cast<std::size_t>(m);
-        } else {
-          // "(i)" or "(i)(j)": for a matrix, (i)(j) is column i, row j (as 3ds Max writes it).
-          std::vector<int> idx;
-          std::size_t p = 0;
-          bool bad = false;
-          while (p < selector.size() && selector[p] == '(') {
-            std::size_t q = selector.find(')', p);
-            if (q == std::string_view::npos) { bad = true; break; }
-            int v = -1;
-            std::string num(selector.substr(p + 1, q - p - 1));
-            char* endp = nullptr;
-            long lv = std::strtol(num.c_str(), &endp, 10);
-            if (endp == num.c_str() || *endp || lv < 0 || lv > 15) { bad = true; break; }
-            v = static_cast<int>(lv);
-            idx.push_back(v);
-            p = q + 1;
-          }
-          if (bad || idx.empty() || idx.size() > 2 || p != selector.size()) {
-            skipTarget(target, "has a malformed element selector");
-            continue;
-          }
-          std::size_t flat = idx.size() == 2 ? static_cast<std::size_t>(idx[1] * 4 + idx[0]) : static_cast<std::size_t>(idx[0]);
-          if (idx.size() == 2 && (top.kind != OpKind::matrix || idx[0] > 3 || idx[1] > 3)) { skipTarget(target, "selects outside its transform"); continue; }
-          if (flat >= dim) {
-            skipTarget(target, "selects outside its transform");
-            continue;
-          }
-          c.first = flat;
-        }
-        dim = 1;
-      }
-      c.curve.dim = dim;
-
-      bool empty = false;
-      OSSA_TRY(readCurve(doc, ch, target, dim, c.curve, empty));
-      if (empty) continue;
-      c.animation = item.anim;
-      channels.push_back(std::move(c));
-    }
+    for (pugi::xml_node ch : childrenNamed(anim, "channel")) OSSA_TRY(readChannel(doc, scene, ch, anim, skip, channels));
   }
-  if (channels.empty()) return {};
+  return {};
+}
 
-  // Clips: each a set of animations; else one clip over everything.
-  struct ClipDef {
-    std::string name;
-    float start = 0.0f;
-    float end = -1.0f;
-    bool has_end = false;
-    std::unordered_set<const void*> animations;
-    bool all = false;
-  };
+/// A clip as <animation_clip> defines it (a set of animations), or everything.
+struct ClipDef {
+  std::string name;
+  float start = 0.0f;
+  float end = -1.0f;
+  bool has_end = false;
+  std::unordered_set<const void*> animations;
+  bool all = false;
+};
+
+/// The <animation_clip>s; one clip over everything (named after the file) when there are none.
+Result<std::vector<ClipDef>> readClipDefs(Doc& doc) {
   std::vector<ClipDef> defs;
   for (pugi::xml_node lib : childrenNamed(doc.root, "library_animation_clips")) {
     for (pugi::xml_node clip : childrenNamed(lib, "animation_clip")) {
@@ -426,109 +431,142 @@ Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton
     d.all = true;
     defs.push_back(std::move(d));
   }
+  return defs;
+}
 
-  const float rate = doc.options->bake_rate > 0.0f && std::isfinite(doc.options->bake_rate) ? doc.options->bake_rate : 60.0f;
-  for (const ClipDef& d : defs) {
-    ClipData clip;
-    clip.name = d.name;
-    std::vector<const Channel*> mine;
-    for (const Channel& c : channels) {
-      bool in = d.all;
-      for (pugi::xml_node a = c.animation; !in && a && nameIs(a.name(), "animation"); a = a.parent())
-        if (d.animations.count(a.internal_object())) in = true;
-      if (in) mine.push_back(&c);
-    }
-    float tmin = 1e30f, tmax = -1e30f;
-    for (const Channel* c : mine) {
-      tmin = std::min(tmin, c->curve.times.front());
-      tmax = std::max(tmax, c->curve.times.back());
-    }
-    if (mine.empty()) tmin = tmax = 0.0f;
-    clip.start = d.all ? tmin : d.start;
-    clip.end = d.all ? tmax : (d.has_end ? d.end : std::max(tmax, d.start));
-    if (clip.end < clip.start) clip.end = clip.start;
-
-    // Group by node.
-    std::vector<std::int32_t> nodes;
-    for (const Channel* c : mine) nodes.insert(nodes.end(), c->nodes.begin(), c->nodes.end());
-    std::sort(nodes.begin(), nodes.end());
-    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
-    std::vector<std::size_t> cursors;
-    for (std::int32_t node : nodes) {
-      std::vector<const Channel*> nc;
-      for (const Channel* c : mine)
-        if (std::binary_search(c->nodes.begin(), c->nodes.end(), node)) nc.push_back(c);
-      // The union of the channels' key times (each sorted): channels keyed at
-      // the same times (the usual case) add nothing; others are merged in.
-      std::vector<float> times, merged, dense;
-      bool allStep = true;
-      auto mergeTimes = [&](std::span<const float> add) {
-        if (add.size() == times.size() && std::equal(add.begin(), add.end(), times.begin())) return;
-        merged.clear();
-        std::merge(times.begin(), times.end(), add.begin(), add.end(), std::back_inserter(merged));
-        times.swap(merged);
-      };
-      for (const Channel* c : nc) {
-        const Curve& cv = c->curve;
-        mergeTimes(cv.times);
-        for (std::size_t i = 0; i + 1 < cv.times.size(); ++i) {
-          const Interp ki = cv.at(i);
-          if (ki != Interp::step) allStep = false;
-          if (ki == Interp::bezier || ki == Interp::hermite) {  // dense samples inside curved segments
-            float span = cv.times[i + 1] - cv.times[i];
-            std::size_t steps = static_cast<std::size_t>(std::ceil(span * rate));
-            steps = std::min<std::size_t>(steps, kMaxKeysPerNode + 1);
-            for (std::size_t k = 1; k < steps && times.size() + dense.size() <= kMaxKeysPerNode; ++k)
-              dense.push_back(cv.times[i] + span * static_cast<float>(k) / static_cast<float>(steps));
-          }
-        }
-        if (cv.times.size() == 1) allStep = false;
-        if (times.size() + dense.size() > kMaxKeysPerNode) break;
-      }
-      if (times.size() + dense.size() > kMaxKeysPerNode)
-        return doc.error(nc.front()->xml, Errc::invalid_data,
-                         "the animation of node '" + skeleton.names[static_cast<std::size_t>(node)] + "' would bake to more than " +
-                             std::to_string(kMaxKeysPerNode) + " keys (lower ImportOptions::bake_rate)");
-      if (!dense.empty()) {
-        times.insert(times.end(), dense.begin(), dense.end());
-        std::sort(times.begin(), times.end());
-      }
-      times.erase(std::unique(times.begin(), times.end(), [](float a, float b) { return std::abs(a - b) <= 1e-6f; }), times.end());
-
-      JointTrack jt;
-      jt.node = node;
-      jt.name = skeleton.names[static_cast<std::size_t>(node)];
-      const Interpolation ip = allStep ? Interpolation::step : Interpolation::linear;
-      jt.translation.interpolation = jt.rotation.interpolation = jt.scale.interpolation = ip;
-      std::vector<TransformOp> ops = scene.nodes[static_cast<std::size_t>(node)].ops;
-      for (auto* track : {&jt.translation.times, &jt.rotation.times, &jt.scale.times}) track->reserve(times.size());
-      jt.translation.values.reserve(times.size());
-      jt.rotation.values.reserve(times.size());
-      jt.scale.values.reserve(times.size());
-      cursors.assign(nc.size(), 0);
-      for (float t : times) {
-        for (std::size_t k = 0; k < nc.size(); ++k) evaluate(nc[k]->curve, t, &ops[nc[k]->op].v[nc[k]->first], cursors[k]);
-        mat4 m = composeOps(ops);
-        m = glm::row(m, 3, vec4(0, 0, 0, 1));
-        Trs trs = decompose(doc.matrix(m));
-        if (!jt.rotation.values.empty() && glm::dot(jt.rotation.values.back(), trs.rotation) < 0.0f) trs.rotation = -trs.rotation;
-        jt.translation.times.push_back(t);
-        jt.translation.values.push_back(trs.translation);
-        jt.rotation.times.push_back(t);
-        jt.rotation.values.push_back(trs.rotation);
-        jt.scale.times.push_back(t);
-        jt.scale.values.push_back(trs.scale);
-      }
-      clip.tracks.push_back(std::move(jt));
-    }
-    for (const Channel* c : mine) {
-      if (c->morph_channel < 0) continue;
-      bool seen = false;  // the first channel of a weight wins
-      for (const WeightTrack& w : clip.weight_tracks) seen = seen || w.channel == c->morph_channel;
-      if (!seen) clip.weight_tracks.push_back(bakeWeights(*c, asset.morph_channels, rate));
-    }
-    asset.clips.push_back(std::move(clip));
+/// The channels of a clip: those under one of its animations (at any depth).
+std::vector<const Channel*> channelsOf(const ClipDef& d, const std::vector<Channel>& channels) {
+  std::vector<const Channel*> mine;
+  for (const Channel& c : channels) {
+    bool in = d.all;
+    for (pugi::xml_node a = c.animation; !in && a && nameIs(a.name(), "animation"); a = a.parent())
+      if (d.animations.count(a.internal_object())) in = true;
+    if (in) mine.push_back(&c);
   }
+  return mine;
+}
+
+/// The clip's [start, end]: its definition's, or its channels' key range.
+void clipRange(const ClipDef& d, const std::vector<const Channel*>& mine, ClipData& clip) {
+  float tmin = 1e30f, tmax = -1e30f;
+  for (const Channel* c : mine) {
+    tmin = std::min(tmin, c->curve.times.front());
+    tmax = std::max(tmax, c->curve.times.back());
+  }
+  if (mine.empty()) tmin = tmax = 0.0f;
+  clip.start = d.all ? tmin : d.start;
+  clip.end = d.all ? tmax : (d.has_end ? d.end : std::max(tmax, d.start));
+  if (clip.end < clip.start) clip.end = clip.start;
+}
+
+/// The times a node is sampled at: the union of its channels' key times (each
+/// sorted; channels keyed at the same times, the usual case, add nothing),
+/// plus dense samples inside curved segments. allStep: every segment steps.
+Result<std::vector<float>> nodeTimes(Doc& doc, const std::string& nodeName, const std::vector<const Channel*>& nc, float rate,
+                                     bool& allStep) {
+  std::vector<float> times, merged, dense;
+  allStep = true;
+  for (const Channel* c : nc) {
+    const Curve& cv = c->curve;
+    if (!(cv.times.size() == times.size() && std::equal(cv.times.begin(), cv.times.end(), times.begin()))) {
+      merged.clear();
+      std::merge(times.begin(), times.end(), cv.times.begin(), cv.times.end(), std::back_inserter(merged));
+      times.swap(merged);
+    }
+    for (std::size_t i = 0; i + 1 < cv.times.size(); ++i) {
+      const Interp ki = cv.at(i);
+      if (ki != Interp::step) allStep = false;
+      if (ki != Interp::bezier && ki != Interp::hermite) continue;
+      const float span = cv.times[i + 1] - cv.times[i];
+      const std::size_t steps = std::min<std::size_t>(static_cast<std::size_t>(std::ceil(span * rate)), kMaxKeysPerNode + 1);
+      for (std::size_t k = 1; k < steps && times.size() + dense.size() <= kMaxKeysPerNode; ++k)
+        dense.push_back(cv.times[i] + span * static_cast<float>(k) / static_cast<float>(steps));
+    }
+    if (cv.times.size() == 1) allStep = false;
+    if (times.size() + dense.size() > kMaxKeysPerNode) break;
+  }
+  if (times.size() + dense.size() > kMaxKeysPerNode)
+    return doc.error(nc.front()->xml, Errc::invalid_data,
+                     "the animation of node '" + nodeName + "' would bake to more than " + std::to_string(kMaxKeysPerNode) +
+                         " keys (lower ImportOptions::bake_rate)");
+  if (!dense.empty()) {
+    times.insert(times.end(), dense.begin(), dense.end());
+    std::sort(times.begin(), times.end());
+  }
+  times.erase(std::unique(times.begin(), times.end(), [](float a, float b) { return std::abs(a - b) <= 1e-6f; }), times.end());
+  return times;
+}
+
+/// A node's whole transform stack evaluated at `times`, in engine space, as T/R/S tracks.
+JointTrack sampleNode(const Doc& doc, const Scene& scene, const SkeletonData& skeleton, std::int32_t node,
+                      const std::vector<const Channel*>& nc, const std::vector<float>& times, bool allStep) {
+  JointTrack jt;
+  jt.node = node;
+  jt.name = skeleton.names[static_cast<std::size_t>(node)];
+  const Interpolation ip = allStep ? Interpolation::step : Interpolation::linear;
+  jt.translation.interpolation = jt.rotation.interpolation = jt.scale.interpolation = ip;
+  std::vector<TransformOp> ops = scene.nodes[static_cast<std::size_t>(node)].ops;
+  for (auto* track : {&jt.translation.times, &jt.rotation.times, &jt.scale.times}) track->reserve(times.size());
+  jt.translation.values.reserve(times.size());
+  jt.rotation.values.reserve(times.size());
+  jt.scale.values.reserve(times.size());
+  std::vector<std::size_t> cursors(nc.size(), 0);
+  for (float t : times) {
+    for (std::size_t k = 0; k < nc.size(); ++k) evaluate(nc[k]->curve, t, &ops[nc[k]->op].v[nc[k]->first], cursors[k]);
+    mat4 m = composeOps(ops);
+    m = glm::row(m, 3, vec4(0, 0, 0, 1));
+    Trs trs = decompose(doc.matrix(m));
+    if (!jt.rotation.values.empty() && glm::dot(jt.rotation.values.back(), trs.rotation) < 0.0f) trs.rotation = -trs.rotation;
+    jt.translation.times.push_back(t);
+    jt.translation.values.push_back(trs.translation);
+    jt.rotation.times.push_back(t);
+    jt.rotation.values.push_back(trs.rotation);
+    jt.scale.times.push_back(t);
+    jt.scale.values.push_back(trs.scale);
+  }
+  return jt;
+}
+
+/// One clip: a track per animated node, a weight track per animated morph weight.
+Status bakeClip(Doc& doc, const Scene& scene, const SkeletonData& skeleton, const ClipDef& d,
+                const std::vector<Channel>& channels, float rate, ModelAsset& asset) {
+  ClipData clip;
+  clip.name = d.name;
+  const std::vector<const Channel*> mine = channelsOf(d, channels);
+  clipRange(d, mine, clip);
+  std::vector<std::int32_t> nodes;
+  for (const Channel* c : mine) nodes.insert(nodes.end(), c->nodes.begin(), c->nodes.end());
+  std::sort(nodes.begin(), nodes.end());
+  nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+  for (std::int32_t node : nodes) {
+    std::vector<const Channel*> nc;
+    for (const Channel* c : mine)
+      if (std::binary_search(c->nodes.begin(), c->nodes.end(), node)) nc.push_back(c);
+    bool allStep = true;
+    auto times = nodeTimes(doc, skeleton.names[static_cast<std::size_t>(node)], nc, rate, allStep);
+    if (!times) return times.error();
+    clip.tracks.push_back(sampleNode(doc, scene, skeleton, node, nc, *times, allStep));
+  }
+  for (const Channel* c : mine) {
+    if (c->morph_channel < 0) continue;
+    bool seen = false;  // the first channel of a weight wins
+    for (const WeightTrack& w : clip.weight_tracks) seen = seen || w.channel == c->morph_channel;
+    if (!seen) clip.weight_tracks.push_back(bakeWeights(*c, asset.morph_channels, rate));
+  }
+  asset.clips.push_back(std::move(clip));
+  return {};
+}
+
+}  // namespace
+
+Status readAnimations(Doc& doc, const Scene& scene, const SkeletonData& skeleton, ModelAsset& asset) {
+  std::vector<Channel> channels;
+  OSSA_TRY(collectChannels(doc, scene, channels));
+  if (channels.empty()) return {};
+  auto defs = readClipDefs(doc);
+  if (!defs) return defs.error();
+  const float rate = doc.options->bake_rate > 0.0f && std::isfinite(doc.options->bake_rate) ? doc.options->bake_rate : 60.0f;
+  for (const ClipDef& d : *defs) OSSA_TRY(bakeClip(doc, scene, skeleton, d, channels, rate, asset));
   return {};
 }
 

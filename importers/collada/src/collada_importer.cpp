@@ -8,6 +8,7 @@
 #include <cstring>
 
 #include "collada_internal.hpp"
+#include "ossa/assets/mesh_builder.hpp"
 
 namespace ossa {
 
@@ -21,23 +22,6 @@ std::unique_ptr<Importer> makeColladaImporter() { return std::make_unique<Collad
 
 namespace collada {
 namespace {
-
-/// A vertex's few influences, sorted stably in place: insertion sort, which
-/// neither allocates nor calls out (std::stable_sort takes a temporary buffer
-/// from the heap on every call); std::stable_sort above 16 (a hostile file).
-template <class T, class Less>
-void smallStableSort(std::vector<T>& v, Less less) {
-  if (v.size() > 16) {
-    std::stable_sort(v.begin(), v.end(), less);
-    return;
-  }
-  for (std::size_t i = 1; i < v.size(); ++i) {
-    T x = v[i];
-    std::size_t j = i;
-    for (; j > 0 && less(x, v[j - 1]); --j) v[j] = v[j - 1];
-    v[j] = x;
-  }
-}
 
 Error withFile(const Doc& doc, Error e) {
   e.file = doc.file.string();
@@ -129,14 +113,219 @@ std::int32_t materialIndex(const MaterialBinding& binding, std::string_view symb
   return it == materials.end() ? -1 : it->second;
 }
 
-void makeRigid(MeshData& m, std::int32_t node) {
-  m.skin = SkinData{};
-  m.skin.joints = {node};
-  m.skin.inverse_bind = {mat4(1.0f)};
-  m.skin.rigid = true;
-  m.joints.assign(m.positions.size(), u16vec4(0));
-  m.weights.assign(m.positions.size(), vec4(1, 0, 0, 0));
-  m.max_influences = m.positions.empty() ? 0 : 1;
+/// The state of assembling one ModelAsset from a document's scene.
+struct Assembly {
+  Doc& doc;
+  Scene& scene;
+  ModelAsset& asset;
+  std::unordered_map<const void*, std::int32_t> materials;  ///< <material> -> ModelAsset::materials index
+  JointResolver resolver;
+  MeshBudget budget;         ///< instancing can multiply geometry: checked as each instance is built
+  std::vector<mat4> world;   ///< per node: rest-pose world transform, engine space
+  std::vector<bool> named;   ///< per node: a skin has given it its joint name
+};
+
+/// No visual scene: every geometry hangs from one synthetic root node.
+bool addSyntheticRoot(Doc& doc, Scene& scene) {
+  if (!scene.nodes.empty()) return false;
+  for (pugi::xml_node lib : childrenNamed(doc.root, "library_geometries"))
+    for (pugi::xml_node g : childrenNamed(lib, "geometry")) scene.instances.push_back({g, 0});
+  if (!scene.instances.empty()) {
+    scene.nodes.push_back(SceneNode{});
+    doc.warn("the document has no visual scene; its geometries are placed at the origin");
+  }
+  return true;
+}
+
+/// The skeleton (every scene node, engine space) and the nodes' rest world transforms.
+std::vector<mat4> buildSkeleton(const Doc& doc, const Scene& scene, bool synthetic, SkeletonData& sk) {
+  const std::size_t n = scene.nodes.size();
+  sk.names.resize(n);
+  sk.parents.resize(n);
+  sk.rest.resize(n);
+  sk.rest_matrix.resize(n);
+  sk.is_joint.assign(n, false);
+  std::vector<mat4> world(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const SceneNode& sn = scene.nodes[i];
+    sk.names[i] = std::string(!sn.sid.empty() ? sn.sid : !sn.id.empty() ? sn.id : !sn.name.empty() ? sn.name : std::string_view(synthetic ? "root" : ""));
+    if (sk.names[i].empty()) sk.names[i] = "node" + std::to_string(i);
+    sk.parents[i] = sn.parent;
+    sk.rest_matrix[i] = doc.matrix(affine(sn.local));
+    sk.rest[i] = decompose(sk.rest_matrix[i]);
+    world[i] = sn.parent >= 0 ? world[static_cast<std::size_t>(sn.parent)] * sk.rest_matrix[i] : sk.rest_matrix[i];
+  }
+  return world;
+}
+
+/// Counts built parts against the budget and the deadline.
+Status account(Assembly& as, const std::vector<GeometryPart>& parts, pugi::xml_node where) {
+  std::uint64_t vertices = 0, triangles = 0;
+  for (const GeometryPart& p : parts) {
+    vertices += p.mesh.positions.size();
+    triangles += p.mesh.indices.size() / 3;
+  }
+  if (Status st = as.budget.add(vertices, triangles); !st) {
+    if (st.error().code == Errc::limit) return withFile(as.doc, st.error());
+    return as.doc.error(where, st.error().code, st.error().message);
+  }
+  if (as.doc.deadline.expired()) return importTimeError(as.doc.file, as.doc.options->limits.import_seconds);
+  return {};
+}
+
+/// Builds a geometry's parts and counts them.
+Result<std::vector<GeometryPart>> buildCounted(Assembly& as, pugi::xml_node geometry, const MaterialBinding& binding,
+                                               pugi::xml_node where) {
+  auto parts = buildGeometry(as.doc, geometry, binding);
+  if (!parts) return parts.error();
+  OSSA_TRY(account(as, *parts, where));
+  return parts;
+}
+
+/// Static meshes: each part bound rigidly to the instance's node.
+void addRigidParts(Assembly& as, std::vector<GeometryPart>& parts, const MaterialBinding& binding, std::int32_t node) {
+  for (GeometryPart& part : parts) {
+    part.mesh.material = materialIndex(binding, part.symbol, as.materials);
+    bindRigid(part.mesh, node);
+    as.asset.meshes.push_back(std::move(part.mesh));
+  }
+}
+
+/// <geometry> (synthetic root) or <instance_geometry>.
+Status addGeometryInstance(Assembly& as, const SceneInstance& inst) {
+  pugi::xml_node geometry = inst.xml;
+  MaterialBinding binding;
+  if (nameIs(inst.xml.name(), "instance_geometry")) {
+    auto g = as.doc.ref(inst.xml, "url");
+    if (!g) return g.error();
+    geometry = *g;
+    if (std::strcmp(geometry.name(), "geometry") != 0)
+      return as.doc.error(inst.xml, Errc::invalid_data, std::string("instance_geometry refers to a <") + geometry.name() + ">");
+    binding = readBinding(as.doc, inst.xml);
+  }
+  auto parts = buildCounted(as, geometry, binding, inst.xml);
+  if (!parts) return parts.error();
+  addRigidParts(as, *parts, binding, inst.node);
+  return {};
+}
+
+/// The skeleton roots an <instance_controller> names (<skeleton>#id</skeleton>).
+std::vector<std::int32_t> skeletonRoots(Assembly& as, pugi::xml_node inst) {
+  std::vector<std::int32_t> roots;
+  for (pugi::xml_node s : childrenNamed(inst, "skeleton")) {
+    std::string r = s.child_value();
+    r.erase(0, r.find_first_not_of(" \t\r\n"));
+    r.erase(r.find_last_not_of(" \t\r\n") + 1);
+    std::int32_t idx = as.resolver.pick(as.scene.by_id, std::string_view(r).substr(r.starts_with('#') ? 1 : 0), {}, true);
+    if (idx < 0) as.doc.warn("instance_controller skeleton root '" + r + "' names no node; joints are searched in the whole scene");
+    else roots.push_back(idx);
+  }
+  return roots;
+}
+
+/// The skeleton node of each skin joint; marks them as joints and names them.
+Result<std::vector<std::int32_t>> resolveJoints(Assembly& as, pugi::xml_node inst, const SkinInfo& skin) {
+  const std::vector<std::int32_t> roots = skeletonRoots(as, inst);
+  SkeletonData& sk = as.asset.skeleton;
+  std::vector<std::int32_t> jointNodes(skin.joint_names.size());
+  for (std::size_t j = 0; j < skin.joint_names.size(); ++j) {
+    std::int32_t node = as.resolver.resolve(skin.joint_names[j], skin.idrefs, roots);
+    if (node < 0)
+      return as.doc.error(skin.skin.child("joints"), Errc::not_found,
+                          "skin joint '" + std::string(skin.joint_names[j]) +
+                              "' names no node (looked up by sid under the skeleton roots, then by id and by name)");
+    jointNodes[j] = node;
+    auto u = static_cast<std::size_t>(node);
+    sk.is_joint[u] = true;
+    if (!as.named[u]) {
+      sk.names[u] = std::string(skin.joint_names[j]);
+      as.named[u] = true;
+    }
+  }
+  return jointNodes;
+}
+
+/// The SkinData of a controller instance; `fallback` is the joint unweighted
+/// vertices use (a joint on the controller's node, added when some vertex needs it).
+Result<SkinData> skinData(Assembly& as, const SkinInfo& skin, const PackedSkin& packed, std::vector<std::int32_t> joints,
+                          std::int32_t node, const std::string& ctrlId, std::uint16_t& fallback) {
+  SkinData sd;
+  sd.joints = std::move(joints);
+  for (const mat4& ib : skin.inverse_bind) sd.inverse_bind.push_back(as.doc.matrix(affine(ib)));
+  sd.bind_shape = as.doc.matrix(affine(skin.bind_shape));
+  fallback = 0;
+  if (packed.unweighted > 0) {
+    // Unweighted vertices stay at their bind-shape position and follow the
+    // controller's node: a joint on that node whose inverse bind undoes its rest transform.
+    fallback = static_cast<std::uint16_t>(sd.joints.size());
+    sd.joints.push_back(node);
+    sd.inverse_bind.push_back(glm::inverse(as.world[static_cast<std::size_t>(node)]));
+    as.doc.warn("controller '" + ctrlId + "': " + std::to_string(packed.unweighted) +
+                " vertices have no joint weight; they do not deform (bound rigidly to the controller's node)");
+  }
+  if (sd.joints.size() > 65535)
+    return as.doc.error(skin.skin.child("joints"), Errc::unsupported, "a skin with more than 65535 joints is not supported");
+  return sd;
+}
+
+/// A <skin> controller instance: joints, the geometry (and its morph), packed influences.
+Status addSkinInstance(Assembly& as, const SceneInstance& inst, pugi::xml_node controller, const SkinInfo& skin) {
+  auto jointNodes = resolveJoints(as, inst.xml, skin);
+  if (!jointNodes) return jointNodes.error();
+  MaterialBinding binding = readBinding(as.doc, inst.xml);
+  auto parts = buildCounted(as, skin.geometry, binding, inst.xml);
+  if (!parts) return parts.error();
+  if (skin.morph) OSSA_TRY(applyMorph(as.doc, skin.morph, binding, *parts, as.asset));
+  const std::string ctrlId = controller.attribute("id").value();
+  const std::size_t positions = parts->empty() ? 0 : parts->front().mesh.source_positions;
+  if (!parts->empty() && skin.influences.vertexCount() != positions)
+    return as.doc.error(skin.skin.child("vertex_weights"), Errc::invalid_data,
+                        "<vertex_weights count=" + std::to_string(skin.influences.vertexCount()) + "> but the geometry has " +
+                            std::to_string(positions) + " positions");
+  // Per POSITION: the 4 largest influences, renormalised; or none (the fallback joint).
+  const PackedSkin packed = packSkin(skin.influences);
+  if (std::string w = influenceWarning("controller '" + ctrlId + "'", packed); !w.empty()) as.doc.warn(std::move(w));
+  std::uint16_t fallback = 0;
+  auto sd = skinData(as, skin, packed, std::move(*jointNodes), inst.node, ctrlId, fallback);
+  if (!sd) return sd.error();
+  for (GeometryPart& part : *parts) {
+    MeshData& m = part.mesh;
+    m.material = materialIndex(binding, part.symbol, as.materials);
+    m.skin = *sd;
+    applySkin(m, packed, fallback);
+    as.asset.meshes.push_back(std::move(m));
+  }
+  return {};
+}
+
+/// <instance_controller>: a skin, or a <morph> on its own (a rigid mesh with blend shapes).
+Status addControllerInstance(Assembly& as, const SceneInstance& inst) {
+  auto c = as.doc.ref(inst.xml, "url");
+  if (!c) return c.error();
+  if (std::strcmp(c->name(), "controller") != 0)
+    return as.doc.error(inst.xml, Errc::invalid_data, std::string("instance_controller refers to a <") + c->name() + ">");
+  auto skin = readController(as.doc, *c);
+  if (!skin) return skin.error();
+  if (skin->skin) return addSkinInstance(as, inst, *c, *skin);
+  MaterialBinding binding = readBinding(as.doc, inst.xml);
+  auto parts = buildCounted(as, skin->geometry, binding, inst.xml);
+  if (!parts) return parts.error();
+  OSSA_TRY(applyMorph(as.doc, skin->morph, binding, *parts, as.asset));
+  addRigidParts(as, *parts, binding, inst.node);
+  return {};
+}
+
+/// The last checks: the deadline and the asset's invariants.
+Status finishAsset(Doc& doc, ModelAsset& asset) {
+  if (doc.deadline.expired()) return importTimeError(doc.file, doc.options->limits.import_seconds);
+  asset.warnings = std::move(doc.warnings);
+  if (Status v = asset.validate(); !v) {
+    Error e = v.error();
+    e.file = doc.file.string();
+    e.message = "imported data is inconsistent: " + e.message;
+    return e;
+  }
+  return {};
 }
 
 Result<ModelAsset> importDocument(Doc& doc) {
@@ -147,232 +336,19 @@ Result<ModelAsset> importDocument(Doc& doc) {
   auto materials = readMaterials(doc, asset);
 
   if (doc.deadline.expired()) return importTimeError(doc.file, doc.options->limits.import_seconds);
-  auto sceneR = buildScene(doc);
-  if (!sceneR) return sceneR.error();
-  Scene& scene = *sceneR;
-  // No visual scene: every geometry hangs from one synthetic root node.
-  const bool synthetic = scene.nodes.empty();
-  if (synthetic) {
-    for (pugi::xml_node lib : childrenNamed(doc.root, "library_geometries"))
-      for (pugi::xml_node g : childrenNamed(lib, "geometry")) scene.instances.push_back({g, 0});
-    if (!scene.instances.empty()) {
-      scene.nodes.push_back(SceneNode{});
-      doc.warn("the document has no visual scene; its geometries are placed at the origin");
-    }
+  auto scene = buildScene(doc);
+  if (!scene) return scene.error();
+  const bool synthetic = addSyntheticRoot(doc, *scene);
+  std::vector<mat4> world = buildSkeleton(doc, *scene, synthetic, asset.skeleton);
+  Assembly as{doc,   *scene, asset, std::move(materials), JointResolver(*scene), MeshBudget(doc.options->limits),
+              std::move(world), std::vector<bool>(scene->nodes.size(), false)};
+  for (const SceneInstance& inst : scene->instances) {
+    if (nameIs(inst.xml.name(), "instance_controller")) OSSA_TRY(addControllerInstance(as, inst));
+    else OSSA_TRY(addGeometryInstance(as, inst));
   }
-
-  SkeletonData& sk = asset.skeleton;
-  const std::size_t n = scene.nodes.size();
-  sk.names.resize(n);
-  sk.parents.resize(n);
-  sk.rest.resize(n);
-  sk.rest_matrix.resize(n);
-  sk.is_joint.assign(n, false);
-  std::vector<mat4> worldEngine(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const SceneNode& sn = scene.nodes[i];
-    sk.names[i] = std::string(!sn.sid.empty() ? sn.sid : !sn.id.empty() ? sn.id : !sn.name.empty() ? sn.name : std::string_view(synthetic ? "root" : ""));
-    if (sk.names[i].empty()) sk.names[i] = "node" + std::to_string(i);
-    sk.parents[i] = sn.parent;
-    sk.rest_matrix[i] = doc.matrix(affine(sn.local));
-    sk.rest[i] = decompose(sk.rest_matrix[i]);
-    worldEngine[i] = sn.parent >= 0 ? worldEngine[static_cast<std::size_t>(sn.parent)] * sk.rest_matrix[i] : sk.rest_matrix[i];
-  }
-  std::vector<bool> named(n, false);
-
-  JointResolver resolver(scene);
-  // Instancing can multiply geometry: bound the output by what a sane model holds,
-  // and by the caller's limits, as soon as each instance is built.
-  constexpr std::size_t kMaxTotalVertices = 64'000'000;
-  const ImportLimits& limits = doc.options->limits;
-  std::size_t totalVertices = 0, vertices = 0, triangles = 0;
-  auto account = [&](const std::vector<GeometryPart>& parts, pugi::xml_node where) -> Status {
-    for (const GeometryPart& p : parts) {
-      vertices += p.mesh.positions.size();
-      triangles += p.mesh.indices.size() / 3;
-    }
-    totalVertices = vertices + triangles;
-    if (totalVertices > kMaxTotalVertices)
-      return doc.error(where, Errc::invalid_data,
-                       "the scene instantiates more than " + std::to_string(kMaxTotalVertices) + " vertices and triangles in all");
-    if (limits.max_vertices > 0 && vertices > limits.max_vertices)
-      return withFile(doc, limitError("vertices (so far)", vertices, "max_vertices", limits.max_vertices));
-    if (limits.max_triangles > 0 && triangles > limits.max_triangles)
-      return withFile(doc, limitError("triangles (so far)", triangles, "max_triangles", limits.max_triangles));
-    if (doc.deadline.expired()) return importTimeError(doc.file, limits.import_seconds);
-    return {};
-  };
-  for (const SceneInstance& inst : scene.instances) {
-    std::string_view kind = inst.xml.name();
-    if (kind == "geometry" || kind == "instance_geometry") {
-      pugi::xml_node geometry = inst.xml;
-      MaterialBinding binding;
-      if (kind == "instance_geometry") {
-        auto g = doc.ref(inst.xml, "url");
-        if (!g) return g.error();
-        geometry = *g;
-        if (std::strcmp(geometry.name(), "geometry") != 0)
-          return doc.error(inst.xml, Errc::invalid_data, std::string("instance_geometry refers to a <") + geometry.name() + ">");
-        binding = readBinding(doc, inst.xml);
-      }
-      auto parts = buildGeometry(doc, geometry, binding);
-      if (!parts) return parts.error();
-      OSSA_TRY(account(*parts, inst.xml));
-      for (GeometryPart& part : *parts) {
-        part.mesh.material = materialIndex(binding, part.symbol, materials);
-        makeRigid(part.mesh, inst.node);
-        asset.meshes.push_back(std::move(part.mesh));
-      }
-      continue;
-    }
-
-    // instance_controller
-    auto c = doc.ref(inst.xml, "url");
-    if (!c) return c.error();
-    if (std::strcmp(c->name(), "controller") != 0)
-      return doc.error(inst.xml, Errc::invalid_data, std::string("instance_controller refers to a <") + c->name() + ">");
-    auto skinR = readController(doc, *c);
-    if (!skinR) return skinR.error();
-    SkinInfo& skin = *skinR;
-    if (!skin.skin) {  // a <morph> on its own: a rigid mesh with blend shapes
-      MaterialBinding binding = readBinding(doc, inst.xml);
-      auto parts = buildGeometry(doc, skin.geometry, binding);
-      if (!parts) return parts.error();
-      OSSA_TRY(account(*parts, inst.xml));
-      OSSA_TRY(applyMorph(doc, skin.morph, binding, *parts, asset));
-      for (GeometryPart& part : *parts) {
-        part.mesh.material = materialIndex(binding, part.symbol, materials);
-        makeRigid(part.mesh, inst.node);
-        asset.meshes.push_back(std::move(part.mesh));
-      }
-      continue;
-    }
-    std::vector<std::int32_t> roots;
-    for (pugi::xml_node s : childrenNamed(inst.xml, "skeleton")) {
-      std::string r = s.child_value();
-      r.erase(0, r.find_first_not_of(" \t\r\n"));
-      r.erase(r.find_last_not_of(" \t\r\n") + 1);
-      std::int32_t idx = resolver.pick(scene.by_id, std::string_view(r).substr(r.starts_with('#') ? 1 : 0), {}, true);
-      if (idx < 0) doc.warn("instance_controller skeleton root '" + r + "' names no node; joints are searched in the whole scene");
-      else roots.push_back(idx);
-    }
-    std::vector<std::int32_t> jointNodes(skin.joint_names.size());
-    pugi::xml_node jointsElem = skin.skin.child("joints");
-    for (std::size_t j = 0; j < skin.joint_names.size(); ++j) {
-      std::int32_t node = resolver.resolve(skin.joint_names[j], skin.idrefs, roots);
-      if (node < 0)
-        return doc.error(jointsElem, Errc::not_found,
-                         "skin joint '" + std::string(skin.joint_names[j]) +
-                             "' names no node (looked up by sid under the skeleton roots, then by id and by name)");
-      jointNodes[j] = node;
-      auto u = static_cast<std::size_t>(node);
-      sk.is_joint[u] = true;
-      if (!named[u]) {
-        sk.names[u] = std::string(skin.joint_names[j]);
-        named[u] = true;
-      }
-    }
-
-    MaterialBinding binding = readBinding(doc, inst.xml);
-    auto parts = buildGeometry(doc, skin.geometry, binding);
-    if (!parts) return parts.error();
-    OSSA_TRY(account(*parts, inst.xml));
-    if (skin.morph) OSSA_TRY(applyMorph(doc, skin.morph, binding, *parts, asset));
-    const std::string ctrlId = c->attribute("id").value();
-    std::size_t positions = 0;
-    if (!parts->empty()) positions = parts->front().mesh.source_positions;
-    if (!parts->empty() && skin.first.size() - 1 != positions)
-      return doc.error(skin.skin.child("vertex_weights"), Errc::invalid_data,
-                       "<vertex_weights count=" + std::to_string(skin.first.size() - 1) + "> but the geometry has " +
-                           std::to_string(positions) + " positions");
-    std::size_t over4 = 0, unweighted = 0;
-    // Per POSITION: the 4 largest influences, renormalised; or none (rigid).
-    struct Packed {
-      u16vec4 j{0};
-      vec4 w{0.0f};
-      int count = 0;
-    };
-    std::vector<Packed> packed(positions);
-    std::vector<Influence> tmp, merged;  // reused for every position
-    for (std::size_t p = 0; p < positions; ++p) {
-      tmp.assign(skin.influences.begin() + skin.first[p], skin.influences.begin() + skin.first[p + 1]);
-      // Merge repeated joints, drop non-positive weights and bind-shape (-1) entries.
-      smallStableSort(tmp, [](const Influence& a, const Influence& b) { return a.joint < b.joint; });
-      merged.clear();
-      for (const Influence& in : tmp) {
-        if (in.joint < 0 || !(in.weight > 0.0f)) continue;
-        if (!merged.empty() && merged.back().joint == in.joint) merged.back().weight += in.weight;
-        else merged.push_back(in);
-      }
-      smallStableSort(merged, [](const Influence& a, const Influence& b) { return a.weight > b.weight; });
-      if (merged.size() > static_cast<std::size_t>(kMaxInfluences)) {
-        ++over4;
-        merged.resize(kMaxInfluences);
-      }
-      float sum = 0.0f;
-      for (const Influence& in : merged) sum += in.weight;
-      if (merged.empty() || !(sum > 0.0f)) {
-        ++unweighted;
-        continue;
-      }
-      Packed& pk = packed[p];
-      pk.count = static_cast<int>(merged.size());
-      for (std::size_t k = 0; k < merged.size(); ++k) {
-        pk.j[static_cast<int>(k)] = static_cast<std::uint16_t>(merged[k].joint);
-        pk.w[static_cast<int>(k)] = merged[k].weight / sum;
-      }
-    }
-    if (over4 > 0)
-      doc.warn("controller '" + ctrlId + "': " + std::to_string(over4) +
-               " vertices have more than 4 influences; the 4 largest are kept and renormalised");
-    SkinData sd;
-    sd.joints = jointNodes;
-    for (const mat4& ib : skin.inverse_bind) sd.inverse_bind.push_back(doc.matrix(affine(ib)));
-    sd.bind_shape = doc.matrix(affine(skin.bind_shape));
-    std::uint16_t rigidJoint = 0;
-    if (unweighted > 0) {
-      // Unweighted vertices stay at their bind-shape position and follow the
-      // controller's node: a joint on that node whose inverse bind undoes its rest transform.
-      rigidJoint = static_cast<std::uint16_t>(sd.joints.size());
-      sd.joints.push_back(inst.node);
-      sd.inverse_bind.push_back(glm::inverse(worldEngine[static_cast<std::size_t>(inst.node)]));
-      doc.warn("controller '" + ctrlId + "': " + std::to_string(unweighted) +
-               " vertices have no joint weight; they do not deform (bound rigidly to the controller's node)");
-    }
-    if (sd.joints.size() > 65535) return doc.error(jointsElem, Errc::unsupported, "a skin with more than 65535 joints is not supported");
-    for (GeometryPart& part : *parts) {
-      MeshData& m = part.mesh;
-      m.material = materialIndex(binding, part.symbol, materials);
-      m.skin = sd;
-      m.joints.resize(m.positions.size());
-      m.weights.resize(m.positions.size());
-      m.max_influences = 0;
-      for (std::size_t v = 0; v < m.positions.size(); ++v) {
-        const Packed& pk = packed[m.source_index[v]];
-        if (pk.count == 0) {
-          m.joints[v] = u16vec4(rigidJoint, 0, 0, 0);
-          m.weights[v] = vec4(1, 0, 0, 0);
-          m.max_influences = std::max(m.max_influences, 1);
-        } else {
-          m.joints[v] = pk.j;
-          m.weights[v] = pk.w;
-          m.max_influences = std::max(m.max_influences, pk.count);
-        }
-      }
-      asset.meshes.push_back(std::move(m));
-    }
-  }
-
-  if (doc.deadline.expired()) return importTimeError(doc.file, limits.import_seconds);
-  OSSA_TRY(readAnimations(doc, scene, sk, asset));
-  if (doc.deadline.expired()) return importTimeError(doc.file, limits.import_seconds);
-  asset.warnings = std::move(doc.warnings);
-  if (Status v = asset.validate(); !v) {
-    Error e = v.error();
-    e.file = doc.file.string();
-    e.message = "imported data is inconsistent: " + e.message;
-    return e;
-  }
+  if (doc.deadline.expired()) return importTimeError(doc.file, doc.options->limits.import_seconds);
+  OSSA_TRY(readAnimations(doc, *scene, asset.skeleton, asset));
+  OSSA_TRY(finishAsset(doc, asset));
   return asset;
 }
 

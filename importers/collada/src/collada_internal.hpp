@@ -20,6 +20,7 @@
 
 #include "ossa/assets/importer.hpp"
 #include "ossa/assets/model_asset.hpp"
+#include "ossa/assets/skin_influences.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
 #include "parse_numbers.hpp"
@@ -245,6 +246,13 @@ struct Doc {
   mat4 matrix(const mat4& m) const { return A * m * A_inv; }
 };
 
+/// An element's text: its first PCDATA/CDATA (embedded in the element by parse_embed_pcdata).
+inline const char* textOf(pugi::xml_node node) { return node.child_value(); }
+
+/// Fills doc.ids with every element that has an id (data arrays excepted:
+/// a <source> reads its own array) and builds the index (Doc::indexIds).
+void indexDocumentIds(Doc& doc);
+
 /// "library_controllers/controller[@id='x']/skin/vertex_weights" for an element.
 std::string elementPath(pugi::xml_node node);
 
@@ -337,19 +345,9 @@ struct GeometryPart {
 /// Builds the meshes of a <geometry>.
 Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometry, const MaterialBinding& binding);
 
-/// Angle-weighted smooth normals across vertices sharing a POSITION index
-/// (what a geometry without normals gets); replaces m.normals.
-void smoothNormals(MeshData& m);
-
-/// Ear clipping of one planar polygon (given by 3D points) into triangles of
-/// local corner indices; appends to `out`. Handles concave polygons.
-void triangulatePolygon(const std::vector<vec3>& points, std::vector<std::uint32_t>& out);
+// Smooth normals and triangulation: ossa/assets/mesh_builder.hpp (the shared mesh-building layer).
 
 // ---- skin ------------------------------------------------------------------
-struct Influence {
-  std::int32_t joint;  ///< index into SkinInfo::joint_names, -1 = the bind shape
-  float weight;
-};
 struct SkinInfo {
   pugi::xml_node controller;
   pugi::xml_node skin;
@@ -358,8 +356,9 @@ struct SkinInfo {
   std::vector<std::string_view> joint_names;
   bool idrefs = false;                    ///< IDREF_array (ids) rather than Name_array
   std::vector<mat4> inverse_bind;         ///< file space
-  std::vector<std::uint32_t> first;       ///< per position: start in `influences`, size positions+1
-  std::vector<Influence> influences;
+  /// Per position: (index into joint_names, weight) pairs as <vertex_weights> lists them
+  /// (joint -1 = the bind shape); packed by the shared layer (ossa/assets/skin_influences.hpp).
+  RawInfluences influences;
   pugi::xml_node morph;                   ///< the <controller> holding the <morph> under the skin (or alone), if any
 };
 /// Reads a <controller> (skin, possibly over a morph). A <morph> on its own

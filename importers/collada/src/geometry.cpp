@@ -1,12 +1,15 @@
-// Geometry: <mesh> primitives (triangles, polylist, polygons, tristrips,
-// trifans) into indexed triangle meshes, one per material group, deduplicated
-// by the (position, normal, texcoord) index tuple; concave-safe triangulation;
-// angle-weighted smooth normals when the file has none.
+// Geometry: <mesh> primitives (triangles, polylist, polygons with holes,
+// tristrips, trifans) read into the shared MeshBuilder (engine/assets), which
+// deduplicates the (position, normal, texcoord) index tuples into vertices,
+// one mesh per material group, triangulates polygons and generates smooth
+// normals when the file has none. Here: reading inputs and <p> index lists,
+// and the COLLADA wording of errors.
 #include "collada_internal.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <cstring>
+
+#include "ossa/assets/mesh_builder.hpp"
 
 namespace ossa::collada {
 
@@ -35,73 +38,7 @@ MaterialBinding readBinding(Doc& doc, pugi::xml_node instance) {
   return b;
 }
 
-void triangulatePolygon(const std::vector<vec3>& pts, std::vector<std::uint32_t>& out) {
-  // Above this many vertices a polygon is fanned instead (see docs/collada.md).
-  constexpr std::size_t kMaxEarClipVertices = 1000;
-  const std::size_t n = pts.size();
-  if (n < 3) return;
-  if (n == 3) {
-    out.insert(out.end(), {0u, 1u, 2u});
-    return;
-  }
-  // Newell normal: follows the winding, robust for concave polygons.
-  glm::dvec3 nrm(0.0);
-  for (std::size_t i = 0; i < n; ++i) {
-    glm::dvec3 a(pts[i]), b(pts[(i + 1) % n]);
-    nrm.x += (a.y - b.y) * (a.z + b.z);
-    nrm.y += (a.z - b.z) * (a.x + b.x);
-    nrm.z += (a.x - b.x) * (a.y + b.y);
-  }
-  double len = glm::length(nrm);
-  if (!(len > 0.0)) {  // degenerate: a fan is as good as anything
-    for (std::uint32_t i = 1; i + 1 < n; ++i) out.insert(out.end(), {0u, i, i + 1});
-    return;
-  }
-  if (n > kMaxEarClipVertices) {  // ear clipping is quadratic or worse: bound the work on hostile input
-    for (std::uint32_t i = 1; i + 1 < n; ++i) out.insert(out.end(), {0u, i, i + 1});
-    return;
-  }
-  nrm /= len;
-  glm::dvec3 u = std::abs(nrm.x) < 0.9 ? glm::dvec3(1, 0, 0) : glm::dvec3(0, 1, 0);
-  u = glm::normalize(u - nrm * glm::dot(u, nrm));
-  glm::dvec3 v = glm::cross(nrm, u);
-  std::vector<glm::dvec2> p(n);
-  for (std::size_t i = 0; i < n; ++i) p[i] = {glm::dot(glm::dvec3(pts[i]), u), glm::dot(glm::dvec3(pts[i]), v)};
-  // In the (u, v) basis with u x v = normal, the polygon winds counter-clockwise.
-  auto cross = [](glm::dvec2 a, glm::dvec2 b, glm::dvec2 c) { return (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x); };
-  std::vector<std::uint32_t> ring(n);
-  for (std::uint32_t i = 0; i < n; ++i) ring[i] = i;
-  std::size_t guard = 0, i = 0;
-  while (ring.size() > 3) {
-    const std::size_t m = ring.size();
-    std::uint32_t ia = ring[(i + m - 1) % m], ib = ring[i % m], ic = ring[(i + 1) % m];
-    glm::dvec2 a = p[ia], b = p[ib], c = p[ic];
-    bool ear = cross(a, b, c) > 1e-12 * (1.0 + glm::dot(b - a, b - a));
-    if (ear) {
-      for (std::size_t k = 0; k < m && ear; ++k) {
-        std::uint32_t q = ring[k];
-        if (q == ia || q == ib || q == ic) continue;
-        glm::dvec2 s = p[q];
-        if (s == a || s == b || s == c) continue;
-        if (cross(a, b, s) >= 0 && cross(b, c, s) >= 0 && cross(c, a, s) >= 0) ear = false;
-      }
-    }
-    if (ear || guard > m) {  // after a full fruitless lap, clip anyway (self-intersecting input)
-      out.insert(out.end(), {ia, ib, ic});
-      ring.erase(ring.begin() + static_cast<std::ptrdiff_t>(i % m));
-      guard = 0;
-      if (i >= ring.size()) i = 0;
-    } else {
-      ++guard;
-      i = (i + 1) % m;
-    }
-  }
-  out.insert(out.end(), {ring[0], ring[1], ring[2]});
-}
-
 namespace {
-
-constexpr std::uint32_t kNone = 0xffffffffu;
 
 struct Input {
   std::string_view semantic;
@@ -110,73 +47,338 @@ struct Input {
   int set = -1;
 };
 
-struct PartBuilder {
-  GeometryPart part;
-  bool has_normals = true;
-  bool has_uvs = false;
+/// The <vertices> of a <mesh>: the inputs a primitive's VERTEX stands for.
+struct VertexInputs {
+  pugi::xml_node node;
+  std::vector<Input> inputs;
+  const Source* positions = nullptr;
 };
 
-/// Deduplication of output vertices by their (position, normal, texcoord)
-/// index tuple, for all parts of one geometry: a chain per POSITION index
-/// (most positions have one or two tuples, e.g. at UV seams), so a lookup is an
-/// array access and a short walk, with no hashing and no allocation per vertex.
-class VertexDedupe {
-public:
-  explicit VertexDedupe(std::size_t positions) : head_(positions, kNone) {}
-  void reserve(std::size_t vertices) { nodes_.reserve(nodes_.size() + vertices); }
+/// What one primitive reads: its inputs and the index groups' stride.
+struct PrimitiveInputs {
+  Input pos, nrm, tex;
+  std::size_t stride = 0;
+};
 
-  /// The part-local vertex for the tuple, or kNone (then call `add`).
-  std::uint32_t find(std::uint32_t part, std::uint32_t p, std::uint32_t n, std::uint32_t t) const {
-    for (std::uint32_t i = head_[p]; i != kNone; i = nodes_[i].next) {
-      const Node& e = nodes_[i];
-      if (e.n == n && e.t == t && e.part == part) return e.vertex;
+/// Index scratch shared by the primitives of a geometry (no allocation per polygon).
+struct Scratch {
+  std::vector<std::int64_t> idx, vcount;
+  std::vector<std::uint32_t> corners, rings;
+};
+
+FloatView viewOf(const Source* s, std::size_t width) {
+  if (!s || s->count == 0) return {};
+  return {s->floats.data() + s->offset, s->count, s->stride, width};
+}
+
+Result<VertexInputs> readVertices(Doc& doc, pugi::xml_node mesh) {
+  VertexInputs v;
+  v.node = mesh.child("vertices");
+  if (!v.node) return doc.error(mesh, Errc::invalid_data, "the <mesh> has no <vertices>");
+  for (pugi::xml_node in : childrenNamed(v.node, "input")) {
+    Input vi;
+    vi.semantic = attr(in, "semantic").value();
+    if (vi.semantic != "POSITION" && vi.semantic != "NORMAL" && vi.semantic != "TEXCOORD") continue;
+    auto s = getSource(doc, in, attr(in, "source").value(), vi.semantic == "TEXCOORD" ? 2 : 3);
+    if (!s) return s.error();
+    vi.source = *s;
+    vi.set = attr(in, "set").as_int(-1);
+    if (vi.semantic == "POSITION") v.positions = vi.source;
+    v.inputs.push_back(vi);
+  }
+  if (!v.positions) return doc.error(v.node, Errc::invalid_data, "<vertices> has no POSITION input");
+  return v;
+}
+
+/// The inputs of a primitive; VERTEX expands to the <vertices> inputs. The
+/// TEXCOORD set is the one the material binding asks for, else the first.
+Result<PrimitiveInputs> readInputs(Doc& doc, pugi::xml_node prim, const VertexInputs& vertices, int wantSet) {
+  PrimitiveInputs r;
+  std::vector<Input> texInputs;
+  for (pugi::xml_node in : childrenNamed(prim, "input")) {
+    auto off = countAttr(doc, in, "offset", 0, 1 << 20);
+    if (!off) return off.error();
+    const auto offset = static_cast<std::size_t>(*off);
+    r.stride = std::max(r.stride, offset + 1);
+    std::string_view sem = attr(in, "semantic").value();
+    if (sem == "VERTEX") {
+      if (doc.byId(attr(in, "source").value()) != vertices.node)
+        return doc.error(in, Errc::not_found,
+                         std::string("VERTEX input source '") + attr(in, "source").value() + "' is not this mesh's <vertices>");
+      for (const Input& vi : vertices.inputs) {
+        Input x = vi;
+        x.offset = offset;
+        if (vi.semantic == "POSITION") r.pos = x;
+        else if (vi.semantic == "NORMAL" && !r.nrm.source) r.nrm = x;
+        else if (vi.semantic == "TEXCOORD") texInputs.push_back(x);
+      }
+    } else if (sem == "NORMAL" || sem == "TEXCOORD") {
+      auto s = getSource(doc, in, attr(in, "source").value(), sem == "TEXCOORD" ? 2 : 3);
+      if (!s) return s.error();
+      Input x{sem, *s, offset, attr(in, "set").as_int(-1)};
+      if (sem == "TEXCOORD") texInputs.push_back(x);
+      else if (!r.nrm.source) r.nrm = x;
     }
-    return kNone;
   }
-  void add(std::uint32_t part, std::uint32_t p, std::uint32_t n, std::uint32_t t, std::uint32_t vertex) {
-    nodes_.push_back({n, t, part, vertex, head_[p]});
-    head_[p] = static_cast<std::uint32_t>(nodes_.size() - 1);
-  }
+  if (!r.pos.source) return doc.error(prim, Errc::invalid_data, "the primitive has no VERTEX input");
+  for (const Input& t : texInputs)
+    if (wantSet >= 0 && t.set == wantSet) r.tex = t;
+  if (!r.tex.source && !texInputs.empty()) r.tex = texInputs.front();
+  return r;
+}
+
+/// Reads the index lists of one primitive into one part of the builder.
+class PrimitiveReader {
+public:
+  PrimitiveReader(Doc& doc, MeshBuilder& builder, std::uint32_t part, const PrimitiveInputs& in, const std::string& geometry,
+                  Scratch& scratch)
+      : doc_(doc), b_(builder), part_(part), in_(in), geometry_(geometry), s_(scratch) {}
+
+  Status triangles(pugi::xml_node prim, std::int64_t count);
+  Status polylist(pugi::xml_node prim, std::int64_t count);
+  Status polygons(pugi::xml_node prim);
+  Status strips(pugi::xml_node prim, bool fans);
 
 private:
-  struct Node {
-    std::uint32_t n, t, part, vertex, next;
-  };
-  std::vector<std::uint32_t> head_;
-  std::vector<Node> nodes_;
+  /// Checks and adds one corner (the index group at c); its vertex into `out`.
+  Status corner(pugi::xml_node pnode, const std::int64_t* c, std::uint32_t& out) {
+    Corner k;
+    if (index(c, in_.pos, k.position) && (!in_.nrm.source || index(c, in_.nrm, k.normal)) &&
+        (!in_.tex.source || index(c, in_.tex, k.uv))) {
+      out = b_.addCorner(part_, k);
+      if (out != kNoIndex) return {};
+    }
+    return rangeError(pnode, c);
+  }
+  static bool index(const std::int64_t* c, const Input& in, std::uint32_t& out) {
+    const auto v = static_cast<std::uint64_t>(c[in.offset]);  // negative: huge
+    out = static_cast<std::uint32_t>(v);
+    return v < in.source->count;
+  }
+  /// "index V of the SEMANTIC input is out of range (the source has N elements)".
+  Error rangeError(pugi::xml_node pnode, const std::int64_t* c) const {
+    for (const Input* in : {&in_.pos, &in_.nrm, &in_.tex}) {
+      if (!in->source) continue;
+      const std::int64_t v = c[in->offset];
+      if (v >= 0 && static_cast<std::uint64_t>(v) < in->source->count) continue;
+      return doc_.error(pnode, Errc::invalid_data,
+                        "index " + std::to_string(v) + " of the " + std::string(in->semantic) +
+                            " input is out of range (the source has " + std::to_string(in->source->count) + " elements)");
+    }
+    return doc_.error(pnode, Errc::invalid_data, "an index is out of range");
+  }
+  /// A polygon given as `n` consecutive index groups starting at c.
+  Status polygon(pugi::xml_node pnode, const std::int64_t* c, std::size_t n) {
+    if (n < 3) return {};
+    if (n == 3) {
+      std::uint32_t t[3];
+      for (std::size_t i = 0; i < 3; ++i) OSSA_TRY(corner(pnode, c + i * in_.stride, t[i]));
+      b_.addTriangle(part_, t[0], t[1], t[2]);
+      return {};
+    }
+    s_.corners.resize(n);
+    std::uint32_t* v = s_.corners.data();
+    for (std::size_t i = 0; i < n; ++i) OSSA_TRY(corner(pnode, c + i * in_.stride, v[i]));
+    if (n > kMaxEarClipCorners)
+      doc_.warn("geometry '" + geometry_ + "': polygons of more than " + std::to_string(kMaxEarClipCorners) +
+                " vertices are triangulated as fans");
+    b_.addPolygon(part_, std::span<const std::uint32_t>(v, n));
+    return {};
+  }
+  /// "<p> holds N indices, not a multiple of the K inputs per vertex".
+  Error notMultiple(pugi::xml_node pnode, std::size_t total) const {
+    return doc_.error(pnode, Errc::invalid_data,
+                      "<p> holds " + std::to_string(total) + " indices, not a multiple of the " + std::to_string(in_.stride) +
+                          " inputs per vertex");
+  }
+  /// A primitive without inputs: the same message, with the <p>'s size.
+  Error noInputs(pugi::xml_node pnode, IntReader& reader) const {
+    auto total = reader.total();
+    if (!total) return total.error();
+    return notMultiple(pnode, *total);
+  }
+  /// A whole <p> (or <h>) into idx: one polygon, strip or hole.
+  Status readP(pugi::xml_node pnode) {
+    OSSA_TRY(parseInts(doc_, pnode, -1, s_.idx));
+    if (in_.stride == 0 || s_.idx.size() % in_.stride != 0) return notMultiple(pnode, s_.idx.size());
+    return {};
+  }
+  /// The corners of the index groups in idx, appended to s_.corners.
+  Status addCorners(pugi::xml_node pnode) {
+    const std::size_t n = s_.idx.size() / in_.stride, at = s_.corners.size();
+    s_.corners.resize(at + n);
+    for (std::size_t i = 0; i < n; ++i) OSSA_TRY(corner(pnode, s_.idx.data() + i * in_.stride, s_.corners[at + i]));
+    return {};
+  }
+  Status vcountMismatch(pugi::xml_node pnode, IntReader& reader, std::uint64_t sum) const;
+  Status polygonWithHoles(pugi::xml_node ph, std::size_t& holes, std::size_t& uncut);
+
+  Doc& doc_;
+  MeshBuilder& b_;
+  std::uint32_t part_;
+  const PrimitiveInputs& in_;
+  const std::string& geometry_;
+  Scratch& s_;
 };
 
-void generateNormals(MeshData& m) {
-  // Angle-weighted, smooth across vertices sharing a POSITION source index.
-  std::uint32_t maxSrc = 0;
-  for (std::uint32_t s : m.source_index) maxSrc = std::max(maxSrc, s);
-  std::vector<vec3> acc(m.positions.empty() ? 0 : maxSrc + 1, vec3(0.0f));
-  for (std::size_t t = 0; t + 2 < m.indices.size(); t += 3) {
-    std::uint32_t i[3] = {m.indices[t], m.indices[t + 1], m.indices[t + 2]};
-    vec3 p[3] = {m.positions[i[0]], m.positions[i[1]], m.positions[i[2]]};
-    vec3 fn = glm::cross(p[1] - p[0], p[2] - p[0]);
-    float fl = glm::length(fn);
-    if (!(fl > 0.0f)) continue;
-    fn /= fl;
-    for (int k = 0; k < 3; ++k) {
-      vec3 e1 = p[(k + 1) % 3] - p[k], e2 = p[(k + 2) % 3] - p[k];
-      float l1 = glm::length(e1), l2 = glm::length(e2);
-      if (!(l1 > 0.0f && l2 > 0.0f)) continue;
-      float c = std::clamp(glm::dot(e1, e2) / (l1 * l2), -1.0f, 1.0f);
-      acc[m.source_index[i[k]]] += fn * std::acos(c);
+Status PrimitiveReader::triangles(pugi::xml_node prim, std::int64_t count) {
+  pugi::xml_node pnode = prim.child("p");
+  if (!pnode) {
+    if (count > 0) return doc_.error(prim, Errc::invalid_data, "<triangles count=" + std::to_string(count) + "> has no <p>");
+    return {};
+  }
+  // The indices stream from the text straight into the vertex table, one
+  // triangle at a time; the totals are checked at the end.
+  IntReader reader(doc_, pnode);
+  if (in_.stride == 0) return noInputs(pnode, reader);
+  const std::size_t group = 3 * in_.stride;
+  const std::size_t maxTriangles = reader.maxRemaining() / group;
+  const std::size_t expect = count >= 0 ? std::min(static_cast<std::size_t>(count), maxTriangles) : maxTriangles;
+  b_.reserve(part_, 3 * expect, expect);
+  s_.idx.resize(group);
+  std::size_t got = group;
+  while (got == group) {
+    OSSA_TRY(reader.read(s_.idx.data(), group, got));
+    if (got == group) OSSA_TRY(polygon(pnode, s_.idx.data(), 3));
+  }
+  const std::size_t total = reader.consumed();
+  if (total % in_.stride != 0) return notMultiple(pnode, total);
+  if (count >= 0 && total != static_cast<std::size_t>(count) * group)
+    return doc_.error(pnode, Errc::invalid_data,
+                      "<p> holds " + std::to_string(total) + " indices but count=" + std::to_string(count) + " triangles with " +
+                          std::to_string(in_.stride) + " inputs need " + std::to_string(static_cast<std::size_t>(count) * group));
+  return {};
+}
+
+/// "<vcount> sums to S vertices (S*K indices) but <p> holds N indices".
+Status PrimitiveReader::vcountMismatch(pugi::xml_node pnode, IntReader& reader, std::uint64_t sum) const {
+  auto total = reader.total();
+  if (!total) return total.error();
+  if (*total % in_.stride != 0) return notMultiple(pnode, *total);
+  return doc_.error(pnode, Errc::invalid_data,
+                    "<vcount> sums to " + std::to_string(sum) + " vertices (" + std::to_string(sum * in_.stride) +
+                        " indices) but <p> holds " + std::to_string(*total) + " indices");
+}
+
+Status PrimitiveReader::polylist(pugi::xml_node prim, std::int64_t count) {
+  pugi::xml_node vc = prim.child("vcount");
+  pugi::xml_node pnode = prim.child("p");
+  if (count > 0 && !vc) return doc_.error(prim, Errc::invalid_data, "<polylist> has no <vcount>");
+  if (!pnode) {
+    if (count > 0) return doc_.error(prim, Errc::invalid_data, "<polylist> has no <p>");
+    return {};
+  }
+  OSSA_TRY(parseInts(doc_, vc, count, s_.vcount));
+  IntReader reader(doc_, pnode);
+  if (in_.stride == 0) return noInputs(pnode, reader);
+  const std::size_t maxCorners = reader.maxRemaining() / in_.stride;
+  std::uint64_t sum = 0, triangles = 0;
+  for (std::int64_t v : s_.vcount) {
+    if (v < 0) return doc_.error(vc, Errc::invalid_data, "negative vertex count " + std::to_string(v) + " in <vcount>");
+    sum += static_cast<std::uint64_t>(v);
+    triangles += v >= 3 ? static_cast<std::uint64_t>(v - 2) : 0;
+    if (sum > maxCorners) break;
+  }
+  if (sum > maxCorners) return vcountMismatch(pnode, reader, sum);
+  b_.reserve(part_, sum, triangles);
+  for (std::int64_t v : s_.vcount) {
+    const std::size_t want = static_cast<std::size_t>(v) * in_.stride;
+    if (s_.idx.size() < want) s_.idx.resize(want);
+    std::size_t got = 0;
+    OSSA_TRY(reader.read(s_.idx.data(), want, got));
+    if (got != want) return vcountMismatch(pnode, reader, sum);
+    OSSA_TRY(polygon(pnode, s_.idx.data(), static_cast<std::size_t>(v)));
+  }
+  std::size_t extra = 0;
+  std::int64_t probe = 0;
+  OSSA_TRY(reader.read(&probe, 1, extra));
+  if (extra != 0) return vcountMismatch(pnode, reader, sum);
+  return {};
+}
+
+/// One <ph>: the outer <p> and its <h> holes, cut by the shared triangulator.
+Status PrimitiveReader::polygonWithHoles(pugi::xml_node ph, std::size_t& holes, std::size_t& uncut) {
+  pugi::xml_node pnode = ph.child("p");
+  if (!pnode) return doc_.error(ph, Errc::invalid_data, "<ph> has no <p>");
+  s_.corners.clear();
+  s_.rings.clear();
+  OSSA_TRY(readP(pnode));
+  OSSA_TRY(addCorners(pnode));
+  s_.rings.push_back(static_cast<std::uint32_t>(s_.corners.size()));
+  for (pugi::xml_node h : childrenNamed(ph, "h")) {
+    OSSA_TRY(readP(h));
+    const std::size_t before = s_.corners.size();
+    OSSA_TRY(addCorners(h));
+    s_.rings.push_back(static_cast<std::uint32_t>(s_.corners.size() - before));
+    ++holes;
+  }
+  if (s_.rings.size() == 1) {
+    b_.addPolygon(part_, s_.corners);
+    return {};
+  }
+  if (!b_.addPolygonWithHoles(part_, s_.corners, s_.rings)) uncut += s_.rings.size() - 1;
+  return {};
+}
+
+Status PrimitiveReader::polygons(pugi::xml_node prim) {
+  std::size_t holes = 0, uncut = 0;
+  for (pugi::xml_node c : prim.children()) {
+    if (nameIs(c.name(), "ph")) {
+      OSSA_TRY(polygonWithHoles(c, holes, uncut));
+    } else if (nameIs(c.name(), "p")) {
+      OSSA_TRY(readP(c));
+      OSSA_TRY(polygon(c, s_.idx.data(), s_.idx.size() / in_.stride));
     }
   }
-  m.normals.resize(m.positions.size());
-  for (std::size_t v = 0; v < m.positions.size(); ++v) {
-    vec3 a = acc[m.source_index[v]];
-    float l = glm::length(a);
-    m.normals[v] = l > 0.0f ? a / l : vec3(0.0f, 1.0f, 0.0f);
+  if (uncut > 0)
+    doc_.warn("geometry '" + geometry_ + "': " + std::to_string(uncut) + " of " + std::to_string(holes) +
+              " polygon holes (<ph>/<h>) could not be cut (a ring of fewer than 3 vertices, more than " +
+              std::to_string(kMaxEarClipCorners) + " in all, or no bridge to the outer ring); their outer rings are used");
+  return {};
+}
+
+Status PrimitiveReader::strips(pugi::xml_node prim, bool fans) {
+  for (pugi::xml_node pnode : childrenNamed(prim, "p")) {
+    OSSA_TRY(readP(pnode));
+    if (s_.idx.size() / in_.stride < 3) continue;
+    s_.corners.clear();
+    OSSA_TRY(addCorners(pnode));
+    if (fans) b_.addFan(part_, s_.corners);
+    else b_.addStrip(part_, s_.corners);
   }
+  return {};
+}
+
+/// The MeshBuilder's view of a geometry's positions, in engine space.
+MeshSources sourcesFor(const Doc& doc, const Source* positions) {
+  MeshSources s;
+  s.positions = viewOf(positions, 3);
+  s.position_transform = doc.A;
+  s.normal_transform = doc.C;
+  s.flip_v = true;  // COLLADA's v points up, Vulkan's down
+  return s;
+}
+
+/// One primitive element (<triangles>, <polylist>, ...) into the builder.
+Status readPrimitive(Doc& doc, pugi::xml_node prim, const VertexInputs& vertices, const MaterialBinding& binding,
+                     const std::string& geomName, MeshBuilder& builder, Scratch& scratch) {
+  std::string_view kind = prim.name();
+  auto count = countAttr(doc, prim, "count", -1, static_cast<std::int64_t>(doc.buffer.size()));
+  if (!count) return count.error();
+  const char* symbol = attr(prim, "material").value();
+  const MaterialBinding::Entry* bound = binding.find(symbol);
+  auto in = readInputs(doc, prim, vertices, bound ? bound->texcoord_set : -1);
+  if (!in) return in.error();
+  const std::uint32_t part = builder.part(symbol);
+  builder.useAttributes(viewOf(in->nrm.source, 3), viewOf(in->tex.source, 2), FloatView{});
+  PrimitiveReader reader(doc, builder, part, *in, geomName, scratch);
+  if (kind == "triangles") return reader.triangles(prim, *count);
+  if (kind == "polylist") return reader.polylist(prim, *count);
+  if (kind == "polygons") return reader.polygons(prim);
+  return reader.strips(prim, kind == "trifans");
 }
 
 }  // namespace
-
-void smoothNormals(MeshData& m) { generateNormals(m); }
 
 Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometry, const MaterialBinding& binding) {
   std::vector<GeometryPart> result;
@@ -189,309 +391,20 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
   }
   std::string geomName = attr(geometry, "name").value();
   if (geomName.empty()) geomName = attr(geometry, "id").value();
+  auto vertices = readVertices(doc, mesh);
+  if (!vertices) return vertices.error();
 
-  // <vertices>: its inputs are used wherever a primitive says VERTEX.
-  pugi::xml_node vertices = mesh.child("vertices");
-  if (!vertices) return doc.error(mesh, Errc::invalid_data, "the <mesh> has no <vertices>");
-  std::vector<Input> vertexInputs;
-  const Source* positions = nullptr;
-  for (pugi::xml_node in : childrenNamed(vertices, "input")) {
-    Input vi;
-    vi.semantic = attr(in, "semantic").value();
-    if (vi.semantic != "POSITION" && vi.semantic != "NORMAL" && vi.semantic != "TEXCOORD") continue;
-    auto s = getSource(doc, in, attr(in, "source").value(), vi.semantic == "TEXCOORD" ? 2 : 3);
-    if (!s) return s.error();
-    vi.source = *s;
-    vi.set = attr(in, "set").as_int(-1);
-    if (vi.semantic == "POSITION") positions = vi.source;
-    vertexInputs.push_back(vi);
-  }
-  if (!positions) return doc.error(vertices, Errc::invalid_data, "<vertices> has no POSITION input");
-  const std::int64_t maxCount = static_cast<std::int64_t>(doc.buffer.size());
-
-  std::vector<PartBuilder> parts;
-  VertexDedupe dedupe(positions->count);
-  auto partFor = [&](std::string_view symbol) -> PartBuilder& {
-    for (PartBuilder& pb : parts)
-      if (pb.part.symbol == symbol) return pb;
-    parts.emplace_back();
-    parts.back().part.symbol = std::string(symbol);
-    return parts.back();
-  };
-
-  std::vector<std::int64_t> idx, vcount;
-  std::vector<vec3> polyPts;
-  std::vector<std::uint32_t> polyTris, corners;
-
+  MeshBuilder builder(sourcesFor(doc, vertices->positions));
+  Scratch scratch;
   for (pugi::xml_node prim : mesh.children()) {
     std::string_view kind = prim.name();
-    const bool isTriangles = kind == "triangles", isPolylist = kind == "polylist", isPolygons = kind == "polygons",
-               isStrips = kind == "tristrips", isFans = kind == "trifans";
-    if (!(isTriangles || isPolylist || isPolygons || isStrips || isFans)) {
-      if (kind == "lines" || kind == "linestrips")
-        doc.warn("geometry '" + geomName + "': <" + std::string(kind) + "> primitives are not drawn; skipped");
-      continue;
-    }
-    auto count = countAttr(doc, prim, "count", -1, maxCount);
-    if (!count) return count.error();
-
-    // Inputs.
-    const char* symbol = attr(prim, "material").value();
-    const MaterialBinding::Entry* bound = binding.find(symbol);
-    int wantSet = bound ? bound->texcoord_set : -1;
-    Input pos, nrm, tex;
-    std::size_t stride = 0;
-    std::vector<Input> texInputs;
-    for (pugi::xml_node in : childrenNamed(prim, "input")) {
-      auto off = countAttr(doc, in, "offset", 0, 1 << 20);
-      if (!off) return off.error();
-      stride = std::max<std::size_t>(stride, static_cast<std::size_t>(*off) + 1);
-      std::string_view sem = attr(in, "semantic").value();
-      if (sem == "VERTEX") {
-        if (doc.byId(attr(in, "source").value()) != vertices)
-          return doc.error(in, Errc::not_found,
-                           std::string("VERTEX input source '") + attr(in, "source").value() + "' is not this mesh's <vertices>");
-        for (const Input& vi : vertexInputs) {
-          Input x = vi;
-          x.offset = static_cast<std::size_t>(*off);
-          if (vi.semantic == "POSITION") pos = x;
-          else if (vi.semantic == "NORMAL" && !nrm.source) nrm = x;
-          else if (vi.semantic == "TEXCOORD") texInputs.push_back(x);
-        }
-      } else if (sem == "NORMAL" || sem == "TEXCOORD") {
-        auto s = getSource(doc, in, attr(in, "source").value(), sem == "TEXCOORD" ? 2 : 3);
-        if (!s) return s.error();
-        Input x{sem, *s, static_cast<std::size_t>(*off), attr(in, "set").as_int(-1)};
-        if (sem == "NORMAL") {
-          if (!nrm.source) nrm = x;
-        } else {
-          texInputs.push_back(x);
-        }
-      }
-    }
-    if (!pos.source) return doc.error(prim, Errc::invalid_data, "the primitive has no VERTEX input");
-    for (const Input& t : texInputs)
-      if (wantSet >= 0 && t.set == wantSet) tex = t;
-    if (!tex.source && !texInputs.empty()) tex = texInputs.front();
-
-    PartBuilder& pb = partFor(symbol);
-    MeshData& m = pb.part.mesh;
-    if (m.name.empty()) m.name = geomName;
-    m.source_positions = static_cast<std::uint32_t>(positions->count);
-    if (!nrm.source) pb.has_normals = false;
-    if (tex.source) pb.has_uvs = true;
-
-    const std::uint32_t partIndex = static_cast<std::uint32_t>(&pb - parts.data());
-    // Unique vertices are at most the corners, and about the largest source
-    // (positions, or texcoords split at UV seams): reserve that once.
-    const std::size_t sourceMax = std::max({positions->count, nrm.source ? nrm.source->count : 0, tex.source ? tex.source->count : 0});
-    auto reserveVertices = [&](std::size_t cornerCount) {
-      const std::size_t more = std::min(cornerCount, sourceMax);
-      if (m.positions.capacity() - m.positions.size() >= more) return;
-      const std::size_t want = m.positions.size() + more;
-      m.positions.reserve(want);
-      m.normals.reserve(want);
-      m.source_index.reserve(want);
-      if (tex.source) m.uvs.reserve(want);
-      dedupe.reserve(more);
-    };
-
-    auto rangeError = [&](pugi::xml_node pnode, const Input& in, std::int64_t v) {
-      return doc.error(pnode, Errc::invalid_data,
-                       "index " + std::to_string(v) + " of the " + std::string(in.semantic) + " input is out of range (the source has " +
-                           std::to_string(in.source->count) + " elements)");
-    };
-    // Checks and emits one corner; returns the vertex index.
-    auto corner = [&](pugi::xml_node pnode, const std::int64_t* c, std::uint32_t& outIndex) -> Status {
-      const std::int64_t vp = c[pos.offset];
-      if (vp < 0 || static_cast<std::uint64_t>(vp) >= pos.source->count) return rangeError(pnode, pos, vp);
-      std::uint32_t kn = kNone, kt = kNone;
-      if (nrm.source) {
-        const std::int64_t v = c[nrm.offset];
-        if (v < 0 || static_cast<std::uint64_t>(v) >= nrm.source->count) return rangeError(pnode, nrm, v);
-        kn = static_cast<std::uint32_t>(v);
-      }
-      if (tex.source) {
-        const std::int64_t v = c[tex.offset];
-        if (v < 0 || static_cast<std::uint64_t>(v) >= tex.source->count) return rangeError(pnode, tex, v);
-        kt = static_cast<std::uint32_t>(v);
-      }
-      const auto kp = static_cast<std::uint32_t>(vp);
-      std::uint32_t vertex = dedupe.find(partIndex, kp, kn, kt);
-      if (vertex == kNone) {
-        vertex = static_cast<std::uint32_t>(m.positions.size());
-        dedupe.add(partIndex, kp, kn, kt, vertex);
-        m.positions.push_back(doc.position(vec3(pos.source->at(kp, 0), pos.source->at(kp, 1), pos.source->at(kp, 2))));
-        m.source_index.push_back(kp);
-        if (nrm.source) {
-          vec3 n = doc.direction(vec3(nrm.source->at(kn, 0), nrm.source->at(kn, 1), nrm.source->at(kn, 2)));
-          float l = glm::length(n);
-          m.normals.push_back(l > 0.0f ? n / l : vec3(0.0f, 1.0f, 0.0f));
-        } else {
-          m.normals.push_back(vec3(0.0f));
-        }
-        if (tex.source) m.uvs.push_back(vec2(tex.source->at(kt, 0), 1.0f - tex.source->at(kt, 1)));
-        else m.uvs.push_back(vec2(0.0f));
-      }
-      outIndex = vertex;
-      return {};
-    };
-
-    // Emits a polygon given as `n` consecutive index groups starting at c.
-    auto polygon = [&](pugi::xml_node pnode, const std::int64_t* c, std::size_t n) -> Status {
-      if (n < 3) return {};
-      corners.resize(n);
-      for (std::size_t i = 0; i < n; ++i) OSSA_TRY(corner(pnode, c + i * stride, corners[i]));
-      if (n == 3) {
-        m.indices.insert(m.indices.end(), corners.begin(), corners.end());
-        return {};
-      }
-      if (n > 1000) doc.warn("geometry '" + geomName + "': polygons of more than 1000 vertices are triangulated as fans");
-      polyPts.resize(n);
-      for (std::size_t i = 0; i < n; ++i) polyPts[i] = m.positions[corners[i]];
-      polyTris.clear();
-      triangulatePolygon(polyPts, polyTris);
-      for (std::uint32_t t : polyTris) m.indices.push_back(corners[t]);
-      return {};
-    };
-
-    // "<p> holds N indices, not a multiple of the K inputs per vertex".
-    auto notMultiple = [&](pugi::xml_node pnode, std::size_t total) {
-      return doc.error(pnode, Errc::invalid_data,
-                       "<p> holds " + std::to_string(total) + " indices, not a multiple of the " + std::to_string(stride) +
-                           " inputs per vertex");
-    };
-    // A primitive without inputs: the same message, with the <p>'s size.
-    auto noInputs = [&](pugi::xml_node pnode, IntReader& reader) -> Error {
-      auto total = reader.total();
-      if (!total) return total.error();
-      return notMultiple(pnode, *total);
-    };
-    // A whole <p> into idx (polygons, strips: one <p> per polygon or strip).
-    auto readP = [&](pugi::xml_node pnode) -> Status {
-      OSSA_TRY(parseInts(doc, pnode, -1, idx));
-      if (stride == 0 || idx.size() % stride != 0) return notMultiple(pnode, idx.size());
-      return {};
-    };
-
-    if (isTriangles) {
-      pugi::xml_node pnode = prim.child("p");
-      if (!pnode) {
-        if (*count > 0) return doc.error(prim, Errc::invalid_data, "<triangles count=" + std::to_string(*count) + "> has no <p>");
-        continue;
-      }
-      // The indices stream from the text straight into the vertex table, one
-      // triangle at a time; the totals are checked at the end.
-      IntReader reader(doc, pnode);
-      if (stride == 0) return noInputs(pnode, reader);
-      const std::size_t group = 3 * stride;
-      const std::size_t maxTriangles = reader.maxRemaining() / group;
-      const std::size_t expectTriangles = *count >= 0 ? std::min(static_cast<std::size_t>(*count), maxTriangles) : maxTriangles;
-      m.indices.reserve(m.indices.size() + 3 * expectTriangles);
-      reserveVertices(3 * expectTriangles);
-      idx.resize(group);
-      std::size_t got = group;
-      while (got == group) {
-        OSSA_TRY(reader.read(idx.data(), group, got));
-        if (got == group) OSSA_TRY(polygon(pnode, idx.data(), 3));
-      }
-      const std::size_t total = reader.consumed();
-      if (total % stride != 0) return notMultiple(pnode, total);
-      if (*count >= 0 && total != static_cast<std::size_t>(*count) * group)
-        return doc.error(pnode, Errc::invalid_data,
-                         "<p> holds " + std::to_string(total) + " indices but count=" + std::to_string(*count) + " triangles with " +
-                             std::to_string(stride) + " inputs need " + std::to_string(static_cast<std::size_t>(*count) * group));
-    } else if (isPolylist) {
-      pugi::xml_node vc = prim.child("vcount");
-      pugi::xml_node pnode = prim.child("p");
-      if (*count > 0 && !vc) return doc.error(prim, Errc::invalid_data, "<polylist> has no <vcount>");
-      if (!pnode) {
-        if (*count > 0) return doc.error(prim, Errc::invalid_data, "<polylist> has no <p>");
-        continue;
-      }
-      OSSA_TRY(parseInts(doc, vc, *count, vcount));
-      IntReader reader(doc, pnode);
-      if (stride == 0) return noInputs(pnode, reader);
-      const std::size_t maxCorners = reader.maxRemaining() / stride;
-      std::uint64_t sum = 0, triangles = 0;
-      for (std::int64_t v : vcount) {
-        if (v < 0) return doc.error(vc, Errc::invalid_data, "negative vertex count " + std::to_string(v) + " in <vcount>");
-        sum += static_cast<std::uint64_t>(v);
-        triangles += v >= 3 ? static_cast<std::uint64_t>(v - 2) : 0;
-        if (sum > maxCorners) break;
-      }
-      // "<vcount> sums to S vertices (S*K indices) but <p> holds N indices".
-      auto sumMismatch = [&]() -> Error {
-        auto total = reader.total();
-        if (!total) return total.error();
-        if (*total % stride != 0) return notMultiple(pnode, *total);
-        return doc.error(pnode, Errc::invalid_data,
-                         "<vcount> sums to " + std::to_string(sum) + " vertices (" + std::to_string(sum * stride) +
-                             " indices) but <p> holds " + std::to_string(*total) + " indices");
-      };
-      if (sum > maxCorners) return sumMismatch();
-      m.indices.reserve(m.indices.size() + 3 * triangles);
-      reserveVertices(sum);
-      for (std::int64_t v : vcount) {
-        const std::size_t want = static_cast<std::size_t>(v) * stride;
-        if (idx.size() < want) idx.resize(want);
-        std::size_t got = 0;
-        OSSA_TRY(reader.read(idx.data(), want, got));
-        if (got != want) return sumMismatch();
-        OSSA_TRY(polygon(pnode, idx.data(), static_cast<std::size_t>(v)));
-      }
-      std::size_t extra = 0;
-      std::int64_t probe = 0;
-      OSSA_TRY(reader.read(&probe, 1, extra));
-      if (extra != 0) return sumMismatch();
-    } else if (isPolygons) {
-      std::size_t holes = 0;
-      for (pugi::xml_node c : prim.children()) {
-        std::string_view cn = c.name();
-        pugi::xml_node pnode;
-        if (cn == "p") pnode = c;
-        else if (cn == "ph") {
-          pnode = c.child("p");
-          for (pugi::xml_node h : childrenNamed(c, "h")) { (void)h; ++holes; }
-          if (!pnode) return doc.error(c, Errc::invalid_data, "<ph> has no <p>");
-        } else continue;
-        OSSA_TRY(readP(pnode));
-        OSSA_TRY(polygon(pnode, idx.data(), idx.size() / stride));
-      }
-      if (holes > 0)
-        doc.warn("geometry '" + geomName + "': " + std::to_string(holes) +
-                 " polygon holes (<ph>/<h>) are not cut; the outer rings are used");
-    } else {  // tristrips / trifans
-      for (pugi::xml_node pnode : childrenNamed(prim, "p")) {
-        OSSA_TRY(readP(pnode));
-        std::size_t n = idx.size() / stride;
-        if (n < 3) continue;
-        corners.resize(n);
-        for (std::size_t i = 0; i < n; ++i) OSSA_TRY(corner(pnode, idx.data() + i * stride, corners[i]));
-        for (std::size_t i = 2; i < n; ++i) {
-          std::uint32_t a, b, c;
-          if (isFans) {
-            a = corners[0]; b = corners[i - 1]; c = corners[i];
-          } else if (i % 2 == 0) {
-            a = corners[i - 2]; b = corners[i - 1]; c = corners[i];
-          } else {
-            a = corners[i - 1]; b = corners[i - 2]; c = corners[i];
-          }
-          if (a == b || b == c || a == c) continue;  // degenerate strip joints
-          m.indices.insert(m.indices.end(), {a, b, c});
-        }
-      }
+    if (kind == "triangles" || kind == "polylist" || kind == "polygons" || kind == "tristrips" || kind == "trifans") {
+      OSSA_TRY(readPrimitive(doc, prim, *vertices, binding, geomName, builder, scratch));
+    } else if (kind == "lines" || kind == "linestrips") {
+      doc.warn("geometry '" + geomName + "': <" + std::string(kind) + "> primitives are not drawn; skipped");
     }
   }
-
-  for (PartBuilder& pb : parts) {
-    MeshData& m = pb.part.mesh;
-    if (m.indices.empty()) continue;
-    if (!pb.has_normals) generateNormals(m);
-    if (!pb.has_uvs) m.uvs.clear();  // empty when no primitive had texcoords
-    if (parts.size() > 1 && !pb.part.symbol.empty()) m.name = geomName + "/" + pb.part.symbol;
-    result.push_back(std::move(pb.part));
-  }
+  for (BuiltMesh& built : builder.finish(geomName)) result.push_back({std::move(built.mesh), std::move(built.key)});
   return result;
 }
 

@@ -5,6 +5,8 @@
 // vertex numbering; both methods are stored as base + sum w_i (target_i - base).
 #include "collada_internal.hpp"
 
+#include "ossa/assets/mesh_builder.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstring>

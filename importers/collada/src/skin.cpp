@@ -6,19 +6,10 @@
 
 namespace ossa::collada {
 
-Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
-  SkinInfo info;
-  info.controller = controller;
-  pugi::xml_node skin = controller.child("skin");
-  if (!skin) {
-    if (!controller.child("morph")) return doc.error(controller, Errc::invalid_data, "the <controller> has no <skin>");
-    auto base = morphBase(doc, controller);  // a morph on its own: a rigid mesh with blend shapes
-    if (!base) return base.error();
-    info.morph = controller;
-    info.geometry = *base;
-    return info;
-  }
-  info.skin = skin;
+namespace {
+
+/// The geometry a <skin> deforms, through a <morph> when its source is one.
+Status readSkinSource(Doc& doc, pugi::xml_node skin, SkinInfo& info) {
   auto src = doc.ref(skin, "source");
   if (!src) return src.error();
   pugi::xml_node geometry = *src;
@@ -32,79 +23,81 @@ Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
   if (std::strcmp(geometry.name(), "geometry") != 0)
     return doc.error(skin, Errc::invalid_data, std::string("the skin's source is a <") + geometry.name() + ">, not a <geometry>");
   info.geometry = geometry;
-
   if (pugi::xml_node bsm = skin.child("bind_shape_matrix")) {
     std::vector<float> v;
     OSSA_TRY(parseFloats(doc, bsm, 16, v));
     info.bind_shape = rowMajor(v.data());
   }
+  return {};
+}
 
-  // <joints>
+/// <joints>: the joint names and their inverse bind matrices; returns the JOINT source.
+Result<const Source*> readJoints(Doc& doc, pugi::xml_node controller, pugi::xml_node skin, SkinInfo& info) {
   auto joints = requireChild(doc, skin, "joints");
   if (!joints) return joints.error();
   const Source* jointSrc = nullptr;
   const Source* ibmSrc = nullptr;
   for (pugi::xml_node in : joints->children("input")) {
     std::string_view sem = attr(in, "semantic").value();
-    if (sem == "JOINT") {
-      auto s = getSource(doc, in, attr(in, "source").value(), 1);
-      if (!s) return s.error();
-      jointSrc = *s;
-    } else if (sem == "INV_BIND_MATRIX") {
-      auto s = getSource(doc, in, attr(in, "source").value(), 16);
-      if (!s) return s.error();
-      ibmSrc = *s;
-    }
+    if (sem != "JOINT" && sem != "INV_BIND_MATRIX") continue;
+    auto s = getSource(doc, in, attr(in, "source").value(), sem == "JOINT" ? 1 : 16);
+    if (!s) return s.error();
+    (sem == "JOINT" ? jointSrc : ibmSrc) = *s;
   }
   if (!jointSrc) return doc.error(*joints, Errc::invalid_data, "<joints> has no JOINT input");
   if (!jointSrc->is_names) return doc.error(jointSrc->node, Errc::invalid_data, "the JOINT source is not a Name_array or IDREF_array");
   info.idrefs = jointSrc->node.child("IDREF_array") != pugi::xml_node();
   for (std::size_t i = 0; i < jointSrc->count; ++i) info.joint_names.push_back(jointSrc->name(i));
   info.inverse_bind.assign(info.joint_names.size(), mat4(1.0f));
-  if (ibmSrc) {
-    if (ibmSrc->count != info.joint_names.size())
-      return doc.error(ibmSrc->node, Errc::invalid_data,
-                       "INV_BIND_MATRIX has " + std::to_string(ibmSrc->count) + " matrices for " +
-                           std::to_string(info.joint_names.size()) + " joints");
-    for (std::size_t i = 0; i < ibmSrc->count; ++i) info.inverse_bind[i] = rowMajor(&ibmSrc->floats[ibmSrc->offset + i * ibmSrc->stride]);
-  } else {
+  if (!ibmSrc) {
     doc.warn("controller '" + std::string(attr(controller, "id").value()) + "' has no INV_BIND_MATRIX; identity is used");
+    return jointSrc;
   }
+  if (ibmSrc->count != info.joint_names.size())
+    return doc.error(ibmSrc->node, Errc::invalid_data,
+                     "INV_BIND_MATRIX has " + std::to_string(ibmSrc->count) + " matrices for " +
+                         std::to_string(info.joint_names.size()) + " joints");
+  for (std::size_t i = 0; i < ibmSrc->count; ++i) info.inverse_bind[i] = rowMajor(&ibmSrc->floats[ibmSrc->offset + i * ibmSrc->stride]);
+  return jointSrc;
+}
 
-  // <vertex_weights>
-  auto vw = requireChild(doc, skin, "vertex_weights");
-  if (!vw) return vw.error();
-  const std::int64_t maxCount = static_cast<std::int64_t>(doc.buffer.size());
-  auto count = countAttr(doc, *vw, "count", -1, maxCount);
-  if (!count) return count.error();
-  std::size_t stride = 0, jointOff = SIZE_MAX, weightOff = SIZE_MAX;
-  const Source* weightSrc = nullptr;
-  for (pugi::xml_node in : vw->children("input")) {
+/// The inputs of <vertex_weights>: where JOINT and WEIGHT sit in each index group.
+struct WeightInputs {
+  std::size_t stride = 0, joint = SIZE_MAX, weight = SIZE_MAX;
+  const Source* weights = nullptr;
+};
+
+Result<WeightInputs> readWeightInputs(Doc& doc, pugi::xml_node controller, pugi::xml_node vw, const Source* jointSrc) {
+  WeightInputs w;
+  for (pugi::xml_node in : vw.children("input")) {
     auto off = countAttr(doc, in, "offset", 0, 1 << 20);
     if (!off) return off.error();
-    stride = std::max<std::size_t>(stride, static_cast<std::size_t>(*off) + 1);
+    w.stride = std::max<std::size_t>(w.stride, static_cast<std::size_t>(*off) + 1);
     std::string_view sem = attr(in, "semantic").value();
+    if (sem != "JOINT" && sem != "WEIGHT") continue;
+    auto s = getSource(doc, in, attr(in, "source").value(), 1);
+    if (!s) return s.error();
     if (sem == "JOINT") {
-      auto s = getSource(doc, in, attr(in, "source").value(), 1);
-      if (!s) return s.error();
       if (*s != jointSrc)
         doc.warn("controller '" + std::string(attr(controller, "id").value()) +
                  "': <vertex_weights> names a different JOINT source than <joints>; indices are read as <joints> indices");
-      jointOff = static_cast<std::size_t>(*off);
-    } else if (sem == "WEIGHT") {
-      auto s = getSource(doc, in, attr(in, "source").value(), 1);
-      if (!s) return s.error();
+      w.joint = static_cast<std::size_t>(*off);
+    } else {
       if (s.value()->is_names) return doc.error(in, Errc::invalid_data, "the WEIGHT source is not a float_array");
-      weightSrc = *s;
-      weightOff = static_cast<std::size_t>(*off);
+      w.weights = *s;
+      w.weight = static_cast<std::size_t>(*off);
     }
   }
-  if (jointOff == SIZE_MAX || !weightSrc)
-    return doc.error(*vw, Errc::invalid_data, "<vertex_weights> needs a JOINT and a WEIGHT input");
+  if (w.joint == SIZE_MAX || !w.weights) return doc.error(vw, Errc::invalid_data, "<vertex_weights> needs a JOINT and a WEIGHT input");
+  return w;
+}
+
+/// <vcount> and <v> into info.influences (per position), every index checked.
+Status readInfluenceLists(Doc& doc, pugi::xml_node vw, std::int64_t count, const WeightInputs& w, SkinInfo& info) {
   std::vector<std::int64_t> vcount, v;
-  pugi::xml_node vcNode = vw->child("vcount"), vNode = vw->child("v");
-  if (*count > 0 && (!vcNode || !vNode)) return doc.error(*vw, Errc::invalid_data, "<vertex_weights> needs <vcount> and <v>");
-  if (vcNode) OSSA_TRY(parseInts(doc, vcNode, *count, vcount));
+  pugi::xml_node vcNode = vw.child("vcount"), vNode = vw.child("v");
+  if (count > 0 && (!vcNode || !vNode)) return doc.error(vw, Errc::invalid_data, "<vertex_weights> needs <vcount> and <v>");
+  if (vcNode) OSSA_TRY(parseInts(doc, vcNode, count, vcount));
   if (vNode) OSSA_TRY(parseInts(doc, vNode, -1, v));
   std::uint64_t sum = 0;
   for (std::int64_t c : vcount) {
@@ -112,29 +105,58 @@ Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
     sum += static_cast<std::uint64_t>(c);
     if (sum > v.size()) break;
   }
-  if (sum * stride != v.size())
-    return doc.error(vNode ? vNode : *vw, Errc::invalid_data,
-                     "<vcount> sums to " + std::to_string(sum) + " influences (" + std::to_string(sum * stride) +
+  if (sum * w.stride != v.size())
+    return doc.error(vNode ? vNode : vw, Errc::invalid_data,
+                     "<vcount> sums to " + std::to_string(sum) + " influences (" + std::to_string(sum * w.stride) +
                          " indices) but <v> holds " + std::to_string(v.size()) + " indices");
-  info.first.reserve(vcount.size() + 1);
-  info.influences.reserve(static_cast<std::size_t>(sum));
+  RawInfluences& raw = info.influences;
+  raw.first.reserve(vcount.size() + 1);
+  raw.first.push_back(0);
+  raw.influences.reserve(static_cast<std::size_t>(sum));
+  const auto joints = static_cast<std::int64_t>(info.joint_names.size());
   std::size_t at = 0;
   for (std::int64_t c : vcount) {
-    info.first.push_back(static_cast<std::uint32_t>(info.influences.size()));
-    for (std::int64_t k = 0; k < c; ++k, at += stride) {
-      std::int64_t j = v[at + jointOff], w = v[at + weightOff];
-      if (j < -1 || j >= static_cast<std::int64_t>(info.joint_names.size()))
+    for (std::int64_t k = 0; k < c; ++k, at += w.stride) {
+      const std::int64_t j = v[at + w.joint], wi = v[at + w.weight];
+      if (j < -1 || j >= joints)
         return doc.error(vNode, Errc::invalid_data,
-                         "joint index " + std::to_string(j) + " in <v> is out of range (the skin has " +
-                             std::to_string(info.joint_names.size()) + " joints)");
-      if (w < 0 || static_cast<std::uint64_t>(w) >= weightSrc->count)
+                         "joint index " + std::to_string(j) + " in <v> is out of range (the skin has " + std::to_string(joints) + " joints)");
+      if (wi < 0 || static_cast<std::uint64_t>(wi) >= w.weights->count)
         return doc.error(vNode, Errc::invalid_data,
-                         "weight index " + std::to_string(w) + " in <v> is out of range (the WEIGHT source has " +
-                             std::to_string(weightSrc->count) + " values)");
-      info.influences.push_back({static_cast<std::int32_t>(j), weightSrc->at(static_cast<std::size_t>(w), 0)});
+                         "weight index " + std::to_string(wi) + " in <v> is out of range (the WEIGHT source has " +
+                             std::to_string(w.weights->count) + " values)");
+      raw.influences.push_back({static_cast<std::int32_t>(j), w.weights->at(static_cast<std::size_t>(wi), 0)});
     }
+    raw.first.push_back(static_cast<std::uint32_t>(raw.influences.size()));
   }
-  info.first.push_back(static_cast<std::uint32_t>(info.influences.size()));
+  return {};
+}
+
+}  // namespace
+
+Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
+  SkinInfo info;
+  info.controller = controller;
+  pugi::xml_node skin = controller.child("skin");
+  if (!skin) {
+    if (!controller.child("morph")) return doc.error(controller, Errc::invalid_data, "the <controller> has no <skin>");
+    auto base = morphBase(doc, controller);  // a morph on its own: a rigid mesh with blend shapes
+    if (!base) return base.error();
+    info.morph = controller;
+    info.geometry = *base;
+    return info;
+  }
+  info.skin = skin;
+  OSSA_TRY(readSkinSource(doc, skin, info));
+  auto jointSrc = readJoints(doc, controller, skin, info);
+  if (!jointSrc) return jointSrc.error();
+  auto vw = requireChild(doc, skin, "vertex_weights");
+  if (!vw) return vw.error();
+  auto count = countAttr(doc, *vw, "count", -1, static_cast<std::int64_t>(doc.buffer.size()));
+  if (!count) return count.error();
+  auto inputs = readWeightInputs(doc, controller, *vw, *jointSrc);
+  if (!inputs) return inputs.error();
+  OSSA_TRY(readInfluenceLists(doc, *vw, *count, *inputs, info));
   return info;
 }
 

@@ -88,8 +88,14 @@ class MeshBuilder {
   explicit MeshBuilder(const MeshSources& sources);
   /// The part (material group) with this key, created empty on first use.
   std::uint32_t part(std::string_view key);
-  /// Room for about `corners` more corners in `part` (at most the largest source's count of new vertices).
-  void reserve(std::uint32_t part, std::size_t corners);
+  /// Switches the normal, uv and colour arrays later corners index (a format
+  /// whose primitives each name their own, as COLLADA's may); positions and
+  /// transforms stay. Corners with equal indices into different arrays are
+  /// different vertices. The views must outlive the builder.
+  void useAttributes(const FloatView& normals, const FloatView& uvs, const FloatView& colors);
+  /// Room for about `corners` more corners in `part` (at most the largest
+  /// source's count of new vertices) and `triangles` more triangles.
+  void reserve(std::uint32_t part, std::size_t corners, std::size_t triangles = 0);
   /// The part-local vertex of this corner: an earlier one with the same
   /// indices, or a new one. kNoIndex when an index is out of range.
   std::uint32_t addCorner(std::uint32_t part, const Corner& c);
@@ -124,11 +130,12 @@ class MeshBuilder {
     bool has_normals = true, has_uvs = false, has_colors = false;
   };
   struct Node {
-    std::uint32_t normal, uv, color, influence, part, vertex, next;
+    std::uint32_t normal, uv, color, influence, part, set, vertex, next;
   };
   std::uint32_t emit(std::uint32_t part, const Corner& c);
 
   MeshSources src_;
+  std::uint32_t set_ = 0;            ///< which useAttributes() call the current arrays came from
   std::vector<Part> parts_;
   std::vector<std::uint32_t> head_;  ///< per position: first Node of its chain
   std::vector<Node> nodes_;          ///< the dedupe chains (no hashing, no allocation per vertex)
@@ -165,7 +172,8 @@ inline std::uint32_t MeshBuilder::addCorner(std::uint32_t part, const Corner& c)
   if (c.position >= src_.positions.count) return kNoIndex;
   for (std::uint32_t i = head_[c.position]; i != kNoIndex; i = nodes_[i].next) {
     const Node& e = nodes_[i];
-    if (e.normal == c.normal && e.uv == c.uv && e.part == part && e.color == c.color && e.influence == c.influence)
+    if (e.normal == c.normal && e.uv == c.uv && e.part == part && e.color == c.color && e.influence == c.influence &&
+        e.set == set_)
       return e.vertex;
   }
   return emit(part, c);

@@ -1,0 +1,139 @@
+// <source> elements: the data array (with the short-array cache of repeats)
+// and the accessor, read once per source and cached by id.
+#include "collada_internal.hpp"
+
+#include <cstring>
+
+namespace ossa::collada {
+
+const Doc::ParsedArray* Doc::findArray(std::string_view text, bool is_names, std::int64_t count) const {
+  if (text.size() > kArrayCacheBytes) return nullptr;
+  for (const ParsedArray& c : array_cache)
+    if (c.is_names == is_names && c.text.size() == text.size() && (count < 0 || c.size() == static_cast<std::size_t>(count)) &&
+        std::memcmp(c.text.data(), text.data(), text.size()) == 0)
+      return &c;
+  return nullptr;
+}
+
+void Doc::rememberArray(const ParsedArray& array) {
+  if (array.text.size() > kArrayCacheBytes || array.size() == 0) return;
+  if (array_cache.size() < kArrayCacheEntries) array_cache.push_back(array);
+  else array_cache[array_cache_next] = array;
+  array_cache_next = (array_cache_next + 1) % kArrayCacheEntries;
+}
+
+namespace {
+/// Reads a <source> element: its data array and accessor.
+Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
+  src.node = node;
+  const std::int64_t maxCount = static_cast<std::int64_t>(doc.buffer.size());
+  pugi::xml_node array;
+  for (pugi::xml_node c = node.first_child(); c; c = c.next_sibling()) {
+    const char* n = c.name();
+    if (nameIs(n, "float_array") || nameIs(n, "Name_array") || nameIs(n, "IDREF_array") || nameIs(n, "int_array") ||
+        nameIs(n, "bool_array") || nameIs(n, "SIDREF_array") || nameIs(n, "token_array")) {
+      array = c;
+      break;
+    }
+  }
+  if (!array) return doc.error(node, Errc::invalid_data, "the <source> has no data array");
+  auto cnt = countAttr(doc, array, "count", -1, maxCount);
+  if (!cnt) return cnt.error();
+  const char* an = array.name();
+  const bool names = !(nameIs(an, "float_array") || nameIs(an, "int_array"));
+  if (nameIs(an, "bool_array")) return doc.error(array, Errc::unsupported, "bool_array sources are not supported here");
+  src.is_names = names;
+  // A repeat of a recent short array views its values (its own count is still checked).
+  const char* t = textOf(array);
+  const std::string_view text(t, std::strlen(t));
+  if (const Doc::ParsedArray* c = doc.findArray(text, names, *cnt)) {
+    src.floats = c->floats;
+    src.names = c->names;
+  } else if (names) {
+    std::vector<std::string_view>& v = doc.name_store.emplace_back();
+    OSSA_TRY(parseNames(doc, array, *cnt, v));
+    src.names = v;
+    doc.rememberArray({text, true, {}, src.names});
+  } else {
+    FloatArray& v = doc.float_store.emplace_back();
+    OSSA_TRY(parseFloats(doc, array, *cnt, v));
+    src.floats = v;
+    doc.rememberArray({text, false, src.floats, {}});
+  }
+  const std::size_t length = names ? src.names.size() : src.floats.size();
+  src.length = length;
+  pugi::xml_node accessor = childNamed(childNamed(node, "technique_common"), "accessor");
+  if (!accessor) {
+    src.count = length;
+    src.stride = 1;
+    return {};
+  }
+  pugi::xml_attribute count_a, stride_a, offset_a;
+  for (pugi::xml_attribute a = accessor.first_attribute(); a; a = a.next_attribute()) {
+    const char* n = a.name();
+    if (nameIs(n, "count")) count_a = a;
+    else if (nameIs(n, "stride")) stride_a = a;
+    else if (nameIs(n, "offset")) offset_a = a;
+  }
+  auto count = countValue(doc, accessor, count_a, "count", -1, maxCount);
+  if (!count) return count.error();
+  if (*count < 0) return doc.error(accessor, Errc::invalid_data, "the <accessor> has no count");
+  auto stride = countValue(doc, accessor, stride_a, "stride", 1, maxCount);
+  if (!stride) return stride.error();
+  auto offset = countValue(doc, accessor, offset_a, "offset", 0, maxCount);
+  if (!offset) return offset.error();
+  if (*stride == 0) return doc.error(accessor, Errc::invalid_data, "accessor stride=0");
+  std::size_t params = 0;
+  for (pugi::xml_node p : childrenNamed(accessor, "param")) {
+    (void)p;
+    ++params;
+  }
+  if (params > static_cast<std::size_t>(*stride))
+    return doc.error(accessor, Errc::invalid_data,
+                     "accessor has " + std::to_string(params) + " params but stride=" + std::to_string(*stride));
+  src.count = static_cast<std::size_t>(*count);
+  src.stride = static_cast<std::size_t>(*stride);
+  src.offset = static_cast<std::size_t>(*offset);
+  src.params = params;
+  std::uint64_t need = src.count == 0 ? 0 : src.offset + (src.count - 1) * src.stride + std::max<std::size_t>(params, 1);
+  if (need > length)
+    return doc.error(accessor, Errc::invalid_data,
+                     "accessor (count=" + std::to_string(src.count) + ", stride=" + std::to_string(src.stride) +
+                         ", offset=" + std::to_string(src.offset) + ") reads past the end of its array of " +
+                         std::to_string(length) + " values");
+  return {};
+}
+}  // namespace
+
+Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride) {
+  if (url.empty() || url.front() != '#')
+    return doc.error(referrer, Errc::invalid_data, "source reference '" + std::string(url) + "' is not a '#id' reference");
+  const std::uint32_t e = doc.idIndex(url);
+  if (e == Doc::kNoId) return doc.error(referrer, Errc::not_found, "source '" + std::string(url) + "' names no element in the file");
+  pugi::xml_node node = doc.ids[e].second;
+  if (!nameIs(node.name(), "source"))
+    return doc.error(referrer, Errc::invalid_data, "'" + std::string(url) + "' is a <" + node.name() + ">, not a <source>");
+  if (doc.source_of_id.empty()) doc.source_of_id.assign(doc.ids.size(), nullptr);
+  const Source*& slot = doc.source_of_id[e];
+  if (!slot) {
+    Source& src = doc.source_store.emplace_back();
+    OSSA_TRY(readSource(doc, node, src));
+    slot = &src;
+  }
+  const Source* s = slot;
+  OSSA_TRY(requireWidth(doc, s, min_stride));
+  return s;
+}
+
+Status requireWidth(const Doc& doc, const Source* s, std::size_t width) {
+  if (s->stride < width)
+    return doc.error(s->node, Errc::invalid_data,
+                     "source stride " + std::to_string(s->stride) + " is too small: " + std::to_string(width) + " values per element are needed");
+  if (!s->fits(width))
+    return doc.error(s->node, Errc::invalid_data,
+                     "accessor (count=" + std::to_string(s->count) + ", stride=" + std::to_string(s->stride) + ", offset=" +
+                         std::to_string(s->offset) + ") reads past the end of its array of " + std::to_string(s->length) + " values");
+  return {};
+}
+
+}  // namespace ossa::collada
