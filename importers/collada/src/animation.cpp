@@ -134,57 +134,40 @@ int memberIndex(OpKind kind, std::string_view m) {
   return -1;
 }
 
-/// Reads the <sampler> of channel `ch` into `curve` (`dim` values per key);
-/// `empty` when it has no keys (the channel is skipped).
-Status readCurve(Doc& doc, pugi::xml_node ch, std::string_view target, std::size_t dim, Curve& curve, bool& empty) {
+/// The sources a <sampler> names, by semantic.
+struct SamplerInputs {
+  const Source* input = nullptr;
+  const Source* interp = nullptr;
+};
+
+/// The <sampler> of channel `ch`: INPUT and INTERPOLATION, and the curve's OUTPUT and tangents.
+Result<pugi::xml_node> readSampler(Doc& doc, pugi::xml_node ch, Curve& curve, SamplerInputs& in) {
   auto samplerRef = doc.ref(ch, "source");
   if (!samplerRef) return samplerRef.error();
   pugi::xml_node sampler = *samplerRef;
   if (std::strcmp(sampler.name(), "sampler") != 0)
     return doc.error(ch, Errc::invalid_data, std::string("channel source is a <") + sampler.name() + ">, not a <sampler>");
-  const Source* input = nullptr;
-  const Source* interp = nullptr;
-  for (pugi::xml_node in : childrenNamed(sampler, "input")) {
-    std::string_view sem = attr(in, "semantic").value();
-    const std::string_view src = attr(in, "source").value();
-    if (sem == "INPUT") {
-      auto s = getSource(doc, in, src, 1);
-      if (!s) return s.error();
-      input = *s;
-    } else if (sem == "OUTPUT") {
-      auto s = getSource(doc, in, src, 1);
-      if (!s) return s.error();
-      curve.output = *s;
-    } else if (sem == "INTERPOLATION") {
-      auto s = getSource(doc, in, src, 1);
-      if (!s) return s.error();
-      interp = *s;
-    } else if (sem == "IN_TANGENT") {
-      auto s = getSource(doc, in, src, 1);
-      if (!s) return s.error();
-      curve.in_tan = *s;
-    } else if (sem == "OUT_TANGENT") {
-      auto s = getSource(doc, in, src, 1);
-      if (!s) return s.error();
-      curve.out_tan = *s;
-    }
+  for (pugi::xml_node i : childrenNamed(sampler, "input")) {
+    const std::string_view sem = attr(i, "semantic").value();
+    const Source** slot = sem == "INPUT" ? &in.input : sem == "OUTPUT" ? &curve.output : sem == "INTERPOLATION" ? &in.interp
+                        : sem == "IN_TANGENT" ? &curve.in_tan : sem == "OUT_TANGENT" ? &curve.out_tan : nullptr;
+    if (!slot) continue;
+    auto s = getSource(doc, i, attr(i, "source").value(), 1);
+    if (!s) return s.error();
+    *slot = *s;
   }
-  if (!input || !curve.output) return doc.error(sampler, Errc::invalid_data, "the <sampler> needs an INPUT and an OUTPUT");
-  if (input->is_names || curve.output->is_names)
+  if (!in.input || !curve.output) return doc.error(sampler, Errc::invalid_data, "the <sampler> needs an INPUT and an OUTPUT");
+  if (in.input->is_names || curve.output->is_names)
     return doc.error(sampler, Errc::invalid_data, "the sampler's INPUT and OUTPUT must be float arrays");
-  if (curve.output->count != input->count)
+  if (curve.output->count != in.input->count)
     return doc.error(sampler, Errc::invalid_data,
-                     "the sampler has " + std::to_string(input->count) + " INPUT times but " +
+                     "the sampler has " + std::to_string(in.input->count) + " INPUT times but " +
                          std::to_string(curve.output->count) + " OUTPUT values");
-  if (curve.output->stride < dim)
-    return doc.error(curve.output->node, Errc::invalid_data,
-                     "OUTPUT has stride " + std::to_string(curve.output->stride) + " but target '" + std::string(target) + "' needs " +
-                         std::to_string(dim) + " values per key");
-  OSSA_TRY(requireWidth(doc, curve.output, dim));
-  if (input->count == 0) {
-    empty = true;
-    return {};
-  }
+  return sampler;
+}
+
+/// The key times (a view of INPUT, or a copy when strided), non-decreasing.
+Status readTimes(Doc& doc, const Source* input, Curve& curve) {
   if (input->stride == 1) {
     curve.times = std::span<const float>(input->floats.data() + input->offset, input->count);
   } else {
@@ -195,43 +178,70 @@ Status readCurve(Doc& doc, pugi::xml_node ch, std::string_view target, std::size
   for (std::size_t i = 1; i < curve.times.size(); ++i)
     if (curve.times[i] < curve.times[i - 1])
       return doc.error(input->node, Errc::invalid_data, "INPUT times decrease at key " + std::to_string(i));
+  return {};
+}
+
+/// Per-key interpolations (uniform unless they differ); `curved` when some key is BEZIER or HERMITE.
+Status readInterpolations(Doc& doc, const Source* interp, std::size_t keys, Curve& curve, bool& curved) {
+  curved = false;
+  if (!interp) return {};
+  if (!interp->is_names || interp->count != keys)
+    return doc.error(interp->node, Errc::invalid_data, "INTERPOLATION must name one interpolation per key");
+  for (std::size_t i = 0; i < interp->count; ++i) {
+    std::string_view v = interp->name(i);
+    Interp k = Interp::linear;
+    if (v == "STEP") k = Interp::step;
+    else if (v == "BEZIER") { k = Interp::bezier; curved = true; }
+    else if (v == "HERMITE") { k = Interp::hermite; curved = true; }
+    else if (v != "LINEAR") doc.warn("interpolation '" + std::string(v) + "' is not supported; LINEAR is used");
+    if (i == 0) curve.uniform = k;
+    if (k != curve.uniform && curve.interp.empty()) curve.interp.assign(interp->count, curve.uniform);
+    if (!curve.interp.empty()) curve.interp[i] = k;
+  }
+  return {};
+}
+
+/// Curved keys need both tangents with a usable shape (1D or 2D); else they are read as LINEAR.
+void checkTangents(Doc& doc, std::string_view target, std::size_t keys, std::size_t dim, Curve& curve) {
+  const Source* tans[2] = {curve.in_tan, curve.out_tan};
+  bool ok = tans[0] && tans[1];
+  for (const Source* t : tans) {
+    if (!t) continue;
+    if (t->is_names || t->count != keys) ok = false;
+    else if (t->stride >= 2 * dim && !(dim == 1 && t->stride == 1)) curve.tan2d = true;
+    else if (t->stride < dim) ok = false;
+  }
+  if (ok)
+    for (const Source* t : tans)
+      if (!t->fits(curve.tan2d ? 2 * dim : dim)) ok = false;
+  if (ok) return;
+  doc.warn("target '" + std::string(target) + "': BEZIER/HERMITE keys without usable IN_TANGENT/OUT_TANGENT are read as LINEAR");
+  auto linearise = [](Interp& i) {
+    if (i == Interp::bezier || i == Interp::hermite) i = Interp::linear;
+  };
+  linearise(curve.uniform);
+  for (Interp& i : curve.interp) linearise(i);
+}
+
+/// Reads the <sampler> of channel `ch` into `curve` (`dim` values per key);
+/// `empty` when it has no keys (the channel is skipped).
+Status readCurve(Doc& doc, pugi::xml_node ch, std::string_view target, std::size_t dim, Curve& curve, bool& empty) {
+  SamplerInputs in;
+  auto sampler = readSampler(doc, ch, curve, in);
+  if (!sampler) return sampler.error();
+  if (curve.output->stride < dim)
+    return doc.error(curve.output->node, Errc::invalid_data,
+                     "OUTPUT has stride " + std::to_string(curve.output->stride) + " but target '" + std::string(target) + "' needs " +
+                         std::to_string(dim) + " values per key");
+  OSSA_TRY(requireWidth(doc, curve.output, dim));
+  if (in.input->count == 0) {
+    empty = true;
+    return {};
+  }
+  OSSA_TRY(readTimes(doc, in.input, curve));
   bool curved = false;
-  if (interp) {
-    if (!interp->is_names || interp->count != input->count)
-      return doc.error(interp->node, Errc::invalid_data, "INTERPOLATION must name one interpolation per key");
-    for (std::size_t i = 0; i < interp->count; ++i) {
-      std::string_view v = interp->name(i);
-      Interp k = Interp::linear;
-      if (v == "STEP") k = Interp::step;
-      else if (v == "BEZIER") { k = Interp::bezier; curved = true; }
-      else if (v == "HERMITE") { k = Interp::hermite; curved = true; }
-      else if (v != "LINEAR") doc.warn("interpolation '" + std::string(v) + "' is not supported; LINEAR is used");
-      if (i == 0) curve.uniform = k;
-      if (k != curve.uniform && curve.interp.empty()) curve.interp.assign(interp->count, curve.uniform);
-      if (!curve.interp.empty()) curve.interp[i] = k;
-    }
-  }
-  if (curved) {
-    const Source* tans[2] = {curve.in_tan, curve.out_tan};
-    bool ok = tans[0] && tans[1];
-    for (const Source* t : tans) {
-      if (!t) continue;
-      if (t->is_names || t->count != input->count) ok = false;
-      else if (t->stride >= 2 * dim && !(dim == 1 && t->stride == 1)) curve.tan2d = true;
-      else if (t->stride < dim) ok = false;
-    }
-    if (ok)
-      for (const Source* t : tans)
-        if (!t->fits(curve.tan2d ? 2 * dim : dim)) ok = false;
-    if (!ok) {
-      doc.warn("target '" + std::string(target) + "': BEZIER/HERMITE keys without usable IN_TANGENT/OUT_TANGENT are read as LINEAR");
-      auto linearise = [](Interp& i) {
-        if (i == Interp::bezier || i == Interp::hermite) i = Interp::linear;
-      };
-      linearise(curve.uniform);
-      for (Interp& i : curve.interp) linearise(i);
-    }
-  }
+  OSSA_TRY(readInterpolations(doc, in.interp, in.input->count, curve, curved));
+  if (curved) checkTangents(doc, target, in.input->count, dim, curve);
   return {};
 }
 

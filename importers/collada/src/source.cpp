@@ -2,6 +2,7 @@
 // and the accessor, read once per source and cached by id.
 #include "collada_internal.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace ossa::collada {
@@ -23,21 +24,23 @@ void Doc::rememberArray(const ParsedArray& array) {
 }
 
 namespace {
-/// Reads a <source> element: its data array and accessor.
-Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
-  src.node = node;
-  const std::int64_t maxCount = static_cast<std::int64_t>(doc.buffer.size());
-  pugi::xml_node array;
+
+/// The data array of a <source> (float_array, Name_array, ...), or an empty node.
+pugi::xml_node dataArray(pugi::xml_node node) {
   for (pugi::xml_node c = node.first_child(); c; c = c.next_sibling()) {
     const char* n = c.name();
     if (nameIs(n, "float_array") || nameIs(n, "Name_array") || nameIs(n, "IDREF_array") || nameIs(n, "int_array") ||
-        nameIs(n, "bool_array") || nameIs(n, "SIDREF_array") || nameIs(n, "token_array")) {
-      array = c;
-      break;
-    }
+        nameIs(n, "bool_array") || nameIs(n, "SIDREF_array") || nameIs(n, "token_array"))
+      return c;
   }
+  return {};
+}
+
+/// The values of a <source>'s data array into src (floats or names).
+Status readArray(Doc& doc, pugi::xml_node node, Source& src) {
+  pugi::xml_node array = dataArray(node);
   if (!array) return doc.error(node, Errc::invalid_data, "the <source> has no data array");
-  auto cnt = countAttr(doc, array, "count", -1, maxCount);
+  auto cnt = countAttr(doc, array, "count", -1, static_cast<std::int64_t>(doc.buffer.size()));
   if (!cnt) return cnt.error();
   const char* an = array.name();
   const bool names = !(nameIs(an, "float_array") || nameIs(an, "int_array"));
@@ -60,14 +63,13 @@ Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
     src.floats = v;
     doc.rememberArray({text, false, src.floats, {}});
   }
-  const std::size_t length = names ? src.names.size() : src.floats.size();
-  src.length = length;
-  pugi::xml_node accessor = childNamed(childNamed(node, "technique_common"), "accessor");
-  if (!accessor) {
-    src.count = length;
-    src.stride = 1;
-    return {};
-  }
+  src.length = names ? src.names.size() : src.floats.size();
+  return {};
+}
+
+/// The <accessor>'s count, stride, offset and params into src, checked against the array's length.
+Status readAccessor(Doc& doc, pugi::xml_node accessor, Source& src) {
+  const std::int64_t maxCount = static_cast<std::int64_t>(doc.buffer.size());
   pugi::xml_attribute count_a, stride_a, offset_a;
   for (pugi::xml_attribute a = accessor.first_attribute(); a; a = a.next_attribute()) {
     const char* n = a.name();
@@ -96,13 +98,25 @@ Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
   src.offset = static_cast<std::size_t>(*offset);
   src.params = params;
   std::uint64_t need = src.count == 0 ? 0 : src.offset + (src.count - 1) * src.stride + std::max<std::size_t>(params, 1);
-  if (need > length)
+  if (need > src.length)
     return doc.error(accessor, Errc::invalid_data,
                      "accessor (count=" + std::to_string(src.count) + ", stride=" + std::to_string(src.stride) +
                          ", offset=" + std::to_string(src.offset) + ") reads past the end of its array of " +
-                         std::to_string(length) + " values");
+                         std::to_string(src.length) + " values");
   return {};
 }
+
+/// Reads a <source> element: its data array and accessor (none: every value one element).
+Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
+  src.node = node;
+  OSSA_TRY(readArray(doc, node, src));
+  pugi::xml_node accessor = childNamed(childNamed(node, "technique_common"), "accessor");
+  if (accessor) return readAccessor(doc, accessor, src);
+  src.count = src.length;
+  src.stride = 1;
+  return {};
+}
+
 }  // namespace
 
 Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride) {
