@@ -47,6 +47,36 @@ TEST(Triangulate, ConcaveCombKeepsItsTeeth) {
   EXPECT_NEAR(checkTriangles(pts, tris, {{1, 1, 2, 3}, {3, 1, 4, 3}}), 5.0f + 3.0f * 2.0f, 1e-4f);
 }
 
+/// Twice the signed area of a polygon in z = 0 (shoelace).
+float shoelace(const std::vector<vec3>& p) {
+  float a = 0.0f;
+  for (std::size_t i = 0; i < p.size(); ++i) a += p[i].x * p[(i + 1) % p.size()].y - p[(i + 1) % p.size()].x * p[i].y;
+  return 0.5f * a;
+}
+
+TEST(Triangulate, QuadsConvexAndConcaveAtEveryCorner) {
+  // A convex quad, then a dart whose reflex corner is corner k, for k = 0..3:
+  // the cut must be the diagonal from the reflex corner.
+  const std::vector<vec3> convex = {{0, 0, 0}, {2, 0, 0}, {2, 1, 0}, {0, 1, 0}};
+  const std::vector<vec3> dart = {{1, 0.5f, 0}, {2, 0, 0}, {1, 2, 0}, {0, 0, 0}};  // corner 0 reflex, counter-clockwise
+  std::vector<std::vector<vec3>> quads = {convex};
+  for (std::size_t k = 0; k < 4; ++k) {
+    std::vector<vec3> q(4);
+    for (std::size_t i = 0; i < 4; ++i) q[(i + k) % 4] = dart[i];
+    quads.push_back(q);
+  }
+  for (std::size_t i = 0; i < quads.size(); ++i) {
+    std::vector<std::uint32_t> tris;
+    triangulatePolygon(quads[i], tris);
+    ASSERT_EQ(tris.size(), 6u) << "quad " << i;
+    EXPECT_NEAR(checkTriangles(quads[i], tris, {}), shoelace(quads[i]), 1e-5f) << "quad " << i << " covers outside itself";
+  }
+  // The convex quad is cut as ear clipping from corner 0 cuts it.
+  std::vector<std::uint32_t> tris;
+  triangulatePolygon(convex, tris);
+  EXPECT_EQ(tris, (std::vector<std::uint32_t>{3, 0, 1, 1, 2, 3}));
+}
+
 TEST(Triangulate, DegeneratePolygonIsFanned) {
   std::vector<vec3> pts = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}};
   std::vector<std::uint32_t> tris;

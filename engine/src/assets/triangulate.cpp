@@ -41,6 +41,36 @@ double signedArea(const std::vector<dvec2>& p, const std::vector<std::uint32_t>&
   return 0.5 * a;
 }
 
+/// A quad, cut as ear clipping from corner 0 on would cut it (the usual
+/// polygon: a polylist is mostly quads), without projecting or a ring: the 2D
+/// cross product in the plane is the 3D one along the unit normal.
+void quad(std::span<const vec3> pts, std::vector<std::uint32_t>& out) {
+  const glm::dvec3 q[4] = {glm::dvec3(pts[0]), glm::dvec3(pts[1]), glm::dvec3(pts[2]), glm::dvec3(pts[3])};
+  glm::dvec3 nrm(0.0);
+  for (int i = 0; i < 4; ++i) {
+    const glm::dvec3 a = q[i], b = q[(i + 1) % 4];
+    nrm.x += (a.y - b.y) * (a.z + b.z);
+    nrm.y += (a.z - b.z) * (a.x + b.x);
+    nrm.z += (a.x - b.x) * (a.y + b.y);
+  }
+  const double len = glm::length(nrm);
+  if (!(len > 0.0) || !std::isfinite(len)) return fan(0, 4, out);
+  nrm /= len;
+  auto cr = [&](int a, int b, int c) { return glm::dot(glm::cross(q[b] - q[a], q[c] - q[a]), nrm); };
+  // Corner b of triangle (a, b, c) is an ear: convex, and the fourth corner s not inside.
+  auto ear = [&](int a, int b, int c, int s) {
+    const glm::dvec3 e = q[b] - q[a], inPlane = e - nrm * glm::dot(e, nrm);
+    if (!(cr(a, b, c) > 1e-12 * (1.0 + glm::dot(inPlane, inPlane)))) return false;
+    if (q[s] == q[a] || q[s] == q[b] || q[s] == q[c]) return true;
+    return !(cr(a, b, s) >= 0 && cr(b, c, s) >= 0 && cr(c, a, s) >= 0);
+  };
+  if (ear(3, 0, 1, 2)) out.insert(out.end(), {3u, 0u, 1u, 1u, 2u, 3u});
+  else if (ear(0, 1, 2, 3)) out.insert(out.end(), {0u, 1u, 2u, 0u, 2u, 3u});
+  else if (ear(1, 2, 3, 0)) out.insert(out.end(), {1u, 2u, 3u, 0u, 1u, 3u});
+  else if (ear(2, 3, 0, 1)) out.insert(out.end(), {2u, 3u, 0u, 0u, 1u, 2u});
+  else out.insert(out.end(), {0u, 1u, 2u, 0u, 2u, 3u});  // no ear (self-intersecting): clipped anyway, as earClip does
+}
+
 }  // namespace
 
 bool PolygonTriangulator::project(std::span<const vec3> pts, std::size_t outer) {
@@ -102,6 +132,7 @@ void PolygonTriangulator::polygon(std::span<const vec3> points, std::vector<std:
     out.insert(out.end(), {0u, 1u, 2u});
     return;
   }
+  if (n == 4) return quad(points, out);
   // Degenerate, or too large for ear clipping on hostile input: a fan is as good as anything.
   if (n > kMaxEarClipCorners || !project(points, n)) return fan(0, n, out);
   earClip(out);

@@ -90,72 +90,86 @@ Status readOps(Doc& doc, pugi::xml_node node, std::vector<TransformOp>& ops) {
 }
 }  // namespace
 
+namespace {
+
+/// A node still to be read, and its parent's index.
+struct PendingNode {
+  pugi::xml_node xml;
+  std::int32_t parent;
+};
+
+/// The <visual_scene> the <scene> instantiates, else the first one (empty: none).
+Result<pugi::xml_node> visualScene(Doc& doc) {
+  if (pugi::xml_node ivs = doc.root.child("scene").child("instance_visual_scene")) return doc.ref(ivs, "url");
+  return doc.root.child("library_visual_scenes").child("visual_scene");
+}
+
+/// Pushes the <node> and <instance_node> children of `parentXml` onto `stack`
+/// (so they pop in document order); an instance_node of an ancestor is a cycle.
+Status pushChildren(Doc& doc, const Scene& scene, pugi::xml_node parentXml, std::int32_t parentIndex,
+                    std::vector<PendingNode>& stack, std::vector<pugi::xml_node>& kids) {
+  kids.clear();
+  for (pugi::xml_node c : parentXml.children()) {
+    std::string_view n = c.name();
+    if (n == "node") {
+      kids.push_back(c);
+    } else if (n == "instance_node") {
+      auto target = doc.ref(c, "url");
+      if (!target) return target.error();
+      if (std::strcmp(target->name(), "node") != 0)
+        return doc.error(c, Errc::invalid_data, std::string("instance_node refers to a <") + target->name() + ">, not a <node>");
+      for (std::int32_t p = parentIndex; p >= 0; p = scene.nodes[static_cast<std::size_t>(p)].parent)
+        if (scene.nodes[static_cast<std::size_t>(p)].xml == *target)
+          return doc.error(c, Errc::invalid_data,
+                           std::string("instance_node '") + attr(c, "url").value() + "' instantiates one of its own ancestors (a cycle)");
+      kids.push_back(*target);
+    }
+  }
+  for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back({*it, parentIndex});
+  return {};
+}
+
+/// One node: its transform stack, rest transforms, id and the meshes it instantiates.
+Status addNode(Doc& doc, Scene& scene, const PendingNode& item) {
+  if (scene.nodes.size() >= kMaxNodes)
+    return doc.error(item.xml, Errc::invalid_data, "the scene instantiates more than " + std::to_string(kMaxNodes) + " nodes");
+  SceneNode sn;
+  sn.xml = item.xml;
+  sn.parent = item.parent;
+  sn.id = item.xml.attribute("id").value();
+  sn.sid = item.xml.attribute("sid").value();
+  sn.name = item.xml.attribute("name").value();
+  OSSA_TRY(readOps(doc, item.xml, sn.ops));
+  sn.local = composeOps(sn.ops);
+  sn.world = item.parent >= 0 ? scene.nodes[static_cast<std::size_t>(item.parent)].world * sn.local : sn.local;
+  const auto index = static_cast<std::int32_t>(scene.nodes.size());
+  if (!sn.id.empty()) scene.by_id.emplace(sn.id, index);
+  scene.nodes.push_back(std::move(sn));
+  for (pugi::xml_node c : item.xml.children()) {
+    std::string_view n = c.name();
+    if (n != "instance_geometry" && n != "instance_controller") continue;
+    if (scene.instances.size() >= kMaxInstances)
+      return doc.error(c, Errc::invalid_data, "the scene instantiates more than " + std::to_string(kMaxInstances) + " meshes");
+    scene.instances.push_back({c, index});
+  }
+  return {};
+}
+
+}  // namespace
+
 Result<Scene> buildScene(Doc& doc) {
   Scene scene;
-  pugi::xml_node vs;
-  if (pugi::xml_node ivs = doc.root.child("scene").child("instance_visual_scene")) {
-    auto r = doc.ref(ivs, "url");
-    if (!r) return r.error();
-    vs = *r;
-  } else {
-    vs = doc.root.child("library_visual_scenes").child("visual_scene");
-  }
-  if (!vs) return scene;
-
-  struct Item {
-    pugi::xml_node xml;
-    std::int32_t parent;
-  };
-  std::vector<Item> stack;
+  auto vs = visualScene(doc);
+  if (!vs) return vs.error();
+  if (!*vs) return scene;
+  std::vector<PendingNode> stack;  // explicit: deep hierarchies must not overflow the call stack
   std::vector<pugi::xml_node> kids;
-  auto pushChildren = [&](pugi::xml_node parentXml, std::int32_t parentIndex) -> Status {
-    kids.clear();
-    for (pugi::xml_node c : parentXml.children()) {
-      std::string_view n = c.name();
-      if (n == "node") {
-        kids.push_back(c);
-      } else if (n == "instance_node") {
-        auto target = doc.ref(c, "url");
-        if (!target) return target.error();
-        if (std::strcmp(target->name(), "node") != 0)
-          return doc.error(c, Errc::invalid_data, std::string("instance_node refers to a <") + target->name() + ">, not a <node>");
-        for (std::int32_t p = parentIndex; p >= 0; p = scene.nodes[static_cast<std::size_t>(p)].parent)
-          if (scene.nodes[static_cast<std::size_t>(p)].xml == *target)
-            return doc.error(c, Errc::invalid_data,
-                             std::string("instance_node '") + attr(c, "url").value() + "' instantiates one of its own ancestors (a cycle)");
-        kids.push_back(*target);
-      }
-    }
-    for (auto it = kids.rbegin(); it != kids.rend(); ++it) stack.push_back({*it, parentIndex});
-    return {};
-  };
-  OSSA_TRY(pushChildren(vs, -1));
+  OSSA_TRY(pushChildren(doc, scene, *vs, -1, stack, kids));
   while (!stack.empty()) {
-    Item item = stack.back();
+    const PendingNode item = stack.back();
     stack.pop_back();
-    if (scene.nodes.size() >= kMaxNodes)
-      return doc.error(item.xml, Errc::invalid_data, "the scene instantiates more than " + std::to_string(kMaxNodes) + " nodes");
-    SceneNode sn;
-    sn.xml = item.xml;
-    sn.parent = item.parent;
-    sn.id = item.xml.attribute("id").value();
-    sn.sid = item.xml.attribute("sid").value();
-    sn.name = item.xml.attribute("name").value();
-    OSSA_TRY(readOps(doc, item.xml, sn.ops));
-    sn.local = composeOps(sn.ops);
-    sn.world = item.parent >= 0 ? scene.nodes[static_cast<std::size_t>(item.parent)].world * sn.local : sn.local;
-    const auto index = static_cast<std::int32_t>(scene.nodes.size());
-    if (!sn.id.empty()) scene.by_id.emplace(sn.id, index);
-    scene.nodes.push_back(std::move(sn));
-    for (pugi::xml_node c : item.xml.children()) {
-      std::string_view n = c.name();
-      if (n == "instance_geometry" || n == "instance_controller") {
-        if (scene.instances.size() >= kMaxInstances)
-          return doc.error(c, Errc::invalid_data, "the scene instantiates more than " + std::to_string(kMaxInstances) + " meshes");
-        scene.instances.push_back({c, index});
-      }
-    }
-    OSSA_TRY(pushChildren(item.xml, index));
+    OSSA_TRY(addNode(doc, scene, item));
+    OSSA_TRY(pushChildren(doc, scene, item.xml, static_cast<std::int32_t>(scene.nodes.size() - 1), stack, kids));
   }
   return scene;
 }
