@@ -15,7 +15,10 @@
 //                            <= 1/3), near_mae = mean absolute error (RGB, 0..1) of the nearest
 //                            row's pixels between the two (target <= 0.02), per-level counts.
 //   BM_Look/C/L              the skinned frame with shadows + ground + 4x MSAA (L = 1) against
-//                            all three off (L = 0), C = 1, 16, 64 characters, 1280x720.
+//                            all three off (L = 0), C = 1, 16, 64 characters, 1280x720; at 16 also
+//                            the parts: L = 2 shadows + ground, 3 MSAA, 4 shadows, 5 ground.
+//   BM_FirstFrame/dq:D       Gpu::create + model upload + the first default-look frame, linear (D = 0)
+//                            or dual-quaternion (D = 1): the pipelines are built on first use.
 //   BM_Frame/C/1/dq:1        the skinned frame with SkinningMethod::dual_quaternion (issue 14):
 //                            palette + dual-quaternion palette jobs, half the palette bytes,
 //                            skinned.vert's SKINNING = 1 variant; compare with BM_Frame/C/1/dq:0
@@ -422,12 +425,14 @@ void BM_Look(benchmark::State& state) {
     return;
   }
   const int characters = int(state.range(0));
-  const int look = int(state.range(1));  // 1: all three; 2: shadows + ground only; 3: 4x MSAA only
+  // 1: all three; 2: shadows + ground only; 3: 4x MSAA only; 4: shadows only; 5: ground only
+  const int look = int(state.range(1));
   const int samples = dev.gpu->setMsaa(look == 1 || look == 3 ? 4 : 1);
   World world;
   const Camera camera = spawnCrowd(dev, world, characters);
   RenderSettings settings;
-  settings.shadows = settings.ground = look == 1 || look == 2;
+  settings.shadows = look == 1 || look == 2 || look == 4;
+  settings.ground = look == 1 || look == 2 || look == 5;
   SceneRenderer renderer;
   for (int i = 0; i < 3; ++i) {  // warm-up: targets, buffers, pipelines
     if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, nullptr, settings).ok()) {
@@ -450,6 +455,8 @@ BENCHMARK(BM_Look)
     ->ArgsProduct({{1, 16, 64}, {0, 1}})
     ->Args({16, 2})
     ->Args({16, 3})
+    ->Args({16, 4})
+    ->Args({16, 5})
     ->ArgNames({"chars", "look"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
@@ -498,6 +505,58 @@ BENCHMARK(BM_MorphFrame)
     ->ArgNames({"chars", "morphs"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// Gpu::create, the sample's resources and the first frame of one character with the default look
+/// (shadows, ground, 4x MSAA), linear (dq = 0) or dual-quaternion (dq = 1) skinning: what
+/// building the pipelines on first use saves (docs/performance.md). Counter create_ms: Gpu::create alone.
+void BM_FirstFrame(benchmark::State& state) {
+  Device& dev = device();  // the import, shared; each iteration builds its own Gpu
+  if (!dev.gpu || !dev.model) {
+    state.SkipWithError(dev.error.c_str());
+    return;
+  }
+  const bool dq = state.range(0) != 0;
+  ImporterRegistry reg;
+  reg.add(makeColladaImporter());
+  auto asset = reg.import(fs::path(OSSA_BENCH_DATA_DIR) / "char10k.dae");
+  if (!asset) {
+    state.SkipWithError(asset.error().str().c_str());
+    return;
+  }
+  using clock = std::chrono::steady_clock;
+  double create_ns = 0;
+  for (auto _ : state) {
+    gpu::GpuOptions o;
+    o.validation = false;
+    const auto t0 = clock::now();
+    auto g = gpu::Gpu::create(o);
+    create_ns += std::chrono::duration<double, std::nano>(clock::now() - t0).count();
+    if (!g) {
+      state.SkipWithError(g.error().str().c_str());
+      return;
+    }
+    auto model = createModelResources(**g, *asset);
+    if (!model) {
+      state.SkipWithError(model.error().str().c_str());
+      return;
+    }
+    World world;
+    spawnCharacter(world, *model, Trs{}, (*model)->findClip("walk"));
+    if (dq) setSkinningMethod(world, SkinningMethod::dual_quaternion);
+    updateScene(world, 0.0f);
+    const Camera camera = Orbit::framing(posedBounds(world), 0.8f, 0.5f, 0.3f).camera();
+    RenderSettings settings;
+    settings.shadows = settings.ground = true;
+    SceneRenderer renderer;
+    if (!renderer.renderOffscreen(**g, world, camera, kWidth, kHeight, nullptr, settings).ok()) {
+      state.SkipWithError("renderOffscreen failed");
+      return;
+    }
+    (*g)->waitIdle();
+  }
+  state.counters["create_ms"] = create_ns / double(state.iterations()) * 1e-6;
+}
+BENCHMARK(BM_FirstFrame)->Arg(0)->Arg(1)->ArgName("dq")->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 
 }  // namespace
 

@@ -3,6 +3,7 @@
 include(GoogleTest)
 
 set(OSSA_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus" CACHE PATH "The COLLADA conformance corpus")
+set(OSSA_GLTF_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus-gltf" CACHE PATH "The glTF 2.0 test corpus")
 
 function(ossa_test_suite name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
@@ -15,6 +16,7 @@ function(ossa_test_suite name)
   target_compile_definitions(test_${name} PRIVATE
     OSSA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     OSSA_CORPUS_DIR="${OSSA_CORPUS_DIR}"
+    OSSA_GLTF_CORPUS_DIR="${OSSA_GLTF_CORPUS_DIR}"
     OSSA_BINARY_DIR="${PROJECT_BINARY_DIR}")
   ossa_warnings(test_${name})
   gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
@@ -28,9 +30,10 @@ ossa_test_suite(assets PNG::PNG)
 ossa_test_suite(collada Ossa::collada)
 # parse_numbers_test.cpp tests the importer's number parsers directly (no XML in them).
 target_include_directories(test_collada PRIVATE ${PROJECT_SOURCE_DIR}/importers/collada/src)
+ossa_test_suite(gltf Ossa::gltf nlohmann_json::nlohmann_json)
 ossa_test_suite(render Ossa::collada)
 if(OSSA_BUILD_APP)
-  ossa_test_suite(cli Ossa::collada PNG::PNG)
+  ossa_test_suite(cli Ossa::collada Ossa::gltf PNG::PNG)
   if(TARGET test_cli)
     add_dependencies(test_cli ossa)
     # Window tests: each runs on its own X server (support/x-session.sh); one
@@ -45,6 +48,9 @@ if(OSSA_BUILD_APP)
                    ${PROJECT_SOURCE_DIR}/app/common.cpp ${PROJECT_SOURCE_DIR}/app/scene_setup.cpp)
     target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
     target_link_libraries(test_cli PRIVATE glfw)
+    # The glTF writer's round trip (tests/cli/gltf_sample_test.cpp).
+    add_dependencies(test_cli ossa_to_gltf)
+    target_compile_definitions(test_cli PRIVATE OSSA_TO_GLTF="$<TARGET_FILE:ossa_to_gltf>")
     target_compile_definitions(test_cli PRIVATE OSSA_EXE="$<TARGET_FILE:ossa>"
       OSSA_X_SESSION="${CMAKE_CURRENT_SOURCE_DIR}/support/x-session.sh"
       OSSA_STUCK_WM="$<TARGET_FILE:ossa_test_stuck_wm>")
@@ -101,4 +107,10 @@ endif()
 if(TARGET test_anim)
   target_sources(test_anim PRIVATE ${PROJECT_SOURCE_DIR}/bench/baseline_anim.cpp)
   target_include_directories(test_anim PRIVATE ${PROJECT_SOURCE_DIR}/bench)
+endif()
+
+# The glTF plugin as a loadable module (tests/gltf/corpus_smoke_test.cpp).
+if(TARGET test_gltf AND TARGET ossa_gltf_plugin)
+  add_dependencies(test_gltf ossa_gltf_plugin)
+  target_compile_definitions(test_gltf PRIVATE OSSA_GLTF_PLUGIN="$<TARGET_FILE:ossa_gltf_plugin>")
 endif()
