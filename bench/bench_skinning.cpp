@@ -59,27 +59,46 @@ namespace fs = std::filesystem;
 
 constexpr int kWidth = 1280, kHeight = 720;
 
-void BM_CpuSkinning(benchmark::State& state) {
-  const std::size_t n = std::size_t(state.range(0));
+/// The CPU skinning benchmarks' input: `n` random vertices with 4 influences each over 64
+/// random rigid joints (one random sequence: the joints first, then the vertices).
+struct SyntheticSkin {
+  std::vector<mat4> palette;
+  std::vector<vec3> pos, nrm;
+  std::vector<u16vec4> joints;
+  std::vector<vec4> weights;
+};
+
+SyntheticSkin syntheticSkin(std::size_t n) {
   constexpr int kJoints = 64;
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), w01(0.05f, 1.0f);
   std::uniform_int_distribution<int> ji(0, kJoints - 1);
-  std::vector<mat4> palette(kJoints);
-  for (mat4& m : palette) {
+  SyntheticSkin s;
+  s.palette.resize(kJoints);
+  for (mat4& m : s.palette) {
     const quat q = glm::normalize(quat(u(rng), u(rng), u(rng), u(rng)));
     m = toMatrix(Trs{vec3(u(rng), u(rng), u(rng)), q, vec3(1.0f)});
   }
-  std::vector<vec3> pos(n), nrm(n), out_p(n), out_n(n);
-  std::vector<u16vec4> joints(n);
-  std::vector<vec4> weights(n);
+  s.pos.resize(n), s.nrm.resize(n), s.joints.resize(n), s.weights.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    pos[i] = vec3(u(rng), u(rng), u(rng));
-    nrm[i] = glm::normalize(vec3(u(rng), u(rng), u(rng)) + vec3(0, 0, 0.01f));
-    joints[i] = u16vec4(ji(rng), ji(rng), ji(rng), ji(rng));
+    s.pos[i] = vec3(u(rng), u(rng), u(rng));
+    s.nrm[i] = glm::normalize(vec3(u(rng), u(rng), u(rng)) + vec3(0, 0, 0.01f));
+    s.joints[i] = u16vec4(ji(rng), ji(rng), ji(rng), ji(rng));
     vec4 w(w01(rng), w01(rng), w01(rng), w01(rng));
-    weights[i] = w / (w.x + w.y + w.z + w.w);
+    s.weights[i] = w / (w.x + w.y + w.z + w.w);
   }
+  return s;
+}
+
+void BM_CpuSkinning(benchmark::State& state) {
+  const std::size_t n = std::size_t(state.range(0));
+  const SyntheticSkin skin = syntheticSkin(n);
+  const std::vector<mat4>& palette = skin.palette;
+  const std::vector<vec3>& pos = skin.pos;
+  const std::vector<vec3>& nrm = skin.nrm;
+  const std::vector<u16vec4>& joints = skin.joints;
+  const std::vector<vec4>& weights = skin.weights;
+  std::vector<vec3> out_p(n), out_n(n);
   anim::SkinningJob job;
   job.palette = palette;
   job.positions = pos;
@@ -105,25 +124,14 @@ BENCHMARK(BM_CpuSkinning)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond
 
 void BM_CpuDualQuatSkinning(benchmark::State& state) {
   const std::size_t n = std::size_t(state.range(0));
-  constexpr int kJoints = 64;
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<float> u(-1.0f, 1.0f), w01(0.05f, 1.0f);
-  std::uniform_int_distribution<int> ji(0, kJoints - 1);
-  std::vector<DualQuat> palette(kJoints);
-  for (DualQuat& q : palette) {
-    const quat r = glm::normalize(quat(u(rng), u(rng), u(rng), u(rng)));
-    q = dualQuatFromRigid(toMatrix(Trs{vec3(u(rng), u(rng), u(rng)), r, vec3(1.0f)}));
-  }
-  std::vector<vec3> pos(n), nrm(n), out_p(n), out_n(n);
-  std::vector<u16vec4> joints(n);
-  std::vector<vec4> weights(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    pos[i] = vec3(u(rng), u(rng), u(rng));
-    nrm[i] = glm::normalize(vec3(u(rng), u(rng), u(rng)) + vec3(0, 0, 0.01f));
-    joints[i] = u16vec4(ji(rng), ji(rng), ji(rng), ji(rng));
-    vec4 w(w01(rng), w01(rng), w01(rng), w01(rng));
-    weights[i] = w / (w.x + w.y + w.z + w.w);
-  }
+  const SyntheticSkin skin = syntheticSkin(n);
+  std::vector<DualQuat> palette(skin.palette.size());
+  for (std::size_t j = 0; j < palette.size(); ++j) palette[j] = dualQuatFromRigid(skin.palette[j]);
+  const std::vector<vec3>& pos = skin.pos;
+  const std::vector<vec3>& nrm = skin.nrm;
+  const std::vector<u16vec4>& joints = skin.joints;
+  const std::vector<vec4>& weights = skin.weights;
+  std::vector<vec3> out_p(n), out_n(n);
   anim::DualQuatSkinningJob job;
   job.palette = palette;
   job.positions = pos;
@@ -219,24 +227,40 @@ Device& device() {
   return d;
 }
 
-/// `characters` of the sample on a grid, each at its own time (dual-quaternion skinning when `dq`);
-/// returns a camera framing them.
-Camera spawnCrowd(Device& dev, World& world, int characters, bool dq = false) {
-  auto clip = dev.model->findClip("walk");
-  if (!clip && !dev.model->clips.empty()) clip = dev.model->clips.front();
-  const int side = int(std::ceil(std::sqrt(double(characters))));
+/// How spawnCrowd lays a crowd out.
+struct CrowdLayout {
+  int side = 0;                ///< characters per row (0: the square root, rounded up)
+  float spacing = 0.9f;        ///< metres between neighbours
+  bool centred = false;        ///< the grid centred on the origin (else from it along +x and -z)
+  bool stagger = true;         ///< each character at its own time in the clip
+  const char* clip = "walk";   ///< the clip played (null or not found: the model's first)
+  bool dq = false;             ///< dual-quaternion skinning
+};
+
+/// `characters` of `model` on a grid, row by row (row 0 at the largest z), posed
+/// (updateScene(0)); returns their roots.
+std::vector<Entity> spawnCrowd(const std::shared_ptr<const ModelResources>& model, World& world, int characters,
+                               const CrowdLayout& layout = {}) {
+  auto clip = layout.clip ? model->findClip(layout.clip) : nullptr;
+  if (!clip && !model->clips.empty()) clip = model->clips.front();
+  const int side = layout.side > 0 ? layout.side : int(std::ceil(std::sqrt(double(characters))));
+  const float centre = layout.centred ? 0.5f * float(side - 1) : 0.0f;
+  std::vector<Entity> roots;
   for (int i = 0; i < characters; ++i) {
     Trs place;
-    place.translation = vec3(float(i % side) * 0.9f, 0.0f, -float(i / side) * 0.9f);
-    Entity root = spawnCharacter(world, dev.model, place, clip);
+    place.translation = vec3((float(i % side) - centre) * layout.spacing, 0.0f, (centre - float(i / side)) * layout.spacing);
+    Entity root = spawnCharacter(world, model, place, clip);
     auto& p = world.get<AnimationPlayer>(root);
-    if (p.clip) p.time = p.clip->start() + std::fmod(float(i) * 0.377f, p.clip->duration());
+    if (p.clip && layout.stagger) p.time = p.clip->start() + std::fmod(float(i) * 0.377f, p.clip->duration());
+    roots.push_back(root);
   }
-  if (dq) setSkinningMethod(world, SkinningMethod::dual_quaternion);
+  if (layout.dq) setSkinningMethod(world, SkinningMethod::dual_quaternion);
   updateScene(world, 0.0f);
-  Aabb bounds = posedBounds(world);
-  return Orbit::framing(bounds, 0.8f, 0.5f, 0.3f).camera();
+  return roots;
 }
+
+/// The camera BM_Frame, BM_Look and BM_MorphFrame frame their crowd with.
+Camera framingCamera(World& world) { return Orbit::framing(posedBounds(world), 0.8f, 0.5f, 0.3f).camera(); }
 
 void BM_Frame(benchmark::State& state) {
   Device& dev = device();
@@ -249,7 +273,10 @@ void BM_Frame(benchmark::State& state) {
   const bool dq = state.range(2) != 0;
   dev.gpu->setMsaa(1);  // the skinning comparison, without the look (BM_Look has that)
   World world;
-  const Camera camera = spawnCrowd(dev, world, characters, dq);
+  CrowdLayout layout;
+  layout.dq = dq;
+  spawnCrowd(dev.model, world, characters, layout);
+  const Camera camera = framingCamera(world);
   RenderSettings settings;
   settings.skinning = skinned;
   SceneRenderer renderer;
@@ -341,18 +368,13 @@ void BM_Crowd(benchmark::State& state) {
   constexpr float kCloser = 0.62f;  // Orbit::framing fits the bounding sphere; this fits the grid's width
   const float spacing = std::max(sample->bind_bounds.extent().x, sample->bind_bounds.extent().z) * 1.3f;
   World world;
-  auto clip = sample->clips.empty() ? nullptr : sample->clips.front();
-  std::vector<Entity> front_row;
-  for (int i = 0; i < kCount; ++i) {
-    Trs place;
-    const int row = i / kSide, col = i % kSide;
-    place.translation = vec3((float(col) - 15.5f) * spacing, 0.0f, (15.5f - float(row)) * spacing);
-    Entity root = spawnCharacter(world, sample, place, clip);
-    if (row == 0) front_row.push_back(root);
-    auto& p = world.get<AnimationPlayer>(root);
-    if (p.clip) p.time = p.clip->start() + std::fmod(float(i) * 0.377f, p.clip->duration());
-  }
-  updateScene(world, 0.0f);
+  CrowdLayout layout;
+  layout.side = kSide;
+  layout.spacing = spacing;
+  layout.centred = true;
+  layout.clip = nullptr;  // the sample's first clip
+  const std::vector<Entity> roots = spawnCrowd(sample, world, kCount, layout);
+  const std::vector<Entity> front_row(roots.begin(), roots.begin() + kSide);
   // Looking down -Z (yaw 0): row 0, at the largest z, is the nearest.
   Orbit orbit = Orbit::framing(posedBounds(world), 0.8f, 0.0f, 0.35f);
   orbit.distance *= kCloser;
@@ -425,7 +447,8 @@ void BM_Look(benchmark::State& state) {
   const int look = int(state.range(1));  // 1: all three; 2: shadows + ground only; 3: 4x MSAA only
   const int samples = dev.gpu->setMsaa(look == 1 || look == 3 ? 4 : 1);
   World world;
-  const Camera camera = spawnCrowd(dev, world, characters);
+  spawnCrowd(dev.model, world, characters);
+  const Camera camera = framingCamera(world);
   RenderSettings settings;
   settings.shadows = settings.ground = look == 1 || look == 2;
   SceneRenderer renderer;
@@ -464,18 +487,13 @@ void BM_MorphFrame(benchmark::State& state) {
   const int characters = int(state.range(0));
   const auto& model = state.range(1) != 0 ? dev.morphed : dev.model;
   World world;
-  auto clip = model->findClip("walk");
-  if (!clip && !model->clips.empty()) clip = model->clips.front();
-  const int side = int(std::ceil(std::sqrt(double(characters))));
-  for (int i = 0; i < characters; ++i) {
-    Trs place;
-    place.translation = vec3(float(i % side) * 0.9f, 0.0f, -float(i / side) * 0.9f);
-    Entity root = spawnCharacter(world, model, place, clip);
+  CrowdLayout layout;
+  layout.stagger = false;  // every character at the clip's start
+  for (Entity root : spawnCrowd(model, world, characters, layout))
     if (auto* mw = world.try_get<MorphWeights>(root))
       for (std::size_t t = 0; t < 4; ++t) mw->set(t * 2, 0.25f + 0.1f * float(t));  // 4 of the 8 active
-  }
   updateScene(world, 0.0f);
-  const Camera camera = Orbit::framing(posedBounds(world), 0.8f, 0.5f, 0.3f).camera();
+  const Camera camera = framingCamera(world);
   SceneRenderer renderer;
   for (int i = 0; i < 3; ++i)
     if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, nullptr).ok()) {

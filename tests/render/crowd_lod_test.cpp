@@ -9,6 +9,7 @@
 
 #include "ossa/render/camera.hpp"
 #include "ossa/render/culling.hpp"
+#include "ossa/render/mesh_lod.hpp"
 #include "ossa/render/scene_renderer.hpp"
 #include "support/gpu_fixture.hpp"
 #include "support/model_fixture.hpp"
@@ -60,6 +61,13 @@ TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
   ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, kWidth, kHeight, &img_off, off).ok());
   ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, kWidth, kHeight, &img_on, on).ok());
   const CrowdStats stats = renderer.crowdStats();
+  // The colour pass never draws a level with UV seams welded; those exist, for the shadow map.
+  const std::uint8_t colour_levels = (*model)->lod.colour_levels;
+  EXPECT_EQ(int(colour_levels), buildMeshLod(*(*model)->parts.at(0).mesh).first_welded);
+  EXPECT_LT(colour_levels, (*model)->lod.levels);
+  for (std::size_t k = colour_levels; k < stats.per_level.size(); ++k) EXPECT_EQ(stats.per_level[k], 0u) << "level " << k;
+  for (const gpu::DrawItem& d : renderer.build(world, camera, float(kWidth) / float(kHeight), on).draws)
+    EXPECT_LT(d.lod, colour_levels);
   test::dump(img_on, "crowd_lod_on");
   test::dump(img_off, "crowd_lod_off");
 

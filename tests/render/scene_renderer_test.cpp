@@ -304,6 +304,32 @@ TEST(SceneRendererCulling, FarCharactersGetCoarserLevelsAndSeparateDraws) {
   EXPECT_EQ(full.draws[0].lod, 0u);
 }
 
+TEST(SceneRendererCulling, TheColourPassNeverDrawsAWeldedLevelTheShadowPassMay) {
+  World w;
+  // Levels 2 and 3 weld UV seams (colour_levels = 2): depth only.
+  const std::array<float, kMaxLodLevels> errors{0.0f, 0.01f, 0.02f, 0.05f};
+  for (vec3 at : {vec3(0.0f), vec3(0, 0, -200)}) {
+    Entity root = lodRoot(w, at, errors, 4);
+    w.get<CharacterLod>(root).colour_levels = 2;
+    lodMesh(w, root, 7);
+  }
+  SceneRenderer r;
+  RenderSettings s;
+  s.shadows = true;
+  const gpu::FrameDesc& f = r.build(w, lookingDownMinusZ(), 16.0f / 9.0f, s);
+  // Camera: 0.01 m is 1.7 px at 5 m (level 0); at 205 m level 3 would be 0.2 px, but level 1
+  // is the coarsest the colour pass may draw. Shadow map: the light's box spans both (about
+  // 0.3 m a texel), so every level is within 1.2 texels and both cast with level 3.
+  ASSERT_EQ(f.draws.size(), 2u);
+  EXPECT_EQ(f.draws[0].lod, 0u);
+  EXPECT_EQ(f.draws[1].lod, 1u);
+  for (const gpu::DrawItem& d : f.draws) EXPECT_EQ(d.shadow_lod, 3u);
+  EXPECT_EQ(r.crowdStats().per_level[1], 1u);
+  EXPECT_EQ(r.crowdStats().shadow_per_level[3], 2u);
+  s.shadows = false;
+  for (const gpu::DrawItem& d : r.build(w, lookingDownMinusZ(), 16.0f / 9.0f, s).draws) EXPECT_LT(d.lod, 2u);
+}
+
 TEST(SceneRendererCulling, TheLevelHoldsInsideTheHysteresisBand) {
   World w;
   const std::array<float, kMaxLodLevels> errors{0.0f, 0.01f};

@@ -64,7 +64,8 @@ class Pass {
 /// Records draw `index` of the frame with the bound pipeline: its index as the push
 /// constant (the shaders read the rest from the draw table), its mesh's vertex and
 /// index buffers, and one instanced indexed draw. Shared by every pass that draws meshes.
-void recordDraw(const PassContext& ctx, std::uint32_t index);
+/// `depth_only` (the shadow pass) draws the draw's DrawItem::shadow_lod instead of its lod.
+void recordDraw(const PassContext& ctx, std::uint32_t index, bool depth_only = false);
 
 /// An ordered list of passes, recorded front to back.
 using PassList = std::span<const std::unique_ptr<Pass>>;

@@ -13,7 +13,7 @@ std::unique_ptr<Pass> makeSkeletonPass();   // passes/skeleton_pass.cpp
 std::unique_ptr<Pass> makeImGuiPass();      // passes/imgui_pass.cpp
 std::unique_ptr<Pass> makeWriteBackPass();  // passes/write_back_pass.cpp
 
-void recordDraw(const PassContext& ctx, std::uint32_t index) {
+void recordDraw(const PassContext& ctx, std::uint32_t index, bool depth_only) {
   const DrawItem& d = ctx.frame->draws[index];
   const DrawConstants pc{index};
   vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
@@ -24,7 +24,7 @@ void recordDraw(const PassContext& ctx, std::uint32_t index) {
   const VkBuffer vb = mesh.vertices.buffer.get();
   vkCmdBindVertexBuffers(ctx.cmd, 0, 1, &vb, &zero);
   vkCmdBindIndexBuffer(ctx.cmd, mesh.indices.buffer.get(), 0, VK_INDEX_TYPE_UINT32);
-  const IndexRange& level = mesh.level(d.lod);  // the level of detail the renderer chose
+  const IndexRange& level = mesh.level(depth_only ? d.shadow_lod : d.lod);  // the level of detail the renderer chose
   vkCmdDrawIndexed(ctx.cmd, level.count, d.instance_count, level.first, 0, 0);
 }
 

@@ -6,10 +6,11 @@
 // GroundPass. It exists from Gpu::create on, so set 0 is always complete.
 #include "gpu/buffers.hpp"
 #include "gpu/pipeline_cache.hpp"
+#include "ossa/gpu/gpu.hpp"
 
 namespace ossa::gpu {
 
-inline constexpr std::uint32_t kShadowMapSize = 1024;
+// kShadowMapSize: ossa/gpu/gpu.hpp (the renderer picks shadow levels of detail by its texels).
 
 class ShadowMap {
  public:

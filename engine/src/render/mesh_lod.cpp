@@ -3,6 +3,8 @@
 
 #include <meshoptimizer.h>
 
+#include "render/lod_error.hpp"
+
 #include <algorithm>
 #include <unordered_map>
 
@@ -20,6 +22,12 @@ std::vector<std::uint32_t> dominantJoints(const MeshData& mesh) {
     d[i] = mesh.joints[i][best];
   }
   return d;
+}
+
+/// A triangle's skin region: the dominant joint most of its corners share (ties: the first corner's).
+std::uint32_t regionOf(const std::vector<std::uint32_t>& dom, const std::uint32_t* corners) {
+  const std::uint32_t a = dom[corners[0]], b = dom[corners[1]], c = dom[corners[2]];
+  return (b == c && a != b) ? b : a;
 }
 
 /// The mesh split along its skin boundaries: each triangle belongs to the dominant joint most
@@ -52,24 +60,121 @@ SkinSplit splitBySkin(const MeshData& mesh, const std::vector<std::uint32_t>& in
     return c;
   };
   for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
-    const std::uint32_t a = dom[indices[t]], b = dom[indices[t + 1]], c = dom[indices[t + 2]];
-    const std::uint32_t joint = (b == c && a != b) ? b : a;
+    const std::uint32_t joint = regionOf(dom, &indices[t]);
     for (int k = 0; k < 3; ++k) split.indices.push_back(copyOf(indices[t + std::size_t(k)], joint));
   }
   return split;
 }
 
-/// One simplified level with about `ratio` of the triangles, in the mesh's vertex numbering;
+/// One simplified level of at most about `target` indices, in the mesh's vertex numbering;
 /// `error` gets meshopt's relative error.
-std::vector<std::uint32_t> simplifyLevel(const SkinSplit& split, float ratio, float& error) {
+std::vector<std::uint32_t> simplifyLevel(const SkinSplit& split, std::size_t target, float& error) {
   std::vector<std::uint32_t> out(split.indices.size());
-  const std::size_t target = std::size_t(float(split.indices.size() / 3) * ratio) * 3;
+  target = target / 3 * 3;
   error = 0.0f;
   const std::size_t n = meshopt_simplify(out.data(), split.indices.data(), split.indices.size(), &split.positions[0].x,
                                          split.positions.size(), sizeof(vec3), target, 1.0f, 0, &error);
   out.resize(n);
   for (std::uint32_t& i : out) i = split.original[i];
   return out;
+}
+
+/// The levels in the mesh's numbering (level 0: the mesh) and meshopt's errors (model units).
+struct Chain {
+  std::vector<std::vector<std::uint32_t>> levels;
+  std::vector<float> error;
+  int first_welded = kMaxLodLevels;
+};
+
+/// The next level with seams kept: from the full mesh, or, when that stops more than 10 %
+/// above the target, from the level before (meshopt then starts from its collapses and
+/// often gets further). Empty when neither shrinks the previous level enough.
+std::vector<std::uint32_t> seamLevel(const MeshData& mesh, const std::vector<vec3>& model, const SkinSplit& seams,
+                                     const Chain& chain, float scale, std::size_t target, float min_shrink, float& error) {
+  std::vector<std::uint32_t> next = simplifyLevel(seams, target, error);
+  if (float(next.size()) > 1.1f * float(target) && chain.levels.size() > 1) {
+    float e = 0.0f;
+    std::vector<std::uint32_t> again = simplifyLevel(splitBySkin(mesh, chain.levels.back(), model), target, e);
+    if (again.size() < next.size()) {
+      next = std::move(again);
+      error = chain.error.back() / scale + e;  // e is relative to the previous level: add its error
+    }
+  }
+  if (next.empty() || float(next.size()) > min_shrink * float(chain.levels.back().size())) next.clear();
+  return next;
+}
+
+Chain simplifyChain(const MeshData& mesh, const std::vector<vec3>& model, const LodOptions& options) {
+  Chain chain;
+  chain.levels.push_back(mesh.indices);
+  chain.error.push_back(0.0f);
+  const std::size_t vcount = model.size();
+  if (vcount == 0 || mesh.indices.size() < 3) return chain;
+  const float scale = meshopt_simplifyScale(&model[0].x, vcount, sizeof(vec3));
+  const SkinSplit seams = splitBySkin(mesh, mesh.indices, model);
+  SkinSplit far;  // vertices at equal positions welded (one of them stands for all, UVs included)
+  const int max_levels = std::clamp(options.max_levels, 1, kMaxLodLevels);
+  float ratio = 1.0f;
+  for (int k = 1; k < max_levels; ++k) {
+    ratio *= options.ratio;
+    const auto target = std::size_t(ratio * float(mesh.indices.size()));
+    float e = 0.0f;
+    std::vector<std::uint32_t> next;
+    if (chain.first_welded == kMaxLodLevels) {
+      next = seamLevel(mesh, model, seams, chain, scale, target, options.min_shrink, e);
+      if (next.empty() && options.weld_far_levels) {
+        std::vector<std::uint32_t> welded(mesh.indices.size());
+        meshopt_generateShadowIndexBuffer(welded.data(), mesh.indices.data(), mesh.indices.size(), &model[0].x, vcount,
+                                          sizeof(vec3), sizeof(vec3));
+        far = splitBySkin(mesh, welded, model);
+        chain.first_welded = k;
+      }
+    }
+    if (chain.first_welded <= k) {
+      next = simplifyLevel(far, target, e);
+      if (float(next.size()) > options.min_shrink * float(chain.levels.back().size())) next.clear();
+    }
+    if (next.empty()) break;
+    chain.levels.push_back(std::move(next));
+    chain.error.push_back(std::max(e * scale, chain.error.back()));
+  }
+  if (chain.first_welded >= int(chain.levels.size())) chain.first_welded = kMaxLodLevels;
+  return chain;
+}
+
+/// Per vertex, the regions of the mesh's triangles that use it.
+lod::VertexRegions vertexRegions(const MeshData& mesh, const std::vector<std::uint32_t>& dom) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;  // (vertex, region)
+  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+    for (int k = 0; k < 3; ++k) pairs.emplace_back(mesh.indices[t + std::size_t(k)], regionOf(dom, &mesh.indices[t]));
+  std::sort(pairs.begin(), pairs.end());
+  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+  lod::VertexRegions out;
+  out.first.assign(mesh.positions.size() + 1, 0);
+  for (const auto& [v, r] : pairs) ++out.first[v + 1], out.regions.push_back(r);
+  for (std::size_t v = 0; v < mesh.positions.size(); ++v) out.first[v + 1] += out.first[v];
+  return out;
+}
+
+/// The largest distance of a vertex of `mesh` from level `level`'s surface: [0] in the bind
+/// pose (`model`), [1 + s] in the poses of set s.
+std::vector<float> measuredError(const MeshData& mesh, const std::vector<vec3>& model, const std::vector<std::uint32_t>& level,
+                                 const std::vector<std::vector<std::vector<vec3>>>& sets) {
+  std::vector<float> e(sets.size() + 1, 0.0f);
+  if (level.empty()) return e;
+  std::vector<std::uint32_t> used(mesh.indices);
+  std::sort(used.begin(), used.end());
+  used.erase(std::unique(used.begin(), used.end()), used.end());
+  // Regions as splitBySkin makes them: per triangle its corners' majority dominant joint.
+  const std::vector<std::uint32_t> dom = dominantJoints(mesh);
+  std::vector<std::uint32_t> tri_region(level.size() / 3);
+  for (std::size_t t = 0; t < tri_region.size(); ++t) tri_region[t] = regionOf(dom, &level[3 * t]);
+  const lod::VertexRegions regions = vertexRegions(mesh, dom);
+  e[0] = lod::surfaceDistance(model, level, regions, tri_region, used);
+  for (std::size_t s = 0; s < sets.size(); ++s)
+    for (const auto& p : sets[s])
+      if (p.size() == model.size()) e[s + 1] = std::max(e[s + 1], lod::surfaceDistance(p, level, regions, tri_region, used));
+  return e;
 }
 
 /// Renumbers the vertices so that the coarsest level's come first, then what each finer
@@ -113,35 +218,17 @@ MeshLod buildMeshLod(const MeshData& mesh, const LodOptions& options) {
   const std::size_t vcount = mesh.positions.size();
   std::vector<vec3> model(vcount);
   for (std::size_t i = 0; i < vcount; ++i) model[i] = vec3(mesh.skin.bind_shape * vec4(mesh.positions[i], 1.0f));
-  std::vector<std::vector<std::uint32_t>> levels{mesh.indices};
-  if (vcount > 0 && mesh.indices.size() >= 3) {
-    const float scale = meshopt_simplifyScale(&model[0].x, vcount, sizeof(vec3));
-    // First with the mesh's UV and normal seams; once that stops shrinking, the far levels
-    // weld vertices at equal positions (one of them stands for all, UVs included).
-    std::vector<std::uint32_t> welded(mesh.indices.size());
-    meshopt_generateShadowIndexBuffer(welded.data(), mesh.indices.data(), mesh.indices.size(), &model[0].x, vcount,
-                                      sizeof(vec3), sizeof(vec3));
-    const SkinSplit seams = splitBySkin(mesh, mesh.indices, model);
-    const SkinSplit far = options.weld_far_levels ? splitBySkin(mesh, welded, model) : seams;
-    const int max_levels = std::clamp(options.max_levels, 1, kMaxLodLevels);
-    float ratio = 1.0f;
-    bool welding = false;
-    for (int k = 1; k < max_levels; ++k) {
-      ratio *= options.ratio;
-      float e = 0.0f;
-      std::vector<std::uint32_t> next = simplifyLevel(welding ? far : seams, ratio, e);
-      // Seams kept, meshopt stops short of the target (it ends with large collapses): weld from here on.
-      const float target = ratio * float(mesh.indices.size());
-      if (!welding && options.weld_far_levels && float(next.size()) > 1.1f * target) {
-        welding = true;
-        lod.first_welded = k;
-        next = simplifyLevel(far, ratio, e);
-      }
-      if (next.empty() || float(next.size()) > options.min_shrink * float(levels.back().size())) break;
-      lod.error[std::size_t(k)] = std::max(e * scale, lod.error[std::size_t(k - 1)]);
-      levels.push_back(std::move(next));
-    }
-    if (lod.first_welded >= int(levels.size())) lod.first_welded = kMaxLodLevels;
+  Chain chain = simplifyChain(mesh, model, options);
+  std::vector<std::vector<std::uint32_t>>& levels = chain.levels;
+  lod.first_welded = chain.first_welded;
+  lod.set_error.assign(options.pose_sets.size(), {});
+  for (std::size_t k = 1; k < levels.size(); ++k) {
+    const std::vector<float> e = measuredError(mesh, model, levels[k], options.pose_sets);
+    const float bind = std::max(chain.error[k], e[0]);  // meshopt's bound, kept where it is the larger
+    lod.bind_error[k] = std::max(bind, lod.bind_error[k - 1]);
+    lod.error[k] = std::max({bind, *std::max_element(e.begin(), e.end()), lod.error[k - 1]});
+    for (std::size_t s = 0; s < lod.set_error.size(); ++s)
+      lod.set_error[s][k] = std::max({bind, e[s + 1], lod.set_error[s][k - 1]});
   }
   for (auto& l : levels) meshopt_optimizeVertexCache(l.data(), l.data(), l.size(), vcount);
   if (vcount > 0) lod.gpu.vertex_order = fetchOrder(levels, vcount);

@@ -2,10 +2,12 @@
 
 #include <algorithm>
 
+#include "ossa/anim/dual_quat_skinning_job.hpp"
 #include "ossa/anim/morph_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/render/mesh_lod.hpp"
+#include "ossa/render/skin_palette.hpp"
 
 namespace ossa {
 
@@ -56,6 +58,57 @@ Result<std::shared_ptr<ModelResources>> buildCpu(ModelAsset& asset) {
   return res;
 }
 
+/// Positions of `mesh` as `sm` is posed now, model space (linear or dual-quaternion skinning).
+std::vector<vec3> posedPositions(const SkinnedMesh& sm) {
+  const MeshData& m = *sm.data;
+  std::vector<vec3> out(m.positions.size());
+  bool ok = false;
+  if (sm.skinning == SkinningMethod::dual_quaternion) {
+    anim::DualQuatSkinningJob job = anim::DualQuatSkinningJob::forMesh(m);
+    job.normals = {};
+    job.palette = sm.dq_palette;
+    if (sm.dq_scaled) job.scale = sm.dq_scale;
+    job.out_positions = out;
+    ok = job.run();
+  } else {
+    anim::SkinningJob job = anim::SkinningJob::forMesh(m);
+    job.normals = {};
+    job.palette = sm.palette;
+    job.out_positions = out;
+    ok = job.run();
+  }
+  if (!ok) out.clear();
+  return out;
+}
+
+/// Per part, per clip of the model, the part's positions in poses of that clip (sampled at
+/// kSamples times from start to end, under linear and dual-quaternion skinning): what the
+/// levels of detail are measured against (LodOptions::pose_sets).
+std::vector<std::vector<std::vector<std::vector<vec3>>>> clipPoses(const std::shared_ptr<const ModelResources>& res) {
+  constexpr int kSamples = 5;
+  std::vector<std::vector<std::vector<std::vector<vec3>>>> poses(res->parts.size());
+  for (auto& p : poses) p.resize(res->clips.size());
+  if (res->clips.empty()) return poses;
+  World world;
+  const Entity root = spawnCharacter(world, res, Trs{}, res->clips.front());
+  AnimationPlayer& player = world.get<AnimationPlayer>(root);
+  player.loop = false;
+  for (std::size_t c = 0; c < res->clips.size(); ++c)
+    for (SkinningMethod method : {SkinningMethod::linear, SkinningMethod::dual_quaternion})
+      for (int i = 0; i < kSamples; ++i) {
+        player.clip = res->clips[c];
+        player.time = player.clip->start() + player.clip->duration() * float(i) / float(kSamples - 1);
+        setSkinningMethod(world, method);
+        updateScene(world, 0.0f);
+        for (auto [e, sm] : world.view<const SkinnedMesh>()) {
+          (void)e;
+          for (std::size_t p = 0; p < res->parts.size(); ++p)
+            if (sm.data == res->parts[p].mesh) poses[p][c].push_back(posedPositions(sm));
+        }
+      }
+  return poses;
+}
+
 }  // namespace
 
 Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset asset) {
@@ -80,9 +133,23 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
     res.gpu_resources->own(*t);
     textures[i] = *t;
   }
-  for (ModelResources::Part& part : res.parts) {
-    const MeshLod lod = buildMeshLod(*part.mesh);
+  const auto poses = clipPoses(*r);
+  // Per clip (and the rest pose, clip null, last), the largest error of the parts.
+  std::vector<ClipLodError> clip_error(res.clips.size() + 1);
+  for (std::size_t c = 0; c < res.clips.size(); ++c) clip_error[c].clip = res.clips[c].get();
+  for (std::size_t p = 0; p < res.parts.size(); ++p) {
+    ModelResources::Part& part = res.parts[p];
+    LodOptions options;
+    options.pose_sets = poses[p];
+    const MeshLod lod = buildMeshLod(*part.mesh, options);
+    for (std::size_t c = 0; c < clip_error.size(); ++c)
+      for (int k = 0; k < lod.levels; ++k) {
+        const float e = c < res.clips.size() ? lod.set_error[c][std::size_t(k)] : lod.bind_error[std::size_t(k)];
+        clip_error[c].error[std::size_t(k)] = std::max(clip_error[c].error[std::size_t(k)], e);
+      }
     part.lod_levels = lod.levels;
+    // From its last level on, a part draws its last: welded if that one is.
+    res.lod.colour_levels = static_cast<std::uint8_t>(std::min(int(res.lod.colour_levels), lod.first_welded));
     res.lod.levels = static_cast<std::uint8_t>(std::max<int>(res.lod.levels, lod.levels));
     for (int k = 0; k < lod.levels; ++k)
       res.lod.error[std::size_t(k)] = std::max(res.lod.error[std::size_t(k)], lod.error[std::size_t(k)]);
@@ -98,6 +165,9 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
   }
   // A part without level k draws its last, coarser-or-equal one: keep the errors non-decreasing.
   for (std::size_t k = 1; k < res.lod.error.size(); ++k) res.lod.error[k] = std::max(res.lod.error[k], res.lod.error[k - 1]);
+  for (ClipLodError& c : clip_error)
+    for (std::size_t k = 1; k < c.error.size(); ++k) c.error[k] = std::max(c.error[k], c.error[k - 1]);
+  res.lod.clip_error = std::make_shared<const std::vector<ClipLodError>>(std::move(clip_error));
   return std::shared_ptr<const ModelResources>(std::move(*r));
 }
 

@@ -46,6 +46,27 @@ void fitShadow(Aabb all, Aabb receivers, vec3 light_dir, gpu::FrameDesc& frame) 
   frame.shadow_view_proj = proj * view;
 }
 
+/// The level errors that hold for what `e` plays now: the errors of its clip (and, while it
+/// fades, of the previous clip too) or of the rest pose; the bound for any pose where a clip
+/// is not listed (CharacterLod::clip_error).
+const std::array<float, kMaxLodLevels>& playingError(World& world, Entity e, const CharacterLod& lod,
+                                                     std::array<float, kMaxLodLevels>& scratch) {
+  const AnimationPlayer* p = world.try_get<AnimationPlayer>(e);
+  if (!lod.clip_error || !p) return lod.error;
+  auto find = [&](const AnimationClip* clip) -> const std::array<float, kMaxLodLevels>* {
+    for (const ClipLodError& c : *lod.clip_error)
+      if (c.clip == clip) return &c.error;
+    return nullptr;
+  };
+  const auto* now = find(p->clip.get());
+  if (!now) return lod.error;
+  if (!p->previous || p->fade_elapsed >= p->fade_duration) return *now;
+  const auto* before = find(p->previous.get());
+  if (!before) return lod.error;
+  for (std::size_t k = 0; k < scratch.size(); ++k) scratch[k] = std::max((*now)[k], (*before)[k]);
+  return scratch;
+}
+
 }  // namespace
 
 std::uint32_t SceneRenderer::appendMorphs(World& world, const SkinnedMesh& mesh, bool skinning) {
@@ -106,10 +127,15 @@ void SceneRenderer::viewCharacters(World& world, const mat4& view, const mat4& p
     if (settings.lod && depth > c.bounds.radius) {
       std::array<float, kMaxLodLevels> px{};
       const float per_unit = maxScale(w) * focal_px / depth;  // pixels per model unit at the character
-      for (int k = 0; k < lod.levels; ++k) px[std::size_t(k)] = lod.error[std::size_t(k)] * per_unit;
-      c.lod = static_cast<std::uint8_t>(chooseLodLevel(std::span<const float>(px.data(), lod.levels), lod.level,
+      // The colour pass draws levels with UV seams kept only (the welded ones are for depth).
+      const int levels = std::clamp(int(lod.colour_levels), 1, int(lod.levels));
+      std::array<float, kMaxLodLevels> scratch;
+      const std::array<float, kMaxLodLevels>& error = playingError(world, e, lod, scratch);
+      for (int k = 0; k < levels; ++k) px[std::size_t(k)] = error[std::size_t(k)] * per_unit;
+      c.lod = static_cast<std::uint8_t>(chooseLodLevel(std::span<const float>(px.data(), std::size_t(levels)), lod.level,
                                                        settings.lod_pixel_error, settings.lod_hysteresis));
     }
+    c.shadow_lod = c.lod;
     if (c.visibility & gpu::kVisibleCamera) lod.level = c.lod;  // hysteresis follows what the camera saw
     if (!settings.shadows) c.visibility &= gpu::kVisibleCamera;
     if (!c.visibility) ++stats_.culled;
@@ -132,6 +158,28 @@ void SceneRenderer::shadowCull(World& world, const RenderSettings& settings) {
   }
   for (const CharacterView& c : characters_)
     if (c.bounded && c.visibility == gpu::kVisibleShadow) ++stats_.shadow_only;
+  shadowLevels(world, settings);
+}
+
+void SceneRenderer::shadowLevels(World& world, const RenderSettings& settings) {
+  if (!settings.shadows) return;
+  // Shadow-map texels per world unit: the light's orthographic half-width is 1 / |row 0 of view_proj|.
+  const mat4& m = frame_.shadow_view_proj;
+  const float texels = 0.5f * float(gpu::kShadowMapSize) * glm::length(vec3(m[0][0], m[1][0], m[2][0]));
+  for (auto [e, skel, lod] : world.view<const Skeleton, const CharacterLod>()) {
+    (void)skel;
+    CharacterView& c = characters_[e.index];
+    if (!settings.lod || !(c.visibility & gpu::kVisibleShadow)) continue;
+    const Transform* t = world.try_get<Transform>(e);
+    const float per_unit = (t ? maxScale(t->world) : 1.0f) * texels;  // texels per model unit
+    std::array<float, kMaxLodLevels> px{};
+    std::array<float, kMaxLodLevels> scratch;
+    const std::array<float, kMaxLodLevels>& error = playingError(world, e, lod, scratch);
+    for (int k = 0; k < lod.levels; ++k) px[std::size_t(k)] = error[std::size_t(k)] * per_unit;
+    c.shadow_lod = static_cast<std::uint8_t>(
+        chooseLodLevel(std::span<const float>(px.data(), lod.levels), -1, settings.lod_pixel_error, 0.0f));
+    ++stats_.shadow_per_level[c.shadow_lod];
+  }
 }
 
 void SceneRenderer::collectItems(World& world, vec3 eye) {
@@ -146,7 +194,7 @@ void SceneRenderer::collectItems(World& world, vec3 eye) {
       const Transform* t = world.try_get<Transform>(mesh.skeleton);
       depth = glm::length(vec3(t ? t->world[3] : vec4(0, 0, 0, 1)) - eye);
     }
-    items_.push_back({mesh.mesh.id, mesh.texture.id, e, blend, depth, c.lod, c.visibility});
+    items_.push_back({mesh.mesh.id, mesh.texture.id, e, blend, depth, c.lod, c.shadow_lod, c.visibility});
   }
   // Opaque first, runs of the same mesh, texture, level and passes together (one instanced
   // draw); then the blended ones, farthest first (the blend pass draws them in this order).
@@ -156,6 +204,7 @@ void SceneRenderer::collectItems(World& world, vec3 eye) {
     if (a.mesh != b.mesh) return a.mesh < b.mesh;
     if (a.texture != b.texture) return a.texture < b.texture;
     if (a.lod != b.lod) return a.lod < b.lod;
+    if (a.shadow_lod != b.shadow_lod) return a.shadow_lod < b.shadow_lod;
     if (a.visibility != b.visibility) return a.visibility < b.visibility;
     return a.entity.index < b.entity.index;
   });
@@ -181,7 +230,7 @@ void SceneRenderer::emitDraws(World& world, const RenderSettings& settings) {
     // Blended draws stay one per character: each has its own place in the back-to-front order.
     const bool same = settings.instancing && !it.blend && last && last->mesh.id == it.mesh &&
                       last->texture.id == it.texture && last->joint_count == joints &&
-                      last->base_color == mesh.base_color && last->shading == mesh.shading && last->lod == it.lod &&
+                      last->base_color == mesh.base_color && last->shading == mesh.shading && last->lod == it.lod && last->shadow_lod == it.shadow_lod &&
                       last->visibility == it.visibility && last->palette_layout == layout &&
                       last->palette_offset + last->joint_count * last->instance_count == offset &&
                       last->morph_stride == morph_stride &&
@@ -191,6 +240,7 @@ void SceneRenderer::emitDraws(World& world, const RenderSettings& settings) {
     } else {
       gpu::DrawItem d{mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning, mesh.shading};
       d.lod = it.lod;
+      d.shadow_lod = it.shadow_lod;
       d.visibility = it.visibility;
       d.palette_layout = layout;
       d.morph_offset = morph_offset;

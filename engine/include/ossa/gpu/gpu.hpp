@@ -69,6 +69,9 @@ struct MeshLevels {
   std::vector<std::uint32_t> vertex_order;  ///< GPU vertex i is MeshData vertex vertex_order[i] (a permutation); empty: the same
 };
 
+/// The key light's shadow map: kShadowMapSize texels square.
+inline constexpr std::uint32_t kShadowMapSize = 1024;
+
 /// One draw: a mesh with its palette slice, possibly instanced.
 struct DrawItem {
   MeshHandle mesh{};
@@ -83,6 +86,7 @@ struct DrawItem {
   std::uint32_t morph_offset = 0;   ///< first weight of instance 0 in FrameDesc::morph_weights
   std::uint32_t morph_stride = 0;   ///< morph weights per instance (the model's channels); 0 = not morphed
   std::uint8_t lod = 0;             ///< level of detail (MeshLevels); past the mesh's last level: its last
+  std::uint8_t shadow_lod = 0;      ///< the level the shadow pass draws (depth only: may be a level with UV seams welded)
   std::uint8_t visibility = kVisibleAll;  ///< the passes that draw it (kVisibleCamera, kVisibleShadow)
 };
 

@@ -40,15 +40,26 @@ struct LodOptions {
   int max_levels = kMaxLodLevels;  ///< 1..kMaxLodLevels; 1: the full mesh only
   float ratio = 0.5f;              ///< triangles of level k+1 / level k asked of the simplifier
   float min_shrink = 0.85f;        ///< a level keeping more than this share of the previous one's triangles ends the chain
-  bool weld_far_levels = true;     ///< once the seams stop the chain, go on with vertices at equal positions welded
+  bool weld_far_levels = true;     ///< once the seams stop the chain, go on with vertices at equal positions welded (depth-only levels)
+  /// Posed copies of the mesh's positions (model space: after the bind-shape matrix, MeshData
+  /// numbering) in sets, e.g. one set per clip of its model, each clip sampled a few times:
+  /// each level's error is also taken over them (the largest distance of a vertex from the
+  /// level's posed surface), over all and per set (MeshLod::set_error).
+  std::vector<std::vector<std::vector<vec3>>> pose_sets;
 };
 
 /// A mesh's levels for the GPU and what each level costs in accuracy.
 struct MeshLod {
   gpu::MeshLevels gpu;                        ///< index ranges per level and the GPU vertex order
-  std::array<float, kMaxLodLevels> error{};   ///< per level, model units: meshopt's error bound (level 0: 0), non-decreasing
+  /// Per level, model units (level 0: 0), non-decreasing: the larger of meshopt's bound and the
+  /// largest distance of a vertex from the level's surface, in the bind pose and in every pose of LodOptions::pose_sets.
+  std::array<float, kMaxLodLevels> error{};
+  /// Per set of LodOptions::pose_sets, the same error over the bind pose and that set's poses only.
+  std::vector<std::array<float, kMaxLodLevels>> set_error;
+  /// The same error over the bind pose only.
+  std::array<float, kMaxLodLevels> bind_error{};
   int levels = 1;
-  int first_welded = kMaxLodLevels;           ///< the first level made with UV seams welded (kMaxLodLevels: none)
+  int first_welded = kMaxLodLevels;           ///< the first level made with UV seams welded (kMaxLodLevels: none); depth only
   /// How far the skin reaches from the joints that move it, model units (bind pose): the
   /// largest distance of a vertex from any joint it has weight on. A posed vertex is a blend
   /// of rigid motions of itself about those joints, so it lies within this distance of the

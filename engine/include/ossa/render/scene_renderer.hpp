@@ -42,6 +42,7 @@ struct CrowdStats {
   std::uint32_t culled = 0;       ///< drawn by no pass
   std::uint32_t shadow_only = 0;  ///< outside the camera's view, drawn into the shadow map only
   std::array<std::uint32_t, kMaxLodLevels> per_level{};  ///< characters the camera sees, per level of detail
+  std::array<std::uint32_t, kMaxLodLevels> shadow_per_level{};  ///< characters the shadow pass draws, per level
 };
 
 class SceneRenderer {
@@ -72,17 +73,19 @@ class SceneRenderer {
     Entity entity;
     bool blend;   ///< Shading::alpha_mode == blend: drawn after the rest, back to front
     float depth;  ///< blend: distance of the character's root from the eye
-    std::uint8_t lod, visibility;
+    std::uint8_t lod, shadow_lod, visibility;
   };
   /// Per Skeleton entity (by index) this frame: the passes that draw it and its level.
   struct CharacterView {
     std::uint8_t visibility = gpu::kVisibleAll;
     std::uint8_t lod = 0;
+    std::uint8_t shadow_lod = 0;  ///< the shadow pass's level, chosen by the shadow map's texel size
     Sphere bounds{};
     bool bounded = false;  ///< has a CharacterLod: culled and LOD-chosen
   };
   void viewCharacters(World& world, const mat4& view, const mat4& proj, const RenderSettings& settings);
   void shadowCull(World& world, const RenderSettings& settings);
+  void shadowLevels(World& world, const RenderSettings& settings);
   void collectItems(World& world, vec3 eye);
   void emitDraws(World& world, const RenderSettings& settings);
   void emitSkeletonLines(World& world);

@@ -57,13 +57,23 @@ struct SkinnedMesh {
 /// Most levels of detail a mesh has (level 0 = full detail).
 inline constexpr int kMaxLodLevels = 6;
 
+/// A model's simplification error per level while it plays `clip` (null: the rest pose).
+struct ClipLodError {
+  const AnimationClip* clip = nullptr;
+  std::array<float, kMaxLodLevels> error{};  ///< model units, per level, non-decreasing
+};
+
 /// Culling bounds and level of detail of a character, on its Skeleton entity.
 /// spawnCharacter fills the model's figures; SceneRenderer::build writes `level`.
 /// A Skeleton entity without one is never culled and drawn at full detail.
 struct CharacterLod {
   float skin_margin = 0.0f;                        ///< model units: how far the skin reaches past its joints (mesh_lod.hpp)
-  std::array<float, kMaxLodLevels> error{};        ///< model units, per level: the largest simplification error of the model's meshes
+  std::array<float, kMaxLodLevels> error{};        ///< model units, per level: the largest simplification error of the model's meshes, any pose
+  /// Per clip of the model (and the rest pose), the error while it plays; the renderer uses the
+  /// clips the character's AnimationPlayer plays, `error` for a clip not listed. Null: `error` only.
+  std::shared_ptr<const std::vector<ClipLodError>> clip_error;
   std::uint8_t levels = 1;                         ///< levels the model's meshes have (1: full detail only)
+  std::uint8_t colour_levels = kMaxLodLevels;      ///< the levels before the first with UV seams welded: what the colour passes may draw
   std::uint8_t level = 0;                          ///< the level drawn last frame (for hysteresis)
 };
 

@@ -24,7 +24,7 @@ class ShadowPass final : public Pass {
       vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
                         d.skinned ? pipes.get(PipelineKind::shadow_skinned, d.palette_layout)
                                   : pipes.get(PipelineKind::shadow_static));
-      recordDraw(ctx, static_cast<std::uint32_t>(i));
+      recordDraw(ctx, static_cast<std::uint32_t>(i), true);  // the depth-only level
     }
     vkCmdEndRenderPass(ctx.cmd);
   }
