@@ -2,7 +2,7 @@
 // on a grid, the whole grid in view, rendered with LOD on and off. The nearest
 // row must look the same within 2 % mean absolute error (issue 17 §3; the
 // 1000-character figure is BM_Crowd in bench_skinning), coarser levels must
-// really be drawn, and GPU skinning still reads back in the mesh's vertex order.
+// really be drawn (never a welded one by the colour pass), and GPU skinning still reads back in the mesh's vertex order.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -73,9 +73,11 @@ TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
 
   EXPECT_EQ(stats.characters, std::uint32_t(kSide * kSide));
   EXPECT_EQ(stats.culled, 0u) << "the whole grid is in view";
+  // With errors measured over the clip's poses and the colour pass on seam-kept levels only,
+  // most of this grid is drawn at level 1 (docs/performance.md, "Crowds").
   std::uint32_t coarse = 0;
-  for (std::size_t k = 2; k < stats.per_level.size(); ++k) coarse += stats.per_level[k];
-  EXPECT_GT(coarse, std::uint32_t(kSide * kSide / 2)) << "most characters should be drawn at level 2 or coarser";
+  for (std::size_t k = 1; k < stats.per_level.size(); ++k) coarse += stats.per_level[k];
+  EXPECT_GT(coarse, std::uint32_t(kSide * kSide / 2)) << "most characters should be drawn at level 1 or coarser";
   EXPECT_NE(img_on.pixels, img_off.pixels) << "the coarser levels change some pixels";
 
   const mat4 vp = projectionMatrix(camera, float(kWidth) / float(kHeight)) * viewMatrix(camera);
