@@ -3,7 +3,12 @@
 // (docs/rendering.md, "Level of detail"):
 //  - level 0 is the mesh's own triangles; each further level asks
 //    meshopt_simplify for about half the triangles of the one before, from the
-//    full mesh, until a level stops shrinking or kMaxLodLevels is reached;
+//    full mesh (or, when that stops short, from the level before), until a level
+//    stops shrinking or kMaxLodLevels is reached;
+//  - errors: the largest distance of a vertex of the full mesh from the level's
+//    surface, in the bind pose and in LodOptions::pose_sets (the model's clips,
+//    posed): a limb's rings that are collinear only at rest cost what they cost
+//    when it twists (render/lod_error.hpp);
 //  - skin boundaries: each triangle belongs to the dominant joint (the joint
 //    its corners weigh most) most of its corners share, and a vertex on the
 //    boundary between two joints' regions is given one copy per region, at the
@@ -13,12 +18,12 @@
 //    already split vertices in the mesh, are kept the same way. (0.18 has no
 //    per-vertex lock; meshopt_SimplifyLockBorder per region froze the whole
 //    boundary and stopped the sample at a third of its triangles.)
-//  - far levels: on the sample the UV seams stop meshopt at about a sixth of
-//    the triangles. Once a level with seams kept stops shrinking, the chain goes
-//    on with vertices at equal positions welded (meshopt_generateShadowIndexBuffer):
-//    one of them stands for all, so its UV is used on both sides of the seam.
-//    Skin boundaries are still kept. These levels are meant for characters a few
-//    tens of pixels tall (LodOptions::weld_far_levels = false turns them off);
+//  - depth-only levels: on the sample the UV seams stop meshopt at about a fifth
+//    of the triangles. Once the seam-kept chain stops shrinking, it goes on with
+//    vertices at equal positions welded (meshopt_generateShadowIndexBuffer): one
+//    of them stands for all, so its UV is used on both sides of the seam. Skin
+//    boundaries are still kept. Only the shadow pass draws these (first_welded;
+//    LodOptions::weld_far_levels = false turns them off);
 //  - every level is vertex-cache optimised, then one vertex order for all
 //    levels is made vertex-fetch optimal for the coarsest level first (the
 //    vertices it uses come first, then what the next finer level adds, ...).

@@ -31,7 +31,7 @@ struct RenderSettings {
   vec4 ground_color{0.26f, 0.27f, 0.29f, 1.0f};  ///< linear
   bool culling = true;         ///< skip characters outside the camera's frustum (and, for the shadow pass, the light's)
   bool lod = true;             ///< draw each character at the level of detail its size on screen allows
-  float lod_pixel_error = 1.2f;  ///< the simplification error a level may show, in pixels (BM_Crowd: 1.5 breaks its 2 % check)
+  float lod_pixel_error = 1.2f;  ///< the simplification error a level may show, in pixels (shadow pass: shadow-map texels)
   float lod_hysteresis = 0.25f;  ///< relative band around a level's switch size (no flicker at the boundary)
   int viewport_height = 720;     ///< pixels of the image the frame is for (renderOffscreen sets it); LOD sizes in pixels of it
 };
