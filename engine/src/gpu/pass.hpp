@@ -67,6 +67,14 @@ class Pass {
 /// `depth_only` (the shadow pass) draws the draw's DrawItem::shadow_lod instead of its lod.
 void recordDraw(const PassContext& ctx, std::uint32_t index, bool depth_only = false);
 
+/// The pipeline a pass draws `d` with, or VK_NULL_HANDLE to leave the draw out.
+using PickPipeline = VkPipeline (*)(const PassContext& ctx, const DrawItem& d);
+
+/// Records every draw of the frame that `pick` gives a pipeline, in FrameDesc::draws order:
+/// binds the pipeline when it changes, the draw's texture set (set 1), then recordDraw.
+/// Shared by the scene, blend and shadow passes (`depth_only`: the shadow pass, see recordDraw).
+void recordMeshDraws(const PassContext& ctx, PickPipeline pick, bool depth_only = false);
+
 /// An ordered list of passes, recorded front to back.
 using PassList = std::span<const std::unique_ptr<Pass>>;
 
