@@ -64,15 +64,16 @@ class Pass {
 /// Records draw `index` of the frame with the bound pipeline: its index as the push
 /// constant (the shaders read the rest from the draw table), its mesh's vertex and
 /// index buffers, and one instanced indexed draw. Shared by every pass that draws meshes.
-void recordDraw(const PassContext& ctx, std::uint32_t index);
+/// `depth_only` (the shadow pass) draws the draw's DrawItem::shadow_lod instead of its lod.
+void recordDraw(const PassContext& ctx, std::uint32_t index, bool depth_only = false);
 
 /// The pipeline a pass draws `d` with, or VK_NULL_HANDLE to leave the draw out.
 using PickPipeline = VkPipeline (*)(const PassContext& ctx, const DrawItem& d);
 
 /// Records every draw of the frame that `pick` gives a pipeline, in FrameDesc::draws order:
 /// binds the pipeline when it changes, the draw's texture set (set 1), then recordDraw.
-/// Shared by the scene, blend and shadow passes.
-void recordMeshDraws(const PassContext& ctx, PickPipeline pick);
+/// Shared by the scene, blend and shadow passes (`depth_only`: the shadow pass, see recordDraw).
+void recordMeshDraws(const PassContext& ctx, PickPipeline pick, bool depth_only = false);
 
 /// An ordered list of passes, recorded front to back.
 using PassList = std::span<const std::unique_ptr<Pass>>;

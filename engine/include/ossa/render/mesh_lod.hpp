@@ -3,7 +3,12 @@
 // (docs/rendering.md, "Level of detail"):
 //  - level 0 is the mesh's own triangles; each further level asks
 //    meshopt_simplify for about half the triangles of the one before, from the
-//    full mesh, until a level stops shrinking or kMaxLodLevels is reached;
+//    full mesh (or, when that stops short, from the level before), until a level
+//    stops shrinking or kMaxLodLevels is reached;
+//  - errors: the largest distance of a vertex of the full mesh from the level's
+//    surface, in the bind pose and in LodOptions::pose_sets (the model's clips,
+//    posed): a limb's rings that are collinear only at rest cost what they cost
+//    when it twists (render/lod_error.hpp);
 //  - skin boundaries: each triangle belongs to the dominant joint (the joint
 //    its corners weigh most) most of its corners share, and a vertex on the
 //    boundary between two joints' regions is given one copy per region, at the
@@ -13,12 +18,12 @@
 //    already split vertices in the mesh, are kept the same way. (0.18 has no
 //    per-vertex lock; meshopt_SimplifyLockBorder per region froze the whole
 //    boundary and stopped the sample at a third of its triangles.)
-//  - far levels: on the sample the UV seams stop meshopt at about a sixth of
-//    the triangles. Once a level with seams kept stops shrinking, the chain goes
-//    on with vertices at equal positions welded (meshopt_generateShadowIndexBuffer):
-//    one of them stands for all, so its UV is used on both sides of the seam.
-//    Skin boundaries are still kept. These levels are meant for characters a few
-//    tens of pixels tall (LodOptions::weld_far_levels = false turns them off);
+//  - depth-only levels: on the sample the UV seams stop meshopt at about a fifth
+//    of the triangles. Once the seam-kept chain stops shrinking, it goes on with
+//    vertices at equal positions welded (meshopt_generateShadowIndexBuffer): one
+//    of them stands for all, so its UV is used on both sides of the seam. Skin
+//    boundaries are still kept. Only the shadow pass draws these (first_welded;
+//    LodOptions::weld_far_levels = false turns them off);
 //  - every level is vertex-cache optimised, then one vertex order for all
 //    levels is made vertex-fetch optimal for the coarsest level first (the
 //    vertices it uses come first, then what the next finer level adds, ...).
@@ -40,15 +45,26 @@ struct LodOptions {
   int max_levels = kMaxLodLevels;  ///< 1..kMaxLodLevels; 1: the full mesh only
   float ratio = 0.5f;              ///< triangles of level k+1 / level k asked of the simplifier
   float min_shrink = 0.85f;        ///< a level keeping more than this share of the previous one's triangles ends the chain
-  bool weld_far_levels = true;     ///< once the seams stop the chain, go on with vertices at equal positions welded
+  bool weld_far_levels = true;     ///< once the seams stop the chain, go on with vertices at equal positions welded (depth-only levels)
+  /// Posed copies of the mesh's positions (model space: after the bind-shape matrix, MeshData
+  /// numbering) in sets, e.g. one set per clip of its model, each clip sampled a few times:
+  /// each level's error is also taken over them (the largest distance of a vertex from the
+  /// level's posed surface), over all and per set (MeshLod::set_error).
+  std::vector<std::vector<std::vector<vec3>>> pose_sets;
 };
 
 /// A mesh's levels for the GPU and what each level costs in accuracy.
 struct MeshLod {
   gpu::MeshLevels gpu;                        ///< index ranges per level and the GPU vertex order
-  std::array<float, kMaxLodLevels> error{};   ///< per level, model units: meshopt's error bound (level 0: 0), non-decreasing
+  /// Per level, model units (level 0: 0), non-decreasing: the larger of meshopt's bound and the
+  /// largest distance of a vertex from the level's surface, in the bind pose and in every pose of LodOptions::pose_sets.
+  std::array<float, kMaxLodLevels> error{};
+  /// Per set of LodOptions::pose_sets, the same error over the bind pose and that set's poses only.
+  std::vector<std::array<float, kMaxLodLevels>> set_error;
+  /// The same error over the bind pose only.
+  std::array<float, kMaxLodLevels> bind_error{};
   int levels = 1;
-  int first_welded = kMaxLodLevels;           ///< the first level made with UV seams welded (kMaxLodLevels: none)
+  int first_welded = kMaxLodLevels;           ///< the first level made with UV seams welded (kMaxLodLevels: none); depth only
   /// How far the skin reaches from the joints that move it, model units (bind pose): the
   /// largest distance of a vertex from any joint it has weight on. A posed vertex is a blend
   /// of rigid motions of itself about those joints, so it lies within this distance of the
