@@ -19,7 +19,7 @@ class ShadowPass final : public Pass {
     begin(ctx);
     vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.cache->layout(), 0, 1, &ctx.slot->set0, 0,
                             nullptr);
-    recordMeshDraws(ctx, pick);
+    recordMeshDraws(ctx, pick, true);  // each draw's depth-only level (DrawItem::shadow_lod)
     vkCmdEndRenderPass(ctx.cmd);
   }
 
