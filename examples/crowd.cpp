@@ -51,6 +51,9 @@ int main(int argc, char** argv) {
     return std::fprintf(stderr, "%s\n", st.error().str().c_str()), 1;
   if (auto st = ossa::writePng(argv[2], image.width, image.height, image.pixels); !st)
     return std::fprintf(stderr, "%s\n", st.error().str().c_str()), 1;
-  std::printf("%zu draws, %zu palette matrices -> %s\n", renderer.drawCount(), renderer.paletteCount(), argv[2]);
+  int levels = 0;  // levels of detail in use: characters at one level share one instanced draw
+  for (std::uint32_t n : renderer.crowdStats().per_level) levels += n > 0;
+  std::printf("%zu draws for %d levels of detail, %zu palette matrices -> %s\n", renderer.drawCount(), levels,
+              renderer.paletteCount(), argv[2]);
   return 0;
 }

@@ -172,10 +172,10 @@ void SceneRenderer::shadowLevels(World& world, const RenderSettings& settings) {
     if (!settings.lod || !(c.visibility & gpu::kVisibleShadow)) continue;
     const Transform* t = world.try_get<Transform>(e);
     const float per_unit = (t ? maxScale(t->world) : 1.0f) * texels;  // texels per model unit
+    // The light's box has the same texel density everywhere, so the bound over all clips gives
+    // every character of one model at one scale the same level: they stay one instanced draw.
     std::array<float, kMaxLodLevels> px{};
-    std::array<float, kMaxLodLevels> scratch;
-    const std::array<float, kMaxLodLevels>& error = playingError(world, e, lod, scratch);
-    for (int k = 0; k < lod.levels; ++k) px[std::size_t(k)] = error[std::size_t(k)] * per_unit;
+    for (int k = 0; k < lod.levels; ++k) px[std::size_t(k)] = lod.error[std::size_t(k)] * per_unit;
     c.shadow_lod = static_cast<std::uint8_t>(
         chooseLodLevel(std::span<const float>(px.data(), lod.levels), -1, settings.lod_pixel_error, 0.0f));
     ++stats_.shadow_per_level[c.shadow_lod];

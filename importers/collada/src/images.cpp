@@ -6,32 +6,13 @@
 #include <cctype>
 #include <system_error>
 
+#include "ossa/assets/file_uri.hpp"
 #include "ossa/assets/image_io.hpp"
 
 namespace ossa::collada {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string percentDecode(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  auto hex = [](char c) -> int {
-    if (c >= '0' && c <= '9') return c - '0';
-    if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-    if (c >= 'A' && c <= 'F') return c - 'A' + 10;
-    return -1;
-  };
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
-      out += static_cast<char>(hex(s[i + 1]) * 16 + hex(s[i + 2]));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
 
 bool iequals(std::string_view a, std::string_view b) {
   return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](char x, char y) {
@@ -67,18 +48,6 @@ struct Resolved {
   bool refused = false;
   std::string why;
 };
-
-/// True when `path`'s real location (symbolic links resolved) is inside `dir`'s
-/// real location. A hard link is a name inside the folder, so it is inside.
-bool realPathInside(const fs::path& dir, const fs::path& path) {
-  std::error_code ec;
-  const fs::path root = fs::weakly_canonical(dir, ec);
-  if (ec) return false;
-  const fs::path real = fs::weakly_canonical(path, ec);
-  if (ec) return false;
-  const fs::path rel = real.lexically_relative(root);
-  return !rel.empty() && *rel.begin() != ".." && !rel.is_absolute();
-}
 
 /// Refuses `r.path` when a symbolic link on it leads out of the model's folder.
 void refuseSymlinkEscape(const fs::path& dir, Resolved& r) {

@@ -10,6 +10,7 @@
 #include <system_error>
 
 #include "gltf_internal.hpp"
+#include "ossa/assets/file_uri.hpp"
 
 namespace ossa::gltf {
 namespace {
@@ -191,38 +192,6 @@ bool splitDataUri(std::string_view uri, std::string& mime, std::string_view& pay
   payload = comma == std::string_view::npos ? std::string_view() : uri.substr(comma + 1);
   return true;
 }
-
-namespace {
-
-std::string percentDecode(std::string_view s) {
-  std::string out;
-  auto hex = [](char c) -> int {
-    if (c >= '0' && c <= '9') return c - '0';
-    c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-    return c >= 'a' && c <= 'f' ? c - 'a' + 10 : -1;
-  };
-  for (std::size_t i = 0; i < s.size(); ++i) {
-    if (s[i] == '%' && i + 2 < s.size() && hex(s[i + 1]) >= 0 && hex(s[i + 2]) >= 0) {
-      out += static_cast<char>(hex(s[i + 1]) * 16 + hex(s[i + 2]));
-      i += 2;
-    } else {
-      out += s[i];
-    }
-  }
-  return out;
-}
-
-bool realPathInside(const fs::path& dir, const fs::path& path) {
-  std::error_code ec;
-  const fs::path root = fs::weakly_canonical(dir, ec);
-  if (ec) return false;
-  const fs::path real = fs::weakly_canonical(path, ec);
-  if (ec) return false;
-  const fs::path rel = real.lexically_relative(root);
-  return !rel.empty() && *rel.begin() != ".." && !rel.is_absolute();
-}
-
-}  // namespace
 
 ResolvedUri resolveUri(const Doc& doc, const std::string& uri) {
   ResolvedUri r;
