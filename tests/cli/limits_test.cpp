@@ -124,8 +124,9 @@ TEST(Limits, ThumbnailOverALimitWritesNothing) {
 TEST(Limits, RenderTimeoutStopsWithCompleteFramesOnly) {
   const fs::path dir = freshDir("timeout");
   const fs::path out = dir / "frames";
-  auto r = run({kExe, "render", kSample, "--out", out.string(), "--size", "32x32", "--frames", "1000000", "--timeout", "6"});
-  expectOneErrorLine(r, "render_seconds = 6 s (--timeout)");
+  auto r = run({kExe, "render", kSample, "--out", out.string(), "--size", "32x32", "--frames", "1000000", "--timeout", "30"});
+  // 30 s: under ASan the sample's load (LOD errors over every clip's poses) alone took over 6 s.
+  expectOneErrorLine(r, "render_seconds = 30 s (--timeout)");
   int frames = 0;
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_EQ(e.path().extension(), ".png") << "a temporary file was left: " << e.path();
