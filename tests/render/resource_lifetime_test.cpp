@@ -47,7 +47,12 @@ TEST(ResourceLifetime, TwoHundredLoadReleaseCyclesReturnMemoryToItsLevel) {
   const std::uint64_t rss_first = residentBytes();
   EXPECT_EQ(first.meshes, empty.meshes) << "the model's meshes were released";
   EXPECT_EQ(first.textures, empty.textures) << "the model's textures were released";
-  for (int i = 1; i < 200; ++i) {
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr int kCycles = 40;  // the plain build runs 200; under ASan each load's LOD pose errors take seconds
+#else
+  constexpr int kCycles = 200;
+#endif
+  for (int i = 1; i < kCycles; ++i) {
     loadDrawRelease(*gpu);
     if (HasFatalFailure()) return;
   }
