@@ -32,6 +32,8 @@ ossa_test_suite(collada Ossa::collada)
 target_include_directories(test_collada PRIVATE ${PROJECT_SOURCE_DIR}/importers/collada/src)
 ossa_test_suite(gltf Ossa::gltf nlohmann_json::nlohmann_json)
 ossa_test_suite(render Ossa::collada)
+# lod_error_test.cpp tests the render module's internal surface distance (render/lod_error.hpp).
+target_include_directories(test_render PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 if(OSSA_BUILD_APP)
   ossa_test_suite(cli Ossa::collada Ossa::gltf PNG::PNG)
   if(TARGET test_cli)

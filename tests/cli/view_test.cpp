@@ -381,11 +381,18 @@ TEST(ViewWindow, WatchReloadsKeepsTheViewAndSurvivesABrokenRewrite) {
   const std::string src = std::string(OSSA_SOURCE_DIR) + "/assets/";
   fs::copy_file(src + "character.dae", shown);
   fs::copy_file(src + "character.png", dir / "character.png");
-  std::ofstream(dir / "script.txt") << "0.2 key SPACE\n"
-                                       "1.0 screenshot\n"
-                                       "2.5 screenshot\n"
-                                       "4.0 screenshot\n"
-                                       "4.3 drop " << src << "character_polylist.dae\n";
+  // Under ASan a re-import takes seconds: the script's times stretch so that each event
+  // still comes after the one it waits for.
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr double kStretch = 4.0;
+#else
+  constexpr double kStretch = 1.0;
+#endif
+  std::ofstream(dir / "script.txt") << 0.2 * kStretch << " key SPACE\n"
+                                    << 1.0 * kStretch << " screenshot\n"
+                                    << 2.5 * kStretch << " screenshot\n"
+                                    << 4.0 * kStretch << " screenshot\n"
+                                    << 4.3 * kStretch << " drop " << src << "character_polylist.dae\n";
   const std::string text = slurp(shown);
   std::thread writer([&] {
     if (!waitFor(shots / "ossa_screenshot_0000.png")) return;
@@ -394,7 +401,7 @@ TEST(ViewWindow, WatchReloadsKeepsTheViewAndSurvivesABrokenRewrite) {
     replaceFile(shown, text.substr(0, text.size() / 2));  // broken
   });
   RunResult r = runOssa("view " + quote(shown.string()) + " --watch --size 640x480 --script " +
-                            quote((dir / "script.txt").string()) + " --exit-after 5.5 --screenshot-dir " + quote(shots.string()),
+                            quote((dir / "script.txt").string()) + " --exit-after " + std::to_string(5.5 * kStretch) + " --screenshot-dir " + quote(shots.string()),
                         dir, Screen::x);
   writer.join();
   ASSERT_EQ(r.status, 0) << "stderr:\n" << r.err << "stdout:\n" << r.out;

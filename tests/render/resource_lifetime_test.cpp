@@ -48,7 +48,7 @@ TEST(ResourceLifetime, TwoHundredLoadReleaseCyclesReturnMemoryToItsLevel) {
   EXPECT_EQ(first.meshes, empty.meshes) << "the model's meshes were released";
   EXPECT_EQ(first.textures, empty.textures) << "the model's textures were released";
 #if defined(__SANITIZE_ADDRESS__)
-  constexpr int kCycles = 40;  // the plain build runs 200; under ASan each load's LOD pose errors take seconds
+  constexpr int kCycles = 40;  // the plain build runs 200; ASan makes each load several times slower
 #else
   constexpr int kCycles = 200;
 #endif
@@ -59,11 +59,11 @@ TEST(ResourceLifetime, TwoHundredLoadReleaseCyclesReturnMemoryToItsLevel) {
   gpu->waitIdle();
   const gpu::GpuCounters last = gpu->counters();
   const std::uint64_t rss_last = residentBytes();
-  std::printf("[ lifetime ] device memory in use: empty %llu, after 1 cycle %llu, after 200 %llu bytes; "
-              "resident: after 1 cycle %.1f MiB, after 200 %.1f MiB\n",
+  std::printf("[ lifetime ] device memory in use: empty %llu, after 1 cycle %llu, after %d %llu bytes; "
+              "resident: after 1 cycle %.1f MiB, after %d %.1f MiB\n",
               static_cast<unsigned long long>(empty.device_memory_bytes),
-              static_cast<unsigned long long>(first.device_memory_bytes),
-              static_cast<unsigned long long>(last.device_memory_bytes), double(rss_first) / 1048576.0,
+              static_cast<unsigned long long>(first.device_memory_bytes), kCycles,
+              static_cast<unsigned long long>(last.device_memory_bytes), double(rss_first) / 1048576.0, kCycles,
               double(rss_last) / 1048576.0);
   EXPECT_EQ(last.device_memory_bytes, first.device_memory_bytes);
   EXPECT_EQ(last.meshes, empty.meshes);

@@ -3,7 +3,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <optional>
 
 namespace ossa::lod {
 namespace {
@@ -41,7 +43,7 @@ vec3 closestBary(vec3 p, vec3 a, vec3 b, vec3 c) {
   return {1 - v - w, v, w};
 }
 
-/// A uniform grid of the triangles' boxes, about one triangle per cell.
+/// A uniform grid of some of a level's triangles (by their boxes), about one triangle per cell.
 struct TriangleGrid {
   vec3 lo{0.0f};
   float cell = 1.0f;
@@ -52,43 +54,71 @@ struct TriangleGrid {
   glm::ivec3 cellOf(vec3 p) const {
     return glm::clamp(glm::ivec3(glm::floor((p - lo) / cell)), glm::ivec3(0), dims - 1);
   }
-  std::size_t id(glm::ivec3 c) const { return (std::size_t(c.z) * std::size_t(dims.y) + std::size_t(c.y)) * std::size_t(dims.x) + std::size_t(c.x); }
+  std::size_t id(glm::ivec3 c) const {
+    return (std::size_t(c.z) * std::size_t(dims.y) + std::size_t(c.y)) * std::size_t(dims.x) + std::size_t(c.x);
+  }
 
-  TriangleGrid(std::span<const vec3> pos, std::span<const std::uint32_t> level) {
+  /// `firsts`: the first indices into `level` of the triangles to hold.
+  TriangleGrid(std::span<const vec3> pos, std::span<const std::uint32_t> level, std::span<const std::uint32_t> firsts) {
     vec3 hi(-std::numeric_limits<float>::max());
     lo = vec3(std::numeric_limits<float>::max());
-    for (const vec3& p : pos) lo = glm::min(lo, p), hi = glm::max(hi, p);  // every vertex inside
+    for (std::uint32_t t : firsts)
+      for (int k = 0; k < 3; ++k) lo = glm::min(lo, pos[level[t + k]]), hi = glm::max(hi, pos[level[t + k]]);
     const vec3 size = glm::max(hi - lo, vec3(1e-6f));
-    const float n = std::max(1.0f, float(level.size() / 3));
+    const float n = std::max(1.0f, float(firsts.size()));
     cell = std::max({std::cbrt(size.x * size.y * size.z / n), 1e-3f * std::max({size.x, size.y, size.z})});
     dims = glm::clamp(glm::ivec3(glm::ceil(size / cell)), glm::ivec3(1), glm::ivec3(256));
-    std::vector<std::vector<std::uint32_t>> cells(std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z));
-    for (std::uint32_t t = 0; t + 2 < level.size(); t += 3) {
+    std::vector<std::uint32_t> count(std::size_t(dims.x) * std::size_t(dims.y) * std::size_t(dims.z) + 1, 0);
+    forEachCell(pos, level, firsts, [&](std::size_t c, std::uint32_t) { ++count[c + 1]; });
+    for (std::size_t c = 1; c < count.size(); ++c) count[c] += count[c - 1];
+    start = count;
+    tris.resize(count.back());
+    forEachCell(pos, level, firsts, [&](std::size_t c, std::uint32_t t) { tris[count[c]++] = t; });
+  }
+
+  /// Calls f(cell, t) for each cell that triangle t's box overlaps.
+  void forEachCell(std::span<const vec3> pos, std::span<const std::uint32_t> level, std::span<const std::uint32_t> firsts,
+                   const auto& f) const {
+    for (std::uint32_t t : firsts) {
       const vec3 a = pos[level[t]], b = pos[level[t + 1]], c = pos[level[t + 2]];
       const glm::ivec3 c0 = cellOf(glm::min(a, glm::min(b, c))), c1 = cellOf(glm::max(a, glm::max(b, c)));
       for (int z = c0.z; z <= c1.z; ++z)
         for (int y = c0.y; y <= c1.y; ++y)
-          for (int x = c0.x; x <= c1.x; ++x) cells[id({x, y, z})].push_back(t);
+          for (int x = c0.x; x <= c1.x; ++x) f(id({x, y, z}), t);
     }
-    start.push_back(0);
-    for (const auto& c : cells) {
-      tris.insert(tris.end(), c.begin(), c.end());
-      start.push_back(static_cast<std::uint32_t>(tris.size()));
+  }
+
+  /// A lower bound on the distance from `p` to any cell outside the box of cells within
+  /// `r` of `home` (max when that box covers the grid).
+  float beyond(vec3 p, glm::ivec3 home, int r) const {
+    float d = std::numeric_limits<float>::max();
+    for (int k = 0; k < 3; ++k) {
+      if (home[k] - r > 0) d = std::min(d, p[k] - (lo[k] + float(home[k] - r) * cell));
+      if (home[k] + r < dims[k] - 1) d = std::min(d, lo[k] + float(home[k] + r + 1) * cell - p[k]);
     }
+    return d;
   }
 };
 
-}  // namespace
+/// The squared distance from `p` to triangle `t` (a first index into `level`).
+float distance2(std::span<const vec3> pos, std::span<const std::uint32_t> level, std::uint32_t t, vec3 p) {
+  const vec3 a = pos[level[t]], b = pos[level[t + 1]], c = pos[level[t + 2]];
+  const vec3 w = closestBary(p, a, b, c);
+  const vec3 d = p - (w.x * a + w.y * b + w.z * c);
+  return glm::dot(d, d);
+}
 
-namespace {
+/// The nearest triangle found so far: squared distance and first index.
+struct Nearest {
+  float d2 = std::numeric_limits<float>::max();
+  std::uint32_t tri = ~0u;
+};
 
-/// The distance from `p` to the nearest of the triangles `accept` lets through (max when none is).
-float nearestIn(const TriangleGrid& grid, std::span<const vec3> pos, std::span<const std::uint32_t> level, vec3 p,
-                const auto& accept) {
+/// Lowers `best` to the nearest triangle of `grid` to `p`, where one is nearer.
+void nearestIn(const TriangleGrid& grid, std::span<const vec3> pos, std::span<const std::uint32_t> level, vec3 p, Nearest& best) {
   const glm::ivec3 home = grid.cellOf(p);
   const int max_shell = std::max({grid.dims.x, grid.dims.y, grid.dims.z});
-  float best = std::numeric_limits<float>::max();
-  for (int r = 0; r <= max_shell; ++r) {  // shells of cells around the vertex's cell
+  for (int r = 0; r <= max_shell; ++r) {  // shells of cells around the vertex's (clamped) cell
     for (int z = std::max(home.z - r, 0); z <= std::min(home.z + r, grid.dims.z - 1); ++z)
       for (int y = std::max(home.y - r, 0); y <= std::min(home.y + r, grid.dims.y - 1); ++y)
         for (int x = std::max(home.x - r, 0); x <= std::min(home.x + r, grid.dims.x - 1); ++x) {
@@ -96,39 +126,79 @@ float nearestIn(const TriangleGrid& grid, std::span<const vec3> pos, std::span<c
           const std::size_t cell = grid.id({x, y, z});
           for (std::uint32_t k = grid.start[cell]; k < grid.start[cell + 1]; ++k) {
             const std::uint32_t t = grid.tris[k];
-            if (!accept(t)) continue;
             const vec3 a = pos[level[t]], b = pos[level[t + 1]], c = pos[level[t + 2]];
-            const vec3 w = closestBary(p, a, b, c);
-            const float d = glm::length(p - (w.x * a + w.y * b + w.z * c));
-            best = std::min(best, d);
+            const vec3 out = glm::max(glm::max(glm::min(a, glm::min(b, c)) - p, p - glm::max(a, glm::max(b, c))), vec3(0.0f));
+            if (glm::dot(out, out) >= best.d2) continue;  // its box is already farther
+            const float d2 = distance2(pos, level, t, p);
+            if (d2 < best.d2) best = {d2, t};
           }
         }
-    if (best <= float(r) * grid.cell) break;  // every point within r cells of the vertex's has been seen
+    const float bound = std::max(grid.beyond(p, home, r), 0.0f);
+    if (best.d2 <= bound * bound) break;  // no unseen triangle can be nearer
   }
-  return best;
 }
 
 }  // namespace
 
-float surfaceDistance(std::span<const vec3> pos, std::span<const std::uint32_t> level, const VertexRegions& regions,
-                      std::span<const std::uint32_t> tri_region, std::span<const std::uint32_t> vertices) {
-  const TriangleGrid grid(pos, level);
-  std::vector<bool> left;  // regions with a triangle in the level
-  for (std::uint32_t r : tri_region) {
-    if (r >= left.size()) left.resize(r + 1, false);
-    left[r] = true;
+LevelDistance::LevelDistance(std::span<const std::uint32_t> level, const VertexRegions& regions,
+                             std::span<const std::uint32_t> tri_region, std::span<const std::uint32_t> vertices)
+    : level_(level), regions_(&regions) {
+  for (std::uint32_t t = 0; t < tri_region.size(); ++t) {
+    if (tri_region[t] >= by_region_.size()) by_region_.resize(tri_region[t] + 1);
+    by_region_[tri_region[t]].push_back(3 * t);
+    all_.push_back(3 * t);
   }
-  float worst = 0.0f;
-  for (const std::uint32_t v : vertices) {
-    const std::span<const std::uint32_t> mine(regions.regions.data() + regions.first[v],
-                                              regions.regions.data() + regions.first[v + 1]);
-    const bool any_left = std::any_of(mine.begin(), mine.end(), [&](std::uint32_t r) { return r < left.size() && left[r]; });
-    auto accept = [&](std::uint32_t t) {
-      return !any_left || std::find(mine.begin(), mine.end(), tri_region[t / 3]) != mine.end();
-    };
-    worst = std::max(worst, nearestIn(grid, pos, level, pos[v], accept));
+  // A corner of a level triangle of one of its own regions is on the surface: distance 0.
+  std::vector<bool> on_surface(regions.first.size(), false);
+  for (std::uint32_t t = 0; t < tri_region.size(); ++t)
+    for (std::uint32_t c = 0; c < 3; ++c) {
+      const std::uint32_t v = level[3 * t + c];
+      const auto mine = regionsOf(v);
+      if (std::find(mine.begin(), mine.end(), tri_region[t]) != mine.end()) on_surface[v] = true;
+    }
+  for (std::uint32_t v : vertices)
+    if (!on_surface[v]) todo_.push_back(v);
+  hint_.assign(todo_.size(), ~0u);
+}
+
+std::span<const std::uint32_t> LevelDistance::regionsOf(std::uint32_t v) const {
+  return std::span(regions_->regions).subspan(regions_->first[v], regions_->first[v + 1] - regions_->first[v]);
+}
+
+float LevelDistance::operator()(std::span<const vec3> pos) {
+  // Only the largest distance is wanted: the distance to a vertex's nearest triangle in the
+  // last pose bounds its distance in this one from above, so vertices are searched from the
+  // largest bound down, and once a bound is no more than the worst distance found, no vertex
+  // left can raise it.
+  std::vector<std::pair<float, std::uint32_t>> bound(todo_.size());  // (squared bound, index into todo_)
+  for (std::size_t i = 0; i < todo_.size(); ++i)
+    bound[i] = {hint_[i] == ~0u ? std::numeric_limits<float>::max() : distance2(pos, level_, hint_[i], pos[todo_[i]]),
+                static_cast<std::uint32_t>(i)};
+  std::sort(bound.begin(), bound.end(), std::greater<>());
+  // One grid per region with triangles in the level, and one of all (for a vertex none of
+  // whose regions is left), made on first use.
+  std::vector<std::optional<TriangleGrid>> grids(by_region_.size());
+  std::optional<TriangleGrid> any_grid;
+  float worst2 = 0.0f;
+  for (const auto& [ub, i] : bound) {
+    if (ub <= worst2) break;
+    const std::uint32_t v = todo_[i];
+    Nearest best{ub, hint_[i]};
+    bool found = false;
+    for (const std::uint32_t r : regionsOf(v)) {
+      if (r >= by_region_.size() || by_region_[r].empty()) continue;
+      if (!grids[r]) grids[r].emplace(pos, level_, by_region_[r]);
+      nearestIn(*grids[r], pos, level_, pos[v], best);
+      found = true;
+    }
+    if (!found) {
+      if (!any_grid) any_grid.emplace(pos, level_, all_);
+      nearestIn(*any_grid, pos, level_, pos[v], best);
+    }
+    hint_[i] = best.tri;
+    worst2 = std::max(worst2, best.d2);
   }
-  return worst;
+  return std::sqrt(worst2);
 }
 
 }  // namespace ossa::lod

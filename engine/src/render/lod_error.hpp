@@ -18,10 +18,30 @@ struct VertexRegions {
   std::vector<std::uint32_t> first, regions;
 };
 
-/// The largest distance of a vertex listed in `vertices` from the surface of `level` (a
-/// triangle list over `positions`, not empty; `tri_region` per triangle): its nearest point
-/// among the triangles of its regions, or of any region where none of its regions is left.
-float surfaceDistance(std::span<const vec3> positions, std::span<const std::uint32_t> level, const VertexRegions& regions,
-                      std::span<const std::uint32_t> tri_region, std::span<const std::uint32_t> vertices);
+/// The distance of the listed vertices of a mesh from the surface of one level (a triangle
+/// list, `tri_region` per triangle), pose after pose: a vertex's nearest point is sought among
+/// the triangles of its own regions, or of any region where none of its regions is left. What
+/// does not depend on the pose is made once, and each vertex's nearest triangle in one pose
+/// seeds its search in the next (the answer is exact either way; the seed only prunes).
+/// `level` and `regions` must outlive it.
+class LevelDistance {
+ public:
+  LevelDistance(std::span<const std::uint32_t> level, const VertexRegions& regions, std::span<const std::uint32_t> tri_region,
+                std::span<const std::uint32_t> vertices);
+
+  /// The largest distance of a listed vertex from the level's surface, with the mesh's
+  /// vertices at `positions`.
+  float operator()(std::span<const vec3> positions);
+
+ private:
+  std::span<const std::uint32_t> regionsOf(std::uint32_t v) const;
+
+  std::span<const std::uint32_t> level_;
+  const VertexRegions* regions_;
+  std::vector<std::vector<std::uint32_t>> by_region_;  ///< first indices of the level's triangles, per region
+  std::vector<std::uint32_t> all_;                     ///< first indices of all of them
+  std::vector<std::uint32_t> todo_;                    ///< listed vertices not on the level (corners of their own regions' triangles are)
+  std::vector<std::uint32_t> hint_;                    ///< per todo_ vertex, its nearest triangle in the last pose (~0u: none)
+};
 
 }  // namespace ossa::lod

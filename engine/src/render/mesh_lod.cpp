@@ -170,10 +170,11 @@ std::vector<float> measuredError(const MeshData& mesh, const std::vector<vec3>& 
   std::vector<std::uint32_t> tri_region(level.size() / 3);
   for (std::size_t t = 0; t < tri_region.size(); ++t) tri_region[t] = regionOf(dom, &level[3 * t]);
   const lod::VertexRegions regions = vertexRegions(mesh, dom);
-  e[0] = lod::surfaceDistance(model, level, regions, tri_region, used);
+  lod::LevelDistance distance(level, regions, tri_region, used);
+  e[0] = distance(model);
   for (std::size_t s = 0; s < sets.size(); ++s)
     for (const auto& p : sets[s])
-      if (p.size() == model.size()) e[s + 1] = std::max(e[s + 1], lod::surfaceDistance(p, level, regions, tri_region, used));
+      if (p.size() == model.size()) e[s + 1] = std::max(e[s + 1], distance(p));
   return e;
 }
 
