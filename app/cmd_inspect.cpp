@@ -10,7 +10,7 @@ namespace ossa::app {
 
 namespace {
 
-nlohmann::json materialJson(const MaterialData& m) {
+nlohmann::json materialJson(const ModelAsset& a, const MaterialData& m) {
   using nlohmann::json;
   json mj;
   mj["name"] = m.name;
@@ -23,6 +23,9 @@ nlohmann::json materialJson(const MaterialData& m) {
   mj["opacity"] = m.opacity;
   mj["alpha_mode"] = alphaModeName(m.alpha_mode);
   mj["alpha_cutoff"] = m.alpha_cutoff;
+  mj["double_sided"] = m.double_sided;
+  const bool emits = m.emission_image >= 0 && std::size_t(m.emission_image) < a.images.size();
+  mj["emission_texture"] = emits ? json(a.images[std::size_t(m.emission_image)].name) : json(nullptr);
   return mj;
 }
 
@@ -74,7 +77,7 @@ nlohmann::json toJson(const ModelAsset& a) {
                           {"weight_tracks", std::move(wt)}});
   }
   j["materials"] = json::array();
-  for (const MaterialData& m : a.materials) j["materials"].push_back(materialJson(m));
+  for (const MaterialData& m : a.materials) j["materials"].push_back(materialJson(a, m));
   j["images"] = json::array();
   for (const ImageData& im : a.images)
     j["images"].push_back({{"name", im.name}, {"uri", im.uri}, {"found", im.found}, {"width", im.width},
@@ -96,6 +99,8 @@ void printMaterial(const MaterialData& m) {
   std::printf("emission (%.2f %.2f %.2f)  opacity %.2f  %s", double(m.emission.r), double(m.emission.g),
               double(m.emission.b), double(m.opacity), alphaModeName(m.alpha_mode));
   if (m.alpha_mode == AlphaMode::mask) std::printf(" (cutoff %.2f)", double(m.alpha_cutoff));
+  if (m.double_sided) std::printf("  double-sided");
+  if (m.emission_image >= 0) std::printf("  emission texture");
   std::printf("\n");
 }
 

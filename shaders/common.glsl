@@ -21,7 +21,8 @@ struct DrawData {
   vec4 emission_cutoff;    // rgb: linear emission, w: alpha cutoff (mask)
   uint alpha_mode;         // 0 opaque, 1 mask (cutout), 2 blend
   uint unlit;              // 1: constant model
-  uint pad0, pad1;
+  uint emission_textured; // 1: emission x the emission texture (set 3)
+  uint pad0;
 };
 layout(std430, set = 0, binding = 3) readonly buffer DrawTable { DrawData draws[]; } draw_table;
 

@@ -3,6 +3,7 @@
 // The draw's material, lit by one directional light plus ambient, in linear space
 // (sRGB textures are decoded by the sampler; the sRGB target encodes the output):
 //   albedo = base_color x texture x vertex colour
+//   emission = emission colour x emission texture (when the draw has one)
 //   c = emission + albedo x (ambient + (1 - ambient) x max(n.l, 0) x shadow)
 //              + specular x max(n.h, 0)^shininess x shadow      (Blinn-Phong, h = normalize(l + v))
 // constant (unlit): c = emission + albedo. Alpha: mask discards albedo.a < cutoff;
@@ -11,6 +12,7 @@
 #include "common.glsl"
 #include "shadow.glsl"
 layout(set = 1, binding = 0) uniform sampler2D albedo_tex;
+layout(set = 3, binding = 0) uniform sampler2D emission_tex;
 
 layout(location = 0) in vec3 in_normal;
 layout(location = 1) in vec2 in_uv;
@@ -41,5 +43,7 @@ void main() {
   if (d.textured != 0u) albedo *= texture(albedo_tex, in_uv);
   if (d.alpha_mode == 1u && albedo.a < d.emission_cutoff.w) discard;
   vec3 c = d.unlit != 0u ? albedo.rgb : lit(d, albedo.rgb, n);
-  out_color = vec4(c + d.emission_cutoff.rgb, d.alpha_mode == 2u ? albedo.a : 1.0);
+  vec3 emission = d.emission_cutoff.rgb;
+  if (d.emission_textured != 0u) emission *= texture(emission_tex, in_uv).rgb;
+  out_color = vec4(c + emission, d.alpha_mode == 2u ? albedo.a : 1.0);
 }

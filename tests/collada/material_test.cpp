@@ -334,6 +334,38 @@ TEST(ColladaShading, ConstantEmissionTextureIsTheTexture) {
   EXPECT_EQ(r->materials[0].texture, "tex.png");
 }
 
+TEST(ColladaShading, LitEmissionTextureIsTheEmissionImage) {
+  auto path = writeFixture(effectDoc("<phong><emission>" + kTexture + "</emission><diffuse><color>0.2 0.2 0.2 1</color></diffuse></phong>",
+                                     image("tex.png"), k14Params));
+  writeImage(path.parent_path() / "tex.png");
+  auto r = importFile(path);
+  ASSERT_TRUE(r.ok()) << r.error().str();
+  const MaterialData& m = r->materials[0];
+  EXPECT_EQ(m.emission_image, 0);
+  EXPECT_EQ(m.image, -1) << "the diffuse is a colour";
+  EXPECT_EQ(m.emission, vec3(1.0f)) << "the texture is emitted as it is";
+  EXPECT_TRUE(r->warnings.empty()) << ::testing::PrintToString(r->warnings);
+  auto missing = importOk(effectDoc("<phong><emission><texture texture=\"nothing\" texcoord=\"UV\"/></emission></phong>"));
+  EXPECT_EQ(missing.materials[0].emission_image, -1);
+  EXPECT_EQ(missing.materials[0].emission, vec3(0.0f));
+  ASSERT_EQ(missing.warnings.size(), 1u);
+  EXPECT_NE(missing.warnings[0].find("emission texture 'nothing' names no image"), std::string::npos) << missing.warnings[0];
+}
+
+TEST(ColladaShading, DoubleSidedFromAnExtraTechnique) {
+  EXPECT_FALSE(importOk(effectDoc(kLambert)).materials[0].double_sided);
+  const std::string max3d = replaced(effectDoc(kLambert), "</profile_COMMON>",
+                                     "</profile_COMMON><extra><technique profile=\"MAX3D\"><double_sided>1</double_sided></technique></extra>");
+  EXPECT_TRUE(importOk(max3d).materials[0].double_sided);
+  const std::string earth = replaced(effectDoc(kLambert), "</technique></profile_COMMON>",
+                                     "</technique><extra><technique profile=\"GOOGLEEARTH\"><double_sided>1</double_sided></technique></extra>"
+                                     "</profile_COMMON>");
+  EXPECT_TRUE(importOk(earth).materials[0].double_sided);
+  const std::string off = replaced(effectDoc(kLambert), "</profile_COMMON>",
+                                   "</profile_COMMON><extra><technique profile=\"MAX3D\"><double_sided>0</double_sided></technique></extra>");
+  EXPECT_FALSE(importOk(off).materials[0].double_sided);
+}
+
 TEST(ColladaShading, ParamRefReadsTheNewparam) {
   const std::string params = "<newparam sid=\"spec\"><float4>0.5 0.5 0.5 1</float4></newparam>"
                              "<newparam sid=\"shine\"><float>8</float></newparam>";

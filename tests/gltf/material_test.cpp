@@ -81,6 +81,33 @@ TEST(GltfMaterial, TexturesFromFileDataUriAndBufferView) {
   EXPECT_EQ(r->materials[0].image, 0);
 }
 
+TEST(GltfMaterial, DoubleSidedAndEmissiveTextureAreReadWithoutAWarning) {
+  GltfBuilder b = withMaterial({{"doubleSided", true},
+                                {"emissiveFactor", {1, 1, 0.5}},
+                                {"emissiveTexture", {{"index", 1}}},
+                                {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}});
+  const auto dir = gltfScratch();
+  const std::vector<std::uint8_t> png = pngBytes(dir / "tex.png");
+  b.doc["textures"] = json::array({{{"source", 0}}, {{"source", 1}}});
+  b.doc["images"] = json::array({{{"uri", "data:image/png;base64," + base64(png)}}, {{"uri", "data:image/png;base64," + base64(png)}}});
+  auto r = importGltf(b.writeEmbedded());
+  ASSERT_TRUE(r) << errorOf(r);
+  const MaterialData& m = r->materials[0];
+  EXPECT_TRUE(m.double_sided);
+  EXPECT_EQ(m.image, 0);
+  EXPECT_EQ(m.emission_image, 1);
+  EXPECT_EQ(m.emission, vec3(1, 1, 0.5f));
+  EXPECT_EQ(shadingOf(m).double_sided, true);
+  for (const std::string& w : r->warnings)  // (the test quad's own warning about a trailing index is not about these)
+    EXPECT_TRUE(w.find("doubleSided") == std::string::npos && w.find("emissive") == std::string::npos) << w;
+  auto one = importGltf(withMaterial({{"doubleSided", false}}).writeEmbedded());
+  ASSERT_TRUE(one) << errorOf(one);
+  EXPECT_FALSE(one->materials[0].double_sided);
+  EXPECT_EQ(one->materials[0].emission_image, -1);
+  auto bad = importGltf(withMaterial({{"doubleSided", 1}}).writeEmbedded());
+  EXPECT_NE(errorOf(bad).find("/materials/0/doubleSided"), std::string::npos) << errorOf(bad);
+}
+
 TEST(GltfMaterial, ImageOutsideTheFolderIsRefusedWithAWarning) {
   GltfBuilder b = withMaterial({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}});
   b.doc["textures"] = json::array({{{"source", 0}}});

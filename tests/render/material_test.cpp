@@ -264,6 +264,68 @@ TEST(RenderMaterial, SrgbTextureThroughUnlitMaterialKeepsItsBytes) {
   test::expectNoValidationMessages(*gpu);
 }
 
+// A quad turned away from the camera (its front faces -Z, the camera looks at it from +Z):
+// a one-sided material culls it; a double-sided one draws it, lit with the flipped
+// normal (towards the camera and the light) rather than left dark.
+TEST(RenderMaterial, DoubleSidedDrawsItsBackFacesLitWithTheFlippedNormal) {
+  OSSA_REQUIRE_GPU(gpu);
+  MeshData away = quad(-1.0f, 1.0f, -1.0f, 1.0f, 0.0f);
+  away.indices = {0, 2, 1, 0, 3, 2};  // clockwise from +Z: its front faces -Z
+  away.normals.assign(4, vec3(0, 0, -1));
+  auto mesh = gpu->createMesh(away);
+  ASSERT_TRUE(mesh);
+  Frame fr;
+  fr.f.clear_color = vec4(0, 0, 0, 1);
+  fr.f.light_dir = vec3(0, 0, -1);  // travels -Z: lights what faces +Z, the camera's side
+  fr.f.ambient = 0.0f;
+  gpu::DrawItem d = draw(*mesh, vec4(1, 1, 1, 1), AlphaMode::opaque, false);
+  fr.f.draws = std::span<const gpu::DrawItem>(&d, 1);
+  gpu::ImageRgba8 one, two;
+  ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &one).ok());
+  d.shading.double_sided = true;
+  ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &two).ok());
+  test::dump(two, "material_double_sided");
+  EXPECT_EQ(luma(one, kSize / 2, kSize / 2), 0) << "a one-sided quad seen from behind is culled";
+  EXPECT_GT(luma(two, kSize / 2, kSize / 2), 3 * 250) << "double-sided: drawn, and lit as facing the light";
+  test::expectNoValidationMessages(*gpu);
+}
+
+// An emission texture: a lit black quad, unlit by ambient and light, shows exactly
+// emission x texel (sRGB decoded, then encoded again by the target); without the
+// texture the emission colour alone.
+TEST(RenderMaterial, EmissionTextureIsEmittedTexelByTexel) {
+  OSSA_REQUIRE_GPU(gpu);
+  auto mesh = gpu->createMesh(quad(-1.0f, 1.0f, -1.0f, 1.0f, 0.0f));
+  // Red, red, green, green: the points sampled below lie between two texels of one colour.
+  auto tex = gpu->createTexture(image(4, 1, {255, 0, 0, 255, 255, 0, 0, 255, 0, 255, 0, 255, 0, 255, 0, 255}));
+  ASSERT_TRUE(mesh && tex);
+  Frame fr;
+  fr.f.clear_color = vec4(0, 0, 0, 1);
+  fr.f.ambient = 0.0f;
+  gpu::DrawItem d = draw(*mesh, vec4(0, 0, 0, 1), AlphaMode::opaque, false);
+  d.shading.emission = vec3(1.0f, 1.0f, 0.5f);
+  d.emission_texture = *tex;
+  fr.f.draws = std::span<const gpu::DrawItem>(&d, 1);
+  gpu::ImageRgba8 img, plain;
+  ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &img).ok());
+  test::dump(img, "material_emission_texture");
+  d.emission_texture = {};
+  ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &plain).ok());
+  const vec2 left = fr.pixel({-0.5f, 0.0f, 0.0f}), right = fr.pixel({0.5f, 0.0f, 0.0f});
+  const auto* l = img.at(int(left.x), int(left.y));
+  const auto* r = img.at(int(right.x), int(right.y));
+  EXPECT_EQ(l[0], 255);
+  EXPECT_LT(l[1], 4) << "the left texel is red";
+  EXPECT_LT(r[0], 4);
+  EXPECT_EQ(r[1], 255) << "the right texel is green";
+  EXPECT_LT(l[2] + r[2], 4);
+  const auto* p = plain.at(int(left.x), int(left.y));
+  EXPECT_EQ(p[0], 255);
+  EXPECT_EQ(p[1], 255);
+  EXPECT_NEAR(p[2], std::lround(test::toSrgb(0.5f) * 255), 1) << "no texture: the emission colour alone";
+  test::expectNoValidationMessages(*gpu);
+}
+
 // A 256x256 one-texel checkerboard drawn over ~40x40 pixels: with the mip chain the
 // minified texels average to grey (linear 0.5); without it they would alias.
 TEST(RenderTexture, MipChainAndAMinifiedCheckerboardIsGrey) {

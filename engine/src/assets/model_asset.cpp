@@ -199,6 +199,9 @@ Status validateMaterial(std::size_t i, const MaterialData& m, std::size_t images
   const std::string label = "material " + std::to_string(i) + " '" + m.name + "'";
   if (m.image < -1 || m.image >= static_cast<std::int32_t>(images))
     return bad(label + ": image " + std::to_string(m.image) + " is out of range (" + std::to_string(images) + " images)");
+  if (m.emission_image < -1 || m.emission_image >= static_cast<std::int32_t>(images))
+    return bad(label + ": emission image " + std::to_string(m.emission_image) + " is out of range (" + std::to_string(images) +
+               " images)");
   if (!finite(m.base_color)) return bad(label + ": base_color is not finite");
   if (static_cast<unsigned>(m.model) > static_cast<unsigned>(ShadingModel::blinn))
     return bad(label + ": shading model " + std::to_string(static_cast<unsigned>(m.model)) + " is not a ShadingModel");

@@ -118,7 +118,8 @@ Status FrameSlots::check(const FrameDesc& frame, const MeshTable& meshes, const 
                                std::uint64_t(d.morph_offset) + std::uint64_t(d.morph_stride) * d.instance_count >
                                    frame.morph_weights.size()))
       return makeError(Errc::invalid_argument, "draw reads morph weights past FrameDesc::morph_weights or its mesh's channels");
-    if (!textures.find(d.texture)) return makeError(Errc::invalid_argument, "draw with an invalid or destroyed texture");
+    if (!textures.find(d.texture) || !textures.find(d.emission_texture))
+      return makeError(Errc::invalid_argument, "draw with an invalid or destroyed texture");
   }
   return {};
 }
@@ -168,7 +169,7 @@ Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameEx
     const Shading& m = d.shading;
     table[i] = {d.base_color, d.palette_offset, d.joint_count, 0u, d.texture ? 1u : 0u,
                 vec4(m.specular, m.shininess), vec4(m.emission, m.alpha_cutoff),
-                static_cast<std::uint32_t>(m.alpha_mode), m.unlit ? 1u : 0u, 0u, 0u};
+                static_cast<std::uint32_t>(m.alpha_mode), m.unlit ? 1u : 0u, d.emission_texture ? 1u : 0u, 0u};
   }
   writeMorphs(slot, frame);
   FrameUniforms u{};

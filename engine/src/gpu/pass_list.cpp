@@ -39,8 +39,10 @@ void recordMeshDraws(const PassContext& ctx, PickPipeline pick, bool depth_only)
       vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
       bound = p;
     }
-    const GpuTexture& tex = *ctx.textures->find(d.texture);  // checked by FrameSlots::upload
-    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &tex.set, 0, nullptr);
+    // Checked by FrameSlots::upload; none is the white texture. Set 1: albedo, set 3: emission.
+    const VkDescriptorSet albedo = ctx.textures->find(d.texture)->set, emission = ctx.textures->find(d.emission_texture)->set;
+    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &albedo, 0, nullptr);
+    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 3, 1, &emission, 0, nullptr);
     recordDraw(ctx, static_cast<std::uint32_t>(i), depth_only);
   }
 }

@@ -187,9 +187,10 @@ Status PipelineCache::create(Device& dev, bool eager) {
   OSSA_TRY(createSetLayouts());
   VkDevice d = dev.get();
   VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(DrawConstants)};
-  VkDescriptorSetLayout sets[3] = {set0_layout_.get(), set1_layout_.get(), set2_layout_.get()};
+  // Set 3, the emission texture, has set 1's layout: every texture's one set binds at either.
+  VkDescriptorSetLayout sets[4] = {set0_layout_.get(), set1_layout_.get(), set2_layout_.get(), set1_layout_.get()};
   VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  ci.setLayoutCount = 3;
+  ci.setLayoutCount = 4;
   ci.pSetLayouts = sets;
   ci.pushConstantRangeCount = 1;
   ci.pPushConstantRanges = &range;

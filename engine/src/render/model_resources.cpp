@@ -159,8 +159,9 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
     part.gpu_mesh = *h;
     const int mat = part.mesh->material;
     if (mat >= 0 && static_cast<std::size_t>(mat) < materials.size()) {
-      const int img = materials[static_cast<std::size_t>(mat)].image;
-      if (img >= 0 && static_cast<std::size_t>(img) < textures.size()) part.texture = textures[static_cast<std::size_t>(img)];
+      auto texture = [&](int img) { return img >= 0 && std::size_t(img) < textures.size() ? textures[std::size_t(img)] : TextureHandle{}; };
+      part.texture = texture(materials[static_cast<std::size_t>(mat)].image);
+      part.emission_texture = texture(materials[static_cast<std::size_t>(mat)].emission_image);
     }
   }
   // A part without level k draws its last, coarser-or-equal one: keep the errors non-decreasing.
@@ -205,6 +206,7 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
     SkinnedMesh& sm = world.add<SkinnedMesh>(e);
     sm.mesh = part.gpu_mesh;
     sm.texture = part.texture;
+    sm.emission_texture = part.emission_texture;
     sm.base_color = part.base_color;
     sm.shading = part.shading;
     sm.data = part.mesh;

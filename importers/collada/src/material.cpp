@@ -209,10 +209,34 @@ pugi::xml_node readBaseColor(Doc& doc, const EffectScope& s, pugi::xml_node hold
   return image;
 }
 
+/// A lit model's <emission>: a colour, or a texture (emission_image, emitted as it is: the
+/// colour is white).
+void readEmission(Doc& doc, const EffectScope& s, pugi::xml_node holder, ModelAsset& asset, ImageIndex& images,
+                  MaterialData& md) {
+  pugi::xml_node tex = childNamed(holder, "texture");
+  if (!tex) {
+    md.emission = readPlainColor(doc, s, holder);
+    return;
+  }
+  const std::string t = attrValue(tex, "texture");
+  pugi::xml_node image = textureImage(doc, s.effect, s.profile, t);
+  if (!image) {
+    doc.warn(s.label + ": emission texture '" + t + "' names no image; the material emits nothing");
+    return;
+  }
+  md.emission_image = imageFor(doc, image, asset, images);
+  md.emission = vec3(1.0f);
+  if (!asset.images[static_cast<std::size_t>(md.emission_image)].found && doc.options->load_images) {
+    md.emission_image = -1;  // the image's own warning says why
+    md.emission = vec3(0.0f);
+  }
+}
+
 /// Specular, shininess and emission of a lit model (constant's emission is its base colour).
-void readLighting(Doc& doc, const EffectScope& s, pugi::xml_node shading, MaterialData& md) {
+void readLighting(Doc& doc, const EffectScope& s, pugi::xml_node shading, ModelAsset& asset, ImageIndex& images,
+                  MaterialData& md) {
   if (md.model == ShadingModel::constant) return;
-  md.emission = readPlainColor(doc, s, childNamed(shading, "emission"));
+  readEmission(doc, s, childNamed(shading, "emission"), asset, images, md);
   if (md.model == ShadingModel::lambert) return;
   md.specular = readPlainColor(doc, s, childNamed(shading, "specular"));
   md.shininess = readShininess(doc, s, childNamed(shading, "shininess"), md.model);
@@ -333,6 +357,18 @@ void decideAlpha(Doc& doc, std::vector<Coverage>& coverage, ModelAsset& asset) {
 
 // ---- materials ---------------------------------------------------------------
 
+/// A <double_sided>1</double_sided> in an <extra> technique of the effect, its profile or
+/// the profile's technique (3ds Max's MAX3D, Blender's and SketchUp's GOOGLEEARTH).
+bool doubleSided(const EffectScope& s) {
+  for (pugi::xml_node holder : {s.effect, s.profile, childNamed(s.profile, "technique")})
+    for (pugi::xml_node extra : childrenNamed(holder, "extra"))
+      for (pugi::xml_node technique : childrenNamed(extra, "technique")) {
+        const std::string_view v = childNamed(technique, "double_sided").text().as_string();
+        if (v == "1" || v == "true") return true;
+      }
+  return false;
+}
+
 /// One material's effect into `md`; returns what it says about transparency.
 Coverage readEffect(Doc& doc, pugi::xml_node effect, ModelAsset& asset, ImageIndex& images, MaterialData& md) {
   EffectScope s{effect, childNamed(effect, "profile_COMMON"), "material '" + md.name + "'"};
@@ -340,7 +376,8 @@ Coverage readEffect(Doc& doc, pugi::xml_node effect, ModelAsset& asset, ImageInd
   if (!shading) return {};
   const bool unlit = md.model == ShadingModel::constant;
   pugi::xml_node image = readBaseColor(doc, s, childNamed(shading, unlit ? "emission" : "diffuse"), asset, images, md);
-  readLighting(doc, s, shading, md);
+  readLighting(doc, s, shading, asset, images, md);
+  md.double_sided = doubleSided(s);
   return readCoverage(doc, s, shading, image);
 }
 

@@ -87,17 +87,14 @@ MaterialData readMaterial(Doc& doc, const json& mat, const Ptr& at) {
   if (m.image >= 0) m.texture = doc.asset->images[static_cast<std::size_t>(m.image)].name;
   const auto e = numbersOf(doc, mat, at, "emissiveFactor", {0, 0, 0}, 3);
   m.emission = glm::clamp(vec3(e[0], e[1], e[2]), vec3(0.0f), vec3(kMaxColorComponent));
-  if (mat.contains("emissiveTexture")) {
-    textureImage(doc, mat, at, "emissiveTexture");
-    doc.warn(at.s + ": emissiveTexture is not drawn; emissiveFactor is used alone");
-  }
+  m.emission_image = textureImage(doc, mat, at, "emissiveTexture");  // times emissiveFactor, as the specification says
   for (const char* unused : {"normalTexture", "occlusionTexture"})
     if (mat.contains(unused)) {
       textureImage(doc, mat, at, unused);
       doc.warn(at.s + ": " + unused + " is not drawn");
     }
   readAlpha(doc, mat, at, m);
-  if (boolOf(doc, mat, at, "doubleSided", false)) doc.warn(at.s + ": doubleSided is not supported; back faces are culled like every other surface");
+  m.double_sided = boolOf(doc, mat, at, "doubleSided", false);
   warnExtensions(doc, mat, at, m);
   return m;
 }

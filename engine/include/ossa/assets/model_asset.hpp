@@ -181,6 +181,8 @@ struct MaterialData {
                                 ///< opaque mode (1 = opaque); multiplies texture alpha; default 1
   AlphaMode alpha_mode = AlphaMode::opaque;  ///< default opaque; see docs/collada.md for the rules
   float alpha_cutoff = 0.5f;    ///< mask: alpha below this is discarded; in [0, 1], default 0.5
+  bool double_sided = false;    ///< drawn from both sides (no back-face culling, back faces lit with the flipped normal)
+  std::int32_t emission_image = -1;  ///< index into ModelAsset::images: emission x this texture (sRGB); -1 = none
 };
 
 /// A material's shading as a draw carries it to the GPU (gpu::DrawItem, SkinnedMesh):
@@ -193,10 +195,11 @@ struct Shading {
   float alpha_cutoff = 0.5f;  ///< mask: alpha below it is discarded
   AlphaMode alpha_mode = AlphaMode::opaque;
   bool unlit = false;       ///< ShadingModel::constant: the albedo is drawn without lighting
+  bool double_sided = false;  ///< MaterialData::double_sided: the scene pass does not cull its back faces
   bool operator==(const Shading&) const = default;
 };
 
-/// The Shading of `m` (its model, specular, shininess, emission, alpha mode and cutoff).
+/// The Shading of `m` (its model, specular, shininess, emission, alpha mode and cutoff, sidedness).
 inline Shading shadingOf(const MaterialData& m) {
   Shading s;
   s.specular = m.model == ShadingModel::phong || m.model == ShadingModel::blinn ? m.specular : vec3(0.0f);
@@ -205,6 +208,7 @@ inline Shading shadingOf(const MaterialData& m) {
   s.alpha_cutoff = m.alpha_cutoff;
   s.alpha_mode = m.alpha_mode;
   s.unlit = m.model == ShadingModel::constant;
+  s.double_sided = m.double_sided;
   return s;
 }
 

@@ -90,6 +90,7 @@ struct DrawItem {
   std::uint8_t lod = 0;             ///< level of detail (MeshLevels); past the mesh's last level: its last
   std::uint8_t shadow_lod = 0;      ///< the level the shadow pass draws (depth only: may be a level with UV seams welded)
   std::uint8_t visibility = kVisibleAll;  ///< the passes that draw it (kVisibleCamera, kVisibleShadow)
+  TextureHandle emission_texture{};  ///< none: Shading::emission alone; else emission x this texture (sRGB)
 };
 
 /// A coloured world-space line segment (skeleton overlay), drawn without depth test.

@@ -55,7 +55,8 @@ struct DrawData {
   vec4 emission_cutoff;         ///< offset 48: rgb = linear emission, w = alpha cutoff (mask)
   std::uint32_t alpha_mode;     ///< offset 64: 0 opaque, 1 mask (cutout), 2 blend (AlphaMode)
   std::uint32_t unlit;          ///< offset 68: 1 = constant model, no lighting
-  std::uint32_t pad0, pad1;     ///< offset 72: std430 rounds the struct to 16 bytes
+  std::uint32_t emission_textured;  ///< offset 72: 1 = multiply the emission by the emission texture (set 3)
+  std::uint32_t pad0;           ///< offset 76: std430 rounds the struct to 16 bytes
 };
 static_assert(sizeof(DrawData) == 80);
 static_assert(offsetof(DrawData, specular_shininess) == 32);

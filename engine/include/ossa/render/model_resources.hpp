@@ -21,6 +21,7 @@ struct ModelResources {
     std::shared_ptr<const MeshData> mesh;  ///< CPU mesh: bind pose, skin
     MeshHandle gpu_mesh{};
     TextureHandle texture{};               ///< none when the material has no (found) image
+    TextureHandle emission_texture{};      ///< none when the material has no (found) emission image
     vec4 base_color{1.0f};                 ///< linear rgb of the material; alpha = its opacity (coverage)
     Shading shading{};                     ///< specular, shininess, emission, alpha mode of the material
     int lod_levels = 1;                    ///< levels of detail of gpu_mesh (mesh_lod.hpp)

@@ -16,7 +16,8 @@ class ScenePass final : public Pass {
   static VkPipeline pick(const PassContext& ctx, const DrawItem& d) {
     if (d.shading.alpha_mode == AlphaMode::blend) return VK_NULL_HANDLE;  // the blend pass's, after every opaque draw
     if (!(d.visibility & kVisibleCamera)) return VK_NULL_HANDLE;
-    const PipelineKind kind = meshPipeline(d.skinned, ctx.frame->cull_back_faces, ctx.frame->shadows);
+    const bool cull = ctx.frame->cull_back_faces && !d.shading.double_sided;
+    const PipelineKind kind = meshPipeline(d.skinned, cull, ctx.frame->shadows);
     return d.skinned ? ctx.pipelines->get(kind, d.palette_layout) : ctx.pipelines->get(kind);
   }
 };
