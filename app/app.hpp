@@ -114,6 +114,9 @@ Status applyFailureInjection(gpu::Gpu& gpu);
 /// GpuOptions with the program's device choice: $OSSA_DEVICE (a substring of the
 /// device name) when set. The engine reads no environment variable; the program passes it in.
 gpu::GpuOptions gpuOptionsFromEnvironment();
+/// The device of `render` (frames and --thumbnail): gpuOptionsFromEnvironment with --validate
+/// and --msaa, then applyFailureInjection. The error's message is the line to print.
+Result<std::unique_ptr<gpu::Gpu>> createRenderGpu(const RenderArgs& args);
 /// After a --validate run: 0 when the validation layer stayed silent, else one error line and 1.
 int failOnValidationMessages(gpu::Gpu& gpu);
 /// An Error as the CLI prints it: "FILE:LINE: ELEMENT: message".

@@ -56,14 +56,9 @@ int runRender(const RenderArgs& args) {
   if (fs::exists(out, ec) && !fs::is_directory(out, ec))
     return fail(args.out + ": exists and is not a folder");
 
-  gpu::GpuOptions go = gpuOptionsFromEnvironment();
-  go.validation = args.validate;
-  go.require_validation = args.validate;
-  go.msaa = args.look.msaa;
-  auto g = gpu::Gpu::create(go);
-  if (!g) return fail(describe(g.error()));
+  auto g = createRenderGpu(args);
+  if (!g) return fail(g.error().message);
   gpu::Gpu& gpu = **g;
-  if (auto st = applyFailureInjection(gpu); !st) return fail(st.error().message);
   World world;
   auto scene = loadRenderScene(world, gpu, args, args.instances);
   if (!scene) return fail(scene.error().message);

@@ -28,6 +28,17 @@ gpu::GpuOptions gpuOptionsFromEnvironment() {
   return o;
 }
 
+Result<std::unique_ptr<gpu::Gpu>> createRenderGpu(const RenderArgs& args) {
+  gpu::GpuOptions go = gpuOptionsFromEnvironment();
+  go.validation = args.validate;
+  go.require_validation = args.validate;
+  go.msaa = args.look.msaa;
+  auto g = gpu::Gpu::create(go);
+  if (!g) return makeError(g.error().code, describe(g.error()));
+  if (auto st = applyFailureInjection(**g); !st) return st.error();
+  return g;
+}
+
 int failOnValidationMessages(gpu::Gpu& gpu) {
   gpu.waitIdle();
   const gpu::ValidationStats v = gpu.validationStats();

@@ -173,14 +173,9 @@ int runThumbnail(const RenderArgs& args) {
   auto size = parseSize(args.size);
   if (!size) return fail(size.error().message);
   const auto [w, h] = *size;
-  gpu::GpuOptions go = gpuOptionsFromEnvironment();
-  go.validation = args.validate;
-  go.require_validation = args.validate;
-  go.msaa = args.look.msaa;
-  auto g = gpu::Gpu::create(go);
-  if (!g) return fail(describe(g.error()));
+  auto g = createRenderGpu(args);
+  if (!g) return fail(g.error().message);
   gpu::Gpu& gpu = **g;
-  if (auto st = applyFailureInjection(gpu); !st) return fail(st.error().message);
   std::vector<std::string> warnings;
   const auto t1 = Clock::now();
   World world;

@@ -435,7 +435,7 @@ void BM_Crowd(benchmark::State& state) {
               writePng("crowd_lod_off.png", img_off.width, img_off.height, img_off.pixels).ok();
   }
 }
-BENCHMARK(BM_Crowd)->ArgName("px_x100")->Arg(100)->Arg(120)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_Crowd)->ArgName("px_x100")->Arg(100)->Arg(120)->Arg(200)->Arg(300)->Arg(400)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
 // BM_Look/C/L: the animated, skinned frame of C characters with the default look
 // (L = 1: shadows + ground + 4x MSAA, as `ossa view` and `ossa render` draw) against
 // the same frame with all three off (L = 0: the baseline), 1280x720, GPU work included.
