@@ -5,6 +5,13 @@ include(GoogleTest)
 set(OSSA_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus" CACHE PATH "The COLLADA conformance corpus")
 set(OSSA_GLTF_CORPUS_DIR "${PROJECT_SOURCE_DIR}/../shared/corpus-gltf" CACHE PATH "The glTF 2.0 test corpus")
 
+# Suites that run Vulkan (in-process or through the ossa program). Under ASan the CI
+# preloads lavapipe so that LeakSanitizer can name its allocations (ossa.sh); the other
+# suites drop that preload: with lavapipe preloaded, a CPU-only test that then dlopen()s
+# the image codec module crashed LeakSanitizer's exit-time tracer on a stale dynamic-TLS
+# slot (docs/reliability.md, section 8), and they have no use for the driver.
+set(OSSA_VULKAN_TEST_SUITES render cli)
+
 function(ossa_test_suite name)
   file(GLOB srcs CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${name}/*.cpp)
   if(NOT srcs)
@@ -19,8 +26,12 @@ function(ossa_test_suite name)
     OSSA_GLTF_CORPUS_DIR="${OSSA_GLTF_CORPUS_DIR}"
     OSSA_BINARY_DIR="${PROJECT_BINARY_DIR}")
   ossa_warnings(test_${name})
+  set(no_driver_preload "")
+  if(OSSA_SANITIZE AND NOT name IN_LIST OSSA_VULKAN_TEST_SUITES)
+    set(no_driver_preload ENVIRONMENT_MODIFICATION "LD_PRELOAD=unset:")
+  endif()
   gtest_discover_tests(test_${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "OSSA_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/out")
+    PROPERTIES ENVIRONMENT "OSSA_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/out" ${no_driver_preload})
 endfunction()
 
 ossa_test_suite(core)
