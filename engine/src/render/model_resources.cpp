@@ -159,9 +159,12 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
     part.gpu_mesh = *h;
     const int mat = part.mesh->material;
     if (mat >= 0 && static_cast<std::size_t>(mat) < materials.size()) {
-      auto texture = [&](int img) { return img >= 0 && std::size_t(img) < textures.size() ? textures[std::size_t(img)] : TextureHandle{}; };
-      part.texture = texture(materials[static_cast<std::size_t>(mat)].image);
-      part.emission_texture = texture(materials[static_cast<std::size_t>(mat)].emission_image);
+      auto texture = [&](int img) {
+        return img >= 0 && std::size_t(img) < textures.size() ? textures[std::size_t(img)] : TextureHandle{};
+      };
+      const MaterialData& m = materials[static_cast<std::size_t>(mat)];
+      part.texture = texture(m.image);
+      part.emission_texture = texture(m.emission_image);
     }
   }
   // A part without level k draws its last, coarser-or-equal one: keep the errors non-decreasing.

@@ -189,6 +189,29 @@ pugi::xml_node shadingElement(pugi::xml_node technique, ShadingModel& model) {
   return {};
 }
 
+/// What a <texture> element names: its <image> and that image's index in asset.images.
+struct TextureRef {
+  pugi::xml_node image;    ///< empty when the texture names no image
+  std::int32_t index = -1;
+  bool drawable = false;   ///< the image was found (or images are not loaded)
+};
+
+/// Resolves `tex` (a <texture>); when it names no image, warns "<what> 'x' names no image;
+/// <fallback>" and returns an empty reference.
+TextureRef readTexture(Doc& doc, const EffectScope& s, pugi::xml_node tex, ModelAsset& asset, ImageIndex& images,
+                       const char* what, const char* fallback) {
+  const std::string t = attrValue(tex, "texture");
+  TextureRef ref;
+  ref.image = textureImage(doc, s.effect, s.profile, t);
+  if (!ref.image) {
+    doc.warn(s.label + ": " + what + " '" + t + "' names no image; " + fallback);
+    return ref;
+  }
+  ref.index = imageFor(doc, ref.image, asset, images);
+  ref.drawable = asset.images[static_cast<std::size_t>(ref.index)].found || !doc.options->load_images;
+  return ref;
+}
+
 /// base_color and image from `holder` (<diffuse>, or <emission> for constant);
 /// returns the texture's <image> element (empty when none).
 pugi::xml_node readBaseColor(Doc& doc, const EffectScope& s, pugi::xml_node holder, ModelAsset& asset,
@@ -196,21 +219,17 @@ pugi::xml_node readBaseColor(Doc& doc, const EffectScope& s, pugi::xml_node hold
   md.base_color = readColor(doc, s, holder, vec4(1.0f), "white");
   pugi::xml_node tex = childNamed(holder, "texture");
   if (!tex) return {};
-  const std::string t = attrValue(tex, "texture");
-  pugi::xml_node image = textureImage(doc, s.effect, s.profile, t);
-  if (!image) {
-    doc.warn(s.label + ": texture '" + t + "' names no image; the material keeps its colour");
-    return {};
-  }
-  md.image = imageFor(doc, image, asset, images);
-  const ImageData& img = asset.images[static_cast<std::size_t>(md.image)];
+  const TextureRef ref = readTexture(doc, s, tex, asset, images, "texture", "the material keeps its colour");
+  if (!ref.image) return {};
+  const ImageData& img = asset.images[static_cast<std::size_t>(ref.index)];
   md.texture = img.uri.empty() ? img.name : img.uri;
-  if (!img.found && doc.options->load_images) md.image = -1;
-  return image;
+  md.image = ref.drawable ? ref.index : -1;
+  return ref.image;
 }
 
 /// A lit model's <emission>: a colour, or a texture (emission_image, emitted as it is: the
-/// colour is white).
+/// colour is white; a texture whose image is missing emits nothing, the image's own warning
+/// says why).
 void readEmission(Doc& doc, const EffectScope& s, pugi::xml_node holder, ModelAsset& asset, ImageIndex& images,
                   MaterialData& md) {
   pugi::xml_node tex = childNamed(holder, "texture");
@@ -218,18 +237,10 @@ void readEmission(Doc& doc, const EffectScope& s, pugi::xml_node holder, ModelAs
     md.emission = readPlainColor(doc, s, holder);
     return;
   }
-  const std::string t = attrValue(tex, "texture");
-  pugi::xml_node image = textureImage(doc, s.effect, s.profile, t);
-  if (!image) {
-    doc.warn(s.label + ": emission texture '" + t + "' names no image; the material emits nothing");
-    return;
-  }
-  md.emission_image = imageFor(doc, image, asset, images);
+  const TextureRef ref = readTexture(doc, s, tex, asset, images, "emission texture", "the material emits nothing");
+  if (!ref.drawable) return;
+  md.emission_image = ref.index;
   md.emission = vec3(1.0f);
-  if (!asset.images[static_cast<std::size_t>(md.emission_image)].found && doc.options->load_images) {
-    md.emission_image = -1;  // the image's own warning says why
-    md.emission = vec3(0.0f);
-  }
 }
 
 /// Specular, shininess and emission of a lit model (constant's emission is its base colour).
