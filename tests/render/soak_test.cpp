@@ -1,8 +1,14 @@
 // Soak: 5000 headless frames of 16 characters. Resident memory must not grow
-// by more than 1 MiB after warm-up, the validation layer stays silent and
-// frame times stay stable (CPU time of the whole process per frame, so that
-// other processes on a busy machine do not count). Under ASan (CI's second pass) the same frames run
+// by more than 1 MiB after warm-up, the validation layer stays silent, and the
+// per-frame work must not drift: no Vulkan allocation, buffer, mesh or texture
+// appears after warm-up, and the last frames upload exactly as many palette
+// bytes as the first ones. Under ASan (CI's second pass) the same frames run
 // with LeakSanitizer and ASan as the memory checks.
+//
+// Frame CPU times are printed and recorded, not asserted: an earlier version
+// asserted that the late median stayed under twice the early one, and CI's ASan
+// pass failed it at 2.005x while a neighbour test loaded the 2-core machine
+// (docs/reliability.md section 9). Timing belongs in bench/, not in a test.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,7 +70,12 @@ TEST(Soak, FiveThousandFramesOfSixteenCharacters) {
   std::vector<long> rss;
   std::vector<double> times;
   times.reserve(kFrames);
+  const long window = std::min<long>(500, (kFrames - kWarmup) / 2);
+  gpu::GpuCounters warm{}, early_end{}, late_start{};
   for (int f = 0; f < kFrames; ++f) {
+    if (f == kWarmup) warm = gpu->counters();
+    if (f == kWarmup + window) early_end = gpu->counters();
+    if (f == kFrames - window) late_start = gpu->counters();
     const double t0 = processCpuSeconds();
     updateScene(world, 1.0f / 60.0f);
     if (f % 500 == 250) {
@@ -77,6 +88,16 @@ TEST(Soak, FiveThousandFramesOfSixteenCharacters) {
     if (f >= kWarmup && f % 50 == 0) rss.push_back(residentBytes());
   }
   gpu->waitIdle();
+  const gpu::GpuCounters end = gpu->counters();
+  EXPECT_EQ(end.device_allocations, warm.device_allocations) << "vkAllocateMemory after warm-up";
+  EXPECT_EQ(end.buffer_creations, warm.buffer_creations) << "vkCreateBuffer after warm-up";
+  EXPECT_EQ(end.device_memory_bytes, warm.device_memory_bytes) << "device memory grew after warm-up";
+  EXPECT_EQ(end.meshes, warm.meshes);
+  EXPECT_EQ(end.textures, warm.textures);
+  const std::uint64_t early_bytes = early_end.palette_bytes_uploaded - warm.palette_bytes_uploaded;
+  const std::uint64_t late_bytes = end.palette_bytes_uploaded - late_start.palette_bytes_uploaded;
+  EXPECT_GT(early_bytes, 0u);
+  EXPECT_EQ(late_bytes, early_bytes) << "palette bytes per " << window << " frames changed between the first and the last frames";
   ASSERT_GE(rss.size(), 8u);
   const std::size_t q = rss.size() / 4;
   const long growth = *std::max_element(rss.end() - static_cast<long>(q), rss.end()) -
@@ -89,12 +110,12 @@ TEST(Soak, FiveThousandFramesOfSixteenCharacters) {
 #else
   EXPECT_LE(growth, 1L << 20) << "resident memory grew by " << growth << " bytes after warm-up";
 #endif
-  const long window = std::min<long>(500, (kFrames - kWarmup) / 2);
   const std::vector<double> early(times.begin() + kWarmup, times.begin() + kWarmup + window);
   const std::vector<double> late(times.end() - window, times.end());
   const double me = median(early), ml = median(late);
   std::printf("soak: rss growth %ld bytes, median frame %.3f ms CPU early, %.3f ms CPU late\n", growth, me * 1e3, ml * 1e3);
-  EXPECT_LT(ml, me * 2.0) << "frame time drifted from " << me << " s to " << ml << " s";
+  RecordProperty("median_frame_cpu_ms_early", std::to_string(me * 1e3));
+  RecordProperty("median_frame_cpu_ms_late", std::to_string(ml * 1e3));
   test::expectNoValidationMessages(*gpu);
 }
 
