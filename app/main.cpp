@@ -55,7 +55,7 @@ int main(int argc, char** argv) {
   using namespace ossa::app;
   ossa::keepFrameMemoryInHeap();  // lavapipe's per-frame scratch buffers (docs/performance.md)
   // The program, not the library, reads the environment: where the image codec module is.
-  if (const char* module = std::getenv("OSSA_IMAGE_MODULE"); module && *module) ossa::setImageCodecModule(module);  // lavapipe's per-frame scratch buffers (docs/performance.md)
+  if (const char* module = std::getenv("OSSA_IMAGE_MODULE"); module && *module) ossa::setImageCodecModule(module);
   CLI::App app{"Ossa: a Vulkan renderer for skinned, animated COLLADA and glTF characters.", "ossa"};
   // The version line, then which image codec module this program loads (and from where).
   app.set_version_flag("--version", [] {

@@ -121,6 +121,10 @@ public:
   bool empty() const { return size_ == 0; }
   /// True when p lies in the bytes or their padding.
   bool holds(const char* p) const { return bytes_ && p >= bytes_ && p <= bytes_ + size_ + kPadding; }
+  /// Hands the whole pages inside [begin, end) back to the kernel once nothing will
+  /// read them again (a parsed number text); they read as zeros afterwards. Only a
+  /// mapped buffer (2 MiB or more) does so; otherwise, and for short ranges, nothing.
+  void discard(const char* begin, const char* end);
 
 private:
   void release();

@@ -34,6 +34,14 @@ void FileBuffer::allocate(std::size_t size) {
   size_ = size;
 }
 
+void FileBuffer::discard(const char* begin, const char* end) {
+  constexpr std::uintptr_t kPage = 4096;
+  if (!mapped_ || !holds(begin) || !holds(end) || end <= begin) return;
+  const std::uintptr_t first = (reinterpret_cast<std::uintptr_t>(begin) + kPage - 1) & ~(kPage - 1);
+  const std::uintptr_t last = reinterpret_cast<std::uintptr_t>(end) & ~(kPage - 1);
+  if (last > first) madvise(reinterpret_cast<void*>(first), last - first, MADV_DONTNEED);
+}
+
 void FileBuffer::release() {
   if (bytes_ && mapped_) munmap(bytes_, mapped_);
   else delete[] bytes_;

@@ -62,6 +62,10 @@ Status readArray(Doc& doc, pugi::xml_node node, Source& src) {
     OSSA_TRY(parseFloats(doc, array, *cnt, v));
     src.floats = v;
     doc.rememberArray({text, false, src.floats, {}});
+    // Read once (getSource keeps the values by id; texts this long are not in the
+    // array cache): a large text's pages go back to the kernel, which lowers peak
+    // memory by most of the mesh's text (docs/performance.md).
+    if (text.size() > Doc::kArrayCacheBytes) doc.buffer.discard(text.data(), text.data() + text.size());
   }
   src.length = names ? src.names.size() : src.floats.size();
   return {};
