@@ -1,5 +1,7 @@
 #include "ossa/assets/model_asset.hpp"
 
+#include "ossa/core/bulk_checks.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -8,7 +10,6 @@ namespace ossa {
 namespace {
 
 bool finite(float v) { return std::isfinite(v); }
-bool finite(const vec2& v) { return finite(v.x) && finite(v.y); }
 bool finite(const vec3& v) { return finite(v.x) && finite(v.y) && finite(v.z); }
 bool finite(const vec4& v) { return finite(v.x) && finite(v.y) && finite(v.z) && finite(v.w); }
 bool finite(const quat& q) { return finite(q.x) && finite(q.y) && finite(q.z) && finite(q.w); }
@@ -27,11 +28,23 @@ Status checkSize(const std::vector<T>& v, std::size_t n, bool may_be_empty, cons
   return bad(label + ": " + what + " has " + std::to_string(v.size()) + " entries, expected " + std::to_string(n));
 }
 
+/// Vectors of floats, glm vectors and matrices: scanned as their floats in one pass.
 template <class T>
 Status checkFinite(const std::vector<T>& v, const std::string& what, const std::string& label) {
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!finite(v[i])) return bad(label + ": " + what + "[" + std::to_string(i) + "] is not a finite number");
-  return {};
+  static_assert(sizeof(T) % sizeof(float) == 0 && alignof(T) == alignof(float), "T is made of floats");
+  constexpr std::size_t kFloats = sizeof(T) / sizeof(float);
+  if (v.empty()) return {};
+  const std::size_t bad_float = firstNonFinite(reinterpret_cast<const float*>(v.data()), v.size() * kFloats);
+  if (bad_float == v.size() * kFloats) return {};
+  return bad(label + ": " + what + "[" + std::to_string(bad_float / kFloats) + "] is not a finite number");
+}
+
+/// An index list checked against a bound: "what[i] = x is ...".
+Status checkBelow(const std::vector<std::uint32_t>& v, std::uint32_t limit, const std::string& what, const std::string& label,
+                  const std::string& why) {
+  const std::size_t i = firstNotBelow(v.data(), v.size(), limit);
+  if (i == v.size()) return {};
+  return bad(label + ": " + what + "[" + std::to_string(i) + "] = " + std::to_string(v[i]) + " " + why);
 }
 
 Status validateMorphs(const std::string& label, const MeshData& m, const ModelAsset& a);
@@ -50,16 +63,13 @@ Status validateMesh(std::size_t mi, const MeshData& m, const ModelAsset& a) {
   OSSA_TRY(checkFinite(m.uvs, "uvs", label));
   OSSA_TRY(checkFinite(m.colors, "colors", label));
   OSSA_TRY(checkFinite(m.weights, "weights", label));
-  for (std::size_t i = 0; i < m.source_index.size(); ++i)
-    if (m.source_index[i] >= m.source_positions)
-      return bad(label + ": source_index[" + std::to_string(i) + "] = " + std::to_string(m.source_index[i]) +
-                 " is not below source_positions " + std::to_string(m.source_positions));
+  OSSA_TRY(checkBelow(m.source_index, m.source_positions, "source_index", label,
+                      "is not below source_positions " + std::to_string(m.source_positions)));
   if (m.indices.size() % 3 != 0)
     return bad(label + ": " + std::to_string(m.indices.size()) + " indices is not a multiple of 3");
-  for (std::size_t i = 0; i < m.indices.size(); ++i)
-    if (m.indices[i] >= n)
-      return bad(label + ": index[" + std::to_string(i) + "] = " + std::to_string(m.indices[i]) +
-                 " is out of range (" + std::to_string(n) + " vertices)");
+  if (n > UINT32_MAX) return bad(label + ": " + std::to_string(n) + " vertices is more than 32-bit indices reach");
+  OSSA_TRY(checkBelow(m.indices, static_cast<std::uint32_t>(n), "index", label,
+                      "is out of range (" + std::to_string(n) + " vertices)"));
   if (m.material < -1 || m.material >= static_cast<std::int32_t>(a.materials.size()))
     return bad(label + ": material " + std::to_string(m.material) + " is out of range (" +
                std::to_string(a.materials.size()) + " materials)");

@@ -7,6 +7,7 @@
 #include <cstring>
 
 #include "gltf_internal.hpp"
+#include "ossa/core/bulk_checks.hpp"
 
 namespace ossa::gltf {
 namespace {
@@ -219,9 +220,8 @@ void copyElements(const View& v, std::size_t count, std::vector<T>& out) {
 }
 
 void checkFinite(const Doc& doc, const float* values, std::size_t n, std::size_t components, std::size_t index, const Ptr& at) {
-  for (std::size_t k = 0; k < n; ++k)
-    if (!std::isfinite(values[k]))
-      fail(doc, at, "accessor " + std::to_string(index) + " element " + std::to_string(k / components) + " is not a finite number");
+  const std::size_t k = firstNonFinite(values, n);
+  if (k < n) fail(doc, at, "accessor " + std::to_string(index) + " element " + std::to_string(k / components) + " is not a finite number");
 }
 
 }  // namespace
