@@ -22,6 +22,8 @@
 // runs (Iterations(1)) only with OSSA_BENCH_SLOW=1, otherwise on astroBoy only.
 #include <benchmark/benchmark.h>
 
+#include "ossa/core/memory.hpp"
+
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -146,6 +148,11 @@ void BM_Import(benchmark::State& state, Kind kind, fs::path file) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The allocator as the ossa program sets it. With glibc's defaults the process falls into
+  // one of two regimes, depending on which blocks were freed first: the same glTF import
+  // took 12 or 78 ms (fresh mmap'd pages, ~7 800 page faults per import) from one run of
+  // this program to the next. Assimp's figures are the same either way (docs/performance.md).
+  ossa::keepFrameMemoryInHeap();
   const fs::path data = OSSA_BENCH_DATA_DIR;
   const fs::path corpus = OSSA_CORPUS_DIR;
   const fs::path gltf_corpus = OSSA_GLTF_CORPUS_DIR;

@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
+#include <random>
 
 namespace ossa {
 namespace {
@@ -14,6 +17,56 @@ PackedInfluences pack(std::vector<RawInfluence> in, bool* dropped = nullptr) {
 }
 
 float sum(const PackedInfluences& p) { return p.weights.x + p.weights.y + p.weights.z + p.weights.w; }
+
+/// The rule as the docs say it, with the standard library: the reference that
+/// packInfluences' in-place fast path (8 pairs or fewer) and its vector path must equal.
+PackedInfluences referencePack(std::vector<RawInfluence> in, bool& dropped) {
+  std::vector<RawInfluence> v;
+  for (const RawInfluence& r : in)
+    if (r.joint >= 0 && r.joint <= 65535 && r.weight > 0.0f && std::isfinite(r.weight)) v.push_back(r);
+  std::stable_sort(v.begin(), v.end(), [](const RawInfluence& a, const RawInfluence& b) { return a.joint < b.joint; });
+  std::vector<RawInfluence> merged;
+  for (const RawInfluence& r : v) {
+    if (!merged.empty() && merged.back().joint == r.joint) merged.back().weight += r.weight;
+    else merged.push_back(r);
+  }
+  std::stable_sort(merged.begin(), merged.end(), [](const RawInfluence& a, const RawInfluence& b) { return a.weight > b.weight; });
+  dropped = merged.size() > std::size_t(kMaxInfluences);
+  if (dropped) merged.resize(kMaxInfluences);
+  float sum = 0.0f;
+  for (const RawInfluence& r : merged) sum += r.weight;
+  PackedInfluences out;
+  if (merged.empty() || !(sum > 0.0f)) return out;
+  out.count = static_cast<int>(merged.size());
+  for (std::size_t k = 0; k < merged.size(); ++k) {
+    out.joints[static_cast<int>(k)] = static_cast<std::uint16_t>(merged[k].joint);
+    out.weights[static_cast<int>(k)] = merged[k].weight / sum;
+  }
+  return out;
+}
+
+TEST(SkinInfluences, EveryInputSizeMatchesTheReferenceRuleBitForBit) {
+  std::mt19937 rng(11);
+  std::vector<RawInfluence> scratch;
+  for (int trial = 0; trial < 4000; ++trial) {
+    const int n = trial % 41;  // 0..8 on the stack, 9..40 through the vector, above 16 std::stable_sort
+    std::vector<RawInfluence> in;
+    for (int i = 0; i < n; ++i) {
+      const int joint = static_cast<int>(rng() % 12) - 1;  // repeats, and -1 (unusable)
+      const float w = (rng() % 7 == 0) ? 0.0f : static_cast<float>(rng() % 5 + 1) * 0.125f;  // ties on purpose
+      in.push_back({joint, w});
+    }
+    bool want_dropped = false, got_dropped = false;
+    const PackedInfluences want = referencePack(in, want_dropped);
+    const PackedInfluences got = packInfluences(in, scratch, &got_dropped);
+    ASSERT_EQ(got.count, want.count) << "trial " << trial;
+    ASSERT_EQ(got_dropped, want_dropped) << "trial " << trial;
+    for (int k = 0; k < want.count; ++k) {
+      ASSERT_EQ(got.joints[k], want.joints[k]) << "trial " << trial << " slot " << k;
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(got.weights[k]), std::bit_cast<std::uint32_t>(want.weights[k])) << "trial " << trial;
+    }
+  }
+}
 
 TEST(SkinInfluences, KeepsTheFourLargestOfSixAndRenormalises) {
   bool dropped = false;

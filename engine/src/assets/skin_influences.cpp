@@ -10,12 +10,12 @@ namespace {
 /// neither allocates nor calls out (std::stable_sort takes a temporary buffer
 /// from the heap on every call); std::stable_sort above 16 (a hostile file).
 template <class T, class Less>
-void smallStableSort(std::vector<T>& v, Less less) {
-  if (v.size() > 16) {
-    std::stable_sort(v.begin(), v.end(), less);
+void insertionSort(T* v, std::size_t n, Less less) {
+  if (n > 16) {
+    std::stable_sort(v, v + n, less);
     return;
   }
-  for (std::size_t i = 1; i < v.size(); ++i) {
+  for (std::size_t i = 1; i < n; ++i) {
     T x = v[i];
     std::size_t j = i;
     for (; j > 0 && less(x, v[j - 1]); --j) v[j] = v[j - 1];
@@ -27,36 +27,52 @@ bool usable(const RawInfluence& in) {
   return in.joint >= 0 && in.joint <= 65535 && in.weight > 0.0f && std::isfinite(in.weight);
 }
 
+/// The packing itself, over any random-access buffer of `n` usable pairs (a vector,
+/// or a vertex's few pairs on the stack): merge repeated joints (stable sort by joint,
+/// the file's order among equals, then sum runs), keep the kMaxInfluences largest
+/// (stable: the smaller joint first among equal weights), renormalise.
+PackedInfluences packUsable(RawInfluence* p, std::size_t n, bool* dropped) {
+  auto byJoint = [](const RawInfluence& a, const RawInfluence& b) { return a.joint < b.joint; };
+  auto byWeight = [](const RawInfluence& a, const RawInfluence& b) { return a.weight > b.weight; };
+  insertionSort(p, n, byJoint);
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (m > 0 && p[m - 1].joint == p[i].joint) p[m - 1].weight += p[i].weight;
+    else p[m++] = p[i];
+  }
+  insertionSort(p, m, byWeight);
+  if (m > static_cast<std::size_t>(kMaxInfluences)) {
+    if (dropped) *dropped = true;
+    m = kMaxInfluences;
+  }
+  float sum = 0.0f;
+  for (std::size_t k = 0; k < m; ++k) sum += p[k].weight;
+  PackedInfluences out;
+  if (m == 0 || !(sum > 0.0f) || !std::isfinite(sum)) return out;
+  out.count = static_cast<int>(m);
+  for (std::size_t k = 0; k < m; ++k) {
+    out.joints[static_cast<int>(k)] = static_cast<std::uint16_t>(p[k].joint);
+    out.weights[static_cast<int>(k)] = p[k].weight / sum;
+  }
+  return out;
+}
+
 }  // namespace
 
 PackedInfluences packInfluences(std::span<const RawInfluence> in, std::vector<RawInfluence>& scratch, bool* dropped) {
   if (dropped) *dropped = false;
+  constexpr std::size_t kOnStack = 8;  // every vertex of every corpus file has fewer
+  if (in.size() <= kOnStack) {
+    RawInfluence local[kOnStack];
+    std::size_t n = 0;
+    for (const RawInfluence& r : in)
+      if (usable(r)) local[n++] = r;
+    return packUsable(local, n, dropped);
+  }
   scratch.clear();
   for (const RawInfluence& r : in)
     if (usable(r)) scratch.push_back(r);
-  // Merge repeated joints: sort by joint (stable: the file's order among equals), then sum runs.
-  smallStableSort(scratch, [](const RawInfluence& a, const RawInfluence& b) { return a.joint < b.joint; });
-  std::size_t n = 0;
-  for (const RawInfluence& r : scratch) {
-    if (n > 0 && scratch[n - 1].joint == r.joint) scratch[n - 1].weight += r.weight;
-    else scratch[n++] = r;
-  }
-  scratch.resize(n);
-  smallStableSort(scratch, [](const RawInfluence& a, const RawInfluence& b) { return a.weight > b.weight; });
-  if (scratch.size() > static_cast<std::size_t>(kMaxInfluences)) {
-    if (dropped) *dropped = true;
-    scratch.resize(kMaxInfluences);
-  }
-  float sum = 0.0f;
-  for (const RawInfluence& r : scratch) sum += r.weight;
-  PackedInfluences out;
-  if (scratch.empty() || !(sum > 0.0f) || !std::isfinite(sum)) return out;
-  out.count = static_cast<int>(scratch.size());
-  for (std::size_t k = 0; k < scratch.size(); ++k) {
-    out.joints[static_cast<int>(k)] = static_cast<std::uint16_t>(scratch[k].joint);
-    out.weights[static_cast<int>(k)] = scratch[k].weight / sum;
-  }
-  return out;
+  return packUsable(scratch.data(), scratch.size(), dropped);
 }
 
 void RawInfluences::addVertex(std::span<const RawInfluence> pairs) {

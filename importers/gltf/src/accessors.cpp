@@ -182,6 +182,19 @@ const json& accessorAt(const Doc& doc, std::size_t index, const Ptr& at) {
 template <class T>
 void widen(const View& v, const Layout& l, std::vector<std::uint32_t>& out) {
   const auto nc = static_cast<std::size_t>(l.components);
+  if (v.stride == nc * sizeof(T)) {  // tightly packed: one flat run of values
+    const std::size_t total = l.count * nc;
+    if constexpr (sizeof(T) == sizeof(std::uint32_t)) {
+      std::memcpy(out.data(), v.data, total * sizeof(T));
+    } else {
+      for (std::size_t k = 0; k < total; ++k) {
+        T x;
+        std::memcpy(&x, v.data + k * sizeof(T), sizeof(T));
+        out[k] = x;
+      }
+    }
+    return;
+  }
   for (std::size_t i = 0; i < l.count; ++i)
     for (std::size_t c = 0; c < nc; ++c) {
       T x;
