@@ -2,29 +2,19 @@
 #include <sys/mman.h>
 
 #include "collada_internal.hpp"
+#include "ossa/core/large_pages.hpp"
 
 namespace ossa::collada {
-
-namespace {
-constexpr std::size_t kHugePage = std::size_t(2) << 20;
-}  // namespace
 
 void FileBuffer::allocate(std::size_t size) {
   release();
   const std::size_t total = size + kPadding;
-  if (total >= kHugePage) {
-    // An anonymous mapping is zero-filled by the kernel; aligned to 2 MiB (over-map,
-    // then trim) so that madvise can back it with whole huge pages.
-    const std::size_t length = (total + kHugePage - 1) / kHugePage * kHugePage;
-    void* raw = mmap(nullptr, length + kHugePage, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
-    if (raw != MAP_FAILED) {
-      auto* base = static_cast<char*>(raw);
-      const std::size_t skew = (kHugePage - reinterpret_cast<std::uintptr_t>(base) % kHugePage) % kHugePage;
-      if (skew) munmap(base, skew);
-      if (kHugePage - skew) munmap(base + skew + length, kHugePage - skew);
-      bytes_ = base + skew;
-      mapped_ = length;
-      madvise(bytes_, length, MADV_HUGEPAGE);  // advice only: without THP it stays 4 KiB pages
+  // A large buffer in a fresh, zero-filled mapping in huge pages (the same blocks the
+  // ossa program's operator new uses), so the padding is zero already.
+  if (total >= kLargePageBlock) {
+    if (void* p = allocateLargePages(total)) {
+      bytes_ = static_cast<char*>(p);
+      mapped_ = total;
       size_ = size;
       return;
     }
@@ -43,7 +33,7 @@ void FileBuffer::discard(const char* begin, const char* end) {
 }
 
 void FileBuffer::release() {
-  if (bytes_ && mapped_) munmap(bytes_, mapped_);
+  if (bytes_ && mapped_) freeLargePages(bytes_);
   else delete[] bytes_;
   bytes_ = nullptr;
   size_ = mapped_ = 0;
