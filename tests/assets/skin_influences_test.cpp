@@ -68,6 +68,42 @@ TEST(SkinInfluences, EveryInputSizeMatchesTheReferenceRuleBitForBit) {
   }
 }
 
+TEST(SkinInfluences, FourOrFewerDistinctJointsTakeTheSortingNetworkAndMatchTheRule) {
+  // The fast path (at most 4 usable pairs on distinct joints): every order of input,
+  // equal weights (the lower joint must come first), tiny and huge weights, joints up
+  // to 65535, zero and unusable pairs mixed in (filtered before the path is chosen).
+  std::mt19937 rng(29);
+  std::vector<RawInfluence> scratch;
+  for (int trial = 0; trial < 20000; ++trial) {
+    const int n = 1 + trial % 6;
+    std::vector<RawInfluence> in;
+    std::vector<int> used;
+    for (int i = 0; i < n; ++i) {
+      int joint = static_cast<int>(rng() % (trial % 3 == 0 ? 65536u : 9u));
+      if (trial % 5 != 0)  // mostly distinct joints, sometimes repeats (the general path)
+        while (std::find(used.begin(), used.end(), joint) != used.end()) joint = (joint + 1) % 65536;
+      used.push_back(joint);
+      float w;
+      switch (rng() % 6) {
+        case 0: w = 0.25f; break;  // ties
+        case 1: w = 0.0f; break;   // unusable
+        case 2: w = std::ldexp(1.0f, -static_cast<int>(rng() % 120)); break;
+        default: w = static_cast<float>(rng() % 1000000) / 999999.0f;
+      }
+      in.push_back({joint, w});
+    }
+    bool want_dropped = false, got_dropped = true;
+    const PackedInfluences want = referencePack(in, want_dropped);
+    const PackedInfluences got = packInfluences(in, scratch, &got_dropped);
+    ASSERT_EQ(got.count, want.count) << "trial " << trial;
+    ASSERT_EQ(got_dropped, want_dropped) << "trial " << trial;
+    for (int k = 0; k < 4; ++k) {
+      ASSERT_EQ(got.joints[k], want.joints[k]) << "trial " << trial << " slot " << k;
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(got.weights[k]), std::bit_cast<std::uint32_t>(want.weights[k])) << "trial " << trial;
+    }
+  }
+}
+
 TEST(SkinInfluences, KeepsTheFourLargestOfSixAndRenormalises) {
   bool dropped = false;
   PackedInfluences p = pack({{0, 0.05f}, {1, 0.3f}, {2, 0.1f}, {3, 0.25f}, {4, 0.2f}, {5, 0.1f}}, &dropped);

@@ -48,6 +48,7 @@ Status checkBelow(const std::vector<std::uint32_t>& v, std::uint32_t limit, cons
 }
 
 Status validateMorphs(const std::string& label, const MeshData& m, const ModelAsset& a);
+Status checkInfluences(const std::string& label, const MeshData& m, std::size_t skin_joints);
 
 Status validateMesh(std::size_t mi, const MeshData& m, const ModelAsset& a) {
   const std::string label = meshLabel(mi, m);
@@ -89,6 +90,17 @@ Status validateMesh(std::size_t mi, const MeshData& m, const ModelAsset& a) {
                  ", outside the skeleton (" + std::to_string(a.skeleton.size()) + " nodes)");
   OSSA_TRY(checkFinite(s.inverse_bind, "inverse_bind", label));
   if (!finite(s.bind_shape)) return bad(label + ": bind_shape matrix is not finite");
+  return checkInfluences(label, m, s.joints.size());
+}
+
+/// Every joint slot names a skin joint and no weight is negative; the vertices
+/// are reduced without a branch each and searched only when something fails.
+Status checkInfluences(const std::string& label, const MeshData& m, std::size_t skin_joints) {
+  bool ok = true;
+  for (std::size_t v = 0; v < m.joints.size(); ++v)
+    for (int k = 0; k < kMaxInfluences; ++k) ok &= (m.joints[v][k] < skin_joints) & !(m.weights[v][k] < 0.0f);
+  if (ok) return {};
+  const SkinData& s = m.skin;
   for (std::size_t v = 0; v < m.joints.size(); ++v) {
     for (int k = 0; k < kMaxInfluences; ++k) {
       if (m.joints[v][k] >= s.joints.size())
@@ -144,39 +156,47 @@ Status validateSkeleton(const SkeletonData& s) {
   return {};
 }
 
-template <class T>
-Status validateTrack(const Track<T>& t, const std::string& label) {
-  if (t.values.size() != t.times.size())
-    return bad(label + " has " + std::to_string(t.times.size()) + " times but " + std::to_string(t.values.size()) + " values");
-  for (std::size_t k = 0; k < t.times.size(); ++k) {
-    if (!finite(t.times[k])) return bad(label + " time " + std::to_string(k) + " is not finite");
-    if (!finite(t.values[k])) return bad(label + " value " + std::to_string(k) + " is not finite");
-    if (k > 0 && !(t.times[k] > t.times[k - 1]))
-      return bad(label + " times are not strictly increasing at key " + std::to_string(k) + " (" +
+/// A track's sizes, finite times and values, and strictly increasing times.
+/// `label()` makes the message's subject, only when something is wrong.
+template <class T, class Label>
+Status validateTrack(const Track<T>& t, const Label& label) {
+  static_assert(sizeof(T) % sizeof(float) == 0 && alignof(T) == alignof(float), "T is made of floats");
+  constexpr std::size_t kFloats = sizeof(T) / sizeof(float);
+  const std::size_t n = t.times.size();
+  if (t.values.size() != n) return bad(label() + " has " + std::to_string(n) + " times but " + std::to_string(t.values.size()) + " values");
+  if (n == 0) return {};
+  if (const std::size_t k = firstNonFinite(t.times.data(), n); k != n)
+    return bad(label() + " time " + std::to_string(k) + " is not finite");
+  if (const std::size_t k = firstNonFinite(reinterpret_cast<const float*>(t.values.data()), n * kFloats); k != n * kFloats)
+    return bad(label() + " value " + std::to_string(k / kFloats) + " is not finite");
+  bool increasing = true;  // reduced without a branch per key; searched only when it fails
+  for (std::size_t k = 1; k < n; ++k) increasing &= t.times[k] > t.times[k - 1];
+  for (std::size_t k = 1; !increasing && k < n; ++k)
+    if (!(t.times[k] > t.times[k - 1]))
+      return bad(label() + " times are not strictly increasing at key " + std::to_string(k) + " (" +
                  std::to_string(t.times[k - 1]) + " then " + std::to_string(t.times[k]) + ")");
-  }
   return {};
 }
 
 Status validateClip(std::size_t ci, const ClipData& c, const SkeletonData& s, std::size_t morph_channels) {
-  const std::string label = "clip " + std::to_string(ci) + " '" + c.name + "'";
-  if (!finite(c.start) || !finite(c.end)) return bad(label + ": start/end is not finite");
+  const auto label = [&] { return "clip " + std::to_string(ci) + " '" + c.name + "'"; };
+  if (!finite(c.start) || !finite(c.end)) return bad(label() + ": start/end is not finite");
   if (c.start > c.end)
-    return bad(label + ": start " + std::to_string(c.start) + " is after end " + std::to_string(c.end));
+    return bad(label() + ": start " + std::to_string(c.start) + " is after end " + std::to_string(c.end));
   for (std::size_t ti = 0; ti < c.tracks.size(); ++ti) {
     const JointTrack& t = c.tracks[ti];
-    const std::string tl = label + " track " + std::to_string(ti) + " ('" + t.name + "')";
+    const auto track = [&](const char* part) { return label() + " track " + std::to_string(ti) + " ('" + t.name + "')" + part; };
     if (t.node < 0 || t.node >= static_cast<std::int32_t>(s.size()))
-      return bad(tl + ": node " + std::to_string(t.node) + " is out of range (" + std::to_string(s.size()) + " nodes)");
-    OSSA_TRY(validateTrack(t.translation, tl + " translation"));
-    OSSA_TRY(validateTrack(t.rotation, tl + " rotation"));
-    OSSA_TRY(validateTrack(t.scale, tl + " scale"));
+      return bad(track("") + ": node " + std::to_string(t.node) + " is out of range (" + std::to_string(s.size()) + " nodes)");
+    OSSA_TRY(validateTrack(t.translation, [&] { return track(" translation"); }));
+    OSSA_TRY(validateTrack(t.rotation, [&] { return track(" rotation"); }));
+    OSSA_TRY(validateTrack(t.scale, [&] { return track(" scale"); }));
   }
   for (std::size_t wi = 0; wi < c.weight_tracks.size(); ++wi) {
     const WeightTrack& w = c.weight_tracks[wi];
-    const std::string wl = label + " weight track " + std::to_string(wi) + " ('" + w.name + "')";
+    const auto wl = [&] { return label() + " weight track " + std::to_string(wi) + " ('" + w.name + "')"; };
     if (w.channel < 0 || static_cast<std::size_t>(w.channel) >= morph_channels)
-      return bad(wl + ": channel " + std::to_string(w.channel) + " is out of range (" + std::to_string(morph_channels) +
+      return bad(wl() + ": channel " + std::to_string(w.channel) + " is out of range (" + std::to_string(morph_channels) +
                  " morph channels)");
     OSSA_TRY(validateTrack(w.weights, wl));
   }

@@ -1,6 +1,7 @@
 #include "ossa/assets/skin_influences.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 
 namespace ossa {
@@ -25,6 +26,58 @@ void insertionSort(T* v, std::size_t n, Less less) {
 
 bool usable(const RawInfluence& in) {
   return in.joint >= 0 && in.joint <= 65535 && in.weight > 0.0f && std::isfinite(in.weight);
+}
+
+/// Sorts four keys ascending with a min/max network (no data-dependent branch).
+void sortFour(std::uint64_t* key) {
+  auto order = [key](int a, int b) {
+    const std::uint64_t lo = std::min(key[a], key[b]), hi = std::max(key[a], key[b]);
+    key[a] = lo;
+    key[b] = hi;
+  };
+  order(0, 1), order(2, 3), order(0, 2), order(1, 3), order(1, 2);
+}
+
+constexpr std::uint64_t kNoKey = ~std::uint64_t{0};
+
+/// The common case, a vertex of at most kMaxInfluences pairs (glTF gives four): the
+/// usable ones become 64-bit keys, and if their joints are distinct there is nothing
+/// to merge or drop and (weight descending, joint ascending) is a total order, so
+/// sorting by it gives packUsable's result exactly. A positive float's bits order as
+/// its value: the complemented bits put the largest weight first, the joint breaks
+/// ties, and an unusable pair's key (all ones) sorts last. False when two usable pairs
+/// share a joint (the caller takes the general path).
+bool packFew(std::span<const RawInfluence> in, PackedInfluences& out) {
+  static_assert(kMaxInfluences == 4);
+  // Fixed trip counts and selects, not branches: how many pairs are usable varies
+  // from vertex to vertex, and a branch on it is mispredicted about every other time.
+  std::uint64_t key[4] = {kNoKey, kNoKey, kNoKey, kNoKey};
+  for (std::size_t i = 0; i < in.size(); ++i)
+    key[i] = usable(in[i]) ? (std::uint64_t{~std::bit_cast<std::uint32_t>(in[i].weight)} << 32) |
+                                 static_cast<std::uint32_t>(in[i].joint)
+                           : kNoKey;
+  sortFour(key);
+  bool repeated = false;
+  for (int i = 1; i < 4; ++i)
+    for (int j = 0; j < i; ++j)
+      repeated |= key[i] != kNoKey && (key[i] & 0xFFFFFFFFu) == (key[j] & 0xFFFFFFFFu);
+  if (repeated) return false;
+  float w[4];
+  float sum = 0.0f;  // the usable weights, largest first; adding +0 for the rest changes nothing
+  int n = 0;
+  for (int k = 0; k < 4; ++k) {
+    w[k] = key[k] == kNoKey ? 0.0f : std::bit_cast<float>(~static_cast<std::uint32_t>(key[k] >> 32));
+    n += key[k] == kNoKey ? 0 : 1;
+    sum += w[k];
+  }
+  out = PackedInfluences{};
+  if (n == 0 || !(sum > 0.0f) || !std::isfinite(sum)) return true;
+  out.count = n;
+  for (int k = 0; k < 4; ++k) {
+    out.joints[k] = static_cast<std::uint16_t>(key[k] == kNoKey ? 0 : key[k] & 0xFFFFu);
+    out.weights[k] = w[k] / sum;
+  }
+  return true;
 }
 
 /// The packing itself, over any random-access buffer of `n` usable pairs (a vector,
@@ -61,6 +114,7 @@ PackedInfluences packUsable(RawInfluence* p, std::size_t n, bool* dropped) {
 
 PackedInfluences packInfluences(std::span<const RawInfluence> in, std::vector<RawInfluence>& scratch, bool* dropped) {
   if (dropped) *dropped = false;
+  if (PackedInfluences out; in.size() <= static_cast<std::size_t>(kMaxInfluences) && packFew(in, out)) return out;
   constexpr std::size_t kOnStack = 8;  // every vertex of every corpus file has fewer
   if (in.size() <= kOnStack) {
     RawInfluence local[kOnStack];

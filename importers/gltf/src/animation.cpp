@@ -4,6 +4,7 @@
 // specification's Hermite formula (values at the key times exact).
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <unordered_set>
 
@@ -61,6 +62,18 @@ Curve bakeCubic(Doc& doc, const std::vector<float>& times, const std::vector<flo
   return c;
 }
 
+/// The key times of input accessor `index`, read and checked (finite, strictly
+/// increasing) once per import: exporters share one input among many samplers.
+const std::vector<float>& keyTimes(Doc& doc, std::size_t index, const Ptr& at) {
+  if (auto it = doc.key_times.find(index); it != doc.key_times.end()) return it->second;
+  FloatData t = readFloats(doc, index, at, {"SCALAR"}, false);
+  bool increasing = true;
+  for (std::size_t i = 1; i < t.count; ++i) increasing &= t.values[i] > t.values[i - 1];
+  for (std::size_t i = 1; !increasing && i < t.count; ++i)
+    if (!(t.values[i] > t.values[i - 1])) fail(doc, at, "key times are not strictly increasing at key " + std::to_string(i));
+  return doc.key_times.emplace(index, std::move(t.values)).first->second;
+}
+
 Curve readSampler(Doc& doc, const json& sampler, const Ptr& at, int k) {
   const std::size_t naccessors = topArray(doc, "accessors").size();
   const auto in = static_cast<std::size_t>(indexOf(doc, sampler, at, "input", naccessors, "accessor"));
@@ -68,36 +81,30 @@ Curve readSampler(Doc& doc, const json& sampler, const Ptr& at, int k) {
   const std::string interp = stringOf(doc, sampler, at, "interpolation", "LINEAR");
   if (interp != "LINEAR" && interp != "STEP" && interp != "CUBICSPLINE")
     fail(doc, at / "interpolation", "interpolation '" + interp + "' is not LINEAR, STEP or CUBICSPLINE");
-  const FloatData t = readFloats(doc, in, at / "input", {"SCALAR"}, false);
-  for (std::size_t i = 1; i < t.count; ++i)
-    if (!(t.values[i] > t.values[i - 1]))
-      fail(doc, at / "input", "key times are not strictly increasing at key " + std::to_string(i));
-  const FloatData o = readFloats(doc, outi, at / "output", {"SCALAR", "VEC3", "VEC4"});
+  const std::vector<float>& times = keyTimes(doc, in, at / "input");
+  FloatData o = readFloats(doc, outi, at / "output", {"SCALAR", "VEC3", "VEC4"});
   const std::size_t per_key = static_cast<std::size_t>(k) * (interp == "CUBICSPLINE" ? 3 : 1);
-  if (o.values.size() != t.count * per_key)
-    fail(doc, at / "output", "has " + std::to_string(o.values.size()) + " values for " + std::to_string(t.count) + " keys (" +
-                                 std::to_string(per_key) + " each expected)");
-  checkLimit(doc, "keys", doc.keys += t.count, "max_keys", doc.options->limits.max_keys);
-  if (interp == "CUBICSPLINE") return bakeCubic(doc, t.values, o.values, k);
-  Curve c{t.values, o.values, k, interp == "STEP" ? Interpolation::step : Interpolation::linear};
-  return c;
+  if (o.values.size() != times.size() * per_key)
+    fail(doc, at / "output", "has " + std::to_string(o.values.size()) + " values for " + std::to_string(times.size()) +
+                                 " keys (" + std::to_string(per_key) + " each expected)");
+  checkLimit(doc, "keys", doc.keys += times.size(), "max_keys", doc.options->limits.max_keys);
+  if (interp == "CUBICSPLINE") return bakeCubic(doc, times, o.values, k);
+  return Curve{times, std::move(o.values), k, interp == "STEP" ? Interpolation::step : Interpolation::linear};
 }
 
-template <class T>
-Track<T> toTrack(const Curve& c) {
-  Track<T> tr;
-  tr.times = c.times;
+Track<vec3> vectorTrack(Curve&& c) {
+  Track<vec3> tr;
   tr.interpolation = c.interpolation;
   tr.values.resize(c.times.size());
-  for (std::size_t i = 0; i < c.times.size(); ++i)
-    for (int j = 0; j < c.k; ++j) tr.values[i][j] = c.values[i * static_cast<std::size_t>(c.k) + static_cast<std::size_t>(j)];
+  std::memcpy(tr.values.data(), c.values.data(), c.times.size() * sizeof(vec3));  // k is 3: the floats as they are
+  tr.times = std::move(c.times);
   return tr;
 }
 
-Track<quat> rotationTrack(const Doc& doc, const Curve& c, const Ptr& at) {
+Track<quat> rotationTrack(const Doc& doc, Curve&& c, const Ptr& at) {
   Track<quat> tr;
-  tr.times = c.times;
   tr.interpolation = c.interpolation;
+  tr.values.reserve(c.times.size());
   for (std::size_t i = 0; i < c.times.size(); ++i) {
     const float* v = &c.values[i * 4];
     quat q(v[3], v[0], v[1], v[2]);
@@ -106,6 +113,7 @@ Track<quat> rotationTrack(const Doc& doc, const Curve& c, const Ptr& at) {
     if (!tr.values.empty() && glm::dot(tr.values.back(), q) < 0.0f) q = -q;
     tr.values.push_back(q);
   }
+  tr.times = std::move(c.times);
   return tr;
 }
 
@@ -156,10 +164,10 @@ void readChannel(Doc& doc, const json& anim, const Ptr& ap, std::size_t ci, Clip
     clip.tracks.push_back(std::move(jt));
   }
   JointTrack& jt = clip.tracks[it->second];
-  const Curve c = readSampler(doc, (*samplers)[si], sp, path == "rotation" ? 4 : 3);
-  if (path == "translation") jt.translation = toTrack<vec3>(c);
-  else if (path == "scale") jt.scale = toTrack<vec3>(c);
-  else jt.rotation = rotationTrack(doc, c, sp / "output");
+  Curve c = readSampler(doc, (*samplers)[si], sp, path == "rotation" ? 4 : 3);
+  if (path == "translation") jt.translation = vectorTrack(std::move(c));
+  else if (path == "scale") jt.scale = vectorTrack(std::move(c));
+  else jt.rotation = rotationTrack(doc, std::move(c), sp / "output");
 }
 
 template <class T>

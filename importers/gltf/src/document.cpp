@@ -88,17 +88,16 @@ void checkNesting(const Doc& doc, std::string_view text) {
   }
 }
 
-void parseJson(Doc& doc, std::string_view text) {
+void readJson(Doc& doc, std::string_view text) {
   checkNesting(doc, text);
-  try {
-    doc.root = json::parse(text.begin(), text.end());
-  } catch (const json::parse_error& e) {
-    Error err = makeError(Errc::parse, std::string("invalid JSON: ") + e.what());
+  if (const std::optional<JsonError> e = parseJson(text, doc.tree, kMaxNesting)) {
+    Error err = makeError(Errc::parse, "invalid JSON at line " + std::to_string(e->line) + ", column " +
+                                           std::to_string(e->column) + ": " + e->message);
     err.file = doc.file.string();
-    const std::size_t upto = std::min<std::size_t>(e.byte, text.size());
-    err.line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(upto), '\n'));
+    err.line = e->line;
     throw Fail{std::move(err)};
   }
+  doc.root = doc.tree.root();
   if (!doc.root.is_object()) fail(doc, {}, "the document is not a JSON object", Errc::parse);
 }
 
@@ -153,7 +152,7 @@ void readDocument(Doc& doc) {
   const std::string_view bytes = doc.file_bytes;
   std::string_view text = bytes;
   if (bytes.size() >= 4 && u32At(bytes, 0) == kGlbMagic) text = splitGlb(doc, bytes);
-  parseJson(doc, text);
+  readJson(doc, text);
   checkVersion(doc);
   checkExtensions(doc);
   checkTopLevel(doc);

@@ -6,13 +6,12 @@
 // state between imports. Helpers report bad input by throwing Fail (an Error
 // with a JSON pointer); import() catches it at its boundary, so nothing ever
 // leaves the plugin as an exception.
-#include <nlohmann/json.hpp>
-
 #include <cstdint>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 #include "ossa/assets/importer.hpp"
@@ -20,10 +19,11 @@
 #include "ossa/assets/skin_influences.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
+#include "json_value.hpp"
 
 namespace ossa::gltf {
 
-using json = nlohmann::json;
+using json = JsonValue;
 
 /// An import error on its way to import()'s boundary.
 struct Fail {
@@ -52,7 +52,8 @@ struct Doc {
   std::filesystem::path file;
   const ImportOptions* options = nullptr;
   Deadline deadline;
-  json root;
+  JsonDocument tree;  ///< the parsed JSON (strings point into file_bytes)
+  JsonValue root;     ///< tree.root(), an object
   std::string file_bytes;              ///< the whole file
   std::string_view glb_bin;            ///< the .glb BIN chunk, inside file_bytes
   bool has_glb_bin = false;
@@ -61,6 +62,7 @@ struct Doc {
   std::vector<std::int32_t> node_to_skeleton;  ///< glTF node -> SkeletonData index
   std::vector<std::vector<std::int32_t>> node_morph_channels;  ///< glTF node -> its morph channels
   std::uint64_t vertices = 0, triangles = 0, keys = 0;  ///< running totals, for the limits
+  std::unordered_map<std::size_t, std::vector<float>> key_times;  ///< animation input accessor -> its checked times
 
   void warn(std::string message) { asset->warnings.push_back(std::move(message)); }
   std::filesystem::path dir() const { return file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path(); }

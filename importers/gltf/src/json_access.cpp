@@ -24,17 +24,16 @@ void checkLimit(const Doc& doc, std::string_view what, std::uint64_t count, std:
 }
 
 const json& topArray(const Doc& doc, const char* key) {
-  static const json empty = json::array();
-  auto it = doc.root.find(key);
-  if (it == doc.root.end()) return empty;
-  if (!it->is_array()) fail(doc, Ptr{} / key, "is not an array");
-  return *it;
+  static const json empty = JsonValue::emptyArray();
+  const json* v = doc.root.find(key);
+  if (!v) return empty;
+  if (!v->is_array()) fail(doc, Ptr{} / key, "is not an array");
+  return *v;
 }
 
 const json* member(const Doc& doc, const json& obj, const Ptr& at, const char* key) {
   if (!obj.is_object()) fail(doc, at, "is not an object");
-  auto it = obj.find(key);
-  return it == obj.end() ? nullptr : &*it;
+  return obj.find(key);
 }
 
 std::int64_t indexOf(const Doc& doc, const json& obj, const Ptr& at, const char* key, std::size_t count,

@@ -59,13 +59,14 @@ void readAlpha(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
 void warnExtensions(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
   const json* ext = member(doc, mat, at, "extensions");
   if (!ext || !ext->is_object()) return;
-  for (auto it = ext->begin(); it != ext->end(); ++it) {
-    if (it.key() == "KHR_materials_unlit") {
+  for (std::size_t i = 0; i < ext->size(); ++i) {
+    const std::string_view key = ext->members()[i].key;
+    if (key == "KHR_materials_unlit") {
       m.model = ShadingModel::constant;
       m.specular = vec3(0.0f);
       continue;
     }
-    doc.warn((at / "extensions").s + ": " + it.key() + " is not supported; it is ignored");
+    doc.warn((at / "extensions").s + ": " + std::string(key) + " is not supported; it is ignored");
   }
 }
 
