@@ -42,6 +42,8 @@ ossa_test_suite(collada Ossa::collada)
 # parse_numbers_test.cpp tests the importer's number parsers directly (no XML in them).
 target_include_directories(test_collada PRIVATE ${PROJECT_SOURCE_DIR}/importers/collada/src)
 ossa_test_suite(gltf Ossa::gltf nlohmann_json::nlohmann_json)
+# json_value_test.cpp tests the importer's own JSON parser directly, against nlohmann-json.
+target_include_directories(test_gltf PRIVATE ${PROJECT_SOURCE_DIR}/importers/gltf/src)
 ossa_test_suite(render Ossa::collada)
 # lod_error_test.cpp tests the render module's internal surface distance (render/lod_error.hpp).
 target_include_directories(test_render PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)

@@ -32,6 +32,21 @@ TEST(BulkChecks, FirstNonFiniteFindsTheFirstNanOrInfinityAnywhere) {
   }
 }
 
+TEST(BulkChecks, FirstNonFiniteSeesEveryPositionOfEveryLength) {
+  // Every index of every length up to two blocks and a bit: each of the four
+  // 16-float accumulators, the 4-float loop after them, the scalar tail, and the
+  // block edge at 1024.
+  for (std::size_t n = 1; n <= 2100; n += (n < 80 ? 1 : 97)) {
+    std::vector<float> v(n, 1.5f);
+    for (std::size_t at = 0; at < n; ++at) {
+      v[at] = std::numeric_limits<float>::infinity();
+      ASSERT_EQ(firstNonFinite(v.data(), n), at) << "n " << n;
+      v[at] = 1.5f;
+    }
+    ASSERT_EQ(firstNonFinite(v.data(), n), n);
+  }
+}
+
 TEST(BulkChecks, FirstNotBelowComparesUnsigned) {
   for (std::size_t n : {1u, 4u, 7u, 1024u, 1031u, 3000u}) {
     std::vector<std::uint32_t> v(n);

@@ -23,12 +23,20 @@ bool blockHasNonFinite(const float* v, std::size_t n) {
   std::uint32_t bad = 0;
 #if defined(__SSE2__)
   const __m128i exponent = _mm_set1_epi32(static_cast<int>(kExponent));
-  __m128i any = _mm_setzero_si128();
-  for (; i + 4 <= n; i += 4) {
-    const __m128i bits = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + i));
-    any = _mm_or_si128(any, _mm_cmpeq_epi32(_mm_and_si128(bits, exponent), exponent));
+  const auto nonFinite = [&](std::size_t at) {
+    const __m128i bits = _mm_loadu_si128(reinterpret_cast<const __m128i*>(v + at));
+    return _mm_cmpeq_epi32(_mm_and_si128(bits, exponent), exponent);
+  };
+  // Four independent accumulators: one OR chain would hold the loop to 4 floats a cycle.
+  __m128i a0 = _mm_setzero_si128(), a1 = a0, a2 = a0, a3 = a0;
+  for (; i + 16 <= n; i += 16) {
+    a0 = _mm_or_si128(a0, nonFinite(i));
+    a1 = _mm_or_si128(a1, nonFinite(i + 4));
+    a2 = _mm_or_si128(a2, nonFinite(i + 8));
+    a3 = _mm_or_si128(a3, nonFinite(i + 12));
   }
-  bad = static_cast<std::uint32_t>(_mm_movemask_epi8(any));
+  for (; i + 4 <= n; i += 4) a0 = _mm_or_si128(a0, nonFinite(i));
+  bad = static_cast<std::uint32_t>(_mm_movemask_epi8(_mm_or_si128(_mm_or_si128(a0, a1), _mm_or_si128(a2, a3))));
 #endif
   for (; i < n; ++i) {
     std::uint32_t bits;

@@ -104,15 +104,24 @@ Track<vec3> vectorTrack(Curve&& c) {
 Track<quat> rotationTrack(const Doc& doc, Curve&& c, const Ptr& at) {
   Track<quat> tr;
   tr.interpolation = c.interpolation;
-  tr.values.reserve(c.times.size());
-  for (std::size_t i = 0; i < c.times.size(); ++i) {
+  const std::size_t n = c.times.size();
+  tr.values.resize(n);
+  // Two passes: the keys are normalised independently of each other (the square
+  // roots and divisions overlap), then each is put on its predecessor's hemisphere.
+  bool zero = false;
+  for (std::size_t i = 0; i < n; ++i) {
     const float* v = &c.values[i * 4];
-    quat q(v[3], v[0], v[1], v[2]);
-    if (glm::length(q) < 1e-6f) fail(doc, at, "rotation key " + std::to_string(i) + " is a zero quaternion");
-    q = glm::normalize(q);
-    if (!tr.values.empty() && glm::dot(tr.values.back(), q) < 0.0f) q = -q;
-    tr.values.push_back(q);
+    const quat raw(v[3], v[0], v[1], v[2]);
+    const float len = glm::length(raw);
+    zero |= len < 1e-6f;
+    const float inv = 1.0f / len;  // glm::normalize's arithmetic
+    tr.values[i] = quat(raw.w * inv, raw.x * inv, raw.y * inv, raw.z * inv);
   }
+  for (std::size_t i = 0; zero && i < n; ++i)
+    if (glm::length(quat(c.values[i * 4 + 3], c.values[i * 4], c.values[i * 4 + 1], c.values[i * 4 + 2])) < 1e-6f)
+      fail(doc, at, "rotation key " + std::to_string(i) + " is a zero quaternion");
+  for (std::size_t i = 1; i < n; ++i)
+    if (glm::dot(tr.values[i - 1], tr.values[i]) < 0.0f) tr.values[i] = -tr.values[i];
   tr.times = std::move(c.times);
   return tr;
 }
@@ -120,7 +129,7 @@ Track<quat> rotationTrack(const Doc& doc, Curve&& c, const Ptr& at) {
 void addWeights(Doc& doc, ClipData& clip, const Curve& c, std::size_t node, const Ptr& at) {
   const std::vector<std::int32_t>& ch = doc.node_morph_channels[node];
   if (ch.empty()) {
-    doc.warn(at.s + ": weights of node " + std::to_string(node) + ", which shows no morph targets, are ignored");
+    doc.warn(at.str() + ": weights of node " + std::to_string(node) + ", which shows no morph targets, are ignored");
     return;
   }
   for (std::size_t t = 0; t < ch.size(); ++t) {
@@ -153,7 +162,7 @@ void readChannel(Doc& doc, const json& anim, const Ptr& ap, std::size_t ci, Clip
     return addWeights(doc, clip, readSampler(doc, (*samplers)[si], sp, static_cast<int>(k)), n, cp);
   }
   if (path != "translation" && path != "rotation" && path != "scale") {
-    doc.warn(cp.s + ": target path '" + path + "' is not supported; the channel is ignored");
+    doc.warn(cp.str() + ": target path '" + path + "' is not supported; the channel is ignored");
     return;
   }
   auto [it, fresh] = tracks.emplace(n, clip.tracks.size());

@@ -6,7 +6,9 @@
 // state between imports. Helpers report bad input by throwing Fail (an Error
 // with a JSON pointer); import() catches it at its boundary, so nothing ever
 // leaves the plugin as an exception.
+#include <charconv>
 #include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -30,12 +32,40 @@ struct Fail {
   Error error;
 };
 
-/// A JSON pointer, built as the walker descends: Ptr("/meshes") / 0 / "primitives".
-struct Ptr {
-  std::string s;
-  Ptr operator/(std::string_view key) const { return {s + "/" + std::string(key)}; }
-  Ptr operator/(std::size_t index) const { return {s + "/" + std::to_string(index)}; }
-  const char* c_str() const { return s.empty() ? "/" : s.c_str(); }
+/// A JSON pointer, built as the walker descends: Ptr{} / "meshes" / 0 / "primitives".
+/// One is made for nearly every member read, so it lives inline, not on the heap.
+/// Its keys are the importer's own names and the indices at most 20 digits, so real
+/// pointers stay far below the capacity; one that would not fit ends in "...".
+class Ptr {
+ public:
+  Ptr() = default;
+  Ptr operator/(std::string_view key) const { return Ptr(*this, key); }
+  Ptr operator/(std::size_t index) const {
+    char digits[24];
+    const auto [end, ec] = std::to_chars(digits, digits + sizeof digits, index);
+    return Ptr(*this, std::string_view(digits, static_cast<std::size_t>(end - digits)));
+  }
+  std::string_view view() const { return {text_, len_}; }
+  std::string str() const { return std::string(view()); }
+
+ private:
+  static constexpr std::size_t kCapacity = 240;
+  Ptr(const Ptr& parent, std::string_view key) : len_(parent.len_), full_(parent.full_) {
+    std::memcpy(text_, parent.text_, len_);
+    if (full_) return;
+    if (len_ + 1 + key.size() + 3 > kCapacity) {  // room for "..." is always kept
+      std::memcpy(text_ + len_, "...", 3);
+      len_ += 3;
+      full_ = true;
+      return;
+    }
+    text_[len_++] = '/';
+    std::memcpy(text_ + len_, key.data(), key.size());
+    len_ += static_cast<std::uint16_t>(key.size());
+  }
+  std::uint16_t len_ = 0;
+  bool full_ = false;  ///< truncated: nothing more is appended
+  char text_[kCapacity];
 };
 
 /// One buffer: at least byteLength bytes, held in `storage` (a file, a data URI)

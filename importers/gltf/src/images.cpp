@@ -93,7 +93,7 @@ void readImages(Doc& doc) {
     img.uri = uri;
     const std::string why = decodeImage(doc, images[i], at, img);
     if (uri.starts_with("data:")) img.uri = "data:";  // not the whole payload, for inspect
-    if (!why.empty()) doc.warn(at.s + ": image '" + img.name + "' " + why + "; the material keeps its colour");
+    if (!why.empty()) doc.warn(at.str() + ": image '" + img.name + "' " + why + "; the material keeps its colour");
     const std::uint64_t budget = doc.options->max_texture_memory;
     if (img.found && budget && used + img.rgba.size() > budget) {
       doc.warn("image '" + img.name + "' is dropped: the textures of this file would pass the budget of " + mib(budget) +

@@ -8,7 +8,7 @@ namespace ossa::gltf {
 void fail(const Doc& doc, const Ptr& where, std::string message, Errc code) {
   Error e = makeError(code, std::move(message));
   e.file = doc.file.string();
-  e.element = where.s;  // empty for what concerns the whole file (the .glb container, the JSON text)
+  e.element = where.str();  // empty for what concerns the whole file (the .glb container, the JSON text)
   throw Fail{std::move(e)};
 }
 

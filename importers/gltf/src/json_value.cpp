@@ -34,6 +34,7 @@ class JsonParser {
         block_size_(std::clamp<std::size_t>(text.size() * 2, 4096, std::size_t{4} << 20)) {}
 
   std::optional<JsonError> run() {
+    if (end_ - p_ >= 3 && std::memcmp(p_, "\xEF\xBB\xBF", 3) == 0) p_ += 3;  // a UTF-8 byte order mark is skipped
     skipSpace();
     if (p_ == end_) fail(p_, "there is no JSON value (the text is empty)");
     else if (parseValue(doc_.root_, 0)) {
@@ -311,7 +312,7 @@ class JsonParser {
         s.append(c, p_);
         continue;
       }
-      if (end_ - p_ < 2) break;
+      if (end_ - p_ < 2) return fail(open, "a string is not closed");
       const char e = p_[1];
       p_ += 2;
       switch (e) {

@@ -16,17 +16,17 @@ std::int32_t textureImage(Doc& doc, const json& obj, const Ptr& at, const char* 
   const Ptr ip = at / key;
   const json& textures = topArray(doc, "textures");
   const auto t = static_cast<std::size_t>(indexOf(doc, *info, ip, "index", textures.size(), "texture"));
-  if (uintOf(doc, *info, ip, "texCoord", 0) != 0) doc.warn(ip.s + ": texCoord other than 0 is not supported; TEXCOORD_0 is used");
+  if (uintOf(doc, *info, ip, "texCoord", 0) != 0) doc.warn(ip.str() + ": texCoord other than 0 is not supported; TEXCOORD_0 is used");
   if (const json* ext = member(doc, *info, ip, "extensions")) {
     const json* tt = member(doc, *ext, ip / "extensions", "KHR_texture_transform");
     if (tt && !tt->is_object()) fail(doc, ip / "extensions" / "KHR_texture_transform", "is not an object");
-    if (tt) doc.warn(ip.s + ": KHR_texture_transform is not supported; the texture is drawn untransformed");
+    if (tt) doc.warn(ip.str() + ": KHR_texture_transform is not supported; the texture is drawn untransformed");
   }
   numberOf(doc, *info, ip, "scale", 1.0);
   numberOf(doc, *info, ip, "strength", 1.0);
   const Ptr tp = Ptr{} / "textures" / t;
   const std::int64_t src = indexOf(doc, textures[t], tp, "source", topArray(doc, "images").size(), "image", false);
-  if (src < 0) doc.warn(tp.s + ": a texture without a source (or only an extension's) is not drawn");
+  if (src < 0) doc.warn(tp.str() + ": a texture without a source (or only an extension's) is not drawn");
   return static_cast<std::int32_t>(src);
 }
 
@@ -66,13 +66,13 @@ void warnExtensions(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
       m.specular = vec3(0.0f);
       continue;
     }
-    doc.warn((at / "extensions").s + ": " + std::string(key) + " is not supported; it is ignored");
+    doc.warn((at / "extensions").str() + ": " + std::string(key) + " is not supported; it is ignored");
   }
 }
 
 MaterialData readMaterial(Doc& doc, const json& mat, const Ptr& at) {
   MaterialData m;
-  m.name = stringOf(doc, mat, at, "name", "material" + at.s.substr(at.s.rfind('/') + 1));
+  m.name = stringOf(doc, mat, at, "name", "material" + at.str().substr(at.str().rfind('/') + 1));
   vec4 base(1.0f);
   float metallic = 1.0f, roughness = 1.0f;
   if (const json* pbr = member(doc, mat, at, "pbrMetallicRoughness")) {
@@ -82,7 +82,7 @@ MaterialData readMaterial(Doc& doc, const json& mat, const Ptr& at) {
     metallic = static_cast<float>(numberOf(doc, *pbr, pp, "metallicFactor", 1.0));
     roughness = static_cast<float>(numberOf(doc, *pbr, pp, "roughnessFactor", 1.0));
     m.image = textureImage(doc, *pbr, pp, "baseColorTexture");
-    if (pbr->contains("metallicRoughnessTexture")) doc.warn(pp.s + ": metallicRoughnessTexture is not drawn; the factors are used");
+    if (pbr->contains("metallicRoughnessTexture")) doc.warn(pp.str() + ": metallicRoughnessTexture is not drawn; the factors are used");
   }
   mapMetallicRoughness(glm::clamp(base, vec4(0.0f), vec4(1.0f)), metallic, roughness, m);
   if (m.image >= 0) m.texture = doc.asset->images[static_cast<std::size_t>(m.image)].name;
@@ -92,7 +92,7 @@ MaterialData readMaterial(Doc& doc, const json& mat, const Ptr& at) {
   for (const char* unused : {"normalTexture", "occlusionTexture"})
     if (mat.contains(unused)) {
       textureImage(doc, mat, at, unused);
-      doc.warn(at.s + ": " + unused + " is not drawn");
+      doc.warn(at.str() + ": " + unused + " is not drawn");
     }
   readAlpha(doc, mat, at, m);
   m.double_sided = boolOf(doc, mat, at, "doubleSided", false);

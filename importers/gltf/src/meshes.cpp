@@ -44,7 +44,7 @@ std::vector<std::uint32_t> readIndices(Doc& doc, const json& prim, const Ptr& at
         fail(doc, at / "indices", "index " + std::to_string(idx[k]) + " (element " + std::to_string(k) +
                                       ") is out of range (" + std::to_string(vertices) + " vertices)");
   }
-  if (mode == 4 && idx.size() % 3 != 0) doc.warn(at.s + ": " + std::to_string(idx.size() % 3) + " trailing indices are dropped");
+  if (mode == 4 && idx.size() % 3 != 0) doc.warn(at.str() + ": " + std::to_string(idx.size() % 3) + " trailing indices are dropped");
   return triangulate(idx, mode);
 }
 
@@ -117,7 +117,7 @@ bool readPrimitive(Doc& doc, const json& prim, const Ptr& at, const SkinData* sk
   const std::uint64_t mode = uintOf(doc, prim, at, "mode", 4);
   if (mode > 6) fail(doc, at / "mode", "mode " + std::to_string(mode) + " is not a glTF primitive mode");
   if (mode < 4) {
-    doc.warn(at.s + ": a primitive of points or lines (mode " + std::to_string(mode) + ") is skipped");
+    doc.warn(at.str() + ": a primitive of points or lines (mode " + std::to_string(mode) + ") is skipped");
     return false;
   }
   const json* attrs = member(doc, prim, at, "attributes");
@@ -152,7 +152,7 @@ std::vector<std::int32_t> makeChannels(Doc& doc, const json& node, const Ptr& np
     std::string name = names && names->is_array() && t < names->size() && (*names)[t].is_string() ? (*names)[t].get<std::string>()
                                                                                                    : "target" + std::to_string(t);
     for (const MorphChannel& c : doc.asset->morph_channels)
-      if (c.name == name) name += "@" + stringOf(doc, node, np, "name", np.s);
+      if (c.name == name) name += "@" + stringOf(doc, node, np, "name", np.str());
     channels.push_back(static_cast<std::int32_t>(doc.asset->morph_channels.size()));
     doc.asset->morph_channels.push_back({name, static_cast<float>(w[t])});
   }
