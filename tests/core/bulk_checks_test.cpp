@@ -47,6 +47,24 @@ TEST(BulkChecks, FirstNonFiniteSeesEveryPositionOfEveryLength) {
   }
 }
 
+TEST(BulkChecks, FirstNotIncreasingFindsEveryStallRepeatAndNan) {
+  for (std::size_t n : {0u, 1u, 2u, 3u, 8u, 9u, 17u, 1023u, 1024u, 1025u, 1026u, 2049u, 3000u}) {
+    std::vector<float> v(n);
+    for (std::size_t i = 0; i < n; ++i) v[i] = static_cast<float>(i) * 0.5f - 100.0f;
+    ASSERT_EQ(firstNotIncreasing(v.data(), n), n) << n;
+    for (std::size_t at = 1; at < n; ++at) {  // every position: both accumulators, the tail, across block edges
+      const float keep = v[at];
+      for (float bad : {v[at - 1], v[at - 1] - 1.0f, std::nanf("")}) {
+        v[at] = bad;
+        ASSERT_EQ(firstNotIncreasing(v.data(), n), at) << "n " << n << " at " << at << " value " << bad;
+      }
+      v[at] = keep;
+    }
+  }
+  const float nan_first[] = {std::nanf(""), 1.0f, 2.0f};
+  EXPECT_EQ(firstNotIncreasing(nan_first, 3), 1u);  // 1 > NaN is false
+}
+
 TEST(BulkChecks, FirstNotBelowComparesUnsigned) {
   for (std::size_t n : {1u, 4u, 7u, 1024u, 1031u, 3000u}) {
     std::vector<std::uint32_t> v(n);

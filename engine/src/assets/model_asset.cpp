@@ -169,12 +169,9 @@ Status validateTrack(const Track<T>& t, const Label& label) {
     return bad(label() + " time " + std::to_string(k) + " is not finite");
   if (const std::size_t k = firstNonFinite(reinterpret_cast<const float*>(t.values.data()), n * kFloats); k != n * kFloats)
     return bad(label() + " value " + std::to_string(k / kFloats) + " is not finite");
-  bool increasing = true;  // reduced without a branch per key; searched only when it fails
-  for (std::size_t k = 1; k < n; ++k) increasing &= t.times[k] > t.times[k - 1];
-  for (std::size_t k = 1; !increasing && k < n; ++k)
-    if (!(t.times[k] > t.times[k - 1]))
-      return bad(label() + " times are not strictly increasing at key " + std::to_string(k) + " (" +
-                 std::to_string(t.times[k - 1]) + " then " + std::to_string(t.times[k]) + ")");
+  if (const std::size_t k = firstNotIncreasing(t.times.data(), n); k != n)
+    return bad(label() + " times are not strictly increasing at key " + std::to_string(k) + " (" +
+               std::to_string(t.times[k - 1]) + " then " + std::to_string(t.times[k]) + ")");
   return {};
 }
 

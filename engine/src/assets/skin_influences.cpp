@@ -144,9 +144,11 @@ PackedSkin packSkin(const RawInfluences& raw) {
   for (std::size_t v = 0; v < n; ++v) {
     bool dropped = false;
     const std::span<const RawInfluence> pairs(raw.influences.data() + raw.first[v], raw.first[v + 1] - raw.first[v]);
-    out.vertices[v] = packInfluences(pairs, scratch, &dropped);
+    PackedInfluences& dst = out.vertices[v];  // written in place: a returned copy stalls on store forwarding
+    if (pairs.size() > static_cast<std::size_t>(kMaxInfluences) || !packFew(pairs, dst))
+      dst = packInfluences(pairs, scratch, &dropped);
     if (dropped) ++out.over_limit;
-    if (out.vertices[v].count == 0) ++out.unweighted;
+    if (dst.count == 0) ++out.unweighted;
   }
   return out;
 }

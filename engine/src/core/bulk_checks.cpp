@@ -66,7 +66,35 @@ bool blockReaches(const std::uint32_t* v, std::size_t n, std::uint32_t limit) {
   return hit != 0;
 }
 
+/// True when some value of the block (v[0] compared with v[-1] too, when `from`
+/// is 1) is not greater than the one before it.
+bool blockStalls(const float* v, std::size_t from, std::size_t n) {
+  std::size_t i = from;
+  bool stall = false;
+#if defined(__SSE2__)
+  __m128 a0 = _mm_setzero_ps(), a1 = a0;  // not-greater lanes, all ones
+  for (; i + 8 <= n; i += 8) {
+    a0 = _mm_or_ps(a0, _mm_cmpngt_ps(_mm_loadu_ps(v + i), _mm_loadu_ps(v + i - 1)));
+    a1 = _mm_or_ps(a1, _mm_cmpngt_ps(_mm_loadu_ps(v + i + 4), _mm_loadu_ps(v + i + 3)));
+  }
+  stall = _mm_movemask_ps(_mm_or_ps(a0, a1)) != 0;
+#endif
+  for (; i < n; ++i) stall |= !(v[i] > v[i - 1]);
+  return stall;
+}
+
 }  // namespace
+
+std::size_t firstNotIncreasing(const float* values, std::size_t n) noexcept {
+  for (std::size_t at = 0; at < n; at += kBlock) {
+    const std::size_t len = std::min(kBlock, n - at);
+    const std::size_t from = at == 0 ? 1 : 0;  // values[at] is compared with values[at - 1]
+    if (len <= from || !blockStalls(values + at, from, len)) continue;
+    for (std::size_t i = at + from; i < at + len; ++i)
+      if (!(values[i] > values[i - 1])) return i;
+  }
+  return n;
+}
 
 std::size_t firstNonFinite(const float* values, std::size_t n) noexcept {
   for (std::size_t at = 0; at < n; at += kBlock) {

@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "gltf_internal.hpp"
+#include "ossa/core/bulk_checks.hpp"
 
 namespace ossa::gltf {
 namespace {
@@ -67,10 +68,8 @@ Curve bakeCubic(Doc& doc, const std::vector<float>& times, const std::vector<flo
 const std::vector<float>& keyTimes(Doc& doc, std::size_t index, const Ptr& at) {
   if (auto it = doc.key_times.find(index); it != doc.key_times.end()) return it->second;
   FloatData t = readFloats(doc, index, at, {"SCALAR"}, false);
-  bool increasing = true;
-  for (std::size_t i = 1; i < t.count; ++i) increasing &= t.values[i] > t.values[i - 1];
-  for (std::size_t i = 1; !increasing && i < t.count; ++i)
-    if (!(t.values[i] > t.values[i - 1])) fail(doc, at, "key times are not strictly increasing at key " + std::to_string(i));
+  if (const std::size_t i = firstNotIncreasing(t.values.data(), t.values.size()); i != t.values.size())
+    fail(doc, at, "key times are not strictly increasing at key " + std::to_string(i));
   return doc.key_times.emplace(index, std::move(t.values)).first->second;
 }
 

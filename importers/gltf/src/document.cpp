@@ -1,11 +1,15 @@
-// The file: .glb container chunks, the JSON text (nesting checked before
-// parsing), asset.version, extensions, and buffers (data URIs, files beside
+// The file: .glb container chunks, the JSON text (json_value.hpp, nesting
+// bounded), asset.version, extensions, and buffers (data URIs, files beside
 // the model, the GLB BIN chunk).
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <memory>
 #include <system_error>
 
@@ -20,17 +24,37 @@ namespace fs = std::filesystem;
 constexpr std::uint32_t kGlbMagic = 0x46546C67;  // "glTF"
 constexpr std::uint32_t kChunkJson = 0x4E4F534A;
 constexpr std::uint32_t kChunkBin = 0x004E4942;
-constexpr int kMaxNesting = 64;  // deeper JSON is refused before the parser sees it
+constexpr int kMaxNesting = 64;  // deeper JSON is refused by the parser, which recurses no further
 
-std::string readFile(const Doc& doc) {
-  std::ifstream in(doc.file, std::ios::binary);
-  if (!in) fail(doc, {}, "cannot open the file", Errc::io);
-  std::error_code ec;
-  const std::uintmax_t size = fs::file_size(doc.file, ec);
-  if (ec) fail(doc, {}, "cannot read the file", Errc::io);
-  std::string bytes(size, '\0');
-  if (!in.read(bytes.data(), static_cast<std::streamsize>(size))) fail(doc, {}, "cannot read the file", Errc::io);
+/// A regular file's bytes, read with one open, one fstat and one read (no stream
+/// layer, no zero-fill first); nullptr when it cannot be opened or read whole
+/// (a file that shrinks while it is read is that error too).
+template <class Byte>
+std::unique_ptr<Byte[]> readWhole(const fs::path& path, std::size_t& size) {
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return nullptr;
+  struct stat st {};
+  std::unique_ptr<Byte[]> bytes;
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
+    size = static_cast<std::size_t>(st.st_size);
+    bytes = std::make_unique_for_overwrite<Byte[]>(size);
+    std::size_t done = 0;
+    while (done < size) {
+      const ssize_t n = ::read(fd, bytes.get() + done, size - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) break;
+      done += static_cast<std::size_t>(n);
+    }
+    if (done != size) bytes.reset();
+  }
+  ::close(fd);
   return bytes;
+}
+
+void readFile(Doc& doc) {
+  if (!fs::exists(doc.file)) fail(doc, {}, "cannot open the file", Errc::io);
+  doc.file_bytes = readWhole<char>(doc.file, doc.file_size);
+  if (!doc.file_bytes) fail(doc, {}, "cannot read the file", Errc::io);
 }
 
 std::uint32_t u32At(std::string_view s, std::size_t at) {
@@ -67,29 +91,7 @@ std::string_view splitGlb(Doc& doc, std::string_view file) {
   return json_text;
 }
 
-/// Refuses JSON nested deeper than kMaxNesting (a nesting bomb) without recursion.
-void checkNesting(const Doc& doc, std::string_view text) {
-  int depth = 0;
-  bool in_string = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
-    const char c = text[i];
-    if (in_string) {
-      if (c == '\\') ++i;
-      else if (c == '"') in_string = false;
-    } else if (c == '"') {
-      in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxNesting)
-        fail(doc, {}, "JSON is nested deeper than " + std::to_string(kMaxNesting) + " levels (at byte " + std::to_string(i) + ")",
-             Errc::parse);
-    } else if (c == ']' || c == '}') {
-      --depth;
-    }
-  }
-}
-
 void readJson(Doc& doc, std::string_view text) {
-  checkNesting(doc, text);
   if (const std::optional<JsonError> e = parseJson(text, doc.tree, kMaxNesting)) {
     Error err = makeError(Errc::parse, "invalid JSON at line " + std::to_string(e->line) + ", column " +
                                            std::to_string(e->column) + ": " + e->message);
@@ -148,8 +150,8 @@ void checkTopLevel(Doc& doc) {
 }  // namespace
 
 void readDocument(Doc& doc) {
-  doc.file_bytes = readFile(doc);
-  const std::string_view bytes = doc.file_bytes;
+  readFile(doc);
+  const std::string_view bytes(doc.file_bytes.get(), doc.file_size);
   std::string_view text = bytes;
   if (bytes.size() >= 4 && u32At(bytes, 0) == kGlbMagic) text = splitGlb(doc, bytes);
   readJson(doc, text);
@@ -238,11 +240,8 @@ std::unique_ptr<std::uint8_t[]> readUriBytes(const Doc& doc, const Ptr& at, cons
   const std::uintmax_t file_size = fs::file_size(r.path, ec);
   if (ec) fail(doc, at, "cannot read buffer file '" + r.path.string() + "'", Errc::io);
   checkLimit(doc, "buffer file bytes", file_size, "max_file_bytes", doc.options->limits.max_file_bytes);
-  std::ifstream in(r.path, std::ios::binary);
-  size = static_cast<std::size_t>(file_size);
-  auto bytes = std::make_unique_for_overwrite<std::uint8_t[]>(size);
-  if (!in.read(reinterpret_cast<char*>(bytes.get()), static_cast<std::streamsize>(size)))
-    fail(doc, at, "cannot read buffer file '" + r.path.string() + "'", Errc::io);
+  std::unique_ptr<std::uint8_t[]> bytes = readWhole<std::uint8_t>(r.path, size);
+  if (!bytes) fail(doc, at, "cannot read buffer file '" + r.path.string() + "'", Errc::io);
   return bytes;
 }
 

@@ -84,7 +84,8 @@ struct Doc {
   Deadline deadline;
   JsonDocument tree;  ///< the parsed JSON (strings point into file_bytes)
   JsonValue root;     ///< tree.root(), an object
-  std::string file_bytes;              ///< the whole file
+  std::unique_ptr<char[]> file_bytes;  ///< the whole file
+  std::size_t file_size = 0;
   std::string_view glb_bin;            ///< the .glb BIN chunk, inside file_bytes
   bool has_glb_bin = false;
   std::vector<Buffer> buffers;
