@@ -104,6 +104,79 @@ TEST(SkinInfluences, FourOrFewerDistinctJointsTakeTheSortingNetworkAndMatchTheRu
   }
 }
 
+TEST(SkinInfluences, PackSkinGivesEachVertexWhatPackInfluencesGives) {
+  // packSkin takes the four-pair path in place; every vertex must come out as
+  // packInfluences alone packs it, and the over-limit and unweighted counts match.
+  std::mt19937 rng(41);
+  RawInfluences raw;
+  std::vector<std::vector<RawInfluence>> vertices;
+  for (int v = 0; v < 5000; ++v) {
+    std::vector<RawInfluence> pairs(v % 9);  // 0..8 pairs: both paths, and more than 4
+    for (RawInfluence& r : pairs) r = {static_cast<int>(rng() % 7) - 1, (rng() % 4 == 0) ? 0.0f : static_cast<float>(rng() % 9) / 8.0f};
+    raw.addVertex(pairs);
+    vertices.push_back(pairs);
+  }
+  const PackedSkin packed = packSkin(raw);
+  ASSERT_EQ(packed.vertices.size(), vertices.size());
+  std::vector<RawInfluence> scratch;
+  std::size_t over = 0, unweighted = 0;
+  for (std::size_t v = 0; v < vertices.size(); ++v) {
+    bool dropped = false;
+    const PackedInfluences want = packInfluences(vertices[v], scratch, &dropped);
+    over += dropped ? 1 : 0;
+    unweighted += want.count == 0 ? 1 : 0;
+    const PackedInfluences& got = packed.vertices[v];
+    ASSERT_EQ(got.count, want.count) << "vertex " << v;
+    for (int k = 0; k < 4; ++k) {
+      ASSERT_EQ(got.joints[k], want.joints[k]) << "vertex " << v;
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(got.weights[k]), std::bit_cast<std::uint32_t>(want.weights[k])) << "vertex " << v;
+    }
+  }
+  EXPECT_EQ(packed.over_limit, over);
+  EXPECT_EQ(packed.unweighted, unweighted);
+  EXPECT_GT(over, 0u);
+  EXPECT_GT(unweighted, 0u);
+}
+
+TEST(SkinInfluences, PackSkinSetsMatchesPackSkinOfTheSamePairs) {
+  // One set (the four-pair path) and two sets (eight pairs, some dropped), joints
+  // past 65535 and zero weights included: the same packing as packSkin of the pairs.
+  std::mt19937 rng(43);
+  for (std::size_t nsets : {1u, 2u}) {
+    const std::size_t count = 3000;
+    std::vector<std::vector<std::uint32_t>> joints(nsets, std::vector<std::uint32_t>(count * 4));
+    std::vector<std::vector<float>> weights(nsets, std::vector<float>(count * 4));
+    for (std::size_t s = 0; s < nsets; ++s)
+      for (std::size_t i = 0; i < count * 4; ++i) {
+        joints[s][i] = rng() % 50 == 0 ? 70000u + rng() % 3 : rng() % 6;
+        weights[s][i] = rng() % 3 == 0 ? 0.0f : static_cast<float>(rng() % 1000) / 997.0f;
+      }
+    RawInfluences raw;
+    std::vector<InfluenceSet> sets;
+    for (std::size_t s = 0; s < nsets; ++s) sets.push_back({joints[s], weights[s]});
+    for (std::size_t v = 0; v < count; ++v) {
+      std::vector<RawInfluence> pairs;
+      for (std::size_t s = 0; s < nsets; ++s)
+        for (std::size_t k = 0; k < 4; ++k) pairs.push_back({static_cast<std::int32_t>(joints[s][v * 4 + k]), weights[s][v * 4 + k]});
+      raw.addVertex(pairs);
+    }
+    const PackedSkin want = packSkin(raw), got = packSkinSets(sets, count);
+    ASSERT_EQ(got.vertices.size(), count);
+    EXPECT_EQ(got.over_limit, want.over_limit);
+    EXPECT_EQ(got.unweighted, want.unweighted);
+    for (std::size_t v = 0; v < count; ++v) {
+      ASSERT_EQ(got.vertices[v].count, want.vertices[v].count) << "vertex " << v;
+      for (int k = 0; k < 4; ++k) {
+        ASSERT_EQ(got.vertices[v].joints[k], want.vertices[v].joints[k]) << "vertex " << v;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(got.vertices[v].weights[k]), std::bit_cast<std::uint32_t>(want.vertices[v].weights[k]));
+      }
+    }
+    if (nsets == 2) {
+      EXPECT_GT(got.over_limit, 0u);
+    }
+  }
+}
+
 TEST(SkinInfluences, KeepsTheFourLargestOfSixAndRenormalises) {
   bool dropped = false;
   PackedInfluences p = pack({{0, 0.05f}, {1, 0.3f}, {2, 0.1f}, {3, 0.25f}, {4, 0.2f}, {5, 0.1f}}, &dropped);

@@ -28,9 +28,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }();
   sink.write(data, size);
   auto result = importer->import(sink.path, options);
-  if (result) {
+  // The plugin leaves validate() to ImporterRegistry::import, which calls it on
+  // every asset (docs/plugins.md); the invariants are checked on what passes it.
+  if (result && result->validate()) {
     ossa::fuzz::checkInvariants(*result);
-  } else {
+  } else if (!result) {
     (void)result.error().str();
   }
   return 0;

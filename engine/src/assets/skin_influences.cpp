@@ -4,6 +4,10 @@
 #include <bit>
 #include <cmath>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace ossa {
 namespace {
 
@@ -28,55 +32,75 @@ bool usable(const RawInfluence& in) {
   return in.joint >= 0 && in.joint <= 65535 && in.weight > 0.0f && std::isfinite(in.weight);
 }
 
-/// Sorts four keys ascending with a min/max network (no data-dependent branch).
-void sortFour(std::uint64_t* key) {
-  auto order = [key](int a, int b) {
-    const std::uint64_t lo = std::min(key[a], key[b]), hi = std::max(key[a], key[b]);
-    key[a] = lo;
-    key[b] = hi;
-  };
-  order(0, 1), order(2, 3), order(0, 2), order(1, 3), order(1, 2);
+/// out[rank[i]] = in[i] for a permutation `rank` of 0..3, as selects in registers:
+/// stores to computed slots and a reload of all four stall on store forwarding.
+void placeByRank(const unsigned* rank, const float* weight, const std::uint32_t* joint, float* w, std::uint32_t* jt) {
+#if defined(__SSE2__)
+  const __m128i slot = _mm_set_epi32(3, 2, 1, 0);
+  __m128 wv = _mm_setzero_ps();
+  __m128i jv = _mm_setzero_si128();
+  for (int i = 0; i < 4; ++i) {
+    const __m128i here = _mm_cmpeq_epi32(_mm_set1_epi32(static_cast<int>(rank[i])), slot);
+    wv = _mm_or_ps(wv, _mm_and_ps(_mm_castsi128_ps(here), _mm_set1_ps(weight[i])));
+    jv = _mm_or_si128(jv, _mm_and_si128(here, _mm_set1_epi32(static_cast<int>(joint[i]))));
+  }
+  _mm_storeu_ps(w, wv);
+  _mm_storeu_si128(reinterpret_cast<__m128i*>(jt), jv);
+#else
+  for (int i = 0; i < 4; ++i) {
+    w[rank[i]] = weight[i];
+    jt[rank[i]] = joint[i];
+  }
+#endif
 }
 
-constexpr std::uint64_t kNoKey = ~std::uint64_t{0};
-
-/// The common case, a vertex of at most kMaxInfluences pairs (glTF gives four): the
-/// usable ones become 64-bit keys, and if their joints are distinct there is nothing
-/// to merge or drop and (weight descending, joint ascending) is a total order, so
-/// sorting by it gives packUsable's result exactly. A positive float's bits order as
-/// its value: the complemented bits put the largest weight first, the joint breaks
-/// ties, and an unusable pair's key (all ones) sorts last. False when two usable pairs
-/// share a joint (the caller takes the general path).
+/// The common case, a vertex of at most kMaxInfluences pairs (glTF gives four):
+/// when the usable pairs' joints are distinct there is nothing to merge or drop,
+/// and (weight descending, joint ascending) is a total order on them, so placing
+/// each pair at its rank in that order gives packUsable's result exactly. The
+/// order is compared as 64-bit keys: a positive float's bits order as its value,
+/// so the complemented bits put the largest weight first and the joint breaks
+/// ties; unusable pairs get distinct keys above every usable one. Ranks come from
+/// the six pairwise compares (no data-dependent branch: how many pairs are usable
+/// varies from vertex to vertex, and a branch on it is mispredicted about every
+/// other time). False when two usable pairs share a joint (the general path).
 bool packFew(std::span<const RawInfluence> in, PackedInfluences& out) {
   static_assert(kMaxInfluences == 4);
-  // Fixed trip counts and selects, not branches: how many pairs are usable varies
-  // from vertex to vertex, and a branch on it is mispredicted about every other time.
-  std::uint64_t key[4] = {kNoKey, kNoKey, kNoKey, kNoKey};
-  for (std::size_t i = 0; i < in.size(); ++i)
-    key[i] = usable(in[i]) ? (std::uint64_t{~std::bit_cast<std::uint32_t>(in[i].weight)} << 32) |
-                                 static_cast<std::uint32_t>(in[i].joint)
-                           : kNoKey;
-  sortFour(key);
-  bool repeated = false;
-  for (int i = 1; i < 4; ++i)
-    for (int j = 0; j < i; ++j)
-      repeated |= key[i] != kNoKey && (key[i] & 0xFFFFFFFFu) == (key[j] & 0xFFFFFFFFu);
-  if (repeated) return false;
+  // Written out with masks and 0/1 arithmetic: GCC turns the plain ternaries and
+  // loops into branches and memory round trips here.
+  std::uint64_t key[4];
+  unsigned use[4];
+  std::uint32_t joint[4];
+  float weight[4];
+  for (std::size_t i = 0; i < 4; ++i) {
+    const RawInfluence r = i < in.size() ? in[i] : RawInfluence{};
+    const std::uint32_t bits = std::bit_cast<std::uint32_t>(r.weight);
+    use[i] = static_cast<unsigned>(static_cast<std::uint32_t>(r.joint) <= 65535u) & static_cast<unsigned>(r.weight > 0.0f) &
+             static_cast<unsigned>((bits & 0x7f800000u) != 0x7f800000u);  // joint in 0..65535, weight positive and finite
+    const std::uint32_t m32 = 0u - use[i];
+    const std::uint64_t m64 = 0u - static_cast<std::uint64_t>(use[i]);
+    joint[i] = static_cast<std::uint32_t>(r.joint) & m32;
+    weight[i] = std::bit_cast<float>(bits & m32);
+    key[i] = (((std::uint64_t{~bits} << 32) | joint[i]) & m64) | ((~std::uint64_t{0} - i) & ~m64);
+  }
+  const auto lt = [&](int i, int j) { return static_cast<unsigned>(key[i] < key[j]); };
+  const unsigned b01 = lt(0, 1), b02 = lt(0, 2), b03 = lt(0, 3), b12 = lt(1, 2), b13 = lt(1, 3), b23 = lt(2, 3);
+  const unsigned rank[4] = {3u - b01 - b02 - b03, b01 + 2u - b12 - b13, b02 + b12 + 1u - b23, b03 + b13 + b23};
+  const auto same = [&](int i, int j) { return use[i] & use[j] & static_cast<unsigned>(joint[i] == joint[j]); };
+  if (same(0, 1) | same(0, 2) | same(0, 3) | same(1, 2) | same(1, 3) | same(2, 3)) return false;
   float w[4];
-  float sum = 0.0f;  // the usable weights, largest first; adding +0 for the rest changes nothing
-  int n = 0;
-  for (int k = 0; k < 4; ++k) {
-    w[k] = key[k] == kNoKey ? 0.0f : std::bit_cast<float>(~static_cast<std::uint32_t>(key[k] >> 32));
-    n += key[k] == kNoKey ? 0 : 1;
-    sum += w[k];
-  }
+  std::uint32_t jt[4];
+  placeByRank(rank, weight, joint, w, jt);
   out = PackedInfluences{};
-  if (n == 0 || !(sum > 0.0f) || !std::isfinite(sum)) return true;
-  out.count = n;
-  for (int k = 0; k < 4; ++k) {
-    out.joints[k] = static_cast<std::uint16_t>(key[k] == kNoKey ? 0 : key[k] & 0xFFFFu);
-    out.weights[k] = w[k] / sum;
+  for (int k = 0; k < 4; ++k) out.joints[k] = static_cast<std::uint16_t>(jt[k]);
+  const int n = static_cast<int>(use[0] + use[1] + use[2] + use[3]);
+  const float sum = ((w[0] + w[1]) + w[2]) + w[3];  // largest first, as packUsable adds (the unused add +0)
+  if (n == 0 || !(sum > 0.0f) || !std::isfinite(sum)) {
+    out = PackedInfluences{};
+    return true;
   }
+  out.count = n;
+  for (int k = 0; k < 4; ++k) out.weights[k] = w[k] / sum;
   return true;
 }
 
@@ -135,20 +159,41 @@ void RawInfluences::addVertex(std::span<const RawInfluence> pairs) {
   first.push_back(static_cast<std::uint32_t>(influences.size()));
 }
 
+namespace {
+
+/// Packs vertex v of `out` from its pairs (the four-pair path in place: a
+/// returned copy stalls on store forwarding) and counts it.
+void packVertex(std::span<const RawInfluence> pairs, std::vector<RawInfluence>& scratch, PackedSkin& out, std::size_t v) {
+  PackedInfluences& dst = out.vertices[v];
+  bool dropped = false;
+  if (pairs.size() > static_cast<std::size_t>(kMaxInfluences) || !packFew(pairs, dst))
+    dst = packInfluences(pairs, scratch, &dropped);
+  if (dropped) ++out.over_limit;
+  if (dst.count == 0) ++out.unweighted;
+}
+
+}  // namespace
+
 PackedSkin packSkin(const RawInfluences& raw) {
   PackedSkin out;
   const std::size_t n = raw.vertexCount();
   out.vertices.resize(n);
   std::vector<RawInfluence> scratch;
   scratch.reserve(8);
-  for (std::size_t v = 0; v < n; ++v) {
-    bool dropped = false;
-    const std::span<const RawInfluence> pairs(raw.influences.data() + raw.first[v], raw.first[v + 1] - raw.first[v]);
-    PackedInfluences& dst = out.vertices[v];  // written in place: a returned copy stalls on store forwarding
-    if (pairs.size() > static_cast<std::size_t>(kMaxInfluences) || !packFew(pairs, dst))
-      dst = packInfluences(pairs, scratch, &dropped);
-    if (dropped) ++out.over_limit;
-    if (dst.count == 0) ++out.unweighted;
+  for (std::size_t v = 0; v < n; ++v)
+    packVertex({raw.influences.data() + raw.first[v], raw.first[v + 1] - raw.first[v]}, scratch, out, v);
+  return out;
+}
+
+PackedSkin packSkinSets(std::span<const InfluenceSet> sets, std::size_t count) {
+  PackedSkin out;
+  out.vertices.resize(count);
+  std::vector<RawInfluence> pairs(4 * sets.size()), scratch;
+  for (std::size_t v = 0; v < count; ++v) {
+    for (std::size_t s = 0; s < sets.size(); ++s)
+      for (std::size_t k = 0; k < 4; ++k)
+        pairs[s * 4 + k] = {static_cast<std::int32_t>(sets[s].joints[v * 4 + k]), sets[s].weights[v * 4 + k]};
+    packVertex(pairs, scratch, out, v);
   }
   return out;
 }

@@ -64,11 +64,6 @@ Result<ModelAsset> GltfImporter::import(const std::filesystem::path& path, const
     e.file = path.string();
     return e;
   }
-  if (auto st = asset.validate(); !st) {
-    Error e = st.error();
-    e.file = path.string();
-    return e;
-  }
   return asset;
 }
 

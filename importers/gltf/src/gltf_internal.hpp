@@ -195,9 +195,14 @@ void readMaterials(Doc& doc);
 void readImages(Doc& doc);
 
 // ---- mesh_build.cpp: the one place that uses the shared mesh-building layer ----
-/// Packs per-vertex (joint, weight) lists into the 4-slot format; warns once per mesh.
-/// (vertex v takes the file vertex mesh.source_index[v] of `raw`).
-void packInfluences(Doc& doc, MeshData& mesh, const RawInfluences& raw);
+/// A primitive's JOINTS_n and WEIGHTS_n accessors, as read (4 values per file vertex each).
+struct InfluenceData {
+  std::vector<UintData> joints;
+  std::vector<FloatData> weights;
+};
+/// Packs them into the 4-slot format (packSkinSets); warns once per mesh.
+/// (vertex v takes the file vertex mesh.source_index[v]; mesh.source_positions file vertices).
+void packInfluences(Doc& doc, MeshData& mesh, const InfluenceData& raw);
 /// Flat normals for a primitive without them, as the glTF specification asks:
 /// every triangle corner becomes its own vertex (source_index keeps the file vertex).
 void flatNormals(MeshData& mesh);

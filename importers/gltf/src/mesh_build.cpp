@@ -7,8 +7,10 @@
 
 namespace ossa::gltf {
 
-void packInfluences(Doc& doc, MeshData& mesh, const RawInfluences& raw) {
-  const PackedSkin packed = packSkin(raw);
+void packInfluences(Doc& doc, MeshData& mesh, const InfluenceData& raw) {
+  std::vector<InfluenceSet> sets;
+  for (std::size_t s = 0; s < raw.joints.size(); ++s) sets.push_back({raw.joints[s].values, raw.weights[s].values});
+  const PackedSkin packed = packSkinSets(sets, mesh.source_positions);
   applySkin(mesh, packed, 0);  // vertex v takes the file vertex mesh.source_index[v]
   if (std::string w = influenceWarning("mesh '" + mesh.name + "'", packed); !w.empty()) doc.warn(std::move(w));
   if (packed.unweighted)

@@ -1,6 +1,7 @@
 // Mesh primitives into MeshData (one per primitive of every mesh instance):
 // modes, indices, attributes, skin influences, morph targets.
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <optional>
 
@@ -56,10 +57,11 @@ std::vector<V> readAttribute(const Doc& doc, std::size_t index, const Ptr& at, s
   return out;
 }
 
-/// Every JOINTS_n/WEIGHTS_n set of a primitive, per file vertex.
-RawInfluences readInfluences(const Doc& doc, const json& attrs, const Ptr& at, std::size_t count, std::size_t skin_joints) {
-  std::vector<UintData> joints;
-  std::vector<FloatData> weights;
+/// Every JOINTS_n/WEIGHTS_n set of a primitive, per file vertex, checked.
+InfluenceData readInfluences(const Doc& doc, const json& attrs, const Ptr& at, std::size_t count, std::size_t skin_joints) {
+  InfluenceData d;
+  std::vector<UintData>& joints = d.joints;
+  std::vector<FloatData>& weights = d.weights;
   for (int set = 0;; ++set) {
     const std::string jn = "JOINTS_" + std::to_string(set), wn = "WEIGHTS_" + std::to_string(set);
     const auto ja = attribute(doc, attrs, at, jn.c_str());
@@ -70,21 +72,16 @@ RawInfluences readInfluences(const Doc& doc, const json& attrs, const Ptr& at, s
     weights.push_back(readFloats(doc, *wa, at / wn, {"VEC4"}));
     if (joints.back().count != count || weights.back().count != count)
       fail(doc, at / jn, "joint/weight counts differ from POSITION's " + std::to_string(count));
-    for (std::size_t k = 0; k < joints.back().values.size(); ++k)
-      if (weights.back().values[k] != 0.0f && joints.back().values[k] >= skin_joints)
-        fail(doc, at / jn, "vertex " + std::to_string(k / 4) + " names joint " + std::to_string(joints.back().values[k]) +
-                               " of a skin with " + std::to_string(skin_joints) + " joints");
+    const std::vector<std::uint32_t>& jv = joints.back().values;
+    const std::vector<float>& wv = weights.back().values;
+    bool named = true;  // reduced without a branch per value; searched only when it fails
+    for (std::size_t k = 0; k < jv.size(); ++k) named &= (wv[k] == 0.0f) | (jv[k] < skin_joints);
+    for (std::size_t k = 0; !named && k < jv.size(); ++k)
+      if (wv[k] != 0.0f && jv[k] >= skin_joints)
+        fail(doc, at / jn, "vertex " + std::to_string(k / 4) + " names joint " + std::to_string(jv[k]) + " of a skin with " +
+                               std::to_string(skin_joints) + " joints");
   }
-  RawInfluences raw;  // filled in place: every vertex has 4 pairs per set
-  const std::size_t per_vertex = 4 * joints.size();
-  raw.first.resize(count + 1);
-  raw.influences.resize(count * per_vertex);
-  for (std::size_t v = 0; v <= count; ++v) raw.first[v] = static_cast<std::uint32_t>(v * per_vertex);
-  RawInfluence* out = raw.influences.data();
-  for (std::size_t v = 0; v < count; ++v)
-    for (std::size_t s = 0; s < joints.size(); ++s)
-      for (std::size_t k = 0; k < 4; ++k) *out++ = {static_cast<std::int32_t>(joints[s].values[v * 4 + k]), weights[s].values[v * 4 + k]};
-  return raw;
+  return d;
 }
 
 void readAttributes(Doc& doc, const json& attrs, const Ptr& at, MeshData& m) {
@@ -96,7 +93,10 @@ void readAttributes(Doc& doc, const json& attrs, const Ptr& at, MeshData& m) {
   doc.vertices += count;
   if (const auto na = attribute(doc, attrs, at, "NORMAL")) {
     m.normals = readAttribute<vec3>(doc, *na, at / "NORMAL", "VEC3", count);
-    for (vec3& n : m.normals) n = glm::length(n) > 1e-20f ? glm::normalize(n) : vec3(0, 1, 0);
+    for (vec3& n : m.normals) {  // glm::normalize's arithmetic (v * (1 / sqrt(dot))), the root taken once
+      const float len = std::sqrt(glm::dot(n, n));
+      n = len > 1e-20f ? n * (1.0f / len) : vec3(0, 1, 0);
+    }
   }
   if (const auto ta = attribute(doc, attrs, at, "TEXCOORD_0")) m.uvs = readAttribute<vec2>(doc, *ta, at / "TEXCOORD_0", "VEC2", count);
   if (const auto ca = attribute(doc, attrs, at, "COLOR_0")) {

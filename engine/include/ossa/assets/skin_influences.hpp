@@ -58,6 +58,17 @@ struct PackedSkin {
 /// packInfluences() for every vertex of `raw`.
 PackedSkin packSkin(const RawInfluences& raw);
 
+/// One set of four (joint, weight) pairs per vertex, as glTF's JOINTS_n and
+/// WEIGHTS_n accessors hold them (4 values per vertex in each span).
+struct InfluenceSet {
+  std::span<const std::uint32_t> joints;  ///< above 65535: ignored, as RawInfluence says
+  std::span<const float> weights;
+};
+
+/// packSkin() of `count` vertices whose pairs are the four of each set in turn:
+/// the same result as packSkin of a RawInfluences holding them, without making it.
+PackedSkin packSkinSets(std::span<const InfluenceSet> sets, std::size_t count);
+
 /// The one warning per mesh when influences were dropped, "SUBJECT: N vertices
 /// have more than 4 influences; the 4 largest are kept and renormalised", or
 /// "" when none were. `subject` names the mesh or controller ("controller 'x'").
