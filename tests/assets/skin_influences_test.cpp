@@ -143,13 +143,15 @@ TEST(SkinInfluences, PackSkinSetsMatchesPackSkinOfTheSamePairs) {
   // past 65535 and zero weights included: the same packing as packSkin of the pairs.
   std::mt19937 rng(43);
   for (std::size_t nsets : {1u, 2u}) {
-    const std::size_t count = 3000;
+    const std::size_t count = 20003;  // not a multiple of 4: the vertices after the last group of four too
     std::vector<std::vector<std::uint32_t>> joints(nsets, std::vector<std::uint32_t>(count * 4));
     std::vector<std::vector<float>> weights(nsets, std::vector<float>(count * 4));
+    const float odd[] = {0.0f, -0.0f, -0.5f, 0.25f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                         3e38f, 1e-40f /* subnormal */, std::numeric_limits<float>::min()};
     for (std::size_t s = 0; s < nsets; ++s)
       for (std::size_t i = 0; i < count * 4; ++i) {
-        joints[s][i] = rng() % 50 == 0 ? 70000u + rng() % 3 : rng() % 6;
-        weights[s][i] = rng() % 3 == 0 ? 0.0f : static_cast<float>(rng() % 1000) / 997.0f;
+        joints[s][i] = rng() % 50 == 0 ? 65535u + rng() % 3 : rng() % 24;  // 65535 is usable, 65536 is not
+        weights[s][i] = rng() % 4 == 0 ? odd[rng() % 9] : static_cast<float>(rng() % 1000000) / 999983.0f;
       }
     RawInfluences raw;
     std::vector<InfluenceSet> sets;

@@ -6,6 +6,7 @@
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
+#include <xmmintrin.h>
 #endif
 
 namespace ossa {
@@ -185,16 +186,100 @@ PackedSkin packSkin(const RawInfluences& raw) {
   return out;
 }
 
+namespace {
+
+#if defined(__SSE2__)
+/// Transposes four rows of four 32-bit lanes.
+void transpose(__m128i* r) {
+  __m128 a = _mm_castsi128_ps(r[0]), b = _mm_castsi128_ps(r[1]), c = _mm_castsi128_ps(r[2]), d = _mm_castsi128_ps(r[3]);
+  _MM_TRANSPOSE4_PS(a, b, c, d);
+  r[0] = _mm_castps_si128(a), r[1] = _mm_castps_si128(b), r[2] = _mm_castps_si128(c), r[3] = _mm_castps_si128(d);
+}
+
+/// packFew() for four vertices of one set at once, one vertex per SSE lane: the
+/// same masks, the same order (a sorting network on weight descending, joint
+/// ascending, which is a total order on distinct joints), the same sum order and
+/// divisions, so the same bits. Returns the 4-bit mask of the vertices with a
+/// repeated usable joint, which the caller packs the general way instead.
+int packFourVertices(const std::uint32_t* joints, const float* weights, PackedInfluences* out) {
+  __m128 w[4];
+  __m128i j[4], use[4];
+  for (int v = 0; v < 4; ++v) {
+    w[v] = _mm_loadu_ps(weights + 4 * v);
+    j[v] = _mm_loadu_si128(reinterpret_cast<const __m128i*>(joints + 4 * v));
+  }
+  _MM_TRANSPOSE4_PS(w[0], w[1], w[2], w[3]);  // w[k], j[k]: slot k of the four vertices
+  transpose(j);
+  const __m128i zero = _mm_setzero_si128(), exponent = _mm_set1_epi32(0x7f800000);
+  const auto finite = [&](__m128 x) {
+    return _mm_xor_si128(_mm_cmpeq_epi32(_mm_and_si128(_mm_castps_si128(x), exponent), exponent), _mm_set1_epi32(-1));
+  };
+  for (int k = 0; k < 4; ++k) {  // usable: joint 0..65535, weight positive and finite; else (0, 0)
+    const __m128i joint_ok = _mm_cmpeq_epi32(_mm_and_si128(j[k], _mm_set1_epi32(static_cast<int>(0xFFFF0000u))), zero);
+    use[k] = _mm_and_si128(_mm_and_si128(joint_ok, _mm_castps_si128(_mm_cmpgt_ps(w[k], _mm_setzero_ps()))), finite(w[k]));
+    w[k] = _mm_and_ps(w[k], _mm_castsi128_ps(use[k]));
+    j[k] = _mm_and_si128(j[k], use[k]);
+  }
+  __m128i repeated = zero;
+  for (int a = 0; a < 4; ++a)
+    for (int b = a + 1; b < 4; ++b)
+      repeated = _mm_or_si128(repeated, _mm_and_si128(_mm_and_si128(use[a], use[b]), _mm_cmpeq_epi32(j[a], j[b])));
+  const auto order = [&](int a, int b) {  // slot a takes the pair that comes first
+    const __m128i swap = _mm_or_si128(_mm_castps_si128(_mm_cmpgt_ps(w[b], w[a])),
+                                      _mm_and_si128(_mm_castps_si128(_mm_cmpeq_ps(w[b], w[a])), _mm_cmplt_epi32(j[b], j[a])));
+    const __m128 tw = _mm_and_ps(_mm_xor_ps(w[a], w[b]), _mm_castsi128_ps(swap));
+    const __m128i tj = _mm_and_si128(_mm_xor_si128(j[a], j[b]), swap);
+    w[a] = _mm_xor_ps(w[a], tw), w[b] = _mm_xor_ps(w[b], tw);
+    j[a] = _mm_xor_si128(j[a], tj), j[b] = _mm_xor_si128(j[b], tj);
+  };
+  order(0, 1), order(2, 3), order(0, 2), order(1, 3), order(1, 2);
+  const __m128 sum = _mm_add_ps(_mm_add_ps(_mm_add_ps(w[0], w[1]), w[2]), w[3]);
+  const __m128i valid = _mm_and_si128(_mm_castps_si128(_mm_cmpgt_ps(sum, _mm_setzero_ps())), finite(sum));
+  for (int k = 0; k < 4; ++k) {
+    w[k] = _mm_and_ps(_mm_div_ps(w[k], sum), _mm_castsi128_ps(valid));
+    j[k] = _mm_and_si128(j[k], valid);
+  }
+  const __m128i n = _mm_and_si128(_mm_sub_epi32(zero, _mm_add_epi32(_mm_add_epi32(use[0], use[1]), _mm_add_epi32(use[2], use[3]))), valid);
+  _MM_TRANSPOSE4_PS(w[0], w[1], w[2], w[3]);  // back to one vertex per register
+  transpose(j);
+  alignas(16) std::int32_t counts[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(counts), n);
+  for (int v = 0; v < 4; ++v) {
+    // 0..65535 to 16 bits: shifted into the signed range for the saturating pack, then back.
+    const __m128i shifted = _mm_sub_epi32(j[v], _mm_set1_epi32(32768));
+    const __m128i packed = _mm_xor_si128(_mm_packs_epi32(shifted, shifted), _mm_set1_epi16(static_cast<short>(0x8000)));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(&out[v].joints), packed);
+    _mm_storeu_ps(&out[v].weights[0], w[v]);
+    out[v].count = counts[v];
+  }
+  return _mm_movemask_ps(_mm_castsi128_ps(repeated));
+}
+#endif
+
+}  // namespace
+
 PackedSkin packSkinSets(std::span<const InfluenceSet> sets, std::size_t count) {
   PackedSkin out;
   out.vertices.resize(count);
   std::vector<RawInfluence> pairs(4 * sets.size()), scratch;
-  for (std::size_t v = 0; v < count; ++v) {
+  const auto one = [&](std::size_t v) {
     for (std::size_t s = 0; s < sets.size(); ++s)
       for (std::size_t k = 0; k < 4; ++k)
         pairs[s * 4 + k] = {static_cast<std::int32_t>(sets[s].joints[v * 4 + k]), sets[s].weights[v * 4 + k]};
     packVertex(pairs, scratch, out, v);
+  };
+  std::size_t v = 0;
+#if defined(__SSE2__)
+  static_assert(sizeof(u16vec4) == 8 && sizeof(vec4) == 16, "PackedInfluences holds 4 x u16 and 4 x float");
+  for (; sets.size() == 1 && v + 4 <= count; v += 4) {
+    const int repeated = packFourVertices(&sets[0].joints[v * 4], &sets[0].weights[v * 4], &out.vertices[v]);
+    for (std::size_t i = 0; i < 4; ++i) {
+      if ((repeated >> i) & 1) one(v + i);
+      else if (out.vertices[v + i].count == 0) ++out.unweighted;
+    }
   }
+#endif
+  for (; v < count; ++v) one(v);
   return out;
 }
 
