@@ -1,6 +1,9 @@
 // glTF animations: channels, LINEAR / STEP / CUBICSPLINE, morph weights.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <random>
+
 #include "gltf_builder.hpp"
 
 namespace ossa::test {
@@ -43,6 +46,31 @@ TEST(GltfAnimation, StepScaleAndRotationOnOneHemisphere) {
   const Track<quat>& q = r->clips[0].tracks[0].rotation;
   EXPECT_EQ(q.values[0], quat(1, 0, 0, 0));
   EXPECT_EQ(q.values[1], quat(1, 0, 0, 0));
+}
+
+TEST(GltfAnimation, RotationKeysAreNormalisedAsGlmDoesBitForBit) {
+  // 4n + 3 keys (the importer normalises four at a time, then the rest one by
+  // one), unnormalised, some flipping hemisphere: each key must be glm::normalize
+  // of the file's quaternion, negated when its dot with the key before is negative.
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+  std::vector<float> times, values;
+  for (int i = 0; i < 39; ++i) {
+    times.push_back(static_cast<float>(i) / 30.0f);
+    for (int k = 0; k < 4; ++k) values.push_back(u(rng));
+  }
+  auto r = importGltf(animated("rotation", "LINEAR", times, values, "VEC4").writeEmbedded());
+  ASSERT_TRUE(r) << errorOf(r);
+  const Track<quat>& q = r->clips[0].tracks[0].rotation;
+  ASSERT_EQ(q.values.size(), times.size());
+  int flips = 0;
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    quat want = glm::normalize(quat(values[i * 4 + 3], values[i * 4], values[i * 4 + 1], values[i * 4 + 2]));
+    if (i > 0 && glm::dot(q.values[i - 1], want) < 0.0f) want = -want, ++flips;
+    for (int k = 0; k < 4; ++k)
+      ASSERT_EQ(std::bit_cast<std::uint32_t>(q.values[i][k]), std::bit_cast<std::uint32_t>(want[k])) << "key " << i << " component " << k;
+  }
+  EXPECT_GT(flips, 3);
 }
 
 /// The specification's cubic Hermite spline, evaluated directly.

@@ -8,6 +8,10 @@
 #include <map>
 #include <unordered_set>
 
+#if defined(__SSE2__)
+#include <xmmintrin.h>
+#endif
+
 #include "gltf_internal.hpp"
 #include "ossa/core/bulk_checks.hpp"
 
@@ -100,6 +104,27 @@ Track<vec3> vectorTrack(Curve&& c) {
   return tr;
 }
 
+#if defined(__SSE2__)
+#if defined(GLM_FORCE_QUAT_DATA_WXYZ)
+#error "normaliseFour stores quaternions as x, y, z, w"
+#endif
+/// Four rotation keys (x, y, z, w each, as glTF stores them) normalised at once,
+/// one per SSE lane, with glm::length's and glm::normalize's arithmetic in their
+/// order ((w*w + x*x) + (y*y + z*z), a square root, 1 / length, four products):
+/// the same bits as the loop below. True when one of them is (nearly) zero.
+bool normaliseFour(const float* in, quat* out) {
+  static_assert(sizeof(quat) == 4 * sizeof(float));
+  __m128 x = _mm_loadu_ps(in), y = _mm_loadu_ps(in + 4), z = _mm_loadu_ps(in + 8), w = _mm_loadu_ps(in + 12);
+  _MM_TRANSPOSE4_PS(x, y, z, w);  // now x holds the four keys' x, and so on
+  const __m128 len = _mm_sqrt_ps(_mm_add_ps(_mm_add_ps(_mm_mul_ps(w, w), _mm_mul_ps(x, x)), _mm_add_ps(_mm_mul_ps(y, y), _mm_mul_ps(z, z))));
+  const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), len);
+  x = _mm_mul_ps(x, inv), y = _mm_mul_ps(y, inv), z = _mm_mul_ps(z, inv), w = _mm_mul_ps(w, inv);
+  _MM_TRANSPOSE4_PS(x, y, z, w);  // back to one key per register, x y z w
+  _mm_storeu_ps(&out[0].x, x), _mm_storeu_ps(&out[1].x, y), _mm_storeu_ps(&out[2].x, z), _mm_storeu_ps(&out[3].x, w);
+  return _mm_movemask_ps(_mm_cmplt_ps(len, _mm_set1_ps(1e-6f))) != 0;
+}
+#endif
+
 Track<quat> rotationTrack(const Doc& doc, Curve&& c, const Ptr& at) {
   Track<quat> tr;
   tr.interpolation = c.interpolation;
@@ -108,7 +133,11 @@ Track<quat> rotationTrack(const Doc& doc, Curve&& c, const Ptr& at) {
   // Two passes: the keys are normalised independently of each other (the square
   // roots and divisions overlap), then each is put on its predecessor's hemisphere.
   bool zero = false;
-  for (std::size_t i = 0; i < n; ++i) {
+  std::size_t i = 0;
+#if defined(__SSE2__)
+  for (; i + 4 <= n; i += 4) zero |= normaliseFour(&c.values[i * 4], &tr.values[i]);
+#endif
+  for (; i < n; ++i) {
     const float* v = &c.values[i * 4];
     const quat raw(v[3], v[0], v[1], v[2]);
     const float len = glm::length(raw);
@@ -116,11 +145,11 @@ Track<quat> rotationTrack(const Doc& doc, Curve&& c, const Ptr& at) {
     const float inv = 1.0f / len;  // glm::normalize's arithmetic
     tr.values[i] = quat(raw.w * inv, raw.x * inv, raw.y * inv, raw.z * inv);
   }
-  for (std::size_t i = 0; zero && i < n; ++i)
-    if (glm::length(quat(c.values[i * 4 + 3], c.values[i * 4], c.values[i * 4 + 1], c.values[i * 4 + 2])) < 1e-6f)
-      fail(doc, at, "rotation key " + std::to_string(i) + " is a zero quaternion");
-  for (std::size_t i = 1; i < n; ++i)
-    if (glm::dot(tr.values[i - 1], tr.values[i]) < 0.0f) tr.values[i] = -tr.values[i];
+  for (std::size_t k = 0; zero && k < n; ++k)
+    if (glm::length(quat(c.values[k * 4 + 3], c.values[k * 4], c.values[k * 4 + 1], c.values[k * 4 + 2])) < 1e-6f)
+      fail(doc, at, "rotation key " + std::to_string(k) + " is a zero quaternion");
+  for (std::size_t k = 1; k < n; ++k)
+    if (glm::dot(tr.values[k - 1], tr.values[k]) < 0.0f) tr.values[k] = -tr.values[k];
   tr.times = std::move(c.times);
   return tr;
 }
