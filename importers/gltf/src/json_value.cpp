@@ -133,38 +133,45 @@ class JsonParser {
 
   bool tooDeep() { return fail(p_, "JSON is nested deeper than " + std::to_string(max_depth_) + " levels"); }
 
+  /// After an element: true at ',' (another follows), false at `close` (the
+  /// container ends); both are stepped over. Anything else is an error (`bad`).
+  bool another(char close, const char* container, bool& bad) {
+    skipSpace();
+    if (p_ != end_ && (*p_ == ',' || *p_ == close)) return *p_++ == ',';
+    bad = !fail(p_, std::string("expected ',' or '") + close + "' in " + container + ", found " + found());
+    return false;
+  }
+
+  /// Moves the closed container's entries (stack[first..]) into the document's blocks.
+  template <class T>
+  const T* settle(std::vector<T>& stack, std::size_t first, JsonValue& out, JsonValue::Kind kind) {
+    const std::size_t n = stack.size() - first;
+    T* entries = allocate<T>(n);
+    std::uninitialized_copy(stack.begin() + static_cast<std::ptrdiff_t>(first), stack.end(), entries);
+    stack.resize(first);
+    out.kind_ = kind;
+    out.count_ = static_cast<std::uint32_t>(n);
+    return entries;
+  }
+
   bool parseArray(JsonValue& out, int depth) {
     if (depth > max_depth_) return tooDeep();
     ++p_;
     const std::size_t first = items_.size();
     skipSpace();
+    bool bad = false;
     if (p_ != end_ && *p_ == ']') ++p_;
     else
-      for (;;) {
+      do {
         skipSpace();
         if (p_ == end_) return fail(p_, "an array is not closed");
         JsonValue v;
         if (!parseValue(v, depth)) return false;
         items_.push_back(v);
-        skipSpace();
-        if (p_ != end_ && *p_ == ',') {
-          ++p_;
-          continue;
-        }
-        if (p_ != end_ && *p_ == ']') {
-          ++p_;
-          break;
-        }
-        return fail(p_, "expected ',' or ']' in an array, found " + found());
-      }
-    const std::size_t n = items_.size() - first;
-    if (n > std::numeric_limits<std::uint32_t>::max()) return fail(p_, "an array has too many elements");
-    JsonValue* items = allocate<JsonValue>(n);
-    std::uninitialized_copy(items_.begin() + static_cast<std::ptrdiff_t>(first), items_.end(), items);
-    items_.resize(first);
-    out.kind_ = JsonValue::Kind::array;
-    out.count_ = static_cast<std::uint32_t>(n);
-    out.items_ = items;
+      } while (another(']', "an array", bad));
+    if (bad) return false;
+    if (items_.size() - first > std::numeric_limits<std::uint32_t>::max()) return fail(p_, "an array has too many elements");
+    out.items_ = settle(items_, first, out, JsonValue::Kind::array);
     return true;
   }
 
@@ -173,9 +180,10 @@ class JsonParser {
     ++p_;
     const std::size_t first = members_.size();
     skipSpace();
+    bool bad = false;
     if (p_ != end_ && *p_ == '}') ++p_;
     else
-      for (;;) {
+      do {
         skipSpace();
         if (p_ == end_ || *p_ != '"') return fail(p_, "expected a member name (a string) in an object, found " + found());
         JsonMember m;
@@ -187,25 +195,10 @@ class JsonParser {
         if (p_ == end_) return fail(p_, "an object is not closed");
         if (!parseValue(m.value, depth)) return false;
         members_.push_back(m);
-        skipSpace();
-        if (p_ != end_ && *p_ == ',') {
-          ++p_;
-          continue;
-        }
-        if (p_ != end_ && *p_ == '}') {
-          ++p_;
-          break;
-        }
-        return fail(p_, "expected ',' or '}' in an object, found " + found());
-      }
-    const std::size_t n = members_.size() - first;
-    if (n > std::numeric_limits<std::uint32_t>::max()) return fail(p_, "an object has too many members");
-    JsonMember* members = allocate<JsonMember>(n);
-    std::uninitialized_copy(members_.begin() + static_cast<std::ptrdiff_t>(first), members_.end(), members);
-    members_.resize(first);
-    out.kind_ = JsonValue::Kind::object;
-    out.count_ = static_cast<std::uint32_t>(n);
-    out.members_ = members;
+      } while (another('}', "an object", bad));
+    if (bad) return false;
+    if (members_.size() - first > std::numeric_limits<std::uint32_t>::max()) return fail(p_, "an object has too many members");
+    out.members_ = settle(members_, first, out, JsonValue::Kind::object);
     return true;
   }
 
