@@ -45,6 +45,17 @@ PackedInfluences referencePack(std::vector<RawInfluence> in, bool& dropped) {
   return out;
 }
 
+/// Same count, and in every slot the same joint and the same weight bits.
+::testing::AssertionResult samePacking(const PackedInfluences& got, const PackedInfluences& want) {
+  if (got.count != want.count) return ::testing::AssertionFailure() << "count " << got.count << " != " << want.count;
+  for (int k = 0; k < 4; ++k) {
+    if (got.joints[k] != want.joints[k]) return ::testing::AssertionFailure() << "slot " << k << " joint " << got.joints[k] << " != " << want.joints[k];
+    if (std::bit_cast<std::uint32_t>(got.weights[k]) != std::bit_cast<std::uint32_t>(want.weights[k]))
+      return ::testing::AssertionFailure() << "slot " << k << " weight " << got.weights[k] << " != " << want.weights[k];
+  }
+  return ::testing::AssertionSuccess();
+}
+
 TEST(SkinInfluences, EveryInputSizeMatchesTheReferenceRuleBitForBit) {
   std::mt19937 rng(11);
   std::vector<RawInfluence> scratch;
@@ -95,12 +106,8 @@ TEST(SkinInfluences, FourOrFewerDistinctJointsTakeTheSortingNetworkAndMatchTheRu
     bool want_dropped = false, got_dropped = true;
     const PackedInfluences want = referencePack(in, want_dropped);
     const PackedInfluences got = packInfluences(in, scratch, &got_dropped);
-    ASSERT_EQ(got.count, want.count) << "trial " << trial;
+    ASSERT_TRUE(samePacking(got, want)) << "trial " << trial;
     ASSERT_EQ(got_dropped, want_dropped) << "trial " << trial;
-    for (int k = 0; k < 4; ++k) {
-      ASSERT_EQ(got.joints[k], want.joints[k]) << "trial " << trial << " slot " << k;
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(got.weights[k]), std::bit_cast<std::uint32_t>(want.weights[k])) << "trial " << trial;
-    }
   }
 }
 
@@ -126,11 +133,7 @@ TEST(SkinInfluences, PackSkinGivesEachVertexWhatPackInfluencesGives) {
     over += dropped ? 1 : 0;
     unweighted += want.count == 0 ? 1 : 0;
     const PackedInfluences& got = packed.vertices[v];
-    ASSERT_EQ(got.count, want.count) << "vertex " << v;
-    for (int k = 0; k < 4; ++k) {
-      ASSERT_EQ(got.joints[k], want.joints[k]) << "vertex " << v;
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(got.weights[k]), std::bit_cast<std::uint32_t>(want.weights[k])) << "vertex " << v;
-    }
+    ASSERT_TRUE(samePacking(got, want)) << "vertex " << v;
   }
   EXPECT_EQ(packed.over_limit, over);
   EXPECT_EQ(packed.unweighted, unweighted);
@@ -167,11 +170,7 @@ TEST(SkinInfluences, PackSkinSetsMatchesPackSkinOfTheSamePairs) {
     EXPECT_EQ(got.over_limit, want.over_limit);
     EXPECT_EQ(got.unweighted, want.unweighted);
     for (std::size_t v = 0; v < count; ++v) {
-      ASSERT_EQ(got.vertices[v].count, want.vertices[v].count) << "vertex " << v;
-      for (int k = 0; k < 4; ++k) {
-        ASSERT_EQ(got.vertices[v].joints[k], want.vertices[v].joints[k]) << "vertex " << v;
-        ASSERT_EQ(std::bit_cast<std::uint32_t>(got.vertices[v].weights[k]), std::bit_cast<std::uint32_t>(want.vertices[v].weights[k]));
-      }
+      ASSERT_TRUE(samePacking(got.vertices[v], want.vertices[v])) << "vertex " << v;
     }
     if (nsets == 2) {
       EXPECT_GT(got.over_limit, 0u);

@@ -93,15 +93,14 @@ bool packFew(std::span<const RawInfluence> in, PackedInfluences& out) {
   std::uint32_t jt[4];
   placeByRank(rank, weight, joint, w, jt);
   out = PackedInfluences{};
-  for (int k = 0; k < 4; ++k) out.joints[k] = static_cast<std::uint16_t>(jt[k]);
   const int n = static_cast<int>(use[0] + use[1] + use[2] + use[3]);
   const float sum = ((w[0] + w[1]) + w[2]) + w[3];  // largest first, as packUsable adds (the unused add +0)
-  if (n == 0 || !(sum > 0.0f) || !std::isfinite(sum)) {
-    out = PackedInfluences{};
-    return true;
-  }
+  if (n == 0 || !(sum > 0.0f) || !std::isfinite(sum)) return true;
   out.count = n;
-  for (int k = 0; k < 4; ++k) out.weights[k] = w[k] / sum;
+  for (int k = 0; k < 4; ++k) {
+    out.joints[k] = static_cast<std::uint16_t>(jt[k]);
+    out.weights[k] = w[k] / sum;
+  }
   return true;
 }
 
@@ -135,11 +134,8 @@ PackedInfluences packUsable(RawInfluence* p, std::size_t n, bool* dropped) {
   return out;
 }
 
-}  // namespace
-
-PackedInfluences packInfluences(std::span<const RawInfluence> in, std::vector<RawInfluence>& scratch, bool* dropped) {
-  if (dropped) *dropped = false;
-  if (PackedInfluences out; in.size() <= static_cast<std::size_t>(kMaxInfluences) && packFew(in, out)) return out;
+/// Any vertex: its usable pairs gathered (on the stack when few) and packUsable'd.
+PackedInfluences packGeneral(std::span<const RawInfluence> in, std::vector<RawInfluence>& scratch, bool* dropped) {
   constexpr std::size_t kOnStack = 8;  // every vertex of every corpus file has fewer
   if (in.size() <= kOnStack) {
     RawInfluence local[kOnStack];
@@ -154,6 +150,14 @@ PackedInfluences packInfluences(std::span<const RawInfluence> in, std::vector<Ra
   return packUsable(scratch.data(), scratch.size(), dropped);
 }
 
+}  // namespace
+
+PackedInfluences packInfluences(std::span<const RawInfluence> in, std::vector<RawInfluence>& scratch, bool* dropped) {
+  if (dropped) *dropped = false;
+  if (PackedInfluences out; in.size() <= static_cast<std::size_t>(kMaxInfluences) && packFew(in, out)) return out;
+  return packGeneral(in, scratch, dropped);
+}
+
 void RawInfluences::addVertex(std::span<const RawInfluence> pairs) {
   if (first.empty()) first.push_back(0);
   influences.insert(influences.end(), pairs.begin(), pairs.end());
@@ -163,12 +167,14 @@ void RawInfluences::addVertex(std::span<const RawInfluence> pairs) {
 namespace {
 
 /// Packs vertex v of `out` from its pairs (the four-pair path in place: a
-/// returned copy stalls on store forwarding) and counts it.
-void packVertex(std::span<const RawInfluence> pairs, std::vector<RawInfluence>& scratch, PackedSkin& out, std::size_t v) {
+/// returned copy stalls on store forwarding) and counts it. `few`: whether the
+/// four-pair path may take it (false for a vertex already known to repeat a joint).
+void packVertex(std::span<const RawInfluence> pairs, std::vector<RawInfluence>& scratch, PackedSkin& out, std::size_t v,
+                bool few = true) {
   PackedInfluences& dst = out.vertices[v];
   bool dropped = false;
-  if (pairs.size() > static_cast<std::size_t>(kMaxInfluences) || !packFew(pairs, dst))
-    dst = packInfluences(pairs, scratch, &dropped);
+  if (!few || pairs.size() > static_cast<std::size_t>(kMaxInfluences) || !packFew(pairs, dst))
+    dst = packGeneral(pairs, scratch, &dropped);
   if (dropped) ++out.over_limit;
   if (dst.count == 0) ++out.unweighted;
 }
@@ -262,11 +268,11 @@ PackedSkin packSkinSets(std::span<const InfluenceSet> sets, std::size_t count) {
   PackedSkin out;
   out.vertices.resize(count);
   std::vector<RawInfluence> pairs(4 * sets.size()), scratch;
-  const auto one = [&](std::size_t v) {
+  const auto one = [&](std::size_t v, bool few) {
     for (std::size_t s = 0; s < sets.size(); ++s)
       for (std::size_t k = 0; k < 4; ++k)
         pairs[s * 4 + k] = {static_cast<std::int32_t>(sets[s].joints[v * 4 + k]), sets[s].weights[v * 4 + k]};
-    packVertex(pairs, scratch, out, v);
+    packVertex(pairs, scratch, out, v, few);
   };
   std::size_t v = 0;
 #if defined(__SSE2__)
@@ -274,12 +280,12 @@ PackedSkin packSkinSets(std::span<const InfluenceSet> sets, std::size_t count) {
   for (; sets.size() == 1 && v + 4 <= count; v += 4) {
     const int repeated = packFourVertices(&sets[0].joints[v * 4], &sets[0].weights[v * 4], &out.vertices[v]);
     for (std::size_t i = 0; i < 4; ++i) {
-      if ((repeated >> i) & 1) one(v + i);
+      if ((repeated >> i) & 1) one(v + i, false);
       else if (out.vertices[v + i].count == 0) ++out.unweighted;
     }
   }
 #endif
-  for (; v < count; ++v) one(v);
+  for (; v < count; ++v) one(v, true);
   return out;
 }
 
