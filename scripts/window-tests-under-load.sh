@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 RUNS=${1:-20}
 BUILD=${2:-build}
 # Every test that opens a window or starts its own X server and window manager.
-FILTER=${OSSA_WINDOW_TESTS:-'^(ViewWindow|ViewCli)\.|^GpuFailureCli\.FailedSwapchainRecreation'}
+FILTER=${OSSA_WINDOW_TESTS:-'^(ViewWindow|ViewCli|XSession)\.|^GpuFailureCli\.FailedSwapchainRecreation'}
 [ -f "$BUILD/CTestTestfile.cmake" ] || { echo "window-tests-under-load: no build in $BUILD (run scripts/setup.sh)" >&2; exit 1; }
 work=$(mktemp -d)
 hogs=()

@@ -73,19 +73,23 @@ std::string screenPrefix(Screen s) {
   return "";
 }
 
-/// Runs `ossa ARGS` through /bin/sh on the window system `screen`. The whole run,
-/// X server and window manager included, is bounded (kTimedOut after 120 s): a
-/// window system that never answers fails the test instead of hanging the suite.
+/// Bound on a whole viewer run, X server and window manager included (x-session.sh
+/// may start them up to three times, 30 s for each wait).
+constexpr int kRunSeconds = 300;
+
+/// Runs `ossa ARGS` through /bin/sh on the window system `screen`. The whole run
+/// is bounded (kTimedOut after kRunSeconds): a window system that never answers
+/// fails the test instead of hanging the suite.
 RunResult runOssa(const std::string& args, const fs::path& dir, Screen screen) {
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
-  const std::string cmd = "timeout -k 5 120 " + screenPrefix(screen) + " " + quote(OSSA_EXE) + " " + args + " >" +
+  const std::string cmd = "timeout -k 5 " + std::to_string(kRunSeconds) + " " + screenPrefix(screen) + " " + quote(OSSA_EXE) + " " + args + " >" +
                           quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
   const int raw = std::system(cmd.c_str());
   RunResult r;
   r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + (WIFSIGNALED(raw) ? WTERMSIG(raw) : 0);
   r.out = slurp(out);
   r.err = slurp(err);
-  EXPECT_NE(r.status, kTimedOut) << "the run did not finish in 120 s\n" << r.err;
+  EXPECT_NE(r.status, kTimedOut) << "the run did not finish in " << kRunSeconds << " s\n" << r.err;
   EXPECT_NE(r.status, kXNotReady) << "the X server or window manager was not ready\n" << r.err;
   return r;
 }
@@ -348,6 +352,56 @@ TEST(ViewWindow, WindowManagerThatNeverMapsIsOneErrorLineNotAHang) {
   EXPECT_EQ(r.err,
             "ossa: error: the window system did not answer within 20 s: creating and showing the window (is a window "
             "manager running and mapping windows?)\n");
+}
+
+/// Runs `x-session.sh --wm -- sh -c SCRIPT` with a fake `openbox` first on PATH
+/// (the shell text `fake`) and 2 s for each wait.
+RunResult runXSession(const fs::path& dir, const std::string& fake, const std::string& script) {
+  const fs::path bin = dir / "bin";
+  fs::create_directories(bin);
+  std::ofstream(bin / "openbox") << "#!/bin/sh\n" << fake;
+  fs::permissions(bin / "openbox", fs::perms::owner_all);
+  const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd = "PATH=" + quote(bin.string()) + ":\"$PATH\" OSSA_X_READY_SECONDS=2 timeout -k 5 60 " +
+                          quote(OSSA_X_SESSION) + " --wm -- sh -c " + quote(script) + " >" + quote(out.string()) +
+                          " 2>" + quote(err.string()) + " </dev/null";
+  const int raw = std::system(cmd.c_str());
+  return RunResult{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+
+// A window manager stuck in its first start-up (as openbox once was on a loaded
+// CI machine): x-session.sh stops it and the X server, starts both afresh, and
+// the command runs under the second start, the real openbox (the fake takes its
+// own folder off PATH).
+TEST(XSession, RestartsAWindowManagerStuckInItsFirstStart) {
+  requireXTools(true);
+  const fs::path dir = outDir("xsession_restart");
+  const std::string marker = (dir / "started-once").string();
+  const RunResult r = runXSession(dir,
+                                  "if [ ! -e " + quote(marker) + " ]; then touch " + quote(marker) +
+                                      "; echo 'stuck on purpose' >&2; exec sleep 600; fi\n"
+                                      "PATH=${PATH#*:} exec openbox \"$@\"\n",
+                                  "xprop -root _NET_SUPPORTING_WM_CHECK && echo ran");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("window id"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("ran"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err,
+            "x-session: attempt 1 of 3: the window manager (openbox) not ready after 2 s; its log: stuck on purpose \n");
+}
+
+// A window manager that exits at once, every time: three attempts, each named
+// with its log, then exit status 125; the command never runs.
+TEST(XSession, GivesUpWithStatus125WhenTheWindowManagerKeepsExiting) {
+  requireXTools(true);
+  const fs::path dir = outDir("xsession_give_up");
+  const RunResult r = runXSession(dir, "echo 'cannot start' >&2\nexit 3\n", "echo ran");
+  EXPECT_EQ(r.status, kXNotReady) << r.err;
+  EXPECT_EQ(r.out, "");
+  EXPECT_EQ(r.err,
+            "x-session: attempt 1 of 3: the window manager (openbox) exited; its log: cannot start \n"
+            "x-session: attempt 2 of 3: the window manager (openbox) exited; its log: cannot start \n"
+            "x-session: attempt 3 of 3: the window manager (openbox) exited; its log: cannot start \n"
+            "x-session: the window system was not ready in 3 attempts\n");
 }
 
 namespace {
