@@ -123,10 +123,12 @@ int failOnValidationMessages(gpu::Gpu& gpu);
 std::string describe(const Error& e);
 
 /// Loads a model (and extra clip files) for rendering/posing. `gpu` may be null (CPU only).
+/// `upload.lod` off: no levels of detail are built (`--lod off`).
 Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& path,
                                                              const std::vector<std::string>& clip_files,
                                                              gpu::Gpu* gpu, std::vector<std::string>* warnings,
-                                                             const ImportOptions& options = {});
+                                                             const ImportOptions& options = {},
+                                                             const UploadOptions& upload = {});
 /// One --morph NAME=WEIGHT: a morph channel of the model and its weight.
 struct MorphOverride {
   std::size_t channel = 0;

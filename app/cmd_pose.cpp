@@ -68,7 +68,9 @@ int runPose(const PoseArgs& args) {
     if (!g) return fail(describe(g.error()));
     gpu = std::move(*g);
   }
-  auto model = loadResources(args.model, args.clip_files, gpu.get(), nullptr, args.textures.importOptions());
+  UploadOptions upload;
+  upload.lod = false;  // --gpu skins every vertex at full detail: no level is drawn
+  auto model = loadResources(args.model, args.clip_files, gpu.get(), nullptr, args.textures.importOptions(), upload);
   if (!model) return fail(describe(model.error()));
   auto clip = pickClip(**model, args.clip);
   if (!clip) return fail(args.model + ": " + clip.error().message);

@@ -91,12 +91,12 @@ Result<std::pair<int, int>> parseSize(const std::string& s) {
 Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& path,
                                                              const std::vector<std::string>& clip_files,
                                                              gpu::Gpu* gpu, std::vector<std::string>* warnings,
-                                                             const ImportOptions& options) {
+                                                             const ImportOptions& options, const UploadOptions& upload) {
   auto asset = importModel(path, options);
   if (!asset) return asset.error();
   if (warnings) warnings->insert(warnings->end(), asset->warnings.begin(), asset->warnings.end());
   printWarnings(*asset);
-  auto res = gpu ? createModelResources(*gpu, std::move(*asset)) : createModelResourcesCpu(std::move(*asset));
+  auto res = gpu ? createModelResources(*gpu, std::move(*asset), upload) : createModelResourcesCpu(std::move(*asset));
   if (!res) {
     Error e = res.error();
     if (e.file.empty()) e.file = path;

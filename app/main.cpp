@@ -108,7 +108,8 @@ int main(int argc, char** argv) {
   r->add_flag("--validate", render.validate, "Enable the Vulkan validation layer");
   addSkinningOption(r, render.skinning);
   r->add_option("--morph", render.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
-  r->add_option("--lod", render.lod, "Levels of detail by size on screen: on (default) or off (full detail)")
+  r->add_option("--lod", render.lod,
+                "Levels of detail by size on screen: on (default) or off (full detail; none are built, a large model loads faster)")
       ->check(CLI::IsMember({"on", "off"}));
   addTextureOptions(r, render.textures);
   addLookOptions(r, render.look);

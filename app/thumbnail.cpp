@@ -190,6 +190,7 @@ int runThumbnail(const RenderArgs& args) {
   RenderSettings settings;
   settings.draw_skeleton = args.skeleton;
   args.look.apply(settings);
+  settings.lod = args.lod == "on";
   gpu::ImageRgba8 img;
   if (auto st = renderer.renderOffscreen(gpu, world, *cam, w, h, &img, settings); !st) return fail(describe(st.error()));
   if (deadline.expired()) return fail(renderTimeoutMessage(args));

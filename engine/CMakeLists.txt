@@ -52,7 +52,7 @@ ossa_engine_module(assets DEPS core PRIVATE PNG::PNG ${CMAKE_DL_LIBS})
 ossa_engine_module(scene DEPS ecs assets core)
 ossa_engine_module(anim DEPS scene ecs assets core)
 ossa_engine_module(gpu DEPS assets core PRIVATE Vulkan::Vulkan glfw PkgConfig::IMGUI)
-ossa_engine_module(render DEPS anim gpu scene ecs assets core PRIVATE meshoptimizer::meshoptimizer)
+ossa_engine_module(render DEPS anim gpu scene ecs assets core PRIVATE meshoptimizer::meshoptimizer Threads::Threads)
 
 add_library(ossa_engine INTERFACE)
 add_library(Ossa::engine ALIAS ossa_engine)

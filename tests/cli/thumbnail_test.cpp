@@ -153,6 +153,19 @@ TEST(Thumbnail, IdleClipAtItsMiddleAndTheJsonLine) {
   EXPECT_EQ(img->width, 40);
 }
 
+// A 32 px thumbnail draws the sample at a coarser level with LOD on; --lod off draws (and
+// uploads) full detail, so the two differ. (The thumbnail once ignored --lod.)
+TEST(Thumbnail, LodOffDrawsFullDetail) {
+  const fs::path dir = freshDir("lod");
+  auto on = run({kExe, "render", kSample, "--thumbnail", (dir / "on.png").string(), "--size", "32x32"});
+  auto off = run({kExe, "render", kSample, "--thumbnail", (dir / "off.png").string(), "--size", "32x32", "--lod", "off"});
+  ASSERT_TRUE(on.exited && on.status == 0) << on.err;
+  ASSERT_TRUE(off.exited && off.status == 0) << off.err;
+  auto a = loadImage(dir / "on.png"), b = loadImage(dir / "off.png");
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_NE(a->rgba, b->rgba) << "--lod off drew the same levels as LOD on";
+}
+
 TEST(Thumbnail, OutAndThumbnailTogetherIsAnError) {
   const fs::path dir = freshDir("both");
   auto r = run({kExe, "render", kSample, "--thumbnail", (dir / "t.png").string(), "--out", dir.string()});

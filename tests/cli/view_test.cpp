@@ -354,16 +354,16 @@ TEST(ViewWindow, WindowManagerThatNeverMapsIsOneErrorLineNotAHang) {
             "manager running and mapping windows?)\n");
 }
 
-/// Runs `x-session.sh --wm -- sh -c SCRIPT` with a fake `openbox` first on PATH
+/// Runs `x-session.sh [--wm] -- sh -c SCRIPT` with a fake `openbox` first on PATH
 /// (the shell text `fake`) and 2 s for each wait.
-RunResult runXSession(const fs::path& dir, const std::string& fake, const std::string& script) {
+RunResult runXSession(const fs::path& dir, const std::string& fake, const std::string& script, bool wm = true) {
   const fs::path bin = dir / "bin";
   fs::create_directories(bin);
   std::ofstream(bin / "openbox") << "#!/bin/sh\n" << fake;
   fs::permissions(bin / "openbox", fs::perms::owner_all);
   const fs::path out = dir / "stdout.txt", err = dir / "stderr.txt";
   const std::string cmd = "PATH=" + quote(bin.string()) + ":\"$PATH\" OSSA_X_READY_SECONDS=2 timeout -k 5 60 " +
-                          quote(OSSA_X_SESSION) + " --wm -- sh -c " + quote(script) + " >" + quote(out.string()) +
+                          quote(OSSA_X_SESSION) + (wm ? " --wm" : "") + " -- sh -c " + quote(script) + " >" + quote(out.string()) +
                           " 2>" + quote(err.string()) + " </dev/null";
   const int raw = std::system(cmd.c_str());
   return RunResult{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
@@ -385,8 +385,23 @@ TEST(XSession, RestartsAWindowManagerStuckInItsFirstStart) {
   EXPECT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("window id"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ran"), std::string::npos) << r.out;
-  EXPECT_EQ(r.err,
-            "x-session: attempt 1 of 3: the window manager (openbox) not ready after 2 s; its log: stuck on purpose \n");
+  const std::string first = "x-session: attempt 1 of 3: the window manager (openbox) not ready after 2 s; its log: stuck on purpose \n";
+  EXPECT_EQ(r.err.substr(0, first.size()), first) << r.err;
+  EXPECT_EQ(r.err.find("attempt 3"), std::string::npos) << "the second attempt should have been enough\n" << r.err;
+}
+
+// Xvfb runs with -noreset (no window manager here, so each xprop is the only client): a
+// client that connects and leaves does not reset the server
+// (by default the last client's leaving does, which once broke openbox's connection when
+// a readiness poll came first). A root property set by one client is seen by the next.
+TEST(XSession, TheServerDoesNotResetWhenItsLastClientLeaves) {
+  requireXTools(true);
+  const fs::path dir = outDir("xsession_noreset");
+  const RunResult r = runXSession(dir, "exit 1\n",
+                                  "xprop -root -f OSSA_KEPT 8s -set OSSA_KEPT yes && sleep 0.2 && xprop -root OSSA_KEPT",
+                                  /*wm=*/false);
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.out, "OSSA_KEPT(STRING) = \"yes\"\n") << r.err;
 }
 
 // A window manager that exits at once, every time: three attempts, each named

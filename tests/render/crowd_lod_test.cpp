@@ -99,6 +99,38 @@ TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
   test::expectNoValidationMessages(*gpu);
 }
 
+// UploadOptions::lod off (`--lod off`): no chain is built, so every part has level 0 only,
+// and a crowd that LOD would draw at coarser levels is drawn at level 0 with LOD on.
+TEST(CrowdLod, UploadWithoutLodBuildsNoLevelsAndDrawsFullDetail) {
+  OSSA_REQUIRE_GPU(gpu);
+  auto asset = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(asset.ok());
+  UploadOptions upload;
+  upload.lod = false;
+  auto model = createModelResources(*gpu, std::move(*asset), upload);
+  ASSERT_TRUE(model.ok()) << model.error().str();
+  EXPECT_EQ(int((*model)->lod.levels), 1);
+  ASSERT_FALSE((*model)->clips.empty());
+  for (const ModelResources::Part& part : (*model)->parts) {
+    EXPECT_EQ(part.lod_levels, 1);
+    EXPECT_EQ(gpu->meshLevelCount(part.gpu_mesh), 1u);
+  }
+  World world;
+  for (int i = 0; i < 64; ++i) {
+    Trs place;
+    place.translation = vec3(float(i % 8) * 1.5f, 0.0f, -float(i / 8) * 1.5f);
+    spawnCharacter(world, *model, place, (*model)->clips.front());
+  }
+  updateScene(world, 0.0f);
+  const Camera camera = Orbit::framing(posedBounds(world), 0.8f, 0.0f, 0.35f).camera();
+  SceneRenderer renderer;
+  gpu::ImageRgba8 img;
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, 160, 90, &img, RenderSettings{}).ok());
+  const CrowdStats stats = renderer.crowdStats();
+  EXPECT_EQ(stats.per_level[0], 64u) << "tiny characters, LOD on, and still level 0";
+  test::expectNoValidationMessages(*gpu);
+}
+
 TEST(CrowdLod, GpuSkinningReadsBackInTheMeshVertexOrder) {
   OSSA_REQUIRE_GPU(gpu);
   auto asset = test::importFile(test::sampleCharacter());

@@ -1,9 +1,18 @@
 #!/bin/sh
 # Runs a command on a private X display that is ready for it.
 #   tests/support/x-session.sh [--wm] [--] COMMAND [ARGS...]
-# - Starts Xvfb with -displayfd: the server picks a free display number and
-#   writes it only once it accepts connections (no race between parallel
-#   sessions, none between start-up and the first client).
+# - Starts Xvfb on a random display number (1000-30999) with -displayfd: the
+#   server writes the number only once it accepts connections (no race between
+#   start-up and the first client), and a number in use makes it exit at once
+#   (the next attempt draws another). Random, not the lowest free number: parallel
+#   sessions start and stop servers all the time, and a number just given up by
+#   one is the one the lowest-free rule would hand out next, while the old
+#   server may still be removing its socket file.
+# - A client (xprop) must then reach the server before anything else starts.
+# - -noreset: by default Xvfb resets itself whenever its last client disconnects.
+#   Each poll below (xprop) is a client; one that left before openbox connected
+#   reset the server under openbox's connection ("Failed to open the display"),
+#   and openbox exited.
 # - With --wm, starts openbox and waits until it has mapped a probe window (xev):
 #   _NET_SUPPORTING_WM_CHECK is set early in openbox's start-up, before it
 #   handles map requests, and a window mapped in that gap may never be shown.
@@ -66,6 +75,7 @@ wait_for() {
 }
 
 has_display() { [ -s "$dir/display" ] && grep -q '^[0-9]' "$dir/display"; }
+has_client() { xprop -root -len 0 >/dev/null 2>&1; }
 has_wm() { xprop -root _NET_SUPPORTING_WM_CHECK 2>/dev/null | grep -q 'window id'; }
 probe_mapped() { grep -q '^MapNotify' "$dir/probe.log"; }
 
@@ -73,11 +83,13 @@ probe_mapped() { grep -q '^MapNotify' "$dir/probe.log"; }
 # with everything it started stopped again, when one of them is not.
 start_window_system() {
   : >"$dir/display"
-  Xvfb -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp 3>"$dir/display" >"$dir/xvfb.log" 2>&1 &
+  number=$(($(od -An -N2 -tu2 /dev/urandom) % 30000 + 1000))
+  Xvfb ":$number" -displayfd 3 -screen 0 1280x1024x24 -nolisten tcp -noreset 3>"$dir/display" >"$dir/xvfb.log" 2>&1 &
   xvfb=$!
   wait_for "the X server (Xvfb)" "$xvfb" "$dir/xvfb.log" has_display || return 1
   DISPLAY=:$(head -n1 "$dir/display")
   export DISPLAY
+  wait_for "the X server (Xvfb, a client connecting)" "$xvfb" "$dir/xvfb.log" has_client || return 1
   [ "$wm" = 1 ] || return 0
   openbox >"$dir/openbox.log" 2>&1 &
   wmpid=$!

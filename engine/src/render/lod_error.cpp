@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
 #include <limits>
 #include <optional>
 
@@ -100,24 +99,27 @@ struct TriangleGrid {
   }
 };
 
-/// The squared distance from `p` to triangle `t` (a first index into `level`).
-float distance2(std::span<const vec3> pos, std::span<const std::uint32_t> level, std::uint32_t t, vec3 p) {
-  const vec3 a = pos[level[t]], b = pos[level[t + 1]], c = pos[level[t + 2]];
-  const vec3 w = closestBary(p, a, b, c);
-  const vec3 d = p - (w.x * a + w.y * b + w.z * c);
+/// The squared distance from `p` to the point of triangle `t` (a first index into `level`)
+/// with barycentric weights `w`.
+float distance2At(std::span<const vec3> pos, std::span<const std::uint32_t> level, std::uint32_t t, vec3 w, vec3 p) {
+  const vec3 d = p - (w.x * pos[level[t]] + w.y * pos[level[t + 1]] + w.z * pos[level[t + 2]]);
   return glm::dot(d, d);
 }
 
-/// The nearest triangle found so far: squared distance and first index.
+/// The nearest triangle found so far: squared distance, first index and the barycentric
+/// weights of its point nearest to the vertex.
 struct Nearest {
   float d2 = std::numeric_limits<float>::max();
   std::uint32_t tri = ~0u;
+  vec3 bary{1.0f, 0.0f, 0.0f};
 };
 
-/// Lowers `best` to the nearest triangle of `grid` to `p`, where one is nearer.
-void nearestIn(const TriangleGrid& grid, std::span<const vec3> pos, std::span<const std::uint32_t> level, vec3 p, Nearest& best) {
+/// Lowers `best` to the nearest triangle of `grid` to `p`, where one is nearer. With
+/// `home_only`, only the triangles of p's own cell are tried (a cheap upper bound).
+void nearestIn(const TriangleGrid& grid, std::span<const vec3> pos, std::span<const std::uint32_t> level, vec3 p, Nearest& best,
+               bool home_only = false) {
   const glm::ivec3 home = grid.cellOf(p);
-  const int max_shell = std::max({grid.dims.x, grid.dims.y, grid.dims.z});
+  const int max_shell = home_only ? 0 : std::max({grid.dims.x, grid.dims.y, grid.dims.z});
   for (int r = 0; r <= max_shell; ++r) {  // shells of cells around the vertex's (clamped) cell
     for (int z = std::max(home.z - r, 0); z <= std::min(home.z + r, grid.dims.z - 1); ++z)
       for (int y = std::max(home.y - r, 0); y <= std::min(home.y + r, grid.dims.y - 1); ++y)
@@ -129,8 +131,9 @@ void nearestIn(const TriangleGrid& grid, std::span<const vec3> pos, std::span<co
             const vec3 a = pos[level[t]], b = pos[level[t + 1]], c = pos[level[t + 2]];
             const vec3 out = glm::max(glm::max(glm::min(a, glm::min(b, c)) - p, p - glm::max(a, glm::max(b, c))), vec3(0.0f));
             if (glm::dot(out, out) >= best.d2) continue;  // its box is already farther
-            const float d2 = distance2(pos, level, t, p);
-            if (d2 < best.d2) best = {d2, t};
+            const vec3 w = closestBary(p, a, b, c);
+            const float d2 = distance2At(pos, level, t, w, p);
+            if (d2 < best.d2) best = {d2, t, w};
           }
         }
     const float bound = std::max(grid.beyond(p, home, r), 0.0f);
@@ -158,44 +161,69 @@ LevelDistance::LevelDistance(std::span<const std::uint32_t> level, const VertexR
     }
   for (std::uint32_t v : vertices)
     if (!on_surface[v]) todo_.push_back(v);
-  hint_.assign(todo_.size(), ~0u);
+  hint_.assign(todo_.size(), Hint{});
 }
 
 std::span<const std::uint32_t> LevelDistance::regionsOf(std::uint32_t v) const {
   return std::span(regions_->regions).subspan(regions_->first[v], regions_->first[v + 1] - regions_->first[v]);
 }
 
-float LevelDistance::operator()(std::span<const vec3> pos) {
-  // Only the largest distance is wanted: the distance to a vertex's nearest triangle in the
-  // last pose bounds its distance in this one from above, so vertices are searched from the
-  // largest bound down, and once a bound is no more than the worst distance found, no vertex
-  // left can raise it.
-  std::vector<std::pair<float, std::uint32_t>> bound(todo_.size());  // (squared bound, index into todo_)
-  for (std::size_t i = 0; i < todo_.size(); ++i)
-    bound[i] = {hint_[i] == ~0u ? std::numeric_limits<float>::max() : distance2(pos, level_, hint_[i], pos[todo_[i]]),
-                static_cast<std::uint32_t>(i)};
-  std::sort(bound.begin(), bound.end(), std::greater<>());
-  // One grid per region with triangles in the level, and one of all (for a vertex none of
-  // whose regions is left), made on first use.
-  std::vector<std::optional<TriangleGrid>> grids(by_region_.size());
-  std::optional<TriangleGrid> any_grid;
-  float worst2 = 0.0f;
-  for (const auto& [ub, i] : bound) {
-    if (ub <= worst2) break;
-    const std::uint32_t v = todo_[i];
-    Nearest best{ub, hint_[i]};
+/// The level's triangle grids in one pose: one per region with triangles in the level, and
+/// one of all of them (for a vertex none of whose regions is left), each made on first use.
+class LevelDistance::Grids {
+ public:
+  Grids(const LevelDistance& d, std::span<const vec3> pos) : d_(d), pos_(pos), by_region_(d.by_region_.size()) {}
+
+  /// Lowers `best` to the nearest triangle to vertex v among its own regions' (see nearestIn).
+  void search(std::uint32_t v, Nearest& best, bool home_only) {
     bool found = false;
-    for (const std::uint32_t r : regionsOf(v)) {
-      if (r >= by_region_.size() || by_region_[r].empty()) continue;
-      if (!grids[r]) grids[r].emplace(pos, level_, by_region_[r]);
-      nearestIn(*grids[r], pos, level_, pos[v], best);
+    for (const std::uint32_t r : d_.regionsOf(v)) {
+      if (r >= d_.by_region_.size() || d_.by_region_[r].empty()) continue;
+      if (!by_region_[r]) by_region_[r].emplace(pos_, d_.level_, d_.by_region_[r]);
+      nearestIn(*by_region_[r], pos_, d_.level_, pos_[v], best, home_only);
       found = true;
     }
-    if (!found) {
-      if (!any_grid) any_grid.emplace(pos, level_, all_);
-      nearestIn(*any_grid, pos, level_, pos[v], best);
+    if (found) return;
+    if (!all_) all_.emplace(pos_, d_.level_, d_.all_);
+    nearestIn(*all_, pos_, d_.level_, pos_[v], best, home_only);
+  }
+
+ private:
+  const LevelDistance& d_;
+  std::span<const vec3> pos_;
+  std::vector<std::optional<TriangleGrid>> by_region_;
+  std::optional<TriangleGrid> all_;
+};
+
+float LevelDistance::operator()(std::span<const vec3> pos) {
+  // Only the largest distance is wanted, so each vertex starts with an upper bound: the
+  // point of its nearest triangle in the last pose, at the same barycentric weights, is a
+  // point of that triangle in this pose too; in the first pose, the nearest triangle of the
+  // vertex's own grid cell (none there: no bound). Vertices are searched from the largest
+  // bound down (a heap: usually only a few are), and once a bound is no more than the worst
+  // distance found, no vertex left can raise it.
+  Grids grids(*this, pos);
+  std::vector<std::pair<float, std::uint32_t>>& bound = bound_;  // (squared bound, index into todo_)
+  bound.resize(todo_.size());
+  for (std::size_t i = 0; i < todo_.size(); ++i) {
+    Hint& h = hint_[i];
+    if (h.tri == ~0u) {
+      Nearest seed;
+      grids.search(todo_[i], seed, true);
+      h = {seed.tri, seed.bary};
     }
-    hint_[i] = best.tri;
+    bound[i] = {h.tri == ~0u ? std::numeric_limits<float>::max() : distance2At(pos, level_, h.tri, h.bary, pos[todo_[i]]),
+                static_cast<std::uint32_t>(i)};
+  }
+  std::make_heap(bound.begin(), bound.end());
+  float worst2 = 0.0f;
+  for (auto end = bound.end(); end != bound.begin(); --end) {
+    std::pop_heap(bound.begin(), end);
+    const auto [ub, i] = *(end - 1);
+    if (ub <= worst2) break;
+    Nearest best{ub, hint_[i].tri, hint_[i].bary};
+    grids.search(todo_[i], best, false);
+    hint_[i] = {best.tri, best.bary};
     worst2 = std::max(worst2, best.d2);
   }
   return std::sqrt(worst2);

@@ -6,6 +6,7 @@
 // (at rest or in a pose) do not stand in for each other. Internal to the render module.
 #include <cstdint>
 #include <span>
+#include <utility>
 #include <vector>
 
 #include "ossa/core/math.hpp"
@@ -34,6 +35,7 @@ class LevelDistance {
   float operator()(std::span<const vec3> positions);
 
  private:
+  class Grids;
   std::span<const std::uint32_t> regionsOf(std::uint32_t v) const;
 
   std::span<const std::uint32_t> level_;
@@ -41,7 +43,14 @@ class LevelDistance {
   std::vector<std::vector<std::uint32_t>> by_region_;  ///< first indices of the level's triangles, per region
   std::vector<std::uint32_t> all_;                     ///< first indices of all of them
   std::vector<std::uint32_t> todo_;                    ///< listed vertices not on the level (corners of their own regions' triangles are)
-  std::vector<std::uint32_t> hint_;                    ///< per todo_ vertex, its nearest triangle in the last pose (~0u: none)
+  /// A vertex's nearest triangle in the last pose (~0u: none) and the barycentric weights of
+  /// the triangle's point nearest to it.
+  struct Hint {
+    std::uint32_t tri = ~0u;
+    vec3 bary{1.0f, 0.0f, 0.0f};
+  };
+  std::vector<Hint> hint_;                             ///< per todo_ vertex
+  std::vector<std::pair<float, std::uint32_t>> bound_; ///< scratch: (squared upper bound, index into todo_)
 };
 
 }  // namespace ossa::lod

@@ -6,6 +6,9 @@
 #include "render/lod_error.hpp"
 
 #include <algorithm>
+#include <atomic>
+#include <optional>
+#include <thread>
 #include <unordered_map>
 
 namespace ossa {
@@ -156,26 +159,54 @@ lod::VertexRegions vertexRegions(const MeshData& mesh, const std::vector<std::ui
   return out;
 }
 
+/// What measuring any level of a mesh needs: the vertices its triangles use, per vertex its
+/// dominant joint and the regions of its triangles (as splitBySkin makes them).
+struct ErrorInputs {
+  std::vector<std::uint32_t> used, dom;
+  lod::VertexRegions regions;
+
+  explicit ErrorInputs(const MeshData& mesh) : used(mesh.indices), dom(dominantJoints(mesh)), regions(vertexRegions(mesh, dom)) {
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+  }
+};
+
 /// The largest distance of a vertex of `mesh` from level `level`'s surface: [0] in the bind
 /// pose (`model`), [1 + s] in the poses of set s.
-std::vector<float> measuredError(const MeshData& mesh, const std::vector<vec3>& model, const std::vector<std::uint32_t>& level,
+std::vector<float> measuredError(const ErrorInputs& in, const std::vector<vec3>& model, const std::vector<std::uint32_t>& level,
                                  const std::vector<std::vector<std::vector<vec3>>>& sets) {
   std::vector<float> e(sets.size() + 1, 0.0f);
   if (level.empty()) return e;
-  std::vector<std::uint32_t> used(mesh.indices);
-  std::sort(used.begin(), used.end());
-  used.erase(std::unique(used.begin(), used.end()), used.end());
-  // Regions as splitBySkin makes them: per triangle its corners' majority dominant joint.
-  const std::vector<std::uint32_t> dom = dominantJoints(mesh);
   std::vector<std::uint32_t> tri_region(level.size() / 3);
-  for (std::size_t t = 0; t < tri_region.size(); ++t) tri_region[t] = regionOf(dom, &level[3 * t]);
-  const lod::VertexRegions regions = vertexRegions(mesh, dom);
-  lod::LevelDistance distance(level, regions, tri_region, used);
+  for (std::size_t t = 0; t < tri_region.size(); ++t) tri_region[t] = regionOf(in.dom, &level[3 * t]);
+  lod::LevelDistance distance(level, in.regions, tri_region, in.used);
   e[0] = distance(model);
   for (std::size_t s = 0; s < sets.size(); ++s)
     for (const auto& p : sets[s])
       if (p.size() == model.size()) e[s + 1] = std::max(e[s + 1], distance(p));
   return e;
+}
+
+/// measuredError of levels 1.. of `levels` (index 0 stays empty). A large mesh's levels are
+/// measured on two threads at once; the results do not depend on it.
+std::vector<std::vector<float>> measuredErrors(const MeshData& mesh, const std::vector<vec3>& model,
+                                               const std::vector<std::vector<std::uint32_t>>& levels,
+                                               const std::vector<std::vector<std::vector<vec3>>>& sets) {
+  std::vector<std::vector<float>> out(levels.size());
+  if (levels.size() < 2) return out;
+  const ErrorInputs in(mesh);
+  std::atomic<std::size_t> next{1};
+  auto work = [&] {
+    for (std::size_t k; (k = next.fetch_add(1)) < levels.size();) out[k] = measuredError(in, model, levels[k], sets);
+  };
+  std::size_t poses = 1;
+  for (const auto& set : sets) poses += set.size();
+  constexpr std::size_t kThreadedWork = 1u << 20;  // vertices x poses: below it a thread costs more than it saves
+  std::optional<std::thread> helper;
+  if (levels.size() > 2 && model.size() * poses >= kThreadedWork && std::thread::hardware_concurrency() > 1) helper.emplace(work);
+  work();
+  if (helper) helper->join();
+  return out;
 }
 
 /// Renumbers the vertices so that the coarsest level's come first, then what each finer
@@ -223,8 +254,9 @@ MeshLod buildMeshLod(const MeshData& mesh, const LodOptions& options) {
   std::vector<std::vector<std::uint32_t>>& levels = chain.levels;
   lod.first_welded = chain.first_welded;
   lod.set_error.assign(options.pose_sets.size(), {});
+  const std::vector<std::vector<float>> measured = measuredErrors(mesh, model, levels, options.pose_sets);
   for (std::size_t k = 1; k < levels.size(); ++k) {
-    const std::vector<float> e = measuredError(mesh, model, levels[k], options.pose_sets);
+    const std::vector<float>& e = measured[k];
     const float bind = std::max(chain.error[k], e[0]);  // meshopt's bound, kept where it is the larger
     lod.bind_error[k] = std::max(bind, lod.bind_error[k - 1]);
     lod.error[k] = std::max({bind, *std::max_element(e.begin(), e.end()), lod.error[k - 1]});

@@ -83,12 +83,14 @@ std::vector<vec3> posedPositions(const SkinnedMesh& sm) {
 
 /// Per part, per clip of the model, the part's positions in poses of that clip (sampled at
 /// kSamples times from start to end, under linear and dual-quaternion skinning): what the
-/// levels of detail are measured against (LodOptions::pose_sets).
-std::vector<std::vector<std::vector<std::vector<vec3>>>> clipPoses(const std::shared_ptr<const ModelResources>& res) {
+/// levels of detail are measured against (LodOptions::pose_sets). Not `sampled`: every
+/// clip's set empty.
+std::vector<std::vector<std::vector<std::vector<vec3>>>> clipPoses(const std::shared_ptr<const ModelResources>& res,
+                                                                    bool sampled) {
   constexpr int kSamples = 5;
   std::vector<std::vector<std::vector<std::vector<vec3>>>> poses(res->parts.size());
   for (auto& p : poses) p.resize(res->clips.size());
-  if (res->clips.empty()) return poses;
+  if (res->clips.empty() || !sampled) return poses;
   World world;
   const Entity root = spawnCharacter(world, res, Trs{}, res->clips.front());
   AnimationPlayer& player = world.get<AnimationPlayer>(root);
@@ -117,7 +119,8 @@ Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset
   return std::shared_ptr<const ModelResources>(std::move(*r));
 }
 
-Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu, ModelAsset asset) {
+Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu, ModelAsset asset,
+                                                                   const UploadOptions& upload) {
   std::vector<MaterialData> materials = asset.materials;
   std::vector<ImageData> images = std::move(asset.images);
   auto r = buildCpu(asset);
@@ -133,7 +136,7 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
     res.gpu_resources->own(*t);
     textures[i] = *t;
   }
-  const auto poses = clipPoses(*r);
+  const auto poses = clipPoses(*r, upload.lod);
   // Per clip (and the rest pose, clip null, last), the largest error of the parts.
   std::vector<ClipLodError> clip_error(res.clips.size() + 1);
   for (std::size_t c = 0; c < res.clips.size(); ++c) clip_error[c].clip = res.clips[c].get();
@@ -141,6 +144,7 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
     ModelResources::Part& part = res.parts[p];
     LodOptions options;
     options.pose_sets = poses[p];
+    if (!upload.lod) options.max_levels = 1;
     const MeshLod lod = buildMeshLod(*part.mesh, options);
     for (std::size_t c = 0; c < clip_error.size(); ++c)
       for (int k = 0; k < lod.levels; ++k) {

@@ -46,10 +46,20 @@ struct ModelResources {
   int morphIndex(std::string_view name) const;
 };
 
+/// How createModelResources uploads a model.
+struct UploadOptions {
+  /// Build each mesh's levels of detail (buildMeshLod, measured against every clip's poses:
+  /// seconds for a model of 100k+ vertices). Off, each mesh has level 0 only, and every
+  /// character of the model draws full detail whatever RenderSettings::lod says.
+  bool lod = true;
+};
+
 /// Uploads the meshes and textures of `asset` and binds its clips to its
 /// skeleton. Takes ownership of the mesh data (moved into shared pointers).
-/// Each mesh goes up with its levels of detail (buildMeshLod, mesh_lod.hpp).
-Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu, ModelAsset asset);
+/// Each mesh goes up with its levels of detail (buildMeshLod, mesh_lod.hpp)
+/// unless `options.lod` is off.
+Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu, ModelAsset asset,
+                                                                   const UploadOptions& options = {});
 
 /// Same without a GPU (handles stay empty): for CPU-only tools such as `ossa pose`.
 Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset asset);
