@@ -121,6 +121,8 @@ Result<std::unique_ptr<gpu::Gpu>> createRenderGpu(const RenderArgs& args);
 int failOnValidationMessages(gpu::Gpu& gpu);
 /// An Error as the CLI prints it: "FILE:LINE: ELEMENT: message".
 std::string describe(const Error& e);
+/// What `render`'s flags say of drawing (--skeleton, the look, --lod), frames and --thumbnail alike.
+RenderSettings renderSettings(const RenderArgs& args);
 
 /// Loads a model (and extra clip files) for rendering/posing. `gpu` may be null (CPU only).
 /// `upload.lod` off: no levels of detail are built (`--lod off`).

@@ -84,10 +84,7 @@ int runRender(const RenderArgs& args) {
   if (ec) return fail(args.out + ": cannot create folder: " + ec.message());
 
   SceneRenderer renderer;
-  RenderSettings settings;
-  settings.draw_skeleton = args.skeleton;
-  args.look.apply(settings);
-  settings.lod = args.lod == "on";
+  const RenderSettings settings = renderSettings(args);
   gpu::ImageRgba8 img;
   Progress progress(frames);
   const float dt = static_cast<float>(1.0 / args.fps);

@@ -16,6 +16,14 @@ int fail(const std::string& message) {
 
 std::string describe(const Error& e) { return e.str(); }
 
+RenderSettings renderSettings(const RenderArgs& args) {
+  RenderSettings settings;
+  settings.draw_skeleton = args.skeleton;
+  args.look.apply(settings);
+  settings.lod = args.lod == "on";
+  return settings;
+}
+
 Status applyFailureInjection(gpu::Gpu& gpu) {
   const char* spec = std::getenv("OSSA_INJECT_FAILURE");
   if (!spec || !*spec) return {};

@@ -187,10 +187,7 @@ int runThumbnail(const RenderArgs& args) {
   if (!cam) return fail(cam.error().message);
   if (deadline.expired()) return fail(renderTimeoutMessage(args));
   SceneRenderer renderer;
-  RenderSettings settings;
-  settings.draw_skeleton = args.skeleton;
-  args.look.apply(settings);
-  settings.lod = args.lod == "on";
+  const RenderSettings settings = renderSettings(args);
   gpu::ImageRgba8 img;
   if (auto st = renderer.renderOffscreen(gpu, world, *cam, w, h, &img, settings); !st) return fail(describe(st.error()));
   if (deadline.expired()) return fail(renderTimeoutMessage(args));

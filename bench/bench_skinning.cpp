@@ -93,26 +93,22 @@ SyntheticSkin syntheticSkin(std::size_t n) {
   return s;
 }
 
-void BM_CpuSkinning(benchmark::State& state) {
-  const std::size_t n = std::size_t(state.range(0));
-  const SyntheticSkin skin = syntheticSkin(n);
-  const std::vector<mat4>& palette = skin.palette;
-  const std::vector<vec3>& pos = skin.pos;
-  const std::vector<vec3>& nrm = skin.nrm;
-  const std::vector<u16vec4>& joints = skin.joints;
-  const std::vector<vec4>& weights = skin.weights;
+/// Runs a CPU skinning job (linear or dual-quaternion) over the synthetic skin with `palette`.
+template <class Job, class Palette>
+void runSkinningJob(benchmark::State& state, const SyntheticSkin& skin, const std::vector<Palette>& palette, const char* name) {
+  const std::size_t n = skin.pos.size();
   std::vector<vec3> out_p(n), out_n(n);
-  anim::SkinningJob job;
+  Job job;
   job.palette = palette;
-  job.positions = pos;
-  job.normals = nrm;
-  job.joints = joints;
-  job.weights = weights;
+  job.positions = skin.pos;
+  job.normals = skin.nrm;
+  job.joints = skin.joints;
+  job.weights = skin.weights;
   job.out_positions = out_p;
   job.out_normals = out_n;
   for (auto _ : state) {
     if (!job.run()) {
-      state.SkipWithError("SkinningJob rejected the mesh");
+      state.SkipWithError((std::string(name) + " rejected the mesh").c_str());
       return;
     }
     benchmark::DoNotOptimize(out_p.data());
@@ -123,38 +119,18 @@ void BM_CpuSkinning(benchmark::State& state) {
   state.counters["Mvertices_per_s"] =
       benchmark::Counter(double(n) * double(state.iterations()) * 1e-6, benchmark::Counter::kIsRate);
 }
+
+void BM_CpuSkinning(benchmark::State& state) {
+  const SyntheticSkin skin = syntheticSkin(std::size_t(state.range(0)));
+  runSkinningJob<anim::SkinningJob>(state, skin, skin.palette, "SkinningJob");
+}
 BENCHMARK(BM_CpuSkinning)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 
 void BM_CpuDualQuatSkinning(benchmark::State& state) {
-  const std::size_t n = std::size_t(state.range(0));
-  const SyntheticSkin skin = syntheticSkin(n);
+  const SyntheticSkin skin = syntheticSkin(std::size_t(state.range(0)));
   std::vector<DualQuat> palette(skin.palette.size());
   for (std::size_t j = 0; j < palette.size(); ++j) palette[j] = dualQuatFromRigid(skin.palette[j]);
-  const std::vector<vec3>& pos = skin.pos;
-  const std::vector<vec3>& nrm = skin.nrm;
-  const std::vector<u16vec4>& joints = skin.joints;
-  const std::vector<vec4>& weights = skin.weights;
-  std::vector<vec3> out_p(n), out_n(n);
-  anim::DualQuatSkinningJob job;
-  job.palette = palette;
-  job.positions = pos;
-  job.normals = nrm;
-  job.joints = joints;
-  job.weights = weights;
-  job.out_positions = out_p;
-  job.out_normals = out_n;
-  for (auto _ : state) {
-    if (!job.run()) {
-      state.SkipWithError("DualQuatSkinningJob rejected the mesh");
-      return;
-    }
-    benchmark::DoNotOptimize(out_p.data());
-    benchmark::DoNotOptimize(out_n.data());
-    benchmark::ClobberMemory();
-  }
-  state.SetItemsProcessed(std::int64_t(n) * state.iterations());
-  state.counters["Mvertices_per_s"] =
-      benchmark::Counter(double(n) * double(state.iterations()) * 1e-6, benchmark::Counter::kIsRate);
+  runSkinningJob<anim::DualQuatSkinningJob>(state, skin, palette, "DualQuatSkinningJob");
 }
 BENCHMARK(BM_CpuDualQuatSkinning)->Arg(10000)->Arg(100000)->Unit(benchmark::kMicrosecond);
 

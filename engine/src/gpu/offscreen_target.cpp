@@ -14,17 +14,10 @@ Status OffscreenTarget::create(Device& dev, PipelineCache& pipes, VkSampleCountF
 Status OffscreenTarget::setSamples(VkSampleCountFlagBits samples) {
   if (pass_ && samples == samples_) return {};
   dev_->waitIdle();
-  auto pass = createColorDepthPass(*dev_, kColorFormat, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, samples,
-                                   "ossa.offscreen_pass");
-  if (!pass) return pass.error();
-  auto set = pipes_->forPass(pass->get(), "ossa.offscreen", false, samples);
-  if (!set) {
-    pipes_->release(pass->get());
-    return set.error();
-  }
-  if (pass_) pipes_->release(pass_.get());
-  pass_ = std::move(*pass);
-  pipelines_ = *set;
+  if (auto st = replaceColorDepthPass(*dev_, *pipes_, kColorFormat, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, samples,
+                                      "ossa.offscreen_pass", "ossa.offscreen", pass_, pipelines_);
+      !st)
+    return st;
   samples_ = samples;
   framebuffer_.reset();  // the images follow at the next resize()
   return {};

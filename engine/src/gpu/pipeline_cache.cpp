@@ -405,6 +405,22 @@ void PipelineCache::release(VkRenderPass pass) {
   std::erase_if(sets_, [pass](const auto& s) { return s->pass == pass; });
 }
 
+Status replaceColorDepthPass(const Device& dev, PipelineCache& cache, VkFormat color, VkImageLayout final_layout,
+                             VkSampleCountFlagBits samples, const char* debug_name, const char* tag,
+                             Owned<VkRenderPass>& pass, const PipelineSet*& pipelines) {
+  auto made = createColorDepthPass(dev, color, final_layout, samples, debug_name);
+  if (!made) return made.error();
+  auto set = cache.forPass(made->get(), tag, false, samples);
+  if (!set) {
+    cache.release(made->get());
+    return set.error();
+  }
+  if (pass) cache.release(pass.get());
+  pass = std::move(*made);
+  pipelines = *set;
+  return {};
+}
+
 Result<Owned<VkRenderPass>> createColorDepthPass(const Device& dev, VkFormat color, VkImageLayout final_layout,
                                                  VkSampleCountFlagBits samples, const char* debug_name) {
   const bool msaa = samples != VK_SAMPLE_COUNT_1_BIT;

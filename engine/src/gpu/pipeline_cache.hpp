@@ -136,4 +136,11 @@ class PipelineCache {
 Result<Owned<VkRenderPass>> createColorDepthPass(const Device& dev, VkFormat color, VkImageLayout final_layout,
                                                  VkSampleCountFlagBits samples, const char* debug_name);
 
+/// A target's colour + depth pass made anew (createColorDepthPass) with its pipelines
+/// (`cache.forPass(..., tag, false, samples)`): the old pass's pipelines are given back and
+/// both replace `pass` and `pipelines`. On failure both stay as they were.
+Status replaceColorDepthPass(const Device& dev, PipelineCache& cache, VkFormat color, VkImageLayout final_layout,
+                             VkSampleCountFlagBits samples, const char* debug_name, const char* tag,
+                             Owned<VkRenderPass>& pass, const PipelineSet*& pipelines);
+
 }  // namespace ossa::gpu

@@ -61,17 +61,8 @@ VkPresentModeKHR WindowTarget::chooseMode() const {
 
 Status WindowTarget::ensurePass(VkFormat format) {
   if (pass_ && format == format_) return {};
-  auto pass = createColorDepthPass(*dev_, format, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, samples_, "ossa.window_pass");
-  if (!pass) return pass.error();
-  auto set = pipes_->forPass(pass->get(), "ossa.window", false, samples_);
-  if (!set) {
-    pipes_->release(pass->get());
-    return set.error();
-  }
-  if (pass_) pipes_->release(pass_.get());
-  pass_ = std::move(*pass);
-  pipelines_ = *set;
-  return {};
+  return replaceColorDepthPass(*dev_, *pipes_, format, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, samples_, "ossa.window_pass",
+                               "ossa.window", pass_, pipelines_);
 }
 
 Status WindowTarget::recreate() {
