@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <numeric>
@@ -65,6 +66,33 @@ TEST(MeshLod, TheSampleGetsAChainOfShrinkingLevelsWithGrowingErrors) {
   }
   EXPECT_GT(lod.error[std::size_t(lod.levels - 1)], 0.0f);
   EXPECT_LE(lod.gpu.levels.back().count, m.indices.size() / 6) << "the coarsest level keeps at most 1/6 of the triangles";
+}
+
+// Levels are measured on two threads once vertices x poses reach 2^20. 320 copies of one
+// pose take the sample past that; their errors must equal those of the pose alone (measured
+// on one thread), bit for bit: the threads change nothing, and a repeated pose neither.
+TEST(MeshLod, LevelsMeasuredOnTwoThreadsGiveTheErrorsOfOne) {
+  const MeshData& m = sampleMesh();
+  std::vector<vec3> pose(m.positions.size());
+  for (std::size_t i = 0; i < pose.size(); ++i) {
+    const vec3 p = vec3(m.skin.bind_shape * vec4(m.positions[i], 1.0f));
+    pose[i] = p + 0.03f * vec3(std::sin(4.0f * p.y), 0.0f, std::cos(3.0f * p.y));  // a twist along the height
+  }
+  LodOptions one, many;
+  one.pose_sets = {{pose}};
+  many.pose_sets = {std::vector<std::vector<vec3>>(320, pose)};
+  ASSERT_GE(m.positions.size() * 321, std::size_t(1) << 20) << "the sample no longer takes the threaded path";
+  const MeshLod a = buildMeshLod(m, one), b = buildMeshLod(m, many);
+  ASSERT_GE(a.levels, 3);
+  ASSERT_EQ(a.levels, b.levels);
+  for (int k = 0; k < a.levels; ++k) {
+    const auto ks = std::size_t(k);
+    EXPECT_EQ(a.error[ks], b.error[ks]) << "level " << k;
+    EXPECT_EQ(a.bind_error[ks], b.bind_error[ks]) << "level " << k;
+    EXPECT_EQ(a.set_error.at(0)[ks], b.set_error.at(0)[ks]) << "level " << k;
+  }
+  EXPECT_GT(a.set_error[0][1], a.bind_error[1]) << "the pose should cost more than the rest pose";
+  EXPECT_EQ(a.gpu.indices, b.gpu.indices);
 }
 
 TEST(MeshLod, LevelZeroHasEveryTriangleAndTheVertexOrderIsAPermutation) {

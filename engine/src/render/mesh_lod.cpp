@@ -7,7 +7,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <exception>
 #include <optional>
+#include <system_error>
 #include <thread>
 #include <unordered_map>
 
@@ -202,10 +204,32 @@ std::vector<std::vector<float>> measuredErrors(const MeshData& mesh, const std::
   std::size_t poses = 1;
   for (const auto& set : sets) poses += set.size();
   constexpr std::size_t kThreadedWork = 1u << 20;  // vertices x poses: below it a thread costs more than it saves
+  // An exception (bad_alloc) on either thread stops both and reaches the caller; a thread
+  // that cannot be started leaves all the levels to this one.
+  std::exception_ptr helper_error;
   std::optional<std::thread> helper;
-  if (levels.size() > 2 && model.size() * poses >= kThreadedWork && std::thread::hardware_concurrency() > 1) helper.emplace(work);
-  work();
+  if (levels.size() > 2 && model.size() * poses >= kThreadedWork && std::thread::hardware_concurrency() > 1) {
+    try {
+      helper.emplace([&] {
+        try {
+          work();
+        } catch (...) {
+          helper_error = std::current_exception();
+          next = levels.size();
+        }
+      });
+    } catch (const std::system_error&) {
+    }
+  }
+  try {
+    work();
+  } catch (...) {
+    next = levels.size();
+    if (helper) helper->join();
+    throw;
+  }
   if (helper) helper->join();
+  if (helper_error) std::rethrow_exception(helper_error);
   return out;
 }
 
