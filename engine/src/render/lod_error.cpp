@@ -172,27 +172,27 @@ std::span<const std::uint32_t> LevelDistance::regionsOf(std::uint32_t v) const {
 /// one of all of them (for a vertex none of whose regions is left), each made on first use.
 class LevelDistance::Grids {
  public:
-  Grids(const LevelDistance& d, std::span<const vec3> pos) : d_(d), pos_(pos), by_region_(d.by_region_.size()) {}
+  Grids(const LevelDistance& d, std::span<const vec3> pos) : d_(d), pos_(pos), region_grids_(d.by_region_.size()) {}
 
   /// Lowers `best` to the nearest triangle to vertex v among its own regions' (see nearestIn).
   void search(std::uint32_t v, Nearest& best, bool home_only) {
     bool found = false;
     for (const std::uint32_t r : d_.regionsOf(v)) {
       if (r >= d_.by_region_.size() || d_.by_region_[r].empty()) continue;
-      if (!by_region_[r]) by_region_[r].emplace(pos_, d_.level_, d_.by_region_[r]);
-      nearestIn(*by_region_[r], pos_, d_.level_, pos_[v], best, home_only);
+      if (!region_grids_[r]) region_grids_[r].emplace(pos_, d_.level_, d_.by_region_[r]);
+      nearestIn(*region_grids_[r], pos_, d_.level_, pos_[v], best, home_only);
       found = true;
     }
     if (found) return;
-    if (!all_) all_.emplace(pos_, d_.level_, d_.all_);
-    nearestIn(*all_, pos_, d_.level_, pos_[v], best, home_only);
+    if (!all_grid_) all_grid_.emplace(pos_, d_.level_, d_.all_);
+    nearestIn(*all_grid_, pos_, d_.level_, pos_[v], best, home_only);
   }
 
  private:
   const LevelDistance& d_;
   std::span<const vec3> pos_;
-  std::vector<std::optional<TriangleGrid>> by_region_;
-  std::optional<TriangleGrid> all_;
+  std::vector<std::optional<TriangleGrid>> region_grids_;
+  std::optional<TriangleGrid> all_grid_;
 };
 
 float LevelDistance::operator()(std::span<const vec3> pos) {
