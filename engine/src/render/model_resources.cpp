@@ -136,14 +136,14 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
     res.gpu_resources->own(*t);
     textures[i] = *t;
   }
-  const auto poses = clipPoses(*r, upload.lod);
+  auto poses = clipPoses(*r, upload.lod);
   // Per clip (and the rest pose, clip null, last), the largest error of the parts.
   std::vector<ClipLodError> clip_error(res.clips.size() + 1);
   for (std::size_t c = 0; c < res.clips.size(); ++c) clip_error[c].clip = res.clips[c].get();
   for (std::size_t p = 0; p < res.parts.size(); ++p) {
     ModelResources::Part& part = res.parts[p];
     LodOptions options;
-    options.pose_sets = poses[p];
+    options.pose_sets = std::move(poses[p]);  // each part's poses are used once
     if (!upload.lod) options.max_levels = 1;
     const MeshLod lod = buildMeshLod(*part.mesh, options);
     for (std::size_t c = 0; c < clip_error.size(); ++c)
