@@ -67,11 +67,11 @@ Tube makeTube(int rings, int segments) {
   return t;
 }
 
-/// The largest distance of a vertex from the level, brute force over every triangle of its
-/// regions (of any region where none of its regions is left).
-float bruteForce(const Tube& t, std::span<const vec3> pos, const std::vector<std::uint32_t>& level,
-                 const std::vector<std::uint32_t>& level_region) {
-  float worst = 0.0f;
+/// Per vertex, its distance from the level, brute force over every triangle of its regions
+/// (of any region where none of its regions is left).
+std::vector<float> bruteForceEach(const Tube& t, std::span<const vec3> pos, const std::vector<std::uint32_t>& level,
+                                  const std::vector<std::uint32_t>& level_region) {
+  std::vector<float> out(pos.size(), 0.0f);
   for (std::uint32_t v = 0; v < pos.size(); ++v) {
     const auto mine = std::span(t.regions.regions).subspan(t.regions.first[v], t.regions.first[v + 1] - t.regions.first[v]);
     auto own = [&](std::size_t tri) { return std::find(mine.begin(), mine.end(), level_region[tri]) != mine.end(); };
@@ -81,38 +81,82 @@ float bruteForce(const Tube& t, std::span<const vec3> pos, const std::vector<std
     for (std::size_t tri = 0; tri < level_region.size(); ++tri)
       if (!any_own || own(tri))
         best = std::min(best, triangleDistance(pos[v], pos[level[3 * tri]], pos[level[3 * tri + 1]], pos[level[3 * tri + 2]]));
-    worst = std::max(worst, best);
+    out[v] = best;
   }
-  return worst;
+  return out;
+}
+
+/// The largest of bruteForceEach.
+float bruteForce(const Tube& t, std::span<const vec3> pos, const std::vector<std::uint32_t>& level,
+                 const std::vector<std::uint32_t>& level_region) {
+  const std::vector<float> each = bruteForceEach(t, pos, level, level_region);
+  return *std::max_element(each.begin(), each.end());
+}
+
+/// A level of the tube: two of every three triangles, and none of the middle region's on one
+/// side, so some vertices keep no triangle of their own region.
+struct TubeLevel {
+  std::vector<std::uint32_t> indices, region;
+};
+
+TubeLevel thinned(const Tube& tube) {
+  TubeLevel l;
+  for (std::size_t tri = 0; tri < tube.tri_region.size(); ++tri) {
+    if (tri % 3 == 0 || (tube.tri_region[tri] == 1 && tri % 32 < 16)) continue;
+    l.indices.insert(l.indices.end(), tube.indices.begin() + std::ptrdiff_t(3 * tri), tube.indices.begin() + std::ptrdiff_t(3 * tri + 3));
+    l.region.push_back(tube.tri_region[tri]);
+  }
+  return l;
+}
+
+/// Pose `pose` of the tube: bent about z by a growing angle (every fourth pose far from the
+/// last), the odd ones jittered.
+std::vector<vec3> posed(const Tube& tube, int pose, std::mt19937& rng) {
+  std::uniform_real_distribution<float> jitter(-0.02f, 0.02f);
+  std::vector<vec3> pos = tube.positions;
+  const float bend = pose % 4 == 3 ? 2.5f : 0.2f * float(pose);
+  for (vec3& p : pos) {
+    const float a = bend * p.y;
+    p = vec3(p.x * std::cos(a) - p.y * std::sin(a), p.x * std::sin(a) + p.y * std::cos(a), p.z);
+    if (pose % 2 == 1) p += vec3(jitter(rng), jitter(rng), jitter(rng));
+  }
+  return pos;
 }
 
 TEST(LevelDistance, EveryPoseEqualsBruteForceHoweverThePosesJump) {
   const Tube tube = makeTube(13, 16);
-  // The level: two of every three triangles, and none of the middle region's on one side,
-  // so some vertices keep no triangle of their own region.
-  std::vector<std::uint32_t> level, level_region;
-  for (std::size_t tri = 0; tri < tube.tri_region.size(); ++tri) {
-    if (tri % 3 == 0 || (tube.tri_region[tri] == 1 && tri % 32 < 16)) continue;
-    level.insert(level.end(), tube.indices.begin() + std::ptrdiff_t(3 * tri), tube.indices.begin() + std::ptrdiff_t(3 * tri + 3));
-    level_region.push_back(tube.tri_region[tri]);
-  }
+  const TubeLevel level = thinned(tube);
   std::vector<std::uint32_t> vertices(tube.positions.size());
   for (std::uint32_t v = 0; v < vertices.size(); ++v) vertices[v] = v;
-  LevelDistance distance(level, tube.regions, level_region, vertices);
+  LevelDistance distance(level.indices, tube.regions, level.region, vertices);
   std::mt19937 rng(7);
-  std::uniform_real_distribution<float> jitter(-0.02f, 0.02f);
   for (int pose = 0; pose < 12; ++pose) {
-    std::vector<vec3> pos = tube.positions;
-    const float bend = pose % 4 == 3 ? 2.5f : 0.2f * float(pose);  // every fourth pose far from the last
-    for (vec3& p : pos) {
-      const float a = bend * p.y;
-      p = vec3(p.x * std::cos(a) - p.y * std::sin(a), p.x * std::sin(a) + p.y * std::cos(a), p.z);
-      if (pose % 2 == 1) p += vec3(jitter(rng), jitter(rng), jitter(rng));
-    }
-    const float expected = bruteForce(tube, pos, level, level_region);
+    const std::vector<vec3> pos = posed(tube, pose, rng);
+    const float expected = bruteForce(tube, pos, level.indices, level.region);
     EXPECT_GT(expected, 0.0f);
     EXPECT_NEAR(distance(pos), expected, 1e-5f) << "pose " << pose;
   }
+}
+
+// raiseDistances (the per-vertex distances LOD refinement locks by), pose after pose: each
+// vertex's largest distance so far, against brute force; vertices not listed stay untouched.
+TEST(LevelDistance, RaisedDistancesAreEachVertexsLargestOverThePoses) {
+  const Tube tube = makeTube(13, 16);
+  const TubeLevel level = thinned(tube);
+  std::vector<std::uint32_t> vertices;
+  for (std::uint32_t v = 0; v < tube.positions.size(); v += 2) vertices.push_back(v);  // every other one
+  LevelDistance distance(level.indices, tube.regions, level.region, vertices);
+  std::vector<float> worst(tube.positions.size(), -1.0f), expected(tube.positions.size(), -1.0f);
+  for (std::uint32_t v : vertices) worst[v] = expected[v] = 0.0f;
+  std::mt19937 rng(11);
+  for (int pose = 0; pose < 8; ++pose) {
+    const std::vector<vec3> pos = posed(tube, pose, rng);
+    distance.raiseDistances(pos, worst);
+    const std::vector<float> each = bruteForceEach(tube, pos, level.indices, level.region);
+    for (std::uint32_t v : vertices) expected[v] = std::max(expected[v], each[v]);
+    for (std::uint32_t v = 0; v < worst.size(); ++v) ASSERT_NEAR(worst[v], expected[v], 1e-5f) << "pose " << pose << ", vertex " << v;
+  }
+  EXPECT_GT(*std::max_element(worst.begin(), worst.end()), 0.05f);
 }
 
 }  // namespace

@@ -68,6 +68,31 @@ TEST(MeshLod, TheSampleGetsAChainOfShrinkingLevelsWithGrowingErrors) {
   EXPECT_LE(lod.gpu.levels.back().count, m.indices.size() / 6) << "the coarsest level keeps at most 1/6 of the triangles";
 }
 
+// Refinement (LodOptions::refine_rounds) locks the vertices farthest from a level and makes
+// it again at the same target. On the sample, without poses, it must keep each seam-kept
+// level's size (within 5 %), never raise its error, and lower levels 1-3's errors by 15 % or
+// more in sum (2.8 + 9.5 + 22.4 -> 2.7 + 8.0 + 16.4 mm when written). Were the locks ignored
+// by meshopt, every round would give the same level and nothing would be lower.
+TEST(MeshLod, RefinementLowersTheErrorsOfLevelsOfTheSameSize) {
+  const MeshData& m = sampleMesh();
+  LodOptions plain;
+  plain.refine_rounds = 0;
+  const MeshLod before = buildMeshLod(m, plain), after = buildMeshLod(m);
+  ASSERT_GE(std::min(before.first_welded, after.first_welded), 4);
+  float sum_before = 0.0f, sum_after = 0.0f;
+  for (int k = 1; k < 4; ++k) {
+    const auto ks = std::size_t(k);
+    const float a = float(before.gpu.levels[ks].count), b = float(after.gpu.levels[ks].count);
+    std::printf("level %d: %.0f -> %.0f triangles, error %.4f -> %.4f\n", k, a / 3, b / 3, double(before.bind_error[ks]),
+                double(after.bind_error[ks]));
+    EXPECT_NEAR(b, a, 0.05f * a) << "level " << k;
+    EXPECT_LE(after.bind_error[ks], before.bind_error[ks]) << "level " << k;
+    sum_before += before.bind_error[ks];
+    sum_after += after.bind_error[ks];
+  }
+  EXPECT_LE(sum_after, 0.85f * sum_before);
+}
+
 // Levels are measured on two threads once vertices x poses reach 2^20. 320 copies of one
 // pose take the sample past that; their errors must equal those of the pose alone (measured
 // on one thread), bit for bit: the threads change nothing, and a repeated pose neither.

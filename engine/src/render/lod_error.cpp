@@ -229,4 +229,17 @@ float LevelDistance::operator()(std::span<const vec3> pos) {
   return std::sqrt(worst2);
 }
 
+void LevelDistance::raiseDistances(std::span<const vec3> pos, std::span<float> worst) {
+  Grids grids(*this, pos);
+  for (std::size_t i = 0; i < todo_.size(); ++i) {
+    Hint& h = hint_[i];
+    const std::uint32_t v = todo_[i];
+    Nearest best;
+    if (h.tri != ~0u) best = {distance2At(pos, level_, h.tri, h.bary, pos[v]), h.tri, h.bary};
+    grids.search(v, best, false);
+    h = {best.tri, best.bary};
+    if (best.tri != ~0u) worst[v] = std::max(worst[v], std::sqrt(best.d2));
+  }
+}
+
 }  // namespace ossa::lod

@@ -34,6 +34,11 @@ class LevelDistance {
   /// vertices at `positions`.
   float operator()(std::span<const vec3> positions);
 
+  /// Raises worst[v], for each listed vertex v, to its exact distance from the level's
+  /// surface with the mesh's vertices at `positions` (`worst` is indexed by vertex number).
+  /// Called pose after pose, it leaves each vertex's largest distance over the poses.
+  void raiseDistances(std::span<const vec3> positions, std::span<float> worst);
+
  private:
   class Grids;
   std::span<const std::uint32_t> regionsOf(std::uint32_t v) const;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <atomic>
 #include <exception>
+#include <limits>
 #include <optional>
 #include <system_error>
 #include <thread>
@@ -33,118 +34,6 @@ std::vector<std::uint32_t> dominantJoints(const MeshData& mesh) {
 std::uint32_t regionOf(const std::vector<std::uint32_t>& dom, const std::uint32_t* corners) {
   const std::uint32_t a = dom[corners[0]], b = dom[corners[1]], c = dom[corners[2]];
   return (b == c && a != b) ? b : a;
-}
-
-/// The mesh split along its skin boundaries: each triangle belongs to the dominant joint most
-/// of its corners share (ties: the first corner's), and a vertex used by triangles of several
-/// joints gets one copy per joint, at the same position. meshopt_simplify treats such copies
-/// as a seam: it may shorten the boundary but never collapses an edge across it, so no
-/// triangle of a coarser level spans two joints' regions.
-struct SkinSplit {
-  std::vector<std::uint32_t> indices;  ///< the triangles, in copy numbering
-  std::vector<vec3> positions;         ///< per copy
-  std::vector<std::uint32_t> original; ///< per copy: the mesh's vertex
-};
-
-SkinSplit splitBySkin(const MeshData& mesh, const std::vector<std::uint32_t>& indices, const std::vector<vec3>& positions) {
-  const std::vector<std::uint32_t> dom = dominantJoints(mesh);
-  SkinSplit split;
-  split.indices.reserve(indices.size());
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> first(positions.size(), {~0u, 0u});  // (joint, copy) seen first
-  std::unordered_map<std::uint64_t, std::uint32_t> more;  // (vertex << 32 | joint) -> copy, past the first
-  auto copyOf = [&](std::uint32_t v, std::uint32_t joint) {
-    auto& f = first[v];
-    if (f.first == joint) return f.second;
-    const std::uint64_t key = (std::uint64_t(v) << 32) | joint;
-    if (auto it = more.find(key); it != more.end()) return it->second;
-    const auto c = static_cast<std::uint32_t>(split.original.size());
-    split.original.push_back(v);
-    split.positions.push_back(positions[v]);
-    if (f.first == ~0u) f = {joint, c};
-    else more.emplace(key, c);
-    return c;
-  };
-  for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
-    const std::uint32_t joint = regionOf(dom, &indices[t]);
-    for (int k = 0; k < 3; ++k) split.indices.push_back(copyOf(indices[t + std::size_t(k)], joint));
-  }
-  return split;
-}
-
-/// One simplified level of at most about `target` indices, in the mesh's vertex numbering;
-/// `error` gets meshopt's relative error.
-std::vector<std::uint32_t> simplifyLevel(const SkinSplit& split, std::size_t target, float& error) {
-  std::vector<std::uint32_t> out(split.indices.size());
-  target = target / 3 * 3;
-  error = 0.0f;
-  const std::size_t n = meshopt_simplify(out.data(), split.indices.data(), split.indices.size(), &split.positions[0].x,
-                                         split.positions.size(), sizeof(vec3), target, 1.0f, 0, &error);
-  out.resize(n);
-  for (std::uint32_t& i : out) i = split.original[i];
-  return out;
-}
-
-/// The levels in the mesh's numbering (level 0: the mesh) and meshopt's errors (model units).
-struct Chain {
-  std::vector<std::vector<std::uint32_t>> levels;
-  std::vector<float> error;
-  int first_welded = kMaxLodLevels;
-};
-
-/// The next level with seams kept: from the full mesh, or, when that stops more than 10 %
-/// above the target, from the level before (meshopt then starts from its collapses and
-/// often gets further). Empty when neither shrinks the previous level enough.
-std::vector<std::uint32_t> seamLevel(const MeshData& mesh, const std::vector<vec3>& model, const SkinSplit& seams,
-                                     const Chain& chain, float scale, std::size_t target, float min_shrink, float& error) {
-  std::vector<std::uint32_t> next = simplifyLevel(seams, target, error);
-  if (float(next.size()) > 1.1f * float(target) && chain.levels.size() > 1) {
-    float e = 0.0f;
-    std::vector<std::uint32_t> again = simplifyLevel(splitBySkin(mesh, chain.levels.back(), model), target, e);
-    if (again.size() < next.size()) {
-      next = std::move(again);
-      error = chain.error.back() / scale + e;  // e is relative to the previous level: add its error
-    }
-  }
-  if (next.empty() || float(next.size()) > min_shrink * float(chain.levels.back().size())) next.clear();
-  return next;
-}
-
-Chain simplifyChain(const MeshData& mesh, const std::vector<vec3>& model, const LodOptions& options) {
-  Chain chain;
-  chain.levels.push_back(mesh.indices);
-  chain.error.push_back(0.0f);
-  const std::size_t vcount = model.size();
-  if (vcount == 0 || mesh.indices.size() < 3) return chain;
-  const float scale = meshopt_simplifyScale(&model[0].x, vcount, sizeof(vec3));
-  const SkinSplit seams = splitBySkin(mesh, mesh.indices, model);
-  SkinSplit far;  // vertices at equal positions welded (one of them stands for all, UVs included)
-  const int max_levels = std::clamp(options.max_levels, 1, kMaxLodLevels);
-  float ratio = 1.0f;
-  for (int k = 1; k < max_levels; ++k) {
-    ratio *= options.ratio;
-    const auto target = std::size_t(ratio * float(mesh.indices.size()));
-    float e = 0.0f;
-    std::vector<std::uint32_t> next;
-    if (chain.first_welded == kMaxLodLevels) {
-      next = seamLevel(mesh, model, seams, chain, scale, target, options.min_shrink, e);
-      if (next.empty() && options.weld_far_levels) {
-        std::vector<std::uint32_t> welded(mesh.indices.size());
-        meshopt_generateShadowIndexBuffer(welded.data(), mesh.indices.data(), mesh.indices.size(), &model[0].x, vcount,
-                                          sizeof(vec3), sizeof(vec3));
-        far = splitBySkin(mesh, welded, model);
-        chain.first_welded = k;
-      }
-    }
-    if (chain.first_welded <= k) {
-      next = simplifyLevel(far, target, e);
-      if (float(next.size()) > options.min_shrink * float(chain.levels.back().size())) next.clear();
-    }
-    if (next.empty()) break;
-    chain.levels.push_back(std::move(next));
-    chain.error.push_back(std::max(e * scale, chain.error.back()));
-  }
-  if (chain.first_welded >= int(chain.levels.size())) chain.first_welded = kMaxLodLevels;
-  return chain;
 }
 
 /// Per vertex, the regions of the mesh's triangles that use it.
@@ -173,15 +62,203 @@ struct ErrorInputs {
   }
 };
 
+/// A level triangle's skin region: regionOf its corners where all three corners are used by
+/// level-0 triangles of that region, else the first region all three share (a triangle of a
+/// seam-kept level lies in one region of level 0, but its corners' dominant joints may point
+/// to a neighbour: they are that region's boundary), else regionOf.
+std::uint32_t levelRegionOf(const ErrorInputs& in, const std::uint32_t* corners) {
+  auto has = [&](std::uint32_t v, std::uint32_t r) {
+    const auto* first = in.regions.regions.data() + in.regions.first[v];
+    const auto* last = in.regions.regions.data() + in.regions.first[v + 1];
+    return std::find(first, last, r) != last;
+  };
+  auto shared = [&](std::uint32_t r) { return has(corners[0], r) && has(corners[1], r) && has(corners[2], r); };
+  const std::uint32_t guess = regionOf(in.dom, corners);
+  if (shared(guess)) return guess;
+  for (std::uint32_t k = in.regions.first[corners[0]]; k < in.regions.first[corners[0] + 1]; ++k)
+    if (shared(in.regions.regions[k])) return in.regions.regions[k];
+  return guess;
+}
+
+/// The mesh split along its skin boundaries: each triangle belongs to the dominant joint most
+/// of its corners share (ties: the first corner's), and a vertex used by triangles of several
+/// joints gets one copy per joint, at the same position. meshopt_simplify treats such copies
+/// as a seam: it may shorten the boundary but never collapses an edge across it, so no
+/// triangle of a coarser level spans two joints' regions.
+struct SkinSplit {
+  std::vector<std::uint32_t> indices;  ///< the triangles, in copy numbering
+  std::vector<vec3> positions;         ///< per copy
+  std::vector<std::uint32_t> original; ///< per copy: the mesh's vertex
+};
+
+/// With `in`, a triangle's region is levelRegionOf (for the triangles of a level, which must
+/// keep level 0's regions); without, regionOf (level 0 defines them).
+SkinSplit splitBySkin(const MeshData& mesh, const std::vector<std::uint32_t>& indices, const std::vector<vec3>& positions,
+                      const ErrorInputs* in = nullptr) {
+  const std::vector<std::uint32_t> dom = in ? std::vector<std::uint32_t>{} : dominantJoints(mesh);
+  SkinSplit split;
+  split.indices.reserve(indices.size());
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> first(positions.size(), {~0u, 0u});  // (joint, copy) seen first
+  std::unordered_map<std::uint64_t, std::uint32_t> more;  // (vertex << 32 | joint) -> copy, past the first
+  auto copyOf = [&](std::uint32_t v, std::uint32_t joint) {
+    auto& f = first[v];
+    if (f.first == joint) return f.second;
+    const std::uint64_t key = (std::uint64_t(v) << 32) | joint;
+    if (auto it = more.find(key); it != more.end()) return it->second;
+    const auto c = static_cast<std::uint32_t>(split.original.size());
+    split.original.push_back(v);
+    split.positions.push_back(positions[v]);
+    if (f.first == ~0u) f = {joint, c};
+    else more.emplace(key, c);
+    return c;
+  };
+  for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
+    const std::uint32_t joint = in ? levelRegionOf(*in, &indices[t]) : regionOf(dom, &indices[t]);
+    for (int k = 0; k < 3; ++k) split.indices.push_back(copyOf(indices[t + std::size_t(k)], joint));
+  }
+  return split;
+}
+
+/// One simplified level of at most about `target` indices, in the mesh's vertex numbering;
+/// `error` gets meshopt's relative error.
+std::vector<std::uint32_t> simplifyLevel(const SkinSplit& split, std::size_t target, float& error) {
+  std::vector<std::uint32_t> out(split.indices.size());
+  target = target / 3 * 3;
+  error = 0.0f;
+  const std::size_t n = meshopt_simplify(out.data(), split.indices.data(), split.indices.size(), &split.positions[0].x,
+                                         split.positions.size(), sizeof(vec3), target, 1.0f, 0, &error);
+  out.resize(n);
+  for (std::uint32_t& i : out) i = split.original[i];
+  return out;
+}
+
+/// The distance of the mesh's vertices from `level`'s surface (lod_error.hpp); `level` must outlive it.
+lod::LevelDistance levelDistance(const ErrorInputs& in, const std::vector<std::uint32_t>& level) {
+  std::vector<std::uint32_t> tri_region(level.size() / 3);
+  for (std::size_t t = 0; t < tri_region.size(); ++t) tri_region[t] = levelRegionOf(in, &level[3 * t]);
+  return lod::LevelDistance(level, in.regions, tri_region, in.used);
+}
+
+/// `split` with the mesh's vertices marked in `locked` made immovable for meshopt_simplify.
+/// 0.18 has no per-vertex lock (0.20's is not in Debian 12), but it classifies a position
+/// that three or more vertices share as locked: it can neither pair them as a seam nor call
+/// them manifold. Two more copies of the position, which no triangle uses, lock it and add
+/// nothing to the level.
+SkinSplit withLocks(SkinSplit split, const std::vector<std::uint8_t>& locked, const std::vector<vec3>& model) {
+  for (std::uint32_t v = 0; v < locked.size(); ++v)
+    if (locked[v])
+      for (int k = 0; k < 2; ++k) split.positions.push_back(model[v]), split.original.push_back(v);
+  return split;
+}
+
+/// What refining a level needs (see refinedLevel): the mesh's error inputs, its bind pose and
+/// how many rounds.
+struct Refine {
+  const ErrorInputs& in;
+  const std::vector<vec3>& model;
+  int rounds = 0;
+};
+
+/// Error-driven refinement of a seam-kept level (docs/rendering.md, "Refined levels"):
+/// round after round, the vertices within kLockShare of the largest distance from the level's
+/// surface are locked, and the level is made again at the same target. The level with the
+/// smallest largest distance is kept; once the locks hold meshopt 5 % above the target, the
+/// search ends. Only the bind pose is used, so that a level depends on the mesh alone (the
+/// poses change its measured error, not its triangles).
+std::vector<std::uint32_t> refinedLevel(const Refine& r, const SkinSplit& seams, std::size_t target,
+                                        std::vector<std::uint32_t> level, float& error) {
+  constexpr float kLockShare = 0.8f;
+  std::vector<std::uint8_t> locked(r.model.size(), 0);
+  std::vector<std::uint32_t> best = level;
+  float best_top = std::numeric_limits<float>::max(), level_error = error;
+  std::vector<float> distance(r.model.size());
+  for (int round = 0;; ++round) {
+    std::fill(distance.begin(), distance.end(), 0.0f);
+    levelDistance(r.in, level).raiseDistances(r.model, distance);
+    const float top = distance.empty() ? 0.0f : *std::max_element(distance.begin(), distance.end());
+    if (top < best_top) best_top = top, best = level, error = level_error;
+    if (round == r.rounds || top <= 0.0f) break;
+    for (std::size_t v = 0; v < distance.size(); ++v)
+      if (distance[v] >= kLockShare * top) locked[v] = 1;
+    level = simplifyLevel(withLocks(seams, locked, r.model), target, level_error);
+    if (level.size() * 20 > target * 21) break;
+  }
+  return best;
+}
+
+/// The levels in the mesh's numbering (level 0: the mesh) and meshopt's errors (model units).
+struct Chain {
+  std::vector<std::vector<std::uint32_t>> levels;
+  std::vector<float> error;
+  int first_welded = kMaxLodLevels;
+};
+
+/// The next level with seams kept: from the full mesh, or, when that stops more than 10 %
+/// above the target, from the level before (meshopt then starts from its collapses and
+/// often gets further). Empty when neither shrinks the previous level enough.
+std::vector<std::uint32_t> seamLevel(const MeshData& mesh, const std::vector<vec3>& model, const SkinSplit& seams,
+                                     const Chain& chain, float scale, std::size_t target, float min_shrink,
+                                     const Refine& refine, float& error) {
+  std::vector<std::uint32_t> next = simplifyLevel(seams, target, error);
+  if (float(next.size()) > 1.1f * float(target) && chain.levels.size() > 1) {
+    float e = 0.0f;
+    std::vector<std::uint32_t> again = simplifyLevel(splitBySkin(mesh, chain.levels.back(), model, &refine.in), target, e);
+    if (again.size() < next.size()) {
+      next = std::move(again);
+      error = chain.error.back() / scale + e;  // e is relative to the previous level: add its error
+    }
+  } else if (refine.rounds > 0) {
+    next = refinedLevel(refine, seams, target, std::move(next), error);
+  }
+  if (next.empty() || float(next.size()) > min_shrink * float(chain.levels.back().size())) next.clear();
+  return next;
+}
+
+Chain simplifyChain(const MeshData& mesh, const std::vector<vec3>& model, const LodOptions& options, const Refine& refine) {
+  Chain chain;
+  chain.levels.push_back(mesh.indices);
+  chain.error.push_back(0.0f);
+  const std::size_t vcount = model.size();
+  if (vcount == 0 || mesh.indices.size() < 3) return chain;
+  const float scale = meshopt_simplifyScale(&model[0].x, vcount, sizeof(vec3));
+  const SkinSplit seams = splitBySkin(mesh, mesh.indices, model);
+  SkinSplit far;  // vertices at equal positions welded (one of them stands for all, UVs included)
+  const int max_levels = std::clamp(options.max_levels, 1, kMaxLodLevels);
+  float ratio = 1.0f;
+  for (int k = 1; k < max_levels; ++k) {
+    ratio *= options.ratio;
+    const auto target = std::size_t(ratio * float(mesh.indices.size()));
+    float e = 0.0f;
+    std::vector<std::uint32_t> next;
+    if (chain.first_welded == kMaxLodLevels) {
+      next = seamLevel(mesh, model, seams, chain, scale, target, options.min_shrink, refine, e);
+      if (next.empty() && options.weld_far_levels) {
+        std::vector<std::uint32_t> welded(mesh.indices.size());
+        meshopt_generateShadowIndexBuffer(welded.data(), mesh.indices.data(), mesh.indices.size(), &model[0].x, vcount,
+                                          sizeof(vec3), sizeof(vec3));
+        far = splitBySkin(mesh, welded, model);
+        chain.first_welded = k;
+      }
+    }
+    if (chain.first_welded <= k) {
+      next = simplifyLevel(far, target, e);
+      if (float(next.size()) > options.min_shrink * float(chain.levels.back().size())) next.clear();
+    }
+    if (next.empty()) break;
+    chain.levels.push_back(std::move(next));
+    chain.error.push_back(std::max(e * scale, chain.error.back()));
+  }
+  if (chain.first_welded >= int(chain.levels.size())) chain.first_welded = kMaxLodLevels;
+  return chain;
+}
+
 /// The largest distance of a vertex of `mesh` from level `level`'s surface: [0] in the bind
 /// pose (`model`), [1 + s] in the poses of set s.
 std::vector<float> measuredError(const ErrorInputs& in, const std::vector<vec3>& model, const std::vector<std::uint32_t>& level,
                                  const std::vector<std::vector<std::vector<vec3>>>& sets) {
   std::vector<float> e(sets.size() + 1, 0.0f);
   if (level.empty()) return e;
-  std::vector<std::uint32_t> tri_region(level.size() / 3);
-  for (std::size_t t = 0; t < tri_region.size(); ++t) tri_region[t] = regionOf(in.dom, &level[3 * t]);
-  lod::LevelDistance distance(level, in.regions, tri_region, in.used);
+  lod::LevelDistance distance = levelDistance(in, level);
   e[0] = distance(model);
   for (std::size_t s = 0; s < sets.size(); ++s)
     for (const auto& p : sets[s])
@@ -191,12 +268,11 @@ std::vector<float> measuredError(const ErrorInputs& in, const std::vector<vec3>&
 
 /// measuredError of levels 1.. of `levels` (index 0 stays empty). A large mesh's levels are
 /// measured on two threads at once; the results do not depend on it.
-std::vector<std::vector<float>> measuredErrors(const MeshData& mesh, const std::vector<vec3>& model,
+std::vector<std::vector<float>> measuredErrors(const ErrorInputs& in, const std::vector<vec3>& model,
                                                const std::vector<std::vector<std::uint32_t>>& levels,
                                                const std::vector<std::vector<std::vector<vec3>>>& sets) {
   std::vector<std::vector<float>> out(levels.size());
   if (levels.size() < 2) return out;
-  const ErrorInputs in(mesh);
   std::atomic<std::size_t> next{1};
   auto work = [&] {
     for (std::size_t k; (k = next.fetch_add(1)) < levels.size();) out[k] = measuredError(in, model, levels[k], sets);
@@ -250,6 +326,14 @@ std::vector<std::uint32_t> fetchOrder(std::vector<std::vector<std::uint32_t>>& l
   return order;
 }
 
+/// The refinement of `options` for this mesh: its rounds within a budget of about 2^17
+/// vertex-rounds per level (the sample gets them all; a 150 k-vertex mesh none).
+Refine refinement(const ErrorInputs& in, const std::vector<vec3>& model, const LodOptions& options) {
+  constexpr std::size_t kBudget = std::size_t(1) << 17;
+  const std::size_t affordable = model.empty() ? 0 : kBudget / model.size();
+  return {in, model, int(std::min<std::size_t>(std::size_t(std::max(options.refine_rounds, 0)), affordable))};
+}
+
 }  // namespace
 
 float skinMargin(const MeshData& mesh) {
@@ -274,11 +358,13 @@ MeshLod buildMeshLod(const MeshData& mesh, const LodOptions& options) {
   const std::size_t vcount = mesh.positions.size();
   std::vector<vec3> model(vcount);
   for (std::size_t i = 0; i < vcount; ++i) model[i] = vec3(mesh.skin.bind_shape * vec4(mesh.positions[i], 1.0f));
-  Chain chain = simplifyChain(mesh, model, options);
+  const ErrorInputs in(mesh);
+  const Refine refine = refinement(in, model, options);
+  Chain chain = simplifyChain(mesh, model, options, refine);
   std::vector<std::vector<std::uint32_t>>& levels = chain.levels;
   lod.first_welded = chain.first_welded;
   lod.set_error.assign(options.pose_sets.size(), {});
-  const std::vector<std::vector<float>> measured = measuredErrors(mesh, model, levels, options.pose_sets);
+  const std::vector<std::vector<float>> measured = measuredErrors(in, model, levels, options.pose_sets);
   for (std::size_t k = 1; k < levels.size(); ++k) {
     const std::vector<float>& e = measured[k];
     const float bind = std::max(chain.error[k], e[0]);  // meshopt's bound, kept where it is the larger

@@ -2,7 +2,7 @@
 // Levels of detail of a mesh, made once at upload with meshoptimizer
 // (docs/rendering.md, "Level of detail"):
 //  - level 0 is the mesh's own triangles; each further level asks
-//    meshopt_simplify for about half the triangles of the one before, from the
+//    meshopt_simplify for about 0.65 of the triangles of the one before, from the
 //    full mesh (or, when that stops short, from the level before), until a level
 //    stops shrinking or kMaxLodLevels is reached;
 //  - errors: the largest distance of a vertex of the full mesh from the level's
@@ -18,6 +18,12 @@
 //    already split vertices in the mesh, are kept the same way. (0.18 has no
 //    per-vertex lock; meshopt_SimplifyLockBorder per region froze the whole
 //    boundary and stopped the sample at a third of its triangles.)
+//  - refinement: a seam-kept level is made again, up to refine_rounds times,
+//    with the vertices farthest from it (bind pose) locked; the level with the
+//    smallest largest distance is kept (bind pose only: poses change a level's
+//    errors, not its triangles).
+//    0.18 has no per-vertex lock: a position three vertices share is locked, so
+//    two unused copies of a vertex lock it;
 //  - depth-only levels: on the sample the UV seams stop meshopt at about a fifth
 //    of the triangles. Once the seam-kept chain stops shrinking, it goes on with
 //    vertices at equal positions welded (meshopt_generateShadowIndexBuffer): one
@@ -43,9 +49,13 @@ namespace ossa {
 
 struct LodOptions {
   int max_levels = kMaxLodLevels;  ///< 1..kMaxLodLevels; 1: the full mesh only
-  float ratio = 0.5f;              ///< triangles of level k+1 / level k asked of the simplifier
+  float ratio = 0.65f;             ///< triangles of level k+1 / level k asked of the simplifier
   float min_shrink = 0.85f;        ///< a level keeping more than this share of the previous one's triangles ends the chain
   bool weld_far_levels = true;     ///< once the seams stop the chain, go on with vertices at equal positions welded (depth-only levels)
+  /// Error-driven refinement of each seam-kept level: rounds of locking the vertices farthest
+  /// from the level's surface and simplifying again; the best level is kept (0: none). A
+  /// large mesh gets fewer rounds (about 2^17 vertex-rounds per level).
+  int refine_rounds = 6;
   /// Posed copies of the mesh's positions (model space: after the bind-shape matrix, MeshData
   /// numbering) in sets, e.g. one set per clip of its model, each clip sampled a few times:
   /// each level's error is also taken over them (the largest distance of a vertex from the
