@@ -164,10 +164,6 @@ LevelDistance::LevelDistance(std::span<const std::uint32_t> level, const VertexR
   hint_.assign(todo_.size(), Hint{});
 }
 
-std::span<const std::uint32_t> LevelDistance::regionsOf(std::uint32_t v) const {
-  return std::span(regions_->regions).subspan(regions_->first[v], regions_->first[v + 1] - regions_->first[v]);
-}
-
 /// The level's triangle grids in one pose: one per region with triangles in the level, and
 /// one of all of them (for a vertex none of whose regions is left), each made on first use.
 class LevelDistance::Grids {

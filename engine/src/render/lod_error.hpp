@@ -17,6 +17,11 @@ namespace ossa::lod {
 /// regions[first[v] .. first[v + 1])).
 struct VertexRegions {
   std::vector<std::uint32_t> first, regions;
+
+  /// Vertex v's regions.
+  std::span<const std::uint32_t> of(std::uint32_t v) const {
+    return std::span(regions).subspan(first[v], first[v + 1] - first[v]);
+  }
 };
 
 /// The distance of the listed vertices of a mesh from the surface of one level (a triangle
@@ -41,7 +46,7 @@ class LevelDistance {
 
  private:
   class Grids;
-  std::span<const std::uint32_t> regionsOf(std::uint32_t v) const;
+  std::span<const std::uint32_t> regionsOf(std::uint32_t v) const { return regions_->of(v); }
 
   std::span<const std::uint32_t> level_;
   const VertexRegions* regions_;

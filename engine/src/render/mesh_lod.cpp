@@ -56,6 +56,7 @@ struct ErrorInputs {
   std::vector<std::uint32_t> used, dom;
   lod::VertexRegions regions;
 
+  ErrorInputs() = default;  // for a mesh that gets no levels
   explicit ErrorInputs(const MeshData& mesh) : used(mesh.indices), dom(dominantJoints(mesh)), regions(vertexRegions(mesh, dom)) {
     std::sort(used.begin(), used.end());
     used.erase(std::unique(used.begin(), used.end()), used.end());
@@ -68,15 +69,14 @@ struct ErrorInputs {
 /// to a neighbour: they are that region's boundary), else regionOf.
 std::uint32_t levelRegionOf(const ErrorInputs& in, const std::uint32_t* corners) {
   auto has = [&](std::uint32_t v, std::uint32_t r) {
-    const auto* first = in.regions.regions.data() + in.regions.first[v];
-    const auto* last = in.regions.regions.data() + in.regions.first[v + 1];
-    return std::find(first, last, r) != last;
+    const auto mine = in.regions.of(v);
+    return std::find(mine.begin(), mine.end(), r) != mine.end();
   };
   auto shared = [&](std::uint32_t r) { return has(corners[0], r) && has(corners[1], r) && has(corners[2], r); };
   const std::uint32_t guess = regionOf(in.dom, corners);
   if (shared(guess)) return guess;
-  for (std::uint32_t k = in.regions.first[corners[0]]; k < in.regions.first[corners[0] + 1]; ++k)
-    if (shared(in.regions.regions[k])) return in.regions.regions[k];
+  for (const std::uint32_t r : in.regions.of(corners[0]))
+    if (shared(r)) return r;
   return guess;
 }
 
@@ -91,11 +91,12 @@ struct SkinSplit {
   std::vector<std::uint32_t> original; ///< per copy: the mesh's vertex
 };
 
-/// With `in`, a triangle's region is levelRegionOf (for the triangles of a level, which must
-/// keep level 0's regions); without, regionOf (level 0 defines them).
-SkinSplit splitBySkin(const MeshData& mesh, const std::vector<std::uint32_t>& indices, const std::vector<vec3>& positions,
-                      const ErrorInputs* in = nullptr) {
-  const std::vector<std::uint32_t> dom = in ? std::vector<std::uint32_t>{} : dominantJoints(mesh);
+/// How splitBySkin gives a triangle its region: regionOf (the mesh and its welded copy: level
+/// 0 defines the regions), or levelRegionOf (the triangles of a level, which keep level 0's).
+enum class RegionRule { dominant, level };
+
+SkinSplit splitBySkin(const ErrorInputs& in, const std::vector<std::uint32_t>& indices, const std::vector<vec3>& positions,
+                      RegionRule rule) {
   SkinSplit split;
   split.indices.reserve(indices.size());
   std::vector<std::pair<std::uint32_t, std::uint32_t>> first(positions.size(), {~0u, 0u});  // (joint, copy) seen first
@@ -113,7 +114,7 @@ SkinSplit splitBySkin(const MeshData& mesh, const std::vector<std::uint32_t>& in
     return c;
   };
   for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
-    const std::uint32_t joint = in ? levelRegionOf(*in, &indices[t]) : regionOf(dom, &indices[t]);
+    const std::uint32_t joint = rule == RegionRule::level ? levelRegionOf(in, &indices[t]) : regionOf(in.dom, &indices[t]);
     for (int k = 0; k < 3; ++k) split.indices.push_back(copyOf(indices[t + std::size_t(k)], joint));
   }
   return split;
@@ -196,13 +197,13 @@ struct Chain {
 /// The next level with seams kept: from the full mesh, or, when that stops more than 10 %
 /// above the target, from the level before (meshopt then starts from its collapses and
 /// often gets further). Empty when neither shrinks the previous level enough.
-std::vector<std::uint32_t> seamLevel(const MeshData& mesh, const std::vector<vec3>& model, const SkinSplit& seams,
+std::vector<std::uint32_t> seamLevel(const std::vector<vec3>& model, const SkinSplit& seams,
                                      const Chain& chain, float scale, std::size_t target, float min_shrink,
                                      const Refine& refine, float& error) {
   std::vector<std::uint32_t> next = simplifyLevel(seams, target, error);
   if (float(next.size()) > 1.1f * float(target) && chain.levels.size() > 1) {
     float e = 0.0f;
-    std::vector<std::uint32_t> again = simplifyLevel(splitBySkin(mesh, chain.levels.back(), model, &refine.in), target, e);
+    std::vector<std::uint32_t> again = simplifyLevel(splitBySkin(refine.in, chain.levels.back(), model, RegionRule::level), target, e);
     if (again.size() < next.size()) {
       next = std::move(again);
       error = chain.error.back() / scale + e;  // e is relative to the previous level: add its error
@@ -214,14 +215,19 @@ std::vector<std::uint32_t> seamLevel(const MeshData& mesh, const std::vector<vec
   return next;
 }
 
+/// Whether `mesh` gets levels past level 0 (else neither the chain nor its error inputs are made).
+bool wantsChain(const MeshData& mesh, const LodOptions& options) {
+  return options.max_levels > 1 && !mesh.positions.empty() && mesh.indices.size() >= 3;
+}
+
 Chain simplifyChain(const MeshData& mesh, const std::vector<vec3>& model, const LodOptions& options, const Refine& refine) {
   Chain chain;
   chain.levels.push_back(mesh.indices);
   chain.error.push_back(0.0f);
+  if (!wantsChain(mesh, options)) return chain;
   const std::size_t vcount = model.size();
-  if (vcount == 0 || mesh.indices.size() < 3) return chain;
   const float scale = meshopt_simplifyScale(&model[0].x, vcount, sizeof(vec3));
-  const SkinSplit seams = splitBySkin(mesh, mesh.indices, model);
+  const SkinSplit seams = splitBySkin(refine.in, mesh.indices, model, RegionRule::dominant);
   SkinSplit far;  // vertices at equal positions welded (one of them stands for all, UVs included)
   const int max_levels = std::clamp(options.max_levels, 1, kMaxLodLevels);
   float ratio = 1.0f;
@@ -231,12 +237,12 @@ Chain simplifyChain(const MeshData& mesh, const std::vector<vec3>& model, const 
     float e = 0.0f;
     std::vector<std::uint32_t> next;
     if (chain.first_welded == kMaxLodLevels) {
-      next = seamLevel(mesh, model, seams, chain, scale, target, options.min_shrink, refine, e);
+      next = seamLevel(model, seams, chain, scale, target, options.min_shrink, refine, e);
       if (next.empty() && options.weld_far_levels) {
         std::vector<std::uint32_t> welded(mesh.indices.size());
         meshopt_generateShadowIndexBuffer(welded.data(), mesh.indices.data(), mesh.indices.size(), &model[0].x, vcount,
                                           sizeof(vec3), sizeof(vec3));
-        far = splitBySkin(mesh, welded, model);
+        far = splitBySkin(refine.in, welded, model, RegionRule::dominant);
         chain.first_welded = k;
       }
     }
@@ -358,7 +364,7 @@ MeshLod buildMeshLod(const MeshData& mesh, const LodOptions& options) {
   const std::size_t vcount = mesh.positions.size();
   std::vector<vec3> model(vcount);
   for (std::size_t i = 0; i < vcount; ++i) model[i] = vec3(mesh.skin.bind_shape * vec4(mesh.positions[i], 1.0f));
-  const ErrorInputs in(mesh);
+  const ErrorInputs in = wantsChain(mesh, options) ? ErrorInputs(mesh) : ErrorInputs();
   const Refine refine = refinement(in, model, options);
   Chain chain = simplifyChain(mesh, model, options, refine);
   std::vector<std::vector<std::uint32_t>>& levels = chain.levels;
