@@ -61,10 +61,11 @@ TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
   ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, kWidth, kHeight, &img_off, off).ok());
   ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, kWidth, kHeight, &img_on, on).ok());
   const CrowdStats stats = renderer.crowdStats();
-  // The colour pass never draws a level with UV seams welded; those exist, for the shadow map.
+  // The colour pass never draws a level with UV seams welded. The sample has none (its UV
+  // poles are welded instead, MeshLod.UvPoles*); SceneRenderer.* tests the cap with some.
   const std::uint8_t colour_levels = (*model)->lod.colour_levels;
   EXPECT_EQ(int(colour_levels), buildMeshLod(*(*model)->parts.at(0).mesh).first_welded);
-  EXPECT_LT(colour_levels, (*model)->lod.levels);
+  EXPECT_GE((*model)->lod.levels, 5);
   for (std::size_t k = colour_levels; k < stats.per_level.size(); ++k) EXPECT_EQ(stats.per_level[k], 0u) << "level " << k;
   for (const gpu::DrawItem& d : renderer.build(world, camera, float(kWidth) / float(kHeight), on).draws)
     EXPECT_LT(d.lod, colour_levels);

@@ -144,9 +144,9 @@ TEST(MeshLod, LevelZeroHasEveryTriangleAndTheVertexOrderIsAPermutation) {
   EXPECT_EQ(*used.rbegin(), used.size() - 1);
 }
 
-TEST(MeshLod, NoTriangleJoinsTwoSkinPartitionsNorTwoUvChartsBeforeTheWeldedLevels) {
-  const MeshData& m = sampleMesh();
-  const MeshLod lod = buildMeshLod(m);
+/// Asserts that no triangle of `lod`'s levels past 0 joins two UV charts of `m` (before its
+/// welded levels) or two of its dominant-joint skin partitions (in every level).
+void expectChartsAndPartitionsKept(const MeshData& m, const MeshLod& lod) {
   const std::vector<std::uint32_t> chart = pieces(m.indices, m.positions.size());
   // Vertices by position (the smallest index at each position): welded levels use one vertex
   // of a position for all of them.
@@ -166,8 +166,7 @@ TEST(MeshLod, NoTriangleJoinsTwoSkinPartitionsNorTwoUvChartsBeforeTheWeldedLevel
   }
   ASSERT_GT(partition.size(), 4u);
   std::set<std::uint32_t> charts(chart.begin(), chart.end());
-  ASSERT_GT(charts.size(), 1u) << "the sample has UV seams";
-  ASSERT_LT(lod.first_welded, lod.levels) << "the sample has far levels with welded seams";
+  ASSERT_GT(charts.size(), 1u) << "the mesh has UV seams";
   for (int k = 1; k < lod.levels; ++k) {
     const std::vector<std::uint32_t> idx = levelIndices(lod, k);
     for (std::size_t t = 0; t < idx.size(); t += 3) {
@@ -181,6 +180,79 @@ TEST(MeshLod, NoTriangleJoinsTwoSkinPartitionsNorTwoUvChartsBeforeTheWeldedLevel
       ASSERT_TRUE(in_one) << "level " << k << " triangle " << t / 3 << " crosses a skin boundary";
     }
   }
+}
+
+// On the sample every level keeps its seams (the UV poles welded, below, join no charts).
+TEST(MeshLod, NoTriangleJoinsTwoSkinPartitionsNorTwoUvChartsBeforeTheWeldedLevels) {
+  const MeshData& m = sampleMesh();
+  const MeshLod lod = buildMeshLod(m);
+  ASSERT_GE(lod.levels, 5);
+  expectChartsAndPartitionsKept(m, lod);
+}
+
+/// The positions of `m` that three or more vertices share, all in one UV chart (UV poles), with their vertices.
+std::vector<std::vector<std::uint32_t>> uvPoles(const MeshData& m) {
+  const std::vector<std::uint32_t> chart = pieces(m.indices, m.positions.size());
+  std::map<std::array<float, 3>, std::vector<std::uint32_t>> at;
+  for (std::uint32_t v = 0; v < m.positions.size(); ++v) at[{m.positions[v].x, m.positions[v].y, m.positions[v].z}].push_back(v);
+  std::vector<std::vector<std::uint32_t>> poles;
+  for (auto& [p, vs] : at) {
+    const bool one_chart = std::all_of(vs.begin(), vs.end(), [&](std::uint32_t v) { return chart[v] == chart[vs[0]]; });
+    if (vs.size() >= 3 && one_chart) poles.push_back(vs);
+  }
+  return poles;
+}
+
+// The sample's capsules are mapped like UV spheres: at each of the 28 poles every triangle of
+// the fan has its own copy of the apex (its own u). meshopt 0.18 locks a position of three or
+// more vertices, and the fan's ring, whose edges to the copies are open, with it: that held
+// every seam-kept level above 1110 triangles (20 %). The copies are welded for the simplifier,
+// so a level draws at most one of them, and the seam-kept chain goes below 15 %.
+TEST(MeshLod, UvPolesAreWeldedSoSeamKeptLevelsGoBelowASeventhOfTheTriangles) {
+  const MeshData& m = sampleMesh();
+  const std::vector<std::vector<std::uint32_t>> poles = uvPoles(m);
+  ASSERT_EQ(poles.size(), 28u) << "two per capsule";
+  const MeshLod lod = buildMeshLod(m);
+  ASSERT_EQ(lod.first_welded, kMaxLodLevels) << "no level of the sample needs its seams welded";
+  for (int k = 1; k < lod.levels; ++k) {
+    const std::vector<std::uint32_t> idx = levelIndices(lod, k);
+    const std::set<std::uint32_t> used(idx.begin(), idx.end());
+    for (const auto& pole : poles) {
+      const auto n = std::count_if(pole.begin(), pole.end(), [&](std::uint32_t v) { return used.count(v) > 0; });
+      EXPECT_LE(n, 1) << "level " << k << " draws " << n << " copies of a pole";
+    }
+  }
+  const float last = float(lod.gpu.levels.back().count);
+  EXPECT_LT(last, float(m.indices.size()) / 7.0f) << "the coarsest seam-kept level: " << last / 3 << " triangles";
+  EXPECT_LT(lod.bind_error[std::size_t(lod.levels - 1)], 0.05f) << "and it stays within 5 cm at rest";
+}
+
+/// `m` with every triangle its own UV chart: each corner its own vertex, as a faceted export
+/// writes it (only what buildMeshLod reads: positions, skin and indices).
+MeshData faceted(const MeshData& m) {
+  MeshData f;
+  f.skin = m.skin;
+  for (std::uint32_t v : m.indices) {
+    f.indices.push_back(std::uint32_t(f.positions.size()));
+    f.positions.push_back(m.positions[v]);
+    f.joints.push_back(m.joints[v]);
+    f.weights.push_back(m.weights[v]);
+  }
+  return f;
+}
+
+// Every position of a faceted mesh is shared by vertices of several charts (a corner of each,
+// never a pole), so the seams stop meshopt at once. The chain goes on with the seams welded:
+// depth-only levels (the colour passes never draw them; see CrowdLod and SceneRenderer
+// tests), which still keep the skin partitions.
+TEST(MeshLod, AFacetedMeshGoesOnWithWeldedLevelsThatKeepTheSkinPartitions) {
+  const MeshData f = faceted(sampleMesh());
+  ASSERT_TRUE(uvPoles(f).empty());
+  const MeshLod lod = buildMeshLod(f);
+  ASSERT_LT(lod.first_welded, lod.levels) << "the seams should stop the simplifier";
+  EXPECT_LE(lod.first_welded, 2);
+  EXPECT_LE(lod.gpu.levels.back().count, f.indices.size() / 6);
+  expectChartsAndPartitionsKept(f, lod);
 }
 
 TEST(MeshLod, PosedVerticesStayWithinTheSkinMarginOfTheJoints) {

@@ -12,6 +12,7 @@
 #include <optional>
 #include <system_error>
 #include <thread>
+#include <tuple>
 #include <unordered_map>
 
 namespace ossa {
@@ -118,6 +119,51 @@ SkinSplit splitBySkin(const ErrorInputs& in, const std::vector<std::uint32_t>& i
     for (int k = 0; k < 3; ++k) split.indices.push_back(copyOf(indices[t + std::size_t(k)], joint));
   }
   return split;
+}
+
+/// Per vertex, its UV chart: the connected piece of `indices` it belongs to (its root in a
+/// union-find over the triangles' corners).
+std::vector<std::uint32_t> uvCharts(const std::vector<std::uint32_t>& indices, std::size_t vertices) {
+  std::vector<std::uint32_t> parent(vertices);
+  for (std::uint32_t v = 0; v < vertices; ++v) parent[v] = v;
+  auto find = [&](std::uint32_t v) {
+    while (parent[v] != v) v = parent[v] = parent[parent[v]];
+    return v;
+  };
+  for (std::size_t t = 0; t + 2 < indices.size(); t += 3)
+    for (std::size_t k = 1; k < 3; ++k) parent[find(indices[t + k])] = find(indices[t]);
+  for (std::uint32_t v = 0; v < vertices; ++v) parent[v] = find(v);
+  return parent;
+}
+
+/// `indices` with the copies of each UV pole welded into one (the first stands for all). A
+/// pole is a position that three or more vertices share, all in one UV chart: the apex of a
+/// spherical or cylindrical mapping, where each triangle of the fan has its own u. It is not
+/// a seam between charts (those stay split), but meshopt 0.18 locks any position of three or
+/// more vertices and cannot collapse the fan's ring, whose edges to the pole copies are open:
+/// on the sample 28 such poles, of 16 copies each, stopped every seam-kept level above about
+/// 1120 triangles. Welded, the fan's triangles take one copy's u at the apex (the texture's
+/// pole row, which such a mapping keeps uniform); the rest of the mapping is unchanged.
+std::vector<std::uint32_t> weldPoles(const std::vector<std::uint32_t>& indices, const std::vector<vec3>& positions) {
+  const std::vector<std::uint32_t> chart = uvCharts(indices, positions.size());
+  std::vector<std::uint32_t> by_position(positions.size());
+  for (std::uint32_t v = 0; v < by_position.size(); ++v) by_position[v] = v;
+  std::sort(by_position.begin(), by_position.end(), [&](std::uint32_t a, std::uint32_t b) {
+    const vec3 &p = positions[a], &q = positions[b];
+    return std::tie(p.x, p.y, p.z, a) < std::tie(q.x, q.y, q.z, b);
+  });
+  std::vector<std::uint32_t> stand_in(positions.size());
+  for (std::uint32_t v = 0; v < stand_in.size(); ++v) stand_in[v] = v;
+  for (std::size_t i = 0, j = 0; i < by_position.size(); i = j) {
+    bool one_chart = true;
+    for (j = i + 1; j < by_position.size() && positions[by_position[j]] == positions[by_position[i]]; ++j)
+      one_chart = one_chart && chart[by_position[j]] == chart[by_position[i]];
+    if (j - i >= 3 && one_chart)
+      for (std::size_t k = i; k < j; ++k) stand_in[by_position[k]] = by_position[i];
+  }
+  std::vector<std::uint32_t> out(indices.size());
+  for (std::size_t i = 0; i < indices.size(); ++i) out[i] = stand_in[indices[i]];
+  return out;
 }
 
 /// One simplified level of at most about `target` indices, in the mesh's vertex numbering;
@@ -227,7 +273,7 @@ Chain simplifyChain(const MeshData& mesh, const std::vector<vec3>& model, const 
   if (!wantsChain(mesh, options)) return chain;
   const std::size_t vcount = model.size();
   const float scale = meshopt_simplifyScale(&model[0].x, vcount, sizeof(vec3));
-  const SkinSplit seams = splitBySkin(refine.in, mesh.indices, model, RegionRule::dominant);
+  const SkinSplit seams = splitBySkin(refine.in, weldPoles(mesh.indices, model), model, RegionRule::dominant);
   SkinSplit far;  // vertices at equal positions welded (one of them stands for all, UVs included)
   const int max_levels = std::clamp(options.max_levels, 1, kMaxLodLevels);
   float ratio = 1.0f;
