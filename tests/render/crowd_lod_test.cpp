@@ -75,7 +75,7 @@ TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
   EXPECT_EQ(stats.characters, std::uint32_t(kSide * kSide));
   EXPECT_EQ(stats.culled, 0u) << "the whole grid is in view";
   // With errors measured over the clip's poses and the colour pass on seam-kept levels only,
-  // most of this grid is drawn at level 1 (docs/performance.md, "Crowds").
+  // most of this grid is drawn at level 1 or coarser (docs/performance.md, "Crowds").
   std::uint32_t coarse = 0;
   for (std::size_t k = 1; k < stats.per_level.size(); ++k) coarse += stats.per_level[k];
   EXPECT_GT(coarse, std::uint32_t(kSide * kSide / 2)) << "most characters should be drawn at level 1 or coarser";

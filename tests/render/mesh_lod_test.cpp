@@ -250,7 +250,8 @@ TEST(MeshLod, AFacetedMeshGoesOnWithWeldedLevelsThatKeepTheSkinPartitions) {
   ASSERT_TRUE(uvPoles(f).empty());
   const MeshLod lod = buildMeshLod(f);
   ASSERT_LT(lod.first_welded, lod.levels) << "the seams should stop the simplifier";
-  EXPECT_LE(lod.first_welded, 2);
+  EXPECT_EQ(lod.first_welded, 1) << "level 1 on are welded: the colour passes draw level 0";
+  std::printf("faceted: first welded %d of %d levels\n", lod.first_welded, lod.levels);
   EXPECT_LE(lod.gpu.levels.back().count, f.indices.size() / 6);
   expectChartsAndPartitionsKept(f, lod);
 }
