@@ -203,6 +203,13 @@ std::vector<std::vector<std::uint32_t>> uvPoles(const MeshData& m) {
   return poles;
 }
 
+/// How many copies of `pole` level `k` of `lod` draws.
+long copiesDrawn(const MeshLod& lod, int k, const std::vector<std::uint32_t>& pole) {
+  const std::vector<std::uint32_t> idx = levelIndices(lod, k);
+  const std::set<std::uint32_t> used(idx.begin(), idx.end());
+  return std::count_if(pole.begin(), pole.end(), [&](std::uint32_t v) { return used.count(v) > 0; });
+}
+
 // The sample's capsules are mapped like UV spheres: at each of the 28 poles every triangle of
 // the fan has its own copy of the apex (its own u). meshopt 0.18 locks a position of three or
 // more vertices, and the fan's ring, whose edges to the copies are open, with it: that held
@@ -214,17 +221,31 @@ TEST(MeshLod, UvPolesAreWeldedSoSeamKeptLevelsGoBelowASeventhOfTheTriangles) {
   ASSERT_EQ(poles.size(), 28u) << "two per capsule";
   const MeshLod lod = buildMeshLod(m);
   ASSERT_EQ(lod.first_welded, kMaxLodLevels) << "no level of the sample needs its seams welded";
-  for (int k = 1; k < lod.levels; ++k) {
-    const std::vector<std::uint32_t> idx = levelIndices(lod, k);
-    const std::set<std::uint32_t> used(idx.begin(), idx.end());
-    for (const auto& pole : poles) {
-      const auto n = std::count_if(pole.begin(), pole.end(), [&](std::uint32_t v) { return used.count(v) > 0; });
-      EXPECT_LE(n, 1) << "level " << k << " draws " << n << " copies of a pole";
-    }
-  }
+  for (int k = 1; k < lod.levels; ++k)
+    for (const auto& pole : poles) EXPECT_LE(copiesDrawn(lod, k, pole), 1) << "level " << k;
   const float last = float(lod.gpu.levels.back().count);
   EXPECT_LT(last, float(m.indices.size()) / 7.0f) << "the coarsest seam-kept level: " << last / 3 << " triangles";
   EXPECT_LT(lod.bind_error[std::size_t(lod.levels - 1)], 0.05f) << "and it stays within 5 cm at rest";
+}
+
+// Three or more vertices at one position in one chart are welded only as a pole: one normal,
+// UVs on one line. The same copies with unrelated UVs (a branch of cuts inside a chart) or
+// with two normals (a hard corner) stay split, so meshopt keeps them all.
+TEST(MeshLod, OnlyPoleLikeCopiesAreWelded) {
+  const std::vector<std::vector<std::uint32_t>> poles = uvPoles(sampleMesh());
+  ASSERT_FALSE(poles.empty());
+  const std::vector<std::uint32_t>& pole = poles.front();
+  MeshData scattered = sampleMesh(), creased = sampleMesh();
+  for (std::size_t i = 0; i < pole.size(); ++i) {
+    scattered.uvs[pole[i]] = vec2(std::fmod(0.137f * float(i), 1.0f), std::fmod(0.291f * float(i * i), 1.0f));
+    if (i % 2) creased.normals[pole[i]] = glm::normalize(creased.normals[pole[i]] + vec3(0.3f, 0.0f, 0.0f));
+  }
+  for (const MeshData* m : {&scattered, &creased}) {
+    const MeshLod lod = buildMeshLod(*m);
+    ASSERT_GE(lod.levels, 2);
+    EXPECT_GE(copiesDrawn(lod, 1, pole), 2) << (m == &scattered ? "scattered UVs" : "two normals");
+    EXPECT_LE(copiesDrawn(lod, 1, poles.back()), 1) << "another pole is still welded";
+  }
 }
 
 /// `m` with every triangle its own UV chart: each corner its own vertex, as a faceted export

@@ -7,9 +7,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cmath>
 #include <exception>
 #include <limits>
 #include <optional>
+#include <span>
 #include <system_error>
 #include <thread>
 #include <tuple>
@@ -136,16 +138,39 @@ std::vector<std::uint32_t> uvCharts(const std::vector<std::uint32_t>& indices, s
   return parent;
 }
 
-/// `indices` with the copies of each UV pole welded into one (the first stands for all). A
-/// pole is a position that three or more vertices share, all in one UV chart: the apex of a
-/// spherical or cylindrical mapping, where each triangle of the fan has its own u. It is not
-/// a seam between charts (those stay split), but meshopt 0.18 locks any position of three or
-/// more vertices and cannot collapse the fan's ring, whose edges to the pole copies are open:
-/// on the sample 28 such poles, of 16 copies each, stopped every seam-kept level above about
-/// 1120 triangles. Welded, the fan's triangles take one copy's u at the apex (the texture's
-/// pole row, which such a mapping keeps uniform); the rest of the mapping is unchanged.
-std::vector<std::uint32_t> weldPoles(const std::vector<std::uint32_t>& indices, const std::vector<vec3>& positions) {
-  const std::vector<std::uint32_t> chart = uvCharts(indices, positions.size());
+/// Whether the vertices `copies` (three or more at one position) are the copies of a UV pole:
+/// all in one chart, with one normal, and UVs that differ but lie on one line (the mapping's
+/// pole row, e.g. v = 1 of a UV sphere). A chart corner (copies in several charts), a hard
+/// corner (several normals) or a branch of cuts inside one chart (copies at unrelated UVs)
+/// is not one.
+bool isUvPole(const MeshData& mesh, const std::vector<std::uint32_t>& chart, std::span<const std::uint32_t> copies) {
+  const std::uint32_t a = copies[0];
+  std::uint32_t far = a;
+  for (std::uint32_t v : copies) {
+    if (chart[v] != chart[a] || mesh.normals[v] != mesh.normals[a]) return false;
+    if (glm::length(mesh.uvs[v] - mesh.uvs[a]) > glm::length(mesh.uvs[far] - mesh.uvs[a])) far = v;
+  }
+  const vec2 along = mesh.uvs[far] - mesh.uvs[a];
+  const float spread = glm::length(along);
+  if (!(spread > 0.0f)) return false;
+  for (std::uint32_t v : copies) {
+    const vec2 d = mesh.uvs[v] - mesh.uvs[a];
+    if (std::abs(d.x * along.y - d.y * along.x) / spread > 1e-3f * spread) return false;  // off the line
+  }
+  return true;
+}
+
+/// The mesh's triangles with the copies of each UV pole welded into one (the first stands for
+/// all). At a pole (isUvPole: the apex of a spherical or cylindrical mapping) each triangle of
+/// the fan has its own copy of the apex, with its own u. That is not a seam between charts,
+/// but meshopt 0.18 locks any position of three or more vertices, and the fan's ring with it
+/// (the ring's edges to the copies are open): on the sample, 28 poles of 16 copies each
+/// stopped every seam-kept level near 1120 triangles. Welded, the fan's triangles take one
+/// copy's u at the apex, on the pole row; every seam and every other position stays split.
+std::vector<std::uint32_t> weldPoles(const MeshData& mesh, const std::vector<vec3>& positions) {
+  std::vector<std::uint32_t> out = mesh.indices;
+  if (mesh.uvs.size() != positions.size() || mesh.normals.size() != positions.size()) return out;
+  const std::vector<std::uint32_t> chart = uvCharts(mesh.indices, positions.size());
   std::vector<std::uint32_t> by_position(positions.size());
   for (std::uint32_t v = 0; v < by_position.size(); ++v) by_position[v] = v;
   std::sort(by_position.begin(), by_position.end(), [&](std::uint32_t a, std::uint32_t b) {
@@ -155,14 +180,12 @@ std::vector<std::uint32_t> weldPoles(const std::vector<std::uint32_t>& indices, 
   std::vector<std::uint32_t> stand_in(positions.size());
   for (std::uint32_t v = 0; v < stand_in.size(); ++v) stand_in[v] = v;
   for (std::size_t i = 0, j = 0; i < by_position.size(); i = j) {
-    bool one_chart = true;
-    for (j = i + 1; j < by_position.size() && positions[by_position[j]] == positions[by_position[i]]; ++j)
-      one_chart = one_chart && chart[by_position[j]] == chart[by_position[i]];
-    if (j - i >= 3 && one_chart)
-      for (std::size_t k = i; k < j; ++k) stand_in[by_position[k]] = by_position[i];
+    for (j = i + 1; j < by_position.size() && positions[by_position[j]] == positions[by_position[i]];) ++j;
+    const std::span<const std::uint32_t> copies(&by_position[i], j - i);
+    if (copies.size() >= 3 && isUvPole(mesh, chart, copies))
+      for (std::uint32_t v : copies) stand_in[v] = copies[0];
   }
-  std::vector<std::uint32_t> out(indices.size());
-  for (std::size_t i = 0; i < indices.size(); ++i) out[i] = stand_in[indices[i]];
+  for (std::uint32_t& i : out) i = stand_in[i];
   return out;
 }
 
@@ -273,7 +296,7 @@ Chain simplifyChain(const MeshData& mesh, const std::vector<vec3>& model, const 
   if (!wantsChain(mesh, options)) return chain;
   const std::size_t vcount = model.size();
   const float scale = meshopt_simplifyScale(&model[0].x, vcount, sizeof(vec3));
-  const SkinSplit seams = splitBySkin(refine.in, weldPoles(mesh.indices, model), model, RegionRule::dominant);
+  const SkinSplit seams = splitBySkin(refine.in, weldPoles(mesh, model), model, RegionRule::dominant);
   SkinSplit far;  // vertices at equal positions welded (one of them stands for all, UVs included)
   const int max_levels = std::clamp(options.max_levels, 1, kMaxLodLevels);
   float ratio = 1.0f;
