@@ -3,6 +3,10 @@
 #include <gtest/gtest.h>
 
 #include "ossa/anim/systems.hpp"
+#include <cmath>
+#include <limits>
+
+#include "support/gpu_fixture.hpp"
 #include "support/model_fixture.hpp"
 
 namespace ossa {
@@ -13,6 +17,42 @@ Result<std::shared_ptr<const ModelResources>> sampleModel() {
   auto a = test::importFile(test::sampleCharacter());
   if (!a) return a.error();
   return createModelResourcesCpu(std::move(*a));
+}
+
+/// The sample twice made inconsistent: a NaN position, and an index past the vertices.
+std::vector<ModelAsset> inconsistentSamples() {
+  auto a = test::importFile(test::sampleCharacter());
+  EXPECT_TRUE(a) << a.error().str();
+  if (!a) return {};
+  ModelAsset nan = *a, past = *a;
+  nan.meshes.at(0).positions.at(7).y = std::numeric_limits<float>::quiet_NaN();
+  past.meshes.at(0).indices.at(5) = std::uint32_t(past.meshes[0].positions.size());
+  return {nan, past};
+}
+
+// An asset built by hand skips ImporterRegistry's validation; the upload checks it itself, so
+// a NaN position or an index past the vertices is an error naming the mesh, not a crash in
+// the levels of detail or a GPU buffer read out of range.
+TEST(ModelResources, AnInconsistentHandBuiltAssetIsAnErrorOnUpload) {
+  const std::vector<ModelAsset> bad = inconsistentSamples();
+  ASSERT_EQ(bad.size(), 2u);
+  for (const ModelAsset& asset : bad) {
+    auto cpu = createModelResourcesCpu(asset);
+    ASSERT_FALSE(cpu) << "the upload should refuse it";
+    EXPECT_NE(cpu.error().message.find("the model is inconsistent: mesh 0"), std::string::npos) << cpu.error().str();
+  }
+  auto fine = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(fine);
+  EXPECT_TRUE(createModelResourcesCpu(std::move(*fine))) << "the sample itself is fine";
+}
+
+TEST(ModelResources, AnInconsistentHandBuiltAssetIsAnErrorOnGpuUpload) {
+  OSSA_REQUIRE_GPU(gpu);
+  for (const ModelAsset& asset : inconsistentSamples()) {
+    auto up = createModelResources(*gpu, asset);
+    ASSERT_FALSE(up) << "the upload should refuse it";
+    EXPECT_EQ(up.error().message, createModelResourcesCpu(asset).error().message);
+  }
 }
 
 TEST(ModelResources, ClipsFromAnotherFileBindByJointName) {

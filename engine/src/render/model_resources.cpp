@@ -111,9 +111,22 @@ std::vector<std::vector<std::vector<std::vector<vec3>>>> clipPoses(const std::sh
   return poses;
 }
 
+/// An asset built by hand (not through ImporterRegistry, which validates) is checked before
+/// anything reads it: NaN positions or out-of-range indices would otherwise reach the levels
+/// of detail and the GPU buffers.
+Status validated(const ModelAsset& asset) {
+  if (Status v = asset.validate(); !v) {
+    Error e = v.error();
+    e.message = "the model is inconsistent: " + e.message;
+    return e;
+  }
+  return {};
+}
+
 }  // namespace
 
 Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset asset) {
+  OSSA_TRY(validated(asset));
   auto r = buildCpu(asset);
   if (!r) return r.error();
   return std::shared_ptr<const ModelResources>(std::move(*r));
@@ -121,6 +134,7 @@ Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset
 
 Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu, ModelAsset asset,
                                                                    const UploadOptions& upload) {
+  OSSA_TRY(validated(asset));
   std::vector<MaterialData> materials = asset.materials;
   std::vector<ImageData> images = std::move(asset.images);
   auto r = buildCpu(asset);
