@@ -57,11 +57,13 @@ struct UploadOptions {
 /// Uploads the meshes and textures of `asset` and binds its clips to its
 /// skeleton. Takes ownership of the mesh data (moved into shared pointers).
 /// Each mesh goes up with its levels of detail (buildMeshLod, mesh_lod.hpp)
-/// unless `options.lod` is off.
+/// unless `options.lod` is off. The asset is checked first (ModelAsset::validate,
+/// as ImporterRegistry does for files): an inconsistent one is an error.
 Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu, ModelAsset asset,
                                                                    const UploadOptions& options = {});
 
 /// Same without a GPU (handles stay empty): for CPU-only tools such as `ossa pose`.
+/// Checks the asset the same way.
 Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset asset);
 
 /// Binds clips read from another file to `model`'s skeleton by joint name and
