@@ -18,11 +18,12 @@ struct UserError {
   std::string message;
 };
 
-/// Options shared by the commands that load a model.
-struct ModelOptions {
-  std::string path;
+/// --clips, --lod and --validate: how view, render and pose load and draw a model (one option group).
+struct LoadArgs {
   std::vector<std::string> clip_files;  ///< --clips FILE...: clips bound by joint name
-  bool allow_outside_paths = false;
+  std::string lod = "on";               ///< --lod on|off (view and render; pose draws no level)
+  bool validate = false;                ///< --validate: the Vulkan validation layer, its messages fail the run
+  bool lodOn() const { return lod == "on"; }
 };
 
 /// --max-texture-size, --max-texture-memory and --limits, on every command that imports.
@@ -45,7 +46,7 @@ struct LookArgs {
   void apply(RenderSettings& settings) const;
 };
 
-/// The registry with the built-in plugins (COLLADA).
+/// The registry with the built-in plugins (COLLADA and glTF).
 ImporterRegistry makeRegistry();
 /// Imports `path` or returns the error as a UserError message.
 Result<ModelAsset> importModel(const std::string& path, const ImportOptions& options = {});
@@ -62,7 +63,7 @@ struct PoseArgs {
   bool gpu = false;
   std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion
   std::string out;
-  std::vector<std::string> clip_files;
+  LoadArgs load;
   TextureArgs textures;
   std::vector<std::string> morphs;  ///< --morph NAME=WEIGHT
 };
@@ -77,12 +78,10 @@ struct RenderArgs {
   double time = -1.0;  ///< >= 0: one frame at this time
   int instances = 1;
   std::string camera;  ///< "yaw,pitch,distance" (degrees, degrees, metres); empty: framed
-  std::vector<std::string> clip_files;
-  bool validate = false;
+  LoadArgs load;
   bool skeleton = false;
   std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion
   std::string thumbnail;  ///< --thumbnail FILE.png: one framed frame, a JSON line on stdout (app/thumbnail.cpp)
-  std::string lod = "on";  ///< --lod on|off: culling stays on either way
   TextureArgs textures;
   LookArgs look;
   std::vector<std::string> morphs;  ///< --morph NAME=WEIGHT
@@ -91,17 +90,15 @@ int runRender(const RenderArgs& args);
 struct ViewArgs {
   std::vector<std::string> models;
   std::string clip;
-  std::vector<std::string> clip_files;
+  LoadArgs load;
   std::string present_mode = "fifo";
   int instances = 1;
   std::string script;
   double exit_after = 0.0;
   std::string screenshot_dir = ".";
-  bool validate = false;
   std::string size = "1280x720";
   std::string skinning = "linear";  ///< --skinning: linear or dual-quaternion (D toggles)
   bool watch = false;  ///< --watch: re-import a shown file when it changes on disk
-  std::string lod = "on";  ///< --lod on|off
   TextureArgs textures;
   LookArgs look;
 };
@@ -114,8 +111,10 @@ Status applyFailureInjection(gpu::Gpu& gpu);
 /// GpuOptions with the program's device choice: $OSSA_DEVICE (a substring of the
 /// device name) when set. The engine reads no environment variable; the program passes it in.
 gpu::GpuOptions gpuOptionsFromEnvironment();
-/// The device of `render` (frames and --thumbnail): gpuOptionsFromEnvironment with --validate
-/// and --msaa, then applyFailureInjection. The error's message is the line to print.
+/// GpuOptions of a command that draws: gpuOptionsFromEnvironment with --validate and --msaa.
+gpu::GpuOptions drawingGpuOptions(const LoadArgs& load, const LookArgs& look);
+/// The device of `render` (frames and --thumbnail): drawingGpuOptions, then
+/// applyFailureInjection. The error's message is the line to print.
 Result<std::unique_ptr<gpu::Gpu>> createRenderGpu(const RenderArgs& args);
 /// After a --validate run: 0 when the validation layer stayed silent, else one error line and 1.
 int failOnValidationMessages(gpu::Gpu& gpu);

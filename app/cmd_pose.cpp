@@ -4,9 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "app.hpp"
-#include "ossa/anim/dual_quat_skinning_job.hpp"
 #include "ossa/anim/morph_job.hpp"
-#include "ossa/anim/skinning_job.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/assets/image_io.hpp"
 #include "ossa/ecs/world.hpp"
@@ -24,15 +22,6 @@ bool morphOnCpu(const MeshData& m, const MorphWeights* mw, std::vector<vec3>& po
   mj.out_positions = positions;
   mj.out_normals = normals;
   return mj.run();
-}
-
-/// The CPU reference skinning of `spans` under the mesh's method; false on bad data.
-bool skinOnCpu(const SkinnedMesh& mesh, const anim::SkinningSpans& spans) {
-  if (mesh.skinning == SkinningMethod::dual_quaternion) {
-    const std::span<const mat4> scale = mesh.dq_scaled ? std::span<const mat4>(mesh.dq_scale) : std::span<const mat4>();
-    return anim::DualQuatSkinningJob{spans, mesh.dq_palette, scale}.run();
-  }
-  return anim::SkinningJob{spans, mesh.palette}.run();
 }
 
 /// The mesh's morphed, then skinned positions under its method: the real shader (gpu), or the CPU reference jobs.
@@ -63,14 +52,14 @@ int runPose(const PoseArgs& args) {
   std::unique_ptr<gpu::Gpu> gpu;
   if (args.gpu) {
     gpu::GpuOptions o = gpuOptionsFromEnvironment();
-    o.validation = false;
+    o.validation = o.require_validation = args.load.validate;
     auto g = gpu::Gpu::create(o);
     if (!g) return fail(describe(g.error()));
     gpu = std::move(*g);
   }
   UploadOptions upload;
   upload.lod = false;  // --gpu skins every vertex at full detail: no level is drawn
-  auto model = loadResources(args.model, args.clip_files, gpu.get(), nullptr, args.textures.importOptions(), upload);
+  auto model = loadResources(args.model, args.load.clip_files, gpu.get(), nullptr, args.textures.importOptions(), upload);
   if (!model) return fail(describe(model.error()));
   auto clip = pickClip(**model, args.clip);
   if (!clip) return fail(args.model + ": " + clip.error().message);
@@ -123,6 +112,8 @@ int runPose(const PoseArgs& args) {
     mj["source_index"] = m.source_index;
     j["meshes"].push_back(std::move(mj));
   }
+  if (gpu && args.load.validate)
+    if (const int rc = failOnValidationMessages(*gpu); rc != 0) return rc;  // nothing written
   const std::string text = j.dump() + "\n";
   if (args.out.empty() || args.out == "-") {
     std::fwrite(text.data(), 1, text.size(), stdout);

@@ -100,7 +100,7 @@ int runRender(const RenderArgs& args) {
     backstop.writing({});
     progress.step(f + 1);
   }
-  return args.validate ? failOnValidationMessages(gpu) : 0;
+  return args.load.validate ? failOnValidationMessages(gpu) : 0;
 }
 
 }  // namespace ossa::app

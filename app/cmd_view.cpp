@@ -238,12 +238,9 @@ Status openWindow(const ViewArgs& args, std::pair<int, int> size, WindowPtr& win
 }
 
 Result<std::unique_ptr<gpu::Gpu>> createWindowGpu(const ViewArgs& args, GLFWwindow* win) {
-  gpu::GpuOptions go = gpuOptionsFromEnvironment();
+  gpu::GpuOptions go = drawingGpuOptions(args.load, args.look);
   go.window = win;
   go.vsync = args.present_mode == "fifo";
-  go.validation = args.validate;
-  go.require_validation = args.validate;
-  go.msaa = args.look.msaa;
   go.eager_pipelines = true;  // D switches the skinning method without a stalled frame
   return gpu::Gpu::create(go);
 }
@@ -251,7 +248,7 @@ Result<std::unique_ptr<gpu::Gpu>> createWindowGpu(const ViewArgs& args, GLFWwind
 /// Imports every model, picks each one's first clip and spawns the grid (view_reload.cpp).
 Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s, ViewSource& src) {
   src.models = args.models;
-  src.clip_files = args.clip_files;
+  src.clip_files = args.load.clip_files;
   src.clip = args.clip;
   src.instances = args.instances;
   src.options = args.textures.importOptions();
@@ -352,6 +349,7 @@ int runFrames(const ViewArgs& args, const std::vector<ScriptEvent>& script, GLFW
     drawHud(s);
     ImGui::Render();
 
+    adoptReadyLod(src, s);
     updateScene(s.world, first_frame ? 0.0f : dt);
     first_frame = false;
     s.settings.viewport_height = fh;
@@ -364,7 +362,7 @@ int runFrames(const ViewArgs& args, const std::vector<ScriptEvent>& script, GLFW
       s.screenshot_pending = !*taken;
     }
   }
-  return args.validate ? failOnValidationMessages(gpu) : 0;
+  return args.load.validate ? failOnValidationMessages(gpu) : 0;
 }
 
 }  // namespace
@@ -397,7 +395,7 @@ int runView(const ViewArgs& args) {
   ImGuiSession imgui;
   s.screenshot_dir = args.screenshot_dir;
   args.look.apply(s.settings);
-  s.settings.lod = args.lod == "on";
+  s.settings.lod = args.load.lodOn();
   ViewSource src;
   if (auto st = loadScene(args, gpu, s, src); !st) return fail(describe(st.error()));
   Input input;

@@ -20,7 +20,7 @@ RenderSettings renderSettings(const RenderArgs& args) {
   RenderSettings settings;
   settings.draw_skeleton = args.skeleton;
   args.look.apply(settings);
-  settings.lod = args.lod == "on";
+  settings.lod = args.load.lodOn();
   return settings;
 }
 
@@ -36,12 +36,16 @@ gpu::GpuOptions gpuOptionsFromEnvironment() {
   return o;
 }
 
-Result<std::unique_ptr<gpu::Gpu>> createRenderGpu(const RenderArgs& args) {
+gpu::GpuOptions drawingGpuOptions(const LoadArgs& load, const LookArgs& look) {
   gpu::GpuOptions go = gpuOptionsFromEnvironment();
-  go.validation = args.validate;
-  go.require_validation = args.validate;
-  go.msaa = args.look.msaa;
-  auto g = gpu::Gpu::create(go);
+  go.validation = load.validate;
+  go.require_validation = load.validate;
+  go.msaa = look.msaa;
+  return go;
+}
+
+Result<std::unique_ptr<gpu::Gpu>> createRenderGpu(const RenderArgs& args) {
+  auto g = gpu::Gpu::create(drawingGpuOptions(args.load, args.look));
   if (!g) return makeError(g.error().code, describe(g.error()));
   if (auto st = applyFailureInjection(**g); !st) return st.error();
   return g;

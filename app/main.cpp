@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <optional>
 
 #include "app.hpp"
 #include "limits.hpp"
@@ -49,123 +50,166 @@ void addLookOptions(CLI::App* cmd, ossa::app::LookArgs& l) {
       ->check(CLI::IsMember({"on", "off"}));
 }
 
+/// --clips, --lod and --validate, the one option group of every command that loads a model to
+/// draw or pose it; `lod`: the command draws levels of detail (view and render).
+void addLoadOptions(CLI::App* cmd, ossa::app::LoadArgs& l, bool lod) {
+  auto* g = cmd->add_option_group("Loading", "How the model is loaded and checked");
+  g->add_option("--clips", l.clip_files, "More files whose clips bind to the model by joint name")->check(CLI::ExistingFile);
+  if (lod)
+    g->add_option("--lod", l.lod,
+                  "Levels of detail by size on screen: on (default) or off (full detail; none are built, a large model loads faster)")
+        ->check(CLI::IsMember({"on", "off"}));
+  g->add_flag("--validate", l.validate, "Enable the Vulkan validation layer; any message it reports fails the command");
+}
+
+/// The `ossa` program's flags and subcommands, and where their values go.
+struct Cli {
+  CLI::App app{"Ossa: a Vulkan renderer for skinned, animated COLLADA and glTF characters.", "ossa"};
+  bool verbose = false;
+  ossa::app::ViewArgs view;
+  ossa::app::RenderArgs render;
+  ossa::app::PoseArgs pose;
+  std::string inspect_path;
+  bool inspect_json = false;
+  ossa::app::TextureArgs inspect_textures;
+  CLI::App* v = nullptr;
+  CLI::App* r = nullptr;
+  CLI::App* i = nullptr;
+  CLI::App* p = nullptr;
+
+  Cli() {
+    // The version line, then which image codec module this program loads (and from where).
+    app.set_version_flag("--version", [] {
+      auto codec = ossa::imageCodecInfo();
+      return std::string("ossa ") + OSSA_VERSION + "\nimage codec: " + (codec ? *codec : codec.error().message);
+    });
+    app.require_subcommand(1);
+    app.add_flag("-v,--verbose", verbose, "Log what the engine does (to stderr)");
+    addView();
+    addRender();
+    addInspect();
+    addPose();
+  }
+
+  void addView() {
+    v = app.add_subcommand("view", "Open a window with an orbit camera and playback controls (H for keys)");
+    v->add_option("models", view.models, "COLLADA or glTF files (several are laid out on a grid)")->required()->check(CLI::ExistingPath);
+    v->add_option("--clip", view.clip, "Clip to play first (default: the first clip)");
+    v->add_option("--present-mode", view.present_mode, "fifo (vsync, default), mailbox or immediate")
+        ->check(CLI::IsMember({"fifo", "mailbox", "immediate"}));
+    v->add_option("--instances", view.instances, "Characters per model, on a grid")->check(CLI::Range(1, 4096));
+    v->add_option("--size", view.size, "Window size WxH");
+    v->add_option("--script", view.script, "Timed input events: lines 'SECONDS key NAME', 'SECONDS screenshot', 'SECONDS drop FILE...' (docs/viewer.md)")
+        ->check(CLI::ExistingFile);
+    v->add_option("--exit-after", view.exit_after, "Close the window after this many seconds")->check(CLI::Range(0.0, 1e6));
+    v->add_option("--screenshot-dir", view.screenshot_dir, "Folder for F12 screenshots");
+    addSkinningOption(v, view.skinning);
+    v->add_flag("--watch", view.watch, "Re-import a shown file when it changes on disk (camera and clip time kept)");
+    addLoadOptions(v, view.load, true);
+    addTextureOptions(v, view.textures);
+    addLookOptions(v, view.look);
+  }
+
+  void addRender() {
+    r = app.add_subcommand("render", "Render PNG frames headless (offscreen on any Vulkan device)");
+    r->add_option("model", render.model, "COLLADA (.dae) or glTF (.gltf, .glb) file")->required()->check(CLI::ExistingPath);
+    auto* out_opt = r->add_option("--out", render.out, "Output folder (created if missing)");
+    r->add_option("--thumbnail", render.thumbnail,
+                  "Write one framed frame of the first clip, mid-clip, to this PNG and print a JSON line (default --size 256x256)")
+        ->excludes(out_opt);
+    r->add_option("--timeout", render.textures.render_seconds, "Give up after this many seconds (exit 1, no partial file; 0: none)")
+        ->check(CLI::Range(0.0, 1e9));
+    r->add_option("--frames", render.frames, "Number of frames")->check(CLI::Range(1, 1000000));
+    r->add_option("--fps", render.fps, "Frames per second of animation time")->check(CLI::Range(0.001, 10000.0));
+    r->add_option("--size", render.size, "Image size WxH");
+    r->add_option("--clip", render.clip, "Clip to play (default: the first)");
+    r->add_option("--time", render.time, "Render one frame at this clip time (seconds)")->check(CLI::Range(0.0, 1e9));
+    r->add_option("--instances", render.instances, "Characters on a grid, each at its own time")->check(CLI::Range(1, 4096));
+    r->add_option("--camera", render.camera, "yaw,pitch,distance in degrees, degrees, metres (default: framed)");
+    r->add_flag("--skeleton", render.skeleton, "Draw the skeleton over the mesh");
+    addSkinningOption(r, render.skinning);
+    r->add_option("--morph", render.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
+    addLoadOptions(r, render.load, true);
+    addTextureOptions(r, render.textures);
+    addLookOptions(r, render.look);
+  }
+
+  void addInspect() {
+    i = app.add_subcommand("inspect", "Print what the importer read: counts, joints, clips, materials, warnings");
+    i->add_option("model", inspect_path, "COLLADA (.dae) or glTF (.gltf, .glb) file")->required();
+    i->add_flag("--json", inspect_json, "JSON output (schema in docs/cli.md)");
+    addTextureOptions(i, inspect_textures);
+  }
+
+  void addPose() {
+    p = app.add_subcommand("pose", "Write skinned vertex positions at a time as JSON (CPU or GPU skinning)");
+    p->add_option("model", pose.model, "COLLADA (.dae) or glTF (.gltf, .glb) file")->required();
+    p->add_option("--time", pose.time, "Document time in seconds")->required();
+    p->add_option("--clip", pose.clip, "Clip (default: the first)");
+    p->add_flag("--gpu", pose.gpu, "Skin with the real skinned.vert on the GPU and read back");
+    p->add_option("--out", pose.out, "Output file (default: stdout)");
+    addSkinningOption(p, pose.skinning);
+    p->add_option("--morph", pose.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
+    addLoadOptions(p, pose.load, false);
+    addTextureOptions(p, pose.textures);
+  }
+
+  /// Parses argv; returns the exit status when the program ends here (help, version, a bad flag).
+  std::optional<int> parse(int argc, char** argv) {
+    try {
+      app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+      return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+      return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+      std::string msg = e.what();
+      if (msg.empty()) msg = e.get_name();
+      return ossa::app::fail(msg + " (see ossa --help)");
+    }
+    return std::nullopt;
+  }
+
+  /// The --limits file of the command that runs, and the defaults that depend on other flags.
+  ossa::Status settle() {
+    const struct {
+      CLI::App* cmd;
+      ossa::app::TextureArgs* args;
+    } importing[] = {{v, &view.textures}, {r, &render.textures}, {i, &inspect_textures}, {p, &pose.textures}};
+    for (const auto& c : importing)
+      if (*c.cmd) OSSA_TRY(applyLimits(c.cmd, *c.args));
+    if (*r && !render.thumbnail.empty() && !given(r, "--size")) render.size = "256x256";
+    return {};
+  }
+
+  /// Runs the chosen subcommand.
+  int run() const {
+    using namespace ossa::app;
+    try {
+      if (*v) return runView(view);
+      if (*r) return runRender(render);
+      if (*i) return runInspect(inspect_path, inspect_json, inspect_textures.importOptions());
+      if (*p) return runPose(pose);
+    } catch (const std::bad_alloc&) {
+      return fail("out of memory");
+    } catch (const std::exception& e) {
+      return fail(std::string("internal error: ") + e.what());
+    }
+    return fail("no command given (see ossa --help)");
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  using namespace ossa::app;
   ossa::keepFrameMemoryInHeap();  // lavapipe's per-frame scratch buffers (docs/performance.md)
   // The program, not the library, reads the environment: where the image codec module is.
   if (const char* module = std::getenv("OSSA_IMAGE_MODULE"); module && *module) ossa::setImageCodecModule(module);
-  CLI::App app{"Ossa: a Vulkan renderer for skinned, animated COLLADA and glTF characters.", "ossa"};
-  // The version line, then which image codec module this program loads (and from where).
-  app.set_version_flag("--version", [] {
-    auto codec = ossa::imageCodecInfo();
-    return std::string("ossa ") + OSSA_VERSION + "\nimage codec: " + (codec ? *codec : codec.error().message);
-  });
-  app.require_subcommand(1);
-  bool verbose = false;
-  app.add_flag("-v,--verbose", verbose, "Log what the engine does (to stderr)");
-
-  ViewArgs view;
-  auto* v = app.add_subcommand("view", "Open a window with an orbit camera and playback controls (H for keys)");
-  v->add_option("models", view.models, "COLLADA or glTF files (several are laid out on a grid)")->required()->check(CLI::ExistingPath);
-  v->add_option("--clip", view.clip, "Clip to play first (default: the first clip)");
-  v->add_option("--clips", view.clip_files, "More files whose clips bind to the model by joint name")->check(CLI::ExistingFile);
-  v->add_option("--present-mode", view.present_mode, "fifo (vsync, default), mailbox or immediate")
-      ->check(CLI::IsMember({"fifo", "mailbox", "immediate"}));
-  v->add_option("--instances", view.instances, "Characters per model, on a grid")->check(CLI::Range(1, 4096));
-  v->add_option("--size", view.size, "Window size WxH");
-  v->add_option("--script", view.script, "Timed input events: lines 'SECONDS key NAME', 'SECONDS screenshot', 'SECONDS drop FILE...' (docs/viewer.md)")
-      ->check(CLI::ExistingFile);
-  v->add_option("--exit-after", view.exit_after, "Close the window after this many seconds")->check(CLI::Range(0.0, 1e6));
-  v->add_option("--screenshot-dir", view.screenshot_dir, "Folder for F12 screenshots");
-  v->add_flag("--validate", view.validate, "Enable the Vulkan validation layer");
-  addSkinningOption(v, view.skinning);
-  v->add_flag("--watch", view.watch, "Re-import a shown file when it changes on disk (camera and clip time kept)");
-  v->add_option("--lod", view.lod, "Levels of detail by size on screen: on (default) or off (full detail)")
-      ->check(CLI::IsMember({"on", "off"}));
-  addTextureOptions(v, view.textures);
-  addLookOptions(v, view.look);
-
-  RenderArgs render;
-  auto* r = app.add_subcommand("render", "Render PNG frames headless (offscreen on any Vulkan device)");
-  r->add_option("model", render.model, "COLLADA (.dae) or glTF (.gltf, .glb) file")->required()->check(CLI::ExistingPath);
-  auto* out_opt = r->add_option("--out", render.out, "Output folder (created if missing)");
-  r->add_option("--thumbnail", render.thumbnail,
-                "Write one framed frame of the first clip, mid-clip, to this PNG and print a JSON line (default --size 256x256)")
-      ->excludes(out_opt);
-  r->add_option("--timeout", render.textures.render_seconds, "Give up after this many seconds (exit 1, no partial file; 0: none)")
-      ->check(CLI::Range(0.0, 1e9));
-  r->add_option("--frames", render.frames, "Number of frames")->check(CLI::Range(1, 1000000));
-  r->add_option("--fps", render.fps, "Frames per second of animation time")->check(CLI::Range(0.001, 10000.0));
-  r->add_option("--size", render.size, "Image size WxH");
-  r->add_option("--clip", render.clip, "Clip to play (default: the first)");
-  r->add_option("--clips", render.clip_files, "More files whose clips bind by joint name")->check(CLI::ExistingFile);
-  r->add_option("--time", render.time, "Render one frame at this clip time (seconds)")->check(CLI::Range(0.0, 1e9));
-  r->add_option("--instances", render.instances, "Characters on a grid, each at its own time")->check(CLI::Range(1, 4096));
-  r->add_option("--camera", render.camera, "yaw,pitch,distance in degrees, degrees, metres (default: framed)");
-  r->add_flag("--skeleton", render.skeleton, "Draw the skeleton over the mesh");
-  r->add_flag("--validate", render.validate, "Enable the Vulkan validation layer");
-  addSkinningOption(r, render.skinning);
-  r->add_option("--morph", render.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
-  r->add_option("--lod", render.lod,
-                "Levels of detail by size on screen: on (default) or off (full detail; none are built, a large model loads faster)")
-      ->check(CLI::IsMember({"on", "off"}));
-  addTextureOptions(r, render.textures);
-  addLookOptions(r, render.look);
-
-  std::string inspect_path;
-  bool inspect_json = false;
-  auto* i = app.add_subcommand("inspect", "Print what the importer read: counts, joints, clips, materials, warnings");
-  i->add_option("model", inspect_path, "COLLADA (.dae) or glTF (.gltf, .glb) file")->required();
-  i->add_flag("--json", inspect_json, "JSON output (schema in docs/cli.md)");
-  TextureArgs inspect_textures;
-  addTextureOptions(i, inspect_textures);
-
-  PoseArgs pose;
-  auto* p = app.add_subcommand("pose", "Write skinned vertex positions at a time as JSON (CPU or GPU skinning)");
-  p->add_option("model", pose.model, "COLLADA (.dae) or glTF (.gltf, .glb) file")->required();
-  p->add_option("--time", pose.time, "Document time in seconds")->required();
-  p->add_option("--clip", pose.clip, "Clip (default: the first)");
-  p->add_option("--clips", pose.clip_files, "More files whose clips bind by joint name")->check(CLI::ExistingFile);
-  p->add_flag("--gpu", pose.gpu, "Skin with the real skinned.vert on the GPU and read back");
-  p->add_option("--out", pose.out, "Output file (default: stdout)");
-  addSkinningOption(p, pose.skinning);
-  p->add_option("--morph", pose.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
-  addTextureOptions(p, pose.textures);
-
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::CallForHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForAllHelp& e) {
-    return app.exit(e);
-  } catch (const CLI::CallForVersion& e) {
-    return app.exit(e);
-  } catch (const CLI::ParseError& e) {
-    std::string msg = e.what();
-    if (msg.empty()) msg = e.get_name();
-    fail(msg + " (see ossa --help)");
-    return 1;
-  }
-  if (verbose) ossa::log::setLevel(ossa::log::Level::debug);
-  const struct {
-    CLI::App* cmd;
-    TextureArgs* args;
-  } importing[] = {{v, &view.textures}, {r, &render.textures}, {i, &inspect_textures}, {p, &pose.textures}};
-  for (const auto& c : importing)
-    if (*c.cmd)
-      if (auto st = applyLimits(c.cmd, *c.args); !st) return fail(st.error().message);
-  if (*r && !render.thumbnail.empty() && !given(r, "--size")) render.size = "256x256";
-  try {
-    if (*v) return runView(view);
-    if (*r) return runRender(render);
-    if (*i) return runInspect(inspect_path, inspect_json, inspect_textures.importOptions());
-    if (*p) return runPose(pose);
-  } catch (const std::bad_alloc&) {
-    return fail("out of memory");
-  } catch (const std::exception& e) {
-    return fail(std::string("internal error: ") + e.what());
-  }
-  return fail("no command given (see ossa --help)");
+  Cli cli;
+  if (auto done = cli.parse(argc, argv)) return *done;
+  if (cli.verbose) ossa::log::setLevel(ossa::log::Level::debug);
+  if (auto st = cli.settle(); !st) return ossa::app::fail(st.error().message);
+  return cli.run();
 }

@@ -11,8 +11,10 @@ namespace ossa::app {
 Result<RenderScene> loadRenderScene(World& world, gpu::Gpu& gpu, const RenderArgs& args, int count,
                                     std::vector<std::string>* warnings) {
   UploadOptions upload;
-  upload.lod = args.lod == "on";  // with --lod off no level past 0 is drawn: none is built
-  auto model = loadResources(args.model, args.clip_files, &gpu, warnings, args.textures.importOptions(), upload);
+  // With --lod off no level past 0 is drawn, and a thumbnail of one character draws level 0
+  // only: none is built. Frames wait for the chain and every clip's errors (deterministic).
+  upload.lod = args.load.lodOn() && args.thumbnail.empty();
+  auto model = loadResources(args.model, args.load.clip_files, &gpu, warnings, args.textures.importOptions(), upload);
   if (!model) return makeError(model.error().code, describe(model.error()));
   auto clip = pickClip(**model, args.clip);
   if (!clip) return makeError(Errc::not_found, args.model + ": " + clip.error().message);

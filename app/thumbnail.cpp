@@ -194,7 +194,7 @@ int runThumbnail(const RenderArgs& args) {
   backstop.writing(args.thumbnail);
   if (auto st = writePng(args.thumbnail, img.width, img.height, img.pixels); !st) return fail(describe(st.error()));
   backstop.writing({});
-  if (args.validate)
+  if (args.load.validate)
     if (int rc = failOnValidationMessages(gpu); rc != 0) return rc;
   const auto t3 = Clock::now();
   printReport(args, w, h, shot, warnings.size(), Ms(t2 - t1).count(), Ms(t3 - t2).count(), Ms(t3 - t0).count());

@@ -44,7 +44,10 @@ Status importModels(const ViewSource& src, Loaded& out) {
     out.warnings.insert(out.warnings.end(), asset->warnings.begin(), asset->warnings.end());
     const std::string name = fs::path(path).filename().string();
     listMaterials(*asset, name, out.materials);
-    auto res = src.gpu ? createModelResources(*src.gpu, std::move(*asset)) : createModelResourcesCpu(std::move(*asset));
+    UploadOptions upload;
+    upload.lod_in_background = true;  // the first frame draws level 0; adoptReadyLod takes the chain
+    auto res = src.gpu ? createModelResources(*src.gpu, std::move(*asset), upload)
+                       : createModelResourcesCpu(std::move(*asset));
     if (!res) {
       Error e = res.error();
       if (e.file.empty()) e.file = path;
@@ -197,6 +200,24 @@ std::vector<std::pair<std::string, int>> groupWarnings(const std::vector<std::st
     else ++it->second;
   }
   return out;
+}
+
+void adoptReadyLod(ViewSource& src, ViewState& s) {
+  if (!src.gpu) return;
+  for (std::size_t i = 0; i < s.models.size(); ++i) {
+    auto next = adoptLod(*src.gpu, s.world, s.models[i]);
+    if (next) {
+      s.models[i] = *next;
+      continue;
+    }
+    // Drawn at full detail from now on: the model without its failed build.
+    const std::string name = i < s.model_names.size() ? s.model_names[i] : std::string("model");
+    std::fprintf(stderr, "ossa: warning: %s: %s; drawing it at full detail\n", name.c_str(), describe(next.error()).c_str());
+    auto full = std::make_shared<ModelResources>(*s.models[i]);
+    full->lod_pending = false;
+    full->lod_build.reset();
+    s.models[i] = std::move(full);
+  }
 }
 
 }  // namespace ossa::app

@@ -47,6 +47,10 @@ bool shownFilesChanged(const ViewSource& src);
 /// Returns true when the scene was reloaded.
 bool reloadIfChanged(ViewSource& src, ViewState& s);
 
+/// Takes each shown model's levels of detail once their background build is ready
+/// (adoptLod). A failed build is one warning on stderr, and that model stays at full detail.
+void adoptReadyLod(ViewSource& src, ViewState& s);
+
 /// Identical warnings once each, with how many times each came, in first-seen order.
 std::vector<std::pair<std::string, int>> groupWarnings(const std::vector<std::string>& warnings);
 

@@ -19,7 +19,7 @@ using test::TempDir;
 using test::PngKind;
 
 /// The number of pixels of `img` that differ from (r, g, b, a).
-std::size_t offColour(const ImageData& img, int r, int g, int b, int a) {
+std::size_t offColor(const ImageData& img, int r, int g, int b, int a) {
   std::size_t off = 0;
   for (std::size_t i = 0; i + 3 < img.rgba.size(); i += 4)
     if (img.rgba[i] != r || img.rgba[i + 1] != g || img.rgba[i + 2] != b || img.rgba[i + 3] != a) ++off;
@@ -42,7 +42,7 @@ struct Kind {
 
 class FlatDownscale : public ::testing::TestWithParam<Kind> {};
 
-TEST_P(FlatDownscale, KeepsTheColour) {
+TEST_P(FlatDownscale, KeepsTheColor) {
   TempDir dir;
   const Kind& k = GetParam();
   const auto path = dir / (std::string(k.name) + ".png");
@@ -55,7 +55,7 @@ TEST_P(FlatDownscale, KeepsTheColour) {
   EXPECT_EQ(img->width, want_w);
   EXPECT_EQ(img->height, want_h);
   ASSERT_EQ(img->rgba.size(), static_cast<std::size_t>(img->width) * img->height * 4);
-  EXPECT_EQ(offColour(*img, k.r, k.g, k.b, k.a), 0u);
+  EXPECT_EQ(offColor(*img, k.r, k.g, k.b, k.a), 0u);
   // Within the limit the full-size path gives the same colour, except for 16-bit
   // files: libpng's simplified API takes those as linear and converts them to sRGB
   // (docs/reliability.md, "Trusted inputs"); the row path scales them to 8 bits.
@@ -63,7 +63,7 @@ TEST_P(FlatDownscale, KeepsTheColour) {
   ASSERT_TRUE(full.ok()) << full.error().str();
   EXPECT_EQ(full->width, k.png.width);
   if (k.png.kind != PngKind::rgba16) {
-    EXPECT_EQ(offColour(*full, k.r, k.g, k.b, k.a), 0u);
+    EXPECT_EQ(offColor(*full, k.r, k.g, k.b, k.a), 0u);
   }
 }
 
@@ -117,7 +117,7 @@ TEST(ImageDownscale, OtherFormatsShrunkByTheModule) {
   EXPECT_EQ(img->width, 64);
   EXPECT_EQ(img->height, 42);
   EXPECT_EQ(img->source_width, w);
-  EXPECT_EQ(offColour(*img, 200, 100, 50, 255), 0u);
+  EXPECT_EQ(offColor(*img, 200, 100, 50, 255), 0u);
 }
 
 TEST(ImageDownscale, GreyTgaShrunkByTheModule) {
@@ -135,7 +135,7 @@ TEST(ImageDownscale, GreyTgaShrunkByTheModule) {
   ASSERT_TRUE(img.ok()) << img.error().str();
   EXPECT_EQ(img->width, 30);
   EXPECT_EQ(img->height, 100);
-  EXPECT_EQ(offColour(*img, 77, 77, 77, 255), 0u);
+  EXPECT_EQ(offColor(*img, 77, 77, 77, 255), 0u);
 }
 
 TEST(ImageDownscale, TruncatedBombIsAnError) {

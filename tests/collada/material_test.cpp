@@ -34,7 +34,7 @@ const std::string kTexture = "<texture texture=\"samp\" texcoord=\"UV\"/>";
 
 std::string image(const std::string& uri) { return "<image id=\"img\" name=\"img\"><init_from>" + uri + "</init_from></image>"; }
 
-TEST(ColladaMaterial, DiffuseColour) {
+TEST(ColladaMaterial, DiffuseColor) {
   auto r = importText(kBase);
   ASSERT_TRUE(r.ok()) << r.error().str();
   ASSERT_EQ(r->materials.size(), 1u);
@@ -100,7 +100,7 @@ TEST(ColladaMaterial, CaseInsensitiveFallback) {
   EXPECT_TRUE(r->images[0].found) << ::testing::PrintToString(r->warnings);
 }
 
-TEST(ColladaMaterial, MissingImageWarnsAndKeepsColour) {
+TEST(ColladaMaterial, MissingImageWarnsAndKeepsColor) {
   auto r = importText(materialDoc("<color>0.1 0.2 0.3 1</color>" + kTexture, image("nothere.png"), k14Params));
   ASSERT_TRUE(r.ok()) << r.error().str();
   EXPECT_FALSE(r->images[0].found);
@@ -315,7 +315,7 @@ TEST(ColladaShading, PhongWithoutShininessGetsTheDefault) {
   EXPECT_EQ(a.materials[0].base_color, vec4(1.0f));  // no diffuse: white
 }
 
-TEST(ColladaShading, ConstantColourIsItsEmission) {
+TEST(ColladaShading, ConstantColorIsItsEmission) {
   auto a = importOk(effectDoc("<constant><emission><color>1 0.5 0 1</color></emission></constant>"));
   const MaterialData& m = a.materials[0];
   EXPECT_EQ(m.model, ShadingModel::constant);

@@ -57,7 +57,7 @@ TEST(GltfGeometry, StripsAndFansAreTriangulatedLinesSkipped) {
   for (const vec3& n : r->meshes[0].normals) EXPECT_GT(n.z, 0.99f);
 }
 
-TEST(GltfGeometry, VertexColoursRgbAndNormalizedRgba) {
+TEST(GltfGeometry, VertexColorsRgbAndNormalizedRgba) {
   GltfBuilder b;
   const int pos = b.floats({0, 0, 0, 1, 0, 0, 0, 1, 0}, "VEC3");
   const int rgb = b.floats({1, 0, 0, 0, 1, 0, 0, 0, 1}, "VEC3");

@@ -63,12 +63,12 @@ TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
   const CrowdStats stats = renderer.crowdStats();
   // The colour pass never draws a level with UV seams welded. The sample has none (its UV
   // poles are welded instead, MeshLod.UvPoles*); SceneRenderer.* tests the cap with some.
-  const std::uint8_t colour_levels = (*model)->lod.colour_levels;
-  EXPECT_EQ(int(colour_levels), buildMeshLod(*(*model)->parts.at(0).mesh).first_welded);
+  const std::uint8_t color_levels = (*model)->lod.color_levels;
+  EXPECT_EQ(int(color_levels), buildMeshLod(*(*model)->parts.at(0).mesh).first_welded);
   EXPECT_GE((*model)->lod.levels, 5);
-  for (std::size_t k = colour_levels; k < stats.per_level.size(); ++k) EXPECT_EQ(stats.per_level[k], 0u) << "level " << k;
+  for (std::size_t k = color_levels; k < stats.per_level.size(); ++k) EXPECT_EQ(stats.per_level[k], 0u) << "level " << k;
   for (const gpu::DrawItem& d : renderer.build(world, camera, float(kWidth) / float(kHeight), on).draws)
-    EXPECT_LT(d.lod, colour_levels);
+    EXPECT_LT(d.lod, color_levels);
   test::dump(img_on, "crowd_lod_on");
   test::dump(img_off, "crowd_lod_off");
 

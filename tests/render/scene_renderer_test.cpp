@@ -75,7 +75,7 @@ TEST(SceneRenderer, PaletteEntriesAreTheSkeletonWorldTimesTheMeshPalette) {
   }
 }
 
-TEST(SceneRenderer, ADifferentTextureOrColourStartsANewDraw) {
+TEST(SceneRenderer, ADifferentTextureOrColorStartsANewDraw) {
   Scene s;
   s.mesh(s.root(vec3(0)), 1, 3, 1);
   s.mesh(s.root(vec3(1)), 1, 2, 1);
@@ -304,13 +304,13 @@ TEST(SceneRendererCulling, FarCharactersGetCoarserLevelsAndSeparateDraws) {
   EXPECT_EQ(full.draws[0].lod, 0u);
 }
 
-TEST(SceneRendererCulling, TheColourPassNeverDrawsAWeldedLevelTheShadowPassMay) {
+TEST(SceneRendererCulling, TheColorPassNeverDrawsAWeldedLevelTheShadowPassMay) {
   World w;
   // Levels 2 and 3 weld UV seams (colour_levels = 2): depth only.
   const std::array<float, kMaxLodLevels> errors{0.0f, 0.01f, 0.02f, 0.05f};
   for (vec3 at : {vec3(0.0f), vec3(0, 0, -200)}) {
     Entity root = lodRoot(w, at, errors, 4);
-    w.get<CharacterLod>(root).colour_levels = 2;
+    w.get<CharacterLod>(root).color_levels = 2;
     lodMesh(w, root, 7);
   }
   SceneRenderer r;

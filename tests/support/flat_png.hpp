@@ -24,7 +24,7 @@ struct FlatPng {
 
 namespace detail {
 
-inline int colourType(PngKind k) {
+inline int colorType(PngKind k) {
   switch (k) {
     case PngKind::rgb8: return PNG_COLOR_TYPE_RGB;
     case PngKind::rgba16: return PNG_COLOR_TYPE_RGB_ALPHA;
@@ -66,12 +66,12 @@ inline bool writeFlatPng(const std::filesystem::path& path, const FlatPng& p) {
   png_set_filter(png, 0, PNG_FILTER_NONE);
   const int depth = p.kind == PngKind::rgba16 ? 16 : 8;
   png_set_IHDR(png, info, static_cast<png_uint_32>(p.width), static_cast<png_uint_32>(p.height), depth,
-               detail::colourType(p.kind), p.interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
+               detail::colorType(p.kind), p.interlaced ? PNG_INTERLACE_ADAM7 : PNG_INTERLACE_NONE,
                PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
-  png_color colour{p.r, p.g, p.b};
+  png_color color{p.r, p.g, p.b};
   png_byte alpha = p.a;
   if (p.kind == PngKind::palette) {
-    png_set_PLTE(png, info, &colour, 1);
+    png_set_PLTE(png, info, &color, 1);
     if (p.a != 255) png_set_tRNS(png, info, &alpha, 1, nullptr);
   }
   png_write_info(png, info);

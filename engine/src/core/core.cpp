@@ -11,22 +11,6 @@
 
 namespace ossa {
 
-const char* errcName(Errc code) {
-  switch (code) {
-    case Errc::io: return "io";
-    case Errc::parse: return "parse";
-    case Errc::invalid_data: return "invalid_data";
-    case Errc::unsupported: return "unsupported";
-    case Errc::not_found: return "not_found";
-    case Errc::invalid_argument: return "invalid_argument";
-    case Errc::vulkan: return "vulkan";
-    case Errc::out_of_memory: return "out_of_memory";
-    case Errc::device_lost: return "device_lost";
-    case Errc::limit: return "limit";
-  }
-  return "unknown";
-}
-
 std::string Error::str() const {
   std::string s;
   if (!file.empty()) {

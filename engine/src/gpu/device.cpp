@@ -115,11 +115,6 @@ ValidationStats Device::stats() const {
   return stats_;
 }
 
-void Device::resetStats() {
-  std::lock_guard lock(stats_mutex_);
-  stats_ = {};
-}
-
 void Device::waitIdle() const {
   if (dev_.device != VK_NULL_HANDLE) vkDeviceWaitIdle(dev_.device);
 }

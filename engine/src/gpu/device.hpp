@@ -67,7 +67,6 @@ class Device {
   std::uint32_t queueFamily() const { return queue_family_; }
   VkCommandPool commandPool() const { return cmd_pool_.get(); }
   const VkPhysicalDeviceProperties& properties() const { return props_; }
-  bool validation() const { return validation_; }
   bool vertexStores() const { return vertex_stores_; }  ///< vertexPipelineStoresAndAtomics (GPU read-back)
 
   /// Allocates memory of a type with `flags` (after the injection hook).
@@ -85,7 +84,6 @@ class Device {
   }
 
   ValidationStats stats() const;
-  void resetStats();
   void onValidationMessage(bool error, const char* message);
 
   GpuCounters counters;       ///< read by Gpu::counters()

@@ -19,7 +19,7 @@ Gpu::Impl::~Impl() {
 Status Gpu::Impl::create(const GpuOptions& options) {
   OSSA_TRY(device.create(options));
   OSSA_TRY(pipelines.create(device, options.eager_pipelines));
-  OSSA_TRY(textures.create(device, pipelines));
+  OSSA_TRY(textures.init(device, pipelines));
   OSSA_TRY(meshes.init(device, pipelines));
   OSSA_TRY(shadow.create(device, pipelines));
   OSSA_TRY(frames.create(device, pipelines, shadow));
@@ -53,9 +53,7 @@ Result<std::unique_ptr<Gpu>> Gpu::create(const GpuOptions& options) {
 }
 
 std::string Gpu::deviceName() const { return impl_->device.properties().deviceName; }
-bool Gpu::validationEnabled() const { return impl_->device.validation(); }
 ValidationStats Gpu::validationStats() const { return impl_->device.stats(); }
-void Gpu::resetValidationStats() { impl_->device.resetStats(); }
 void Gpu::waitIdle() { impl_->device.waitIdle(); }
 
 int Gpu::setMsaa(int samples) {
@@ -74,7 +72,7 @@ GpuCounters Gpu::counters() const {
 }
 
 Result<MeshHandle> Gpu::createMesh(const MeshData& mesh, std::span<const vec4> colors, const MeshLevels* levels) {
-  return impl_->meshes.create(impl_->device, mesh, colors, levels);
+  return impl_->meshes.add(impl_->device, mesh, colors, levels);
 }
 
 std::uint32_t Gpu::meshLevelCount(MeshHandle mesh) const {

@@ -1,8 +1,6 @@
 // OffscreenTarget: colour + depth images, framebuffer, read-back buffer.
 #include "gpu/offscreen_target.hpp"
 
-#include <cstring>
-
 namespace ossa::gpu {
 
 Status OffscreenTarget::create(Device& dev, PipelineCache& pipes, VkSampleCountFlagBits samples) {
@@ -26,44 +24,21 @@ Status OffscreenTarget::setSamples(VkSampleCountFlagBits samples) {
 Status OffscreenTarget::resize(int w, int h) {
   if (width_ == w && height_ == h && framebuffer_) return {};
   dev_->waitIdle();
-  const auto uw = std::uint32_t(w), uh = std::uint32_t(h);
-  const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
-  auto color = createImage(*dev_, uw, uh, kColorFormat,
+  const VkExtent2D extent{std::uint32_t(w), std::uint32_t(h)};
+  auto color = createImage(*dev_, extent.width, extent.height, kColorFormat,
                            VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSFER_SRC_BIT,
                            VK_IMAGE_ASPECT_COLOR_BIT, "ossa.offscreen.color");
   if (!color) return color.error();
-  Image msaa_color;
-  if (msaa) {
-    auto mc = createImage(*dev_, uw, uh, kColorFormat,
-                          VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
-                          VK_IMAGE_ASPECT_COLOR_BIT, "ossa.offscreen.color_msaa", 1, samples_);
-    if (!mc) return mc.error();
-    msaa_color = std::move(*mc);
-  }
-  auto depth = createImage(*dev_, uw, uh, VK_FORMAT_D32_SFLOAT, VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT,
-                           VK_IMAGE_ASPECT_DEPTH_BIT, "ossa.offscreen.depth", 1, samples_);
-  if (!depth) return depth.error();
-  // Attachment order of createColorDepthPass: (msaa colour, depth, resolve) or (colour, depth).
-  VkImageView views[3] = {msaa ? msaa_color.view.get() : color->view.get(), depth->view.get(), color->view.get()};
-  VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-  fi.renderPass = pass_.get();
-  fi.attachmentCount = msaa ? 3 : 2;
-  fi.pAttachments = views;
-  fi.width = uw;
-  fi.height = uh;
-  fi.layers = 1;
-  VkFramebuffer fb;
-  OSSA_VK(vkCreateFramebuffer(dev_->get(), &fi, nullptr, &fb), "vkCreateFramebuffer");
-  Owned<VkFramebuffer> framebuffer(dev_->get(), fb);
-  dev_->name(VK_OBJECT_TYPE_FRAMEBUFFER, fb, "ossa.offscreen.framebuffer");
-  auto rb = createBuffer(*dev_, VkDeviceSize(w) * h * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true,
-                         "ossa.offscreen.readback");
+  auto images = createColorDepthImages(*dev_, extent, kColorFormat, samples_, "ossa.offscreen");
+  if (!images) return images.error();
+  auto framebuffer = images->framebuffer(*dev_, pass_.get(), color->view.get(), extent, "ossa.offscreen.framebuffer");
+  if (!framebuffer) return framebuffer.error();
+  auto rb = createReadback(*dev_, extent, "ossa.offscreen.readback");
   if (!rb) return rb.error();
   // Only now, with everything made, the old target goes.
-  framebuffer_ = std::move(framebuffer);
+  framebuffer_ = std::move(*framebuffer);
   color_ = std::move(*color);
-  msaa_color_ = std::move(msaa_color);
-  depth_ = std::move(*depth);
+  images_ = std::move(*images);
   readback_ = std::move(*rb);
   width_ = w;
   height_ = h;
@@ -80,13 +55,7 @@ Result<bool> OffscreenTarget::acquire(FrameSlot&, TargetFrame& out) {
 }
 
 void OffscreenTarget::finish(VkCommandBuffer cmd, const TargetFrame& frame) {
-  if (read_back_) {
-    VkBufferImageCopy region{};
-    region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-    region.imageExtent = {frame.extent.width, frame.extent.height, 1};
-    vkCmdCopyImageToBuffer(cmd, color_.image.get(), VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.buffer.get(), 1,
-                           &region);
-  }
+  if (read_back_) recordReadback(cmd, color_.image.get(), frame.extent, readback_);
   // Copies and vertex-shader stores (write-back) become visible to the host.
   VkMemoryBarrier mb{VK_STRUCTURE_TYPE_MEMORY_BARRIER};
   mb.srcAccessMask = VK_ACCESS_TRANSFER_WRITE_BIT | VK_ACCESS_SHADER_WRITE_BIT;
@@ -96,10 +65,7 @@ void OffscreenTarget::finish(VkCommandBuffer cmd, const TargetFrame& frame) {
 }
 
 void OffscreenTarget::readBack(ImageRgba8& out) const {
-  out.width = width_;
-  out.height = height_;
-  out.pixels.resize(static_cast<std::size_t>(width_) * height_ * 4);
-  std::memcpy(out.pixels.data(), readback_.mapped, out.pixels.size());
+  copyReadback(readback_, {std::uint32_t(width_), std::uint32_t(height_)}, out);
 }
 
 }  // namespace ossa::gpu

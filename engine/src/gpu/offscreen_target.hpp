@@ -38,8 +38,7 @@ class OffscreenTarget final : public RenderTarget {
   VkSampleCountFlagBits samples_ = VK_SAMPLE_COUNT_1_BIT;
   Owned<VkRenderPass> pass_;
   Image color_;       ///< single-sampled: the resolve target, read back
-  Image msaa_color_;  ///< multisampled colour (samples_ > 1 only)
-  Image depth_;
+  ColorDepthImages images_;  ///< multisampled colour (samples_ > 1 only) and depth
   Owned<VkFramebuffer> framebuffer_;
   Buffer readback_;
   int width_ = 0, height_ = 0;

@@ -7,6 +7,7 @@
 #include <span>
 #include <string>
 
+#include "gpu/render_pass.hpp"
 #include "gpu/shaders.hpp"
 #include "ossa/gpu/gpu_types.hpp"
 
@@ -301,10 +302,11 @@ KindParts splitKind(PipelineKind kind) {
   return {kind};
 }
 
-constexpr const char* kNames[] = {".skinned", ".skinned_two_sided", ".static", ".static_two_sided", ".lines",
-                                  ".skinned_writeback", ".ground", ".shadow_skinned", ".shadow_static",
+// Debug names: each kind's enumerator, as spelled in PipelineKind.
+constexpr const char* kNames[] = {".skinned", ".skinned_two_sided", ".statics", ".statics_two_sided", ".lines",
+                                  ".write_back", ".ground", ".shadow_skinned", ".shadow_static",
                                   ".shadow_skinned_cutout", ".shadow_static_cutout", ".skinned_shadowed",
-                                  ".skinned_two_sided_shadowed", ".static_shadowed", ".static_two_sided_shadowed",
+                                  ".skinned_two_sided_shadowed", ".statics_shadowed", ".statics_two_sided_shadowed",
                                   ".blend_skinned", ".blend_static", ".blend_skinned_shadowed",
                                   ".blend_static_shadowed"};
 static_assert(std::size(kNames) == static_cast<std::size_t>(PipelineKind::count));
@@ -424,28 +426,14 @@ Status replaceColorDepthPass(const Device& dev, PipelineCache& cache, VkFormat c
 Result<Owned<VkRenderPass>> createColorDepthPass(const Device& dev, VkFormat color, VkImageLayout final_layout,
                                                  VkSampleCountFlagBits samples, const char* debug_name) {
   const bool msaa = samples != VK_SAMPLE_COUNT_1_BIT;
-  VkAttachmentDescription att[3]{};
-  att[0].format = color;
-  att[0].samples = samples;
-  att[0].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  att[0].storeOp = msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE;
-  att[0].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  att[0].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  att[0].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  att[0].finalLayout = msaa ? VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL : final_layout;
-  att[1].format = VK_FORMAT_D32_SFLOAT;
-  att[1].samples = samples;
-  att[1].loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  att[1].storeOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  att[1].stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  att[1].stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  att[1].initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  att[1].finalLayout = VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL;
-  att[2] = att[0];  // the resolve target: what is read back or presented
-  att[2].samples = VK_SAMPLE_COUNT_1_BIT;
-  att[2].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  att[2].storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  att[2].finalLayout = final_layout;
+  VkAttachmentDescription att[3] = {
+      clearedAttachment(color, samples, msaa ? VK_ATTACHMENT_STORE_OP_DONT_CARE : VK_ATTACHMENT_STORE_OP_STORE,
+                        msaa ? VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL : final_layout),
+      clearedAttachment(VK_FORMAT_D32_SFLOAT, samples, VK_ATTACHMENT_STORE_OP_DONT_CARE,
+                        VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL),
+      // the resolve target: what is read back or presented
+      clearedAttachment(color, VK_SAMPLE_COUNT_1_BIT, VK_ATTACHMENT_STORE_OP_STORE, final_layout)};
+  att[2].loadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;  // the resolve writes all of it; it has no clear value
   VkAttachmentReference color_ref{0, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
   VkAttachmentReference depth_ref{1, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
   VkAttachmentReference resolve_ref{2, VK_IMAGE_LAYOUT_COLOR_ATTACHMENT_OPTIMAL};
@@ -472,17 +460,7 @@ Result<Owned<VkRenderPass>> createColorDepthPass(const Device& dev, VkFormat col
   deps[1].dstStageMask = VK_PIPELINE_STAGE_TRANSFER_BIT | VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT;
   deps[1].srcAccessMask = VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT;
   deps[1].dstAccessMask = VK_ACCESS_TRANSFER_READ_BIT;
-  VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
-  ci.attachmentCount = msaa ? 3 : 2;
-  ci.pAttachments = att;
-  ci.subpassCount = 1;
-  ci.pSubpasses = &sub;
-  ci.dependencyCount = 2;
-  ci.pDependencies = deps;
-  VkRenderPass rp;
-  OSSA_VK(vkCreateRenderPass(dev.get(), &ci, nullptr, &rp), "vkCreateRenderPass");
-  dev.name(VK_OBJECT_TYPE_RENDER_PASS, rp, debug_name);
-  return Owned<VkRenderPass>(dev.get(), rp);
+  return createRenderPass(dev, std::span(att, msaa ? 3 : 2), sub, deps, debug_name);
 }
 
 }  // namespace ossa::gpu

@@ -31,6 +31,29 @@ inline VkSampleCountFlagBits supportedSamples(const Device& dev, int requested) 
   return VK_SAMPLE_COUNT_1_BIT;
 }
 
+/// What a colour + depth target draws into besides its single-sampled colour image
+/// (the offscreen image, or a swapchain image): the multisampled colour when it draws
+/// more than one sample per pixel, and the depth image, both at the target's samples.
+struct ColorDepthImages {
+  Image msaa_color;  ///< empty at one sample per pixel
+  Image depth;
+  /// A framebuffer in createColorDepthPass's attachment order, resolving into `color`:
+  /// (msaa colour, depth, colour), or (colour, depth) at one sample.
+  Result<Owned<VkFramebuffer>> framebuffer(const Device& dev, VkRenderPass pass, VkImageView color, VkExtent2D extent,
+                                           const std::string& debug_name) const;
+};
+/// The images of ColorDepthImages for a target of `extent`, `color` format and `samples`,
+/// named `<prefix>.depth` and `<prefix>.color_msaa`.
+Result<ColorDepthImages> createColorDepthImages(Device& dev, VkExtent2D extent, VkFormat color,
+                                                VkSampleCountFlagBits samples, const std::string& prefix);
+
+/// A host-visible buffer that holds one RGBA8 image of `extent`.
+Result<Buffer> createReadback(Device& dev, VkExtent2D extent, const std::string& debug_name);
+/// Records the copy of `image` (in TRANSFER_SRC_OPTIMAL layout, colour, level 0) into `readback`.
+void recordReadback(VkCommandBuffer cmd, VkImage image, VkExtent2D extent, const Buffer& readback);
+/// The bytes a recorded read-back left in `readback`, as an RGBA8 image of `extent` (after the frame's fence).
+void copyReadback(const Buffer& readback, VkExtent2D extent, ImageRgba8& out);
+
 class RenderTarget {
  public:
   virtual ~RenderTarget() = default;

@@ -66,7 +66,7 @@ Status checkLevels(const MeshLevels& levels, std::size_t vertices, const std::st
 
 }  // namespace
 
-Result<MeshHandle> MeshTable::create(Device& dev, const MeshData& mesh, std::span<const vec4> colors,
+Result<MeshHandle> MeshTable::add(Device& dev, const MeshData& mesh, std::span<const vec4> colors,
                                      const MeshLevels* levels) {
   if (mesh.positions.empty() || mesh.indices.empty())
     return makeError(Errc::invalid_argument, "mesh '" + mesh.name + "' has no vertices or no triangles");
@@ -102,7 +102,7 @@ Result<MeshHandle> MeshTable::create(Device& dev, const MeshData& mesh, std::spa
   return MeshHandle{table_.add(std::move(g))};
 }
 
-Status TextureTable::create(Device& dev, PipelineCache& pipes) {
+Status TextureTable::init(Device& dev, PipelineCache& pipes) {
   dev_ = &dev;
   pipes_ = &pipes;
   const std::uint8_t white[4] = {255, 255, 255, 255};

@@ -1,6 +1,6 @@
 #pragma once
 // Resource tables: the meshes and textures a Gpu holds, addressed by typed
-// handles (ossa/render/handles.hpp). A handle's id packs a slot index (low 24
+// handles (ossa/core/handles.hpp). A handle's id packs a slot index (low 24
 // bits, plus one) and the slot's generation (high 8 bits), so a handle to a
 // destroyed resource is refused instead of reaching whatever reuses its slot.
 // destroy() frees the GPU memory at once: the caller first makes sure no
@@ -109,7 +109,7 @@ class MeshTable {
  public:
   /// Creates the shared empty set 2 (drawn by meshes without morph targets).
   Status init(Device& dev, PipelineCache& pipes);
-  Result<MeshHandle> create(Device& dev, const MeshData& mesh, std::span<const vec4> colors, const MeshLevels* levels);
+  Result<MeshHandle> add(Device& dev, const MeshData& mesh, std::span<const vec4> colors, const MeshLevels* levels);
   const GpuMesh* find(MeshHandle h) const { return table_.find(h.id); }
   bool destroy(MeshHandle h) { return table_.destroy(h.id); }
   std::uint32_t live() const { return table_.live(); }
@@ -129,7 +129,7 @@ class MeshTable {
 /// The white 1x1 texture (drawn when a draw has none) is created with the table.
 class TextureTable {
  public:
-  Status create(Device& dev, PipelineCache& pipes);
+  Status init(Device& dev, PipelineCache& pipes);
   Result<TextureHandle> add(const std::uint8_t* rgba, std::uint32_t w, std::uint32_t h, const std::string& debug_name);
   /// The texture of `h`, the white one for a null handle, nullptr for a stale or unknown one.
   const GpuTexture* find(TextureHandle h) const { return h ? table_.find(h.id) : white_.get(); }

@@ -1,6 +1,8 @@
 // ShadowMap: depth image, depth-only render pass, framebuffer, compare sampler.
 #include "gpu/shadow_map.hpp"
 
+#include "gpu/render_pass.hpp"
+
 namespace ossa::gpu {
 
 Status ShadowMap::create(Device& dev, PipelineCache& pipes) {
@@ -10,17 +12,11 @@ Status ShadowMap::create(Device& dev, PipelineCache& pipes) {
   if (!img) return img.error();
   image_ = std::move(*img);
   OSSA_TRY(createPass(dev));
-  VkImageView view = image_.view.get();
-  VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-  fi.renderPass = pass_.get();
-  fi.attachmentCount = 1;
-  fi.pAttachments = &view;
-  fi.width = fi.height = kShadowMapSize;
-  fi.layers = 1;
-  VkFramebuffer fb;
-  OSSA_VK(vkCreateFramebuffer(dev.get(), &fi, nullptr, &fb), "vkCreateFramebuffer (shadow map)");
-  framebuffer_ = Owned<VkFramebuffer>(dev.get(), fb);
-  dev.name(VK_OBJECT_TYPE_FRAMEBUFFER, fb, "ossa.shadow_map.framebuffer");
+  const VkImageView view = image_.view.get();
+  auto fb = createFramebuffer(dev, pass_.get(), std::span(&view, 1), {kShadowMapSize, kShadowMapSize},
+                              "ossa.shadow_map.framebuffer");
+  if (!fb) return fb.error();
+  framebuffer_ = std::move(*fb);
   VkSamplerCreateInfo si{VK_STRUCTURE_TYPE_SAMPLER_CREATE_INFO};
   si.magFilter = si.minFilter = VK_FILTER_LINEAR;
   si.mipmapMode = VK_SAMPLER_MIPMAP_MODE_NEAREST;
@@ -39,15 +35,9 @@ Status ShadowMap::create(Device& dev, PipelineCache& pipes) {
 }
 
 Status ShadowMap::createPass(Device& dev) {
-  VkAttachmentDescription att{};
-  att.format = VK_FORMAT_D32_SFLOAT;
-  att.samples = VK_SAMPLE_COUNT_1_BIT;
-  att.loadOp = VK_ATTACHMENT_LOAD_OP_CLEAR;
-  att.storeOp = VK_ATTACHMENT_STORE_OP_STORE;
-  att.stencilLoadOp = VK_ATTACHMENT_LOAD_OP_DONT_CARE;
-  att.stencilStoreOp = VK_ATTACHMENT_STORE_OP_DONT_CARE;
-  att.initialLayout = VK_IMAGE_LAYOUT_UNDEFINED;
-  att.finalLayout = VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
+  const VkAttachmentDescription att = clearedAttachment(VK_FORMAT_D32_SFLOAT, VK_SAMPLE_COUNT_1_BIT,
+                                                       VK_ATTACHMENT_STORE_OP_STORE,
+                                                       VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL);
   VkAttachmentReference ref{0, VK_IMAGE_LAYOUT_DEPTH_STENCIL_ATTACHMENT_OPTIMAL};
   VkSubpassDescription sub{};
   sub.pipelineBindPoint = VK_PIPELINE_BIND_POINT_GRAPHICS;
@@ -64,17 +54,9 @@ Status ShadowMap::createPass(Device& dev) {
   deps[1].dstStageMask = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT;
   deps[1].srcAccessMask = VK_ACCESS_DEPTH_STENCIL_ATTACHMENT_WRITE_BIT;
   deps[1].dstAccessMask = VK_ACCESS_SHADER_READ_BIT;
-  VkRenderPassCreateInfo ci{VK_STRUCTURE_TYPE_RENDER_PASS_CREATE_INFO};
-  ci.attachmentCount = 1;
-  ci.pAttachments = &att;
-  ci.subpassCount = 1;
-  ci.pSubpasses = &sub;
-  ci.dependencyCount = 2;
-  ci.pDependencies = deps;
-  VkRenderPass rp;
-  OSSA_VK(vkCreateRenderPass(dev.get(), &ci, nullptr, &rp), "vkCreateRenderPass (shadow map)");
-  pass_ = Owned<VkRenderPass>(dev.get(), rp);
-  dev.name(VK_OBJECT_TYPE_RENDER_PASS, rp, "ossa.shadow_pass");
+  auto pass = createRenderPass(dev, std::span(&att, 1), sub, deps, "ossa.shadow_pass");
+  if (!pass) return pass.error();
+  pass_ = std::move(*pass);
   return {};
 }
 

@@ -2,7 +2,6 @@
 #include "gpu/window_target.hpp"
 
 #include <algorithm>
-#include <cstring>
 #include <string>
 
 #define GLFW_INCLUDE_NONE
@@ -118,19 +117,9 @@ Status WindowTarget::createViews(VkFormat format, VkExtent2D extent) {
   vkGetSwapchainImagesKHR(d, swapchain_.get(), &n, nullptr);
   images_.resize(n);
   vkGetSwapchainImagesKHR(d, swapchain_.get(), &n, images_.data());
-  auto depth = createImage(*dev_, extent.width, extent.height, VK_FORMAT_D32_SFLOAT,
-                           VK_IMAGE_USAGE_DEPTH_STENCIL_ATTACHMENT_BIT, VK_IMAGE_ASPECT_DEPTH_BIT, "ossa.window.depth", 1,
-                           samples_);
-  if (!depth) return depth.error();
-  depth_ = std::move(*depth);
-  const bool msaa = samples_ != VK_SAMPLE_COUNT_1_BIT;
-  if (msaa) {
-    auto mc = createImage(*dev_, extent.width, extent.height, format,
-                          VK_IMAGE_USAGE_COLOR_ATTACHMENT_BIT | VK_IMAGE_USAGE_TRANSIENT_ATTACHMENT_BIT,
-                          VK_IMAGE_ASPECT_COLOR_BIT, "ossa.window.color_msaa", 1, samples_);
-    if (!mc) return mc.error();
-    msaa_color_ = std::move(*mc);
-  }
+  auto attachments = createColorDepthImages(*dev_, extent, format, samples_, "ossa.window");
+  if (!attachments) return attachments.error();
+  attachments_ = std::move(*attachments);
   for (std::uint32_t i = 0; i < n; ++i) {
     VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
     vi.image = images_[i];
@@ -141,21 +130,11 @@ Status WindowTarget::createViews(VkFormat format, VkExtent2D extent) {
     OSSA_VK(vkCreateImageView(d, &vi, nullptr, &v), "vkCreateImageView (swapchain)");
     views_.emplace_back(d, v);
     dev_->name(VK_OBJECT_TYPE_IMAGE, images_[i], "ossa.swapchain.image" + std::to_string(i));
-    // Attachment order of createColorDepthPass: (msaa colour, depth, resolve) or (colour, depth).
-    VkImageView atts[3] = {msaa ? msaa_color_.view.get() : v, depth_.view.get(), v};
-    VkFramebufferCreateInfo fi{VK_STRUCTURE_TYPE_FRAMEBUFFER_CREATE_INFO};
-    fi.renderPass = pass_.get();
-    fi.attachmentCount = msaa ? 3 : 2;
-    fi.pAttachments = atts;
-    fi.width = extent.width;
-    fi.height = extent.height;
-    fi.layers = 1;
-    VkFramebuffer fb;
-    OSSA_VK(vkCreateFramebuffer(d, &fi, nullptr, &fb), "vkCreateFramebuffer (swapchain)");
-    framebuffers_.emplace_back(d, fb);
+    auto fb = attachments_.framebuffer(*dev_, pass_.get(), v, extent, "ossa.swapchain.framebuffer" + std::to_string(i));
+    if (!fb) return fb.error();
+    framebuffers_.push_back(std::move(*fb));
   }
-  auto rb = createBuffer(*dev_, VkDeviceSize(extent.width) * extent.height * 4, VK_BUFFER_USAGE_TRANSFER_DST_BIT, true,
-                         "ossa.window.readback");
+  auto rb = createReadback(*dev_, extent, "ossa.window.readback");
   if (!rb) return rb.error();
   readback_ = std::move(*rb);
   has_frame_ = false;
@@ -192,11 +171,7 @@ void WindowTarget::finish(VkCommandBuffer cmd, const TargetFrame& frame) {
   imageBarrier(cmd, images_[frame.image], colorLevels(),
                {VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_ACCESS_COLOR_ATTACHMENT_WRITE_BIT,
                 VK_ACCESS_TRANSFER_READ_BIT, VK_PIPELINE_STAGE_COLOR_ATTACHMENT_OUTPUT_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT});
-  VkBufferImageCopy region{};
-  region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
-  region.imageExtent = {frame.extent.width, frame.extent.height, 1};
-  vkCmdCopyImageToBuffer(cmd, images_[frame.image], VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, readback_.buffer.get(), 1,
-                         &region);
+  recordReadback(cmd, images_[frame.image], frame.extent, readback_);
   imageBarrier(cmd, images_[frame.image], colorLevels(),
                {VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL, VK_IMAGE_LAYOUT_PRESENT_SRC_KHR, VK_ACCESS_TRANSFER_READ_BIT, 0,
                 VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_BOTTOM_OF_PIPE_BIT});
@@ -221,10 +196,7 @@ Result<ImageRgba8> WindowTarget::lastFrame() const {
   if (!has_frame_) return makeError(Errc::not_found, "no window frame has been presented yet");
   dev_->waitIdle();
   ImageRgba8 img;
-  img.width = int(extent_.width);
-  img.height = int(extent_.height);
-  img.pixels.resize(std::size_t(img.width) * img.height * 4);
-  std::memcpy(img.pixels.data(), readback_.mapped, img.pixels.size());
+  copyReadback(readback_, extent_, img);
   if (format_ == VK_FORMAT_B8G8R8A8_UNORM || format_ == VK_FORMAT_B8G8R8A8_SRGB)
     for (std::size_t i = 0; i < img.pixels.size(); i += 4) std::swap(img.pixels[i], img.pixels[i + 2]);
   return img;

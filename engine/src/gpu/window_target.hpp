@@ -48,8 +48,7 @@ class WindowTarget final : public RenderTarget {
   std::vector<VkImage> images_;
   std::vector<Owned<VkImageView>> views_;
   std::vector<Owned<VkFramebuffer>> framebuffers_;
-  Image depth_;
-  Image msaa_color_;  ///< multisampled colour, resolved into the swapchain image (samples_ > 1)
+  ColorDepthImages attachments_;  ///< depth, and the multisampled colour resolved into the swapchain image
   Buffer readback_;
   bool has_frame_ = false;
   std::uint32_t min_images_ = 2;

@@ -227,6 +227,8 @@ struct Refine {
   const ErrorInputs& in;
   const std::vector<vec3>& model;
   int rounds = 0;
+  const std::atomic<bool>* cancel = nullptr;  ///< LodOptions::cancel
+  bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
 };
 
 /// Error-driven refinement of a seam-kept level (docs/rendering.md, "Refined levels"):
@@ -247,7 +249,7 @@ std::vector<std::uint32_t> refinedLevel(const Refine& r, const SkinSplit& seams,
     levelDistance(r.in, level).raiseDistances(r.model, distance);
     const float top = distance.empty() ? 0.0f : *std::max_element(distance.begin(), distance.end());
     if (top < best_top) best_top = top, best = level, error = level_error;
-    if (round == r.rounds || top <= 0.0f) break;
+    if (round == r.rounds || top <= 0.0f || r.cancelled()) break;
     for (std::size_t v = 0; v < distance.size(); ++v)
       if (distance[v] >= kLockShare * top) locked[v] = 1;
     level = simplifyLevel(withLocks(seams, locked, r.model), target, level_error);
@@ -301,6 +303,7 @@ Chain simplifyChain(const MeshData& mesh, const std::vector<vec3>& model, const 
   const int max_levels = std::clamp(options.max_levels, 1, kMaxLodLevels);
   float ratio = 1.0f;
   for (int k = 1; k < max_levels; ++k) {
+    if (refine.cancelled()) break;
     ratio *= options.ratio;
     const auto target = std::size_t(ratio * float(mesh.indices.size()));
     float e = 0.0f;
@@ -406,7 +409,8 @@ std::vector<std::uint32_t> fetchOrder(std::vector<std::vector<std::uint32_t>>& l
 Refine refinement(const ErrorInputs& in, const std::vector<vec3>& model, const LodOptions& options) {
   constexpr std::size_t kBudget = std::size_t(1) << 17;
   const std::size_t affordable = model.empty() ? 0 : kBudget / model.size();
-  return {in, model, int(std::min<std::size_t>(std::size_t(std::max(options.refine_rounds, 0)), affordable))};
+  return {in, model, int(std::min<std::size_t>(std::size_t(std::max(options.refine_rounds, 0)), affordable)),
+          options.cancel};
 }
 
 }  // namespace
@@ -439,6 +443,7 @@ MeshLod buildMeshLod(const MeshData& mesh, const LodOptions& options) {
   std::vector<std::vector<std::uint32_t>>& levels = chain.levels;
   lod.first_welded = chain.first_welded;
   lod.set_error.assign(options.pose_sets.size(), {});
+  if (refine.cancelled()) levels.resize(1);  // the caller discards an incomplete chain: measure nothing
   const std::vector<std::vector<float>> measured = measuredErrors(in, model, levels, options.pose_sets);
   for (std::size_t k = 1; k < levels.size(); ++k) {
     const std::vector<float>& e = measured[k];
@@ -456,6 +461,40 @@ MeshLod buildMeshLod(const MeshData& mesh, const LodOptions& options) {
   }
   lod.levels = static_cast<int>(levels.size());
   return lod;
+}
+
+struct LodMeter::Impl {
+  ErrorInputs in;
+  std::vector<std::vector<std::uint32_t>> levels;  ///< levels 1.., MeshData numbering
+  std::vector<lod::LevelDistance> distance;        ///< per entry of `levels`; they point into it
+  std::size_t vertices = 0;
+};
+
+LodMeter::LodMeter(const MeshData& mesh, const MeshLod& lod) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.vertices = mesh.positions.size();
+  if (lod.levels < 2 || lod.gpu.vertex_order.size() != m.vertices) return;
+  m.in = ErrorInputs(mesh);
+  for (std::size_t k = 1; k < lod.gpu.levels.size(); ++k) {
+    const auto range = lod.gpu.levels[k];
+    if (std::size_t(range.first) + range.count > lod.gpu.indices.size()) break;
+    std::vector<std::uint32_t> level(lod.gpu.indices.begin() + range.first,
+                                     lod.gpu.indices.begin() + range.first + range.count);
+    for (std::uint32_t& i : level) i = lod.gpu.vertex_order[i];  // GPU order -> the mesh's numbering
+    m.levels.push_back(std::move(level));
+  }
+  m.distance.reserve(m.levels.size());
+  for (const auto& level : m.levels) m.distance.push_back(levelDistance(m.in, level));
+}
+
+LodMeter::~LodMeter() = default;
+LodMeter::LodMeter(LodMeter&&) noexcept = default;
+LodMeter& LodMeter::operator=(LodMeter&&) noexcept = default;
+
+void LodMeter::add(std::span<const vec3> posed, std::array<float, kMaxLodLevels>& error) {
+  if (posed.size() != impl_->vertices) return;
+  for (std::size_t k = 0; k < impl_->distance.size(); ++k)
+    if (!impl_->levels[k].empty()) error[k + 1] = std::max(error[k + 1], impl_->distance[k](posed));
 }
 
 int chooseLodLevel(std::span<const float> error_px, int current, float max_pixels, float hysteresis) {

@@ -2,10 +2,10 @@
 
 #include <algorithm>
 
-#include "ossa/anim/dual_quat_skinning_job.hpp"
 #include "ossa/anim/morph_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
 #include "ossa/anim/systems.hpp"
+#include "ossa/render/lod_build.hpp"
 #include "ossa/render/mesh_lod.hpp"
 #include "ossa/render/skin_palette.hpp"
 
@@ -30,6 +30,20 @@ int ModelResources::morphIndex(std::string_view name) const {
 
 namespace {
 
+/// Binds each clip to `res`'s skeleton and appends it; the first that fails is the error, named.
+Status bindClips(const std::vector<ClipData>& clips, ModelResources& res) {
+  for (const ClipData& c : clips) {
+    auto bound = AnimationClip::bind(c, *res.skeleton);
+    if (!bound) {
+      Error e = bound.error();
+      e.message = "clip '" + c.name + "': " + e.message;
+      return e;
+    }
+    res.clips.push_back(std::make_shared<const AnimationClip>(std::move(*bound)));
+  }
+  return {};
+}
+
 Result<std::shared_ptr<ModelResources>> buildCpu(ModelAsset& asset) {
   auto res = std::make_shared<ModelResources>();
   res->skeleton = std::make_shared<const SkeletonData>(std::move(asset.skeleton));
@@ -46,69 +60,8 @@ Result<std::shared_ptr<ModelResources>> buildCpu(ModelAsset& asset) {
     part.mesh = std::make_shared<const MeshData>(std::move(m));
     res->parts.push_back(std::move(part));
   }
-  for (const ClipData& c : asset.clips) {
-    auto bound = AnimationClip::bind(c, *res->skeleton);
-    if (!bound) {
-      Error e = bound.error();
-      e.message = "clip '" + c.name + "': " + e.message;
-      return e;
-    }
-    res->clips.push_back(std::make_shared<const AnimationClip>(std::move(*bound)));
-  }
+  OSSA_TRY(bindClips(asset.clips, *res));
   return res;
-}
-
-/// Positions of `mesh` as `sm` is posed now, model space (linear or dual-quaternion skinning).
-std::vector<vec3> posedPositions(const SkinnedMesh& sm) {
-  const MeshData& m = *sm.data;
-  std::vector<vec3> out(m.positions.size());
-  bool ok = false;
-  if (sm.skinning == SkinningMethod::dual_quaternion) {
-    anim::DualQuatSkinningJob job = anim::DualQuatSkinningJob::forMesh(m);
-    job.normals = {};
-    job.palette = sm.dq_palette;
-    if (sm.dq_scaled) job.scale = sm.dq_scale;
-    job.out_positions = out;
-    ok = job.run();
-  } else {
-    anim::SkinningJob job = anim::SkinningJob::forMesh(m);
-    job.normals = {};
-    job.palette = sm.palette;
-    job.out_positions = out;
-    ok = job.run();
-  }
-  if (!ok) out.clear();
-  return out;
-}
-
-/// Per part, per clip of the model, the part's positions in poses of that clip (sampled at
-/// kSamples times from start to end, under linear and dual-quaternion skinning): what the
-/// levels of detail are measured against (LodOptions::pose_sets). Not `sampled`: every
-/// clip's set empty.
-std::vector<std::vector<std::vector<std::vector<vec3>>>> clipPoses(const std::shared_ptr<const ModelResources>& res,
-                                                                    bool sampled) {
-  constexpr int kSamples = 5;
-  std::vector<std::vector<std::vector<std::vector<vec3>>>> poses(res->parts.size());
-  for (auto& p : poses) p.resize(res->clips.size());
-  if (res->clips.empty() || !sampled) return poses;
-  World world;
-  const Entity root = spawnCharacter(world, res, Trs{}, res->clips.front());
-  AnimationPlayer& player = world.get<AnimationPlayer>(root);
-  player.loop = false;
-  for (std::size_t c = 0; c < res->clips.size(); ++c)
-    for (SkinningMethod method : {SkinningMethod::linear, SkinningMethod::dual_quaternion})
-      for (int i = 0; i < kSamples; ++i) {
-        player.clip = res->clips[c];
-        player.time = player.clip->start() + player.clip->duration() * float(i) / float(kSamples - 1);
-        setSkinningMethod(world, method);
-        updateScene(world, 0.0f);
-        for (auto [e, sm] : world.view<const SkinnedMesh>()) {
-          (void)e;
-          for (std::size_t p = 0; p < res->parts.size(); ++p)
-            if (sm.data == res->parts[p].mesh) poses[p][c].push_back(posedPositions(sm));
-        }
-      }
-  return poses;
 }
 
 /// An asset built by hand (not through ImporterRegistry, which validates) is checked before
@@ -121,6 +74,34 @@ Status validated(const ModelAsset& asset) {
     return e;
   }
   return {};
+}
+
+/// What a LodBuild poses: the parts, skeleton and morph channels, no GPU resources.
+std::shared_ptr<const ModelResources> poseModel(const ModelResources& res) {
+  auto m = std::make_shared<ModelResources>();
+  m->skeleton = res.skeleton;
+  m->parts = res.parts;
+  m->morph_channels = res.morph_channels;
+  return m;
+}
+
+/// The figures of `res.lod_build` (ready, ok) in `res`: each part's level count, and what every
+/// character's CharacterLod gets (levels, the colour passes' levels, the bound over the
+/// poses measured so far, the per-clip feed).
+void takeLodFigures(ModelResources& res) {
+  const LodBuild& build = *res.lod_build;
+  res.lod.levels = 1;
+  res.lod.color_levels = kMaxLodLevels;
+  for (std::size_t p = 0; p < res.parts.size(); ++p) {
+    const MeshLod& lod = build.parts()[p];
+    res.parts[p].lod_levels = lod.levels;
+    // From its last level on, a part draws its last: welded if that one is.
+    res.lod.color_levels = static_cast<std::uint8_t>(std::min(int(res.lod.color_levels), lod.first_welded));
+    res.lod.levels = static_cast<std::uint8_t>(std::max<int>(res.lod.levels, lod.levels));
+  }
+  if (auto measured = build.measured()) res.lod.error = measured->bound;
+  res.lod.feed = res.lod_build;
+  res.lod.level = 0;
 }
 
 }  // namespace
@@ -150,28 +131,15 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
     res.gpu_resources->own(*t);
     textures[i] = *t;
   }
-  auto poses = clipPoses(*r, upload.lod);
-  // Per clip (and the rest pose, clip null, last), the largest error of the parts.
-  std::vector<ClipLodError> clip_error(res.clips.size() + 1);
-  for (std::size_t c = 0; c < res.clips.size(); ++c) clip_error[c].clip = res.clips[c].get();
+  std::shared_ptr<LodBuild> build;
+  if (upload.lod)
+    build = std::make_shared<LodBuild>(poseModel(res),
+                                       upload.lod_in_background ? LodBuild::Mode::background : LodBuild::Mode::wait);
+  const bool levels_now = build && !upload.lod_in_background;
+  if (levels_now) OSSA_TRY(build->status());
   for (std::size_t p = 0; p < res.parts.size(); ++p) {
     ModelResources::Part& part = res.parts[p];
-    LodOptions options;
-    options.pose_sets = std::move(poses[p]);  // each part's poses are used once
-    if (!upload.lod) options.max_levels = 1;
-    const MeshLod lod = buildMeshLod(*part.mesh, options);
-    for (std::size_t c = 0; c < clip_error.size(); ++c)
-      for (int k = 0; k < lod.levels; ++k) {
-        const float e = c < res.clips.size() ? lod.set_error[c][std::size_t(k)] : lod.bind_error[std::size_t(k)];
-        clip_error[c].error[std::size_t(k)] = std::max(clip_error[c].error[std::size_t(k)], e);
-      }
-    part.lod_levels = lod.levels;
-    // From its last level on, a part draws its last: welded if that one is.
-    res.lod.colour_levels = static_cast<std::uint8_t>(std::min(int(res.lod.colour_levels), lod.first_welded));
-    res.lod.levels = static_cast<std::uint8_t>(std::max<int>(res.lod.levels, lod.levels));
-    for (int k = 0; k < lod.levels; ++k)
-      res.lod.error[std::size_t(k)] = std::max(res.lod.error[std::size_t(k)], lod.error[std::size_t(k)]);
-    auto h = gpu.createMesh(*part.mesh, {}, &lod.gpu);
+    auto h = gpu.createMesh(*part.mesh, {}, levels_now ? &build->parts()[p].gpu : nullptr);
     if (!h) return h.error();
     res.gpu_resources->own(*h);
     part.gpu_mesh = *h;
@@ -185,25 +153,42 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
       part.emission_texture = texture(m.emission_image);
     }
   }
-  // A part without level k draws its last, coarser-or-equal one: keep the errors non-decreasing.
-  for (std::size_t k = 1; k < res.lod.error.size(); ++k) res.lod.error[k] = std::max(res.lod.error[k], res.lod.error[k - 1]);
-  for (ClipLodError& c : clip_error)
-    for (std::size_t k = 1; k < c.error.size(); ++k) c.error[k] = std::max(c.error[k], c.error[k - 1]);
-  res.lod.clip_error = std::make_shared<const std::vector<ClipLodError>>(std::move(clip_error));
+  res.lod_build = build;
+  res.lod_pending = build && upload.lod_in_background;
+  if (levels_now) takeLodFigures(res);
   return std::shared_ptr<const ModelResources>(std::move(*r));
+}
+
+Result<std::shared_ptr<const ModelResources>> adoptLod(gpu::Gpu& gpu, World& world,
+                                                       const std::shared_ptr<const ModelResources>& model) {
+  if (!model->lod_pending || !model->lod_build || !model->lod_build->ready()) return model;
+  const LodBuild& build = *model->lod_build;
+  OSSA_TRY(build.status());
+  auto next = std::make_shared<ModelResources>(*model);
+  next->lod_pending = false;
+  next->lod_resources = std::make_shared<gpu::GpuResources>(gpu);  // a failure below releases what it made
+  for (std::size_t p = 0; p < next->parts.size(); ++p) {
+    auto h = gpu.createMesh(*next->parts[p].mesh, {}, &build.parts()[p].gpu);
+    if (!h) return h.error();
+    next->lod_resources->own(*h);
+    next->parts[p].gpu_mesh = *h;
+  }
+  takeLodFigures(*next);
+  for (auto [e, sm] : world.view<SkinnedMesh>()) {
+    (void)e;
+    for (std::size_t p = 0; p < next->parts.size(); ++p)
+      if (sm.data == next->parts[p].mesh) {
+        sm.mesh = next->parts[p].gpu_mesh;
+        if (CharacterLod* lod = world.alive(sm.skeleton) ? world.try_get<CharacterLod>(sm.skeleton) : nullptr)
+          *lod = next->lod;
+      }
+  }
+  return std::shared_ptr<const ModelResources>(std::move(next));
 }
 
 Result<std::shared_ptr<const ModelResources>> withClips(const ModelResources& model, const std::vector<ClipData>& clips) {
   auto res = std::make_shared<ModelResources>(model);
-  for (const ClipData& c : clips) {
-    auto bound = AnimationClip::bind(c, *model.skeleton);
-    if (!bound) {
-      Error e = bound.error();
-      e.message = "clip '" + c.name + "': " + e.message;
-      return e;
-    }
-    res->clips.push_back(std::make_shared<const AnimationClip>(std::move(*bound)));
-  }
+  OSSA_TRY(bindClips(clips, *res));
   return std::shared_ptr<const ModelResources>(std::move(res));
 }
 

@@ -47,24 +47,28 @@ void fitShadow(Aabb all, Aabb receivers, vec3 light_dir, gpu::FrameDesc& frame) 
 }
 
 /// The level errors that hold for what `e` plays now: the errors of its clip (and, while it
-/// fades, of the previous clip too) or of the rest pose; the bound for any pose where a clip
-/// is not listed (CharacterLod::clip_error).
-const std::array<float, kMaxLodLevels>& playingError(World& world, Entity e, const CharacterLod& lod,
+/// fades, of the previous clip too) or of the rest pose, from CharacterLod::feed (`measured`
+/// holds its snapshot). A clip not measured yet is asked for; until it is, the bound over the
+/// clips measured stands in, or, when none is, null: full detail.
+const std::array<float, kMaxLodLevels>* playingError(World& world, Entity e, const CharacterLod& lod,
+                                                     std::shared_ptr<const ClipLodErrors>& measured,
                                                      std::array<float, kMaxLodLevels>& scratch) {
   const AnimationPlayer* p = world.try_get<AnimationPlayer>(e);
-  if (!lod.clip_error || !p) return lod.error;
-  auto find = [&](const AnimationClip* clip) -> const std::array<float, kMaxLodLevels>* {
-    for (const ClipLodError& c : *lod.clip_error)
-      if (c.clip == clip) return &c.error;
-    return nullptr;
+  if (!lod.feed || !p) return &lod.error;
+  measured = lod.feed->measured();
+  if (!measured) return nullptr;
+  auto find = [&](const std::shared_ptr<const AnimationClip>& clip) -> const std::array<float, kMaxLodLevels>* {
+    for (const ClipLodError& c : measured->clips)
+      if (c.clip == clip.get()) return &c.error;
+    if (clip) lod.feed->request(clip);
+    return measured->any_clip || !clip ? &measured->bound : nullptr;
   };
-  const auto* now = find(p->clip.get());
-  if (!now) return lod.error;
-  if (!p->previous || p->fade_elapsed >= p->fade_duration) return *now;
-  const auto* before = find(p->previous.get());
-  if (!before) return lod.error;
+  const auto* now = find(p->clip);
+  if (!now || !p->previous || p->fade_elapsed >= p->fade_duration) return now;
+  const auto* before = find(p->previous);
+  if (!before) return nullptr;
   for (std::size_t k = 0; k < scratch.size(); ++k) scratch[k] = std::max((*now)[k], (*before)[k]);
-  return scratch;
+  return &scratch;
 }
 
 }  // namespace
@@ -128,12 +132,14 @@ void SceneRenderer::viewCharacters(World& world, const mat4& view, const mat4& p
       std::array<float, kMaxLodLevels> px{};
       const float per_unit = maxScale(w) * focal_px / depth;  // pixels per model unit at the character
       // The colour pass draws levels with UV seams kept only (the welded ones are for depth).
-      const int levels = std::clamp(int(lod.colour_levels), 1, int(lod.levels));
+      const int levels = std::clamp(int(lod.color_levels), 1, int(lod.levels));
       std::array<float, kMaxLodLevels> scratch;
-      const std::array<float, kMaxLodLevels>& error = playingError(world, e, lod, scratch);
-      for (int k = 0; k < levels; ++k) px[std::size_t(k)] = error[std::size_t(k)] * per_unit;
-      c.lod = static_cast<std::uint8_t>(chooseLodLevel(std::span<const float>(px.data(), std::size_t(levels)), lod.level,
-                                                       settings.lod_pixel_error, settings.lod_hysteresis));
+      std::shared_ptr<const ClipLodErrors> measured;
+      const std::array<float, kMaxLodLevels>* error = playingError(world, e, lod, measured, scratch);
+      for (int k = 0; error && k < levels; ++k) px[std::size_t(k)] = (*error)[std::size_t(k)] * per_unit;
+      if (error)
+        c.lod = static_cast<std::uint8_t>(chooseLodLevel(std::span<const float>(px.data(), std::size_t(levels)),
+                                                         lod.level, settings.lod_pixel_error, settings.lod_hysteresis));
     }
     c.shadow_lod = c.lod;
     if (c.visibility & gpu::kVisibleCamera) lod.level = c.lod;  // hysteresis follows what the camera saw
@@ -266,11 +272,6 @@ void SceneRenderer::emitSkeletonLines(World& world) {
       lines_.push_back({b, vec4(1.0f, 0.3f, 0.1f, 1.0f)});
     }
   }
-}
-
-void SceneRenderer::shadowSetup(World& world, vec3 light_dir, gpu::FrameDesc& frame) {
-  const Aabb all = jointBox(world, [](Entity) { return true; });
-  fitShadow(all, all, light_dir, frame);
 }
 
 Status SceneRenderer::renderOffscreen(gpu::Gpu& gpu, World& world, const Camera& camera, int width, int height,

@@ -5,6 +5,9 @@
 #include <limits>
 #include <string>
 
+#include "ossa/anim/dual_quat_skinning_job.hpp"
+#include "ossa/anim/skinning_job.hpp"
+
 namespace ossa {
 namespace {
 
@@ -84,6 +87,14 @@ bool parseSkinningMethod(const std::string& text, SkinningMethod& out) {
   else if (text == "dual-quaternion") out = SkinningMethod::dual_quaternion;
   else return false;
   return true;
+}
+
+bool skinOnCpu(const SkinnedMesh& mesh, const anim::SkinningSpans& spans) {
+  if (mesh.skinning == SkinningMethod::dual_quaternion) {
+    const std::span<const mat4> scale = mesh.dq_scaled ? std::span<const mat4>(mesh.dq_scale) : std::span<const mat4>();
+    return anim::DualQuatSkinningJob{spans, mesh.dq_palette, scale}.run();
+  }
+  return anim::SkinningJob{spans, mesh.palette}.run();
 }
 
 }  // namespace ossa

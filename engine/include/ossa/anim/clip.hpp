@@ -85,8 +85,6 @@ class AnimationClip {
   /// Bytes of key data the clip holds: times, values, slerp planes,
   /// quantisation ranges and lane padding (not the joint table).
   std::size_t keyBytes() const;
-  /// The clip's morph weight tracks (channels index ModelAsset::morph_channels).
-  std::span<const WeightTrack> weightTracks() const { return weight_tracks_; }
   /// Writes each weight track's value at `time` (clamped to its keys, linear
   /// or step between them) into weights[channel]; tracks whose channel is
   /// outside `weights` are skipped, other entries are left as they are. Never allocates.

@@ -26,8 +26,6 @@ enum class Errc : std::uint8_t {
   limit,             ///< over a limit the caller set (ImportLimits, a deadline)
 };
 
-const char* errcName(Errc code);
-
 /// A failure: a code, a human-readable message and where it happened.
 struct Error {
   Errc code = Errc::invalid_data;

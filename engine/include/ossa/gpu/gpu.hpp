@@ -149,9 +149,7 @@ class Gpu {
   static bool available();
 
   std::string deviceName() const;
-  bool validationEnabled() const;
   ValidationStats validationStats() const;
-  void resetValidationStats();
   GpuCounters counters() const;
 
   /// Uploads a mesh in the Vertex format (gpu_types.hpp). A mesh without
@@ -198,8 +196,8 @@ class Gpu {
 
   // --- Window (only with GpuOptions::window) ---
   /// Renders and presents one frame; recreates the swapchain when the window
-  /// was resized; returns ok and draws nothing while minimized. `overlay` draws
-  /// Dear ImGui data if given (ImGui::Render() already called).
+  /// was resized; returns ok and draws nothing while minimized. `draw_imgui`
+  /// draws this frame's Dear ImGui data (ImGui::Render() already called).
   Status renderToWindow(const FrameDesc& frame, bool draw_imgui);
   /// Reads back the last presented window frame (for screenshots).
   Result<ImageRgba8> lastWindowFrame();

@@ -37,7 +37,9 @@
 //    and every CPU-vs-GPU comparison still see the MeshData's numbering.
 // CPU only: no GPU here, testable on its own.
 #include <array>
+#include <atomic>
 #include <cstdint>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -61,6 +63,9 @@ struct LodOptions {
   /// each level's error is also taken over them (the largest distance of a vertex from the
   /// level's posed surface), over all and per set (MeshLod::set_error).
   std::vector<std::vector<std::vector<vec3>>> pose_sets;
+  /// Set (by another thread) to stop early: the chain ends after the level being made, and
+  /// the result is incomplete (a worker that is being shut down discards it). May be null.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// A mesh's levels for the GPU and what each level costs in accuracy.
@@ -85,6 +90,25 @@ struct MeshLod {
 /// Builds the levels of `mesh` (positions after the skin's bind-shape matrix).
 /// A mesh without triangles gets one empty level.
 MeshLod buildMeshLod(const MeshData& mesh, const LodOptions& options = {});
+
+/// Measures the levels of a MeshLod against posed copies of its mesh's positions, one pose at
+/// a time, so that no pose need be kept: per level, the largest distance of a vertex of the
+/// full mesh from the level's posed surface (as buildMeshLod measures LodOptions::pose_sets).
+/// What does not depend on the pose is made once, at construction. `mesh` must outlive it.
+class LodMeter {
+ public:
+  LodMeter(const MeshData& mesh, const MeshLod& lod);
+  ~LodMeter();
+  LodMeter(LodMeter&&) noexcept;
+  LodMeter& operator=(LodMeter&&) noexcept;
+  /// Raises error[k] (k >= 1) to level k's distance with the mesh's vertices at `posed`
+  /// (model space, MeshData numbering). A pose of another size is skipped.
+  void add(std::span<const vec3> posed, std::array<float, kMaxLodLevels>& error);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 /// The skin margin alone (see MeshLod::skin_margin).
 float skinMargin(const MeshData& mesh);

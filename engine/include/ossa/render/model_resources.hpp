@@ -16,6 +16,8 @@
 
 namespace ossa {
 
+class LodBuild;  // ossa/render/lod_build.hpp
+
 struct ModelResources {
   struct Part {
     std::shared_ptr<const MeshData> mesh;  ///< CPU mesh: bind pose, skin
@@ -37,6 +39,12 @@ struct ModelResources {
   /// Owns the parts' GPU meshes and textures (null for a CPU-only model); shared
   /// with the copies withClips() makes, released with the last of them.
   std::shared_ptr<gpu::GpuResources> gpu_resources;
+  /// The levels of detail and their per-clip errors (null: none are built). Also CharacterLod::feed.
+  std::shared_ptr<LodBuild> lod_build;
+  /// The levels are being built in the background: the parts draw level 0 until adoptLod.
+  bool lod_pending = false;
+  /// Owns the meshes adoptLod uploaded with their levels (the level-0 meshes stay in gpu_resources).
+  std::shared_ptr<gpu::GpuResources> lod_resources;
 
   /// The clip named `name`, or nullptr.
   std::shared_ptr<const AnimationClip> findClip(std::string_view name) const;
@@ -48,19 +56,32 @@ struct ModelResources {
 
 /// How createModelResources uploads a model.
 struct UploadOptions {
-  /// Build each mesh's levels of detail (buildMeshLod, measured against every clip's poses:
+  /// Build each mesh's levels of detail (LodBuild: buildMeshLod, then each clip's errors;
   /// seconds for a model of 100k+ vertices). Off, each mesh has level 0 only, and every
   /// character of the model draws full detail whatever RenderSettings::lod says.
   bool lod = true;
+  /// Build them on a worker thread: createModelResources returns at once with level 0 only
+  /// (ModelResources::lod_pending), adoptLod takes the chain when it is ready, and each
+  /// clip's errors are measured when it first plays. Off, the chain and every clip's errors
+  /// are made before createModelResources returns (deterministic frames).
+  bool lod_in_background = false;
 };
 
 /// Uploads the meshes and textures of `asset` and binds its clips to its
 /// skeleton. Takes ownership of the mesh data (moved into shared pointers).
 /// Each mesh goes up with its levels of detail (buildMeshLod, mesh_lod.hpp)
-/// unless `options.lod` is off. The asset is checked first (ModelAsset::validate,
+/// unless `options.lod` is off, or with level 0 first when they are built in the
+/// background (UploadOptions::lod_in_background, adoptLod). The asset is checked first (ModelAsset::validate,
 /// as ImporterRegistry does for files): an inconsistent one is an error.
 Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu, ModelAsset asset,
                                                                    const UploadOptions& options = {});
+
+/// When `model`'s levels, built in the background, are ready: uploads them, points every
+/// character of `world` drawn from `model` at the new meshes and its CharacterLod at them,
+/// and returns the model with them. Otherwise returns `model` as it is. A failure of the
+/// build (or of the upload) is the error; `model` and `world` then stay as they were.
+Result<std::shared_ptr<const ModelResources>> adoptLod(gpu::Gpu& gpu, World& world,
+                                                       const std::shared_ptr<const ModelResources>& model);
 
 /// Same without a GPU (handles stay empty): for CPU-only tools such as `ossa pose`.
 /// Checks the asset the same way.
@@ -72,9 +93,9 @@ Result<std::shared_ptr<const ModelResources>> withClips(const ModelResources& mo
 
 /// Creates a character: a root entity with Transform (at `placement`),
 /// Skeleton, CharacterLod and AnimationPlayer (playing `clip`, may be null), MorphWeights
-/// when the model has morph channels, plus one
-/// entity per part with a SkinnedMesh bound to the root and a Transform
-/// parented to it. Returns the root.
+/// when the model has morph channels, plus one entity per part with only a
+/// SkinnedMesh, bound to the root (SkinnedMesh::skeleton): a part is drawn with
+/// its root's transform and has none of its own. Returns the root.
 Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>& model, const Trs& placement,
                       std::shared_ptr<const AnimationClip> clip);
 

@@ -61,12 +61,6 @@ class SceneRenderer {
   std::size_t paletteCount() const { return palettes_.size(); }
   const CrowdStats& crowdStats() const { return stats_; }
 
-  /// The key light's clip space and the ground square for `world` (what
-  /// build() puts in FrameDesc when RenderSettings::shadows is on): an
-  /// orthographic view along `light_dir` around every skeleton's joints and a
-  /// ground square under their lowest joint.
-  static void shadowSetup(World& world, vec3 light_dir, gpu::FrameDesc& frame);
-
  private:
   struct Item {
     std::uint32_t mesh, texture;

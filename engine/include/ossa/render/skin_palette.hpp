@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ossa/anim/skinning_spans.hpp"
 #include "ossa/ecs/world.hpp"
 #include "ossa/gpu/gpu.hpp"
 #include "ossa/scene/components.hpp"
@@ -24,6 +25,11 @@ namespace ossa {
 /// A dual_quaternion mesh whose dq_palette is not computed yet is appended linearly.
 /// Allocates only when `out` grows.
 gpu::PaletteLayout appendGpuPalette(const SkinnedMesh& mesh, const mat4& world, std::vector<mat4>& out);
+
+/// The CPU reference skinning of `spans` by `mesh`'s method: SkinningJob with its
+/// palette, or DualQuatSkinningJob with its dq_palette (and dq_scale when dq_scaled).
+/// False when the spans do not validate against that palette.
+bool skinOnCpu(const SkinnedMesh& mesh, const anim::SkinningSpans& spans);
 
 /// Sets `m` on every SkinnedMesh of `world` (the next updatePalettes() fills
 /// the dual-quaternion palettes; linear meshes keep theirs).

@@ -64,17 +64,37 @@ struct ClipLodError {
   std::array<float, kMaxLodLevels> error{};  ///< model units, per level, non-decreasing
 };
 
+/// The per-clip errors of a model as measured so far (render/lod_build.hpp measures them).
+struct ClipLodErrors {
+  std::vector<ClipLodError> clips;           ///< the rest pose (clip null) and each clip measured
+  std::array<float, kMaxLodLevels> bound{};  ///< per level, the largest error over `clips`
+  bool any_clip = false;                     ///< some entry of `clips` is a clip, not only the rest pose
+};
+
+/// Where a character's per-clip level errors come from: a model's levels of detail, measured
+/// clip by clip when a clip first plays (render/lod_build.hpp). Thread-safe.
+class ClipLodFeed {
+ public:
+  virtual ~ClipLodFeed() = default;
+  /// The errors measured so far (never null once the levels exist).
+  virtual std::shared_ptr<const ClipLodErrors> measured() const = 0;
+  /// Asks for `clip`'s errors; a later measured() lists them. Allocates only the first time
+  /// a clip is asked for.
+  virtual void request(const std::shared_ptr<const AnimationClip>& clip) = 0;
+};
+
 /// Culling bounds and level of detail of a character, on its Skeleton entity.
 /// spawnCharacter fills the model's figures; SceneRenderer::build writes `level`.
 /// A Skeleton entity without one is never culled and drawn at full detail.
 struct CharacterLod {
   float skin_margin = 0.0f;                        ///< model units: how far the skin reaches past its joints (mesh_lod.hpp)
   std::array<float, kMaxLodLevels> error{};        ///< model units, per level: the largest simplification error of the model's meshes, any pose
-  /// Per clip of the model (and the rest pose), the error while it plays; the renderer uses the
-  /// clips the character's AnimationPlayer plays, `error` for a clip not listed. Null: `error` only.
-  std::shared_ptr<const std::vector<ClipLodError>> clip_error;
+  /// The per-clip errors (null: `error` for every pose). The renderer uses the errors of the
+  /// clips the character's AnimationPlayer plays; a clip not measured yet is asked for and,
+  /// until it is, drawn with the bound over the clips measured, or at level 0 when no clip is.
+  std::shared_ptr<ClipLodFeed> feed;
   std::uint8_t levels = 1;                         ///< levels the model's meshes have (1: full detail only)
-  std::uint8_t colour_levels = kMaxLodLevels;      ///< the levels before the first with UV seams welded: what the colour passes may draw
+  std::uint8_t color_levels = kMaxLodLevels;      ///< the levels before the first with UV seams welded: what the colour passes may draw
   std::uint8_t level = 0;                          ///< the level drawn last frame (for hysteresis)
 };
 
