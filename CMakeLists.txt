@@ -31,6 +31,7 @@ find_package(glm REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(PNG REQUIRED)
+find_package(JPEG REQUIRED)
 # OpenImageIO through pkg-config: Debian 12's CMake config needs openimageio-tools and python3-imath.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(fmt REQUIRED)

@@ -82,7 +82,7 @@ nlohmann::json toJson(const ModelAsset& a) {
   for (const ImageData& im : a.images)
     j["images"].push_back({{"name", im.name}, {"uri", im.uri}, {"found", im.found}, {"width", im.width},
                            {"height", im.height}, {"source_width", im.source_width}, {"source_height", im.source_height},
-                           {"file_bytes", im.file_bytes}, {"decoded_bytes", im.rgba.size()}});
+                           {"file_bytes", im.file_bytes}, {"decoded_bytes", im.decodedBytes()}});
   j["warnings"] = a.warnings;
   return j;
 }
@@ -143,7 +143,8 @@ void printHuman(const ModelAsset& a) {
   std::printf("images: %zu\n", a.images.size());
   for (const ImageData& im : a.images)
     std::printf("  %-24s %s  %s, %llu bytes in the file, %zu decoded\n", im.name.c_str(), im.uri.c_str(),
-                im.found ? "found" : "NOT FOUND", static_cast<unsigned long long>(im.file_bytes), im.rgba.size());
+                im.found ? "found" : "NOT FOUND", static_cast<unsigned long long>(im.file_bytes),
+                static_cast<std::size_t>(im.decodedBytes()));
   std::printf("warnings: %zu\n", a.warnings.size());
   for (const std::string& w : a.warnings) std::printf("  %s\n", w.c_str());
 }
@@ -151,7 +152,10 @@ void printHuman(const ModelAsset& a) {
 }  // namespace
 
 int runInspect(const std::string& path, bool json, const ImportOptions& options) {
-  auto asset = importModel(path, options);
+  // Sizes are reported, pixels never looked at: read image headers only.
+  ImportOptions o = options;
+  o.decode_images = false;
+  auto asset = importModel(path, o);
   if (!asset) return fail(describe(asset.error()));
   if (json) {
     std::printf("%s\n", toJson(*asset).dump(2).c_str());

@@ -5,7 +5,7 @@
 #
 #   core    (GLM, logging)                    ossa_core
 #   ecs     -> core                           ossa_ecs
-#   assets  -> core                           ossa_assets   (importers link only this and core)
+#   assets  -> core  (libpng, libjpeg inside) ossa_assets   (importers link only this and core)
 #   scene   -> ecs, assets, core              ossa_scene    (components; header-only)
 #   anim    -> scene, ecs, assets, core       ossa_anim
 #   gpu     -> assets, core  (Vulkan inside)  ossa_gpu      (the only module that includes Vulkan)
@@ -48,7 +48,7 @@ ossa_engine_module(core PRIVATE spdlog::spdlog fmt::fmt Threads::Threads)
 target_link_libraries(ossa_core PUBLIC glm::glm)
 target_compile_definitions(ossa_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORCE_RADIANS GLM_ENABLE_EXPERIMENTAL)
 ossa_engine_module(ecs DEPS core)
-ossa_engine_module(assets DEPS core PRIVATE PNG::PNG ${CMAKE_DL_LIBS})
+ossa_engine_module(assets DEPS core PRIVATE PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS})
 ossa_engine_module(scene DEPS ecs assets core)
 ossa_engine_module(anim DEPS scene ecs assets core)
 ossa_engine_module(gpu DEPS assets core PRIVATE Vulkan::Vulkan glfw PkgConfig::IMGUI)

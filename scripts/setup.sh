@@ -9,7 +9,7 @@ cd "$(dirname "$0")/.."
 PACKAGES=(
   cmake ninja-build g++ pkg-config
   libvulkan-dev mesa-vulkan-drivers vulkan-validationlayers glslang-tools
-  libglm-dev libglfw3-dev libpugixml-dev libpng-dev libopenimageio-dev
+  libglm-dev libglfw3-dev libpugixml-dev libpng-dev libjpeg62-turbo-dev libopenimageio-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libfmt-dev libspdlog-dev libimgui-dev
   libmeshoptimizer-dev

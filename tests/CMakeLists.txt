@@ -37,7 +37,9 @@ endfunction()
 ossa_test_suite(core)
 ossa_test_suite(ecs)
 ossa_test_suite(anim)
-ossa_test_suite(assets PNG::PNG)
+ossa_test_suite(assets PNG::PNG JPEG::JPEG)
+# jpeg_codec_test.cpp also decodes from memory (engine/src/assets/jpeg_codec.hpp).
+target_include_directories(test_assets PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 ossa_test_suite(collada Ossa::collada)
 # parse_numbers_test.cpp tests the importer's number parsers directly (no XML in them).
 target_include_directories(test_collada PRIVATE ${PROJECT_SOURCE_DIR}/importers/collada/src)
@@ -102,7 +104,8 @@ set_tests_properties(Package.InstallAndConsume PROPERTIES TIMEOUT 600 RUN_SERIAL
 # The image codec module is mapped only on first use (ImageCodec.* in test_assets).
 if(TARGET test_assets)
   add_executable(ossa_image_codec_probe ${CMAKE_CURRENT_SOURCE_DIR}/support/image_codec_probe.cpp)
-  target_link_libraries(ossa_image_codec_probe PRIVATE Ossa::engine)
+  target_link_libraries(ossa_image_codec_probe PRIVATE Ossa::engine JPEG::JPEG)
+  target_include_directories(ossa_image_codec_probe PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   ossa_warnings(ossa_image_codec_probe)
   add_dependencies(test_assets ossa_image_codec_probe)
   target_compile_definitions(test_assets PRIVATE OSSA_IMAGE_PROBE="$<TARGET_FILE:ossa_image_codec_probe>")

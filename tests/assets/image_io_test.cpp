@@ -282,11 +282,11 @@ TEST(ImageCodec, SearchPathPutsAnExplicitModuleAloneAndEndsInTheBuildTree) {
   EXPECT_TRUE(std::filesystem::is_regular_file(paths.back()));
 }
 
-TEST(ImageCodec, OpenImageIoIsMappedOnlyForAFormatBesidesPng) {
+TEST(ImageCodec, OpenImageIoIsMappedOnlyForAFormatBesidesPngAndJpeg) {
   test::TempDir dir;
   const auto r = test::run({OSSA_IMAGE_PROBE, dir.path().string()});
   ASSERT_TRUE(r.exited && r.status == 0) << r.out << r.err;
-  EXPECT_NE(r.out.find("before=0 png=0 tga=1 codec=OpenImageIO "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("before=0 png=0 jpg=0 tga=1 codec=OpenImageIO "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("ossa_image_oiio.so"), std::string::npos) << r.out;
 }
 
@@ -313,7 +313,7 @@ TEST(ImageCodec, ALibraryThatIsNotACodecIsRefused) {
   const auto r = test::run({OSSA_IMAGE_PROBE, dir.path().string()});
   ASSERT_TRUE(r.exited) << r.err;
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find(std::string(OSSA_COLLADA_PLUGIN) + ": not an Ossa image codec of ABI 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(std::string(OSSA_COLLADA_PLUGIN) + ": not an Ossa image codec of ABI 3"), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -1,8 +1,9 @@
 // Test helper for ImageCodec.* (tests/assets/image_io_test.cpp): reports
 // whether OpenImageIO is mapped into this process before any image call,
-// after writing and reading a PNG (libpng, built in), and after reading a TGA
-// (the OpenImageIO module). Works in the folder argv[1].
-// Prints "before=<0|1> png=<0|1> tga=<0|1> codec=<description>" and exits 0,
+// after writing and reading a PNG (libpng, built in), after reading and probing
+// a JPEG (libjpeg-turbo, built in), and after reading a TGA (the OpenImageIO
+// module). Works in the folder argv[1].
+// Prints "before=<0|1> png=<0|1> jpg=<0|1> tga=<0|1> codec=<description>" and exits 0,
 // or prints the error and exits 1.
 #include <cstdio>
 #include <cstdlib>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "ossa/assets/image_io.hpp"
+#include "support/jpeg_writer.hpp"
 
 namespace {
 
@@ -54,6 +56,16 @@ int main(int argc, char** argv) {
   if (!readBack(dir / "a.png", px)) return 1;
   const bool png = oiioMapped();
 
+  const std::string jpg = ossa::test::jpegBytes(8, 8, 3, ossa::test::flatPixels(8, 8, {200, 100, 50}));
+  std::ofstream(dir / "a.jpg", std::ios::binary) << jpg;
+  auto decoded = ossa::loadImage(dir / "a.jpg");
+  auto probed = ossa::probeImage(dir / "a.jpg");
+  if (!decoded || !probed || decoded->width != 8 || probed->width != 8) {
+    std::fprintf(stderr, "%s: the JPEG did not read back\n", (dir / "a.jpg").c_str());
+    return 1;
+  }
+  const bool jpeg = oiioMapped();
+
   // The same pixels as an uncompressed 32-bit TGA, top-left origin, BGRA.
   std::string tga(18, '\0');
   tga[2] = 2;                                            // uncompressed true-colour
@@ -65,7 +77,7 @@ int main(int argc, char** argv) {
   if (!readBack(dir / "a.tga", px)) return 1;
 
   auto info = ossa::imageCodecInfo();
-  std::printf("before=%d png=%d tga=%d codec=%s\n", before ? 1 : 0, png ? 1 : 0, oiioMapped() ? 1 : 0,
+  std::printf("before=%d png=%d jpg=%d tga=%d codec=%s\n", before ? 1 : 0, png ? 1 : 0, jpeg ? 1 : 0, oiioMapped() ? 1 : 0,
               info ? info->c_str() : "?");
   return 0;
 }

@@ -90,7 +90,28 @@ bool decode(const char* path, std::uint64_t max_pixels, int max_size, DecodedIma
   }
 }
 
-const ossa::detail::ImageCodec kCodec{ossa::detail::kImageCodecAbi, "OpenImageIO " OIIO_VERSION_STRING, &decode};
+/// Opens `path` (which reads its header, not its pixels) and reports the spec.
+bool probe(const char* path, std::uint64_t max_pixels, ossa::detail::ImageHeader& out, CodecFailure& f) {
+  try {
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);
+    auto in = OIIO::ImageInput::open(path, &config);
+    if (!in) return fail(f, Errc::parse, "cannot decode image: " + oiioError("unknown format"));
+    const OIIO::ImageSpec& spec = in->spec();
+    if (!ossa::detail::checkImageSize(spec.width, spec.height, spec.nchannels, max_pixels, f)) return false;
+    out.width = spec.width;
+    out.height = spec.height;
+    out.channels = std::min(spec.nchannels, 4);
+    in->close();
+    return true;
+  } catch (const std::bad_alloc&) {
+    return fail(f, Errc::out_of_memory, "out of memory decoding image");
+  } catch (const std::exception& e) {
+    return fail(f, Errc::io, std::string("cannot read image: ") + e.what());
+  }
+}
+
+const ossa::detail::ImageCodec kCodec{ossa::detail::kImageCodecAbi, "OpenImageIO " OIIO_VERSION_STRING, &decode, &probe};
 
 }  // namespace
 

@@ -6,7 +6,8 @@
 // ~120 MB resident before it decodes a pixel. The engine therefore does not
 // link it: PNG, which every frame and most textures are, goes through libpng
 // (png_codec.hpp), and image_io.cpp loads this module with dlopen() the first
-// time a program decodes any other format (TGA, JPEG, DDS, TIFF, EXR, ...).
+// time a program decodes any other format (TGA, DDS, TIFF, EXR, ...); JPEG goes
+// through libjpeg-turbo (jpeg_codec.hpp).
 // Both sides are built by the same project with the same compiler, so the
 // table may use C++ types; `abi` guards against a stale module.
 #include <cstdint>
@@ -17,7 +18,7 @@
 
 namespace ossa::detail {
 
-inline constexpr std::uint32_t kImageCodecAbi = 2;  ///< 2: decode takes max_size
+inline constexpr std::uint32_t kImageCodecAbi = 3;  ///< 2: decode takes max_size; 3: probe
 
 /// Pixels as the file stores them, 8 bits per channel, `channels` per pixel.
 struct DecodedImage {
@@ -27,6 +28,13 @@ struct DecodedImage {
   std::vector<std::uint8_t> pixels;
   int source_width = 0;   ///< as the file declares it; 0: the same as width
   int source_height = 0;  ///< as the file declares it; 0: the same as height
+};
+
+/// What a header declares, read without decoding pixels.
+struct ImageHeader {
+  int width = 0;
+  int height = 0;
+  int channels = 0;  ///< what RGBA8 is expanded from: 1 grey, 2 grey + alpha, 3 RGB, 4 RGBA
 };
 
 /// Failure of a codec call: the code and a message without the file name.
@@ -65,6 +73,9 @@ struct ImageCodec {
   /// may come back shrunk to fit (scanline files are box-filtered row by row;
   /// the caller shrinks what is still too large). false with `failure` set on error.
   bool (*decode)(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& failure);
+  /// Reads the header of `path` only (no pixels); refuses more than `max_pixels`
+  /// with the message decode would give. false with `failure` set on error.
+  bool (*probe)(const char* path, std::uint64_t max_pixels, ImageHeader& out, CodecFailure& failure);
 };
 
 }  // namespace ossa::detail

@@ -12,6 +12,7 @@
 
 #include "assets/image_codec.hpp"
 #include "assets/image_downscale.hpp"
+#include "assets/jpeg_codec.hpp"
 #include "assets/png_codec.hpp"
 
 namespace ossa {
@@ -92,7 +93,7 @@ LoadedCodec loadCodec() {
     using Entry = const detail::ImageCodec* (*)();
     auto entry = reinterpret_cast<Entry>(dlsym(handle, kOssaImageCodecSymbol));
     const detail::ImageCodec* codec = entry != nullptr ? entry() : nullptr;
-    if (codec == nullptr || codec->abi != detail::kImageCodecAbi || codec->decode == nullptr) {
+    if (codec == nullptr || codec->abi != detail::kImageCodecAbi || codec->decode == nullptr || codec->probe == nullptr) {
       refuse(candidate, "not an Ossa image codec of ABI " + std::to_string(detail::kImageCodecAbi));
       dlclose(handle);
       continue;
@@ -165,66 +166,97 @@ void shrinkToFit(ImageData& img, int max_size) {
   img.height = to.height;
 }
 
+namespace {
+
+/// Which codec reads a file, from its first bytes.
+enum class Codec { png, jpeg, module };
+
+/// Checks that `path` is a non-empty regular file and picks its codec.
+Result<Codec> codecFor(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(st)) return fileError(Errc::io, "no such file", path);
+  if (std::filesystem::is_directory(st)) return fileError(Errc::io, "is a directory", path);
+  if (!std::filesystem::is_regular_file(st)) return fileError(Errc::io, "not a regular file", path);
+  if (std::filesystem::file_size(path, ec) == 0 && !ec) return fileError(Errc::parse, "empty file", path);
+  char head[8] = {};
+  {
+    std::ifstream in(path, std::ios::binary);
+    in.read(head, sizeof head);
+  }
+  const std::string_view h(head, sizeof head);
+  if (detail::hasPngSignature(h)) return Codec::png;
+  if (detail::hasJpegSignature(h)) return Codec::jpeg;
+  return Codec::module;
+}
+
+/// Decodes `path` with `codec`: false with `failure` set (also when the module
+/// is needed and cannot be loaded).
+bool decodeWith(Codec codec, const std::filesystem::path& path, std::uint64_t max_pixels, int max_size,
+                detail::DecodedImage& src, detail::CodecFailure& failure) {
+  if (codec == Codec::png) return detail::decodePng(path.c_str(), max_pixels, max_size, src, failure);
+  if (codec == Codec::jpeg) return detail::decodeJpeg({path.c_str()}, max_pixels, max_size, src, failure);
+  const LoadedCodec& m = codecModule();
+  if (m.codec == nullptr) return detail::fail(failure, Errc::not_found, "cannot decode image: " + m.error);
+  return m.codec->decode(path.c_str(), max_pixels, max_size, src, failure);
+}
+
+/// `src` (1 to 4 channels) into RGBA8: grey and RGB expanded, alpha 255 when absent.
+std::vector<std::uint8_t> toRgba(detail::DecodedImage& src) {
+  const int nc = src.channels;
+  if (nc == 4) return std::move(src.pixels);  // PNG and JPEG always, other files often
+  const std::size_t pixels = static_cast<std::size_t>(src.width) * static_cast<std::size_t>(src.height);
+  std::vector<std::uint8_t> rgba(pixels * 4);
+  for (std::size_t p = 0; p < pixels; ++p) {
+    const std::uint8_t* s = &src.pixels[p * static_cast<std::size_t>(nc)];
+    std::uint8_t* d = &rgba[p * 4];
+    if (nc <= 2) {  // grey, grey + alpha
+      d[0] = d[1] = d[2] = s[0];
+      d[3] = nc == 2 ? s[1] : 255;
+    } else {
+      d[0] = s[0];
+      d[1] = s[1];
+      d[2] = s[2];
+      d[3] = nc >= 4 ? s[3] : 255;
+    }
+  }
+  return rgba;
+}
+
+/// An ImageData for `path` without pixels: names and the file's size.
+ImageData describeFile(const std::filesystem::path& path) {
+  ImageData img;
+  img.resolved = path;
+  img.uri = path.string();
+  img.name = path.stem().string();
+  std::error_code ec;
+  const std::uintmax_t file_bytes = std::filesystem::file_size(path, ec);
+  img.file_bytes = ec ? 0 : file_bytes;
+  return img;
+}
+
+}  // namespace
+
 Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max_pixels, int max_size) {
   try {
-    std::error_code ec;
-    const auto st = std::filesystem::status(path, ec);
-    if (ec || !std::filesystem::exists(st)) return fileError(Errc::io, "no such file", path);
-    if (std::filesystem::is_directory(st)) return fileError(Errc::io, "is a directory", path);
-    if (!std::filesystem::is_regular_file(st)) return fileError(Errc::io, "not a regular file", path);
-    if (std::filesystem::file_size(path, ec) == 0 && !ec) return fileError(Errc::parse, "empty file", path);
-
-    char head[8] = {};
-    {
-      std::ifstream in(path, std::ios::binary);
-      in.read(head, sizeof head);
-    }
+    const Result<Codec> codec_r = codecFor(path);
+    if (!codec_r) return codec_r.error();
+    const Codec codec = *codec_r;
     detail::DecodedImage src;
     detail::CodecFailure failure;
-    if (detail::hasPngSignature(std::string_view(head, sizeof head))) {
-      if (!detail::decodePng(path.c_str(), max_pixels, max_size, src, failure)) return codecError(failure, path);
-    } else {
-      const LoadedCodec& m = codecModule();
-      if (m.codec == nullptr) return fileError(Errc::not_found, "cannot decode image: " + m.error, path);
-      if (!m.codec->decode(path.c_str(), max_pixels, max_size, src, failure)) return codecError(failure, path);
-    }
+    if (!decodeWith(codec, path, max_pixels, max_size, src, failure)) return codecError(failure, path);
     const int w = src.width, h = src.height, nc = src.channels;
     const std::uint64_t pixels = static_cast<std::uint64_t>(w) * static_cast<std::uint64_t>(h);
-    if (w <= 0 || h <= 0 || nc <= 0 || pixels > max_pixels ||
+    if (w <= 0 || h <= 0 || nc <= 0 || nc > 4 || pixels > max_pixels ||
         src.pixels.size() != static_cast<std::size_t>(pixels) * static_cast<std::size_t>(nc))
       return fileError(Errc::invalid_data, "the image codec returned an inconsistent image", path);
 
-    ImageData img;
-    img.resolved = path;
-    img.uri = path.string();
-    img.name = path.stem().string();
+    ImageData img = describeFile(path);
     img.width = w;
     img.height = h;
     img.source_width = src.source_width > 0 ? src.source_width : w;
     img.source_height = src.source_height > 0 ? src.source_height : h;
-    const std::uintmax_t file_bytes = std::filesystem::file_size(path, ec);
-    img.file_bytes = ec ? 0 : file_bytes;
-    if (nc == 4) {
-      img.rgba = std::move(src.pixels);  // PNG always, other files often
-    } else {
-      img.rgba.resize(static_cast<std::size_t>(pixels) * 4);
-      for (std::size_t p = 0; p < pixels; ++p) {
-        const std::uint8_t* s = &src.pixels[p * static_cast<std::size_t>(nc)];
-        std::uint8_t* d = &img.rgba[p * 4];
-        if (nc == 1) {
-          d[0] = d[1] = d[2] = s[0];
-          d[3] = 255;
-        } else if (nc == 2) {  // grey + alpha
-          d[0] = d[1] = d[2] = s[0];
-          d[3] = s[1];
-        } else {
-          d[0] = s[0];
-          d[1] = s[1];
-          d[2] = s[2];
-          d[3] = nc >= 4 ? s[3] : 255;
-        }
-      }
-    }
+    img.rgba = toRgba(src);
     shrinkToFit(img, max_size);  // what a codec could not shrink while decoding (tiled files)
     img.found = true;
     return img;
@@ -233,6 +265,45 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
   } catch (const std::exception& e) {
     return fileError(Errc::io, std::string("cannot read image: ") + e.what(), path);
   }
+}
+
+Result<ImageInfo> probeImage(const std::filesystem::path& path, std::uint64_t max_pixels) {
+  try {
+    const Result<Codec> codec_r = codecFor(path);
+    if (!codec_r) return codec_r.error();
+    const Codec codec = *codec_r;
+    detail::ImageHeader header;
+    detail::CodecFailure failure;
+    bool ok = false;
+    if (codec == Codec::png) {
+      ok = detail::probePng(path.c_str(), max_pixels, header, failure);
+    } else if (codec == Codec::jpeg) {
+      ok = detail::probeJpeg({path.c_str()}, max_pixels, header, failure);
+    } else {
+      const LoadedCodec& m = codecModule();
+      if (m.codec == nullptr) return fileError(Errc::not_found, "cannot decode image: " + m.error, path);
+      ok = m.codec->probe(path.c_str(), max_pixels, header, failure);
+    }
+    if (!ok) return codecError(failure, path);
+    return ImageInfo{header.width, header.height, header.channels};
+  } catch (const std::exception& e) {
+    return fileError(Errc::io, std::string("cannot read image: ") + e.what(), path);
+  }
+}
+
+Result<ImageData> loadImageHeader(const std::filesystem::path& path, std::uint64_t max_pixels, int max_size) {
+  const Result<ImageInfo> probed = probeImage(path, max_pixels);
+  if (!probed) return probed.error();
+  const ImageInfo& info = *probed;
+  const detail::Extent to = detail::fitWithin(info.width, info.height, max_size);
+  ImageData img = describeFile(path);
+  img.width = to.width;
+  img.height = to.height;
+  img.source_width = info.width;
+  img.source_height = info.height;
+  img.header_only = true;
+  img.found = true;
+  return img;
 }
 
 Status writePng(const std::filesystem::path& path, int width, int height, std::span<const std::uint8_t> rgba) {

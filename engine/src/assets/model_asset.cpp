@@ -275,6 +275,13 @@ Status ModelAsset::validate() const {
   for (std::size_t i = 0; i < materials.size(); ++i) OSSA_TRY(validateMaterial(i, materials[i], images.size()));
   for (std::size_t i = 0; i < images.size(); ++i) {
     const ImageData& im = images[i];
+    if (im.found && im.header_only) {
+      if (im.width <= 0 || im.height <= 0 || !im.rgba.empty())
+        return bad("image " + std::to_string(i) + " '" + im.name + "': read from its header only, yet " +
+                   std::to_string(im.width) + "x" + std::to_string(im.height) + " with " + std::to_string(im.rgba.size()) +
+                   " bytes of pixels");
+      continue;
+    }
     if (im.found && (im.width <= 0 || im.height <= 0 ||
                      im.rgba.size() != static_cast<std::size_t>(im.width) * static_cast<std::size_t>(im.height) * 4))
       return bad("image " + std::to_string(i) + " '" + im.name + "': " + std::to_string(im.rgba.size()) +

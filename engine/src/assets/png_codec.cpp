@@ -161,6 +161,20 @@ bool decodePng(const char* path, std::uint64_t max_pixels, int max_size, Decoded
   return true;
 }
 
+bool probePng(const char* path, std::uint64_t max_pixels, ImageHeader& out, CodecFailure& f) {
+  png_image image;
+  std::memset(&image, 0, sizeof image);
+  image.version = PNG_IMAGE_VERSION;
+  ImageGuard guard{image};
+  if (png_image_begin_read_from_file(&image, path) == 0)
+    return fail(f, Errc::parse, "cannot decode image: " + why(image, "not a PNG file"));
+  if (!checkImageSize(image.width, image.height, 4, max_pixels, f)) return false;
+  out.width = static_cast<int>(image.width);
+  out.height = static_cast<int>(image.height);
+  out.channels = static_cast<int>(PNG_IMAGE_SAMPLE_CHANNELS(image.format));
+  return true;
+}
+
 bool encodePng(const char* path, int width, int height, const std::uint8_t* rgba, CodecFailure& f) {
   png_image image;
   std::memset(&image, 0, sizeof image);

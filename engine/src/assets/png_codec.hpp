@@ -20,6 +20,10 @@ bool hasPngSignature(std::string_view head);
 /// pass (every odd row). out.source_width/height say what the file declares.
 bool decodePng(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& failure);
 
+/// Reads the header of `path` only: its size and channels (alpha from tRNS too);
+/// refuses more than `max_pixels` with the message decodePng gives.
+bool probePng(const char* path, std::uint64_t max_pixels, ImageHeader& out, CodecFailure& failure);
+
 /// Writes `width`x`height` RGBA8 (straight alpha, row 0 on top) as PNG to `path`.
 bool encodePng(const char* path, int width, int height, const std::uint8_t* rgba, CodecFailure& failure);
 

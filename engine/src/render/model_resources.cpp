@@ -145,6 +145,9 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
   std::vector<TextureHandle> textures(images.size());
   for (std::size_t i = 0; i < images.size(); ++i) {
     if (!images[i].found) continue;
+    if (images[i].header_only)
+      return makeError(Errc::invalid_argument, "image " + std::to_string(i) + " '" + images[i].name +
+                                                   "' was read without its pixels (ImportOptions::decode_images false) and cannot be drawn");
     auto t = gpu.createTexture(images[i]);
     if (!t) return t.error();
     res.gpu_resources->own(*t);

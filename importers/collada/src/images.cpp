@@ -101,13 +101,24 @@ std::string mib(std::uint64_t bytes) { return std::to_string((bytes + (1u << 19)
 /// Decoded RGBA8 bytes of the images imported so far.
 std::uint64_t decodedBytes(const ModelAsset& asset) {
   std::uint64_t total = 0;
-  for (const ImageData& im : asset.images) total += im.rgba.size();
+  for (const ImageData& im : asset.images) total += im.decodedBytes();
   return total;
 }
 
 void warnOverBudget(Doc& doc, const ImageData& img, const std::string& what) {
   doc.warn("image '" + img.name + "'" + what + " is dropped: the textures of this file would pass the budget of " +
            mib(doc.options->max_texture_memory) + " (max_texture_memory); the material keeps its colour");
+}
+
+/// Decodes `path`, or without decode_images reads its header only, unless the
+/// header declares alpha: the alpha mode (material.cpp, classifyAlpha) reads
+/// the pixels, and inspect must report what an import that decodes reports.
+Result<ImageData> readImage(const ImportOptions& o, const fs::path& path) {
+  if (!o.decode_images) {
+    const Result<ImageInfo> info = probeImage(path, o.max_image_pixels);
+    if (info && (info->channels == 1 || info->channels == 3)) return loadImageHeader(path, o.max_image_pixels, o.max_texture_size);
+  }
+  return loadImage(path, o.max_image_pixels, o.max_texture_size);
 }
 
 /// Decodes `path` into `img` (found) or warns why the material keeps its colour:
@@ -120,14 +131,14 @@ void decodeInto(Doc& doc, const fs::path& path, const ModelAsset& asset, ImageDa
   img.file_bytes = ec ? 0 : file_bytes;
   const std::uint64_t used = decodedBytes(asset);
   if (o.max_texture_memory > 0 && used >= o.max_texture_memory) return warnOverBudget(doc, img, "");
-  auto loaded = loadImage(path, o.max_image_pixels, o.max_texture_size);
+  auto loaded = readImage(o, path);
   if (!loaded) {
     doc.warn("image '" + img.name + "': " + loaded.error().str() + "; the material keeps its colour");
     return;
   }
   ImageData& d = *loaded;
-  if (o.max_texture_memory > 0 && used + d.rgba.size() > o.max_texture_memory)
-    return warnOverBudget(doc, img, " (" + std::to_string(d.width) + "x" + std::to_string(d.height) + ", " + mib(d.rgba.size()) + " decoded)");
+  if (o.max_texture_memory > 0 && used + d.decodedBytes() > o.max_texture_memory)
+    return warnOverBudget(doc, img, " (" + std::to_string(d.width) + "x" + std::to_string(d.height) + ", " + mib(d.decodedBytes()) + " decoded)");
   if (d.width != d.source_width || d.height != d.source_height)
     doc.warn("image '" + img.name + "' is " + std::to_string(d.source_width) + "x" + std::to_string(d.source_height) +
              ", downscaled to " + std::to_string(d.width) + "x" + std::to_string(d.height) + " (max_texture_size " +
@@ -137,6 +148,7 @@ void decodeInto(Doc& doc, const fs::path& path, const ModelAsset& asset, ImageDa
   img.source_width = d.source_width;
   img.source_height = d.source_height;
   img.rgba = std::move(d.rgba);
+  img.header_only = d.header_only;
   img.found = true;
 }
 

@@ -16,6 +16,13 @@ namespace fs = std::filesystem;
 
 std::string mib(std::uint64_t bytes) { return std::to_string((bytes + (1u << 19)) >> 20) + " MiB"; }
 
+/// Decodes `path` (or, without decode_images, reads its header: ImageData::header_only).
+Result<ImageData> readImage(const Doc& doc, const fs::path& path) {
+  const ImportOptions& o = *doc.options;
+  return o.decode_images ? loadImage(path, o.max_image_pixels, o.max_texture_size)
+                         : loadImageHeader(path, o.max_image_pixels, o.max_texture_size);
+}
+
 /// Decodes bytes held in memory: the codecs read paths, so the bytes go into an
 /// anonymous in-memory file (memfd) and are decoded through its /proc path; no
 /// file is written to disk.
@@ -29,7 +36,7 @@ Result<ImageData> decodeBytes(const Doc& doc, const std::vector<std::uint8_t>& b
     done += static_cast<std::size_t>(n);
   }
   Result<ImageData> r = done == bytes.size()
-                            ? loadImage("/proc/self/fd/" + std::to_string(fd), doc.options->max_image_pixels, doc.options->max_texture_size)
+                            ? readImage(doc, "/proc/self/fd/" + std::to_string(fd))
                             : Result<ImageData>(makeError(Errc::io, "cannot hold an embedded image in memory"));
   ::close(fd);
   return r;
@@ -67,7 +74,7 @@ std::string decodeImage(Doc& doc, const json& image, const Ptr& at, ImageData& i
     img.resolved = u.path;
     if (u.refused) return "'" + img.uri + "' " + u.why + " (allow_outside_paths is off)";
     if (!doc.options->load_images) return {};
-    r = loadImage(u.path, doc.options->max_image_pixels, doc.options->max_texture_size);
+    r = readImage(doc, u.path);
   }
   if (!r) return "cannot be decoded: " + r.error().message;
   const fs::path resolved = img.resolved;
@@ -95,14 +102,15 @@ void readImages(Doc& doc) {
     if (uri.starts_with("data:")) img.uri = "data:";  // not the whole payload, for inspect
     if (!why.empty()) doc.warn(at.str() + ": image '" + img.name + "' " + why + "; the material keeps its colour");
     const std::uint64_t budget = doc.options->max_texture_memory;
-    if (img.found && budget && used + img.rgba.size() > budget) {
+    if (img.found && budget && used + img.decodedBytes() > budget) {
       doc.warn("image '" + img.name + "' is dropped: the textures of this file would pass the budget of " + mib(budget) +
                " (max_texture_memory); the material keeps its colour");
       img.found = false;
       img.rgba.clear();
       img.width = img.height = 0;
+      img.header_only = false;
     }
-    used += img.rgba.size();
+    used += img.decodedBytes();
     doc.asset->images.push_back(std::move(img));
     checkDeadline(doc);
   }

@@ -57,6 +57,10 @@ Error importTimeError(const std::filesystem::path& path, double seconds);
 /// Options every importer honours.
 struct ImportOptions {
   bool load_images = true;           ///< decode textures (false: only resolve paths)
+  /// With load_images: false reads each image's header only (ImageData::header_only:
+  /// sizes, no pixels; for reports such as `ossa inspect`, never for drawing).
+  /// COLLADA still decodes images whose header declares alpha: its alpha mode reads the pixels.
+  bool decode_images = true;
   bool allow_outside_paths = false;  ///< allow image paths that are absolute or leave the model's folder
   float bake_rate = 60.0f;           ///< samples per second when baking Bezier/Hermite curves to linear keys
   std::uint64_t max_image_pixels = 16384ull * 16384ull;  ///< larger images are refused before allocation
@@ -86,7 +90,7 @@ class Importer {
 /// The C entry point a plugin module exports (extern "C", see docs/plugins.md).
 /// Returns a heap-allocated importer whose ownership passes to the caller, or
 /// nullptr. `abi` is kImporterAbi of the host; a plugin built for another ABI returns nullptr.
-inline constexpr int kImporterAbi = 4;  ///< 2: ImportOptions::limits; 3: MeshData::colors; 4: MaterialData::double_sided, emission_image
+inline constexpr int kImporterAbi = 5;  ///< 2: ImportOptions::limits; 3: MeshData::colors; 4: MaterialData::double_sided, emission_image; 5: ImportOptions::decode_images, ImageData::header_only
 using CreateImporterFn = Importer* (*)(int abi);
 inline constexpr const char* kCreateImporterSymbol = "ossa_create_importer";
 

@@ -135,7 +135,14 @@ struct ImageData {
   int width = 0, height = 0;        ///< pixels; 0 when not found
   int source_width = 0, source_height = 0;  ///< as the file declares it (larger when downscaled); 0 when not decoded
   std::uint64_t file_bytes = 0;     ///< size of the file read; 0 when not decoded
-  std::vector<std::uint8_t> rgba;   ///< width * height * 4 bytes, row 0 at the top
+  std::vector<std::uint8_t> rgba;   ///< width * height * 4 bytes, row 0 at the top; empty when header_only
+  /// Read from the header only (ImportOptions::decode_images false): width,
+  /// height and source size are set, `rgba` is empty. Cannot be drawn.
+  bool header_only = false;
+  /// The RGBA8 bytes the image takes decoded: rgba.size(), or width * height * 4 when header_only.
+  std::uint64_t decodedBytes() const {
+    return header_only && found ? std::uint64_t(width) * std::uint64_t(height) * 4 : rgba.size();
+  }
 };
 
 /// How a surface is lit: COLLADA's profile_COMMON techniques.
