@@ -43,7 +43,7 @@ target_include_directories(test_assets PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 ossa_test_suite(collada Ossa::collada)
 # parse_numbers_test.cpp tests the importer's number parsers directly (no XML in them).
 target_include_directories(test_collada PRIVATE ${PROJECT_SOURCE_DIR}/importers/collada/src)
-ossa_test_suite(gltf Ossa::gltf nlohmann_json::nlohmann_json)
+ossa_test_suite(gltf Ossa::gltf nlohmann_json::nlohmann_json JPEG::JPEG)
 # json_value_test.cpp tests the importer's own JSON parser directly, against nlohmann-json.
 target_include_directories(test_gltf PRIVATE ${PROJECT_SOURCE_DIR}/importers/gltf/src)
 ossa_test_suite(render Ossa::collada)

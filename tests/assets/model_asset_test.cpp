@@ -106,6 +106,23 @@ TEST(MaterialData, DefaultsAreAnOpaqueWhiteLambert) {
   EXPECT_STREQ(alphaModeName(AlphaMode::blend), "blend");
 }
 
+TEST(ModelAssetValidateOk, HeaderOnlyImageHasSizesAndNoPixels) {
+  ModelAsset a;
+  ImageData im;
+  im.found = true;
+  im.header_only = true;  // ImportOptions::decode_images false
+  im.width = 4;
+  im.height = 2;
+  a.images.push_back(im);
+  EXPECT_TRUE(a.validate().ok());
+  EXPECT_EQ(a.images[0].decodedBytes(), 32u);
+  a.images[0].rgba.assign(32, 0);  // header-only yet with pixels: inconsistent
+  EXPECT_FALSE(a.validate().ok());
+  a.images[0].rgba.clear();
+  a.images[0].width = 0;
+  EXPECT_FALSE(a.validate().ok());
+}
+
 TEST(ModelAssetValidateOk, AcceptsEmptyOptionalStreams) {
   auto a = validAsset();
   a.meshes[0].uvs.clear();

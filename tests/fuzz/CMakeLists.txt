@@ -21,3 +21,11 @@ if(TARGET Ossa::gltf)
   target_compile_options(fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
   target_link_options(fuzz_gltf PRIVATE -fsanitize=fuzzer,address,undefined)
 endif()
+
+# The JPEG decoder from memory (engine/src/assets/jpeg_codec.hpp). Registered
+# only: scripts/fuzz.sh's timed run does not include it (run it by hand).
+add_executable(fuzz_jpeg ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_jpeg.cpp)
+target_link_libraries(fuzz_jpeg PRIVATE Ossa::assets)
+target_include_directories(fuzz_jpeg PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
+target_compile_options(fuzz_jpeg PRIVATE -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+target_link_options(fuzz_jpeg PRIVATE -fsanitize=fuzzer,address,undefined)

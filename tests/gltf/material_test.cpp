@@ -5,6 +5,7 @@
 
 #include "gltf_builder.hpp"
 #include "ossa/assets/image_io.hpp"
+#include "support/jpeg_writer.hpp"
 
 namespace ossa::test {
 namespace {
@@ -79,6 +80,43 @@ TEST(GltfMaterial, TexturesFromFileDataUriAndBufferView) {
     EXPECT_EQ(im.rgba[15], 128);
   }
   EXPECT_EQ(r->materials[0].image, 0);
+}
+
+TEST(GltfMaterial, EmbeddedJpegInAGlbDecodesOrIsProbed) {
+  GltfBuilder b = withMaterial({{"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}}}});
+  const std::string jpg = jpegBytes(300, 120, 3, flatPixels(300, 120, {200, 100, 50}));
+  const int view = b.view(jpg.data(), jpg.size());
+  b.doc["textures"] = json::array({{{"source", 0}}});
+  b.doc["images"] = json::array({{{"bufferView", view}, {"mimeType", "image/jpeg"}}});
+  const auto glb = b.writeGlb();
+  ImportOptions o;
+  o.max_texture_size = 64;
+  auto r = importGltf(glb, o);
+  ASSERT_TRUE(r) << errorOf(r);
+  ASSERT_EQ(r->images.size(), 1u);
+  const ImageData& im = r->images[0];
+  EXPECT_TRUE(im.found);
+  EXPECT_FALSE(im.header_only);
+  EXPECT_EQ(im.width, 64);
+  EXPECT_EQ(im.height, 25);  // 120 * 64 / 300, rounded down as fitWithin does
+  EXPECT_EQ(im.source_width, 300);
+  EXPECT_EQ(im.source_height, 120);
+  ASSERT_EQ(im.rgba.size(), 64u * 25u * 4u);
+  EXPECT_NEAR(im.rgba[0], 200, 4);
+  EXPECT_NEAR(im.rgba[1], 100, 4);
+  EXPECT_NEAR(im.rgba[2], 50, 4);
+
+  o.decode_images = false;  // as ossa inspect reads it: the same sizes, no pixels
+  auto h = importGltf(glb, o);
+  ASSERT_TRUE(h) << errorOf(h);
+  const ImageData& hi = h->images[0];
+  EXPECT_TRUE(hi.found);
+  EXPECT_TRUE(hi.header_only);
+  EXPECT_TRUE(hi.rgba.empty());
+  EXPECT_EQ(hi.width, im.width);
+  EXPECT_EQ(hi.height, im.height);
+  EXPECT_EQ(hi.decodedBytes(), im.rgba.size());
+  EXPECT_TRUE(h->validate());
 }
 
 TEST(GltfMaterial, DoubleSidedAndEmissiveTextureAreReadWithoutAWarning) {
