@@ -33,6 +33,7 @@ struct TextureArgs {
   std::string limits_file;             ///< --limits FILE (read by applyLimitsFile, app/limits.hpp)
   ImportLimits limits;                 ///< from --limits, else the defaults
   double render_seconds = 0.0;         ///< render's --timeout (or render_seconds of --limits); 0: none
+  bool size_is_wanted = false;         ///< max_size was chosen for the output (a thumbnail), not given: no warning
   /// The ImportOptions these flags select (the rest at their defaults).
   ImportOptions importOptions() const;
 };

@@ -251,6 +251,7 @@ Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s, ViewSource& 
   src.clip_files = args.load.clip_files;
   src.clip = args.clip;
   src.instances = args.instances;
+  src.lod = args.load.lodOn();
   src.options = args.textures.importOptions();
   src.gpu = &gpu;
   parseSkinningMethod(args.skinning, s.skinning);  // CLI11 checked the spelling

@@ -67,6 +67,7 @@ void LookArgs::apply(RenderSettings& settings) const {
 ImportOptions TextureArgs::importOptions() const {
   ImportOptions o;
   o.max_texture_size = max_size;
+  o.texture_size_is_wanted = size_is_wanted;
   o.max_texture_memory = max_memory_mib << 20;
   o.limits = limits;
   return o;

@@ -1,6 +1,7 @@
 // ossa — view, render, inspect and pose skinned COLLADA and glTF characters.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -180,7 +181,16 @@ struct Cli {
     } importing[] = {{v, &view.textures}, {r, &render.textures}, {i, &inspect_textures}, {p, &pose.textures}};
     for (const auto& c : importing)
       if (*c.cmd) OSSA_TRY(applyLimits(c.cmd, *c.args));
-    if (*r && !render.thumbnail.empty() && !given(r, "--size")) render.size = "256x256";
+    if (*r && !render.thumbnail.empty()) {
+      if (!given(r, "--size")) render.size = "256x256";
+      // A thumbnail needs no texture much larger than itself: decode at most twice its longest
+      // side (JPEG shrinks while it decodes), unless --max-texture-size or --limits says otherwise.
+      if (!given(r, "--max-texture-size") && render.textures.max_size == ossa::app::TextureArgs{}.max_size)
+        if (auto size = ossa::app::parseSize(render.size)) {
+          render.textures.max_size = std::min(render.textures.max_size, 2 * std::max(size->first, size->second));
+          render.textures.size_is_wanted = true;
+        }
+    }
     return {};
   }
 

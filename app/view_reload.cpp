@@ -45,6 +45,7 @@ Status importModels(const ViewSource& src, Loaded& out) {
     const std::string name = fs::path(path).filename().string();
     listMaterials(*asset, name, out.materials);
     UploadOptions upload;
+    upload.lod = src.lod;
     upload.lod_in_background = true;  // the first frame draws level 0; adoptReadyLod takes the chain
     auto res = src.gpu ? createModelResources(*src.gpu, std::move(*asset), upload)
                        : createModelResourcesCpu(std::move(*asset));

@@ -22,6 +22,7 @@ struct ViewSource {
   std::vector<std::string> clip_files;  ///< their clips bind to every model whose joint names match
   std::string clip;                     ///< the first model's first clip (--clip), only on the first load
   int instances = 1;
+  bool lod = true;  ///< build levels of detail (in the background); --lod off builds none
   ImportOptions options;
   gpu::Gpu* gpu = nullptr;  ///< null: CPU-only models (tests)
   /// Each shown file's last seen modification time and size (--watch).

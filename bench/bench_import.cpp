@@ -178,25 +178,24 @@ int main(int argc, char** argv) {
   const char* slow_env = std::getenv("OSSA_BENCH_SLOW");
   [[maybe_unused]] const bool slow = slow_env && std::strcmp(slow_env, "1") == 0;  // Assimp only
 
+  // Process CPU time: the COLLADA parse hands work to a helper thread, which the calling
+  // thread's CPU time would leave out. Wall time is reported beside it.
+  auto add = [](const std::string& name, Kind kind, const fs::path& path) {
+    return benchmark::RegisterBenchmark(name.c_str(), BM_Import, kind, path)
+        ->Unit(benchmark::kMillisecond)
+        ->MeasureProcessCPUTime();
+  };
   for (const File& f : files) {
-    if (!f.gltf || have_gltf)
-      benchmark::RegisterBenchmark(("BM_Import_Ossa/" + f.label).c_str(), BM_Import, Kind::ossa, f.path)
-          ->Unit(benchmark::kMillisecond);
+    if (!f.gltf || have_gltf) add("BM_Import_Ossa/" + f.label, Kind::ossa, f.path);
     // Assimp's raw import decodes no texture: the glTF files are timed without decoding too.
-    if (f.gltf && have_gltf)
-      benchmark::RegisterBenchmark(("BM_Import_Ossa_NoImages/" + f.label).c_str(), BM_Import, Kind::ossa_no_images, f.path)
-          ->Unit(benchmark::kMillisecond);
+    if (f.gltf && have_gltf) add("BM_Import_Ossa_NoImages/" + f.label, Kind::ossa_no_images, f.path);
 #ifdef OSSA_HAVE_ASSIMP
-    benchmark::RegisterBenchmark(("BM_Import_Assimp_Raw/" + f.label).c_str(), BM_Import, Kind::assimp_raw, f.path)
-        ->Unit(benchmark::kMillisecond);
+    add("BM_Import_Assimp_Raw/" + f.label, Kind::assimp_raw, f.path);
     if (!f.large) {
       if (f.label == "astroBoy_walk.dae" || f.label == "Fox.glb" || slow)
-        benchmark::RegisterBenchmark(("BM_Import_Assimp_Post/" + f.label).c_str(), BM_Import, Kind::assimp_post, f.path)
-            ->Unit(benchmark::kMillisecond);
+        add("BM_Import_Assimp_Post/" + f.label, Kind::assimp_post, f.path);
     } else if (slow) {
-      benchmark::RegisterBenchmark(("BM_Import_Assimp_Post/" + f.label).c_str(), BM_Import, Kind::assimp_post, f.path)
-          ->Unit(benchmark::kMillisecond)
-          ->Iterations(1);
+      add("BM_Import_Assimp_Post/" + f.label, Kind::assimp_post, f.path)->Iterations(1);
     }
 #endif
   }

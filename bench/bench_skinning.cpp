@@ -1,4 +1,4 @@
-// Skinning and frames (issue 6 §3).
+// Skinning and frames.
 //
 //   BM_CpuSkinning/V         SkinningJob over V vertices, 4 influences each, positions + normals,
 //                            one core; items_per_second = vertices/s
@@ -8,12 +8,17 @@
 //                            S = 0: the same meshes drawn static (RenderSettings::skinning =
 //                            false, no animation), the baseline. Real time, GPU work included
 //                            (Gpu::waitIdle after each frame).
-//   BM_Crowd                 issue 17 §3: 1000 sample characters (assets/character.dae) on a
-//                            32x32 grid, the whole grid in view, 1280x720. Every iteration
-//                            renders the same animated frame twice, with culling + LOD on and
-//                            with both off; counters on_ms, off_ms, ratio = on / off (target
-//                            <= 1/3), near_mae = mean absolute error (RGB, 0..1) of the nearest
-//                            row's pixels between the two (target <= 0.02), per-level counts.
+//   BM_Crowd/clip:K/msaa:M   1000 sample characters (assets/character.dae) on a 32x32 grid, the
+//                            whole grid in view, 1280x720, M samples per pixel (set explicitly),
+//                            every character playing clip K (0 idle, 1 walk, 2 wave: the clip that
+//                            moves most) or, K = 3, a mixed crowd (character i plays clip i % 3).
+//                            Every iteration renders the same animated frame twice, with culling
+//                            + LOD on (1.2 px) and with both off; counters on_ms, off_ms, ratio =
+//                            on / off (target <= 1/3), the error between the two images: near_mae
+//                            (mean absolute error, RGB 0..1, over the nearest row's pixels; target
+//                            <= 0.02), frame_mae (the same over the whole frame), near_p99 and
+//                            frame_p99 (the 99th percentile of the per-pixel largest channel
+//                            difference, 0..1), and the characters drawn per level.
 //   BM_Look/C/L              the skinned frame with shadows + ground + 4x MSAA (L = 1) against
 //                            all three off (L = 0), C = 1, 16, 64 characters, 1280x720; at 16 also
 //                            the parts: L = 2 shadows + ground, 3 MSAA, 4 shadows, 5 ground.
@@ -33,6 +38,7 @@
 // palette_bytes (the frame's palette upload).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -318,13 +324,29 @@ struct PixelBox {
   int x0 = 1 << 30, y0 = 1 << 30, x1 = -1, y1 = -1;
 };
 
-double meanAbsoluteError(const gpu::ImageRgba8& a, const gpu::ImageRgba8& b, const PixelBox& box) {
+/// How two images differ within `box`: the mean absolute error (RGB, 0..1) and the 99th
+/// percentile of each pixel's largest channel difference (0..1).
+struct ImageError {
+  double mae = 0.0, p99 = 0.0;
+};
+
+ImageError imageError(const gpu::ImageRgba8& a, const gpu::ImageRgba8& b, const PixelBox& box) {
   double sum = 0.0;
-  std::size_t n = 0;
+  std::vector<int> worst;
   for (int y = std::max(box.y0, 0); y <= std::min(box.y1, a.height - 1); ++y)
-    for (int x = std::max(box.x0, 0); x <= std::min(box.x1, a.width - 1); ++x, ++n)
-      for (int c = 0; c < 3; ++c) sum += std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c])) / 255.0;
-  return n ? sum / (3.0 * double(n)) : 0.0;
+    for (int x = std::max(box.x0, 0); x <= std::min(box.x1, a.width - 1); ++x) {
+      int w = 0;
+      for (int c = 0; c < 3; ++c) {
+        const int d = std::abs(int(a.at(x, y)[c]) - int(b.at(x, y)[c]));
+        sum += d / 255.0;
+        w = std::max(w, d);
+      }
+      worst.push_back(w);
+    }
+  if (worst.empty()) return {};
+  const auto k = worst.begin() + std::ptrdiff_t(worst.size() * 99 / 100);
+  std::nth_element(worst.begin(), k, worst.end());
+  return {sum / (3.0 * double(worst.size())), *k / 255.0};
 }
 
 void BM_Crowd(benchmark::State& state) {
@@ -344,6 +366,9 @@ void BM_Crowd(benchmark::State& state) {
     sample = *model;
   }
   constexpr int kSide = 32, kCount = 1000;
+  constexpr const char* kClips[] = {"idle", "walk", "wave"};
+  const int clip = int(state.range(0));
+  if (dev.gpu->setMsaa(int(state.range(1))) != int(state.range(1))) return state.SkipWithError("MSAA count not supported");
   constexpr float kCloser = 0.62f;  // Orbit::framing fits the bounding sphere; this fits the grid's width
   const float spacing = std::max(sample->bind_bounds.extent().x, sample->bind_bounds.extent().z) * 1.3f;
   World world;
@@ -351,16 +376,22 @@ void BM_Crowd(benchmark::State& state) {
   layout.side = kSide;
   layout.spacing = spacing;
   layout.centred = true;
-  layout.clip = nullptr;  // the sample's first clip
+  layout.clip = clip < 3 ? kClips[clip] : kClips[0];
   const std::vector<Entity> roots = spawnCrowd(sample, world, kCount, layout);
+  if (clip == 3)  // a mixed crowd: character i plays clip i % 3, each at its own time
+    for (std::size_t i = 0; i < roots.size(); ++i) {
+      auto& p = world.get<AnimationPlayer>(roots[i]);
+      p.clip = sample->findClip(kClips[i % 3]);
+      if (p.clip) p.time = p.clip->start() + std::fmod(float(i) * 0.377f, p.clip->duration());
+    }
+  updateScene(world, 0.0f);
   const std::vector<Entity> front_row(roots.begin(), roots.begin() + kSide);
   // Looking down -Z (yaw 0): row 0, at the largest z, is the nearest.
   Orbit orbit = Orbit::framing(posedBounds(world), 0.8f, 0.0f, 0.35f);
   orbit.distance *= kCloser;
   const Camera camera = orbit.camera();
   RenderSettings on, off;
-  on.lod_pixel_error = float(state.range(0)) / 100.0f;
-  off.culling = off.lod = false;
+  off.culling = off.lod = false;  // `on`: the defaults, 1.2 px
   SceneRenderer renderer;
   gpu::ImageRgba8 img_on, img_off;
   for (int i = 0; i < 2; ++i) {  // warm-up, then the images compared
@@ -380,7 +411,8 @@ void BM_Crowd(benchmark::State& state) {
       box = {std::min(box.x0, int(px.x)), std::min(box.y0, int(px.y)), std::max(box.x1, int(px.x)), std::max(box.y1, int(px.y))};
     }
   }
-  const double mae = meanAbsoluteError(img_on, img_off, box);
+  const ImageError near = imageError(img_on, img_off, box);
+  const ImageError whole = imageError(img_on, img_off, PixelBox{0, 0, kWidth - 1, kHeight - 1});
   using clock = std::chrono::steady_clock;
   double on_ns = 0, off_ns = 0;
   auto frame = [&](const RenderSettings& settings, double& ns) {
@@ -400,18 +432,25 @@ void BM_Crowd(benchmark::State& state) {
   state.counters["on_ms"] = on_ns / it * 1e-6;
   state.counters["off_ms"] = off_ns / it * 1e-6;
   state.counters["ratio"] = off_ns > 0 ? on_ns / off_ns : 0.0;
-  state.counters["near_mae"] = mae;
+  state.counters["near_mae"] = near.mae;
+  state.counters["near_p99"] = near.p99;
+  state.counters["frame_mae"] = whole.mae;
+  state.counters["frame_p99"] = whole.p99;
   state.counters["near_px"] = double(box.x1 - box.x0 + 1) * double(box.y1 - box.y0 + 1);
   state.counters["culled"] = stats.culled;
   for (int k = 0; k < kMaxLodLevels; ++k)
     if (stats.per_level[std::size_t(k)]) state.counters["L" + std::to_string(k)] = stats.per_level[std::size_t(k)];
-  static bool written = false;
-  if (!written) {  // the two frames, for a look (bench-results/ when run by scripts/bench.sh)
-    written = writePng("crowd_lod_on.png", img_on.width, img_on.height, img_on.pixels).ok() &&
-              writePng("crowd_lod_off.png", img_off.width, img_off.height, img_off.pixels).ok();
-  }
+  // The two frames, for a look (the current folder: bench-results/ when run by scripts/bench.sh).
+  const std::string tag = "crowd_" + std::to_string(clip) + "_msaa" + std::to_string(state.range(1));
+  (void)writePng(tag + "_lod_on.png", img_on.width, img_on.height, img_on.pixels);
+  (void)writePng(tag + "_lod_off.png", img_off.width, img_off.height, img_off.pixels);
 }
-BENCHMARK(BM_Crowd)->ArgName("px_x100")->Arg(100)->Arg(120)->Arg(200)->Arg(300)->Arg(400)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_Crowd)
+    ->ArgsProduct({{0, 1, 2, 3}, {1, 4}})
+    ->ArgNames({"clip", "msaa"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 // BM_Look/C/L: the animated, skinned frame of C characters with the default look
 // (L = 1: shadows + ground + 4x MSAA, as `ossa view` and `ossa render` draw) against
 // the same frame with all three off (L = 0: the baseline), 1280x720, GPU work included.

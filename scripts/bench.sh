@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# Issue 6 benchmarks (docs/performance.md). Not part of the test suite.
+# The benchmarks of docs/performance.md. Not part of the test suite.
 #   scripts/bench.sh                 build build-bench (Release), run everything, plot
 #   OSSA_BENCH_SLOW=1 scripts/bench.sh   also Assimp with post-processing on the large files (~1 min each)
 #   OSSA_BENCH_FILTER=REGEX scripts/bench.sh   only the benchmarks matching REGEX
-# Writes bench-results/{import,anim,skinning,first_frame}.json and docs/performance.png.
+# Writes bench-results/{import,anim,skinning,first_frame,load}.json and bench-results/performance.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -12,9 +12,10 @@ OUT=bench-results
 REPS=${OSSA_BENCH_REPS:-3}
 FILTER=${OSSA_BENCH_FILTER:-.}
 
-# Bench-only packages: Assimp (the import comparison) and matplotlib (the plot). Idempotent.
+# Bench-only packages: Assimp (the import comparisons), matplotlib (the plot) and Pillow
+# (bench_load.py writes a .glb with JPEG textures). Idempotent.
 missing=()
-for p in libassimp-dev python3-matplotlib; do
+for p in libassimp-dev python3-matplotlib python3-pil; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if ((${#missing[@]})); then
@@ -73,8 +74,13 @@ json.dump({"runs": runs, "median_first_png_s": med}, open(out, "w"), indent=1)
 print(f"first frame (process start -> PNG on disk): median {med*1000:.0f} ms over {len(runs)} runs")
 EOF
 
+# Load time: thumbnails, the viewer's first frame, 32 clips, inspect of JPEG textures (a window system of its own).
+if [[ "$FILTER" == "." || "load" =~ $FILTER ]]; then
+  tests/support/x-session.sh -- "$PY" scripts/bench_load.py "$BUILD" "$OUT/load.json"
+fi
+
 # Summary table and plot.
-"$PY" - "$OUT" docs/performance.png <<'EOF'
+"$PY" - "$OUT" "$OUT/performance.png" <<'EOF'
 import json, os, sys
 out, png = sys.argv[1:3]
 def load(name):
@@ -136,7 +142,6 @@ fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
 js = [j for j in (16, 64, 128) if f"BM_SampleCompose/{j}/1000" in anim]
 ax[0].plot(js, [anim[f"BM_SampleCompose/{j}/1000"]["ns_per_joint"] for j in js], "o-", label="sample + local→model, 1 thread")
 ax[0].axhline(40, color="r", ls="--", label="target 40 ns (64 joints)")
-ax[0].axhspan(48, 69, color="0.85", label="ozz-animation 0.16, this machine")
 ax[0].set_xlabel("joints per skeleton (1000 characters)"); ax[0].set_ylabel("ns per joint"); ax[0].set_xscale("log", base=2)
 ax[0].set_xticks(js, [str(j) for j in js]); ax[0].set_ylim(bottom=0); ax[0].legend(fontsize=8); ax[0].set_title("Animation")
 cs = sorted(frames)

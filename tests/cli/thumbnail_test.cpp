@@ -153,9 +153,10 @@ TEST(Thumbnail, IdleClipAtItsMiddleAndTheJsonLine) {
   EXPECT_EQ(img->width, 40);
 }
 
-// A 32 px thumbnail draws the sample at a coarser level with LOD on; --lod off draws (and
-// uploads) full detail, so the two differ. (The thumbnail once ignored --lod.)
-TEST(Thumbnail, LodOffDrawsFullDetail) {
+// A thumbnail builds no levels of detail: at 32 px, where LOD on would draw the sample at a
+// coarser level (so the two images differed while thumbnails built the chain), the default
+// thumbnail is pixel for pixel the --lod off one.
+TEST(Thumbnail, BuildsNoLevelsAndDrawsWhatLodOffDraws) {
   const fs::path dir = freshDir("lod");
   auto on = run({kExe, "render", kSample, "--thumbnail", (dir / "on.png").string(), "--size", "32x32"});
   auto off = run({kExe, "render", kSample, "--thumbnail", (dir / "off.png").string(), "--size", "32x32", "--lod", "off"});
@@ -163,7 +164,10 @@ TEST(Thumbnail, LodOffDrawsFullDetail) {
   ASSERT_TRUE(off.exited && off.status == 0) << off.err;
   auto a = loadImage(dir / "on.png"), b = loadImage(dir / "off.png");
   ASSERT_TRUE(a.ok() && b.ok());
-  EXPECT_NE(a->rgba, b->rgba) << "--lod off drew the same levels as LOD on";
+  EXPECT_EQ(a->rgba, b->rgba) << "the thumbnail drew a level of detail";
+  std::size_t lit = 0;
+  for (std::size_t i = 0; i + 3 < a->rgba.size(); i += 4) lit += a->rgba[i] > 60 ? 1 : 0;
+  EXPECT_GT(lit, 20u) << "the thumbnail shows no character";
 }
 
 TEST(Thumbnail, OutAndThumbnailTogetherIsAnError) {

@@ -76,12 +76,13 @@ Status validated(const ModelAsset& asset) {
   return {};
 }
 
-/// What a LodBuild poses: the parts, skeleton and morph channels, no GPU resources.
+/// What a LodBuild poses: the parts, skeleton, morph channels and clips, no GPU resources.
 std::shared_ptr<const ModelResources> poseModel(const ModelResources& res) {
   auto m = std::make_shared<ModelResources>();
   m->skeleton = res.skeleton;
   m->parts = res.parts;
   m->morph_channels = res.morph_channels;
+  m->clips = res.clips;  // a build that waits measures each of them
   return m;
 }
 

@@ -139,7 +139,7 @@ void decodeInto(Doc& doc, const fs::path& path, const ModelAsset& asset, ImageDa
   ImageData& d = *loaded;
   if (o.max_texture_memory > 0 && used + d.decodedBytes() > o.max_texture_memory)
     return warnOverBudget(doc, img, " (" + std::to_string(d.width) + "x" + std::to_string(d.height) + ", " + mib(d.decodedBytes()) + " decoded)");
-  if (d.width != d.source_width || d.height != d.source_height)
+  if ((d.width != d.source_width || d.height != d.source_height) && !o.texture_size_is_wanted)
     doc.warn("image '" + img.name + "' is " + std::to_string(d.source_width) + "x" + std::to_string(d.source_height) +
              ", downscaled to " + std::to_string(d.width) + "x" + std::to_string(d.height) + " (max_texture_size " +
              std::to_string(o.max_texture_size) + ")");

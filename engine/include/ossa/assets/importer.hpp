@@ -65,6 +65,9 @@ struct ImportOptions {
   float bake_rate = 60.0f;           ///< samples per second when baking Bezier/Hermite curves to linear keys
   std::uint64_t max_image_pixels = 16384ull * 16384ull;  ///< larger images are refused before allocation
   int max_texture_size = 4096;  ///< a texture with a longer side is downscaled while decoded (0: no limit)
+  /// max_texture_size is the size the caller draws at (a thumbnail), not a limit: shrinking a
+  /// texture to it is no warning.
+  bool texture_size_is_wanted = false;
   std::uint64_t max_texture_memory = 1ull << 30;  ///< decoded RGBA8 bytes per import; images past it are dropped (0: no limit)
   ImportLimits limits;  ///< counts, file size and time (see ImportLimits)
   /// Threads that parse one large number text (a 256 KiB+ array or index list) in
