@@ -23,8 +23,16 @@ struct LoadArgs {
   std::vector<std::string> clip_files;  ///< --clips FILE...: clips bound by joint name
   std::string lod = "on";               ///< --lod on|off (view and render; pose draws no level)
   bool validate = false;                ///< --validate: the Vulkan validation layer, its messages fail the run
+  std::string cache;                    ///< --cache DIR|off (view and render); empty: the default folder
   bool lodOn() const { return lod == "on"; }
 };
+
+/// Where the levels of detail are cached: --cache DIR, none for --cache off, else
+/// $XDG_CACHE_HOME/ossa, else $HOME/.cache/ossa, else none (the program reads the
+/// environment; the library is given the folder).
+LodCacheOptions lodCacheOptions(const LoadArgs& load);
+/// Prints what building `model`'s levels of detail warned about (a cache entry it could not use).
+void printLodWarnings(const ModelResources& model);
 
 /// --max-texture-size, --max-texture-memory and --limits, on every command that imports.
 struct TextureArgs {

@@ -252,6 +252,7 @@ Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s, ViewSource& 
   src.clip = args.clip;
   src.instances = args.instances;
   src.lod = args.load.lodOn();
+  src.lod_cache = lodCacheOptions(args.load);
   src.options = args.textures.importOptions();
   src.gpu = &gpu;
   parseSkinningMethod(args.skinning, s.skinning);  // CLI11 checked the spelling

@@ -4,6 +4,7 @@
 
 #include "app.hpp"
 #include "ossa/gpu/gpu_testing.hpp"
+#include "ossa/render/lod_build.hpp"
 #include "ossa/collada/collada_importer.hpp"
 #include "ossa/gltf/gltf_importer.hpp"
 
@@ -22,6 +23,24 @@ RenderSettings renderSettings(const RenderArgs& args) {
   args.look.apply(settings);
   settings.lod = args.load.lodOn();
   return settings;
+}
+
+LodCacheOptions lodCacheOptions(const LoadArgs& load) {
+  LodCacheOptions o;
+  if (load.cache == "off") return o;
+  if (!load.cache.empty()) {
+    o.dir = load.cache;
+  } else if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg == '/') {
+    o.dir = std::filesystem::path(xdg) / "ossa";
+  } else if (const char* home = std::getenv("HOME"); home && *home == '/') {
+    o.dir = std::filesystem::path(home) / ".cache" / "ossa";
+  }
+  return o;
+}
+
+void printLodWarnings(const ModelResources& model) {
+  if (model.lod_build)
+    for (const std::string& w : model.lod_build->warnings()) std::fprintf(stderr, "ossa: warning: %s\n", w.c_str());
 }
 
 Status applyFailureInjection(gpu::Gpu& gpu) {
@@ -116,6 +135,7 @@ Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& p
     return e;
   }
   std::shared_ptr<const ModelResources> model = *res;
+  if (!upload.lod_in_background) printLodWarnings(*model);
   for (const std::string& f : clip_files) {
     auto extra = importModel(f, options);
     if (!extra) return extra.error();

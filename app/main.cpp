@@ -56,10 +56,13 @@ void addLookOptions(CLI::App* cmd, ossa::app::LookArgs& l) {
 void addLoadOptions(CLI::App* cmd, ossa::app::LoadArgs& l, bool lod) {
   auto* g = cmd->add_option_group("Loading", "How the model is loaded and checked");
   g->add_option("--clips", l.clip_files, "More files whose clips bind to the model by joint name")->check(CLI::ExistingFile);
-  if (lod)
+  if (lod) {
     g->add_option("--lod", l.lod,
                   "Levels of detail by size on screen: on (default) or off (full detail; none are built, a large model loads faster)")
         ->check(CLI::IsMember({"on", "off"}));
+    g->add_option("--cache", l.cache,
+                  "Folder that keeps the levels of detail between runs, or off (default: $XDG_CACHE_HOME/ossa, else ~/.cache/ossa)");
+  }
   g->add_flag("--validate", l.validate, "Enable the Vulkan validation layer; any message it reports fails the command");
 }
 

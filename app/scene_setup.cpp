@@ -14,6 +14,7 @@ Result<RenderScene> loadRenderScene(World& world, gpu::Gpu& gpu, const RenderArg
   // With --lod off no level past 0 is drawn, and a thumbnail of one character draws level 0
   // only: none is built. Frames wait for the chain and every clip's errors (deterministic).
   upload.lod = args.load.lodOn() && args.thumbnail.empty();
+  upload.lod_cache = lodCacheOptions(args.load);
   auto model = loadResources(args.model, args.load.clip_files, &gpu, warnings, args.textures.importOptions(), upload);
   if (!model) return makeError(model.error().code, describe(model.error()));
   auto clip = pickClip(**model, args.clip);

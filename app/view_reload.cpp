@@ -46,6 +46,7 @@ Status importModels(const ViewSource& src, Loaded& out) {
     listMaterials(*asset, name, out.materials);
     UploadOptions upload;
     upload.lod = src.lod;
+    upload.lod_cache = src.lod_cache;
     upload.lod_in_background = true;  // the first frame draws level 0; adoptReadyLod takes the chain
     auto res = src.gpu ? createModelResources(*src.gpu, std::move(*asset), upload)
                        : createModelResourcesCpu(std::move(*asset));
@@ -208,6 +209,7 @@ void adoptReadyLod(ViewSource& src, ViewState& s) {
   for (std::size_t i = 0; i < s.models.size(); ++i) {
     auto next = adoptLod(*src.gpu, s.world, s.models[i]);
     if (next) {
+      if (next->get() != s.models[i].get()) printLodWarnings(**next);  // once, when the chain is taken
       s.models[i] = *next;
       continue;
     }

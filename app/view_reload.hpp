@@ -23,6 +23,7 @@ struct ViewSource {
   std::string clip;                     ///< the first model's first clip (--clip), only on the first load
   int instances = 1;
   bool lod = true;  ///< build levels of detail (in the background); --lod off builds none
+  LodCacheOptions lod_cache;  ///< where they are kept between runs (--cache)
   ImportOptions options;
   gpu::Gpu* gpu = nullptr;  ///< null: CPU-only models (tests)
   /// Each shown file's last seen modification time and size (--watch).

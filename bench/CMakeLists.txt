@@ -83,7 +83,7 @@ else()
   message(STATUS "bench_import: Assimp not found, Ossa only")
 endif()
 
-ossa_bench(bench_anim Threads::Threads)
+ossa_bench(bench_anim Threads::Threads ${ossa_bench_importers})
 # The frozen pre-issue-17 animation jobs, the baseline bench_anim times side by side.
 target_sources(bench_anim PRIVATE baseline_anim.cpp)
 ossa_bench(bench_skinning Ossa::collada)

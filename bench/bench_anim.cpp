@@ -1,4 +1,4 @@
-// Animation runtime throughput, the ozz-animation comparison workload of issue 6:
+// Animation runtime throughput, the ozz-animation comparison workload:
 // 1000 characters, a skeleton of J joints, a 2 s clip with 61 rotation keys per
 // joint (random unit axis, angle up to 0.5 rad, fixed seed), constant
 // translation and scale (one key each); every character at its own time.
@@ -11,17 +11,23 @@
 //   BM_Crossfade/J/C         two clips sampled, BlendJob, LocalToModelJob
 //   BM_Palette/J/C           PaletteJob (model x inverse bind x bind shape)
 //
-// Issue 17, real clips: the same crowd with translation, rotation and scale all
-// keyed at 30 keys/s on every joint (61 keys over 2 s; the same generator,
-// translations within 0.02 of the rest, scales within 0.05 of 1).
+// Real clips: the same crowd with translation, rotation and scale all keyed on
+// every joint (translations within 0.02 of the rest, scales within 0.05 of 1).
 //
-//   BM_SampleCompose_Keyed/J/C            sample + local->model, the clip as bind() stores it by default
-//   BM_SampleCompose_Keyed_Quantized/J/C  the same clip bound with BindOptions::quantize
+//   BM_SampleCompose_Keyed/J/C            sample + local->model, every track at 30 keys/s on one grid
+//                                         (61 keys over 2 s), the clip as bind() stores it by default
+//   BM_SampleCompose_Keyed_OffGrid/J/C    the same, each track with its own key count (20..80) and
+//                                         its own key times (no shared grid)
+//   BM_SampleCompose_Keyed_Quantized/J/C  the grid clip bound with BindOptions::quantize
 //   BM_Crossfade_Keyed/J/C, BM_Crossfade_Keyed_Quantized/J/C   two keyed clips, blend, local->model
+//   BM_SampleCompose_Imported/FILE/C      an imported character's skeleton and its clip that moves
+//                                         most (astroBoy_walk.dae, Fox.glb, Soldier_act.glb)
+//   BM_SampleCompose_Keyed_MT/J/C         the grid clip on one and on two threads in interleaved
+//                                         blocks, wall clock, hand-over and waiting included
 //
 // Each keyed benchmark runs, every iteration, one frame with today's jobs and
-// one with the frozen baseline (bench/baseline_anim.hpp: the jobs before issue
-// 17) on the same crowd, timing each with the thread's CPU clock: counters
+// one with the frozen baseline (bench/baseline_anim.hpp: the jobs before the
+// keyed-clip work) on the same crowd, timing each with the thread's CPU clock: counters
 // ns_per_joint (today's), ns_per_joint_baseline and speedup (baseline / today's,
 // the figure of docs/performance.md), and bytes_per_key (key data / keys of the
 // source clip) for both. The reported Time is today's frame (manual time).
@@ -36,6 +42,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <functional>
 #include <memory>
 #include <random>
@@ -47,6 +54,9 @@
 #include "ossa/anim/local_to_model_job.hpp"
 #include "ossa/anim/palette_job.hpp"
 #include "ossa/anim/sampling_job.hpp"
+#include "ossa/assets/importer.hpp"
+#include "ossa/collada/collada_importer.hpp"
+#include "ossa/gltf/gltf_importer.hpp"
 #include "baseline_anim.hpp"
 
 namespace {
@@ -110,40 +120,55 @@ ClipData makeClip(const SkeletonData& s, unsigned seed) {
 
 constexpr float kKeysPerSecond = 30.0f;
 
-/// The keyed clip of issue 17: T, R and S keyed on every joint at 30 keys/s.
-ClipData makeKeyedClip(const SkeletonData& s, unsigned seed) {
+/// Key times over the clip: `keys` on the shared 30 keys/s grid, or (off the grid) a count of
+/// their own (20..80) at times of their own, the first at 0 and the last at the end.
+std::vector<float> keyTimes(std::mt19937& rng, bool off_grid) {
+  const int grid = int(kClipSeconds * kKeysPerSecond) + 1;
+  const int keys = off_grid ? std::uniform_int_distribution<int>(20, 80)(rng) : grid;
+  std::vector<float> t(static_cast<std::size_t>(keys));
+  for (int k = 0; k < keys; ++k) t[std::size_t(k)] = kClipSeconds * float(k) / float(keys - 1);
+  if (off_grid) {
+    std::uniform_real_distribution<float> jitter(-0.45f, 0.45f);
+    for (int k = 1; k + 1 < keys; ++k) t[std::size_t(k)] += jitter(rng) * kClipSeconds / float(keys - 1);
+  }
+  return t;
+}
+
+/// The keyed clip: T, R and S keyed on every joint, at 30 keys/s on one grid, or (off_grid)
+/// each track with its own key count and times.
+ClipData makeKeyedClip(const SkeletonData& s, unsigned seed, bool off_grid = false) {
   ClipData c;
   c.name = "keyed" + std::to_string(seed);
   c.start = 0.0f;
   c.end = kClipSeconds;
   std::mt19937 rng(seed);
   std::uniform_real_distribution<float> offset(-0.02f, 0.02f), scale(0.95f, 1.05f);
-  const int keys = int(kClipSeconds * kKeysPerSecond) + 1;
   for (std::size_t j = 0; j < s.size(); ++j) {
     JointTrack t;
     t.name = s.names[j];
-    quat prev(1, 0, 0, 0);
-    for (int k = 0; k < keys; ++k) {
-      const float time = kClipSeconds * float(k) / float(keys - 1);
-      t.translation.times.push_back(time);
+    t.translation.times = keyTimes(rng, off_grid);
+    for (std::size_t k = 0; k < t.translation.times.size(); ++k)
       t.translation.values.push_back(s.rest[j].translation + vec3(offset(rng), offset(rng), offset(rng)));
-      t.rotation.times.push_back(time);
+    t.rotation.times = keyTimes(rng, off_grid);
+    quat prev(1, 0, 0, 0);
+    for (std::size_t k = 0; k < t.rotation.times.size(); ++k) {
       quat q = randomRotation(rng);
       if (glm::dot(q, prev) < 0.0f) q = -q;
       t.rotation.values.push_back(q);
       prev = q;
-      t.scale.times.push_back(time);
-      t.scale.values.push_back(vec3(scale(rng), scale(rng), scale(rng)));
     }
+    t.scale.times = keyTimes(rng, off_grid);
+    for (std::size_t k = 0; k < t.scale.times.size(); ++k) t.scale.values.push_back(vec3(scale(rng), scale(rng), scale(rng)));
     c.tracks.push_back(std::move(t));
   }
   return c;
 }
 
-enum class Workload { rotation_only, keyed, keyed_quantized };
+enum class Workload { rotation_only, keyed, keyed_quantized, keyed_off_grid };
 
 ClipData makeWorkloadClip(Workload w, const SkeletonData& s, unsigned seed) {
-  return w == Workload::rotation_only ? makeClip(s, seed) : makeKeyedClip(s, seed);
+  if (w == Workload::rotation_only) return makeClip(s, seed);
+  return makeKeyedClip(s, seed, w == Workload::keyed_off_grid);
 }
 
 AnimationClip bindWorkload(Workload w, const ClipData& c, const SkeletonData& s) {
@@ -164,23 +189,31 @@ struct Crowd {
   std::vector<float> time;        // per character
   std::vector<float> time_b;      // per character, clip b of the keyed crossfades
   int joints = 0, characters = 0;
+  float duration = kClipSeconds;  // of clip a (and b): the times wrap over it
 
   Crowd(int j, int c, Workload w = Workload::rotation_only)
-      : skeleton(makeSkeleton(j)),
-        data_a(makeWorkloadClip(w, skeleton, 11)),
-        data_b(makeWorkloadClip(w, skeleton, 23)),
-        clip_a(bindWorkload(w, data_a, skeleton)),
-        clip_b(bindWorkload(w, data_b, skeleton)),
+      : Crowd(makeSkeleton(j), w, c) {}
+  Crowd(SkeletonData s, Workload w, int c)
+      : Crowd(s, makeWorkloadClip(w, s, 11), makeWorkloadClip(w, s, 23), w == Workload::keyed_quantized, c) {}
+  /// A crowd of `c` characters of skeleton `s` playing `a` (and `b` in crossfades).
+  Crowd(SkeletonData s, ClipData a, ClipData b, bool quantize, int c)
+      : skeleton(std::move(s)),
+        data_a(std::move(a)),
+        data_b(std::move(b)),
+        clip_a(bindWorkload(quantize ? Workload::keyed_quantized : Workload::keyed, data_a, skeleton)),
+        clip_b(bindWorkload(quantize ? Workload::keyed_quantized : Workload::keyed, data_b, skeleton)),
         base_a(baseline::bind(data_a, skeleton)),
         base_b(baseline::bind(data_b, skeleton)),
-        joints(j), characters(c) {
+        joints(int(skeleton.size())), characters(c),
+        duration(std::max(data_a.end - data_a.start, 1e-3f)) {
+    const int j = joints;
     const std::size_t n = std::size_t(j) * std::size_t(c);
     local.resize(n);
     blend.resize(n);
     model.resize(n);
     palette.resize(n);
     time.resize(std::size_t(c));
-    for (int i = 0; i < c; ++i) time[std::size_t(i)] = std::fmod(float(i) * 0.7371f, kClipSeconds);
+    for (int i = 0; i < c; ++i) time[std::size_t(i)] = data_a.start + std::fmod(float(i) * 0.7371f, duration);
     time_b = timesB();
     std::mt19937 rng(3);
     for (int i = 0; i < j; ++i) {
@@ -203,7 +236,7 @@ struct Crowd {
     for (std::vector<float>* v : {&time, &time_b})
       for (float& t : *v) {
         t += kFrameDt;
-        if (t >= kClipSeconds) t -= kClipSeconds;
+        if (t >= data_a.start + duration) t -= duration;
       }
   }
 
@@ -260,7 +293,7 @@ struct Crowd {
   /// Clip b's per-character times: clip a's shifted by 0.31 s.
   std::vector<float> timesB() const {
     std::vector<float> t(time.size());
-    for (std::size_t i = 0; i < t.size(); ++i) t[i] = std::fmod(time[i] + 0.31f, kClipSeconds);
+    for (std::size_t i = 0; i < t.size(); ++i) t[i] = data_a.start + std::fmod(time[i] - data_a.start + 0.31f, duration);
     return t;
   }
 };
@@ -401,6 +434,45 @@ void BM_SampleCompose_MT(benchmark::State& state) {
 }
 BENCHMARK(BM_SampleCompose_MT)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseRealTime();
 
+/// The keyed crowd on one and on two threads, in interleaved blocks of kBlock frames (each
+/// thread keeps its half of the characters within a block, as a frame loop does), wall
+/// clock: the two-thread frames include handing the work over and waiting for the helper.
+/// Counters ns_per_joint_1t, ns_per_joint_2t and speedup (1t / 2t); the reported time is
+/// a two-thread frame.
+void BM_SampleCompose_Keyed_MT(benchmark::State& state) {
+  const int joints = int(state.range(0)), characters = int(state.range(1));
+  Crowd crowd(joints, characters, Workload::keyed);
+  const int half = characters / 2;
+  constexpr int kBlock = 20;
+  using clock = std::chrono::steady_clock;
+  Helper helper([&] { crowd.sampleCompose(half, characters); });
+  auto block = [&](bool two) {
+    const auto t0 = clock::now();
+    for (int f = 0; f < kBlock; ++f) {
+      crowd.advance();
+      if (two) helper.run([&] { crowd.sampleCompose(0, half); });
+      else crowd.sampleCompose(0, characters);
+      benchmark::DoNotOptimize(crowd.model.data());
+      benchmark::ClobberMemory();
+    }
+    return std::chrono::duration<double, std::nano>(clock::now() - t0).count() / kBlock;
+  };
+  block(false);  // warm-up of both
+  block(true);
+  double st_ns = 0, mt_ns = 0;
+  for (auto _ : state) {
+    st_ns += block(false);
+    const double mt = block(true);
+    mt_ns += mt;
+    state.SetIterationTime(mt * 1e-9);
+  }
+  const double frames = double(state.iterations()), per = double(joints) * characters;
+  state.counters["ns_per_joint_1t"] = st_ns / frames / per;
+  state.counters["ns_per_joint_2t"] = mt_ns / frames / per;
+  state.counters["speedup"] = mt_ns > 0 ? st_ns / mt_ns : 0.0;
+}
+BENCHMARK(BM_SampleCompose_Keyed_MT)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
+
 void BM_Crossfade(benchmark::State& state) {
   const int joints = int(state.range(0)), characters = int(state.range(1));
   Crowd crowd(joints, characters);
@@ -468,7 +540,9 @@ void sampleComposeKeyed(benchmark::State& state, Workload w) {
 }
 void BM_SampleCompose_Keyed(benchmark::State& state) { sampleComposeKeyed(state, Workload::keyed); }
 void BM_SampleCompose_Keyed_Quantized(benchmark::State& state) { sampleComposeKeyed(state, Workload::keyed_quantized); }
+void BM_SampleCompose_Keyed_OffGrid(benchmark::State& state) { sampleComposeKeyed(state, Workload::keyed_off_grid); }
 BENCHMARK(BM_SampleCompose_Keyed)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
+BENCHMARK(BM_SampleCompose_Keyed_OffGrid)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 BENCHMARK(BM_SampleCompose_Keyed_Quantized)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 void crossfadeKeyed(benchmark::State& state, Workload w) {
@@ -481,6 +555,49 @@ void BM_Crossfade_Keyed_Quantized(benchmark::State& state) { crossfadeKeyed(stat
 BENCHMARK(BM_Crossfade_Keyed)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 BENCHMARK(BM_Crossfade_Keyed_Quantized)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 
+/// How much `c` moves: the rotation angle its joints travel, summed over keys and joints.
+double motion(const ClipData& c) {
+  double sum = 0.0;
+  for (const JointTrack& t : c.tracks)
+    for (std::size_t k = 1; k < t.rotation.values.size(); ++k)
+      sum += 2.0 * std::acos(std::min(1.0f, std::abs(glm::dot(t.rotation.values[k - 1], t.rotation.values[k]))));
+  return sum;
+}
+
+/// An imported file's skeleton and its clip that moves most (crossfaded with itself).
+void BM_SampleCompose_Imported(benchmark::State& state, const std::filesystem::path& path) {
+  ImporterRegistry reg;
+  reg.add(makeColladaImporter());
+  reg.add(makeGltfImporter());
+  auto asset = reg.import(path);
+  if (!asset) return state.SkipWithError(asset.error().str().c_str());
+  if (asset->clips.empty()) return state.SkipWithError("no clip");
+  const ClipData& clip = *std::max_element(asset->clips.begin(), asset->clips.end(),
+                                           [](const ClipData& a, const ClipData& b) { return motion(a) < motion(b); });
+  Crowd crowd(asset->skeleton, clip, clip, false, int(state.range(0)));
+  keyedVersusBaseline(state, crowd, [&] { crowd.sampleCompose(0, crowd.characters); },
+                      [&] { crowd.sampleComposeBaseline(0, crowd.characters); });
+  state.SetLabel(clip.name + ", " + std::to_string(crowd.joints) + " joints");
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  const std::filesystem::path corpus = OSSA_CORPUS_DIR, gltf = OSSA_GLTF_CORPUS_DIR;
+  const std::pair<const char*, std::filesystem::path> files[] = {
+      {"astroBoy_walk.dae", corpus / "SaschaWillems_Vulkan/data/models/astroboy/astroBoy_walk.dae"},
+      {"Fox.glb", gltf / "fox/Fox.glb"},
+      {"Soldier_act.glb", std::filesystem::path(OSSA_SOURCE_DIR) / "../shared/humanoids/Soldier_act.glb"},
+  };
+  for (const auto& [name, path] : files)
+    if (std::filesystem::exists(path))
+      benchmark::RegisterBenchmark((std::string("BM_SampleCompose_Imported/") + name).c_str(), BM_SampleCompose_Imported, path)
+          ->Arg(1000)
+          ->Unit(benchmark::kMicrosecond)
+          ->UseManualTime();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

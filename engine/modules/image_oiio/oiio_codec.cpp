@@ -4,6 +4,7 @@
 #include <OpenImageIO/oiioversion.h>
 
 #include <algorithm>
+#include <memory>
 #include <new>
 #include <string>
 #include <vector>
@@ -59,15 +60,27 @@ bool decodeDownscaled(OIIO::ImageInput& in, int max_size, DecodedImage& out, Cod
   return true;
 }
 
+/// Opens `path` (which reads its header, not its pixels) and checks its size against
+/// `max_pixels`; null with `f` set on failure. Alpha stays as the file stores it (PNG:
+/// unassociated); OIIO premultiplies by default.
+std::unique_ptr<OIIO::ImageInput> openChecked(const char* path, std::uint64_t max_pixels, CodecFailure& f) {
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(path, &config);
+  if (!in) {
+    fail(f, Errc::parse, "cannot decode image: " + oiioError("unknown format"));
+    return nullptr;
+  }
+  const OIIO::ImageSpec& spec = in->spec();
+  if (!ossa::detail::checkImageSize(spec.width, spec.height, spec.nchannels, max_pixels, f)) return nullptr;
+  return in;
+}
+
 bool decode(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& f) {
   try {
-    // Keep alpha as the file stores it (PNG: unassociated); OIIO premultiplies by default.
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) return fail(f, Errc::parse, "cannot decode image: " + oiioError("unknown format"));
+    auto in = openChecked(path, max_pixels, f);
+    if (!in) return false;
     const OIIO::ImageSpec& spec = in->spec();
-    if (!ossa::detail::checkImageSize(spec.width, spec.height, spec.nchannels, max_pixels, f)) return false;
     out.source_width = spec.width;
     out.source_height = spec.height;
     // Tiled files (and deep ones) are read whole; image_io.cpp shrinks them after.
@@ -93,12 +106,9 @@ bool decode(const char* path, std::uint64_t max_pixels, int max_size, DecodedIma
 /// Opens `path` (which reads its header, not its pixels) and reports the spec.
 bool probe(const char* path, std::uint64_t max_pixels, ossa::detail::ImageHeader& out, CodecFailure& f) {
   try {
-    OIIO::ImageSpec config;
-    config.attribute("oiio:UnassociatedAlpha", 1);
-    auto in = OIIO::ImageInput::open(path, &config);
-    if (!in) return fail(f, Errc::parse, "cannot decode image: " + oiioError("unknown format"));
+    auto in = openChecked(path, max_pixels, f);
+    if (!in) return false;
     const OIIO::ImageSpec& spec = in->spec();
-    if (!ossa::detail::checkImageSize(spec.width, spec.height, spec.nchannels, max_pixels, f)) return false;
     out.width = spec.width;
     out.height = spec.height;
     out.channels = std::min(spec.nchannels, 4);

@@ -132,14 +132,19 @@ bool hasPngSignature(std::string_view head) {
   return head.size() >= 8 && std::memcmp(head.data(), kSignature, 8) == 0;
 }
 
-bool decodePng(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& f) {
-  png_image image;
+/// Reads `path`'s header into `image` (zeroed here) and checks its size against `max_pixels`.
+bool beginPng(const char* path, std::uint64_t max_pixels, png_image& image, CodecFailure& f) {
   std::memset(&image, 0, sizeof image);
   image.version = PNG_IMAGE_VERSION;
-  ImageGuard guard{image};
   if (png_image_begin_read_from_file(&image, path) == 0)
     return fail(f, Errc::parse, "cannot decode image: " + why(image, "not a PNG file"));
-  if (!checkImageSize(image.width, image.height, 4, max_pixels, f)) return false;
+  return checkImageSize(image.width, image.height, 4, max_pixels, f);
+}
+
+bool decodePng(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& f) {
+  png_image image;
+  ImageGuard guard{image};
+  if (!beginPng(path, max_pixels, image, f)) return false;
   out.source_width = static_cast<int>(image.width);
   out.source_height = static_cast<int>(image.height);
   if (max_size > 0 && image.height >= 2 && std::max(image.width, image.height) > static_cast<std::uint32_t>(max_size))
@@ -163,12 +168,8 @@ bool decodePng(const char* path, std::uint64_t max_pixels, int max_size, Decoded
 
 bool probePng(const char* path, std::uint64_t max_pixels, ImageHeader& out, CodecFailure& f) {
   png_image image;
-  std::memset(&image, 0, sizeof image);
-  image.version = PNG_IMAGE_VERSION;
   ImageGuard guard{image};
-  if (png_image_begin_read_from_file(&image, path) == 0)
-    return fail(f, Errc::parse, "cannot decode image: " + why(image, "not a PNG file"));
-  if (!checkImageSize(image.width, image.height, 4, max_pixels, f)) return false;
+  if (!beginPng(path, max_pixels, image, f)) return false;
   out.width = static_cast<int>(image.width);
   out.height = static_cast<int>(image.height);
   out.channels = static_cast<int>(PNG_IMAGE_SAMPLE_CHANNELS(image.format));

@@ -48,8 +48,12 @@ Error failure(const char* what) {
 
 }  // namespace
 
-LodBuild::LodBuild(std::shared_ptr<const ModelResources> model, Mode mode, LodOptions options, BuildFn build)
-    : model_(std::move(model)), options_(std::move(options)), build_(build ? std::move(build) : BuildFn(buildMeshLod)) {
+LodBuild::LodBuild(std::shared_ptr<const ModelResources> model, Mode mode, LodOptions options, BuildFn build,
+                   LodCacheOptions cache)
+    : model_(std::move(model)),
+      options_(std::move(options)),
+      build_(build ? std::move(build) : BuildFn(buildMeshLod)),
+      cache_(std::move(cache)) {
   options_.pose_sets.clear();
   options_.cancel = &stop_;
   if (mode == Mode::background) {
@@ -155,12 +159,46 @@ void LodBuild::run() {
   changed_.notify_all();
 }
 
+std::vector<std::string> LodBuild::warnings() const {
+  std::lock_guard lock(mutex_);
+  return warnings_;
+}
+
+int LodBuild::cacheHits() const {
+  std::lock_guard lock(mutex_);
+  return cache_hits_;
+}
+
+void LodBuild::warn(std::string message) {
+  std::lock_guard lock(mutex_);
+  warnings_.push_back(std::move(message));
+}
+
+MeshLod LodBuild::levelsOf(const MeshData& mesh, const LodCache& cache) {
+  const LodKey key = cache.enabled() ? lodKey(mesh, options_) : LodKey{};
+  if (cache.enabled()) {
+    auto hit = cache.load(key, mesh);
+    if (!hit) {
+      warn(hit.error().str() + "; building the levels anew");
+    } else if (*hit) {
+      std::lock_guard lock(mutex_);
+      ++cache_hits_;
+      return std::move(**hit);
+    }
+  }
+  MeshLod lod = build_(mesh, options_);
+  if (cache.enabled() && !cancelled())  // an incomplete (cancelled) chain is never kept
+    if (Status st = cache.store(key, mesh, lod); !st) warn(st.error().str() + "; the levels are not cached");
+  return lod;
+}
+
 void LodBuild::buildLevels() {
+  const LodCache cache(cache_);
   std::vector<MeshLod> parts;
   parts.reserve(model_->parts.size());
   for (const ModelResources::Part& part : model_->parts) {
     if (cancelled()) return;
-    parts.push_back(build_(*part.mesh, options_));
+    parts.push_back(levelsOf(*part.mesh, cache));
   }
   std::vector<LodMeter> meters;
   meters.reserve(parts.size());

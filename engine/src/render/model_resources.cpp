@@ -138,7 +138,8 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
   std::shared_ptr<LodBuild> build;
   if (upload.lod)
     build = std::make_shared<LodBuild>(poseModel(res),
-                                       upload.lod_in_background ? LodBuild::Mode::background : LodBuild::Mode::wait);
+                                       upload.lod_in_background ? LodBuild::Mode::background : LodBuild::Mode::wait,
+                                       LodOptions{}, LodBuild::BuildFn{}, upload.lod_cache);
   const bool levels_now = build && !upload.lod_in_background;
   if (levels_now) OSSA_TRY(build->status());
   for (std::size_t p = 0; p < res.parts.size(); ++p) {

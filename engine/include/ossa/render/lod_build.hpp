@@ -8,6 +8,9 @@
 //    renderer calls), that clip's errors: its poses (5 times over the clip, linear
 //    and dual-quaternion skinning) are made and measured one at a time (LodMeter),
 //    so memory does not grow with the number of clips;
+//  - with a LodCache folder, each part's chain is read from it when an entry is there and
+//    sound, and written to it after it is built; a corrupt or stale entry is a warning
+//    (warnings()) and the chain is built anew;
 //  - a failure on the worker (std::bad_alloc, ...) is kept and reported by status();
 //  - the destructor stops the worker (within the level or pose being made) and joins it.
 // Synchronous (Mode::wait), the constructor makes everything, every clip included,
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "ossa/core/result.hpp"
+#include "ossa/render/lod_cache.hpp"
 #include "ossa/render/mesh_lod.hpp"
 
 namespace ossa {
@@ -37,7 +41,8 @@ class LodBuild final : public ClipLodFeed {
 
   /// `model`: the parts, skeleton and clips to measure (a CPU-only copy is fine; the
   /// GPU handles are not used). `options.pose_sets` and `options.cancel` are ignored.
-  LodBuild(std::shared_ptr<const ModelResources> model, Mode mode, LodOptions options = {}, BuildFn build = {});
+  LodBuild(std::shared_ptr<const ModelResources> model, Mode mode, LodOptions options = {}, BuildFn build = {},
+           LodCacheOptions cache = {});
   ~LodBuild() override;
   LodBuild(const LodBuild&) = delete;
   LodBuild& operator=(const LodBuild&) = delete;
@@ -52,6 +57,10 @@ class LodBuild final : public ClipLodFeed {
   const std::vector<MeshLod>& parts() const { return parts_; }
   /// Blocks until every clip asked for so far is measured (tests, benchmarks).
   void waitIdle() const;
+  /// What the build met and got past: a cache entry it could not use or write.
+  std::vector<std::string> warnings() const;
+  /// Parts whose chain came from the cache.
+  int cacheHits() const;
 
   std::shared_ptr<const ClipLodErrors> measured() const override;
   void request(const std::shared_ptr<const AnimationClip>& clip) override;
@@ -59,6 +68,8 @@ class LodBuild final : public ClipLodFeed {
  private:
   void run();
   void buildLevels();
+  MeshLod levelsOf(const MeshData& mesh, const LodCache& cache);
+  void warn(std::string message);
   ClipLodError measureClip(const std::shared_ptr<const AnimationClip>& clip);
   void publish(const ClipLodError& e);
   bool cancelled() const { return stop_.load(std::memory_order_relaxed); }
@@ -66,6 +77,7 @@ class LodBuild final : public ClipLodFeed {
   std::shared_ptr<const ModelResources> model_;
   LodOptions options_;
   BuildFn build_;
+  LodCacheOptions cache_;
   std::vector<MeshLod> parts_;      ///< written by the worker before ready_, read-only after
   std::vector<LodMeter> meters_;    ///< the worker's alone
 
@@ -74,6 +86,8 @@ class LodBuild final : public ClipLodFeed {
   bool ready_ = false;
   bool busy_ = false;  ///< the worker is measuring a clip
   Status status_;
+  std::vector<std::string> warnings_;
+  int cache_hits_ = 0;
   std::shared_ptr<const ClipLodErrors> measured_;
   std::vector<std::shared_ptr<const AnimationClip>> asked_;    ///< every clip asked for (kept alive: measured_ points at them)
   std::vector<std::shared_ptr<const AnimationClip>> pending_;  ///< asked for, not yet measured

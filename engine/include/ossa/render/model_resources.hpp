@@ -12,6 +12,7 @@
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/ecs/world.hpp"
 #include "ossa/gpu/gpu.hpp"
+#include "ossa/render/lod_cache.hpp"
 #include "ossa/scene/components.hpp"
 
 namespace ossa {
@@ -65,6 +66,8 @@ struct UploadOptions {
   /// clip's errors are measured when it first plays. Off, the chain and every clip's errors
   /// are made before createModelResources returns (deterministic frames).
   bool lod_in_background = false;
+  /// Where the chains are kept between runs (LodCache; an empty folder: nowhere).
+  LodCacheOptions lod_cache;
 };
 
 /// Uploads the meshes and textures of `asset` and binds its clips to its
