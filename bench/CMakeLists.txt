@@ -1,4 +1,4 @@
-# Google Benchmark programs for issue 6 (docs/performance.md). Not part of the
+# Google Benchmark programs (docs/performance.md). Not part of the
 # test suite: scripts/bench.sh builds them in Release and runs them.
 #
 #   bench_import    Ossa's COLLADA and glTF imports vs Assimp (raw and post-processed); MB/s, peak RSS

@@ -1,5 +1,5 @@
 #pragma once
-// The baseline of issue 17 section 1: a frozen copy of Ossa's clip storage,
+// The baseline of the keyed-clip benchmarks: a frozen copy of Ossa's clip storage,
 // SamplingJob, BlendJob (with its slerp) and LocalToModelJob as of commit
 // 1a3a592, before the keyed-clip work. bench_anim times it side by side with
 // today's jobs in the same run, and tests/anim/keyed_sampling_test.cpp checks

@@ -476,7 +476,7 @@ BENCHMARK(BM_SampleCompose_Keyed_MT)->Args({64, 1000})->Unit(benchmark::kMicrose
 void BM_Crossfade(benchmark::State& state) {
   const int joints = int(state.range(0)), characters = int(state.range(1));
   Crowd crowd(joints, characters);
-  const std::vector<float> time_b = crowd.timesB();  // clip b stays at fixed times, as in issue 6's runs
+  const std::vector<float> time_b = crowd.timesB();  // clip b stays at fixed times, as in the rotation-only runs
   for (auto _ : state) {
     crowd.advance();
     crowd.crossfade(time_b);

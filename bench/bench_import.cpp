@@ -11,7 +11,7 @@
 // subtracts that child's peak before the import (libraries, loader), so it is
 // the import's own peak.
 //
-// glTF (issue 15): the Khronos Fox (.glb) and large.gltf, large.dae written as
+// glTF: the Khronos Fox (.glb) and large.gltf, large.dae written as
 // glTF by ossa_to_gltf (same density), against Assimp's glTF2 importer raw;
 // the Ossa side runs when the build has the glTF importer (OSSA_HAVE_GLTF).
 // BM_Import_Ossa_NoImages is the same import with load_images = false (the

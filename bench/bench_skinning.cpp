@@ -24,7 +24,7 @@
 //                            the parts: L = 2 shadows + ground, 3 MSAA, 4 shadows, 5 ground.
 //   BM_FirstFrame/dq:D       Gpu::create + model upload + the first default-look frame, linear (D = 0)
 //                            or dual-quaternion (D = 1): the pipelines are built on first use.
-//   BM_Frame/C/1/dq:1        the skinned frame with SkinningMethod::dual_quaternion (issue 14):
+//   BM_Frame/C/1/dq:1        the skinned frame with SkinningMethod::dual_quaternion:
 //                            palette + dual-quaternion palette jobs, half the palette bytes,
 //                            skinned.vert's SKINNING = 1 variant; compare with BM_Frame/C/1/dq:0
 //   BM_CpuDualQuatSkinning/V DualQuatSkinningJob, as BM_CpuSkinning

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Whole-process import cost (issue 17, section 2): `ossa inspect --json FILE`
+"""Whole-process import cost: `ossa inspect --json FILE`
 against Assimp's raw import in a process of its own (bench_import_child_assimp
 raw FILE), alternating runs in one session. Per run: CPU time (user + system of
 the process and its threads, from wait4), wall time and peak RSS (ru_maxrss).

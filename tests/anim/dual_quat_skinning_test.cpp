@@ -1,4 +1,4 @@
-// Dual-quaternion skinning (issue 14): DualQuatPaletteJob and DualQuatSkinningJob
+// Dual-quaternion skinning: DualQuatPaletteJob and DualQuatSkinningJob
 // against linear blending, the candy-wrapper tube, Blender's scale split and
 // the fallbacks for degenerate palettes.
 #include <gtest/gtest.h>

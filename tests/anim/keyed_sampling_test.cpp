@@ -1,4 +1,4 @@
-// Issue 17: the key grid (keyed clips), its 16-bit form and the SIMD
+// The key grid (keyed clips), its 16-bit form and the SIMD
 // local->model pass, each against the frozen pre-issue-17 jobs
 // (bench/baseline_anim.hpp) on random clips and poses.
 #include <gtest/gtest.h>

@@ -358,7 +358,7 @@ TEST(Cli, PoseRefusesADirectoryAsOutput) {
 namespace ossa {
 namespace {
 
-// Issue 7: a lost device or a failed swapchain recreation is a clear error and a clean exit.
+// A lost device or a failed swapchain recreation is a clear error and a clean exit.
 TEST(GpuFailureCli, DeviceLostDuringRenderIsOneErrorLine) {
   if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
   auto dir = scratch("device_lost");

@@ -1,4 +1,4 @@
-// The glTF corpus (issue 15 §3): every file under ../shared/corpus-gltf
+// The glTF corpus: every file under ../shared/corpus-gltf
 // (OSSA_GLTF_CORPUS_DIR; assimp's test/models/glTF2 and the Khronos Fox) either
 // imports, or fails with the one-line error for the reason its name says. The
 // manifest below is the expected outcome of each file, read from the files

@@ -1,7 +1,7 @@
 // The sample character as glTF (assets/character.gltf + .bin, written from
 // character.dae by tools/ossa_to_gltf): posed at the same times, the glTF and
 // the COLLADA versions agree within 1e-6 m, on the CPU (`ossa pose`) and on the
-// GPU (`ossa pose --gpu`, the real skinned.vert). Issue 15 §3.
+// GPU (`ossa pose --gpu`, the real skinned.vert).
 #include <gtest/gtest.h>
 
 #include <algorithm>

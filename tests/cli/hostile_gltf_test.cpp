@@ -1,4 +1,4 @@
-// Hostile and broken glTF files (issue 15 §3), end to end: `ossa inspect` of
+// Hostile and broken glTF files, end to end: `ossa inspect` of
 // each file in tests/hostile/gltf/ (regenerate with make_hostile_gltf.py) must
 // exit with status exactly 1 (never a signal or a hang) and print exactly one
 // stderr line `ossa: error: FILE: /json/pointer: message`, and nothing on

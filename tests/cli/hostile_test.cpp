@@ -1,4 +1,4 @@
-// Hostile and broken files (issue 7 §4) and output safety (§5), end to end:
+// Hostile and broken files and output safety, end to end:
 // each case runs the built `ossa` program in a child process and checks what a
 // user sees — exit status exactly 1 (never a signal), exactly one stderr line
 // `ossa: error: FILE:LINE: ...` with the expected message — or, for files that
@@ -202,7 +202,7 @@ void expectWarning(const RunResult& r, const std::string& warning) {
   EXPECT_NE((r.out + r.err).find(warning), std::string::npos) << "expected warning '" << warning << "'\n" << r.describe();
 }
 
-// ---- image bombs (issue 16: textures from untrusted uploads) ----------------
+// ---- image bombs (textures from untrusted uploads) ----------------
 
 // Peak RSS allowed for `ossa inspect` of a model whose texture declares
 // 16384x16384 pixels (1 GiB as RGBA8): the program's ~130 MiB plus the 4096x4096
@@ -636,7 +636,7 @@ TEST(Hostile, ManyInstanceNodes) {
   if (r.status != 0) expectCleanError(r, f.string(), 0, "");
 }
 
-// ---- output safety (issue 7 §5) ---------------------------------------------
+// ---- output safety ---------------------------------------------
 
 std::set<std::string> listing(const fs::path& dir) {
   std::set<std::string> s;

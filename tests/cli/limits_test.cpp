@@ -1,4 +1,4 @@
-// --limits FILE and render --timeout (issue 16): each limit at its value passes
+// --limits FILE and render --timeout: each limit at its value passes
 // and one below the model's count fails with one line naming the limit and the
 // value, exit status 1 and no output file; a bad limits file is one line with
 // the JSON pointer of what is wrong.

@@ -1,4 +1,4 @@
-// ossa render MODEL --thumbnail OUT.png (issue 16): every corpus file gives a
+// ossa render MODEL --thumbnail OUT.png: every corpus file gives a
 // thumbnail or one error line, never a signal; three thumbnails are looked at:
 // not blank, and framed (the model's projected bounds cover at least 30 % of the
 // image, and what is drawn lies inside them and spans most of the image).

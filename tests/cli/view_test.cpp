@@ -252,7 +252,7 @@ TEST(ViewWindow, ScriptedSessionShowsCharacterHudAndClipChange) {
   EXPECT_GT(differingPixels(sa, sb), 500) << "the clip change shows (pose and HUD text)";
 }
 
-// Issue 14: D switches the skinning method live (stdout says so) and the
+// D switches the skinning method live (stdout says so) and the
 // picture changes: the twisted arm, paused at 180 degrees of twist, loses its
 // candy wrapper.
 TEST(ViewWindow, DKeySwitchesToDualQuaternionSkinning) {
@@ -278,7 +278,7 @@ TEST(ViewWindow, DKeySwitchesToDualQuaternionSkinning) {
   EXPECT_GT(differingPixels(sa, sb), 300) << "the joint's shape and the HUD's method changed";
 }
 
-// Issue 7's viewer soak: 50 window resizes and a minimize/restore, then the
+// The viewer soak: 50 window resizes and a minimize/restore, then the
 // viewer still draws the character at the final size.
 TEST(ViewWindow, SurvivesFiftyResizesAndAMinimize) {
   requireXTools(false);
@@ -440,7 +440,7 @@ void replaceFile(const fs::path& p, const std::string& text) {
 
 }  // namespace
 
-// --watch and a dropped file (issue 16): a rewrite of the shown file is
+// --watch and a dropped file: a rewrite of the shown file is
 // re-imported with the camera and the (paused) clip time kept, so the picture
 // does not move; a broken rewrite keeps the last good model on screen and says
 // why; a dropped model replaces the scene.

@@ -1,4 +1,4 @@
-// ImportLimits in the library (issue 16): the registry refuses a file over
+// ImportLimits in the library: the registry refuses a file over
 // max_file_bytes before reading it and checks every count after any plugin;
 // the COLLADA importer stops at vertices/triangles as soon as it knows, and
 // checks its Deadline. The CLI side is tests/cli/limits_test.cpp.

@@ -232,7 +232,7 @@ TEST(ColladaMaterial, LoadImagesOffOnlyResolves) {
 }  // namespace
 }  // namespace ossa::test
 
-// ---- shading models, transparency and alpha modes (issue 12) ----------------
+// ---- shading models, transparency and alpha modes ----------------
 
 namespace ossa::test {
 namespace {

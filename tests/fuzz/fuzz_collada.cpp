@@ -1,4 +1,4 @@
-// libFuzzer target for the COLLADA importer (issue 7 §1).
+// libFuzzer target for the COLLADA importer.
 //
 // The importer's only entry point takes a path (it needs the model's folder to
 // resolve image URIs), so each input is written to one in-memory file

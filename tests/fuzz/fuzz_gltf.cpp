@@ -1,4 +1,4 @@
-// libFuzzer target for the glTF 2.0 importer (issue 15 §3), like fuzz_collada.cpp.
+// libFuzzer target for the glTF 2.0 importer, like fuzz_collada.cpp.
 //
 // Each input is written to one in-memory file (fuzz_support.hpp: memfd_create,
 // imported through /proc/self/fd/N, which has no extension, so the importer

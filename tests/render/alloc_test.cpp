@@ -1,7 +1,7 @@
 // Steady-state frames allocate nothing: after warm-up, 50 frames of 16
 // characters (updateScene + SceneRenderer::renderOffscreen, with and without
 // a read-back image that is reused) make no heap allocation on the frame's
-// thread and no Vulkan memory allocation or buffer creation (issue 6 §3).
+// thread and no Vulkan memory allocation or buffer creation.
 //
 // Heap allocations are counted by replacing the global operator new of this
 // executable (every test of test_render links it). The counter costs one
@@ -123,7 +123,7 @@ TEST(RenderAlloc, NoHeapOrVulkanAllocationsPerFrameAfterWarmUp) {
     p.time = p.clip->start() + std::fmod(0.37f * float(i), p.clip->duration());
     if (i % 4 == 0) play(p, walk, 100.0f);  // a crossfade stays in flight the whole test
   }
-  // Every third mesh skins with dual quaternions (issue 14), one of them on a scaled placement.
+  // Every third mesh skins with dual quaternions, one of them on a scaled placement.
   int nth = 0;
   Entity scaled{};
   for (auto [e, mesh] : world.view<SkinnedMesh>()) {

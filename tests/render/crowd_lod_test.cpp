@@ -1,6 +1,6 @@
 // Culling and levels of detail on real frames (lavapipe): a crowd of the sample
 // on a grid, the whole grid in view, rendered with LOD on and off. The nearest
-// row must look the same within 2 % mean absolute error (issue 17 §3; the
+// row must look the same within 2 % mean absolute error (the
 // 1000-character figure is BM_Crowd in bench_skinning), coarser levels must
 // really be drawn (never a welded one by the colour pass), and GPU skinning still reads back in the mesh's vertex order.
 #include <gtest/gtest.h>

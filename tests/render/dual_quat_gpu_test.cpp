@@ -1,5 +1,5 @@
 // Dual-quaternion skinning on the GPU (the real skinned.vert SKINNING variants,
-// read back) against the CPU reference DualQuatSkinningJob (issue 14), on the
+// read back) against the CPU reference DualQuatSkinningJob, on the
 // sample and on every skinned file of the corpus, to 1e-5 of the model's size.
 #include <gtest/gtest.h>
 

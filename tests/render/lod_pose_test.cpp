@@ -1,4 +1,4 @@
-// Levels of detail measured in posed vertices (issue 17 §3, mesh_lod.hpp): the twisted
+// Levels of detail measured in posed vertices (mesh_lod.hpp): the twisted
 // arm (tests/data/twisted_arm.dae), whose rings are collinear in the bind pose, keeps its
 // twist at t = 1 with LOD on. Each level's error bound must cover how far the full mesh's
 // posed vertices lie from that level's posed surface, measured here by brute force.

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Regenerates the hostile glTF files in this folder (issue 15 §3).
+"""Regenerates the hostile glTF files in this folder.
 
 valid.gltf (+ valid.bin, tex.png) is a skinned quad: two joints, one clip, a
 textured material. valid.glb is the same as one binary file. Every other file

@@ -1,5 +1,5 @@
 #pragma once
-// Unit dual quaternions for rigid transforms (dual-quaternion skinning, issue 14).
+// Unit dual quaternions for rigid transforms (dual-quaternion skinning).
 // q = real + eps * dual; a rigid transform x -> R x + t is
 //   real = the rotation's unit quaternion r,   dual = 0.5 * (0, t) * r.
 // Stored as two vec4, xyz = vector part, w = scalar part (the GPU layout:
