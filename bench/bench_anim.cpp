@@ -438,7 +438,7 @@ BENCHMARK(BM_SampleCompose_MT)->Args({64, 1000})->Unit(benchmark::kMicrosecond)-
 /// thread keeps its half of the characters within a block, as a frame loop does), wall
 /// clock: the two-thread frames include handing the work over and waiting for the helper.
 /// Counters ns_per_joint_1t, ns_per_joint_2t and speedup (1t / 2t); the reported time is
-/// a two-thread frame.
+/// block of two-thread frames (the counters are per frame).
 void BM_SampleCompose_Keyed_MT(benchmark::State& state) {
   const int joints = int(state.range(0)), characters = int(state.range(1));
   Crowd crowd(joints, characters, Workload::keyed);
@@ -464,7 +464,7 @@ void BM_SampleCompose_Keyed_MT(benchmark::State& state) {
     st_ns += block(false);
     const double mt = block(true);
     mt_ns += mt;
-    state.SetIterationTime(mt * 1e-9);
+    state.SetIterationTime(mt * kBlock * 1e-9);  // the block of two-thread frames
   }
   const double frames = double(state.iterations()), per = double(joints) * characters;
   state.counters["ns_per_joint_1t"] = st_ns / frames / per;

@@ -18,7 +18,7 @@ Run under an X server (the viewer needs one):
 Without FILE: every skinned file of ../shared/corpus-gltf, ../shared/humanoids and
 the sample. OSSA_BENCH_RUNS (default 5) runs per command.
 """
-import io, json, os, statistics, struct, subprocess, sys, tempfile, time
+import io, json, os, shutil, statistics, struct, subprocess, sys, tempfile, time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(os.path.dirname(ROOT), "shared")
@@ -61,18 +61,20 @@ def write_glb(path, doc, binary):
 
 
 def with_clips(src, count, out):
-    """`src` with its animations repeated (renamed) until there are `count`; the copies
-    share the accessors, so the file grows only by their JSON."""
+    """`src` with its animations repeated (renamed) until there are `count`, written to `out`
+    (never beside `src`); the copies share the accessors, so the file grows only by their JSON."""
     doc, binary = read_glb(src)
     anims = doc.get("animations", [])
     if not anims:
         return None
     doc["animations"] = [dict(anims[i % len(anims)], name=f"{anims[i % len(anims)].get('name', 'clip')}_{i}")
                          for i in range(count)]
-    if binary is None:  # a .gltf next to its buffers: write it beside them
-        out = os.path.join(os.path.dirname(src), os.path.basename(out)) if os.access(os.path.dirname(src), os.W_OK) else None
-        if out is None:
-            return None
+    if binary is None:  # a .gltf: written to `out` with copies of the files it refers to
+        base = os.path.dirname(os.path.abspath(src))
+        for item in doc.get("buffers", []) + doc.get("images", []):
+            uri = item.get("uri")
+            if uri and not uri.startswith("data:") and "/" not in uri:
+                shutil.copyfile(os.path.join(base, uri), os.path.join(os.path.dirname(out), uri))
         json.dump(doc, open(out, "w"))
         return out
     write_glb(out, doc, binary)

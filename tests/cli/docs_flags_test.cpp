@@ -4,7 +4,7 @@
 
 #include <fstream>
 #include <iterator>
-#include <regex>
+#include <cctype>
 #include <set>
 #include <string>
 
@@ -13,12 +13,21 @@
 namespace ossa {
 namespace {
 
-/// The long flags (--name) in `text`.
+/// The long flags (--name) in `text`: "--", a lowercase letter, then letters, digits and
+/// dashes, not preceded by a word character or a dash. (A scanner, not std::regex: GCC 12's
+/// <regex> trips -Wmaybe-uninitialized under the sanitizers.)
 std::set<std::string> longFlags(const std::string& text) {
-  static const std::regex flag(R"((^|[^A-Za-z0-9_-])(--[a-z][a-z0-9-]*))");
+  auto word = [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-'; };
+  auto flagChar = [](char c) { return std::islower(static_cast<unsigned char>(c)) || std::isdigit(static_cast<unsigned char>(c)) || c == '-'; };
   std::set<std::string> out;
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), flag); it != std::sregex_iterator(); ++it)
-    out.insert((*it)[2].str());
+  for (std::size_t i = 0; i + 2 < text.size(); ++i) {
+    if (text[i] != '-' || text[i + 1] != '-' || !std::islower(static_cast<unsigned char>(text[i + 2]))) continue;
+    if (i > 0 && word(text[i - 1])) continue;
+    std::size_t end = i + 2;
+    while (end < text.size() && flagChar(text[end])) ++end;
+    out.insert(text.substr(i, end - i));
+    i = end - 1;
+  }
   return out;
 }
 
