@@ -47,6 +47,11 @@ ossa_test_suite(gltf Ossa::gltf nlohmann_json::nlohmann_json JPEG::JPEG)
 # json_value_test.cpp tests the importer's own JSON parser directly, against nlohmann-json.
 target_include_directories(test_gltf PRIVATE ${PROJECT_SOURCE_DIR}/importers/gltf/src)
 ossa_test_suite(render Ossa::collada)
+# Allocations counted at malloc, on every thread (alloc/all_threads_alloc_test.cpp defines
+# malloc and operator new for its executable): not under the sanitizers, which own malloc.
+if(NOT OSSA_SANITIZE)
+  ossa_test_suite(alloc Ossa::collada)
+endif()
 # lod_error_test.cpp tests the render module's internal surface distance (render/lod_error.hpp).
 target_include_directories(test_render PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
 if(OSSA_BUILD_APP)

@@ -1,0 +1,199 @@
+// Steady-state frames allocate nothing, counted at malloc on every thread: this
+// executable defines malloc, calloc, realloc, posix_memalign, aligned_alloc and
+// memalign (forwarding to glibc's __libc_* entry points) and operator new, so every
+// allocation of the process reaches the counter, C code and the driver's threads
+// included. An allocation is the engine's when its caller (the return address of
+// malloc or operator new) lies in this executable's code, where the engine's static
+// libraries are linked; the Vulkan loader, lavapipe and libstdc++'s own internals are
+// shared libraries. Over 50 frames of 16 characters (shadows, ground, 4x MSAA,
+// crossfades, dual quaternions) the engine must allocate nothing on any thread; what
+// the driver allocates is printed.
+//
+// Not built under the sanitizers: AddressSanitizer owns malloc there.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+#include <thread>
+
+#include "ossa/anim/systems.hpp"
+#include "ossa/render/camera.hpp"
+#include "ossa/render/scene_renderer.hpp"
+#include "support/model_fixture.hpp"
+
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void __libc_free(void*);
+extern const char __executable_start[];
+extern const char etext[];
+}
+
+namespace {
+
+std::atomic<bool> g_armed{false};
+std::atomic<std::uint64_t> g_all{0}, g_ours{0};
+thread_local std::uint64_t t_all = 0;
+
+inline void note(const void* caller) {
+  if (!g_armed.load(std::memory_order_relaxed)) return;
+  g_all.fetch_add(1, std::memory_order_relaxed);
+  ++t_all;
+  const char* c = static_cast<const char*>(caller);
+  if (c >= __executable_start && c < etext) g_ours.fetch_add(1, std::memory_order_relaxed);
+}
+
+/// Counts what happens while it lives.
+struct Counting {
+  std::uint64_t all0 = g_all.load(), ours0 = g_ours.load(), mine0 = t_all;
+  Counting() { g_armed = true; }
+  ~Counting() { g_armed = false; }
+  std::uint64_t all() const { return g_all.load() - all0; }
+  std::uint64_t ours() const { return g_ours.load() - ours0; }
+  std::uint64_t mine() const { return t_all - mine0; }
+};
+
+void* newBlock(std::size_t n, const void* caller) {
+  note(caller);
+  if (void* p = __libc_malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+
+}  // namespace
+
+extern "C" {
+void* malloc(std::size_t n) noexcept {
+  note(__builtin_return_address(0));
+  return __libc_malloc(n);
+}
+void* calloc(std::size_t a, std::size_t b) noexcept {
+  note(__builtin_return_address(0));
+  return __libc_calloc(a, b);
+}
+void* realloc(void* p, std::size_t n) noexcept {
+  note(__builtin_return_address(0));
+  return __libc_realloc(p, n);
+}
+void* memalign(std::size_t alignment, std::size_t n) noexcept {
+  note(__builtin_return_address(0));
+  return __libc_memalign(alignment, n);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) noexcept {
+  note(__builtin_return_address(0));
+  return __libc_memalign(alignment, n);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) noexcept {
+  note(__builtin_return_address(0));
+  void* p = __libc_memalign(alignment, n);
+  if (!p) return ENOMEM;
+  *out = p;
+  return 0;
+}
+void free(void* p) noexcept { __libc_free(p); }
+}
+
+// operator new calls __libc_malloc itself, so that its caller, not libstdc++, is the one noted.
+void* operator new(std::size_t n) { return newBlock(n, __builtin_return_address(0)); }
+void* operator new[](std::size_t n) { return newBlock(n, __builtin_return_address(0)); }
+void* operator new(std::size_t n, std::align_val_t a) {
+  note(__builtin_return_address(0));
+  if (void* p = __libc_memalign(static_cast<std::size_t>(a), n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { __libc_free(p); }
+void operator delete[](void* p) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+
+namespace ossa {
+namespace {
+
+[[gnu::noinline]] void* engineSideMalloc(std::size_t n) { return std::malloc(n); }
+
+TEST(AllThreadsAlloc, TheCounterSeesEveryThreadAndTellsTheEngineFromLibraries) {
+  void* a = nullptr;
+  char* b = nullptr;
+  std::uint64_t all = 0, ours = 0, mine = 0;
+  {
+    Counting c;
+    std::thread t([&] { a = engineSideMalloc(64); });
+    t.join();
+    b = strdup("a library's own malloc");  // libc calls malloc: not the engine's
+    all = c.all();
+    ours = c.ours();
+    mine = c.mine();
+  }
+  std::free(a);
+  std::free(b);
+  EXPECT_GE(ours, 1u) << "the other thread's malloc from this executable";
+  EXPECT_GE(all, ours + 1) << "strdup's malloc counts for all, not for the engine";
+  EXPECT_GE(mine, 1u) << "strdup ran on this thread";
+}
+
+TEST(AllThreadsAlloc, TheEngineAllocatesNothingPerFrameOnAnyThread) {
+  if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
+  gpu::GpuOptions options;
+  options.validation = false;  // the layer allocates inside Vulkan calls; no shipped frame has it
+  auto created = gpu::Gpu::create(options);
+  ASSERT_TRUE(created) << created.error().str();
+  gpu::Gpu& gpu = **created;
+  auto asset = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(asset) << asset.error().str();
+  auto model = createModelResources(gpu, std::move(*asset));
+  ASSERT_TRUE(model) << model.error().str();
+  auto walk = (*model)->findClip("walk"), idle = (*model)->findClip("idle");
+  ASSERT_TRUE(walk && idle);
+  World world;
+  for (int i = 0; i < 16; ++i) {
+    Trs place;
+    place.translation = vec3(float(i % 4) * 0.8f, 0.0f, -float(i / 4) * 0.8f);
+    Entity root = spawnCharacter(world, *model, place, i % 2 ? walk : idle);
+    auto& p = world.get<AnimationPlayer>(root);
+    p.time = p.clip->start() + std::fmod(0.37f * float(i), p.clip->duration());
+    if (i % 4 == 0) play(p, walk, 100.0f);  // crossfades in flight
+  }
+  int nth = 0;
+  for (auto [e, mesh] : world.view<SkinnedMesh>()) {
+    (void)e;
+    if (nth++ % 3 == 0) mesh.skinning = SkinningMethod::dual_quaternion;
+  }
+  updateScene(world, 0.0f);
+  const Camera camera = Orbit::framing(posedBounds(world)).camera();
+  SceneRenderer renderer;
+  RenderSettings look;
+  look.shadows = look.ground = true;
+  gpu::ImageRgba8 image;
+  for (int i = 0; i < 4; ++i) {  // warm-up: every frame slot, both read-back modes
+    updateScene(world, 1.0f / 60.0f);
+    ASSERT_TRUE(renderer.renderOffscreen(gpu, world, camera, 320, 180, i % 2 ? nullptr : &image, look).ok());
+  }
+  std::uint64_t all = 0, ours = 0, mine = 0;
+  {
+    Counting c;
+    for (int i = 0; i < 50; ++i) {
+      updateScene(world, 1.0f / 60.0f);
+      if (!renderer.renderOffscreen(gpu, world, camera, 320, 180, i % 2 ? nullptr : &image, look).ok()) break;
+    }
+    all = c.all();
+    ours = c.ours();
+    mine = c.mine();
+  }
+  EXPECT_EQ(ours, 0u) << "allocations by the engine's code, any thread, over 50 frames";
+  std::printf("[ alloc    ] 50 frames: engine %llu; every allocation of the process %llu (frame thread %llu), "
+              "the rest by the Vulkan loader and lavapipe\n",
+              static_cast<unsigned long long>(ours), static_cast<unsigned long long>(all),
+              static_cast<unsigned long long>(mine));
+}
+
+}  // namespace
+}  // namespace ossa
