@@ -58,4 +58,5 @@ def main():
                   f"today/baseline cpu {o['cpu_s']/b['cpu_s']:.3f}, wall {o['wall_s']/b['wall_s']:.3f}, rss {o['rss_mb']/b['rss_mb']:.3f}")
     json.dump(result, open(out, "w"), indent=1)
 
-main()
+if __name__ == "__main__":
+    main()

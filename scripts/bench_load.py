@@ -20,20 +20,10 @@ the sample. OSSA_BENCH_RUNS (default 5) runs per command.
 """
 import io, json, os, shutil, statistics, struct, subprocess, sys, tempfile, time
 
+from bench_inspect import run  # one whole process: CPU (wait4), wall, peak RSS
+
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 SHARED = os.path.join(os.path.dirname(ROOT), "shared")
-
-
-def run(cmd):
-    t0 = time.perf_counter()
-    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
-    err = p.stderr.read()
-    _, status, ru = os.wait4(p.pid, 0)
-    wall = time.perf_counter() - t0
-    code = os.waitstatus_to_exitcode(status)
-    if code != 0:
-        sys.exit(f"{' '.join(cmd)} failed ({code}): {err.decode(errors='replace')}")
-    return {"cpu_s": ru.ru_utime + ru.ru_stime, "wall_s": wall, "rss_mb": ru.ru_maxrss / 1024.0}
 
 
 def read_glb(path):

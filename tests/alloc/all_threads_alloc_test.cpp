@@ -5,9 +5,8 @@
 // included. An allocation is the engine's when its caller (the return address of
 // malloc or operator new) lies in this executable's code, where the engine's static
 // libraries are linked; the Vulkan loader, lavapipe and libstdc++'s own internals are
-// shared libraries. Over 50 frames of 16 characters (shadows, ground, 4x MSAA,
-// crossfades, dual quaternions) the engine must allocate nothing on any thread; what
-// the driver allocates is printed.
+// shared libraries. Over 50 frames of support/alloc_scene.hpp's scene the engine must
+// allocate nothing on any thread; what the driver allocates is printed.
 //
 // Not built under the sanitizers: AddressSanitizer owns malloc there.
 #include <gtest/gtest.h>
@@ -22,10 +21,7 @@
 #include <new>
 #include <thread>
 
-#include "ossa/anim/systems.hpp"
-#include "ossa/render/camera.hpp"
-#include "ossa/render/scene_renderer.hpp"
-#include "support/model_fixture.hpp"
+#include "support/alloc_scene.hpp"
 
 extern "C" {
 void* __libc_malloc(std::size_t);
@@ -142,48 +138,13 @@ TEST(AllThreadsAlloc, TheCounterSeesEveryThreadAndTellsTheEngineFromLibraries) {
 
 TEST(AllThreadsAlloc, TheEngineAllocatesNothingPerFrameOnAnyThread) {
   if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
-  gpu::GpuOptions options;
-  options.validation = false;  // the layer allocates inside Vulkan calls; no shipped frame has it
-  auto created = gpu::Gpu::create(options);
-  ASSERT_TRUE(created) << created.error().str();
-  gpu::Gpu& gpu = **created;
-  auto asset = test::importFile(test::sampleCharacter());
-  ASSERT_TRUE(asset) << asset.error().str();
-  auto model = createModelResources(gpu, std::move(*asset));
-  ASSERT_TRUE(model) << model.error().str();
-  auto walk = (*model)->findClip("walk"), idle = (*model)->findClip("idle");
-  ASSERT_TRUE(walk && idle);
-  World world;
-  for (int i = 0; i < 16; ++i) {
-    Trs place;
-    place.translation = vec3(float(i % 4) * 0.8f, 0.0f, -float(i / 4) * 0.8f);
-    Entity root = spawnCharacter(world, *model, place, i % 2 ? walk : idle);
-    auto& p = world.get<AnimationPlayer>(root);
-    p.time = p.clip->start() + std::fmod(0.37f * float(i), p.clip->duration());
-    if (i % 4 == 0) play(p, walk, 100.0f);  // crossfades in flight
-  }
-  int nth = 0;
-  for (auto [e, mesh] : world.view<SkinnedMesh>()) {
-    (void)e;
-    if (nth++ % 3 == 0) mesh.skinning = SkinningMethod::dual_quaternion;
-  }
-  updateScene(world, 0.0f);
-  const Camera camera = Orbit::framing(posedBounds(world)).camera();
-  SceneRenderer renderer;
-  RenderSettings look;
-  look.shadows = look.ground = true;
-  gpu::ImageRgba8 image;
-  for (int i = 0; i < 4; ++i) {  // warm-up: every frame slot, both read-back modes
-    updateScene(world, 1.0f / 60.0f);
-    ASSERT_TRUE(renderer.renderOffscreen(gpu, world, camera, 320, 180, i % 2 ? nullptr : &image, look).ok());
-  }
+  test::AllocScene scene;
+  const std::string failed = test::makeAllocScene(scene);
+  ASSERT_TRUE(failed.empty()) << failed;
   std::uint64_t all = 0, ours = 0, mine = 0;
   {
     Counting c;
-    for (int i = 0; i < 50; ++i) {
-      updateScene(world, 1.0f / 60.0f);
-      if (!renderer.renderOffscreen(gpu, world, camera, 320, 180, i % 2 ? nullptr : &image, look).ok()) break;
-    }
+    for (int i = 0; i < 50;) if (!scene.frame(i++)) break;
     all = c.all();
     ours = c.ours();
     mine = c.mine();

@@ -23,8 +23,7 @@
 #include "ossa/ecs/world.hpp"
 #include "ossa/render/camera.hpp"
 #include "ossa/render/scene_renderer.hpp"
-#include "support/gpu_fixture.hpp"
-#include "support/model_fixture.hpp"
+#include "support/alloc_scene.hpp"
 
 namespace {
 
@@ -97,63 +96,15 @@ TEST(RenderAlloc, CounterSeesAnAllocation) {
 
 TEST(RenderAlloc, NoHeapOrVulkanAllocationsPerFrameAfterWarmUp) {
   if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
-  // Without the validation layer: the layer itself allocates inside Vulkan
-  // calls, and it is not part of what a shipped frame does.
-  gpu::GpuOptions options;
-  options.validation = false;
-  auto created = gpu::Gpu::create(options);
-  ASSERT_TRUE(created) << created.error().str();
-  gpu::Gpu& gpu = **created;
-
-  auto asset = test::importFile(test::sampleCharacter());
-  ASSERT_TRUE(asset) << asset.error().str();
-  auto model = createModelResources(gpu, std::move(*asset));
-  ASSERT_TRUE(model) << model.error().str();
-  auto walk = (*model)->findClip("walk");
-  auto idle = (*model)->findClip("idle");
-  ASSERT_TRUE(walk && idle);
-
-  World world;
-  constexpr int kCharacters = 16;
-  for (int i = 0; i < kCharacters; ++i) {
-    Trs place;
-    place.translation = vec3(float(i % 4) * 0.8f, 0.0f, -float(i / 4) * 0.8f);
-    Entity root = spawnCharacter(world, *model, place, i % 2 ? walk : idle);
-    auto& p = world.get<AnimationPlayer>(root);
-    p.time = p.clip->start() + std::fmod(0.37f * float(i), p.clip->duration());
-    if (i % 4 == 0) play(p, walk, 100.0f);  // a crossfade stays in flight the whole test
-  }
-  // Every third mesh skins with dual quaternions, one of them on a scaled placement.
-  int nth = 0;
-  Entity scaled{};
-  for (auto [e, mesh] : world.view<SkinnedMesh>()) {
-    (void)e;
-    if (nth++ % 3 != 0) continue;
-    mesh.skinning = SkinningMethod::dual_quaternion;
-    scaled = mesh.skeleton;
-  }
-  world.get<Transform>(scaled).scale = vec3(1.2f);
-  updateScene(world, 0.0f);
-  const Camera camera = Orbit::framing(posedBounds(world)).camera();
-  SceneRenderer renderer;
-  RenderSettings look;  // what `ossa view` draws: shadows and ground (and the Gpu's default 4x MSAA)
-  look.shadows = look.ground = true;
-  gpu::ImageRgba8 image;
-  constexpr int kW = 320, kH = 180;
-  // Warm-up: every frame-in-flight slot, both read-back modes, the PoseScratch of each entity.
-  for (int i = 0; i < 4; ++i) {
-    updateScene(world, 1.0f / 60.0f);
-    ASSERT_TRUE(renderer.renderOffscreen(gpu, world, camera, kW, kH, i % 2 ? nullptr : &image, look).ok());
-  }
+  test::AllocScene scene;
+  const std::string failed = test::makeAllocScene(scene);
+  ASSERT_TRUE(failed.empty()) << failed;
+  gpu::Gpu& gpu = *scene.gpu;
   const gpu::GpuCounters before = gpu.counters();
   std::uint64_t mine = 0, total = 0;
   {
     AllocationScope scope;
-    for (int i = 0; i < 50; ++i) {
-      updateScene(world, 1.0f / 60.0f);
-      const Status s = renderer.renderOffscreen(gpu, world, camera, kW, kH, i % 2 ? nullptr : &image, look);
-      if (!s.ok()) break;
-    }
+    for (int i = 0; i < 50;) if (!scene.frame(i++)) break;
     mine = scope.mine();
     total = scope.total();
   }
@@ -163,7 +114,7 @@ TEST(RenderAlloc, NoHeapOrVulkanAllocationsPerFrameAfterWarmUp) {
   EXPECT_EQ(after.device_allocations, before.device_allocations) << "vkAllocateMemory during frames";
   EXPECT_EQ(after.buffer_creations, before.buffer_creations) << "vkCreateBuffer during frames";
   EXPECT_GT(after.palette_bytes_uploaded, before.palette_bytes_uploaded);
-  EXPECT_GE(renderer.paletteCount(), std::size_t{kCharacters});
+  EXPECT_GE(scene.renderer.paletteCount(), std::size_t{test::AllocScene::kCharacters});
   RecordProperty("heap_allocations_all_threads", static_cast<int>(total));
   std::printf("[ alloc    ] frame thread: %llu, all threads (driver included): %llu over 50 frames\n",
               static_cast<unsigned long long>(mine), static_cast<unsigned long long>(total));

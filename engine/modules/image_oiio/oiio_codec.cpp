@@ -76,8 +76,20 @@ std::unique_ptr<OIIO::ImageInput> openChecked(const char* path, std::uint64_t ma
   return in;
 }
 
-bool decode(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& f) {
+/// `work()`, with OpenImageIO's exceptions turned into failures in `f`.
+template <class Work>
+bool guarded(CodecFailure& f, Work&& work) {
   try {
+    return work();
+  } catch (const std::bad_alloc&) {
+    return fail(f, Errc::out_of_memory, "out of memory decoding image");
+  } catch (const std::exception& e) {
+    return fail(f, Errc::io, std::string("cannot read image: ") + e.what());
+  }
+}
+
+bool decode(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& f) {
+  return guarded(f, [&] {
     auto in = openChecked(path, max_pixels, f);
     if (!in) return false;
     const OIIO::ImageSpec& spec = in->spec();
@@ -96,16 +108,12 @@ bool decode(const char* path, std::uint64_t max_pixels, int max_size, DecodedIma
     }
     in->close();
     return true;
-  } catch (const std::bad_alloc&) {
-    return fail(f, Errc::out_of_memory, "out of memory decoding image");
-  } catch (const std::exception& e) {
-    return fail(f, Errc::io, std::string("cannot read image: ") + e.what());
-  }
+  });
 }
 
 /// Opens `path` (which reads its header, not its pixels) and reports the spec.
 bool probe(const char* path, std::uint64_t max_pixels, ossa::detail::ImageHeader& out, CodecFailure& f) {
-  try {
+  return guarded(f, [&] {
     auto in = openChecked(path, max_pixels, f);
     if (!in) return false;
     const OIIO::ImageSpec& spec = in->spec();
@@ -114,11 +122,7 @@ bool probe(const char* path, std::uint64_t max_pixels, ossa::detail::ImageHeader
     out.channels = std::min(spec.nchannels, 4);
     in->close();
     return true;
-  } catch (const std::bad_alloc&) {
-    return fail(f, Errc::out_of_memory, "out of memory decoding image");
-  } catch (const std::exception& e) {
-    return fail(f, Errc::io, std::string("cannot read image: ") + e.what());
-  }
+  });
 }
 
 const ossa::detail::ImageCodec kCodec{ossa::detail::kImageCodecAbi, "OpenImageIO " OIIO_VERSION_STRING, &decode, &probe};

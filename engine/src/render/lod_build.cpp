@@ -42,9 +42,6 @@ Levels combine(const std::vector<MeshLod>& parts, const std::vector<Levels>& pos
   return out;
 }
 
-Error failure(const char* what) {
-  return makeError(Errc::out_of_memory, std::string("levels of detail: ") + what);
-}
 
 }  // namespace
 
@@ -67,9 +64,7 @@ LodBuild::LodBuild(std::shared_ptr<const ModelResources> model, Mode mode, LodOp
   try {
     buildLevels();
   } catch (const std::exception& e) {
-    std::lock_guard lock(mutex_);
-    status_ = failure(dynamic_cast<const std::bad_alloc*>(&e) ? "out of memory" : e.what());
-    ready_ = true;
+    fail(e);
     return;
   }
   for (const auto& clip : model_->clips) request(clip);
@@ -124,9 +119,8 @@ void LodBuild::request(const std::shared_ptr<const AnimationClip>& clip) {
   }
   try {  // no worker: measured now, on the caller's thread
     publish(measureClip(clip));
-  } catch (const std::bad_alloc&) {
-    std::lock_guard lock(mutex_);
-    status_ = failure("out of memory");
+  } catch (const std::exception& e) {
+    fail(e);
   }
 }
 
@@ -147,16 +141,9 @@ void LodBuild::run() {
       if (cancelled()) return;
       publish(e);
     }
-  } catch (const std::bad_alloc&) {
-    std::lock_guard lock(mutex_);
-    status_ = failure("out of memory");
-    ready_ = true;
   } catch (const std::exception& e) {
-    std::lock_guard lock(mutex_);
-    status_ = failure(e.what());
-    ready_ = true;
+    fail(e);
   }
-  changed_.notify_all();
 }
 
 std::vector<std::string> LodBuild::warnings() const {
@@ -167,6 +154,18 @@ std::vector<std::string> LodBuild::warnings() const {
 int LodBuild::cacheHits() const {
   std::lock_guard lock(mutex_);
   return cache_hits_;
+}
+
+void LodBuild::fail(const std::exception& e) {
+  {
+    std::lock_guard lock(mutex_);
+    const bool memory = dynamic_cast<const std::bad_alloc*>(&e) != nullptr;
+    if (status_)
+      status_ = makeError(memory ? Errc::out_of_memory : Errc::invalid_data,
+                          std::string("levels of detail: ") + (memory ? "out of memory" : e.what()));
+    ready_ = true;  // nothing more comes: waiters go on
+  }
+  changed_.notify_all();
 }
 
 void LodBuild::warn(std::string message) {

@@ -16,6 +16,7 @@
 // Synchronous (Mode::wait), the constructor makes everything, every clip included,
 // on the calling thread: frames that must be deterministic (render --instances).
 #include <condition_variable>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -70,6 +71,8 @@ class LodBuild final : public ClipLodFeed {
   void buildLevels();
   MeshLod levelsOf(const MeshData& mesh, const LodCache& cache);
   void warn(std::string message);
+  /// Keeps the first failure as status() and ends the wait for ready().
+  void fail(const std::exception& e);
   ClipLodError measureClip(const std::shared_ptr<const AnimationClip>& clip);
   void publish(const ClipLodError& e);
   bool cancelled() const { return stop_.load(std::memory_order_relaxed); }
