@@ -4,6 +4,7 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "ossa/assets/model_asset.hpp"
@@ -109,6 +110,47 @@ struct AnimationPlayer {
   float previous_time = 0.0f;                     ///< its time, advancing like `time`
   float fade_duration = 0.0f;                     ///< seconds for the crossfade
   float fade_elapsed = 0.0f;                      ///< seconds since the crossfade began
+  /// Clip seconds the last advance moved `time`, signed and before wrapping or clamping is
+  /// undone (dt * speed for a looping clip; the clamped move for one that does not loop).
+  /// Root motion integrates the clip's motion over it, so whoever sets `time` directly
+  /// (an animation graph) sets this too. `previous_advanced` is the same for `previous`.
+  float advanced = 0.0f;
+  float previous_advanced = 0.0f;
+};
+
+/// How a layer combines with what the layers below it made.
+enum class LayerMode : std::uint8_t {
+  override,  ///< a weighted, normalised blend with the other override layers (per joint)
+  additive,  ///< applies its clip's difference from a reference pose, scaled by the weight
+};
+
+/// One layer of a character's stack, above the base layer (the entity's AnimationPlayer).
+struct AnimationLayer {
+  AnimationPlayer player;              ///< clip, time, speed, loop and crossfade, advanced like the base
+  float weight = 1.0f;                 ///< in [0, 1]; a layer of weight 0 is not sampled
+  LayerMode mode = LayerMode::override;
+  std::vector<float> mask;             ///< per skeleton joint, in [0, 1]; empty = every joint at 1 (anim/layers.hpp builds one)
+  /// additive: the pose the delta is taken from. Null = player.clip's first key; else this
+  /// clip at reference_time (document seconds).
+  std::shared_ptr<const AnimationClip> reference_clip;
+  float reference_time = 0.0f;
+};
+
+/// A character's layer stack (on the entity with its AnimationPlayer and Skeleton). The base
+/// layer is the entity's AnimationPlayer: override, weight `base_weight`, no mask. An entity
+/// without this component, or whose layers all have weight 0, animates exactly as the base alone.
+struct AnimationLayers {
+  float base_weight = 1.0f;
+  std::vector<AnimationLayer> layers;  ///< bottom to top; at least 8 are supported
+};
+
+/// Root motion of a character (on the entity with its AnimationPlayer and Transform): the
+/// animation system takes the root-motion joint's motion out of the pose each frame and
+/// moves the entity's Transform by it instead (docs/animation.md, "Root motion").
+struct RootMotion {
+  bool enabled = true;
+  bool full_translation = false;  ///< false: horizontal translation and yaw; true: all of the translation, and yaw
+  std::string joint;              ///< the root-motion joint's name; empty = per clip, the topmost joint with translation keys
 };
 
 /// Morph weights of one character (on the entity with its AnimationPlayer):
