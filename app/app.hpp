@@ -27,6 +27,16 @@ struct LoadArgs {
   bool lodOn() const { return lod == "on"; }
 };
 
+/// --root-motion, --graph and --param (view, render and pose), --layer and --step (pose): how a
+/// character is driven beyond one clip (one option group, "Animation"; docs/animation.md).
+struct AnimArgs {
+  std::string root_motion;            ///< --root-motion on|off; empty: on for a clip whose root moves
+  std::string graph;                  ///< --graph FILE.json: an animation graph drives the character
+  std::vector<std::string> params;    ///< --param NAME=VALUE: the graph's parameters
+  std::vector<std::string> layers;    ///< pose: --layer CLIP[,weight=W][,mask=JOINT][,mode=override|additive]
+  double step = 1.0 / 60.0;           ///< pose: seconds per simulated step (root motion or a graph)
+};
+
 /// Where the levels of detail are cached: --cache DIR, none for --cache off, else
 /// $XDG_CACHE_HOME/ossa, else $HOME/.cache/ossa, else none (the program reads the
 /// environment; the library is given the folder).
@@ -75,6 +85,7 @@ struct PoseArgs {
   LoadArgs load;
   TextureArgs textures;
   std::vector<std::string> morphs;  ///< --morph NAME=WEIGHT
+  AnimArgs anim;
 };
 int runPose(const PoseArgs& args);
 struct RenderArgs {
@@ -94,6 +105,7 @@ struct RenderArgs {
   TextureArgs textures;
   LookArgs look;
   std::vector<std::string> morphs;  ///< --morph NAME=WEIGHT
+  AnimArgs anim;
 };
 int runRender(const RenderArgs& args);
 struct ViewArgs {
@@ -110,6 +122,7 @@ struct ViewArgs {
   bool watch = false;  ///< --watch: re-import a shown file when it changes on disk
   TextureArgs textures;
   LookArgs look;
+  AnimArgs anim;
 };
 int runView(const ViewArgs& args);
 

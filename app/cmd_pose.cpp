@@ -45,6 +45,28 @@ Result<std::vector<vec3>> skinMesh(const SkinnedMesh& mesh, const MorphWeights* 
   return positions;
 }
 
+/// A matrix as 16 numbers, column-major (the JSON contract of docs/cli.md).
+nlohmann::json matrixJson(const mat4& m) {
+  nlohmann::json a = nlohmann::json::array();
+  for (int c = 0; c < 4; ++c)
+    for (int r = 0; r < 4; ++r) a.push_back(m[c][r]);
+  return a;
+}
+
+/// Every joint's world matrix: the entity's world times the joint's model-space matrix.
+nlohmann::json jointsJson(const Skeleton& skel, const mat4& world) {
+  nlohmann::json joints = nlohmann::json::array();
+  for (std::size_t i = 0; i < skel.model.size(); ++i)
+    joints.push_back({{"name", skel.asset->names[i]}, {"world", matrixJson(world * skel.model[i])}});
+  return joints;
+}
+
+/// `positions` moved by the entity's world matrix (untouched when it is the identity).
+void toWorld(std::vector<vec3>& positions, const mat4& world) {
+  if (world == mat4(1.0f)) return;
+  for (vec3& p : positions) p = vec3(world * vec4(p, 1.0f));
+}
+
 }  // namespace
 
 int runPose(const PoseArgs& args) {
@@ -87,6 +109,9 @@ int runPose(const PoseArgs& args) {
   j["skinning"] = args.gpu ? "gpu" : "cpu";
   j["method"] = skinningMethodName(method);
   j["space"] = "engine";
+  const mat4 entity_world = world.get<Transform>(root).world;
+  j["transform"] = matrixJson(entity_world);
+  j["joints"] = jointsJson(world.get<Skeleton>(root), entity_world);
   j["meshes"] = json::array();
   const MorphWeights* mw = world.try_get<MorphWeights>(root);
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
@@ -94,7 +119,8 @@ int runPose(const PoseArgs& args) {
     auto skinned = skinMesh(mesh, mw, gpu.get());
     if (!skinned) return fail(skinned.error().code == Errc::invalid_data ? args.model + ": " + skinned.error().message
                                                                           : describe(skinned.error()));
-    const std::vector<vec3>& positions = *skinned;
+    std::vector<vec3>& positions = *skinned;
+    toWorld(positions, entity_world);
     json mj;
     mj["name"] = m.name;
     json pos = json::array(), rest = json::array();

@@ -66,6 +66,22 @@ void addLoadOptions(CLI::App* cmd, ossa::app::LoadArgs& l, bool lod) {
   g->add_flag("--validate", l.validate, "Enable the Vulkan validation layer; any message it reports fails the command");
 }
 
+/// --root-motion, --graph and --param (view, render, pose); `pose` also takes --layer and --step.
+void addAnimOptions(CLI::App* cmd, ossa::app::AnimArgs& a, bool pose) {
+  auto* g = cmd->add_option_group("Animation", "Layers, root motion and animation graphs (docs/animation.md)");
+  g->add_option("--root-motion", a.root_motion,
+                "Move the character by its root joint's motion: on or off (default: on for a clip whose root moves)")
+      ->check(CLI::IsMember({"on", "off"}));
+  g->add_option("--graph", a.graph, "An animation graph (JSON: blend spaces, states, layers) drives the character")
+      ->check(CLI::ExistingFile);
+  g->add_option("--param", a.params, "Set a graph parameter: NAME=VALUE (repeatable)");
+  if (!pose) return;
+  g->add_option("--layer", a.layers,
+                "Play a clip on top of --clip: CLIP[,weight=W][,mask=JOINT][,mode=override|additive] (repeatable)");
+  g->add_option("--step", a.step, "Seconds per simulated step with root motion or a graph (default 1/60)")
+      ->check(CLI::Range(1e-4, 1.0));
+}
+
 /// The `ossa` program's flags and subcommands, and where their values go.
 struct Cli {
   CLI::App app{"Ossa: a Vulkan renderer for skinned, animated COLLADA and glTF characters.", "ossa"};
@@ -112,6 +128,7 @@ struct Cli {
     addLoadOptions(v, view.load, true);
     addTextureOptions(v, view.textures);
     addLookOptions(v, view.look);
+    addAnimOptions(v, view.anim, false);
   }
 
   void addRender() {
@@ -136,6 +153,7 @@ struct Cli {
     addLoadOptions(r, render.load, true);
     addTextureOptions(r, render.textures);
     addLookOptions(r, render.look);
+    addAnimOptions(r, render.anim, false);
   }
 
   void addInspect() {
@@ -155,6 +173,7 @@ struct Cli {
     addSkinningOption(p, pose.skinning);
     p->add_option("--morph", pose.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
     addLoadOptions(p, pose.load, false);
+    addAnimOptions(p, pose.anim, true);
     addTextureOptions(p, pose.textures);
   }
 
