@@ -1,12 +1,27 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// The ground plane, lit like a mesh (normal +Y) and shadowed by the key light.
+// The ground plane, lit like a mesh (normal +Y) and shadowed by the key light. Its colour
+// alternates between two tones on 1 m tiles fixed in world space, so a character that root
+// motion moves is seen to walk across it (the square itself follows the characters).
 #include "common.glsl"
 #include "shadow.glsl"
 layout(location = 0) in vec3 in_world;
 layout(location = 0) out vec4 out_color;
+
+// 1 on one set of tiles, 0 on the other, box-filtered over the pixel's footprint `w`
+// (the integral of the square wave across the footprint, per axis), so distant tiles
+// fade to the mean instead of aliasing.
+float tiles(vec2 p) {
+  vec2 w = fwidth(p) + 1e-3;
+  vec2 a = abs(fract((p - 0.5 * w) * 0.5) - 0.5);
+  vec2 b = abs(fract((p + 0.5 * w) * 0.5) - 0.5);
+  vec2 s = 2.0 * (a - b) / w;  // in [-1, 1]: the filtered square wave per axis
+  return 0.5 - 0.5 * s.x * s.y;
+}
+
 void main() {
   float ambient = frame.light_dir_ambient.w;
   float diffuse = max(dot(vec3(0, 1, 0), -normalize(frame.light_dir_ambient.xyz)), 0.0) * shadowFactor(in_world);
-  out_color = vec4(frame.ground_color.rgb * (ambient + (1.0 - ambient) * diffuse), 1.0);
+  vec3 albedo = frame.ground_color.rgb * mix(0.82, 1.0, tiles(in_world.xz));
+  out_color = vec4(albedo * (ambient + (1.0 - ambient) * diffuse), 1.0);
 }
