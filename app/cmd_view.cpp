@@ -353,6 +353,7 @@ int runFrames(const ViewArgs& args, const std::vector<ScriptEvent>& script, GLFW
 
     adoptReadyLod(src, s);
     updateScene(s.world, first_frame ? 0.0f : dt);
+    followCharacter(s);
     first_frame = false;
     s.settings.viewport_height = fh;
     const gpu::FrameDesc& frame = renderer.build(s.world, s.orbit.camera(), float(fw) / float(fh), s.settings);

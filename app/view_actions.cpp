@@ -117,6 +117,27 @@ void frameModel(ViewState& s) {
   s.orbit.distance = framed.distance;
 }
 
+namespace {
+/// The first character's world position (the origin when there is none).
+vec3 firstCharacterPosition(const ViewState& s) {
+  if (s.characters.empty()) return vec3(0.0f);
+  const Transform* t = s.world.try_get<Transform>(s.characters.front().root);
+  return t ? vec3(t->world[3]) : vec3(0.0f);
+}
+}  // namespace
+
+void setFollow(ViewState& s, bool on) {
+  s.follow = on;
+  s.followed = firstCharacterPosition(s);
+}
+
+void followCharacter(ViewState& s) {
+  if (!s.follow) return;
+  const vec3 now = firstCharacterPosition(s);
+  s.orbit.pivot += now - s.followed;
+  s.followed = now;
+}
+
 float nextSpeed(float speed, int dir) {
   static constexpr std::array<float, 10> kLadder{0.1f, 0.25f, 0.5f, 0.75f, 1.0f, 1.25f, 1.5f, 2.0f, 3.0f, 4.0f};
   const float mag = std::abs(speed);
@@ -169,6 +190,9 @@ void onKeyPress(ViewState& s, int key, bool repeat) {
       break;
     case GLFW_KEY_F:
       frameModel(s);
+      break;
+    case GLFW_KEY_C:
+      setFollow(s, !s.follow);
       break;
     case GLFW_KEY_K:
       s.settings.draw_skeleton = !s.settings.draw_skeleton;
@@ -244,6 +268,7 @@ const std::vector<KeyBinding>& keyBindings() {
       {"+ / -", "faster / slower"},
       {"R", "reset camera and time"},
       {"F", "frame the model"},
+      {"C", "camera follows the character (root motion)"},
       {"K", "show the skeleton"},
       {"L", "shadows on / off"},
       {"G", "ground on / off"},

@@ -132,6 +132,9 @@ void drawHud(ViewState& s) {
     ImGui::SameLine();
     bool skeleton = s.settings.draw_skeleton;
     if (ImGui::Checkbox("skeleton", &skeleton)) s.settings.draw_skeleton = skeleton;
+    ImGui::SameLine();
+    bool follow = s.follow;
+    if (ImGui::Checkbox("follow (C)", &follow)) setFollow(s, follow);
     bool dq = s.skinning == SkinningMethod::dual_quaternion;
     if (ImGui::Checkbox("dual-quaternion skinning (D)", &dq))  // unchecked: linear
       setSkinning(s, dq ? SkinningMethod::dual_quaternion : SkinningMethod::linear);

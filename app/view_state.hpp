@@ -38,6 +38,8 @@ struct ViewState {
   float speed = 1.0f;           ///< every player's speed
   bool playing = true;
   bool loop = true;
+  bool follow = false;          ///< the camera follows the first character as root motion moves it (C)
+  vec3 followed{0.0f};          ///< where that character stood when the camera last followed it
   bool show_help = false;
   bool screenshot_pending = false;  ///< taken after the next presented frame
   bool quit = false;
@@ -75,6 +77,11 @@ void stepFrames(ViewState& s, int frames);
 void resetView(ViewState& s);
 /// Frames the grid's bounds, keeping the camera's direction.
 void frameModel(ViewState& s);
+/// With `follow` on: moves the camera's pivot by how far the first character moved since
+/// the last call (call once per frame, after the animation systems).
+void followCharacter(ViewState& s);
+/// Turns following on or off (C, the HUD); turning it on starts from where the character stands.
+void setFollow(ViewState& s, bool on);
 /// Next speed on the ladder 0.1 ... 4 (dir +1 faster, -1 slower).
 float nextSpeed(float speed, int dir);
 
