@@ -35,6 +35,8 @@ struct AnimArgs {
   std::vector<std::string> params;    ///< --param NAME=VALUE: the graph's parameters
   std::vector<std::string> layers;    ///< pose: --layer CLIP[,weight=W][,mask=JOINT][,mode=override|additive]
   double step = 1.0 / 60.0;           ///< pose: seconds per simulated step (root motion or a graph)
+  std::vector<std::string> ik;        ///< --ik END=X,Y,Z[,pole=X,Y,Z][,weight=W][,soften=S]
+  std::vector<std::string> look_at;   ///< --look-at JOINT=X,Y,Z (view: JOINT=camera)
 };
 
 /// Where the levels of detail are cached: --cache DIR, none for --cache off, else

@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 
+#include "anim_args.hpp"
 #include "app.hpp"
 #include "ossa/anim/morph_job.hpp"
 #include "ossa/anim/systems.hpp"
@@ -89,9 +90,13 @@ int runPose(const PoseArgs& args) {
   auto morphs = parseMorphOverrides(**model, args.morphs);
   if (!morphs) return fail(morphs.error().message);
 
+  auto ik = parseIkGoals((*model)->skeleton ? *(*model)->skeleton : SkeletonData{}, args.anim);
+  if (!ik) return fail(args.model + ": " + ik.error().message);
+
   World world;
   Entity root = spawnCharacter(world, *model, Trs{}, *clip);
   applyMorphOverrides(world, *morphs);
+  addIkGoals(world, {root}, *ik);
   AnimationPlayer& player = world.get<AnimationPlayer>(root);
   player.time = static_cast<float>(args.time);
   player.playing = false;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "anim_args.hpp"
 #include "app.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/assets/image_io.hpp"
@@ -66,6 +67,9 @@ int runRender(const RenderArgs& args) {
   auto morphs = parseMorphOverrides(*scene->model, args.morphs);
   if (!morphs) return fail(morphs.error().message);
   applyMorphOverrides(world, *morphs);
+  auto ik = parseIkGoals(scene->model->skeleton ? *scene->model->skeleton : SkeletonData{}, args.anim);
+  if (!ik) return fail(args.model + ": " + ik.error().message);
+  addIkGoals(world, grid.roots, *ik);
   const bool single = args.time >= 0.0;
   const int frames = single ? 1 : args.frames;
   if (single)

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "anim_args.hpp"
 #include "app.hpp"
 #include "ossa/assets/image_io.hpp"
 #include "ossa/core/log.hpp"
@@ -254,6 +255,7 @@ Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s, ViewSource& 
   src.lod = args.load.lodOn();
   src.lod_cache = lodCacheOptions(args.load);
   src.options = args.textures.importOptions();
+  src.anim = args.anim;
   src.gpu = &gpu;
   parseSkinningMethod(args.skinning, s.skinning);  // CLI11 checked the spelling
   return loadView(src, s, false);  // applies s.skinning to the new scene
@@ -352,6 +354,7 @@ int runFrames(const ViewArgs& args, const std::vector<ScriptEvent>& script, GLFW
     ImGui::Render();
 
     adoptReadyLod(src, s);
+    if (s.look_at_camera) aimAt(s.world, s.orbit.camera().eye);
     updateScene(s.world, first_frame ? 0.0f : dt);
     followCharacter(s);
     first_frame = false;

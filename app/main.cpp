@@ -75,6 +75,10 @@ void addAnimOptions(CLI::App* cmd, ossa::app::AnimArgs& a, bool pose) {
   g->add_option("--graph", a.graph, "An animation graph (JSON: blend spaces, states, layers) drives the character")
       ->check(CLI::ExistingFile);
   g->add_option("--param", a.params, "Set a graph parameter: NAME=VALUE (repeatable)");
+  g->add_option("--ik", a.ik,
+                "Two-bone IK: END_JOINT=X,Y,Z[,pole=X,Y,Z][,weight=W][,soften=S], world space, with its parent and grandparent (repeatable)");
+  g->add_option("--look-at", a.look_at,
+                std::string("Turn JOINT and two ancestors towards a point: JOINT=X,Y,Z") + (pose ? "" : " (view: JOINT=camera)") + " (repeatable)");
   if (!pose) return;
   g->add_option("--layer", a.layers,
                 "Play a clip on top of --clip: CLIP[,weight=W][,mask=JOINT][,mode=override|additive] (repeatable)");

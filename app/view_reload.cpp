@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 
+#include "anim_args.hpp"
 #include "app.hpp"
 #include "ossa/render/skin_palette.hpp"
 #include "scene_setup.hpp"
@@ -16,7 +17,22 @@ struct Loaded {
   std::vector<std::shared_ptr<const ModelResources>> models;
   std::vector<std::shared_ptr<const AnimationClip>> first_clips;
   std::vector<std::string> names, warnings, materials;
+  std::vector<IkGoals> ik;  ///< per model: --ik and --look-at against its skeleton
+  bool look_at_camera = false;
 };
+
+/// --ik and --look-at against each model's skeleton (an error names the model's file).
+Status parseAnimation(const ViewSource& src, Loaded& in) {
+  for (std::size_t i = 0; i < in.models.size(); ++i) {
+    const SkeletonData none;
+    bool camera = false;
+    auto goals = parseIkGoals(in.models[i]->skeleton ? *in.models[i]->skeleton : none, src.anim, &camera);
+    if (!goals) return makeError(goals.error().code, in.names[i] + ": " + goals.error().message);
+    in.look_at_camera = in.look_at_camera || camera;
+    in.ik.push_back(std::move(*goals));
+  }
+  return {};
+}
 
 std::pair<fs::file_time_type, std::uintmax_t> stampOf(const std::string& path) {
   std::error_code ec, ec2;
@@ -109,7 +125,9 @@ void replaceScene(ViewSource& src, ViewState& s, Loaded&& in, bool keep_view, fl
     const auto& p = s.world.get<AnimationPlayer>(c.root);
     c.time_offset = p.clip ? p.time - p.clip->start() : 0.0f;
     s.characters.push_back(c);
+    addIkGoals(s.world, {c.root}, in.ik[c.model]);
   }
+  s.look_at_camera = in.look_at_camera;
   s.bounds = grid.bounds;
   s.home = Orbit::framing(grid.bounds);
   if (!keep_view) s.orbit = s.home;
@@ -137,6 +155,7 @@ Status loadView(ViewSource& src, ViewState& s, bool keep_view) {
   auto clip = currentClip(s);
   const bool keep_clip = keep_view && clip != nullptr;
   OSSA_TRY(pickFirstClips(keep_clip ? clip->name() : src.clip, !keep_view, in));
+  OSSA_TRY(parseAnimation(src, in));
   replaceScene(src, s, std::move(in), keep_view, keep_clip ? currentTime(s) : -1.0f);
   setSkinningMethod(s.world, s.skinning);  // the new characters skin as the viewer does (--skinning, D)
   return {};

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ossa/assets/importer.hpp"
+#include "app.hpp"
 #include "view_state.hpp"
 
 namespace ossa::gpu {
@@ -25,6 +26,7 @@ struct ViewSource {
   bool lod = true;  ///< build levels of detail (in the background); --lod off builds none
   LodCacheOptions lod_cache;  ///< where they are kept between runs (--cache)
   ImportOptions options;
+  AnimArgs anim;            ///< --ik, --look-at, --root-motion, --graph: set up on every load
   gpu::Gpu* gpu = nullptr;  ///< null: CPU-only models (tests)
   /// Each shown file's last seen modification time and size (--watch).
   std::vector<std::pair<std::string, std::pair<std::filesystem::file_time_type, std::uintmax_t>>> stamps;

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ossa/ecs/world.hpp"
+#include "ossa/scene/components.hpp"
+
 namespace ossa::anim {
 namespace {
 
@@ -229,3 +232,45 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
 }
 
 }  // namespace ossa::anim
+
+namespace ossa {
+
+Result<AimGoal> lookAtGoal(const SkeletonData& skeleton, std::int32_t tip) {
+  const auto n = static_cast<std::int32_t>(skeleton.size());
+  if (tip < 0 || tip >= n || skeleton.parents[static_cast<std::size_t>(tip)] < 0)
+    return makeError(Errc::invalid_argument, "a look-at needs a joint with a parent");
+  AimGoal g;
+  std::int32_t j = tip;
+  for (int k = 0; k < 3 && j >= 0; ++k, j = skeleton.parents[static_cast<std::size_t>(j)]) g.chain.insert(g.chain.begin(), j);
+  static constexpr float kWeights[3] = {0.3f, 0.5f, 1.0f}, kLimits[3] = {30.0f, 40.0f, 60.0f};
+  const std::size_t first = 3 - g.chain.size();
+  for (std::size_t k = 0; k < g.chain.size(); ++k) {
+    g.weights.push_back(kWeights[first + k]);
+    g.max_angles.push_back(glm::radians(kLimits[first + k]));
+  }
+  // The tip's rest rotation in model space, from the rest pose of its ancestors.
+  quat rest(1.0f, 0.0f, 0.0f, 0.0f);
+  for (std::int32_t a = tip; a >= 0; a = skeleton.parents[static_cast<std::size_t>(a)])
+    rest = skeleton.rest[static_cast<std::size_t>(a)].rotation * rest;
+  const quat inv = glm::inverse(glm::normalize(rest));
+  g.forward = glm::normalize(inv * vec3(0.0f, 0.0f, 1.0f));
+  g.up = glm::normalize(inv * vec3(0.0f, 1.0f, 0.0f));
+  return g;
+}
+
+void solveIkGoals(World& world) {
+  for (auto [e, goals, skel, transform] : world.view<const IkGoals, Skeleton, const Transform>()) {
+    (void)e;
+    if (!skel.asset || skel.local.size() != skel.asset->size() || skel.model.size() != skel.asset->size()) continue;
+    const mat4 to_model = glm::inverse(transform.world);
+    anim::IkPose pose{skel.asset->parents, skel.local, skel.model};
+    for (const TwoBoneGoal& g : goals.two_bone)
+      anim::solveTwoBone(pose, g.end, vec3(to_model * vec4(g.target, 1.0f)), mat3(to_model) * g.pole, g.weight, g.soften);
+    for (const AimGoal& g : goals.aims) {
+      anim::AimChain chain{g.chain, g.weights, g.max_angles, g.forward, g.up, mat3(to_model) * vec3(0.0f, 1.0f, 0.0f)};
+      anim::solveAim(pose, chain, vec3(to_model * vec4(g.target, 1.0f)));
+    }
+  }
+}
+
+}  // namespace ossa

@@ -4,6 +4,7 @@
 
 #include "ossa/anim/morph_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
+#include "ossa/anim/ik.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/render/lod_build.hpp"
 #include "ossa/render/mesh_lod.hpp"
@@ -260,6 +261,7 @@ void updateScene(World& world, float dt) {
   animateSkeletons(world);
   animateMorphs(world);
   updateTransforms(world);
+  solveIkGoals(world);
   updatePalettes(world);
 }
 

@@ -117,3 +117,47 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target);
 bool isChain(std::span<const std::int32_t> parents, std::span<const std::int32_t> joints);
 
 }  // namespace ossa::anim
+
+namespace ossa {
+
+class World;
+
+/// A two-bone goal: `end` (an ankle, a wrist) reaches `target` with its parent and grandparent.
+struct TwoBoneGoal {
+  std::int32_t end = -1;            ///< skeleton node
+  vec3 target{0.0f};                ///< world space
+  vec3 pole{0.0f, 0.0f, 1.0f};      ///< world-space direction the middle joint bends towards
+  float weight = 1.0f;
+  float soften = 1.0f;
+};
+
+/// An aim goal: the chain's tip axis turns towards `target`.
+struct AimGoal {
+  std::vector<std::int32_t> chain;  ///< base to tip, each an ancestor of the next
+  std::vector<float> weights;       ///< per joint
+  std::vector<float> max_angles;    ///< per joint, radians
+  vec3 forward{0.0f, 0.0f, 1.0f};   ///< tip-local axis
+  vec3 up{0.0f, 1.0f, 0.0f};        ///< tip-local axis
+  vec3 target{0.0f};                ///< world space
+};
+
+/// IK goals of a character, on the entity with its Skeleton and Transform (targets in world
+/// space). solveIkGoals() applies them to the animated pose every frame.
+struct IkGoals {
+  std::vector<TwoBoneGoal> two_bone;
+  std::vector<AimGoal> aims;
+};
+
+/// The aim goal of "turn `tip` towards a point": `tip` and up to two ancestors (a head, its
+/// neck and the spine below), weights 0.3, 0.5, 1 and limits 30, 40 and 60 degrees from the
+/// base, the forward and up axes those of the model (+Z, +Y) seen in the tip's rest frame.
+/// Errors: Errc::invalid_argument when `tip` is out of range or has no parent.
+Result<AimGoal> lookAtGoal(const SkeletonData& skeleton, std::int32_t tip);
+
+/// For each entity with IkGoals, Skeleton and Transform: each two-bone goal, then each aim
+/// goal, on Skeleton::local and Skeleton::model, targets moved into model space by the
+/// inverse of Transform::world. Run after animateSkeletons and updateTransforms, before
+/// updatePalettes. Never allocates.
+void solveIkGoals(World& world);
+
+}  // namespace ossa

@@ -1,0 +1,141 @@
+// --ik and --look-at (pose, render, view): IK goals from the command line.
+#include "anim_args.hpp"
+
+#include <cmath>
+#include <cstdlib>
+
+#include "app.hpp"
+
+namespace ossa::app {
+namespace {
+
+Result<float> number(const std::string& flag, const std::string& spec, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || !std::isfinite(v) || std::abs(v) > 1e6)
+    return makeError(Errc::invalid_argument, flag + " '" + spec + "': '" + text + "' is not a finite number");
+  return static_cast<float>(v);
+}
+
+/// fields[at], fields[at + 1], fields[at + 2] as a vector.
+Result<vec3> vector3(const std::string& flag, const std::string& spec, const std::vector<std::string>& fields,
+                     std::size_t at) {
+  if (at + 3 > fields.size()) return makeError(Errc::invalid_argument, flag + " '" + spec + "': expected X,Y,Z");
+  vec3 v(0.0f);
+  for (int k = 0; k < 3; ++k) {
+    auto x = number(flag, spec, fields[at + static_cast<std::size_t>(k)]);
+    if (!x) return x.error();
+    v[k] = *x;
+  }
+  return v;
+}
+
+Result<std::int32_t> joint(const SkeletonData& s, const std::string& flag, const std::string& spec,
+                           const std::string& name) {
+  const std::int32_t j = s.find(name);
+  if (j < 0) return makeError(Errc::not_found, flag + " '" + spec + "': the skeleton has no joint named '" + name + "'");
+  return j;
+}
+
+/// The options after the target of --ik: pole=X,Y,Z, weight=W, soften=S.
+Status ikOptions(const std::string& spec, const std::vector<std::string>& f, TwoBoneGoal& g) {
+  for (std::size_t i = 3; i < f.size(); ++i) {
+    const std::size_t eq = f[i].find('=');
+    const std::string key = f[i].substr(0, eq), value = eq == std::string::npos ? "" : f[i].substr(eq + 1);
+    if (key == "pole") {
+      std::vector<std::string> xyz{value};
+      xyz.insert(xyz.end(), f.begin() + static_cast<std::ptrdiff_t>(i + 1), f.begin() + static_cast<std::ptrdiff_t>(std::min(i + 3, f.size())));
+      auto p = vector3("--ik", spec, xyz, 0);
+      if (!p) return p.error();
+      g.pole = *p;
+      i += 2;
+    } else if (key == "weight" || key == "soften") {
+      auto v = number("--ik", spec, value);
+      if (!v) return v.error();
+      if (!(*v >= 0.0f && *v <= 1.0f) || (key == "soften" && *v <= 0.0f))
+        return makeError(Errc::invalid_argument, "--ik '" + spec + "': " + key + " must be in " + (key == "weight" ? "[0, 1]" : "(0, 1]"));
+      (key == "weight" ? g.weight : g.soften) = *v;
+    } else {
+      return makeError(Errc::invalid_argument, "--ik '" + spec + "': unknown option '" + f[i] + "' (pole=X,Y,Z, weight=W, soften=S)");
+    }
+  }
+  return {};
+}
+
+Result<TwoBoneGoal> twoBoneGoal(const SkeletonData& s, const std::string& spec) {
+  auto parts = splitSpec("--ik", spec);
+  if (!parts) return parts.error();
+  auto end = joint(s, "--ik", spec, parts->head);
+  if (!end) return end.error();
+  const std::int32_t mid = s.parents[static_cast<std::size_t>(*end)];
+  if (mid < 0 || s.parents[static_cast<std::size_t>(mid)] < 0)
+    return makeError(Errc::invalid_argument, "--ik '" + spec + "': '" + parts->head +
+                                                 "' is not the end of a chain of three joints (it needs a parent and a grandparent)");
+  TwoBoneGoal g;
+  g.end = *end;
+  auto target = vector3("--ik", spec, parts->fields, 0);
+  if (!target) return target.error();
+  g.target = *target;
+  if (auto st = ikOptions(spec, parts->fields, g); !st) return st.error();
+  return g;
+}
+
+}  // namespace
+
+Result<SpecParts> splitSpec(const std::string& flag, const std::string& spec) {
+  const std::size_t eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+    return makeError(Errc::invalid_argument, flag + " '" + spec + "': expected JOINT=X,Y,Z");
+  SpecParts p;
+  p.head = spec.substr(0, eq);
+  std::size_t at = eq + 1;
+  while (true) {
+    const std::size_t comma = spec.find(',', at);
+    p.fields.push_back(spec.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  return p;
+}
+
+Result<IkGoals> parseIkGoals(const SkeletonData& skeleton, const AnimArgs& anim, bool* look_at_camera) {
+  IkGoals goals;
+  for (const std::string& spec : anim.ik) {
+    auto g = twoBoneGoal(skeleton, spec);
+    if (!g) return g.error();
+    goals.two_bone.push_back(*g);
+  }
+  for (const std::string& spec : anim.look_at) {
+    auto parts = splitSpec("--look-at", spec);
+    if (!parts) return parts.error();
+    auto tip = joint(skeleton, "--look-at", spec, parts->head);
+    if (!tip) return tip.error();
+    auto g = lookAtGoal(skeleton, *tip);
+    if (!g) return makeError(Errc::invalid_argument, "--look-at '" + spec + "': '" + parts->head + "' has no parent to turn with");
+    const bool camera = parts->fields.size() == 1 && parts->fields[0] == "camera";
+    if (camera && !look_at_camera) return makeError(Errc::invalid_argument, "--look-at '" + spec + "': 'camera' is for ossa view");
+    if (camera) *look_at_camera = true;
+    else {
+      auto target = vector3("--look-at", spec, parts->fields, 0);
+      if (!target) return target.error();
+      if (parts->fields.size() != 3) return makeError(Errc::invalid_argument, "--look-at '" + spec + "': expected JOINT=X,Y,Z");
+      g->target = *target;
+    }
+    goals.aims.push_back(std::move(*g));
+  }
+  return goals;
+}
+
+void addIkGoals(World& world, const std::vector<Entity>& roots, const IkGoals& goals) {
+  if (goals.two_bone.empty() && goals.aims.empty()) return;
+  for (Entity e : roots) world.add<IkGoals>(e, goals);
+}
+
+void aimAt(World& world, const vec3& target) {
+  for (auto [e, goals] : world.view<IkGoals>()) {
+    (void)e;
+    for (AimGoal& g : goals.aims) g.target = target;
+  }
+}
+
+}  // namespace ossa::app
