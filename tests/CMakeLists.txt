@@ -67,7 +67,8 @@ if(OSSA_BUILD_APP)
     add_dependencies(test_cli ossa_test_stuck_wm)
     # The viewer's drop/--watch logic runs in the test itself (view_reload_test.cpp), CPU only.
     target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app/view_reload.cpp ${PROJECT_SOURCE_DIR}/app/view_actions.cpp
-                   ${PROJECT_SOURCE_DIR}/app/common.cpp ${PROJECT_SOURCE_DIR}/app/scene_setup.cpp)
+                   ${PROJECT_SOURCE_DIR}/app/common.cpp ${PROJECT_SOURCE_DIR}/app/scene_setup.cpp
+                   ${PROJECT_SOURCE_DIR}/app/anim_args.cpp)
     target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
     target_link_libraries(test_cli PRIVATE glfw)
     # The glTF writer's round trip (tests/cli/gltf_sample_test.cpp).
