@@ -1,0 +1,86 @@
+// `pose` with the Animation option group: the world matrices it prints, --ik and --look-at.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+#include <nlohmann/json.hpp>
+
+#include "support/process.hpp"
+
+namespace {
+
+using ossa::test::run;
+const std::string kExe = OSSA_EXE;
+const std::string kSample = std::string(OSSA_SOURCE_DIR) + "/assets/character.dae";
+
+struct Pose {
+  nlohmann::json json;
+  std::map<std::string, std::array<double, 3>> at;  ///< joint name -> world position
+};
+
+Pose pose(std::vector<std::string> extra) {
+  std::vector<std::string> args{kExe, "pose", kSample, "--clip", "idle", "--time", "0.5"};
+  args.insert(args.end(), extra.begin(), extra.end());
+  auto r = run(args);
+  EXPECT_EQ(r.status, 0) << r.err;
+  Pose p;
+  p.json = nlohmann::json::parse(r.out);
+  for (const auto& j : p.json["joints"]) {
+    const auto& w = j["world"];
+    p.at[j["name"].get<std::string>()] = {w[12].get<double>(), w[13].get<double>(), w[14].get<double>()};
+  }
+  return p;
+}
+
+double dist(const std::array<double, 3>& a, const std::array<double, 3>& b) {
+  return std::sqrt((a[0] - b[0]) * (a[0] - b[0]) + (a[1] - b[1]) * (a[1] - b[1]) + (a[2] - b[2]) * (a[2] - b[2]));
+}
+
+TEST(AnimCli, PosePrintsTheEntityAndEveryJointInWorldSpace) {
+  const Pose p = pose({});
+  ASSERT_EQ(p.json["transform"].size(), 16u);
+  for (int k = 0; k < 16; ++k) EXPECT_EQ(p.json["transform"][k].get<double>(), (k % 5 == 0) ? 1.0 : 0.0);
+  EXPECT_EQ(p.json["joints"].size(), 16u);  // 14 joints and 2 other nodes
+  EXPECT_GT(p.at.at("head")[1], 1.4);       // the head is up, the feet are down
+  EXPECT_LT(p.at.at("foot_L")[1], 0.2);
+}
+
+TEST(AnimCli, IkPutsTheFootOnTheTargetAndKeepsTheLegsBones) {
+  const Pose base = pose({});
+  const Pose ik = pose({"--ik", "foot_L=0.3,0.3,0.3,pole=0,0,1"});
+  EXPECT_LT(dist(ik.at.at("foot_L"), {0.3, 0.3, 0.3}), 1e-5);
+  EXPECT_NEAR(dist(ik.at.at("thigh_L"), ik.at.at("shin_L")), dist(base.at.at("thigh_L"), base.at.at("shin_L")), 1e-5);
+  EXPECT_NEAR(dist(ik.at.at("shin_L"), ik.at.at("foot_L")), dist(base.at.at("shin_L"), base.at.at("foot_L")), 1e-5);
+  EXPECT_EQ(ik.at.at("foot_R"), base.at.at("foot_R"));  // the other leg is untouched
+  // The skinned vertices follow the new pose.
+  EXPECT_NE(ik.json["meshes"][0]["positions"], base.json["meshes"][0]["positions"]);
+  const Pose zero = pose({"--ik", "foot_L=0.3,0.3,0.3,weight=0"});
+  EXPECT_EQ(zero.json["meshes"], base.json["meshes"]);
+}
+
+TEST(AnimCli, LookAtTurnsTheHead) {
+  const Pose base = pose({});
+  const Pose look = pose({"--look-at", "head=3,1.6,0"});
+  // The head's forward (+Z column of its world matrix, as the rest pose faces) turns towards +X.
+  const auto& hb = base.json["joints"][4]["world"];
+  const auto& hl = look.json["joints"][4]["world"];
+  ASSERT_EQ(base.json["joints"][4]["name"], "head");
+  EXPECT_GT(hl[8].get<double>(), hb[8].get<double>() + 0.3);
+}
+
+TEST(AnimCli, BadIkAndLookAtSpecsAreOneErrorLine) {
+  for (const std::vector<std::string>& bad : std::vector<std::vector<std::string>>{
+           {"--ik", "nope=1,2,3"}, {"--ik", "foot_L=1,2"}, {"--ik", "foot_L=1,2,nan"}, {"--ik", "foot_L=1,2,3,pole=1"},
+           {"--ik", "foot_L=1,2,3,weight=2"}, {"--ik", "foot_L=1,2,3,bend=1"}, {"--ik", "root=1,2,3"},
+           {"--look-at", "head=camera"}, {"--look-at", "head"}, {"--look-at", "Armature=1,2,3"}}) {
+    std::vector<std::string> args{kExe, "pose", kSample, "--time", "0.5"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    auto r = run(args);
+    EXPECT_EQ(r.status, 1) << bad[1];
+    EXPECT_EQ(r.errLines().size(), 1u) << bad[1] << ": " << r.err;
+    EXPECT_TRUE(r.out.empty()) << bad[1];
+  }
+}
+
+}  // namespace
