@@ -126,9 +126,54 @@ Result<IkGoals> parseIkGoals(const SkeletonData& skeleton, const AnimArgs& anim,
   return goals;
 }
 
-void addIkGoals(World& world, const std::vector<Entity>& roots, const IkGoals& goals) {
-  if (goals.two_bone.empty() && goals.aims.empty()) return;
-  for (Entity e : roots) world.add<IkGoals>(e, goals);
+Result<std::optional<FootIk>> parseFootIk(const SkeletonData& skeleton, const AnimArgs& anim) {
+  if (anim.foot_ik == "off") return std::optional<FootIk>();
+  std::string left, right;
+  if (anim.foot_ik != "on") {
+    const std::size_t comma = anim.foot_ik.find(',');
+    if (comma == std::string::npos || comma == 0 || comma + 1 == anim.foot_ik.size() ||
+        anim.foot_ik.find(',', comma + 1) != std::string::npos)
+      return makeError(Errc::invalid_argument, "--foot-ik '" + anim.foot_ik + "': expected on, off or LEFT,RIGHT");
+    left = anim.foot_ik.substr(0, comma);
+    right = anim.foot_ik.substr(comma + 1);
+  }
+  auto feet = findFeet(skeleton, left, right);
+  if (!feet) return makeError(feet.error().code, "--foot-ik: " + feet.error().message);
+  feet->plane_normal = tiltedGroundNormal(static_cast<float>(anim.ground_tilt));
+  return std::optional<FootIk>(*feet);
+}
+
+void applyGroundPlane(const AnimArgs& anim, RenderSettings& settings) {
+  if (!anim.groundPlane()) return;
+  settings.ground_height = 0.0f;
+  settings.ground_normal = tiltedGroundNormal(static_cast<float>(anim.ground_tilt));
+}
+
+void setGroundTilt(World& world, RenderSettings& settings, float degrees) {
+  settings.ground_height = 0.0f;
+  settings.ground_normal = tiltedGroundNormal(degrees);
+  for (auto [e, f] : world.view<FootIk>()) {
+    (void)e;
+    f.plane_normal = settings.ground_normal;
+  }
+}
+
+Result<CharacterSetup> parseCharacterSetup(const SkeletonData& skeleton, const AnimArgs& anim, bool camera_allowed) {
+  CharacterSetup setup;
+  auto ik = parseIkGoals(skeleton, anim, camera_allowed ? &setup.look_at_camera : nullptr);
+  if (!ik) return ik.error();
+  setup.ik = std::move(*ik);
+  auto feet = parseFootIk(skeleton, anim);
+  if (!feet) return feet.error();
+  setup.feet = *feet;
+  return setup;
+}
+
+void addCharacterSetup(World& world, const std::vector<Entity>& roots, const CharacterSetup& setup) {
+  for (Entity e : roots) {
+    if (!setup.ik.two_bone.empty() || !setup.ik.aims.empty()) world.add<IkGoals>(e, setup.ik);
+    if (setup.feet) world.add<FootIk>(e, *setup.feet);
+  }
 }
 
 void aimAt(World& world, const vec3& target) {

@@ -1,6 +1,7 @@
 #pragma once
 // The Animation option group's values turned into engine components: --ik and --look-at
 // (IkGoals), for pose, render and view alike.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -8,6 +9,7 @@
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/result.hpp"
 #include "ossa/ecs/world.hpp"
+#include "ossa/render/scene_renderer.hpp"
 
 namespace ossa::app {
 
@@ -27,8 +29,27 @@ Result<SpecParts> splitSpec(const std::string& flag, const std::string& spec);
 /// grandparent (not a chain), a bad number: one line naming the flag and the spec.
 Result<IkGoals> parseIkGoals(const SkeletonData& skeleton, const AnimArgs& anim, bool* look_at_camera = nullptr);
 
-/// Adds `goals` to every character root in `roots` (nothing when it holds no goal).
-void addIkGoals(World& world, const std::vector<Entity>& roots, const IkGoals& goals);
+/// --foot-ik against `skeleton` (nullopt for off), the plane through the origin tilted by
+/// --ground-tilt. Errors: a foot not found or not the end of a chain, one line.
+Result<std::optional<FootIk>> parseFootIk(const SkeletonData& skeleton, const AnimArgs& anim);
+
+/// The ground plane --foot-ik and --ground-tilt select, in `settings` (nothing when neither is given).
+void applyGroundPlane(const AnimArgs& anim, RenderSettings& settings);
+
+/// Tilts the ground by `degrees` about Z: `settings` and every character's FootIk plane.
+void setGroundTilt(World& world, RenderSettings& settings, float degrees);
+
+/// What the Animation option group puts on each character of one model.
+struct CharacterSetup {
+  IkGoals ik;                   ///< --ik, --look-at
+  std::optional<FootIk> feet;   ///< --foot-ik
+  bool look_at_camera = false;  ///< --look-at JOINT=camera (view)
+};
+/// The Animation option group against one model's skeleton; `camera_allowed`: the command
+/// has a camera to look at (view). The error is one line without the file name.
+Result<CharacterSetup> parseCharacterSetup(const SkeletonData& skeleton, const AnimArgs& anim, bool camera_allowed);
+/// Puts `setup` on every character root in `roots`.
+void addCharacterSetup(World& world, const std::vector<Entity>& roots, const CharacterSetup& setup);
 
 /// Points every aim goal of every character at `target` (world space): --look-at camera.
 void aimAt(World& world, const vec3& target);

@@ -37,6 +37,10 @@ struct AnimArgs {
   double step = 1.0 / 60.0;           ///< pose: seconds per simulated step (root motion or a graph)
   std::vector<std::string> ik;        ///< --ik END=X,Y,Z[,pole=X,Y,Z][,weight=W][,soften=S]
   std::vector<std::string> look_at;   ///< --look-at JOINT=X,Y,Z (view: JOINT=camera)
+  std::string foot_ik = "off";        ///< --foot-ik on|off|LEFT,RIGHT (the ankles by name)
+  double ground_tilt = 0.0;           ///< --ground-tilt DEG: the ground plane turns about Z
+  /// The ground is the plane through the origin (foot IK, a tilt), not the square under the feet.
+  bool groundPlane() const { return foot_ik != "off" || ground_tilt != 0.0; }
 };
 
 /// Where the levels of detail are cached: --cache DIR, none for --cache off, else

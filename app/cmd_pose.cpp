@@ -90,13 +90,13 @@ int runPose(const PoseArgs& args) {
   auto morphs = parseMorphOverrides(**model, args.morphs);
   if (!morphs) return fail(morphs.error().message);
 
-  auto ik = parseIkGoals((*model)->skeleton ? *(*model)->skeleton : SkeletonData{}, args.anim);
-  if (!ik) return fail(args.model + ": " + ik.error().message);
+  auto setup = parseCharacterSetup((*model)->skeleton ? *(*model)->skeleton : SkeletonData{}, args.anim, false);
+  if (!setup) return fail(args.model + ": " + setup.error().message);
 
   World world;
   Entity root = spawnCharacter(world, *model, Trs{}, *clip);
   applyMorphOverrides(world, *morphs);
-  addIkGoals(world, {root}, *ik);
+  addCharacterSetup(world, {root}, *setup);
   AnimationPlayer& player = world.get<AnimationPlayer>(root);
   player.time = static_cast<float>(args.time);
   player.playing = false;

@@ -67,9 +67,9 @@ int runRender(const RenderArgs& args) {
   auto morphs = parseMorphOverrides(*scene->model, args.morphs);
   if (!morphs) return fail(morphs.error().message);
   applyMorphOverrides(world, *morphs);
-  auto ik = parseIkGoals(scene->model->skeleton ? *scene->model->skeleton : SkeletonData{}, args.anim);
-  if (!ik) return fail(args.model + ": " + ik.error().message);
-  addIkGoals(world, grid.roots, *ik);
+  auto setup = parseCharacterSetup(scene->model->skeleton ? *scene->model->skeleton : SkeletonData{}, args.anim, false);
+  if (!setup) return fail(args.model + ": " + setup.error().message);
+  addCharacterSetup(world, grid.roots, *setup);
   const bool single = args.time >= 0.0;
   const int frames = single ? 1 : args.frames;
   if (single)

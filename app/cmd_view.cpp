@@ -402,6 +402,8 @@ int runView(const ViewArgs& args) {
   s.screenshot_dir = args.screenshot_dir;
   args.look.apply(s.settings);
   s.settings.lod = args.load.lodOn();
+  applyGroundPlane(args.anim, s.settings);
+  s.ground_tilt = static_cast<float>(args.anim.ground_tilt);
   ViewSource src;
   if (auto st = loadScene(args, gpu, s, src); !st) return fail(describe(st.error()));
   Input input;

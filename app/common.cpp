@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "anim_args.hpp"
 #include "app.hpp"
 #include "ossa/gpu/gpu_testing.hpp"
 #include "ossa/render/lod_build.hpp"
@@ -22,6 +23,7 @@ RenderSettings renderSettings(const RenderArgs& args) {
   settings.draw_skeleton = args.skeleton;
   args.look.apply(settings);
   settings.lod = args.load.lodOn();
+  applyGroundPlane(args.anim, settings);
   return settings;
 }
 

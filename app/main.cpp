@@ -79,6 +79,10 @@ void addAnimOptions(CLI::App* cmd, ossa::app::AnimArgs& a, bool pose) {
                 "Two-bone IK: END_JOINT=X,Y,Z[,pole=X,Y,Z][,weight=W][,soften=S], world space, with its parent and grandparent (repeatable)");
   g->add_option("--look-at", a.look_at,
                 std::string("Turn JOINT and two ancestors towards a point: JOINT=X,Y,Z") + (pose ? "" : " (view: JOINT=camera)") + " (repeatable)");
+  g->add_option("--foot-ik", a.foot_ik,
+                "Plant the feet on the ground, lowering the hips when a foot cannot reach: on, off (default) or LEFT,RIGHT ankle joints");
+  g->add_option("--ground-tilt", a.ground_tilt, "Tilt the ground plane by DEG about Z (it rises along +X); with --foot-ik the feet follow it")
+      ->check(CLI::Range(-45.0, 45.0));
   if (!pose) return;
   g->add_option("--layer", a.layers,
                 "Play a clip on top of --clip: CLIP[,weight=W][,mask=JOINT][,mode=override|additive] (repeatable)");

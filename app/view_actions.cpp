@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <unordered_map>
 
+#include "anim_args.hpp"
 #include "ossa/anim/playback.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/render/skin_palette.hpp"
@@ -194,6 +195,10 @@ void onKeyPress(ViewState& s, int key, bool repeat) {
     case GLFW_KEY_C:
       setFollow(s, !s.follow);
       break;
+    case GLFW_KEY_T:  // the ground's tilt: 0, 15, -15 degrees, then 0 again
+      s.ground_tilt = s.ground_tilt == 0.0f ? 15.0f : (s.ground_tilt > 0.0f ? -15.0f : 0.0f);
+      setGroundTilt(s.world, s.settings, s.ground_tilt);
+      break;
     case GLFW_KEY_K:
       s.settings.draw_skeleton = !s.settings.draw_skeleton;
       break;
@@ -269,6 +274,7 @@ const std::vector<KeyBinding>& keyBindings() {
       {"R", "reset camera and time"},
       {"F", "frame the model"},
       {"C", "camera follows the character (root motion)"},
+      {"T", "tilt the ground: 0, 15, -15 degrees (--foot-ik keeps the feet on it)"},
       {"K", "show the skeleton"},
       {"L", "shadows on / off"},
       {"G", "ground on / off"},

@@ -1,5 +1,6 @@
 #include "view_hud.hpp"
 
+#include "anim_args.hpp"
 #include "view_reload.hpp"
 
 #include <imgui.h>
@@ -135,6 +136,12 @@ void drawHud(ViewState& s) {
     ImGui::SameLine();
     bool follow = s.follow;
     if (ImGui::Checkbox("follow (C)", &follow)) setFollow(s, follow);
+    float tilt = s.ground_tilt;
+    ImGui::SetNextItemWidth(120.0f);
+    if (ImGui::SliderFloat("ground tilt (T)", &tilt, -30.0f, 30.0f, "%.0f deg")) {
+      s.ground_tilt = tilt;
+      setGroundTilt(s.world, s.settings, tilt);
+    }
     bool dq = s.skinning == SkinningMethod::dual_quaternion;
     if (ImGui::Checkbox("dual-quaternion skinning (D)", &dq))  // unchecked: linear
       setSkinning(s, dq ? SkinningMethod::dual_quaternion : SkinningMethod::linear);

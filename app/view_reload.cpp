@@ -17,19 +17,16 @@ struct Loaded {
   std::vector<std::shared_ptr<const ModelResources>> models;
   std::vector<std::shared_ptr<const AnimationClip>> first_clips;
   std::vector<std::string> names, warnings, materials;
-  std::vector<IkGoals> ik;  ///< per model: --ik and --look-at against its skeleton
-  bool look_at_camera = false;
+  std::vector<CharacterSetup> setups;  ///< per model: the Animation option group against its skeleton
 };
 
-/// --ik and --look-at against each model's skeleton (an error names the model's file).
+/// The Animation option group against each model's skeleton (an error names the model's file).
 Status parseAnimation(const ViewSource& src, Loaded& in) {
   for (std::size_t i = 0; i < in.models.size(); ++i) {
     const SkeletonData none;
-    bool camera = false;
-    auto goals = parseIkGoals(in.models[i]->skeleton ? *in.models[i]->skeleton : none, src.anim, &camera);
-    if (!goals) return makeError(goals.error().code, in.names[i] + ": " + goals.error().message);
-    in.look_at_camera = in.look_at_camera || camera;
-    in.ik.push_back(std::move(*goals));
+    auto setup = parseCharacterSetup(in.models[i]->skeleton ? *in.models[i]->skeleton : none, src.anim, true);
+    if (!setup) return makeError(setup.error().code, in.names[i] + ": " + setup.error().message);
+    in.setups.push_back(std::move(*setup));
   }
   return {};
 }
@@ -111,6 +108,7 @@ Status pickFirstClips(const std::string& name, bool strict, Loaded& out) {
 void replaceScene(ViewSource& src, ViewState& s, Loaded&& in, bool keep_view, float time) {
   if (src.gpu) src.gpu->waitIdle();  // frames in flight may still draw the old meshes
   s.characters.clear();
+  s.look_at_camera = false;
   s.world = World{};
   s.models = std::move(in.models);
   s.model_names = std::move(in.names);
@@ -125,9 +123,9 @@ void replaceScene(ViewSource& src, ViewState& s, Loaded&& in, bool keep_view, fl
     const auto& p = s.world.get<AnimationPlayer>(c.root);
     c.time_offset = p.clip ? p.time - p.clip->start() : 0.0f;
     s.characters.push_back(c);
-    addIkGoals(s.world, {c.root}, in.ik[c.model]);
+    addCharacterSetup(s.world, {c.root}, in.setups[c.model]);
+    s.look_at_camera = s.look_at_camera || in.setups[c.model].look_at_camera;
   }
-  s.look_at_camera = in.look_at_camera;
   s.bounds = grid.bounds;
   s.home = Orbit::framing(grid.bounds);
   if (!keep_view) s.orbit = s.home;

@@ -38,6 +38,7 @@ struct ViewState {
   float speed = 1.0f;           ///< every player's speed
   bool playing = true;
   bool loop = true;
+  float ground_tilt = 0.0f;     ///< degrees about Z (--ground-tilt, T)
   bool look_at_camera = false;  ///< --look-at JOINT=camera: the aim goals follow the camera's eye
   bool follow = false;          ///< the camera follows the first character as root motion moves it (C)
   vec3 followed{0.0f};          ///< where that character stood when the camera last followed it

@@ -8,6 +8,7 @@ layout(std140, set = 0, binding = 2) uniform FrameUniforms {
   vec4 ground;             // xyz: centre of the ground square, w: half its side (0: no ground)
   vec4 ground_color;
   vec4 eye;                // xyz: camera position (world)
+  vec4 ground_normal;      // xyz: unit normal of the ground plane (through ground.xyz)
 } frame;
 
 // Per draw (set 0, binding 3): one entry per draw of the frame.

@@ -1,6 +1,6 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// The ground plane, lit like a mesh (normal +Y) and shadowed by the key light. Its colour
+// The ground plane, lit like a mesh (its normal) and shadowed by the key light. Its colour
 // alternates between two tones on 1 m tiles fixed in world space, so a character that root
 // motion moves is seen to walk across it (the square itself follows the characters).
 #include "common.glsl"
@@ -21,7 +21,10 @@ float tiles(vec2 p) {
 
 void main() {
   float ambient = frame.light_dir_ambient.w;
-  float diffuse = max(dot(vec3(0, 1, 0), -normalize(frame.light_dir_ambient.xyz)), 0.0) * shadowFactor(in_world);
-  vec3 albedo = frame.ground_color.rgb * mix(0.82, 1.0, tiles(in_world.xz));
+  vec3 n = frame.ground_normal.xyz;
+  float diffuse = max(dot(n, -normalize(frame.light_dir_ambient.xyz)), 0.0) * shadowFactor(in_world);
+  vec3 v = normalize(cross(vec3(1, 0, 0), n));  // the square's axes (ground.vert)
+  vec3 u = cross(n, v);
+  vec3 albedo = frame.ground_color.rgb * mix(0.82, 1.0, tiles(vec2(dot(in_world, u), dot(in_world, v))));
   out_color = vec4(albedo * (ambient + (1.0 - ambient) * diffuse), 1.0);
 }

@@ -179,6 +179,7 @@ Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameEx
   u.shadow_params = vec4(frame.shadows ? 1.0f : 0.0f, 0.0015f, 1.0f / float(kShadowMapSize), 0.0f);
   u.ground = frame.ground;
   u.ground_color = frame.ground_color;
+  u.ground_normal = vec4(frame.ground_normal, 0.0f);
   u.eye = glm::inverse(frame.view)[3];
   std::memcpy(slot.uniforms.mapped, &u, sizeof(u));
   if (!frame.lines.empty()) std::memcpy(slot.lines.buffer.mapped, frame.lines.data(), frame.lines.size_bytes());

@@ -261,6 +261,7 @@ void updateScene(World& world, float dt) {
   animateSkeletons(world);
   animateMorphs(world);
   updateTransforms(world);
+  solveFootIk(world);
   solveIkGoals(world);
   updatePalettes(world);
 }

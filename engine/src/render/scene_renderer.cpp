@@ -23,8 +23,10 @@ Aabb jointBox(World& world, Keep keep) {
   return joints;
 }
 
-/// The ground square under `all` and the key light's orthographic view around `receivers`.
-void fitShadow(Aabb all, Aabb receivers, vec3 light_dir, gpu::FrameDesc& frame) {
+/// The ground square under `all` (in the settings' plane) and the key light's orthographic
+/// view around `receivers`.
+void fitShadow(Aabb all, Aabb receivers, const RenderSettings& settings, gpu::FrameDesc& frame) {
+  const vec3 light_dir = settings.light_dir;
   if (all.empty()) all.add(vec3(0.0f));
   if (receivers.empty()) receivers = all;
   auto square = [](const Aabb& b, vec3& lo, vec3& hi) {
@@ -34,7 +36,12 @@ void fitShadow(Aabb all, Aabb receivers, vec3 light_dir, gpu::FrameDesc& frame) 
   vec3 lo, hi;
   const float ground_half = square(all, lo, hi);
   const vec3 ground_centre = 0.5f * (lo + hi);
-  frame.ground = vec4(ground_centre.x, all.min.y - 0.05f, ground_centre.z, ground_half);  // below the lowest joint
+  // The plane through (0, h, 0) of normal n, at the centre's x and z: y = h - (n.x x + n.z z) / n.y.
+  const vec3 n = settings.ground_normal;
+  const float h = std::isnan(settings.ground_height) ? all.min.y - 0.05f : settings.ground_height;  // below the lowest joint
+  const float y = h - (n.x * ground_centre.x + n.z * ground_centre.z) / n.y;
+  frame.ground = vec4(ground_centre.x, y, ground_centre.z, ground_half);
+  frame.ground_normal = n;
   // A sphere around the receivers and the ground under them; the light looks at its centre from outside it.
   const float half_side = square(receivers, lo, hi);
   const vec3 centre = 0.5f * (lo + hi);
@@ -154,7 +161,7 @@ void SceneRenderer::shadowCull(World& world, const RenderSettings& settings) {
     return e.index >= characters_.size() || !characters_[e.index].bounded ||
            (characters_[e.index].visibility & gpu::kVisibleCamera);
   };
-  fitShadow(jointBox(world, [](Entity) { return true; }), jointBox(world, seen), settings.light_dir, frame_);
+  fitShadow(jointBox(world, [](Entity) { return true; }), jointBox(world, seen), settings, frame_);
   if (!settings.culling || !settings.shadows) return;
   const Frustum light = Frustum::fromViewProj(frame_.shadow_view_proj);
   for (CharacterView& c : characters_) {

@@ -115,6 +115,7 @@ struct FrameDesc {
   mat4 shadow_view_proj{1.0f};               ///< the key light's clip space (Vulkan), covering casters and receivers
   vec4 ground{0.0f};                         ///< ground square: xyz = centre (world), w = half its side; w = 0: no ground
   vec4 ground_color{0.26f, 0.27f, 0.29f, 1.0f};  ///< linear
+  vec3 ground_normal{0.0f, 1.0f, 0.0f};      ///< unit normal of the ground plane (tilted: --ground-tilt)
 };
 
 /// A CPU copy of a rendered image: RGBA8, row 0 at the top.

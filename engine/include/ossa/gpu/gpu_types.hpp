@@ -38,8 +38,9 @@ struct FrameUniforms {
   vec4 ground;                  ///< offset 160: xyz = centre of the ground square, w = half its side (0: none)
   vec4 ground_color;            ///< offset 176
   vec4 eye;                     ///< offset 192: xyz = camera position (world), for the specular half vector
+  vec4 ground_normal;           ///< offset 208: xyz = unit normal of the ground plane (which passes through `ground`.xyz)
 };
-static_assert(sizeof(FrameUniforms) == 208);
+static_assert(sizeof(FrameUniforms) == 224);
 static_assert(offsetof(FrameUniforms, eye) == 192);
 static_assert(offsetof(FrameUniforms, light_dir_ambient) == 128);
 

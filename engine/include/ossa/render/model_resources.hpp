@@ -107,7 +107,7 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
 Aabb posedBounds(World& world);
 
 /// One frame of the animation pipeline: advancePlayers(dt), animateSkeletons,
-/// animateMorphs, updateTransforms, solveIkGoals (anim/ik.hpp), updatePalettes.
+/// animateMorphs, updateTransforms, solveFootIk and solveIkGoals (anim/ik.hpp), updatePalettes.
 void updateScene(World& world, float dt);
 
 }  // namespace ossa

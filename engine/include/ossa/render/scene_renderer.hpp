@@ -7,6 +7,7 @@
 // the level of detail their size on screen allows (docs/rendering.md).
 // Buffers are reused: no heap allocation per frame after warm-up.
 #include <array>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -28,6 +29,9 @@ struct RenderSettings {
   bool skinning = true;        ///< false: draw bind pose with the static pipeline (benchmark baseline)
   bool shadows = false;        ///< the key light casts shadows (shadow map, 3x3 PCF) on the characters and the ground
   bool ground = false;         ///< a ground square under the characters' lowest joint
+  /// The ground plane passes through (0, ground_height, 0); NaN: under the characters' lowest joint.
+  float ground_height = std::numeric_limits<float>::quiet_NaN();
+  vec3 ground_normal{0.0f, 1.0f, 0.0f};  ///< unit, n.y > 0.5 (tiltedGroundNormal(), anim/ik.hpp, makes one from a tilt)
   vec4 ground_color{0.26f, 0.27f, 0.29f, 1.0f};  ///< linear
   bool culling = true;         ///< skip characters outside the camera's frustum (and, for the shadow pass, the light's)
   bool lod = true;             ///< draw each character at the level of detail its size on screen allows
