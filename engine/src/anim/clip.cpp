@@ -91,6 +91,12 @@ std::size_t AnimationClip::keyBytes() const {
          sizeof(quat) * (r_values_.size() + r_ortho_.size()) + sizeof(std::uint16_t) * grid_.qvalues.size();
 }
 
+std::size_t AnimationClip::translationKeys(std::size_t node) const {
+  const auto it = std::lower_bound(joints_.begin(), joints_.end(), node,
+                                   [](const Joint& j, std::size_t n) { return static_cast<std::size_t>(j.node) < n; });
+  return it != joints_.end() && static_cast<std::size_t>(it->node) == node ? it->translation.count : 0;
+}
+
 void AnimationClip::sampleWeights(float time, std::span<float> weights) const {
   for (const WeightTrack& w : weight_tracks_) {
     if (static_cast<std::size_t>(w.channel) >= weights.size()) continue;

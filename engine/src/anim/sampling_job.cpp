@@ -141,19 +141,26 @@ void slerpLanes(const Keys& keys, const simd::SlerpPoly& poly, F4 (&out)[kCompon
 // One group of four joints at the interval: lerp T and S, slerp R, then
 // write each real lane's Trs to output[node].
 template <class Keys>
-void sampleGroup(const Keys& keys, const simd::SlerpPoly& poly, const std::int32_t* nodes, std::span<Trs> output) {
+void sampleGroup(const Keys& keys, const simd::SlerpPoly& poly, const std::int32_t* nodes, std::span<Trs> output,
+                 std::span<const std::uint8_t> joints) {
+  Trs* dst[kLanes];
+  bool any = false;
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    const bool write = nodes[l] >= 0 && (joints.empty() || joints[static_cast<std::size_t>(nodes[l])]);
+    dst[l] = write ? &output[static_cast<std::size_t>(nodes[l])] : nullptr;
+    any = any || write;
+  }
+  if (!any) return;
   F4 out[kComponents];
   for (std::size_t e : {0, 1, 2, 7, 8, 9}) out[e] = keys.lerp(e, poly.t);
   slerpLanes(keys, poly, out);
-  Trs* dst[kLanes];
-  for (std::size_t l = 0; l < kLanes; ++l) dst[l] = nodes[l] >= 0 ? &output[static_cast<std::size_t>(nodes[l])] : nullptr;
   simd::storeTrs4(out, dst);
 }
 
 // The whole grid at time t. Before the first key and after the last the
 // interval is the end key twice (alpha 0), which lerps and slerps to that key.
 template <class Grid>
-void sampleGrid(const Grid& g, float t, std::span<Trs> output) {
+void sampleGrid(const Grid& g, float t, std::span<Trs> output, std::span<const std::uint8_t> joints) {
   const std::uint32_t n = static_cast<std::uint32_t>(g.times.size());
   std::uint32_t k = 0;
   float alpha = 0.0f;
@@ -171,26 +178,33 @@ void sampleGrid(const Grid& g, float t, std::span<Trs> output) {
     const std::size_t at = gi * kBlock;
     const std::int32_t* nodes = g.nodes.data() + gi * kLanes;
     if (g.qvalues.empty())
-      sampleGroup(FloatKeys{g.values.data() + k0 * row + at, g.values.data() + k1 * row + at}, w, nodes, output);
+      sampleGroup(FloatKeys{g.values.data() + k0 * row + at, g.values.data() + k1 * row + at}, w, nodes, output, joints);
     else
       sampleGroup(QuantKeys{g.qvalues.data() + k0 * row + at, g.qvalues.data() + k1 * row + at, g.offset.data() + at,
                             g.step.data() + at},
-                  w, nodes, output);
+                  w, nodes, output, joints);
   }
 }
 
 }  // namespace
 
 bool SamplingJob::validate() const {
-  return clip != nullptr && rest.size() == clip->jointCount() && output.size() == rest.size();
+  return clip != nullptr && rest.size() == clip->jointCount() && output.size() == rest.size() &&
+         (joints.empty() || joints.size() == rest.size());
 }
 
 bool SamplingJob::run() const {
   if (!validate()) return false;
   const AnimationClip& c = *clip;
-  if (c.joints_.size() != output.size()) std::copy(rest.begin(), rest.end(), output.begin());
+  if (c.joints_.size() != output.size()) {
+    if (joints.empty())
+      std::copy(rest.begin(), rest.end(), output.begin());
+    else
+      for (std::size_t i = 0; i < output.size(); ++i)
+        if (joints[i]) output[i] = rest[i];
+  }
   if (c.keyGrid()) {
-    sampleGrid(c.grid_, time, output);
+    sampleGrid(c.grid_, time, output, joints);
     return true;
   }
   const float* tt = c.t_times_.data();
@@ -198,6 +212,7 @@ bool SamplingJob::run() const {
   const float* st = c.s_times_.data();
   for (const AnimationClip::Joint& j : c.joints_) {
     const std::size_t node = static_cast<std::size_t>(j.node);
+    if (!joints.empty() && !joints[node]) continue;
     Trs& o = output[node];
     o.translation = j.translation.count
                         ? sampleVec(tt + j.translation.first, c.t_values_.data() + j.translation.first,

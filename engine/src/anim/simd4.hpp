@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "ossa/anim/interpolate.hpp"
 #include "ossa/core/math.hpp"
 
 #if !defined(OSSA_F4_SCALAR) && (defined(__SSE2__) || defined(_M_X64))
@@ -40,6 +41,13 @@ inline F4 min(F4 a, F4 b) { return {_mm_min_ps(a.v, b.v)}; }
 inline F4 flipSign(F4 v, F4 s) { return {_mm_xor_ps(v.v, _mm_and_ps(s.v, _mm_set1_ps(-0.0f)))}; }
 /// Lanes 0 and 1 to p[0], p[1].
 inline void storeLow2(float* p, F4 a) { _mm_storel_pi(reinterpret_cast<__m64*>(p), a.v); }
+inline F4 max(F4 a, F4 b) { return {_mm_max_ps(a.v, b.v)}; }
+/// All bits set in the lanes where a == b (a mask for select()).
+inline F4 equalMask(F4 a, F4 b) { return {_mm_cmpeq_ps(a.v, b.v)}; }
+/// Bit i set when lane i of the mask m is set.
+inline int bits(F4 m) { return _mm_movemask_ps(m.v); }
+/// a in the lanes where m is set, else b.
+inline F4 select(F4 m, F4 a, F4 b) { return {_mm_or_ps(_mm_and_ps(m.v, a.v), _mm_andnot_ps(m.v, b.v))}; }
 /// Rows a, b, c, d become the columns (a 4x4 transpose).
 inline void transpose(F4& a, F4& b, F4& c, F4& d) { _MM_TRANSPOSE4_PS(a.v, b.v, c.v, d.v); }
 
@@ -79,6 +87,26 @@ inline F4 flipSign(F4 v, F4 s) {
   return v;
 }
 inline void storeLow2(float* p, F4 a) { p[0] = a.v[0]; p[1] = a.v[1]; }
+inline F4 max(F4 a, F4 b) {
+  F4 r;
+  for (int i = 0; i < 4; ++i) r.v[i] = a.v[i] < b.v[i] ? b.v[i] : a.v[i];
+  return r;
+}
+inline F4 equalMask(F4 a, F4 b) {
+  F4 r;
+  for (int i = 0; i < 4; ++i) r.v[i] = a.v[i] == b.v[i] ? -1.0f : 0.0f;  // only the sign is read
+  return r;
+}
+inline int bits(F4 m) {
+  int r = 0;
+  for (int i = 0; i < 4; ++i) r |= (std::signbit(m.v[i]) ? 1 : 0) << i;
+  return r;
+}
+inline F4 select(F4 m, F4 a, F4 b) {
+  F4 r;
+  for (int i = 0; i < 4; ++i) r.v[i] = std::signbit(m.v[i]) ? a.v[i] : b.v[i];
+  return r;
+}
 inline void transpose(F4& a, F4& b, F4& c, F4& d) {
   F4* r[4] = {&a, &b, &c, &d};
   for (int i = 0; i < 4; ++i)
@@ -136,21 +164,34 @@ inline void storeTrs4(F4 (&c)[10], Trs* const (&dst)[4]) {
 struct SlerpPoly {
   F4 t, d;          ///< t and 1 - t
   F4 pt[8], pd[8];  ///< u[i] t^2 - v[i] and u[i] (1 - t)^2 - v[i]
+  /// Every lane at tt: the terms computed once in scalar floats.
   explicit SlerpPoly(float tt) {
-    constexpr float kOnePlusMu = 1.90110745351730037f;
-    constexpr float u[8] = {1.0f / (1 * 3), 1.0f / (2 * 5), 1.0f / (3 * 7), 1.0f / (4 * 9),
-                            1.0f / (5 * 11), 1.0f / (6 * 13), 1.0f / (7 * 15), kOnePlusMu / (8 * 17)};
-    constexpr float v[8] = {1.0f / 3, 2.0f / 5, 3.0f / 7, 4.0f / 9,
-                            5.0f / 11, 6.0f / 13, 7.0f / 15, kOnePlusMu * 8 / 17};
     const float dd = 1.0f - tt;
     const float t2 = tt * tt, d2 = dd * dd;
     t = splat(tt);
     d = splat(dd);
     for (int i = 0; i < 8; ++i) {
-      pt[i] = splat(u[i] * t2 - v[i]);
-      pd[i] = splat(u[i] * d2 - v[i]);
+      pt[i] = splat(kU[i] * t2 - kV[i]);
+      pd[i] = splat(kU[i] * d2 - kV[i]);
     }
   }
+  /// A t of its own per lane: the same operations lane by lane, so the same floats.
+  explicit SlerpPoly(F4 tt) {
+    t = tt;
+    d = splat(1.0f) - tt;
+    const F4 t2 = t * t, d2 = d * d;
+    for (int i = 0; i < 8; ++i) {
+      pt[i] = splat(kU[i]) * t2 - splat(kV[i]);
+      pd[i] = splat(kU[i]) * d2 - splat(kV[i]);
+    }
+  }
+
+ private:
+  static constexpr float kOnePlusMu = 1.90110745351730037f;
+  static constexpr float kU[8] = {1.0f / (1 * 3), 1.0f / (2 * 5), 1.0f / (3 * 7), 1.0f / (4 * 9),
+                                  1.0f / (5 * 11), 1.0f / (6 * 13), 1.0f / (7 * 15), kOnePlusMu / (8 * 17)};
+  static constexpr float kV[8] = {1.0f / 3, 2.0f / 5, 3.0f / 7, 4.0f / 9,
+                                  5.0f / 11, 6.0f / 13, 7.0f / 15, kOnePlusMu * 8 / 17};
 };
 
 /// For x = dot(a, b) >= 0.5 (within 120 degrees): the weights of a (cd) and
@@ -166,6 +207,43 @@ inline void slerpWeights(F4 x, const SlerpPoly& p, F4& cd, F4& ct) {
   }
   ct = ct * p.t;
   cd = cd * p.d;
+}
+
+// glm::dot of two quaternions (components x y z w), lane by lane in glm's order: (w + x) + (y + z).
+inline F4 dot4(const F4* a, const F4* b) { return (a[3] * b[3] + a[0] * b[0]) + (a[1] * b[1] + a[2] * b[2]); }
+
+/// slerp() of four rotations qa -> qb (x y z w, one F4 each) at poly.t, lane by lane in the
+/// same operations as its polynomial branch, on the shortest arc; lanes over 120 degrees
+/// apart (its trigonometric branch) go through slerp() itself. Writes out[0..4).
+inline void slerp4(const F4* qa, const F4* qb0, const SlerpPoly& poly, F4* out) {
+  F4 qb[4];
+  const F4 x0 = dot4(qa, qb0);
+  for (int i = 0; i < 4; ++i) qb[i] = flipSign(qb0[i], x0);  // shortest arc
+  const F4 x = min(flipSign(x0, x0), splat(1.0f));
+  F4 cd, ct;
+  slerpWeights(x, poly, cd, ct);
+  F4 r[4];
+  for (int i = 0; i < 4; ++i) r[i] = qa[i] * cd + qb[i] * ct;
+  const F4 inv = splat(1.0f) / sqrt(dot4(r, r));
+  for (int i = 0; i < 4; ++i) out[i] = r[i] * inv;
+  const int far = lessMask(x, splat(0.5f));
+  if (far == 0) return;
+  alignas(16) float la[4][4], lb[4][4], lo[4][4], lt[4];
+  for (int i = 0; i < 4; ++i) {
+    store(la[i], qa[i]);
+    store(lb[i], qb0[i]);
+    store(lo[i], out[i]);
+  }
+  store(lt, poly.t);
+  for (int l = 0; l < 4; ++l) {
+    if (!(far & (1 << l))) continue;
+    const quat q = slerp(quat(la[3][l], la[0][l], la[1][l], la[2][l]), quat(lb[3][l], lb[0][l], lb[1][l], lb[2][l]), lt[l]);
+    lo[0][l] = q.x;
+    lo[1][l] = q.y;
+    lo[2][l] = q.z;
+    lo[3][l] = q.w;
+  }
+  for (int i = 0; i < 4; ++i) out[i] = load(lo[i]);
 }
 
 }  // namespace ossa::anim::simd

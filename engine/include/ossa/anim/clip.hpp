@@ -75,6 +75,9 @@ class AnimationClip {
   std::span<const std::uint8_t> animated() const { return animated_; }
   /// Number of skeleton nodes the clip animates.
   std::size_t animatedCount() const { return joints_.size(); }
+  /// Keys of skeleton node `node`'s translation channel as bound (0: no translation track,
+  /// or `node` not animated or out of range). Root motion picks its joint by it.
+  std::size_t translationKeys(std::size_t node) const;
   /// True when the clip is stored as a key grid (see the top of this file).
   bool keyGrid() const { return !grid_.times.empty(); }
   /// True when the key grid holds 16-bit values (BindOptions::quantize).

@@ -11,6 +11,7 @@
 // joints and interpolates four joints per SIMD operation; its slerp is
 // Eberly's polynomial form (the one slerp() uses), within 1e-6 rad of the
 // channel path's, which uses the interval's precomputed slerp plane.
+#include <cstdint>
 #include <span>
 
 #include "ossa/anim/clip.hpp"
@@ -23,6 +24,10 @@ struct SamplingJob {
   float time = 0.0f;                    ///< clip (document) time in seconds
   std::span<const Trs> rest;            ///< rest pose, size clip->jointCount()
   std::span<Trs> output;                ///< written pose, same size (may not alias rest)
+  /// Per joint 1 = write it, 0 = leave output[i] as it is; empty = every joint. A masked
+  /// layer samples its mask's joints only; a key-grid group of four with none of them
+  /// selected is skipped whole. The joints written get the same floats as without it.
+  std::span<const std::uint8_t> joints;
 
   /// True when the inputs are consistent (run() does nothing otherwise).
   bool validate() const;

@@ -1,0 +1,152 @@
+#include "ossa/anim/layers.hpp"
+
+#include <algorithm>
+
+#include "simd4.hpp"
+
+namespace ossa::anim {
+namespace {
+
+using simd::F4;
+using simd::splat;
+constexpr std::size_t kLanes = 4;
+constexpr int kTranslationScale[] = {0, 1, 2, 7, 8, 9};  // lanes of T xyz and S xyz
+
+// Up to four Trs from p as lanes (T xyz, R xyzw, S xyz); lanes past `count` are identity.
+void loadLanes(const Trs* p, std::size_t count, F4 (&c)[10]) {
+  if (count == kLanes) return simd::loadTrs4(p, c);
+  Trs pad[kLanes];
+  std::copy(p, p + count, pad);
+  simd::loadTrs4(pad, c);
+}
+
+// Per lane: weight * mask[first + lane] (mask empty = 1); lanes past `count` get 0.
+F4 laneWeights(float weight, std::span<const float> mask, std::size_t first, std::size_t count) {
+  if (mask.empty() && count == kLanes) return splat(weight);
+  alignas(16) float m[kLanes] = {0.0f, 0.0f, 0.0f, 0.0f};
+  for (std::size_t l = 0; l < count; ++l) m[l] = mask.empty() ? 1.0f : mask[first + l];
+  return splat(weight) * simd::load(m);
+}
+
+bool allZero(F4 w) { return simd::bits(simd::equalMask(w, splat(0.0f))) == 0xF; }
+
+// Step 1 for one layer: acc moves towards `layer` by u = w / (W + w) per lane; a lane with
+// w = 0 keeps acc, a lane reached first (W = 0) takes the layer exactly. W += w.
+void accumulate(F4 (&acc)[10], F4& W, const F4 (&layer)[10], F4 w) {
+  const F4 zero = splat(0.0f);
+  const F4 skip = simd::equalMask(w, zero);
+  const F4 copy = simd::select(skip, zero, simd::equalMask(W, zero));
+  const F4 W1 = W + w;
+  W = W1;
+  if (simd::bits(copy) == 0xF) {
+    for (int e = 0; e < 10; ++e) acc[e] = layer[e];
+    return;
+  }
+  const F4 u = w / simd::select(skip, splat(1.0f), W1);
+  F4 mixed[10];
+  for (int e : kTranslationScale) mixed[e] = acc[e] + (layer[e] - acc[e]) * u;  // lerp()
+  simd::slerp4(acc + 3, layer + 3, simd::SlerpPoly(u), mixed + 3);
+  for (int e = 0; e < 10; ++e) acc[e] = simd::select(copy, layer[e], simd::select(skip, acc[e], mixed[e]));
+}
+
+// Step 3 for one layer: the delta of `pose` from `ref`, scaled by w per lane, applied to acc.
+void addDelta(F4 (&acc)[10], const F4 (&pose)[10], const F4 (&ref)[10], F4 w) {
+  const F4 one = splat(1.0f);
+  const F4 keep = simd::equalMask(w, splat(0.0f));
+  F4 out[10];
+  for (int e = 0; e < 3; ++e) out[e] = acc[e] + w * (pose[e] - ref[e]);
+  for (int e = 7; e < 10; ++e) out[e] = acc[e] * (one + (pose[e] / ref[e] - one) * w);
+  // d = conj(ref) * pose (x y z w in lanes 3..6), on pose's shortest arc from ref.
+  const F4 ax = ref[3], ay = ref[4], az = ref[5], aw = ref[6];
+  const F4 bx = pose[3], by = pose[4], bz = pose[5], bw = pose[6];
+  F4 d[4] = {aw * bx - ax * bw - ay * bz + az * by, aw * by + ax * bz - ay * bw - az * bx,
+             aw * bz - ax * by + ay * bx - az * bw, aw * bw + ax * bx + ay * by + az * bz};
+  for (F4& c : d) c = simd::flipSign(c, d[3]);  // d[3] is read after its own flip: >= 0 either way
+  // nlerp(identity, d, w), then acc.R * it.
+  F4 n[4] = {w * d[0], w * d[1], w * d[2], (one - w) + w * d[3]};
+  const F4 inv = one / simd::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2] + n[3] * n[3]);
+  for (F4& c : n) c = c * inv;
+  const F4 qx = acc[3], qy = acc[4], qz = acc[5], qw = acc[6];
+  out[3] = qw * n[0] + qx * n[3] + qy * n[2] - qz * n[1];
+  out[4] = qw * n[1] - qx * n[2] + qy * n[3] + qz * n[0];
+  out[5] = qw * n[2] + qx * n[1] - qy * n[0] + qz * n[3];
+  out[6] = qw * n[3] - qx * n[0] - qy * n[1] - qz * n[2];
+  for (int e = 0; e < 10; ++e) acc[e] = simd::select(keep, acc[e], out[e]);
+}
+
+bool maskFits(std::span<const float> mask, std::size_t n) { return mask.empty() || mask.size() == n; }
+bool weightOk(float w) { return w >= 0.0f && w <= 1.0f; }
+
+}  // namespace
+
+bool LayerBlendJob::validate() const {
+  const std::size_t n = rest.size();
+  if (output.size() != n || !(threshold > 0.0f && threshold <= 1.0f)) return false;
+  for (const OverrideLayer& l : overrides)
+    if (l.pose.size() != n || !weightOk(l.weight) || !maskFits(l.mask, n)) return false;
+  for (const AdditiveLayer& l : additives)
+    if (l.pose.size() != n || l.reference.size() != n || !weightOk(l.weight) || !maskFits(l.mask, n)) return false;
+  return true;
+}
+
+bool LayerBlendJob::run() const {
+  if (!validate()) return false;
+  const std::size_t n = output.size();
+  for (std::size_t first = 0; first < n; first += kLanes) {
+    const std::size_t count = std::min(kLanes, n - first);
+    F4 rest4[10], acc[10], lane[10], ref[10];
+    loadLanes(rest.data() + first, count, rest4);
+    std::copy(std::begin(rest4), std::end(rest4), acc);
+    F4 W = splat(0.0f);
+    for (const OverrideLayer& l : overrides) {
+      if (l.weight == 0.0f) continue;
+      const F4 w = laneWeights(l.weight, l.mask, first, count);
+      if (allZero(w)) continue;
+      loadLanes(l.pose.data() + first, count, lane);
+      accumulate(acc, W, lane, w);
+    }
+    const F4 fill = simd::max(splat(0.0f), splat(threshold) - W);
+    if (!allZero(fill)) accumulate(acc, W, rest4, fill);
+    for (const AdditiveLayer& l : additives) {
+      if (l.weight == 0.0f) continue;
+      const F4 w = laneWeights(l.weight, l.mask, first, count);
+      if (allZero(w)) continue;
+      loadLanes(l.pose.data() + first, count, lane);
+      loadLanes(l.reference.data() + first, count, ref);
+      addDelta(acc, lane, ref, w);
+    }
+    Trs* dst[kLanes];
+    for (std::size_t l = 0; l < kLanes; ++l) dst[l] = l < count ? output.data() + first + l : nullptr;
+    simd::storeTrs4(acc, dst);
+  }
+  return true;
+}
+
+Result<std::vector<float>> buildJointMask(const SkeletonData& skeleton, std::string_view joint,
+                                          std::span<const std::string> exclude) {
+  const std::int32_t root = skeleton.find(joint);
+  if (root < 0) return makeError(Errc::not_found, "joint mask: the skeleton has no joint named '" + std::string(joint) + "'");
+  std::vector<std::uint8_t> excluded(skeleton.size(), 0);
+  for (const std::string& name : exclude) {
+    const std::int32_t e = skeleton.find(name);
+    if (e < 0) return makeError(Errc::not_found, "joint mask: the skeleton has no joint named '" + name + "' (excluded)");
+    excluded[static_cast<std::size_t>(e)] = 1;
+  }
+  std::vector<float> mask(skeleton.size(), 0.0f);
+  for (std::size_t i = 0; i < skeleton.size(); ++i) {
+    // Up the parent chain: an exclusion met first wins, else reaching `joint` puts i in.
+    // Bounded by the joint count, so a malformed cycle cannot loop.
+    std::int32_t p = static_cast<std::int32_t>(i);
+    for (std::size_t steps = 0; p >= 0 && steps <= skeleton.size(); ++steps) {
+      if (excluded[static_cast<std::size_t>(p)]) break;
+      if (p == root) {
+        mask[i] = 1.0f;
+        break;
+      }
+      p = skeleton.parents[static_cast<std::size_t>(p)];
+    }
+  }
+  return mask;
+}
+
+}  // namespace ossa::anim
