@@ -3,6 +3,8 @@
 #include <algorithm>
 
 #include "ossa/anim/blend_job.hpp"
+#include "ossa/anim/layers.hpp"
+#include "ossa/anim/root_motion.hpp"
 #include "ossa/anim/local_to_model_job.hpp"
 #include "ossa/anim/dual_quat_palette_job.hpp"
 #include "ossa/anim/palette_job.hpp"
@@ -25,6 +27,250 @@ void compose(Skeleton& skel, std::span<const std::uint8_t> animated) {
   job.output = skel.model;
   const bool ok = job.run();
   OSSA_ASSERT(ok, "animateSkeletons: skeleton pose buffers do not match the asset");
+}
+
+// --- Players
+
+// AnimationPlayer::advanced of a step from `before` to `after` that moved by `move` unwrapped.
+float stepOf(const AnimationClip& c, bool loop, float before, float after, float move) {
+  if (!loop) return after - before;
+  return c.duration() > 0.0f ? move : 0.0f;
+}
+
+
+void advancePlayer(AnimationPlayer& p, float dt) {
+  if (!p.playing) return;
+  if (p.clip) {
+    const float before = p.time;
+    p.time = anim::advanceTime(p.time, dt, p.speed, p.loop, p.clip->start(), p.clip->end());
+    p.advanced = stepOf(*p.clip, p.loop, before, p.time, dt * p.speed);
+  } else {
+    p.time = 0.0f;
+    p.advanced = 0.0f;
+  }
+  if (!p.previous) return;
+  const float before = p.previous_time;
+  p.previous_time = anim::advanceTime(p.previous_time, dt, p.speed, p.loop, p.previous->start(), p.previous->end());
+  p.previous_advanced = stepOf(*p.previous, p.loop, before, p.previous_time, dt * p.speed);
+  p.fade_elapsed += dt;
+  if (p.fade_elapsed >= p.fade_duration) {
+    p.previous.reset();
+    p.previous_time = 0.0f;
+    p.previous_advanced = 0.0f;
+    p.fade_elapsed = 0.0f;
+    p.fade_duration = 0.0f;
+  }
+}
+
+// The crossfade weight of the current clip (1: no fade).
+float fadeWeight(const AnimationPlayer& p, const AnimationClip* prev) {
+  return (prev && p.fade_duration > 0.0f) ? std::clamp(p.fade_elapsed / p.fade_duration, 0.0f, 1.0f) : 1.0f;
+}
+
+const AnimationClip* boundTo(const std::shared_ptr<const AnimationClip>& c, std::size_t n) {
+  return c && c->jointCount() == n ? c.get() : nullptr;  // bound to another skeleton: rest
+}
+
+
+// --- Sampling one player, root motion, the layer stack
+
+bool anyLayer(const AnimationLayers& layers) {
+  for (const AnimationLayer& l : layers.layers)
+    if (l.weight > 0.0f) return true;
+  return false;
+}
+
+// Root motion of one entity's players (RootMotionJob with the entity's scratch).
+struct RootCtx {
+  const SkeletonData& s;
+  PoseScratch& sc;
+  const RootMotion& rm;
+
+  std::int32_t joint(const AnimationClip& c) {
+    if (rm.joint.empty()) return anim::defaultRootMotionJoint(c, s);
+    if (sc.root_name != rm.joint) {  // allocates only when the name changes
+      sc.root_name = rm.joint;
+      sc.root_named = s.find(rm.joint);
+    }
+    return sc.root_named;
+  }
+  // Sets sc.chain to j's chain and adds it to `reach` (a masked layer samples it too).
+  void prepare(std::int32_t j, std::span<std::uint8_t> reach) {
+    anim::rootChain(s.parents, j, sc.chain);
+    if (!reach.empty())
+      for (std::size_t i = 0; i < reach.size(); ++i) reach[i] |= sc.chain[i];
+  }
+  anim::Motion apply(const AnimationClip& c, std::int32_t j, float time, float advanced, bool loop,
+                     std::span<Trs> pose) {
+    anim::Motion d;
+    anim::RootMotionJob job;
+    job.clip = &c;
+    job.parents = s.parents;
+    job.rest = s.rest;
+    job.rest_matrix = s.rest_matrix;
+    job.joint = j;
+    job.chain = sc.chain;
+    job.time = time;
+    job.advanced = advanced;
+    job.loop = loop;
+    job.full_translation = rm.full_translation;
+    job.pose = pose;
+    job.scratch = sc.chain_pose;
+    job.delta = &d;
+    job.run();
+    sc.animated[static_cast<std::size_t>(j)] = 1;  // its local pose is what LocalToModelJob must use now
+    return d;
+  }
+};
+
+struct PlayerMotion {
+  anim::Motion delta;     // the step's motion (identity without root motion)
+  std::int32_t joint = -1;  // the root-motion joint it was taken at (-1: none)
+};
+
+// One clip of a player into `out` (its joints in `reach`, empty = all), with root motion.
+PlayerMotion sampleClip(const AnimationClip& c, float time, float advanced, bool loop, const SkeletonData& s,
+                        std::span<Trs> out, RootCtx* rc, std::span<std::uint8_t> reach) {
+  PlayerMotion m;
+  if (rc) m.joint = rc->joint(c);
+  if (m.joint >= 0) rc->prepare(m.joint, reach);
+  anim::SamplingJob{&c, time, s.rest, out, reach}.run();
+  if (m.joint >= 0) m.delta = rc->apply(c, m.joint, time, advanced, loop, out);
+  return m;
+}
+
+void markAnimated(std::span<std::uint8_t> animated, const AnimationClip* c, bool assign) {
+  for (std::size_t i = 0; i < animated.size(); ++i) {
+    const std::uint8_t a = c ? c->animated()[i] : std::uint8_t{0};
+    animated[i] = assign ? a : static_cast<std::uint8_t>(animated[i] | a);
+  }
+}
+
+// A player's pose into `out`: its clip (rest when null), crossfaded from `previous` through
+// sc.blend. `assign`: sc.animated becomes its clips' joints (else they are added to it).
+PlayerMotion samplePlayer(const AnimationPlayer& player, const SkeletonData& s, std::span<Trs> out, PoseScratch& sc,
+                          RootCtx* rc, std::span<std::uint8_t> reach, bool assign) {
+  const std::size_t n = s.size();
+  const AnimationClip* cur = boundTo(player.clip, n);
+  const AnimationClip* prev = boundTo(player.previous, n);
+  const float w = fadeWeight(player, prev);
+  PlayerMotion m;
+  if (cur) {
+    m = sampleClip(*cur, player.time, player.advanced, player.loop, s, out, rc, reach);
+  } else {
+    std::copy(s.rest.begin(), s.rest.end(), out.begin());
+  }
+  markAnimated(sc.animated, cur, assign);
+  if (prev && w < 1.0f) {
+    const PlayerMotion p = sampleClip(*prev, player.previous_time, player.previous_advanced, player.loop, s, sc.blend, rc, reach);
+    anim::BlendJob{sc.blend, out, w, out}.run();
+    markAnimated(sc.animated, prev, false);
+    m.delta = anim::addScaled(anim::addScaled(anim::Motion{}, p.delta, 1.0f - w), m.delta, w);
+    if (m.joint < 0) m.joint = p.joint;
+  }
+  return m;
+}
+
+void consume(AnimationPlayer& p) {
+  p.advanced = 0.0f;
+  p.previous_advanced = 0.0f;
+}
+
+void moveEntity(Transform& t, const anim::Motion& d) {
+  if (d.translation == vec3(0.0f) && d.yaw == 0.0f) return;
+  t.translation += t.rotation * (t.scale * d.translation);
+  t.rotation = t.rotation * glm::angleAxis(d.yaw, vec3(0.0f, 1.0f, 0.0f));
+  t.world = t.world * anim::motionMatrix(d);
+}
+
+// An entity's layer stack and root motion for one frame.
+struct Stack {
+  const SkeletonData& s;
+  Skeleton& skel;
+  PoseScratch& sc;
+  RootMotion* rm;
+
+  anim::Motion run(AnimationPlayer& base, AnimationLayers* layers);
+  void size(std::size_t layer_count);
+  std::span<const Trs> reference(std::size_t i, const AnimationLayer& l);
+};
+
+void Stack::size(std::size_t layer_count) {
+  const std::size_t n = s.size();
+  if (sc.layer_poses.size() != layer_count) {
+    sc.layer_poses.resize(layer_count);
+    sc.references.resize(layer_count);
+    sc.reference_clip.resize(layer_count);
+    sc.reference_time.resize(layer_count, 0.0f);
+    sc.overrides.reserve(layer_count + 1);
+    sc.additives.reserve(layer_count);
+  }
+  for (std::size_t i = 0; i < layer_count; ++i)
+    if (sc.layer_poses[i].size() != n) sc.layer_poses[i] = s.rest;
+  if (sc.reach.size() != n) sc.reach.resize(n);
+}
+
+std::span<const Trs> Stack::reference(std::size_t i, const AnimationLayer& l) {
+  const std::shared_ptr<const AnimationClip>& c = l.reference_clip ? l.reference_clip : l.player.clip;
+  const AnimationClip* bound = boundTo(c, s.size());
+  const float t = l.reference_clip ? l.reference_time : (bound ? bound->start() : 0.0f);
+  std::vector<Trs>& ref = sc.references[i];
+  if (ref.size() == s.size() && sc.reference_clip[i] == c && sc.reference_time[i] == t) return ref;
+  ref = s.rest;  // allocates only the first time (or for another skeleton)
+  if (bound) anim::SamplingJob{bound, t, s.rest, ref}.run();
+  sc.reference_clip[i] = c;
+  sc.reference_time[i] = t;
+  return ref;
+}
+
+anim::Motion Stack::run(AnimationPlayer& base, AnimationLayers* layers) {
+  const std::size_t n = s.size();
+  if (rm && (sc.chain.size() != n || sc.chain_pose.size() != n)) {
+    sc.chain.assign(n, 0);
+    sc.chain_pose = s.rest;
+  }
+  RootCtx ctx{s, sc, *rm};
+  RootCtx* rc = rm ? &ctx : nullptr;
+  const PlayerMotion b = samplePlayer(base, s, skel.local, sc, rc, {}, true);
+  if (rm) consume(base);
+  if (!layers) return b.delta;
+  size(layers->layers.size());
+  const float bw = std::clamp(layers->base_weight, 0.0f, 1.0f);
+  sc.overrides.clear();
+  sc.additives.clear();
+  sc.overrides.push_back({skel.local, bw, {}});
+  anim::Motion over = anim::addScaled({}, b.delta, bw), add;
+  float total = bw;
+  for (std::size_t i = 0; i < layers->layers.size(); ++i) {
+    AnimationLayer& l = layers->layers[i];
+    const float w = std::clamp(l.weight, 0.0f, 1.0f);
+    if (!(w > 0.0f) || (!l.mask.empty() && l.mask.size() != n)) continue;
+    std::span<std::uint8_t> reach;
+    if (!l.mask.empty()) {
+      for (std::size_t j = 0; j < n; ++j) sc.reach[j] = l.mask[j] > 0.0f ? 1 : 0;
+      reach = sc.reach;
+    }
+    const PlayerMotion m = samplePlayer(l.player, s, sc.layer_poses[i], sc, rc, reach, false);
+    if (rm) consume(l.player);
+    const float at_root = w * (l.mask.empty() || m.joint < 0 ? 1.0f : l.mask[static_cast<std::size_t>(m.joint)]);
+    if (l.mode == LayerMode::override) {
+      sc.overrides.push_back({sc.layer_poses[i], w, l.mask});
+      over = anim::addScaled(over, m.delta, at_root);
+      total += at_root;
+    } else {
+      sc.additives.push_back({sc.layer_poses[i], reference(i, l), w, l.mask});
+      add = anim::addScaled(add, m.delta, at_root);
+    }
+  }
+  anim::LayerBlendJob job;
+  job.overrides = sc.overrides;
+  job.additives = sc.additives;
+  job.rest = s.rest;
+  job.output = skel.local;
+  const bool ok = job.run();
+  OSSA_ASSERT(ok, "animateSkeletons: layer poses do not match the skeleton");
+  // Override deltas are normalised as the poses are (the rest fill moves nothing).
+  return anim::addScaled(anim::addScaled({}, over, 1.0f / std::max(total, job.threshold)), add, 1.0f);
 }
 
 }  // namespace
@@ -62,28 +308,16 @@ void updateTransforms(World& world) {
 
 void advancePlayers(World& world, float dt) {
   for (auto [e, p] : world.view<AnimationPlayer>()) {
-    (void)e;
-    if (!p.playing) continue;
-    if (p.clip) p.time = anim::advanceTime(p.time, dt, p.speed, p.loop, p.clip->start(), p.clip->end());
-    else p.time = 0.0f;
-    if (p.previous) {
-      p.previous_time =
-          anim::advanceTime(p.previous_time, dt, p.speed, p.loop, p.previous->start(), p.previous->end());
-      p.fade_elapsed += dt;
-      if (p.fade_elapsed >= p.fade_duration) {
-        p.previous.reset();
-        p.previous_time = 0.0f;
-        p.fade_elapsed = 0.0f;
-        p.fade_duration = 0.0f;
-      }
-    }
+    advancePlayer(p, dt);
+    if (AnimationLayers* layers = world.try_get<AnimationLayers>(e))
+      for (AnimationLayer& l : layers->layers) advancePlayer(l.player, dt);
   }
 }
 
 void animateSkeletons(World& world) {
   // PoseScratch is added on an entity's first frame; adding a type the view
   // does not iterate is allowed (ecs/world.hpp), and it is the only allocation.
-  for (auto [e, player, skel] : world.view<const AnimationPlayer, Skeleton>()) {
+  for (auto [e, player, skel] : world.view<AnimationPlayer, Skeleton>()) {
     if (!skel.asset) continue;
     const SkeletonData& s = *skel.asset;
     const std::size_t n = s.size();
@@ -94,26 +328,20 @@ void animateSkeletons(World& world) {
     if (scratch->blend.size() != n) scratch->blend.resize(n);
     if (scratch->animated.size() != n) scratch->animated.resize(n);
 
-    const AnimationClip* cur = player.clip.get();
-    const AnimationClip* prev = player.previous.get();
-    if (cur && cur->jointCount() != n) cur = nullptr;     // bound to another skeleton: rest
-    if (prev && prev->jointCount() != n) prev = nullptr;
-    const float w = (prev && player.fade_duration > 0.0f)
-                        ? std::clamp(player.fade_elapsed / player.fade_duration, 0.0f, 1.0f)
-                        : 1.0f;
-    if (cur) {
-      anim::SamplingJob{cur, player.time, s.rest, skel.local}.run();
-      std::copy(cur->animated().begin(), cur->animated().end(), scratch->animated.begin());
-    } else {
-      std::copy(s.rest.begin(), s.rest.end(), skel.local.begin());
-      std::fill(scratch->animated.begin(), scratch->animated.end(), std::uint8_t{0});
+    AnimationLayers* layers = world.try_get<AnimationLayers>(e);
+    RootMotion* rm = world.try_get<RootMotion>(e);
+    Transform* placement = world.try_get<Transform>(e);
+    if (rm && (!rm->enabled || !placement)) rm = nullptr;
+    if (layers && !anyLayer(*layers)) layers = nullptr;
+    if (!layers && !rm) {  // the base alone, as before layers existed
+      samplePlayer(player, s, skel.local, *scratch, nullptr, {}, true);
+      compose(skel, scratch->animated);
+      continue;
     }
-    if (prev && w < 1.0f) {
-      anim::SamplingJob{prev, player.previous_time, s.rest, scratch->blend}.run();
-      anim::BlendJob{scratch->blend, skel.local, w, skel.local}.run();
-      for (std::size_t i = 0; i < n; ++i) scratch->animated[i] |= prev->animated()[i];
-    }
+    Stack stack{s, skel, *scratch, rm};
+    const anim::Motion d = stack.run(player, layers);
     compose(skel, scratch->animated);
+    if (rm) moveEntity(*placement, d);
   }
 }
 
@@ -183,6 +411,15 @@ void play(AnimationPlayer& player, std::shared_ptr<const AnimationClip> clip, fl
   player.clip = std::move(clip);
   player.time = player.clip ? (player.speed < 0.0f ? player.clip->end() : player.clip->start()) : 0.0f;
   player.playing = true;
+}
+
+AnimationLayer& addLayer(AnimationLayers& layers, std::shared_ptr<const AnimationClip> clip, float weight,
+                         LayerMode mode) {
+  AnimationLayer& l = layers.layers.emplace_back();
+  l.weight = weight;
+  l.mode = mode;
+  play(l.player, std::move(clip), 0.0f);
+  return l;
 }
 
 }  // namespace ossa
