@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstring>
 #include <cstdlib>
 #include <new>
 
@@ -212,7 +213,78 @@ TEST(Systems, MorphFramesDoNotAllocate) {
   EXPECT_EQ(g_allocations.load(), 0);
   EXPECT_FLOAT_EQ(s.world.get<MorphWeights>(es[1]).weights[2], 0.7f);
 }
+
+// Slides bone0 +Z 1.2 over the 1 s loop (root motion) while bending bone1.
+ClipData slideClip() {
+  ClipData c = test::bendClip(10, 50, "slide");
+  JointTrack root;
+  root.name = "bone0";
+  root.translation.times = {0, 1};
+  root.translation.values = {{0, 0, 0}, {0, 0, 1.2f}};
+  c.tracks.push_back(root);
+  return c;
+}
+
+// A stack of 8 layers, all four kinds (override, masked override, additive, additive with
+// a reference clip), with root motion, allocates nothing after its first frame.
+TEST(Systems, LayersAndRootMotionFramesDoNotAllocate) {
+  Scene s;
+  auto slide = s.clip(slideClip());
+  auto other = s.clip(test::bendClip(-40, 10, "other"));
+  std::vector<Entity> es;
+  for (int i = 0; i < 4; ++i) {
+    es.push_back(s.spawn(slide));
+    AnimationLayers& layers = s.world.add<AnimationLayers>(es.back());
+    addLayer(layers, other, 0.5f);
+    addLayer(layers, s.bend, 0.7f).mask = anim::buildJointMask(*s.skeleton, "bone1").value();
+    addLayer(layers, other, 0.6f, LayerMode::additive);
+    AnimationLayer& ref = addLayer(layers, slide, 0.4f, LayerMode::additive);
+    ref.reference_clip = other;
+    ref.reference_time = 0.25f;
+    for (int k = 0; k < 4; ++k) addLayer(layers, s.bend, 0.1f * float(k));  // 8 layers, one at weight 0
+    s.world.add<RootMotion>(es.back());
+  }
+  s.frame(0.016f);
+  play(s.world.get<AnimationPlayer>(es[0]), other, 0.1f);  // crossfades in flight, base and layer
+  play(s.world.get<AnimationLayers>(es[1]).layers[0].player, slide, 0.1f);
+  g_allocations = 0;
+  g_counting = true;
+  for (int f = 0; f < 100; ++f) s.frame(0.016f);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_GT(s.world.get<Transform>(es[2]).translation.z, 1.0f);  // root motion ran
+}
 #endif
+
+// Layers of weight 0 (up to the 8 a stack supports) leave the base exactly as it is;
+// a masked layer changes its subtree only.
+TEST(Systems, LayersAtWeightZeroAreTheBaseAndAMaskKeepsTheRest) {
+  Scene s;
+  auto other = s.clip(test::bendClip(-40, 10, "other"));
+  Entity plain = s.spawn(s.bend);
+  Entity stacked = s.spawn(s.bend);
+  AnimationLayers& layers = s.world.add<AnimationLayers>(stacked);
+  for (int k = 0; k < 8; ++k) addLayer(layers, other, 0.0f, k % 2 ? LayerMode::additive : LayerMode::override);
+  for (int f = 0; f < 10; ++f) {
+    s.frame(0.05f);
+    const Skeleton& a = s.world.get<Skeleton>(plain);
+    const Skeleton& b = s.world.get<Skeleton>(stacked);
+    ASSERT_EQ(std::memcmp(a.local.data(), b.local.data(), sizeof(Trs) * 2), 0);
+    ASSERT_EQ(std::memcmp(a.model.data(), b.model.data(), sizeof(mat4) * 2), 0);
+  }
+  // bone0 only: a layer animating bone0 and bone1, masked to bone0's subtree minus bone1.
+  ClipData both = test::bendClip(0, 0, "both");
+  both.tracks.push_back(test::rotationTrack("bone0", test::rotations({0, 1}, {20, 60}, {1, 0, 0})));
+  layers.layers[3].player.clip = s.clip(both);
+  layers.layers[3].weight = 0.8f;
+  const std::vector<std::string> ex = {"bone1"};
+  layers.layers[3].mask = anim::buildJointMask(*s.skeleton, "bone0", ex).value();
+  s.frame(0.05f);
+  const Skeleton& a = s.world.get<Skeleton>(plain);
+  const Skeleton& b = s.world.get<Skeleton>(stacked);
+  EXPECT_EQ(std::memcmp(&a.local[1], &b.local[1], sizeof(Trs)), 0);  // bone1: the base, bit for bit
+  EXPECT_GT(test::angleBetween(a.local[0].rotation, b.local[0].rotation), 1.0f);
+}
 
 MorphWeights twoChannels() { return makeMorphWeights({{"smile", 0.25f}, {"blink", 0.0f}}); }
 

@@ -1,0 +1,194 @@
+// LayerBlendJob (override and additive layers, masks) and buildJointMask.
+#include "ossa/anim/layers.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <random>
+
+#include "anim/fixtures.hpp"
+#include "ossa/anim/blend_job.hpp"
+
+namespace ossa {
+namespace {
+
+// root - spine - {armL - handL, armR - handR, head}: 7 joints (a group of four and a tail of three).
+SkeletonData body() {
+  std::vector<Trs> rest;
+  for (int i = 0; i < 7; ++i) rest.push_back(test::trs({0.1f * float(i), 0.2f, -0.05f * float(i)}));
+  return test::makeSkeletonData({"root", "spine", "armL", "handL", "armR", "handR", "head"}, {-1, 0, 1, 2, 1, 4, 1},
+                                rest);
+}
+
+std::vector<Trs> randomPose(unsigned seed, std::size_t n = 7) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f), s(0.8f, 1.2f);
+  std::vector<Trs> p(n);
+  for (Trs& t : p) {
+    t.translation = {u(rng), u(rng), u(rng)};
+    t.rotation = glm::normalize(quat(u(rng), u(rng), u(rng), u(rng)));
+    t.scale = {s(rng), s(rng), s(rng)};
+  }
+  return p;
+}
+
+bool sameBits(const Trs& a, const Trs& b) { return std::memcmp(&a, &b, sizeof(Trs)) == 0; }
+
+float distance(const Trs& a, const Trs& b) {
+  const float dq = std::min(glm::length(vec4(a.rotation.x - b.rotation.x, a.rotation.y - b.rotation.y,
+                                             a.rotation.z - b.rotation.z, a.rotation.w - b.rotation.w)),
+                            glm::length(vec4(a.rotation.x + b.rotation.x, a.rotation.y + b.rotation.y,
+                                             a.rotation.z + b.rotation.z, a.rotation.w + b.rotation.w)));
+  return std::max({glm::length(a.translation - b.translation), dq, glm::length(a.scale - b.scale)});
+}
+
+std::vector<Trs> blend(const SkeletonData& s, std::vector<anim::OverrideLayer> o, std::vector<anim::AdditiveLayer> a = {}) {
+  std::vector<Trs> out(s.size());
+  anim::LayerBlendJob job;
+  job.overrides = o;
+  job.additives = a;
+  job.rest = s.rest;
+  job.output = out;
+  EXPECT_TRUE(job.run());
+  return out;
+}
+
+TEST(JointMask, IsTheSubtreeMinusExclusions) {
+  const SkeletonData s = body();
+  const std::vector<float> arm = anim::buildJointMask(s, "armL").value();
+  EXPECT_EQ(arm, (std::vector<float>{0, 0, 1, 1, 0, 0, 0}));
+  const std::vector<std::string> ex = {"armR", "head"};
+  EXPECT_EQ(anim::buildJointMask(s, "spine", ex).value(), (std::vector<float>{0, 1, 1, 1, 0, 0, 0}));
+  const auto bad = anim::buildJointMask(s, "tail");
+  ASSERT_FALSE(bad);
+  EXPECT_EQ(bad.error().code, Errc::not_found);
+  EXPECT_NE(bad.error().message.find("'tail'"), std::string::npos);
+  const std::vector<std::string> bad_ex = {"wing"};
+  EXPECT_NE(anim::buildJointMask(s, "spine", bad_ex).error().message.find("'wing'"), std::string::npos);
+}
+
+TEST(LayerBlend, AMaskChangesExactlyItsSubtree) {
+  const SkeletonData s = body();
+  const std::vector<Trs> base = randomPose(1), arm = randomPose(2);
+  const std::vector<float> mask = anim::buildJointMask(s, "armL").value();
+  for (float w : {0.3f, 1.0f}) {
+    const std::vector<Trs> out = blend(s, {{base, 1.0f, {}}, {arm, w, mask}});
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      if (mask[i] > 0.0f)
+        EXPECT_GT(distance(out[i], base[i]), 1e-3f) << "joint " << i << " weight " << w;
+      else
+        EXPECT_TRUE(sameBits(out[i], base[i])) << "joint " << i << " weight " << w;
+    }
+  }
+}
+
+TEST(LayerBlend, AJointNoLayerReachesIsTheRestPose) {
+  const SkeletonData s = body();
+  const std::vector<Trs> arm = randomPose(2);
+  const std::vector<float> mask = anim::buildJointMask(s, "armL").value();
+  const std::vector<Trs> out = blend(s, {{arm, 1.0f, mask}});
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    if (mask[i] > 0.0f)
+      EXPECT_TRUE(sameBits(out[i], arm[i])) << i;  // weight 1 >= threshold: the layer alone
+    else
+      EXPECT_TRUE(sameBits(out[i], s.rest[i])) << i;
+  }
+  // Below the threshold the rest pose fills in: weight 0.05 of 0.1 is half the layer.
+  const std::vector<Trs> faint = blend(s, {{arm, 0.05f, {}}});
+  std::vector<Trs> half(s.size());
+  ASSERT_TRUE((anim::BlendJob{s.rest, arm, 0.5f, half}.run()));
+  for (std::size_t i = 0; i < s.size(); ++i) EXPECT_LT(distance(faint[i], half[i]), 1e-6f) << i;
+}
+
+// Two override layers (1 - f, f) are BlendJob's crossfade mix(a, b, f): the same lerp and
+// slerp, with f / ((1 - f) + f) for f (float rounding: within 1e-6).
+TEST(LayerBlend, TwoOverrideLayersAreTheCrossfade) {
+  const SkeletonData s = body();
+  const std::vector<Trs> a = randomPose(3), b = randomPose(4);
+  for (float f : {0.0f, 0.1f, 0.25f, 0.5f, 0.7f, 0.93f, 1.0f}) {
+    const std::vector<Trs> out = blend(s, {{a, 1.0f - f, {}}, {b, f, {}}});
+    std::vector<Trs> fade(s.size());
+    ASSERT_TRUE((anim::BlendJob{a, b, f, fade}.run()));
+    for (std::size_t i = 0; i < s.size(); ++i) EXPECT_LT(distance(out[i], fade[i]), 1e-6f) << "f " << f << " joint " << i;
+  }
+}
+
+TEST(LayerBlend, AnAdditiveClipEqualToItsReferenceIsTheIdentity) {
+  const SkeletonData s = body();
+  const std::vector<Trs> base = randomPose(5), ref = randomPose(6);
+  for (float w : {0.5f, 1.0f}) {
+    const std::vector<Trs> out = blend(s, {{base, 1.0f, {}}}, {{ref, ref, w, {}}});
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      EXPECT_EQ(out[i].translation, base[i].translation) << i;
+      EXPECT_EQ(out[i].scale, base[i].scale) << i;
+      EXPECT_LT(distance(out[i], base[i]), 1e-6f) << i;  // conj(q) q = identity to rounding
+    }
+  }
+}
+
+TEST(LayerBlend, AnAdditiveDeltaIsTheClipsDifferenceFromItsReference) {
+  const SkeletonData s = body();
+  const std::vector<Trs> base = randomPose(7), ref = randomPose(8);
+  std::vector<Trs> pose = ref;
+  const quat turn = test::axisAngle(40, {0, 1, 0});
+  for (Trs& t : pose) {
+    t.translation += vec3(0, 0.5f, 0);
+    t.rotation = t.rotation * turn;  // q = q_ref d: the delta d on the right
+    t.scale *= 1.5f;
+  }
+  const std::vector<Trs> out = blend(s, {{base, 1.0f, {}}}, {{pose, ref, 1.0f, {}}});
+  for (std::size_t i = 0; i < s.size(); ++i) {
+    const Trs want{base[i].translation + vec3(0, 0.5f, 0), base[i].rotation * turn, base[i].scale * 1.5f};
+    EXPECT_LT(distance(out[i], want), 1e-5f) << i;
+  }
+}
+
+// Weight 0 is the base bit for bit; sweeping the weight moves the result continuously.
+TEST(LayerBlend, WeightZeroIsTheBaseAndTheSweepIsContinuous) {
+  const SkeletonData s = body();
+  const std::vector<Trs> base = randomPose(9), layer = randomPose(10), ref = randomPose(11);
+  const std::vector<float> mask = anim::buildJointMask(s, "spine").value();
+  for (const bool additive : {false, true}) {
+    auto at = [&](float w) {
+      if (additive) return blend(s, {{base, 1.0f, {}}}, {{layer, ref, w, mask}});
+      return blend(s, {{base, 1.0f, {}}, {layer, w, mask}});
+    };
+    const std::vector<Trs> zero = at(0.0f);
+    for (std::size_t i = 0; i < s.size(); ++i) EXPECT_TRUE(sameBits(zero[i], base[i])) << i;
+    std::vector<Trs> last = zero;
+    float largest = 0.0f;
+    for (int k = 1; k <= 1000; ++k) {
+      const std::vector<Trs> now = at(float(k) / 1000.0f);
+      for (std::size_t i = 0; i < s.size(); ++i) largest = std::max(largest, distance(now[i], last[i]));
+      last = now;
+    }
+    EXPECT_LT(largest, 0.02f) << (additive ? "additive" : "override");  // steps of 1/1000: no jump
+    EXPECT_GT(largest, 0.0f);
+  }
+}
+
+TEST(LayerBlend, ValidateRejectsMismatchedInputs) {
+  const SkeletonData s = body();
+  const std::vector<Trs> base = randomPose(1), shorter = randomPose(2, 6);
+  const std::vector<float> bad_mask(3, 1.0f);
+  std::vector<Trs> out(s.size());
+  anim::LayerBlendJob job;
+  job.rest = s.rest;
+  job.output = out;
+  const anim::OverrideLayer short_layer[] = {{shorter, 1.0f, {}}};
+  job.overrides = short_layer;
+  EXPECT_FALSE(job.run());
+  const anim::OverrideLayer masked[] = {{base, 1.0f, bad_mask}};
+  job.overrides = masked;
+  EXPECT_FALSE(job.validate());
+  const anim::OverrideLayer heavy[] = {{base, 1.5f, {}}};
+  job.overrides = heavy;
+  EXPECT_FALSE(job.validate());
+  const anim::OverrideLayer fine[] = {{base, 1.0f, {}}};
+  job.overrides = fine;
+  job.threshold = 0.0f;
+  EXPECT_FALSE(job.validate());
+}
+
+}  // namespace
+}  // namespace ossa
