@@ -24,6 +24,9 @@
 //                                         most (astroBoy_walk.dae, Fox.glb, Soldier_act.glb)
 //   BM_SampleCompose_Keyed_MT/J/C         the grid clip on one and on two threads in interleaved
 //                                         blocks, wall clock, hand-over and waiting included
+//   BM_Layers4/C                          4 layers (2 override, 1 masked, 1 additive) off the grid,
+//                                         64 joints, against the base clip's sample + local->model
+//   BM_Layers4_MT/C                       the layer workload on one and on two threads, as _Keyed_MT
 //
 // Each keyed benchmark runs, every iteration, one frame with today's jobs and
 // one with the frozen baseline (bench/baseline_anim.hpp: the jobs before the
@@ -51,6 +54,7 @@
 
 #include "ossa/anim/blend_job.hpp"
 #include "ossa/anim/clip.hpp"
+#include "ossa/anim/layers.hpp"
 #include "ossa/anim/local_to_model_job.hpp"
 #include "ossa/anim/palette_job.hpp"
 #include "ossa/anim/sampling_job.hpp"
@@ -554,6 +558,152 @@ void BM_Crossfade_Keyed(benchmark::State& state) { crossfadeKeyed(state, Workloa
 void BM_Crossfade_Keyed_Quantized(benchmark::State& state) { crossfadeKeyed(state, Workload::keyed_quantized); }
 BENCHMARK(BM_Crossfade_Keyed)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 BENCHMARK(BM_Crossfade_Keyed_Quantized)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
+
+/// The layer workload: per character 4 layers, the base and a second override clip at
+/// weights 1 and 0.3..0.7, a masked override (the subtree of about a quarter of the
+/// joints, weight 0.8; only its joints are sampled) and an additive clip (weight 0.6, its
+/// reference pose its first key, sampled once as the systems cache it), every clip keyed
+/// off the grid (as BM_SampleCompose_Keyed_OffGrid), LayerBlendJob, then local->model.
+/// Each layer's pose is kept per character, as animateSkeletons keeps them per entity.
+struct LayerCrowd {
+  Crowd crowd;
+  AnimationClip clip_c, clip_d;
+  std::vector<float> mask;
+  std::vector<std::uint8_t> reach;
+  std::vector<Trs> pose_b, pose_c, pose_d, reference;  // characters x joints (reference: one)
+  std::vector<std::uint8_t> animated;
+  std::size_t masked = 0;  // joints under the mask
+
+  explicit LayerCrowd(int characters)
+      : crowd(makeSkeleton(64), Workload::keyed_off_grid, characters),
+        clip_c(bindWorkload(Workload::keyed_off_grid, makeKeyedClip(crowd.skeleton, 37, true), crowd.skeleton)),
+        clip_d(bindWorkload(Workload::keyed_off_grid, makeKeyedClip(crowd.skeleton, 41, true), crowd.skeleton)) {
+    const SkeletonData& s = crowd.skeleton;
+    mask = *anim::buildJointMask(s, s.names[quarterJoint()]);
+    for (float m : mask) reach.push_back(m > 0.0f ? 1 : 0);
+    masked = std::size_t(std::count(reach.begin(), reach.end(), 1));
+    const std::size_t n = crowd.local.size();
+    pose_b.resize(n);
+    pose_c.resize(n);
+    pose_d.resize(n);
+    for (int c = 0; c < characters; ++c) std::copy(s.rest.begin(), s.rest.end(), poseOf(pose_c, c).begin());
+    reference.resize(s.size());
+    anim::SamplingJob{&clip_d, clip_d.start(), s.rest, reference}.run();
+    animated.assign(s.size(), 1);
+  }
+  /// The joint whose subtree is nearest a quarter of the skeleton.
+  std::size_t quarterJoint() const {
+    const SkeletonData& s = crowd.skeleton;
+    std::vector<std::size_t> size(s.size(), 1);
+    for (std::size_t i = s.size(); i-- > 1;) size[std::size_t(s.parents[i])] += size[i];
+    std::size_t best = 0;
+    for (std::size_t i = 0; i < s.size(); ++i)
+      if (std::abs(double(size[i]) - s.size() / 4.0) < std::abs(double(size[best]) - s.size() / 4.0)) best = i;
+    return best;
+  }
+  std::span<Trs> poseOf(std::vector<Trs>& v, int c) const {
+    return {v.data() + std::size_t(c) * std::size_t(crowd.joints), std::size_t(crowd.joints)};
+  }
+
+  /// One frame of characters [first, last).
+  void frame(int first, int last) {
+    const SkeletonData& s = crowd.skeleton;
+    for (int c = first; c < last; ++c) {
+      const float t = crowd.time[std::size_t(c)], tb = crowd.time_b[std::size_t(c)];
+      anim::SamplingJob{&crowd.clip_a, t, s.rest, crowd.localOf(c)}.run();
+      anim::SamplingJob{&crowd.clip_b, tb, s.rest, poseOf(pose_b, c)}.run();
+      anim::SamplingJob{&clip_c, tb, s.rest, poseOf(pose_c, c), reach}.run();
+      anim::SamplingJob{&clip_d, t, s.rest, poseOf(pose_d, c)}.run();
+      const anim::OverrideLayer overrides[] = {{crowd.localOf(c), 1.0f, {}},
+                                               {poseOf(pose_b, c), 0.3f + 0.4f * float(c % 10) / 10.0f, {}},
+                                               {poseOf(pose_c, c), 0.8f, mask}};
+      const anim::AdditiveLayer additives[] = {{poseOf(pose_d, c), reference, 0.6f, {}}};
+      anim::LayerBlendJob blend;
+      blend.overrides = overrides;
+      blend.additives = additives;
+      blend.rest = s.rest;
+      blend.output = crowd.localOf(c);
+      blend.run();
+      anim::LocalToModelJob ltm;
+      ltm.parents = s.parents;
+      ltm.local = crowd.localOf(c);
+      ltm.rest_matrix = s.rest_matrix;
+      ltm.animated = animated;
+      ltm.output = crowd.modelOf(c);
+      ltm.run();
+    }
+  }
+};
+
+/// BM_Layers4/C: the layer workload against today's single-clip sample + local->model of the
+/// same crowd (the base clip alone), each frame timed on the thread's CPU clock in the same
+/// iteration. Counters ns_per_joint (layers), ns_per_joint_single and ratio (layers / single).
+void BM_Layers4(benchmark::State& state) {
+  LayerCrowd lc(int(state.range(0)));
+  Crowd& crowd = lc.crowd;
+  for (int f = 0; f < 5; ++f) {  // warm-up of both
+    lc.frame(0, crowd.characters);
+    crowd.sampleCompose(0, crowd.characters);
+  }
+  double layers_ns = 0, single_ns = 0;
+  for (auto _ : state) {
+    crowd.advance();
+    const double c0 = threadCpuNs();
+    lc.frame(0, crowd.characters);
+    benchmark::DoNotOptimize(crowd.model.data());
+    benchmark::ClobberMemory();
+    const double c1 = threadCpuNs();
+    crowd.sampleCompose(0, crowd.characters);
+    benchmark::DoNotOptimize(crowd.model.data());
+    benchmark::ClobberMemory();
+    const double c2 = threadCpuNs();
+    layers_ns += c1 - c0;
+    single_ns += c2 - c1;
+    state.SetIterationTime((c1 - c0) * 1e-9);
+  }
+  const double per = double(state.iterations()) * crowd.joints * crowd.characters;
+  state.counters["ns_per_joint"] = layers_ns / per;
+  state.counters["ns_per_joint_single"] = single_ns / per;
+  state.counters["ratio"] = single_ns > 0 ? layers_ns / single_ns : 0.0;
+  state.counters["masked_joints"] = double(lc.masked);
+}
+BENCHMARK(BM_Layers4)->Arg(1000)->Unit(benchmark::kMicrosecond)->UseManualTime();
+
+/// BM_Layers4_MT/C: the layer workload on one and on two threads, in interleaved blocks of 20
+/// frames as BM_SampleCompose_Keyed_MT (wall clock, hand-over included). Counter speedup.
+void BM_Layers4_MT(benchmark::State& state) {
+  LayerCrowd lc(int(state.range(0)));
+  Crowd& crowd = lc.crowd;
+  const int half = crowd.characters / 2;
+  constexpr int kBlock = 20;
+  using clock = std::chrono::steady_clock;
+  Helper helper([&] { lc.frame(half, crowd.characters); });
+  auto block = [&](bool two) {
+    const auto t0 = clock::now();
+    for (int f = 0; f < kBlock; ++f) {
+      crowd.advance();
+      if (two) helper.run([&] { lc.frame(0, half); });
+      else lc.frame(0, crowd.characters);
+      benchmark::DoNotOptimize(crowd.model.data());
+      benchmark::ClobberMemory();
+    }
+    return std::chrono::duration<double, std::nano>(clock::now() - t0).count() / kBlock;
+  };
+  block(false);
+  block(true);
+  double st_ns = 0, mt_ns = 0;
+  for (auto _ : state) {
+    st_ns += block(false);
+    const double mt = block(true);
+    mt_ns += mt;
+    state.SetIterationTime(mt * kBlock * 1e-9);
+  }
+  const double frames = double(state.iterations()), per = double(crowd.joints) * crowd.characters;
+  state.counters["ns_per_joint_1t"] = st_ns / frames / per;
+  state.counters["ns_per_joint_2t"] = mt_ns / frames / per;
+  state.counters["speedup"] = mt_ns > 0 ? st_ns / mt_ns : 0.0;
+}
+BENCHMARK(BM_Layers4_MT)->Arg(1000)->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 /// How much `c` moves: the rotation angle its joints travel, summed over keys and joints.
 double motion(const ClipData& c) {

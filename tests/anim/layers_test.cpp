@@ -100,16 +100,25 @@ TEST(LayerBlend, AJointNoLayerReachesIsTheRestPose) {
   for (std::size_t i = 0; i < s.size(); ++i) EXPECT_LT(distance(faint[i], half[i]), 1e-6f) << i;
 }
 
-// Two override layers (1 - f, f) are BlendJob's crossfade mix(a, b, f): the same lerp and
-// slerp, with f / ((1 - f) + f) for f (float rounding: within 1e-6).
+// Two override layers (1 - f, f) are BlendJob's crossfade mix(a, b, f): translation and
+// scale the same lerp (to float rounding of f / ((1 - f) + f)), rotation nlerp against its
+// slerp: equal at f = 1/2, within 0.27 degrees for rotations up to 60 degrees apart.
 TEST(LayerBlend, TwoOverrideLayersAreTheCrossfade) {
   const SkeletonData s = body();
-  const std::vector<Trs> a = randomPose(3), b = randomPose(4);
+  const std::vector<Trs> a = randomPose(3);
+  std::vector<Trs> b = randomPose(4);
+  for (std::size_t i = 0; i < b.size(); ++i)  // 60 degrees from a's, about some axis
+    b[i].rotation = a[i].rotation * test::axisAngle(60, b[i].translation);
   for (float f : {0.0f, 0.1f, 0.25f, 0.5f, 0.7f, 0.93f, 1.0f}) {
     const std::vector<Trs> out = blend(s, {{a, 1.0f - f, {}}, {b, f, {}}});
     std::vector<Trs> fade(s.size());
     ASSERT_TRUE((anim::BlendJob{a, b, f, fade}.run()));
-    for (std::size_t i = 0; i < s.size(); ++i) EXPECT_LT(distance(out[i], fade[i]), 1e-6f) << "f " << f << " joint " << i;
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      EXPECT_LT(glm::length(out[i].translation - fade[i].translation), 1e-6f) << "f " << f << " joint " << i;
+      EXPECT_LT(glm::length(out[i].scale - fade[i].scale), 1e-6f) << "f " << f << " joint " << i;
+      const float tolerance = (f == 0.0f || f == 0.5f || f == 1.0f) ? 0.01f : 0.27f;
+      EXPECT_LT(test::angleBetween(out[i].rotation, fade[i].rotation), tolerance) << "f " << f << " joint " << i;
+    }
   }
 }
 

@@ -13,7 +13,7 @@ constexpr std::size_t kLanes = 4;
 constexpr int kTranslationScale[] = {0, 1, 2, 7, 8, 9};  // lanes of T xyz and S xyz
 
 // Up to four Trs from p as lanes (T xyz, R xyzw, S xyz); lanes past `count` are identity.
-void loadLanes(const Trs* p, std::size_t count, F4 (&c)[10]) {
+OSSA_F4_INLINE void loadLanes(const Trs* p, std::size_t count, F4 (&c)[10]) {
   if (count == kLanes) return simd::loadTrs4(p, c);
   Trs pad[kLanes];
   std::copy(p, p + count, pad);
@@ -21,18 +21,20 @@ void loadLanes(const Trs* p, std::size_t count, F4 (&c)[10]) {
 }
 
 // Per lane: weight * mask[first + lane] (mask empty = 1); lanes past `count` get 0.
-F4 laneWeights(float weight, std::span<const float> mask, std::size_t first, std::size_t count) {
+OSSA_F4_INLINE F4 laneWeights(float weight, std::span<const float> mask, std::size_t first, std::size_t count) {
   if (mask.empty() && count == kLanes) return splat(weight);
   alignas(16) float m[kLanes] = {0.0f, 0.0f, 0.0f, 0.0f};
   for (std::size_t l = 0; l < count; ++l) m[l] = mask.empty() ? 1.0f : mask[first + l];
   return splat(weight) * simd::load(m);
 }
 
-bool allZero(F4 w) { return simd::bits(simd::equalMask(w, splat(0.0f))) == 0xF; }
+OSSA_F4_INLINE bool allZero(F4 w) { return simd::bits(simd::equalMask(w, splat(0.0f))) == 0xF; }
 
-// Step 1 for one layer: acc moves towards `layer` by u = w / (W + w) per lane; a lane with
-// w = 0 keeps acc, a lane reached first (W = 0) takes the layer exactly. W += w.
-void accumulate(F4 (&acc)[10], F4& W, const F4 (&layer)[10], F4 w) {
+// Step 1 for one layer: acc moves to the running weighted mean, acc + (layer - acc) u with
+// u = w / (W + w) per lane, the layer's rotation first put on acc's hemisphere; a lane with
+// w = 0 keeps acc, a lane reached first (W = 0) takes the layer exactly, and a lane reached
+// again is marked in `mixed` (its rotation is normalised at the end). W += w.
+OSSA_F4_INLINE void accumulate(F4 (&acc)[10], F4& W, F4& mixed, const F4 (&layer)[10], F4 w) {
   const F4 zero = splat(0.0f);
   const F4 skip = simd::equalMask(w, zero);
   const F4 copy = simd::select(skip, zero, simd::equalMask(W, zero));
@@ -43,14 +45,25 @@ void accumulate(F4 (&acc)[10], F4& W, const F4 (&layer)[10], F4 w) {
     return;
   }
   const F4 u = w / simd::select(skip, splat(1.0f), W1);
-  F4 mixed[10];
-  for (int e : kTranslationScale) mixed[e] = acc[e] + (layer[e] - acc[e]) * u;  // lerp()
-  simd::slerp4(acc + 3, layer + 3, simd::SlerpPoly(u), mixed + 3);
-  for (int e = 0; e < 10; ++e) acc[e] = simd::select(copy, layer[e], simd::select(skip, acc[e], mixed[e]));
+  const F4 d = simd::dot4(acc + 3, layer + 3);
+  F4 mean[10];
+  for (int e = 0; e < 10; ++e) {
+    const F4 x = e >= 3 && e < 7 ? simd::flipSign(layer[e], d) : layer[e];  // one hemisphere
+    mean[e] = acc[e] + (x - acc[e]) * u;
+  }
+  for (int e = 0; e < 10; ++e) acc[e] = simd::select(copy, layer[e], simd::select(skip, acc[e], mean[e]));
+  mixed = simd::select(copy, mixed, simd::select(skip, mixed, simd::equalMask(zero, zero)));
+}
+
+// The rotation of the lanes in `mixed`, normalised (the others are one layer's, exactly).
+OSSA_F4_INLINE void normalizeMixed(F4 (&acc)[10], F4 mixed) {
+  if (simd::bits(mixed) == 0) return;
+  const F4 inv = splat(1.0f) / simd::sqrt(simd::dot4(acc + 3, acc + 3));
+  for (int e = 3; e < 7; ++e) acc[e] = simd::select(mixed, acc[e] * inv, acc[e]);
 }
 
 // Step 3 for one layer: the delta of `pose` from `ref`, scaled by w per lane, applied to acc.
-void addDelta(F4 (&acc)[10], const F4 (&pose)[10], const F4 (&ref)[10], F4 w) {
+OSSA_F4_INLINE void addDelta(F4 (&acc)[10], const F4 (&pose)[10], const F4 (&ref)[10], F4 w) {
   const F4 one = splat(1.0f);
   const F4 keep = simd::equalMask(w, splat(0.0f));
   F4 out[10];
@@ -94,19 +107,22 @@ bool LayerBlendJob::run() const {
   const std::size_t n = output.size();
   for (std::size_t first = 0; first < n; first += kLanes) {
     const std::size_t count = std::min(kLanes, n - first);
-    F4 rest4[10], acc[10], lane[10], ref[10];
-    loadLanes(rest.data() + first, count, rest4);
-    std::copy(std::begin(rest4), std::end(rest4), acc);
-    F4 W = splat(0.0f);
+    F4 acc[10], lane[10], ref[10];  // acc: a lane no layer reaches is filled below
+    for (F4& c : acc) c = splat(0.0f);
+    F4 W = splat(0.0f), mixed = splat(0.0f);
     for (const OverrideLayer& l : overrides) {
       if (l.weight == 0.0f) continue;
       const F4 w = laneWeights(l.weight, l.mask, first, count);
       if (allZero(w)) continue;
       loadLanes(l.pose.data() + first, count, lane);
-      accumulate(acc, W, lane, w);
+      accumulate(acc, W, mixed, lane, w);
     }
     const F4 fill = simd::max(splat(0.0f), splat(threshold) - W);
-    if (!allZero(fill)) accumulate(acc, W, rest4, fill);
+    if (!allZero(fill)) {
+      loadLanes(rest.data() + first, count, lane);
+      accumulate(acc, W, mixed, lane, fill);
+    }
+    normalizeMixed(acc, mixed);
     for (const AdditiveLayer& l : additives) {
       if (l.weight == 0.0f) continue;
       const F4 w = laneWeights(l.weight, l.mask, first, count);

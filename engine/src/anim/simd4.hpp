@@ -16,6 +16,14 @@
 
 namespace ossa::anim::simd {
 
+/// Inlines a helper whose F4 arrays must stay in registers (GCC keeps an out-of-line
+/// call's arrays in memory; the per-joint kernels are a few of these calls in a loop).
+#if defined(__GNUC__)
+#define OSSA_F4_INLINE [[gnu::always_inline]] inline
+#else
+#define OSSA_F4_INLINE inline
+#endif
+
 #if OSSA_F4_SSE2
 
 struct F4 {
@@ -125,7 +133,7 @@ static_assert(sizeof(Trs) == 10 * sizeof(float) && offsetof(Trs, rotation) == 3 
 
 /// Components (T xyz, R xyzw, S xyz) of four consecutive Trs, one F4 each
 /// with lane j = src[j]: three loads per joint and three transposes.
-inline void loadTrs4(const Trs* src, F4 (&c)[10]) {
+OSSA_F4_INLINE void loadTrs4(const Trs* src, F4 (&c)[10]) {
   const float* f = reinterpret_cast<const float*>(src);
   F4 a[4], b[4], d[4];
   for (int j = 0; j < 4; ++j) {
@@ -142,7 +150,7 @@ inline void loadTrs4(const Trs* src, F4 (&c)[10]) {
 }
 
 /// The inverse: lane j of the components to *dst[j] (skipped when null).
-inline void storeTrs4(F4 (&c)[10], Trs* const (&dst)[4]) {
+OSSA_F4_INLINE void storeTrs4(F4 (&c)[10], Trs* const (&dst)[4]) {
   F4 spare0 = c[9], spare1 = c[9];
   transpose(c[0], c[1], c[2], c[3]);
   transpose(c[4], c[5], c[6], c[7]);
@@ -196,7 +204,7 @@ struct SlerpPoly {
 
 /// For x = dot(a, b) >= 0.5 (within 120 degrees): the weights of a (cd) and
 /// b (ct). The caller normalizes a * cd + b * ct.
-inline void slerpWeights(F4 x, const SlerpPoly& p, F4& cd, F4& ct) {
+OSSA_F4_INLINE void slerpWeights(F4 x, const SlerpPoly& p, F4& cd, F4& ct) {
   const F4 one = splat(1.0f);
   const F4 xm1 = x - one;
   ct = one;
@@ -215,7 +223,7 @@ inline F4 dot4(const F4* a, const F4* b) { return (a[3] * b[3] + a[0] * b[0]) + 
 /// slerp() of four rotations qa -> qb (x y z w, one F4 each) at poly.t, lane by lane in the
 /// same operations as its polynomial branch, on the shortest arc; lanes over 120 degrees
 /// apart (its trigonometric branch) go through slerp() itself. Writes out[0..4).
-inline void slerp4(const F4* qa, const F4* qb0, const SlerpPoly& poly, F4* out) {
+OSSA_F4_INLINE void slerp4(const F4* qa, const F4* qb0, const SlerpPoly& poly, F4* out) {
   F4 qb[4];
   const F4 x0 = dot4(qa, qb0);
   for (int i = 0; i < 4; ++i) qb[i] = flipSign(qb0[i], x0);  // shortest arc

@@ -3,18 +3,17 @@
 // and the joint masks that restrict a layer to part of the skeleton.
 //
 // Per joint i, with w_k = weight_k * mask_k[i] (mask empty = 1):
-//  1. Override layers, in order, as a running weighted mean. Start from the rest pose
-//     with accumulated weight W = 0; for each layer with w_k > 0: W' = W + w_k,
-//     u = w_k / W', then T = lerp(T, T_k, u), S = lerp(S, S_k, u), R = slerp(R, R_k, u)
-//     (slerp() on the shortest arc: the quaternions are aligned to R's hemisphere first).
-//     The first layer to reach a joint (W = 0, u = 1) is copied exactly. For translation
-//     and scale this is the normalised weighted sum sum(w_k x_k) / sum(w_k); for rotation
-//     it is slerp's weighted mean taken one layer at a time, so that two layers of weights
-//     (1 - f, f) give exactly mix(a, b, f), BlendJob's crossfade (to float rounding of
-//     (1 - f) + f: 1e-6), and any number of layers give a unit quaternion on a continuous
-//     path as the weights move. With three or more layers reaching a joint the rotation
-//     depends on their order (ozz's BlendingJob takes a normalised sum of the quaternions
-//     instead, which is order-free but is not slerp for two).
+//  1. Override layers: ozz's BlendingJob, the weighted mean normalised. W = sum(w_k) over
+//     the layers with w_k > 0, T = sum(w_k T_k) / W, S = sum(w_k S_k) / W, and
+//     R = normalize(sum(w_k s_k R_k)), s_k = +-1 putting R_k on the hemisphere of the mean
+//     so far (q and -q are one rotation). It is computed as a running mean, layer by layer
+//     (acc += (x_k - acc) w_k / W), so a joint that one layer alone reaches is that layer's
+//     pose exactly, bit for bit. For two layers (1 - f, f) T and S are BlendJob's lerp and
+//     R is nlerp where BlendJob slerps: the same at f = 0, 1/2 and 1, and between them within
+//     0.27 degrees for rotations up to 60 degrees apart (0.92 at 90, 2.2 at 120; the
+//     angle of nlerp against slerp's, at its worst f). A normalised sum costs a fraction
+//     of a slerp per layer and, unlike slerps taken layer by layer, does not depend on the
+//     order of the layers (but for float rounding).
 //  2. The rest-pose fill (ozz's BlendingJob): when W < threshold the rest pose joins as a
 //     last layer of weight threshold - W. A joint no layer reaches (W = 0) is the rest pose
 //     exactly; a joint reached with W >= threshold is not changed by it.
