@@ -560,10 +560,12 @@ BENCHMARK(BM_Crossfade_Keyed)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->
 BENCHMARK(BM_Crossfade_Keyed_Quantized)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 /// The layer workload: per character 4 layers, the base and a second override clip at
-/// weights 1 and 0.3..0.7, a masked override (the subtree of about a quarter of the
-/// joints, weight 0.8; only its joints are sampled) and an additive clip (weight 0.6, its
-/// reference pose its first key, sampled once as the systems cache it), every clip keyed
-/// off the grid (as BM_SampleCompose_Keyed_OffGrid), LayerBlendJob, then local->model.
+/// weights 1 and 0.3..0.7 (full-body clips), a masked override (a full-body clip shown on
+/// the subtree of about a fifth of the joints, weight 0.8; only its joints are sampled) and
+/// an additive clip of the upper body (it keys the subtree of about a third of the joints,
+/// as a lean or breathing clip does; weight 0.6, its reference pose its first key, sampled
+/// once as the systems cache it), every track keyed off the grid (as
+/// BM_SampleCompose_Keyed_OffGrid), LayerBlendJob, then local->model.
 /// Each layer's pose is kept per character, as animateSkeletons keeps them per entity.
 struct LayerCrowd {
   Crowd crowd;
@@ -577,9 +579,10 @@ struct LayerCrowd {
   explicit LayerCrowd(int characters)
       : crowd(makeSkeleton(64), Workload::keyed_off_grid, characters),
         clip_c(bindWorkload(Workload::keyed_off_grid, makeKeyedClip(crowd.skeleton, 37, true), crowd.skeleton)),
-        clip_d(bindWorkload(Workload::keyed_off_grid, makeKeyedClip(crowd.skeleton, 41, true), crowd.skeleton)) {
+        clip_d(bindWorkload(Workload::keyed_off_grid, upperBody(makeKeyedClip(crowd.skeleton, 41, true)),
+                            crowd.skeleton)) {
     const SkeletonData& s = crowd.skeleton;
-    mask = *anim::buildJointMask(s, s.names[quarterJoint()]);
+    mask = *anim::buildJointMask(s, s.names[subtreeJoint(0.2)]);
     for (float m : mask) reach.push_back(m > 0.0f ? 1 : 0);
     masked = std::size_t(std::count(reach.begin(), reach.end(), 1));
     const std::size_t n = crowd.local.size();
@@ -591,15 +594,22 @@ struct LayerCrowd {
     anim::SamplingJob{&clip_d, clip_d.start(), s.rest, reference}.run();
     animated.assign(s.size(), 1);
   }
-  /// The joint whose subtree is nearest a quarter of the skeleton.
-  std::size_t quarterJoint() const {
+  /// The joint whose subtree is nearest `fraction` of the skeleton.
+  std::size_t subtreeJoint(double fraction) const {
     const SkeletonData& s = crowd.skeleton;
     std::vector<std::size_t> size(s.size(), 1);
     for (std::size_t i = s.size(); i-- > 1;) size[std::size_t(s.parents[i])] += size[i];
+    const double want = fraction * double(s.size());
     std::size_t best = 0;
     for (std::size_t i = 0; i < s.size(); ++i)
-      if (std::abs(double(size[i]) - s.size() / 4.0) < std::abs(double(size[best]) - s.size() / 4.0)) best = i;
+      if (std::abs(double(size[i]) - want) < std::abs(double(size[best]) - want)) best = i;
     return best;
+  }
+  /// `c` with only the tracks of the subtree of about a third of the joints.
+  ClipData upperBody(ClipData c) const {
+    const std::vector<float> keep = *anim::buildJointMask(crowd.skeleton, crowd.skeleton.names[subtreeJoint(1.0 / 3.0)]);
+    std::erase_if(c.tracks, [&](const JointTrack& t) { return keep[std::size_t(crowd.skeleton.find(t.name))] == 0.0f; });
+    return c;
   }
   std::span<Trs> poseOf(std::vector<Trs>& v, int c) const {
     return {v.data() + std::size_t(c) * std::size_t(crowd.joints), std::size_t(crowd.joints)};
@@ -617,7 +627,7 @@ struct LayerCrowd {
       const anim::OverrideLayer overrides[] = {{crowd.localOf(c), 1.0f, {}},
                                                {poseOf(pose_b, c), 0.3f + 0.4f * float(c % 10) / 10.0f, {}},
                                                {poseOf(pose_c, c), 0.8f, mask}};
-      const anim::AdditiveLayer additives[] = {{poseOf(pose_d, c), reference, 0.6f, {}}};
+      const anim::AdditiveLayer additives[] = {{poseOf(pose_d, c), reference, 0.6f, {}, clip_d.animated()}};
       anim::LayerBlendJob blend;
       blend.overrides = overrides;
       blend.additives = additives;
@@ -666,6 +676,7 @@ void BM_Layers4(benchmark::State& state) {
   state.counters["ns_per_joint_single"] = single_ns / per;
   state.counters["ratio"] = single_ns > 0 ? layers_ns / single_ns : 0.0;
   state.counters["masked_joints"] = double(lc.masked);
+  state.counters["additive_joints"] = double(lc.clip_d.animatedCount());
 }
 BENCHMARK(BM_Layers4)->Arg(1000)->Unit(benchmark::kMicrosecond)->UseManualTime();
 

@@ -20,11 +20,14 @@ OSSA_F4_INLINE void loadLanes(const Trs* p, std::size_t count, F4 (&c)[10]) {
   simd::loadTrs4(pad, c);
 }
 
-// Per lane: weight * mask[first + lane] (mask empty = 1); lanes past `count` get 0.
-OSSA_F4_INLINE F4 laneWeights(float weight, std::span<const float> mask, std::size_t first, std::size_t count) {
-  if (mask.empty() && count == kLanes) return splat(weight);
+// Per lane: weight * mask[first + lane] (mask empty = 1), 0 where joints[first + lane] is 0
+// (joints empty = all); lanes past `count` get 0.
+OSSA_F4_INLINE F4 laneWeights(float weight, std::span<const float> mask, std::size_t first, std::size_t count,
+                              std::span<const std::uint8_t> joints = {}) {
+  if (mask.empty() && joints.empty() && count == kLanes) return splat(weight);
   alignas(16) float m[kLanes] = {0.0f, 0.0f, 0.0f, 0.0f};
-  for (std::size_t l = 0; l < count; ++l) m[l] = mask.empty() ? 1.0f : mask[first + l];
+  for (std::size_t l = 0; l < count; ++l)
+    m[l] = (joints.empty() || joints[first + l]) ? (mask.empty() ? 1.0f : mask[first + l]) : 0.0f;
   return splat(weight) * simd::load(m);
 }
 
@@ -51,15 +54,22 @@ OSSA_F4_INLINE void accumulate(F4 (&acc)[10], F4& W, F4& mixed, const F4 (&layer
     const F4 x = e >= 3 && e < 7 ? simd::flipSign(layer[e], d) : layer[e];  // one hemisphere
     mean[e] = acc[e] + (x - acc[e]) * u;
   }
+  const F4 all = simd::equalMask(zero, zero);
+  if ((simd::bits(skip) | simd::bits(copy)) == 0) {  // every lane blends: no selects
+    for (int e = 0; e < 10; ++e) acc[e] = mean[e];
+    mixed = all;
+    return;
+  }
   for (int e = 0; e < 10; ++e) acc[e] = simd::select(copy, layer[e], simd::select(skip, acc[e], mean[e]));
-  mixed = simd::select(copy, mixed, simd::select(skip, mixed, simd::equalMask(zero, zero)));
+  mixed = simd::select(copy, mixed, simd::select(skip, mixed, all));
 }
 
 // The rotation of the lanes in `mixed`, normalised (the others are one layer's, exactly).
 OSSA_F4_INLINE void normalizeMixed(F4 (&acc)[10], F4 mixed) {
-  if (simd::bits(mixed) == 0) return;
+  const int lanes = simd::bits(mixed);
+  if (lanes == 0) return;
   const F4 inv = splat(1.0f) / simd::sqrt(simd::dot4(acc + 3, acc + 3));
-  for (int e = 3; e < 7; ++e) acc[e] = simd::select(mixed, acc[e] * inv, acc[e]);
+  for (int e = 3; e < 7; ++e) acc[e] = lanes == 0xF ? acc[e] * inv : simd::select(mixed, acc[e] * inv, acc[e]);
 }
 
 // Step 3 for one layer: the delta of `pose` from `ref`, scaled by w per lane, applied to acc.
@@ -84,7 +94,8 @@ OSSA_F4_INLINE void addDelta(F4 (&acc)[10], const F4 (&pose)[10], const F4 (&ref
   out[4] = qw * n[1] - qx * n[2] + qy * n[3] + qz * n[0];
   out[5] = qw * n[2] + qx * n[1] - qy * n[0] + qz * n[3];
   out[6] = qw * n[3] - qx * n[0] - qy * n[1] - qz * n[2];
-  for (int e = 0; e < 10; ++e) acc[e] = simd::select(keep, acc[e], out[e]);
+  const bool all = simd::bits(keep) == 0;
+  for (int e = 0; e < 10; ++e) acc[e] = all ? out[e] : simd::select(keep, acc[e], out[e]);
 }
 
 bool maskFits(std::span<const float> mask, std::size_t n) { return mask.empty() || mask.size() == n; }
@@ -98,7 +109,9 @@ bool LayerBlendJob::validate() const {
   for (const OverrideLayer& l : overrides)
     if (l.pose.size() != n || !weightOk(l.weight) || !maskFits(l.mask, n)) return false;
   for (const AdditiveLayer& l : additives)
-    if (l.pose.size() != n || l.reference.size() != n || !weightOk(l.weight) || !maskFits(l.mask, n)) return false;
+    if (l.pose.size() != n || l.reference.size() != n || !weightOk(l.weight) || !maskFits(l.mask, n) ||
+        (!l.joints.empty() && l.joints.size() != n))
+      return false;
   return true;
 }
 
@@ -125,7 +138,7 @@ bool LayerBlendJob::run() const {
     normalizeMixed(acc, mixed);
     for (const AdditiveLayer& l : additives) {
       if (l.weight == 0.0f) continue;
-      const F4 w = laneWeights(l.weight, l.mask, first, count);
+      const F4 w = laneWeights(l.weight, l.mask, first, count, l.joints);
       if (allZero(w)) continue;
       loadLanes(l.pose.data() + first, count, lane);
       loadLanes(l.reference.data() + first, count, ref);

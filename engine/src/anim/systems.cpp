@@ -193,7 +193,21 @@ struct Stack {
   anim::Motion run(AnimationPlayer& base, AnimationLayers* layers);
   void size(std::size_t layer_count);
   std::span<const Trs> reference(std::size_t i, const AnimationLayer& l);
+  std::span<const std::uint8_t> deltaJoints(std::size_t i, const AnimationLayer& l);
 };
+
+// The joints where additive layer i's delta may differ from the identity: those its clips
+// (current, fading out, reference) animate; elsewhere both its poses are the rest.
+std::span<const std::uint8_t> Stack::deltaJoints(std::size_t i, const AnimationLayer& l) {
+  std::vector<std::uint8_t>& j = sc.delta_joints[i];
+  const std::size_t n = s.size();
+  const AnimationClip* clips[] = {boundTo(l.player.clip, n), boundTo(l.player.previous, n),
+                                  boundTo(l.reference_clip, n)};
+  std::fill(j.begin(), j.end(), std::uint8_t{0});
+  for (const AnimationClip* c : clips)
+    if (c) markAnimated(j, c, false);
+  return j;
+}
 
 void Stack::size(std::size_t layer_count) {
   const std::size_t n = s.size();
@@ -202,11 +216,15 @@ void Stack::size(std::size_t layer_count) {
     sc.references.resize(layer_count);
     sc.reference_clip.resize(layer_count);
     sc.reference_time.resize(layer_count, 0.0f);
+    sc.delta_joints.resize(layer_count);
     sc.overrides.reserve(layer_count + 1);
     sc.additives.reserve(layer_count);
   }
   for (std::size_t i = 0; i < layer_count; ++i)
-    if (sc.layer_poses[i].size() != n) sc.layer_poses[i] = s.rest;
+    if (sc.layer_poses[i].size() != n) {
+      sc.layer_poses[i] = s.rest;
+      sc.delta_joints[i].assign(n, 0);
+    }
   if (sc.reach.size() != n) sc.reach.resize(n);
 }
 
@@ -258,7 +276,7 @@ anim::Motion Stack::run(AnimationPlayer& base, AnimationLayers* layers) {
       over = anim::addScaled(over, m.delta, at_root);
       total += at_root;
     } else {
-      sc.additives.push_back({sc.layer_poses[i], reference(i, l), w, l.mask});
+      sc.additives.push_back({sc.layer_poses[i], reference(i, l), w, l.mask, deltaJoints(i, l)});
       add = anim::addScaled(add, m.delta, at_root);
     }
   }

@@ -50,6 +50,9 @@ struct AdditiveLayer {
   std::span<const Trs> reference;  ///< the reference pose (e.g. the clip's first key), same size
   float weight = 1.0f;             ///< in [0, 1]; 0 = skipped
   std::span<const float> mask;     ///< as OverrideLayer::mask
+  /// Per joint 0 = its delta is the identity, skip it (a joint neither the layer's clip nor
+  /// the reference's animates: both poses are the rest there); empty = every joint.
+  std::span<const std::uint8_t> joints;
 };
 
 struct LayerBlendJob {

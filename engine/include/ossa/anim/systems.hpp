@@ -28,6 +28,7 @@ struct PoseScratch {
   std::vector<std::vector<Trs>> references;    ///< per layer: its additive reference pose (cached)
   std::vector<std::shared_ptr<const AnimationClip>> reference_clip;  ///< what references[i] was sampled from
   std::vector<float> reference_time;           ///< and at what time
+  std::vector<std::vector<std::uint8_t>> delta_joints;  ///< per additive layer: AdditiveLayer::joints
   std::vector<std::uint8_t> reach;             ///< a masked layer's joints (mask > 0), for SamplingJob::joints
   std::vector<anim::OverrideLayer> overrides;  ///< the frame's LayerBlendJob inputs (capacity: layers + 1)
   std::vector<anim::AdditiveLayer> additives;
