@@ -24,8 +24,9 @@
 //                                         most (astroBoy_walk.dae, Fox.glb, Soldier_act.glb)
 //   BM_SampleCompose_Keyed_MT/J/C         the grid clip on one and on two threads in interleaved
 //                                         blocks, wall clock, hand-over and waiting included
-//   BM_Layers4/C                          4 layers (2 override, 1 masked, 1 additive) off the grid,
-//                                         64 joints, against the base clip's sample + local->model
+//   BM_Layers4/C/G                        4 layers (2 override, 1 masked, 1 additive), 64 joints, keyed
+//                                         off the grid (G = 1) or on it (0), against the base clip's
+//                                         sample + local->model
 //   BM_Layers4_MT/C                       the layer workload on one and on two threads, as _Keyed_MT
 //
 // Each keyed benchmark runs, every iteration, one frame with today's jobs and
@@ -576,11 +577,11 @@ struct LayerCrowd {
   std::vector<std::uint8_t> animated;
   std::size_t masked = 0;  // joints under the mask
 
-  explicit LayerCrowd(int characters)
-      : crowd(makeSkeleton(64), Workload::keyed_off_grid, characters),
-        clip_c(bindWorkload(Workload::keyed_off_grid, makeKeyedClip(crowd.skeleton, 37, true), crowd.skeleton)),
-        clip_d(bindWorkload(Workload::keyed_off_grid, upperBody(makeKeyedClip(crowd.skeleton, 41, true)),
-                            crowd.skeleton)) {
+  /// off_grid: every track keyed at its own times; else all on one 30 keys/s grid.
+  LayerCrowd(int characters, bool off_grid)
+      : crowd(makeSkeleton(64), off_grid ? Workload::keyed_off_grid : Workload::keyed, characters),
+        clip_c(bindWorkload(Workload::keyed, makeKeyedClip(crowd.skeleton, 37, off_grid), crowd.skeleton)),
+        clip_d(bindWorkload(Workload::keyed, upperBody(makeKeyedClip(crowd.skeleton, 41, off_grid)), crowd.skeleton)) {
     const SkeletonData& s = crowd.skeleton;
     mask = *anim::buildJointMask(s, s.names[subtreeJoint(0.2)]);
     for (float m : mask) reach.push_back(m > 0.0f ? 1 : 0);
@@ -645,11 +646,13 @@ struct LayerCrowd {
   }
 };
 
-/// BM_Layers4/C: the layer workload against today's single-clip sample + local->model of the
-/// same crowd (the base clip alone), each frame timed on the thread's CPU clock in the same
-/// iteration. Counters ns_per_joint (layers), ns_per_joint_single and ratio (layers / single).
+/// BM_Layers4/C/off_grid: the layer workload against today's single-clip sample +
+/// local->model of the same crowd (the base clip alone), each frame timed on the thread's CPU
+/// clock in the same iteration. off_grid 1: the tracks keyed off the grid (the figure of
+/// docs/performance.md), 0: on one grid. Counters ns_per_joint (layers),
+/// ns_per_joint_single and ratio (layers / single).
 void BM_Layers4(benchmark::State& state) {
-  LayerCrowd lc(int(state.range(0)));
+  LayerCrowd lc(int(state.range(0)), state.range(1) != 0);
   Crowd& crowd = lc.crowd;
   for (int f = 0; f < 5; ++f) {  // warm-up of both
     lc.frame(0, crowd.characters);
@@ -678,12 +681,12 @@ void BM_Layers4(benchmark::State& state) {
   state.counters["masked_joints"] = double(lc.masked);
   state.counters["additive_joints"] = double(lc.clip_d.animatedCount());
 }
-BENCHMARK(BM_Layers4)->Arg(1000)->Unit(benchmark::kMicrosecond)->UseManualTime();
+BENCHMARK(BM_Layers4)->Args({1000, 1})->Args({1000, 0})->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 /// BM_Layers4_MT/C: the layer workload on one and on two threads, in interleaved blocks of 20
 /// frames as BM_SampleCompose_Keyed_MT (wall clock, hand-over included). Counter speedup.
 void BM_Layers4_MT(benchmark::State& state) {
-  LayerCrowd lc(int(state.range(0)));
+  LayerCrowd lc(int(state.range(0)), true);
   Crowd& crowd = lc.crowd;
   const int half = crowd.characters / 2;
   constexpr int kBlock = 20;
