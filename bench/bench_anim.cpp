@@ -684,20 +684,38 @@ void BM_Layers4(benchmark::State& state) {
 BENCHMARK(BM_Layers4)->Args({1000, 1})->Args({1000, 0})->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 /// BM_Layers4_MT/C: the layer workload on one and on two threads, in interleaved blocks of 20
-/// frames as BM_SampleCompose_Keyed_MT (wall clock, hand-over included). Counter speedup.
+/// frames as BM_SampleCompose_Keyed_MT (wall clock, hand-over included): counter speedup.
+/// Also speedup_cpu as BM_SampleCompose_MT's: one thread's CPU time over the slower half's
+/// per frame, the speed-up on two free cores, whatever else the machine runs.
 void BM_Layers4_MT(benchmark::State& state) {
   LayerCrowd lc(int(state.range(0)), true);
   Crowd& crowd = lc.crowd;
   const int half = crowd.characters / 2;
   constexpr int kBlock = 20;
   using clock = std::chrono::steady_clock;
-  Helper helper([&] { lc.frame(half, crowd.characters); });
+  double helper_cpu = 0;  // the helper's CPU time for its half, written before it arrives at done_
+  Helper helper([&] {
+    const double c0 = threadCpuNs();
+    lc.frame(half, crowd.characters);
+    helper_cpu = threadCpuNs() - c0;
+  });
+  double st_cpu = 0, mt_cpu = 0;
   auto block = [&](bool two) {
     const auto t0 = clock::now();
     for (int f = 0; f < kBlock; ++f) {
       crowd.advance();
-      if (two) helper.run([&] { lc.frame(0, half); });
-      else lc.frame(0, crowd.characters);
+      const double c0 = threadCpuNs();
+      if (two) {
+        double main_cpu = 0;
+        helper.run([&] {
+          lc.frame(0, half);
+          main_cpu = threadCpuNs() - c0;
+        });
+        mt_cpu += std::max(main_cpu, helper_cpu);
+      } else {
+        lc.frame(0, crowd.characters);
+        st_cpu += threadCpuNs() - c0;
+      }
       benchmark::DoNotOptimize(crowd.model.data());
       benchmark::ClobberMemory();
     }
@@ -706,6 +724,7 @@ void BM_Layers4_MT(benchmark::State& state) {
   block(false);
   block(true);
   double st_ns = 0, mt_ns = 0;
+  st_cpu = mt_cpu = 0;
   for (auto _ : state) {
     st_ns += block(false);
     const double mt = block(true);
@@ -716,6 +735,7 @@ void BM_Layers4_MT(benchmark::State& state) {
   state.counters["ns_per_joint_1t"] = st_ns / frames / per;
   state.counters["ns_per_joint_2t"] = mt_ns / frames / per;
   state.counters["speedup"] = mt_ns > 0 ? st_ns / mt_ns : 0.0;
+  state.counters["speedup_cpu"] = mt_cpu > 0 ? st_cpu / mt_cpu : 0.0;
 }
 BENCHMARK(BM_Layers4_MT)->Arg(1000)->Unit(benchmark::kMicrosecond)->UseManualTime();
 

@@ -170,7 +170,7 @@ TEST(RootMotion, FullTranslationMovesTheEntityUpToo) {
   w.world.get<RootMotion>(e).full_translation = true;
   w.run(2.5f);
   EXPECT_NEAR(w.at(e).z, 3.0f, 1e-4f);
-  EXPECT_NEAR(w.at(e).y, 0.3f * 2.5f + 0.05f, 1e-4f);  // 2.5 loops of 0.3, and half the 0.05 bob... at t = 0.5: + 0.05
+  EXPECT_NEAR(w.at(e).y, 0.3f * 2.5f + 0.05f, 1e-4f);  // 2.5 loops of 0.3, and at t = 0.5 the bob's 0.05
 }
 
 TEST(RootMotion, TheTransformsRotationAndScaleApplyToTheDelta) {

@@ -118,24 +118,7 @@ void slerpLanes(const Keys& keys, const simd::SlerpPoly& poly, F4 (&out)[kCompon
   for (std::size_t i = 0; i < 4; ++i) r[i] = a[i] * cd + b[i] * ct;
   const F4 len = simd::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
   for (std::size_t i = 0; i < 4; ++i) out[3 + i] = r[i] / len;
-  const int far = simd::lessMask(x, simd::splat(0.5f));
-  if (far == 0) return;
-  float qa[4][kLanes], qb[4][kLanes], qo[4][kLanes], t[kLanes];
-  for (std::size_t i = 0; i < 4; ++i) {
-    simd::store(qa[i], a[i]);
-    simd::store(qb[i], b[i]);
-    simd::store(qo[i], out[3 + i]);
-  }
-  simd::store(t, alpha);
-  for (std::size_t l = 0; l < kLanes; ++l) {
-    if (!(far & (1 << l))) continue;
-    const quat q = slerp(quat(qa[3][l], qa[0][l], qa[1][l], qa[2][l]), quat(qb[3][l], qb[0][l], qb[1][l], qb[2][l]), t[l]);
-    qo[0][l] = q.x;
-    qo[1][l] = q.y;
-    qo[2][l] = q.z;
-    qo[3][l] = q.w;
-  }
-  for (std::size_t i = 0; i < 4; ++i) out[3 + i] = simd::load(qo[i]);
+  simd::redoFarLanes(a, b, alpha, simd::lessMask(x, simd::splat(0.5f)), out + 3);
 }
 
 // One group of four joints at the interval: lerp T and S, slerp R, then

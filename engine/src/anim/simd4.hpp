@@ -220,6 +220,28 @@ OSSA_F4_INLINE void slerpWeights(F4 x, const SlerpPoly& p, F4& cd, F4& ct) {
 // glm::dot of two quaternions (components x y z w), lane by lane in glm's order: (w + x) + (y + z).
 inline F4 dot4(const F4* a, const F4* b) { return (a[3] * b[3] + a[0] * b[0]) + (a[1] * b[1] + a[2] * b[2]); }
 
+/// The lanes set in `far` (a lessMask() result) of out[0..4) = slerp(qa, qb, t) redone by
+/// the scalar slerp() (its trigonometric branch, for rotations over 120 degrees apart).
+inline void redoFarLanes(const F4* qa, const F4* qb, F4 t, int far, F4* out) {
+  if (far == 0) return;
+  alignas(16) float la[4][4], lb[4][4], lo[4][4], lt[4];
+  for (int i = 0; i < 4; ++i) {
+    store(la[i], qa[i]);
+    store(lb[i], qb[i]);
+    store(lo[i], out[i]);
+  }
+  store(lt, t);
+  for (int l = 0; l < 4; ++l) {
+    if (!(far & (1 << l))) continue;
+    const quat q = slerp(quat(la[3][l], la[0][l], la[1][l], la[2][l]), quat(lb[3][l], lb[0][l], lb[1][l], lb[2][l]), lt[l]);
+    lo[0][l] = q.x;
+    lo[1][l] = q.y;
+    lo[2][l] = q.z;
+    lo[3][l] = q.w;
+  }
+  for (int i = 0; i < 4; ++i) out[i] = load(lo[i]);
+}
+
 /// slerp() of four rotations qa -> qb (x y z w, one F4 each) at poly.t, lane by lane in the
 /// same operations as its polynomial branch, on the shortest arc; lanes over 120 degrees
 /// apart (its trigonometric branch) go through slerp() itself. Writes out[0..4).
@@ -234,24 +256,7 @@ OSSA_F4_INLINE void slerp4(const F4* qa, const F4* qb0, const SlerpPoly& poly, F
   for (int i = 0; i < 4; ++i) r[i] = qa[i] * cd + qb[i] * ct;
   const F4 inv = splat(1.0f) / sqrt(dot4(r, r));
   for (int i = 0; i < 4; ++i) out[i] = r[i] * inv;
-  const int far = lessMask(x, splat(0.5f));
-  if (far == 0) return;
-  alignas(16) float la[4][4], lb[4][4], lo[4][4], lt[4];
-  for (int i = 0; i < 4; ++i) {
-    store(la[i], qa[i]);
-    store(lb[i], qb0[i]);
-    store(lo[i], out[i]);
-  }
-  store(lt, poly.t);
-  for (int l = 0; l < 4; ++l) {
-    if (!(far & (1 << l))) continue;
-    const quat q = slerp(quat(la[3][l], la[0][l], la[1][l], la[2][l]), quat(lb[3][l], lb[0][l], lb[1][l], lb[2][l]), lt[l]);
-    lo[0][l] = q.x;
-    lo[1][l] = q.y;
-    lo[2][l] = q.z;
-    lo[3][l] = q.w;
-  }
-  for (int i = 0; i < 4; ++i) out[i] = load(lo[i]);
+  redoFarLanes(qa, qb0, poly.t, lessMask(x, splat(0.5f)), out);
 }
 
 }  // namespace ossa::anim::simd
