@@ -232,6 +232,21 @@ TEST(RootMotion, OffIsTodaysOutputBitForBit) {
   }
 }
 
+// A named joint: the leg (rotation keys only) rides on the hips and travels with them; the
+// root, which nothing animates above or at it, does not travel.
+TEST(RootMotion, ANamedJointIsUsedForEveryClip) {
+  Walk w;
+  auto walk = w.clip(walkClip({0, 0, 1.2f}));
+  Entity leg = w.spawn(walk, true);
+  w.world.get<RootMotion>(leg).joint = "leg";
+  Entity root = w.spawn(walk, true);
+  w.world.get<RootMotion>(root).joint = "root";
+  w.run(2.5f);
+  EXPECT_NEAR(w.at(leg).z, 3.0f, 1e-4f);
+  EXPECT_NEAR(vec3(w.world.get<Skeleton>(leg).model[2][3]).z, 0.0f, 1e-5f);  // the leg in place
+  EXPECT_NEAR(w.at(root).z, 0.0f, 1e-6f);
+}
+
 // A graph sets time and advanced itself with playing = false; a paused player stays put.
 TEST(RootMotion, HonoursAdvancedSetDirectlyAndConsumesIt) {
   Walk w;

@@ -71,7 +71,6 @@ const AnimationClip* boundTo(const std::shared_ptr<const AnimationClip>& c, std:
   return c && c->jointCount() == n ? c.get() : nullptr;  // bound to another skeleton: rest
 }
 
-
 // --- Sampling one player, root motion, the layer stack
 
 bool anyLayer(const AnimationLayers& layers) {
@@ -155,16 +154,16 @@ PlayerMotion samplePlayer(const AnimationPlayer& player, const SkeletonData& s, 
   const AnimationClip* prev = boundTo(player.previous, n);
   const float w = fadeWeight(player, prev);
   PlayerMotion m;
+  markAnimated(sc.animated, cur, assign);  // before root motion, which may add its joint
   if (cur) {
     m = sampleClip(*cur, player.time, player.advanced, player.loop, s, out, rc, reach);
   } else {
     std::copy(s.rest.begin(), s.rest.end(), out.begin());
   }
-  markAnimated(sc.animated, cur, assign);
   if (prev && w < 1.0f) {
+    markAnimated(sc.animated, prev, false);
     const PlayerMotion p = sampleClip(*prev, player.previous_time, player.previous_advanced, player.loop, s, sc.blend, rc, reach);
     anim::BlendJob{sc.blend, out, w, out}.run();
-    markAnimated(sc.animated, prev, false);
     m.delta = anim::addScaled(anim::addScaled(anim::Motion{}, p.delta, 1.0f - w), m.delta, w);
     if (m.joint < 0) m.joint = p.joint;
   }

@@ -114,11 +114,15 @@ struct AnimationPlayer {
   /// undone (dt * speed for a looping clip; the clamped move for one that does not loop).
   /// Root motion integrates the clip's motion over it, so whoever sets `time` directly
   /// (an animation graph) sets this too. `previous_advanced` is the same for `previous`.
+  /// advancePlayers writes both for playing players (paused ones keep theirs); when root
+  /// motion applies, animateSkeletons consumes them (sets them to 0 after use).
   float advanced = 0.0f;
   float previous_advanced = 0.0f;
 };
 
-/// How a layer combines with what the layers below it made.
+/// How a layer combines with the others (anim/layers.hpp states the math). The override
+/// layers, the base included, blend first as one weighted, normalised mean (their order does
+/// not matter); the additive layers then apply on that result, bottom to top.
 enum class LayerMode : std::uint8_t {
   override,  ///< a weighted, normalised blend with the other override layers (per joint)
   additive,  ///< applies its clip's difference from a reference pose, scaled by the weight
