@@ -37,7 +37,7 @@ struct Motion {
 };
 Motion compose(const Motion& a, const Motion& b);  ///< a . b
 Motion inverse(const Motion& m);                   ///< m^-1
-mat4 motionMatrix(const Motion& m);                    ///< as a matrix
+mat4 motionMatrix(const Motion& m);                ///< as a matrix
 /// The weighted sum of two small motions (the step deltas of a crossfade or of layers):
 /// translation a + w b, yaw a + w b (wrapped). The blend of per-player deltas.
 Motion addScaled(const Motion& a, const Motion& b, float w);
