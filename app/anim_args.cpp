@@ -5,6 +5,9 @@
 #include <cstdlib>
 
 #include "app.hpp"
+#include "ossa/anim/layers.hpp"
+#include "ossa/anim/root_motion.hpp"
+#include "ossa/anim/systems.hpp"
 
 namespace ossa::app {
 namespace {
@@ -158,8 +161,55 @@ void setGroundTilt(World& world, RenderSettings& settings, float degrees) {
   }
 }
 
-Result<CharacterSetup> parseCharacterSetup(const SkeletonData& skeleton, const AnimArgs& anim, bool camera_allowed) {
+Result<AnimationLayer> parseLayer(const ModelResources& model, const std::string& spec) {
+  std::vector<std::string> f;
+  for (std::size_t at = 0;;) {
+    const std::size_t comma = spec.find(',', at);
+    f.push_back(spec.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+    if (comma == std::string::npos) break;
+    at = comma + 1;
+  }
+  auto clip = pickClip(model, f[0]);
+  if (!clip || !*clip) return makeError(Errc::not_found, "--layer '" + spec + "': " + (clip ? "the model has no clips" : clip.error().message));
+  AnimationLayer layer;
+  play(layer.player, *clip, 0.0f);
+  for (std::size_t i = 1; i < f.size(); ++i) {
+    const std::size_t eq = f[i].find('=');
+    const std::string key = f[i].substr(0, eq), value = eq == std::string::npos ? "" : f[i].substr(eq + 1);
+    if (key == "weight") {
+      auto w = number("--layer", spec, value);
+      if (!w) return w.error();
+      if (!(*w >= 0.0f && *w <= 1.0f)) return makeError(Errc::invalid_argument, "--layer '" + spec + "': weight must be in [0, 1]");
+      layer.weight = *w;
+    } else if (key == "mask") {
+      auto mask = anim::buildJointMask(*model.skeleton, value);
+      if (!mask) return makeError(mask.error().code, "--layer '" + spec + "': " + mask.error().message);
+      layer.mask = std::move(*mask);
+    } else if (key == "mode" && (value == "override" || value == "additive")) {
+      layer.mode = value == "override" ? LayerMode::override : LayerMode::additive;
+    } else {
+      return makeError(Errc::invalid_argument, "--layer '" + spec + "': unknown option '" + f[i] +
+                                                   "' (weight=W, mask=JOINT, mode=override|additive)");
+    }
+  }
+  return layer;
+}
+
+bool rootMotionOn(const std::string& root_motion, const AnimationClip* clip, const SkeletonData& skeleton) {
+  if (root_motion == "on" || root_motion == "off") return root_motion == "on";
+  return clip && anim::clipMoves(*clip, skeleton);
+}
+
+Result<CharacterSetup> parseCharacterSetup(const ModelResources& model, const AnimArgs& anim, bool camera_allowed) {
   CharacterSetup setup;
+  const SkeletonData none;
+  const SkeletonData& skeleton = model.skeleton ? *model.skeleton : none;
+  setup.root_motion = anim.root_motion;
+  for (const std::string& spec : anim.layers) {
+    auto layer = parseLayer(model, spec);
+    if (!layer) return layer.error();
+    setup.layers.push_back(std::move(*layer));
+  }
   auto ik = parseIkGoals(skeleton, anim, camera_allowed ? &setup.look_at_camera : nullptr);
   if (!ik) return ik.error();
   setup.ik = std::move(*ik);
@@ -171,6 +221,11 @@ Result<CharacterSetup> parseCharacterSetup(const SkeletonData& skeleton, const A
 
 void addCharacterSetup(World& world, const std::vector<Entity>& roots, const CharacterSetup& setup) {
   for (Entity e : roots) {
+    const Skeleton* skel = world.try_get<Skeleton>(e);
+    const AnimationPlayer* player = world.try_get<AnimationPlayer>(e);
+    if (skel && skel->asset && player && rootMotionOn(setup.root_motion, player->clip.get(), *skel->asset))
+      world.add<RootMotion>(e, RootMotion{});
+    if (!setup.layers.empty()) world.add<AnimationLayers>(e, AnimationLayers{1.0f, setup.layers});
     if (!setup.ik.two_bone.empty() || !setup.ik.aims.empty()) world.add<IkGoals>(e, setup.ik);
     if (setup.feet) world.add<FootIk>(e, *setup.feet);
   }

@@ -9,6 +9,7 @@
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/result.hpp"
 #include "ossa/ecs/world.hpp"
+#include "ossa/render/model_resources.hpp"
 #include "ossa/render/scene_renderer.hpp"
 
 namespace ossa::app {
@@ -44,12 +45,20 @@ struct CharacterSetup {
   IkGoals ik;                   ///< --ik, --look-at
   std::optional<FootIk> feet;   ///< --foot-ik
   bool look_at_camera = false;  ///< --look-at JOINT=camera (view)
+  std::string root_motion;      ///< --root-motion: on, off, or empty (on for a clip whose root moves)
+  std::vector<AnimationLayer> layers;  ///< pose's --layer, bottom to top
 };
-/// The Animation option group against one model's skeleton; `camera_allowed`: the command
-/// has a camera to look at (view). The error is one line without the file name.
-Result<CharacterSetup> parseCharacterSetup(const SkeletonData& skeleton, const AnimArgs& anim, bool camera_allowed);
-/// Puts `setup` on every character root in `roots`.
+/// The Animation option group against one model; `camera_allowed`: the command has a camera
+/// to look at (view). The error is one line without the file name.
+Result<CharacterSetup> parseCharacterSetup(const ModelResources& model, const AnimArgs& anim, bool camera_allowed);
+/// Puts `setup` on every character root in `roots`: IK goals, foot IK, the layers, and
+/// RootMotion, enabled as rootMotionOn() says for the clip each plays.
 void addCharacterSetup(World& world, const std::vector<Entity>& roots, const CharacterSetup& setup);
+/// --root-motion for `clip` on `skeleton`: on, off, or (empty) whether the clip's root moves.
+bool rootMotionOn(const std::string& root_motion, const AnimationClip* clip, const SkeletonData& skeleton);
+
+/// pose's --layer CLIP[,weight=W][,mask=JOINT][,mode=override|additive] against `model`.
+Result<AnimationLayer> parseLayer(const ModelResources& model, const std::string& spec);
 
 /// Points every aim goal of every character at `target` (world space): --look-at camera.
 void aimAt(World& world, const vec3& target);

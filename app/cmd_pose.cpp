@@ -1,4 +1,5 @@
 // ossa pose MODEL --time T [--clip NAME] [--gpu] [--out FILE]
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -6,6 +7,7 @@
 #include "anim_args.hpp"
 #include "app.hpp"
 #include "ossa/anim/morph_job.hpp"
+#include "ossa/anim/playback.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/assets/image_io.hpp"
 #include "ossa/ecs/world.hpp"
@@ -68,6 +70,37 @@ void toWorld(std::vector<vec3>& positions, const mat4& world) {
   for (vec3& p : positions) p = vec3(world * vec4(p, 1.0f));
 }
 
+/// Every player paused at document time `time` of the base clip; each layer at the base's
+/// playback time (time since its first key) looped to its own length. One frame.
+void poseAt(World& world, Entity root, float time) {
+  AnimationPlayer& player = world.get<AnimationPlayer>(root);
+  player.time = time;
+  player.playing = false;
+  if (auto* layers = world.try_get<AnimationLayers>(root)) {
+    const float playback = player.clip ? time - player.clip->start() : time;
+    for (AnimationLayer& l : layers->layers) {
+      l.player.playing = false;
+      if (l.player.clip)
+        l.player.time = anim::advanceTime(l.player.clip->start(), playback, 1.0f, true, l.player.clip->start(), l.player.clip->end());
+    }
+  }
+  updateScene(world, 0.0f);
+}
+
+/// With root motion (or a graph): the character plays from its clips' starts and steps by
+/// `step` seconds until playback time `time`, so accumulated motion is real.
+Status simulate(World& world, double time, double step) {
+  if (time < 0.0) return makeError(Errc::invalid_argument, "--time: with root motion, T is playback time from 0 (not negative)");
+  if (time / step > 1e6) return makeError(Errc::invalid_argument, "--time / --step: more than a million steps");
+  updateScene(world, 0.0f);
+  for (double t = 0.0; t < time;) {
+    const double dt = std::min(step, time - t);
+    updateScene(world, static_cast<float>(dt));
+    t += dt;
+  }
+  return {};
+}
+
 }  // namespace
 
 int runPose(const PoseArgs& args) {
@@ -90,20 +123,21 @@ int runPose(const PoseArgs& args) {
   auto morphs = parseMorphOverrides(**model, args.morphs);
   if (!morphs) return fail(morphs.error().message);
 
-  auto setup = parseCharacterSetup((*model)->skeleton ? *(*model)->skeleton : SkeletonData{}, args.anim, false);
+  auto setup = parseCharacterSetup(**model, args.anim, false);
   if (!setup) return fail(args.model + ": " + setup.error().message);
 
   World world;
   Entity root = spawnCharacter(world, *model, Trs{}, *clip);
   applyMorphOverrides(world, *morphs);
   addCharacterSetup(world, {root}, *setup);
-  AnimationPlayer& player = world.get<AnimationPlayer>(root);
-  player.time = static_cast<float>(args.time);
-  player.playing = false;
   SkinningMethod method = SkinningMethod::linear;
   parseSkinningMethod(args.skinning, method);  // CLI11 checked the spelling
   setSkinningMethod(world, method);
-  updateScene(world, 0.0f);
+  if (const auto* rm = world.try_get<RootMotion>(root); rm && rm->enabled) {
+    if (auto st = simulate(world, args.time, args.anim.step); !st) return fail(st.error().message);
+  } else {
+    poseAt(world, root, static_cast<float>(args.time));
+  }
 
   const Skeleton rest_skeleton = makeSkeleton((*model)->skeleton);
   using nlohmann::json;

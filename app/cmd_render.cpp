@@ -67,7 +67,7 @@ int runRender(const RenderArgs& args) {
   auto morphs = parseMorphOverrides(*scene->model, args.morphs);
   if (!morphs) return fail(morphs.error().message);
   applyMorphOverrides(world, *morphs);
-  auto setup = parseCharacterSetup(scene->model->skeleton ? *scene->model->skeleton : SkeletonData{}, args.anim, false);
+  auto setup = parseCharacterSetup(*scene->model, args.anim, false);
   if (!setup) return fail(args.model + ": " + setup.error().message);
   addCharacterSetup(world, grid.roots, *setup);
   const bool single = args.time >= 0.0;

@@ -23,8 +23,7 @@ struct Loaded {
 /// The Animation option group against each model's skeleton (an error names the model's file).
 Status parseAnimation(const ViewSource& src, Loaded& in) {
   for (std::size_t i = 0; i < in.models.size(); ++i) {
-    const SkeletonData none;
-    auto setup = parseCharacterSetup(in.models[i]->skeleton ? *in.models[i]->skeleton : none, src.anim, true);
+    auto setup = parseCharacterSetup(*in.models[i], src.anim, true);
     if (!setup) return makeError(setup.error().code, in.names[i] + ": " + setup.error().message);
     in.setups.push_back(std::move(*setup));
   }

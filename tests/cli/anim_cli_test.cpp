@@ -1,6 +1,8 @@
 // `pose` with the Animation option group: the world matrices it prints, --ik and --look-at.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <string>
@@ -19,8 +21,12 @@ struct Pose {
   std::map<std::string, std::array<double, 3>> at;  ///< joint name -> world position
 };
 
-Pose pose(std::vector<std::string> extra) {
-  std::vector<std::string> args{kExe, "pose", kSample, "--clip", "idle", "--time", "0.5"};
+const std::string kWalkForward = std::string(OSSA_SOURCE_DIR) + "/tests/data/walk_forward.gltf";
+
+/// `ossa pose MODEL EXTRA...`; the sample's idle at 0.5 s unless EXTRA names a time.
+Pose pose(std::vector<std::string> extra, const std::string& model = kSample) {
+  std::vector<std::string> args{kExe, "pose", model};
+  if (std::find(extra.begin(), extra.end(), "--time") == extra.end()) args.insert(args.end(), {"--clip", "idle", "--time", "0.5"});
   args.insert(args.end(), extra.begin(), extra.end());
   auto r = run(args);
   EXPECT_EQ(r.status, 0) << r.err;
@@ -69,11 +75,45 @@ TEST(AnimCli, LookAtTurnsTheHead) {
   EXPECT_GT(hl[8].get<double>(), hb[8].get<double>() + 0.3);
 }
 
+TEST(AnimCli, RootMotionMovesTheEntityAndKeepsTheWorldPose) {
+  // walk_forward.gltf: the hips move +Z 1.2 m per 1 s loop; pose steps 2.5 s at 1/60 s.
+  const Pose moved = pose({"--clip", "walk", "--time", "2.5"}, kWalkForward);
+  EXPECT_NEAR(moved.json["transform"][14].get<double>(), 3.0, 1e-4);
+  EXPECT_NEAR(moved.at.at("hips")[2], 3.0, 1e-4);
+  EXPECT_NEAR(moved.at.at("hips")[1], 1.03, 1e-4);  // the bob stays in the pose
+  // Off: the clip plays as keyed, at document time, the entity stays at the origin.
+  const Pose off = pose({"--clip", "walk", "--time", "0.5", "--root-motion", "off"}, kWalkForward);
+  EXPECT_EQ(off.json["transform"][14].get<double>(), 0.0);
+  EXPECT_NEAR(off.at.at("hips")[2], 0.6, 1e-6);
+  // At 0.5 s both put the hips at the same world place.
+  const Pose on = pose({"--clip", "walk", "--time", "0.5"}, kWalkForward);
+  EXPECT_NEAR(on.at.at("hips")[2], 0.6, 1e-5);
+  // A clip whose root stays is not moved: off by default, the output of --root-motion off.
+  EXPECT_EQ(pose({"--clip", "idle", "--time", "2.5"}, kWalkForward).json,
+            pose({"--clip", "idle", "--time", "2.5", "--root-motion", "off"}, kWalkForward).json);
+  auto r = run({kExe, "pose", kWalkForward, "--clip", "walk", "--time", "-1"});
+  EXPECT_EQ(r.status, 1);
+  EXPECT_EQ(r.errLines().size(), 1u) << r.err;
+}
+
+TEST(AnimCli, LayersStackOnTheClip) {
+  const Pose base = pose({});
+  EXPECT_EQ(pose({"--layer", "wave,weight=0"}).json, base.json);
+  const Pose masked = pose({"--layer", "wave,mask=chest"});
+  for (const char* leg : {"thigh_L", "shin_L", "foot_L", "thigh_R", "foot_R", "root"})
+    EXPECT_EQ(masked.at.at(leg), base.at.at(leg)) << leg;
+  EXPECT_GT(dist(masked.at.at("lowerarm_R"), base.at.at("lowerarm_R")) + dist(masked.at.at("lowerarm_L"), base.at.at("lowerarm_L")), 0.05);
+  const Pose additive = pose({"--layer", "wave,mode=additive,weight=0.5"});
+  EXPECT_NE(additive.json["joints"], base.json["joints"]);
+}
+
 TEST(AnimCli, BadIkAndLookAtSpecsAreOneErrorLine) {
   for (const std::vector<std::string>& bad : std::vector<std::vector<std::string>>{
            {"--ik", "nope=1,2,3"}, {"--ik", "foot_L=1,2"}, {"--ik", "foot_L=1,2,nan"}, {"--ik", "foot_L=1,2,3,pole=1"},
            {"--ik", "foot_L=1,2,3,weight=2"}, {"--ik", "foot_L=1,2,3,bend=1"}, {"--ik", "root=1,2,3"},
-           {"--look-at", "head=camera"}, {"--look-at", "head"}, {"--look-at", "Armature=1,2,3"}}) {
+           {"--look-at", "head=camera"}, {"--look-at", "head"}, {"--look-at", "Armature=1,2,3"},
+           {"--layer", "nope"}, {"--layer", "wave,weight=1.5"}, {"--layer", "wave,mask=nope"}, {"--layer", "wave,mode=blend"},
+           {"--layer", "wave,speed=2"}, {"--foot-ik", "foot_L"}, {"--foot-ik", "a,b"}, {"--root-motion", "maybe"}}) {
     std::vector<std::string> args{kExe, "pose", kSample, "--time", "0.5"};
     args.insert(args.end(), bad.begin(), bad.end());
     auto r = run(args);
