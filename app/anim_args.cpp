@@ -223,8 +223,11 @@ void addCharacterSetup(World& world, const std::vector<Entity>& roots, const Cha
   for (Entity e : roots) {
     const Skeleton* skel = world.try_get<Skeleton>(e);
     const AnimationPlayer* player = world.try_get<AnimationPlayer>(e);
-    if (skel && skel->asset && player && rootMotionOn(setup.root_motion, player->clip.get(), *skel->asset))
-      world.add<RootMotion>(e, RootMotion{});
+    if (skel && skel->asset && player && setup.root_motion != "off") {
+      RootMotion rm;
+      rm.enabled = rootMotionOn(setup.root_motion, player->clip.get(), *skel->asset);
+      world.add<RootMotion>(e, rm);
+    }
     if (!setup.layers.empty()) world.add<AnimationLayers>(e, AnimationLayers{1.0f, setup.layers});
     if (!setup.ik.two_bone.empty() || !setup.ik.aims.empty()) world.add<IkGoals>(e, setup.ik);
     if (setup.feet) world.add<FootIk>(e, *setup.feet);

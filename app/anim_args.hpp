@@ -52,7 +52,7 @@ struct CharacterSetup {
 /// to look at (view). The error is one line without the file name.
 Result<CharacterSetup> parseCharacterSetup(const ModelResources& model, const AnimArgs& anim, bool camera_allowed);
 /// Puts `setup` on every character root in `roots`: IK goals, foot IK, the layers, and
-/// RootMotion, enabled as rootMotionOn() says for the clip each plays.
+/// (unless --root-motion off) RootMotion, enabled as rootMotionOn() says for the clip each plays.
 void addCharacterSetup(World& world, const std::vector<Entity>& roots, const CharacterSetup& setup);
 /// --root-motion for `clip` on `skeleton`: on, off, or (empty) whether the clip's root moves.
 bool rootMotionOn(const std::string& root_motion, const AnimationClip* clip, const SkeletonData& skeleton);

@@ -83,7 +83,9 @@ int runRender(const RenderArgs& args) {
   if (bounds.empty()) bounds = grid.bounds;
   auto orbit = parseCamera(args.camera, bounds);
   if (!orbit) return fail(orbit.error().message);
-  const Camera cam = orbit->camera();
+  // Root motion moves the characters: the camera keeps the first one where it was framed.
+  const auto placeOf = [&] { return vec3(world.get<Transform>(grid.roots.front()).world[3]); };
+  const vec3 framed_at = placeOf();
   fs::create_directories(out, ec);
   if (ec) return fail(args.out + ": cannot create folder: " + ec.message());
 
@@ -95,7 +97,9 @@ int runRender(const RenderArgs& args) {
   for (int f = 0; f < frames; ++f) {
     if (deadline.expired()) return fail(renderTimeoutMessage(args));
     updateScene(world, f == 0 ? 0.0f : dt);
-    if (auto st = renderer.renderOffscreen(gpu, world, cam, w, h, &img, settings); !st)
+    Orbit followed = *orbit;
+    followed.pivot += placeOf() - framed_at;
+    if (auto st = renderer.renderOffscreen(gpu, world, followed.camera(), w, h, &img, settings); !st)
       return fail(describe(st.error()));
     char name[32];
     std::snprintf(name, sizeof name, "frame_%04d.png", f);

@@ -404,6 +404,7 @@ int runView(const ViewArgs& args) {
   s.settings.lod = args.load.lodOn();
   applyGroundPlane(args.anim, s.settings);
   s.ground_tilt = static_cast<float>(args.anim.ground_tilt);
+  s.root_motion = args.anim.root_motion;
   ViewSource src;
   if (auto st = loadScene(args, gpu, s, src); !st) return fail(describe(st.error()));
   Input input;

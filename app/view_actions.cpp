@@ -61,6 +61,8 @@ void selectClip(ViewState& s, int index) {
     p.speed = s.speed;
     p.loop = s.loop;
     p.playing = s.playing;
+    if (auto* rm = s.world.try_get<RootMotion>(c.root); rm && s.root_motion.empty())
+      rm->enabled = rootMotionOn(s.root_motion, clip.get(), *s.models[c.model]->skeleton);
   }
   std::printf("ossa: clip '%s'\n", s.models[0]->clips[std::size_t(s.clip)]->name().c_str());
   std::fflush(stdout);
@@ -104,6 +106,10 @@ void stepFrames(ViewState& s, int frames) {
 void resetView(ViewState& s) {
   s.orbit = s.home;
   for (const ViewCharacter& c : s.characters) {
+    if (auto* t = s.world.try_get<Transform>(c.root)) {  // back where root motion took it from
+      t->translation = c.home.translation;
+      t->rotation = c.home.rotation;
+    }
     AnimationPlayer& p = s.world.get<AnimationPlayer>(c.root);
     if (!p.clip) continue;
     p.time = startTime(*p.clip, c.time_offset);

@@ -20,6 +20,14 @@ struct Loaded {
   std::vector<CharacterSetup> setups;  ///< per model: the Animation option group against its skeleton
 };
 
+bool anyRootMotion(World& world) {
+  for (auto [e, rm] : world.view<const RootMotion>()) {
+    (void)e;
+    if (rm.enabled) return true;
+  }
+  return false;
+}
+
 /// The Animation option group against each model's skeleton (an error names the model's file).
 Status parseAnimation(const ViewSource& src, Loaded& in) {
   for (std::size_t i = 0; i < in.models.size(); ++i) {
@@ -121,10 +129,13 @@ void replaceScene(ViewSource& src, ViewState& s, Loaded&& in, bool keep_view, fl
     c.model = i / std::size_t(src.instances);
     const auto& p = s.world.get<AnimationPlayer>(c.root);
     c.time_offset = p.clip ? p.time - p.clip->start() : 0.0f;
+    const Transform& t = s.world.get<Transform>(c.root);
+    c.home = Trs{t.translation, t.rotation, t.scale};
     s.characters.push_back(c);
     addCharacterSetup(s.world, {c.root}, in.setups[c.model]);
     s.look_at_camera = s.look_at_camera || in.setups[c.model].look_at_camera;
   }
+  setFollow(s, keep_view ? s.follow : anyRootMotion(s.world));  // follow a character that walks away
   s.bounds = grid.bounds;
   s.home = Orbit::framing(grid.bounds);
   if (!keep_view) s.orbit = s.home;

@@ -21,6 +21,7 @@ struct ViewCharacter {
   Entity root{};
   std::size_t model = 0;      ///< index into ViewState::models
   float time_offset = 0.0f;   ///< seconds after the clip start (the grid's stagger)
+  Trs home;                   ///< its place on the grid (R puts it back after root motion moved it)
 };
 
 struct ViewState {
@@ -38,6 +39,7 @@ struct ViewState {
   float speed = 1.0f;           ///< every player's speed
   bool playing = true;
   bool loop = true;
+  std::string root_motion;      ///< --root-motion: on, off, or empty (per clip: on when its root moves)
   float ground_tilt = 0.0f;     ///< degrees about Z (--ground-tilt, T)
   bool look_at_camera = false;  ///< --look-at JOINT=camera: the aim goals follow the camera's eye
   bool follow = false;          ///< the camera follows the first character as root motion moves it (C)
