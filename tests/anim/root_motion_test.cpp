@@ -105,7 +105,8 @@ TEST(RootMotion, TheDefaultJointIsTheTopmostWithTranslationKeys) {
   EXPECT_FALSE(anim::rootMotionJoint(*w.clip(still), *w.skeleton));
   EXPECT_TRUE(anim::clipMoves(*walk, *w.skeleton));
   EXPECT_FALSE(anim::clipMoves(*w.clip(walkClip({0, 0, 0})), *w.skeleton));
-  EXPECT_TRUE(anim::clipMoves(*w.clip(walkClip({0, 0, 0}, 90)), *w.skeleton));
+  EXPECT_FALSE(anim::clipMoves(*w.clip(walkClip({0, 0, 0}, 90)), *w.skeleton));  // a turn on the spot
+  EXPECT_FALSE(anim::clipMoves(*w.clip(walkClip({0.05f, 0, 0})), *w.skeleton));   // less than a tenth of the hip height
 }
 
 // The case: +Z 1.2 m per 1 s loop, 1/60 s steps for 2.5 s: z = 3.0; the skin never

@@ -122,22 +122,20 @@ void rootChain(std::span<const std::int32_t> parents, std::int32_t joint, std::s
   }
 }
 
-bool clipMoves(const AnimationClip& clip, const SkeletonData& skeleton, float distance) {
+bool clipMoves(const AnimationClip& clip, const SkeletonData& skeleton, float fraction) {
   const std::int32_t j = defaultRootMotionJoint(clip, skeleton);
   if (j < 0 || skeleton.size() != clip.jointCount()) return false;
   std::vector<Trs> pose(skeleton.rest);
-  auto at = [&](float t) {
-    SamplingJob{&clip, t, skeleton.rest, pose}.run();
-    const mat4 m = parentModel(pose, skeleton.parents, skeleton.rest_matrix, clip.animated(), j) *
-                   localOf(pose, skeleton.rest_matrix, clip.animated(), static_cast<std::size_t>(j));
-    return groundMotion(m, false);
+  const std::vector<std::uint8_t> none(skeleton.size(), 0);  // every joint at its rest matrix
+  auto model = [&](bool rest, float t) {
+    if (!rest) SamplingJob{&clip, t, skeleton.rest, pose}.run();
+    const std::span<const std::uint8_t> animated = rest ? std::span<const std::uint8_t>(none) : clip.animated();
+    return parentModel(pose, skeleton.parents, skeleton.rest_matrix, animated, j) *
+           localOf(pose, skeleton.rest_matrix, animated, static_cast<std::size_t>(j));
   };
-  const Motion start_inv = inverse(at(clip.start()));
-  for (float t : {0.5f * (clip.start() + clip.end()), clip.end()}) {
-    const Motion u = compose(at(t), start_inv);
-    if (glm::length(u.translation) > distance || std::fabs(u.yaw) > 0.05f) return true;
-  }
-  return false;
+  const float height = model(true, 0.0f)[3].y;
+  const vec3 a = vec3(model(false, clip.start())[3]), b = vec3(model(false, clip.end())[3]);
+  return glm::length(vec2(b.x - a.x, b.z - a.z)) > fraction * (height > 0.0f ? height : 1.0f);
 }
 
 bool RootMotionJob::validate() const {

@@ -55,10 +55,13 @@ Result<std::int32_t> rootMotionJoint(const AnimationClip& clip, const SkeletonDa
 /// Writes chain[i] = 1 for `joint` and its ancestors, else 0 (chain.size() = skeleton size).
 void rootChain(std::span<const std::int32_t> parents, std::int32_t joint, std::span<std::uint8_t> chain);
 
-/// True when the clip's default root-motion joint travels: its ground motion from start
-/// to end, or at the middle, is over `distance` (model units) or 0.05 rad of yaw.
-/// A default for RootMotion::enabled. Allocates a pose (not for per-frame use).
-bool clipMoves(const AnimationClip& clip, const SkeletonData& skeleton, float distance = 0.01f);
+/// True when the clip travels: its default root-motion joint ends more than `fraction` of
+/// its rest height (its model-space y in the rest pose; 1 when that is not positive) away
+/// from where it starts, horizontally. A clip that comes back to its start (an in-place
+/// cycle, a sway, a turn on the spot, a test animation that goes and returns) does not
+/// travel. The default for RootMotion::enabled (`--root-motion on` moves any clip).
+/// Allocates a pose (not for per-frame use).
+bool clipMoves(const AnimationClip& clip, const SkeletonData& skeleton, float fraction = 0.1f);
 
 /// One player's root motion for one step: the delta D and the in-place pose (see above).
 struct RootMotionJob {
