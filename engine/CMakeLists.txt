@@ -7,7 +7,7 @@
 #   ecs     -> core                           ossa_ecs
 #   assets  -> core  (libpng, libjpeg inside) ossa_assets   (importers link only this and core)
 #   scene   -> ecs, assets, core              ossa_scene    (components; header-only)
-#   anim    -> scene, ecs, assets, core       ossa_anim
+#   anim    -> scene, ecs, assets, core       ossa_anim     (nlohmann-json inside: the graph reader)
 #   gpu     -> assets, core  (Vulkan inside)  ossa_gpu      (the only module that includes Vulkan)
 #   render  -> every module above             ossa_render   (meshoptimizer inside)
 #
@@ -50,7 +50,7 @@ target_compile_definitions(ossa_core PUBLIC GLM_FORCE_DEPTH_ZERO_TO_ONE GLM_FORC
 ossa_engine_module(ecs DEPS core)
 ossa_engine_module(assets DEPS core PRIVATE PNG::PNG JPEG::JPEG ${CMAKE_DL_LIBS})
 ossa_engine_module(scene DEPS ecs assets core)
-ossa_engine_module(anim DEPS scene ecs assets core)
+ossa_engine_module(anim DEPS scene ecs assets core PRIVATE nlohmann_json::nlohmann_json)
 ossa_engine_module(gpu DEPS assets core PRIVATE Vulkan::Vulkan glfw PkgConfig::IMGUI)
 ossa_engine_module(render DEPS anim gpu scene ecs assets core PRIVATE meshoptimizer::meshoptimizer Threads::Threads)
 

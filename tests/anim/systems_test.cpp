@@ -7,20 +7,21 @@
 #include <cstdlib>
 #include <new>
 
+#include "anim/alloc_count.hpp"
 #include "anim/bar.hpp"
 #include "ossa/anim/sampling_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
 
 // Counts heap allocations while g_counting is set (to prove frames are allocation-free).
-namespace {
+namespace ossa::test {
 std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
-}  // namespace
+}  // namespace ossa::test
 #if !defined(__SANITIZE_ADDRESS__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 void* operator new(std::size_t n) {
-  if (g_counting) ++g_allocations;
+  if (ossa::test::g_counting) ++ossa::test::g_allocations;
   if (void* p = std::malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
@@ -31,6 +32,9 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace ossa {
 namespace {
+
+using test::g_allocations;
+using test::g_counting;
 
 struct Scene {
   World world;
