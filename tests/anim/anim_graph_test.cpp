@@ -192,8 +192,9 @@ TEST(AnimGraph, SyncStartsTheTargetAtTheSourcePhase) {
   ASSERT_EQ(targetStateName(inst), "run");
   Slots s;
   s.write(inst);
-  EXPECT_NEAR(s.find("run")->time, 3.0f + 0.3f * 2.0f, 1e-5f) << "run (2 s from 3 s) starts at phase 0.3";
-  EXPECT_NEAR(s.find("walk")->time, 0.3f, 1e-5f);
+  ASSERT_EQ(s.layers.layers[0].player.clip->name(), "run");  // weight 0 at the start of the fade
+  EXPECT_NEAR(s.layers.layers[0].player.time, 3.0f + 0.3f * 2.0f, 1e-5f) << "run (2 s from 3 s) starts at phase 0.3";
+  EXPECT_NEAR(s.player.time, 0.3f, 1e-5f);
 }
 
 TEST(AnimGraph, TransitionAtAClipEndAndFromAnyState) {

@@ -380,6 +380,11 @@ Result<std::shared_ptr<const AnimGraph>> parseAnimGraph(std::string_view text, s
       err = syntaxError(text, e);
       err.file = name;
       return err;
+    } catch (const json::exception& e) {  // a number out of range, ...
+      const std::string what = e.what();  // "[json.exception.KIND.ID] message"
+      err = makeError(Errc::parse, what.substr(what.find(']') == std::string::npos ? 0 : what.find(']') + 2));
+      err.file = name;
+      return err;
     }
     Reader reader{clips, skeleton, {}};
     Status s = reader.document(doc);
