@@ -2,13 +2,14 @@
 //
 // A 1.8 m humanoid (14 joints), one smooth skinned mesh made of tapered
 // capsules, a 256x256 texture and three looping clips (idle, walk, wave),
+// plus a run clip in a file of its own (STEM_run.dae, the armature and the clip),
 // as COLLADA 1.4.1 in the layout Blender's exporter uses: once with
 // <triangles> and once with <polylist> (quads and pole triangles). Output is
 // deterministic: no clock, no random device, floats in shortest round-trip form.
 //
 //   ossa_make_sample --out DIR [--name STEM] [--density N] [--only-triangles]
 //
-// Writes DIR/STEM.dae, DIR/STEM_polylist.dae and DIR/STEM.png (STEM defaults
+// Writes DIR/STEM.dae, DIR/STEM_polylist.dae, DIR/STEM_run.dae and DIR/STEM.png (STEM defaults
 // to "character"). --density scales the tessellation: positions grow with N^2
 // (N=1: ~2.8k positions; N=7: ~145k, ~35 MB as triangles, for the import benchmark).
 #include <CLI/CLI.hpp>
@@ -21,6 +22,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <numbers>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -411,6 +413,33 @@ Pose wave(float tau) {
   return p;
 }
 
+/// Run in place, one 0.7 s cycle: the walk's pattern with a forward lean, longer
+/// strides, high knees, bent arms and a bounce; the left leg leads at the same
+/// phase as in the walk, so a phase-synchronised blend keeps the feet together.
+Pose run(float tau) {
+  const float ph = 2.0f * kPi * tau / 0.7f;
+  Pose p;
+  p.offset[0] = vec3(0.0f, 0.04f * std::cos(2.0f * ph) - 0.05f, 0.0f);
+  p.rotate("root", kY, 0.1f * std::sin(ph));
+  p.rotate("chest", kY, -0.1f * std::sin(ph));
+  p.rotate("chest", kX, 0.18f);
+  p.rotate("head", kX, -0.1f);
+  const float knee_l = 0.5f + 0.5f * std::cos(ph), knee_r = 0.5f - 0.5f * std::cos(ph);
+  p.rotate("thigh_L", kX, -0.15f - 0.7f * std::sin(ph));
+  p.rotate("thigh_R", kX, -0.15f + 0.7f * std::sin(ph));
+  p.rotate("shin_L", kX, 0.2f + 1.3f * knee_l * knee_l);
+  p.rotate("shin_R", kX, 0.2f + 1.3f * knee_r * knee_r);
+  p.rotate("foot_L", kX, 0.25f * std::sin(ph));
+  p.rotate("foot_R", kX, -0.25f * std::sin(ph));
+  p.rotate("upperarm_L", kZ, 0.12f);
+  p.rotate("upperarm_R", kZ, -0.12f);
+  p.rotate("upperarm_L", kX, 0.7f * std::sin(ph));
+  p.rotate("upperarm_R", kX, -0.7f * std::sin(ph));
+  p.rotate("lowerarm_L", kX, -1.3f);
+  p.rotate("lowerarm_R", kX, -1.3f);
+  return p;
+}
+
 struct Clip {
   const char* name;
   float start, end;  ///< document time, seconds
@@ -422,6 +451,12 @@ const Clip kClips[] = {
     {"idle", 0.0f, 2.0f, idle},
     {"walk", 2.5f, 3.5f, walk},
     {"wave", 4.0f, 6.0f, wave},
+};
+
+// Clips written to files of their own (STEM_NAME.dae: the armature and the clip, no
+// mesh), the way Blender exports one action per file; they bind by joint name.
+const Clip kClipFiles[] = {
+    {"run", 0.0f, 0.7f, run},
 };
 
 mat4 localMatrix(const Pose& pose, int j) {
@@ -487,8 +522,8 @@ struct Stats {
   int max_influences = 0;
 };
 
-std::string makeDocument(const Mesh& mesh, const std::string& stem, bool polylist, Stats& stats) {
-  pugi::xml_document doc;
+/// The XML declaration, <COLLADA> and its <asset>; returns <COLLADA>.
+pugi::xml_node beginDocument(pugi::xml_document& doc) {
   auto decl = doc.append_child(pugi::node_declaration);
   decl.append_attribute("version") = "1.0";
   decl.append_attribute("encoding") = "utf-8";
@@ -502,6 +537,82 @@ std::string makeDocument(const Mesh& mesh, const std::string& stem, bool polylis
   text(child(asset, "modified"), "2024-01-01T00:00:00");
   child(asset, "unit", {{"name", "meter"}, {"meter", "1"}});
   text(child(asset, "up_axis"), "Y_UP");
+  return root;
+}
+
+/// <library_animations> and <library_animation_clips> for `clips`.
+void writeAnimations(pugi::xml_node root, std::span<const Clip> clips) {
+  // Animations: per clip, one <animation> per joint with a LINEAR matrix channel.
+  auto animations = child(root, "library_animations");
+  std::string s;
+  for (const Clip& clip : clips) {
+    const int keys = static_cast<int>(std::lround((clip.end - clip.start) * kFps)) + 1;
+    std::vector<Pose> poses;
+    std::string times, interp;
+    for (int k = 0; k < keys; ++k) {
+      const float tau = static_cast<float>(k) / kFps;
+      poses.push_back(clip.pose(tau));
+      if (!times.empty()) times += ' ';
+      appendFloat(times, clip.start + tau);
+      if (!interp.empty()) interp += ' ';
+      interp += "LINEAR";
+    }
+    for (int j = 0; j < kJointCount; ++j) {
+      const std::string id = std::string(clip.name) + "-" + kJoints[j].name;
+      auto anim = child(animations, "animation", {{"id", id}, {"name", id}});
+      floatSource(anim, id + "-input", times, static_cast<std::size_t>(keys), {{"TIME", "float"}});
+      s.clear();
+      for (const Pose& p : poses) appendMatrix(s, localMatrix(p, j));
+      floatSource(anim, id + "-output", s, static_cast<std::size_t>(keys), {{"TRANSFORM", "float4x4"}});
+      nameSource(anim, id + "-interpolation", interp, static_cast<std::size_t>(keys), "INTERPOLATION");
+      auto sampler = child(anim, "sampler", {{"id", id + "-sampler"}});
+      child(sampler, "input", {{"semantic", "INPUT"}, {"source", "#" + id + "-input"}});
+      child(sampler, "input", {{"semantic", "OUTPUT"}, {"source", "#" + id + "-output"}});
+      child(sampler, "input", {{"semantic", "INTERPOLATION"}, {"source", "#" + id + "-interpolation"}});
+      child(anim, "channel", {{"source", "#" + id + "-sampler"}, {"target", std::string(kJoints[j].name) + "/transform"}});
+    }
+  }
+  auto library = child(root, "library_animation_clips");
+  for (const Clip& clip : clips) {
+    std::string start, end;
+    appendFloat(start, clip.start);
+    appendFloat(end, clip.end);
+    auto c = child(library, "animation_clip", {{"id", clip.name}, {"name", clip.name}, {"start", start}, {"end", end}});
+    for (const Joint& j : kJoints) child(c, "instance_animation", {{"url", "#" + std::string(clip.name) + "-" + j.name}});
+  }
+}
+
+/// <library_visual_scenes> with the Armature > joints; returns the visual scene.
+pugi::xml_node writeArmature(pugi::xml_node root) {
+  auto scenes = child(root, "library_visual_scenes");
+  auto scene = child(scenes, "visual_scene", {{"id", "Scene"}, {"name", "Scene"}});
+  auto armature = child(scene, "node", {{"id", "Armature"}, {"name", "Armature"}, {"type", "NODE"}});
+  std::string ident;
+  appendMatrix(ident, mat4(1.0f));
+  text(child(armature, "matrix", {{"sid", "transform"}}), ident);
+  std::vector<pugi::xml_node> nodes(kJointCount);
+  for (int j = 0; j < kJointCount; ++j) {
+    pugi::xml_node parent = kJoints[j].parent < 0 ? armature : nodes[kJoints[j].parent];
+    nodes[j] = child(parent, "node", {{"id", kJoints[j].name}, {"name", kJoints[j].name}, {"sid", kJoints[j].name}, {"type", "JOINT"}});
+    std::string mtx;
+    appendMatrix(mtx, glm::translate(mat4(1.0f), bindLocal(j)));
+    text(child(nodes[j], "matrix", {{"sid", "transform"}}), mtx);
+  }
+  return scene;
+}
+
+std::string save(const pugi::xml_document& doc) {
+  struct Writer : pugi::xml_writer {
+    std::string out;
+    void write(const void* data, std::size_t size) override { out.append(static_cast<const char*>(data), size); }
+  } writer;
+  doc.save(writer, "  ", pugi::format_indent, pugi::encoding_utf8);
+  return std::move(writer.out);
+}
+
+std::string makeDocument(const Mesh& mesh, const std::string& stem, bool polylist, Stats& stats) {
+  pugi::xml_document doc;
+  auto root = beginDocument(doc);
 
   const std::string image_id = stem + "_png";
   auto images = child(root, "library_images");
@@ -625,59 +736,12 @@ std::string makeDocument(const Mesh& mesh, const std::string& stem, bool polylis
   text(child(vw, "vcount"), vcount);
   text(child(vw, "v"), v);
 
-  // Animations: per clip, one <animation> per joint with a LINEAR matrix channel.
-  auto animations = child(root, "library_animations");
-  for (const Clip& clip : kClips) {
-    const int keys = static_cast<int>(std::lround((clip.end - clip.start) * kFps)) + 1;
-    std::vector<Pose> poses;
-    std::string times, interp;
-    for (int k = 0; k < keys; ++k) {
-      const float tau = static_cast<float>(k) / kFps;
-      poses.push_back(clip.pose(tau));
-      if (!times.empty()) times += ' ';
-      appendFloat(times, clip.start + tau);
-      if (!interp.empty()) interp += ' ';
-      interp += "LINEAR";
-    }
-    for (int j = 0; j < kJointCount; ++j) {
-      const std::string id = std::string(clip.name) + "-" + kJoints[j].name;
-      auto anim = child(animations, "animation", {{"id", id}, {"name", id}});
-      floatSource(anim, id + "-input", times, static_cast<std::size_t>(keys), {{"TIME", "float"}});
-      s.clear();
-      for (const Pose& p : poses) appendMatrix(s, localMatrix(p, j));
-      floatSource(anim, id + "-output", s, static_cast<std::size_t>(keys), {{"TRANSFORM", "float4x4"}});
-      nameSource(anim, id + "-interpolation", interp, static_cast<std::size_t>(keys), "INTERPOLATION");
-      auto sampler = child(anim, "sampler", {{"id", id + "-sampler"}});
-      child(sampler, "input", {{"semantic", "INPUT"}, {"source", "#" + id + "-input"}});
-      child(sampler, "input", {{"semantic", "OUTPUT"}, {"source", "#" + id + "-output"}});
-      child(sampler, "input", {{"semantic", "INTERPOLATION"}, {"source", "#" + id + "-interpolation"}});
-      child(anim, "channel", {{"source", "#" + id + "-sampler"}, {"target", std::string(kJoints[j].name) + "/transform"}});
-    }
-  }
-  auto clips = child(root, "library_animation_clips");
-  for (const Clip& clip : kClips) {
-    std::string start, end;
-    appendFloat(start, clip.start);
-    appendFloat(end, clip.end);
-    auto c = child(clips, "animation_clip", {{"id", clip.name}, {"name", clip.name}, {"start", start}, {"end", end}});
-    for (const Joint& j : kJoints) child(c, "instance_animation", {{"url", "#" + std::string(clip.name) + "-" + j.name}});
-  }
+  writeAnimations(root, kClips);
 
   // Scene: Armature > joints, and the skinned mesh's node beside it.
-  auto scenes = child(root, "library_visual_scenes");
-  auto scene = child(scenes, "visual_scene", {{"id", "Scene"}, {"name", "Scene"}});
-  auto armature = child(scene, "node", {{"id", "Armature"}, {"name", "Armature"}, {"type", "NODE"}});
+  auto scene = writeArmature(root);
   std::string ident;
   appendMatrix(ident, mat4(1.0f));
-  text(child(armature, "matrix", {{"sid", "transform"}}), ident);
-  std::vector<pugi::xml_node> nodes(kJointCount);
-  for (int j = 0; j < kJointCount; ++j) {
-    pugi::xml_node parent = kJoints[j].parent < 0 ? armature : nodes[kJoints[j].parent];
-    nodes[j] = child(parent, "node", {{"id", kJoints[j].name}, {"name", kJoints[j].name}, {"sid", kJoints[j].name}, {"type", "JOINT"}});
-    std::string mtx;
-    appendMatrix(mtx, glm::translate(mat4(1.0f), bindLocal(j)));
-    text(child(nodes[j], "matrix", {{"sid", "transform"}}), mtx);
-  }
   auto body = child(scene, "node", {{"id", "character"}, {"name", "character"}, {"type", "NODE"}});
   text(child(body, "matrix", {{"sid", "transform"}}), ident);
   auto ic = child(body, "instance_controller", {{"url", "#character-skin"}});
@@ -691,13 +755,17 @@ std::string makeDocument(const Mesh& mesh, const std::string& stem, bool polylis
   stats.faces = mesh.faces.size();
   stats.triangles = triangles;
   stats.weights = wi;
+  return save(doc);
+}
 
-  struct Writer : pugi::xml_writer {
-    std::string out;
-    void write(const void* data, std::size_t size) override { out.append(static_cast<const char*>(data), size); }
-  } writer;
-  doc.save(writer, "  ", pugi::format_indent, pugi::encoding_utf8);
-  return std::move(writer.out);
+/// A clip file: the armature and one clip, no mesh.
+std::string makeClipDocument(const Clip& clip) {
+  pugi::xml_document doc;
+  auto root = beginDocument(doc);
+  writeAnimations(root, std::span<const Clip>(&clip, 1));
+  writeArmature(root);
+  child(child(root, "scene"), "instance_visual_scene", {{"url", "#Scene"}});
+  return save(doc);
 }
 
 }  // namespace
@@ -742,8 +810,15 @@ int main(int argc, char** argv) {
     if (auto st = ossa::writeFileAtomic(path, doc); !st) return fail(st.error());
     std::printf("%s: %zu bytes\n", path.c_str(), doc.size());
   }
+  for (const Clip& clip : kClipFiles) {
+    const auto path = out / (stem + "_" + clip.name + ".dae");
+    const std::string doc = makeClipDocument(clip);
+    if (auto st = ossa::writeFileAtomic(path, doc); !st) return fail(st.error());
+    std::printf("%s: %zu bytes\n", path.c_str(), doc.size());
+  }
   std::printf("%d joints, %zu positions, %zu faces (%zu triangles), %zu weights, up to %d influences\n", kJointCount,
               stats.positions, stats.faces, stats.triangles, stats.weights, stats.max_influences);
+  for (const Clip& c : kClipFiles) std::printf("clip %s (own file): %g..%g s\n", c.name, static_cast<double>(c.start), static_cast<double>(c.end));
   for (const Clip& c : kClips) std::printf("clip %s: %g..%g s\n", c.name, static_cast<double>(c.start), static_cast<double>(c.end));
   return 0;
 }
