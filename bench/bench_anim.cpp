@@ -24,6 +24,9 @@
 //                                         most (astroBoy_walk.dae, Fox.glb, Soldier_act.glb)
 //   BM_SampleCompose_Keyed_MT/J/C         the grid clip on one and on two threads in interleaved
 //                                         blocks, wall clock, hand-over and waiting included
+//   BM_Graph_BlendSpace1D_3Clips/J/C      an animation graph's 1-D blend space of three keyed clips
+//                                         (graph update, two clips sampled and blended, local->model)
+//                                         interleaved with the single keyed clip: counter ratio
 //
 // Each keyed benchmark runs, every iteration, one frame with today's jobs and
 // one with the frozen baseline (bench/baseline_anim.hpp: the jobs before the
@@ -42,6 +45,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <filesystem>
 #include <functional>
 #include <memory>
@@ -49,6 +53,7 @@
 #include <thread>
 #include <vector>
 
+#include "ossa/anim/anim_graph_system.hpp"
 #include "ossa/anim/blend_job.hpp"
 #include "ossa/anim/clip.hpp"
 #include "ossa/anim/local_to_model_job.hpp"
@@ -500,11 +505,10 @@ void BM_Palette(benchmark::State& state) {
 }
 BENCHMARK(BM_Palette)->Args({64, 1000})->Unit(benchmark::kMicrosecond);
 
-/// One keyed benchmark: per iteration a frame of today's jobs (`mine`) and one
-/// of the baseline (`base`), each timed on the thread's CPU clock.
+/// Per iteration a frame of `mine` and one of `base` on the same crowd, each timed on the
+/// thread's CPU clock (the reported Time is `mine`'s); returns their total nanoseconds.
 template <class Mine, class Base>
-void keyedVersusBaseline(benchmark::State& state, Crowd& crowd, Mine&& mine, Base&& base) {
-  const int joints = crowd.joints, characters = crowd.characters;
+std::pair<double, double> interleaved(benchmark::State& state, Crowd& crowd, Mine&& mine, Base&& base) {
   for (int f = 0; f < 5; ++f) {  // warm-up of both
     mine();
     base();
@@ -525,7 +529,14 @@ void keyedVersusBaseline(benchmark::State& state, Crowd& crowd, Mine&& mine, Bas
     base_ns += c2 - c1;
     state.SetIterationTime((c1 - c0) * 1e-9);
   }
-  const double per = double(state.iterations()) * joints * characters;
+  return {mine_ns, base_ns};
+}
+
+/// One keyed benchmark: today's jobs (`mine`) against the baseline (`base`), interleaved.
+template <class Mine, class Base>
+void keyedVersusBaseline(benchmark::State& state, Crowd& crowd, Mine&& mine, Base&& base) {
+  const auto [mine_ns, base_ns] = interleaved(state, crowd, mine, base);
+  const double per = double(state.iterations()) * crowd.joints * crowd.characters;
   state.counters["ns_per_joint"] = mine_ns / per;
   state.counters["ns_per_joint_baseline"] = base_ns / per;
   state.counters["speedup"] = mine_ns > 0 ? base_ns / mine_ns : 0.0;
@@ -554,6 +565,92 @@ void BM_Crossfade_Keyed(benchmark::State& state) { crossfadeKeyed(state, Workloa
 void BM_Crossfade_Keyed_Quantized(benchmark::State& state) { crossfadeKeyed(state, Workload::keyed_quantized); }
 BENCHMARK(BM_Crossfade_Keyed)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 BENCHMARK(BM_Crossfade_Keyed_Quantized)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
+
+/// `c` with every key time and its end scaled by `factor` (a clip of another length).
+ClipData stretched(ClipData c, float factor, std::string name) {
+  c.name = std::move(name);
+  c.end *= factor;
+  for (JointTrack& t : c.tracks)
+    for (std::vector<float>* times : {&t.translation.times, &t.rotation.times, &t.scale.times})
+      for (float& k : *times) k *= factor;
+  return c;
+}
+
+/// The keyed crowd driven by an animation graph: one state, a 1-D blend space over
+/// `speed` of three keyed clips of different lengths (2 s at 0, 1.4 s at 1.4, 1 s at 4),
+/// each character at its own speed in (0, 4), so nearly all blend two clips.
+struct GraphCrowd {
+  Crowd& crowd;
+  std::shared_ptr<const AnimGraph> graph;
+  std::vector<AnimGraphInstance> instances;
+  std::vector<AnimationPlayer> players;
+  std::vector<AnimationLayers> layers;
+
+  explicit GraphCrowd(Crowd& c) : crowd(c) {
+    AnimGraph g;
+    g.parameters.push_back({"speed", 0.0f, 4.0f, 0.0f});
+    GraphState st;
+    st.name = "locomotion";
+    st.motion.kind = MotionKind::blend1d;
+    st.motion.parameters[0] = 0;
+    const float at[] = {0.0f, 1.4f, 4.0f}, length[] = {1.0f, 0.7f, 0.5f};
+    for (int i = 0; i < 3; ++i) {
+      ClipData data = stretched(makeKeyedClip(c.skeleton, 11 + 12 * unsigned(i)), length[i], "clip" + std::to_string(i));
+      auto clip = std::make_shared<const AnimationClip>(*AnimationClip::bind(data, c.skeleton));
+      st.motion.points.push_back(BlendPoint{std::move(clip), vec2(at[i], 0.0f), 1.0f});
+    }
+    g.states.push_back(std::move(st));
+    g.joint_count = c.skeleton.size();
+    if (!finalizeAnimGraph(g).ok()) std::abort();
+    graph = std::make_shared<const AnimGraph>(std::move(g));
+    for (int i = 0; i < c.characters; ++i) {
+      instances.push_back(makeAnimGraphInstance(graph));
+      setParameter(instances.back(), "speed", std::fmod(float(i) * 0.7371f, 4.0f) + 0.001f);
+      advanceAnimGraph(instances.back(), std::fmod(float(i) * 0.31f, 2.0f));  // every character at its own phase
+    }
+    players.resize(std::size_t(c.characters));
+    layers.resize(std::size_t(c.characters));
+  }
+
+  /// The graph, then what the layer blend does with its output: every slot of weight > 0
+  /// sampled and blended by normalised weight (BlendJob), then local->model.
+  void frame() {
+    for (int c = 0; c < crowd.characters; ++c) {
+      const std::size_t i = std::size_t(c);
+      advanceAnimGraph(instances[i], kFrameDt);
+      writeAnimGraph(instances[i], players[i], layers[i]);
+      anim::SamplingJob{players[i].clip.get(), players[i].time, crowd.skeleton.rest, crowd.localOf(c)}.run();
+      float total = layers[i].base_weight;
+      for (const AnimationLayer& l : layers[i].layers) {
+        if (!(l.weight > 0.0f) || !l.player.clip) continue;
+        total += l.weight;
+        anim::SamplingJob{l.player.clip.get(), l.player.time, crowd.skeleton.rest, crowd.blendOf(c)}.run();
+        anim::BlendJob{crowd.localOf(c), crowd.blendOf(c), l.weight / total, crowd.localOf(c)}.run();
+      }
+      anim::LocalToModelJob ltm;
+      ltm.parents = crowd.skeleton.parents;
+      ltm.local = crowd.localOf(c);
+      ltm.rest_matrix = crowd.skeleton.rest_matrix;
+      ltm.animated = players[i].clip->animated();
+      ltm.output = crowd.modelOf(c);
+      ltm.run();
+    }
+  }
+};
+
+/// The graph frame against the single keyed clip (sample + local->model, as
+/// BM_SampleCompose_Keyed), interleaved on the same crowd: counter ratio = graph / single.
+void BM_Graph_BlendSpace1D_3Clips(benchmark::State& state) {
+  Crowd crowd(int(state.range(0)), int(state.range(1)), Workload::keyed);
+  GraphCrowd graph(crowd);
+  const auto [graph_ns, single_ns] =
+      interleaved(state, crowd, [&] { graph.frame(); }, [&] { crowd.sampleCompose(0, crowd.characters); });
+  const double per = double(state.iterations()) * crowd.joints * crowd.characters;
+  state.counters["ns_per_joint"] = graph_ns / per;
+  state.counters["ns_per_joint_single_clip"] = single_ns / per;
+  state.counters["ratio"] = single_ns > 0 ? graph_ns / single_ns : 0.0;
+}
+BENCHMARK(BM_Graph_BlendSpace1D_3Clips)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 /// How much `c` moves: the rotation angle its joints travel, summed over keys and joints.
 double motion(const ClipData& c) {
