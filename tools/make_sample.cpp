@@ -370,6 +370,30 @@ Pose idle(float tau) {
   return p;
 }
 
+/// A gait's legs and upper arms at phase angle ph: the legs swing in opposition
+/// (the left one forward as sin(ph) rises), each knee bends in its swing, the arms
+/// swing against the legs.
+struct Gait {
+  float thigh_lean, thigh_swing;  ///< radians: the thighs' mean and amplitude
+  float shin_bend, shin_knee;     ///< radians: the knees' least bend and the bend added in the swing
+  float foot_swing;               ///< radians
+  float arm_out, arm_swing;       ///< radians: the upper arms' spread from the body and their swing
+};
+
+void gait(Pose& p, float ph, const Gait& g) {
+  const float knee_l = 0.5f + 0.5f * std::cos(ph), knee_r = 0.5f - 0.5f * std::cos(ph);
+  p.rotate("thigh_L", kX, g.thigh_lean - g.thigh_swing * std::sin(ph));
+  p.rotate("thigh_R", kX, g.thigh_lean + g.thigh_swing * std::sin(ph));
+  p.rotate("shin_L", kX, g.shin_bend + g.shin_knee * knee_l * knee_l);
+  p.rotate("shin_R", kX, g.shin_bend + g.shin_knee * knee_r * knee_r);
+  p.rotate("foot_L", kX, g.foot_swing * std::sin(ph));
+  p.rotate("foot_R", kX, -g.foot_swing * std::sin(ph));
+  p.rotate("upperarm_L", kZ, g.arm_out);
+  p.rotate("upperarm_R", kZ, -g.arm_out);
+  p.rotate("upperarm_L", kX, g.arm_swing * std::sin(ph));
+  p.rotate("upperarm_R", kX, -g.arm_swing * std::sin(ph));
+}
+
 /// Walk in place, one 1 s cycle: legs and arms swing in opposition, knees bend in the swing.
 Pose walk(float tau) {
   const float ph = 2.0f * kPi * tau;
@@ -379,17 +403,7 @@ Pose walk(float tau) {
   p.rotate("chest", kY, -0.06f * std::sin(ph));
   p.rotate("chest", kX, 0.04f);
   p.rotate("head", kY, -0.02f * std::sin(ph));
-  const float knee_l = 0.5f + 0.5f * std::cos(ph), knee_r = 0.5f - 0.5f * std::cos(ph);
-  p.rotate("thigh_L", kX, -0.45f * std::sin(ph));
-  p.rotate("thigh_R", kX, 0.45f * std::sin(ph));
-  p.rotate("shin_L", kX, 0.08f + 0.6f * knee_l * knee_l);
-  p.rotate("shin_R", kX, 0.08f + 0.6f * knee_r * knee_r);
-  p.rotate("foot_L", kX, 0.15f * std::sin(ph));
-  p.rotate("foot_R", kX, -0.15f * std::sin(ph));
-  p.rotate("upperarm_L", kZ, 0.07f);
-  p.rotate("upperarm_R", kZ, -0.07f);
-  p.rotate("upperarm_L", kX, 0.35f * std::sin(ph));
-  p.rotate("upperarm_R", kX, -0.35f * std::sin(ph));
+  gait(p, ph, {0.0f, 0.45f, 0.08f, 0.6f, 0.15f, 0.07f, 0.35f});
   p.rotate("lowerarm_L", kX, -0.3f - 0.15f * (0.5f - 0.5f * std::sin(ph)));
   p.rotate("lowerarm_R", kX, -0.3f - 0.15f * (0.5f + 0.5f * std::sin(ph)));
   return p;
@@ -424,17 +438,7 @@ Pose run(float tau) {
   p.rotate("chest", kY, -0.1f * std::sin(ph));
   p.rotate("chest", kX, 0.18f);
   p.rotate("head", kX, -0.1f);
-  const float knee_l = 0.5f + 0.5f * std::cos(ph), knee_r = 0.5f - 0.5f * std::cos(ph);
-  p.rotate("thigh_L", kX, -0.15f - 0.7f * std::sin(ph));
-  p.rotate("thigh_R", kX, -0.15f + 0.7f * std::sin(ph));
-  p.rotate("shin_L", kX, 0.2f + 1.3f * knee_l * knee_l);
-  p.rotate("shin_R", kX, 0.2f + 1.3f * knee_r * knee_r);
-  p.rotate("foot_L", kX, 0.25f * std::sin(ph));
-  p.rotate("foot_R", kX, -0.25f * std::sin(ph));
-  p.rotate("upperarm_L", kZ, 0.12f);
-  p.rotate("upperarm_R", kZ, -0.12f);
-  p.rotate("upperarm_L", kX, 0.7f * std::sin(ph));
-  p.rotate("upperarm_R", kX, -0.7f * std::sin(ph));
+  gait(p, ph, {-0.15f, 0.7f, 0.2f, 1.3f, 0.25f, 0.12f, 0.7f});
   p.rotate("lowerarm_L", kX, -1.3f);
   p.rotate("lowerarm_R", kX, -1.3f);
   return p;
