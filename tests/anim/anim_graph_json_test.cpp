@@ -85,7 +85,7 @@ const BadGraph kBad[] = {
         "points": [{"clip": "walk", "at": [0, 0]}, {"clip": "run", "at": [1, 0]}, {"clip": "idle", "at": [0, 1]}]}}]})",
      "test.graph.json: /states/0/blend2d/triangles/0: point index 5 out of range"},
     {R"({"parameters": [{"name": "s", "min": 0, "max": 1e999}], "states": [{"name": "a", "clip": "walk"}]})",
-     nullptr},  // nlohmann refuses the number itself: a syntax error with a line
+     "test.graph.json:1: number overflow parsing '1e999'"},  // nlohmann refuses the number itself
     {R"({"parameters": [{"name": "s", "min": 0, "max": 1e300}], "states": [{"name": "a", "clip": "walk"}]})",
      "test.graph.json: /parameters/0/max: not a finite number"},
     {R"({"parameters": [{"name": "s", "min": 1, "max": 0}], "states": [{"name": "a", "clip": "walk"}]})",

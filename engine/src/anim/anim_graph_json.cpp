@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cfloat>
 #include <cmath>
 #include <fstream>
@@ -365,6 +366,21 @@ Error syntaxError(std::string_view text, const json::parse_error& e) {
   return err;
 }
 
+/// Another error of nlohmann's parser ("number overflow parsing '1e999'"), with the
+/// line of the quoted text when it names some.
+Error otherError(std::string_view text, const json::exception& e) {
+  std::string what = e.what();  // "[json.exception.KIND.ID] message"
+  if (const std::size_t b = what.find("] "); b != std::string::npos) what = what.substr(b + 2);
+  Error err = makeError(Errc::parse, what);
+  const std::size_t q1 = what.find('\''), q2 = what.rfind('\'');
+  if (q1 != std::string::npos && q2 > q1 + 1) {
+    const std::size_t at_byte = text.find(std::string_view(what).substr(q1 + 1, q2 - q1 - 1));
+    if (at_byte != std::string_view::npos)
+      err.line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at_byte), '\n'));
+  }
+  return err;
+}
+
 }  // namespace
 
 Result<std::shared_ptr<const AnimGraph>> parseAnimGraph(std::string_view text, std::string_view name,
@@ -381,8 +397,7 @@ Result<std::shared_ptr<const AnimGraph>> parseAnimGraph(std::string_view text, s
       err.file = name;
       return err;
     } catch (const json::exception& e) {  // a number out of range, ...
-      const std::string what = e.what();  // "[json.exception.KIND.ID] message"
-      err = makeError(Errc::parse, what.substr(what.find(']') == std::string::npos ? 0 : what.find(']') + 2));
+      err = otherError(text, e);
       err.file = name;
       return err;
     }
