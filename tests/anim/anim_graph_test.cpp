@@ -127,6 +127,34 @@ TEST(AnimGraph, BlendedPoseOfSyncedClipsIsTheCommonPhasePose) {
   }
 }
 
+TEST(AnimGraph, TwoDBlendSpaceGivesAPointsClipAloneAndBlendsInside) {
+  test::GraphFixture fx;
+  AnimGraphInstance inst = makeAnimGraphInstance(fx.graph(R"({
+    "parameters": [{"name": "x", "min": -1, "max": 1}, {"name": "speed", "min": 0, "max": 4}],
+    "states": [{"name": "plane", "blend2d": {"parameters": ["x", "speed"], "points": [
+      {"clip": "idle", "at": [0, 0]}, {"clip": "walk", "at": [-1, 2]}, {"clip": "run", "at": [1, 2]},
+      {"clip": "wave", "at": [0, 4]}]}}]})"));
+  ASSERT_TRUE(inst.graph);
+  EXPECT_EQ(inst.graph->slot_count, 3u);
+  Slots s;
+  setParameter(inst, "x", 1.0f);
+  setParameter(inst, "speed", 2.0f);
+  s.write(inst);
+  EXPECT_EQ(s.player.clip->name(), "run");
+  EXPECT_FLOAT_EQ(s.layers.base_weight, 1.0f);
+  EXPECT_EQ(s.weight("idle") + s.weight("walk") + s.weight("wave"), 0.0f);
+  setParameter(inst, "x", 0.2f);
+  setParameter(inst, "speed", 1.5f);
+  s.write(inst);
+  const float sum = s.weight("idle") + s.weight("walk") + s.weight("run") + s.weight("wave");
+  EXPECT_NEAR(sum, 1.0f, 1e-5f);
+  // Barycentric: the weighted points give back (0.2, 1.5).
+  const float x = -1.0f * s.weight("walk") + 1.0f * s.weight("run");
+  const float y = 2.0f * (s.weight("walk") + s.weight("run")) + 4.0f * s.weight("wave");
+  EXPECT_NEAR(x, 0.2f, 1e-5f);
+  EXPECT_NEAR(y, 1.5f, 1e-5f);
+}
+
 constexpr const char* kMachine = R"({
   "parameters": [{"name": "speed", "min": 0, "max": 4}, {"name": "wave", "min": 0, "max": 1}],
   "states": [
