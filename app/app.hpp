@@ -21,6 +21,7 @@ struct UserError {
 /// --clips, --lod and --validate: how view, render and pose load and draw a model (one option group).
 struct LoadArgs {
   std::vector<std::string> clip_files;  ///< --clips FILE...: clips bound by joint name
+  std::string retarget = "off";         ///< --retarget auto|off|MAP.json: how --clips clips fit the model (app/retarget_clips.hpp)
   std::string lod = "on";               ///< --lod on|off (view and render; pose draws no level)
   bool validate = false;                ///< --validate: the Vulkan validation layer, its messages fail the run
   std::string cache;                    ///< --cache DIR|off (view and render); empty: the default folder
@@ -146,12 +147,14 @@ std::string describe(const Error& e);
 RenderSettings renderSettings(const RenderArgs& args);
 
 /// Loads a model (and extra clip files) for rendering/posing. `gpu` may be null (CPU only).
-/// `upload.lod` off: no levels of detail are built (`--lod off`).
+/// `upload.lod` off: no levels of detail are built (`--lod off`). `retarget`: --retarget
+/// (auto, off or a map file) for the clip files' clips.
 Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& path,
                                                              const std::vector<std::string>& clip_files,
                                                              gpu::Gpu* gpu, std::vector<std::string>* warnings,
                                                              const ImportOptions& options = {},
-                                                             const UploadOptions& upload = {});
+                                                             const UploadOptions& upload = {},
+                                                             const std::string& retarget = "off");
 /// One --morph NAME=WEIGHT: a morph channel of the model and its weight.
 struct MorphOverride {
   std::size_t channel = 0;

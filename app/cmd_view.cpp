@@ -249,6 +249,7 @@ Result<std::unique_ptr<gpu::Gpu>> createWindowGpu(const ViewArgs& args, GLFWwind
 Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s, ViewSource& src) {
   src.models = args.models;
   src.clip_files = args.load.clip_files;
+  src.retarget = args.load.retarget;
   src.clip = args.clip;
   src.instances = args.instances;
   src.lod = args.load.lodOn();

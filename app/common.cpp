@@ -3,6 +3,7 @@
 #include <cstdlib>
 
 #include "app.hpp"
+#include "retarget_clips.hpp"
 #include "ossa/gpu/gpu_testing.hpp"
 #include "ossa/render/lod_build.hpp"
 #include "ossa/collada/collada_importer.hpp"
@@ -123,7 +124,8 @@ Result<std::pair<int, int>> parseSize(const std::string& s) {
 Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& path,
                                                              const std::vector<std::string>& clip_files,
                                                              gpu::Gpu* gpu, std::vector<std::string>* warnings,
-                                                             const ImportOptions& options, const UploadOptions& upload) {
+                                                             const ImportOptions& options, const UploadOptions& upload,
+                                                             const std::string& retarget) {
   auto asset = importModel(path, options);
   if (!asset) return asset.error();
   if (warnings) warnings->insert(warnings->end(), asset->warnings.begin(), asset->warnings.end());
@@ -141,7 +143,9 @@ Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& p
     if (!extra) return extra.error();
     if (warnings) warnings->insert(warnings->end(), extra->warnings.begin(), extra->warnings.end());
     printWarnings(*extra);
-    auto merged = withClips(*model, extra->clips);
+    auto clips = clipsFor(*model, path, *extra, f, retarget);
+    if (!clips) return clips.error();
+    auto merged = withClips(*model, *clips);
     if (!merged) {
       Error e = merged.error();
       e.file = f;

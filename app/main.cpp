@@ -9,6 +9,7 @@
 
 #include "app.hpp"
 #include "limits.hpp"
+#include "retarget_clips.hpp"
 #include "ossa/assets/image_io.hpp"
 #include "ossa/core/log.hpp"
 #include "ossa/core/memory.hpp"
@@ -56,6 +57,10 @@ void addLookOptions(CLI::App* cmd, ossa::app::LookArgs& l) {
 void addLoadOptions(CLI::App* cmd, ossa::app::LoadArgs& l, bool lod) {
   auto* g = cmd->add_option_group("Loading", "How the model is loaded and checked");
   g->add_option("--clips", l.clip_files, "More files whose clips bind to the model by joint name")->check(CLI::ExistingFile);
+  g->add_option("--retarget", l.retarget,
+                "Fit --clips clips to the model: off (default: copy by joint name), auto (humanoid names, "
+                "STEM.retarget.json beside the files) or a map file MAP.json")
+      ->check(CLI::IsMember({"auto", "off"}) | CLI::ExistingFile);
   if (lod) {
     g->add_option("--lod", l.lod,
                   "Levels of detail by size on screen: on (default) or off (full detail; none are built, a large model loads faster)")
@@ -91,6 +96,8 @@ struct Cli {
   ossa::app::PoseArgs pose;
   std::string inspect_path;
   bool inspect_json = false;
+  std::string inspect_retarget;            ///< inspect --retarget OTHER
+  std::string inspect_retarget_map = "auto";  ///< inspect --retarget-map auto|MAP.json
   ossa::app::TextureArgs inspect_textures;
   CLI::App* v = nullptr;
   CLI::App* r = nullptr;
@@ -160,6 +167,10 @@ struct Cli {
     i = app.add_subcommand("inspect", "Print what the importer read: counts, joints, clips, materials, warnings");
     i->add_option("model", inspect_path, "COLLADA (.dae) or glTF (.gltf, .glb) file")->required();
     i->add_flag("--json", inspect_json, "JSON output (schema in docs/cli.md)");
+    i->add_option("--retarget", inspect_retarget, "Print how OTHER's clips map onto the model's joints, and the unmapped joints")
+        ->check(CLI::ExistingFile);
+    i->add_option("--retarget-map", inspect_retarget_map, "With --retarget: auto (default) or a map file MAP.json")
+        ->check(CLI::IsMember({"auto"}) | CLI::ExistingFile);
     addTextureOptions(i, inspect_textures);
   }
 
@@ -222,6 +233,9 @@ struct Cli {
     try {
       if (*v) return runView(view);
       if (*r) return runRender(render);
+      if (*i && !inspect_retarget.empty())
+        return runInspectRetarget(inspect_path, inspect_retarget, inspect_retarget_map, inspect_json,
+                                  inspect_textures.importOptions());
       if (*i) return runInspect(inspect_path, inspect_json, inspect_textures.importOptions());
       if (*p) return runPose(pose);
     } catch (const std::bad_alloc&) {

@@ -15,7 +15,8 @@ Result<RenderScene> loadRenderScene(World& world, gpu::Gpu& gpu, const RenderArg
   // only: none is built. Frames wait for the chain and every clip's errors (deterministic).
   upload.lod = args.load.lodOn() && args.thumbnail.empty();
   upload.lod_cache = lodCacheOptions(args.load);
-  auto model = loadResources(args.model, args.load.clip_files, &gpu, warnings, args.textures.importOptions(), upload);
+  auto model = loadResources(args.model, args.load.clip_files, &gpu, warnings, args.textures.importOptions(), upload,
+                             args.load.retarget);
   if (!model) return makeError(model.error().code, describe(model.error()));
   auto clip = pickClip(**model, args.clip);
   if (!clip) return makeError(Errc::not_found, args.model + ": " + clip.error().message);

@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "app.hpp"
+#include "retarget_clips.hpp"
 #include "ossa/render/skin_palette.hpp"
 #include "scene_setup.hpp"
 
@@ -70,11 +71,20 @@ Status bindClipFiles(const ViewSource& src, Loaded& out) {
     printWarnings(*extra);
     out.warnings.insert(out.warnings.end(), extra->warnings.begin(), extra->warnings.end());
     bool bound = false;
-    for (auto& m : out.models)
-      if (auto merged = withClips(*m, extra->clips)) {
+    Status why;  // with --retarget: why the last model took none (a bad map file, nothing mapped)
+    for (std::size_t i = 0; i < out.models.size(); ++i) {
+      auto& m = out.models[i];
+      auto clips = clipsFor(*m, i < src.models.size() ? src.models[i] : std::string(), *extra, f, src.retarget);
+      if (!clips) {
+        why = clips.error();
+        continue;
+      }
+      if (auto merged = withClips(*m, *clips)) {
         m = *merged;
         bound = true;
       }
+    }
+    if (!bound && !why) return why.error();
     if (!bound) return makeError(Errc::not_found, f + ": its clips match no joint of the models shown");
   }
   return {};
