@@ -80,7 +80,7 @@ int runInspectRetarget(const std::string& model, const std::string& other, const
   if (!source) return fail(describe(source.error()));
   auto spec = retargetSpec(map_choice, model, other);
   if (!spec) return fail(describe(spec.error()));
-  auto map = anim::mapJoints(source->skeleton, target->skeleton, *spec);
+  auto map = anim::mapJoints(source->skeleton, target->skeleton, spec->map);
   if (!map) return fail(describe(map.error()));
   const nlohmann::json j = mapJson(*target, *source, *map);
   if (json) {

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ossa/anim/retarget.hpp"
+#include "ossa/anim/tpose.hpp"
 
 namespace ossa::app {
 namespace {
@@ -63,23 +64,28 @@ std::vector<const SkinData*> skinsOf(const ModelResources& model) {
 
 }  // namespace
 
-Result<anim::JointMapSpec> readJointMapFile(const std::string& path) {
+Result<RetargetSpec> readJointMapFile(const std::string& path) {
   auto j = parseFile(path);
   if (!j) return j.error();
   if (!j->is_object()) return fileError(path, Errc::invalid_data, "", "a map file is a JSON object");
-  anim::JointMapSpec spec;
-  spec.file = path;
+  RetargetSpec spec;
+  spec.map.file = path;
   bool any = false;
   for (const auto& [key, value] : j->items()) {
+    const std::string at = (Json::json_pointer() / key).to_string();
     if (key == "humanoid") {
-      OSSA_TRY(readSection(path, value, key, false, spec.humanoids.emplace_back()));
+      OSSA_TRY(readSection(path, value, key, false, spec.map.humanoids.emplace_back()));
     } else if (key == "map") {
-      OSSA_TRY(readSection(path, value, key, true, spec.pairs));
+      OSSA_TRY(readSection(path, value, key, true, spec.map.pairs));
+    } else if (key == "reference") {
+      if (!value.is_string() || (value != "tpose" && value != "bind"))
+        return fileError(path, Errc::invalid_data, at, "must be \"tpose\" or \"bind\"");
+      spec.reference = value.get<std::string>();
     } else if (key != "comment") {
-      return fileError(path, Errc::invalid_data, (Json::json_pointer() / key).to_string(),
-                       "unknown key (a map file has \"humanoid\", \"map\" and \"comment\")");
+      return fileError(path, Errc::invalid_data, at,
+                       "unknown key (a map file has \"humanoid\", \"map\", \"reference\" and \"comment\")");
     }
-    any = any || key != "comment";
+    any = any || key == "humanoid" || key == "map";
   }
   if (!any) return fileError(path, Errc::invalid_data, "", "the map file has neither \"humanoid\" nor \"map\"");
   return spec;
@@ -90,27 +96,32 @@ std::string sidecarMapFile(const std::string& path) {
   return (p.parent_path() / (p.stem().string() + ".retarget.json")).string();
 }
 
-Result<anim::JointMapSpec> retargetSpec(const std::string& retarget, const std::string& model_path,
-                                        const std::string& clips_path) {
+Result<RetargetSpec> retargetSpec(const std::string& retarget, const std::string& model_path,
+                                  const std::string& clips_path) {
   if (retarget != "auto") return readJointMapFile(retarget);
-  anim::JointMapSpec spec;
+  RetargetSpec spec;
   for (const std::string& f : {sidecarMapFile(model_path), sidecarMapFile(clips_path)}) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(f, ec)) continue;
     auto side = readJointMapFile(f);
     if (!side) return side.error();
-    for (auto& h : side->humanoids) spec.humanoids.push_back(std::move(h));
-    if (spec.file.empty()) spec.file = f;
+    for (auto& h : side->map.humanoids) spec.map.humanoids.push_back(std::move(h));
+    if (spec.map.file.empty()) spec.map.file = f;
   }
   return spec;
 }
 
-RetargetPair retargetPair(const ModelResources& target, const ModelAsset& source) {
+RetargetPair retargetPair(const ModelResources& target, const ModelAsset& source, const anim::JointMap& map,
+                          const std::string& reference) {
   RetargetPair p;
   p.source = &source.skeleton;
   p.source_reference = anim::referencePose(source.skeleton, anim::skinsOf(source.meshes));
   p.target = target.skeleton.get();
   p.target_reference = anim::referencePose(*target.skeleton, skinsOf(target));
+  if (reference == "tpose") {
+    p.source_reference = anim::tposeReference(source.skeleton, p.source_reference, map.source_bone);
+    p.target_reference = anim::tposeReference(*target.skeleton, p.target_reference, map.bone);
+  }
   return p;
 }
 
@@ -120,9 +131,9 @@ Result<std::vector<ClipData>> clipsFor(const ModelResources& target, const std::
   if (retarget == "off" || retarget.empty()) return source.clips;
   auto spec = retargetSpec(retarget, model_path, clips_path);
   if (!spec) return spec.error();
-  auto map = anim::mapJoints(source.skeleton, *target.skeleton, *spec);
+  auto map = anim::mapJoints(source.skeleton, *target.skeleton, spec->map);
   if (!map) return map.error();
-  const RetargetPair pair = retargetPair(target, source);
+  const RetargetPair pair = retargetPair(target, source, *map, spec->reference);
   std::vector<ClipData> out;
   for (const ClipData& c : source.clips) {
     auto r = anim::retargetClip(c, {pair.source, pair.source_reference}, {pair.target, pair.target_reference}, *map);

@@ -14,17 +14,26 @@
 
 namespace ossa::app {
 
-/// Reads a map file: {"humanoid": {"BONE": "JOINT", ...}, "map": {"TARGET": "SOURCE" | null, ...}}
-/// (either or both; "comment" is ignored). Errors name the file and the JSON pointer of the
-/// entry (Error::element), or the line and column of a syntax error.
-Result<anim::JointMapSpec> readJointMapFile(const std::string& path);
+/// What a map file (or --retarget auto) says: the joint map and the reference pose.
+struct RetargetSpec {
+  anim::JointMapSpec map;
+  /// "tpose": both skeletons' bind poses with the humanoid limbs straightened
+  /// (anim::tposeReference, the default); "bind": the bind poses as they are.
+  std::string reference = "tpose";
+};
+
+/// Reads a map file: {"humanoid": {"BONE": "JOINT", ...}, "map": {"TARGET": "SOURCE" | null, ...},
+/// "reference": "tpose" | "bind"} ("humanoid" or "map" or both; "comment" is ignored). Errors
+/// name the file and the JSON pointer of the entry (Error::element), or the line and column of
+/// a syntax error.
+Result<RetargetSpec> readJointMapFile(const std::string& path);
 
 /// The file beside `path` that describes its skeleton for `--retarget auto`: STEM.retarget.json.
 std::string sidecarMapFile(const std::string& path);
 
 /// What `--retarget` says, for a model file and a clip file: `auto` the humanoid sections of
 /// their sidecar map files (those that exist; the model's first), MAP.json that file.
-Result<anim::JointMapSpec> retargetSpec(const std::string& retarget, const std::string& model_path,
+Result<RetargetSpec> retargetSpec(const std::string& retarget, const std::string& model_path,
                                         const std::string& clips_path);
 
 /// The two skeletons of a retarget and their reference poses (anim::referencePose).
@@ -34,8 +43,10 @@ struct RetargetPair {
   const SkeletonData* target = nullptr;
   std::vector<mat4> target_reference;
 };
-/// The skeletons and bind poses of `target` (a loaded model) and `source` (an imported clip file).
-RetargetPair retargetPair(const ModelResources& target, const ModelAsset& source);
+/// The skeletons of `target` (a loaded model) and `source` (an imported clip file) and their
+/// reference poses: the bind poses, straightened into T-poses by `map`'s bones when `reference` is "tpose".
+RetargetPair retargetPair(const ModelResources& target, const ModelAsset& source, const anim::JointMap& map,
+                          const std::string& reference);
 
 /// The clips of `source` (read from `clips_path`) for `target` (read from `model_path`):
 /// `off` as they are (they bind by joint name), else retargeted with the map `retarget` selects.

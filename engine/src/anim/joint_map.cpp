@@ -112,6 +112,7 @@ std::size_t JointMap::mappedCount() const {
 JointMap JointMap::identity(const SkeletonData& skeleton) {
   JointMap m;
   m.bone.assign(skeleton.size(), -1);
+  m.source_bone = m.bone;
   for (std::size_t i = 0; i < skeleton.size(); ++i) m.source.push_back(static_cast<std::int32_t>(i));
   m.root = skeleton.size() > 0 ? 0 : -1;
   m.target_names = m.source_names = "identity";
@@ -127,6 +128,7 @@ Result<JointMap> mapJoints(const SkeletonData& from, const SkeletonData& to, con
   map.target_names = target.names;
   map.source_names = source.names;
   map.bone = target.bone_of_node;
+  map.source_bone = source.bone_of_node;
   map.source.assign(to.size(), -1);
   for (std::size_t i = 0; i < to.size(); ++i) {
     const std::int32_t bone = target.bone_of_node[i];

@@ -34,6 +34,7 @@ namespace ossa::anim {
 struct JointMap {
   std::vector<std::int32_t> source;  ///< per target node: the source node it follows, -1 = unmapped (keeps its rest pose)
   std::vector<std::int32_t> bone;    ///< per target node: its canonical humanoid bone (humanoidBones()), -1 = none
+  std::vector<std::int32_t> source_bone;  ///< per source node: its canonical humanoid bone, -1 = none
   std::int32_t root = -1;            ///< the target node whose translation follows the source's (the hips); -1: none
   std::string target_names;          ///< how the target's bones were named: a convention, "file" or "none"
   std::string source_names;          ///< the same for the source
