@@ -75,6 +75,7 @@ Result<RetargetSpec> readJointMapFile(const std::string& path) {
     const std::string at = (Json::json_pointer() / key).to_string();
     if (key == "humanoid") {
       OSSA_TRY(readSection(path, value, key, false, spec.map.humanoids.emplace_back()));
+      if (spec.map.humanoids.back().empty()) return fileError(path, Errc::invalid_data, at, "names no bone");
     } else if (key == "map") {
       OSSA_TRY(readSection(path, value, key, true, spec.map.pairs));
     } else if (key == "reference") {

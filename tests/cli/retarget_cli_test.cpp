@@ -1,0 +1,165 @@
+// --retarget and inspect --retarget as a user runs them: Soldier_act.glb's Mixamo clips on
+// the sample character and the sample's walk on Soldier_act, the map files' errors, and
+// golden frames of both (tests/render/golden/retarget_*.png; OSSA_UPDATE_GOLDENS=1 rewrites them).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <nlohmann/json.hpp>
+
+#include "support/golden.hpp"
+#include "support/process.hpp"
+
+namespace ossa {
+namespace {
+
+namespace fs = std::filesystem;
+using test::run;
+
+const std::string kExe = OSSA_EXE;
+const std::string kSample = std::string(OSSA_SOURCE_DIR) + "/assets/character.dae";
+const std::string kSampleMap = std::string(OSSA_SOURCE_DIR) + "/assets/character.retarget.json";
+const std::string kSoldier = (fs::path(OSSA_SOURCE_DIR) / "../shared/humanoids/Soldier_act.glb").lexically_normal().string();
+
+#define OSSA_REQUIRE_SOLDIER() \
+  if (!fs::exists(kSoldier)) GTEST_SKIP() << kSoldier << " is missing (../shared/humanoids)"
+
+fs::path scratch(const std::string& name) {
+  const char* env = std::getenv("OSSA_TEST_OUT");
+  fs::path p = fs::path(env ? env : "test_out") / "cli" / name;
+  fs::remove_all(p);
+  fs::create_directories(p);
+  return p;
+}
+
+nlohmann::json inspectMap(const std::string& model, const std::string& other) {
+  auto r = run({kExe, "inspect", model, "--retarget", other, "--json"});
+  EXPECT_EQ(r.status, 0) << r.err;
+  return nlohmann::json::parse(r.out, nullptr, false);
+}
+
+std::vector<std::string> strings(const nlohmann::json& a) { return a.get<std::vector<std::string>>(); }
+
+TEST(CliRetarget, InspectPrintsTheMapAndTheUnmappedJoints) {
+  OSSA_REQUIRE_SOLDIER();
+  const auto j = inspectMap(kSample, kSoldier);  // Soldier's clips on the sample
+  ASSERT_TRUE(j.is_object());
+  EXPECT_EQ(j["target_names"], "file") << "assets/character.retarget.json beside the model";
+  EXPECT_EQ(j["source_names"], "mixamo");
+  EXPECT_EQ(j["root"], "root");
+  EXPECT_EQ(j["pairs"].size(), 14u);
+  EXPECT_EQ(strings(j["unmapped_target"]), (std::vector<std::string>{"Armature", "character"}));
+  const auto unused = strings(j["unmapped_source"]);
+  EXPECT_NE(std::find(unused.begin(), unused.end(), "mixamorig:LeftHandIndex1"), unused.end());
+  bool arm = false;
+  for (const auto& p : j["pairs"]) arm = arm || (p["target"] == "upperarm_L" && p["source"] == "mixamorig:LeftArm" && p["bone"] == "leftUpperArm");
+  EXPECT_TRUE(arm) << j["pairs"].dump();
+
+  const auto back = inspectMap(kSoldier, kSample);  // the sample's clips on Soldier
+  EXPECT_EQ(back["target_names"], "mixamo");
+  EXPECT_EQ(back["source_names"], "file");
+  EXPECT_EQ(back["root"], "mixamorig:Hips");
+  EXPECT_EQ(back["pairs"].size(), 14u);
+
+  auto text = run({kExe, "inspect", kSample, "--retarget", kSoldier});
+  EXPECT_EQ(text.status, 0) << text.err;
+  EXPECT_NE(text.out.find("mapped: 14"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("unmapped target nodes (rest pose): 2"), std::string::npos) << text.out;
+}
+
+/// Writes `text` to DIR/name and returns the path.
+std::string writeFile(const fs::path& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir / name) << text;
+  return (dir / name).string();
+}
+
+void expectOneErrorLine(const test::ProcessResult& r, const std::string& contains) {
+  EXPECT_EQ(r.status, 1);
+  auto lines = r.errLines();
+  ASSERT_EQ(lines.size(), 1u) << r.err;
+  EXPECT_EQ(lines[0].rfind("ossa: error: ", 0), 0u) << lines[0];
+  EXPECT_NE(lines[0].find(contains), std::string::npos) << lines[0];
+}
+
+TEST(CliRetarget, MapFileErrorsAreOneLineWithTheFileAndTheJsonPointer) {
+  OSSA_REQUIRE_SOLDIER();
+  const fs::path dir = scratch("retarget_errors");
+  const auto pose = [&](const std::string& map) {
+    return run({kExe, "pose", kSample, "--time", "0.1", "--clips", kSoldier, "--retarget", map, "--clip", "run"});
+  };
+  const std::string syntax = writeFile(dir, "syntax.json", "{\"humanoid\": {\"hips\": \"root\",}}");
+  expectOneErrorLine(pose(syntax), syntax + ": parse error at line 1, column 30");
+  const std::string bone = writeFile(dir, "bone.json", "{\"humanoid\": {\"hips\": \"root\", \"leftHnd\": \"x\"}}");
+  expectOneErrorLine(pose(bone), bone + ": /humanoid/leftHnd: 'leftHnd' is not a humanoid bone");
+  const std::string joint = writeFile(dir, "joint.json", "{\"humanoid\": {\"hips\": \"pelvis\"}}");
+  expectOneErrorLine(pose(joint), joint + ": /humanoid/hips: the target skeleton has no joint 'pelvis'");
+  const std::string pair = writeFile(dir, "pair.json", "{\"map\": {\"root\": \"mixamorig:Hipz\"}}");
+  expectOneErrorLine(pose(pair), pair + ": /map/root: the source skeleton has no joint 'mixamorig:Hipz'");
+  const std::string key = writeFile(dir, "key.json", "{\"map\": {}, \"scale\": 2}");
+  expectOneErrorLine(pose(key), key + ": /scale: unknown key");
+  const std::string ref = writeFile(dir, "ref.json", "{\"map\": {}, \"reference\": \"apose\"}");
+  expectOneErrorLine(pose(ref), ref + ": /reference: must be \"tpose\" or \"bind\"");
+  const std::string empty = writeFile(dir, "empty.json", "{\"humanoid\": {}}");
+  expectOneErrorLine(pose(empty), empty + ": /humanoid: names no bone");
+  expectOneErrorLine(pose((dir / "missing.json").string()), "--retarget");
+}
+
+/// Lowest and highest skinned y of `pose`'s JSON over every mesh.
+std::pair<float, float> heightRange(const std::string& pose_json) {
+  const auto j = nlohmann::json::parse(pose_json);
+  float lo = 1e9f, hi = -1e9f;
+  for (const auto& m : j["meshes"])
+    for (const auto& p : m["positions"]) {
+      lo = std::min(lo, p[1].get<float>());
+      hi = std::max(hi, p[1].get<float>());
+    }
+  return {lo, hi};
+}
+
+TEST(CliRetarget, SoldiersRunKeepsTheSampleOnItsFeetAndTheMapFileEqualsAuto) {
+  OSSA_REQUIRE_SOLDIER();
+  auto off = run({kExe, "pose", kSample, "--time", "0.3", "--clips", kSoldier, "--clip", "run"});
+  EXPECT_EQ(off.status, 1) << "by joint name no Mixamo track fits the sample";
+  auto aut = run({kExe, "pose", kSample, "--time", "0.3", "--clips", kSoldier, "--retarget", "auto", "--clip", "run"});
+  ASSERT_EQ(aut.status, 0) << aut.err;
+  auto file = run({kExe, "pose", kSample, "--time", "0.3", "--clips", kSoldier, "--retarget", kSampleMap, "--clip", "run"});
+  ASSERT_EQ(file.status, 0) << file.err;
+  EXPECT_EQ(heightRange(aut.out), heightRange(file.out));
+  auto rest = run({kExe, "pose", kSample, "--time", "0"});
+  ASSERT_EQ(rest.status, 0) << rest.err;
+  const auto [lo, hi] = heightRange(aut.out);
+  const auto [rest_lo, rest_hi] = heightRange(rest.out);
+  // A run: a foot near the ground (not sunk, not floating), the head about as high as standing.
+  EXPECT_NEAR(lo, rest_lo, 0.12f) << "lowest point";
+  EXPECT_GT(hi, rest_lo + 0.85f * (rest_hi - rest_lo)) << "highest point";
+  EXPECT_LT(hi, rest_hi + 0.05f) << "highest point";
+}
+
+/// Renders MODEL --clips CLIPS --retarget auto --clip CLIP at `time` and compares it with the golden `name`.
+void renderGolden(const std::string& model, const std::string& clips, const std::string& clip, double time,
+                  const std::string& name) {
+  const fs::path dir = scratch(name);
+  auto r = run({kExe, "render", model, "--clips", clips, "--retarget", "auto", "--clip", clip, "--time",
+                std::to_string(time), "--size", "256x256", "--camera", "30,10,4", "--out", dir.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto img = loadImage(dir / "frame_0000.png");
+  ASSERT_TRUE(img) << img.error().str();
+  gpu::ImageRgba8 actual;
+  actual.width = img->width;
+  actual.height = img->height;
+  actual.pixels = img->rgba;
+  test::compareWithGolden(actual, name);
+}
+
+TEST(CliRetarget, GoldenFramesOfTheRunOnTheSampleAndTheWalkOnSoldier) {
+  OSSA_REQUIRE_SOLDIER();
+  if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
+  renderGolden(kSample, kSoldier, "run", 0.2, "retarget_run_on_sample_t2");
+  renderGolden(kSample, kSoldier, "run", 0.45, "retarget_run_on_sample_t4");
+  renderGolden(kSoldier, kSample, "walk", 0.4, "retarget_walk_on_soldier_t4");
+}
+
+}  // namespace
+}  // namespace ossa
