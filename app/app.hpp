@@ -22,6 +22,7 @@ struct UserError {
 struct LoadArgs {
   std::vector<std::string> clip_files;  ///< --clips FILE...: clips bound by joint name
   std::string retarget = "off";         ///< --retarget auto|off|MAP.json: how --clips clips fit the model (app/retarget_clips.hpp)
+  std::string retarget_ik = "off";      ///< --retarget-ik on|off: feet and hands placed by two-bone IK
   std::string lod = "on";               ///< --lod on|off (view and render; pose draws no level)
   bool validate = false;                ///< --validate: the Vulkan validation layer, its messages fail the run
   std::string cache;                    ///< --cache DIR|off (view and render); empty: the default folder
@@ -148,13 +149,14 @@ RenderSettings renderSettings(const RenderArgs& args);
 
 /// Loads a model (and extra clip files) for rendering/posing. `gpu` may be null (CPU only).
 /// `upload.lod` off: no levels of detail are built (`--lod off`). `retarget`: --retarget
-/// (auto, off or a map file) for the clip files' clips.
+/// (auto, off or a map file) for the clip files' clips; `retarget_ik`: --retarget-ik on.
 Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& path,
                                                              const std::vector<std::string>& clip_files,
                                                              gpu::Gpu* gpu, std::vector<std::string>* warnings,
                                                              const ImportOptions& options = {},
                                                              const UploadOptions& upload = {},
-                                                             const std::string& retarget = "off");
+                                                             const std::string& retarget = "off",
+                                                             bool retarget_ik = false);
 /// One --morph NAME=WEIGHT: a morph channel of the model and its weight.
 struct MorphOverride {
   std::size_t channel = 0;

@@ -82,7 +82,7 @@ int runPose(const PoseArgs& args) {
   UploadOptions upload;
   upload.lod = false;  // --gpu skins every vertex at full detail: no level is drawn
   auto model = loadResources(args.model, args.load.clip_files, gpu.get(), nullptr, args.textures.importOptions(), upload,
-                            args.load.retarget);
+                            args.load.retarget, args.load.retarget_ik == "on");
   if (!model) return fail(describe(model.error()));
   auto clip = pickClip(**model, args.clip);
   if (!clip) return fail(args.model + ": " + clip.error().message);

@@ -250,6 +250,7 @@ Status loadScene(const ViewArgs& args, gpu::Gpu& gpu, ViewState& s, ViewSource& 
   src.models = args.models;
   src.clip_files = args.load.clip_files;
   src.retarget = args.load.retarget;
+  src.retarget_ik = args.load.retarget_ik == "on";
   src.clip = args.clip;
   src.instances = args.instances;
   src.lod = args.load.lodOn();

@@ -125,7 +125,7 @@ Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& p
                                                              const std::vector<std::string>& clip_files,
                                                              gpu::Gpu* gpu, std::vector<std::string>* warnings,
                                                              const ImportOptions& options, const UploadOptions& upload,
-                                                             const std::string& retarget) {
+                                                             const std::string& retarget, bool retarget_ik) {
   auto asset = importModel(path, options);
   if (!asset) return asset.error();
   if (warnings) warnings->insert(warnings->end(), asset->warnings.begin(), asset->warnings.end());
@@ -143,7 +143,7 @@ Result<std::shared_ptr<const ModelResources>> loadResources(const std::string& p
     if (!extra) return extra.error();
     if (warnings) warnings->insert(warnings->end(), extra->warnings.begin(), extra->warnings.end());
     printWarnings(*extra);
-    auto clips = clipsFor(*model, path, *extra, f, retarget);
+    auto clips = clipsFor(*model, path, *extra, f, retarget, retarget_ik);
     if (!clips) return clips.error();
     auto merged = withClips(*model, *clips);
     if (!merged) {

@@ -61,6 +61,9 @@ void addLoadOptions(CLI::App* cmd, ossa::app::LoadArgs& l, bool lod) {
                 "Fit --clips clips to the model: off (default: copy by joint name), auto (humanoid names, "
                 "STEM.retarget.json beside the files) or a map file MAP.json")
       ->check(CLI::IsMember({"auto", "off"}) | CLI::ExistingFile);
+  g->add_option("--retarget-ik", l.retarget_ik,
+                "With --retarget: place feet and hands where the source's went, scaled, by two-bone IK: on or off (default)")
+      ->check(CLI::IsMember({"on", "off"}));
   if (lod) {
     g->add_option("--lod", l.lod,
                   "Levels of detail by size on screen: on (default) or off (full detail; none are built, a large model loads faster)")

@@ -128,16 +128,19 @@ RetargetPair retargetPair(const ModelResources& target, const ModelAsset& source
 
 Result<std::vector<ClipData>> clipsFor(const ModelResources& target, const std::string& model_path,
                                        const ModelAsset& source, const std::string& clips_path,
-                                       const std::string& retarget) {
+                                       const std::string& retarget, bool ik) {
   if (retarget == "off" || retarget.empty()) return source.clips;
   auto spec = retargetSpec(retarget, model_path, clips_path);
   if (!spec) return spec.error();
   auto map = anim::mapJoints(source.skeleton, *target.skeleton, spec->map);
   if (!map) return map.error();
   const RetargetPair pair = retargetPair(target, source, *map, spec->reference);
+  anim::RetargetOptions options;
+  options.ik = ik;
   std::vector<ClipData> out;
   for (const ClipData& c : source.clips) {
-    auto r = anim::retargetClip(c, {pair.source, pair.source_reference}, {pair.target, pair.target_reference}, *map);
+    auto r = anim::retargetClip(c, {pair.source, pair.source_reference}, {pair.target, pair.target_reference}, *map,
+                                options);
     if (!r) {
       Error e = r.error();
       if (e.file.empty()) e.file = clips_path;

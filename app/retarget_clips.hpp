@@ -49,10 +49,11 @@ RetargetPair retargetPair(const ModelResources& target, const ModelAsset& source
                           const std::string& reference);
 
 /// The clips of `source` (read from `clips_path`) for `target` (read from `model_path`):
-/// `off` as they are (they bind by joint name), else retargeted with the map `retarget` selects.
+/// `off` as they are (they bind by joint name), else retargeted with the map `retarget` selects
+/// (`ik`: feet and hands placed by two-bone IK, anim::RetargetOptions::ik).
 Result<std::vector<ClipData>> clipsFor(const ModelResources& target, const std::string& model_path,
                                        const ModelAsset& source, const std::string& clips_path,
-                                       const std::string& retarget);
+                                       const std::string& retarget, bool ik = false);
 
 /// inspect --retarget OTHER [--retarget-map auto|MAP.json]: the map of MODEL's joints onto
 /// OTHER's (OTHER's clips played on MODEL) and the joints left unmapped, as text or JSON.

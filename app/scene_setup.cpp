@@ -16,7 +16,7 @@ Result<RenderScene> loadRenderScene(World& world, gpu::Gpu& gpu, const RenderArg
   upload.lod = args.load.lodOn() && args.thumbnail.empty();
   upload.lod_cache = lodCacheOptions(args.load);
   auto model = loadResources(args.model, args.load.clip_files, &gpu, warnings, args.textures.importOptions(), upload,
-                             args.load.retarget);
+                             args.load.retarget, args.load.retarget_ik == "on");
   if (!model) return makeError(model.error().code, describe(model.error()));
   auto clip = pickClip(**model, args.clip);
   if (!clip) return makeError(Errc::not_found, args.model + ": " + clip.error().message);

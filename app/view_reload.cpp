@@ -74,7 +74,7 @@ Status bindClipFiles(const ViewSource& src, Loaded& out) {
     Status why;  // with --retarget: why the last model took none (a bad map file, nothing mapped)
     for (std::size_t i = 0; i < out.models.size(); ++i) {
       auto& m = out.models[i];
-      auto clips = clipsFor(*m, i < src.models.size() ? src.models[i] : std::string(), *extra, f, src.retarget);
+      auto clips = clipsFor(*m, i < src.models.size() ? src.models[i] : std::string(), *extra, f, src.retarget, src.retarget_ik);
       if (!clips) {
         why = clips.error();
         continue;

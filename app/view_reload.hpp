@@ -21,6 +21,7 @@ struct ViewSource {
   std::vector<std::string> models;
   std::vector<std::string> clip_files;  ///< their clips bind to every model whose joint names match
   std::string retarget = "off";         ///< --retarget auto|off|MAP.json for the clip files (retarget_clips.hpp)
+  bool retarget_ik = false;             ///< --retarget-ik on
   std::string clip;                     ///< the first model's first clip (--clip), only on the first load
   int instances = 1;
   bool lod = true;  ///< build levels of detail (in the background); --lod off builds none

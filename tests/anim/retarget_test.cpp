@@ -117,6 +117,42 @@ TEST(Retarget, ScaledAPoseCopyFollowsTheSourceRelativeToItsRest) {
   }
 }
 
+TEST(Retarget, IkPutsFeetAndHandsWhereTheSourcesWentScaled) {
+  // The A-pose copy: transferred relative to the bind poses its hands end up elsewhere
+  // than the source's (scaled); --retarget-ik puts them, and the feet, there when the
+  // limb can reach (the goal within [|a - b|, a + b] of its start joint).
+  const SkeletonData src = test::humanoidRig(RigNames::mixamo);
+  SkeletonData dst = test::reposedRig(RigNames::unreal, 1.3f, 40.0f);
+  const ClipData clip = test::wholeBodyClip(src);
+  auto map = anim::mapJoints(src, dst);
+  ASSERT_TRUE(map);
+  anim::RetargetOptions ik;
+  ik.ik = true;
+  auto out = anim::retargetClip(clip, {&src, {}}, {&dst, {}}, *map, ik);
+  ASSERT_TRUE(out) << out.error().str();
+  const AnimationClip a = bound(clip, src), b = bound(*out, dst);
+  const Pose rest_s = poseOf(src, src.rest, {}), rest_t = poseOf(dst, dst.rest, {});
+  int reached = 0;
+  for (float t : {0.0f, 0.25f, 0.5f, 0.75f, 1.0f}) {
+    const Pose ps = poseOf(src, localAt(a, src, t), a.animated()), pt = poseOf(dst, localAt(b, dst, t), b.animated());
+    for (int j : {test::kLFoot, test::kRFoot, test::kLHand, test::kRHand}) {
+      const auto i = std::size_t(j), mid = std::size_t(dst.parents[i]), start = std::size_t(dst.parents[mid]);
+      const vec3 goal = rest_t.position[i] + 1.3f * (ps.position[i] - rest_s.position[i]);
+      const float la = glm::length(dst.rest[mid].translation), lb = glm::length(dst.rest[i].translation);
+      const float d = glm::length(goal - pt.position[start]);
+      if (d < la + lb - 1e-3f && d > std::fabs(la - lb) + 1e-3f) {
+        EXPECT_LT(glm::length(pt.position[i] - goal), 1e-4f) << dst.names[i] << " at " << t;
+        ++reached;
+      }
+      const quat ds = ps.rotation[i] * glm::conjugate(rest_s.rotation[i]), dt = pt.rotation[i] * glm::conjugate(rest_t.rotation[i]);
+      EXPECT_LT(degreesBetween(ds, dt), 1e-2f) << dst.names[i] << ": keeps its transferred rotation";
+      const auto parent = std::size_t(dst.parents[i]);
+      EXPECT_NEAR(glm::length(pt.position[i] - pt.position[parent]), glm::length(dst.rest[i].translation), 1e-5f);
+    }
+  }
+  EXPECT_GE(reached, 12) << "of 20 goals: most are within reach";
+}
+
 TEST(Retarget, TheSourceAtItsRestPutsTheTargetAtItsRest) {
   // A T-pose clip on an A-pose character: the rest difference cancels, no limb bends.
   const SkeletonData src = test::humanoidRig(RigNames::vrm);

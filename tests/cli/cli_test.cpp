@@ -11,6 +11,7 @@
 
 #include "ossa/assets/image_io.hpp"
 #include "ossa/gpu/gpu.hpp"
+#include "support/cli_run.hpp"
 #include "support/process.hpp"
 
 namespace ossa {
@@ -19,25 +20,10 @@ namespace {
 namespace fs = std::filesystem;
 using test::run;
 
-const std::string kExe = OSSA_EXE;
-const std::string kSample = std::string(OSSA_SOURCE_DIR) + "/assets/character.dae";
-
-fs::path scratch(const std::string& name) {
-  const char* env = std::getenv("OSSA_TEST_OUT");
-  fs::path p = fs::path(env ? env : "test_out") / "cli" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
-
-void expectOneErrorLine(const test::ProcessResult& r, const std::string& contains) {
-  EXPECT_TRUE(r.exited) << "killed by signal " << r.status;
-  EXPECT_EQ(r.status, 1);
-  auto lines = r.errLines();
-  ASSERT_EQ(lines.size(), 1u) << r.err;
-  EXPECT_EQ(lines[0].rfind("ossa: error: ", 0), 0u) << lines[0];
-  EXPECT_NE(lines[0].find(contains), std::string::npos) << lines[0];
-}
+using test::expectOneErrorLine;
+using test::kExe;
+using test::kSample;
+using test::scratch;
 
 TEST(Cli, HelpListsEveryCommand) {
   auto r = run({kExe, "--help"});

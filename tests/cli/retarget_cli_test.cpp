@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/golden.hpp"
+#include "support/cli_run.hpp"
 #include "support/process.hpp"
 
 namespace ossa {
@@ -18,21 +19,16 @@ namespace {
 namespace fs = std::filesystem;
 using test::run;
 
-const std::string kExe = OSSA_EXE;
-const std::string kSample = std::string(OSSA_SOURCE_DIR) + "/assets/character.dae";
+using test::expectOneErrorLine;
+using test::kExe;
+using test::kSample;
+using test::scratch;
+
 const std::string kSampleMap = std::string(OSSA_SOURCE_DIR) + "/assets/character.retarget.json";
 const std::string kSoldier = (fs::path(OSSA_SOURCE_DIR) / "../shared/humanoids/Soldier_act.glb").lexically_normal().string();
 
 #define OSSA_REQUIRE_SOLDIER() \
   if (!fs::exists(kSoldier)) GTEST_SKIP() << kSoldier << " is missing (../shared/humanoids)"
-
-fs::path scratch(const std::string& name) {
-  const char* env = std::getenv("OSSA_TEST_OUT");
-  fs::path p = fs::path(env ? env : "test_out") / "cli" / name;
-  fs::remove_all(p);
-  fs::create_directories(p);
-  return p;
-}
 
 nlohmann::json inspectMap(const std::string& model, const std::string& other) {
   auto r = run({kExe, "inspect", model, "--retarget", other, "--json"});
@@ -75,34 +71,28 @@ std::string writeFile(const fs::path& dir, const std::string& name, const std::s
   return (dir / name).string();
 }
 
-void expectOneErrorLine(const test::ProcessResult& r, const std::string& contains) {
-  EXPECT_EQ(r.status, 1);
-  auto lines = r.errLines();
-  ASSERT_EQ(lines.size(), 1u) << r.err;
-  EXPECT_EQ(lines[0].rfind("ossa: error: ", 0), 0u) << lines[0];
-  EXPECT_NE(lines[0].find(contains), std::string::npos) << lines[0];
-}
-
 TEST(CliRetarget, MapFileErrorsAreOneLineWithTheFileAndTheJsonPointer) {
-  OSSA_REQUIRE_SOLDIER();
   const fs::path dir = scratch("retarget_errors");
-  const auto pose = [&](const std::string& map) {
-    return run({kExe, "pose", kSample, "--time", "0.1", "--clips", kSoldier, "--retarget", map, "--clip", "run"});
+  const auto pose = [&](const std::string& map) {  // the sample's clips on itself: no import warnings
+    return run({kExe, "pose", kSample, "--time", "0.1", "--clips", kSample, "--retarget", map});
   };
-  const std::string syntax = writeFile(dir, "syntax.json", "{\"humanoid\": {\"hips\": \"root\",}}");
-  expectOneErrorLine(pose(syntax), syntax + ": parse error at line 1, column 30");
-  const std::string bone = writeFile(dir, "bone.json", "{\"humanoid\": {\"hips\": \"root\", \"leftHnd\": \"x\"}}");
-  expectOneErrorLine(pose(bone), bone + ": /humanoid/leftHnd: 'leftHnd' is not a humanoid bone");
-  const std::string joint = writeFile(dir, "joint.json", "{\"humanoid\": {\"hips\": \"pelvis\"}}");
-  expectOneErrorLine(pose(joint), joint + ": /humanoid/hips: the target skeleton has no joint 'pelvis'");
-  const std::string pair = writeFile(dir, "pair.json", "{\"map\": {\"root\": \"mixamorig:Hipz\"}}");
-  expectOneErrorLine(pose(pair), pair + ": /map/root: the source skeleton has no joint 'mixamorig:Hipz'");
-  const std::string key = writeFile(dir, "key.json", "{\"map\": {}, \"scale\": 2}");
-  expectOneErrorLine(pose(key), key + ": /scale: unknown key");
-  const std::string ref = writeFile(dir, "ref.json", "{\"map\": {}, \"reference\": \"apose\"}");
-  expectOneErrorLine(pose(ref), ref + ": /reference: must be \"tpose\" or \"bind\"");
-  const std::string empty = writeFile(dir, "empty.json", "{\"humanoid\": {}}");
-  expectOneErrorLine(pose(empty), empty + ": /humanoid: names no bone");
+  const struct {
+    const char* name;
+    const char* json;
+    std::string error;  // after "FILE: "
+  } cases[] = {
+      {"syntax", R"({"humanoid": {"hips": "root",}})", "parse error at line 1, column 30"},
+      {"bone", R"({"humanoid": {"hips": "root", "leftHnd": "x"}})", "/humanoid/leftHnd: 'leftHnd' is not a humanoid bone"},
+      {"joint", R"({"humanoid": {"hips": "pelvis"}})", "/humanoid/hips: the target skeleton has no joint 'pelvis'"},
+      {"pair", R"({"map": {"root": "mixamorig:Hipz"}})", "/map/root: the source skeleton has no joint 'mixamorig:Hipz'"},
+      {"key", R"({"map": {}, "scale": 2})", "/scale: unknown key"},
+      {"ref", R"({"map": {}, "reference": "apose"})", "/reference: must be \"tpose\" or \"bind\""},
+      {"empty", R"({"humanoid": {}})", "/humanoid: names no bone"},
+  };
+  for (const auto& c : cases) {
+    const std::string f = writeFile(dir, std::string(c.name) + ".json", c.json);
+    expectOneErrorLine(pose(f), f + ": " + c.error);
+  }
   expectOneErrorLine(pose((dir / "missing.json").string()), "--retarget");
 }
 

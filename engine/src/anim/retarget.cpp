@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "ossa/anim/clip.hpp"
+#include "ossa/anim/humanoid.hpp"
+#include "ossa/anim/ik.hpp"
 #include "ossa/anim/local_to_model_job.hpp"
 #include "ossa/anim/sampling_job.hpp"
 
@@ -71,6 +73,11 @@ Status checkInputs(const RetargetSkeleton& from, const RetargetSkeleton& to, con
   return {};
 }
 
+/// A two-bone chain of the target: start (upper leg/arm), middle, end (foot/hand).
+struct Limb {
+  std::int32_t start = -1, mid = -1, end = -1;
+};
+
 /// The bake: the source sampled per key time, the target solved down its hierarchy.
 struct Baker {
   const SkeletonData& from;
@@ -79,7 +86,8 @@ struct Baker {
   const AnimationClip& source_clip;
   Reference ref_s, ref_t;
   float k = 1.0f;  ///< hip-height ratio target / source
-  std::vector<Trs> src_local;
+  std::vector<Trs> src_local, tgt_local;
+  std::vector<Limb> limbs;  ///< placed by IK (RetargetOptions::ik); empty: none
   std::vector<mat4> src_model, tgt_model;
   std::vector<quat> src_rot, tgt_rot;
   std::vector<JointTrack*> out;  ///< per target node: its track in the result, null when unmapped
@@ -100,37 +108,87 @@ struct Baker {
     }
   }
 
-  /// The target's pose at the source's current pose; appends one key per mapped node at `t`.
-  void targetPose(float t) {
+  /// Where target node i (mapped to source node s) goes: its reference plus the source's offset from its reference, x k.
+  vec3 scaledPosition(std::size_t i, std::size_t s) const {
+    return ref_t.position[i] + k * (vec3(src_model[s][3]) - ref_s.position[s]);
+  }
+
+  /// The target's pose at the source's current pose: tgt_local, tgt_rot, tgt_model.
+  void targetPose() {
     for (std::size_t i = 0; i < to.size(); ++i) {
       const std::int32_t p = to.parents[i];
       const quat pr = p < 0 ? quat(1, 0, 0, 0) : tgt_rot[static_cast<std::size_t>(p)];
       const mat4 pm = p < 0 ? mat4(1.0f) : tgt_model[static_cast<std::size_t>(p)];
       const std::int32_t s = map.source[i];
-      if (s < 0) {
-        tgt_rot[i] = glm::normalize(pr * to.rest[i].rotation);
-        tgt_model[i] = pm * to.rest_matrix[i];
-        continue;
-      }
-      const auto si = static_cast<std::size_t>(s);
-      Trs local = to.rest[i];
-      const quat delta = src_rot[si] * glm::conjugate(ref_s.rotation[si]);
-      local.rotation = glm::normalize(glm::conjugate(pr) * (delta * ref_t.rotation[i]));
-      if (static_cast<std::int32_t>(i) == map.root) {
-        const vec3 at = ref_t.position[i] + k * (vec3(src_model[si][3]) - ref_s.position[si]);
-        local.translation = vec3(glm::inverse(pm) * vec4(at, 1.0f));
-        out[i]->translation.times.push_back(t);
-        out[i]->translation.values.push_back(local.translation);
+      Trs& local = tgt_local[i];
+      local = to.rest[i];
+      if (s >= 0) {
+        const auto si = static_cast<std::size_t>(s);
+        const quat delta = src_rot[si] * glm::conjugate(ref_s.rotation[si]);
+        local.rotation = glm::normalize(glm::conjugate(pr) * (delta * ref_t.rotation[i]));
+        if (static_cast<std::int32_t>(i) == map.root)
+          local.translation = vec3(glm::inverse(pm) * vec4(scaledPosition(i, si), 1.0f));
       }
       tgt_rot[i] = glm::normalize(pr * local.rotation);
-      tgt_model[i] = pm * toMatrix(local);
+      tgt_model[i] = s < 0 ? pm * to.rest_matrix[i] : pm * toMatrix(local);
+    }
+  }
+
+  /// Two-bone IK of each limb towards where the source's end went (scaledPosition); the
+  /// end joint keeps its transferred model rotation, under the turned start and middle joints.
+  void reachLimbs() {
+    IkPose pose{to.parents, tgt_local, tgt_model, mat4(1.0f)};
+    for (const Limb& l : limbs) {
+      const auto start = std::size_t(l.start), mid = std::size_t(l.mid), end = std::size_t(l.end);
+      const vec3 s(tgt_model[start][3]), e(tgt_model[end][3]);
+      const vec3 pole = vec3(tgt_model[mid][3]) - 0.5f * (s + e);  // keep the way the knee or elbow bends
+      solveTwoBone(pose, l.end, scaledPosition(end, std::size_t(map.source[end])), pole);
+      const std::int32_t above = to.parents[start];
+      const quat parent = (above < 0 ? quat(1, 0, 0, 0) : tgt_rot[std::size_t(above)]) * tgt_local[start].rotation *
+                          tgt_local[mid].rotation;
+      tgt_local[end].rotation = glm::normalize(glm::conjugate(parent) * tgt_rot[end]);
+      pose.apply(l.end, quat(1, 0, 0, 0));  // recompose the end and what hangs from it
+    }
+  }
+
+  /// One key per mapped node at `t`.
+  void appendKeys(float t) {
+    for (std::size_t i = 0; i < to.size(); ++i) {
+      if (!out[i]) continue;
+      if (static_cast<std::int32_t>(i) == map.root) {
+        out[i]->translation.times.push_back(t);
+        out[i]->translation.values.push_back(tgt_local[i].translation);
+      }
+      quat q = tgt_local[i].rotation;
       Track<quat>& r = out[i]->rotation;
-      if (!r.values.empty() && glm::dot(r.values.back(), local.rotation) < 0.0f) local.rotation = -local.rotation;
+      if (!r.values.empty() && glm::dot(r.values.back(), q) < 0.0f) q = -q;
       r.times.push_back(t);
-      r.values.push_back(local.rotation);
+      r.values.push_back(q);
     }
   }
 };
+
+/// The limbs IK places: upper leg/arm, lower leg/arm and foot/hand of the target, each a
+/// parent-child chain of mapped nodes with humanoid bones.
+std::vector<Limb> limbsOf(const SkeletonData& to, const JointMap& map) {
+  constexpr const char* kLimbs[][3] = {{"leftUpperLeg", "leftLowerLeg", "leftFoot"},
+                                       {"rightUpperLeg", "rightLowerLeg", "rightFoot"},
+                                       {"leftUpperArm", "leftLowerArm", "leftHand"},
+                                       {"rightUpperArm", "rightLowerArm", "rightHand"}};
+  const auto nodeOf = [&](const char* bone) {
+    const auto it = std::find(map.bone.begin(), map.bone.end(), humanoidBone(bone));
+    const auto i = static_cast<std::int32_t>(it - map.bone.begin());
+    return it == map.bone.end() || map.source[std::size_t(i)] < 0 ? -1 : i;
+  };
+  std::vector<Limb> out;
+  for (const auto& names : kLimbs) {
+    const Limb l{nodeOf(names[0]), nodeOf(names[1]), nodeOf(names[2])};
+    if (l.start >= 0 && l.mid >= 0 && l.end >= 0 && to.parents[std::size_t(l.end)] == l.mid &&
+        to.parents[std::size_t(l.mid)] == l.start)
+      out.push_back(l);
+  }
+  return out;
+}
 
 }  // namespace
 
@@ -161,7 +219,7 @@ std::vector<const SkinData*> skinsOf(std::span<const MeshData> meshes) {
 }
 
 Result<ClipData> retargetClip(const ClipData& clip, const RetargetSkeleton& from, const RetargetSkeleton& to,
-                              const JointMap& map) {
+                              const JointMap& map, const RetargetOptions& options) {
   OSSA_TRY(checkInputs(from, to, map));
   auto bound = AnimationClip::bind(clip, *from.skeleton);
   if (!bound) return bound.error();
@@ -172,6 +230,8 @@ Result<ClipData> retargetClip(const ClipData& clip, const RetargetSkeleton& from
   b.src_model.resize(ns);
   b.src_rot.resize(ns);
   b.tgt_model.resize(nt);
+  b.tgt_local.resize(nt);
+  if (options.ik) b.limbs = limbsOf(*to.skeleton, map);
   b.tgt_rot.resize(nt);
   ClipData result;
   result.name = clip.name;
@@ -193,7 +253,9 @@ Result<ClipData> retargetClip(const ClipData& clip, const RetargetSkeleton& from
   }
   for (float t : times) {
     b.sourcePose(t);
-    b.targetPose(t);
+    b.targetPose();
+    if (!b.limbs.empty()) b.reachLimbs();
+    b.appendKeys(t);
   }
   return result;
 }

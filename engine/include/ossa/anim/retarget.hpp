@@ -63,6 +63,16 @@ std::vector<mat4> referencePose(const SkeletonData& skeleton, std::span<const Sk
 /// Every skin of `meshes`, for referencePose().
 std::vector<const SkinData*> skinsOf(std::span<const MeshData> meshes);
 
+/// How retargetClip bakes.
+struct RetargetOptions {
+  /// Place the target's feet and hands where the source's went, scaled like the hips
+  /// (p_ref + k (p_s(t) − p_s,ref)), by two-bone IK (ik.hpp) of the upper and lower leg
+  /// (arm), bending the way the transferred pose bends; the foot (hand) keeps its
+  /// transferred model rotation. Limbs need the target's humanoid bones (JointMap::bone),
+  /// mapped, as a parent-child chain. Off: rotations only (default).
+  bool ik = false;
+};
+
 /// `clip` (keyed for from.skeleton, bound by track name or node index as
 /// AnimationClip::bind does) rewritten for to.skeleton as the top of this file
 /// says; tracks are named by the target's node names, `node` their target index.
@@ -71,6 +81,6 @@ std::vector<const SkinData*> skinsOf(std::span<const MeshData> meshes);
 /// (Errc::not_found: no track names a source joint; invalid_data). Errc::not_found
 /// when the map maps nothing. Nothing is returned on failure.
 Result<ClipData> retargetClip(const ClipData& clip, const RetargetSkeleton& from, const RetargetSkeleton& to,
-                              const JointMap& map);
+                              const JointMap& map, const RetargetOptions& options = {});
 
 }  // namespace ossa::anim

@@ -1,0 +1,163 @@
+#pragma once
+// Inverse kinematics: two-bone IK (a leg or an arm reaching a point) and aim IK (a chain of
+// joints such as spine, neck and head turning an axis towards a point).
+//
+// The jobs read model-space matrices and write local-space rotation corrections, applied as
+//   local.rotation = local.rotation * correction
+// before the joint's descendants are composed again (IkPose::apply does both). A correction
+// c for a joint whose model-space rotation is Q and which should turn by R in model space
+// (about its own position) is c = Q^-1 * R * Q, since Q' = Q_parent * q_local * c = R * Q.
+// Rotations are read from the model matrices with their scale divided out, so a chain under
+// a non-uniform scale or shear is solved approximately.
+//
+// Two-bone IK (start s, middle m, end e, target t, pole p; lengths a = |m - s|, b = |e - m|):
+//   dir = (t - s) / |t - s|; u = the pole's part orthogonal to dir, normalised (else the
+//   middle joint's current offset from the s-t line, else any perpendicular), turned by
+//   `twist` about dir;
+//   d = |t - s|, softened (below) and clamped to [|a - b|, a + b];
+//   cos(alpha) = (a^2 + d^2 - b^2) / (2 a d)  (law of cosines: the angle at s);
+//   m' = s + a (cos(alpha) dir + sin(alpha) u), e' = s + d dir.
+//   R1 = the shortest arc from (m - s) to (m' - s) turns the start joint; then
+//   R2 = the shortest arc from R1 (e - m) to (e' - m') turns the middle joint. So the middle
+//   joint lies in the plane (s, t, s + p), bone lengths are kept, and an unreachable target
+//   gives a straight chain pointing at it. Corrections: c_start = Qs^-1 R1 Qs and
+//   c_mid = Qm^-1 R1^-1 R2 R1 Qm (the middle joint turned by R1 with its parent first).
+//   Soften s in (0, 1]: when r = |t - s| / (a + b) exceeds s, r becomes
+//   s + (1 - s)(1 - exp((s - r) / (1 - s))), so the chain approaches full extension smoothly
+//   instead of snapping straight (1: no softening).
+//   `weight` w slerps each correction from identity: 0 leaves the pose as it was, bit for bit.
+//
+// Aim IK (joint at P with model rotation Q; forward and up axes in the joint's local space):
+//   F = Q forward, D = (target - P) / |target - P|, R_aim = the shortest arc from F to D;
+//   then a roll about D turns the up axis (R_aim Q up) towards `pole` (both projected on the
+//   plane orthogonal to D), so a head looks at a point without tilting sideways.
+//   R = R_roll R_aim; an angle over `max_angle` is cut to it (slerp from identity), then
+//   `weight` slerps from identity; c = Q^-1 R Q.
+// An aim chain (AimChain) runs the aim job on each joint from the base to the tip with the
+// tip's axes: each joint turns by its weight's share of what is left, within its own limit,
+// and the tip (weight 1) finishes the turn when the limits allow it.
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "ossa/assets/model_asset.hpp"
+#include "ossa/core/math.hpp"
+#include "ossa/core/result.hpp"
+
+namespace ossa::anim {
+
+struct TwoBoneIKJob {
+  mat4 start_joint{1.0f};   ///< model-space matrix of the start joint (thigh, upper arm)
+  mat4 mid_joint{1.0f};     ///< of the middle joint (knee, elbow), a child of start
+  mat4 end_joint{1.0f};     ///< of the end joint (ankle, wrist), a child of middle
+  vec3 target{0.0f};        ///< model space: where the end joint should be
+  vec3 pole{0.0f, 0.0f, 1.0f};  ///< model-space direction the middle joint bends towards (a knee's forward)
+  float weight = 1.0f;      ///< in [0, 1]
+  float soften = 1.0f;      ///< in (0, 1]; 1 = none
+  float twist = 0.0f;       ///< radians about the start-to-target axis
+  quat* start_correction = nullptr;  ///< out: local-space correction of the start joint
+  quat* mid_correction = nullptr;    ///< out: of the middle joint
+  bool* reached = nullptr;           ///< out (optional): the end joint reaches the target
+
+  /// False on null outputs, a weight or soften out of range, non-finite input or a bone of
+  /// length zero.
+  bool validate() const;
+  /// Writes the corrections; returns validate(). Never allocates.
+  bool run() const;
+};
+
+struct AimIKJob {
+  mat4 joint{1.0f};                 ///< model-space matrix of the joint to turn
+  vec3 forward{0.0f, 0.0f, 1.0f};   ///< joint-local axis that should point at the target (unit)
+  vec3 up{0.0f, 1.0f, 0.0f};        ///< joint-local axis kept towards `pole` (unit)
+  vec3 pole{0.0f, 1.0f, 0.0f};      ///< model-space direction the up axis leans to
+  vec3 target{0.0f};                ///< model space
+  float weight = 1.0f;              ///< in [0, 1]
+  float max_angle = 3.14159265f;    ///< radians, > 0: the largest turn
+  quat* correction = nullptr;       ///< out: local-space correction
+
+  bool validate() const;
+  /// Writes `correction`; returns validate(). Never allocates.
+  bool run() const;
+};
+
+/// A posed skeleton the IK edits: its local pose and model matrices (e.g. a Skeleton's).
+/// apply() multiplies a correction into a joint's local rotation and composes the model
+/// matrices of that joint and every descendant again (model[i] = model[parent] * local_i).
+struct IkPose {
+  std::span<const std::int32_t> parents;  ///< SkeletonData::parents (parent before child)
+  std::span<Trs> local;
+  std::span<mat4> model;
+  mat4 root{1.0f};                        ///< parent of the roots
+
+  void apply(std::int32_t joint, const quat& correction);
+  /// The model matrix of `joint` composed from `local` along its parents (no writes).
+  mat4 compose(std::int32_t joint) const;
+};
+
+/// Two-bone IK of `end`, its parent and grandparent on `pose`, the target and pole in model
+/// space. Returns whether the target was reached; false also when a joint is out of range.
+bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3& pole,
+                  float weight = 1.0f, float soften = 1.0f, float twist = 0.0f);
+
+/// An aim chain: joints from base to tip, each an ancestor of the next.
+struct AimChain {
+  std::span<const std::int32_t> joints;   ///< base to tip
+  std::span<const float> weights;         ///< per joint in [0, 1] (the tip's usually 1)
+  std::span<const float> max_angles;      ///< per joint, radians
+  vec3 forward{0.0f, 0.0f, 1.0f};         ///< tip-local forward axis
+  vec3 up{0.0f, 1.0f, 0.0f};              ///< tip-local up axis
+  vec3 pole{0.0f, 1.0f, 0.0f};            ///< model-space up
+};
+/// Turns the chain's tip axis towards `target` (model space) on `pose`. False when the chain
+/// is not one (a joint out of range, or not an ancestor of the next) or sizes differ.
+bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target);
+
+/// True when every joint of `joints` (base to tip) is an ancestor of the next.
+bool isChain(std::span<const std::int32_t> parents, std::span<const std::int32_t> joints);
+
+}  // namespace ossa::anim
+
+namespace ossa {
+
+class World;
+
+/// A two-bone goal: `end` (an ankle, a wrist) reaches `target` with its parent and grandparent.
+struct TwoBoneGoal {
+  std::int32_t end = -1;            ///< skeleton node
+  vec3 target{0.0f};                ///< world space
+  vec3 pole{0.0f, 0.0f, 1.0f};      ///< world-space direction the middle joint bends towards
+  float weight = 1.0f;
+  float soften = 1.0f;
+};
+
+/// An aim goal: the chain's tip axis turns towards `target`.
+struct AimGoal {
+  std::vector<std::int32_t> chain;  ///< base to tip, each an ancestor of the next
+  std::vector<float> weights;       ///< per joint
+  std::vector<float> max_angles;    ///< per joint, radians
+  vec3 forward{0.0f, 0.0f, 1.0f};   ///< tip-local axis
+  vec3 up{0.0f, 1.0f, 0.0f};        ///< tip-local axis
+  vec3 target{0.0f};                ///< world space
+};
+
+/// IK goals of a character, on the entity with its Skeleton and Transform (targets in world
+/// space). solveIkGoals() applies them to the animated pose every frame.
+struct IkGoals {
+  std::vector<TwoBoneGoal> two_bone;
+  std::vector<AimGoal> aims;
+};
+
+/// The aim goal of "turn `tip` towards a point": `tip` and up to two ancestors (a head, its
+/// neck and the spine below), weights 0.3, 0.5, 1 and limits 30, 40 and 60 degrees from the
+/// base, the forward and up axes those of the model (+Z, +Y) seen in the tip's rest frame.
+/// Errors: Errc::invalid_argument when `tip` is out of range or has no parent.
+Result<AimGoal> lookAtGoal(const SkeletonData& skeleton, std::int32_t tip);
+
+/// For each entity with IkGoals, Skeleton and Transform: each two-bone goal, then each aim
+/// goal, on Skeleton::local and Skeleton::model, targets moved into model space by the
+/// inverse of Transform::world. Run after animateSkeletons and updateTransforms, before
+/// updatePalettes. Never allocates.
+void solveIkGoals(World& world);
+
+}  // namespace ossa

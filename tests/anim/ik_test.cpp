@@ -1,0 +1,181 @@
+// Two-bone and aim IK (anim/ik.hpp): reach, bone lengths, the bend plane, full extension,
+// weight 0 and weight sweeps, and the aim chain's limits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <vector>
+
+#include "anim/fixtures.hpp"
+#include "ossa/anim/ik.hpp"
+#include "ossa/anim/local_to_model_job.hpp"
+
+namespace ossa {
+namespace {
+
+using anim::IkPose;
+
+/// A leg: hips at (0, 1, 0), thigh 0.45 m down to the knee (slightly bent forward), shin
+/// 0.42 m to the ankle, foot 0.15 m forward; plus a spine, neck and head above the hips.
+struct Leg {
+  SkeletonData skel = test::makeSkeletonData(
+      {"hips", "thigh", "knee", "ankle", "toe", "spine", "neck", "head"}, {-1, 0, 1, 2, 3, 0, 5, 6},
+      {test::trs({0, 1, 0}), test::trs({0.1f, 0, 0}, test::axisAngle(-10, {1, 0, 0})),
+       test::trs({0, -0.45f, 0}, test::axisAngle(20, {1, 0, 0})), test::trs({0, -0.42f, 0}),
+       test::trs({0, 0, 0.15f}), test::trs({0, 0.2f, 0}), test::trs({0, 0.4f, 0}), test::trs({0, 0.1f, 0})});
+  std::vector<Trs> local = skel.rest;
+  std::vector<mat4> model = std::vector<mat4>(skel.size());
+  Leg() { composeAll(); }
+  void composeAll() {
+    anim::LocalToModelJob{skel.parents, local, skel.rest_matrix, {}, mat4(1.0f), model}.run();
+  }
+  IkPose pose() { return IkPose{skel.parents, local, model}; }
+  vec3 at(int j) const { return vec3(model[static_cast<std::size_t>(j)][3]); }
+};
+
+float distance(const vec3& a, const vec3& b) { return glm::length(a - b); }
+
+TEST(TwoBoneIK, ReachesAReachableTargetAndKeepsBoneLengths) {
+  for (const vec3 target : {vec3(0.1f, 0.3f, 0.2f), vec3(0.3f, 0.4f, -0.1f), vec3(0.1f, 0.2f, 0.0f)}) {
+    Leg leg;
+    const float thigh = distance(leg.at(1), leg.at(2)), shin = distance(leg.at(2), leg.at(3));
+    const float foot = distance(leg.at(3), leg.at(4));
+    IkPose pose = leg.pose();
+    EXPECT_TRUE(anim::solveTwoBone(pose, 3, target, vec3(0, 0, 1)));
+    EXPECT_LT(distance(leg.at(3), target), 1e-5f) << target.x << "," << target.y << "," << target.z;
+    EXPECT_NEAR(distance(leg.at(1), leg.at(2)), thigh, 1e-6f);
+    EXPECT_NEAR(distance(leg.at(2), leg.at(3)), shin, 1e-6f);
+    EXPECT_NEAR(distance(leg.at(3), leg.at(4)), foot, 1e-6f);  // the foot rides along
+    // The model matrices the solver kept equal a full composition of the corrected locals.
+    const std::vector<mat4> kept = leg.model;
+    leg.composeAll();
+    for (std::size_t i = 0; i < kept.size(); ++i) EXPECT_LT(distance(vec3(kept[i][3]), vec3(leg.model[i][3])), 1e-6f);
+  }
+}
+
+TEST(TwoBoneIK, TheMiddleJointLiesInThePlaneOfStartTargetAndPole) {
+  for (const vec3 pole : {vec3(0, 0, 1), vec3(1, 0, 1), vec3(-1, 0.2f, 0.3f)}) {
+    Leg leg;
+    const vec3 target(0.1f, 0.35f, 0.1f);
+    IkPose pose = leg.pose();
+    anim::solveTwoBone(pose, 3, target, pole);
+    const vec3 s = leg.at(1);
+    const vec3 normal = glm::normalize(glm::cross(target - s, pole));
+    EXPECT_LT(std::abs(glm::dot(leg.at(2) - s, normal)), 1e-5f);
+    // And on the pole's side of the start-target line.
+    EXPECT_GT(glm::dot(leg.at(2) - s, pole - glm::dot(pole, glm::normalize(target - s)) * glm::normalize(target - s)), 0.0f);
+  }
+}
+
+TEST(TwoBoneIK, AnUnreachableTargetGivesAStraightChainPointingAtIt) {
+  Leg leg;
+  const vec3 target(0.6f, -1.5f, 0.8f);
+  IkPose pose = leg.pose();
+  EXPECT_FALSE(anim::solveTwoBone(pose, 3, target, vec3(0, 0, 1)));
+  const vec3 s = leg.at(1), dir = glm::normalize(target - s);
+  EXPECT_GT(glm::dot(glm::normalize(leg.at(2) - s), dir), 1.0f - 1e-6f);
+  EXPECT_GT(glm::dot(glm::normalize(leg.at(3) - leg.at(2)), dir), 1.0f - 1e-6f);
+  EXPECT_NEAR(distance(leg.at(3), s), 0.87f, 1e-5f);
+}
+
+TEST(TwoBoneIK, WeightZeroLeavesThePoseBitForBit) {
+  Leg leg;
+  const std::vector<Trs> local = leg.local;
+  const std::vector<mat4> model = leg.model;
+  IkPose pose = leg.pose();
+  anim::solveTwoBone(pose, 3, vec3(0.3f, 0.4f, 0.2f), vec3(0, 0, 1), 0.0f);
+  EXPECT_EQ(std::memcmp(local.data(), leg.local.data(), local.size() * sizeof(Trs)), 0);
+  EXPECT_EQ(std::memcmp(model.data(), leg.model.data(), model.size() * sizeof(mat4)), 0);
+}
+
+TEST(TwoBoneIK, SweepingTheWeightMovesTheFootContinuously) {
+  const vec3 target(0.25f, 0.35f, 0.2f);
+  vec3 last(0.0f);
+  float largest = 0.0f;
+  for (int k = 0; k <= 100; ++k) {
+    Leg leg;
+    IkPose pose = leg.pose();
+    anim::solveTwoBone(pose, 3, target, vec3(0, 0, 1), static_cast<float>(k) / 100.0f);
+    if (k > 0) largest = std::max(largest, distance(leg.at(3), last));
+    last = leg.at(3);
+  }
+  EXPECT_LT(distance(last, target), 1e-5f);
+  EXPECT_LT(largest, 0.02f);  // the foot travels about 0.3 m over 100 steps: no jump
+  EXPECT_GT(largest, 0.0f);
+}
+
+TEST(TwoBoneIK, SoftenKeepsTheChainBentNearFullReach) {
+  Leg leg;
+  const vec3 s = leg.at(1);
+  const vec3 target = s + 0.86f * glm::normalize(vec3(0, -1, 0.1f));  // 99 % of the reach
+  IkPose pose = leg.pose();
+  EXPECT_FALSE(anim::solveTwoBone(pose, 3, target, vec3(0, 0, 1), 1.0f, 0.8f));
+  EXPECT_LT(distance(leg.at(3), s), 0.86f);   // softened short of the target
+  EXPECT_GT(distance(leg.at(3), s), 0.80f);
+}
+
+TEST(TwoBoneIK, RefusesBadInput) {
+  quat a, b;
+  anim::TwoBoneIKJob job;
+  job.start_correction = &a;
+  job.mid_correction = &b;
+  EXPECT_FALSE(job.validate());  // every joint at the origin: bones of length zero
+  job.mid_joint = glm::translate(mat4(1.0f), vec3(0, -1, 0));
+  job.end_joint = glm::translate(mat4(1.0f), vec3(0, -2, 0));
+  EXPECT_TRUE(job.validate());
+  job.target = vec3(std::nanf(""), 0, 0);
+  EXPECT_FALSE(job.validate());
+  job.target = vec3(0.0f);
+  job.weight = 1.5f;
+  EXPECT_FALSE(job.validate());
+  Leg leg;
+  IkPose pose = leg.pose();
+  EXPECT_FALSE(anim::solveTwoBone(pose, 1, vec3(0), vec3(0, 0, 1)));   // the thigh has no grandparent
+  EXPECT_FALSE(anim::solveTwoBone(pose, 42, vec3(0), vec3(0, 0, 1)));  // out of range
+}
+
+/// The head's forward (+Z in its frame) in model space.
+vec3 headForward(const Leg& leg) { return glm::normalize(mat3(leg.model[7]) * vec3(0, 0, 1)); }
+
+TEST(AimIK, TheChainTurnsTheHeadToTheTargetWithinItsLimits) {
+  const std::vector<std::int32_t> chain{5, 6, 7};
+  const std::vector<float> weights{0.3f, 0.5f, 1.0f};
+  const vec3 target(2.0f, 1.8f, 1.0f);
+  {
+    Leg leg;
+    IkPose pose = leg.pose();
+    const std::vector<float> open{3.0f, 3.0f, 3.0f};
+    ASSERT_TRUE(anim::solveAim(pose, {chain, weights, open}, target));
+    EXPECT_GT(glm::dot(headForward(leg), glm::normalize(target - leg.at(7))), 1.0f - 1e-5f);
+    // No sideways tilt: the head's up stays in the plane of its forward and +Y.
+    const vec3 up = mat3(leg.model[7]) * vec3(0, 1, 0);
+    EXPECT_LT(std::abs(glm::dot(up, glm::normalize(glm::cross(headForward(leg), vec3(0, 1, 0))))), 1e-4f);
+  }
+  Leg leg;
+  const std::vector<Trs> before = leg.local;
+  IkPose pose = leg.pose();
+  const std::vector<float> limits{0.1f, 0.15f, 0.2f};
+  ASSERT_TRUE(anim::solveAim(pose, {chain, weights, limits}, target));
+  for (std::size_t k = 0; k < chain.size(); ++k) {
+    const auto j = static_cast<std::size_t>(chain[k]);
+    EXPECT_LE(glm::radians(test::angleBetween(before[j].rotation, leg.local[j].rotation)), limits[k] + 1e-4f);
+  }
+  EXPECT_LT(glm::dot(headForward(leg), glm::normalize(target - leg.at(7))), 0.99f);  // the limits stop it short
+}
+
+TEST(AimIK, WeightZeroAndNotAChain) {
+  Leg leg;
+  const std::vector<Trs> before = leg.local;
+  IkPose pose = leg.pose();
+  const std::vector<std::int32_t> chain{5, 6, 7};
+  const std::vector<float> zero{0.0f, 0.0f, 0.0f}, open{3.0f, 3.0f, 3.0f};
+  ASSERT_TRUE(anim::solveAim(pose, {chain, zero, open}, vec3(2, 2, 2)));
+  EXPECT_EQ(std::memcmp(before.data(), leg.local.data(), before.size() * sizeof(Trs)), 0);
+  const std::vector<std::int32_t> broken{5, 3, 7};  // the ankle is no ancestor of the head
+  EXPECT_FALSE(anim::solveAim(pose, {broken, open, open}, vec3(2, 2, 2)));
+  EXPECT_FALSE(anim::isChain(leg.skel.parents, broken));
+  EXPECT_TRUE(anim::isChain(leg.skel.parents, chain));
+}
+
+}  // namespace
+}  // namespace ossa
