@@ -28,7 +28,7 @@ fi
 
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DOSSA_BUILD_TESTS=OFF -DOSSA_BUILD_APP=ON \
   -DOSSA_BUILD_BENCH=ON >&2
-cmake --build "$BUILD" --target bench_import bench_anim bench_skinning ossa ossa_bench_data >&2
+cmake --build "$BUILD" --target bench_import bench_anim bench_skinning bench_retarget ossa ossa_bench_data >&2
 mkdir -p "$OUT"
 
 run() {  # run NAME: one benchmark program, JSON into $OUT/NAME.json
@@ -37,6 +37,7 @@ run() {  # run NAME: one benchmark program, JSON into $OUT/NAME.json
     --benchmark_filter="$FILTER" --benchmark_out="$OUT/$name.json" --benchmark_out_format=json
 }
 run anim
+run retarget
 run skinning
 run import
 

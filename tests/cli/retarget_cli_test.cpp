@@ -125,6 +125,11 @@ TEST(CliRetarget, SoldiersRunKeepsTheSampleOnItsFeetAndTheMapFileEqualsAuto) {
   EXPECT_NEAR(lo, rest_lo, 0.12f) << "lowest point";
   EXPECT_GT(hi, rest_lo + 0.85f * (rest_hi - rest_lo)) << "highest point";
   EXPECT_LT(hi, rest_hi + 0.05f) << "highest point";
+  // With the feet placed by IK where Soldier's went (scaled): still on its feet.
+  auto ik = run({kExe, "pose", kSample, "--time", "0.3", "--clips", kSoldier, "--retarget", "auto", "--retarget-ik", "on",
+                 "--clip", "run"});
+  ASSERT_EQ(ik.status, 0) << ik.err;
+  EXPECT_NEAR(heightRange(ik.out).first, rest_lo, 0.12f) << "lowest point with --retarget-ik on";
 }
 
 /// Renders MODEL --clips CLIPS --retarget auto --clip CLIP at `time` and compares it with the golden `name`.
