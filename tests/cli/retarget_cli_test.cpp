@@ -17,12 +17,7 @@ namespace ossa {
 namespace {
 
 namespace fs = std::filesystem;
-using test::run;
-
-using test::expectOneErrorLine;
-using test::kExe;
-using test::kSample;
-using test::scratch;
+using test::expectOneErrorLine, test::kExe, test::kSample, test::run, test::scratch;
 
 const std::string kSampleMap = std::string(OSSA_SOURCE_DIR) + "/assets/character.retarget.json";
 const std::string kSoldier = (fs::path(OSSA_SOURCE_DIR) / "../shared/humanoids/Soldier_act.glb").lexically_normal().string();

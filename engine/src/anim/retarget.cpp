@@ -67,6 +67,8 @@ Status checkInputs(const RetargetSkeleton& from, const RetargetSkeleton& to, con
     if (s >= static_cast<std::int32_t>(ns) || s < -1)
       return makeError(Errc::invalid_argument, "retarget: the joint map names source node " + std::to_string(s) +
                                                    " of " + std::to_string(ns));
+  if (!map.bone.empty() && map.bone.size() != nt)
+    return makeError(Errc::invalid_argument, "retarget: the joint map's bones do not fit the target");
   if (map.root < -1 || map.root >= static_cast<std::int32_t>(nt))
     return makeError(Errc::invalid_argument, "retarget: the joint map's root is not a target node");
   if (map.mappedCount() == 0) return makeError(Errc::not_found, "retarget: the joint map maps no joint");
