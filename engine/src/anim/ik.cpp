@@ -154,16 +154,31 @@ mat4 IkPose::compose(std::int32_t joint) const {
   return parent * toMatrix(local[static_cast<std::size_t>(joint)]);
 }
 
+namespace {
+/// Composes `joint`'s model matrix and every descendant's again (they come after it).
+void recompose(IkPose& pose, std::int32_t joint) {
+  const auto j = static_cast<std::size_t>(joint);
+  pose.model[j] = pose.compose(joint);
+  for (std::size_t i = j + 1; i < pose.parents.size(); ++i) {
+    std::int32_t p = pose.parents[i];
+    while (p > joint) p = pose.parents[static_cast<std::size_t>(p)];
+    if (p == joint) pose.model[i] = pose.compose(static_cast<std::int32_t>(i));
+  }
+}
+}  // namespace
+
 void IkPose::apply(std::int32_t joint, const quat& correction) {
   const auto j = static_cast<std::size_t>(joint);
   local[j].rotation = glm::normalize(local[j].rotation * correction);
-  model[j] = compose(joint);
-  // Descendants come after their parents: one pass marks and composes them.
-  for (std::size_t i = j + 1; i < parents.size(); ++i) {
-    std::int32_t p = parents[i];
-    while (p > joint) p = parents[static_cast<std::size_t>(p)];
-    if (p == joint) model[i] = compose(static_cast<std::int32_t>(i));
-  }
+  recompose(*this, joint);
+}
+
+void IkPose::translate(std::int32_t joint, const vec3& offset) {
+  const auto j = static_cast<std::size_t>(joint);
+  const std::int32_t p = parents[j];
+  const mat4 parent = p < 0 ? root : model[static_cast<std::size_t>(p)];
+  local[j].translation += glm::inverse(mat3(parent)) * offset;
+  recompose(*this, joint);
 }
 
 bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3& pole, float weight, float soften,

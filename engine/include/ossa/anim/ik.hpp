@@ -38,6 +38,7 @@
 // and the tip (weight 1) finishes the turn when the limits allow it.
 #include <cstdint>
 #include <span>
+#include <string_view>
 #include <vector>
 
 #include "ossa/assets/model_asset.hpp"
@@ -91,6 +92,9 @@ struct IkPose {
   mat4 root{1.0f};                        ///< parent of the roots
 
   void apply(std::int32_t joint, const quat& correction);
+  /// Moves `joint` by `offset` (model space) through its local translation, then composes it
+  /// and its descendants again.
+  void translate(std::int32_t joint, const vec3& offset);
   /// The model matrix of `joint` composed from `local` along its parents (no writes).
   mat4 compose(std::int32_t joint) const;
 };
@@ -153,6 +157,37 @@ struct IkGoals {
 /// base, the forward and up axes those of the model (+Z, +Y) seen in the tip's rest frame.
 /// Errors: Errc::invalid_argument when `tip` is out of range or has no parent.
 Result<AimGoal> lookAtGoal(const SkeletonData& skeleton, std::int32_t tip);
+
+/// Foot grounding of a character (on the entity with its Skeleton and Transform): the feet
+/// stand on a plane instead of the flat ground the clip was made on (the entity's own
+/// y = 0). Each frame, for each ankle A (world space) at height h above that flat ground, the
+/// target is the point of the plane straight above or below A, plus h along the plane's
+/// normal n; the pelvis (the lowest common ancestor of the two legs) is lowered by how far
+/// the lower target lies below its ankle, when it does, so that leg can reach; each leg then
+/// runs two-bone IK to its target, its knee kept in its current bending plane, and each foot
+/// ends at its clip orientation turned by the shortest arc from +Y to n, so the sole lies on
+/// the slope as it lay on the flat ground. `weight` blends from
+/// the clip's pose (0) to the grounded one (1).
+struct FootIk {
+  std::int32_t left = -1, right = -1;  ///< the ankle joints (each the end of a three-joint chain)
+  vec3 plane_point{0.0f};              ///< world space
+  vec3 plane_normal{0.0f, 1.0f, 0.0f}; ///< world space, unit, y > 0.5
+  float weight = 1.0f;
+};
+
+/// The ground normal of a plane tilted by `degrees` about the Z axis (it rises along +X for a
+/// positive tilt): (-sin, cos, 0).
+vec3 tiltedGroundNormal(float degrees);
+
+/// FootIk for `skeleton`: the ankles named `left` and `right`, or, when those are empty, the
+/// joints whose names say foot (or ankle) and left or right in the usual spellings
+/// (mixamorig:LeftFoot, foot_L, DEF-foot.L, foot_l, leftFoot). Errors: Errc::not_found when
+/// a foot is not found, Errc::invalid_argument when one is not the end of a three-joint chain.
+Result<FootIk> findFeet(const SkeletonData& skeleton, std::string_view left = {}, std::string_view right = {});
+
+/// Grounds the feet of every entity with FootIk, Skeleton and Transform (see FootIk). Run
+/// after updateTransforms and before solveIkGoals. Never allocates.
+void solveFootIk(World& world);
 
 /// For each entity with IkGoals, Skeleton and Transform: each two-bone goal, then each aim
 /// goal, on Skeleton::local and Skeleton::model, targets moved into model space by the
