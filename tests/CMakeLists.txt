@@ -67,13 +67,15 @@ if(OSSA_BUILD_APP)
     add_dependencies(test_cli ossa_test_stuck_wm)
     # The viewer's drop/--watch logic runs in the test itself (view_reload_test.cpp), CPU only.
     target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app/view_reload.cpp ${PROJECT_SOURCE_DIR}/app/view_actions.cpp
-                   ${PROJECT_SOURCE_DIR}/app/common.cpp ${PROJECT_SOURCE_DIR}/app/scene_setup.cpp
-                   ${PROJECT_SOURCE_DIR}/app/retarget_clips.cpp)
+                   ${PROJECT_SOURCE_DIR}/app/common.cpp ${PROJECT_SOURCE_DIR}/app/scene_setup.cpp)
     target_include_directories(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app)
-    target_link_libraries(test_cli PRIVATE glfw nlohmann_json::nlohmann_json)
+    target_link_libraries(test_cli PRIVATE glfw)
     # The glTF writer's round trip (tests/cli/gltf_sample_test.cpp).
     add_dependencies(test_cli ossa_to_gltf)
     target_compile_definitions(test_cli PRIVATE OSSA_TO_GLTF="$<TARGET_FILE:ossa_to_gltf>")
+    # --retarget: common.cpp and view_reload.cpp fit clips with it (app/retarget_clips.cpp, JSON map files).
+    target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app/retarget_clips.cpp)
+    target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
     target_compile_definitions(test_cli PRIVATE OSSA_EXE="$<TARGET_FILE:ossa>"
       OSSA_X_SESSION="${CMAKE_CURRENT_SOURCE_DIR}/support/x-session.sh"
       OSSA_STUCK_WM="$<TARGET_FILE:ossa_test_stuck_wm>")
