@@ -74,6 +74,9 @@ if(OSSA_BUILD_APP)
     # The glTF writer's round trip (tests/cli/gltf_sample_test.cpp).
     add_dependencies(test_cli ossa_to_gltf)
     target_compile_definitions(test_cli PRIVATE OSSA_TO_GLTF="$<TARGET_FILE:ossa_to_gltf>")
+    # --retarget: common.cpp and view_reload.cpp fit clips with it (app/retarget_clips.cpp, JSON map files).
+    target_sources(test_cli PRIVATE ${PROJECT_SOURCE_DIR}/app/retarget_clips.cpp)
+    target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)
     target_compile_definitions(test_cli PRIVATE OSSA_EXE="$<TARGET_FILE:ossa>"
       OSSA_X_SESSION="${CMAKE_CURRENT_SOURCE_DIR}/support/x-session.sh"
       OSSA_STUCK_WM="$<TARGET_FILE:ossa_test_stuck_wm>")

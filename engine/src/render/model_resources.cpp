@@ -4,6 +4,7 @@
 
 #include "ossa/anim/morph_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
+#include "ossa/anim/anim_graph_system.hpp"
 #include "ossa/anim/ik.hpp"
 #include "ossa/anim/systems.hpp"
 #include "ossa/render/lod_build.hpp"
@@ -258,6 +259,7 @@ Aabb posedBounds(World& world) {
 
 void updateScene(World& world, float dt) {
   advancePlayers(world, dt);
+  updateAnimGraphs(world, dt);
   animateSkeletons(world);
   animateMorphs(world);
   updateTransforms(world);

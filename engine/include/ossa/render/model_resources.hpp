@@ -106,7 +106,7 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
 /// the current palettes; call after updateScene). Used to frame the camera.
 Aabb posedBounds(World& world);
 
-/// One frame of the animation pipeline: advancePlayers(dt), animateSkeletons,
+/// One frame of the animation pipeline: advancePlayers(dt), updateAnimGraphs(dt), animateSkeletons,
 /// animateMorphs, updateTransforms, solveFootIk and solveIkGoals (anim/ik.hpp), updatePalettes.
 void updateScene(World& world, float dt);
 
