@@ -378,7 +378,7 @@ const Case kCases[] = {
   {"dangling_instance_geometry.dae",1, "'#no-such-geometry' names no element in the file", "#no-such-geometry"},
   {"dangling_skin_source.dae",      1, "'#no-such-geometry' names no element in the file", "#no-such-geometry"},
   {"dangling_instance_node.dae",    1, "'#no-such-node' names no element in the file", "#no-such-node"},
-  {"external_reference.dae",        1, "is not a local '#id' reference", "other.dae#quad"},
+  {"external_reference.dae",        1, "external document 'other.dae' not found", "other.dae#quad"},
   {"instance_controller_wrong_kind.dae", 1, "instance_controller refers to a <geometry>", "<instance_controller"},
   {"unknown_joint.dae",             1, "skin joint 'J9' names no node", "<joints>"},
   {"instance_node_self.dae",        1, "(a cycle)", "<instance_node url=\"#libnode\""},

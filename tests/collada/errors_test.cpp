@@ -116,9 +116,10 @@ TEST(ColladaErrors, FloatArrayCountTooLarge) {
                "count=13 but the element holds 12 values", "library_geometries/geometry[@id='quad']/mesh/source[@id='quad-pos']/float_array[@id='quad-pos-array']");
 }
 
-TEST(ColladaErrors, FloatArrayCountTooSmall) {
-  expectBroken("count=\"8\">0 0 1 0 1 1 0 1<", "count=\"7\">0 0 1 0 1 1 0 1<", "quad-uv-array\" count", Errc::invalid_data,
-               "count=7 but the element holds 8 values");
+TEST(ColladaErrors, FloatArrayCountTooSmallLeavesTheAccessorShort) {
+  // count values are read (with a warning): the accessor then reads past them.
+  expectBroken("count=\"8\">0 0 1 0 1 1 0 1<", "count=\"7\">0 0 1 0 1 1 0 1<", "<accessor source=\"#quad-uv-array\"",
+               Errc::invalid_data, "reads past the end of its array of 7 values");
 }
 
 TEST(ColladaErrors, NaNNumber) {
@@ -126,7 +127,9 @@ TEST(ColladaErrors, NaNNumber) {
 }
 
 TEST(ColladaErrors, InfiniteNumber) {
-  expectBroken(">0 0 1 0 1 1 0 1<", ">0 0 1 0 1 1e999 0 1<", "1e999", Errc::invalid_data, "NaN or infinite");
+  // Inverse bind matrices take no NaN or infinity (texture coordinates do: ColladaConformance).
+  expectBroken(">1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1 1 0", ">1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1e999 1 0", "1e999", Errc::invalid_data,
+               "NaN or infinite number '1e999'");
 }
 
 TEST(ColladaErrors, GarbageNumber) {
@@ -192,9 +195,9 @@ TEST(ColladaErrors, MissingGeometryReference) {
                Errc::not_found, "reference '#nothing' names no element");
 }
 
-TEST(ColladaErrors, ExternalReferenceUnsupported) {
+TEST(ColladaErrors, ExternalReferenceToAMissingDocument) {
   expectBroken("<instance_geometry url=\"#quad\"/>", "<instance_geometry url=\"other.dae#quad\"/>", "<instance_geometry url=\"other.dae",
-               Errc::unsupported, "not a local '#id' reference");
+               Errc::not_found, "external document 'other.dae' not found");
 }
 
 TEST(ColladaErrors, UnknownSkinJoint) {

@@ -30,7 +30,9 @@ Error withFile(const Doc& doc, Error e) {
 
 mat4 affine(mat4 m) { return glm::row(m, 3, vec4(0, 0, 0, 1)); }
 
-void readAsset(Doc& doc, ModelAsset& asset) {
+}  // namespace
+
+std::string readConversion(Doc& doc) {
   pugi::xml_node a = doc.root.child("asset");
   std::string up = a.child("up_axis").child_value();
   up.erase(0, up.find_first_not_of(" \t\r\n"));
@@ -44,7 +46,6 @@ void readAsset(Doc& doc, ModelAsset& asset) {
     doc.warn("unknown up_axis '" + up + "'; Y_UP is assumed");
     up = "Y_UP";
   }
-  asset.up_axis = up;
   if (pugi::xml_attribute m = a.child("unit").attribute("meter")) {
     float v = 1.0f;
     if (parseLooseFloat(m.value(), v) && v > 0.0f) {
@@ -53,9 +54,16 @@ void readAsset(Doc& doc, ModelAsset& asset) {
       doc.warn(std::string("unit meter='") + m.value() + "' is not a positive number; 1 is assumed");
     }
   }
-  asset.unit_meter = doc.unit;
   doc.A = glm::scale(mat4(1.0f), vec3(doc.unit)) * mat4(doc.C);
   doc.A_inv = glm::inverse(doc.A);
+  return up;
+}
+
+namespace {
+
+void readAsset(Doc& doc, ModelAsset& asset) {
+  asset.up_axis = readConversion(doc);
+  asset.unit_meter = doc.unit;
 }
 
 /// Finds skeleton nodes for the joint names of a skin.
@@ -105,14 +113,6 @@ struct JointResolver {
   }
 };
 
-std::int32_t materialIndex(const MaterialBinding& binding, std::string_view symbol,
-                           const std::unordered_map<const void*, std::int32_t>& materials) {
-  const MaterialBinding::Entry* e = binding.find(symbol);
-  if (!e || !e->material) return -1;
-  auto it = materials.find(e->material.internal_object());
-  return it == materials.end() ? -1 : it->second;
-}
-
 /// The state of assembling one ModelAsset from a document's scene.
 struct Assembly {
   Doc& doc;
@@ -123,7 +123,22 @@ struct Assembly {
   MeshBudget budget;         ///< instancing can multiply geometry: checked as each instance is built
   std::vector<mat4> world;   ///< per node: rest-pose world transform, engine space
   std::vector<bool> named;   ///< per node: a skin has given it its joint name
+  std::vector<const Doc*> material_docs;  ///< documents whose materials are in `materials`
 };
+
+/// The ModelAsset material a primitive's symbol binds to (-1: the default). The
+/// materials of an external document are read when one of them is first bound.
+std::int32_t materialIndex(Assembly& as, const MaterialBinding& binding, std::string_view symbol) {
+  const MaterialBinding::Entry* e = binding.find(symbol);
+  if (!e || !e->material) return -1;
+  Doc& owner = docOf(as.doc, e->material);
+  if (std::find(as.material_docs.begin(), as.material_docs.end(), &owner) == as.material_docs.end()) {
+    as.material_docs.push_back(&owner);
+    as.materials.merge(readMaterials(owner, as.asset));
+  }
+  auto it = as.materials.find(e->material.internal_object());
+  return it == as.materials.end() ? -1 : it->second;
+}
 
 /// No visual scene: every geometry hangs from one synthetic root node.
 bool addSyntheticRoot(Doc& doc, Scene& scene) {
@@ -158,8 +173,8 @@ std::vector<mat4> buildSkeleton(const Doc& doc, const Scene& scene, bool synthet
   return world;
 }
 
-/// Counts built parts against the budget and the deadline.
-Status account(Assembly& as, const std::vector<GeometryPart>& parts, pugi::xml_node where) {
+/// Counts built parts against the budget and the deadline; `where` is an element of `doc`.
+Status account(Assembly& as, const Doc& doc, const std::vector<GeometryPart>& parts, pugi::xml_node where) {
   std::uint64_t vertices = 0, triangles = 0;
   for (const GeometryPart& p : parts) {
     vertices += p.mesh.positions.size();
@@ -167,25 +182,26 @@ Status account(Assembly& as, const std::vector<GeometryPart>& parts, pugi::xml_n
   }
   if (Status st = as.budget.add(vertices, triangles); !st) {
     if (st.error().code == Errc::limit) return withFile(as.doc, st.error());
-    return as.doc.error(where, st.error().code, st.error().message);
+    return doc.error(where, st.error().code, st.error().message);
   }
   if (as.doc.deadline.expired()) return importTimeError(as.doc.file, as.doc.options->limits.import_seconds);
   return {};
 }
 
-/// Builds a geometry's parts and counts them.
-Result<std::vector<GeometryPart>> buildCounted(Assembly& as, pugi::xml_node geometry, const MaterialBinding& binding,
+/// Builds a geometry's parts (in the geometry's own document) and counts them;
+/// `where` is the instance, an element of `doc`.
+Result<std::vector<GeometryPart>> buildCounted(Assembly& as, const Doc& doc, pugi::xml_node geometry, const MaterialBinding& binding,
                                                pugi::xml_node where) {
-  auto parts = buildGeometry(as.doc, geometry, binding);
+  auto parts = buildGeometry(docOf(as.doc, geometry), geometry, binding);
   if (!parts) return parts.error();
-  OSSA_TRY(account(as, *parts, where));
+  OSSA_TRY(account(as, doc, *parts, where));
   return parts;
 }
 
 /// Static meshes: each part bound rigidly to the instance's node.
 void addRigidParts(Assembly& as, std::vector<GeometryPart>& parts, const MaterialBinding& binding, std::int32_t node) {
   for (GeometryPart& part : parts) {
-    part.mesh.material = materialIndex(binding, part.symbol, as.materials);
+    part.mesh.material = materialIndex(as, binding, part.symbol);
     bindRigid(part.mesh, node);
     as.asset.meshes.push_back(std::move(part.mesh));
   }
@@ -193,17 +209,18 @@ void addRigidParts(Assembly& as, std::vector<GeometryPart>& parts, const Materia
 
 /// <geometry> (synthetic root) or <instance_geometry>.
 Status addGeometryInstance(Assembly& as, const SceneInstance& inst) {
+  Doc& doc = docOf(as.doc, inst.xml);
   pugi::xml_node geometry = inst.xml;
   MaterialBinding binding;
   if (nameIs(inst.xml.name(), "instance_geometry")) {
-    auto g = as.doc.ref(inst.xml, "url");
+    auto g = doc.ref(inst.xml, "url");
     if (!g) return g.error();
     geometry = *g;
     if (std::strcmp(geometry.name(), "geometry") != 0)
-      return as.doc.error(inst.xml, Errc::invalid_data, std::string("instance_geometry refers to a <") + geometry.name() + ">");
-    binding = readBinding(as.doc, inst.xml);
+      return doc.error(inst.xml, Errc::invalid_data, std::string("instance_geometry refers to a <") + geometry.name() + ">");
+    binding = readBinding(doc, inst.xml);
   }
-  auto parts = buildCounted(as, geometry, binding, inst.xml);
+  auto parts = buildCounted(as, doc, geometry, binding, inst.xml);
   if (!parts) return parts.error();
   addRigidParts(as, *parts, binding, inst.node);
   return {};
@@ -224,14 +241,15 @@ std::vector<std::int32_t> skeletonRoots(Assembly& as, pugi::xml_node inst) {
 }
 
 /// The skeleton node of each skin joint; marks them as joints and names them.
-Result<std::vector<std::int32_t>> resolveJoints(Assembly& as, pugi::xml_node inst, const SkinInfo& skin) {
+/// `doc` holds the skin.
+Result<std::vector<std::int32_t>> resolveJoints(Assembly& as, const Doc& doc, pugi::xml_node inst, const SkinInfo& skin) {
   const std::vector<std::int32_t> roots = skeletonRoots(as, inst);
   SkeletonData& sk = as.asset.skeleton;
   std::vector<std::int32_t> jointNodes(skin.joint_names.size());
   for (std::size_t j = 0; j < skin.joint_names.size(); ++j) {
     std::int32_t node = as.resolver.resolve(skin.joint_names[j], skin.idrefs, roots);
     if (node < 0)
-      return as.doc.error(skin.skin.child("joints"), Errc::not_found,
+      return doc.error(skin.skin.child("joints"), Errc::not_found,
                           "skin joint '" + std::string(skin.joint_names[j]) +
                               "' names no node (looked up by sid under the skeleton roots, then by id and by name)");
     jointNodes[j] = node;
@@ -245,14 +263,14 @@ Result<std::vector<std::int32_t>> resolveJoints(Assembly& as, pugi::xml_node ins
   return jointNodes;
 }
 
-/// The SkinData of a controller instance; `fallback` is the joint unweighted
+/// The SkinData of a controller instance (the skin in `doc`); `fallback` is the joint unweighted
 /// vertices use (a joint on the controller's node, added when some vertex needs it).
-Result<SkinData> skinData(Assembly& as, const SkinInfo& skin, const PackedSkin& packed, std::vector<std::int32_t> joints,
+Result<SkinData> skinData(Assembly& as, Doc& doc, const SkinInfo& skin, const PackedSkin& packed, std::vector<std::int32_t> joints,
                           std::int32_t node, const std::string& ctrlId, std::uint16_t& fallback) {
   SkinData sd;
   sd.joints = std::move(joints);
-  for (const mat4& ib : skin.inverse_bind) sd.inverse_bind.push_back(as.doc.matrix(affine(ib)));
-  sd.bind_shape = as.doc.matrix(affine(skin.bind_shape));
+  for (const mat4& ib : skin.inverse_bind) sd.inverse_bind.push_back(doc.matrix(affine(ib)));
+  sd.bind_shape = doc.matrix(affine(skin.bind_shape));
   fallback = 0;
   if (packed.unweighted > 0) {
     // Unweighted vertices stay at their bind-shape position and follow the
@@ -260,37 +278,38 @@ Result<SkinData> skinData(Assembly& as, const SkinInfo& skin, const PackedSkin& 
     fallback = static_cast<std::uint16_t>(sd.joints.size());
     sd.joints.push_back(node);
     sd.inverse_bind.push_back(glm::inverse(as.world[static_cast<std::size_t>(node)]));
-    as.doc.warn("controller '" + ctrlId + "': " + std::to_string(packed.unweighted) +
+    doc.warn("controller '" + ctrlId + "': " + std::to_string(packed.unweighted) +
                 " vertices have no joint weight; they do not deform (bound rigidly to the controller's node)");
   }
   if (sd.joints.size() > 65535)
-    return as.doc.error(skin.skin.child("joints"), Errc::unsupported, "a skin with more than 65535 joints is not supported");
+    return doc.error(skin.skin.child("joints"), Errc::unsupported, "a skin with more than 65535 joints is not supported");
   return sd;
 }
 
-/// A <skin> controller instance: joints, the geometry (and its morph), packed influences.
-Status addSkinInstance(Assembly& as, const SceneInstance& inst, pugi::xml_node controller, const SkinInfo& skin) {
-  auto jointNodes = resolveJoints(as, inst.xml, skin);
+/// A <skin> controller instance (inst in `idoc`): joints, the geometry (and its morph), packed influences.
+Status addSkinInstance(Assembly& as, Doc& idoc, const SceneInstance& inst, pugi::xml_node controller, const SkinInfo& skin) {
+  Doc& doc = docOf(as.doc, skin.skin);
+  auto jointNodes = resolveJoints(as, doc, inst.xml, skin);
   if (!jointNodes) return jointNodes.error();
-  MaterialBinding binding = readBinding(as.doc, inst.xml);
-  auto parts = buildCounted(as, skin.geometry, binding, inst.xml);
+  MaterialBinding binding = readBinding(idoc, inst.xml);
+  auto parts = buildCounted(as, idoc, skin.geometry, binding, inst.xml);
   if (!parts) return parts.error();
-  if (skin.morph) OSSA_TRY(applyMorph(as.doc, skin.morph, binding, *parts, as.asset));
+  if (skin.morph) OSSA_TRY(applyMorph(docOf(as.doc, skin.morph), skin.morph, binding, *parts, as.asset));
   const std::string ctrlId = controller.attribute("id").value();
   const std::size_t positions = parts->empty() ? 0 : parts->front().mesh.source_positions;
   if (!parts->empty() && skin.influences.vertexCount() != positions)
-    return as.doc.error(skin.skin.child("vertex_weights"), Errc::invalid_data,
+    return doc.error(skin.skin.child("vertex_weights"), Errc::invalid_data,
                         "<vertex_weights count=" + std::to_string(skin.influences.vertexCount()) + "> but the geometry has " +
                             std::to_string(positions) + " positions");
   // Per POSITION: the 4 largest influences, renormalised; or none (the fallback joint).
   const PackedSkin packed = packSkin(skin.influences);
-  if (std::string w = influenceWarning("controller '" + ctrlId + "'", packed); !w.empty()) as.doc.warn(std::move(w));
+  if (std::string w = influenceWarning("controller '" + ctrlId + "'", packed); !w.empty()) doc.warn(std::move(w));
   std::uint16_t fallback = 0;
-  auto sd = skinData(as, skin, packed, std::move(*jointNodes), inst.node, ctrlId, fallback);
+  auto sd = skinData(as, doc, skin, packed, std::move(*jointNodes), inst.node, ctrlId, fallback);
   if (!sd) return sd.error();
   for (GeometryPart& part : *parts) {
     MeshData& m = part.mesh;
-    m.material = materialIndex(binding, part.symbol, as.materials);
+    m.material = materialIndex(as, binding, part.symbol);
     m.skin = *sd;
     applySkin(m, packed, fallback);
     as.asset.meshes.push_back(std::move(m));
@@ -300,17 +319,18 @@ Status addSkinInstance(Assembly& as, const SceneInstance& inst, pugi::xml_node c
 
 /// <instance_controller>: a skin, or a <morph> on its own (a rigid mesh with blend shapes).
 Status addControllerInstance(Assembly& as, const SceneInstance& inst) {
-  auto c = as.doc.ref(inst.xml, "url");
+  Doc& doc = docOf(as.doc, inst.xml);
+  auto c = doc.ref(inst.xml, "url");
   if (!c) return c.error();
   if (std::strcmp(c->name(), "controller") != 0)
-    return as.doc.error(inst.xml, Errc::invalid_data, std::string("instance_controller refers to a <") + c->name() + ">");
-  auto skin = readController(as.doc, *c);
+    return doc.error(inst.xml, Errc::invalid_data, std::string("instance_controller refers to a <") + c->name() + ">");
+  auto skin = readController(docOf(doc, *c), *c);
   if (!skin) return skin.error();
-  if (skin->skin) return addSkinInstance(as, inst, *c, *skin);
-  MaterialBinding binding = readBinding(as.doc, inst.xml);
-  auto parts = buildCounted(as, skin->geometry, binding, inst.xml);
+  if (skin->skin) return addSkinInstance(as, doc, inst, *c, *skin);
+  MaterialBinding binding = readBinding(doc, inst.xml);
+  auto parts = buildCounted(as, doc, skin->geometry, binding, inst.xml);
   if (!parts) return parts.error();
-  OSSA_TRY(applyMorph(as.doc, skin->morph, binding, *parts, as.asset));
+  OSSA_TRY(applyMorph(docOf(doc, skin->morph), skin->morph, binding, *parts, as.asset));
   addRigidParts(as, *parts, binding, inst.node);
   return {};
 }
@@ -328,6 +348,11 @@ Status finishAsset(Doc& doc, ModelAsset& asset) {
   return {};
 }
 
+/// True when some mesh has a triangle.
+bool drawable(const ModelAsset& asset) {
+  return std::any_of(asset.meshes.begin(), asset.meshes.end(), [](const MeshData& m) { return !m.indices.empty(); });
+}
+
 Result<ModelAsset> importDocument(Doc& doc) {
   ModelAsset asset;
   asset.format = "collada";
@@ -341,12 +366,13 @@ Result<ModelAsset> importDocument(Doc& doc) {
   const bool synthetic = addSyntheticRoot(doc, *scene);
   std::vector<mat4> world = buildSkeleton(doc, *scene, synthetic, asset.skeleton);
   Assembly as{doc,   *scene, asset, std::move(materials), JointResolver(*scene), MeshBudget(doc.options->limits),
-              std::move(world), std::vector<bool>(scene->nodes.size(), false)};
+              std::move(world), std::vector<bool>(scene->nodes.size(), false), {&doc}};
   for (const SceneInstance& inst : scene->instances) {
     if (nameIs(inst.xml.name(), "instance_controller")) OSSA_TRY(addControllerInstance(as, inst));
     else OSSA_TRY(addGeometryInstance(as, inst));
   }
   if (doc.deadline.expired()) return importTimeError(doc.file, doc.options->limits.import_seconds);
+  if (doc.nonfinite_faces && !drawable(asset)) return *doc.nonfinite_faces;
   OSSA_TRY(readAnimations(doc, *scene, asset.skeleton, asset));
   OSSA_TRY(finishAsset(doc, asset));
   return asset;
@@ -361,6 +387,8 @@ Result<ModelAsset> ColladaImporter::import(const std::filesystem::path& path, co
   doc.options = &options;
   doc.deadline = Deadline::after(options.limits.import_seconds);
   OSSA_TRY(collada::loadDocument(doc));
+  collada::DocSet documents;  // the external documents its references reach; outlives the import
+  documents.addModel(doc);
   return collada::importDocument(doc);
 }
 

@@ -11,6 +11,7 @@
 #include <deque>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 #include <span>
 #include <thread>
@@ -81,9 +82,17 @@ private:
 };
 inline ChildrenNamed childrenNamed(pugi::xml_node parent, std::string_view name) { return {parent, name}; }
 
+/// The first NaN or infinite value of a data array: where it is written, and its text.
+struct NonFinite {
+  const char* at = nullptr;  ///< nullptr: every value is finite
+  std::string text;          ///< quoted, for messages
+};
+
 /// A <source>: a float_array or a Name_array/IDREF_array read through its accessor.
 struct Source {
   pugi::xml_node node;                 ///< the <source> element
+  pugi::xml_node array;                ///< its data array (its own, or the one its accessor names)
+  NonFinite nonfinite;                 ///< the array's first NaN or infinite value, if any
   std::span<const float> floats;            ///< float_array values (whole array; in Doc::float_store)
   std::span<const std::string_view> names;  ///< Name_array / IDREF_array values (in Doc::name_store)
   std::size_t count = 0;               ///< accessor count (elements)
@@ -165,9 +174,22 @@ struct MorphRegistry {
   std::unordered_map<const void*, std::int32_t> first_channel;  ///< <controller> -> first channel
 };
 
-/// One import's state: the owned, in-place parsed buffer, id index, conversion.
+struct DocSet;
+
+/// One document's state: the owned, in-place parsed buffer, id index, conversion.
+/// An import reads the model's Doc and one for each external document its
+/// references reach (DocSet); warnings of them all go to the model's.
 struct Doc {
   std::filesystem::path file;
+  Doc* model = nullptr;                ///< the model's document (nullptr: this is it)
+  DocSet* set = nullptr;               ///< the import's documents (nullptr: no external references)
+  /// How references reached this document: canonical paths, the model first, this one last.
+  std::vector<std::filesystem::path> chain;
+  Doc& top() { return model ? *model : *this; }
+  const Doc& top() const { return model ? *model : *this; }
+  /// The error for NaN or infinite positions when faces were dropped for them
+  /// (the import fails with it when nothing drawable is left); on the model's Doc.
+  std::optional<Error> nonfinite_faces;
   FileBuffer buffer;                   ///< the file's bytes, parsed in place by pugixml
   /// Offsets of '\n' in the file, for line numbers in messages. Indexed on
   /// the first use (an error), from the file: pugixml rewrites the buffer in place.
@@ -213,6 +235,8 @@ struct Doc {
   /// (sized on first use); the Sources live in source_store (stable addresses).
   std::vector<const Source*> source_of_id;
   std::deque<Source> source_store;
+  /// 2-D position sources widened to 3-D (positionSource): the source -> its widened copy.
+  std::unordered_map<const Source*, const Source*> widened;
   MorphRegistry morphs;                ///< morph weights of the instanced controllers (morph.cpp)
 
   // Coordinate conversion: engine = A * file, A = unit * C (C a rotation).
@@ -239,10 +263,16 @@ struct Doc {
   const char* readableEnd(const char* p, const char* end) const;
   /// Element with this id ("#x" or "x"), or an empty node.
   pugi::xml_node byId(std::string_view ref) const;
+  /// The data array (float_array, Name_array, ...) with this id, or an empty node:
+  /// arrays are not in `ids`; they are indexed by a walk on the first call.
+  pugi::xml_node arrayById(std::string_view ref);
+  std::unordered_map<std::string_view, pugi::xml_node> array_ids;
+  bool array_ids_indexed = false;
   /// Index into `ids` of the element with this id ("#x" or "x"), or kNoId.
   std::uint32_t idIndex(std::string_view ref) const;
   static constexpr std::uint32_t kNoId = UINT32_MAX;
-  /// Element referenced by `attr` of `node` ("#id"), or a not_found/invalid_data error.
+  /// Element referenced by `attr` of `node` ("#id", or "file.dae#id" in an external
+  /// document: resolveUrl), or a not_found/invalid_data error.
   Result<pugi::xml_node> ref(pugi::xml_node node, const char* attr) const;
 
   vec3 position(const vec3& p) const { return vec3(A * vec4(p, 1.0f)); }
@@ -257,6 +287,45 @@ inline const char* textOf(pugi::xml_node node) { return node.child_value(); }
 /// a <source> reads its own array) and builds the index (Doc::indexIds).
 void indexDocumentIds(Doc& doc);
 
+/// The documents of one import: the model and each external document that its
+/// references reach, read and parsed once each (keyed by canonical path), within a
+/// depth and a total-size budget (documents.cpp).
+struct DocSet {
+  static constexpr std::size_t kMaxDepth = 32;  ///< documents in one chain of references, the model included
+  Doc* model = nullptr;                          ///< the model's document (addModel)
+  std::vector<std::unique_ptr<Doc>> external;
+  std::unordered_map<std::string, Doc*> by_path;      ///< canonical path -> document
+  std::unordered_map<const void*, Doc*> by_tree;      ///< pugixml document node -> its Doc
+  std::uint64_t bytes = 0;                            ///< sizes of the documents read so far
+  /// Registers the model's (loaded) document.
+  void addModel(Doc& doc);
+};
+
+/// The document that holds `node`: `doc` itself, or an external document of its set.
+Doc& docOf(Doc& doc, pugi::xml_node node);
+/// The element a URL names: "#id" in `doc`, or "file.dae#id" (relative to doc's
+/// folder, inside the model's) in an external document, read on first use. `where`
+/// is the referring element, for errors.
+Result<pugi::xml_node> resolveUrl(const Doc& doc, pugi::xml_node where, std::string_view url);
+/// "a.dae -> b.dae -> c.dae": a chain of documents, for messages.
+std::string chainText(const std::vector<std::filesystem::path>& chain);
+/// Up axis and unit of a document's <asset> into its conversion (Doc::C, unit, A);
+/// returns the up axis ("Y_UP" when unknown or absent).
+std::string readConversion(Doc& doc);
+
+/// A file reference resolved by the model-folder rule (images.cpp): `path` (empty:
+/// none), or `refused` with the reason; a refused one may still name the file of
+/// the same name beside the document.
+struct ResolvedUri {
+  std::filesystem::path path;
+  bool refused = false;
+  std::string why;  ///< "is absolute", "leaves the model's folder", ...
+};
+/// A URI of `doc` (file://, percent escapes, backslashes, case-insensitive
+/// fallback) relative to doc's folder; refused outside the model's folder
+/// (symbolic links resolved) unless ImportOptions::allow_outside_paths.
+ResolvedUri resolveUri(const Doc& doc, const std::string& uri);
+
 /// "library_controllers/controller[@id='x']/skin/vertex_weights" for an element.
 std::string elementPath(pugi::xml_node node);
 
@@ -269,6 +338,13 @@ Status loadDocument(Doc& doc);
 Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<float>& out);
 /// Same into a FloatArray (a data array's values; large texts on Doc::threads threads).
 Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, FloatArray& out);
+/// A data array's floats. NaN and infinities are valid xs:float forms: they are
+/// kept and the first one noted in `nonfinite` (users that cannot take them refuse
+/// it with nonfiniteError). More values than `count`: the first `count` are read,
+/// with a warning; fewer: an error.
+Status parseArrayFloats(Doc& doc, pugi::xml_node node, std::int64_t count, FloatArray& out, NonFinite& nonfinite);
+/// "NaN or infinite number 'x'" at the line of the value.
+Error nonfiniteError(const Doc& doc, pugi::xml_node node, const NonFinite& nf);
 /// Same for integers (may be negative).
 Status parseInts(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::int64_t>& out);
 /// Streams the whitespace-separated integers of an element's text (a <p> of
@@ -320,7 +396,14 @@ mat4 rowMajor(const float* v);
 bool parseLooseFloat(std::string_view s, float& out);
 
 /// The <source> at "#id" (with accessor), cached; needs `min_stride` components.
-Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride);
+/// A source holding NaN or infinite values is an error unless `allow_nonfinite`
+/// (the caller then drops or zeroes them: Source::nonfinite).
+Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride,
+                                bool allow_nonfinite = false);
+
+/// The POSITION source an <input> names: 3 values per position, or 2-D ones (stride 2:
+/// X, Y) widened with Z = 0 and a warning. NaN or infinite values are kept (Source::nonfinite).
+Result<const Source*> positionSource(Doc& doc, pugi::xml_node input);
 
 /// An error unless every element of `src` has `width` values inside its array.
 Status requireWidth(const Doc& doc, const Source* src, std::size_t width);
@@ -372,6 +455,9 @@ Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller);
 // ---- morph -----------------------------------------------------------------
 /// The base <geometry> under a chain of <morph> controllers starting at `controller`.
 Result<pugi::xml_node> morphBase(Doc& doc, pugi::xml_node controller);
+/// The <skin> controller a chain of <morph> controllers passes through (a morph
+/// of a skinned mesh), or an empty node.
+Result<pugi::xml_node> morphSkin(Doc& doc, pugi::xml_node controller);
 /// Adds the targets of the morph chain at `controller` to `parts` (the base
 /// geometry's meshes) as sparse deltas, registering its weights in
 /// asset.morph_channels (once per controller).

@@ -7,6 +7,7 @@
 #include "collada_internal.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 
 #include "ossa/assets/mesh_builder.hpp"
@@ -64,6 +65,8 @@ struct PrimitiveInputs {
 struct Scratch {
   std::vector<std::int64_t> idx, vcount;
   std::vector<std::uint32_t> corners, rings;
+  std::vector<std::uint8_t> bad_position;  ///< per position: 1 when NaN or infinite (empty: none is)
+  std::size_t dropped = 0;                 ///< faces dropped for using one
 };
 
 FloatView viewOf(const Source* s, std::size_t width) {
@@ -71,16 +74,26 @@ FloatView viewOf(const Source* s, std::size_t width) {
   return {s->floats.data() + s->offset, s->count, s->stride, width};
 }
 
-Result<VertexInputs> readVertices(Doc& doc, pugi::xml_node mesh) {
+/// A NORMAL or TEXCOORD source, or nullptr (with a warning) when it holds NaN or infinite values.
+Result<const Source*> attributeSource(Doc& doc, pugi::xml_node in, std::string_view semantic) {
+  auto s = getSource(doc, in, attrValue(in, "source"), semantic == "TEXCOORD" ? 2 : 3, true);
+  if (!s || !(*s)->nonfinite.at) return s;
+  doc.warn("source '" + std::string(attrValue((*s)->node, "id")) + "' holds NaN or infinite values (" + (*s)->nonfinite.text +
+           ", line " + std::to_string(doc.lineOfPointer((*s)->nonfinite.at)) + "); its " + std::string(semantic) +
+           " input is dropped");
+  return static_cast<const Source*>(nullptr);
+}
+
+Result<VertexInputs> readVertices(Doc& doc, pugi::xml_node node) {
   VertexInputs v;
-  v.node = mesh.child("vertices");
-  if (!v.node) return doc.error(mesh, Errc::invalid_data, "the <mesh> has no <vertices>");
+  v.node = node;
   for (pugi::xml_node in : childrenNamed(v.node, "input")) {
     Input vi;
     vi.semantic = attr(in, "semantic").value();
     if (vi.semantic != "POSITION" && vi.semantic != "NORMAL" && vi.semantic != "TEXCOORD") continue;
-    auto s = getSource(doc, in, attr(in, "source").value(), vi.semantic == "TEXCOORD" ? 2 : 3);
+    auto s = vi.semantic == "POSITION" ? positionSource(doc, in) : attributeSource(doc, in, vi.semantic);
     if (!s) return s.error();
+    if (!*s) continue;
     vi.source = *s;
     vi.set = attr(in, "set").as_int(-1);
     if (vi.semantic == "POSITION") v.positions = vi.source;
@@ -90,11 +103,44 @@ Result<VertexInputs> readVertices(Doc& doc, pugi::xml_node mesh) {
   return v;
 }
 
+/// The <vertices> a mesh's primitives use: its own, else the one its first
+/// primitive's VERTEX input names (an exporter that shares one).
+Result<pugi::xml_node> meshVertices(Doc& doc, pugi::xml_node mesh) {
+  if (pugi::xml_node own = mesh.child("vertices")) return own;
+  for (pugi::xml_node prim : mesh.children())
+    for (pugi::xml_node in : childrenNamed(prim, "input"))
+      if (std::string_view(attrValue(in, "semantic")) == "VERTEX") {
+        pugi::xml_node v = doc.byId(attrValue(in, "source"));
+        if (v && nameIs(v.name(), "vertices")) {
+          doc.warn(std::string("the <mesh> has no <vertices>; '") + attrValue(in, "source") + "', which its primitives name, is used");
+          return v;
+        }
+      }
+  return doc.error(mesh, Errc::invalid_data, "the <mesh> has no <vertices>");
+}
+
+/// The <vertices> a VERTEX input names when it is not the mesh's own: resolved
+/// by id, with a warning; it must read the same positions.
+Result<VertexInputs> foreignVertices(Doc& doc, pugi::xml_node in, const VertexInputs& own) {
+  const char* url = attrValue(in, "source");
+  pugi::xml_node node = doc.byId(url);
+  if (!node || !nameIs(node.name(), "vertices"))
+    return doc.error(in, Errc::not_found, std::string("VERTEX input source '") + url + "' names no <vertices> in the file");
+  auto other = readVertices(doc, node);
+  if (!other) return other.error();
+  if (other->positions != own.positions)
+    return doc.error(in, Errc::unsupported,
+                     std::string("VERTEX input source '") + url + "' is another mesh's <vertices> with other positions");
+  doc.warn(std::string("VERTEX input source '") + url + "' is not the enclosing mesh's <vertices>; it is resolved by id");
+  return other;
+}
+
 /// The inputs of a primitive; VERTEX expands to the <vertices> inputs. The
 /// TEXCOORD set is the one the material binding asks for, else the first.
 Result<PrimitiveInputs> readInputs(Doc& doc, pugi::xml_node prim, const VertexInputs& vertices, int wantSet) {
   PrimitiveInputs r;
   std::vector<Input> texInputs;
+  VertexInputs foreign;
   for (pugi::xml_node in : childrenNamed(prim, "input")) {
     auto off = countAttr(doc, in, "offset", 0, 1 << 20);
     if (!off) return off.error();
@@ -102,10 +148,14 @@ Result<PrimitiveInputs> readInputs(Doc& doc, pugi::xml_node prim, const VertexIn
     r.stride = std::max(r.stride, offset + 1);
     std::string_view sem = attr(in, "semantic").value();
     if (sem == "VERTEX") {
-      if (doc.byId(attr(in, "source").value()) != vertices.node)
-        return doc.error(in, Errc::not_found,
-                         std::string("VERTEX input source '") + attr(in, "source").value() + "' is not this mesh's <vertices>");
-      for (const Input& vi : vertices.inputs) {
+      const VertexInputs* v = &vertices;
+      if (doc.byId(attrValue(in, "source")) != vertices.node) {
+        auto other = foreignVertices(doc, in, vertices);
+        if (!other) return other.error();
+        foreign = std::move(*other);
+        v = &foreign;
+      }
+      for (const Input& vi : v->inputs) {
         Input x = vi;
         x.offset = offset;
         if (vi.semantic == "POSITION") r.pos = x;
@@ -113,8 +163,9 @@ Result<PrimitiveInputs> readInputs(Doc& doc, pugi::xml_node prim, const VertexIn
         else if (vi.semantic == "TEXCOORD") texInputs.push_back(x);
       }
     } else if (sem == "NORMAL" || sem == "TEXCOORD") {
-      auto s = getSource(doc, in, attr(in, "source").value(), sem == "TEXCOORD" ? 2 : 3);
+      auto s = attributeSource(doc, in, sem);
       if (!s) return s.error();
+      if (!*s) continue;
       Input x{sem, *s, offset, attr(in, "set").as_int(-1)};
       if (sem == "TEXCOORD") texInputs.push_back(x);
       else if (!r.nrm.source) r.nrm = x;
@@ -167,9 +218,22 @@ private:
     }
     return doc_.error(pnode, Errc::invalid_data, "an index is out of range");
   }
+  /// True (and the face counted as dropped) when one of the `n` index groups at c
+  /// uses a NaN or infinite position.
+  bool dropsBad(const std::int64_t* c, std::size_t n) {
+    if (s_.bad_position.empty()) return false;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto v = static_cast<std::uint64_t>(c[i * in_.stride + in_.pos.offset]);  // negative: huge
+      if (v < s_.bad_position.size() && s_.bad_position[v]) {
+        ++s_.dropped;
+        return true;
+      }
+    }
+    return false;
+  }
   /// A polygon given as `n` consecutive index groups starting at c.
   Status polygon(pugi::xml_node pnode, const std::int64_t* c, std::size_t n) {
-    if (n < 3) return {};
+    if (n < 3 || dropsBad(c, n)) return {};
     if (n == 3) {
       std::uint32_t t[3];
       for (std::size_t i = 0; i < 3; ++i) OSSA_TRY(corner(pnode, c + i * in_.stride, t[i]));
@@ -303,10 +367,12 @@ Status PrimitiveReader::polygonWithHoles(pugi::xml_node ph, std::size_t& holes, 
   s_.corners.clear();
   s_.rings.clear();
   OSSA_TRY(readP(pnode));
+  if (dropsBad(s_.idx.data(), s_.idx.size() / in_.stride)) return {};
   OSSA_TRY(addCorners(pnode));
   s_.rings.push_back(static_cast<std::uint32_t>(s_.corners.size()));
   for (pugi::xml_node h : childrenNamed(ph, "h")) {
     OSSA_TRY(readP(h));
+    if (dropsBad(s_.idx.data(), s_.idx.size() / in_.stride)) continue;
     const std::size_t before = s_.corners.size();
     OSSA_TRY(addCorners(h));
     s_.rings.push_back(static_cast<std::uint32_t>(s_.corners.size() - before));
@@ -340,13 +406,34 @@ Status PrimitiveReader::polygons(pugi::xml_node prim) {
 Status PrimitiveReader::strips(pugi::xml_node prim, bool fans) {
   for (pugi::xml_node pnode : childrenNamed(prim, "p")) {
     OSSA_TRY(readP(pnode));
-    if (s_.idx.size() / in_.stride < 3) continue;
+    if (s_.idx.size() / in_.stride < 3 || dropsBad(s_.idx.data(), s_.idx.size() / in_.stride)) continue;
     s_.corners.clear();
     OSSA_TRY(addCorners(pnode));
     if (fans) b_.addFan(part_, s_.corners);
     else b_.addStrip(part_, s_.corners);
   }
   return {};
+}
+
+/// Per position, 1 when a coordinate is NaN or infinite (nothing when all are finite).
+void markNonfinite(const Source& positions, std::vector<std::uint8_t>& bad) {
+  if (!positions.nonfinite.at) return;
+  bad.assign(positions.count, 0);
+  for (std::size_t i = 0; i < positions.count; ++i)
+    for (std::size_t k = 0; k < 3; ++k)
+      if (!std::isfinite(positions.at(i, k))) bad[i] = 1;
+}
+
+/// Warns about faces dropped for NaN or infinite positions, and keeps the first
+/// such value for the error when nothing drawable is left (Doc::nonfinite_faces).
+void noteDroppedFaces(Doc& doc, const Source& positions, const std::string& geomName, std::size_t dropped) {
+  doc.warn("geometry '" + geomName + "': " + std::to_string(dropped) + " faces use NaN or infinite positions (" +
+           positions.nonfinite.text + ", line " + std::to_string(doc.lineOfPointer(positions.nonfinite.at)) + ") and are dropped");
+  Doc& top = doc.top();
+  if (!top.nonfinite_faces)
+    top.nonfinite_faces = doc.errorAt(positions.array, positions.nonfinite.at, Errc::invalid_data,
+                                      "NaN or infinite number " + positions.nonfinite.text +
+                                          " in the positions: the faces that use such values are dropped, and nothing drawable is left");
 }
 
 /// The MeshBuilder's view of a geometry's positions, in engine space.
@@ -391,11 +478,14 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
   }
   std::string geomName = attr(geometry, "name").value();
   if (geomName.empty()) geomName = attr(geometry, "id").value();
-  auto vertices = readVertices(doc, mesh);
+  auto verticesNode = meshVertices(doc, mesh);
+  if (!verticesNode) return verticesNode.error();
+  auto vertices = readVertices(doc, *verticesNode);
   if (!vertices) return vertices.error();
 
   MeshBuilder builder(sourcesFor(doc, vertices->positions));
   Scratch scratch;
+  markNonfinite(*vertices->positions, scratch.bad_position);
   for (pugi::xml_node prim : mesh.children()) {
     std::string_view kind = prim.name();
     if (kind == "triangles" || kind == "polylist" || kind == "polygons" || kind == "tristrips" || kind == "trifans") {
@@ -404,6 +494,7 @@ Result<std::vector<GeometryPart>> buildGeometry(Doc& doc, pugi::xml_node geometr
       doc.warn("geometry '" + geomName + "': <" + std::string(kind) + "> primitives are not drawn; skipped");
     }
   }
+  if (scratch.dropped > 0) noteDroppedFaces(doc, *vertices->positions, geomName, scratch.dropped);
   for (BuiltMesh& built : builder.finish(geomName)) result.push_back({std::move(built.mesh), std::move(built.key)});
   return result;
 }

@@ -67,24 +67,19 @@ pugi::xml_node Doc::byId(std::string_view ref) const {
 Result<pugi::xml_node> Doc::ref(pugi::xml_node node, const char* attr) const {
   pugi::xml_attribute a = collada::attr(node, attr);
   if (!a || !*a.value()) return error(node, Errc::invalid_data, std::string("missing attribute '") + attr + "'");
-  std::string_view v = a.value();
-  if (v.front() != '#')
-    return error(node, Errc::unsupported,
-                 std::string("reference '") + a.value() + "' is not a local '#id' reference (external documents are not supported)");
-  pugi::xml_node target = byId(v);
-  if (!target) return error(node, Errc::not_found, std::string("reference '") + a.value() + "' names no element in the file");
-  return target;
+  return resolveUrl(*this, node, a.value());
 }
 
-void indexDocumentIds(Doc& doc) {
-  // An iterative walk: deep documents must not overflow the stack;
-  // every pugixml accessor is a call, so each node costs as few as possible).
-  pugi::xml_node n = doc.root;
+namespace {
+/// Calls f(element, its id) for every element under `root` with an id, in document
+/// order. An iterative walk: deep documents must not overflow the stack (every
+/// pugixml accessor is a call, so each node costs as few as possible).
+template <typename F>
+void forEachId(pugi::xml_node root, F f) {
+  pugi::xml_node n = root;
   while (true) {
     if (n.type() == pugi::node_element) {
-      // Data arrays (float_array, Name_array, ...) are never looked up by id
-      // (a <source> reads its own array): they stay out of the index.
-      if (const char* id = attr(n, "id").value(); *id && !isArrayName(n.name())) doc.ids.emplace_back(std::string_view(id), n);
+      if (const char* id = attr(n, "id").value(); *id) f(n, id);
       if (pugi::xml_node c = n.first_child()) {
         n = c;
         continue;
@@ -92,11 +87,32 @@ void indexDocumentIds(Doc& doc) {
     }
     // Up to the nearest ancestor with a next sibling, never past the root.
     pugi::xml_node next;
-    while (n != doc.root && !(next = n.next_sibling())) n = n.parent();
+    while (n != root && !(next = n.next_sibling())) n = n.parent();
     if (!next) break;
     n = next;
   }
+}
+}  // namespace
+
+void indexDocumentIds(Doc& doc) {
+  // Data arrays (float_array, Name_array, ...) are looked up by id only when a
+  // <source> has none of its own (Doc::arrayById): they stay out of the index.
+  forEachId(doc.root, [&](pugi::xml_node n, const char* id) {
+    if (!isArrayName(n.name())) doc.ids.emplace_back(std::string_view(id), n);
+  });
   doc.indexIds();
+}
+
+pugi::xml_node Doc::arrayById(std::string_view ref) {
+  if (!array_ids_indexed) {
+    array_ids_indexed = true;
+    forEachId(root, [&](pugi::xml_node n, const char* id) {
+      if (isArrayName(n.name())) array_ids.emplace(std::string_view(id), n);
+    });
+  }
+  if (!ref.empty() && ref.front() == '#') ref.remove_prefix(1);
+  auto it = array_ids.find(ref);
+  return it == array_ids.end() ? pugi::xml_node() : it->second;
 }
 
 }  // namespace ossa::collada

@@ -43,14 +43,8 @@ fs::path caseInsensitive(const fs::path& dir, const fs::path& rel) {
   return cur;
 }
 
-struct Resolved {
-  fs::path path;
-  bool refused = false;
-  std::string why;
-};
-
 /// Refuses `r.path` when a symbolic link on it leads out of the model's folder.
-void refuseSymlinkEscape(const fs::path& dir, Resolved& r) {
+void refuseSymlinkEscape(const fs::path& dir, ResolvedUri& r) {
   std::error_code ec;
   if (r.path.empty() || !fs::exists(r.path, ec) || realPathInside(dir, r.path)) return;
   if (!r.refused) r.why = "leads out of the model's folder through a symbolic link";
@@ -58,8 +52,11 @@ void refuseSymlinkEscape(const fs::path& dir, Resolved& r) {
   r.path.clear();
 }
 
-Resolved resolveLexically(const Doc& doc, std::string uri) {
-  Resolved r;
+/// The folder of a file ("." for a bare name).
+fs::path folderOf(const fs::path& file) { return file.parent_path().empty() ? fs::path(".") : file.parent_path(); }
+
+ResolvedUri resolveLexically(const Doc& doc, std::string uri) {
+  ResolvedUri r;
   if (uri.rfind("file://", 0) == 0) {
     uri = uri.substr(7);
     if (uri.rfind("localhost/", 0) == 0) uri = uri.substr(9);
@@ -68,10 +65,15 @@ Resolved resolveLexically(const Doc& doc, std::string uri) {
   std::replace(uri.begin(), uri.end(), '\\', '/');
   if (uri.size() >= 3 && uri[0] == '/' && std::isalpha(static_cast<unsigned char>(uri[1])) && uri[2] == ':') uri = uri.substr(1);
   const bool drive = uri.size() >= 2 && std::isalpha(static_cast<unsigned char>(uri[0])) && uri[1] == ':';
-  const fs::path dir = doc.file.parent_path().empty() ? fs::path(".") : doc.file.parent_path();
+  // Relative to the referring document's folder, and inside the model's folder
+  // (an external document's references may climb back up to it).
+  const fs::path dir = folderOf(doc.file), bound = folderOf(doc.top().file);
   fs::path rel = fs::path(uri).lexically_normal();
   const bool absolute = drive || (!uri.empty() && uri[0] == '/');
-  const bool climbs = !absolute && !rel.empty() && *rel.begin() == "..";
+  std::error_code ec;
+  const fs::path fromBound =
+      fs::absolute(dir / rel, ec).lexically_normal().lexically_relative(fs::absolute(bound, ec).lexically_normal());
+  const bool climbs = !absolute && (fromBound.empty() || *fromBound.begin() == "..");
   if (absolute || climbs) {
     if (doc.options->allow_outside_paths && !drive) {
       r.path = absolute ? rel : (dir / rel).lexically_normal();
@@ -88,13 +90,16 @@ Resolved resolveLexically(const Doc& doc, std::string uri) {
   return r;
 }
 
-/// resolveLexically, then the real path checked unless outside paths are allowed.
-Resolved resolveUri(const Doc& doc, const std::string& uri) {
-  Resolved r = resolveLexically(doc, uri);
+}  // namespace
+
+ResolvedUri resolveUri(const Doc& doc, const std::string& uri) {
+  ResolvedUri r = resolveLexically(doc, uri);
   if (doc.options->allow_outside_paths) return r;
-  refuseSymlinkEscape(doc.file.parent_path().empty() ? fs::path(".") : doc.file.parent_path(), r);
+  refuseSymlinkEscape(folderOf(doc.top().file), r);
   return r;
 }
+
+namespace {
 
 std::string mib(std::uint64_t bytes) { return std::to_string((bytes + (1u << 19)) >> 20) + " MiB"; }
 
@@ -172,7 +177,7 @@ std::int32_t imageFor(Doc& doc, pugi::xml_node image, ModelAsset& asset, ImageIn
   if (img.uri.empty()) {
     doc.warn("image '" + img.name + "' has no file name (<init_from>); the material keeps its colour");
   } else {
-    Resolved r = resolveUri(doc, img.uri);
+    ResolvedUri r = resolveUri(doc, img.uri);
     img.resolved = r.path;
     std::error_code ec;
     const bool exists = !r.path.empty() && fs::is_regular_file(r.path, ec);

@@ -18,25 +18,37 @@ constexpr int kMaxMorphNesting = 8;
 
 /// The controllers of a morph chain, outermost first, and its base geometry.
 struct MorphChain {
-  std::vector<pugi::xml_node> controllers;
+  std::vector<pugi::xml_node> controllers;  ///< the <morph> controllers
+  pugi::xml_node skin;                      ///< a <skin> controller the chain passes through (a morph of a skinned mesh)
   pugi::xml_node base;
 };
+
+/// The element a <morph> or <skin> controller `node` deforms: its source.
+Result<pugi::xml_node> deformedSource(Doc& doc, pugi::xml_node node, MorphChain& chain) {
+  Doc& d = docOf(doc, node);
+  pugi::xml_node morph = node.child("morph");
+  if (morph) {
+    chain.controllers.push_back(node);
+    return d.ref(morph, "source");
+  }
+  pugi::xml_node skin = node.child("skin");
+  if (!skin || chain.skin) return d.error(node, Errc::unsupported, "the morph's source is a controller that is not a <morph> or one <skin>");
+  chain.skin = node;
+  return d.ref(skin, "source");
+}
 
 Result<MorphChain> readChain(Doc& doc, pugi::xml_node controller) {
   MorphChain chain;
   pugi::xml_node node = controller;
   for (int hops = 0; hops < kMaxMorphNesting; ++hops) {
-    pugi::xml_node morph = node.child("morph");
-    if (!morph) return doc.error(node, Errc::unsupported, "the morph's source is a controller that is not a <morph>");
-    chain.controllers.push_back(node);
-    auto src = doc.ref(morph, "source");
+    auto src = deformedSource(doc, node, chain);
     if (!src) return src.error();
     if (std::strcmp(src->name(), "geometry") == 0) {
       chain.base = *src;
       return chain;
     }
     if (std::strcmp(src->name(), "controller") != 0)
-      return doc.error(morph, Errc::invalid_data, std::string("the morph's source is a <") + src->name() + ">, not a <geometry>");
+      return docOf(doc, node).error(node, Errc::invalid_data, std::string("the morph's source is a <") + src->name() + ">, not a <geometry>");
     node = *src;
   }
   return doc.error(controller, Errc::unsupported,
@@ -99,7 +111,11 @@ Result<const Source*> targetPositions(Doc& doc, pugi::xml_node g) {
   pugi::xml_node vertices = g.child("mesh").child("vertices");
   if (!vertices) return doc.error(g, Errc::invalid_data, "morph target '" + geometryName(g) + "' has no <mesh> with <vertices>");
   for (pugi::xml_node in : childrenNamed(vertices, "input"))
-    if (std::strcmp(attrValue(in, "semantic"), "POSITION") == 0) return getSource(doc, in, attrValue(in, "source"), 3);
+    if (std::strcmp(attrValue(in, "semantic"), "POSITION") == 0) {
+      auto s = positionSource(doc, in);
+      if (s && (*s)->nonfinite.at) return nonfiniteError(doc, (*s)->array, (*s)->nonfinite);
+      return s;
+    }
   return doc.error(vertices, Errc::invalid_data, "<vertices> has no POSITION input");
 }
 
@@ -168,17 +184,18 @@ Status addTarget(Doc& doc, pugi::xml_node target, std::int32_t channel, const Ma
 
 /// Registers a morph's weights (once per controller) and returns its first channel.
 std::int32_t registerChannels(Doc& doc, pugi::xml_node controller, const MorphInputs& in, ModelAsset& asset) {
-  auto it = doc.morphs.first_channel.find(controller.internal_object());
-  if (it != doc.morphs.first_channel.end()) return it->second;
+  MorphRegistry& morphs = doc.top().morphs;  // one per import: animations of the model target them
+  auto it = morphs.first_channel.find(controller.internal_object());
+  if (it != morphs.first_channel.end()) return it->second;
   const auto first = static_cast<std::int32_t>(asset.morph_channels.size());
   for (std::size_t t = 0; t < in.targets.size(); ++t) asset.morph_channels.push_back({geometryName(in.targets[t]), in.weights[t]});
-  doc.morphs.first_channel.emplace(controller.internal_object(), first);
+  morphs.first_channel.emplace(controller.internal_object(), first);
   const auto count = static_cast<std::int32_t>(in.targets.size());
-  doc.morphs.ids.push_back({attrValue(controller, "id"), first, count});
+  morphs.ids.push_back({attrValue(controller, "id"), first, count});
   if (in.weight_source) {
-    doc.morphs.ids.push_back({attrValue(in.weight_source->node, "id"), first, count});
+    morphs.ids.push_back({attrValue(in.weight_source->node, "id"), first, count});
     pugi::xml_node array = in.weight_source->node.child("float_array");
-    if (array) doc.morphs.ids.push_back({attrValue(array, "id"), first, count});
+    if (array) morphs.ids.push_back({attrValue(array, "id"), first, count});
   }
   return first;
 }
@@ -191,24 +208,32 @@ Result<pugi::xml_node> morphBase(Doc& doc, pugi::xml_node controller) {
   return chain->base;
 }
 
+Result<pugi::xml_node> morphSkin(Doc& doc, pugi::xml_node controller) {
+  auto chain = readChain(doc, controller);
+  if (!chain) return chain.error();
+  return chain->skin;
+}
+
 Status applyMorph(Doc& doc, pugi::xml_node controller, const MaterialBinding& binding, std::vector<GeometryPart>& parts,
                   ModelAsset& asset) {
   auto chain = readChain(doc, controller);
   if (!chain) return chain.error();
   // Innermost first: a nested morph's targets are deltas from the same base geometry.
   for (auto c = chain->controllers.rbegin(); c != chain->controllers.rend(); ++c) {
-    auto in = readInputs(doc, c->child("morph"));
+    Doc& cdoc = docOf(doc, *c);
+    auto in = readInputs(cdoc, c->child("morph"));
     if (!in) return in.error();
     if (parts.empty() || in->targets.empty()) continue;
-    const std::int32_t first = registerChannels(doc, *c, *in, asset);
+    const std::int32_t first = registerChannels(cdoc, *c, *in, asset);
     for (std::size_t t = 0; t < in->targets.size(); ++t)
-      OSSA_TRY(addTarget(doc, in->targets[t], first + static_cast<std::int32_t>(t), binding, parts));
+      OSSA_TRY(addTarget(cdoc, in->targets[t], first + static_cast<std::int32_t>(t), binding, parts));
   }
   return {};
 }
 
 std::int32_t morphWeightChannel(const Doc& doc, std::string_view target) {
-  if (doc.morphs.ids.empty()) return -1;
+  const MorphRegistry& morphs = doc.top().morphs;
+  if (morphs.ids.empty()) return -1;
   // "ID(i)", "ID/NAME(i)" or "ID.NAME(i)"; "(i)" may be left out for a single weight.
   std::size_t open = target.find('(');
   std::string_view head = target.substr(0, open);
@@ -224,7 +249,7 @@ std::int32_t morphWeightChannel(const Doc& doc, std::string_view target) {
   }
   const std::size_t sep = head.find_first_of("/.");
   const std::string_view id = head.substr(0, sep);
-  for (const MorphRegistry::Ids& m : doc.morphs.ids) {
+  for (const MorphRegistry::Ids& m : morphs.ids) {
     if (m.id.empty() || m.id != id) continue;
     if (index < 0 && m.count == 1) index = 0;
     if (index < 0 || index >= m.count) return -1;

@@ -124,6 +124,40 @@ Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, FloatAr
   return {};
 }
 
+Error nonfiniteError(const Doc& doc, pugi::xml_node node, const NonFinite& nf) {
+  return doc.errorAt(node, nf.at, Errc::invalid_data, "NaN or infinite number " + nf.text);
+}
+
+Status parseArrayFloats(Doc& doc, pugi::xml_node node, std::int64_t count, FloatArray& out, NonFinite& nonfinite) {
+  const char* p = textOf(node);
+  const char* const end = p + std::strlen(p);
+  const char* const limit = doc.readableEnd(p, end);
+  const std::size_t cap = numbers::maxValues(p, end);
+  out.allocate(cap);
+  numbers::Scan s = numbers::parseFloatsParallel(p, end, limit, out.data(), doc.threads);
+  std::size_t n = s.count;
+  bool comma = s.comma;
+  // NaN and infinities are valid xs:float forms: kept, the rest read on this thread.
+  while (s.bad && s.nonfinite) {
+    if (!nonfinite.at) nonfinite = {s.bad, quoted(s.bad, end)};
+    const char* next = numbers::parseFloat(s.bad, end, limit, out.data()[n], comma);
+    ++n;
+    s = numbers::scanFloats(next, end, limit, out.data() + n, cap - n);
+    n += s.count;
+    comma = comma || s.comma;
+  }
+  out.resize(n);
+  if (s.bad) return doc.errorAt(node, s.bad, Errc::parse, "not a valid floating-point number: " + quoted(s.bad, end));
+  if (comma) doc.warn("numbers written with a decimal comma (e.g. '1,5') are read as decimal numbers");
+  if (count >= 0 && n < static_cast<std::size_t>(count)) return countMismatch(doc, node, count, n);
+  if (count >= 0 && n > static_cast<std::size_t>(count)) {
+    doc.warn("<" + std::string(node.name()) + " id='" + attrValue(node, "id") + "'> holds " + std::to_string(n) +
+             " values but count=" + std::to_string(count) + "; the first " + std::to_string(count) + " are read");
+    out.resize(static_cast<std::size_t>(count));
+  }
+  return {};
+}
+
 Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<float>& out) {
   FloatArray values;
   OSSA_TRY(parseFloats(doc, node, expected, values));

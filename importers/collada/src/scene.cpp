@@ -106,8 +106,10 @@ Result<pugi::xml_node> visualScene(Doc& doc) {
 
 /// Pushes the <node> and <instance_node> children of `parentXml` onto `stack`
 /// (so they pop in document order); an instance_node of an ancestor is a cycle.
-Status pushChildren(Doc& doc, const Scene& scene, pugi::xml_node parentXml, std::int32_t parentIndex,
+/// The children may be in another document (an external <node> or <visual_scene>).
+Status pushChildren(Doc& model, const Scene& scene, pugi::xml_node parentXml, std::int32_t parentIndex,
                     std::vector<PendingNode>& stack, std::vector<pugi::xml_node>& kids) {
+  Doc& doc = docOf(model, parentXml);
   kids.clear();
   for (pugi::xml_node c : parentXml.children()) {
     std::string_view n = c.name();
@@ -130,7 +132,8 @@ Status pushChildren(Doc& doc, const Scene& scene, pugi::xml_node parentXml, std:
 }
 
 /// One node: its transform stack, rest transforms, id and the meshes it instantiates.
-Status addNode(Doc& doc, Scene& scene, const PendingNode& item) {
+Status addNode(Doc& model, Scene& scene, const PendingNode& item) {
+  Doc& doc = docOf(model, item.xml);
   if (scene.nodes.size() >= kMaxNodes)
     return doc.error(item.xml, Errc::invalid_data, "the scene instantiates more than " + std::to_string(kMaxNodes) + " nodes");
   SceneNode sn;
@@ -141,6 +144,8 @@ Status addNode(Doc& doc, Scene& scene, const PendingNode& item) {
   sn.name = item.xml.attribute("name").value();
   OSSA_TRY(readOps(doc, item.xml, sn.ops));
   sn.local = composeOps(sn.ops);
+  // An external document's node in the model's file space (its own unit and up axis).
+  if (&doc != &model) sn.local = model.A_inv * doc.A * sn.local * doc.A_inv * model.A;
   sn.world = item.parent >= 0 ? scene.nodes[static_cast<std::size_t>(item.parent)].world * sn.local : sn.local;
   const auto index = static_cast<std::int32_t>(scene.nodes.size());
   if (!sn.id.empty()) scene.by_id.emplace(sn.id, index);

@@ -2,6 +2,7 @@
 // inverse bind matrices and the per-position influences of <vertex_weights>.
 #include "collada_internal.hpp"
 
+#include <cmath>
 #include <cstring>
 
 namespace ossa::collada {
@@ -16,7 +17,7 @@ Status readSkinSource(Doc& doc, pugi::xml_node skin, SkinInfo& info) {
   if (std::strcmp(geometry.name(), "controller") == 0) {  // a skin over a morph
     if (!geometry.child("morph")) return doc.error(skin, Errc::unsupported, "the skin's source is a controller that is not a <morph>");
     info.morph = geometry;
-    auto base = morphBase(doc, geometry);
+    auto base = morphBase(docOf(doc, geometry), geometry);
     if (!base) return base.error();
     geometry = *base;
   }
@@ -75,7 +76,7 @@ Result<WeightInputs> readWeightInputs(Doc& doc, pugi::xml_node controller, pugi:
     w.stride = std::max<std::size_t>(w.stride, static_cast<std::size_t>(*off) + 1);
     std::string_view sem = attr(in, "semantic").value();
     if (sem != "JOINT" && sem != "WEIGHT") continue;
-    auto s = getSource(doc, in, attr(in, "source").value(), 1);
+    auto s = getSource(doc, in, attr(in, "source").value(), 1, sem == "WEIGHT");
     if (!s) return s.error();
     if (sem == "JOINT") {
       if (*s != jointSrc)
@@ -114,7 +115,7 @@ Status readInfluenceLists(Doc& doc, pugi::xml_node vw, std::int64_t count, const
   raw.first.push_back(0);
   raw.influences.reserve(static_cast<std::size_t>(sum));
   const auto joints = static_cast<std::int64_t>(info.joint_names.size());
-  std::size_t at = 0;
+  std::size_t at = 0, nonfinite = 0;
   for (std::int64_t c : vcount) {
     for (std::int64_t k = 0; k < c; ++k, at += w.stride) {
       const std::int64_t j = v[at + w.joint], wi = v[at + w.weight];
@@ -125,13 +126,29 @@ Status readInfluenceLists(Doc& doc, pugi::xml_node vw, std::int64_t count, const
         return doc.error(vNode, Errc::invalid_data,
                          "weight index " + std::to_string(wi) + " in <v> is out of range (the WEIGHT source has " +
                              std::to_string(w.weights->count) + " values)");
-      raw.influences.push_back({static_cast<std::int32_t>(j), w.weights->at(static_cast<std::size_t>(wi), 0)});
+      const float weight = w.weights->at(static_cast<std::size_t>(wi), 0);
+      nonfinite += std::isfinite(weight) ? 0 : 1;
+      raw.influences.push_back({static_cast<std::int32_t>(j), std::isfinite(weight) ? weight : 0.0f});
     }
     raw.first.push_back(static_cast<std::uint32_t>(raw.influences.size()));
   }
+  if (nonfinite > 0)
+    doc.warn("controller '" + std::string(attrValue(info.controller, "id")) + "': " + std::to_string(nonfinite) +
+             " joint weights are NaN or infinite (" + w.weights->nonfinite.text + "); they are read as 0");
   return {};
 }
 
+}  // namespace
+
+namespace {
+/// A <morph> whose chain passes through a <skin> controller (a morph of a skinned
+/// mesh): the skin, with every morph of the chain applied to its geometry first.
+Result<SkinInfo> readMorphOfSkin(Doc& doc, pugi::xml_node morph, pugi::xml_node skinController) {
+  auto info = readController(docOf(doc, skinController), skinController);
+  if (!info) return info;
+  info->morph = morph;  // applyMorph walks the whole chain, through the skin, to the base geometry
+  return info;
+}
 }  // namespace
 
 Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
@@ -140,6 +157,9 @@ Result<SkinInfo> readController(Doc& doc, pugi::xml_node controller) {
   pugi::xml_node skin = controller.child("skin");
   if (!skin) {
     if (!controller.child("morph")) return doc.error(controller, Errc::invalid_data, "the <controller> has no <skin>");
+    auto under = morphSkin(doc, controller);
+    if (!under) return under.error();
+    if (*under) return readMorphOfSkin(doc, controller, *under);
     auto base = morphBase(doc, controller);  // a morph on its own: a rigid mesh with blend shapes
     if (!base) return base.error();
     info.morph = controller;

@@ -36,10 +36,30 @@ pugi::xml_node dataArray(pugi::xml_node node) {
   return {};
 }
 
+/// The data array a <source> reads: its own, else the one its accessor's source
+/// names elsewhere in the file (an array, or another <source>'s array).
+Result<pugi::xml_node> findArray(Doc& doc, pugi::xml_node node) {
+  if (pugi::xml_node own = dataArray(node)) return own;
+  pugi::xml_node accessor = childNamed(childNamed(node, "technique_common"), "accessor");
+  const std::string_view url = attrValue(accessor, "source");
+  if (!url.starts_with('#')) return doc.error(node, Errc::invalid_data, "the <source> has no data array");
+  pugi::xml_node array = doc.arrayById(url);
+  if (!array) {
+    pugi::xml_node other = doc.byId(url);
+    if (other && nameIs(other.name(), "source") && other != node) array = dataArray(other);
+  }
+  if (!array)
+    return doc.error(accessor, Errc::not_found, "the <source> has no data array and its accessor's source '" + std::string(url) +
+                                                    "' names no data array in the file");
+  return array;
+}
+
 /// The values of a <source>'s data array into src (floats or names).
 Status readArray(Doc& doc, pugi::xml_node node, Source& src) {
-  pugi::xml_node array = dataArray(node);
-  if (!array) return doc.error(node, Errc::invalid_data, "the <source> has no data array");
+  auto found = findArray(doc, node);
+  if (!found) return found.error();
+  const pugi::xml_node array = *found;
+  src.array = array;
   auto cnt = countAttr(doc, array, "count", -1, static_cast<std::int64_t>(doc.buffer.size()));
   if (!cnt) return cnt.error();
   const char* an = array.name();
@@ -59,9 +79,9 @@ Status readArray(Doc& doc, pugi::xml_node node, Source& src) {
     doc.rememberArray({text, true, {}, src.names});
   } else {
     FloatArray& v = doc.float_store.emplace_back();
-    OSSA_TRY(parseFloats(doc, array, *cnt, v));
+    OSSA_TRY(parseArrayFloats(doc, array, *cnt, v, src.nonfinite));
     src.floats = v;
-    doc.rememberArray({text, false, src.floats, {}});
+    if (!src.nonfinite.at) doc.rememberArray({text, false, src.floats, {}});
     // Read once (getSource keeps the values by id; texts this long are not in the
     // array cache): a large text's pages go back to the kernel, which lowers peak
     // memory by most of the mesh's text (docs/performance.md).
@@ -123,7 +143,7 @@ Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
 
 }  // namespace
 
-Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride) {
+Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride, bool allow_nonfinite) {
   if (url.empty() || url.front() != '#')
     return doc.error(referrer, Errc::invalid_data, "source reference '" + std::string(url) + "' is not a '#id' reference");
   const std::uint32_t e = doc.idIndex(url);
@@ -139,8 +159,37 @@ Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_v
     slot = &src;
   }
   const Source* s = slot;
+  if (s->nonfinite.at && !allow_nonfinite) return nonfiniteError(doc, s->array, s->nonfinite);
   OSSA_TRY(requireWidth(doc, s, min_stride));
   return s;
+}
+
+Result<const Source*> positionSource(Doc& doc, pugi::xml_node input) {
+  auto s = getSource(doc, input, attrValue(input, "source"), 2, true);
+  if (!s) return s;
+  const Source* src = *s;
+  if (src->stride >= 3) {
+    OSSA_TRY(requireWidth(doc, src, 3));
+    return src;
+  }
+  if (auto it = doc.widened.find(src); it != doc.widened.end()) return it->second;
+  FloatArray& xyz = doc.float_store.emplace_back();
+  xyz.allocate(src->count * 3);
+  xyz.resize(src->count * 3);
+  for (std::size_t i = 0; i < src->count; ++i) {
+    xyz.data()[3 * i] = src->at(i, 0);
+    xyz.data()[3 * i + 1] = src->at(i, 1);
+    xyz.data()[3 * i + 2] = 0.0f;
+  }
+  Source& w = doc.source_store.emplace_back(*src);
+  w.floats = xyz;
+  w.stride = 3;
+  w.offset = 0;
+  w.length = xyz.size();
+  w.params = 3;
+  doc.widened.emplace(src, &w);
+  doc.warn("source '" + std::string(attrValue(src->node, "id")) + "' holds 2-D positions (X, Y); Z is 0");
+  return static_cast<const Source*>(&w);
 }
 
 Status requireWidth(const Doc& doc, const Source* s, std::size_t width) {

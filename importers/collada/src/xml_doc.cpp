@@ -104,6 +104,7 @@ Error Doc::errorAt(pugi::xml_node node, const char* p, Errc code, std::string me
 }
 
 void Doc::warn(std::string message) {
+  if (model) return model->warn(file.filename().string() + ": " + message);
   if (std::find(warnings.begin(), warnings.end(), message) == warnings.end()) warnings.push_back(std::move(message));
 }
 

@@ -103,7 +103,8 @@ void readJson(Doc& doc, std::string_view text) {
   if (!doc.root.is_object()) fail(doc, {}, "the document is not a JSON object", Errc::parse);
 }
 
-constexpr std::array<std::string_view, 2> kSupportedRequired = {"KHR_mesh_quantization", "KHR_materials_unlit"};
+constexpr std::array<std::string_view, 3> kSupportedRequired = {"KHR_mesh_quantization", "KHR_materials_unlit",
+                                                               "KHR_materials_pbrSpecularGlossiness"};
 
 void checkExtensions(Doc& doc) {
   const json* req = member(doc, doc.root, {}, "extensionsRequired");
@@ -119,9 +120,22 @@ void checkExtensions(Doc& doc) {
   for (std::size_t i = 0; used && used->is_array() && i < used->size(); ++i) {
     if (!(*used)[i].is_string()) continue;
     const std::string name = (*used)[i].get<std::string>();
+    if (name == "KHR_materials_pbrSpecularGlossiness") continue;  // read as its diffuse colour (materials.cpp)
     if (name == "KHR_texture_transform" || name.starts_with("KHR_materials_"))
       doc.warn("extension " + name + " is not supported; it is ignored");
   }
+}
+
+/// True when a "major.minor" version string is 2.0 or earlier (what this importer reads).
+bool atMostTwoZero(const std::string& v) {
+  const std::size_t dot = v.find('.');
+  if (dot == std::string::npos || dot == 0 || dot + 1 == v.size()) return false;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (i != dot && (v[i] < '0' || v[i] > '9')) return false;
+  const std::string major = v.substr(0, dot), minor = v.substr(dot + 1);
+  const bool minorZero = minor.find_first_not_of('0') == std::string::npos;
+  const std::string m = major.substr(std::min(major.find_first_not_of('0'), major.size()));
+  return m.empty() || (m.size() == 1 && (m[0] < '2' || (m[0] == '2' && minorZero)));
 }
 
 void checkVersion(Doc& doc) {
@@ -129,9 +143,12 @@ void checkVersion(Doc& doc) {
   if (!asset) fail(doc, Ptr{} / "asset", "is missing (not a glTF 2.0 file)");
   const std::string version = stringOf(doc, *asset, Ptr{} / "asset", "version");
   if (version.empty()) fail(doc, Ptr{} / "asset" / "version", "is missing");
-  const std::string min = stringOf(doc, *asset, Ptr{} / "asset", "minVersion", "2.0");
-  if (!version.starts_with("2.") || !min.starts_with("2."))
+  if (!version.starts_with("2."))
     fail(doc, Ptr{} / "asset" / "version", "glTF version " + version + " is not supported (2.x is)", Errc::unsupported);
+  const std::string min = stringOf(doc, *asset, Ptr{} / "asset", "minVersion", "2.0");
+  if (!atMostTwoZero(min))
+    fail(doc, Ptr{} / "asset" / "minVersion",
+         "the file needs glTF " + min + " or later (minVersion); this importer reads glTF 2.0", Errc::unsupported);
   doc.asset->up_axis = "Y_UP";
   doc.asset->unit_meter = 1.0f;
 }

@@ -44,6 +44,28 @@ void mapMetallicRoughness(const vec4& base, float metallic, float roughness, Mat
   m.shininess = std::clamp(2.0f / (alpha * alpha) - 2.0f, 1.0f, kMaxShininess);
 }
 
+/// KHR_materials_pbrSpecularGlossiness, read as its diffuse colour and texture (the base
+/// colour) with specularFactor x glossinessFactor as the highlight; it replaces the metallic-
+/// roughness reading, as the extension says a reader that knows it should.
+void readSpecularGlossiness(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
+  const json* ext = member(doc, mat, at, "extensions");
+  const json* sg = ext && ext->is_object() ? member(doc, *ext, at / "extensions", "KHR_materials_pbrSpecularGlossiness") : nullptr;
+  if (!sg) return;
+  const Ptr sp = at / "extensions" / "KHR_materials_pbrSpecularGlossiness";
+  if (!sg->is_object()) fail(doc, sp, "is not an object");
+  const auto d = numbersOf(doc, *sg, sp, "diffuseFactor", {1, 1, 1, 1}, 4);
+  const auto f = numbersOf(doc, *sg, sp, "specularFactor", {1, 1, 1}, 3);
+  const float gloss = std::clamp(static_cast<float>(numberOf(doc, *sg, sp, "glossinessFactor", 1.0)), 0.0f, 1.0f);
+  m.model = ShadingModel::blinn;
+  m.base_color = glm::clamp(vec4(d[0], d[1], d[2], d[3]), vec4(0.0f), vec4(1.0f));
+  m.specular = glm::clamp(vec3(f[0], f[1], f[2]) * gloss, vec3(0.0f), vec3(1.0f));
+  const float rough = 1.0f - gloss, alpha = std::max(rough * rough, 1e-3f);
+  m.shininess = std::clamp(2.0f / (alpha * alpha) - 2.0f, 1.0f, kMaxShininess);
+  m.image = textureImage(doc, *sg, sp, "diffuseTexture");
+  if (sg->contains("specularGlossinessTexture")) textureImage(doc, *sg, sp, "specularGlossinessTexture");
+  doc.warn(sp.str() + ": specular-glossiness is read as its diffuse colour and texture (the specular map is not drawn)");
+}
+
 void readAlpha(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
   const std::string mode = stringOf(doc, mat, at, "alphaMode", "OPAQUE");
   if (mode == "OPAQUE") m.alpha_mode = AlphaMode::opaque;
@@ -61,6 +83,7 @@ void warnExtensions(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
   if (!ext || !ext->is_object()) return;
   for (std::size_t i = 0; i < ext->size(); ++i) {
     const std::string_view key = ext->members()[i].key;
+    if (key == "KHR_materials_pbrSpecularGlossiness") continue;  // readSpecularGlossiness
     if (key == "KHR_materials_unlit") {
       m.model = ShadingModel::constant;
       m.specular = vec3(0.0f);
@@ -85,6 +108,7 @@ MaterialData readMaterial(Doc& doc, const json& mat, const Ptr& at) {
     if (pbr->contains("metallicRoughnessTexture")) doc.warn(pp.str() + ": metallicRoughnessTexture is not drawn; the factors are used");
   }
   mapMetallicRoughness(glm::clamp(base, vec4(0.0f), vec4(1.0f)), metallic, roughness, m);
+  readSpecularGlossiness(doc, mat, at, m);
   if (m.image >= 0) m.texture = doc.asset->images[static_cast<std::size_t>(m.image)].name;
   const auto e = numbersOf(doc, mat, at, "emissiveFactor", {0, 0, 0}, 3);
   m.emission = glm::clamp(vec3(e[0], e[1], e[2]), vec3(0.0f), vec3(kMaxColorComponent));
