@@ -379,6 +379,8 @@ const Case kCases[] = {
   {"dangling_skin_source.dae",      1, "'#no-such-geometry' names no element in the file", "#no-such-geometry"},
   {"dangling_instance_node.dae",    1, "'#no-such-node' names no element in the file", "#no-such-node"},
   {"external_reference.dae",        1, "external document 'other.dae' not found", "other.dae#quad"},
+  {"external_outside_folder.dae",   1, "external document '../valid.dae' leaves the model's folder and is refused", "../valid.dae#quad"},
+  {"external_self_reference.dae",   1, "(a cycle)", "external_self_reference.dae#libnode"},
   {"instance_controller_wrong_kind.dae", 1, "instance_controller refers to a <geometry>", "<instance_controller"},
   {"unknown_joint.dae",             1, "skin joint 'J9' names no node", "<joints>"},
   {"instance_node_self.dae",        1, "(a cycle)", "<instance_node url=\"#libnode\""},
@@ -462,6 +464,14 @@ TEST(Hostile, EveryFileInTheFolderHasACase) {
     EXPECT_TRUE(listed.count(e.path().filename().string())) << e.path() << " has no entry in kCases";
   }
   EXPECT_GE(dae, 40u);
+}
+
+// Two documents that reference each other: one line, in the second, naming the chain.
+TEST(Hostile, ExternalReferenceLoopNamesTheChain) {
+  const fs::path a = kHostile / "external_loop" / "a.dae";
+  const RunResult r = runOssa({"inspect", a.string()});
+  expectCleanError(r, (kHostile / "external_loop" / "b.dae").string(), 0,
+                   "external references form a loop: a.dae -> b.dae -> a.dae");
 }
 
 // ---- generated cases ----------------------------------------------------------

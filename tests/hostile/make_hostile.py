@@ -91,6 +91,18 @@ variant("instance_node_cycle.dae", '<node id="libnode" name="libnode"><translate
         '<node id="libnode3" name="libnode3"><instance_node url="#libnode"/></node>')
 variant("instance_node_into_scene_cycle.dae", '<node id="libnode" name="libnode"><translate>0 0 1</translate></node>',
         '<node id="libnode" name="libnode"><translate>0 0 1</translate><instance_node url="#static"/></node>')
+# External documents: a loop of two, one out of the folder, a node that
+# instantiates itself through the file's own name.
+# The loop's two files sit in a folder of their own: the error is in the second.
+os.makedirs(os.path.join(HERE, "external_loop"), exist_ok=True)
+variant("external_loop/a.dae", '<node id="libnode" name="libnode"><translate>0 0 1</translate></node>',
+        '<node id="libnode" name="libnode"><translate>0 0 1</translate><instance_node url="b.dae#libnode"/></node>')
+variant("external_loop/b.dae", '<node id="libnode" name="libnode"><translate>0 0 1</translate></node>',
+        '<node id="libnode" name="libnode"><translate>0 0 1</translate><instance_node url="a.dae#libnode"/></node>')
+variant("external_outside_folder.dae", '<instance_geometry url="#quad"/>', '<instance_geometry url="../valid.dae#quad"/>')
+variant("external_self_reference.dae", '<node id="libnode" name="libnode"><translate>0 0 1</translate></node>',
+        '<node id="libnode" name="libnode"><translate>0 0 1</translate>'
+        '<instance_node url="external_self_reference.dae#libnode"/></node>')
 
 # --- weights -----------------------------------------------------------------
 variant("weights_all_zero.dae", 'count="2">1 0.5<', 'count="2">0 0<')

@@ -103,21 +103,31 @@ Result<VertexInputs> readVertices(Doc& doc, pugi::xml_node node) {
   return v;
 }
 
-/// The <vertices> a mesh's primitives use: its own, else the one its first
-/// primitive's VERTEX input names (an exporter that shares one).
-Result<pugi::xml_node> meshVertices(Doc& doc, pugi::xml_node mesh) {
-  if (pugi::xml_node own = mesh.child("vertices")) return own;
-  for (pugi::xml_node prim : mesh.children())
-    for (pugi::xml_node in : childrenNamed(prim, "input"))
-      if (std::string_view(attrValue(in, "semantic")) == "VERTEX") {
-        pugi::xml_node v = doc.byId(attrValue(in, "source"));
-        if (v && nameIs(v.name(), "vertices")) {
-          doc.warn(std::string("the <mesh> has no <vertices>; '") + attrValue(in, "source") + "', which its primitives name, is used");
-          return v;
-        }
-      }
-  return doc.error(mesh, Errc::invalid_data, "the <mesh> has no <vertices>");
+/// "VERTEX input source '#x' is not the enclosing mesh's <vertices>; ..."
+void warnForeignVertices(Doc& doc, pugi::xml_node in) {
+  doc.warn(std::string("VERTEX input source '") + attrValue(in, "source") + "' is not the enclosing mesh's <vertices>; it is resolved by id");
 }
+
+/// The <vertices> a mesh's primitives use: the one its first primitive's VERTEX
+/// input names (resolved by id, with a warning, when it is not the mesh's own),
+/// else the mesh's own.
+Result<pugi::xml_node> meshVertices(Doc& doc, pugi::xml_node mesh) {
+  pugi::xml_node own = mesh.child("vertices"), in;
+  for (pugi::xml_node prim = mesh.first_child(); prim && !in; prim = prim.next_sibling())
+    for (pugi::xml_node i : childrenNamed(prim, "input"))
+      if (std::string_view(attrValue(i, "semantic")) == "VERTEX") {
+        in = i;
+        break;
+      }
+  pugi::xml_node v = in ? doc.byId(attrValue(in, "source")) : pugi::xml_node();
+  if (v && v != own && nameIs(v.name(), "vertices")) {
+    warnForeignVertices(doc, in);
+    return v;
+  }
+  if (!own) return doc.error(mesh, Errc::invalid_data, "the <mesh> has no <vertices>");
+  return own;
+}
+
 
 /// The <vertices> a VERTEX input names when it is not the mesh's own: resolved
 /// by id, with a warning; it must read the same positions.
@@ -131,7 +141,7 @@ Result<VertexInputs> foreignVertices(Doc& doc, pugi::xml_node in, const VertexIn
   if (other->positions != own.positions)
     return doc.error(in, Errc::unsupported,
                      std::string("VERTEX input source '") + url + "' is another mesh's <vertices> with other positions");
-  doc.warn(std::string("VERTEX input source '") + url + "' is not the enclosing mesh's <vertices>; it is resolved by id");
+  warnForeignVertices(doc, in);
   return other;
 }
 
