@@ -99,6 +99,11 @@ TEST(ColladaConformance, ExternalDocumentsForGeometryControllersAndNodes) {
   expectPositions(p[3], {{0, 2, 3}, {2, 2, 3}, {0, 4, 3}}, "../two_dots/two_dots.dae#VisualSceneNode");
   expectPositions(p[4], {{5, 0, 0}, {6, 0, 0}, {5, 1, 0}}, "library_controllers.dae#skin");
   EXPECT_TRUE(r->meshes[4].skinned() && !r->meshes[4].skin.rigid);
+  // The first instance binds library_materials.dae#blue; the others the default material.
+  ASSERT_GE(r->meshes[0].material, 0);
+  const MaterialData& blue = r->materials.at(static_cast<std::size_t>(r->meshes[0].material));
+  EXPECT_EQ(blue.name, "blue");
+  EXPECT_NEAR(blue.base_color.g, 0.5f, 1e-6f);
 }
 
 TEST(ColladaConformance, ExternalVisualScene) {
@@ -151,6 +156,7 @@ TEST(ColladaConformance, ExternalReferenceThroughASymlinkOutOfTheFolderIsRefused
                                     "outside.dae");
   const fs::path dir = writeFixture(doc(sceneOf("link.dae#cube")), "model.dae").parent_path();
   std::error_code ec;
+  fs::remove(dir / "link.dae", ec);  // from an earlier run
   fs::create_symlink(out, dir / "link.dae", ec);
   if (ec) GTEST_SKIP() << "no symbolic links here: " << ec.message();
   auto r = importFile(dir / "model.dae");

@@ -25,9 +25,16 @@ MaterialBinding readBinding(Doc& doc, pugi::xml_node instance) {
   for (pugi::xml_node im : instance.child("bind_material").child("technique_common").children("instance_material")) {
     MaterialBinding::Entry e;
     e.symbol = attr(im, "symbol").value();
-    e.material = doc.byId(attr(im, "target").value());
-    if (!e.material) doc.warn("instance_material '" + e.symbol + "' targets '" + attr(im, "target").value() +
-                              "', which is not in the file; the default material is used");
+    const std::string_view target = attrValue(im, "target");
+    e.material = doc.byId(target);
+    if (!e.material && !target.starts_with('#')) {  // "materials.dae#mat": an external document's
+      auto m = resolveUrl(doc, im, target);
+      if (m) e.material = *m;
+      else doc.warn("instance_material '" + e.symbol + "': " + m.error().message + "; the default material is used");
+    } else if (!e.material) {
+      doc.warn("instance_material '" + e.symbol + "' targets '" + std::string(target) +
+               "', which is not in the file; the default material is used");
+    }
     for (pugi::xml_node bvi : childrenNamed(im, "bind_vertex_input")) {
       if (std::strcmp(attr(bvi, "input_semantic").value(), "TEXCOORD") == 0) {
         e.texcoord_set = attr(bvi, "input_set").as_int(-1);
