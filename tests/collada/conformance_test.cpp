@@ -375,3 +375,26 @@ TEST(ColladaConformance, SkinJointsInLibraryNodesThroughInstanceNode) {
 
 }  // namespace
 }  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+// The fuzz seeds (tests/fuzz/seeds) import, or fail with an Error naming the file.
+TEST(ColladaConformance, FuzzSeedsImportOrFailCleanly) {
+  std::size_t seeds = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(OSSA_SOURCE_DIR) / "tests/fuzz/seeds")) {
+    if (e.path().extension() != ".dae") continue;
+    ++seeds;
+    auto r = importFile(e.path());
+    if (!r) EXPECT_FALSE(r.error().file.empty()) << e.path() << ": " << r.error().str();
+    else EXPECT_TRUE(r->validate()) << e.path();
+  }
+  EXPECT_GE(seeds, 8u);
+  for (const char* seed : {"nonfinite_sources.dae", "conformance_sources.dae", "morph_of_skin.dae"}) {
+    auto r = importFile(fs::path(OSSA_SOURCE_DIR) / "tests/fuzz/seeds" / seed);
+    EXPECT_TRUE(r) << seed << ": " << (r ? "" : r.error().str());
+  }
+}
+
+}  // namespace
+}  // namespace ossa::test

@@ -72,5 +72,18 @@ TEST(GltfConformance, SpecularGlossinessOverridesMetallicRoughness) {
   EXPECT_NEAR(r->materials[0].opacity, 0.5f, 1e-6f);
 }
 
+// The fuzz seeds (tests/fuzz/seeds-gltf) import, or fail with an Error naming the file;
+// the specular-glossiness seed imports and the minVersion 2.1 seed does not.
+TEST(GltfConformance, FuzzSeedsImportOrFailCleanly) {
+  const std::filesystem::path dir = std::filesystem::path(OSSA_SOURCE_DIR) / "tests/fuzz/seeds-gltf";
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    auto r = importGltf(e.path());
+    if (!r) EXPECT_FALSE(r.error().file.empty()) << e.path() << ": " << r.error().str();
+  }
+  auto sg = importGltf(dir / "specular_glossiness.gltf");
+  EXPECT_TRUE(sg) << errorOf(sg);
+  EXPECT_FALSE(importGltf(dir / "min_version_2_1.gltf"));
+}
+
 }  // namespace
 }  // namespace ossa::test
