@@ -78,7 +78,9 @@ TEST(GltfConformance, FuzzSeedsImportOrFailCleanly) {
   const std::filesystem::path dir = std::filesystem::path(OSSA_SOURCE_DIR) / "tests/fuzz/seeds-gltf";
   for (const auto& e : std::filesystem::directory_iterator(dir)) {
     auto r = importGltf(e.path());
-    if (!r) EXPECT_FALSE(r.error().file.empty()) << e.path() << ": " << r.error().str();
+    if (!r) {
+      EXPECT_FALSE(r.error().file.empty()) << e.path() << ": " << r.error().str();
+    }
   }
   auto sg = importGltf(dir / "specular_glossiness.gltf");
   EXPECT_TRUE(sg) << errorOf(sg);
