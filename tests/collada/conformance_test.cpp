@@ -398,3 +398,28 @@ TEST(ColladaConformance, FuzzSeedsImportOrFailCleanly) {
 
 }  // namespace
 }  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+TEST(ColladaConformance, ReferenceWithoutHashIsResolvedById) {
+  auto r = importText(doc("<library_geometries>" + triangle("t", "0 0 0 1 0 0 0 1 0", 9, 3, kXyz) + "</library_geometries>" +
+                          sceneOf("t", "0 0 4")));
+  ASSERT_TRUE(r) << r.error().str();
+  EXPECT_TRUE(hasWarning(*r, "reference 't' has no '#'; the element with that id is used")) << warningsOf(*r);
+  expectPositions(posed(*r)[0], {{0, 0, 4}, {1, 0, 4}, {0, 1, 4}}, "bare id");
+}
+
+// Conformance documents that hold no geometry (cameras, lights, an empty scene) load.
+TEST(ColladaConformance, DocumentWithoutGeometryLoads) {
+  auto r = importText(doc("<library_cameras><camera id=\"cam\"><optics><technique_common><perspective><yfov>45</yfov>"
+                          "<aspect_ratio>1</aspect_ratio><znear>0.1</znear><zfar>100</zfar></perspective></technique_common>"
+                          "</optics></camera></library_cameras><library_visual_scenes><visual_scene id=\"vs\"><node id=\"c\">"
+                          "<instance_camera url=\"#cam\"/></node></visual_scene></library_visual_scenes>"
+                          "<scene><instance_visual_scene url=\"#vs\"/></scene>"));
+  ASSERT_TRUE(r) << r.error().str();
+  EXPECT_TRUE(r->meshes.empty());
+}
+
+}  // namespace
+}  // namespace ossa::test

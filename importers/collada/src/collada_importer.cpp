@@ -233,7 +233,8 @@ std::vector<std::int32_t> skeletonRoots(Assembly& as, pugi::xml_node inst) {
     std::string r = s.child_value();
     r.erase(0, r.find_first_not_of(" \t\r\n"));
     r.erase(r.find_last_not_of(" \t\r\n") + 1);
-    std::int32_t idx = as.resolver.pick(as.scene.by_id, std::string_view(r).substr(r.starts_with('#') ? 1 : 0), {}, true);
+    // "#id", "id", or "file.dae#id" (a node instanced from another document)
+    std::int32_t idx = as.resolver.pick(as.scene.by_id, std::string_view(r).substr(r.find('#') + 1), {}, true);
     if (idx < 0) as.doc.warn("instance_controller skeleton root '" + r + "' names no node; joints are searched in the whole scene");
     else roots.push_back(idx);
   }

@@ -273,7 +273,7 @@ struct Doc {
   static constexpr std::uint32_t kNoId = UINT32_MAX;
   /// Element referenced by `attr` of `node` ("#id", or "file.dae#id" in an external
   /// document: resolveUrl), or a not_found/invalid_data error.
-  Result<pugi::xml_node> ref(pugi::xml_node node, const char* attr) const;
+  Result<pugi::xml_node> ref(pugi::xml_node node, const char* attr);
 
   vec3 position(const vec3& p) const { return vec3(A * vec4(p, 1.0f)); }
   vec3 direction(const vec3& n) const { return C * n; }
@@ -306,7 +306,7 @@ Doc& docOf(Doc& doc, pugi::xml_node node);
 /// The element a URL names: "#id" in `doc`, or "file.dae#id" (relative to doc's
 /// folder, inside the model's) in an external document, read on first use. `where`
 /// is the referring element, for errors.
-Result<pugi::xml_node> resolveUrl(const Doc& doc, pugi::xml_node where, std::string_view url);
+Result<pugi::xml_node> resolveUrl(Doc& doc, pugi::xml_node where, std::string_view url);
 /// "a.dae -> b.dae -> c.dae": a chain of documents, for messages.
 std::string chainText(const std::vector<std::filesystem::path>& chain);
 /// Up axis and unit of a document's <asset> into its conversion (Doc::C, unit, A);

@@ -49,7 +49,7 @@ Status checkBudget(const Doc& doc, pugi::xml_node where, const fs::path& path, c
 }
 
 /// Reads and parses the external document at `path` (canonical `key`), reached from `doc`.
-Result<const Doc*> readExternal(const Doc& doc, const fs::path& path, const std::string& key) {
+Result<Doc*> readExternal(Doc& doc, const fs::path& path, const std::string& key) {
   DocSet& set = *doc.set;
   auto ext = std::make_unique<Doc>();
   ext->file = path;
@@ -66,11 +66,11 @@ Result<const Doc*> readExternal(const Doc& doc, const fs::path& path, const std:
   set.by_path.emplace(key, d);
   set.by_tree.emplace(d->xml.internal_object(), d);
   set.external.push_back(std::move(ext));
-  return static_cast<const Doc*>(d);
+  return static_cast<Doc*>(d);
 }
 
 /// The document the file part of a URL names, read on first use.
-Result<const Doc*> openExternal(const Doc& doc, pugi::xml_node where, const std::string& uri) {
+Result<Doc*> openExternal(Doc& doc, pugi::xml_node where, const std::string& uri) {
   if (!doc.set) return doc.error(where, Errc::unsupported, "reference '" + uri + "' names another document, which is not read here");
   const ResolvedUri r = resolveUri(doc, uri);
   if (r.refused)
@@ -82,7 +82,7 @@ Result<const Doc*> openExternal(const Doc& doc, pugi::xml_node where, const std:
   const std::string key = canonicalOf(r.path);
   if (key == doc.chain.back().string()) return &doc;  // "self.dae#id"
   OSSA_TRY(checkLoop(doc, where, key));
-  if (auto it = doc.set->by_path.find(key); it != doc.set->by_path.end()) return static_cast<const Doc*>(it->second);
+  if (auto it = doc.set->by_path.find(key); it != doc.set->by_path.end()) return static_cast<Doc*>(it->second);
   OSSA_TRY(checkBudget(doc, where, r.path, key));
   return readExternal(doc, r.path, key);
 }
@@ -118,11 +118,17 @@ std::string chainText(const std::vector<fs::path>& chain) {
   return s;
 }
 
-Result<pugi::xml_node> resolveUrl(const Doc& doc, pugi::xml_node where, std::string_view url) {
+Result<pugi::xml_node> resolveUrl(Doc& doc, pugi::xml_node where, std::string_view url) {
   const std::size_t hash = url.find('#');
+  if (hash == std::string_view::npos) {  // "cube": some exporters leave the '#' out
+    if (pugi::xml_node bare = doc.byId(url)) {
+      doc.warn("reference '" + std::string(url) + "' has no '#'; the element with that id is used");
+      return bare;
+    }
+  }
   if (hash == std::string_view::npos || hash + 1 == url.size())
     return doc.error(where, Errc::invalid_data, "reference '" + std::string(url) + "' has no '#id' fragment");
-  const Doc* target = &doc;
+  Doc* target = &doc;
   if (hash > 0) {
     auto d = openExternal(doc, where, std::string(url.substr(0, hash)));
     if (!d) return d.error();

@@ -64,7 +64,7 @@ pugi::xml_node Doc::byId(std::string_view ref) const {
   return e == kNoId ? pugi::xml_node() : ids[e].second;
 }
 
-Result<pugi::xml_node> Doc::ref(pugi::xml_node node, const char* attr) const {
+Result<pugi::xml_node> Doc::ref(pugi::xml_node node, const char* attr) {
   pugi::xml_attribute a = collada::attr(node, attr);
   if (!a || !*a.value()) return error(node, Errc::invalid_data, std::string("missing attribute '") + attr + "'");
   return resolveUrl(*this, node, a.value());

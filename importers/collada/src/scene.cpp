@@ -145,7 +145,7 @@ Status addNode(Doc& model, Scene& scene, const PendingNode& item) {
   OSSA_TRY(readOps(doc, item.xml, sn.ops));
   sn.local = composeOps(sn.ops);
   // An external document's node in the model's file space (its own unit and up axis).
-  if (&doc != &model) sn.local = model.A_inv * doc.A * sn.local * doc.A_inv * model.A;
+  if (&doc != &model && doc.A != model.A) sn.local = model.A_inv * doc.A * sn.local * doc.A_inv * model.A;
   sn.world = item.parent >= 0 ? scene.nodes[static_cast<std::size_t>(item.parent)].world * sn.local : sn.local;
   const auto index = static_cast<std::int32_t>(scene.nodes.size());
   if (!sn.id.empty()) scene.by_id.emplace(sn.id, index);
