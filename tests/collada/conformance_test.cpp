@@ -423,3 +423,24 @@ TEST(ColladaConformance, DocumentWithoutGeometryLoads) {
 
 }  // namespace
 }  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+// XML allows UTF-16 with a byte order mark; the document reads as its UTF-8 twin.
+TEST(ColladaConformance, Utf16DocumentLoads) {
+  std::string utf16 = "\xff\xfe";
+  for (char c : kBase) {
+    utf16 += c;
+    utf16 += '\0';
+  }
+  auto r = importText(utf16);
+  ASSERT_TRUE(r) << r.error().str();
+  auto twin = importText(kBase);
+  ASSERT_TRUE(twin) << twin.error().str();
+  ASSERT_EQ(r->meshes.size(), twin->meshes.size());
+  expectPositions(posed(*r, true, 1.0f)[0], posed(*twin, true, 1.0f)[0], "UTF-16 vs UTF-8");
+}
+
+}  // namespace
+}  // namespace ossa::test

@@ -162,7 +162,12 @@ Status loadDocument(Doc& doc) {
   // parse_embed_pcdata stores an element's leading text in the element itself
   // (one node fewer per array); text is read with child_value().
   const unsigned flags = (pugi::parse_default & ~pugi::parse_doctype) | pugi::parse_embed_pcdata;
-  pugi::xml_parse_result r = doc.xml.load_buffer_inplace(doc.buffer.data(), doc.buffer.size(), flags, pugi::encoding_utf8);
+  // A UTF-16 document (its byte order mark says so) is converted by pugixml into a
+  // buffer of its own; everything else is read as UTF-8, in place.
+  const auto* b = reinterpret_cast<const unsigned char*>(doc.buffer.data());
+  const bool utf16 = doc.buffer.size() >= 2 && ((b[0] == 0xFF && b[1] == 0xFE) || (b[0] == 0xFE && b[1] == 0xFF));
+  pugi::xml_parse_result r = doc.xml.load_buffer_inplace(doc.buffer.data(), doc.buffer.size(), flags,
+                                                         utf16 ? pugi::encoding_auto : pugi::encoding_utf8);
   if (!r) {
     Error e = makeError(Errc::parse, std::string("malformed XML: ") + r.description());
     e.file = doc.file.string();
