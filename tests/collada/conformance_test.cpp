@@ -444,3 +444,19 @@ TEST(ColladaConformance, Utf16DocumentLoads) {
 
 }  // namespace
 }  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+// An unnamed <param> is a value the accessor skips: positions read from the named ones.
+TEST(ColladaConformance, UnnamedAccessorParamsAreSkipped) {
+  const std::string params = "<param type=\"float\"/><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
+                             "<param name=\"Z\" type=\"float\"/>";
+  auto r = importText(doc("<library_geometries>" + triangle("t", "9 0 0 0 9 1 0 0 9 0 1 0", 12, 4, params) +
+                          "</library_geometries>" + sceneOf("#t")));
+  ASSERT_TRUE(r) << r.error().str();
+  expectPositions(posed(*r)[0], {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "X Y Z after a skipped value");
+}
+
+}  // namespace
+}  // namespace ossa::test

@@ -130,12 +130,46 @@ Status readAccessor(Doc& doc, pugi::xml_node accessor, Source& src) {
   return {};
 }
 
+/// The positions of an accessor's named <param>s when an unnamed one (a value not
+/// to be read) comes before a named one; empty otherwise (the values are read in order).
+std::vector<std::size_t> skippedLayout(pugi::xml_node accessor) {
+  std::vector<std::size_t> named;
+  bool gap = false;
+  std::size_t i = 0;
+  for (pugi::xml_node p : childrenNamed(accessor, "param")) {
+    if (*attrValue(p, "name")) {
+      named.push_back(i);
+      gap = gap || named.size() <= i;  // an unnamed one came before
+    }
+    ++i;
+  }
+  return gap ? named : std::vector<std::size_t>{};
+}
+
+/// A float source whose accessor skips values (unnamed <param>s) as one that holds
+/// only the named values, in order: every reader may then take them contiguously.
+void compactNamed(Doc& doc, const std::vector<std::size_t>& named, Source& src) {
+  FloatArray& v = doc.float_store.emplace_back();
+  v.allocate(src.count * named.size());
+  v.resize(src.count * named.size());
+  for (std::size_t e = 0; e < src.count; ++e)
+    for (std::size_t k = 0; k < named.size(); ++k) v.data()[e * named.size() + k] = src.at(e, named[k]);
+  src.floats = v;
+  src.stride = src.params = named.size();
+  src.offset = 0;
+  src.length = v.size();
+}
+
 /// Reads a <source> element: its data array and accessor (none: every value one element).
 Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
   src.node = node;
   OSSA_TRY(readArray(doc, node, src));
   pugi::xml_node accessor = childNamed(childNamed(node, "technique_common"), "accessor");
-  if (accessor) return readAccessor(doc, accessor, src);
+  if (accessor) {
+    OSSA_TRY(readAccessor(doc, accessor, src));
+    if (const auto named = skippedLayout(accessor); !named.empty() && !src.is_names) compactNamed(doc, named, src);
+    return {};
+  }
   src.count = src.length;
   src.stride = 1;
   return {};
