@@ -193,6 +193,8 @@ TEST(ColladaConformance, ChainOfTenThousandDocumentsStopsAtTheDepthBudget) {
       << r.error().str();
   EXPECT_NE(r.error().str().find("-> d32.dae"), std::string::npos) << r.error().str();
   EXPECT_LT(seconds, 2.0);
+  std::error_code ec;
+  fs::remove_all(dir, ec);  // 10 000 files
 }
 
 TEST(ColladaConformance, ExternalDocumentsShareTheSizeBudget) {
@@ -456,6 +458,29 @@ TEST(ColladaConformance, UnnamedAccessorParamsAreSkipped) {
                           "</library_geometries>" + sceneOf("#t")));
   ASSERT_TRUE(r) << r.error().str();
   expectPositions(posed(*r)[0], {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "X Y Z after a skipped value");
+}
+
+}  // namespace
+}  // namespace ossa::test
+
+namespace ossa::test {
+namespace {
+
+// A document that two instances reference is read once: the size budget counts it once.
+TEST(ColladaConformance, ExternalDocumentIsParsedOnce) {
+  const fs::path lib = writeFixture(doc("<library_geometries>" + triangle("cube", "0 0 0 1 0 0 0 1 0", 9, 3, kXyz) +
+                                        "</library_geometries>"),
+                                    "lib.dae");
+  const fs::path model = lib.parent_path() / "model.dae";
+  std::ofstream(model) << doc("<library_visual_scenes><visual_scene id=\"vs\"><node id=\"a\"><instance_geometry url=\"lib.dae#cube\"/>"
+                              "</node><node id=\"b\"><translate>0 0 1</translate><instance_geometry url=\"./lib.dae#cube\"/></node>"
+                              "</visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#vs\"/></scene>");
+  ImportOptions o;
+  o.limits.max_file_bytes = fs::file_size(model) + fs::file_size(lib) + 16;  // room for lib.dae once, not twice
+  auto r = importFile(model, o);
+  ASSERT_TRUE(r) << r.error().str();
+  ASSERT_EQ(r->meshes.size(), 2u);
+  expectPositions(posed(*r)[1], {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}, "the second instance");
 }
 
 }  // namespace
