@@ -209,6 +209,31 @@ TEST(ColladaConformance, ExternalDocumentsShareTheSizeBudget) {
       << r.error().str();
 }
 
+// A document that two instances reference is read once: the size budget counts it once.
+TEST(ColladaConformance, ExternalDocumentIsParsedOnce) {
+  const fs::path lib = writeFixture(doc("<library_geometries>" + triangle("cube", "0 0 0 1 0 0 0 1 0", 9, 3, kXyz) +
+                                        "</library_geometries>"),
+                                    "lib.dae");
+  const fs::path model = lib.parent_path() / "model.dae";
+  std::ofstream(model) << doc("<library_visual_scenes><visual_scene id=\"vs\"><node id=\"a\"><instance_geometry url=\"lib.dae#cube\"/>"
+                              "</node><node id=\"b\"><translate>0 0 1</translate><instance_geometry url=\"./lib.dae#cube\"/></node>"
+                              "</visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#vs\"/></scene>");
+  ImportOptions o;
+  o.limits.max_file_bytes = fs::file_size(model) + fs::file_size(lib) + 16;  // room for lib.dae once, not twice
+  auto r = importFile(model, o);
+  ASSERT_TRUE(r) << r.error().str();
+  ASSERT_EQ(r->meshes.size(), 2u);
+  expectPositions(posed(*r)[1], {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}, "the second instance");
+}
+
+TEST(ColladaConformance, AbsoluteExternalDocumentIsRefused) {
+  auto r = importText(doc(sceneOf("file:///etc/passwd#cube")));
+  ASSERT_FALSE(r);
+  EXPECT_NE(r.error().str().find("external document 'file:///etc/passwd' is absolute and is refused"), std::string::npos)
+      << r.error().str();
+  EXPECT_EQ(r.error().str().find("root:"), std::string::npos);
+}
+
 // ---- 2. morph on morph, morph of a skin -----------------------------------------
 
 TEST(ColladaConformance, MorphOnMorphPosesAllTargets) {
@@ -375,11 +400,7 @@ TEST(ColladaConformance, SkinJointsInLibraryNodesThroughInstanceNode) {
   expectPositions(posed(*r)[0], {{1, 0, 0}, {2, 1, 0}, {1, 2, 0}}, "joints in library_nodes");
 }
 
-}  // namespace
-}  // namespace ossa::test
-
-namespace ossa::test {
-namespace {
+// ---- beyond the list: other valid forms, the fuzz seeds ------------------------------
 
 // The fuzz seeds (tests/fuzz/seeds) import, or fail with an Error naming the file.
 TEST(ColladaConformance, FuzzSeedsImportOrFailCleanly) {
@@ -397,12 +418,6 @@ TEST(ColladaConformance, FuzzSeedsImportOrFailCleanly) {
     EXPECT_TRUE(r) << seed << ": " << (r ? "" : r.error().str());
   }
 }
-
-}  // namespace
-}  // namespace ossa::test
-
-namespace ossa::test {
-namespace {
 
 TEST(ColladaConformance, ReferenceWithoutHashIsResolvedById) {
   auto r = importText(doc("<library_geometries>" + triangle("t", "0 0 0 1 0 0 0 1 0", 9, 3, kXyz) + "</library_geometries>" +
@@ -423,12 +438,6 @@ TEST(ColladaConformance, DocumentWithoutGeometryLoads) {
   EXPECT_TRUE(r->meshes.empty());
 }
 
-}  // namespace
-}  // namespace ossa::test
-
-namespace ossa::test {
-namespace {
-
 // XML allows UTF-16 with a byte order mark; the document reads as its UTF-8 twin.
 TEST(ColladaConformance, Utf16DocumentLoads) {
   std::string utf16 = "\xff\xfe";
@@ -444,12 +453,6 @@ TEST(ColladaConformance, Utf16DocumentLoads) {
   expectPositions(posed(*r, true, 1.0f)[0], posed(*twin, true, 1.0f)[0], "UTF-16 vs UTF-8");
 }
 
-}  // namespace
-}  // namespace ossa::test
-
-namespace ossa::test {
-namespace {
-
 // An unnamed <param> is a value the accessor skips: positions read from the named ones.
 TEST(ColladaConformance, UnnamedAccessorParamsAreSkipped) {
   const std::string params = "<param type=\"float\"/><param name=\"X\" type=\"float\"/><param name=\"Y\" type=\"float\"/>"
@@ -458,29 +461,6 @@ TEST(ColladaConformance, UnnamedAccessorParamsAreSkipped) {
                           "</library_geometries>" + sceneOf("#t")));
   ASSERT_TRUE(r) << r.error().str();
   expectPositions(posed(*r)[0], {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, "X Y Z after a skipped value");
-}
-
-}  // namespace
-}  // namespace ossa::test
-
-namespace ossa::test {
-namespace {
-
-// A document that two instances reference is read once: the size budget counts it once.
-TEST(ColladaConformance, ExternalDocumentIsParsedOnce) {
-  const fs::path lib = writeFixture(doc("<library_geometries>" + triangle("cube", "0 0 0 1 0 0 0 1 0", 9, 3, kXyz) +
-                                        "</library_geometries>"),
-                                    "lib.dae");
-  const fs::path model = lib.parent_path() / "model.dae";
-  std::ofstream(model) << doc("<library_visual_scenes><visual_scene id=\"vs\"><node id=\"a\"><instance_geometry url=\"lib.dae#cube\"/>"
-                              "</node><node id=\"b\"><translate>0 0 1</translate><instance_geometry url=\"./lib.dae#cube\"/></node>"
-                              "</visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#vs\"/></scene>");
-  ImportOptions o;
-  o.limits.max_file_bytes = fs::file_size(model) + fs::file_size(lib) + 16;  // room for lib.dae once, not twice
-  auto r = importFile(model, o);
-  ASSERT_TRUE(r) << r.error().str();
-  ASSERT_EQ(r->meshes.size(), 2u);
-  expectPositions(posed(*r)[1], {{0, 0, 1}, {1, 0, 1}, {0, 1, 1}}, "the second instance");
 }
 
 }  // namespace
