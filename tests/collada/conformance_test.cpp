@@ -293,6 +293,14 @@ TEST(ColladaConformance, FloatArrayCountBelowItsValuesReadsCount) {
   expectPositions(posed(*r)[0], {{1, 0, 0}, {2, 0, 0}, {1, 1, 0}}, "count below the values");
 }
 
+TEST(ColladaConformance, NameArrayCountBelowItsNamesReadsCount) {
+  auto r = importText(replaced(kBase, "<Name_array id=\"skin-joints-array\" count=\"2\">J0 J1<",
+                               "<Name_array id=\"skin-joints-array\" count=\"2\">J0 J1 J7<"));
+  ASSERT_TRUE(r) << r.error().str();
+  EXPECT_TRUE(hasWarning(*r, "<Name_array id='skin-joints-array'> holds 3 values but count=2; the first 2 are read")) << warningsOf(*r);
+  expectPositions(posed(*r, true, 1.0f)[0], {{0, 0, 0}, {1, 0, 0}, {0.5f, 1.5f, 0}, {0, 1, 0}}, "t = 1");
+}
+
 TEST(ColladaConformance, FloatArrayCountAboveItsValuesStaysAnError) {
   auto r = importText(doc("<library_geometries>" + triangle("t", "0 0 0 1 0 0 0 1", 9, 3, kXyz) + "</library_geometries>" +
                           sceneOf("#t")));

@@ -383,7 +383,8 @@ private:
   std::thread ahead_thread_;
 };
 
-/// Names (Name_array / IDREF_array), views into the buffer.
+/// Names (Name_array / IDREF_array), views into the buffer. More names than
+/// `expected`: the first `expected` are kept, with a warning; fewer: an error.
 Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vector<std::string_view>& out);
 /// A non-negative integer attribute; `fallback` when absent. Absurd values are errors.
 Result<std::int64_t> countAttr(Doc& doc, pugi::xml_node node, std::string_view attr, std::int64_t fallback, std::int64_t max);

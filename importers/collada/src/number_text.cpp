@@ -124,6 +124,14 @@ Status parseFloats(Doc& doc, pugi::xml_node node, std::int64_t expected, FloatAr
   return {};
 }
 
+namespace {
+/// "<float_array id='x'> holds N values but count=M; the first M are read".
+void warnExtraValues(Doc& doc, pugi::xml_node node, std::size_t n, std::int64_t count) {
+  doc.warn("<" + std::string(node.name()) + " id='" + attrValue(node, "id") + "'> holds " + std::to_string(n) + " values but count=" +
+           std::to_string(count) + "; the first " + std::to_string(count) + " are read");
+}
+}  // namespace
+
 Error nonfiniteError(const Doc& doc, pugi::xml_node node, const NonFinite& nf) {
   return doc.errorAt(node, nf.at, Errc::invalid_data, "NaN or infinite number " + nf.text);
 }
@@ -151,8 +159,7 @@ Status parseArrayFloats(Doc& doc, pugi::xml_node node, std::int64_t count, Float
   if (comma) doc.warn("numbers written with a decimal comma (e.g. '1,5') are read as decimal numbers");
   if (count >= 0 && n < static_cast<std::size_t>(count)) return countMismatch(doc, node, count, n);
   if (count >= 0 && n > static_cast<std::size_t>(count)) {
-    doc.warn("<" + std::string(node.name()) + " id='" + attrValue(node, "id") + "'> holds " + std::to_string(n) +
-             " values but count=" + std::to_string(count) + "; the first " + std::to_string(count) + " are read");
+    warnExtraValues(doc, node, n, count);
     out.resize(static_cast<std::size_t>(count));
   }
   return {};
@@ -214,9 +221,13 @@ Status parseNames(Doc& doc, pugi::xml_node node, std::int64_t expected, std::vec
     out.emplace_back(p, static_cast<std::size_t>(q - p));
     p = q;
   }
-  if (expected >= 0 && static_cast<std::int64_t>(out.size()) != expected)
+  if (expected >= 0 && static_cast<std::int64_t>(out.size()) < expected)
     return doc.error(node, Errc::invalid_data,
                      "count=" + std::to_string(expected) + " but the element holds " + std::to_string(out.size()) + " names");
+  if (expected >= 0 && static_cast<std::int64_t>(out.size()) > expected) {
+    warnExtraValues(doc, node, out.size(), expected);
+    out.resize(static_cast<std::size_t>(expected));
+  }
   return {};
 }
 
