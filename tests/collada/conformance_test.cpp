@@ -408,6 +408,27 @@ TEST(ColladaConformance, SkinJointsInLibraryNodesThroughInstanceNode) {
   expectPositions(posed(*r)[0], {{1, 0, 0}, {2, 1, 0}, {1, 2, 0}}, "joints in library_nodes");
 }
 
+// JointsInLN.dae (Khronos CTS): a Maya skeleton in <library_nodes>, placed by an
+// instance_node under the node group1. Every skin joint is a node of that instanced copy.
+TEST(ColladaConformance, CorpusJointsInLibraryNodesAreTheInstancedCopy) {
+  const fs::path f = fs::path(corpusDir()) / "KhronosGroup_COLLADA-CTS/StandardDataSets/collada/library_nodes/node/JointsInLN/JointsInLN.dae";
+  if (!fs::exists(f)) GTEST_SKIP() << "corpus not found: " << f;
+  auto r = importFile(f);
+  ASSERT_TRUE(r) << r.error().str();
+  const SkeletonData& sk = r->skeleton;
+  const auto group = static_cast<std::int32_t>(std::find(sk.names.begin(), sk.names.end(), "group1") - sk.names.begin());
+  ASSERT_LT(static_cast<std::size_t>(group), sk.names.size());
+  ASSERT_FALSE(r->meshes.empty());
+  for (const MeshData& m : r->meshes) {
+    ASSERT_EQ(m.skin.joints.size(), 19u) << m.name;
+    for (std::int32_t j : m.skin.joints) {
+      std::int32_t p = j;
+      while (p >= 0 && p != group) p = sk.parents[static_cast<std::size_t>(p)];
+      EXPECT_EQ(p, group) << sk.names[static_cast<std::size_t>(j)] << " is not under group1";
+    }
+  }
+}
+
 // ---- beyond the list: other valid forms, the fuzz seeds ------------------------------
 
 // The fuzz seeds (tests/fuzz/seeds) import, or fail with an Error naming the file.
