@@ -371,6 +371,30 @@ TEST(ColladaConformance, AccessorReadsAnotherSourcesArray) {
   expectPositions(posed(*r)[0], {{0, 0, 5}, {2, 0, 5}, {0, 2, 5}}, "the second source's view of the array");
 }
 
+// A long array (its text handed back to the kernel once parsed) read by a second source.
+TEST(ColladaConformance, AccessorReadsAnotherSourcesLongArray) {
+  constexpr int kPositions = 250'000;  // a file over 2 MiB: its buffer is mapped, parsed texts are discarded
+  std::string values;
+  for (int i = 0; i < kPositions; ++i) values += std::to_string(i) + " 1 0 ";
+  const std::string n = std::to_string(kPositions);
+  const std::string big =
+      "<geometry id=\"big\"><mesh><source id=\"big-pos\"><float_array id=\"big-array\" count=\"" + std::to_string(3 * kPositions) +
+      "\">" + values + "</float_array><technique_common><accessor source=\"#big-array\" count=\"" + n + "\" stride=\"3\">" + kXyz +
+      "</accessor></technique_common></source><vertices id=\"big-vtx\"><input semantic=\"POSITION\" source=\"#big-pos\"/></vertices>"
+      "<triangles count=\"1\"><input semantic=\"VERTEX\" source=\"#big-vtx\" offset=\"0\"/><p>0 1 2</p></triangles></mesh></geometry>";
+  const std::string view =
+      "<geometry id=\"view\"><mesh><source id=\"view-pos\"><technique_common><accessor source=\"#big-array\" count=\"3\" "
+      "offset=\"30000\" stride=\"3\">" + kXyz + "</accessor></technique_common></source><vertices id=\"view-vtx\"><input "
+      "semantic=\"POSITION\" source=\"#view-pos\"/></vertices><triangles count=\"1\"><input semantic=\"VERTEX\" "
+      "source=\"#view-vtx\" offset=\"0\"/><p>0 1 2</p></triangles></mesh></geometry>";
+  auto r = importText(doc("<library_geometries>" + big + view + "</library_geometries><library_visual_scenes><visual_scene id=\"vs\">"
+                          "<node id=\"a\"><instance_geometry url=\"#big\"/></node><node id=\"b\"><instance_geometry url=\"#view\"/>"
+                          "</node></visual_scene></library_visual_scenes><scene><instance_visual_scene url=\"#vs\"/></scene>"));
+  ASSERT_TRUE(r) << r.error().str();
+  ASSERT_EQ(r->meshes.size(), 2u);
+  expectPositions(posed(*r)[1], {{10000, 1, 0}, {10001, 1, 0}, {10002, 1, 0}}, "positions 10000..10002 of the long array");
+}
+
 // ---- 7. a VERTEX input naming another mesh's <vertices> -----------------------------------
 
 TEST(ColladaConformance, VertexInputNamingAnotherMeshsVerticesIsResolvedById) {

@@ -231,6 +231,13 @@ struct Doc {
   const ParsedArray* findArray(std::string_view text, bool is_names, std::int64_t count) const;
   /// Remembers a parsed array (short, non-empty ones only).
   void rememberArray(const ParsedArray& array);
+  /// Long float arrays whose text went back to the kernel once parsed (FileBuffer::discard),
+  /// by element: another <source> whose accessor names one views these values.
+  struct DiscardedArray {
+    std::span<const float> floats;
+    NonFinite nonfinite;
+  };
+  std::unordered_map<const void*, DiscardedArray> discarded_arrays;
   /// Sources read so far: source_of_id[i] is the Source of element ids[i]
   /// (sized on first use); the Sources live in source_store (stable addresses).
   std::vector<const Source*> source_of_id;

@@ -66,6 +66,13 @@ Status readArray(Doc& doc, pugi::xml_node node, Source& src) {
   const bool names = !(nameIs(an, "float_array") || nameIs(an, "int_array"));
   if (nameIs(an, "bool_array")) return doc.error(array, Errc::unsupported, "bool_array sources are not supported here");
   src.is_names = names;
+  // An array another <source> read already, whose text went back to the kernel.
+  if (auto it = doc.discarded_arrays.find(array.internal_object()); it != doc.discarded_arrays.end()) {
+    src.floats = it->second.floats;
+    src.nonfinite = it->second.nonfinite;
+    src.length = src.floats.size();
+    return {};
+  }
   // A repeat of a recent short array views its values (its own count is still checked).
   const char* t = textOf(array);
   const std::string_view text(t, std::strlen(t));
@@ -85,7 +92,10 @@ Status readArray(Doc& doc, pugi::xml_node node, Source& src) {
     // Read once (getSource keeps the values by id; texts this long are not in the
     // array cache): a large text's pages go back to the kernel, which lowers peak
     // memory by most of the mesh's text (docs/performance.md).
-    if (text.size() > Doc::kArrayCacheBytes) doc.buffer.discard(text.data(), text.data() + text.size());
+    if (text.size() > Doc::kArrayCacheBytes) {
+      doc.buffer.discard(text.data(), text.data() + text.size());
+      doc.discarded_arrays.emplace(array.internal_object(), Doc::DiscardedArray{src.floats, src.nonfinite});
+    }
   }
   src.length = names ? src.names.size() : src.floats.size();
   return {};
