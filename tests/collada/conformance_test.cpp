@@ -504,6 +504,16 @@ TEST(ColladaConformance, Utf16DocumentLoads) {
   ASSERT_TRUE(twin) << twin.error().str();
   ASSERT_EQ(r->meshes.size(), twin->meshes.size());
   expectPositions(posed(*r, true, 1.0f)[0], posed(*twin, true, 1.0f)[0], "UTF-16 vs UTF-8");
+  // An error in a UTF-16 document names the element, not a line.
+  std::string broken = "\xff\xfe";
+  for (char c : replaced(kBase, "url=\"#quad\"", "url=\"#nothing\"")) {
+    broken += c;
+    broken += '\0';
+  }
+  auto e = importText(broken);
+  ASSERT_FALSE(e);
+  EXPECT_EQ(e.error().line, 0);
+  EXPECT_NE(e.error().str().find("reference '#nothing' names no element in the file"), std::string::npos) << e.error().str();
 }
 
 // An unnamed <param> is a value the accessor skips: positions read from the named ones.

@@ -195,6 +195,7 @@ struct Doc {
   /// the first use (an error), from the file: pugixml rewrites the buffer in place.
   mutable std::vector<std::size_t> newlines;
   mutable bool newlines_indexed = false;
+  bool converted = false;              ///< UTF-16: pugixml parsed a UTF-8 copy (messages carry no line)
   pugi::xml_document xml;
   pugi::xml_node root;                 ///< <COLLADA>
   const ImportOptions* options = nullptr;

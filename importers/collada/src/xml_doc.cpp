@@ -49,7 +49,7 @@ void Doc::indexNewlines() const {
 }
 
 int Doc::lineOfOffset(std::ptrdiff_t offset) const {
-  if (offset < 0) return 0;
+  if (offset < 0 || converted) return 0;  // a converted document's offsets are not the file's
   indexNewlines();
   auto it = std::lower_bound(newlines.begin(), newlines.end(), static_cast<std::size_t>(offset));
   return static_cast<int>(it - newlines.begin()) + 1;
@@ -166,6 +166,7 @@ Status loadDocument(Doc& doc) {
   // buffer of its own; everything else is read as UTF-8, in place.
   const auto* b = reinterpret_cast<const unsigned char*>(doc.buffer.data());
   const bool utf16 = doc.buffer.size() >= 2 && ((b[0] == 0xFF && b[1] == 0xFE) || (b[0] == 0xFE && b[1] == 0xFF));
+  doc.converted = utf16;
   pugi::xml_parse_result r = doc.xml.load_buffer_inplace(doc.buffer.data(), doc.buffer.size(), flags,
                                                          utf16 ? pugi::encoding_auto : pugi::encoding_utf8);
   if (!r) {
