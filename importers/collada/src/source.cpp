@@ -36,16 +36,43 @@ pugi::xml_node dataArray(pugi::xml_node node) {
   return {};
 }
 
+/// The data array a <source> reads: its own, else the one its accessor's source
+/// names elsewhere in the file (an array, or another <source>'s array).
+Result<pugi::xml_node> findArray(Doc& doc, pugi::xml_node node) {
+  if (pugi::xml_node own = dataArray(node)) return own;
+  pugi::xml_node accessor = childNamed(childNamed(node, "technique_common"), "accessor");
+  const std::string_view url = attrValue(accessor, "source");
+  if (!url.starts_with('#')) return doc.error(node, Errc::invalid_data, "the <source> has no data array");
+  pugi::xml_node array = doc.arrayById(url);
+  if (!array) {
+    pugi::xml_node other = doc.byId(url);
+    if (other && nameIs(other.name(), "source") && other != node) array = dataArray(other);
+  }
+  if (!array)
+    return doc.error(accessor, Errc::not_found, "the <source> has no data array and its accessor's source '" + std::string(url) +
+                                                    "' names no data array in the file");
+  return array;
+}
+
 /// The values of a <source>'s data array into src (floats or names).
 Status readArray(Doc& doc, pugi::xml_node node, Source& src) {
-  pugi::xml_node array = dataArray(node);
-  if (!array) return doc.error(node, Errc::invalid_data, "the <source> has no data array");
+  auto found = findArray(doc, node);
+  if (!found) return found.error();
+  const pugi::xml_node array = *found;
+  src.array = array;
   auto cnt = countAttr(doc, array, "count", -1, static_cast<std::int64_t>(doc.buffer.size()));
   if (!cnt) return cnt.error();
   const char* an = array.name();
   const bool names = !(nameIs(an, "float_array") || nameIs(an, "int_array"));
   if (nameIs(an, "bool_array")) return doc.error(array, Errc::unsupported, "bool_array sources are not supported here");
   src.is_names = names;
+  // An array another <source> read already, whose text went back to the kernel.
+  if (auto it = doc.discarded_arrays.find(array.internal_object()); it != doc.discarded_arrays.end()) {
+    src.floats = it->second.floats;
+    src.nonfinite = it->second.nonfinite;
+    src.length = src.floats.size();
+    return {};
+  }
   // A repeat of a recent short array views its values (its own count is still checked).
   const char* t = textOf(array);
   const std::string_view text(t, std::strlen(t));
@@ -59,13 +86,16 @@ Status readArray(Doc& doc, pugi::xml_node node, Source& src) {
     doc.rememberArray({text, true, {}, src.names});
   } else {
     FloatArray& v = doc.float_store.emplace_back();
-    OSSA_TRY(parseFloats(doc, array, *cnt, v));
+    OSSA_TRY(parseArrayFloats(doc, array, *cnt, v, src.nonfinite));
     src.floats = v;
-    doc.rememberArray({text, false, src.floats, {}});
+    if (!src.nonfinite.at) doc.rememberArray({text, false, src.floats, {}});
     // Read once (getSource keeps the values by id; texts this long are not in the
     // array cache): a large text's pages go back to the kernel, which lowers peak
     // memory by most of the mesh's text (docs/performance.md).
-    if (text.size() > Doc::kArrayCacheBytes) doc.buffer.discard(text.data(), text.data() + text.size());
+    if (text.size() > Doc::kArrayCacheBytes) {
+      doc.buffer.discard(text.data(), text.data() + text.size());
+      doc.discarded_arrays.emplace(array.internal_object(), Doc::DiscardedArray{src.floats, src.nonfinite});
+    }
   }
   src.length = names ? src.names.size() : src.floats.size();
   return {};
@@ -110,12 +140,46 @@ Status readAccessor(Doc& doc, pugi::xml_node accessor, Source& src) {
   return {};
 }
 
+/// The positions of an accessor's named <param>s when an unnamed one (a value not
+/// to be read) comes before a named one; empty otherwise (the values are read in order).
+std::vector<std::size_t> skippedLayout(pugi::xml_node accessor) {
+  std::vector<std::size_t> named;
+  bool gap = false;
+  std::size_t i = 0;
+  for (pugi::xml_node p : childrenNamed(accessor, "param")) {
+    if (*attrValue(p, "name")) {
+      named.push_back(i);
+      gap = gap || named.size() <= i;  // an unnamed one came before
+    }
+    ++i;
+  }
+  return gap ? named : std::vector<std::size_t>{};
+}
+
+/// A float source whose accessor skips values (unnamed <param>s) as one that holds
+/// only the named values, in order: every reader may then take them contiguously.
+void compactNamed(Doc& doc, const std::vector<std::size_t>& named, Source& src) {
+  FloatArray& v = doc.float_store.emplace_back();
+  v.allocate(src.count * named.size());
+  v.resize(src.count * named.size());
+  for (std::size_t e = 0; e < src.count; ++e)
+    for (std::size_t k = 0; k < named.size(); ++k) v.data()[e * named.size() + k] = src.at(e, named[k]);
+  src.floats = v;
+  src.stride = src.params = named.size();
+  src.offset = 0;
+  src.length = v.size();
+}
+
 /// Reads a <source> element: its data array and accessor (none: every value one element).
 Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
   src.node = node;
   OSSA_TRY(readArray(doc, node, src));
   pugi::xml_node accessor = childNamed(childNamed(node, "technique_common"), "accessor");
-  if (accessor) return readAccessor(doc, accessor, src);
+  if (accessor) {
+    OSSA_TRY(readAccessor(doc, accessor, src));
+    if (const auto named = skippedLayout(accessor); !named.empty() && !src.is_names) compactNamed(doc, named, src);
+    return {};
+  }
   src.count = src.length;
   src.stride = 1;
   return {};
@@ -123,7 +187,7 @@ Status readSource(Doc& doc, pugi::xml_node node, Source& src) {
 
 }  // namespace
 
-Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride) {
+Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_view url, std::size_t min_stride, bool allow_nonfinite) {
   if (url.empty() || url.front() != '#')
     return doc.error(referrer, Errc::invalid_data, "source reference '" + std::string(url) + "' is not a '#id' reference");
   const std::uint32_t e = doc.idIndex(url);
@@ -139,8 +203,37 @@ Result<const Source*> getSource(Doc& doc, pugi::xml_node referrer, std::string_v
     slot = &src;
   }
   const Source* s = slot;
+  if (s->nonfinite.at && !allow_nonfinite) return nonfiniteError(doc, s->array, s->nonfinite);
   OSSA_TRY(requireWidth(doc, s, min_stride));
   return s;
+}
+
+Result<const Source*> positionSource(Doc& doc, pugi::xml_node input) {
+  auto s = getSource(doc, input, attrValue(input, "source"), 2, true);
+  if (!s) return s;
+  const Source* src = *s;
+  if (src->stride >= 3) {
+    OSSA_TRY(requireWidth(doc, src, 3));
+    return src;
+  }
+  if (auto it = doc.widened.find(src); it != doc.widened.end()) return it->second;
+  FloatArray& xyz = doc.float_store.emplace_back();
+  xyz.allocate(src->count * 3);
+  xyz.resize(src->count * 3);
+  for (std::size_t i = 0; i < src->count; ++i) {
+    xyz.data()[3 * i] = src->at(i, 0);
+    xyz.data()[3 * i + 1] = src->at(i, 1);
+    xyz.data()[3 * i + 2] = 0.0f;
+  }
+  Source& w = doc.source_store.emplace_back(*src);
+  w.floats = xyz;
+  w.stride = 3;
+  w.offset = 0;
+  w.length = xyz.size();
+  w.params = 3;
+  doc.widened.emplace(src, &w);
+  doc.warn("source '" + std::string(attrValue(src->node, "id")) + "' holds 2-D positions (X, Y); Z is 0");
+  return static_cast<const Source*>(&w);
 }
 
 Status requireWidth(const Doc& doc, const Source* s, std::size_t width) {

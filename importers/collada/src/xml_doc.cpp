@@ -49,7 +49,7 @@ void Doc::indexNewlines() const {
 }
 
 int Doc::lineOfOffset(std::ptrdiff_t offset) const {
-  if (offset < 0) return 0;
+  if (offset < 0 || converted) return 0;  // a converted document's offsets are not the file's
   indexNewlines();
   auto it = std::lower_bound(newlines.begin(), newlines.end(), static_cast<std::size_t>(offset));
   return static_cast<int>(it - newlines.begin()) + 1;
@@ -104,6 +104,7 @@ Error Doc::errorAt(pugi::xml_node node, const char* p, Errc code, std::string me
 }
 
 void Doc::warn(std::string message) {
+  if (model) return model->warn(file.filename().string() + ": " + message);
   if (std::find(warnings.begin(), warnings.end(), message) == warnings.end()) warnings.push_back(std::move(message));
 }
 
@@ -161,7 +162,13 @@ Status loadDocument(Doc& doc) {
   // parse_embed_pcdata stores an element's leading text in the element itself
   // (one node fewer per array); text is read with child_value().
   const unsigned flags = (pugi::parse_default & ~pugi::parse_doctype) | pugi::parse_embed_pcdata;
-  pugi::xml_parse_result r = doc.xml.load_buffer_inplace(doc.buffer.data(), doc.buffer.size(), flags, pugi::encoding_utf8);
+  // A UTF-16 document (its byte order mark says so) is converted by pugixml into a
+  // buffer of its own; everything else is read as UTF-8, in place.
+  const auto* b = reinterpret_cast<const unsigned char*>(doc.buffer.data());
+  const bool utf16 = doc.buffer.size() >= 2 && ((b[0] == 0xFF && b[1] == 0xFE) || (b[0] == 0xFE && b[1] == 0xFF));
+  doc.converted = utf16;
+  pugi::xml_parse_result r = doc.xml.load_buffer_inplace(doc.buffer.data(), doc.buffer.size(), flags,
+                                                         utf16 ? pugi::encoding_auto : pugi::encoding_utf8);
   if (!r) {
     Error e = makeError(Errc::parse, std::string("malformed XML: ") + r.description());
     e.file = doc.file.string();
