@@ -5,6 +5,7 @@
 #include <cstdlib>
 
 #include "app.hpp"
+#include "ossa/anim/anim_graph_json.hpp"
 #include "ossa/anim/layers.hpp"
 #include "ossa/anim/root_motion.hpp"
 #include "ossa/anim/systems.hpp"
@@ -195,6 +196,30 @@ Result<AnimationLayer> parseLayer(const ModelResources& model, const std::string
   return layer;
 }
 
+Result<std::optional<AnimGraphInstance>> parseGraph(const ModelResources& model, const AnimArgs& anim) {
+  if (anim.graph.empty()) {
+    if (!anim.params.empty()) return makeError(Errc::invalid_argument, "--param needs --graph FILE");
+    return std::optional<AnimGraphInstance>();
+  }
+  const SkeletonData none;
+  auto graph = loadAnimGraph(anim.graph, model.clips, model.skeleton ? *model.skeleton : none);
+  if (!graph) return graph.error();
+  AnimGraphInstance instance = makeAnimGraphInstance(*graph);
+  for (const std::string& spec : anim.params) {
+    const std::size_t eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0) return makeError(Errc::invalid_argument, "--param '" + spec + "': expected NAME=VALUE");
+    auto v = number("--param", spec, spec.substr(eq + 1));
+    if (!v) return v.error();
+    if (!setParameter(instance, spec.substr(0, eq), *v)) {
+      std::string names;
+      for (const GraphParameter& p : (*graph)->parameters) names += (names.empty() ? "" : ", ") + p.name;
+      return makeError(Errc::not_found, "--param '" + spec + "': " + anim.graph + " has no parameter named '" +
+                                            spec.substr(0, eq) + "' (parameters: " + (names.empty() ? "none" : names) + ")");
+    }
+  }
+  return std::optional<AnimGraphInstance>(std::move(instance));
+}
+
 bool rootMotionOn(const std::string& root_motion, const AnimationClip* clip, const SkeletonData& skeleton) {
   if (root_motion == "on" || root_motion == "off") return root_motion == "on";
   return clip && anim::clipMoves(*clip, skeleton);
@@ -210,6 +235,9 @@ Result<CharacterSetup> parseCharacterSetup(const ModelResources& model, const An
     if (!layer) return layer.error();
     setup.layers.push_back(std::move(*layer));
   }
+  auto graph = parseGraph(model, anim);
+  if (!graph) return graph.error();
+  setup.graph = std::move(*graph);
   auto ik = parseIkGoals(skeleton, anim, camera_allowed ? &setup.look_at_camera : nullptr);
   if (!ik) return ik.error();
   setup.ik = std::move(*ik);
@@ -217,6 +245,10 @@ Result<CharacterSetup> parseCharacterSetup(const ModelResources& model, const An
   if (!feet) return feet.error();
   setup.feet = *feet;
   return setup;
+}
+
+std::string setupError(const std::string& model, const Error& e) {
+  return e.file.empty() ? model + ": " + e.message : e.str();
 }
 
 void addCharacterSetup(World& world, const std::vector<Entity>& roots, const CharacterSetup& setup) {
@@ -229,6 +261,7 @@ void addCharacterSetup(World& world, const std::vector<Entity>& roots, const Cha
       world.add<RootMotion>(e, rm);
     }
     if (!setup.layers.empty()) world.add<AnimationLayers>(e, AnimationLayers{1.0f, setup.layers});
+    if (setup.graph) world.add<AnimGraphInstance>(e, *setup.graph);
     if (!setup.ik.two_bone.empty() || !setup.ik.aims.empty()) world.add<IkGoals>(e, setup.ik);
     if (setup.feet) world.add<FootIk>(e, *setup.feet);
   }

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "ossa/anim/anim_graph_system.hpp"
 #include "ossa/anim/ik.hpp"
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/result.hpp"
@@ -47,15 +48,24 @@ struct CharacterSetup {
   bool look_at_camera = false;  ///< --look-at JOINT=camera (view)
   std::string root_motion;      ///< --root-motion: on, off, or empty (on for a clip whose root moves)
   std::vector<AnimationLayer> layers;  ///< pose's --layer, bottom to top
+  std::optional<AnimGraphInstance> graph;  ///< --graph, with the --param values set
 };
 /// The Animation option group against one model; `camera_allowed`: the command has a camera
 /// to look at (view). The error is one line without the file name.
 Result<CharacterSetup> parseCharacterSetup(const ModelResources& model, const AnimArgs& anim, bool camera_allowed);
+/// The line for an error of parseCharacterSetup on `model`: the graph's own file, line and JSON
+/// pointer when it names them, else the model's file and the message.
+std::string setupError(const std::string& model, const Error& e);
+
 /// Puts `setup` on every character root in `roots`: IK goals, foot IK, the layers, and
 /// (unless --root-motion off) RootMotion, enabled as rootMotionOn() says for the clip each plays.
 void addCharacterSetup(World& world, const std::vector<Entity>& roots, const CharacterSetup& setup);
 /// --root-motion for `clip` on `skeleton`: on, off, or (empty) whether the clip's root moves.
 bool rootMotionOn(const std::string& root_motion, const AnimationClip* clip, const SkeletonData& skeleton);
+
+/// --graph FILE against `model` with --param NAME=VALUE applied (nullopt without --graph).
+/// Errors: the graph's own (FILE: /json/pointer: what), or a --param naming no parameter.
+Result<std::optional<AnimGraphInstance>> parseGraph(const ModelResources& model, const AnimArgs& anim);
 
 /// pose's --layer CLIP[,weight=W][,mask=JOINT][,mode=override|additive] against `model`.
 Result<AnimationLayer> parseLayer(const ModelResources& model, const std::string& spec);

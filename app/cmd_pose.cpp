@@ -87,10 +87,10 @@ void poseAt(World& world, Entity root, float time) {
   updateScene(world, 0.0f);
 }
 
-/// With root motion (or a graph): the character plays from its clips' starts and steps by
+/// With root motion or a graph: the character plays from its clips' starts and steps by
 /// `step` seconds until playback time `time`, so accumulated motion is real.
 Status simulate(World& world, double time, double step) {
-  if (time < 0.0) return makeError(Errc::invalid_argument, "--time: with root motion, T is playback time from 0 (not negative)");
+  if (time < 0.0) return makeError(Errc::invalid_argument, "--time: with root motion or a graph, T is playback time from 0 (not negative)");
   if (time / step > 1e6) return makeError(Errc::invalid_argument, "--time / --step: more than a million steps");
   updateScene(world, 0.0f);
   for (double t = 0.0; t < time;) {
@@ -125,7 +125,7 @@ int runPose(const PoseArgs& args) {
   if (!morphs) return fail(morphs.error().message);
 
   auto setup = parseCharacterSetup(**model, args.anim, false);
-  if (!setup) return fail(args.model + ": " + setup.error().message);
+  if (!setup) return fail(setupError(args.model, setup.error()));
 
   World world;
   Entity root = spawnCharacter(world, *model, Trs{}, *clip);
@@ -134,7 +134,8 @@ int runPose(const PoseArgs& args) {
   SkinningMethod method = SkinningMethod::linear;
   parseSkinningMethod(args.skinning, method);  // CLI11 checked the spelling
   setSkinningMethod(world, method);
-  if (const auto* rm = world.try_get<RootMotion>(root); rm && rm->enabled) {
+  const auto* rm = world.try_get<RootMotion>(root);
+  if ((rm && rm->enabled) || world.try_get<AnimGraphInstance>(root)) {
     if (auto st = simulate(world, args.time, args.anim.step); !st) return fail(st.error().message);
   } else {
     poseAt(world, root, static_cast<float>(args.time));

@@ -68,7 +68,7 @@ int runRender(const RenderArgs& args) {
   if (!morphs) return fail(morphs.error().message);
   applyMorphOverrides(world, *morphs);
   auto setup = parseCharacterSetup(*scene->model, args.anim, false);
-  if (!setup) return fail(args.model + ": " + setup.error().message);
+  if (!setup) return fail(setupError(args.model, setup.error()));
   addCharacterSetup(world, grid.roots, *setup);
   const bool single = args.time >= 0.0;
   const int frames = single ? 1 : args.frames;

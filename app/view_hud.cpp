@@ -1,6 +1,7 @@
 #include "view_hud.hpp"
 
 #include "anim_args.hpp"
+#include "ossa/anim/anim_graph_system.hpp"
 #include "view_reload.hpp"
 
 #include <imgui.h>
@@ -64,6 +65,27 @@ void drawImportLists(const ViewState& s) {
 /// character's weight (clip-driven until dragged); dragging overrides it on
 /// every character of that model while the joints keep playing. "clip" gives
 /// the weight back to the clip.
+/// The animation graph (--graph) of the first character: its state and a slider per
+/// parameter, which every character's graph follows.
+void drawGraph(ViewState& s) {
+  if (s.characters.empty()) return;
+  const AnimGraphInstance* first = s.world.try_get<AnimGraphInstance>(s.characters.front().root);
+  if (!first || !first->graph) return;
+  ImGui::Separator();
+  if (!ImGui::CollapsingHeader("Animation graph", ImGuiTreeNodeFlags_DefaultOpen)) return;
+  const std::string state(currentStateName(*first)), target(targetStateName(*first));
+  if (target.empty()) ImGui::Text("state '%s'", state.c_str());
+  else ImGui::Text("state '%s' -> '%s' (%.0f%%)", state.c_str(), target.c_str(), 100.0f * transitionProgress(*first));
+  const auto& params = first->graph->parameters;
+  for (std::size_t i = 0; i < params.size() && i < first->parameters.size(); ++i) {
+    float v = first->parameters[i];
+    ImGui::SetNextItemWidth(-90.0f);
+    if (!ImGui::SliderFloat(params[i].name.c_str(), &v, params[i].min, params[i].max, "%.2f")) continue;
+    for (const ViewCharacter& c : s.characters)
+      if (auto* inst = s.world.try_get<AnimGraphInstance>(c.root)) setParameter(*inst, params[i].name, v);
+  }
+}
+
 void drawMorphs(ViewState& s) {
   if (s.models.empty() || s.models[0]->morph_channels.empty() || s.characters.empty()) return;
   MorphWeights* first = s.world.try_get<MorphWeights>(s.characters.front().root);
@@ -166,6 +188,7 @@ void drawHud(ViewState& s) {
       ImGui::TextDisabled("no clips: rest pose");
     }
 
+    drawGraph(s);
     drawMorphs(s);
     drawImportLists(s);
     ImGui::Separator();

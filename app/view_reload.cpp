@@ -5,6 +5,7 @@
 
 #include "anim_args.hpp"
 #include "app.hpp"
+#include "ossa/anim/anim_graph_json.hpp"
 #include "retarget_clips.hpp"
 #include "ossa/render/skin_palette.hpp"
 #include "scene_setup.hpp"
@@ -33,7 +34,7 @@ bool anyRootMotion(World& world) {
 Status parseAnimation(const ViewSource& src, Loaded& in) {
   for (std::size_t i = 0; i < in.models.size(); ++i) {
     auto setup = parseCharacterSetup(*in.models[i], src.anim, true);
-    if (!setup) return makeError(setup.error().code, in.names[i] + ": " + setup.error().message);
+    if (!setup) return makeError(setup.error().code, setupError(in.names[i], setup.error()));
     in.setups.push_back(std::move(*setup));
   }
   return {};
@@ -157,6 +158,7 @@ void replaceScene(ViewSource& src, ViewState& s, Loaded&& in, bool keep_view, fl
   src.stamps.clear();
   for (const auto* list : {&src.models, &src.clip_files})
     for (const std::string& f : *list) src.stamps.emplace_back(f, stampOf(f));
+  if (!src.anim.graph.empty()) src.stamps.emplace_back(src.anim.graph, stampOf(src.anim.graph));  // the last stamp
 }
 
 void report(ViewState& s, const std::string& what, const Error& e) {
@@ -218,8 +220,40 @@ bool shownFilesChanged(const ViewSource& src) {
   return false;
 }
 
+namespace {
+/// --watch on the graph file alone: each model's characters take the new graph, keeping
+/// their state and parameters by name (replaceAnimGraph). A bad edit is one warning line and
+/// the last good graph keeps playing.
+void reloadGraph(ViewSource& src, ViewState& s) {
+  std::vector<std::shared_ptr<const AnimGraph>> graphs;
+  for (const auto& m : s.models) {
+    auto g = loadAnimGraph(src.anim.graph, m->clips, *m->skeleton);
+    if (!g) return report(s, "graph", g.error());
+    graphs.push_back(*g);
+  }
+  for (const ViewCharacter& c : s.characters)
+    if (auto* inst = s.world.try_get<AnimGraphInstance>(c.root)) replaceAnimGraph(*inst, graphs[c.model]);
+  s.reload_error.clear();
+  std::printf("ossa: reloaded %s\n", src.anim.graph.c_str());
+  std::fflush(stdout);
+}
+
+/// True when only the graph file (the last stamp) changed.
+bool onlyGraphChanged(const ViewSource& src) {
+  if (src.anim.graph.empty() || src.stamps.empty()) return false;
+  for (std::size_t i = 0; i + 1 < src.stamps.size(); ++i)
+    if (stampOf(src.stamps[i].first) != src.stamps[i].second) return false;
+  return true;
+}
+}  // namespace
+
 bool reloadIfChanged(ViewSource& src, ViewState& s) {
   if (!shownFilesChanged(src)) return false;
+  if (onlyGraphChanged(src)) {
+    src.stamps.back().second = stampOf(src.stamps.back().first);
+    reloadGraph(src, s);
+    return true;
+  }
   if (Status st = loadView(src, s, true); !st) {
     for (auto& [path, stamp] : src.stamps) stamp = stampOf(path);  // retried on the next change
     report(s, "re-import", st.error());

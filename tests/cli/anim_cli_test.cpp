@@ -123,4 +123,27 @@ TEST(AnimCli, BadIkAndLookAtSpecsAreOneErrorLine) {
   }
 }
 
+TEST(AnimCli, TheSampleGraphBlendsBySpeedAndWavesByItsSlider) {
+  const std::string graph = std::string(OSSA_SOURCE_DIR) + "/assets/character.graph.json";
+  const std::string run_clip = std::string(OSSA_SOURCE_DIR) + "/assets/character_run.dae";
+  const auto at = [&](std::vector<std::string> params) {
+    std::vector<std::string> args{"--clips", run_clip, "--graph", graph, "--time", "1.5"};
+    for (const std::string& p : params) args.insert(args.end(), {"--param", p});
+    return pose(args);
+  };
+  const Pose idle = at({}), running = at({"speed=4"}), wave = at({"wave=1"});
+  EXPECT_GT(dist(running.at.at("foot_L"), idle.at.at("foot_L")), 0.05);  // running moves the legs
+  EXPECT_EQ(wave.at.at("foot_L"), idle.at.at("foot_L"));             // the wave is upper body only
+  EXPECT_GT(dist(wave.at.at("lowerarm_R"), idle.at.at("lowerarm_R")) + dist(wave.at.at("lowerarm_L"), idle.at.at("lowerarm_L")), 0.05);
+  for (const std::vector<std::string>& bad : std::vector<std::vector<std::string>>{
+           {"--graph", graph, "--param", "sped=1"}, {"--graph", graph, "--param", "speed=x"}, {"--param", "speed=1"},
+           {"--graph", std::string(OSSA_SOURCE_DIR) + "/README.md"}}) {
+    std::vector<std::string> args{kExe, "pose", kSample, "--clips", run_clip, "--time", "1"};
+    args.insert(args.end(), bad.begin(), bad.end());
+    auto r = run(args);
+    EXPECT_EQ(r.status, 1) << bad.back();
+    EXPECT_EQ(r.errLines().size(), 1u) << r.err;
+  }
+}
+
 }  // namespace

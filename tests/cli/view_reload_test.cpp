@@ -8,6 +8,7 @@
 #include <string>
 
 #include "assets/temp_dir.hpp"
+#include "ossa/anim/anim_graph_system.hpp"
 #include "view_reload.hpp"
 
 namespace ossa::app {
@@ -147,6 +148,46 @@ TEST(ViewReload, WarningsAreGroupedWithTheirCounts) {
   EXPECT_EQ(g[0], (std::pair<std::string, int>{"a", 3}));
   EXPECT_EQ(g[1], (std::pair<std::string, int>{"b", 2}));
   EXPECT_EQ(g[2], (std::pair<std::string, int>{"c", 1}));
+}
+
+constexpr const char* kGraph = R"({"version": 1,
+  "parameters": [{"name": "speed", "min": 0, "max": 4}],
+  "states": [{"name": "still", "clip": "idle"}, {"name": "moving", "clip": "walk"}],
+  "transitions": [{"from": "still", "to": "moving", "conditions": [{"parameter": "speed", "op": ">", "value": 1}]}]})";
+
+TEST(ViewReload, WatchedGraphIsReloadedAloneAndABadEditKeepsTheLastGoodGraph) {
+  test::TempDir dir;
+  const fs::path graph = dir / "graph.json";
+  std::ofstream(graph) << kGraph;
+  ViewSource src;
+  ViewState s;
+  src.models = {(kAssets / "character.dae").string()};
+  src.anim.graph = graph.string();
+  src.anim.params = {"speed=2"};
+  ASSERT_TRUE(loadView(src, s, false).ok());
+  auto* inst = s.world.try_get<AnimGraphInstance>(s.characters.front().root);
+  ASSERT_NE(inst, nullptr);
+  const auto model = s.models[0];
+  const auto first = inst->graph;
+  EXPECT_FLOAT_EQ(parameter(*inst, "speed"), 2.0f);
+  // A good edit: a new graph on the same characters (the model is not re-imported).
+  std::string edited = kGraph;
+  edited.replace(edited.find("\"max\": 4"), 8, "\"max\": 5");
+  rewrite(graph, edited);
+  ASSERT_TRUE(reloadIfChanged(src, s));
+  EXPECT_EQ(s.models[0], model);
+  inst = s.world.try_get<AnimGraphInstance>(s.characters.front().root);
+  EXPECT_NE(inst->graph, first);
+  EXPECT_FLOAT_EQ(inst->graph->parameters[0].max, 5.0f);
+  EXPECT_FLOAT_EQ(parameter(*inst, "speed"), 2.0f) << "parameters are kept by name";
+  // A bad edit: one message naming the file and the JSON pointer; the last good graph stays.
+  const auto good = inst->graph;
+  edited.replace(edited.find("\"clip\": \"walk\""), 14, "\"clip\": \"wlk\"");
+  rewrite(graph, edited);
+  reloadIfChanged(src, s);
+  EXPECT_EQ(s.world.get<AnimGraphInstance>(s.characters.front().root).graph, good);
+  EXPECT_NE(s.reload_error.find("graph.json"), std::string::npos) << s.reload_error;
+  EXPECT_NE(s.reload_error.find("/states/1/clip"), std::string::npos) << s.reload_error;
 }
 
 }  // namespace

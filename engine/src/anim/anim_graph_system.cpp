@@ -255,7 +255,10 @@ void advanceAnimGraph(AnimGraphInstance& inst, float dt) {
 void writeAnimGraph(const AnimGraphInstance& inst, AnimationPlayer& player, AnimationLayers& layers) {
   if (!inst.graph || inst.phases.size() != inst.graph->phase_count) return;
   const AnimGraph& g = *inst.graph;
-  if (layers.layers.size() != g.slot_count - 1) layers.layers.resize(g.slot_count - 1);
+  if (layers.layers.size() != g.slot_count - 1) {
+    layers.layers.resize(g.slot_count - 1);
+    for (AnimationLayer& l : layers.layers) l.mask.reserve(g.joint_count);  // any slot may take a mask later
+  }
   const GraphState& cur = g.states[static_cast<std::size_t>(inst.state)];
   const GraphState* tgt = inst.target >= 0 ? &g.states[static_cast<std::size_t>(inst.target)] : nullptr;
   const float f = transitionProgress(inst);
