@@ -27,6 +27,8 @@
 //   BM_Graph_BlendSpace1D_3Clips/J/C      an animation graph's 1-D blend space of three keyed clips
 //                                         (graph update, two clips sampled and blended, local->model)
 //                                         interleaved with the single keyed clip: counter ratio
+//   BM_Ik/J/C                             two-bone IK on two legs and a 3-joint look-at on the posed
+//                                         keyed crowd, against its sample + local->model
 //   BM_Layers4/C/G                        4 layers (2 override, 1 masked, 1 additive), 64 joints, keyed
 //                                         off the grid (G = 1) or on it (0), against the base clip's
 //                                         sample + local->model
@@ -60,6 +62,7 @@
 #include "ossa/anim/anim_graph_system.hpp"
 #include "ossa/anim/blend_job.hpp"
 #include "ossa/anim/clip.hpp"
+#include "ossa/anim/ik.hpp"
 #include "ossa/anim/layers.hpp"
 #include "ossa/anim/local_to_model_job.hpp"
 #include "ossa/anim/palette_job.hpp"
@@ -835,6 +838,35 @@ void BM_Graph_BlendSpace1D_3Clips(benchmark::State& state) {
   state.counters["ratio"] = single_ns > 0 ? graph_ns / single_ns : 0.0;
 }
 BENCHMARK(BM_Graph_BlendSpace1D_3Clips)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
+
+/// BM_Ik/J/C: per character two-bone IK on two legs (each foot reaching 6 cm off where the
+/// clip put it) and a three-joint look-at (spine, neck, head towards one point), on the posed
+/// keyed crowd, against that crowd's sample + local->model, interleaved: counter ratio =
+/// IK / (sample + local->model).
+void BM_Ik(benchmark::State& state) {
+  Crowd crowd(int(state.range(0)), int(state.range(1)), Workload::keyed);
+  const std::int32_t feet[2] = {10, 14};  // makeSkeleton's chains 3-9-10 and 12-13-14
+  const std::vector<std::int32_t> chain{1, 2, 3};
+  const std::vector<float> weights{0.3f, 0.5f, 1.0f}, limits{0.5f, 0.7f, 1.0f};
+  const anim::AimChain aim{chain, weights, limits};
+  std::vector<std::uint8_t> dirty(crowd.skeleton.size(), 0);  // IkPose's scratch, as IkScratch per entity
+  crowd.sampleCompose(0, crowd.characters);
+  const auto ik = [&] {
+    for (int c = 0; c < crowd.characters; ++c) {
+      anim::IkPose pose{crowd.skeleton.parents, crowd.localOf(c), crowd.modelOf(c), mat4(1.0f), dirty};
+      for (std::int32_t f : feet)
+        anim::solveTwoBone(pose, f, vec3(pose.model[std::size_t(f)][3]) + vec3(0.06f, 0.03f, 0.0f), vec3(0, 0, 1));
+      anim::solveAim(pose, aim, vec3(1.0f, 2.0f, 3.0f));
+      pose.flush();
+    }
+  };
+  const auto [ik_ns, single_ns] = interleaved(state, crowd, ik, [&] { crowd.sampleCompose(0, crowd.characters); });
+  const double per = double(state.iterations()) * crowd.joints * crowd.characters;
+  state.counters["ns_per_joint"] = ik_ns / per;
+  state.counters["ns_per_joint_single_clip"] = single_ns / per;
+  state.counters["ratio"] = single_ns > 0 ? ik_ns / single_ns : 0.0;
+}
+BENCHMARK(BM_Ik)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 /// How much `c` moves: the rotation angle its joints travel, summed over keys and joints.
 double motion(const ClipData& c) {

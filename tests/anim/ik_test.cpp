@@ -2,6 +2,7 @@
 // weight 0 and weight sweeps, and the aim chain's limits.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <vector>
@@ -175,6 +176,33 @@ TEST(AimIK, WeightZeroAndNotAChain) {
   EXPECT_FALSE(anim::solveAim(pose, {broken, open, open}, vec3(2, 2, 2)));
   EXPECT_FALSE(anim::isChain(leg.skel.parents, broken));
   EXPECT_TRUE(anim::isChain(leg.skel.parents, chain));
+}
+
+}  // namespace
+}  // namespace ossa
+
+namespace ossa {
+namespace {
+
+// With IkPose::dirty the descendants are composed once, by flush(): the same pose as composing
+// them after every correction.
+TEST(IkPose, DeferredCompositionGivesTheSamePose) {
+  Leg now, later;
+  std::vector<std::uint8_t> dirty(later.skel.size(), 0);
+  anim::IkPose a = now.pose();
+  anim::IkPose b{later.skel.parents, later.local, later.model, mat4(1.0f), dirty};
+  const std::vector<std::int32_t> chain{5, 6, 7};
+  const std::vector<float> weights{0.3f, 0.5f, 1.0f}, limits{1.0f, 1.0f, 1.0f};
+  for (anim::IkPose* p : {&a, &b}) {
+    anim::solveTwoBone(*p, 3, vec3(0.2f, 0.3f, 0.2f), vec3(0, 0, 1));
+    p->translate(0, vec3(0.0f, -0.05f, 0.0f));
+    anim::solveTwoBone(*p, 3, vec3(0.1f, 0.2f, 0.1f), vec3(0, 0, 1));
+    anim::solveAim(*p, {chain, weights, limits}, vec3(2.0f, 1.5f, 1.0f));
+  }
+  b.flush();
+  for (std::size_t i = 0; i < now.model.size(); ++i)
+    for (int c = 0; c < 4; ++c) EXPECT_LT(glm::length(now.model[i][c] - later.model[i][c]), 1e-5f) << i << "," << c;
+  EXPECT_EQ(std::count(dirty.begin(), dirty.end(), std::uint8_t{1}), 0) << "flush clears the marks";
 }
 
 }  // namespace

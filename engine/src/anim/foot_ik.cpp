@@ -63,9 +63,9 @@ vec3 groundedAnkle(const FootIk& f, const vec3& a, float flat_y) {
 }
 
 /// One character: pelvis, legs, then feet (see FootIk).
-void ground(const FootIk& f, Skeleton& skel, const mat4& world) {
+void ground(const FootIk& f, Skeleton& skel, const mat4& world, std::span<std::uint8_t> dirty) {
   const SkeletonData& s = *skel.asset;
-  anim::IkPose pose{s.parents, skel.local, skel.model};
+  anim::IkPose pose{s.parents, skel.local, skel.model, mat4(1.0f), dirty};
   const mat4 to_model = glm::inverse(world);
   const float flat_y = world[3].y;
   const std::int32_t feet[2] = {f.left, f.right};
@@ -86,6 +86,7 @@ void ground(const FootIk& f, Skeleton& skel, const mat4& world) {
     const auto end = static_cast<std::size_t>(feet[k]);
     const auto mid = static_cast<std::size_t>(s.parents[end]);
     const auto start = static_cast<std::size_t>(s.parents[mid]);
+    pose.refresh(feet[k]);  // the pelvis may have moved
     // The knee's current bend: its offset from the hip-ankle line.
     const vec3 pole = vec3(skel.model[mid][3]) - 0.5f * (vec3(skel.model[start][3]) + vec3(skel.model[end][3]));
     anim::solveTwoBone(pose, feet[k], vec3(to_model * vec4(target[k], 1.0f)), pole);
@@ -94,6 +95,7 @@ void ground(const FootIk& f, Skeleton& skel, const mat4& world) {
     const quat turn = glm::slerp(quat(1.0f, 0.0f, 0.0f, 0.0f), tilt, f.weight);
     pose.apply(feet[k], glm::normalize(glm::inverse(now) * turn * foot[k]));
   }
+  pose.flush();
 }
 
 }  // namespace
@@ -121,11 +123,10 @@ Result<FootIk> findFeet(const SkeletonData& skeleton, std::string_view left, std
 
 void solveFootIk(World& world) {
   for (auto [e, f, skel, transform] : world.view<const FootIk, Skeleton, const Transform>()) {
-    (void)e;
     if (!skel.asset || skel.model.size() != skel.asset->size() || skel.local.size() != skel.asset->size()) continue;
     const auto n = static_cast<std::int32_t>(skel.asset->size());
     if (f.left < 0 || f.right < 0 || f.left >= n || f.right >= n || !(f.weight > 0.0f) || !(f.plane_normal.y > 0.5f)) continue;
-    ground(f, skel, transform.world);
+    ground(f, skel, transform.world, ikScratch(world, e, skel.asset->size()));
   }
 }
 

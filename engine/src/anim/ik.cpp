@@ -165,12 +165,19 @@ void recompose(IkPose& pose, std::int32_t joint) {
     if (p == joint) pose.model[i] = pose.compose(static_cast<std::int32_t>(i));
   }
 }
+
+/// `joint` composed again: with marks, it alone (and marked); else its subtree.
+void changed(IkPose& pose, std::int32_t joint) {
+  if (pose.dirty.empty()) return recompose(pose, joint);
+  pose.model[static_cast<std::size_t>(joint)] = pose.compose(joint);
+  pose.dirty[static_cast<std::size_t>(joint)] = 1;
+}
 }  // namespace
 
 void IkPose::apply(std::int32_t joint, const quat& correction) {
   const auto j = static_cast<std::size_t>(joint);
   local[j].rotation = glm::normalize(local[j].rotation * correction);
-  recompose(*this, joint);
+  changed(*this, joint);
 }
 
 void IkPose::translate(std::int32_t joint, const vec3& offset) {
@@ -178,7 +185,35 @@ void IkPose::translate(std::int32_t joint, const vec3& offset) {
   const std::int32_t p = parents[j];
   const mat4 parent = p < 0 ? root : model[static_cast<std::size_t>(p)];
   local[j].translation += glm::inverse(mat3(parent)) * offset;
-  recompose(*this, joint);
+  changed(*this, joint);
+}
+
+void IkPose::refresh(std::int32_t joint) {
+  if (dirty.empty()) return;
+  std::int32_t path[64];
+  int count = 0, top = -1;  // the path from `joint` up; compose below the topmost marked joint
+  for (std::int32_t j = joint; j >= 0 && count < 64; j = parents[static_cast<std::size_t>(j)]) {
+    path[count] = j;
+    if (dirty[static_cast<std::size_t>(j)] && j != joint) top = count;
+    ++count;
+  }
+  if (count == 64) {  // deeper than the path holds: compose every marked subtree now
+    flush();
+    return;
+  }
+  for (int k = top - 1; k >= 0; --k) model[static_cast<std::size_t>(path[k])] = compose(path[k]);
+}
+
+void IkPose::flush() {
+  if (dirty.empty()) return;
+  for (std::size_t i = 0; i < parents.size(); ++i) {
+    const std::int32_t p = parents[i];
+    if (p >= 0 && dirty[static_cast<std::size_t>(p)]) {
+      model[i] = compose(static_cast<std::int32_t>(i));
+      dirty[i] = 1;
+    }
+  }
+  std::fill(dirty.begin(), dirty.end(), std::uint8_t{0});
 }
 
 bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3& pole, float weight, float soften,
@@ -188,6 +223,7 @@ bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3
   const std::int32_t mid = pose.parents[static_cast<std::size_t>(end)];
   const std::int32_t start = mid < 0 ? -1 : pose.parents[static_cast<std::size_t>(mid)];
   if (start < 0) return false;
+  pose.refresh(end);
   quat cs, cm;
   bool reached = false;
   TwoBoneIKJob job;
@@ -206,6 +242,7 @@ bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3
   if (weight <= 0.0f) return reached;  // the pose stays as it was, bit for bit
   pose.apply(start, cs);
   pose.apply(mid, cm);
+  pose.refresh(end);
   return reached;
 }
 
@@ -227,6 +264,7 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
   const std::int32_t tip = chain.joints[n - 1];
   for (std::size_t k = 0; k < n; ++k) {
     const std::int32_t j = chain.joints[k];
+    pose.refresh(tip);  // the path down to the tip passes through j
     // The tip's axes seen in joint j's frame: q_j^-1 * q_tip * axis.
     const quat qj = rotationOf(pose.model[static_cast<std::size_t>(j)]);
     const quat to_j = glm::inverse(qj) * rotationOf(pose.model[static_cast<std::size_t>(tip)]);
@@ -243,6 +281,7 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     if (!job.run()) return false;
     if (job.weight > 0.0f) pose.apply(j, c);
   }
+  pose.refresh(tip);
   return true;
 }
 
@@ -273,18 +312,25 @@ Result<AimGoal> lookAtGoal(const SkeletonData& skeleton, std::int32_t tip) {
   return g;
 }
 
+std::span<std::uint8_t> ikScratch(World& world, Entity e, std::size_t joints) {
+  IkScratch* s = world.try_get<IkScratch>(e);
+  if (!s) s = &world.add<IkScratch>(e);  // a type the views do not iterate: allowed (ecs/world.hpp)
+  if (s->dirty.size() != joints) s->dirty.assign(joints, 0);
+  return s->dirty;
+}
+
 void solveIkGoals(World& world) {
   for (auto [e, goals, skel, transform] : world.view<const IkGoals, Skeleton, const Transform>()) {
-    (void)e;
     if (!skel.asset || skel.local.size() != skel.asset->size() || skel.model.size() != skel.asset->size()) continue;
     const mat4 to_model = glm::inverse(transform.world);
-    anim::IkPose pose{skel.asset->parents, skel.local, skel.model};
+    anim::IkPose pose{skel.asset->parents, skel.local, skel.model, mat4(1.0f), ikScratch(world, e, skel.asset->size())};
     for (const TwoBoneGoal& g : goals.two_bone)
       anim::solveTwoBone(pose, g.end, vec3(to_model * vec4(g.target, 1.0f)), mat3(to_model) * g.pole, g.weight, g.soften);
     for (const AimGoal& g : goals.aims) {
       anim::AimChain chain{g.chain, g.weights, g.max_angles, g.forward, g.up, mat3(to_model) * vec3(0.0f, 1.0f, 0.0f)};
       anim::solveAim(pose, chain, vec3(to_model * vec4(g.target, 1.0f)));
     }
+    pose.flush();
   }
 }
 

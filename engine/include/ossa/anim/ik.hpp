@@ -44,6 +44,7 @@
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
+#include "ossa/ecs/entity.hpp"
 
 namespace ossa::anim {
 
@@ -83,19 +84,28 @@ struct AimIKJob {
 };
 
 /// A posed skeleton the IK edits: its local pose and model matrices (e.g. a Skeleton's).
-/// apply() multiplies a correction into a joint's local rotation and composes the model
-/// matrices of that joint and every descendant again (model[i] = model[parent] * local_i).
+/// apply() multiplies a correction into a joint's local rotation and composes that joint's
+/// model matrix again (model[i] = model[parent] * local_i). Its descendants are composed at
+/// once when `dirty` is empty; with `dirty` (a skeleton-sized scratch of zeros) the joint is
+/// only marked, the solvers compose the few joints they read (refresh), and flush() composes
+/// every descendant of a marked joint once, after all the goals: the cost of one partial
+/// local -> model instead of one per correction.
 struct IkPose {
   std::span<const std::int32_t> parents;  ///< SkeletonData::parents (parent before child)
   std::span<Trs> local;
   std::span<mat4> model;
   mat4 root{1.0f};                        ///< parent of the roots
+  std::span<std::uint8_t> dirty;          ///< optional scratch, zeros, size of parents
 
   void apply(std::int32_t joint, const quat& correction);
   /// Moves `joint` by `offset` (model space) through its local translation, then composes it
-  /// and its descendants again.
+  /// (and, without `dirty`, its descendants) again.
   void translate(std::int32_t joint, const vec3& offset);
-  /// The model matrix of `joint` composed from `local` along its parents (no writes).
+  /// With `dirty`: composes the joints from the topmost marked ancestor of `joint` down to it.
+  void refresh(std::int32_t joint);
+  /// With `dirty`: composes every descendant of a marked joint, then clears the marks.
+  void flush();
+  /// The model matrix of `joint` from its parent's model matrix and its local pose (no writes).
   mat4 compose(std::int32_t joint) const;
 };
 
@@ -189,10 +199,18 @@ Result<FootIk> findFeet(const SkeletonData& skeleton, std::string_view left = {}
 /// after updateTransforms and before solveIkGoals. Never allocates.
 void solveFootIk(World& world);
 
+/// The IK systems' per-entity scratch (added on first use): IkPose::dirty.
+struct IkScratch {
+  std::vector<std::uint8_t> dirty;
+};
+
 /// For each entity with IkGoals, Skeleton and Transform: each two-bone goal, then each aim
 /// goal, on Skeleton::local and Skeleton::model, targets moved into model space by the
 /// inverse of Transform::world. Run after animateSkeletons and updateTransforms, before
 /// updatePalettes. Never allocates.
 void solveIkGoals(World& world);
+
+/// IkScratch::dirty of `e`, sized for `joints` (adds IkScratch on first use).
+std::span<std::uint8_t> ikScratch(World& world, Entity e, std::size_t joints);
 
 }  // namespace ossa
