@@ -102,6 +102,15 @@ if(TARGET ossa_example_crowd)
     COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/crowd.cpp
             -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_readme_example.cmake)
 endif()
+# The README's second example: a character walks with root motion while a masked layer waves.
+if(TARGET ossa_example_walk_and_wave)
+  add_test(NAME Api.ReadmeWalkAndWave
+    COMMAND ${CMAKE_COMMAND} -DEXE=$<TARGET_FILE:ossa_example_walk_and_wave> -DMODEL=${PROJECT_SOURCE_DIR}/tests/data/walk_forward.gltf
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/support/run_walk_and_wave.cmake)
+  add_test(NAME Docs.ReadmeShowsTheWalkAndWaveExample
+    COMMAND ${CMAKE_COMMAND} -DREADME=${PROJECT_SOURCE_DIR}/README.md -DEXAMPLE=${PROJECT_SOURCE_DIR}/examples/walk_and_wave.cpp
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/support/check_readme_example.cmake)
+endif()
 
 # find_package(Ossa) works from an installed tree.
 add_test(NAME Package.InstallAndConsume

@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Writes tests/data/walk_forward.gltf: a two-joint character (hips, spine) with a skinned
-triangle strip and two clips. `walk` moves the hips +Z 1.2 m over its 1 s loop (with a
-small bob and sway), `idle` keeps them in place. Used by the root-motion CLI tests."""
+triangle strip and three clips. `walk` moves the hips +Z 1.2 m over its 1 s loop (with a
+small bob and sway), `idle` keeps them in place, `wave` swings the spine 40 degrees about Z
+(an upper-body clip for a masked layer). Used by the root-motion CLI tests and the README example examples/walk_and_wave.cpp."""
 import base64, json, math, struct, pathlib
 
 def pack(fmt, values):
@@ -43,6 +44,8 @@ tim = accessor(pack("<f", times), F, 11, "SCALAR", min=[0.0], max=[1.0])
 wt = accessor(pack("<3f", walk_t), F, 11, "VEC3")
 it = accessor(pack("<3f", idle_t), F, 11, "VEC3")
 sr = accessor(pack("<4f", spine_r), F, 11, "VEC4")
+wave_r = [(0.0, 0.0, math.sin(math.radians(40) * math.sin(2 * math.pi * t) / 2), math.cos(math.radians(40) * math.sin(2 * math.pi * t) / 2)) for t in times]
+wr = accessor(pack("<4f", wave_r), F, 11, "VEC4")
 blob = b"".join(chunks)
 
 def clip(name, translation):
@@ -61,7 +64,9 @@ doc = {
               {"name": "body", "mesh": 0, "skin": 0}],
     "meshes": [{"name": "body", "primitives": [{"attributes": {"POSITION": pos, "JOINTS_0": jnt, "WEIGHTS_0": wgt}, "indices": idx}]}],
     "skins": [{"joints": [1, 2], "inverseBindMatrices": ibm, "skeleton": 1}],
-    "animations": [clip("walk", wt), clip("idle", it)],
+    "animations": [clip("walk", wt), clip("idle", it),
+                   {"name": "wave", "samplers": [{"input": tim, "output": wr}],
+                    "channels": [{"sampler": 0, "target": {"node": 2, "path": "rotation"}}]}],
     "buffers": [{"byteLength": len(blob), "uri": "data:application/octet-stream;base64," + base64.b64encode(blob).decode()}],
     "bufferViews": views,
     "accessors": accessors,

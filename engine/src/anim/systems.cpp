@@ -269,7 +269,10 @@ anim::Motion Stack::run(AnimationPlayer& base, AnimationLayers* layers) {
     }
     const PlayerMotion m = samplePlayer(l.player, s, sc.layer_poses[i], sc, rc, reach, false);
     if (rm) consume(l.player);
-    const float at_root = w * (l.mask.empty() || m.joint < 0 ? 1.0f : l.mask[static_cast<std::size_t>(m.joint)]);
+    // The layer's weight where the motion is taken: its mask at its root-motion joint, or at
+    // the base's when its clip has none (a masked upper-body layer takes no part in it).
+    const std::int32_t at = m.joint >= 0 ? m.joint : b.joint;
+    const float at_root = w * (l.mask.empty() || at < 0 ? 1.0f : l.mask[static_cast<std::size_t>(at)]);
     if (l.mode == LayerMode::override) {
       sc.overrides.push_back({sc.layer_poses[i], w, l.mask});
       over = anim::addScaled(over, m.delta, at_root);
