@@ -247,14 +247,7 @@ TEST(ColladaConformance, MorphOnMorphPosesAllTargets) {
 }
 
 TEST(ColladaConformance, MorphOfASkinnedMesh) {
-  const std::string skin =
-      "<controller id=\"skin\"><skin source=\"#base\"><source id=\"sj\"><Name_array id=\"sj-a\" count=\"1\">J0</Name_array>"
-      "<technique_common><accessor source=\"#sj-a\" count=\"1\" stride=\"1\"><param name=\"JOINT\" type=\"name\"/></accessor>"
-      "</technique_common></source><source id=\"sw\"><float_array id=\"sw-a\" count=\"1\">1</float_array><technique_common>"
-      "<accessor source=\"#sw-a\" count=\"1\" stride=\"1\"><param name=\"WEIGHT\" type=\"float\"/></accessor></technique_common>"
-      "</source><joints><input semantic=\"JOINT\" source=\"#sj\"/></joints><vertex_weights count=\"4\">"
-      "<input semantic=\"JOINT\" source=\"#sj\" offset=\"0\"/><input semantic=\"WEIGHT\" source=\"#sw\" offset=\"1\"/>"
-      "<vcount>1 1 1 1</vcount><v>0 0 0 0 0 0 0 0</v></vertex_weights></skin></controller>\n";
+  const std::string skin = oneJointSkin("base");
   const std::string text = doc(
       "<library_geometries>" + morphGeometry("base", "0 0 0 1 0 0 1 1 0 0 1 0", 4, true) +
       morphGeometry("up", "0 0 0 1 0 0 1 2 0 0 1 0", 4, false) + "</library_geometries><library_controllers>" + skin +

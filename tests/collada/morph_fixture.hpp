@@ -47,6 +47,17 @@ inline std::string morphController(const std::string& id, const std::string& sou
          "-weights\"/></targets></morph></controller>\n";
 }
 
+/// <controller id="skin">: a skin of `source` (a four-vertex mesh or morph) on one joint J0.
+inline std::string oneJointSkin(const std::string& source) {
+  return "<controller id=\"skin\"><skin source=\"#" + source + "\"><source id=\"sj\"><Name_array id=\"sj-a\" count=\"1\">J0</Name_array>"
+         "<technique_common><accessor source=\"#sj-a\" count=\"1\" stride=\"1\"><param name=\"JOINT\" type=\"name\"/></accessor>"
+         "</technique_common></source><source id=\"sw\"><float_array id=\"sw-a\" count=\"1\">1</float_array><technique_common>"
+         "<accessor source=\"#sw-a\" count=\"1\" stride=\"1\"><param name=\"WEIGHT\" type=\"float\"/></accessor></technique_common>"
+         "</source><joints><input semantic=\"JOINT\" source=\"#sj\"/></joints><vertex_weights count=\"4\">"
+         "<input semantic=\"JOINT\" source=\"#sj\" offset=\"0\"/><input semantic=\"WEIGHT\" source=\"#sw\" offset=\"1\"/>"
+         "<vcount>1 1 1 1</vcount><v>0 0 0 0 0 0 0 0</v></vertex_weights></skin></controller>\n";
+}
+
 inline std::string morphDoc(const MorphDocOptions& o = {}) {
   std::string geoms = morphGeometry("base", "0 0 0 1 0 0 1 1 0 0 1 0", 4, true) + morphGeometry("up", o.up_positions, 4, false) +
                       morphGeometry("side", "0 0 0 1 0 0 1 1 0 -1 1 0", 4, false) +
@@ -58,13 +69,7 @@ inline std::string morphDoc(const MorphDocOptions& o = {}) {
     url = "outer";
   }
   if (o.use == "skin") {
-    ctrls += "<controller id=\"skin\"><skin source=\"#m\"><source id=\"sj\"><Name_array id=\"sj-a\" count=\"1\">J0</Name_array>"
-             "<technique_common><accessor source=\"#sj-a\" count=\"1\" stride=\"1\"><param name=\"JOINT\" type=\"name\"/></accessor>"
-             "</technique_common></source><source id=\"sw\"><float_array id=\"sw-a\" count=\"1\">1</float_array><technique_common>"
-             "<accessor source=\"#sw-a\" count=\"1\" stride=\"1\"><param name=\"WEIGHT\" type=\"float\"/></accessor></technique_common>"
-             "</source><joints><input semantic=\"JOINT\" source=\"#sj\"/></joints><vertex_weights count=\"4\">"
-             "<input semantic=\"JOINT\" source=\"#sj\" offset=\"0\"/><input semantic=\"WEIGHT\" source=\"#sw\" offset=\"1\"/>"
-             "<vcount>1 1 1 1</vcount><v>0 0 0 0 0 0 0 0</v></vertex_weights></skin></controller>\n";
+    ctrls += oneJointSkin("m");
     url = "skin";
     node = "<node id=\"j0\" sid=\"J0\" name=\"J0\" type=\"JOINT\"><translate sid=\"t\">0 0 0</translate></node>";
   }
