@@ -8,6 +8,7 @@
 #include <string>
 
 #include "assets/temp_dir.hpp"
+#include "anim_args.hpp"
 #include "ossa/anim/anim_graph_system.hpp"
 #include "view_reload.hpp"
 
@@ -188,6 +189,26 @@ TEST(ViewReload, WatchedGraphIsReloadedAloneAndABadEditKeepsTheLastGoodGraph) {
   EXPECT_EQ(s.world.get<AnimGraphInstance>(s.characters.front().root).graph, good);
   EXPECT_NE(s.reload_error.find("graph.json"), std::string::npos) << s.reload_error;
   EXPECT_NE(s.reload_error.find("/states/1/clip"), std::string::npos) << s.reload_error;
+}
+
+TEST(ViewReload, LookAtCameraTurnsTheHeadTowardsTheEye) {
+  ViewSource src;
+  ViewState s;
+  src.models = {(kAssets / "character.dae").string()};
+  src.anim.look_at = {"head=camera"};
+  ASSERT_TRUE(loadView(src, s, false).ok());
+  EXPECT_TRUE(s.look_at_camera);
+  const Entity root = s.characters.front().root;
+  const auto head = static_cast<std::size_t>(s.models[0]->skeleton->find("head"));
+  const vec3 forward = s.world.get<IkGoals>(root).aims.at(0).forward;  // head-local: the model's +Z at rest
+  const auto facing = [&](const vec3& eye) {
+    aimAt(s.world, eye);
+    updateScene(s.world, 0.0f);
+    const mat4 m = s.world.get<Transform>(root).world * s.world.get<Skeleton>(root).model[head];
+    return glm::dot(glm::normalize(mat3(m) * forward), glm::normalize(eye - vec3(m[3])));
+  };
+  EXPECT_GT(facing(vec3(3.0f, 1.6f, 1.0f)), 0.95f);
+  EXPECT_GT(facing(vec3(-3.0f, 1.6f, 1.0f)), 0.95f);  // and follows the camera to the other side
 }
 
 }  // namespace
