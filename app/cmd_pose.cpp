@@ -101,6 +101,32 @@ Status simulate(World& world, double time, double step) {
   return {};
 }
 
+/// One mesh of pose's output: its positions skinned (and moved by the entity's world
+/// matrix), its bind pose and the file's position index of each vertex.
+Result<nlohmann::json> meshJson(const SkinnedMesh& mesh, const MorphWeights* mw, gpu::Gpu* gpu, const Skeleton& rest_skeleton,
+                                const mat4& entity_world) {
+  using nlohmann::json;
+  const MeshData& m = *mesh.data;
+  auto skinned = skinMesh(mesh, mw, gpu);
+  if (!skinned) return skinned.error();
+  toWorld(*skinned, entity_world);
+  json pos = json::array(), rest = json::array();
+  for (const vec3& p : *skinned) pos.push_back({p.x, p.y, p.z});
+  // Bind pose (the base mesh, before morphs): a skin's bind-shape positions; a static mesh sits at its node's rest transform.
+  const mat4 rest_m = m.skin.rigid && !m.skin.joints.empty() ? rest_skeleton.model[static_cast<std::size_t>(m.skin.joints[0])]
+                                                             : m.skin.bind_shape;
+  for (const vec3& p : m.positions) {
+    const vec3 r = vec3(rest_m * vec4(p, 1.0f));
+    rest.push_back({r.x, r.y, r.z});
+  }
+  json mj;
+  mj["name"] = m.name;
+  mj["positions"] = std::move(pos);
+  mj["rest"] = std::move(rest);
+  mj["source_index"] = m.source_index;
+  return mj;
+}
+
 }  // namespace
 
 int runPose(const PoseArgs& args) {
@@ -153,31 +179,12 @@ int runPose(const PoseArgs& args) {
   const mat4 entity_world = world.get<Transform>(root).world;
   j["transform"] = matrixJson(entity_world);
   j["joints"] = jointsJson(world.get<Skeleton>(root), entity_world);
-  j["meshes"] = json::array();
   const MorphWeights* mw = world.try_get<MorphWeights>(root);
+  j["meshes"] = json::array();
   for (auto [e, mesh] : world.view<const SkinnedMesh>()) {
-    const MeshData& m = *mesh.data;
-    auto skinned = skinMesh(mesh, mw, gpu.get());
-    if (!skinned) return fail(skinned.error().code == Errc::invalid_data ? args.model + ": " + skinned.error().message
-                                                                          : describe(skinned.error()));
-    std::vector<vec3>& positions = *skinned;
-    toWorld(positions, entity_world);
-    json mj;
-    mj["name"] = m.name;
-    json pos = json::array(), rest = json::array();
-    for (const vec3& p : positions) pos.push_back({p.x, p.y, p.z});
-    // Bind pose (the base mesh, before morphs): a skin's bind-shape positions; a static mesh sits at its node's rest transform.
-    const mat4 rest_m = m.skin.rigid && !m.skin.joints.empty()
-                            ? rest_skeleton.model[static_cast<std::size_t>(m.skin.joints[0])]
-                            : m.skin.bind_shape;
-    for (const vec3& p : m.positions) {
-      const vec3 r = vec3(rest_m * vec4(p, 1.0f));
-      rest.push_back({r.x, r.y, r.z});
-    }
-    mj["positions"] = std::move(pos);
-    mj["rest"] = std::move(rest);
-    mj["source_index"] = m.source_index;
-    j["meshes"].push_back(std::move(mj));
+    auto mj = meshJson(mesh, mw, gpu.get(), rest_skeleton, entity_world);
+    if (!mj) return fail(mj.error().code == Errc::invalid_data ? args.model + ": " + mj.error().message : describe(mj.error()));
+    j["meshes"].push_back(std::move(*mj));
   }
   if (gpu && args.load.validate)
     if (const int rc = failOnValidationMessages(*gpu); rc != 0) return rc;  // nothing written
