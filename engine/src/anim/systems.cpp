@@ -1,6 +1,7 @@
 #include "ossa/anim/systems.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "ossa/anim/blend_job.hpp"
 #include "ossa/anim/layers.hpp"
@@ -246,8 +247,9 @@ anim::Motion Stack::run(AnimationPlayer& base, AnimationLayers* layers) {
     sc.chain.assign(n, 0);
     sc.chain_pose = s.rest;
   }
-  RootCtx ctx{s, sc, *rm};
-  RootCtx* rc = rm ? &ctx : nullptr;
+  std::optional<RootCtx> ctx;  // only with root motion: it holds a reference to it
+  if (rm) ctx.emplace(RootCtx{s, sc, *rm});
+  RootCtx* rc = ctx ? &*ctx : nullptr;
   const PlayerMotion b = samplePlayer(base, s, skel.local, sc, rc, {}, true);
   if (rm) consume(base);
   if (!layers) return b.delta;
