@@ -78,7 +78,7 @@ void addLoadOptions(CLI::App* cmd, ossa::app::LoadArgs& l, bool lod) {
 void addAnimOptions(CLI::App* cmd, ossa::app::AnimArgs& a, bool pose) {
   auto* g = cmd->add_option_group("Animation", "Layers, root motion and animation graphs (docs/animation.md)");
   g->add_option("--root-motion", a.root_motion,
-                "Move the character by its root joint's motion: on or off (default: on for a clip whose root moves)")
+                "Move the character by its root joint's travel: on or off (default: on for a clip that travels, ending away from its start)")
       ->check(CLI::IsMember({"on", "off"}));
   g->add_option("--graph", a.graph, "An animation graph (JSON: blend spaces, states, layers) drives the character")
       ->check(CLI::ExistingFile);
