@@ -171,11 +171,17 @@ void drawHud(ViewState& s) {
     ImGui::SetNextItemWidth(-40.0f);
     if (ImGui::SliderFloat("speed", &speed, -2.0f, 4.0f, "%.2fx")) setSpeed(s, speed);
 
+    const Entity first = s.characters.empty() ? Entity{} : s.characters.front().root;
+    const AnimationPlayer* driven = s.world.try_get<AnimGraphInstance>(first) ? s.world.try_get<AnimationPlayer>(first) : nullptr;
     if (auto clip = currentClip(s)) {
       float t = currentTime(s);
-      ImGui::SetNextItemWidth(-40.0f);
-      if (ImGui::SliderFloat("time", &t, clip->start(), clip->end(), "%.3f s")) setTime(s, t);
-      ImGui::Text("clip '%s'  %.3f / %.3f s", clip->name().c_str(), currentTime(s), clip->end());
+      if (driven && driven->clip) {  // the graph sets the clips and times: no timeline to drag
+        ImGui::Text("graph plays '%s'  %.3f / %.3f s", driven->clip->name().c_str(), driven->time, driven->clip->end());
+      } else {
+        ImGui::SetNextItemWidth(-40.0f);
+        if (ImGui::SliderFloat("time", &t, clip->start(), clip->end(), "%.3f s")) setTime(s, t);
+        ImGui::Text("clip '%s'  %.3f / %.3f s", clip->name().c_str(), currentTime(s), clip->end());
+      }
       ImGui::Separator();
       ImGui::TextUnformatted("Clips");
       const auto& clips = s.models[0]->clips;
