@@ -4,10 +4,12 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <nlohmann/json.hpp>
 
+#include "ossa/assets/image_io.hpp"
 #include "support/process.hpp"
 
 namespace {
@@ -105,6 +107,27 @@ TEST(AnimCli, LayersStackOnTheClip) {
   EXPECT_GT(dist(masked.at.at("lowerarm_R"), base.at.at("lowerarm_R")) + dist(masked.at.at("lowerarm_L"), base.at.at("lowerarm_L")), 0.05);
   const Pose additive = pose({"--layer", "wave,mode=additive,weight=0.5"});
   EXPECT_NE(additive.json["joints"], base.json["joints"]);
+}
+
+
+// render with root motion: the camera keeps the walking character in the picture (the figure
+// stands 4.8 m away from its start by the last frame).
+TEST(AnimCli, RenderFollowsACharacterThatRootMotionMoves) {
+  const std::filesystem::path out = std::filesystem::path(OSSA_BINARY_DIR) / "tests/out/anim_cli_render";
+  std::filesystem::remove_all(out);
+  auto r = run({kExe, "render", kWalkForward, "--clip", "walk", "--frames", "9", "--fps", "2", "--size", "160x120",
+                "--ground", "off", "--shadows", "off", "--out", out.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto figure = [&](const char* name) {  // pixels brighter than the background
+    auto img = ossa::loadImage(out / name);
+    EXPECT_TRUE(img) << name;
+    int n = 0;
+    for (std::size_t i = 0; img && i + 3 < img->rgba.size(); i += 4) n += img->rgba[i] > 100 ? 1 : 0;
+    return n;
+  };
+  const int first = figure("frame_0000.png"), last = figure("frame_0008.png");
+  EXPECT_GT(first, 200);
+  EXPECT_GT(last, first / 2) << "the character walked out of the picture";
 }
 
 TEST(AnimCli, BadIkAndLookAtSpecsAreOneErrorLine) {
