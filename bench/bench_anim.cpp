@@ -772,6 +772,8 @@ struct GraphCrowd {
   std::vector<AnimGraphInstance> instances;
   std::vector<AnimationPlayer> players;
   std::vector<AnimationLayers> layers;
+  std::vector<std::vector<Trs>> slot_poses;     // the layers' poses of the character being framed
+  std::vector<anim::OverrideLayer> overrides;   // LayerBlendJob's inputs, reused
 
   explicit GraphCrowd(Crowd& c) : crowd(c) {
     AnimGraph g;
@@ -782,7 +784,7 @@ struct GraphCrowd {
     st.motion.parameters[0] = 0;
     const float at[] = {0.0f, 1.4f, 4.0f}, length[] = {1.0f, 0.7f, 0.5f};
     for (int i = 0; i < 3; ++i) {
-      ClipData data = stretched(makeKeyedClip(c.skeleton, 11 + 12 * unsigned(i)), length[i], "clip" + std::to_string(i));
+      ClipData data = stretched(makeKeyedClip(c.skeleton, 11 + 12 * unsigned(i), true), length[i], "clip" + std::to_string(i));
       auto clip = std::make_shared<const AnimationClip>(*AnimationClip::bind(data, c.skeleton));
       st.motion.points.push_back(BlendPoint{std::move(clip), vec2(at[i], 0.0f), 1.0f});
     }
@@ -797,23 +799,31 @@ struct GraphCrowd {
     }
     players.resize(std::size_t(c.characters));
     layers.resize(std::size_t(c.characters));
+    slot_poses.assign(graph->slot_count - 1, c.skeleton.rest);
+    overrides.reserve(graph->slot_count);
   }
 
-  /// The graph, then what the layer blend does with its output: every slot of weight > 0
-  /// sampled and blended by normalised weight (BlendJob), then local->model.
+  /// The graph, then what animateSkeletons does with its output: the player's clip and every
+  /// layer of weight > 0 sampled, LayerBlendJob, then local->model.
   void frame() {
     for (int c = 0; c < crowd.characters; ++c) {
       const std::size_t i = std::size_t(c);
       advanceAnimGraph(instances[i], kFrameDt);
       writeAnimGraph(instances[i], players[i], layers[i]);
       anim::SamplingJob{players[i].clip.get(), players[i].time, crowd.skeleton.rest, crowd.localOf(c)}.run();
-      float total = layers[i].base_weight;
-      for (const AnimationLayer& l : layers[i].layers) {
+      overrides.clear();
+      overrides.push_back({crowd.localOf(c), layers[i].base_weight, {}});
+      for (std::size_t k = 0; k < layers[i].layers.size(); ++k) {
+        const AnimationLayer& l = layers[i].layers[k];
         if (!(l.weight > 0.0f) || !l.player.clip) continue;
-        total += l.weight;
-        anim::SamplingJob{l.player.clip.get(), l.player.time, crowd.skeleton.rest, crowd.blendOf(c)}.run();
-        anim::BlendJob{crowd.localOf(c), crowd.blendOf(c), l.weight / total, crowd.localOf(c)}.run();
+        anim::SamplingJob{l.player.clip.get(), l.player.time, crowd.skeleton.rest, slot_poses[k]}.run();
+        overrides.push_back({slot_poses[k], l.weight, l.mask});
       }
+      anim::LayerBlendJob blend;
+      blend.overrides = overrides;
+      blend.rest = crowd.skeleton.rest;
+      blend.output = crowd.localOf(c);
+      blend.run();
       anim::LocalToModelJob ltm;
       ltm.parents = crowd.skeleton.parents;
       ltm.local = crowd.localOf(c);
@@ -825,10 +835,11 @@ struct GraphCrowd {
   }
 };
 
-/// The graph frame against the single keyed clip (sample + local->model, as
-/// BM_SampleCompose_Keyed), interleaved on the same crowd: counter ratio = graph / single.
+/// The graph frame against the single clip (sample + local->model, as
+/// BM_SampleCompose_Keyed_OffGrid), every clip keyed off the grid, interleaved on the same
+/// crowd: counter ratio = graph / single.
 void BM_Graph_BlendSpace1D_3Clips(benchmark::State& state) {
-  Crowd crowd(int(state.range(0)), int(state.range(1)), Workload::keyed);
+  Crowd crowd(int(state.range(0)), int(state.range(1)), Workload::keyed_off_grid);
   GraphCrowd graph(crowd);
   const auto [graph_ns, single_ns] =
       interleaved(state, crowd, [&] { graph.frame(); }, [&] { crowd.sampleCompose(0, crowd.characters); });
@@ -840,11 +851,11 @@ void BM_Graph_BlendSpace1D_3Clips(benchmark::State& state) {
 BENCHMARK(BM_Graph_BlendSpace1D_3Clips)->Args({64, 1000})->Unit(benchmark::kMicrosecond)->UseManualTime();
 
 /// BM_Ik/J/C: per character two-bone IK on two legs (each foot reaching 6 cm off where the
-/// clip put it) and a three-joint look-at (spine, neck, head towards one point), on the posed
-/// keyed crowd, against that crowd's sample + local->model, interleaved: counter ratio =
+/// clip put it) and a three-joint look-at (spine, neck, head towards one point), on the crowd
+/// posed by its clip keyed off the grid, against that crowd's sample + local->model, interleaved: counter ratio =
 /// IK / (sample + local->model).
 void BM_Ik(benchmark::State& state) {
-  Crowd crowd(int(state.range(0)), int(state.range(1)), Workload::keyed);
+  Crowd crowd(int(state.range(0)), int(state.range(1)), Workload::keyed_off_grid);
   const std::int32_t feet[2] = {10, 14};  // makeSkeleton's chains 3-9-10 and 12-13-14
   const std::vector<std::int32_t> chain{1, 2, 3};
   const std::vector<float> weights{0.3f, 0.5f, 1.0f}, limits{0.5f, 0.7f, 1.0f};
