@@ -13,6 +13,17 @@
 namespace ossa::app {
 namespace {
 
+/// `text` split at every comma ("a,,b" -> a, "", b; "" -> one empty field).
+std::vector<std::string> splitCommas(const std::string& text) {
+  std::vector<std::string> fields;
+  for (std::size_t at = 0;;) {
+    const std::size_t comma = text.find(',', at);
+    fields.push_back(text.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
+    if (comma == std::string::npos) return fields;
+    at = comma + 1;
+  }
+}
+
 Result<float> number(const std::string& flag, const std::string& spec, const std::string& text) {
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
@@ -90,16 +101,7 @@ Result<SpecParts> splitSpec(const std::string& flag, const std::string& spec) {
   const std::size_t eq = spec.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
     return makeError(Errc::invalid_argument, flag + " '" + spec + "': expected JOINT=X,Y,Z");
-  SpecParts p;
-  p.head = spec.substr(0, eq);
-  std::size_t at = eq + 1;
-  while (true) {
-    const std::size_t comma = spec.find(',', at);
-    p.fields.push_back(spec.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
-    if (comma == std::string::npos) break;
-    at = comma + 1;
-  }
-  return p;
+  return SpecParts{spec.substr(0, eq), splitCommas(spec.substr(eq + 1))};
 }
 
 Result<IkGoals> parseIkGoals(const SkeletonData& skeleton, const AnimArgs& anim, bool* look_at_camera) {
@@ -134,12 +136,11 @@ Result<std::optional<FootIk>> parseFootIk(const SkeletonData& skeleton, const An
   if (anim.foot_ik == "off") return std::optional<FootIk>();
   std::string left, right;
   if (anim.foot_ik != "on") {
-    const std::size_t comma = anim.foot_ik.find(',');
-    if (comma == std::string::npos || comma == 0 || comma + 1 == anim.foot_ik.size() ||
-        anim.foot_ik.find(',', comma + 1) != std::string::npos)
+    const std::vector<std::string> names = splitCommas(anim.foot_ik);
+    if (names.size() != 2 || names[0].empty() || names[1].empty())
       return makeError(Errc::invalid_argument, "--foot-ik '" + anim.foot_ik + "': expected on, off or LEFT,RIGHT");
-    left = anim.foot_ik.substr(0, comma);
-    right = anim.foot_ik.substr(comma + 1);
+    left = names[0];
+    right = names[1];
   }
   auto feet = findFeet(skeleton, left, right);
   if (!feet) return makeError(feet.error().code, "--foot-ik: " + feet.error().message);
@@ -163,13 +164,7 @@ void setGroundTilt(World& world, RenderSettings& settings, float degrees) {
 }
 
 Result<AnimationLayer> parseLayer(const ModelResources& model, const std::string& spec) {
-  std::vector<std::string> f;
-  for (std::size_t at = 0;;) {
-    const std::size_t comma = spec.find(',', at);
-    f.push_back(spec.substr(at, comma == std::string::npos ? std::string::npos : comma - at));
-    if (comma == std::string::npos) break;
-    at = comma + 1;
-  }
+  const std::vector<std::string> f = splitCommas(spec);
   auto clip = pickClip(model, f[0]);
   if (!clip || !*clip) return makeError(Errc::not_found, "--layer '" + spec + "': " + (clip ? "the model has no clips" : clip.error().message));
   AnimationLayer layer;
