@@ -3,6 +3,9 @@
 // default, where frames stay as they were (the golden tests).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
+#include "ossa/anim/ik.hpp"
 #include "ossa/render/camera.hpp"
 #include "ossa/render/scene_renderer.hpp"
 #include "support/gpu_fixture.hpp"
@@ -54,6 +57,60 @@ TEST(RenderShadow, OffByDefaultWithNoGround) {
   const gpu::FrameDesc& f = renderer.build(world, Camera{}, 1.0f);
   EXPECT_FALSE(f.shadows);
   EXPECT_EQ(f.ground.w, 0.0f);
+}
+
+}  // namespace
+}  // namespace ossa
+
+namespace ossa {
+namespace {
+
+// The ground against its formula: with shadows off a ground pixel is
+// ground_color * tile * (ambient + (1 - ambient) * max(n . -L, 0)), tile in [0.82, 1] (the
+// 1 m tiles of ground.frag), for the flat ground and a ground tilted by 25 degrees, whose
+// light differs because its normal does.
+TEST(RenderGround, ShadesAsItsNormalSaysFlatAndTilted) {
+  OSSA_REQUIRE_GPU(gpu);
+  auto asset = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(asset) << asset.error().str();
+  auto model = createModelResources(*gpu, std::move(*asset));
+  ASSERT_TRUE(model) << model.error().str();
+  World world;
+  spawnCharacter(world, *model, Trs{}, (*model)->findClip("idle"));
+  updateScene(world, 0.0f);
+  Orbit orbit = Orbit::framing(posedBounds(world), 0.6f, 0.5f, 0.5f);
+  orbit.distance *= 1.6f;
+  for (const float tilt : {0.0f, 25.0f}) {
+    RenderSettings settings;
+    settings.ground = true;
+    settings.ground_height = 0.0f;
+    settings.ground_normal = tiltedGroundNormal(tilt);
+    SceneRenderer renderer;
+    constexpr int kW = 256, kH = 256;
+    const gpu::FrameDesc frame = renderer.build(world, orbit.camera(), 1.0f, settings);
+    ASSERT_GT(frame.ground.w, 0.0f);
+    gpu::ImageRgba8 img;
+    ASSERT_TRUE(gpu->renderOffscreen(frame, kW, kH, &img).ok());
+    test::dump(img, tilt == 0.0f ? "ground_flat" : "ground_tilted");
+    const vec3 n = frame.ground_normal;
+    const float lit = frame.ambient + (1.0f - frame.ambient) * std::max(glm::dot(n, -glm::normalize(frame.light_dir)), 0.0f);
+    const vec3 v = glm::normalize(glm::cross(vec3(1, 0, 0), n)), u = glm::cross(n, v);  // the square's axes
+    int checked = 0;
+    for (const vec2 at : {vec2(-0.7f, 0.7f), vec2(0.7f, 0.7f), vec2(-0.7f, 0.5f), vec2(0.7f, 0.5f)}) {
+      const vec3 p = vec3(frame.ground) + frame.ground.w * (at.x * u + at.y * v);  // near side, clear of the character
+      const vec2 px = projectToPixel(frame.proj * frame.view, p, kW, kH);
+      if (px.x < 1 || px.y < 1 || px.x >= kW - 1 || px.y >= kH - 1) continue;
+      const auto c = img.at(int(px.x), int(px.y));
+      for (int k = 0; k < 3; ++k) {
+        const float lo = 255.0f * test::toSrgb(0.82f * frame.ground_color[k] * lit), hi = 255.0f * test::toSrgb(frame.ground_color[k] * lit);
+        EXPECT_GE(c[k] + 2.0f, lo) << "tilt " << tilt << " at " << px.x << "," << px.y;
+        EXPECT_LE(c[k] - 2.0f, hi) << "tilt " << tilt << " at " << px.x << "," << px.y;
+      }
+      ++checked;
+    }
+    EXPECT_GE(checked, 2) << "tilt " << tilt;
+  }
+  test::expectNoValidationMessages(*gpu);
 }
 
 }  // namespace
