@@ -123,77 +123,88 @@ void drawCrowd(ViewState& s) {
   ImGui::TextUnformatted(line);
 }
 
+/// The model summary: names, counts, frame time, culling.
+void drawSummary(ViewState& s) {
+  std::size_t vertices = 0, joints = 0;
+  for (const ViewCharacter& c : s.characters) {
+    const ModelResources& m = *s.models[c.model];
+    for (const auto& part : m.parts) vertices += part.mesh ? part.mesh->positions.size() : 0;
+    joints += m.skeleton ? m.skeleton->size() : 0;
+  }
+  const std::string& name = s.model_names.empty() ? std::string() : s.model_names.front();
+  if (s.model_names.size() > 1)
+    ImGui::Text("%s (+%zu more)", name.c_str(), s.model_names.size() - 1);
+  else
+    ImGui::TextUnformatted(name.c_str());
+  ImGui::Text("%zu character%s: %zu joints, %zu vertices", s.characters.size(), s.characters.size() == 1 ? "" : "s",
+              joints, vertices);
+  ImGui::Text("frame %.2f ms (%.0f fps)", s.frame_ms, s.frame_ms > 0.0f ? 1000.0f / s.frame_ms : 0.0f);
+  drawCrowd(s);
+}
+
+/// Play, loop, skeleton, follow, the ground's tilt, the skinning method and the speed.
+void drawPlayback(ViewState& s) {
+  if (ImGui::Button(s.playing ? "Pause" : "Play", ImVec2(60.0f, 0.0f))) setPlaying(s, !s.playing);
+  ImGui::SameLine();
+  bool loop = s.loop;
+  if (ImGui::Checkbox("loop", &loop)) setLoop(s, loop);
+  ImGui::SameLine();
+  bool skeleton = s.settings.draw_skeleton;
+  if (ImGui::Checkbox("skeleton", &skeleton)) s.settings.draw_skeleton = skeleton;
+  ImGui::SameLine();
+  bool follow = s.follow;
+  if (ImGui::Checkbox("follow (C)", &follow)) setFollow(s, follow);
+  float tilt = s.ground_tilt;
+  ImGui::SetNextItemWidth(120.0f);
+  if (ImGui::SliderFloat("ground tilt (T)", &tilt, -30.0f, 30.0f, "%.0f deg")) {
+    s.ground_tilt = tilt;
+    setGroundTilt(s.world, s.settings, tilt);
+  }
+  bool dq = s.skinning == SkinningMethod::dual_quaternion;
+  if (ImGui::Checkbox("dual-quaternion skinning (D)", &dq))  // unchecked: linear
+    setSkinning(s, dq ? SkinningMethod::dual_quaternion : SkinningMethod::linear);
+  float speed = s.speed;
+  ImGui::SetNextItemWidth(-40.0f);
+  if (ImGui::SliderFloat("speed", &speed, -2.0f, 4.0f, "%.2fx")) setSpeed(s, speed);
+}
+
+/// The timeline (or, with a graph, what the graph plays) and the clip list.
+void drawClips(ViewState& s) {
+  auto clip = currentClip(s);
+  if (!clip) {
+    ImGui::TextDisabled("no clips: rest pose");
+    return;
+  }
+  const Entity first = s.characters.empty() ? Entity{} : s.characters.front().root;
+  const AnimationPlayer* driven = s.world.try_get<AnimGraphInstance>(first) ? s.world.try_get<AnimationPlayer>(first) : nullptr;
+  if (driven && driven->clip) {  // the graph sets the clips and times: no timeline to drag
+    ImGui::Text("graph plays '%s'  %.3f / %.3f s", driven->clip->name().c_str(), driven->time, driven->clip->end());
+  } else {
+    float t = currentTime(s);
+    ImGui::SetNextItemWidth(-40.0f);
+    if (ImGui::SliderFloat("time", &t, clip->start(), clip->end(), "%.3f s")) setTime(s, t);
+    ImGui::Text("clip '%s'  %.3f / %.3f s", clip->name().c_str(), currentTime(s), clip->end());
+  }
+  ImGui::Separator();
+  ImGui::TextUnformatted("Clips");
+  const auto& clips = s.models[0]->clips;
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    char label[160];
+    std::snprintf(label, sizeof label, "%zu  %s  (%.2f s)", i + 1, clips[i]->name().c_str(), clips[i]->duration());
+    if (ImGui::Selectable(label, int(i) == s.clip) && int(i) != s.clip) selectClip(s, int(i));
+  }
+}
+
 }  // namespace
 
 void drawHud(ViewState& s) {
   ImGui::SetNextWindowPos(ImVec2(kHudX, kHudY), ImGuiCond_Always);
   ImGui::SetNextWindowSizeConstraints(ImVec2(kHudWidth, 0.0f), ImVec2(kHudWidth, FLT_MAX));
   if (ImGui::Begin("Ossa", nullptr, ImGuiWindowFlags_AlwaysAutoResize | ImGuiWindowFlags_NoMove)) {
-    // Model summary.
-    std::size_t vertices = 0, joints = 0;
-    for (const ViewCharacter& c : s.characters) {
-      const ModelResources& m = *s.models[c.model];
-      for (const auto& part : m.parts) vertices += part.mesh ? part.mesh->positions.size() : 0;
-      joints += m.skeleton ? m.skeleton->size() : 0;
-    }
-    const std::string& name = s.model_names.empty() ? std::string() : s.model_names.front();
-    if (s.model_names.size() > 1)
-      ImGui::Text("%s (+%zu more)", name.c_str(), s.model_names.size() - 1);
-    else
-      ImGui::TextUnformatted(name.c_str());
-    ImGui::Text("%zu character%s: %zu joints, %zu vertices", s.characters.size(), s.characters.size() == 1 ? "" : "s",
-                joints, vertices);
-    ImGui::Text("frame %.2f ms (%.0f fps)", s.frame_ms, s.frame_ms > 0.0f ? 1000.0f / s.frame_ms : 0.0f);
-    drawCrowd(s);
+    drawSummary(s);
     ImGui::Separator();
-
-    // Playback.
-    if (ImGui::Button(s.playing ? "Pause" : "Play", ImVec2(60.0f, 0.0f))) setPlaying(s, !s.playing);
-    ImGui::SameLine();
-    bool loop = s.loop;
-    if (ImGui::Checkbox("loop", &loop)) setLoop(s, loop);
-    ImGui::SameLine();
-    bool skeleton = s.settings.draw_skeleton;
-    if (ImGui::Checkbox("skeleton", &skeleton)) s.settings.draw_skeleton = skeleton;
-    ImGui::SameLine();
-    bool follow = s.follow;
-    if (ImGui::Checkbox("follow (C)", &follow)) setFollow(s, follow);
-    float tilt = s.ground_tilt;
-    ImGui::SetNextItemWidth(120.0f);
-    if (ImGui::SliderFloat("ground tilt (T)", &tilt, -30.0f, 30.0f, "%.0f deg")) {
-      s.ground_tilt = tilt;
-      setGroundTilt(s.world, s.settings, tilt);
-    }
-    bool dq = s.skinning == SkinningMethod::dual_quaternion;
-    if (ImGui::Checkbox("dual-quaternion skinning (D)", &dq))  // unchecked: linear
-      setSkinning(s, dq ? SkinningMethod::dual_quaternion : SkinningMethod::linear);
-    float speed = s.speed;
-    ImGui::SetNextItemWidth(-40.0f);
-    if (ImGui::SliderFloat("speed", &speed, -2.0f, 4.0f, "%.2fx")) setSpeed(s, speed);
-
-    const Entity first = s.characters.empty() ? Entity{} : s.characters.front().root;
-    const AnimationPlayer* driven = s.world.try_get<AnimGraphInstance>(first) ? s.world.try_get<AnimationPlayer>(first) : nullptr;
-    if (auto clip = currentClip(s)) {
-      float t = currentTime(s);
-      if (driven && driven->clip) {  // the graph sets the clips and times: no timeline to drag
-        ImGui::Text("graph plays '%s'  %.3f / %.3f s", driven->clip->name().c_str(), driven->time, driven->clip->end());
-      } else {
-        ImGui::SetNextItemWidth(-40.0f);
-        if (ImGui::SliderFloat("time", &t, clip->start(), clip->end(), "%.3f s")) setTime(s, t);
-        ImGui::Text("clip '%s'  %.3f / %.3f s", clip->name().c_str(), currentTime(s), clip->end());
-      }
-      ImGui::Separator();
-      ImGui::TextUnformatted("Clips");
-      const auto& clips = s.models[0]->clips;
-      for (std::size_t i = 0; i < clips.size(); ++i) {
-        char label[160];
-        std::snprintf(label, sizeof label, "%zu  %s  (%.2f s)", i + 1, clips[i]->name().c_str(), clips[i]->duration());
-        if (ImGui::Selectable(label, int(i) == s.clip) && int(i) != s.clip) selectClip(s, int(i));
-      }
-    } else {
-      ImGui::TextDisabled("no clips: rest pose");
-    }
-
+    drawPlayback(s);
+    drawClips(s);
     drawGraph(s);
     drawMorphs(s);
     drawImportLists(s);
