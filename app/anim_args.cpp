@@ -247,12 +247,13 @@ std::string setupError(const std::string& model, const Error& e) {
 }
 
 void addCharacterSetup(World& world, const std::vector<Entity>& roots, const CharacterSetup& setup) {
+  RootMotionChoice choice{setup.root_motion};
   for (Entity e : roots) {
     const Skeleton* skel = world.try_get<Skeleton>(e);
     const AnimationPlayer* player = world.try_get<AnimationPlayer>(e);
     if (skel && skel->asset && player && setup.root_motion != "off") {
       RootMotion rm;
-      rm.enabled = rootMotionOn(setup.root_motion, player->clip.get(), *skel->asset);
+      rm.enabled = choice.on(player->clip.get(), *skel->asset);
       world.add<RootMotion>(e, rm);
     }
     if (!setup.layers.empty()) world.add<AnimationLayers>(e, AnimationLayers{1.0f, setup.layers});

@@ -63,6 +63,19 @@ void addCharacterSetup(World& world, const std::vector<Entity>& roots, const Cha
 /// --root-motion for `clip` on `skeleton`: on, off, or (empty) whether the clip's root moves.
 bool rootMotionOn(const std::string& root_motion, const AnimationClip* clip, const SkeletonData& skeleton);
 
+/// rootMotionOn() for many characters: the answer for the last clip asked is kept, so a grid
+/// of characters playing one clip samples it once (anim::clipMoves samples the clip).
+struct RootMotionChoice {
+  const std::string& root_motion;
+  const AnimationClip* last = nullptr;
+  bool last_on = false;
+  bool on(const AnimationClip* clip, const SkeletonData& skeleton) {
+    if (clip != last || !last) last_on = rootMotionOn(root_motion, clip, skeleton);
+    last = clip;
+    return last_on;
+  }
+};
+
 /// --graph FILE against `model` with --param NAME=VALUE applied (nullopt without --graph).
 /// Errors: the graph's own (FILE: /json/pointer: what), or a --param naming no parameter.
 Result<std::optional<AnimGraphInstance>> parseGraph(const ModelResources& model, const AnimArgs& anim);
