@@ -5,8 +5,6 @@
 #include <string>
 #include <tuple>
 
-#include <glm/gtx/quaternion.hpp>
-
 #include "ossa/anim/ik.hpp"
 #include "ossa/ecs/world.hpp"
 #include "ossa/scene/components.hpp"
@@ -79,7 +77,7 @@ void ground(const FootIk& f, Skeleton& skel, const mat4& world, std::span<std::u
   const std::int32_t pelvis = commonAncestor(s.parents, grandparent(s, f.left), grandparent(s, f.right));
   if (pelvis >= 0 && drop < 0.0f) pose.translate(pelvis, mat3(to_model) * vec3(0.0f, drop, 0.0f));
   const vec3 n_model = glm::normalize(mat3(to_model) * f.plane_normal);
-  const quat tilt = glm::rotation(vec3(0.0f, 1.0f, 0.0f), n_model);
+  const quat tilt = anim::shortestArc(vec3(0.0f, 1.0f, 0.0f), n_model);
   quat foot[2];  // each foot's model rotation as the clip has it, before the legs move
   for (int k = 0; k < 2; ++k) foot[k] = glm::normalize(glm::quat_cast(mat3(skel.model[static_cast<std::size_t>(feet[k])])));
   for (int k = 0; k < 2; ++k) {

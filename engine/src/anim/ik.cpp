@@ -30,20 +30,6 @@ quat rotationOf(const mat4& m) {
   return glm::normalize(glm::quat_cast(r));
 }
 
-/// The shortest rotation taking direction `from` onto `to` (identity when either is ~0).
-quat shortestArc(const vec3& from, const vec3& to) {
-  const float lf = glm::length(from), lt = glm::length(to);
-  if (lf < kEpsilon || lt < kEpsilon) return quat(1.0f, 0.0f, 0.0f, 0.0f);
-  const vec3 f = from / lf, t = to / lt;
-  const float c = glm::dot(f, t);
-  if (c < -1.0f + 1e-6f) {  // opposite: half a turn about any axis orthogonal to f
-    vec3 axis = glm::cross(f, vec3(1.0f, 0.0f, 0.0f));
-    if (glm::dot(axis, axis) < 1e-6f) axis = glm::cross(f, vec3(0.0f, 1.0f, 0.0f));
-    return glm::angleAxis(3.14159265f, glm::normalize(axis));
-  }
-  const vec3 axis = glm::cross(f, t);
-  return glm::normalize(quat(1.0f + c, axis.x, axis.y, axis.z));
-}
 
 /// `q` taken from identity by `w` in [0, 1] along the shortest arc.
 quat fromIdentity(const quat& q, float w) {
@@ -84,6 +70,20 @@ vec3 bendDirection(const TwoBoneIKJob& j, const vec3& dir, const vec3& s, const 
 }
 
 }  // namespace
+
+quat shortestArc(const vec3& from, const vec3& to) {
+  const float lf = glm::length(from), lt = glm::length(to);
+  if (lf < kEpsilon || lt < kEpsilon) return quat(1.0f, 0.0f, 0.0f, 0.0f);
+  const vec3 f = from / lf, t = to / lt;
+  const float c = glm::dot(f, t);
+  if (c < -1.0f + 1e-6f) {  // opposite: half a turn about any axis orthogonal to f
+    vec3 axis = glm::cross(f, vec3(1.0f, 0.0f, 0.0f));
+    if (glm::dot(axis, axis) < 1e-6f) axis = glm::cross(f, vec3(0.0f, 1.0f, 0.0f));
+    return glm::angleAxis(3.14159265f, glm::normalize(axis));
+  }
+  const vec3 axis = glm::cross(f, t);
+  return glm::normalize(quat(1.0f + c, axis.x, axis.y, axis.z));
+}
 
 bool TwoBoneIKJob::validate() const {
   if (!start_correction || !mid_correction) return false;

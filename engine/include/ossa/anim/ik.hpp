@@ -127,6 +127,10 @@ struct AimChain {
 /// is not one (a joint out of range, or not an ancestor of the next) or sizes differ.
 bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target);
 
+/// The shortest rotation taking direction `from` onto `to` (identity when either is ~0;
+/// half a turn about an axis orthogonal to `from` when they are opposite).
+quat shortestArc(const vec3& from, const vec3& to);
+
 /// True when every joint of `joints` (base to tip) is an ancestor of the next.
 bool isChain(std::span<const std::int32_t> parents, std::span<const std::int32_t> joints);
 
