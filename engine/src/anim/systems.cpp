@@ -354,16 +354,16 @@ void animateSkeletons(World& world) {
     RootMotion* rm = world.try_get<RootMotion>(e);
     Transform* placement = world.try_get<Transform>(e);
     if (rm && (!rm->enabled || !placement)) rm = nullptr;
+    Stack stack{s, skel, *scratch, rm};
     // Layers all at weight 0 cost nothing, but their scratch is sized now, so a layer that
     // rises later (a graph's slot) allocates nothing.
-    if (layers) Stack{s, skel, *scratch, rm}.size(layers->layers.size());
+    if (layers) stack.size(layers->layers.size());
     if (layers && !anyLayer(*layers)) layers = nullptr;
     if (!layers && !rm) {  // the base alone, as before layers existed
       samplePlayer(player, s, skel.local, *scratch, nullptr, {}, true);
       compose(skel, scratch->animated);
       continue;
     }
-    Stack stack{s, skel, *scratch, rm};
     const anim::Motion d = stack.run(player, layers);
     compose(skel, scratch->animated);
     if (rm) moveEntity(*placement, d);
