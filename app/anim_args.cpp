@@ -242,18 +242,28 @@ Result<CharacterSetup> parseCharacterSetup(const ModelResources& model, const An
   return setup;
 }
 
+bool RootMotionCache::on(const std::string& root_motion, const std::shared_ptr<const AnimationClip>& clip,
+                         const SkeletonData& skeleton) {
+  if (root_motion == "on" || root_motion == "off" || !clip) return rootMotionOn(root_motion, clip.get(), skeleton);
+  for (const auto& [seen, moves] : seen_)
+    if (!seen.owner_before(clip) && !clip.owner_before(seen)) return moves;
+  std::erase_if(seen_, [](const auto& entry) { return entry.first.expired(); });
+  seen_.emplace_back(clip, rootMotionOn(root_motion, clip.get(), skeleton));
+  return seen_.back().second;
+}
+
 std::string setupError(const std::string& model, const Error& e) {
   return e.file.empty() ? model + ": " + e.message : e.str();
 }
 
 void addCharacterSetup(World& world, const std::vector<Entity>& roots, const CharacterSetup& setup) {
-  RootMotionChoice choice{setup.root_motion};
+  RootMotionCache choice;
   for (Entity e : roots) {
     const Skeleton* skel = world.try_get<Skeleton>(e);
     const AnimationPlayer* player = world.try_get<AnimationPlayer>(e);
     if (skel && skel->asset && player && setup.root_motion != "off") {
       RootMotion rm;
-      rm.enabled = choice.on(player->clip.get(), *skel->asset);
+      rm.enabled = choice.on(setup.root_motion, player->clip, *skel->asset);
       world.add<RootMotion>(e, rm);
     }
     if (!setup.layers.empty()) world.add<AnimationLayers>(e, AnimationLayers{1.0f, setup.layers});

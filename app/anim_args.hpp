@@ -1,6 +1,7 @@
 #pragma once
 // The Animation option group's values turned into engine components: --ik and --look-at
 // (IkGoals), for pose, render and view alike.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,17 +64,15 @@ void addCharacterSetup(World& world, const std::vector<Entity>& roots, const Cha
 /// --root-motion for `clip` on `skeleton`: on, off, or (empty) whether the clip's root moves.
 bool rootMotionOn(const std::string& root_motion, const AnimationClip* clip, const SkeletonData& skeleton);
 
-/// rootMotionOn() for many characters: the answer for the last clip asked is kept, so a grid
-/// of characters playing one clip samples it once (anim::clipMoves samples the clip).
-struct RootMotionChoice {
-  const std::string& root_motion;
-  const AnimationClip* last = nullptr;
-  bool last_on = false;
-  bool on(const AnimationClip* clip, const SkeletonData& skeleton) {
-    if (clip != last || !last) last_on = rootMotionOn(root_motion, clip, skeleton);
-    last = clip;
-    return last_on;
-  }
+/// rootMotionOn() remembered per clip: anim::clipMoves samples the clip (and allocates), so
+/// a grid of characters playing one clip, or a viewer switching between clips, asks it once
+/// per clip. An entry whose clip was freed never matches (it is held weakly).
+class RootMotionCache {
+ public:
+  bool on(const std::string& root_motion, const std::shared_ptr<const AnimationClip>& clip, const SkeletonData& skeleton);
+
+ private:
+  std::vector<std::pair<std::weak_ptr<const AnimationClip>, bool>> seen_;
 };
 
 /// --graph FILE against `model` with --param NAME=VALUE applied (nullopt without --graph).

@@ -51,7 +51,6 @@ void selectClip(ViewState& s, int index) {
   if (s.models.empty() || s.models[0]->clips.empty()) return;
   const int n = static_cast<int>(s.models[0]->clips.size());
   s.clip = ((index % n) + n) % n;
-  RootMotionChoice choice{s.root_motion};
   for (const ViewCharacter& c : s.characters) {
     AnimationPlayer& p = s.world.get<AnimationPlayer>(c.root);
     auto clip = clipFor(s, c, s.clip);
@@ -63,7 +62,7 @@ void selectClip(ViewState& s, int index) {
     p.loop = s.loop;
     p.playing = s.playing;
     if (auto* rm = s.world.try_get<RootMotion>(c.root); rm && s.root_motion.empty())
-      rm->enabled = choice.on(clip.get(), *s.models[c.model]->skeleton);
+      rm->enabled = s.root_motion_cache.on(s.root_motion, clip, *s.models[c.model]->skeleton);
   }
   std::printf("ossa: clip '%s'\n", s.models[0]->clips[std::size_t(s.clip)]->name().c_str());
   std::fflush(stdout);

@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "anim_args.hpp"
 #include "ossa/ecs/world.hpp"
 #include "ossa/render/camera.hpp"
 #include "ossa/render/model_resources.hpp"
@@ -40,6 +41,7 @@ struct ViewState {
   bool playing = true;
   bool loop = true;
   std::string root_motion;      ///< --root-motion: on, off, or empty (per clip: on when its root moves)
+  RootMotionCache root_motion_cache;  ///< the per-clip answer for an empty root_motion, asked once per clip
   float ground_tilt = 0.0f;     ///< degrees about Z (--ground-tilt, T)
   bool look_at_camera = false;  ///< --look-at JOINT=camera: the aim goals follow the camera's eye
   bool follow = false;          ///< the camera follows the first character as root motion moves it (C)

@@ -51,6 +51,17 @@ ossa_test_suite(render Ossa::collada)
 # malloc and operator new for its executable): not under the sanitizers, which own malloc.
 if(NOT OSSA_SANITIZE)
   ossa_test_suite(alloc Ossa::collada)
+  # The windowed run (alloc/viewer_alloc_test.cpp): `ossa view` under a preloaded counter.
+  if(OSSA_BUILD_APP AND TARGET ossa)
+    add_library(ossa_test_malloc_count MODULE ${CMAKE_CURRENT_SOURCE_DIR}/support/malloc_count_preload.cpp)
+    target_include_directories(ossa_test_malloc_count PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(ossa_test_malloc_count PRIVATE ${CMAKE_DL_LIBS})
+    ossa_warnings(ossa_test_malloc_count)
+    add_dependencies(test_alloc ossa ossa_test_malloc_count)
+    target_compile_definitions(test_alloc PRIVATE OSSA_EXE="$<TARGET_FILE:ossa>"
+      OSSA_X_SESSION="${CMAKE_CURRENT_SOURCE_DIR}/support/x-session.sh"
+      OSSA_MALLOC_PRELOAD="$<TARGET_FILE:ossa_test_malloc_count>")
+  endif()
 endif()
 # lod_error_test.cpp tests the render module's internal surface distance (render/lod_error.hpp).
 target_include_directories(test_render PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)

@@ -12,23 +12,16 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <new>
 #include <thread>
 
 #include "support/alloc_scene.hpp"
 
 extern "C" {
-void* __libc_malloc(std::size_t);
-void* __libc_calloc(std::size_t, std::size_t);
-void* __libc_realloc(void*, std::size_t);
-void* __libc_memalign(std::size_t, std::size_t);
-void __libc_free(void*);
 extern const char __executable_start[];
 extern const char etext[];
 }
@@ -38,14 +31,6 @@ namespace {
 std::atomic<bool> g_armed{false};
 std::atomic<std::uint64_t> g_all{0}, g_ours{0};
 thread_local std::uint64_t t_all = 0;
-
-inline void note(const void* caller) {
-  if (!g_armed.load(std::memory_order_relaxed)) return;
-  g_all.fetch_add(1, std::memory_order_relaxed);
-  ++t_all;
-  const char* c = static_cast<const char*>(caller);
-  if (c >= __executable_start && c < etext) g_ours.fetch_add(1, std::memory_order_relaxed);
-}
 
 /// Counts what happens while it lives.
 struct Counting {
@@ -57,59 +42,18 @@ struct Counting {
   std::uint64_t mine() const { return t_all - mine0; }
 };
 
-void* newBlock(std::size_t n, const void* caller) {
-  note(caller);
-  if (void* p = __libc_malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-
 }  // namespace
 
-extern "C" {
-void* malloc(std::size_t n) noexcept {
-  note(__builtin_return_address(0));
-  return __libc_malloc(n);
-}
-void* calloc(std::size_t a, std::size_t b) noexcept {
-  note(__builtin_return_address(0));
-  return __libc_calloc(a, b);
-}
-void* realloc(void* p, std::size_t n) noexcept {
-  note(__builtin_return_address(0));
-  return __libc_realloc(p, n);
-}
-void* memalign(std::size_t alignment, std::size_t n) noexcept {
-  note(__builtin_return_address(0));
-  return __libc_memalign(alignment, n);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t n) noexcept {
-  note(__builtin_return_address(0));
-  return __libc_memalign(alignment, n);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t n) noexcept {
-  note(__builtin_return_address(0));
-  void* p = __libc_memalign(alignment, n);
-  if (!p) return ENOMEM;
-  *out = p;
-  return 0;
-}
-void free(void* p) noexcept { __libc_free(p); }
+void allocNote(const void* caller);
+void allocNote(const void* caller) {
+  if (!g_armed.load(std::memory_order_relaxed)) return;
+  g_all.fetch_add(1, std::memory_order_relaxed);
+  ++t_all;
+  const char* c = static_cast<const char*>(caller);
+  if (c >= __executable_start && c < etext) g_ours.fetch_add(1, std::memory_order_relaxed);
 }
 
-// operator new calls __libc_malloc itself, so that its caller, not libstdc++, is the one noted.
-void* operator new(std::size_t n) { return newBlock(n, __builtin_return_address(0)); }
-void* operator new[](std::size_t n) { return newBlock(n, __builtin_return_address(0)); }
-void* operator new(std::size_t n, std::align_val_t a) {
-  note(__builtin_return_address(0));
-  if (void* p = __libc_memalign(static_cast<std::size_t>(a), n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { __libc_free(p); }
-void operator delete[](void* p) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete[](void* p, std::size_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { __libc_free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { __libc_free(p); }
+#include "support/malloc_interpose.hpp"
 
 namespace ossa {
 namespace {
