@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
 #include <random>
+#include <span>
 
 #include "anim/fixtures.hpp"
 #include "ossa/anim/blend_job.hpp"
@@ -174,6 +176,40 @@ TEST(LayerBlend, WeightZeroIsTheBaseAndTheSweepIsContinuous) {
     EXPECT_LT(largest, 0.02f) << (additive ? "additive" : "override");  // steps of 1/1000: no jump
     EXPECT_GT(largest, 0.0f);
   }
+}
+
+// Four joints at a time (masks, weights and AdditiveLayer::joints read four at once) give
+// each joint the floats the job gives it alone (a one-joint pose, the tail path): a group's
+// lanes do not depend on each other, whichever lanes a layer reaches.
+TEST(LayerBlend, GroupsOfFourAreEachJointAlone) {
+  const std::size_t n = 9;  // two groups of four and a tail of one
+  const std::vector<Trs> rest = randomPose(20, n), a = randomPose(21, n), b = randomPose(22, n), c = randomPose(23, n),
+                         d = randomPose(24, n), ref = randomPose(25, n);
+  const std::vector<float> mask = {1.0f, 0.0f, 0.5f, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f, 0.25f};
+  const std::vector<float> half = {0.0f, 0.05f, 0.0f, 0.02f, 0.0f, 0.0f, 0.0f, 0.0f, 0.0f};  // W < threshold: rest fill
+  const std::vector<std::uint8_t> joints = {1, 1, 0, 1, 0, 1, 1, 0, 1};
+  auto run = [&](std::size_t first, std::size_t count, std::span<Trs> out) {
+    auto at = [&](const auto& v) { return std::span(v.data() + first, count); };
+    const anim::OverrideLayer overrides[] = {{at(a), 1.0f, at(half)}, {at(b), 0.4f, {}}, {at(c), 0.8f, at(mask)}};
+    const anim::AdditiveLayer additives[] = {{at(d), at(ref), 0.6f, at(mask), at(joints)}, {at(c), at(ref), 0.3f, {}, at(joints)}};
+    for (const bool only_half : {true, false}) {  // with the base layer (W >= threshold) and without
+      anim::LayerBlendJob job;
+      job.overrides = only_half ? std::span(overrides, 1) : std::span(overrides);
+      job.additives = additives;
+      job.rest = at(rest);
+      job.output = only_half ? out.subspan(0, count) : out.subspan(count, count);
+      EXPECT_TRUE(job.run());
+    }
+  };
+  std::vector<Trs> both(2 * n);
+  run(0, n, both);  // [0, n): half alone, [n, 2n): all three
+  for (std::size_t i = 0; i < n; ++i) {
+    Trs one[2];
+    run(i, 1, one);
+    EXPECT_TRUE(sameBits(one[0], both[i])) << i;
+    EXPECT_TRUE(sameBits(one[1], both[n + i])) << i;
+  }
+  EXPECT_FALSE(sameBits(both[1], both[n + 1]));  // the cases differ
 }
 
 TEST(LayerBlend, ValidateRejectsMismatchedInputs) {

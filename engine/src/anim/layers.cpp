@@ -24,7 +24,12 @@ OSSA_F4_INLINE void loadLanes(const Trs* p, std::size_t count, F4 (&c)[10]) {
 // (joints empty = all); lanes past `count` get 0.
 OSSA_F4_INLINE F4 laneWeights(float weight, std::span<const float> mask, std::size_t first, std::size_t count,
                               std::span<const std::uint8_t> joints = {}) {
-  if (mask.empty() && joints.empty() && count == kLanes) return splat(weight);
+  if (count == kLanes) {  // the same products as below, four lanes at once
+    if (mask.empty() && joints.empty()) return splat(weight);
+    F4 m = mask.empty() ? splat(1.0f) : simd::load(mask.data() + first);
+    if (!joints.empty()) m = simd::select(simd::nonZeroU8(joints.data() + first), m, splat(0.0f));
+    return splat(weight) * m;
+  }
   alignas(16) float m[kLanes] = {0.0f, 0.0f, 0.0f, 0.0f};
   for (std::size_t l = 0; l < count; ++l)
     m[l] = (joints.empty() || joints[first + l]) ? (mask.empty() ? 1.0f : mask[first + l]) : 0.0f;
@@ -32,6 +37,7 @@ OSSA_F4_INLINE F4 laneWeights(float weight, std::span<const float> mask, std::si
 }
 
 OSSA_F4_INLINE bool allZero(F4 w) { return simd::bits(simd::equalMask(w, splat(0.0f))) == 0xF; }
+OSSA_F4_INLINE bool noZero(F4 w) { return simd::bits(simd::equalMask(w, splat(0.0f))) == 0; }
 
 // Step 1 for one layer: acc moves to the running weighted mean, acc + (layer - acc) u with
 // u = w / (W + w) per lane, the layer's rotation first put on acc's hemisphere; a lane with
@@ -44,22 +50,26 @@ OSSA_F4_INLINE void accumulate(F4 (&acc)[10], F4& W, F4& mixed, const F4 (&layer
   const F4 W1 = W + w;
   W = W1;
   if (simd::bits(copy) == 0xF) {
+    OSSA_F4_UNROLL
     for (int e = 0; e < 10; ++e) acc[e] = layer[e];
     return;
   }
   const F4 u = w / simd::select(skip, splat(1.0f), W1);
   const F4 d = simd::dot4(acc + 3, layer + 3);
   F4 mean[10];
+  OSSA_F4_UNROLL
   for (int e = 0; e < 10; ++e) {
     const F4 x = e >= 3 && e < 7 ? simd::flipSign(layer[e], d) : layer[e];  // one hemisphere
     mean[e] = acc[e] + (x - acc[e]) * u;
   }
   const F4 all = simd::equalMask(zero, zero);
   if ((simd::bits(skip) | simd::bits(copy)) == 0) {  // every lane blends: no selects
+    OSSA_F4_UNROLL
     for (int e = 0; e < 10; ++e) acc[e] = mean[e];
     mixed = all;
     return;
   }
+  OSSA_F4_UNROLL
   for (int e = 0; e < 10; ++e) acc[e] = simd::select(copy, layer[e], simd::select(skip, acc[e], mean[e]));
   mixed = simd::select(copy, mixed, simd::select(skip, mixed, all));
 }
@@ -69,6 +79,7 @@ OSSA_F4_INLINE void normalizeMixed(F4 (&acc)[10], F4 mixed) {
   const int lanes = simd::bits(mixed);
   if (lanes == 0) return;
   const F4 inv = splat(1.0f) / simd::sqrt(simd::dot4(acc + 3, acc + 3));
+  OSSA_F4_UNROLL
   for (int e = 3; e < 7; ++e) acc[e] = lanes == 0xF ? acc[e] * inv : simd::select(mixed, acc[e] * inv, acc[e]);
 }
 
@@ -77,17 +88,21 @@ OSSA_F4_INLINE void addDelta(F4 (&acc)[10], const F4 (&pose)[10], const F4 (&ref
   const F4 one = splat(1.0f);
   const F4 keep = simd::equalMask(w, splat(0.0f));
   F4 out[10];
+  OSSA_F4_UNROLL
   for (int e = 0; e < 3; ++e) out[e] = acc[e] + w * (pose[e] - ref[e]);
+  OSSA_F4_UNROLL
   for (int e = 7; e < 10; ++e) out[e] = acc[e] * (one + (pose[e] / ref[e] - one) * w);
   // d = conj(ref) * pose (x y z w in lanes 3..6), on pose's shortest arc from ref.
   const F4 ax = ref[3], ay = ref[4], az = ref[5], aw = ref[6];
   const F4 bx = pose[3], by = pose[4], bz = pose[5], bw = pose[6];
   F4 d[4] = {aw * bx - ax * bw - ay * bz + az * by, aw * by + ax * bz - ay * bw - az * bx,
              aw * bz - ax * by + ay * bx - az * bw, aw * bw + ax * bx + ay * by + az * bz};
+  OSSA_F4_UNROLL
   for (F4& c : d) c = simd::flipSign(c, d[3]);  // d[3] is read after its own flip: >= 0 either way
   // nlerp(identity, d, w), then acc.R * it.
   F4 n[4] = {w * d[0], w * d[1], w * d[2], (one - w) + w * d[3]};
   const F4 inv = one / simd::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2] + n[3] * n[3]);
+  OSSA_F4_UNROLL
   for (F4& c : n) c = c * inv;
   const F4 qx = acc[3], qy = acc[4], qz = acc[5], qw = acc[6];
   out[3] = qw * n[0] + qx * n[3] + qy * n[2] - qz * n[1];
@@ -95,6 +110,7 @@ OSSA_F4_INLINE void addDelta(F4 (&acc)[10], const F4 (&pose)[10], const F4 (&ref
   out[5] = qw * n[2] + qx * n[1] - qy * n[0] + qz * n[3];
   out[6] = qw * n[3] - qx * n[0] - qy * n[1] - qz * n[2];
   const bool all = simd::bits(keep) == 0;
+  OSSA_F4_UNROLL
   for (int e = 0; e < 10; ++e) acc[e] = all ? out[e] : simd::select(keep, acc[e], out[e]);
 }
 
@@ -121,12 +137,18 @@ bool LayerBlendJob::run() const {
   for (std::size_t first = 0; first < n; first += kLanes) {
     const std::size_t count = std::min(kLanes, n - first);
     F4 acc[10], lane[10], ref[10];  // acc: a lane no layer reaches is filled below
+    OSSA_F4_UNROLL
     for (F4& c : acc) c = splat(0.0f);
     F4 W = splat(0.0f), mixed = splat(0.0f);
     for (const OverrideLayer& l : overrides) {
       if (l.weight == 0.0f) continue;
       const F4 w = laneWeights(l.weight, l.mask, first, count);
       if (allZero(w)) continue;
+      if (allZero(W) && noZero(w)) {  // accumulate()'s copy of every lane, loaded in place
+        loadLanes(l.pose.data() + first, count, acc);
+        W = w;
+        continue;
+      }
       loadLanes(l.pose.data() + first, count, lane);
       accumulate(acc, W, mixed, lane, w);
     }

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 
 #include "ossa/anim/interpolate.hpp"
 #include "ossa/core/math.hpp"
@@ -22,6 +23,14 @@ namespace ossa::anim::simd {
 #define OSSA_F4_INLINE [[gnu::always_inline]] inline
 #else
 #define OSSA_F4_INLINE inline
+#endif
+
+/// Unrolls the loop that follows over an F4 array's components, whole, so the array can
+/// live in registers (GCC at -O2 keeps a loop over ten F4 rolled, the array in memory).
+#if defined(__GNUC__)
+#define OSSA_F4_UNROLL _Pragma("GCC unroll 10")
+#else
+#define OSSA_F4_UNROLL
 #endif
 
 #if OSSA_F4_SSE2
@@ -58,6 +67,14 @@ inline int bits(F4 m) { return _mm_movemask_ps(m.v); }
 inline F4 select(F4 m, F4 a, F4 b) { return {_mm_or_ps(_mm_and_ps(m.v, a.v), _mm_andnot_ps(m.v, b.v))}; }
 /// Rows a, b, c, d become the columns (a 4x4 transpose).
 inline void transpose(F4& a, F4& b, F4& c, F4& d) { _MM_TRANSPOSE4_PS(a.v, b.v, c.v, d.v); }
+/// All bits set in the lanes whose byte p[lane] is not 0 (a mask for select()).
+inline F4 nonZeroU8(const std::uint8_t* p) {
+  std::int32_t four;
+  std::memcpy(&four, p, sizeof four);
+  const __m128i zero = _mm_setzero_si128();
+  const __m128i x = _mm_unpacklo_epi16(_mm_unpacklo_epi8(_mm_cvtsi32_si128(four), zero), zero);
+  return {_mm_castsi128_ps(_mm_xor_si128(_mm_cmpeq_epi32(x, zero), _mm_set1_epi32(-1)))};
+}
 
 #else
 
@@ -113,6 +130,11 @@ inline int bits(F4 m) {
 inline F4 select(F4 m, F4 a, F4 b) {
   F4 r;
   for (int i = 0; i < 4; ++i) r.v[i] = std::signbit(m.v[i]) ? a.v[i] : b.v[i];
+  return r;
+}
+inline F4 nonZeroU8(const std::uint8_t* p) {
+  F4 r;
+  for (int i = 0; i < 4; ++i) r.v[i] = p[i] ? -1.0f : 0.0f;  // only the sign is read
   return r;
 }
 inline void transpose(F4& a, F4& b, F4& c, F4& d) {
