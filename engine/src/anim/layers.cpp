@@ -117,6 +117,44 @@ OSSA_F4_INLINE void addDelta(F4 (&acc)[10], const F4 (&pose)[10], const F4 (&ref
 bool maskFits(std::span<const float> mask, std::size_t n) { return mask.empty() || mask.size() == n; }
 bool weightOk(float w) { return w >= 0.0f && w <= 1.0f; }
 
+// Joints [first, first + count) of the job's output, count <= 4. Inlined at two calls, the
+// full groups' (count the constant 4: no tail branches left) and the tail's.
+OSSA_F4_INLINE void blendGroup(const LayerBlendJob& job, std::size_t first, std::size_t count) {
+  F4 acc[10], lane[10], ref[10];  // acc: a lane no layer reaches is filled below
+  OSSA_F4_UNROLL
+  for (F4& c : acc) c = splat(0.0f);
+  F4 W = splat(0.0f), mixed = splat(0.0f);
+  for (const OverrideLayer& l : job.overrides) {
+    if (l.weight == 0.0f) continue;
+    const F4 w = laneWeights(l.weight, l.mask, first, count);
+    if (allZero(w)) continue;
+    if (allZero(W) && noZero(w)) {  // accumulate()'s copy of every lane, loaded in place
+      loadLanes(l.pose.data() + first, count, acc);
+      W = w;
+      continue;
+    }
+    loadLanes(l.pose.data() + first, count, lane);
+    accumulate(acc, W, mixed, lane, w);
+  }
+  const F4 fill = simd::max(splat(0.0f), splat(job.threshold) - W);
+  if (!allZero(fill)) {
+    loadLanes(job.rest.data() + first, count, lane);
+    accumulate(acc, W, mixed, lane, fill);
+  }
+  normalizeMixed(acc, mixed);
+  for (const AdditiveLayer& l : job.additives) {
+    if (l.weight == 0.0f) continue;
+    const F4 w = laneWeights(l.weight, l.mask, first, count, l.joints);
+    if (allZero(w)) continue;
+    loadLanes(l.pose.data() + first, count, lane);
+    loadLanes(l.reference.data() + first, count, ref);
+    addDelta(acc, lane, ref, w);
+  }
+  Trs* dst[kLanes];
+  for (std::size_t l = 0; l < kLanes; ++l) dst[l] = l < count ? job.output.data() + first + l : nullptr;
+  simd::storeTrs4(acc, dst);
+}
+
 }  // namespace
 
 bool LayerBlendJob::validate() const {
@@ -133,43 +171,9 @@ bool LayerBlendJob::validate() const {
 
 bool LayerBlendJob::run() const {
   if (!validate()) return false;
-  const std::size_t n = output.size();
-  for (std::size_t first = 0; first < n; first += kLanes) {
-    const std::size_t count = std::min(kLanes, n - first);
-    F4 acc[10], lane[10], ref[10];  // acc: a lane no layer reaches is filled below
-    OSSA_F4_UNROLL
-    for (F4& c : acc) c = splat(0.0f);
-    F4 W = splat(0.0f), mixed = splat(0.0f);
-    for (const OverrideLayer& l : overrides) {
-      if (l.weight == 0.0f) continue;
-      const F4 w = laneWeights(l.weight, l.mask, first, count);
-      if (allZero(w)) continue;
-      if (allZero(W) && noZero(w)) {  // accumulate()'s copy of every lane, loaded in place
-        loadLanes(l.pose.data() + first, count, acc);
-        W = w;
-        continue;
-      }
-      loadLanes(l.pose.data() + first, count, lane);
-      accumulate(acc, W, mixed, lane, w);
-    }
-    const F4 fill = simd::max(splat(0.0f), splat(threshold) - W);
-    if (!allZero(fill)) {
-      loadLanes(rest.data() + first, count, lane);
-      accumulate(acc, W, mixed, lane, fill);
-    }
-    normalizeMixed(acc, mixed);
-    for (const AdditiveLayer& l : additives) {
-      if (l.weight == 0.0f) continue;
-      const F4 w = laneWeights(l.weight, l.mask, first, count, l.joints);
-      if (allZero(w)) continue;
-      loadLanes(l.pose.data() + first, count, lane);
-      loadLanes(l.reference.data() + first, count, ref);
-      addDelta(acc, lane, ref, w);
-    }
-    Trs* dst[kLanes];
-    for (std::size_t l = 0; l < kLanes; ++l) dst[l] = l < count ? output.data() + first + l : nullptr;
-    simd::storeTrs4(acc, dst);
-  }
+  const std::size_t n = output.size(), full = n - n % kLanes;
+  for (std::size_t first = 0; first < full; first += kLanes) blendGroup(*this, first, kLanes);
+  if (full < n) blendGroup(*this, full, n - full);
   return true;
 }
 
