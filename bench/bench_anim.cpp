@@ -861,10 +861,11 @@ void BM_Ik(benchmark::State& state) {
   const std::vector<float> weights{0.3f, 0.5f, 1.0f}, limits{0.5f, 0.7f, 1.0f};
   const anim::AimChain aim{chain, weights, limits};
   std::vector<std::uint8_t> dirty(crowd.skeleton.size(), 0);  // IkPose's scratch, as IkScratch per entity
+  std::vector<mat4> original(crowd.skeleton.size());
   crowd.sampleCompose(0, crowd.characters);
   const auto ik = [&] {
     for (int c = 0; c < crowd.characters; ++c) {
-      anim::IkPose pose{crowd.skeleton.parents, crowd.localOf(c), crowd.modelOf(c), mat4(1.0f), dirty};
+      anim::IkPose pose{crowd.skeleton.parents, crowd.localOf(c), crowd.modelOf(c), mat4(1.0f), dirty, original};
       for (std::int32_t f : feet)
         anim::solveTwoBone(pose, f, vec3(pose.model[std::size_t(f)][3]) + vec3(0.06f, 0.03f, 0.0f), vec3(0, 0, 1));
       anim::solveAim(pose, aim, vec3(1.0f, 2.0f, 3.0f));

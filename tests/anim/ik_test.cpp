@@ -207,3 +207,44 @@ TEST(IkPose, DeferredCompositionGivesTheSamePose) {
 
 }  // namespace
 }  // namespace ossa
+
+namespace ossa {
+namespace {
+
+// With IkPose::original as well, flush() moves each changed joint's subtree with it instead of
+// composing it: the same pose as composing after every correction, whatever the scratch held.
+TEST(IkPose, MovedSubtreesGiveTheSamePose) {
+  Leg now, later;
+  std::vector<std::uint8_t> dirty(later.skel.size(), 0);
+  std::vector<mat4> original(later.skel.size(), mat4(7.0f));  // contents do not matter
+  anim::IkPose a = now.pose();
+  anim::IkPose b{later.skel.parents, later.local, later.model, mat4(1.0f), dirty, original};
+  const std::vector<std::int32_t> chain{5, 6, 7};
+  const std::vector<float> weights{0.3f, 0.5f, 1.0f}, limits{1.0f, 1.0f, 1.0f};
+  for (anim::IkPose* p : {&a, &b}) {
+    anim::solveAim(*p, {chain, weights, limits}, vec3(2.0f, 1.5f, 1.0f));  // marks the neck's subtree
+    anim::solveTwoBone(*p, 3, vec3(0.2f, 0.3f, 0.2f), vec3(0, 0, 1));
+    p->translate(0, vec3(0.0f, -0.05f, 0.02f));  // the root: every joint below moves
+    anim::solveTwoBone(*p, 3, vec3(0.1f, 0.2f, 0.1f), vec3(0, 0, 1));
+    p->apply(4, glm::angleAxis(0.3f, vec3(1, 0, 0)));  // the toe, below the leg's end
+  }
+  const std::vector<mat4> before_flush = later.model;
+  b.flush();
+  bool moved = false;
+  for (std::size_t i = 0; i < now.model.size(); ++i) {
+    for (int c = 0; c < 4; ++c) EXPECT_LT(glm::length(now.model[i][c] - later.model[i][c]), 1e-5f) << i << "," << c;
+    moved = moved || before_flush[i] != later.model[i];
+  }
+  EXPECT_TRUE(moved) << "flush had subtrees to move";
+  EXPECT_EQ(std::count(dirty.begin(), dirty.end(), std::uint8_t{0}), static_cast<std::ptrdiff_t>(dirty.size()))
+      << "flush clears the marks";
+  // A second round on the same scratch (the marks cleared, `original` left as it is).
+  a.apply(6, glm::angleAxis(-0.2f, vec3(0, 1, 0)));
+  b.apply(6, glm::angleAxis(-0.2f, vec3(0, 1, 0)));
+  b.flush();
+  for (std::size_t i = 0; i < now.model.size(); ++i)
+    for (int c = 0; c < 4; ++c) EXPECT_LT(glm::length(now.model[i][c] - later.model[i][c]), 1e-5f) << i << "," << c;
+}
+
+}  // namespace
+}  // namespace ossa

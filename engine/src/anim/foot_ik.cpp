@@ -61,9 +61,9 @@ vec3 groundedAnkle(const FootIk& f, const vec3& a, float flat_y) {
 }
 
 /// One character: pelvis, legs, then feet (see FootIk).
-void ground(const FootIk& f, Skeleton& skel, const mat4& world, std::span<std::uint8_t> dirty) {
+void ground(const FootIk& f, Skeleton& skel, const mat4& world, IkScratch& scratch) {
   const SkeletonData& s = *skel.asset;
-  anim::IkPose pose{s.parents, skel.local, skel.model, mat4(1.0f), dirty};
+  anim::IkPose pose{s.parents, skel.local, skel.model, mat4(1.0f), scratch.dirty, scratch.original};
   const mat4 to_model = glm::inverse(world);
   const float flat_y = world[3].y;
   const std::int32_t feet[2] = {f.left, f.right};

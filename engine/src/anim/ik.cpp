@@ -5,6 +5,7 @@
 
 #include "ossa/ecs/world.hpp"
 #include "ossa/scene/components.hpp"
+#include "compose.hpp"
 
 namespace ossa::anim {
 namespace {
@@ -12,34 +13,62 @@ namespace {
 constexpr float kEpsilon = 1e-8f;
 
 bool finite(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+/// Every entry finite: x * 0 is 0 for a finite x and NaN otherwise, four entries at a time.
 bool finite(const mat4& m) {
-  for (int c = 0; c < 4; ++c)
-    if (!finite(vec3(m[c])) || !std::isfinite(m[c][3])) return false;
-  return true;
+  const float* f = &m[0][0];
+  const simd::F4 zero = simd::splat(0.0f);
+  const simd::F4 z = simd::load(f) * zero + simd::load(f + 4) * zero + simd::load(f + 8) * zero + simd::load(f + 12) * zero;
+  return simd::bits(simd::equalMask(z, zero)) == 0xF;
 }
 
 vec3 position(const mat4& m) { return vec3(m[3]); }
 
-/// The rotation of a model matrix with its scale divided out.
-quat rotationOf(const mat4& m) {
-  mat3 r(m);
-  for (int c = 0; c < 3; ++c) {
-    const float len = glm::length(r[c]);
-    if (len > kEpsilon) r[c] /= len;
+/// The rotation of a model matrix with its scale divided out, as its unit columns: toLocal
+/// and fromLocal turn a vector by its inverse and by it, without a quaternion.
+struct Frame {
+  vec3 x, y, z;
+  explicit Frame(const mat4& m) : x(unit(m[0])), y(unit(m[1])), z(unit(m[2])) {}
+  static vec3 unit(const vec4& c) {
+    const vec3 v(c);
+    const float len = glm::length(v);
+    return len > kEpsilon ? v / len : v;
   }
-  return glm::normalize(glm::quat_cast(r));
+  vec3 toLocal(const vec3& v) const { return vec3(glm::dot(x, v), glm::dot(y, v), glm::dot(z, v)); }
+  vec3 fromLocal(const vec3& v) const { return x * v.x + y * v.y + z * v.z; }
+  /// Q^-1 * r * Q for the frame's rotation Q: the same turn about the axis seen locally.
+  quat toLocal(const quat& r) const {
+    const vec3 v = toLocal(vec3(r.x, r.y, r.z));
+    return glm::normalize(quat(r.w, v.x, v.y, v.z));
+  }
+};
+
+/// The shortest arc from `from` to `to`, neither ~0 nor opposite: (|f||t| + f.t, f x t),
+/// normalised (one square root for both lengths).
+quat arc(const vec3& from, const vec3& to) {
+  const float lengths = std::sqrt(glm::dot(from, from) * glm::dot(to, to));
+  const float c = glm::dot(from, to);
+  if (lengths < kEpsilon * kEpsilon || c < (-1.0f + 1e-6f) * lengths) return shortestArc(from, to);
+  const vec3 axis = glm::cross(from, to);
+  return glm::normalize(quat(lengths + c, axis.x, axis.y, axis.z));
 }
 
-
-/// `q` taken from identity by `w` in [0, 1] along the shortest arc.
+/// `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w times
+/// the angle (one acos and one sin/cos pair; `q` itself at w = 1).
 quat fromIdentity(const quat& q, float w) {
   if (w >= 1.0f) return q;
   const quat h = q.w < 0.0f ? -q : q;
-  return glm::normalize(glm::slerp(quat(1.0f, 0.0f, 0.0f, 0.0f), h, w));
+  const vec3 v(h.x, h.y, h.z);
+  const float len = glm::length(v);
+  if (len < kEpsilon) return quat(1.0f, 0.0f, 0.0f, 0.0f);
+  const float half = w * std::atan2(len, h.w);
+  const vec3 axis = v * (std::sin(half) / len);
+  return quat(std::cos(half), axis.x, axis.y, axis.z);
 }
 
 /// The angle of rotation `q`, in [0, pi].
-float angleOf(const quat& q) { return 2.0f * std::acos(std::min(std::abs(q.w), 1.0f)); }
+float angleOf(const quat& q) {
+  return 2.0f * std::atan2(glm::length(vec3(q.x, q.y, q.z)), std::abs(q.w));
+}
 
 /// Some unit vector orthogonal to unit `v`.
 vec3 anyPerpendicular(const vec3& v) {
@@ -50,8 +79,8 @@ vec3 anyPerpendicular(const vec3& v) {
 /// The unit part of `v` orthogonal to unit `dir`, or zero when there is none.
 vec3 orthogonalPart(const vec3& v, const vec3& dir) {
   const vec3 o = v - glm::dot(v, dir) * dir;
-  const float len = glm::length(o);
-  return len > 1e-6f * std::max(glm::length(v), 1.0f) ? o / len : vec3(0.0f);
+  const float len2 = glm::dot(o, o), scale = std::max(glm::dot(v, v), 1.0f);
+  return len2 > 1e-12f * scale ? o / std::sqrt(len2) : vec3(0.0f);
 }
 
 /// d = |t - s| softened by `soften` over the chain length `reach`.
@@ -67,6 +96,24 @@ vec3 bendDirection(const TwoBoneIKJob& j, const vec3& dir, const vec3& s, const 
   if (u == vec3(0.0f)) u = orthogonalPart(m - s, dir);
   if (u == vec3(0.0f)) u = anyPerpendicular(dir);
   return j.twist != 0.0f ? glm::angleAxis(j.twist, dir) * u : u;
+}
+
+/// The aim turn in model space of a joint at `p` whose forward and up axes point along `f`
+/// and `u` (model space): R_roll R_aim, cut to `max_angle`, then taken by `weight`.
+quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, const vec3& target, float weight,
+             float max_angle) {
+  const quat identity(1.0f, 0.0f, 0.0f, 0.0f);
+  const vec3 to_target = target - p;
+  const float dist2 = glm::dot(to_target, to_target);
+  if (weight <= 0.0f || dist2 < kEpsilon * kEpsilon) return identity;
+  const vec3 d = to_target / std::sqrt(dist2);
+  const quat aim = arc(f, d);
+  // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
+  const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
+  const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want);
+  const quat r = glm::normalize(roll * aim);
+  const float angle = angleOf(r);
+  return fromIdentity(r, angle > max_angle ? weight * (max_angle / angle) : weight);
 }
 
 }  // namespace
@@ -113,11 +160,12 @@ bool TwoBoneIKJob::run() const {
   const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
   const vec3 m2 = s + a * (cos_a * dir + sin_a * u);
   const vec3 e2 = s + d * dir;
-  const quat r1 = shortestArc(m - s, m2 - s);
-  const quat r2 = shortestArc(r1 * (e - m), e2 - m2);
-  const quat qs = rotationOf(start_joint), qm = rotationOf(mid_joint);
-  *start_correction = fromIdentity(glm::normalize(glm::inverse(qs) * r1 * qs), weight);
-  *mid_correction = fromIdentity(glm::normalize(glm::inverse(qm) * glm::inverse(r1) * r2 * r1 * qm), weight);
+  // c_start = Qs^-1 R1 Qs = the arc between the two seen in the start joint's frame; and
+  // c_mid = Qm^-1 R1^-1 R2 R1 Qm = the arc from (e - m) to R1^-1 (e' - m') in the middle's.
+  const quat r1 = arc(m - s, m2 - s);
+  const Frame fs(start_joint), fm(mid_joint);
+  *start_correction = fromIdentity(arc(fs.toLocal(m - s), fs.toLocal(m2 - s)), weight);
+  *mid_correction = fromIdentity(arc(fm.toLocal(e - m), fm.toLocal(glm::inverse(r1) * (e2 - m2))), weight);
   return true;
 }
 
@@ -129,32 +177,24 @@ bool AimIKJob::validate() const {
 
 bool AimIKJob::run() const {
   if (!validate()) return false;
-  const quat identity(1.0f, 0.0f, 0.0f, 0.0f);
-  const vec3 to_target = target - position(joint);
-  if (weight <= 0.0f || glm::length(to_target) < kEpsilon) {
-    *correction = identity;
-    return true;
-  }
-  const quat q = rotationOf(joint);
-  const vec3 d = glm::normalize(to_target);
-  const quat aim = shortestArc(q * forward, d);
-  // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
-  const vec3 up_now = orthogonalPart(aim * (q * up), d), up_want = orthogonalPart(pole, d);
-  const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : shortestArc(up_now, up_want);
-  quat r = glm::normalize(roll * aim);
-  const float angle = angleOf(r);
-  if (angle > max_angle) r = fromIdentity(r, max_angle / angle);
-  *correction = fromIdentity(glm::normalize(glm::inverse(q) * r * q), weight);
+  const Frame frame(joint);
+  const quat r = aimTurn(position(joint), frame.fromLocal(forward), frame.fromLocal(up), pole, target, weight, max_angle);
+  *correction = frame.toLocal(r);
   return true;
 }
 
 mat4 IkPose::compose(std::int32_t joint) const {
   const std::int32_t p = parents[static_cast<std::size_t>(joint)];
-  const mat4 parent = p < 0 ? root : model[static_cast<std::size_t>(p)];
-  return parent * toMatrix(local[static_cast<std::size_t>(joint)]);
+  mat4 out;
+  detail::compose(p < 0 ? root : model[static_cast<std::size_t>(p)], local[static_cast<std::size_t>(joint)], out);
+  return out;
 }
 
 namespace {
+// IkPose::dirty marks: the model matrix was written (refresh or a change), and the local pose
+// was changed (apply, translate). With IkPose::original the first write saves the matrix.
+constexpr std::uint8_t kWritten = 1, kChanged = 2;
+
 /// Composes `joint`'s model matrix and every descendant's again (they come after it).
 void recompose(IkPose& pose, std::int32_t joint) {
   const auto j = static_cast<std::size_t>(joint);
@@ -166,11 +206,56 @@ void recompose(IkPose& pose, std::int32_t joint) {
   }
 }
 
+/// With marks: writes `joint`'s composed model matrix, saving the one before on first write.
+void write(IkPose& pose, std::size_t joint, std::uint8_t mark) {
+  if (pose.original.size() == pose.dirty.size() && pose.dirty[joint] == 0) pose.original[joint] = pose.model[joint];
+  pose.model[joint] = pose.compose(static_cast<std::int32_t>(joint));
+  pose.dirty[joint] |= mark;
+}
+
 /// `joint` composed again: with marks, it alone (and marked); else its subtree.
 void changed(IkPose& pose, std::int32_t joint) {
   if (pose.dirty.empty()) return recompose(pose, joint);
-  pose.model[static_cast<std::size_t>(joint)] = pose.compose(joint);
-  pose.dirty[static_cast<std::size_t>(joint)] = 1;
+  write(pose, static_cast<std::size_t>(joint), kWritten | kChanged);
+}
+
+/// a * b for affine matrices (bottom rows 0 0 0 1): three (four) columns of a per column.
+void affineMultiply(const mat4& a, const mat4& b, mat4& out) {
+  const float* pa = &a[0][0];
+  const simd::F4 a0 = simd::load(pa), a1 = simd::load(pa + 4), a2 = simd::load(pa + 8), a3 = simd::load(pa + 12);
+  for (int c = 0; c < 4; ++c) {
+    const simd::F4 col = a0 * simd::splat(b[c][0]) + a1 * simd::splat(b[c][1]) + a2 * simd::splat(b[c][2]);
+    simd::store(&out[c][0], c == 3 ? col + a3 : col);
+  }
+}
+
+/// The inverse of an affine matrix (bottom row 0 0 0 1).
+mat4 affineInverse(const mat4& m) {
+  const mat3 r = glm::inverse(mat3(m));
+  mat4 out(r);
+  out[3] = vec4(-(r * vec3(m[3])), 1.0f);
+  return out;
+}
+
+/// flush() with IkPose::original: each changed joint's subtree moves with it, model =
+/// D * model before (D = the changed joint's model now * its model before^-1, carried down in
+/// `original`): no chain of compositions from parent to child.
+void flushMoved(IkPose& pose, std::size_t first) {
+  constexpr std::uint8_t kMoved = 4;  // this pass: original[i] holds the D that moves i
+  for (std::size_t i = first; i < pose.parents.size(); ++i) {
+    const std::int32_t p = pose.parents[i];
+    const std::uint8_t mark = pose.dirty[i];
+    if (mark & kChanged) {
+      pose.model[i] = pose.compose(static_cast<std::int32_t>(i));
+      affineMultiply(pose.model[i], affineInverse(pose.original[i]), pose.original[i]);
+      pose.dirty[i] = kMoved;
+    } else if (p >= 0 && (pose.dirty[static_cast<std::size_t>(p)] & kMoved)) {
+      const mat4& d = pose.original[static_cast<std::size_t>(p)];
+      affineMultiply(d, mark ? pose.original[i] : pose.model[i], pose.model[i]);
+      pose.original[i] = d;
+      pose.dirty[i] = kMoved;
+    }
+  }
 }
 }  // namespace
 
@@ -201,19 +286,27 @@ void IkPose::refresh(std::int32_t joint) {
     flush();
     return;
   }
-  for (int k = top - 1; k >= 0; --k) model[static_cast<std::size_t>(path[k])] = compose(path[k]);
+  for (int k = top - 1; k >= 0; --k) write(*this, static_cast<std::size_t>(path[k]), kWritten);
 }
 
 void IkPose::flush() {
   if (dirty.empty()) return;
-  for (std::size_t i = 0; i < parents.size(); ++i) {
-    const std::int32_t p = parents[i];
-    if (p >= 0 && dirty[static_cast<std::size_t>(p)]) {
-      model[i] = compose(static_cast<std::int32_t>(i));
-      dirty[i] = 1;
+  const std::size_t n = parents.size();
+  std::size_t first = 0;
+  while (first < n && !dirty[first]) ++first;
+  if (first == n) return;
+  if (original.size() == n) {
+    flushMoved(*this, first);
+  } else {
+    for (std::size_t i = first; i < n; ++i) {
+      const std::int32_t p = parents[i];
+      if (p >= 0 && dirty[static_cast<std::size_t>(p)]) {
+        model[i] = compose(static_cast<std::int32_t>(i));
+        dirty[i] = kWritten;
+      }
     }
   }
-  std::fill(dirty.begin(), dirty.end(), std::uint8_t{0});
+  std::fill(dirty.begin() + static_cast<std::ptrdiff_t>(first), dirty.end(), std::uint8_t{0});
 }
 
 bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3& pole, float weight, float soften,
@@ -261,25 +354,22 @@ bool isChain(std::span<const std::int32_t> parents, std::span<const std::int32_t
 bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
   const std::size_t n = chain.joints.size();
   if (chain.weights.size() != n || chain.max_angles.size() != n || !isChain(pose.parents, chain.joints)) return false;
+  if (!finite(chain.forward) || !finite(chain.up) || !finite(chain.pole) || !finite(target) ||
+      glm::length(chain.forward) <= kEpsilon)
+    return false;
   const std::int32_t tip = chain.joints[n - 1];
   for (std::size_t k = 0; k < n; ++k) {
-    const std::int32_t j = chain.joints[k];
+    const float weight = chain.weights[k], max_angle = chain.max_angles[k];
+    if (!(weight >= 0.0f && weight <= 1.0f) || !(max_angle > 0.0f)) return false;
+    const auto j = static_cast<std::size_t>(chain.joints[k]);
     pose.refresh(tip);  // the path down to the tip passes through j
-    // The tip's axes seen in joint j's frame: q_j^-1 * q_tip * axis.
-    const quat qj = rotationOf(pose.model[static_cast<std::size_t>(j)]);
-    const quat to_j = glm::inverse(qj) * rotationOf(pose.model[static_cast<std::size_t>(tip)]);
-    quat c;
-    AimIKJob job;
-    job.joint = pose.model[static_cast<std::size_t>(j)];
-    job.forward = to_j * chain.forward;
-    job.up = to_j * chain.up;
-    job.pole = chain.pole;
-    job.target = target;
-    job.weight = chain.weights[k];
-    job.max_angle = chain.max_angles[k];
-    job.correction = &c;
-    if (!job.run()) return false;
-    if (job.weight > 0.0f) pose.apply(j, c);
+    if (!finite(pose.model[j])) return false;
+    if (weight <= 0.0f) continue;
+    // The tip's axes in model space, turned about joint j.
+    const Frame at_tip(pose.model[static_cast<std::size_t>(tip)]), at_j(pose.model[j]);
+    const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), at_tip.fromLocal(chain.up),
+                           chain.pole, target, weight, max_angle);
+    pose.apply(chain.joints[k], at_j.toLocal(r));
   }
   pose.refresh(tip);
   return true;
@@ -312,18 +402,22 @@ Result<AimGoal> lookAtGoal(const SkeletonData& skeleton, std::int32_t tip) {
   return g;
 }
 
-std::span<std::uint8_t> ikScratch(World& world, Entity e, std::size_t joints) {
+IkScratch& ikScratch(World& world, Entity e, std::size_t joints) {
   IkScratch* s = world.try_get<IkScratch>(e);
   if (!s) s = &world.add<IkScratch>(e);  // a type the views do not iterate: allowed (ecs/world.hpp)
-  if (s->dirty.size() != joints) s->dirty.assign(joints, 0);
-  return s->dirty;
+  if (s->dirty.size() != joints) {
+    s->dirty.assign(joints, 0);
+    s->original.resize(joints);
+  }
+  return *s;
 }
 
 void solveIkGoals(World& world) {
   for (auto [e, goals, skel, transform] : world.view<const IkGoals, Skeleton, const Transform>()) {
     if (!skel.asset || skel.local.size() != skel.asset->size() || skel.model.size() != skel.asset->size()) continue;
     const mat4 to_model = glm::inverse(transform.world);
-    anim::IkPose pose{skel.asset->parents, skel.local, skel.model, mat4(1.0f), ikScratch(world, e, skel.asset->size())};
+    IkScratch& scratch = ikScratch(world, e, skel.asset->size());
+    anim::IkPose pose{skel.asset->parents, skel.local, skel.model, mat4(1.0f), scratch.dirty, scratch.original};
     for (const TwoBoneGoal& g : goals.two_bone)
       anim::solveTwoBone(pose, g.end, vec3(to_model * vec4(g.target, 1.0f)), mat3(to_model) * g.pole, g.weight, g.soften);
     for (const AimGoal& g : goals.aims) {

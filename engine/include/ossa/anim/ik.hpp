@@ -90,12 +90,21 @@ struct AimIKJob {
 /// only marked, the solvers compose the few joints they read (refresh), and flush() composes
 /// every descendant of a marked joint once, after all the goals: the cost of one partial
 /// local -> model instead of one per correction.
+/// With `original` as well (a skeleton-sized scratch, any contents), the first write of a
+/// joint's model matrix saves the one before, and flush() moves each subtree with its changed
+/// joint instead of composing it: for a joint c whose local pose changed,
+///   D_c = model_c (composed again) * original_c^-1,
+/// and each unchanged descendant i below c (and no nearer changed joint) becomes
+///   model_i = D_c * (original_i if it was written, else model_i),
+/// one affine product per joint with no chain from parent to child (the same pose as
+/// composing, to rounding).
 struct IkPose {
   std::span<const std::int32_t> parents;  ///< SkeletonData::parents (parent before child)
   std::span<Trs> local;
   std::span<mat4> model;
   mat4 root{1.0f};                        ///< parent of the roots
   std::span<std::uint8_t> dirty;          ///< optional scratch, zeros, size of parents
+  std::span<mat4> original;               ///< optional scratch with `dirty`, size of parents
 
   void apply(std::int32_t joint, const quat& correction);
   /// Moves `joint` by `offset` (model space) through its local translation, then composes it
@@ -203,9 +212,10 @@ Result<FootIk> findFeet(const SkeletonData& skeleton, std::string_view left = {}
 /// after updateTransforms and before solveIkGoals. Never allocates.
 void solveFootIk(World& world);
 
-/// The IK systems' per-entity scratch (added on first use): IkPose::dirty.
+/// The IK systems' per-entity scratch (added on first use): IkPose::dirty and IkPose::original.
 struct IkScratch {
   std::vector<std::uint8_t> dirty;
+  std::vector<mat4> original;
 };
 
 /// For each entity with IkGoals, Skeleton and Transform: each two-bone goal, then each aim
@@ -214,7 +224,7 @@ struct IkScratch {
 /// updatePalettes. Never allocates.
 void solveIkGoals(World& world);
 
-/// IkScratch::dirty of `e`, sized for `joints` (adds IkScratch on first use).
-std::span<std::uint8_t> ikScratch(World& world, Entity e, std::size_t joints);
+/// IkScratch of `e`, sized for `joints` (adds IkScratch on first use).
+IkScratch& ikScratch(World& world, Entity e, std::size_t joints);
 
 }  // namespace ossa
