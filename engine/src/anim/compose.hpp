@@ -32,7 +32,7 @@ OSSA_F4_INLINE void rotationScale(T qx, T qy, T qz, T qw, T sx, T sy, T sz, T* r
 }
 
 /// R * S of up to four consecutive joints at once: rs[entry][joint] (identity beyond count).
-inline void rotationScale4(const Trs* local, std::size_t count, float (&rs)[9][4]) {
+OSSA_F4_INLINE void rotationScale4(const Trs* local, std::size_t count, float (&rs)[9][4]) {
   Trs pad[4];
   if (count < 4) {
     for (std::size_t j = 0; j < count; ++j) pad[j] = local[j];

@@ -27,11 +27,17 @@ vec3 position(const mat4& m) { return vec3(m[3]); }
 /// and fromLocal turn a vector by its inverse and by it, without a quaternion.
 struct Frame {
   vec3 x, y, z;
-  explicit Frame(const mat4& m) : x(unit(m[0])), y(unit(m[1])), z(unit(m[2])) {}
-  static vec3 unit(const vec4& c) {
-    const vec3 v(c);
-    const float len = glm::length(v);
-    return len > kEpsilon ? v / len : v;
+  /// The three column lengths at once: one square root and one division.
+  explicit Frame(const mat4& m) {
+    const float* f = &m[0][0];
+    simd::F4 c0 = simd::load(f), c1 = simd::load(f + 4), c2 = simd::load(f + 8);
+    simd::F4 s0 = c0 * c0, s1 = c1 * c1, s2 = c2 * c2, s3 = simd::splat(0.0f);
+    simd::transpose(s0, s1, s2, s3);  // s0 = the columns' x^2, s1 their y^2, s2 their z^2
+    const simd::F4 len2 = s0 + s1 + s2, one = simd::splat(1.0f);
+    const simd::F4 small = simd::equalMask(simd::min(len2, simd::splat(kEpsilon * kEpsilon)), len2);
+    alignas(16) float inv[4];
+    simd::store(inv, simd::select(small, one, one / simd::sqrt(len2)));
+    x = vec3(m[0]) * inv[0], y = vec3(m[1]) * inv[1], z = vec3(m[2]) * inv[2];
   }
   vec3 toLocal(const vec3& v) const { return vec3(glm::dot(x, v), glm::dot(y, v), glm::dot(z, v)); }
   vec3 fromLocal(const vec3& v) const { return x * v.x + y * v.y + z * v.z; }
@@ -160,11 +166,11 @@ bool TwoBoneIKJob::run() const {
   const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
   const vec3 m2 = s + a * (cos_a * dir + sin_a * u);
   const vec3 e2 = s + d * dir;
-  // c_start = Qs^-1 R1 Qs = the arc between the two seen in the start joint's frame; and
+  // c_start = Qs^-1 R1 Qs: R1 with its axis seen in the start joint's frame; and
   // c_mid = Qm^-1 R1^-1 R2 R1 Qm = the arc from (e - m) to R1^-1 (e' - m') in the middle's.
   const quat r1 = arc(m - s, m2 - s);
   const Frame fs(start_joint), fm(mid_joint);
-  *start_correction = fromIdentity(arc(fs.toLocal(m - s), fs.toLocal(m2 - s)), weight);
+  *start_correction = fromIdentity(fs.toLocal(r1), weight);
   *mid_correction = fromIdentity(arc(fm.toLocal(e - m), fm.toLocal(glm::inverse(r1) * (e2 - m2))), weight);
   return true;
 }
@@ -219,15 +225,21 @@ void changed(IkPose& pose, std::int32_t joint) {
   write(pose, static_cast<std::size_t>(joint), kWritten | kChanged);
 }
 
-/// a * b for affine matrices (bottom rows 0 0 0 1): three (four) columns of a per column.
-void affineMultiply(const mat4& a, const mat4& b, mat4& out) {
-  const float* pa = &a[0][0];
-  const simd::F4 a0 = simd::load(pa), a1 = simd::load(pa + 4), a2 = simd::load(pa + 8), a3 = simd::load(pa + 12);
-  for (int c = 0; c < 4; ++c) {
-    const simd::F4 col = a0 * simd::splat(b[c][0]) + a1 * simd::splat(b[c][1]) + a2 * simd::splat(b[c][2]);
-    simd::store(&out[c][0], c == 3 ? col + a3 : col);
+/// An affine matrix (bottom row 0 0 0 1) in four registers, to multiply others by.
+struct Affine {
+  simd::F4 c0, c1, c2, c3;
+  explicit Affine(const mat4& a) {
+    const float* f = &a[0][0];
+    c0 = simd::load(f), c1 = simd::load(f + 4), c2 = simd::load(f + 8), c3 = simd::load(f + 12);
   }
-}
+  /// out = this * b (b affine): three (four) of its columns per column of the product.
+  /// Column c of out reads column c of b alone, so `out` may be `b`.
+  void times(const mat4& in, mat4& out) const {
+    using simd::splat;
+    for (int c = 0; c < 3; ++c) simd::store(&out[c][0], c0 * splat(in[c][0]) + c1 * splat(in[c][1]) + c2 * splat(in[c][2]));
+    simd::store(&out[3][0], c0 * splat(in[3][0]) + c1 * splat(in[3][1]) + c2 * splat(in[3][2]) + c3);
+  }
+};
 
 /// The inverse of an affine matrix (bottom row 0 0 0 1).
 mat4 affineInverse(const mat4& m) {
@@ -238,22 +250,33 @@ mat4 affineInverse(const mat4& m) {
 }
 
 /// flush() with IkPose::original: each changed joint's subtree moves with it, model =
-/// D * model before (D = the changed joint's model now * its model before^-1, carried down in
-/// `original`): no chain of compositions from parent to child.
+/// D * model before (D = the changed joint's model now * its model before^-1, kept in its
+/// `original`): no chain of compositions from parent to child. In the pass dirty[i] is the
+/// slot of the D that moves joint i (owner[slot - 1] holds it), or kCompose when the slots
+/// ran out (that subtree is composed).
 void flushMoved(IkPose& pose, std::size_t first) {
-  constexpr std::uint8_t kMoved = 4;  // this pass: original[i] holds the D that moves i
+  constexpr std::uint8_t kCompose = 255;
+  std::size_t owner[kCompose - 1];
+  std::uint8_t used = 0, held = 0;  // held: the slot whose D is in `d`
+  Affine d(pose.root);
   for (std::size_t i = first; i < pose.parents.size(); ++i) {
     const std::int32_t p = pose.parents[i];
-    const std::uint8_t mark = pose.dirty[i];
-    if (mark & kChanged) {
+    const std::uint8_t mark = pose.dirty[i], up = p < 0 ? 0 : pose.dirty[static_cast<std::size_t>(p)];
+    if (mark & kChanged || up == kCompose) {
       pose.model[i] = pose.compose(static_cast<std::int32_t>(i));
-      affineMultiply(pose.model[i], affineInverse(pose.original[i]), pose.original[i]);
-      pose.dirty[i] = kMoved;
-    } else if (p >= 0 && (pose.dirty[static_cast<std::size_t>(p)] & kMoved)) {
-      const mat4& d = pose.original[static_cast<std::size_t>(p)];
-      affineMultiply(d, mark ? pose.original[i] : pose.model[i], pose.model[i]);
-      pose.original[i] = d;
-      pose.dirty[i] = kMoved;
+      if (up == kCompose || used == kCompose - 1) {
+        pose.dirty[i] = kCompose;
+        continue;
+      }
+      Affine(pose.model[i]).times(affineInverse(pose.original[i]), pose.original[i]);
+      owner[used] = i;
+      pose.dirty[i] = ++used;
+    } else if (up != 0) {
+      if (up != held) d = Affine(pose.original[owner[up - 1]]), held = up;
+      d.times(mark ? pose.original[i] : pose.model[i], pose.model[i]);
+      pose.dirty[i] = up;
+    } else {
+      pose.dirty[i] = 0;
     }
   }
 }
