@@ -215,7 +215,8 @@ void recompose(IkPose& pose, std::int32_t joint) {
 /// With marks: writes `joint`'s composed model matrix, saving the one before on first write.
 void write(IkPose& pose, std::size_t joint, std::uint8_t mark) {
   if (pose.original.size() == pose.dirty.size() && pose.dirty[joint] == 0) pose.original[joint] = pose.model[joint];
-  pose.model[joint] = pose.compose(static_cast<std::int32_t>(joint));
+  const std::int32_t p = pose.parents[joint];
+  detail::compose(p < 0 ? pose.root : pose.model[static_cast<std::size_t>(p)], pose.local[joint], pose.model[joint]);
   pose.dirty[joint] |= mark;
 }
 
@@ -234,7 +235,7 @@ struct Affine {
   }
   /// out = this * b (b affine): three (four) of its columns per column of the product.
   /// Column c of out reads column c of b alone, so `out` may be `b`.
-  void times(const mat4& in, mat4& out) const {
+  OSSA_F4_INLINE void times(const mat4& in, mat4& out) const {
     using simd::splat;
     for (int c = 0; c < 3; ++c) simd::store(&out[c][0], c0 * splat(in[c][0]) + c1 * splat(in[c][1]) + c2 * splat(in[c][2]));
     simd::store(&out[3][0], c0 * splat(in[3][0]) + c1 * splat(in[3][1]) + c2 * splat(in[3][2]) + c3);
@@ -249,6 +250,20 @@ mat4 affineInverse(const mat4& m) {
   return out;
 }
 
+/// Joints from `i` on moved by slot `slot`'s D while they are unchanged and under it; returns
+/// the first joint that is not (a loop without calls, D in registers).
+std::size_t moveRun(IkPose& pose, std::size_t i, std::uint8_t slot, const Affine& d) {
+  const std::size_t n = pose.parents.size();
+  for (; i < n; ++i) {
+    const std::int32_t p = pose.parents[i];
+    const std::uint8_t mark = pose.dirty[i];
+    if ((mark & kChanged) || p < 0 || pose.dirty[static_cast<std::size_t>(p)] != slot) break;
+    d.times(mark ? pose.original[i] : pose.model[i], pose.model[i]);
+    pose.dirty[i] = slot;
+  }
+  return i;
+}
+
 /// flush() with IkPose::original: each changed joint's subtree moves with it, model =
 /// D * model before (D = the changed joint's model now * its model before^-1, kept in its
 /// `original`): no chain of compositions from parent to child. In the pass dirty[i] is the
@@ -257,26 +272,23 @@ mat4 affineInverse(const mat4& m) {
 void flushMoved(IkPose& pose, std::size_t first) {
   constexpr std::uint8_t kCompose = 255;
   std::size_t owner[kCompose - 1];
-  std::uint8_t used = 0, held = 0;  // held: the slot whose D is in `d`
-  Affine d(pose.root);
-  for (std::size_t i = first; i < pose.parents.size(); ++i) {
+  std::uint8_t used = 0;
+  for (std::size_t i = first; i < pose.parents.size();) {
     const std::int32_t p = pose.parents[i];
     const std::uint8_t mark = pose.dirty[i], up = p < 0 ? 0 : pose.dirty[static_cast<std::size_t>(p)];
     if (mark & kChanged || up == kCompose) {
-      pose.model[i] = pose.compose(static_cast<std::int32_t>(i));
+      detail::compose(p < 0 ? pose.root : pose.model[static_cast<std::size_t>(p)], pose.local[i], pose.model[i]);
       if (up == kCompose || used == kCompose - 1) {
-        pose.dirty[i] = kCompose;
+        pose.dirty[i++] = kCompose;
         continue;
       }
       Affine(pose.model[i]).times(affineInverse(pose.original[i]), pose.original[i]);
       owner[used] = i;
-      pose.dirty[i] = ++used;
+      pose.dirty[i++] = ++used;
     } else if (up != 0) {
-      if (up != held) d = Affine(pose.original[owner[up - 1]]), held = up;
-      d.times(mark ? pose.original[i] : pose.model[i], pose.model[i]);
-      pose.dirty[i] = up;
+      i = moveRun(pose, i, up, Affine(pose.original[owner[up - 1]]));
     } else {
-      pose.dirty[i] = 0;
+      pose.dirty[i++] = 0;
     }
   }
 }
