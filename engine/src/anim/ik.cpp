@@ -58,23 +58,29 @@ quat arc(const vec3& from, const vec3& to) {
   return glm::normalize(quat(lengths + c, axis.x, axis.y, axis.z));
 }
 
-/// `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w times
-/// the angle (one acos and one sin/cos pair; `q` itself at w = 1).
-quat fromIdentity(const quat& q, float w) {
-  if (w >= 1.0f) return q;
-  const quat h = q.w < 0.0f ? -q : q;
-  const vec3 v(h.x, h.y, h.z);
-  const float len = glm::length(v);
-  if (len < kEpsilon) return quat(1.0f, 0.0f, 0.0f, 0.0f);
-  const float half = w * std::atan2(len, h.w);
-  const vec3 axis = v * (std::sin(half) / len);
-  return quat(std::cos(half), axis.x, axis.y, axis.z);
-}
+/// A rotation as its half angle in [0, pi/2] about a unit axis (w >= 0: the shortest arc).
+struct HalfTurn {
+  float half = 0.0f;
+  vec3 axis{0.0f};
+  explicit HalfTurn(const quat& q) {
+    const float sign = q.w < 0.0f ? -1.0f : 1.0f;
+    const vec3 v = sign * vec3(q.x, q.y, q.z);
+    const float len = glm::length(v);
+    if (len < kEpsilon) return;
+    half = std::atan2(len, sign * q.w);
+    axis = v / len;
+  }
+  /// The same axis, w times the angle.
+  quat scaled(float w) const {
+    const float h = w * half;
+    const vec3 v = axis * std::sin(h);
+    return quat(std::cos(h), v.x, v.y, v.z);
+  }
+};
 
-/// The angle of rotation `q`, in [0, pi].
-float angleOf(const quat& q) {
-  return 2.0f * std::atan2(glm::length(vec3(q.x, q.y, q.z)), std::abs(q.w));
-}
+/// `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w times
+/// the angle (one atan2 and one sin/cos pair; `q` itself at w = 1).
+quat fromIdentity(const quat& q, float w) { return w >= 1.0f ? q : HalfTurn(q).scaled(w); }
 
 /// Some unit vector orthogonal to unit `v`.
 vec3 anyPerpendicular(const vec3& v) {
@@ -118,8 +124,9 @@ quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, cons
   const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
   const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want);
   const quat r = glm::normalize(roll * aim);
-  const float angle = angleOf(r);
-  return fromIdentity(r, angle > max_angle ? weight * (max_angle / angle) : weight);
+  const HalfTurn turn(r);  // the angle is 2 * turn.half
+  const float w = 2.0f * turn.half > max_angle ? weight * (max_angle / (2.0f * turn.half)) : weight;
+  return w >= 1.0f ? r : turn.scaled(w);
 }
 
 }  // namespace
@@ -401,7 +408,8 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     if (!finite(pose.model[j])) return false;
     if (weight <= 0.0f) continue;
     // The tip's axes in model space, turned about joint j.
-    const Frame at_tip(pose.model[static_cast<std::size_t>(tip)]), at_j(pose.model[j]);
+    const Frame at_j(pose.model[j]);
+    const Frame at_tip = k + 1 == n ? at_j : Frame(pose.model[static_cast<std::size_t>(tip)]);
     const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), at_tip.fromLocal(chain.up),
                            chain.pole, target, weight, max_angle);
     pose.apply(chain.joints[k], at_j.toLocal(r));
