@@ -227,6 +227,18 @@ void write(IkPose& pose, std::size_t joint, std::uint8_t mark) {
   pose.dirty[joint] |= mark;
 }
 
+/// With marks: composes the joints below `above` (an ancestor of `joint`, just changed and
+/// composed) down to `joint`, on a path that was current before.
+void composeBelow(IkPose& pose, std::int32_t above, std::int32_t joint) {
+  if (pose.dirty.empty()) return;
+  std::int32_t path[64];
+  int count = 0;
+  for (std::int32_t j = joint; j != above && j >= 0 && count < 64; j = pose.parents[static_cast<std::size_t>(j)])
+    path[count++] = j;
+  if (count == 64) return pose.refresh(joint);
+  for (int k = count - 1; k >= 0; --k) write(pose, static_cast<std::size_t>(path[k]), kWritten);
+}
+
 /// `joint` composed again: with marks, it alone (and marked); else its subtree.
 void changed(IkPose& pose, std::int32_t joint) {
   if (pose.dirty.empty()) return recompose(pose, joint);
@@ -377,7 +389,7 @@ bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3
   if (weight <= 0.0f) return reached;  // the pose stays as it was, bit for bit
   pose.apply(start, cs);
   pose.apply(mid, cm);
-  pose.refresh(end);
+  composeBelow(pose, mid, end);  // the path was current (refresh above): start and mid are again
   return reached;
 }
 
@@ -400,11 +412,11 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
       glm::length(chain.forward) <= kEpsilon)
     return false;
   const std::int32_t tip = chain.joints[n - 1];
+  pose.refresh(tip);  // the path down to the tip passes through every joint of the chain
   for (std::size_t k = 0; k < n; ++k) {
     const float weight = chain.weights[k], max_angle = chain.max_angles[k];
     if (!(weight >= 0.0f && weight <= 1.0f) || !(max_angle > 0.0f)) return false;
     const auto j = static_cast<std::size_t>(chain.joints[k]);
-    pose.refresh(tip);  // the path down to the tip passes through j
     if (!finite(pose.model[j])) return false;
     if (weight <= 0.0f) continue;
     // The tip's axes in model space, turned about joint j.
@@ -413,8 +425,8 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), at_tip.fromLocal(chain.up),
                            chain.pole, target, weight, max_angle);
     pose.apply(chain.joints[k], at_j.toLocal(r));
+    composeBelow(pose, chain.joints[k], tip);
   }
-  pose.refresh(tip);
   return true;
 }
 
