@@ -48,14 +48,15 @@ struct Frame {
   }
 };
 
-/// The shortest arc from `from` to `to`, neither ~0 nor opposite: (|f||t| + f.t, f x t),
-/// normalised (one square root for both lengths).
-quat arc(const vec3& from, const vec3& to) {
-  const float lengths = std::sqrt(glm::dot(from, from) * glm::dot(to, to));
+/// The shortest arc from `from` to `to` given `lengths` = |from| |to| (known or ~1 for the
+/// solvers' unit and equal-length vectors): (L + f.t, f x t) / sqrt(2 L (L + f.t)), its norm
+/// since |f x t|^2 = L^2 - (f.t)^2. shortestArc() when either is ~0 or they are opposite.
+quat arc(const vec3& from, const vec3& to, float lengths) {
   const float c = glm::dot(from, to);
   if (lengths < kEpsilon * kEpsilon || c < (-1.0f + 1e-6f) * lengths) return shortestArc(from, to);
   const vec3 axis = glm::cross(from, to);
-  return glm::normalize(quat(lengths + c, axis.x, axis.y, axis.z));
+  const float inv = 1.0f / std::sqrt(2.0f * lengths * (lengths + c));
+  return quat((lengths + c) * inv, axis.x * inv, axis.y * inv, axis.z * inv);
 }
 
 /// A rotation as its half angle in [0, pi/2] about a unit axis (w >= 0: the shortest arc).
@@ -119,10 +120,10 @@ quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, cons
   const float dist2 = glm::dot(to_target, to_target);
   if (weight <= 0.0f || dist2 < kEpsilon * kEpsilon) return identity;
   const vec3 d = to_target / std::sqrt(dist2);
-  const quat aim = arc(f, d);
+  const quat aim = arc(f, d, glm::length(f));  // |d| = 1
   // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
   const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
-  const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want);
+  const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want, 1.0f);
   const quat r = glm::normalize(roll * aim);
   const HalfTurn turn(r);  // the angle is 2 * turn.half
   const float w = 2.0f * turn.half > max_angle ? weight * (max_angle / (2.0f * turn.half)) : weight;
@@ -175,10 +176,11 @@ bool TwoBoneIKJob::run() const {
   const vec3 e2 = s + d * dir;
   // c_start = Qs^-1 R1 Qs: R1 with its axis seen in the start joint's frame; and
   // c_mid = Qm^-1 R1^-1 R2 R1 Qm = the arc from (e - m) to R1^-1 (e' - m') in the middle's.
-  const quat r1 = arc(m - s, m2 - s);
+  const quat r1 = arc(m - s, m2 - s, a * a);  // |m' - s| = a
   const Frame fs(start_joint), fm(mid_joint);
   *start_correction = fromIdentity(fs.toLocal(r1), weight);
-  *mid_correction = fromIdentity(arc(fm.toLocal(e - m), fm.toLocal(glm::inverse(r1) * (e2 - m2))), weight);
+  const vec3 to_end = fm.toLocal(glm::inverse(r1) * (e2 - m2));  // |e' - m'| = b
+  *mid_correction = fromIdentity(arc(fm.toLocal(e - m), to_end, b * b), weight);
   return true;
 }
 

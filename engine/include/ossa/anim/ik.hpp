@@ -8,7 +8,9 @@
 // c for a joint whose model-space rotation is Q and which should turn by R in model space
 // (about its own position) is c = Q^-1 * R * Q, since Q' = Q_parent * q_local * c = R * Q.
 // Rotations are read from the model matrices with their scale divided out, so a chain under
-// a non-uniform scale or shear is solved approximately.
+// a non-uniform scale or shear is solved approximately. No quaternion is taken from a matrix:
+// Q^-1 R Q is R with its axis seen in the joint's frame (the unit columns of its matrix), and
+// a slerp from identity keeps the axis and scales the half angle (one atan2, one sin/cos).
 //
 // Two-bone IK (start s, middle m, end e, target t, pole p; lengths a = |m - s|, b = |e - m|):
 //   dir = (t - s) / |t - s|; u = the pole's part orthogonal to dir, normalised (else the
@@ -18,7 +20,8 @@
 //   cos(alpha) = (a^2 + d^2 - b^2) / (2 a d)  (law of cosines: the angle at s);
 //   m' = s + a (cos(alpha) dir + sin(alpha) u), e' = s + d dir.
 //   R1 = the shortest arc from (m - s) to (m' - s) turns the start joint; then
-//   R2 = the shortest arc from R1 (e - m) to (e' - m') turns the middle joint. So the middle
+//   R2 = the shortest arc from R1 (e - m) to (e' - m') turns the middle joint (computed as
+//   R1^-1 R2 R1 = the arc from (e - m) to R1^-1 (e' - m'), in the middle joint's frame). So the middle
 //   joint lies in the plane (s, t, s + p), bone lengths are kept, and an unreachable target
 //   gives a straight chain pointing at it. Corrections: c_start = Qs^-1 R1 Qs and
 //   c_mid = Qm^-1 R1^-1 R2 R1 Qm (the middle joint turned by R1 with its parent first).
