@@ -124,7 +124,7 @@ quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, cons
   // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
   const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
   const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want, 1.0f);
-  const quat r = glm::normalize(roll * aim);
+  const quat r = roll * aim;  // unit (to rounding): HalfTurn and Frame::toLocal normalise
   const HalfTurn turn(r);  // the angle is 2 * turn.half
   const float w = 2.0f * turn.half > max_angle ? weight * (max_angle / (2.0f * turn.half)) : weight;
   return w >= 1.0f ? r : turn.scaled(w);
