@@ -23,6 +23,9 @@ bool finite(const mat4& m) {
 
 vec3 position(const mat4& m) { return vec3(m[3]); }
 
+/// `q` (not ~0) normalised.
+quat unit(const quat& q) { return q * simd::invSqrt(glm::dot(q, q)); }
+
 /// The rotation of a model matrix with its scale divided out, as its unit columns: toLocal
 /// and fromLocal turn a vector by its inverse and by it, without a quaternion.
 struct Frame {
@@ -36,7 +39,7 @@ struct Frame {
     const simd::F4 len2 = s0 + s1 + s2, one = simd::splat(1.0f);
     const simd::F4 small = simd::equalMask(simd::min(len2, simd::splat(kEpsilon * kEpsilon)), len2);
     alignas(16) float inv[4];
-    simd::store(inv, simd::select(small, one, one / simd::sqrt(len2)));
+    simd::store(inv, simd::select(small, one, simd::invSqrt(simd::max(len2, simd::splat(kEpsilon * kEpsilon)))));
     x = vec3(m[0]) * inv[0], y = vec3(m[1]) * inv[1], z = vec3(m[2]) * inv[2];
   }
   vec3 toLocal(const vec3& v) const { return vec3(glm::dot(x, v), glm::dot(y, v), glm::dot(z, v)); }
@@ -44,7 +47,7 @@ struct Frame {
   /// Q^-1 * r * Q for the frame's rotation Q: the same turn about the axis seen locally.
   quat toLocal(const quat& r) const {
     const vec3 v = toLocal(vec3(r.x, r.y, r.z));
-    return glm::normalize(quat(r.w, v.x, v.y, v.z));
+    return unit(quat(r.w, v.x, v.y, v.z));
   }
 };
 
@@ -55,7 +58,7 @@ quat arc(const vec3& from, const vec3& to, float lengths) {
   const float c = glm::dot(from, to);
   if (lengths < kEpsilon * kEpsilon || c < (-1.0f + 1e-6f) * lengths) return shortestArc(from, to);
   const vec3 axis = glm::cross(from, to);
-  const float inv = 1.0f / std::sqrt(2.0f * lengths * (lengths + c));
+  const float inv = simd::invSqrt(2.0f * lengths * (lengths + c));
   return quat((lengths + c) * inv, axis.x * inv, axis.y * inv, axis.z * inv);
 }
 
@@ -93,7 +96,7 @@ vec3 anyPerpendicular(const vec3& v) {
 vec3 orthogonalPart(const vec3& v, const vec3& dir) {
   const vec3 o = v - glm::dot(v, dir) * dir;
   const float len2 = glm::dot(o, o), scale = std::max(glm::dot(v, v), 1.0f);
-  return len2 > 1e-12f * scale ? o / std::sqrt(len2) : vec3(0.0f);
+  return len2 > 1e-12f * scale ? o * simd::invSqrt(len2) : vec3(0.0f);
 }
 
 /// d = |t - s| softened by `soften` over the chain length `reach`.
@@ -119,7 +122,7 @@ quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, cons
   const vec3 to_target = target - p;
   const float dist2 = glm::dot(to_target, to_target);
   if (weight <= 0.0f || dist2 < kEpsilon * kEpsilon) return identity;
-  const vec3 d = to_target / std::sqrt(dist2);
+  const vec3 d = to_target * simd::invSqrt(dist2);
   const quat aim = arc(f, d, glm::length(f));  // |d| = 1
   // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
   const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
@@ -317,7 +320,7 @@ void flushMoved(IkPose& pose, std::size_t first) {
 
 void IkPose::apply(std::int32_t joint, const quat& correction) {
   const auto j = static_cast<std::size_t>(joint);
-  local[j].rotation = glm::normalize(local[j].rotation * correction);
+  local[j].rotation = unit(local[j].rotation * correction);
   changed(*this, joint);
 }
 

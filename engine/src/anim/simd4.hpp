@@ -59,6 +59,18 @@ inline F4 select(F4 m, F4 a, F4 b) { return {_mm_or_ps(_mm_and_ps(m.v, a.v), _mm
 /// Rows a, b, c, d become the columns (a 4x4 transpose).
 inline void transpose(F4& a, F4& b, F4& c, F4& d) { _MM_TRANSPOSE4_PS(a.v, b.v, c.v, d.v); }
 
+/// 1 / sqrt(x) for x > 0: the SSE estimate refined by one Newton step, r (1.5 - x r^2 / 2)
+/// (relative error about 2e-7; the estimate differs between CPU makers, so not bit for bit
+/// the same everywhere). Elsewhere 1 / std::sqrt(x).
+inline float invSqrt(float x) {
+  const float r = _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(x)));
+  return r * (1.5f - 0.5f * x * r * r);
+}
+inline F4 invSqrt(F4 x) {
+  const __m128 r = _mm_rsqrt_ps(x.v);
+  return {_mm_mul_ps(r, _mm_sub_ps(_mm_set1_ps(1.5f), _mm_mul_ps(_mm_mul_ps(_mm_set1_ps(0.5f), x.v), _mm_mul_ps(r, r))))};
+}
+
 #else
 
 struct F4 {
@@ -115,6 +127,8 @@ inline F4 select(F4 m, F4 a, F4 b) {
   for (int i = 0; i < 4; ++i) r.v[i] = std::signbit(m.v[i]) ? a.v[i] : b.v[i];
   return r;
 }
+inline float invSqrt(float x) { return 1.0f / std::sqrt(x); }
+inline F4 invSqrt(F4 x) { return splat(1.0f) / sqrt(x); }
 inline void transpose(F4& a, F4& b, F4& c, F4& d) {
   F4* r[4] = {&a, &b, &c, &d};
   for (int i = 0; i < 4; ++i)
