@@ -10,7 +10,10 @@
 // Rotations are read from the model matrices with their scale divided out, so a chain under
 // a non-uniform scale or shear is solved approximately. No quaternion is taken from a matrix:
 // Q^-1 R Q is R with its axis seen in the joint's frame (the unit columns of its matrix), and
-// a slerp from identity keeps the axis and scales the half angle (one atan2, one sin/cos).
+// a slerp from identity keeps the axis and scales the half angle (one atan2, one sin/cos);
+// the arcs use the lengths the solver knows (|m' - s| = a, |e' - m'| = b, unit axes), and
+// the normalisations a reciprocal square root estimate refined by one Newton step
+// (relative error about 2e-7).
 //
 // Two-bone IK (start s, middle m, end e, target t, pole p; lengths a = |m - s|, b = |e - m|):
 //   dir = (t - s) / |t - s|; u = the pole's part orthogonal to dir, normalised (else the
