@@ -30,7 +30,7 @@ quat unit(const quat& q) { return q * simd::invSqrt(glm::dot(q, q)); }
 /// and fromLocal turn a vector by its inverse and by it, without a quaternion.
 struct Frame {
   vec3 x, y, z;
-  /// The three column lengths at once: one square root and one division.
+  /// The three column lengths at once (one reciprocal square root of four lanes).
   explicit Frame(const mat4& m) {
     const float* f = &m[0][0];
     simd::F4 c0 = simd::load(f), c1 = simd::load(f + 4), c2 = simd::load(f + 8);
