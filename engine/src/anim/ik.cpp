@@ -5,6 +5,7 @@
 
 #include "ossa/ecs/world.hpp"
 #include "ossa/scene/components.hpp"
+#include "compose.hpp"
 
 namespace ossa::anim {
 namespace {
@@ -12,34 +13,78 @@ namespace {
 constexpr float kEpsilon = 1e-8f;
 
 bool finite(const vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+/// Every entry finite: x * 0 is 0 for a finite x and NaN otherwise, four entries at a time.
 bool finite(const mat4& m) {
-  for (int c = 0; c < 4; ++c)
-    if (!finite(vec3(m[c])) || !std::isfinite(m[c][3])) return false;
-  return true;
+  const float* f = &m[0][0];
+  const simd::F4 zero = simd::splat(0.0f);
+  const simd::F4 z = simd::load(f) * zero + simd::load(f + 4) * zero + simd::load(f + 8) * zero + simd::load(f + 12) * zero;
+  return simd::bits(simd::equalMask(z, zero)) == 0xF;
 }
 
 vec3 position(const mat4& m) { return vec3(m[3]); }
 
-/// The rotation of a model matrix with its scale divided out.
-quat rotationOf(const mat4& m) {
-  mat3 r(m);
-  for (int c = 0; c < 3; ++c) {
-    const float len = glm::length(r[c]);
-    if (len > kEpsilon) r[c] /= len;
+/// `q` (not ~0) normalised.
+quat unit(const quat& q) { return q * simd::invSqrt(glm::dot(q, q)); }
+
+/// The rotation of a model matrix with its scale divided out, as its unit columns: toLocal
+/// and fromLocal turn a vector by its inverse and by it, without a quaternion.
+struct Frame {
+  vec3 x, y, z;
+  /// The three column lengths at once (one reciprocal square root of four lanes).
+  explicit Frame(const mat4& m) {
+    const float* f = &m[0][0];
+    simd::F4 c0 = simd::load(f), c1 = simd::load(f + 4), c2 = simd::load(f + 8);
+    simd::F4 s0 = c0 * c0, s1 = c1 * c1, s2 = c2 * c2, s3 = simd::splat(0.0f);
+    simd::transpose(s0, s1, s2, s3);  // s0 = the columns' x^2, s1 their y^2, s2 their z^2
+    const simd::F4 len2 = s0 + s1 + s2, one = simd::splat(1.0f);
+    const simd::F4 small = simd::equalMask(simd::min(len2, simd::splat(kEpsilon * kEpsilon)), len2);
+    alignas(16) float inv[4];
+    simd::store(inv, simd::select(small, one, simd::invSqrt(simd::max(len2, simd::splat(kEpsilon * kEpsilon)))));
+    x = vec3(m[0]) * inv[0], y = vec3(m[1]) * inv[1], z = vec3(m[2]) * inv[2];
   }
-  return glm::normalize(glm::quat_cast(r));
+  vec3 toLocal(const vec3& v) const { return vec3(glm::dot(x, v), glm::dot(y, v), glm::dot(z, v)); }
+  vec3 fromLocal(const vec3& v) const { return x * v.x + y * v.y + z * v.z; }
+  /// Q^-1 * r * Q for the frame's rotation Q: the same turn about the axis seen locally.
+  quat toLocal(const quat& r) const {
+    const vec3 v = toLocal(vec3(r.x, r.y, r.z));
+    return unit(quat(r.w, v.x, v.y, v.z));
+  }
+};
+
+/// The shortest arc from `from` to `to` given `lengths` = |from| |to| (known or ~1 for the
+/// solvers' unit and equal-length vectors): (L + f.t, f x t) / sqrt(2 L (L + f.t)), its norm
+/// since |f x t|^2 = L^2 - (f.t)^2. shortestArc() when either is ~0 or they are opposite.
+quat arc(const vec3& from, const vec3& to, float lengths) {
+  const float c = glm::dot(from, to);
+  if (lengths < kEpsilon * kEpsilon || c < (-1.0f + 1e-6f) * lengths) return shortestArc(from, to);
+  const vec3 axis = glm::cross(from, to);
+  const float inv = simd::invSqrt(2.0f * lengths * (lengths + c));
+  return quat((lengths + c) * inv, axis.x * inv, axis.y * inv, axis.z * inv);
 }
 
+/// A rotation as its half angle in [0, pi/2] about a unit axis (w >= 0: the shortest arc).
+struct HalfTurn {
+  float half = 0.0f;
+  vec3 axis{0.0f};
+  explicit HalfTurn(const quat& q) {
+    const float sign = q.w < 0.0f ? -1.0f : 1.0f;
+    const vec3 v = sign * vec3(q.x, q.y, q.z);
+    const float len = glm::length(v);
+    if (len < kEpsilon) return;
+    half = std::atan2(len, sign * q.w);
+    axis = v / len;
+  }
+  /// The same axis, w times the angle.
+  quat scaled(float w) const {
+    const float h = w * half;
+    const vec3 v = axis * std::sin(h);
+    return quat(std::cos(h), v.x, v.y, v.z);
+  }
+};
 
-/// `q` taken from identity by `w` in [0, 1] along the shortest arc.
-quat fromIdentity(const quat& q, float w) {
-  if (w >= 1.0f) return q;
-  const quat h = q.w < 0.0f ? -q : q;
-  return glm::normalize(glm::slerp(quat(1.0f, 0.0f, 0.0f, 0.0f), h, w));
-}
-
-/// The angle of rotation `q`, in [0, pi].
-float angleOf(const quat& q) { return 2.0f * std::acos(std::min(std::abs(q.w), 1.0f)); }
+/// `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w times
+/// the angle (one atan2 and one sin/cos pair; `q` itself at w = 1).
+quat fromIdentity(const quat& q, float w) { return w >= 1.0f ? q : HalfTurn(q).scaled(w); }
 
 /// Some unit vector orthogonal to unit `v`.
 vec3 anyPerpendicular(const vec3& v) {
@@ -50,8 +95,8 @@ vec3 anyPerpendicular(const vec3& v) {
 /// The unit part of `v` orthogonal to unit `dir`, or zero when there is none.
 vec3 orthogonalPart(const vec3& v, const vec3& dir) {
   const vec3 o = v - glm::dot(v, dir) * dir;
-  const float len = glm::length(o);
-  return len > 1e-6f * std::max(glm::length(v), 1.0f) ? o / len : vec3(0.0f);
+  const float len2 = glm::dot(o, o), scale = std::max(glm::dot(v, v), 1.0f);
+  return len2 > 1e-12f * scale ? o * simd::invSqrt(len2) : vec3(0.0f);
 }
 
 /// d = |t - s| softened by `soften` over the chain length `reach`.
@@ -67,6 +112,25 @@ vec3 bendDirection(const TwoBoneIKJob& j, const vec3& dir, const vec3& s, const 
   if (u == vec3(0.0f)) u = orthogonalPart(m - s, dir);
   if (u == vec3(0.0f)) u = anyPerpendicular(dir);
   return j.twist != 0.0f ? glm::angleAxis(j.twist, dir) * u : u;
+}
+
+/// The aim turn in model space of a joint at `p` whose forward and up axes point along `f`
+/// and `u` (model space): R_roll R_aim, cut to `max_angle`, then taken by `weight`.
+quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, const vec3& target, float weight,
+             float max_angle) {
+  const quat identity(1.0f, 0.0f, 0.0f, 0.0f);
+  const vec3 to_target = target - p;
+  const float dist2 = glm::dot(to_target, to_target);
+  if (weight <= 0.0f || dist2 < kEpsilon * kEpsilon) return identity;
+  const vec3 d = to_target * simd::invSqrt(dist2);
+  const quat aim = arc(f, d, glm::length(f));  // |d| = 1
+  // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
+  const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
+  const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want, 1.0f);
+  const quat r = roll * aim;  // unit (to rounding): HalfTurn and Frame::toLocal normalise
+  const HalfTurn turn(r);  // the angle is 2 * turn.half
+  const float w = 2.0f * turn.half > max_angle ? weight * (max_angle / (2.0f * turn.half)) : weight;
+  return w >= 1.0f ? r : turn.scaled(w);
 }
 
 }  // namespace
@@ -113,11 +177,13 @@ bool TwoBoneIKJob::run() const {
   const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
   const vec3 m2 = s + a * (cos_a * dir + sin_a * u);
   const vec3 e2 = s + d * dir;
-  const quat r1 = shortestArc(m - s, m2 - s);
-  const quat r2 = shortestArc(r1 * (e - m), e2 - m2);
-  const quat qs = rotationOf(start_joint), qm = rotationOf(mid_joint);
-  *start_correction = fromIdentity(glm::normalize(glm::inverse(qs) * r1 * qs), weight);
-  *mid_correction = fromIdentity(glm::normalize(glm::inverse(qm) * glm::inverse(r1) * r2 * r1 * qm), weight);
+  // c_start = Qs^-1 R1 Qs: R1 with its axis seen in the start joint's frame; and
+  // c_mid = Qm^-1 R1^-1 R2 R1 Qm = the arc from (e - m) to R1^-1 (e' - m') in the middle's.
+  const quat r1 = arc(m - s, m2 - s, a * a);  // |m' - s| = a
+  const Frame fs(start_joint), fm(mid_joint);
+  *start_correction = fromIdentity(fs.toLocal(r1), weight);
+  const vec3 to_end = fm.toLocal(glm::inverse(r1) * (e2 - m2));  // |e' - m'| = b
+  *mid_correction = fromIdentity(arc(fm.toLocal(e - m), to_end, b * b), weight);
   return true;
 }
 
@@ -129,32 +195,24 @@ bool AimIKJob::validate() const {
 
 bool AimIKJob::run() const {
   if (!validate()) return false;
-  const quat identity(1.0f, 0.0f, 0.0f, 0.0f);
-  const vec3 to_target = target - position(joint);
-  if (weight <= 0.0f || glm::length(to_target) < kEpsilon) {
-    *correction = identity;
-    return true;
-  }
-  const quat q = rotationOf(joint);
-  const vec3 d = glm::normalize(to_target);
-  const quat aim = shortestArc(q * forward, d);
-  // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
-  const vec3 up_now = orthogonalPart(aim * (q * up), d), up_want = orthogonalPart(pole, d);
-  const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : shortestArc(up_now, up_want);
-  quat r = glm::normalize(roll * aim);
-  const float angle = angleOf(r);
-  if (angle > max_angle) r = fromIdentity(r, max_angle / angle);
-  *correction = fromIdentity(glm::normalize(glm::inverse(q) * r * q), weight);
+  const Frame frame(joint);
+  const quat r = aimTurn(position(joint), frame.fromLocal(forward), frame.fromLocal(up), pole, target, weight, max_angle);
+  *correction = frame.toLocal(r);
   return true;
 }
 
 mat4 IkPose::compose(std::int32_t joint) const {
   const std::int32_t p = parents[static_cast<std::size_t>(joint)];
-  const mat4 parent = p < 0 ? root : model[static_cast<std::size_t>(p)];
-  return parent * toMatrix(local[static_cast<std::size_t>(joint)]);
+  mat4 out;
+  detail::compose(p < 0 ? root : model[static_cast<std::size_t>(p)], local[static_cast<std::size_t>(joint)], out);
+  return out;
 }
 
 namespace {
+// IkPose::dirty marks: the model matrix was written (refresh or a change), and the local pose
+// was changed (apply, translate). With IkPose::original the first write saves the matrix.
+constexpr std::uint8_t kWritten = 1, kChanged = 2;
+
 /// Composes `joint`'s model matrix and every descendant's again (they come after it).
 void recompose(IkPose& pose, std::int32_t joint) {
   const auto j = static_cast<std::size_t>(joint);
@@ -166,17 +224,103 @@ void recompose(IkPose& pose, std::int32_t joint) {
   }
 }
 
+/// With marks: writes `joint`'s composed model matrix, saving the one before on first write.
+void write(IkPose& pose, std::size_t joint, std::uint8_t mark) {
+  if (pose.original.size() == pose.dirty.size() && pose.dirty[joint] == 0) pose.original[joint] = pose.model[joint];
+  const std::int32_t p = pose.parents[joint];
+  detail::compose(p < 0 ? pose.root : pose.model[static_cast<std::size_t>(p)], pose.local[joint], pose.model[joint]);
+  pose.dirty[joint] |= mark;
+}
+
+/// With marks: composes the joints below `above` (an ancestor of `joint`, just changed and
+/// composed) down to `joint`, on a path that was current before.
+void composeBelow(IkPose& pose, std::int32_t above, std::int32_t joint) {
+  if (pose.dirty.empty()) return;
+  std::int32_t path[64];
+  int count = 0;
+  for (std::int32_t j = joint; j != above && j >= 0 && count < 64; j = pose.parents[static_cast<std::size_t>(j)])
+    path[count++] = j;
+  if (count == 64) return pose.refresh(joint);
+  for (int k = count - 1; k >= 0; --k) write(pose, static_cast<std::size_t>(path[k]), kWritten);
+}
+
 /// `joint` composed again: with marks, it alone (and marked); else its subtree.
 void changed(IkPose& pose, std::int32_t joint) {
   if (pose.dirty.empty()) return recompose(pose, joint);
-  pose.model[static_cast<std::size_t>(joint)] = pose.compose(joint);
-  pose.dirty[static_cast<std::size_t>(joint)] = 1;
+  write(pose, static_cast<std::size_t>(joint), kWritten | kChanged);
+}
+
+/// An affine matrix (bottom row 0 0 0 1) in four registers, to multiply others by.
+struct Affine {
+  simd::F4 c0, c1, c2, c3;
+  explicit Affine(const mat4& a) {
+    const float* f = &a[0][0];
+    c0 = simd::load(f), c1 = simd::load(f + 4), c2 = simd::load(f + 8), c3 = simd::load(f + 12);
+  }
+  /// out = this * b (b affine): three (four) of its columns per column of the product.
+  /// Column c of out reads column c of b alone, so `out` may be `b`.
+  OSSA_F4_INLINE void times(const mat4& in, mat4& out) const {
+    using simd::splat;
+    for (int c = 0; c < 3; ++c) simd::store(&out[c][0], c0 * splat(in[c][0]) + c1 * splat(in[c][1]) + c2 * splat(in[c][2]));
+    simd::store(&out[3][0], c0 * splat(in[3][0]) + c1 * splat(in[3][1]) + c2 * splat(in[3][2]) + c3);
+  }
+};
+
+/// The inverse of an affine matrix (bottom row 0 0 0 1).
+mat4 affineInverse(const mat4& m) {
+  const mat3 r = glm::inverse(mat3(m));
+  mat4 out(r);
+  out[3] = vec4(-(r * vec3(m[3])), 1.0f);
+  return out;
+}
+
+/// Joints from `i` on moved by slot `slot`'s D while they are unchanged and under it; returns
+/// the first joint that is not (a loop without calls, D in registers).
+std::size_t moveRun(IkPose& pose, std::size_t i, std::uint8_t slot, const Affine& d) {
+  const std::size_t n = pose.parents.size();
+  for (; i < n; ++i) {
+    const std::int32_t p = pose.parents[i];
+    const std::uint8_t mark = pose.dirty[i];
+    if ((mark & kChanged) || p < 0 || pose.dirty[static_cast<std::size_t>(p)] != slot) break;
+    d.times(mark ? pose.original[i] : pose.model[i], pose.model[i]);
+    pose.dirty[i] = slot;
+  }
+  return i;
+}
+
+/// flush() with IkPose::original: each changed joint's subtree moves with it, model =
+/// D * model before (D = the changed joint's model now * its model before^-1, kept in its
+/// `original`): no chain of compositions from parent to child. In the pass dirty[i] is the
+/// slot of the D that moves joint i (owner[slot - 1] holds it), or kCompose when the slots
+/// ran out (that subtree is composed).
+void flushMoved(IkPose& pose, std::size_t first) {
+  constexpr std::uint8_t kCompose = 255;
+  std::size_t owner[kCompose - 1];
+  std::uint8_t used = 0;
+  for (std::size_t i = first; i < pose.parents.size();) {
+    const std::int32_t p = pose.parents[i];
+    const std::uint8_t mark = pose.dirty[i], up = p < 0 ? 0 : pose.dirty[static_cast<std::size_t>(p)];
+    if (mark & kChanged || up == kCompose) {
+      detail::compose(p < 0 ? pose.root : pose.model[static_cast<std::size_t>(p)], pose.local[i], pose.model[i]);
+      if (up == kCompose || used == kCompose - 1) {
+        pose.dirty[i++] = kCompose;
+        continue;
+      }
+      Affine(pose.model[i]).times(affineInverse(pose.original[i]), pose.original[i]);
+      owner[used] = i;
+      pose.dirty[i++] = ++used;
+    } else if (up != 0) {
+      i = moveRun(pose, i, up, Affine(pose.original[owner[up - 1]]));
+    } else {
+      pose.dirty[i++] = 0;
+    }
+  }
 }
 }  // namespace
 
 void IkPose::apply(std::int32_t joint, const quat& correction) {
   const auto j = static_cast<std::size_t>(joint);
-  local[j].rotation = glm::normalize(local[j].rotation * correction);
+  local[j].rotation = unit(local[j].rotation * correction);
   changed(*this, joint);
 }
 
@@ -201,19 +345,27 @@ void IkPose::refresh(std::int32_t joint) {
     flush();
     return;
   }
-  for (int k = top - 1; k >= 0; --k) model[static_cast<std::size_t>(path[k])] = compose(path[k]);
+  for (int k = top - 1; k >= 0; --k) write(*this, static_cast<std::size_t>(path[k]), kWritten);
 }
 
 void IkPose::flush() {
   if (dirty.empty()) return;
-  for (std::size_t i = 0; i < parents.size(); ++i) {
-    const std::int32_t p = parents[i];
-    if (p >= 0 && dirty[static_cast<std::size_t>(p)]) {
-      model[i] = compose(static_cast<std::int32_t>(i));
-      dirty[i] = 1;
+  const std::size_t n = parents.size();
+  std::size_t first = 0;
+  while (first < n && !dirty[first]) ++first;
+  if (first == n) return;
+  if (original.size() == n) {
+    flushMoved(*this, first);
+  } else {
+    for (std::size_t i = first; i < n; ++i) {
+      const std::int32_t p = parents[i];
+      if (p >= 0 && dirty[static_cast<std::size_t>(p)]) {
+        model[i] = compose(static_cast<std::int32_t>(i));
+        dirty[i] = kWritten;
+      }
     }
   }
-  std::fill(dirty.begin(), dirty.end(), std::uint8_t{0});
+  std::fill(dirty.begin() + static_cast<std::ptrdiff_t>(first), dirty.end(), std::uint8_t{0});
 }
 
 bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3& pole, float weight, float soften,
@@ -242,7 +394,7 @@ bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3
   if (weight <= 0.0f) return reached;  // the pose stays as it was, bit for bit
   pose.apply(start, cs);
   pose.apply(mid, cm);
-  pose.refresh(end);
+  composeBelow(pose, mid, end);  // the path was current (refresh above): start and mid are again
   return reached;
 }
 
@@ -261,27 +413,25 @@ bool isChain(std::span<const std::int32_t> parents, std::span<const std::int32_t
 bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
   const std::size_t n = chain.joints.size();
   if (chain.weights.size() != n || chain.max_angles.size() != n || !isChain(pose.parents, chain.joints)) return false;
+  if (!finite(chain.forward) || !finite(chain.up) || !finite(chain.pole) || !finite(target) ||
+      glm::length(chain.forward) <= kEpsilon)
+    return false;
   const std::int32_t tip = chain.joints[n - 1];
+  pose.refresh(tip);  // the path down to the tip passes through every joint of the chain
   for (std::size_t k = 0; k < n; ++k) {
-    const std::int32_t j = chain.joints[k];
-    pose.refresh(tip);  // the path down to the tip passes through j
-    // The tip's axes seen in joint j's frame: q_j^-1 * q_tip * axis.
-    const quat qj = rotationOf(pose.model[static_cast<std::size_t>(j)]);
-    const quat to_j = glm::inverse(qj) * rotationOf(pose.model[static_cast<std::size_t>(tip)]);
-    quat c;
-    AimIKJob job;
-    job.joint = pose.model[static_cast<std::size_t>(j)];
-    job.forward = to_j * chain.forward;
-    job.up = to_j * chain.up;
-    job.pole = chain.pole;
-    job.target = target;
-    job.weight = chain.weights[k];
-    job.max_angle = chain.max_angles[k];
-    job.correction = &c;
-    if (!job.run()) return false;
-    if (job.weight > 0.0f) pose.apply(j, c);
+    const float weight = chain.weights[k], max_angle = chain.max_angles[k];
+    if (!(weight >= 0.0f && weight <= 1.0f) || !(max_angle > 0.0f)) return false;
+    const auto j = static_cast<std::size_t>(chain.joints[k]);
+    if (!finite(pose.model[j])) return false;
+    if (weight <= 0.0f) continue;
+    // The tip's axes in model space, turned about joint j.
+    const Frame at_j(pose.model[j]);
+    const Frame at_tip = k + 1 == n ? at_j : Frame(pose.model[static_cast<std::size_t>(tip)]);
+    const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), at_tip.fromLocal(chain.up),
+                           chain.pole, target, weight, max_angle);
+    pose.apply(chain.joints[k], at_j.toLocal(r));
+    composeBelow(pose, chain.joints[k], tip);
   }
-  pose.refresh(tip);
   return true;
 }
 
@@ -312,18 +462,22 @@ Result<AimGoal> lookAtGoal(const SkeletonData& skeleton, std::int32_t tip) {
   return g;
 }
 
-std::span<std::uint8_t> ikScratch(World& world, Entity e, std::size_t joints) {
+IkScratch& ikScratch(World& world, Entity e, std::size_t joints) {
   IkScratch* s = world.try_get<IkScratch>(e);
   if (!s) s = &world.add<IkScratch>(e);  // a type the views do not iterate: allowed (ecs/world.hpp)
-  if (s->dirty.size() != joints) s->dirty.assign(joints, 0);
-  return s->dirty;
+  if (s->dirty.size() != joints) {
+    s->dirty.assign(joints, 0);
+    s->original.resize(joints);
+  }
+  return *s;
 }
 
 void solveIkGoals(World& world) {
   for (auto [e, goals, skel, transform] : world.view<const IkGoals, Skeleton, const Transform>()) {
     if (!skel.asset || skel.local.size() != skel.asset->size() || skel.model.size() != skel.asset->size()) continue;
     const mat4 to_model = glm::inverse(transform.world);
-    anim::IkPose pose{skel.asset->parents, skel.local, skel.model, mat4(1.0f), ikScratch(world, e, skel.asset->size())};
+    IkScratch& scratch = ikScratch(world, e, skel.asset->size());
+    anim::IkPose pose{skel.asset->parents, skel.local, skel.model, mat4(1.0f), scratch.dirty, scratch.original};
     for (const TwoBoneGoal& g : goals.two_bone)
       anim::solveTwoBone(pose, g.end, vec3(to_model * vec4(g.target, 1.0f)), mat3(to_model) * g.pole, g.weight, g.soften);
     for (const AimGoal& g : goals.aims) {

@@ -76,6 +76,18 @@ inline F4 nonZeroU8(const std::uint8_t* p) {
   return {_mm_castsi128_ps(_mm_xor_si128(_mm_cmpeq_epi32(x, zero), _mm_set1_epi32(-1)))};
 }
 
+/// 1 / sqrt(x) for x > 0: the SSE estimate refined by one Newton step, r (1.5 - x r^2 / 2)
+/// (relative error about 2e-7; the estimate differs between CPU makers, so not bit for bit
+/// the same everywhere). Elsewhere 1 / std::sqrt(x).
+inline float invSqrt(float x) {
+  const float r = _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(x)));
+  return r * (1.5f - 0.5f * x * r * r);
+}
+inline F4 invSqrt(F4 x) {
+  const __m128 r = _mm_rsqrt_ps(x.v);
+  return {_mm_mul_ps(r, _mm_sub_ps(_mm_set1_ps(1.5f), _mm_mul_ps(_mm_mul_ps(_mm_set1_ps(0.5f), x.v), _mm_mul_ps(r, r))))};
+}
+
 #else
 
 struct F4 {
@@ -137,6 +149,8 @@ inline F4 nonZeroU8(const std::uint8_t* p) {
   for (int i = 0; i < 4; ++i) r.v[i] = p[i] ? -1.0f : 0.0f;  // only the sign is read
   return r;
 }
+inline float invSqrt(float x) { return 1.0f / std::sqrt(x); }
+inline F4 invSqrt(F4 x) { return splat(1.0f) / sqrt(x); }
 inline void transpose(F4& a, F4& b, F4& c, F4& d) {
   F4* r[4] = {&a, &b, &c, &d};
   for (int i = 0; i < 4; ++i)

@@ -8,7 +8,12 @@
 // c for a joint whose model-space rotation is Q and which should turn by R in model space
 // (about its own position) is c = Q^-1 * R * Q, since Q' = Q_parent * q_local * c = R * Q.
 // Rotations are read from the model matrices with their scale divided out, so a chain under
-// a non-uniform scale or shear is solved approximately.
+// a non-uniform scale or shear is solved approximately. No quaternion is taken from a matrix:
+// Q^-1 R Q is R with its axis seen in the joint's frame (the unit columns of its matrix), and
+// a slerp from identity keeps the axis and scales the half angle (one atan2, one sin/cos);
+// the arcs use the lengths the solver knows (|m' - s| = a, |e' - m'| = b, unit axes), and
+// the normalisations a reciprocal square root estimate refined by one Newton step
+// (relative error about 2e-7).
 //
 // Two-bone IK (start s, middle m, end e, target t, pole p; lengths a = |m - s|, b = |e - m|):
 //   dir = (t - s) / |t - s|; u = the pole's part orthogonal to dir, normalised (else the
@@ -18,7 +23,8 @@
 //   cos(alpha) = (a^2 + d^2 - b^2) / (2 a d)  (law of cosines: the angle at s);
 //   m' = s + a (cos(alpha) dir + sin(alpha) u), e' = s + d dir.
 //   R1 = the shortest arc from (m - s) to (m' - s) turns the start joint; then
-//   R2 = the shortest arc from R1 (e - m) to (e' - m') turns the middle joint. So the middle
+//   R2 = the shortest arc from R1 (e - m) to (e' - m') turns the middle joint (computed as
+//   R1^-1 R2 R1 = the arc from (e - m) to R1^-1 (e' - m'), in the middle joint's frame). So the middle
 //   joint lies in the plane (s, t, s + p), bone lengths are kept, and an unreachable target
 //   gives a straight chain pointing at it. Corrections: c_start = Qs^-1 R1 Qs and
 //   c_mid = Qm^-1 R1^-1 R2 R1 Qm (the middle joint turned by R1 with its parent first).
@@ -90,12 +96,21 @@ struct AimIKJob {
 /// only marked, the solvers compose the few joints they read (refresh), and flush() composes
 /// every descendant of a marked joint once, after all the goals: the cost of one partial
 /// local -> model instead of one per correction.
+/// With `original` as well (a skeleton-sized scratch, any contents), the first write of a
+/// joint's model matrix saves the one before, and flush() moves each subtree with its changed
+/// joint instead of composing it: for a joint c whose local pose changed,
+///   D_c = model_c (composed again) * original_c^-1,
+/// and each unchanged descendant i below c (and no nearer changed joint) becomes
+///   model_i = D_c * (original_i if it was written, else model_i),
+/// one affine product per joint with no chain from parent to child (the same pose as
+/// composing, to rounding).
 struct IkPose {
   std::span<const std::int32_t> parents;  ///< SkeletonData::parents (parent before child)
   std::span<Trs> local;
   std::span<mat4> model;
   mat4 root{1.0f};                        ///< parent of the roots
   std::span<std::uint8_t> dirty;          ///< optional scratch, zeros, size of parents
+  std::span<mat4> original;               ///< optional scratch with `dirty`, size of parents
 
   void apply(std::int32_t joint, const quat& correction);
   /// Moves `joint` by `offset` (model space) through its local translation, then composes it
@@ -203,9 +218,10 @@ Result<FootIk> findFeet(const SkeletonData& skeleton, std::string_view left = {}
 /// after updateTransforms and before solveIkGoals. Never allocates.
 void solveFootIk(World& world);
 
-/// The IK systems' per-entity scratch (added on first use): IkPose::dirty.
+/// The IK systems' per-entity scratch (added on first use): IkPose::dirty and IkPose::original.
 struct IkScratch {
   std::vector<std::uint8_t> dirty;
+  std::vector<mat4> original;
 };
 
 /// For each entity with IkGoals, Skeleton and Transform: each two-bone goal, then each aim
@@ -214,7 +230,7 @@ struct IkScratch {
 /// updatePalettes. Never allocates.
 void solveIkGoals(World& world);
 
-/// IkScratch::dirty of `e`, sized for `joints` (adds IkScratch on first use).
-std::span<std::uint8_t> ikScratch(World& world, Entity e, std::size_t joints);
+/// IkScratch of `e`, sized for `joints` (adds IkScratch on first use).
+IkScratch& ikScratch(World& world, Entity e, std::size_t joints);
 
 }  // namespace ossa
