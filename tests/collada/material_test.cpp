@@ -4,6 +4,7 @@
 #include "ossa/assets/image_io.hpp"
 
 #include <cctype>
+#include <cmath>
 #include <functional>
 
 #include "collada/collada_fixtures.hpp"
@@ -308,6 +309,46 @@ TEST(ColladaShading, BlinnShininessIsKept) {
   EXPECT_FLOAT_EQ(m.shininess, 10.0f);
 }
 
+// The conversion onto metallic-roughness (docs/collada.md "Onto metallic-roughness"):
+// roughness = sqrt(alpha), alpha = sqrt(2 / (n + 2)) of the Blinn-Phong exponent n;
+// f0 = 0.08 x specular in [0.02, 0.08]; metallic 0; lambert and constant rough, f0 0.04.
+float roughnessOfExponent(float n) { return std::sqrt(std::sqrt(2.0f / (n + 2.0f))); }
+
+TEST(ColladaShading, BlinnAndPhongConvertToRoughnessAndF0) {
+  auto b = importOk(effectDoc("<blinn><diffuse><color>0.7 0.1 0.1 1</color></diffuse>"
+                              "<specular><color>0.5 0.25 0</color></specular><shininess><float>30</float></shininess></blinn>"));
+  const MaterialData& m = b.materials[0];
+  EXPECT_EQ(m.metallic, 0.0f);
+  EXPECT_NEAR(m.roughness, roughnessOfExponent(30.0f), 1e-6f);
+  EXPECT_NEAR(m.roughness, 0.5f, 1e-6f);  // n = 30: alpha = 1/4
+  EXPECT_NEAR(m.f0.r, 0.04f, 1e-7f);      // 0.5 -> the common dielectric
+  EXPECT_NEAR(m.f0.g, 0.02f, 1e-7f);      // 0.25 -> 0.02, the floor
+  EXPECT_NEAR(m.f0.b, 0.02f, 1e-7f);      // black -> 0.02 (reduced from 0.04)
+  EXPECT_EQ(m.base_color, vec4(0.7f, 0.1f, 0.1f, 1.0f));
+  auto p = importOk(effectDoc("<phong><specular><color>4 1 0.75 1</color></specular><shininess><float>7.5</float></shininess></phong>"));
+  EXPECT_NEAR(p.materials[0].roughness, roughnessOfExponent(30.0f), 1e-6f);  // a phong exponent x 4
+  EXPECT_NEAR(p.materials[0].f0.r, 0.08f, 1e-7f);  // brighter than white: the ceiling
+  EXPECT_NEAR(p.materials[0].f0.g, 0.08f, 1e-7f);
+  EXPECT_NEAR(p.materials[0].f0.b, 0.06f, 1e-7f);
+  auto sharp = importOk(effectDoc("<blinn><shininess><float>4096</float></shininess></blinn>"));
+  EXPECT_NEAR(sharp.materials[0].roughness, roughnessOfExponent(4096.0f), 1e-6f);
+  EXPECT_GT(sharp.materials[0].roughness, 0.045f);
+  auto dull = importOk(effectDoc("<blinn><shininess><float>0</float></shininess></blinn>"));
+  EXPECT_FLOAT_EQ(dull.materials[0].roughness, 1.0f);
+}
+
+TEST(ColladaShading, LambertAndConstantAreRoughDielectrics) {
+  for (const char* shading : {"<lambert><diffuse><color>0.2 0.3 0.4 1</color></diffuse></lambert>",
+                              "<constant><emission><color>0.2 0.3 0.4 1</color></emission></constant>"}) {
+    auto a = importOk(effectDoc(shading));
+    const MaterialData& m = a.materials[0];
+    EXPECT_EQ(m.metallic, 0.0f) << shading;
+    EXPECT_EQ(m.roughness, 1.0f) << shading;
+    EXPECT_EQ(m.f0, vec3(0.04f)) << shading;
+    EXPECT_EQ(m.base_color, vec4(0.2f, 0.3f, 0.4f, 1.0f)) << shading;
+  }
+}
+
 TEST(ColladaShading, PhongWithoutShininessGetsTheDefault) {
   auto a = importOk(effectDoc("<phong><specular><color>1 1 1 1</color></specular></phong>"));
   EXPECT_EQ(a.materials[0].model, ShadingModel::phong);
@@ -576,7 +617,7 @@ const HostileCase kHostileCases[] = {
   {"negative shininess", "<blinn>\n<shininess><float>-5</float></shininess>\n</blinn>", "<shininess>", "-5 is negative; 32 is used",
    [](const MaterialData& m) { EXPECT_EQ(m.shininess, 32.0f); }},
   {"huge shininess", "<blinn>\n<shininess><float>1e30</float></shininess>\n</blinn>", "<shininess>", "above the largest exponent",
-   [](const MaterialData& m) { EXPECT_EQ(m.shininess, kMaxShininess); }},
+   [](const MaterialData& m) { EXPECT_EQ(m.shininess, kMaxShininess); EXPECT_GT(m.roughness, 0.1f); }},
   {"huge phong shininess", "<phong>\n<shininess><float>2000</float></shininess>\n</phong>", "<shininess>", "4096 is used",
    [](const MaterialData& m) { EXPECT_EQ(m.shininess, kMaxShininess); }},
   {"shininess not a number", "<phong>\n<shininess><float>shiny</float></shininess>\n</phong>", "<float>shiny", "not a valid floating-point number",
@@ -584,7 +625,7 @@ const HostileCase kHostileCases[] = {
   {"negative emission", "<lambert>\n<emission><color>-1 0.5 2 1</color></emission>\n</lambert>", "<emission>", "components outside 0..65504",
    [](const MaterialData& m) { EXPECT_EQ(m.emission, vec3(0.0f, 0.5f, 2.0f)); }},
   {"huge specular", "<phong>\n<specular><color>1e20 0 0 1</color></specular>\n</phong>", "<specular>", "clamped",
-   [](const MaterialData& m) { EXPECT_EQ(m.specular, vec3(kMaxColorComponent, 0.0f, 0.0f)); }},
+   [](const MaterialData& m) { EXPECT_EQ(m.specular, vec3(kMaxColorComponent, 0.0f, 0.0f)); EXPECT_EQ(m.f0, vec3(0.08f, 0.02f, 0.02f)); }},
   {"specular of two numbers", "<phong>\n<specular><color>1 1</color></specular>\n</phong>", "<color>1 1<", "holds 2 numbers, not 3 or 4",
    [](const MaterialData& m) { EXPECT_EQ(m.specular, vec3(0.0f)); }},
   {"diffuse of five numbers", "<lambert>\n<diffuse><color>1 1 1 1 1</color></diffuse>\n</lambert>", "<color>1 1 1 1 1", "white is used",

@@ -55,14 +55,21 @@ Status validateMesh(std::size_t mi, const MeshData& m, const ModelAsset& a) {
   const std::size_t n = m.positions.size();
   OSSA_TRY(checkSize(m.normals, n, false, "normals", label));
   OSSA_TRY(checkSize(m.uvs, n, true, "uvs", label));
+  OSSA_TRY(checkSize(m.uvs1, n, true, "uvs1", label));
   OSSA_TRY(checkSize(m.colors, n, true, "colors", label));
+  OSSA_TRY(checkSize(m.tangents, n, true, "tangents", label));
   OSSA_TRY(checkSize(m.joints, n, false, "joints", label));
   OSSA_TRY(checkSize(m.weights, n, false, "weights", label));
   OSSA_TRY(checkSize(m.source_index, n, true, "source_index", label));
   OSSA_TRY(checkFinite(m.positions, "positions", label));
   OSSA_TRY(checkFinite(m.normals, "normals", label));
   OSSA_TRY(checkFinite(m.uvs, "uvs", label));
+  OSSA_TRY(checkFinite(m.uvs1, "uvs1", label));
   OSSA_TRY(checkFinite(m.colors, "colors", label));
+  OSSA_TRY(checkFinite(m.tangents, "tangents", label));
+  for (std::size_t v = 0; v < m.tangents.size(); ++v)
+    if (m.tangents[v].w != 1.0f && m.tangents[v].w != -1.0f)
+      return bad(label + ": tangents[" + std::to_string(v) + "].w is not +1 or -1");
   OSSA_TRY(checkFinite(m.weights, "weights", label));
   OSSA_TRY(checkBelow(m.source_index, m.source_positions, "source_index", label,
                       "is not below source_positions " + std::to_string(m.source_positions)));
@@ -222,13 +229,35 @@ Status checkRange(float v, float lo, float hi, const char* what, const std::stri
   return {};
 }
 
+/// A texture's image index (or -1), UV set (0 or 1) and finite transform.
+Status checkTexture(std::int32_t image, const TextureMapping& uv, std::size_t images, const char* what, const std::string& label) {
+  if (image < -1 || image >= static_cast<std::int32_t>(images))
+    return bad(label + ": " + what + " image " + std::to_string(image) + " is out of range (" + std::to_string(images) + " images)");
+  if (uv.tex_coord != 0 && uv.tex_coord != 1)
+    return bad(label + ": " + what + " texture coordinate set " + std::to_string(uv.tex_coord) + " is not 0 or 1");
+  const TextureTransform& t = uv.transform;
+  if (!finite(t.offset.x) || !finite(t.offset.y) || !finite(t.rotation) || !finite(t.scale.x) || !finite(t.scale.y))
+    return bad(label + ": " + what + " texture transform is not finite");
+  return {};
+}
+
+/// The PBR parameters and texture slots.
+Status validatePbr(const MaterialData& m, std::size_t images, const std::string& label) {
+  OSSA_TRY(checkTexture(m.image, m.image_uv, images, "base colour", label));
+  OSSA_TRY(checkTexture(m.emission_image, m.emission_uv, images, "emission", label));
+  OSSA_TRY(checkTexture(m.metallic_roughness.image, m.metallic_roughness.uv, images, "metallic-roughness", label));
+  OSSA_TRY(checkTexture(m.normal.image, m.normal.uv, images, "normal", label));
+  OSSA_TRY(checkTexture(m.occlusion.image, m.occlusion.uv, images, "occlusion", label));
+  OSSA_TRY(checkRange(m.metallic, 0.0f, 1.0f, "metallic", label));
+  OSSA_TRY(checkRange(m.roughness, 0.0f, 1.0f, "roughness", label));
+  for (int c = 0; c < 3; ++c) OSSA_TRY(checkRange(m.f0[c], 0.0f, 1.0f, "f0", label));
+  if (!finite(m.normal_scale)) return bad(label + ": normal_scale is not finite");
+  return checkRange(m.occlusion_strength, 0.0f, 1.0f, "occlusion_strength", label);
+}
+
 Status validateMaterial(std::size_t i, const MaterialData& m, std::size_t images) {
   const std::string label = "material " + std::to_string(i) + " '" + m.name + "'";
-  if (m.image < -1 || m.image >= static_cast<std::int32_t>(images))
-    return bad(label + ": image " + std::to_string(m.image) + " is out of range (" + std::to_string(images) + " images)");
-  if (m.emission_image < -1 || m.emission_image >= static_cast<std::int32_t>(images))
-    return bad(label + ": emission image " + std::to_string(m.emission_image) + " is out of range (" + std::to_string(images) +
-               " images)");
+  OSSA_TRY(validatePbr(m, images, label));
   if (!finite(m.base_color)) return bad(label + ": base_color is not finite");
   if (static_cast<unsigned>(m.model) > static_cast<unsigned>(ShadingModel::blinn))
     return bad(label + ": shading model " + std::to_string(static_cast<unsigned>(m.model)) + " is not a ShadingModel");
@@ -243,6 +272,11 @@ Status validateMaterial(std::size_t i, const MaterialData& m, std::size_t images
 }
 
 }  // namespace
+
+mat3 TextureTransform::matrix() const {
+  const float c = std::cos(rotation), s = std::sin(rotation);
+  return mat3(vec3(c * scale.x, -s * scale.x, 0.0f), vec3(s * scale.y, c * scale.y, 0.0f), vec3(offset, 1.0f));
+}
 
 const char* shadingModelName(ShadingModel model) {
   switch (model) {

@@ -7,6 +7,7 @@
 #include "collada_internal.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 
@@ -380,6 +381,23 @@ bool doubleSided(const EffectScope& s) {
   return false;
 }
 
+/// The metallic-roughness parameters of a profile_COMMON technique (docs/collada.md,
+/// "Materials: onto metallic-roughness"). Metallic 0: COLLADA has no metals. phong and
+/// blinn: the Blinn-Phong exponent n (a <phong> exponent already times 4) as the GGX
+/// lobe of the same width, alpha = sqrt(2 / (n + 2)), roughness = sqrt(alpha) in
+/// [kMinRoughness, 1]; f0 = 0.08 x specular (the Disney mapping: specular 0.5 is the
+/// common dielectric 0.04), each component in [0.02, 0.08], so a black specular gives
+/// 0.02 (a faint reflection, water's) and a white one 0.08. lambert and constant:
+/// roughness 1 and f0 0.04 (MaterialData's defaults).
+void convertToPbr(MaterialData& md) {
+  constexpr float kMinRoughness = 0.045f, kMinF0 = 0.02f, kMaxF0 = 0.08f;
+  md.metallic = 0.0f;
+  if (md.model != ShadingModel::phong && md.model != ShadingModel::blinn) return;
+  const float alpha = std::sqrt(2.0f / (md.shininess + 2.0f));
+  md.roughness = std::clamp(std::sqrt(alpha), kMinRoughness, 1.0f);
+  md.f0 = glm::clamp(md.specular * kMaxF0, vec3(kMinF0), vec3(kMaxF0));
+}
+
 /// One material's effect into `md`; returns what it says about transparency.
 Coverage readEffect(Doc& doc, pugi::xml_node effect, ModelAsset& asset, ImageIndex& images, MaterialData& md) {
   EffectScope s{effect, childNamed(effect, "profile_COMMON"), "material '" + md.name + "'"};
@@ -388,6 +406,7 @@ Coverage readEffect(Doc& doc, pugi::xml_node effect, ModelAsset& asset, ImageInd
   const bool unlit = md.model == ShadingModel::constant;
   pugi::xml_node image = readBaseColor(doc, s, childNamed(shading, unlit ? "emission" : "diffuse"), asset, images, md);
   readLighting(doc, s, shading, asset, images, md);
+  convertToPbr(md);
   md.double_sided = doubleSided(s);
   return readCoverage(doc, s, shading, image);
 }

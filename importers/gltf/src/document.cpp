@@ -103,8 +103,10 @@ void readJson(Doc& doc, std::string_view text) {
   if (!doc.root.is_object()) fail(doc, {}, "the document is not a JSON object", Errc::parse);
 }
 
-constexpr std::array<std::string_view, 3> kSupportedRequired = {"KHR_mesh_quantization", "KHR_materials_unlit",
-                                                               "KHR_materials_pbrSpecularGlossiness"};
+/// The extensions the importer reads (materials.cpp, accessors.cpp): accepted in extensionsRequired.
+constexpr std::array<std::string_view, 5> kSupportedRequired = {"KHR_mesh_quantization", "KHR_materials_unlit",
+                                                               "KHR_materials_pbrSpecularGlossiness", "KHR_texture_transform",
+                                                               "KHR_materials_emissive_strength"};
 
 void checkExtensions(Doc& doc) {
   const json* req = member(doc, doc.root, {}, "extensionsRequired");
@@ -120,8 +122,8 @@ void checkExtensions(Doc& doc) {
   for (std::size_t i = 0; used && used->is_array() && i < used->size(); ++i) {
     if (!(*used)[i].is_string()) continue;
     const std::string name = (*used)[i].get<std::string>();
-    if (name == "KHR_materials_pbrSpecularGlossiness") continue;  // read as its diffuse colour (materials.cpp)
-    if (name == "KHR_texture_transform" || name.starts_with("KHR_materials_"))
+    if (std::find(kSupportedRequired.begin(), kSupportedRequired.end(), name) != kSupportedRequired.end()) continue;
+    if (name.starts_with("KHR_materials_"))
       doc.warn("extension " + name + " is not supported; it is ignored");
   }
 }

@@ -206,5 +206,8 @@ void packInfluences(Doc& doc, MeshData& mesh, const InfluenceData& raw);
 /// Flat normals for a primitive without them, as the glTF specification asks:
 /// every triangle corner becomes its own vertex (source_index keeps the file vertex).
 void flatNormals(MeshData& mesh);
+/// Tangents for a primitive (at `at`) whose material has a normal map and that has
+/// none: generated from the map's UV set (generateTangents); warned when the set is missing.
+void normalMapTangents(Doc& doc, const Ptr& at, MeshData& mesh);
 
 }  // namespace ossa::gltf

@@ -1,69 +1,204 @@
-// materials[] onto MaterialData: base colour factor and texture, alpha modes,
-// emission, and metallic-roughness mapped to the nearest Blinn-Phong
-// (docs/gltf.md "Materials").
+// materials[] onto MaterialData, the glTF metallic-roughness model as it is:
+// base colour, metallic and roughness factors and textures, normal, occlusion and
+// emissive textures, texCoord 0/1, alpha modes, and the extensions
+// KHR_texture_transform, KHR_materials_emissive_strength, KHR_materials_unlit and
+// KHR_materials_pbrSpecularGlossiness (converted). docs/gltf.md "Materials".
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "gltf_internal.hpp"
 
 namespace ossa::gltf {
 namespace {
 
-/// The image of a textureInfo (`key` of `obj`), or -1; warns about what is not drawn.
-std::int32_t textureImage(Doc& doc, const json& obj, const Ptr& at, const char* key) {
-  const json* info = member(doc, obj, at, key);
-  if (!info) return -1;
-  const Ptr ip = at / key;
-  const json& textures = topArray(doc, "textures");
-  const auto t = static_cast<std::size_t>(indexOf(doc, *info, ip, "index", textures.size(), "texture"));
-  if (uintOf(doc, *info, ip, "texCoord", 0) != 0) doc.warn(ip.str() + ": texCoord other than 0 is not supported; TEXCOORD_0 is used");
-  if (const json* ext = member(doc, *info, ip, "extensions")) {
-    const json* tt = member(doc, *ext, ip / "extensions", "KHR_texture_transform");
-    if (tt && !tt->is_object()) fail(doc, ip / "extensions" / "KHR_texture_transform", "is not an object");
-    if (tt) doc.warn(ip.str() + ": KHR_texture_transform is not supported; the texture is drawn untransformed");
-  }
-  numberOf(doc, *info, ip, "scale", 1.0);
-  numberOf(doc, *info, ip, "strength", 1.0);
-  const Ptr tp = Ptr{} / "textures" / t;
-  const std::int64_t src = indexOf(doc, textures[t], tp, "source", topArray(doc, "images").size(), "image", false);
-  if (src < 0) doc.warn(tp.str() + ": a texture without a source (or only an extension's) is not drawn");
-  return static_cast<std::int32_t>(src);
+std::string num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  return b;
 }
 
-/// metallic-roughness onto Blinn-Phong: diffuse = base x (1 - metallic), specular = F0 =
-/// mix(0.04, base, metallic) scaled by (1 - roughness) for the highlight's energy, and the
-/// exponent of a Beckmann lobe of the same width, 2 / alpha^2 - 2 with alpha = roughness^2.
-void mapMetallicRoughness(const vec4& base, float metallic, float roughness, MaterialData& m) {
-  metallic = std::clamp(metallic, 0.0f, 1.0f);
-  roughness = std::clamp(roughness, 0.0f, 1.0f);
-  m.model = ShadingModel::blinn;
-  m.base_color = vec4(vec3(base) * (1.0f - metallic) + vec3(base) * metallic * 0.5f, base.a);
-  const vec3 f0 = glm::mix(vec3(0.04f), vec3(base), metallic);
-  m.specular = glm::clamp(f0 * (1.0f - roughness), vec3(0.0f), vec3(1.0f));
-  const float alpha = std::max(roughness * roughness, 1e-3f);
+/// A number member: absent -> `def`; not finite -> `def` with a warning; outside
+/// [lo, hi] -> clamped with a warning. (Not a number at all is an error, as everywhere.)
+float factorOf(Doc& doc, const json& obj, const Ptr& at, const char* key, double def, double lo, double hi) {
+  const json* v = member(doc, obj, at, key);
+  if (!v) return static_cast<float>(def);
+  if (!v->is_number()) fail(doc, at / key, "is not a number");
+  const double x = v->get<double>();
+  if (!std::isfinite(x)) {
+    doc.warn((at / key).str() + ": is not a finite number; " + num(def) + " is used");
+    return static_cast<float>(def);
+  }
+  if (x >= lo && x <= hi) return static_cast<float>(x);
+  const double c = std::clamp(x, lo, hi);
+  doc.warn((at / key).str() + ": " + num(x) + " is outside " + num(lo) + ".." + num(hi) + "; " + num(c) + " is used");
+  return static_cast<float>(c);
+}
+
+/// An array member of `n` numbers, each read as factorOf reads one (n <= 4).
+vec4 factorsOf(Doc& doc, const json& obj, const Ptr& at, const char* key, vec4 def, std::size_t n, double lo, double hi) {
+  const json* v = member(doc, obj, at, key);
+  if (!v) return def;
+  if (!v->is_array() || v->size() != n) fail(doc, at / key, "is not an array of " + std::to_string(n) + " numbers");
+  vec4 out = def;
+  for (std::size_t i = 0; i < n; ++i) {
+    const json& x = (*v)[i];
+    if (!x.is_number()) fail(doc, at / key / i, "is not a number");
+    const double d = x.get<double>();
+    const double c = std::isfinite(d) ? std::clamp(d, lo, hi) : double(def[int(i)]);
+    if (c != d) doc.warn((at / key / i).str() + ": " + num(d) + " is not in " + num(lo) + ".." + num(hi) + "; " + num(c) + " is used");
+    out[int(i)] = static_cast<float>(c);
+  }
+  return out;
+}
+
+/// texCoord: 0 or 1 (the sets MeshData holds); another set is warned and 0 is used.
+int texCoordOf(Doc& doc, const json& obj, const Ptr& at) {
+  const std::uint64_t tc = uintOf(doc, obj, at, "texCoord", 0);
+  if (tc <= 1) return static_cast<int>(tc);
+  doc.warn((at / "texCoord").str() + ": TEXCOORD_" + std::to_string(tc) + " is not read (TEXCOORD_0 and TEXCOORD_1 are); TEXCOORD_0 is used");
+  return 0;
+}
+
+/// A textureInfo's coordinates: its texCoord, then KHR_texture_transform (whose own texCoord wins).
+TextureMapping readMapping(Doc& doc, const json& info, const Ptr& ip) {
+  TextureMapping m;
+  m.tex_coord = texCoordOf(doc, info, ip);
+  const json* ext = member(doc, info, ip, "extensions");
+  const json* tt = ext ? member(doc, *ext, ip / "extensions", "KHR_texture_transform") : nullptr;
+  if (!tt) return m;
+  const Ptr tp = ip / "extensions" / "KHR_texture_transform";
+  if (!tt->is_object()) fail(doc, tp, "is not an object");
+  constexpr double kBig = 1e6;  // a transform beyond this is not a texture placement
+  const vec4 offset = factorsOf(doc, *tt, tp, "offset", vec4(0.0f), 2, -kBig, kBig);
+  const vec4 scale = factorsOf(doc, *tt, tp, "scale", vec4(1.0f), 2, -kBig, kBig);
+  m.transform.offset = vec2(offset);
+  m.transform.rotation = factorOf(doc, *tt, tp, "rotation", 0.0, -kBig, kBig);
+  m.transform.scale = vec2(scale);
+  if (tt->contains("texCoord")) m.tex_coord = texCoordOf(doc, *tt, tp);
+  return m;
+}
+
+/// The textureInfo `key` of `obj`: its image and coordinates. Absent: no image. A texture
+/// index that does not exist, or a texture without a source, is warned: no image.
+TextureSlot readTexture(Doc& doc, const json& obj, const Ptr& at, const char* key) {
+  TextureSlot slot;
+  const json* info = member(doc, obj, at, key);
+  if (!info) return slot;
+  const Ptr ip = at / key;
+  if (!info->is_object()) fail(doc, ip, "is not an object");
+  slot.uv = readMapping(doc, *info, ip);
+  const json& textures = topArray(doc, "textures");
+  const std::uint64_t t = uintOf(doc, *info, ip, "index", UINT64_MAX);
+  if (t == UINT64_MAX) fail(doc, ip / "index", "is missing");
+  if (t >= textures.size()) {
+    doc.warn((ip / "index").str() + ": texture " + std::to_string(t) + " does not exist (" + std::to_string(textures.size()) +
+             " textures); the material has no " + key);
+    return slot;
+  }
+  const Ptr tp = Ptr{} / "textures" / static_cast<std::size_t>(t);
+  const std::int64_t src = indexOf(doc, textures[t], tp, "source", topArray(doc, "images").size(), "image", false);
+  if (src < 0) doc.warn(tp.str() + ": a texture without a source (or only an extension's) is not drawn");
+  slot.image = static_cast<std::int32_t>(src);
+  return slot;
+}
+
+/// The Blinn-Phong equivalent of the PBR parameters, kept in `specular` and `shininess`
+/// (for plugins and inspect): F0 = mix(f0, base, metallic) x (1 - roughness), and the
+/// exponent of a Beckmann lobe as wide, 2 / alpha^2 - 2 with alpha = roughness^2.
+void blinnPhongEquivalent(MaterialData& m) {
+  const vec3 f0 = glm::mix(m.f0, vec3(m.base_color), m.metallic);
+  m.specular = glm::clamp(f0 * (1.0f - m.roughness), vec3(0.0f), vec3(1.0f));
+  const float alpha = std::max(m.roughness * m.roughness, 1e-3f);
   m.shininess = std::clamp(2.0f / (alpha * alpha) - 2.0f, 1.0f, kMaxShininess);
 }
 
-/// KHR_materials_pbrSpecularGlossiness, read as its diffuse colour and texture (the base
-/// colour) with specularFactor x glossinessFactor as the highlight; it replaces the metallic-
-/// roughness reading, as the extension says a reader that knows it should.
+/// sqrt(0.299 r^2 + 0.587 g^2 + 0.114 b^2), the brightness the conversion compares.
+float perceivedBrightness(const vec3& c) { return std::sqrt(0.299f * c.r * c.r + 0.587f * c.g * c.g + 0.114f * c.b * c.b); }
+
+/// The metallic value whose mix of a dielectric (F0 0.04) and a metal reflects like `specular`.
+float solveMetallic(float diffuse, float specular, float one_minus_specular_strength) {
+  constexpr float kDielectric = 0.04f;
+  if (specular < kDielectric) return 0.0f;
+  const float a = kDielectric;
+  const float b = diffuse * one_minus_specular_strength / (1.0f - kDielectric) + specular - 2.0f * kDielectric;
+  const float c = kDielectric - specular;
+  const float d = std::max(b * b - 4.0f * a * c, 0.0f);
+  return std::clamp((-b + std::sqrt(d)) / (2.0f * a), 0.0f, 1.0f);
+}
+
+/// KHR_materials_pbrSpecularGlossiness converted to metallic-roughness (the extension's
+/// own conversion, docs/gltf.md): metallic solved from the diffuse and specular
+/// brightness, base colour blended from the diffuse and the specular, roughness =
+/// 1 - glossiness. It replaces the metallic-roughness reading, as the extension says.
+void convertSpecularGlossiness(const vec4& diffuse, const vec3& specular, float glossiness, MaterialData& m) {
+  constexpr float kDielectric = 0.04f, kEpsilon = 1e-6f;
+  const float one_minus = 1.0f - std::max({specular.r, specular.g, specular.b});
+  m.metallic = solveMetallic(perceivedBrightness(vec3(diffuse)), perceivedBrightness(specular), one_minus);
+  const vec3 from_diffuse = vec3(diffuse) * (one_minus / (1.0f - kDielectric) / std::max(1.0f - m.metallic, kEpsilon));
+  const vec3 from_specular = (specular - vec3(kDielectric * (1.0f - m.metallic))) * (1.0f / std::max(m.metallic, kEpsilon));
+  const vec3 base = glm::clamp(glm::mix(from_diffuse, from_specular, m.metallic * m.metallic), vec3(0.0f), vec3(1.0f));
+  m.base_color = vec4(base, diffuse.a);
+  m.roughness = 1.0f - glossiness;
+  m.f0 = vec3(kDielectric);
+}
+
 void readSpecularGlossiness(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
   const json* ext = member(doc, mat, at, "extensions");
-  const json* sg = ext && ext->is_object() ? member(doc, *ext, at / "extensions", "KHR_materials_pbrSpecularGlossiness") : nullptr;
+  const json* sg = ext ? member(doc, *ext, at / "extensions", "KHR_materials_pbrSpecularGlossiness") : nullptr;
   if (!sg) return;
   const Ptr sp = at / "extensions" / "KHR_materials_pbrSpecularGlossiness";
   if (!sg->is_object()) fail(doc, sp, "is not an object");
-  const auto d = numbersOf(doc, *sg, sp, "diffuseFactor", {1, 1, 1, 1}, 4);
-  const auto f = numbersOf(doc, *sg, sp, "specularFactor", {1, 1, 1}, 3);
-  const float gloss = std::clamp(static_cast<float>(numberOf(doc, *sg, sp, "glossinessFactor", 1.0)), 0.0f, 1.0f);
-  m.model = ShadingModel::blinn;
-  m.base_color = glm::clamp(vec4(d[0], d[1], d[2], d[3]), vec4(0.0f), vec4(1.0f));
-  m.specular = glm::clamp(vec3(f[0], f[1], f[2]) * gloss, vec3(0.0f), vec3(1.0f));
-  const float rough = 1.0f - gloss, alpha = std::max(rough * rough, 1e-3f);
-  m.shininess = std::clamp(2.0f / (alpha * alpha) - 2.0f, 1.0f, kMaxShininess);
-  m.image = textureImage(doc, *sg, sp, "diffuseTexture");
-  if (sg->contains("specularGlossinessTexture")) textureImage(doc, *sg, sp, "specularGlossinessTexture");
-  doc.warn(sp.str() + ": specular-glossiness is read as its diffuse colour and texture (the specular map is not drawn)");
+  const vec4 d = factorsOf(doc, *sg, sp, "diffuseFactor", vec4(1.0f), 4, 0.0, 1.0);
+  const vec4 f = factorsOf(doc, *sg, sp, "specularFactor", vec4(1.0f), 3, 0.0, 1.0);
+  const float gloss = factorOf(doc, *sg, sp, "glossinessFactor", 1.0, 0.0, 1.0);
+  convertSpecularGlossiness(d, vec3(f), gloss, m);
+  const TextureSlot diffuse = readTexture(doc, *sg, sp, "diffuseTexture");
+  m.image = diffuse.image;
+  m.image_uv = diffuse.uv;
+  m.metallic_roughness = {};
+  if (readTexture(doc, *sg, sp, "specularGlossinessTexture").present())
+    doc.warn((sp / "specularGlossinessTexture").str() + ": is not converted texel by texel; the factors' conversion is used");
+}
+
+void readMetallicRoughness(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
+  m.metallic = 1.0f;  // glTF's defaults, also without pbrMetallicRoughness
+  m.roughness = 1.0f;
+  const json* pbr = member(doc, mat, at, "pbrMetallicRoughness");
+  if (!pbr) return;
+  const Ptr pp = at / "pbrMetallicRoughness";
+  m.base_color = factorsOf(doc, *pbr, pp, "baseColorFactor", vec4(1.0f), 4, 0.0, 1.0);
+  m.metallic = factorOf(doc, *pbr, pp, "metallicFactor", 1.0, 0.0, 1.0);
+  m.roughness = factorOf(doc, *pbr, pp, "roughnessFactor", 1.0, 0.0, 1.0);
+  const TextureSlot base = readTexture(doc, *pbr, pp, "baseColorTexture");
+  m.image = base.image;
+  m.image_uv = base.uv;
+  m.metallic_roughness = readTexture(doc, *pbr, pp, "metallicRoughnessTexture");
+}
+
+/// emissiveFactor (times KHR_materials_emissive_strength) and emissiveTexture.
+void readEmission(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
+  vec3 e = vec3(factorsOf(doc, mat, at, "emissiveFactor", vec4(0.0f), 3, 0.0, 1.0));
+  const json* ext = member(doc, mat, at, "extensions");
+  if (const json* es = ext ? member(doc, *ext, at / "extensions", "KHR_materials_emissive_strength") : nullptr) {
+    const Ptr ep = at / "extensions" / "KHR_materials_emissive_strength";
+    if (!es->is_object()) fail(doc, ep, "is not an object");
+    e *= factorOf(doc, *es, ep, "emissiveStrength", 1.0, 0.0, kMaxColorComponent);
+  }
+  m.emission = glm::clamp(e, vec3(0.0f), vec3(kMaxColorComponent));
+  const TextureSlot tex = readTexture(doc, mat, at, "emissiveTexture");  // times the factor, as the specification says
+  m.emission_image = tex.image;
+  m.emission_uv = tex.uv;
+}
+
+/// normalTexture (with its scale) and occlusionTexture (with its strength).
+void readNormalAndOcclusion(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
+  m.normal = readTexture(doc, mat, at, "normalTexture");
+  if (const json* n = member(doc, mat, at, "normalTexture"))
+    m.normal_scale = factorOf(doc, *n, at / "normalTexture", "scale", 1.0, -kMaxColorComponent, kMaxColorComponent);
+  m.occlusion = readTexture(doc, mat, at, "occlusionTexture");
+  if (const json* o = member(doc, mat, at, "occlusionTexture"))
+    m.occlusion_strength = factorOf(doc, *o, at / "occlusionTexture", "strength", 1.0, 0.0, 1.0);
 }
 
 void readAlpha(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
@@ -78,12 +213,13 @@ void readAlpha(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
   m.opacity = m.base_color.a;  // glTF's base colour alpha is coverage
 }
 
-void warnExtensions(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
+/// KHR_materials_unlit; the material extensions read elsewhere pass; the others are warned.
+void readExtensions(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
   const json* ext = member(doc, mat, at, "extensions");
   if (!ext || !ext->is_object()) return;
   for (std::size_t i = 0; i < ext->size(); ++i) {
     const std::string_view key = ext->members()[i].key;
-    if (key == "KHR_materials_pbrSpecularGlossiness") continue;  // readSpecularGlossiness
+    if (key == "KHR_materials_pbrSpecularGlossiness" || key == "KHR_materials_emissive_strength") continue;
     if (key == "KHR_materials_unlit") {
       m.model = ShadingModel::constant;
       m.specular = vec3(0.0f);
@@ -96,31 +232,16 @@ void warnExtensions(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
 MaterialData readMaterial(Doc& doc, const json& mat, const Ptr& at) {
   MaterialData m;
   m.name = stringOf(doc, mat, at, "name", "material" + at.str().substr(at.str().rfind('/') + 1));
-  vec4 base(1.0f);
-  float metallic = 1.0f, roughness = 1.0f;
-  if (const json* pbr = member(doc, mat, at, "pbrMetallicRoughness")) {
-    const Ptr pp = at / "pbrMetallicRoughness";
-    const auto f = numbersOf(doc, *pbr, pp, "baseColorFactor", {1, 1, 1, 1}, 4);
-    base = vec4(f[0], f[1], f[2], f[3]);
-    metallic = static_cast<float>(numberOf(doc, *pbr, pp, "metallicFactor", 1.0));
-    roughness = static_cast<float>(numberOf(doc, *pbr, pp, "roughnessFactor", 1.0));
-    m.image = textureImage(doc, *pbr, pp, "baseColorTexture");
-    if (pbr->contains("metallicRoughnessTexture")) doc.warn(pp.str() + ": metallicRoughnessTexture is not drawn; the factors are used");
-  }
-  mapMetallicRoughness(glm::clamp(base, vec4(0.0f), vec4(1.0f)), metallic, roughness, m);
+  m.model = ShadingModel::blinn;
+  readMetallicRoughness(doc, mat, at, m);
   readSpecularGlossiness(doc, mat, at, m);
+  blinnPhongEquivalent(m);
   if (m.image >= 0) m.texture = doc.asset->images[static_cast<std::size_t>(m.image)].name;
-  const auto e = numbersOf(doc, mat, at, "emissiveFactor", {0, 0, 0}, 3);
-  m.emission = glm::clamp(vec3(e[0], e[1], e[2]), vec3(0.0f), vec3(kMaxColorComponent));
-  m.emission_image = textureImage(doc, mat, at, "emissiveTexture");  // times emissiveFactor, as the specification says
-  for (const char* unused : {"normalTexture", "occlusionTexture"})
-    if (mat.contains(unused)) {
-      textureImage(doc, mat, at, unused);
-      doc.warn(at.str() + ": " + unused + " is not drawn");
-    }
+  readEmission(doc, mat, at, m);
+  readNormalAndOcclusion(doc, mat, at, m);
   readAlpha(doc, mat, at, m);
   m.double_sided = boolOf(doc, mat, at, "doubleSided", false);
-  warnExtensions(doc, mat, at, m);
+  readExtensions(doc, mat, at, m);
   return m;
 }
 

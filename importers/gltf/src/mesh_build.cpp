@@ -1,9 +1,11 @@
 // The one place the glTF importer calls the shared mesh-building layer
 // (engine/assets: skin_influences.hpp, mesh_builder.hpp): influence packing
-// with its one warning per mesh, rigid binding, and normals for a primitive
-// without them (flat, as the glTF specification asks: each corner its own vertex).
+// with its one warning per mesh, rigid binding, normals for a primitive
+// without them (flat, as the glTF specification asks: each corner its own vertex),
+// and tangents for a normal-mapped primitive without them (tangents.hpp).
 #include "gltf_internal.hpp"
 #include "ossa/assets/skin_influences.hpp"
+#include "ossa/assets/tangents.hpp"
 
 namespace ossa::gltf {
 
@@ -17,6 +19,15 @@ void packInfluences(Doc& doc, MeshData& mesh, const InfluenceData& raw) {
     doc.warn("mesh '" + mesh.name + "': " + std::to_string(packed.unweighted) + " vertices have no weight; bound to the skin's first joint");
 }
 
+void normalMapTangents(Doc& doc, const Ptr& at, MeshData& mesh) {
+  if (mesh.material < 0) return;
+  const TextureSlot& normal = doc.asset->materials[static_cast<std::size_t>(mesh.material)].normal;
+  if (!normal.present()) return;
+  if (!generateTangents(mesh, normal.uv.tex_coord))
+    doc.warn(at.str() + ": the material's normal map reads TEXCOORD_" + std::to_string(normal.uv.tex_coord) +
+             ", which the primitive lacks; no tangents, the normal map is not drawn");
+}
+
 void flatNormals(MeshData& mesh) {
   MeshData flat;
   const std::size_t n = mesh.indices.size();
@@ -24,6 +35,7 @@ void flatNormals(MeshData& mesh) {
   flat.normals.resize(n);
   flat.source_index.resize(n);
   if (!mesh.uvs.empty()) flat.uvs.resize(n);
+  if (!mesh.uvs1.empty()) flat.uvs1.resize(n);
   if (!mesh.colors.empty()) flat.colors.resize(n);
   flat.indices.resize(n);
   for (std::size_t c = 0; c < n; ++c) {
@@ -31,6 +43,7 @@ void flatNormals(MeshData& mesh) {
     flat.positions[c] = mesh.positions[v];
     flat.source_index[c] = mesh.source_index[v];
     if (!mesh.uvs.empty()) flat.uvs[c] = mesh.uvs[v];
+    if (!mesh.uvs1.empty()) flat.uvs1[c] = mesh.uvs1[v];
     if (!mesh.colors.empty()) flat.colors[c] = mesh.colors[v];
     flat.indices[c] = static_cast<std::uint32_t>(c);
   }
@@ -42,6 +55,8 @@ void flatNormals(MeshData& mesh) {
   mesh.positions = std::move(flat.positions);
   mesh.normals = std::move(flat.normals);
   mesh.uvs = std::move(flat.uvs);
+  mesh.uvs1 = std::move(flat.uvs1);
+  mesh.tangents.clear();  // the file's tangents go with its normals
   mesh.colors = std::move(flat.colors);
   mesh.source_index = std::move(flat.source_index);
   mesh.indices = std::move(flat.indices);

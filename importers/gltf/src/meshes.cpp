@@ -84,6 +84,19 @@ InfluenceData readInfluences(const Doc& doc, const json& attrs, const Ptr& at, s
   return d;
 }
 
+/// TANGENT: xyz normalised (a zero one is left for generateTangents' fallback), w taken as its sign.
+std::vector<vec4> readTangents(const Doc& doc, std::size_t index, const Ptr& at, std::size_t count) {
+  const FloatData t = readFloats(doc, index, at, {"VEC4"});
+  if (t.count != count) fail(doc, at, "has " + std::to_string(t.count) + " elements, POSITION has " + std::to_string(count));
+  std::vector<vec4> out(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    const vec3 xyz(t.values[4 * i], t.values[4 * i + 1], t.values[4 * i + 2]);
+    const float len = std::sqrt(glm::dot(xyz, xyz));
+    out[i] = vec4(len > 1e-20f ? xyz * (1.0f / len) : vec3(1, 0, 0), t.values[4 * i + 3] < 0.0f ? -1.0f : 1.0f);
+  }
+  return out;
+}
+
 void readAttributes(Doc& doc, const json& attrs, const Ptr& at, MeshData& m) {
   const auto pa = attribute(doc, attrs, at, "POSITION");
   if (!pa) fail(doc, at / "POSITION", "is missing");
@@ -99,6 +112,8 @@ void readAttributes(Doc& doc, const json& attrs, const Ptr& at, MeshData& m) {
     }
   }
   if (const auto ta = attribute(doc, attrs, at, "TEXCOORD_0")) m.uvs = readAttribute<vec2>(doc, *ta, at / "TEXCOORD_0", "VEC2", count);
+  if (const auto ta = attribute(doc, attrs, at, "TEXCOORD_1")) m.uvs1 = readAttribute<vec2>(doc, *ta, at / "TEXCOORD_1", "VEC2", count);
+  if (const auto ta = attribute(doc, attrs, at, "TANGENT")) m.tangents = readTangents(doc, *ta, at / "TANGENT", count);
   if (const auto ca = attribute(doc, attrs, at, "COLOR_0")) {
     const FloatData c = readFloats(doc, *ca, at / "COLOR_0", {"VEC3", "VEC4"});
     if (c.count != count) fail(doc, at / "COLOR_0", "has " + std::to_string(c.count) + " elements, POSITION has " + std::to_string(count));
@@ -125,7 +140,8 @@ bool readPrimitive(Doc& doc, const json& prim, const Ptr& at, const SkinData* sk
   readAttributes(doc, *attrs, at / "attributes", m);
   m.indices = readIndices(doc, prim, at, m.positions.size(), mode);
   checkLimit(doc, "triangles", doc.triangles += m.indices.size() / 3, "max_triangles", doc.options->limits.max_triangles);
-  if (m.normals.empty()) flatNormals(m);
+  if (m.normals.empty()) flatNormals(m);  // (drops the file's tangents, as the specification asks)
+  if (m.tangents.empty()) normalMapTangents(doc, at, m);
   if (!channels.empty()) readMorphTargets(doc, prim, at, channels, m);
   const std::size_t skin_joints = skin ? skin->joints.size() : 0;
   if (skin && attrs->contains("JOINTS_0")) {

@@ -57,6 +57,10 @@ struct MeshData {
   std::vector<vec3> positions;           ///< bind-pose positions, mesh space (before bind_shape)
   std::vector<vec3> normals;             ///< unit normals, same size as positions
   std::vector<vec2> uvs;                 ///< empty or same size as positions; v down (Vulkan)
+  std::vector<vec2> uvs1;                ///< second UV set (glTF TEXCOORD_1): empty or same size as positions; v down
+  std::vector<vec4> tangents;            ///< empty or same size as positions: unit xyz orthogonal to the normal, in the
+                                         ///< direction of increasing u; w = +1 or -1, bitangent = w x cross(normal, xyz)
+                                         ///< (from the file, else generated for a normal-mapped material: tangents.hpp)
   std::vector<vec4> colors;              ///< empty or same size as positions: linear RGBA vertex colours
                                          ///< (glTF COLOR_0; kept for inspect and plugins, not drawn yet)
   std::vector<u16vec4> joints;           ///< skin joint indices (into SkinData::joints), same size
@@ -165,6 +169,32 @@ inline constexpr float kMaxShininess = 4096.0f;
 /// Largest colour component of specular/emission (half-float max) validate() accepts.
 inline constexpr float kMaxColorComponent = 65504.0f;
 
+/// KHR_texture_transform of a texture's coordinates: uv' = T(offset) x R(rotation) x S(scale) x uv,
+/// with R = [cos sin; -sin cos] (rows) as the extension defines it. Identity by default.
+struct TextureTransform {
+  vec2 offset{0.0f};
+  float rotation = 0.0f;  ///< radians
+  vec2 scale{1.0f};
+  bool identity() const { return offset == vec2(0.0f) && rotation == 0.0f && scale == vec2(1.0f); }
+  /// The 3x3 matrix T x R x S (glm, column-major), for a shader's uniform.
+  mat3 matrix() const;
+  /// The transformed coordinate of `uv`.
+  vec2 apply(vec2 uv) const { return vec2(matrix() * vec3(uv, 1.0f)); }
+};
+
+/// Which coordinates a texture reads: the UV set and its transform.
+struct TextureMapping {
+  int tex_coord = 0;           ///< 0: MeshData::uvs, 1: MeshData::uvs1
+  TextureTransform transform;  ///< applied to that set's coordinates
+};
+
+/// One texture of a material: its image and the coordinates it reads.
+struct TextureSlot {
+  std::int32_t image = -1;     ///< index into ModelAsset::images, -1 = none
+  TextureMapping uv;
+  bool present() const { return image >= 0; }
+};
+
 /// A surface: base colour times an optional texture, lit by `model`.
 /// Fragment colour (what a renderer draws):
 ///   albedo = base_color.rgb x texture.rgb
@@ -182,6 +212,16 @@ struct MaterialData {
   float shininess = 32.0f;      ///< Blinn-Phong exponent (N.H)^shininess, in [0, kMaxShininess];
                                 ///< COLLADA <blinn> as written, <phong> (R.V)^s as 4s (a similar
                                 ///< highlight size with the half vector); default 32 (unused while specular is black)
+  float metallic = 0.0f;        ///< glTF metallicFactor in [0, 1]; COLLADA: 0
+  float roughness = 1.0f;       ///< glTF roughnessFactor in [0, 1]; COLLADA: from shininess
+  vec3 f0{0.04f};               ///< dielectric reflectance at normal incidence (glTF: 0.04; COLLADA: from specular)
+  TextureMapping image_uv;      ///< the coordinates `image` (the base colour texture) reads
+  TextureMapping emission_uv;   ///< the coordinates `emission_image` reads
+  TextureSlot metallic_roughness;  ///< linear: G x roughness, B x metallic (glTF metallicRoughnessTexture)
+  TextureSlot normal;           ///< tangent-space normal map, linear, +Y up in the image (needs MeshData::tangents)
+  float normal_scale = 1.0f;    ///< scales the map's X and Y (glTF normalTexture.scale); finite
+  TextureSlot occlusion;        ///< linear: R is ambient occlusion (glTF occlusionTexture)
+  float occlusion_strength = 1.0f;  ///< mix(1, occlusion, strength), in [0, 1]
   vec3 emission{0.0f};          ///< linear RGB emitted colour, added unlit, each in [0, kMaxColorComponent];
                                 ///< default black (and black for constant, whose emission is base_color)
   float opacity = 1.0f;         ///< coverage in [0, 1] from <transparent> x <transparency> per the
