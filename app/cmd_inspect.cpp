@@ -1,5 +1,6 @@
 // ossa inspect MODEL [--json]: what the importer read.
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <vector>
 #include <nlohmann/json.hpp>
@@ -9,6 +10,29 @@
 namespace ossa::app {
 
 namespace {
+
+/// One texture slot: its image's name and the coordinates it reads; null when it has no image.
+nlohmann::json slotJson(const ModelAsset& a, std::int32_t image, const TextureMapping& uv) {
+  using nlohmann::json;
+  if (image < 0 || std::size_t(image) >= a.images.size()) return nullptr;
+  const TextureTransform& t = uv.transform;
+  return {{"image", a.images[std::size_t(image)].name}, {"tex_coord", uv.tex_coord}, {"offset", {t.offset.x, t.offset.y}},
+          {"rotation", t.rotation}, {"scale", {t.scale.x, t.scale.y}}};
+}
+
+/// The metallic-roughness parameters and the five texture slots.
+void pbrJson(const ModelAsset& a, const MaterialData& m, nlohmann::json& mj) {
+  mj["metallic"] = m.metallic;
+  mj["roughness"] = m.roughness;
+  mj["f0"] = {m.f0.r, m.f0.g, m.f0.b};
+  mj["normal_scale"] = m.normal_scale;
+  mj["occlusion_strength"] = m.occlusion_strength;
+  mj["textures"] = {{"base_color", slotJson(a, m.image, m.image_uv)},
+                    {"metallic_roughness", slotJson(a, m.metallic_roughness.image, m.metallic_roughness.uv)},
+                    {"normal", slotJson(a, m.normal.image, m.normal.uv)},
+                    {"occlusion", slotJson(a, m.occlusion.image, m.occlusion.uv)},
+                    {"emission", slotJson(a, m.emission_image, m.emission_uv)}};
+}
 
 nlohmann::json materialJson(const ModelAsset& a, const MaterialData& m) {
   using nlohmann::json;
@@ -26,6 +50,7 @@ nlohmann::json materialJson(const ModelAsset& a, const MaterialData& m) {
   mj["double_sided"] = m.double_sided;
   const bool emits = m.emission_image >= 0 && std::size_t(m.emission_image) < a.images.size();
   mj["emission_texture"] = emits ? json(a.images[std::size_t(m.emission_image)].name) : json(nullptr);
+  pbrJson(a, m, mj);
   return mj;
 }
 
@@ -87,7 +112,29 @@ nlohmann::json toJson(const ModelAsset& a) {
   return j;
 }
 
-/// Two lines: model, colour and texture; then lighting and alpha.
+/// " normal (uv1, transformed)": a slot that has an image, with the set and whether it is transformed.
+void printSlot(const char* name, std::int32_t image, const TextureMapping& uv) {
+  if (image < 0) return;
+  std::printf(" %s (uv%d%s)", name, uv.tex_coord, uv.transform.identity() ? "" : ", transformed");
+}
+
+/// The third line: metallic-roughness parameters and the texture slots.
+void printPbr(const MaterialData& m) {
+  std::printf("  %-24s metallic %.2f  roughness %.2f  f0 (%.3f %.3f %.3f)", "", double(m.metallic), double(m.roughness),
+              double(m.f0.r), double(m.f0.g), double(m.f0.b));
+  if (m.normal.present()) std::printf("  normal scale %.2f", double(m.normal_scale));
+  if (m.occlusion.present()) std::printf("  occlusion strength %.2f", double(m.occlusion_strength));
+  const bool any = m.image >= 0 || m.emission_image >= 0 || m.metallic_roughness.present() || m.normal.present() || m.occlusion.present();
+  if (any) std::printf("  textures:");
+  printSlot("base_color", m.image, m.image_uv);
+  printSlot("metallic_roughness", m.metallic_roughness.image, m.metallic_roughness.uv);
+  printSlot("normal", m.normal.image, m.normal.uv);
+  printSlot("occlusion", m.occlusion.image, m.occlusion.uv);
+  printSlot("emission", m.emission_image, m.emission_uv);
+  std::printf("\n");
+}
+
+/// Three lines: model, colour and texture; then lighting and alpha; then the PBR parameters and texture slots.
 void printMaterial(const MaterialData& m) {
   std::printf("  %-24s %-8s colour (%.2f %.2f %.2f %.2f)%s%s\n", m.name.c_str(), shadingModelName(m.model),
               double(m.base_color.r), double(m.base_color.g), double(m.base_color.b), double(m.base_color.a),
@@ -102,6 +149,7 @@ void printMaterial(const MaterialData& m) {
   if (m.double_sided) std::printf("  double-sided");
   if (m.emission_image >= 0) std::printf("  emission texture");
   std::printf("\n");
+  printPbr(m);
 }
 
 void printHuman(const ModelAsset& a) {

@@ -301,12 +301,6 @@ void Writer::writeWeights(const ClipData& c, json& anim) {
   }
 }
 
-/// glTF's roughness for a Blinn-Phong exponent: s = 2 / r^4 - 2 (the usual mapping), 1 without a highlight.
-float roughness(const MaterialData& m) {
-  const bool specular = (m.model == ShadingModel::phong || m.model == ShadingModel::blinn) && m.specular != vec3(0.0f);
-  return specular ? std::clamp(std::pow(2.0f / (m.shininess + 2.0f), 0.25f), 0.0f, 1.0f) : 1.0f;
-}
-
 void Writer::writeMaterials(const fs::path& out) {
   for (const ImageData& img : a_.images) {
     std::string uri = img.uri;
@@ -316,8 +310,8 @@ void Writer::writeMaterials(const fs::path& out) {
   }
   for (const MaterialData& m : a_.materials) {
     json pbr{{"baseColorFactor", {m.base_color.r, m.base_color.g, m.base_color.b, m.opacity}},
-             {"metallicFactor", 0.0},
-             {"roughnessFactor", roughness(m)}};
+             {"metallicFactor", m.metallic},
+             {"roughnessFactor", m.roughness}};  // the importer's own conversion (docs/collada.md)
     if (m.image >= 0) pbr["baseColorTexture"] = {{"index", m.image}};
     json mat{{"name", m.name}, {"pbrMetallicRoughness", pbr}};
     if (m.emission != vec3(0.0f)) mat["emissiveFactor"] = vecJson(glm::min(m.emission, vec3(1.0f)));

@@ -105,6 +105,13 @@ TEST(Cli, InspectJsonFollowsTheSchema) {
   EXPECT_EQ(mat["specular"], nlohmann::json({0.0, 0.0, 0.0}));
   EXPECT_EQ(mat["emission"], nlohmann::json({0.0, 0.0, 0.0}));
   EXPECT_TRUE(mat["shininess"].is_number());
+  EXPECT_DOUBLE_EQ(mat["roughness"].get<double>(), 1.0);  // lambert: a rough dielectric
+  const auto& base = mat["textures"]["base_color"];
+  ASSERT_TRUE(base.is_object()) << mat.dump();
+  EXPECT_EQ(base["image"], j["images"][0]["name"]);
+  EXPECT_EQ(base["tex_coord"], 0);
+  EXPECT_EQ(base["scale"], nlohmann::json({1.0, 1.0}));
+  EXPECT_EQ(mat["textures"]["normal"], nullptr);
   EXPECT_TRUE(j["warnings"].is_array());
 }
 
@@ -151,12 +158,21 @@ TEST(Cli, InspectJsonShowsEachMaterialsModelAndParameters) {
   EXPECT_EQ(glow["alpha_mode"], "opaque");
   EXPECT_NEAR(glow["base_color"][1].get<double>(), 0.5, 1e-6);
   EXPECT_EQ(glow["texture"], nullptr);
+  // The metallic-roughness conversion (docs/collada.md): exponent 40, specular x 0.08.
+  EXPECT_DOUBLE_EQ(phong["metallic"].get<double>(), 0.0);
+  EXPECT_NEAR(phong["roughness"].get<double>(), std::sqrt(std::sqrt(2.0 / 42.0)), 1e-6);
+  EXPECT_NEAR(phong["f0"][0].get<double>(), 0.072, 1e-6);
+  EXPECT_NEAR(phong["f0"][2].get<double>(), 0.056, 1e-6);
+  EXPECT_EQ(phong["textures"]["base_color"], nullptr);
+  EXPECT_DOUBLE_EQ(glow["roughness"].get<double>(), 1.0);
+  EXPECT_NEAR(glow["f0"][1].get<double>(), 0.04, 1e-6);
 
   auto h = run({kExe, "inspect", f.string()});
   ASSERT_EQ(h.status, 0) << h.err;
   EXPECT_NE(h.out.find("phong"), std::string::npos) << h.out;
   EXPECT_NE(h.out.find("specular (0.90 0.80 0.70) shininess 40"), std::string::npos) << h.out;
   EXPECT_NE(h.out.find("opacity 0.50  blend"), std::string::npos) << h.out;
+  EXPECT_NE(h.out.find("metallic 0.00  roughness 0.47  f0 (0.072 0.064 0.056)"), std::string::npos) << h.out;
   EXPECT_NE(h.out.find("constant"), std::string::npos) << h.out;
 }
 

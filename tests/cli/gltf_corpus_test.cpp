@@ -55,7 +55,7 @@ const Entry kManifest[] = {
   {"assimp/BoxTextured-glTF-Binary/BoxTextured.glb",              I, "", "", 12, -1, 0},
   {"assimp/BoxTextured-glTF-Embedded/BoxTextured.gltf",           I, "", "", 12, -1, 0},
   {"assimp/BoxTextured-glTF/BoxTextured.gltf",                    I, "", "", 12, -1, 0},
-  {"assimp/BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf", I, "", "KHR_materials_pbrSpecularGlossiness", 12, -1, 0},
+  {"assimp/BoxTextured-glTF-pbrSpecularGlossiness/BoxTextured.gltf", I, "", "", 12, -1, 0},  // converted, no warning
   {"assimp/BoxTextured-glTF-techniqueWebGL/BoxTextured.gltf",     F, "/extensionsRequired/0|/extensionsRequired", "KHR_technique_webgl"},
   {"assimp/BoxWithInfinites-glTF-Binary/BoxWithInfinites.glb",    F, "/meshes/0/primitives/0/attributes/POSITION|/accessors/2", "finite"},
   {"assimp/ClearCoat-glTF/ClearCoatTest.gltf",                    I, "", "KHR_materials_clearcoat", -1, -1, 0},
@@ -93,7 +93,7 @@ const Entry kManifest[] = {
   {"assimp/issue_3269/texcoord_crash.gltf",                       I, "", "", 10, -1, 0},  // TEXCOORD_1 only on one mesh
   {"assimp/simple_skin/quad_skin.glb",                            I, "", "more than 4 influences", 2, 10, 0},  // up to 10 (JOINTS_0..2)
   {"assimp/simple_skin/simple_skin.gltf",                         I, "", "", 8, 2, 1},
-  {"assimp/textureTransform/TextureTransformTest.gltf",           I, "", "KHR_texture_transform", -1, -1, 0},
+  {"assimp/textureTransform/TextureTransformTest.gltf",           I, "", "", -1, -1, 0},  // read, no warning
   // wrong JSON types: the error names the value (a wrong type in a property Ossa
   // does not read, a scene's name or a normal texture, may be ignored)
   {"assimp/wrongTypes/badArray.gltf",                             F, "/meshes/0/primitives", ""},

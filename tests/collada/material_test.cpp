@@ -323,17 +323,20 @@ TEST(ColladaShading, BlinnAndPhongConvertToRoughnessAndF0) {
   EXPECT_NEAR(m.roughness, 0.5f, 1e-6f);  // n = 30: alpha = 1/4
   EXPECT_NEAR(m.f0.r, 0.04f, 1e-7f);      // 0.5 -> the common dielectric
   EXPECT_NEAR(m.f0.g, 0.02f, 1e-7f);      // 0.25 -> 0.02, the floor
-  EXPECT_NEAR(m.f0.b, 0.02f, 1e-7f);      // black -> 0.02 (reduced from 0.04)
+  EXPECT_NEAR(m.f0.b, 0.02f, 1e-7f);      // a black component -> 0.02
   EXPECT_EQ(m.base_color, vec4(0.7f, 0.1f, 0.1f, 1.0f));
   auto p = importOk(effectDoc("<phong><specular><color>4 1 0.75 1</color></specular><shininess><float>7.5</float></shininess></phong>"));
   EXPECT_NEAR(p.materials[0].roughness, roughnessOfExponent(30.0f), 1e-6f);  // a phong exponent x 4
   EXPECT_NEAR(p.materials[0].f0.r, 0.08f, 1e-7f);  // brighter than white: the ceiling
   EXPECT_NEAR(p.materials[0].f0.g, 0.08f, 1e-7f);
   EXPECT_NEAR(p.materials[0].f0.b, 0.06f, 1e-7f);
-  auto sharp = importOk(effectDoc("<blinn><shininess><float>4096</float></shininess></blinn>"));
+  auto black = importOk(effectDoc("<blinn><specular><color>0 0 0 1</color></specular><shininess><float>30</float></shininess></blinn>"));
+  EXPECT_EQ(black.materials[0].roughness, 1.0f);  // no highlight: drawn as its lambert
+  EXPECT_EQ(black.materials[0].f0, vec3(0.04f));
+  auto sharp = importOk(effectDoc("<blinn><specular><color>1 1 1 1</color></specular><shininess><float>4096</float></shininess></blinn>"));
   EXPECT_NEAR(sharp.materials[0].roughness, roughnessOfExponent(4096.0f), 1e-6f);
   EXPECT_GT(sharp.materials[0].roughness, 0.045f);
-  auto dull = importOk(effectDoc("<blinn><shininess><float>0</float></shininess></blinn>"));
+  auto dull = importOk(effectDoc("<blinn><specular><color>1 1 1 1</color></specular><shininess><float>0</float></shininess></blinn>"));
   EXPECT_FLOAT_EQ(dull.materials[0].roughness, 1.0f);
 }
 
@@ -617,7 +620,7 @@ const HostileCase kHostileCases[] = {
   {"negative shininess", "<blinn>\n<shininess><float>-5</float></shininess>\n</blinn>", "<shininess>", "-5 is negative; 32 is used",
    [](const MaterialData& m) { EXPECT_EQ(m.shininess, 32.0f); }},
   {"huge shininess", "<blinn>\n<shininess><float>1e30</float></shininess>\n</blinn>", "<shininess>", "above the largest exponent",
-   [](const MaterialData& m) { EXPECT_EQ(m.shininess, kMaxShininess); EXPECT_GT(m.roughness, 0.1f); }},
+   [](const MaterialData& m) { EXPECT_EQ(m.shininess, kMaxShininess); EXPECT_EQ(m.roughness, 1.0f); }},  // black specular
   {"huge phong shininess", "<phong>\n<shininess><float>2000</float></shininess>\n</phong>", "<shininess>", "4096 is used",
    [](const MaterialData& m) { EXPECT_EQ(m.shininess, kMaxShininess); }},
   {"shininess not a number", "<phong>\n<shininess><float>shiny</float></shininess>\n</phong>", "<float>shiny", "not a valid floating-point number",

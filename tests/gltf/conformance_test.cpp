@@ -1,5 +1,5 @@
 // Valid glTF 2.0 files that conformance suites hold: asset.minVersion, and
-// KHR_materials_pbrSpecularGlossiness read as its diffuse colour and texture.
+// KHR_materials_pbrSpecularGlossiness converted to metallic-roughness.
 #include <gtest/gtest.h>
 
 #include "gltf_builder.hpp"
@@ -34,7 +34,7 @@ TEST(GltfConformance, MinVersionTwoZeroLoads) {
   EXPECT_EQ(r->meshes.size(), 1u);
 }
 
-TEST(GltfConformance, SpecularGlossinessLoadsWithItsDiffuseColourAndTexture) {
+TEST(GltfConformance, SpecularGlossinessLoadsConvertedWithItsDiffuseTexture) {
   const std::filesystem::path dir = gltfScratch();
   const std::vector<std::uint8_t> rgba = {255, 0, 0, 255, 0, 255, 0, 255, 0, 0, 255, 255, 255, 255, 255, 255};
   ASSERT_TRUE(writePng(dir / "diffuse.png", 2, 2, rgba));
@@ -50,13 +50,12 @@ TEST(GltfConformance, SpecularGlossinessLoadsWithItsDiffuseColourAndTexture) {
   auto r = importGltf(file);
   ASSERT_TRUE(r) << errorOf(r);
   const MaterialData& m = r->materials.at(0);
-  EXPECT_EQ(m.base_color, vec4(0.5f, 0.25f, 1.0f, 1.0f));
-  EXPECT_EQ(m.image, 0);
-  EXPECT_NEAR(m.specular.r, 0.25f, 1e-6f);  // specularFactor x glossinessFactor
-  EXPECT_TRUE(hasWarning(*r, "/materials/0/extensions/KHR_materials_pbrSpecularGlossiness: specular-glossiness is read as its "
-                             "diffuse colour and texture"))
-      << ::testing::PrintToString(r->warnings);
-  EXPECT_FALSE(hasWarning(*r, "extension KHR_materials_pbrSpecularGlossiness is not supported")) << ::testing::PrintToString(r->warnings);
+  EXPECT_EQ(m.image, 0);  // the diffuse texture is the base colour's
+  EXPECT_NEAR(m.roughness, 0.5f, 1e-6f);  // 1 - glossinessFactor
+  EXPECT_GT(m.metallic, 0.0f);  // a grey 0.5 specular is brighter than any dielectric's
+  EXPECT_LT(m.metallic, 1.0f);
+  EXPECT_FLOAT_EQ(m.opacity, 1.0f);
+  EXPECT_FALSE(hasWarning(*r, "KHR_materials_pbrSpecularGlossiness")) << ::testing::PrintToString(r->warnings);
   // Posing: the mesh is drawn where the file puts it (the material changes nothing else).
   ASSERT_EQ(r->meshes.size(), 1u);
   EXPECT_FALSE(r->meshes[0].positions.empty());
@@ -64,11 +63,14 @@ TEST(GltfConformance, SpecularGlossinessLoadsWithItsDiffuseColourAndTexture) {
 
 TEST(GltfConformance, SpecularGlossinessOverridesMetallicRoughness) {
   json sg = {{"diffuseFactor", {0.2, 0.4, 0.6, 0.5}}};
-  auto r = importGltf(quadWith({{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}}},
+  auto r = importGltf(quadWith({{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0}, {"roughnessFactor", 1}}},
                                 {"extensions", {{"KHR_materials_pbrSpecularGlossiness", sg}}}})
                           .writeEmbedded());
   ASSERT_TRUE(r) << errorOf(r);
-  EXPECT_NEAR(r->materials[0].base_color.g, 0.4f, 1e-6f);
+  // specularFactor and glossinessFactor default to 1: a white, mirror-smooth metal.
+  EXPECT_NEAR(r->materials[0].metallic, 1.0f, 1e-5f);
+  EXPECT_NEAR(r->materials[0].roughness, 0.0f, 1e-6f);
+  EXPECT_NEAR(r->materials[0].base_color.g, 1.0f, 1e-5f);
   EXPECT_NEAR(r->materials[0].opacity, 0.5f, 1e-6f);
 }
 

@@ -44,7 +44,8 @@ TEST(GltfMaterial, ExtensionsWarnedRequiredOnesRefused) {
   auto r = importGltf(b.writeEmbedded());
   ASSERT_TRUE(r) << errorOf(r);
   EXPECT_TRUE(hasWarning(*r, "KHR_materials_clearcoat is not supported"));
-  EXPECT_TRUE(hasWarning(*r, "extension KHR_texture_transform is not supported"));
+  EXPECT_TRUE(hasWarning(*r, "extension KHR_materials_clearcoat is not supported"));
+  EXPECT_FALSE(hasWarning(*r, "KHR_texture_transform")) << ::testing::PrintToString(r->warnings);  // read
   b.doc["extensionsRequired"] = {"KHR_draco_mesh_compression"};
   auto e = importGltf(b.writeEmbedded());
   ASSERT_FALSE(e);

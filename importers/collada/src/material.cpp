@@ -386,13 +386,15 @@ bool doubleSided(const EffectScope& s) {
 /// blinn: the Blinn-Phong exponent n (a <phong> exponent already times 4) as the GGX
 /// lobe of the same width, alpha = sqrt(2 / (n + 2)), roughness = sqrt(alpha) in
 /// [kMinRoughness, 1]; f0 = 0.08 x specular (the Disney mapping: specular 0.5 is the
-/// common dielectric 0.04), each component in [0.02, 0.08], so a black specular gives
-/// 0.02 (a faint reflection, water's) and a white one 0.08. lambert and constant:
-/// roughness 1 and f0 0.04 (MaterialData's defaults).
+/// common dielectric 0.04), each component in [0.02, 0.08] (water to bright gems), so
+/// a white specular gives 0.08. lambert, constant, and phong or blinn with a black
+/// specular (no highlight: drawn as its lambert): roughness 1 and f0 0.04 (kept, as
+/// MaterialData's defaults).
 void convertToPbr(MaterialData& md) {
   constexpr float kMinRoughness = 0.045f, kMinF0 = 0.02f, kMaxF0 = 0.08f;
   md.metallic = 0.0f;
   if (md.model != ShadingModel::phong && md.model != ShadingModel::blinn) return;
+  if (md.specular == vec3(0.0f)) return;
   const float alpha = std::sqrt(2.0f / (md.shininess + 2.0f));
   md.roughness = std::clamp(std::sqrt(alpha), kMinRoughness, 1.0f);
   md.f0 = glm::clamp(md.specular * kMaxF0, vec3(kMinF0), vec3(kMaxF0));

@@ -97,9 +97,16 @@ TextureSlot readTexture(Doc& doc, const json& obj, const Ptr& at, const char* ke
     return slot;
   }
   const Ptr tp = Ptr{} / "textures" / static_cast<std::size_t>(t);
-  const std::int64_t src = indexOf(doc, textures[t], tp, "source", topArray(doc, "images").size(), "image", false);
-  if (src < 0) doc.warn(tp.str() + ": a texture without a source (or only an extension's) is not drawn");
-  slot.image = static_cast<std::int32_t>(src);
+  const std::size_t images = topArray(doc, "images").size();
+  const std::uint64_t src = uintOf(doc, textures[t], tp, "source", UINT64_MAX);
+  if (src == UINT64_MAX) {
+    doc.warn(tp.str() + ": a texture without a source (or only an extension's) is not drawn");
+  } else if (src >= images) {
+    doc.warn((tp / "source").str() + ": image " + std::to_string(src) + " does not exist (" + std::to_string(images) +
+             " images); the material has no " + key);
+  } else {
+    slot.image = static_cast<std::int32_t>(src);
+  }
   return slot;
 }
 
@@ -145,7 +152,7 @@ void convertSpecularGlossiness(const vec4& diffuse, const vec3& specular, float 
 
 void readSpecularGlossiness(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
   const json* ext = member(doc, mat, at, "extensions");
-  const json* sg = ext ? member(doc, *ext, at / "extensions", "KHR_materials_pbrSpecularGlossiness") : nullptr;
+  const json* sg = ext && ext->is_object() ? member(doc, *ext, at / "extensions", "KHR_materials_pbrSpecularGlossiness") : nullptr;
   if (!sg) return;
   const Ptr sp = at / "extensions" / "KHR_materials_pbrSpecularGlossiness";
   if (!sg->is_object()) fail(doc, sp, "is not an object");
@@ -180,7 +187,7 @@ void readMetallicRoughness(Doc& doc, const json& mat, const Ptr& at, MaterialDat
 void readEmission(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
   vec3 e = vec3(factorsOf(doc, mat, at, "emissiveFactor", vec4(0.0f), 3, 0.0, 1.0));
   const json* ext = member(doc, mat, at, "extensions");
-  if (const json* es = ext ? member(doc, *ext, at / "extensions", "KHR_materials_emissive_strength") : nullptr) {
+  if (const json* es = ext && ext->is_object() ? member(doc, *ext, at / "extensions", "KHR_materials_emissive_strength") : nullptr) {
     const Ptr ep = at / "extensions" / "KHR_materials_emissive_strength";
     if (!es->is_object()) fail(doc, ep, "is not an object");
     e *= factorOf(doc, *es, ep, "emissiveStrength", 1.0, 0.0, kMaxColorComponent);
