@@ -178,6 +178,36 @@ TEST(GltfPbr, SpecularGlossinessOfAPureDielectricKeepsItsDiffuse) {
   EXPECT_EQ(specGloss({0.5, 0.5, 0.5, 1}, {0.01, 0.01, 0.01}, 1.0).metallic, 0.0f);
 }
 
+TEST(GltfPbr, SpecularGlossinessTextureIsConvertedTexelByTexel) {
+  // Texel 0: white specular, glossiness 0.8 (a white metal); texel 1: black (no specular, glossy).
+  const auto png = gltfScratch() / "sg.png";
+  ASSERT_TRUE(writePng(png, 2, 1, std::vector<std::uint8_t>{255, 255, 255, 204, 0, 0, 0, 255}));
+  std::ifstream in(png, std::ios::binary);
+  const std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  GltfBuilder b = quadWith({{"extensions", {{"KHR_materials_pbrSpecularGlossiness",
+                                             {{"diffuseFactor", {0.5, 0.5, 0.5, 0.75}}, {"specularGlossinessTexture", {{"index", 0}}}}}}}});
+  b.doc["images"] = json::array({{{"uri", "data:image/png;base64," + base64(bytes)}}});
+  b.doc["textures"] = json::array({{{"source", 0}}});
+  const ModelAsset a = importOk(b);
+  ASSERT_EQ(a.images.size(), 3u);  // the file's, then the baked base colour and metallic-roughness
+  const MaterialData& m = a.materials[0];
+  ASSERT_EQ(m.image, 1);
+  ASSERT_EQ(m.metallic_roughness.image, 2);
+  EXPECT_EQ(m.metallic, 1.0f);  // the factors are in the texels
+  EXPECT_EQ(m.roughness, 1.0f);
+  const std::vector<std::uint8_t>& mr = a.images[2].rgba;
+  ASSERT_EQ(mr.size(), 8u);
+  EXPECT_EQ(mr[2], 255);  // texel 0: metal
+  EXPECT_EQ(mr[1], 51);   // roughness 1 - 0.8
+  EXPECT_EQ(mr[6], 0);    // texel 1: a dielectric (its specular is below 0.04)
+  EXPECT_EQ(mr[5], 0);    // glossiness 1
+  const std::vector<std::uint8_t>& base = a.images[1].rgba;
+  EXPECT_EQ(base[0], 255);  // the white metal's base colour is its specular
+  EXPECT_NEAR(base[4], 191, 1);  // the dielectric: its diffuse 0.5 / 0.96 (no specular to take from it), sRGB 191
+  EXPECT_EQ(base[3], 191);  // diffuse alpha 0.75
+  EXPECT_FALSE(hasWarning(a, "specularGlossinessTexture")) << ::testing::PrintToString(a.warnings);
+}
+
 TEST(GltfPbr, HostileValuesAreWarnedWithAFallback) {
   const json mat = {{"pbrMetallicRoughness", {{"metallicFactor", 3}, {"roughnessFactor", -1}, {"baseColorFactor", {2, 0.5, 12345.5, 1}},
                                               {"baseColorTexture", {{"index", 9}}}, {"metallicRoughnessTexture", {{"index", 1}, {"texCoord", 5}}}}},

@@ -194,6 +194,25 @@ void readAnimations(Doc& doc);
 void readMaterials(Doc& doc);
 void readImages(Doc& doc);
 
+// ---- spec_gloss.cpp: KHR_materials_pbrSpecularGlossiness onto metallic-roughness ----
+struct MetalRough {
+  vec3 base{1.0f};  ///< linear base colour
+  float metallic = 0.0f, roughness = 1.0f;
+};
+/// The extension's conversion of one (linear) diffuse, specular and glossiness.
+MetalRough specularGlossinessToMetalRough(const vec3& diffuse, const vec3& specular, float glossiness);
+struct SpecGlossFactors {
+  vec4 diffuse{1.0f};
+  vec3 specular{1.0f};
+  float glossiness = 1.0f;
+};
+/// Converts texel by texel: two new images (base colour, sRGB, with the diffuse alpha;
+/// metallic-roughness) into `m`, whose factors become 1. False, `m` untouched, when the
+/// specular-glossiness image is not decoded, the diffuse texture is not decoded, of
+/// another size or read through other coordinates, or the new images would pass
+/// max_texture_memory.
+bool bakeSpecularGlossiness(Doc& doc, const SpecGlossFactors& f, const TextureSlot& diffuse, const TextureSlot& sg, MaterialData& m);
+
 // ---- mesh_build.cpp: the one place that uses the shared mesh-building layer ----
 /// A primitive's JOINTS_n and WEIGHTS_n accessors, as read (4 values per file vertex each).
 struct InfluenceData {

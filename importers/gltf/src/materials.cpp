@@ -120,52 +120,31 @@ void blinnPhongEquivalent(MaterialData& m) {
   m.shininess = std::clamp(2.0f / (alpha * alpha) - 2.0f, 1.0f, kMaxShininess);
 }
 
-/// sqrt(0.299 r^2 + 0.587 g^2 + 0.114 b^2), the brightness the conversion compares.
-float perceivedBrightness(const vec3& c) { return std::sqrt(0.299f * c.r * c.r + 0.587f * c.g * c.g + 0.114f * c.b * c.b); }
-
-/// The metallic value whose mix of a dielectric (F0 0.04) and a metal reflects like `specular`.
-float solveMetallic(float diffuse, float specular, float one_minus_specular_strength) {
-  constexpr float kDielectric = 0.04f;
-  if (specular < kDielectric) return 0.0f;
-  const float a = kDielectric;
-  const float b = diffuse * one_minus_specular_strength / (1.0f - kDielectric) + specular - 2.0f * kDielectric;
-  const float c = kDielectric - specular;
-  const float d = std::max(b * b - 4.0f * a * c, 0.0f);
-  return std::clamp((-b + std::sqrt(d)) / (2.0f * a), 0.0f, 1.0f);
-}
-
-/// KHR_materials_pbrSpecularGlossiness converted to metallic-roughness (the extension's
-/// own conversion, docs/gltf.md): metallic solved from the diffuse and specular
-/// brightness, base colour blended from the diffuse and the specular, roughness =
-/// 1 - glossiness. It replaces the metallic-roughness reading, as the extension says.
-void convertSpecularGlossiness(const vec4& diffuse, const vec3& specular, float glossiness, MaterialData& m) {
-  constexpr float kDielectric = 0.04f, kEpsilon = 1e-6f;
-  const float one_minus = 1.0f - std::max({specular.r, specular.g, specular.b});
-  m.metallic = solveMetallic(perceivedBrightness(vec3(diffuse)), perceivedBrightness(specular), one_minus);
-  const vec3 from_diffuse = vec3(diffuse) * (one_minus / (1.0f - kDielectric) / std::max(1.0f - m.metallic, kEpsilon));
-  const vec3 from_specular = (specular - vec3(kDielectric * (1.0f - m.metallic))) * (1.0f / std::max(m.metallic, kEpsilon));
-  const vec3 base = glm::clamp(glm::mix(from_diffuse, from_specular, m.metallic * m.metallic), vec3(0.0f), vec3(1.0f));
-  m.base_color = vec4(base, diffuse.a);
-  m.roughness = 1.0f - glossiness;
-  m.f0 = vec3(kDielectric);
-}
-
+/// KHR_materials_pbrSpecularGlossiness, converted (spec_gloss.cpp); it replaces the
+/// metallic-roughness reading, as the extension says a reader that knows it should.
 void readSpecularGlossiness(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
   const json* ext = member(doc, mat, at, "extensions");
   const json* sg = ext && ext->is_object() ? member(doc, *ext, at / "extensions", "KHR_materials_pbrSpecularGlossiness") : nullptr;
   if (!sg) return;
   const Ptr sp = at / "extensions" / "KHR_materials_pbrSpecularGlossiness";
   if (!sg->is_object()) fail(doc, sp, "is not an object");
-  const vec4 d = factorsOf(doc, *sg, sp, "diffuseFactor", vec4(1.0f), 4, 0.0, 1.0);
-  const vec4 f = factorsOf(doc, *sg, sp, "specularFactor", vec4(1.0f), 3, 0.0, 1.0);
-  const float gloss = factorOf(doc, *sg, sp, "glossinessFactor", 1.0, 0.0, 1.0);
-  convertSpecularGlossiness(d, vec3(f), gloss, m);
+  SpecGlossFactors f;
+  f.diffuse = factorsOf(doc, *sg, sp, "diffuseFactor", vec4(1.0f), 4, 0.0, 1.0);
+  f.specular = vec3(factorsOf(doc, *sg, sp, "specularFactor", vec4(1.0f), 3, 0.0, 1.0));
+  f.glossiness = factorOf(doc, *sg, sp, "glossinessFactor", 1.0, 0.0, 1.0);
+  const MetalRough c = specularGlossinessToMetalRough(vec3(f.diffuse), f.specular, f.glossiness);
+  m.base_color = vec4(c.base, f.diffuse.a);
+  m.metallic = c.metallic;
+  m.roughness = c.roughness;
+  m.f0 = vec3(0.04f);
   const TextureSlot diffuse = readTexture(doc, *sg, sp, "diffuseTexture");
   m.image = diffuse.image;
   m.image_uv = diffuse.uv;
   m.metallic_roughness = {};
-  if (readTexture(doc, *sg, sp, "specularGlossinessTexture").present())
-    doc.warn((sp / "specularGlossinessTexture").str() + ": is not converted texel by texel; the factors' conversion is used");
+  const TextureSlot sgt = readTexture(doc, *sg, sp, "specularGlossinessTexture");
+  if (sgt.present() && !bakeSpecularGlossiness(doc, f, diffuse, sgt, m))
+    doc.warn((sp / "specularGlossinessTexture").str() +
+             ": is not converted texel by texel (not decoded, or unlike the diffuse texture); the factors' conversion is used");
 }
 
 void readMetallicRoughness(Doc& doc, const json& mat, const Ptr& at, MaterialData& m) {
