@@ -229,25 +229,25 @@ Status checkRange(float v, float lo, float hi, const char* what, const std::stri
   return {};
 }
 
-/// A texture's image index (or -1), UV set (0 or 1) and finite transform.
+/// A texture's image index (or -1), UV set (0 or 1) and finite transform; `what` names the image ("emission image").
 Status checkTexture(std::int32_t image, const TextureMapping& uv, std::size_t images, const char* what, const std::string& label) {
   if (image < -1 || image >= static_cast<std::int32_t>(images))
-    return bad(label + ": " + what + " image " + std::to_string(image) + " is out of range (" + std::to_string(images) + " images)");
+    return bad(label + ": " + what + " " + std::to_string(image) + " is out of range (" + std::to_string(images) + " images)");
   if (uv.tex_coord != 0 && uv.tex_coord != 1)
-    return bad(label + ": " + what + " texture coordinate set " + std::to_string(uv.tex_coord) + " is not 0 or 1");
+    return bad(label + ": " + what + "'s texture coordinate set " + std::to_string(uv.tex_coord) + " is not 0 or 1");
   const TextureTransform& t = uv.transform;
   if (!finite(t.offset.x) || !finite(t.offset.y) || !finite(t.rotation) || !finite(t.scale.x) || !finite(t.scale.y))
-    return bad(label + ": " + what + " texture transform is not finite");
+    return bad(label + ": " + what + "'s texture transform is not finite");
   return {};
 }
 
 /// The PBR parameters and texture slots.
 Status validatePbr(const MaterialData& m, std::size_t images, const std::string& label) {
-  OSSA_TRY(checkTexture(m.image, m.image_uv, images, "base colour", label));
-  OSSA_TRY(checkTexture(m.emission_image, m.emission_uv, images, "emission", label));
-  OSSA_TRY(checkTexture(m.metallic_roughness.image, m.metallic_roughness.uv, images, "metallic-roughness", label));
-  OSSA_TRY(checkTexture(m.normal.image, m.normal.uv, images, "normal", label));
-  OSSA_TRY(checkTexture(m.occlusion.image, m.occlusion.uv, images, "occlusion", label));
+  OSSA_TRY(checkTexture(m.image, m.image_uv, images, "image", label));
+  OSSA_TRY(checkTexture(m.emission_image, m.emission_uv, images, "emission image", label));
+  OSSA_TRY(checkTexture(m.metallic_roughness.image, m.metallic_roughness.uv, images, "metallic-roughness image", label));
+  OSSA_TRY(checkTexture(m.normal.image, m.normal.uv, images, "normal image", label));
+  OSSA_TRY(checkTexture(m.occlusion.image, m.occlusion.uv, images, "occlusion image", label));
   OSSA_TRY(checkRange(m.metallic, 0.0f, 1.0f, "metallic", label));
   OSSA_TRY(checkRange(m.roughness, 0.0f, 1.0f, "roughness", label));
   for (int c = 0; c < 3; ++c) OSSA_TRY(checkRange(m.f0[c], 0.0f, 1.0f, "f0", label));
