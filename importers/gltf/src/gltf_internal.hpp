@@ -194,6 +194,25 @@ void readAnimations(Doc& doc);
 void readMaterials(Doc& doc);
 void readImages(Doc& doc);
 
+// ---- spec_gloss.cpp: KHR_materials_pbrSpecularGlossiness onto metallic-roughness ----
+struct MetalRough {
+  vec3 base{1.0f};  ///< linear base colour
+  float metallic = 0.0f, roughness = 1.0f;
+};
+/// The extension's conversion of one (linear) diffuse, specular and glossiness.
+MetalRough specularGlossinessToMetalRough(const vec3& diffuse, const vec3& specular, float glossiness);
+struct SpecGlossFactors {
+  vec4 diffuse{1.0f};
+  vec3 specular{1.0f};
+  float glossiness = 1.0f;
+};
+/// Converts texel by texel: two new images (base colour, sRGB, with the diffuse alpha;
+/// metallic-roughness) into `m`, whose factors become 1. False, `m` untouched, when the
+/// specular-glossiness image is not decoded, the diffuse texture is not decoded, of
+/// another size or read through other coordinates, or the new images would pass
+/// max_texture_memory.
+bool bakeSpecularGlossiness(Doc& doc, const SpecGlossFactors& f, const TextureSlot& diffuse, const TextureSlot& sg, MaterialData& m);
+
 // ---- mesh_build.cpp: the one place that uses the shared mesh-building layer ----
 /// A primitive's JOINTS_n and WEIGHTS_n accessors, as read (4 values per file vertex each).
 struct InfluenceData {
@@ -206,5 +225,8 @@ void packInfluences(Doc& doc, MeshData& mesh, const InfluenceData& raw);
 /// Flat normals for a primitive without them, as the glTF specification asks:
 /// every triangle corner becomes its own vertex (source_index keeps the file vertex).
 void flatNormals(MeshData& mesh);
+/// Tangents for a primitive (at `at`) whose material has a normal map and that has
+/// none: generated from the map's UV set (generateTangents); warned when the set is missing.
+void normalMapTangents(Doc& doc, const Ptr& at, MeshData& mesh);
 
 }  // namespace ossa::gltf
