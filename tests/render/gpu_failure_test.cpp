@@ -48,14 +48,17 @@ TEST(GpuFailure, PaletteGrowthOutOfMemoryIsAnErrorAndTheGpuStaysUsable) {
 
 TEST(GpuFailure, MeshAndTargetAllocationFailuresAreErrors) {
   OSSA_REQUIRE_GPU(gpu);
-  // A mesh needs four allocations: vertex buffer, its staging, index buffer, its staging.
-  for (std::int64_t n : {0, 1, 2, 3}) {
+  // A mesh needs two memory requests, vertex buffer and index buffer (their bytes go through
+  // the staging ring). After the second fails, the vertex copy already recorded must not run
+  // on the freed buffer (the validation layer would say so).
+  for (std::int64_t n : {0, 1}) {
     gpu::testing::injectAllocationFailure(*gpu, n);
     auto mesh = gpu->createMesh(triangle());
     ASSERT_FALSE(mesh) << "n=" << n;
     EXPECT_EQ(mesh.error().code, Errc::out_of_memory);
+    EXPECT_NE(mesh.error().message.find("injected failure"), std::string::npos) << mesh.error().message;
   }
-  gpu::testing::injectAllocationFailure(*gpu, 4);
+  gpu::testing::injectAllocationFailure(*gpu, 2);
   EXPECT_TRUE(gpu->createMesh(triangle()));
   gpu::testing::injectAllocationFailure(*gpu, 0);
   gpu::FrameDesc f;

@@ -1,8 +1,9 @@
-// Buffers and images with their memory; staging uploads.
+// Buffers and images with their memory; uploads through the staging ring.
 #include "gpu/buffers.hpp"
 
 #include <algorithm>
-#include <cstring>
+
+#include "gpu/staging_ring.hpp"
 
 namespace ossa::gpu {
 
@@ -24,11 +25,11 @@ Result<Buffer> createBuffer(Device& dev, VkDeviceSize size, VkBufferUsageFlags u
   VkMemoryPropertyFlags flags = host_visible
                                     ? VK_MEMORY_PROPERTY_HOST_VISIBLE_BIT | VK_MEMORY_PROPERTY_HOST_COHERENT_BIT
                                     : VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT;
-  auto mem = dev.allocate(req, flags, debug_name);
+  auto mem = dev.allocate(req, flags, true, debug_name);
   if (!mem) return mem.error();
   b.memory = std::move(*mem);
-  OSSA_VK(vkBindBufferMemory(dev.get(), buf, b.memory.get(), 0), "vkBindBufferMemory");
-  if (host_visible) OSSA_VK(vkMapMemory(dev.get(), b.memory.get(), 0, VK_WHOLE_SIZE, 0, &b.mapped), "vkMapMemory");
+  OSSA_VK(vkBindBufferMemory(dev.get(), buf, b.memory.get(), b.memory.offset()), "vkBindBufferMemory");
+  if (host_visible) b.mapped = b.memory.mapped();  // the pool maps host-visible blocks once
   return b;
 }
 
@@ -56,10 +57,10 @@ Result<Image> createImage(Device& dev, std::uint32_t w, std::uint32_t h, VkForma
   dev.name(VK_OBJECT_TYPE_IMAGE, image, debug_name);
   VkMemoryRequirements req;
   vkGetImageMemoryRequirements(dev.get(), image, &req);
-  auto mem = dev.allocate(req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, debug_name);
+  auto mem = dev.allocate(req, VK_MEMORY_PROPERTY_DEVICE_LOCAL_BIT, false, debug_name);
   if (!mem) return mem.error();
   img.memory = std::move(*mem);
-  OSSA_VK(vkBindImageMemory(dev.get(), image, img.memory.get(), 0), "vkBindImageMemory");
+  OSSA_VK(vkBindImageMemory(dev.get(), image, img.memory.get(), img.memory.offset()), "vkBindImageMemory");
   VkImageViewCreateInfo vi{VK_STRUCTURE_TYPE_IMAGE_VIEW_CREATE_INFO};
   vi.image = image;
   vi.viewType = VK_IMAGE_VIEW_TYPE_2D;
@@ -73,14 +74,11 @@ Result<Image> createImage(Device& dev, std::uint32_t w, std::uint32_t h, VkForma
 }
 
 Status uploadToBuffer(Device& dev, Buffer& dst, const void* data, VkDeviceSize size) {
-  auto staging = createBuffer(dev, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "ossa.staging");
-  if (!staging) return staging.error();
-  std::memcpy(staging->mapped, data, size);
-  auto cmd = dev.beginOneShot();
-  if (!cmd) return cmd.error();
-  VkBufferCopy copy{0, 0, size};
-  vkCmdCopyBuffer(*cmd, staging->buffer.get(), dst.buffer.get(), 1, &copy);
-  return dev.endOneShot(*cmd);
+  auto staged = dev.uploads().stage(data, size);
+  if (!staged) return staged.error();
+  VkBufferCopy copy{staged->offset, 0, size};
+  vkCmdCopyBuffer(staged->cmd, staged->buffer, dst.buffer.get(), 1, &copy);
+  return {};
 }
 
 void imageBarrier(VkCommandBuffer cmd, VkImage image, const VkImageSubresourceRange& range, const LayoutChange& c) {
@@ -142,28 +140,27 @@ std::uint32_t mipLevelsFor(const Device& dev, VkFormat format, std::uint32_t w, 
 }
 
 Status uploadToImage(Device& dev, Image& dst, const void* rgba, VkDeviceSize size) {
-  auto staging = createBuffer(dev, size, VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "ossa.staging");
-  if (!staging) return staging.error();
-  std::memcpy(staging->mapped, rgba, size);
-  auto cmd = dev.beginOneShot();
-  if (!cmd) return cmd.error();
+  auto staged = dev.uploads().stage(rgba, size);
+  if (!staged) return staged.error();
+  VkCommandBuffer cmd = staged->cmd;
   VkImage image = dst.image.get();
-  transition(*cmd, image, 0, dst.mip_levels, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+  transition(cmd, image, 0, dst.mip_levels, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
              VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
   VkBufferImageCopy region{};
+  region.bufferOffset = staged->offset;
   region.imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, 0, 0, 1};
   region.imageExtent = {dst.width, dst.height, 1};
-  vkCmdCopyBufferToImage(*cmd, staging->buffer.get(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
+  vkCmdCopyBufferToImage(cmd, staged->buffer, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 1, &region);
   VkImageLayout from = VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL;
   VkAccessFlags access = VK_ACCESS_TRANSFER_WRITE_BIT;
   if (dst.mip_levels > 1) {
-    blitMipChain(*cmd, dst);
+    blitMipChain(cmd, dst);
     from = VK_IMAGE_LAYOUT_TRANSFER_SRC_OPTIMAL;
     access = VK_ACCESS_TRANSFER_READ_BIT | VK_ACCESS_TRANSFER_WRITE_BIT;
   }
-  transition(*cmd, image, 0, dst.mip_levels, from, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, access,
+  transition(cmd, image, 0, dst.mip_levels, from, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, access,
              VK_ACCESS_SHADER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
-  return dev.endOneShot(*cmd);
+  return {};
 }
 
 }  // namespace ossa::gpu

@@ -1,6 +1,6 @@
 #pragma once
-// Buffers and images with their memory, created from a Device; staging uploads.
-// Each owns its Vulkan objects (RAII): dropping one frees its memory.
+// Buffers and images with their memory, created from a Device; uploads.
+// Each owns its Vulkan objects (RAII): dropping one gives its memory back to the pool.
 #include <cstdint>
 #include <string>
 
@@ -12,7 +12,7 @@ struct Buffer {
   Owned<VkBuffer> buffer;
   Memory memory;
   VkDeviceSize size = 0;
-  void* mapped = nullptr;  ///< persistent mapping for host-visible buffers
+  void* mapped = nullptr;  ///< persistent mapping for host-visible buffers (the pool block's)
 };
 
 struct Image {
@@ -32,11 +32,12 @@ Result<Buffer> createBuffer(Device& dev, VkDeviceSize size, VkBufferUsageFlags u
 Result<Image> createImage(Device& dev, std::uint32_t w, std::uint32_t h, VkFormat format, VkImageUsageFlags usage,
                           VkImageAspectFlags aspect, const std::string& debug_name, std::uint32_t mip_levels = 1,
                           VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT);
-/// Copies `size` bytes into a device-local buffer through a staging buffer (waits for the queue).
+/// Copies `size` bytes into a device-local buffer through the staging ring (StagingRing):
+/// the copy runs in the open upload batch, before the next frame.
 Status uploadToBuffer(Device& dev, Buffer& dst, const void* data, VkDeviceSize size);
 /// Copies RGBA8 pixels into level 0 of `dst`, fills its other levels by halving blits
 /// (the format must support linear blits when it has more than one; see mipLevelsFor),
-/// and leaves it in SHADER_READ_ONLY_OPTIMAL (waits for the queue).
+/// and leaves it in SHADER_READ_ONLY_OPTIMAL, in the open upload batch as uploadToBuffer.
 Status uploadToImage(Device& dev, Image& dst, const void* rgba, VkDeviceSize size);
 /// Levels of a full mip chain of a w x h image of `format` (1 + floor(log2(max(w, h)))),
 /// or 1 when the device cannot blit the format with linear filtering.

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "gpu/device.hpp"
+#include "gpu/staging_ring.hpp"
 #include "ossa/core/log.hpp"
 
 #define GLFW_INCLUDE_NONE
@@ -94,7 +95,10 @@ Device::~Device() {
 Status Device::create(const GpuOptions& options) {
   OSSA_TRY(createInstance(options));
   OSSA_TRY(pickPhysical(options));
-  return createLogical();
+  OSSA_TRY(createLogical());
+  memory_.init(*this);
+  staging_ = std::make_unique<StagingRing>();
+  return staging_->create(*this, StagingRing::kCapacity);
 }
 
 void Device::onValidationMessage(bool error, const char* message) {
@@ -115,8 +119,11 @@ ValidationStats Device::stats() const {
   return stats_;
 }
 
-void Device::waitIdle() const {
-  if (dev_.device != VK_NULL_HANDLE) vkDeviceWaitIdle(dev_.device);
+void Device::waitIdle() {
+  if (dev_.device == VK_NULL_HANDLE) return;
+  if (staging_) (void)staging_->flush();  // a failed submit dropped its batch: nothing of it is pending
+  vkDeviceWaitIdle(dev_.device);
+  if (staging_) staging_->retire();
 }
 
 Status Device::createInstance(const GpuOptions& options) {
@@ -271,80 +278,19 @@ void Device::name(VkObjectType type, std::uint64_t handle, const std::string& n)
   set_name_(dev_.device, &info);
 }
 
-Memory::Memory(VkDevice device, VkDeviceMemory memory, VkDeviceSize size, std::uint64_t* in_use)
-    : memory_(device, memory), size_(size), in_use_(in_use) {
-  *in_use_ += size_;
-}
-
-Memory::Memory(Memory&& o) noexcept
-    : memory_(std::move(o.memory_)), size_(std::exchange(o.size_, 0)), in_use_(std::exchange(o.in_use_, nullptr)) {}
-
-Memory& Memory::operator=(Memory&& o) noexcept {
-  if (this != &o) {
-    reset();
-    memory_ = std::move(o.memory_);
-    size_ = std::exchange(o.size_, 0);
-    in_use_ = std::exchange(o.in_use_, nullptr);
-  }
-  return *this;
-}
-
-void Memory::reset() {
-  if (memory_ && in_use_) *in_use_ -= size_;
-  memory_.reset();
-  size_ = 0;
-}
-
 Result<std::uint32_t> Device::memoryType(std::uint32_t bits, VkMemoryPropertyFlags flags) const {
   for (std::uint32_t i = 0; i < mem_props_.memoryTypeCount; ++i)
     if ((bits & (1u << i)) && (mem_props_.memoryTypes[i].propertyFlags & flags) == flags) return i;
   return makeError(Errc::vulkan, "no Vulkan memory type with the required properties");
 }
 
-Result<Memory> Device::allocate(VkMemoryRequirements req, VkMemoryPropertyFlags flags, const std::string& debug_name) {
+Result<Memory> Device::allocate(VkMemoryRequirements req, VkMemoryPropertyFlags flags, bool linear,
+                                const std::string& debug_name) {
   auto type = memoryType(req.memoryTypeBits, flags);
   if (!type) return type.error();
   if (FaultInjection::fire(faults.allocations))
     return vkError(VK_ERROR_OUT_OF_DEVICE_MEMORY, "vkAllocateMemory for " + debug_name + " (injected failure)");
-  ++counters.device_allocations;
-  VkMemoryAllocateInfo ai{VK_STRUCTURE_TYPE_MEMORY_ALLOCATE_INFO};
-  ai.allocationSize = req.size;
-  ai.memoryTypeIndex = *type;
-  VkDeviceMemory mem;
-  OSSA_VK(vkAllocateMemory(dev_.device, &ai, nullptr, &mem), "vkAllocateMemory for " + debug_name);
-  name(VK_OBJECT_TYPE_DEVICE_MEMORY, mem, debug_name + ".memory");
-  return Memory(dev_.device, mem, req.size, &counters.device_memory_bytes);
-}
-
-Result<VkCommandBuffer> Device::beginOneShot() {
-  VkCommandBufferAllocateInfo ai{VK_STRUCTURE_TYPE_COMMAND_BUFFER_ALLOCATE_INFO};
-  ai.commandPool = cmd_pool_.get();
-  ai.level = VK_COMMAND_BUFFER_LEVEL_PRIMARY;
-  ai.commandBufferCount = 1;
-  VkCommandBuffer cmd;
-  OSSA_VK(vkAllocateCommandBuffers(dev_.device, &ai, &cmd), "vkAllocateCommandBuffers");
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  VkResult r = vkBeginCommandBuffer(cmd, &bi);
-  if (r != VK_SUCCESS) {
-    vkFreeCommandBuffers(dev_.device, cmd_pool_.get(), 1, &cmd);
-    return vkError(r, "vkBeginCommandBuffer");
-  }
-  return cmd;
-}
-
-Status Device::endOneShot(VkCommandBuffer cmd) {
-  VkResult r = vkEndCommandBuffer(cmd);
-  if (r == VK_SUCCESS) {
-    VkSubmitInfo si{VK_STRUCTURE_TYPE_SUBMIT_INFO};
-    si.commandBufferCount = 1;
-    si.pCommandBuffers = &cmd;
-    r = vkQueueSubmit(queue_, 1, &si, VK_NULL_HANDLE);
-    if (r == VK_SUCCESS) r = vkQueueWaitIdle(queue_);
-  }
-  vkFreeCommandBuffers(dev_.device, cmd_pool_.get(), 1, &cmd);
-  if (r != VK_SUCCESS) return vkError(r, "one-shot submit");
-  return {};
+  return memory_.allocate(*type, req, linear, debug_name);
 }
 
 }  // namespace ossa::gpu

@@ -1,24 +1,29 @@
 #pragma once
 // Device: the Vulkan instance (with the validation messenger and, for a
 // window, its surface), the chosen physical device, the graphics queue, the
-// command pool and device memory allocation. Everything else in the GPU layer
-// is created from a Device and destroyed before it.
+// command pool, device memory (MemoryPool) and the upload batches
+// (StagingRing). Everything else in the GPU layer is created from a Device and
+// destroyed before it.
 //
 // Also here: what the validation layer said (ValidationStats), the counters
 // the tests read (GpuCounters) and the failure injection of the test hooks
 // (ossa/gpu/gpu_testing.hpp), because they all count device operations.
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <string>
 
+#include "gpu/memory_pool.hpp"
 #include "gpu/vk.hpp"
 #include "ossa/gpu/gpu.hpp"
 
 namespace ossa::gpu {
 
+class StagingRing;
+
 /// Test hooks (gpu_testing.hpp): how many more operations succeed before one fails; -1 = never.
 struct FaultInjection {
-  std::int64_t allocations = -1;  ///< vkAllocateMemory calls
+  std::int64_t allocations = -1;  ///< memory requests (Device::allocate: every buffer and image)
   std::int64_t submits = -1;      ///< frame submissions (fail as VK_ERROR_DEVICE_LOST)
   std::int64_t swapchains = -1;   ///< swapchain creations (fail as VK_ERROR_SURFACE_LOST_KHR)
   /// Counts one operation down: true when this one must fail.
@@ -29,25 +34,6 @@ struct FaultInjection {
   }
 };
 
-/// One block of device memory; frees itself and keeps the in-use byte count.
-class Memory {
- public:
-  Memory() = default;
-  Memory(VkDevice device, VkDeviceMemory memory, VkDeviceSize size, std::uint64_t* in_use);
-  Memory(Memory&& o) noexcept;
-  Memory& operator=(Memory&& o) noexcept;
-  Memory(const Memory&) = delete;
-  Memory& operator=(const Memory&) = delete;
-  ~Memory() { reset(); }
-  void reset();
-  VkDeviceMemory get() const { return memory_.get(); }
-
- private:
-  Owned<VkDeviceMemory> memory_;
-  VkDeviceSize size_ = 0;
-  std::uint64_t* in_use_ = nullptr;  ///< the Device's counter (outlives every Memory)
-};
-
 class Device {
  public:
   Device() = default;
@@ -55,8 +41,8 @@ class Device {
   Device& operator=(const Device&) = delete;
   ~Device();
 
-  /// Instance, messenger, surface (when options.window), physical device, queue, command pool.
-  /// After a failure the Device is partly built and must be destroyed.
+  /// Instance, messenger, surface (when options.window), physical device, queue, command pool,
+  /// memory pool, staging ring. After a failure the Device is partly built and must be destroyed.
   Status create(const GpuOptions& options);
 
   VkInstance instance() const { return inst_.instance; }
@@ -69,12 +55,15 @@ class Device {
   const VkPhysicalDeviceProperties& properties() const { return props_; }
   bool vertexStores() const { return vertex_stores_; }  ///< vertexPipelineStoresAndAtomics (GPU read-back)
 
-  /// Allocates memory of a type with `flags` (after the injection hook).
-  Result<Memory> allocate(VkMemoryRequirements req, VkMemoryPropertyFlags flags, const std::string& debug_name);
-  /// Records and submits `cmd` built by beginOneShot(), waits for the queue, frees it.
-  Result<VkCommandBuffer> beginOneShot();
-  Status endOneShot(VkCommandBuffer cmd);
-  void waitIdle() const;
+  /// Memory of a type with `flags` for a buffer (`linear`) or an optimal-tiling image, from the
+  /// pool (after the injection hook).
+  Result<Memory> allocate(VkMemoryRequirements req, VkMemoryPropertyFlags flags, bool linear,
+                          const std::string& debug_name);
+  /// The upload batches: resource creation records its copies there; every queue submission
+  /// of the GPU layer flushes them first.
+  StagingRing& uploads() { return *staging_; }
+  /// Submits the recorded uploads and waits until the device is idle.
+  void waitIdle();
 
   /// Debug name (VK_EXT_debug_utils) for a capture or a validation message.
   void name(VkObjectType type, std::uint64_t handle, const std::string& n) const;
@@ -99,6 +88,8 @@ class Device {
   InstanceOwner inst_;
   DeviceOwner dev_;
   Owned<VkCommandPool> cmd_pool_;
+  MemoryPool memory_;                     ///< after the device, before anything allocated from it
+  std::unique_ptr<StagingRing> staging_;  ///< its buffer comes from memory_
   VkPhysicalDevice physical_ = VK_NULL_HANDLE;
   VkPhysicalDeviceProperties props_{};
   VkPhysicalDeviceMemoryProperties mem_props_{};

@@ -1,6 +1,8 @@
 // FrameRecorder: wait, acquire, upload, begin, record the passes, finish, submit, present.
 #include "gpu/frame_recorder.hpp"
 
+#include "gpu/staging_ring.hpp"
+
 namespace ossa::gpu {
 
 Status FrameRecorder::render(RenderTarget& target, PassList passes, const FrameInput& in, FrameSlot** submitted) {
@@ -82,6 +84,7 @@ Status FrameRecorder::submit(FrameSlot& slot, const TargetFrame& tf) {
   si.signalSemaphoreCount = tf.signal ? 1 : 0;
   si.pSignalSemaphores = &tf.signal;
   if (FaultInjection::fire(dev_.faults.submits)) return vkError(VK_ERROR_DEVICE_LOST, "vkQueueSubmit (injected failure)");
+  OSSA_TRY(dev_.uploads().flush());  // the resources created since the last frame, copied first
   OSSA_VK(vkQueueSubmit(dev_.queue(), 1, &si, f), "vkQueueSubmit");
   slot.submitted = true;
   return {};

@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "gpu/gpu_impl.hpp"
+#include "gpu/staging_ring.hpp"
 
 namespace ossa::gpu {
 
@@ -66,6 +67,7 @@ int Gpu::maxMsaa() const { return static_cast<int>(supportedSamples(impl_->devic
 
 GpuCounters Gpu::counters() const {
   GpuCounters c = impl_->device.counters;
+  c.upload_batches = impl_->device.uploads().batchesSubmitted();
   c.meshes = impl_->meshes.live();
   c.textures = impl_->textures.live();
   return c;

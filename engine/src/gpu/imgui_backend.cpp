@@ -6,6 +6,7 @@
 #include <imgui.h>
 #include <backends/imgui_impl_vulkan.h>
 
+#include "gpu/staging_ring.hpp"
 #include "ossa/core/log.hpp"
 
 namespace ossa::gpu {
@@ -42,10 +43,10 @@ Status ImGuiBackend::init(Device& dev, WindowTarget& window) {
   if (!ImGui_ImplVulkan_Init(&info, window.renderPass())) return makeError(Errc::vulkan, "ImGui_ImplVulkan_Init failed");
   active_ = true;
   window.imgui_active = true;
-  auto cmd = dev.beginOneShot();
+  auto cmd = dev.uploads().commands();
   if (!cmd) return cmd.error();
   ImGui_ImplVulkan_CreateFontsTexture(*cmd);
-  OSSA_TRY(dev.endOneShot(*cmd));
+  OSSA_TRY(dev.uploads().finish());  // the font's staging buffer goes next
   ImGui_ImplVulkan_DestroyFontUploadObjects();
   return {};
 }

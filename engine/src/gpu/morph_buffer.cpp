@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "gpu/resource_tables.hpp"
+#include "gpu/staging_ring.hpp"
 
 namespace ossa::gpu {
 
@@ -71,6 +72,7 @@ Result<VkDescriptorSet> morphSet(Device& dev, PipelineCache& pipes, const Buffer
 Status MeshTable::init(Device& dev, PipelineCache& pipes) {
   pipes_ = &pipes;
   auto e = std::make_unique<GpuMesh>();
+  UploadGuard guard(dev.uploads());  // destroyed before e
   const std::uint32_t zero[4] = {0, 0, 0, 0};
   auto b = createBuffer(dev, sizeof zero, VK_BUFFER_USAGE_STORAGE_BUFFER_BIT | VK_BUFFER_USAGE_TRANSFER_DST_BIT, false,
                         "ossa.morph.empty");
@@ -83,6 +85,7 @@ Status MeshTable::init(Device& dev, PipelineCache& pipes) {
   e->device = dev.get();
   e->pool = pipes.pool();
   empty_ = std::move(e);
+  guard.done();
   return {};
 }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "gpu/staging_ring.hpp"
 #include "ossa/gpu/gpu_types.hpp"
 
 namespace ossa::gpu {
@@ -76,6 +77,7 @@ Result<MeshHandle> MeshTable::add(Device& dev, const MeshData& mesh, std::span<c
       return makeError(Errc::invalid_argument, "mesh '" + mesh.name + "' has an index past its vertices");
   if (levels) OSSA_TRY(checkLevels(*levels, verts.size(), mesh.name));
   auto g = std::make_unique<GpuMesh>();
+  UploadGuard guard(dev.uploads());  // destroyed before g
   if (levels && !levels->vertex_order.empty()) {
     std::vector<Vertex> ordered(verts.size());
     for (std::size_t i = 0; i < verts.size(); ++i) ordered[i] = verts[levels->vertex_order[i]];
@@ -99,6 +101,7 @@ Result<MeshHandle> MeshTable::add(Device& dev, const MeshData& mesh, std::span<c
   g->vertex_count = static_cast<std::uint32_t>(verts.size());
   g->index_count = g->levels[0].count;
   OSSA_TRY(addMorphs(dev, mesh, *g, n));
+  guard.done();
   return MeshHandle{table_.add(std::move(g))};
 }
 
@@ -122,6 +125,7 @@ Result<TextureHandle> TextureTable::add(const std::uint8_t* rgba, std::uint32_t 
 Result<std::unique_ptr<GpuTexture>> TextureTable::make(const std::uint8_t* rgba, std::uint32_t w, std::uint32_t h,
                                                        const std::string& debug_name) {
   auto tex = std::make_unique<GpuTexture>();
+  UploadGuard guard(dev_->uploads());  // destroyed before tex
   // Texels are sRGB-encoded colour: the sampler decodes them to linear (docs/rendering.md).
   constexpr VkFormat kFormat = VK_FORMAT_R8G8B8A8_SRGB;
   auto img = createImage(*dev_, w, h, kFormat,
@@ -143,6 +147,7 @@ Result<std::unique_ptr<GpuTexture>> TextureTable::make(const std::uint8_t* rgba,
   write.descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
   write.pImageInfo = &ii;
   vkUpdateDescriptorSets(dev_->get(), 1, &write, 0, nullptr);
+  guard.done();
   return tex;
 }
 

@@ -2,6 +2,7 @@
 #include "gpu/shadow_map.hpp"
 
 #include "gpu/render_pass.hpp"
+#include "gpu/staging_ring.hpp"
 
 namespace ossa::gpu {
 
@@ -61,12 +62,12 @@ Status ShadowMap::createPass(Device& dev) {
 }
 
 Status ShadowMap::toReadOnly(Device& dev) {
-  auto cmd = dev.beginOneShot();
+  auto cmd = dev.uploads().commands();  // runs with the first upload batch, before any frame
   if (!cmd) return cmd.error();
   imageBarrier(*cmd, image_.image.get(), {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1},
                {VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, 0, VK_ACCESS_SHADER_READ_BIT,
                 VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT});
-  return dev.endOneShot(*cmd);
+  return {};
 }
 
 }  // namespace ossa::gpu

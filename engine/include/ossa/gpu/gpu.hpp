@@ -128,11 +128,12 @@ struct ImageRgba8 {
 
 /// Counters for the allocation test and the benchmarks.
 struct GpuCounters {
-  std::uint64_t device_allocations = 0;   ///< vkAllocateMemory calls so far
+  std::uint64_t device_allocations = 0;   ///< vkAllocateMemory calls so far (memory blocks and dedicated allocations)
+  std::uint64_t upload_batches = 0;       ///< upload batches submitted so far (each with its fence)
   std::uint64_t buffer_creations = 0;     ///< vkCreateBuffer calls so far
   std::uint64_t palette_bytes_uploaded = 0;
   std::uint32_t palette_capacity = 0;     ///< mat4s per frame-in-flight buffer
-  std::uint64_t device_memory_bytes = 0;  ///< device memory allocated now (bytes, every allocation of this Gpu)
+  std::uint64_t device_memory_bytes = 0;  ///< device memory allocated now (bytes of every block and dedicated allocation)
   std::uint32_t meshes = 0;               ///< meshes alive now
   std::uint32_t textures = 0;             ///< textures alive now (the built-in white one not counted)
 };

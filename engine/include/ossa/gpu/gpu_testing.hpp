@@ -9,7 +9,8 @@
 
 namespace ossa::gpu::testing {
 
-/// After `n` more successful device memory allocations, every further one
+/// After `n` more successful device memory requests (one per buffer or image,
+/// whether a new memory block or a range of one serves it), every further one
 /// fails with VK_ERROR_OUT_OF_DEVICE_MEMORY. A negative n turns it off.
 void injectAllocationFailure(Gpu& gpu, std::int64_t n);
 /// After `n` more successful frame submissions, submitting fails as if the
