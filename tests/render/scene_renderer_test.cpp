@@ -151,7 +151,7 @@ TEST(SceneRenderer, BuildReusesItsBuffersAndDescribesTheCamera) {
   EXPECT_EQ(f.palettes.size(), 4u);
   EXPECT_EQ(f.view, viewMatrix(cam));
   EXPECT_EQ(f.proj, projectionMatrix(cam, 2.0f));
-  EXPECT_FALSE(f.cull_back_faces) << "characters are drawn two-sided";
+  EXPECT_TRUE(f.cull_back_faces) << "single-sided materials are culled (two-sided ones per draw: Shading::double_sided)";
   EXPECT_TRUE(f.lines.empty());
 }
 

@@ -110,8 +110,9 @@ const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, f
   frame_.light_dir = settings.light_dir;
   frame_.ambient = settings.ambient;
   frame_.clear_color = settings.clear_color;
-  // COLLADA exporters disagree on winding often enough that characters are drawn two-sided.
-  frame_.cull_back_faces = false;
+  // Single-sided materials are culled; a material the file marks two-sided (glTF doubleSided,
+  // COLLADA <double_sided> extras) is not (Shading::double_sided, the scene pass).
+  frame_.cull_back_faces = true;
   frame_.palettes = palettes_;
   frame_.morph_weights = morph_weights_;
   frame_.draws = draws_;
