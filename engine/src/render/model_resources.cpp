@@ -146,7 +146,7 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
   if (levels_now) OSSA_TRY(build->status());
   for (std::size_t p = 0; p < res.parts.size(); ++p) {
     ModelResources::Part& part = res.parts[p];
-    auto h = gpu.createMesh(*part.mesh, {}, levels_now ? &build->parts()[p].gpu : nullptr);
+    auto h = gpu.createMesh(*part.mesh, part.mesh->colors, levels_now ? &build->parts()[p].gpu : nullptr);
     if (!h) return h.error();
     res.gpu_resources->own(*h);
     part.gpu_mesh = *h;
@@ -175,7 +175,7 @@ Result<std::shared_ptr<const ModelResources>> adoptLod(gpu::Gpu& gpu, World& wor
   next->lod_pending = false;
   next->lod_resources = std::make_shared<gpu::GpuResources>(gpu);  // a failure below releases what it made
   for (std::size_t p = 0; p < next->parts.size(); ++p) {
-    auto h = gpu.createMesh(*next->parts[p].mesh, {}, &build.parts()[p].gpu);
+    auto h = gpu.createMesh(*next->parts[p].mesh, next->parts[p].mesh->colors, &build.parts()[p].gpu);
     if (!h) return h.error();
     next->lod_resources->own(*h);
     next->parts[p].gpu_mesh = *h;

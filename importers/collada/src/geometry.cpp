@@ -1,6 +1,6 @@
 // Geometry: <mesh> primitives (triangles, polylist, polygons with holes,
 // tristrips, trifans) read into the shared MeshBuilder (engine/assets), which
-// deduplicates the (position, normal, texcoord) index tuples into vertices,
+// deduplicates the (position, normal, texcoord, colour) index tuples into vertices,
 // one mesh per material group, triangulates polygons and generates smooth
 // normals when the file has none. Here: reading inputs and <p> index lists,
 // and the COLLADA wording of errors.
@@ -64,7 +64,7 @@ struct VertexInputs {
 
 /// What one primitive reads: its inputs and the index groups' stride.
 struct PrimitiveInputs {
-  Input pos, nrm, tex;
+  Input pos, nrm, tex, col;
   std::size_t stride = 0;
 };
 
@@ -81,7 +81,13 @@ FloatView viewOf(const Source* s, std::size_t width) {
   return {s->floats.data() + s->offset, s->count, s->stride, width};
 }
 
-/// A NORMAL or TEXCOORD source, or nullptr (with a warning) when it holds NaN or infinite values.
+/// The vertex attributes read besides POSITION.
+bool isAttribute(std::string_view semantic) { return semantic == "NORMAL" || semantic == "TEXCOORD" || semantic == "COLOR"; }
+
+/// A colour source's view: RGB, or RGBA when its elements have a fourth value.
+FloatView colorView(const Source* s) { return viewOf(s, s && s->stride >= 4 ? 4 : 3); }
+
+/// A NORMAL, TEXCOORD or COLOR source, or nullptr (with a warning) when it holds NaN or infinite values.
 Result<const Source*> attributeSource(Doc& doc, pugi::xml_node in, std::string_view semantic) {
   auto s = getSource(doc, in, attrValue(in, "source"), semantic == "TEXCOORD" ? 2 : 3, true);
   if (!s || !(*s)->nonfinite.at) return s;
@@ -97,7 +103,7 @@ Result<VertexInputs> readVertices(Doc& doc, pugi::xml_node node) {
   for (pugi::xml_node in : childrenNamed(v.node, "input")) {
     Input vi;
     vi.semantic = attr(in, "semantic").value();
-    if (vi.semantic != "POSITION" && vi.semantic != "NORMAL" && vi.semantic != "TEXCOORD") continue;
+    if (vi.semantic != "POSITION" && !isAttribute(vi.semantic)) continue;
     auto s = vi.semantic == "POSITION" ? positionSource(doc, in) : attributeSource(doc, in, vi.semantic);
     if (!s) return s.error();
     if (!*s) continue;
@@ -177,15 +183,17 @@ Result<PrimitiveInputs> readInputs(Doc& doc, pugi::xml_node prim, const VertexIn
         x.offset = offset;
         if (vi.semantic == "POSITION") r.pos = x;
         else if (vi.semantic == "NORMAL" && !r.nrm.source) r.nrm = x;
+        else if (vi.semantic == "COLOR" && !r.col.source) r.col = x;
         else if (vi.semantic == "TEXCOORD") texInputs.push_back(x);
       }
-    } else if (sem == "NORMAL" || sem == "TEXCOORD") {
+    } else if (isAttribute(sem)) {
       auto s = attributeSource(doc, in, sem);
       if (!s) return s.error();
       if (!*s) continue;
       Input x{sem, *s, offset, attr(in, "set").as_int(-1)};
       if (sem == "TEXCOORD") texInputs.push_back(x);
-      else if (!r.nrm.source) r.nrm = x;
+      else if (sem == "COLOR" && !r.col.source) r.col = x;  // the first set
+      else if (sem == "NORMAL" && !r.nrm.source) r.nrm = x;
     }
   }
   if (!r.pos.source) return doc.error(prim, Errc::invalid_data, "the primitive has no VERTEX input");
@@ -212,7 +220,7 @@ private:
   Status corner(pugi::xml_node pnode, const std::int64_t* c, std::uint32_t& out) {
     Corner k;
     if (index(c, in_.pos, k.position) && (!in_.nrm.source || index(c, in_.nrm, k.normal)) &&
-        (!in_.tex.source || index(c, in_.tex, k.uv))) {
+        (!in_.tex.source || index(c, in_.tex, k.uv)) && (!in_.col.source || index(c, in_.col, k.color))) {
       out = b_.addCorner(part_, k);
       if (out != kNoIndex) return {};
     }
@@ -225,7 +233,7 @@ private:
   }
   /// "index V of the SEMANTIC input is out of range (the source has N elements)".
   Error rangeError(pugi::xml_node pnode, const std::int64_t* c) const {
-    for (const Input* in : {&in_.pos, &in_.nrm, &in_.tex}) {
+    for (const Input* in : {&in_.pos, &in_.nrm, &in_.tex, &in_.col}) {
       if (!in->source) continue;
       const std::int64_t v = c[in->offset];
       if (v >= 0 && static_cast<std::uint64_t>(v) < in->source->count) continue;
@@ -474,7 +482,7 @@ Status readPrimitive(Doc& doc, pugi::xml_node prim, const VertexInputs& vertices
   auto in = readInputs(doc, prim, vertices, bound ? bound->texcoord_set : -1);
   if (!in) return in.error();
   const std::uint32_t part = builder.part(symbol);
-  builder.useAttributes(viewOf(in->nrm.source, 3), viewOf(in->tex.source, 2), FloatView{});
+  builder.useAttributes(viewOf(in->nrm.source, 3), viewOf(in->tex.source, 2), colorView(in->col.source));
   PrimitiveReader reader(doc, builder, part, *in, geomName, scratch);
   if (kind == "triangles") return reader.triangles(prim, *count);
   if (kind == "polylist") return reader.polylist(prim, *count);
