@@ -62,7 +62,7 @@ struct MeshData {
                                          ///< direction of increasing u; w = +1 or -1, bitangent = w x cross(normal, xyz)
                                          ///< (from the file, else generated for a normal-mapped material: tangents.hpp)
   std::vector<vec4> colors;              ///< empty or same size as positions: linear RGBA vertex colours
-                                         ///< (glTF COLOR_0; kept for inspect and plugins, not drawn yet)
+                                         ///< (glTF COLOR_0, COLLADA COLOR); drawn times the base colour
   std::vector<u16vec4> joints;           ///< skin joint indices (into SkinData::joints), same size
   std::vector<vec4> weights;             ///< sum to 1; unused slots have weight 0 and joint 0
   std::vector<std::uint32_t> indices;    ///< triangle list, counter-clockwise front faces
