@@ -69,7 +69,11 @@ struct LookArgs {
   int msaa = 4;                 ///< samples per pixel, clamped to what the device supports
   std::string shadows = "on";   ///< on | off
   std::string ground = "on";    ///< on | off
-  /// `settings` with shadows and ground as the flags say.
+  std::string environment = "studio";     ///< studio | an .hdr/.exr file (equirectangular)
+  std::string background = "environment";  ///< environment | color
+  std::string tonemap = "neutral";        ///< neutral | aces | none
+  double exposure = 0.0;                  ///< EV
+  /// `settings` with shadows, ground, background, tone mapping and exposure as the flags say.
   void apply(RenderSettings& settings) const;
 };
 
@@ -146,6 +150,12 @@ gpu::GpuOptions drawingGpuOptions(const LoadArgs& load, const LookArgs& look);
 /// The device of `render` (frames and --thumbnail): drawingGpuOptions, then
 /// applyFailureInjection. The error's message is the line to print.
 Result<std::unique_ptr<gpu::Gpu>> createRenderGpu(const RenderArgs& args);
+/// Computes the --environment's maps (the studio, or the file's) and gives them to `gpu`;
+/// errors name the flag and the file.
+Status applyEnvironment(gpu::Gpu& gpu, const LookArgs& look);
+/// "neutral", "aces", "none" (the --tonemap values), and back.
+gpu::Tonemap tonemapFromName(const std::string& name);
+const char* tonemapName(gpu::Tonemap t);
 /// After a --validate run: 0 when the validation layer stayed silent, else one error line and 1.
 int failOnValidationMessages(gpu::Gpu& gpu);
 /// An Error as the CLI prints it: "FILE:LINE: ELEMENT: message".

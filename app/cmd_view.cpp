@@ -397,11 +397,13 @@ int runView(const ViewArgs& args) {
   gpu::Gpu& gpu = *gpu_owner;
   log::debug("view: device " + gpu.deviceName());
   if (auto st = applyFailureInjection(gpu); !st) return fail(st.error().message);
+  if (auto st = applyEnvironment(gpu, args.look); !st) return fail(describe(st.error()));
 
   // Declared after the Gpu: the scene goes first, then ImGui, then the device.
   ViewState s;
   ImGuiSession imgui;
   s.screenshot_dir = args.screenshot_dir;
+  s.environment = args.look.environment == "studio" ? "studio" : std::filesystem::path(args.look.environment).filename().string();
   args.look.apply(s.settings);
   s.settings.lod = args.load.lodOn();
   applyGroundPlane(args.anim, s.settings);

@@ -6,6 +6,7 @@
 #include "app.hpp"
 #include "retarget_clips.hpp"
 #include "ossa/gpu/gpu_testing.hpp"
+#include "ossa/render/environment.hpp"
 #include "ossa/render/lod_build.hpp"
 #include "ossa/collada/collada_importer.hpp"
 #include "ossa/gltf/gltf_importer.hpp"
@@ -70,7 +71,37 @@ Result<std::unique_ptr<gpu::Gpu>> createRenderGpu(const RenderArgs& args) {
   auto g = gpu::Gpu::create(drawingGpuOptions(args.load, args.look));
   if (!g) return makeError(g.error().code, describe(g.error()));
   if (auto st = applyFailureInjection(**g); !st) return st.error();
+  if (auto st = applyEnvironment(**g, args.look); !st) return st.error();
   return g;
+}
+
+Status applyEnvironment(gpu::Gpu& gpu, const LookArgs& look) {
+  gpu::FloatImage radiance;
+  if (look.environment == "studio") {
+    radiance = studioRadiance();
+  } else {
+    auto file = loadRadiance(look.environment);
+    if (!file) return makeError(file.error().code, "--environment " + describe(file.error()));
+    radiance = std::move(*file);
+  }
+  if (auto st = gpu.setEnvironment(environmentMaps(radiance)); !st)
+    return makeError(st.error().code, "--environment " + look.environment + ": " + describe(st.error()));
+  return {};
+}
+
+gpu::Tonemap tonemapFromName(const std::string& name) {
+  if (name == "aces") return gpu::Tonemap::aces;
+  if (name == "none") return gpu::Tonemap::none;
+  return gpu::Tonemap::neutral;
+}
+
+const char* tonemapName(gpu::Tonemap t) {
+  switch (t) {
+    case gpu::Tonemap::none: return "none";
+    case gpu::Tonemap::aces: return "aces";
+    case gpu::Tonemap::neutral: break;
+  }
+  return "neutral";
 }
 
 int failOnValidationMessages(gpu::Gpu& gpu) {
@@ -84,6 +115,9 @@ int failOnValidationMessages(gpu::Gpu& gpu) {
 void LookArgs::apply(RenderSettings& settings) const {
   settings.shadows = shadows == "on";
   settings.ground = ground == "on";
+  settings.environment_background = background == "environment";
+  settings.tonemap = tonemapFromName(tonemap);
+  settings.exposure = static_cast<float>(exposure);
 }
 
 ImportOptions TextureArgs::importOptions() const {

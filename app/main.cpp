@@ -42,7 +42,7 @@ ossa::Status applyLimits(const CLI::App* cmd, ossa::app::TextureArgs& t) {
   return ossa::app::applyLimitsFile(t, {given(cmd, "--max-texture-size"), given(cmd, "--max-texture-memory"), given(cmd, "--timeout")});
 }
 
-/// --msaa, --shadows and --ground (view and render).
+/// --msaa, --shadows, --ground, --environment, --background, --tonemap and --exposure (view and render).
 void addLookOptions(CLI::App* cmd, ossa::app::LookArgs& l) {
   cmd->add_option("--msaa", l.msaa, "Samples per pixel: 1, 2, 4 (default) or 8, clamped to what the device supports")
       ->check(CLI::IsMember({1, 2, 4, 8}));
@@ -50,6 +50,14 @@ void addLookOptions(CLI::App* cmd, ossa::app::LookArgs& l) {
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--ground", l.ground, "A ground plane under the characters: on (default) or off")
       ->check(CLI::IsMember({"on", "off"}));
+  cmd->add_option("--environment", l.environment,
+                  "The light around the model: studio (default, a procedural studio) or an equirectangular .hdr/.exr FILE");
+  cmd->add_option("--background", l.background, "Behind the model: environment (default) or color (a flat dark colour)")
+      ->check(CLI::IsMember({"environment", "color"}));
+  cmd->add_option("--tonemap", l.tonemap, "Tone mapping: neutral (default, Khronos PBR Neutral), aces or none")
+      ->check(CLI::IsMember({"neutral", "aces", "none"}));
+  cmd->add_option("--exposure", l.exposure, "Exposure in EV (stops) before tone mapping; default 0")
+      ->check(CLI::Range(-16.0, 16.0));
 }
 
 /// --clips, --lod and --validate, the one option group of every command that loads a model to

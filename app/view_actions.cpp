@@ -134,6 +134,13 @@ vec3 firstCharacterPosition(const ViewState& s) {
 }
 }  // namespace
 
+void cycleTonemap(ViewState& s) {
+  gpu::Tonemap& t = s.settings.tonemap;
+  t = t == gpu::Tonemap::neutral ? gpu::Tonemap::aces : (t == gpu::Tonemap::aces ? gpu::Tonemap::none : gpu::Tonemap::neutral);
+}
+
+void stepExposure(ViewState& s, float ev) { s.settings.exposure = std::clamp(s.settings.exposure + ev, -16.0f, 16.0f); }
+
 void setFollow(ViewState& s, bool on) {
   s.follow = on;
   s.followed = firstCharacterPosition(s);
@@ -215,6 +222,21 @@ void onKeyPress(ViewState& s, int key, bool repeat) {
     case GLFW_KEY_G:
       s.settings.ground = !s.settings.ground;
       break;
+    case GLFW_KEY_E:
+      s.settings.environment_intensity = s.settings.environment_intensity > 0.0f ? 0.0f : 1.0f;
+      break;
+    case GLFW_KEY_V:
+      s.settings.environment_background = !s.settings.environment_background;
+      break;
+    case GLFW_KEY_M:
+      cycleTonemap(s);
+      break;
+    case GLFW_KEY_LEFT_BRACKET:
+      stepExposure(s, -0.5f);
+      break;
+    case GLFW_KEY_RIGHT_BRACKET:
+      stepExposure(s, 0.5f);
+      break;
     case GLFW_KEY_D:
       setSkinning(s, s.skinning == SkinningMethod::linear ? SkinningMethod::dual_quaternion : SkinningMethod::linear);
       break;
@@ -248,6 +270,7 @@ int keyFromName(const std::string& name) {
         {"SEMICOLON", GLFW_KEY_SEMICOLON}, {"EQUAL", GLFW_KEY_EQUAL},
         {"ESCAPE", GLFW_KEY_ESCAPE},     {"ENTER", GLFW_KEY_ENTER},
         {"TAB", GLFW_KEY_TAB},           {"BACKSPACE", GLFW_KEY_BACKSPACE},
+        {"LEFT_BRACKET", GLFW_KEY_LEFT_BRACKET}, {"RIGHT_BRACKET", GLFW_KEY_RIGHT_BRACKET},
         {"RIGHT", GLFW_KEY_RIGHT},       {"LEFT", GLFW_KEY_LEFT},
         {"DOWN", GLFW_KEY_DOWN},         {"UP", GLFW_KEY_UP},
         {"KP_ADD", GLFW_KEY_KP_ADD},     {"KP_SUBTRACT", GLFW_KEY_KP_SUBTRACT},
@@ -285,6 +308,10 @@ const std::vector<KeyBinding>& keyBindings() {
       {"K", "show the skeleton"},
       {"L", "shadows on / off"},
       {"G", "ground on / off"},
+      {"E", "environment light on / off"},
+      {"V", "background: environment / colour"},
+      {"M", "tone mapping: neutral, ACES, none"},
+      {"[ / ]", "exposure -/+ 0.5 EV"},
       {"D", "linear / dual-quaternion skinning"},
       {"F12", "screenshot (PNG in --screenshot-dir)"},
       {"H or ?", "this help"},

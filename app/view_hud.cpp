@@ -142,6 +142,22 @@ void drawSummary(ViewState& s) {
   drawCrowd(s);
 }
 
+/// The look: environment (its light and as background), tone mapping, exposure.
+void drawLook(ViewState& s) {
+  ImGui::Text("environment: %s", s.environment.c_str());
+  ImGui::SameLine();
+  bool light = s.settings.environment_intensity > 0.0f;
+  if (ImGui::Checkbox("light (E)", &light)) s.settings.environment_intensity = light ? 1.0f : 0.0f;
+  ImGui::SameLine();
+  bool background = s.settings.environment_background;
+  if (ImGui::Checkbox("background (V)", &background)) s.settings.environment_background = background;
+  if (ImGui::Button(("tone mapping: " + std::string(tonemapName(s.settings.tonemap)) + " (M)").c_str())) cycleTonemap(s);
+  ImGui::SameLine();
+  float ev = s.settings.exposure;
+  ImGui::SetNextItemWidth(-110.0f);
+  if (ImGui::SliderFloat("exposure ([ ])", &ev, -8.0f, 8.0f, "%+.1f EV")) s.settings.exposure = ev;
+}
+
 /// Play, loop, skeleton, follow, the ground's tilt, the skinning method and the speed.
 void drawPlayback(ViewState& s) {
   if (ImGui::Button(s.playing ? "Pause" : "Play", ImVec2(60.0f, 0.0f))) setPlaying(s, !s.playing);
@@ -204,6 +220,7 @@ void drawHud(ViewState& s) {
     drawSummary(s);
     ImGui::Separator();
     drawPlayback(s);
+    drawLook(s);
     drawClips(s);
     drawGraph(s);
     drawMorphs(s);

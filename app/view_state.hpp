@@ -48,6 +48,7 @@ struct ViewState {
   bool screenshot_pending = false;  ///< taken after the next presented frame
   bool quit = false;
   std::filesystem::path screenshot_dir = ".";
+  std::string environment = "studio";  ///< --environment: studio or the file's name (the HUD)
   std::vector<std::string> warnings;  ///< from the import, shown in the HUD
   std::vector<std::string> materials;  ///< "model: material (texture)", for the HUD
   std::vector<std::pair<std::string, int>> warning_groups;  ///< `warnings`, each once with its count
@@ -86,6 +87,10 @@ void frameModel(ViewState& s);
 void followCharacter(ViewState& s);
 /// Turns following on or off (C, the HUD); turning it on starts from where the character stands.
 void setFollow(ViewState& s, bool on);
+/// The next tone mapper: neutral, aces, none, neutral (M, the HUD).
+void cycleTonemap(ViewState& s);
+/// Exposure by `ev` stops, within [-16, 16] EV ([ and ]).
+void stepExposure(ViewState& s, float ev);
 /// Next speed on the ladder 0.1 ... 4 (dir +1 faster, -1 slower).
 float nextSpeed(float speed, int dir);
 

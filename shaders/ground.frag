@@ -1,10 +1,12 @@
 #version 450
 #extension GL_GOOGLE_include_directive : require
-// The ground plane, lit like a mesh (its normal) and shadowed by the key light. Its colour
+// The ground plane: a rough dielectric lit by the key light (shadowed) and the environment's
+// diffuse light (pbr.glsl), then exposure and tone mapping. Its colour
 // alternates between two tones on 1 m tiles fixed in world space, so a character that root
 // motion moves is seen to walk across it (the square itself follows the characters).
 #include "common.glsl"
 #include "shadow.glsl"
+#include "pbr.glsl"
 layout(location = 0) in vec3 in_world;
 layout(location = 0) out vec4 out_color;
 
@@ -20,11 +22,11 @@ float tiles(vec2 p) {
 }
 
 void main() {
-  float ambient = frame.light_dir_ambient.w;
   vec3 n = frame.ground_normal.xyz;
-  float diffuse = max(dot(n, -normalize(frame.light_dir_ambient.xyz)), 0.0) * shadowFactor(in_world);
+  vec3 e = frame.light_color.rgb * (max(dot(n, -normalize(frame.light_dir_env.xyz)), 0.0) * shadowFactor(in_world));
   vec3 v = normalize(cross(vec3(1, 0, 0), n));  // the square's axes (ground.vert)
   vec3 u = cross(n, v);
   vec3 albedo = frame.ground_color.rgb * mix(0.82, 1.0, tiles(vec2(dot(in_world, u), dot(in_world, v))));
-  out_color = vec4(albedo * (ambient + (1.0 - ambient) * diffuse), 1.0);
+  vec3 environment = frame.light_dir_env.w * irradianceSh(n);
+  out_color = vec4(toDisplay(albedo * (e / PI + environment)), 1.0);
 }

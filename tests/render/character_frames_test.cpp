@@ -9,6 +9,7 @@
 #include "ossa/ecs/world.hpp"
 #include "ossa/render/camera.hpp"
 #include "ossa/render/scene_renderer.hpp"
+#include "support/brdf.hpp"
 #include "support/gpu_fixture.hpp"
 #include "support/model_fixture.hpp"
 
@@ -188,7 +189,6 @@ TEST(RenderCharacter, RotatedLimbIsShadedWithSkinnedNormals) {
   f.view = viewMatrix(cam);
   f.proj = projectionMatrix(cam, 1.0f);
   f.light_dir = glm::normalize(vec3(0.5f, -0.3f, -0.8f));
-  f.ambient = 0.2f;
   const vec4 albedo{0.8f, 0.7f, 0.6f, 1.0f};
   gpu::DrawItem d{*mesh, {}, albedo, 0, 2, 1, true};
   f.palettes = palette;
@@ -200,15 +200,12 @@ TEST(RenderCharacter, RotatedLimbIsShadedWithSkinnedNormals) {
   std::vector<vec3> normals;
   const auto pos = test::cpuSkin(m, palette, &normals);
   const mat4 vp = f.proj * f.view;
-  auto shade = [&](vec3 n) {
-    const float diff = std::max(glm::dot(glm::normalize(n), -f.light_dir), 0.0f);
-    return vec3(albedo) * (f.ambient + (1 - f.ambient) * diff);
-  };
+  auto shade = [&](vec3 n, vec3 p) { return test::keyLight(f, vec3(albedo), Shading{}, p, n); };
   // The end cap of box 2 is face 0 (+X) of the second box: vertices 24..27.
   vec3 cap(0.0f);
   for (int i = 24; i < 28; ++i) cap += pos[std::size_t(i)] * 0.25f;
-  const vec3 want = shade(normals[24]);
-  const vec3 unskinned = shade(m.normals[24]);
+  const vec3 want = shade(normals[24], cap);
+  const vec3 unskinned = shade(m.normals[24], cap);
   ASSERT_GT(glm::length(want - unskinned), 0.1f) << "the fixture would not tell skinned normals from raw ones";
   EXPECT_NEAR(normals[24].z, 1.0f, 1e-5f);
   const vec2 px = projectToPixel(vp, cap, 256, 256);
@@ -216,7 +213,7 @@ TEST(RenderCharacter, RotatedLimbIsShadedWithSkinnedNormals) {
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(p[k] / 255.0f, test::toSrgb(want[k]), 3.0f / 255.0f) << "channel " << k;
   // The front face of box 1 (normal +Z, unrotated) as a second reference.
   const vec2 px1 = projectToPixel(vp, {-0.5f, 0.0f, 0.2f}, 256, 256);
-  const vec3 want1 = shade({0, 0, 1});
+  const vec3 want1 = shade({0, 0, 1}, {-0.5f, 0.0f, 0.2f});
   const auto* p1 = img.at(int(px1.x), int(px1.y));
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(p1[k] / 255.0f, test::toSrgb(want1[k]), 3.0f / 255.0f) << "channel " << k;
   test::expectNoValidationMessages(*gpu);

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "ossa/render/camera.hpp"
+#include "support/brdf.hpp"
 #include "support/gpu_fixture.hpp"
 
 namespace ossa {
@@ -41,10 +42,8 @@ MeshData quad(float x0, float x1, float y0, float y1, float z0, bool away) {
   return m;
 }
 
-vec3 lit(vec4 albedo, vec3 n, const gpu::FrameDesc& f) {
-  float d = std::max(glm::dot(n, -glm::normalize(f.light_dir)), 0.0f);
-  return vec3(albedo) * (f.ambient + (1.0f - f.ambient) * d);
-}
+/// The default material (Shading{}) at world point p with normal n under the key light.
+vec3 lit(vec4 albedo, vec3 p, vec3 n, const gpu::FrameDesc& f) { return test::keyLight(f, vec3(albedo), Shading{}, p, n); }
 
 // `want` is linear; the target stores its sRGB encoding.
 void expectPixel(const gpu::ImageRgba8& img, vec2 px, vec3 linear, const char* what) {
@@ -90,11 +89,11 @@ TEST(Render, FirstFrameLitCubeQuadDepthAndCulling) {
   // Background: exactly the clear colour.
   expectPixel(img, {2, 2}, vec3(f.clear_color), "background");
   // The cube's +Z face where the quad does not cover it, its +Y and +X faces.
-  expectPixel(img, projectToPixel(vp, {-0.3f, -0.3f, 0.5f}, 256, 256), lit(red, {0, 0, 1}, f), "cube +Z face");
-  expectPixel(img, projectToPixel(vp, {-0.2f, 0.5f, -0.2f}, 256, 256), lit(red, {0, 1, 0}, f), "cube +Y face");
-  expectPixel(img, projectToPixel(vp, {0.5f, -0.3f, -0.25f}, 256, 256), lit(red, {1, 0, 0}, f), "cube +X face");
+  expectPixel(img, projectToPixel(vp, {-0.3f, -0.3f, 0.5f}, 256, 256), lit(red, {-0.3f, -0.3f, 0.5f}, {0, 0, 1}, f), "cube +Z face");
+  expectPixel(img, projectToPixel(vp, {-0.2f, 0.5f, -0.2f}, 256, 256), lit(red, {-0.2f, 0.5f, -0.2f}, {0, 1, 0}, f), "cube +Y face");
+  expectPixel(img, projectToPixel(vp, {0.5f, -0.3f, -0.25f}, 256, 256), lit(red, {0.5f, -0.3f, -0.25f}, {1, 0, 0}, f), "cube +X face");
   // The quad in front of the cube occludes it (drawn first, so depth did it).
-  expectPixel(img, projectToPixel(vp, {0.25f, 0.2f, 0.7f}, 256, 256), lit(green, {0, 0, 1}, f), "quad over cube");
+  expectPixel(img, projectToPixel(vp, {0.25f, 0.2f, 0.7f}, 256, 256), lit(green, {0.25f, 0.2f, 0.7f}, {0, 0, 1}, f), "quad over cube");
   // The back-facing quad is culled: background shows through.
   expectPixel(img, projectToPixel(vp, {-1.3f, 0.0f, 0.0f}, 256, 256), vec3(f.clear_color), "culled quad");
   test::expectNoValidationMessages(*gpu);

@@ -1,4 +1,4 @@
-// Materials on real frames: Blinn-Phong specular where the model predicts it,
+// Materials on real frames: the GGX highlight where the BRDF peaks,
 // blending over what is behind, cutouts, sRGB textures and output, mip chains.
 #include <gtest/gtest.h>
 
@@ -81,21 +81,21 @@ int luma(const gpu::ImageRgba8& img, int x, int y) {
   return p[0] + p[1] + p[2];
 }
 
-// The highlight sits where n = normalize(l + v): found by iterating on the unit sphere.
-TEST(RenderMaterial, PhongHighlightWhereBlinnPhongPredicts) {
+// The highlight of a smooth surface sits where n = normalize(l + v) (GGX peaks at n = h):
+// found by iterating on the unit sphere. F0 = 1 against F0 = 0 (Fresnel's grazing share only).
+TEST(RenderMaterial, SpecularHighlightWhereGgxPeaks) {
   OSSA_REQUIRE_GPU(gpu);
   auto mesh = gpu->createMesh(sphere());
   ASSERT_TRUE(mesh);
   Frame fr;
   fr.f.light_dir = glm::normalize(vec3(-1.0f, -0.6f, -0.8f));
-  fr.f.ambient = 0.1f;
   gpu::DrawItem d = draw(*mesh, vec4(0.2f, 0.05f, 0.05f, 1.0f), AlphaMode::opaque, false);
-  d.shading.specular = vec3(1.0f);
-  d.shading.shininess = 64.0f;
+  d.shading.f0 = vec3(1.0f);
+  d.shading.roughness = 0.25f;
   fr.f.draws = std::span<const gpu::DrawItem>(&d, 1);
   gpu::ImageRgba8 phong, lambert;
   ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &phong).ok());
-  d.shading.specular = vec3(0.0f);
+  d.shading.f0 = vec3(0.0f);
   ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &lambert).ok());
   test::dump(phong, "material_phong");
   test::dump(lambert, "material_lambert");
@@ -116,7 +116,7 @@ TEST(RenderMaterial, PhongHighlightWhereBlinnPhongPredicts) {
   cx /= count;
   cy /= count;
   EXPECT_LT(glm::length(vec2(cx, cy) - want), 2.5f) << "highlight at " << cx << "," << cy << " (brightest " << bx
-                                                     << "," << by << "), Blinn-Phong predicts " << want.x << ","
+                                                     << "," << by << "), GGX predicts " << want.x << ","
                                                      << want.y;
   EXPECT_GT(best, 3 * 235) << "no highlight";
   const int px = int(want.x), py = int(want.y);
@@ -231,7 +231,7 @@ TEST(RenderMaterial, CutoutCastsNoShadowFromItsTransparentTexels) {
   const int lit_clear = luma(unshadowed, int(clear.x), int(clear.y));
   const int lit_solid = luma(unshadowed, int(solid.x), int(solid.y));
   ASSERT_GT(lit_clear, 60) << "the ground is not lit where the test looks";
-  // In shadow the ground keeps its ambient share (0.25 of the light): about 2/3 of lit here.
+  // In shadow the ground gets no key light (and there is no environment here).
   for (const gpu::ImageRgba8* img : {&cut, &blended}) {
     EXPECT_NEAR(luma(*img, int(clear.x), int(clear.y)), lit_clear, 3) << "the transparent texels cast a shadow";
     EXPECT_LT(luma(*img, int(solid.x), int(solid.y)), lit_solid * 4 / 5) << "the opaque texels cast none";
@@ -277,7 +277,6 @@ TEST(RenderMaterial, DoubleSidedDrawsItsBackFacesLitWithTheFlippedNormal) {
   Frame fr;
   fr.f.clear_color = vec4(0, 0, 0, 1);
   fr.f.light_dir = vec3(0, 0, -1);  // travels -Z: lights what faces +Z, the camera's side
-  fr.f.ambient = 0.0f;
   gpu::DrawItem d = draw(*mesh, vec4(1, 1, 1, 1), AlphaMode::opaque, false);
   fr.f.draws = std::span<const gpu::DrawItem>(&d, 1);
   gpu::ImageRgba8 one, two;
@@ -286,11 +285,12 @@ TEST(RenderMaterial, DoubleSidedDrawsItsBackFacesLitWithTheFlippedNormal) {
   ASSERT_TRUE(gpu->renderOffscreen(fr.f, kSize, kSize, &two).ok());
   test::dump(two, "material_double_sided");
   EXPECT_EQ(luma(one, kSize / 2, kSize / 2), 0) << "a one-sided quad seen from behind is culled";
-  EXPECT_GT(luma(two, kSize / 2, kSize / 2), 3 * 250) << "double-sided: drawn, and lit as facing the light";
+  // Facing the light: (1 - F) / pi x 3 x n.l, about 0.93 linear, 247 in sRGB.
+  EXPECT_GT(luma(two, kSize / 2, kSize / 2), 3 * 240) << "double-sided: drawn, and lit as facing the light";
   test::expectNoValidationMessages(*gpu);
 }
 
-// An emission texture: a lit black quad, unlit by ambient and light, shows exactly
+// An emission texture: a lit black quad without reflectance (F0 = 0) shows exactly
 // emission x texel (sRGB decoded, then encoded again by the target); without the
 // texture the emission colour alone.
 TEST(RenderMaterial, EmissionTextureIsEmittedTexelByTexel) {
@@ -301,8 +301,8 @@ TEST(RenderMaterial, EmissionTextureIsEmittedTexelByTexel) {
   ASSERT_TRUE(mesh && tex);
   Frame fr;
   fr.f.clear_color = vec4(0, 0, 0, 1);
-  fr.f.ambient = 0.0f;
   gpu::DrawItem d = draw(*mesh, vec4(0, 0, 0, 1), AlphaMode::opaque, false);
+  d.shading.f0 = vec3(0.0f);
   d.shading.emission = vec3(1.0f, 1.0f, 0.5f);
   d.emission_texture = *tex;
   fr.f.draws = std::span<const gpu::DrawItem>(&d, 1);

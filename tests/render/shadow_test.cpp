@@ -8,6 +8,7 @@
 #include "ossa/anim/ik.hpp"
 #include "ossa/render/camera.hpp"
 #include "ossa/render/scene_renderer.hpp"
+#include "support/brdf.hpp"
 #include "support/gpu_fixture.hpp"
 #include "support/model_fixture.hpp"
 
@@ -66,7 +67,7 @@ namespace ossa {
 namespace {
 
 // The ground against its formula: with shadows off a ground pixel is
-// ground_color * tile * (ambient + (1 - ambient) * max(n . -L, 0)), tile in [0.82, 1] (the
+// ground_color * tile * light_color / pi * max(n . -L, 0) (no environment), tile in [0.82, 1] (the
 // 1 m tiles of ground.frag), for the flat ground and a ground tilted by 25 degrees, whose
 // light differs because its normal does.
 TEST(RenderGround, ShadesAsItsNormalSaysFlatAndTilted) {
@@ -93,7 +94,7 @@ TEST(RenderGround, ShadesAsItsNormalSaysFlatAndTilted) {
     ASSERT_TRUE(gpu->renderOffscreen(frame, kW, kH, &img).ok());
     test::dump(img, tilt == 0.0f ? "ground_flat" : "ground_tilted");
     const vec3 n = frame.ground_normal;
-    const float lit = frame.ambient + (1.0f - frame.ambient) * std::max(glm::dot(n, -glm::normalize(frame.light_dir)), 0.0f);
+    const vec3 lit = frame.light_color / test::kPi * std::max(glm::dot(n, -glm::normalize(frame.light_dir)), 0.0f);
     const vec3 v = glm::normalize(glm::cross(vec3(1, 0, 0), n)), u = glm::cross(n, v);  // the square's axes
     int checked = 0;
     for (const vec2 at : {vec2(-0.7f, 0.7f), vec2(0.7f, 0.7f), vec2(-0.7f, 0.5f), vec2(0.7f, 0.5f)}) {
@@ -102,7 +103,8 @@ TEST(RenderGround, ShadesAsItsNormalSaysFlatAndTilted) {
       if (px.x < 1 || px.y < 1 || px.x >= kW - 1 || px.y >= kH - 1) continue;
       const auto c = img.at(int(px.x), int(px.y));
       for (int k = 0; k < 3; ++k) {
-        const float lo = 255.0f * test::toSrgb(0.82f * frame.ground_color[k] * lit), hi = 255.0f * test::toSrgb(frame.ground_color[k] * lit);
+        const float lo = 255.0f * test::toSrgb(0.82f * frame.ground_color[k] * lit[k]),
+                    hi = 255.0f * test::toSrgb(frame.ground_color[k] * lit[k]);
         EXPECT_GE(c[k] + 2.0f, lo) << "tilt " << tilt << " at " << px.x << "," << px.y;
         EXPECT_LE(c[k] - 2.0f, hi) << "tilt " << tilt << " at " << px.x << "," << px.y;
       }

@@ -125,7 +125,24 @@ bool probe(const char* path, std::uint64_t max_pixels, ossa::detail::ImageHeader
   });
 }
 
-const ossa::detail::ImageCodec kCodec{ossa::detail::kImageCodecAbi, "OpenImageIO " OIIO_VERSION_STRING, &decode, &probe};
+bool decodeFloat(const char* path, std::uint64_t max_pixels, ossa::detail::DecodedFloatImage& out, CodecFailure& f) {
+  return guarded(f, [&] {
+    auto in = openChecked(path, max_pixels, f);
+    if (!in) return false;
+    const OIIO::ImageSpec& spec = in->spec();
+    out.width = spec.width;
+    out.height = spec.height;
+    out.channels = spec.nchannels;
+    out.pixels.resize(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
+    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out.pixels.data()))
+      return fail(f, Errc::parse, readError(*in));
+    in->close();
+    return true;
+  });
+}
+
+const ossa::detail::ImageCodec kCodec{ossa::detail::kImageCodecAbi, "OpenImageIO " OIIO_VERSION_STRING, &decode, &probe,
+                                      &decodeFloat};
 
 }  // namespace
 

@@ -18,7 +18,7 @@
 
 namespace ossa::detail {
 
-inline constexpr std::uint32_t kImageCodecAbi = 3;  ///< 2: decode takes max_size; 3: probe
+inline constexpr std::uint32_t kImageCodecAbi = 4;  ///< 2: decode takes max_size; 3: probe; 4: decode_float
 
 /// Pixels as the file stores them, 8 bits per channel, `channels` per pixel.
 struct DecodedImage {
@@ -28,6 +28,14 @@ struct DecodedImage {
   std::vector<std::uint8_t> pixels;
   int source_width = 0;   ///< as the file declares it; 0: the same as width
   int source_height = 0;  ///< as the file declares it; 0: the same as height
+};
+
+/// Pixels as 32-bit floats (HDR files: linear radiance as stored), `channels` per pixel.
+struct DecodedFloatImage {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<float> pixels;
 };
 
 /// What a header declares, read without decoding pixels.
@@ -76,6 +84,8 @@ struct ImageCodec {
   /// Reads the header of `path` only (no pixels); refuses more than `max_pixels`
   /// with the message decode would give. false with `failure` set on error.
   bool (*probe)(const char* path, std::uint64_t max_pixels, ImageHeader& out, CodecFailure& failure);
+  /// Decodes `path` as floats (no shrinking); refuses more than `max_pixels` before allocating.
+  bool (*decode_float)(const char* path, std::uint64_t max_pixels, DecodedFloatImage& out, CodecFailure& failure);
 };
 
 }  // namespace ossa::detail

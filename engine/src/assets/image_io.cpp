@@ -93,7 +93,8 @@ LoadedCodec loadCodec() {
     using Entry = const detail::ImageCodec* (*)();
     auto entry = reinterpret_cast<Entry>(dlsym(handle, kOssaImageCodecSymbol));
     const detail::ImageCodec* codec = entry != nullptr ? entry() : nullptr;
-    if (codec == nullptr || codec->abi != detail::kImageCodecAbi || codec->decode == nullptr || codec->probe == nullptr) {
+    if (codec == nullptr || codec->abi != detail::kImageCodecAbi || codec->decode == nullptr || codec->probe == nullptr ||
+        codec->decode_float == nullptr) {
       refuse(candidate, "not an Ossa image codec of ABI " + std::to_string(detail::kImageCodecAbi));
       dlclose(handle);
       continue;
@@ -264,6 +265,25 @@ Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max
     return fileError(Errc::out_of_memory, "out of memory decoding image", path);
   } catch (const std::exception& e) {
     return fileError(Errc::io, std::string("cannot read image: ") + e.what(), path);
+  }
+}
+
+Result<FloatImageData> loadImageFloat(const std::filesystem::path& path, std::uint64_t max_pixels) {
+  try {
+    const Result<Codec> codec = codecFor(path);
+    if (!codec) return codec.error();
+    if (*codec != Codec::module) return fileError(Errc::unsupported, "not a floating-point image (PNG and JPEG are 8-bit)", path);
+    const LoadedCodec& m = codecModule();
+    if (m.codec == nullptr) return fileError(Errc::not_found, "cannot decode image: " + m.error, path);
+    detail::DecodedFloatImage src;
+    detail::CodecFailure failure;
+    if (!m.codec->decode_float(path.c_str(), max_pixels, src, failure)) return codecError(failure, path);
+    if (src.width <= 0 || src.height <= 0 || src.channels <= 0 ||
+        src.pixels.size() != std::size_t(src.width) * std::size_t(src.height) * std::size_t(src.channels))
+      return fileError(Errc::invalid_data, "the image codec returned an inconsistent image", path);
+    return FloatImageData{src.width, src.height, src.channels, std::move(src.pixels)};
+  } catch (const std::bad_alloc&) {
+    return fileError(Errc::out_of_memory, "out of memory decoding image", path);
   }
 }
 

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <vector>
 
 namespace ossa::gpu {
 
@@ -163,6 +164,33 @@ Status uploadToImage(Device& dev, Image& dst, const void* rgba, VkDeviceSize siz
   }
   transition(*cmd, image, 0, dst.mip_levels, from, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, access,
              VK_ACCESS_SHADER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
+  return dev.endOneShot(*cmd);
+}
+
+Status uploadLevels(Device& dev, Image& dst, std::span<const std::span<const std::byte>> levels) {
+  VkDeviceSize size = 0;
+  for (const auto& l : levels) size += l.size();
+  auto staging = createBuffer(dev, std::max<VkDeviceSize>(size, 4), VK_BUFFER_USAGE_TRANSFER_SRC_BIT, true, "ossa.staging");
+  if (!staging) return staging.error();
+  std::vector<VkBufferImageCopy> regions(levels.size());
+  VkDeviceSize offset = 0;
+  for (std::uint32_t i = 0; i < levels.size(); ++i) {
+    std::memcpy(static_cast<std::byte*>(staging->mapped) + offset, levels[i].data(), levels[i].size());
+    regions[i].bufferOffset = offset;
+    regions[i].imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, i, 0, 1};
+    regions[i].imageExtent = {std::max(dst.width >> i, 1u), std::max(dst.height >> i, 1u), 1};
+    offset += levels[i].size();
+  }
+  auto cmd = dev.beginOneShot();
+  if (!cmd) return cmd.error();
+  VkImage image = dst.image.get();
+  transition(*cmd, image, 0, dst.mip_levels, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+             VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
+  vkCmdCopyBufferToImage(*cmd, staging->buffer.get(), image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                         static_cast<std::uint32_t>(regions.size()), regions.data());
+  transition(*cmd, image, 0, dst.mip_levels, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+             VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_SHADER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+             VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
   return dev.endOneShot(*cmd);
 }
 

@@ -2,6 +2,8 @@
 // Buffers and images with their memory, created from a Device; staging uploads.
 // Each owns its Vulkan objects (RAII): dropping one frees its memory.
 #include <cstdint>
+#include <cstddef>
+#include <span>
 #include <string>
 
 #include "gpu/device.hpp"
@@ -38,6 +40,10 @@ Status uploadToBuffer(Device& dev, Buffer& dst, const void* data, VkDeviceSize s
 /// (the format must support linear blits when it has more than one; see mipLevelsFor),
 /// and leaves it in SHADER_READ_ONLY_OPTIMAL (waits for the queue).
 Status uploadToImage(Device& dev, Image& dst, const void* rgba, VkDeviceSize size);
+/// Copies every level of `dst` from `levels` (level i from levels[i], tightly packed texels of
+/// dst's format; there must be dst.mip_levels of them) and leaves it in SHADER_READ_ONLY_OPTIMAL
+/// (waits for the queue). For images whose levels are computed, not blitted (the environment).
+Status uploadLevels(Device& dev, Image& dst, std::span<const std::span<const std::byte>> levels);
 /// Levels of a full mip chain of a w x h image of `format` (1 + floor(log2(max(w, h)))),
 /// or 1 when the device cannot blit the format with linear filtering.
 /// One image layout transition: a vkCmdPipelineBarrier with one VkImageMemoryBarrier over `range`,

@@ -2,6 +2,7 @@
 #include "gpu/frame_slots.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <string>
 
@@ -9,12 +10,18 @@
 
 namespace ossa::gpu {
 
-Status FrameSlots::create(Device& dev, PipelineCache& pipes, const ShadowMap& shadow) {
+Status FrameSlots::create(Device& dev, PipelineCache& pipes, const ShadowMap& shadow,
+                          const EnvironmentImages& environment) {
   dev_ = &dev;
   pipes_ = &pipes;
   shadow_ = &shadow;
+  environment_ = &environment;
   for (std::uint32_t i = 0; i < kFramesInFlight; ++i) OSSA_TRY(createSlot(slots_[i], i));
   return {};
+}
+
+void FrameSlots::rewriteSets() {
+  for (const FrameSlot& s : slots_) writeSet(s);
 }
 
 Status FrameSlots::createSlot(FrameSlot& s, std::uint32_t i) {
@@ -86,7 +93,8 @@ void FrameSlots::writeSet(const FrameSlot& s) {
                                            {s.draws.buffer.buffer.get(), 0, VK_WHOLE_SIZE}};
   const VkDescriptorBufferInfo morph{s.morph.buffer.buffer.get(), 0, VK_WHOLE_SIZE};
   const VkDescriptorImageInfo shadow{shadow_->sampler(), shadow_->view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  VkWriteDescriptorSet w[6]{};
+  const VkDescriptorImageInfo specular = environment_->specular(), dfg = environment_->dfg();
+  VkWriteDescriptorSet w[8]{};
   for (std::uint32_t i = 0; i < 4; ++i) {
     w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     w[i].dstSet = s.set0;
@@ -104,7 +112,13 @@ void FrameSlots::writeSet(const FrameSlot& s) {
   w[5] = w[0];
   w[5].dstBinding = 5;
   w[5].pBufferInfo = &morph;
-  vkUpdateDescriptorSets(dev_->get(), 6, w, 0, nullptr);
+  w[6] = w[4];
+  w[6].dstBinding = 6;
+  w[6].pImageInfo = &specular;
+  w[7] = w[4];
+  w[7].dstBinding = 7;
+  w[7].pImageInfo = &dfg;
+  vkUpdateDescriptorSets(dev_->get(), 8, w, 0, nullptr);
 }
 
 Status FrameSlots::check(const FrameDesc& frame, const MeshTable& meshes, const TextureTable& textures) {
@@ -149,6 +163,24 @@ void FrameSlots::writeMorphs(FrameSlot& slot, const FrameDesc& frame) {
   if (!frame.morph_weights.empty()) std::memcpy(words + header, frame.morph_weights.data(), frame.morph_weights.size_bytes());
 }
 
+void FrameSlots::writeUniforms(FrameSlot& slot, const FrameDesc& frame) const {
+  FrameUniforms u{};
+  u.view_proj = frame.proj * frame.view;
+  u.inv_view_proj = glm::inverse(u.view_proj);
+  u.shadow_view_proj = frame.shadow_view_proj;
+  u.light_dir_env = vec4(frame.light_dir, frame.environment_intensity);
+  u.light_color = vec4(frame.light_color, 0.0f);
+  u.shadow_params = vec4(frame.shadows ? 1.0f : 0.0f, 0.0015f, 1.0f / float(kShadowMapSize), 0.0f);
+  u.ground = frame.ground;
+  u.ground_color = frame.ground_color;
+  u.ground_normal = vec4(frame.ground_normal, 0.0f);
+  u.eye = vec4(vec3(glm::inverse(frame.view)[3]), environment_->lastLevel());
+  u.output_params = vec4(std::exp2(frame.exposure), float(static_cast<int>(frame.tonemap)),
+                         frame.environment_background ? 1.0f : 0.0f, 0.0f);
+  for (int i = 0; i < kShCoefficients; ++i) u.irradiance_sh[i] = vec4(environment_->irradianceSh()[i], 0.0f);
+  std::memcpy(slot.uniforms.mapped, &u, sizeof(u));
+}
+
 Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameExtras& extras, const MeshTable& meshes,
                           const TextureTable& textures) {
   OSSA_TRY(check(frame, meshes, textures));
@@ -168,20 +200,12 @@ Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameEx
     const DrawItem& d = frame.draws[i];
     const Shading& m = d.shading;
     table[i] = {d.base_color, d.palette_offset, d.joint_count, 0u, d.texture ? 1u : 0u,
-                vec4(m.specular, m.shininess), vec4(m.emission, m.alpha_cutoff),
-                static_cast<std::uint32_t>(m.alpha_mode), m.unlit ? 1u : 0u, d.emission_texture ? 1u : 0u, 0u};
+                vec4(glm::clamp(m.f0, 0.0f, 1.0f), glm::clamp(m.roughness, 0.0f, 1.0f)), vec4(m.emission, m.alpha_cutoff),
+                static_cast<std::uint32_t>(m.alpha_mode), m.unlit ? 1u : 0u, d.emission_texture ? 1u : 0u,
+                glm::clamp(m.metallic, 0.0f, 1.0f)};
   }
   writeMorphs(slot, frame);
-  FrameUniforms u{};
-  u.view_proj = frame.proj * frame.view;
-  u.shadow_view_proj = frame.shadow_view_proj;
-  u.light_dir_ambient = vec4(frame.light_dir, frame.ambient);
-  u.shadow_params = vec4(frame.shadows ? 1.0f : 0.0f, 0.0015f, 1.0f / float(kShadowMapSize), 0.0f);
-  u.ground = frame.ground;
-  u.ground_color = frame.ground_color;
-  u.ground_normal = vec4(frame.ground_normal, 0.0f);
-  u.eye = glm::inverse(frame.view)[3];
-  std::memcpy(slot.uniforms.mapped, &u, sizeof(u));
+  writeUniforms(slot, frame);
   if (!frame.lines.empty()) std::memcpy(slot.lines.buffer.mapped, frame.lines.data(), frame.lines.size_bytes());
   return {};
 }

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "gpu/buffers.hpp"
+#include "gpu/environment_images.hpp"
 #include "gpu/pipeline_cache.hpp"
 #include "gpu/resource_tables.hpp"
 #include "gpu/shadow_map.hpp"
@@ -46,8 +47,10 @@ struct FrameExtras {
 
 class FrameSlots {
  public:
-  /// Slots whose set 0 binds `shadow` at binding 4.
-  Status create(Device& dev, PipelineCache& pipes, const ShadowMap& shadow);
+  /// Slots whose set 0 binds `shadow` at binding 4 and `environment` at bindings 6 and 7.
+  Status create(Device& dev, PipelineCache& pipes, const ShadowMap& shadow, const EnvironmentImages& environment);
+  /// Writes every slot's set 0 again (after the environment's images changed; no frame in flight).
+  void rewriteSets();
   /// The slot the next frame records into.
   FrameSlot& current() { return slots_[next_]; }
   void advance() { next_ = (next_ + 1) % kFramesInFlight; }
@@ -64,12 +67,14 @@ class FrameSlots {
   Status growAll(FrameSlot& slot, std::uint32_t palettes, std::uint32_t draws, std::uint32_t outputs,
                  std::uint32_t lines, std::uint32_t morph_words, bool& grown);
   static void writeMorphs(FrameSlot& slot, const FrameDesc& frame);
+  void writeUniforms(FrameSlot& slot, const FrameDesc& frame) const;
   void writeSet(const FrameSlot& s);
   static Status check(const FrameDesc& frame, const MeshTable& meshes, const TextureTable& textures);
 
   Device* dev_ = nullptr;
   PipelineCache* pipes_ = nullptr;
   const ShadowMap* shadow_ = nullptr;
+  const EnvironmentImages* environment_ = nullptr;
   std::array<FrameSlot, kFramesInFlight> slots_;
   int next_ = 0;
 };

@@ -22,7 +22,8 @@ Status Gpu::Impl::create(const GpuOptions& options) {
   OSSA_TRY(textures.init(device, pipelines));
   OSSA_TRY(meshes.init(device, pipelines));
   OSSA_TRY(shadow.create(device, pipelines));
-  OSSA_TRY(frames.create(device, pipelines, shadow));
+  OSSA_TRY(environment.create(device));
+  OSSA_TRY(frames.create(device, pipelines, shadow, environment));
   const VkSampleCountFlagBits samples = supportedSamples(device, options.msaa);
   OSSA_TRY(offscreen.create(device, pipelines, samples));
   if (options.window) OSSA_TRY(window.emplace().create(device, pipelines, options.window, options.vsync, samples));
@@ -50,6 +51,13 @@ Result<std::unique_ptr<Gpu>> Gpu::create(const GpuOptions& options) {
   OSSA_TRY(gpu->impl_->create(options));
   gpu->impl_->self = std::make_shared<Gpu*>(gpu.get());
   return gpu;
+}
+
+Status Gpu::setEnvironment(const EnvironmentMaps& maps) {
+  impl_->device.waitIdle();
+  OSSA_TRY(impl_->environment.set(impl_->device, maps));
+  impl_->frames.rewriteSets();
+  return {};
 }
 
 std::string Gpu::deviceName() const { return impl_->device.properties().deviceName; }

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "gpu/device.hpp"
+#include "gpu/environment_images.hpp"
 #include "gpu/frame_recorder.hpp"
 #include "gpu/frame_slots.hpp"
 #include "gpu/imgui_backend.hpp"
@@ -26,6 +27,7 @@ struct Gpu::Impl {
   MeshTable meshes;
   TextureTable textures;
   ShadowMap shadow;                   ///< the key light's depth map (ShadowPass)
+  EnvironmentImages environment;      ///< the environment's specular map, DFG table and SH9 (setEnvironment)
   FrameSlots frames;                  ///< per frame in flight: command buffer, sync, data buffers
   OffscreenTarget offscreen;
   std::optional<WindowTarget> window;  ///< with GpuOptions::window

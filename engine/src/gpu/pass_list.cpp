@@ -6,6 +6,7 @@
 namespace ossa::gpu {
 
 std::unique_ptr<Pass> makeShadowPass();     // passes/shadow_pass.cpp
+std::unique_ptr<Pass> makeBackgroundPass(); // passes/background_pass.cpp
 std::unique_ptr<Pass> makeGroundPass();     // passes/ground_pass.cpp
 std::unique_ptr<Pass> makeScenePass();      // passes/scene_pass.cpp
 std::unique_ptr<Pass> makeBlendPass();      // passes/blend_pass.cpp
@@ -54,6 +55,7 @@ using MakePass = std::unique_ptr<Pass> (*)();
 /// Recorded front to back (passes that own their attachments before the target's render pass).
 constexpr MakePass kFramePasses[] = {
     makeShadowPass,    // the key light's depth (own attachment; FrameDesc::shadows)
+    makeBackgroundPass,  // the environment behind everything (FrameDesc::environment_background), first
     makeScenePass,     // the opaque and cutout meshes
     makeGroundPass,    // the ground square (FrameDesc::ground), after them: the depth test drops what they hide
     makeBlendPass,     // the blended meshes, back to front, over them

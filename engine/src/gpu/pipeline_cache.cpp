@@ -228,14 +228,17 @@ Status PipelineCache::create(Device& dev, bool eager) {
 Status PipelineCache::createSetLayouts() {
   constexpr VkShaderStageFlags vs = VK_SHADER_STAGE_VERTEX_BIT;
   constexpr VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-  // Set 0, per frame: joint palette, write-back output, FrameUniforms, DrawData table, shadow map, morph weights.
-  const VkDescriptorSetLayoutBinding frame[6] = {
+  // Set 0, per frame: joint palette, write-back output, FrameUniforms, DrawData table, shadow map, morph weights,
+  // the environment's specular map and DFG table (EnvironmentImages).
+  const VkDescriptorSetLayoutBinding frame[8] = {
       {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
       {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
       {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
       {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both, nullptr},
       {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
-      {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr}};
+      {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
+      {6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
+      {7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
   auto l0 = makeSetLayout(*dev_, frame, "ossa.set0_layout(frame)");
   if (!l0) return l0.error();
   set0_layout_ = std::move(*l0);
@@ -261,7 +264,9 @@ Status PipelineCache::createShaderModules() {
                 {&ground_vs_, ossa_spv_ground_vert, ossa_spv_ground_vert_size, "ground.vert"},
                 {&ground_fs_, ossa_spv_ground_frag, ossa_spv_ground_frag_size, "ground.frag"},
                 {&shadow_cutout_fs_, ossa_spv_shadow_cutout_frag, ossa_spv_shadow_cutout_frag_size,
-                 "shadow_cutout.frag"}};
+                 "shadow_cutout.frag"},
+                {&background_vs_, ossa_spv_background_vert, ossa_spv_background_vert_size, "background.vert"},
+                {&background_fs_, ossa_spv_background_frag, ossa_spv_background_frag_size, "background.frag"}};
   for (auto& s : srcs) {
     auto m = makeModule(dev_->get(), s.code, s.size);
     if (!m) return m.error();
@@ -304,7 +309,7 @@ KindParts splitKind(PipelineKind kind) {
 
 // Debug names: each kind's enumerator, as spelled in PipelineKind.
 constexpr const char* kNames[] = {".skinned", ".skinned_two_sided", ".statics", ".statics_two_sided", ".lines",
-                                  ".write_back", ".ground", ".shadow_skinned", ".shadow_static",
+                                  ".write_back", ".ground", ".background", ".shadow_skinned", ".shadow_static",
                                   ".shadow_skinned_cutout", ".shadow_static_cutout", ".skinned_shadowed",
                                   ".skinned_two_sided_shadowed", ".statics_shadowed", ".statics_two_sided_shadowed",
                                   ".blend_skinned", ".blend_static", ".blend_skinned_shadowed",
@@ -344,6 +349,11 @@ Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass p
     p.vs = ground_vs_.get();
     p.fs = ground_fs_.get();
     p.no_vertices = true;
+  } else if (parts.base == PipelineKind::background) {
+    p.vs = background_vs_.get();
+    p.fs = background_fs_.get();
+    p.no_vertices = true;
+    p.depth_test = false;
   } else if (parts.base == PipelineKind::write_back) {
     if (!dev_->vertexStores()) return Owned<VkPipeline>();  // unsupported: left empty
     p.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;

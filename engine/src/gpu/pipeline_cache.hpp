@@ -21,6 +21,7 @@ enum class PipelineKind : std::uint8_t {
   lines,            ///< line.vert + line.frag, no depth test
   write_back,       ///< skinned.vert with WRITE_BACK, points, rasterizer discard (needs vertexStores)
   ground,           ///< ground.vert + ground.frag: the ground square, no vertex buffer
+  background,       ///< background.vert + background.frag: the environment behind everything, no depth test
   shadow_skinned,   ///< depth-only passes: skinned.vert with SHADOW, no fragment stage, depth bias
   shadow_static,    ///< depth-only passes: static.vert with SHADOW
   shadow_skinned_cutout,  ///< the two above with shadow_cutout.frag: mask and blended materials drop their
@@ -125,7 +126,8 @@ class PipelineCache {
   Owned<VkPipelineLayout> layout_;
   Owned<VkDescriptorPool> pool_;
   Owned<VkSampler> sampler_;
-  Owned<VkShaderModule> skinned_vs_, static_vs_, lit_fs_, line_vs_, line_fs_, ground_vs_, ground_fs_, shadow_cutout_fs_;
+  Owned<VkShaderModule> skinned_vs_, static_vs_, lit_fs_, line_vs_, line_fs_, ground_vs_, ground_fs_, shadow_cutout_fs_,
+      background_vs_, background_fs_;
   std::vector<std::unique_ptr<PipelineSet>> sets_;
 };
 

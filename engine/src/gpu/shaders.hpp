@@ -14,4 +14,6 @@ OSSA_DECLARE_SPV(ossa_spv_line_frag)
 OSSA_DECLARE_SPV(ossa_spv_ground_vert)
 OSSA_DECLARE_SPV(ossa_spv_ground_frag)
 OSSA_DECLARE_SPV(ossa_spv_shadow_cutout_frag)
+OSSA_DECLARE_SPV(ossa_spv_background_vert)
+OSSA_DECLARE_SPV(ossa_spv_background_frag)
 #undef OSSA_DECLARE_SPV

@@ -108,7 +108,11 @@ const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, f
   emitDraws(world, settings);
   if (settings.draw_skeleton) emitSkeletonLines(world);
   frame_.light_dir = settings.light_dir;
-  frame_.ambient = settings.ambient;
+  frame_.light_color = settings.light_color;
+  frame_.environment_intensity = settings.environment_intensity;
+  frame_.environment_background = settings.environment_background;
+  frame_.exposure = settings.exposure;
+  frame_.tonemap = settings.tonemap;
   frame_.clear_color = settings.clear_color;
   // COLLADA exporters disagree on winding often enough that characters are drawn two-sided.
   frame_.cull_back_faces = false;

@@ -33,6 +33,18 @@ namespace ossa {
 Result<ImageData> loadImage(const std::filesystem::path& path, std::uint64_t max_pixels = 16384ull * 16384ull,
                             int max_size = 0);
 
+/// An image as 32-bit floats, `channels` per pixel, row 0 at the top (HDR radiance as stored).
+struct FloatImageData {
+  int width = 0;
+  int height = 0;
+  int channels = 0;
+  std::vector<float> pixels;
+};
+
+/// Decodes an .hdr, .exr (or any format OpenImageIO reads, not PNG or JPEG) as floats,
+/// refusing more than `max_pixels` before allocating. Errors name the file.
+Result<FloatImageData> loadImageFloat(const std::filesystem::path& path, std::uint64_t max_pixels);
+
 /// What an image file declares, read from its header without decoding pixels.
 struct ImageInfo {
   int width = 0;

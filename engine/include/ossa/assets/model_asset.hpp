@@ -182,6 +182,9 @@ struct MaterialData {
   float shininess = 32.0f;      ///< Blinn-Phong exponent (N.H)^shininess, in [0, kMaxShininess];
                                 ///< COLLADA <blinn> as written, <phong> (R.V)^s as 4s (a similar
                                 ///< highlight size with the half vector); default 32 (unused while specular is black)
+  float metallic = 0.0f;        ///< glTF metallicFactor in [0, 1]; COLLADA: 0
+  float roughness = 1.0f;       ///< glTF roughnessFactor in [0, 1]; COLLADA: from shininess
+  vec3 f0{0.04f};               ///< dielectric reflectance at normal incidence (glTF: 0.04; COLLADA: from specular)
   vec3 emission{0.0f};          ///< linear RGB emitted colour, added unlit, each in [0, kMaxColorComponent];
                                 ///< default black (and black for constant, whose emission is base_color)
   float opacity = 1.0f;         ///< coverage in [0, 1] from <transparent> x <transparency> per the
@@ -193,11 +196,13 @@ struct MaterialData {
 };
 
 /// A material's shading as a draw carries it to the GPU (gpu::DrawItem, SkinnedMesh):
-/// MaterialData less its names, image and base colour (those travel on their own).
+/// the metallic-roughness parameters of MaterialData (docs/rendering.md has the BRDF),
+/// less its names, images and base colour (those travel on their own).
 /// Plain values, copied per draw without allocating.
 struct Shading {
-  vec3 specular{0.0f};      ///< linear RGB Blinn-Phong specular colour (black: no highlight)
-  float shininess = 32.0f;  ///< Blinn-Phong exponent
+  vec3 f0{0.04f};           ///< dielectric reflectance at normal incidence (metals use the base colour)
+  float metallic = 0.0f;    ///< in [0, 1]: 0 dielectric, 1 metal
+  float roughness = 1.0f;   ///< perceptual roughness in [0, 1] (GGX alpha = roughness^2)
   vec3 emission{0.0f};      ///< linear RGB, added unlit
   float alpha_cutoff = 0.5f;  ///< mask: alpha below it is discarded
   AlphaMode alpha_mode = AlphaMode::opaque;
@@ -206,11 +211,13 @@ struct Shading {
   bool operator==(const Shading&) const = default;
 };
 
-/// The Shading of `m` (its model, specular, shininess, emission, alpha mode and cutoff, sidedness).
+/// The Shading of `m` (its metallic, roughness and f0, emission, alpha mode and cutoff, sidedness;
+/// the constant model is unlit).
 inline Shading shadingOf(const MaterialData& m) {
   Shading s;
-  s.specular = m.model == ShadingModel::phong || m.model == ShadingModel::blinn ? m.specular : vec3(0.0f);
-  s.shininess = m.shininess;
+  s.f0 = m.f0;
+  s.metallic = m.metallic;
+  s.roughness = m.roughness;
   s.emission = m.emission;
   s.alpha_cutoff = m.alpha_cutoff;
   s.alpha_mode = m.alpha_mode;

@@ -10,6 +10,7 @@
 // resource tables, a pipeline cache, an offscreen and a window target, and one
 // frame recorder that records the same pass list into either target. After a failed call the Gpu is still usable unless the error is
 // Errc::device_lost.
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -20,6 +21,7 @@
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
 #include "ossa/core/handles.hpp"
+#include "ossa/gpu/gpu_types.hpp"
 
 struct GLFWwindow;
 
@@ -99,12 +101,43 @@ struct LineVertex {
   vec4 color;
 };
 
+/// Tone mapping of the lit colour (after exposure), before the sRGB encoding. docs/rendering.md.
+enum class Tonemap : std::uint8_t {
+  none,     ///< linear colour clamped by the target
+  neutral,  ///< Khronos PBR Neutral (the default of `ossa view` and `render`)
+  aces,     ///< ACES filmic (Narkowicz's fit)
+};
+
+/// A linear RGBA float image, row 0 at the top.
+struct FloatImage {
+  int width = 0, height = 0;
+  std::vector<float> rgba;  ///< width x height x 4
+};
+
+/// The environment's light as the shaders read it: ossa/render/environment.hpp makes it
+/// from a studio description or an .hdr/.exr file. Gpu::setEnvironment checks and uploads it.
+struct EnvironmentMaps {
+  /// Equirectangular radiance (u: azimuth atan2(z, x), v: polar angle from +Y), 2:1; level i
+  /// is prefiltered with GGX for perceptual roughness i / (levels - 1), each level half the last
+  /// (at least 1 x 1). Level 0 is also the background.
+  std::vector<FloatImage> specular;
+  /// SH9 (bands 0-2, order 00, 1-1, 10, 11, 2-2, 2-1, 20, 21, 22) of the irradiance / pi.
+  std::array<vec3, kShCoefficients> irradiance_sh{};
+  /// The split-sum DFG table: texel (n.v, roughness), texel centres at (i + 0.5) / size;
+  /// r = integral of Fc G_vis (Fc = (1 - v.h)^5), g = integral of G_vis (F = 1), b and a unused.
+  FloatImage dfg;
+};
+
 /// Everything one frame draws. Spans are read during the call only.
 struct FrameDesc {
   mat4 view{1.0f};
   mat4 proj{1.0f};                           ///< Vulkan clip space (y down, z in [0,1])
   vec3 light_dir{-0.4f, -0.8f, -0.45f};      ///< direction the light travels
-  float ambient = 0.25f;
+  vec3 light_color{3.0f};                    ///< the key light's illuminance (linear; a white Lambert surface facing it: 3/pi)
+  float environment_intensity = 0.0f;        ///< scale of the environment's light (Gpu::setEnvironment); 0: none
+  bool environment_background = false;      ///< the background shows the environment (else clear_color)
+  float exposure = 0.0f;                     ///< EV: the lit colour is scaled by 2^exposure before tone mapping
+  Tonemap tonemap = Tonemap::none;
   vec4 clear_color{0.0070f, 0.0080f, 0.0116f, 1.0f};  ///< linear (every colour here is; the target is sRGB)
   bool cull_back_faces = true;
   std::span<const mat4> palettes;            ///< every palette of the frame (world space)
@@ -163,6 +196,11 @@ class Gpu {
   std::uint32_t meshLevelCount(MeshHandle mesh) const;
   /// Vertex and index counts of a mesh.
   std::uint32_t meshVertexCount(MeshHandle mesh) const;
+  /// Replaces the environment's maps (waits for the frames in flight). Until the first call: a black
+  /// environment and a DFG table of (0, 1) (no multiple-scattering compensation). Errors: levels
+  /// that are empty, not 2:1 halving, larger than 4096 x 2048 or with non-finite texels; a DFG table
+  /// that is empty or not square (Errc::invalid_argument).
+  Status setEnvironment(const EnvironmentMaps& maps);
   /// Uploads RGBA8 pixels, sRGB-encoded, as a sampled texture (VK_FORMAT_R8G8B8A8_SRGB, a full
   /// mip chain made with blits where the format allows it, trilinear filtering, repeat).
   Result<TextureHandle> createTexture(const ImageData& image);

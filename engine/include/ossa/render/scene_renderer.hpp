@@ -22,7 +22,11 @@ namespace ossa {
 /// The library's defaults keep shadows and ground off; `ossa view` and `ossa render` turn them on.
 struct RenderSettings {
   vec3 light_dir{-0.35f, -0.8f, -0.5f};
-  float ambient = 0.3f;
+  vec3 light_color{3.0f};       ///< the key light's illuminance (gpu::FrameDesc::light_color)
+  float environment_intensity = 1.0f;  ///< scale of the Gpu's environment light (Gpu::setEnvironment; black until set)
+  bool environment_background = false;  ///< the background shows the environment (else clear_color)
+  float exposure = 0.0f;        ///< EV
+  gpu::Tonemap tonemap = gpu::Tonemap::none;  ///< `ossa view` and `render` use neutral
   vec4 clear_color{0.0070f, 0.0080f, 0.0116f, 1.0f};  ///< linear; sRGB (0.08, 0.09, 0.11) on screen
   bool draw_skeleton = false;  ///< lines between joints, over the mesh
   bool instancing = true;      ///< one instanced draw per mesh shared by several characters

@@ -1,0 +1,190 @@
+// The metallic-roughness BRDF and image-based lighting on real frames: spheres under one
+// directional light against the BRDF evaluated here (support/brdf.hpp) at each pixel's
+// normal, and the white furnace (a uniform environment, no light).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <optional>
+
+#include "ossa/render/camera.hpp"
+#include "ossa/render/environment.hpp"
+#include "support/brdf.hpp"
+#include "support/gpu_fixture.hpp"
+
+namespace ossa {
+namespace {
+
+constexpr int kW = 640, kH = 160;
+constexpr float kRadius = 0.5f;
+
+/// A unit sphere at the origin with analytic normals, counter-clockwise outside.
+MeshData sphere(int rings = 128, int segments = 256) {
+  MeshData m;
+  m.name = "sphere";
+  for (int r = 0; r <= rings; ++r)
+    for (int s = 0; s <= segments; ++s) {
+      const float th = test::kPi * float(r) / float(rings), ph = 2.0f * test::kPi * float(s) / float(segments);
+      const vec3 p(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
+      m.positions.push_back(p);
+      m.normals.push_back(p);
+    }
+  const auto row = std::uint32_t(segments + 1);
+  for (std::uint32_t r = 0; r < std::uint32_t(rings); ++r)
+    for (std::uint32_t s = 0; s < std::uint32_t(segments); ++s) {
+      const std::uint32_t a = r * row + s, b = a + row;
+      for (std::uint32_t i : {a, a + 1, b, a + 1, b + 1, b}) m.indices.push_back(i);
+    }
+  return m;
+}
+
+/// Five spheres of radius kRadius in a row along x, seen from +Z; one static draw each.
+struct Row {
+  static constexpr int kCount = 5;
+  std::array<mat4, kCount> models;
+  std::array<gpu::DrawItem, kCount> draws;
+  gpu::FrameDesc f;
+  Row(MeshHandle mesh, const std::array<vec4, kCount>& colors, const std::array<Shading, kCount>& shading) {
+    Camera cam;
+    cam.eye = {0.0f, 0.0f, 2.2f};
+    cam.target = {0.0f, 0.0f, 0.0f};
+    f.view = viewMatrix(cam);
+    f.proj = projectionMatrix(cam, float(kW) / float(kH));
+    for (int i = 0; i < kCount; ++i) {
+      models[std::size_t(i)] = glm::scale(glm::translate(mat4(1.0f), centre(i)), vec3(kRadius));
+      gpu::DrawItem& d = draws[std::size_t(i)];
+      d = gpu::DrawItem{mesh, {}, colors[std::size_t(i)], std::uint32_t(i), 1, 1, false};
+      d.shading = shading[std::size_t(i)];
+    }
+    f.palettes = models;
+    f.draws = draws;
+  }
+  static vec3 centre(int i) { return {1.2f * float(i - 2), 0.0f, 0.0f}; }
+  vec3 eye() const { return vec3(glm::inverse(f.view)[3]); }
+  /// The sphere pixel (x, y)'s centre sees, and where (its first hit), when the hit is away from
+  /// the silhouette (n.v > 0.3: no pixel there straddles the tessellated edge).
+  std::optional<std::pair<int, vec3>> hit(int x, int y) const {
+    const mat4 inv = glm::inverse(f.proj * f.view);
+    const vec2 ndc((float(x) + 0.5f) / float(kW) * 2.0f - 1.0f, (float(y) + 0.5f) / float(kH) * 2.0f - 1.0f);
+    const vec4 far = inv * vec4(ndc, 1.0f, 1.0f);
+    const vec3 o = eye(), d = glm::normalize(vec3(far) / far.w - o);
+    for (int i = 0; i < kCount; ++i) {
+      const vec3 oc = o - centre(i);
+      const float b = glm::dot(oc, d), c = glm::dot(oc, oc) - kRadius * kRadius, disc = b * b - c;
+      if (disc < 0.0f) continue;
+      const vec3 p = o + d * (-b - std::sqrt(disc));
+      if (glm::dot(glm::normalize(p - centre(i)), -d) < 0.3f) return std::nullopt;
+      return std::make_pair(i, p);
+    }
+    return std::nullopt;
+  }
+};
+
+Shading pbr(float metallic, float roughness) {
+  Shading s;
+  s.metallic = metallic;
+  s.roughness = roughness;
+  return s;
+}
+
+float linearAt(const gpu::ImageRgba8& img, int x, int y, int k) { return test::fromSrgb(img.at(x, y)[k] / 255.0f); }
+
+// One directional light, no environment, no tone mapping, 1 sample per pixel: every
+// sphere pixel is the BRDF (with the multiple-scattering compensation of the DFG table)
+// at the analytic normal of the point its centre sees, within 2/255 after sRGB encoding.
+TEST(RenderPbr, AnalyticLightMatchesTheBrdfAtEveryPixel) {
+  OSSA_REQUIRE_GPU(gpu);
+  gpu->setMsaa(1);
+  ASSERT_TRUE(gpu->setEnvironment(environmentMaps(uniformRadiance(0.0f), {16, 3, 8})).ok());
+  auto mesh = gpu->createMesh(sphere());
+  ASSERT_TRUE(mesh);
+  const std::array<vec4, Row::kCount> colors = {vec4(0.8f, 0.3f, 0.2f, 1), vec4(0.2f, 0.5f, 0.8f, 1),
+                                                vec4(0.9f, 0.9f, 0.9f, 1), vec4(1.0f, 0.78f, 0.34f, 1),
+                                                vec4(0.95f, 0.64f, 0.54f, 1)};
+  const std::array<Shading, Row::kCount> shading = {pbr(0, 0.3f), pbr(0, 0.6f), pbr(0, 1.0f), pbr(1, 0.35f),
+                                                    pbr(1, 0.75f)};
+  Row row(*mesh, colors, shading);
+  row.f.light_dir = glm::normalize(vec3(-0.5f, -0.6f, -0.7f));
+  row.f.clear_color = vec4(0, 0, 0, 1);
+  gpu::ImageRgba8 img;
+  ASSERT_TRUE(gpu->renderOffscreen(row.f, kW, kH, &img).ok());
+  const auto path = test::dump(img, "pbr_analytic");
+  SCOPED_TRACE("frame written to " + path.string());
+  std::array<int, Row::kCount> compared{};
+  float brightest = 0.0f, worst = 0.0f;
+  int bad = 0;
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x) {
+      const auto h = row.hit(x, y);
+      if (!h) continue;
+      const auto [i, p] = *h;
+      const vec3 want = test::keyLight(row.f, vec3(colors[std::size_t(i)]), shading[std::size_t(i)], p,
+                                       p - Row::centre(i), true);
+      const vec3 shown = test::displayed(vec4(want, 1.0f));
+      for (int k = 0; k < 3; ++k) {
+        const float err = std::abs(img.at(x, y)[k] / 255.0f - shown[k]);
+        worst = std::max(worst, err);
+        if (err > 2.0f / 255.0f && ++bad <= 8)
+          ADD_FAILURE() << "sphere " << i << " pixel " << x << "," << y << " channel " << k << ": "
+                        << int(img.at(x, y)[k]) << ", the BRDF says " << shown[k] * 255.0f;
+      }
+      brightest = std::max(brightest, shown.g);
+      ++compared[std::size_t(i)];
+    }
+  EXPECT_EQ(bad, 0) << "pixels off by more than 2/255 (worst " << worst * 255.0f << "/255)";
+  for (int i = 0; i < Row::kCount; ++i) EXPECT_GT(compared[std::size_t(i)], 1500) << "sphere " << i;
+  EXPECT_GT(brightest, 0.8f) << "the frame is too dark to tell anything";
+  test::expectNoValidationMessages(*gpu);
+}
+
+// The white furnace: base colour 1 under a uniform environment of radiance 1 (the
+// background shows it), no light, no tone mapping, exposure -1 EV (so that 2x would show).
+// Metals reflect all of it at every roughness: mean within 5 % of the background, each
+// pixel within 10 %. Dielectrics stay within the energy bound (diffuse + specular <= 1).
+TEST(RenderPbr, WhiteFurnaceKeepsTheEnergyOfRoughMetals) {
+  OSSA_REQUIRE_GPU(gpu);
+  ASSERT_TRUE(gpu->setEnvironment(environmentMaps(uniformRadiance(1.0f))).ok());
+  auto mesh = gpu->createMesh(sphere(64, 128));
+  ASSERT_TRUE(mesh);
+  for (const float metallic : {1.0f, 0.0f}) {
+    std::array<Shading, Row::kCount> shading;
+    for (int i = 0; i < Row::kCount; ++i) shading[std::size_t(i)] = pbr(metallic, 0.25f * float(i));
+    Row row(*mesh, {vec4(1), vec4(1), vec4(1), vec4(1), vec4(1)}, shading);
+    row.f.light_color = vec3(0.0f);
+    row.f.environment_intensity = 1.0f;
+    row.f.environment_background = true;
+    row.f.exposure = -1.0f;
+    gpu::ImageRgba8 img;
+    ASSERT_TRUE(gpu->renderOffscreen(row.f, kW, kH, &img).ok());
+    test::dump(img, metallic > 0.5f ? "pbr_furnace_metal" : "pbr_furnace_dielectric");
+    const float background = linearAt(img, 2, 2, 1);
+    ASSERT_NEAR(background, 0.5f, 0.01f) << "the background is the environment at -1 EV";
+    std::array<double, Row::kCount> sum{};
+    std::array<int, Row::kCount> n{};
+    std::array<float, Row::kCount> lo, hi;
+    lo.fill(1e9f), hi.fill(0.0f);
+    for (int y = 0; y < kH; ++y)
+      for (int x = 0; x < kW; ++x)
+        if (const auto h = row.hit(x, y)) {
+          const float v = linearAt(img, x, y, 1) / background;
+          const auto i = std::size_t(h->first);
+          sum[i] += v, ++n[i], lo[i] = std::min(lo[i], v), hi[i] = std::max(hi[i], v);
+        }
+    for (std::size_t i = 0; i < Row::kCount; ++i) {
+      ASSERT_GT(n[i], 1000);
+      const double mean = sum[i] / n[i];
+      SCOPED_TRACE("metallic " + std::to_string(metallic) + ", roughness " + std::to_string(0.25f * float(i)));
+      if (metallic > 0.5f) {
+        EXPECT_NEAR(mean, 1.0, 0.05);
+        EXPECT_GT(lo[i], 0.9f);
+        EXPECT_LT(hi[i], 1.1f);
+      } else {
+        EXPECT_LT(hi[i], 1.05f) << "a white dielectric reflects more than it receives";
+        EXPECT_GT(mean, 0.9) << "a white dielectric loses energy";
+      }
+    }
+  }
+  test::expectNoValidationMessages(*gpu);
+}
+
+}  // namespace
+}  // namespace ossa
