@@ -70,7 +70,7 @@ struct LookArgs {
   std::string shadows = "on";   ///< on | off
   std::string ground = "on";    ///< on | off
   std::string environment = "studio";     ///< studio | an .hdr/.exr file (equirectangular)
-  std::string background = "environment";  ///< environment | color
+  std::string background = "color";  ///< color | environment
   std::string tonemap = "neutral";        ///< neutral | aces | none
   double exposure = 0.0;                  ///< EV
   /// `settings` with shadows, ground, background, tone mapping and exposure as the flags say.

@@ -52,7 +52,7 @@ void addLookOptions(CLI::App* cmd, ossa::app::LookArgs& l) {
       ->check(CLI::IsMember({"on", "off"}));
   cmd->add_option("--environment", l.environment,
                   "The light around the model: studio (default, a procedural studio) or an equirectangular .hdr/.exr FILE");
-  cmd->add_option("--background", l.background, "Behind the model: environment (default) or color (a flat dark colour)")
+  cmd->add_option("--background", l.background, "Behind the model: color (default, a flat dark colour) or environment")
       ->check(CLI::IsMember({"environment", "color"}));
   cmd->add_option("--tonemap", l.tonemap, "Tone mapping: neutral (default, Khronos PBR Neutral), aces or none")
       ->check(CLI::IsMember({"neutral", "aces", "none"}));

@@ -42,9 +42,9 @@ vec2 bruteDfg(float ndv, float roughness) {
       const float dw = std::sin(th) * (0.5f * test::kPi / kT) * (2.0f * test::kPi / kP);
       // directLight with base 0, F0 = 1: F = 1, the specular lobe alone (e = 1, n.l included).
       s.f0 = vec3(1.0f);
-      const float f1 = test::directLight(vec3(0.0f), s, n, v, l, vec3(1.0f), false).x;
+      const float f1 = test::directLight(vec3(0.0f), s, n, v, l, vec3(1.0f), nullptr).x;
       s.f0 = vec3(0.0f);
-      const float fc = test::directLight(vec3(0.0f), s, n, v, l, vec3(1.0f), false).x;
+      const float fc = test::directLight(vec3(0.0f), s, n, v, l, vec3(1.0f), nullptr).x;
       sum += vec2(fc, f1) * dw;
     }
   return sum;
@@ -63,7 +63,9 @@ TEST(Environment, DfgMatchesABruteForceIntegral) {
   const gpu::FloatImage t = dfgTable(16, 64);
   ASSERT_EQ(t.width, 16);
   ASSERT_EQ(t.rgba.size(), 16u * 16u * 4u);
-  EXPECT_GT(t.rgba[(15 * 16 + 15) * 4 + 1], t.rgba[(15 * 16 + 0) * 4 + 1]) << "rough and grazing loses the most";
+  EXPECT_GT(t.rgba[(0 * 16 + 15) * 4 + 1], 0.95f) << "a smooth lobe seen head-on keeps its energy";
+  // A rough lobe (alpha = 1) seen head-on: D = 1/pi, y = 1 - ln 2 = 0.307 (at roughness 31.5/32: a little more).
+  EXPECT_NEAR(t.rgba[(15 * 16 + 15) * 4 + 1], 1.0f - std::log(2.0f), 0.06f);
 }
 
 TEST(Environment, IrradianceShOfAUniformEnvironmentIsItsRadiance) {
@@ -96,12 +98,14 @@ TEST(Environment, IrradianceShMatchesDirectIntegrationOfTheStudio) {
   EXPECT_GT(cases[0].second, 2.0f * cases[1].second) << "the studio is brighter above than below";
 }
 
-// Solid-angle-weighted mean of channel g.
+// Mean of channel g over the sphere, the image read bilinearly (as the GPU reads it) on a
+// 256 x 128 grid of directions weighted by their solid angles.
 double meanRadiance(const gpu::FloatImage& img) {
   double sum = 0.0, w = 0.0;
-  for (int y = 0; y < img.height; ++y) {
-    const double s = std::sin((y + 0.5) / img.height * test::kPi);
-    for (int x = 0; x < img.width; ++x) sum += s * img.rgba[(std::size_t(y) * img.width + x) * 4 + 1], w += s;
+  for (int y = 0; y < 128; ++y) {
+    const float v = (float(y) + 0.5f) / 128.0f;
+    const double s = std::sin(v * test::kPi);
+    for (int x = 0; x < 256; ++x) sum += s * sampleEquirect(img, equirectDirection((float(x) + 0.5f) / 256.0f, v)).g, w += s;
   }
   return sum / w;
 }

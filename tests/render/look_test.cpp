@@ -1,12 +1,13 @@
 // What `ossa view`/`render` show by default, on real frames: MSAA against a
-// supersampled reference, and golden images of the sample with shadows, ground
-// and 4x MSAA. Goldens live in tests/render/golden; OSSA_UPDATE_GOLDENS=1 rewrites them.
+// supersampled reference, and golden images of the sample with shadows, ground,
+// the studio environment's light, PBR Neutral tone mapping and 4x MSAA. Goldens live in tests/render/golden; OSSA_UPDATE_GOLDENS=1 rewrites them.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdlib>
 
 #include "ossa/render/camera.hpp"
+#include "ossa/render/environment.hpp"
 #include "ossa/render/scene_renderer.hpp"
 #include "support/golden.hpp"
 #include "support/gpu_fixture.hpp"
@@ -23,7 +24,9 @@ struct Sample {
   Camera camera;
 };
 
+/// The sample under the studio environment (what `ossa view` and `render` light with).
 void loadSample(gpu::Gpu& gpu, Sample& s) {
+  ASSERT_TRUE(gpu.setEnvironment(environmentMaps(studioRadiance())).ok());
   auto asset = test::importFile(test::sampleCharacter());
   ASSERT_TRUE(asset) << asset.error().str();
   auto model = createModelResources(gpu, std::move(*asset));
@@ -47,11 +50,12 @@ gpu::ImageRgba8 frameAt(gpu::Gpu& gpu, Sample& s, float t, int w, int h, const R
   return img;
 }
 
-/// The app's defaults: shadows and ground on.
+/// The app's defaults: shadows and ground on, the studio's light (loadSample), PBR Neutral.
 RenderSettings defaults() {
   RenderSettings r;
   r.shadows = true;
   r.ground = true;
+  r.tonemap = gpu::Tonemap::neutral;
   return r;
 }
 

@@ -60,22 +60,24 @@ struct Row {
   }
   static vec3 centre(int i) { return {1.2f * float(i - 2), 0.0f, 0.0f}; }
   vec3 eye() const { return vec3(glm::inverse(f.view)[3]); }
-  /// The sphere pixel (x, y)'s centre sees, and where (its first hit), when the hit is away from
+  /// The sphere pixel (x, y)'s centre sees, and where (the nearest hit), when the hit is away from
   /// the silhouette (n.v > 0.3: no pixel there straddles the tessellated edge).
   std::optional<std::pair<int, vec3>> hit(int x, int y) const {
     const mat4 inv = glm::inverse(f.proj * f.view);
     const vec2 ndc((float(x) + 0.5f) / float(kW) * 2.0f - 1.0f, (float(y) + 0.5f) / float(kH) * 2.0f - 1.0f);
     const vec4 far = inv * vec4(ndc, 1.0f, 1.0f);
     const vec3 o = eye(), d = glm::normalize(vec3(far) / far.w - o);
+    int nearest = -1;
+    float t_near = 1e30f;
     for (int i = 0; i < kCount; ++i) {
       const vec3 oc = o - centre(i);
       const float b = glm::dot(oc, d), c = glm::dot(oc, oc) - kRadius * kRadius, disc = b * b - c;
-      if (disc < 0.0f) continue;
-      const vec3 p = o + d * (-b - std::sqrt(disc));
-      if (glm::dot(glm::normalize(p - centre(i)), -d) < 0.3f) return std::nullopt;
-      return std::make_pair(i, p);
+      if (disc >= 0.0f && -b - std::sqrt(disc) < t_near) t_near = -b - std::sqrt(disc), nearest = i;
     }
-    return std::nullopt;
+    if (nearest < 0) return std::nullopt;
+    const vec3 p = o + d * t_near;
+    if (glm::dot(glm::normalize(p - centre(nearest)), -d) < 0.3f) return std::nullopt;
+    return std::make_pair(nearest, p);
   }
 };
 
@@ -89,12 +91,14 @@ Shading pbr(float metallic, float roughness) {
 float linearAt(const gpu::ImageRgba8& img, int x, int y, int k) { return test::fromSrgb(img.at(x, y)[k] / 255.0f); }
 
 // One directional light, no environment, no tone mapping, 1 sample per pixel: every
-// sphere pixel is the BRDF (with the multiple-scattering compensation of the DFG table)
+// sphere pixel is the BRDF (with the multiple-scattering compensation of the DFG table
+// the Gpu was given, read as its sampler reads it)
 // at the analytic normal of the point its centre sees, within 2/255 after sRGB encoding.
 TEST(RenderPbr, AnalyticLightMatchesTheBrdfAtEveryPixel) {
   OSSA_REQUIRE_GPU(gpu);
   gpu->setMsaa(1);
-  ASSERT_TRUE(gpu->setEnvironment(environmentMaps(uniformRadiance(0.0f), {16, 3, 8})).ok());
+  const gpu::EnvironmentMaps black = environmentMaps(uniformRadiance(0.0f), {16, 3, 8});
+  ASSERT_TRUE(gpu->setEnvironment(black).ok());
   auto mesh = gpu->createMesh(sphere());
   ASSERT_TRUE(mesh);
   const std::array<vec4, Row::kCount> colors = {vec4(0.8f, 0.3f, 0.2f, 1), vec4(0.2f, 0.5f, 0.8f, 1),
@@ -118,7 +122,7 @@ TEST(RenderPbr, AnalyticLightMatchesTheBrdfAtEveryPixel) {
       if (!h) continue;
       const auto [i, p] = *h;
       const vec3 want = test::keyLight(row.f, vec3(colors[std::size_t(i)]), shading[std::size_t(i)], p,
-                                       p - Row::centre(i), true);
+                                       p - Row::centre(i), &black.dfg);
       const vec3 shown = test::displayed(vec4(want, 1.0f));
       for (int k = 0; k < 3; ++k) {
         const float err = std::abs(img.at(x, y)[k] / 255.0f - shown[k]);

@@ -83,9 +83,13 @@ std::vector<gpu::FloatImage> pyramid(const gpu::FloatImage& img) {
   return p;
 }
 
-/// Trilinear sample of a pyramid at level `lod`.
+/// Trilinear sample of a pyramid at level `lod`, at most the last level 16 texels high: the
+/// box-filtered halvings weight every row alike, which coarser than that biases the mean
+/// toward the poles.
 vec3 samplePyramid(const std::vector<gpu::FloatImage>& p, vec3 d, float lod) {
-  lod = std::clamp(lod, 0.0f, float(p.size() - 1));
+  std::size_t last = 0;
+  while (last + 1 < p.size() && p[last + 1].height >= 16) ++last;
+  lod = std::clamp(lod, 0.0f, float(last));
   const auto i = std::size_t(lod);
   const vec3 a = sampleEquirect(p[i], d);
   if (i + 1 >= p.size()) return a;
@@ -198,19 +202,27 @@ vec3 sampleEquirect(const gpu::FloatImage& img, vec3 d) {
 }
 
 std::array<vec3, gpu::kShCoefficients> irradianceSh(const gpu::FloatImage& radiance) {
+  // Integrated over a fixed 128 x 64 grid of directions (the image sampled bilinearly), fine
+  // enough that the discrete basis stays orthogonal for any image size; the grid's solid
+  // angles sum to 4 pi only in the limit, so they are normalized.
+  constexpr int kW = 128, kH = 64;
   std::array<vec3, gpu::kShCoefficients> c{};
-  for (int y = 0; y < radiance.height; ++y) {
-    const float v = (float(y) + 0.5f) / float(radiance.height);
-    const float solid_angle = (2.0f * kPi / float(radiance.width)) * (kPi / float(radiance.height)) * std::sin(v * kPi);
-    for (int x = 0; x < radiance.width; ++x) {
-      const auto basis = shBasis(equirectDirection((float(x) + 0.5f) / float(radiance.width), v));
-      const vec3 l = texel(radiance, x, y) * solid_angle;
+  double total = 0.0;
+  for (int y = 0; y < kH; ++y) {
+    const float v = (float(y) + 0.5f) / float(kH);
+    const float solid_angle = (2.0f * kPi / float(kW)) * (kPi / float(kH)) * std::sin(v * kPi);
+    total += double(solid_angle) * kW;
+    for (int x = 0; x < kW; ++x) {
+      const vec3 d = equirectDirection((float(x) + 0.5f) / float(kW), v);
+      const auto basis = shBasis(d);
+      const vec3 l = sampleEquirect(radiance, d) * solid_angle;
       for (int i = 0; i < gpu::kShCoefficients; ++i) c[i] += l * basis[i];
     }
   }
   // Irradiance is radiance convolved with the clamped cosine: A_l = pi, 2pi/3, pi/4; then / pi.
   constexpr float kBand[3] = {1.0f, 2.0f / 3.0f, 0.25f};
-  for (int i = 0; i < gpu::kShCoefficients; ++i) c[i] *= kBand[i == 0 ? 0 : (i < 4 ? 1 : 2)];
+  const float norm = float(4.0 * double(kPi) / total);
+  for (int i = 0; i < gpu::kShCoefficients; ++i) c[i] *= norm * kBand[i == 0 ? 0 : (i < 4 ? 1 : 2)];
   return c;
 }
 
@@ -221,10 +233,11 @@ gpu::EnvironmentMaps environmentMaps(const gpu::FloatImage& radiance, const Pref
   maps.specular.push_back(resample(src, w, h));
   for (int i = 1; i < options.levels; ++i) {
     w = std::max(w / 2, 1), h = std::max(h / 2, 1);
-    maps.specular.push_back(prefilterLevel(src, w, h, float(i) / float(options.levels - 1), options.samples));
+    // Twice the samples per level down (a quarter of the texels): wider lobes, same noise.
+    maps.specular.push_back(prefilterLevel(src, w, h, float(i) / float(options.levels - 1), options.samples << (i - 1)));
   }
-  std::size_t small = 0;  // SH from a level of at most 128 texels across: plenty for bands 0-2
-  while (small + 1 < src.size() && src[small].width > 128) ++small;
+  std::size_t small = 0;  // SH from the level closest above 128 texels across: plenty for bands 0-2
+  while (small + 1 < src.size() && src[small + 1].width >= 128) ++small;
   maps.irradiance_sh = irradianceSh(src[small]);
   maps.dfg = dfgTable();
   return maps;

@@ -37,7 +37,8 @@ vec3 sampleEquirect(const gpu::FloatImage& img, vec3 d);
 struct PrefilterOptions {
   int width = 256;   ///< level 0 (the mirror level and the background), 2:1
   int levels = 6;    ///< roughness 0, 0.2, ... 1
-  int samples = 48;  ///< GGX importance samples per texel (from a box-filtered pyramid of the source)
+  int samples = 48;  ///< GGX importance samples per texel of level 1, twice as many each level down
+                     ///< (read from a box-filtered pyramid of the source)
 };
 
 /// The environment's maps from a radiance image.
