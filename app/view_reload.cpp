@@ -49,7 +49,9 @@ std::pair<fs::file_time_type, std::uintmax_t> stampOf(const std::string& path) {
 
 void listMaterials(const ModelAsset& asset, const std::string& name, std::vector<std::string>& out) {
   for (const MaterialData& m : asset.materials) {
-    std::string line = name + ": " + m.name + " (" + shadingModelName(m.model);
+    char pbr[64];
+    std::snprintf(pbr, sizeof pbr, ", metallic %.2f, roughness %.2f", double(m.metallic), double(m.roughness));
+    std::string line = name + ": " + m.name + " (" + shadingModelName(m.model) + pbr;
     if (m.image >= 0 && static_cast<std::size_t>(m.image) < asset.images.size()) {
       const ImageData& img = asset.images[static_cast<std::size_t>(m.image)];
       line += ", " + (img.uri.empty() ? img.name : img.uri) + (img.found ? "" : " not found");

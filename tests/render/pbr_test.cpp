@@ -140,8 +140,8 @@ TEST(RenderPbr, AnalyticLightMatchesTheBrdfAtEveryPixel) {
   test::expectNoValidationMessages(*gpu);
 }
 
-// The white furnace: base colour 1 under a uniform environment of radiance 1 (the
-// background shows it), no light, no tone mapping, exposure -1 EV (so that 2x would show).
+// The white furnace: base colour 1 under a uniform environment of radiance 1 (shown as
+// the background, then measured over a black one), no light, no tone mapping, exposure -1 EV (so that 2x would show).
 // Metals reflect all of it at every roughness: mean within 5 % of the background, each
 // pixel within 10 %. Dielectrics stay within the energy bound (diffuse + specular <= 1).
 TEST(RenderPbr, WhiteFurnaceKeepsTheEnergyOfRoughMetals) {
@@ -155,13 +155,17 @@ TEST(RenderPbr, WhiteFurnaceKeepsTheEnergyOfRoughMetals) {
     Row row(*mesh, {vec4(1), vec4(1), vec4(1), vec4(1), vec4(1)}, shading);
     row.f.light_color = vec3(0.0f);
     row.f.environment_intensity = 1.0f;
-    row.f.environment_background = true;
     row.f.exposure = -1.0f;
-    gpu::ImageRgba8 img;
+    gpu::ImageRgba8 shown, img;
+    row.f.environment_background = true;  // the look of the furnace: spheres (nearly) invisible
+    ASSERT_TRUE(gpu->renderOffscreen(row.f, kW, kH, &shown).ok());
+    test::dump(shown, metallic > 0.5f ? "pbr_furnace_metal" : "pbr_furnace_dielectric");
+    ASSERT_NEAR(linearAt(shown, 2, 2, 1), 0.5f, 0.01f) << "the background is the environment at -1 EV";
+    row.f.environment_background = false;  // measured against a black clear colour: the spheres are drawn
+    row.f.clear_color = vec4(0, 0, 0, 1);
     ASSERT_TRUE(gpu->renderOffscreen(row.f, kW, kH, &img).ok());
-    test::dump(img, metallic > 0.5f ? "pbr_furnace_metal" : "pbr_furnace_dielectric");
-    const float background = linearAt(img, 2, 2, 1);
-    ASSERT_NEAR(background, 0.5f, 0.01f) << "the background is the environment at -1 EV";
+    ASSERT_EQ(img.at(2, 2)[1], 0);
+    const float background = 0.5f;  // the environment's radiance 1 at -1 EV
     std::array<double, Row::kCount> sum{};
     std::array<int, Row::kCount> n{};
     std::array<float, Row::kCount> lo, hi;
