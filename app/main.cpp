@@ -1,4 +1,5 @@
 // ossa — view, render, inspect and pose skinned COLLADA and glTF characters.
+#include <cmath>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -56,7 +57,14 @@ void addLookOptions(CLI::App* cmd, ossa::app::LookArgs& l) {
       ->check(CLI::IsMember({"environment", "color"}));
   cmd->add_option("--tonemap", l.tonemap, "Tone mapping: neutral (default, Khronos PBR Neutral), aces or none")
       ->check(CLI::IsMember({"neutral", "aces", "none"}));
+  const CLI::Validator finite(
+      [](std::string& in) {
+        const double v = std::strtod(in.c_str(), nullptr);
+        return std::isfinite(v) ? std::string() : "not a finite number: " + in;
+      },
+      "FINITE");
   cmd->add_option("--exposure", l.exposure, "Exposure in EV (stops) before tone mapping; default 0")
+      ->check(finite)
       ->check(CLI::Range(-16.0, 16.0));
 }
 

@@ -40,6 +40,8 @@ TEST(CliEnvironment, BadEnvironmentFilesAreOneErrorLine) {
   expectOneErrorLine(run({kExe, "render", kSample, "--out", dir.string(), "--environment", text.string()}), text.string());
   for (const char* bad : {"--tonemap", "--background", "--exposure"})
     expectOneErrorLine(run({kExe, "render", kSample, "--out", dir.string(), bad, "sideways"}), bad);
+  for (const char* ev : {"nan", "inf", "17"})
+    expectOneErrorLine(run({kExe, "render", kSample, "--out", dir.string(), "--exposure", ev}), "--exposure");
 }
 
 // A uniform environment of radiance ~1 behind the model at -1 EV, no tone mapping: the
