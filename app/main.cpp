@@ -1,8 +1,8 @@
 // ossa — view, render, inspect and pose skinned COLLADA and glTF characters.
-#include <cmath>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
