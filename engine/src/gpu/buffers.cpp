@@ -2,6 +2,8 @@
 #include "gpu/buffers.hpp"
 
 #include <algorithm>
+#include <cstring>
+#include <vector>
 
 #include "gpu/staging_ring.hpp"
 
@@ -160,6 +162,32 @@ Status uploadToImage(Device& dev, Image& dst, const void* rgba, VkDeviceSize siz
   }
   transition(cmd, image, 0, dst.mip_levels, from, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL, access,
              VK_ACCESS_SHADER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT, VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
+  return {};
+}
+
+Status uploadLevels(Device& dev, Image& dst, std::span<const std::span<const std::byte>> levels) {
+  // One staged range for every level, so that their copies land in one batch.
+  std::vector<std::byte> bytes;
+  for (const auto& l : levels) bytes.insert(bytes.end(), l.begin(), l.end());
+  auto staged = dev.uploads().stage(bytes.data(), std::max<VkDeviceSize>(bytes.size(), 4));
+  if (!staged) return staged.error();
+  std::vector<VkBufferImageCopy> regions(levels.size());
+  VkDeviceSize offset = staged->offset;
+  for (std::uint32_t i = 0; i < levels.size(); ++i) {
+    regions[i].bufferOffset = offset;
+    regions[i].imageSubresource = {VK_IMAGE_ASPECT_COLOR_BIT, i, 0, 1};
+    regions[i].imageExtent = {std::max(dst.width >> i, 1u), std::max(dst.height >> i, 1u), 1};
+    offset += levels[i].size();
+  }
+  VkCommandBuffer cmd = staged->cmd;
+  VkImage image = dst.image.get();
+  transition(cmd, image, 0, dst.mip_levels, VK_IMAGE_LAYOUT_UNDEFINED, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, 0,
+             VK_ACCESS_TRANSFER_WRITE_BIT, VK_PIPELINE_STAGE_TOP_OF_PIPE_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT);
+  vkCmdCopyBufferToImage(cmd, staged->buffer, image, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL,
+                         static_cast<std::uint32_t>(regions.size()), regions.data());
+  transition(cmd, image, 0, dst.mip_levels, VK_IMAGE_LAYOUT_TRANSFER_DST_OPTIMAL, VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL,
+             VK_ACCESS_TRANSFER_WRITE_BIT, VK_ACCESS_SHADER_READ_BIT, VK_PIPELINE_STAGE_TRANSFER_BIT,
+             VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
   return {};
 }
 
