@@ -4,9 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdio>
 #include <chrono>
 #include <new>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 
 #include "ossa/render/camera.hpp"
@@ -67,6 +69,41 @@ TEST(LodBuild, MeasuresAClipOnlyOnceItIsAskedForAndMatchesTheBuildThatWaits) {
   const ClipLodError* same = find(*all, walk.get());
   ASSERT_TRUE(same);
   EXPECT_EQ(same->error, measured->error) << "the worker measures what the caller would";
+}
+
+// Skin-aware levels (LodOptions::influence_step, skin_bend): the sample's limbs have rings that
+// are collinear at rest and carry the weight gradient from one joint to the next. Removed for
+// free at rest, they cost centimetres once a limb bends: simplified by position alone, `wave`
+// (the clip that moves most) strays 9.6 cm at level 1. Kept apart by influence set and
+// simplified in a bent pose, levels 1-3 must stray at most 2/3 as far in sum in `walk` and 1/3
+// in `wave` (0.61 and 0.18 when written), and at most half as far at level 1 in `wave`.
+TEST(LodBuild, SkinAwareLevelsStrayLessInTheClipsThatMove) {
+  const auto model = sampleCpu();
+  LodOptions plain;
+  plain.influence_step = 0.0f;
+  plain.skin_bend = 0.0f;
+  const LodBuild aware(model, LodBuild::Mode::wait), positional(model, LodBuild::Mode::wait, plain);
+  ASSERT_TRUE(aware.status().ok() && positional.status().ok());
+  ASSERT_GE(aware.parts().at(0).levels, 4);
+  ASSERT_GE(positional.parts().at(0).levels, 4);
+  const auto a = aware.measured(), p = positional.measured();
+  for (const char* name : {"walk", "wave"}) {
+    const auto clip = model->findClip(name);
+    ASSERT_TRUE(clip) << name;
+    const ClipLodError *ea = find(*a, clip.get()), *ep = find(*p, clip.get());
+    ASSERT_TRUE(ea && ep) << name;
+    float sum_a = 0.0f, sum_p = 0.0f;
+    for (std::size_t k = 1; k < 4; ++k) {
+      std::printf("%s level %zu: %.4f -> %.4f\n", name, k, double(ep->error[k]), double(ea->error[k]));
+      sum_a += ea->error[k];
+      sum_p += ep->error[k];
+    }
+    const bool wave = std::string_view(name) == "wave";
+    EXPECT_LE(sum_a, (wave ? 1.0f / 3.0f : 2.0f / 3.0f) * sum_p) << name;
+    if (wave) {
+      EXPECT_LE(ea->error[1], 0.5f * ep->error[1]);
+    }
+  }
 }
 
 TEST(LodBuild, AFailureOnTheWorkerReachesTheCaller) {

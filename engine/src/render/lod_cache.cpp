@@ -17,7 +17,7 @@ namespace ossa {
 namespace {
 
 constexpr char kMagic[8] = {'O', 'S', 'S', 'A', 'L', 'O', 'D', '\0'};
-constexpr std::uint32_t kFormat = 1;  ///< the entry layout below; a change makes every old entry stale
+constexpr std::uint32_t kFormat = 2;  ///< the entry layout below and how the chain is made; a change makes every old entry stale
 
 /// FNV-1a over bytes, and a second, unrelated 64-bit hash: 128 bits of key between them
 /// (a hand-written hash: a few lines, where a library would add a dependency for nothing).
@@ -143,6 +143,8 @@ LodKey lodKey(const MeshData& mesh, const LodOptions& options) {
   h.pod(options.min_shrink);
   h.pod(options.weld_far_levels);
   h.pod(options.refine_rounds);
+  h.pod(options.influence_step);
+  h.pod(options.skin_bend);
   return {h.a, h.b};
 }
 

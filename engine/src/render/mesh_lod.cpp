@@ -9,6 +9,7 @@
 #include <atomic>
 #include <cmath>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <span>
@@ -33,52 +34,105 @@ std::vector<std::uint32_t> dominantJoints(const MeshData& mesh) {
   return d;
 }
 
-/// A triangle's skin region: the dominant joint most of its corners share (ties: the first corner's).
-std::uint32_t regionOf(const std::vector<std::uint32_t>& dom, const std::uint32_t* corners) {
-  const std::uint32_t a = dom[corners[0]], b = dom[corners[1]], c = dom[corners[2]];
-  return (b == c && a != b) ? b : a;
-}
-
-/// Per vertex, the regions of the mesh's triangles that use it.
-lod::VertexRegions vertexRegions(const MeshData& mesh, const std::vector<std::uint32_t>& dom) {
-  std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;  // (vertex, region)
-  for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
-    for (int k = 0; k < 3; ++k) pairs.emplace_back(mesh.indices[t + std::size_t(k)], regionOf(dom, &mesh.indices[t]));
-  std::sort(pairs.begin(), pairs.end());
-  pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
-  lod::VertexRegions out;
-  out.first.assign(mesh.positions.size() + 1, 0);
-  for (const auto& [v, r] : pairs) ++out.first[v + 1], out.regions.push_back(r);
-  for (std::size_t v = 0; v < mesh.positions.size(); ++v) out.first[v + 1] += out.first[v];
+/// Per vertex, its skin influences (the joints it has weight on and their weights, each
+/// weight rounded to a multiple of `step`) as a dense number: two vertices with the same number
+/// move alike in every pose, under either skinning method. 0 for every vertex of a mesh without
+/// a skin.
+std::vector<std::uint32_t> influenceSets(const MeshData& mesh, float step) {
+  std::vector<std::uint32_t> out(mesh.positions.size(), 0);
+  if (mesh.joints.size() != out.size() || mesh.weights.size() != out.size()) return out;
+  std::vector<std::pair<std::array<std::uint32_t, 4>, std::uint32_t>> keyed(out.size());  // (influences, vertex)
+  for (std::uint32_t v = 0; v < out.size(); ++v) {
+    std::array<std::uint32_t, 4> key{};  // (joint << 16 | quantised weight), largest first; 0: none
+    for (int k = 0; k < 4; ++k) {
+      const auto q = static_cast<std::uint32_t>(std::lround(mesh.weights[v][k] / step));
+      if (q > 0) key[std::size_t(k)] = (std::uint32_t(mesh.joints[v][k]) << 16) | std::min(q, 0xffffu);
+    }
+    std::sort(key.begin(), key.end(), std::greater<>());
+    keyed[v] = {key, v};
+  }
+  std::sort(keyed.begin(), keyed.end());
+  std::uint32_t id = 0;
+  for (std::size_t i = 0; i < keyed.size(); ++i) {
+    if (i > 0 && keyed[i].first != keyed[i - 1].first) ++id;
+    out[keyed[i].second] = id;
+  }
   return out;
 }
 
-/// What measuring any level of a mesh needs: the vertices its triangles use, per vertex its
-/// dominant joint and the regions of its triangles (as splitBySkin makes them).
-struct ErrorInputs {
-  std::vector<std::uint32_t> used, dom;
+/// A triangle's region in a partition of the vertices (`key`, per vertex): the key most of its
+/// corners share (ties: the first corner's).
+std::uint32_t regionOf(const std::vector<std::uint32_t>& key, const std::uint32_t* corners) {
+  const std::uint32_t a = key[corners[0]], b = key[corners[1]], c = key[corners[2]];
+  return (b == c && a != b) ? b : a;
+}
+
+/// A partition of a mesh's triangles into skin regions: per vertex its key, and the regions of
+/// the mesh's triangles that use it. With `outer` keys too, a triangle's region is the pair of
+/// its regions in both (dense), so that the partition nests in the outer one.
+struct Partition {
+  std::vector<std::uint32_t> key, outer;
+  std::uint32_t keys = 0;  ///< 1 + the largest key
   lod::VertexRegions regions;
 
-  ErrorInputs() = default;  // for a mesh that gets no levels
-  explicit ErrorInputs(const MeshData& mesh) : used(mesh.indices), dom(dominantJoints(mesh)), regions(vertexRegions(mesh, dom)) {
-    std::sort(used.begin(), used.end());
-    used.erase(std::unique(used.begin(), used.end()), used.end());
+  Partition() = default;
+  Partition(const MeshData& mesh, std::vector<std::uint32_t> keys_, std::vector<std::uint32_t> outer_ = {})
+      : key(std::move(keys_)), outer(std::move(outer_)) {
+    for (std::uint32_t k : key) keys = std::max(keys, k + 1);
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;  // (vertex, region)
+    for (std::size_t t = 0; t + 2 < mesh.indices.size(); t += 3)
+      for (int k = 0; k < 3; ++k) pairs.emplace_back(mesh.indices[t + std::size_t(k)], regionOf(&mesh.indices[t]));
+    std::sort(pairs.begin(), pairs.end());
+    pairs.erase(std::unique(pairs.begin(), pairs.end()), pairs.end());
+    regions.first.assign(mesh.positions.size() + 1, 0);
+    for (const auto& [v, r] : pairs) ++regions.first[v + 1], regions.regions.push_back(r);
+    for (std::size_t v = 0; v < mesh.positions.size(); ++v) regions.first[v + 1] += regions.first[v];
+  }
+
+  /// The region of the triangle with these corners.
+  std::uint32_t regionOf(const std::uint32_t* corners) const {
+    const std::uint32_t inner = ossa::regionOf(key, corners);
+    return outer.empty() ? inner : ossa::regionOf(outer, corners) * keys + inner;
   }
 };
 
-/// A level triangle's skin region: regionOf its corners where all three corners are used by
-/// level-0 triangles of that region, else the first region all three share (a triangle of a
-/// seam-kept level lies in one region of level 0, but its corners' dominant joints may point
-/// to a neighbour: they are that region's boundary), else regionOf.
-std::uint32_t levelRegionOf(const ErrorInputs& in, const std::uint32_t* corners) {
+/// What measuring any level of a mesh needs: the vertices its triangles use and its regions by
+/// dominant joint (where a vertex's nearest point is sought); and, for simplifying, its regions
+/// by influence set, finest first (influence_step, doubled until it reaches 1), which
+/// splitBySkin keeps apart.
+struct ErrorInputs {
+  std::vector<std::uint32_t> used;
+  Partition joints;
+  std::vector<Partition> influences;
+
+  ErrorInputs() = default;  // for a mesh that gets no levels
+  ErrorInputs(const MeshData& mesh, float influence_step) : used(mesh.indices), joints(mesh, dominantJoints(mesh)) {
+    const bool skinned = mesh.joints.size() == mesh.positions.size() && mesh.weights.size() == mesh.positions.size();
+    for (float step = influence_step; skinned && step > 0.0f && step < 1.0f; step *= 2.0f)
+      influences.emplace_back(mesh, influenceSets(mesh, step), joints.key);  // nested in the joints' regions
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+  }
+
+  /// How many partitions the simplifier may keep: the influence sets', then the dominant joints'.
+  std::size_t splits() const { return influences.size() + 1; }
+  /// Partition `i` of splits(): finest first, the dominant joints' last.
+  const Partition& split(std::size_t i) const { return i < influences.size() ? influences[i] : joints; }
+};
+
+/// A level triangle's region in `part`: regionOf its corners where all three corners are used
+/// by level-0 triangles of that region, else the first region all three share (a triangle of a
+/// seam-kept level lies in one region of level 0, but its corners' keys may point to a
+/// neighbour: they are that region's boundary), else regionOf.
+std::uint32_t levelRegionOf(const Partition& part, const std::uint32_t* corners) {
   auto has = [&](std::uint32_t v, std::uint32_t r) {
-    const auto mine = in.regions.of(v);
+    const auto mine = part.regions.of(v);
     return std::find(mine.begin(), mine.end(), r) != mine.end();
   };
   auto shared = [&](std::uint32_t r) { return has(corners[0], r) && has(corners[1], r) && has(corners[2], r); };
-  const std::uint32_t guess = regionOf(in.dom, corners);
+  const std::uint32_t guess = part.regionOf(corners);
   if (shared(guess)) return guess;
-  for (const std::uint32_t r : in.regions.of(corners[0]))
+  for (const std::uint32_t r : part.regions.of(corners[0]))
     if (shared(r)) return r;
   return guess;
 }
@@ -98,7 +152,7 @@ struct SkinSplit {
 /// 0 defines the regions), or levelRegionOf (the triangles of a level, which keep level 0's).
 enum class RegionRule { dominant, level };
 
-SkinSplit splitBySkin(const ErrorInputs& in, const std::vector<std::uint32_t>& indices, const std::vector<vec3>& positions,
+SkinSplit splitBySkin(const Partition& part, const std::vector<std::uint32_t>& indices, const std::vector<vec3>& positions,
                       RegionRule rule) {
   SkinSplit split;
   split.indices.reserve(indices.size());
@@ -117,7 +171,7 @@ SkinSplit splitBySkin(const ErrorInputs& in, const std::vector<std::uint32_t>& i
     return c;
   };
   for (std::size_t t = 0; t + 2 < indices.size(); t += 3) {
-    const std::uint32_t joint = rule == RegionRule::level ? levelRegionOf(in, &indices[t]) : regionOf(in.dom, &indices[t]);
+    const std::uint32_t joint = rule == RegionRule::level ? levelRegionOf(part, &indices[t]) : part.regionOf(&indices[t]);
     for (int k = 0; k < 3; ++k) split.indices.push_back(copyOf(indices[t + std::size_t(k)], joint));
   }
   return split;
@@ -189,6 +243,34 @@ std::vector<std::uint32_t> weldPoles(const MeshData& mesh, const std::vector<vec
   return out;
 }
 
+/// The mesh in a test pose made from its skin alone, for the simplifier to see what skinning
+/// does: each joint turned by `angle` about its own bind origin, around an axis of its own (so
+/// that any two joints' turns differ and every skin boundary bends), blended linearly by the
+/// weights. Vertices of one influence set move as one, so collapses among them cost what they
+/// cost at rest; a ring whose weights differ from its neighbours' no longer lies between them.
+/// `model` itself for a mesh without a skin.
+std::vector<vec3> bentPose(const MeshData& mesh, const std::vector<vec3>& model, float angle) {
+  const SkinData& skin = mesh.skin;
+  if (!(angle > 0.0f) || mesh.joints.size() != model.size() || mesh.weights.size() != model.size() ||
+      skin.inverse_bind.empty())
+    return model;
+  std::vector<mat4> turn(skin.inverse_bind.size());
+  for (std::size_t j = 0; j < turn.size(); ++j) {
+    const float t = float(j);
+    const vec3 axis = glm::normalize(vec3(std::sin(1.7f * t + 0.3f), std::cos(2.3f * t + 1.1f), std::sin(0.9f * t + 2.0f)));
+    const vec3 origin = vec3(glm::inverse(skin.inverse_bind[j])[3]);
+    turn[j] = glm::translate(mat4(1.0f), origin) * glm::rotate(mat4(1.0f), angle, axis) * glm::translate(mat4(1.0f), -origin);
+  }
+  std::vector<vec3> out(model.size(), vec3(0.0f));
+  for (std::size_t v = 0; v < model.size(); ++v)
+    for (int k = 0; k < 4; ++k) {
+      const float w = mesh.weights[v][k];
+      const std::size_t j = mesh.joints[v][k];
+      out[v] += w * (j < turn.size() ? vec3(turn[j] * vec4(model[v], 1.0f)) : model[v]);
+    }
+  return out;
+}
+
 /// One simplified level of at most about `target` indices, in the mesh's vertex numbering;
 /// `error` gets meshopt's relative error.
 std::vector<std::uint32_t> simplifyLevel(const SkinSplit& split, std::size_t target, float& error) {
@@ -205,8 +287,8 @@ std::vector<std::uint32_t> simplifyLevel(const SkinSplit& split, std::size_t tar
 /// The distance of the mesh's vertices from `level`'s surface (lod_error.hpp); `level` must outlive it.
 lod::LevelDistance levelDistance(const ErrorInputs& in, const std::vector<std::uint32_t>& level) {
   std::vector<std::uint32_t> tri_region(level.size() / 3);
-  for (std::size_t t = 0; t < tri_region.size(); ++t) tri_region[t] = levelRegionOf(in, &level[3 * t]);
-  return lod::LevelDistance(level, in.regions, tri_region, in.used);
+  for (std::size_t t = 0; t < tri_region.size(); ++t) tri_region[t] = levelRegionOf(in.joints, &level[3 * t]);
+  return lod::LevelDistance(level, in.joints.regions, tri_region, in.used);
 }
 
 /// `split` with the mesh's vertices marked in `locked` made immovable for meshopt_simplify.
@@ -226,6 +308,7 @@ SkinSplit withLocks(SkinSplit split, const std::vector<std::uint8_t>& locked, co
 struct Refine {
   const ErrorInputs& in;
   const std::vector<vec3>& model;
+  const std::vector<vec3>& shape;  ///< the positions the simplifier sees (bentPose)
   int rounds = 0;
   const std::atomic<bool>* cancel = nullptr;  ///< LodOptions::cancel
   bool cancelled() const { return cancel && cancel->load(std::memory_order_relaxed); }
@@ -252,7 +335,7 @@ std::vector<std::uint32_t> refinedLevel(const Refine& r, const SkinSplit& seams,
     if (round == r.rounds || top <= 0.0f || r.cancelled()) break;
     for (std::size_t v = 0; v < distance.size(); ++v)
       if (distance[v] >= kLockShare * top) locked[v] = 1;
-    level = simplifyLevel(withLocks(seams, locked, r.model), target, level_error);
+    level = simplifyLevel(withLocks(seams, locked, r.shape), target, level_error);
     if (level.size() * 20 > target * 21) break;
   }
   return best;
@@ -265,25 +348,54 @@ struct Chain {
   int first_welded = kMaxLodLevels;
 };
 
-/// The next level with seams kept: from the full mesh, or, when that stops more than 10 %
+/// The seams the simplifier keeps with partition `part` of ErrorInputs::split.
+struct Seams {
+  const Partition* part = nullptr;
+  SkinSplit split;
+  bool last = true;  ///< the coarsest partition (else a level that stops short is left to the next)
+};
+
+/// The next level with `seams` kept: from the full mesh, or, when that stops more than 10 %
 /// above the target, from the level before (meshopt then starts from its collapses and
-/// often gets further). Empty when neither shrinks the previous level enough.
-std::vector<std::uint32_t> seamLevel(const std::vector<vec3>& model, const SkinSplit& seams,
+/// often gets further). Empty when neither shrinks the previous level enough, or when a
+/// partition that is not the last stops more than 10 % above the target or passes `max_error`
+/// (meshopt's, relative).
+std::vector<std::uint32_t> seamLevel(const std::vector<vec3>& model, const Seams& seams,
                                      const Chain& chain, float scale, std::size_t target, float min_shrink,
-                                     const Refine& refine, float& error) {
-  std::vector<std::uint32_t> next = simplifyLevel(seams, target, error);
-  if (float(next.size()) > 1.1f * float(target) && chain.levels.size() > 1) {
+                                     const Refine& refine, float max_error, float& error) {
+  std::vector<std::uint32_t> next = simplifyLevel(seams.split, target, error);
+  const bool short_of_target = float(next.size()) > 1.1f * float(target);
+  if (!seams.last && (short_of_target || error > max_error)) return {};
+  if (short_of_target && chain.levels.size() > 1) {
     float e = 0.0f;
-    std::vector<std::uint32_t> again = simplifyLevel(splitBySkin(refine.in, chain.levels.back(), model, RegionRule::level), target, e);
+    std::vector<std::uint32_t> again =
+        simplifyLevel(splitBySkin(*seams.part, chain.levels.back(), model, RegionRule::level), target, e);
     if (again.size() < next.size()) {
       next = std::move(again);
       error = chain.error.back() / scale + e;  // e is relative to the previous level: add its error
     }
   } else if (refine.rounds > 0) {
-    next = refinedLevel(refine, seams, target, std::move(next), error);
+    next = refinedLevel(refine, seams.split, target, std::move(next), error);
   }
   if (next.empty() || float(next.size()) > min_shrink * float(chain.levels.back().size())) next.clear();
   return next;
+}
+
+/// The next seam-kept level from the finest partition, starting at `from`, that reaches its
+/// target (the last takes what it gets); `from` moves to the partition used.
+std::vector<std::uint32_t> partitionedLevel(const std::vector<vec3>& model, const std::vector<Seams>& seams,
+                                            std::size_t& from, const Chain& chain, float scale, std::size_t target,
+                                            float min_shrink, const Refine& refine, float& error) {
+  // A finer partition that reaches the target only by collapses that cost more than twice what
+  // the coarsest partition's cost (meshopt's error, in the pose it sees) is left too.
+  float coarsest = 0.0f;
+  if (from + 1 < seams.size()) (void)simplifyLevel(seams.back().split, target, coarsest);
+  for (; from < seams.size(); ++from) {
+    std::vector<std::uint32_t> next =
+        seamLevel(model, seams[from], chain, scale, target, min_shrink, refine, 2.0f * coarsest, error);
+    if (!next.empty() || seams[from].last) return next;
+  }
+  return {};
 }
 
 /// Whether `mesh` gets levels past level 0 (else neither the chain nor its error inputs are made).
@@ -298,7 +410,12 @@ Chain simplifyChain(const MeshData& mesh, const std::vector<vec3>& model, const 
   if (!wantsChain(mesh, options)) return chain;
   const std::size_t vcount = model.size();
   const float scale = meshopt_simplifyScale(&model[0].x, vcount, sizeof(vec3));
-  const SkinSplit seams = splitBySkin(refine.in, weldPoles(mesh, model), model, RegionRule::dominant);
+  const std::vector<std::uint32_t> poles_welded = weldPoles(mesh, model);
+  std::vector<Seams> seams(refine.in.splits());
+  for (std::size_t i = 0; i < seams.size(); ++i)
+    seams[i] = {&refine.in.split(i), splitBySkin(refine.in.split(i), poles_welded, refine.shape, RegionRule::dominant),
+                i + 1 == seams.size()};
+  std::size_t partition = 0;  // the finest partition that still reaches the targets
   SkinSplit far;  // vertices at equal positions welded (one of them stands for all, UVs included)
   const int max_levels = std::clamp(options.max_levels, 1, kMaxLodLevels);
   float ratio = 1.0f;
@@ -309,12 +426,12 @@ Chain simplifyChain(const MeshData& mesh, const std::vector<vec3>& model, const 
     float e = 0.0f;
     std::vector<std::uint32_t> next;
     if (chain.first_welded == kMaxLodLevels) {
-      next = seamLevel(model, seams, chain, scale, target, options.min_shrink, refine, e);
+      next = partitionedLevel(refine.shape, seams, partition, chain, scale, target, options.min_shrink, refine, e);
       if (next.empty() && options.weld_far_levels) {
         std::vector<std::uint32_t> welded(mesh.indices.size());
         meshopt_generateShadowIndexBuffer(welded.data(), mesh.indices.data(), mesh.indices.size(), &model[0].x, vcount,
                                           sizeof(vec3), sizeof(vec3));
-        far = splitBySkin(refine.in, welded, model, RegionRule::dominant);
+        far = splitBySkin(refine.in.joints, welded, model, RegionRule::dominant);
         chain.first_welded = k;
       }
     }
@@ -406,10 +523,11 @@ std::vector<std::uint32_t> fetchOrder(std::vector<std::vector<std::uint32_t>>& l
 
 /// The refinement of `options` for this mesh: its rounds within a budget of about 2^17
 /// vertex-rounds per level (the sample gets them all; a 150 k-vertex mesh none).
-Refine refinement(const ErrorInputs& in, const std::vector<vec3>& model, const LodOptions& options) {
+Refine refinement(const ErrorInputs& in, const std::vector<vec3>& model, const std::vector<vec3>& shape,
+                  const LodOptions& options) {
   constexpr std::size_t kBudget = std::size_t(1) << 17;
   const std::size_t affordable = model.empty() ? 0 : kBudget / model.size();
-  return {in, model, int(std::min<std::size_t>(std::size_t(std::max(options.refine_rounds, 0)), affordable)),
+  return {in, model, shape, int(std::min<std::size_t>(std::size_t(std::max(options.refine_rounds, 0)), affordable)),
           options.cancel};
 }
 
@@ -437,8 +555,9 @@ MeshLod buildMeshLod(const MeshData& mesh, const LodOptions& options) {
   const std::size_t vcount = mesh.positions.size();
   std::vector<vec3> model(vcount);
   for (std::size_t i = 0; i < vcount; ++i) model[i] = vec3(mesh.skin.bind_shape * vec4(mesh.positions[i], 1.0f));
-  const ErrorInputs in = wantsChain(mesh, options) ? ErrorInputs(mesh) : ErrorInputs();
-  const Refine refine = refinement(in, model, options);
+  const ErrorInputs in = wantsChain(mesh, options) ? ErrorInputs(mesh, options.influence_step) : ErrorInputs();
+  const std::vector<vec3> shape = bentPose(mesh, model, options.skin_bend);
+  const Refine refine = refinement(in, model, shape, options);
   Chain chain = simplifyChain(mesh, model, options, refine);
   std::vector<std::vector<std::uint32_t>>& levels = chain.levels;
   lod.first_welded = chain.first_welded;
@@ -447,7 +566,8 @@ MeshLod buildMeshLod(const MeshData& mesh, const LodOptions& options) {
   const std::vector<std::vector<float>> measured = measuredErrors(in, model, levels, options.pose_sets);
   for (std::size_t k = 1; k < levels.size(); ++k) {
     const std::vector<float>& e = measured[k];
-    const float bind = std::max(chain.error[k], e[0]);  // meshopt's bound, kept where it is the larger
+    // meshopt's bound, kept where it is the larger; it bounds the bind pose only where meshopt saw that
+    const float bind = shape == model ? std::max(chain.error[k], e[0]) : e[0];
     lod.bind_error[k] = std::max(bind, lod.bind_error[k - 1]);
     lod.error[k] = std::max({bind, *std::max_element(e.begin(), e.end()), lod.error[k - 1]});
     for (std::size_t s = 0; s < lod.set_error.size(); ++s)
@@ -474,7 +594,7 @@ LodMeter::LodMeter(const MeshData& mesh, const MeshLod& lod) : impl_(std::make_u
   Impl& m = *impl_;
   m.vertices = mesh.positions.size();
   if (lod.levels < 2 || lod.gpu.vertex_order.size() != m.vertices) return;
-  m.in = ErrorInputs(mesh);
+  m.in = ErrorInputs(mesh, 0.0f);  // measuring only: no influence sets
   for (std::size_t k = 1; k < lod.gpu.levels.size(); ++k) {
     const auto range = lod.gpu.levels[k];
     if (std::size_t(range.first) + range.count > lod.gpu.indices.size()) break;

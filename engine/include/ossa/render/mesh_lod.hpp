@@ -9,15 +9,20 @@
 //    surface, in the bind pose and in LodOptions::pose_sets (the model's clips,
 //    posed): a limb's rings that are collinear only at rest cost what they cost
 //    when it twists (render/lod_error.hpp);
-//  - skin boundaries: each triangle belongs to the dominant joint (the joint
-//    its corners weigh most) most of its corners share, and a vertex on the
-//    boundary between two joints' regions is given one copy per region, at the
-//    same position, for the simplifier. meshopt's seam handling (which pairs
-//    vertices at equal positions) then keeps those boundaries as seams: it may
-//    shorten them but never collapses an edge across one. UV and normal seams,
-//    already split vertices in the mesh, are kept the same way. (0.18 has no
-//    per-vertex lock; meshopt_SimplifyLockBorder per region froze the whole
-//    boundary and stopped the sample at a third of its triangles.)
+//  - skin boundaries: each triangle belongs to the influence set (joints and
+//    weights, rounded to LodOptions::influence_step) most of its corners share,
+//    and a vertex on the boundary between two sets' regions is given one copy per
+//    region, at the same position, for the simplifier. meshopt's seam handling
+//    (which pairs vertices at equal positions) then keeps those boundaries as
+//    seams: it may shorten them but never collapses an edge across one. A level
+//    that stops short of its target is made with a coarser step, and last with
+//    regions by dominant joint. UV and normal seams, already split vertices in
+//    the mesh, are kept the same way. (0.18 has no per-vertex lock;
+//    meshopt_SimplifyLockBorder per region froze the whole boundary and stopped
+//    the sample at a third of its triangles.)
+//  - the simplifier sees the mesh in a bent test pose made from its skin
+//    (LodOptions::skin_bend), so that a limb's rings, collinear at rest but not
+//    once it bends, are not removed for free;
 //  - refinement: a seam-kept level is made again, up to refine_rounds times,
 //    with the vertices farthest from it (bind pose) locked; the level with the
 //    smallest largest distance is kept (bind pose only: poses change a level's
@@ -58,6 +63,16 @@ struct LodOptions {
   /// from the level's surface and simplifying again; the best level is kept (0: none). A
   /// large mesh gets fewer rounds (about 2^17 vertex-rounds per level).
   int refine_rounds = 6;
+  /// Skin boundaries by influence set: the simplifier keeps apart vertices whose joints and
+  /// weights (rounded to multiples of this) differ, then, for the levels that such seams stop
+  /// short of their target, of twice the step, ..., and last by dominant joint only. 0: by
+  /// dominant joint only.
+  float influence_step = 0.25f;
+  /// The simplifier sees the mesh in a test pose made from its skin: each joint turned by this
+  /// many radians about its bind origin (each around an axis of its own), blended by the
+  /// weights, so that it keeps what skinning bends; 0: the bind pose. The errors are measured
+  /// in the bind pose and the clips' poses either way.
+  float skin_bend = 1.0f;
   /// Posed copies of the mesh's positions (model space: after the bind-shape matrix, MeshData
   /// numbering) in sets, e.g. one set per clip of its model, each clip sampled a few times:
   /// each level's error is also taken over them (the largest distance of a vertex from the
