@@ -20,9 +20,11 @@ namespace {
 
 std::string twistedArm() { return std::string(OSSA_SOURCE_DIR) + "/tests/data/twisted_arm.dae"; }
 
-/// Distance from p to triangle abc (sampled densely: independent of the library's closest-point code).
+constexpr int kSteps = 24;
+
+/// Distance from p to triangle abc (sampled densely: independent of the library's closest-point
+/// code). It exceeds the exact distance by at most the longest edge / kSteps.
 float distanceToTriangle(vec3 p, vec3 a, vec3 b, vec3 c) {
-  constexpr int kSteps = 24;
   float best = std::numeric_limits<float>::max();
   for (int i = 0; i <= kSteps; ++i)
     for (int j = 0; i + j <= kSteps; ++j) {
@@ -83,7 +85,10 @@ TEST(LodPose, EachLevelsErrorCoversTheTwistedArmsPosedDeviation) {
   ASSERT_EQ(int(p.model->lod.levels), lod.levels);
   for (int k = 1; k < lod.levels; ++k) {
     const std::vector<std::uint32_t> idx = levelIndices(lod, k);
-    float worst = 0.0f;
+    float worst = 0.0f, longest = 0.0f;
+    for (std::size_t t = 0; t < idx.size(); t += 3)
+      for (std::size_t e = 0; e < 3; ++e)
+        longest = std::max(longest, glm::length(posed[idx[t + e]] - posed[idx[t + (e + 1) % 3]]));
     for (const std::uint32_t v : mesh.indices) {
       float d = std::numeric_limits<float>::max();
       for (std::size_t t = 0; t < idx.size(); t += 3)
@@ -92,7 +97,8 @@ TEST(LodPose, EachLevelsErrorCoversTheTwistedArmsPosedDeviation) {
     }
     std::printf("twisted arm level %d: %zu triangles, posed deviation %.4f, error bound %.4f\n", k, idx.size() / 3,
                 double(worst), double(p.model->lod.error[std::size_t(k)]));
-    EXPECT_LE(worst, p.model->lod.error[std::size_t(k)] + 1e-3f) << "level " << k;
+    // The sampling's own overestimate: a level that drops whole rings has long triangles.
+    EXPECT_LE(worst, p.model->lod.error[std::size_t(k)] + 1e-3f + longest / kSteps) << "level " << k;
   }
 }
 
