@@ -150,11 +150,11 @@ void drawLook(ViewState& s) {
   if (ImGui::Checkbox("light (E)", &light)) s.settings.environment_intensity = light ? 1.0f : 0.0f;
   ImGui::SameLine();
   bool background = s.settings.environment_background;
-  if (ImGui::Checkbox("background (V)", &background)) s.settings.environment_background = background;
-  if (ImGui::Button(("tone mapping: " + std::string(tonemapName(s.settings.tonemap)) + " (M)").c_str())) cycleTonemap(s);
-  ImGui::SameLine();
+  if (ImGui::Checkbox("sky (V)", &background)) s.settings.environment_background = background;
+  char label[64];  // no std::string: the HUD allocates nothing per frame (ViewerAlloc.*)
+  std::snprintf(label, sizeof label, "tone mapping: %s (M)", tonemapName(s.settings.tonemap));
+  if (ImGui::Button(label)) cycleTonemap(s);
   float ev = s.settings.exposure;
-  ImGui::SetNextItemWidth(-110.0f);
   if (ImGui::SliderFloat("exposure ([ ])", &ev, -8.0f, 8.0f, "%+.1f EV")) s.settings.exposure = ev;
 }
 

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "assets/image_codec.hpp"
 #include "assets/temp_dir.hpp"
 #include "support/privileges.hpp"
 #include "support/process.hpp"
@@ -313,7 +314,7 @@ TEST(ImageCodec, ALibraryThatIsNotACodecIsRefused) {
   const auto r = test::run({OSSA_IMAGE_PROBE, dir.path().string()});
   ASSERT_TRUE(r.exited) << r.err;
   EXPECT_EQ(r.status, 1);
-  EXPECT_NE(r.err.find(std::string(OSSA_COLLADA_PLUGIN) + ": not an Ossa image codec of ABI 3"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(std::string(OSSA_COLLADA_PLUGIN) + ": not an Ossa image codec of ABI " + std::to_string(detail::kImageCodecAbi)), std::string::npos) << r.err;
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include "ossa/gpu/gpu_testing.hpp"
 #include "ossa/render/camera.hpp"
 #include "support/gpu_fixture.hpp"
+#include "support/sphere.hpp"
 
 namespace ossa {
 namespace {
@@ -24,25 +25,7 @@ MeshData quad(float x0, float x1, float y0, float y1, float z0) {
   return m;
 }
 
-/// A unit sphere at the origin with analytic normals.
-MeshData sphere(int rings = 48, int segments = 96) {
-  MeshData m;
-  m.name = "sphere";
-  for (int r = 0; r <= rings; ++r)
-    for (int s = 0; s <= segments; ++s) {
-      const float th = float(M_PI) * float(r) / float(rings), ph = 2.0f * float(M_PI) * float(s) / float(segments);
-      const vec3 p(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
-      m.positions.push_back(p);
-      m.normals.push_back(p);
-    }
-  const auto row = std::uint32_t(segments + 1);
-  for (std::uint32_t r = 0; r < std::uint32_t(rings); ++r)
-    for (std::uint32_t s = 0; s < std::uint32_t(segments); ++s) {
-      const std::uint32_t a = r * row + s, b = a + row;
-      for (std::uint32_t i : {a, a + 1, b, a + 1, b + 1, b}) m.indices.push_back(i);  // counter-clockwise outside
-    }
-  return m;
-}
+MeshData sphere(int rings = 48, int segments = 96) { return test::uvSphere(rings, segments); }
 
 /// A frame looking down -Z from `eye` at the origin, with one identity palette entry.
 struct Frame {

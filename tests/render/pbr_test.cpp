@@ -10,6 +10,7 @@
 #include "ossa/render/environment.hpp"
 #include "support/brdf.hpp"
 #include "support/gpu_fixture.hpp"
+#include "support/sphere.hpp"
 
 namespace ossa {
 namespace {
@@ -17,25 +18,7 @@ namespace {
 constexpr int kW = 640, kH = 160;
 constexpr float kRadius = 0.5f;
 
-/// A unit sphere at the origin with analytic normals, counter-clockwise outside.
-MeshData sphere(int rings = 128, int segments = 256) {
-  MeshData m;
-  m.name = "sphere";
-  for (int r = 0; r <= rings; ++r)
-    for (int s = 0; s <= segments; ++s) {
-      const float th = test::kPi * float(r) / float(rings), ph = 2.0f * test::kPi * float(s) / float(segments);
-      const vec3 p(std::sin(th) * std::cos(ph), std::cos(th), std::sin(th) * std::sin(ph));
-      m.positions.push_back(p);
-      m.normals.push_back(p);
-    }
-  const auto row = std::uint32_t(segments + 1);
-  for (std::uint32_t r = 0; r < std::uint32_t(rings); ++r)
-    for (std::uint32_t s = 0; s < std::uint32_t(segments); ++s) {
-      const std::uint32_t a = r * row + s, b = a + row;
-      for (std::uint32_t i : {a, a + 1, b, a + 1, b + 1, b}) m.indices.push_back(i);
-    }
-  return m;
-}
+MeshData sphere(int rings = 128, int segments = 256) { return test::uvSphere(rings, segments); }
 
 /// Five spheres of radius kRadius in a row along x, seen from +Z; one static draw each.
 struct Row {
