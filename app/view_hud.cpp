@@ -148,14 +148,14 @@ void drawLook(ViewState& s) {
   ImGui::SameLine();
   bool light = s.settings.environment_intensity > 0.0f;
   if (ImGui::Checkbox("light (E)", &light)) s.settings.environment_intensity = light ? 1.0f : 0.0f;
-  ImGui::SameLine();
-  bool background = s.settings.environment_background;
-  if (ImGui::Checkbox("sky (V)", &background)) s.settings.environment_background = background;
   char label[64];  // no std::string: the HUD allocates nothing per frame (ViewerAlloc.*)
   std::snprintf(label, sizeof label, "tone mapping: %s (M)", tonemapName(s.settings.tonemap));
   if (ImGui::Button(label)) cycleTonemap(s);
+  ImGui::SameLine();
+  bool background = s.settings.environment_background;
+  if (ImGui::Checkbox("sky (V)", &background)) s.settings.environment_background = background;
   float ev = s.settings.exposure;
-  if (ImGui::SliderFloat("exposure ([ ])", &ev, -8.0f, 8.0f, "%+.1f EV")) s.settings.exposure = ev;
+  if (ImGui::SliderFloat("exposure", &ev, -8.0f, 8.0f, "%+.1f EV  ([ ])")) s.settings.exposure = ev;
 }
 
 /// Play, loop, skeleton, follow, the ground's tilt, the skinning method and the speed.
