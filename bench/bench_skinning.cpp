@@ -57,6 +57,7 @@
 #include "ossa/assets/image_io.hpp"
 #include "ossa/render/camera.hpp"
 #include "ossa/render/culling.hpp"
+#include "ossa/render/environment.hpp"
 #include "ossa/render/model_resources.hpp"
 #include "ossa/render/scene_renderer.hpp"
 #include "ossa/render/skin_palette.hpp"
@@ -462,7 +463,7 @@ void BM_Look(benchmark::State& state) {
     return;
   }
   const int characters = int(state.range(0));
-  // 1: all three; 2: shadows + ground only; 3: 4x MSAA only; 4: shadows only; 5: ground only
+  // 1: all three (and the environment, tone mapped); 2: shadows + ground only; 3: 4x MSAA only; 4: shadows only; 5: ground only
   const int look = int(state.range(1));
   const int samples = dev.gpu->setMsaa(look == 1 || look == 3 ? 4 : 1);
   World world;
@@ -471,6 +472,15 @@ void BM_Look(benchmark::State& state) {
   RenderSettings settings;
   settings.shadows = look == 1 || look == 2 || look == 4;
   settings.ground = look == 1 || look == 2 || look == 5;
+  // 1 is `ossa view`'s and `render`'s look: the studio environment's light and PBR Neutral
+  // tone mapping besides the three; every other look draws without the environment.
+  static const bool studio = dev.gpu->setEnvironment(environmentMaps(studioRadiance())).ok();
+  if (!studio) {
+    state.SkipWithError("setEnvironment failed");
+    return;
+  }
+  settings.environment_intensity = look == 1 ? 1.0f : 0.0f;
+  settings.tonemap = look == 1 ? gpu::Tonemap::neutral : gpu::Tonemap::none;
   SceneRenderer renderer;
   for (int i = 0; i < 3; ++i) {  // warm-up: targets, buffers, pipelines
     if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, nullptr, settings).ok()) {
