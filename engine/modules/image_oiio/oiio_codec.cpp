@@ -88,6 +88,19 @@ bool guarded(CodecFailure& f, Work&& work) {
   }
 }
 
+/// Reads every pixel of `in` as `type` into `out` (its width, height, channels and pixels).
+template <class Decoded>
+bool readWhole(OIIO::ImageInput& in, OIIO::TypeDesc type, Decoded& out, CodecFailure& f) {
+  const OIIO::ImageSpec& spec = in.spec();
+  out.width = spec.width;
+  out.height = spec.height;
+  out.channels = spec.nchannels;
+  out.pixels.resize(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
+  if (!in.read_image(0, 0, 0, spec.nchannels, type, out.pixels.data())) return fail(f, Errc::parse, readError(in));
+  in.close();
+  return true;
+}
+
 bool decode(const char* path, std::uint64_t max_pixels, int max_size, DecodedImage& out, CodecFailure& f) {
   return guarded(f, [&] {
     auto in = openChecked(path, max_pixels, f);
@@ -98,16 +111,7 @@ bool decode(const char* path, std::uint64_t max_pixels, int max_size, DecodedIma
     // Tiled files (and deep ones) are read whole; image_io.cpp shrinks them after.
     if (max_size > 0 && std::max(spec.width, spec.height) > max_size && spec.tile_width == 0 && !spec.deep)
       return decodeDownscaled(*in, max_size, out, f);
-    const std::uint64_t pixels = static_cast<std::uint64_t>(spec.width) * static_cast<std::uint64_t>(spec.height);
-    out.width = spec.width;
-    out.height = spec.height;
-    out.channels = spec.nchannels;
-    out.pixels.resize(static_cast<std::size_t>(pixels) * static_cast<std::size_t>(spec.nchannels));
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::UINT8, out.pixels.data())) {
-      return fail(f, Errc::parse, readError(*in));
-    }
-    in->close();
-    return true;
+    return readWhole(*in, OIIO::TypeDesc::UINT8, out, f);
   });
 }
 
@@ -129,15 +133,7 @@ bool decodeFloat(const char* path, std::uint64_t max_pixels, ossa::detail::Decod
   return guarded(f, [&] {
     auto in = openChecked(path, max_pixels, f);
     if (!in) return false;
-    const OIIO::ImageSpec& spec = in->spec();
-    out.width = spec.width;
-    out.height = spec.height;
-    out.channels = spec.nchannels;
-    out.pixels.resize(std::size_t(spec.width) * std::size_t(spec.height) * std::size_t(spec.nchannels));
-    if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, out.pixels.data()))
-      return fail(f, Errc::parse, readError(*in));
-    in->close();
-    return true;
+    return readWhole(*in, OIIO::TypeDesc::FLOAT, out, f);
   });
 }
 
