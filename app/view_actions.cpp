@@ -173,13 +173,45 @@ void setSkinning(ViewState& s, SkinningMethod m) {
   std::fflush(stdout);
 }
 
+/// The look's keys (K, L, G, E, V, M, [ and ]): true when `key` is one of them.
+static bool onLookKey(ViewState& s, int key) {
+  switch (key) {
+    case GLFW_KEY_K:
+      s.settings.draw_skeleton = !s.settings.draw_skeleton;
+      return true;
+    case GLFW_KEY_L:
+      s.settings.shadows = !s.settings.shadows;
+      return true;
+    case GLFW_KEY_G:
+      s.settings.ground = !s.settings.ground;
+      return true;
+    case GLFW_KEY_E:
+      s.settings.environment_intensity = s.settings.environment_intensity > 0.0f ? 0.0f : 1.0f;
+      return true;
+    case GLFW_KEY_V:
+      s.settings.environment_background = !s.settings.environment_background;
+      return true;
+    case GLFW_KEY_M:
+      cycleTonemap(s);
+      return true;
+    case GLFW_KEY_LEFT_BRACKET:
+      stepExposure(s, -0.5f);
+      return true;
+    case GLFW_KEY_RIGHT_BRACKET:
+      stepExposure(s, 0.5f);
+      return true;
+    default:
+      return false;
+  }
+}
+
 void onKeyPress(ViewState& s, int key, bool repeat) {
   // Stepping follows the auto-repeat (hold to scrub); every other key acts once per press.
   if (key == GLFW_KEY_LEFT || key == GLFW_KEY_RIGHT) {
     if (!s.playing) stepFrames(s, key == GLFW_KEY_RIGHT ? 1 : -1);
     return;  // while playing they orbit (polled per frame)
   }
-  if (repeat) return;
+  if (repeat || onLookKey(s, key)) return;
   switch (key) {
     case GLFW_KEY_SPACE:
     case GLFW_KEY_P:
@@ -211,30 +243,6 @@ void onKeyPress(ViewState& s, int key, bool repeat) {
     case GLFW_KEY_T:  // the ground's tilt: 0, 15, -15 degrees, then 0 again
       s.ground_tilt = s.ground_tilt == 0.0f ? 15.0f : (s.ground_tilt > 0.0f ? -15.0f : 0.0f);
       setGroundTilt(s.world, s.settings, s.ground_tilt);
-      break;
-    case GLFW_KEY_K:
-      s.settings.draw_skeleton = !s.settings.draw_skeleton;
-      break;
-    case GLFW_KEY_L:
-      s.settings.shadows = !s.settings.shadows;
-      break;
-    case GLFW_KEY_G:
-      s.settings.ground = !s.settings.ground;
-      break;
-    case GLFW_KEY_E:
-      s.settings.environment_intensity = s.settings.environment_intensity > 0.0f ? 0.0f : 1.0f;
-      break;
-    case GLFW_KEY_V:
-      s.settings.environment_background = !s.settings.environment_background;
-      break;
-    case GLFW_KEY_M:
-      cycleTonemap(s);
-      break;
-    case GLFW_KEY_LEFT_BRACKET:
-      stepExposure(s, -0.5f);
-      break;
-    case GLFW_KEY_RIGHT_BRACKET:
-      stepExposure(s, 0.5f);
       break;
     case GLFW_KEY_D:
       setSkinning(s, s.skinning == SkinningMethod::linear ? SkinningMethod::dual_quaternion : SkinningMethod::linear);
