@@ -66,7 +66,8 @@ struct TextureArgs {
 
 /// --msaa, --shadows, --ground on `view` and `render` (docs/cli.md).
 struct LookArgs {
-  int msaa = 4;                 ///< samples per pixel, clamped to what the device supports
+  int msaa = 0;                 ///< samples per pixel, clamped to what the device supports; 0: not given
+                                ///< (render: 4; view: the device's default, Gpu::defaultMsaa)
   std::string shadows = "on";   ///< on | off
   std::string ground = "on";    ///< on | off
   std::string environment = "studio";     ///< studio | an .hdr/.exr file (equirectangular)

@@ -90,7 +90,8 @@ int runRender(const RenderArgs& args) {
   if (ec) return fail(args.out + ": cannot create folder: " + ec.message());
 
   SceneRenderer renderer;
-  const RenderSettings settings = renderSettings(args);
+  RenderSettings settings = renderSettings(args);
+  applyGroundPlacement(scene->grid, args.anim, settings);
   gpu::ImageRgba8 img;
   Progress progress(frames);
   const float dt = static_cast<float>(1.0 / args.fps);

@@ -242,6 +242,7 @@ Result<std::unique_ptr<gpu::Gpu>> createWindowGpu(const ViewArgs& args, GLFWwind
   gpu::GpuOptions go = drawingGpuOptions(args.load, args.look);
   go.window = win;
   go.vsync = args.present_mode == "fifo";
+  go.msaa = args.look.msaa;  // 0: the device's default, 1 on a CPU device (keeps the viewer interactive)
   go.eager_pipelines = true;  // D switches the skinning method without a stalled frame
   return gpu::Gpu::create(go);
 }
@@ -403,11 +404,14 @@ int runView(const ViewArgs& args) {
   ViewState s;
   ImGuiSession imgui;
   s.screenshot_dir = args.screenshot_dir;
+  s.msaa = gpu.msaa();  // the window's too: both are made at GpuOptions::msaa
+  s.msaa_is_cpu_default = args.look.msaa == 0 && gpu.cpuDevice();
   s.environment = args.look.environment == "studio" ? "studio" : std::filesystem::path(args.look.environment).filename().string();
   args.look.apply(s.settings);
   s.settings.lod = args.load.lodOn();
   applyGroundPlane(args.anim, s.settings);
   s.ground_tilt = static_cast<float>(args.anim.ground_tilt);
+  s.ground_fixed = args.anim.groundPlane();
   s.root_motion = args.anim.root_motion;
   ViewSource src;
   if (auto st = loadScene(args, gpu, s, src); !st) return fail(describe(st.error()));

@@ -63,7 +63,7 @@ gpu::GpuOptions drawingGpuOptions(const LoadArgs& load, const LookArgs& look) {
   gpu::GpuOptions go = gpuOptionsFromEnvironment();
   go.validation = load.validate;
   go.require_validation = load.validate;
-  go.msaa = look.msaa;
+  if (look.msaa > 0) go.msaa = look.msaa;  // else GpuOptions' 4: a rendered file is not a live frame
   return go;
 }
 

@@ -44,8 +44,11 @@ ossa::Status applyLimits(const CLI::App* cmd, ossa::app::TextureArgs& t) {
 }
 
 /// --msaa, --shadows, --ground, --environment, --background, --tonemap and --exposure (view and render).
-void addLookOptions(CLI::App* cmd, ossa::app::LookArgs& l) {
-  cmd->add_option("--msaa", l.msaa, "Samples per pixel: 1, 2, 4 (default) or 8, clamped to what the device supports")
+void addLookOptions(CLI::App* cmd, ossa::app::LookArgs& l, bool live) {
+  cmd->add_option("--msaa", l.msaa,
+                  live ? "Samples per pixel: 1, 2, 4 or 8, clamped to what the device supports (default 4; 1 on a CPU device "
+                         "such as lavapipe, where each sample costs frame rate)"
+                       : "Samples per pixel: 1, 2, 4 (default) or 8, clamped to what the device supports")
       ->check(CLI::IsMember({1, 2, 4, 8}));
   cmd->add_option("--shadows", l.shadows, "The key light's shadows: on (default) or off")
       ->check(CLI::IsMember({"on", "off"}));
@@ -161,7 +164,7 @@ struct Cli {
     v->add_flag("--watch", view.watch, "Re-import a shown file when it changes on disk (camera and clip time kept)");
     addLoadOptions(v, view.load, true);
     addTextureOptions(v, view.textures);
-    addLookOptions(v, view.look);
+    addLookOptions(v, view.look, true);
     addAnimOptions(v, view.anim, false);
   }
 
@@ -186,7 +189,7 @@ struct Cli {
     r->add_option("--morph", render.morphs, "Override a morph target's weight: NAME=WEIGHT (repeatable)");
     addLoadOptions(r, render.load, true);
     addTextureOptions(r, render.textures);
-    addLookOptions(r, render.look);
+    addLookOptions(r, render.look, false);
     addAnimOptions(r, render.anim, false);
   }
 

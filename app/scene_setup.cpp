@@ -1,6 +1,7 @@
 #include "scene_setup.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <sstream>
 
 #include "app.hpp"
@@ -35,6 +36,10 @@ SpawnedGrid spawnGrid(World& world, const std::vector<std::shared_ptr<const Mode
     const vec3 e = m->bind_bounds.empty() ? vec3(1.0f) : m->bind_bounds.extent();
     spacing = std::max(spacing, std::max(e.x, e.z) * 1.3f + 0.1f * std::max(e.y, 0.1f));
   }
+  Aabb rest;
+  for (const auto& m : models)
+    if (const Aabb b = restPoseBounds(m); !b.empty()) rest.add(b.min), rest.add(b.max);
+  g.ground = placeGround(rest);
   const int total = count * static_cast<int>(models.size());
   const int side = static_cast<int>(std::ceil(std::sqrt(static_cast<double>(total))));
   int k = 0;
@@ -58,6 +63,17 @@ SpawnedGrid spawnGrid(World& world, const std::vector<std::shared_ptr<const Mode
     }
   }
   return g;
+}
+
+void applyGroundPlacement(const SpawnedGrid& grid, const AnimArgs& anim, RenderSettings& settings) {
+  if (!anim.groundPlane()) settings.ground_height = grid.ground.height;
+}
+
+std::string groundWhere(const GroundPlacement& ground) {
+  if (ground.on_origin) return "on the origin (the model stands there)";
+  char text[96];
+  std::snprintf(text, sizeof text, "under the model's lowest point (y = %.3g)", ground.height);
+  return text;
 }
 
 Result<Orbit> parseCamera(const std::string& text, const Aabb& bounds) {

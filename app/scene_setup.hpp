@@ -6,17 +6,26 @@
 #include "ossa/ecs/world.hpp"
 #include "ossa/render/camera.hpp"
 #include "ossa/render/model_resources.hpp"
+#include "ossa/render/scene_renderer.hpp"
 
 namespace ossa::gpu { class Gpu; }
 
 namespace ossa::app {
 
 struct RenderArgs;
+struct AnimArgs;
 
 struct SpawnedGrid {
   std::vector<Entity> roots;
   Aabb bounds;  ///< bind-pose bounds of all characters, world space
+  GroundPlacement ground;  ///< where the ground goes under the models' rest poses (placeGround)
 };
+
+/// Puts the ground plane where `grid.ground` says, unless a flag fixed it (--foot-ik,
+/// --ground-tilt: applyGroundPlane). The HUD's words for where it went: ground_where.
+void applyGroundPlacement(const SpawnedGrid& grid, const AnimArgs& anim, RenderSettings& settings);
+/// "on the origin (the model stands there)" or "under the model's lowest point (y = -0.50)".
+std::string groundWhere(const GroundPlacement& ground);
 
 /// Spawns `count` characters of each model on a square grid (spacing from the
 /// largest model's footprint); character i starts at clip time start + i * 0.37 s.

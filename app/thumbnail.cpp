@@ -187,7 +187,8 @@ int runThumbnail(const RenderArgs& args) {
   if (!cam) return fail(cam.error().message);
   if (deadline.expired()) return fail(renderTimeoutMessage(args));
   SceneRenderer renderer;
-  const RenderSettings settings = renderSettings(args);
+  RenderSettings settings = renderSettings(args);
+  applyGroundPlacement(scene->grid, args.anim, settings);
   gpu::ImageRgba8 img;
   if (auto st = renderer.renderOffscreen(gpu, world, *cam, w, h, &img, settings); !st) return fail(describe(st.error()));
   if (deadline.expired()) return fail(renderTimeoutMessage(args));

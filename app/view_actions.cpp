@@ -166,6 +166,13 @@ float nextSpeed(float speed, int dir) {
   return sign * kLadder.front();
 }
 
+void tiltGround(ViewState& s, float degrees) {
+  s.ground_tilt = degrees;
+  setGroundTilt(s.world, s.settings, degrees);
+  if (!s.ground_fixed) s.ground_where = kGroundThroughOrigin;
+  s.ground_fixed = true;
+}
+
 void setSkinning(ViewState& s, SkinningMethod m) {
   s.skinning = m;
   setSkinningMethod(s.world, m);
@@ -241,8 +248,7 @@ void onKeyPress(ViewState& s, int key, bool repeat) {
       setFollow(s, !s.follow);
       break;
     case GLFW_KEY_T:  // the ground's tilt: 0, 15, -15 degrees, then 0 again
-      s.ground_tilt = s.ground_tilt == 0.0f ? 15.0f : (s.ground_tilt > 0.0f ? -15.0f : 0.0f);
-      setGroundTilt(s.world, s.settings, s.ground_tilt);
+      tiltGround(s, s.ground_tilt == 0.0f ? 15.0f : (s.ground_tilt > 0.0f ? -15.0f : 0.0f));
       break;
     case GLFW_KEY_D:
       setSkinning(s, s.skinning == SkinningMethod::linear ? SkinningMethod::dual_quaternion : SkinningMethod::linear);

@@ -139,6 +139,7 @@ void drawSummary(ViewState& s) {
   ImGui::Text("%zu character%s: %zu joints, %zu vertices", s.characters.size(), s.characters.size() == 1 ? "" : "s",
               joints, vertices);
   ImGui::Text("frame %.2f ms (%.0f fps)", s.frame_ms, s.frame_ms > 0.0f ? 1000.0f / s.frame_ms : 0.0f);
+  ImGui::Text("MSAA %dx%s", s.msaa, s.msaa_is_cpu_default ? " (a CPU device's default; --msaa to change)" : "");
   drawCrowd(s);
 }
 
@@ -172,10 +173,8 @@ void drawPlayback(ViewState& s) {
   if (ImGui::Checkbox("follow (C)", &follow)) setFollow(s, follow);
   float tilt = s.ground_tilt;
   ImGui::SetNextItemWidth(120.0f);
-  if (ImGui::SliderFloat("ground tilt (T)", &tilt, -30.0f, 30.0f, "%.0f deg")) {
-    s.ground_tilt = tilt;
-    setGroundTilt(s.world, s.settings, tilt);
-  }
+  if (ImGui::SliderFloat("ground tilt (T)", &tilt, -30.0f, 30.0f, "%.0f deg")) tiltGround(s, tilt);
+  ImGui::Text("ground: %s", s.ground_where.c_str());
   bool dq = s.skinning == SkinningMethod::dual_quaternion;
   if (ImGui::Checkbox("dual-quaternion skinning (D)", &dq))  // unchecked: linear
     setSkinning(s, dq ? SkinningMethod::dual_quaternion : SkinningMethod::linear);

@@ -136,6 +136,12 @@ void replaceScene(ViewSource& src, ViewState& s, Loaded&& in, bool keep_view, fl
   s.materials = std::move(in.materials);
   s.warning_groups = groupWarnings(s.warnings);
   SpawnedGrid grid = spawnGrid(s.world, s.models, in.first_clips, src.instances);
+  if (s.ground_fixed) {
+    s.ground_where = kGroundThroughOrigin;
+  } else {
+    s.settings.ground_height = grid.ground.height;
+    s.ground_where = groundWhere(grid.ground);
+  }
   for (std::size_t i = 0; i < grid.roots.size(); ++i) {
     ViewCharacter c;
     c.root = grid.roots[i];

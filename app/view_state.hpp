@@ -43,6 +43,8 @@ struct ViewState {
   std::string root_motion;      ///< --root-motion: on, off, or empty (per clip: on when its root moves)
   RootMotionCache root_motion_cache;  ///< the per-clip answer for an empty root_motion, asked once per clip
   float ground_tilt = 0.0f;     ///< degrees about Z (--ground-tilt, T)
+  bool ground_fixed = false;    ///< the plane goes through the origin (--foot-ik, --ground-tilt, T), not under the model
+  std::string ground_where;     ///< where the ground is, for the HUD (groundWhere)
   bool look_at_camera = false;  ///< --look-at JOINT=camera: the aim goals follow the camera's eye
   bool follow = false;          ///< the camera follows the first character as root motion moves it (C)
   vec3 followed{0.0f};          ///< where that character stood when the camera last followed it
@@ -56,7 +58,12 @@ struct ViewState {
   std::vector<std::pair<std::string, int>> warning_groups;  ///< `warnings`, each once with its count
   std::string reload_error;            ///< the last failed re-import or drop, shown in the HUD (empty: none)
   float frame_ms = 0.0f;              ///< smoothed wall time per frame
+  int msaa = 4;                       ///< the window's samples per pixel (the HUD)
+  bool msaa_is_cpu_default = false;   ///< msaa is 1 because the device is a CPU one and --msaa was not given
 };
+
+/// ViewState::ground_where once a flag or T fixed the plane.
+inline constexpr const char* kGroundThroughOrigin = "through the origin, tilted (--ground-tilt, --foot-ik, T)";
 
 /// Seconds one Left/Right press steps while paused.
 inline constexpr float kStepSeconds = 1.0f / 30.0f;
@@ -89,6 +96,9 @@ void frameModel(ViewState& s);
 void followCharacter(ViewState& s);
 /// Turns following on or off (C, the HUD); turning it on starts from where the character stands.
 void setFollow(ViewState& s, bool on);
+/// Tilts the ground by `degrees` about Z (T, the HUD): the plane then goes through the origin,
+/// where --foot-ik plants the feet, and stays there for the rest of the session.
+void tiltGround(ViewState& s, float degrees);
 /// The next tone mapper: neutral, aces, none, neutral (M, the HUD).
 void cycleTonemap(ViewState& s);
 /// Exposure by `ev` stops, within [-16, 16] EV ([ and ]).

@@ -8,6 +8,8 @@
 
 #include "support/gpu_fixture.hpp"
 #include "support/model_fixture.hpp"
+#include "support/sphere.hpp"
+#include "ossa/assets/skin_influences.hpp"
 
 namespace ossa {
 namespace {
@@ -117,6 +119,54 @@ TEST(ModelResources, CharactersShareTheAssetButNotThePose) {
   Aabb b = posedBounds(world);
   EXPECT_FALSE(b.empty());
   EXPECT_NEAR(b.extent().y, 1.8f, 0.25f);
+}
+
+/// A unit sphere bound rigidly to a node that its rest pose moves up by `lift`: a model of one static mesh.
+std::shared_ptr<const ModelResources> liftedSphere(float lift) {
+  ModelAsset a;
+  a.skeleton.names = {"prop"};
+  a.skeleton.parents = {-1};
+  Trs rest;
+  rest.translation = vec3(0.0f, lift, 0.0f);
+  a.skeleton.rest = {rest};
+  a.skeleton.rest_matrix = {glm::translate(mat4(1.0f), rest.translation)};
+  a.skeleton.is_joint = {false};
+  a.meshes.push_back(test::uvSphere(16, 32));
+  bindRigid(a.meshes[0], 0);
+  a.materials.emplace_back();
+  auto m = createModelResourcesCpu(std::move(a));
+  EXPECT_TRUE(m) << m.error().str();
+  return m ? *m : nullptr;
+}
+
+// The sample stands on the origin: its ground is y = 0.
+TEST(GroundPlacement, ACharacterStandingOnTheOriginGetsTheGroundAtZero) {
+  auto model = sampleModel();
+  ASSERT_TRUE(model) << model.error().str();
+  const Aabb rest = restPoseBounds(*model);
+  ASSERT_FALSE(rest.empty());
+  EXPECT_LE(std::abs(rest.min.y), kStandingTolerance * rest.extent().y) << "the sample's soles are at y = 0";
+  const GroundPlacement g = placeGround(rest);
+  EXPECT_TRUE(g.on_origin);
+  EXPECT_EQ(g.height, 0.0f);
+}
+
+// A prop centred on the origin, or floating above it, gets the ground under its lowest point, not through it.
+TEST(GroundPlacement, AModelNotStandingOnTheOriginGetsTheGroundUnderItsLowestPoint) {
+  for (float lift : {0.0f, 0.5f, -3.0f}) {
+    auto model = liftedSphere(lift);
+    ASSERT_TRUE(model);
+    const Aabb rest = restPoseBounds(model);
+    EXPECT_NEAR(rest.min.y, lift - 1.0f, 1e-5f);
+    const GroundPlacement g = placeGround(rest);
+    EXPECT_FALSE(g.on_origin) << "lift " << lift;
+    EXPECT_LT(g.height, rest.min.y) << "the plane is under every vertex";
+    EXPECT_GT(g.height, rest.min.y - 0.002f * rest.extent().y) << "and just under, not far below";
+  }
+  // Standing on the origin (within the tolerance) is y = 0, even a little above or below.
+  for (float lift : {1.0f, 1.02f, 0.98f}) EXPECT_TRUE(placeGround(restPoseBounds(liftedSphere(lift))).on_origin) << lift;
+  EXPECT_FALSE(placeGround(restPoseBounds(liftedSphere(1.1f))).on_origin);
+  EXPECT_TRUE(placeGround(Aabb{}).on_origin) << "nothing to stand on: y = 0";
 }
 
 }  // namespace

@@ -9,6 +9,12 @@
 
 namespace ossa::gpu {
 
+namespace {
+bool isCpu(const Device& d) { return d.properties().deviceType == VK_PHYSICAL_DEVICE_TYPE_CPU; }
+/// GpuOptions::msaa = 0: every sample costs rasterizer time on a CPU device's own cores.
+int defaultSamples(const Device& d) { return isCpu(d) ? 1 : 4; }
+}  // namespace
+
 Gpu::Gpu() : impl_(std::make_unique<Impl>()) {}
 Gpu::~Gpu() = default;
 
@@ -25,7 +31,7 @@ Status Gpu::Impl::create(const GpuOptions& options) {
   OSSA_TRY(shadow.create(device, pipelines));
   OSSA_TRY(environment.create(device));
   OSSA_TRY(frames.create(device, pipelines, shadow, environment));
-  const VkSampleCountFlagBits samples = supportedSamples(device, options.msaa);
+  const VkSampleCountFlagBits samples = supportedSamples(device, options.msaa > 0 ? options.msaa : defaultSamples(device));
   OSSA_TRY(offscreen.create(device, pipelines, samples));
   if (options.window) OSSA_TRY(window.emplace().create(device, pipelines, options.window, options.vsync, samples));
   frame_passes = makeFramePasses();
@@ -62,6 +68,8 @@ Status Gpu::setEnvironment(const EnvironmentMaps& maps) {
 }
 
 std::string Gpu::deviceName() const { return impl_->device.properties().deviceName; }
+bool Gpu::cpuDevice() const { return isCpu(impl_->device); }
+int Gpu::defaultMsaa() const { return defaultSamples(impl_->device); }
 ValidationStats Gpu::validationStats() const { return impl_->device.stats(); }
 void Gpu::waitIdle() { impl_->device.waitIdle(); }
 

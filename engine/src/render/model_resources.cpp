@@ -1,6 +1,7 @@
 #include "ossa/render/model_resources.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "ossa/anim/morph_job.hpp"
 #include "ossa/anim/skinning_job.hpp"
@@ -255,6 +256,21 @@ Aabb posedBounds(World& world) {
     for (const vec3& p : pos) b.add(vec3(w * vec4(p, 1.0f)));
   }
   return b;
+}
+
+Aabb restPoseBounds(const std::shared_ptr<const ModelResources>& model) {
+  World world;
+  spawnCharacter(world, model, Trs{}, nullptr);
+  updateScene(world, 0.0f);
+  Aabb b = posedBounds(world);
+  return b.empty() ? model->bind_bounds : b;
+}
+
+GroundPlacement placeGround(const Aabb& rest) {
+  if (rest.empty()) return {};
+  const float height = std::max(rest.extent().y, 1e-6f);
+  if (std::abs(rest.min.y) <= kStandingTolerance * height) return {0.0f, true};
+  return {rest.min.y - 1e-3f * height, false};
 }
 
 void updateScene(World& world, float dt) {

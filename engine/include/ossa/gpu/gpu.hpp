@@ -35,7 +35,8 @@ struct GpuOptions {
   GLFWwindow* window = nullptr;     ///< when set: surface + swapchain support for this window
   bool vsync = true;                ///< window present mode FIFO (else MAILBOX/IMMEDIATE when available)
   std::string app_name = "ossa";    ///< for the instance and debug names
-  int msaa = 4;                     ///< samples per pixel (1, 2, 4, 8), clamped to what the device supports
+  int msaa = 4;                     ///< samples per pixel (1, 2, 4, 8), clamped to what the device supports;
+                                    ///< 0: the device's default, defaultMsaa(): 4, or 1 on a CPU device
   bool eager_pipelines = false;     ///< build the dual-quaternion pipeline variants with each pass, not on first use
                                     ///< (the viewer sets it: switching the method live then never stalls a frame)
 };
@@ -184,6 +185,11 @@ class Gpu {
   static bool available();
 
   std::string deviceName() const;
+  /// The device is a CPU implementation (VK_PHYSICAL_DEVICE_TYPE_CPU: lavapipe, SwiftShader).
+  bool cpuDevice() const;
+  /// What GpuOptions::msaa = 0 picks: 4 samples per pixel, or 1 on a CPU device, where every
+  /// sample costs rasterizer time on the same cores that run the program (docs/rendering.md).
+  int defaultMsaa() const;
   ValidationStats validationStats() const;
   GpuCounters counters() const;
 

@@ -106,6 +106,23 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
 /// the current palettes; call after updateScene). Used to frame the camera.
 Aabb posedBounds(World& world);
 
+/// The model's bounds in its rest pose (no clip playing, morph weights at their defaults),
+/// model space: one character spawned in a world of its own and posed by updateScene.
+Aabb restPoseBounds(const std::shared_ptr<const ModelResources>& model);
+
+/// Where a ground plane goes under a model (RenderSettings::ground_height).
+struct GroundPlacement {
+  float height = 0.0f;     ///< the plane passes through (0, height, 0)
+  bool on_origin = true;   ///< true: the model stands on the origin; false: the plane is under its lowest point
+};
+
+/// The ground for models whose rest-pose bounds (world space, the union over them) are `rest`:
+/// y = 0 when their lowest point is within kStandingTolerance of their height of y = 0 (a
+/// character standing on the origin), otherwise just under that lowest point (by 0.1 % of the
+/// height), so the ground never slices a model centred on the origin. Empty bounds: y = 0.
+GroundPlacement placeGround(const Aabb& rest);
+inline constexpr float kStandingTolerance = 0.02f;
+
 /// One frame of the animation pipeline: advancePlayers(dt), updateAnimGraphs(dt), animateSkeletons,
 /// animateMorphs, updateTransforms, solveFootIk and solveIkGoals (anim/ik.hpp), updatePalettes.
 void updateScene(World& world, float dt);
