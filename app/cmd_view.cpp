@@ -406,6 +406,7 @@ int runView(const ViewArgs& args) {
   s.screenshot_dir = args.screenshot_dir;
   s.msaa = gpu.msaa();  // the window's too: both are made at GpuOptions::msaa
   s.msaa_is_cpu_default = args.look.msaa == 0 && gpu.cpuDevice();
+  if (s.msaa_is_cpu_default) std::printf("ossa: view: %dx MSAA, a CPU device's default (--msaa to change)\n", s.msaa);
   s.environment = args.look.environment == "studio" ? "studio" : std::filesystem::path(args.look.environment).filename().string();
   args.look.apply(s.settings);
   s.settings.lod = args.load.lodOn();

@@ -278,6 +278,25 @@ TEST(ViewWindow, DKeySwitchesToDualQuaternionSkinning) {
   EXPECT_GT(differingPixels(sa, sb), 300) << "the joint's shape and the HUD's method changed";
 }
 
+// On a CPU device the viewer draws 1 sample per pixel unless --msaa says otherwise, and says so.
+TEST(ViewWindow, ACpuDeviceDefaultsToOneSampleAndAnExplicitMsaaWins) {
+  requireXTools(false);
+  if (!ossa::gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
+  auto probe = ossa::gpu::Gpu::create({});
+  ASSERT_TRUE(probe) << probe.error().str();
+  const bool cpu = (*probe)->cpuDevice();
+  probe->reset();
+  const fs::path dir = outDir("cpu_msaa");
+  const std::string sample = quote(std::string(OSSA_SOURCE_DIR) + "/assets/character.dae");
+  const std::string line = "ossa: view: 1x MSAA, a CPU device's default";
+  RunResult plain = runOssa("view " + sample + " --size 320x240 --exit-after 1", dir, Screen::x);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+  EXPECT_EQ(plain.out.find(line) != std::string::npos, cpu) << plain.out;
+  RunResult four = runOssa("view " + sample + " --size 320x240 --msaa 4 --exit-after 1", dir, Screen::x);
+  ASSERT_EQ(four.status, 0) << four.err;
+  EXPECT_EQ(four.out.find("a CPU device's default"), std::string::npos) << "--msaa wins: " << four.out;
+}
+
 // The viewer soak: 50 window resizes and a minimize/restore, then the
 // viewer still draws the character at the final size.
 TEST(ViewWindow, SurvivesFiftyResizesAndAMinimize) {

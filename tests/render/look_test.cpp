@@ -62,6 +62,26 @@ RenderSettings defaults() {
 // The reference: the same frame at 4x the size, each 4x4 block averaged in linear
 // space. Along the silhouette (blocks with both background and character) 4x MSAA
 // must be closer to it than 1 sample per pixel.
+// GpuOptions::msaa = 0 is the device's default: 1 on a CPU device (lavapipe), 4 on a GPU
+// (clamped like any count); an explicit count is kept.
+TEST(RenderMsaa, ZeroPicksTheDevicesDefaultOneOnACpuDevice) {
+  if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device on this machine";
+  for (int asked : {0, 4}) {
+    gpu::GpuOptions o;
+    o.msaa = asked;
+    auto g = gpu::Gpu::create(o);
+    ASSERT_TRUE(g) << g.error().str();
+    const gpu::Gpu& gpu = **g;
+    const bool llvmpipe = gpu.deviceName().find("llvmpipe") != std::string::npos;
+    if (llvmpipe) {
+      EXPECT_TRUE(gpu.cpuDevice()) << "lavapipe is VK_PHYSICAL_DEVICE_TYPE_CPU";
+    }
+    EXPECT_EQ(gpu.defaultMsaa(), gpu.cpuDevice() ? 1 : 4);
+    const int want = asked == 0 ? gpu.defaultMsaa() : std::min(asked, gpu.maxMsaa());
+    EXPECT_EQ(gpu.msaa(), want) << "asked " << asked << " on " << gpu.deviceName();
+  }
+}
+
 TEST(RenderMsaa, FourSamplesAreCloserToASupersampledReferenceAlongSilhouettes) {
   OSSA_REQUIRE_GPU(gpu);
   if (gpu->maxMsaa() < 4) GTEST_SKIP() << "the device has no 4x MSAA";
