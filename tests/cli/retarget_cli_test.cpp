@@ -127,12 +127,12 @@ TEST(CliRetarget, SoldiersRunKeepsTheSampleOnItsFeetAndTheMapFileEqualsAuto) {
   EXPECT_NEAR(heightRange(ik.out).first, rest_lo, 0.12f) << "lowest point with --retarget-ik on";
 }
 
-/// Renders MODEL --clips CLIPS --retarget auto --clip CLIP at `time` and compares it with the golden `name`.
-void renderGolden(const std::string& model, const std::string& clips, const std::string& clip, double time,
-                  const std::string& name) {
+/// Renders `ossa render ARGS... --size 256x256 --out DIR` and compares its frame with the golden `name`.
+void renderGolden(std::vector<std::string> args, const std::string& name) {
   const fs::path dir = scratch(name);
-  auto r = run({kExe, "render", model, "--clips", clips, "--retarget", "auto", "--clip", clip, "--time",
-                std::to_string(time), "--size", "256x256", "--camera", "30,10,4", "--out", dir.string()});
+  args.insert(args.begin(), {kExe, "render"});
+  args.insert(args.end(), {"--size", "256x256", "--out", dir.string()});
+  auto r = run(args);
   ASSERT_EQ(r.status, 0) << r.err;
   auto img = loadImage(dir / "frame_0000.png");
   ASSERT_TRUE(img) << img.error().str();
@@ -143,12 +143,29 @@ void renderGolden(const std::string& model, const std::string& clips, const std:
   test::compareWithGolden(actual, name);
 }
 
+/// Renders MODEL --clips CLIPS --retarget auto --clip CLIP at `time` and compares it with the golden `name`.
+void renderGolden(const std::string& model, const std::string& clips, const std::string& clip, double time,
+                  const std::string& name) {
+  renderGolden({model, "--clips", clips, "--retarget", "auto", "--clip", clip, "--time", std::to_string(time), "--camera",
+                "30,10,4"},
+               name);
+}
+
 TEST(CliRetarget, GoldenFramesOfTheRunOnTheSampleAndTheWalkOnSoldier) {
   OSSA_REQUIRE_SOLDIER();
   if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
   renderGolden(kSample, kSoldier, "run", 0.2, "retarget_run_on_sample_t2");
   renderGolden(kSample, kSoldier, "run", 0.45, "retarget_run_on_sample_t4");
   renderGolden(kSoldier, kSample, "walk", 0.4, "retarget_walk_on_soldier_t4");
+}
+
+// A glTF character in the default look (PBR, the studio environment, shadows, ground, 4x MSAA):
+// the Fox, textured, 1.3 s into its clip.
+TEST(CliGolden, TheFoxInTheDefaultLook) {
+  const std::string fox = std::string(OSSA_GLTF_CORPUS_DIR) + "/fox/Fox.glb";
+  if (!fs::exists(fox)) GTEST_SKIP() << fox << " is not here";
+  if (!gpu::Gpu::available()) GTEST_SKIP() << "no Vulkan device";
+  renderGolden({fox, "--time", "1.3"}, "gltf_fox");
 }
 
 }  // namespace
