@@ -70,9 +70,9 @@ void applyGroundPlacement(const SpawnedGrid& grid, const AnimArgs& anim, RenderS
 }
 
 std::string groundWhere(const GroundPlacement& ground) {
-  if (ground.on_origin) return "on the origin (the model stands there)";
-  char text[96];
-  std::snprintf(text, sizeof text, "under the model's lowest point (y = %.3g)", ground.height);
+  if (ground.on_origin) return "on the origin";
+  char text[64];
+  std::snprintf(text, sizeof text, "under the model (y = %.3g)", ground.height);
   return text;
 }
 

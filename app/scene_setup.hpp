@@ -24,7 +24,7 @@ struct SpawnedGrid {
 /// Puts the ground plane where `grid.ground` says, unless a flag fixed it (--foot-ik,
 /// --ground-tilt: applyGroundPlane). The HUD's words for where it went: ground_where.
 void applyGroundPlacement(const SpawnedGrid& grid, const AnimArgs& anim, RenderSettings& settings);
-/// "on the origin (the model stands there)" or "under the model's lowest point (y = -0.50)".
+/// "on the origin" (the model stands there) or "under the model (y = -0.5)" (just under its lowest point).
 std::string groundWhere(const GroundPlacement& ground);
 
 /// Spawns `count` characters of each model on a square grid (spacing from the

@@ -139,7 +139,7 @@ void drawSummary(ViewState& s) {
   ImGui::Text("%zu character%s: %zu joints, %zu vertices", s.characters.size(), s.characters.size() == 1 ? "" : "s",
               joints, vertices);
   ImGui::Text("frame %.2f ms (%.0f fps)", s.frame_ms, s.frame_ms > 0.0f ? 1000.0f / s.frame_ms : 0.0f);
-  ImGui::Text("MSAA %dx%s", s.msaa, s.msaa_is_cpu_default ? " (a CPU device's default; --msaa to change)" : "");
+  ImGui::Text("MSAA %dx%s", s.msaa, s.msaa_is_cpu_default ? " (CPU device default)" : "");
   drawCrowd(s);
 }
 

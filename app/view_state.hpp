@@ -63,7 +63,7 @@ struct ViewState {
 };
 
 /// ViewState::ground_where once a flag or T fixed the plane.
-inline constexpr const char* kGroundThroughOrigin = "through the origin, tilted (--ground-tilt, --foot-ik, T)";
+inline constexpr const char* kGroundThroughOrigin = "tilted, through the origin";
 
 /// Seconds one Left/Right press steps while paused.
 inline constexpr float kStepSeconds = 1.0f / 30.0f;
