@@ -630,19 +630,28 @@ struct LayerCrowd {
     return {v.data() + std::size_t(c) * std::size_t(crowd.joints), std::size_t(crowd.joints)};
   }
 
-  /// One frame of characters [first, last).
-  void frame(int first, int last) {
+  /// One frame of characters [first, last): each layer's clip sampled inside LayerBlendJob
+  /// (LayerClip, as animateSkeletons does), or with `separate` the jobs before it: each layer
+  /// sampled into its pose, which the blend reads back.
+  void frame(int first, int last, bool separate = false) {
     const SkeletonData& s = crowd.skeleton;
     for (int c = first; c < last; ++c) {
       const float t = crowd.time[std::size_t(c)], tb = crowd.time_b[std::size_t(c)];
-      anim::SamplingJob{&crowd.clip_a, t, s.rest, crowd.localOf(c)}.run();
-      anim::SamplingJob{&crowd.clip_b, tb, s.rest, poseOf(pose_b, c)}.run();
-      anim::SamplingJob{&clip_c, tb, s.rest, poseOf(pose_c, c), reach}.run();
-      anim::SamplingJob{&clip_d, t, s.rest, poseOf(pose_d, c)}.run();
-      const anim::OverrideLayer overrides[] = {{crowd.localOf(c), 1.0f, {}},
-                                               {poseOf(pose_b, c), 0.3f + 0.4f * float(c % 10) / 10.0f, {}},
-                                               {poseOf(pose_c, c), 0.8f, mask}};
-      const anim::AdditiveLayer additives[] = {{poseOf(pose_d, c), reference, 0.6f, {}, clip_d.animated()}};
+      const float wb = 0.3f + 0.4f * float(c % 10) / 10.0f;
+      anim::OverrideLayer overrides[] = {{{}, 1.0f, {}, {&crowd.clip_a, t}},
+                                         {{}, wb, {}, {&crowd.clip_b, tb}},
+                                         {{}, 0.8f, mask, {&clip_c, tb}}};
+      anim::AdditiveLayer additives[] = {{{}, reference, 0.6f, {}, clip_d.animated(), {&clip_d, t}}};
+      if (separate) {
+        anim::SamplingJob{&crowd.clip_a, t, s.rest, crowd.localOf(c)}.run();
+        anim::SamplingJob{&crowd.clip_b, tb, s.rest, poseOf(pose_b, c)}.run();
+        anim::SamplingJob{&clip_c, tb, s.rest, poseOf(pose_c, c), reach}.run();
+        anim::SamplingJob{&clip_d, t, s.rest, poseOf(pose_d, c)}.run();
+        const std::span<const Trs> poses[] = {crowd.localOf(c), poseOf(pose_b, c), poseOf(pose_c, c)};
+        for (std::size_t k = 0; k < 3; ++k) overrides[k].pose = poses[k], overrides[k].sampled = {};
+        additives[0].pose = poseOf(pose_d, c);
+        additives[0].sampled = {};
+      }
       anim::LayerBlendJob blend;
       blend.overrides = overrides;
       blend.additives = additives;
@@ -668,30 +677,33 @@ struct LayerCrowd {
 void BM_Layers4(benchmark::State& state) {
   LayerCrowd lc(int(state.range(0)), state.range(1) != 0);
   Crowd& crowd = lc.crowd;
-  for (int f = 0; f < 5; ++f) {  // warm-up of both
+  for (int f = 0; f < 5; ++f) {  // warm-up of all three
     lc.frame(0, crowd.characters);
+    lc.frame(0, crowd.characters, true);
     crowd.sampleCompose(0, crowd.characters);
   }
-  double layers_ns = 0, single_ns = 0;
+  auto timed = [&](auto&& run) {  // CPU nanoseconds of one frame
+    const double c0 = threadCpuNs();
+    run();
+    benchmark::DoNotOptimize(crowd.model.data());
+    benchmark::ClobberMemory();
+    return threadCpuNs() - c0;
+  };
+  double layers_ns = 0, separate_ns = 0, single_ns = 0;
   for (auto _ : state) {
     crowd.advance();
-    const double c0 = threadCpuNs();
-    lc.frame(0, crowd.characters);
-    benchmark::DoNotOptimize(crowd.model.data());
-    benchmark::ClobberMemory();
-    const double c1 = threadCpuNs();
-    crowd.sampleCompose(0, crowd.characters);
-    benchmark::DoNotOptimize(crowd.model.data());
-    benchmark::ClobberMemory();
-    const double c2 = threadCpuNs();
-    layers_ns += c1 - c0;
-    single_ns += c2 - c1;
-    state.SetIterationTime((c1 - c0) * 1e-9);
+    const double layers = timed([&] { lc.frame(0, crowd.characters); });
+    separate_ns += timed([&] { lc.frame(0, crowd.characters, true); });
+    single_ns += timed([&] { crowd.sampleCompose(0, crowd.characters); });
+    layers_ns += layers;
+    state.SetIterationTime(layers * 1e-9);
   }
   const double per = double(state.iterations()) * crowd.joints * crowd.characters;
   state.counters["ns_per_joint"] = layers_ns / per;
+  state.counters["ns_per_joint_separate"] = separate_ns / per;
   state.counters["ns_per_joint_single"] = single_ns / per;
   state.counters["ratio"] = single_ns > 0 ? layers_ns / single_ns : 0.0;
+  state.counters["ratio_separate"] = single_ns > 0 ? separate_ns / single_ns : 0.0;
   state.counters["masked_joints"] = double(lc.masked);
   state.counters["additive_joints"] = double(lc.clip_d.animatedCount());
 }

@@ -10,6 +10,8 @@
 
 #include "anim/fixtures.hpp"
 #include "ossa/anim/blend_job.hpp"
+#include "ossa/anim/clip.hpp"
+#include "ossa/anim/sampling_job.hpp"
 
 namespace ossa {
 namespace {
@@ -212,6 +214,87 @@ TEST(LayerBlend, GroupsOfFourAreEachJointAlone) {
   EXPECT_FALSE(sameBits(both[1], both[n + 1]));  // the cases differ
 }
 
+// A clip keying T, R and S of the joints in `keyed` (empty = every joint): on one key grid,
+// or each track at its own times (off_grid: the channel layout), rotations only with
+// `rotation_only` (the other channels keep the rest).
+ClipData layerClip(const SkeletonData& s, unsigned seed, std::vector<std::size_t> keyed, bool off_grid,
+                   bool rotation_only = false) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  if (keyed.empty())
+    for (std::size_t j = 0; j < s.size(); ++j) keyed.push_back(j);
+  ClipData c;
+  c.name = "layer" + std::to_string(seed);
+  c.start = 0.1f;
+  c.end = 1.1f;
+  for (std::size_t j : keyed) {
+    JointTrack t;
+    t.name = s.names[j];
+    const int keys = off_grid ? 5 + int(j % 4) : 11;
+    for (int k = 0; k < keys; ++k) {
+      const float time = c.start + (c.end - c.start) * float(k) / float(keys - 1);
+      t.rotation.times.push_back(time);
+      t.rotation.values.push_back(glm::normalize(quat(1.0f + u(rng), 0.6f * u(rng), 0.6f * u(rng), 0.6f * u(rng))));
+      if (rotation_only) continue;
+      t.translation.times.push_back(time);
+      t.translation.values.push_back(s.rest[j].translation + 0.2f * vec3(u(rng), u(rng), u(rng)));
+      t.scale.times.push_back(time);
+      t.scale.values.push_back(vec3(1.0f) + 0.1f * vec3(u(rng), u(rng), u(rng)));
+    }
+    c.tracks.push_back(std::move(t));
+  }
+  return c;
+}
+
+// A layer given as its clip (LayerClip, sampled inside the blend) gives the floats of the
+// same layer sampled by SamplingJob into a pose first, bit for bit: clips on a key grid
+// (float and 16-bit, keying every joint or joints that do not start a group of four) and
+// in channels (a rotation-only one too), a masked layer, an additive one, the tail group,
+// times before, inside and after the keys.
+TEST(LayerBlend, ASampledLayerIsItsPoseSampledFirst) {
+  const std::size_t n = 11;  // two groups of four and a tail of three
+  std::vector<std::string> names;
+  std::vector<std::int32_t> parents;
+  for (std::size_t i = 0; i < n; ++i) {
+    names.push_back("j" + std::to_string(i));
+    parents.push_back(std::int32_t(i) - 1);
+  }
+  const SkeletonData s = test::makeSkeletonData(names, parents, randomPose(30, n));
+  std::vector<float> mask(n, 0.0f);
+  for (std::size_t i = 3; i < 9; ++i) mask[i] = i == 5 ? 0.5f : 1.0f;
+  const std::vector<std::size_t> upper = {1, 2, 3, 5, 6, 7, 9};  // grid lanes off the skeleton's groups
+  const std::vector<std::size_t> most = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};   // on them, the last lane not keyed
+  for (const bool off_grid : {false, true}) {
+    for (const bool quantize : {false, true}) {
+      const BindOptions o{quantize};
+      const AnimationClip a = AnimationClip::bind(layerClip(s, 1, {}, off_grid), s, o).value();
+      const AnimationClip b = AnimationClip::bind(layerClip(s, 2, upper, off_grid, true), s, o).value();
+      const AnimationClip c = AnimationClip::bind(layerClip(s, 3, most, off_grid), s, o).value();
+      const AnimationClip d = AnimationClip::bind(layerClip(s, 4, upper, off_grid), s, o).value();
+      ASSERT_EQ(a.keyGrid(), !off_grid);
+      ASSERT_EQ(d.keyGrid(), !off_grid);
+      std::vector<Trs> ref(n), pa(n), pb(n), pc(n), pd(n), separate(n), fused(n);
+      ASSERT_TRUE((anim::SamplingJob{&d, d.start(), s.rest, ref}.run()));
+      for (const float t : {0.0f, 0.1f, 0.37f, 0.6f, 0.93f, 1.1f, 2.0f}) {
+        const AnimationClip* clips[] = {&a, &b, &c, &d};
+        std::vector<Trs>* poses[] = {&pa, &pb, &pc, &pd};
+        for (int k = 0; k < 4; ++k) ASSERT_TRUE((anim::SamplingJob{clips[k], t + 0.1f * float(k), s.rest, *poses[k]}.run()));
+        std::vector<anim::OverrideLayer> over = {{pa, 1.0f, {}}, {pb, 0.4f, {}}, {pc, 0.8f, mask}};
+        std::vector<anim::AdditiveLayer> add = {{pd, ref, 0.6f, mask, d.animated()}};
+        separate = blend(s, over, add);
+        for (int k = 0; k < 3; ++k) over[std::size_t(k)].sampled = {clips[k], t + 0.1f * float(k)};
+        add[0].sampled = {&d, t + 0.3f};
+        over[1].pose = {};  // a sampled layer needs no pose
+        fused = blend(s, over, add);
+        for (std::size_t i = 0; i < n; ++i)
+          EXPECT_TRUE(sameBits(fused[i], separate[i])) << "joint " << i << " t " << t << " off grid " << off_grid
+                                                       << " quantized " << quantize;
+      }
+      EXPECT_GT(distance(separate[4], pa[4]), 1e-3f);  // the layers above the base moved it
+    }
+  }
+}
+
 TEST(LayerBlend, ValidateRejectsMismatchedInputs) {
   const SkeletonData s = body();
   const std::vector<Trs> base = randomPose(1), shorter = randomPose(2, 6);
@@ -229,8 +312,14 @@ TEST(LayerBlend, ValidateRejectsMismatchedInputs) {
   const anim::OverrideLayer heavy[] = {{base, 1.5f, {}}};
   job.overrides = heavy;
   EXPECT_FALSE(job.validate());
+  const SkeletonData other = test::makeSkeletonData({"a", "b"}, {-1, 0}, randomPose(3, 2));
+  const AnimationClip elsewhere = AnimationClip::bind(layerClip(other, 5, {}, false), other).value();
+  const anim::OverrideLayer sampled[] = {{{}, 1.0f, {}, {&elsewhere, 0.5f}}};
+  job.overrides = sampled;
+  EXPECT_FALSE(job.validate());  // its clip is bound to a skeleton of 2 joints, not 7
   const anim::OverrideLayer fine[] = {{base, 1.0f, {}}};
   job.overrides = fine;
+  EXPECT_TRUE(job.validate());
   job.threshold = 0.0f;
   EXPECT_FALSE(job.validate());
 }

@@ -221,6 +221,7 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
   out.start_ = clip.start;
   out.end_ = clip.end;
   out.animated_.assign(skeleton.size(), 0);
+  out.slot_.assign(skeleton.size(), -1);
   for (std::size_t n = 0; n < skeleton.size(); ++n) {
     const Source& s = sources[n];
     if (!s.t && !s.r && !s.s) continue;  // matched with empty tracks only: rest
@@ -238,6 +239,7 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
     }
     if (s.s) append(*s.s, out.s_times_, out.s_values_, j.scale.first, j.scale.count, j.scale.inv_step, j.scale.interpolation);
     out.key_count_ += j.translation.count + j.rotation.count + j.scale.count;
+    out.slot_[n] = static_cast<std::int32_t>(out.joints_.size());
     out.joints_.push_back(j);
     out.animated_[n] = 1;
   }

@@ -1,24 +1,19 @@
 #include "ossa/anim/layers.hpp"
 
 #include <algorithm>
+#include <optional>
 
+#include "clip_sampler.hpp"
 #include "simd4.hpp"
 
 namespace ossa::anim {
 namespace {
 
+using detail::ClipSampler;
+using detail::loadLanes;
 using simd::F4;
 using simd::splat;
 constexpr std::size_t kLanes = 4;
-constexpr int kTranslationScale[] = {0, 1, 2, 7, 8, 9};  // lanes of T xyz and S xyz
-
-// Up to four Trs from p as lanes (T xyz, R xyzw, S xyz); lanes past `count` are identity.
-OSSA_F4_INLINE void loadLanes(const Trs* p, std::size_t count, F4 (&c)[10]) {
-  if (count == kLanes) return simd::loadTrs4(p, c);
-  Trs pad[kLanes];
-  std::copy(p, p + count, pad);
-  simd::loadTrs4(pad, c);
-}
 
 // Per lane: weight * mask[first + lane] (mask empty = 1), 0 where joints[first + lane] is 0
 // (joints empty = all); lanes past `count` get 0.
@@ -116,24 +111,46 @@ OSSA_F4_INLINE void addDelta(F4 (&acc)[10], const F4 (&pose)[10], const F4 (&ref
 
 bool maskFits(std::span<const float> mask, std::size_t n) { return mask.empty() || mask.size() == n; }
 bool weightOk(float w) { return w >= 0.0f && w <= 1.0f; }
+bool poseFits(std::span<const Trs> pose, const LayerClip& c, std::size_t n) {
+  return c.clip ? c.clip->jointCount() == n : pose.size() == n;
+}
+
+// The samplers of a job's sampled layers (overrides, then additives, by index), built once per
+// run; a layer past kSamplers builds its own per group.
+constexpr std::size_t kSamplers = 8;
+struct Samplers {
+  std::optional<ClipSampler> at[kSamplers];
+  const ClipSampler* get(std::size_t layer) const { return layer < kSamplers && at[layer] ? &*at[layer] : nullptr; }
+};
+
+// Joints [first, first + count) of a layer's pose as lanes: its span's, or its clip sampled.
+OSSA_F4_INLINE void layerLanes(std::span<const Trs> pose, const LayerClip& c, const ClipSampler* sampler,
+                               std::span<const Trs> rest, std::size_t first, std::size_t count, F4 (&out)[10]) {
+  if (!c.clip) return loadLanes(pose.data() + first, count, out);
+  if (sampler) return sampler->lanes(first, count, rest, out);
+  ClipSampler(*c.clip, c.time).lanes(first, count, rest, out);
+}
 
 // Joints [first, first + count) of the job's output, count <= 4. Inlined at two calls, the
 // full groups' (count the constant 4: no tail branches left) and the tail's.
-OSSA_F4_INLINE void blendGroup(const LayerBlendJob& job, std::size_t first, std::size_t count) {
+OSSA_F4_INLINE void blendGroup(const LayerBlendJob& job, const Samplers& samplers, std::size_t first,
+                               std::size_t count) {
   F4 acc[10], lane[10], ref[10];  // acc: a lane no layer reaches is filled below
   OSSA_F4_UNROLL
   for (F4& c : acc) c = splat(0.0f);
   F4 W = splat(0.0f), mixed = splat(0.0f);
+  std::size_t index = 0;
   for (const OverrideLayer& l : job.overrides) {
+    const ClipSampler* sampler = samplers.get(index++);
     if (l.weight == 0.0f) continue;
     const F4 w = laneWeights(l.weight, l.mask, first, count);
     if (allZero(w)) continue;
     if (allZero(W) && noZero(w)) {  // accumulate()'s copy of every lane, loaded in place
-      loadLanes(l.pose.data() + first, count, acc);
+      layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, acc);
       W = w;
       continue;
     }
-    loadLanes(l.pose.data() + first, count, lane);
+    layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, lane);
     accumulate(acc, W, mixed, lane, w);
   }
   const F4 fill = simd::max(splat(0.0f), splat(job.threshold) - W);
@@ -143,10 +160,11 @@ OSSA_F4_INLINE void blendGroup(const LayerBlendJob& job, std::size_t first, std:
   }
   normalizeMixed(acc, mixed);
   for (const AdditiveLayer& l : job.additives) {
+    const ClipSampler* sampler = samplers.get(index++);
     if (l.weight == 0.0f) continue;
     const F4 w = laneWeights(l.weight, l.mask, first, count, l.joints);
     if (allZero(w)) continue;
-    loadLanes(l.pose.data() + first, count, lane);
+    layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, lane);
     loadLanes(l.reference.data() + first, count, ref);
     addDelta(acc, lane, ref, w);
   }
@@ -161,9 +179,9 @@ bool LayerBlendJob::validate() const {
   const std::size_t n = rest.size();
   if (output.size() != n || !(threshold > 0.0f && threshold <= 1.0f)) return false;
   for (const OverrideLayer& l : overrides)
-    if (l.pose.size() != n || !weightOk(l.weight) || !maskFits(l.mask, n)) return false;
+    if (!poseFits(l.pose, l.sampled, n) || !weightOk(l.weight) || !maskFits(l.mask, n)) return false;
   for (const AdditiveLayer& l : additives)
-    if (l.pose.size() != n || l.reference.size() != n || !weightOk(l.weight) || !maskFits(l.mask, n) ||
+    if (!poseFits(l.pose, l.sampled, n) || l.reference.size() != n || !weightOk(l.weight) || !maskFits(l.mask, n) ||
         (!l.joints.empty() && l.joints.size() != n))
       return false;
   return true;
@@ -171,9 +189,17 @@ bool LayerBlendJob::validate() const {
 
 bool LayerBlendJob::run() const {
   if (!validate()) return false;
+  Samplers samplers;  // the sampled layers of weight > 0 (a layer of weight 0 costs nothing)
+  std::size_t index = 0;
+  auto prepare = [&](const LayerClip& c, float weight) {
+    if (c.clip && weight != 0.0f && index < kSamplers) samplers.at[index].emplace(*c.clip, c.time);
+    ++index;
+  };
+  for (const OverrideLayer& l : overrides) prepare(l.sampled, l.weight);
+  for (const AdditiveLayer& l : additives) prepare(l.sampled, l.weight);
   const std::size_t n = output.size(), full = n - n % kLanes;
-  for (std::size_t first = 0; first < full; first += kLanes) blendGroup(*this, first, kLanes);
-  if (full < n) blendGroup(*this, full, n - full);
+  for (std::size_t first = 0; first < full; first += kLanes) blendGroup(*this, samplers, first, kLanes);
+  if (full < n) blendGroup(*this, samplers, full, n - full);
   return true;
 }
 

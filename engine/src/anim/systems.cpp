@@ -171,6 +171,16 @@ PlayerMotion samplePlayer(const AnimationPlayer& player, const SkeletonData& s, 
   return m;
 }
 
+// The clip of a player that is that clip alone (no crossfade under way) and takes no root
+// motion: LayerBlendJob samples it in place (anim::LayerClip), no pose written and read.
+// Null: the player goes through samplePlayer into a pose.
+const AnimationClip* sampledInBlend(const AnimationPlayer& p, std::size_t n, RootCtx* rc) {
+  const AnimationClip* cur = boundTo(p.clip, n);
+  const AnimationClip* prev = boundTo(p.previous, n);
+  if (!cur || (prev && fadeWeight(p, prev) < 1.0f)) return nullptr;
+  return rc && rc->joint(*cur) >= 0 ? nullptr : cur;
+}
+
 void consume(AnimationPlayer& p) {
   p.advanced = 0.0f;
   p.previous_advanced = 0.0f;
@@ -191,6 +201,7 @@ struct Stack {
   RootMotion* rm;
 
   anim::Motion run(AnimationPlayer& base, AnimationLayers* layers);
+  PlayerMotion layerPose(std::size_t i, const AnimationLayer& l, RootCtx* rc, anim::LayerClip& sampled);
   void size(std::size_t layer_count);
   std::span<const Trs> reference(std::size_t i, const AnimationLayer& l);
   std::span<const std::uint8_t> deltaJoints(std::size_t i, const AnimationLayer& l);
@@ -241,6 +252,22 @@ std::span<const Trs> Stack::reference(std::size_t i, const AnimationLayer& l) {
   return ref;
 }
 
+// Layer i's pose: its clip in `sampled` (sampled in the blend), or its player sampled into
+// sc.layer_poses[i], a masked layer's joints only (root motion may add its chain).
+PlayerMotion Stack::layerPose(std::size_t i, const AnimationLayer& l, RootCtx* rc, anim::LayerClip& sampled) {
+  if (const AnimationClip* c = sampledInBlend(l.player, s.size(), rc)) {
+    markAnimated(sc.animated, c, false);
+    sampled = {c, l.player.time};
+    return {};
+  }
+  std::span<std::uint8_t> reach;
+  if (!l.mask.empty()) {
+    for (std::size_t j = 0; j < s.size(); ++j) sc.reach[j] = l.mask[j] > 0.0f ? 1 : 0;
+    reach = sc.reach;
+  }
+  return samplePlayer(l.player, s, sc.layer_poses[i], sc, rc, reach, false);
+}
+
 anim::Motion Stack::run(AnimationPlayer& base, AnimationLayers* layers) {
   const std::size_t n = s.size();
   if (rm && (sc.chain.size() != n || sc.chain_pose.size() != n)) {
@@ -250,37 +277,39 @@ anim::Motion Stack::run(AnimationPlayer& base, AnimationLayers* layers) {
   std::optional<RootCtx> ctx;  // only with root motion: it holds a reference to it
   if (rm) ctx.emplace(RootCtx{s, sc, *rm});
   RootCtx* rc = ctx ? &*ctx : nullptr;
-  const PlayerMotion b = samplePlayer(base, s, skel.local, sc, rc, {}, true);
+  // With layers the base is a layer of the blend, sampled in it when it can be.
+  const AnimationClip* base_clip = layers ? sampledInBlend(base, n, rc) : nullptr;
+  PlayerMotion b;
+  if (base_clip)
+    markAnimated(sc.animated, base_clip, true);
+  else
+    b = samplePlayer(base, s, skel.local, sc, rc, {}, true);
   if (rm) consume(base);
   if (!layers) return b.delta;
   size(layers->layers.size());
   const float bw = std::clamp(layers->base_weight, 0.0f, 1.0f);
   sc.overrides.clear();
   sc.additives.clear();
-  sc.overrides.push_back({skel.local, bw, {}});
+  sc.overrides.push_back({skel.local, bw, {}, base_clip ? anim::LayerClip{base_clip, base.time} : anim::LayerClip{}});
   anim::Motion over = anim::addScaled({}, b.delta, bw), add;
   float total = bw;
   for (std::size_t i = 0; i < layers->layers.size(); ++i) {
     AnimationLayer& l = layers->layers[i];
     const float w = std::clamp(l.weight, 0.0f, 1.0f);
     if (!(w > 0.0f) || (!l.mask.empty() && l.mask.size() != n)) continue;
-    std::span<std::uint8_t> reach;
-    if (!l.mask.empty()) {
-      for (std::size_t j = 0; j < n; ++j) sc.reach[j] = l.mask[j] > 0.0f ? 1 : 0;
-      reach = sc.reach;
-    }
-    const PlayerMotion m = samplePlayer(l.player, s, sc.layer_poses[i], sc, rc, reach, false);
+    anim::LayerClip sampled;
+    const PlayerMotion m = layerPose(i, l, rc, sampled);
     if (rm) consume(l.player);
     // The layer's weight where the motion is taken: its mask at its root-motion joint, or at
     // the base's when its clip has none (a masked upper-body layer takes no part in it).
     const std::int32_t at = m.joint >= 0 ? m.joint : b.joint;
     const float at_root = w * (l.mask.empty() || at < 0 ? 1.0f : l.mask[static_cast<std::size_t>(at)]);
     if (l.mode == LayerMode::override) {
-      sc.overrides.push_back({sc.layer_poses[i], w, l.mask});
+      sc.overrides.push_back({sc.layer_poses[i], w, l.mask, sampled});
       over = anim::addScaled(over, m.delta, at_root);
       total += at_root;
     } else {
-      sc.additives.push_back({sc.layer_poses[i], reference(i, l), w, l.mask, deltaJoints(i, l)});
+      sc.additives.push_back({sc.layer_poses[i], reference(i, l), w, l.mask, deltaJoints(i, l), sampled});
       add = anim::addScaled(add, m.delta, at_root);
     }
   }

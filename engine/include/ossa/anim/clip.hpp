@@ -44,7 +44,10 @@
 
 namespace ossa {
 
-namespace anim { struct SamplingJob; }
+namespace anim {
+struct SamplingJob;
+namespace detail { class ClipSampler; }
+}  // namespace anim
 
 /// How AnimationClip::bind stores a clip.
 struct BindOptions {
@@ -95,6 +98,7 @@ class AnimationClip {
 
  private:
   friend struct anim::SamplingJob;
+  friend class anim::detail::ClipSampler;
   /// The key grid: times shared by every channel, values [key][group][component][lane].
   struct Grid {
     static constexpr std::size_t kLanes = 4, kComponents = 10;  ///< T xyz, R xyzw, S xyz
@@ -129,6 +133,7 @@ class AnimationClip {
   float start_ = 0.0f, end_ = 0.0f;
   std::vector<Joint> joints_;                       ///< sorted by node
   std::vector<std::uint8_t> animated_;              ///< per skeleton node
+  std::vector<std::int32_t> slot_;                  ///< per skeleton node: its index in joints_ (= grid lane), -1 = none
   std::vector<float> t_times_, r_times_, s_times_;  ///< key times per channel kind
   std::vector<vec3> t_values_;                      ///< translations
   std::vector<quat> r_values_;                      ///< unit rotations

@@ -23,6 +23,9 @@
 //     S *= lerp(1, dS, w_k). At w_k = 0 the pose is unchanged; at w_k = 1 a pose equal to
 //     the reference gives dR = identity to float rounding (1e-7), so the same pose.
 //     Reference scales must not be zero.
+// A layer's pose is a span, or its clip at a time (LayerClip): the blend then samples the
+// clip four joints at a time straight into its accumulator, the same floats as
+// SamplingJob writes (so the same result bit for bit), no pose written and read back.
 // A layer of weight 0 is skipped (the systems do not sample it either); four joints whose
 // w_k are all 0 skip that layer. Four joints per SSE2 operation (simd4.hpp).
 #include <cstdint>
@@ -35,13 +38,25 @@
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
 
+namespace ossa {
+class AnimationClip;
+}
+
 namespace ossa::anim {
+
+/// A layer's pose as its clip at a time, sampled inside the blend (SamplingJob's floats for
+/// the joints the layer reaches; rest values where the clip animates nothing).
+struct LayerClip {
+  const AnimationClip* clip = nullptr;  ///< bound to the skeleton of the job's rest; null = the layer's `pose`
+  float time = 0.0f;                    ///< clip (document) time in seconds
+};
 
 /// One override layer's sampled pose and weight.
 struct OverrideLayer {
-  std::span<const Trs> pose;   ///< the layer's local pose, one per joint
+  std::span<const Trs> pose;   ///< the layer's local pose, one per joint (unused when `sampled.clip` is set)
   float weight = 1.0f;         ///< in [0, 1]; 0 = skipped
   std::span<const float> mask; ///< per joint in [0, 1]; empty = every joint at 1
+  LayerClip sampled;           ///< clip set: the pose is that clip at its time, sampled in the blend
 };
 
 /// One additive layer: its pose and the reference pose its delta is taken from.
@@ -53,6 +68,7 @@ struct AdditiveLayer {
   /// Per joint 0 = its delta is the identity, skip it (a joint neither the layer's clip nor
   /// the reference's animates: both poses are the rest there); empty = every joint.
   std::span<const std::uint8_t> joints;
+  LayerClip sampled;               ///< as OverrideLayer::sampled (in place of `pose`)
 };
 
 struct LayerBlendJob {
@@ -64,7 +80,8 @@ struct LayerBlendJob {
   /// not a partial overlap: each group of four joints is read whole before it is written.
   std::span<Trs> output;
 
-  /// Sizes agree, weights and threshold in [0, 1] (threshold > 0), masks empty or sized.
+  /// Sizes agree (a sampled layer's clip bound to rest's joint count), weights and threshold
+  /// in [0, 1] (threshold > 0), masks empty or sized.
   bool validate() const;
   /// Writes `output`; returns validate() (nothing written when false). Never allocates.
   bool run() const;

@@ -1,0 +1,183 @@
+#pragma once
+// ClipSampler: one clip at one time, sampled a joint or a group of four at a time, the
+// floats SamplingJob writes. SamplingJob samples a whole pose with it; LayerBlendJob
+// samples a layer's clip group by group into its accumulator, no pose written or read.
+#include <algorithm>
+#include <cstdint>
+#include <span>
+
+#include "ossa/anim/clip.hpp"
+#include "ossa/anim/interpolate.hpp"
+#include "simd4.hpp"
+
+namespace ossa::anim::detail {
+
+// Finds the key pair around t in times[0, n): k such that times[k] <= t < times[k+1],
+// with alpha in [0, 1). Returns false (use key `k` as is) at or outside the ends.
+inline bool locate(const float* times, std::uint32_t n, float inv_step, float t, Interpolation interp,
+                   std::uint32_t& k, float& alpha) {
+  if (n == 1 || t <= times[0]) { k = 0; return false; }
+  if (t >= times[n - 1]) { k = n - 1; return false; }
+  // Keys are mostly evenly spaced: guess the interval from t (inv_step, no
+  // division), step to it when the guess is near, else binary search (any
+  // spacing stays O(log n)).
+  std::uint32_t g = static_cast<std::uint32_t>((t - times[0]) * inv_step);
+  if (g > n - 2) g = n - 2;
+  for (int step = 0; step < 2 && times[g] > t; ++step) --g;      // g >= 0: times[0] < t
+  for (int step = 0; step < 2 && times[g + 1] <= t; ++step) ++g;  // g + 1 <= n - 1: t < times[n-1]
+  if (times[g] <= t && t < times[g + 1])
+    k = g;
+  else
+    k = static_cast<std::uint32_t>(std::upper_bound(times, times + n, t) - times) - 1;
+  if (interp == Interpolation::step) return false;
+  alpha = (t - times[k]) / (times[k + 1] - times[k]);
+  return true;
+}
+
+inline vec3 sampleVec(const float* times, const vec3* values, std::uint32_t n, float inv_step, float t,
+                      Interpolation interp) {
+  if (n == 1) return values[0];  // constant channel
+  std::uint32_t k = 0;
+  float alpha = 0.0f;
+  if (!locate(times, n, inv_step, t, interp, k, alpha)) return values[k];
+  return lerp(values[k], values[k + 1], alpha);
+}
+
+// sin(x) and cos(x) for x in [0, pi/2]: Taylor series to x^11 / x^12 in Horner
+// form (truncation < 6e-8 at pi/2), so the slerp below stays within a few
+// float ulps of the exact one.
+inline void sinCos(float x, float& s, float& c) {
+  const float x2 = x * x;
+  s = x * (1.0f + x2 * (-1.0f / 6 + x2 * (1.0f / 120 + x2 * (-1.0f / 5040 + x2 * (1.0f / 362880 + x2 * (-1.0f / 39916800))))));
+  c = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320 + x2 * (-1.0f / 3628800 + x2 * (1.0f / 479001600))))));
+}
+
+// True slerp on the shortest arc from the interval's precomputed plane
+// (AnimationClip::bind): a cos(alpha theta) + c sin(alpha theta), a unit
+// quaternion by construction (a and c are orthonormal).
+inline quat sampleQuat(const float* times, const quat* values, const quat* ortho, const float* angle, std::uint32_t n,
+                       float inv_step, float t, Interpolation interp) {
+  if (n == 1) return values[0];
+  std::uint32_t k = 0;
+  float alpha = 0.0f;
+  if (!locate(times, n, inv_step, t, interp, k, alpha)) return values[k];
+  float s, c;
+  sinCos(alpha * angle[k], s, c);
+  const quat& a = values[k];
+  const quat& o = ortho[k];
+  return quat(a.w * c + o.w * s, a.x * c + o.x * s, a.y * c + o.y * s, a.z * c + o.z * s);
+}
+
+// --- The key grid (AnimationClip::Grid): one interval for all joints, four joints per F4.
+
+using simd::F4;
+constexpr std::size_t kLanes = 4, kComponents = 10, kBlock = kLanes * kComponents;
+
+// Component e of one group at the interval's two keys, from a float grid.
+struct FloatKeys {
+  const float* a;  // the group's block at key k0
+  const float* b;  // at key k1
+  F4 at0(std::size_t e) const { return simd::load(a + e * kLanes); }
+  F4 at1(std::size_t e) const { return simd::load(b + e * kLanes); }
+  F4 lerp(std::size_t e, F4 alpha) const {
+    const F4 x = at0(e);
+    return x + (at1(e) - x) * alpha;
+  }
+};
+
+// The same from a quantized grid: offset + step * code.
+struct QuantKeys {
+  const std::uint16_t* a;
+  const std::uint16_t* b;
+  const float* offset;  // the group's [component][lane] ranges
+  const float* step;
+  F4 decode(const std::uint16_t* q, std::size_t e) const {
+    return simd::load(offset + e * kLanes) + simd::load(step + e * kLanes) * simd::loadU16(q + e * kLanes);
+  }
+  F4 at0(std::size_t e) const { return decode(a, e); }
+  F4 at1(std::size_t e) const { return decode(b, e); }
+  /// Interpolates the codes, then decodes once.
+  F4 lerp(std::size_t e, F4 alpha) const {
+    const F4 x = simd::loadU16(a + e * kLanes), y = simd::loadU16(b + e * kLanes);
+    return simd::load(offset + e * kLanes) + simd::load(step + e * kLanes) * (x + (y - x) * alpha);
+  }
+};
+
+// One group of four joints at the interval: lerp T and S, slerp R (Eberly's polynomial for
+// all four lanes; a lane whose keys are over 120 degrees apart, dot < 0.5, rare, is redone
+// by the scalar slerp(), which also takes the shortest arc).
+template <class Keys>
+OSSA_F4_INLINE void interpolateGroup(const Keys& keys, const simd::SlerpPoly& poly, F4 (&out)[kComponents]) {
+  for (std::size_t e : {0, 1, 2, 7, 8, 9}) out[e] = keys.lerp(e, poly.t);
+  F4 a[4], b[4];
+  for (std::size_t i = 0; i < 4; ++i) {
+    a[i] = keys.at0(3 + i);
+    b[i] = keys.at1(3 + i);
+  }
+  const F4 x = a[0] * b[0] + a[1] * b[1] + a[2] * b[2] + a[3] * b[3];
+  F4 cd, ct;
+  simd::slerpWeights(x, poly, cd, ct);
+  F4 r[4];
+  for (std::size_t i = 0; i < 4; ++i) r[i] = a[i] * cd + b[i] * ct;
+  const F4 len = simd::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2] + r[3] * r[3]);
+  for (std::size_t i = 0; i < 4; ++i) out[3 + i] = r[i] / len;
+  simd::redoFarLanes(a, b, poly.t, simd::lessMask(x, simd::splat(0.5f)), out + 3);
+}
+
+/// Up to four Trs from p as lanes (T xyz, R xyzw, S xyz); lanes past `count` are identity.
+OSSA_F4_INLINE void loadLanes(const Trs* p, std::size_t count, F4 (&c)[kComponents]) {
+  if (count == kLanes) return simd::loadTrs4(p, c);
+  Trs pad[kLanes];
+  std::copy(p, p + count, pad);
+  simd::loadTrs4(pad, c);
+}
+
+class ClipSampler {
+ public:
+  /// `clip` at `time`: a key grid's interval is located here, once.
+  ClipSampler(const AnimationClip& clip, float time) : c_(&clip), time_(time), poly_(gridAlpha(clip, time)) {}
+
+  bool grid() const { return c_->keyGrid(); }
+
+  /// Key grid: group gi's four lanes (joints_[4 gi + lane]).
+  OSSA_F4_INLINE void gridGroup(std::size_t gi, F4 (&out)[kComponents]) const {
+    const AnimationClip::Grid& g = c_->grid_;
+    const std::size_t row = g.groups * kBlock, at = gi * kBlock;  // values per key; the group's
+    if (g.qvalues.empty())
+      interpolateGroup(FloatKeys{g.values.data() + k0_ * row + at, g.values.data() + k1_ * row + at}, poly_, out);
+    else
+      interpolateGroup(QuantKeys{g.qvalues.data() + k0_ * row + at, g.qvalues.data() + k1_ * row + at,
+                                 g.offset.data() + at, g.step.data() + at},
+                       poly_, out);
+  }
+  /// Channels: the clip's joint `j` (joints_[j]) with rest's value for a channel without keys.
+  Trs joint(std::size_t j, const Trs& rest) const;
+  /// Skeleton joints [first, first + count) (count <= 4) as lanes: animated ones sampled,
+  /// the others rest's; lanes past count are identity. `rest` is the whole rest pose.
+  void lanes(std::size_t first, std::size_t count, std::span<const Trs> rest, F4 (&out)[kComponents]) const;
+
+ private:
+  // The grid's interval at t: k0_, k1_ (the end key twice outside the keys) and its alpha.
+  float gridAlpha(const AnimationClip& clip, float t) {
+    const AnimationClip::Grid& g = clip.grid_;
+    if (g.times.empty()) return 0.0f;
+    std::uint32_t k = 0;
+    float alpha = 0.0f;
+    if (locate(g.times.data(), static_cast<std::uint32_t>(g.times.size()), g.inv_step, t, Interpolation::linear, k,
+               alpha)) {
+      k0_ = k;
+      k1_ = k + 1;
+      return alpha;
+    }
+    k0_ = k1_ = k;
+    return 0.0f;
+  }
+  void gridLanes(std::size_t first, std::size_t count, std::span<const Trs> rest, F4 (&out)[kComponents]) const;
+
+  const AnimationClip* c_;
+  float time_;
+  std::size_t k0_ = 0, k1_ = 0;
+  simd::SlerpPoly poly_;  // every joint interpolates at the interval's alpha
+};
+
+}  // namespace ossa::anim::detail
