@@ -153,8 +153,10 @@ class ClipSampler {
   /// Channels: the clip's joint `j` (joints_[j]) with rest's value for a channel without keys.
   Trs joint(std::size_t j, const Trs& rest) const;
   /// Skeleton joints [first, first + count) (count <= 4) as lanes: animated ones sampled,
-  /// the others rest's; lanes past count are identity. `rest` is the whole rest pose.
-  void lanes(std::size_t first, std::size_t count, std::span<const Trs> rest, F4 (&out)[kComponents]) const;
+  /// the others rest's; lanes past count are identity. `rest` is the whole rest pose. Only
+  /// the lanes set in `need` (bit per lane) are sure to be so: the others may hold any value
+  /// (the channels leave them at the identity unsampled).
+  void lanes(std::size_t first, std::size_t count, int need, std::span<const Trs> rest, F4 (&out)[kComponents]) const;
 
  private:
   // The grid's interval at t: k0_, k1_ (the end key twice outside the keys) and its alpha.
@@ -172,7 +174,8 @@ class ClipSampler {
     k0_ = k1_ = k;
     return 0.0f;
   }
-  void gridLanes(std::size_t first, std::size_t count, std::span<const Trs> rest, F4 (&out)[kComponents]) const;
+  void gridLanes(std::size_t first, std::size_t count, int need, std::span<const Trs> rest,
+                 F4 (&out)[kComponents]) const;
 
   const AnimationClip* c_;
   float time_;

@@ -123,12 +123,15 @@ struct Samplers {
   const ClipSampler* get(std::size_t layer) const { return layer < kSamplers && at[layer] ? &*at[layer] : nullptr; }
 };
 
-// Joints [first, first + count) of a layer's pose as lanes: its span's, or its clip sampled.
+// Joints [first, first + count) of a layer's pose as lanes: its span's, or its clip sampled
+// (the lanes of weight w > 0 only: the others are not read).
 OSSA_F4_INLINE void layerLanes(std::span<const Trs> pose, const LayerClip& c, const ClipSampler* sampler,
-                               std::span<const Trs> rest, std::size_t first, std::size_t count, F4 (&out)[10]) {
+                               std::span<const Trs> rest, std::size_t first, std::size_t count, F4 w,
+                               F4 (&out)[10]) {
   if (!c.clip) return loadLanes(pose.data() + first, count, out);
-  if (sampler) return sampler->lanes(first, count, rest, out);
-  ClipSampler(*c.clip, c.time).lanes(first, count, rest, out);
+  const int need = simd::bits(simd::equalMask(w, splat(0.0f))) ^ 0xF;
+  if (sampler) return sampler->lanes(first, count, need, rest, out);
+  ClipSampler(*c.clip, c.time).lanes(first, count, need, rest, out);
 }
 
 // Joints [first, first + count) of the job's output, count <= 4. Inlined at two calls, the
@@ -146,11 +149,11 @@ OSSA_F4_INLINE void blendGroup(const LayerBlendJob& job, const Samplers& sampler
     const F4 w = laneWeights(l.weight, l.mask, first, count);
     if (allZero(w)) continue;
     if (allZero(W) && noZero(w)) {  // accumulate()'s copy of every lane, loaded in place
-      layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, acc);
+      layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, w, acc);
       W = w;
       continue;
     }
-    layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, lane);
+    layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, w, lane);
     accumulate(acc, W, mixed, lane, w);
   }
   const F4 fill = simd::max(splat(0.0f), splat(job.threshold) - W);
@@ -164,7 +167,7 @@ OSSA_F4_INLINE void blendGroup(const LayerBlendJob& job, const Samplers& sampler
     if (l.weight == 0.0f) continue;
     const F4 w = laneWeights(l.weight, l.mask, first, count, l.joints);
     if (allZero(w)) continue;
-    layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, lane);
+    layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, w, lane);
     loadLanes(l.reference.data() + first, count, ref);
     addDelta(acc, lane, ref, w);
   }

@@ -30,7 +30,7 @@ Trs ClipSampler::joint(std::size_t j, const Trs& rest) const {
 // group at its own lane (a clip that animates a run of joints from a multiple of four: a
 // full-body clip), that group is interpolated in place and the other lanes take the rest;
 // else each joint's lane is taken from its grid group's (each group interpolated once).
-void ClipSampler::gridLanes(std::size_t first, std::size_t count, std::span<const Trs> rest,
+void ClipSampler::gridLanes(std::size_t first, std::size_t count, int need, std::span<const Trs> rest,
                             F4 (&out)[kComponents]) const {
   const std::int32_t* slot = c_->slot_.data() + first;
   int animated = 0;  // bit per lane
@@ -58,6 +58,7 @@ void ClipSampler::gridLanes(std::size_t first, std::size_t count, std::span<cons
   F4 cached[kComponents];
   std::int32_t cached_group = -1;
   for (std::size_t l = 0; l < count; ++l) {
+    if (!((need >> l) & 1)) continue;
     if (slot[l] < 0) {
       t[l] = rest[first + l];
       continue;
@@ -75,13 +76,14 @@ void ClipSampler::gridLanes(std::size_t first, std::size_t count, std::span<cons
   simd::loadTrs4(t, out);
 }
 
-void ClipSampler::lanes(std::size_t first, std::size_t count, std::span<const Trs> rest,
+void ClipSampler::lanes(std::size_t first, std::size_t count, int need, std::span<const Trs> rest,
                         F4 (&out)[kComponents]) const {
-  if (grid()) return gridLanes(first, count, rest, out);
+  if (grid()) return gridLanes(first, count, need, rest, out);
   const std::int32_t* slot = c_->slot_.data() + first;
   Trs t[kLanes];
   for (std::size_t l = 0; l < count; ++l)
-    t[l] = slot[l] < 0 ? rest[first + l] : joint(static_cast<std::size_t>(slot[l]), rest[first + l]);
+    if ((need >> l) & 1)
+      t[l] = slot[l] < 0 ? rest[first + l] : joint(static_cast<std::size_t>(slot[l]), rest[first + l]);
   simd::loadTrs4(t, out);
 }
 
