@@ -630,28 +630,27 @@ struct LayerCrowd {
     return {v.data() + std::size_t(c) * std::size_t(crowd.joints), std::size_t(crowd.joints)};
   }
 
-  /// One frame of characters [first, last): each layer's clip sampled inside LayerBlendJob
-  /// (LayerClip, as animateSkeletons does), or with `separate` the jobs before it: each layer
-  /// sampled into its pose, which the blend reads back.
+  /// One frame of characters [first, last), as animateSkeletons does it: a layer whose clip
+  /// is a key grid sampled inside LayerBlendJob (LayerClip), any other sampled into its pose
+  /// first; with `separate` every layer sampled into its pose (the jobs before LayerClip).
   void frame(int first, int last, bool separate = false) {
     const SkeletonData& s = crowd.skeleton;
     for (int c = first; c < last; ++c) {
       const float t = crowd.time[std::size_t(c)], tb = crowd.time_b[std::size_t(c)];
+      // The layer's clip at `time`: sampled in the blend, or into `pose` (its `joints` only).
+      auto layer = [&](const AnimationClip& clip, float time, std::span<Trs> pose,
+                       std::span<const std::uint8_t> joints = {}) {
+        if (!separate && clip.keyGrid()) return anim::LayerClip{&clip, time};
+        anim::SamplingJob{&clip, time, s.rest, pose, joints}.run();
+        return anim::LayerClip{};
+      };
       const float wb = 0.3f + 0.4f * float(c % 10) / 10.0f;
-      anim::OverrideLayer overrides[] = {{{}, 1.0f, {}, {&crowd.clip_a, t}},
-                                         {{}, wb, {}, {&crowd.clip_b, tb}},
-                                         {{}, 0.8f, mask, {&clip_c, tb}}};
-      anim::AdditiveLayer additives[] = {{{}, reference, 0.6f, {}, clip_d.animated(), {&clip_d, t}}};
-      if (separate) {
-        anim::SamplingJob{&crowd.clip_a, t, s.rest, crowd.localOf(c)}.run();
-        anim::SamplingJob{&crowd.clip_b, tb, s.rest, poseOf(pose_b, c)}.run();
-        anim::SamplingJob{&clip_c, tb, s.rest, poseOf(pose_c, c), reach}.run();
-        anim::SamplingJob{&clip_d, t, s.rest, poseOf(pose_d, c)}.run();
-        const std::span<const Trs> poses[] = {crowd.localOf(c), poseOf(pose_b, c), poseOf(pose_c, c)};
-        for (std::size_t k = 0; k < 3; ++k) overrides[k].pose = poses[k], overrides[k].sampled = {};
-        additives[0].pose = poseOf(pose_d, c);
-        additives[0].sampled = {};
-      }
+      const anim::OverrideLayer overrides[] = {
+          {crowd.localOf(c), 1.0f, {}, layer(crowd.clip_a, t, crowd.localOf(c))},
+          {poseOf(pose_b, c), wb, {}, layer(crowd.clip_b, tb, poseOf(pose_b, c))},
+          {poseOf(pose_c, c), 0.8f, mask, layer(clip_c, tb, poseOf(pose_c, c), reach)}};
+      const anim::AdditiveLayer additives[] = {
+          {poseOf(pose_d, c), reference, 0.6f, {}, clip_d.animated(), layer(clip_d, t, poseOf(pose_d, c))}};
       anim::LayerBlendJob blend;
       blend.overrides = overrides;
       blend.additives = additives;
@@ -704,6 +703,7 @@ void BM_Layers4(benchmark::State& state) {
   state.counters["ns_per_joint_single"] = single_ns / per;
   state.counters["ratio"] = single_ns > 0 ? layers_ns / single_ns : 0.0;
   state.counters["ratio_separate"] = single_ns > 0 ? separate_ns / single_ns : 0.0;
+  state.counters["sampled_in_blend"] = lc.crowd.clip_a.keyGrid() ? 1.0 : 0.0;
   state.counters["masked_joints"] = double(lc.masked);
   state.counters["additive_joints"] = double(lc.clip_d.animatedCount());
 }

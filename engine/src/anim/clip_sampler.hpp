@@ -34,7 +34,7 @@ inline bool locate(const float* times, std::uint32_t n, float inv_step, float t,
   return true;
 }
 
-inline vec3 sampleVec(const float* times, const vec3* values, std::uint32_t n, float inv_step, float t,
+OSSA_F4_INLINE vec3 sampleVec(const float* times, const vec3* values, std::uint32_t n, float inv_step, float t,
                       Interpolation interp) {
   if (n == 1) return values[0];  // constant channel
   std::uint32_t k = 0;
@@ -46,7 +46,7 @@ inline vec3 sampleVec(const float* times, const vec3* values, std::uint32_t n, f
 // sin(x) and cos(x) for x in [0, pi/2]: Taylor series to x^11 / x^12 in Horner
 // form (truncation < 6e-8 at pi/2), so the slerp below stays within a few
 // float ulps of the exact one.
-inline void sinCos(float x, float& s, float& c) {
+OSSA_F4_INLINE void sinCos(float x, float& s, float& c) {
   const float x2 = x * x;
   s = x * (1.0f + x2 * (-1.0f / 6 + x2 * (1.0f / 120 + x2 * (-1.0f / 5040 + x2 * (1.0f / 362880 + x2 * (-1.0f / 39916800))))));
   c = 1.0f + x2 * (-0.5f + x2 * (1.0f / 24 + x2 * (-1.0f / 720 + x2 * (1.0f / 40320 + x2 * (-1.0f / 3628800 + x2 * (1.0f / 479001600))))));
@@ -55,7 +55,7 @@ inline void sinCos(float x, float& s, float& c) {
 // True slerp on the shortest arc from the interval's precomputed plane
 // (AnimationClip::bind): a cos(alpha theta) + c sin(alpha theta), a unit
 // quaternion by construction (a and c are orthonormal).
-inline quat sampleQuat(const float* times, const quat* values, const quat* ortho, const float* angle, std::uint32_t n,
+OSSA_F4_INLINE quat sampleQuat(const float* times, const quat* values, const quat* ortho, const float* angle, std::uint32_t n,
                        float inv_step, float t, Interpolation interp) {
   if (n == 1) return values[0];
   std::uint32_t k = 0;
@@ -132,6 +132,15 @@ OSSA_F4_INLINE void loadLanes(const Trs* p, std::size_t count, F4 (&c)[kComponen
   simd::loadTrs4(pad, c);
 }
 
+/// Four joints' components as lanes, from floats just written (a Trs at p[l] + e * stride[l]
+/// for component e): the floats are read one by one, which store forwarding serves, where
+/// loadTrs4's wide loads would wait for the stores to land.
+OSSA_F4_INLINE void gatherLanes(const float* const (&p)[kLanes], const std::size_t (&stride)[kLanes],
+                                F4 (&out)[kComponents]) {
+  for (std::size_t e = 0; e < kComponents; ++e)
+    out[e] = simd::set(p[0][e * stride[0]], p[1][e * stride[1]], p[2][e * stride[2]], p[3][e * stride[3]]);
+}
+
 class ClipSampler {
  public:
   /// `clip` at `time`: a key grid's interval is located here, once.
@@ -151,7 +160,23 @@ class ClipSampler {
                        poly_, out);
   }
   /// Channels: the clip's joint `j` (joints_[j]) with rest's value for a channel without keys.
-  Trs joint(std::size_t j, const Trs& rest) const;
+  OSSA_F4_INLINE Trs joint(std::size_t j, const Trs& rest) const {
+    const AnimationClip& c = *c_;
+    const AnimationClip::Joint& jt = c.joints_[j];
+    const AnimationClip::Channel &t = jt.translation, &r = jt.rotation, &s = jt.scale;
+    Trs o;
+    o.translation = t.count ? sampleVec(c.t_times_.data() + t.first, c.t_values_.data() + t.first, t.count,
+                                        t.inv_step, time_, t.interpolation)
+                            : rest.translation;
+    o.rotation = r.count ? sampleQuat(c.r_times_.data() + r.first, c.r_values_.data() + r.first,
+                                      c.r_ortho_.data() + r.first, c.r_angle_.data() + r.first, r.count,
+                                      r.inv_step, time_, r.interpolation)
+                         : rest.rotation;
+    o.scale = s.count ? sampleVec(c.s_times_.data() + s.first, c.s_values_.data() + s.first, s.count, s.inv_step,
+                                  time_, s.interpolation)
+                      : rest.scale;
+    return o;
+  }
   /// Skeleton joints [first, first + count) (count <= 4) as lanes: animated ones sampled,
   /// the others rest's; lanes past count are identity. `rest` is the whole rest pose. Only
   /// the lanes set in `need` (bit per lane) are sure to be so: the others may hold any value

@@ -7,25 +7,6 @@
 namespace ossa::anim {
 namespace detail {
 
-Trs ClipSampler::joint(std::size_t j, const Trs& rest) const {
-  const AnimationClip& c = *c_;
-  const AnimationClip::Joint& jt = c.joints_[j];
-  Trs o;
-  o.translation = jt.translation.count
-                      ? sampleVec(c.t_times_.data() + jt.translation.first, c.t_values_.data() + jt.translation.first,
-                                  jt.translation.count, jt.translation.inv_step, time_, jt.translation.interpolation)
-                      : rest.translation;
-  o.rotation = jt.rotation.count
-                   ? sampleQuat(c.r_times_.data() + jt.rotation.first, c.r_values_.data() + jt.rotation.first,
-                                c.r_ortho_.data() + jt.rotation.first, c.r_angle_.data() + jt.rotation.first,
-                                jt.rotation.count, jt.rotation.inv_step, time_, jt.rotation.interpolation)
-                   : rest.rotation;
-  o.scale = jt.scale.count ? sampleVec(c.s_times_.data() + jt.scale.first, c.s_values_.data() + jt.scale.first,
-                                       jt.scale.count, jt.scale.inv_step, time_, jt.scale.interpolation)
-                           : rest.scale;
-  return o;
-}
-
 // A key grid's group of skeleton joints. When every animated joint of it sits in one grid
 // group at its own lane (a clip that animates a run of joints from a multiple of four: a
 // full-body clip), that group is interpolated in place and the other lanes take the rest;
@@ -48,32 +29,33 @@ void ClipSampler::gridLanes(std::size_t first, std::size_t count, int need, std:
     if (animated == 0xF) return;
     F4 r[kComponents];
     loadLanes(rest.data() + first, count, r);
-    alignas(16) float m[kLanes];
-    for (std::size_t l = 0; l < kLanes; ++l) m[l] = (animated >> l) & 1 ? 1.0f : 0.0f;
-    const F4 mask = simd::equalMask(simd::load(m), simd::splat(1.0f));
+    auto bit = [&](int l) { return (animated >> l) & 1 ? 1.0f : 0.0f; };
+    const F4 mask = simd::equalMask(simd::set(bit(0), bit(1), bit(2), bit(3)), simd::splat(1.0f));
     for (std::size_t e = 0; e < kComponents; ++e) out[e] = simd::select(mask, out[e], r[e]);
     return;
   }
-  Trs t[kLanes];
-  F4 cached[kComponents];
-  std::int32_t cached_group = -1;
-  for (std::size_t l = 0; l < count; ++l) {
-    if (!((need >> l) & 1)) continue;
-    if (slot[l] < 0) {
-      t[l] = rest[first + l];
-      continue;
+  // Each lane from its grid group's components (each group interpolated once) or rest's.
+  alignas(16) float groups[kLanes][kComponents][kLanes];
+  std::int32_t group_of[kLanes] = {-1, -1, -1, -1};
+  const Trs identity;
+  const float* p[kLanes];
+  std::size_t stride[kLanes];
+  for (std::size_t l = 0; l < kLanes; ++l) {
+    p[l] = reinterpret_cast<const float*>(l < count ? &rest[first + l] : &identity);
+    stride[l] = 1;
+    if (l >= count || !((need >> l) & 1) || slot[l] < 0) continue;
+    std::size_t at = 0;  // the slot of slot[l]'s group among those interpolated
+    while (group_of[at] >= 0 && group_of[at] != slot[l] / 4) ++at;
+    if (group_of[at] < 0) {
+      group_of[at] = slot[l] / 4;
+      F4 g[kComponents];
+      gridGroup(static_cast<std::size_t>(group_of[at]), g);
+      for (std::size_t e = 0; e < kComponents; ++e) simd::store(groups[at][e], g[e]);
     }
-    if (slot[l] / 4 != cached_group) {
-      cached_group = slot[l] / 4;
-      gridGroup(static_cast<std::size_t>(cached_group), cached);
-    }
-    F4 copy[kComponents];
-    std::copy(cached, cached + kComponents, copy);
-    Trs* dst[kLanes] = {nullptr, nullptr, nullptr, nullptr};
-    dst[slot[l] % 4] = &t[l];
-    simd::storeTrs4(copy, dst);
+    p[l] = &groups[at][0][slot[l] % 4];
+    stride[l] = kLanes;
   }
-  simd::loadTrs4(t, out);
+  gatherLanes(p, stride, out);
 }
 
 void ClipSampler::lanes(std::size_t first, std::size_t count, int need, std::span<const Trs> rest,
@@ -84,7 +66,9 @@ void ClipSampler::lanes(std::size_t first, std::size_t count, int need, std::spa
   for (std::size_t l = 0; l < count; ++l)
     if ((need >> l) & 1)
       t[l] = slot[l] < 0 ? rest[first + l] : joint(static_cast<std::size_t>(slot[l]), rest[first + l]);
-  simd::loadTrs4(t, out);
+  const float* p[kLanes];
+  for (std::size_t l = 0; l < kLanes; ++l) p[l] = reinterpret_cast<const float*>(&t[l]);
+  gatherLanes(p, {1, 1, 1, 1}, out);
 }
 
 }  // namespace detail

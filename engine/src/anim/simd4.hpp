@@ -40,6 +40,8 @@ struct F4 {
 };
 inline F4 splat(float x) { return {_mm_set1_ps(x)}; }
 inline F4 load(const float* p) { return {_mm_loadu_ps(p)}; }
+/// Lanes a, b, c, d from four floats (in registers: no load that spans several stores).
+inline F4 set(float a, float b, float c, float d) { return {_mm_setr_ps(a, b, c, d)}; }
 inline void store(float* p, F4 a) { _mm_storeu_ps(p, a.v); }
 /// Four uint16 (8 bytes, any alignment) as floats.
 inline F4 loadU16(const std::uint16_t* p) {
@@ -95,6 +97,7 @@ struct F4 {
 };
 inline F4 splat(float x) { return {{x, x, x, x}}; }
 inline F4 load(const float* p) { return {{p[0], p[1], p[2], p[3]}}; }
+inline F4 set(float a, float b, float c, float d) { return {{a, b, c, d}}; }
 inline void store(float* p, F4 a) { for (int i = 0; i < 4; ++i) p[i] = a.v[i]; }
 inline F4 loadU16(const std::uint16_t* p) { return {{float(p[0]), float(p[1]), float(p[2]), float(p[3])}}; }
 #define OSSA_F4_OP(op)                                  \

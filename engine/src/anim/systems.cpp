@@ -171,13 +171,14 @@ PlayerMotion samplePlayer(const AnimationPlayer& player, const SkeletonData& s, 
   return m;
 }
 
-// The clip of a player that is that clip alone (no crossfade under way) and takes no root
-// motion: LayerBlendJob samples it in place (anim::LayerClip), no pose written and read.
-// Null: the player goes through samplePlayer into a pose.
+// The clip of a player that is that clip alone (no crossfade under way), a key grid, and
+// takes no root motion: LayerBlendJob samples it in place (anim::LayerClip), no pose
+// written and read. Null: the player goes through samplePlayer into a pose (a clip in
+// channels samples faster so, joint after joint: docs/performance.md, Layers).
 const AnimationClip* sampledInBlend(const AnimationPlayer& p, std::size_t n, RootCtx* rc) {
   const AnimationClip* cur = boundTo(p.clip, n);
   const AnimationClip* prev = boundTo(p.previous, n);
-  if (!cur || (prev && fadeWeight(p, prev) < 1.0f)) return nullptr;
+  if (!cur || !cur->keyGrid() || (prev && fadeWeight(p, prev) < 1.0f)) return nullptr;
   return rc && rc->joint(*cur) >= 0 ? nullptr : cur;
 }
 
