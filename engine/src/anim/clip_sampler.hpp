@@ -201,11 +201,19 @@ class ClipSampler {
   }
   void gridLanes(std::size_t first, std::size_t count, int need, std::span<const Trs> rest,
                  F4 (&out)[kComponents]) const;
+  using Kept = float[kComponents][kLanes];
+  /// Grid group `group` interpolated, [component][lane], from the groups kept or into them
+  /// (replacing the oldest not in `used`, a bit per kept group, which it adds to).
+  Kept& kept(std::int32_t group, int& used) const;
 
   const AnimationClip* c_;
   float time_;
   std::size_t k0_ = 0, k1_ = 0;
   simd::SlerpPoly poly_;  // every joint interpolates at the interval's alpha
+  // gridLanes' groups interpolated (not on the lanes of the skeleton's groups): a cache.
+  alignas(16) mutable float kept_[kLanes][kComponents][kLanes];
+  mutable std::int32_t kept_group_[kLanes] = {-1, -1, -1, -1};
+  mutable std::size_t next_kept_ = 0;
 };
 
 }  // namespace ossa::anim::detail

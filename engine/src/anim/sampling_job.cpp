@@ -34,28 +34,38 @@ void ClipSampler::gridLanes(std::size_t first, std::size_t count, int need, std:
     for (std::size_t e = 0; e < kComponents; ++e) out[e] = simd::select(mask, out[e], r[e]);
     return;
   }
-  // Each lane from its grid group's components (each group interpolated once) or rest's.
-  alignas(16) float groups[kLanes][kComponents][kLanes];
-  std::int32_t group_of[kLanes] = {-1, -1, -1, -1};
+  // Each lane from its grid group's components or rest's. The groups interpolated are kept
+  // (the last kLanes of them): a run of joints off the lanes straddles two grid groups, each
+  // also read by the next group of joints.
   const Trs identity;
   const float* p[kLanes];
   std::size_t stride[kLanes];
+  int used = 0;  // the kept groups this call reads (not to be replaced)
   for (std::size_t l = 0; l < kLanes; ++l) {
     p[l] = reinterpret_cast<const float*>(l < count ? &rest[first + l] : &identity);
     stride[l] = 1;
     if (l >= count || !((need >> l) & 1) || slot[l] < 0) continue;
-    std::size_t at = 0;  // the slot of slot[l]'s group among those interpolated
-    while (group_of[at] >= 0 && group_of[at] != slot[l] / 4) ++at;
-    if (group_of[at] < 0) {
-      group_of[at] = slot[l] / 4;
-      F4 g[kComponents];
-      gridGroup(static_cast<std::size_t>(group_of[at]), g);
-      for (std::size_t e = 0; e < kComponents; ++e) simd::store(groups[at][e], g[e]);
-    }
-    p[l] = &groups[at][0][slot[l] % 4];
+    p[l] = &kept(slot[l] / 4, used)[0][slot[l] % 4];
     stride[l] = kLanes;
   }
   gatherLanes(p, stride, out);
+}
+
+ClipSampler::Kept& ClipSampler::kept(std::int32_t group, int& used) const {
+  for (std::size_t k = 0; k < kLanes; ++k)
+    if (kept_group_[k] == group) {
+      used |= 1 << k;
+      return kept_[k];
+    }
+  std::size_t k = next_kept_;  // the oldest, unless this call reads it
+  while ((used >> k) & 1) k = (k + 1) % kLanes;
+  next_kept_ = (k + 1) % kLanes;
+  used |= 1 << k;
+  kept_group_[k] = group;
+  F4 g[kComponents];
+  gridGroup(static_cast<std::size_t>(group), g);
+  for (std::size_t e = 0; e < kComponents; ++e) simd::store(kept_[k][e], g[e]);
+  return kept_[k];
 }
 
 void ClipSampler::lanes(std::size_t first, std::size_t count, int need, std::span<const Trs> rest,
