@@ -163,18 +163,25 @@ TEST(Systems, FramesAfterTheFirstDoNotAllocate) {
 
 // The same with key-grid clips (T, R and S keyed on both bones), float and
 // 16-bit, crossfading from one to the other.
-TEST(Systems, KeyGridFramesDoNotAllocate) {
-  Scene s;
+// A key-grid clip: `bones` turn 0, degrees / 2, degrees about Z over 1 s, translation and
+// scale keyed at the same times.
+ClipData gridClip(std::string name, float degrees, std::vector<const char*> bones = {"bone0", "bone1"}) {
   ClipData c;
-  c.name = "keyed";
+  c.name = std::move(name);
   c.end = 1;
-  for (const char* bone : {"bone0", "bone1"}) {
-    JointTrack j = test::rotationTrack(bone, test::rotations({0, 0.5f, 1}, {0, 30, 60}, {0, 0, 1}));
+  for (const char* bone : bones) {
+    JointTrack j = test::rotationTrack(bone, test::rotations({0, 0.5f, 1}, {0, degrees / 2, degrees}, {0, 0, 1}));
     j.translation.times = j.scale.times = j.rotation.times;
     j.translation.values = {{0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}};
     j.scale.values = {vec3(1), vec3(1.1f), vec3(0.9f)};
     c.tracks.push_back(j);
   }
+  return c;
+}
+
+TEST(Systems, KeyGridFramesDoNotAllocate) {
+  Scene s;
+  const ClipData c = gridClip("keyed", 60);
   auto grid = s.clip(c);
   BindOptions q;
   q.quantize = true;
@@ -189,6 +196,48 @@ TEST(Systems, KeyGridFramesDoNotAllocate) {
   for (int f = 0; f < 20; ++f) s.frame(0.016f);
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
+}
+
+// Layers whose clips are key grids (the base too) are sampled inside LayerBlendJob
+// (LayerClip): the pose each layer sampled first and blended gives, bit for bit, and
+// frames after the first do not allocate.
+TEST(Systems, KeyGridLayersAreSampledInTheBlend) {
+  Scene s;
+  auto base = s.clip(gridClip("base", 60)), over = s.clip(gridClip("over", -40)), add = s.clip(gridClip("add", 25, {"bone1"}));
+  ASSERT_TRUE(base->keyGrid() && over->keyGrid() && add->keyGrid());
+  const Entity e = s.spawn(base);
+  AnimationLayers& layers = s.world.add<AnimationLayers>(e);
+  addLayer(layers, over, 0.4f);
+  addLayer(layers, over, 0.7f).mask = anim::buildJointMask(*s.skeleton, "bone1").value();
+  addLayer(layers, add, 0.6f, LayerMode::additive);
+  layers.layers[1].player.time = 0.3f;
+  s.frame(0.016f);
+  g_allocations = 0;
+  g_counting = true;
+  for (int f = 0; f < 10; ++f) s.frame(0.05f);
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  const SkeletonData& sk = *s.skeleton;
+  auto sample = [&](const AnimationClip& c, float t) {
+    std::vector<Trs> pose(sk.size());
+    EXPECT_TRUE((anim::SamplingJob{&c, t, sk.rest, pose}.run()));
+    return pose;
+  };
+  const std::vector<Trs> pb = sample(*base, s.world.get<AnimationPlayer>(e).time);
+  const std::vector<Trs> p0 = sample(*over, layers.layers[0].player.time), p1 = sample(*over, layers.layers[1].player.time);
+  const std::vector<Trs> p2 = sample(*add, layers.layers[2].player.time), ref = sample(*add, add->start());
+  const anim::OverrideLayer o[] = {{pb, 1.0f, {}}, {p0, 0.4f, {}}, {p1, 0.7f, layers.layers[1].mask}};
+  const anim::AdditiveLayer a[] = {{p2, ref, 0.6f, {}, add->animated()}};
+  std::vector<Trs> by_hand(sk.size());
+  anim::LayerBlendJob job;
+  job.overrides = o;
+  job.additives = a;
+  job.rest = sk.rest;
+  job.output = by_hand;
+  ASSERT_TRUE(job.run());
+  const Skeleton& skel = s.world.get<Skeleton>(e);
+  EXPECT_EQ(std::memcmp(by_hand.data(), skel.local.data(), sizeof(Trs) * sk.size()), 0);
+  EXPECT_GT(test::angleBetween(skel.local[1].rotation, pb[1].rotation), 1.0f);  // the layers moved bone1
 }
 
 // Morph weights sampled, crossfaded and overridden, without allocating.
