@@ -45,7 +45,9 @@ class AnimationClip;
 namespace ossa::anim {
 
 /// A layer's pose as its clip at a time, sampled inside the blend (SamplingJob's floats for
-/// the joints the layer reaches; rest values where the clip animates nothing).
+/// the joints the layer reaches; rest values where the clip animates nothing). It pays off
+/// for a key-grid clip (no transposes to a pose and back); a clip in channels samples
+/// faster into a pose first (SamplingJob), which animateSkeletons does.
 struct LayerClip {
   const AnimationClip* clip = nullptr;  ///< bound to the skeleton of the job's rest; null = the layer's `pose`
   float time = 0.0f;                    ///< clip (document) time in seconds
