@@ -291,6 +291,19 @@ TEST(LayerBlend, ASampledLayerIsItsPoseSampledFirst) {
                                                        << " quantized " << quantize;
       }
       EXPECT_GT(distance(separate[4], pa[4]), 1e-3f);  // the layers above the base moved it
+      // Past the samplers a job builds once (8 layers), each layer's own, per group: the same.
+      std::vector<anim::OverrideLayer> many, many_sampled;
+      for (int k = 0; k < 11; ++k) {
+        const AnimationClip& clip = k % 2 ? c : a;
+        many.push_back({k % 2 ? pc : pa, 0.1f + 0.05f * float(k), k % 3 ? std::span<const float>() : mask});
+        many_sampled.push_back(many.back());
+        many_sampled.back().sampled = {&clip, k % 2 ? 0.7f : 0.5f};
+      }
+      ASSERT_TRUE((anim::SamplingJob{&a, 0.5f, s.rest, pa}.run()));
+      ASSERT_TRUE((anim::SamplingJob{&c, 0.7f, s.rest, pc}.run()));
+      separate = blend(s, many);
+      fused = blend(s, many_sampled);
+      for (std::size_t i = 0; i < n; ++i) EXPECT_TRUE(sameBits(fused[i], separate[i])) << "11 layers, joint " << i;
     }
   }
 }
