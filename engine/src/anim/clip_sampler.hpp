@@ -159,12 +159,12 @@ class ClipSampler {
                                  g.offset.data() + at, g.step.data() + at},
                        poly_, out);
   }
-  /// Channels: the clip's joint `j` (joints_[j]) with rest's value for a channel without keys.
-  OSSA_F4_INLINE Trs joint(std::size_t j, const Trs& rest) const {
+  /// Channels: the clip's joint `j` (joints_[j]) into `o`, rest's value for a channel without
+  /// keys (`o` is not `rest`).
+  OSSA_F4_INLINE void joint(std::size_t j, const Trs& rest, Trs& o) const {
     const AnimationClip& c = *c_;
     const AnimationClip::Joint& jt = c.joints_[j];
     const AnimationClip::Channel &t = jt.translation, &r = jt.rotation, &s = jt.scale;
-    Trs o;
     o.translation = t.count ? sampleVec(c.t_times_.data() + t.first, c.t_values_.data() + t.first, t.count,
                                         t.inv_step, time_, t.interpolation)
                             : rest.translation;
@@ -175,7 +175,6 @@ class ClipSampler {
     o.scale = s.count ? sampleVec(c.s_times_.data() + s.first, c.s_values_.data() + s.first, s.count, s.inv_step,
                                   time_, s.interpolation)
                       : rest.scale;
-    return o;
   }
   /// Skeleton joints [first, first + count) (count <= 4) as lanes: animated ones sampled,
   /// the others rest's; lanes past count are identity. `rest` is the whole rest pose. Only

@@ -73,9 +73,13 @@ void ClipSampler::lanes(std::size_t first, std::size_t count, int need, std::spa
   if (grid()) return gridLanes(first, count, need, rest, out);
   const std::int32_t* slot = c_->slot_.data() + first;
   Trs t[kLanes];
-  for (std::size_t l = 0; l < count; ++l)
-    if ((need >> l) & 1)
-      t[l] = slot[l] < 0 ? rest[first + l] : joint(static_cast<std::size_t>(slot[l]), rest[first + l]);
+  for (std::size_t l = 0; l < count; ++l) {
+    if (!((need >> l) & 1)) continue;
+    if (slot[l] < 0)
+      t[l] = rest[first + l];
+    else
+      joint(static_cast<std::size_t>(slot[l]), rest[first + l], t[l]);
+  }
   const float* p[kLanes];
   for (std::size_t l = 0; l < kLanes; ++l) p[l] = reinterpret_cast<const float*>(&t[l]);
   gatherLanes(p, {1, 1, 1, 1}, out);
@@ -120,7 +124,7 @@ bool SamplingJob::run() const {
   }
   for (std::size_t j = 0; j < c.joints_.size(); ++j) {
     const std::size_t node = static_cast<std::size_t>(c.joints_[j].node);
-    if (joints.empty() || joints[node]) output[node] = sampler.joint(j, rest[node]);
+    if (joints.empty() || joints[node]) sampler.joint(j, rest[node], output[node]);
   }
   return true;
 }
