@@ -42,6 +42,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -58,6 +59,7 @@
 #include "ossa/render/camera.hpp"
 #include "ossa/render/culling.hpp"
 #include "ossa/render/environment.hpp"
+#include "ossa/render/lod_build.hpp"
 #include "ossa/render/model_resources.hpp"
 #include "ossa/render/scene_renderer.hpp"
 #include "ossa/render/skin_palette.hpp"
@@ -350,105 +352,205 @@ ImageError imageError(const gpu::ImageRgba8& a, const gpu::ImageRgba8& b, const 
   return {sum / (3.0 * double(worst.size())), *k / 255.0};
 }
 
-void BM_Crowd(benchmark::State& state) {
-  Device& dev = device();
-  if (!dev.gpu) {
-    state.SkipWithError(dev.error.c_str());
-    return;
-  }
-  static std::shared_ptr<const ModelResources> sample;
-  if (!sample) {
-    ImporterRegistry reg;
-    reg.add(makeColladaImporter());
-    auto asset = reg.import(fs::path(OSSA_SOURCE_DIR) / "assets/character.dae");
-    if (!asset) return state.SkipWithError(asset.error().str().c_str());
-    auto model = createModelResources(*dev.gpu, std::move(*asset));
-    if (!model) return state.SkipWithError(model.error().str().c_str());
-    sample = *model;
-  }
-  constexpr int kSide = 32, kCount = 1000;
-  constexpr const char* kClips[] = {"idle", "walk", "wave"};
-  const int clip = int(state.range(0));
-  if (dev.gpu->setMsaa(int(state.range(1))) != int(state.range(1))) return state.SkipWithError("MSAA count not supported");
-  constexpr float kCloser = 0.62f;  // Orbit::framing fits the bounding sphere; this fits the grid's width
-  const float spacing = std::max(sample->bind_bounds.extent().x, sample->bind_bounds.extent().z) * 1.3f;
+/// The crowd of BM_Crowd: 1000 sample characters on a 32 x 32 grid playing clip K (3: mixed),
+/// the camera that fits the grid's width, and the renderer that draws it.
+struct CrowdScene {
+  std::shared_ptr<const ModelResources> sample;
   World world;
+  std::vector<Entity> roots;
+  Camera camera;
+  SceneRenderer renderer;
+  RenderSettings on, off;  // on: culling + LOD at the defaults (1.2 px); off: both off
+};
+
+/// The sample, imported and uploaded once (its levels built before it returns), or null with `error`.
+std::shared_ptr<const ModelResources> crowdSample(Device& dev, std::string& error) {
+  static std::shared_ptr<const ModelResources> sample;
+  if (sample) return sample;
+  ImporterRegistry reg;
+  reg.add(makeColladaImporter());
+  auto asset = reg.import(fs::path(OSSA_SOURCE_DIR) / "assets/character.dae");
+  if (!asset) return error = asset.error().str(), nullptr;
+  auto model = createModelResources(*dev.gpu, std::move(*asset));
+  if (!model) return error = model.error().str(), nullptr;
+  return sample = *model;
+}
+
+constexpr int kCrowdSide = 32, kCrowdCount = 1000;
+
+void spawnCrowdScene(CrowdScene& c, int clip) {
+  constexpr const char* kClips[] = {"idle", "walk", "wave"};
+  constexpr float kCloser = 0.62f;  // Orbit::framing fits the bounding sphere; this fits the grid's width
   CrowdLayout layout;
-  layout.side = kSide;
-  layout.spacing = spacing;
+  layout.side = kCrowdSide;
+  layout.spacing = std::max(c.sample->bind_bounds.extent().x, c.sample->bind_bounds.extent().z) * 1.3f;
   layout.centred = true;
   layout.clip = clip < 3 ? kClips[clip] : kClips[0];
-  const std::vector<Entity> roots = spawnCrowd(sample, world, kCount, layout);
+  c.roots = spawnCrowd(c.sample, c.world, kCrowdCount, layout);
   if (clip == 3)  // a mixed crowd: character i plays clip i % 3, each at its own time
-    for (std::size_t i = 0; i < roots.size(); ++i) {
-      auto& p = world.get<AnimationPlayer>(roots[i]);
-      p.clip = sample->findClip(kClips[i % 3]);
+    for (std::size_t i = 0; i < c.roots.size(); ++i) {
+      auto& p = c.world.get<AnimationPlayer>(c.roots[i]);
+      p.clip = c.sample->findClip(kClips[i % 3]);
       if (p.clip) p.time = p.clip->start() + std::fmod(float(i) * 0.377f, p.clip->duration());
     }
-  updateScene(world, 0.0f);
-  const std::vector<Entity> front_row(roots.begin(), roots.begin() + kSide);
+  updateScene(c.world, 0.0f);
   // Looking down -Z (yaw 0): row 0, at the largest z, is the nearest.
-  Orbit orbit = Orbit::framing(posedBounds(world), 0.8f, 0.0f, 0.35f);
+  Orbit orbit = Orbit::framing(posedBounds(c.world), 0.8f, 0.0f, 0.35f);
   orbit.distance *= kCloser;
-  const Camera camera = orbit.camera();
-  RenderSettings on, off;
-  off.culling = off.lod = false;  // `on`: the defaults, 1.2 px
-  SceneRenderer renderer;
-  gpu::ImageRgba8 img_on, img_off;
-  for (int i = 0; i < 2; ++i) {  // warm-up, then the images compared
-    if (!renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, &img_off, off).ok() ||
-        !renderer.renderOffscreen(*dev.gpu, world, camera, kWidth, kHeight, &img_on, on).ok())
-      return state.SkipWithError("renderOffscreen failed");
-  }
-  const CrowdStats stats = renderer.crowdStats();
-  const mat4 vp = projectionMatrix(camera, float(kWidth) / float(kHeight)) * viewMatrix(camera);
-  PixelBox box;
-  for (Entity e : front_row) {
-    const Sphere s = characterBounds(world.get<Skeleton>(e), world.get<Transform>(e).world,
-                                     world.get<CharacterLod>(e).skin_margin);
-    for (int k = 0; k < 8; ++k) {
-      const vec3 c = s.center + s.radius * vec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1);
-      const vec2 px = projectToPixel(vp, c, kWidth, kHeight);
-      box = {std::min(box.x0, int(px.x)), std::min(box.y0, int(px.y)), std::max(box.x1, int(px.x)), std::max(box.y1, int(px.y))};
-    }
-  }
-  const ImageError near = imageError(img_on, img_off, box);
-  const ImageError whole = imageError(img_on, img_off, PixelBox{0, 0, kWidth - 1, kHeight - 1});
+  c.camera = orbit.camera();
+  c.off.culling = c.off.lod = false;
+  // The levels are chosen for the 1280x720 frame whatever size the target is (BM_CrowdGeometry).
+  c.on.viewport_height = c.off.viewport_height = kHeight;
+}
+
+/// Both frames' times over the benchmark's iterations: wall clock, the process's CPU time (every
+/// thread: lavapipe's raster threads included; steadier than the wall clock on a shared machine)
+/// and the triangles the draws submit (before back-face culling).
+struct CrowdTimes {
+  double on_ns = 0, off_ns = 0, on_cpu_ns = 0, off_cpu_ns = 0, on_tris = 0, off_tris = 0;
+};
+
+double processCpuNs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return double(t.tv_sec) * 1e9 + double(t.tv_nsec);
+}
+
+/// The triangles `frame`'s draws submit, from the levels of the sample's parts.
+double drawnTriangles(const CrowdScene& c, const gpu::FrameDesc& frame) {
+  double tris = 0;
+  const auto& built = c.sample->lod_build->parts();
+  for (const gpu::DrawItem& d : frame.draws)
+    for (std::size_t p = 0; p < c.sample->parts.size() && p < built.size(); ++p)
+      if (c.sample->parts[p].gpu_mesh.id == d.mesh.id && !built[p].gpu.levels.empty()) {
+        const auto& levels = built[p].gpu.levels;
+        tris += double(levels[std::min<std::size_t>(d.lod, levels.size() - 1)].count / 3) * d.instance_count;
+      }
+  return tris;
+}
+
+/// Times the animated frame with LOD off, then on, each iteration, rendered to a width x height target.
+bool timeCrowd(benchmark::State& state, Device& dev, CrowdScene& c, int width, int height, CrowdTimes& t) {
   using clock = std::chrono::steady_clock;
-  double on_ns = 0, off_ns = 0;
-  auto frame = [&](const RenderSettings& settings, double& ns) {
+  auto frame = [&](const RenderSettings& settings, double& ns, double& cpu_ns, double& tris) {
     const auto t0 = clock::now();
-    updateScene(world, 1.0f / 60.0f);
-    const gpu::FrameDesc& f = renderer.build(world, camera, float(kWidth) / float(kHeight), settings);
-    const bool ok = dev.gpu->renderOffscreen(f, kWidth, kHeight, nullptr).ok();
+    const double c0 = processCpuNs();
+    updateScene(c.world, 1.0f / 60.0f);
+    const gpu::FrameDesc& f = c.renderer.build(c.world, c.camera, float(kWidth) / float(kHeight), settings);
+    tris += drawnTriangles(c, f);
+    const bool ok = dev.gpu->renderOffscreen(f, width, height, nullptr).ok();
     dev.gpu->waitIdle();
+    cpu_ns += processCpuNs() - c0;
     ns += std::chrono::duration<double, std::nano>(clock::now() - t0).count();
     return ok;
   };
-  on.viewport_height = off.viewport_height = kHeight;
-  for (auto _ : state) {
-    if (!frame(off, off_ns) || !frame(on, on_ns)) return state.SkipWithError("renderOffscreen failed");
-  }
+  for (auto _ : state)
+    if (!frame(c.off, t.off_ns, t.off_cpu_ns, t.off_tris) || !frame(c.on, t.on_ns, t.on_cpu_ns, t.on_tris)) return false;
+  return true;
+}
+
+void reportCrowdTimes(benchmark::State& state, const CrowdScene& c, const CrowdTimes& t) {
   const double it = double(state.iterations());
-  state.counters["on_ms"] = on_ns / it * 1e-6;
-  state.counters["off_ms"] = off_ns / it * 1e-6;
-  state.counters["ratio"] = off_ns > 0 ? on_ns / off_ns : 0.0;
+  state.counters["on_ms"] = t.on_ns / it * 1e-6;
+  state.counters["off_ms"] = t.off_ns / it * 1e-6;
+  state.counters["ratio"] = t.off_ns > 0 ? t.on_ns / t.off_ns : 0.0;
+  state.counters["cpu_ratio"] = t.off_cpu_ns > 0 ? t.on_cpu_ns / t.off_cpu_ns : 0.0;
+  state.counters["on_cpu_ms"] = t.on_cpu_ns / it * 1e-6;
+  state.counters["off_cpu_ms"] = t.off_cpu_ns / it * 1e-6;
+  state.counters["tri_ratio"] = t.off_tris > 0 ? t.on_tris / t.off_tris : 0.0;
+  const CrowdStats stats = c.renderer.crowdStats();
+  state.counters["culled"] = stats.culled;
+  for (int k = 0; k < kMaxLodLevels; ++k)
+    if (stats.per_level[std::size_t(k)]) state.counters["L" + std::to_string(k)] = stats.per_level[std::size_t(k)];
+}
+
+/// The set-up of BM_Crowd and BM_CrowdGeometry: the sample, MSAA M, the crowd; false: skipped.
+bool setUpCrowd(benchmark::State& state, Device& dev, CrowdScene& c, int clip, int msaa) {
+  if (!dev.gpu) return state.SkipWithError(dev.error.c_str()), false;
+  std::string error;
+  c.sample = crowdSample(dev, error);
+  if (!c.sample) return state.SkipWithError(error.c_str()), false;
+  if (!c.sample->lod_build) return state.SkipWithError("the sample has no levels of detail"), false;
+  if (dev.gpu->setMsaa(msaa) != msaa) return state.SkipWithError("MSAA count not supported"), false;
+  spawnCrowdScene(c, clip);
+  return true;
+}
+
+/// Two warm-up frames of each kind, unanimated, to a width x height target (levels chosen for
+/// 1280x720), the last ones read back into `on` and `off` where given.
+bool warmUpCrowd(Device& dev, CrowdScene& c, int width, int height, gpu::ImageRgba8* on, gpu::ImageRgba8* off) {
+  const float aspect = float(kWidth) / float(kHeight);
+  for (int i = 0; i < 2; ++i)
+    if (!dev.gpu->renderOffscreen(c.renderer.build(c.world, c.camera, aspect, c.off), width, height, i ? off : nullptr).ok() ||
+        !dev.gpu->renderOffscreen(c.renderer.build(c.world, c.camera, aspect, c.on), width, height, i ? on : nullptr).ok())
+      return false;
+  return true;
+}
+
+/// The pixel box around the bounding spheres of the nearest row.
+PixelBox nearestRowBox(const CrowdScene& c) {
+  const mat4 vp = projectionMatrix(c.camera, float(kWidth) / float(kHeight)) * viewMatrix(c.camera);
+  PixelBox box;
+  for (std::size_t i = 0; i < std::size_t(kCrowdSide) && i < c.roots.size(); ++i) {
+    const Entity e = c.roots[i];
+    const Sphere s = characterBounds(c.world.get<Skeleton>(e), c.world.get<Transform>(e).world,
+                                     c.world.get<CharacterLod>(e).skin_margin);
+    for (int k = 0; k < 8; ++k) {
+      const vec3 v = s.center + s.radius * vec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1);
+      const vec2 px = projectToPixel(vp, v, kWidth, kHeight);
+      box = {std::min(box.x0, int(px.x)), std::min(box.y0, int(px.y)), std::max(box.x1, int(px.x)), std::max(box.y1, int(px.y))};
+    }
+  }
+  return box;
+}
+
+void BM_Crowd(benchmark::State& state) {
+  Device& dev = device();
+  CrowdScene c;
+  const int clip = int(state.range(0)), msaa = int(state.range(1));
+  if (!setUpCrowd(state, dev, c, clip, msaa)) return;
+  gpu::ImageRgba8 img_on, img_off;
+  if (!warmUpCrowd(dev, c, kWidth, kHeight, &img_on, &img_off)) return state.SkipWithError("renderOffscreen failed");
+  const PixelBox box = nearestRowBox(c);
+  const ImageError near = imageError(img_on, img_off, box);
+  const ImageError whole = imageError(img_on, img_off, PixelBox{0, 0, kWidth - 1, kHeight - 1});
+  CrowdTimes t;
+  if (!timeCrowd(state, dev, c, kWidth, kHeight, t)) return state.SkipWithError("renderOffscreen failed");
+  reportCrowdTimes(state, c, t);
   state.counters["near_mae"] = near.mae;
   state.counters["near_p99"] = near.p99;
   state.counters["frame_mae"] = whole.mae;
   state.counters["frame_p99"] = whole.p99;
   state.counters["near_px"] = double(box.x1 - box.x0 + 1) * double(box.y1 - box.y0 + 1);
-  state.counters["culled"] = stats.culled;
-  for (int k = 0; k < kMaxLodLevels; ++k)
-    if (stats.per_level[std::size_t(k)]) state.counters["L" + std::to_string(k)] = stats.per_level[std::size_t(k)];
   // The two frames, for a look (the current folder: bench-results/ when run by scripts/bench.sh).
-  const std::string tag = "crowd_" + std::to_string(clip) + "_msaa" + std::to_string(state.range(1));
+  const std::string tag = "crowd_" + std::to_string(clip) + "_msaa" + std::to_string(msaa);
   (void)writePng(tag + "_lod_on.png", img_on.width, img_on.height, img_on.pixels);
   (void)writePng(tag + "_lod_off.png", img_off.width, img_off.height, img_off.pixels);
 }
 BENCHMARK(BM_Crowd)
     ->ArgsProduct({{0, 1, 2, 3}, {1, 4}})
     ->ArgNames({"clip", "msaa"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
+
+// BM_CrowdGeometry/clip:K: BM_Crowd's frames at 1x MSAA rendered to a 64x36 target with the
+// levels still chosen for 1280x720: what is left is the vertex stage (skinning, clipping,
+// culling, triangle setup, on lavapipe's submitting thread), nearly no pixels. BM_Crowd minus
+// this is the part that depends on the pixels (rasterisation and fragment shading).
+void BM_CrowdGeometry(benchmark::State& state) {
+  Device& dev = device();
+  CrowdScene c;
+  if (!setUpCrowd(state, dev, c, int(state.range(0)), 1)) return;
+  constexpr int kW = kWidth / 20, kH = kHeight / 20;
+  if (!warmUpCrowd(dev, c, kW, kH, nullptr, nullptr)) return state.SkipWithError("renderOffscreen failed");
+  CrowdTimes t;
+  if (!timeCrowd(state, dev, c, kW, kH, t)) return state.SkipWithError("renderOffscreen failed");
+  reportCrowdTimes(state, c, t);
+}
+BENCHMARK(BM_CrowdGeometry)
+    ->DenseRange(0, 3)
+    ->ArgNames({"clip"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
