@@ -18,7 +18,9 @@
 //                            (mean absolute error, RGB 0..1, over the nearest row's pixels; target
 //                            <= 0.02), frame_mae (the same over the whole frame), near_p99 and
 //                            frame_p99 (the 99th percentile of the per-pixel largest channel
-//                            difference, 0..1), and the characters drawn per level.
+//                            difference, 0..1), and the characters drawn per level; cpu_ratio (the
+//                            same ratio in process CPU time, every thread: steadier than the wall
+//                            clock on a shared machine) and tri_ratio (triangles submitted).
 //   BM_Look/C/L              the skinned frame with shadows + ground + 4x MSAA (L = 1) against
 //                            all three off (L = 0), C = 1, 16, 64 characters, 1280x720; at 16 also
 //                            the parts: L = 2 shadows + ground, 3 MSAA, 4 shadows, 5 ground.
@@ -399,13 +401,13 @@ void spawnCrowdScene(CrowdScene& c, int clip) {
   orbit.distance *= kCloser;
   c.camera = orbit.camera();
   c.off.culling = c.off.lod = false;
-  // The levels are chosen for the 1280x720 frame whatever size the target is (BM_CrowdGeometry).
   c.on.viewport_height = c.off.viewport_height = kHeight;
 }
 
-/// Both frames' times over the benchmark's iterations: wall clock, the process's CPU time (every
-/// thread: lavapipe's raster threads included; steadier than the wall clock on a shared machine)
-/// and the triangles the draws submit (before back-face culling).
+/// Both frames' times over the benchmark's iterations: wall clock, the process's CPU time over
+/// the render and the wait for it (every thread: lavapipe's raster threads included; steadier
+/// than the wall clock on a shared machine) and the triangles the draws submit (before
+/// back-face culling).
 struct CrowdTimes {
   double on_ns = 0, off_ns = 0, on_cpu_ns = 0, off_cpu_ns = 0, on_tris = 0, off_tris = 0;
 };
@@ -429,19 +431,19 @@ double drawnTriangles(const CrowdScene& c, const gpu::FrameDesc& frame) {
   return tris;
 }
 
-/// Times the animated frame with LOD off, then on, each iteration, rendered to a width x height target.
-bool timeCrowd(benchmark::State& state, Device& dev, CrowdScene& c, int width, int height, CrowdTimes& t) {
+/// Times the animated frame with LOD off, then on, each iteration.
+bool timeCrowd(benchmark::State& state, Device& dev, CrowdScene& c, CrowdTimes& t) {
   using clock = std::chrono::steady_clock;
   auto frame = [&](const RenderSettings& settings, double& ns, double& cpu_ns, double& tris) {
     const auto t0 = clock::now();
-    const double c0 = processCpuNs();
     updateScene(c.world, 1.0f / 60.0f);
     const gpu::FrameDesc& f = c.renderer.build(c.world, c.camera, float(kWidth) / float(kHeight), settings);
-    tris += drawnTriangles(c, f);
-    const bool ok = dev.gpu->renderOffscreen(f, width, height, nullptr).ok();
+    const double c0 = processCpuNs();  // the device's work: lavapipe's threads (the rest is a few ms)
+    const bool ok = dev.gpu->renderOffscreen(f, kWidth, kHeight, nullptr).ok();
     dev.gpu->waitIdle();
     cpu_ns += processCpuNs() - c0;
     ns += std::chrono::duration<double, std::nano>(clock::now() - t0).count();
+    tris += drawnTriangles(c, f);
     return ok;
   };
   for (auto _ : state)
@@ -464,7 +466,7 @@ void reportCrowdTimes(benchmark::State& state, const CrowdScene& c, const CrowdT
     if (stats.per_level[std::size_t(k)]) state.counters["L" + std::to_string(k)] = stats.per_level[std::size_t(k)];
 }
 
-/// The set-up of BM_Crowd and BM_CrowdGeometry: the sample, MSAA M, the crowd; false: skipped.
+/// The set-up of BM_Crowd: the sample, MSAA M, the crowd; false: skipped.
 bool setUpCrowd(benchmark::State& state, Device& dev, CrowdScene& c, int clip, int msaa) {
   if (!dev.gpu) return state.SkipWithError(dev.error.c_str()), false;
   std::string error;
@@ -476,13 +478,12 @@ bool setUpCrowd(benchmark::State& state, Device& dev, CrowdScene& c, int clip, i
   return true;
 }
 
-/// Two warm-up frames of each kind, unanimated, to a width x height target (levels chosen for
-/// 1280x720), the last ones read back into `on` and `off` where given.
-bool warmUpCrowd(Device& dev, CrowdScene& c, int width, int height, gpu::ImageRgba8* on, gpu::ImageRgba8* off) {
+/// Two warm-up frames of each kind, unanimated, the last ones read back into `on` and `off`.
+bool warmUpCrowd(Device& dev, CrowdScene& c, gpu::ImageRgba8* on, gpu::ImageRgba8* off) {
   const float aspect = float(kWidth) / float(kHeight);
   for (int i = 0; i < 2; ++i)
-    if (!dev.gpu->renderOffscreen(c.renderer.build(c.world, c.camera, aspect, c.off), width, height, i ? off : nullptr).ok() ||
-        !dev.gpu->renderOffscreen(c.renderer.build(c.world, c.camera, aspect, c.on), width, height, i ? on : nullptr).ok())
+    if (!dev.gpu->renderOffscreen(c.renderer.build(c.world, c.camera, aspect, c.off), kWidth, kHeight, i ? off : nullptr).ok() ||
+        !dev.gpu->renderOffscreen(c.renderer.build(c.world, c.camera, aspect, c.on), kWidth, kHeight, i ? on : nullptr).ok())
       return false;
   return true;
 }
@@ -510,12 +511,12 @@ void BM_Crowd(benchmark::State& state) {
   const int clip = int(state.range(0)), msaa = int(state.range(1));
   if (!setUpCrowd(state, dev, c, clip, msaa)) return;
   gpu::ImageRgba8 img_on, img_off;
-  if (!warmUpCrowd(dev, c, kWidth, kHeight, &img_on, &img_off)) return state.SkipWithError("renderOffscreen failed");
+  if (!warmUpCrowd(dev, c, &img_on, &img_off)) return state.SkipWithError("renderOffscreen failed");
   const PixelBox box = nearestRowBox(c);
   const ImageError near = imageError(img_on, img_off, box);
   const ImageError whole = imageError(img_on, img_off, PixelBox{0, 0, kWidth - 1, kHeight - 1});
   CrowdTimes t;
-  if (!timeCrowd(state, dev, c, kWidth, kHeight, t)) return state.SkipWithError("renderOffscreen failed");
+  if (!timeCrowd(state, dev, c, t)) return state.SkipWithError("renderOffscreen failed");
   reportCrowdTimes(state, c, t);
   state.counters["near_mae"] = near.mae;
   state.counters["near_p99"] = near.p99;
@@ -534,26 +535,6 @@ BENCHMARK(BM_Crowd)
     ->UseRealTime()
     ->Iterations(3);
 
-// BM_CrowdGeometry/clip:K: BM_Crowd's frames at 1x MSAA rendered to a 64x36 target with the
-// levels still chosen for 1280x720: what is left is the vertex stage (skinning, clipping,
-// culling, triangle setup, on lavapipe's submitting thread), nearly no pixels. BM_Crowd minus
-// this is the part that depends on the pixels (rasterisation and fragment shading).
-void BM_CrowdGeometry(benchmark::State& state) {
-  Device& dev = device();
-  CrowdScene c;
-  if (!setUpCrowd(state, dev, c, int(state.range(0)), 1)) return;
-  constexpr int kW = kWidth / 20, kH = kHeight / 20;
-  if (!warmUpCrowd(dev, c, kW, kH, nullptr, nullptr)) return state.SkipWithError("renderOffscreen failed");
-  CrowdTimes t;
-  if (!timeCrowd(state, dev, c, kW, kH, t)) return state.SkipWithError("renderOffscreen failed");
-  reportCrowdTimes(state, c, t);
-}
-BENCHMARK(BM_CrowdGeometry)
-    ->DenseRange(0, 3)
-    ->ArgNames({"clip"})
-    ->Unit(benchmark::kMillisecond)
-    ->UseRealTime()
-    ->Iterations(3);
 // BM_Look/C/L: the animated, skinned frame of C characters with the default look
 // (L = 1: shadows + ground + 4x MSAA, as `ossa view` and `ossa render` draw) against
 // the same frame with all three off (L = 0: the baseline), 1280x720, GPU work included.
