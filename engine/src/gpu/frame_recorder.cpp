@@ -15,9 +15,9 @@ Status FrameRecorder::render(RenderTarget& target, PassList passes, const FrameI
   if (!*acquired) return {};  // nothing to draw now
   slots_.advance();
   OSSA_TRY(slots_.upload(slot, *in.frame, in.extras, meshes_, textures_));
-  OSSA_TRY(pipes_.prepare(*tf.pipelines, *in.frame));  // dual-quaternion variants on first use
-  if (in.frame->shadows) OSSA_TRY(pipes_.prepare(shadow_.pipelines(), *in.frame));
-  OSSA_TRY(record(slot, tf, passes, in));
+  const PassContext ctx = context(slot, tf, in);
+  for (const auto& p : passes) OSSA_TRY(p->prepare(ctx, pipes_));  // the pipelines of keys not drawn with yet
+  OSSA_TRY(record(ctx, tf, passes));
   target.finish(slot.cmd, tf);
   OSSA_VK(vkEndCommandBuffer(slot.cmd), "vkEndCommandBuffer");
   OSSA_TRY(submit(slot, tf));
@@ -25,14 +25,9 @@ Status FrameRecorder::render(RenderTarget& target, PassList passes, const FrameI
   return target.present(tf);
 }
 
-Status FrameRecorder::record(FrameSlot& slot, const TargetFrame& tf, PassList passes, const FrameInput& in) {
-  VkCommandBuffer cmd = slot.cmd;
-  OSSA_VK(vkResetCommandBuffer(cmd, 0), "vkResetCommandBuffer");
-  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
-  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
-  OSSA_VK(vkBeginCommandBuffer(cmd, &bi), "vkBeginCommandBuffer");
+PassContext FrameRecorder::context(const FrameSlot& slot, const TargetFrame& tf, const FrameInput& in) const {
   PassContext ctx;
-  ctx.cmd = cmd;
+  ctx.cmd = slot.cmd;
   ctx.frame = in.frame;
   ctx.slot = &slot;
   ctx.pipelines = tf.pipelines;
@@ -42,6 +37,14 @@ Status FrameRecorder::record(FrameSlot& slot, const TargetFrame& tf, PassList pa
   ctx.shadow = &shadow_;
   ctx.extent = tf.extent;
   ctx.overlay = in.overlay && tf.overlay;
+  return ctx;
+}
+
+Status FrameRecorder::record(const PassContext& ctx, const TargetFrame& tf, PassList passes) {
+  OSSA_VK(vkResetCommandBuffer(ctx.cmd, 0), "vkResetCommandBuffer");
+  VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
+  bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
+  OSSA_VK(vkBeginCommandBuffer(ctx.cmd, &bi), "vkBeginCommandBuffer");
   recordPasses(ctx, tf, passes);
   return {};
 }

@@ -27,7 +27,8 @@ class FrameRecorder {
   Status render(RenderTarget& target, PassList passes, const FrameInput& in, FrameSlot** submitted = nullptr);
 
  private:
-  Status record(FrameSlot& slot, const TargetFrame& tf, PassList passes, const FrameInput& in);
+  PassContext context(const FrameSlot& slot, const TargetFrame& tf, const FrameInput& in) const;
+  Status record(const PassContext& ctx, const TargetFrame& tf, PassList passes);
   void recordPasses(const PassContext& ctx, const TargetFrame& tf, PassList passes);
   Status submit(FrameSlot& slot, const TargetFrame& tf);
 

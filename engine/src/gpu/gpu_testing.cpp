@@ -12,6 +12,8 @@ void injectAllocationFailure(Gpu& gpu, std::int64_t n) { GpuAccess::of(gpu).devi
 void injectDeviceLost(Gpu& gpu, std::int64_t n) { GpuAccess::of(gpu).device.faults.submits = n < 0 ? -1 : n; }
 void injectSwapchainFailure(Gpu& gpu, std::int64_t n) { GpuAccess::of(gpu).device.faults.swapchains = n < 0 ? -1 : n; }
 
+std::uint64_t pipelineBuilds(Gpu& gpu) { return GpuAccess::of(gpu).pipelines.builds(); }
+
 std::uint32_t textureMipLevels(Gpu& gpu, TextureHandle texture) {
   const GpuTexture* t = texture ? GpuAccess::of(gpu).textures.find(texture) : nullptr;
   return t ? t->image.mip_levels : 0;

@@ -57,6 +57,13 @@ class Pass {
  public:
   virtual ~Pass() = default;
   virtual PassInfo info() const = 0;
+  /// Builds the pipelines record() will look up for this frame (PipelineCache::require), before
+  /// anything is recorded: recording then only finds them.
+  virtual Status prepare(const PassContext& ctx, PipelineCache& cache) const {
+    (void)ctx;
+    (void)cache;
+    return {};
+  }
   /// Records the pass's commands (inside the target's render pass for PassAttachments::target).
   virtual void record(const PassContext& ctx) const = 0;
 };
@@ -67,13 +74,16 @@ class Pass {
 /// `depth_only` (the shadow pass) draws the draw's DrawItem::shadow_lod instead of its lod.
 void recordDraw(const PassContext& ctx, std::uint32_t index, bool depth_only = false);
 
-/// The pipeline a pass draws `d` with, or VK_NULL_HANDLE to leave the draw out.
-using PickPipeline = VkPipeline (*)(const PassContext& ctx, const DrawItem& d);
+/// The pipeline key a pass draws `d` with; false leaves the draw out.
+using PickKey = bool (*)(const FrameDesc& frame, const DrawItem& d, PipelineKey& key);
 
-/// Records every draw of the frame that `pick` gives a pipeline, in FrameDesc::draws order:
-/// binds the pipeline when it changes, the draw's texture set (set 1), then recordDraw.
-/// Shared by the scene, blend and shadow passes (`depth_only`: the shadow pass, see recordDraw).
-void recordMeshDraws(const PassContext& ctx, PickPipeline pick, bool depth_only = false);
+/// Builds the pipelines of `set` that `pick` gives the frame's draws (a mesh pass's prepare()).
+Status prepareMeshDraws(const PassContext& ctx, PipelineCache& cache, const PipelineSet& set, PickKey pick);
+/// Records every draw of the frame that `pick` gives a key, in FrameDesc::draws order, with
+/// the key's pipeline of `set`: binds the pipeline when it changes, the draw's texture sets
+/// (sets 1 and 3), then recordDraw. Shared by the scene, blend and shadow passes
+/// (`depth_only`: the shadow pass, see recordDraw).
+void recordMeshDraws(const PassContext& ctx, const PipelineSet& set, PickKey pick, bool depth_only = false);
 
 /// An ordered list of passes, recorded front to back.
 using PassList = std::span<const std::unique_ptr<Pass>>;

@@ -29,12 +29,28 @@ void recordDraw(const PassContext& ctx, std::uint32_t index, bool depth_only) {
   vkCmdDrawIndexed(ctx.cmd, level.count, d.instance_count, level.first, 0, 0);
 }
 
-void recordMeshDraws(const PassContext& ctx, PickPipeline pick, bool depth_only) {
+Status prepareMeshDraws(const PassContext& ctx, PipelineCache& cache, const PipelineSet& set, PickKey pick) {
+  PipelineKey key, last;
+  bool any = false;
+  for (const DrawItem& d : ctx.frame->draws) {
+    if (!pick(*ctx.frame, d, key) || (any && key == last)) continue;
+    OSSA_TRY(cache.require(set, key));
+    last = key;
+    any = true;
+  }
+  return {};
+}
+
+void recordMeshDraws(const PassContext& ctx, const PipelineSet& set, PickKey pick, bool depth_only) {
   const VkPipelineLayout layout = ctx.cache->layout();
   VkPipeline bound = VK_NULL_HANDLE;
+  PipelineKey key, last;
+  VkPipeline p = VK_NULL_HANDLE;
   for (std::size_t i = 0; i < ctx.frame->draws.size(); ++i) {
     const DrawItem& d = ctx.frame->draws[i];
-    const VkPipeline p = pick(ctx, d);
+    if (!pick(*ctx.frame, d, key)) continue;
+    if (p == VK_NULL_HANDLE || !(key == last)) p = set.get(key);  // a find; prepare() built it
+    last = key;
     if (p == VK_NULL_HANDLE) continue;
     if (p != bound) {
       vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);

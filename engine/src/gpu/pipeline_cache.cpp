@@ -185,6 +185,7 @@ Result<Owned<VkPipeline>> buildPipeline(VkDevice d, const PipelineDesc& p) {
 Status PipelineCache::create(Device& dev, bool eager) {
   dev_ = &dev;
   eager_ = eager;
+  pipelines_.reserve(512);  // every key of a few render passes: finds and inserts never rehash
   OSSA_TRY(createSetLayouts());
   VkDevice d = dev.get();
   VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(DrawConstants)};
@@ -287,95 +288,92 @@ Result<VkDescriptorSet> PipelineCache::allocateSet(VkDescriptorSetLayout layout,
   return set;
 }
 
-namespace {
-
-/// A kind taken apart: the mesh kind under a shadowed or blended one, and what it adds.
-struct KindParts {
-  PipelineKind base;
-  bool receive_shadows = false;
-  bool blend = false;
-};
-
-KindParts splitKind(PipelineKind kind) {
-  const auto k = static_cast<int>(kind);
-  if (kind >= PipelineKind::blend_skinned) {  // two-sided mesh kinds with blending
-    const int b = k - static_cast<int>(PipelineKind::blend_skinned);
-    return {b % 2 == 0 ? PipelineKind::skinned_two_sided : PipelineKind::statics_two_sided, b >= 2, true};
-  }
-  if (kind >= PipelineKind::skinned_shadowed)
-    return {static_cast<PipelineKind>(k - static_cast<int>(PipelineKind::skinned_shadowed)), true, false};
-  return {kind};
+PipelineKey PipelineSet::complete(PipelineKey key) const {
+  key.depth_only = depth_only;
+  key.samples = static_cast<std::uint8_t>(depth_only ? 1 : samples);
+  return key.normalized();
 }
 
-// Debug names: each kind's enumerator, as spelled in PipelineKind.
-constexpr const char* kNames[] = {".skinned", ".skinned_two_sided", ".statics", ".statics_two_sided", ".lines",
-                                  ".write_back", ".ground", ".background", ".shadow_skinned", ".shadow_static",
-                                  ".shadow_skinned_cutout", ".shadow_static_cutout", ".skinned_shadowed",
-                                  ".skinned_two_sided_shadowed", ".statics_shadowed", ".statics_two_sided_shadowed",
-                                  ".blend_skinned", ".blend_static", ".blend_skinned_shadowed",
-                                  ".blend_static_shadowed"};
-static_assert(std::size(kNames) == static_cast<std::size_t>(PipelineKind::count));
-constexpr const char* kSkinning[] = {"", ".dq", ".dq_scaled"};
+VkPipeline PipelineSet::get(PipelineKey key) const { return cache->find(pass, complete(key)); }
 
-}  // namespace
+VkPipeline PipelineCache::find(VkRenderPass pass, PipelineKey key) const {
+  const auto it = pipelines_.find(Slot{key.pack(), pass});
+  return it == pipelines_.end() ? VK_NULL_HANDLE : it->second.get();
+}
 
-Result<Owned<VkPipeline>> PipelineCache::build(PipelineKind kind, VkRenderPass pass,
-                                               VkSampleCountFlagBits samples, std::int32_t skinning) const {
-  const KindParts parts = splitKind(kind);
-  const bool culled = parts.base == PipelineKind::skinned || parts.base == PipelineKind::statics;
-  PipelineDesc p{skinned_vs_.get(), lit_fs_.get(), layout_.get(), pass, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
-                 culled ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT) : VkCullModeFlags(VK_CULL_MODE_NONE)};
-  p.receive_shadows = parts.receive_shadows;
-  p.blend = parts.blend;
-  p.samples = samples;
-  p.skinning = skinning;
-  const bool static_vs = parts.base == PipelineKind::statics || parts.base == PipelineKind::statics_two_sided ||
-                         parts.base == PipelineKind::shadow_static || parts.base == PipelineKind::shadow_static_cutout;
-  if (static_vs) {
-    p.vs = static_vs_.get();
-    p.skin_inputs = false;
-  }
-  if (isShadowKind(parts.base)) {  // depth only; the cutout kinds alpha-test in shadow_cutout.frag
-    p.depth_only = true;
-    const bool cutout = parts.base == PipelineKind::shadow_skinned_cutout || parts.base == PipelineKind::shadow_static_cutout;
-    p.fs = cutout ? shadow_cutout_fs_.get() : VK_NULL_HANDLE;
-  } else if (parts.base == PipelineKind::lines) {
-    p.vs = line_vs_.get();
-    p.fs = line_fs_.get();
-    p.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
-    p.depth_test = false;
-    p.line_vertices = true;
-  } else if (parts.base == PipelineKind::ground) {
-    p.vs = ground_vs_.get();
-    p.fs = ground_fs_.get();
-    p.no_vertices = true;
-  } else if (parts.base == PipelineKind::background) {
-    p.vs = background_vs_.get();
-    p.fs = background_fs_.get();
-    p.no_vertices = true;
-    p.depth_test = false;
-  } else if (parts.base == PipelineKind::write_back) {
-    if (!dev_->vertexStores()) return Owned<VkPipeline>();  // unsupported: left empty
-    p.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
-    p.rasterizer_discard = true;
-    p.write_back = true;
+Result<Owned<VkPipeline>> PipelineCache::build(PipelineKey key, VkRenderPass pass) const {
+  const bool skinned_vs = key.vertex == VertexSource::skinned;
+  PipelineDesc p{skinned_vs ? skinned_vs_.get() : static_vs_.get(), lit_fs_.get(), layout_.get(), pass,
+                 VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
+                 key.cull == CullMode::back ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT) : VkCullModeFlags(VK_CULL_MODE_NONE)};
+  p.skin_inputs = skinned_vs;
+  p.receive_shadows = key.receive_shadows;
+  p.blend = key.alpha == AlphaMode::blend && !key.depth_only;
+  p.samples = static_cast<VkSampleCountFlagBits>(key.samples);
+  p.skinning = static_cast<std::int32_t>(key.skinning);
+  p.depth_only = key.depth_only;  // the cutout alpha-tests in shadow_cutout.frag; opaque has no fragment stage
+  if (key.depth_only) p.fs = key.alpha == AlphaMode::opaque ? VK_NULL_HANDLE : shadow_cutout_fs_.get();
+  switch (key.program) {
+    case Program::lit: break;
+    case Program::lines:
+      p.vs = line_vs_.get();
+      p.fs = line_fs_.get();
+      p.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
+      p.depth_test = false;
+      p.line_vertices = true;
+      break;
+    case Program::ground:
+    case Program::background:
+      p.vs = key.program == Program::ground ? ground_vs_.get() : background_vs_.get();
+      p.fs = key.program == Program::ground ? ground_fs_.get() : background_fs_.get();
+      p.no_vertices = true;
+      p.depth_test = key.program == Program::ground;
+      break;
+    case Program::write_back:
+      if (!dev_->vertexStores()) return Owned<VkPipeline>();  // unsupported: left empty
+      p.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+      p.rasterizer_discard = true;
+      p.write_back = true;
+      break;
   }
   return buildPipeline(dev_->get(), p);
 }
 
-Status PipelineCache::buildKinds(PipelineSet& set, std::int32_t skinning) const {
-  PipelineSet::Kinds& dst = skinning == 0 ? set.pipelines : set.dual_quaternion[std::size_t(skinning - 1)];
-  PipelineSet::Kinds built;
-  for (std::size_t k = 0; k < dst.size(); ++k) {
-    const auto kind = static_cast<PipelineKind>(k);
-    if (isShadowKind(kind) != set.depth_only) continue;  // left empty: not for this kind of pass
-    if (skinning > 0 && !usesSkinnedVert(kind)) continue;
-    auto p = build(kind, set.pass, set.depth_only ? VK_SAMPLE_COUNT_1_BIT : set.samples, skinning);
-    if (!p) return p.error();  // nothing of this variant is kept
-    built[k] = std::move(*p);
-    if (built[k]) dev_->name(VK_OBJECT_TYPE_PIPELINE, built[k].get(), std::string(set.tag) + kNames[k] + kSkinning[skinning]);
+Status PipelineCache::require(const PipelineSet& set, PipelineKey key) {
+  key = set.complete(key);
+  const Slot slot{key.pack(), set.pass};
+  if (pipelines_.contains(slot)) return {};
+  auto p = build(key, set.pass);
+  if (!p) return p.error();
+  ++builds_;
+  if (*p) dev_->name(VK_OBJECT_TYPE_PIPELINE, p->get(), set.tag + key.name());
+  pipelines_.emplace(slot, std::move(*p));
+  return {};
+}
+
+Status PipelineCache::warm(const PipelineSet& set) {
+  constexpr PaletteLayout layouts[] = {PaletteLayout::matrices, PaletteLayout::dual_quaternions,
+                                       PaletteLayout::dual_quaternions_scaled};
+  for (int v = 0; v < 4; ++v) {  // static, then skinned with each method
+    const bool skinned = v > 0;
+    const PaletteLayout layout = layouts[skinned ? v - 1 : 0];
+    if (set.depth_only) {
+      for (AlphaMode a : {AlphaMode::opaque, AlphaMode::mask}) OSSA_TRY(require(set, meshKey(skinned, layout, false, a, false)));
+      continue;
+    }
+    for (bool shadows : {false, true}) {
+      OSSA_TRY(require(set, meshKey(skinned, layout, true, AlphaMode::opaque, shadows)));
+      OSSA_TRY(require(set, meshKey(skinned, layout, false, AlphaMode::opaque, shadows)));
+      OSSA_TRY(require(set, meshKey(skinned, layout, false, AlphaMode::blend, shadows)));
+    }
+    if (skinned) {
+      PipelineKey wb = programKey(Program::write_back);
+      wb.skinning = layout;
+      OSSA_TRY(require(set, wb));
+    }
   }
-  dst = std::move(built);
+  if (set.depth_only) return {};
+  for (Program p : {Program::ground, Program::background, Program::lines}) OSSA_TRY(require(set, programKey(p)));
   return {};
 }
 
@@ -388,32 +386,19 @@ Result<const PipelineSet*> PipelineCache::forPass(VkRenderPass pass, const char*
   set->samples = samples;
   set->depth_only = depth_only;
   set->tag = tag;
-  OSSA_TRY(buildKinds(*set, 0));  // the dual-quaternion variants wait for a frame that draws with them (prepare)
-  for (std::int32_t v = 0; eager_ && v < 2; ++v) {
-    OSSA_TRY(buildKinds(*set, v + 1));
-    set->dual_quaternion_built[static_cast<std::size_t>(v)] = true;
+  set->cache = this;
+  if (eager_) {
+    if (auto st = warm(*set); !st) {
+      release(pass);
+      return st.error();
+    }
   }
   sets_.push_back(std::move(set));
   return sets_.back().get();
 }
 
-Status PipelineCache::prepare(const PipelineSet& set, const FrameDesc& frame) {
-  std::array<bool, 2> needed{};
-  for (const DrawItem& d : frame.draws)
-    if (d.skinned && d.palette_layout != PaletteLayout::matrices)
-      needed[d.palette_layout == PaletteLayout::dual_quaternions ? 0 : 1] = true;
-  for (std::size_t v = 0; v < needed.size(); ++v) {
-    if (!needed[v] || set.dual_quaternion_built[v]) continue;
-    for (const auto& s : sets_) {
-      if (s.get() != &set) continue;
-      OSSA_TRY(buildKinds(*s, static_cast<std::int32_t>(v + 1)));
-      s->dual_quaternion_built[v] = true;
-    }
-  }
-  return {};
-}
-
 void PipelineCache::release(VkRenderPass pass) {
+  std::erase_if(pipelines_, [pass](const auto& p) { return p.first.pass == pass; });
   std::erase_if(sets_, [pass](const auto& s) { return s->pass == pass; });
 }
 

@@ -36,8 +36,9 @@ struct GpuOptions {
   bool vsync = true;                ///< window present mode FIFO (else MAILBOX/IMMEDIATE when available)
   std::string app_name = "ossa";    ///< for the instance and debug names
   int msaa = 4;                     ///< samples per pixel (1, 2, 4, 8), clamped to what the device supports
-  bool eager_pipelines = false;     ///< build the dual-quaternion pipeline variants with each pass, not on first use
-                                    ///< (the viewer sets it: switching the method live then never stalls a frame)
+  bool eager_pipelines = false;     ///< build the common pipelines (every skinning method, shadows on and off, ...)
+                                    ///< with each render pass, not each on the first frame that draws with it (the
+                                    ///< viewer sets it: switching a method or look live then never stalls a frame)
 };
 
 /// What the validation layer said since creation (or the last reset).

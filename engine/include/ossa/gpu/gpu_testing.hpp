@@ -19,6 +19,9 @@ void injectDeviceLost(Gpu& gpu, std::int64_t n);
 /// After `n` more successful swapchain creations, creating the swapchain fails
 /// (VK_ERROR_SURFACE_LOST_KHR), as on a lost window surface.
 void injectSwapchainFailure(Gpu& gpu, std::int64_t n);
+/// Graphics pipelines built so far, for every render pass (each key's on its first use, or with
+/// GpuOptions::eager_pipelines the common keys when a render pass is made).
+std::uint64_t pipelineBuilds(Gpu& gpu);
 /// Mip levels of a texture's image (0 for an unknown handle): the chain made at upload.
 std::uint32_t textureMipLevels(Gpu& gpu, TextureHandle texture);
 /// Applies an injection written as "allocation:N", "device_lost:N" or "swapchain:N".

@@ -9,9 +9,13 @@ class BackgroundPass final : public Pass {
  public:
   PassInfo info() const override { return {"background", PassAttachments::target, 0, 0}; }
 
+  Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
+    return !ctx.frame->environment_background ? Status{} : cache.require(*ctx.pipelines, programKey(Program::background));
+  }
+
   void record(const PassContext& ctx) const override {
     if (!ctx.frame->environment_background) return;
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(PipelineKind::background));
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(programKey(Program::background)));
     const DrawConstants pc{0};
     vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                        sizeof(pc), &pc);

@@ -12,12 +12,16 @@ class BlendPass final : public Pass {
     return {"blend", PassAttachments::target, kInputDraws | kInputPalettes | kInputShadowMap, 0};
   }
 
-  void record(const PassContext& ctx) const override { recordMeshDraws(ctx, pick); }
+  Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
+    return prepareMeshDraws(ctx, cache, *ctx.pipelines, pick);
+  }
+  void record(const PassContext& ctx) const override { recordMeshDraws(ctx, *ctx.pipelines, pick); }
 
  private:
-  static VkPipeline pick(const PassContext& ctx, const DrawItem& d) {
-    if (d.shading.alpha_mode != AlphaMode::blend || !(d.visibility & kVisibleCamera)) return VK_NULL_HANDLE;
-    return ctx.pipelines->get(blendPipeline(d.skinned, ctx.frame->shadows), d.palette_layout);
+  static bool pick(const FrameDesc& frame, const DrawItem& d, PipelineKey& key) {
+    if (d.shading.alpha_mode != AlphaMode::blend || !(d.visibility & kVisibleCamera)) return false;
+    key = meshKey(d.skinned, d.palette_layout, false, AlphaMode::blend, frame.shadows);  // two-sided
+    return true;
   }
 };
 

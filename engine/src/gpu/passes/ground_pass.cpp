@@ -8,9 +8,13 @@ class GroundPass final : public Pass {
  public:
   PassInfo info() const override { return {"ground", PassAttachments::target, kInputShadowMap, 0}; }
 
+  Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
+    return ctx.frame->ground.w <= 0.0f ? Status{} : cache.require(*ctx.pipelines, programKey(Program::ground));
+  }
+
   void record(const PassContext& ctx) const override {
     if (ctx.frame->ground.w <= 0.0f) return;
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(PipelineKind::ground));
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(programKey(Program::ground)));
     const DrawConstants pc{0};
     vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                        sizeof(pc), &pc);

@@ -10,15 +10,18 @@ class ScenePass final : public Pass {
     return {"scene", PassAttachments::target, kInputDraws | kInputPalettes | kInputShadowMap, 0};
   }
 
-  void record(const PassContext& ctx) const override { recordMeshDraws(ctx, pick); }
+  Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
+    return prepareMeshDraws(ctx, cache, *ctx.pipelines, pick);
+  }
+  void record(const PassContext& ctx) const override { recordMeshDraws(ctx, *ctx.pipelines, pick); }
 
  private:
-  static VkPipeline pick(const PassContext& ctx, const DrawItem& d) {
-    if (d.shading.alpha_mode == AlphaMode::blend) return VK_NULL_HANDLE;  // the blend pass's, after every opaque draw
-    if (!(d.visibility & kVisibleCamera)) return VK_NULL_HANDLE;
-    const bool cull = ctx.frame->cull_back_faces && !d.shading.double_sided;
-    const PipelineKind kind = meshPipeline(d.skinned, cull, ctx.frame->shadows);
-    return d.skinned ? ctx.pipelines->get(kind, d.palette_layout) : ctx.pipelines->get(kind);
+  static bool pick(const FrameDesc& frame, const DrawItem& d, PipelineKey& key) {
+    if (d.shading.alpha_mode == AlphaMode::blend) return false;  // the blend pass's, after every opaque draw
+    if (!(d.visibility & kVisibleCamera)) return false;
+    const bool cull = frame.cull_back_faces && !d.shading.double_sided;
+    key = meshKey(d.skinned, d.palette_layout, cull, d.shading.alpha_mode, frame.shadows);
+    return true;
   }
 };
 

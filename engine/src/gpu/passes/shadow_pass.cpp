@@ -14,20 +14,24 @@ class ShadowPass final : public Pass {
     return {"shadow", PassAttachments::own, kInputDraws | kInputPalettes, kInputShadowMap};
   }
 
+  Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
+    return ctx.frame->shadows ? prepareMeshDraws(ctx, cache, ctx.shadow->pipelines(), pick) : Status{};
+  }
+
   void record(const PassContext& ctx) const override {
     if (!ctx.frame->shadows) return;
     begin(ctx);
     vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.cache->layout(), 0, 1, &ctx.slot->set0, 0,
                             nullptr);
-    recordMeshDraws(ctx, pick, true);  // each draw's depth-only level (DrawItem::shadow_lod)
+    recordMeshDraws(ctx, ctx.shadow->pipelines(), pick, true);  // each draw's depth-only level (DrawItem::shadow_lod)
     vkCmdEndRenderPass(ctx.cmd);
   }
 
  private:
-  static VkPipeline pick(const PassContext& ctx, const DrawItem& d) {
-    if (!(d.visibility & kVisibleShadow)) return VK_NULL_HANDLE;
-    const bool cutout = d.shading.alpha_mode != AlphaMode::opaque;
-    return ctx.shadow->pipelines().get(shadowPipeline(d.skinned, cutout), d.palette_layout);
+  static bool pick(const FrameDesc&, const DrawItem& d, PipelineKey& key) {
+    if (!(d.visibility & kVisibleShadow)) return false;
+    key = meshKey(d.skinned, d.palette_layout, false, d.shading.alpha_mode, false);  // the set makes it depth-only
+    return true;
   }
 
   static void begin(const PassContext& ctx) {

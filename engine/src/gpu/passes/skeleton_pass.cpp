@@ -8,9 +8,13 @@ class SkeletonPass final : public Pass {
  public:
   PassInfo info() const override { return {"skeleton", PassAttachments::target, kInputLines, 0}; }
 
+  Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
+    return ctx.frame->lines.empty() ? Status{} : cache.require(*ctx.pipelines, programKey(Program::lines));
+  }
+
   void record(const PassContext& ctx) const override {
     if (ctx.frame->lines.empty()) return;
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(PipelineKind::lines));
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(programKey(Program::lines)));
     const DrawConstants pc{0};
     vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                        sizeof(pc), &pc);

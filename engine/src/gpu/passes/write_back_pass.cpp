@@ -12,11 +12,16 @@ class WriteBackPass final : public Pass {
     return {"write_back", PassAttachments::target, kInputDraws | kInputPalettes, kInputWriteBack};
   }
 
+  Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
+    return ctx.frame->draws.empty() ? Status{} : cache.require(*ctx.pipelines, key(*ctx.frame));
+  }
+
   void record(const PassContext& ctx) const override {
     if (ctx.frame->draws.empty()) return;
+    const VkPipeline pipeline = ctx.pipelines->get(key(*ctx.frame));
+    if (pipeline == VK_NULL_HANDLE) return;  // no vertexStores: skinOnGpu refuses before this
     const VkPipelineLayout layout = ctx.cache->layout();
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
-                      ctx.pipelines->get(PipelineKind::write_back, ctx.frame->draws[0].palette_layout));
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
     const VkDescriptorSet white = ctx.textures->find(TextureHandle{})->set;
     vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &white, 0, nullptr);
     const DrawConstants pc{0};
@@ -27,6 +32,13 @@ class WriteBackPass final : public Pass {
     const VkBuffer vb = mesh.vertices.buffer.get();
     vkCmdBindVertexBuffers(ctx.cmd, 0, 1, &vb, &zero);
     vkCmdDraw(ctx.cmd, mesh.vertex_count, 1, 0, 0);
+  }
+
+ private:
+  static PipelineKey key(const FrameDesc& frame) {
+    PipelineKey k = programKey(Program::write_back);
+    k.skinning = frame.draws[0].palette_layout;
+    return k;
   }
 };
 

@@ -1,0 +1,97 @@
+// PipelineKey: packing, normalization and debug names.
+#include "gpu/pipeline_key.hpp"
+
+#include <bit>
+
+namespace ossa::gpu {
+namespace {
+
+// Bit positions and widths of pack().
+constexpr int kVertexAt = 0, kSkinningAt = 2, kCullAt = 4, kAlphaAt = 5, kDepthOnlyAt = 7, kShadowsAt = 8,
+              kProgramAt = 9, kSamplesAt = 12;
+
+std::uint32_t field(std::uint32_t bits, int at, int width) { return (bits >> at) & ((1u << width) - 1u); }
+
+}  // namespace
+
+std::uint32_t PipelineKey::pack() const {
+  const auto log2_samples = static_cast<std::uint32_t>(std::countr_zero(static_cast<unsigned>(samples ? samples : 1)));
+  return static_cast<std::uint32_t>(vertex) << kVertexAt | static_cast<std::uint32_t>(skinning) << kSkinningAt |
+         static_cast<std::uint32_t>(cull) << kCullAt | static_cast<std::uint32_t>(alpha) << kAlphaAt |
+         std::uint32_t(depth_only) << kDepthOnlyAt | std::uint32_t(receive_shadows) << kShadowsAt |
+         static_cast<std::uint32_t>(program) << kProgramAt | log2_samples << kSamplesAt;
+}
+
+PipelineKey PipelineKey::unpack(std::uint32_t bits) {
+  PipelineKey k;
+  k.vertex = static_cast<VertexSource>(field(bits, kVertexAt, 2));
+  k.skinning = static_cast<PaletteLayout>(field(bits, kSkinningAt, 2));
+  k.cull = static_cast<CullMode>(field(bits, kCullAt, 1));
+  k.alpha = static_cast<AlphaMode>(field(bits, kAlphaAt, 2));
+  k.depth_only = field(bits, kDepthOnlyAt, 1) != 0;
+  k.receive_shadows = field(bits, kShadowsAt, 1) != 0;
+  k.program = static_cast<Program>(field(bits, kProgramAt, 3));
+  k.samples = static_cast<std::uint8_t>(1u << field(bits, kSamplesAt, 3));
+  return k;
+}
+
+PipelineKey PipelineKey::normalized() const {
+  PipelineKey k = *this;
+  if (k.vertex != VertexSource::skinned) k.skinning = PaletteLayout::matrices;
+  if (k.program == Program::lit) {
+    if (k.depth_only) {  // the shadow map: two-sided, and only "cutout or not" matters
+      k.cull = CullMode::none;
+      k.receive_shadows = false;
+      if (k.alpha == AlphaMode::blend) k.alpha = AlphaMode::mask;
+    } else if (k.alpha == AlphaMode::mask) {
+      k.alpha = AlphaMode::opaque;  // lit.frag discards by the draw's own mode
+    }
+    return k;
+  }
+  // The fixed programs: their vertex source, two-sided, opaque, colour passes.
+  const PaletteLayout skinning = k.program == Program::write_back ? k.skinning : PaletteLayout::matrices;
+  const VertexSource vertex = k.program == Program::write_back ? VertexSource::skinned
+                              : k.program == Program::lines    ? VertexSource::lines
+                                                               : VertexSource::none;
+  PipelineKey fixed;
+  fixed.program = k.program;
+  fixed.vertex = vertex;
+  fixed.skinning = skinning;
+  fixed.cull = CullMode::none;
+  fixed.samples = k.samples;
+  return fixed;
+}
+
+std::string PipelineKey::name() const {
+  constexpr const char* programs[] = {".lit", ".ground", ".background", ".lines", ".write_back"};
+  constexpr const char* vertices[] = {".static", ".skinned", "", ""};
+  constexpr const char* layouts[] = {"", ".dq", ".dq_scaled", ".skinning3"};
+  constexpr const char* alphas[] = {"", ".mask", ".blend", ".alpha3"};
+  std::string n = std::string(depth_only ? ".shadow" : "") + programs[static_cast<int>(program) % 5] +
+                  vertices[static_cast<int>(vertex) % 4] + layouts[static_cast<int>(skinning) % 4];
+  if (cull == CullMode::none && program == Program::lit && !depth_only) n += ".two_sided";
+  n += alphas[static_cast<int>(alpha) % 4];
+  if (receive_shadows) n += ".shadowed";
+  if (samples > 1) n += ".x" + std::to_string(samples);
+  return n;
+}
+
+PipelineKey meshKey(bool skinned, PaletteLayout layout, bool cull, AlphaMode alpha, bool receive_shadows,
+                    bool depth_only) {
+  PipelineKey k;
+  k.vertex = skinned ? VertexSource::skinned : VertexSource::statics;
+  k.skinning = layout;
+  k.cull = cull ? CullMode::back : CullMode::none;
+  k.alpha = alpha;
+  k.receive_shadows = receive_shadows;
+  k.depth_only = depth_only;
+  return k.normalized();
+}
+
+PipelineKey programKey(Program program) {
+  PipelineKey k;
+  k.program = program;
+  return k.normalized();
+}
+
+}  // namespace ossa::gpu

@@ -1,0 +1,65 @@
+#pragma once
+// PipelineKey: everything that tells one graphics pipeline from another except
+// the render pass it draws into — what feeds the vertex stage, how it skins,
+// culls and blends, whether it only writes depth or samples the shadow map, the
+// program, and the render pass's sample count. It packs into 32 bits (the hash);
+// the pipeline cache keys its map by (PipelineKey, VkRenderPass). A new skinning
+// method or alpha mode is a new value of its field, not a new enum row.
+// No Vulkan here: tests use it directly.
+#include <cstdint>
+#include <string>
+
+#include "ossa/gpu/gpu.hpp"
+
+namespace ossa::gpu {
+
+/// What the vertex stage reads.
+enum class VertexSource : std::uint8_t {
+  statics,  ///< static.vert: the Vertex format without joints and weights
+  skinned,  ///< skinned.vert: the whole Vertex format
+  lines,    ///< line.vert: LineVertex
+  none,     ///< no vertex buffer (the shader makes its own vertices)
+};
+
+/// The shaders a pipeline runs (with its VertexSource for the mesh programs).
+enum class Program : std::uint8_t {
+  lit,         ///< skinned.vert or static.vert + lit.frag; depth-only: no fragment stage, or shadow_cutout.frag
+  ground,      ///< ground.vert + ground.frag: the ground square
+  background,  ///< background.vert + background.frag: the environment behind everything, no depth test
+  lines,       ///< line.vert + line.frag, no depth test
+  write_back,  ///< skinned.vert with WRITE_BACK: points, rasterizer discard (needs vertexStores)
+};
+
+enum class CullMode : std::uint8_t { back, none };
+
+struct PipelineKey {
+  VertexSource vertex = VertexSource::statics;
+  PaletteLayout skinning = PaletteLayout::matrices;  ///< skinned.vert's SKINNING (skinned vertices only)
+  CullMode cull = CullMode::back;
+  AlphaMode alpha = AlphaMode::opaque;  ///< blend: blending on, depth write off; depth-only mask/blend: cutout
+  bool depth_only = false;              ///< no colour attachment, depth bias (the shadow map)
+  bool receive_shadows = false;         ///< lit.frag's RECEIVE_SHADOWS
+  Program program = Program::lit;
+  std::uint8_t samples = 1;  ///< the render pass's samples per pixel (1, 2, 4, 8, ...)
+
+  /// The fields as bits: vertex 2, skinning 2, cull 1, alpha 2, depth_only 1, receive_shadows 1,
+  /// program 3, log2(samples) 3; 15 bits in all.
+  std::uint32_t pack() const;
+  static PipelineKey unpack(std::uint32_t bits);
+  /// The key with the fields that cannot change its pipeline set to their defaults, so that keys
+  /// which build the same pipeline are one key (a static mesh's skinning method, mask against
+  /// opaque in a colour pass — lit.frag reads the draw's mode —, a fixed program's cull mode).
+  PipelineKey normalized() const;
+  /// For debug names: ".lit.skinned.dq.two_sided.blend.shadowed.x4" and so on.
+  std::string name() const;
+
+  friend bool operator==(const PipelineKey& a, const PipelineKey& b) { return a.pack() == b.pack(); }
+};
+
+/// The key of a lit mesh draw in a colour pass, or (`depth_only`) in the shadow map.
+PipelineKey meshKey(bool skinned, PaletteLayout layout, bool cull, AlphaMode alpha, bool receive_shadows,
+                    bool depth_only = false);
+/// The key of a program that draws no meshes (ground, background, lines).
+PipelineKey programKey(Program program);
+
+}  // namespace ossa::gpu
