@@ -19,7 +19,7 @@ std::vector<PipelineKey> everyKey() {
       for (int c = 0; c < 2; ++c)
         for (int a = 0; a < 3; ++a)
           for (int bits = 0; bits < 4; ++bits)
-            for (int p = 0; p < 5; ++p)
+            for (int p = 0; p < kMaxPrograms; ++p)
               for (std::uint8_t n : {1, 2, 4, 8}) {
                 PipelineKey k;
                 k.vertex = static_cast<VertexSource>(v);
@@ -63,16 +63,19 @@ TEST(PipelineKey, DistinctKeysPackAndCompareDistinctly) {
 }
 
 TEST(PipelineKey, NormalizationFoldsOnlyWhatCannotChangeThePipeline) {
+  const auto mesh = [](bool skinned, PaletteLayout layout, bool cull, AlphaMode alpha) {
+    return meshKey(skinned, layout, cull, alpha, false).normalized();
+  };
   // A static mesh has no skinning method; a skinned one keeps it.
-  EXPECT_TRUE(meshKey(false, PaletteLayout::dual_quaternions, true, AlphaMode::opaque, false) ==
-              meshKey(false, PaletteLayout::matrices, true, AlphaMode::opaque, false));
-  EXPECT_FALSE(meshKey(true, PaletteLayout::dual_quaternions, true, AlphaMode::opaque, false) ==
-               meshKey(true, PaletteLayout::matrices, true, AlphaMode::opaque, false));
+  EXPECT_TRUE(mesh(false, PaletteLayout::dual_quaternions, true, AlphaMode::opaque) ==
+              mesh(false, PaletteLayout::matrices, true, AlphaMode::opaque));
+  EXPECT_FALSE(mesh(true, PaletteLayout::dual_quaternions, true, AlphaMode::opaque) ==
+               mesh(true, PaletteLayout::matrices, true, AlphaMode::opaque));
   // In a colour pass mask draws as opaque (lit.frag discards by the draw's mode); blend does not.
-  EXPECT_TRUE(meshKey(true, PaletteLayout::matrices, true, AlphaMode::mask, false) ==
-              meshKey(true, PaletteLayout::matrices, true, AlphaMode::opaque, false));
-  EXPECT_FALSE(meshKey(true, PaletteLayout::matrices, false, AlphaMode::blend, false) ==
-               meshKey(true, PaletteLayout::matrices, false, AlphaMode::opaque, false));
+  EXPECT_TRUE(mesh(true, PaletteLayout::matrices, true, AlphaMode::mask) ==
+              mesh(true, PaletteLayout::matrices, true, AlphaMode::opaque));
+  EXPECT_FALSE(mesh(true, PaletteLayout::matrices, false, AlphaMode::blend) ==
+               mesh(true, PaletteLayout::matrices, false, AlphaMode::opaque));
   // Depth only: two-sided, cutout or not.
   PipelineKey mask = meshKey(false, PaletteLayout::matrices, true, AlphaMode::mask, true);
   PipelineKey blend = meshKey(false, PaletteLayout::matrices, false, AlphaMode::blend, false);
@@ -80,14 +83,21 @@ TEST(PipelineKey, NormalizationFoldsOnlyWhatCannotChangeThePipeline) {
   mask.depth_only = blend.depth_only = opaque.depth_only = true;
   EXPECT_TRUE(mask.normalized() == blend.normalized());
   EXPECT_FALSE(mask.normalized() == opaque.normalized());
-  // The fixed programs ignore the mesh fields but not the sample count.
-  PipelineKey ground = programKey(Program::ground);
-  ground.cull = CullMode::back;
-  ground.alpha = AlphaMode::blend;
-  EXPECT_TRUE(ground.normalized() == programKey(Program::ground));
-  ground.samples = 4;
-  EXPECT_FALSE(ground.normalized() == programKey(Program::ground));
-  EXPECT_FALSE(programKey(Program::ground) == programKey(Program::background));
+  // An added program ignores the mesh fields but not its vertex source or the sample count.
+  const auto first = Program::added, second = static_cast<Program>(static_cast<int>(Program::added) + 1);
+  PipelineKey added = programKey(first, VertexSource::none);
+  added.cull = CullMode::back;
+  added.alpha = AlphaMode::blend;
+  added.receive_shadows = true;
+  EXPECT_TRUE(added.normalized() == programKey(first, VertexSource::none));
+  added.samples = 4;
+  EXPECT_FALSE(added.normalized() == programKey(first, VertexSource::none));
+  EXPECT_FALSE(programKey(first, VertexSource::none) == programKey(second, VertexSource::none));
+  EXPECT_FALSE(programKey(first, VertexSource::none) == programKey(first, VertexSource::lines));
+  // write_back keeps its skinning method.
+  PipelineKey wb = programKey(Program::write_back, VertexSource::skinned);
+  wb.skinning = PaletteLayout::dual_quaternions;
+  EXPECT_FALSE(wb.normalized() == programKey(Program::write_back, VertexSource::skinned));
   // Normalizing twice changes nothing.
   for (const PipelineKey& k : everyKey()) ASSERT_TRUE(k.normalized() == k.normalized().normalized()) << k.name();
 }

@@ -5,7 +5,7 @@
 
 namespace ossa::gpu {
 
-Status FrameRecorder::render(RenderTarget& target, PassList passes, const FrameInput& in, FrameSlot** submitted) {
+Status FrameRecorder::render(RenderTarget& target, const PassList& passes, const FrameInput& in, FrameSlot** submitted) {
   if (submitted) *submitted = nullptr;
   FrameSlot& slot = slots_.current();
   OSSA_TRY(slots_.wait(slot));
@@ -15,8 +15,9 @@ Status FrameRecorder::render(RenderTarget& target, PassList passes, const FrameI
   if (!*acquired) return {};  // nothing to draw now
   slots_.advance();
   OSSA_TRY(slots_.upload(slot, *in.frame, in.extras, meshes_, textures_));
+  for (const auto& p : passes.passes) p->writeUniforms(*in.frame, FrameSlots::uniforms(slot));
   const PassContext ctx = context(slot, tf, in);
-  for (const auto& p : passes) OSSA_TRY(p->prepare(ctx, pipes_));  // the pipelines of keys not drawn with yet
+  for (const auto& p : passes.passes) OSSA_TRY(p->prepare(ctx, pipes_));  // the pipelines of keys not drawn with yet
   OSSA_TRY(record(ctx, tf, passes));
   target.finish(slot.cmd, tf);
   OSSA_VK(vkEndCommandBuffer(slot.cmd), "vkEndCommandBuffer");
@@ -34,13 +35,12 @@ PassContext FrameRecorder::context(const FrameSlot& slot, const TargetFrame& tf,
   ctx.cache = &pipes_;
   ctx.meshes = &meshes_;
   ctx.textures = &textures_;
-  ctx.shadow = &shadow_;
   ctx.extent = tf.extent;
   ctx.overlay = in.overlay && tf.overlay;
   return ctx;
 }
 
-Status FrameRecorder::record(const PassContext& ctx, const TargetFrame& tf, PassList passes) {
+Status FrameRecorder::record(const PassContext& ctx, const TargetFrame& tf, const PassList& passes) {
   OSSA_VK(vkResetCommandBuffer(ctx.cmd, 0), "vkResetCommandBuffer");
   VkCommandBufferBeginInfo bi{VK_STRUCTURE_TYPE_COMMAND_BUFFER_BEGIN_INFO};
   bi.flags = VK_COMMAND_BUFFER_USAGE_ONE_TIME_SUBMIT_BIT;
@@ -49,10 +49,11 @@ Status FrameRecorder::record(const PassContext& ctx, const TargetFrame& tf, Pass
   return {};
 }
 
-void FrameRecorder::recordPasses(const PassContext& ctx, const TargetFrame& tf, PassList passes) {
-  // Passes with their own attachments (a shadow map) come first: the target's passes read what they make.
-  for (const auto& p : passes)
-    if (p->info().attachments == PassAttachments::own) p->record(ctx);
+void FrameRecorder::recordPasses(const PassContext& ctx, const TargetFrame& tf, const PassList& passes) {
+  // Passes that declared their own attachments come first: the target's passes read what they make
+  // (checkPassOrder saw to it), and their render passes order the writes before those reads.
+  for (std::size_t i = 0; i < passes.passes.size(); ++i)
+    if (passes.decls[i].attachments == PassAttachments::own) passes.passes[i]->record(ctx);
   const vec4 c = ctx.frame->clear_color;
   VkClearValue clears[2];
   clears[0].color = {{c.r, c.g, c.b, c.a}};
@@ -69,8 +70,8 @@ void FrameRecorder::recordPasses(const PassContext& ctx, const TargetFrame& tf, 
   vkCmdSetViewport(ctx.cmd, 0, 1, &vp);
   vkCmdSetScissor(ctx.cmd, 0, 1, &scissor);
   vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipes_.layout(), 0, 1, &ctx.slot->set0, 0, nullptr);
-  for (const auto& p : passes)
-    if (p->info().attachments == PassAttachments::target) p->record(ctx);
+  for (std::size_t i = 0; i < passes.passes.size(); ++i)
+    if (passes.decls[i].attachments == PassAttachments::target) passes.passes[i]->record(ctx);
   vkCmdEndRenderPass(ctx.cmd);
 }
 

@@ -1,9 +1,10 @@
 #pragma once
 // FrameRecorder: the one place a frame is recorded and submitted. For any
 // target and any pass list: wait for the frame slot, acquire the target's
-// image, upload the frame's data, begin the command buffer, record the passes
-// that own their attachments, then the target's render pass with every other
-// pass in order, let the target finish, submit, present.
+// image, upload the frame's data (and each pass's uniforms), let the passes
+// build the pipelines they will draw with, begin the command buffer, record the
+// passes that declared their own attachments, then the target's render pass with
+// every other pass in order, let the target finish, submit, present.
 #include "gpu/pass.hpp"
 #include "gpu/render_target.hpp"
 
@@ -19,17 +20,17 @@ struct FrameInput {
 class FrameRecorder {
  public:
   FrameRecorder(Device& dev, FrameSlots& slots, PipelineCache& pipes, const MeshTable& meshes,
-                const TextureTable& textures, const ShadowMap& shadow)
-      : dev_(dev), slots_(slots), pipes_(pipes), meshes_(meshes), textures_(textures), shadow_(shadow) {}
+                const TextureTable& textures)
+      : dev_(dev), slots_(slots), pipes_(pipes), meshes_(meshes), textures_(textures) {}
 
   /// Records `passes` into `target` and submits. `submitted` (optional) receives
   /// the slot that was submitted, or nullptr when nothing was drawn.
-  Status render(RenderTarget& target, PassList passes, const FrameInput& in, FrameSlot** submitted = nullptr);
+  Status render(RenderTarget& target, const PassList& passes, const FrameInput& in, FrameSlot** submitted = nullptr);
 
  private:
   PassContext context(const FrameSlot& slot, const TargetFrame& tf, const FrameInput& in) const;
-  Status record(const PassContext& ctx, const TargetFrame& tf, PassList passes);
-  void recordPasses(const PassContext& ctx, const TargetFrame& tf, PassList passes);
+  Status record(const PassContext& ctx, const TargetFrame& tf, const PassList& passes);
+  void recordPasses(const PassContext& ctx, const TargetFrame& tf, const PassList& passes);
   Status submit(FrameSlot& slot, const TargetFrame& tf);
 
   Device& dev_;
@@ -37,7 +38,6 @@ class FrameRecorder {
   PipelineCache& pipes_;
   const MeshTable& meshes_;
   const TextureTable& textures_;
-  const ShadowMap& shadow_;
 };
 
 }  // namespace ossa::gpu

@@ -10,11 +10,12 @@
 
 namespace ossa::gpu {
 
-Status FrameSlots::create(Device& dev, PipelineCache& pipes, const ShadowMap& shadow,
+Status FrameSlots::create(Device& dev, PipelineCache& pipes, std::span<const SlotImageBinding> images,
                           const EnvironmentImages& environment) {
+  if (images.size() > kMaxImageBindings) return makeError(Errc::invalid_argument, "too many image bindings in set 0");
   dev_ = &dev;
   pipes_ = &pipes;
-  shadow_ = &shadow;
+  images_.assign(images.begin(), images.end());
   environment_ = &environment;
   for (std::uint32_t i = 0; i < kFramesInFlight; ++i) OSSA_TRY(createSlot(slots_[i], i));
   return {};
@@ -87,38 +88,31 @@ Status FrameSlots::grow(GrowableBuffer& b, std::uint32_t count, std::size_t elem
 }
 
 void FrameSlots::writeSet(const FrameSlot& s) {
-  const VkDescriptorBufferInfo infos[4] = {{s.palette.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
-                                           {s.output.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
-                                           {s.uniforms.buffer.get(), 0, VK_WHOLE_SIZE},
-                                           {s.draws.buffer.buffer.get(), 0, VK_WHOLE_SIZE}};
-  const VkDescriptorBufferInfo morph{s.morph.buffer.buffer.get(), 0, VK_WHOLE_SIZE};
-  const VkDescriptorImageInfo shadow{shadow_->sampler(), shadow_->view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL};
-  const VkDescriptorImageInfo specular = environment_->specular(), dfg = environment_->dfg();
-  VkWriteDescriptorSet w[8]{};
-  for (std::uint32_t i = 0; i < 4; ++i) {
-    w[i].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-    w[i].dstSet = s.set0;
-    w[i].dstBinding = i;
-    w[i].descriptorCount = 1;
-    w[i].descriptorType = i == 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER;
-    w[i].pBufferInfo = &infos[i];
-  }
-  w[4].sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
-  w[4].dstSet = s.set0;
-  w[4].dstBinding = 4;
-  w[4].descriptorCount = 1;
-  w[4].descriptorType = VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER;
-  w[4].pImageInfo = &shadow;
-  w[5] = w[0];
-  w[5].dstBinding = 5;
-  w[5].pBufferInfo = &morph;
-  w[6] = w[4];
-  w[6].dstBinding = 6;
-  w[6].pImageInfo = &specular;
-  w[7] = w[4];
-  w[7].dstBinding = 7;
-  w[7].pImageInfo = &dfg;
-  vkUpdateDescriptorSets(dev_->get(), 8, w, 0, nullptr);
+  // The slot's buffers at bindings 0, 1, 2, 3 and 5; the environment's images at 6 and 7; the passes' images.
+  const VkDescriptorBufferInfo buffers[5] = {{s.palette.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
+                                             {s.output.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
+                                             {s.uniforms.buffer.get(), 0, VK_WHOLE_SIZE},
+                                             {s.draws.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
+                                             {s.morph.buffer.buffer.get(), 0, VK_WHOLE_SIZE}};
+  constexpr std::uint32_t buffer_bindings[5] = {0, 1, 2, 3, 5};
+  const VkDescriptorImageInfo environment[2] = {environment_->specular(), environment_->dfg()};
+  std::array<VkWriteDescriptorSet, 7 + kMaxImageBindings> w{};
+  std::uint32_t n = 0;
+  const auto write = [&](std::uint32_t binding, VkDescriptorType type) -> VkWriteDescriptorSet& {
+    VkWriteDescriptorSet& x = w[n++];
+    x.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
+    x.dstSet = s.set0;
+    x.dstBinding = binding;
+    x.descriptorCount = 1;
+    x.descriptorType = type;
+    return x;
+  };
+  for (std::uint32_t i = 0; i < 5; ++i)
+    write(buffer_bindings[i], i == 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).pBufferInfo =
+        &buffers[i];
+  for (std::uint32_t i = 0; i < 2; ++i) write(6 + i, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER).pImageInfo = &environment[i];
+  for (const SlotImageBinding& b : images_) write(b.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER).pImageInfo = &b.image;
+  vkUpdateDescriptorSets(dev_->get(), n, w.data(), 0, nullptr);
 }
 
 Status FrameSlots::check(const FrameDesc& frame, const MeshTable& meshes, const TextureTable& textures) {
@@ -167,10 +161,8 @@ void FrameSlots::writeUniforms(FrameSlot& slot, const FrameDesc& frame) const {
   FrameUniforms u{};
   u.view_proj = frame.proj * frame.view;
   u.inv_view_proj = glm::inverse(u.view_proj);
-  u.shadow_view_proj = frame.shadow_view_proj;
   u.light_dir_env = vec4(frame.light_dir, frame.environment_intensity);
   u.light_color = vec4(frame.light_color, 0.0f);
-  u.shadow_params = vec4(frame.shadows ? 1.0f : 0.0f, 0.0015f, 1.0f / float(kShadowMapSize), 0.0f);
   u.ground = frame.ground;
   u.ground_color = frame.ground_color;
   u.ground_normal = vec4(frame.ground_normal, 0.0f);

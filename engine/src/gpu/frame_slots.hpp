@@ -7,12 +7,13 @@
 // failed growth keeps the old buffer and returns the error.
 #include <array>
 #include <cstdint>
+#include <span>
+#include <vector>
 
 #include "gpu/buffers.hpp"
 #include "gpu/environment_images.hpp"
 #include "gpu/pipeline_cache.hpp"
 #include "gpu/resource_tables.hpp"
-#include "gpu/shadow_map.hpp"
 
 namespace ossa::gpu {
 
@@ -40,6 +41,12 @@ struct FrameSlot {
   std::uint32_t index = 0;
 };
 
+/// An image a pass made, bound at `binding` of every slot's set 0 (PassBuilder::bindsImage).
+struct SlotImageBinding {
+  std::uint32_t binding = 0;
+  VkDescriptorImageInfo image{};
+};
+
 /// What the recorder copies into a slot besides the FrameDesc.
 struct FrameExtras {
   std::uint32_t output_vertices = 0;  ///< write-back: vec4s the output buffer must hold
@@ -47,8 +54,10 @@ struct FrameExtras {
 
 class FrameSlots {
  public:
-  /// Slots whose set 0 binds `shadow` at binding 4 and `environment` at bindings 6 and 7.
-  Status create(Device& dev, PipelineCache& pipes, const ShadowMap& shadow, const EnvironmentImages& environment);
+  /// Slots whose set 0 binds the passes' `images` (at most kMaxImageBindings) and `environment` at bindings 6 and 7.
+  Status create(Device& dev, PipelineCache& pipes, std::span<const SlotImageBinding> images,
+                const EnvironmentImages& environment);
+  static constexpr std::size_t kMaxImageBindings = 8;
   /// Writes every slot's set 0 again (after the environment's images changed; no frame in flight).
   void rewriteSets();
   /// The slot the next frame records into.
@@ -56,6 +65,8 @@ class FrameSlots {
   void advance() { next_ = (next_ + 1) % kFramesInFlight; }
   /// Waits for the slot's last submission.
   Status wait(FrameSlot& slot);
+  /// The slot's FrameUniforms, in its mapped buffer: upload() writes them, then the passes add theirs.
+  static FrameUniforms& uniforms(FrameSlot& slot) { return *static_cast<FrameUniforms*>(slot.uniforms.mapped); }
   /// Checks the frame against the tables and copies it into `slot` (grows buffers as needed).
   Status upload(FrameSlot& slot, const FrameDesc& frame, const FrameExtras& extras, const MeshTable& meshes,
                 const TextureTable& textures);
@@ -73,7 +84,7 @@ class FrameSlots {
 
   Device* dev_ = nullptr;
   PipelineCache* pipes_ = nullptr;
-  const ShadowMap* shadow_ = nullptr;
+  std::vector<SlotImageBinding> images_;
   const EnvironmentImages* environment_ = nullptr;
   std::array<FrameSlot, kFramesInFlight> slots_;
   int next_ = 0;

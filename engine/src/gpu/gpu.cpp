@@ -22,15 +22,18 @@ Status Gpu::Impl::create(const GpuOptions& options) {
   OSSA_TRY(pipelines.create(device, options.eager_pipelines));
   OSSA_TRY(textures.init(device, pipelines));
   OSSA_TRY(meshes.init(device, pipelines));
-  OSSA_TRY(shadow.create(device, pipelines));
   OSSA_TRY(environment.create(device));
-  OSSA_TRY(frames.create(device, pipelines, shadow, environment));
+  PassBuilder builder(device, pipelines);
+  auto frame_list = setupPasses(makeFramePasses(), builder);
+  if (!frame_list) return frame_list.error();
+  frame_passes = std::move(*frame_list);
+  auto write_back_list = setupPasses(makeWriteBackPasses(), builder);
+  if (!write_back_list) return write_back_list.error();
+  write_back_passes = std::move(*write_back_list);
+  OSSA_TRY(frames.create(device, pipelines, frame_passes.imageBindings(), environment));
   const VkSampleCountFlagBits samples = supportedSamples(device, options.msaa);
   OSSA_TRY(offscreen.create(device, pipelines, samples));
   if (options.window) OSSA_TRY(window.emplace().create(device, pipelines, options.window, options.vsync, samples));
-  frame_passes = makeFramePasses();
-  write_back_passes = makeWriteBackPasses();
-  OSSA_TRY(checkPassOrder(frame_passes));
   return {};
 }
 

@@ -15,7 +15,6 @@
 #include "gpu/pass.hpp"
 #include "gpu/pipeline_cache.hpp"
 #include "gpu/resource_tables.hpp"
-#include "gpu/shadow_map.hpp"
 #include "gpu/window_target.hpp"
 #include "ossa/gpu/gpu.hpp"
 
@@ -26,15 +25,14 @@ struct Gpu::Impl {
   PipelineCache pipelines;            ///< layouts, shaders, pipelines per render pass
   MeshTable meshes;
   TextureTable textures;
-  ShadowMap shadow;                   ///< the key light's depth map (ShadowPass)
   EnvironmentImages environment;      ///< the environment's specular map, DFG table and SH9 (setEnvironment)
   FrameSlots frames;                  ///< per frame in flight: command buffer, sync, data buffers
   OffscreenTarget offscreen;
   std::optional<WindowTarget> window;  ///< with GpuOptions::window
   ImGuiBackend imgui;
-  std::vector<std::unique_ptr<Pass>> frame_passes;      ///< pass_list.cpp
-  std::vector<std::unique_ptr<Pass>> write_back_passes;  ///< skinOnGpu
-  FrameRecorder recorder{device, frames, pipelines, meshes, textures, shadow};
+  PassList frame_passes;              ///< pass_list.cpp, set up (they own what they made: a shadow map)
+  PassList write_back_passes;         ///< skinOnGpu
+  FrameRecorder recorder{device, frames, pipelines, meshes, textures};
   std::shared_ptr<Gpu*> self;         ///< GpuResources hold it weakly: expires with the Gpu
 
   ~Impl();

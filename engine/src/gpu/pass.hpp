@@ -1,11 +1,13 @@
 #pragma once
-// A pass: one step of the frame. It declares where it draws (its attachments)
-// and which frame data it reads, and records its commands. The frame recorder
-// runs the same ordered list of passes (pass_list.cpp) into any render target.
-// docs/rendering.md shows how to add one.
+// A pass: one step of the frame. Its setup() declares where it draws, what it
+// reads, creates and writes and the set 0 bindings of what it made; the frame
+// recorder and the frame slots go by those declarations. It then records its
+// commands. The recorder runs the same ordered list of passes (pass_list.cpp)
+// into any render target. docs/rendering.md shows how to add one.
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "gpu/frame_slots.hpp"
@@ -18,37 +20,64 @@ namespace ossa::gpu {
 /// Where a pass draws.
 enum class PassAttachments : std::uint8_t {
   target,  ///< the target's colour + depth, inside the frame's render pass (begun once for all such passes)
-  own,     ///< attachments the pass owns (a shadow map); it begins and ends its own render pass, before the target's
+  own,     ///< images the pass creates; it begins and ends its own render pass, before the target's
 };
 
-/// Frame data a pass reads (or, for `writes`, produces for later passes): bit flags.
-enum PassInput : std::uint32_t {
-  kInputDraws = 1u << 0,      ///< FrameDesc::draws with the DrawData table and the meshes/textures they name
-  kInputPalettes = 1u << 1,   ///< the joint palette storage buffer
-  kInputLines = 1u << 2,      ///< FrameDesc::lines in the slot's line vertex buffer
-  kInputOverlay = 1u << 3,    ///< the Dear ImGui draw data of the frame
-  kInputWriteBack = 1u << 4,  ///< the write-back output buffer (skinOnGpu)
-  kInputShadowMap = 1u << 5,  ///< the key light's shadow map (set 0, binding 4)
+/// The frame data every frame has (FrameDesc and the slot's buffers): what a pass may read
+/// without another pass writing it. Images and buffers made by passes have the names their
+/// passes give them (PassBuilder::creates, writes).
+inline constexpr const char* kFrameDraws = "draws";        ///< FrameDesc::draws, the DrawData table, their meshes and textures
+inline constexpr const char* kFramePalettes = "palettes";  ///< the joint palette storage buffer
+inline constexpr const char* kFrameLines = "lines";        ///< FrameDesc::lines in the slot's line vertex buffer
+inline constexpr const char* kFrameOverlay = "overlay";    ///< the Dear ImGui draw data of the frame
+inline constexpr const char* kFrameData[] = {kFrameDraws, kFramePalettes, kFrameLines, kFrameOverlay};
+
+/// What a pass declared in setup().
+struct PassDecl {
+  std::string name;
+  PassAttachments attachments = PassAttachments::target;
+  std::vector<std::string> creates;  ///< images it makes and owns (its own attachments); it writes them each frame
+  std::vector<std::string> reads;    ///< frame data (kFrameData) or what an earlier pass creates or writes
+  std::vector<std::string> writes;   ///< buffers or images it produces for later passes or the caller
+  std::vector<SlotImageBinding> bindings;  ///< set 0 bindings of the images it made
 };
 
-/// What a pass declares about itself.
-struct PassInfo {
-  const char* name = "";                                  ///< for debug labels and errors
-  PassAttachments attachments = PassAttachments::target;  ///< where it draws
-  std::uint32_t reads = 0;                                ///< PassInput bits
-  std::uint32_t writes = 0;                               ///< PassInput bits made for later passes
+/// What setup() declares a pass with, and the device and pipeline cache it makes its own
+/// images, render passes and pipeline sets with. One builder sets up one pass list.
+class PassBuilder {
+ public:
+  PassBuilder(Device& dev, PipelineCache& pipes) : dev_(dev), pipes_(pipes) {}
+  Device& device() const { return dev_; }
+  PipelineCache& pipelines() const { return pipes_; }
+
+  void name(const char* n) { current().name = n; }
+  void drawsInto(PassAttachments a) { current().attachments = a; }
+  void creates(const char* image) { current().creates.emplace_back(image); }
+  void reads(const char* resource) { current().reads.emplace_back(resource); }
+  void writes(const char* resource) { current().writes.emplace_back(resource); }
+  /// Binds an image the pass made at `binding` of every frame slot's set 0 (frame_slots.cpp writes it).
+  void bindsImage(std::uint32_t binding, VkDescriptorImageInfo image) { current().bindings.push_back({binding, image}); }
+
+  /// Starts the declarations of the next pass (PassList::setup calls it).
+  void next() { decls_.emplace_back(); }
+  std::vector<PassDecl> take() { return std::move(decls_); }
+
+ private:
+  PassDecl& current() { return decls_.back(); }
+  Device& dev_;
+  PipelineCache& pipes_;
+  std::vector<PassDecl> decls_;
 };
 
-/// Everything a pass may use while recording one frame. Valid during record() only.
+/// Everything a pass may use while recording one frame. Valid during prepare() and record() only.
 struct PassContext {
   VkCommandBuffer cmd = VK_NULL_HANDLE;
   const FrameDesc* frame = nullptr;
   const FrameSlot* slot = nullptr;       ///< the frame's buffers and set 0
-  const PipelineSet* pipelines = nullptr;  ///< built for the target's render pass
+  const PipelineSet* pipelines = nullptr;  ///< for the target's render pass
   const PipelineCache* cache = nullptr;  ///< the shared pipeline layout
   const MeshTable* meshes = nullptr;
   const TextureTable* textures = nullptr;
-  const ShadowMap* shadow = nullptr;     ///< the key light's shadow map (its pass, framebuffer, pipelines)
   VkExtent2D extent{0, 0};
   bool overlay = false;                  ///< the ImGui overlay is to be drawn into this target
 };
@@ -56,7 +85,14 @@ struct PassContext {
 class Pass {
  public:
   virtual ~Pass() = default;
-  virtual PassInfo info() const = 0;
+  /// Once, at Gpu::create: declares the pass (name, where it draws, what it reads, creates and
+  /// writes, its set 0 bindings) and makes the images, render passes and pipeline sets it owns.
+  virtual Status setup(PassBuilder& b) = 0;
+  /// Each frame, before it is recorded: the pass's part of the frame's uniforms.
+  virtual void writeUniforms(const FrameDesc& frame, FrameUniforms& u) const {
+    (void)frame;
+    (void)u;
+  }
   /// Builds the pipelines record() will look up for this frame (PipelineCache::require), before
   /// anything is recorded: recording then only finds them.
   virtual Status prepare(const PassContext& ctx, PipelineCache& cache) const {
@@ -71,7 +107,7 @@ class Pass {
 /// Records draw `index` of the frame with the bound pipeline: its index as the push
 /// constant (the shaders read the rest from the draw table), its mesh's vertex and
 /// index buffers, and one instanced indexed draw. Shared by every pass that draws meshes.
-/// `depth_only` (the shadow pass) draws the draw's DrawItem::shadow_lod instead of its lod.
+/// `depth_only` (a depth-only pass) draws the level the renderer chose for the light's view instead of its lod.
 void recordDraw(const PassContext& ctx, std::uint32_t index, bool depth_only = false);
 
 /// The pipeline key a pass draws `d` with; false leaves the draw out.
@@ -81,18 +117,25 @@ using PickKey = bool (*)(const FrameDesc& frame, const DrawItem& d, PipelineKey&
 Status prepareMeshDraws(const PassContext& ctx, PipelineCache& cache, const PipelineSet& set, PickKey pick);
 /// Records every draw of the frame that `pick` gives a key, in FrameDesc::draws order, with
 /// the key's pipeline of `set`: binds the pipeline when it changes, the draw's texture sets
-/// (sets 1 and 3), then recordDraw. Shared by the scene, blend and shadow passes
-/// (`depth_only`: the shadow pass, see recordDraw).
+/// (sets 1 and 3), then recordDraw. Shared by the passes that draw meshes (`depth_only`: see recordDraw).
 void recordMeshDraws(const PassContext& ctx, const PipelineSet& set, PickKey pick, bool depth_only = false);
 
-/// An ordered list of passes, recorded front to back.
-using PassList = std::span<const std::unique_ptr<Pass>>;
+/// An ordered list of passes, recorded front to back, with what each declared.
+struct PassList {
+  std::vector<std::unique_ptr<Pass>> passes;
+  std::vector<PassDecl> decls;  ///< decls[i] is passes[i]'s
+  /// Every set 0 image binding the passes declared.
+  std::vector<SlotImageBinding> imageBindings() const;
+};
 
-/// The frame's passes, in order (pass_list.cpp: one entry per pass).
+/// Sets `passes` up in order (Pass::setup) and checks their order (checkPassOrder).
+Result<PassList> setupPasses(std::vector<std::unique_ptr<Pass>> passes, PassBuilder& b);
+/// The frame's passes, in order (pass_list.cpp: one entry per pass), not set up.
 std::vector<std::unique_ptr<Pass>> makeFramePasses();
 /// The passes of a GPU skinning read-back (skinOnGpu): the write-back pass alone.
 std::vector<std::unique_ptr<Pass>> makeWriteBackPasses();
-/// Checks that every input a pass reads that some pass writes is written by an earlier pass.
-Status checkPassOrder(PassList passes);
+/// Checks that everything a pass reads is frame data (kFrameData) or made by an earlier pass:
+/// the error names the pass and what it reads, and the later pass that makes it if one does.
+Status checkPassOrder(std::span<const PassDecl> passes);
 
 }  // namespace ossa::gpu

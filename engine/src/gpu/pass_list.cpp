@@ -3,6 +3,8 @@
 // put it in kFramePasses where it belongs in the order. docs/rendering.md.
 #include "gpu/pass.hpp"
 
+#include <algorithm>
+
 namespace ossa::gpu {
 
 std::unique_ptr<Pass> makeShadowPass();     // passes/shadow_pass.cpp
@@ -93,17 +95,52 @@ std::vector<std::unique_ptr<Pass>> makeWriteBackPasses() {
   return passes;
 }
 
-Status checkPassOrder(PassList passes) {
-  std::uint32_t written_by_any = 0;
-  for (const auto& p : passes) written_by_any |= p->info().writes;
-  std::uint32_t written = 0;
-  for (const auto& p : passes) {
-    const PassInfo i = p->info();
-    const std::uint32_t missing = i.reads & written_by_any & ~written;
-    if (missing) return makeError(Errc::invalid_argument, std::string("pass '") + i.name + "' reads an input that a later pass writes");
-    written |= i.writes;
+namespace {
+
+/// True when `resource` is one of the frame data every frame has.
+bool isFrameData(const std::string& resource) {
+  return std::ranges::find(kFrameData, resource) != std::end(kFrameData);
+}
+
+/// True when `pass` creates or writes `resource`.
+bool makes(const PassDecl& pass, const std::string& resource) {
+  return std::ranges::find(pass.creates, resource) != pass.creates.end() ||
+         std::ranges::find(pass.writes, resource) != pass.writes.end();
+}
+
+}  // namespace
+
+Status checkPassOrder(std::span<const PassDecl> passes) {
+  for (std::size_t i = 0; i < passes.size(); ++i) {
+    for (const std::string& r : passes[i].reads) {
+      if (isFrameData(r)) continue;
+      const auto made_before = std::any_of(passes.begin(), passes.begin() + std::ptrdiff_t(i),
+                                           [&](const PassDecl& p) { return makes(p, r); });
+      if (made_before) continue;
+      const auto later = std::find_if(passes.begin() + std::ptrdiff_t(i), passes.end(),
+                                      [&](const PassDecl& p) { return makes(p, r); });
+      const std::string what = "pass '" + passes[i].name + "' reads '" + r + "'";
+      if (later == passes.end()) return makeError(Errc::invalid_argument, what + ", which no pass creates or writes");
+      return makeError(Errc::invalid_argument, what + " before pass '" + later->name + "' makes it");
+    }
   }
   return {};
+}
+
+Result<PassList> setupPasses(std::vector<std::unique_ptr<Pass>> passes, PassBuilder& b) {
+  for (const auto& p : passes) {
+    b.next();
+    OSSA_TRY(p->setup(b));
+  }
+  PassList list{std::move(passes), b.take()};
+  OSSA_TRY(checkPassOrder(list.decls));
+  return list;
+}
+
+std::vector<SlotImageBinding> PassList::imageBindings() const {
+  std::vector<SlotImageBinding> all;
+  for (const PassDecl& d : decls) all.insert(all.end(), d.bindings.begin(), d.bindings.end());
+  return all;
 }
 
 }  // namespace ossa::gpu

@@ -260,14 +260,8 @@ Status PipelineCache::createShaderModules() {
   Src srcs[] = {{&skinned_vs_, ossa_spv_skinned_vert, ossa_spv_skinned_vert_size, "skinned.vert"},
                 {&static_vs_, ossa_spv_static_vert, ossa_spv_static_vert_size, "static.vert"},
                 {&lit_fs_, ossa_spv_lit_frag, ossa_spv_lit_frag_size, "lit.frag"},
-                {&line_vs_, ossa_spv_line_vert, ossa_spv_line_vert_size, "line.vert"},
-                {&line_fs_, ossa_spv_line_frag, ossa_spv_line_frag_size, "line.frag"},
-                {&ground_vs_, ossa_spv_ground_vert, ossa_spv_ground_vert_size, "ground.vert"},
-                {&ground_fs_, ossa_spv_ground_frag, ossa_spv_ground_frag_size, "ground.frag"},
                 {&shadow_cutout_fs_, ossa_spv_shadow_cutout_frag, ossa_spv_shadow_cutout_frag_size,
-                 "shadow_cutout.frag"},
-                {&background_vs_, ossa_spv_background_vert, ossa_spv_background_vert_size, "background.vert"},
-                {&background_fs_, ossa_spv_background_frag, ossa_spv_background_frag_size, "background.frag"}};
+                 "shadow_cutout.frag"}};
   for (auto& s : srcs) {
     auto m = makeModule(dev_->get(), s.code, s.size);
     if (!m) return m.error();
@@ -313,30 +307,44 @@ Result<Owned<VkPipeline>> PipelineCache::build(PipelineKey key, VkRenderPass pas
   p.skinning = static_cast<std::int32_t>(key.skinning);
   p.depth_only = key.depth_only;  // the cutout alpha-tests in shadow_cutout.frag; opaque has no fragment stage
   if (key.depth_only) p.fs = key.alpha == AlphaMode::opaque ? VK_NULL_HANDLE : shadow_cutout_fs_.get();
-  switch (key.program) {
-    case Program::lit: break;
-    case Program::lines:
-      p.vs = line_vs_.get();
-      p.fs = line_fs_.get();
-      p.topology = VK_PRIMITIVE_TOPOLOGY_LINE_LIST;
-      p.depth_test = false;
-      p.line_vertices = true;
-      break;
-    case Program::ground:
-    case Program::background:
-      p.vs = key.program == Program::ground ? ground_vs_.get() : background_vs_.get();
-      p.fs = key.program == Program::ground ? ground_fs_.get() : background_fs_.get();
-      p.no_vertices = true;
-      p.depth_test = key.program == Program::ground;
-      break;
-    case Program::write_back:
-      if (!dev_->vertexStores()) return Owned<VkPipeline>();  // unsupported: left empty
-      p.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
-      p.rasterizer_discard = true;
-      p.write_back = true;
-      break;
+  if (key.program == Program::write_back) {
+    if (!dev_->vertexStores()) return Owned<VkPipeline>();  // unsupported: left empty
+    p.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
+    p.rasterizer_discard = true;
+    p.write_back = true;
+  } else if (key.program != Program::lit) {
+    const std::size_t i = static_cast<std::size_t>(key.program) - static_cast<std::size_t>(Program::added);
+    if (i >= programs_.size()) return makeError(Errc::invalid_argument, "pipeline key" + key.name() + ": no such program");
+    const AddedProgram& a = programs_[i];
+    p.vs = a.vs.get();
+    p.fs = a.fs.get();
+    p.topology = a.topology;
+    p.depth_test = a.depth_test;
+    p.line_vertices = key.vertex == VertexSource::lines;
+    p.no_vertices = key.vertex == VertexSource::none;
   }
   return buildPipeline(dev_->get(), p);
+}
+
+Result<PipelineKey> PipelineCache::addProgram(const ProgramDesc& desc) {
+  const auto index = static_cast<int>(Program::added) + static_cast<int>(programs_.size());
+  if (index >= kMaxPrograms) return makeError(Errc::invalid_argument, std::string("too many programs at '") + desc.name + "'");
+  AddedProgram a;
+  a.name = desc.name;
+  const auto makeStage = [&](const ShaderCode* code, Owned<VkShaderModule>& dst, const char* stage) -> Status {
+    auto m = makeModule(dev_->get(), code->words, code->bytes);
+    if (!m) return m.error();
+    dst = std::move(*m);
+    dev_->name(VK_OBJECT_TYPE_SHADER_MODULE, dst.get(), a.name + stage);
+    return {};
+  };
+  OSSA_TRY(makeStage(desc.vertex_code, a.vs, ".vert"));
+  OSSA_TRY(makeStage(desc.fragment_code, a.fs, ".frag"));
+  a.key = programKey(static_cast<Program>(index), desc.vertex);
+  a.topology = desc.topology;
+  a.depth_test = desc.depth_test;
+  programs_.push_back(std::move(a));
+  return programs_.back().key;
 }
 
 Status PipelineCache::require(const PipelineSet& set, PipelineKey key) {
@@ -346,7 +354,9 @@ Status PipelineCache::require(const PipelineSet& set, PipelineKey key) {
   auto p = build(key, set.pass);
   if (!p) return p.error();
   ++builds_;
-  if (*p) dev_->name(VK_OBJECT_TYPE_PIPELINE, p->get(), set.tag + key.name());
+  const bool added = key.program >= Program::added;
+  const std::string program = added ? "." + programs_[std::size_t(key.program) - std::size_t(Program::added)].name : "";
+  if (*p) dev_->name(VK_OBJECT_TYPE_PIPELINE, p->get(), set.tag + program + key.name());
   pipelines_.emplace(slot, std::move(*p));
   return {};
 }
@@ -367,13 +377,13 @@ Status PipelineCache::warm(const PipelineSet& set) {
       OSSA_TRY(require(set, meshKey(skinned, layout, false, AlphaMode::blend, shadows)));
     }
     if (skinned) {
-      PipelineKey wb = programKey(Program::write_back);
+      PipelineKey wb = programKey(Program::write_back, VertexSource::skinned);
       wb.skinning = layout;
       OSSA_TRY(require(set, wb));
     }
   }
   if (set.depth_only) return {};
-  for (Program p : {Program::ground, Program::background, Program::lines}) OSSA_TRY(require(set, programKey(p)));
+  for (const AddedProgram& p : programs_) OSSA_TRY(require(set, p.key));
   return {};
 }
 

@@ -5,6 +5,7 @@
 // looked up by kind while recording (no allocation after the first frame).
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <unordered_map>
 #include <vector>
 
@@ -15,6 +16,18 @@
 namespace ossa::gpu {
 
 class PipelineCache;
+struct ShaderCode;
+
+/// A program a pass adds with its own shaders (in its setup()): two-sided, opaque, drawn into
+/// colour passes, its vertices from `vertex` (VertexSource::none: the shader makes them).
+struct ProgramDesc {
+  const char* name = "";  ///< for debug names
+  const ShaderCode* vertex_code = nullptr;
+  const ShaderCode* fragment_code = nullptr;
+  VertexSource vertex = VertexSource::none;
+  VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+  bool depth_test = true;  ///< off: drawn over everything, depth neither tested nor written
+};
 
 /// The render pass a pass list draws into, with its sample count: the pipelines of a key are
 /// built for it (PipelineCache::require) and looked up through it (get) while recording.
@@ -43,8 +56,11 @@ class PipelineCache {
   /// Builds the pipeline of `key` for `set` unless it is built: called before recording a frame,
   /// so that PipelineSet::get finds it. On failure nothing is kept for the key.
   Status require(const PipelineSet& set, PipelineKey key);
+  /// Adds a program (its shader modules now) and returns the key that draws with it; at most
+  /// kMaxPrograms - Program::added of them.
+  Result<PipelineKey> addProgram(const ProgramDesc& desc);
   /// Builds the keys a frame commonly draws with (every skinning method, culled or two-sided,
-  /// opaque or blended, with and without shadows, and the fixed programs) for `set`.
+  /// opaque or blended, with and without shadows, and the added programs) for `set`.
   Status warm(const PipelineSet& set);
   /// The pipeline of `key` (complete for its set) for `pass`, or VK_NULL_HANDLE.
   VkPipeline find(VkRenderPass pass, PipelineKey key) const;
@@ -67,6 +83,15 @@ class PipelineCache {
   Status createShaderModules();
   Result<Owned<VkPipeline>> build(PipelineKey key, VkRenderPass pass) const;
 
+  /// A program added by a pass.
+  struct AddedProgram {
+    std::string name;
+    Owned<VkShaderModule> vs, fs;
+    PipelineKey key;  ///< its key at one sample
+    VkPrimitiveTopology topology = VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST;
+    bool depth_test = true;
+  };
+
   /// A pipeline's place in the map: its packed key and its render pass.
   struct Slot {
     std::uint32_t key = 0;
@@ -85,8 +110,8 @@ class PipelineCache {
   Owned<VkPipelineLayout> layout_;
   Owned<VkDescriptorPool> pool_;
   Owned<VkSampler> sampler_;
-  Owned<VkShaderModule> skinned_vs_, static_vs_, lit_fs_, line_vs_, line_fs_, ground_vs_, ground_fs_, shadow_cutout_fs_,
-      background_vs_, background_fs_;
+  Owned<VkShaderModule> skinned_vs_, static_vs_, lit_fs_, shadow_cutout_fs_;
+  std::vector<AddedProgram> programs_;  ///< programs_[i] is Program::added + i
   std::unordered_map<Slot, Owned<VkPipeline>, SlotHash> pipelines_;  ///< reserved at create: finds allocate nothing
   std::vector<std::unique_ptr<PipelineSet>> sets_;
   std::uint64_t builds_ = 0;

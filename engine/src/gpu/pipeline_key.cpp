@@ -8,7 +8,7 @@ namespace {
 
 // Bit positions and widths of pack().
 constexpr int kVertexAt = 0, kSkinningAt = 2, kCullAt = 4, kAlphaAt = 5, kDepthOnlyAt = 7, kShadowsAt = 8,
-              kProgramAt = 9, kSamplesAt = 12;
+              kProgramAt = 9, kSamplesAt = 13;
 
 std::uint32_t field(std::uint32_t bits, int at, int width) { return (bits >> at) & ((1u << width) - 1u); }
 
@@ -30,7 +30,7 @@ PipelineKey PipelineKey::unpack(std::uint32_t bits) {
   k.alpha = static_cast<AlphaMode>(field(bits, kAlphaAt, 2));
   k.depth_only = field(bits, kDepthOnlyAt, 1) != 0;
   k.receive_shadows = field(bits, kShadowsAt, 1) != 0;
-  k.program = static_cast<Program>(field(bits, kProgramAt, 3));
+  k.program = static_cast<Program>(field(bits, kProgramAt, 4));
   k.samples = static_cast<std::uint8_t>(1u << field(bits, kSamplesAt, 3));
   return k;
 }
@@ -48,26 +48,24 @@ PipelineKey PipelineKey::normalized() const {
     }
     return k;
   }
-  // The fixed programs: their vertex source, two-sided, opaque, colour passes.
-  const PaletteLayout skinning = k.program == Program::write_back ? k.skinning : PaletteLayout::matrices;
-  const VertexSource vertex = k.program == Program::write_back ? VertexSource::skinned
-                              : k.program == Program::lines    ? VertexSource::lines
-                                                               : VertexSource::none;
+  // write_back and the added programs: their vertex source (write_back: skinned, with its method),
+  // two-sided, opaque, colour passes.
   PipelineKey fixed;
   fixed.program = k.program;
-  fixed.vertex = vertex;
-  fixed.skinning = skinning;
+  fixed.vertex = k.program == Program::write_back ? VertexSource::skinned : k.vertex;
+  fixed.skinning = fixed.vertex == VertexSource::skinned ? k.skinning : PaletteLayout::matrices;
   fixed.cull = CullMode::none;
   fixed.samples = k.samples;
   return fixed;
 }
 
 std::string PipelineKey::name() const {
-  constexpr const char* programs[] = {".lit", ".ground", ".background", ".lines", ".write_back"};
-  constexpr const char* vertices[] = {".static", ".skinned", "", ""};
+  constexpr const char* vertices[] = {".static", ".skinned", ".lines", ".no_vertices"};
   constexpr const char* layouts[] = {"", ".dq", ".dq_scaled", ".skinning3"};
   constexpr const char* alphas[] = {"", ".mask", ".blend", ".alpha3"};
-  std::string n = std::string(depth_only ? ".shadow" : "") + programs[static_cast<int>(program) % 5] +
+  const int p = static_cast<int>(program);
+  std::string n = std::string(depth_only ? ".shadow" : "") +
+                  (program == Program::lit ? ".lit" : program == Program::write_back ? ".write_back" : ".program" + std::to_string(p)) +
                   vertices[static_cast<int>(vertex) % 4] + layouts[static_cast<int>(skinning) % 4];
   if (cull == CullMode::none && program == Program::lit && !depth_only) n += ".two_sided";
   n += alphas[static_cast<int>(alpha) % 4];
@@ -76,21 +74,20 @@ std::string PipelineKey::name() const {
   return n;
 }
 
-PipelineKey meshKey(bool skinned, PaletteLayout layout, bool cull, AlphaMode alpha, bool receive_shadows,
-                    bool depth_only) {
+PipelineKey meshKey(bool skinned, PaletteLayout layout, bool cull, AlphaMode alpha, bool receive_shadows) {
   PipelineKey k;
   k.vertex = skinned ? VertexSource::skinned : VertexSource::statics;
   k.skinning = layout;
   k.cull = cull ? CullMode::back : CullMode::none;
   k.alpha = alpha;
   k.receive_shadows = receive_shadows;
-  k.depth_only = depth_only;
-  return k.normalized();
+  return k;  // not normalized: the PipelineSet it is drawn with sets depth_only and samples first
 }
 
-PipelineKey programKey(Program program) {
+PipelineKey programKey(Program program, VertexSource vertex) {
   PipelineKey k;
   k.program = program;
+  k.vertex = vertex;
   return k.normalized();
 }
 

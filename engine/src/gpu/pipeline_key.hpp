@@ -21,14 +21,14 @@ enum class VertexSource : std::uint8_t {
   none,     ///< no vertex buffer (the shader makes its own vertices)
 };
 
-/// The shaders a pipeline runs (with its VertexSource for the mesh programs).
+/// The shaders a pipeline runs: the cache's two mesh programs, then the programs passes add
+/// with their own shaders (PipelineCache::addProgram: ground, background, lines, ...).
 enum class Program : std::uint8_t {
   lit,         ///< skinned.vert or static.vert + lit.frag; depth-only: no fragment stage, or shadow_cutout.frag
-  ground,      ///< ground.vert + ground.frag: the ground square
-  background,  ///< background.vert + background.frag: the environment behind everything, no depth test
-  lines,       ///< line.vert + line.frag, no depth test
   write_back,  ///< skinned.vert with WRITE_BACK: points, rasterizer discard (needs vertexStores)
+  added,       ///< the first added program; kMaxPrograms in all
 };
+inline constexpr int kMaxPrograms = 16;
 
 enum class CullMode : std::uint8_t { back, none };
 
@@ -43,12 +43,12 @@ struct PipelineKey {
   std::uint8_t samples = 1;  ///< the render pass's samples per pixel (1, 2, 4, 8, ...)
 
   /// The fields as bits: vertex 2, skinning 2, cull 1, alpha 2, depth_only 1, receive_shadows 1,
-  /// program 3, log2(samples) 3; 15 bits in all.
+  /// program 4, log2(samples) 3; 16 bits in all.
   std::uint32_t pack() const;
   static PipelineKey unpack(std::uint32_t bits);
   /// The key with the fields that cannot change its pipeline set to their defaults, so that keys
   /// which build the same pipeline are one key (a static mesh's skinning method, mask against
-  /// opaque in a colour pass — lit.frag reads the draw's mode —, a fixed program's cull mode).
+  /// opaque in a colour pass — lit.frag reads the draw's mode —, an added program's cull mode).
   PipelineKey normalized() const;
   /// For debug names: ".lit.skinned.dq.two_sided.blend.shadowed.x4" and so on.
   std::string name() const;
@@ -56,10 +56,10 @@ struct PipelineKey {
   friend bool operator==(const PipelineKey& a, const PipelineKey& b) { return a.pack() == b.pack(); }
 };
 
-/// The key of a lit mesh draw in a colour pass, or (`depth_only`) in the shadow map.
-PipelineKey meshKey(bool skinned, PaletteLayout layout, bool cull, AlphaMode alpha, bool receive_shadows,
-                    bool depth_only = false);
-/// The key of a program that draws no meshes (ground, background, lines).
-PipelineKey programKey(Program program);
+/// The key of a lit mesh draw, before its PipelineSet completes it (PipelineSet::complete: the
+/// pass's depth-only flag and samples, then normalized()).
+PipelineKey meshKey(bool skinned, PaletteLayout layout, bool cull, AlphaMode alpha, bool receive_shadows);
+/// The key of an added program (PipelineCache::addProgram) reading `vertex`.
+PipelineKey programKey(Program program, VertexSource vertex);
 
 }  // namespace ossa::gpu

@@ -1,9 +1,10 @@
 #pragma once
 // ShadowMap: the key light's depth image (kShadowMapSize square, D32), the
 // depth-only render pass that leaves it ready to sample, its framebuffer, the
-// depth-compare sampler the lit shaders read it through (set 0, binding 4)
-// and the shadow pipelines. Written by ShadowPass, read by ScenePass and
-// GroundPass. It exists from Gpu::create on, so set 0 is always complete.
+// depth-compare sampler the lit shaders read it through (set 0, binding 4,
+// which ShadowPass declares) and the shadow pipeline set. ShadowPass owns it,
+// makes it in its setup() at Gpu::create (so set 0 is always complete) and
+// writes it; ScenePass, BlendPass and GroundPass read it.
 #include "gpu/buffers.hpp"
 #include "gpu/pipeline_cache.hpp"
 #include "ossa/gpu/gpu.hpp"

@@ -1,26 +1,41 @@
 // BackgroundPass: the environment's level 0 behind everything (FrameDesc::environment_background):
-// one full-screen triangle, no depth test or write, before the meshes draw over it.
+// one full-screen triangle (background.vert/.frag), no depth test or write, before the meshes draw over it.
 #include "gpu/pass.hpp"
+#include "gpu/shaders.hpp"
+
+OSSA_DECLARE_SPV(ossa_spv_background_vert)
+OSSA_DECLARE_SPV(ossa_spv_background_frag)
 
 namespace ossa::gpu {
 namespace {
 
 class BackgroundPass final : public Pass {
  public:
-  PassInfo info() const override { return {"background", PassAttachments::target, 0, 0}; }
+  Status setup(PassBuilder& b) override {
+    b.name("background");
+    const ShaderCode vs = OSSA_SHADER(background_vert), fs = OSSA_SHADER(background_frag);
+    auto key = b.pipelines().addProgram({"background", &vs, &fs, VertexSource::none, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST,
+                                         false});
+    if (!key) return key.error();
+    key_ = *key;
+    return {};
+  }
 
   Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
-    return !ctx.frame->environment_background ? Status{} : cache.require(*ctx.pipelines, programKey(Program::background));
+    return ctx.frame->environment_background ? cache.require(*ctx.pipelines, key_) : Status{};
   }
 
   void record(const PassContext& ctx) const override {
     if (!ctx.frame->environment_background) return;
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(programKey(Program::background)));
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(key_));
     const DrawConstants pc{0};
     vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                        sizeof(pc), &pc);
     vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
   }
+
+ private:
+  PipelineKey key_;
 };
 
 }  // namespace

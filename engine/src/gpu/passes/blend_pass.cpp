@@ -8,8 +8,12 @@ namespace {
 
 class BlendPass final : public Pass {
  public:
-  PassInfo info() const override {
-    return {"blend", PassAttachments::target, kInputDraws | kInputPalettes | kInputShadowMap, 0};
+  Status setup(PassBuilder& b) override {
+    b.name("blend");
+    b.reads(kFrameDraws);
+    b.reads(kFramePalettes);
+    b.reads("shadow_map");
+    return {};
   }
 
   Status prepare(const PassContext& ctx, PipelineCache& cache) const override {

@@ -1,25 +1,40 @@
 // GroundPass: the ground square of FrameDesc::ground (w > 0), lit and shadowed.
 #include "gpu/pass.hpp"
+#include "gpu/shaders.hpp"
+
+OSSA_DECLARE_SPV(ossa_spv_ground_vert)
+OSSA_DECLARE_SPV(ossa_spv_ground_frag)
 
 namespace ossa::gpu {
 namespace {
 
 class GroundPass final : public Pass {
  public:
-  PassInfo info() const override { return {"ground", PassAttachments::target, kInputShadowMap, 0}; }
+  Status setup(PassBuilder& b) override {
+    b.name("ground");
+    b.reads("shadow_map");
+    const ShaderCode vs = OSSA_SHADER(ground_vert), fs = OSSA_SHADER(ground_frag);
+    auto key = b.pipelines().addProgram({"ground", &vs, &fs, VertexSource::none, VK_PRIMITIVE_TOPOLOGY_TRIANGLE_LIST, true});
+    if (!key) return key.error();
+    key_ = *key;
+    return {};
+  }
 
   Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
-    return ctx.frame->ground.w <= 0.0f ? Status{} : cache.require(*ctx.pipelines, programKey(Program::ground));
+    return ctx.frame->ground.w <= 0.0f ? Status{} : cache.require(*ctx.pipelines, key_);
   }
 
   void record(const PassContext& ctx) const override {
     if (ctx.frame->ground.w <= 0.0f) return;
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(programKey(Program::ground)));
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(key_));
     const DrawConstants pc{0};
     vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                        sizeof(pc), &pc);
     vkCmdDraw(ctx.cmd, 6, 1, 0, 0);
   }
+
+ private:
+  PipelineKey key_;
 };
 
 }  // namespace

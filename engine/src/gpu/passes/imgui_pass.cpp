@@ -10,7 +10,11 @@ namespace {
 
 class ImGuiPass final : public Pass {
  public:
-  PassInfo info() const override { return {"imgui", PassAttachments::target, kInputOverlay, 0}; }
+  Status setup(PassBuilder& b) override {
+    b.name("imgui");
+    b.reads(kFrameOverlay);
+    return {};
+  }
 
   void record(const PassContext& ctx) const override {
     if (!ctx.overlay) return;

@@ -6,8 +6,12 @@ namespace {
 
 class ScenePass final : public Pass {
  public:
-  PassInfo info() const override {
-    return {"scene", PassAttachments::target, kInputDraws | kInputPalettes | kInputShadowMap, 0};
+  Status setup(PassBuilder& b) override {
+    b.name("scene");
+    b.reads(kFrameDraws);
+    b.reads(kFramePalettes);
+    b.reads("shadow_map");
+    return {};
   }
 
   Status prepare(const PassContext& ctx, PipelineCache& cache) const override {

@@ -1,21 +1,39 @@
 // ShadowPass: every DrawItem's depth as the key light sees it, into the shadow
 // map (its own attachment, before the target's render pass). Only when
-// FrameDesc::shadows is on; ScenePass and GroundPass then sample it with PCF.
-// Opaque draws are depth only; mask and blended draws alpha-test their texels
-// (shadow_cutout.frag), so a cutout's transparent texels cast no shadow.
+// FrameDesc::shadows is on; ScenePass, BlendPass and GroundPass then sample it
+// with PCF. Opaque draws are depth only; mask and blended draws alpha-test their
+// texels (shadow_cutout.frag), so a cutout's transparent texels cast no shadow.
+// Everything about shadows outside the shaders is here and in shadow_map.*:
+// the map itself, its set 0 binding and the shadow fields of FrameUniforms.
 #include "gpu/pass.hpp"
+#include "gpu/shadow_map.hpp"
 
 namespace ossa::gpu {
 namespace {
 
+constexpr std::uint32_t kShadowMapBinding = 4;  ///< set 0 (common.glsl's shadow_map)
+constexpr float kShadowBias = 0.0015f;          ///< shadow.glsl's depth bias, in light clip space
+
 class ShadowPass final : public Pass {
  public:
-  PassInfo info() const override {
-    return {"shadow", PassAttachments::own, kInputDraws | kInputPalettes, kInputShadowMap};
+  Status setup(PassBuilder& b) override {
+    b.name("shadow");
+    b.drawsInto(PassAttachments::own);
+    b.reads(kFrameDraws);
+    b.reads(kFramePalettes);
+    b.creates("shadow_map");
+    OSSA_TRY(map_.create(b.device(), b.pipelines()));
+    b.bindsImage(kShadowMapBinding, {map_.sampler(), map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+    return {};
+  }
+
+  void writeUniforms(const FrameDesc& frame, FrameUniforms& u) const override {
+    u.shadow_view_proj = frame.shadow_view_proj;
+    u.shadow_params = vec4(frame.shadows ? 1.0f : 0.0f, kShadowBias, 1.0f / float(kShadowMapSize), 0.0f);
   }
 
   Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
-    return ctx.frame->shadows ? prepareMeshDraws(ctx, cache, ctx.shadow->pipelines(), pick) : Status{};
+    return ctx.frame->shadows ? prepareMeshDraws(ctx, cache, map_.pipelines(), pick) : Status{};
   }
 
   void record(const PassContext& ctx) const override {
@@ -23,7 +41,7 @@ class ShadowPass final : public Pass {
     begin(ctx);
     vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.cache->layout(), 0, 1, &ctx.slot->set0, 0,
                             nullptr);
-    recordMeshDraws(ctx, ctx.shadow->pipelines(), pick, true);  // each draw's depth-only level (DrawItem::shadow_lod)
+    recordMeshDraws(ctx, map_.pipelines(), pick, true);  // each draw's depth-only level (DrawItem::shadow_lod)
     vkCmdEndRenderPass(ctx.cmd);
   }
 
@@ -34,12 +52,12 @@ class ShadowPass final : public Pass {
     return true;
   }
 
-  static void begin(const PassContext& ctx) {
+  void begin(const PassContext& ctx) const {
     VkClearValue clear;
     clear.depthStencil = {1.0f, 0};
     VkRenderPassBeginInfo rp{VK_STRUCTURE_TYPE_RENDER_PASS_BEGIN_INFO};
-    rp.renderPass = ctx.shadow->pass();
-    rp.framebuffer = ctx.shadow->framebuffer();
+    rp.renderPass = map_.pass();
+    rp.framebuffer = map_.framebuffer();
     rp.renderArea = {{0, 0}, {kShadowMapSize, kShadowMapSize}};
     rp.clearValueCount = 1;
     rp.pClearValues = &clear;
@@ -49,6 +67,8 @@ class ShadowPass final : public Pass {
     vkCmdSetViewport(ctx.cmd, 0, 1, &vp);
     vkCmdSetScissor(ctx.cmd, 0, 1, &scissor);
   }
+
+  ShadowMap map_;  ///< the depth image, its render pass, framebuffer, compare sampler and pipelines
 };
 
 }  // namespace

@@ -1,20 +1,32 @@
 // SkeletonPass: the skeleton overlay (FrameDesc::lines), over the meshes, without depth test.
 #include "gpu/pass.hpp"
+#include "gpu/shaders.hpp"
+
+OSSA_DECLARE_SPV(ossa_spv_line_vert)
+OSSA_DECLARE_SPV(ossa_spv_line_frag)
 
 namespace ossa::gpu {
 namespace {
 
 class SkeletonPass final : public Pass {
  public:
-  PassInfo info() const override { return {"skeleton", PassAttachments::target, kInputLines, 0}; }
+  Status setup(PassBuilder& b) override {
+    b.name("skeleton");
+    b.reads(kFrameLines);
+    const ShaderCode vs = OSSA_SHADER(line_vert), fs = OSSA_SHADER(line_frag);
+    auto key = b.pipelines().addProgram({"skeleton", &vs, &fs, VertexSource::lines, VK_PRIMITIVE_TOPOLOGY_LINE_LIST, false});
+    if (!key) return key.error();
+    key_ = *key;
+    return {};
+  }
 
   Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
-    return ctx.frame->lines.empty() ? Status{} : cache.require(*ctx.pipelines, programKey(Program::lines));
+    return ctx.frame->lines.empty() ? Status{} : cache.require(*ctx.pipelines, key_);
   }
 
   void record(const PassContext& ctx) const override {
     if (ctx.frame->lines.empty()) return;
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(programKey(Program::lines)));
+    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(key_));
     const DrawConstants pc{0};
     vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                        sizeof(pc), &pc);
@@ -23,6 +35,9 @@ class SkeletonPass final : public Pass {
     vkCmdBindVertexBuffers(ctx.cmd, 0, 1, &lb, &zero);
     vkCmdDraw(ctx.cmd, static_cast<std::uint32_t>(ctx.frame->lines.size()), 1, 0, 0);
   }
+
+ private:
+  PipelineKey key_;
 };
 
 }  // namespace

@@ -8,8 +8,12 @@ namespace {
 
 class WriteBackPass final : public Pass {
  public:
-  PassInfo info() const override {
-    return {"write_back", PassAttachments::target, kInputDraws | kInputPalettes, kInputWriteBack};
+  Status setup(PassBuilder& b) override {
+    b.name("write_back");
+    b.reads(kFrameDraws);
+    b.reads(kFramePalettes);
+    b.writes("write_back");  // the slot's output buffer, read back by skinOnGpu
+    return {};
   }
 
   Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
@@ -36,7 +40,7 @@ class WriteBackPass final : public Pass {
 
  private:
   static PipelineKey key(const FrameDesc& frame) {
-    PipelineKey k = programKey(Program::write_back);
+    PipelineKey k = programKey(Program::write_back, VertexSource::skinned);
     k.skinning = frame.draws[0].palette_layout;
     return k;
   }
