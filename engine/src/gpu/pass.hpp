@@ -58,9 +58,14 @@ class PassBuilder {
   /// Binds an image the pass made at `binding` of every frame slot's set 0 (frame_slots.cpp writes it).
   void bindsImage(std::uint32_t binding, VkDescriptorImageInfo image) { current().bindings.push_back({binding, image}); }
 
-  /// Starts the declarations of the next pass (PassList::setup calls it).
+  /// Starts the declarations of the next pass (setupPasses calls it).
   void next() { decls_.emplace_back(); }
-  std::vector<PassDecl> take() { return std::move(decls_); }
+  /// The declarations so far; the builder starts over.
+  std::vector<PassDecl> take() {
+    std::vector<PassDecl> d = std::move(decls_);
+    decls_.clear();
+    return d;
+  }
 
  private:
   PassDecl& current() { return decls_.back(); }

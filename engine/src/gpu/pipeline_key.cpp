@@ -63,10 +63,11 @@ std::string PipelineKey::name() const {
   constexpr const char* vertices[] = {".static", ".skinned", ".lines", ".no_vertices"};
   constexpr const char* layouts[] = {"", ".dq", ".dq_scaled", ".skinning3"};
   constexpr const char* alphas[] = {"", ".mask", ".blend", ".alpha3"};
-  const int p = static_cast<int>(program);
-  std::string n = std::string(depth_only ? ".shadow" : "") +
-                  (program == Program::lit ? ".lit" : program == Program::write_back ? ".write_back" : ".program" + std::to_string(p)) +
-                  vertices[static_cast<int>(vertex) % 4] + layouts[static_cast<int>(skinning) % 4];
+  std::string n = depth_only ? ".depth_only" : "";
+  if (program == Program::lit) n += ".lit";
+  else if (program == Program::write_back) n += ".write_back";
+  else n += ".program" + std::to_string(static_cast<int>(program));
+  n += std::string(vertices[static_cast<int>(vertex) % 4]) + layouts[static_cast<int>(skinning) % 4];
   if (cull == CullMode::none && program == Program::lit && !depth_only) n += ".two_sided";
   n += alphas[static_cast<int>(alpha) % 4];
   if (receive_shadows) n += ".shadowed";
