@@ -1,8 +1,9 @@
 #pragma once
 // PipelineCache: the descriptor-set layouts, the one pipeline layout every
-// pipeline shares, the shader modules, the sampler and descriptor pool, and
-// the graphics pipelines — built once per render pass they draw into and
-// looked up by kind while recording (no allocation after the first frame).
+// pipeline shares, the shader modules (its own and the programs passes add),
+// the sampler and descriptor pool, and the graphics pipelines: one per
+// (PipelineKey, render pass), built before a frame is recorded the first time a
+// pass asks for it (require) and found while recording (no allocation).
 #include <cstdint>
 #include <memory>
 #include <string>
