@@ -88,6 +88,7 @@ void ground(const FootIk& f, Skeleton& skel, const mat4& world, IkScratch& scrat
     // The knee's current bend: its offset from the hip-ankle line.
     const vec3 pole = vec3(skel.model[mid][3]) - 0.5f * (vec3(skel.model[start][3]) + vec3(skel.model[end][3]));
     anim::solveTwoBone(pose, feet[k], vec3(to_model * vec4(target[k], 1.0f)), pole);
+    pose.refresh(feet[k]);  // the solved leg, composed again
     // The foot ends at tilt * its clip rotation: c = Q_now^-1 * tilt^w * Q_clip.
     const quat now = glm::normalize(glm::quat_cast(mat3(skel.model[end])));
     const quat turn = glm::slerp(quat(1.0f, 0.0f, 0.0f, 0.0f), tilt, f.weight);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ossa/anim/interpolate.hpp"
 #include "ossa/ecs/world.hpp"
 #include "ossa/scene/components.hpp"
 #include "compose.hpp"
@@ -62,29 +63,22 @@ quat arc(const vec3& from, const vec3& to, float lengths) {
   return quat((lengths + c) * inv, axis.x * inv, axis.y * inv, axis.z * inv);
 }
 
-/// A rotation as its half angle in [0, pi/2] about a unit axis (w >= 0: the shortest arc).
-struct HalfTurn {
-  float half = 0.0f;
-  vec3 axis{0.0f};
-  explicit HalfTurn(const quat& q) {
-    const float sign = q.w < 0.0f ? -1.0f : 1.0f;
-    const vec3 v = sign * vec3(q.x, q.y, q.z);
-    const float len = glm::length(v);
-    if (len < kEpsilon) return;
-    half = std::atan2(len, sign * q.w);
-    axis = v / len;
-  }
-  /// The same axis, w times the angle.
-  quat scaled(float w) const {
-    const float h = w * half;
-    const vec3 v = axis * std::sin(h);
-    return quat(std::cos(h), v.x, v.y, v.z);
-  }
-};
-
 /// `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w times
-/// the angle (one atan2 and one sin/cos pair; `q` itself at w = 1).
-quat fromIdentity(const quat& q, float w) { return w >= 1.0f ? q : HalfTurn(q).scaled(w); }
+/// the angle (slerp()'s polynomial, no trigonometry within 120 degrees; `q` itself at w = 1).
+quat fromIdentity(const quat& q, float w) { return w >= 1.0f ? q : slerp(quat(1.0f, 0.0f, 0.0f, 0.0f), q, w); }
+
+/// Unit `r` (w >= 0) cut to a turn of at most `max_angle` about its axis, compared through
+/// cosines: the half angle exceeds max/2 when w < cos(max/2); then w = cos(max/2) and the
+/// axis part is scaled to sin(max/2) = sqrt(1 - w^2).
+quat limited(const quat& r, float max_angle) {
+  const float c = std::cos(0.5f * std::min(max_angle, 3.14159265f));
+  if (r.w >= c) return r;
+  const vec3 v(r.x, r.y, r.z);
+  const float len2 = glm::dot(v, v);
+  if (len2 < kEpsilon * kEpsilon) return r;
+  const vec3 s = v * (std::sqrt(std::max(0.0f, 1.0f - c * c)) * simd::invSqrt(len2));
+  return quat(c, s.x, s.y, s.z);
+}
 
 /// Some unit vector orthogonal to unit `v`.
 vec3 anyPerpendicular(const vec3& v) {
@@ -127,10 +121,9 @@ quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, cons
   // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
   const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
   const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want, 1.0f);
-  const quat r = roll * aim;  // unit (to rounding): HalfTurn and Frame::toLocal normalise
-  const HalfTurn turn(r);  // the angle is 2 * turn.half
-  const float w = 2.0f * turn.half > max_angle ? weight * (max_angle / (2.0f * turn.half)) : weight;
-  return w >= 1.0f ? r : turn.scaled(w);
+  quat r = roll * aim;  // unit (to rounding): slerp() and Frame::toLocal normalise
+  if (r.w < 0.0f) r = -r;  // the shortest arc
+  return fromIdentity(limited(r, max_angle), weight);
 }
 
 }  // namespace
@@ -209,9 +202,10 @@ mat4 IkPose::compose(std::int32_t joint) const {
 }
 
 namespace {
-// IkPose::dirty marks: the model matrix was written (refresh or a change), and the local pose
-// was changed (apply, translate). With IkPose::original the first write saves the matrix.
-constexpr std::uint8_t kWritten = 1, kChanged = 2;
+// IkPose::dirty marks: the model matrix was written (refresh or flush), the local pose was
+// changed (apply, translate), and it changed since its model matrix was last composed (the
+// matrix is stale). With IkPose::original the first write or change saves the matrix before.
+constexpr std::uint8_t kWritten = 1, kChanged = 2, kStale = 4;
 
 /// Composes `joint`'s model matrix and every descendant's again (they come after it).
 void recompose(IkPose& pose, std::int32_t joint) {
@@ -224,30 +218,26 @@ void recompose(IkPose& pose, std::int32_t joint) {
   }
 }
 
-/// With marks: writes `joint`'s composed model matrix, saving the one before on first write.
-void write(IkPose& pose, std::size_t joint, std::uint8_t mark) {
+/// With marks: saves `joint`'s model matrix in IkPose::original when it is first touched.
+void keepOriginal(IkPose& pose, std::size_t joint) {
   if (pose.original.size() == pose.dirty.size() && pose.dirty[joint] == 0) pose.original[joint] = pose.model[joint];
+}
+
+/// With marks: writes `joint`'s composed model matrix (no longer stale).
+void write(IkPose& pose, std::size_t joint) {
+  keepOriginal(pose, joint);
   const std::int32_t p = pose.parents[joint];
   detail::compose(p < 0 ? pose.root : pose.model[static_cast<std::size_t>(p)], pose.local[joint], pose.model[joint]);
-  pose.dirty[joint] |= mark;
+  pose.dirty[joint] = static_cast<std::uint8_t>((pose.dirty[joint] & ~kStale) | kWritten);
 }
 
-/// With marks: composes the joints below `above` (an ancestor of `joint`, just changed and
-/// composed) down to `joint`, on a path that was current before.
-void composeBelow(IkPose& pose, std::int32_t above, std::int32_t joint) {
-  if (pose.dirty.empty()) return;
-  std::int32_t path[64];
-  int count = 0;
-  for (std::int32_t j = joint; j != above && j >= 0 && count < 64; j = pose.parents[static_cast<std::size_t>(j)])
-    path[count++] = j;
-  if (count == 64) return pose.refresh(joint);
-  for (int k = count - 1; k >= 0; --k) write(pose, static_cast<std::size_t>(path[k]), kWritten);
-}
-
-/// `joint` composed again: with marks, it alone (and marked); else its subtree.
+/// `joint`'s local pose changed: with marks, it is marked stale (refresh or flush composes
+/// it when read); else it and its subtree are composed again.
 void changed(IkPose& pose, std::int32_t joint) {
   if (pose.dirty.empty()) return recompose(pose, joint);
-  write(pose, static_cast<std::size_t>(joint), kWritten | kChanged);
+  const auto j = static_cast<std::size_t>(joint);
+  keepOriginal(pose, j);
+  pose.dirty[j] |= kChanged | kStale;
 }
 
 /// An affine matrix (bottom row 0 0 0 1) in four registers, to multiply others by.
@@ -301,7 +291,9 @@ void flushMoved(IkPose& pose, std::size_t first) {
     const std::int32_t p = pose.parents[i];
     const std::uint8_t mark = pose.dirty[i], up = p < 0 ? 0 : pose.dirty[static_cast<std::size_t>(p)];
     if (mark & kChanged || up == kCompose) {
-      detail::compose(p < 0 ? pose.root : pose.model[static_cast<std::size_t>(p)], pose.local[i], pose.model[i]);
+      // A changed joint composed since its change, under joints that do not move, is current.
+      if ((mark & kStale) || up != 0)
+        detail::compose(p < 0 ? pose.root : pose.model[static_cast<std::size_t>(p)], pose.local[i], pose.model[i]);
       if (up == kCompose || used == kCompose - 1) {
         pose.dirty[i++] = kCompose;
         continue;
@@ -327,6 +319,7 @@ void IkPose::apply(std::int32_t joint, const quat& correction) {
 void IkPose::translate(std::int32_t joint, const vec3& offset) {
   const auto j = static_cast<std::size_t>(joint);
   const std::int32_t p = parents[j];
+  if (p >= 0) refresh(p);  // its parent's matrix current (with marks)
   const mat4 parent = p < 0 ? root : model[static_cast<std::size_t>(p)];
   local[j].translation += glm::inverse(mat3(parent)) * offset;
   changed(*this, joint);
@@ -335,17 +328,21 @@ void IkPose::translate(std::int32_t joint, const vec3& offset) {
 void IkPose::refresh(std::int32_t joint) {
   if (dirty.empty()) return;
   std::int32_t path[64];
-  int count = 0, top = -1;  // the path from `joint` up; compose below the topmost marked joint
+  // The path from `joint` up; compose below the topmost marked joint, and from it when stale.
+  int count = 0, top = -1;
   for (std::int32_t j = joint; j >= 0 && count < 64; j = parents[static_cast<std::size_t>(j)]) {
     path[count] = j;
-    if (dirty[static_cast<std::size_t>(j)] && j != joint) top = count;
+    const std::uint8_t mark = dirty[static_cast<std::size_t>(j)];
+    if (mark && (j != joint || (mark & kStale))) top = count;
     ++count;
   }
   if (count == 64) {  // deeper than the path holds: compose every marked subtree now
     flush();
     return;
   }
-  for (int k = top - 1; k >= 0; --k) write(*this, static_cast<std::size_t>(path[k]), kWritten);
+  if (top < 0) return;
+  const int from = (dirty[static_cast<std::size_t>(path[top])] & kStale) ? top : top - 1;
+  for (int k = from; k >= 0; --k) write(*this, static_cast<std::size_t>(path[k]));
 }
 
 void IkPose::flush() {
@@ -359,7 +356,7 @@ void IkPose::flush() {
   } else {
     for (std::size_t i = first; i < n; ++i) {
       const std::int32_t p = parents[i];
-      if (p >= 0 && dirty[static_cast<std::size_t>(p)]) {
+      if ((dirty[i] & kStale) || (p >= 0 && dirty[static_cast<std::size_t>(p)])) {
         model[i] = compose(static_cast<std::int32_t>(i));
         dirty[i] = kWritten;
       }
@@ -393,8 +390,7 @@ bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3
   if (!job.run()) return false;
   if (weight <= 0.0f) return reached;  // the pose stays as it was, bit for bit
   pose.apply(start, cs);
-  pose.apply(mid, cm);
-  composeBelow(pose, mid, end);  // the path was current (refresh above): start and mid are again
+  pose.apply(mid, cm);  // with marks both are stale now: the next refresh or flush composes them
   return reached;
 }
 
@@ -430,7 +426,7 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), at_tip.fromLocal(chain.up),
                            chain.pole, target, weight, max_angle);
     pose.apply(chain.joints[k], at_j.toLocal(r));
-    composeBelow(pose, chain.joints[k], tip);
+    if (k + 1 < n) pose.refresh(tip);  // the next joint reads its matrix and the tip's
   }
   return true;
 }
