@@ -25,14 +25,14 @@ bool finite(const mat4& m) {
 vec3 position(const mat4& m) { return vec3(m[3]); }
 
 /// `q` (not ~0) normalised.
-quat unit(const quat& q) { return q * simd::invSqrt(glm::dot(q, q)); }
+OSSA_F4_INLINE quat unit(const quat& q) { return q * simd::invSqrt(glm::dot(q, q)); }
 
 /// The rotation of a model matrix with its scale divided out, as its unit columns: toLocal
 /// and fromLocal turn a vector by its inverse and by it, without a quaternion.
 struct Frame {
   vec3 x, y, z;
   /// The three column lengths at once (one reciprocal square root of four lanes).
-  explicit Frame(const mat4& m) {
+  OSSA_F4_INLINE explicit Frame(const mat4& m) {
     const float* f = &m[0][0];
     simd::F4 c0 = simd::load(f), c1 = simd::load(f + 4), c2 = simd::load(f + 8);
     simd::F4 s0 = c0 * c0, s1 = c1 * c1, s2 = c2 * c2, s3 = simd::splat(0.0f);
@@ -55,7 +55,7 @@ struct Frame {
 /// The shortest arc from `from` to `to` given `lengths` = |from| |to| (known or ~1 for the
 /// solvers' unit and equal-length vectors): (L + f.t, f x t) / sqrt(2 L (L + f.t)), its norm
 /// since |f x t|^2 = L^2 - (f.t)^2. shortestArc() when either is ~0 or they are opposite.
-quat arc(const vec3& from, const vec3& to, float lengths) {
+OSSA_F4_INLINE quat arc(const vec3& from, const vec3& to, float lengths) {
   const float c = glm::dot(from, to);
   if (lengths < kEpsilon * kEpsilon || c < (-1.0f + 1e-6f) * lengths) return shortestArc(from, to);
   const vec3 axis = glm::cross(from, to);
@@ -70,7 +70,7 @@ quat fromIdentity(const quat& q, float w) { return w >= 1.0f ? q : slerp(quat(1.
 /// Unit `r` (w >= 0) cut to a turn of at most `max_angle` about its axis, compared through
 /// cosines: the half angle exceeds max/2 when w < cos(max/2); then w = cos(max/2) and the
 /// axis part is scaled to sin(max/2) = sqrt(1 - w^2).
-quat limited(const quat& r, float max_angle) {
+OSSA_F4_INLINE quat limited(const quat& r, float max_angle) {
   const float c = std::cos(0.5f * std::min(max_angle, 3.14159265f));
   if (r.w >= c) return r;
   const vec3 v(r.x, r.y, r.z);
@@ -87,7 +87,7 @@ vec3 anyPerpendicular(const vec3& v) {
 }
 
 /// The unit part of `v` orthogonal to unit `dir`, or zero when there is none.
-vec3 orthogonalPart(const vec3& v, const vec3& dir) {
+OSSA_F4_INLINE vec3 orthogonalPart(const vec3& v, const vec3& dir) {
   const vec3 o = v - glm::dot(v, dir) * dir;
   const float len2 = glm::dot(o, o), scale = std::max(glm::dot(v, v), 1.0f);
   return len2 > 1e-12f * scale ? o * simd::invSqrt(len2) : vec3(0.0f);
@@ -101,7 +101,7 @@ float softened(float d, float reach, float soften) {
 }
 
 /// The plane direction of the bend: the pole (else the middle joint's offset) orthogonal to dir.
-vec3 bendDirection(const TwoBoneIKJob& j, const vec3& dir, const vec3& s, const vec3& m) {
+OSSA_F4_INLINE vec3 bendDirection(const TwoBoneIKJob& j, const vec3& dir, const vec3& s, const vec3& m) {
   vec3 u = orthogonalPart(j.pole, dir);
   if (u == vec3(0.0f)) u = orthogonalPart(m - s, dir);
   if (u == vec3(0.0f)) u = anyPerpendicular(dir);
@@ -110,7 +110,7 @@ vec3 bendDirection(const TwoBoneIKJob& j, const vec3& dir, const vec3& s, const 
 
 /// The aim turn in model space of a joint at `p` whose forward and up axes point along `f`
 /// and `u` (model space): R_roll R_aim, cut to `max_angle`, then taken by `weight`.
-quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, const vec3& target, float weight,
+OSSA_F4_INLINE quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, const vec3& target, float weight,
              float max_angle) {
   const quat identity(1.0f, 0.0f, 0.0f, 0.0f);
   const vec3 to_target = target - p;
@@ -150,8 +150,13 @@ bool TwoBoneIKJob::validate() const {
          glm::length(position(end_joint) - position(mid_joint)) > kEpsilon;
 }
 
-bool TwoBoneIKJob::run() const {
-  if (!validate()) return false;
+namespace {
+/// TwoBoneIKJob::run() after validate(), its results in `cs`, `cm` and `reached` (inlined
+/// into solveTwoBone: no round trip of the corrections through memory).
+OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& reached) {
+  const mat4 &start_joint = j.start_joint, &mid_joint = j.mid_joint, &end_joint = j.end_joint;
+  const vec3& target = j.target;
+  const float weight = j.weight;
   const quat identity(1.0f, 0.0f, 0.0f, 0.0f);
   const vec3 s = position(start_joint), m = position(mid_joint), e = position(end_joint);
   const float a = glm::length(m - s), b = glm::length(e - m);
@@ -159,13 +164,13 @@ bool TwoBoneIKJob::run() const {
   const float dist = glm::length(to_target);
   const vec3 dir = dist > kEpsilon ? to_target / dist : glm::normalize(e - s + vec3(0.0f, kEpsilon, 0.0f));
   const float lo = std::abs(a - b), hi = a + b;
-  const float d = std::clamp(softened(dist, hi, soften), lo, hi);
-  if (reached) *reached = dist >= lo - 1e-6f * hi && dist <= hi * (1.0f + 1e-6f) && d == dist;
+  const float d = std::clamp(softened(dist, hi, j.soften), lo, hi);
+  reached = dist >= lo - 1e-6f * hi && dist <= hi * (1.0f + 1e-6f) && d == dist;
   if (weight <= 0.0f) {
-    *start_correction = *mid_correction = identity;
-    return true;
+    cs = cm = identity;
+    return;
   }
-  const vec3 u = bendDirection(*this, dir, s, m);
+  const vec3 u = bendDirection(j, dir, s, m);
   const float cos_a = d > kEpsilon ? std::clamp((a * a + d * d - b * b) / (2.0f * a * d), -1.0f, 1.0f) : 0.0f;
   const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
   const vec3 m2 = s + a * (cos_a * dir + sin_a * u);
@@ -174,9 +179,17 @@ bool TwoBoneIKJob::run() const {
   // c_mid = Qm^-1 R1^-1 R2 R1 Qm = the arc from (e - m) to R1^-1 (e' - m') in the middle's.
   const quat r1 = arc(m - s, m2 - s, a * a);  // |m' - s| = a
   const Frame fs(start_joint), fm(mid_joint);
-  *start_correction = fromIdentity(fs.toLocal(r1), weight);
+  cs = fromIdentity(fs.toLocal(r1), weight);
   const vec3 to_end = fm.toLocal(glm::inverse(r1) * (e2 - m2));  // |e' - m'| = b
-  *mid_correction = fromIdentity(arc(fm.toLocal(e - m), to_end, b * b), weight);
+  cm = fromIdentity(arc(fm.toLocal(e - m), to_end, b * b), weight);
+}
+}  // namespace
+
+bool TwoBoneIKJob::run() const {
+  if (!validate()) return false;
+  bool r = false;
+  solveChain(*this, *start_correction, *mid_correction, r);
+  if (reached) *reached = r;
   return true;
 }
 
@@ -238,6 +251,13 @@ void changed(IkPose& pose, std::int32_t joint) {
   const auto j = static_cast<std::size_t>(joint);
   keepOriginal(pose, j);
   pose.dirty[j] |= kChanged | kStale;
+}
+
+/// IkPose::apply, inlined into the solvers (the correction in registers).
+OSSA_F4_INLINE void turn(IkPose& pose, std::int32_t joint, quat correction) {
+  const auto j = static_cast<std::size_t>(joint);
+  pose.local[j].rotation = unit(pose.local[j].rotation * correction);
+  changed(pose, joint);
 }
 
 /// An affine matrix (bottom row 0 0 0 1) in four registers, to multiply others by.
@@ -310,11 +330,7 @@ void flushMoved(IkPose& pose, std::size_t first) {
 }
 }  // namespace
 
-void IkPose::apply(std::int32_t joint, const quat& correction) {
-  const auto j = static_cast<std::size_t>(joint);
-  local[j].rotation = unit(local[j].rotation * correction);
-  changed(*this, joint);
-}
+void IkPose::apply(std::int32_t joint, const quat& correction) { turn(*this, joint, correction); }
 
 void IkPose::translate(std::int32_t joint, const vec3& offset) {
   const auto j = static_cast<std::size_t>(joint);
@@ -386,11 +402,11 @@ bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3
   job.twist = twist;
   job.start_correction = &cs;
   job.mid_correction = &cm;
-  job.reached = &reached;
-  if (!job.run()) return false;
+  if (!job.validate()) return false;
+  solveChain(job, cs, cm, reached);
   if (weight <= 0.0f) return reached;  // the pose stays as it was, bit for bit
-  pose.apply(start, cs);
-  pose.apply(mid, cm);  // with marks both are stale now: the next refresh or flush composes them
+  turn(pose, start, cs);
+  turn(pose, mid, cm);  // with marks both are stale now: the next refresh or flush composes them
   return reached;
 }
 
@@ -425,7 +441,7 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     const Frame at_tip = k + 1 == n ? at_j : Frame(pose.model[static_cast<std::size_t>(tip)]);
     const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), at_tip.fromLocal(chain.up),
                            chain.pole, target, weight, max_angle);
-    pose.apply(chain.joints[k], at_j.toLocal(r));
+    turn(pose, chain.joints[k], at_j.toLocal(r));
     if (k + 1 < n) pose.refresh(tip);  // the next joint reads its matrix and the tip's
   }
   return true;
