@@ -46,9 +46,11 @@ struct Frame {
   vec3 toLocal(const vec3& v) const { return vec3(glm::dot(x, v), glm::dot(y, v), glm::dot(z, v)); }
   vec3 fromLocal(const vec3& v) const { return x * v.x + y * v.y + z * v.z; }
   /// Q^-1 * r * Q for the frame's rotation Q: the same turn about the axis seen locally.
-  quat toLocal(const quat& r) const {
+  quat toLocal(const quat& r) const { return unit(seenLocally(r)); }
+  /// toLocal() not normalised (for a correction that IkPose::apply normalises with the rotation).
+  quat seenLocally(const quat& r) const {
     const vec3 v = toLocal(vec3(r.x, r.y, r.z));
-    return unit(quat(r.w, v.x, v.y, v.z));
+    return quat(r.w, v.x, v.y, v.z);
   }
 };
 
@@ -109,15 +111,16 @@ OSSA_F4_INLINE vec3 bendDirection(const TwoBoneIKJob& j, const vec3& dir, const 
 }
 
 /// The aim turn in model space of a joint at `p` whose forward and up axes point along `f`
-/// and `u` (model space): R_roll R_aim, cut to `max_angle`, then taken by `weight`.
-OSSA_F4_INLINE quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, const vec3& target, float weight,
-             float max_angle) {
+/// and `u` (model space; |f| = `f_length`): R_roll R_aim, cut to `max_angle`, then taken by
+/// `weight`.
+OSSA_F4_INLINE quat aimTurn(const vec3& p, const vec3& f, float f_length, const vec3& u, const vec3& pole,
+                            const vec3& target, float weight, float max_angle) {
   const quat identity(1.0f, 0.0f, 0.0f, 0.0f);
   const vec3 to_target = target - p;
   const float dist2 = glm::dot(to_target, to_target);
   if (weight <= 0.0f || dist2 < kEpsilon * kEpsilon) return identity;
   const vec3 d = to_target * simd::invSqrt(dist2);
-  const quat aim = arc(f, d, glm::length(f));  // |d| = 1
+  const quat aim = arc(f, d, f_length);  // |d| = 1
   // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
   const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
   const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want, 1.0f);
@@ -202,7 +205,8 @@ bool AimIKJob::validate() const {
 bool AimIKJob::run() const {
   if (!validate()) return false;
   const Frame frame(joint);
-  const quat r = aimTurn(position(joint), frame.fromLocal(forward), frame.fromLocal(up), pole, target, weight, max_angle);
+  const quat r = aimTurn(position(joint), frame.fromLocal(forward), glm::length(forward), frame.fromLocal(up), pole, target,
+                         weight, max_angle);
   *correction = frame.toLocal(r);
   return true;
 }
@@ -430,6 +434,7 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     return false;
   const std::int32_t tip = chain.joints[n - 1];
   pose.refresh(tip);  // the path down to the tip passes through every joint of the chain
+  const float forward_length = glm::length(chain.forward);  // |at_tip.fromLocal(forward)| (unit columns)
   for (std::size_t k = 0; k < n; ++k) {
     const float weight = chain.weights[k], max_angle = chain.max_angles[k];
     if (!(weight >= 0.0f && weight <= 1.0f) || !(max_angle > 0.0f)) return false;
@@ -439,9 +444,9 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     // The tip's axes in model space, turned about joint j.
     const Frame at_j(pose.model[j]);
     const Frame at_tip = k + 1 == n ? at_j : Frame(pose.model[static_cast<std::size_t>(tip)]);
-    const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), at_tip.fromLocal(chain.up),
-                           chain.pole, target, weight, max_angle);
-    turn(pose, chain.joints[k], at_j.toLocal(r));
+    const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), forward_length,
+                           at_tip.fromLocal(chain.up), chain.pole, target, weight, max_angle);
+    turn(pose, chain.joints[k], at_j.seenLocally(r));
     if (k + 1 < n) pose.refresh(tip);  // the next joint reads its matrix and the tip's
   }
   return true;
