@@ -65,9 +65,22 @@ OSSA_F4_INLINE quat arc(const vec3& from, const vec3& to, float lengths) {
   return quat((lengths + c) * inv, axis.x * inv, axis.y * inv, axis.z * inv);
 }
 
-/// `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w times
-/// the angle (slerp()'s polynomial, no trigonometry within 120 degrees; `q` itself at w = 1).
-quat fromIdentity(const quat& q, float w) { return w >= 1.0f ? q : slerp(quat(1.0f, 0.0f, 0.0f, 0.0f), q, w); }
+/// Unit `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w
+/// times the angle, `q` itself at w = 1. slerp(identity, q, w) inlined: within 120 degrees
+/// its polynomial weights (simd::slerpWeights, the same operations; identity's zero
+/// components left out), beyond them slerp() itself.
+OSSA_F4_INLINE quat fromIdentity(quat q, float w) {
+  if (w >= 1.0f) return q;
+  if (q.w < 0.0f) q = -q;
+  if (q.w < 0.5f) return slerp(quat(1.0f, 0.0f, 0.0f, 0.0f), q, w);
+  simd::F4 cd, ct;
+  simd::slerpWeights(simd::splat(std::min(q.w, 1.0f)), simd::SlerpPoly(w), cd, ct);
+  alignas(16) float d[4], t[4];
+  simd::store(d, cd);
+  simd::store(t, ct);
+  const quat r(d[0] + t[0] * q.w, t[0] * q.x, t[0] * q.y, t[0] * q.z);
+  return r * simd::invSqrt(glm::dot(r, r));
+}
 
 /// Unit `r` (w >= 0) cut to a turn of at most `max_angle` about its axis, compared through
 /// cosines: the half angle exceeds max/2 when w < cos(max/2); then w = cos(max/2) and the
@@ -183,7 +196,7 @@ OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& 
   const quat r1 = arc(m - s, m2 - s, a * a);  // |m' - s| = a
   const Frame fs(start_joint), fm(mid_joint);
   cs = fromIdentity(fs.toLocal(r1), weight);
-  const vec3 to_end = fm.toLocal(glm::inverse(r1) * (e2 - m2));  // |e' - m'| = b
+  const vec3 to_end = fm.toLocal(glm::conjugate(r1) * (e2 - m2));  // |e' - m'| = b; r1 unit: its inverse
   cm = fromIdentity(arc(fm.toLocal(e - m), to_end, b * b), weight);
 }
 }  // namespace
