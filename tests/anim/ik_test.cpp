@@ -248,3 +248,54 @@ TEST(IkPose, MovedSubtreesGiveTheSamePose) {
 
 }  // namespace
 }  // namespace ossa
+
+namespace ossa {
+namespace {
+
+// With marks the solvers leave the joints they correct stale; refresh() composes what is read:
+// the same matrices as solving without marks, and the target reached.
+TEST(IkPose, RefreshAfterASolveGivesTheComposedPose) {
+  Leg now, later;
+  std::vector<std::uint8_t> dirty(later.skel.size(), 0);
+  std::vector<mat4> original(later.skel.size());
+  anim::IkPose a = now.pose();
+  anim::IkPose b{later.skel.parents, later.local, later.model, mat4(1.0f), dirty, original};
+  const vec3 target(0.15f, 0.3f, 0.2f);
+  for (anim::IkPose* p : {&a, &b}) EXPECT_TRUE(anim::solveTwoBone(*p, 3, target, vec3(0, 0, 1)));
+  EXPECT_NE(dirty[1] & dirty[2], 0) << "the thigh and the knee are marked";
+  b.refresh(4);  // the toe, below the solved chain
+  EXPECT_LT(distance(later.at(3), target), 1e-5f);
+  for (int j : {1, 2, 3, 4})
+    for (int c = 0; c < 4; ++c) EXPECT_LT(glm::length(now.model[j][c] - later.model[j][c]), 1e-6f) << j << "," << c;
+  b.flush();
+}
+
+/// The angle of the turn from `a` to `b` (radians).
+float turnAngle(const quat& a, const quat& b) { return glm::radians(test::angleBetween(a, b)); }
+
+// A weighted aim turns by the weight times the full turn: within 120 degrees through slerp's
+// polynomial weights, beyond them through slerp() itself.
+TEST(AimIK, AWeightTakesThatShareOfTheTurn) {
+  const std::vector<std::int32_t> head{7};
+  const std::vector<float> open{3.14159265f};
+  for (const vec3 target : {vec3(1.0f, 1.9f, 1.0f), vec3(-0.3f, 1.6f, -2.0f)}) {  // about 45 and 160 degrees
+    Leg full;
+    const quat rest = full.local[7].rotation;
+    IkPose pf = full.pose();
+    const std::vector<float> one{1.0f};
+    ASSERT_TRUE(anim::solveAim(pf, {head, one, open}, target));
+    const float whole = turnAngle(rest, full.local[7].rotation);
+    for (const float w : {0.3f, 0.5f, 0.8f}) {
+      Leg part;
+      IkPose pp = part.pose();
+      const std::vector<float> weight{w};
+      ASSERT_TRUE(anim::solveAim(pp, {head, weight, open}, target));
+      EXPECT_NEAR(turnAngle(rest, part.local[7].rotation), w * whole, 2e-5f) << w << " of " << whole;
+      // On the same arc: the rest of the way is the full turn's remainder.
+      EXPECT_NEAR(turnAngle(part.local[7].rotation, full.local[7].rotation), (1.0f - w) * whole, 2e-5f);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace ossa
