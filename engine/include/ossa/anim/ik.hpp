@@ -4,14 +4,15 @@
 //
 // The jobs read model-space matrices and write local-space rotation corrections, applied as
 //   local.rotation = local.rotation * correction
-// before the joint's descendants are composed again (IkPose::apply does both). A correction
+// before the joint's descendants are composed again (IkPose::apply). A correction
 // c for a joint whose model-space rotation is Q and which should turn by R in model space
 // (about its own position) is c = Q^-1 * R * Q, since Q' = Q_parent * q_local * c = R * Q.
 // Rotations are read from the model matrices with their scale divided out, so a chain under
 // a non-uniform scale or shear is solved approximately. No quaternion is taken from a matrix:
-// Q^-1 R Q is R with its axis seen in the joint's frame (the unit columns of its matrix), and
-// a slerp from identity keeps the axis and scales the half angle (one atan2, one sin/cos);
-// the arcs use the lengths the solver knows (|m' - s| = a, |e' - m'| = b, unit axes), and
+// Q^-1 R Q is R with its axis seen in the joint's frame (the unit columns of its matrix); a
+// weight below 1 takes a turn from identity by slerp()'s polynomial weights (the same axis,
+// w times the angle; no trigonometry within 120 degrees, slerp() itself beyond); the arcs'
+// inverses are their conjugates; the arcs use the lengths the solver knows (|m' - s| = a, |e' - m'| = b, unit axes), and
 // the normalisations a reciprocal square root estimate refined by one Newton step
 // (relative error about 2e-7).
 //
@@ -37,8 +38,9 @@
 //   F = Q forward, D = (target - P) / |target - P|, R_aim = the shortest arc from F to D;
 //   then a roll about D turns the up axis (R_aim Q up) towards `pole` (both projected on the
 //   plane orthogonal to D), so a head looks at a point without tilting sideways.
-//   R = R_roll R_aim; an angle over `max_angle` is cut to it (slerp from identity), then
-//   `weight` slerps from identity; c = Q^-1 R Q.
+//   R = R_roll R_aim (w >= 0); an angle over `max_angle` is cut to it, compared through
+//   cosines (the half angle exceeds max/2 when w < cos(max/2); the cut turn keeps the axis,
+//   w = cos(max/2)), then `weight` slerps from identity; c = Q^-1 R Q.
 // An aim chain (AimChain) runs the aim job on each joint from the base to the tip with the
 // tip's axes: each joint turns by its weight's share of what is left, within its own limit,
 // and the tip (weight 1) finishes the turn when the limits allow it.
@@ -90,12 +92,14 @@ struct AimIKJob {
 };
 
 /// A posed skeleton the IK edits: its local pose and model matrices (e.g. a Skeleton's).
-/// apply() multiplies a correction into a joint's local rotation and composes that joint's
-/// model matrix again (model[i] = model[parent] * local_i). Its descendants are composed at
-/// once when `dirty` is empty; with `dirty` (a skeleton-sized scratch of zeros) the joint is
-/// only marked, the solvers compose the few joints they read (refresh), and flush() composes
+/// apply() multiplies a correction into a joint's local rotation. When `dirty` is empty it
+/// composes that joint's model matrix (model[i] = model[parent] * local_i) and its
+/// descendants' at once; with `dirty` (a skeleton-sized scratch of zeros) the joint is only
+/// marked, its matrix left stale: the solvers compose the few joints they read (refresh,
+/// from the topmost marked joint above them), and flush() composes every stale joint and
 /// every descendant of a marked joint once, after all the goals: the cost of one partial
-/// local -> model instead of one per correction.
+/// local -> model instead of one per correction. So between solves, with `dirty`, read a
+/// joint's matrix after refresh() of it.
 /// With `original` as well (a skeleton-sized scratch, any contents), the first write of a
 /// joint's model matrix saves the one before, and flush() moves each subtree with its changed
 /// joint instead of composing it: for a joint c whose local pose changed,
@@ -113,12 +117,15 @@ struct IkPose {
   std::span<mat4> original;               ///< optional scratch with `dirty`, size of parents
 
   void apply(std::int32_t joint, const quat& correction);
-  /// Moves `joint` by `offset` (model space) through its local translation, then composes it
-  /// (and, without `dirty`, its descendants) again.
+  /// Moves `joint` by `offset` (model space) through its local translation (its parent's
+  /// matrix refreshed first), then, as apply(), composes it and its descendants again or,
+  /// with `dirty`, marks it.
   void translate(std::int32_t joint, const vec3& offset);
-  /// With `dirty`: composes the joints from the topmost marked ancestor of `joint` down to it.
+  /// With `dirty`: composes the joints on the path down to `joint` below its topmost marked
+  /// ancestor (from that one when stale; `joint` itself when stale): model[joint] is current.
   void refresh(std::int32_t joint);
-  /// With `dirty`: composes every descendant of a marked joint, then clears the marks.
+  /// With `dirty`: composes every stale joint and every descendant of a marked joint, then
+  /// clears the marks.
   void flush();
   /// The model matrix of `joint` from its parent's model matrix and its local pose (no writes).
   mat4 compose(std::int32_t joint) const;
