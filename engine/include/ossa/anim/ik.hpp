@@ -12,9 +12,9 @@
 // Q^-1 R Q is R with its axis seen in the joint's frame (the unit columns of its matrix); a
 // weight below 1 takes a turn from identity by slerp()'s polynomial weights (the same axis,
 // w times the angle; no trigonometry within 120 degrees, slerp() itself beyond); the arcs'
-// inverses are their conjugates; the arcs use the lengths the solver knows (|m' - s| = a, |e' - m'| = b, unit axes), and
-// the normalisations a reciprocal square root estimate refined by one Newton step
-// (relative error about 2e-7).
+// inverses are their conjugates; the arcs use the lengths the solver knows (|m' - s| = a,
+// |e' - m'| = b, unit axes), and the normalisations a reciprocal square root estimate
+// refined by one Newton step (relative error about 2e-7).
 //
 // Two-bone IK (start s, middle m, end e, target t, pole p; lengths a = |m - s|, b = |e - m|):
 //   dir = (t - s) / |t - s|; u = the pole's part orthogonal to dir, normalised (else the
