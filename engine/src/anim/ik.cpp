@@ -218,8 +218,8 @@ bool AimIKJob::validate() const {
 bool AimIKJob::run() const {
   if (!validate()) return false;
   const Frame frame(joint);
-  const quat r = aimTurn(position(joint), frame.fromLocal(forward), glm::length(forward), frame.fromLocal(up), pole, target,
-                         weight, max_angle);
+  const quat r = aimTurn(position(joint), frame.fromLocal(forward), glm::length(forward), frame.fromLocal(up), pole,
+                         target, weight, max_angle);
   *correction = frame.toLocal(r);
   return true;
 }
