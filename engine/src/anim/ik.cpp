@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ossa/anim/interpolate.hpp"
 #include "ossa/ecs/world.hpp"
 #include "ossa/scene/components.hpp"
 #include "compose.hpp"
@@ -24,14 +25,14 @@ bool finite(const mat4& m) {
 vec3 position(const mat4& m) { return vec3(m[3]); }
 
 /// `q` (not ~0) normalised.
-quat unit(const quat& q) { return q * simd::invSqrt(glm::dot(q, q)); }
+OSSA_F4_INLINE quat unit(const quat& q) { return q * simd::invSqrt(glm::dot(q, q)); }
 
 /// The rotation of a model matrix with its scale divided out, as its unit columns: toLocal
 /// and fromLocal turn a vector by its inverse and by it, without a quaternion.
 struct Frame {
   vec3 x, y, z;
   /// The three column lengths at once (one reciprocal square root of four lanes).
-  explicit Frame(const mat4& m) {
+  OSSA_F4_INLINE explicit Frame(const mat4& m) {
     const float* f = &m[0][0];
     simd::F4 c0 = simd::load(f), c1 = simd::load(f + 4), c2 = simd::load(f + 8);
     simd::F4 s0 = c0 * c0, s1 = c1 * c1, s2 = c2 * c2, s3 = simd::splat(0.0f);
@@ -45,16 +46,18 @@ struct Frame {
   vec3 toLocal(const vec3& v) const { return vec3(glm::dot(x, v), glm::dot(y, v), glm::dot(z, v)); }
   vec3 fromLocal(const vec3& v) const { return x * v.x + y * v.y + z * v.z; }
   /// Q^-1 * r * Q for the frame's rotation Q: the same turn about the axis seen locally.
-  quat toLocal(const quat& r) const {
+  quat toLocal(const quat& r) const { return unit(seenLocally(r)); }
+  /// toLocal() not normalised (for a correction that IkPose::apply normalises with the rotation).
+  quat seenLocally(const quat& r) const {
     const vec3 v = toLocal(vec3(r.x, r.y, r.z));
-    return unit(quat(r.w, v.x, v.y, v.z));
+    return quat(r.w, v.x, v.y, v.z);
   }
 };
 
 /// The shortest arc from `from` to `to` given `lengths` = |from| |to| (known or ~1 for the
 /// solvers' unit and equal-length vectors): (L + f.t, f x t) / sqrt(2 L (L + f.t)), its norm
 /// since |f x t|^2 = L^2 - (f.t)^2. shortestArc() when either is ~0 or they are opposite.
-quat arc(const vec3& from, const vec3& to, float lengths) {
+OSSA_F4_INLINE quat arc(const vec3& from, const vec3& to, float lengths) {
   const float c = glm::dot(from, to);
   if (lengths < kEpsilon * kEpsilon || c < (-1.0f + 1e-6f) * lengths) return shortestArc(from, to);
   const vec3 axis = glm::cross(from, to);
@@ -62,29 +65,35 @@ quat arc(const vec3& from, const vec3& to, float lengths) {
   return quat((lengths + c) * inv, axis.x * inv, axis.y * inv, axis.z * inv);
 }
 
-/// A rotation as its half angle in [0, pi/2] about a unit axis (w >= 0: the shortest arc).
-struct HalfTurn {
-  float half = 0.0f;
-  vec3 axis{0.0f};
-  explicit HalfTurn(const quat& q) {
-    const float sign = q.w < 0.0f ? -1.0f : 1.0f;
-    const vec3 v = sign * vec3(q.x, q.y, q.z);
-    const float len = glm::length(v);
-    if (len < kEpsilon) return;
-    half = std::atan2(len, sign * q.w);
-    axis = v / len;
-  }
-  /// The same axis, w times the angle.
-  quat scaled(float w) const {
-    const float h = w * half;
-    const vec3 v = axis * std::sin(h);
-    return quat(std::cos(h), v.x, v.y, v.z);
-  }
-};
+/// Unit `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w
+/// times the angle, `q` itself at w = 1. slerp(identity, q, w) inlined: within 120 degrees
+/// its polynomial weights (simd::slerpWeights, the same operations; identity's zero
+/// components left out), beyond them slerp() itself.
+OSSA_F4_INLINE quat fromIdentity(quat q, float w) {
+  if (w >= 1.0f) return q;
+  if (q.w < 0.0f) q = -q;
+  if (q.w < 0.5f) return slerp(quat(1.0f, 0.0f, 0.0f, 0.0f), q, w);
+  simd::F4 cd, ct;
+  simd::slerpWeights(simd::splat(std::min(q.w, 1.0f)), simd::SlerpPoly(w), cd, ct);
+  alignas(16) float d[4], t[4];
+  simd::store(d, cd);
+  simd::store(t, ct);
+  const quat r(d[0] + t[0] * q.w, t[0] * q.x, t[0] * q.y, t[0] * q.z);
+  return r * simd::invSqrt(glm::dot(r, r));
+}
 
-/// `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w times
-/// the angle (one atan2 and one sin/cos pair; `q` itself at w = 1).
-quat fromIdentity(const quat& q, float w) { return w >= 1.0f ? q : HalfTurn(q).scaled(w); }
+/// Unit `r` (w >= 0) cut to a turn of at most `max_angle` about its axis, compared through
+/// cosines: the half angle exceeds max/2 when w < cos(max/2); then w = cos(max/2) and the
+/// axis part is scaled to sin(max/2) = sqrt(1 - w^2).
+OSSA_F4_INLINE quat limited(const quat& r, float max_angle) {
+  const float c = std::cos(0.5f * std::min(max_angle, 3.14159265f));
+  if (r.w >= c) return r;
+  const vec3 v(r.x, r.y, r.z);
+  const float len2 = glm::dot(v, v);
+  if (len2 < kEpsilon * kEpsilon) return r;
+  const vec3 s = v * (std::sqrt(std::max(0.0f, 1.0f - c * c)) * simd::invSqrt(len2));
+  return quat(c, s.x, s.y, s.z);
+}
 
 /// Some unit vector orthogonal to unit `v`.
 vec3 anyPerpendicular(const vec3& v) {
@@ -93,7 +102,7 @@ vec3 anyPerpendicular(const vec3& v) {
 }
 
 /// The unit part of `v` orthogonal to unit `dir`, or zero when there is none.
-vec3 orthogonalPart(const vec3& v, const vec3& dir) {
+OSSA_F4_INLINE vec3 orthogonalPart(const vec3& v, const vec3& dir) {
   const vec3 o = v - glm::dot(v, dir) * dir;
   const float len2 = glm::dot(o, o), scale = std::max(glm::dot(v, v), 1.0f);
   return len2 > 1e-12f * scale ? o * simd::invSqrt(len2) : vec3(0.0f);
@@ -107,7 +116,7 @@ float softened(float d, float reach, float soften) {
 }
 
 /// The plane direction of the bend: the pole (else the middle joint's offset) orthogonal to dir.
-vec3 bendDirection(const TwoBoneIKJob& j, const vec3& dir, const vec3& s, const vec3& m) {
+OSSA_F4_INLINE vec3 bendDirection(const TwoBoneIKJob& j, const vec3& dir, const vec3& s, const vec3& m) {
   vec3 u = orthogonalPart(j.pole, dir);
   if (u == vec3(0.0f)) u = orthogonalPart(m - s, dir);
   if (u == vec3(0.0f)) u = anyPerpendicular(dir);
@@ -115,22 +124,22 @@ vec3 bendDirection(const TwoBoneIKJob& j, const vec3& dir, const vec3& s, const 
 }
 
 /// The aim turn in model space of a joint at `p` whose forward and up axes point along `f`
-/// and `u` (model space): R_roll R_aim, cut to `max_angle`, then taken by `weight`.
-quat aimTurn(const vec3& p, const vec3& f, const vec3& u, const vec3& pole, const vec3& target, float weight,
-             float max_angle) {
+/// and `u` (model space; |f| = `f_length`): R_roll R_aim, cut to `max_angle`, then taken by
+/// `weight`.
+OSSA_F4_INLINE quat aimTurn(const vec3& p, const vec3& f, float f_length, const vec3& u, const vec3& pole,
+                            const vec3& target, float weight, float max_angle) {
   const quat identity(1.0f, 0.0f, 0.0f, 0.0f);
   const vec3 to_target = target - p;
   const float dist2 = glm::dot(to_target, to_target);
   if (weight <= 0.0f || dist2 < kEpsilon * kEpsilon) return identity;
   const vec3 d = to_target * simd::invSqrt(dist2);
-  const quat aim = arc(f, d, glm::length(f));  // |d| = 1
+  const quat aim = arc(f, d, f_length);  // |d| = 1
   // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
   const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
   const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want, 1.0f);
-  const quat r = roll * aim;  // unit (to rounding): HalfTurn and Frame::toLocal normalise
-  const HalfTurn turn(r);  // the angle is 2 * turn.half
-  const float w = 2.0f * turn.half > max_angle ? weight * (max_angle / (2.0f * turn.half)) : weight;
-  return w >= 1.0f ? r : turn.scaled(w);
+  quat r = roll * aim;  // unit (to rounding): slerp() and Frame::toLocal normalise
+  if (r.w < 0.0f) r = -r;  // the shortest arc
+  return fromIdentity(limited(r, max_angle), weight);
 }
 
 }  // namespace
@@ -157,8 +166,13 @@ bool TwoBoneIKJob::validate() const {
          glm::length(position(end_joint) - position(mid_joint)) > kEpsilon;
 }
 
-bool TwoBoneIKJob::run() const {
-  if (!validate()) return false;
+namespace {
+/// TwoBoneIKJob::run() after validate(), its results in `cs`, `cm` and `reached` (inlined
+/// into solveTwoBone: no round trip of the corrections through memory).
+OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& reached) {
+  const mat4 &start_joint = j.start_joint, &mid_joint = j.mid_joint, &end_joint = j.end_joint;
+  const vec3& target = j.target;
+  const float weight = j.weight;
   const quat identity(1.0f, 0.0f, 0.0f, 0.0f);
   const vec3 s = position(start_joint), m = position(mid_joint), e = position(end_joint);
   const float a = glm::length(m - s), b = glm::length(e - m);
@@ -166,13 +180,13 @@ bool TwoBoneIKJob::run() const {
   const float dist = glm::length(to_target);
   const vec3 dir = dist > kEpsilon ? to_target / dist : glm::normalize(e - s + vec3(0.0f, kEpsilon, 0.0f));
   const float lo = std::abs(a - b), hi = a + b;
-  const float d = std::clamp(softened(dist, hi, soften), lo, hi);
-  if (reached) *reached = dist >= lo - 1e-6f * hi && dist <= hi * (1.0f + 1e-6f) && d == dist;
+  const float d = std::clamp(softened(dist, hi, j.soften), lo, hi);
+  reached = dist >= lo - 1e-6f * hi && dist <= hi * (1.0f + 1e-6f) && d == dist;
   if (weight <= 0.0f) {
-    *start_correction = *mid_correction = identity;
-    return true;
+    cs = cm = identity;
+    return;
   }
-  const vec3 u = bendDirection(*this, dir, s, m);
+  const vec3 u = bendDirection(j, dir, s, m);
   const float cos_a = d > kEpsilon ? std::clamp((a * a + d * d - b * b) / (2.0f * a * d), -1.0f, 1.0f) : 0.0f;
   const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
   const vec3 m2 = s + a * (cos_a * dir + sin_a * u);
@@ -181,9 +195,17 @@ bool TwoBoneIKJob::run() const {
   // c_mid = Qm^-1 R1^-1 R2 R1 Qm = the arc from (e - m) to R1^-1 (e' - m') in the middle's.
   const quat r1 = arc(m - s, m2 - s, a * a);  // |m' - s| = a
   const Frame fs(start_joint), fm(mid_joint);
-  *start_correction = fromIdentity(fs.toLocal(r1), weight);
-  const vec3 to_end = fm.toLocal(glm::inverse(r1) * (e2 - m2));  // |e' - m'| = b
-  *mid_correction = fromIdentity(arc(fm.toLocal(e - m), to_end, b * b), weight);
+  cs = fromIdentity(fs.toLocal(r1), weight);
+  const vec3 to_end = fm.toLocal(glm::conjugate(r1) * (e2 - m2));  // |e' - m'| = b; r1 unit: its inverse
+  cm = fromIdentity(arc(fm.toLocal(e - m), to_end, b * b), weight);
+}
+}  // namespace
+
+bool TwoBoneIKJob::run() const {
+  if (!validate()) return false;
+  bool r = false;
+  solveChain(*this, *start_correction, *mid_correction, r);
+  if (reached) *reached = r;
   return true;
 }
 
@@ -196,7 +218,8 @@ bool AimIKJob::validate() const {
 bool AimIKJob::run() const {
   if (!validate()) return false;
   const Frame frame(joint);
-  const quat r = aimTurn(position(joint), frame.fromLocal(forward), frame.fromLocal(up), pole, target, weight, max_angle);
+  const quat r = aimTurn(position(joint), frame.fromLocal(forward), glm::length(forward), frame.fromLocal(up), pole,
+                         target, weight, max_angle);
   *correction = frame.toLocal(r);
   return true;
 }
@@ -209,9 +232,10 @@ mat4 IkPose::compose(std::int32_t joint) const {
 }
 
 namespace {
-// IkPose::dirty marks: the model matrix was written (refresh or a change), and the local pose
-// was changed (apply, translate). With IkPose::original the first write saves the matrix.
-constexpr std::uint8_t kWritten = 1, kChanged = 2;
+// IkPose::dirty marks: the model matrix was written (refresh or flush), the local pose was
+// changed (apply, translate), and it changed since its model matrix was last composed (the
+// matrix is stale). With IkPose::original the first write or change saves the matrix before.
+constexpr std::uint8_t kWritten = 1, kChanged = 2, kStale = 4;
 
 /// Composes `joint`'s model matrix and every descendant's again (they come after it).
 void recompose(IkPose& pose, std::int32_t joint) {
@@ -224,30 +248,33 @@ void recompose(IkPose& pose, std::int32_t joint) {
   }
 }
 
-/// With marks: writes `joint`'s composed model matrix, saving the one before on first write.
-void write(IkPose& pose, std::size_t joint, std::uint8_t mark) {
+/// With marks: saves `joint`'s model matrix in IkPose::original when it is first touched.
+void keepOriginal(IkPose& pose, std::size_t joint) {
   if (pose.original.size() == pose.dirty.size() && pose.dirty[joint] == 0) pose.original[joint] = pose.model[joint];
+}
+
+/// With marks: writes `joint`'s composed model matrix (no longer stale).
+void write(IkPose& pose, std::size_t joint) {
+  keepOriginal(pose, joint);
   const std::int32_t p = pose.parents[joint];
   detail::compose(p < 0 ? pose.root : pose.model[static_cast<std::size_t>(p)], pose.local[joint], pose.model[joint]);
-  pose.dirty[joint] |= mark;
+  pose.dirty[joint] = static_cast<std::uint8_t>((pose.dirty[joint] & ~kStale) | kWritten);
 }
 
-/// With marks: composes the joints below `above` (an ancestor of `joint`, just changed and
-/// composed) down to `joint`, on a path that was current before.
-void composeBelow(IkPose& pose, std::int32_t above, std::int32_t joint) {
-  if (pose.dirty.empty()) return;
-  std::int32_t path[64];
-  int count = 0;
-  for (std::int32_t j = joint; j != above && j >= 0 && count < 64; j = pose.parents[static_cast<std::size_t>(j)])
-    path[count++] = j;
-  if (count == 64) return pose.refresh(joint);
-  for (int k = count - 1; k >= 0; --k) write(pose, static_cast<std::size_t>(path[k]), kWritten);
-}
-
-/// `joint` composed again: with marks, it alone (and marked); else its subtree.
+/// `joint`'s local pose changed: with marks, it is marked stale (refresh or flush composes
+/// it when read); else it and its subtree are composed again.
 void changed(IkPose& pose, std::int32_t joint) {
   if (pose.dirty.empty()) return recompose(pose, joint);
-  write(pose, static_cast<std::size_t>(joint), kWritten | kChanged);
+  const auto j = static_cast<std::size_t>(joint);
+  keepOriginal(pose, j);
+  pose.dirty[j] |= kChanged | kStale;
+}
+
+/// IkPose::apply, inlined into the solvers (the correction in registers).
+OSSA_F4_INLINE void turn(IkPose& pose, std::int32_t joint, quat correction) {
+  const auto j = static_cast<std::size_t>(joint);
+  pose.local[j].rotation = unit(pose.local[j].rotation * correction);
+  changed(pose, joint);
 }
 
 /// An affine matrix (bottom row 0 0 0 1) in four registers, to multiply others by.
@@ -301,7 +328,9 @@ void flushMoved(IkPose& pose, std::size_t first) {
     const std::int32_t p = pose.parents[i];
     const std::uint8_t mark = pose.dirty[i], up = p < 0 ? 0 : pose.dirty[static_cast<std::size_t>(p)];
     if (mark & kChanged || up == kCompose) {
-      detail::compose(p < 0 ? pose.root : pose.model[static_cast<std::size_t>(p)], pose.local[i], pose.model[i]);
+      // A changed joint composed since its change, under joints that do not move, is current.
+      if ((mark & kStale) || up != 0)
+        detail::compose(p < 0 ? pose.root : pose.model[static_cast<std::size_t>(p)], pose.local[i], pose.model[i]);
       if (up == kCompose || used == kCompose - 1) {
         pose.dirty[i++] = kCompose;
         continue;
@@ -318,15 +347,12 @@ void flushMoved(IkPose& pose, std::size_t first) {
 }
 }  // namespace
 
-void IkPose::apply(std::int32_t joint, const quat& correction) {
-  const auto j = static_cast<std::size_t>(joint);
-  local[j].rotation = unit(local[j].rotation * correction);
-  changed(*this, joint);
-}
+void IkPose::apply(std::int32_t joint, const quat& correction) { turn(*this, joint, correction); }
 
 void IkPose::translate(std::int32_t joint, const vec3& offset) {
   const auto j = static_cast<std::size_t>(joint);
   const std::int32_t p = parents[j];
+  if (p >= 0) refresh(p);  // its parent's matrix current (with marks)
   const mat4 parent = p < 0 ? root : model[static_cast<std::size_t>(p)];
   local[j].translation += glm::inverse(mat3(parent)) * offset;
   changed(*this, joint);
@@ -335,17 +361,21 @@ void IkPose::translate(std::int32_t joint, const vec3& offset) {
 void IkPose::refresh(std::int32_t joint) {
   if (dirty.empty()) return;
   std::int32_t path[64];
-  int count = 0, top = -1;  // the path from `joint` up; compose below the topmost marked joint
+  // The path from `joint` up; compose below the topmost marked joint, and from it when stale.
+  int count = 0, top = -1;
   for (std::int32_t j = joint; j >= 0 && count < 64; j = parents[static_cast<std::size_t>(j)]) {
     path[count] = j;
-    if (dirty[static_cast<std::size_t>(j)] && j != joint) top = count;
+    const std::uint8_t mark = dirty[static_cast<std::size_t>(j)];
+    if (mark && (j != joint || (mark & kStale))) top = count;
     ++count;
   }
   if (count == 64) {  // deeper than the path holds: compose every marked subtree now
     flush();
     return;
   }
-  for (int k = top - 1; k >= 0; --k) write(*this, static_cast<std::size_t>(path[k]), kWritten);
+  if (top < 0) return;
+  const int from = (dirty[static_cast<std::size_t>(path[top])] & kStale) ? top : top - 1;
+  for (int k = from; k >= 0; --k) write(*this, static_cast<std::size_t>(path[k]));
 }
 
 void IkPose::flush() {
@@ -359,7 +389,7 @@ void IkPose::flush() {
   } else {
     for (std::size_t i = first; i < n; ++i) {
       const std::int32_t p = parents[i];
-      if (p >= 0 && dirty[static_cast<std::size_t>(p)]) {
+      if ((dirty[i] & kStale) || (p >= 0 && dirty[static_cast<std::size_t>(p)])) {
         model[i] = compose(static_cast<std::int32_t>(i));
         dirty[i] = kWritten;
       }
@@ -389,12 +419,11 @@ bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3
   job.twist = twist;
   job.start_correction = &cs;
   job.mid_correction = &cm;
-  job.reached = &reached;
-  if (!job.run()) return false;
+  if (!job.validate()) return false;
+  solveChain(job, cs, cm, reached);
   if (weight <= 0.0f) return reached;  // the pose stays as it was, bit for bit
-  pose.apply(start, cs);
-  pose.apply(mid, cm);
-  composeBelow(pose, mid, end);  // the path was current (refresh above): start and mid are again
+  turn(pose, start, cs);
+  turn(pose, mid, cm);  // with marks both are stale now: the next refresh or flush composes them
   return reached;
 }
 
@@ -418,6 +447,7 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     return false;
   const std::int32_t tip = chain.joints[n - 1];
   pose.refresh(tip);  // the path down to the tip passes through every joint of the chain
+  const float forward_length = glm::length(chain.forward);  // |at_tip.fromLocal(forward)| (unit columns)
   for (std::size_t k = 0; k < n; ++k) {
     const float weight = chain.weights[k], max_angle = chain.max_angles[k];
     if (!(weight >= 0.0f && weight <= 1.0f) || !(max_angle > 0.0f)) return false;
@@ -427,10 +457,10 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     // The tip's axes in model space, turned about joint j.
     const Frame at_j(pose.model[j]);
     const Frame at_tip = k + 1 == n ? at_j : Frame(pose.model[static_cast<std::size_t>(tip)]);
-    const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), at_tip.fromLocal(chain.up),
-                           chain.pole, target, weight, max_angle);
-    pose.apply(chain.joints[k], at_j.toLocal(r));
-    composeBelow(pose, chain.joints[k], tip);
+    const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), forward_length,
+                           at_tip.fromLocal(chain.up), chain.pole, target, weight, max_angle);
+    turn(pose, chain.joints[k], at_j.seenLocally(r));
+    if (k + 1 < n) pose.refresh(tip);  // the next joint reads its matrix and the tip's
   }
   return true;
 }
