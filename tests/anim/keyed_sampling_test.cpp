@@ -182,7 +182,7 @@ TEST(KeyedSampling, ClipsOffTheGridKeepTheChannelsAndTheirResults) {
   ClipData missing = data;
   missing.tracks[1].scale = {};  // a channel with no key: the rest pose
   ClipData other_times = data;
-  other_times.tracks[5].rotation.times.back() += 0.01f;
+  other_times.tracks[5].rotation.times.edit().back() += 0.01f;
   other_times.end += 0.01f;
   for (const ClipData* c : {&step, &missing, &other_times}) {
     auto clip = AnimationClip::bind(*c, s);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_map>
 
 namespace ossa {
 namespace {
@@ -85,20 +86,22 @@ void quantizeLane(const float* v, std::size_t stride, std::size_t n, std::uint16
 }  // namespace
 
 std::size_t AnimationClip::keyBytes() const {
-  const std::size_t floats = t_times_.size() + r_times_.size() + s_times_.size() + r_angle_.size() +
-                             grid_.times.size() + grid_.values.size() + grid_.offset.size() + grid_.step.size();
-  return sizeof(float) * floats + sizeof(vec3) * (t_values_.size() + s_values_.size()) +
-         sizeof(quat) * (r_values_.size() + r_ortho_.size()) + sizeof(std::uint16_t) * grid_.qvalues.size();
+  const Keys& k = *keys_;
+  const std::size_t floats = k.t_times.size() + k.r_times.size() + k.s_times.size() + k.r_angle.size() +
+                             k.grid.times.size() + k.grid.values.size() + k.grid.offset.size() + k.grid.step.size();
+  return sizeof(float) * floats + sizeof(vec3) * (k.t_values.size() + k.s_values.size()) +
+         sizeof(quat) * (k.r_values.size() + k.r_ortho.size()) + sizeof(std::uint16_t) * k.grid.qvalues.size();
 }
 
 std::size_t AnimationClip::translationKeys(std::size_t node) const {
-  const auto it = std::lower_bound(joints_.begin(), joints_.end(), node,
+  const std::vector<Joint>& joints = keys_->joints;
+  const auto it = std::lower_bound(joints.begin(), joints.end(), node,
                                    [](const Joint& j, std::size_t n) { return static_cast<std::size_t>(j.node) < n; });
-  return it != joints_.end() && static_cast<std::size_t>(it->node) == node ? it->translation.count : 0;
+  return it != joints.end() && static_cast<std::size_t>(it->node) == node ? it->translation.count : 0;
 }
 
 void AnimationClip::sampleWeights(float time, std::span<float> weights) const {
-  for (const WeightTrack& w : weight_tracks_) {
+  for (const WeightTrack& w : keys_->weight_tracks) {
     if (static_cast<std::size_t>(w.channel) >= weights.size()) continue;
     const std::vector<float>& t = w.weights.times;
     const std::vector<float>& v = w.weights.values;
@@ -116,39 +119,39 @@ void AnimationClip::sampleWeights(float time, std::span<float> weights) const {
   }
 }
 
-std::vector<float> AnimationClip::gridTimes() const {
+std::vector<float> AnimationClip::Keys::gridTimes() const {
   // The candidate: the times of the first channel with more than one key.
-  const std::vector<float>* kinds[3] = {&t_times_, &r_times_, &s_times_};
+  const std::vector<float>* kinds[3] = {&t_times, &r_times, &s_times};
   std::vector<float> times;
-  for (const Joint& j : joints_) {
+  for (const Joint& j : joints) {
     const Channel* ch[3] = {&j.translation, &j.rotation, &j.scale};
     for (int c = 0; c < 3 && times.empty(); ++c)
       if (ch[c]->count > 1) times.assign(kinds[c]->begin() + ch[c]->first, kinds[c]->begin() + ch[c]->first + ch[c]->count);
   }
-  for (const Joint& j : joints_) {
-    if (!onGrid(t_times_, j.translation.first, j.translation.count, j.translation.interpolation, times) ||
-        !onGrid(r_times_, j.rotation.first, j.rotation.count, j.rotation.interpolation, times) ||
-        !onGrid(s_times_, j.scale.first, j.scale.count, j.scale.interpolation, times))
+  for (const Joint& j : joints) {
+    if (!onGrid(t_times, j.translation.first, j.translation.count, j.translation.interpolation, times) ||
+        !onGrid(r_times, j.rotation.first, j.rotation.count, j.rotation.interpolation, times) ||
+        !onGrid(s_times, j.scale.first, j.scale.count, j.scale.interpolation, times))
       return {};  // also a channel with no key: it samples the rest pose
   }
   return times;  // empty when every channel is constant: the channels are as fast then
 }
 
-void AnimationClip::fillGrid(std::size_t n) {
-  Grid& g = grid_;
+void AnimationClip::Keys::fillGrid(std::size_t n) {
+  Grid& g = grid;
   constexpr std::size_t L = Grid::kLanes, B = Grid::kBlock;
-  g.groups = (joints_.size() + L - 1) / L;
+  g.groups = (joints.size() + L - 1) / L;
   g.nodes.assign(g.groups * L, -1);
   g.values.assign(n * g.groups * B, 0.0f);
   for (std::size_t i = 0; i < g.groups * L; ++i) {
-    const Joint* j = i < joints_.size() ? &joints_[i] : nullptr;  // else a padding lane: identity
+    const Joint* j = i < joints.size() ? &joints[i] : nullptr;  // else a padding lane: identity
     if (j) g.nodes[i] = j->node;
     quat prev(1.0f, 0.0f, 0.0f, 0.0f);
     for (std::size_t k = 0; k < n; ++k) {
       float* v = g.values.data() + (k * g.groups + i / L) * B + i % L;
-      const vec3 t = j ? keyValue(t_values_, j->translation.first, j->translation.count, k) : vec3(0.0f);
-      quat r = j ? keyValue(r_values_, j->rotation.first, j->rotation.count, k) : prev;
-      const vec3 s = j ? keyValue(s_values_, j->scale.first, j->scale.count, k) : vec3(1.0f);
+      const vec3 t = j ? keyValue(t_values, j->translation.first, j->translation.count, k) : vec3(0.0f);
+      quat r = j ? keyValue(r_values, j->rotation.first, j->rotation.count, k) : prev;
+      const vec3 s = j ? keyValue(s_values, j->scale.first, j->scale.count, k) : vec3(1.0f);
       if (k > 0 && glm::dot(r, prev) < 0.0f) r = -r;  // one hemisphere: every interval is the shortest arc
       prev = r;
       const float c[Grid::kComponents] = {t.x, t.y, t.z, r.x, r.y, r.z, r.w, s.x, s.y, s.z};
@@ -157,8 +160,8 @@ void AnimationClip::fillGrid(std::size_t n) {
   }
 }
 
-void AnimationClip::quantizeGrid() {
-  Grid& g = grid_;
+void AnimationClip::Keys::quantizeGrid() {
+  Grid& g = grid;
   const std::size_t stride = g.groups * Grid::kBlock;  // values per key
   const std::size_t n = g.values.size() / stride;
   g.qvalues.assign(g.values.size(), 0);
@@ -169,19 +172,19 @@ void AnimationClip::quantizeGrid() {
   std::vector<float>().swap(g.values);
 }
 
-bool AnimationClip::buildGrid(bool quantize) {
+bool AnimationClip::Keys::buildGrid(bool quantize) {
   std::vector<float> times = gridTimes();
   if (times.empty()) return false;
   fillGrid(times.size());
   if (quantize) quantizeGrid();
-  grid_.inv_step = static_cast<float>(double(times.size() - 1) / (double(times.back()) - times.front()));
-  grid_.times = std::move(times);
+  grid.inv_step = static_cast<float>(double(times.size() - 1) / (double(times.back()) - times.front()));
+  grid.times = std::move(times);
   // The channels are not sampled any more: keep only the joint table.
-  for (auto* v : {&t_times_, &r_times_, &s_times_, &r_angle_}) std::vector<float>().swap(*v);
-  std::vector<vec3>().swap(t_values_);
-  std::vector<vec3>().swap(s_values_);
-  std::vector<quat>().swap(r_values_);
-  std::vector<quat>().swap(r_ortho_);
+  for (auto* v : {&t_times, &r_times, &s_times, &r_angle}) std::vector<float>().swap(*v);
+  std::vector<vec3>().swap(t_values);
+  std::vector<vec3>().swap(s_values);
+  std::vector<quat>().swap(r_values);
+  std::vector<quat>().swap(r_ortho);
   return true;
 }
 
@@ -216,44 +219,85 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
     return makeError(Errc::not_found, "clip '" + clip.name + "' animates no joint of the skeleton (" +
                                           std::to_string(clip.tracks.size()) + " tracks, none matches a node name)");
 
-  AnimationClip out;
-  out.name_ = clip.name;
-  out.start_ = clip.start;
-  out.end_ = clip.end;
-  out.animated_.assign(skeleton.size(), 0);
+  auto keys = std::make_shared<Keys>();
+  Keys& k = *keys;
+  k.animated.assign(skeleton.size(), 0);
   for (std::size_t n = 0; n < skeleton.size(); ++n) {
     const Source& s = sources[n];
     if (!s.t && !s.r && !s.s) continue;  // matched with empty tracks only: rest
     Joint j;
     j.node = static_cast<std::int32_t>(n);
-    if (s.t) append(*s.t, out.t_times_, out.t_values_, j.translation.first, j.translation.count, j.translation.inv_step, j.translation.interpolation);
+    if (s.t) append(*s.t, k.t_times, k.t_values, j.translation.first, j.translation.count, j.translation.inv_step, j.translation.interpolation);
     if (s.r) {
-      append(*s.r, out.r_times_, out.r_values_, j.rotation.first, j.rotation.count, j.rotation.inv_step, j.rotation.interpolation);
-      for (std::uint32_t k = j.rotation.first; k < j.rotation.first + j.rotation.count; ++k)
-        out.r_values_[k] = glm::normalize(out.r_values_[k]);
-      out.r_ortho_.resize(out.r_values_.size(), quat(0.0f, 0.0f, 0.0f, 0.0f));
-      out.r_angle_.resize(out.r_values_.size(), 0.0f);
-      for (std::uint32_t k = j.rotation.first; k + 1 < j.rotation.first + j.rotation.count; ++k)
-        slerpPlane(out.r_values_[k], out.r_values_[k + 1], out.r_ortho_[k], out.r_angle_[k]);
+      append(*s.r, k.r_times, k.r_values, j.rotation.first, j.rotation.count, j.rotation.inv_step, j.rotation.interpolation);
+      for (std::uint32_t i = j.rotation.first; i < j.rotation.first + j.rotation.count; ++i)
+        k.r_values[i] = glm::normalize(k.r_values[i]);
+      k.r_ortho.resize(k.r_values.size(), quat(0.0f, 0.0f, 0.0f, 0.0f));
+      k.r_angle.resize(k.r_values.size(), 0.0f);
+      for (std::uint32_t i = j.rotation.first; i + 1 < j.rotation.first + j.rotation.count; ++i)
+        slerpPlane(k.r_values[i], k.r_values[i + 1], k.r_ortho[i], k.r_angle[i]);
     }
-    if (s.s) append(*s.s, out.s_times_, out.s_values_, j.scale.first, j.scale.count, j.scale.inv_step, j.scale.interpolation);
-    out.key_count_ += j.translation.count + j.rotation.count + j.scale.count;
-    out.joints_.push_back(j);
-    out.animated_[n] = 1;
+    if (s.s) append(*s.s, k.s_times, k.s_values, j.scale.first, j.scale.count, j.scale.inv_step, j.scale.interpolation);
+    k.key_count += j.translation.count + j.rotation.count + j.scale.count;
+    k.joints.push_back(j);
+    k.animated[n] = 1;
   }
   for (const WeightTrack& w : clip.weight_tracks)
-    if (w.channel >= 0 && !w.weights.empty()) out.weight_tracks_.push_back(w);
-  out.buildGrid(options.quantize);
+    if (w.channel >= 0 && !w.weights.empty()) k.weight_tracks.push_back(w);
+  k.buildGrid(options.quantize);
+  AnimationClip out;
+  out.name_ = clip.name;
+  out.start_ = clip.start;
+  out.end_ = clip.end;
+  out.keys_ = std::move(keys);
   return out;
 }
+
+AnimationClip AnimationClip::sharing(const AnimationClip& bound, const ClipData& clip) {
+  AnimationClip out;
+  out.name_ = clip.name;
+  out.start_ = clip.start;
+  out.end_ = clip.end;
+  out.keys_ = bound.keys_;
+  return out;
+}
+
+namespace {
+
+/// The first key buffer of `clip`'s tracks (null when it has none): clips with the same keys
+/// have the same one, so it finds the candidates for sameKeys.
+const void* firstBuffer(const ClipData& clip) {
+  for (const JointTrack& t : clip.tracks)
+    for (const void* b : {t.translation.values.buffer(), t.rotation.values.buffer(), t.scale.values.buffer()})
+      if (b) return b;
+  for (const WeightTrack& w : clip.weight_tracks)
+    if (const void* b = w.weights.values.buffer()) return b;
+  return nullptr;
+}
+
+}  // namespace
 
 Result<std::vector<std::shared_ptr<const AnimationClip>>> bindClips(const std::vector<ClipData>& clips,
                                                                    const SkeletonData& skeleton) {
   std::vector<std::shared_ptr<const AnimationClip>> out;
   out.reserve(clips.size());
-  for (const ClipData& c : clips) {
+  std::unordered_multimap<const void*, std::size_t> bound;  // first key buffer -> index of a clip bound from it
+  for (std::size_t i = 0; i < clips.size(); ++i) {
+    const ClipData& c = clips[i];
+    const void* first = firstBuffer(c);
+    const auto [lo, hi] = bound.equal_range(first);
+    const auto twin = std::find_if(lo, hi, [&](const auto& b) { return sameKeys(clips[b.second], c); });
+    if (first && twin != hi) {
+      out.push_back(std::make_shared<const AnimationClip>(AnimationClip::sharing(*out[twin->second], c)));
+      continue;
+    }
     Result<AnimationClip> r = AnimationClip::bind(c, skeleton);
-    if (!r) return r.error();
+    if (!r) {
+      Error e = r.error();
+      e.message = "clip '" + c.name + "': " + e.message;
+      return e;
+    }
+    if (first) bound.emplace(first, i);
     out.push_back(std::make_shared<const AnimationClip>(std::move(r).value()));
   }
   return out;

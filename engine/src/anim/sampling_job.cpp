@@ -178,35 +178,35 @@ bool SamplingJob::validate() const {
 
 bool SamplingJob::run() const {
   if (!validate()) return false;
-  const AnimationClip& c = *clip;
-  if (c.joints_.size() != output.size()) {
+  const AnimationClip::Keys& c = *clip->keys_;
+  if (c.joints.size() != output.size()) {
     if (joints.empty())
       std::copy(rest.begin(), rest.end(), output.begin());
     else
       for (std::size_t i = 0; i < output.size(); ++i)
         if (joints[i]) output[i] = rest[i];
   }
-  if (c.keyGrid()) {
-    sampleGrid(c.grid_, time, output, joints);
+  if (clip->keyGrid()) {
+    sampleGrid(c.grid, time, output, joints);
     return true;
   }
-  const float* tt = c.t_times_.data();
-  const float* rt = c.r_times_.data();
-  const float* st = c.s_times_.data();
-  for (const AnimationClip::Joint& j : c.joints_) {
+  const float* tt = c.t_times.data();
+  const float* rt = c.r_times.data();
+  const float* st = c.s_times.data();
+  for (const AnimationClip::Joint& j : c.joints) {
     const std::size_t node = static_cast<std::size_t>(j.node);
     if (!joints.empty() && !joints[node]) continue;
     Trs& o = output[node];
     o.translation = j.translation.count
-                        ? sampleVec(tt + j.translation.first, c.t_values_.data() + j.translation.first,
+                        ? sampleVec(tt + j.translation.first, c.t_values.data() + j.translation.first,
                                     j.translation.count, j.translation.inv_step, time, j.translation.interpolation)
                         : rest[node].translation;
     o.rotation = j.rotation.count
-                     ? sampleQuat(rt + j.rotation.first, c.r_values_.data() + j.rotation.first,
-                                  c.r_ortho_.data() + j.rotation.first, c.r_angle_.data() + j.rotation.first,
+                     ? sampleQuat(rt + j.rotation.first, c.r_values.data() + j.rotation.first,
+                                  c.r_ortho.data() + j.rotation.first, c.r_angle.data() + j.rotation.first,
                                   j.rotation.count, j.rotation.inv_step, time, j.rotation.interpolation)
                      : rest[node].rotation;
-    o.scale = j.scale.count ? sampleVec(st + j.scale.first, c.s_values_.data() + j.scale.first, j.scale.count,
+    o.scale = j.scale.count ? sampleVec(st + j.scale.first, c.s_values.data() + j.scale.first, j.scale.count,
                                         j.scale.inv_step, time, j.scale.interpolation)
                             : rest[node].scale;
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <string>
 
 namespace ossa {
@@ -163,12 +164,17 @@ Status validateSkeleton(const SkeletonData& s) {
   return {};
 }
 
+/// The (times, values) buffers of the tracks checked so far: a track sharing both with one
+/// checked already (clips of one file that share their keys) is sound too.
+using CheckedKeys = std::set<std::pair<const void*, const void*>>;
+
 /// A track's sizes, finite times and values, and strictly increasing times.
 /// `label()` makes the message's subject, only when something is wrong.
 template <class T, class Label>
-Status validateTrack(const Track<T>& t, const Label& label) {
+Status validateTrack(const Track<T>& t, const Label& label, CheckedKeys& checked) {
   static_assert(sizeof(T) % sizeof(float) == 0 && alignof(T) == alignof(float), "T is made of floats");
   constexpr std::size_t kFloats = sizeof(T) / sizeof(float);
+  if (t.times.buffer() && t.values.buffer() && !checked.emplace(t.times.buffer(), t.values.buffer()).second) return {};
   const std::size_t n = t.times.size();
   if (t.values.size() != n) return bad(label() + " has " + std::to_string(n) + " times but " + std::to_string(t.values.size()) + " values");
   if (n == 0) return {};
@@ -182,7 +188,8 @@ Status validateTrack(const Track<T>& t, const Label& label) {
   return {};
 }
 
-Status validateClip(std::size_t ci, const ClipData& c, const SkeletonData& s, std::size_t morph_channels) {
+Status validateClip(std::size_t ci, const ClipData& c, const SkeletonData& s, std::size_t morph_channels,
+                    CheckedKeys& checked) {
   const auto label = [&] { return "clip " + std::to_string(ci) + " '" + c.name + "'"; };
   if (!finite(c.start) || !finite(c.end)) return bad(label() + ": start/end is not finite");
   if (c.start > c.end)
@@ -192,9 +199,9 @@ Status validateClip(std::size_t ci, const ClipData& c, const SkeletonData& s, st
     const auto track = [&](const char* part) { return label() + " track " + std::to_string(ti) + " ('" + t.name + "')" + part; };
     if (t.node < 0 || t.node >= static_cast<std::int32_t>(s.size()))
       return bad(track("") + ": node " + std::to_string(t.node) + " is out of range (" + std::to_string(s.size()) + " nodes)");
-    OSSA_TRY(validateTrack(t.translation, [&] { return track(" translation"); }));
-    OSSA_TRY(validateTrack(t.rotation, [&] { return track(" rotation"); }));
-    OSSA_TRY(validateTrack(t.scale, [&] { return track(" scale"); }));
+    OSSA_TRY(validateTrack(t.translation, [&] { return track(" translation"); }, checked));
+    OSSA_TRY(validateTrack(t.rotation, [&] { return track(" rotation"); }, checked));
+    OSSA_TRY(validateTrack(t.scale, [&] { return track(" scale"); }, checked));
   }
   for (std::size_t wi = 0; wi < c.weight_tracks.size(); ++wi) {
     const WeightTrack& w = c.weight_tracks[wi];
@@ -202,7 +209,7 @@ Status validateClip(std::size_t ci, const ClipData& c, const SkeletonData& s, st
     if (w.channel < 0 || static_cast<std::size_t>(w.channel) >= morph_channels)
       return bad(wl() + ": channel " + std::to_string(w.channel) + " is out of range (" + std::to_string(morph_channels) +
                  " morph channels)");
-    OSSA_TRY(validateTrack(w.weights, wl));
+    OSSA_TRY(validateTrack(w.weights, wl, checked));
   }
   return {};
 }
@@ -297,6 +304,31 @@ const char* alphaModeName(AlphaMode mode) {
   return "unknown";
 }
 
+namespace {
+
+template <class T>
+bool sameBuffers(const Track<T>& a, const Track<T>& b) {
+  if (a.empty() || b.empty()) return a.empty() && b.empty();
+  return a.times.sameBuffer(b.times) && a.values.sameBuffer(b.values) && a.interpolation == b.interpolation;
+}
+
+}  // namespace
+
+bool sameKeys(const ClipData& a, const ClipData& b) {
+  if (a.tracks.size() != b.tracks.size() || a.weight_tracks.size() != b.weight_tracks.size()) return false;
+  for (std::size_t i = 0; i < a.tracks.size(); ++i) {
+    const JointTrack &s = a.tracks[i], &t = b.tracks[i];
+    if (s.node != t.node || s.name != t.name || !sameBuffers(s.translation, t.translation) ||
+        !sameBuffers(s.rotation, t.rotation) || !sameBuffers(s.scale, t.scale))
+      return false;
+  }
+  for (std::size_t i = 0; i < a.weight_tracks.size(); ++i) {
+    const WeightTrack &s = a.weight_tracks[i], &t = b.weight_tracks[i];
+    if (s.channel != t.channel || s.name != t.name || !sameBuffers(s.weights, t.weights)) return false;
+  }
+  return true;
+}
+
 std::int32_t SkeletonData::find(std::string_view name) const {
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == name) return static_cast<std::int32_t>(i);
@@ -324,7 +356,8 @@ Status ModelAsset::validate() const {
   for (std::size_t i = 0; i < morph_channels.size(); ++i)
     if (!finite(morph_channels[i].default_weight))
       return bad("morph channel " + std::to_string(i) + " '" + morph_channels[i].name + "': default weight is not finite");
-  for (std::size_t i = 0; i < clips.size(); ++i) OSSA_TRY(validateClip(i, clips[i], skeleton, morph_channels.size()));
+  CheckedKeys checked;
+  for (std::size_t i = 0; i < clips.size(); ++i) OSSA_TRY(validateClip(i, clips[i], skeleton, morph_channels.size(), checked));
   return {};
 }
 

@@ -216,6 +216,12 @@ void LodBuild::buildLevels() {
 }
 
 ClipLodError LodBuild::measureClip(const std::shared_ptr<const AnimationClip>& clip) {
+  {  // a clip that plays like one measured already (the same bound keys and span) has its errors
+    std::lock_guard lock(mutex_);
+    if (measured_)
+      for (const ClipLodError& m : measured_->clips)
+        if (m.clip && m.clip->playsLike(*clip)) return {clip.get(), m.error};
+  }
   constexpr int kSamples = 5;
   std::vector<Levels> posed(parts_.size(), Levels{});
   World world;

@@ -32,17 +32,12 @@ int ModelResources::morphIndex(std::string_view name) const {
 
 namespace {
 
-/// Binds each clip to `res`'s skeleton and appends it; the first that fails is the error, named.
+/// Binds the clips to `res`'s skeleton (each distinct set of keys once) and appends them; the
+/// first that fails is the error, named.
 Status bindClips(const std::vector<ClipData>& clips, ModelResources& res) {
-  for (const ClipData& c : clips) {
-    auto bound = AnimationClip::bind(c, *res.skeleton);
-    if (!bound) {
-      Error e = bound.error();
-      e.message = "clip '" + c.name + "': " + e.message;
-      return e;
-    }
-    res.clips.push_back(std::make_shared<const AnimationClip>(std::move(*bound)));
-  }
+  auto bound = ossa::bindClips(clips, *res.skeleton);
+  if (!bound) return bound.error();
+  res.clips.insert(res.clips.end(), bound->begin(), bound->end());
   return {};
 }
 

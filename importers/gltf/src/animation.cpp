@@ -20,10 +20,18 @@ namespace {
 
 /// Keys of one sampler: `k` floats per key, linear or step after baking.
 struct Curve {
-  std::vector<float> times;
+  SharedArray<float> times;
   std::vector<float> values;
   int k = 0;
   Interpolation interpolation = Interpolation::linear;
+};
+
+/// A sampler's accessors and interpolation, checked, and the floats per key of its target.
+struct SamplerRef {
+  std::size_t input = 0, output = 0;
+  std::string interpolation;
+  int k = 0;
+  Doc::SamplerKey key() const { return {input, output, interpolation, k}; }
 };
 
 /// The spec's cubic Hermite spline between keys i and i+1 at s in [0, 1], per component.
@@ -42,6 +50,7 @@ void hermite(const std::vector<float>& out, int k, std::size_t i, float s, float
 Curve bakeCubic(Doc& doc, const std::vector<float>& times, const std::vector<float>& out, int k) {
   Curve c;
   c.k = k;
+  std::vector<float> baked;
   const auto K = static_cast<std::size_t>(k);
   const double rate = std::max(1.0f, doc.options->bake_rate);
   double samples = 1.0;  // the baked keys, counted against max_keys before any is made
@@ -50,26 +59,27 @@ Curve bakeCubic(Doc& doc, const std::vector<float>& times, const std::vector<flo
   for (std::size_t i = 0; i + 1 < times.size(); ++i) {
     const float t0 = times[i], td = times[i + 1] - t0;
     const auto steps = static_cast<std::size_t>(std::clamp(std::ceil(td * rate), 1.0, 1e6));
-    c.times.push_back(t0);
+    baked.push_back(t0);
     c.values.insert(c.values.end(), out.begin() + static_cast<std::ptrdiff_t>((i * 3 + 1) * K),
                     out.begin() + static_cast<std::ptrdiff_t>((i * 3 + 2) * K));
     for (std::size_t j = 1; j < steps; ++j) {
       const float s = static_cast<float>(j) / static_cast<float>(steps), t = t0 + s * td;
-      if (t <= c.times.back() || t >= times[i + 1]) continue;
-      c.times.push_back(t);
+      if (t <= baked.back() || t >= times[i + 1]) continue;
+      baked.push_back(t);
       hermite(out, k, i, s, td, c.values);
     }
   }
   const std::size_t last = times.size() - 1;
-  c.times.push_back(times[last]);
+  baked.push_back(times[last]);
   c.values.insert(c.values.end(), out.begin() + static_cast<std::ptrdiff_t>((last * 3 + 1) * K),
                   out.begin() + static_cast<std::ptrdiff_t>((last * 3 + 2) * K));
+  c.times = std::move(baked);
   return c;
 }
 
 /// The key times of input accessor `index`, read and checked (finite, strictly
 /// increasing) once per import: exporters share one input among many samplers.
-const std::vector<float>& keyTimes(Doc& doc, std::size_t index, const Ptr& at) {
+const SharedArray<float>& keyTimes(Doc& doc, std::size_t index, const Ptr& at) {
   if (auto it = doc.key_times.find(index); it != doc.key_times.end()) return it->second;
   FloatData t = readFloats(doc, index, at, {"SCALAR"}, false);
   if (const std::size_t i = firstNotIncreasing(t.values.data(), t.values.size()); i != t.values.size())
@@ -77,29 +87,49 @@ const std::vector<float>& keyTimes(Doc& doc, std::size_t index, const Ptr& at) {
   return doc.key_times.emplace(index, std::move(t.values)).first->second;
 }
 
-Curve readSampler(Doc& doc, const json& sampler, const Ptr& at, int k) {
+SamplerRef samplerRef(Doc& doc, const json& sampler, const Ptr& at, int k) {
   const std::size_t naccessors = topArray(doc, "accessors").size();
-  const auto in = static_cast<std::size_t>(indexOf(doc, sampler, at, "input", naccessors, "accessor"));
-  const auto outi = static_cast<std::size_t>(indexOf(doc, sampler, at, "output", naccessors, "accessor"));
-  const std::string interp = stringOf(doc, sampler, at, "interpolation", "LINEAR");
-  if (interp != "LINEAR" && interp != "STEP" && interp != "CUBICSPLINE")
-    fail(doc, at / "interpolation", "interpolation '" + interp + "' is not LINEAR, STEP or CUBICSPLINE");
-  const std::vector<float>& times = keyTimes(doc, in, at / "input");
-  FloatData o = readFloats(doc, outi, at / "output", {"SCALAR", "VEC3", "VEC4"});
-  const std::size_t per_key = static_cast<std::size_t>(k) * (interp == "CUBICSPLINE" ? 3 : 1);
+  SamplerRef ref;
+  ref.input = static_cast<std::size_t>(indexOf(doc, sampler, at, "input", naccessors, "accessor"));
+  ref.output = static_cast<std::size_t>(indexOf(doc, sampler, at, "output", naccessors, "accessor"));
+  ref.interpolation = stringOf(doc, sampler, at, "interpolation", "LINEAR");
+  if (ref.interpolation != "LINEAR" && ref.interpolation != "STEP" && ref.interpolation != "CUBICSPLINE")
+    fail(doc, at / "interpolation", "interpolation '" + ref.interpolation + "' is not LINEAR, STEP or CUBICSPLINE");
+  ref.k = k;
+  return ref;
+}
+
+/// The sampler's keys (its input's key count counted against max_keys).
+Curve readCurve(Doc& doc, const SamplerRef& ref, const Ptr& at) {
+  const SharedArray<float>& times = keyTimes(doc, ref.input, at / "input");
+  FloatData o = readFloats(doc, ref.output, at / "output", {"SCALAR", "VEC3", "VEC4"});
+  const bool cubic = ref.interpolation == "CUBICSPLINE";
+  const std::size_t per_key = static_cast<std::size_t>(ref.k) * (cubic ? 3 : 1);
   if (o.values.size() != times.size() * per_key)
     fail(doc, at / "output", "has " + std::to_string(o.values.size()) + " values for " + std::to_string(times.size()) +
                                  " keys (" + std::to_string(per_key) + " each expected)");
   checkLimit(doc, "keys", doc.keys += times.size(), "max_keys", doc.options->limits.max_keys);
-  if (interp == "CUBICSPLINE") return bakeCubic(doc, times, o.values, k);
-  return Curve{times, std::move(o.values), k, interp == "STEP" ? Interpolation::step : Interpolation::linear};
+  if (cubic) return bakeCubic(doc, times, o.values, ref.k);
+  return Curve{times, std::move(o.values), ref.k, ref.interpolation == "STEP" ? Interpolation::step : Interpolation::linear};
+}
+
+/// The track `make` makes of sampler `ref`'s curve, decoded once per import and then shared
+/// (the keys count against max_keys at every use, as checkImportLimits counts them).
+template <class T, class Make>
+const T& pooled(Doc& doc, std::map<Doc::SamplerKey, T>& pool, const SamplerRef& ref, const Ptr& at, Make make) {
+  if (auto it = pool.find(ref.key()); it != pool.end()) {
+    checkLimit(doc, "keys", doc.keys += doc.key_times.at(ref.input).size(), "max_keys", doc.options->limits.max_keys);
+    return it->second;
+  }
+  return pool.emplace(ref.key(), make(readCurve(doc, ref, at))).first->second;
 }
 
 Track<vec3> vectorTrack(Curve&& c) {
   Track<vec3> tr;
   tr.interpolation = c.interpolation;
-  tr.values.resize(c.times.size());
-  std::memcpy(tr.values.data(), c.values.data(), c.times.size() * sizeof(vec3));  // k is 3: the floats as they are
+  std::vector<vec3> values(c.times.size());
+  std::memcpy(values.data(), c.values.data(), c.times.size() * sizeof(vec3));  // k is 3: the floats as they are
+  tr.values = std::move(values);
   tr.times = std::move(c.times);
   return tr;
 }
@@ -129,13 +159,13 @@ Track<quat> rotationTrack(const Doc& doc, Curve&& c, const Ptr& at) {
   Track<quat> tr;
   tr.interpolation = c.interpolation;
   const std::size_t n = c.times.size();
-  tr.values.resize(n);
+  std::vector<quat> values(n);
   // Two passes: the keys are normalised independently of each other (the square
   // roots and divisions overlap), then each is put on its predecessor's hemisphere.
   bool zero = false;
   std::size_t i = 0;
 #if defined(__SSE2__)
-  for (; i + 4 <= n; i += 4) zero |= normaliseFour(&c.values[i * 4], &tr.values[i]);
+  for (; i + 4 <= n; i += 4) zero |= normaliseFour(&c.values[i * 4], &values[i]);
 #endif
   for (; i < n; ++i) {
     const float* v = &c.values[i * 4];
@@ -143,18 +173,30 @@ Track<quat> rotationTrack(const Doc& doc, Curve&& c, const Ptr& at) {
     const float len = glm::length(raw);
     zero |= len < 1e-6f;
     const float inv = 1.0f / len;  // glm::normalize's arithmetic
-    tr.values[i] = quat(raw.w * inv, raw.x * inv, raw.y * inv, raw.z * inv);
+    values[i] = quat(raw.w * inv, raw.x * inv, raw.y * inv, raw.z * inv);
   }
   for (std::size_t k = 0; zero && k < n; ++k)
     if (glm::length(quat(c.values[k * 4 + 3], c.values[k * 4], c.values[k * 4 + 1], c.values[k * 4 + 2])) < 1e-6f)
       fail(doc, at, "rotation key " + std::to_string(k) + " is a zero quaternion");
   for (std::size_t k = 1; k < n; ++k)
-    if (glm::dot(tr.values[k - 1], tr.values[k]) < 0.0f) tr.values[k] = -tr.values[k];
+    if (glm::dot(values[k - 1], values[k]) < 0.0f) values[k] = -values[k];
+  tr.values = std::move(values);
   tr.times = std::move(c.times);
   return tr;
 }
 
-void addWeights(Doc& doc, ClipData& clip, const Curve& c, std::size_t node, const Ptr& at) {
+/// One track per morph weight of the node (`k` of them), the curve's keys split by weight.
+std::vector<Track<float>> weightTracks(Curve&& c) {
+  std::vector<Track<float>> out(static_cast<std::size_t>(c.k));
+  for (std::size_t t = 0; t < out.size(); ++t) {
+    std::vector<float> values(c.times.size());
+    for (std::size_t i = 0; i < values.size(); ++i) values[i] = c.values[i * out.size() + t];
+    out[t] = {c.times, std::move(values), c.interpolation};
+  }
+  return out;
+}
+
+void addWeights(Doc& doc, ClipData& clip, const std::vector<Track<float>>& tracks, std::size_t node, const Ptr& at) {
   const std::vector<std::int32_t>& ch = doc.node_morph_channels[node];
   if (ch.empty()) {
     doc.warn(at.str() + ": weights of node " + std::to_string(node) + ", which shows no morph targets, are ignored");
@@ -164,9 +206,7 @@ void addWeights(Doc& doc, ClipData& clip, const Curve& c, std::size_t node, cons
     WeightTrack w;
     w.channel = ch[t];
     w.name = doc.asset->morph_channels[static_cast<std::size_t>(ch[t])].name;
-    w.weights.times = c.times;
-    w.weights.interpolation = c.interpolation;
-    for (std::size_t i = 0; i < c.times.size(); ++i) w.weights.values.push_back(c.values[i * static_cast<std::size_t>(c.k) + t]);
+    w.weights = tracks[t];
     clip.weight_tracks.push_back(std::move(w));
   }
 }
@@ -187,7 +227,8 @@ void readChannel(Doc& doc, const json& anim, const Ptr& ap, std::size_t ci, Clip
   if (path == "weights") {
     const std::size_t k = doc.node_morph_channels[n].size();
     if (k == 0) return addWeights(doc, clip, {}, n, cp);
-    return addWeights(doc, clip, readSampler(doc, (*samplers)[si], sp, static_cast<int>(k)), n, cp);
+    const SamplerRef ref = samplerRef(doc, (*samplers)[si], sp, static_cast<int>(k));
+    return addWeights(doc, clip, pooled(doc, doc.weight_tracks, ref, sp, weightTracks), n, cp);
   }
   if (path != "translation" && path != "rotation" && path != "scale") {
     doc.warn(cp.str() + ": target path '" + path + "' is not supported; the channel is ignored");
@@ -201,10 +242,10 @@ void readChannel(Doc& doc, const json& anim, const Ptr& ap, std::size_t ci, Clip
     clip.tracks.push_back(std::move(jt));
   }
   JointTrack& jt = clip.tracks[it->second];
-  Curve c = readSampler(doc, (*samplers)[si], sp, path == "rotation" ? 4 : 3);
-  if (path == "translation") jt.translation = vectorTrack(std::move(c));
-  else if (path == "scale") jt.scale = vectorTrack(std::move(c));
-  else jt.rotation = rotationTrack(doc, std::move(c), sp / "output");
+  const SamplerRef ref = samplerRef(doc, (*samplers)[si], sp, path == "rotation" ? 4 : 3);
+  if (path == "translation") jt.translation = pooled(doc, doc.vector_tracks, ref, sp, vectorTrack);
+  else if (path == "scale") jt.scale = pooled(doc, doc.vector_tracks, ref, sp, vectorTrack);
+  else jt.rotation = pooled(doc, doc.rotation_tracks, ref, sp, [&](Curve&& c) { return rotationTrack(doc, std::move(c), sp / "output"); });
 }
 
 template <class T>

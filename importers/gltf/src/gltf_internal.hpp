@@ -10,9 +10,11 @@
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <string>
 #include <string_view>
+#include <tuple>
 #include <unordered_map>
 #include <vector>
 
@@ -93,7 +95,13 @@ struct Doc {
   std::vector<std::int32_t> node_to_skeleton;  ///< glTF node -> SkeletonData index
   std::vector<std::vector<std::int32_t>> node_morph_channels;  ///< glTF node -> its morph channels
   std::uint64_t vertices = 0, triangles = 0, keys = 0;  ///< running totals, for the limits
-  std::unordered_map<std::size_t, std::vector<float>> key_times;  ///< animation input accessor -> its checked times
+  std::unordered_map<std::size_t, SharedArray<float>> key_times;  ///< animation input accessor -> its checked times
+  /// Animation samplers decoded so far, by (input, output, interpolation, components per key):
+  /// channels and animations that name the same accessors share one track's keys.
+  using SamplerKey = std::tuple<std::size_t, std::size_t, std::string, int>;
+  std::map<SamplerKey, Track<vec3>> vector_tracks;          ///< translation and scale
+  std::map<SamplerKey, Track<quat>> rotation_tracks;        ///< normalised, on one hemisphere
+  std::map<SamplerKey, std::vector<Track<float>>> weight_tracks;  ///< one per morph weight of the node
 
   void warn(std::string message) { asset->warnings.push_back(std::move(message)); }
   std::filesystem::path dir() const { return file.parent_path().empty() ? std::filesystem::path(".") : file.parent_path(); }

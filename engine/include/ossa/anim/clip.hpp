@@ -32,6 +32,11 @@
 // rotation), so every interval is already the shortest arc. Values are floats,
 // or 16-bit integers over each component's range when BindOptions::quantize
 // is set (see keyBytes() and docs/animation.md for the error bound).
+//
+// The bound keys are held apart from the clip's name and span, behind a
+// shared pointer: bindClips binds each distinct set of keys once (clips of
+// one file that share their tracks' buffers, sameKeys in model_asset.hpp),
+// and the clips bound from it share it (sharesKeys()).
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -64,30 +69,41 @@ class AnimationClip {
   /// not finite). Nothing is kept on failure.
   static Result<AnimationClip> bind(const ClipData& clip, const SkeletonData& skeleton,
                                     const BindOptions& options = {});
+  /// `clip` bound by sharing the keys of `bound`, which was bound (to the same skeleton, with
+  /// the same options) from a clip with the same keys (sameKeys(clip, that clip)): `clip`'s name
+  /// and span, `bound`'s keys. Allocates nothing but the name.
+  static AnimationClip sharing(const AnimationClip& bound, const ClipData& clip);
 
   const std::string& name() const { return name_; }
   float start() const { return start_; }       ///< seconds, document time
   float end() const { return end_; }           ///< seconds, document time
   float duration() const { return end_ - start_; }
   /// Number of nodes of the skeleton the clip was bound to.
-  std::size_t jointCount() const { return animated_.size(); }
+  std::size_t jointCount() const { return keys_->animated.size(); }
   /// Per skeleton node: 1 when some channel animates it, else 0.
-  std::span<const std::uint8_t> animated() const { return animated_; }
+  std::span<const std::uint8_t> animated() const { return keys_->animated; }
   /// Number of skeleton nodes the clip animates.
-  std::size_t animatedCount() const { return joints_.size(); }
+  std::size_t animatedCount() const { return keys_->joints.size(); }
   /// Keys of skeleton node `node`'s translation channel as bound (0: no translation track,
   /// or `node` not animated or out of range). Root motion picks its joint by it.
   std::size_t translationKeys(std::size_t node) const;
   /// True when the clip is stored as a key grid (see the top of this file).
-  bool keyGrid() const { return !grid_.times.empty(); }
+  bool keyGrid() const { return !keys_->grid.times.empty(); }
   /// True when the key grid holds 16-bit values (BindOptions::quantize).
-  bool quantized() const { return !grid_.qvalues.empty(); }
+  bool quantized() const { return !keys_->grid.qvalues.empty(); }
   /// Number of keys over all channels as the source clip gave them (a channel
   /// held at one key counts one), the denominator of bytes per key.
-  std::size_t keyCount() const { return key_count_; }
+  std::size_t keyCount() const { return keys_->key_count; }
   /// Bytes of key data the clip holds: times, values, slerp planes,
-  /// quantisation ranges and lane padding (not the joint table).
+  /// quantisation ranges and lane padding (not the joint table); shared with
+  /// the clips that share its keys.
   std::size_t keyBytes() const;
+  /// True when both clips hold the same bound keys (one bind, see sharing()).
+  bool sharesKeys(const AnimationClip& other) const { return keys_ == other.keys_; }
+  /// True when both pose a skeleton alike at every time: the same keys and the same span.
+  bool playsLike(const AnimationClip& other) const {
+    return sharesKeys(other) && start_ == other.start_ && end_ == other.end_;
+  }
   /// Writes each weight track's value at `time` (clamped to its keys, linear
   /// or step between them) into weights[channel]; tracks whose channel is
   /// outside `weights` are skipped, other entries are left as they are. Never allocates.
@@ -107,11 +123,6 @@ class AnimationClip {
     std::vector<std::uint16_t> qvalues;    ///< quantized grid (then values is empty)
     std::vector<float> offset, step;       ///< quantized: per [group][component][lane]
   };
-  /// Stores the clip as a key grid when it is one (then drops the channels); false otherwise.
-  bool buildGrid(bool quantize);
-  std::vector<float> gridTimes() const;  ///< the shared key times, empty when the clip is no grid
-  void fillGrid(std::size_t keys);       ///< grid_.values (float) from the channels
-  void quantizeGrid();                   ///< grid_.values -> 16-bit codes and ranges
   /// Keys [first, first + count) of one channel; count 0 = the rest value.
   struct Channel {
     std::uint32_t first = 0;
@@ -125,23 +136,36 @@ class AnimationClip {
     Channel translation, rotation, scale;
   };
 
+  /// What bind() makes of a clip's tracks; immutable once made, shared by the clips bound from
+  /// the same keys.
+  struct Keys {
+    std::vector<Joint> joints;                     ///< sorted by node
+    std::vector<std::uint8_t> animated;            ///< per skeleton node
+    std::vector<float> t_times, r_times, s_times;  ///< key times per channel kind
+    std::vector<vec3> t_values;                    ///< translations
+    std::vector<quat> r_values;                    ///< unit rotations
+    std::vector<quat> r_ortho;                     ///< per key k: c of the interval (k, k+1); last key unused
+    std::vector<float> r_angle;                    ///< per key k: theta of the interval (k, k+1), in [0, pi/2]
+    std::vector<vec3> s_values;                    ///< scales
+    Grid grid;                                     ///< keyed clips: replaces the channels above
+    std::vector<WeightTrack> weight_tracks;        ///< animated morph weights, as imported
+    std::size_t key_count = 0;
+
+    /// Stores the keys as a key grid when they are one (then drops the channels); false otherwise.
+    bool buildGrid(bool quantize);
+    std::vector<float> gridTimes() const;  ///< the shared key times, empty when the clip is no grid
+    void fillGrid(std::size_t keys);       ///< grid.values (float) from the channels
+    void quantizeGrid();                   ///< grid.values -> 16-bit codes and ranges
+  };
+
   std::string name_;
   float start_ = 0.0f, end_ = 0.0f;
-  std::vector<Joint> joints_;                       ///< sorted by node
-  std::vector<std::uint8_t> animated_;              ///< per skeleton node
-  std::vector<float> t_times_, r_times_, s_times_;  ///< key times per channel kind
-  std::vector<vec3> t_values_;                      ///< translations
-  std::vector<quat> r_values_;                      ///< unit rotations
-  std::vector<quat> r_ortho_;                       ///< per key k: c of the interval (k, k+1); last key unused
-  std::vector<float> r_angle_;                      ///< per key k: theta of the interval (k, k+1), in [0, pi/2]
-  std::vector<vec3> s_values_;                      ///< scales
-  Grid grid_;                                       ///< keyed clips: replaces the channels above
-  std::vector<WeightTrack> weight_tracks_;          ///< animated morph weights, as imported
-  std::size_t key_count_ = 0;
+  std::shared_ptr<const Keys> keys_ = std::make_shared<const Keys>();
 };
 
-/// Binds every clip of a library to `skeleton`; fails on the first clip that
-/// fails (the message names it), returning nothing.
+/// Binds every clip of a library to `skeleton`, each distinct set of keys once
+/// (clips with sameKeys share one bind, AnimationClip::sharing); fails on the
+/// first clip that fails ("clip 'NAME': ..."), returning nothing.
 Result<std::vector<std::shared_ptr<const AnimationClip>>> bindClips(const std::vector<ClipData>& clips,
                                                                    const SkeletonData& skeleton);
 

@@ -93,7 +93,7 @@ class Importer {
 /// The C entry point a plugin module exports (extern "C", see docs/plugins.md).
 /// Returns a heap-allocated importer whose ownership passes to the caller, or
 /// nullptr. `abi` is kImporterAbi of the host; a plugin built for another ABI returns nullptr.
-inline constexpr int kImporterAbi = 6;  ///< 2: ImportOptions::limits; 3: MeshData::colors; 4: MaterialData::double_sided, emission_image; 5: ImportOptions::decode_images, ImageData::header_only; 6: MaterialData PBR parameters and texture slots, MeshData::uvs1, tangents
+inline constexpr int kImporterAbi = 7;  ///< 2: ImportOptions::limits; 3: MeshData::colors; 4: MaterialData::double_sided, emission_image; 5: ImportOptions::decode_images, ImageData::header_only; 6: MaterialData PBR parameters and texture slots, MeshData::uvs1, tangents; 7: Track keys as SharedArray
 using CreateImporterFn = Importer* (*)(int abi);
 inline constexpr const char* kCreateImporterSymbol = "ossa_create_importer";
 

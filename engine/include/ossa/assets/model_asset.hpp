@@ -16,6 +16,7 @@
 
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
+#include "ossa/core/shared_array.hpp"
 
 namespace ossa {
 
@@ -95,10 +96,13 @@ struct SkeletonData {
 enum class Interpolation : std::uint8_t { linear, step };
 
 /// Keyframes of one value over time; times strictly increasing, in seconds.
+/// The keys are shared, immutable once imported: tracks (of one clip or of
+/// several) that an importer read from the same file data hold one buffer
+/// (SharedArray), so a clip costs its own data once, however many clips name it.
 template <class T>
 struct Track {
-  std::vector<float> times;
-  std::vector<T> values;
+  SharedArray<float> times;
+  SharedArray<T> values;
   Interpolation interpolation = Interpolation::linear;
   bool empty() const { return times.empty(); }
 };
@@ -129,6 +133,12 @@ struct ClipData {
   std::vector<WeightTrack> weight_tracks;  ///< animated morph weights (may be the only tracks)
   float duration() const { return end - start; }
 };
+
+/// True when `a` and `b` animate the same nodes from the same shared keys (every track's
+/// buffers the same, SharedArray::sameBuffer, with the same names, nodes and interpolation),
+/// so that they pose a skeleton alike at every time. Compares identities, not values: two
+/// clips with equal keys in separate buffers are not "the same". Names and spans may differ.
+bool sameKeys(const ClipData& a, const ClipData& b);
 
 /// Decoded RGBA8 pixels (or nothing when the file was missing / refused).
 struct ImageData {
