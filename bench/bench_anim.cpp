@@ -758,8 +758,8 @@ ClipData stretched(ClipData c, float factor, std::string name) {
   c.name = std::move(name);
   c.end *= factor;
   for (JointTrack& t : c.tracks)
-    for (std::vector<float>* times : {&t.translation.times, &t.rotation.times, &t.scale.times})
-      for (float& k : *times) k *= factor;
+    for (SharedArray<float>* times : {&t.translation.times, &t.rotation.times, &t.scale.times})
+      for (float& k : times->edit()) k *= factor;
   return c;
 }
 

@@ -129,6 +129,40 @@ TEST(ClipBinding, NoMatchingJointIsNotFound) {
   EXPECT_EQ(good->size(), 1u);
 }
 
+TEST(ClipBinding, ClipsWithTheSameKeysAreBoundOnceAndAnEditedCopyApart) {
+  const ClipData move = translationClip(Interpolation::linear);
+  ClipData again = move;  // a copy shares the keys' buffers
+  again.name = "again";
+  again.end = 1;          // its own span: it shares the keys, yet does not play alike
+  ClipData edited = move;
+  edited.name = "edited";
+  edited.tracks[0].translation.values.edit()[2] = vec3(5, 0, 0);  // copied before it is written
+  ASSERT_TRUE(sameKeys(move, again));
+  ASSERT_FALSE(sameKeys(move, edited));
+  EXPECT_EQ(move.tracks[0].translation.values[2], vec3(3, 0, 0)) << "the edit leaves the original alone";
+  auto lib = bindClips({move, again, edited}, chain3());
+  ASSERT_TRUE(lib.ok()) << lib.error().str();
+  const AnimationClip &a = *(*lib)[0], &b = *(*lib)[1], &c = *(*lib)[2];
+  EXPECT_TRUE(b.sharesKeys(a));
+  EXPECT_FALSE(b.playsLike(a));
+  EXPECT_EQ(b.name(), "again");
+  EXPECT_EQ(b.end(), 1.0f);
+  EXPECT_FALSE(c.sharesKeys(a));
+  EXPECT_EQ(sample(b, chain3(), 1.5f)[1].translation, sample(a, chain3(), 1.5f)[1].translation);
+  EXPECT_EQ(sample(c, chain3(), 2.0f)[1].translation, vec3(5, 0, 0));
+  EXPECT_EQ(sample(a, chain3(), 2.0f)[1].translation, vec3(3, 0, 0));
+}
+
+TEST(ClipBinding, ALibraryNamesTheClipThatFails) {
+  ClipData bad = translationClip(Interpolation::linear);
+  bad.name = "broken";
+  bad.tracks[0].translation.times = {0, 2, 1};
+  auto lib = bindClips({translationClip(Interpolation::linear), bad}, chain3());
+  ASSERT_FALSE(lib.ok());
+  EXPECT_EQ(lib.error().code, Errc::invalid_data);
+  EXPECT_EQ(lib.error().message.rfind("clip 'broken': ", 0), 0u) << lib.error().message;
+}
+
 TEST(ClipBinding, EmptyNamesFallBackToNodeIndex) {
   ClipData c;
   JointTrack j = test::rotationTrack("", test::rotations({0}, {45}, {0, 1, 0}));

@@ -209,7 +209,7 @@ const Violation kViolations[] = {
   {"clip node range", [](ModelAsset& a) { a.clips[0].tracks[0].node = 2; }, "clip 0 'wave' track 0 ('arm'): node 2"},
   {"clip node negative", [](ModelAsset& a) { a.clips[0].tracks[0].node = -1; }, "node -1"},
   {"clip times increasing", [](ModelAsset& a) { a.clips[0].tracks[0].rotation.times.edit()[2] = 0.5f; }, "not strictly increasing at key 2"},
-  {"clip values size", [](ModelAsset& a) { a.clips[0].tracks[0].rotation.values.pop_back(); }, "3 times but 2 values"},
+  {"clip values size", [](ModelAsset& a) { a.clips[0].tracks[0].rotation.values.edit().pop_back(); }, "3 times but 2 values"},
   {"clip value finite", [](ModelAsset& a) { a.clips[0].tracks[0].rotation.values.edit()[1].x = kNaN; }, "rotation value 1"},
   {"clip time finite", [](ModelAsset& a) { a.clips[0].tracks[0].rotation.times.edit()[0] = kNaN; }, "rotation time 0"},
   {"translation track", [](ModelAsset& a) { a.clips[0].tracks[0].translation.times = {0.0f}; }, "translation has 1 times but 0 values"},

@@ -246,11 +246,8 @@ Result<AnimationClip> AnimationClip::bind(const ClipData& clip, const SkeletonDa
     if (w.channel >= 0 && !w.weights.empty()) k.weight_tracks.push_back(w);
   k.buildGrid(options.quantize);
   AnimationClip out;
-  out.name_ = clip.name;
-  out.start_ = clip.start;
-  out.end_ = clip.end;
   out.keys_ = std::move(keys);
-  return out;
+  return sharing(out, clip);  // with the name and span of `clip`
 }
 
 AnimationClip AnimationClip::sharing(const AnimationClip& bound, const ClipData& clip) {

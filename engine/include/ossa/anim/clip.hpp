@@ -71,7 +71,7 @@ class AnimationClip {
                                     const BindOptions& options = {});
   /// `clip` bound by sharing the keys of `bound`, which was bound (to the same skeleton, with
   /// the same options) from a clip with the same keys (sameKeys(clip, that clip)): `clip`'s name
-  /// and span, `bound`'s keys. Allocates nothing but the name.
+  /// and span, `bound`'s keys (shared, not copied).
   static AnimationClip sharing(const AnimationClip& bound, const ClipData& clip);
 
   const std::string& name() const { return name_; }
