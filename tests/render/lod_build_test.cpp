@@ -71,6 +71,30 @@ TEST(LodBuild, MeasuresAClipOnlyOnceItIsAskedForAndMatchesTheBuildThatWaits) {
   EXPECT_EQ(same->error, measured->error) << "the worker measures what the caller would";
 }
 
+TEST(LodBuild, ClipsThatShareTheirKeysAreBoundOnceAndGetOneClipsErrors) {
+  auto asset = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(asset.ok());
+  ASSERT_FALSE(asset->clips.empty());
+  ClipData twin = asset->clips[0];  // a copy shares the keys' buffers, as a file's repeated clip does
+  twin.name = "twin";
+  asset->clips.push_back(twin);
+  auto model = createModelResourcesCpu(std::move(*asset));
+  ASSERT_TRUE(model.ok()) << model.error().str();
+  const auto& first = (*model)->clips.front();
+  const auto& again = (*model)->clips.back();
+  ASSERT_EQ(again->name(), "twin");
+  EXPECT_TRUE(again->sharesKeys(*first));
+  EXPECT_TRUE(again->playsLike(*first));
+  EXPECT_FALSE((*model)->clips[1]->sharesKeys(*first)) << "other clips keep their own keys";
+  LodBuild waited(*model, LodBuild::Mode::wait);
+  auto all = waited.measured();
+  ASSERT_TRUE(all);
+  const ClipLodError *a = find(*all, first.get()), *b = find(*all, again.get());
+  ASSERT_TRUE(a && b);
+  EXPECT_EQ(a->error, b->error);
+  EXPECT_GT(b->error[1], 0.0f);
+}
+
 // Skin-aware levels (LodOptions::influence_step, skin_bend): the sample's limbs have rings that
 // are collinear at rest and carry the weight gradient from one joint to the next. Removed for
 // free at rest, they cost centimetres once a limb bends: simplified by position alone, `wave`
