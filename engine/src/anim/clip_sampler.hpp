@@ -144,13 +144,14 @@ OSSA_F4_INLINE void gatherLanes(const float* const (&p)[kLanes], const std::size
 class ClipSampler {
  public:
   /// `clip` at `time`: a key grid's interval is located here, once.
-  ClipSampler(const AnimationClip& clip, float time) : c_(&clip), time_(time), poly_(gridAlpha(clip, time)) {}
+  ClipSampler(const AnimationClip& clip, float time)
+      : c_(&clip), k_(clip.keys_.get()), time_(time), poly_(gridAlpha(*k_, time)) {}
 
   bool grid() const { return c_->keyGrid(); }
 
-  /// Key grid: group gi's four lanes (joints_[4 gi + lane]).
+  /// Key grid: group gi's four lanes (Keys::joints[4 gi + lane]).
   OSSA_F4_INLINE void gridGroup(std::size_t gi, F4 (&out)[kComponents]) const {
-    const AnimationClip::Grid& g = c_->grid_;
+    const AnimationClip::Grid& g = k_->grid;
     const std::size_t row = g.groups * kBlock, at = gi * kBlock;  // values per key; the group's
     if (g.qvalues.empty())
       interpolateGroup(FloatKeys{g.values.data() + k0_ * row + at, g.values.data() + k1_ * row + at}, poly_, out);
@@ -159,20 +160,20 @@ class ClipSampler {
                                  g.offset.data() + at, g.step.data() + at},
                        poly_, out);
   }
-  /// Channels: the clip's joint `j` (joints_[j]) into `o`, rest's value for a channel without
+  /// Channels: the clip's joint `j` (Keys::joints[j]) into `o`, rest's value for a channel without
   /// keys (`o` is not `rest`).
   OSSA_F4_INLINE void joint(std::size_t j, const Trs& rest, Trs& o) const {
-    const AnimationClip& c = *c_;
-    const AnimationClip::Joint& jt = c.joints_[j];
+    const AnimationClip::Keys& c = *k_;
+    const AnimationClip::Joint& jt = c.joints[j];
     const AnimationClip::Channel &t = jt.translation, &r = jt.rotation, &s = jt.scale;
-    o.translation = t.count ? sampleVec(c.t_times_.data() + t.first, c.t_values_.data() + t.first, t.count,
+    o.translation = t.count ? sampleVec(c.t_times.data() + t.first, c.t_values.data() + t.first, t.count,
                                         t.inv_step, time_, t.interpolation)
                             : rest.translation;
-    o.rotation = r.count ? sampleQuat(c.r_times_.data() + r.first, c.r_values_.data() + r.first,
-                                      c.r_ortho_.data() + r.first, c.r_angle_.data() + r.first, r.count,
+    o.rotation = r.count ? sampleQuat(c.r_times.data() + r.first, c.r_values.data() + r.first,
+                                      c.r_ortho.data() + r.first, c.r_angle.data() + r.first, r.count,
                                       r.inv_step, time_, r.interpolation)
                          : rest.rotation;
-    o.scale = s.count ? sampleVec(c.s_times_.data() + s.first, c.s_values_.data() + s.first, s.count, s.inv_step,
+    o.scale = s.count ? sampleVec(c.s_times.data() + s.first, c.s_values.data() + s.first, s.count, s.inv_step,
                                   time_, s.interpolation)
                       : rest.scale;
   }
@@ -184,8 +185,8 @@ class ClipSampler {
 
  private:
   // The grid's interval at t: k0_, k1_ (the end key twice outside the keys) and its alpha.
-  float gridAlpha(const AnimationClip& clip, float t) {
-    const AnimationClip::Grid& g = clip.grid_;
+  float gridAlpha(const AnimationClip::Keys& keys, float t) {
+    const AnimationClip::Grid& g = keys.grid;
     if (g.times.empty()) return 0.0f;
     std::uint32_t k = 0;
     float alpha = 0.0f;
@@ -206,6 +207,7 @@ class ClipSampler {
   Kept& kept(std::int32_t group, int& used) const;
 
   const AnimationClip* c_;
+  const AnimationClip::Keys* k_;  // c_'s bound keys (shared by the clips bound from the same keys)
   float time_;
   std::size_t k0_ = 0, k1_ = 0;
   simd::SlerpPoly poly_;  // every joint interpolates at the interval's alpha

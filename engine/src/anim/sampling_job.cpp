@@ -13,7 +13,7 @@ namespace detail {
 // else each joint's lane is taken from its grid group's (each group interpolated once).
 void ClipSampler::gridLanes(std::size_t first, std::size_t count, int need, std::span<const Trs> rest,
                             F4 (&out)[kComponents]) const {
-  const std::int32_t* slot = c_->slot_.data() + first;
+  const std::int32_t* slot = k_->slot.data() + first;
   int animated = 0;  // bit per lane
   std::int32_t group = -1;
   bool aligned = true;
@@ -71,7 +71,7 @@ ClipSampler::Kept& ClipSampler::kept(std::int32_t group, int& used) const {
 void ClipSampler::lanes(std::size_t first, std::size_t count, int need, std::span<const Trs> rest,
                         F4 (&out)[kComponents]) const {
   if (grid()) return gridLanes(first, count, need, rest, out);
-  const std::int32_t* slot = c_->slot_.data() + first;
+  const std::int32_t* slot = k_->slot.data() + first;
   Trs t[kLanes];
   for (std::size_t l = 0; l < count; ++l) {
     if (!((need >> l) & 1)) continue;
@@ -94,18 +94,18 @@ bool SamplingJob::validate() const {
 
 bool SamplingJob::run() const {
   if (!validate()) return false;
-  const AnimationClip& c = *clip;
-  if (c.joints_.size() != output.size()) {
+  const AnimationClip::Keys& c = *clip->keys_;
+  if (c.joints.size() != output.size()) {
     if (joints.empty())
       std::copy(rest.begin(), rest.end(), output.begin());
     else
       for (std::size_t i = 0; i < output.size(); ++i)
         if (joints[i]) output[i] = rest[i];
   }
-  const detail::ClipSampler sampler(c, time);
-  if (c.keyGrid()) {
+  const detail::ClipSampler sampler(*clip, time);
+  if (clip->keyGrid()) {
     // Each group's real lanes to output[node]; a group with none selected is skipped.
-    const AnimationClip::Grid& g = c.grid_;
+    const AnimationClip::Grid& g = c.grid;
     for (std::size_t gi = 0; gi < g.groups; ++gi) {
       const std::int32_t* nodes = g.nodes.data() + gi * detail::kLanes;
       Trs* dst[detail::kLanes];
@@ -122,8 +122,8 @@ bool SamplingJob::run() const {
     }
     return true;
   }
-  for (std::size_t j = 0; j < c.joints_.size(); ++j) {
-    const std::size_t node = static_cast<std::size_t>(c.joints_[j].node);
+  for (std::size_t j = 0; j < c.joints.size(); ++j) {
+    const std::size_t node = static_cast<std::size_t>(c.joints[j].node);
     if (joints.empty() || joints[node]) sampler.joint(j, rest[node], output[node]);
   }
   return true;
