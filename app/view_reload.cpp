@@ -56,6 +56,13 @@ void listMaterials(const ModelAsset& asset, const std::string& name, std::vector
       const ImageData& img = asset.images[static_cast<std::size_t>(m.image)];
       line += ", " + (img.uri.empty() ? img.name : img.uri) + (img.found ? "" : " not found");
     }
+    // The other textures it draws (docs/rendering.md, "Materials").
+    const std::pair<const char*, bool> maps[] = {{"metallic-roughness", m.metallic_roughness.present()},
+                                                 {"normal", m.normal.present()},
+                                                 {"occlusion", m.occlusion.present()},
+                                                 {"emission", m.emission_image >= 0}};
+    for (const auto& [slot, present] : maps)
+      if (present) line += std::string(", ") + slot + " map";
     out.push_back(line + ")");
   }
 }

@@ -26,8 +26,13 @@ struct DrawData {
   vec4 emission_cutoff;    // rgb: linear emission, w: alpha cutoff (mask)
   uint alpha_mode;         // 0 opaque, 1 mask (cutout), 2 blend
   uint unlit;              // 1: constant model
-  uint emission_textured; // 1: emission x the emission texture (set 3)
+  uint emission_textured; // 1: emission x the emission texture (set 1, binding 4)
   float metallic;
+  uint maps;               // bit 0 metallic-roughness, 1 normal, 2 occlusion texture
+  uint uv_sets;            // bit i: material slot i reads uv1 (TEXCOORD_1)
+  float normal_scale;
+  float occlusion_strength;
+  vec4 uv_transform[10];   // per material slot, the two rows of KHR_texture_transform's T R S
 };
 layout(std430, set = 0, binding = 3) readonly buffer DrawTable { DrawData draws[]; } draw_table;
 

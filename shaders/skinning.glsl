@@ -31,8 +31,8 @@ vec3 dqRotate(vec4 r, vec3 v) { return v + 2.0 * cross(r.xyz, cross(r.xyz, v) + 
 
 // Dual-quaternion skinning of position p and normal n (in place):
 //   s_k = sign(dot(real_k, real_0)), b = sum_k s_k w_k q_k, b /= |b.real| (identity when 0)
-//   S = sum_k w_k scale_k (SKINNING 2 only), p' = b (S p), n' = normalize(rot(b) (S n))
-void skinDualQuat(uint base, uvec4 j, vec4 w, inout vec3 p, inout vec3 n) {
+//   S = sum_k w_k scale_k (SKINNING 2 only), p' = b (S p), n' = normalize(rot(b) (S n)), the tangent t as n
+void skinDualQuat(uint base, uvec4 j, vec4 w, inout vec3 p, inout vec3 n, inout vec3 t) {
   w = skinWeights(w);
   uint i0 = dqIndex(base, j.x);
   vec4 r0 = palette_vec4.v[i0];
@@ -57,8 +57,10 @@ void skinDualQuat(uint base, uvec4 j, vec4 w, inout vec3 p, inout vec3 n) {
              w.z * palette.joints[base + 2u * j.z] + w.w * palette.joints[base + 2u * j.w];
     p = (s * vec4(p, 1.0)).xyz;
     n = (s * vec4(n, 0.0)).xyz;
+    t = (s * vec4(t, 0.0)).xyz;
   }
-  vec3 t = 2.0 * (real.w * dual.xyz - dual.w * real.xyz + cross(real.xyz, dual.xyz));
-  p = dqRotate(real, p) + t;
+  vec3 translation = 2.0 * (real.w * dual.xyz - dual.w * real.xyz + cross(real.xyz, dual.xyz));
+  p = dqRotate(real, p) + translation;
   n = dqRotate(real, n);
+  t = dqRotate(real, t);
 }

@@ -46,7 +46,7 @@ target_include_directories(test_collada PRIVATE ${PROJECT_SOURCE_DIR}/importers/
 ossa_test_suite(gltf Ossa::gltf nlohmann_json::nlohmann_json JPEG::JPEG)
 # json_value_test.cpp tests the importer's own JSON parser directly, against nlohmann-json.
 target_include_directories(test_gltf PRIVATE ${PROJECT_SOURCE_DIR}/importers/gltf/src)
-ossa_test_suite(render Ossa::collada)
+ossa_test_suite(render Ossa::collada Ossa::gltf nlohmann_json::nlohmann_json)
 # Allocations counted at malloc, on every thread (alloc/all_threads_alloc_test.cpp defines
 # malloc and operator new for its executable): not under the sanitizers, which own malloc.
 if(NOT OSSA_SANITIZE)

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <string>
 
+#include "gpu/draw_data.hpp"
 #include "ossa/gpu/gpu_types.hpp"
 
 namespace ossa::gpu {
@@ -132,8 +133,7 @@ Status FrameSlots::check(const FrameDesc& frame, const MeshTable& meshes, const 
                                std::uint64_t(d.morph_offset) + std::uint64_t(d.morph_stride) * d.instance_count >
                                    frame.morph_weights.size()))
       return makeError(Errc::invalid_argument, "draw reads morph weights past FrameDesc::morph_weights or its mesh's channels");
-    if (!textures.find(d.texture) || !textures.find(d.emission_texture))
-      return makeError(Errc::invalid_argument, "draw with an invalid or destroyed texture");
+    if (auto set = textures.materialSet(d); !set) return set.error();  // made here, bound by recordMeshDraws
   }
   return {};
 }
@@ -196,14 +196,7 @@ Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameEx
   if (palettes) std::memcpy(slot.palette.buffer.mapped, frame.palettes.data(), frame.palettes.size_bytes());
   dev_->counters.palette_bytes_uploaded += frame.palettes.size_bytes();
   auto* table = static_cast<DrawData*>(slot.draws.buffer.mapped);
-  for (std::uint32_t i = 0; i < draws; ++i) {
-    const DrawItem& d = frame.draws[i];
-    const Shading& m = d.shading;
-    table[i] = {d.base_color, d.palette_offset, d.joint_count, 0u, d.texture ? 1u : 0u,
-                vec4(glm::clamp(m.f0, 0.0f, 1.0f), glm::clamp(m.roughness, 0.0f, 1.0f)), vec4(m.emission, m.alpha_cutoff),
-                static_cast<std::uint32_t>(m.alpha_mode), m.unlit ? 1u : 0u, d.emission_texture ? 1u : 0u,
-                glm::clamp(m.metallic, 0.0f, 1.0f)};
-  }
+  for (std::uint32_t i = 0; i < draws; ++i) table[i] = drawDataOf(frame.draws[i]);
   writeMorphs(slot, frame);
   writeUniforms(slot, frame);
   if (!frame.lines.empty()) std::memcpy(slot.lines.buffer.mapped, frame.lines.data(), frame.lines.size_bytes());

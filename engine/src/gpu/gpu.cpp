@@ -95,12 +95,12 @@ std::uint32_t Gpu::meshVertexCount(MeshHandle mesh) const {
   return m ? m->vertex_count : 0;
 }
 
-Result<TextureHandle> Gpu::createTexture(const ImageData& image) {
+Result<TextureHandle> Gpu::createTexture(const ImageData& image, TextureEncoding encoding) {
   if (!image.found || image.width <= 0 || image.height <= 0 ||
       image.rgba.size() != static_cast<std::size_t>(image.width) * image.height * 4)
     return makeError(Errc::invalid_argument, "image '" + image.name + "' has no pixels");
   return impl_->textures.add(image.rgba.data(), static_cast<std::uint32_t>(image.width),
-                             static_cast<std::uint32_t>(image.height), "ossa.texture." + image.name);
+                             static_cast<std::uint32_t>(image.height), "ossa.texture." + image.name, encoding);
 }
 
 void Gpu::destroyMesh(MeshHandle mesh) {

@@ -40,10 +40,9 @@ void recordMeshDraws(const PassContext& ctx, PickPipeline pick, bool depth_only)
       vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, p);
       bound = p;
     }
-    // Checked by FrameSlots::upload; none is the white texture. Set 1: albedo, set 3: emission.
-    const VkDescriptorSet albedo = ctx.textures->find(d.texture)->set, emission = ctx.textures->find(d.emission_texture)->set;
-    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &albedo, 0, nullptr);
-    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 3, 1, &emission, 0, nullptr);
+    // Set 1: the draw's material textures (made by FrameSlots::upload's check).
+    const VkDescriptorSet material = ctx.textures->madeMaterialSet(d);
+    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &material, 0, nullptr);
     recordDraw(ctx, static_cast<std::uint32_t>(i), depth_only);
   }
 }

@@ -53,10 +53,23 @@ struct PipelineDesc {
   std::int32_t skinning = 0;     ///< skinned.vert's SKINNING: 0 linear, 1 dual quaternions, 2 with scale (PaletteLayout)
 };
 
-/// Vertex attributes: the Vertex format (without joints/weights for static.vert) or LineVertex.
+VkFormat vkFormatOf(VertexFormat f) {
+  switch (f) {
+    case VertexFormat::float32x2: return VK_FORMAT_R32G32_SFLOAT;
+    case VertexFormat::float32x3: return VK_FORMAT_R32G32B32_SFLOAT;
+    case VertexFormat::unorm8x4: return VK_FORMAT_R8G8B8A8_UNORM;
+    case VertexFormat::uint16x4: return VK_FORMAT_R16G16B16A16_UINT;
+    case VertexFormat::unorm16x4: return VK_FORMAT_R16G16B16A16_UNORM;
+    case VertexFormat::snorm16x4: return VK_FORMAT_R16G16B16A16_SNORM;
+  }
+  return VK_FORMAT_UNDEFINED;
+}
+
+/// Vertex attributes: the rows of kVertexAttributes (gpu_types.hpp) the vertex program reads
+/// (skinned.vert, or static.vert without joints/weights), or LineVertex.
 struct VertexInput {
   VkVertexInputBindingDescription binding{};
-  std::array<VkVertexInputAttributeDescription, 6> attrs{};
+  std::array<VkVertexInputAttributeDescription, std::size(kVertexAttributes)> attrs{};
   VkPipelineVertexInputStateCreateInfo info{VK_STRUCTURE_TYPE_PIPELINE_VERTEX_INPUT_STATE_CREATE_INFO};
 
   explicit VertexInput(const PipelineDesc& p) {
@@ -68,13 +81,9 @@ struct VertexInput {
       count = 2;
     } else {
       binding = {0, sizeof(Vertex), VK_VERTEX_INPUT_RATE_VERTEX};
-      attrs[0] = {0, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, position)};
-      attrs[1] = {1, 0, VK_FORMAT_R32G32B32_SFLOAT, offsetof(Vertex, normal)};
-      attrs[2] = {2, 0, VK_FORMAT_R32G32_SFLOAT, offsetof(Vertex, uv)};
-      attrs[3] = {3, 0, VK_FORMAT_R8G8B8A8_UNORM, offsetof(Vertex, color)};
-      attrs[4] = {4, 0, VK_FORMAT_R16G16B16A16_UINT, offsetof(Vertex, joints)};
-      attrs[5] = {5, 0, VK_FORMAT_R16G16B16A16_UNORM, offsetof(Vertex, weights)};
-      count = p.skin_inputs ? 6 : 4;
+      const std::uint8_t program = p.skin_inputs ? kSkinnedVert : kStaticVert;
+      for (const VertexAttributeDesc& a : kVertexAttributes)
+        if (a.programs & program) attrs[count++] = {a.location, 0, vkFormatOf(a.format), a.offset};
     }
     if (p.no_vertices) count = 0;
     info.vertexBindingDescriptionCount = p.no_vertices ? 0 : 1;
@@ -188,10 +197,9 @@ Status PipelineCache::create(Device& dev, bool eager) {
   OSSA_TRY(createSetLayouts());
   VkDevice d = dev.get();
   VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(DrawConstants)};
-  // Set 3, the emission texture, has set 1's layout: every texture's one set binds at either.
-  VkDescriptorSetLayout sets[4] = {set0_layout_.get(), set1_layout_.get(), set2_layout_.get(), set1_layout_.get()};
+  VkDescriptorSetLayout sets[3] = {set0_layout_.get(), set1_layout_.get(), set2_layout_.get()};
   VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  ci.setLayoutCount = 4;
+  ci.setLayoutCount = 3;
   ci.pSetLayouts = sets;
   ci.pushConstantRangeCount = 1;
   ci.pPushConstantRanges = &range;
@@ -202,7 +210,7 @@ Status PipelineCache::create(Device& dev, bool eager) {
 
   VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64 + 1024},  // + a set per morphed mesh
                                    {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 32},
-                                   {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1024 + 32}};
+                                   {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kMaterialSlots * 1024 + 32}};  // material sets
   VkDescriptorPoolCreateInfo pi{VK_STRUCTURE_TYPE_DESCRIPTOR_POOL_CREATE_INFO};
   pi.flags = VK_DESCRIPTOR_POOL_CREATE_FREE_DESCRIPTOR_SET_BIT;
   pi.maxSets = 2048 + 32;
@@ -242,9 +250,12 @@ Status PipelineCache::createSetLayouts() {
   auto l0 = makeSetLayout(*dev_, frame, "ossa.set0_layout(frame)");
   if (!l0) return l0.error();
   set0_layout_ = std::move(*l0);
-  const VkDescriptorSetLayoutBinding texture[1] = {
-      {0, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
-  auto l1 = makeSetLayout(*dev_, texture, "ossa.set1_layout(texture)");
+  // Set 1, per material: its textures in MaterialSlot order (base colour, metallic-roughness,
+  // normal, occlusion, emission; TextureTable's material sets).
+  std::array<VkDescriptorSetLayoutBinding, kMaterialSlots> material{};
+  for (std::uint32_t b = 0; b < kMaterialSlots; ++b)
+    material[b] = {b, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr};
+  auto l1 = makeSetLayout(*dev_, material, "ossa.set1_layout(material)");
   if (!l1) return l1.error();
   set1_layout_ = std::move(*l1);
   const VkDescriptorSetLayoutBinding morph[1] = {{0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr}};

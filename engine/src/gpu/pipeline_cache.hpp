@@ -104,7 +104,7 @@ class PipelineCache {
   void release(VkRenderPass pass);
 
   VkDescriptorSetLayout frameSetLayout() const { return set0_layout_.get(); }    ///< set 0: palette, output, frame, draws, shadow map
-  VkDescriptorSetLayout textureSetLayout() const { return set1_layout_.get(); }  ///< set 1: albedo texture
+  VkDescriptorSetLayout textureSetLayout() const { return set1_layout_.get(); }  ///< set 1: a material's textures
   VkDescriptorSetLayout morphSetLayout() const { return set2_layout_.get(); }    ///< set 2: a mesh's morph deltas
   VkPipelineLayout layout() const { return layout_.get(); }
   VkDescriptorPool pool() const { return pool_.get(); }

@@ -6,8 +6,10 @@
 // destroy() frees the GPU memory at once: the caller first makes sure no
 // frame in flight uses it (Gpu waits for the device).
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "gpu/buffers.hpp"
@@ -43,13 +45,6 @@ std::vector<std::uint32_t> packMorphs(const MeshData& mesh, std::span<const std:
 
 struct GpuTexture {
   Image image;
-  VkDescriptorSet set = VK_NULL_HANDLE;  ///< set 1; returned to the pool when the texture goes
-  VkDevice device = VK_NULL_HANDLE;
-  VkDescriptorPool pool = VK_NULL_HANDLE;
-  GpuTexture() = default;
-  GpuTexture(const GpuTexture&) = delete;
-  GpuTexture& operator=(const GpuTexture&) = delete;
-  ~GpuTexture();
 };
 
 /// Slots of T with generations and a free list. Lookups never allocate.
@@ -125,28 +120,49 @@ class MeshTable {
   Table<GpuMesh> table_;
 };
 
-/// Textures: RGBA8 sampled images, each with its set-1 descriptor set.
-/// The white 1x1 texture (drawn when a draw has none) is created with the table.
+/// Textures: RGBA8 sampled images (sRGB colour or linear data), and the set-1 material sets
+/// that draws bind: one per combination of the five slots' textures (MaterialSlot order), made
+/// on a frame's first draw of it and freed with any of its textures. A slot without a texture
+/// binds its default 1x1 texture: white (sRGB for colour, linear for metallic-roughness and
+/// occlusion) or the flat normal (0.5, 0.5, 1).
 class TextureTable {
  public:
   Status init(Device& dev, PipelineCache& pipes);
-  Result<TextureHandle> add(const std::uint8_t* rgba, std::uint32_t w, std::uint32_t h, const std::string& debug_name);
+  Result<TextureHandle> add(const std::uint8_t* rgba, std::uint32_t w, std::uint32_t h, const std::string& debug_name,
+                            TextureEncoding encoding = TextureEncoding::srgb);
   /// The texture of `h`, the white one for a null handle, nullptr for a stale or unknown one.
-  const GpuTexture* find(TextureHandle h) const { return h ? table_.find(h.id) : white_.get(); }
-  bool destroy(TextureHandle h) { return table_.destroy(h.id); }
+  const GpuTexture* find(TextureHandle h) const { return h ? table_.find(h.id) : defaults_[0].get(); }
+  /// The material set of `d`'s textures, made on first use; an error names a stale or unknown texture.
+  Result<VkDescriptorSet> materialSet(const DrawItem& d) const;
+  /// The material set materialSet(d) made (VK_NULL_HANDLE before): no allocation, for recording.
+  VkDescriptorSet madeMaterialSet(const DrawItem& d) const;
+  bool destroy(TextureHandle h);
   std::uint32_t live() const { return table_.live(); }
+  std::size_t materialSets() const { return sets_.size(); }
   void clear() {
+    sets_.clear();  // their pool goes with the PipelineCache
     table_.clear();
-    white_.reset();
+    for (auto& d : defaults_) d.reset();
   }
 
  private:
+  using Key = std::array<std::uint32_t, kMaterialSlots>;  ///< the slots' texture ids (0: the default)
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      std::size_t h = 0;
+      for (std::uint32_t id : k) h = h * 0x9E3779B97F4A7C15ull + id;
+      return h;
+    }
+  };
+  static Key keyOf(const DrawItem& d);
   Result<std::unique_ptr<GpuTexture>> make(const std::uint8_t* rgba, std::uint32_t w, std::uint32_t h,
-                                           const std::string& debug_name);
+                                           const std::string& debug_name, TextureEncoding encoding);
+  Result<VkDescriptorSet> makeSet(const Key& key) const;
   Device* dev_ = nullptr;
   PipelineCache* pipes_ = nullptr;
-  std::unique_ptr<GpuTexture> white_;
+  std::array<std::unique_ptr<GpuTexture>, kMaterialSlots> defaults_;  ///< per MaterialSlot
   Table<GpuTexture> table_;
+  mutable std::unordered_map<Key, VkDescriptorSet, KeyHash> sets_;
 };
 
 }  // namespace ossa::gpu

@@ -109,6 +109,58 @@ void takeLodFigures(ModelResources& res) {
 
 }  // namespace
 
+namespace {
+
+/// A model's images as textures, each uploaded on first use in the encoding its slot needs
+/// (sRGB for base colour and emission, linear for the data maps), owned by the model.
+struct ModelTextures {
+  gpu::Gpu& gpu;
+  const std::vector<ImageData>& images;
+  gpu::GpuResources& owner;
+  std::vector<std::array<TextureHandle, 2>> made = std::vector<std::array<TextureHandle, 2>>(images.size());
+
+  /// The texture of image `img` (none for -1 or an image that was not found).
+  Result<TextureHandle> get(int img, gpu::TextureEncoding encoding) {
+    if (img < 0 || std::size_t(img) >= images.size() || !images[std::size_t(img)].found) return TextureHandle{};
+    const ImageData& image = images[std::size_t(img)];
+    TextureHandle& h = made[std::size_t(img)][encoding == gpu::TextureEncoding::srgb ? 0 : 1];
+    if (h) return h;
+    if (image.header_only)
+      return makeError(Errc::invalid_argument, "image " + std::to_string(img) + " '" + image.name +
+                                                   "' was read without its pixels (ImportOptions::decode_images false) and cannot be drawn");
+    auto t = gpu.createTexture(image, encoding);
+    if (!t) return t.error();
+    owner.own(*t);
+    return h = *t;
+  }
+
+  /// The part's textures and maps from its material.
+  Status bind(const MaterialData& m, ModelResources::Part& part) {
+    using gpu::TextureEncoding;
+    MaterialMaps& maps = part.maps;
+    const std::pair<TextureHandle*, TextureSlot> slots[] = {
+        {&part.texture, TextureSlot{m.image, m.image_uv}},
+        {&maps.metallic_roughness, m.metallic_roughness},
+        {&maps.normal, m.normal},
+        {&maps.occlusion, m.occlusion},
+        {&part.emission_texture, TextureSlot{m.emission_image, m.emission_uv}}};
+    for (std::size_t s = 0; s < kMaterialSlots; ++s) {
+      const auto slot = static_cast<MaterialSlot>(s);
+      const bool colour = slot == MaterialSlot::base_color || slot == MaterialSlot::emission;
+      auto t = get(slots[s].second.image, colour ? TextureEncoding::srgb : TextureEncoding::linear);
+      if (!t) return t.error();
+      *slots[s].first = *t;
+      maps.uv[s] = slots[s].second.uv;
+    }
+    if (part.mesh->tangents.empty()) maps.normal = {};  // no frame to read it in (docs/gltf.md, "Tangents")
+    maps.normal_scale = m.normal_scale;
+    maps.occlusion_strength = m.occlusion_strength;
+    return {};
+  }
+};
+
+}  // namespace
+
 Result<std::shared_ptr<const ModelResources>> createModelResourcesCpu(ModelAsset asset) {
   OSSA_TRY(validated(asset));
   auto r = buildCpu(asset);
@@ -126,17 +178,7 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
   ModelResources& res = **r;
   // Owns what is created from here on: a failure half-way releases it.
   res.gpu_resources = std::make_shared<gpu::GpuResources>(gpu);
-  std::vector<TextureHandle> textures(images.size());
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    if (!images[i].found) continue;
-    if (images[i].header_only)
-      return makeError(Errc::invalid_argument, "image " + std::to_string(i) + " '" + images[i].name +
-                                                   "' was read without its pixels (ImportOptions::decode_images false) and cannot be drawn");
-    auto t = gpu.createTexture(images[i]);
-    if (!t) return t.error();
-    res.gpu_resources->own(*t);
-    textures[i] = *t;
-  }
+  ModelTextures textures{gpu, images, *res.gpu_resources};
   std::shared_ptr<LodBuild> build;
   if (upload.lod)
     build = std::make_shared<LodBuild>(poseModel(res),
@@ -152,12 +194,7 @@ Result<std::shared_ptr<const ModelResources>> createModelResources(gpu::Gpu& gpu
     part.gpu_mesh = *h;
     const int mat = part.mesh->material;
     if (mat >= 0 && static_cast<std::size_t>(mat) < materials.size()) {
-      auto texture = [&](int img) {
-        return img >= 0 && std::size_t(img) < textures.size() ? textures[std::size_t(img)] : TextureHandle{};
-      };
-      const MaterialData& m = materials[static_cast<std::size_t>(mat)];
-      part.texture = texture(m.image);
-      part.emission_texture = texture(m.emission_image);
+      OSSA_TRY(textures.bind(materials[static_cast<std::size_t>(mat)], part));
     }
   }
   res.lod_build = build;
@@ -220,6 +257,7 @@ Entity spawnCharacter(World& world, const std::shared_ptr<const ModelResources>&
     sm.mesh = part.gpu_mesh;
     sm.texture = part.texture;
     sm.emission_texture = part.emission_texture;
+    sm.maps = part.maps;
     sm.base_color = part.base_color;
     sm.shading = part.shading;
     sm.data = part.mesh;

@@ -248,6 +248,7 @@ void SceneRenderer::emitDraws(World& world, const RenderSettings& settings) {
     // Blended draws stay one per character: each has its own place in the back-to-front order.
     const bool same = settings.instancing && !it.blend && last && last->mesh.id == it.mesh &&
                       last->texture.id == it.texture && last->emission_texture.id == mesh.emission_texture.id &&
+                      last->maps == mesh.maps &&
                       last->joint_count == joints &&
                       last->base_color == mesh.base_color && last->shading == mesh.shading && last->lod == it.lod && last->shadow_lod == it.shadow_lod &&
                       last->visibility == it.visibility && last->palette_layout == layout &&
@@ -259,6 +260,7 @@ void SceneRenderer::emitDraws(World& world, const RenderSettings& settings) {
     } else {
       gpu::DrawItem d{mesh.mesh, mesh.texture, mesh.base_color, offset, joints, 1, settings.skinning, mesh.shading};
       d.emission_texture = mesh.emission_texture;
+      d.maps = mesh.maps;
       d.lod = it.lod;
       d.shadow_lod = it.shadow_lod;
       d.visibility = it.visibility;

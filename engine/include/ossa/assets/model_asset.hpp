@@ -9,11 +9,13 @@
 // through SkinData::joints; a static mesh is "skinned" rigidly to its own node
 // (one joint, identity inverse bind, weight 1), so one pipeline draws both and
 // an animated node moves its static mesh too.
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "ossa/core/handles.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
 
@@ -175,6 +177,7 @@ struct TextureTransform {
   vec2 offset{0.0f};
   float rotation = 0.0f;  ///< radians
   vec2 scale{1.0f};
+  bool operator==(const TextureTransform&) const = default;
   bool identity() const { return offset == vec2(0.0f) && rotation == 0.0f && scale == vec2(1.0f); }
   /// The 3x3 matrix T x R x S (glm, column-major), for a shader's uniform.
   mat3 matrix() const;
@@ -186,6 +189,7 @@ struct TextureTransform {
 struct TextureMapping {
   int tex_coord = 0;           ///< 0: MeshData::uvs, 1: MeshData::uvs1
   TextureTransform transform;  ///< applied to that set's coordinates
+  bool operator==(const TextureMapping&) const = default;
 };
 
 /// One texture of a material: its image and the coordinates it reads.
@@ -262,6 +266,27 @@ inline Shading shadingOf(const MaterialData& m) {
   s.double_sided = m.double_sided;
   return s;
 }
+
+/// The five textures of a material, in the order the shaders number them (MaterialMaps::uv,
+/// lit.frag's set 1 bindings).
+enum class MaterialSlot : std::uint8_t { base_color, metallic_roughness, normal, occlusion, emission };
+inline constexpr std::size_t kMaterialSlots = 5;
+
+/// A material's textures as a draw carries them (gpu::DrawItem, SkinnedMesh) beyond the base
+/// colour and emission handles (which travel on their own): the metallic-roughness, normal and
+/// occlusion textures (each uploaded linear, gpu::Gpu::createTexture with TextureEncoding::linear),
+/// the normal scale and occlusion strength, and the coordinates each of the five slots reads.
+/// Plain values, copied per draw without allocating.
+struct MaterialMaps {
+  TextureHandle metallic_roughness{};  ///< none: the factors alone; else G x roughness, B x metallic
+  TextureHandle normal{};              ///< none: the interpolated normal; else tangent space, x/y scaled by normal_scale
+  TextureHandle occlusion{};           ///< none: 1; else mix(1, R, occlusion_strength), on indirect light only
+  float normal_scale = 1.0f;
+  float occlusion_strength = 1.0f;
+  std::array<TextureMapping, kMaterialSlots> uv{};  ///< per MaterialSlot: UV set and KHR_texture_transform
+  TextureMapping& at(MaterialSlot s) { return uv[static_cast<std::size_t>(s)]; }
+  bool operator==(const MaterialMaps&) const = default;
+};
 
 /// Lower-case name of a shading model / alpha mode ("blinn", "mask"), for inspect and messages.
 const char* shadingModelName(ShadingModel model);

@@ -93,6 +93,18 @@ struct DrawItem {
   std::uint8_t shadow_lod = 0;      ///< the level the shadow pass draws (depth only: may be a level with UV seams welded)
   std::uint8_t visibility = kVisibleAll;  ///< the passes that draw it (kVisibleCamera, kVisibleShadow)
   TextureHandle emission_texture{};  ///< none: Shading::emission alone; else emission x this texture (sRGB)
+  MaterialMaps maps{};               ///< metallic-roughness, normal and occlusion textures; every slot's coordinates
+};
+
+/// The vertices createMesh uploads for `mesh`: each row of kVertexAttributes (gpu_types.hpp) from
+/// the mesh's array, or its default where the mesh has none (normal +Y, uv and uv1 0, colour white
+/// or `colors`, joint 0 weight 1, tangent (1, 0, 0, 1)).
+std::vector<Vertex> interleaveVertices(const MeshData& mesh, std::span<const vec4> colors = {});
+
+/// How a texture's texels are read (Gpu::createTexture).
+enum class TextureEncoding : std::uint8_t {
+  srgb,    ///< colour: the sampler decodes sRGB to linear
+  linear,  ///< data (metallic-roughness, normal, occlusion): read as stored
 };
 
 /// A coloured world-space line segment (skeleton overlay), drawn without depth test.
@@ -168,7 +180,7 @@ struct GpuCounters {
   std::uint32_t palette_capacity = 0;     ///< mat4s per frame-in-flight buffer
   std::uint64_t device_memory_bytes = 0;  ///< device memory allocated now (bytes of every block and dedicated allocation)
   std::uint32_t meshes = 0;               ///< meshes alive now
-  std::uint32_t textures = 0;             ///< textures alive now (the built-in white one not counted)
+  std::uint32_t textures = 0;             ///< textures alive now (the built-in 1x1 defaults not counted)
 };
 
 class Gpu {
@@ -202,9 +214,11 @@ class Gpu {
   /// that are empty, not 2:1 halving, larger than 4096 x 2048 or with non-finite texels; a DFG table
   /// that is empty or not square (Errc::invalid_argument).
   Status setEnvironment(const EnvironmentMaps& maps);
-  /// Uploads RGBA8 pixels, sRGB-encoded, as a sampled texture (VK_FORMAT_R8G8B8A8_SRGB, a full
-  /// mip chain made with blits where the format allows it, trilinear filtering, repeat).
-  Result<TextureHandle> createTexture(const ImageData& image);
+  /// Uploads RGBA8 pixels as a sampled texture (a full mip chain made with blits where the
+  /// format allows it, trilinear filtering, repeat): sRGB-encoded colour (VK_FORMAT_R8G8B8A8_SRGB,
+  /// base colour and emission) or linear data (VK_FORMAT_R8G8B8A8_UNORM: metallic-roughness,
+  /// normal and occlusion maps).
+  Result<TextureHandle> createTexture(const ImageData& image, TextureEncoding encoding = TextureEncoding::srgb);
   /// Releases a mesh or texture and its device memory (waits until no frame in
   /// flight uses it). The handle, and every copy of it, becomes invalid: a
   /// frame that draws it fails with Errc::invalid_argument. Unknown or already

@@ -25,6 +25,7 @@ struct ModelResources {
     MeshHandle gpu_mesh{};
     TextureHandle texture{};               ///< none when the material has no (found) image
     TextureHandle emission_texture{};      ///< none when the material has no (found) emission image
+    MaterialMaps maps{};                   ///< the metallic-roughness, normal and occlusion textures; every slot's UVs
     vec4 base_color{1.0f};                 ///< linear rgb of the material; alpha = its opacity (coverage)
     Shading shading{};                     ///< specular, shininess, emission, alpha mode of the material
     int lod_levels = 1;                    ///< levels of detail of gpu_mesh (mesh_lod.hpp)

@@ -45,6 +45,7 @@ struct SkinnedMesh {
   MeshHandle mesh{};                          ///< GPU vertex/index buffers
   TextureHandle texture{};                    ///< none = base colour only
   TextureHandle emission_texture{};           ///< none = Shading::emission alone
+  MaterialMaps maps{};                        ///< metallic-roughness, normal, occlusion textures; every slot's UVs
   vec4 base_color{1.0f};                      ///< material colour (linear rgb; alpha = coverage, the material's opacity)
   Shading shading{};                          ///< the rest of the material: specular, emission, alpha mode
   std::shared_ptr<const MeshData> data;       ///< the CPU mesh (skin, bind pose) for palettes and CPU skinning

@@ -17,8 +17,8 @@ class WriteBackPass final : public Pass {
     const VkPipelineLayout layout = ctx.cache->layout();
     vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS,
                       ctx.pipelines->get(PipelineKind::write_back, ctx.frame->draws[0].palette_layout));
-    const VkDescriptorSet white = ctx.textures->find(TextureHandle{})->set;
-    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &white, 0, nullptr);
+    const VkDescriptorSet material = ctx.textures->madeMaterialSet(ctx.frame->draws[0]);  // FrameSlots::upload made it
+    vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &material, 0, nullptr);
     const DrawConstants pc{0};
     vkCmdPushConstants(ctx.cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(pc), &pc);
     const GpuMesh& mesh = *ctx.meshes->find(ctx.frame->draws[0].mesh);
