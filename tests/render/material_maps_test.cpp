@@ -226,6 +226,8 @@ struct TransformCase {
   vec2 scale{1.0f};
 };
 
+void PrintTo(const TransformCase& c, std::ostream* os) { *os << c.name; }
+
 class TextureTransformTest : public ::testing::TestWithParam<TransformCase> {};
 
 // A white 16 x 16 texture with one red texel, on an unlit square: the marker shows where the
