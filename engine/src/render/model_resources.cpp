@@ -107,10 +107,6 @@ void takeLodFigures(ModelResources& res) {
   res.lod.level = 0;
 }
 
-}  // namespace
-
-namespace {
-
 /// A model's images as textures, each uploaded on first use in the encoding its slot needs
 /// (sRGB for base colour and emission, linear for the data maps), owned by the model.
 struct ModelTextures {
