@@ -121,9 +121,25 @@ using PickKey = bool (*)(const FrameDesc& frame, const DrawItem& d, PipelineKey&
 /// Builds the pipelines of `set` that `pick` gives the frame's draws (a mesh pass's prepare()).
 Status prepareMeshDraws(const PassContext& ctx, PipelineCache& cache, const PipelineSet& set, PickKey pick);
 /// Records every draw of the frame that `pick` gives a key, in FrameDesc::draws order, with
-/// the key's pipeline of `set`: binds the pipeline when it changes, the draw's texture sets
-/// (sets 1 and 3), then recordDraw. Shared by the passes that draw meshes (`depth_only`: see recordDraw).
+/// the key's pipeline of `set`: binds the pipeline when it changes, the draw's material set
+/// (set 1), then recordDraw. Shared by the passes that draw meshes (`depth_only`: see recordDraw).
 void recordMeshDraws(const PassContext& ctx, const PipelineSet& set, PickKey pick, bool depth_only = false);
+
+/// A pass that draws the frame's meshes that `pick` keys into the target, reading the draws,
+/// the palettes and the shadow map: the scene and blend passes, which differ in their pick.
+class MeshDrawPass : public Pass {
+ public:
+  MeshDrawPass(const char* name, PickKey pick) : name_(name), pick_(pick) {}
+  Status setup(PassBuilder& b) override;
+  Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
+    return prepareMeshDraws(ctx, cache, *ctx.pipelines, pick_);
+  }
+  void record(const PassContext& ctx) const override { recordMeshDraws(ctx, *ctx.pipelines, pick_); }
+
+ private:
+  const char* name_;
+  PickKey pick_;
+};
 
 /// An ordered list of passes, recorded front to back, with what each declared.
 struct PassList {

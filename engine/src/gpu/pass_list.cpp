@@ -43,6 +43,14 @@ Status prepareMeshDraws(const PassContext& ctx, PipelineCache& cache, const Pipe
   return {};
 }
 
+Status MeshDrawPass::setup(PassBuilder& b) {
+  b.name(name_);
+  b.reads(kFrameDraws);
+  b.reads(kFramePalettes);
+  b.reads("shadow_map");
+  return {};
+}
+
 void recordMeshDraws(const PassContext& ctx, const PipelineSet& set, PickKey pick, bool depth_only) {
   const VkPipelineLayout layout = ctx.cache->layout();
   VkPipeline bound = VK_NULL_HANDLE;

@@ -4,33 +4,16 @@
 namespace ossa::gpu {
 namespace {
 
-class ScenePass final : public Pass {
- public:
-  Status setup(PassBuilder& b) override {
-    b.name("scene");
-    b.reads(kFrameDraws);
-    b.reads(kFramePalettes);
-    b.reads("shadow_map");
-    return {};
-  }
-
-  Status prepare(const PassContext& ctx, PipelineCache& cache) const override {
-    return prepareMeshDraws(ctx, cache, *ctx.pipelines, pick);
-  }
-  void record(const PassContext& ctx) const override { recordMeshDraws(ctx, *ctx.pipelines, pick); }
-
- private:
-  static bool pick(const FrameDesc& frame, const DrawItem& d, PipelineKey& key) {
-    if (d.shading.alpha_mode == AlphaMode::blend) return false;  // the blend pass's, after every opaque draw
-    if (!(d.visibility & kVisibleCamera)) return false;
-    const bool cull = frame.cull_back_faces && !d.shading.double_sided;
-    key = meshKey(d.skinned, d.palette_layout, cull, d.shading.alpha_mode, frame.shadows);
-    return true;
-  }
-};
+bool pickOpaque(const FrameDesc& frame, const DrawItem& d, PipelineKey& key) {
+  if (d.shading.alpha_mode == AlphaMode::blend) return false;  // the blend pass's, after every opaque draw
+  if (!(d.visibility & kVisibleCamera)) return false;
+  const bool cull = frame.cull_back_faces && !d.shading.double_sided;
+  key = meshKey(d.skinned, d.palette_layout, cull, d.shading.alpha_mode, frame.shadows);
+  return true;
+}
 
 }  // namespace
 
-std::unique_ptr<Pass> makeScenePass() { return std::make_unique<ScenePass>(); }
+std::unique_ptr<Pass> makeScenePass() { return std::make_unique<MeshDrawPass>("scene", pickOpaque); }
 
 }  // namespace ossa::gpu
