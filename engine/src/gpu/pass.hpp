@@ -114,6 +114,11 @@ class Pass {
 /// index buffers, and one instanced indexed draw. Shared by every pass that draws meshes.
 /// `depth_only` (a depth-only pass) draws the level the renderer chose for the light's view instead of its lod.
 void recordDraw(const PassContext& ctx, std::uint32_t index, bool depth_only = false);
+/// Pushes `index` as the draw's push constant (DrawConstants: the shaders read the rest from the draw table).
+void pushDrawIndex(const PassContext& ctx, std::uint32_t index);
+/// Binds a pass's own program (PipelineCache::addProgram, built by its prepare()) and pushes draw index 0:
+/// the start of the ground, background and skeleton passes' records.
+void bindProgram(const PassContext& ctx, PipelineKey key);
 
 /// The pipeline key a pass draws `d` with; false leaves the draw out.
 using PickKey = bool (*)(const FrameDesc& frame, const DrawItem& d, PipelineKey& key);

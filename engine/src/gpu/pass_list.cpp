@@ -16,11 +16,20 @@ std::unique_ptr<Pass> makeSkeletonPass();   // passes/skeleton_pass.cpp
 std::unique_ptr<Pass> makeImGuiPass();      // passes/imgui_pass.cpp
 std::unique_ptr<Pass> makeWriteBackPass();  // passes/write_back_pass.cpp
 
-void recordDraw(const PassContext& ctx, std::uint32_t index, bool depth_only) {
-  const DrawItem& d = ctx.frame->draws[index];
+void pushDrawIndex(const PassContext& ctx, std::uint32_t index) {
   const DrawConstants pc{index};
   vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
                      sizeof(pc), &pc);
+}
+
+void bindProgram(const PassContext& ctx, PipelineKey key) {
+  vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(key));
+  pushDrawIndex(ctx, 0);
+}
+
+void recordDraw(const PassContext& ctx, std::uint32_t index, bool depth_only) {
+  const DrawItem& d = ctx.frame->draws[index];
+  pushDrawIndex(ctx, index);
   const GpuMesh& mesh = *ctx.meshes->find(d.mesh);  // checked by FrameSlots::upload
   vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.cache->layout(), 2, 1, &mesh.morph_set, 0, nullptr);
   const VkDeviceSize zero = 0;

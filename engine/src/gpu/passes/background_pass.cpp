@@ -27,10 +27,7 @@ class BackgroundPass final : public Pass {
 
   void record(const PassContext& ctx) const override {
     if (!ctx.frame->environment_background) return;
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(key_));
-    const DrawConstants pc{0};
-    vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                       sizeof(pc), &pc);
+    bindProgram(ctx, key_);
     vkCmdDraw(ctx.cmd, 3, 1, 0, 0);
   }
 

@@ -26,10 +26,7 @@ class SkeletonPass final : public Pass {
 
   void record(const PassContext& ctx) const override {
     if (ctx.frame->lines.empty()) return;
-    vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.pipelines->get(key_));
-    const DrawConstants pc{0};
-    vkCmdPushConstants(ctx.cmd, ctx.cache->layout(), VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0,
-                       sizeof(pc), &pc);
+    bindProgram(ctx, key_);
     const VkDeviceSize zero = 0;
     const VkBuffer lb = ctx.slot->lines.buffer.buffer.get();
     vkCmdBindVertexBuffers(ctx.cmd, 0, 1, &lb, &zero);

@@ -28,8 +28,7 @@ class WriteBackPass final : public Pass {
     vkCmdBindPipeline(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, pipeline);
     const VkDescriptorSet material = ctx.textures->madeMaterialSet(ctx.frame->draws[0]);  // FrameSlots::upload made it
     vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 1, 1, &material, 0, nullptr);
-    const DrawConstants pc{0};
-    vkCmdPushConstants(ctx.cmd, layout, VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(pc), &pc);
+    pushDrawIndex(ctx, 0);
     const GpuMesh& mesh = *ctx.meshes->find(ctx.frame->draws[0].mesh);
     vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, layout, 2, 1, &mesh.morph_set, 0, nullptr);
     const VkDeviceSize zero = 0;
