@@ -15,7 +15,8 @@ Status FrameRecorder::render(RenderTarget& target, const PassList& passes, const
   if (!*acquired) return {};  // nothing to draw now
   slots_.advance();
   OSSA_TRY(slots_.upload(slot, *in.frame, in.extras, meshes_, textures_));
-  for (const auto& p : passes.passes) p->writeUniforms(*in.frame, FrameSlots::uniforms(slot));
+  auto& uniforms = *static_cast<FrameUniforms*>(slot.buffer(uniforms_).buffer.mapped);
+  for (const auto& p : passes.passes) p->writeUniforms(*in.frame, uniforms);
   const PassContext ctx = context(slot, tf, in);
   for (const auto& p : passes.passes) OSSA_TRY(p->prepare(ctx, pipes_));  // the pipelines of keys not drawn with yet
   OSSA_TRY(record(ctx, tf, passes));
@@ -51,9 +52,13 @@ Status FrameRecorder::record(const PassContext& ctx, const TargetFrame& tf, cons
 
 void FrameRecorder::recordPasses(const PassContext& ctx, const TargetFrame& tf, const PassList& passes) {
   // Passes that declared their own attachments come first: the target's passes read what they make
-  // (checkPassOrder saw to it), and their render passes order the writes before those reads.
-  for (std::size_t i = 0; i < passes.passes.size(); ++i)
-    if (passes.decls[i].attachments == PassAttachments::own) passes.passes[i]->record(ctx);
+  // (checkPassOrder saw to it); the transitions around them order the writes before those reads.
+  for (std::size_t i = 0; i < passes.passes.size(); ++i) {
+    if (passes.decls[i].attachments != PassAttachments::own || !passes.passes[i]->active(*ctx.frame)) continue;
+    transition(ctx.cmd, passes.transitions.before[i]);
+    passes.passes[i]->record(ctx);
+    transition(ctx.cmd, passes.transitions.after[i]);
+  }
   const vec4 c = ctx.frame->clear_color;
   VkClearValue clears[2];
   clears[0].color = {{c.r, c.g, c.b, c.a}};
@@ -73,6 +78,18 @@ void FrameRecorder::recordPasses(const PassContext& ctx, const TargetFrame& tf, 
   for (std::size_t i = 0; i < passes.passes.size(); ++i)
     if (passes.decls[i].attachments == PassAttachments::target) passes.passes[i]->record(ctx);
   vkCmdEndRenderPass(ctx.cmd);
+}
+
+void FrameRecorder::transition(VkCommandBuffer cmd, std::span<const ImageTransition> transitions) {
+  for (const ImageTransition& t : transitions) imageBarrier(cmd, t.image, t.range, t.change);
+}
+
+Status FrameRecorder::setUp(const PassList& passes) {
+  if (passes.transitions.initial.empty()) return {};
+  auto cmd = dev_.uploads().commands();  // runs with the first upload batch, before any frame
+  if (!cmd) return cmd.error();
+  transition(*cmd, passes.transitions.initial);
+  return {};
 }
 
 Status FrameRecorder::submit(FrameSlot& slot, const TargetFrame& tf) {

@@ -2,23 +2,22 @@
 #include "gpu/frame_slots.hpp"
 
 #include <algorithm>
-#include <cmath>
-#include <cstring>
 #include <string>
-
-#include "gpu/draw_data.hpp"
-#include "ossa/gpu/gpu_types.hpp"
 
 namespace ossa::gpu {
 
-Status FrameSlots::create(Device& dev, PipelineCache& pipes, std::span<const SlotImageBinding> images,
-                          const EnvironmentImages& environment) {
-  if (images.size() > kMaxImageBindings) return makeError(Errc::invalid_argument, "too many image bindings in set 0");
+Status FrameSlots::create(Device& dev, PipelineCache& pipes, const FrameDecls& decls) {
+  if (decls.bindings.size() > kMaxBindings) return makeError(Errc::invalid_argument, "too many bindings in set 0");
   dev_ = &dev;
   pipes_ = &pipes;
-  images_.assign(images.begin(), images.end());
-  environment_ = &environment;
+  decls_ = decls;
   for (std::uint32_t i = 0; i < kFramesInFlight; ++i) OSSA_TRY(createSlot(slots_[i], i));
+  return {};
+}
+
+FrameBufferHandle FrameSlots::find(std::string_view name) const {
+  for (std::size_t i = 0; i < decls_.buffers.size(); ++i)
+    if (name == decls_.buffers[i].desc.name) return {static_cast<std::uint32_t>(i)};
   return {};
 }
 
@@ -53,16 +52,10 @@ Status FrameSlots::createSlot(FrameSlot& s, std::uint32_t i) {
   auto set = pipes_->allocateSet(pipes_->frameSetLayout(), tag + ".set0");
   if (!set) return set.error();
   s.set0 = *set;
-  auto u = createBuffer(*dev_, sizeof(FrameUniforms), VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT, true, tag + ".uniforms");
-  if (!u) return u.error();
-  s.uniforms = std::move(*u);
+  s.buffers.resize(decls_.buffers.size());
   bool grown = false;
-  OSSA_TRY(grow(s.palette, 256, sizeof(mat4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "ossa.joint_palette", grown));
-  OSSA_TRY(grow(s.output, 1, sizeof(vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "ossa.writeback", grown));
-  OSSA_TRY(grow(s.draws, 64, sizeof(DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "ossa.draws", grown));
-  OSSA_TRY(grow(s.lines, 256, sizeof(LineVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "ossa.lines", grown));
-  OSSA_TRY(grow(s.morph, 256, sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT, "ossa.morph_weights", grown));
-  dev_->counters.palette_capacity = s.palette.capacity;
+  for (std::size_t b = 0; b < decls_.buffers.size(); ++b)
+    OSSA_TRY(grow(s.buffers[b], decls_.buffers[b], decls_.buffers[b].desc.initial_capacity, grown));
   writeSet(s);
   return {};
 }
@@ -75,12 +68,13 @@ Status FrameSlots::wait(FrameSlot& slot) {
   return {};
 }
 
-Status FrameSlots::grow(GrowableBuffer& b, std::uint32_t count, std::size_t element, VkBufferUsageFlags usage,
-                        const char* debug_name, bool& grown) {
+Status FrameSlots::grow(GrowableBuffer& b, const FrameBufferDecl& decl, std::uint32_t count, bool& grown) {
+  count = std::max<std::uint32_t>(count, 1);
   if (count <= b.capacity && b.buffer.buffer) return {};
-  std::uint32_t cap = b.capacity ? b.capacity : std::max<std::uint32_t>(count, 1);
+  std::uint32_t cap = b.capacity ? b.capacity : count;
   while (cap < count) cap *= 2;
-  auto buf = createBuffer(*dev_, VkDeviceSize(cap) * element, usage, true, debug_name);
+  auto buf = createBuffer(*dev_, VkDeviceSize(cap) * decl.desc.element_size, decl.usage, true,
+                          std::string("ossa.") + decl.desc.name);
   if (!buf) return buf.error();  // the old buffer stays valid
   b.buffer = std::move(*buf);
   b.capacity = cap;
@@ -89,31 +83,26 @@ Status FrameSlots::grow(GrowableBuffer& b, std::uint32_t count, std::size_t elem
 }
 
 void FrameSlots::writeSet(const FrameSlot& s) {
-  // The slot's buffers at bindings 0, 1, 2, 3 and 5; the environment's images at 6 and 7; the passes' images.
-  const VkDescriptorBufferInfo buffers[5] = {{s.palette.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
-                                             {s.output.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
-                                             {s.uniforms.buffer.get(), 0, VK_WHOLE_SIZE},
-                                             {s.draws.buffer.buffer.get(), 0, VK_WHOLE_SIZE},
-                                             {s.morph.buffer.buffer.get(), 0, VK_WHOLE_SIZE}};
-  constexpr std::uint32_t buffer_bindings[5] = {0, 1, 2, 3, 5};
-  const VkDescriptorImageInfo environment[2] = {environment_->specular(), environment_->dfg()};
-  std::array<VkWriteDescriptorSet, 7 + kMaxImageBindings> w{};
-  std::uint32_t n = 0;
-  const auto write = [&](std::uint32_t binding, VkDescriptorType type) -> VkWriteDescriptorSet& {
-    VkWriteDescriptorSet& x = w[n++];
+  std::array<VkDescriptorBufferInfo, kMaxBindings> buffers{};
+  std::array<VkDescriptorImageInfo, kMaxBindings> images{};
+  std::array<VkWriteDescriptorSet, kMaxBindings> w{};
+  for (std::size_t i = 0; i < decls_.bindings.size(); ++i) {
+    const Set0Binding& b = decls_.bindings[i];
+    VkWriteDescriptorSet& x = w[i];
     x.sType = VK_STRUCTURE_TYPE_WRITE_DESCRIPTOR_SET;
     x.dstSet = s.set0;
-    x.dstBinding = binding;
+    x.dstBinding = b.binding;
     x.descriptorCount = 1;
-    x.descriptorType = type;
-    return x;
-  };
-  for (std::uint32_t i = 0; i < 5; ++i)
-    write(buffer_bindings[i], i == 2 ? VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER : VK_DESCRIPTOR_TYPE_STORAGE_BUFFER).pBufferInfo =
-        &buffers[i];
-  for (std::uint32_t i = 0; i < 2; ++i) write(6 + i, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER).pImageInfo = &environment[i];
-  for (const SlotImageBinding& b : images_) write(b.binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER).pImageInfo = &b.image;
-  vkUpdateDescriptorSets(dev_->get(), n, w.data(), 0, nullptr);
+    x.descriptorType = b.type;
+    if (b.buffer.valid()) {
+      buffers[i] = {s.buffer(b.buffer).buffer.buffer.get(), 0, VK_WHOLE_SIZE};
+      x.pBufferInfo = &buffers[i];
+    } else {
+      images[i] = b.image();
+      x.pImageInfo = &images[i];
+    }
+  }
+  vkUpdateDescriptorSets(dev_->get(), static_cast<std::uint32_t>(decls_.bindings.size()), w.data(), 0, nullptr);
 }
 
 Status FrameSlots::check(const FrameDesc& frame, const MeshTable& meshes, const TextureTable& textures) {
@@ -132,66 +121,25 @@ Status FrameSlots::check(const FrameDesc& frame, const MeshTable& meshes, const 
   return {};
 }
 
-Status FrameSlots::growAll(FrameSlot& slot, std::uint32_t palettes, std::uint32_t draws, std::uint32_t outputs,
-                           std::uint32_t lines, std::uint32_t morph_words, bool& grown) {
-  OSSA_TRY(grow(slot.palette, std::max<std::uint32_t>(palettes, 1), sizeof(mat4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                "ossa.joint_palette", grown));
-  dev_->counters.palette_capacity = slot.palette.capacity;
-  OSSA_TRY(grow(slot.draws, std::max<std::uint32_t>(draws, 1), sizeof(DrawData), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                "ossa.draws", grown));
-  OSSA_TRY(grow(slot.output, std::max<std::uint32_t>(outputs, 1), sizeof(vec4), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                "ossa.writeback", grown));
-  OSSA_TRY(grow(slot.morph, std::max<std::uint32_t>(morph_words, 1), sizeof(std::uint32_t), VK_BUFFER_USAGE_STORAGE_BUFFER_BIT,
-                "ossa.morph_weights", grown));
-  return grow(slot.lines, lines, sizeof(LineVertex), VK_BUFFER_USAGE_VERTEX_BUFFER_BIT, "ossa.lines", grown);
-}
-
-void FrameSlots::writeMorphs(FrameSlot& slot, const FrameDesc& frame) {
-  // Per draw: (offset of its weights in this buffer, weights per instance); then every weight.
-  auto* words = static_cast<std::uint32_t*>(slot.morph.buffer.mapped);
-  const auto header = static_cast<std::uint32_t>(2 * frame.draws.size());
-  for (std::size_t i = 0; i < frame.draws.size(); ++i) {
-    words[2 * i] = header + frame.draws[i].morph_offset;
-    words[2 * i + 1] = frame.draws[i].morph_stride;
+Status FrameSlots::growAll(FrameSlot& slot, const FrameDesc& frame, const FrameExtras& extras, bool& grown) {
+  for (std::size_t b = 0; b < decls_.buffers.size(); ++b) {
+    const FrameBufferDecl& d = decls_.buffers[b];
+    OSSA_TRY(grow(slot.buffers[b], d, d.desc.count ? d.desc.count(frame, extras) : d.desc.initial_capacity, grown));
   }
-  if (!frame.morph_weights.empty()) std::memcpy(words + header, frame.morph_weights.data(), frame.morph_weights.size_bytes());
-}
-
-void FrameSlots::writeUniforms(FrameSlot& slot, const FrameDesc& frame) const {
-  FrameUniforms u{};
-  u.view_proj = frame.proj * frame.view;
-  u.inv_view_proj = glm::inverse(u.view_proj);
-  u.light_dir_env = vec4(frame.light_dir, frame.environment_intensity);
-  u.light_color = vec4(frame.light_color, 0.0f);
-  u.ground = frame.ground;
-  u.ground_color = frame.ground_color;
-  u.ground_normal = vec4(frame.ground_normal, 0.0f);
-  u.eye = vec4(vec3(glm::inverse(frame.view)[3]), environment_->lastLevel());
-  u.output_params = vec4(std::exp2(frame.exposure), float(static_cast<int>(frame.tonemap)),
-                         frame.environment_background ? 1.0f : 0.0f, 0.0f);
-  for (int i = 0; i < kShCoefficients; ++i) u.irradiance_sh[i] = vec4(environment_->irradianceSh()[i], 0.0f);
-  std::memcpy(slot.uniforms.mapped, &u, sizeof(u));
+  return {};
 }
 
 Status FrameSlots::upload(FrameSlot& slot, const FrameDesc& frame, const FrameExtras& extras, const MeshTable& meshes,
                           const TextureTable& textures) {
   OSSA_TRY(check(frame, meshes, textures));
-  const auto palettes = static_cast<std::uint32_t>(frame.palettes.size());
-  const auto draws = static_cast<std::uint32_t>(frame.draws.size());
   bool grown = false;
-  const auto morph_words = static_cast<std::uint32_t>(2 * frame.draws.size() + frame.morph_weights.size());
-  const Status st = growAll(slot, palettes, draws, extras.output_vertices, static_cast<std::uint32_t>(frame.lines.size()),
-                            morph_words, grown);
+  const Status st = growAll(slot, frame, extras, grown);
   if (grown) writeSet(slot);  // also after a failure: a buffer that did grow replaced the old one
   if (!st) return st.error();
-
-  if (palettes) std::memcpy(slot.palette.buffer.mapped, frame.palettes.data(), frame.palettes.size_bytes());
-  dev_->counters.palette_bytes_uploaded += frame.palettes.size_bytes();
-  auto* table = static_cast<DrawData*>(slot.draws.buffer.mapped);
-  for (std::uint32_t i = 0; i < draws; ++i) table[i] = drawDataOf(frame.draws[i]);
-  writeMorphs(slot, frame);
-  writeUniforms(slot, frame);
-  if (!frame.lines.empty()) std::memcpy(slot.lines.buffer.mapped, frame.lines.data(), frame.lines.size_bytes());
+  for (std::size_t b = 0; b < decls_.buffers.size(); ++b) {
+    const FrameBufferDesc& d = decls_.buffers[b].desc;
+    if (d.fill) d.fill({slot.buffers[b].buffer.mapped, slot.buffers[b].capacity}, frame);
+  }
   return {};
 }
 

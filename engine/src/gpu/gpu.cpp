@@ -30,13 +30,19 @@ Status Gpu::Impl::create(const GpuOptions& options) {
   OSSA_TRY(meshes.init(device, pipelines));
   OSSA_TRY(environment.create(device));
   PassBuilder builder(device, pipelines);
+  recorder.declare(builder, environment);
   auto frame_list = setupPasses(makeFramePasses(), builder);
   if (!frame_list) return frame_list.error();
   frame_passes = std::move(*frame_list);
   auto write_back_list = setupPasses(makeWriteBackPasses(), builder);
   if (!write_back_list) return write_back_list.error();
   write_back_passes = std::move(*write_back_list);
-  OSSA_TRY(frames.create(device, pipelines, frame_passes.imageBindings(), environment));
+  // Set 0 and the pipeline layout from what the recorder core and both lists declared, before any pipeline.
+  auto set0 = frameSetLayout(builder.frameDecls().bindings);
+  if (!set0) return set0.error();
+  OSSA_TRY(pipelines.createFrameLayout(*set0));
+  OSSA_TRY(recorder.setUp(frame_passes));
+  OSSA_TRY(frames.create(device, pipelines, builder.frameDecls()));
   const VkSampleCountFlagBits samples = supportedSamples(device, options.msaa > 0 ? options.msaa : defaultSamples(device));
   OSSA_TRY(offscreen.create(device, pipelines, samples));
   if (options.window) OSSA_TRY(window.emplace().create(device, pipelines, options.window, options.vsync, samples));
@@ -171,7 +177,7 @@ Result<std::vector<vec3>> Gpu::skinOnGpu(MeshHandle mesh, std::span<const mat4> 
   if (!slot) return makeError(Errc::vulkan, "skinOnGpu: nothing was submitted");
   OSSA_TRY(m.frames.wait(*slot));
   std::vector<vec3> result(gm->vertex_count);
-  const auto* src = static_cast<const vec4*>(slot->output.buffer.mapped);
+  const auto* src = static_cast<const vec4*>(slot->buffer(m.frames.find(kWriteBackOutput)).buffer.mapped);
   // The GPU buffer may hold the vertices in another order (MeshLevels::vertex_order): back to the mesh's.
   for (std::uint32_t i = 0; i < gm->vertex_count; ++i)
     result[gm->vertex_order.empty() ? i : gm->vertex_order[i]] = vec3(src[i]);

@@ -5,11 +5,13 @@
 // commands. The recorder runs the same ordered list of passes (pass_list.cpp)
 // into any render target. docs/rendering.md shows how to add one.
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
 #include <vector>
 
+#include "gpu/frame_bindings.hpp"
 #include "gpu/frame_slots.hpp"
 #include "gpu/pipeline_cache.hpp"
 #include "gpu/resource_tables.hpp"
@@ -28,8 +30,10 @@ enum class PassAttachments : std::uint8_t {
 /// passes give them (PassBuilder::creates, writes).
 inline constexpr const char* kFrameDraws = "draws";        ///< FrameDesc::draws, the DrawData table, their meshes and textures
 inline constexpr const char* kFramePalettes = "palettes";  ///< the joint palette storage buffer
-inline constexpr const char* kFrameLines = "lines";        ///< FrameDesc::lines in the slot's line vertex buffer
+inline constexpr const char* kFrameLines = "lines";        ///< FrameDesc::lines (the skeleton pass's vertex buffer)
 inline constexpr const char* kFrameOverlay = "overlay";    ///< the Dear ImGui draw data of the frame
+/// The write-back pass's output buffer (skinOnGpu reads it back: FrameSlots::find).
+inline constexpr const char* kWriteBackOutput = "write_back";
 inline constexpr const char* kFrameData[] = {kFrameDraws, kFramePalettes, kFrameLines, kFrameOverlay};
 
 /// What a pass declared in setup().
@@ -38,12 +42,19 @@ struct PassDecl {
   PassAttachments attachments = PassAttachments::target;
   std::vector<std::string> creates;  ///< images it makes and owns (its own attachments); it writes them each frame
   std::vector<std::string> reads;    ///< frame data (kFrameData) or what an earlier pass creates or writes
+  std::vector<VkPipelineStageFlags> read_stages;  ///< read_stages[i]: where reads[i], if an image, is sampled
   std::vector<std::string> writes;   ///< buffers or images it produces for later passes or the caller
-  std::vector<SlotImageBinding> bindings;  ///< set 0 bindings of the images it made
+  std::vector<PassImage> images;     ///< the images of `creates` the recorder transitions (createsImage)
+  /// The stages reads[i] is sampled in (the fragment shader unless the pass said otherwise).
+  VkPipelineStageFlags readStages(std::size_t i) const {
+    return i < read_stages.size() ? read_stages[i] : VkPipelineStageFlags(VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
+  }
 };
 
 /// What setup() declares a pass with, and the device and pipeline cache it makes its own
-/// images, render passes and pipeline sets with. One builder sets up one pass list.
+/// images, render passes and pipeline sets with. One builder sets up every pass list of the
+/// frame slots, and the recorder core's declarations before them (FrameRecorder::declare):
+/// the set-0 bindings and per-frame buffers of all of them (frameDecls) make one set-0 layout.
 class PassBuilder {
  public:
   PassBuilder(Device& dev, PipelineCache& pipes) : dev_(dev), pipes_(pipes) {}
@@ -53,25 +64,47 @@ class PassBuilder {
   void name(const char* n) { current().name = n; }
   void drawsInto(PassAttachments a) { current().attachments = a; }
   void creates(const char* image) { current().creates.emplace_back(image); }
-  void reads(const char* resource) { current().reads.emplace_back(resource); }
+  /// Reads `resource`; an image is sampled in `stages` (its transition from the writer waits for them).
+  void reads(const char* resource, VkPipelineStageFlags stages = VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
   void writes(const char* resource) { current().writes.emplace_back(resource); }
-  /// Binds an image the pass made at `binding` of every frame slot's set 0 (frame_slots.cpp writes it).
-  void bindsImage(std::uint32_t binding, VkDescriptorImageInfo image) { current().bindings.push_back({binding, image}); }
+  /// Creates image `name` (an attachment of the pass's own render pass, which keeps it in
+  /// layoutOf(written_as)): the recorder transitions it from where its readers sample it to
+  /// `written_as` before the pass, and back after (deriveTransitions).
+  void createsImage(const char* name, VkImage image, const VkImageSubresourceRange& range, ImageUse written_as);
+  /// Binds an image at `binding` of every frame slot's set 0, for `stages`; `image` is asked
+  /// again whenever set 0 is written (FrameSlots::rewriteSets).
+  void bindsImage(std::uint32_t binding, VkShaderStageFlags stages, std::function<VkDescriptorImageInfo()> image);
+  /// Declares a per-frame buffer and binds it at `binding` of set 0 (`type`: a storage or uniform buffer).
+  FrameBufferHandle bindsBuffer(std::uint32_t binding, VkDescriptorType type, VkShaderStageFlags stages,
+                                FrameBufferDesc desc);
+  /// Declares a per-frame buffer outside set 0 (a vertex buffer: `usage`).
+  FrameBufferHandle createsBuffer(FrameBufferDesc desc, VkBufferUsageFlags usage);
 
   /// Starts the declarations of the next pass (setupPasses calls it).
   void next() { decls_.emplace_back(); }
-  /// The declarations so far; the builder starts over.
+  /// The pass declarations so far; the builder starts over (the frame declarations stay).
   std::vector<PassDecl> take() {
     std::vector<PassDecl> d = std::move(decls_);
     decls_.clear();
     return d;
   }
+  /// Every set-0 binding and per-frame buffer declared so far, by every pass and the recorder core.
+  const FrameDecls& frameDecls() const { return frame_; }
 
  private:
   PassDecl& current() { return decls_.back(); }
+  /// Who declares now: the current pass, or "frame" (the recorder core, before any pass).
+  std::string declarer() const { return decls_.empty() ? std::string("frame") : decls_.back().name; }
   Device& dev_;
   PipelineCache& pipes_;
   std::vector<PassDecl> decls_;
+  FrameDecls frame_;
+};
+
+/// The layout changes of a pass list (deriveTransitions), recorded by the recorder.
+struct PassTransitions {
+  std::vector<std::vector<ImageTransition>> before, after;  ///< before[i], after[i]: around pass i
+  std::vector<ImageTransition> initial;                     ///< once, at Gpu::create
 };
 
 /// Everything a pass may use while recording one frame. Valid during prepare() and record() only.
@@ -93,6 +126,12 @@ class Pass {
   /// Once, at Gpu::create: declares the pass (name, where it draws, what it reads, creates and
   /// writes, its set 0 bindings) and makes the images, render passes and pipeline sets it owns.
   virtual Status setup(PassBuilder& b) = 0;
+  /// Whether the pass records anything this frame: an own-attachment pass that is not active is
+  /// neither recorded nor transitioned (its images keep what they held).
+  virtual bool active(const FrameDesc& frame) const {
+    (void)frame;
+    return true;
+  }
   /// Each frame, before it is recorded: the pass's part of the frame's uniforms.
   virtual void writeUniforms(const FrameDesc& frame, FrameUniforms& u) const {
     (void)frame;
@@ -131,7 +170,7 @@ Status prepareMeshDraws(const PassContext& ctx, PipelineCache& cache, const Pipe
 void recordMeshDraws(const PassContext& ctx, const PipelineSet& set, PickKey pick, bool depth_only = false);
 
 /// A pass that draws the frame's meshes that `pick` keys into the target, reading the draws,
-/// the palettes and the shadow map: the scene and blend passes, which differ in their pick.
+/// the palettes and the images lit.frag samples: the scene and blend passes, which differ in their pick.
 class MeshDrawPass : public Pass {
  public:
   MeshDrawPass(const char* name, PickKey pick) : name_(name), pick_(pick) {}
@@ -150,8 +189,7 @@ class MeshDrawPass : public Pass {
 struct PassList {
   std::vector<std::unique_ptr<Pass>> passes;
   std::vector<PassDecl> decls;  ///< decls[i] is passes[i]'s
-  /// Every set 0 image binding the passes declared.
-  std::vector<SlotImageBinding> imageBindings() const;
+  PassTransitions transitions;  ///< deriveTransitions(decls)
 };
 
 /// Sets `passes` up in order (Pass::setup) and checks their order (checkPassOrder).
@@ -160,6 +198,12 @@ Result<PassList> setupPasses(std::vector<std::unique_ptr<Pass>> passes, PassBuil
 std::vector<std::unique_ptr<Pass>> makeFramePasses();
 /// The passes of a GPU skinning read-back (skinOnGpu): the write-back pass alone.
 std::vector<std::unique_ptr<Pass>> makeWriteBackPasses();
+/// The image transitions of a pass list's declarations: for each image a pass creates
+/// (createsImage), from where it rests between frames (sampled by its readers, or as written
+/// when none reads it) to how the pass writes it before the pass, and back after it; `initial`
+/// puts each image where it rests, once, before the first frame. An image created by a pass
+/// that draws into the target is an error (no barrier may split the target's render pass).
+Result<PassTransitions> deriveTransitions(std::span<const PassDecl> passes);
 /// Checks that everything a pass reads is frame data (kFrameData) or made by an earlier pass:
 /// the error names the pass and what it reads, and the later pass that makes it if one does.
 Status checkPassOrder(std::span<const PassDecl> passes);

@@ -148,15 +148,44 @@ Result<PassList> setupPasses(std::vector<std::unique_ptr<Pass>> passes, PassBuil
     b.next();
     OSSA_TRY(p->setup(b));
   }
-  PassList list{std::move(passes), b.take()};
+  PassList list{std::move(passes), b.take(), {}};
   OSSA_TRY(checkPassOrder(list.decls));
+  auto transitions = deriveTransitions(list.decls);
+  if (!transitions) return transitions.error();
+  list.transitions = std::move(*transitions);
   return list;
 }
 
-std::vector<SlotImageBinding> PassList::imageBindings() const {
-  std::vector<SlotImageBinding> all;
-  for (const PassDecl& d : decls) all.insert(all.end(), d.bindings.begin(), d.bindings.end());
-  return all;
+void PassBuilder::reads(const char* resource, VkPipelineStageFlags stages) {
+  PassDecl& d = current();
+  d.read_stages.resize(d.reads.size(), VK_PIPELINE_STAGE_FRAGMENT_SHADER_BIT);
+  d.reads.emplace_back(resource);
+  d.read_stages.push_back(stages);
+}
+
+void PassBuilder::createsImage(const char* name, VkImage image, const VkImageSubresourceRange& range, ImageUse written_as) {
+  creates(name);
+  current().images.push_back({name, image, range, written_as});
+}
+
+void PassBuilder::bindsImage(std::uint32_t binding, VkShaderStageFlags stages, std::function<VkDescriptorImageInfo()> image) {
+  Set0Binding b{binding, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, stages, declarer(), {}, std::move(image)};
+  frame_.bindings.push_back(std::move(b));
+}
+
+FrameBufferHandle PassBuilder::createsBuffer(FrameBufferDesc desc, VkBufferUsageFlags usage) {
+  const FrameBufferHandle h{static_cast<std::uint32_t>(frame_.buffers.size())};
+  frame_.buffers.push_back({std::move(desc), usage, declarer()});
+  return h;
+}
+
+FrameBufferHandle PassBuilder::bindsBuffer(std::uint32_t binding, VkDescriptorType type, VkShaderStageFlags stages,
+                                           FrameBufferDesc desc) {
+  const VkBufferUsageFlags usage =
+      type == VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER ? VK_BUFFER_USAGE_UNIFORM_BUFFER_BIT : VK_BUFFER_USAGE_STORAGE_BUFFER_BIT;
+  const FrameBufferHandle h = createsBuffer(std::move(desc), usage);
+  frame_.bindings.push_back({binding, type, stages, declarer(), h, {}});
+  return h;
 }
 
 }  // namespace ossa::gpu

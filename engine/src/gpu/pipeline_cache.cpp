@@ -197,18 +197,6 @@ Status PipelineCache::create(Device& dev, bool eager) {
   pipelines_.reserve(512);  // every key of a few render passes: finds and inserts never rehash
   OSSA_TRY(createSetLayouts());
   VkDevice d = dev.get();
-  VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(DrawConstants)};
-  VkDescriptorSetLayout sets[3] = {set0_layout_.get(), set1_layout_.get(), set2_layout_.get()};
-  VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
-  ci.setLayoutCount = 3;
-  ci.pSetLayouts = sets;
-  ci.pushConstantRangeCount = 1;
-  ci.pPushConstantRanges = &range;
-  VkPipelineLayout l;
-  OSSA_VK(vkCreatePipelineLayout(d, &ci, nullptr, &l), "vkCreatePipelineLayout");
-  layout_ = Owned<VkPipelineLayout>(d, l);
-  dev.name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, l, "ossa.pipeline_layout");
-
   VkDescriptorPoolSize sizes[3] = {{VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 64 + 1024},  // + a set per morphed mesh
                                    {VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 32},
                                    {VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, kMaterialSlots * 1024 + 32}};  // material sets
@@ -234,23 +222,30 @@ Status PipelineCache::create(Device& dev, bool eager) {
   return createShaderModules();
 }
 
-Status PipelineCache::createSetLayouts() {
-  constexpr VkShaderStageFlags vs = VK_SHADER_STAGE_VERTEX_BIT;
-  constexpr VkShaderStageFlags both = VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT;
-  // Set 0, per frame: joint palette, write-back output, FrameUniforms, DrawData table, shadow map, morph weights,
-  // the environment's specular map and DFG table (EnvironmentImages).
-  const VkDescriptorSetLayoutBinding frame[8] = {
-      {0, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
-      {1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
-      {2, VK_DESCRIPTOR_TYPE_UNIFORM_BUFFER, 1, both, nullptr},
-      {3, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, both, nullptr},
-      {4, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
-      {5, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, 1, vs, nullptr},
-      {6, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr},
-      {7, VK_DESCRIPTOR_TYPE_COMBINED_IMAGE_SAMPLER, 1, VK_SHADER_STAGE_FRAGMENT_BIT, nullptr}};
+Status PipelineCache::createFrameLayout(std::span<const VkDescriptorSetLayoutBinding> frame) {
+  if (layout_) return makeError(Errc::invalid_argument, "the pipeline layout is made once");
   auto l0 = makeSetLayout(*dev_, frame, "ossa.set0_layout(frame)");
   if (!l0) return l0.error();
   set0_layout_ = std::move(*l0);
+  set0_bindings_.assign(frame.begin(), frame.end());
+  VkPushConstantRange range{VK_SHADER_STAGE_VERTEX_BIT | VK_SHADER_STAGE_FRAGMENT_BIT, 0, sizeof(DrawConstants)};
+  VkDescriptorSetLayout sets[3] = {set0_layout_.get(), set1_layout_.get(), set2_layout_.get()};
+  VkPipelineLayoutCreateInfo ci{VK_STRUCTURE_TYPE_PIPELINE_LAYOUT_CREATE_INFO};
+  ci.setLayoutCount = 3;
+  ci.pSetLayouts = sets;
+  ci.pushConstantRangeCount = 1;
+  ci.pPushConstantRanges = &range;
+  VkPipelineLayout l;
+  OSSA_VK(vkCreatePipelineLayout(dev_->get(), &ci, nullptr, &l), "vkCreatePipelineLayout");
+  layout_ = Owned<VkPipelineLayout>(dev_->get(), l);
+  dev_->name(VK_OBJECT_TYPE_PIPELINE_LAYOUT, l, "ossa.pipeline_layout");
+  if (eager_)
+    for (const auto& set : sets_) OSSA_TRY(warm(*set));  // the sets the passes made in their setup()
+  return {};
+}
+
+Status PipelineCache::createSetLayouts() {
+  constexpr VkShaderStageFlags vs = VK_SHADER_STAGE_VERTEX_BIT;
   // Set 1, per material: its textures in MaterialSlot order (base colour, metallic-roughness,
   // normal, occlusion, emission; TextureTable's material sets).
   std::array<VkDescriptorSetLayoutBinding, kMaterialSlots> material{};
@@ -359,6 +354,7 @@ Result<PipelineKey> PipelineCache::addProgram(const ProgramDesc& desc) {
 }
 
 Status PipelineCache::require(const PipelineSet& set, PipelineKey key) {
+  if (!layout_) return makeError(Errc::invalid_argument, "pipeline" + key.name() + " asked for before the pipeline layout");
   key = set.complete(key);
   const Slot slot{key.pack(), set.pass};
   if (pipelines_.contains(slot)) return {};
@@ -408,7 +404,7 @@ Result<const PipelineSet*> PipelineCache::forPass(VkRenderPass pass, const char*
   set->depth_only = depth_only;
   set->tag = tag;
   set->cache = this;
-  if (eager_) {
+  if (eager_ && layout_) {  // sets made before the layout are warmed by createFrameLayout
     if (auto st = warm(*set); !st) {
       release(pass);
       return st.error();

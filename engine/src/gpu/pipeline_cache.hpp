@@ -6,6 +6,7 @@
 // pass asks for it (require) and found while recording (no allocation).
 #include <cstdint>
 #include <memory>
+#include <span>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -47,9 +48,16 @@ struct PipelineSet {
 
 class PipelineCache {
  public:
-  /// Layouts, shader modules, sampler and descriptor pool.
+  /// Layouts of sets 1 and 2, shader modules, sampler and descriptor pool. Set 0's layout and the
+  /// pipeline layout wait for the passes' declarations (createFrameLayout).
   /// `eager`: forPass also builds the common keys (warm()), else each key waits for its first use.
   Status create(Device& dev, bool eager = false);
+  /// Set 0's layout from the declared `bindings` (frameSetLayout) and the pipeline layout, once,
+  /// after the passes are set up and before any pipeline is built; warms the sets made so far
+  /// when the cache is eager.
+  Status createFrameLayout(std::span<const VkDescriptorSetLayoutBinding> bindings);
+  /// Set 0's bindings, as createFrameLayout made them.
+  const std::vector<VkDescriptorSetLayoutBinding>& frameBindings() const { return set0_bindings_; }
   /// The set for `pass` drawing `samples` per pixel, made on the first call for it
   /// (and warmed with the common keys when the cache is eager).
   Result<const PipelineSet*> forPass(VkRenderPass pass, const char* tag, bool depth_only = false,
@@ -70,7 +78,7 @@ class PipelineCache {
   /// Drops the pipelines built for `pass` (before the pass is destroyed).
   void release(VkRenderPass pass);
 
-  VkDescriptorSetLayout frameSetLayout() const { return set0_layout_.get(); }    ///< set 0: palette, output, frame, draws, shadow map
+  VkDescriptorSetLayout frameSetLayout() const { return set0_layout_.get(); }    ///< set 0: what the passes declared
   VkDescriptorSetLayout textureSetLayout() const { return set1_layout_.get(); }  ///< set 1: a material's textures
   VkDescriptorSetLayout morphSetLayout() const { return set2_layout_.get(); }    ///< set 2: a mesh's morph deltas
   VkPipelineLayout layout() const { return layout_.get(); }
@@ -109,6 +117,7 @@ class PipelineCache {
   bool eager_ = false;  ///< forPass warms the common keys
   Owned<VkDescriptorSetLayout> set0_layout_, set1_layout_, set2_layout_;
   Owned<VkPipelineLayout> layout_;
+  std::vector<VkDescriptorSetLayoutBinding> set0_bindings_;
   Owned<VkDescriptorPool> pool_;
   Owned<VkSampler> sampler_;
   Owned<VkShaderModule> skinned_vs_, static_vs_, lit_fs_, shadow_cutout_fs_;

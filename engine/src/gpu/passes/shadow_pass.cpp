@@ -3,8 +3,9 @@
 // FrameDesc::shadows is on; ScenePass, BlendPass and GroundPass then sample it
 // with PCF. Opaque draws are depth only; mask and blended draws alpha-test their
 // texels (shadow_cutout.frag), so a cutout's transparent texels cast no shadow.
-// Everything about shadows outside the shaders is here and in shadow_map.*:
-// the map itself, its set 0 binding and the shadow fields of FrameUniforms.
+// Everything about shadows outside the shaders and the pipeline key is here and
+// in shadow_map.*: the map itself, its set-0 binding, its transitions (declared:
+// createsImage, and the readers' reads) and the shadow fields of FrameUniforms.
 #include "gpu/pass.hpp"
 #include "gpu/shadow_map.hpp"
 
@@ -21,11 +22,16 @@ class ShadowPass final : public Pass {
     b.drawsInto(PassAttachments::own);
     b.reads(kFrameDraws);
     b.reads(kFramePalettes);
-    b.creates("shadow_map");
     OSSA_TRY(map_.create(b.device(), b.pipelines()));
-    b.bindsImage(kShadowMapBinding, {map_.sampler(), map_.view(), VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL});
+    // Written as the depth attachment; the readers' reads("shadow_map") sample it in the fragment shader.
+    b.createsImage("shadow_map", map_.image(), {VK_IMAGE_ASPECT_DEPTH_BIT, 0, 1, 0, 1}, ImageUse::depth_attachment);
+    b.bindsImage(kShadowMapBinding, VK_SHADER_STAGE_FRAGMENT_BIT, [this] {
+      return VkDescriptorImageInfo{map_.sampler(), map_.view(), layoutOf(ImageUse::sampled)};
+    });
     return {};
   }
+
+  bool active(const FrameDesc& frame) const override { return frame.shadows; }
 
   void writeUniforms(const FrameDesc& frame, FrameUniforms& u) const override {
     u.shadow_view_proj = frame.shadow_view_proj;
@@ -36,8 +42,7 @@ class ShadowPass final : public Pass {
     return ctx.frame->shadows ? prepareMeshDraws(ctx, cache, map_.pipelines(), pick) : Status{};
   }
 
-  void record(const PassContext& ctx) const override {
-    if (!ctx.frame->shadows) return;
+  void record(const PassContext& ctx) const override {  // when active(): FrameDesc::shadows
     begin(ctx);
     vkCmdBindDescriptorSets(ctx.cmd, VK_PIPELINE_BIND_POINT_GRAPHICS, ctx.cache->layout(), 0, 1, &ctx.slot->set0, 0,
                             nullptr);

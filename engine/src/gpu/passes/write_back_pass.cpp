@@ -12,7 +12,10 @@ class WriteBackPass final : public Pass {
     b.name("write_back");
     b.reads(kFrameDraws);
     b.reads(kFramePalettes);
-    b.writes("write_back");  // the slot's output buffer, read back by skinOnGpu
+    b.writes(kWriteBackOutput);  // the slot's output buffer, read back by skinOnGpu
+    b.bindsBuffer(1, VK_DESCRIPTOR_TYPE_STORAGE_BUFFER, VK_SHADER_STAGE_VERTEX_BIT,
+                  {sizeof(vec4), 1, kWriteBackOutput,
+                   [](const FrameDesc&, const FrameExtras& e) { return e.output_vertices; }, {}});
     return {};
   }
 
