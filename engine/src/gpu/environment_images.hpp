@@ -1,8 +1,8 @@
 #pragma once
 // EnvironmentImages: the environment's light on the GPU — the prefiltered equirectangular
 // specular map (RGBA16F, one computed level per roughness step) and the DFG table (RGBA16F),
-// with their samplers (set 0, bindings 6 and 7), and the SH9 irradiance the frame uniforms
-// carry. Made by Gpu::setEnvironment from EnvironmentMaps; it exists from Gpu::create on
+// with their samplers (bound in set 0 by the recorder core: frame_data.cpp), and the SH9
+// irradiance the frame uniforms carry. Made by Gpu::setEnvironment from EnvironmentMaps; it exists from Gpu::create on
 // (black, no compensation), so set 0 is always complete.
 #include <array>
 

@@ -61,7 +61,7 @@ VkImageLayout layoutOf(ImageUse use) {
   return VK_IMAGE_LAYOUT_SHADER_READ_ONLY_OPTIMAL;
 }
 
-Result<std::vector<VkDescriptorSetLayoutBinding>> frameSetLayout(std::span<const Set0Binding> bindings) {
+Result<std::vector<VkDescriptorSetLayoutBinding>> deriveFrameSetLayout(std::span<const Set0Binding> bindings) {
   std::vector<VkDescriptorSetLayoutBinding> layout;
   for (std::size_t i = 0; i < bindings.size(); ++i) {
     const Set0Binding& b = bindings[i];

@@ -3,7 +3,7 @@
 // buffers every frame slot allocates (PassBuilder::bindsBuffer, createsBuffer), set 0's
 // bindings (bindsBuffer, bindsImage), and the images passes make and the layouts they
 // write and read them in (PassBuilder::createsImage, reads). From these the set-0 layout
-// (frameSetLayout), the slots' buffers and set 0 (FrameSlots) and the image transitions
+// (deriveFrameSetLayout), the slots' buffers and set 0 (FrameSlots) and the image transitions
 // between passes (deriveTransitions) are derived; none of them names a binding or an image.
 #include <cstddef>
 #include <cstdint>
@@ -72,7 +72,7 @@ struct FrameDecls {
 
 /// Set 0's layout bindings, one per declaration, by binding number. A binding declared twice
 /// is an error naming both passes (and both descriptor types).
-Result<std::vector<VkDescriptorSetLayoutBinding>> frameSetLayout(std::span<const Set0Binding> bindings);
+Result<std::vector<VkDescriptorSetLayoutBinding>> deriveFrameSetLayout(std::span<const Set0Binding> bindings);
 
 /// How a pass uses an image it writes or reads: its layout, stages and access then.
 enum class ImageUse : std::uint8_t {

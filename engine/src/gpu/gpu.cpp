@@ -38,7 +38,7 @@ Status Gpu::Impl::create(const GpuOptions& options) {
   if (!write_back_list) return write_back_list.error();
   write_back_passes = std::move(*write_back_list);
   // Set 0 and the pipeline layout from what the recorder core and both lists declared, before any pipeline.
-  auto set0 = frameSetLayout(builder.frameDecls().bindings);
+  auto set0 = deriveFrameSetLayout(builder.frameDecls().bindings);
   if (!set0) return set0.error();
   OSSA_TRY(pipelines.createFrameLayout(*set0));
   OSSA_TRY(recorder.setUp(frame_passes));

@@ -19,6 +19,24 @@ std::uint32_t textureMipLevels(Gpu& gpu, TextureHandle texture) {
   return t ? t->image.mip_levels : 0;
 }
 
+std::vector<FrameSetBinding> frameSetBindings(Gpu& gpu) {
+  std::vector<FrameSetBinding> out;
+  for (const VkDescriptorSetLayoutBinding& b : GpuAccess::of(gpu).pipelines.frameBindings())
+    out.push_back({b.binding, static_cast<std::uint32_t>(b.descriptorType), b.stageFlags});
+  return out;
+}
+
+std::vector<PassTransitionInfo> frameTransitions(Gpu& gpu) {
+  const PassList& list = GpuAccess::of(gpu).frame_passes;
+  std::vector<PassTransitionInfo> out;
+  for (std::size_t i = 0; i < list.decls.size(); ++i)
+    for (bool after : {false, true})
+      for (const ImageTransition& t : after ? list.transitions.after[i] : list.transitions.before[i])
+        out.push_back({list.decls[i].name, after, static_cast<std::uint32_t>(t.change.from),
+                       static_cast<std::uint32_t>(t.change.to), t.change.src_stage, t.change.dst_stage});
+  return out;
+}
+
 Status injectFailure(Gpu& gpu, std::string_view spec) {
   const auto colon = spec.find(':');
   long long n = -1;

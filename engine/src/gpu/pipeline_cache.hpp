@@ -52,7 +52,7 @@ class PipelineCache {
   /// pipeline layout wait for the passes' declarations (createFrameLayout).
   /// `eager`: forPass also builds the common keys (warm()), else each key waits for its first use.
   Status create(Device& dev, bool eager = false);
-  /// Set 0's layout from the declared `bindings` (frameSetLayout) and the pipeline layout, once,
+  /// Set 0's layout from the declared `bindings` (deriveFrameSetLayout) and the pipeline layout, once,
   /// after the passes are set up and before any pipeline is built; warms the sets made so far
   /// when the cache is eager.
   Status createFrameLayout(std::span<const VkDescriptorSetLayoutBinding> bindings);
