@@ -42,6 +42,7 @@ Status Gpu::Impl::create(const GpuOptions& options) {
   if (!set0) return set0.error();
   OSSA_TRY(pipelines.createFrameLayout(*set0));
   OSSA_TRY(recorder.setUp(frame_passes));
+  OSSA_TRY(recorder.setUp(write_back_passes));
   OSSA_TRY(frames.create(device, pipelines, builder.frameDecls()));
   const VkSampleCountFlagBits samples = supportedSamples(device, options.msaa > 0 ? options.msaa : defaultSamples(device));
   OSSA_TRY(offscreen.create(device, pipelines, samples));
