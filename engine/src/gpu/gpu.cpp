@@ -178,7 +178,9 @@ Result<std::vector<vec3>> Gpu::skinOnGpu(MeshHandle mesh, std::span<const mat4> 
   if (!slot) return makeError(Errc::vulkan, "skinOnGpu: nothing was submitted");
   OSSA_TRY(m.frames.wait(*slot));
   std::vector<vec3> result(gm->vertex_count);
-  const auto* src = static_cast<const vec4*>(slot->buffer(m.frames.find(kWriteBackOutput)).buffer.mapped);
+  const FrameBufferHandle output = m.frames.find(kWriteBackOutput);
+  if (!output.valid()) return makeError(Errc::unsupported, "skinOnGpu: no pass declares the write-back output");
+  const auto* src = static_cast<const vec4*>(slot->buffer(output).buffer.mapped);
   // The GPU buffer may hold the vertices in another order (MeshLevels::vertex_order): back to the mesh's.
   for (std::uint32_t i = 0; i < gm->vertex_count; ++i)
     result[gm->vertex_order.empty() ? i : gm->vertex_order[i]] = vec3(src[i]);
