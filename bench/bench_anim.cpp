@@ -588,6 +588,9 @@ struct LayerCrowd {
   std::vector<float> mask;
   std::vector<std::uint8_t> reach;
   std::vector<Trs> pose_b, pose_c, pose_d, reference;  // characters x joints (reference: one)
+  // The same in groups of four joints (characters x groups; reference and rest: one), the
+  // poses animateSkeletons samples for the blend.
+  std::vector<anim::SoaTrs> soa_a, soa_b, soa_c, soa_d, soa_reference, soa_rest;
   std::vector<std::uint8_t> animated;
   std::size_t masked = 0;  // joints under the mask
 
@@ -608,6 +611,15 @@ struct LayerCrowd {
     reference.resize(s.size());
     anim::SamplingJob{&clip_d, clip_d.start(), s.rest, reference}.run();
     animated.assign(s.size(), 1);
+    const std::size_t groups = anim::soaGroups(s.size());
+    soa_reference.resize(groups);
+    soa_rest.resize(groups);
+    anim::toSoa(reference, soa_reference);
+    anim::toSoa(s.rest, soa_rest);
+    for (std::vector<anim::SoaTrs>* v : {&soa_a, &soa_b, &soa_c, &soa_d}) {
+      v->resize(groups * std::size_t(characters));
+      for (int c = 0; c < characters; ++c) std::copy(soa_rest.begin(), soa_rest.end(), soaOf(*v, c).begin());
+    }
   }
   /// The joint whose subtree is nearest `fraction` of the skeleton.
   std::size_t subtreeJoint(double fraction) const {
@@ -629,32 +641,52 @@ struct LayerCrowd {
   std::span<Trs> poseOf(std::vector<Trs>& v, int c) const {
     return {v.data() + std::size_t(c) * std::size_t(crowd.joints), std::size_t(crowd.joints)};
   }
+  std::span<anim::SoaTrs> soaOf(std::vector<anim::SoaTrs>& v, int c) const {
+    const std::size_t groups = anim::soaGroups(std::size_t(crowd.joints));
+    return {v.data() + std::size_t(c) * groups, groups};
+  }
 
   /// One frame of characters [first, last), as animateSkeletons does it: a layer whose clip
-  /// is a key grid sampled inside LayerBlendJob (LayerClip), any other sampled into its pose
-  /// first; with `separate` every layer sampled into its pose (the jobs before LayerClip).
+  /// is a key grid sampled inside LayerBlendJob (LayerClip), any other sampled into its SoA
+  /// pose first; with `separate` every layer sampled into its AoS pose (the jobs before
+  /// LayerClip and the SoA poses).
   void frame(int first, int last, bool separate = false) {
     const SkeletonData& s = crowd.skeleton;
     for (int c = first; c < last; ++c) {
       const float t = crowd.time[std::size_t(c)], tb = crowd.time_b[std::size_t(c)];
-      // The layer's clip at `time`: sampled in the blend, or into `pose` (its `joints` only).
-      auto layer = [&](const AnimationClip& clip, float time, std::span<Trs> pose,
-                       std::span<const std::uint8_t> joints = {}) {
-        if (!separate && clip.keyGrid()) return anim::LayerClip{&clip, time};
-        anim::SamplingJob{&clip, time, s.rest, pose, joints}.run();
-        return anim::LayerClip{};
+      // The layer's clip at `time`: sampled in the blend, or into its pose (its `joints` only).
+      auto layer = [&](auto& l, const AnimationClip& clip, float time, std::span<Trs> pose,
+                       std::span<anim::SoaTrs> soa, std::span<const std::uint8_t> joints = {}) {
+        if (!separate && clip.keyGrid()) {
+          l.sampled = anim::LayerClip{&clip, time};
+          return;
+        }
+        anim::SamplingJob job{&clip, time, s.rest, pose, joints};
+        if (!separate) {
+          job.output = {};
+          job.soa_output = soa;
+          l.soa_pose = soa;
+        }
+        job.run();
       };
       const float wb = 0.3f + 0.4f * float(c % 10) / 10.0f;
-      const anim::OverrideLayer overrides[] = {
-          {crowd.localOf(c), 1.0f, {}, layer(crowd.clip_a, t, crowd.localOf(c))},
-          {poseOf(pose_b, c), wb, {}, layer(crowd.clip_b, tb, poseOf(pose_b, c))},
-          {poseOf(pose_c, c), 0.8f, mask, layer(clip_c, tb, poseOf(pose_c, c), reach)}};
-      const anim::AdditiveLayer additives[] = {
-          {poseOf(pose_d, c), reference, 0.6f, {}, clip_d.animated(), layer(clip_d, t, poseOf(pose_d, c))}};
+      anim::OverrideLayer overrides[] = {
+          {crowd.localOf(c), 1.0f, {}}, {poseOf(pose_b, c), wb, {}}, {poseOf(pose_c, c), 0.8f, mask}};
+      anim::AdditiveLayer additives[] = {{poseOf(pose_d, c), reference, 0.6f, {}, clip_d.animated()}};
+      layer(overrides[0], crowd.clip_a, t, crowd.localOf(c), soaOf(soa_a, c));
+      layer(overrides[1], crowd.clip_b, tb, poseOf(pose_b, c), soaOf(soa_b, c));
+      layer(overrides[2], clip_c, tb, poseOf(pose_c, c), soaOf(soa_c, c), reach);
+      // Into its SoA pose only its delta joints (what the blend reads), as animateSkeletons.
+      layer(additives[0], clip_d, t, poseOf(pose_d, c), soaOf(soa_d, c),
+            separate ? std::span<const std::uint8_t>() : clip_d.animated());
       anim::LayerBlendJob blend;
       blend.overrides = overrides;
       blend.additives = additives;
       blend.rest = s.rest;
+      if (!separate) {
+        additives[0].soa_reference = soa_reference;
+        blend.soa_rest = soa_rest;
+      }
       blend.output = crowd.localOf(c);
       blend.run();
       anim::LocalToModelJob ltm;

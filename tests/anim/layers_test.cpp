@@ -11,7 +11,9 @@
 #include "anim/fixtures.hpp"
 #include "ossa/anim/blend_job.hpp"
 #include "ossa/anim/clip.hpp"
+#include "ossa/anim/local_to_model_job.hpp"
 #include "ossa/anim/sampling_job.hpp"
+#include "ossa/anim/soa_pose.hpp"
 
 namespace ossa {
 namespace {
@@ -246,20 +248,31 @@ ClipData layerClip(const SkeletonData& s, unsigned seed, std::vector<std::size_t
   return c;
 }
 
+std::vector<anim::SoaTrs> soa(std::span<const Trs> pose) {
+  std::vector<anim::SoaTrs> out(anim::soaGroups(pose.size()));
+  EXPECT_TRUE(anim::toSoa(pose, out));
+  return out;
+}
+
+// A chain of 11 joints (two groups of four and a tail of three), its rest pose random.
+SkeletonData chain11() {
+  std::vector<std::string> names;
+  std::vector<std::int32_t> parents;
+  for (std::size_t i = 0; i < 11; ++i) {
+    names.push_back("j" + std::to_string(i));
+    parents.push_back(std::int32_t(i) - 1);
+  }
+  return test::makeSkeletonData(names, parents, randomPose(30, 11));
+}
+
 // A layer given as its clip (LayerClip, sampled inside the blend) gives the floats of the
 // same layer sampled by SamplingJob into a pose first, bit for bit: clips on a key grid
 // (float and 16-bit, keying every joint or joints that do not start a group of four) and
 // in channels (a rotation-only one too), a masked layer, an additive one, the tail group,
 // times before, inside and after the keys.
 TEST(LayerBlend, ASampledLayerIsItsPoseSampledFirst) {
-  const std::size_t n = 11;  // two groups of four and a tail of three
-  std::vector<std::string> names;
-  std::vector<std::int32_t> parents;
-  for (std::size_t i = 0; i < n; ++i) {
-    names.push_back("j" + std::to_string(i));
-    parents.push_back(std::int32_t(i) - 1);
-  }
-  const SkeletonData s = test::makeSkeletonData(names, parents, randomPose(30, n));
+  const SkeletonData s = chain11();
+  const std::size_t n = s.size();
   std::vector<float> mask(n, 0.0f);
   for (std::size_t i = 3; i < 9; ++i) mask[i] = i == 5 ? 0.5f : 1.0f;
   const std::vector<std::size_t> upper = {1, 2, 3, 5, 6, 7, 9};  // grid lanes off the skeleton's groups
@@ -335,6 +348,144 @@ TEST(LayerBlend, ValidateRejectsMismatchedInputs) {
   EXPECT_TRUE(job.validate());
   job.threshold = 0.0f;
   EXPECT_FALSE(job.validate());
+}
+
+
+// SamplingJob's SoA output holds the floats of its AoS output, each joint at its lane, bit
+// for bit: key grids (float and 16-bit; keying every joint, joints off the groups' lanes,
+// the tail) and channels, with and without `joints`, at times before, inside and after the
+// keys. Joints not selected keep what the SoA pose held.
+TEST(Sampling, SoaOutputIsTheAosOutputTransposed) {
+  const SkeletonData s = chain11();
+  const std::size_t n = s.size();
+  const std::vector<std::size_t> upper = {1, 2, 3, 5, 6, 7, 9};
+  const std::vector<std::uint8_t> some = {0, 1, 1, 0, 1, 0, 0, 1, 1, 0, 1};
+  for (const bool off_grid : {false, true})
+    for (const bool quantize : {false, true})
+      for (const bool part : {false, true}) {
+        const AnimationClip all = AnimationClip::bind(layerClip(s, 1, {}, off_grid), s, {quantize}).value();
+        const AnimationClip few = AnimationClip::bind(layerClip(s, 4, upper, off_grid), s, {quantize}).value();
+        for (const AnimationClip* clip : {&all, &few})
+          for (const float t : {0.0f, 0.37f, 0.93f, 2.0f}) {
+            const std::vector<Trs> before = randomPose(40, n);
+            std::vector<Trs> aos = before;
+            std::vector<anim::SoaTrs> out = soa(before);
+            const std::span<const std::uint8_t> joints = part ? std::span(some) : std::span<const std::uint8_t>();
+            ASSERT_TRUE((anim::SamplingJob{clip, t, s.rest, aos, joints}.run()));
+            anim::SamplingJob job{clip, t, s.rest, {}, joints};
+            job.soa_output = out;
+            ASSERT_TRUE(job.run());
+            for (std::size_t i = 0; i < n; ++i)
+              EXPECT_TRUE(sameBits(anim::soaJoint(out, i), aos[i]))
+                  << "joint " << i << " t " << t << " off grid " << off_grid << " quantized " << quantize;
+            if (part) {
+              EXPECT_TRUE(sameBits(anim::soaJoint(out, 0), before[0]));  // not selected: kept
+            }
+          }
+      }
+  std::vector<anim::SoaTrs> wrong(2);
+  const AnimationClip clip = AnimationClip::bind(layerClip(s, 1, {}, true), s).value();
+  anim::SamplingJob job{&clip, 0.5f, s.rest, {}};
+  job.soa_output = wrong;
+  EXPECT_FALSE(job.validate());  // 11 joints are 3 groups
+  std::vector<Trs> aos(n);
+  job.output = aos;
+  std::vector<anim::SoaTrs> right(3);
+  job.soa_output = right;
+  EXPECT_FALSE(job.validate());  // not both
+}
+
+// LayerBlendJob reading SoA layer poses, references and rest, and writing a SoA pose, gives
+// the AoS job's floats bit for bit: clips in channels and on a grid, a masked layer, an
+// additive one with its joints, the rest fill (the base at a weight below the threshold), the
+// tail group.
+TEST(LayerBlend, SoaPosesGiveTheAosFloats) {
+  const SkeletonData s = chain11();
+  const std::size_t n = s.size();
+  std::vector<float> mask(n, 0.0f);
+  for (std::size_t i = 3; i < 9; ++i) mask[i] = i == 5 ? 0.5f : 1.0f;
+  const std::vector<std::size_t> upper = {1, 2, 3, 5, 6, 7, 9};
+  for (const bool off_grid : {false, true}) {
+    const AnimationClip a = AnimationClip::bind(layerClip(s, 1, {}, off_grid), s).value();
+    const AnimationClip b = AnimationClip::bind(layerClip(s, 2, upper, off_grid, true), s).value();
+    const AnimationClip d = AnimationClip::bind(layerClip(s, 4, upper, off_grid), s).value();
+    const AnimationClip* clips[] = {&a, &b, &a, &d};
+    std::vector<Trs> ref(n);
+    ASSERT_TRUE((anim::SamplingJob{&d, d.start(), s.rest, ref}.run()));
+    std::vector<Trs> poses[4];
+    std::vector<anim::SoaTrs> soas[4];
+    for (int k = 0; k < 4; ++k) {
+      poses[k].resize(n);
+      soas[k].resize(anim::soaGroups(n));
+      anim::SamplingJob job{clips[k], 0.3f + 0.2f * float(k), s.rest, poses[k]};
+      ASSERT_TRUE(job.run());
+      job.output = {};
+      job.soa_output = soas[k];
+      ASSERT_TRUE(job.run());
+    }
+    const std::vector<anim::SoaTrs> soa_ref = soa(ref), soa_rest = soa(s.rest);
+    for (const float base_weight : {1.0f, 0.05f}) {
+      std::vector<anim::OverrideLayer> over = {{poses[0], base_weight, {}}, {poses[1], 0.4f, {}}, {poses[2], 0.8f, mask}};
+      std::vector<anim::AdditiveLayer> add = {{poses[3], ref, 0.6f, mask, d.animated()}};
+      const std::vector<Trs> want = blend(s, over, add);
+      for (std::size_t k = 0; k < 3; ++k) over[k].soa_pose = soas[k];
+      add[0].soa_pose = soas[3];
+      add[0].soa_reference = soa_ref;
+      std::vector<Trs> got(n);
+      std::vector<anim::SoaTrs> got_soa(anim::soaGroups(n));
+      anim::LayerBlendJob job;
+      job.overrides = over;
+      job.additives = add;
+      job.rest = s.rest;
+      job.soa_rest = soa_rest;
+      job.output = got;
+      job.soa_output = got_soa;
+      ASSERT_TRUE(job.run());
+      for (std::size_t i = 0; i < n; ++i) {
+        EXPECT_TRUE(sameBits(got[i], want[i])) << "joint " << i << " off grid " << off_grid << " base " << base_weight;
+        EXPECT_TRUE(sameBits(anim::soaJoint(got_soa, i), want[i])) << "joint " << i;
+      }
+      EXPECT_GT(distance(want[4], poses[0][4]), 1e-3f);  // the layers moved it
+      job.output = {};  // the SoA pose alone
+      ASSERT_TRUE(job.run());
+      std::vector<anim::SoaTrs> short_soa(2);
+      job.soa_output = short_soa;
+      EXPECT_FALSE(job.validate());
+      job.soa_output = got_soa;
+      over[1].soa_pose = std::span(soas[1]).subspan(1);
+      EXPECT_FALSE(job.validate());
+    }
+  }
+}
+
+// LocalToModelJob reading a SoA local pose gives the AoS job's matrices bit for bit (the
+// same floats in the same operations), animated mask and tail group included.
+TEST(LocalToModel, SoaLocalIsTheAosLocalBitForBit) {
+  const SkeletonData s = body();
+  const std::vector<Trs> local = randomPose(50);
+  const std::vector<anim::SoaTrs> soa_local = soa(local);
+  const std::vector<std::uint8_t> animated = {1, 1, 0, 1, 1, 0, 1};
+  for (const bool all : {true, false}) {
+    std::vector<mat4> want(s.size()), got(s.size());
+    anim::LocalToModelJob job;
+    job.parents = s.parents;
+    job.local = local;
+    job.rest_matrix = s.rest_matrix;
+    if (!all) job.animated = animated;
+    job.root = glm::translate(mat4(1.0f), vec3(0.5f, 0.0f, -1.0f));
+    job.output = want;
+    ASSERT_TRUE(job.run());
+    job.local = {};
+    job.soa_local = soa_local;
+    job.output = got;
+    ASSERT_TRUE(job.run());
+    for (std::size_t i = 0; i < s.size(); ++i) EXPECT_EQ(std::memcmp(&got[i], &want[i], sizeof(mat4)), 0) << i;
+    job.local = local;  // not both
+    EXPECT_FALSE(job.validate());
+    job.local = {};
+    job.soa_local = std::span(soa_local).subspan(1);
+    EXPECT_FALSE(job.validate());
+  }
 }
 
 }  // namespace

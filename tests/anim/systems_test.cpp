@@ -165,13 +165,16 @@ TEST(Systems, FramesAfterTheFirstDoNotAllocate) {
 // 16-bit, crossfading from one to the other.
 // A key-grid clip: `bones` turn 0, degrees / 2, degrees about Z over 1 s, translation and
 // scale keyed at the same times.
-ClipData gridClip(std::string name, float degrees, std::vector<const char*> bones = {"bone0", "bone1"}) {
+// A clip on one key grid; with `off_grid` its translations keyed at other times (channels).
+ClipData gridClip(std::string name, float degrees, std::vector<const char*> bones = {"bone0", "bone1"},
+                  bool off_grid = false) {
   ClipData c;
   c.name = std::move(name);
   c.end = 1;
   for (const char* bone : bones) {
     JointTrack j = test::rotationTrack(bone, test::rotations({0, 0.5f, 1}, {0, degrees / 2, degrees}, {0, 0, 1}));
     j.translation.times = j.scale.times = j.rotation.times;
+    if (off_grid) j.translation.times = {0, 0.3f, 1};
     j.translation.values = {{0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}};
     j.scale.values = {vec3(1), vec3(1.1f), vec3(0.9f)};
     c.tracks.push_back(j);
@@ -198,13 +201,15 @@ TEST(Systems, KeyGridFramesDoNotAllocate) {
   EXPECT_EQ(g_allocations.load(), 0);
 }
 
-// Layers whose clips are key grids (the base too) are sampled inside LayerBlendJob
-// (LayerClip): the pose each layer sampled first and blended gives, bit for bit, and
-// frames after the first do not allocate.
-TEST(Systems, KeyGridLayersAreSampledInTheBlend) {
+// A layer stack of clips on a key grid or in channels (`off_grid`), the base too: what
+// animateSkeletons writes is, bit for bit, each layer sampled into its AoS pose and blended
+// by hand, and frames after the first do not allocate.
+void layersAreTheJobsByHand(bool off_grid) {
   Scene s;
-  auto base = s.clip(gridClip("base", 60)), over = s.clip(gridClip("over", -40)), add = s.clip(gridClip("add", 25, {"bone1"}));
-  ASSERT_TRUE(base->keyGrid() && over->keyGrid() && add->keyGrid());
+  auto base = s.clip(gridClip("base", 60, {"bone0", "bone1"}, off_grid));
+  auto over = s.clip(gridClip("over", -40, {"bone0", "bone1"}, off_grid));
+  auto add = s.clip(gridClip("add", 25, {"bone1"}, off_grid));
+  ASSERT_TRUE(base->keyGrid() != off_grid && over->keyGrid() != off_grid && add->keyGrid() != off_grid);
   const Entity e = s.spawn(base);
   AnimationLayers& layers = s.world.add<AnimationLayers>(e);
   addLayer(layers, over, 0.4f);
@@ -239,6 +244,12 @@ TEST(Systems, KeyGridLayersAreSampledInTheBlend) {
   EXPECT_EQ(std::memcmp(by_hand.data(), skel.local.data(), sizeof(Trs) * sk.size()), 0);
   EXPECT_GT(test::angleBetween(skel.local[1].rotation, pb[1].rotation), 1.0f);  // the layers moved bone1
 }
+
+// Key-grid layers are sampled inside LayerBlendJob (LayerClip).
+TEST(Systems, KeyGridLayersAreSampledInTheBlend) { layersAreTheJobsByHand(false); }
+
+// Layers in channels are sampled into SoA poses (SamplingJob::soa_output), which the blend reads.
+TEST(Systems, ChannelLayersAreSampledIntoSoaPoses) { layersAreTheJobsByHand(true); }
 
 // Morph weights sampled, crossfaded and overridden, without allocating.
 TEST(Systems, MorphFramesDoNotAllocate) {

@@ -31,6 +31,13 @@ OSSA_F4_INLINE void rotationScale(T qx, T qy, T qz, T qw, T sx, T sy, T sz, T* r
   r[8 * stride] = (one - two * (qxx + qyy)) * sz;
 }
 
+/// R * S of four joints from their components as lanes (c[component], T xyz, R xyzw, S xyz).
+OSSA_F4_INLINE void rotationScale4(const simd::F4 (&c)[10], float (&rs)[9][4]) {
+  simd::F4 r[9];
+  rotationScale(c[3], c[4], c[5], c[6], c[7], c[8], c[9], r);
+  for (int e = 0; e < 9; ++e) simd::store(rs[e], r[e]);
+}
+
 /// R * S of up to four consecutive joints at once: rs[entry][joint] (identity beyond count).
 OSSA_F4_INLINE void rotationScale4(const Trs* local, std::size_t count, float (&rs)[9][4]) {
   Trs pad[4];
@@ -40,9 +47,7 @@ OSSA_F4_INLINE void rotationScale4(const Trs* local, std::size_t count, float (&
   }
   simd::F4 c[10];
   simd::loadTrs4(local, c);
-  simd::F4 r[9];
-  rotationScale(c[3], c[4], c[5], c[6], c[7], c[8], c[9], r);
-  for (int e = 0; e < 9; ++e) simd::store(rs[e], r[e]);
+  rotationScale4(c, rs);
 }
 
 /// out = parent * (T * R*S), R*S at rs[stride * entry], T = t.

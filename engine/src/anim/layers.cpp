@@ -1,7 +1,8 @@
 #include "ossa/anim/layers.hpp"
 
 #include <algorithm>
-#include <optional>
+#include <new>
+#include <type_traits>
 
 #include "clip_sampler.hpp"
 #include "simd4.hpp"
@@ -111,24 +112,52 @@ OSSA_F4_INLINE void addDelta(F4 (&acc)[10], const F4 (&pose)[10], const F4 (&ref
 
 bool maskFits(std::span<const float> mask, std::size_t n) { return mask.empty() || mask.size() == n; }
 bool weightOk(float w) { return w >= 0.0f && w <= 1.0f; }
-bool poseFits(std::span<const Trs> pose, const LayerClip& c, std::size_t n) {
-  return c.clip ? c.clip->jointCount() == n : pose.size() == n;
+bool soaFits(std::span<const SoaTrs> soa, std::size_t n) { return soa.empty() || soa.size() == soaGroups(n); }
+template <class Layer>
+bool poseFits(const Layer& l, std::size_t n) {
+  if (l.sampled.clip) return l.sampled.clip->jointCount() == n;
+  return l.soa_pose.empty() ? l.pose.size() == n : soaFits(l.soa_pose, n);
+}
+
+// Joints [first, first + count) as lanes from an AoS pose, or from its SoA pose when not
+// empty (one load per component).
+OSSA_F4_INLINE void poseLanes(std::span<const Trs> aos, std::span<const SoaTrs> soa, std::size_t first,
+                              std::size_t count, F4 (&out)[10]) {
+  if (soa.empty()) return loadLanes(aos.data() + first, count, out);
+  const float(&c)[10][4] = soa[first / kLanes].c;
+  OSSA_F4_UNROLL
+  for (int e = 0; e < 10; ++e) out[e] = simd::load(c[e]);
 }
 
 // The samplers of a job's sampled layers (overrides, then additives, by index), built once per
 // run; a layer past kSamplers builds its own per group.
+// A slot is constructed only for a layer that needs it: a run with no sampled layer writes
+// nothing here.
 constexpr std::size_t kSamplers = 8;
+static_assert(std::is_trivially_destructible_v<ClipSampler>);
 struct Samplers {
-  std::optional<ClipSampler> at[kSamplers];
-  const ClipSampler* get(std::size_t layer) const { return layer < kSamplers && at[layer] ? &*at[layer] : nullptr; }
+  union Slot {
+    Slot() {}
+    ClipSampler sampler;
+  };
+  Slot at[kSamplers];
+  bool set[kSamplers] = {};
+  void emplace(std::size_t layer, const LayerClip& c) {
+    new (&at[layer].sampler) ClipSampler(*c.clip, c.time);
+    set[layer] = true;
+  }
+  const ClipSampler* get(std::size_t layer) const {
+    return layer < kSamplers && set[layer] ? &at[layer].sampler : nullptr;
+  }
 };
 
 // Joints [first, first + count) of a layer's pose as lanes: its span's, or its clip sampled
 // (the lanes of weight w > 0 only: the others are not read).
-OSSA_F4_INLINE void layerLanes(std::span<const Trs> pose, const LayerClip& c, const ClipSampler* sampler,
-                               std::span<const Trs> rest, std::size_t first, std::size_t count, F4 w,
-                               F4 (&out)[10]) {
-  if (!c.clip) return loadLanes(pose.data() + first, count, out);
+template <class Layer>
+OSSA_F4_INLINE void layerLanes(const Layer& layer, const ClipSampler* sampler, std::span<const Trs> rest,
+                               std::size_t first, std::size_t count, F4 w, F4 (&out)[10]) {
+  const LayerClip& c = layer.sampled;
+  if (!c.clip) return poseLanes(layer.pose, layer.soa_pose, first, count, out);
   const int need = simd::bits(simd::equalMask(w, splat(0.0f))) ^ 0xF;
   if (sampler) return sampler->lanes(first, count, need, rest, out);
   ClipSampler(*c.clip, c.time).lanes(first, count, need, rest, out);
@@ -149,16 +178,16 @@ OSSA_F4_INLINE void blendGroup(const LayerBlendJob& job, const Samplers& sampler
     const F4 w = laneWeights(l.weight, l.mask, first, count);
     if (allZero(w)) continue;
     if (allZero(W) && noZero(w)) {  // accumulate()'s copy of every lane, loaded in place
-      layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, w, acc);
+      layerLanes(l, sampler, job.rest, first, count, w, acc);
       W = w;
       continue;
     }
-    layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, w, lane);
+    layerLanes(l, sampler, job.rest, first, count, w, lane);
     accumulate(acc, W, mixed, lane, w);
   }
   const F4 fill = simd::max(splat(0.0f), splat(job.threshold) - W);
   if (!allZero(fill)) {
-    loadLanes(job.rest.data() + first, count, lane);
+    poseLanes(job.rest, job.soa_rest, first, count, lane);
     accumulate(acc, W, mixed, lane, fill);
   }
   normalizeMixed(acc, mixed);
@@ -167,10 +196,16 @@ OSSA_F4_INLINE void blendGroup(const LayerBlendJob& job, const Samplers& sampler
     if (l.weight == 0.0f) continue;
     const F4 w = laneWeights(l.weight, l.mask, first, count, l.joints);
     if (allZero(w)) continue;
-    layerLanes(l.pose, l.sampled, sampler, job.rest, first, count, w, lane);
-    loadLanes(l.reference.data() + first, count, ref);
+    layerLanes(l, sampler, job.rest, first, count, w, lane);
+    poseLanes(l.reference, l.soa_reference, first, count, ref);
     addDelta(acc, lane, ref, w);
   }
+  if (!job.soa_output.empty()) {
+    float(&c)[10][4] = job.soa_output[first / kLanes].c;
+    OSSA_F4_UNROLL
+    for (int e = 0; e < 10; ++e) simd::store(c[e], acc[e]);
+  }
+  if (job.output.empty()) return;
   Trs* dst[kLanes];
   for (std::size_t l = 0; l < kLanes; ++l) dst[l] = l < count ? job.output.data() + first + l : nullptr;
   simd::storeTrs4(acc, dst);
@@ -180,12 +215,14 @@ OSSA_F4_INLINE void blendGroup(const LayerBlendJob& job, const Samplers& sampler
 
 bool LayerBlendJob::validate() const {
   const std::size_t n = rest.size();
-  if (output.size() != n || !(threshold > 0.0f && threshold <= 1.0f)) return false;
+  if (!(output.size() == n || (output.empty() && !soa_output.empty())) || !soaFits(soa_output, n) ||
+      !soaFits(soa_rest, n) || !(threshold > 0.0f && threshold <= 1.0f))
+    return false;
   for (const OverrideLayer& l : overrides)
-    if (!poseFits(l.pose, l.sampled, n) || !weightOk(l.weight) || !maskFits(l.mask, n)) return false;
+    if (!poseFits(l, n) || !weightOk(l.weight) || !maskFits(l.mask, n)) return false;
   for (const AdditiveLayer& l : additives)
-    if (!poseFits(l.pose, l.sampled, n) || l.reference.size() != n || !weightOk(l.weight) || !maskFits(l.mask, n) ||
-        (!l.joints.empty() && l.joints.size() != n))
+    if (!poseFits(l, n) || !(l.soa_reference.empty() ? l.reference.size() == n : soaFits(l.soa_reference, n)) ||
+        !weightOk(l.weight) || !maskFits(l.mask, n) || (!l.joints.empty() && l.joints.size() != n))
       return false;
   return true;
 }
@@ -195,12 +232,12 @@ bool LayerBlendJob::run() const {
   Samplers samplers;  // the sampled layers of weight > 0 (a layer of weight 0 costs nothing)
   std::size_t index = 0;
   auto prepare = [&](const LayerClip& c, float weight) {
-    if (c.clip && weight != 0.0f && index < kSamplers) samplers.at[index].emplace(*c.clip, c.time);
+    if (c.clip && weight != 0.0f && index < kSamplers) samplers.emplace(index, c);
     ++index;
   };
   for (const OverrideLayer& l : overrides) prepare(l.sampled, l.weight);
   for (const AdditiveLayer& l : additives) prepare(l.sampled, l.weight);
-  const std::size_t n = output.size(), full = n - n % kLanes;
+  const std::size_t n = rest.size(), full = n - n % kLanes;
   for (std::size_t first = 0; first < full; first += kLanes) blendGroup(*this, samplers, first, kLanes);
   if (full < n) blendGroup(*this, samplers, full, n - full);
   return true;

@@ -88,43 +88,92 @@ void ClipSampler::lanes(std::size_t first, std::size_t count, int need, std::spa
 }  // namespace detail
 
 bool SamplingJob::validate() const {
-  return clip != nullptr && rest.size() == clip->jointCount() && output.size() == rest.size() &&
-         (joints.empty() || joints.size() == rest.size());
+  if (clip == nullptr || rest.size() != clip->jointCount() || (!joints.empty() && joints.size() != rest.size()))
+    return false;
+  return (output.size() == rest.size() && soa_output.empty()) ||
+         (output.empty() && soa_output.size() == soaGroups(rest.size()));
 }
+
+namespace {
+
+// Where SamplingJob::run writes: its AoS output, or its SoA output (the same floats, each
+// joint at its lane).
+struct PoseSink {
+  std::span<Trs> aos;
+  std::span<SoaTrs> soa;
+
+  // One key-grid group's lanes to their joints `node[l]` (skipped where write[l] is false).
+  void group(simd::F4 (&out)[detail::kComponents], const std::int32_t* node, const bool (&write)[detail::kLanes]) const {
+    constexpr std::size_t kLanes = detail::kLanes;
+    if (soa.empty()) {
+      Trs* dst[kLanes];
+      for (std::size_t l = 0; l < kLanes; ++l) dst[l] = write[l] ? &aos[static_cast<std::size_t>(node[l])] : nullptr;
+      return simd::storeTrs4(out, dst);
+    }
+    bool whole = node[0] >= 0 && node[0] % 4 == 0;  // the four lanes are one SoA group's, all written
+    for (std::size_t l = 0; l < kLanes; ++l) whole = whole && write[l] && node[l] == node[0] + std::int32_t(l);
+    if (whole) {
+      float(&c)[detail::kComponents][kLanes] = soa[static_cast<std::size_t>(node[0]) / kLanes].c;
+      for (std::size_t e = 0; e < detail::kComponents; ++e) simd::store(c[e], out[e]);
+      return;
+    }
+    alignas(16) float lanes[detail::kComponents][kLanes];
+    for (std::size_t e = 0; e < detail::kComponents; ++e) simd::store(lanes[e], out[e]);
+    for (std::size_t l = 0; l < kLanes; ++l) {
+      if (!write[l]) continue;
+      const std::size_t i = static_cast<std::size_t>(node[l]);
+      for (std::size_t e = 0; e < detail::kComponents; ++e) soa[i / kLanes].c[e][i % kLanes] = lanes[e][l];
+    }
+  }
+};
+
+}  // namespace
 
 bool SamplingJob::run() const {
   if (!validate()) return false;
   const AnimationClip::Keys& c = *clip->keys_;
-  if (c.joints.size() != output.size()) {
+  const PoseSink sink{output, soa_output};
+  const std::size_t n = rest.size();
+  if (c.joints.size() != n && soa_output.empty()) {
     if (joints.empty())
       std::copy(rest.begin(), rest.end(), output.begin());
     else
-      for (std::size_t i = 0; i < output.size(); ++i)
+      for (std::size_t i = 0; i < n; ++i)
         if (joints[i]) output[i] = rest[i];
+  } else if (c.joints.size() != n) {  // SoA: rest only where the clip writes nothing
+    const std::span<const std::uint8_t> animated = clip->animated();
+    for (std::size_t i = 0; i < n; ++i)
+      if ((joints.empty() || joints[i]) && !animated[i]) setSoaJoint(soa_output, i, rest[i]);
   }
   const detail::ClipSampler sampler(*clip, time);
   if (clip->keyGrid()) {
-    // Each group's real lanes to output[node]; a group with none selected is skipped.
+    // Each group's real lanes to their joints; a group with none selected is skipped.
     const AnimationClip::Grid& g = c.grid;
     for (std::size_t gi = 0; gi < g.groups; ++gi) {
       const std::int32_t* nodes = g.nodes.data() + gi * detail::kLanes;
-      Trs* dst[detail::kLanes];
+      bool write[detail::kLanes];
       bool any = false;
       for (std::size_t l = 0; l < detail::kLanes; ++l) {
-        const bool write = nodes[l] >= 0 && (joints.empty() || joints[static_cast<std::size_t>(nodes[l])]);
-        dst[l] = write ? &output[static_cast<std::size_t>(nodes[l])] : nullptr;
-        any = any || write;
+        write[l] = nodes[l] >= 0 && (joints.empty() || joints[static_cast<std::size_t>(nodes[l])]);
+        any = any || write[l];
       }
       if (!any) continue;
       simd::F4 out[detail::kComponents];
       sampler.gridGroup(gi, out);
-      simd::storeTrs4(out, dst);
+      sink.group(out, nodes, write);
     }
     return true;
   }
   for (std::size_t j = 0; j < c.joints.size(); ++j) {
     const std::size_t node = static_cast<std::size_t>(c.joints[j].node);
-    if (joints.empty() || joints[node]) sampler.joint(j, rest[node], output[node]);
+    if (!joints.empty() && !joints[node]) continue;
+    if (soa_output.empty()) {
+      sampler.joint(j, rest[node], output[node]);
+    } else {
+      Trs t;
+      sampler.joint(j, rest[node], t);
+      setSoaJoint(soa_output, node, t);
+    }
   }
   return true;
 }

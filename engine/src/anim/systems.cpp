@@ -171,14 +171,15 @@ PlayerMotion samplePlayer(const AnimationPlayer& player, const SkeletonData& s, 
   return m;
 }
 
-// The clip of a player that is that clip alone (no crossfade under way), a key grid, and
-// takes no root motion: LayerBlendJob samples it in place (anim::LayerClip), no pose
-// written and read. Null: the player goes through samplePlayer into a pose (a clip in
-// channels samples faster so, joint after joint: docs/performance.md, Layers).
-const AnimationClip* sampledInBlend(const AnimationPlayer& p, std::size_t n, RootCtx* rc) {
+// The clip of a player that is that clip alone (no crossfade under way) and takes no root
+// motion (null: none such): sampled straight into what the blend reads. A key grid
+// LayerBlendJob samples in place (anim::LayerClip), no pose written and read; a clip in
+// channels samples faster into a pose first, joint after joint (docs/performance.md,
+// Layers): into a SoA pose, which the blend reads with no transposes.
+const AnimationClip* aloneClip(const AnimationPlayer& p, std::size_t n, RootCtx* rc) {
   const AnimationClip* cur = boundTo(p.clip, n);
   const AnimationClip* prev = boundTo(p.previous, n);
-  if (!cur || !cur->keyGrid() || (prev && fadeWeight(p, prev) < 1.0f)) return nullptr;
+  if (!cur || (prev && fadeWeight(p, prev) < 1.0f)) return nullptr;
   return rc && rc->joint(*cur) >= 0 ? nullptr : cur;
 }
 
@@ -202,7 +203,9 @@ struct Stack {
   RootMotion* rm;
 
   anim::Motion run(AnimationPlayer& base, AnimationLayers* layers);
-  PlayerMotion layerPose(std::size_t i, const AnimationLayer& l, RootCtx* rc, anim::LayerClip& sampled);
+  PlayerMotion layerPose(std::size_t i, const AnimationLayer& l, RootCtx* rc, std::span<const std::uint8_t> delta,
+                         anim::LayerClip& sampled, std::span<const anim::SoaTrs>& soa);
+  PlayerMotion basePose(const AnimationPlayer& base, bool layers, RootCtx* rc, anim::OverrideLayer& layer);
   void size(std::size_t layer_count);
   std::span<const Trs> reference(std::size_t i, const AnimationLayer& l);
   std::span<const std::uint8_t> deltaJoints(std::size_t i, const AnimationLayer& l);
@@ -232,11 +235,24 @@ void Stack::size(std::size_t layer_count) {
     sc.overrides.reserve(layer_count + 1);
     sc.additives.reserve(layer_count);
   }
-  for (std::size_t i = 0; i < layer_count; ++i)
+  if (sc.soa_layer_poses.size() != layer_count) {
+    sc.soa_layer_poses.resize(layer_count);
+    sc.soa_references.resize(layer_count);
+  }
+  if (sc.soa_rest_of != &s || sc.soa_rest.size() != anim::soaGroups(n)) {
+    sc.soa_rest.resize(anim::soaGroups(n));
+    anim::toSoa(s.rest, sc.soa_rest);
+    sc.soa_base = sc.soa_rest;
+    sc.soa_rest_of = &s;
+    for (std::vector<anim::SoaTrs>& p : sc.soa_layer_poses) p.clear();  // sized again below
+  }
+  for (std::size_t i = 0; i < layer_count; ++i) {
     if (sc.layer_poses[i].size() != n) {
       sc.layer_poses[i] = s.rest;
       sc.delta_joints[i].assign(n, 0);
     }
+    if (sc.soa_layer_poses[i].size() != sc.soa_rest.size()) sc.soa_layer_poses[i] = sc.soa_rest;
+  }
   if (sc.reach.size() != n) sc.reach.resize(n);
 }
 
@@ -248,6 +264,8 @@ std::span<const Trs> Stack::reference(std::size_t i, const AnimationLayer& l) {
   if (ref.size() == s.size() && sc.reference_clip[i] == c && sc.reference_time[i] == t) return ref;
   ref = s.rest;  // allocates only the first time (or for another skeleton)
   if (bound) anim::SamplingJob{bound, t, s.rest, ref}.run();
+  sc.soa_references[i].resize(anim::soaGroups(ref.size()));
+  anim::toSoa(ref, sc.soa_references[i]);
   sc.reference_clip[i] = c;
   sc.reference_time[i] = t;
   return ref;
@@ -255,18 +273,51 @@ std::span<const Trs> Stack::reference(std::size_t i, const AnimationLayer& l) {
 
 // Layer i's pose: its clip in `sampled` (sampled in the blend), or its player sampled into
 // sc.layer_poses[i], a masked layer's joints only (root motion may add its chain).
-PlayerMotion Stack::layerPose(std::size_t i, const AnimationLayer& l, RootCtx* rc, anim::LayerClip& sampled) {
-  if (const AnimationClip* c = sampledInBlend(l.player, s.size(), rc)) {
+// The joints of layer l's mask (mask > 0) in sc.reach, and of `only` when not empty; empty
+// when neither restricts it.
+std::span<std::uint8_t> reachOf(PoseScratch& sc, const AnimationLayer& l, std::span<const std::uint8_t> only = {}) {
+  if (l.mask.empty() && only.empty()) return {};
+  for (std::size_t j = 0; j < sc.reach.size(); ++j)
+    sc.reach[j] = (l.mask.empty() || l.mask[j] > 0.0f) && (only.empty() || only[j]) ? 1 : 0;
+  return sc.reach;
+}
+
+// Layer i's pose: its clip in `sampled` (sampled in the blend), its clip sampled into
+// sc.soa_layer_poses[i] (in `soa`; its mask's joints and, for an additive layer, only its
+// delta joints `delta`: the blend reads no other), or its player sampled into
+// sc.layer_poses[i], a masked layer's joints only (root motion may add its chain).
+PlayerMotion Stack::layerPose(std::size_t i, const AnimationLayer& l, RootCtx* rc, std::span<const std::uint8_t> delta,
+                              anim::LayerClip& sampled, std::span<const anim::SoaTrs>& soa) {
+  if (const AnimationClip* c = aloneClip(l.player, s.size(), rc)) {
     markAnimated(sc.animated, c, false);
-    sampled = {c, l.player.time};
+    if (c->keyGrid()) {
+      sampled = {c, l.player.time};
+      return {};
+    }
+    anim::SamplingJob job{c, l.player.time, s.rest, {}, reachOf(sc, l, delta)};
+    job.soa_output = sc.soa_layer_poses[i];
+    job.run();
+    soa = sc.soa_layer_poses[i];
     return {};
   }
-  std::span<std::uint8_t> reach;
-  if (!l.mask.empty()) {
-    for (std::size_t j = 0; j < s.size(); ++j) sc.reach[j] = l.mask[j] > 0.0f ? 1 : 0;
-    reach = sc.reach;
+  return samplePlayer(l.player, s, sc.layer_poses[i], sc, rc, reachOf(sc, l), false);
+}
+
+// The base player's pose. With layers it is a layer of the blend (`layer`): sampled in it
+// or into sc.soa_base when it is one clip alone (aloneClip), else into skel.local.
+PlayerMotion Stack::basePose(const AnimationPlayer& base, bool layers, RootCtx* rc, anim::OverrideLayer& layer) {
+  const AnimationClip* c = layers ? aloneClip(base, s.size(), rc) : nullptr;
+  if (!c) return samplePlayer(base, s, skel.local, sc, rc, {}, true);
+  markAnimated(sc.animated, c, true);
+  if (c->keyGrid()) {
+    layer.sampled = {c, base.time};
+    return {};
   }
-  return samplePlayer(l.player, s, sc.layer_poses[i], sc, rc, reach, false);
+  anim::SamplingJob job{c, base.time, s.rest, {}};
+  job.soa_output = sc.soa_base;
+  job.run();
+  layer.soa_pose = sc.soa_base;
+  return {};
 }
 
 anim::Motion Stack::run(AnimationPlayer& base, AnimationLayers* layers) {
@@ -278,39 +329,38 @@ anim::Motion Stack::run(AnimationPlayer& base, AnimationLayers* layers) {
   std::optional<RootCtx> ctx;  // only with root motion: it holds a reference to it
   if (rm) ctx.emplace(RootCtx{s, sc, *rm});
   RootCtx* rc = ctx ? &*ctx : nullptr;
-  // With layers the base is a layer of the blend, sampled in it when it can be.
-  const AnimationClip* base_clip = layers ? sampledInBlend(base, n, rc) : nullptr;
-  PlayerMotion b;
-  if (base_clip)
-    markAnimated(sc.animated, base_clip, true);
-  else
-    b = samplePlayer(base, s, skel.local, sc, rc, {}, true);
+  if (layers) size(layers->layers.size());  // before the base: its SoA pose is sized there
+  anim::OverrideLayer base_layer{skel.local, std::clamp(layers ? layers->base_weight : 1.0f, 0.0f, 1.0f), {}};
+  const PlayerMotion b = basePose(base, layers != nullptr, rc, base_layer);
   if (rm) consume(base);
   if (!layers) return b.delta;
-  size(layers->layers.size());
-  const float bw = std::clamp(layers->base_weight, 0.0f, 1.0f);
+  const float bw = base_layer.weight;
   sc.overrides.clear();
   sc.additives.clear();
-  sc.overrides.push_back({skel.local, bw, {}, base_clip ? anim::LayerClip{base_clip, base.time} : anim::LayerClip{}});
+  sc.overrides.push_back(base_layer);
   anim::Motion over = anim::addScaled({}, b.delta, bw), add;
   float total = bw;
   for (std::size_t i = 0; i < layers->layers.size(); ++i) {
     AnimationLayer& l = layers->layers[i];
     const float w = std::clamp(l.weight, 0.0f, 1.0f);
     if (!(w > 0.0f) || (!l.mask.empty() && l.mask.size() != n)) continue;
+    const bool additive = l.mode != LayerMode::override;
+    const std::span<const std::uint8_t> delta = additive ? deltaJoints(i, l) : std::span<const std::uint8_t>();
     anim::LayerClip sampled;
-    const PlayerMotion m = layerPose(i, l, rc, sampled);
+    std::span<const anim::SoaTrs> soa;
+    const PlayerMotion m = layerPose(i, l, rc, delta, sampled, soa);
     if (rm) consume(l.player);
     // The layer's weight where the motion is taken: its mask at its root-motion joint, or at
     // the base's when its clip has none (a masked upper-body layer takes no part in it).
     const std::int32_t at = m.joint >= 0 ? m.joint : b.joint;
     const float at_root = w * (l.mask.empty() || at < 0 ? 1.0f : l.mask[static_cast<std::size_t>(at)]);
-    if (l.mode == LayerMode::override) {
-      sc.overrides.push_back({sc.layer_poses[i], w, l.mask, sampled});
+    if (!additive) {
+      sc.overrides.push_back({sc.layer_poses[i], w, l.mask, sampled, soa});
       over = anim::addScaled(over, m.delta, at_root);
       total += at_root;
     } else {
-      sc.additives.push_back({sc.layer_poses[i], reference(i, l), w, l.mask, deltaJoints(i, l), sampled});
+      const std::span<const Trs> ref = reference(i, l);
+      sc.additives.push_back({sc.layer_poses[i], ref, w, l.mask, delta, sampled, soa, sc.soa_references[i]});
       add = anim::addScaled(add, m.delta, at_root);
     }
   }
@@ -318,6 +368,7 @@ anim::Motion Stack::run(AnimationPlayer& base, AnimationLayers* layers) {
   job.overrides = sc.overrides;
   job.additives = sc.additives;
   job.rest = s.rest;
+  job.soa_rest = sc.soa_rest;
   job.output = skel.local;
   const bool ok = job.run();
   OSSA_ASSERT(ok, "animateSkeletons: layer poses do not match the skeleton");

@@ -34,6 +34,7 @@
 #include <string_view>
 #include <vector>
 
+#include "ossa/anim/soa_pose.hpp"
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
@@ -59,6 +60,9 @@ struct OverrideLayer {
   float weight = 1.0f;         ///< in [0, 1]; 0 = skipped
   std::span<const float> mask; ///< per joint in [0, 1]; empty = every joint at 1
   LayerClip sampled;           ///< clip set: the pose is that clip at its time, sampled in the blend
+  /// The pose in groups of four joints (soa_pose.hpp), in place of `pose` when not empty:
+  /// each component of four joints one load, no transposes. The same floats, the same result.
+  std::span<const SoaTrs> soa_pose;
 };
 
 /// One additive layer: its pose and the reference pose its delta is taken from.
@@ -71,6 +75,8 @@ struct AdditiveLayer {
   /// the reference's animates: both poses are the rest there); empty = every joint.
   std::span<const std::uint8_t> joints;
   LayerClip sampled;               ///< as OverrideLayer::sampled (in place of `pose`)
+  std::span<const SoaTrs> soa_pose;       ///< as OverrideLayer::soa_pose
+  std::span<const SoaTrs> soa_reference;  ///< in place of `reference` when not empty, as soa_pose
 };
 
 struct LayerBlendJob {
@@ -81,9 +87,14 @@ struct LayerBlendJob {
   /// Written pose, same size. It may be the very span of one input pose (the same data),
   /// not a partial overlap: each group of four joints is read whole before it is written.
   std::span<Trs> output;
+  std::span<const SoaTrs> soa_rest;  ///< in place of `rest` for the fill when not empty (rest still sizes the job)
+  /// The written pose in groups of four joints, besides or in place of `output` (one of the
+  /// two not empty); the same floats. It may not overlap an input.
+  std::span<SoaTrs> soa_output;
 
-  /// Sizes agree (a sampled layer's clip bound to rest's joint count), weights and threshold
-  /// in [0, 1] (threshold > 0), masks empty or sized.
+  /// Sizes agree (a sampled layer's clip bound to rest's joint count; SoA spans
+  /// soaGroups(rest.size()) groups), weights and threshold in [0, 1] (threshold > 0), masks
+  /// empty or sized, `output` or `soa_output` given.
   bool validate() const;
   /// Writes `output`; returns validate() (nothing written when false). Never allocates.
   bool run() const;

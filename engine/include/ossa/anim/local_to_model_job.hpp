@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <span>
 
+#include "ossa/anim/soa_pose.hpp"
 #include "ossa/core/math.hpp"
 
 namespace ossa::anim {
@@ -23,6 +24,10 @@ struct LocalToModelJob {
   std::span<const std::uint8_t> animated;     ///< per joint 1 = use local; empty = all animated
   mat4 root{1.0f};                            ///< parent of the roots (identity = model space)
   std::span<mat4> output;                     ///< model-space matrices, same size
+  /// In place of `local` (then empty): the local pose in groups of four joints
+  /// (soaGroups(parents.size())), each component one load; the same floats, so the same
+  /// matrices bit for bit.
+  std::span<const SoaTrs> soa_local;
 
   bool validate() const;
   /// Writes `output`; returns validate(). Never allocates.

@@ -15,6 +15,7 @@
 #include <span>
 
 #include "ossa/anim/clip.hpp"
+#include "ossa/anim/soa_pose.hpp"
 #include "ossa/core/math.hpp"
 
 namespace ossa::anim {
@@ -28,8 +29,13 @@ struct SamplingJob {
   /// layer samples its mask's joints only; a key-grid group of four with none of them
   /// selected is skipped whole. The joints written get the same floats as without it.
   std::span<const std::uint8_t> joints;
+  /// In place of `output` (which is then empty): the pose in groups of four joints
+  /// (soaGroups(rest.size()) groups), the same floats as `output` gets, each joint at its
+  /// lane (SoaTrs). Joints not written (`joints`) and the padding lanes are left as they are.
+  std::span<SoaTrs> soa_output;
 
-  /// True when the inputs are consistent (run() does nothing otherwise).
+  /// True when the inputs are consistent: `output` sized and `soa_output` empty, or `output`
+  /// empty and `soa_output` sized (run() does nothing otherwise).
   bool validate() const;
   /// Writes `output`; returns validate(). Never allocates.
   bool run() const;
