@@ -8,6 +8,7 @@
 
 #include "ossa/anim/clip.hpp"
 #include "ossa/anim/interpolate.hpp"
+#include "ossa/anim/soa_pose.hpp"
 #include "simd4.hpp"
 
 namespace ossa::anim::detail {
@@ -176,6 +177,32 @@ class ClipSampler {
     o.scale = s.count ? sampleVec(c.s_times.data() + s.first, c.s_values.data() + s.first, s.count, s.inv_step,
                                   time_, s.interpolation)
                       : rest.scale;
+  }
+  /// The same into lane `lane` of a SoA group (each component written in place).
+  OSSA_F4_INLINE void joint(std::size_t j, const Trs& rest, SoaTrs& o, std::size_t lane) const {
+    const AnimationClip::Keys& c = *k_;
+    const AnimationClip::Joint& jt = c.joints[j];
+    const AnimationClip::Channel &t = jt.translation, &r = jt.rotation, &s = jt.scale;
+    const vec3 tv = t.count ? sampleVec(c.t_times.data() + t.first, c.t_values.data() + t.first, t.count,
+                                        t.inv_step, time_, t.interpolation)
+                            : rest.translation;
+    o.c[0][lane] = tv.x;
+    o.c[1][lane] = tv.y;
+    o.c[2][lane] = tv.z;
+    const quat rv = r.count ? sampleQuat(c.r_times.data() + r.first, c.r_values.data() + r.first,
+                                         c.r_ortho.data() + r.first, c.r_angle.data() + r.first, r.count,
+                                         r.inv_step, time_, r.interpolation)
+                            : rest.rotation;
+    o.c[3][lane] = rv.x;
+    o.c[4][lane] = rv.y;
+    o.c[5][lane] = rv.z;
+    o.c[6][lane] = rv.w;
+    const vec3 sv = s.count ? sampleVec(c.s_times.data() + s.first, c.s_values.data() + s.first, s.count,
+                                        s.inv_step, time_, s.interpolation)
+                            : rest.scale;
+    o.c[7][lane] = sv.x;
+    o.c[8][lane] = sv.y;
+    o.c[9][lane] = sv.z;
   }
   /// Skeleton joints [first, first + count) (count <= 4) as lanes: animated ones sampled,
   /// the others rest's; lanes past count are identity. `rest` is the whole rest pose. Only

@@ -50,7 +50,7 @@ OSSA_F4_INLINE void accumulate(F4 (&acc)[10], F4& W, F4& mixed, const F4 (&layer
     for (int e = 0; e < 10; ++e) acc[e] = layer[e];
     return;
   }
-  const F4 u = w / simd::select(skip, splat(1.0f), W1);
+  const F4 u = w * simd::rcp(simd::select(skip, splat(1.0f), W1));
   const F4 d = simd::dot4(acc + 3, layer + 3);
   F4 mean[10];
   OSSA_F4_UNROLL
@@ -74,7 +74,7 @@ OSSA_F4_INLINE void accumulate(F4 (&acc)[10], F4& W, F4& mixed, const F4 (&layer
 OSSA_F4_INLINE void normalizeMixed(F4 (&acc)[10], F4 mixed) {
   const int lanes = simd::bits(mixed);
   if (lanes == 0) return;
-  const F4 inv = splat(1.0f) / simd::sqrt(simd::dot4(acc + 3, acc + 3));
+  const F4 inv = simd::invSqrt(simd::dot4(acc + 3, acc + 3));
   OSSA_F4_UNROLL
   for (int e = 3; e < 7; ++e) acc[e] = lanes == 0xF ? acc[e] * inv : simd::select(mixed, acc[e] * inv, acc[e]);
 }
@@ -97,7 +97,7 @@ OSSA_F4_INLINE void addDelta(F4 (&acc)[10], const F4 (&pose)[10], const F4 (&ref
   for (F4& c : d) c = simd::flipSign(c, d[3]);  // d[3] is read after its own flip: >= 0 either way
   // nlerp(identity, d, w), then acc.R * it.
   F4 n[4] = {w * d[0], w * d[1], w * d[2], (one - w) + w * d[3]};
-  const F4 inv = one / simd::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2] + n[3] * n[3]);
+  const F4 inv = simd::invSqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2] + n[3] * n[3]);
   OSSA_F4_UNROLL
   for (F4& c : n) c = c * inv;
   const F4 qx = acc[3], qy = acc[4], qz = acc[5], qw = acc[6];

@@ -167,13 +167,10 @@ bool SamplingJob::run() const {
   for (std::size_t j = 0; j < c.joints.size(); ++j) {
     const std::size_t node = static_cast<std::size_t>(c.joints[j].node);
     if (!joints.empty() && !joints[node]) continue;
-    if (soa_output.empty()) {
+    if (soa_output.empty())
       sampler.joint(j, rest[node], output[node]);
-    } else {
-      Trs t;
-      sampler.joint(j, rest[node], t);
-      setSoaJoint(soa_output, node, t);
-    }
+    else
+      sampler.joint(j, rest[node], soa_output[node / detail::kLanes], node % detail::kLanes);
   }
   return true;
 }

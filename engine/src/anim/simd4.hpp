@@ -89,6 +89,13 @@ inline F4 invSqrt(F4 x) {
   const __m128 r = _mm_rsqrt_ps(x.v);
   return {_mm_mul_ps(r, _mm_sub_ps(_mm_set1_ps(1.5f), _mm_mul_ps(_mm_mul_ps(_mm_set1_ps(0.5f), x.v), _mm_mul_ps(r, r))))};
 }
+/// 1 / x for x > 0: the SSE estimate refined by one Newton step, r (2 - x r) (relative error
+/// about 1e-7, no divider: a fraction of a division's latency and throughput; as invSqrt,
+/// not bit for bit the same on every CPU maker). Elsewhere 1 / x.
+inline F4 rcp(F4 x) {
+  const __m128 r = _mm_rcp_ps(x.v);
+  return {_mm_mul_ps(r, _mm_sub_ps(_mm_set1_ps(2.0f), _mm_mul_ps(x.v, r)))};
+}
 
 #else
 
@@ -154,6 +161,7 @@ inline F4 nonZeroU8(const std::uint8_t* p) {
 }
 inline float invSqrt(float x) { return 1.0f / std::sqrt(x); }
 inline F4 invSqrt(F4 x) { return splat(1.0f) / sqrt(x); }
+inline F4 rcp(F4 x) { return splat(1.0f) / x; }
 inline void transpose(F4& a, F4& b, F4& c, F4& d) {
   F4* r[4] = {&a, &b, &c, &d};
   for (int i = 0; i < 4; ++i)
