@@ -581,16 +581,19 @@ BENCHMARK(BM_Crossfade_Keyed_Quantized)->Args({64, 1000})->Unit(benchmark::kMicr
 /// as a lean or breathing clip does; weight 0.6, its reference pose its first key, sampled
 /// once as the systems cache it), every track keyed off the grid (as
 /// BM_SampleCompose_Keyed_OffGrid), LayerBlendJob, then local->model.
-/// Each layer's pose is kept per character, as animateSkeletons keeps them per entity.
+/// The layers' SoA poses are shared by the characters a thread frames, as animateSkeletons
+/// shares them; the AoS poses of the `separate` frame are kept per character.
 struct LayerCrowd {
   Crowd crowd;
   AnimationClip clip_c, clip_d;
   std::vector<float> mask;
   std::vector<std::uint8_t> reach;
   std::vector<Trs> pose_b, pose_c, pose_d, reference;  // characters x joints (reference: one)
-  // The same in groups of four joints (characters x groups; reference and rest: one), the
-  // poses animateSkeletons samples for the blend.
-  std::vector<anim::SoaTrs> soa_a, soa_b, soa_c, soa_d, soa_reference, soa_rest;
+  // The poses animateSkeletons samples for the blend, in groups of four joints: the four
+  // layers' (a..d), one set per thread shared by the characters it frames, as animateSkeletons
+  // shares them (BM_Layers4_MT frames two halves on two threads: set 0 for the half from
+  // character 0, set 1 for the other); the reference and the rest, one.
+  std::vector<anim::SoaTrs> soa_layers[2], soa_reference, soa_rest;
   std::vector<std::uint8_t> animated;
   std::size_t masked = 0;  // joints under the mask
 
@@ -616,10 +619,7 @@ struct LayerCrowd {
     soa_rest.resize(groups);
     anim::toSoa(reference, soa_reference);
     anim::toSoa(s.rest, soa_rest);
-    for (std::vector<anim::SoaTrs>* v : {&soa_a, &soa_b, &soa_c, &soa_d}) {
-      v->resize(groups * std::size_t(characters));
-      for (int c = 0; c < characters; ++c) std::copy(soa_rest.begin(), soa_rest.end(), soaOf(*v, c).begin());
-    }
+    for (std::vector<anim::SoaTrs>& v : soa_layers) v.resize(4 * groups);  // the identity
   }
   /// The joint whose subtree is nearest `fraction` of the skeleton.
   std::size_t subtreeJoint(double fraction) const {
@@ -641,17 +641,19 @@ struct LayerCrowd {
   std::span<Trs> poseOf(std::vector<Trs>& v, int c) const {
     return {v.data() + std::size_t(c) * std::size_t(crowd.joints), std::size_t(crowd.joints)};
   }
-  std::span<anim::SoaTrs> soaOf(std::vector<anim::SoaTrs>& v, int c) const {
+  /// Layer k's SoA pose in set `set`.
+  std::span<anim::SoaTrs> soaOf(int set, int k) {
     const std::size_t groups = anim::soaGroups(std::size_t(crowd.joints));
-    return {v.data() + std::size_t(c) * groups, groups};
+    return {soa_layers[set].data() + std::size_t(k) * groups, groups};
   }
 
   /// One frame of characters [first, last), as animateSkeletons does it: a layer whose clip
   /// is a key grid sampled inside LayerBlendJob (LayerClip), any other sampled into its SoA
-  /// pose first; with `separate` every layer sampled into its AoS pose (the jobs before
-  /// LayerClip and the SoA poses).
+  /// pose first; with `separate` every layer sampled into its AoS pose kept per character
+  /// (the jobs before LayerClip and the SoA poses).
   void frame(int first, int last, bool separate = false) {
     const SkeletonData& s = crowd.skeleton;
+    const int set = first == 0 ? 0 : 1;
     for (int c = first; c < last; ++c) {
       const float t = crowd.time[std::size_t(c)], tb = crowd.time_b[std::size_t(c)];
       // The layer's clip at `time`: sampled in the blend, or into its pose (its `joints` only).
@@ -673,11 +675,11 @@ struct LayerCrowd {
       anim::OverrideLayer overrides[] = {
           {crowd.localOf(c), 1.0f, {}}, {poseOf(pose_b, c), wb, {}}, {poseOf(pose_c, c), 0.8f, mask}};
       anim::AdditiveLayer additives[] = {{poseOf(pose_d, c), reference, 0.6f, {}, clip_d.animated()}};
-      layer(overrides[0], crowd.clip_a, t, crowd.localOf(c), soaOf(soa_a, c));
-      layer(overrides[1], crowd.clip_b, tb, poseOf(pose_b, c), soaOf(soa_b, c));
-      layer(overrides[2], clip_c, tb, poseOf(pose_c, c), soaOf(soa_c, c), reach);
+      layer(overrides[0], crowd.clip_a, t, crowd.localOf(c), soaOf(set, 0));
+      layer(overrides[1], crowd.clip_b, tb, poseOf(pose_b, c), soaOf(set, 1));
+      layer(overrides[2], clip_c, tb, poseOf(pose_c, c), soaOf(set, 2), reach);
       // Into its SoA pose only its delta joints (what the blend reads), as animateSkeletons.
-      layer(additives[0], clip_d, t, poseOf(pose_d, c), soaOf(soa_d, c),
+      layer(additives[0], clip_d, t, poseOf(pose_d, c), soaOf(set, 3),
             separate ? std::span<const std::uint8_t>() : clip_d.animated());
       anim::LayerBlendJob blend;
       blend.overrides = overrides;

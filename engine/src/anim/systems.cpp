@@ -195,6 +195,16 @@ void moveEntity(Transform& t, const anim::Motion& d) {
   t.world = t.world * anim::motionMatrix(d);
 }
 
+// The SoA poses a layer stack's players are sampled into (Stack::soaPose), shared by every
+// entity a thread animates: each is written and read within one entity's frame (where a
+// masked or additive layer samples only its joints, the others keep another entity's
+// floats, which the blend does not read), so one set per thread keeps a frame's memory to
+// each entity's own buffers (docs/performance.md, Layers). It grows with the largest stack.
+std::vector<anim::SoaTrs>& sharedSoaPoses() {
+  thread_local std::vector<anim::SoaTrs> poses;
+  return poses;
+}
+
 // An entity's layer stack and root motion for one frame.
 struct Stack {
   const SkeletonData& s;
@@ -207,6 +217,11 @@ struct Stack {
                          anim::LayerClip& sampled, std::span<const anim::SoaTrs>& soa);
   PlayerMotion basePose(const AnimationPlayer& base, bool layers, RootCtx* rc, anim::OverrideLayer& layer);
   void size(std::size_t layer_count);
+  /// Slot `slot` of the shared SoA poses, sized by size(): 0 the base's, i + 1 layer i's.
+  std::span<anim::SoaTrs> soaPose(std::size_t slot) const {
+    const std::size_t groups = anim::soaGroups(s.size());
+    return {sharedSoaPoses().data() + slot * groups, groups};
+  }
   std::span<const Trs> reference(std::size_t i, const AnimationLayer& l);
   std::span<const std::uint8_t> deltaJoints(std::size_t i, const AnimationLayer& l);
 };
@@ -235,23 +250,19 @@ void Stack::size(std::size_t layer_count) {
     sc.overrides.reserve(layer_count + 1);
     sc.additives.reserve(layer_count);
   }
-  if (sc.soa_layer_poses.size() != layer_count) {
-    sc.soa_layer_poses.resize(layer_count);
-    sc.soa_references.resize(layer_count);
-  }
+  if (sc.soa_references.size() != layer_count) sc.soa_references.resize(layer_count);
   if (sc.soa_rest_of != &s || sc.soa_rest.size() != anim::soaGroups(n)) {
     sc.soa_rest.resize(anim::soaGroups(n));
     anim::toSoa(s.rest, sc.soa_rest);
-    sc.soa_base = sc.soa_rest;
     sc.soa_rest_of = &s;
-    for (std::vector<anim::SoaTrs>& p : sc.soa_layer_poses) p.clear();  // sized again below
   }
+  std::vector<anim::SoaTrs>& shared = sharedSoaPoses();
+  if (shared.size() < (layer_count + 1) * anim::soaGroups(n)) shared.resize((layer_count + 1) * anim::soaGroups(n));
   for (std::size_t i = 0; i < layer_count; ++i) {
     if (sc.layer_poses[i].size() != n) {
       sc.layer_poses[i] = s.rest;
       sc.delta_joints[i].assign(n, 0);
     }
-    if (sc.soa_layer_poses[i].size() != sc.soa_rest.size()) sc.soa_layer_poses[i] = sc.soa_rest;
   }
   if (sc.reach.size() != n) sc.reach.resize(n);
 }
@@ -283,7 +294,7 @@ std::span<std::uint8_t> reachOf(PoseScratch& sc, const AnimationLayer& l, std::s
 }
 
 // Layer i's pose: its clip in `sampled` (sampled in the blend), its clip sampled into
-// sc.soa_layer_poses[i] (in `soa`; its mask's joints and, for an additive layer, only its
+// soaPose(i + 1) (in `soa`; its mask's joints and, for an additive layer, only its
 // delta joints `delta`: the blend reads no other), or its player sampled into
 // sc.layer_poses[i], a masked layer's joints only (root motion may add its chain).
 PlayerMotion Stack::layerPose(std::size_t i, const AnimationLayer& l, RootCtx* rc, std::span<const std::uint8_t> delta,
@@ -295,16 +306,16 @@ PlayerMotion Stack::layerPose(std::size_t i, const AnimationLayer& l, RootCtx* r
       return {};
     }
     anim::SamplingJob job{c, l.player.time, s.rest, {}, reachOf(sc, l, delta)};
-    job.soa_output = sc.soa_layer_poses[i];
+    job.soa_output = soaPose(i + 1);
     job.run();
-    soa = sc.soa_layer_poses[i];
+    soa = job.soa_output;
     return {};
   }
   return samplePlayer(l.player, s, sc.layer_poses[i], sc, rc, reachOf(sc, l), false);
 }
 
 // The base player's pose. With layers it is a layer of the blend (`layer`): sampled in it
-// or into sc.soa_base when it is one clip alone (aloneClip), else into skel.local.
+// or into soaPose(0) when it is one clip alone (aloneClip), else into skel.local.
 PlayerMotion Stack::basePose(const AnimationPlayer& base, bool layers, RootCtx* rc, anim::OverrideLayer& layer) {
   const AnimationClip* c = layers ? aloneClip(base, s.size(), rc) : nullptr;
   if (!c) return samplePlayer(base, s, skel.local, sc, rc, {}, true);
@@ -314,9 +325,9 @@ PlayerMotion Stack::basePose(const AnimationPlayer& base, bool layers, RootCtx* 
     return {};
   }
   anim::SamplingJob job{c, base.time, s.rest, {}};
-  job.soa_output = sc.soa_base;
+  job.soa_output = soaPose(0);
   job.run();
-  layer.soa_pose = sc.soa_base;
+  layer.soa_pose = job.soa_output;
   return {};
 }
 

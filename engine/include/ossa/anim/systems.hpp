@@ -26,10 +26,10 @@ struct PoseScratch {
   std::vector<std::uint8_t> animated;  ///< per joint, 1 when some clip animates it
   std::vector<std::vector<Trs>> layer_poses;   ///< per AnimationLayers layer: its player's pose
   std::vector<std::vector<Trs>> references;    ///< per layer: its additive reference pose (cached)
-  /// The poses LayerBlendJob reads in groups of four joints (anim::SoaTrs): per layer its
-  /// player's pose when that is one clip alone, the base's (`soa_base`), the references, the rest.
-  std::vector<std::vector<anim::SoaTrs>> soa_layer_poses, soa_references;
-  std::vector<anim::SoaTrs> soa_base, soa_rest;
+  /// Per layer its additive reference pose, and the rest pose, in groups of four joints
+  /// (anim::SoaTrs), as LayerBlendJob reads them.
+  std::vector<std::vector<anim::SoaTrs>> soa_references;
+  std::vector<anim::SoaTrs> soa_rest;
   const SkeletonData* soa_rest_of = nullptr;   ///< the skeleton soa_rest is the rest pose of
   std::vector<std::shared_ptr<const AnimationClip>> reference_clip;  ///< what references[i] was sampled from
   std::vector<float> reference_time;           ///< and at what time
