@@ -203,19 +203,26 @@ TEST(Systems, KeyGridFramesDoNotAllocate) {
 
 // A layer stack of clips on a key grid or in channels (`off_grid`), the base too: what
 // animateSkeletons writes is, bit for bit, each layer sampled into its AoS pose and blended
-// by hand, and frames after the first do not allocate.
+// by hand, and frames after the first do not allocate. Two entities, their layers in other
+// orders and at other times: the SoA poses they share (one set per thread) carry nothing
+// from one to the other.
 void layersAreTheJobsByHand(bool off_grid) {
   Scene s;
   auto base = s.clip(gridClip("base", 60, {"bone0", "bone1"}, off_grid));
   auto over = s.clip(gridClip("over", -40, {"bone0", "bone1"}, off_grid));
   auto add = s.clip(gridClip("add", 25, {"bone1"}, off_grid));
   ASSERT_TRUE(base->keyGrid() != off_grid && over->keyGrid() != off_grid && add->keyGrid() != off_grid);
-  const Entity e = s.spawn(base);
-  AnimationLayers& layers = s.world.add<AnimationLayers>(e);
-  addLayer(layers, over, 0.4f);
-  addLayer(layers, over, 0.7f).mask = anim::buildJointMask(*s.skeleton, "bone1").value();
-  addLayer(layers, add, 0.6f, LayerMode::additive);
-  layers.layers[1].player.time = 0.3f;
+  const std::vector<float> mask = anim::buildJointMask(*s.skeleton, "bone1").value();
+  Entity es[2];
+  for (int k = 0; k < 2; ++k) {
+    es[k] = s.spawn(base);
+    AnimationLayers& layers = s.world.add<AnimationLayers>(es[k]);
+    addLayer(layers, over, k ? 0.7f : 0.4f).mask = k ? mask : std::vector<float>();
+    addLayer(layers, over, k ? 0.4f : 0.7f).mask = k ? std::vector<float>() : mask;
+    addLayer(layers, add, 0.6f, LayerMode::additive);
+    layers.layers[1].player.time = k ? 0.6f : 0.3f;
+    s.world.get<AnimationPlayer>(es[k]).time = 0.2f * float(k);
+  }
   s.frame(0.016f);
   g_allocations = 0;
   g_counting = true;
@@ -228,21 +235,29 @@ void layersAreTheJobsByHand(bool off_grid) {
     EXPECT_TRUE((anim::SamplingJob{&c, t, sk.rest, pose}.run()));
     return pose;
   };
-  const std::vector<Trs> pb = sample(*base, s.world.get<AnimationPlayer>(e).time);
-  const std::vector<Trs> p0 = sample(*over, layers.layers[0].player.time), p1 = sample(*over, layers.layers[1].player.time);
-  const std::vector<Trs> p2 = sample(*add, layers.layers[2].player.time), ref = sample(*add, add->start());
-  const anim::OverrideLayer o[] = {{pb, 1.0f, {}}, {p0, 0.4f, {}}, {p1, 0.7f, layers.layers[1].mask}};
-  const anim::AdditiveLayer a[] = {{p2, ref, 0.6f, {}, add->animated()}};
-  std::vector<Trs> by_hand(sk.size());
-  anim::LayerBlendJob job;
-  job.overrides = o;
-  job.additives = a;
-  job.rest = sk.rest;
-  job.output = by_hand;
-  ASSERT_TRUE(job.run());
-  const Skeleton& skel = s.world.get<Skeleton>(e);
-  EXPECT_EQ(std::memcmp(by_hand.data(), skel.local.data(), sizeof(Trs) * sk.size()), 0);
-  EXPECT_GT(test::angleBetween(skel.local[1].rotation, pb[1].rotation), 1.0f);  // the layers moved bone1
+  for (const Entity e : es) {
+    const AnimationLayers& layers = s.world.get<AnimationLayers>(e);
+    const std::vector<Trs> pb = sample(*base, s.world.get<AnimationPlayer>(e).time);
+    const std::vector<Trs> p0 = sample(*over, layers.layers[0].player.time), p1 = sample(*over, layers.layers[1].player.time);
+    const std::vector<Trs> p2 = sample(*add, layers.layers[2].player.time), ref = sample(*add, add->start());
+    const anim::OverrideLayer o[] = {{pb, 1.0f, {}},
+                                     {p0, layers.layers[0].weight, layers.layers[0].mask},
+                                     {p1, layers.layers[1].weight, layers.layers[1].mask}};
+    const anim::AdditiveLayer a[] = {{p2, ref, 0.6f, {}, add->animated()}};
+    std::vector<Trs> by_hand(sk.size());
+    anim::LayerBlendJob job;
+    job.overrides = o;
+    job.additives = a;
+    job.rest = sk.rest;
+    job.output = by_hand;
+    ASSERT_TRUE(job.run());
+    const Skeleton& skel = s.world.get<Skeleton>(e);
+    EXPECT_EQ(std::memcmp(by_hand.data(), skel.local.data(), sizeof(Trs) * sk.size()), 0);
+    EXPECT_GT(test::angleBetween(skel.local[1].rotation, pb[1].rotation), 1.0f);  // the layers moved bone1
+  }
+  EXPECT_NE(std::memcmp(s.world.get<Skeleton>(es[0]).local.data(), s.world.get<Skeleton>(es[1]).local.data(),
+                        sizeof(Trs) * sk.size()),
+            0);  // the two entities differ
 }
 
 // Key-grid layers are sampled inside LayerBlendJob (LayerClip).

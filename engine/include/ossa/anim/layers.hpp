@@ -26,8 +26,14 @@
 // A layer's pose is a span, or its clip at a time (LayerClip): the blend then samples the
 // clip four joints at a time straight into its accumulator, the same floats as
 // SamplingJob writes (so the same result bit for bit), no pose written and read back.
+// A layer's pose (and an additive reference, and the rest) may also be given in groups of
+// four joints (SoaTrs, soa_pose.hpp): each component one load, no transposes; the output
+// may be written so too. The same floats either way, so the same result bit for bit.
 // A layer of weight 0 is skipped (the systems do not sample it either); four joints whose
-// w_k are all 0 skip that layer. Four joints per SSE2 operation (simd4.hpp).
+// w_k are all 0 skip that layer. Four joints per SSE2 operation (simd4.hpp); the running
+// mean's w_k / W and the normalisations of R use the SSE estimates refined by one Newton
+// step (relative error about 1e-7; not bit for bit the same on every CPU maker), dS a
+// true division.
 #include <cstdint>
 #include <span>
 #include <string>
