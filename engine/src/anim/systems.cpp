@@ -199,7 +199,7 @@ void moveEntity(Transform& t, const anim::Motion& d) {
 // entity a thread animates: each is written and read within one entity's frame (where a
 // masked or additive layer samples only its joints, the others keep another entity's
 // floats, which the blend does not read), so one set per thread keeps a frame's memory to
-// each entity's own buffers (docs/performance.md, Layers). It grows with the largest stack.
+// each entity's own buffers (docs/performance.md, Layers). It grows with the largest stack (layers x joints).
 std::vector<anim::SoaTrs>& sharedSoaPoses() {
   thread_local std::vector<anim::SoaTrs> poses;
   return poses;

@@ -5,7 +5,7 @@
 // updateTransforms, updatePalettes. None allocates after the first frame of an
 // entity (pose buffers are sized once, then reused; a layer stack that grows, or
 // a new additive reference, sizes them again; the layers' SoA poses, one set per
-// thread shared by the entities it animates, grow with the largest stack).
+// thread shared by the entities it animates, grow with the largest stack, layers x joints).
 #include <cstdint>
 #include <memory>
 #include <string>
