@@ -165,13 +165,16 @@ TEST(Systems, FramesAfterTheFirstDoNotAllocate) {
 // 16-bit, crossfading from one to the other.
 // A key-grid clip: `bones` turn 0, degrees / 2, degrees about Z over 1 s, translation and
 // scale keyed at the same times.
-ClipData gridClip(std::string name, float degrees, std::vector<const char*> bones = {"bone0", "bone1"}) {
+// A clip on one key grid; with `off_grid` its translations keyed at other times (channels).
+ClipData gridClip(std::string name, float degrees, std::vector<const char*> bones = {"bone0", "bone1"},
+                  bool off_grid = false) {
   ClipData c;
   c.name = std::move(name);
   c.end = 1;
   for (const char* bone : bones) {
     JointTrack j = test::rotationTrack(bone, test::rotations({0, 0.5f, 1}, {0, degrees / 2, degrees}, {0, 0, 1}));
     j.translation.times = j.scale.times = j.rotation.times;
+    if (off_grid) j.translation.times = {0, 0.3f, 1};
     j.translation.values = {{0, 0, 0}, {0.1f, 0, 0}, {0, 0.1f, 0}};
     j.scale.values = {vec3(1), vec3(1.1f), vec3(0.9f)};
     c.tracks.push_back(j);
@@ -198,19 +201,28 @@ TEST(Systems, KeyGridFramesDoNotAllocate) {
   EXPECT_EQ(g_allocations.load(), 0);
 }
 
-// Layers whose clips are key grids (the base too) are sampled inside LayerBlendJob
-// (LayerClip): the pose each layer sampled first and blended gives, bit for bit, and
-// frames after the first do not allocate.
-TEST(Systems, KeyGridLayersAreSampledInTheBlend) {
+// A layer stack of clips on a key grid or in channels (`off_grid`), the base too: what
+// animateSkeletons writes is, bit for bit, each layer sampled into its AoS pose and blended
+// by hand, and frames after the first do not allocate. Two entities, their layers in other
+// orders and at other times: the SoA poses they share (one set per thread) carry nothing
+// from one to the other.
+void layersAreTheJobsByHand(bool off_grid) {
   Scene s;
-  auto base = s.clip(gridClip("base", 60)), over = s.clip(gridClip("over", -40)), add = s.clip(gridClip("add", 25, {"bone1"}));
-  ASSERT_TRUE(base->keyGrid() && over->keyGrid() && add->keyGrid());
-  const Entity e = s.spawn(base);
-  AnimationLayers& layers = s.world.add<AnimationLayers>(e);
-  addLayer(layers, over, 0.4f);
-  addLayer(layers, over, 0.7f).mask = anim::buildJointMask(*s.skeleton, "bone1").value();
-  addLayer(layers, add, 0.6f, LayerMode::additive);
-  layers.layers[1].player.time = 0.3f;
+  auto base = s.clip(gridClip("base", 60, {"bone0", "bone1"}, off_grid));
+  auto over = s.clip(gridClip("over", -40, {"bone0", "bone1"}, off_grid));
+  auto add = s.clip(gridClip("add", 25, {"bone1"}, off_grid));
+  ASSERT_TRUE(base->keyGrid() != off_grid && over->keyGrid() != off_grid && add->keyGrid() != off_grid);
+  const std::vector<float> mask = anim::buildJointMask(*s.skeleton, "bone1").value();
+  Entity es[2];
+  for (int k = 0; k < 2; ++k) {
+    es[k] = s.spawn(base);
+    AnimationLayers& layers = s.world.add<AnimationLayers>(es[k]);
+    addLayer(layers, over, k ? 0.7f : 0.4f).mask = k ? mask : std::vector<float>();
+    addLayer(layers, over, k ? 0.4f : 0.7f).mask = k ? std::vector<float>() : mask;
+    addLayer(layers, add, 0.6f, LayerMode::additive);
+    layers.layers[1].player.time = k ? 0.6f : 0.3f;
+    s.world.get<AnimationPlayer>(es[k]).time = 0.2f * float(k);
+  }
   s.frame(0.016f);
   g_allocations = 0;
   g_counting = true;
@@ -223,22 +235,36 @@ TEST(Systems, KeyGridLayersAreSampledInTheBlend) {
     EXPECT_TRUE((anim::SamplingJob{&c, t, sk.rest, pose}.run()));
     return pose;
   };
-  const std::vector<Trs> pb = sample(*base, s.world.get<AnimationPlayer>(e).time);
-  const std::vector<Trs> p0 = sample(*over, layers.layers[0].player.time), p1 = sample(*over, layers.layers[1].player.time);
-  const std::vector<Trs> p2 = sample(*add, layers.layers[2].player.time), ref = sample(*add, add->start());
-  const anim::OverrideLayer o[] = {{pb, 1.0f, {}}, {p0, 0.4f, {}}, {p1, 0.7f, layers.layers[1].mask}};
-  const anim::AdditiveLayer a[] = {{p2, ref, 0.6f, {}, add->animated()}};
-  std::vector<Trs> by_hand(sk.size());
-  anim::LayerBlendJob job;
-  job.overrides = o;
-  job.additives = a;
-  job.rest = sk.rest;
-  job.output = by_hand;
-  ASSERT_TRUE(job.run());
-  const Skeleton& skel = s.world.get<Skeleton>(e);
-  EXPECT_EQ(std::memcmp(by_hand.data(), skel.local.data(), sizeof(Trs) * sk.size()), 0);
-  EXPECT_GT(test::angleBetween(skel.local[1].rotation, pb[1].rotation), 1.0f);  // the layers moved bone1
+  for (const Entity e : es) {
+    const AnimationLayers& layers = s.world.get<AnimationLayers>(e);
+    const std::vector<Trs> pb = sample(*base, s.world.get<AnimationPlayer>(e).time);
+    const std::vector<Trs> p0 = sample(*over, layers.layers[0].player.time), p1 = sample(*over, layers.layers[1].player.time);
+    const std::vector<Trs> p2 = sample(*add, layers.layers[2].player.time), ref = sample(*add, add->start());
+    const anim::OverrideLayer o[] = {{pb, 1.0f, {}},
+                                     {p0, layers.layers[0].weight, layers.layers[0].mask},
+                                     {p1, layers.layers[1].weight, layers.layers[1].mask}};
+    const anim::AdditiveLayer a[] = {{p2, ref, 0.6f, {}, add->animated()}};
+    std::vector<Trs> by_hand(sk.size());
+    anim::LayerBlendJob job;
+    job.overrides = o;
+    job.additives = a;
+    job.rest = sk.rest;
+    job.output = by_hand;
+    ASSERT_TRUE(job.run());
+    const Skeleton& skel = s.world.get<Skeleton>(e);
+    EXPECT_EQ(std::memcmp(by_hand.data(), skel.local.data(), sizeof(Trs) * sk.size()), 0);
+    EXPECT_GT(test::angleBetween(skel.local[1].rotation, pb[1].rotation), 1.0f);  // the layers moved bone1
+  }
+  EXPECT_NE(std::memcmp(s.world.get<Skeleton>(es[0]).local.data(), s.world.get<Skeleton>(es[1]).local.data(),
+                        sizeof(Trs) * sk.size()),
+            0);  // the two entities differ
 }
+
+// Key-grid layers are sampled inside LayerBlendJob (LayerClip).
+TEST(Systems, KeyGridLayersAreSampledInTheBlend) { layersAreTheJobsByHand(false); }
+
+// Layers in channels are sampled into SoA poses (SamplingJob::soa_output), which the blend reads.
+TEST(Systems, ChannelLayersAreSampledIntoSoaPoses) { layersAreTheJobsByHand(true); }
 
 // Morph weights sampled, crossfaded and overridden, without allocating.
 TEST(Systems, MorphFramesDoNotAllocate) {

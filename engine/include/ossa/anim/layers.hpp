@@ -26,14 +26,21 @@
 // A layer's pose is a span, or its clip at a time (LayerClip): the blend then samples the
 // clip four joints at a time straight into its accumulator, the same floats as
 // SamplingJob writes (so the same result bit for bit), no pose written and read back.
+// A layer's pose (and an additive reference, and the rest) may also be given in groups of
+// four joints (SoaTrs, soa_pose.hpp): each component one load, no transposes; the output
+// may be written so too. The same floats either way, so the same result bit for bit.
 // A layer of weight 0 is skipped (the systems do not sample it either); four joints whose
-// w_k are all 0 skip that layer. Four joints per SSE2 operation (simd4.hpp).
+// w_k are all 0 skip that layer. Four joints per SSE2 operation (simd4.hpp); the running
+// mean's w_k / W and the normalisations of R use the SSE estimates refined by one Newton
+// step (relative error about 1e-7; not bit for bit the same on every CPU maker), dS a
+// true division.
 #include <cstdint>
 #include <span>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "ossa/anim/soa_pose.hpp"
 #include "ossa/assets/model_asset.hpp"
 #include "ossa/core/math.hpp"
 #include "ossa/core/result.hpp"
@@ -59,6 +66,9 @@ struct OverrideLayer {
   float weight = 1.0f;         ///< in [0, 1]; 0 = skipped
   std::span<const float> mask; ///< per joint in [0, 1]; empty = every joint at 1
   LayerClip sampled;           ///< clip set: the pose is that clip at its time, sampled in the blend
+  /// The pose in groups of four joints (soa_pose.hpp), in place of `pose` when not empty:
+  /// each component of four joints one load, no transposes. The same floats, the same result.
+  std::span<const SoaTrs> soa_pose;
 };
 
 /// One additive layer: its pose and the reference pose its delta is taken from.
@@ -71,6 +81,8 @@ struct AdditiveLayer {
   /// the reference's animates: both poses are the rest there); empty = every joint.
   std::span<const std::uint8_t> joints;
   LayerClip sampled;               ///< as OverrideLayer::sampled (in place of `pose`)
+  std::span<const SoaTrs> soa_pose;       ///< as OverrideLayer::soa_pose
+  std::span<const SoaTrs> soa_reference;  ///< in place of `reference` when not empty, as soa_pose
 };
 
 struct LayerBlendJob {
@@ -81,9 +93,14 @@ struct LayerBlendJob {
   /// Written pose, same size. It may be the very span of one input pose (the same data),
   /// not a partial overlap: each group of four joints is read whole before it is written.
   std::span<Trs> output;
+  std::span<const SoaTrs> soa_rest;  ///< in place of `rest` for the fill when not empty (rest still sizes the job)
+  /// The written pose in groups of four joints, besides or in place of `output` (one of the
+  /// two not empty); the same floats. It may not overlap an input.
+  std::span<SoaTrs> soa_output;
 
-  /// Sizes agree (a sampled layer's clip bound to rest's joint count), weights and threshold
-  /// in [0, 1] (threshold > 0), masks empty or sized.
+  /// Sizes agree (a sampled layer's clip bound to rest's joint count; SoA spans
+  /// soaGroups(rest.size()) groups), weights and threshold in [0, 1] (threshold > 0), masks
+  /// empty or sized, `output` or `soa_output` given.
   bool validate() const;
   /// Writes `output`; returns validate() (nothing written when false). Never allocates.
   bool run() const;

@@ -4,7 +4,8 @@
 // animateSkeletons (which also applies root motion to Transform), animateMorphs,
 // updateTransforms, updatePalettes. None allocates after the first frame of an
 // entity (pose buffers are sized once, then reused; a layer stack that grows, or
-// a new additive reference, sizes them again).
+// a new additive reference, sizes them again; the layers' SoA poses, one set per
+// thread shared by the entities it animates, grow with the largest stack, layers x joints).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -26,6 +27,11 @@ struct PoseScratch {
   std::vector<std::uint8_t> animated;  ///< per joint, 1 when some clip animates it
   std::vector<std::vector<Trs>> layer_poses;   ///< per AnimationLayers layer: its player's pose
   std::vector<std::vector<Trs>> references;    ///< per layer: its additive reference pose (cached)
+  /// Per layer its additive reference pose, and the rest pose, in groups of four joints
+  /// (anim::SoaTrs), as LayerBlendJob reads them.
+  std::vector<std::vector<anim::SoaTrs>> soa_references;
+  std::vector<anim::SoaTrs> soa_rest;
+  const SkeletonData* soa_rest_of = nullptr;   ///< the skeleton soa_rest is the rest pose of
   std::vector<std::shared_ptr<const AnimationClip>> reference_clip;  ///< what references[i] was sampled from
   std::vector<float> reference_time;           ///< and at what time
   std::vector<std::vector<std::uint8_t>> delta_joints;  ///< per additive layer: AdditiveLayer::joints
