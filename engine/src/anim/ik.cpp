@@ -65,6 +65,24 @@ OSSA_F4_INLINE quat arc(const vec3& from, const vec3& to, float lengths) {
   return quat((lengths + c) * inv, axis.x * inv, axis.y * inv, axis.z * inv);
 }
 
+/// simd::slerpWeights(x, SlerpPoly(w)) as lanes (ct, cd, ct, cd): the weights of q and of
+/// identity in slerp(identity, q, w) for x = q.w in [0.5, 1]. Its nested series
+/// 1 + a0 y (1 + a1 y (1 + ... (1 + a7 y))), y = x - 1, expanded into the powers of y: their
+/// coefficients (prefix products of the a_i) depend on w alone, so they are ready before x
+/// is, and the polynomial is summed in three levels of y^2, y^4, y^8 instead of eight nested
+/// steps. Lanes 0 and 1 are the series at w and at 1 - w (SlerpPoly's pt at 1 - w is its pd at w).
+OSSA_F4_INLINE simd::F4 identityWeights(float x, float w) {
+  const simd::F4 tt = simd::set(w, 1.0f - w, w, 1.0f - w);
+  const simd::SlerpPoly poly(tt);
+  simd::F4 p[9];
+  p[0] = simd::splat(1.0f);
+  for (int i = 0; i < 8; ++i) p[i + 1] = p[i] * poly.pt[i];
+  const simd::F4 y = simd::splat(x - 1.0f), y2 = y * y, y4 = y2 * y2;
+  const simd::F4 low = (p[0] + p[1] * y) + y2 * (p[2] + p[3] * y);
+  const simd::F4 high = (p[4] + p[5] * y) + y2 * (p[6] + p[7] * y);
+  return (low + y4 * (high + y4 * p[8])) * tt;
+}
+
 /// Unit `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w
 /// times the angle, `q` itself at w = 1. slerp(identity, q, w) inlined: within 120 degrees
 /// its polynomial weights (simd::slerpWeights, the same operations; identity's zero
@@ -73,12 +91,9 @@ OSSA_F4_INLINE quat fromIdentity(quat q, float w) {
   if (w >= 1.0f) return q;
   if (q.w < 0.0f) q = -q;
   if (q.w < 0.5f) return slerp(quat(1.0f, 0.0f, 0.0f, 0.0f), q, w);
-  simd::F4 cd, ct;
-  simd::slerpWeights(simd::splat(std::min(q.w, 1.0f)), simd::SlerpPoly(w), cd, ct);
-  alignas(16) float d[4], t[4];
-  simd::store(d, cd);
-  simd::store(t, ct);
-  const quat r(d[0] + t[0] * q.w, t[0] * q.x, t[0] * q.y, t[0] * q.z);
+  alignas(16) float c[4];
+  simd::store(c, identityWeights(std::min(q.w, 1.0f), w));
+  const quat r(c[1] + c[0] * q.w, c[0] * q.x, c[0] * q.y, c[0] * q.z);
   return r * simd::invSqrt(glm::dot(r, r));
 }
 
@@ -293,12 +308,26 @@ struct Affine {
   }
 };
 
-/// The inverse of an affine matrix (bottom row 0 0 0 1).
-mat4 affineInverse(const mat4& m) {
-  const mat3 r = glm::inverse(mat3(m));
-  mat4 out(r);
-  out[3] = vec4(-(r * vec3(m[3])), 1.0f);
-  return out;
+/// out = now * before^-1 for affine `now` and `before` (bottom rows 0 0 0 1), four lanes at
+/// a time: the rows of before's 3x3 inverse are the cross products of its columns over the
+/// determinant (its cofactors), so column k of the product is the sum of now's columns
+/// times lane k of those rows; its translation is now's minus the product's 3x3 times before's.
+OSSA_F4_INLINE void delta(const mat4& now, const mat4& before, mat4& out) {
+  using simd::lane;
+  const float *b = &before[0][0], *n = &now[0][0];
+  const simd::F4 b0 = simd::load(b), b1 = simd::load(b + 4), b2 = simd::load(b + 8), b3 = simd::load(b + 12);
+  const simd::F4 r0 = simd::cross3(b1, b2), r1 = simd::cross3(b2, b0), r2 = simd::cross3(b0, b1);
+  const simd::F4 m = b0 * r0, inv = simd::splat(1.0f) / (lane<0>(m) + lane<1>(m) + lane<2>(m));
+  const simd::F4 n0 = simd::load(n), n1 = simd::load(n + 4), n2 = simd::load(n + 8), n3 = simd::load(n + 12);
+  const simd::F4 i0 = r0 * inv, i1 = r1 * inv, i2 = r2 * inv;
+  const simd::F4 d0 = n0 * lane<0>(i0) + n1 * lane<0>(i1) + n2 * lane<0>(i2);
+  const simd::F4 d1 = n0 * lane<1>(i0) + n1 * lane<1>(i1) + n2 * lane<1>(i2);
+  const simd::F4 d2 = n0 * lane<2>(i0) + n1 * lane<2>(i1) + n2 * lane<2>(i2);
+  float* o = &out[0][0];
+  simd::store(o, d0);
+  simd::store(o + 4, d1);
+  simd::store(o + 8, d2);
+  simd::store(o + 12, n3 - (d0 * lane<0>(b3) + d1 * lane<1>(b3) + d2 * lane<2>(b3)));
 }
 
 /// Joints from `i` on moved by slot `slot`'s D while they are unchanged and under it; returns
@@ -335,7 +364,7 @@ void flushMoved(IkPose& pose, std::size_t first) {
         pose.dirty[i++] = kCompose;
         continue;
       }
-      Affine(pose.model[i]).times(affineInverse(pose.original[i]), pose.original[i]);
+      delta(pose.model[i], pose.original[i], pose.original[i]);
       owner[used] = i;
       pose.dirty[i++] = ++used;
     } else if (up != 0) {

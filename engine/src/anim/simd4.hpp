@@ -78,6 +78,16 @@ inline F4 nonZeroU8(const std::uint8_t* p) {
   return {_mm_castsi128_ps(_mm_xor_si128(_mm_cmpeq_epi32(x, zero), _mm_set1_epi32(-1)))};
 }
 
+/// Lane I of a in every lane (a shuffle in registers).
+template <int I>
+inline F4 lane(F4 a) { return {_mm_shuffle_ps(a.v, a.v, _MM_SHUFFLE(I, I, I, I))}; }
+/// The cross product of lanes x, y, z (lane 3: a.w b.w - a.w b.w): a * b.yzx - a.yzx * b, seen as yzx.
+inline F4 cross3(F4 a, F4 b) {
+  const __m128 a1 = _mm_shuffle_ps(a.v, a.v, _MM_SHUFFLE(3, 0, 2, 1)), b1 = _mm_shuffle_ps(b.v, b.v, _MM_SHUFFLE(3, 0, 2, 1));
+  const __m128 c = _mm_sub_ps(_mm_mul_ps(a.v, b1), _mm_mul_ps(a1, b.v));
+  return {_mm_shuffle_ps(c, c, _MM_SHUFFLE(3, 0, 2, 1))};
+}
+
 /// 1 / sqrt(x) for x > 0: the SSE estimate refined by one Newton step, r (1.5 - x r^2 / 2)
 /// (relative error about 2e-7; the estimate differs between CPU makers, so not bit for bit
 /// the same everywhere). Elsewhere 1 / std::sqrt(x).
@@ -151,6 +161,13 @@ inline F4 nonZeroU8(const std::uint8_t* p) {
   F4 r;
   for (int i = 0; i < 4; ++i) r.v[i] = p[i] ? -1.0f : 0.0f;  // only the sign is read
   return r;
+}
+template <int I>
+inline F4 lane(F4 a) { return splat(a.v[I]); }
+inline F4 cross3(F4 a, F4 b) {
+  const float* x = a.v;
+  const float* y = b.v;
+  return {{x[1] * y[2] - x[2] * y[1], x[2] * y[0] - x[0] * y[2], x[0] * y[1] - x[1] * y[0], x[3] * y[3] - x[3] * y[3]}};
 }
 inline float invSqrt(float x) { return 1.0f / std::sqrt(x); }
 inline F4 invSqrt(F4 x) { return splat(1.0f) / sqrt(x); }
