@@ -468,6 +468,18 @@ bool isChain(std::span<const std::int32_t> parents, std::span<const std::int32_t
   return !joints.empty();
 }
 
+namespace {
+/// The model-space turn of the aim chain's tip towards `target` from where it is now, by
+/// `weight` within `max_angle` (its matrix current).
+OSSA_F4_INLINE quat tipTurn(const IkPose& pose, const AimChain& chain, const vec3& target, float weight,
+                            float max_angle) {
+  const mat4& m = pose.model[static_cast<std::size_t>(chain.joints.back())];
+  const Frame at_tip(m);
+  return aimTurn(position(m), at_tip.fromLocal(chain.forward), glm::length(chain.forward), at_tip.fromLocal(chain.up),
+                 chain.pole, target, weight, max_angle);
+}
+}  // namespace
+
 bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
   const std::size_t n = chain.joints.size();
   if (chain.weights.size() != n || chain.max_angles.size() != n || !isChain(pose.parents, chain.joints)) return false;
@@ -476,21 +488,28 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     return false;
   const std::int32_t tip = chain.joints[n - 1];
   pose.refresh(tip);  // the path down to the tip passes through every joint of the chain
-  const float forward_length = glm::length(chain.forward);  // |at_tip.fromLocal(forward)| (unit columns)
   for (std::size_t k = 0; k < n; ++k) {
     const float weight = chain.weights[k], max_angle = chain.max_angles[k];
     if (!(weight >= 0.0f && weight <= 1.0f) || !(max_angle > 0.0f)) return false;
-    const auto j = static_cast<std::size_t>(chain.joints[k]);
-    if (!finite(pose.model[j])) return false;
-    if (weight <= 0.0f) continue;
-    // The tip's axes in model space, turned about joint j.
-    const Frame at_j(pose.model[j]);
-    const Frame at_tip = k + 1 == n ? at_j : Frame(pose.model[static_cast<std::size_t>(tip)]);
-    const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), forward_length,
-                           at_tip.fromLocal(chain.up), chain.pole, target, weight, max_angle);
-    turn(pose, chain.joints[k], at_j.seenLocally(r));
-    if (k + 1 < n) pose.refresh(tip);  // the next joint reads its matrix and the tip's
+    if (!finite(pose.model[static_cast<std::size_t>(chain.joints[k])])) return false;
   }
+  if (n > 1) {
+    // The joints below the tip share the tip's full turn: each takes its weight's share of
+    // what is left, within its limit. The shares keep that turn's axis, so they commute and
+    // each is seen in its joint's frame as it was before the others turned.
+    quat left = tipTurn(pose, chain, target, 1.0f, 3.14159265f);
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      if (chain.weights[k] <= 0.0f) continue;
+      const quat r = fromIdentity(limited(left, chain.max_angles[k]), chain.weights[k]);
+      turn(pose, chain.joints[k], Frame(pose.model[static_cast<std::size_t>(chain.joints[k])]).seenLocally(r));
+      left = left * glm::conjugate(r);
+      if (left.w < 0.0f) left = -left;
+    }
+    pose.refresh(tip);  // the tip aims from where they put it
+  }
+  if (chain.weights[n - 1] <= 0.0f) return true;
+  const quat r = tipTurn(pose, chain, target, chain.weights[n - 1], chain.max_angles[n - 1]);
+  turn(pose, tip, Frame(pose.model[static_cast<std::size_t>(tip)]).seenLocally(r));
   return true;
 }
 
