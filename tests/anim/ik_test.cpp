@@ -299,3 +299,61 @@ TEST(AimIK, AWeightTakesThatShareOfTheTurn) {
 
 }  // namespace
 }  // namespace ossa
+
+namespace ossa {
+namespace {
+
+// flush()'s moved subtrees under non-uniform scale and shear: each delta is taken through
+// its joint's 3x3 inverse, so the moved joints match composing them from their parents.
+TEST(IkPose, MovedSubtreesUnderScaleMatchComposing) {
+  Leg now, later;
+  for (Leg* l : {&now, &later}) {
+    l->local[1].scale = vec3(1.2f, 0.8f, 1.1f);
+    l->local[2].scale = vec3(0.9f, 1.3f, 0.7f);
+    l->local[5].scale = vec3(0.75f, 1.25f, 1.5f);
+    l->composeAll();
+  }
+  std::vector<std::uint8_t> dirty(later.skel.size(), 0);
+  std::vector<mat4> original(later.skel.size());
+  anim::IkPose b{later.skel.parents, later.local, later.model, mat4(1.0f), dirty, original};
+  b.apply(1, glm::angleAxis(0.4f, glm::normalize(vec3(1, 0.3f, 0))));
+  b.apply(2, glm::angleAxis(-0.7f, vec3(0, 0, 1)));
+  b.apply(5, glm::angleAxis(0.25f, glm::normalize(vec3(0.2f, 1, 0.5f))));
+  const std::vector<mat4> before_flush = later.model;
+  b.flush();
+  now.local = later.local;
+  now.composeAll();
+  for (std::size_t i = 0; i < now.model.size(); ++i)
+    for (int c = 0; c < 4; ++c) EXPECT_LT(glm::length(now.model[i][c] - later.model[i][c]), 1e-6f) << i << "," << c;
+  for (int moved : {3, 4, 7}) EXPECT_NE(before_flush[static_cast<std::size_t>(moved)], later.model[static_cast<std::size_t>(moved)]);
+}
+
+/// The model-space turn of a joint between two of its matrices (scale divided out).
+quat modelTurn(const mat4& before, const mat4& after) {
+  const auto rotation = [](const mat4& m) {
+    return glm::normalize(glm::quat_cast(mat3(glm::normalize(vec3(m[0])), glm::normalize(vec3(m[1])), glm::normalize(vec3(m[2])))));
+  };
+  return rotation(after) * glm::inverse(rotation(before));
+}
+
+// The joints below the tip share one turn: the same axis, each its weight's share of what the
+// joints before it left (open limits), and the tip still looks at the target.
+TEST(AimIK, TheJointsBelowTheTipShareOneTurnByTheirWeights) {
+  Leg leg;
+  const std::vector<mat4> before = leg.model;
+  IkPose pose = leg.pose();
+  const std::vector<std::int32_t> chain{5, 6, 7};
+  const std::vector<float> weights{0.3f, 0.5f, 1.0f}, open{3.0f, 3.0f, 3.0f};
+  const vec3 target(1.5f, 2.2f, 1.2f);
+  ASSERT_TRUE(anim::solveAim(pose, {chain, weights, open}, target));
+  const quat spine = modelTurn(before[5], leg.model[5]);
+  const quat neck = modelTurn(before[6], leg.model[6]) * glm::inverse(spine);  // the neck's own turn
+  const float a0 = glm::angle(spine), a1 = glm::angle(neck);
+  ASSERT_GT(a0, 0.05f);
+  EXPECT_NEAR(a1 / a0, 0.5f * (1.0f - 0.3f) / 0.3f, 1e-3f);  // 0.5 of the 0.7 left, over 0.3
+  EXPECT_GT(std::abs(glm::dot(glm::axis(spine), glm::axis(neck))), 1.0f - 1e-5f);
+  EXPECT_GT(glm::dot(headForward(leg), glm::normalize(target - leg.at(7))), 1.0f - 1e-5f);
+}
+
+}  // namespace
+}  // namespace ossa
