@@ -183,8 +183,9 @@ bool TwoBoneIKJob::validate() const {
 
 namespace {
 /// TwoBoneIKJob::run() after validate(), its results in `cs`, `cm` and `reached` (inlined
-/// into solveTwoBone: no round trip of the corrections through memory).
-OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& reached) {
+/// into solveTwoBone: no round trip of the corrections through memory). With `unit_start`
+/// false a full-weight `cs` is left for IkPose's turn to normalise with the rotation.
+OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& reached, bool unit_start = true) {
   const mat4 &start_joint = j.start_joint, &mid_joint = j.mid_joint, &end_joint = j.end_joint;
   const vec3& target = j.target;
   const float weight = j.weight;
@@ -192,8 +193,9 @@ OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& 
   const vec3 s = position(start_joint), m = position(mid_joint), e = position(end_joint);
   const float a = glm::length(m - s), b = glm::length(e - m);
   const vec3 to_target = target - s;
-  const float dist = glm::length(to_target);
-  const vec3 dir = dist > kEpsilon ? to_target / dist : glm::normalize(e - s + vec3(0.0f, kEpsilon, 0.0f));
+  const float dist2 = glm::dot(to_target, to_target);
+  const float inv_dist = dist2 > kEpsilon * kEpsilon ? simd::invSqrt(dist2) : 0.0f, dist = dist2 * inv_dist;
+  const vec3 dir = inv_dist > 0.0f ? to_target * inv_dist : glm::normalize(e - s + vec3(0.0f, kEpsilon, 0.0f));
   const float lo = std::abs(a - b), hi = a + b;
   const float d = std::clamp(softened(dist, hi, j.soften), lo, hi);
   reached = dist >= lo - 1e-6f * hi && dist <= hi * (1.0f + 1e-6f) && d == dist;
@@ -202,7 +204,8 @@ OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& 
     return;
   }
   const vec3 u = bendDirection(j, dir, s, m);
-  const float cos_a = d > kEpsilon ? std::clamp((a * a + d * d - b * b) / (2.0f * a * d), -1.0f, 1.0f) : 0.0f;
+  const float inv_d = d == dist ? inv_dist : 1.0f / d;  // 1 / d without a division when not softened or clamped
+  const float cos_a = d > kEpsilon ? std::clamp((a * a + d * d - b * b) * (0.5f / a) * inv_d, -1.0f, 1.0f) : 0.0f;
   const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
   const vec3 m2 = s + a * (cos_a * dir + sin_a * u);
   const vec3 e2 = s + d * dir;
@@ -210,7 +213,7 @@ OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& 
   // c_mid = Qm^-1 R1^-1 R2 R1 Qm = the arc from (e - m) to R1^-1 (e' - m') in the middle's.
   const quat r1 = arc(m - s, m2 - s, a * a);  // |m' - s| = a
   const Frame fs(start_joint), fm(mid_joint);
-  cs = fromIdentity(fs.toLocal(r1), weight);
+  cs = unit_start || weight < 1.0f ? fromIdentity(fs.toLocal(r1), weight) : fs.seenLocally(r1);
   const vec3 to_end = fm.toLocal(glm::conjugate(r1) * (e2 - m2));  // |e' - m'| = b; r1 unit: its inverse
   cm = fromIdentity(arc(fm.toLocal(e - m), to_end, b * b), weight);
 }
@@ -449,7 +452,7 @@ bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3
   job.start_correction = &cs;
   job.mid_correction = &cm;
   if (!job.validate()) return false;
-  solveChain(job, cs, cm, reached);
+  solveChain(job, cs, cm, reached, false);
   if (weight <= 0.0f) return reached;  // the pose stays as it was, bit for bit
   turn(pose, start, cs);
   turn(pose, mid, cm);  // with marks both are stale now: the next refresh or flush composes them
