@@ -57,12 +57,26 @@ struct Frame {
 /// The shortest arc from `from` to `to` given `lengths` = |from| |to| (known or ~1 for the
 /// solvers' unit and equal-length vectors): (L + f.t, f x t) / sqrt(2 L (L + f.t)), its norm
 /// since |f x t|^2 = L^2 - (f.t)^2. shortestArc() when either is ~0 or they are opposite.
-OSSA_F4_INLINE quat arc(const vec3& from, const vec3& to, float lengths) {
+/// Its two parts: the quaternion before the normalisation (`raw`; unit for shortestArc()'s
+/// cases) and the factor that normalises it, so what reads only a direction turned by the
+/// arc need not wait for the reciprocal square root.
+struct Arc {
+  quat raw;
+  float inv = 1.0f;
+  quat unit() const { return quat(raw.w * inv, raw.x * inv, raw.y * inv, raw.z * inv); }
+};
+OSSA_F4_INLINE Arc arcParts(const vec3& from, const vec3& to, float lengths) {
   const float c = glm::dot(from, to);
-  if (lengths < kEpsilon * kEpsilon || c < (-1.0f + 1e-6f) * lengths) return shortestArc(from, to);
+  if (lengths < kEpsilon * kEpsilon || c < (-1.0f + 1e-6f) * lengths) return {shortestArc(from, to)};
   const vec3 axis = glm::cross(from, to);
-  const float inv = simd::invSqrt(2.0f * lengths * (lengths + c));
-  return quat((lengths + c) * inv, axis.x * inv, axis.y * inv, axis.z * inv);
+  return {quat(lengths + c, axis.x, axis.y, axis.z), simd::invSqrt(2.0f * lengths * (lengths + c))};
+}
+OSSA_F4_INLINE quat arc(const vec3& from, const vec3& to, float lengths) { return arcParts(from, to, lengths).unit(); }
+
+/// q v q^-1 |q|^2 for any q (not only unit ones): v turned by q and scaled by |q|^2.
+OSSA_F4_INLINE vec3 turnScaled(const quat& q, const vec3& v) {
+  const vec3 u(q.x, q.y, q.z);
+  return (q.w * q.w - glm::dot(u, u)) * v + (2.0f * glm::dot(u, v)) * u + (2.0f * q.w) * glm::cross(u, v);
 }
 
 /// simd::slerpWeights(x, SlerpPoly(w)) as lanes (ct, cd, ct, cd): the weights of q and of
@@ -116,10 +130,11 @@ vec3 anyPerpendicular(const vec3& v) {
   return glm::normalize(glm::cross(v, a));
 }
 
-/// The unit part of `v` orthogonal to unit `dir`, or zero when there is none.
-OSSA_F4_INLINE vec3 orthogonalPart(const vec3& v, const vec3& dir) {
+/// The unit part of `v` orthogonal to unit `dir`, or zero when there is none (none: below
+/// 1e-6 of |v|, or of 1 when |v| is shorter and `floor` is 1).
+OSSA_F4_INLINE vec3 orthogonalPart(const vec3& v, const vec3& dir, float floor = 1.0f) {
   const vec3 o = v - glm::dot(v, dir) * dir;
-  const float len2 = glm::dot(o, o), scale = std::max(glm::dot(v, v), 1.0f);
+  const float len2 = glm::dot(o, o), scale = std::max(glm::dot(v, v), floor);
   return len2 > 1e-12f * scale ? o * simd::invSqrt(len2) : vec3(0.0f);
 }
 
@@ -148,11 +163,15 @@ OSSA_F4_INLINE quat aimTurn(const vec3& p, const vec3& f, float f_length, const 
   const float dist2 = glm::dot(to_target, to_target);
   if (weight <= 0.0f || dist2 < kEpsilon * kEpsilon) return identity;
   const vec3 d = to_target * simd::invSqrt(dist2);
-  const quat aim = arc(f, d, f_length);  // |d| = 1
-  // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
-  const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
-  const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want, 1.0f);
-  quat r = roll * aim;  // unit (to rounding): slerp() and Frame::toLocal normalise
+  const Arc aim = arcParts(f, d, f_length);  // |d| = 1
+  // Roll about d: the up axis (after the aim) towards the pole, both seen across d; the aim's
+  // raw quaternion turns u to a multiple of where the aim takes it (normalised by the part).
+  const vec3 up_now = orthogonalPart(turnScaled(aim.raw, u), d, 0.0f), up_want = orthogonalPart(pole, d);
+  quat r = aim.unit();  // unit (to rounding): slerp() and Frame::toLocal normalise
+  if (up_now != vec3(0.0f) && up_want != vec3(0.0f)) {
+    const Arc roll = arcParts(up_now, up_want, 1.0f);
+    r = (roll.raw * r) * roll.inv;  // the roll's normalisation beside the product
+  }
   if (r.w < 0.0f) r = -r;  // the shortest arc
   return fromIdentity(limited(r, max_angle), weight);
 }
