@@ -24,8 +24,15 @@ bool finite(const mat4& m) {
 
 vec3 position(const mat4& m) { return vec3(m[3]); }
 
+/// q * s and p * q (glm's products, the same floats), always inlined into the solvers.
+OSSA_F4_INLINE quat scaled(const quat& q, float s) { return quat(q.w * s, q.x * s, q.y * s, q.z * s); }
+OSSA_F4_INLINE quat product(const quat& p, const quat& q) {
+  return quat(p.w * q.w - p.x * q.x - p.y * q.y - p.z * q.z, p.w * q.x + p.x * q.w + p.y * q.z - p.z * q.y,
+              p.w * q.y + p.y * q.w + p.z * q.x - p.x * q.z, p.w * q.z + p.z * q.w + p.x * q.y - p.y * q.x);
+}
+
 /// `q` (not ~0) normalised.
-OSSA_F4_INLINE quat unit(const quat& q) { return q * simd::invSqrt(glm::dot(q, q)); }
+OSSA_F4_INLINE quat unit(const quat& q) { return scaled(q, simd::invSqrt(glm::dot(q, q))); }
 
 /// The rotation of a model matrix with its scale divided out, as its unit columns: toLocal
 /// and fromLocal turn a vector by its inverse and by it, without a quaternion.
@@ -43,12 +50,12 @@ struct Frame {
     simd::store(inv, simd::select(small, one, simd::invSqrt(simd::max(len2, simd::splat(kEpsilon * kEpsilon)))));
     x = vec3(m[0]) * inv[0], y = vec3(m[1]) * inv[1], z = vec3(m[2]) * inv[2];
   }
-  vec3 toLocal(const vec3& v) const { return vec3(glm::dot(x, v), glm::dot(y, v), glm::dot(z, v)); }
-  vec3 fromLocal(const vec3& v) const { return x * v.x + y * v.y + z * v.z; }
+  OSSA_F4_INLINE vec3 toLocal(const vec3& v) const { return vec3(glm::dot(x, v), glm::dot(y, v), glm::dot(z, v)); }
+  OSSA_F4_INLINE vec3 fromLocal(const vec3& v) const { return x * v.x + y * v.y + z * v.z; }
   /// Q^-1 * r * Q for the frame's rotation Q: the same turn about the axis seen locally.
-  quat toLocal(const quat& r) const { return unit(seenLocally(r)); }
+  OSSA_F4_INLINE quat toLocal(const quat& r) const { return unit(seenLocally(r)); }
   /// toLocal() not normalised (for a correction that IkPose::apply normalises with the rotation).
-  quat seenLocally(const quat& r) const {
+  OSSA_F4_INLINE quat seenLocally(const quat& r) const {
     const vec3 v = toLocal(vec3(r.x, r.y, r.z));
     return quat(r.w, v.x, v.y, v.z);
   }
@@ -108,7 +115,7 @@ OSSA_F4_INLINE quat fromIdentity(quat q, float w) {
   alignas(16) float c[4];
   simd::store(c, identityWeights(std::min(q.w, 1.0f), w));
   const quat r(c[1] + c[0] * q.w, c[0] * q.x, c[0] * q.y, c[0] * q.z);
-  return r * simd::invSqrt(glm::dot(r, r));
+  return scaled(r, simd::invSqrt(glm::dot(r, r)));
 }
 
 /// Unit `r` (w >= 0) cut to a turn of at most `max_angle` about its axis, compared through
@@ -170,7 +177,7 @@ OSSA_F4_INLINE quat aimTurn(const vec3& p, const vec3& f, float f_length, const 
   quat r = aim.unit();  // unit (to rounding): slerp() and Frame::toLocal normalise
   if (up_now != vec3(0.0f) && up_want != vec3(0.0f)) {
     const Arc roll = arcParts(up_now, up_want, 1.0f);
-    r = (roll.raw * r) * roll.inv;  // the roll's normalisation beside the product
+    r = scaled(product(roll.raw, r), roll.inv);  // the roll's normalisation beside the product
   }
   if (r.w < 0.0f) r = -r;  // the shortest arc
   return fromIdentity(limited(r, max_angle), weight);
@@ -310,7 +317,7 @@ void changed(IkPose& pose, std::int32_t joint) {
 /// IkPose::apply, inlined into the solvers (the correction in registers).
 OSSA_F4_INLINE void turn(IkPose& pose, std::int32_t joint, quat correction) {
   const auto j = static_cast<std::size_t>(joint);
-  pose.local[j].rotation = unit(pose.local[j].rotation * correction);
+  pose.local[j].rotation = unit(product(pose.local[j].rotation, correction));
   changed(pose, joint);
 }
 
@@ -493,7 +500,7 @@ bool isChain(std::span<const std::int32_t> parents, std::span<const std::int32_t
 namespace {
 /// The model-space turn of the aim chain's tip towards `target` from where it is now, by
 /// `weight` within `max_angle` (its matrix current).
-OSSA_F4_INLINE quat tipTurn(const IkPose& pose, const AimChain& chain, const vec3& target, float weight,
+quat tipTurn(const IkPose& pose, const AimChain& chain, const vec3& target, float weight,
                             float max_angle) {
   const mat4& m = pose.model[static_cast<std::size_t>(chain.joints.back())];
   const Frame at_tip(m);
@@ -524,7 +531,7 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
       if (chain.weights[k] <= 0.0f) continue;
       const quat r = fromIdentity(limited(left, chain.max_angles[k]), chain.weights[k]);
       turn(pose, chain.joints[k], Frame(pose.model[static_cast<std::size_t>(chain.joints[k])]).seenLocally(r));
-      left = left * glm::conjugate(r);
+      left = product(left, glm::conjugate(r));
       if (left.w < 0.0f) left = -left;
     }
     pose.refresh(tip);  // the tip aims from where they put it
