@@ -41,9 +41,12 @@
 //   R = R_roll R_aim (w >= 0); an angle over `max_angle` is cut to it, compared through
 //   cosines (the half angle exceeds max/2 when w < cos(max/2); the cut turn keeps the axis,
 //   w = cos(max/2)), then `weight` slerps from identity; c = Q^-1 R Q.
-// An aim chain (AimChain) runs the aim job on each joint from the base to the tip with the
-// tip's axes: each joint turns by its weight's share of what is left, within its own limit,
-// and the tip (weight 1) finishes the turn when the limits allow it.
+// An aim chain (AimChain): R, the tip's full turn from where it stands (its axes, no limit),
+// is shared by the joints below the tip from the base up: each takes its weight's share of
+// what the ones before it left of R, within its own limit (cut, then weighted, as above).
+// The shares keep R's axis, so they commute, and each is seen in its joint's frame as it was
+// before the others turned: one aim for all of them, no composition between them. Then the
+// tip (weight 1) aims from where they put it and finishes the turn when the limits allow it.
 #include <cstdint>
 #include <span>
 #include <string_view>
