@@ -24,8 +24,15 @@ bool finite(const mat4& m) {
 
 vec3 position(const mat4& m) { return vec3(m[3]); }
 
+/// q * s and p * q (glm's products, the same floats), always inlined into the solvers.
+OSSA_F4_INLINE quat scaled(const quat& q, float s) { return quat(q.w * s, q.x * s, q.y * s, q.z * s); }
+OSSA_F4_INLINE quat product(const quat& p, const quat& q) {
+  return quat(p.w * q.w - p.x * q.x - p.y * q.y - p.z * q.z, p.w * q.x + p.x * q.w + p.y * q.z - p.z * q.y,
+              p.w * q.y + p.y * q.w + p.z * q.x - p.x * q.z, p.w * q.z + p.z * q.w + p.x * q.y - p.y * q.x);
+}
+
 /// `q` (not ~0) normalised.
-OSSA_F4_INLINE quat unit(const quat& q) { return q * simd::invSqrt(glm::dot(q, q)); }
+OSSA_F4_INLINE quat unit(const quat& q) { return scaled(q, simd::invSqrt(glm::dot(q, q))); }
 
 /// The rotation of a model matrix with its scale divided out, as its unit columns: toLocal
 /// and fromLocal turn a vector by its inverse and by it, without a quaternion.
@@ -43,12 +50,12 @@ struct Frame {
     simd::store(inv, simd::select(small, one, simd::invSqrt(simd::max(len2, simd::splat(kEpsilon * kEpsilon)))));
     x = vec3(m[0]) * inv[0], y = vec3(m[1]) * inv[1], z = vec3(m[2]) * inv[2];
   }
-  vec3 toLocal(const vec3& v) const { return vec3(glm::dot(x, v), glm::dot(y, v), glm::dot(z, v)); }
-  vec3 fromLocal(const vec3& v) const { return x * v.x + y * v.y + z * v.z; }
+  OSSA_F4_INLINE vec3 toLocal(const vec3& v) const { return vec3(glm::dot(x, v), glm::dot(y, v), glm::dot(z, v)); }
+  OSSA_F4_INLINE vec3 fromLocal(const vec3& v) const { return x * v.x + y * v.y + z * v.z; }
   /// Q^-1 * r * Q for the frame's rotation Q: the same turn about the axis seen locally.
-  quat toLocal(const quat& r) const { return unit(seenLocally(r)); }
+  OSSA_F4_INLINE quat toLocal(const quat& r) const { return unit(seenLocally(r)); }
   /// toLocal() not normalised (for a correction that IkPose::apply normalises with the rotation).
-  quat seenLocally(const quat& r) const {
+  OSSA_F4_INLINE quat seenLocally(const quat& r) const {
     const vec3 v = toLocal(vec3(r.x, r.y, r.z));
     return quat(r.w, v.x, v.y, v.z);
   }
@@ -57,12 +64,44 @@ struct Frame {
 /// The shortest arc from `from` to `to` given `lengths` = |from| |to| (known or ~1 for the
 /// solvers' unit and equal-length vectors): (L + f.t, f x t) / sqrt(2 L (L + f.t)), its norm
 /// since |f x t|^2 = L^2 - (f.t)^2. shortestArc() when either is ~0 or they are opposite.
-OSSA_F4_INLINE quat arc(const vec3& from, const vec3& to, float lengths) {
+/// Its two parts: the quaternion before the normalisation (`raw`; unit for shortestArc()'s
+/// cases) and the factor that normalises it, so what reads only a direction turned by the
+/// arc need not wait for the reciprocal square root.
+struct Arc {
+  quat raw;
+  float inv = 1.0f;
+  quat unit() const { return quat(raw.w * inv, raw.x * inv, raw.y * inv, raw.z * inv); }
+};
+OSSA_F4_INLINE Arc arcParts(const vec3& from, const vec3& to, float lengths) {
   const float c = glm::dot(from, to);
-  if (lengths < kEpsilon * kEpsilon || c < (-1.0f + 1e-6f) * lengths) return shortestArc(from, to);
+  if (lengths < kEpsilon * kEpsilon || c < (-1.0f + 1e-6f) * lengths) return {shortestArc(from, to)};
   const vec3 axis = glm::cross(from, to);
-  const float inv = simd::invSqrt(2.0f * lengths * (lengths + c));
-  return quat((lengths + c) * inv, axis.x * inv, axis.y * inv, axis.z * inv);
+  return {quat(lengths + c, axis.x, axis.y, axis.z), simd::invSqrt(2.0f * lengths * (lengths + c))};
+}
+OSSA_F4_INLINE quat arc(const vec3& from, const vec3& to, float lengths) { return arcParts(from, to, lengths).unit(); }
+
+/// q v q^-1 |q|^2 for any q (not only unit ones): v turned by q and scaled by |q|^2.
+OSSA_F4_INLINE vec3 turnScaled(const quat& q, const vec3& v) {
+  const vec3 u(q.x, q.y, q.z);
+  return (q.w * q.w - glm::dot(u, u)) * v + (2.0f * glm::dot(u, v)) * u + (2.0f * q.w) * glm::cross(u, v);
+}
+
+/// simd::slerpWeights(x, SlerpPoly(w)) as lanes (ct, cd, ct, cd): the weights of q and of
+/// identity in slerp(identity, q, w) for x = q.w in [0.5, 1]. Its nested series
+/// 1 + a0 y (1 + a1 y (1 + ... (1 + a7 y))), y = x - 1, expanded into the powers of y: their
+/// coefficients (prefix products of the a_i) depend on w alone, so they are ready before x
+/// is, and the polynomial is summed in three levels of y^2, y^4, y^8 instead of eight nested
+/// steps. Lanes 0 and 1 are the series at w and at 1 - w (SlerpPoly's pt at 1 - w is its pd at w).
+OSSA_F4_INLINE simd::F4 identityWeights(float x, float w) {
+  const simd::F4 tt = simd::set(w, 1.0f - w, w, 1.0f - w);
+  const simd::SlerpPoly poly(tt);
+  simd::F4 p[9];
+  p[0] = simd::splat(1.0f);
+  for (int i = 0; i < 8; ++i) p[i + 1] = p[i] * poly.pt[i];
+  const simd::F4 y = simd::splat(x - 1.0f), y2 = y * y, y4 = y2 * y2;
+  const simd::F4 low = (p[0] + p[1] * y) + y2 * (p[2] + p[3] * y);
+  const simd::F4 high = (p[4] + p[5] * y) + y2 * (p[6] + p[7] * y);
+  return (low + y4 * (high + y4 * p[8])) * tt;
 }
 
 /// Unit `q` taken from identity by `w` in [0, 1] along the shortest arc: the same axis, w
@@ -73,13 +112,10 @@ OSSA_F4_INLINE quat fromIdentity(quat q, float w) {
   if (w >= 1.0f) return q;
   if (q.w < 0.0f) q = -q;
   if (q.w < 0.5f) return slerp(quat(1.0f, 0.0f, 0.0f, 0.0f), q, w);
-  simd::F4 cd, ct;
-  simd::slerpWeights(simd::splat(std::min(q.w, 1.0f)), simd::SlerpPoly(w), cd, ct);
-  alignas(16) float d[4], t[4];
-  simd::store(d, cd);
-  simd::store(t, ct);
-  const quat r(d[0] + t[0] * q.w, t[0] * q.x, t[0] * q.y, t[0] * q.z);
-  return r * simd::invSqrt(glm::dot(r, r));
+  alignas(16) float c[4];
+  simd::store(c, identityWeights(std::min(q.w, 1.0f), w));
+  const quat r(c[1] + c[0] * q.w, c[0] * q.x, c[0] * q.y, c[0] * q.z);
+  return scaled(r, simd::invSqrt(glm::dot(r, r)));
 }
 
 /// Unit `r` (w >= 0) cut to a turn of at most `max_angle` about its axis, compared through
@@ -101,10 +137,11 @@ vec3 anyPerpendicular(const vec3& v) {
   return glm::normalize(glm::cross(v, a));
 }
 
-/// The unit part of `v` orthogonal to unit `dir`, or zero when there is none.
-OSSA_F4_INLINE vec3 orthogonalPart(const vec3& v, const vec3& dir) {
+/// The unit part of `v` orthogonal to unit `dir`, or zero when there is none (none: below
+/// 1e-6 of |v|, or of 1 when |v| is shorter and `floor` is 1).
+OSSA_F4_INLINE vec3 orthogonalPart(const vec3& v, const vec3& dir, float floor = 1.0f) {
   const vec3 o = v - glm::dot(v, dir) * dir;
-  const float len2 = glm::dot(o, o), scale = std::max(glm::dot(v, v), 1.0f);
+  const float len2 = glm::dot(o, o), scale = std::max(glm::dot(v, v), floor);
   return len2 > 1e-12f * scale ? o * simd::invSqrt(len2) : vec3(0.0f);
 }
 
@@ -133,11 +170,15 @@ OSSA_F4_INLINE quat aimTurn(const vec3& p, const vec3& f, float f_length, const 
   const float dist2 = glm::dot(to_target, to_target);
   if (weight <= 0.0f || dist2 < kEpsilon * kEpsilon) return identity;
   const vec3 d = to_target * simd::invSqrt(dist2);
-  const quat aim = arc(f, d, f_length);  // |d| = 1
-  // Roll about d: the up axis (after the aim) towards the pole, both seen across d.
-  const vec3 up_now = orthogonalPart(aim * u, d), up_want = orthogonalPart(pole, d);
-  const quat roll = (up_now == vec3(0.0f) || up_want == vec3(0.0f)) ? identity : arc(up_now, up_want, 1.0f);
-  quat r = roll * aim;  // unit (to rounding): slerp() and Frame::toLocal normalise
+  const Arc aim = arcParts(f, d, f_length);  // |d| = 1
+  // Roll about d: the up axis (after the aim) towards the pole, both seen across d; the aim's
+  // raw quaternion turns u to a multiple of where the aim takes it (normalised by the part).
+  const vec3 up_now = orthogonalPart(turnScaled(aim.raw, u), d, 0.0f), up_want = orthogonalPart(pole, d);
+  quat r = aim.unit();  // unit (to rounding): slerp() and Frame::toLocal normalise
+  if (up_now != vec3(0.0f) && up_want != vec3(0.0f)) {
+    const Arc roll = arcParts(up_now, up_want, 1.0f);
+    r = scaled(product(roll.raw, r), roll.inv);  // the roll's normalisation beside the product
+  }
   if (r.w < 0.0f) r = -r;  // the shortest arc
   return fromIdentity(limited(r, max_angle), weight);
 }
@@ -168,8 +209,9 @@ bool TwoBoneIKJob::validate() const {
 
 namespace {
 /// TwoBoneIKJob::run() after validate(), its results in `cs`, `cm` and `reached` (inlined
-/// into solveTwoBone: no round trip of the corrections through memory).
-OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& reached) {
+/// into solveTwoBone: no round trip of the corrections through memory). With `unit_start`
+/// false a full-weight `cs` is left for IkPose's turn to normalise with the rotation.
+OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& reached, bool unit_start = true) {
   const mat4 &start_joint = j.start_joint, &mid_joint = j.mid_joint, &end_joint = j.end_joint;
   const vec3& target = j.target;
   const float weight = j.weight;
@@ -177,8 +219,9 @@ OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& 
   const vec3 s = position(start_joint), m = position(mid_joint), e = position(end_joint);
   const float a = glm::length(m - s), b = glm::length(e - m);
   const vec3 to_target = target - s;
-  const float dist = glm::length(to_target);
-  const vec3 dir = dist > kEpsilon ? to_target / dist : glm::normalize(e - s + vec3(0.0f, kEpsilon, 0.0f));
+  const float dist2 = glm::dot(to_target, to_target);
+  const float inv_dist = dist2 > kEpsilon * kEpsilon ? simd::invSqrt(dist2) : 0.0f, dist = dist2 * inv_dist;
+  const vec3 dir = inv_dist > 0.0f ? to_target * inv_dist : glm::normalize(e - s + vec3(0.0f, kEpsilon, 0.0f));
   const float lo = std::abs(a - b), hi = a + b;
   const float d = std::clamp(softened(dist, hi, j.soften), lo, hi);
   reached = dist >= lo - 1e-6f * hi && dist <= hi * (1.0f + 1e-6f) && d == dist;
@@ -187,7 +230,8 @@ OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& 
     return;
   }
   const vec3 u = bendDirection(j, dir, s, m);
-  const float cos_a = d > kEpsilon ? std::clamp((a * a + d * d - b * b) / (2.0f * a * d), -1.0f, 1.0f) : 0.0f;
+  const float inv_d = d == dist ? inv_dist : 1.0f / d;  // 1 / d without a division when not softened or clamped
+  const float cos_a = d > kEpsilon ? std::clamp((a * a + d * d - b * b) * (0.5f / a) * inv_d, -1.0f, 1.0f) : 0.0f;
   const float sin_a = std::sqrt(std::max(0.0f, 1.0f - cos_a * cos_a));
   const vec3 m2 = s + a * (cos_a * dir + sin_a * u);
   const vec3 e2 = s + d * dir;
@@ -195,7 +239,7 @@ OSSA_F4_INLINE void solveChain(const TwoBoneIKJob& j, quat& cs, quat& cm, bool& 
   // c_mid = Qm^-1 R1^-1 R2 R1 Qm = the arc from (e - m) to R1^-1 (e' - m') in the middle's.
   const quat r1 = arc(m - s, m2 - s, a * a);  // |m' - s| = a
   const Frame fs(start_joint), fm(mid_joint);
-  cs = fromIdentity(fs.toLocal(r1), weight);
+  cs = unit_start || weight < 1.0f ? fromIdentity(fs.toLocal(r1), weight) : fs.seenLocally(r1);
   const vec3 to_end = fm.toLocal(glm::conjugate(r1) * (e2 - m2));  // |e' - m'| = b; r1 unit: its inverse
   cm = fromIdentity(arc(fm.toLocal(e - m), to_end, b * b), weight);
 }
@@ -273,7 +317,7 @@ void changed(IkPose& pose, std::int32_t joint) {
 /// IkPose::apply, inlined into the solvers (the correction in registers).
 OSSA_F4_INLINE void turn(IkPose& pose, std::int32_t joint, quat correction) {
   const auto j = static_cast<std::size_t>(joint);
-  pose.local[j].rotation = unit(pose.local[j].rotation * correction);
+  pose.local[j].rotation = unit(product(pose.local[j].rotation, correction));
   changed(pose, joint);
 }
 
@@ -293,12 +337,26 @@ struct Affine {
   }
 };
 
-/// The inverse of an affine matrix (bottom row 0 0 0 1).
-mat4 affineInverse(const mat4& m) {
-  const mat3 r = glm::inverse(mat3(m));
-  mat4 out(r);
-  out[3] = vec4(-(r * vec3(m[3])), 1.0f);
-  return out;
+/// out = now * before^-1 for affine `now` and `before` (bottom rows 0 0 0 1), four lanes at
+/// a time: the rows of before's 3x3 inverse are the cross products of its columns over the
+/// determinant (its cofactors), so column k of the product is the sum of now's columns
+/// times lane k of those rows; its translation is now's minus the product's 3x3 times before's.
+OSSA_F4_INLINE void delta(const mat4& now, const mat4& before, mat4& out) {
+  using simd::lane;
+  const float *b = &before[0][0], *n = &now[0][0];
+  const simd::F4 b0 = simd::load(b), b1 = simd::load(b + 4), b2 = simd::load(b + 8), b3 = simd::load(b + 12);
+  const simd::F4 r0 = simd::cross3(b1, b2), r1 = simd::cross3(b2, b0), r2 = simd::cross3(b0, b1);
+  const simd::F4 m = b0 * r0, inv = simd::splat(1.0f) / (lane<0>(m) + lane<1>(m) + lane<2>(m));
+  const simd::F4 n0 = simd::load(n), n1 = simd::load(n + 4), n2 = simd::load(n + 8), n3 = simd::load(n + 12);
+  const simd::F4 i0 = r0 * inv, i1 = r1 * inv, i2 = r2 * inv;
+  const simd::F4 d0 = n0 * lane<0>(i0) + n1 * lane<0>(i1) + n2 * lane<0>(i2);
+  const simd::F4 d1 = n0 * lane<1>(i0) + n1 * lane<1>(i1) + n2 * lane<1>(i2);
+  const simd::F4 d2 = n0 * lane<2>(i0) + n1 * lane<2>(i1) + n2 * lane<2>(i2);
+  float* o = &out[0][0];
+  simd::store(o, d0);
+  simd::store(o + 4, d1);
+  simd::store(o + 8, d2);
+  simd::store(o + 12, n3 - (d0 * lane<0>(b3) + d1 * lane<1>(b3) + d2 * lane<2>(b3)));
 }
 
 /// Joints from `i` on moved by slot `slot`'s D while they are unchanged and under it; returns
@@ -335,7 +393,7 @@ void flushMoved(IkPose& pose, std::size_t first) {
         pose.dirty[i++] = kCompose;
         continue;
       }
-      Affine(pose.model[i]).times(affineInverse(pose.original[i]), pose.original[i]);
+      delta(pose.model[i], pose.original[i], pose.original[i]);
       owner[used] = i;
       pose.dirty[i++] = ++used;
     } else if (up != 0) {
@@ -420,7 +478,7 @@ bool solveTwoBone(IkPose& pose, std::int32_t end, const vec3& target, const vec3
   job.start_correction = &cs;
   job.mid_correction = &cm;
   if (!job.validate()) return false;
-  solveChain(job, cs, cm, reached);
+  solveChain(job, cs, cm, reached, false);
   if (weight <= 0.0f) return reached;  // the pose stays as it was, bit for bit
   turn(pose, start, cs);
   turn(pose, mid, cm);  // with marks both are stale now: the next refresh or flush composes them
@@ -439,6 +497,18 @@ bool isChain(std::span<const std::int32_t> parents, std::span<const std::int32_t
   return !joints.empty();
 }
 
+namespace {
+/// The model-space turn of the aim chain's tip towards `target` from where it is now, by
+/// `weight` within `max_angle` (its matrix current).
+quat tipTurn(const IkPose& pose, const AimChain& chain, const vec3& target, float weight,
+                            float max_angle) {
+  const mat4& m = pose.model[static_cast<std::size_t>(chain.joints.back())];
+  const Frame at_tip(m);
+  return aimTurn(position(m), at_tip.fromLocal(chain.forward), glm::length(chain.forward), at_tip.fromLocal(chain.up),
+                 chain.pole, target, weight, max_angle);
+}
+}  // namespace
+
 bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
   const std::size_t n = chain.joints.size();
   if (chain.weights.size() != n || chain.max_angles.size() != n || !isChain(pose.parents, chain.joints)) return false;
@@ -447,21 +517,28 @@ bool solveAim(IkPose& pose, const AimChain& chain, const vec3& target) {
     return false;
   const std::int32_t tip = chain.joints[n - 1];
   pose.refresh(tip);  // the path down to the tip passes through every joint of the chain
-  const float forward_length = glm::length(chain.forward);  // |at_tip.fromLocal(forward)| (unit columns)
   for (std::size_t k = 0; k < n; ++k) {
     const float weight = chain.weights[k], max_angle = chain.max_angles[k];
     if (!(weight >= 0.0f && weight <= 1.0f) || !(max_angle > 0.0f)) return false;
-    const auto j = static_cast<std::size_t>(chain.joints[k]);
-    if (!finite(pose.model[j])) return false;
-    if (weight <= 0.0f) continue;
-    // The tip's axes in model space, turned about joint j.
-    const Frame at_j(pose.model[j]);
-    const Frame at_tip = k + 1 == n ? at_j : Frame(pose.model[static_cast<std::size_t>(tip)]);
-    const quat r = aimTurn(position(pose.model[j]), at_tip.fromLocal(chain.forward), forward_length,
-                           at_tip.fromLocal(chain.up), chain.pole, target, weight, max_angle);
-    turn(pose, chain.joints[k], at_j.seenLocally(r));
-    if (k + 1 < n) pose.refresh(tip);  // the next joint reads its matrix and the tip's
+    if (!finite(pose.model[static_cast<std::size_t>(chain.joints[k])])) return false;
   }
+  if (n > 1) {
+    // The joints below the tip share the tip's full turn: each takes its weight's share of
+    // what is left, within its limit. The shares keep that turn's axis, so they commute and
+    // each is seen in its joint's frame as it was before the others turned.
+    quat left = tipTurn(pose, chain, target, 1.0f, 3.14159265f);
+    for (std::size_t k = 0; k + 1 < n; ++k) {
+      if (chain.weights[k] <= 0.0f) continue;
+      const quat r = fromIdentity(limited(left, chain.max_angles[k]), chain.weights[k]);
+      turn(pose, chain.joints[k], Frame(pose.model[static_cast<std::size_t>(chain.joints[k])]).seenLocally(r));
+      left = product(left, glm::conjugate(r));
+      if (left.w < 0.0f) left = -left;
+    }
+    pose.refresh(tip);  // the tip aims from where they put it
+  }
+  if (chain.weights[n - 1] <= 0.0f) return true;
+  const quat r = tipTurn(pose, chain, target, chain.weights[n - 1], chain.max_angles[n - 1]);
+  turn(pose, tip, Frame(pose.model[static_cast<std::size_t>(tip)]).seenLocally(r));
   return true;
 }
 
