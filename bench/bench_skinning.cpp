@@ -10,6 +10,7 @@
 //                            (Gpu::waitIdle after each frame).
 //   BM_Crowd/clip:K/msaa:M   1000 sample characters (assets/character.dae) on a 32x32 grid, the
 //                            whole grid in view, 1280x720, M samples per pixel (set explicitly),
+//                            lit by the key light and the studio environment (set explicitly),
 //                            every character playing clip K (0 idle, 1 walk, 2 wave: the clip that
 //                            moves most) or, K = 3, a mixed crowd (character i plays clip i % 3).
 //                            Every iteration renders the same animated frame twice, with culling
@@ -354,6 +355,12 @@ ImageError imageError(const gpu::ImageRgba8& a, const gpu::ImageRgba8& b, const 
   return {sum / (3.0 * double(worst.size())), *k / 255.0};
 }
 
+/// The studio environment on the device, set once (BM_Crowd and BM_Look light with it).
+bool studioEnvironment(Device& dev) {
+  static const bool ok = dev.gpu->setEnvironment(environmentMaps(studioRadiance())).ok();
+  return ok;
+}
+
 /// The crowd of BM_Crowd: 1000 sample characters on a 32 x 32 grid playing clip K (3: mixed),
 /// the camera that fits the grid's width, and the renderer that draws it.
 struct CrowdScene {
@@ -474,6 +481,7 @@ bool setUpCrowd(benchmark::State& state, Device& dev, CrowdScene& c, int clip, i
   if (!c.sample) return state.SkipWithError(error.c_str()), false;
   if (!c.sample->lod_build) return state.SkipWithError("the sample has no levels of detail"), false;
   if (dev.gpu->setMsaa(msaa) != msaa) return state.SkipWithError("MSAA count not supported"), false;
+  if (!studioEnvironment(dev)) return state.SkipWithError("setEnvironment failed"), false;
   spawnCrowdScene(c, clip);
   return true;
 }
@@ -557,8 +565,7 @@ void BM_Look(benchmark::State& state) {
   settings.ground = look == 1 || look == 2 || look == 5;
   // 1 is `ossa view`'s and `render`'s look: the studio environment's light and PBR Neutral
   // tone mapping besides the three; every other look draws without the environment.
-  static const bool studio = dev.gpu->setEnvironment(environmentMaps(studioRadiance())).ok();
-  if (!studio) {
+  if (!studioEnvironment(dev)) {
     state.SkipWithError("setEnvironment failed");
     return;
   }

@@ -11,6 +11,9 @@
 //   emission = emission colour x emission texture (when the draw has one)
 //   c = emission + directLight(n, v, l) x shadow + environmentLight(n, v) x ao   (pbr.glsl)
 // constant (unlit): c = emission + albedo. Then exposure and tone mapping (toDisplay).
+// LOD_SHADING (Program::lit_lod, the scene pass's draws at FrameDesc::lod_shading_level or coarser):
+// the same BRDF without the metallic-roughness, normal and occlusion textures (their factors only),
+// the DFG integrals by dfgApprox and the environment's specular light from SH9 (pbr.glsl).
 // Alpha: mask discards albedo.a < cutoff; blend writes albedo.a (the blend pass blends it);
 // opaque writes 1. Two-sided: back faces (when culling is off) use the flipped normal.
 #include "common.glsl"
@@ -32,12 +35,13 @@ layout(location = 0) out vec4 out_color;
 // RECEIVE_SHADOWS: sample the key light's shadow map (the pipelines of shadowed
 // frames); off, the shadow code is compiled out.
 layout(constant_id = 2) const bool RECEIVE_SHADOWS = false;
+layout(constant_id = 4) const bool LOD_SHADING = false;
 
 vec4 sampleSlot(sampler2D tex, DrawData d, uint slot) { return sampleSlot(tex, d, slot, in_uv, in_uv1); }
 
 // The shading normal of the front face: the normal map's, or the interpolated normal.
 vec3 shadingNormal(DrawData d, vec3 n) {
-  if ((d.maps & MAP_NORMAL) == 0u) return n;
+  if (LOD_SHADING || (d.maps & MAP_NORMAL) == 0u) return n;
   vec3 m = sampleSlot(normal_tex, d, SLOT_NORMAL).xyz * 2.0 - 1.0;
   m.xy *= d.normal_scale;
   vec3 t = in_tangent.xyz - n * dot(n, in_tangent.xyz);
@@ -51,17 +55,17 @@ vec3 shadingNormal(DrawData d, vec3 n) {
 vec3 lit(DrawData d, vec3 albedo, vec3 n) {
   vec3 v = normalize(frame.eye.xyz - in_world);
   float metallic = d.metallic, roughness = d.f0_roughness.w, ao = 1.0;
-  if ((d.maps & MAP_METALLIC_ROUGHNESS) != 0u) {
+  if (!LOD_SHADING && (d.maps & MAP_METALLIC_ROUGHNESS) != 0u) {
     vec4 mr = sampleSlot(metallic_roughness_tex, d, SLOT_METALLIC_ROUGHNESS);
     metallic *= mr.b;
     roughness *= mr.g;
   }
-  if ((d.maps & MAP_OCCLUSION) != 0u)
+  if (!LOD_SHADING && (d.maps & MAP_OCCLUSION) != 0u)
     ao = 1.0 + d.occlusion_strength * (sampleSlot(occlusion_tex, d, SLOT_OCCLUSION).r - 1.0);
-  Surface s = surfaceOf(albedo, d.f0_roughness.rgb, metallic, roughness, max(dot(n, v), 1e-4));
+  Surface s = surfaceOf(albedo, d.f0_roughness.rgb, metallic, roughness, max(dot(n, v), 1e-4), LOD_SHADING);
   float shadow = RECEIVE_SHADOWS ? shadowFactor(in_world) : 1.0;
   vec3 l = -normalize(frame.light_dir_env.xyz);
-  return directLight(s, n, v, l, frame.light_color.rgb * shadow) + environmentLight(s, n, v) * ao;
+  return directLight(s, n, v, l, frame.light_color.rgb * shadow) + environmentLight(s, n, v, LOD_SHADING) * ao;
 }
 
 void main() {

@@ -40,12 +40,23 @@ struct Surface {
   vec3 energy;      // multiple-scattering compensation 1 + F0 (1 / dfg.y - 1)
 };
 
-Surface surfaceOf(vec3 base, vec3 f0, float metallic, float roughness, float ndv) {
+// env_dfg's two integrals by Karis's analytic fit ("Physically Based Shading on Mobile", 2014:
+// F0 scale a and bias b, here (b, a + b)): no texture fetch, within about 0.02 of the table.
+vec2 dfgApprox(float ndv, float roughness) {
+  const vec4 c0 = vec4(-1.0, -0.0275, -0.572, 0.022), c1 = vec4(1.0, 0.0425, 1.04, -0.04);
+  vec4 r = roughness * c0 + c1;
+  float a004 = min(r.x * r.x, exp2(-9.28 * ndv)) * r.x + r.y;
+  vec2 ab = vec2(-1.04, 1.04) * a004 + r.zw;
+  return vec2(ab.y, ab.x + ab.y);
+}
+
+// approx_dfg: dfgApprox instead of the env_dfg table (the shading level of detail, lit.frag).
+Surface surfaceOf(vec3 base, vec3 f0, float metallic, float roughness, float ndv, bool approx_dfg) {
   Surface s;
   s.diffuse = base * (1.0 - metallic);
   s.f0 = mix(f0, base, metallic);
   s.roughness = clamp(roughness, MIN_ROUGHNESS, 1.0);
-  s.dfg = textureLod(env_dfg, vec2(ndv, s.roughness), 0.0).rg;
+  s.dfg = approx_dfg ? dfgApprox(ndv, s.roughness) : textureLod(env_dfg, vec2(ndv, s.roughness), 0.0).rg;
   s.energy = 1.0 + s.f0 * (1.0 / max(s.dfg.y, 1e-4) - 1.0);
   return s;
 }
@@ -84,11 +95,14 @@ vec3 prefiltered(vec3 d, float roughness) {
 }
 
 // Image-based light (split sum): diffuse c_diff E(n) (1 - E_spec), specular E_spec L(r) energy.
-vec3 environmentLight(Surface s, vec3 n, vec3 v) {
+// sh_specular: L(r) is the SH9 irradiance term along r (the environment as seen by the roughest
+// lobe) instead of the prefiltered specular map: no texture fetch, no atan / acos.
+vec3 environmentLight(Surface s, vec3 n, vec3 v, bool sh_specular) {
   float k = frame.light_dir_env.w;
   if (k <= 0.0) return vec3(0.0);
   vec3 e = mix(s.dfg.xxx, s.dfg.yyy, s.f0);
-  vec3 specular = e * prefiltered(reflect(-v, n), s.roughness) * s.energy;
+  vec3 r = reflect(-v, n);
+  vec3 specular = e * (sh_specular ? irradianceSh(r) : prefiltered(r, s.roughness)) * s.energy;
   vec3 diffuse = s.diffuse * irradianceSh(n) * (1.0 - e);
   return k * (diffuse + specular);
 }

@@ -1,6 +1,7 @@
 // Culling and levels of detail on real frames (lavapipe): a crowd of the sample
 // on a grid, the whole grid in view, rendered with LOD on and off. The nearest
-// row must look the same within 2 % mean absolute error (the
+// row must look the same within 2 % mean absolute error, also with the shading level of detail
+// under the studio environment (the
 // 1000-character figure is BM_Crowd in bench_skinning), coarser levels must
 // really be drawn (never a welded one by the colour pass), and GPU skinning still reads back in the mesh's vertex order.
 #include <gtest/gtest.h>
@@ -9,6 +10,7 @@
 
 #include "ossa/render/camera.hpp"
 #include "ossa/render/culling.hpp"
+#include "ossa/render/environment.hpp"
 #include "ossa/render/mesh_lod.hpp"
 #include "ossa/render/scene_renderer.hpp"
 #include "support/gpu_fixture.hpp"
@@ -33,33 +35,63 @@ double meanAbsoluteError(const gpu::ImageRgba8& a, const gpu::ImageRgba8& b, con
   return n ? sum / (3.0 * double(n)) : 0.0;
 }
 
+/// The 16 x 16 grid of the sample, each character at its own time in the first clip, and the
+/// camera that fits the grid's width; `front` is the nearest row.
+struct Grid {
+  static constexpr int kSide = 16, kWidth = 640, kHeight = 360;
+  std::shared_ptr<const ModelResources> model;
+  World world;
+  std::vector<Entity> front;
+  Camera camera;
+};
+
+void spawnGrid(Grid& g) {
+  const float spacing = std::max(g.model->bind_bounds.extent().x, g.model->bind_bounds.extent().z) * 1.3f;
+  for (int i = 0; i < Grid::kSide * Grid::kSide; ++i) {
+    Trs place;
+    place.translation = vec3((float(i % Grid::kSide) - 7.5f) * spacing, 0.0f, (7.5f - float(i / Grid::kSide)) * spacing);
+    Entity root = spawnCharacter(g.world, g.model, place, g.model->clips.front());
+    g.world.get<AnimationPlayer>(root).time = std::fmod(float(i) * 0.377f, g.model->clips.front()->duration());
+    if (i < Grid::kSide) g.front.push_back(root);
+  }
+  updateScene(g.world, 0.0f);
+  Orbit orbit = Orbit::framing(posedBounds(g.world), 0.8f, 0.0f, 0.35f);
+  orbit.distance *= 0.62f;  // the grid's width fills the image
+  g.camera = orbit.camera();
+}
+
+/// The pixel box around the bounding spheres of the grid's nearest row.
+Box frontBox(Grid& g) {
+  const mat4 vp = projectionMatrix(g.camera, float(Grid::kWidth) / float(Grid::kHeight)) * viewMatrix(g.camera);
+  Box box;
+  for (Entity e : g.front) {
+    const Sphere s = characterBounds(g.world.get<Skeleton>(e), g.world.get<Transform>(e).world,
+                                     g.world.get<CharacterLod>(e).skin_margin);
+    for (int k = 0; k < 8; ++k) {
+      const vec2 px = projectToPixel(vp, s.center + s.radius * vec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1),
+                                     Grid::kWidth, Grid::kHeight);
+      box = {std::min(box.x0, int(px.x)), std::min(box.y0, int(px.y)), std::max(box.x1, int(px.x)), std::max(box.y1, int(px.y))};
+    }
+  }
+  return box;
+}
+
 TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
   OSSA_REQUIRE_GPU(gpu);
   auto asset = test::importFile(test::sampleCharacter());
   ASSERT_TRUE(asset.ok());
   auto model = createModelResources(*gpu, std::move(*asset));
   ASSERT_TRUE(model.ok()) << model.error().str();
-  constexpr int kSide = 16, kWidth = 640, kHeight = 360;
-  const float spacing = std::max((*model)->bind_bounds.extent().x, (*model)->bind_bounds.extent().z) * 1.3f;
-  World world;
-  std::vector<Entity> front;
-  for (int i = 0; i < kSide * kSide; ++i) {
-    Trs place;
-    place.translation = vec3((float(i % kSide) - 7.5f) * spacing, 0.0f, (7.5f - float(i / kSide)) * spacing);
-    Entity root = spawnCharacter(world, *model, place, (*model)->clips.front());
-    world.get<AnimationPlayer>(root).time = std::fmod(float(i) * 0.377f, (*model)->clips.front()->duration());
-    if (i < kSide) front.push_back(root);
-  }
-  updateScene(world, 0.0f);
-  Orbit orbit = Orbit::framing(posedBounds(world), 0.8f, 0.0f, 0.35f);
-  orbit.distance *= 0.62f;  // the grid's width fills the image
-  const Camera camera = orbit.camera();
+  Grid g;
+  g.model = *model;
+  spawnGrid(g);
+  constexpr int kSide = Grid::kSide, kWidth = Grid::kWidth, kHeight = Grid::kHeight;
   SceneRenderer renderer;
   RenderSettings on, off;
   off.lod = off.culling = false;
   gpu::ImageRgba8 img_on, img_off;
-  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, kWidth, kHeight, &img_off, off).ok());
-  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, kWidth, kHeight, &img_on, on).ok());
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, g.world, g.camera, kWidth, kHeight, &img_off, off).ok());
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, g.world, g.camera, kWidth, kHeight, &img_on, on).ok());
   const CrowdStats stats = renderer.crowdStats();
   // The colour pass never draws a level with UV seams welded. The sample has none (its UV
   // poles are welded instead, MeshLod.UvPoles*); SceneRenderer.* tests the cap with some.
@@ -67,7 +99,7 @@ TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
   EXPECT_EQ(int(color_levels), buildMeshLod(*(*model)->parts.at(0).mesh).first_welded);
   EXPECT_GE((*model)->lod.levels, 5);
   for (std::size_t k = color_levels; k < stats.per_level.size(); ++k) EXPECT_EQ(stats.per_level[k], 0u) << "level " << k;
-  for (const gpu::DrawItem& d : renderer.build(world, camera, float(kWidth) / float(kHeight), on).draws)
+  for (const gpu::DrawItem& d : renderer.build(g.world, g.camera, float(kWidth) / float(kHeight), on).draws)
     EXPECT_LT(d.lod, color_levels);
   test::dump(img_on, "crowd_lod_on");
   test::dump(img_off, "crowd_lod_off");
@@ -81,22 +113,83 @@ TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
   EXPECT_GT(coarse, std::uint32_t(kSide * kSide / 2)) << "most characters should be drawn at level 1 or coarser";
   EXPECT_NE(img_on.pixels, img_off.pixels) << "the coarser levels change some pixels";
 
-  const mat4 vp = projectionMatrix(camera, float(kWidth) / float(kHeight)) * viewMatrix(camera);
-  Box box;
-  for (Entity e : front) {
-    const Sphere s = characterBounds(world.get<Skeleton>(e), world.get<Transform>(e).world,
-                                     world.get<CharacterLod>(e).skin_margin);
-    for (int k = 0; k < 8; ++k) {
-      const vec2 px = projectToPixel(vp, s.center + s.radius * vec3((k & 1) ? 1 : -1, (k & 2) ? 1 : -1, (k & 4) ? 1 : -1),
-                                     kWidth, kHeight);
-      box = {std::min(box.x0, int(px.x)), std::min(box.y0, int(px.y)), std::max(box.x1, int(px.x)), std::max(box.y1, int(px.y))};
-    }
-  }
+  const Box box = frontBox(g);
   double covered = 0.0;
   const double mae = meanAbsoluteError(img_on, img_off, box, &covered);
   EXPECT_GT(covered, 0.2) << "the nearest row should cover its box (not a blank frame)";
   EXPECT_LE(mae, 0.02) << "nearest row, box " << box.x0 << "," << box.y0 << " - " << box.x1 << "," << box.y1;
   RecordProperty("near_row_mae", std::to_string(mae));
+  test::expectNoValidationMessages(*gpu);
+}
+
+// The shading level of detail (RenderSettings::lod_shading_level, lit.frag's LOD_SHADING) under
+// the studio environment, tone mapped as `ossa view` draws: the levels past 0 are shaded by the
+// cheaper program (the frame differs from LOD with the full program everywhere), and the crowd
+// still looks the same as with LOD off within 2 %, over the nearest row and the whole frame.
+TEST(CrowdLod, TheShadingLevelOfDetailKeepsAStudioLitCrowdWithinTwoPercent) {
+  OSSA_REQUIRE_GPU(gpu);
+  ASSERT_TRUE(gpu->setEnvironment(environmentMaps(studioRadiance())).ok());
+  auto asset = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(asset.ok());
+  auto model = createModelResources(*gpu, std::move(*asset));
+  ASSERT_TRUE(model.ok()) << model.error().str();
+  Grid g;
+  g.model = *model;
+  spawnGrid(g);
+  SceneRenderer renderer;
+  RenderSettings on, full, off;
+  on.tonemap = full.tonemap = off.tonemap = gpu::Tonemap::neutral;
+  full.lod_shading_level = 0;  // LOD with the full program everywhere
+  off.lod = off.culling = false;
+  gpu::ImageRgba8 img_on, img_full, img_off;
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, g.world, g.camera, Grid::kWidth, Grid::kHeight, &img_off, off).ok());
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, g.world, g.camera, Grid::kWidth, Grid::kHeight, &img_full, full).ok());
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, g.world, g.camera, Grid::kWidth, Grid::kHeight, &img_on, on).ok());
+  EXPECT_EQ(renderer.build(g.world, g.camera, float(Grid::kWidth) / float(Grid::kHeight), on).lod_shading_level, 1);
+  EXPECT_EQ(renderer.build(g.world, g.camera, float(Grid::kWidth) / float(Grid::kHeight), full).lod_shading_level,
+            gpu::kNoLodShading);
+  test::dump(img_on, "crowd_lod_shading_on");
+  EXPECT_NE(img_on.pixels, img_full.pixels) << "the levels past 0 should be shaded by lit_lod";
+  double covered = 0.0;
+  const double near = meanAbsoluteError(img_on, img_off, frontBox(g), &covered);
+  EXPECT_GT(covered, 0.2) << "the nearest row should cover its box (not a blank frame)";
+  EXPECT_LE(near, 0.02);
+  const double whole = meanAbsoluteError(img_on, img_off, Box{0, 0, Grid::kWidth - 1, Grid::kHeight - 1}, &covered);
+  EXPECT_LE(whole, 0.02);
+  RecordProperty("near_row_mae", std::to_string(near));
+  RecordProperty("frame_mae", std::to_string(whole));
+  test::expectNoValidationMessages(*gpu);
+}
+
+// A framed character is drawn at level 0, and level 0 keeps the full program: the same pixels
+// as with the shading level of detail off. The same frame with FrameDesc::lod_shading_level 0
+// (the LOD program for every draw) differs, so the comparison can fail.
+TEST(CrowdLod, ACloseUpDrawsLevelZeroWithTheFullProgram) {
+  OSSA_REQUIRE_GPU(gpu);
+  ASSERT_TRUE(gpu->setEnvironment(environmentMaps(studioRadiance())).ok());
+  auto asset = test::importFile(test::sampleCharacter());
+  ASSERT_TRUE(asset.ok());
+  auto model = createModelResources(*gpu, std::move(*asset));
+  ASSERT_TRUE(model.ok()) << model.error().str();
+  World world;
+  spawnCharacter(world, *model, Trs{}, (*model)->clips.front());
+  updateScene(world, 0.0f);
+  const Camera camera = Orbit::framing(posedBounds(world), 0.8f, 0.0f, 0.35f).camera();
+  SceneRenderer renderer;
+  RenderSettings on, full;
+  full.lod_shading_level = 0;
+  gpu::ImageRgba8 img_on, img_full;
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, 240, 240, &img_full, full).ok());
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, 240, 240, &img_on, on).ok());
+  EXPECT_EQ(renderer.crowdStats().per_level[0], 1u);
+  EXPECT_EQ(img_on.pixels, img_full.pixels) << "level 0 should keep the full program";
+  RenderSettings sized = on;
+  sized.viewport_height = 240;
+  gpu::FrameDesc f = renderer.build(world, camera, 1.0f, sized);
+  f.lod_shading_level = 0;
+  gpu::ImageRgba8 img_lod;
+  ASSERT_TRUE(gpu->renderOffscreen(f, 240, 240, &img_lod).ok());
+  EXPECT_NE(img_lod.pixels, img_full.pixels) << "the LOD program should shade this character differently";
   test::expectNoValidationMessages(*gpu);
 }
 

@@ -83,6 +83,20 @@ TEST(PipelineKey, NormalizationFoldsOnlyWhatCannotChangeThePipeline) {
   mask.depth_only = blend.depth_only = opaque.depth_only = true;
   EXPECT_TRUE(mask.normalized() == blend.normalized());
   EXPECT_FALSE(mask.normalized() == opaque.normalized());
+  // lit_lod is its own pipeline in a colour pass, with the mesh fields; the shadow map draws
+  // depth only, so there it is lit's.
+  PipelineKey lod = meshKey(true, PaletteLayout::dual_quaternions, false, AlphaMode::mask, true);
+  lod.program = Program::lit_lod;
+  PipelineKey full = lod;
+  full.program = Program::lit;
+  EXPECT_FALSE(lod.normalized() == full.normalized());
+  EXPECT_EQ(lod.normalized().skinning, PaletteLayout::dual_quaternions);
+  EXPECT_EQ(lod.normalized().cull, CullMode::none);
+  EXPECT_TRUE(lod.normalized().receive_shadows);
+  EXPECT_EQ(lod.normalized().alpha, AlphaMode::opaque) << "lit.frag discards by the draw's mode";
+  lod.depth_only = full.depth_only = true;
+  EXPECT_TRUE(lod.normalized() == full.normalized());
+  EXPECT_EQ(lod.normalized().program, Program::lit);
   // An added program ignores the mesh fields but not its vertex source or the sample count.
   const auto first = Program::added, second = static_cast<Program>(static_cast<int>(Program::added) + 1);
   PipelineKey added = programKey(first, VertexSource::none);

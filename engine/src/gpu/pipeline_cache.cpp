@@ -48,6 +48,7 @@ struct PipelineDesc {
   bool no_vertices = false; ///< no vertex buffer (ground.vert makes its own)
   bool depth_only = false;  ///< no colour attachment; SHADOW on, depth bias (fs: none, or shadow_cutout.frag)
   bool receive_shadows = false;  ///< lit.frag's RECEIVE_SHADOWS
+  bool lod_shading = false;      ///< lit.frag's LOD_SHADING (Program::lit_lod)
   bool blend = false;       ///< alpha blending, depth write off (the blend pass)
   VkSampleCountFlagBits samples = VK_SAMPLE_COUNT_1_BIT;  ///< the render pass's
   std::int32_t skinning = 0;     ///< skinned.vert's SKINNING: 0 linear, 1 dual quaternions, 2 with scale (PaletteLayout)
@@ -149,14 +150,16 @@ struct FixedState {
 };
 
 Result<Owned<VkPipeline>> buildPipeline(VkDevice d, const PipelineDesc& p) {
-  const VkSpecializationMapEntry entries[4] = {{0, 0, sizeof(VkBool32)},
+  const VkSpecializationMapEntry entries[5] = {{0, 0, sizeof(VkBool32)},
                                                {1, sizeof(VkBool32), sizeof(VkBool32)},
                                                {2, 2 * sizeof(VkBool32), sizeof(VkBool32)},
-                                               {3, 3 * sizeof(VkBool32), sizeof(std::int32_t)}};
-  // WRITE_BACK, SHADOW, RECEIVE_SHADOWS, SKINNING (an int, 4 bytes like the bools)
-  const std::uint32_t constants[4] = {p.write_back ? VK_TRUE : VK_FALSE, p.depth_only ? VK_TRUE : VK_FALSE,
-                                      p.receive_shadows ? VK_TRUE : VK_FALSE, static_cast<std::uint32_t>(p.skinning)};
-  const VkSpecializationInfo spec{4, entries, sizeof(constants), constants};
+                                               {3, 3 * sizeof(VkBool32), sizeof(std::int32_t)},
+                                               {4, 4 * sizeof(VkBool32), sizeof(VkBool32)}};
+  // WRITE_BACK, SHADOW, RECEIVE_SHADOWS, SKINNING (an int, 4 bytes like the bools), LOD_SHADING
+  const std::uint32_t constants[5] = {p.write_back ? VK_TRUE : VK_FALSE, p.depth_only ? VK_TRUE : VK_FALSE,
+                                      p.receive_shadows ? VK_TRUE : VK_FALSE, static_cast<std::uint32_t>(p.skinning),
+                                      p.lod_shading ? VK_TRUE : VK_FALSE};
+  const VkSpecializationInfo spec{5, entries, sizeof(constants), constants};
   VkPipelineShaderStageCreateInfo stages[2]{};
   stages[0].sType = stages[1].sType = VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO;
   stages[0].stage = VK_SHADER_STAGE_VERTEX_BIT;
@@ -313,6 +316,7 @@ Result<Owned<VkPipeline>> PipelineCache::build(PipelineKey key, VkRenderPass pas
                  key.cull == CullMode::back ? VkCullModeFlags(VK_CULL_MODE_BACK_BIT) : VkCullModeFlags(VK_CULL_MODE_NONE)};
   p.skin_inputs = skinned_vs;
   p.receive_shadows = key.receive_shadows;
+  p.lod_shading = key.program == Program::lit_lod && !key.depth_only;
   p.blend = key.alpha == AlphaMode::blend && !key.depth_only;
   p.samples = static_cast<VkSampleCountFlagBits>(key.samples);
   p.skinning = static_cast<std::int32_t>(key.skinning);
@@ -323,7 +327,7 @@ Result<Owned<VkPipeline>> PipelineCache::build(PipelineKey key, VkRenderPass pas
     p.topology = VK_PRIMITIVE_TOPOLOGY_POINT_LIST;
     p.rasterizer_discard = true;
     p.write_back = true;
-  } else if (key.program != Program::lit) {
+  } else if (!isMeshProgram(key.program)) {
     const std::size_t i = static_cast<std::size_t>(key.program) - static_cast<std::size_t>(Program::added);
     if (i >= programs_.size()) return makeError(Errc::invalid_argument, "pipeline key" + key.name() + ": no such program");
     const AddedProgram& a = programs_[i];

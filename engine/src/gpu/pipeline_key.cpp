@@ -38,8 +38,9 @@ PipelineKey PipelineKey::unpack(std::uint32_t bits) {
 PipelineKey PipelineKey::normalized() const {
   PipelineKey k = *this;
   if (k.vertex != VertexSource::skinned) k.skinning = PaletteLayout::matrices;
-  if (k.program == Program::lit) {
+  if (isMeshProgram(k.program)) {
     if (k.depth_only) {  // the shadow map: two-sided, and only "cutout or not" matters
+      k.program = Program::lit;
       k.cull = CullMode::none;
       k.receive_shadows = false;
       if (k.alpha == AlphaMode::blend) k.alpha = AlphaMode::mask;
@@ -65,10 +66,11 @@ std::string PipelineKey::name() const {
   constexpr const char* alphas[] = {"", ".mask", ".blend", ".alpha3"};
   std::string n = depth_only ? ".depth_only" : "";
   if (program == Program::lit) n += ".lit";
+  else if (program == Program::lit_lod) n += ".lit_lod";
   else if (program == Program::write_back) n += ".write_back";
   else n += ".program" + std::to_string(static_cast<int>(program));
   n += std::string(vertices[static_cast<int>(vertex) % 4]) + layouts[static_cast<int>(skinning) % 4];
-  if (cull == CullMode::none && program == Program::lit && !depth_only) n += ".two_sided";
+  if (cull == CullMode::none && isMeshProgram(program) && !depth_only) n += ".two_sided";
   n += alphas[static_cast<int>(alpha) % 4];
   if (receive_shadows) n += ".shadowed";
   if (samples > 1) n += ".x" + std::to_string(samples);

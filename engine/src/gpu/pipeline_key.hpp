@@ -26,6 +26,7 @@ enum class VertexSource : std::uint8_t {
 enum class Program : std::uint8_t {
   lit,         ///< skinned.vert or static.vert + lit.frag; depth-only: no fragment stage, or shadow_cutout.frag
   write_back,  ///< skinned.vert with WRITE_BACK: points, rasterizer discard (needs vertexStores)
+  lit_lod,     ///< lit with lit.frag's LOD_SHADING (the shading level of detail); depth-only: lit
   added,       ///< the first added program; kMaxPrograms in all
 };
 inline constexpr int kMaxPrograms = 16;
@@ -59,6 +60,9 @@ struct PipelineKey {
 /// The key of a lit mesh draw, before its PipelineSet completes it (PipelineSet::complete: the
 /// pass's depth-only flag and samples, then normalized()).
 PipelineKey meshKey(bool skinned, PaletteLayout layout, bool cull, AlphaMode alpha, bool receive_shadows);
+/// lit or lit_lod: the mesh programs, which differ in the colour passes only.
+inline bool isMeshProgram(Program p) { return p == Program::lit || p == Program::lit_lod; }
+
 /// The key of an added program (PipelineCache::addProgram) reading `vertex`.
 PipelineKey programKey(Program program, VertexSource vertex);
 

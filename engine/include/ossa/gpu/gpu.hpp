@@ -142,6 +142,9 @@ struct EnvironmentMaps {
   FloatImage dfg;
 };
 
+/// FrameDesc::lod_shading_level: no draw uses the shading level of detail.
+inline constexpr std::uint8_t kNoLodShading = 255;
+
 /// Everything one frame draws. Spans are read during the call only.
 struct FrameDesc {
   mat4 view{1.0f};
@@ -154,6 +157,10 @@ struct FrameDesc {
   Tonemap tonemap = Tonemap::none;
   vec4 clear_color{0.0070f, 0.0080f, 0.0116f, 1.0f};  ///< linear (every colour here is; the target is sRGB)
   bool cull_back_faces = true;
+  /// The scene pass draws the opaque and cutout items of this level of detail (DrawItem::lod) or
+  /// coarser with the shading level of detail: lit.frag without the metallic-roughness, normal and
+  /// occlusion textures, its environment light from SH9 (docs/rendering.md). kNoLodShading: none.
+  std::uint8_t lod_shading_level = kNoLodShading;
   std::span<const mat4> palettes;            ///< every palette of the frame (world space)
   std::span<const DrawItem> draws;
   std::span<const LineVertex> lines;         ///< pairs of vertices
