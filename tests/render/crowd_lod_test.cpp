@@ -123,7 +123,7 @@ TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
 }
 
 // The shading level of detail (RenderSettings::lod_shading_level, lit.frag's LOD_SHADING) under
-// the studio environment, tone mapped as `ossa view` draws: the levels past 0 are shaded by the
+// the studio environment, tone mapped as `ossa view` draws: levels 2 and coarser are shaded by the
 // cheaper program (the frame differs from LOD with the full program everywhere), and the crowd
 // still looks the same as with LOD off within 2 %, over the nearest row and the whole frame.
 TEST(CrowdLod, TheShadingLevelOfDetailKeepsAStudioLitCrowdWithinTwoPercent) {
@@ -145,11 +145,11 @@ TEST(CrowdLod, TheShadingLevelOfDetailKeepsAStudioLitCrowdWithinTwoPercent) {
   ASSERT_TRUE(renderer.renderOffscreen(*gpu, g.world, g.camera, Grid::kWidth, Grid::kHeight, &img_off, off).ok());
   ASSERT_TRUE(renderer.renderOffscreen(*gpu, g.world, g.camera, Grid::kWidth, Grid::kHeight, &img_full, full).ok());
   ASSERT_TRUE(renderer.renderOffscreen(*gpu, g.world, g.camera, Grid::kWidth, Grid::kHeight, &img_on, on).ok());
-  EXPECT_EQ(renderer.build(g.world, g.camera, float(Grid::kWidth) / float(Grid::kHeight), on).lod_shading_level, 1);
+  EXPECT_EQ(renderer.build(g.world, g.camera, float(Grid::kWidth) / float(Grid::kHeight), on).lod_shading_level, 2);
   EXPECT_EQ(renderer.build(g.world, g.camera, float(Grid::kWidth) / float(Grid::kHeight), full).lod_shading_level,
             gpu::kNoLodShading);
   test::dump(img_on, "crowd_lod_shading_on");
-  EXPECT_NE(img_on.pixels, img_full.pixels) << "the levels past 0 should be shaded by lit_lod";
+  EXPECT_NE(img_on.pixels, img_full.pixels) << "levels 2 and coarser should be shaded by lit_lod";
   double covered = 0.0;
   const double near = meanAbsoluteError(img_on, img_off, frontBox(g), &covered);
   EXPECT_GT(covered, 0.2) << "the nearest row should cover its box (not a blank frame)";
@@ -179,16 +179,16 @@ TEST(CrowdLod, ACloseUpDrawsLevelZeroWithTheFullProgram) {
   RenderSettings on, full;
   full.lod_shading_level = 0;
   gpu::ImageRgba8 img_on, img_full;
-  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, 240, 240, &img_full, full).ok());
-  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, 240, 240, &img_on, on).ok());
-  EXPECT_EQ(renderer.crowdStats().per_level[0], 1u);
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, 480, 480, &img_full, full).ok());
+  ASSERT_TRUE(renderer.renderOffscreen(*gpu, world, camera, 480, 480, &img_on, on).ok());
+  EXPECT_EQ(renderer.crowdStats().per_level[0], 1u) << "480 px tall: level 0";
   EXPECT_EQ(img_on.pixels, img_full.pixels) << "level 0 should keep the full program";
   RenderSettings sized = on;
-  sized.viewport_height = 240;
+  sized.viewport_height = 480;
   gpu::FrameDesc f = renderer.build(world, camera, 1.0f, sized);
   f.lod_shading_level = 0;
   gpu::ImageRgba8 img_lod;
-  ASSERT_TRUE(gpu->renderOffscreen(f, 240, 240, &img_lod).ok());
+  ASSERT_TRUE(gpu->renderOffscreen(f, 480, 480, &img_lod).ok());
   EXPECT_NE(img_lod.pixels, img_full.pixels) << "the LOD program should shade this character differently";
   test::expectNoValidationMessages(*gpu);
 }

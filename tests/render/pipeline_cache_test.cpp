@@ -1,5 +1,6 @@
 // The pipeline cache builds each PipelineKey's pipeline on first use and never again:
-// a frame with the same draws as the last builds none, a new key value exactly one, and
+// a frame with the same draws as the last builds none, a new key value exactly one (lit_lod
+// included: an opaque draw at FrameDesc::lod_shading_level or coarser), and
 // GpuOptions::eager_pipelines has the common keys built before the first frame.
 #include <gtest/gtest.h>
 
@@ -57,6 +58,13 @@ TEST(PipelineCache, SameDrawsBuildNothingAndANewKeyValueBuildsOne) {
   EXPECT_EQ(buildsOf(*gpu, s.frame), 0u) << "the same draws again";
   s.frame.environment_background = true;
   EXPECT_EQ(buildsOf(*gpu, s.frame), 1u) << "the background pass";
+  s.draws[1].lod = 1;
+  EXPECT_EQ(buildsOf(*gpu, s.frame), 0u) << "a draw at level 1 without the shading level of detail";
+  s.frame.lod_shading_level = 1;
+  EXPECT_EQ(buildsOf(*gpu, s.frame), 0u) << "a blended draw at level 1: the blend pass keeps lit";
+  s.draws[1].shading.alpha_mode = AlphaMode::opaque;
+  EXPECT_EQ(buildsOf(*gpu, s.frame), 1u) << "an opaque draw at level 1: lit_lod";
+  EXPECT_EQ(buildsOf(*gpu, s.frame), 0u) << "the same draws again";
   test::expectNoValidationMessages(*gpu);
 }
 

@@ -42,8 +42,9 @@ struct RenderSettings {
   float lod_pixel_error = 1.2f;  ///< the simplification error a level may show, in pixels (shadow pass: shadow-map texels)
   float lod_hysteresis = 0.25f;  ///< relative band around a level's switch size (no flicker at the boundary)
   /// Characters drawn at this level of detail or coarser get the shading level of detail
-  /// (gpu::FrameDesc::lod_shading_level); 0 or past the last level: never. Level 0 keeps the full program.
-  int lod_shading_level = 1;
+  /// (gpu::FrameDesc::lod_shading_level; at 1.2 px the sample reaches level 2 below about 80 px
+  /// per metre); 0: never (level 0 always keeps the full program).
+  int lod_shading_level = 2;
   int viewport_height = 720;     ///< pixels of the image the frame is for (renderOffscreen sets it); LOD sizes in pixels of it
 };
 
