@@ -41,7 +41,7 @@ struct Surface {
 };
 
 // env_dfg's two integrals by Karis's analytic fit ("Physically Based Shading on Mobile", 2014:
-// F0 scale a and bias b, here (b, a + b)): no texture fetch, within about 0.02 of the table.
+// F0 scale a and bias b, here (b, a + b)): no texture fetch.
 vec2 dfgApprox(float ndv, float roughness) {
   const vec4 c0 = vec4(-1.0, -0.0275, -0.572, 0.022), c1 = vec4(1.0, 0.0425, 1.04, -0.04);
   vec4 r = roughness * c0 + c1;

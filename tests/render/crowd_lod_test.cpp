@@ -49,7 +49,8 @@ void spawnGrid(Grid& g) {
   const float spacing = std::max(g.model->bind_bounds.extent().x, g.model->bind_bounds.extent().z) * 1.3f;
   for (int i = 0; i < Grid::kSide * Grid::kSide; ++i) {
     Trs place;
-    place.translation = vec3((float(i % Grid::kSide) - 7.5f) * spacing, 0.0f, (7.5f - float(i / Grid::kSide)) * spacing);
+    const float column = float(i % Grid::kSide), row = float(i / Grid::kSide);
+    place.translation = vec3((column - 7.5f) * spacing, 0.0f, (7.5f - row) * spacing);
     Entity root = spawnCharacter(g.world, g.model, place, g.model->clips.front());
     g.world.get<AnimationPlayer>(root).time = std::fmod(float(i) * 0.377f, g.model->clips.front()->duration());
     if (i < Grid::kSide) g.front.push_back(root);

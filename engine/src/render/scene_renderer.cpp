@@ -117,8 +117,9 @@ const gpu::FrameDesc& SceneRenderer::build(World& world, const Camera& camera, f
   // Single-sided materials are culled; a material the file marks two-sided (glTF doubleSided,
   // COLLADA <double_sided> extras) is not (Shading::double_sided, the scene pass).
   frame_.cull_back_faces = true;
-  const bool lod_shading = settings.lod && settings.lod_shading_level >= 1 && settings.lod_shading_level < gpu::kNoLodShading;
-  frame_.lod_shading_level = lod_shading ? static_cast<std::uint8_t>(settings.lod_shading_level) : gpu::kNoLodShading;
+  const int shading_level = settings.lod_shading_level;
+  const bool lod_shading = settings.lod && shading_level >= 1 && shading_level < gpu::kNoLodShading;
+  frame_.lod_shading_level = lod_shading ? static_cast<std::uint8_t>(shading_level) : gpu::kNoLodShading;
   frame_.palettes = palettes_;
   frame_.morph_weights = morph_weights_;
   frame_.draws = draws_;
