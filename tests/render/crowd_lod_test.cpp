@@ -61,6 +61,13 @@ void spawnGrid(Grid& g) {
   g.camera = orbit.camera();
 }
 
+/// The sample character imported and uploaded with `upload`.
+Result<std::shared_ptr<const ModelResources>> uploadSample(gpu::Gpu& gpu, const UploadOptions& upload = {}) {
+  auto asset = test::importFile(test::sampleCharacter());
+  if (!asset) return asset.error();
+  return createModelResources(gpu, std::move(*asset), upload);
+}
+
 /// The pixel box around the bounding spheres of the grid's nearest row.
 Box frontBox(Grid& g) {
   const mat4 vp = projectionMatrix(g.camera, float(Grid::kWidth) / float(Grid::kHeight)) * viewMatrix(g.camera);
@@ -79,9 +86,7 @@ Box frontBox(Grid& g) {
 
 TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
   OSSA_REQUIRE_GPU(gpu);
-  auto asset = test::importFile(test::sampleCharacter());
-  ASSERT_TRUE(asset.ok());
-  auto model = createModelResources(*gpu, std::move(*asset));
+  auto model = uploadSample(*gpu);
   ASSERT_TRUE(model.ok()) << model.error().str();
   Grid g;
   g.model = *model;
@@ -130,9 +135,7 @@ TEST(CrowdLod, TheNearestRowLooksTheSameWithLodOnAndCoarserLevelsAreDrawn) {
 TEST(CrowdLod, TheShadingLevelOfDetailKeepsAStudioLitCrowdWithinTwoPercent) {
   OSSA_REQUIRE_GPU(gpu);
   ASSERT_TRUE(gpu->setEnvironment(environmentMaps(studioRadiance())).ok());
-  auto asset = test::importFile(test::sampleCharacter());
-  ASSERT_TRUE(asset.ok());
-  auto model = createModelResources(*gpu, std::move(*asset));
+  auto model = uploadSample(*gpu);
   ASSERT_TRUE(model.ok()) << model.error().str();
   Grid g;
   g.model = *model;
@@ -168,9 +171,7 @@ TEST(CrowdLod, TheShadingLevelOfDetailKeepsAStudioLitCrowdWithinTwoPercent) {
 TEST(CrowdLod, ACloseUpDrawsLevelZeroWithTheFullProgram) {
   OSSA_REQUIRE_GPU(gpu);
   ASSERT_TRUE(gpu->setEnvironment(environmentMaps(studioRadiance())).ok());
-  auto asset = test::importFile(test::sampleCharacter());
-  ASSERT_TRUE(asset.ok());
-  auto model = createModelResources(*gpu, std::move(*asset));
+  auto model = uploadSample(*gpu);
   ASSERT_TRUE(model.ok()) << model.error().str();
   World world;
   spawnCharacter(world, *model, Trs{}, (*model)->clips.front());
@@ -198,11 +199,9 @@ TEST(CrowdLod, ACloseUpDrawsLevelZeroWithTheFullProgram) {
 // and a crowd that LOD would draw at coarser levels is drawn at level 0 with LOD on.
 TEST(CrowdLod, UploadWithoutLodBuildsNoLevelsAndDrawsFullDetail) {
   OSSA_REQUIRE_GPU(gpu);
-  auto asset = test::importFile(test::sampleCharacter());
-  ASSERT_TRUE(asset.ok());
   UploadOptions upload;
   upload.lod = false;
-  auto model = createModelResources(*gpu, std::move(*asset), upload);
+  auto model = uploadSample(*gpu, upload);
   ASSERT_TRUE(model.ok()) << model.error().str();
   EXPECT_EQ(int((*model)->lod.levels), 1);
   ASSERT_FALSE((*model)->clips.empty());
@@ -228,10 +227,8 @@ TEST(CrowdLod, UploadWithoutLodBuildsNoLevelsAndDrawsFullDetail) {
 
 TEST(CrowdLod, GpuSkinningReadsBackInTheMeshVertexOrder) {
   OSSA_REQUIRE_GPU(gpu);
-  auto asset = test::importFile(test::sampleCharacter());
-  ASSERT_TRUE(asset.ok());
-  auto model = createModelResources(*gpu, std::move(*asset));
-  ASSERT_TRUE(model.ok());
+  auto model = uploadSample(*gpu);
+  ASSERT_TRUE(model.ok()) << model.error().str();
   const ModelResources::Part& part = (*model)->parts.at(0);
   ASSERT_GE(part.lod_levels, 3);
   EXPECT_EQ(gpu->meshLevelCount(part.gpu_mesh), std::uint32_t(part.lod_levels));
