@@ -12,8 +12,8 @@
 //   c = emission + directLight(n, v, l) x shadow + environmentLight(n, v) x ao   (pbr.glsl)
 // constant (unlit): c = emission + albedo. Then exposure and tone mapping (toDisplay).
 // LOD_SHADING (Program::lit_lod, the scene pass's draws at FrameDesc::lod_shading_level or coarser):
-// lit per vertex (lod_light.glsl: the factors only, dfgApprox, SH9 specular); here only
-//   c = emission + albedo x diffuse + specular (+ (albedo x key diffuse + key specular) x shadow).
+// the same BRDF without the metallic-roughness, normal and occlusion textures (their factors only),
+// the DFG integrals by dfgApprox and the environment's specular light from SH9 (pbr.glsl).
 // Alpha: mask discards albedo.a < cutoff; blend writes albedo.a (the blend pass blends it);
 // opaque writes 1. Two-sided: back faces (when culling is off) use the flipped normal.
 #include "common.glsl"
@@ -31,10 +31,6 @@ layout(location = 2) in vec4 in_color;
 layout(location = 3) in vec3 in_world;
 layout(location = 4) in vec2 in_uv1;
 layout(location = 5) in vec4 in_tangent;
-layout(location = 6) in vec3 in_lod_diffuse;  // LOD_SHADING: the vertex's light (lod_light.glsl)
-layout(location = 7) in vec3 in_lod_specular;
-layout(location = 8) in vec3 in_lod_key_diffuse;
-layout(location = 9) in vec3 in_lod_key_specular;
 layout(location = 0) out vec4 out_color;
 // RECEIVE_SHADOWS: sample the key light's shadow map (the pipelines of shadowed
 // frames); off, the shadow code is compiled out.
@@ -45,7 +41,7 @@ vec4 sampleSlot(sampler2D tex, DrawData d, uint slot) { return sampleSlot(tex, d
 
 // The shading normal of the front face: the normal map's, or the interpolated normal.
 vec3 shadingNormal(DrawData d, vec3 n) {
-  if ((d.maps & MAP_NORMAL) == 0u) return n;
+  if (LOD_SHADING || (d.maps & MAP_NORMAL) == 0u) return n;
   vec3 m = sampleSlot(normal_tex, d, SLOT_NORMAL).xyz * 2.0 - 1.0;
   m.xy *= d.normal_scale;
   vec3 t = in_tangent.xyz - n * dot(n, in_tangent.xyz);
@@ -59,23 +55,17 @@ vec3 shadingNormal(DrawData d, vec3 n) {
 vec3 lit(DrawData d, vec3 albedo, vec3 n) {
   vec3 v = normalize(frame.eye.xyz - in_world);
   float metallic = d.metallic, roughness = d.f0_roughness.w, ao = 1.0;
-  if ((d.maps & MAP_METALLIC_ROUGHNESS) != 0u) {
+  if (!LOD_SHADING && (d.maps & MAP_METALLIC_ROUGHNESS) != 0u) {
     vec4 mr = sampleSlot(metallic_roughness_tex, d, SLOT_METALLIC_ROUGHNESS);
     metallic *= mr.b;
     roughness *= mr.g;
   }
-  if ((d.maps & MAP_OCCLUSION) != 0u)
+  if (!LOD_SHADING && (d.maps & MAP_OCCLUSION) != 0u)
     ao = 1.0 + d.occlusion_strength * (sampleSlot(occlusion_tex, d, SLOT_OCCLUSION).r - 1.0);
-  Surface s = surfaceOf(albedo, d.f0_roughness.rgb, metallic, roughness, max(dot(n, v), 1e-4), false);
+  Surface s = surfaceOf(albedo, d.f0_roughness.rgb, metallic, roughness, max(dot(n, v), 1e-4), LOD_SHADING);
   float shadow = RECEIVE_SHADOWS ? shadowFactor(in_world) : 1.0;
   vec3 l = -normalize(frame.light_dir_env.xyz);
-  return directLight(s, n, v, l, frame.light_color.rgb * shadow) + environmentLight(s, n, v) * ao;
-}
-
-vec3 litLod(vec3 albedo) {
-  vec3 c = albedo * in_lod_diffuse + in_lod_specular;
-  if (RECEIVE_SHADOWS) c += (albedo * in_lod_key_diffuse + in_lod_key_specular) * shadowFactor(in_world);
-  return c;
+  return directLight(s, n, v, l, frame.light_color.rgb * shadow) + environmentLight(s, n, v, LOD_SHADING) * ao;
 }
 
 void main() {
@@ -85,7 +75,7 @@ void main() {
   vec4 albedo = d.base_color * in_color;
   if (d.textured != 0u) albedo *= sampleSlot(albedo_tex, d, SLOT_BASE_COLOR);
   if (d.alpha_mode == 1u && albedo.a < d.emission_cutoff.w) discard;
-  vec3 c = d.unlit != 0u ? albedo.rgb : LOD_SHADING ? litLod(albedo.rgb) : lit(d, albedo.rgb, n);
+  vec3 c = d.unlit != 0u ? albedo.rgb : lit(d, albedo.rgb, n);
   vec3 emission = d.emission_cutoff.rgb;
   if (d.emission_textured != 0u) emission *= sampleSlot(emission_tex, d, SLOT_EMISSION).rgb;
   out_color = vec4(toDisplay(c + emission), d.alpha_mode == 2u ? albedo.a : 1.0);

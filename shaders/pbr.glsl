@@ -61,33 +61,17 @@ Surface surfaceOf(vec3 base, vec3 f0, float metallic, float roughness, float ndv
   return s;
 }
 
-// f_diffuse and f_specular of a directional light from direction l, n.l > 0.
-void brdf(Surface s, vec3 n, vec3 v, vec3 l, float ndl, out vec3 diffuse, out vec3 specular) {
-  vec3 h = normalize(l + v);
-  float ndv = max(dot(n, v), 1e-4), ndh = max(dot(n, h), 0.0), vdh = max(dot(v, h), 0.0);
-  float a = s.roughness * s.roughness;
-  vec3 f = fresnelSchlick(s.f0, vdh);
-  diffuse = (1.0 - f) * s.diffuse / PI;
-  specular = f * (distributionGgx(ndh, a) * visibilitySmithGgx(ndl, ndv, a)) * s.energy;
-}
-
 // One directional light of illuminance `e` from direction l: (f_diffuse + f_specular) e n.l.
 vec3 directLight(Surface s, vec3 n, vec3 v, vec3 l, vec3 e) {
   float ndl = dot(n, l);
   if (ndl <= 0.0) return vec3(0.0);
-  vec3 diffuse, specular;
-  brdf(s, n, v, l, ndl, diffuse, specular);
+  vec3 h = normalize(l + v);
+  float ndv = max(dot(n, v), 1e-4), ndh = max(dot(n, h), 0.0), vdh = max(dot(v, h), 0.0);
+  float a = s.roughness * s.roughness;
+  vec3 f = fresnelSchlick(s.f0, vdh);
+  vec3 diffuse = (1.0 - f) * s.diffuse / PI;
+  vec3 specular = f * (distributionGgx(ndh, a) * visibilitySmithGgx(ndl, ndv, a)) * s.energy;
   return (diffuse + specular) * e * ndl;
-}
-
-// directLight's two terms apart: f_diffuse e n.l and f_specular e n.l.
-void directLightParts(Surface s, vec3 n, vec3 v, vec3 l, vec3 e, out vec3 diffuse, out vec3 specular) {
-  float ndl = dot(n, l);
-  diffuse = specular = vec3(0.0);
-  if (ndl <= 0.0) return;
-  brdf(s, n, v, l, ndl, diffuse, specular);
-  diffuse *= e * ndl;
-  specular *= e * ndl;
 }
 
 vec2 equirectUv(vec3 d) {
@@ -113,28 +97,14 @@ vec3 prefiltered(vec3 d, float roughness) {
 // Image-based light (split sum): diffuse c_diff E(n) (1 - E_spec), specular E_spec L(r) energy.
 // sh_specular: L(r) is the SH9 irradiance term along r (the environment as seen by the roughest
 // lobe) instead of the prefiltered specular map: no texture fetch, no atan / acos.
-// environmentLight's diffuse and specular terms apart, before the intensity k (false: k <= 0).
-bool environmentTerms(Surface s, vec3 n, vec3 v, bool sh_specular, out vec3 diffuse, out vec3 specular) {
-  diffuse = specular = vec3(0.0);
-  if (frame.light_dir_env.w <= 0.0) return false;
+vec3 environmentLight(Surface s, vec3 n, vec3 v, bool sh_specular) {
+  float k = frame.light_dir_env.w;
+  if (k <= 0.0) return vec3(0.0);
   vec3 e = mix(s.dfg.xxx, s.dfg.yyy, s.f0);
   vec3 r = reflect(-v, n);
-  specular = e * (sh_specular ? irradianceSh(r) : prefiltered(r, s.roughness)) * s.energy;
-  diffuse = s.diffuse * irradianceSh(n) * (1.0 - e);
-  return true;
-}
-
-vec3 environmentLight(Surface s, vec3 n, vec3 v) {
-  vec3 diffuse, specular;
-  if (!environmentTerms(s, n, v, false, diffuse, specular)) return vec3(0.0);
-  return frame.light_dir_env.w * (diffuse + specular);
-}
-
-// environmentLight with SH9 specular (sh_specular), its diffuse and specular terms apart.
-void environmentLightParts(Surface s, vec3 n, vec3 v, out vec3 diffuse, out vec3 specular) {
-  environmentTerms(s, n, v, true, diffuse, specular);
-  diffuse *= frame.light_dir_env.w;
-  specular *= frame.light_dir_env.w;
+  vec3 specular = e * (sh_specular ? irradianceSh(r) : prefiltered(r, s.roughness)) * s.energy;
+  vec3 diffuse = s.diffuse * irradianceSh(n) * (1.0 - e);
+  return k * (diffuse + specular);
 }
 
 // Khronos PBR Neutral.

@@ -14,10 +14,6 @@ layout(location = 2) in vec4 in_color;
 layout(location = 3) in vec3 in_world;   // unused, as in_normal
 layout(location = 4) in vec2 in_uv1;
 layout(location = 5) in vec4 in_tangent;  // unused, as in_normal
-layout(location = 6) in vec3 in_lod_diffuse;  // lit_lod's vertex light (lod_light.glsl): unused, as in_normal
-layout(location = 7) in vec3 in_lod_specular;
-layout(location = 8) in vec3 in_lod_key_diffuse;
-layout(location = 9) in vec3 in_lod_key_specular;
 
 void main() {
   DrawData d = thisDraw();

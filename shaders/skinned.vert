@@ -6,8 +6,6 @@
 // specialization constant it also stores the skinned position into the output
 // buffer (used by `ossa pose --gpu`, drawn as points with rasterization off).
 #include "common.glsl"
-#include "pbr.glsl"
-#include "lod_light.glsl"
 #include "skinning.glsl"
 #include "morph.glsl"
 
@@ -53,13 +51,12 @@ void main() {
   out_normal = len > 0.0 ? n / len : vec3(0.0, 1.0, 0.0);
   out_uv = in_uv;
   out_uv1 = in_uv1;
-  out_tangent = LOD_SHADING ? vec4(0.0) : vec4(t, handedness);  // lit_lod reads no tangent: not skinned
+  out_tangent = vec4(t, handedness);
   out_color = in_color;
   if (WRITE_BACK) {
     skinned_out.positions[d.output_offset + uint(gl_VertexIndex)] = vec4(world.xyz, 1.0);
     gl_PointSize = 1.0;
   }
   out_world = world.xyz;
-  if (LOD_SHADING) writeLodLight(d, world.xyz, out_normal, in_color);
   gl_Position = (SHADOW ? frame.shadow_view_proj : frame.view_proj) * world;
 }

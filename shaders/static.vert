@@ -3,8 +3,6 @@
 // Static mesh vertex shader: one model matrix per instance (palette[offset + instance]),
 // no skinning. The baseline the skinned path is measured against.
 #include "common.glsl"
-#include "pbr.glsl"
-#include "lod_light.glsl"
 layout(std430, set = 0, binding = 0) readonly buffer JointPalette { mat4 joints[]; } palette;
 
 layout(location = 0) in vec3 in_position;
@@ -31,9 +29,8 @@ void main() {
   out_uv = in_uv;
   out_uv1 = in_uv1;
   mat3 m3 = mat3(model);
-  out_tangent = LOD_SHADING ? vec4(0.0) : vec4(m3 * in_tangent.xyz, determinant(m3) < 0.0 ? -in_tangent.w : in_tangent.w);
+  out_tangent = vec4(m3 * in_tangent.xyz, determinant(m3) < 0.0 ? -in_tangent.w : in_tangent.w);
   out_color = in_color;
   out_world = world.xyz;
-  if (LOD_SHADING) writeLodLight(d, world.xyz, out_normal, in_color);
   gl_Position = (SHADOW ? frame.shadow_view_proj : frame.view_proj) * world;
 }

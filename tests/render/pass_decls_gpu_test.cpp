@@ -24,8 +24,8 @@ TEST(PassDeclsGpu, TheDefaultListsDeriveTheSetZeroTheShadersRead) {
       {3, storage, vs | fs},  // DrawData table
       {4, image, fs},         // the shadow map
       {5, storage, vs},       // morph weights
-      {6, image, vs | fs},    // the environment's specular map (pbr.glsl, also in lit_lod's vertex stage)
-      {7, image, vs | fs}};   // the DFG table
+      {6, image, fs},         // the environment's specular map
+      {7, image, fs}};        // the DFG table
   const auto got = gpu::testing::frameSetBindings(*gpu);
   ASSERT_EQ(got.size(), std::size(expected));
   for (std::size_t i = 0; i < got.size(); ++i) {

@@ -70,8 +70,8 @@ void FrameRecorder::declare(PassBuilder& b, const EnvironmentImages& env) {
                  },
                  [](const FrameBufferView& v, const FrameDesc& f) { writeMorphs(v.data, f); }});
   // The environment's light (EnvironmentImages: replaced by Gpu::setEnvironment, then set 0 is written again).
-  b.bindsImage(6, kBoth, [&env] { return env.specular(); });  // both: pbr.glsl is in lit_lod's vertex stage
-  b.bindsImage(7, kBoth, [&env] { return env.dfg(); });
+  b.bindsImage(6, kFragment, [&env] { return env.specular(); });
+  b.bindsImage(7, kFragment, [&env] { return env.dfg(); });
 }
 
 }  // namespace ossa::gpu
