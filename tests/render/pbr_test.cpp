@@ -124,56 +124,75 @@ TEST(RenderPbr, AnalyticLightMatchesTheBrdfAtEveryPixel) {
 }
 
 // The white furnace: base colour 1 under a uniform environment of radiance 1 (shown as
-// the background, then measured over a black one), no light, no tone mapping, exposure -1 EV (so that 2x would show).
-// Metals reflect all of it at every roughness: mean within 5 % of the background, each
-// pixel within 10 %. Dielectrics stay within the energy bound (diffuse + specular <= 1).
+// the background, then measured over a black one), no light, no tone mapping, exposure -1 EV
+// (so that 2x would show), roughness 0 to 1, each draw shaded by `program` (FrameDesc's
+// lod_shading_level: kNoLodShading = lit, 0 = lit_lod for every draw). Metals reflect all
+// of it: mean within `mean_tol` of the background, each pixel within `pixel_tol`.
+// Dielectrics stay within the energy bound (diffuse + specular <= 1).
+void expectWhiteFurnace(gpu::Gpu& gpu, MeshHandle mesh, float metallic, std::uint8_t program, double mean_tol,
+                        float pixel_tol, const char* dump_name) {
+  std::array<Shading, Row::kCount> shading;
+  for (int i = 0; i < Row::kCount; ++i) shading[std::size_t(i)] = pbr(metallic, 0.25f * float(i));
+  Row row(mesh, {vec4(1), vec4(1), vec4(1), vec4(1), vec4(1)}, shading);
+  row.f.light_color = vec3(0.0f);
+  row.f.environment_intensity = 1.0f;
+  row.f.exposure = -1.0f;
+  row.f.lod_shading_level = program;
+  gpu::ImageRgba8 shown, img;
+  row.f.environment_background = true;  // the look of the furnace: spheres (nearly) invisible
+  ASSERT_TRUE(gpu.renderOffscreen(row.f, kW, kH, &shown).ok());
+  test::dump(shown, dump_name);
+  ASSERT_NEAR(linearAt(shown, 2, 2, 1), 0.5f, 0.01f) << "the background is the environment at -1 EV";
+  row.f.environment_background = false;  // measured against a black clear colour: the spheres are drawn
+  row.f.clear_color = vec4(0, 0, 0, 1);
+  ASSERT_TRUE(gpu.renderOffscreen(row.f, kW, kH, &img).ok());
+  ASSERT_EQ(img.at(2, 2)[1], 0);
+  const float background = 0.5f;  // the environment's radiance 1 at -1 EV
+  std::array<double, Row::kCount> sum{};
+  std::array<int, Row::kCount> n{};
+  std::array<float, Row::kCount> lo, hi;
+  lo.fill(1e9f), hi.fill(0.0f);
+  for (int y = 0; y < kH; ++y)
+    for (int x = 0; x < kW; ++x)
+      if (const auto h = row.hit(x, y)) {
+        const float v = linearAt(img, x, y, 1) / background;
+        const auto i = std::size_t(h->first);
+        sum[i] += v, ++n[i], lo[i] = std::min(lo[i], v), hi[i] = std::max(hi[i], v);
+      }
+  for (std::size_t i = 0; i < Row::kCount; ++i) {
+    ASSERT_GT(n[i], 1000);
+    const double mean = sum[i] / n[i];
+    SCOPED_TRACE("metallic " + std::to_string(metallic) + ", roughness " + std::to_string(0.25f * float(i)));
+    if (metallic > 0.5f) {
+      EXPECT_NEAR(mean, 1.0, mean_tol);
+      EXPECT_GT(lo[i], 1.0f - pixel_tol);
+      EXPECT_LT(hi[i], 1.0f + pixel_tol);
+    } else {
+      EXPECT_LT(hi[i], 1.05f) << "a white dielectric reflects more than it receives";
+      EXPECT_GT(mean, 0.9) << "a white dielectric loses energy";
+    }
+  }
+}
+
 TEST(RenderPbr, WhiteFurnaceKeepsTheEnergyOfRoughMetals) {
   OSSA_REQUIRE_GPU(gpu);
   ASSERT_TRUE(gpu->setEnvironment(environmentMaps(uniformRadiance(1.0f))).ok());
   auto mesh = gpu->createMesh(sphere(64, 128));
   ASSERT_TRUE(mesh);
-  for (const float metallic : {1.0f, 0.0f}) {
-    std::array<Shading, Row::kCount> shading;
-    for (int i = 0; i < Row::kCount; ++i) shading[std::size_t(i)] = pbr(metallic, 0.25f * float(i));
-    Row row(*mesh, {vec4(1), vec4(1), vec4(1), vec4(1), vec4(1)}, shading);
-    row.f.light_color = vec3(0.0f);
-    row.f.environment_intensity = 1.0f;
-    row.f.exposure = -1.0f;
-    gpu::ImageRgba8 shown, img;
-    row.f.environment_background = true;  // the look of the furnace: spheres (nearly) invisible
-    ASSERT_TRUE(gpu->renderOffscreen(row.f, kW, kH, &shown).ok());
-    test::dump(shown, metallic > 0.5f ? "pbr_furnace_metal" : "pbr_furnace_dielectric");
-    ASSERT_NEAR(linearAt(shown, 2, 2, 1), 0.5f, 0.01f) << "the background is the environment at -1 EV";
-    row.f.environment_background = false;  // measured against a black clear colour: the spheres are drawn
-    row.f.clear_color = vec4(0, 0, 0, 1);
-    ASSERT_TRUE(gpu->renderOffscreen(row.f, kW, kH, &img).ok());
-    ASSERT_EQ(img.at(2, 2)[1], 0);
-    const float background = 0.5f;  // the environment's radiance 1 at -1 EV
-    std::array<double, Row::kCount> sum{};
-    std::array<int, Row::kCount> n{};
-    std::array<float, Row::kCount> lo, hi;
-    lo.fill(1e9f), hi.fill(0.0f);
-    for (int y = 0; y < kH; ++y)
-      for (int x = 0; x < kW; ++x)
-        if (const auto h = row.hit(x, y)) {
-          const float v = linearAt(img, x, y, 1) / background;
-          const auto i = std::size_t(h->first);
-          sum[i] += v, ++n[i], lo[i] = std::min(lo[i], v), hi[i] = std::max(hi[i], v);
-        }
-    for (std::size_t i = 0; i < Row::kCount; ++i) {
-      ASSERT_GT(n[i], 1000);
-      const double mean = sum[i] / n[i];
-      SCOPED_TRACE("metallic " + std::to_string(metallic) + ", roughness " + std::to_string(0.25f * float(i)));
-      if (metallic > 0.5f) {
-        EXPECT_NEAR(mean, 1.0, 0.05);
-        EXPECT_GT(lo[i], 0.9f);
-        EXPECT_LT(hi[i], 1.1f);
-      } else {
-        EXPECT_LT(hi[i], 1.05f) << "a white dielectric reflects more than it receives";
-        EXPECT_GT(mean, 0.9) << "a white dielectric loses energy";
-      }
-    }
-  }
+  expectWhiteFurnace(*gpu, *mesh, 1.0f, gpu::kNoLodShading, 0.05, 0.1f, "pbr_furnace_metal");
+  expectWhiteFurnace(*gpu, *mesh, 0.0f, gpu::kNoLodShading, 0.05, 0.1f, "pbr_furnace_dielectric");
+  test::expectNoValidationMessages(*gpu);
+}
+
+// The same furnace through the shading level of detail (lit_lod: the analytic DFG and the
+// environment's specular light from SH9), with the same bounds.
+TEST(RenderPbr, WhiteFurnaceHoldsForTheShadingLevelOfDetail) {
+  OSSA_REQUIRE_GPU(gpu);
+  ASSERT_TRUE(gpu->setEnvironment(environmentMaps(uniformRadiance(1.0f))).ok());
+  auto mesh = gpu->createMesh(sphere(64, 128));
+  ASSERT_TRUE(mesh);
+  expectWhiteFurnace(*gpu, *mesh, 1.0f, 0, 0.05, 0.1f, "pbr_furnace_lod_metal");
+  expectWhiteFurnace(*gpu, *mesh, 0.0f, 0, 0.05, 0.1f, "pbr_furnace_lod_dielectric");
   test::expectNoValidationMessages(*gpu);
 }
 
