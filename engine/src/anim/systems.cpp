@@ -216,6 +216,8 @@ struct Stack {
   PlayerMotion layerPose(std::size_t i, const AnimationLayer& l, RootCtx* rc, std::span<const std::uint8_t> delta,
                          anim::LayerClip& sampled, std::span<const anim::SoaTrs>& soa);
   PlayerMotion basePose(const AnimationPlayer& base, bool layers, RootCtx* rc, anim::OverrideLayer& layer);
+  std::span<const anim::SoaTrs> sampleAlone(const AnimationClip* c, float time, std::size_t slot,
+                                            std::span<const std::uint8_t> joints, anim::LayerClip& sampled);
   void size(std::size_t layer_count);
   /// Slot `slot` of the shared SoA poses, sized by size(): 0 the base's, i + 1 layer i's.
   std::span<anim::SoaTrs> soaPose(std::size_t slot) const {
@@ -301,14 +303,8 @@ PlayerMotion Stack::layerPose(std::size_t i, const AnimationLayer& l, RootCtx* r
                               anim::LayerClip& sampled, std::span<const anim::SoaTrs>& soa) {
   if (const AnimationClip* c = aloneClip(l.player, s.size(), rc)) {
     markAnimated(sc.animated, c, false);
-    if (c->keyGrid()) {
-      sampled = {c, l.player.time};
-      return {};
-    }
-    anim::SamplingJob job{c, l.player.time, s.rest, {}, reachOf(sc, l, delta)};
-    job.soa_output = soaPose(i + 1);
-    job.run();
-    soa = job.soa_output;
+    soa = sampleAlone(c, l.player.time, i + 1, c->keyGrid() ? std::span<const std::uint8_t>() : reachOf(sc, l, delta),
+                      sampled);
     return {};
   }
   return samplePlayer(l.player, s, sc.layer_poses[i], sc, rc, reachOf(sc, l), false);
@@ -320,15 +316,23 @@ PlayerMotion Stack::basePose(const AnimationPlayer& base, bool layers, RootCtx* 
   const AnimationClip* c = layers ? aloneClip(base, s.size(), rc) : nullptr;
   if (!c) return samplePlayer(base, s, skel.local, sc, rc, {}, true);
   markAnimated(sc.animated, c, true);
+  layer.soa_pose = sampleAlone(c, base.time, 0, {}, layer.sampled);
+  return {};
+}
+
+// A clip alone at `time` as the blend reads it: a key grid in `sampled` (sampled in the
+// blend, nothing returned), a clip in channels sampled into soaPose(slot), on `joints` only
+// when not empty (returned).
+std::span<const anim::SoaTrs> Stack::sampleAlone(const AnimationClip* c, float time, std::size_t slot,
+                                                 std::span<const std::uint8_t> joints, anim::LayerClip& sampled) {
   if (c->keyGrid()) {
-    layer.sampled = {c, base.time};
+    sampled = {c, time};
     return {};
   }
-  anim::SamplingJob job{c, base.time, s.rest, {}};
-  job.soa_output = soaPose(0);
+  anim::SamplingJob job{c, time, s.rest, {}, joints};
+  job.soa_output = soaPose(slot);
   job.run();
-  layer.soa_pose = job.soa_output;
-  return {};
+  return job.soa_output;
 }
 
 anim::Motion Stack::run(AnimationPlayer& base, AnimationLayers* layers) {
